@@ -1,0 +1,360 @@
+//! Minimum-cost rectangular assignment that breaks ties exactly as
+//! `scipy.optimize.linear_sum_assignment` does.
+//!
+//! This is the shortest-augmenting-path algorithm of D. F. Crouse, "On implementing 2D
+//! rectangular assignment algorithms", IEEE TAES 2016, following the structure of scipy's
+//! `rectangular_lsap.cpp` (BSD-3-Clause, Copyright (c) 2001-2002 Enthought, Inc. and
+//! 2003-2024 SciPy Developers). Both the tracker (every association stage) and the evaluator
+//! (distractor removal, CLEAR, HOTA) use it, so a tie is broken the same way everywhere.
+//!
+//! The order of the iteration over free columns (`remaining`, highest column first), the
+//! tie rule in favour of unassigned columns and the transposition of wide matrices are all
+//! part of the result when costs tie; do not "simplify" them.
+
+/// A dense row-major cost matrix (rows x cols).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CostMatrix {
+    rows: usize,
+    cols: usize,
+    data: Vec<f64>,
+}
+
+impl CostMatrix {
+    /// A matrix filled with `value`.
+    pub fn filled(rows: usize, cols: usize, value: f64) -> Self {
+        Self { rows, cols, data: vec![value; rows * cols] }
+    }
+
+    /// A matrix from row-major data; `data.len()` must be `rows * cols`.
+    pub fn from_row_major(rows: usize, cols: usize, data: Vec<f64>) -> Self {
+        assert_eq!(data.len(), rows * cols, "cost matrix data has the wrong length");
+        Self { rows, cols, data }
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Number of columns.
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// The entry at (row, col).
+    #[inline]
+    pub fn get(&self, row: usize, col: usize) -> f64 {
+        self.data[row * self.cols + col]
+    }
+
+    /// Sets the entry at (row, col).
+    #[inline]
+    pub fn set(&mut self, row: usize, col: usize, value: f64) {
+        self.data[row * self.cols + col] = value;
+    }
+
+    /// One row as a slice.
+    pub fn row(&self, row: usize) -> &[f64] {
+        &self.data[row * self.cols..(row + 1) * self.cols]
+    }
+
+    /// The row-major data.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.data
+    }
+
+    /// The row-major data, mutable.
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+}
+
+/// Why an assignment could not be computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AssignmentError {
+    /// A cost was NaN or -inf (scipy: "matrix contains invalid numeric entries").
+    InvalidEntry,
+    /// No complete assignment of finite cost exists (scipy: "cost matrix is infeasible").
+    Infeasible,
+}
+
+impl std::fmt::Display for AssignmentError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::InvalidEntry => write!(f, "cost matrix contains NaN or -inf"),
+            Self::Infeasible => write!(f, "cost matrix is infeasible"),
+        }
+    }
+}
+
+impl std::error::Error for AssignmentError {}
+
+/// Reusable buffers for [`Solver::solve`], so that the per-frame calls do not allocate.
+#[derive(Debug, Default, Clone)]
+pub struct Solver {
+    transposed: Vec<f64>,
+    u: Vec<f64>,
+    v: Vec<f64>,
+    shortest_path_costs: Vec<f64>,
+    path: Vec<usize>,
+    col4row: Vec<usize>,
+    row4col: Vec<usize>,
+    row_visited: Vec<bool>,
+    col_visited: Vec<bool>,
+    remaining: Vec<usize>,
+}
+
+const UNASSIGNED: usize = usize::MAX;
+
+impl Solver {
+    /// A solver with empty buffers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Minimum-cost assignment of `min(rows, cols)` pairs, as `(row, col)` sorted by row.
+    ///
+    /// Identical to `scipy.optimize.linear_sum_assignment(cost)`, ties included.
+    pub fn solve(&mut self, cost: &CostMatrix) -> Result<Vec<(usize, usize)>, AssignmentError> {
+        self.solve_slice(cost.rows, cost.cols, &cost.data)
+    }
+
+    /// As [`Solver::solve`], on row-major `data` of shape rows x cols.
+    pub fn solve_slice(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        data: &[f64],
+    ) -> Result<Vec<(usize, usize)>, AssignmentError> {
+        debug_assert_eq!(data.len(), rows * cols);
+        if rows == 0 || cols == 0 {
+            return Ok(Vec::new());
+        }
+        if data.iter().any(|c| c.is_nan() || *c == f64::NEG_INFINITY) {
+            return Err(AssignmentError::InvalidEntry);
+        }
+        let transpose = cols < rows;
+        let mut transposed = std::mem::take(&mut self.transposed);
+        let (nr, nc, matrix): (usize, usize, &[f64]) = if transpose {
+            transposed.clear();
+            transposed.reserve(rows * cols);
+            for col in 0..cols {
+                transposed.extend((0..rows).map(|row| data[row * cols + col]));
+            }
+            (cols, rows, &transposed)
+        } else {
+            (rows, cols, data)
+        };
+        let result = self.solve_wide(nr, nc, matrix);
+        let pairs = result.map(|()| {
+            if transpose {
+                // col4row maps each transposed row (an original column) to an original row.
+                let mut pairs: Vec<(usize, usize)> =
+                    (0..nr).map(|t| (self.col4row[t], t)).collect();
+                pairs.sort_unstable_by_key(|&(row, _)| row);
+                pairs
+            } else {
+                (0..nr).map(|row| (row, self.col4row[row])).collect()
+            }
+        });
+        self.transposed = transposed;
+        pairs
+    }
+
+    /// The core, for nr <= nc.
+    fn solve_wide(&mut self, nr: usize, nc: usize, cost: &[f64]) -> Result<(), AssignmentError> {
+        reset(&mut self.u, nr, 0.0);
+        reset(&mut self.v, nc, 0.0);
+        reset(&mut self.shortest_path_costs, nc, f64::INFINITY);
+        reset(&mut self.path, nc, UNASSIGNED);
+        reset(&mut self.col4row, nr, UNASSIGNED);
+        reset(&mut self.row4col, nc, UNASSIGNED);
+        reset(&mut self.row_visited, nr, false);
+        reset(&mut self.col_visited, nc, false);
+        reset(&mut self.remaining, nc, 0);
+
+        for current_row in 0..nr {
+            let (sink, min_value) = self.augmenting_path(nc, cost, current_row)?;
+            self.u[current_row] += min_value;
+            for i in 0..nr {
+                if self.row_visited[i] && i != current_row {
+                    self.u[i] += min_value - self.shortest_path_costs[self.col4row[i]];
+                }
+            }
+            for j in 0..nc {
+                if self.col_visited[j] {
+                    self.v[j] -= min_value - self.shortest_path_costs[j];
+                }
+            }
+            let mut j = sink;
+            loop {
+                let i = self.path[j];
+                self.row4col[j] = i;
+                std::mem::swap(&mut self.col4row[i], &mut j);
+                if i == current_row {
+                    break;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Finds the shortest augmenting path from `start_row`; returns (sink column, min value).
+    fn augmenting_path(
+        &mut self,
+        nc: usize,
+        cost: &[f64],
+        start_row: usize,
+    ) -> Result<(usize, f64), AssignmentError> {
+        let mut min_value = 0.0_f64;
+        let mut num_remaining = nc;
+        for (it, slot) in self.remaining.iter_mut().enumerate() {
+            *slot = nc - it - 1;
+        }
+        self.row_visited.fill(false);
+        self.col_visited.fill(false);
+        self.shortest_path_costs.fill(f64::INFINITY);
+
+        let mut i = start_row;
+        loop {
+            let mut index = UNASSIGNED;
+            let mut lowest = f64::INFINITY;
+            self.row_visited[i] = true;
+            let row = &cost[i * nc..(i + 1) * nc];
+            let u_i = self.u[i];
+            for it in 0..num_remaining {
+                let j = self.remaining[it];
+                let r = min_value + row[j] - u_i - self.v[j];
+                if r < self.shortest_path_costs[j] {
+                    self.path[j] = i;
+                    self.shortest_path_costs[j] = r;
+                }
+                let spc = self.shortest_path_costs[j];
+                if spc < lowest || (spc == lowest && self.row4col[j] == UNASSIGNED) {
+                    lowest = spc;
+                    index = it;
+                }
+            }
+            min_value = lowest;
+            if min_value == f64::INFINITY || index == UNASSIGNED {
+                return Err(AssignmentError::Infeasible);
+            }
+            let j = self.remaining[index];
+            self.col_visited[j] = true;
+            num_remaining -= 1;
+            self.remaining[index] = self.remaining[num_remaining];
+            if self.row4col[j] == UNASSIGNED {
+                return Ok((j, min_value));
+            }
+            i = self.row4col[j];
+        }
+    }
+}
+
+fn reset<T: Copy>(buffer: &mut Vec<T>, len: usize, value: T) {
+    buffer.clear();
+    buffer.resize(len, value);
+}
+
+/// One-shot convenience wrapper around [`Solver::solve`].
+pub fn linear_sum_assignment(cost: &CostMatrix) -> Result<Vec<(usize, usize)>, AssignmentError> {
+    Solver::new().solve(cost)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn brute_force_min(cost: &CostMatrix) -> f64 {
+        fn recurse(cost: &CostMatrix, row: usize, used: &mut Vec<bool>, acc: f64, best: &mut f64) {
+            if row == cost.rows() {
+                *best = best.min(acc);
+                return;
+            }
+            for col in 0..cost.cols() {
+                if !used[col] {
+                    used[col] = true;
+                    recurse(cost, row + 1, used, acc + cost.get(row, col), best);
+                    used[col] = false;
+                }
+            }
+        }
+        let transposed;
+        let wide = if cost.rows() > cost.cols() {
+            let mut data = Vec::new();
+            for col in 0..cost.cols() {
+                for row in 0..cost.rows() {
+                    data.push(cost.get(row, col));
+                }
+            }
+            transposed = CostMatrix::from_row_major(cost.cols(), cost.rows(), data);
+            &transposed
+        } else {
+            cost
+        };
+        let mut best = f64::INFINITY;
+        recurse(wide, 0, &mut vec![false; wide.cols()], 0.0, &mut best);
+        best
+    }
+
+    #[test]
+    fn square_example_from_scipy_docs() {
+        let cost = CostMatrix::from_row_major(3, 3, vec![4., 1., 3., 2., 0., 5., 3., 2., 2.]);
+        assert_eq!(linear_sum_assignment(&cost).unwrap(), vec![(0, 1), (1, 0), (2, 2)]);
+    }
+
+    #[test]
+    fn all_ties_pick_the_scipy_diagonal() {
+        // scipy: linear_sum_assignment(np.zeros((3, 3))) -> rows [0 1 2], cols [0 1 2].
+        let cost = CostMatrix::filled(3, 3, 0.0);
+        assert_eq!(linear_sum_assignment(&cost).unwrap(), vec![(0, 0), (1, 1), (2, 2)]);
+        // scipy: zeros((2, 3)) -> cols [0 1]; zeros((3, 2)) -> rows [0 1], cols [0 1].
+        let wide = CostMatrix::filled(2, 3, 0.0);
+        assert_eq!(linear_sum_assignment(&wide).unwrap(), vec![(0, 0), (1, 1)]);
+        let tall = CostMatrix::filled(3, 2, 0.0);
+        assert_eq!(linear_sum_assignment(&tall).unwrap(), vec![(0, 0), (1, 1)]);
+    }
+
+    #[test]
+    fn tall_matrix_is_sorted_by_row() {
+        let cost = CostMatrix::from_row_major(3, 2, vec![5., 5., 1., 9., 9., 1.]);
+        assert_eq!(linear_sum_assignment(&cost).unwrap(), vec![(1, 0), (2, 1)]);
+    }
+
+    #[test]
+    fn empty_and_invalid_inputs() {
+        assert!(linear_sum_assignment(&CostMatrix::filled(0, 4, 1.0)).unwrap().is_empty());
+        let nan = CostMatrix::from_row_major(1, 2, vec![f64::NAN, 1.0]);
+        assert_eq!(linear_sum_assignment(&nan), Err(AssignmentError::InvalidEntry));
+        let inf = CostMatrix::filled(2, 2, f64::INFINITY);
+        assert_eq!(linear_sum_assignment(&inf), Err(AssignmentError::Infeasible));
+    }
+
+    fn matrix_strategy() -> impl Strategy<Value = CostMatrix> {
+        (1usize..6, 1usize..6).prop_flat_map(|(rows, cols)| {
+            proptest::collection::vec(prop_oneof![Just(0.0), Just(0.5), Just(1.0), 0.0..10.0f64], rows * cols)
+                .prop_map(move |data| CostMatrix::from_row_major(rows, cols, data))
+        })
+    }
+
+    proptest! {
+        #[test]
+        fn optimum_equals_brute_force(cost in matrix_strategy()) {
+            let pairs = linear_sum_assignment(&cost).unwrap();
+            prop_assert_eq!(pairs.len(), cost.rows().min(cost.cols()));
+            let total: f64 = pairs.iter().map(|&(r, c)| cost.get(r, c)).sum();
+            prop_assert!((total - brute_force_min(&cost)).abs() < 1e-9);
+        }
+
+        #[test]
+        fn identical_to_the_lsap_crate_on_ties(cost in matrix_strategy()) {
+            // `lsap` 1.0.2 is an independent port of scipy's solver, checked against scipy on
+            // 3000 tie-heavy matrices (evaluation.md section 5).
+            let ours = linear_sum_assignment(&cost).unwrap();
+            let (rows, cols) = lsap::solve(cost.rows(), cost.cols(), &cost.as_slice().to_vec(), false).unwrap();
+            let theirs: Vec<(usize, usize)> = rows.into_iter().zip(cols).collect();
+            prop_assert_eq!(ours, theirs);
+        }
+    }
+}

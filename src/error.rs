@@ -1,0 +1,69 @@
+//! Typed input errors: every problem found in a file names the file and, where it
+//! applies, the 1-based line (text files) or row (`.npy` files).
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Where in a file a problem was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Location {
+    /// The file as a whole (missing, empty, bad header).
+    File,
+    /// A 1-based line of a text file.
+    Line(usize),
+    /// A 1-based data row of a `.npy` matrix.
+    Row(usize),
+}
+
+/// An error in a user-supplied input file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError {
+    /// The file that holds the problem.
+    pub path: PathBuf,
+    /// Where in the file.
+    pub location: Location,
+    /// What is wrong, in one sentence without trailing period.
+    pub message: String,
+}
+
+impl InputError {
+    /// A problem with the file as a whole.
+    pub fn file(path: &Path, message: impl Into<String>) -> Self {
+        Self { path: path.to_path_buf(), location: Location::File, message: message.into() }
+    }
+
+    /// A problem on a 1-based line of a text file.
+    pub fn line(path: &Path, line: usize, message: impl Into<String>) -> Self {
+        Self { path: path.to_path_buf(), location: Location::Line(line), message: message.into() }
+    }
+
+    /// A problem in a 1-based row of a `.npy` matrix.
+    pub fn row(path: &Path, row: usize, message: impl Into<String>) -> Self {
+        Self { path: path.to_path_buf(), location: Location::Row(row), message: message.into() }
+    }
+}
+
+impl fmt::Display for InputError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.location {
+            Location::File => write!(f, "{}: {}", self.path.display(), self.message),
+            Location::Line(line) => write!(f, "{}:{}: {}", self.path.display(), line, self.message),
+            Location::Row(row) => write!(f, "{}: row {}: {}", self.path.display(), row, self.message),
+        }
+    }
+}
+
+impl std::error::Error for InputError {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn display_names_file_and_line() {
+        let error = InputError::line(Path::new("a/det.txt"), 7, "expected 7 to 10 columns, found 3");
+        assert_eq!(error.to_string(), "a/det.txt:7: expected 7 to 10 columns, found 3");
+        let error = InputError::row(Path::new("x.npy"), 2, "NaN in column 4");
+        assert_eq!(error.to_string(), "x.npy: row 2: NaN in column 4");
+    }
+}

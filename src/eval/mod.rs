@@ -1,0 +1,1 @@
+//! The TrackEval-exact MOTChallenge evaluator.

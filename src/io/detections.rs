@@ -1,0 +1,1 @@
+//! Deep SORT detection files (`.npy`).

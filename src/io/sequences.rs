@@ -1,0 +1,1 @@
+//! Finding sequence folders under a split folder.

@@ -1,0 +1,1 @@
+//! Submission zips for the MOTChallenge server.

@@ -1,0 +1,1 @@
+//! The Deep SORT tracker and its variants.
