@@ -12,6 +12,7 @@ pub mod eval;
 pub mod geometry;
 pub mod io;
 pub mod progress;
+pub mod runner;
 pub mod submit;
 pub mod synth;
 pub mod track;

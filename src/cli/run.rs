@@ -1,13 +1,114 @@
-//! `mottrack run`.
+//! `mottrack run`: track sequences with one or more variants and write result files.
 
+use crate::cli::{EXIT_FAILURE, thread_pool};
+use crate::io::sequences::discover;
+use crate::runner::{JobReport, RunPlan, run};
+use crate::track::config::{BUILT_IN, LoadedConfig, TrackerConfig};
 use clap::Args;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `mottrack run`.
 #[derive(Debug, Args)]
-pub struct RunArgs {}
+#[command(after_help = "Examples:\n  mottrack run                                   # all variants on the bundled benchmark\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN --variant baseline\n  mottrack run --config my.toml --out results/\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml.")]
+pub struct RunArgs {
+    /// Split folder holding the sequence folders (each with a seqinfo.ini), e.g. MOT16/train.
+    #[arg(long, value_name = "DIR", default_value = "data/synth/train")]
+    pub mot_dir: PathBuf,
+    /// Folder of Deep SORT detection files <SEQ>.npy (N x (10+D) or N x (7+D), float64 or float32).
+    #[arg(long, value_name = "DIR", default_value = "data/synth/detections")]
+    pub detections: PathBuf,
+    /// Sequence to run (repeatable); default: every sequence folder under --mot-dir.
+    #[arg(long = "seq", value_name = "NAME")]
+    pub sequences: Vec<String>,
+    /// Built-in variant to run (repeatable): baseline, dice, dice-memory. Default: all three
+    /// (or none when --config is given).
+    #[arg(long = "variant", value_name = "NAME", value_parser = ["baseline", "dice", "dice-memory"])]
+    pub variants: Vec<String>,
+    /// A tracker config file to run (repeatable); see configs/*.toml for every key.
+    #[arg(long = "config", value_name = "FILE")]
+    pub configs: Vec<PathBuf>,
+    /// Output folder; results go to <out>/<variant>/<SEQ>.txt.
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    pub out: PathBuf,
+    /// Worker threads (0: one per core). Output is identical for any value.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+    /// Dimension D of the appearance features in the .npy files.
+    #[arg(long, value_name = "D", default_value_t = 128)]
+    pub feature_dim: usize,
+    /// No progress bar, no log lines (errors are still printed).
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Print per-job details (timing, memory re-identifications).
+    #[arg(long, short)]
+    pub verbose: bool,
+}
 
 /// Runs `mottrack run`.
-pub fn execute(_args: RunArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("mottrack run is not implemented yet")
+pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
+    let mut configs: Vec<LoadedConfig> = Vec::new();
+    let variants: Vec<String> = if args.variants.is_empty() && args.configs.is_empty() {
+        BUILT_IN.iter().map(|(name, _)| name.to_string()).collect()
+    } else {
+        args.variants.clone()
+    };
+    for name in &variants {
+        configs.push(TrackerConfig::built_in(name)?);
+    }
+    for path in &args.configs {
+        configs.push(TrackerConfig::read(path)?);
+    }
+    let sequences = discover(&args.mot_dir, &args.sequences)?;
+    let plan = RunPlan {
+        sequences,
+        configs,
+        detections_dir: args.detections.clone(),
+        out_dir: args.out.clone(),
+        feature_dim: args.feature_dim,
+        quiet: args.quiet,
+    };
+    let pool = thread_pool(args.threads)?;
+    let reports = pool.install(|| run(&plan))?;
+    let failed: Vec<&JobReport> = reports.iter().filter(|r| r.outcome.is_err()).collect();
+    if !args.quiet {
+        print_summary(&reports, args.verbose);
+    }
+    for report in &failed {
+        if let Err(error) = &report.outcome {
+            eprintln!("error: {} / {}: {}", report.variant, report.sequence, error);
+        }
+    }
+    if failed.is_empty() {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        eprintln!("{} of {} jobs failed", failed.len(), reports.len());
+        Ok(ExitCode::from(EXIT_FAILURE))
+    }
+}
+
+fn print_summary(reports: &[JobReport], verbose: bool) {
+    eprintln!(
+        "{:<14} {:<18} {:>7} {:>8} {:>6} {:>8} {:>7}{}",
+        "variant",
+        "sequence",
+        "frames",
+        "rows",
+        "ids",
+        "re-ids",
+        "status",
+        if verbose { "      ms  restored  ids-created" } else { "" }
+    );
+    for r in reports {
+        let status = if r.outcome.is_ok() { "ok" } else { "FAILED" };
+        let extra = if verbose {
+            format!(" {:>7.1} {:>9} {:>12}", r.seconds * 1e3, r.restored, r.ids_created)
+        } else {
+            String::new()
+        };
+        eprintln!(
+            "{:<14} {:<18} {:>7} {:>8} {:>6} {:>8} {:>7}{}",
+            r.variant, r.sequence, r.frames, r.rows, r.ids_written, r.reidentifications, status, extra
+        );
+    }
 }

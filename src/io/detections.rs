@@ -1,1 +1,237 @@
-//! Deep SORT detection files (`.npy`).
+//! Deep SORT detection files `<detections>/<SEQ>.npy`: a 2-D C-order float64 (or float32)
+//! matrix, one row per detection, in one of two layouts told apart by the column count:
+//!
+//! - [`Layout::Mot16Poi`], N x (10 + D): `frame, -1, x, y, w, h, conf, -1, -1, -1, f_0..f_D`
+//!   (the MOT16_POI files and `generate_detections.py` output);
+//! - [`Layout::Mot17`], N x (7 + D): `frame, -1, x, y, w, h, conf, f_0..f_D` (the MOT17
+//!   FRCNN/SDP files).
+//!
+//! The reader validates every value and hands the tracker one list of detections per frame
+//! (file order kept) and L2-normalised float32 features.
+
+use crate::error::InputError;
+use crate::geometry::Tlwh;
+use crate::track::appearance::normalize;
+use std::path::{Path, PathBuf};
+
+/// The column layout of a detection matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Layout {
+    /// 10 MOT columns, then the feature.
+    Mot16Poi,
+    /// 7 MOT columns, then the feature.
+    Mot17,
+}
+
+impl Layout {
+    /// Number of MOT columns before the feature.
+    pub fn leading_columns(self) -> usize {
+        match self {
+            Self::Mot16Poi => 10,
+            Self::Mot17 => 7,
+        }
+    }
+
+    /// A human description for logs.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Self::Mot16Poi => "MOT16_POI layout (10 MOT columns + features)",
+            Self::Mot17 => "MOT17 layout (7 MOT columns + features)",
+        }
+    }
+}
+
+/// One detection of a frame, as read (before confidence filtering and NMS).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DetectionRow {
+    /// The box in pixels.
+    pub tlwh: Tlwh,
+    /// The detector confidence.
+    pub confidence: f64,
+    /// Index of this detection's feature in [`DetectionFile::feature`].
+    pub feature_index: usize,
+}
+
+/// A validated detection file, grouped by frame.
+#[derive(Debug, Clone)]
+pub struct DetectionFile {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// The column layout found.
+    pub layout: Layout,
+    /// Feature dimension D.
+    pub dimension: usize,
+    /// `frames[f - 1]` holds frame f's detections in file order, for f in 1..=length.
+    pub frames: Vec<Vec<DetectionRow>>,
+    features: Vec<f32>,
+}
+
+impl DetectionFile {
+    /// Number of detections in the file.
+    pub fn len(&self) -> usize {
+        self.features.len() / self.dimension.max(1)
+    }
+
+    /// True when the file has no detection.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The normalised feature of a detection.
+    pub fn feature(&self, index: usize) -> &[f32] {
+        &self.features[index * self.dimension..(index + 1) * self.dimension]
+    }
+
+    /// Reads and validates `path` for a sequence of `length` frames with features of
+    /// `dimension` values.
+    pub fn read(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
+        let bytes = std::fs::read(path).map_err(|e| {
+            if e.kind() == std::io::ErrorKind::NotFound {
+                InputError::file(path, "detection file not found (expected <detections>/<SEQ>.npy)")
+            } else {
+                InputError::file(path, format!("cannot read detection file: {e}"))
+            }
+        })?;
+        let (rows, columns, values) = read_matrix(path, &bytes)?;
+        Self::from_matrix(path, rows, columns, &values, length, dimension)
+    }
+
+    /// Validates a row-major `rows x columns` matrix (see [`DetectionFile::read`]).
+    pub fn from_matrix(
+        path: &Path,
+        rows: usize,
+        columns: usize,
+        values: &[f64],
+        length: u32,
+        dimension: usize,
+    ) -> Result<Self, InputError> {
+        let layout = if columns == 10 + dimension {
+            Layout::Mot16Poi
+        } else if columns == 7 + dimension {
+            Layout::Mot17
+        } else {
+            return Err(InputError::file(
+                path,
+                format!(
+                    "expected {} (10 + {dimension}) or {} (7 + {dimension}) columns, found {columns} \
+                     (set --feature-dim if the features are not {dimension}-dimensional)",
+                    10 + dimension,
+                    7 + dimension
+                ),
+            ));
+        };
+        if rows == 0 {
+            return Err(InputError::file(path, "the detection file holds no detections"));
+        }
+        let lead = layout.leading_columns();
+        let mut frames = vec![Vec::new(); length as usize];
+        let mut features = Vec::with_capacity(rows * dimension);
+        let mut raw = vec![0.0_f32; dimension];
+        for (index, row) in values.chunks_exact(columns).enumerate() {
+            let row_number = index + 1;
+            if let Some(column) = row.iter().position(|v| !v.is_finite()) {
+                return Err(InputError::row(path, row_number, format!("non-finite value {} in column {}", row[column], column + 1)));
+            }
+            let frame = row[0];
+            if frame.fract() != 0.0 || frame < 1.0 || frame > f64::from(length) {
+                return Err(InputError::row(
+                    path,
+                    row_number,
+                    format!("frame {frame} is outside the sequence's frames 1..={length}"),
+                ));
+            }
+            let tlwh = Tlwh::new(row[2], row[3], row[4], row[5]);
+            if tlwh.w <= 0.0 || tlwh.h <= 0.0 {
+                return Err(InputError::row(
+                    path,
+                    row_number,
+                    format!("box width and height must be positive, found w={} h={}", tlwh.w, tlwh.h),
+                ));
+            }
+            // Features are float32 values stored as float64: the cast is exact for them.
+            for (slot, &v) in raw.iter_mut().zip(&row[lead..]) {
+                *slot = v as f32;
+            }
+            let normalized = normalize(&raw);
+            if normalized.iter().any(|v| !v.is_finite()) {
+                return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
+            }
+            features.extend_from_slice(&normalized);
+            frames[frame as usize - 1].push(DetectionRow { tlwh, confidence: row[6], feature_index: index });
+        }
+        Ok(Self { path: path.to_path_buf(), layout, dimension, frames, features })
+    }
+}
+
+/// Parses a `.npy` file into (rows, columns, row-major values as f64).
+fn read_matrix(path: &Path, bytes: &[u8]) -> Result<(usize, usize, Vec<f64>), InputError> {
+    let npy = npyz::NpyFile::new(bytes).map_err(|e| InputError::file(path, format!("not a valid .npy file: {e}")))?;
+    if npy.order() == npyz::Order::Fortran {
+        return Err(InputError::file(path, "Fortran-order arrays are not supported; save the matrix in C order"));
+    }
+    let shape = npy.shape().to_vec();
+    let [rows, columns] = shape[..] else {
+        return Err(InputError::file(path, format!("expected a 2-D matrix, found shape {shape:?}")));
+    };
+    let (rows, columns) = (rows as usize, columns as usize);
+    let descr = match npy.dtype() {
+        npyz::DType::Plain(type_str) => type_str.to_string(),
+        other => return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {}", other.descr()))),
+    };
+    let values: Vec<f64> = match descr.as_str() {
+        "<f8" => npy.into_vec::<f64>().map_err(|e| InputError::file(path, format!("truncated .npy data: {e}")))?,
+        "<f4" => npy
+            .into_vec::<f32>()
+            .map_err(|e| InputError::file(path, format!("truncated .npy data: {e}")))?
+            .into_iter()
+            .map(f64::from)
+            .collect(),
+        other => return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {other}"))),
+    };
+    if values.len() != rows * columns {
+        return Err(InputError::file(path, format!("expected {} values for shape {shape:?}, found {}", rows * columns, values.len())));
+    }
+    Ok((rows, columns, values))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn matrix(rows: &[Vec<f64>]) -> (usize, usize, Vec<f64>) {
+        (rows.len(), rows[0].len(), rows.concat())
+    }
+
+    fn row(frame: f64, columns: usize) -> Vec<f64> {
+        let mut r = vec![frame, -1.0, 10.0, 20.0, 30.0, 60.0, 0.9];
+        r.resize(columns, 0.5);
+        r
+    }
+
+    #[test]
+    fn layout_follows_the_column_count() {
+        let p = Path::new("d.npy");
+        let (n, c, v) = matrix(&[row(1.0, 12), row(2.0, 12), row(1.0, 12)]);
+        let file = DetectionFile::from_matrix(p, n, c, &v, 3, 2).unwrap();
+        assert_eq!(file.layout, Layout::Mot16Poi);
+        assert_eq!(file.frames[0].len(), 2);
+        assert_eq!(file.frames[0][1].feature_index, 2, "file order is kept inside a frame");
+        let (n, c, v) = matrix(&[row(1.0, 9)]);
+        assert_eq!(DetectionFile::from_matrix(p, n, c, &v, 3, 2).unwrap().layout, Layout::Mot17);
+    }
+
+    #[test]
+    fn bad_rows_are_reported_by_row() {
+        let p = Path::new("d.npy");
+        let mut bad = row(2.0, 12);
+        bad[4] = f64::NAN;
+        let (n, c, v) = matrix(&[row(1.0, 12), bad]);
+        let error = DetectionFile::from_matrix(p, n, c, &v, 3, 2).unwrap_err();
+        assert_eq!(error.to_string(), "d.npy: row 2: non-finite value NaN in column 5");
+        let (n, c, v) = matrix(&[row(4.0, 12)]);
+        let error = DetectionFile::from_matrix(p, n, c, &v, 3, 2).unwrap_err();
+        assert_eq!(error.to_string(), "d.npy: row 1: frame 4 is outside the sequence's frames 1..=3");
+        let (n, c, v) = matrix(&[row(1.0, 11)]);
+        assert!(DetectionFile::from_matrix(p, n, c, &v, 3, 2).unwrap_err().to_string().contains("found 11"));
+    }
+}

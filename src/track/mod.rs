@@ -1,1 +1,13 @@
-//! The Deep SORT tracker and its variants.
+//! The Deep SORT tracker and its variants: Kalman motion model, appearance galleries,
+//! scipy-exact association stages, track lifecycle and the occlusion memory, configured
+//! by a [`config::TrackerConfig`].
+
+pub mod appearance;
+pub mod config;
+pub mod kalman;
+pub mod matching;
+pub mod memory;
+pub mod preprocess;
+pub mod sequence;
+pub mod track;
+pub mod tracker;

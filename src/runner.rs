@@ -1,0 +1,158 @@
+//! The batch runner of `mottrack run`: every (variant, sequence) pair is one job in a
+//! rayon pool. A failed job is reported and the others finish; results are written
+//! atomically and reported in a fixed order, so output never depends on the thread count.
+
+use crate::io::atomic::write_atomic;
+use crate::io::detections::DetectionFile;
+use crate::io::sequences::Sequence;
+use crate::track::config::LoadedConfig;
+use crate::track::sequence::{format_rows, track_sequence};
+use anyhow::{Context, Result, anyhow};
+use rayon::prelude::*;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct RunPlan {
+    /// The sequences, in report order.
+    pub sequences: Vec<Sequence>,
+    /// The variants, in report order.
+    pub configs: Vec<LoadedConfig>,
+    /// Folder of `<SEQ>.npy` detection files.
+    pub detections_dir: PathBuf,
+    /// Results go to `<out_dir>/<variant>/<SEQ>.txt`.
+    pub out_dir: PathBuf,
+    /// Feature dimension D of the detection files.
+    pub feature_dim: usize,
+    /// Hide progress and logs.
+    pub quiet: bool,
+}
+
+/// The outcome of one (variant, sequence) job.
+#[derive(Debug, Clone)]
+pub struct JobReport {
+    /// Variant name.
+    pub variant: String,
+    /// Sequence name.
+    pub sequence: String,
+    /// Frames tracked.
+    pub frames: u32,
+    /// Detections in the file.
+    pub detections: usize,
+    /// Rows written.
+    pub rows: usize,
+    /// Distinct ids written.
+    pub ids_written: usize,
+    /// Ids created by the tracker (including tentative tracks that died).
+    pub ids_created: u64,
+    /// Memory re-identifications (0 without memory).
+    pub reidentifications: u64,
+    /// Of those, tracks restored after Deep SORT deleted them.
+    pub restored: u64,
+    /// Seconds spent tracking (excluding file reading and writing).
+    pub seconds: f64,
+    /// The result file, or the error that stopped this job.
+    pub outcome: Result<PathBuf, String>,
+}
+
+/// Runs the plan on the current rayon pool; returns one report per job in plan order
+/// (variants, then sequences).
+pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
+    let names: BTreeSet<&str> = plan.configs.iter().map(|c| c.config.name.as_str()).collect();
+    if names.len() != plan.configs.len() {
+        return Err(anyhow!("two configs share a name; each variant needs its own name (its results folder)"));
+    }
+    for loaded in &plan.configs {
+        let dir = plan.out_dir.join(&loaded.config.name);
+        write_atomic(&dir.join("config.toml"), loaded.text.as_bytes())
+            .with_context(|| format!("cannot write the config copy for {}", loaded.config.name))?;
+    }
+
+    let loaded: Vec<Result<Arc<DetectionFile>, String>> = plan
+        .sequences
+        .par_iter()
+        .map(|sequence| {
+            let path = plan.detections_dir.join(format!("{}.npy", sequence.name));
+            DetectionFile::read(&path, sequence.info.length, plan.feature_dim).map(Arc::new).map_err(|e| e.to_string())
+        })
+        .collect();
+    if !plan.quiet {
+        for (sequence, file) in plan.sequences.iter().zip(&loaded) {
+            if let Ok(file) = file {
+                eprintln!(
+                    "{}: {} detections in {} frames, {}",
+                    sequence.name,
+                    file.len(),
+                    sequence.info.length,
+                    file.layout.describe()
+                );
+            }
+        }
+    }
+
+    let jobs: Vec<(usize, usize)> =
+        (0..plan.configs.len()).flat_map(|c| (0..plan.sequences.len()).map(move |s| (c, s))).collect();
+    let total_frames: u64 = jobs.iter().map(|&(_, s)| u64::from(plan.sequences[s].info.length)).sum();
+    let bar = crate::progress::bar(total_frames, "frames", plan.quiet);
+    let reports: Vec<JobReport> = jobs
+        .par_iter()
+        .map(|&(c, s)| {
+            let config = &plan.configs[c].config;
+            let sequence = &plan.sequences[s];
+            bar.set_message(format!("{} / {}", config.name, sequence.name));
+            let mut report = JobReport {
+                variant: config.name.clone(),
+                sequence: sequence.name.clone(),
+                frames: sequence.info.length,
+                detections: 0,
+                rows: 0,
+                ids_written: 0,
+                ids_created: 0,
+                reidentifications: 0,
+                restored: 0,
+                seconds: 0.0,
+                outcome: Err(String::new()),
+            };
+            let file = match &loaded[s] {
+                Ok(file) => file,
+                Err(error) => {
+                    // A stale file from an earlier run must not pass for this run's result.
+                    let _ = std::fs::remove_file(result_path(&plan.out_dir, &config.name, &sequence.name));
+                    bar.inc(u64::from(sequence.info.length));
+                    report.outcome = Err(error.clone());
+                    return report;
+                }
+            };
+            report.detections = file.len();
+            let start = Instant::now();
+            let mut last = 0;
+            let output = track_sequence(file, config, |frame| {
+                if frame - last >= 64 || frame == sequence.info.length {
+                    bar.inc(u64::from(frame - last));
+                    last = frame;
+                }
+            });
+            report.seconds = start.elapsed().as_secs_f64();
+            report.rows = output.rows.len();
+            report.ids_written = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
+            report.ids_created = output.stats.ids_created;
+            report.reidentifications = output.stats.reidentifications;
+            report.restored = output.stats.restored;
+            let path = result_path(&plan.out_dir, &config.name, &sequence.name);
+            report.outcome = write_atomic(&path, format_rows(&output.rows).as_bytes())
+                .map(|()| path)
+                .map_err(|e| format!("{e:#}"));
+            report
+        })
+        .collect();
+    bar.finish_and_clear();
+    Ok(reports)
+}
+
+/// `<out>/<variant>/<SEQ>.txt`.
+pub fn result_path(out_dir: &Path, variant: &str, sequence: &str) -> PathBuf {
+    out_dir.join(variant).join(format!("{sequence}.txt"))
+}

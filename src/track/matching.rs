@@ -1,0 +1,166 @@
+//! Association: gated min-cost matching of track and detection index lists, and Deep
+//! SORT's matching cascade (tracks seen more recently choose first).
+//!
+//! Each function takes the track and detection index lists and returns matches,
+//! unmatched tracks and unmatched detections, in the exact order the reference produces
+//! them (that order decides the order of later stages and of new track ids).
+
+use crate::assignment::Solver;
+
+/// The outcome of one association step.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Matching {
+    /// `(track index, detection index)` pairs.
+    pub matches: Vec<(usize, usize)>,
+    /// Tracks left unmatched.
+    pub unmatched_tracks: Vec<usize>,
+    /// Detections left unmatched, in the order later stages see them.
+    pub unmatched_detections: Vec<usize>,
+}
+
+/// Scratch space reused across calls.
+#[derive(Debug, Default)]
+pub struct Workspace {
+    solver: Solver,
+    costs: Vec<f64>,
+}
+
+impl Workspace {
+    /// An empty workspace.
+    pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+/// Solves the assignment between `track_indices` (rows) and `detection_indices` (columns).
+///
+/// `cost(track, detection)` returns `None` for a gated (forbidden) pair. Gated pairs and
+/// costs above `max_distance` enter the solver as `max_distance + 1e-5`, exactly as the
+/// reference clips them, and a solved pair with such a cost counts as unmatched.
+pub fn min_cost_matching(
+    workspace: &mut Workspace,
+    max_distance: f64,
+    track_indices: &[usize],
+    detection_indices: &[usize],
+    mut cost: impl FnMut(usize, usize) -> Option<f64>,
+) -> Matching {
+    if track_indices.is_empty() || detection_indices.is_empty() {
+        return Matching {
+            matches: Vec::new(),
+            unmatched_tracks: track_indices.to_vec(),
+            unmatched_detections: detection_indices.to_vec(),
+        };
+    }
+    let clipped = max_distance + 1e-5;
+    let (rows, cols) = (track_indices.len(), detection_indices.len());
+    let costs = &mut workspace.costs;
+    costs.clear();
+    for &track in track_indices {
+        for &detection in detection_indices {
+            let value = match cost(track, detection) {
+                Some(c) if !(c > max_distance) => c,
+                _ => clipped,
+            };
+            costs.push(value);
+        }
+    }
+    // Costs are finite by construction, so the solver cannot fail; fall back to "nothing
+    // matched" rather than panic if a cost function ever returns NaN.
+    let pairs = workspace.solver.solve_slice(rows, cols, costs).unwrap_or_default();
+    let mut row_used = vec![false; rows];
+    let mut col_used = vec![false; cols];
+    for &(r, c) in &pairs {
+        row_used[r] = true;
+        col_used[c] = true;
+    }
+    let mut result = Matching {
+        matches: Vec::with_capacity(pairs.len()),
+        unmatched_tracks: (0..rows).filter(|&r| !row_used[r]).map(|r| track_indices[r]).collect(),
+        unmatched_detections: (0..cols).filter(|&c| !col_used[c]).map(|c| detection_indices[c]).collect(),
+    };
+    for (r, c) in pairs {
+        let (track, detection) = (track_indices[r], detection_indices[c]);
+        if costs[r * cols + c] > max_distance {
+            result.unmatched_tracks.push(track);
+            result.unmatched_detections.push(detection);
+        } else {
+            result.matches.push((track, detection));
+        }
+    }
+    result
+}
+
+/// The matching cascade: for `level` in `0..depth`, the tracks of `track_indices` with
+/// `time_since_update == 1 + level` (taken from `time_since_update(track)`) are matched
+/// against the still unmatched detections. Unmatched tracks come back in ascending index
+/// order.
+pub fn matching_cascade(
+    workspace: &mut Workspace,
+    max_distance: f64,
+    depth: u32,
+    track_indices: &[usize],
+    detection_count: usize,
+    time_since_update: impl Fn(usize) -> u32,
+    mut cost: impl FnMut(usize, usize) -> Option<f64>,
+) -> Matching {
+    let mut unmatched_detections: Vec<usize> = (0..detection_count).collect();
+    let mut matches = Vec::new();
+    for level in 0..depth {
+        if unmatched_detections.is_empty() {
+            break;
+        }
+        let level_tracks: Vec<usize> =
+            track_indices.iter().copied().filter(|&k| time_since_update(k) == 1 + level).collect();
+        if level_tracks.is_empty() {
+            continue;
+        }
+        let step = min_cost_matching(workspace, max_distance, &level_tracks, &unmatched_detections, &mut cost);
+        matches.extend(step.matches);
+        unmatched_detections = step.unmatched_detections;
+    }
+    let mut unmatched_tracks: Vec<usize> =
+        track_indices.iter().copied().filter(|k| !matches.iter().any(|&(t, _)| t == *k)).collect();
+    unmatched_tracks.sort_unstable();
+    Matching { matches, unmatched_tracks, unmatched_detections }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unmatched_order_is_free_columns_then_rejected_pairs() {
+        // 2 tracks x 3 detections: track 10 takes det 0 (cheap), track 11's best is det 2
+        // but over the gate.
+        let costs = [[0.1, 0.9, 0.95], [0.8, 0.9, 0.85]];
+        let mut ws = Workspace::new();
+        let m = min_cost_matching(&mut ws, 0.7, &[10, 11], &[0, 1, 2], |t, d| Some(costs[t - 10][d]));
+        assert_eq!(m.matches, vec![(10, 0)]);
+        assert_eq!(m.unmatched_tracks, vec![11]);
+        // Column 1 or 2 is free, the other was assigned to track 11 and rejected.
+        assert_eq!(m.unmatched_detections.len(), 2);
+        let rejected = *m.unmatched_detections.last().unwrap();
+        assert!(rejected == 1 || rejected == 2);
+    }
+
+    #[test]
+    fn gated_pairs_are_never_matched() {
+        let mut ws = Workspace::new();
+        let m = min_cost_matching(&mut ws, 0.2, &[0], &[0], |_, _| None);
+        assert!(m.matches.is_empty());
+        assert_eq!((m.unmatched_tracks, m.unmatched_detections), (vec![0], vec![0]));
+        let m = min_cost_matching(&mut ws, 0.2, &[], &[3, 4], |_, _| Some(0.0));
+        assert_eq!(m.unmatched_detections, vec![3, 4]);
+    }
+
+    #[test]
+    fn cascade_prefers_recently_seen_tracks() {
+        // Track 0 unseen for 3 frames, track 1 for 1 frame; both fit detection 0 equally.
+        let tsu = [3, 1];
+        let mut ws = Workspace::new();
+        let m = matching_cascade(&mut ws, 0.2, 30, &[0, 1], 1, |k| tsu[k], |_, _| Some(0.1));
+        assert_eq!(m.matches, vec![(1, 0)]);
+        assert_eq!(m.unmatched_tracks, vec![0]);
+        assert!(m.unmatched_detections.is_empty());
+    }
+}
