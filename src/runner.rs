@@ -56,6 +56,8 @@ pub struct JobReport {
     pub seconds: f64,
     /// The result file, or the error that stopped this job.
     pub outcome: Result<PathBuf, String>,
+    /// True when the error is the sequence's input (shared by all its variants).
+    pub input_error: bool,
 }
 
 /// Runs the plan on the current rayon pool; returns one report per job in plan order
@@ -115,6 +117,7 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
                 restored: 0,
                 seconds: 0.0,
                 outcome: Err(String::new()),
+                input_error: false,
             };
             let file = match &loaded[s] {
                 Ok(file) => file,
@@ -123,6 +126,7 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
                     let _ = std::fs::remove_file(result_path(&plan.out_dir, &config.name, &sequence.name));
                     bar.inc(u64::from(sequence.info.length));
                     report.outcome = Err(error.clone());
+                    report.input_error = true;
                     return report;
                 }
             };

@@ -74,9 +74,17 @@ pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
     if !args.quiet {
         print_summary(&reports, args.verbose);
     }
+    let mut reported_inputs = std::collections::BTreeSet::new();
     for report in &failed {
         if let Err(error) = &report.outcome {
-            eprintln!("error: {} / {}: {}", report.variant, report.sequence, error);
+            if report.input_error {
+                // One line per bad input file, not one per variant.
+                if reported_inputs.insert(report.sequence.clone()) {
+                    eprintln!("error: {}: {}", report.sequence, error);
+                }
+            } else {
+                eprintln!("error: {} / {}: {}", report.variant, report.sequence, error);
+            }
         }
     }
     if failed.is_empty() {

@@ -84,7 +84,7 @@ pub struct LifecycleConfig {
 #[serde(tag = "mode", rename_all = "lowercase", deny_unknown_fields)]
 pub enum MemoryConfig {
     /// No memory (Deep SORT).
-    Off,
+    Off {},
     /// Re-identify unmatched detections against remembered tracks by Dice overlap.
     Dice {
         /// An entry leaves when `frame - last_seen > memory_max_age`.
@@ -218,10 +218,10 @@ mod tests {
         assert_eq!(baseline.appearance.gating_threshold, 9.4877);
         assert_eq!(baseline.overlap, OverlapConfig { metric: OverlapMetric::Iou, max_distance: 0.7 });
         assert_eq!(baseline.lifecycle, LifecycleConfig { max_age: 30, n_init: 3 });
-        assert_eq!(baseline.memory, MemoryConfig::Off);
+        assert_eq!(baseline.memory, MemoryConfig::Off {});
         let dice = TrackerConfig::built_in("dice").unwrap().config;
         assert_eq!(dice.overlap.metric, OverlapMetric::Dice);
-        assert_eq!(dice.memory, MemoryConfig::Off);
+        assert_eq!(dice.memory, MemoryConfig::Off {});
         let memory = TrackerConfig::built_in("dice-memory").unwrap().config;
         assert_eq!(
             memory.memory,
@@ -242,7 +242,10 @@ mod tests {
         let text: String = BUILT_IN[0].1.lines().filter(|l| !l.starts_with("n_init")).map(|l| format!("{l}\n")).collect();
         let error = format!("{:#}", TrackerConfig::from_toml(&text, "x.toml").unwrap_err());
         assert!(error.contains("n_init"), "{error}");
-        let text = format!("{}\nextra = 1\n", BUILT_IN[0].1);
+        let text = format!("extra = 1\n{}", BUILT_IN[0].1);
+        assert!(TrackerConfig::from_toml(&text, "x.toml").is_err());
+        // An unknown key in the memory table of a variant without memory is an error too.
+        let text = format!("{}memory_max_age = 60\n", BUILT_IN[0].1);
         assert!(TrackerConfig::from_toml(&text, "x.toml").is_err());
         let text = BUILT_IN[2].1.replace("memory_max_cosine_distance = \"off\"", "memory_max_cosine_distance = 0.3 ");
         let config = TrackerConfig::from_toml(&text, "x.toml").unwrap();

@@ -1,0 +1,58 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+/// `../shared` beside the project, or `None` (with a message) when it is absent.
+pub fn shared() -> Option<PathBuf> {
+    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"));
+    if path.is_dir() {
+        Some(path)
+    } else {
+        eprintln!("SKIPPED: {} not found; this test needs the shared benchmark data", path.display());
+        None
+    }
+}
+
+/// The `mottrack` binary under test.
+pub fn mottrack() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("mottrack").expect("the mottrack binary is built")
+}
+
+/// Lines of a text file.
+pub fn lines(path: &std::path::Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+        .lines()
+        .map(str::to_string)
+        .collect()
+}
+
+/// Writes a 2-D `.npy` file (C order) with the given dtype descr ('<f8' or '<f4') and
+/// optional header overrides, for bad-input tests.
+pub fn write_npy(path: &std::path::Path, descr: &str, fortran: bool, shape: &[usize], values: &[f64]) {
+    let shape_text = match shape {
+        [n] => format!("({n},)"),
+        _ => format!("({})", shape.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ")),
+    };
+    let mut header = format!(
+        "{{'descr': '{descr}', 'fortran_order': {}, 'shape': {shape_text}, }}",
+        if fortran { "True" } else { "False" }
+    );
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+    bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    bytes.extend_from_slice(header.as_bytes());
+    for v in values {
+        match descr {
+            "<f4" => bytes.extend_from_slice(&(*v as f32).to_le_bytes()),
+            "<i4" => bytes.extend_from_slice(&(*v as i32).to_le_bytes()),
+            _ => bytes.extend_from_slice(&v.to_le_bytes()),
+        }
+    }
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    std::fs::write(path, bytes).unwrap();
+}

@@ -1,0 +1,244 @@
+//! `mottrack run` on bad input: one clear line naming the file (and row or line), a
+//! non-zero exit, and no result file.
+
+mod common;
+use common::{mottrack, write_npy};
+use std::path::{Path, PathBuf};
+
+const D: usize = 4;
+
+/// A temp benchmark: `train/SEQ-01/seqinfo.ini` (10 frames) and `dets/SEQ-01.npy`.
+struct Fixture {
+    dir: tempfile::TempDir,
+}
+
+impl Fixture {
+    fn new() -> Self {
+        let dir = tempfile::tempdir().unwrap();
+        let seq = dir.path().join("train/SEQ-01");
+        std::fs::create_dir_all(&seq).unwrap();
+        std::fs::write(seq.join("seqinfo.ini"), "[Sequence]\nname=SEQ-01\nframeRate=30\nseqLength=10\nimWidth=640\nimHeight=480\n")
+            .unwrap();
+        let fixture = Self { dir };
+        fixture.write_detections(&[row(1.0), row(2.0), row(3.0)]);
+        fixture
+    }
+
+    fn path(&self, relative: &str) -> PathBuf {
+        self.dir.path().join(relative)
+    }
+
+    fn write_detections(&self, rows: &[Vec<f64>]) {
+        let values: Vec<f64> = rows.concat();
+        let columns = rows.first().map_or(10 + D, Vec::len);
+        write_npy(&self.path("dets/SEQ-01.npy"), "<f8", false, &[rows.len(), columns], &values);
+    }
+
+    fn run(&self) -> assert_cmd::assert::Assert {
+        mottrack()
+            .args(["run", "--variant", "baseline", "--feature-dim", "4", "--quiet"])
+            .arg("--mot-dir")
+            .arg(self.path("train"))
+            .arg("--detections")
+            .arg(self.path("dets"))
+            .arg("--out")
+            .arg(self.path("out"))
+            .assert()
+    }
+
+    /// Runs, expects failure with one error line containing every `needle`, and no result.
+    fn fails_with(&self, needles: &[&str]) {
+        let output = self.run().failure().code(1).get_output().clone();
+        let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+        let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
+        assert_eq!(errors.len(), 1, "expected one error line, got:\n{stderr}");
+        for needle in needles {
+            assert!(errors[0].contains(needle), "{needle:?} not in {:?}", errors[0]);
+        }
+        assert!(!self.path("out/baseline/SEQ-01.txt").exists(), "a result file was left behind");
+    }
+}
+
+fn row(frame: f64) -> Vec<f64> {
+    vec![frame, -1.0, 10.0, 20.0, 30.0, 60.0, 0.9, -1.0, -1.0, -1.0, 1.0, 0.0, 0.0, 0.0]
+}
+
+fn display(path: &Path) -> String {
+    path.display().to_string()
+}
+
+#[test]
+fn run_succeeds_on_the_valid_fixture() {
+    let fixture = Fixture::new();
+    fixture.run().success();
+    assert!(fixture.path("out/baseline/SEQ-01.txt").exists());
+}
+
+#[test]
+fn run_rejects_a_malformed_seqinfo_line() {
+    let fixture = Fixture::new();
+    std::fs::write(fixture.path("train/SEQ-01/seqinfo.ini"), "[Sequence]\nname=SEQ-01\nseqLength=ten\n").unwrap();
+    let output = fixture.run().failure().code(1).get_output().clone();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("seqinfo.ini:3: seqLength must be a non-negative integer"), "{stderr}");
+}
+
+#[test]
+fn run_rejects_a_seqinfo_line_without_a_value() {
+    let fixture = Fixture::new();
+    std::fs::write(fixture.path("train/SEQ-01/seqinfo.ini"), "[Sequence]\nseqLength=10\nname\n").unwrap();
+    let output = fixture.run().failure().code(1).get_output().clone();
+    assert!(String::from_utf8_lossy(&output.stderr).contains("seqinfo.ini:3: expected key=value"));
+}
+
+#[test]
+fn run_rejects_a_wrong_column_count() {
+    let fixture = Fixture::new();
+    let mut short = row(1.0);
+    short.pop();
+    short.pop();
+    fixture.write_detections(&[short]);
+    fixture.fails_with(&["SEQ-01.npy", "expected 14 (10 + 4) or 11 (7 + 4) columns, found 12", "--feature-dim"]);
+}
+
+#[test]
+fn run_rejects_a_one_dimensional_npy() {
+    let fixture = Fixture::new();
+    write_npy(&fixture.path("dets/SEQ-01.npy"), "<f8", false, &[14], &row(1.0));
+    fixture.fails_with(&["SEQ-01.npy", "expected a 2-D matrix, found shape [14]"]);
+}
+
+#[test]
+fn run_rejects_an_integer_npy() {
+    let fixture = Fixture::new();
+    write_npy(&fixture.path("dets/SEQ-01.npy"), "<i4", false, &[1, 14], &row(1.0));
+    fixture.fails_with(&["SEQ-01.npy", "expected dtype <f8 or <f4, found <i4"]);
+}
+
+#[test]
+fn run_rejects_a_fortran_order_npy() {
+    let fixture = Fixture::new();
+    write_npy(&fixture.path("dets/SEQ-01.npy"), "<f8", true, &[1, 14], &row(1.0));
+    fixture.fails_with(&["SEQ-01.npy", "Fortran-order"]);
+}
+
+#[test]
+fn run_accepts_float32_detections() {
+    let fixture = Fixture::new();
+    write_npy(&fixture.path("dets/SEQ-01.npy"), "<f4", false, &[2, 14], &[row(1.0), row(2.0)].concat());
+    fixture.run().success();
+}
+
+#[test]
+fn run_rejects_nan_and_names_the_row() {
+    let fixture = Fixture::new();
+    let mut bad = row(2.0);
+    bad[5] = f64::NAN;
+    fixture.write_detections(&[row(1.0), bad]);
+    fixture.fails_with(&["SEQ-01.npy: row 2: non-finite value NaN in column 6"]);
+}
+
+#[test]
+fn run_rejects_infinite_features() {
+    let fixture = Fixture::new();
+    let mut bad = row(2.0);
+    bad[12] = f64::INFINITY;
+    fixture.write_detections(&[bad]);
+    fixture.fails_with(&["SEQ-01.npy: row 1: non-finite value inf in column 13"]);
+}
+
+#[test]
+fn run_rejects_a_frame_out_of_range() {
+    let fixture = Fixture::new();
+    fixture.write_detections(&[row(1.0), row(11.0)]);
+    fixture.fails_with(&["SEQ-01.npy: row 2: frame 11 is outside the sequence's frames 1..=10"]);
+    fixture.write_detections(&[row(0.0)]);
+    fixture.fails_with(&["SEQ-01.npy: row 1: frame 0 is outside"]);
+}
+
+#[test]
+fn run_rejects_an_empty_detection_file() {
+    let fixture = Fixture::new();
+    write_npy(&fixture.path("dets/SEQ-01.npy"), "<f8", false, &[0, 14], &[]);
+    fixture.fails_with(&["SEQ-01.npy", "holds no detections"]);
+    std::fs::write(fixture.path("dets/SEQ-01.npy"), b"").unwrap();
+    fixture.fails_with(&["SEQ-01.npy", "not a valid .npy file"]);
+}
+
+#[test]
+fn run_says_where_it_looked_for_a_missing_npy() {
+    let fixture = Fixture::new();
+    std::fs::remove_file(fixture.path("dets/SEQ-01.npy")).unwrap();
+    fixture.fails_with(&[&display(&fixture.path("dets/SEQ-01.npy")), "detection file not found"]);
+}
+
+#[test]
+fn run_says_where_it_looked_for_a_missing_seqinfo() {
+    let fixture = Fixture::new();
+    std::fs::remove_file(fixture.path("train/SEQ-01/seqinfo.ini")).unwrap();
+    let output = mottrack()
+        .args(["run", "--variant", "baseline", "--quiet", "--seq", "SEQ-01"])
+        .arg("--mot-dir")
+        .arg(fixture.path("train"))
+        .arg("--detections")
+        .arg(fixture.path("dets"))
+        .arg("--out")
+        .arg(fixture.path("out"))
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains(&display(&fixture.path("train/SEQ-01/seqinfo.ini"))), "{stderr}");
+    assert!(!fixture.path("out/baseline/SEQ-01.txt").exists());
+}
+
+#[test]
+fn run_rejects_a_missing_sequence_by_name() {
+    let fixture = Fixture::new();
+    let output = fixture.run().get_output().clone();
+    assert!(output.status.success());
+    let output = mottrack()
+        .args(["run", "--quiet", "--seq", "NOPE-01"])
+        .arg("--mot-dir")
+        .arg(fixture.path("train"))
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    assert!(String::from_utf8_lossy(&output.stderr).contains("sequence NOPE-01 not found"));
+}
+
+#[test]
+fn a_failing_sequence_does_not_stop_the_others() {
+    let fixture = Fixture::new();
+    let seq = fixture.path("train/SEQ-02");
+    std::fs::create_dir_all(&seq).unwrap();
+    std::fs::write(seq.join("seqinfo.ini"), "[Sequence]\nname=SEQ-02\nseqLength=10\n").unwrap();
+    // SEQ-02 has no detection file.
+    let output = fixture.run().failure().code(1).get_output().clone();
+    assert!(fixture.path("out/baseline/SEQ-01.txt").exists(), "the good sequence is still written");
+    assert!(!fixture.path("out/baseline/SEQ-02.txt").exists());
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("SEQ-02.npy") && stderr.contains("1 of 2 jobs failed"), "{stderr}");
+}
+
+#[test]
+fn run_rejects_an_invalid_config() {
+    let fixture = Fixture::new();
+    std::fs::write(fixture.path("bad.toml"), "name = \"x\"\n").unwrap();
+    let output = mottrack()
+        .args(["run", "--quiet", "--config"])
+        .arg(fixture.path("bad.toml"))
+        .arg("--mot-dir")
+        .arg(fixture.path("train"))
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("bad.toml") && stderr.contains("missing field"), "{stderr}");
+}

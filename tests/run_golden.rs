@@ -1,0 +1,106 @@
+//! The baseline reproduces the reference Deep SORT output, and every variant is
+//! deterministic across thread counts.
+
+mod common;
+use common::{lines, mottrack, shared};
+
+#[test]
+fn baseline_is_byte_identical_to_reference_deep_sort_on_synthetic_sequences() {
+    let Some(shared) = shared() else { return };
+    let reference = shared.join("reference/deepsort-synthetic");
+    let out = tempfile::tempdir().unwrap();
+    mottrack()
+        .args(["run", "--variant", "baseline", "--quiet"])
+        .arg("--mot-dir")
+        .arg(reference.join("train"))
+        .arg("--detections")
+        .arg(reference.join("detections"))
+        .arg("--out")
+        .arg(out.path())
+        .assert()
+        .success();
+    for sequence in ["SYN-01", "SYN-02", "SYN-03"] {
+        let ours = std::fs::read(out.path().join("baseline").join(format!("{sequence}.txt"))).unwrap();
+        let expected = std::fs::read(reference.join("expected").join(format!("{sequence}.txt"))).unwrap();
+        assert!(ours == expected, "{sequence} differs from the reference Deep SORT output");
+    }
+}
+
+#[test]
+fn baseline_agrees_with_reference_deep_sort_on_mot17_09_frcnn() {
+    let Some(shared) = shared() else { return };
+    let out = tempfile::tempdir().unwrap();
+    mottrack()
+        .args(["run", "--variant", "baseline", "--quiet", "--seq", "MOT17-09-FRCNN"])
+        .arg("--mot-dir")
+        .arg(shared.join("data/MOT17/train"))
+        .arg("--detections")
+        .arg(shared.join("data/detections/MOT17_train"))
+        .arg("--out")
+        .arg(out.path())
+        .assert()
+        .success();
+    let ours = lines(&out.path().join("baseline/MOT17-09-FRCNN.txt"));
+    let expected = lines(&shared.join("reference/deepsort-mot17/MOT17-09-FRCNN.txt"));
+    let identical = ours.iter().zip(&expected).filter(|(a, b)| a == b).count();
+    let total = ours.len().max(expected.len());
+    let fraction = identical as f64 / total as f64;
+    eprintln!("MOT17-09-FRCNN: {identical} of {total} rows identical ({:.4} %)", 100.0 * fraction);
+    assert!(fraction >= 0.999, "only {identical} of {total} rows identical");
+}
+
+#[test]
+fn every_variant_gives_identical_files_with_one_and_two_threads() {
+    let Some(shared) = shared() else { return };
+    let data = shared.join("data");
+    let runs: Vec<tempfile::TempDir> = ["1", "2"]
+        .iter()
+        .map(|threads| {
+            let out = tempfile::tempdir().unwrap();
+            mottrack()
+                .args(["run", "--quiet", "--threads", threads])
+                .args(["--seq", "MOT17-05-FRCNN", "--seq", "MOT17-09-FRCNN", "--seq", "MOT17-09-SDP"])
+                .arg("--mot-dir")
+                .arg(data.join("MOT17/train"))
+                .arg("--detections")
+                .arg(data.join("detections/MOT17_train"))
+                .arg("--out")
+                .arg(out.path())
+                .assert()
+                .success();
+            out
+        })
+        .collect();
+    for variant in ["baseline", "dice", "dice-memory"] {
+        for sequence in ["MOT17-05-FRCNN", "MOT17-09-FRCNN", "MOT17-09-SDP", "config"] {
+            let file = if sequence == "config" { "config.toml".to_string() } else { format!("{sequence}.txt") };
+            let one = std::fs::read(runs[0].path().join(variant).join(&file)).unwrap();
+            let two = std::fs::read(runs[1].path().join(variant).join(&file)).unwrap();
+            assert!(!one.is_empty(), "{variant}/{file} is empty");
+            assert!(one == two, "{variant}/{file} differs between 1 and 2 threads");
+        }
+    }
+}
+
+#[test]
+fn results_folders_hold_the_exact_config_that_produced_them() {
+    let Some(shared) = shared() else { return };
+    let reference = shared.join("reference/deepsort-synthetic");
+    let out = tempfile::tempdir().unwrap();
+    mottrack()
+        .args(["run", "--quiet", "--seq", "SYN-01"])
+        .arg("--mot-dir")
+        .arg(reference.join("train"))
+        .arg("--detections")
+        .arg(reference.join("detections"))
+        .arg("--out")
+        .arg(out.path())
+        .assert()
+        .success();
+    for variant in ["baseline", "dice", "dice-memory"] {
+        let copy = std::fs::read_to_string(out.path().join(variant).join("config.toml")).unwrap();
+        let original =
+            std::fs::read_to_string(format!("{}/configs/{variant}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        assert_eq!(copy, original);
+    }
+}
