@@ -178,18 +178,22 @@ fn read_matrix(path: &Path, bytes: &[u8]) -> Result<(usize, usize, Vec<f64>), In
         npyz::DType::Plain(type_str) => type_str.to_string(),
         other => return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {}", other.descr()))),
     };
+    // Decode the raw little-endian data directly (much faster than element-wise reads).
+    let data: &[u8] = npy.into_inner();
     let values: Vec<f64> = match descr.as_str() {
-        "<f8" => npy.into_vec::<f64>().map_err(|e| InputError::file(path, format!("truncated .npy data: {e}")))?,
-        "<f4" => npy
-            .into_vec::<f32>()
-            .map_err(|e| InputError::file(path, format!("truncated .npy data: {e}")))?
-            .into_iter()
-            .map(f64::from)
+        "<f8" => data.chunks_exact(8).take(rows * columns).map(|b| f64::from_le_bytes(b.try_into().unwrap_or([0; 8]))).collect(),
+        "<f4" => data
+            .chunks_exact(4)
+            .take(rows * columns)
+            .map(|b| f64::from(f32::from_le_bytes(b.try_into().unwrap_or([0; 4]))))
             .collect(),
         other => return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {other}"))),
     };
     if values.len() != rows * columns {
-        return Err(InputError::file(path, format!("expected {} values for shape {shape:?}, found {}", rows * columns, values.len())));
+        return Err(InputError::file(
+            path,
+            format!("truncated data: expected {} values for shape {shape:?}, found {}", rows * columns, values.len()),
+        ));
     }
     Ok((rows, columns, values))
 }

@@ -41,14 +41,19 @@ pub fn normalize(feature: &[f32]) -> Vec<f32> {
     feature.iter().map(|&v| v / norm).collect()
 }
 
-/// Float32 dot product with eight independent accumulators (vectorisable).
-#[inline]
+/// Float32 dot product with eight independent accumulators: lane `j` sums the products
+/// of elements `j, j+8, j+16, ...` in order, then the lanes are combined pairwise. The
+/// lane arithmetic is the same whether it runs on SSE or AVX registers (no fused
+/// multiply-add), so the result does not depend on the CPU.
+#[inline(always)]
 pub fn dot(a: &[f32], b: &[f32]) -> f32 {
     debug_assert_eq!(a.len(), b.len());
     let mut lanes = [0.0_f32; 8];
     let mut chunks_a = a.chunks_exact(8);
     let mut chunks_b = b.chunks_exact(8);
     for (x, y) in (&mut chunks_a).zip(&mut chunks_b) {
+        let x: &[f32; 8] = x.try_into().unwrap_or(&[0.0; 8]);
+        let y: &[f32; 8] = y.try_into().unwrap_or(&[0.0; 8]);
         for j in 0..8 {
             lanes[j] += x[j] * y[j];
         }
@@ -60,18 +65,108 @@ pub fn dot(a: &[f32], b: &[f32]) -> f32 {
     total
 }
 
-/// The recent normalised appearance samples of one track, oldest first, at most
-/// `budget` of them (Deep SORT's `nn_budget`).
+/// The smallest `1 - sample.feature` over the rows of `samples` (each `feature.len()` long).
+#[inline(always)]
+fn min_distance(samples: &[f32], feature: &[f32]) -> f32 {
+    let mut best = f32::INFINITY;
+    for sample in samples.chunks_exact(feature.len().max(1)) {
+        let distance = 1.0_f32 - dot(sample, feature);
+        if distance < best {
+            best = distance;
+        }
+    }
+    best
+}
+
+/// AVX version of [`min_distance`] for dimensions that are a multiple of 8: one 256-bit
+/// register holds the eight lanes of one sample, four samples at a time. Lane `j` adds
+/// `x[j] * y[j]` (separate multiply and add, no FMA) exactly as the portable code does.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn min_distance_avx(samples: &[f32], feature: &[f32]) -> f32 {
+    use std::arch::x86_64::{__m256, _mm256_add_ps, _mm256_loadu_ps, _mm256_mul_ps, _mm256_setzero_ps, _mm256_storeu_ps};
+    let dimension = feature.len();
+    debug_assert!(dimension % 8 == 0 && dimension > 0 && samples.len() % dimension == 0);
+    let count = samples.len() / dimension;
+    let mut best = f32::INFINITY;
+    let mut keep = |register: __m256| {
+        let mut l = [0.0_f32; 8];
+        // SAFETY: `l` has room for eight f32.
+        unsafe { _mm256_storeu_ps(l.as_mut_ptr(), register) };
+        let distance = 1.0_f32 - (((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7])));
+        if distance < best {
+            best = distance;
+        }
+    };
+    let x = samples.as_ptr();
+    let y = feature.as_ptr();
+    let mut sample = 0;
+    // SAFETY (all loads): sample + 3 < count and k + 8 <= dimension keep every pointer
+    // inside `samples` and `feature`.
+    while sample + 4 <= count {
+        let base = sample * dimension;
+        let (mut a0, mut a1, mut a2, mut a3) = (_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps());
+        let mut k = 0;
+        while k < dimension {
+            unsafe {
+                let yk = _mm256_loadu_ps(y.add(k));
+                a0 = _mm256_add_ps(a0, _mm256_mul_ps(_mm256_loadu_ps(x.add(base + k)), yk));
+                a1 = _mm256_add_ps(a1, _mm256_mul_ps(_mm256_loadu_ps(x.add(base + dimension + k)), yk));
+                a2 = _mm256_add_ps(a2, _mm256_mul_ps(_mm256_loadu_ps(x.add(base + 2 * dimension + k)), yk));
+                a3 = _mm256_add_ps(a3, _mm256_mul_ps(_mm256_loadu_ps(x.add(base + 3 * dimension + k)), yk));
+            }
+            k += 8;
+        }
+        keep(a0);
+        keep(a1);
+        keep(a2);
+        keep(a3);
+        sample += 4;
+    }
+    while sample < count {
+        let base = sample * dimension;
+        let mut a0 = _mm256_setzero_ps();
+        let mut k = 0;
+        while k < dimension {
+            unsafe {
+                a0 = _mm256_add_ps(a0, _mm256_mul_ps(_mm256_loadu_ps(x.add(base + k)), _mm256_loadu_ps(y.add(k))));
+            }
+            k += 8;
+        }
+        keep(a0);
+        sample += 1;
+    }
+    best
+}
+
+/// Dispatches to the widest vector unit the CPU has; every path gives identical bits.
+fn min_distance_dispatch(samples: &[f32], feature: &[f32]) -> f32 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let dimension = feature.len();
+        if dimension % 8 == 0 && dimension > 0 && std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the CPU supports AVX (checked just above).
+            return unsafe { min_distance_avx(samples, feature) };
+        }
+    }
+    min_distance(samples, feature)
+}
+
+/// The recent normalised appearance samples of one track, at most `budget` of them
+/// (Deep SORT's `nn_budget`): a ring buffer, since only the minimum distance over the
+/// samples is ever used and it does not depend on their order.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Gallery {
     dimension: usize,
     samples: Vec<f32>,
+    /// Slot the next sample overwrites once the buffer is full.
+    next: usize,
 }
 
 impl Gallery {
     /// An empty gallery for features of `dimension` values.
     pub fn new(dimension: usize) -> Self {
-        Self { dimension, samples: Vec::new() }
+        Self { dimension, samples: Vec::new(), next: 0 }
     }
 
     /// Number of samples held.
@@ -84,36 +179,57 @@ impl Gallery {
         self.samples.is_empty()
     }
 
-    /// Appends samples (each of `dimension` values) and drops the oldest beyond `budget`.
+    /// Appends samples (each of `dimension` values), replacing the oldest beyond `budget`.
     pub fn extend(&mut self, features: &[f32], budget: usize) {
-        self.samples.extend_from_slice(features);
-        let keep = budget.saturating_mul(self.dimension);
-        if self.samples.len() > keep {
-            let drop = self.samples.len() - keep;
-            self.samples.drain(..drop);
+        if self.dimension == 0 {
+            return;
+        }
+        for feature in features.chunks_exact(self.dimension) {
+            if self.len() < budget {
+                self.samples.extend_from_slice(feature);
+            } else {
+                let start = self.next * self.dimension;
+                self.samples[start..start + self.dimension].copy_from_slice(feature);
+                self.next = (self.next + 1) % budget;
+            }
         }
     }
 
     /// The smallest cosine distance `1 - a.b` (float32) between `feature` and any sample,
     /// widened to f64; `None` for an empty gallery.
     pub fn min_cosine_distance(&self, feature: &[f32]) -> Option<f64> {
-        if self.samples.is_empty() {
+        if self.samples.is_empty() || feature.len() != self.dimension {
             return None;
         }
-        let mut best = f32::INFINITY;
-        for sample in self.samples.chunks_exact(self.dimension) {
-            let distance = 1.0_f32 - dot(sample, feature);
-            if distance < best {
-                best = distance;
-            }
-        }
-        Some(f64::from(best))
+        Some(f64::from(min_distance_dispatch(&self.samples, feature)))
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn vector_paths_give_identical_bits() {
+        let a: Vec<f32> = normalize(&(0..128).map(|i| ((i * 7919) % 113) as f32 - 50.0).collect::<Vec<_>>());
+        let samples: Vec<f32> = (0..10 * 128).map(|i| ((i * 31) % 97) as f32 / 97.0 - 0.5).collect();
+        let portable = min_distance(&samples, &a);
+        assert_eq!(min_distance_dispatch(&samples, &a).to_bits(), portable.to_bits());
+        // Every sample count (groups of four and the remainder) and per-sample minimum.
+        for count in 1..=10 {
+            let part = &samples[..count * 128];
+            let plain = part.chunks_exact(128).map(|x| 1.0_f32 - dot(x, &a)).fold(f32::INFINITY, f32::min);
+            assert_eq!(min_distance_dispatch(part, &a).to_bits(), plain.to_bits(), "{count} samples");
+            for (i, x) in part.chunks_exact(128).enumerate() {
+                let single = min_distance_dispatch(x, &a);
+                assert_eq!(single.to_bits(), (1.0_f32 - dot(x, &a)).to_bits(), "sample {i}");
+            }
+        }
+        // Dimensions that are not a multiple of 8 take the portable path.
+        let odd: Vec<f32> = samples[..3 * 12].to_vec();
+        let plain = odd.chunks_exact(12).map(|x| 1.0_f32 - dot(x, &a[..12])).fold(f32::INFINITY, f32::min);
+        assert_eq!(min_distance_dispatch(&odd, &a[..12]).to_bits(), plain.to_bits());
+    }
 
     #[test]
     fn pairwise_sum_matches_numpy_blocking() {
@@ -143,6 +259,11 @@ mod tests {
         gallery.extend(&[1.0, 0.0, 0.0, 1.0, 0.6, 0.8], 2);
         assert_eq!(gallery.len(), 2, "the oldest sample is dropped");
         assert_eq!(gallery.min_cosine_distance(&[1.0, 0.0]), Some(f64::from(1.0_f32 - 0.6)));
-        assert_eq!(gallery.min_cosine_distance(&[0.0, 1.0]), Some(0.0));
+        gallery.extend(&[1.0, 0.0], 2);
+        assert_eq!(gallery.len(), 2);
+        assert_eq!(gallery.min_cosine_distance(&[1.0, 0.0]), Some(0.0), "the newest replaced the oldest");
+        gallery.extend(&[0.6, 0.8, 0.6, 0.8], 2);
+        assert_eq!(gallery.min_cosine_distance(&[1.0, 0.0]), Some(f64::from(1.0_f32 - 0.6)));
+        assert_eq!(gallery.min_cosine_distance(&[0.0, 1.0]), Some(f64::from(1.0_f32 - 0.8)));
     }
 }
