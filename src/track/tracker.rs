@@ -131,21 +131,24 @@ impl Tracker {
         }
 
         let budget = self.config.appearance.nn_budget;
-        let mut kept = Vec::with_capacity(self.tracks.len());
-        for mut track in self.tracks.drain(..) {
-            if track.state == TrackState::Deleted {
-                if memory_on {
-                    // A remembered track is parked in the memory; others are dropped.
-                    let _ = self.memory.park(track);
+        if memory_on {
+            // A remembered track that Deep SORT deletes is parked in the memory.
+            let mut index = 0;
+            while index < self.tracks.len() {
+                if self.tracks[index].state == TrackState::Deleted {
+                    let _ = self.memory.park(self.tracks.remove(index));
+                } else {
+                    index += 1;
                 }
-                continue;
             }
+        } else {
+            self.tracks.retain(|track| track.state != TrackState::Deleted);
+        }
+        for track in &mut self.tracks {
             if track.is_confirmed() {
                 track.flush_features(budget);
             }
-            kept.push(track);
         }
-        self.tracks = kept;
 
         self.tracks
             .iter()
@@ -265,5 +268,193 @@ impl Tracker {
             matches.push((index, d));
         }
         stage.unmatched_detections
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::appearance::normalize;
+    use crate::track::config::{OptionalGate, TrackerConfig};
+
+    fn config(name: &str) -> TrackerConfig {
+        TrackerConfig::built_in(name).unwrap().config
+    }
+
+    fn with_memory(mut config: TrackerConfig, cosine: Option<f64>, mahalanobis: bool) -> TrackerConfig {
+        if let MemoryConfig::Dice { memory_max_cosine_distance, memory_gate_mahalanobis, .. } = &mut config.memory {
+            *memory_max_cosine_distance = OptionalGate(cosine);
+            *memory_gate_mahalanobis = mahalanobis;
+        }
+        config
+    }
+
+    fn feature(axis: usize) -> Vec<f32> {
+        let mut v = vec![0.01_f32; 8];
+        v[axis] = 1.0;
+        normalize(&v)
+    }
+
+    /// One standing person at (100, 100, 50, 100), visible in frames `1..=visible`, hidden
+    /// for `hidden` frames, then visible again for 5 frames with box `back` and `back_feature`.
+    /// Returns the ids written per frame.
+    fn occlusion(config: TrackerConfig, visible: u32, hidden: u32, back: Tlwh, back_feature: usize) -> (Vec<Vec<u64>>, Tracker) {
+        let before = Tlwh::new(100.0, 100.0, 50.0, 100.0);
+        let original = feature(0);
+        let returned = feature(back_feature);
+        let mut tracker = Tracker::new(config);
+        let mut ids = Vec::new();
+        for frame in 1..=visible + hidden + 5 {
+            let detections: Vec<Detection<'_>> = if frame <= visible {
+                vec![Detection::new(before, &original)]
+            } else if frame > visible + hidden {
+                vec![Detection::new(back, &returned)]
+            } else {
+                Vec::new()
+            };
+            ids.push(tracker.step(frame, &detections).iter().map(|b| b.id).collect());
+        }
+        (ids, tracker)
+    }
+
+    const SAME_PLACE: Tlwh = Tlwh::new(100.0, 100.0, 50.0, 100.0);
+
+    #[test]
+    fn an_object_hidden_longer_than_max_age_keeps_its_id_only_with_memory() {
+        // Hidden 40 frames: Deep SORT deletes the track after 31, the memory keeps it 60.
+        let (baseline, _) = occlusion(config("baseline"), 10, 40, SAME_PLACE, 1);
+        let (memory, tracker) = occlusion(config("dice-memory"), 10, 40, SAME_PLACE, 1);
+        assert_eq!(baseline[9], vec![1]);
+        assert_eq!(memory[9], vec![1]);
+        // Baseline: a new tentative track, confirmed (and written) two frames later, id 2.
+        assert!(baseline[50].is_empty());
+        assert_eq!(baseline[52], vec![2]);
+        // Memory: written at once with the old id.
+        assert_eq!(memory[50], vec![1]);
+        assert_eq!(memory[54], vec![1]);
+        assert_eq!(tracker.stats().reidentifications, 1);
+        assert_eq!(tracker.stats().restored, 1);
+        assert_eq!(tracker.stats().ids_created, 1, "the id counter does not move");
+        assert!(tracker.memory().is_empty(), "a matched entry leaves the memory");
+    }
+
+    #[test]
+    fn a_short_occlusion_behaves_like_the_baseline() {
+        // Hidden 10 frames: the cascade finds the track again in every variant.
+        for name in ["baseline", "dice", "dice-memory"] {
+            let (ids, _) = occlusion(config(name), 10, 10, SAME_PLACE, 0);
+            assert_eq!(ids[20], vec![1], "{name}");
+        }
+    }
+
+    #[test]
+    fn an_entry_older_than_memory_max_age_is_gone() {
+        // Hidden 70 frames > memory_max_age 60: a new id even with memory.
+        let (ids, tracker) = occlusion(config("dice-memory"), 10, 70, SAME_PLACE, 1);
+        assert!(ids[80].is_empty());
+        assert_eq!(ids[82], vec![2]);
+        assert_eq!(tracker.stats().reidentifications, 0);
+        // Boundary: last seen in frame 10, back in frame 70 = 10 + 60 is still remembered.
+        let (ids, _) = occlusion(config("dice-memory"), 10, 59, SAME_PLACE, 1);
+        assert_eq!(ids[69], vec![1]);
+        let (ids, _) = occlusion(config("dice-memory"), 10, 60, SAME_PLACE, 1);
+        assert_ne!(ids[70], vec![1], "frame 71 - 10 = 61 > 60");
+    }
+
+    #[test]
+    fn a_tentative_track_never_enters_memory() {
+        let config = config("dice-memory");
+        let mut tracker = Tracker::new(config);
+        let f = feature(0);
+        // Two hits only (n_init = 3): still tentative when it disappears.
+        for frame in 1..=2 {
+            tracker.step(frame, &[Detection::new(SAME_PLACE, &f)]);
+        }
+        tracker.step(3, &[]);
+        assert!(tracker.memory().is_empty());
+        assert!(tracker.tracks().is_empty(), "a tentative track dies on its first miss");
+        for frame in 4..=40 {
+            tracker.step(frame, &[]);
+        }
+        tracker.step(41, &[Detection::new(SAME_PLACE, &f)]);
+        assert_eq!(tracker.tracks()[0].id, 2);
+        assert_eq!(tracker.stats().reidentifications, 0);
+    }
+
+    #[test]
+    fn a_confirmed_track_enters_memory_on_its_first_miss() {
+        let mut tracker = Tracker::new(config("dice-memory"));
+        let f = feature(0);
+        for frame in 1..=5 {
+            tracker.step(frame, &[Detection::new(SAME_PLACE, &f)]);
+        }
+        assert!(tracker.memory().is_empty());
+        tracker.step(6, &[]);
+        assert!(tracker.memory().contains(1));
+        assert!(tracker.memory().parked(1).is_none(), "still alive: the entry is the live track");
+        for frame in 7..=37 {
+            tracker.step(frame, &[]);
+        }
+        assert!(tracker.tracks().is_empty(), "Deep SORT deleted it");
+        let parked = tracker.memory().parked(1).expect("the memory keeps the deleted track");
+        assert_eq!(parked.time_since_update, 32, "parked tracks are predicted every frame");
+        assert_eq!(parked.gallery.len(), 5);
+    }
+
+    #[test]
+    fn the_restored_gallery_is_used_by_the_next_cascade() {
+        // The re-identifying detection looks different (axis 1); the track's gallery
+        // still holds the original samples, so the original appearance matches at once.
+        let (_, tracker) = occlusion(config("dice-memory"), 10, 40, SAME_PLACE, 1);
+        let track = &tracker.tracks()[0];
+        assert_eq!(track.id, 1);
+        assert_eq!(track.gallery.len(), 10 + 5, "ten old samples restored plus five new");
+        assert!(track.gallery.min_cosine_distance(&feature(0)).unwrap() < 1e-6);
+        // Behaviour: after the restore, a detection with the original appearance at the
+        // same place is matched by the cascade (appearance), keeping id 1.
+        let mut tracker = tracker;
+        let original = feature(0);
+        let boxes = tracker.step(56, &[Detection::new(SAME_PLACE, &original)]);
+        assert_eq!(boxes.iter().map(|b| b.id).collect::<Vec<_>>(), vec![1]);
+    }
+
+    #[test]
+    fn memory_max_cosine_distance_rejects_a_different_appearance() {
+        let gated = with_memory(config("dice-memory"), Some(0.3), false);
+        let (ids, tracker) = occlusion(gated.clone(), 10, 40, SAME_PLACE, 1);
+        assert_eq!(tracker.stats().reidentifications, 0, "axis 1 is far from axis 0");
+        assert_eq!(ids[52], vec![2]);
+        let (ids, tracker) = occlusion(gated, 10, 40, SAME_PLACE, 0);
+        assert_eq!(tracker.stats().reidentifications, 1, "same appearance passes the gate");
+        assert_eq!(ids[50], vec![1]);
+    }
+
+    #[test]
+    fn memory_gate_mahalanobis_rejects_an_implausible_shape_change() {
+        // Same centre and height, aspect 0.5 -> 1.0: Dice 2/3 passes, Mahalanobis does not.
+        let wider = Tlwh::new(75.0, 100.0, 100.0, 100.0);
+        let (ids, tracker) = occlusion(with_memory(config("dice-memory"), None, false), 10, 40, wider, 0);
+        assert_eq!(tracker.stats().reidentifications, 1);
+        assert_eq!(ids[50], vec![1]);
+        let (ids, tracker) = occlusion(with_memory(config("dice-memory"), None, true), 10, 40, wider, 0);
+        assert_eq!(tracker.stats().reidentifications, 0);
+        assert!(ids[50].is_empty());
+    }
+
+    #[test]
+    fn dice_admits_overlaps_that_iou_rejects() {
+        // A track and a detection with IoU 0.25 (1 - IoU = 0.75 > 0.7) but Dice 0.4.
+        let a = Tlwh::new(0.0, 0.0, 100.0, 100.0);
+        let b = Tlwh::new(60.0, 0.0, 100.0, 100.0);
+        assert!((iou(&a, &b) - 0.25).abs() < 1e-12);
+        assert!((dice(&a, &b) - 0.4).abs() < 1e-12);
+        let f = feature(0);
+        let g = feature(3); // a different appearance, so the cascade cannot match
+        for (name, expected_id) in [("baseline", 2), ("dice", 1)] {
+            let mut tracker = Tracker::new(config(name));
+            tracker.step(1, &[Detection::new(a, &f)]);
+            tracker.step(2, &[Detection::new(b, &g)]);
+            assert_eq!(tracker.tracks().last().map(|t| t.id), Some(expected_id), "{name}");
+        }
     }
 }
