@@ -1,0 +1,85 @@
+//! Criterion benchmarks of the tracker's hot kernels: the appearance distances (tracks x
+//! gallery samples x detections x 128), the assignment solver, the Kalman filter, and a
+//! whole sequence when the shared MOT17 detections are present.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use mottrack::assignment::{CostMatrix, Solver};
+use mottrack::geometry::Xyah;
+use mottrack::track::appearance::{Gallery, normalize};
+use mottrack::track::kalman::KalmanState;
+use std::hint::black_box;
+
+/// A deterministic pseudo-random stream (SplitMix64) in [0, 1).
+fn uniform(seed: &mut u64) -> f64 {
+    *seed = seed.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *seed;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+fn features(count: usize, seed: &mut u64) -> Vec<Vec<f32>> {
+    (0..count).map(|_| normalize(&(0..128).map(|_| uniform(seed) as f32 - 0.5).collect::<Vec<_>>())).collect()
+}
+
+fn appearance(c: &mut Criterion) {
+    let mut seed = 1;
+    let mut gallery = Gallery::new(128);
+    for f in features(100, &mut seed) {
+        gallery.extend(&f, 100);
+    }
+    let detections = features(20, &mut seed);
+    c.bench_function("gallery 100 samples x 20 detections (128-d)", |b| {
+        b.iter(|| {
+            let mut total = 0.0;
+            for d in &detections {
+                total += gallery.min_cosine_distance(black_box(d)).unwrap_or(0.0);
+            }
+            total
+        })
+    });
+}
+
+fn assignment(c: &mut Criterion) {
+    let mut seed = 2;
+    for (rows, cols) in [(10, 10), (30, 40), (100, 100)] {
+        let data: Vec<f64> = (0..rows * cols).map(|_| uniform(&mut seed)).collect();
+        let cost = CostMatrix::from_row_major(rows, cols, data);
+        let mut solver = Solver::new();
+        c.bench_function(&format!("linear sum assignment {rows}x{cols}"), |b| {
+            b.iter(|| solver.solve(black_box(&cost)).map(|p| p.len()).unwrap_or(0))
+        });
+    }
+}
+
+fn kalman(c: &mut Criterion) {
+    let z = Xyah { cx: 300.0, cy: 200.0, a: 0.4, h: 120.0 };
+    c.bench_function("kalman predict + update + gating", |b| {
+        let mut state = KalmanState::initiate(&z);
+        b.iter(|| {
+            state.predict();
+            let d = state.gating_distance(black_box(&z));
+            state.update(black_box(&z));
+            d
+        })
+    });
+}
+
+fn whole_sequence(c: &mut Criterion) {
+    let shared = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data"));
+    let path = shared.join("detections/MOT17_train/MOT17-05-FRCNN.npy");
+    if !path.is_file() {
+        eprintln!("SKIPPED whole-sequence benchmark: {} not found", path.display());
+        return;
+    }
+    let file = mottrack::io::detections::DetectionFile::read(&path, 837, 128).expect("valid detections");
+    for name in ["baseline", "dice", "dice-memory"] {
+        let config = mottrack::track::config::TrackerConfig::built_in(name).expect("built-in").config;
+        c.bench_function(&format!("track MOT17-05-FRCNN (837 frames) {name}"), |b| {
+            b.iter(|| mottrack::track::sequence::track_sequence(&file, &config, |_| {}).rows.len())
+        });
+    }
+}
+
+criterion_group!(benches, appearance, assignment, kalman, whole_sequence);
+criterion_main!(benches);
