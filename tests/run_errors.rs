@@ -242,3 +242,10 @@ fn run_rejects_an_invalid_config() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("bad.toml") && stderr.contains("missing field"), "{stderr}");
 }
+
+#[test]
+fn run_rejects_a_truncated_npy() {
+    let fixture = Fixture::new();
+    write_npy(&fixture.path("dets/SEQ-01.npy"), "<f8", false, &[2, 14], &row(1.0));
+    fixture.fails_with(&["SEQ-01.npy", "truncated data: shape [2, 14] needs 224 bytes, the file has 112"]);
+}

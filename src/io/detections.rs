@@ -92,8 +92,8 @@ impl DetectionFile {
                 InputError::file(path, format!("cannot read detection file: {e}"))
             }
         })?;
-        let (rows, columns, values) = read_matrix(path, &bytes)?;
-        Self::from_matrix(path, rows, columns, &values, length, dimension)
+        let matrix = RawMatrix::parse(path, &bytes)?;
+        Self::from_rows(path, matrix.rows, matrix.columns, |index, row| matrix.row_into(index, row), length, dimension)
     }
 
     /// Validates a row-major `rows x columns` matrix (see [`DetectionFile::read`]).
@@ -102,6 +102,22 @@ impl DetectionFile {
         rows: usize,
         columns: usize,
         values: &[f64],
+        length: u32,
+        dimension: usize,
+    ) -> Result<Self, InputError> {
+        if values.len() != rows * columns {
+            return Err(InputError::file(path, format!("expected {} values, found {}", rows * columns, values.len())));
+        }
+        let row_values = |index: usize, row: &mut [f64]| row.copy_from_slice(&values[index * columns..(index + 1) * columns]);
+        Self::from_rows(path, rows, columns, row_values, length, dimension)
+    }
+
+    /// Validates `rows` rows of `columns` values, each fetched by `fill(row index, buffer)`.
+    fn from_rows(
+        path: &Path,
+        rows: usize,
+        columns: usize,
+        mut fill: impl FnMut(usize, &mut [f64]),
         length: u32,
         dimension: usize,
     ) -> Result<Self, InputError> {
@@ -127,7 +143,10 @@ impl DetectionFile {
         let mut frames = vec![Vec::new(); length as usize];
         let mut features = Vec::with_capacity(rows * dimension);
         let mut raw = vec![0.0_f32; dimension];
-        for (index, row) in values.chunks_exact(columns).enumerate() {
+        let mut row = vec![0.0_f64; columns];
+        for index in 0..rows {
+            fill(index, &mut row);
+            let row = &row[..];
             let row_number = index + 1;
             if let Some(column) = row.iter().position(|v| !v.is_finite()) {
                 return Err(InputError::row(path, row_number, format!("non-finite value {} in column {}", row[column], column + 1)));
@@ -163,39 +182,74 @@ impl DetectionFile {
     }
 }
 
-/// Parses a `.npy` file into (rows, columns, row-major values as f64).
-fn read_matrix(path: &Path, bytes: &[u8]) -> Result<(usize, usize, Vec<f64>), InputError> {
-    let npy = npyz::NpyFile::new(bytes).map_err(|e| InputError::file(path, format!("not a valid .npy file: {e}")))?;
-    if npy.order() == npyz::Order::Fortran {
-        return Err(InputError::file(path, "Fortran-order arrays are not supported; save the matrix in C order"));
+/// The element type of a `.npy` matrix.
+#[derive(Debug, Clone, Copy)]
+enum Element {
+    F8,
+    F4,
+}
+
+/// A `.npy` matrix whose little-endian data is decoded row by row, straight from the bytes.
+struct RawMatrix<'a> {
+    rows: usize,
+    columns: usize,
+    element: Element,
+    data: &'a [u8],
+}
+
+impl<'a> RawMatrix<'a> {
+    /// Checks the header (2-D, C order, '<f8' or '<f4') and the data length.
+    fn parse(path: &Path, bytes: &'a [u8]) -> Result<Self, InputError> {
+        let npy = npyz::NpyFile::new(bytes).map_err(|e| InputError::file(path, format!("not a valid .npy file: {e}")))?;
+        if npy.order() == npyz::Order::Fortran {
+            return Err(InputError::file(path, "Fortran-order arrays are not supported; save the matrix in C order"));
+        }
+        let shape = npy.shape().to_vec();
+        let [rows, columns] = shape[..] else {
+            return Err(InputError::file(path, format!("expected a 2-D matrix, found shape {shape:?}")));
+        };
+        let (rows, columns) = (rows as usize, columns as usize);
+        let descr = match npy.dtype() {
+            npyz::DType::Plain(type_str) => type_str.to_string(),
+            other => return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {}", other.descr()))),
+        };
+        let element = match descr.as_str() {
+            "<f8" => Element::F8,
+            "<f4" => Element::F4,
+            other => return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {other}"))),
+        };
+        let data: &[u8] = npy.into_inner();
+        let size = match element {
+            Element::F8 => 8,
+            Element::F4 => 4,
+        };
+        let needed = rows.saturating_mul(columns).saturating_mul(size);
+        if data.len() < needed {
+            return Err(InputError::file(
+                path,
+                format!("truncated data: shape {shape:?} needs {needed} bytes, the file has {}", data.len()),
+            ));
+        }
+        Ok(Self { rows, columns, element, data: &data[..needed] })
     }
-    let shape = npy.shape().to_vec();
-    let [rows, columns] = shape[..] else {
-        return Err(InputError::file(path, format!("expected a 2-D matrix, found shape {shape:?}")));
-    };
-    let (rows, columns) = (rows as usize, columns as usize);
-    let descr = match npy.dtype() {
-        npyz::DType::Plain(type_str) => type_str.to_string(),
-        other => return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {}", other.descr()))),
-    };
-    // Decode the raw little-endian data directly (much faster than element-wise reads).
-    let data: &[u8] = npy.into_inner();
-    let values: Vec<f64> = match descr.as_str() {
-        "<f8" => data.chunks_exact(8).take(rows * columns).map(|b| f64::from_le_bytes(b.try_into().unwrap_or([0; 8]))).collect(),
-        "<f4" => data
-            .chunks_exact(4)
-            .take(rows * columns)
-            .map(|b| f64::from(f32::from_le_bytes(b.try_into().unwrap_or([0; 4]))))
-            .collect(),
-        other => return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {other}"))),
-    };
-    if values.len() != rows * columns {
-        return Err(InputError::file(
-            path,
-            format!("truncated data: expected {} values for shape {shape:?}, found {}", rows * columns, values.len()),
-        ));
+
+    /// Decodes row `index` into `row` (length `columns`).
+    fn row_into(&self, index: usize, row: &mut [f64]) {
+        match self.element {
+            Element::F8 => {
+                let bytes = &self.data[index * self.columns * 8..(index + 1) * self.columns * 8];
+                for (value, chunk) in row.iter_mut().zip(bytes.chunks_exact(8)) {
+                    *value = f64::from_le_bytes(chunk.try_into().unwrap_or([0; 8]));
+                }
+            }
+            Element::F4 => {
+                let bytes = &self.data[index * self.columns * 4..(index + 1) * self.columns * 4];
+                for (value, chunk) in row.iter_mut().zip(bytes.chunks_exact(4)) {
+                    *value = f64::from(f32::from_le_bytes(chunk.try_into().unwrap_or([0; 4])));
+                }
+            }
+        }
     }
-    Ok((rows, columns, values))
 }
 
 #[cfg(test)]
