@@ -35,7 +35,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
     /// Dimension D of the appearance features in the .npy files.
-    #[arg(long, value_name = "D", default_value_t = 128)]
+    #[arg(long, value_name = "D", default_value_t = 128, value_parser = parse_dimension)]
     pub feature_dim: usize,
     /// No progress bar, no log lines (errors are still printed).
     #[arg(long, short)]
@@ -43,6 +43,13 @@ pub struct RunArgs {
     /// Print per-job details (timing, memory re-identifications).
     #[arg(long, short)]
     pub verbose: bool,
+}
+
+fn parse_dimension(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(value) if (1..=65536).contains(&value) => Ok(value),
+        _ => Err(format!("expected a feature dimension from 1 to 65536, found {text:?}")),
+    }
 }
 
 /// Runs `mottrack run`.
