@@ -1,13 +1,116 @@
-//! `mottrack submit`.
+//! `mottrack submit`: validate a results folder and pack it into a MOTChallenge
+//! submission zip.
 
+use crate::submit::layout::Benchmark;
+use crate::submit::{SubmitConfig, SubmitError, pack};
 use clap::Args;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `mottrack submit`.
 #[derive(Debug, Args)]
-pub struct SubmitArgs {}
+#[command(
+    after_help = "Example:\n  mottrack submit --results results/dice-memory --benchmark MOT16 \\\n      --mot-dir MOT16/test --out dice-memory-MOT16.zip\n\nEvery file is checked before anything is written; a failed check writes no zip."
+)]
+pub struct SubmitArgs {
+    /// Results folder of one tracker: one `<SEQ>.txt` per test sequence (MOTChallenge
+    /// format `frame,id,x,y,w,h,conf,x,y,z`, comma or space separated). Files that are
+    /// not `.txt` (such as the tracker's config.toml) are skipped; other `.txt` files are
+    /// refused.
+    #[arg(long, value_name = "DIR")]
+    pub results: PathBuf,
+    /// Benchmark: MOT16 expects MOT16-{01,03,06,07,08,12,14}.txt; MOT17 expects
+    /// MOT17-{01,03,06,07,08,12,14}-{DPM,FRCNN,SDP}.txt.
+    #[arg(long, value_enum)]
+    pub benchmark: Benchmark,
+    /// Test split folder holding `<SEQ>/seqinfo.ini`: frames are then checked against
+    /// each sequence's seqLength.
+    #[arg(long, value_name = "TEST_SPLIT_DIR")]
+    pub mot_dir: Option<PathBuf>,
+    /// MOT17 only: also pack the 21 train files MOT17-{02,04,05,09,10,11,13}-{DPM,FRCNN,SDP}.txt
+    /// from this folder (it may be the --results folder).
+    #[arg(long, value_name = "DIR")]
+    pub with_train: Option<PathBuf>,
+    /// Pack the files that are there even if expected sequences are missing (for partial
+    /// checks; the server refuses incomplete submissions). Missing ones are listed.
+    #[arg(long)]
+    pub allow_missing: bool,
+    /// The zip to write (atomically; replaced if it exists).
+    #[arg(long, value_name = "FILE.zip")]
+    pub out: PathBuf,
+}
+
+impl SubmitArgs {
+    /// Turns the arguments into one validated config.
+    fn config(self) -> anyhow::Result<SubmitConfig> {
+        if self.with_train.is_some() && self.benchmark != Benchmark::Mot17 {
+            anyhow::bail!(
+                "--with-train is for MOT17 only: a {} submission holds the test sequences",
+                self.benchmark
+            );
+        }
+        Ok(SubmitConfig {
+            results_dir: self.results,
+            benchmark: self.benchmark,
+            mot_dir: self.mot_dir,
+            train_results_dir: self.with_train,
+            allow_missing: self.allow_missing,
+            out: self.out,
+        })
+    }
+}
 
 /// Runs `mottrack submit`.
-pub fn execute(_args: SubmitArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("mottrack submit is not implemented yet")
+pub fn execute(args: SubmitArgs) -> anyhow::Result<ExitCode> {
+    let config = args.config()?;
+    let packed = match pack(&config) {
+        Ok(packed) => packed,
+        Err(SubmitError::Rejected(rejection)) => anyhow::bail!("{rejection}"),
+        Err(SubmitError::Other(error)) => return Err(error),
+    };
+    for path in &packed.skipped {
+        eprintln!("note: skipped {} (not a .txt result file)", path.display());
+    }
+    if !packed.missing.is_empty() {
+        eprintln!(
+            "note: {} expected sequence{} missing and not packed (--allow-missing): {}",
+            packed.missing.len(),
+            if packed.missing.len() == 1 {
+                " is"
+            } else {
+                "s are"
+            },
+            packed.missing.join(", ")
+        );
+    }
+    let width = packed
+        .sequences
+        .iter()
+        .map(|s| s.sequence.len())
+        .max()
+        .unwrap_or(0)
+        + 4;
+    for sequence in &packed.sequences {
+        let summary = &sequence.summary;
+        let frames = match sequence.sequence_length {
+            Some(length) => format!("{} of {length} frames", summary.frames),
+            None => format!("{} frames", summary.frames),
+        };
+        println!(
+            "  {:<width$} {:>8} rows  {:>5} ids  {frames}",
+            crate::submit::layout::entry_name(&sequence.sequence),
+            summary.rows,
+            summary.ids
+        );
+    }
+    println!(
+        "packed {} {} sequence{}, {} rows, into {} ({} bytes)",
+        packed.sequences.len(),
+        config.benchmark,
+        if packed.sequences.len() == 1 { "" } else { "s" },
+        packed.total_rows(),
+        packed.out.display(),
+        packed.zip_bytes
+    );
+    Ok(ExitCode::SUCCESS)
 }

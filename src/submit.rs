@@ -1,1 +1,0 @@
-//! Submission zips for the MOTChallenge server.

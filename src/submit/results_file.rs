@@ -1,0 +1,232 @@
+//! Validation of one MOTChallenge result file (`frame,id,x,y,w,h,conf,x,y,z`, comma or
+//! whitespace separated) before it goes into a submission: every row parses, ids and
+//! sizes are positive, frames start at 1 and stay within `seqLength`, no id twice in a
+//! frame, and the class column (if present) is not a non-pedestrian class.
+
+use crate::error::InputError;
+use std::collections::{BTreeSet, HashMap};
+use std::path::Path;
+
+/// The fewest columns a result row may have (`frame,id,x,y,w,h`); TrackEval refuses fewer.
+pub const MIN_COLUMNS: usize = 6;
+/// The most columns of the MOTChallenge result format.
+pub const MAX_COLUMNS: usize = 10;
+/// The 0-based column TrackEval reads as the class of a tracker row (when there are >= 8).
+const CLASS_COLUMN: usize = 7;
+/// The highest class value TrackEval accepts in a tracker row (1 = pedestrian).
+const MAX_TRACKER_CLASS: i64 = 1;
+
+/// What a valid result file holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ResultsFileSummary {
+    /// Data rows (blank lines are not rows).
+    pub rows: usize,
+    /// Distinct frames with at least one row.
+    pub frames: usize,
+    /// Distinct track ids.
+    pub ids: usize,
+    /// The largest frame number (0 when the file has no rows).
+    pub last_frame: u64,
+}
+
+/// Checks the text of one result file. `sequence_length` (from `seqinfo.ini`) bounds the
+/// frame numbers when given. Returns the first problem, naming the file and line.
+pub fn validate(
+    path: &Path,
+    text: &str,
+    sequence_length: Option<u32>,
+) -> Result<ResultsFileSummary, InputError> {
+    let mut first_line_of: HashMap<(u64, u64), usize> = HashMap::new();
+    let mut frames = BTreeSet::new();
+    let mut ids = BTreeSet::new();
+    let mut rows = 0;
+    let mut last_frame = 0;
+    for (index, raw) in text.lines().enumerate() {
+        let line_number = index + 1;
+        let line = raw.trim();
+        if line.is_empty() {
+            continue;
+        }
+        let error = |message: String| InputError::line(path, line_number, message);
+        let fields: Vec<&str> = if line.contains(',') {
+            line.split(',').map(str::trim).collect()
+        } else {
+            line.split_whitespace().collect()
+        };
+        if !(MIN_COLUMNS..=MAX_COLUMNS).contains(&fields.len()) {
+            return Err(error(format!(
+                "expected {MIN_COLUMNS} to {MAX_COLUMNS} columns (frame,id,x,y,w,h,conf,x,y,z), found {}",
+                fields.len()
+            )));
+        }
+        let mut values = Vec::with_capacity(fields.len());
+        for (column, field) in fields.iter().enumerate() {
+            let value = field
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    error(format!(
+                        "column {} must be a finite number, found {field:?}",
+                        column + 1
+                    ))
+                })?;
+            values.push(value);
+        }
+        let frame = whole_number(values[0]).filter(|&f| f >= 1).ok_or_else(|| {
+            error(format!(
+                "frame must be a whole number >= 1, found {}",
+                fields[0]
+            ))
+        })?;
+        let id = whole_number(values[1]).filter(|&i| i >= 1).ok_or_else(|| {
+            error(format!(
+                "id must be a whole number >= 1, found {}",
+                fields[1]
+            ))
+        })?;
+        if values[4] <= 0.0 || values[5] <= 0.0 {
+            return Err(error(format!(
+                "box width and height must be positive, found w={} h={}",
+                fields[4], fields[5]
+            )));
+        }
+        if let Some(length) = sequence_length
+            && frame > u64::from(length)
+        {
+            return Err(error(format!(
+                "frame {frame} is beyond the sequence's seqLength {length}"
+            )));
+        }
+        if let Some(&class) = values.get(CLASS_COLUMN)
+            && class.trunc() as i64 > MAX_TRACKER_CLASS
+        {
+            return Err(error(format!(
+                "column 8 is {}: the evaluator reads it as the class and refuses non-pedestrian classes (write -1)",
+                fields[CLASS_COLUMN]
+            )));
+        }
+        if let Some(first) = first_line_of.insert((frame, id), line_number) {
+            return Err(error(format!(
+                "id {id} appears twice in frame {frame} (first on line {first})"
+            )));
+        }
+        frames.insert(frame);
+        ids.insert(id);
+        rows += 1;
+        last_frame = last_frame.max(frame);
+    }
+    Ok(ResultsFileSummary {
+        rows,
+        frames: frames.len(),
+        ids: ids.len(),
+        last_frame,
+    })
+}
+
+/// `value` as an integer when it is a whole number that fits (`3` and `3.0`, not `3.5`).
+fn whole_number(value: f64) -> Option<u64> {
+    (value.fract() == 0.0 && value >= 0.0 && value <= u32::MAX as f64).then_some(value as u64)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(text: &str) -> Result<ResultsFileSummary, String> {
+        validate(Path::new("r/MOT16-01.txt"), text, Some(10)).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn counts_rows_frames_and_ids() {
+        let text = "1,1,10.5,20,30,60,1,-1,-1,-1\n1,2,50,20,30,60,1,-1,-1,-1\n\n3 1 11 21 30 60 1 -1 -1 -1\n";
+        assert_eq!(
+            check(text),
+            Ok(ResultsFileSummary {
+                rows: 3,
+                frames: 2,
+                ids: 2,
+                last_frame: 3
+            })
+        );
+        assert_eq!(
+            check(""),
+            Ok(ResultsFileSummary {
+                rows: 0,
+                frames: 0,
+                ids: 0,
+                last_frame: 0
+            })
+        );
+        assert_eq!(
+            check("2.0,7.0,0,0,1,1\n").map(|s| s.rows),
+            Ok(1),
+            "six columns and whole floats are fine"
+        );
+    }
+
+    #[test]
+    fn each_problem_names_file_and_line() {
+        let ok = "1,1,0,0,10,10,1,-1,-1,-1\n";
+        let cases = [
+            ("1,1,0,0,10\n", "r/MOT16-01.txt:2: expected 6 to 10 columns"),
+            (
+                "1,1,0,0,10,nan,1,-1,-1,-1\n",
+                "r/MOT16-01.txt:2: column 6 must be a finite number",
+            ),
+            (
+                "1,1,0,x,10,10\n",
+                "r/MOT16-01.txt:2: column 4 must be a finite number, found \"x\"",
+            ),
+            (
+                "0,1,0,0,10,10\n",
+                "r/MOT16-01.txt:2: frame must be a whole number >= 1, found 0",
+            ),
+            (
+                "1.5,1,0,0,10,10\n",
+                "r/MOT16-01.txt:2: frame must be a whole number >= 1",
+            ),
+            (
+                "2,0,0,0,10,10\n",
+                "r/MOT16-01.txt:2: id must be a whole number >= 1, found 0",
+            ),
+            (
+                "2,-3,0,0,10,10\n",
+                "r/MOT16-01.txt:2: id must be a whole number >= 1, found -3",
+            ),
+            (
+                "2,1,0,0,0,10\n",
+                "r/MOT16-01.txt:2: box width and height must be positive, found w=0 h=10",
+            ),
+            (
+                "2,1,0,0,10,-1\n",
+                "r/MOT16-01.txt:2: box width and height must be positive",
+            ),
+            (
+                "11,1,0,0,10,10\n",
+                "r/MOT16-01.txt:2: frame 11 is beyond the sequence's seqLength 10",
+            ),
+            (
+                "1,1,5,5,10,10\n",
+                "r/MOT16-01.txt:2: id 1 appears twice in frame 1 (first on line 1)",
+            ),
+            (
+                "2,1,0,0,10,10,1,4.48,2,0\n",
+                "r/MOT16-01.txt:2: column 8 is 4.48",
+            ),
+        ];
+        for (second_line, expected) in cases {
+            let message = check(&format!("{ok}{second_line}")).unwrap_err();
+            assert!(
+                message.starts_with(expected),
+                "{message:?} should start with {expected:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn without_a_sequence_length_any_frame_is_accepted() {
+        let summary = validate(Path::new("a.txt"), "900,1,0,0,1,1\n", None).unwrap();
+        assert_eq!(summary.last_frame, 900);
+    }
+}
