@@ -1,13 +1,56 @@
-//! `mottrack synth`.
+//! `mottrack synth`: generate the synthetic occlusion benchmark.
 
+use crate::synth::{DEFAULT_SEED, write_benchmark};
 use clap::Args;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Arguments of `mottrack synth`.
 #[derive(Debug, Args)]
-pub struct SynthArgs {}
+#[command(
+    after_help = "The committed data/synth is `mottrack synth` with the defaults; a test checks that a fresh\ngeneration equals it byte for byte."
+)]
+pub struct SynthArgs {
+    /// Output folder: writes train/<SEQ>/{seqinfo.ini,gt/gt.txt,det/det.txt},
+    /// detections/<SEQ>.npy and README.md for SYNTH-01..03 (existing files are replaced).
+    #[arg(long, value_name = "DIR", default_value = "data/synth")]
+    pub out: PathBuf,
+    /// Seed of the detector noise and appearance features (the scene geometry is fixed);
+    /// the same seed gives the same bytes on every platform.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_SEED)]
+    pub seed: u64,
+}
 
 /// Runs `mottrack synth`.
-pub fn execute(_args: SynthArgs) -> anyhow::Result<ExitCode> {
-    anyhow::bail!("mottrack synth is not implemented yet")
+pub fn execute(args: SynthArgs) -> anyhow::Result<ExitCode> {
+    let written = write_benchmark(&args.out, args.seed)?;
+    println!(
+        "sequence   frames  gt rows  eval boxes  ids  detections  false pos  score<0.3  gaps 1-4  5-29  30-59  60+"
+    );
+    for s in &written.sequences {
+        println!(
+            "{:<10} {:>6} {:>8} {:>11} {:>4} {:>11} {:>10} {:>10} {:>9} {:>5} {:>6} {:>4}",
+            s.name,
+            s.frames,
+            s.gt_rows,
+            s.evaluated_boxes,
+            s.evaluated_ids,
+            s.detections,
+            s.false_positives,
+            s.low_scores,
+            s.gaps.flicker,
+            s.gaps.short,
+            s.gaps.medium,
+            s.gaps.long
+        );
+    }
+    let bytes: usize = written.files.iter().map(|(_, size)| size).sum();
+    println!(
+        "wrote {} files, {} bytes, under {} (seed {})",
+        written.files.len(),
+        bytes,
+        args.out.display(),
+        args.seed
+    );
+    Ok(ExitCode::SUCCESS)
 }

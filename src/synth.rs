@@ -1,1 +1,0 @@
-//! The synthetic occlusion benchmark generator.

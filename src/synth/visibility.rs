@@ -1,0 +1,183 @@
+//! How much of a box is visible: the part of a `Tlwh` box that is inside the image and not
+//! covered by any nearer rectangle (occluders, nearer people), computed exactly on the grid
+//! of all rectangle edges.
+
+/// An axis-aligned rectangle as top-left corner plus size, in pixels.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tlwh {
+    /// Left edge.
+    pub x: f64,
+    /// Top edge.
+    pub y: f64,
+    /// Width.
+    pub w: f64,
+    /// Height.
+    pub h: f64,
+}
+
+impl Tlwh {
+    /// Right edge.
+    pub fn right(&self) -> f64 {
+        self.x + self.w
+    }
+
+    /// Bottom edge.
+    pub fn bottom(&self) -> f64 {
+        self.y + self.h
+    }
+
+    /// Whether the point is inside (half-open on the right and bottom).
+    fn contains(&self, px: f64, py: f64) -> bool {
+        px >= self.x && px < self.right() && py >= self.y && py < self.bottom()
+    }
+}
+
+/// The visible part of a box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Visibility {
+    /// Visible area over box area, in [0, 1].
+    pub fraction: f64,
+    /// The bounding box of the visible part (`None` when nothing is visible).
+    pub visible_box: Option<Tlwh>,
+}
+
+/// The visibility of `target` inside an image of `width` x `height`, behind `covers`.
+pub fn visibility(target: Tlwh, covers: &[Tlwh], width: f64, height: f64) -> Visibility {
+    let area = target.w * target.h;
+    if area <= 0.0 {
+        return Visibility {
+            fraction: 0.0,
+            visible_box: None,
+        };
+    }
+    let image = Tlwh {
+        x: 0.0,
+        y: 0.0,
+        w: width,
+        h: height,
+    };
+    let mut xs = vec![target.x, target.right(), 0.0, width];
+    let mut ys = vec![target.y, target.bottom(), 0.0, height];
+    for cover in covers {
+        xs.extend([cover.x, cover.right()]);
+        ys.extend([cover.y, cover.bottom()]);
+    }
+    let clip_sort = |values: &mut Vec<f64>, low: f64, high: f64| {
+        values.retain(|v| *v >= low && *v <= high);
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+    };
+    clip_sort(&mut xs, target.x, target.right());
+    clip_sort(&mut ys, target.y, target.bottom());
+    let mut visible_area = 0.0;
+    let (mut left, mut top, mut right, mut bottom) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for column in xs.windows(2) {
+        for row in ys.windows(2) {
+            let (cx, cy) = ((column[0] + column[1]) / 2.0, (row[0] + row[1]) / 2.0);
+            let hidden = !image.contains(cx, cy) || covers.iter().any(|c| c.contains(cx, cy));
+            if hidden {
+                continue;
+            }
+            visible_area += (column[1] - column[0]) * (row[1] - row[0]);
+            left = left.min(column[0]);
+            right = right.max(column[1]);
+            top = top.min(row[0]);
+            bottom = bottom.max(row[1]);
+        }
+    }
+    let fraction = (visible_area / area).clamp(0.0, 1.0);
+    let visible_box = (visible_area > 0.0).then_some(Tlwh {
+        x: left,
+        y: top,
+        w: right - left,
+        h: bottom - top,
+    });
+    Visibility {
+        fraction,
+        visible_box,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BOX: Tlwh = Tlwh {
+        x: 100.0,
+        y: 100.0,
+        w: 40.0,
+        h: 100.0,
+    };
+
+    #[test]
+    fn an_uncovered_box_is_fully_visible() {
+        let v = visibility(BOX, &[], 1920.0, 1080.0);
+        assert_eq!(
+            v,
+            Visibility {
+                fraction: 1.0,
+                visible_box: Some(BOX)
+            }
+        );
+    }
+
+    #[test]
+    fn overlapping_covers_are_counted_once() {
+        let lower_half = Tlwh {
+            x: 0.0,
+            y: 150.0,
+            w: 500.0,
+            h: 100.0,
+        };
+        let left_quarter = Tlwh {
+            x: 90.0,
+            y: 0.0,
+            w: 20.0,
+            h: 400.0,
+        };
+        let v = visibility(BOX, &[lower_half, left_quarter, lower_half], 1920.0, 1080.0);
+        // Visible: x 110..140 over y 100..150 = 30 * 50 of 40 * 100.
+        assert_eq!(v.fraction, 30.0 * 50.0 / (40.0 * 100.0));
+        assert_eq!(
+            v.visible_box,
+            Some(Tlwh {
+                x: 110.0,
+                y: 100.0,
+                w: 30.0,
+                h: 50.0
+            })
+        );
+    }
+
+    #[test]
+    fn the_image_border_truncates() {
+        let entering = Tlwh {
+            x: -30.0,
+            y: 0.0,
+            w: 40.0,
+            h: 10.0,
+        };
+        assert_eq!(
+            visibility(entering, &[], 1920.0, 1080.0).fraction,
+            10.0 / 40.0
+        );
+        let hidden = visibility(
+            BOX,
+            &[Tlwh {
+                x: 0.0,
+                y: 0.0,
+                w: 1000.0,
+                h: 1000.0,
+            }],
+            1920.0,
+            1080.0,
+        );
+        assert_eq!(
+            hidden,
+            Visibility {
+                fraction: 0.0,
+                visible_box: None
+            }
+        );
+    }
+}
