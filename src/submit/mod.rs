@@ -413,4 +413,51 @@ mod tests {
         config.train_results_dir = Some(config.results_dir.clone());
         assert_eq!(pack(&config).unwrap().sequences.len(), 42);
     }
+
+    #[test]
+    fn train_frames_are_checked_against_the_sibling_train_split_when_it_exists() {
+        let temp = tempfile::tempdir().unwrap();
+        let mut config = config(temp.path(), Benchmark::Mot17);
+        let train_dir = temp.path().join("train-results");
+        write_results(&config.results_dir, &Benchmark::Mot17.test_sequences());
+        write_results(&train_dir, &Benchmark::Mot17.train_sequences());
+        let mot17 = temp.path().join("MOT17");
+        for (split, names) in [
+            ("test", Benchmark::Mot17.test_sequences()),
+            ("train", vec!["MOT17-02-SDP".to_string()]),
+        ] {
+            for name in names {
+                let dir = mot17.join(split).join(&name);
+                std::fs::create_dir_all(&dir).unwrap();
+                std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
+            }
+        }
+        config.mot_dir = Some(mot17.join("test"));
+        config.train_results_dir = Some(train_dir.clone());
+        let packed = pack(&config).unwrap();
+        let length_of = |name: &str| {
+            packed
+                .sequences
+                .iter()
+                .find(|s| s.sequence == name)
+                .unwrap()
+                .sequence_length
+        };
+        assert_eq!(length_of("MOT17-01-DPM"), Some(5));
+        assert_eq!(length_of("MOT17-02-SDP"), Some(5));
+        assert_eq!(
+            length_of("MOT17-02-DPM"),
+            None,
+            "no seqinfo.ini there: unchecked"
+        );
+        std::fs::write(train_dir.join("MOT17-02-SDP.txt"), "6,1,0,0,1,1\n").unwrap();
+        let Err(SubmitError::Rejected(rejection)) = pack(&config) else {
+            panic!("frame 6 > seqLength 5")
+        };
+        assert!(
+            rejection.problems[0]
+                .to_string()
+                .ends_with("MOT17-02-SDP.txt:1: frame 6 is beyond the sequence's seqLength 5")
+        );
+    }
 }
