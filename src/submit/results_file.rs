@@ -229,4 +229,14 @@ mod tests {
         let summary = validate(Path::new("a.txt"), "900,1,0,0,1,1\n", None).unwrap();
         assert_eq!(summary.last_frame, 900);
     }
+
+    proptest::proptest! {
+        #[test]
+        fn arbitrary_text_is_refused_or_counted_never_a_panic(text in "[-0-9., \n\teEnaif]{0,200}") {
+            if let Ok(summary) = validate(Path::new("p.txt"), &text, Some(50)) {
+                proptest::prop_assert!(summary.frames <= summary.rows && summary.ids <= summary.rows);
+                proptest::prop_assert!(summary.last_frame <= 50);
+            }
+        }
+    }
 }

@@ -180,4 +180,23 @@ mod tests {
             }
         );
     }
+
+    proptest::proptest! {
+        #[test]
+        fn visibility_is_a_fraction_and_the_visible_part_lies_in_the_box(
+            x in -100.0f64..2000.0, y in -100.0f64..1100.0, w in 1.0f64..300.0, h in 1.0f64..500.0,
+            covers in proptest::collection::vec((0.0f64..1900.0, 0.0f64..1000.0, 1.0f64..400.0, 1.0f64..400.0), 0..6),
+        ) {
+            let target = Tlwh { x, y, w, h };
+            let covers: Vec<Tlwh> = covers.into_iter().map(|(x, y, w, h)| Tlwh { x, y, w, h }).collect();
+            let v = visibility(target, &covers, 1920.0, 1080.0);
+            proptest::prop_assert!((0.0..=1.0).contains(&v.fraction));
+            if let Some(part) = v.visible_box {
+                proptest::prop_assert!(part.x >= x && part.y >= y && part.right() <= x + w + 1e-9 && part.bottom() <= y + h + 1e-9);
+                proptest::prop_assert!(part.w * part.h >= v.fraction * w * h - 1e-6);
+            } else {
+                proptest::prop_assert_eq!(v.fraction, 0.0);
+            }
+        }
+    }
 }
