@@ -249,3 +249,25 @@ fn run_rejects_a_truncated_npy() {
     write_npy(&fixture.path("dets/SEQ-01.npy"), "<f8", false, &[2, 14], &row(1.0));
     fixture.fails_with(&["SEQ-01.npy", "truncated data: shape [2, 14] needs 224 bytes, the file has 112"]);
 }
+
+#[test]
+fn run_rejects_degenerate_and_absurd_boxes() {
+    let fixture = Fixture::new();
+    let mut tiny = row(1.0);
+    tiny[4] = 1e-170;
+    tiny[5] = 1e-170;
+    fixture.write_detections(&[tiny]);
+    fixture.fails_with(&["SEQ-01.npy: row 1: box width and height must be positive"]);
+    let mut huge = row(1.0);
+    huge[2] = 1e155;
+    fixture.write_detections(&[row(1.0), huge]);
+    fixture.fails_with(&["SEQ-01.npy: row 2: box x = 1e155 lies beyond 1e7 pixels"]);
+}
+
+#[test]
+fn run_rejects_an_absurd_sequence_length() {
+    let fixture = Fixture::new();
+    std::fs::write(fixture.path("train/SEQ-01/seqinfo.ini"), "[Sequence]\nname=SEQ-01\nseqLength=4000000000\n").unwrap();
+    let output = fixture.run().failure().code(1).get_output().clone();
+    assert!(String::from_utf8_lossy(&output.stderr).contains("seqLength 4000000000 is larger than 1000000 frames"));
+}

@@ -14,6 +14,10 @@ use crate::geometry::Tlwh;
 use crate::track::appearance::normalize;
 use std::path::{Path, PathBuf};
 
+/// Box coordinates beyond this many pixels are rejected as corrupt (they would overflow
+/// the overlap and Kalman arithmetic).
+pub const MAX_COORDINATE: f64 = 1e7;
+
 /// The column layout of a detection matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Layout {
@@ -160,11 +164,19 @@ impl DetectionFile {
                 ));
             }
             let tlwh = Tlwh::new(row[2], row[3], row[4], row[5]);
-            if tlwh.w <= 0.0 || tlwh.h <= 0.0 {
+            if !(tlwh.w > 0.0 && tlwh.h > 0.0 && (tlwh.w * tlwh.h).is_normal()) {
                 return Err(InputError::row(
                     path,
                     row_number,
                     format!("box width and height must be positive, found w={} h={}", tlwh.w, tlwh.h),
+                ));
+            }
+            let coordinates = [("x", tlwh.x), ("y", tlwh.y), ("w", tlwh.w), ("h", tlwh.h)];
+            if let Some((name, value)) = coordinates.iter().find(|(_, v)| v.abs() > MAX_COORDINATE) {
+                return Err(InputError::row(
+                    path,
+                    row_number,
+                    format!("box {name} = {value:e} lies beyond {MAX_COORDINATE:e} pixels"),
                 ));
             }
             // Features are float32 values stored as float64: the cast is exact for them.

@@ -4,6 +4,9 @@
 use crate::error::InputError;
 use std::path::Path;
 
+/// The longest sequence accepted (MOTChallenge sequences have at most a few thousand frames).
+pub const MAX_LENGTH: u32 = 1_000_000;
+
 /// The `[Sequence]` section of a `seqinfo.ini`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeqInfo {
@@ -73,6 +76,9 @@ impl SeqInfo {
             }
         }
         let length = length.ok_or_else(|| InputError::file(path, "no seqLength in the [Sequence] section"))?;
+        if length > MAX_LENGTH {
+            return Err(InputError::file(path, format!("seqLength {length} is larger than {MAX_LENGTH} frames")));
+        }
         let name = match name {
             Some(name) => name,
             None => path
@@ -102,5 +108,7 @@ mod tests {
         assert_eq!(error.to_string(), "s/seqinfo.ini: no seqLength in the [Sequence] section");
         let error = SeqInfo::parse(Path::new("s/seqinfo.ini"), "[Sequence]\nseqLength=ten\n").unwrap_err();
         assert!(error.to_string().starts_with("s/seqinfo.ini:2: seqLength"));
+        let error = SeqInfo::parse(Path::new("s/seqinfo.ini"), "[Sequence]\nseqLength=4000000000\n").unwrap_err();
+        assert_eq!(error.to_string(), "s/seqinfo.ini: seqLength 4000000000 is larger than 1000000 frames");
     }
 }

@@ -6,6 +6,7 @@
 //! them (that order decides the order of later stages and of new track ids).
 
 use crate::assignment::Solver;
+use crate::track::pyset::set_difference_order;
 
 /// The outcome of one association step.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -57,15 +58,16 @@ pub fn min_cost_matching(
     costs.clear();
     for &track in track_indices {
         for &detection in detection_indices {
+            // NaN counts as gated, like a cost above the gate.
             let value = match cost(track, detection) {
-                Some(c) if !(c > max_distance) => c,
+                Some(c) if c <= max_distance => c,
                 _ => clipped,
             };
             costs.push(value);
         }
     }
-    // Costs are finite by construction, so the solver cannot fail; fall back to "nothing
-    // matched" rather than panic if a cost function ever returns NaN.
+    // Every cost is a finite number <= max_distance + 1e-5 (NaN was gated above), so the
+    // solver cannot fail.
     let pairs = workspace.solver.solve_slice(rows, cols, costs).unwrap_or_default();
     let mut row_used = vec![false; rows];
     let mut col_used = vec![false; cols];
@@ -92,8 +94,8 @@ pub fn min_cost_matching(
 
 /// The matching cascade: for `level` in `0..depth`, the tracks of `track_indices` with
 /// `time_since_update == 1 + level` (taken from `time_since_update(track)`) are matched
-/// against the still unmatched detections. Unmatched tracks come back in ascending index
-/// order.
+/// against the still unmatched detections. Unmatched tracks come back in the order of
+/// CPython's `set(track_indices) - set(matched)`, which the overlap stage's rows follow.
 pub fn matching_cascade(
     workspace: &mut Workspace,
     max_distance: f64,
@@ -118,9 +120,9 @@ pub fn matching_cascade(
         matches.extend(step.matches);
         unmatched_detections = step.unmatched_detections;
     }
-    let mut unmatched_tracks: Vec<usize> =
-        track_indices.iter().copied().filter(|k| !matches.iter().any(|&(t, _)| t == *k)).collect();
-    unmatched_tracks.sort_unstable();
+    // `list(set(track_indices) - set(matched tracks))`, in CPython's iteration order.
+    let matched: Vec<usize> = matches.iter().map(|&(t, _)| t).collect();
+    let unmatched_tracks = set_difference_order(track_indices, &matched);
     Matching { matches, unmatched_tracks, unmatched_detections }
 }
 

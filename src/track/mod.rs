@@ -8,6 +8,7 @@ pub mod kalman;
 pub mod matching;
 pub mod memory;
 pub mod preprocess;
+pub mod pyset;
 pub mod sequence;
 pub mod track;
 pub mod tracker;

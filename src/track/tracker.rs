@@ -131,18 +131,12 @@ impl Tracker {
         }
 
         let budget = self.config.appearance.nn_budget;
+        let deleted: Vec<Track> = self.tracks.extract_if(.., |track| track.state == TrackState::Deleted).collect();
         if memory_on {
-            // A remembered track that Deep SORT deletes is parked in the memory.
-            let mut index = 0;
-            while index < self.tracks.len() {
-                if self.tracks[index].state == TrackState::Deleted {
-                    let _ = self.memory.park(self.tracks.remove(index));
-                } else {
-                    index += 1;
-                }
+            for track in deleted {
+                // A remembered track is parked in the memory; others are dropped.
+                let _ = self.memory.park(track);
             }
-        } else {
-            self.tracks.retain(|track| track.state != TrackState::Deleted);
         }
         for track in &mut self.tracks {
             if track.is_confirmed() {
@@ -178,7 +172,8 @@ impl Tracker {
                 let track = &tracks[t];
                 let detection = &detections[d];
                 // The gate replaces the cost, so the cosine distance is only needed inside it.
-                if track.kalman.gating_distance(&detection.xyah) > appearance.gating_threshold {
+                // `!(d <= gate)` also gates a NaN distance.
+                if !(track.kalman.gating_distance(&detection.xyah) <= appearance.gating_threshold) {
                     return None;
                 }
                 track.gallery.min_cosine_distance(detection.feature)
@@ -240,12 +235,12 @@ impl Tracker {
         let stage = min_cost_matching(&mut self.workspace, memory_max_distance, &rows, &unmatched_detections, |r, d| {
             let track = candidate_tracks[r];
             let detection = &detections[d];
-            if memory_gate_mahalanobis && track.kalman.gating_distance(&detection.xyah) > gating_threshold {
+            if memory_gate_mahalanobis && !(track.kalman.gating_distance(&detection.xyah) <= gating_threshold) {
                 return None;
             }
             if let Some(max_cosine) = memory_max_cosine_distance.0 {
                 match track.gallery.min_cosine_distance(detection.feature) {
-                    Some(distance) if !(distance > max_cosine) => {}
+                    Some(distance) if distance <= max_cosine => {}
                     _ => return None,
                 }
             }
