@@ -1,1 +1,335 @@
-//! The TrackEval-exact MOTChallenge evaluator.
+//! The TrackEval-exact MOTChallenge evaluator (`mottrack eval`, specs/evaluation.md).
+//!
+//! [`evaluate`] finds the sequences and trackers ([`layout`]), parses and checks the files
+//! ([`parse`]), normalises each (tracker, sequence) pair into a [`data::Sequence`]
+//! ([`data`]: distractor removal, id relabelling, IoU), runs the metric families on it
+//! ([`hota`], [`clear`], [`identity`], [`count`]) in parallel, and combines the sequences
+//! in sorted order as TrackEval does. [`render`] formats the result ([`report`]);
+//! [`trackeval_files`] writes TrackEval's own `pedestrian_summary.txt` and
+//! `pedestrian_detailed.csv`, byte for byte.
+//!
+//! ```no_run
+//! use mottrack::eval::{EvalConfig, Format, evaluate, render};
+//! let config = EvalConfig::new("MOT16/train", "results");
+//! let evaluation = evaluate(&config)?;
+//! print!("{}", render(&evaluation, Format::Table));
+//! # anyhow::Ok(())
+//! ```
+
+pub mod benchmark;
+pub mod clear;
+pub mod count;
+pub mod data;
+pub mod hota;
+pub mod identity;
+pub mod layout;
+pub mod matching;
+pub mod numeric;
+pub mod parse;
+pub mod pyformat;
+pub mod report;
+pub mod trackeval_files;
+
+pub use benchmark::Benchmark;
+pub use report::{Format, render};
+
+use crate::error::InputError;
+use anyhow::{Result, anyhow};
+use clear::ClearCounts;
+use count::Counts;
+use data::{GroundTruth, Workspace};
+use hota::{HotaCounts, HotaResult};
+use identity::IdentityCounts;
+use layout::{SequenceInput, TrackerInput};
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// The metric families to compute (TrackEval's Count is always computed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MetricSet {
+    /// HOTA (19 alphas).
+    pub hota: bool,
+    /// CLEAR MOT (MOTA, MOTP, IDSW, MT/ML, Frag).
+    pub clear: bool,
+    /// Identity (IDF1).
+    pub identity: bool,
+}
+
+impl MetricSet {
+    /// HOTA, CLEAR and Identity: TrackEval's default.
+    pub const ALL: Self = Self {
+        hota: true,
+        clear: true,
+        identity: true,
+    };
+}
+
+impl Default for MetricSet {
+    fn default() -> Self {
+        Self::ALL
+    }
+}
+
+/// What to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvalConfig {
+    /// Split folder of sequence folders (`SEQ/seqinfo.ini`, `SEQ/gt/gt.txt`).
+    pub mot_dir: PathBuf,
+    /// A folder of `<SEQ>.txt`, or of tracker folders holding them (see [`layout`]).
+    pub results: PathBuf,
+    /// Benchmark rules; `None` infers them from the sequence names.
+    pub benchmark: Option<Benchmark>,
+    /// Sequences to evaluate; empty = every sequence folder with gt.
+    pub sequences: Vec<String>,
+    /// Metric families.
+    pub metrics: MetricSet,
+    /// Worker threads (0 = one per core).
+    pub threads: usize,
+    /// Hide the progress bar.
+    pub quiet: bool,
+}
+
+impl EvalConfig {
+    /// Every sequence of `mot_dir`, every tracker of `results`, all metrics, inferred
+    /// benchmark, all cores, no progress bar.
+    pub fn new(mot_dir: impl Into<PathBuf>, results: impl Into<PathBuf>) -> Self {
+        Self {
+            mot_dir: mot_dir.into(),
+            results: results.into(),
+            benchmark: None,
+            sequences: Vec::new(),
+            metrics: MetricSet::ALL,
+            threads: 0,
+            quiet: true,
+        }
+    }
+}
+
+/// How the benchmark rules were chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BenchmarkSource {
+    /// `--benchmark`.
+    Given,
+    /// From the sequence names.
+    Inferred,
+    /// The names match no benchmark: MOT17 rules.
+    Default,
+}
+
+/// The results of one sequence, or of several combined.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Metrics {
+    /// HOTA, if computed.
+    pub hota: Option<HotaResult>,
+    /// CLEAR counts, if computed.
+    pub clear: Option<ClearCounts>,
+    /// Identity counts, if computed.
+    pub identity: Option<IdentityCounts>,
+    /// Box and id counts.
+    pub count: Counts,
+}
+
+impl Metrics {
+    /// TrackEval's `combine_sequences` over `parts`, summed in the given order.
+    pub fn combine<'a>(parts: impl IntoIterator<Item = &'a Metrics> + Clone) -> Metrics {
+        let hota_parts: Option<Vec<&HotaResult>> =
+            parts.clone().into_iter().map(|m| m.hota.as_ref()).collect();
+        let clear_parts: Option<Vec<ClearCounts>> =
+            parts.clone().into_iter().map(|m| m.clear).collect();
+        let identity_parts: Option<Vec<IdentityCounts>> =
+            parts.clone().into_iter().map(|m| m.identity).collect();
+        Metrics {
+            hota: hota_parts.map(|p| {
+                p.into_iter()
+                    .map(HotaCounts::from)
+                    .sum::<HotaCounts>()
+                    .combine()
+            }),
+            clear: clear_parts.map(|p| p.into_iter().sum()),
+            identity: identity_parts.map(|p| p.into_iter().sum()),
+            count: parts.into_iter().map(|m| m.count).sum(),
+        }
+    }
+}
+
+/// One sequence's results.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SequenceResult {
+    /// Sequence name.
+    pub name: String,
+    /// Its metrics.
+    pub metrics: Metrics,
+}
+
+/// One tracker's results: per sequence (sorted by name) and combined.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackerResult {
+    /// Tracker name.
+    pub name: String,
+    /// Per sequence, sorted by name.
+    pub sequences: Vec<SequenceResult>,
+    /// All sequences combined.
+    pub combined: Metrics,
+}
+
+/// The result of [`evaluate`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// The rules used.
+    pub benchmark: Benchmark,
+    /// How they were chosen.
+    pub benchmark_source: BenchmarkSource,
+    /// The metric families computed.
+    pub metrics: MetricSet,
+    /// Per tracker, sorted by name.
+    pub trackers: Vec<TrackerResult>,
+}
+
+/// Runs the metric families on one normalised sequence.
+pub fn evaluate_sequence(
+    sequence: &data::Sequence,
+    metrics: MetricSet,
+    work: &mut Workspace,
+) -> Result<Metrics, crate::assignment::AssignmentError> {
+    Ok(Metrics {
+        hota: if metrics.hota {
+            Some(hota::evaluate(sequence, work.matcher())?)
+        } else {
+            None
+        },
+        clear: if metrics.clear {
+            Some(clear::evaluate(sequence, work.matcher())?)
+        } else {
+            None
+        },
+        identity: if metrics.identity {
+            Some(identity::evaluate(sequence, work.matcher().solver())?)
+        } else {
+            None
+        },
+        count: Counts::of(sequence),
+    })
+}
+
+/// Parses one tracker file, checks and normalises it against the gt, and evaluates it.
+fn evaluate_pair(
+    gt: &GroundTruth,
+    tracker_path: &Path,
+    length: u32,
+    metrics: MetricSet,
+    work: &mut Workspace,
+) -> Result<Metrics, InputError> {
+    let table = parse::read(tracker_path, parse::FileKind::Tracker, &gt.sequence, length)?;
+    let sequence = data::prepare(gt, &table, tracker_path, work)?;
+    evaluate_sequence(&sequence, metrics, work).map_err(|e| {
+        InputError::file(
+            tracker_path,
+            format!("sequence {}: matching failed: {e}", gt.sequence),
+        )
+    })
+}
+
+/// All errors of a failed evaluation, one line each, in sequence order.
+fn failure(errors: Vec<String>) -> anyhow::Error {
+    anyhow!("{}", errors.join("\nerror: "))
+}
+
+/// Chooses the benchmark rules for `sequences`.
+fn choose_benchmark(
+    given: Option<Benchmark>,
+    sequences: &[SequenceInput],
+) -> Result<(Benchmark, BenchmarkSource)> {
+    if let Some(benchmark) = given {
+        return Ok((benchmark, BenchmarkSource::Given));
+    }
+    match Benchmark::infer(sequences.iter().map(|s| s.name.as_str())).map_err(|e| anyhow!(e))? {
+        Some(benchmark) => Ok((benchmark, BenchmarkSource::Inferred)),
+        None => Ok((Benchmark::Mot17, BenchmarkSource::Default)),
+    }
+}
+
+/// Evaluates every tracker of `config.results` on the sequences of `config.mot_dir`.
+///
+/// Fails, with one line per problem naming the sequence, the file and the line, if any
+/// file is missing or invalid (TrackEval's checks); nothing is evaluated partially.
+/// Results are identical for any number of threads.
+pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
+    let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
+    let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
+    let trackers = layout::find_trackers(&config.results, &sequences)?;
+    layout::check_tracker_files(&trackers, &sequences)?;
+    let pool = crate::cli::thread_pool(config.threads)?;
+    pool.install(|| run(&sequences, &trackers, benchmark, config))
+        .map(|trackers| Evaluation {
+            benchmark,
+            benchmark_source,
+            metrics: config.metrics,
+            trackers,
+        })
+}
+
+fn run(
+    sequences: &[SequenceInput],
+    trackers: &[TrackerInput],
+    benchmark: Benchmark,
+    config: &EvalConfig,
+) -> Result<Vec<TrackerResult>> {
+    let ground_truths: Vec<Result<GroundTruth, InputError>> = sequences
+        .par_iter()
+        .map(|s| GroundTruth::read(&s.gt_path, &s.name, s.length, benchmark))
+        .collect();
+    let errors: Vec<String> = ground_truths
+        .iter()
+        .filter_map(|g| g.as_ref().err().map(|e| e.to_string()))
+        .collect();
+    if !errors.is_empty() {
+        return Err(failure(errors));
+    }
+    let ground_truths: Vec<GroundTruth> = ground_truths.into_iter().flatten().collect();
+
+    let jobs: Vec<(usize, usize)> = (0..trackers.len())
+        .flat_map(|k| (0..sequences.len()).map(move |s| (k, s)))
+        .collect();
+    let bar = crate::progress::bar(jobs.len() as u64, "sequences", config.quiet);
+    let results: Vec<Result<Metrics, InputError>> = jobs
+        .par_iter()
+        .map_init(Workspace::new, |work, &(k, s)| {
+            let result = evaluate_pair(
+                &ground_truths[s],
+                &trackers[k].file(&sequences[s].name),
+                sequences[s].length,
+                config.metrics,
+                work,
+            );
+            bar.inc(1);
+            result
+        })
+        .collect();
+    bar.finish_and_clear();
+
+    let errors: Vec<String> = results
+        .iter()
+        .filter_map(|r| r.as_ref().err().map(|e| e.to_string()))
+        .collect();
+    if !errors.is_empty() {
+        return Err(failure(errors));
+    }
+    let mut results = results.into_iter().flatten();
+    let mut output = Vec::with_capacity(trackers.len());
+    for tracker in trackers {
+        let per_sequence: Vec<SequenceResult> = sequences
+            .iter()
+            .map(|s| SequenceResult {
+                name: s.name.clone(),
+                metrics: results.next().expect("one result per job"),
+            })
+            .collect();
+        let combined = Metrics::combine(per_sequence.iter().map(|s| &s.metrics));
+        output.push(TrackerResult {
+            name: tracker.name.clone(),
+            sequences: per_sequence,
+            combined,
+        });
+    }
+    Ok(output)
+}

@@ -1,0 +1,768 @@
+//! The dataset layer (evaluation.md §1.2-1.5): checks the parsed files, removes tracker
+//! boxes matched to distractors, keeps the scored gt rows, relabels ids to `0..G` / `0..T`
+//! in sorted order and computes the IoU matrices, into one normalised [`Sequence`] per
+//! (tracker, sequence). Metrics only ever see a [`Sequence`].
+
+use crate::error::InputError;
+use crate::eval::benchmark::{Benchmark, PEDESTRIAN, VALID_CLASSES};
+use crate::eval::matching::Matcher;
+use crate::eval::parse::{self, FileKind, FrameTable, Row};
+use crate::geometry::Tlwh;
+use std::path::{Path, PathBuf};
+
+/// `np.finfo(float).eps`, the tolerance TrackEval puts on every threshold.
+pub const EPS: f64 = f64::EPSILON;
+
+/// A box as TrackEval's `_calculate_box_ious` sees it: corners `x0, y0, x1 = x0 + w,
+/// y1 = y0 + h` and `area = (x1 - x0) * (y1 - y0)` (not `w * h`, which can differ in the
+/// last bit).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Corners {
+    x0: f64,
+    y0: f64,
+    x1: f64,
+    y1: f64,
+    area: f64,
+}
+
+impl From<&Tlwh> for Corners {
+    fn from(b: &Tlwh) -> Self {
+        let x1 = b.x + b.w;
+        let y1 = b.y + b.h;
+        Self {
+            x0: b.x,
+            y0: b.y,
+            x1,
+            y1,
+            area: (x1 - b.x) * (y1 - b.y),
+        }
+    }
+}
+
+/// TrackEval's box IoU: intersection 0 when an area or the union is `<= eps`, union 1 when
+/// `<= eps`; no "+1" pixel convention.
+#[inline]
+pub fn box_iou(a: &Corners, b: &Corners) -> f64 {
+    let width = (a.x1.min(b.x1) - a.x0.max(b.x0)).max(0.0);
+    let height = (a.y1.min(b.y1) - a.y0.max(b.y0)).max(0.0);
+    let mut intersection = width * height;
+    let mut union = (a.area + b.area) - intersection;
+    if a.area <= EPS || b.area <= EPS || union <= EPS {
+        intersection = 0.0;
+    }
+    if union <= EPS {
+        union = 1.0;
+    }
+    intersection / union
+}
+
+/// One frame of a [`Sequence`]: relabelled ids and the gt x tracker IoU matrix.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// Relabelled gt ids (`0..num_gt_ids`), in file order.
+    pub gt_ids: &'a [u32],
+    /// Relabelled tracker ids (`0..num_tracker_ids`), in file order.
+    pub tracker_ids: &'a [u32],
+    /// Row-major `gt_ids.len() x tracker_ids.len()` IoU matrix.
+    pub similarity: &'a [f64],
+}
+
+impl Frame<'_> {
+    /// IoU of gt row `i` and tracker row `j`.
+    #[inline]
+    pub fn similarity(&self, i: usize, j: usize) -> f64 {
+        self.similarity[i * self.tracker_ids.len() + j]
+    }
+}
+
+/// The normalised record of one tracker on one sequence: what TrackEval's
+/// `get_preprocessed_seq_data` returns.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Sequence {
+    /// Sequence name.
+    pub name: String,
+    /// Number of distinct gt ids (after preprocessing).
+    pub num_gt_ids: usize,
+    /// Number of distinct tracker ids (after preprocessing).
+    pub num_tracker_ids: usize,
+    /// Per frame, the start of its gt ids, tracker ids and similarity block; one extra
+    /// entry at the end.
+    starts: Vec<[usize; 3]>,
+    gt_ids: Vec<u32>,
+    tracker_ids: Vec<u32>,
+    similarity: Vec<f64>,
+}
+
+impl Sequence {
+    /// A sequence from its frames `(gt ids, tracker ids, row-major similarity)`; ids must be
+    /// relabelled already (`0..num_gt_ids`, `0..num_tracker_ids`, each used at least once).
+    pub fn from_frames(name: &str, frames: &[(Vec<u32>, Vec<u32>, Vec<f64>)]) -> Self {
+        let mut sequence = Self {
+            name: name.to_string(),
+            ..Self::default()
+        };
+        for (gt_ids, tracker_ids, similarity) in frames {
+            assert_eq!(
+                similarity.len(),
+                gt_ids.len() * tracker_ids.len(),
+                "similarity has the wrong size"
+            );
+            sequence.push_frame(gt_ids, tracker_ids, similarity);
+        }
+        sequence.finish_frames();
+        sequence.num_gt_ids = sequence
+            .gt_ids
+            .iter()
+            .map(|&g| g as usize + 1)
+            .max()
+            .unwrap_or(0);
+        sequence.num_tracker_ids = sequence
+            .tracker_ids
+            .iter()
+            .map(|&t| t as usize + 1)
+            .max()
+            .unwrap_or(0);
+        sequence
+    }
+
+    fn push_frame(&mut self, gt_ids: &[u32], tracker_ids: &[u32], similarity: &[f64]) {
+        self.starts.push([
+            self.gt_ids.len(),
+            self.tracker_ids.len(),
+            self.similarity.len(),
+        ]);
+        self.gt_ids.extend_from_slice(gt_ids);
+        self.tracker_ids.extend_from_slice(tracker_ids);
+        self.similarity.extend_from_slice(similarity);
+    }
+
+    fn finish_frames(&mut self) {
+        self.starts.push([
+            self.gt_ids.len(),
+            self.tracker_ids.len(),
+            self.similarity.len(),
+        ]);
+    }
+
+    /// Number of frames (`seqLength`).
+    pub fn num_timesteps(&self) -> usize {
+        self.starts.len().saturating_sub(1)
+    }
+
+    /// Number of scored gt boxes.
+    pub fn num_gt_dets(&self) -> usize {
+        self.gt_ids.len()
+    }
+
+    /// Number of tracker boxes after preprocessing.
+    pub fn num_tracker_dets(&self) -> usize {
+        self.tracker_ids.len()
+    }
+
+    /// Frame index `t` (0-based).
+    pub fn frame(&self, t: usize) -> Frame<'_> {
+        let [g0, k0, s0] = self.starts[t];
+        let [g1, k1, s1] = self.starts[t + 1];
+        Frame {
+            gt_ids: &self.gt_ids[g0..g1],
+            tracker_ids: &self.tracker_ids[k0..k1],
+            similarity: &self.similarity[s0..s1],
+        }
+    }
+
+    /// All frames in order.
+    pub fn frames(&self) -> impl Iterator<Item = Frame<'_>> {
+        (0..self.num_timesteps()).map(|t| self.frame(t))
+    }
+}
+
+/// The first frame (0-based) where an id appears twice, with the repeated ids (sorted) and
+/// the line of the first repetition.
+#[derive(Debug, Clone, PartialEq)]
+struct Duplicate {
+    frame: usize,
+    ids: Vec<i64>,
+    line: u32,
+}
+
+/// Maps ids (any i64) to dense indices: a table over `min..=max` when the range is small,
+/// else binary search in the sorted distinct ids.
+#[derive(Debug, Clone)]
+struct IdIndex {
+    min: i64,
+    table: Vec<u32>,
+    sorted: Vec<i64>,
+}
+
+const NO_INDEX: u32 = u32::MAX;
+const MAX_TABLE: i64 = 1 << 22;
+
+impl IdIndex {
+    /// The sorted distinct values of `ids` get indices `0..n` in ascending order.
+    fn new(ids: impl Iterator<Item = i64> + Clone) -> Self {
+        let (min, max) = ids.clone().fold((i64::MAX, i64::MIN), |(lo, hi), id| {
+            (lo.min(id), hi.max(id))
+        });
+        if min > max {
+            return Self {
+                min: 0,
+                table: Vec::new(),
+                sorted: Vec::new(),
+            };
+        }
+        if max - min < MAX_TABLE {
+            let mut table = vec![NO_INDEX; (max - min + 1) as usize];
+            for id in ids {
+                table[(id - min) as usize] = 0;
+            }
+            let mut next = 0;
+            for slot in table.iter_mut() {
+                if *slot == 0 {
+                    *slot = next;
+                    next += 1;
+                }
+            }
+            Self {
+                min,
+                table,
+                sorted: Vec::new(),
+            }
+        } else {
+            let mut sorted: Vec<i64> = ids.collect();
+            sorted.sort_unstable();
+            sorted.dedup();
+            Self {
+                min,
+                table: Vec::new(),
+                sorted,
+            }
+        }
+    }
+
+    fn len(&self) -> usize {
+        if self.table.is_empty() {
+            self.sorted.len()
+        } else {
+            self.table.iter().filter(|&&v| v != NO_INDEX).count()
+        }
+    }
+
+    /// The index of an id that was given to [`IdIndex::new`].
+    #[inline]
+    fn get(&self, id: i64) -> u32 {
+        if self.table.is_empty() {
+            self.sorted
+                .binary_search(&id)
+                .map(|i| i as u32)
+                .unwrap_or(NO_INDEX)
+        } else {
+            self.table[(id - self.min) as usize]
+        }
+    }
+}
+
+/// The first frame of `table` in which some id appears twice.
+fn first_duplicate(table: &FrameTable) -> Option<Duplicate> {
+    let index = IdIndex::new(table.rows.iter().map(|r| r.id));
+    let mut stamp = vec![0u32; index.len()];
+    for t in 0..table.num_frames() {
+        let rows = table.frame(t);
+        let mut first_line = None;
+        for row in rows {
+            let slot = &mut stamp[index.get(row.id) as usize];
+            if *slot == t as u32 + 1 {
+                first_line.get_or_insert(row.line);
+            }
+            *slot = t as u32 + 1;
+        }
+        if let Some(line) = first_line {
+            let mut ids: Vec<i64> = rows.iter().map(|r| r.id).collect();
+            ids.sort_unstable();
+            let mut repeated: Vec<i64> = ids
+                .windows(2)
+                .filter(|w| w[0] == w[1])
+                .map(|w| w[0])
+                .collect();
+            repeated.dedup();
+            return Some(Duplicate {
+                frame: t,
+                ids: repeated,
+                line,
+            });
+        }
+    }
+    None
+}
+
+fn join_ids(ids: &[i64]) -> String {
+    ids.iter()
+        .map(|id| id.to_string())
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The ground truth of one sequence, parsed and checked once and shared by every tracker.
+#[derive(Debug, Clone)]
+pub struct GroundTruth {
+    /// Sequence name.
+    pub sequence: String,
+    /// The gt file.
+    pub path: PathBuf,
+    /// The rules.
+    pub benchmark: Benchmark,
+    table: FrameTable,
+    corners: Vec<Corners>,
+    /// Per frame: some row has a distractor class.
+    has_distractor: Vec<bool>,
+    /// Per frame: the first row (index into the table) with a class outside 1..=13.
+    invalid_class: Vec<Option<usize>>,
+    duplicate: Option<Duplicate>,
+    /// Scored rows (indices into `table.rows`), grouped by frame.
+    kept_rows: Vec<u32>,
+    kept_offsets: Vec<usize>,
+    /// Relabelled ids of `kept_rows`.
+    kept_ids: Vec<u32>,
+    num_ids: usize,
+}
+
+impl GroundTruth {
+    /// Reads `path` (the gt of `sequence`, `length` frames) under `benchmark`'s rules.
+    pub fn read(
+        path: &Path,
+        sequence: &str,
+        length: u32,
+        benchmark: Benchmark,
+    ) -> Result<Self, InputError> {
+        let table = parse::read(path, FileKind::GroundTruth, sequence, length)?;
+        Ok(Self::new(path, sequence, table, benchmark))
+    }
+
+    /// Prepares a parsed gt table.
+    pub fn new(path: &Path, sequence: &str, table: FrameTable, benchmark: Benchmark) -> Self {
+        let corners = table.rows.iter().map(|r| Corners::from(&r.tlwh)).collect();
+        let frames = table.num_frames();
+        let mut has_distractor = vec![false; frames];
+        let mut invalid_class = vec![None; frames];
+        let mut kept_rows = Vec::with_capacity(table.rows.len());
+        let mut kept_offsets = Vec::with_capacity(frames + 1);
+        kept_offsets.push(0);
+        for t in 0..frames {
+            for index in table.range(t) {
+                let row = &table.rows[index];
+                has_distractor[t] |= benchmark.is_distractor(row.class);
+                if invalid_class[t].is_none() && !VALID_CLASSES.contains(&row.class) {
+                    invalid_class[t] = Some(index);
+                }
+                let scored =
+                    row.is_considered() && (!benchmark.preprocesses() || row.class == PEDESTRIAN);
+                if scored {
+                    kept_rows.push(index as u32);
+                }
+            }
+            kept_offsets.push(kept_rows.len());
+        }
+        let ids = IdIndex::new(kept_rows.iter().map(|&i| table.rows[i as usize].id));
+        let kept_ids = kept_rows
+            .iter()
+            .map(|&i| ids.get(table.rows[i as usize].id))
+            .collect();
+        let duplicate = first_duplicate(&table);
+        Self {
+            sequence: sequence.to_string(),
+            path: path.to_path_buf(),
+            benchmark,
+            corners,
+            has_distractor,
+            invalid_class,
+            duplicate,
+            kept_rows,
+            kept_offsets,
+            kept_ids,
+            num_ids: ids.len(),
+            table,
+        }
+    }
+
+    /// Number of frames.
+    pub fn num_frames(&self) -> usize {
+        self.table.num_frames()
+    }
+}
+
+/// Reusable buffers for [`prepare`].
+#[derive(Debug, Default)]
+pub struct Workspace {
+    matcher: Matcher,
+    scores: Vec<f64>,
+    pairs: Vec<(u32, u32)>,
+    removed: Vec<bool>,
+}
+
+impl Workspace {
+    /// Empty buffers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The matcher, for the metrics.
+    pub fn matcher(&mut self) -> &mut Matcher {
+        &mut self.matcher
+    }
+}
+
+/// Checks a tracker's rows against the gt and builds the normalised [`Sequence`]
+/// (evaluation.md §1.3): duplicate ids (tracker before gt in each frame), then frame by
+/// frame the tracker class check, the gt class check and distractor removal.
+pub fn prepare(
+    gt: &GroundTruth,
+    tracker: &FrameTable,
+    tracker_path: &Path,
+    work: &mut Workspace,
+) -> Result<Sequence, InputError> {
+    let sequence = gt.sequence.as_str();
+    let tracker_duplicate = first_duplicate(tracker);
+    let duplicate_error = |path: &Path, who: &str, d: &Duplicate| {
+        InputError::line(
+            path,
+            d.line as usize,
+            format!(
+                "sequence {sequence}, frame {}: {who} the same id more than once in a single timestep (ids: {})",
+                d.frame + 1,
+                join_ids(&d.ids)
+            ),
+        )
+    };
+    match (&tracker_duplicate, &gt.duplicate) {
+        (Some(k), Some(g)) if g.frame < k.frame => {
+            return Err(duplicate_error(&gt.path, "ground-truth has", g));
+        }
+        (Some(k), _) => return Err(duplicate_error(tracker_path, "tracker predicts", k)),
+        (None, Some(g)) => return Err(duplicate_error(&gt.path, "ground-truth has", g)),
+        (None, None) => {}
+    }
+    if tracker.num_frames() != gt.num_frames() {
+        return Err(InputError::file(
+            tracker_path,
+            format!(
+                "sequence {sequence}: tracker table has {} frames, gt has {}",
+                tracker.num_frames(),
+                gt.num_frames()
+            ),
+        ));
+    }
+
+    let benchmark = gt.benchmark;
+    let tracker_corners: Vec<Corners> = tracker
+        .rows
+        .iter()
+        .map(|r| Corners::from(&r.tlwh))
+        .collect();
+    let mut kept_tracker: Vec<u32> = Vec::with_capacity(tracker.rows.len());
+    let mut kept_tracker_offsets = Vec::with_capacity(tracker.num_frames() + 1);
+    kept_tracker_offsets.push(0);
+    for t in 0..tracker.num_frames() {
+        let tracker_range = tracker.range(t);
+        let tracker_rows = &tracker.rows[tracker_range.clone()];
+        if let Some(row) = tracker_rows
+            .iter()
+            .filter(|r| r.class > PEDESTRIAN)
+            .max_by_key(|r| r.class)
+        {
+            return Err(InputError::line(
+                tracker_path,
+                row.line as usize,
+                format!(
+                    "sequence {sequence}, frame {}: evaluation is only valid for the pedestrian class, found class {} in column 8 (use -1, 0 or 1); TrackEval: Non pedestrian class ({}) found in sequence {sequence} at timestep {t}",
+                    t + 1,
+                    row.class,
+                    row.class
+                ),
+            ));
+        }
+        let gt_range = gt.table.range(t);
+        work.removed.clear();
+        work.removed.resize(tracker_rows.len(), false);
+        if benchmark.preprocesses() && !gt_range.is_empty() && !tracker_rows.is_empty() {
+            if let Some(index) = gt.invalid_class[t] {
+                let row: &Row = &gt.table.rows[index];
+                let mut classes: Vec<i64> = gt
+                    .table
+                    .frame(t)
+                    .iter()
+                    .map(|r| r.class)
+                    .filter(|c| !VALID_CLASSES.contains(c))
+                    .collect();
+                classes.sort_unstable();
+                classes.dedup();
+                return Err(InputError::line(
+                    &gt.path,
+                    row.line as usize,
+                    format!(
+                        "sequence {sequence}, frame {}: invalid ground-truth class {} (valid classes are 1..13); TrackEval: Attempting to evaluate using invalid gt classes, found in timestep {t}: {}",
+                        t + 1,
+                        row.class,
+                        join_ids(&classes)
+                    ),
+                ));
+            }
+            if gt.has_distractor[t] {
+                remove_distractors(gt, gt_range, &tracker_corners[tracker_range.clone()], work)
+                    .map_err(|e| {
+                        InputError::file(
+                            tracker_path,
+                            format!("sequence {sequence}, frame {}: {e}", t + 1),
+                        )
+                    })?;
+            }
+        }
+        for (offset, removed) in work.removed.iter().enumerate() {
+            if !removed {
+                kept_tracker.push((tracker_range.start + offset) as u32);
+            }
+        }
+        kept_tracker_offsets.push(kept_tracker.len());
+    }
+
+    let ids = IdIndex::new(kept_tracker.iter().map(|&i| tracker.rows[i as usize].id));
+    let mut sequence_data = Sequence {
+        name: sequence.to_string(),
+        num_gt_ids: gt.num_ids,
+        num_tracker_ids: ids.len(),
+        starts: Vec::with_capacity(gt.num_frames() + 1),
+        gt_ids: gt.kept_ids.clone(),
+        tracker_ids: kept_tracker
+            .iter()
+            .map(|&i| ids.get(tracker.rows[i as usize].id))
+            .collect(),
+        similarity: Vec::new(),
+    };
+    let mut similarity_len = 0;
+    for t in 0..gt.num_frames() {
+        similarity_len += (gt.kept_offsets[t + 1] - gt.kept_offsets[t])
+            * (kept_tracker_offsets[t + 1] - kept_tracker_offsets[t]);
+    }
+    sequence_data.similarity.reserve_exact(similarity_len);
+    for t in 0..gt.num_frames() {
+        let gt_rows = &gt.kept_rows[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
+        let tracker_rows = &kept_tracker[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
+        sequence_data.starts.push([
+            gt.kept_offsets[t],
+            kept_tracker_offsets[t],
+            sequence_data.similarity.len(),
+        ]);
+        for &g in gt_rows {
+            let a = &gt.corners[g as usize];
+            sequence_data.similarity.extend(
+                tracker_rows
+                    .iter()
+                    .map(|&k| box_iou(a, &tracker_corners[k as usize])),
+            );
+        }
+    }
+    sequence_data.finish_frames();
+    Ok(sequence_data)
+}
+
+/// Marks in `work.removed` the tracker boxes of one frame that the IoU >= 0.5 maximum-sum
+/// assignment matches to a distractor gt row (all gt rows take part, every class and the
+/// zero-marked ones).
+fn remove_distractors(
+    gt: &GroundTruth,
+    gt_range: std::ops::Range<usize>,
+    tracker: &[Corners],
+    work: &mut Workspace,
+) -> Result<(), crate::assignment::AssignmentError> {
+    let rows = gt_range.len();
+    let cols = tracker.len();
+    work.scores.clear();
+    let mut distractor_can_match = false;
+    for index in gt_range.clone() {
+        let a = &gt.corners[index];
+        let distractor = gt.benchmark.is_distractor(gt.table.rows[index].class);
+        for b in tracker {
+            let iou = box_iou(a, b);
+            let score = if iou < 0.5 - EPS { 0.0 } else { iou };
+            distractor_can_match |= distractor && score > EPS;
+            work.scores.push(score);
+        }
+    }
+    if !distractor_can_match {
+        return Ok(());
+    }
+    work.matcher
+        .matches(rows, cols, &work.scores, EPS, &mut work.pairs)?;
+    for &(i, j) in &work.pairs {
+        if gt
+            .benchmark
+            .is_distractor(gt.table.rows[gt_range.start + i as usize].class)
+        {
+            work.removed[j as usize] = true;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gt(text: &str, length: u32, benchmark: Benchmark) -> GroundTruth {
+        let table = parse::parse(
+            Path::new("gt.txt"),
+            text.as_bytes(),
+            FileKind::GroundTruth,
+            "S",
+            length,
+        )
+        .unwrap();
+        GroundTruth::new(Path::new("gt.txt"), "S", table, benchmark)
+    }
+
+    fn tracker(text: &str, length: u32) -> FrameTable {
+        parse::parse(
+            Path::new("t.txt"),
+            text.as_bytes(),
+            FileKind::Tracker,
+            "S",
+            length,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn iou_follows_trackeval() {
+        let a = Corners::from(&Tlwh::new(0.0, 0.0, 2.0, 2.0));
+        let b = Corners::from(&Tlwh::new(1.0, 1.0, 2.0, 2.0));
+        assert_eq!(box_iou(&a, &b), 1.0 / 7.0);
+        let empty = Corners::from(&Tlwh::new(0.0, 0.0, 0.0, 5.0));
+        assert_eq!(box_iou(&a, &empty), 0.0);
+        assert_eq!(box_iou(&empty, &empty), 0.0);
+        let negative = Corners::from(&Tlwh::new(0.0, 0.0, -2.0, -2.0));
+        assert_eq!(box_iou(&negative, &negative), 0.0);
+    }
+
+    #[test]
+    fn distractor_matches_are_removed_and_only_pedestrians_scored() {
+        // frame 1: pedestrian (id 5) and a static person (id 9, class 7); the tracker boxes
+        // on each. Frame 2: a zero-marked pedestrian and a car, tracker boxes on both.
+        let gt_text = "1,5,0,0,10,10,1,1,1\n1,9,100,0,10,10,1,7,1\n2,5,0,0,10,10,0,1,1\n2,6,100,0,10,10,1,3,1\n";
+        let trk_text = "1,1,0,0,10,10,1,-1,-1,-1\n1,2,100,0,10,10,1,-1,-1,-1\n2,1,0,0,10,10,1,-1,-1,-1\n2,3,100,0,10,10,1,-1,-1,-1\n";
+        let gt = gt(gt_text, 2, Benchmark::Mot17);
+        let sequence = prepare(
+            &gt,
+            &tracker(trk_text, 2),
+            Path::new("t.txt"),
+            &mut Workspace::new(),
+        )
+        .unwrap();
+        assert_eq!((sequence.num_gt_dets(), sequence.num_gt_ids), (1, 1));
+        // the box on the static person is removed; the one on the car stays (an FP).
+        assert_eq!(
+            (sequence.num_tracker_dets(), sequence.num_tracker_ids),
+            (3, 2)
+        );
+        assert_eq!(sequence.frame(0).tracker_ids, &[0]);
+        assert_eq!(sequence.frame(1).tracker_ids, &[0, 1]);
+        assert_eq!(sequence.frame(1).gt_ids, &[] as &[u32]);
+        assert_eq!(sequence.frame(0).similarity, &[1.0]);
+    }
+
+    #[test]
+    fn mot15_keeps_every_considered_row() {
+        let gt = gt(
+            "1,5,0,0,10,10,1,-1,-1,-1\n1,9,100,0,10,10,1,7,1,1\n",
+            1,
+            Benchmark::Mot15,
+        );
+        let sequence = prepare(
+            &gt,
+            &tracker("1,4,100,0,10,10,1,-1,-1,-1\n", 1),
+            Path::new("t.txt"),
+            &mut Workspace::new(),
+        )
+        .unwrap();
+        assert_eq!(
+            (sequence.num_gt_dets(), sequence.num_tracker_dets()),
+            (2, 1)
+        );
+        assert_eq!(sequence.frame(0).similarity, &[0.0, 1.0]);
+    }
+
+    #[test]
+    fn ids_are_relabelled_in_sorted_order() {
+        let gt = gt(
+            "1,30,0,0,10,10,1,1,1\n1,-4,50,0,10,10,1,1,1\n2,7,0,0,10,10,1,1,1\n",
+            2,
+            Benchmark::Mot17,
+        );
+        let sequence = prepare(
+            &gt,
+            &tracker("2,1000000000000,0,0,1,1,1\n1,3,0,0,1,1,1\n", 2),
+            Path::new("t.txt"),
+            &mut Workspace::new(),
+        )
+        .unwrap();
+        assert_eq!(sequence.frame(0).gt_ids, &[2, 0]);
+        assert_eq!(sequence.frame(1).gt_ids, &[1]);
+        assert_eq!(sequence.frame(0).tracker_ids, &[0]);
+        assert_eq!(sequence.frame(1).tracker_ids, &[1]);
+    }
+
+    #[test]
+    fn checks_report_trackeval_errors_with_file_and_line() {
+        let work = &mut Workspace::new();
+        let g = gt(
+            "1,1,0,0,10,10,1,1,1\n2,1,0,0,10,10,1,1,1\n2,1,5,0,10,10,1,1,1\n",
+            3,
+            Benchmark::Mot17,
+        );
+        let dup_tracker = tracker("1,4,0,0,1,1,1\n1,4,0,0,1,1,1\n", 3);
+        let error = prepare(&g, &dup_tracker, Path::new("t.txt"), work).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "t.txt:2: sequence S, frame 1: tracker predicts the same id more than once in a single timestep (ids: 4)"
+        );
+        let error = prepare(&g, &tracker("", 3), Path::new("t.txt"), work).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "gt.txt:3: sequence S, frame 2: ground-truth has the same id more than once in a single timestep (ids: 1)"
+        );
+
+        let g = gt(
+            "1,1,0,0,10,10,1,1,1\n2,1,0,0,10,10,1,14,1\n",
+            2,
+            Benchmark::Mot17,
+        );
+        let error = prepare(
+            &g,
+            &tracker("2,4,0,0,1,1,1,4.48,0,0\n", 2),
+            Path::new("t.txt"),
+            work,
+        )
+        .unwrap_err();
+        assert!(error.to_string().starts_with("t.txt:1: sequence S, frame 2: evaluation is only valid for the pedestrian class, found class 4"), "{error}");
+        let error = prepare(
+            &g,
+            &tracker("2,4,0,0,1,1,1,-1,-1,-1\n", 2),
+            Path::new("t.txt"),
+            work,
+        )
+        .unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .starts_with("gt.txt:2: sequence S, frame 2: invalid ground-truth class 14"),
+            "{error}"
+        );
+        // no tracker box in that frame: TrackEval does not look at the gt classes.
+        assert!(
+            prepare(
+                &g,
+                &tracker("1,4,0,0,1,1,1,-1,-1,-1\n", 2),
+                Path::new("t.txt"),
+                work
+            )
+            .is_ok()
+        );
+    }
+}

@@ -1,0 +1,235 @@
+//! Identity metrics (TrackEval `metrics/identity.py`, evaluation.md §3): the one-to-one
+//! gt-id / tracker-id assignment that maximises the number of frames in which the two
+//! overlap with IoU >= 0.5 gives IDTP; IDF1, IDR, IDP follow.
+//!
+//! TrackEval solves a (G+T) x (G+T) problem; its optimum is the maximum-weight matching on
+//! the G x T matrix of co-occurrence counts, which is what is solved here, with the shared
+//! scipy-exact solver on the negated counts, restricted to ids that have any co-occurrence
+//! (all-zero rows and columns cannot change the optimum). Only the optimum value is used,
+//! and it is unique, so ties do not matter.
+
+use crate::assignment::{AssignmentError, Solver};
+use crate::eval::data::Sequence;
+
+/// IoU threshold (TrackEval compares `>=` without eps here).
+pub const THRESHOLD: f64 = 0.5;
+
+/// Identity counts of one sequence or several added together.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct IdentityCounts {
+    /// IDTP.
+    pub true_positives: u64,
+    /// IDFN.
+    pub false_negatives: u64,
+    /// IDFP.
+    pub false_positives: u64,
+    /// TrackEval took its early return (no gt or no tracker boxes): the scores are int 0.
+    pub early_return: bool,
+}
+
+impl std::ops::Add for IdentityCounts {
+    type Output = Self;
+
+    fn add(self, other: Self) -> Self {
+        Self {
+            true_positives: self.true_positives + other.true_positives,
+            false_negatives: self.false_negatives + other.false_negatives,
+            false_positives: self.false_positives + other.false_positives,
+            early_return: false,
+        }
+    }
+}
+
+impl std::iter::Sum for IdentityCounts {
+    fn sum<I: Iterator<Item = Self>>(iter: I) -> Self {
+        iter.fold(Self::default(), |a, b| a + b)
+    }
+}
+
+/// Identity scores (fractions).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IdentityScores {
+    /// IDF1 = IDTP / (IDTP + IDFP/2 + IDFN/2).
+    pub idf1: f64,
+    /// IDR = IDTP / (IDTP + IDFN).
+    pub recall: f64,
+    /// IDP = IDTP / (IDTP + IDFP).
+    pub precision: f64,
+}
+
+impl IdentityCounts {
+    /// TrackEval's `_compute_final_fields`.
+    pub fn finalize(&self) -> IdentityScores {
+        let tp = self.true_positives as f64;
+        let fn_ = self.false_negatives as f64;
+        let fp = self.false_positives as f64;
+        IdentityScores {
+            idf1: tp / ((tp + 0.5 * fp) + 0.5 * fn_).max(1.0),
+            recall: tp / (tp + fn_).max(1.0),
+            precision: tp / (tp + fp).max(1.0),
+        }
+    }
+}
+
+/// Identity on one sequence.
+pub fn evaluate(
+    sequence: &Sequence,
+    solver: &mut Solver,
+) -> Result<IdentityCounts, AssignmentError> {
+    let gt_dets = sequence.num_gt_dets() as u64;
+    let tracker_dets = sequence.num_tracker_dets() as u64;
+    if tracker_dets == 0 {
+        return Ok(IdentityCounts {
+            false_negatives: gt_dets,
+            early_return: true,
+            ..Default::default()
+        });
+    }
+    if gt_dets == 0 {
+        return Ok(IdentityCounts {
+            false_positives: tracker_dets,
+            early_return: true,
+            ..Default::default()
+        });
+    }
+    let (num_gt, num_tracker) = (sequence.num_gt_ids, sequence.num_tracker_ids);
+    let mut potential = vec![0u32; num_gt * num_tracker];
+    for frame in sequence.frames() {
+        let m = frame.tracker_ids.len();
+        for (i, &g) in frame.gt_ids.iter().enumerate() {
+            let row = &frame.similarity[i * m..(i + 1) * m];
+            let base = g as usize * num_tracker;
+            for (j, &similarity) in row.iter().enumerate() {
+                if similarity >= THRESHOLD {
+                    potential[base + frame.tracker_ids[j] as usize] += 1;
+                }
+            }
+        }
+    }
+    let matched = max_weight_matching(num_gt, num_tracker, &potential, solver)?;
+    Ok(IdentityCounts {
+        true_positives: matched,
+        false_negatives: gt_dets - matched,
+        false_positives: tracker_dets - matched,
+        early_return: false,
+    })
+}
+
+/// The value of a maximum-weight matching of a non-negative integer `rows x cols` matrix.
+pub fn max_weight_matching(
+    rows: usize,
+    cols: usize,
+    weight: &[u32],
+    solver: &mut Solver,
+) -> Result<u64, AssignmentError> {
+    let used_rows: Vec<usize> = (0..rows)
+        .filter(|&r| weight[r * cols..(r + 1) * cols].iter().any(|&w| w > 0))
+        .collect();
+    let mut used_col = vec![false; cols];
+    for &r in &used_rows {
+        for (c, &w) in weight[r * cols..(r + 1) * cols].iter().enumerate() {
+            used_col[c] |= w > 0;
+        }
+    }
+    let used_cols: Vec<usize> = (0..cols).filter(|&c| used_col[c]).collect();
+    if used_rows.is_empty() {
+        return Ok(0);
+    }
+    let mut cost = Vec::with_capacity(used_rows.len() * used_cols.len());
+    for &r in &used_rows {
+        cost.extend(used_cols.iter().map(|&c| -(weight[r * cols + c] as f64)));
+    }
+    let pairs = solver.solve_slice(used_rows.len(), used_cols.len(), &cost)?;
+    Ok(pairs
+        .iter()
+        .map(|&(i, j)| weight[used_rows[i] * cols + used_cols[j]] as u64)
+        .sum())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn tud_campus_final_fields() {
+        let c = IdentityCounts {
+            true_positives: 162,
+            false_negatives: 197,
+            false_positives: 60,
+            early_return: false,
+        };
+        let s = c.finalize();
+        assert_eq!(
+            (s.idf1, s.recall, s.precision),
+            (0.5576592082616179, 0.45125348189415043, 0.7297297297297297)
+        );
+    }
+
+    /// The (G+T) x (G+T) problem exactly as TrackEval builds it.
+    fn trackeval_idfn(
+        rows: usize,
+        cols: usize,
+        potential: &[u32],
+        gt_count: &[f64],
+        tracker_count: &[f64],
+    ) -> f64 {
+        let n = rows + cols;
+        let mut fn_mat = vec![0.0; n * n];
+        let mut fp_mat = vec![0.0; n * n];
+        for g in 0..rows {
+            for c in cols..n {
+                fn_mat[g * n + c] = 1e10;
+            }
+        }
+        for r in rows..n {
+            for t in 0..cols {
+                fp_mat[r * n + t] = 1e10;
+            }
+        }
+        for g in 0..rows {
+            for t in 0..cols {
+                fn_mat[g * n + t] = gt_count[g];
+            }
+            fn_mat[g * n + cols + g] = gt_count[g];
+        }
+        for t in 0..cols {
+            for g in 0..rows {
+                fp_mat[g * n + t] = tracker_count[t];
+            }
+            fp_mat[(rows + t) * n + t] = tracker_count[t];
+        }
+        for g in 0..rows {
+            for t in 0..cols {
+                fn_mat[g * n + t] -= potential[g * cols + t] as f64;
+                fp_mat[g * n + t] -= potential[g * cols + t] as f64;
+            }
+        }
+        let cost: Vec<f64> = fn_mat.iter().zip(&fp_mat).map(|(a, b)| a + b).collect();
+        let pairs = Solver::new().solve_slice(n, n, &cost).unwrap();
+        pairs.iter().map(|&(r, c)| fn_mat[r * n + c]).sum()
+    }
+
+    proptest! {
+        #[test]
+        fn reduced_problem_has_trackevals_optimum(
+            rows in 1usize..6,
+            cols in 1usize..6,
+            cells in proptest::collection::vec(0u32..6, 36),
+            extra in proptest::collection::vec(0u32..4, 12),
+        ) {
+            let potential = &cells[..rows * cols];
+            // Every id is present at least as often as it co-occurs with any other id.
+            let gt_count: Vec<f64> = (0..rows)
+                .map(|g| (potential[g * cols..(g + 1) * cols].iter().sum::<u32>() + extra[g]) as f64)
+                .collect();
+            let tracker_count: Vec<f64> = (0..cols)
+                .map(|t| ((0..rows).map(|g| potential[g * cols + t]).sum::<u32>() + extra[6 + t]) as f64)
+                .collect();
+            let idfn = trackeval_idfn(rows, cols, potential, &gt_count, &tracker_count);
+            let idtp = gt_count.iter().sum::<f64>() - idfn;
+            let matched = max_weight_matching(rows, cols, potential, &mut Solver::new()).unwrap();
+            prop_assert_eq!(idtp, matched as f64);
+        }
+    }
+}

@@ -1,0 +1,262 @@
+//! Finding the inputs: the sequence folders of a split (`SEQ/seqinfo.ini`, `SEQ/gt/gt.txt`)
+//! and the trackers of a results folder, with TrackEval's missing-file checks done before
+//! any file is parsed.
+//!
+//! A results folder is one tracker when it holds `<SEQ>.txt` files itself (or TrackEval's
+//! `data/<SEQ>.txt`); otherwise every subfolder that holds `.txt` files (directly or in
+//! `data/`) is a tracker, e.g. `mottrack run`'s `results/<variant>/<SEQ>.txt`. Other files
+//! (such as a variant's `config.toml`) are ignored.
+
+use crate::io::seqinfo::SeqInfo;
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+
+/// A sequence to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SequenceInput {
+    /// Folder name (the sequence name, as in TrackEval's seqmap).
+    pub name: String,
+    /// `SEQ/gt/gt.txt`.
+    pub gt_path: PathBuf,
+    /// `seqLength`.
+    pub length: u32,
+}
+
+/// A tracker to evaluate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackerInput {
+    /// Tracker name (its folder's name).
+    pub name: String,
+    /// The folder holding its `<SEQ>.txt` files.
+    pub data_dir: PathBuf,
+}
+
+impl TrackerInput {
+    /// The result file of a sequence.
+    pub fn file(&self, sequence: &str) -> PathBuf {
+        self.data_dir.join(format!("{sequence}.txt"))
+    }
+}
+
+fn is_dir(path: &Path) -> bool {
+    std::fs::metadata(path).map(|m| m.is_dir()).unwrap_or(false)
+}
+
+fn folder_name(path: &Path) -> String {
+    let absolute = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    absolute
+        .components()
+        .rev()
+        .find_map(|c| match c {
+            std::path::Component::Normal(name) => Some(name.to_string_lossy().into_owned()),
+            _ => None,
+        })
+        .unwrap_or_else(|| "tracker".to_string())
+}
+
+/// Sorted names of the subfolders of `dir` (hidden ones skipped).
+fn subfolders(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))? {
+        let entry = entry.with_context(|| format!("cannot list {}", dir.display()))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !name.starts_with('.') && is_dir(&entry.path()) {
+            found.push((name, entry.path()));
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
+/// Whether `dir` holds the result file of any of `sequences`.
+fn has_results(dir: &Path, sequences: &[SequenceInput]) -> bool {
+    sequences
+        .iter()
+        .any(|s| dir.join(format!("{}.txt", s.name)).is_file())
+}
+
+/// The sequences of `mot_dir`: `requested` ones, or every folder with `gt/gt.txt`.
+pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<SequenceInput>> {
+    if !is_dir(mot_dir) {
+        bail!("the --mot-dir folder {} does not exist", mot_dir.display());
+    }
+    let names: Vec<String> = if requested.is_empty() {
+        subfolders(mot_dir)?
+            .into_iter()
+            .filter(|(_, path)| path.join("gt").join("gt.txt").is_file())
+            .map(|(name, _)| name)
+            .collect()
+    } else {
+        let mut names = requested.to_vec();
+        names.sort();
+        names.dedup();
+        names
+    };
+    if names.is_empty() {
+        bail!(
+            "No sequences are selected to be evaluated: no folder of {} has gt/gt.txt",
+            mot_dir.display()
+        );
+    }
+    let mut sequences = Vec::with_capacity(names.len());
+    for name in names {
+        let dir = mot_dir.join(&name);
+        if !is_dir(&dir) {
+            bail!(
+                "sequence {name}: no folder {} (GT file not found for sequence: {name})",
+                dir.display()
+            );
+        }
+        let gt_path = dir.join("gt").join("gt.txt");
+        if !gt_path.is_file() {
+            bail!(
+                "{}: GT file not found for sequence: {name}",
+                gt_path.display()
+            );
+        }
+        if !dir.join("seqinfo.ini").is_file() {
+            bail!(
+                "{}: ini file does not exist: {name}/seqinfo.ini",
+                dir.join("seqinfo.ini").display()
+            );
+        }
+        let info = SeqInfo::read(&dir).with_context(|| format!("sequence {name}"))?;
+        sequences.push(SequenceInput {
+            name,
+            gt_path,
+            length: info.length,
+        });
+    }
+    Ok(sequences)
+}
+
+/// The trackers of a results folder (see the module documentation), sorted by name: a
+/// folder is a tracker when it (or its `data/`) holds `<SEQ>.txt` of an evaluated sequence.
+pub fn find_trackers(results: &Path, sequences: &[SequenceInput]) -> Result<Vec<TrackerInput>> {
+    if !is_dir(results) {
+        bail!("the --results folder {} does not exist", results.display());
+    }
+    let data_dir = |dir: &Path| {
+        let data = dir.join("data");
+        if has_results(&data, sequences) {
+            Some(data)
+        } else if has_results(dir, sequences) {
+            Some(dir.to_path_buf())
+        } else {
+            None
+        }
+    };
+    if let Some(data_dir) = data_dir(results) {
+        return Ok(vec![TrackerInput {
+            name: folder_name(results),
+            data_dir,
+        }]);
+    }
+    let mut trackers = Vec::new();
+    for (name, path) in subfolders(results)? {
+        if let Some(data_dir) = data_dir(&path) {
+            trackers.push(TrackerInput { name, data_dir });
+        }
+    }
+    if trackers.is_empty() {
+        let example = sequences.first().map(|s| s.name.as_str()).unwrap_or("SEQ");
+        bail!(
+            "no result files in {}: expected {example}.txt (or data/{example}.txt) there or in a tracker subfolder",
+            results.display()
+        );
+    }
+    Ok(trackers)
+}
+
+/// TrackEval's upfront check that every tracker has a file for every sequence.
+pub fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput]) -> Result<()> {
+    for tracker in trackers {
+        for sequence in sequences {
+            let path = tracker.file(&sequence.name);
+            if !path.is_file() {
+                bail!(
+                    "{}: Tracker file not found: {}/{}.txt (sequence {})",
+                    path.display(),
+                    tracker.name,
+                    sequence.name,
+                    sequence.name
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn touch(path: &Path, text: &str) {
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::fs::write(path, text).unwrap();
+    }
+
+    #[test]
+    fn finds_sequences_with_gt() {
+        let dir = tempfile::tempdir().unwrap();
+        touch(&dir.path().join("B/gt/gt.txt"), "");
+        touch(
+            &dir.path().join("B/seqinfo.ini"),
+            "[Sequence]\nseqLength=5\n",
+        );
+        touch(&dir.path().join("A/gt/gt.txt"), "");
+        touch(
+            &dir.path().join("A/seqinfo.ini"),
+            "[Sequence]\nseqLength=3\n",
+        );
+        std::fs::create_dir_all(dir.path().join("C")).unwrap();
+        let found = find_sequences(dir.path(), &[]).unwrap();
+        assert_eq!(
+            found
+                .iter()
+                .map(|s| (s.name.as_str(), s.length))
+                .collect::<Vec<_>>(),
+            vec![("A", 3), ("B", 5)]
+        );
+        let error = find_sequences(dir.path(), &["C".into()]).unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .contains("GT file not found for sequence: C"),
+            "{error}"
+        );
+    }
+
+    #[test]
+    fn finds_trackers_in_all_layouts() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = dir.path();
+        touch(&root.join("single/S.txt"), "");
+        touch(&root.join("te/data/S.txt"), "");
+        touch(&root.join("multi/dice/S.txt"), "");
+        touch(&root.join("multi/dice/config.toml"), "");
+        touch(&root.join("multi/baseline/data/S.txt"), "");
+        touch(&root.join("multi/notes/readme.md"), "");
+        let sequences = [SequenceInput {
+            name: "S".into(),
+            gt_path: PathBuf::new(),
+            length: 1,
+        }];
+        let find_trackers = |dir: &Path| find_trackers(dir, &sequences);
+        touch(&root.join("te/pedestrian_summary.txt"), "");
+        let single = find_trackers(&root.join("single")).unwrap();
+        assert_eq!(
+            (single[0].name.as_str(), single[0].data_dir.clone()),
+            ("single", root.join("single"))
+        );
+        let te = find_trackers(&root.join("te")).unwrap();
+        assert_eq!(te[0].data_dir, root.join("te/data"));
+        let multi = find_trackers(&root.join("multi")).unwrap();
+        assert_eq!(
+            multi.iter().map(|t| t.name.as_str()).collect::<Vec<_>>(),
+            vec!["baseline", "dice"]
+        );
+        assert_eq!(multi[0].file("S"), root.join("multi/baseline/data/S.txt"));
+        assert!(find_trackers(&root.join("multi/notes")).is_err());
+    }
+}

@@ -1,0 +1,177 @@
+//! Floating-point sums in the exact order TrackEval's numpy and Python code use, so that
+//! every result is bit-identical (evaluation.md §4.1).
+//!
+//! * [`numpy_sum`]: `np.sum` / `np.mean` on contiguous float64 data: chunks of 8192 elements
+//!   added one after the other to a zero start, each chunk by numpy's pairwise summation
+//!   (`n < 8`: plain loop; `n <= 128`: eight interleaved accumulators; larger: split in two
+//!   halves at a multiple of 8).
+//! * [`numpy_sum_sparse`]: the same sum for a long, mostly-zero array given only its
+//!   non-zero entries. Adding 0.0 never changes a float, so skipping zeros while keeping
+//!   every non-zero term at its place in the summation tree gives the same bits.
+//! * [`python_sum`]: Python's builtin `sum`, a sequential loop from 0.
+
+/// numpy's reduction buffer: a long reduction is done in chunks of this many elements.
+const NUMPY_BUFFER_SIZE: usize = 8192;
+/// numpy's `PW_BLOCKSIZE`: longer runs are split in two.
+const PAIRWISE_BLOCK: usize = 128;
+/// numpy's unrolling factor (number of interleaved accumulators).
+const UNROLL: usize = 8;
+
+/// `np.sum(values)` for a contiguous float64 array.
+pub fn numpy_sum(values: &[f64]) -> f64 {
+    let mut total = 0.0;
+    for chunk in values.chunks(NUMPY_BUFFER_SIZE) {
+        total += pairwise(chunk);
+    }
+    total
+}
+
+/// `np.mean(values)`: [`numpy_sum`] divided by the length.
+pub fn numpy_mean(values: &[f64]) -> f64 {
+    numpy_sum(values) / values.len() as f64
+}
+
+/// numpy's `pairwise_sum` on one chunk.
+fn pairwise(a: &[f64]) -> f64 {
+    let n = a.len();
+    if n < UNROLL {
+        let mut result = 0.0;
+        for &value in a {
+            result += value;
+        }
+        result
+    } else if n <= PAIRWISE_BLOCK {
+        let mut r = [0.0; UNROLL];
+        r.copy_from_slice(&a[..UNROLL]);
+        let whole = n - n % UNROLL;
+        let mut i = UNROLL;
+        while i < whole {
+            for (j, slot) in r.iter_mut().enumerate() {
+                *slot += a[i + j];
+            }
+            i += UNROLL;
+        }
+        let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+        for &value in &a[whole..] {
+            result += value;
+        }
+        result
+    } else {
+        let half = n / 2;
+        let split = half - half % UNROLL;
+        pairwise(&a[..split]) + pairwise(&a[split..])
+    }
+}
+
+/// `np.sum` of a contiguous float64 array of length `len` that is zero everywhere except at
+/// `entries` (`(index, value)`, indices strictly increasing and `< len`).
+pub fn numpy_sum_sparse(len: usize, entries: &[(usize, f64)]) -> f64 {
+    debug_assert!(entries.windows(2).all(|w| w[0].0 < w[1].0));
+    debug_assert!(entries.last().is_none_or(|e| e.0 < len));
+    let mut total = 0.0;
+    let mut rest = entries;
+    let mut start = 0;
+    while start < len && !rest.is_empty() {
+        let n = NUMPY_BUFFER_SIZE.min(len - start);
+        let count = rest.partition_point(|e| e.0 < start + n);
+        total += pairwise_sparse(start, n, &rest[..count]);
+        rest = &rest[count..];
+        start += n;
+    }
+    total
+}
+
+/// [`pairwise`] over the range `start..start + n`, whose non-zero entries are `entries`.
+fn pairwise_sparse(start: usize, n: usize, entries: &[(usize, f64)]) -> f64 {
+    if entries.is_empty() {
+        return 0.0;
+    }
+    if n < UNROLL {
+        let mut result = 0.0;
+        for &(_, value) in entries {
+            result += value;
+        }
+        result
+    } else if n <= PAIRWISE_BLOCK {
+        let whole_end = start + n - n % UNROLL;
+        let mut r = [0.0; UNROLL];
+        let mut tail = entries.len();
+        for (position, &(index, value)) in entries.iter().enumerate() {
+            if index >= whole_end {
+                tail = position;
+                break;
+            }
+            r[(index - start) % UNROLL] += value;
+        }
+        let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+        for &(_, value) in &entries[tail..] {
+            result += value;
+        }
+        result
+    } else {
+        let half = n / 2;
+        let split = half - half % UNROLL;
+        let count = entries.partition_point(|e| e.0 < start + split);
+        pairwise_sparse(start, split, &entries[..count])
+            + pairwise_sparse(start + split, n - split, &entries[count..])
+    }
+}
+
+/// Python's `sum(values)`: sequential, starting from 0.
+pub fn python_sum(values: impl IntoIterator<Item = f64>) -> f64 {
+    let mut total = 0.0;
+    for value in values {
+        total += value;
+    }
+    total
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn small_sums_are_sequential() {
+        assert_eq!(numpy_sum(&[]), 0.0);
+        assert_eq!(numpy_sum(&[0.1, 0.2, 0.3]), (0.1 + 0.2) + 0.3);
+    }
+
+    #[test]
+    fn eight_accumulators_for_medium_lengths() {
+        // n = 19, the HOTA alpha mean: r[j] = a[j] + a[8 + j], tree, then a[16..19].
+        let a: Vec<f64> = (0..19).map(|i| 1.0 / (i as f64 + 3.0)).collect();
+        let r: Vec<f64> = (0..8).map(|j| a[j] + a[8 + j]).collect();
+        let expected =
+            ((((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7])) + a[16]) + a[17])
+                + a[18];
+        assert_eq!(numpy_sum(&a).to_bits(), expected.to_bits());
+        assert_eq!(numpy_mean(&a).to_bits(), (expected / 19.0).to_bits());
+    }
+
+    #[test]
+    fn pairwise_differs_from_sequential() {
+        // The reason this module exists: the orders give different bits.
+        let a: Vec<f64> = (0..1000).map(|i| 0.1 + i as f64 * 1e-3).collect();
+        let sequential = python_sum(a.iter().copied());
+        assert_ne!(numpy_sum(&a).to_bits(), sequential.to_bits());
+    }
+
+    proptest! {
+        #[test]
+        fn sparse_sum_equals_dense_sum(
+            len in 0usize..20000,
+            picks in proptest::collection::vec((0usize..20000, -1.0f64..1.0), 0..300),
+        ) {
+            let mut dense = vec![0.0; len];
+            for &(index, value) in &picks {
+                if index < len {
+                    dense[index] = value;
+                }
+            }
+            let entries: Vec<(usize, f64)> =
+                dense.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, v)| (i, *v)).collect();
+            prop_assert_eq!(numpy_sum_sparse(len, &entries).to_bits(), numpy_sum(&dense).to_bits());
+        }
+    }
+}

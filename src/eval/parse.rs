@@ -1,0 +1,528 @@
+//! Reading MOTChallenge text files (gt.txt and tracker results) the way TrackEval's
+//! `_load_simple_text_file` / `_load_raw_file` read them (evaluation.md §1.1), with a
+//! hand-written parser that does not allocate per line.
+//!
+//! * The delimiter is taken from the first line (`,` if it has one, else tab, else space;
+//!   TrackEval's `csv.Sniffer` picks the same for MOTChallenge files); initial spaces in a
+//!   field are skipped, a trailing empty field is dropped, a space-delimited line may use
+//!   runs of spaces. An empty line is an error, as in TrackEval.
+//! * Every field must be a number (numpy converts whole rows). Frame = `int(float(col0))`,
+//!   id = `int(col1)`, box = columns 2..6 (`Tlwh`), column 6 = confidence (gt: the
+//!   zero-marked flag, `int(col6) != 0`), column 7 = class (`int`), if present.
+//! * Frames must lie in `1..=seqLength`; ground truth needs 8 columns, results 7 (TrackEval
+//!   reads the confidence column unconditionally); rows of one frame must have the same
+//!   number of columns (numpy cannot convert a ragged frame).
+
+use crate::error::InputError;
+use crate::geometry::Tlwh;
+use std::path::Path;
+
+/// Which kind of file is read: the checks and messages differ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// `SEQ/gt/gt.txt`.
+    GroundTruth,
+    /// A tracker's `SEQ.txt`.
+    Tracker,
+}
+
+impl FileKind {
+    /// The minimum number of columns of a row.
+    pub fn min_columns(self) -> usize {
+        match self {
+            Self::GroundTruth => 8,
+            Self::Tracker => 7,
+        }
+    }
+
+    fn noun(self) -> &'static str {
+        match self {
+            Self::GroundTruth => "ground-truth",
+            Self::Tracker => "tracker",
+        }
+    }
+}
+
+/// One parsed row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    /// 1-based frame number (`int(float(col0))`).
+    pub frame: u32,
+    /// Object id (`int(col1)`, truncated toward zero).
+    pub id: i64,
+    /// The box, MOTChallenge columns 2..6 `(x, y, w, h)`.
+    pub tlwh: Tlwh,
+    /// Column 6: confidence (tracker) or the "consider" flag (gt).
+    pub confidence: f64,
+    /// Column 7 truncated to an integer, or 1 (pedestrian) when a tracker row has 7 columns.
+    pub class: i64,
+    /// 1-based line number in the file.
+    pub line: u32,
+    /// Number of columns of the row.
+    pub columns: u16,
+}
+
+impl Row {
+    /// gt: TrackEval's `zero_marked = int(col6)`; rows with 0 are not scored.
+    pub fn is_considered(&self) -> bool {
+        self.confidence.trunc() != 0.0
+    }
+}
+
+/// A parsed file: rows in file order, and the same rows grouped by frame (file order
+/// kept inside each frame, which fixes the row/column order of every per-frame matrix).
+#[derive(Debug, Clone, Default)]
+pub struct FrameTable {
+    /// Rows grouped by frame: frame `f` (1-based) is `rows[offsets[f - 1]..offsets[f]]`.
+    pub rows: Vec<Row>,
+    /// `num_frames + 1` offsets into `rows`.
+    pub offsets: Vec<usize>,
+}
+
+impl FrameTable {
+    /// Number of frames (the sequence length).
+    pub fn num_frames(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// The rows of frame index `t` (0-based, i.e. frame `t + 1`).
+    pub fn frame(&self, t: usize) -> &[Row] {
+        &self.rows[self.offsets[t]..self.offsets[t + 1]]
+    }
+
+    /// Row index range of frame index `t`.
+    pub fn range(&self, t: usize) -> std::ops::Range<usize> {
+        self.offsets[t]..self.offsets[t + 1]
+    }
+}
+
+/// Reads and parses a file of `kind` for a sequence of `length` frames.
+pub fn read(
+    path: &Path,
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+) -> Result<FrameTable, InputError> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        InputError::file(
+            path,
+            format!(
+                "cannot read the {} file of sequence {sequence}: {e}",
+                kind.noun()
+            ),
+        )
+    })?;
+    parse(path, &bytes, kind, sequence, length)
+}
+
+/// Parses the bytes of a file (see the module documentation).
+pub fn parse(
+    path: &Path,
+    bytes: &[u8],
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+) -> Result<FrameTable, InputError> {
+    let mut rows = Vec::with_capacity(bytes.len() / 40 + 1);
+    let delimiter = sniff_delimiter(bytes);
+    let mut line_number = 0u32;
+    let mut rest = bytes;
+    let mut fields = [0.0f64; 8];
+    while !rest.is_empty() {
+        line_number += 1;
+        let end = memchr_newline(rest);
+        let mut line = &rest[..end];
+        rest = if end < rest.len() {
+            &rest[end + 1..]
+        } else {
+            &[]
+        };
+        if let [head @ .., b'\r'] = line {
+            line = head;
+        }
+        let line_error = |message: String| {
+            InputError::line(
+                path,
+                line_number as usize,
+                format!("sequence {sequence}: {message}"),
+            )
+        };
+        let columns = split_fields(line, delimiter, &mut fields).map_err(|(column, text)| {
+            if line.trim_ascii().is_empty() {
+                line_error("empty line (TrackEval cannot read the file)".into())
+            } else {
+                line_error(format!(
+                    "column {} is not a number: {:?}",
+                    column + 1,
+                    String::from_utf8_lossy(text)
+                ))
+            }
+        })?;
+        if columns < kind.min_columns() {
+            return Err(line_error(match kind {
+                FileKind::GroundTruth => format!(
+                    "ground-truth rows need at least 8 columns (frame, id, x, y, w, h, consider, class), found {columns}"
+                ),
+                FileKind::Tracker => format!(
+                    "tracker rows need at least 7 columns (frame, id, x, y, w, h, conf), found {columns}"
+                ),
+            }));
+        }
+        let [frame, id, x, y, w, h, confidence, class] = fields;
+        for (value, what) in [
+            (frame, "frame"),
+            (id, "id"),
+            (x, "x"),
+            (y, "y"),
+            (w, "width"),
+            (h, "height"),
+        ] {
+            if !value.is_finite() {
+                return Err(line_error(format!(
+                    "the {what} must be a finite number, found {}",
+                    value
+                )));
+            }
+        }
+        let frame_number = frame.trunc();
+        if frame_number < 1.0 || frame_number > length as f64 {
+            return Err(line_error(format!(
+                "frame {} is outside 1..={length} (seqLength); TrackEval: {} data contains invalid timesteps in seq {sequence}",
+                frame_number,
+                match kind {
+                    FileKind::GroundTruth => "Ground-truth",
+                    FileKind::Tracker => "Tracking",
+                }
+            )));
+        }
+        let class = if columns >= 8 {
+            if !class.is_finite() {
+                return Err(line_error(format!(
+                    "the class (column 8) must be a finite number, found {class}"
+                )));
+            }
+            class.trunc() as i64
+        } else {
+            1
+        };
+        if kind == FileKind::GroundTruth && !confidence.is_finite() {
+            return Err(line_error(format!(
+                "the consider flag (column 7) must be a finite number, found {confidence}"
+            )));
+        }
+        if id.abs() >= 9.0e15 {
+            return Err(line_error(format!("the id {id} is too large")));
+        }
+        rows.push(Row {
+            frame: frame_number as u32,
+            id: id.trunc() as i64,
+            tlwh: Tlwh::new(x, y, w, h),
+            confidence,
+            class,
+            line: line_number,
+            columns: columns.min(u16::MAX as usize) as u16,
+        });
+    }
+    group_by_frame(path, rows, length as usize, sequence)
+}
+
+/// Stable counting sort of rows by frame; checks that each frame's rows have one width.
+fn group_by_frame(
+    path: &Path,
+    rows: Vec<Row>,
+    length: usize,
+    sequence: &str,
+) -> Result<FrameTable, InputError> {
+    let mut offsets = vec![0usize; length + 1];
+    for row in &rows {
+        offsets[row.frame as usize] += 1;
+    }
+    for f in 1..=length {
+        offsets[f] += offsets[f - 1];
+    }
+    let mut cursor = offsets.clone();
+    let sorted = if rows.windows(2).all(|w| w[0].frame <= w[1].frame) {
+        rows
+    } else {
+        let mut sorted = rows.clone();
+        for row in &rows {
+            let slot = &mut cursor[row.frame as usize - 1];
+            sorted[*slot] = *row;
+            *slot += 1;
+        }
+        sorted
+    };
+    let table = FrameTable {
+        rows: sorted,
+        offsets,
+    };
+    for t in 0..table.num_frames() {
+        let frame = table.frame(t);
+        if let Some(first) = frame.first()
+            && let Some(other) = frame.iter().find(|r| r.columns != first.columns)
+        {
+            return Err(InputError::line(
+                path,
+                other.line as usize,
+                format!(
+                    "sequence {sequence}: frame {} mixes rows of {} columns (line {}) and {} columns; TrackEval cannot convert the frame to numbers",
+                    t + 1,
+                    first.columns,
+                    first.line,
+                    other.columns
+                ),
+            ));
+        }
+    }
+    Ok(table)
+}
+
+/// The delimiter of the first line: `,`, else tab, else space.
+fn sniff_delimiter(bytes: &[u8]) -> u8 {
+    let first = &bytes[..memchr_newline(bytes)];
+    if first.contains(&b',') {
+        b','
+    } else if first.contains(&b'\t') {
+        b'\t'
+    } else {
+        b' '
+    }
+}
+
+fn memchr_newline(bytes: &[u8]) -> usize {
+    bytes
+        .iter()
+        .position(|&b| b == b'\n')
+        .unwrap_or(bytes.len())
+}
+
+/// Splits a line and parses every field; the first 8 values go to `out`. Returns the
+/// number of fields, or the 0-based column and text of a field that is not a number.
+fn split_fields<'a>(
+    line: &'a [u8],
+    delimiter: u8,
+    out: &mut [f64; 8],
+) -> Result<usize, (usize, &'a [u8])> {
+    let mut column = 0;
+    let mut rest = line;
+    loop {
+        // skipinitialspace: spaces at the start of a field are not part of it.
+        while let [b' ', tail @ ..] = rest {
+            rest = tail;
+        }
+        let end = rest
+            .iter()
+            .position(|&b| b == delimiter)
+            .unwrap_or(rest.len());
+        let field = &rest[..end];
+        let last = end == rest.len();
+        if last && field.is_empty() {
+            // A trailing empty field is dropped (TrackEval: `if row[-1] in '': row = row[:-1]`).
+            if column == 0 {
+                return Err((0, field));
+            }
+            return Ok(column);
+        }
+        let value = parse_number(field).ok_or((column, field))?;
+        if column < out.len() {
+            out[column] = value;
+        }
+        column += 1;
+        if last {
+            return Ok(column);
+        }
+        rest = &rest[end + 1..];
+    }
+}
+
+/// Exact powers of ten representable in f64.
+const POWERS_OF_TEN: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Parses a decimal number as Python's `float()` does (correctly rounded; surrounding
+/// whitespace allowed). Plain decimals with at most 15 significant digits take an exact
+/// fast path (one correctly rounded multiplication or division by an exact power of ten);
+/// everything else goes through the standard library's correctly rounded parser.
+pub fn parse_number(field: &[u8]) -> Option<f64> {
+    let field = field.trim_ascii();
+    if field.is_empty() {
+        return None;
+    }
+    let (negative, body) = match field[0] {
+        b'-' => (true, &field[1..]),
+        b'+' => (false, &field[1..]),
+        _ => (false, field),
+    };
+    let mut mantissa: u64 = 0;
+    let mut digits = 0usize;
+    let mut fraction_digits = 0usize;
+    let mut seen_point = false;
+    let mut simple = !body.is_empty();
+    for &b in body {
+        match b {
+            b'0'..=b'9' => {
+                if mantissa == 0 && b == b'0' {
+                    // leading zeros do not count as significant digits
+                } else {
+                    digits += 1;
+                }
+                mantissa = mantissa.wrapping_mul(10).wrapping_add((b - b'0') as u64);
+                if seen_point {
+                    fraction_digits += 1;
+                }
+            }
+            b'.' if !seen_point => seen_point = true,
+            _ => {
+                simple = false;
+                break;
+            }
+        }
+    }
+    if simple && digits <= 15 && fraction_digits <= 22 && body != b"." {
+        let value = mantissa as f64;
+        let value = if fraction_digits == 0 {
+            value
+        } else {
+            value / POWERS_OF_TEN[fraction_digits]
+        };
+        return Some(if negative { -value } else { value });
+    }
+    std::str::from_utf8(field).ok()?.parse::<f64>().ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(text: &str, kind: FileKind, length: u32) -> Result<FrameTable, InputError> {
+        parse(Path::new("f.txt"), text.as_bytes(), kind, "SEQ", length)
+    }
+
+    #[test]
+    fn fast_number_path_agrees_with_the_standard_parser() {
+        for text in [
+            "0",
+            "1",
+            "-1",
+            "440.55",
+            "1418.85009765625",
+            "0.1",
+            ".5",
+            "5.",
+            "-0.0",
+            "+3.25",
+            "123456789012345",
+            "0.000000000000000000001",
+        ] {
+            let expected: f64 = text.parse().unwrap();
+            assert_eq!(
+                parse_number(text.as_bytes()).unwrap().to_bits(),
+                expected.to_bits(),
+                "{text}"
+            );
+        }
+        assert_eq!(parse_number(b"1e-3"), Some(1e-3));
+        assert_eq!(parse_number(b" 7 "), Some(7.0));
+        assert_eq!(
+            parse_number(b"12345678901234567890.5"),
+            Some(12345678901234567890.5)
+        );
+        assert_eq!(parse_number(b"abc"), None);
+        assert_eq!(parse_number(b"."), None);
+        assert_eq!(parse_number(b"-"), None);
+        assert_eq!(parse_number(b""), None);
+    }
+
+    #[test]
+    fn groups_rows_by_frame_in_file_order() {
+        let text = "2,5,1,2,3,4,1,-1,-1,-1\n1,7,1,2,3,4,1,-1,-1,-1\n2,3,1,2,3,4,1,-1,-1,-1\n";
+        let table = parse_str(text, FileKind::Tracker, 3).unwrap();
+        assert_eq!(table.num_frames(), 3);
+        assert_eq!(
+            table.frame(0).iter().map(|r| r.id).collect::<Vec<_>>(),
+            vec![7]
+        );
+        assert_eq!(
+            table.frame(1).iter().map(|r| r.id).collect::<Vec<_>>(),
+            vec![5, 3]
+        );
+        assert!(table.frame(2).is_empty());
+        assert_eq!(table.frame(1)[1].line, 3);
+    }
+
+    #[test]
+    fn space_delimited_crlf_and_trailing_comma_are_read() {
+        let table = parse_str("1  2 10 20 30 40 1 1 1\r\n", FileKind::GroundTruth, 1).unwrap();
+        assert_eq!(table.rows[0].tlwh, Tlwh::new(10.0, 20.0, 30.0, 40.0));
+        assert_eq!(table.rows[0].columns, 9);
+        let table = parse_str("1.0, 2.7, 10, 20, 30, 40, 0.5,\n", FileKind::Tracker, 1).unwrap();
+        assert_eq!(
+            (
+                table.rows[0].frame,
+                table.rows[0].id,
+                table.rows[0].class,
+                table.rows[0].columns
+            ),
+            (1, 2, 1, 7)
+        );
+        let gt = parse_str("1,2,10,20,30,40,0.5,1\n", FileKind::GroundTruth, 1).unwrap();
+        assert!(!gt.rows[0].is_considered(), "int(0.5) == 0");
+    }
+
+    #[test]
+    fn bad_rows_name_the_line() {
+        let error = parse_str(
+            "1,2,3,4,5,6,1,1\n0,2,3,4,5,6,1,1\n",
+            FileKind::GroundTruth,
+            5,
+        )
+        .unwrap_err();
+        assert_eq!(error.location, crate::error::Location::Line(2));
+        assert!(
+            error.message.contains("frame 0 is outside 1..=5"),
+            "{}",
+            error.message
+        );
+        let error = parse_str("1,2,3,4,5,6,1\n", FileKind::GroundTruth, 5).unwrap_err();
+        assert!(
+            error.message.contains("at least 8 columns"),
+            "{}",
+            error.message
+        );
+        let error = parse_str("1,2,3,x,5,6,1,1\n", FileKind::Tracker, 5).unwrap_err();
+        assert!(
+            error.message.contains("column 4 is not a number: \"x\""),
+            "{}",
+            error.message
+        );
+        let error = parse_str("1,2,3,4,5,6,1\n\n", FileKind::Tracker, 5).unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .starts_with("f.txt:2: sequence SEQ: empty line"),
+            "{error}"
+        );
+        let error = parse_str(
+            "1,2,3,4,5,6,1,-1,-1,-1\n1,3,3,4,5,6,1\n",
+            FileKind::Tracker,
+            5,
+        )
+        .unwrap_err();
+        assert!(
+            error
+                .message
+                .contains("mixes rows of 10 columns (line 1) and 7 columns"),
+            "{}",
+            error.message
+        );
+    }
+
+    #[test]
+    fn empty_file_has_empty_frames() {
+        let table = parse_str("", FileKind::Tracker, 4).unwrap();
+        assert_eq!(table.num_frames(), 4);
+        assert!(table.rows.is_empty());
+    }
+}

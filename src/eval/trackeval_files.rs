@@ -1,0 +1,504 @@
+//! TrackEval's own output files, byte for byte (evaluation.md §6):
+//! `pedestrian_summary.txt` (space-separated field names, then the COMBINED values as
+//! TrackEval's console prints them, `'{:1.5g}'` of 100 x value) and
+//! `pedestrian_detailed.csv` (raw values as Python `str()` writes them, one row per sequence
+//! and COMBINED). Both use `csv.writer`'s `\r\n` line ends and minimal quoting.
+//!
+//! Python types matter in the detailed file: TrackEval's early-return sequences (no gt or
+//! no tracker boxes) leave int zeros (`0`, not `0.0`), `Frag` is a numpy float (`7.0`).
+
+use crate::eval::clear::ClearCounts;
+use crate::eval::hota::{self, HotaResult, PerAlpha};
+use crate::eval::identity::IdentityCounts;
+use crate::eval::pyformat::{general, repr};
+use crate::eval::{Evaluation, MetricSet, Metrics, TrackerResult};
+use anyhow::Result;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// File name of the summary.
+pub const SUMMARY_FILE: &str = "pedestrian_summary.txt";
+/// File name of the detailed results.
+pub const DETAILED_FILE: &str = "pedestrian_detailed.csv";
+
+/// A value with the Python type TrackEval gives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PyValue {
+    /// A Python/numpy int.
+    Int(i64),
+    /// A Python/numpy float.
+    Float(f64),
+}
+
+impl PyValue {
+    /// `str(value)`.
+    pub fn to_python_string(self) -> String {
+        match self {
+            Self::Int(i) => i.to_string(),
+            Self::Float(f) => repr(f),
+        }
+    }
+
+    /// As a float.
+    pub fn as_f64(self) -> f64 {
+        match self {
+            Self::Int(i) => i as f64,
+            Self::Float(f) => f,
+        }
+    }
+}
+
+/// How a value is summarised on the console and in the summary file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Summary {
+    /// `'{0:1.5g}'.format(100 * x)`.
+    Percent(f64),
+    /// `'{0:d}'.format(int(x))`.
+    Integer(i64),
+}
+
+impl Summary {
+    fn text(self) -> String {
+        match self {
+            Self::Percent(x) => general(100.0 * x, 5),
+            Self::Integer(i) => i.to_string(),
+        }
+    }
+}
+
+fn int(x: u64) -> PyValue {
+    PyValue::Int(x as i64)
+}
+
+/// The detailed-CSV columns of HOTA, in TrackEval's order.
+fn hota_detailed(r: &HotaResult) -> Vec<(String, PyValue)> {
+    let s = r.finalize();
+    let mut out = Vec::with_capacity(3 + 12 * 20);
+    if r.early_return {
+        out.push(("HOTA(0)".into(), PyValue::Int(0)));
+        out.push(("LocA(0)".into(), PyValue::Float(1.0)));
+        out.push(("HOTALocA(0)".into(), PyValue::Int(0)));
+    } else {
+        out.push(("HOTA(0)".into(), PyValue::Float(s.hota_0())));
+        out.push(("LocA(0)".into(), PyValue::Float(s.loc_a_0())));
+        out.push(("HOTALocA(0)".into(), PyValue::Float(s.hota_loc_a_0())));
+    }
+    let arrays: [(&str, &PerAlpha); 12] = [
+        ("HOTA", &s.hota),
+        ("DetA", &s.det_a),
+        ("AssA", &s.ass_a),
+        ("DetRe", &s.det_re),
+        ("DetPr", &s.det_pr),
+        ("AssRe", &s.ass_re),
+        ("AssPr", &s.ass_pr),
+        ("LocA", &s.loc_a),
+        ("OWTA", &s.owta),
+        ("HOTA_TP", &r.true_positives),
+        ("HOTA_FN", &r.false_negatives),
+        ("HOTA_FP", &r.false_positives),
+    ];
+    for (name, values) in arrays {
+        for (label, &value) in hota::alpha_labels().iter().zip(values) {
+            out.push((format!("{name}___{label}"), PyValue::Float(value)));
+        }
+        out.push((format!("{name}___AUC"), PyValue::Float(hota::mean(values))));
+    }
+    out
+}
+
+fn hota_summary(r: &HotaResult) -> Vec<(&'static str, Summary)> {
+    let s = r.finalize();
+    let mean = |v: &PerAlpha| Summary::Percent(hota::mean(v));
+    let (h0, l0, hl0) = if r.early_return {
+        (0.0, 1.0, 0.0)
+    } else {
+        (s.hota_0(), s.loc_a_0(), s.hota_loc_a_0())
+    };
+    vec![
+        ("HOTA", mean(&s.hota)),
+        ("DetA", mean(&s.det_a)),
+        ("AssA", mean(&s.ass_a)),
+        ("DetRe", mean(&s.det_re)),
+        ("DetPr", mean(&s.det_pr)),
+        ("AssRe", mean(&s.ass_re)),
+        ("AssPr", mean(&s.ass_pr)),
+        ("LocA", mean(&s.loc_a)),
+        ("OWTA", mean(&s.owta)),
+        ("HOTA(0)", Summary::Percent(h0)),
+        ("LocA(0)", Summary::Percent(l0)),
+        ("HOTALocA(0)", Summary::Percent(hl0)),
+    ]
+}
+
+/// The detailed-CSV columns of CLEAR.
+fn clear_detailed(c: &ClearCounts) -> Vec<(String, PyValue)> {
+    let s = c.finalize();
+    let early = c.python.early_return;
+    let ratio = |x: f64| {
+        if early {
+            PyValue::Int(0)
+        } else {
+            PyValue::Float(x)
+        }
+    };
+    let motp_sum = if c.python.motp_sum_is_float {
+        PyValue::Float(c.motp_sum)
+    } else {
+        PyValue::Int(0)
+    };
+    let frag = if c.python.frag_is_float {
+        PyValue::Float(c.fragmentations as f64)
+    } else {
+        int(c.fragmentations)
+    };
+    let fields = [
+        ("MOTA", ratio(s.mota)),
+        ("MOTP", ratio(s.motp)),
+        ("MODA", ratio(s.moda)),
+        ("CLR_Re", ratio(s.recall)),
+        ("CLR_Pr", ratio(s.precision)),
+        ("MTR", ratio(s.mostly_tracked_ratio)),
+        ("PTR", ratio(s.partially_tracked_ratio)),
+        ("MLR", PyValue::Float(s.mostly_lost_ratio)),
+        ("sMOTA", ratio(s.smota)),
+        ("CLR_F1", ratio(s.f1)),
+        ("FP_per_frame", ratio(s.false_positives_per_frame)),
+        ("MOTAL", ratio(s.motal)),
+        ("MOTP_sum", motp_sum),
+        ("CLR_TP", int(c.true_positives)),
+        ("CLR_FN", int(c.false_negatives)),
+        ("CLR_FP", int(c.false_positives)),
+        ("IDSW", int(c.id_switches)),
+        ("MT", int(c.mostly_tracked)),
+        ("PT", int(c.partially_tracked)),
+        ("ML", int(c.mostly_lost)),
+        ("Frag", frag),
+        ("CLR_Frames", int(c.frames)),
+    ];
+    fields
+        .into_iter()
+        .map(|(name, value)| (name.to_string(), value))
+        .collect()
+}
+
+fn clear_summary(c: &ClearCounts) -> Vec<(&'static str, Summary)> {
+    let s = c.finalize();
+    let i = |x: u64| Summary::Integer(x as i64);
+    vec![
+        ("MOTA", Summary::Percent(s.mota)),
+        ("MOTP", Summary::Percent(s.motp)),
+        ("MODA", Summary::Percent(s.moda)),
+        ("CLR_Re", Summary::Percent(s.recall)),
+        ("CLR_Pr", Summary::Percent(s.precision)),
+        ("MTR", Summary::Percent(s.mostly_tracked_ratio)),
+        ("PTR", Summary::Percent(s.partially_tracked_ratio)),
+        ("MLR", Summary::Percent(s.mostly_lost_ratio)),
+        ("CLR_TP", i(c.true_positives)),
+        ("CLR_FN", i(c.false_negatives)),
+        ("CLR_FP", i(c.false_positives)),
+        ("IDSW", i(c.id_switches)),
+        ("MT", i(c.mostly_tracked)),
+        ("PT", i(c.partially_tracked)),
+        ("ML", i(c.mostly_lost)),
+        ("Frag", i(c.fragmentations)),
+        ("sMOTA", Summary::Percent(s.smota)),
+    ]
+}
+
+fn identity_detailed(c: &IdentityCounts) -> Vec<(String, PyValue)> {
+    let s = c.finalize();
+    let ratio = |x: f64| {
+        if c.early_return {
+            PyValue::Int(0)
+        } else {
+            PyValue::Float(x)
+        }
+    };
+    [
+        ("IDF1", ratio(s.idf1)),
+        ("IDR", ratio(s.recall)),
+        ("IDP", ratio(s.precision)),
+        ("IDTP", int(c.true_positives)),
+        ("IDFN", int(c.false_negatives)),
+        ("IDFP", int(c.false_positives)),
+    ]
+    .into_iter()
+    .map(|(name, value)| (name.to_string(), value))
+    .collect()
+}
+
+fn identity_summary(c: &IdentityCounts) -> Vec<(&'static str, Summary)> {
+    let s = c.finalize();
+    let i = |x: u64| Summary::Integer(x as i64);
+    vec![
+        ("IDF1", Summary::Percent(s.idf1)),
+        ("IDR", Summary::Percent(s.recall)),
+        ("IDP", Summary::Percent(s.precision)),
+        ("IDTP", i(c.true_positives)),
+        ("IDFN", i(c.false_negatives)),
+        ("IDFP", i(c.false_positives)),
+    ]
+}
+
+/// Every detailed-CSV column of `metrics` (HOTA, CLEAR, Identity, Count), with its value.
+pub fn detailed_fields(metrics: &Metrics) -> Vec<(String, PyValue)> {
+    let mut out = Vec::new();
+    if let Some(h) = &metrics.hota {
+        out.extend(hota_detailed(h));
+    }
+    if let Some(c) = &metrics.clear {
+        out.extend(clear_detailed(c));
+    }
+    if let Some(i) = &metrics.identity {
+        out.extend(identity_detailed(i));
+    }
+    let c = &metrics.count;
+    for (name, value) in [
+        ("Dets", c.tracker_dets),
+        ("GT_Dets", c.gt_dets),
+        ("IDs", c.tracker_ids),
+        ("GT_IDs", c.gt_ids),
+    ] {
+        out.push((name.to_string(), int(value)));
+    }
+    out
+}
+
+/// TrackEval's `default_order` of the summary fields.
+const SUMMARY_ORDER: [&str; 39] = [
+    "HOTA",
+    "DetA",
+    "AssA",
+    "DetRe",
+    "DetPr",
+    "AssRe",
+    "AssPr",
+    "LocA",
+    "OWTA",
+    "HOTA(0)",
+    "LocA(0)",
+    "HOTALocA(0)",
+    "MOTA",
+    "MOTP",
+    "MODA",
+    "CLR_Re",
+    "CLR_Pr",
+    "MTR",
+    "PTR",
+    "MLR",
+    "CLR_TP",
+    "CLR_FN",
+    "CLR_FP",
+    "IDSW",
+    "MT",
+    "PT",
+    "ML",
+    "Frag",
+    "sMOTA",
+    "IDF1",
+    "IDR",
+    "IDP",
+    "IDTP",
+    "IDFN",
+    "IDFP",
+    "Dets",
+    "GT_Dets",
+    "IDs",
+    "GT_IDs",
+];
+
+/// The summary fields of `metrics` as TrackEval prints them, in `default_order`.
+pub fn summary_fields(metrics: &Metrics) -> Vec<(&'static str, String)> {
+    let mut all: Vec<(&'static str, Summary)> = Vec::new();
+    if let Some(h) = &metrics.hota {
+        all.extend(hota_summary(h));
+    }
+    if let Some(c) = &metrics.clear {
+        all.extend(clear_summary(c));
+    }
+    if let Some(i) = &metrics.identity {
+        all.extend(identity_summary(i));
+    }
+    let c = &metrics.count;
+    for (name, value) in [
+        ("Dets", c.tracker_dets),
+        ("GT_Dets", c.gt_dets),
+        ("IDs", c.tracker_ids),
+        ("GT_IDs", c.gt_ids),
+    ] {
+        all.push((name, Summary::Integer(value as i64)));
+    }
+    SUMMARY_ORDER
+        .iter()
+        .filter_map(|name| {
+            all.iter()
+                .find(|(n, _)| n == name)
+                .map(|(n, v)| (*n, v.text()))
+        })
+        .collect()
+}
+
+/// A field as Python's `csv.writer` writes it (quoted only when it must be).
+fn csv_field(text: &str, delimiter: char) -> String {
+    if text.contains([delimiter, '"', '\r', '\n']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+fn csv_row<'a>(out: &mut String, fields: impl IntoIterator<Item = &'a str>, delimiter: char) {
+    let mut first = true;
+    for field in fields {
+        if !first {
+            out.push(delimiter);
+        }
+        first = false;
+        out.push_str(&csv_field(field, delimiter));
+    }
+    out.push_str("\r\n");
+}
+
+/// `pedestrian_summary.txt` of one tracker.
+pub fn summary_txt(tracker: &TrackerResult) -> String {
+    let fields = summary_fields(&tracker.combined);
+    let mut out = String::new();
+    csv_row(&mut out, fields.iter().map(|(name, _)| *name), ' ');
+    csv_row(
+        &mut out,
+        fields.iter().map(|(_, value)| value.as_str()),
+        ' ',
+    );
+    out
+}
+
+/// `pedestrian_detailed.csv` of one tracker.
+pub fn detailed_csv(tracker: &TrackerResult) -> String {
+    let combined = detailed_fields(&tracker.combined);
+    let mut out = String::new();
+    csv_row(
+        &mut out,
+        std::iter::once("seq").chain(combined.iter().map(|(name, _)| name.as_str())),
+        ',',
+    );
+    let mut row = |name: &str, fields: &[(String, PyValue)]| {
+        let values: Vec<String> = fields.iter().map(|(_, v)| v.to_python_string()).collect();
+        csv_row(
+            &mut out,
+            std::iter::once(name).chain(values.iter().map(String::as_str)),
+            ',',
+        );
+    };
+    for sequence in &tracker.sequences {
+        row(&sequence.name, &detailed_fields(&sequence.metrics));
+    }
+    row("COMBINED", &combined);
+    out
+}
+
+/// TrackEval's console tables of one tracker (HOTA, CLEAR, Identity, Count).
+pub fn console_tables(tracker: &TrackerResult, metrics: MetricSet) -> String {
+    let mut out = String::new();
+    let families: [(&str, bool, fn(&Metrics) -> Vec<(&'static str, Summary)>); 4] = [
+        ("HOTA", metrics.hota, |m| {
+            m.hota.as_ref().map(hota_summary).unwrap_or_default()
+        }),
+        ("CLEAR", metrics.clear, |m| {
+            let mut fields = m.clear.as_ref().map(clear_summary).unwrap_or_default();
+            // The console puts sMOTA after MLR (TrackEval's summary_fields order).
+            if let Some(position) = fields.iter().position(|(n, _)| *n == "sMOTA") {
+                let smota = fields.remove(position);
+                fields.insert(8, smota);
+            }
+            fields
+        }),
+        ("Identity", metrics.identity, |m| {
+            m.identity
+                .as_ref()
+                .map(identity_summary)
+                .unwrap_or_default()
+        }),
+        ("Count", true, |m| {
+            let c = &m.count;
+            [
+                ("Dets", c.tracker_dets),
+                ("GT_Dets", c.gt_dets),
+                ("IDs", c.tracker_ids),
+                ("GT_IDs", c.gt_ids),
+            ]
+            .into_iter()
+            .map(|(n, v)| (n, Summary::Integer(v as i64)))
+            .collect()
+        }),
+    ];
+    for (family, enabled, fields_of) in families {
+        if !enabled {
+            continue;
+        }
+        let header = fields_of(&tracker.combined);
+        let _ = write!(
+            out,
+            "\n{:<35}",
+            format!("{family}: {}-pedestrian", tracker.name)
+        );
+        for (name, _) in &header {
+            let _ = write!(out, "{name:<10}");
+        }
+        out.push('\n');
+        let rows = tracker
+            .sequences
+            .iter()
+            .map(|s| (s.name.as_str(), &s.metrics))
+            .chain(std::iter::once(("COMBINED", &tracker.combined)));
+        for (name, m) in rows {
+            let _ = write!(out, "{name:<35}");
+            for (_, value) in fields_of(m) {
+                let _ = write!(out, "{:<10}", value.text());
+            }
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// Writes `DIR/<tracker>/pedestrian_summary.txt` and `pedestrian_detailed.csv` for every
+/// tracker, each file atomically.
+pub fn write(dir: &Path, evaluation: &Evaluation) -> Result<()> {
+    let files: Vec<(std::path::PathBuf, String)> = evaluation
+        .trackers
+        .iter()
+        .flat_map(|t| {
+            [
+                (dir.join(&t.name).join(SUMMARY_FILE), summary_txt(t)),
+                (dir.join(&t.name).join(DETAILED_FILE), detailed_csv(t)),
+            ]
+        })
+        .collect();
+    for (path, text) in files {
+        crate::io::atomic::write_atomic(&path, text.as_bytes())?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_quoting_is_minimal() {
+        assert_eq!(csv_field("MOT16-02", ','), "MOT16-02");
+        assert_eq!(csv_field("a,b", ','), "\"a,b\"");
+        assert_eq!(csv_field("say \"hi\"", ','), "\"say \"\"hi\"\"\"");
+        let mut out = String::new();
+        csv_row(&mut out, ["a", "b c"], ' ');
+        assert_eq!(out, "a \"b c\"\r\n");
+    }
+
+    #[test]
+    fn python_values_print_as_python_does() {
+        assert_eq!(PyValue::Float(7.0).to_python_string(), "7.0");
+        assert_eq!(PyValue::Int(7).to_python_string(), "7");
+        assert_eq!(Summary::Percent(0.001012317975673132).text(), "0.10123");
+        assert_eq!(Summary::Percent(1.0).text(), "100");
+    }
+}
