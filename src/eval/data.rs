@@ -396,12 +396,21 @@ pub struct Workspace {
     scores: Vec<f64>,
     pairs: Vec<(u32, u32)>,
     removed: Vec<bool>,
+    row_slot: Vec<u32>,
+    col_seen: Vec<bool>,
+    visited_rows: Vec<u32>,
+    row_scores: Vec<f64>,
 }
 
 impl Workspace {
     /// Empty buffers.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Buffers whose matcher never takes a shortcut (see [`Matcher::without_shortcuts`]).
+    pub fn without_shortcuts() -> Self {
+        Self { matcher: Matcher::without_shortcuts(), ..Self::default() }
     }
 
     /// The matcher, for the metrics.
@@ -563,39 +572,88 @@ pub fn prepare(
     Ok(sequence_data)
 }
 
+/// The distractor-removal score of a gt and a tracker box: IoU, zeroed below 0.5.
+#[inline]
+fn removal_score(a: &Corners, b: &Corners) -> f64 {
+    let iou = box_iou(a, b);
+    if iou < 0.5 - EPS { 0.0 } else { iou }
+}
+
 /// Marks in `work.removed` the tracker boxes of one frame that the IoU >= 0.5 maximum-sum
 /// assignment matches to a distractor gt row (all gt rows take part, every class and the
 /// zero-marked ones).
+///
+/// Only the connected components (of the IoU >= 0.5 graph) that contain a distractor row
+/// can remove anything, so only those are explored and solved; when a component's optimum
+/// is not provably unique, the full frame is solved as TrackEval does ([`Matcher`]).
 fn remove_distractors(
     gt: &GroundTruth,
     gt_range: std::ops::Range<usize>,
     tracker: &[Corners],
     work: &mut Workspace,
 ) -> Result<(), crate::assignment::AssignmentError> {
-    let rows = gt_range.len();
-    let cols = tracker.len();
-    work.scores.clear();
-    let mut distractor_can_match = false;
-    for index in gt_range.clone() {
-        let a = &gt.corners[index];
-        let distractor = gt.benchmark.is_distractor(gt.table.rows[index].class);
-        for b in tracker {
-            let iou = box_iou(a, b);
-            let score = if iou < 0.5 - EPS { 0.0 } else { iou };
-            distractor_can_match |= distractor && score > EPS;
-            work.scores.push(score);
-        }
+    let (n, m) = (gt_range.len(), tracker.len());
+    let gt_corners = &gt.corners[gt_range.clone()];
+    let is_distractor = |i: usize| gt.benchmark.is_distractor(gt.table.rows[gt_range.start + i].class);
+    // Breadth-first search from the distractor rows; each visited row's scores are kept.
+    work.row_slot.clear();
+    work.row_slot.resize(n, u32::MAX);
+    work.col_seen.clear();
+    work.col_seen.resize(m, false);
+    work.visited_rows.clear();
+    work.row_scores.clear();
+    let mut any_edge = false;
+    for i in (0..n).filter(|&i| is_distractor(i)) {
+        work.row_slot[i] = work.visited_rows.len() as u32;
+        work.visited_rows.push(i as u32);
+        work.row_scores.extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
+        any_edge |= work.row_scores[work.row_scores.len() - m..].iter().any(|&x| x != 0.0);
     }
-    if !distractor_can_match {
+    if !any_edge {
         return Ok(());
     }
-    work.matcher
-        .matches(rows, cols, &work.scores, EPS, &mut work.pairs)?;
+    let mut next = 0;
+    while next < work.visited_rows.len() {
+        let slot = next;
+        next += 1;
+        for j in 0..m {
+            if work.row_scores[slot * m + j] == 0.0 || work.col_seen[j] {
+                continue;
+            }
+            work.col_seen[j] = true;
+            for i in 0..n {
+                if work.row_slot[i] == u32::MAX && removal_score(&gt_corners[i], &tracker[j]) != 0.0 {
+                    work.row_slot[i] = work.visited_rows.len() as u32;
+                    work.visited_rows.push(i as u32);
+                    work.row_scores.extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
+                }
+            }
+        }
+    }
+    // The explored components as one sub-problem (rows and columns in frame order).
+    let rows: Vec<usize> = (0..n).filter(|&i| work.row_slot[i] != u32::MAX).collect();
+    let cols: Vec<usize> = (0..m).filter(|&j| work.col_seen[j]).collect();
+    work.scores.clear();
+    for &i in &rows {
+        let slot = work.row_slot[i] as usize;
+        work.scores.extend(cols.iter().map(|&j| work.row_scores[slot * m + j]));
+    }
+    let relevant: Vec<bool> = rows.iter().map(|&i| is_distractor(i)).collect();
+    if work.matcher.decomposed(rows.len(), cols.len(), &work.scores, Some(&relevant), &mut work.pairs)? {
+        for &(a, b) in &work.pairs {
+            if relevant[a as usize] {
+                work.removed[cols[b as usize]] = true;
+            }
+        }
+        return Ok(());
+    }
+    work.scores.clear();
+    for a in gt_corners {
+        work.scores.extend(tracker.iter().map(|b| removal_score(a, b)));
+    }
+    work.matcher.full(n, m, &work.scores, &mut work.pairs)?;
     for &(i, j) in &work.pairs {
-        if gt
-            .benchmark
-            .is_distractor(gt.table.rows[gt_range.start + i as usize].class)
-        {
+        if is_distractor(i as usize) {
             work.removed[j as usize] = true;
         }
     }

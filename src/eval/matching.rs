@@ -2,14 +2,25 @@
 //! CLEAR, HOTA): `linear_sum_assignment(-score)` with the shared scipy-exact solver, then
 //! only the pairs whose score passes a floor are kept.
 //!
-//! Two shortcuts give the same kept pairs without running the solver:
-//! * no positive score: nothing is kept whatever the assignment;
-//! * every row and every column has at most one positive score: each such pair is in every
-//!   optimal assignment (it conflicts with no other positive pair, and leaving it out costs
-//!   its score), so exactly those pairs are kept.
-//! Otherwise the solver runs on the full matrix, zeros included, so ties break as in scipy.
+//! The solver is only run where it can change the kept pairs. The positive scores form a
+//! bipartite graph; the kept pairs are a maximum-score matching of it, and scipy's result
+//! restricted to one connected component is an optimal matching of that component. So when
+//! a component's optimal matching is *unique* (by a margin far above rounding error), it is
+//! the component's part of scipy's answer, whatever the ties elsewhere:
+//! * no positive score: nothing is kept;
+//! * a component with one edge, or one row or column whose best score beats the second by
+//!   the margin: that pair;
+//! * a small component: solved on its own, and proven unique by re-solving once with each
+//!   chosen pair forbidden (any other optimum would survive one of these).
+//! If some component cannot be proven unique, the solver runs on the full matrix, zeros
+//! included, so that ties break exactly as in scipy.
 
 use crate::assignment::{AssignmentError, Solver};
+
+/// Relative margin by which a component's optimum must beat every other matching.
+const UNIQUE_MARGIN: f64 = 1e-9;
+/// Largest component (rows x cols) solved on its own.
+const MAX_COMPONENT_CELLS: usize = 144;
 
 /// Reusable buffers for [`Matcher::matches`].
 #[derive(Debug, Default)]
@@ -18,12 +29,34 @@ pub struct Matcher {
     cost: Vec<f64>,
     row_count: Vec<u32>,
     col_count: Vec<u32>,
+    parent: Vec<u32>,
+    edges: Vec<(u32, u32, u32)>,
+    component_rows: Vec<u32>,
+    component_cols: Vec<u32>,
+    sub: Vec<f64>,
+    /// Always run the solver on the full matrix (the reference path, for tests).
+    no_shortcuts: bool,
+}
+
+fn find(parent: &mut [u32], mut x: u32) -> u32 {
+    while parent[x as usize] != x {
+        let up = parent[parent[x as usize] as usize];
+        parent[x as usize] = up;
+        x = up;
+    }
+    x
 }
 
 impl Matcher {
     /// A matcher with empty buffers.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// A matcher that never takes a shortcut: the solver always runs on the full matrix,
+    /// exactly as TrackEval does. Slower; the shortcuts are tested against it.
+    pub fn without_shortcuts() -> Self {
+        Self { no_shortcuts: true, ..Self::default() }
     }
 
     /// The solver, for problems that are not per-frame matchings.
@@ -43,49 +76,166 @@ impl Matcher {
         floor: f64,
         out: &mut Vec<(u32, u32)>,
     ) -> Result<(), AssignmentError> {
+        if !self.decomposed(rows, cols, score, None, out)? {
+            self.full(rows, cols, score, out)?;
+        }
+        out.retain(|&(i, j)| score[i as usize * cols + j as usize] > floor);
+        Ok(())
+    }
+
+    /// scipy's assignment on the full matrix; pairs with a positive score, sorted by row.
+    pub fn full(&mut self, rows: usize, cols: usize, score: &[f64], out: &mut Vec<(u32, u32)>) -> Result<(), AssignmentError> {
+        out.clear();
+        self.cost.clear();
+        self.cost.extend(score.iter().map(|&s| -s));
+        let pairs = self.solver.solve_slice(rows, cols, &self.cost)?;
+        out.extend(pairs.into_iter().filter(|&(i, j)| score[i * cols + j] > 0.0).map(|(i, j)| (i as u32, j as u32)));
+        Ok(())
+    }
+
+    /// The positive pairs of scipy's assignment, sorted by row, found component by
+    /// component (see the module documentation). Components without a row flagged in
+    /// `relevant_rows` (when given) are skipped. Returns `false`, with `out` unspecified,
+    /// when some component's optimum cannot be proven unique: the caller must then solve the
+    /// full problem.
+    pub fn decomposed(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        score: &[f64],
+        relevant_rows: Option<&[bool]>,
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<bool, AssignmentError> {
         debug_assert_eq!(score.len(), rows * cols);
         out.clear();
+        if self.no_shortcuts {
+            return Ok(false);
+        }
+        if rows == 0 || cols == 0 {
+            return Ok(true);
+        }
         self.row_count.clear();
         self.row_count.resize(rows, 0);
         self.col_count.clear();
         self.col_count.resize(cols, 0);
+        self.edges.clear();
         let mut simple = true;
-        let mut any = false;
-        for (i, row) in score.chunks_exact(cols.max(1)).take(rows).enumerate() {
+        for (i, row) in score.chunks_exact(cols).enumerate() {
             for (j, &value) in row.iter().enumerate() {
                 if value != 0.0 {
-                    any = true;
                     self.row_count[i] += 1;
                     self.col_count[j] += 1;
-                    if self.row_count[i] > 1 || self.col_count[j] > 1 {
-                        simple = false;
-                    }
+                    simple &= self.row_count[i] == 1 && self.col_count[j] == 1;
+                    self.edges.push((0, i as u32, j as u32));
                 }
             }
-        }
-        if !any {
-            return Ok(());
         }
         if simple {
-            for (i, row) in score.chunks_exact(cols).enumerate() {
-                if let Some(j) = row.iter().position(|&v| v != 0.0)
-                    && row[j] > floor
-                {
-                    out.push((i as u32, j as u32));
+            // Every positive pair conflicts with no other: all are in every optimum.
+            out.extend(self.edges.iter().map(|&(_, i, j)| (i, j)));
+            return Ok(true);
+        }
+        self.parent.clear();
+        self.parent.extend(0..(rows + cols) as u32);
+        for &(_, i, j) in &self.edges {
+            let a = find(&mut self.parent, i);
+            let b = find(&mut self.parent, rows as u32 + j);
+            if a != b {
+                self.parent[a as usize] = b;
+            }
+        }
+        for index in 0..self.edges.len() {
+            let (_, i, _) = self.edges[index];
+            self.edges[index].0 = find(&mut self.parent, i);
+        }
+        self.edges.sort_unstable();
+        let mut start = 0;
+        while start < self.edges.len() {
+            let root = self.edges[start].0;
+            let end = start + self.edges[start..].iter().take_while(|e| e.0 == root).count();
+            let relevant = relevant_rows.is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.1 as usize]));
+            if relevant && !self.component(start..end, cols, score, out)? {
+                return Ok(false);
+            }
+            start = end;
+        }
+        out.sort_unstable();
+        Ok(true)
+    }
+
+    /// Adds the unique optimal matching of the component `self.edges[range]` to `out`, or
+    /// returns `false`.
+    fn component(&mut self, range: std::ops::Range<usize>, cols: usize, score: &[f64], out: &mut Vec<(u32, u32)>) -> Result<bool, AssignmentError> {
+        let edges = &self.edges[range];
+        let value = |&(_, i, j): &(u32, u32, u32)| score[i as usize * cols + j as usize];
+        if edges.len() == 1 {
+            out.push((edges[0].1, edges[0].2));
+            return Ok(true);
+        }
+        let single_row = edges.iter().all(|e| e.1 == edges[0].1);
+        let single_col = edges.iter().all(|e| e.2 == edges[0].2);
+        if single_row || single_col {
+            let mut best = 0;
+            for (index, edge) in edges.iter().enumerate() {
+                if value(edge) > value(&edges[best]) {
+                    best = index;
                 }
             }
-            return Ok(());
+            let top = value(&edges[best]);
+            let unique = edges.iter().enumerate().all(|(index, e)| index == best || value(e) < top - UNIQUE_MARGIN * (1.0 + top));
+            if unique {
+                out.push((edges[best].1, edges[best].2));
+            }
+            return Ok(unique);
         }
+        self.component_rows.clear();
+        self.component_rows.extend(edges.iter().map(|e| e.1));
+        self.component_rows.sort_unstable();
+        self.component_rows.dedup();
+        self.component_cols.clear();
+        self.component_cols.extend(edges.iter().map(|e| e.2));
+        self.component_cols.sort_unstable();
+        self.component_cols.dedup();
+        let (r, c) = (self.component_rows.len(), self.component_cols.len());
+        if r * c > MAX_COMPONENT_CELLS {
+            return Ok(false);
+        }
+        self.sub.clear();
+        for &i in &self.component_rows {
+            for &j in &self.component_cols {
+                self.sub.push(score[i as usize * cols + j as usize]);
+            }
+        }
+        let (best, pairs) = self.solve_max(r, c)?;
+        let margin = UNIQUE_MARGIN * (1.0 + best);
+        for &(a, b) in &pairs {
+            let cell = a as usize * c + b as usize;
+            let kept = std::mem::replace(&mut self.sub[cell], 0.0);
+            let (other, _) = self.solve_max(r, c)?;
+            self.sub[cell] = kept;
+            if other >= best - margin {
+                return Ok(false);
+            }
+        }
+        out.extend(pairs.iter().map(|&(a, b)| (self.component_rows[a as usize], self.component_cols[b as usize])));
+        Ok(true)
+    }
+
+    /// Maximum-score matching of `self.sub` (r x c): value and positive pairs.
+    fn solve_max(&mut self, r: usize, c: usize) -> Result<(f64, Vec<(u32, u32)>), AssignmentError> {
         self.cost.clear();
-        self.cost.extend(score.iter().map(|&s| -s));
-        let pairs = self.solver.solve_slice(rows, cols, &self.cost)?;
-        out.extend(
-            pairs
-                .into_iter()
-                .filter(|&(i, j)| score[i * cols + j] > floor)
-                .map(|(i, j)| (i as u32, j as u32)),
-        );
-        Ok(())
+        self.cost.extend(self.sub.iter().map(|&s| -s));
+        let pairs = self.solver.solve_slice(r, c, &self.cost)?;
+        let mut total = 0.0;
+        let mut positive = Vec::with_capacity(pairs.len());
+        for (a, b) in pairs {
+            let value = self.sub[a * c + b];
+            if value > 0.0 {
+                total += value;
+                positive.push((a as u32, b as u32));
+            }
+        }
+        Ok((total, positive))
     }
 }
 
@@ -118,11 +268,15 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
         #[test]
         fn shortcuts_agree_with_the_solver(
-            rows in 0usize..6,
-            cols in 0usize..6,
-            values in proptest::collection::vec(prop_oneof![Just(0.0), Just(0.0), Just(0.5), Just(0.75), 0.5f64..1.0, Just(1000.6)], 36),
+            rows in 0usize..8,
+            cols in 0usize..8,
+            values in proptest::collection::vec(
+                prop_oneof![Just(0.0), Just(0.0), Just(0.0), Just(0.0), Just(0.5), Just(0.75), 0.5f64..1.0, Just(1000.6)],
+                64,
+            ),
         ) {
             let score = &values[..rows * cols];
             let mut out = Vec::new();
