@@ -410,7 +410,10 @@ impl Workspace {
 
     /// Buffers whose matcher never takes a shortcut (see [`Matcher::without_shortcuts`]).
     pub fn without_shortcuts() -> Self {
-        Self { matcher: Matcher::without_shortcuts(), ..Self::default() }
+        Self {
+            matcher: Matcher::without_shortcuts(),
+            ..Self::default()
+        }
     }
 
     /// The matcher, for the metrics.
@@ -594,7 +597,10 @@ fn remove_distractors(
 ) -> Result<(), crate::assignment::AssignmentError> {
     let (n, m) = (gt_range.len(), tracker.len());
     let gt_corners = &gt.corners[gt_range.clone()];
-    let is_distractor = |i: usize| gt.benchmark.is_distractor(gt.table.rows[gt_range.start + i].class);
+    let is_distractor = |i: usize| {
+        gt.benchmark
+            .is_distractor(gt.table.rows[gt_range.start + i].class)
+    };
     // Breadth-first search from the distractor rows; each visited row's scores are kept.
     work.row_slot.clear();
     work.row_slot.resize(n, u32::MAX);
@@ -606,8 +612,11 @@ fn remove_distractors(
     for i in (0..n).filter(|&i| is_distractor(i)) {
         work.row_slot[i] = work.visited_rows.len() as u32;
         work.visited_rows.push(i as u32);
-        work.row_scores.extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
-        any_edge |= work.row_scores[work.row_scores.len() - m..].iter().any(|&x| x != 0.0);
+        work.row_scores
+            .extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
+        any_edge |= work.row_scores[work.row_scores.len() - m..]
+            .iter()
+            .any(|&x| x != 0.0);
     }
     if !any_edge {
         return Ok(());
@@ -622,10 +631,12 @@ fn remove_distractors(
             }
             work.col_seen[j] = true;
             for i in 0..n {
-                if work.row_slot[i] == u32::MAX && removal_score(&gt_corners[i], &tracker[j]) != 0.0 {
+                if work.row_slot[i] == u32::MAX && removal_score(&gt_corners[i], &tracker[j]) != 0.0
+                {
                     work.row_slot[i] = work.visited_rows.len() as u32;
                     work.visited_rows.push(i as u32);
-                    work.row_scores.extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
+                    work.row_scores
+                        .extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
                 }
             }
         }
@@ -636,10 +647,17 @@ fn remove_distractors(
     work.scores.clear();
     for &i in &rows {
         let slot = work.row_slot[i] as usize;
-        work.scores.extend(cols.iter().map(|&j| work.row_scores[slot * m + j]));
+        work.scores
+            .extend(cols.iter().map(|&j| work.row_scores[slot * m + j]));
     }
     let relevant: Vec<bool> = rows.iter().map(|&i| is_distractor(i)).collect();
-    if work.matcher.decomposed(rows.len(), cols.len(), &work.scores, Some(&relevant), &mut work.pairs)? {
+    if work.matcher.decomposed(
+        rows.len(),
+        cols.len(),
+        &work.scores,
+        Some(&relevant),
+        &mut work.pairs,
+    )? {
         for &(a, b) in &work.pairs {
             if relevant[a as usize] {
                 work.removed[cols[b as usize]] = true;
@@ -649,7 +667,8 @@ fn remove_distractors(
     }
     work.scores.clear();
     for a in gt_corners {
-        work.scores.extend(tracker.iter().map(|b| removal_score(a, b)));
+        work.scores
+            .extend(tracker.iter().map(|b| removal_score(a, b)));
     }
     work.matcher.full(n, m, &work.scores, &mut work.pairs)?;
     for &(i, j) in &work.pairs {

@@ -56,7 +56,10 @@ impl Matcher {
     /// A matcher that never takes a shortcut: the solver always runs on the full matrix,
     /// exactly as TrackEval does. Slower; the shortcuts are tested against it.
     pub fn without_shortcuts() -> Self {
-        Self { no_shortcuts: true, ..Self::default() }
+        Self {
+            no_shortcuts: true,
+            ..Self::default()
+        }
     }
 
     /// The solver, for problems that are not per-frame matchings.
@@ -84,12 +87,23 @@ impl Matcher {
     }
 
     /// scipy's assignment on the full matrix; pairs with a positive score, sorted by row.
-    pub fn full(&mut self, rows: usize, cols: usize, score: &[f64], out: &mut Vec<(u32, u32)>) -> Result<(), AssignmentError> {
+    pub fn full(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        score: &[f64],
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<(), AssignmentError> {
         out.clear();
         self.cost.clear();
         self.cost.extend(score.iter().map(|&s| -s));
         let pairs = self.solver.solve_slice(rows, cols, &self.cost)?;
-        out.extend(pairs.into_iter().filter(|&(i, j)| score[i * cols + j] > 0.0).map(|(i, j)| (i as u32, j as u32)));
+        out.extend(
+            pairs
+                .into_iter()
+                .filter(|&(i, j)| score[i * cols + j] > 0.0)
+                .map(|(i, j)| (i as u32, j as u32)),
+        );
         Ok(())
     }
 
@@ -152,8 +166,13 @@ impl Matcher {
         let mut start = 0;
         while start < self.edges.len() {
             let root = self.edges[start].0;
-            let end = start + self.edges[start..].iter().take_while(|e| e.0 == root).count();
-            let relevant = relevant_rows.is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.1 as usize]));
+            let end = start
+                + self.edges[start..]
+                    .iter()
+                    .take_while(|e| e.0 == root)
+                    .count();
+            let relevant = relevant_rows
+                .is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.1 as usize]));
             if relevant && !self.component(start..end, cols, score, out)? {
                 return Ok(false);
             }
@@ -165,7 +184,13 @@ impl Matcher {
 
     /// Adds the unique optimal matching of the component `self.edges[range]` to `out`, or
     /// returns `false`.
-    fn component(&mut self, range: std::ops::Range<usize>, cols: usize, score: &[f64], out: &mut Vec<(u32, u32)>) -> Result<bool, AssignmentError> {
+    fn component(
+        &mut self,
+        range: std::ops::Range<usize>,
+        cols: usize,
+        score: &[f64],
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<bool, AssignmentError> {
         let edges = &self.edges[range];
         let value = |&(_, i, j): &(u32, u32, u32)| score[i as usize * cols + j as usize];
         if edges.len() == 1 {
@@ -182,7 +207,10 @@ impl Matcher {
                 }
             }
             let top = value(&edges[best]);
-            let unique = edges.iter().enumerate().all(|(index, e)| index == best || value(e) < top - UNIQUE_MARGIN * (1.0 + top));
+            let unique = edges
+                .iter()
+                .enumerate()
+                .all(|(index, e)| index == best || value(e) < top - UNIQUE_MARGIN * (1.0 + top));
             if unique {
                 out.push((edges[best].1, edges[best].2));
             }
@@ -217,7 +245,12 @@ impl Matcher {
                 return Ok(false);
             }
         }
-        out.extend(pairs.iter().map(|&(a, b)| (self.component_rows[a as usize], self.component_cols[b as usize])));
+        out.extend(pairs.iter().map(|&(a, b)| {
+            (
+                self.component_rows[a as usize],
+                self.component_cols[b as usize],
+            )
+        }));
         Ok(true)
     }
 

@@ -152,7 +152,10 @@ mod tests {
     #[test]
     fn pairwise_differs_from_sequential() {
         // The reason this module exists: the orders give different bits.
-        let a: Vec<f64> = (0..1000).map(|i| 0.1 + i as f64 * 1e-3).collect();
+        // 1e16 + 1 rounds back to 1e16 in a sequential loop; pairwise sums the ones first.
+        let a: Vec<f64> = std::iter::once(1e16)
+            .chain(std::iter::repeat_n(1.0, 999))
+            .collect();
         let sequential = python_sum(a.iter().copied());
         assert_ne!(numpy_sum(&a).to_bits(), sequential.to_bits());
     }

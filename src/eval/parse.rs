@@ -65,7 +65,7 @@ pub struct Row {
 impl Row {
     /// gt: TrackEval's `zero_marked = int(col6)`; rows with 0 are not scored.
     pub fn is_considered(&self) -> bool {
-        self.confidence.trunc() != 0.0
+        self.confidence as i64 != 0
     }
 }
 
@@ -115,6 +115,14 @@ pub fn read(
     parse(path, &bytes, kind, sequence, length)
 }
 
+/// Why a line could not be split into numbers.
+enum LineProblem {
+    /// Nothing but spaces.
+    Empty,
+    /// The 0-based column holds this text, which is not a number.
+    NotANumber(usize, std::ops::Range<usize>),
+}
+
 /// Parses the bytes of a file (see the module documentation).
 pub fn parse(
     path: &Path,
@@ -123,23 +131,18 @@ pub fn parse(
     sequence: &str,
     length: u32,
 ) -> Result<FrameTable, InputError> {
-    let mut rows = Vec::with_capacity(bytes.len() / 40 + 1);
+    // Generous: untouched capacity costs nothing.
+    let mut rows = Vec::with_capacity(bytes.len() / 16 + 16);
+    let mut frame_rows = vec![0usize; length as usize + 1];
+    let mut frame_columns = vec![0u16; length as usize + 1];
+    let mut in_order = true;
+    let mut last_frame = 0u32;
     let delimiter = sniff_delimiter(bytes);
     let mut line_number = 0u32;
-    let mut rest = bytes;
+    let mut position = 0;
     let mut fields = [0.0f64; 8];
-    while !rest.is_empty() {
+    while position < bytes.len() {
         line_number += 1;
-        let end = memchr_newline(rest);
-        let mut line = &rest[..end];
-        rest = if end < rest.len() {
-            &rest[end + 1..]
-        } else {
-            &[]
-        };
-        if let [head @ .., b'\r'] = line {
-            line = head;
-        }
         let line_error = |message: String| {
             InputError::line(
                 path,
@@ -147,17 +150,21 @@ pub fn parse(
                 format!("sequence {sequence}: {message}"),
             )
         };
-        let columns = split_fields(line, delimiter, &mut fields).map_err(|(column, text)| {
-            if line.trim_ascii().is_empty() {
-                line_error("empty line (TrackEval cannot read the file)".into())
-            } else {
-                line_error(format!(
+        let columns = match split_line(bytes, &mut position, delimiter, &mut fields) {
+            Ok(columns) => columns,
+            Err(LineProblem::Empty) => {
+                return Err(line_error(
+                    "empty line (TrackEval cannot read the file)".into(),
+                ));
+            }
+            Err(LineProblem::NotANumber(column, range)) => {
+                return Err(line_error(format!(
                     "column {} is not a number: {:?}",
                     column + 1,
-                    String::from_utf8_lossy(text)
-                ))
+                    String::from_utf8_lossy(&bytes[range]).trim()
+                )));
             }
-        })?;
+        };
         if columns < kind.min_columns() {
             return Err(line_error(match kind {
                 FileKind::GroundTruth => format!(
@@ -169,23 +176,31 @@ pub fn parse(
             }));
         }
         let [frame, id, x, y, w, h, confidence, class] = fields;
-        for (value, what) in [
-            (frame, "frame"),
-            (id, "id"),
-            (x, "x"),
-            (y, "y"),
-            (w, "width"),
-            (h, "height"),
-        ] {
-            if !value.is_finite() {
-                return Err(line_error(format!(
-                    "the {what} must be a finite number, found {}",
-                    value
-                )));
-            }
+        if !(frame.is_finite()
+            && id.is_finite()
+            && x.is_finite()
+            && y.is_finite()
+            && w.is_finite()
+            && h.is_finite())
+        {
+            let (value, what) = [
+                (frame, "frame"),
+                (id, "id"),
+                (x, "x"),
+                (y, "y"),
+                (w, "width"),
+                (h, "height"),
+            ]
+            .into_iter()
+            .find(|(value, _)| !value.is_finite())
+            .unwrap_or((frame, "frame"));
+            return Err(line_error(format!(
+                "the {what} must be a finite number, found {value}"
+            )));
         }
-        let frame_number = frame.trunc();
-        if frame_number < 1.0 || frame_number > length as f64 {
+        // `as` truncates toward zero, like Python's int().
+        let frame_number = frame as i64;
+        if frame_number < 1 || frame_number > length as i64 {
             return Err(line_error(format!(
                 "frame {} is outside 1..={length} (seqLength); TrackEval: {} data contains invalid timesteps in seq {sequence}",
                 frame_number,
@@ -201,7 +216,7 @@ pub fn parse(
                     "the class (column 8) must be a finite number, found {class}"
                 )));
             }
-            class.trunc() as i64
+            class as i64
         } else {
             1
         };
@@ -213,68 +228,211 @@ pub fn parse(
         if id.abs() >= 9.0e15 {
             return Err(line_error(format!("the id {id} is too large")));
         }
+        let frame_number = frame_number as u32;
+        let columns = columns.min(u16::MAX as usize) as u16;
+        let width = &mut frame_columns[frame_number as usize];
+        if *width == 0 {
+            *width = columns;
+        } else if *width != columns {
+            let first = rows
+                .iter()
+                .find(|r: &&Row| r.frame == frame_number)
+                .map_or(0, |r| r.line);
+            return Err(line_error(format!(
+                "frame {frame_number} mixes rows of {} columns (line {first}) and {columns} columns; TrackEval cannot convert the frame to numbers",
+                *width
+            )));
+        }
+        frame_rows[frame_number as usize] += 1;
+        in_order &= frame_number >= last_frame;
+        last_frame = frame_number;
         rows.push(Row {
-            frame: frame_number as u32,
-            id: id.trunc() as i64,
+            frame: frame_number,
+            id: id as i64,
             tlwh: Tlwh::new(x, y, w, h),
             confidence,
             class,
             line: line_number,
-            columns: columns.min(u16::MAX as usize) as u16,
+            columns,
         });
     }
-    group_by_frame(path, rows, length as usize, sequence)
+    Ok(group_by_frame(rows, frame_rows, in_order))
 }
 
-/// Stable counting sort of rows by frame; checks that each frame's rows have one width.
-fn group_by_frame(
-    path: &Path,
-    rows: Vec<Row>,
-    length: usize,
-    sequence: &str,
-) -> Result<FrameTable, InputError> {
-    let mut offsets = vec![0usize; length + 1];
-    for row in &rows {
-        offsets[row.frame as usize] += 1;
+/// Splits the line starting at `*position` into numbers (the first 8 go to `out`), moves
+/// `*position` past its end, and returns the number of fields. Follows Python's csv
+/// reader with `skipinitialspace`: spaces before a field are skipped, a trailing empty
+/// field is dropped, and with the space delimiter runs of spaces separate fields.
+#[inline]
+fn split_line(
+    bytes: &[u8],
+    position: &mut usize,
+    delimiter: u8,
+    out: &mut [f64; 8],
+) -> Result<usize, LineProblem> {
+    let n = bytes.len();
+    let mut p = *position;
+    let mut column = 0usize;
+    loop {
+        while p < n && bytes[p] == b' ' {
+            p += 1;
+        }
+        if p >= n || bytes[p] == b'\n' || bytes[p] == b'\r' {
+            // End of line right after a delimiter (or on a blank line).
+            *position = skip_line_end(bytes, p);
+            return if column == 0 {
+                Err(LineProblem::Empty)
+            } else {
+                Ok(column)
+            };
+        }
+        let start = p;
+        let value = match fast_number(bytes, &mut p) {
+            Some(value) => value,
+            None => {
+                p = start;
+                while p < n && bytes[p] != delimiter && bytes[p] != b'\n' && bytes[p] != b'\r' {
+                    p += 1;
+                }
+                match parse_number(&bytes[start..p]) {
+                    Some(value) => value,
+                    None => {
+                        *position = skip_line_end(bytes, memchr_newline(&bytes[p..]) + p);
+                        return Err(LineProblem::NotANumber(column, start..p));
+                    }
+                }
+            }
+        };
+        if column < out.len() {
+            out[column] = value;
+        }
+        column += 1;
+        // Whitespace after a number is part of the field (float() strips it) or, with the
+        // space delimiter, the delimiter itself.
+        while p < n && (bytes[p] == b' ' || bytes[p] == b'\t') && bytes[p] != delimiter {
+            p += 1;
+        }
+        if delimiter == b' ' {
+            let before = p;
+            while p < n && bytes[p] == b' ' {
+                p += 1;
+            }
+            if p >= n || bytes[p] == b'\n' || bytes[p] == b'\r' {
+                *position = skip_line_end(bytes, p);
+                return Ok(column);
+            }
+            if p == before {
+                // A number directly followed by something else.
+                let end = p + memchr_newline(&bytes[p..]);
+                *position = skip_line_end(bytes, end);
+                return Err(LineProblem::NotANumber(column - 1, start..end));
+            }
+            continue;
+        }
+        if p >= n || bytes[p] == b'\n' || bytes[p] == b'\r' {
+            *position = skip_line_end(bytes, p);
+            return Ok(column);
+        }
+        if bytes[p] != delimiter {
+            let mut end = p;
+            while end < n && bytes[end] != delimiter && bytes[end] != b'\n' && bytes[end] != b'\r' {
+                end += 1;
+            }
+            *position = skip_line_end(bytes, end + memchr_newline(&bytes[end..]));
+            return Err(LineProblem::NotANumber(column - 1, start..end));
+        }
+        p += 1;
+        // A delimiter at the end of the line: the trailing empty field is dropped.
+        let mut q = p;
+        while q < n && bytes[q] == b' ' {
+            q += 1;
+        }
+        if q >= n || bytes[q] == b'\n' || bytes[q] == b'\r' {
+            *position = skip_line_end(bytes, q);
+            return Ok(column);
+        }
     }
-    for f in 1..=length {
+}
+
+/// The position after the line end at `p` (`\n`, `\r\n`, `\r`, or the end of the data).
+#[inline]
+fn skip_line_end(bytes: &[u8], mut p: usize) -> usize {
+    if p < bytes.len() && bytes[p] == b'\r' {
+        p += 1;
+    }
+    if p < bytes.len() && bytes[p] == b'\n' {
+        p += 1;
+    }
+    p
+}
+
+/// A plain decimal (`-12`, `3.25`) at `*p`, converted exactly (at most 2^53 as an integer
+/// mantissa, at most 22 fraction digits: one correctly rounded division), if the text
+/// there is one and is followed by a separator; moves `*p` past it.
+#[inline]
+fn fast_number(bytes: &[u8], p: &mut usize) -> Option<f64> {
+    let n = bytes.len();
+    let mut i = *p;
+    let negative = i < n && bytes[i] == b'-';
+    if negative || (i < n && bytes[i] == b'+') {
+        i += 1;
+    }
+    let mut mantissa: u64 = 0;
+    let mut digits = 0usize;
+    while i < n && bytes[i].is_ascii_digit() {
+        mantissa = mantissa
+            .wrapping_mul(10)
+            .wrapping_add((bytes[i] - b'0') as u64);
+        digits += 1;
+        i += 1;
+    }
+    let mut fraction_digits = 0usize;
+    if i < n && bytes[i] == b'.' {
+        i += 1;
+        while i < n && bytes[i].is_ascii_digit() {
+            mantissa = mantissa
+                .wrapping_mul(10)
+                .wrapping_add((bytes[i] - b'0') as u64);
+            fraction_digits += 1;
+            i += 1;
+        }
+    }
+    digits += fraction_digits;
+    if digits == 0 || digits > 19 || mantissa > (1u64 << 53) || fraction_digits > 22 {
+        return None;
+    }
+    if i < n && !matches!(bytes[i], b',' | b' ' | b'\t' | b'\n' | b'\r') {
+        return None;
+    }
+    *p = i;
+    let value = mantissa as f64;
+    let value = if fraction_digits == 0 {
+        value
+    } else {
+        value / POWERS_OF_TEN[fraction_digits]
+    };
+    Some(if negative { -value } else { value })
+}
+
+/// Stable counting sort of rows by frame; `offsets[f]` holds the number of rows of frame
+/// `f` (1-based; `offsets[0]` is 0).
+fn group_by_frame(rows: Vec<Row>, mut offsets: Vec<usize>, in_order: bool) -> FrameTable {
+    for f in 1..offsets.len() {
         offsets[f] += offsets[f - 1];
     }
-    let mut cursor = offsets.clone();
-    let sorted = if rows.windows(2).all(|w| w[0].frame <= w[1].frame) {
+    let rows = if in_order {
         rows
     } else {
-        let mut sorted = rows.clone();
-        for row in &rows {
+        let mut cursor = offsets.clone();
+        let mut order = vec![0u32; rows.len()];
+        for (index, row) in rows.iter().enumerate() {
             let slot = &mut cursor[row.frame as usize - 1];
-            sorted[*slot] = *row;
+            order[*slot] = index as u32;
             *slot += 1;
         }
-        sorted
+        order.iter().map(|&index| rows[index as usize]).collect()
     };
-    let table = FrameTable {
-        rows: sorted,
-        offsets,
-    };
-    for t in 0..table.num_frames() {
-        let frame = table.frame(t);
-        if let Some(first) = frame.first()
-            && let Some(other) = frame.iter().find(|r| r.columns != first.columns)
-        {
-            return Err(InputError::line(
-                path,
-                other.line as usize,
-                format!(
-                    "sequence {sequence}: frame {} mixes rows of {} columns (line {}) and {} columns; TrackEval cannot convert the frame to numbers",
-                    t + 1,
-                    first.columns,
-                    first.line,
-                    other.columns
-                ),
-            ));
-        }
-    }
-    Ok(table)
+    FrameTable { rows, offsets }
 }
 
 /// The delimiter of the first line: `,`, else tab, else space.
@@ -294,45 +452,6 @@ fn memchr_newline(bytes: &[u8]) -> usize {
         .iter()
         .position(|&b| b == b'\n')
         .unwrap_or(bytes.len())
-}
-
-/// Splits a line and parses every field; the first 8 values go to `out`. Returns the
-/// number of fields, or the 0-based column and text of a field that is not a number.
-fn split_fields<'a>(
-    line: &'a [u8],
-    delimiter: u8,
-    out: &mut [f64; 8],
-) -> Result<usize, (usize, &'a [u8])> {
-    let mut column = 0;
-    let mut rest = line;
-    loop {
-        // skipinitialspace: spaces at the start of a field are not part of it.
-        while let [b' ', tail @ ..] = rest {
-            rest = tail;
-        }
-        let end = rest
-            .iter()
-            .position(|&b| b == delimiter)
-            .unwrap_or(rest.len());
-        let field = &rest[..end];
-        let last = end == rest.len();
-        if last && field.is_empty() {
-            // A trailing empty field is dropped (TrackEval: `if row[-1] in '': row = row[:-1]`).
-            if column == 0 {
-                return Err((0, field));
-            }
-            return Ok(column);
-        }
-        let value = parse_number(field).ok_or((column, field))?;
-        if column < out.len() {
-            out[column] = value;
-        }
-        column += 1;
-        if last {
-            return Ok(column);
-        }
-        rest = &rest[end + 1..];
-    }
 }
 
 /// Exact powers of ten representable in f64.
@@ -457,6 +576,16 @@ mod tests {
         let table = parse_str("1  2 10 20 30 40 1 1 1\r\n", FileKind::GroundTruth, 1).unwrap();
         assert_eq!(table.rows[0].tlwh, Tlwh::new(10.0, 20.0, 30.0, 40.0));
         assert_eq!(table.rows[0].columns, 9);
+        let table = parse_str("1 2 1e1 20 30 40 1 1 1   \n", FileKind::GroundTruth, 1).unwrap();
+        assert_eq!(table.rows[0].tlwh, Tlwh::new(10.0, 20.0, 30.0, 40.0));
+        let table = parse_str(
+            "1,2,10 ,20,30,40,1,1,1\r\n2,3,1e1,20,30,40,1,1,1",
+            FileKind::GroundTruth,
+            2,
+        )
+        .unwrap();
+        assert_eq!(table.rows.len(), 2);
+        assert_eq!(table.rows[1].tlwh.x, 10.0);
         let table = parse_str("1.0, 2.7, 10, 20, 30, 40, 0.5,\n", FileKind::Tracker, 1).unwrap();
         assert_eq!(
             (
