@@ -43,8 +43,12 @@ impl From<&Tlwh> for Corners {
 /// `<= eps`; no "+1" pixel convention.
 #[inline]
 pub fn box_iou(a: &Corners, b: &Corners) -> f64 {
-    let width = (a.x1.min(b.x1) - a.x0.max(b.x0)).max(0.0);
-    let height = (a.y1.min(b.y1) - a.y0.max(b.y0)).max(0.0);
+    let width = a.x1.min(b.x1) - a.x0.max(b.x0);
+    let height = a.y1.min(b.y1) - a.y0.max(b.y0);
+    if width <= 0.0 || height <= 0.0 {
+        // Intersection 0: the IoU is 0 / union or 0 / 1, i.e. 0.
+        return 0.0;
+    }
     let mut intersection = width * height;
     let mut union = (a.area + b.area) - intersection;
     if a.area <= EPS || b.area <= EPS || union <= EPS {

@@ -234,6 +234,18 @@ impl Matcher {
                 self.sub.push(score[i as usize * cols + j as usize]);
             }
         }
+        if let Some(unique) = self.enumerate_small(r, c) {
+            let Some(pairs) = unique else {
+                return Ok(false);
+            };
+            out.extend(pairs.iter().map(|&(a, b)| {
+                (
+                    self.component_rows[a as usize],
+                    self.component_cols[b as usize],
+                )
+            }));
+            return Ok(true);
+        }
         let (best, pairs) = self.solve_max(r, c)?;
         let margin = UNIQUE_MARGIN * (1.0 + best);
         for &(a, b) in &pairs {
@@ -252,6 +264,98 @@ impl Matcher {
             )
         }));
         Ok(true)
+    }
+
+    /// For a component with few matchings: enumerates all of them (each node of the
+    /// smaller side takes one of its edges or none) and returns `Some(Some(pairs))` when the
+    /// best beats every other by the margin, `Some(None)` when it does not, and `None` when
+    /// there are too many matchings to enumerate.
+    fn enumerate_small(&mut self, r: usize, c: usize) -> Option<Option<Vec<(u32, u32)>>> {
+        /// Most matchings enumerated (a bound on the product of (degree + 1)).
+        const MAX_MATCHINGS: usize = 512;
+        let transposed = c < r;
+        let (outer, inner) = if transposed { (c, r) } else { (r, c) };
+        let at = |sub: &[f64], a: usize, b: usize| {
+            if transposed {
+                sub[b * c + a]
+            } else {
+                sub[a * c + b]
+            }
+        };
+        let mut adjacency: Vec<Vec<(usize, f64)>> = Vec::with_capacity(outer);
+        let mut matchings = 1usize;
+        for a in 0..outer {
+            let edges: Vec<(usize, f64)> = (0..inner)
+                .filter_map(|b| {
+                    let w = at(&self.sub, a, b);
+                    (w != 0.0).then_some((b, w))
+                })
+                .collect();
+            matchings = matchings.saturating_mul(edges.len() + 1);
+            adjacency.push(edges);
+        }
+        if matchings > MAX_MATCHINGS {
+            return None;
+        }
+        struct Search<'a> {
+            adjacency: &'a [Vec<(usize, f64)>],
+            used: Vec<bool>,
+            chosen: Vec<Option<usize>>,
+            best: f64,
+            second: f64,
+            best_choice: Vec<Option<usize>>,
+        }
+        fn visit(s: &mut Search<'_>, a: usize, value: f64) {
+            if a == s.adjacency.len() {
+                if value > s.best {
+                    s.second = s.best;
+                    s.best = value;
+                    s.best_choice.clone_from(&s.chosen);
+                } else if value > s.second {
+                    s.second = value;
+                }
+                return;
+            }
+            s.chosen[a] = None;
+            visit(s, a + 1, value);
+            for &(b, w) in &s.adjacency[a] {
+                if !s.used[b] {
+                    s.used[b] = true;
+                    s.chosen[a] = Some(b);
+                    visit(s, a + 1, value + w);
+                    s.used[b] = false;
+                }
+            }
+            s.chosen[a] = None;
+        }
+        let mut search = Search {
+            adjacency: &adjacency,
+            used: vec![false; inner],
+            chosen: vec![None; outer],
+            best: f64::NEG_INFINITY,
+            second: f64::NEG_INFINITY,
+            best_choice: Vec::new(),
+        };
+        visit(&mut search, 0, 0.0);
+        if search.second >= search.best - UNIQUE_MARGIN * (1.0 + search.best) {
+            return Some(None);
+        }
+        let mut pairs: Vec<(u32, u32)> = search
+            .best_choice
+            .iter()
+            .enumerate()
+            .filter_map(|(a, b)| {
+                b.map(|b| {
+                    if transposed {
+                        (b as u32, a as u32)
+                    } else {
+                        (a as u32, b as u32)
+                    }
+                })
+            })
+            .collect();
+        pairs.sort_unstable();
+        Some(Some(pairs))
     }
 
     /// Maximum-score matching of `self.sub` (r x c): value and positive pairs.
