@@ -309,10 +309,16 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         for (i, &g) in frame.gt_ids.iter().enumerate() {
             let base = g as usize * num_tracker;
             for (j, &k) in frame.tracker_ids.iter().enumerate() {
-                let cell = base + k as usize;
-                let p = potential[cell];
+                let similarity = frame.similarity(i, j);
+                // The alignment is finite (its denominator is at least 1), so a zero IoU
+                // gives a zero score without computing it.
+                if similarity == 0.0 {
+                    score.push(0.0);
+                    continue;
+                }
+                let p = potential[base + k as usize];
                 let alignment = p / ((gt_id_count[g as usize] + tracker_id_count[k as usize]) - p);
-                score.push(alignment * frame.similarity(i, j));
+                score.push(alignment * similarity);
             }
         }
         // Pairs with score 0 have IoU < 0.05 (see module docs of `matching`): never kept.

@@ -34,6 +34,9 @@ pub struct Matcher {
     component_rows: Vec<u32>,
     component_cols: Vec<u32>,
     sub: Vec<f64>,
+    component_size: Vec<(usize, usize)>,
+    adjacency: Vec<(usize, f64)>,
+    adjacency_start: Vec<usize>,
     /// Always run the solver on the full matrix (the reference path, for tests).
     no_shortcuts: bool,
 }
@@ -162,6 +165,29 @@ impl Matcher {
             let (_, i, _) = self.edges[index];
             self.edges[index].0 = find(&mut self.parent, i);
         }
+        // Give up early when a component is too large to be solved on its own.
+        self.component_size.clear();
+        self.component_size.resize(rows + cols, (0, 0));
+        for i in 0..rows {
+            if self.row_count[i] > 0 {
+                let root = find(&mut self.parent, i as u32) as usize;
+                self.component_size[root].0 += 1;
+            }
+        }
+        for j in 0..cols {
+            if self.col_count[j] > 0 {
+                let root = find(&mut self.parent, (rows + j) as u32) as usize;
+                self.component_size[root].1 += 1;
+            }
+        }
+        if relevant_rows.is_none()
+            && self
+                .component_size
+                .iter()
+                .any(|&(r, c)| r * c > MAX_COMPONENT_CELLS)
+        {
+            return Ok(false);
+        }
         self.edges.sort_unstable();
         let mut start = 0;
         while start < self.edges.len() {
@@ -282,23 +308,27 @@ impl Matcher {
                 sub[a * c + b]
             }
         };
-        let mut adjacency: Vec<Vec<(usize, f64)>> = Vec::with_capacity(outer);
+        self.adjacency.clear();
+        self.adjacency_start.clear();
         let mut matchings = 1usize;
         for a in 0..outer {
-            let edges: Vec<(usize, f64)> = (0..inner)
-                .filter_map(|b| {
-                    let w = at(&self.sub, a, b);
-                    (w != 0.0).then_some((b, w))
-                })
-                .collect();
-            matchings = matchings.saturating_mul(edges.len() + 1);
-            adjacency.push(edges);
+            self.adjacency_start.push(self.adjacency.len());
+            let before = self.adjacency.len();
+            for b in 0..inner {
+                let w = at(&self.sub, a, b);
+                if w != 0.0 {
+                    self.adjacency.push((b, w));
+                }
+            }
+            matchings = matchings.saturating_mul(self.adjacency.len() - before + 1);
         }
+        self.adjacency_start.push(self.adjacency.len());
         if matchings > MAX_MATCHINGS {
             return None;
         }
         struct Search<'a> {
-            adjacency: &'a [Vec<(usize, f64)>],
+            adjacency: &'a [(usize, f64)],
+            start: &'a [usize],
             used: Vec<bool>,
             chosen: Vec<Option<usize>>,
             best: f64,
@@ -306,7 +336,7 @@ impl Matcher {
             best_choice: Vec<Option<usize>>,
         }
         fn visit(s: &mut Search<'_>, a: usize, value: f64) {
-            if a == s.adjacency.len() {
+            if a + 1 == s.start.len() {
                 if value > s.best {
                     s.second = s.best;
                     s.best = value;
@@ -318,7 +348,7 @@ impl Matcher {
             }
             s.chosen[a] = None;
             visit(s, a + 1, value);
-            for &(b, w) in &s.adjacency[a] {
+            for &(b, w) in &s.adjacency[s.start[a]..s.start[a + 1]] {
                 if !s.used[b] {
                     s.used[b] = true;
                     s.chosen[a] = Some(b);
@@ -329,7 +359,8 @@ impl Matcher {
             s.chosen[a] = None;
         }
         let mut search = Search {
-            adjacency: &adjacency,
+            adjacency: &self.adjacency,
+            start: &self.adjacency_start,
             used: vec![false; inner],
             chosen: vec![None; outer],
             best: f64::NEG_INFINITY,
