@@ -20,7 +20,7 @@ use crate::assignment::{AssignmentError, Solver};
 /// Relative margin by which a component's optimum must beat every other matching.
 const UNIQUE_MARGIN: f64 = 1e-9;
 /// Largest component (rows x cols) solved on its own.
-const MAX_COMPONENT_CELLS: usize = 144;
+const MAX_COMPONENT_CELLS: usize = 600;
 
 /// Reusable buffers for [`Matcher::matches`].
 #[derive(Debug, Default)]
@@ -39,6 +39,8 @@ pub struct Matcher {
     adjacency_start: Vec<usize>,
     /// Always run the solver on the full matrix (the reference path, for tests).
     no_shortcuts: bool,
+    /// Never enumerate small components (tests the certificate path).
+    no_enumeration: bool,
 }
 
 fn find(parent: &mut [u32], mut x: u32) -> u32 {
@@ -260,7 +262,11 @@ impl Matcher {
                 self.sub.push(score[i as usize * cols + j as usize]);
             }
         }
-        if let Some(unique) = self.enumerate_small(r, c) {
+        if let Some(unique) = if self.no_enumeration {
+            None
+        } else {
+            self.enumerate_small(r, c)
+        } {
             let Some(pairs) = unique else {
                 return Ok(false);
             };
@@ -273,15 +279,8 @@ impl Matcher {
             return Ok(true);
         }
         let (best, pairs) = self.solve_max(r, c)?;
-        let margin = UNIQUE_MARGIN * (1.0 + best);
-        for &(a, b) in &pairs {
-            let cell = a as usize * c + b as usize;
-            let kept = std::mem::replace(&mut self.sub[cell], 0.0);
-            let (other, _) = self.solve_max(r, c)?;
-            self.sub[cell] = kept;
-            if other >= best - margin {
-                return Ok(false);
-            }
+        if !self.certify_unique(r, c, &pairs, UNIQUE_MARGIN * (1.0 + best)) {
+            return Ok(false);
         }
         out.extend(pairs.iter().map(|&(a, b)| {
             (
@@ -389,6 +388,70 @@ impl Matcher {
         Some(Some(pairs))
     }
 
+    /// Whether the optimal matching `pairs` of `self.sub` (r x c) beats every other matching
+    /// by more than `margin`.
+    ///
+    /// Every other matching is `pairs` changed along alternating paths and cycles. Seen
+    /// from the rows, such a structure starts at a free row (gain 0) or by dropping a row's
+    /// pair (gain -w), and steps from row `a` over a column `b` it takes from row `a2`
+    /// (gain `w(a, b) - w(a2, b)`), ending at a row or at a free column (gain `w(a, b)`).
+    /// Bellman-Ford finds the best gain; every step is charged `margin` extra, so near-ties
+    /// count as ties (a false alarm only costs a full solve).
+    fn certify_unique(&mut self, r: usize, c: usize, pairs: &[(u32, u32)], margin: f64) -> bool {
+        let mut row_mate = vec![usize::MAX; r];
+        let mut col_mate = vec![usize::MAX; c];
+        for &(a, b) in pairs {
+            let w = self.sub[a as usize * c + b as usize];
+            if w <= margin {
+                // Dropping this pair alone loses no more than the margin.
+                return false;
+            }
+            row_mate[a as usize] = b as usize;
+            col_mate[b as usize] = a as usize;
+        }
+        let mut best: Vec<f64> = (0..r)
+            .map(|a| {
+                if row_mate[a] == usize::MAX {
+                    0.0
+                } else {
+                    -self.sub[a * c + row_mate[a]]
+                }
+            })
+            .collect();
+        let mut best_after_step = f64::NEG_INFINITY;
+        for round in 0..=r {
+            let mut changed = false;
+            for a in 0..r {
+                let start = best[a];
+                for b in 0..c {
+                    let w = self.sub[a * c + b];
+                    if w == 0.0 || row_mate[a] == b {
+                        continue;
+                    }
+                    let a2 = col_mate[b];
+                    let gain = if a2 == usize::MAX {
+                        start + w + margin
+                    } else {
+                        start + w - self.sub[a2 * c + b] + margin
+                    };
+                    best_after_step = best_after_step.max(gain);
+                    if a2 != usize::MAX && gain > best[a2] {
+                        best[a2] = gain;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                return best_after_step < -margin;
+            }
+            if round == r {
+                // Still improving after r rounds: a cycle that gains.
+                return false;
+            }
+        }
+        false
+    }
+
     /// Maximum-score matching of `self.sub` (r x c): value and positive pairs.
     fn solve_max(&mut self, r: usize, c: usize) -> Result<(f64, Vec<(u32, u32)>), AssignmentError> {
         self.cost.clear();
@@ -435,6 +498,25 @@ mod tests {
         assert_eq!(out, vec![(0, 0), (1, 1)]);
     }
 
+    #[test]
+    fn certificate_accepts_a_unique_optimum_and_rejects_a_tie() {
+        let mut matcher = Matcher {
+            no_enumeration: true,
+            ..Matcher::default()
+        };
+        let mut out = Vec::new();
+        // One component: the diagonal (0.9 + 0.8 + 0.7) beats everything else.
+        let score = [0.9, 0.3, 0.0, 0.2, 0.8, 0.4, 0.0, 0.5, 0.7];
+        assert!(matcher.decomposed(3, 3, &score, None, &mut out).unwrap());
+        assert_eq!(out, vec![(0, 0), (1, 1), (2, 2)]);
+        // 0.6 + 0.6 = 0.9 + 0.3: two optima, the full solver must decide.
+        let score = [0.9, 0.6, 0.6, 0.3];
+        assert!(!matcher.decomposed(2, 2, &score, None, &mut out).unwrap());
+        // {(0, 0)} and {(0, 1), (1, 0)} both sum to 1: an alternating path of zero gain.
+        let score = [1.0, 0.5, 0.5, 0.0];
+        assert!(!matcher.decomposed(2, 2, &score, None, &mut out).unwrap());
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(2000))]
         #[test]
@@ -449,7 +531,10 @@ mod tests {
             let score = &values[..rows * cols];
             let mut out = Vec::new();
             Matcher::new().matches(rows, cols, score, f64::EPSILON, &mut out).unwrap();
-            prop_assert_eq!(out, reference(rows, cols, score, f64::EPSILON));
+            prop_assert_eq!(&out, &reference(rows, cols, score, f64::EPSILON));
+            let mut certified = Matcher { no_enumeration: true, ..Matcher::default() };
+            certified.matches(rows, cols, score, f64::EPSILON, &mut out).unwrap();
+            prop_assert_eq!(&out, &reference(rows, cols, score, f64::EPSILON));
         }
     }
 }
