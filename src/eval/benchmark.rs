@@ -26,13 +26,13 @@ pub enum Benchmark {
 }
 
 /// gt class 1: the only class that is scored.
-pub const PEDESTRIAN: i64 = 1;
+pub const PEDESTRIAN: i32 = 1;
 /// gt classes TrackEval knows (`pedestrian` .. `crowd`); others are rejected under preprocessing.
-pub const VALID_CLASSES: std::ops::RangeInclusive<i64> = 1..=13;
+pub const VALID_CLASSES: std::ops::RangeInclusive<i32> = 1..=13;
 /// person_on_vehicle, static_person, distractor, reflection.
-const DISTRACTORS: [i64; 4] = [2, 7, 8, 12];
+const DISTRACTORS: [i32; 4] = [2, 7, 8, 12];
 /// non_mot_vehicle, a distractor in MOT20 only.
-const NON_MOT_VEHICLE: i64 = 6;
+const NON_MOT_VEHICLE: i32 = 6;
 
 /// MOT15 sequence names (train and test), which carry no `MOT15-` prefix.
 const MOT15_SEQUENCES: [&str; 22] = [
@@ -67,7 +67,7 @@ impl Benchmark {
     }
 
     /// Whether a tracker box matched to a gt row of `class` is removed.
-    pub fn is_distractor(self, class: i64) -> bool {
+    pub fn is_distractor(self, class: i32) -> bool {
         DISTRACTORS.contains(&class) || (self == Self::Mot20 && class == NON_MOT_VEHICLE)
     }
 

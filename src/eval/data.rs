@@ -298,7 +298,7 @@ fn first_duplicate(table: &FrameTable) -> Option<Duplicate> {
     None
 }
 
-fn join_ids(ids: &[i64]) -> String {
+fn join_ids<T: ToString>(ids: &[T]) -> String {
     ids.iter()
         .map(|id| id.to_string())
         .collect::<Vec<_>>()
@@ -501,7 +501,7 @@ pub fn prepare(
         if benchmark.preprocesses() && !gt_range.is_empty() && !tracker_rows.is_empty() {
             if let Some(index) = gt.invalid_class[t] {
                 let row: &Row = &gt.table.rows[index];
-                let mut classes: Vec<i64> = gt
+                let mut classes: Vec<i32> = gt
                     .table
                     .frame(t)
                     .iter()

@@ -52,20 +52,20 @@ pub struct Row {
     pub id: i64,
     /// The box, MOTChallenge columns 2..6 `(x, y, w, h)`.
     pub tlwh: Tlwh,
-    /// Column 6: confidence (tracker) or the "consider" flag (gt).
-    pub confidence: f64,
-    /// Column 7 truncated to an integer, or 1 (pedestrian) when a tracker row has 7 columns.
-    pub class: i64,
+    /// Column 7 truncated to an integer (saturating), or 1 (pedestrian) when a tracker row
+    /// has 7 columns.
+    pub class: i32,
     /// 1-based line number in the file.
     pub line: u32,
-    /// Number of columns of the row.
-    pub columns: u16,
+    /// gt: TrackEval's `zero_marked = int(col6) != 0` (rows with 0 are not scored); the
+    /// tracker's confidence is never used.
+    pub considered: bool,
 }
 
 impl Row {
-    /// gt: TrackEval's `zero_marked = int(col6)`; rows with 0 are not scored.
+    /// gt: whether the row is scored (`int(col6) != 0`).
     pub fn is_considered(&self) -> bool {
-        self.confidence as i64 != 0
+        self.considered
     }
 }
 
@@ -216,7 +216,7 @@ pub fn parse(
                     "the class (column 8) must be a finite number, found {class}"
                 )));
             }
-            class as i64
+            class as i32
         } else {
             1
         };
@@ -250,10 +250,9 @@ pub fn parse(
             frame: frame_number,
             id: id as i64,
             tlwh: Tlwh::new(x, y, w, h),
-            confidence,
+            considered: confidence as i64 != 0,
             class,
             line: line_number,
-            columns,
         });
     }
     Ok(group_by_frame(rows, frame_rows, in_order))
@@ -575,7 +574,6 @@ mod tests {
     fn space_delimited_crlf_and_trailing_comma_are_read() {
         let table = parse_str("1  2 10 20 30 40 1 1 1\r\n", FileKind::GroundTruth, 1).unwrap();
         assert_eq!(table.rows[0].tlwh, Tlwh::new(10.0, 20.0, 30.0, 40.0));
-        assert_eq!(table.rows[0].columns, 9);
         let table = parse_str("1 2 1e1 20 30 40 1 1 1   \n", FileKind::GroundTruth, 1).unwrap();
         assert_eq!(table.rows[0].tlwh, Tlwh::new(10.0, 20.0, 30.0, 40.0));
         let table = parse_str(
@@ -588,13 +586,8 @@ mod tests {
         assert_eq!(table.rows[1].tlwh.x, 10.0);
         let table = parse_str("1.0, 2.7, 10, 20, 30, 40, 0.5,\n", FileKind::Tracker, 1).unwrap();
         assert_eq!(
-            (
-                table.rows[0].frame,
-                table.rows[0].id,
-                table.rows[0].class,
-                table.rows[0].columns
-            ),
-            (1, 2, 1, 7)
+            (table.rows[0].frame, table.rows[0].id, table.rows[0].class,),
+            (1, 2, 1)
         );
         let gt = parse_str("1,2,10,20,30,40,0.5,1\n", FileKind::GroundTruth, 1).unwrap();
         assert!(!gt.rows[0].is_considered(), "int(0.5) == 0");
