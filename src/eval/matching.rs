@@ -35,6 +35,9 @@ pub struct Matcher {
     component_cols: Vec<u32>,
     sub: Vec<f64>,
     component_size: Vec<(usize, usize)>,
+    bucket_start: Vec<usize>,
+    bucket_cursor: Vec<usize>,
+    grouped: Vec<(u32, u32, u32)>,
     adjacency: Vec<(usize, f64)>,
     adjacency_start: Vec<usize>,
     /// Always run the solver on the full matrix (the reference path, for tests).
@@ -190,21 +193,36 @@ impl Matcher {
         {
             return Ok(false);
         }
-        self.edges.sort_unstable();
-        let mut start = 0;
-        while start < self.edges.len() {
-            let root = self.edges[start].0;
-            let end = start
-                + self.edges[start..]
-                    .iter()
-                    .take_while(|e| e.0 == root)
-                    .count();
+        // Group the edges by component (a stable counting sort: each group stays in
+        // row-major order, so its rows come sorted).
+        self.bucket_start.clear();
+        self.bucket_start.resize(rows + cols + 1, 0);
+        for &(root, _, _) in &self.edges {
+            self.bucket_start[root as usize + 1] += 1;
+        }
+        for k in 1..self.bucket_start.len() {
+            self.bucket_start[k] += self.bucket_start[k - 1];
+        }
+        self.grouped.clear();
+        self.grouped.resize(self.edges.len(), (0, 0, 0));
+        self.bucket_cursor.clear();
+        self.bucket_cursor.extend_from_slice(&self.bucket_start);
+        for &edge in &self.edges {
+            let slot = &mut self.bucket_cursor[edge.0 as usize];
+            self.grouped[*slot] = edge;
+            *slot += 1;
+        }
+        std::mem::swap(&mut self.edges, &mut self.grouped);
+        for root in 0..rows + cols {
+            let (start, end) = (self.bucket_start[root], self.bucket_start[root + 1]);
+            if start == end {
+                continue;
+            }
             let relevant = relevant_rows
                 .is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.1 as usize]));
             if relevant && !self.component(start..end, cols, score, out)? {
                 return Ok(false);
             }
-            start = end;
         }
         out.sort_unstable();
         Ok(true)
@@ -246,7 +264,6 @@ impl Matcher {
         }
         self.component_rows.clear();
         self.component_rows.extend(edges.iter().map(|e| e.1));
-        self.component_rows.sort_unstable();
         self.component_rows.dedup();
         self.component_cols.clear();
         self.component_cols.extend(edges.iter().map(|e| e.2));
