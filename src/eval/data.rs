@@ -586,6 +586,7 @@ fn removal_score(a: &Corners, b: &Corners) -> f64 {
     if iou < 0.5 - EPS { 0.0 } else { iou }
 }
 
+#[allow(clippy::needless_range_loop)] // rows and columns index several arrays
 /// Marks in `work.removed` the tracker boxes of one frame that the IoU >= 0.5 maximum-sum
 /// assignment matches to a distractor gt row (all gt rows take part, every class and the
 /// zero-marked ones).

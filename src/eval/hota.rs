@@ -227,6 +227,7 @@ struct Match {
 }
 
 /// HOTA on one sequence.
+#[allow(clippy::needless_range_loop)] // alphas index several arrays
 pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult, AssignmentError> {
     let mut result = HotaResult::zero();
     let gt_dets = sequence.num_gt_dets() as f64;

@@ -7,13 +7,17 @@
 //! restricted to one connected component is an optimal matching of that component. So when
 //! a component's optimal matching is *unique* (by a margin far above rounding error), it is
 //! the component's part of scipy's answer, whatever the ties elsewhere:
+//!
 //! * no positive score: nothing is kept;
+//! * every row and column with at most one positive score: all those pairs;
 //! * a component with one edge, or one row or column whose best score beats the second by
 //!   the margin: that pair;
-//! * a small component: solved on its own, and proven unique by re-solving once with each
-//!   chosen pair forbidden (any other optimum would survive one of these).
-//! If some component cannot be proven unique, the solver runs on the full matrix, zeros
-//! included, so that ties break exactly as in scipy.
+//! * a component with few matchings: all are enumerated, the best must beat the second;
+//! * a larger one: solved on its own, then certified unique by a longest-path search over
+//!   the alternating paths and cycles that lead to every other matching.
+//!
+//! If some component cannot be proven unique, or is too large, the solver runs on the full
+//! matrix, zeros included, so that ties break exactly as in scipy.
 
 use crate::assignment::{AssignmentError, Solver};
 
@@ -414,6 +418,7 @@ impl Matcher {
     /// (gain `w(a, b) - w(a2, b)`), ending at a row or at a free column (gain `w(a, b)`).
     /// Bellman-Ford finds the best gain; every step is charged `margin` extra, so near-ties
     /// count as ties (a false alarm only costs a full solve).
+    #[allow(clippy::needless_range_loop)] // rows and columns index several arrays
     fn certify_unique(&mut self, r: usize, c: usize, pairs: &[(u32, u32)], margin: f64) -> bool {
         let mut row_mate = vec![usize::MAX; r];
         let mut col_mate = vec![usize::MAX; c];

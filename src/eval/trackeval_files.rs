@@ -399,7 +399,8 @@ pub fn detailed_csv(tracker: &TrackerResult) -> String {
 /// TrackEval's console tables of one tracker (HOTA, CLEAR, Identity, Count).
 pub fn console_tables(tracker: &TrackerResult, metrics: MetricSet) -> String {
     let mut out = String::new();
-    let families: [(&str, bool, fn(&Metrics) -> Vec<(&'static str, Summary)>); 4] = [
+    type SummaryOf = fn(&Metrics) -> Vec<(&'static str, Summary)>;
+    let families: [(&str, bool, SummaryOf); 4] = [
         ("HOTA", metrics.hota, |m| {
             m.hota.as_ref().map(hota_summary).unwrap_or_default()
         }),
