@@ -558,6 +558,7 @@ pub fn prepare(
             * (kept_tracker_offsets[t + 1] - kept_tracker_offsets[t]);
     }
     sequence_data.similarity.reserve_exact(similarity_len);
+    let mut by_left: Vec<(Corners, usize)> = Vec::new();
     for t in 0..gt.num_frames() {
         let gt_rows = &gt.kept_rows[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
         let tracker_rows = &kept_tracker[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
@@ -566,13 +567,28 @@ pub fn prepare(
             kept_tracker_offsets[t],
             sequence_data.similarity.len(),
         ]);
+        // Boxes sorted by left edge: a gt box only meets tracker boxes that start left of its
+        // right edge (the others have IoU exactly 0, see `box_iou`).
+        by_left.clear();
+        by_left.extend(
+            tracker_rows
+                .iter()
+                .enumerate()
+                .map(|(j, &k)| (tracker_corners[k as usize], j)),
+        );
+        by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
+        let m = tracker_rows.len();
         for &g in gt_rows {
             let a = &gt.corners[g as usize];
-            sequence_data.similarity.extend(
-                tracker_rows
-                    .iter()
-                    .map(|&k| box_iou(a, &tracker_corners[k as usize])),
-            );
+            let row_start = sequence_data.similarity.len();
+            sequence_data.similarity.resize(row_start + m, 0.0);
+            let row = &mut sequence_data.similarity[row_start..];
+            for (b, j) in by_left.iter() {
+                if b.x0 >= a.x1 {
+                    break;
+                }
+                row[*j] = box_iou(a, b);
+            }
         }
     }
     sequence_data.finish_frames();
