@@ -318,7 +318,7 @@ impl Matcher {
     /// there are too many matchings to enumerate.
     fn enumerate_small(&mut self, r: usize, c: usize) -> Option<Option<Vec<(u32, u32)>>> {
         /// Most matchings enumerated (a bound on the product of (degree + 1)).
-        const MAX_MATCHINGS: usize = 512;
+        const MAX_MATCHINGS: usize = 64;
         let transposed = c < r;
         let (outer, inner) = if transposed { (c, r) } else { (r, c) };
         let at = |sub: &[f64], a: usize, b: usize| {
