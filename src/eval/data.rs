@@ -404,6 +404,10 @@ pub struct Workspace {
     col_seen: Vec<bool>,
     visited_rows: Vec<u32>,
     row_scores: Vec<f64>,
+    /// Recycled per-job buffers of [`crate::eval`]'s workers.
+    pub(crate) spare_sequence: Sequence,
+    pub(crate) spare_bytes: Vec<u8>,
+    pub(crate) spare_table: FrameTable,
 }
 
 impl Workspace {
@@ -435,6 +439,19 @@ pub fn prepare(
     tracker_path: &Path,
     work: &mut Workspace,
 ) -> Result<Sequence, InputError> {
+    let mut sequence = Sequence::default();
+    prepare_into(gt, tracker, tracker_path, work, &mut sequence)?;
+    Ok(sequence)
+}
+
+/// [`prepare`] into `out`, reusing its allocations.
+pub fn prepare_into(
+    gt: &GroundTruth,
+    tracker: &FrameTable,
+    tracker_path: &Path,
+    work: &mut Workspace,
+    out: &mut Sequence,
+) -> Result<(), InputError> {
     let sequence = gt.sequence.as_str();
     let tracker_duplicate = first_duplicate(tracker);
     let duplicate_error = |path: &Path, who: &str, d: &Duplicate| {
@@ -540,18 +557,21 @@ pub fn prepare(
     }
 
     let ids = IdIndex::new(kept_tracker.iter().map(|&i| tracker.rows[i as usize].id));
-    let mut sequence_data = Sequence {
-        name: sequence.to_string(),
-        num_gt_ids: gt.num_ids,
-        num_tracker_ids: ids.len(),
-        starts: Vec::with_capacity(gt.num_frames() + 1),
-        gt_ids: gt.kept_ids.clone(),
-        tracker_ids: kept_tracker
+    let sequence_data = out;
+    sequence_data.name.clear();
+    sequence_data.name.push_str(sequence);
+    sequence_data.num_gt_ids = gt.num_ids;
+    sequence_data.num_tracker_ids = ids.len();
+    sequence_data.starts.clear();
+    sequence_data.gt_ids.clear();
+    sequence_data.gt_ids.extend_from_slice(&gt.kept_ids);
+    sequence_data.tracker_ids.clear();
+    sequence_data.tracker_ids.extend(
+        kept_tracker
             .iter()
-            .map(|&i| ids.get(tracker.rows[i as usize].id))
-            .collect(),
-        similarity: Vec::new(),
-    };
+            .map(|&i| ids.get(tracker.rows[i as usize].id)),
+    );
+    sequence_data.similarity.clear();
     let mut similarity_len = 0;
     for t in 0..gt.num_frames() {
         similarity_len += (gt.kept_offsets[t + 1] - gt.kept_offsets[t])
@@ -592,7 +612,7 @@ pub fn prepare(
         }
     }
     sequence_data.finish_frames();
-    Ok(sequence_data)
+    Ok(())
 }
 
 /// The distractor-removal score of a gt and a tracker box: IoU, zeroed below 0.5.

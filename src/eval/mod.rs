@@ -219,9 +219,21 @@ fn evaluate_pair(
     metrics: MetricSet,
     work: &mut Workspace,
 ) -> Result<Metrics, InputError> {
-    let table = parse::read(tracker_path, parse::FileKind::Tracker, &gt.sequence, length)?;
-    let sequence = data::prepare(gt, &table, tracker_path, work)?;
-    evaluate_sequence(&sequence, metrics, work).map_err(|e| {
+    let mut bytes = std::mem::take(&mut work.spare_bytes);
+    let mut table = std::mem::take(&mut work.spare_table);
+    let mut sequence = std::mem::take(&mut work.spare_sequence);
+    parse::read_into(
+        tracker_path,
+        parse::FileKind::Tracker,
+        &gt.sequence,
+        length,
+        &mut bytes,
+        &mut table,
+    )?;
+    data::prepare_into(gt, &table, tracker_path, work, &mut sequence)?;
+    let result = evaluate_sequence(&sequence, metrics, work);
+    (work.spare_bytes, work.spare_table, work.spare_sequence) = (bytes, table, sequence);
+    result.map_err(|e| {
         InputError::file(
             tracker_path,
             format!("sequence {}: matching failed: {e}", gt.sequence),

@@ -115,6 +115,32 @@ pub fn read(
     parse(path, &bytes, kind, sequence, length)
 }
 
+/// [`read`], reusing the allocations of `buffer` (the file's bytes) and `table` (the
+/// result), so that a worker evaluating many files does not fault in fresh memory each time.
+pub fn read_into(
+    path: &Path,
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+    buffer: &mut Vec<u8>,
+    table: &mut FrameTable,
+) -> Result<(), InputError> {
+    use std::io::Read;
+    buffer.clear();
+    std::fs::File::open(path)
+        .and_then(|mut file| file.read_to_end(buffer))
+        .map_err(|e| {
+            InputError::file(
+                path,
+                format!(
+                    "cannot read the {} file of sequence {sequence}: {e}",
+                    kind.noun()
+                ),
+            )
+        })?;
+    parse_into(path, buffer, kind, sequence, length, table)
+}
+
 /// Why a line could not be split into numbers.
 enum LineProblem {
     /// Nothing but spaces.
@@ -131,8 +157,24 @@ pub fn parse(
     sequence: &str,
     length: u32,
 ) -> Result<FrameTable, InputError> {
+    let mut table = FrameTable::default();
+    parse_into(path, bytes, kind, sequence, length, &mut table)?;
+    Ok(table)
+}
+
+/// [`parse`] into `table`, reusing its allocations.
+pub fn parse_into(
+    path: &Path,
+    bytes: &[u8],
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+    table: &mut FrameTable,
+) -> Result<(), InputError> {
+    let mut rows = std::mem::take(&mut table.rows);
+    rows.clear();
     // Generous: untouched capacity costs nothing.
-    let mut rows = Vec::with_capacity(bytes.len() / 16 + 16);
+    rows.reserve(bytes.len() / 16 + 16);
     let mut frame_rows = vec![0usize; length as usize + 1];
     let mut frame_columns = vec![0u16; length as usize + 1];
     let mut in_order = true;
@@ -255,7 +297,8 @@ pub fn parse(
             line: line_number,
         });
     }
-    Ok(group_by_frame(rows, frame_rows, in_order))
+    *table = group_by_frame(rows, frame_rows, in_order);
+    Ok(())
 }
 
 /// Splits the line starting at `*position` into numbers (the first 8 go to `out`), moves
