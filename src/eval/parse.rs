@@ -349,6 +349,15 @@ fn split_line(
             out[column] = value;
         }
         column += 1;
+        // The common case first: a delimiter directly followed by the next number.
+        if delimiter != b' '
+            && p + 1 < n
+            && bytes[p] == delimiter
+            && (bytes[p + 1].is_ascii_digit() || bytes[p + 1] == b'-')
+        {
+            p += 1;
+            continue;
+        }
         // Whitespace after a number is part of the field (float() strips it) or, with the
         // space delimiter, the delimiter itself.
         while p < n && (bytes[p] == b' ' || bytes[p] == b'\t') && bytes[p] != delimiter {
