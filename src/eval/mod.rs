@@ -326,14 +326,16 @@ fn run(
     if !errors.is_empty() {
         return Err(failure(errors));
     }
-    let mut results = results.into_iter().flatten();
+    let results: Vec<Metrics> = results.into_iter().flatten().collect();
     let mut output = Vec::with_capacity(trackers.len());
-    for tracker in trackers {
+    // Jobs are tracker-major: each tracker's sequences are one chunk, in sorted order.
+    for (tracker, chunk) in trackers.iter().zip(results.chunks(sequences.len().max(1))) {
         let per_sequence: Vec<SequenceResult> = sequences
             .iter()
-            .map(|s| SequenceResult {
+            .zip(chunk)
+            .map(|(s, metrics)| SequenceResult {
                 name: s.name.clone(),
-                metrics: results.next().expect("one result per job"),
+                metrics: metrics.clone(),
             })
             .collect();
         let combined = Metrics::combine(per_sequence.iter().map(|s| &s.metrics));
