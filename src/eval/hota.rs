@@ -361,24 +361,34 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
 
     // Association: matches_count per (gt id, tracker id) and alpha, summed in numpy's
     // row-major pairwise order over the whole G x T grid.
-    matches.sort_unstable();
+    // matches_count per id pair and alpha: a histogram of how many alphas each match of
+    // the pair passed, then suffix sums; pairs in row-major cell order.
+    let mut cell_slot: Vec<u32> = vec![u32::MAX; num_gt * num_tracker];
+    let mut pair_counts: Vec<(u32, [u32; NUM_ALPHAS + 1])> = Vec::new();
+    for m in &matches {
+        let slot = &mut cell_slot[m.cell as usize];
+        if *slot == u32::MAX {
+            *slot = pair_counts.len() as u32;
+            pair_counts.push((m.cell, [0; NUM_ALPHAS + 1]));
+        }
+        pair_counts[*slot as usize].1[m.alphas_passed as usize] += 1;
+    }
+    pair_counts.sort_unstable_by_key(|p| p.0);
+    for (_, histogram) in pair_counts.iter_mut() {
+        // histogram[k] becomes the number of matches passing more than k - 1 alphas, i.e.
+        // matches_count at alpha index k - 1.
+        for k in (1..NUM_ALPHAS).rev() {
+            histogram[k] += histogram[k + 1];
+        }
+    }
     let cells = num_gt * num_tracker;
     let mut entries: [Vec<(usize, f64)>; 3] = Default::default();
     for a in 0..NUM_ALPHAS {
         for list in entries.iter_mut() {
             list.clear();
         }
-        let mut start = 0;
-        while start < matches.len() {
-            let cell = matches[start].cell;
-            let mut end = start;
-            let mut count = 0.0;
-            while end < matches.len() && matches[end].cell == cell {
-                if matches[end].alphas_passed as usize > a {
-                    count += 1.0;
-                }
-                end += 1;
-            }
+        for &(cell, ref counts) in &pair_counts {
+            let count = counts[a + 1] as f64;
             if count > 0.0 {
                 let cell = cell as usize;
                 let gc = gt_id_count[cell / num_tracker];
@@ -387,7 +397,6 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
                 entries[1].push((cell, count * (count / gc.max(1.0))));
                 entries[2].push((cell, count * (count / tc.max(1.0))));
             }
-            start = end;
         }
         let weight = result.true_positives[a].max(1.0);
         result.ass_a[a] = numpy_sum_sparse(cells, &entries[0]) / weight;

@@ -40,6 +40,8 @@ pub struct Matcher {
     sub: Vec<f64>,
     component_size: Vec<(usize, usize)>,
     bucket_start: Vec<usize>,
+    col_mark: Vec<u64>,
+    col_generation: u64,
     bucket_cursor: Vec<usize>,
     grouped: Vec<(u32, u32, u32)>,
     adjacency: Vec<(usize, f64)>,
@@ -161,6 +163,9 @@ impl Matcher {
             out.extend(self.edges.iter().map(|&(_, i, j)| (i, j)));
             return Ok(true);
         }
+        if self.col_mark.len() < cols {
+            self.col_mark.resize(cols, 0);
+        }
         self.parent.clear();
         self.parent.extend(0..(rows + cols) as u32);
         for &(_, i, j) in &self.edges {
@@ -269,10 +274,16 @@ impl Matcher {
         self.component_rows.clear();
         self.component_rows.extend(edges.iter().map(|e| e.1));
         self.component_rows.dedup();
+        // Any column order will do: a unique optimum does not depend on it.
         self.component_cols.clear();
-        self.component_cols.extend(edges.iter().map(|e| e.2));
-        self.component_cols.sort_unstable();
-        self.component_cols.dedup();
+        self.col_generation += 1;
+        for e in edges {
+            let mark = &mut self.col_mark[e.2 as usize];
+            if *mark != self.col_generation {
+                *mark = self.col_generation;
+                self.component_cols.push(e.2);
+            }
+        }
         let (r, c) = (self.component_rows.len(), self.component_cols.len());
         if r * c > MAX_COMPONENT_CELLS {
             return Ok(false);
