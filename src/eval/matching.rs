@@ -1,0 +1,573 @@
+//! The per-frame maximum-score matching every TrackEval step uses (distractor removal,
+//! CLEAR, HOTA): `linear_sum_assignment(-score)` with the shared scipy-exact solver, then
+//! only the pairs whose score passes a floor are kept.
+//!
+//! The solver is only run where it can change the kept pairs. The positive scores form a
+//! bipartite graph; the kept pairs are a maximum-score matching of it, and scipy's result
+//! restricted to one connected component is an optimal matching of that component. So when
+//! a component's optimal matching is *unique* (by a margin far above rounding error), it is
+//! the component's part of scipy's answer, whatever the ties elsewhere:
+//!
+//! * no positive score: nothing is kept;
+//! * every row and column with at most one positive score: all those pairs;
+//! * a component with one edge, or one row or column whose best score beats the second by
+//!   the margin: that pair;
+//! * a component with few matchings: all are enumerated, the best must beat the second;
+//! * a larger one: solved on its own, then certified unique by a longest-path search over
+//!   the alternating paths and cycles that lead to every other matching.
+//!
+//! If some component cannot be proven unique, or is too large, the solver runs on the full
+//! matrix, zeros included, so that ties break exactly as in scipy.
+
+use crate::assignment::{AssignmentError, Solver};
+
+/// Relative margin by which a component's optimum must beat every other matching.
+const UNIQUE_MARGIN: f64 = 1e-9;
+/// Largest component (rows x cols) solved on its own.
+const MAX_COMPONENT_CELLS: usize = 600;
+
+/// Reusable buffers for [`Matcher::matches`].
+#[derive(Debug, Default)]
+pub struct Matcher {
+    solver: Solver,
+    cost: Vec<f64>,
+    row_count: Vec<u32>,
+    col_count: Vec<u32>,
+    parent: Vec<u32>,
+    edges: Vec<(u32, u32, u32)>,
+    component_rows: Vec<u32>,
+    component_cols: Vec<u32>,
+    sub: Vec<f64>,
+    component_size: Vec<(usize, usize)>,
+    bucket_start: Vec<usize>,
+    col_mark: Vec<u64>,
+    col_generation: u64,
+    bucket_cursor: Vec<usize>,
+    grouped: Vec<(u32, u32, u32)>,
+    adjacency: Vec<(usize, f64)>,
+    adjacency_start: Vec<usize>,
+    /// Always run the solver on the full matrix (the reference path, for tests).
+    no_shortcuts: bool,
+    /// Never enumerate small components (tests the certificate path).
+    no_enumeration: bool,
+}
+
+fn find(parent: &mut [u32], mut x: u32) -> u32 {
+    while parent[x as usize] != x {
+        let up = parent[parent[x as usize] as usize];
+        parent[x as usize] = up;
+        x = up;
+    }
+    x
+}
+
+impl Matcher {
+    /// A matcher with empty buffers.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// A matcher that never takes a shortcut: the solver always runs on the full matrix,
+    /// exactly as TrackEval does. Slower; the shortcuts are tested against it.
+    pub fn without_shortcuts() -> Self {
+        Self {
+            no_shortcuts: true,
+            ..Self::default()
+        }
+    }
+
+    /// The solver, for problems that are not per-frame matchings.
+    pub fn solver(&mut self) -> &mut Solver {
+        &mut self.solver
+    }
+
+    /// Pairs `(row, col)`, sorted by row, of scipy's `linear_sum_assignment(-score)` on the
+    /// non-negative row-major `score` (rows x cols) whose score is `> floor`. `floor` must
+    /// be at least 0, and every positive score must exceed it (all callers use 0 or eps with
+    /// scores that are either 0 or well above it).
+    pub fn matches(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        score: &[f64],
+        floor: f64,
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<(), AssignmentError> {
+        if !self.decomposed(rows, cols, score, None, out)? {
+            self.full(rows, cols, score, out)?;
+        }
+        out.retain(|&(i, j)| score[i as usize * cols + j as usize] > floor);
+        Ok(())
+    }
+
+    /// scipy's assignment on the full matrix; pairs with a positive score, sorted by row.
+    pub fn full(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        score: &[f64],
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<(), AssignmentError> {
+        out.clear();
+        self.cost.clear();
+        self.cost.extend(score.iter().map(|&s| -s));
+        let pairs = self.solver.solve_slice(rows, cols, &self.cost)?;
+        out.extend(
+            pairs
+                .into_iter()
+                .filter(|&(i, j)| score[i * cols + j] > 0.0)
+                .map(|(i, j)| (i as u32, j as u32)),
+        );
+        Ok(())
+    }
+
+    /// The positive pairs of scipy's assignment, sorted by row, found component by
+    /// component (see the module documentation). Components without a row flagged in
+    /// `relevant_rows` (when given) are skipped. Returns `false`, with `out` unspecified,
+    /// when some component's optimum cannot be proven unique: the caller must then solve the
+    /// full problem.
+    pub fn decomposed(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        score: &[f64],
+        relevant_rows: Option<&[bool]>,
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<bool, AssignmentError> {
+        debug_assert_eq!(score.len(), rows * cols);
+        out.clear();
+        if self.no_shortcuts {
+            return Ok(false);
+        }
+        if rows == 0 || cols == 0 {
+            return Ok(true);
+        }
+        self.row_count.clear();
+        self.row_count.resize(rows, 0);
+        self.col_count.clear();
+        self.col_count.resize(cols, 0);
+        self.edges.clear();
+        let mut simple = true;
+        for (i, row) in score.chunks_exact(cols).enumerate() {
+            for (j, &value) in row.iter().enumerate() {
+                if value != 0.0 {
+                    self.row_count[i] += 1;
+                    self.col_count[j] += 1;
+                    simple &= self.row_count[i] == 1 && self.col_count[j] == 1;
+                    self.edges.push((0, i as u32, j as u32));
+                }
+            }
+        }
+        if simple {
+            // Every positive pair conflicts with no other: all are in every optimum.
+            out.extend(self.edges.iter().map(|&(_, i, j)| (i, j)));
+            return Ok(true);
+        }
+        if self.col_mark.len() < cols {
+            self.col_mark.resize(cols, 0);
+        }
+        self.parent.clear();
+        self.parent.extend(0..(rows + cols) as u32);
+        for &(_, i, j) in &self.edges {
+            let a = find(&mut self.parent, i);
+            let b = find(&mut self.parent, rows as u32 + j);
+            if a != b {
+                self.parent[a as usize] = b;
+            }
+        }
+        for index in 0..self.edges.len() {
+            let (_, i, _) = self.edges[index];
+            self.edges[index].0 = find(&mut self.parent, i);
+        }
+        // Give up early when a component is too large to be solved on its own.
+        self.component_size.clear();
+        self.component_size.resize(rows + cols, (0, 0));
+        for i in 0..rows {
+            if self.row_count[i] > 0 {
+                let root = find(&mut self.parent, i as u32) as usize;
+                self.component_size[root].0 += 1;
+            }
+        }
+        for j in 0..cols {
+            if self.col_count[j] > 0 {
+                let root = find(&mut self.parent, (rows + j) as u32) as usize;
+                self.component_size[root].1 += 1;
+            }
+        }
+        if relevant_rows.is_none()
+            && self
+                .component_size
+                .iter()
+                .any(|&(r, c)| r * c > MAX_COMPONENT_CELLS)
+        {
+            return Ok(false);
+        }
+        // Group the edges by component (a stable counting sort: each group stays in
+        // row-major order, so its rows come sorted).
+        self.bucket_start.clear();
+        self.bucket_start.resize(rows + cols + 1, 0);
+        for &(root, _, _) in &self.edges {
+            self.bucket_start[root as usize + 1] += 1;
+        }
+        for k in 1..self.bucket_start.len() {
+            self.bucket_start[k] += self.bucket_start[k - 1];
+        }
+        self.grouped.clear();
+        self.grouped.resize(self.edges.len(), (0, 0, 0));
+        self.bucket_cursor.clear();
+        self.bucket_cursor.extend_from_slice(&self.bucket_start);
+        for &edge in &self.edges {
+            let slot = &mut self.bucket_cursor[edge.0 as usize];
+            self.grouped[*slot] = edge;
+            *slot += 1;
+        }
+        std::mem::swap(&mut self.edges, &mut self.grouped);
+        for root in 0..rows + cols {
+            let (start, end) = (self.bucket_start[root], self.bucket_start[root + 1]);
+            if start == end {
+                continue;
+            }
+            let relevant = relevant_rows
+                .is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.1 as usize]));
+            if relevant && !self.component(start..end, cols, score, out)? {
+                return Ok(false);
+            }
+        }
+        out.sort_unstable();
+        Ok(true)
+    }
+
+    /// Adds the unique optimal matching of the component `self.edges[range]` to `out`, or
+    /// returns `false`.
+    fn component(
+        &mut self,
+        range: std::ops::Range<usize>,
+        cols: usize,
+        score: &[f64],
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<bool, AssignmentError> {
+        let edges = &self.edges[range];
+        let value = |&(_, i, j): &(u32, u32, u32)| score[i as usize * cols + j as usize];
+        if edges.len() == 1 {
+            out.push((edges[0].1, edges[0].2));
+            return Ok(true);
+        }
+        let single_row = edges.iter().all(|e| e.1 == edges[0].1);
+        let single_col = edges.iter().all(|e| e.2 == edges[0].2);
+        if single_row || single_col {
+            let mut best = 0;
+            for (index, edge) in edges.iter().enumerate() {
+                if value(edge) > value(&edges[best]) {
+                    best = index;
+                }
+            }
+            let top = value(&edges[best]);
+            let unique = edges
+                .iter()
+                .enumerate()
+                .all(|(index, e)| index == best || value(e) < top - UNIQUE_MARGIN * (1.0 + top));
+            if unique {
+                out.push((edges[best].1, edges[best].2));
+            }
+            return Ok(unique);
+        }
+        self.component_rows.clear();
+        self.component_rows.extend(edges.iter().map(|e| e.1));
+        self.component_rows.dedup();
+        // Any column order will do: a unique optimum does not depend on it.
+        self.component_cols.clear();
+        self.col_generation += 1;
+        for e in edges {
+            let mark = &mut self.col_mark[e.2 as usize];
+            if *mark != self.col_generation {
+                *mark = self.col_generation;
+                self.component_cols.push(e.2);
+            }
+        }
+        let (r, c) = (self.component_rows.len(), self.component_cols.len());
+        if r * c > MAX_COMPONENT_CELLS {
+            return Ok(false);
+        }
+        self.sub.clear();
+        for &i in &self.component_rows {
+            for &j in &self.component_cols {
+                self.sub.push(score[i as usize * cols + j as usize]);
+            }
+        }
+        if let Some(unique) = if self.no_enumeration {
+            None
+        } else {
+            self.enumerate_small(r, c)
+        } {
+            let Some(pairs) = unique else {
+                return Ok(false);
+            };
+            out.extend(pairs.iter().map(|&(a, b)| {
+                (
+                    self.component_rows[a as usize],
+                    self.component_cols[b as usize],
+                )
+            }));
+            return Ok(true);
+        }
+        let (best, pairs) = self.solve_max(r, c)?;
+        if !self.certify_unique(r, c, &pairs, UNIQUE_MARGIN * (1.0 + best)) {
+            return Ok(false);
+        }
+        out.extend(pairs.iter().map(|&(a, b)| {
+            (
+                self.component_rows[a as usize],
+                self.component_cols[b as usize],
+            )
+        }));
+        Ok(true)
+    }
+
+    /// For a component with few matchings: enumerates all of them (each node of the
+    /// smaller side takes one of its edges or none) and returns `Some(Some(pairs))` when the
+    /// best beats every other by the margin, `Some(None)` when it does not, and `None` when
+    /// there are too many matchings to enumerate.
+    fn enumerate_small(&mut self, r: usize, c: usize) -> Option<Option<Vec<(u32, u32)>>> {
+        /// Most matchings enumerated (a bound on the product of (degree + 1)).
+        const MAX_MATCHINGS: usize = 64;
+        let transposed = c < r;
+        let (outer, inner) = if transposed { (c, r) } else { (r, c) };
+        let at = |sub: &[f64], a: usize, b: usize| {
+            if transposed {
+                sub[b * c + a]
+            } else {
+                sub[a * c + b]
+            }
+        };
+        self.adjacency.clear();
+        self.adjacency_start.clear();
+        let mut matchings = 1usize;
+        for a in 0..outer {
+            self.adjacency_start.push(self.adjacency.len());
+            let before = self.adjacency.len();
+            for b in 0..inner {
+                let w = at(&self.sub, a, b);
+                if w != 0.0 {
+                    self.adjacency.push((b, w));
+                }
+            }
+            matchings = matchings.saturating_mul(self.adjacency.len() - before + 1);
+        }
+        self.adjacency_start.push(self.adjacency.len());
+        if matchings > MAX_MATCHINGS {
+            return None;
+        }
+        struct Search<'a> {
+            adjacency: &'a [(usize, f64)],
+            start: &'a [usize],
+            used: Vec<bool>,
+            chosen: Vec<Option<usize>>,
+            best: f64,
+            second: f64,
+            best_choice: Vec<Option<usize>>,
+        }
+        fn visit(s: &mut Search<'_>, a: usize, value: f64) {
+            if a + 1 == s.start.len() {
+                if value > s.best {
+                    s.second = s.best;
+                    s.best = value;
+                    s.best_choice.clone_from(&s.chosen);
+                } else if value > s.second {
+                    s.second = value;
+                }
+                return;
+            }
+            s.chosen[a] = None;
+            visit(s, a + 1, value);
+            for &(b, w) in &s.adjacency[s.start[a]..s.start[a + 1]] {
+                if !s.used[b] {
+                    s.used[b] = true;
+                    s.chosen[a] = Some(b);
+                    visit(s, a + 1, value + w);
+                    s.used[b] = false;
+                }
+            }
+            s.chosen[a] = None;
+        }
+        let mut search = Search {
+            adjacency: &self.adjacency,
+            start: &self.adjacency_start,
+            used: vec![false; inner],
+            chosen: vec![None; outer],
+            best: f64::NEG_INFINITY,
+            second: f64::NEG_INFINITY,
+            best_choice: Vec::new(),
+        };
+        visit(&mut search, 0, 0.0);
+        if search.second >= search.best - UNIQUE_MARGIN * (1.0 + search.best) {
+            return Some(None);
+        }
+        let mut pairs: Vec<(u32, u32)> = search
+            .best_choice
+            .iter()
+            .enumerate()
+            .filter_map(|(a, b)| {
+                b.map(|b| {
+                    if transposed {
+                        (b as u32, a as u32)
+                    } else {
+                        (a as u32, b as u32)
+                    }
+                })
+            })
+            .collect();
+        pairs.sort_unstable();
+        Some(Some(pairs))
+    }
+
+    /// Whether the optimal matching `pairs` of `self.sub` (r x c) beats every other matching
+    /// by more than `margin`.
+    ///
+    /// Every other matching is `pairs` changed along alternating paths and cycles. Seen
+    /// from the rows, such a structure starts at a free row (gain 0) or by dropping a row's
+    /// pair (gain -w), and steps from row `a` over a column `b` it takes from row `a2`
+    /// (gain `w(a, b) - w(a2, b)`), ending at a row or at a free column (gain `w(a, b)`).
+    /// Bellman-Ford finds the best gain; every step is charged `margin` extra, so near-ties
+    /// count as ties (a false alarm only costs a full solve).
+    #[allow(clippy::needless_range_loop)] // rows and columns index several arrays
+    fn certify_unique(&mut self, r: usize, c: usize, pairs: &[(u32, u32)], margin: f64) -> bool {
+        let mut row_mate = vec![usize::MAX; r];
+        let mut col_mate = vec![usize::MAX; c];
+        for &(a, b) in pairs {
+            let w = self.sub[a as usize * c + b as usize];
+            if w <= margin {
+                // Dropping this pair alone loses no more than the margin.
+                return false;
+            }
+            row_mate[a as usize] = b as usize;
+            col_mate[b as usize] = a as usize;
+        }
+        let mut best: Vec<f64> = (0..r)
+            .map(|a| {
+                if row_mate[a] == usize::MAX {
+                    0.0
+                } else {
+                    -self.sub[a * c + row_mate[a]]
+                }
+            })
+            .collect();
+        let mut best_after_step = f64::NEG_INFINITY;
+        for round in 0..=r {
+            let mut changed = false;
+            for a in 0..r {
+                let start = best[a];
+                for b in 0..c {
+                    let w = self.sub[a * c + b];
+                    if w == 0.0 || row_mate[a] == b {
+                        continue;
+                    }
+                    let a2 = col_mate[b];
+                    let gain = if a2 == usize::MAX {
+                        start + w + margin
+                    } else {
+                        start + w - self.sub[a2 * c + b] + margin
+                    };
+                    best_after_step = best_after_step.max(gain);
+                    if a2 != usize::MAX && gain > best[a2] {
+                        best[a2] = gain;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                return best_after_step < -margin;
+            }
+            if round == r {
+                // Still improving after r rounds: a cycle that gains.
+                return false;
+            }
+        }
+        false
+    }
+
+    /// Maximum-score matching of `self.sub` (r x c): value and positive pairs.
+    fn solve_max(&mut self, r: usize, c: usize) -> Result<(f64, Vec<(u32, u32)>), AssignmentError> {
+        self.cost.clear();
+        self.cost.extend(self.sub.iter().map(|&s| -s));
+        let pairs = self.solver.solve_slice(r, c, &self.cost)?;
+        let mut total = 0.0;
+        let mut positive = Vec::with_capacity(pairs.len());
+        for (a, b) in pairs {
+            let value = self.sub[a * c + b];
+            if value > 0.0 {
+                total += value;
+                positive.push((a as u32, b as u32));
+            }
+        }
+        Ok((total, positive))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assignment::CostMatrix;
+    use proptest::prelude::*;
+
+    fn reference(rows: usize, cols: usize, score: &[f64], floor: f64) -> Vec<(u32, u32)> {
+        let cost = CostMatrix::from_row_major(rows, cols, score.iter().map(|s| -s).collect());
+        Solver::new()
+            .solve(&cost)
+            .unwrap()
+            .into_iter()
+            .filter(|&(i, j)| score[i * cols + j] > floor)
+            .map(|(i, j)| (i as u32, j as u32))
+            .collect()
+    }
+
+    #[test]
+    fn cardinality_probe_keeps_the_max_sum_not_the_max_count() {
+        // evaluation.md §7: TrackEval takes 2 pairs (sum 1.98), not 3.
+        let score = [0.99, 0.5, 0.0, 0.0, 0.99, 0.5, 0.5, 0.0, 0.0];
+        let mut out = Vec::new();
+        Matcher::new()
+            .matches(3, 3, &score, f64::EPSILON, &mut out)
+            .unwrap();
+        assert_eq!(out, vec![(0, 0), (1, 1)]);
+    }
+
+    #[test]
+    fn certificate_accepts_a_unique_optimum_and_rejects_a_tie() {
+        let mut matcher = Matcher {
+            no_enumeration: true,
+            ..Matcher::default()
+        };
+        let mut out = Vec::new();
+        // One component: the diagonal (0.9 + 0.8 + 0.7) beats everything else.
+        let score = [0.9, 0.3, 0.0, 0.2, 0.8, 0.4, 0.0, 0.5, 0.7];
+        assert!(matcher.decomposed(3, 3, &score, None, &mut out).unwrap());
+        assert_eq!(out, vec![(0, 0), (1, 1), (2, 2)]);
+        // 0.6 + 0.6 = 0.9 + 0.3: two optima, the full solver must decide.
+        let score = [0.9, 0.6, 0.6, 0.3];
+        assert!(!matcher.decomposed(2, 2, &score, None, &mut out).unwrap());
+        // {(0, 0)} and {(0, 1), (1, 0)} both sum to 1: an alternating path of zero gain.
+        let score = [1.0, 0.5, 0.5, 0.0];
+        assert!(!matcher.decomposed(2, 2, &score, None, &mut out).unwrap());
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(2000))]
+        #[test]
+        fn shortcuts_agree_with_the_solver(
+            rows in 0usize..8,
+            cols in 0usize..8,
+            values in proptest::collection::vec(
+                prop_oneof![Just(0.0), Just(0.0), Just(0.0), Just(0.0), Just(0.5), Just(0.75), 0.5f64..1.0, Just(1000.6)],
+                64,
+            ),
+        ) {
+            let score = &values[..rows * cols];
+            let mut out = Vec::new();
+            Matcher::new().matches(rows, cols, score, f64::EPSILON, &mut out).unwrap();
+            prop_assert_eq!(&out, &reference(rows, cols, score, f64::EPSILON));
+            let mut certified = Matcher { no_enumeration: true, ..Matcher::default() };
+            certified.matches(rows, cols, score, f64::EPSILON, &mut out).unwrap();
+            prop_assert_eq!(&out, &reference(rows, cols, score, f64::EPSILON));
+        }
+    }
+}

@@ -1,0 +1,702 @@
+//! Reading MOTChallenge text files (gt.txt and tracker results) the way TrackEval's
+//! `_load_simple_text_file` / `_load_raw_file` read them (evaluation.md §1.1), with a
+//! hand-written parser that does not allocate per line.
+//!
+//! * The delimiter is taken from the first line (`,` if it has one, else tab, else space;
+//!   TrackEval's `csv.Sniffer` picks the same for MOTChallenge files); initial spaces in a
+//!   field are skipped, a trailing empty field is dropped, a space-delimited line may use
+//!   runs of spaces. An empty line is an error, as in TrackEval.
+//! * Every field must be a number (numpy converts whole rows). Frame = `int(float(col0))`,
+//!   id = `int(col1)`, box = columns 2..6 (`Tlwh`), column 6 = confidence (gt: the
+//!   zero-marked flag, `int(col6) != 0`), column 7 = class (`int`), if present.
+//! * Frames must lie in `1..=seqLength`; ground truth needs 8 columns, results 7 (TrackEval
+//!   reads the confidence column unconditionally); rows of one frame must have the same
+//!   number of columns (numpy cannot convert a ragged frame).
+
+use crate::error::InputError;
+use crate::geometry::Tlwh;
+use std::path::Path;
+
+/// Which kind of file is read: the checks and messages differ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileKind {
+    /// `SEQ/gt/gt.txt`.
+    GroundTruth,
+    /// A tracker's `SEQ.txt`.
+    Tracker,
+}
+
+impl FileKind {
+    /// The minimum number of columns of a row.
+    pub fn min_columns(self) -> usize {
+        match self {
+            Self::GroundTruth => 8,
+            Self::Tracker => 7,
+        }
+    }
+
+    fn noun(self) -> &'static str {
+        match self {
+            Self::GroundTruth => "ground-truth",
+            Self::Tracker => "tracker",
+        }
+    }
+}
+
+/// One parsed row.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    /// 1-based frame number (`int(float(col0))`).
+    pub frame: u32,
+    /// Object id (`int(col1)`, truncated toward zero).
+    pub id: i64,
+    /// The box, MOTChallenge columns 2..6 `(x, y, w, h)`.
+    pub tlwh: Tlwh,
+    /// Column 7 truncated to an integer (saturating), or 1 (pedestrian) when a tracker row
+    /// has 7 columns.
+    pub class: i32,
+    /// 1-based line number in the file.
+    pub line: u32,
+    /// gt: TrackEval's `zero_marked = int(col6) != 0` (rows with 0 are not scored); the
+    /// tracker's confidence is never used.
+    pub considered: bool,
+}
+
+impl Row {
+    /// gt: whether the row is scored (`int(col6) != 0`).
+    pub fn is_considered(&self) -> bool {
+        self.considered
+    }
+}
+
+/// A parsed file: rows in file order, and the same rows grouped by frame (file order
+/// kept inside each frame, which fixes the row/column order of every per-frame matrix).
+#[derive(Debug, Clone, Default)]
+pub struct FrameTable {
+    /// Rows grouped by frame: frame `f` (1-based) is `rows[offsets[f - 1]..offsets[f]]`.
+    pub rows: Vec<Row>,
+    /// `num_frames + 1` offsets into `rows`.
+    pub offsets: Vec<usize>,
+}
+
+impl FrameTable {
+    /// Number of frames (the sequence length).
+    pub fn num_frames(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// The rows of frame index `t` (0-based, i.e. frame `t + 1`).
+    pub fn frame(&self, t: usize) -> &[Row] {
+        &self.rows[self.offsets[t]..self.offsets[t + 1]]
+    }
+
+    /// Row index range of frame index `t`.
+    pub fn range(&self, t: usize) -> std::ops::Range<usize> {
+        self.offsets[t]..self.offsets[t + 1]
+    }
+}
+
+/// Reads and parses a file of `kind` for a sequence of `length` frames.
+pub fn read(
+    path: &Path,
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+) -> Result<FrameTable, InputError> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        InputError::file(
+            path,
+            format!(
+                "cannot read the {} file of sequence {sequence}: {e}",
+                kind.noun()
+            ),
+        )
+    })?;
+    parse(path, &bytes, kind, sequence, length)
+}
+
+/// [`read`], reusing the allocations of `buffer` (the file's bytes) and `table` (the
+/// result), so that a worker evaluating many files does not fault in fresh memory each time.
+pub fn read_into(
+    path: &Path,
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+    buffer: &mut Vec<u8>,
+    table: &mut FrameTable,
+) -> Result<(), InputError> {
+    use std::io::Read;
+    buffer.clear();
+    std::fs::File::open(path)
+        .and_then(|mut file| file.read_to_end(buffer))
+        .map_err(|e| {
+            InputError::file(
+                path,
+                format!(
+                    "cannot read the {} file of sequence {sequence}: {e}",
+                    kind.noun()
+                ),
+            )
+        })?;
+    parse_into(path, buffer, kind, sequence, length, table)
+}
+
+/// Why a line could not be split into numbers.
+enum LineProblem {
+    /// Nothing but spaces.
+    Empty,
+    /// The 0-based column holds this text, which is not a number.
+    NotANumber(usize, std::ops::Range<usize>),
+}
+
+/// Parses the bytes of a file (see the module documentation).
+pub fn parse(
+    path: &Path,
+    bytes: &[u8],
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+) -> Result<FrameTable, InputError> {
+    let mut table = FrameTable::default();
+    parse_into(path, bytes, kind, sequence, length, &mut table)?;
+    Ok(table)
+}
+
+/// [`parse`] into `table`, reusing its allocations.
+pub fn parse_into(
+    path: &Path,
+    bytes: &[u8],
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+    table: &mut FrameTable,
+) -> Result<(), InputError> {
+    let mut rows = std::mem::take(&mut table.rows);
+    rows.clear();
+    // Generous: untouched capacity costs nothing.
+    rows.reserve(bytes.len() / 16 + 16);
+    let mut frame_rows = vec![0usize; length as usize + 1];
+    let mut frame_columns = vec![0u16; length as usize + 1];
+    let mut in_order = true;
+    let mut last_frame = 0u32;
+    let delimiter = sniff_delimiter(bytes);
+    let mut line_number = 0u32;
+    let mut position = 0;
+    let mut fields = [0.0f64; 8];
+    while position < bytes.len() {
+        line_number += 1;
+        let line_error = |message: String| {
+            InputError::line(
+                path,
+                line_number as usize,
+                format!("sequence {sequence}: {message}"),
+            )
+        };
+        let columns = match split_line(bytes, &mut position, delimiter, &mut fields) {
+            Ok(columns) => columns,
+            Err(LineProblem::Empty) => {
+                return Err(line_error(
+                    "empty line (TrackEval cannot read the file)".into(),
+                ));
+            }
+            Err(LineProblem::NotANumber(column, range)) => {
+                return Err(line_error(format!(
+                    "column {} is not a number: {:?}",
+                    column + 1,
+                    String::from_utf8_lossy(&bytes[range]).trim()
+                )));
+            }
+        };
+        if columns < kind.min_columns() {
+            return Err(line_error(match kind {
+                FileKind::GroundTruth => format!(
+                    "ground-truth rows need at least 8 columns (frame, id, x, y, w, h, consider, class), found {columns}"
+                ),
+                FileKind::Tracker => format!(
+                    "tracker rows need at least 7 columns (frame, id, x, y, w, h, conf), found {columns}"
+                ),
+            }));
+        }
+        let [frame, id, x, y, w, h, confidence, class] = fields;
+        if !(frame.is_finite()
+            && id.is_finite()
+            && x.is_finite()
+            && y.is_finite()
+            && w.is_finite()
+            && h.is_finite())
+        {
+            let (value, what) = [
+                (frame, "frame"),
+                (id, "id"),
+                (x, "x"),
+                (y, "y"),
+                (w, "width"),
+                (h, "height"),
+            ]
+            .into_iter()
+            .find(|(value, _)| !value.is_finite())
+            .unwrap_or((frame, "frame"));
+            return Err(line_error(format!(
+                "the {what} must be a finite number, found {value}"
+            )));
+        }
+        // `as` truncates toward zero, like Python's int().
+        let frame_number = frame as i64;
+        if frame_number < 1 || frame_number > length as i64 {
+            return Err(line_error(format!(
+                "frame {} is outside 1..={length} (seqLength); TrackEval: {} data contains invalid timesteps in seq {sequence}",
+                frame_number,
+                match kind {
+                    FileKind::GroundTruth => "Ground-truth",
+                    FileKind::Tracker => "Tracking",
+                }
+            )));
+        }
+        let class = if columns >= 8 {
+            if !class.is_finite() {
+                return Err(line_error(format!(
+                    "the class (column 8) must be a finite number, found {class}"
+                )));
+            }
+            class as i32
+        } else {
+            1
+        };
+        if kind == FileKind::GroundTruth && !confidence.is_finite() {
+            return Err(line_error(format!(
+                "the consider flag (column 7) must be a finite number, found {confidence}"
+            )));
+        }
+        if id.abs() >= 9.0e15 {
+            return Err(line_error(format!("the id {id} is too large")));
+        }
+        let frame_number = frame_number as u32;
+        let columns = columns.min(u16::MAX as usize) as u16;
+        let width = &mut frame_columns[frame_number as usize];
+        if *width == 0 {
+            *width = columns;
+        } else if *width != columns {
+            let first = rows
+                .iter()
+                .find(|r: &&Row| r.frame == frame_number)
+                .map_or(0, |r| r.line);
+            return Err(line_error(format!(
+                "frame {frame_number} mixes rows of {} columns (line {first}) and {columns} columns; TrackEval cannot convert the frame to numbers",
+                *width
+            )));
+        }
+        frame_rows[frame_number as usize] += 1;
+        in_order &= frame_number >= last_frame;
+        last_frame = frame_number;
+        rows.push(Row {
+            frame: frame_number,
+            id: id as i64,
+            tlwh: Tlwh::new(x, y, w, h),
+            considered: confidence as i64 != 0,
+            class,
+            line: line_number,
+        });
+    }
+    *table = group_by_frame(rows, frame_rows, in_order);
+    Ok(())
+}
+
+/// Splits the line starting at `*position` into numbers (the first 8 go to `out`), moves
+/// `*position` past its end, and returns the number of fields. Follows Python's csv
+/// reader with `skipinitialspace`: spaces before a field are skipped, a trailing empty
+/// field is dropped, and with the space delimiter runs of spaces separate fields.
+#[inline]
+fn split_line(
+    bytes: &[u8],
+    position: &mut usize,
+    delimiter: u8,
+    out: &mut [f64; 8],
+) -> Result<usize, LineProblem> {
+    let n = bytes.len();
+    let mut p = *position;
+    let mut column = 0usize;
+    loop {
+        while p < n && bytes[p] == b' ' {
+            p += 1;
+        }
+        if p >= n || bytes[p] == b'\n' || bytes[p] == b'\r' {
+            // End of line right after a delimiter (or on a blank line).
+            *position = skip_line_end(bytes, p);
+            return if column == 0 {
+                Err(LineProblem::Empty)
+            } else {
+                Ok(column)
+            };
+        }
+        let start = p;
+        let value = match fast_number(bytes, &mut p) {
+            Some(value) => value,
+            None => {
+                p = start;
+                while p < n && bytes[p] != delimiter && bytes[p] != b'\n' && bytes[p] != b'\r' {
+                    p += 1;
+                }
+                match parse_number(&bytes[start..p]) {
+                    Some(value) => value,
+                    None => {
+                        *position = skip_line_end(bytes, memchr_newline(&bytes[p..]) + p);
+                        return Err(LineProblem::NotANumber(column, start..p));
+                    }
+                }
+            }
+        };
+        if column < out.len() {
+            out[column] = value;
+        }
+        column += 1;
+        // The common case first: a delimiter directly followed by the next number.
+        if delimiter != b' '
+            && p + 1 < n
+            && bytes[p] == delimiter
+            && (bytes[p + 1].is_ascii_digit() || bytes[p + 1] == b'-')
+        {
+            p += 1;
+            continue;
+        }
+        // Whitespace after a number is part of the field (float() strips it) or, with the
+        // space delimiter, the delimiter itself.
+        while p < n && (bytes[p] == b' ' || bytes[p] == b'\t') && bytes[p] != delimiter {
+            p += 1;
+        }
+        if delimiter == b' ' {
+            let before = p;
+            while p < n && bytes[p] == b' ' {
+                p += 1;
+            }
+            if p >= n || bytes[p] == b'\n' || bytes[p] == b'\r' {
+                *position = skip_line_end(bytes, p);
+                return Ok(column);
+            }
+            if p == before {
+                // A number directly followed by something else.
+                let end = p + memchr_newline(&bytes[p..]);
+                *position = skip_line_end(bytes, end);
+                return Err(LineProblem::NotANumber(column - 1, start..end));
+            }
+            continue;
+        }
+        if p >= n || bytes[p] == b'\n' || bytes[p] == b'\r' {
+            *position = skip_line_end(bytes, p);
+            return Ok(column);
+        }
+        if bytes[p] != delimiter {
+            let mut end = p;
+            while end < n && bytes[end] != delimiter && bytes[end] != b'\n' && bytes[end] != b'\r' {
+                end += 1;
+            }
+            *position = skip_line_end(bytes, end + memchr_newline(&bytes[end..]));
+            return Err(LineProblem::NotANumber(column - 1, start..end));
+        }
+        p += 1;
+        // A delimiter at the end of the line: the trailing empty field is dropped.
+        let mut q = p;
+        while q < n && bytes[q] == b' ' {
+            q += 1;
+        }
+        if q >= n || bytes[q] == b'\n' || bytes[q] == b'\r' {
+            *position = skip_line_end(bytes, q);
+            return Ok(column);
+        }
+    }
+}
+
+/// The position after the line end at `p` (`\n`, `\r\n`, `\r`, or the end of the data).
+#[inline]
+fn skip_line_end(bytes: &[u8], mut p: usize) -> usize {
+    if p < bytes.len() && bytes[p] == b'\r' {
+        p += 1;
+    }
+    if p < bytes.len() && bytes[p] == b'\n' {
+        p += 1;
+    }
+    p
+}
+
+/// A plain decimal (`-12`, `3.25`) at `*p`, converted exactly (at most 2^53 as an integer
+/// mantissa, at most 22 fraction digits: one correctly rounded division), if the text
+/// there is one and is followed by a separator; moves `*p` past it.
+#[inline]
+fn fast_number(bytes: &[u8], p: &mut usize) -> Option<f64> {
+    let n = bytes.len();
+    let mut i = *p;
+    let negative = i < n && bytes[i] == b'-';
+    if negative || (i < n && bytes[i] == b'+') {
+        i += 1;
+    }
+    let mut mantissa: u64 = 0;
+    let mut digits = 0usize;
+    while i < n && bytes[i].is_ascii_digit() {
+        mantissa = mantissa
+            .wrapping_mul(10)
+            .wrapping_add((bytes[i] - b'0') as u64);
+        digits += 1;
+        i += 1;
+    }
+    let mut fraction_digits = 0usize;
+    if i < n && bytes[i] == b'.' {
+        i += 1;
+        while i < n && bytes[i].is_ascii_digit() {
+            mantissa = mantissa
+                .wrapping_mul(10)
+                .wrapping_add((bytes[i] - b'0') as u64);
+            fraction_digits += 1;
+            i += 1;
+        }
+    }
+    digits += fraction_digits;
+    if digits == 0 || digits > 19 || mantissa > (1u64 << 53) || fraction_digits > 22 {
+        return None;
+    }
+    if i < n && !matches!(bytes[i], b',' | b' ' | b'\t' | b'\n' | b'\r') {
+        return None;
+    }
+    *p = i;
+    let value = mantissa as f64;
+    let value = if fraction_digits == 0 {
+        value
+    } else {
+        value / POWERS_OF_TEN[fraction_digits]
+    };
+    Some(if negative { -value } else { value })
+}
+
+/// Stable counting sort of rows by frame; `offsets[f]` holds the number of rows of frame
+/// `f` (1-based; `offsets[0]` is 0).
+fn group_by_frame(rows: Vec<Row>, mut offsets: Vec<usize>, in_order: bool) -> FrameTable {
+    for f in 1..offsets.len() {
+        offsets[f] += offsets[f - 1];
+    }
+    let rows = if in_order {
+        rows
+    } else {
+        let mut cursor = offsets.clone();
+        let mut order = vec![0u32; rows.len()];
+        for (index, row) in rows.iter().enumerate() {
+            let slot = &mut cursor[row.frame as usize - 1];
+            order[*slot] = index as u32;
+            *slot += 1;
+        }
+        order.iter().map(|&index| rows[index as usize]).collect()
+    };
+    FrameTable { rows, offsets }
+}
+
+/// The delimiter of the first line: `,`, else tab, else space.
+fn sniff_delimiter(bytes: &[u8]) -> u8 {
+    let first = &bytes[..memchr_newline(bytes)];
+    if first.contains(&b',') {
+        b','
+    } else if first.contains(&b'\t') {
+        b'\t'
+    } else {
+        b' '
+    }
+}
+
+fn memchr_newline(bytes: &[u8]) -> usize {
+    bytes
+        .iter()
+        .position(|&b| b == b'\n')
+        .unwrap_or(bytes.len())
+}
+
+/// Exact powers of ten representable in f64.
+const POWERS_OF_TEN: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// Parses a decimal number as Python's `float()` does (correctly rounded; surrounding
+/// whitespace allowed). Plain decimals with at most 15 significant digits take an exact
+/// fast path (one correctly rounded multiplication or division by an exact power of ten);
+/// everything else goes through the standard library's correctly rounded parser.
+pub fn parse_number(field: &[u8]) -> Option<f64> {
+    let field = field.trim_ascii();
+    if field.is_empty() {
+        return None;
+    }
+    let (negative, body) = match field[0] {
+        b'-' => (true, &field[1..]),
+        b'+' => (false, &field[1..]),
+        _ => (false, field),
+    };
+    let mut mantissa: u64 = 0;
+    let mut digits = 0usize;
+    let mut fraction_digits = 0usize;
+    let mut seen_point = false;
+    let mut simple = !body.is_empty();
+    for &b in body {
+        match b {
+            b'0'..=b'9' => {
+                if mantissa == 0 && b == b'0' {
+                    // leading zeros do not count as significant digits
+                } else {
+                    digits += 1;
+                }
+                mantissa = mantissa.wrapping_mul(10).wrapping_add((b - b'0') as u64);
+                if seen_point {
+                    fraction_digits += 1;
+                }
+            }
+            b'.' if !seen_point => seen_point = true,
+            _ => {
+                simple = false;
+                break;
+            }
+        }
+    }
+    if simple && digits <= 15 && fraction_digits <= 22 && body != b"." {
+        let value = mantissa as f64;
+        let value = if fraction_digits == 0 {
+            value
+        } else {
+            value / POWERS_OF_TEN[fraction_digits]
+        };
+        return Some(if negative { -value } else { value });
+    }
+    std::str::from_utf8(field).ok()?.parse::<f64>().ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(text: &str, kind: FileKind, length: u32) -> Result<FrameTable, InputError> {
+        parse(Path::new("f.txt"), text.as_bytes(), kind, "SEQ", length)
+    }
+
+    #[test]
+    fn fast_number_path_agrees_with_the_standard_parser() {
+        for text in [
+            "0",
+            "1",
+            "-1",
+            "440.55",
+            "1418.85009765625",
+            "0.1",
+            ".5",
+            "5.",
+            "-0.0",
+            "+3.25",
+            "123456789012345",
+            "0.000000000000000000001",
+        ] {
+            let expected: f64 = text.parse().unwrap();
+            assert_eq!(
+                parse_number(text.as_bytes()).unwrap().to_bits(),
+                expected.to_bits(),
+                "{text}"
+            );
+        }
+        assert_eq!(parse_number(b"1e-3"), Some(1e-3));
+        assert_eq!(parse_number(b" 7 "), Some(7.0));
+        assert_eq!(
+            parse_number(b"12345678901234567890.5"),
+            Some(12345678901234567890.5)
+        );
+        assert_eq!(parse_number(b"abc"), None);
+        assert_eq!(parse_number(b"."), None);
+        assert_eq!(parse_number(b"-"), None);
+        assert_eq!(parse_number(b""), None);
+    }
+
+    #[test]
+    fn groups_rows_by_frame_in_file_order() {
+        let text = "2,5,1,2,3,4,1,-1,-1,-1\n1,7,1,2,3,4,1,-1,-1,-1\n2,3,1,2,3,4,1,-1,-1,-1\n";
+        let table = parse_str(text, FileKind::Tracker, 3).unwrap();
+        assert_eq!(table.num_frames(), 3);
+        assert_eq!(
+            table.frame(0).iter().map(|r| r.id).collect::<Vec<_>>(),
+            vec![7]
+        );
+        assert_eq!(
+            table.frame(1).iter().map(|r| r.id).collect::<Vec<_>>(),
+            vec![5, 3]
+        );
+        assert!(table.frame(2).is_empty());
+        assert_eq!(table.frame(1)[1].line, 3);
+    }
+
+    #[test]
+    fn space_delimited_crlf_and_trailing_comma_are_read() {
+        let table = parse_str("1  2 10 20 30 40 1 1 1\r\n", FileKind::GroundTruth, 1).unwrap();
+        assert_eq!(table.rows[0].tlwh, Tlwh::new(10.0, 20.0, 30.0, 40.0));
+        let table = parse_str("1 2 1e1 20 30 40 1 1 1   \n", FileKind::GroundTruth, 1).unwrap();
+        assert_eq!(table.rows[0].tlwh, Tlwh::new(10.0, 20.0, 30.0, 40.0));
+        let table = parse_str(
+            "1,2,10 ,20,30,40,1,1,1\r\n2,3,1e1,20,30,40,1,1,1",
+            FileKind::GroundTruth,
+            2,
+        )
+        .unwrap();
+        assert_eq!(table.rows.len(), 2);
+        assert_eq!(table.rows[1].tlwh.x, 10.0);
+        let table = parse_str("1.0, 2.7, 10, 20, 30, 40, 0.5,\n", FileKind::Tracker, 1).unwrap();
+        assert_eq!(
+            (table.rows[0].frame, table.rows[0].id, table.rows[0].class,),
+            (1, 2, 1)
+        );
+        let gt = parse_str("1,2,10,20,30,40,0.5,1\n", FileKind::GroundTruth, 1).unwrap();
+        assert!(!gt.rows[0].is_considered(), "int(0.5) == 0");
+    }
+
+    #[test]
+    fn bad_rows_name_the_line() {
+        let error = parse_str(
+            "1,2,3,4,5,6,1,1\n0,2,3,4,5,6,1,1\n",
+            FileKind::GroundTruth,
+            5,
+        )
+        .unwrap_err();
+        assert_eq!(error.location, crate::error::Location::Line(2));
+        assert!(
+            error.message.contains("frame 0 is outside 1..=5"),
+            "{}",
+            error.message
+        );
+        let error = parse_str("1,2,3,4,5,6,1\n", FileKind::GroundTruth, 5).unwrap_err();
+        assert!(
+            error.message.contains("at least 8 columns"),
+            "{}",
+            error.message
+        );
+        let error = parse_str("1,2,3,x,5,6,1,1\n", FileKind::Tracker, 5).unwrap_err();
+        assert!(
+            error.message.contains("column 4 is not a number: \"x\""),
+            "{}",
+            error.message
+        );
+        let error = parse_str("1,2,3,4,5,6,1\n\n", FileKind::Tracker, 5).unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .starts_with("f.txt:2: sequence SEQ: empty line"),
+            "{error}"
+        );
+        let error = parse_str(
+            "1,2,3,4,5,6,1,-1,-1,-1\n1,3,3,4,5,6,1\n",
+            FileKind::Tracker,
+            5,
+        )
+        .unwrap_err();
+        assert!(
+            error
+                .message
+                .contains("mixes rows of 10 columns (line 1) and 7 columns"),
+            "{}",
+            error.message
+        );
+    }
+
+    #[test]
+    fn empty_file_has_empty_frames() {
+        let table = parse_str("", FileKind::Tracker, 4).unwrap();
+        assert_eq!(table.num_frames(), 4);
+        assert!(table.rows.is_empty());
+    }
+}
