@@ -43,6 +43,13 @@ pub struct RunArgs {
     /// Print per-job details (timing, memory re-identifications).
     #[arg(long, short)]
     pub verbose: bool,
+    /// Do not evaluate after the run. By default, when every sequence has gt/gt.txt, the
+    /// variants are evaluated (TrackEval rules) and compared in one table on stdout.
+    #[arg(long)]
+    pub no_eval: bool,
+    /// Format of the comparison printed after the run.
+    #[arg(long, value_name = "FORMAT", value_enum, default_value = "table")]
+    pub format: crate::eval::Format,
 }
 
 fn parse_dimension(text: &str) -> Result<usize, String> {
@@ -95,11 +102,44 @@ pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
         }
     }
     if failed.is_empty() {
+        let with_gt = plan.sequences.iter().all(|s| s.dir.join("gt").join("gt.txt").is_file());
+        if !args.no_eval && with_gt {
+            compare(&plan, &args)?;
+        }
         Ok(ExitCode::SUCCESS)
     } else {
         eprintln!("{} of {} jobs failed", failed.len(), reports.len());
         Ok(ExitCode::from(EXIT_FAILURE))
     }
+}
+
+/// Evaluates the variants just run (only those, not other folders under `--out`) and
+/// prints them in one comparison.
+fn compare(plan: &RunPlan, args: &RunArgs) -> anyhow::Result<()> {
+    let names: Vec<String> = plan.sequences.iter().map(|s| s.name.clone()).collect();
+    let mut combined: Option<crate::eval::Evaluation> = None;
+    for loaded in &plan.configs {
+        let mut config = crate::eval::EvalConfig::new(&args.mot_dir, args.out.join(&loaded.config.name));
+        config.sequences = names.clone();
+        config.threads = args.threads;
+        let evaluation = crate::eval::evaluate(&config)
+            .map_err(|e| anyhow::anyhow!("evaluating {}: {e:#}", loaded.config.name))?;
+        match combined.as_mut() {
+            None => combined = Some(evaluation),
+            Some(all) => all.trackers.extend(evaluation.trackers),
+        }
+    }
+    if let Some(evaluation) = combined {
+        let report = crate::eval::render(&evaluation, args.format);
+        if args.format == crate::eval::Format::Table && !args.quiet {
+            eprintln!();
+        }
+        print!("{report}");
+        if !report.ends_with('\n') {
+            println!();
+        }
+    }
+    Ok(())
 }
 
 fn print_summary(reports: &[JobReport], verbose: bool) {
