@@ -1,0 +1,61 @@
+//! The README's first command: `mottrack run` on the bundled benchmark runs the three
+//! variants and prints their comparison (needs nothing outside the repository).
+
+mod common;
+use common::mottrack;
+
+#[test]
+fn run_on_the_bundled_benchmark_prints_the_three_variant_comparison() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = tempfile::tempdir().unwrap();
+    let output = mottrack()
+        .current_dir(root)
+        .args(["run", "--quiet", "--format", "json", "--out"])
+        .arg(out.path())
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
+    let trackers = json["trackers"].as_array().expect("a tracker list");
+    let names: Vec<&str> = trackers.iter().map(|t| t["name"].as_str().unwrap_or("")).collect();
+    assert_eq!(names, ["baseline", "dice", "dice-memory"]);
+    for tracker in trackers {
+        let sequences: Vec<&str> =
+            tracker["sequences"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap_or("")).collect();
+        assert_eq!(sequences, ["SYNTH-01", "SYNTH-02", "SYNTH-03"]);
+        let combined = &tracker["combined"];
+        assert!(combined["GT_Dets"].as_u64().unwrap() > 0);
+        let tp = combined["CLR_TP"].as_u64().unwrap();
+        let fn_ = combined["CLR_FN"].as_u64().unwrap();
+        assert_eq!(tp + fn_, combined["GT_Dets"].as_u64().unwrap());
+        let mota = combined["MOTA"].as_f64().unwrap();
+        assert!(mota > 0.0 && mota < 1.0);
+    }
+    // The table format (the default) has a COMBINED row per variant.
+    let output = mottrack()
+        .current_dir(root)
+        .args(["run", "--quiet", "--out"])
+        .arg(out.path())
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let table = String::from_utf8_lossy(&output.stdout);
+    assert!(table.contains("COMBINED") && table.contains("dice-memory"), "{table}");
+}
+
+#[test]
+fn run_skips_evaluation_with_no_eval() {
+    let out = tempfile::tempdir().unwrap();
+    let output = mottrack()
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args(["run", "--quiet", "--no-eval", "--variant", "baseline", "--out"])
+        .arg(out.path())
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    assert!(output.stdout.is_empty());
+    assert!(out.path().join("baseline/SYNTH-01.txt").is_file());
+}
