@@ -51,11 +51,13 @@ pub fn track_sequence(
 /// Formats rows as a MOTChallenge result file: `frame,id,x,y,w,h,1,-1,-1,-1`, boxes with
 /// two decimals (Python's `%.2f`: round half to even on the exact binary value).
 pub fn format_rows(rows: &[ResultRow]) -> String {
-    use std::fmt::Write;
     let mut text = String::with_capacity(rows.len() * 48);
     for row in rows {
         let b = row.tlwh;
-        let _ = write!(text, "{},{},", row.frame, row.id);
+        push_integer(&mut text, u128::from(row.frame));
+        text.push(',');
+        push_integer(&mut text, u128::from(row.id));
+        text.push(',');
         for value in [b.x, b.y, b.w, b.h] {
             push_fixed2(&mut text, value);
             text.push(',');
@@ -102,7 +104,28 @@ pub fn push_fixed2(text: &mut String, value: f64) {
     if negative {
         text.push('-');
     }
-    let _ = write!(text, "{}.{:02}", hundredths / 100, hundredths % 100);
+    push_integer(text, hundredths / 100);
+    text.push('.');
+    let cents = (hundredths % 100) as u8;
+    text.push(char::from(b'0' + cents / 10));
+    text.push(char::from(b'0' + cents % 10));
+}
+
+/// Appends the decimal digits of `value`.
+fn push_integer(text: &mut String, mut value: u128) {
+    let mut digits = [0_u8; 40];
+    let mut start = digits.len();
+    loop {
+        start -= 1;
+        digits[start] = b'0' + (value % 10) as u8;
+        value /= 10;
+        if value == 0 {
+            break;
+        }
+    }
+    for &digit in &digits[start..] {
+        text.push(char::from(digit));
+    }
 }
 
 #[cfg(test)]
