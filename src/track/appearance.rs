@@ -86,7 +86,7 @@ fn min_distance(samples: &[f32], feature: &[f32]) -> f32 {
 unsafe fn min_distance_avx(samples: &[f32], feature: &[f32]) -> f32 {
     use std::arch::x86_64::{__m256, _mm256_add_ps, _mm256_loadu_ps, _mm256_mul_ps, _mm256_setzero_ps, _mm256_storeu_ps};
     let dimension = feature.len();
-    debug_assert!(dimension % 8 == 0 && dimension > 0 && samples.len() % dimension == 0);
+    debug_assert!(dimension.is_multiple_of(8) && dimension > 0 && samples.len().is_multiple_of(dimension));
     let count = samples.len() / dimension;
     let mut best = f32::INFINITY;
     let mut keep = |register: __m256| {
@@ -144,7 +144,7 @@ fn min_distance_dispatch(samples: &[f32], feature: &[f32]) -> f32 {
     #[cfg(target_arch = "x86_64")]
     {
         let dimension = feature.len();
-        if dimension % 8 == 0 && dimension > 0 && std::arch::is_x86_feature_detected!("avx") {
+        if dimension.is_multiple_of(8) && dimension > 0 && std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: the CPU supports AVX (checked just above).
             return unsafe { min_distance_avx(samples, feature) };
         }
@@ -171,7 +171,7 @@ impl Gallery {
 
     /// Number of samples held.
     pub fn len(&self) -> usize {
-        if self.dimension == 0 { 0 } else { self.samples.len() / self.dimension }
+        self.samples.len().checked_div(self.dimension).unwrap_or(0)
     }
 
     /// True when no sample is held.

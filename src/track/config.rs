@@ -171,7 +171,7 @@ impl TrackerConfig {
         if self.appearance.nn_budget == 0 {
             bail!("appearance.nn_budget must be at least 1");
         }
-        if !(self.appearance.gating_threshold > 0.0) {
+        if self.appearance.gating_threshold.is_nan() || self.appearance.gating_threshold <= 0.0 {
             bail!("appearance.gating_threshold must be positive");
         }
         if self.lifecycle.n_init == 0 {

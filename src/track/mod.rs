@@ -10,5 +10,6 @@ pub mod memory;
 pub mod preprocess;
 pub mod pyset;
 pub mod sequence;
+#[allow(clippy::module_inception)] // track::track::Track, one concept per file
 pub mod track;
 pub mod tracker;

@@ -10,7 +10,7 @@ use crate::track::config::DetectionConfig;
 pub fn select(rows: &[DetectionRow], config: &DetectionConfig) -> Vec<DetectionRow> {
     let kept: Vec<DetectionRow> = rows
         .iter()
-        .filter(|row| !(row.tlwh.h < config.min_height) && row.confidence >= config.min_confidence)
+        .filter(|row| row.tlwh.h >= config.min_height && row.confidence >= config.min_confidence)
         .copied()
         .collect();
     non_max_suppression(&kept, config.nms_max_overlap).into_iter().map(|i| kept[i]).collect()
@@ -42,7 +42,7 @@ pub fn non_max_suppression(rows: &[DetectionRow], max_overlap: f64) -> Vec<usize
             let (x1, y1, x2, y2) = corners(other);
             let w = (bx2.min(x2) - bx1.max(x1) + 1.0).max(0.0);
             let h = (by2.min(y2) - by1.max(y1) + 1.0).max(0.0);
-            !((w * h) / area(other) > max_overlap)
+            (w * h) / area(other) <= max_overlap
         });
     }
     picked

@@ -38,7 +38,7 @@ impl PySet {
     }
 
     fn contains(&self, key: usize) -> bool {
-        self.table.iter().any(|slot| *slot == Some(key))
+        self.table.contains(&Some(key))
     }
 
     /// `set_add_entry`: probe for the key or the first empty slot; grow when 3/5 full.

@@ -173,6 +173,7 @@ impl Tracker {
                 let detection = &detections[d];
                 // The gate replaces the cost, so the cosine distance is only needed inside it.
                 // `!(d <= gate)` also gates a NaN distance.
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
                 if !(track.kalman.gating_distance(&detection.xyah) <= appearance.gating_threshold) {
                     return None;
                 }
@@ -235,6 +236,7 @@ impl Tracker {
         let stage = min_cost_matching(&mut self.workspace, memory_max_distance, &rows, &unmatched_detections, |r, d| {
             let track = candidate_tracks[r];
             let detection = &detections[d];
+            #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN counts as gated
             if memory_gate_mahalanobis && !(track.kalman.gating_distance(&detection.xyah) <= gating_threshold) {
                 return None;
             }
