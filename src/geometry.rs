@@ -39,6 +39,21 @@ impl Tlwh {
         Xyah { cx: self.x + self.w / 2.0, cy: self.y + self.h / 2.0, a: self.w / self.h, h: self.h }
     }
 
+    /// Right edge `x + w`.
+    pub fn right(&self) -> f64 {
+        self.x + self.w
+    }
+
+    /// Bottom edge `y + h`.
+    pub fn bottom(&self) -> f64 {
+        self.y + self.h
+    }
+
+    /// Whether a point is inside (half-open on the right and bottom).
+    pub fn contains_point(&self, px: f64, py: f64) -> bool {
+        px >= self.x && px < self.right() && py >= self.y && py < self.bottom()
+    }
+
     /// Area `w * h`.
     pub fn area(&self) -> f64 {
         self.w * self.h

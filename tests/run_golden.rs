@@ -2,21 +2,14 @@
 //! deterministic across thread counts.
 
 mod common;
-use common::{lines, mottrack, shared};
+use common::{lines, run_command, shared};
 
 #[test]
 fn baseline_is_byte_identical_to_reference_deep_sort_on_synthetic_sequences() {
     let Some(shared) = shared() else { return };
     let reference = shared.join("reference/deepsort-synthetic");
     let out = tempfile::tempdir().unwrap();
-    mottrack()
-        .args(["run", "--variant", "baseline", "--quiet"])
-        .arg("--mot-dir")
-        .arg(reference.join("train"))
-        .arg("--detections")
-        .arg(reference.join("detections"))
-        .arg("--out")
-        .arg(out.path())
+    run_command(&reference.join("train"), &reference.join("detections"), out.path(), &["--variant", "baseline", "--quiet"])
         .assert()
         .success();
     for sequence in ["SYN-01", "SYN-02", "SYN-03"] {
@@ -30,14 +23,7 @@ fn baseline_is_byte_identical_to_reference_deep_sort_on_synthetic_sequences() {
 fn baseline_agrees_with_reference_deep_sort_on_mot17_09_frcnn() {
     let Some(shared) = shared() else { return };
     let out = tempfile::tempdir().unwrap();
-    mottrack()
-        .args(["run", "--variant", "baseline", "--quiet", "--seq", "MOT17-09-FRCNN"])
-        .arg("--mot-dir")
-        .arg(shared.join("data/MOT17/train"))
-        .arg("--detections")
-        .arg(shared.join("data/detections/MOT17_train"))
-        .arg("--out")
-        .arg(out.path())
+    run_command(&shared.join("data/MOT17/train"), &shared.join("data/detections/MOT17_train"), out.path(), &["--variant", "baseline", "--quiet", "--seq", "MOT17-09-FRCNN"])
         .assert()
         .success();
     let ours = lines(&out.path().join("baseline/MOT17-09-FRCNN.txt"));
@@ -57,15 +43,7 @@ fn every_variant_gives_identical_files_with_one_and_two_threads() {
         .iter()
         .map(|threads| {
             let out = tempfile::tempdir().unwrap();
-            mottrack()
-                .args(["run", "--quiet", "--threads", threads])
-                .args(["--seq", "MOT17-05-FRCNN", "--seq", "MOT17-09-FRCNN", "--seq", "MOT17-09-SDP"])
-                .arg("--mot-dir")
-                .arg(data.join("MOT17/train"))
-                .arg("--detections")
-                .arg(data.join("detections/MOT17_train"))
-                .arg("--out")
-                .arg(out.path())
+            run_command(&data.join("MOT17/train"), &data.join("detections/MOT17_train"), out.path(), &["--quiet", "--threads", threads, "--seq", "MOT17-05-FRCNN", "--seq", "MOT17-09-FRCNN", "--seq", "MOT17-09-SDP"])
                 .assert()
                 .success();
             out
@@ -87,14 +65,7 @@ fn results_folders_hold_the_exact_config_that_produced_them() {
     let Some(shared) = shared() else { return };
     let reference = shared.join("reference/deepsort-synthetic");
     let out = tempfile::tempdir().unwrap();
-    mottrack()
-        .args(["run", "--quiet", "--seq", "SYN-01"])
-        .arg("--mot-dir")
-        .arg(reference.join("train"))
-        .arg("--detections")
-        .arg(reference.join("detections"))
-        .arg("--out")
-        .arg(out.path())
+    run_command(&reference.join("train"), &reference.join("detections"), out.path(), &["--quiet", "--seq", "SYN-01"])
         .assert()
         .success();
     for variant in ["baseline", "dice", "dice-memory"] {

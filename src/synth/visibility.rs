@@ -2,35 +2,7 @@
 //! covered by any nearer rectangle (occluders, nearer people), computed exactly on the grid
 //! of all rectangle edges.
 
-/// An axis-aligned rectangle as top-left corner plus size, in pixels.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Tlwh {
-    /// Left edge.
-    pub x: f64,
-    /// Top edge.
-    pub y: f64,
-    /// Width.
-    pub w: f64,
-    /// Height.
-    pub h: f64,
-}
-
-impl Tlwh {
-    /// Right edge.
-    pub fn right(&self) -> f64 {
-        self.x + self.w
-    }
-
-    /// Bottom edge.
-    pub fn bottom(&self) -> f64 {
-        self.y + self.h
-    }
-
-    /// Whether the point is inside (half-open on the right and bottom).
-    fn contains(&self, px: f64, py: f64) -> bool {
-        px >= self.x && px < self.right() && py >= self.y && py < self.bottom()
-    }
-}
+pub use crate::geometry::Tlwh;
 
 /// The visible part of a box.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,7 +46,7 @@ pub fn visibility(target: Tlwh, covers: &[Tlwh], width: f64, height: f64) -> Vis
     for column in xs.windows(2) {
         for row in ys.windows(2) {
             let (cx, cy) = ((column[0] + column[1]) / 2.0, (row[0] + row[1]) / 2.0);
-            let hidden = !image.contains(cx, cy) || covers.iter().any(|c| c.contains(cx, cy));
+            let hidden = !image.contains_point(cx, cy) || covers.iter().any(|c| c.contains_point(cx, cy));
             if hidden {
                 continue;
             }
