@@ -247,7 +247,7 @@ fn run_rejects_an_invalid_config() {
 fn run_rejects_a_truncated_npy() {
     let fixture = Fixture::new();
     write_npy(&fixture.path("dets/SEQ-01.npy"), "<f8", false, &[2, 14], &row(1.0));
-    fixture.fails_with(&["SEQ-01.npy", "truncated data: shape [2, 14] needs 224 bytes, the file has 112"]);
+    fixture.fails_with(&["SEQ-01.npy", "truncated data: the header announces 2 rows of 14 values, the data ends in row 2"]);
 }
 
 #[test]

@@ -89,15 +89,17 @@ impl DetectionFile {
     /// Reads and validates `path` for a sequence of `length` frames with features of
     /// `dimension` values.
     pub fn read(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
-        let bytes = std::fs::read(path).map_err(|e| {
+        let file = std::fs::File::open(path).map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
                 InputError::file(path, "detection file not found (expected <detections>/<SEQ>.npy)")
             } else {
                 InputError::file(path, format!("cannot read detection file: {e}"))
             }
         })?;
-        let matrix = RawMatrix::parse(path, &bytes)?;
-        Self::from_rows(path, matrix.rows, matrix.columns, |index, row| matrix.row_into(index, row), length, dimension)
+        // Rows are decoded as they stream in: no copy of the whole file in memory.
+        let mut matrix = NpyRows::open(path, std::io::BufReader::with_capacity(1 << 16, file))?;
+        let (rows, columns) = (matrix.rows, matrix.columns);
+        Self::from_rows(path, rows, columns, |index, row| matrix.next_row(path, index, row), length, dimension)
     }
 
     /// Validates a row-major `rows x columns` matrix (see [`DetectionFile::read`]).
@@ -112,7 +114,10 @@ impl DetectionFile {
         if values.len() != rows * columns {
             return Err(InputError::file(path, format!("expected {} values, found {}", rows * columns, values.len())));
         }
-        let row_values = |index: usize, row: &mut [f64]| row.copy_from_slice(&values[index * columns..(index + 1) * columns]);
+        let row_values = |index: usize, row: &mut [f64]| {
+            row.copy_from_slice(&values[index * columns..(index + 1) * columns]);
+            Ok(())
+        };
         Self::from_rows(path, rows, columns, row_values, length, dimension)
     }
 
@@ -121,7 +126,7 @@ impl DetectionFile {
         path: &Path,
         rows: usize,
         columns: usize,
-        mut fill: impl FnMut(usize, &mut [f64]),
+        mut fill: impl FnMut(usize, &mut [f64]) -> Result<(), InputError>,
         length: u32,
         dimension: usize,
     ) -> Result<Self, InputError> {
@@ -149,7 +154,7 @@ impl DetectionFile {
         let mut raw = vec![0.0_f32; dimension];
         let mut row = vec![0.0_f64; columns];
         for index in 0..rows {
-            fill(index, &mut row);
+            fill(index, &mut row)?;
             let row = &row[..];
             let row_number = index + 1;
             if let Some(column) = row.iter().position(|v| !v.is_finite()) {
@@ -201,18 +206,19 @@ enum Element {
     F4,
 }
 
-/// A `.npy` matrix whose little-endian data is decoded row by row, straight from the bytes.
-struct RawMatrix<'a> {
+/// A `.npy` matrix read row by row from a stream, decoding the little-endian values.
+struct NpyRows<R: std::io::Read> {
     rows: usize,
     columns: usize,
     element: Element,
-    data: &'a [u8],
+    reader: R,
+    buffer: Vec<u8>,
 }
 
-impl<'a> RawMatrix<'a> {
-    /// Checks the header (2-D, C order, '<f8' or '<f4') and the data length.
-    fn parse(path: &Path, bytes: &'a [u8]) -> Result<Self, InputError> {
-        let npy = npyz::NpyFile::new(bytes).map_err(|e| InputError::file(path, format!("not a valid .npy file: {e}")))?;
+impl<R: std::io::Read> NpyRows<R> {
+    /// Reads and checks the header (2-D, C order, '<f8' or '<f4').
+    fn open(path: &Path, reader: R) -> Result<Self, InputError> {
+        let npy = npyz::NpyFile::new(reader).map_err(|e| InputError::file(path, format!("not a valid .npy file: {e}")))?;
         if npy.order() == npyz::Order::Fortran {
             return Err(InputError::file(path, "Fortran-order arrays are not supported; save the matrix in C order"));
         }
@@ -230,37 +236,41 @@ impl<'a> RawMatrix<'a> {
             "<f4" => Element::F4,
             other => return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {other}"))),
         };
-        let data: &[u8] = npy.into_inner();
         let size = match element {
             Element::F8 => 8,
             Element::F4 => 4,
         };
-        let needed = rows.saturating_mul(columns).saturating_mul(size);
-        if data.len() < needed {
-            return Err(InputError::file(
-                path,
-                format!("truncated data: shape {shape:?} needs {needed} bytes, the file has {}", data.len()),
-            ));
-        }
-        Ok(Self { rows, columns, element, data: &data[..needed] })
+        let row_bytes = columns.checked_mul(size).filter(|&b| b <= 1 << 24).ok_or_else(|| {
+            InputError::file(path, format!("expected a detection matrix, found {columns} columns"))
+        })?;
+        Ok(Self { rows, columns, element, reader: npy.into_inner(), buffer: vec![0; row_bytes] })
     }
 
-    /// Decodes row `index` into `row` (length `columns`).
-    fn row_into(&self, index: usize, row: &mut [f64]) {
+    /// Reads row `index` (rows come in order) into `row` (length `columns`).
+    fn next_row(&mut self, path: &Path, index: usize, row: &mut [f64]) -> Result<(), InputError> {
+        self.reader.read_exact(&mut self.buffer).map_err(|e| {
+            if e.kind() == std::io::ErrorKind::UnexpectedEof {
+                InputError::file(
+                    path,
+                    format!("truncated data: the header announces {} rows of {} values, the data ends in row {}", self.rows, self.columns, index + 1),
+                )
+            } else {
+                InputError::file(path, format!("cannot read detection file: {e}"))
+            }
+        })?;
         match self.element {
             Element::F8 => {
-                let bytes = &self.data[index * self.columns * 8..(index + 1) * self.columns * 8];
-                for (value, chunk) in row.iter_mut().zip(bytes.chunks_exact(8)) {
+                for (value, chunk) in row.iter_mut().zip(self.buffer.chunks_exact(8)) {
                     *value = f64::from_le_bytes(chunk.try_into().unwrap_or([0; 8]));
                 }
             }
             Element::F4 => {
-                let bytes = &self.data[index * self.columns * 4..(index + 1) * self.columns * 4];
-                for (value, chunk) in row.iter_mut().zip(bytes.chunks_exact(4)) {
+                for (value, chunk) in row.iter_mut().zip(self.buffer.chunks_exact(4)) {
                     *value = f64::from(f32::from_le_bytes(chunk.try_into().unwrap_or([0; 4])));
                 }
             }
         }
+        Ok(())
     }
 }
 
