@@ -222,22 +222,22 @@ pub fn evaluate(
             }
             continue;
         }
+        // Zero IoUs stay zero scores; only the non-zero ones are visited.
         state.score.clear();
-        for (i, &g) in frame.gt_ids.iter().enumerate() {
-            let previous = prev_timestep_tracker_id[g as usize];
-            for (j, &k) in frame.tracker_ids.iter().enumerate() {
-                let similarity = frame.similarity(i, j);
-                let score = if similarity < THRESHOLD - EPS {
-                    0.0
-                } else if k == previous {
+        state.score.resize(n * m, 0.0);
+        for &position in frame.nonzero {
+            let position = position as usize;
+            let similarity = frame.similarity[position];
+            if similarity >= THRESHOLD - EPS {
+                let previous = prev_timestep_tracker_id[frame.gt_ids[position / m] as usize];
+                state.score[position] = if frame.tracker_ids[position % m] == previous {
                     CONTINUATION_BONUS + similarity
                 } else {
                     similarity
                 };
-                state.score.push(score);
             }
         }
-        matcher.matches(n, m, &state.score, EPS, &mut state.pairs)?;
+        matcher.matches_at(n, m, &state.score, frame.nonzero, EPS, &mut state.pairs)?;
 
         for &(i, j) in &state.pairs {
             let g = frame.gt_ids[i as usize] as usize;

@@ -69,6 +69,8 @@ pub struct Frame<'a> {
     pub tracker_ids: &'a [u32],
     /// Row-major `gt_ids.len() x tracker_ids.len()` IoU matrix.
     pub similarity: &'a [f64],
+    /// Row-major positions of the non-zero entries of `similarity`.
+    pub nonzero: &'a [u32],
 }
 
 impl Frame<'_> {
@@ -89,12 +91,13 @@ pub struct Sequence {
     pub num_gt_ids: usize,
     /// Number of distinct tracker ids (after preprocessing).
     pub num_tracker_ids: usize,
-    /// Per frame, the start of its gt ids, tracker ids and similarity block; one extra
-    /// entry at the end.
-    starts: Vec<[usize; 3]>,
+    /// Per frame, the start of its gt ids, tracker ids, similarity block and non-zero
+    /// positions; one extra entry at the end.
+    starts: Vec<[usize; 4]>,
     gt_ids: Vec<u32>,
     tracker_ids: Vec<u32>,
     similarity: Vec<f64>,
+    nonzero: Vec<u32>,
 }
 
 impl Sequence {
@@ -130,22 +133,30 @@ impl Sequence {
     }
 
     fn push_frame(&mut self, gt_ids: &[u32], tracker_ids: &[u32], similarity: &[f64]) {
-        self.starts.push([
-            self.gt_ids.len(),
-            self.tracker_ids.len(),
-            self.similarity.len(),
-        ]);
+        self.start_frame();
         self.gt_ids.extend_from_slice(gt_ids);
         self.tracker_ids.extend_from_slice(tracker_ids);
         self.similarity.extend_from_slice(similarity);
+        self.nonzero.extend(
+            similarity
+                .iter()
+                .enumerate()
+                .filter(|(_, s)| **s != 0.0)
+                .map(|(k, _)| k as u32),
+        );
     }
 
-    fn finish_frames(&mut self) {
+    fn start_frame(&mut self) {
         self.starts.push([
             self.gt_ids.len(),
             self.tracker_ids.len(),
             self.similarity.len(),
+            self.nonzero.len(),
         ]);
+    }
+
+    fn finish_frames(&mut self) {
+        self.start_frame();
     }
 
     /// Number of frames (`seqLength`).
@@ -165,12 +176,13 @@ impl Sequence {
 
     /// Frame index `t` (0-based).
     pub fn frame(&self, t: usize) -> Frame<'_> {
-        let [g0, k0, s0] = self.starts[t];
-        let [g1, k1, s1] = self.starts[t + 1];
+        let [g0, k0, s0, n0] = self.starts[t];
+        let [g1, k1, s1, n1] = self.starts[t + 1];
         Frame {
             gt_ids: &self.gt_ids[g0..g1],
             tracker_ids: &self.tracker_ids[k0..k1],
             similarity: &self.similarity[s0..s1],
+            nonzero: &self.nonzero[n0..n1],
         }
     }
 
@@ -572,6 +584,7 @@ pub fn prepare_into(
             .map(|&i| ids.get(tracker.rows[i as usize].id)),
     );
     sequence_data.similarity.clear();
+    sequence_data.nonzero.clear();
     let mut similarity_len = 0;
     for t in 0..gt.num_frames() {
         similarity_len += (gt.kept_offsets[t + 1] - gt.kept_offsets[t])
@@ -586,7 +599,9 @@ pub fn prepare_into(
             gt.kept_offsets[t],
             kept_tracker_offsets[t],
             sequence_data.similarity.len(),
+            sequence_data.nonzero.len(),
         ]);
+        let frame_start = sequence_data.similarity.len();
         // Boxes sorted by left edge: a gt box only meets tracker boxes that start left of its
         // right edge (the others have IoU exactly 0, see `box_iou`).
         by_left.clear();
@@ -603,12 +618,20 @@ pub fn prepare_into(
             let row_start = sequence_data.similarity.len();
             sequence_data.similarity.resize(row_start + m, 0.0);
             let row = &mut sequence_data.similarity[row_start..];
+            let first = sequence_data.nonzero.len();
             for (b, j) in by_left.iter() {
                 if b.x0 >= a.x1 {
                     break;
                 }
-                row[*j] = box_iou(a, b);
+                let iou = box_iou(a, b);
+                if iou != 0.0 {
+                    row[*j] = iou;
+                    sequence_data
+                        .nonzero
+                        .push((row_start - frame_start + j) as u32);
+                }
             }
+            sequence_data.nonzero[first..].sort_unstable();
         }
     }
     sequence_data.finish_frames();

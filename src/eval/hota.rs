@@ -258,21 +258,20 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
             column_sums.resize(m, 0.0);
             for row in frame.similarity.chunks_exact(m) {
                 row_sums.push(numpy_sum(row));
-                for (sum, &value) in column_sums.iter_mut().zip(row) {
-                    *sum += value;
-                }
             }
-            for (i, &g) in frame.gt_ids.iter().enumerate() {
-                let row = &frame.similarity[i * m..(i + 1) * m];
-                let base = g as usize * num_tracker;
-                for (j, &similarity) in row.iter().enumerate() {
-                    if similarity != 0.0 {
-                        let denominator = (column_sums[j] + row_sums[i]) - similarity;
-                        if denominator > EPS {
-                            potential[base + frame.tracker_ids[j] as usize] +=
-                                similarity / denominator;
-                        }
-                    }
+            // Column sums row by row; adding the zeros would change nothing.
+            for &position in frame.nonzero {
+                column_sums[position as usize % m] += frame.similarity[position as usize];
+            }
+            for &position in frame.nonzero {
+                let position = position as usize;
+                let (i, j) = (position / m, position % m);
+                let similarity = frame.similarity[position];
+                let denominator = (column_sums[j] + row_sums[i]) - similarity;
+                if denominator > EPS {
+                    potential
+                        [frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] +=
+                        similarity / denominator;
                 }
             }
         }
@@ -306,24 +305,22 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
             }
             continue;
         }
+        // The alignment is finite (its denominator is at least 1), so a zero IoU gives a
+        // zero score: only the non-zero IoUs are visited.
         score.clear();
-        for (i, &g) in frame.gt_ids.iter().enumerate() {
-            let base = g as usize * num_tracker;
-            for (j, &k) in frame.tracker_ids.iter().enumerate() {
-                let similarity = frame.similarity(i, j);
-                // The alignment is finite (its denominator is at least 1), so a zero IoU
-                // gives a zero score without computing it.
-                if similarity == 0.0 {
-                    score.push(0.0);
-                    continue;
-                }
-                let p = potential[base + k as usize];
-                let alignment = p / ((gt_id_count[g as usize] + tracker_id_count[k as usize]) - p);
-                score.push(alignment * similarity);
-            }
+        score.resize(n * m, 0.0);
+        for &position in frame.nonzero {
+            let position = position as usize;
+            let (g, k) = (
+                frame.gt_ids[position / m] as usize,
+                frame.tracker_ids[position % m] as usize,
+            );
+            let p = potential[g * num_tracker + k];
+            let alignment = p / ((gt_id_count[g] + tracker_id_count[k]) - p);
+            score[position] = alignment * frame.similarity[position];
         }
         // Pairs with score 0 have IoU < 0.05 (see module docs of `matching`): never kept.
-        matcher.matches(n, m, &score, 0.0, &mut pairs)?;
+        matcher.matches_at(n, m, &score, frame.nonzero, 0.0, &mut pairs)?;
         passed.clear();
         for &(i, j) in &pairs {
             let similarity = frame.similarity(i as usize, j as usize);

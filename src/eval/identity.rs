@@ -96,13 +96,12 @@ pub fn evaluate(
     let mut potential = vec![0u32; num_gt * num_tracker];
     for frame in sequence.frames() {
         let m = frame.tracker_ids.len();
-        for (i, &g) in frame.gt_ids.iter().enumerate() {
-            let row = &frame.similarity[i * m..(i + 1) * m];
-            let base = g as usize * num_tracker;
-            for (j, &similarity) in row.iter().enumerate() {
-                if similarity >= THRESHOLD {
-                    potential[base + frame.tracker_ids[j] as usize] += 1;
-                }
+        for &position in frame.nonzero {
+            let position = position as usize;
+            if frame.similarity[position] >= THRESHOLD {
+                let (i, j) = (position / m, position % m);
+                potential
+                    [frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] += 1;
             }
         }
     }

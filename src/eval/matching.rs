@@ -93,7 +93,25 @@ impl Matcher {
         floor: f64,
         out: &mut Vec<(u32, u32)>,
     ) -> Result<(), AssignmentError> {
-        if !self.decomposed(rows, cols, score, None, out)? {
+        if !self.decomposed_at(rows, cols, score, None, None, out)? {
+            self.full(rows, cols, score, out)?;
+        }
+        out.retain(|&(i, j)| score[i as usize * cols + j as usize] > floor);
+        Ok(())
+    }
+
+    /// [`Matcher::matches`] when every non-zero score is at one of `positions` (row-major,
+    /// increasing); spares scanning the whole matrix.
+    pub fn matches_at(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        score: &[f64],
+        positions: &[u32],
+        floor: f64,
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<(), AssignmentError> {
+        if !self.decomposed_at(rows, cols, score, Some(positions), None, out)? {
             self.full(rows, cols, score, out)?;
         }
         out.retain(|&(i, j)| score[i as usize * cols + j as usize] > floor);
@@ -134,6 +152,19 @@ impl Matcher {
         relevant_rows: Option<&[bool]>,
         out: &mut Vec<(u32, u32)>,
     ) -> Result<bool, AssignmentError> {
+        self.decomposed_at(rows, cols, score, None, relevant_rows, out)
+    }
+
+    /// [`Matcher::decomposed`], with the positions of the non-zero scores when known.
+    fn decomposed_at(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        score: &[f64],
+        positions: Option<&[u32]>,
+        relevant_rows: Option<&[bool]>,
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<bool, AssignmentError> {
         debug_assert_eq!(score.len(), rows * cols);
         out.clear();
         if self.no_shortcuts {
@@ -148,13 +179,27 @@ impl Matcher {
         self.col_count.resize(cols, 0);
         self.edges.clear();
         let mut simple = true;
-        for (i, row) in score.chunks_exact(cols).enumerate() {
-            for (j, &value) in row.iter().enumerate() {
-                if value != 0.0 {
-                    self.row_count[i] += 1;
-                    self.col_count[j] += 1;
-                    simple &= self.row_count[i] == 1 && self.col_count[j] == 1;
-                    self.edges.push((0, i as u32, j as u32));
+        let mut add = |i: usize, j: usize, this: &mut Self| {
+            this.row_count[i] += 1;
+            this.col_count[j] += 1;
+            simple &= this.row_count[i] == 1 && this.col_count[j] == 1;
+            this.edges.push((0, i as u32, j as u32));
+        };
+        match positions {
+            Some(positions) => {
+                for &position in positions {
+                    if score[position as usize] != 0.0 {
+                        add(position as usize / cols, position as usize % cols, self);
+                    }
+                }
+            }
+            None => {
+                for (i, row) in score.chunks_exact(cols).enumerate() {
+                    for (j, &value) in row.iter().enumerate() {
+                        if value != 0.0 {
+                            add(i, j, self);
+                        }
+                    }
                 }
             }
         }
