@@ -349,7 +349,26 @@ impl GroundTruth {
         length: u32,
         benchmark: Benchmark,
     ) -> Result<Self, InputError> {
-        let table = parse::read(path, FileKind::GroundTruth, sequence, length)?;
+        Self::read_with(path, sequence, length, benchmark, &mut Vec::new())
+    }
+
+    /// [`GroundTruth::read`], reading the file into `buffer` (reused between files).
+    pub fn read_with(
+        path: &Path,
+        sequence: &str,
+        length: u32,
+        benchmark: Benchmark,
+        buffer: &mut Vec<u8>,
+    ) -> Result<Self, InputError> {
+        let mut table = FrameTable::default();
+        parse::read_into(
+            path,
+            FileKind::GroundTruth,
+            sequence,
+            length,
+            buffer,
+            &mut table,
+        )?;
         Ok(Self::new(path, sequence, table, benchmark))
     }
 

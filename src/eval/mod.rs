@@ -288,7 +288,9 @@ fn run(
 ) -> Result<Vec<TrackerResult>> {
     let ground_truths: Vec<Result<GroundTruth, InputError>> = sequences
         .par_iter()
-        .map(|s| GroundTruth::read(&s.gt_path, &s.name, s.length, benchmark))
+        .map_init(Vec::new, |buffer, s| {
+            GroundTruth::read_with(&s.gt_path, &s.name, s.length, benchmark, buffer)
+        })
         .collect();
     let errors: Vec<String> = ground_truths
         .iter()
