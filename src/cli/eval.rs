@@ -68,7 +68,7 @@ pub struct EvalArgs {
     pub output: Option<PathBuf>,
 
     /// Also write TrackEval's own result files, byte-identical to TrackEval's:
-    /// DIR/<tracker>/pedestrian_summary.txt and DIR/<tracker>/pedestrian_detailed.csv.
+    /// `DIR/<tracker>/pedestrian_summary.txt` and `DIR/<tracker>/pedestrian_detailed.csv`.
     #[arg(long, value_name = "DIR")]
     pub trackeval_dir: Option<PathBuf>,
 

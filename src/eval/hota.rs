@@ -26,7 +26,7 @@ pub fn alpha_labels() -> [u32; NUM_ALPHAS] {
     std::array::from_fn(|i| 5 * (i as u32 + 1))
 }
 
-/// TrackEval's per-sequence HOTA result (also what [`HotaCounts::finalize`] gives for
+/// TrackEval's per-sequence HOTA result (also what [`HotaCounts::combine`] gives for
 /// several sequences): counts and association and localisation accuracies per alpha.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HotaResult {
