@@ -109,6 +109,14 @@ pub fn execute(args: EvalArgs) -> Result<ExitCode> {
     let config = args.config()?;
     let evaluation = eval::evaluate(&config)?;
     let report = eval::render(&evaluation, args.format);
+    let machine_readable = matches!(args.format, Format::Csv | Format::Json);
+    if machine_readable
+        && !args.quiet
+        && evaluation.benchmark_source != eval::BenchmarkSource::Given
+    {
+        // The readable formats print this line themselves.
+        eprintln!("note: {}", eval::report::benchmark_note(&evaluation));
+    }
     if let Some(dir) = &args.trackeval_dir {
         eval::trackeval_files::write(dir, &evaluation)?;
     }
