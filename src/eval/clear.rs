@@ -223,8 +223,11 @@ pub fn evaluate(
             continue;
         }
         // Zero IoUs stay zero scores; only the non-zero ones are visited.
-        state.score.clear();
-        state.score.resize(n * m, 0.0);
+        // `state.score` is all zeros between frames: only the positions written below are
+        // reset.
+        if state.score.len() < n * m {
+            state.score.resize(n * m, 0.0);
+        }
         for &position in frame.nonzero {
             let position = position as usize;
             let similarity = frame.similarity[position];
@@ -237,7 +240,18 @@ pub fn evaluate(
                 };
             }
         }
-        matcher.matches_at(n, m, &state.score, frame.nonzero, EPS, &mut state.pairs)?;
+        let matched = matcher.matches_at(
+            n,
+            m,
+            &state.score[..n * m],
+            frame.nonzero,
+            EPS,
+            &mut state.pairs,
+        );
+        for &position in frame.nonzero {
+            state.score[position as usize] = 0.0;
+        }
+        matched?;
 
         for &(i, j) in &state.pairs {
             let g = frame.gt_ids[i as usize] as usize;

@@ -307,8 +307,10 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         }
         // The alignment is finite (its denominator is at least 1), so a zero IoU gives a
         // zero score: only the non-zero IoUs are visited.
-        score.clear();
-        score.resize(n * m, 0.0);
+        // `score` is all zeros between frames: only the positions written below are reset.
+        if score.len() < n * m {
+            score.resize(n * m, 0.0);
+        }
         for &position in frame.nonzero {
             let position = position as usize;
             let (g, k) = (
@@ -320,7 +322,11 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
             score[position] = alignment * frame.similarity[position];
         }
         // Pairs with score 0 have IoU < 0.05 (see module docs of `matching`): never kept.
-        matcher.matches_at(n, m, &score, frame.nonzero, 0.0, &mut pairs)?;
+        let matched = matcher.matches_at(n, m, &score[..n * m], frame.nonzero, 0.0, &mut pairs);
+        for &position in frame.nonzero {
+            score[position as usize] = 0.0;
+        }
+        matched?;
         passed.clear();
         for &(i, j) in &pairs {
             let similarity = frame.similarity(i as usize, j as usize);
