@@ -349,16 +349,25 @@ impl GroundTruth {
         length: u32,
         benchmark: Benchmark,
     ) -> Result<Self, InputError> {
-        Self::read_with(path, sequence, length, benchmark, &mut Vec::new())
+        Self::read_with(
+            path,
+            sequence,
+            length,
+            benchmark,
+            &mut Vec::new(),
+            &mut Vec::new(),
+        )
     }
 
-    /// [`GroundTruth::read`], reading the file into `buffer` (reused between files).
+    /// [`GroundTruth::read`], reading the file into `buffer` and parsing into `scratch`
+    /// (both reused between files).
     pub fn read_with(
         path: &Path,
         sequence: &str,
         length: u32,
         benchmark: Benchmark,
         buffer: &mut Vec<u8>,
+        scratch: &mut Vec<Row>,
     ) -> Result<Self, InputError> {
         let mut table = FrameTable::default();
         parse::read_into(
@@ -368,6 +377,7 @@ impl GroundTruth {
             length,
             buffer,
             &mut table,
+            scratch,
         )?;
         Ok(Self::new(path, sequence, table, benchmark))
     }
@@ -439,6 +449,7 @@ pub struct Workspace {
     pub(crate) spare_sequence: Sequence,
     pub(crate) spare_bytes: Vec<u8>,
     pub(crate) spare_table: FrameTable,
+    pub(crate) spare_rows: Vec<Row>,
 }
 
 impl Workspace {

@@ -222,6 +222,7 @@ fn evaluate_pair(
     let mut bytes = std::mem::take(&mut work.spare_bytes);
     let mut table = std::mem::take(&mut work.spare_table);
     let mut sequence = std::mem::take(&mut work.spare_sequence);
+    let mut rows = std::mem::take(&mut work.spare_rows);
     parse::read_into(
         tracker_path,
         parse::FileKind::Tracker,
@@ -229,7 +230,9 @@ fn evaluate_pair(
         length,
         &mut bytes,
         &mut table,
+        &mut rows,
     )?;
+    work.spare_rows = rows;
     data::prepare_into(gt, &table, tracker_path, work, &mut sequence)?;
     let result = evaluate_sequence(&sequence, metrics, work);
     (work.spare_bytes, work.spare_table, work.spare_sequence) = (bytes, table, sequence);
@@ -288,9 +291,12 @@ fn run(
 ) -> Result<Vec<TrackerResult>> {
     let ground_truths: Vec<Result<GroundTruth, InputError>> = sequences
         .par_iter()
-        .map_init(Vec::new, |buffer, s| {
-            GroundTruth::read_with(&s.gt_path, &s.name, s.length, benchmark, buffer)
-        })
+        .map_init(
+            || (Vec::new(), Vec::new()),
+            |(buffer, scratch), s| {
+                GroundTruth::read_with(&s.gt_path, &s.name, s.length, benchmark, buffer, scratch)
+            },
+        )
         .collect();
     let errors: Vec<String> = ground_truths
         .iter()

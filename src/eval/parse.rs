@@ -115,8 +115,9 @@ pub fn read(
     parse(path, &bytes, kind, sequence, length)
 }
 
-/// [`read`], reusing the allocations of `buffer` (the file's bytes) and `table` (the
-/// result), so that a worker evaluating many files does not fault in fresh memory each time.
+/// [`read`], reusing the allocations of `buffer` (the file's bytes), `table` (the result)
+/// and `scratch` (see [`parse_with_scratch`]), so that a worker evaluating many files does
+/// not fault in fresh memory each time.
 pub fn read_into(
     path: &Path,
     kind: FileKind,
@@ -124,6 +125,7 @@ pub fn read_into(
     length: u32,
     buffer: &mut Vec<u8>,
     table: &mut FrameTable,
+    scratch: &mut Vec<Row>,
 ) -> Result<(), InputError> {
     use std::io::Read;
     buffer.clear();
@@ -138,7 +140,7 @@ pub fn read_into(
                 ),
             )
         })?;
-    parse_into(path, buffer, kind, sequence, length, table)
+    parse_with_scratch(path, buffer, kind, sequence, length, table, scratch)
 }
 
 /// Why a line could not be split into numbers.
@@ -171,7 +173,26 @@ pub fn parse_into(
     length: u32,
     table: &mut FrameTable,
 ) -> Result<(), InputError> {
-    let mut rows = std::mem::take(&mut table.rows);
+    let mut scratch = std::mem::take(&mut table.rows);
+    parse_with_scratch(path, bytes, kind, sequence, length, table, &mut scratch)
+}
+
+/// [`parse_into`], parsing into `scratch` (whose allocation is kept there for the next file
+/// when the rows have to be regrouped by frame, e.g. for gt files sorted by id).
+pub fn parse_with_scratch(
+    path: &Path,
+    bytes: &[u8],
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+    table: &mut FrameTable,
+    scratch: &mut Vec<Row>,
+) -> Result<(), InputError> {
+    let mut rows = if scratch.capacity() > 0 {
+        std::mem::take(scratch)
+    } else {
+        std::mem::take(&mut table.rows)
+    };
     rows.clear();
     // Generous: untouched capacity costs nothing.
     rows.reserve(bytes.len() / 16 + 16);
@@ -297,7 +318,7 @@ pub fn parse_into(
             line: line_number,
         });
     }
-    *table = group_by_frame(rows, frame_rows, in_order);
+    *table = group_by_frame(rows, frame_rows, in_order, scratch);
     Ok(())
 }
 
@@ -467,7 +488,12 @@ fn fast_number(bytes: &[u8], p: &mut usize) -> Option<f64> {
 
 /// Stable counting sort of rows by frame; `offsets[f]` holds the number of rows of frame
 /// `f` (1-based; `offsets[0]` is 0).
-fn group_by_frame(rows: Vec<Row>, mut offsets: Vec<usize>, in_order: bool) -> FrameTable {
+fn group_by_frame(
+    rows: Vec<Row>,
+    mut offsets: Vec<usize>,
+    in_order: bool,
+    spare: &mut Vec<Row>,
+) -> FrameTable {
     for f in 1..offsets.len() {
         offsets[f] += offsets[f - 1];
     }
@@ -481,7 +507,9 @@ fn group_by_frame(rows: Vec<Row>, mut offsets: Vec<usize>, in_order: bool) -> Fr
             order[*slot] = index as u32;
             *slot += 1;
         }
-        order.iter().map(|&index| rows[index as usize]).collect()
+        let grouped = order.iter().map(|&index| rows[index as usize]).collect();
+        *spare = rows;
+        grouped
     };
     FrameTable { rows, offsets }
 }
