@@ -4,6 +4,10 @@
 use clap::Parser;
 use std::process::ExitCode;
 
+/// mimalloc keeps freed memory for reuse, which saves page faults between sequences.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
     let cli = mottrack::cli::Cli::parse();
     match mottrack::cli::execute(cli) {
