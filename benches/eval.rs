@@ -10,11 +10,7 @@ use std::path::PathBuf;
 
 fn shared() -> Option<PathBuf> {
     let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"));
-    if path.join("data/MOT16/train").is_dir()
-        && path
-            .join("data/tracker-results/deepsort-fork-MOT16-train")
-            .is_dir()
-    {
+    if path.join("data/MOT16/train").is_dir() && path.join("data/tracker-results/deepsort-fork-MOT16-train").is_dir() {
         Some(path)
     } else {
         eprintln!("skipping the eval benchmarks: ../shared/data is not available");
@@ -29,15 +25,12 @@ fn benchmarks(c: &mut Criterion) {
 
     let mut config = EvalConfig::new(&mot_dir, &results);
     config.threads = 1;
-    c.bench_function(
-        "eval deepsort-fork MOT16 train, HOTA+CLEAR+Identity, 1 thread",
-        |b| b.iter(|| black_box(mottrack::eval::evaluate(&config).unwrap())),
-    );
+    c.bench_function("eval deepsort-fork MOT16 train, HOTA+CLEAR+Identity, 1 thread", |b| {
+        b.iter(|| black_box(mottrack::eval::evaluate(&config).unwrap()))
+    });
 
     let name = "MOT16-04";
-    let length = mottrack::io::seqinfo::SeqInfo::read(&mot_dir.join(name))
-        .unwrap()
-        .length;
+    let length = mottrack::io::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
     let gt_path = mot_dir.join(name).join("gt/gt.txt");
     let tracker_path = results.join(format!("{name}.txt"));
     c.bench_function("parse + check MOT16-04 gt", |b| {
@@ -50,12 +43,8 @@ fn benchmarks(c: &mut Criterion) {
         b.iter(|| black_box(prepare(&gt, &table, &tracker_path, &mut work).unwrap()))
     });
     let sequence = prepare(&gt, &table, &tracker_path, &mut work).unwrap();
-    c.bench_function("HOTA MOT16-04", |b| {
-        b.iter(|| black_box(hota::evaluate(&sequence, work.matcher()).unwrap()))
-    });
-    c.bench_function("CLEAR MOT16-04", |b| {
-        b.iter(|| black_box(clear::evaluate(&sequence, work.matcher()).unwrap()))
-    });
+    c.bench_function("HOTA MOT16-04", |b| b.iter(|| black_box(hota::evaluate(&sequence, work.matcher()).unwrap())));
+    c.bench_function("CLEAR MOT16-04", |b| b.iter(|| black_box(clear::evaluate(&sequence, work.matcher()).unwrap())));
     c.bench_function("Identity MOT16-04", |b| {
         b.iter(|| black_box(identity::evaluate(&sequence, work.matcher().solver()).unwrap()))
     });

@@ -149,8 +149,7 @@ impl Solver {
         let pairs = result.map(|()| {
             if transpose {
                 // col4row maps each transposed row (an original column) to an original row.
-                let mut pairs: Vec<(usize, usize)> =
-                    (0..nr).map(|t| (self.col4row[t], t)).collect();
+                let mut pairs: Vec<(usize, usize)> = (0..nr).map(|t| (self.col4row[t], t)).collect();
                 pairs.sort_unstable_by_key(|&(row, _)| row);
                 pairs
             } else {
@@ -200,12 +199,7 @@ impl Solver {
     }
 
     /// Finds the shortest augmenting path from `start_row`; returns (sink column, min value).
-    fn augmenting_path(
-        &mut self,
-        nc: usize,
-        cost: &[f64],
-        start_row: usize,
-    ) -> Result<(usize, f64), AssignmentError> {
+    fn augmenting_path(&mut self, nc: usize, cost: &[f64], start_row: usize) -> Result<(usize, f64), AssignmentError> {
         let mut min_value = 0.0_f64;
         let mut num_remaining = nc;
         for (it, slot) in self.remaining.iter_mut().enumerate() {

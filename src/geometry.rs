@@ -122,8 +122,7 @@ mod tests {
     }
 
     fn boxes() -> impl Strategy<Value = Tlwh> {
-        (-50.0..50.0f64, -50.0..50.0f64, 0.1..40.0f64, 0.1..40.0f64)
-            .prop_map(|(x, y, w, h)| Tlwh::new(x, y, w, h))
+        (-50.0..50.0f64, -50.0..50.0f64, 0.1..40.0f64, 0.1..40.0f64).prop_map(|(x, y, w, h)| Tlwh::new(x, y, w, h))
     }
 
     proptest! {

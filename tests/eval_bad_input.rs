@@ -15,13 +15,8 @@ struct Scene {
 
 impl Scene {
     fn new(gt: &str, tracker: &str) -> Self {
-        let scene = Self {
-            dir: tempfile::tempdir().unwrap(),
-        };
-        scene.write(
-            "mot/SEQ-A/seqinfo.ini",
-            "[Sequence]\nname=SEQ-A\nseqLength=3\n",
-        );
+        let scene = Self { dir: tempfile::tempdir().unwrap() };
+        scene.write("mot/SEQ-A/seqinfo.ini", "[Sequence]\nname=SEQ-A\nseqLength=3\n");
         scene.write("mot/SEQ-A/gt/gt.txt", gt);
         scene.write("results/SEQ-A.txt", tracker);
         scene
@@ -82,16 +77,8 @@ fn eval_accepts_the_good_scene() {
         serde_json::from_slice(&std::fs::read(scene.path("out/report.json")).unwrap()).unwrap();
     assert_eq!(report["benchmark"], "MOT17");
     assert_eq!(report["trackers"][0]["combined"]["CLR_TP"], 2);
-    assert!(
-        scene
-            .path("out/trackeval/results/pedestrian_summary.txt")
-            .is_file()
-    );
-    assert!(
-        scene
-            .path("out/trackeval/results/pedestrian_detailed.csv")
-            .is_file()
-    );
+    assert!(scene.path("out/trackeval/results/pedestrian_summary.txt").is_file());
+    assert!(scene.path("out/trackeval/results/pedestrian_detailed.csv").is_file());
 }
 
 #[test]
@@ -112,10 +99,7 @@ fn eval_rejects_duplicate_ids_in_one_frame() {
 
 #[test]
 fn eval_rejects_duplicate_gt_ids_in_one_frame() {
-    let scene = Scene::new(
-        "1,1,10,10,20,40,1,1,1\n1,1,30,10,20,40,0,7,1\n",
-        GOOD_TRACKER,
-    );
+    let scene = Scene::new("1,1,10,10,20,40,1,1,1\n1,1,30,10,20,40,0,7,1\n", GOOD_TRACKER);
     scene.fails_with(
         &[],
         &[
@@ -128,10 +112,7 @@ fn eval_rejects_duplicate_gt_ids_in_one_frame() {
 
 #[test]
 fn eval_rejects_tracker_frames_outside_the_sequence() {
-    let scene = Scene::new(
-        GOOD_GT,
-        "1,7,10,10,20,40,0.9,-1,-1,-1\n0,7,11,10,20,40,0.9,-1,-1,-1\n",
-    );
+    let scene = Scene::new(GOOD_GT, "1,7,10,10,20,40,0.9,-1,-1,-1\n0,7,11,10,20,40,0.9,-1,-1,-1\n");
     scene.fails_with(
         &[],
         &[
@@ -145,59 +126,30 @@ fn eval_rejects_tracker_frames_outside_the_sequence() {
 
 #[test]
 fn eval_rejects_gt_frames_beyond_seq_length() {
-    let scene = Scene::new(
-        "1,1,10,10,20,40,1,1,1\n4,1,10,10,20,40,1,1,1\n",
-        GOOD_TRACKER,
-    );
-    scene.fails_with(
-        &[],
-        &[
-            "gt/gt.txt:2:",
-            "frame 4 is outside 1..=3",
-            "Ground-truth data contains invalid timesteps",
-        ],
-    );
+    let scene = Scene::new("1,1,10,10,20,40,1,1,1\n4,1,10,10,20,40,1,1,1\n", GOOD_TRACKER);
+    scene
+        .fails_with(&[], &["gt/gt.txt:2:", "frame 4 is outside 1..=3", "Ground-truth data contains invalid timesteps"]);
 }
 
 #[test]
 fn eval_rejects_a_non_pedestrian_tracker_class() {
     // A tracker writing world x into column 8 (4.48) fails TrackEval's class check.
-    let scene = Scene::new(
-        GOOD_GT,
-        "1,7,10,10,20,40,0.9,-1,-1,-1\n2,7,11,10,20,40,0.9,4.48,1.2,0\n",
-    );
+    let scene = Scene::new(GOOD_GT, "1,7,10,10,20,40,0.9,-1,-1,-1\n2,7,11,10,20,40,0.9,4.48,1.2,0\n");
     scene.fails_with(
         &[],
-        &[
-            "results/SEQ-A.txt:2:",
-            "sequence SEQ-A, frame 2",
-            "only valid for the pedestrian class, found class 4",
-        ],
+        &["results/SEQ-A.txt:2:", "sequence SEQ-A, frame 2", "only valid for the pedestrian class, found class 4"],
     );
 }
 
 #[test]
 fn eval_rejects_invalid_gt_classes() {
-    let scene = Scene::new(
-        "1,1,10,10,20,40,1,1,1\n2,1,11,10,20,40,1,14,1\n",
-        GOOD_TRACKER,
-    );
-    scene.fails_with(
-        &[],
-        &[
-            "gt/gt.txt:2:",
-            "sequence SEQ-A, frame 2",
-            "invalid ground-truth class 14",
-        ],
-    );
+    let scene = Scene::new("1,1,10,10,20,40,1,1,1\n2,1,11,10,20,40,1,14,1\n", GOOD_TRACKER);
+    scene.fails_with(&[], &["gt/gt.txt:2:", "sequence SEQ-A, frame 2", "invalid ground-truth class 14"]);
 }
 
 #[test]
 fn eval_accepts_any_gt_class_under_mot15_rules() {
-    let scene = Scene::new(
-        "1,1,10,10,20,40,1,-1,-1,-1\n2,1,11,10,20,40,1,-1,-1,-1\n",
-        GOOD_TRACKER,
-    );
+    let scene = Scene::new("1,1,10,10,20,40,1,-1,-1,-1\n2,1,11,10,20,40,1,-1,-1,-1\n", GOOD_TRACKER);
     scene.eval(&["--benchmark", "MOT15"]).success();
 }
 
@@ -216,13 +168,7 @@ fn eval_rejects_a_missing_gt_file() {
 fn eval_rejects_a_missing_seqinfo() {
     let scene = Scene::new(GOOD_GT, GOOD_TRACKER);
     std::fs::remove_file(scene.path("mot/SEQ-A/seqinfo.ini")).unwrap();
-    scene.fails_with(
-        &[],
-        &[
-            "SEQ-A/seqinfo.ini",
-            "ini file does not exist: SEQ-A/seqinfo.ini",
-        ],
-    );
+    scene.fails_with(&[], &["SEQ-A/seqinfo.ini", "ini file does not exist: SEQ-A/seqinfo.ini"]);
 }
 
 #[test]
@@ -230,77 +176,37 @@ fn eval_rejects_a_missing_tracker_file() {
     let scene = Scene::new(GOOD_GT, GOOD_TRACKER);
     scene.write("mot/SEQ-B/seqinfo.ini", "[Sequence]\nseqLength=3\n");
     scene.write("mot/SEQ-B/gt/gt.txt", GOOD_GT);
-    scene.fails_with(
-        &[],
-        &[
-            "results/SEQ-B.txt",
-            "Tracker file not found: results/SEQ-B.txt",
-            "sequence SEQ-B",
-        ],
-    );
+    scene.fails_with(&[], &["results/SEQ-B.txt", "Tracker file not found: results/SEQ-B.txt", "sequence SEQ-B"]);
 }
 
 #[test]
 fn eval_rejects_gt_rows_with_too_few_columns() {
     let scene = Scene::new("1,1,10,10,20,40,1\n", GOOD_TRACKER);
-    scene.fails_with(
-        &[],
-        &[
-            "gt/gt.txt:1:",
-            "sequence SEQ-A",
-            "at least 8 columns",
-            "found 7",
-        ],
-    );
+    scene.fails_with(&[], &["gt/gt.txt:1:", "sequence SEQ-A", "at least 8 columns", "found 7"]);
 }
 
 #[test]
 fn eval_rejects_tracker_rows_with_too_few_columns() {
     let scene = Scene::new(GOOD_GT, "1,7,10,10,20,40\n");
-    scene.fails_with(
-        &[],
-        &["results/SEQ-A.txt:1:", "at least 7 columns", "found 6"],
-    );
+    scene.fails_with(&[], &["results/SEQ-A.txt:1:", "at least 7 columns", "found 6"]);
 }
 
 #[test]
 fn eval_rejects_unparsable_numbers() {
-    let scene = Scene::new(
-        GOOD_GT,
-        "1,7,10,10,20,40,0.9,-1,-1,-1\n2,7,1O,10,20,40,0.9,-1,-1,-1\n",
-    );
-    scene.fails_with(
-        &[],
-        &[
-            "results/SEQ-A.txt:2:",
-            "sequence SEQ-A",
-            "column 3 is not a number: \"1O\"",
-        ],
-    );
+    let scene = Scene::new(GOOD_GT, "1,7,10,10,20,40,0.9,-1,-1,-1\n2,7,1O,10,20,40,0.9,-1,-1,-1\n");
+    scene.fails_with(&[], &["results/SEQ-A.txt:2:", "sequence SEQ-A", "column 3 is not a number: \"1O\""]);
 }
 
 #[test]
 fn eval_rejects_an_empty_line() {
-    let scene = Scene::new(
-        GOOD_GT,
-        "1,7,10,10,20,40,0.9,-1,-1,-1\n\n2,7,11,10,20,40,0.9,-1,-1,-1\n",
-    );
+    let scene = Scene::new(GOOD_GT, "1,7,10,10,20,40,0.9,-1,-1,-1\n\n2,7,11,10,20,40,0.9,-1,-1,-1\n");
     scene.fails_with(&[], &["results/SEQ-A.txt:2:", "empty line"]);
 }
 
 #[test]
 fn eval_rejects_a_frame_with_rows_of_different_widths() {
-    let scene = Scene::new(
-        GOOD_GT,
-        "1,7,10,10,20,40,0.9,-1,-1,-1\n1,8,50,10,20,40,0.9\n",
-    );
-    scene.fails_with(
-        &[],
-        &[
-            "results/SEQ-A.txt:2:",
-            "frame 1 mixes rows of 10 columns (line 1) and 7 columns",
-        ],
-    );
+    let scene = Scene::new(GOOD_GT, "1,7,10,10,20,40,0.9,-1,-1,-1\n1,8,50,10,20,40,0.9\n");
+    scene.fails_with(&[], &["results/SEQ-A.txt:2:", "frame 1 mixes rows of 10 columns (line 1) and 7 columns"]);
 }
 
 #[test]
@@ -324,38 +230,27 @@ fn eval_reports_every_failing_sequence() {
     let scene = Scene::new(GOOD_GT, "0,7,10,10,20,40,0.9,-1,-1,-1\n");
     scene.write("mot/SEQ-B/seqinfo.ini", "[Sequence]\nseqLength=3\n");
     scene.write("mot/SEQ-B/gt/gt.txt", GOOD_GT);
-    scene.write(
-        "results/SEQ-B.txt",
-        "1,7,10,10,20,40,0.9,-1,-1,-1\n1,7,10,10,20,40,0.9,-1,-1,-1\n",
-    );
+    scene.write("results/SEQ-B.txt", "1,7,10,10,20,40,0.9,-1,-1,-1\n1,7,10,10,20,40,0.9,-1,-1,-1\n");
     let assert = scene.eval(&[]).failure().code(1);
     let stderr = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
     assert_eq!(stderr.lines().count(), 2, "{stderr}");
-    assert!(
-        stderr.lines().next().unwrap().contains("SEQ-A.txt:1:"),
-        "sequence order: {stderr}"
-    );
+    assert!(stderr.lines().next().unwrap().contains("SEQ-A.txt:1:"), "sequence order: {stderr}");
     assert!(stderr.contains("SEQ-B.txt:2:"), "{stderr}");
     assert!(!scene.path("out").exists());
 }
 
 #[test]
 fn eval_help_documents_every_flag() {
-    Command::cargo_bin("mottrack")
-        .unwrap()
-        .args(["eval", "--help"])
-        .assert()
-        .success()
-        .stdout(
-            predicate::str::contains("--mot-dir")
-                .and(predicate::str::contains("--results"))
-                .and(predicate::str::contains("--benchmark"))
-                .and(predicate::str::contains("--seq"))
-                .and(predicate::str::contains("--metrics"))
-                .and(predicate::str::contains("--format"))
-                .and(predicate::str::contains("--output"))
-                .and(predicate::str::contains("--trackeval-dir"))
-                .and(predicate::str::contains("--threads"))
-                .and(predicate::str::contains("--quiet")),
-        );
+    Command::cargo_bin("mottrack").unwrap().args(["eval", "--help"]).assert().success().stdout(
+        predicate::str::contains("--mot-dir")
+            .and(predicate::str::contains("--results"))
+            .and(predicate::str::contains("--benchmark"))
+            .and(predicate::str::contains("--seq"))
+            .and(predicate::str::contains("--metrics"))
+            .and(predicate::str::contains("--format"))
+            .and(predicate::str::contains("--output"))
+            .and(predicate::str::contains("--trackeval-dir"))
+            .and(predicate::str::contains("--threads"))
+            .and(predicate::str::contains("--quiet")),
+    );
 }

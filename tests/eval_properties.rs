@@ -13,35 +13,20 @@ type Box = (u32, i64, i32, i32, i32, i32);
 const FRAMES: u32 = 8;
 
 fn gt_text(rows: &[Box]) -> String {
-    rows.iter()
-        .map(|&(f, id, x, y, w, h)| format!("{f},{id},{x},{y},{w},{h},1,1,1\n"))
-        .collect()
+    rows.iter().map(|&(f, id, x, y, w, h)| format!("{f},{id},{x},{y},{w},{h},1,1,1\n")).collect()
 }
 
 fn tracker_text(rows: &[Box]) -> String {
-    rows.iter()
-        .map(|&(f, id, x, y, w, h)| format!("{f},{id},{x},{y},{w},{h},0.9,-1,-1,-1\n"))
-        .collect()
+    rows.iter().map(|&(f, id, x, y, w, h)| format!("{f},{id},{x},{y},{w},{h},0.9,-1,-1,-1\n")).collect()
 }
 
 fn evaluate(gt: &[Box], tracker: &[Box]) -> Metrics {
-    let gt_table = parse::parse(
-        Path::new("gt.txt"),
-        gt_text(gt).as_bytes(),
-        parse::FileKind::GroundTruth,
-        "S",
-        FRAMES,
-    )
-    .unwrap();
+    let gt_table =
+        parse::parse(Path::new("gt.txt"), gt_text(gt).as_bytes(), parse::FileKind::GroundTruth, "S", FRAMES).unwrap();
     let gt = GroundTruth::new(Path::new("gt.txt"), "S", gt_table, Benchmark::Mot17);
-    let table = parse::parse(
-        Path::new("t.txt"),
-        tracker_text(tracker).as_bytes(),
-        parse::FileKind::Tracker,
-        "S",
-        FRAMES,
-    )
-    .unwrap();
+    let table =
+        parse::parse(Path::new("t.txt"), tracker_text(tracker).as_bytes(), parse::FileKind::Tracker, "S", FRAMES)
+            .unwrap();
     let work = &mut Workspace::new();
     let sequence = prepare(&gt, &table, Path::new("t.txt"), work).unwrap();
     evaluate_sequence(&sequence, MetricSet::ALL, work).unwrap()
@@ -50,13 +35,7 @@ fn evaluate(gt: &[Box], tracker: &[Box]) -> Metrics {
 /// gt tracks on separate lanes (ids 1..=n, present in random frames) with jitter.
 fn scene() -> impl Strategy<Value = Vec<Box>> {
     proptest::collection::vec(
-        (
-            proptest::collection::vec(any::<bool>(), FRAMES as usize),
-            0i32..40,
-            0i32..40,
-            20i32..60,
-            40i32..120,
-        ),
+        (proptest::collection::vec(any::<bool>(), FRAMES as usize), 0i32..40, 0i32..40, 20i32..60, 40i32..120),
         1..6,
     )
     .prop_map(|tracks| {
@@ -65,14 +44,7 @@ fn scene() -> impl Strategy<Value = Vec<Box>> {
             for (t, here) in present.into_iter().enumerate() {
                 if here {
                     let t = t as i32;
-                    rows.push((
-                        t as u32 + 1,
-                        index as i64 + 1,
-                        200 * index as i32 + x + 3 * t,
-                        y + t,
-                        w,
-                        h,
-                    ));
+                    rows.push((t as u32 + 1, index as i64 + 1, 200 * index as i32 + x + 3 * t, y + t, w, h));
                 }
             }
         }

@@ -34,10 +34,7 @@ fn references(shared: &Path) -> Vec<Reference> {
             mot_dir: small.join("gt/mot_challenge").join(split),
             results: small.join("trackers/mot_challenge").join(split),
             tracker: "mmtest",
-            expected: small
-                .join("trackers/mot_challenge")
-                .join(split)
-                .join("mmtest"),
+            expected: small.join("trackers/mot_challenge").join(split).join("mmtest"),
         });
     }
     let real = shared.join("reference/trackeval/mot17-train-tracker");
@@ -62,11 +59,7 @@ fn run_eval(reference: &Reference, out: &Path, threads: &str) -> serde_json::Val
         .arg(out)
         .output()
         .unwrap();
-    assert!(
-        output.status.success(),
-        "mottrack eval failed: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert!(output.status.success(), "mottrack eval failed: {}", String::from_utf8_lossy(&output.stderr));
     serde_json::from_slice(&output.stdout).expect("the JSON report parses")
 }
 
@@ -116,8 +109,7 @@ fn eval_json_counts_equal_trackevals_detailed_csv() {
     for reference in references(&shared) {
         let dir = tempfile::tempdir().unwrap();
         let json = run_eval(&reference, dir.path(), "0");
-        let text =
-            std::fs::read_to_string(reference.expected.join("pedestrian_detailed.csv")).unwrap();
+        let text = std::fs::read_to_string(reference.expected.join("pedestrian_detailed.csv")).unwrap();
         let mut lines = text.lines();
         let header: Vec<&str> = lines.next().unwrap().split(',').collect();
         let tracker = &json["trackers"][0];
@@ -129,41 +121,24 @@ fn eval_json_counts_equal_trackevals_detailed_csv() {
                 &tracker["combined"]
             } else {
                 let sequences = tracker["sequences"].as_array().unwrap();
-                &sequences
-                    .iter()
-                    .find(|s| s["name"] == cells[0])
-                    .expect("every CSV sequence is in the JSON")["metrics"]
+                &sequences.iter().find(|s| s["name"] == cells[0]).expect("every CSV sequence is in the JSON")["metrics"]
             };
             for field in INTEGER_FIELDS {
                 let column = header.iter().position(|h| *h == field).unwrap();
                 let expected: f64 = cells[column].parse().unwrap();
-                let ours = metrics[field]
-                    .as_u64()
-                    .unwrap_or_else(|| panic!("{field} is not a JSON integer"));
+                let ours = metrics[field].as_u64().unwrap_or_else(|| panic!("{field} is not a JSON integer"));
                 assert_eq!(ours as f64, expected, "{field} of {}", cells[0]);
                 checked += 1;
             }
-            for (name, array) in [
-                ("HOTA_TP", "HOTA_TP___"),
-                ("HOTA_FN", "HOTA_FN___"),
-                ("HOTA_FP", "HOTA_FP___"),
-            ] {
+            for (name, array) in [("HOTA_TP", "HOTA_TP___"), ("HOTA_FN", "HOTA_FN___"), ("HOTA_FP", "HOTA_FP___")] {
                 let values = metrics[name].as_array().unwrap();
                 for (a, value) in values.iter().enumerate() {
-                    let column = header
-                        .iter()
-                        .position(|h| *h == format!("{array}{}", 5 * (a + 1)))
-                        .unwrap();
-                    assert_eq!(
-                        value.as_u64().unwrap() as f64,
-                        cells[column].parse::<f64>().unwrap()
-                    );
+                    let column = header.iter().position(|h| *h == format!("{array}{}", 5 * (a + 1))).unwrap();
+                    assert_eq!(value.as_u64().unwrap() as f64, cells[column].parse::<f64>().unwrap());
                 }
             }
             // Raw fractions, not percentages.
-            let mota: f64 = cells[header.iter().position(|h| *h == "MOTA").unwrap()]
-                .parse()
-                .unwrap();
+            let mota: f64 = cells[header.iter().position(|h| *h == "MOTA").unwrap()].parse().unwrap();
             assert_eq!(metrics["MOTA"].as_f64().unwrap(), mota);
         }
         assert!(checked > 0);
@@ -197,16 +172,8 @@ fn eval_shortcuts_equal_the_full_solver_on_real_sequences() {
     ];
     for (mot_dir, results, benchmark, sequences) in cases {
         for name in sequences {
-            let length = mottrack::io::seqinfo::SeqInfo::read(&mot_dir.join(name))
-                .unwrap()
-                .length;
-            let gt = GroundTruth::read(
-                &mot_dir.join(name).join("gt/gt.txt"),
-                name,
-                length,
-                benchmark,
-            )
-            .unwrap();
+            let length = mottrack::io::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
+            let gt = GroundTruth::read(&mot_dir.join(name).join("gt/gt.txt"), name, length, benchmark).unwrap();
             let path = results.join(format!("{name}.txt"));
             let table = parse::read(&path, parse::FileKind::Tracker, name, length).unwrap();
             let fast_work = &mut Workspace::new();

@@ -17,8 +17,11 @@ impl Fixture {
         let dir = tempfile::tempdir().unwrap();
         let seq = dir.path().join("train/SEQ-01");
         std::fs::create_dir_all(&seq).unwrap();
-        std::fs::write(seq.join("seqinfo.ini"), "[Sequence]\nname=SEQ-01\nframeRate=30\nseqLength=10\nimWidth=640\nimHeight=480\n")
-            .unwrap();
+        std::fs::write(
+            seq.join("seqinfo.ini"),
+            "[Sequence]\nname=SEQ-01\nframeRate=30\nseqLength=10\nimWidth=640\nimHeight=480\n",
+        )
+        .unwrap();
         let fixture = Self { dir };
         fixture.write_detections(&[row(1.0), row(2.0), row(3.0)]);
         fixture
@@ -247,7 +250,10 @@ fn run_rejects_an_invalid_config() {
 fn run_rejects_a_truncated_npy() {
     let fixture = Fixture::new();
     write_npy(&fixture.path("dets/SEQ-01.npy"), "<f8", false, &[2, 14], &row(1.0));
-    fixture.fails_with(&["SEQ-01.npy", "truncated data: the header announces 2 rows of 14 values, the data ends in row 2"]);
+    fixture.fails_with(&[
+        "SEQ-01.npy",
+        "truncated data: the header announces 2 rows of 14 values, the data ends in row 2",
+    ]);
 }
 
 #[test]
@@ -267,7 +273,8 @@ fn run_rejects_degenerate_and_absurd_boxes() {
 #[test]
 fn run_rejects_an_absurd_sequence_length() {
     let fixture = Fixture::new();
-    std::fs::write(fixture.path("train/SEQ-01/seqinfo.ini"), "[Sequence]\nname=SEQ-01\nseqLength=4000000000\n").unwrap();
+    std::fs::write(fixture.path("train/SEQ-01/seqinfo.ini"), "[Sequence]\nname=SEQ-01\nseqLength=4000000000\n")
+        .unwrap();
     let output = fixture.run().failure().code(1).get_output().clone();
     assert!(String::from_utf8_lossy(&output.stderr).contains("seqLength 4000000000 is larger than 1000000 frames"));
 }

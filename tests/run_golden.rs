@@ -9,9 +9,14 @@ fn baseline_is_byte_identical_to_reference_deep_sort_on_synthetic_sequences() {
     let Some(shared) = shared() else { return };
     let reference = shared.join("reference/deepsort-synthetic");
     let out = tempfile::tempdir().unwrap();
-    run_command(&reference.join("train"), &reference.join("detections"), out.path(), &["--variant", "baseline", "--quiet"])
-        .assert()
-        .success();
+    run_command(
+        &reference.join("train"),
+        &reference.join("detections"),
+        out.path(),
+        &["--variant", "baseline", "--quiet"],
+    )
+    .assert()
+    .success();
     for sequence in ["SYN-01", "SYN-02", "SYN-03"] {
         let ours = std::fs::read(out.path().join("baseline").join(format!("{sequence}.txt"))).unwrap();
         let expected = std::fs::read(reference.join("expected").join(format!("{sequence}.txt"))).unwrap();
@@ -23,9 +28,14 @@ fn baseline_is_byte_identical_to_reference_deep_sort_on_synthetic_sequences() {
 fn baseline_agrees_with_reference_deep_sort_on_mot17_09_frcnn() {
     let Some(shared) = shared() else { return };
     let out = tempfile::tempdir().unwrap();
-    run_command(&shared.join("data/MOT17/train"), &shared.join("data/detections/MOT17_train"), out.path(), &["--variant", "baseline", "--quiet", "--seq", "MOT17-09-FRCNN"])
-        .assert()
-        .success();
+    run_command(
+        &shared.join("data/MOT17/train"),
+        &shared.join("data/detections/MOT17_train"),
+        out.path(),
+        &["--variant", "baseline", "--quiet", "--seq", "MOT17-09-FRCNN"],
+    )
+    .assert()
+    .success();
     let ours = lines(&out.path().join("baseline/MOT17-09-FRCNN.txt"));
     let expected = lines(&shared.join("reference/deepsort-mot17/MOT17-09-FRCNN.txt"));
     let identical = ours.iter().zip(&expected).filter(|(a, b)| a == b).count();
@@ -43,9 +53,24 @@ fn every_variant_gives_identical_files_with_one_and_two_threads() {
         .iter()
         .map(|threads| {
             let out = tempfile::tempdir().unwrap();
-            run_command(&data.join("MOT17/train"), &data.join("detections/MOT17_train"), out.path(), &["--quiet", "--threads", threads, "--seq", "MOT17-05-FRCNN", "--seq", "MOT17-09-FRCNN", "--seq", "MOT17-09-SDP"])
-                .assert()
-                .success();
+            run_command(
+                &data.join("MOT17/train"),
+                &data.join("detections/MOT17_train"),
+                out.path(),
+                &[
+                    "--quiet",
+                    "--threads",
+                    threads,
+                    "--seq",
+                    "MOT17-05-FRCNN",
+                    "--seq",
+                    "MOT17-09-FRCNN",
+                    "--seq",
+                    "MOT17-09-SDP",
+                ],
+            )
+            .assert()
+            .success();
             out
         })
         .collect();

@@ -5,9 +5,7 @@ use predicates::prelude::*;
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
-const MOT16_TEST: [&str; 7] = [
-    "MOT16-01", "MOT16-03", "MOT16-06", "MOT16-07", "MOT16-08", "MOT16-12", "MOT16-14",
-];
+const MOT16_TEST: [&str; 7] = ["MOT16-01", "MOT16-03", "MOT16-06", "MOT16-07", "MOT16-08", "MOT16-12", "MOT16-14"];
 
 /// A small valid result file: two tracks over three frames.
 const VALID: &str = "1,1,100.00,200.00,50.00,120.00,1,-1,-1,-1\n\
@@ -32,16 +30,7 @@ fn results_folder(root: &Path, sequences: &[&str]) -> PathBuf {
 
 fn zip_names(bytes: &[u8]) -> Vec<String> {
     let mut archive = zip::ZipArchive::new(Cursor::new(bytes)).expect("a readable zip");
-    (0..archive.len())
-        .map(|index| {
-            archive
-                .by_index(index)
-                .unwrap()
-                .name()
-                .unwrap()
-                .into_owned()
-        })
-        .collect()
+    (0..archive.len()).map(|index| archive.by_index(index).unwrap().name().unwrap().into_owned()).collect()
 }
 
 #[test]
@@ -57,31 +46,19 @@ fn submit_packs_a_valid_mot16_folder_into_a_deterministic_zip() {
             .arg(out)
             .assert()
             .success()
-            .stdout(predicate::str::contains(
-                "packed 7 MOT16 sequences, 28 rows, into",
-            ))
+            .stdout(predicate::str::contains("packed 7 MOT16 sequences, 28 rows, into"))
             .stdout(predicate::str::contains("MOT16-03.txt"))
-            .stderr(
-                predicate::str::contains("note: skipped")
-                    .and(predicate::str::contains("config.toml")),
-            )
+            .stderr(predicate::str::contains("note: skipped").and(predicate::str::contains("config.toml")))
     };
     run(&out);
     let first = std::fs::read(&out).unwrap();
     let mut names = zip_names(&first);
-    assert_eq!(
-        names,
-        MOT16_TEST
-            .iter()
-            .map(|s| format!("{s}.txt"))
-            .collect::<Vec<_>>()
-    );
+    assert_eq!(names, MOT16_TEST.iter().map(|s| format!("{s}.txt")).collect::<Vec<_>>());
     names.sort();
     assert_eq!(names.len(), 7, "entries are at the zip root, sorted");
     let mut archive = zip::ZipArchive::new(Cursor::new(first.clone())).unwrap();
     let mut text = String::new();
-    std::io::Read::read_to_string(&mut archive.by_name("MOT16-07.txt").unwrap(), &mut text)
-        .unwrap();
+    std::io::Read::read_to_string(&mut archive.by_name("MOT16-07.txt").unwrap(), &mut text).unwrap();
     assert_eq!(text, VALID, "files are packed unchanged");
 
     std::thread::sleep(std::time::Duration::from_millis(1100));
@@ -90,20 +67,13 @@ fn submit_packs_a_valid_mot16_folder_into_a_deterministic_zip() {
     let second = std::fs::read(&again).unwrap();
     assert_eq!(first, second, "a rerun gives byte-identical zips");
     let stdout = String::from_utf8_lossy(&assert.get_output().stdout).into_owned();
-    assert!(
-        stdout.contains(&format!("({} bytes)", second.len())),
-        "{stdout}"
-    );
+    assert!(stdout.contains(&format!("({} bytes)", second.len())), "{stdout}");
 }
 
 #[test]
 fn submit_refuses_a_folder_lacking_mot16_03_and_names_it() {
     let temp = tempfile::tempdir().unwrap();
-    let present: Vec<&str> = MOT16_TEST
-        .iter()
-        .copied()
-        .filter(|s| *s != "MOT16-03")
-        .collect();
+    let present: Vec<&str> = MOT16_TEST.iter().copied().filter(|s| *s != "MOT16-03").collect();
     let results = results_folder(temp.path(), &present);
     let out = temp.path().join("out.zip");
     mottrack()
@@ -120,29 +90,17 @@ fn submit_refuses_a_folder_lacking_mot16_03_and_names_it() {
 #[test]
 fn submit_with_allow_missing_packs_the_others_and_says_what_is_missing() {
     let temp = tempfile::tempdir().unwrap();
-    let present: Vec<&str> = MOT16_TEST
-        .iter()
-        .copied()
-        .filter(|s| *s != "MOT16-03" && *s != "MOT16-14")
-        .collect();
+    let present: Vec<&str> = MOT16_TEST.iter().copied().filter(|s| *s != "MOT16-03" && *s != "MOT16-14").collect();
     let results = results_folder(temp.path(), &present);
     let out = temp.path().join("partial.zip");
     mottrack()
-        .args([
-            "submit",
-            "--benchmark",
-            "MOT16",
-            "--allow-missing",
-            "--results",
-        ])
+        .args(["submit", "--benchmark", "MOT16", "--allow-missing", "--results"])
         .arg(&results)
         .arg("--out")
         .arg(&out)
         .assert()
         .success()
-        .stdout(predicate::str::contains(
-            "packed 5 MOT16 sequences, 20 rows",
-        ))
+        .stdout(predicate::str::contains("packed 5 MOT16 sequences, 20 rows"))
         .stderr(predicate::str::contains(
             "2 expected sequences are missing and not packed (--allow-missing): MOT16-03, MOT16-14",
         ));
@@ -162,54 +120,25 @@ fn submit_lists_every_missing_sequence_in_one_error() {
         .arg(temp.path().join("out.zip"))
         .assert()
         .code(1)
-        .stderr(predicate::str::contains(
-            "missing 5 result files: MOT16-03, MOT16-06, MOT16-07, MOT16-12, MOT16-14",
-        ));
+        .stderr(predicate::str::contains("missing 5 result files: MOT16-03, MOT16-06, MOT16-07, MOT16-12, MOT16-14"));
 }
 
 #[test]
 fn submit_rejects_each_bad_row_naming_file_and_line() {
     let cases = [
-        (
-            "1,1,0,0,10,10\n2,1,0,0,10\n",
-            "MOT16-06.txt:2: expected 6 to 10 columns",
-        ),
-        (
-            "1,1,0,0,10,10\n2,1,0,0,10,inf\n",
-            "MOT16-06.txt:2: column 6 must be a finite number",
-        ),
+        ("1,1,0,0,10,10\n2,1,0,0,10\n", "MOT16-06.txt:2: expected 6 to 10 columns"),
+        ("1,1,0,0,10,10\n2,1,0,0,10,inf\n", "MOT16-06.txt:2: column 6 must be a finite number"),
         (
             "1,1,0,0,10,10\n2,1,0,0,10,abc,1,-1,-1,-1\n",
             "MOT16-06.txt:2: column 6 must be a finite number, found \"abc\"",
         ),
-        (
-            "1,0,0,0,10,10\n",
-            "MOT16-06.txt:1: id must be a whole number >= 1, found 0",
-        ),
-        (
-            "1,-2,0,0,10,10\n",
-            "MOT16-06.txt:1: id must be a whole number >= 1, found -2",
-        ),
-        (
-            "1,1,0,0,0,10\n",
-            "MOT16-06.txt:1: box width and height must be positive",
-        ),
-        (
-            "1,1,0,0,10,-4\n",
-            "MOT16-06.txt:1: box width and height must be positive",
-        ),
-        (
-            "0,1,0,0,10,10\n",
-            "MOT16-06.txt:1: frame must be a whole number >= 1, found 0",
-        ),
-        (
-            "1,1,0,0,10,10\n\n1,1,50,0,10,10\n",
-            "MOT16-06.txt:3: id 1 appears twice in frame 1 (first on line 1)",
-        ),
-        (
-            "1,1,0,0,10,10,1,3.2,1.1,0\n",
-            "MOT16-06.txt:1: column 8 is 3.2",
-        ),
+        ("1,0,0,0,10,10\n", "MOT16-06.txt:1: id must be a whole number >= 1, found 0"),
+        ("1,-2,0,0,10,10\n", "MOT16-06.txt:1: id must be a whole number >= 1, found -2"),
+        ("1,1,0,0,0,10\n", "MOT16-06.txt:1: box width and height must be positive"),
+        ("1,1,0,0,10,-4\n", "MOT16-06.txt:1: box width and height must be positive"),
+        ("0,1,0,0,10,10\n", "MOT16-06.txt:1: frame must be a whole number >= 1, found 0"),
+        ("1,1,0,0,10,10\n\n1,1,50,0,10,10\n", "MOT16-06.txt:3: id 1 appears twice in frame 1 (first on line 1)"),
+        ("1,1,0,0,10,10,1,3.2,1.1,0\n", "MOT16-06.txt:1: column 8 is 3.2"),
     ];
     for (contents, expected) in cases {
         let temp = tempfile::tempdir().unwrap();
@@ -223,9 +152,7 @@ fn submit_rejects_each_bad_row_naming_file_and_line() {
             .arg(&out)
             .assert()
             .code(1)
-            .stderr(
-                predicate::str::contains(expected).and(predicate::str::contains("no zip written")),
-            );
+            .stderr(predicate::str::contains(expected).and(predicate::str::contains("no zip written")));
         assert!(!out.exists(), "no zip after {expected:?}");
     }
 }
@@ -234,11 +161,7 @@ fn submit_rejects_each_bad_row_naming_file_and_line() {
 fn submit_reports_problems_in_several_files_together_and_keeps_an_old_zip() {
     let temp = tempfile::tempdir().unwrap();
     let results = results_folder(temp.path(), &MOT16_TEST);
-    std::fs::write(
-        results.join("MOT16-01.txt"),
-        "1,1,0,0,10,10\n1,1,0,0,10,10\n",
-    )
-    .unwrap();
+    std::fs::write(results.join("MOT16-01.txt"), "1,1,0,0,10,10\n1,1,0,0,10,10\n").unwrap();
     std::fs::write(results.join("MOT16-12.txt"), "1,1,0,0,10,nan\n").unwrap();
     std::fs::write(results.join("notes.txt"), "").unwrap();
     let out = temp.path().join("out.zip");
@@ -251,22 +174,11 @@ fn submit_reports_problems_in_several_files_together_and_keeps_an_old_zip() {
         .assert()
         .code(1)
         .stderr(predicate::str::contains("(3 problems)"))
-        .stderr(predicate::str::contains(
-            "MOT16-01.txt:2: id 1 appears twice in frame 1",
-        ))
+        .stderr(predicate::str::contains("MOT16-01.txt:2: id 1 appears twice in frame 1"))
         .stderr(predicate::str::contains("MOT16-12.txt:1: column 6"))
-        .stderr(predicate::str::contains(
-            "notes.txt: unexpected result file: notes is not a MOT16 sequence",
-        ));
-    assert_eq!(
-        std::fs::read(&out).unwrap(),
-        b"previous",
-        "a failed run leaves the old zip alone"
-    );
-    let leftovers: Vec<_> = std::fs::read_dir(temp.path())
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
+        .stderr(predicate::str::contains("notes.txt: unexpected result file: notes is not a MOT16 sequence"));
+    assert_eq!(std::fs::read(&out).unwrap(), b"previous", "a failed run leaves the old zip alone");
+    let leftovers: Vec<_> = std::fs::read_dir(temp.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert_eq!(leftovers.len(), 2, "no temporary file left: {leftovers:?}");
 }
 
@@ -293,23 +205,17 @@ fn submit_checks_frames_against_seqlength_from_mot_dir() {
             .arg(temp.path().join("out.zip"));
         command
     };
+    run().assert().success().stdout(predicate::str::contains("3 of 3 frames"));
+    std::fs::write(results.join("MOT16-08.txt"), format!("{VALID}4,1,0,0,10,10,1,-1,-1,-1\n")).unwrap();
     run()
         .assert()
-        .success()
-        .stdout(predicate::str::contains("3 of 3 frames"));
-    std::fs::write(
-        results.join("MOT16-08.txt"),
-        format!("{VALID}4,1,0,0,10,10,1,-1,-1,-1\n"),
-    )
-    .unwrap();
-    run().assert().code(1).stderr(predicate::str::contains(
-        "MOT16-08.txt:5: frame 4 is beyond the sequence's seqLength 3",
-    ));
+        .code(1)
+        .stderr(predicate::str::contains("MOT16-08.txt:5: frame 4 is beyond the sequence's seqLength 3"));
     std::fs::remove_file(mot_dir.join("MOT16-14/seqinfo.ini")).unwrap();
-    run().assert().code(1).stderr(
-        predicate::str::contains("MOT16-14")
-            .and(predicate::str::contains("cannot read seqinfo.ini")),
-    );
+    run()
+        .assert()
+        .code(1)
+        .stderr(predicate::str::contains("MOT16-14").and(predicate::str::contains("cannot read seqinfo.ini")));
 }
 
 #[test]
@@ -351,20 +257,10 @@ fn submit_packs_mot17_test_and_train_files() {
         .arg(&out)
         .assert()
         .success()
-        .stdout(predicate::str::contains(
-            "packed 42 MOT17 sequences, 168 rows",
-        ));
+        .stdout(predicate::str::contains("packed 42 MOT17 sequences, 168 rows"));
     let names = zip_names(&std::fs::read(&out).unwrap());
     assert_eq!(names.len(), 42);
-    assert_eq!(
-        names[..4],
-        [
-            "MOT17-01-DPM.txt",
-            "MOT17-01-FRCNN.txt",
-            "MOT17-01-SDP.txt",
-            "MOT17-02-DPM.txt"
-        ]
-    );
+    assert_eq!(names[..4], ["MOT17-01-DPM.txt", "MOT17-01-FRCNN.txt", "MOT17-01-SDP.txt", "MOT17-02-DPM.txt"]);
 }
 
 #[test]
@@ -379,9 +275,7 @@ fn submit_refuses_train_results_without_with_train() {
         .arg(temp.path().join("out.zip"))
         .assert()
         .code(1)
-        .stderr(predicate::str::contains(
-            "MOT16-02.txt: unexpected result file: MOT16-02 is a MOT16 train sequence",
-        ));
+        .stderr(predicate::str::contains("MOT16-02.txt: unexpected result file: MOT16-02 is a MOT16 train sequence"));
     mottrack()
         .args(["submit", "--benchmark", "MOT16", "--results"])
         .arg(&results)
@@ -398,10 +292,7 @@ fn submit_refuses_train_results_without_with_train() {
 fn submit_accepts_frames_within_the_real_mot16_and_mot17_test_seqinfo() {
     let shared = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data"));
     if !shared.join("MOT16/test/MOT16-01/seqinfo.ini").is_file() {
-        eprintln!(
-            "skipped: {} is absent (the real MOT16/MOT17 seqinfo files live there)",
-            shared.display()
-        );
+        eprintln!("skipped: {} is absent (the real MOT16/MOT17 seqinfo files live there)", shared.display());
         return;
     }
     let temp = tempfile::tempdir().unwrap();
@@ -419,17 +310,12 @@ fn submit_accepts_frames_within_the_real_mot16_and_mot17_test_seqinfo() {
             .arg(temp.path().join(format!("{benchmark}.zip")));
         command
     };
-    run("MOT16", &results, "MOT16/test")
-        .assert()
-        .success()
-        .stdout(predicate::str::contains("1 of 450 frames"));
+    run("MOT16", &results, "MOT16/test").assert().success().stdout(predicate::str::contains("1 of 450 frames"));
     std::fs::write(results.join("MOT16-01.txt"), "451,1,0,0,10,10,1,-1,-1,-1\n").unwrap();
     run("MOT16", &results, "MOT16/test")
         .assert()
         .code(1)
-        .stderr(predicate::str::contains(
-            "MOT16-01.txt:1: frame 451 is beyond the sequence's seqLength 450",
-        ));
+        .stderr(predicate::str::contains("MOT16-01.txt:1: frame 451 is beyond the sequence's seqLength 450"));
 
     let mot17 = temp.path().join("mot17");
     std::fs::create_dir_all(&mot17).unwrap();
@@ -437,8 +323,5 @@ fn submit_accepts_frames_within_the_real_mot16_and_mot17_test_seqinfo() {
         let name = entry.unwrap().file_name().to_string_lossy().into_owned();
         std::fs::write(mot17.join(format!("{name}.txt")), VALID).unwrap();
     }
-    run("MOT17", &mot17, "MOT17/test")
-        .assert()
-        .success()
-        .stdout(predicate::str::contains("packed 21 MOT17 sequences"));
+    run("MOT17", &mot17, "MOT17/test").assert().success().stdout(predicate::str::contains("packed 21 MOT17 sequences"));
 }

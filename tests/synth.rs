@@ -16,10 +16,7 @@ fn synth(out: &Path, seed: Option<&str>) {
     if let Some(seed) = seed {
         command.args(["--seed", seed]);
     }
-    command
-        .assert()
-        .success()
-        .stdout(predicate::str::contains("wrote 13 files"));
+    command.assert().success().stdout(predicate::str::contains("wrote 13 files"));
 }
 
 /// Every file under `root`, by relative path.
@@ -30,10 +27,7 @@ fn files_under(root: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
             if path.is_dir() {
                 walk(root, &path, files);
             } else {
-                files.insert(
-                    path.strip_prefix(root).unwrap().to_path_buf(),
-                    std::fs::read(&path).unwrap(),
-                );
+                files.insert(path.strip_prefix(root).unwrap().to_path_buf(), std::fs::read(&path).unwrap());
             }
         }
     }
@@ -62,17 +56,11 @@ fn synth_with_a_different_seed_writes_different_detections_but_the_same_geometry
     let b = files_under(&temp.path().join("b"));
     for sequence in SEQUENCES {
         let det = PathBuf::from(format!("train/{sequence}/det/det.txt"));
-        assert_ne!(
-            a[&det], b[&det],
-            "{sequence}: the seed changes the detections"
-        );
+        assert_ne!(a[&det], b[&det], "{sequence}: the seed changes the detections");
         let npy = PathBuf::from(format!("detections/{sequence}.npy"));
         assert_ne!(a[&npy], b[&npy]);
         let gt = PathBuf::from(format!("train/{sequence}/gt/gt.txt"));
-        assert_eq!(
-            a[&gt], b[&gt],
-            "{sequence}: the scripted scene does not depend on the seed"
-        );
+        assert_eq!(a[&gt], b[&gt], "{sequence}: the scripted scene does not depend on the seed");
     }
 }
 
@@ -89,11 +77,7 @@ fn committed_data_synth_equals_a_fresh_generation() {
         "data/synth holds exactly the generated files"
     );
     for (path, bytes) in &fresh {
-        assert!(
-            stored[path] == *bytes,
-            "data/synth/{} differs from `mottrack synth`: regenerate it",
-            path.display()
-        );
+        assert!(stored[path] == *bytes, "data/synth/{} differs from `mottrack synth`: regenerate it", path.display());
     }
     let total: u64 = stored.values().map(|b| b.len() as u64).sum();
     assert!(total <= MAX_COMMITTED_BYTES, "data/synth is {total} bytes");
@@ -119,22 +103,12 @@ fn synth_files_parse_as_motchallenge_and_deep_sort_inputs() {
             assert!((0.0..=1.0).contains(&fields[8]));
             classes.insert(fields[7] as i64);
         }
-        assert!(
-            classes.contains(&1) && classes.contains(&7),
-            "{sequence}: {classes:?}"
-        );
+        assert!(classes.contains(&1) && classes.contains(&7), "{sequence}: {classes:?}");
 
         let det = std::fs::read_to_string(dir.join("det/det.txt")).unwrap();
-        let det_rows: Vec<Vec<f64>> = det
-            .lines()
-            .map(|line| line.split(',').map(|f| f.parse().unwrap()).collect())
-            .collect();
-        let bytes = std::fs::read(
-            temp.path()
-                .join("detections")
-                .join(format!("{sequence}.npy")),
-        )
-        .unwrap();
+        let det_rows: Vec<Vec<f64>> =
+            det.lines().map(|line| line.split(',').map(|f| f.parse().unwrap()).collect()).collect();
+        let bytes = std::fs::read(temp.path().join("detections").join(format!("{sequence}.npy"))).unwrap();
         let npy = npyz::NpyFile::new(&bytes[..]).unwrap();
         assert_eq!(npy.shape(), &[det_rows.len() as u64, 138]);
         assert_eq!(npy.dtype(), npyz::DType::Plain("<f4".parse().unwrap()));
@@ -144,10 +118,7 @@ fn synth_files_parse_as_motchallenge_and_deep_sort_inputs() {
             let matrix_row = &values[index * 138..(index + 1) * 138];
             assert_eq!(row.len(), 10);
             for column in 0..10 {
-                assert_eq!(
-                    matrix_row[column], row[column] as f32,
-                    "{sequence} row {index} column {column}"
-                );
+                assert_eq!(matrix_row[column], row[column] as f32, "{sequence} row {index} column {column}");
             }
             assert!(row[6] >= 0.0 && row[6] <= 1.0);
             let norm: f32 = matrix_row[10..].iter().map(|v| v * v).sum::<f32>().sqrt();

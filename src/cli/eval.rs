@@ -50,12 +50,7 @@ pub struct EvalArgs {
     pub sequences: Vec<String>,
 
     /// Metric families to compute, comma-separated (TrackEval's Count is always included).
-    #[arg(
-        long,
-        value_enum,
-        value_delimiter = ',',
-        default_value = "clear,identity,hota"
-    )]
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "clear,identity,hota")]
     pub metrics: Vec<Metric>,
 
     /// Report format: `table` (readable, percentages), `markdown`, `csv` or `json` (every
@@ -110,10 +105,7 @@ pub fn execute(args: EvalArgs) -> Result<ExitCode> {
     let evaluation = eval::evaluate(&config)?;
     let report = eval::render(&evaluation, args.format);
     let machine_readable = matches!(args.format, Format::Csv | Format::Json);
-    if machine_readable
-        && !args.quiet
-        && evaluation.benchmark_source != eval::BenchmarkSource::Given
-    {
+    if machine_readable && !args.quiet && evaluation.benchmark_source != eval::BenchmarkSource::Given {
         // The readable formats print this line themselves.
         eprintln!("note: {}", eval::report::benchmark_note(&evaluation));
     }

@@ -16,7 +16,9 @@ pub const EXIT_FAILURE: u8 = 1;
 /// TrackEval-exact evaluator and submission packer.
 #[derive(Debug, Parser)]
 #[command(name = "mottrack", version, about, long_about = None, propagate_version = true)]
-#[command(after_help = "Typical use:\n  mottrack run --mot-dir MOT16/train --detections dets/ --seq MOT16-02\n  mottrack eval --mot-dir MOT16/train --results results/\n  mottrack submit --results results/baseline --benchmark MOT16 --out baseline.zip\n\nExit status: 0 success, 1 failure (bad input, a failed sequence or check), 2 usage error.")]
+#[command(
+    after_help = "Typical use:\n  mottrack run --mot-dir MOT16/train --detections dets/ --seq MOT16-02\n  mottrack eval --mot-dir MOT16/train --results results/\n  mottrack submit --results results/baseline --benchmark MOT16 --out baseline.zip\n\nExit status: 0 success, 1 failure (bad input, a failed sequence or check), 2 usage error."
+)]
 pub struct Cli {
     /// The subcommand.
     #[command(subcommand)]

@@ -10,7 +10,9 @@ use std::process::ExitCode;
 
 /// Arguments of `mottrack run`.
 #[derive(Debug, Args)]
-#[command(after_help = "Examples:\n  mottrack run                                   # all variants on the bundled benchmark\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN --variant baseline\n  mottrack run --config my.toml --out results/\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml.")]
+#[command(
+    after_help = "Examples:\n  mottrack run                                   # all variants on the bundled benchmark\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN --variant baseline\n  mottrack run --config my.toml --out results/\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml."
+)]
 pub struct RunArgs {
     /// Split folder holding the sequence folders (each with a seqinfo.ini), e.g. MOT16/train.
     #[arg(long, value_name = "DIR", default_value = "data/synth/train")]
@@ -122,8 +124,8 @@ fn compare(plan: &RunPlan, args: &RunArgs) -> anyhow::Result<()> {
         let mut config = crate::eval::EvalConfig::new(&args.mot_dir, args.out.join(&loaded.config.name));
         config.sequences = names.clone();
         config.threads = args.threads;
-        let evaluation = crate::eval::evaluate(&config)
-            .map_err(|e| anyhow::anyhow!("evaluating {}: {e:#}", loaded.config.name))?;
+        let evaluation =
+            crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating {}: {e:#}", loaded.config.name))?;
         match combined.as_mut() {
             None => combined = Some(evaluation),
             Some(all) => all.trackers.extend(evaluation.trackers),

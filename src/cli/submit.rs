@@ -44,10 +44,7 @@ impl SubmitArgs {
     /// Turns the arguments into one validated config.
     fn config(self) -> anyhow::Result<SubmitConfig> {
         if self.with_train.is_some() && self.benchmark != Benchmark::Mot17 {
-            anyhow::bail!(
-                "--with-train is for MOT17 only: a {} submission holds the test sequences",
-                self.benchmark
-            );
+            anyhow::bail!("--with-train is for MOT17 only: a {} submission holds the test sequences", self.benchmark);
         }
         Ok(SubmitConfig {
             results_dir: self.results,
@@ -75,21 +72,11 @@ pub fn execute(args: SubmitArgs) -> anyhow::Result<ExitCode> {
         eprintln!(
             "note: {} expected sequence{} missing and not packed (--allow-missing): {}",
             packed.missing.len(),
-            if packed.missing.len() == 1 {
-                " is"
-            } else {
-                "s are"
-            },
+            if packed.missing.len() == 1 { " is" } else { "s are" },
             packed.missing.join(", ")
         );
     }
-    let width = packed
-        .sequences
-        .iter()
-        .map(|s| s.sequence.len())
-        .max()
-        .unwrap_or(0)
-        + 4;
+    let width = packed.sequences.iter().map(|s| s.sequence.len()).max().unwrap_or(0) + 4;
     for sequence in &packed.sequences {
         let summary = &sequence.summary;
         let frames = match sequence.sequence_length {

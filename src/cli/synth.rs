@@ -45,12 +45,6 @@ pub fn execute(args: SynthArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let bytes: usize = written.files.iter().map(|(_, size)| size).sum();
-    println!(
-        "wrote {} files, {} bytes, under {} (seed {})",
-        written.files.len(),
-        bytes,
-        args.out.display(),
-        args.seed
-    );
+    println!("wrote {} files, {} bytes, under {} (seed {})", written.files.len(), bytes, args.out.display(), args.seed);
     Ok(ExitCode::SUCCESS)
 }

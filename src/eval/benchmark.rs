@@ -73,12 +73,8 @@ impl Benchmark {
 
     /// The benchmark a sequence name belongs to, if it can be told from the name.
     pub fn of_sequence(name: &str) -> Option<Self> {
-        let prefixes = [
-            ("MOT15-", Self::Mot15),
-            ("MOT16-", Self::Mot16),
-            ("MOT17-", Self::Mot17),
-            ("MOT20-", Self::Mot20),
-        ];
+        let prefixes =
+            [("MOT15-", Self::Mot15), ("MOT16-", Self::Mot16), ("MOT17-", Self::Mot17), ("MOT20-", Self::Mot20)];
         if let Some((_, benchmark)) = prefixes.iter().find(|(prefix, _)| name.starts_with(prefix)) {
             return Some(*benchmark);
         }
@@ -128,14 +124,8 @@ mod tests {
 
     #[test]
     fn inferred_from_names() {
-        assert_eq!(
-            Benchmark::infer(["MOT16-02", "MOT16-04"]),
-            Ok(Some(Benchmark::Mot16))
-        );
-        assert_eq!(
-            Benchmark::infer(["TUD-Campus", "TUD-Stadtmitte"]),
-            Ok(Some(Benchmark::Mot15))
-        );
+        assert_eq!(Benchmark::infer(["MOT16-02", "MOT16-04"]), Ok(Some(Benchmark::Mot16)));
+        assert_eq!(Benchmark::infer(["TUD-Campus", "TUD-Stadtmitte"]), Ok(Some(Benchmark::Mot15)));
         assert_eq!(Benchmark::infer(["MOT20-01"]), Ok(Some(Benchmark::Mot20)));
         assert_eq!(Benchmark::infer(["SYN-01", "SYN-02"]), Ok(None));
         assert!(Benchmark::infer(["MOT16-02", "MOT17-02-DPM"]).is_err());

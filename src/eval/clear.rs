@@ -144,16 +144,9 @@ impl ClearCounts {
         let gt_dets = (tp + fn_).max(1.0);
         // Integer differences are exact in Python; keep them exact here.
         let tp_minus_fp = self.true_positives as f64 - self.false_positives as f64;
-        let log_idsw = if self.id_switches > 0 {
-            idsw.log10()
-        } else {
-            0.0
-        };
+        let log_idsw = if self.id_switches > 0 { idsw.log10() } else { 0.0 };
         ClearScores {
-            mota: (self.true_positives as i64
-                - self.false_positives as i64
-                - self.id_switches as i64) as f64
-                / gt_dets,
+            mota: (self.true_positives as i64 - self.false_positives as i64 - self.id_switches as i64) as f64 / gt_dets,
             motp: self.motp_sum / tp.max(1.0),
             moda: tp_minus_fp / gt_dets,
             recall: tp / gt_dets,
@@ -180,10 +173,7 @@ struct State {
 const NONE: u32 = u32::MAX;
 
 /// CLEAR on one sequence.
-pub fn evaluate(
-    sequence: &Sequence,
-    matcher: &mut Matcher,
-) -> Result<ClearCounts, AssignmentError> {
+pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<ClearCounts, AssignmentError> {
     let mut counts = ClearCounts::default();
     let gt_dets = sequence.num_gt_dets() as u64;
     let tracker_dets = sequence.num_tracker_dets() as u64;
@@ -240,14 +230,7 @@ pub fn evaluate(
                 };
             }
         }
-        let matched = matcher.matches_at(
-            n,
-            m,
-            &state.score[..n * m],
-            frame.nonzero,
-            EPS,
-            &mut state.pairs,
-        );
+        let matched = matcher.matches_at(n, m, &state.score[..n * m], frame.nonzero, EPS, &mut state.pairs);
         for &position in frame.nonzero {
             state.score[position as usize] = 0.0;
         }
@@ -295,12 +278,7 @@ pub fn evaluate(
         counts.false_negatives += n as u64 - matches;
         counts.false_positives += m as u64 - matches;
         if matches > 0 {
-            counts.motp_sum += python_sum(
-                state
-                    .pairs
-                    .iter()
-                    .map(|&(i, j)| frame.similarity(i as usize, j as usize)),
-            );
+            counts.motp_sum += python_sum(state.pairs.iter().map(|&(i, j)| frame.similarity(i as usize, j as usize)));
             counts.python.motp_sum_is_float = true;
         }
     }
@@ -333,11 +311,7 @@ mod tests {
     type Frames = Vec<(Vec<u32>, Vec<u32>, Vec<f64>)>;
 
     fn run(frames: Frames) -> ClearCounts {
-        evaluate(
-            &Sequence::from_frames("probe", &frames),
-            &mut Matcher::new(),
-        )
-        .unwrap()
+        evaluate(&Sequence::from_frames("probe", &frames), &mut Matcher::new()).unwrap()
     }
 
     /// TrackEval's `[TP, IDSW, FP, FN, Frag, MT, PT, ML]`.
@@ -368,21 +342,14 @@ mod tests {
     #[test]
     fn two_gts_keep_their_tracks() {
         // cont-2gt: the swap would sum more IoU, the continuations win.
-        let c = run(vec![
-            f(&[0, 1], &[0, 1], &[0.9, 0.0, 0.0, 0.9]),
-            f(&[0, 1], &[0, 1], &[0.55, 0.95, 0.95, 0.55]),
-        ]);
+        let c = run(vec![f(&[0, 1], &[0, 1], &[0.9, 0.0, 0.0, 0.9]), f(&[0, 1], &[0, 1], &[0.55, 0.95, 0.95, 0.55])]);
         assert_eq!(summary(&c), [4, 0, 0, 0, 0, 2, 0, 0]);
     }
 
     #[test]
     fn bonus_survives_an_empty_tracker_frame() {
         // across-empty-tr: frame 2 has no tracker box; in frame 3 tracker 0 continues.
-        let c = run(vec![
-            f(&[0], &[0], &[0.8]),
-            f(&[0], &[], &[]),
-            f(&[0], &[0, 1], &[0.6, 0.9]),
-        ]);
+        let c = run(vec![f(&[0], &[0], &[0.8]), f(&[0], &[], &[]), f(&[0], &[0, 1], &[0.6, 0.9])]);
         assert_eq!(summary(&c), [2, 0, 1, 1, 0, 0, 1, 0]);
     }
 
@@ -401,11 +368,7 @@ mod tests {
     #[test]
     fn switch_counts_the_last_match_at_any_time_ago() {
         // idsw-long-gap: gt 0 tracked by 0, then no tracker box at all, then tracker 1.
-        let c = run(vec![
-            f(&[0], &[0], &[0.9]),
-            f(&[0], &[], &[]),
-            f(&[0], &[1], &[0.9]),
-        ]);
+        let c = run(vec![f(&[0], &[0], &[0.9]), f(&[0], &[], &[]), f(&[0], &[1], &[0.9])]);
         assert_eq!(summary(&c), [2, 1, 0, 1, 0, 0, 1, 0]);
     }
 
@@ -413,49 +376,27 @@ mod tests {
     fn continuation_beats_a_better_iou_of_another_gt() {
         // cont-vs-card: in frame 2 tracker 0 continues gt 0 (0.7 + 1000) rather than take
         // gt 1 (0.95).
-        let c = run(vec![
-            f(&[0, 1], &[0], &[0.9, 0.0]),
-            f(&[0, 1], &[0], &[0.7, 0.95]),
-        ]);
+        let c = run(vec![f(&[0, 1], &[0], &[0.9, 0.0]), f(&[0, 1], &[0], &[0.7, 0.95])]);
         assert_eq!(summary(&c), [2, 0, 0, 2, 0, 1, 0, 1]);
-        let c = run(vec![
-            f(&[0, 1], &[0, 1], &[0.9, 0.0, 0.0, 0.9]),
-            f(&[0, 1], &[0], &[0.7, 0.95]),
-        ]);
+        let c = run(vec![f(&[0, 1], &[0, 1], &[0.9, 0.0, 0.0, 0.9]), f(&[0, 1], &[0], &[0.7, 0.95])]);
         assert_eq!(summary(&c), [3, 0, 0, 1, 0, 1, 1, 0]);
     }
 
     #[test]
     fn fragmentation_counts_restarts() {
         // frag-absent: a frame without any gt in between keeps the run going.
-        let c = run(vec![
-            f(&[0], &[0], &[0.9]),
-            f(&[], &[0], &[]),
-            f(&[0], &[0], &[0.9]),
-        ]);
+        let c = run(vec![f(&[0], &[0], &[0.9]), f(&[], &[0], &[]), f(&[0], &[0], &[0.9])]);
         assert_eq!(summary(&c), [2, 0, 1, 0, 0, 1, 0, 0]);
         // frag-miss: gt 0 unmatched in frame 3 while gt 1 is tracked, so its run restarts.
         let tracked = || f(&[0], &[0], &[0.9]);
-        let c = run(vec![
-            tracked(),
-            tracked(),
-            f(&[0, 1], &[1], &[0.0, 0.9]),
-            tracked(),
-            tracked(),
-        ]);
+        let c = run(vec![tracked(), tracked(), f(&[0, 1], &[1], &[0.0, 0.9]), tracked(), tracked()]);
         assert_eq!(summary(&c), [5, 0, 0, 1, 1, 1, 1, 0]);
     }
 
     #[test]
     fn four_of_five_is_only_partially_tracked() {
         let tracked = || f(&[0], &[0], &[0.9]);
-        let c = run(vec![
-            tracked(),
-            tracked(),
-            tracked(),
-            tracked(),
-            f(&[0], &[], &[]),
-        ]);
+        let c = run(vec![tracked(), tracked(), tracked(), tracked(), f(&[0], &[], &[])]);
         assert_eq!(summary(&c), [4, 0, 0, 1, 0, 0, 1, 0]);
     }
 
@@ -469,11 +410,7 @@ mod tests {
 
     #[test]
     fn cardinality_probe_takes_two_matches() {
-        let c = run(vec![f(
-            &[0, 1, 2],
-            &[0, 1, 2],
-            &[0.99, 0.5, 0.0, 0.0, 0.99, 0.5, 0.5, 0.0, 0.0],
-        )]);
+        let c = run(vec![f(&[0, 1, 2], &[0, 1, 2], &[0.99, 0.5, 0.0, 0.0, 0.99, 0.5, 0.5, 0.0, 0.0])]);
         assert_eq!(c.true_positives, 2);
         assert_eq!(c.motp_sum, 0.99 + 0.99);
     }

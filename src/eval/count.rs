@@ -52,23 +52,9 @@ mod tests {
 
     #[test]
     fn counts_add() {
-        let s = Sequence::from_frames(
-            "s",
-            &[
-                (vec![0, 1], vec![0], vec![0.0, 0.0]),
-                (vec![1], vec![], vec![]),
-            ],
-        );
+        let s = Sequence::from_frames("s", &[(vec![0, 1], vec![0], vec![0.0, 0.0]), (vec![1], vec![], vec![])]);
         let c = Counts::of(&s);
-        assert_eq!(
-            c,
-            Counts {
-                tracker_dets: 1,
-                gt_dets: 3,
-                tracker_ids: 1,
-                gt_ids: 2
-            }
-        );
+        assert_eq!(c, Counts { tracker_dets: 1, gt_dets: 3, tracker_ids: 1, gt_ids: 2 });
         assert_eq!([c, c].into_iter().sum::<Counts>().gt_dets, 6);
     }
 }

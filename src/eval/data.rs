@@ -29,13 +29,7 @@ impl From<&Tlwh> for Corners {
     fn from(b: &Tlwh) -> Self {
         let x1 = b.x + b.w;
         let y1 = b.y + b.h;
-        Self {
-            x0: b.x,
-            y0: b.y,
-            x1,
-            y1,
-            area: (x1 - b.x) * (y1 - b.y),
-        }
+        Self { x0: b.x, y0: b.y, x1, y1, area: (x1 - b.x) * (y1 - b.y) }
     }
 }
 
@@ -104,31 +98,14 @@ impl Sequence {
     /// A sequence from its frames `(gt ids, tracker ids, row-major similarity)`; ids must be
     /// relabelled already (`0..num_gt_ids`, `0..num_tracker_ids`, each used at least once).
     pub fn from_frames(name: &str, frames: &[(Vec<u32>, Vec<u32>, Vec<f64>)]) -> Self {
-        let mut sequence = Self {
-            name: name.to_string(),
-            ..Self::default()
-        };
+        let mut sequence = Self { name: name.to_string(), ..Self::default() };
         for (gt_ids, tracker_ids, similarity) in frames {
-            assert_eq!(
-                similarity.len(),
-                gt_ids.len() * tracker_ids.len(),
-                "similarity has the wrong size"
-            );
+            assert_eq!(similarity.len(), gt_ids.len() * tracker_ids.len(), "similarity has the wrong size");
             sequence.push_frame(gt_ids, tracker_ids, similarity);
         }
         sequence.finish_frames();
-        sequence.num_gt_ids = sequence
-            .gt_ids
-            .iter()
-            .map(|&g| g as usize + 1)
-            .max()
-            .unwrap_or(0);
-        sequence.num_tracker_ids = sequence
-            .tracker_ids
-            .iter()
-            .map(|&t| t as usize + 1)
-            .max()
-            .unwrap_or(0);
+        sequence.num_gt_ids = sequence.gt_ids.iter().map(|&g| g as usize + 1).max().unwrap_or(0);
+        sequence.num_tracker_ids = sequence.tracker_ids.iter().map(|&t| t as usize + 1).max().unwrap_or(0);
         sequence
     }
 
@@ -137,22 +114,11 @@ impl Sequence {
         self.gt_ids.extend_from_slice(gt_ids);
         self.tracker_ids.extend_from_slice(tracker_ids);
         self.similarity.extend_from_slice(similarity);
-        self.nonzero.extend(
-            similarity
-                .iter()
-                .enumerate()
-                .filter(|(_, s)| **s != 0.0)
-                .map(|(k, _)| k as u32),
-        );
+        self.nonzero.extend(similarity.iter().enumerate().filter(|(_, s)| **s != 0.0).map(|(k, _)| k as u32));
     }
 
     fn start_frame(&mut self) {
-        self.starts.push([
-            self.gt_ids.len(),
-            self.tracker_ids.len(),
-            self.similarity.len(),
-            self.nonzero.len(),
-        ]);
+        self.starts.push([self.gt_ids.len(), self.tracker_ids.len(), self.similarity.len(), self.nonzero.len()]);
     }
 
     fn finish_frames(&mut self) {
@@ -216,15 +182,9 @@ const MAX_TABLE: i64 = 1 << 22;
 impl IdIndex {
     /// The sorted distinct values of `ids` get indices `0..n` in ascending order.
     fn new(ids: impl Iterator<Item = i64> + Clone) -> Self {
-        let (min, max) = ids.clone().fold((i64::MAX, i64::MIN), |(lo, hi), id| {
-            (lo.min(id), hi.max(id))
-        });
+        let (min, max) = ids.clone().fold((i64::MAX, i64::MIN), |(lo, hi), id| (lo.min(id), hi.max(id)));
         if min > max {
-            return Self {
-                min: 0,
-                table: Vec::new(),
-                sorted: Vec::new(),
-            };
+            return Self { min: 0, table: Vec::new(), sorted: Vec::new() };
         }
         if max - min < MAX_TABLE {
             let mut table = vec![NO_INDEX; (max - min + 1) as usize];
@@ -238,39 +198,24 @@ impl IdIndex {
                     next += 1;
                 }
             }
-            Self {
-                min,
-                table,
-                sorted: Vec::new(),
-            }
+            Self { min, table, sorted: Vec::new() }
         } else {
             let mut sorted: Vec<i64> = ids.collect();
             sorted.sort_unstable();
             sorted.dedup();
-            Self {
-                min,
-                table: Vec::new(),
-                sorted,
-            }
+            Self { min, table: Vec::new(), sorted }
         }
     }
 
     fn len(&self) -> usize {
-        if self.table.is_empty() {
-            self.sorted.len()
-        } else {
-            self.table.iter().filter(|&&v| v != NO_INDEX).count()
-        }
+        if self.table.is_empty() { self.sorted.len() } else { self.table.iter().filter(|&&v| v != NO_INDEX).count() }
     }
 
     /// The index of an id that was given to [`IdIndex::new`].
     #[inline]
     fn get(&self, id: i64) -> u32 {
         if self.table.is_empty() {
-            self.sorted
-                .binary_search(&id)
-                .map(|i| i as u32)
-                .unwrap_or(NO_INDEX)
+            self.sorted.binary_search(&id).map(|i| i as u32).unwrap_or(NO_INDEX)
         } else {
             self.table[(id - self.min) as usize]
         }
@@ -294,27 +239,16 @@ fn first_duplicate(table: &FrameTable) -> Option<Duplicate> {
         if let Some(line) = first_line {
             let mut ids: Vec<i64> = rows.iter().map(|r| r.id).collect();
             ids.sort_unstable();
-            let mut repeated: Vec<i64> = ids
-                .windows(2)
-                .filter(|w| w[0] == w[1])
-                .map(|w| w[0])
-                .collect();
+            let mut repeated: Vec<i64> = ids.windows(2).filter(|w| w[0] == w[1]).map(|w| w[0]).collect();
             repeated.dedup();
-            return Some(Duplicate {
-                frame: t,
-                ids: repeated,
-                line,
-            });
+            return Some(Duplicate { frame: t, ids: repeated, line });
         }
     }
     None
 }
 
 fn join_ids<T: ToString>(ids: &[T]) -> String {
-    ids.iter()
-        .map(|id| id.to_string())
-        .collect::<Vec<_>>()
-        .join(" ")
+    ids.iter().map(|id| id.to_string()).collect::<Vec<_>>().join(" ")
 }
 
 /// The ground truth of one sequence, parsed and checked once and shared by every tracker.
@@ -343,20 +277,8 @@ pub struct GroundTruth {
 
 impl GroundTruth {
     /// Reads `path` (the gt of `sequence`, `length` frames) under `benchmark`'s rules.
-    pub fn read(
-        path: &Path,
-        sequence: &str,
-        length: u32,
-        benchmark: Benchmark,
-    ) -> Result<Self, InputError> {
-        Self::read_with(
-            path,
-            sequence,
-            length,
-            benchmark,
-            &mut Vec::new(),
-            &mut Vec::new(),
-        )
+    pub fn read(path: &Path, sequence: &str, length: u32, benchmark: Benchmark) -> Result<Self, InputError> {
+        Self::read_with(path, sequence, length, benchmark, &mut Vec::new(), &mut Vec::new())
     }
 
     /// [`GroundTruth::read`], reading the file into `buffer` and parsing into `scratch`
@@ -370,15 +292,7 @@ impl GroundTruth {
         scratch: &mut Vec<Row>,
     ) -> Result<Self, InputError> {
         let mut table = FrameTable::default();
-        parse::read_into(
-            path,
-            FileKind::GroundTruth,
-            sequence,
-            length,
-            buffer,
-            &mut table,
-            scratch,
-        )?;
+        parse::read_into(path, FileKind::GroundTruth, sequence, length, buffer, &mut table, scratch)?;
         Ok(Self::new(path, sequence, table, benchmark))
     }
 
@@ -398,8 +312,7 @@ impl GroundTruth {
                 if invalid_class[t].is_none() && !VALID_CLASSES.contains(&row.class) {
                     invalid_class[t] = Some(index);
                 }
-                let scored =
-                    row.is_considered() && (!benchmark.preprocesses() || row.class == PEDESTRIAN);
+                let scored = row.is_considered() && (!benchmark.preprocesses() || row.class == PEDESTRIAN);
                 if scored {
                     kept_rows.push(index as u32);
                 }
@@ -407,10 +320,7 @@ impl GroundTruth {
             kept_offsets.push(kept_rows.len());
         }
         let ids = IdIndex::new(kept_rows.iter().map(|&i| table.rows[i as usize].id));
-        let kept_ids = kept_rows
-            .iter()
-            .map(|&i| ids.get(table.rows[i as usize].id))
-            .collect();
+        let kept_ids = kept_rows.iter().map(|&i| ids.get(table.rows[i as usize].id)).collect();
         let duplicate = first_duplicate(&table);
         Self {
             sequence: sequence.to_string(),
@@ -460,10 +370,7 @@ impl Workspace {
 
     /// Buffers whose matcher never takes a shortcut (see [`Matcher::without_shortcuts`]).
     pub fn without_shortcuts() -> Self {
-        Self {
-            matcher: Matcher::without_shortcuts(),
-            ..Self::default()
-        }
+        Self { matcher: Matcher::without_shortcuts(), ..Self::default() }
     }
 
     /// The matcher, for the metrics.
@@ -527,22 +434,14 @@ pub fn prepare_into(
     }
 
     let benchmark = gt.benchmark;
-    let tracker_corners: Vec<Corners> = tracker
-        .rows
-        .iter()
-        .map(|r| Corners::from(&r.tlwh))
-        .collect();
+    let tracker_corners: Vec<Corners> = tracker.rows.iter().map(|r| Corners::from(&r.tlwh)).collect();
     let mut kept_tracker: Vec<u32> = Vec::with_capacity(tracker.rows.len());
     let mut kept_tracker_offsets = Vec::with_capacity(tracker.num_frames() + 1);
     kept_tracker_offsets.push(0);
     for t in 0..tracker.num_frames() {
         let tracker_range = tracker.range(t);
         let tracker_rows = &tracker.rows[tracker_range.clone()];
-        if let Some(row) = tracker_rows
-            .iter()
-            .filter(|r| r.class > PEDESTRIAN)
-            .max_by_key(|r| r.class)
-        {
+        if let Some(row) = tracker_rows.iter().filter(|r| r.class > PEDESTRIAN).max_by_key(|r| r.class) {
             return Err(InputError::line(
                 tracker_path,
                 row.line as usize,
@@ -560,13 +459,8 @@ pub fn prepare_into(
         if benchmark.preprocesses() && !gt_range.is_empty() && !tracker_rows.is_empty() {
             if let Some(index) = gt.invalid_class[t] {
                 let row: &Row = &gt.table.rows[index];
-                let mut classes: Vec<i32> = gt
-                    .table
-                    .frame(t)
-                    .iter()
-                    .map(|r| r.class)
-                    .filter(|c| !VALID_CLASSES.contains(c))
-                    .collect();
+                let mut classes: Vec<i32> =
+                    gt.table.frame(t).iter().map(|r| r.class).filter(|c| !VALID_CLASSES.contains(c)).collect();
                 classes.sort_unstable();
                 classes.dedup();
                 return Err(InputError::line(
@@ -581,13 +475,9 @@ pub fn prepare_into(
                 ));
             }
             if gt.has_distractor[t] {
-                remove_distractors(gt, gt_range, &tracker_corners[tracker_range.clone()], work)
-                    .map_err(|e| {
-                        InputError::file(
-                            tracker_path,
-                            format!("sequence {sequence}, frame {}: {e}", t + 1),
-                        )
-                    })?;
+                remove_distractors(gt, gt_range, &tracker_corners[tracker_range.clone()], work).map_err(|e| {
+                    InputError::file(tracker_path, format!("sequence {sequence}, frame {}: {e}", t + 1))
+                })?;
             }
         }
         for (offset, removed) in work.removed.iter().enumerate() {
@@ -608,17 +498,13 @@ pub fn prepare_into(
     sequence_data.gt_ids.clear();
     sequence_data.gt_ids.extend_from_slice(&gt.kept_ids);
     sequence_data.tracker_ids.clear();
-    sequence_data.tracker_ids.extend(
-        kept_tracker
-            .iter()
-            .map(|&i| ids.get(tracker.rows[i as usize].id)),
-    );
+    sequence_data.tracker_ids.extend(kept_tracker.iter().map(|&i| ids.get(tracker.rows[i as usize].id)));
     sequence_data.similarity.clear();
     sequence_data.nonzero.clear();
     let mut similarity_len = 0;
     for t in 0..gt.num_frames() {
-        similarity_len += (gt.kept_offsets[t + 1] - gt.kept_offsets[t])
-            * (kept_tracker_offsets[t + 1] - kept_tracker_offsets[t]);
+        similarity_len +=
+            (gt.kept_offsets[t + 1] - gt.kept_offsets[t]) * (kept_tracker_offsets[t + 1] - kept_tracker_offsets[t]);
     }
     sequence_data.similarity.reserve_exact(similarity_len);
     let mut by_left: Vec<(Corners, usize)> = Vec::new();
@@ -635,12 +521,7 @@ pub fn prepare_into(
         // Boxes sorted by left edge: a gt box only meets tracker boxes that start left of its
         // right edge (the others have IoU exactly 0, see `box_iou`).
         by_left.clear();
-        by_left.extend(
-            tracker_rows
-                .iter()
-                .enumerate()
-                .map(|(j, &k)| (tracker_corners[k as usize], j)),
-        );
+        by_left.extend(tracker_rows.iter().enumerate().map(|(j, &k)| (tracker_corners[k as usize], j)));
         by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
         let m = tracker_rows.len();
         for &g in gt_rows {
@@ -656,9 +537,7 @@ pub fn prepare_into(
                 let iou = box_iou(a, b);
                 if iou != 0.0 {
                     row[*j] = iou;
-                    sequence_data
-                        .nonzero
-                        .push((row_start - frame_start + j) as u32);
+                    sequence_data.nonzero.push((row_start - frame_start + j) as u32);
                 }
             }
             sequence_data.nonzero[first..].sort_unstable();
@@ -691,10 +570,7 @@ fn remove_distractors(
 ) -> Result<(), crate::assignment::AssignmentError> {
     let (n, m) = (gt_range.len(), tracker.len());
     let gt_corners = &gt.corners[gt_range.clone()];
-    let is_distractor = |i: usize| {
-        gt.benchmark
-            .is_distractor(gt.table.rows[gt_range.start + i].class)
-    };
+    let is_distractor = |i: usize| gt.benchmark.is_distractor(gt.table.rows[gt_range.start + i].class);
     // Breadth-first search from the distractor rows; each visited row's scores are kept.
     work.row_slot.clear();
     work.row_slot.resize(n, u32::MAX);
@@ -706,11 +582,8 @@ fn remove_distractors(
     for i in (0..n).filter(|&i| is_distractor(i)) {
         work.row_slot[i] = work.visited_rows.len() as u32;
         work.visited_rows.push(i as u32);
-        work.row_scores
-            .extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
-        any_edge |= work.row_scores[work.row_scores.len() - m..]
-            .iter()
-            .any(|&x| x != 0.0);
+        work.row_scores.extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
+        any_edge |= work.row_scores[work.row_scores.len() - m..].iter().any(|&x| x != 0.0);
     }
     if !any_edge {
         return Ok(());
@@ -725,12 +598,10 @@ fn remove_distractors(
             }
             work.col_seen[j] = true;
             for i in 0..n {
-                if work.row_slot[i] == u32::MAX && removal_score(&gt_corners[i], &tracker[j]) != 0.0
-                {
+                if work.row_slot[i] == u32::MAX && removal_score(&gt_corners[i], &tracker[j]) != 0.0 {
                     work.row_slot[i] = work.visited_rows.len() as u32;
                     work.visited_rows.push(i as u32);
-                    work.row_scores
-                        .extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
+                    work.row_scores.extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
                 }
             }
         }
@@ -741,17 +612,10 @@ fn remove_distractors(
     work.scores.clear();
     for &i in &rows {
         let slot = work.row_slot[i] as usize;
-        work.scores
-            .extend(cols.iter().map(|&j| work.row_scores[slot * m + j]));
+        work.scores.extend(cols.iter().map(|&j| work.row_scores[slot * m + j]));
     }
     let relevant: Vec<bool> = rows.iter().map(|&i| is_distractor(i)).collect();
-    if work.matcher.decomposed(
-        rows.len(),
-        cols.len(),
-        &work.scores,
-        Some(&relevant),
-        &mut work.pairs,
-    )? {
+    if work.matcher.decomposed(rows.len(), cols.len(), &work.scores, Some(&relevant), &mut work.pairs)? {
         for &(a, b) in &work.pairs {
             if relevant[a as usize] {
                 work.removed[cols[b as usize]] = true;
@@ -761,8 +625,7 @@ fn remove_distractors(
     }
     work.scores.clear();
     for a in gt_corners {
-        work.scores
-            .extend(tracker.iter().map(|b| removal_score(a, b)));
+        work.scores.extend(tracker.iter().map(|b| removal_score(a, b)));
     }
     work.matcher.full(n, m, &work.scores, &mut work.pairs)?;
     for &(i, j) in &work.pairs {
@@ -778,26 +641,12 @@ mod tests {
     use super::*;
 
     fn gt(text: &str, length: u32, benchmark: Benchmark) -> GroundTruth {
-        let table = parse::parse(
-            Path::new("gt.txt"),
-            text.as_bytes(),
-            FileKind::GroundTruth,
-            "S",
-            length,
-        )
-        .unwrap();
+        let table = parse::parse(Path::new("gt.txt"), text.as_bytes(), FileKind::GroundTruth, "S", length).unwrap();
         GroundTruth::new(Path::new("gt.txt"), "S", table, benchmark)
     }
 
     fn tracker(text: &str, length: u32) -> FrameTable {
-        parse::parse(
-            Path::new("t.txt"),
-            text.as_bytes(),
-            FileKind::Tracker,
-            "S",
-            length,
-        )
-        .unwrap()
+        parse::parse(Path::new("t.txt"), text.as_bytes(), FileKind::Tracker, "S", length).unwrap()
     }
 
     #[test]
@@ -819,19 +668,10 @@ mod tests {
         let gt_text = "1,5,0,0,10,10,1,1,1\n1,9,100,0,10,10,1,7,1\n2,5,0,0,10,10,0,1,1\n2,6,100,0,10,10,1,3,1\n";
         let trk_text = "1,1,0,0,10,10,1,-1,-1,-1\n1,2,100,0,10,10,1,-1,-1,-1\n2,1,0,0,10,10,1,-1,-1,-1\n2,3,100,0,10,10,1,-1,-1,-1\n";
         let gt = gt(gt_text, 2, Benchmark::Mot17);
-        let sequence = prepare(
-            &gt,
-            &tracker(trk_text, 2),
-            Path::new("t.txt"),
-            &mut Workspace::new(),
-        )
-        .unwrap();
+        let sequence = prepare(&gt, &tracker(trk_text, 2), Path::new("t.txt"), &mut Workspace::new()).unwrap();
         assert_eq!((sequence.num_gt_dets(), sequence.num_gt_ids), (1, 1));
         // the box on the static person is removed; the one on the car stays (an FP).
-        assert_eq!(
-            (sequence.num_tracker_dets(), sequence.num_tracker_ids),
-            (3, 2)
-        );
+        assert_eq!((sequence.num_tracker_dets(), sequence.num_tracker_ids), (3, 2));
         assert_eq!(sequence.frame(0).tracker_ids, &[0]);
         assert_eq!(sequence.frame(1).tracker_ids, &[0, 1]);
         assert_eq!(sequence.frame(1).gt_ids, &[] as &[u32]);
@@ -840,32 +680,17 @@ mod tests {
 
     #[test]
     fn mot15_keeps_every_considered_row() {
-        let gt = gt(
-            "1,5,0,0,10,10,1,-1,-1,-1\n1,9,100,0,10,10,1,7,1,1\n",
-            1,
-            Benchmark::Mot15,
-        );
-        let sequence = prepare(
-            &gt,
-            &tracker("1,4,100,0,10,10,1,-1,-1,-1\n", 1),
-            Path::new("t.txt"),
-            &mut Workspace::new(),
-        )
-        .unwrap();
-        assert_eq!(
-            (sequence.num_gt_dets(), sequence.num_tracker_dets()),
-            (2, 1)
-        );
+        let gt = gt("1,5,0,0,10,10,1,-1,-1,-1\n1,9,100,0,10,10,1,7,1,1\n", 1, Benchmark::Mot15);
+        let sequence =
+            prepare(&gt, &tracker("1,4,100,0,10,10,1,-1,-1,-1\n", 1), Path::new("t.txt"), &mut Workspace::new())
+                .unwrap();
+        assert_eq!((sequence.num_gt_dets(), sequence.num_tracker_dets()), (2, 1));
         assert_eq!(sequence.frame(0).similarity, &[0.0, 1.0]);
     }
 
     #[test]
     fn ids_are_relabelled_in_sorted_order() {
-        let gt = gt(
-            "1,30,0,0,10,10,1,1,1\n1,-4,50,0,10,10,1,1,1\n2,7,0,0,10,10,1,1,1\n",
-            2,
-            Benchmark::Mot17,
-        );
+        let gt = gt("1,30,0,0,10,10,1,1,1\n1,-4,50,0,10,10,1,1,1\n2,7,0,0,10,10,1,1,1\n", 2, Benchmark::Mot17);
         let sequence = prepare(
             &gt,
             &tracker("2,1000000000000,0,0,1,1,1\n1,3,0,0,1,1,1\n", 2),
@@ -882,11 +707,7 @@ mod tests {
     #[test]
     fn checks_report_trackeval_errors_with_file_and_line() {
         let work = &mut Workspace::new();
-        let g = gt(
-            "1,1,0,0,10,10,1,1,1\n2,1,0,0,10,10,1,1,1\n2,1,5,0,10,10,1,1,1\n",
-            3,
-            Benchmark::Mot17,
-        );
+        let g = gt("1,1,0,0,10,10,1,1,1\n2,1,0,0,10,10,1,1,1\n2,1,5,0,10,10,1,1,1\n", 3, Benchmark::Mot17);
         let dup_tracker = tracker("1,4,0,0,1,1,1\n1,4,0,0,1,1,1\n", 3);
         let error = prepare(&g, &dup_tracker, Path::new("t.txt"), work).unwrap_err();
         assert_eq!(
@@ -899,41 +720,20 @@ mod tests {
             "gt.txt:3: sequence S, frame 2: ground-truth has the same id more than once in a single timestep (ids: 1)"
         );
 
-        let g = gt(
-            "1,1,0,0,10,10,1,1,1\n2,1,0,0,10,10,1,14,1\n",
-            2,
-            Benchmark::Mot17,
-        );
-        let error = prepare(
-            &g,
-            &tracker("2,4,0,0,1,1,1,4.48,0,0\n", 2),
-            Path::new("t.txt"),
-            work,
-        )
-        .unwrap_err();
-        assert!(error.to_string().starts_with("t.txt:1: sequence S, frame 2: evaluation is only valid for the pedestrian class, found class 4"), "{error}");
-        let error = prepare(
-            &g,
-            &tracker("2,4,0,0,1,1,1,-1,-1,-1\n", 2),
-            Path::new("t.txt"),
-            work,
-        )
-        .unwrap_err();
+        let g = gt("1,1,0,0,10,10,1,1,1\n2,1,0,0,10,10,1,14,1\n", 2, Benchmark::Mot17);
+        let error = prepare(&g, &tracker("2,4,0,0,1,1,1,4.48,0,0\n", 2), Path::new("t.txt"), work).unwrap_err();
         assert!(
-            error
-                .to_string()
-                .starts_with("gt.txt:2: sequence S, frame 2: invalid ground-truth class 14"),
+            error.to_string().starts_with(
+                "t.txt:1: sequence S, frame 2: evaluation is only valid for the pedestrian class, found class 4"
+            ),
+            "{error}"
+        );
+        let error = prepare(&g, &tracker("2,4,0,0,1,1,1,-1,-1,-1\n", 2), Path::new("t.txt"), work).unwrap_err();
+        assert!(
+            error.to_string().starts_with("gt.txt:2: sequence S, frame 2: invalid ground-truth class 14"),
             "{error}"
         );
         // no tracker box in that frame: TrackEval does not look at the gt classes.
-        assert!(
-            prepare(
-                &g,
-                &tracker("1,4,0,0,1,1,1,-1,-1,-1\n", 2),
-                Path::new("t.txt"),
-                work
-            )
-            .is_ok()
-        );
+        assert!(prepare(&g, &tracker("1,4,0,0,1,1,1,-1,-1,-1\n", 2), Path::new("t.txt"), work).is_ok());
     }
 }

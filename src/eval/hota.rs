@@ -115,13 +115,10 @@ impl HotaResult {
     /// TrackEval's `_compute_final_fields`.
     pub fn finalize(&self) -> HotaScores {
         let tp = &self.true_positives;
-        let det_re = map2(tp, &self.false_negatives, |tp, fn_| {
-            tp / (tp + fn_).max(1.0)
-        });
+        let det_re = map2(tp, &self.false_negatives, |tp, fn_| tp / (tp + fn_).max(1.0));
         let det_pr = map2(tp, &self.false_positives, |tp, fp| tp / (tp + fp).max(1.0));
-        let det_a: PerAlpha = std::array::from_fn(|a| {
-            tp[a] / ((tp[a] + self.false_negatives[a]) + self.false_positives[a]).max(1.0)
-        });
+        let det_a: PerAlpha =
+            std::array::from_fn(|a| tp[a] / ((tp[a] + self.false_negatives[a]) + self.false_positives[a]).max(1.0));
         HotaScores {
             hota: map2(&det_a, &self.ass_a, |d, a| (d * a).sqrt()),
             owta: map2(&det_re, &self.ass_a, |d, a| (d * a).sqrt()),
@@ -233,8 +230,7 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
     let gt_dets = sequence.num_gt_dets() as f64;
     let tracker_dets = sequence.num_tracker_dets() as f64;
     if sequence.num_tracker_dets() == 0 || sequence.num_gt_dets() == 0 {
-        result.false_negatives =
-            [gt_dets * (sequence.num_tracker_dets() == 0) as u8 as f64; NUM_ALPHAS];
+        result.false_negatives = [gt_dets * (sequence.num_tracker_dets() == 0) as u8 as f64; NUM_ALPHAS];
         if sequence.num_tracker_dets() != 0 {
             result.false_positives = [tracker_dets; NUM_ALPHAS];
         }
@@ -269,8 +265,7 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
                 let similarity = frame.similarity[position];
                 let denominator = (column_sums[j] + row_sums[i]) - similarity;
                 if denominator > EPS {
-                    potential
-                        [frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] +=
+                    potential[frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] +=
                         similarity / denominator;
                 }
             }
@@ -313,10 +308,7 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         }
         for &position in frame.nonzero {
             let position = position as usize;
-            let (g, k) = (
-                frame.gt_ids[position / m] as usize,
-                frame.tracker_ids[position % m] as usize,
-            );
+            let (g, k) = (frame.gt_ids[position / m] as usize, frame.tracker_ids[position % m] as usize);
             let p = potential[g * num_tracker + k];
             let alignment = p / ((gt_id_count[g] + tracker_id_count[k]) - p);
             score[position] = alignment * frame.similarity[position];
@@ -334,10 +326,7 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
             if count > 0 {
                 let g = frame.gt_ids[i as usize] as usize;
                 let k = frame.tracker_ids[j as usize] as usize;
-                matches.push(Match {
-                    cell: (g * num_tracker + k) as u32,
-                    alphas_passed: count as u8,
-                });
+                matches.push(Match { cell: (g * num_tracker + k) as u32, alphas_passed: count as u8 });
             }
             passed.push((similarity, count as u8));
         }
@@ -406,9 +395,7 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         result.ass_re[a] = numpy_sum_sparse(cells, &entries[1]) / weight;
         result.ass_pr[a] = numpy_sum_sparse(cells, &entries[2]) / weight;
     }
-    result.loc_a = map2(&totals[loc_a], &result.true_positives, |sum, tp| {
-        sum.max(1e-10) / tp.max(1e-10)
-    });
+    result.loc_a = map2(&totals[loc_a], &result.true_positives, |sum, tp| sum.max(1e-10) / tp.max(1e-10));
     Ok(result)
 }
 
@@ -437,11 +424,7 @@ mod tests {
     #[test]
     fn half_overlap_passes_half_the_alphas() {
         // One pair with IoU 0.5: passes alpha 0.05..0.5 (10 alphas); A = 1.
-        let r = evaluate(
-            &Sequence::from_frames("s", &[(vec![0], vec![0], vec![0.5])]),
-            &mut Matcher::new(),
-        )
-        .unwrap();
+        let r = evaluate(&Sequence::from_frames("s", &[(vec![0], vec![0], vec![0.5])]), &mut Matcher::new()).unwrap();
         assert_eq!(r.true_positives.iter().filter(|&&tp| tp == 1.0).count(), 10);
         assert_eq!(r.loc_a[0], 0.5);
         assert_eq!(r.loc_a[18], 1.0);
@@ -452,11 +435,7 @@ mod tests {
 
     #[test]
     fn empty_tracker_early_return() {
-        let r = evaluate(
-            &Sequence::from_frames("s", &[(vec![0], vec![], vec![])]),
-            &mut Matcher::new(),
-        )
-        .unwrap();
+        let r = evaluate(&Sequence::from_frames("s", &[(vec![0], vec![], vec![])]), &mut Matcher::new()).unwrap();
         assert!(r.early_return);
         assert_eq!(r.false_negatives, [1.0; NUM_ALPHAS]);
         assert_eq!(r.loc_a, [1.0; NUM_ALPHAS]);

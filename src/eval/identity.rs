@@ -72,25 +72,14 @@ impl IdentityCounts {
 }
 
 /// Identity on one sequence.
-pub fn evaluate(
-    sequence: &Sequence,
-    solver: &mut Solver,
-) -> Result<IdentityCounts, AssignmentError> {
+pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCounts, AssignmentError> {
     let gt_dets = sequence.num_gt_dets() as u64;
     let tracker_dets = sequence.num_tracker_dets() as u64;
     if tracker_dets == 0 {
-        return Ok(IdentityCounts {
-            false_negatives: gt_dets,
-            early_return: true,
-            ..Default::default()
-        });
+        return Ok(IdentityCounts { false_negatives: gt_dets, early_return: true, ..Default::default() });
     }
     if gt_dets == 0 {
-        return Ok(IdentityCounts {
-            false_positives: tracker_dets,
-            early_return: true,
-            ..Default::default()
-        });
+        return Ok(IdentityCounts { false_positives: tracker_dets, early_return: true, ..Default::default() });
     }
     let (num_gt, num_tracker) = (sequence.num_gt_ids, sequence.num_tracker_ids);
     let mut potential = vec![0u32; num_gt * num_tracker];
@@ -100,8 +89,7 @@ pub fn evaluate(
             let position = position as usize;
             if frame.similarity[position] >= THRESHOLD {
                 let (i, j) = (position / m, position % m);
-                potential
-                    [frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] += 1;
+                potential[frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] += 1;
             }
         }
     }
@@ -121,9 +109,8 @@ pub fn max_weight_matching(
     weight: &[u32],
     solver: &mut Solver,
 ) -> Result<u64, AssignmentError> {
-    let used_rows: Vec<usize> = (0..rows)
-        .filter(|&r| weight[r * cols..(r + 1) * cols].iter().any(|&w| w > 0))
-        .collect();
+    let used_rows: Vec<usize> =
+        (0..rows).filter(|&r| weight[r * cols..(r + 1) * cols].iter().any(|&w| w > 0)).collect();
     let mut used_col = vec![false; cols];
     for &r in &used_rows {
         for (c, &w) in weight[r * cols..(r + 1) * cols].iter().enumerate() {
@@ -139,10 +126,7 @@ pub fn max_weight_matching(
         cost.extend(used_cols.iter().map(|&c| -(weight[r * cols + c] as f64)));
     }
     let pairs = solver.solve_slice(used_rows.len(), used_cols.len(), &cost)?;
-    Ok(pairs
-        .iter()
-        .map(|&(i, j)| weight[used_rows[i] * cols + used_cols[j]] as u64)
-        .sum())
+    Ok(pairs.iter().map(|&(i, j)| weight[used_rows[i] * cols + used_cols[j]] as u64).sum())
 }
 
 #[cfg(test)]
@@ -152,27 +136,13 @@ mod tests {
 
     #[test]
     fn tud_campus_final_fields() {
-        let c = IdentityCounts {
-            true_positives: 162,
-            false_negatives: 197,
-            false_positives: 60,
-            early_return: false,
-        };
+        let c = IdentityCounts { true_positives: 162, false_negatives: 197, false_positives: 60, early_return: false };
         let s = c.finalize();
-        assert_eq!(
-            (s.idf1, s.recall, s.precision),
-            (0.5576592082616179, 0.45125348189415043, 0.7297297297297297)
-        );
+        assert_eq!((s.idf1, s.recall, s.precision), (0.5576592082616179, 0.45125348189415043, 0.7297297297297297));
     }
 
     /// The (G+T) x (G+T) problem exactly as TrackEval builds it.
-    fn trackeval_idfn(
-        rows: usize,
-        cols: usize,
-        potential: &[u32],
-        gt_count: &[f64],
-        tracker_count: &[f64],
-    ) -> f64 {
+    fn trackeval_idfn(rows: usize, cols: usize, potential: &[u32], gt_count: &[f64], tracker_count: &[f64]) -> f64 {
         let n = rows + cols;
         let mut fn_mat = vec![0.0; n * n];
         let mut fp_mat = vec![0.0; n * n];

@@ -70,9 +70,7 @@ fn subfolders(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
 
 /// Whether `dir` holds the result file of any of `sequences`.
 fn has_results(dir: &Path, sequences: &[SequenceInput]) -> bool {
-    sequences
-        .iter()
-        .any(|s| dir.join(format!("{}.txt", s.name)).is_file())
+    sequences.iter().any(|s| dir.join(format!("{}.txt", s.name)).is_file())
 }
 
 /// The sequences of `mot_dir`: `requested` ones, or every folder with `gt/gt.txt`.
@@ -93,39 +91,23 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
         names
     };
     if names.is_empty() {
-        bail!(
-            "No sequences are selected to be evaluated: no folder of {} has gt/gt.txt",
-            mot_dir.display()
-        );
+        bail!("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt", mot_dir.display());
     }
     let mut sequences = Vec::with_capacity(names.len());
     for name in names {
         let dir = mot_dir.join(&name);
         if !is_dir(&dir) {
-            bail!(
-                "sequence {name}: no folder {} (GT file not found for sequence: {name})",
-                dir.display()
-            );
+            bail!("sequence {name}: no folder {} (GT file not found for sequence: {name})", dir.display());
         }
         let gt_path = dir.join("gt").join("gt.txt");
         if !gt_path.is_file() {
-            bail!(
-                "{}: GT file not found for sequence: {name}",
-                gt_path.display()
-            );
+            bail!("{}: GT file not found for sequence: {name}", gt_path.display());
         }
         if !dir.join("seqinfo.ini").is_file() {
-            bail!(
-                "{}: ini file does not exist: {name}/seqinfo.ini",
-                dir.join("seqinfo.ini").display()
-            );
+            bail!("{}: ini file does not exist: {name}/seqinfo.ini", dir.join("seqinfo.ini").display());
         }
         let info = SeqInfo::read(&dir).with_context(|| format!("sequence {name}"))?;
-        sequences.push(SequenceInput {
-            name,
-            gt_path,
-            length: info.length,
-        });
+        sequences.push(SequenceInput { name, gt_path, length: info.length });
     }
     Ok(sequences)
 }
@@ -147,10 +129,7 @@ pub fn find_trackers(results: &Path, sequences: &[SequenceInput]) -> Result<Vec<
         }
     };
     if let Some(data_dir) = data_dir(results) {
-        return Ok(vec![TrackerInput {
-            name: folder_name(results),
-            data_dir,
-        }]);
+        return Ok(vec![TrackerInput { name: folder_name(results), data_dir }]);
     }
     let mut trackers = Vec::new();
     for (name, path) in subfolders(results)? {
@@ -200,31 +179,14 @@ mod tests {
     fn finds_sequences_with_gt() {
         let dir = tempfile::tempdir().unwrap();
         touch(&dir.path().join("B/gt/gt.txt"), "");
-        touch(
-            &dir.path().join("B/seqinfo.ini"),
-            "[Sequence]\nseqLength=5\n",
-        );
+        touch(&dir.path().join("B/seqinfo.ini"), "[Sequence]\nseqLength=5\n");
         touch(&dir.path().join("A/gt/gt.txt"), "");
-        touch(
-            &dir.path().join("A/seqinfo.ini"),
-            "[Sequence]\nseqLength=3\n",
-        );
+        touch(&dir.path().join("A/seqinfo.ini"), "[Sequence]\nseqLength=3\n");
         std::fs::create_dir_all(dir.path().join("C")).unwrap();
         let found = find_sequences(dir.path(), &[]).unwrap();
-        assert_eq!(
-            found
-                .iter()
-                .map(|s| (s.name.as_str(), s.length))
-                .collect::<Vec<_>>(),
-            vec![("A", 3), ("B", 5)]
-        );
+        assert_eq!(found.iter().map(|s| (s.name.as_str(), s.length)).collect::<Vec<_>>(), vec![("A", 3), ("B", 5)]);
         let error = find_sequences(dir.path(), &["C".into()]).unwrap_err();
-        assert!(
-            error
-                .to_string()
-                .contains("GT file not found for sequence: C"),
-            "{error}"
-        );
+        assert!(error.to_string().contains("GT file not found for sequence: C"), "{error}");
     }
 
     #[test]
@@ -237,25 +199,15 @@ mod tests {
         touch(&root.join("multi/dice/config.toml"), "");
         touch(&root.join("multi/baseline/data/S.txt"), "");
         touch(&root.join("multi/notes/readme.md"), "");
-        let sequences = [SequenceInput {
-            name: "S".into(),
-            gt_path: PathBuf::new(),
-            length: 1,
-        }];
+        let sequences = [SequenceInput { name: "S".into(), gt_path: PathBuf::new(), length: 1 }];
         let find_trackers = |dir: &Path| find_trackers(dir, &sequences);
         touch(&root.join("te/pedestrian_summary.txt"), "");
         let single = find_trackers(&root.join("single")).unwrap();
-        assert_eq!(
-            (single[0].name.as_str(), single[0].data_dir.clone()),
-            ("single", root.join("single"))
-        );
+        assert_eq!((single[0].name.as_str(), single[0].data_dir.clone()), ("single", root.join("single")));
         let te = find_trackers(&root.join("te")).unwrap();
         assert_eq!(te[0].data_dir, root.join("te/data"));
         let multi = find_trackers(&root.join("multi")).unwrap();
-        assert_eq!(
-            multi.iter().map(|t| t.name.as_str()).collect::<Vec<_>>(),
-            vec!["baseline", "dice"]
-        );
+        assert_eq!(multi.iter().map(|t| t.name.as_str()).collect::<Vec<_>>(), vec!["baseline", "dice"]);
         assert_eq!(multi[0].file("S"), root.join("multi/baseline/data/S.txt"));
         assert!(find_trackers(&root.join("multi/notes")).is_err());
     }

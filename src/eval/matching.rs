@@ -70,10 +70,7 @@ impl Matcher {
     /// A matcher that never takes a shortcut: the solver always runs on the full matrix,
     /// exactly as TrackEval does. Slower; the shortcuts are tested against it.
     pub fn without_shortcuts() -> Self {
-        Self {
-            no_shortcuts: true,
-            ..Self::default()
-        }
+        Self { no_shortcuts: true, ..Self::default() }
     }
 
     /// The solver, for problems that are not per-frame matchings.
@@ -130,12 +127,7 @@ impl Matcher {
         self.cost.clear();
         self.cost.extend(score.iter().map(|&s| -s));
         let pairs = self.solver.solve_slice(rows, cols, &self.cost)?;
-        out.extend(
-            pairs
-                .into_iter()
-                .filter(|&(i, j)| score[i * cols + j] > 0.0)
-                .map(|(i, j)| (i as u32, j as u32)),
-        );
+        out.extend(pairs.into_iter().filter(|&(i, j)| score[i * cols + j] > 0.0).map(|(i, j)| (i as u32, j as u32)));
         Ok(())
     }
 
@@ -239,12 +231,7 @@ impl Matcher {
                 self.component_size[root].1 += 1;
             }
         }
-        if relevant_rows.is_none()
-            && self
-                .component_size
-                .iter()
-                .any(|&(r, c)| r * c > MAX_COMPONENT_CELLS)
-        {
+        if relevant_rows.is_none() && self.component_size.iter().any(|&(r, c)| r * c > MAX_COMPONENT_CELLS) {
             return Ok(false);
         }
         // Group the edges by component (a stable counting sort: each group stays in
@@ -272,8 +259,7 @@ impl Matcher {
             if start == end {
                 continue;
             }
-            let relevant = relevant_rows
-                .is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.1 as usize]));
+            let relevant = relevant_rows.is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.1 as usize]));
             if relevant && !self.component(start..end, cols, score, out)? {
                 return Ok(false);
             }
@@ -339,32 +325,18 @@ impl Matcher {
                 self.sub.push(score[i as usize * cols + j as usize]);
             }
         }
-        if let Some(unique) = if self.no_enumeration {
-            None
-        } else {
-            self.enumerate_small(r, c)
-        } {
+        if let Some(unique) = if self.no_enumeration { None } else { self.enumerate_small(r, c) } {
             let Some(pairs) = unique else {
                 return Ok(false);
             };
-            out.extend(pairs.iter().map(|&(a, b)| {
-                (
-                    self.component_rows[a as usize],
-                    self.component_cols[b as usize],
-                )
-            }));
+            out.extend(pairs.iter().map(|&(a, b)| (self.component_rows[a as usize], self.component_cols[b as usize])));
             return Ok(true);
         }
         let (best, pairs) = self.solve_max(r, c)?;
         if !self.certify_unique(r, c, &pairs, UNIQUE_MARGIN * (1.0 + best)) {
             return Ok(false);
         }
-        out.extend(pairs.iter().map(|&(a, b)| {
-            (
-                self.component_rows[a as usize],
-                self.component_cols[b as usize],
-            )
-        }));
+        out.extend(pairs.iter().map(|&(a, b)| (self.component_rows[a as usize], self.component_cols[b as usize])));
         Ok(true)
     }
 
@@ -378,11 +350,7 @@ impl Matcher {
         let transposed = c < r;
         let (outer, inner) = if transposed { (c, r) } else { (r, c) };
         let at = |sub: &[f64], a: usize, b: usize| {
-            if transposed {
-                sub[b * c + a]
-            } else {
-                sub[a * c + b]
-            }
+            if transposed { sub[b * c + a] } else { sub[a * c + b] }
         };
         self.adjacency.clear();
         self.adjacency_start.clear();
@@ -451,15 +419,7 @@ impl Matcher {
             .best_choice
             .iter()
             .enumerate()
-            .filter_map(|(a, b)| {
-                b.map(|b| {
-                    if transposed {
-                        (b as u32, a as u32)
-                    } else {
-                        (a as u32, b as u32)
-                    }
-                })
-            })
+            .filter_map(|(a, b)| b.map(|b| if transposed { (b as u32, a as u32) } else { (a as u32, b as u32) }))
             .collect();
         pairs.sort_unstable();
         Some(Some(pairs))
@@ -487,15 +447,8 @@ impl Matcher {
             row_mate[a as usize] = b as usize;
             col_mate[b as usize] = a as usize;
         }
-        let mut best: Vec<f64> = (0..r)
-            .map(|a| {
-                if row_mate[a] == usize::MAX {
-                    0.0
-                } else {
-                    -self.sub[a * c + row_mate[a]]
-                }
-            })
-            .collect();
+        let mut best: Vec<f64> =
+            (0..r).map(|a| if row_mate[a] == usize::MAX { 0.0 } else { -self.sub[a * c + row_mate[a]] }).collect();
         let mut best_after_step = f64::NEG_INFINITY;
         for round in 0..=r {
             let mut changed = false;
@@ -507,11 +460,8 @@ impl Matcher {
                         continue;
                     }
                     let a2 = col_mate[b];
-                    let gain = if a2 == usize::MAX {
-                        start + w + margin
-                    } else {
-                        start + w - self.sub[a2 * c + b] + margin
-                    };
+                    let gain =
+                        if a2 == usize::MAX { start + w + margin } else { start + w - self.sub[a2 * c + b] + margin };
                     best_after_step = best_after_step.max(gain);
                     if a2 != usize::MAX && gain > best[a2] {
                         best[a2] = gain;
@@ -570,18 +520,13 @@ mod tests {
         // evaluation.md §7: TrackEval takes 2 pairs (sum 1.98), not 3.
         let score = [0.99, 0.5, 0.0, 0.0, 0.99, 0.5, 0.5, 0.0, 0.0];
         let mut out = Vec::new();
-        Matcher::new()
-            .matches(3, 3, &score, f64::EPSILON, &mut out)
-            .unwrap();
+        Matcher::new().matches(3, 3, &score, f64::EPSILON, &mut out).unwrap();
         assert_eq!(out, vec![(0, 0), (1, 1)]);
     }
 
     #[test]
     fn certificate_accepts_a_unique_optimum_and_rejects_a_tie() {
-        let mut matcher = Matcher {
-            no_enumeration: true,
-            ..Matcher::default()
-        };
+        let mut matcher = Matcher { no_enumeration: true, ..Matcher::default() };
         let mut out = Vec::new();
         // One component: the diagonal (0.9 + 0.8 + 0.7) beats everything else.
         let score = [0.9, 0.3, 0.0, 0.2, 0.8, 0.4, 0.0, 0.5, 0.7];

@@ -57,11 +57,7 @@ pub struct MetricSet {
 
 impl MetricSet {
     /// HOTA, CLEAR and Identity: TrackEval's default.
-    pub const ALL: Self = Self {
-        hota: true,
-        clear: true,
-        identity: true,
-    };
+    pub const ALL: Self = Self { hota: true, clear: true, identity: true };
 }
 
 impl Default for MetricSet {
@@ -132,19 +128,11 @@ pub struct Metrics {
 impl Metrics {
     /// TrackEval's `combine_sequences` over `parts`, summed in the given order.
     pub fn combine<'a>(parts: impl IntoIterator<Item = &'a Metrics> + Clone) -> Metrics {
-        let hota_parts: Option<Vec<&HotaResult>> =
-            parts.clone().into_iter().map(|m| m.hota.as_ref()).collect();
-        let clear_parts: Option<Vec<ClearCounts>> =
-            parts.clone().into_iter().map(|m| m.clear).collect();
-        let identity_parts: Option<Vec<IdentityCounts>> =
-            parts.clone().into_iter().map(|m| m.identity).collect();
+        let hota_parts: Option<Vec<&HotaResult>> = parts.clone().into_iter().map(|m| m.hota.as_ref()).collect();
+        let clear_parts: Option<Vec<ClearCounts>> = parts.clone().into_iter().map(|m| m.clear).collect();
+        let identity_parts: Option<Vec<IdentityCounts>> = parts.clone().into_iter().map(|m| m.identity).collect();
         Metrics {
-            hota: hota_parts.map(|p| {
-                p.into_iter()
-                    .map(HotaCounts::from)
-                    .sum::<HotaCounts>()
-                    .combine()
-            }),
+            hota: hota_parts.map(|p| p.into_iter().map(HotaCounts::from).sum::<HotaCounts>().combine()),
             clear: clear_parts.map(|p| p.into_iter().sum()),
             identity: identity_parts.map(|p| p.into_iter().sum()),
             count: parts.into_iter().map(|m| m.count).sum(),
@@ -192,21 +180,9 @@ pub fn evaluate_sequence(
     work: &mut Workspace,
 ) -> Result<Metrics, crate::assignment::AssignmentError> {
     Ok(Metrics {
-        hota: if metrics.hota {
-            Some(hota::evaluate(sequence, work.matcher())?)
-        } else {
-            None
-        },
-        clear: if metrics.clear {
-            Some(clear::evaluate(sequence, work.matcher())?)
-        } else {
-            None
-        },
-        identity: if metrics.identity {
-            Some(identity::evaluate(sequence, work.matcher().solver())?)
-        } else {
-            None
-        },
+        hota: if metrics.hota { Some(hota::evaluate(sequence, work.matcher())?) } else { None },
+        clear: if metrics.clear { Some(clear::evaluate(sequence, work.matcher())?) } else { None },
+        identity: if metrics.identity { Some(identity::evaluate(sequence, work.matcher().solver())?) } else { None },
         count: Counts::of(sequence),
     })
 }
@@ -223,25 +199,12 @@ fn evaluate_pair(
     let mut table = std::mem::take(&mut work.spare_table);
     let mut sequence = std::mem::take(&mut work.spare_sequence);
     let mut rows = std::mem::take(&mut work.spare_rows);
-    parse::read_into(
-        tracker_path,
-        parse::FileKind::Tracker,
-        &gt.sequence,
-        length,
-        &mut bytes,
-        &mut table,
-        &mut rows,
-    )?;
+    parse::read_into(tracker_path, parse::FileKind::Tracker, &gt.sequence, length, &mut bytes, &mut table, &mut rows)?;
     work.spare_rows = rows;
     data::prepare_into(gt, &table, tracker_path, work, &mut sequence)?;
     let result = evaluate_sequence(&sequence, metrics, work);
     (work.spare_bytes, work.spare_table, work.spare_sequence) = (bytes, table, sequence);
-    result.map_err(|e| {
-        InputError::file(
-            tracker_path,
-            format!("sequence {}: matching failed: {e}", gt.sequence),
-        )
-    })
+    result.map_err(|e| InputError::file(tracker_path, format!("sequence {}: matching failed: {e}", gt.sequence)))
 }
 
 /// All errors of a failed evaluation, one line each, in sequence order.
@@ -250,10 +213,7 @@ fn failure(errors: Vec<String>) -> anyhow::Error {
 }
 
 /// Chooses the benchmark rules for `sequences`.
-fn choose_benchmark(
-    given: Option<Benchmark>,
-    sequences: &[SequenceInput],
-) -> Result<(Benchmark, BenchmarkSource)> {
+fn choose_benchmark(given: Option<Benchmark>, sequences: &[SequenceInput]) -> Result<(Benchmark, BenchmarkSource)> {
     if let Some(benchmark) = given {
         return Ok((benchmark, BenchmarkSource::Given));
     }
@@ -274,13 +234,12 @@ pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
     let trackers = layout::find_trackers(&config.results, &sequences)?;
     layout::check_tracker_files(&trackers, &sequences)?;
     let pool = crate::cli::thread_pool(config.threads)?;
-    pool.install(|| run(&sequences, &trackers, benchmark, config))
-        .map(|trackers| Evaluation {
-            benchmark,
-            benchmark_source,
-            metrics: config.metrics,
-            trackers,
-        })
+    pool.install(|| run(&sequences, &trackers, benchmark, config)).map(|trackers| Evaluation {
+        benchmark,
+        benchmark_source,
+        metrics: config.metrics,
+        trackers,
+    })
 }
 
 fn run(
@@ -293,23 +252,17 @@ fn run(
         .par_iter()
         .map_init(
             || (Vec::new(), Vec::new()),
-            |(buffer, scratch), s| {
-                GroundTruth::read_with(&s.gt_path, &s.name, s.length, benchmark, buffer, scratch)
-            },
+            |(buffer, scratch), s| GroundTruth::read_with(&s.gt_path, &s.name, s.length, benchmark, buffer, scratch),
         )
         .collect();
-    let errors: Vec<String> = ground_truths
-        .iter()
-        .filter_map(|g| g.as_ref().err().map(|e| e.to_string()))
-        .collect();
+    let errors: Vec<String> = ground_truths.iter().filter_map(|g| g.as_ref().err().map(|e| e.to_string())).collect();
     if !errors.is_empty() {
         return Err(failure(errors));
     }
     let ground_truths: Vec<GroundTruth> = ground_truths.into_iter().flatten().collect();
 
-    let jobs: Vec<(usize, usize)> = (0..trackers.len())
-        .flat_map(|k| (0..sequences.len()).map(move |s| (k, s)))
-        .collect();
+    let jobs: Vec<(usize, usize)> =
+        (0..trackers.len()).flat_map(|k| (0..sequences.len()).map(move |s| (k, s))).collect();
     let bar = crate::progress::bar(jobs.len() as u64, "sequences", config.quiet);
     let results: Vec<Result<Metrics, InputError>> = jobs
         .par_iter()
@@ -327,10 +280,7 @@ fn run(
         .collect();
     bar.finish_and_clear();
 
-    let errors: Vec<String> = results
-        .iter()
-        .filter_map(|r| r.as_ref().err().map(|e| e.to_string()))
-        .collect();
+    let errors: Vec<String> = results.iter().filter_map(|r| r.as_ref().err().map(|e| e.to_string())).collect();
     if !errors.is_empty() {
         return Err(failure(errors));
     }
@@ -341,17 +291,10 @@ fn run(
         let per_sequence: Vec<SequenceResult> = sequences
             .iter()
             .zip(chunk)
-            .map(|(s, metrics)| SequenceResult {
-                name: s.name.clone(),
-                metrics: metrics.clone(),
-            })
+            .map(|(s, metrics)| SequenceResult { name: s.name.clone(), metrics: metrics.clone() })
             .collect();
         let combined = Metrics::combine(per_sequence.iter().map(|s| &s.metrics));
-        output.push(TrackerResult {
-            name: tracker.name.clone(),
-            sequences: per_sequence,
-            combined,
-        });
+        output.push(TrackerResult { name: tracker.name.clone(), sequences: per_sequence, combined });
     }
     Ok(output)
 }
@@ -363,28 +306,16 @@ mod tests {
 
     /// TrackEval's `tests/test_metrics.py::_from_dense`: presence masks and a dense
     /// `[t][gt][tracker]` similarity.
-    fn from_dense(
-        gt_present: &[Vec<u8>],
-        tracker_present: &[Vec<u8>],
-        similarity: &[Vec<Vec<f64>>],
-    ) -> Sequence {
+    fn from_dense(gt_present: &[Vec<u8>], tracker_present: &[Vec<u8>], similarity: &[Vec<Vec<f64>>]) -> Sequence {
         let frames: Vec<(Vec<u32>, Vec<u32>, Vec<f64>)> = (0..gt_present.len())
             .map(|t| {
-                let gt: Vec<u32> = (0..gt_present[t].len())
-                    .filter(|&g| gt_present[t][g] == 1)
-                    .map(|g| g as u32)
-                    .collect();
-                let tracker: Vec<u32> = (0..tracker_present[t].len())
-                    .filter(|&k| tracker_present[t][k] == 1)
-                    .map(|k| k as u32)
-                    .collect();
+                let gt: Vec<u32> =
+                    (0..gt_present[t].len()).filter(|&g| gt_present[t][g] == 1).map(|g| g as u32).collect();
+                let tracker: Vec<u32> =
+                    (0..tracker_present[t].len()).filter(|&k| tracker_present[t][k] == 1).map(|k| k as u32).collect();
                 let sim = gt
                     .iter()
-                    .flat_map(|&g| {
-                        tracker
-                            .iter()
-                            .map(move |&k| similarity[t][g as usize][k as usize])
-                    })
+                    .flat_map(|&g| tracker.iter().map(move |&k| similarity[t][g as usize][k as usize]))
                     .collect();
                 (gt, tracker, sim)
             })
@@ -393,11 +324,7 @@ mod tests {
     }
 
     /// `[t][gt][tracker]` from per-pair series over 5 frames.
-    fn dense(
-        gt: usize,
-        tracker: usize,
-        series: &[((usize, usize), [f64; 5])],
-    ) -> Vec<Vec<Vec<f64>>> {
+    fn dense(gt: usize, tracker: usize, series: &[((usize, usize), [f64; 5])]) -> Vec<Vec<Vec<f64>>> {
         let mut s = vec![vec![vec![0.0; tracker]; gt]; 5];
         for &((g, k), values) in series {
             for t in 0..5 {
@@ -409,54 +336,28 @@ mod tests {
 
     /// Per-id presence series `[id][t]` to `[t][id]`.
     fn presence(series: &[[u8; 5]]) -> Vec<Vec<u8>> {
-        (0..5)
-            .map(|t| series.iter().map(|s| s[t]).collect())
-            .collect()
+        (0..5).map(|t| series.iter().map(|s| s[t]).collect()).collect()
     }
 
     fn check(sequence: &Sequence, clear: [u64; 4], identity: [u64; 3], mota: f64, idf1: f64) {
         let m = evaluate_sequence(sequence, MetricSet::ALL, &mut Workspace::new()).unwrap();
         let c = m.clear.unwrap();
-        assert_eq!(
-            [
-                c.true_positives,
-                c.false_negatives,
-                c.false_positives,
-                c.id_switches
-            ],
-            clear
-        );
+        assert_eq!([c.true_positives, c.false_negatives, c.false_positives, c.id_switches], clear);
         let i = m.identity.unwrap();
-        assert_eq!(
-            [i.true_positives, i.false_negatives, i.false_positives],
-            identity
-        );
+        assert_eq!([i.true_positives, i.false_negatives, i.false_positives], identity);
         assert!((c.finalize().mota - mota).abs() < 1e-12);
         assert!((i.finalize().idf1 - idf1).abs() < 1e-12);
     }
 
     #[test]
     fn trackeval_dense_case_no_confusion() {
-        let sim = dense(
-            2,
-            2,
-            &[
-                ((0, 1), [0., 0., 0., 1., 1.]),
-                ((1, 0), [1., 1., 0., 0., 0.]),
-            ],
-        );
+        let sim = dense(2, 2, &[((0, 1), [0., 0., 0., 1., 1.]), ((1, 0), [1., 1., 0., 0., 0.])]);
         let s = from_dense(
             &presence(&[[1, 1, 1, 1, 1], [1, 1, 1, 0, 0]]),
             &presence(&[[1, 1, 1, 1, 0], [1, 1, 1, 1, 1]]),
             &sim,
         );
-        check(
-            &s,
-            [4, 4, 5, 0],
-            [4, 4, 5],
-            1.0 - 9.0 / 8.0,
-            2.0 * 4.0 / 17.0,
-        );
+        check(&s, [4, 4, 5, 0], [4, 4, 5], 1.0 - 9.0 / 8.0, 2.0 * 4.0 / 17.0);
     }
 
     #[test]
@@ -476,13 +377,7 @@ mod tests {
             &presence(&[[1, 1, 1, 1, 0], [1, 1, 1, 1, 1]]),
             &sim,
         );
-        check(
-            &s,
-            [5, 3, 4, 1],
-            [4, 4, 5],
-            1.0 - 8.0 / 8.0,
-            2.0 * 4.0 / 17.0,
-        );
+        check(&s, [5, 3, 4, 1], [4, 4, 5], 1.0 - 8.0 / 8.0, 2.0 * 4.0 / 17.0);
     }
 
     #[test]
@@ -499,38 +394,20 @@ mod tests {
             ],
         );
         let gt = presence(&[[1, 1, 0, 1, 1], [1, 1, 1, 1, 1]]);
-        let tracker = presence(&[
-            [1, 1, 0, 0, 0],
-            [0, 0, 1, 1, 1],
-            [0, 0, 0, 0, 1],
-            [0, 0, 1, 1, 1],
-            [1, 1, 0, 0, 0],
-        ]);
-        check(
-            &from_dense(&gt, &tracker, &sim),
-            [9, 0, 2, 3],
-            [4, 5, 7],
-            1.0 - 5.0 / 9.0,
-            2.0 * 4.0 / 20.0,
-        );
+        let tracker = presence(&[[1, 1, 0, 0, 0], [0, 0, 1, 1, 1], [0, 0, 0, 0, 1], [0, 0, 1, 1, 1], [1, 1, 0, 0, 0]]);
+        check(&from_dense(&gt, &tracker, &sim), [9, 0, 2, 3], [4, 5, 7], 1.0 - 5.0 / 9.0, 2.0 * 4.0 / 20.0);
     }
 
     #[test]
     fn combining_sums_counts_in_order() {
         let a = Sequence::from_frames("a", &[(vec![0], vec![0], vec![0.9])]);
-        let b = Sequence::from_frames(
-            "b",
-            &[(vec![0], vec![], vec![]), (vec![0], vec![0], vec![0.3])],
-        );
+        let b = Sequence::from_frames("b", &[(vec![0], vec![], vec![]), (vec![0], vec![0], vec![0.3])]);
         let work = &mut Workspace::new();
         let ma = evaluate_sequence(&a, MetricSet::ALL, work).unwrap();
         let mb = evaluate_sequence(&b, MetricSet::ALL, work).unwrap();
         let combined = Metrics::combine([&ma, &mb]);
         let c = combined.clear.unwrap();
-        assert_eq!(
-            (c.true_positives, c.false_negatives, c.false_positives),
-            (1, 2, 1)
-        );
+        assert_eq!((c.true_positives, c.false_negatives, c.false_positives), (1, 2, 1));
         assert_eq!(combined.count.gt_dets, 3);
         let h = combined.hota.unwrap();
         assert_eq!(h.true_positives[0], 2.0);

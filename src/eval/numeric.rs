@@ -112,8 +112,7 @@ fn pairwise_sparse(start: usize, n: usize, entries: &[(usize, f64)]) -> f64 {
         let half = n / 2;
         let split = half - half % UNROLL;
         let count = entries.partition_point(|e| e.0 < start + split);
-        pairwise_sparse(start, split, &entries[..count])
-            + pairwise_sparse(start + split, n - split, &entries[count..])
+        pairwise_sparse(start, split, &entries[..count]) + pairwise_sparse(start + split, n - split, &entries[count..])
     }
 }
 
@@ -142,9 +141,7 @@ mod tests {
         // n = 19, the HOTA alpha mean: r[j] = a[j] + a[8 + j], tree, then a[16..19].
         let a: Vec<f64> = (0..19).map(|i| 1.0 / (i as f64 + 3.0)).collect();
         let r: Vec<f64> = (0..8).map(|j| a[j] + a[8 + j]).collect();
-        let expected =
-            ((((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7])) + a[16]) + a[17])
-                + a[18];
+        let expected = ((((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7])) + a[16]) + a[17]) + a[18];
         assert_eq!(numpy_sum(&a).to_bits(), expected.to_bits());
         assert_eq!(numpy_mean(&a).to_bits(), (expected / 19.0).to_bits());
     }
@@ -153,9 +150,7 @@ mod tests {
     fn pairwise_differs_from_sequential() {
         // The reason this module exists: the orders give different bits.
         // 1e16 + 1 rounds back to 1e16 in a sequential loop; pairwise sums the ones first.
-        let a: Vec<f64> = std::iter::once(1e16)
-            .chain(std::iter::repeat_n(1.0, 999))
-            .collect();
+        let a: Vec<f64> = std::iter::once(1e16).chain(std::iter::repeat_n(1.0, 999)).collect();
         let sequential = python_sum(a.iter().copied());
         assert_ne!(numpy_sum(&a).to_bits(), sequential.to_bits());
     }

@@ -97,20 +97,9 @@ impl FrameTable {
 }
 
 /// Reads and parses a file of `kind` for a sequence of `length` frames.
-pub fn read(
-    path: &Path,
-    kind: FileKind,
-    sequence: &str,
-    length: u32,
-) -> Result<FrameTable, InputError> {
+pub fn read(path: &Path, kind: FileKind, sequence: &str, length: u32) -> Result<FrameTable, InputError> {
     let bytes = std::fs::read(path).map_err(|e| {
-        InputError::file(
-            path,
-            format!(
-                "cannot read the {} file of sequence {sequence}: {e}",
-                kind.noun()
-            ),
-        )
+        InputError::file(path, format!("cannot read the {} file of sequence {sequence}: {e}", kind.noun()))
     })?;
     parse(path, &bytes, kind, sequence, length)
 }
@@ -129,17 +118,9 @@ pub fn read_into(
 ) -> Result<(), InputError> {
     use std::io::Read;
     buffer.clear();
-    std::fs::File::open(path)
-        .and_then(|mut file| file.read_to_end(buffer))
-        .map_err(|e| {
-            InputError::file(
-                path,
-                format!(
-                    "cannot read the {} file of sequence {sequence}: {e}",
-                    kind.noun()
-                ),
-            )
-        })?;
+    std::fs::File::open(path).and_then(|mut file| file.read_to_end(buffer)).map_err(|e| {
+        InputError::file(path, format!("cannot read the {} file of sequence {sequence}: {e}", kind.noun()))
+    })?;
     parse_with_scratch(path, buffer, kind, sequence, length, table, scratch)
 }
 
@@ -152,13 +133,7 @@ enum LineProblem {
 }
 
 /// Parses the bytes of a file (see the module documentation).
-pub fn parse(
-    path: &Path,
-    bytes: &[u8],
-    kind: FileKind,
-    sequence: &str,
-    length: u32,
-) -> Result<FrameTable, InputError> {
+pub fn parse(path: &Path, bytes: &[u8], kind: FileKind, sequence: &str, length: u32) -> Result<FrameTable, InputError> {
     let mut table = FrameTable::default();
     parse_into(path, bytes, kind, sequence, length, &mut table)?;
     Ok(table)
@@ -188,11 +163,7 @@ pub fn parse_with_scratch(
     table: &mut FrameTable,
     scratch: &mut Vec<Row>,
 ) -> Result<(), InputError> {
-    let mut rows = if scratch.capacity() > 0 {
-        std::mem::take(scratch)
-    } else {
-        std::mem::take(&mut table.rows)
-    };
+    let mut rows = if scratch.capacity() > 0 { std::mem::take(scratch) } else { std::mem::take(&mut table.rows) };
     rows.clear();
     // Generous: untouched capacity costs nothing.
     rows.reserve(bytes.len() / 16 + 16);
@@ -206,19 +177,12 @@ pub fn parse_with_scratch(
     let mut fields = [0.0f64; 8];
     while position < bytes.len() {
         line_number += 1;
-        let line_error = |message: String| {
-            InputError::line(
-                path,
-                line_number as usize,
-                format!("sequence {sequence}: {message}"),
-            )
-        };
+        let line_error =
+            |message: String| InputError::line(path, line_number as usize, format!("sequence {sequence}: {message}"));
         let columns = match split_line(bytes, &mut position, delimiter, &mut fields) {
             Ok(columns) => columns,
             Err(LineProblem::Empty) => {
-                return Err(line_error(
-                    "empty line (TrackEval cannot read the file)".into(),
-                ));
+                return Err(line_error("empty line (TrackEval cannot read the file)".into()));
             }
             Err(LineProblem::NotANumber(column, range)) => {
                 return Err(line_error(format!(
@@ -233,33 +197,18 @@ pub fn parse_with_scratch(
                 FileKind::GroundTruth => format!(
                     "ground-truth rows need at least 8 columns (frame, id, x, y, w, h, consider, class), found {columns}"
                 ),
-                FileKind::Tracker => format!(
-                    "tracker rows need at least 7 columns (frame, id, x, y, w, h, conf), found {columns}"
-                ),
+                FileKind::Tracker => {
+                    format!("tracker rows need at least 7 columns (frame, id, x, y, w, h, conf), found {columns}")
+                }
             }));
         }
         let [frame, id, x, y, w, h, confidence, class] = fields;
-        if !(frame.is_finite()
-            && id.is_finite()
-            && x.is_finite()
-            && y.is_finite()
-            && w.is_finite()
-            && h.is_finite())
-        {
-            let (value, what) = [
-                (frame, "frame"),
-                (id, "id"),
-                (x, "x"),
-                (y, "y"),
-                (w, "width"),
-                (h, "height"),
-            ]
-            .into_iter()
-            .find(|(value, _)| !value.is_finite())
-            .unwrap_or((frame, "frame"));
-            return Err(line_error(format!(
-                "the {what} must be a finite number, found {value}"
-            )));
+        if !(frame.is_finite() && id.is_finite() && x.is_finite() && y.is_finite() && w.is_finite() && h.is_finite()) {
+            let (value, what) = [(frame, "frame"), (id, "id"), (x, "x"), (y, "y"), (w, "width"), (h, "height")]
+                .into_iter()
+                .find(|(value, _)| !value.is_finite())
+                .unwrap_or((frame, "frame"));
+            return Err(line_error(format!("the {what} must be a finite number, found {value}")));
         }
         // `as` truncates toward zero, like Python's int().
         let frame_number = frame as i64;
@@ -275,9 +224,7 @@ pub fn parse_with_scratch(
         }
         let class = if columns >= 8 {
             if !class.is_finite() {
-                return Err(line_error(format!(
-                    "the class (column 8) must be a finite number, found {class}"
-                )));
+                return Err(line_error(format!("the class (column 8) must be a finite number, found {class}")));
             }
             class as i32
         } else {
@@ -297,10 +244,7 @@ pub fn parse_with_scratch(
         if *width == 0 {
             *width = columns;
         } else if *width != columns {
-            let first = rows
-                .iter()
-                .find(|r: &&Row| r.frame == frame_number)
-                .map_or(0, |r| r.line);
+            let first = rows.iter().find(|r: &&Row| r.frame == frame_number).map_or(0, |r| r.line);
             return Err(line_error(format!(
                 "frame {frame_number} mixes rows of {} columns (line {first}) and {columns} columns; TrackEval cannot convert the frame to numbers",
                 *width
@@ -327,12 +271,7 @@ pub fn parse_with_scratch(
 /// reader with `skipinitialspace`: spaces before a field are skipped, a trailing empty
 /// field is dropped, and with the space delimiter runs of spaces separate fields.
 #[inline]
-fn split_line(
-    bytes: &[u8],
-    position: &mut usize,
-    delimiter: u8,
-    out: &mut [f64; 8],
-) -> Result<usize, LineProblem> {
+fn split_line(bytes: &[u8], position: &mut usize, delimiter: u8, out: &mut [f64; 8]) -> Result<usize, LineProblem> {
     let n = bytes.len();
     let mut p = *position;
     let mut column = 0usize;
@@ -343,11 +282,7 @@ fn split_line(
         if p >= n || bytes[p] == b'\n' || bytes[p] == b'\r' {
             // End of line right after a delimiter (or on a blank line).
             *position = skip_line_end(bytes, p);
-            return if column == 0 {
-                Err(LineProblem::Empty)
-            } else {
-                Ok(column)
-            };
+            return if column == 0 { Err(LineProblem::Empty) } else { Ok(column) };
         }
         let start = p;
         let value = match fast_number(bytes, &mut p) {
@@ -452,9 +387,7 @@ fn fast_number(bytes: &[u8], p: &mut usize) -> Option<f64> {
     let mut mantissa: u64 = 0;
     let mut digits = 0usize;
     while i < n && bytes[i].is_ascii_digit() {
-        mantissa = mantissa
-            .wrapping_mul(10)
-            .wrapping_add((bytes[i] - b'0') as u64);
+        mantissa = mantissa.wrapping_mul(10).wrapping_add((bytes[i] - b'0') as u64);
         digits += 1;
         i += 1;
     }
@@ -462,9 +395,7 @@ fn fast_number(bytes: &[u8], p: &mut usize) -> Option<f64> {
     if i < n && bytes[i] == b'.' {
         i += 1;
         while i < n && bytes[i].is_ascii_digit() {
-            mantissa = mantissa
-                .wrapping_mul(10)
-                .wrapping_add((bytes[i] - b'0') as u64);
+            mantissa = mantissa.wrapping_mul(10).wrapping_add((bytes[i] - b'0') as u64);
             fraction_digits += 1;
             i += 1;
         }
@@ -478,22 +409,13 @@ fn fast_number(bytes: &[u8], p: &mut usize) -> Option<f64> {
     }
     *p = i;
     let value = mantissa as f64;
-    let value = if fraction_digits == 0 {
-        value
-    } else {
-        value / POWERS_OF_TEN[fraction_digits]
-    };
+    let value = if fraction_digits == 0 { value } else { value / POWERS_OF_TEN[fraction_digits] };
     Some(if negative { -value } else { value })
 }
 
 /// Stable counting sort of rows by frame; `offsets[f]` holds the number of rows of frame
 /// `f` (1-based; `offsets[0]` is 0).
-fn group_by_frame(
-    rows: Vec<Row>,
-    mut offsets: Vec<usize>,
-    in_order: bool,
-    spare: &mut Vec<Row>,
-) -> FrameTable {
+fn group_by_frame(rows: Vec<Row>, mut offsets: Vec<usize>, in_order: bool, spare: &mut Vec<Row>) -> FrameTable {
     for f in 1..offsets.len() {
         offsets[f] += offsets[f - 1];
     }
@@ -527,16 +449,13 @@ fn sniff_delimiter(bytes: &[u8]) -> u8 {
 }
 
 fn memchr_newline(bytes: &[u8]) -> usize {
-    bytes
-        .iter()
-        .position(|&b| b == b'\n')
-        .unwrap_or(bytes.len())
+    bytes.iter().position(|&b| b == b'\n').unwrap_or(bytes.len())
 }
 
 /// Exact powers of ten representable in f64.
 const POWERS_OF_TEN: [f64; 23] = [
-    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
-    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20,
+    1e21, 1e22,
 ];
 
 /// Parses a decimal number as Python's `float()` does (correctly rounded; surrounding
@@ -580,11 +499,7 @@ pub fn parse_number(field: &[u8]) -> Option<f64> {
     }
     if simple && digits <= 15 && fraction_digits <= 22 && body != b"." {
         let value = mantissa as f64;
-        let value = if fraction_digits == 0 {
-            value
-        } else {
-            value / POWERS_OF_TEN[fraction_digits]
-        };
+        let value = if fraction_digits == 0 { value } else { value / POWERS_OF_TEN[fraction_digits] };
         return Some(if negative { -value } else { value });
     }
     std::str::from_utf8(field).ok()?.parse::<f64>().ok()
@@ -615,18 +530,11 @@ mod tests {
             "0.000000000000000000001",
         ] {
             let expected: f64 = text.parse().unwrap();
-            assert_eq!(
-                parse_number(text.as_bytes()).unwrap().to_bits(),
-                expected.to_bits(),
-                "{text}"
-            );
+            assert_eq!(parse_number(text.as_bytes()).unwrap().to_bits(), expected.to_bits(), "{text}");
         }
         assert_eq!(parse_number(b"1e-3"), Some(1e-3));
         assert_eq!(parse_number(b" 7 "), Some(7.0));
-        assert_eq!(
-            parse_number(b"12345678901234567890.5"),
-            Some(12345678901234567890.5)
-        );
+        assert_eq!(parse_number(b"12345678901234567890.5"), Some(12345678901234567890.5));
         assert_eq!(parse_number(b"abc"), None);
         assert_eq!(parse_number(b"."), None);
         assert_eq!(parse_number(b"-"), None);
@@ -638,14 +546,8 @@ mod tests {
         let text = "2,5,1,2,3,4,1,-1,-1,-1\n1,7,1,2,3,4,1,-1,-1,-1\n2,3,1,2,3,4,1,-1,-1,-1\n";
         let table = parse_str(text, FileKind::Tracker, 3).unwrap();
         assert_eq!(table.num_frames(), 3);
-        assert_eq!(
-            table.frame(0).iter().map(|r| r.id).collect::<Vec<_>>(),
-            vec![7]
-        );
-        assert_eq!(
-            table.frame(1).iter().map(|r| r.id).collect::<Vec<_>>(),
-            vec![5, 3]
-        );
+        assert_eq!(table.frame(0).iter().map(|r| r.id).collect::<Vec<_>>(), vec![7]);
+        assert_eq!(table.frame(1).iter().map(|r| r.id).collect::<Vec<_>>(), vec![5, 3]);
         assert!(table.frame(2).is_empty());
         assert_eq!(table.frame(1)[1].line, 3);
     }
@@ -656,69 +558,28 @@ mod tests {
         assert_eq!(table.rows[0].tlwh, Tlwh::new(10.0, 20.0, 30.0, 40.0));
         let table = parse_str("1 2 1e1 20 30 40 1 1 1   \n", FileKind::GroundTruth, 1).unwrap();
         assert_eq!(table.rows[0].tlwh, Tlwh::new(10.0, 20.0, 30.0, 40.0));
-        let table = parse_str(
-            "1,2,10 ,20,30,40,1,1,1\r\n2,3,1e1,20,30,40,1,1,1",
-            FileKind::GroundTruth,
-            2,
-        )
-        .unwrap();
+        let table = parse_str("1,2,10 ,20,30,40,1,1,1\r\n2,3,1e1,20,30,40,1,1,1", FileKind::GroundTruth, 2).unwrap();
         assert_eq!(table.rows.len(), 2);
         assert_eq!(table.rows[1].tlwh.x, 10.0);
         let table = parse_str("1.0, 2.7, 10, 20, 30, 40, 0.5,\n", FileKind::Tracker, 1).unwrap();
-        assert_eq!(
-            (table.rows[0].frame, table.rows[0].id, table.rows[0].class,),
-            (1, 2, 1)
-        );
+        assert_eq!((table.rows[0].frame, table.rows[0].id, table.rows[0].class,), (1, 2, 1));
         let gt = parse_str("1,2,10,20,30,40,0.5,1\n", FileKind::GroundTruth, 1).unwrap();
         assert!(!gt.rows[0].is_considered(), "int(0.5) == 0");
     }
 
     #[test]
     fn bad_rows_name_the_line() {
-        let error = parse_str(
-            "1,2,3,4,5,6,1,1\n0,2,3,4,5,6,1,1\n",
-            FileKind::GroundTruth,
-            5,
-        )
-        .unwrap_err();
+        let error = parse_str("1,2,3,4,5,6,1,1\n0,2,3,4,5,6,1,1\n", FileKind::GroundTruth, 5).unwrap_err();
         assert_eq!(error.location, crate::error::Location::Line(2));
-        assert!(
-            error.message.contains("frame 0 is outside 1..=5"),
-            "{}",
-            error.message
-        );
+        assert!(error.message.contains("frame 0 is outside 1..=5"), "{}", error.message);
         let error = parse_str("1,2,3,4,5,6,1\n", FileKind::GroundTruth, 5).unwrap_err();
-        assert!(
-            error.message.contains("at least 8 columns"),
-            "{}",
-            error.message
-        );
+        assert!(error.message.contains("at least 8 columns"), "{}", error.message);
         let error = parse_str("1,2,3,x,5,6,1,1\n", FileKind::Tracker, 5).unwrap_err();
-        assert!(
-            error.message.contains("column 4 is not a number: \"x\""),
-            "{}",
-            error.message
-        );
+        assert!(error.message.contains("column 4 is not a number: \"x\""), "{}", error.message);
         let error = parse_str("1,2,3,4,5,6,1\n\n", FileKind::Tracker, 5).unwrap_err();
-        assert!(
-            error
-                .to_string()
-                .starts_with("f.txt:2: sequence SEQ: empty line"),
-            "{error}"
-        );
-        let error = parse_str(
-            "1,2,3,4,5,6,1,-1,-1,-1\n1,3,3,4,5,6,1\n",
-            FileKind::Tracker,
-            5,
-        )
-        .unwrap_err();
-        assert!(
-            error
-                .message
-                .contains("mixes rows of 10 columns (line 1) and 7 columns"),
-            "{}",
-            error.message
-        );
+        assert!(error.to_string().starts_with("f.txt:2: sequence SEQ: empty line"), "{error}");
+        let error = parse_str("1,2,3,4,5,6,1,-1,-1,-1\n1,3,3,4,5,6,1\n", FileKind::Tracker, 5).unwrap_err();
+        assert!(error.message.contains("mixes rows of 10 columns (line 1) and 7 columns"), "{}", error.message);
     }
 
     #[test]

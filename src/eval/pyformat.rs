@@ -23,11 +23,7 @@ fn special(x: f64, zero: &str) -> Option<String> {
     } else if x.is_infinite() {
         Some(if x > 0.0 { "inf" } else { "-inf" }.into())
     } else if x == 0.0 {
-        Some(if x.is_sign_negative() {
-            format!("-{zero}")
-        } else {
-            zero.to_string()
-        })
+        Some(if x.is_sign_negative() { format!("-{zero}") } else { zero.to_string() })
     } else {
         None
     }
@@ -76,11 +72,8 @@ pub fn repr(x: f64) -> String {
         return text;
     }
     let (negative, digits, exponent) = split_scientific(&format!("{x:e}"));
-    let body = if (-4..16).contains(&exponent) {
-        fixed(&digits, exponent, true)
-    } else {
-        scientific(&digits, exponent)
-    };
+    let body =
+        if (-4..16).contains(&exponent) { fixed(&digits, exponent, true) } else { scientific(&digits, exponent) };
     if negative { format!("-{body}") } else { body }
 }
 

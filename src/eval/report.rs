@@ -49,16 +49,8 @@ pub fn fields(metrics: &Metrics) -> Vec<(&'static str, FieldValue)> {
             ("LocA", mean(&s.loc_a)),
             ("OWTA", mean(&s.owta)),
         ]);
-        let (h0, l0, hl0) = if h.early_return {
-            (0.0, 1.0, 0.0)
-        } else {
-            (s.hota_0(), s.loc_a_0(), s.hota_loc_a_0())
-        };
-        out.extend([
-            ("HOTA(0)", Float(h0)),
-            ("LocA(0)", Float(l0)),
-            ("HOTALocA(0)", Float(hl0)),
-        ]);
+        let (h0, l0, hl0) = if h.early_return { (0.0, 1.0, 0.0) } else { (s.hota_0(), s.loc_a_0(), s.hota_loc_a_0()) };
+        out.extend([("HOTA(0)", Float(h0)), ("LocA(0)", Float(l0)), ("HOTALocA(0)", Float(hl0))]);
     }
     if let Some(c) = &metrics.clear {
         let s = c.finalize();
@@ -131,27 +123,15 @@ pub fn benchmark_note(evaluation: &Evaluation) -> String {
         BenchmarkSource::Inferred => {
             format!("Benchmark: {b} rules (inferred from the sequence names)")
         }
-        BenchmarkSource::Default => format!(
-            "Benchmark: {b} rules (the sequence names match no benchmark; MOT17 rules apply)"
-        ),
+        BenchmarkSource::Default => {
+            format!("Benchmark: {b} rules (the sequence names match no benchmark; MOT17 rules apply)")
+        }
     }
 }
 
 /// The columns of the readable table.
-const TABLE_COLUMNS: [&str; 12] = [
-    "MOTA",
-    "IDF1",
-    "HOTA",
-    "MOTP",
-    "Recall",
-    "Precision",
-    "FP",
-    "FN",
-    "IDSW",
-    "MT",
-    "ML",
-    "Frag",
-];
+const TABLE_COLUMNS: [&str; 12] =
+    ["MOTA", "IDF1", "HOTA", "MOTP", "Recall", "Precision", "FP", "FN", "IDSW", "MT", "ML", "Frag"];
 
 /// The readable-table cells of `metrics` (percentages with 2 decimals, counts; `-` for a
 /// metric family that was not computed).
@@ -160,10 +140,7 @@ fn table_cells(metrics: &Metrics) -> [String; 12] {
     let count = |x: Option<u64>| x.map_or("-".to_string(), |x| x.to_string());
     let clear = metrics.clear.map(|c| (c, c.finalize()));
     let idf1 = metrics.identity.map(|i| i.finalize().idf1);
-    let hota_value = metrics
-        .hota
-        .as_ref()
-        .map(|h| hota::mean(&h.finalize().hota));
+    let hota_value = metrics.hota.as_ref().map(|h| hota::mean(&h.finalize().hota));
     [
         percent(clear.map(|(_, s)| s.mota)),
         percent(idf1),
@@ -188,21 +165,13 @@ fn table_rows(evaluation: &Evaluation) -> Vec<(String, String, &Metrics)> {
         return rows;
     };
     let sequence_names: Vec<&str> = first.sequences.iter().map(|s| s.name.as_str()).collect();
-    for (index, name) in sequence_names
-        .iter()
-        .chain(std::iter::once(&"COMBINED"))
-        .enumerate()
-    {
+    for (index, name) in sequence_names.iter().chain(std::iter::once(&"COMBINED")).enumerate() {
         for (k, tracker) in evaluation.trackers.iter().enumerate() {
             let metrics = match tracker.sequences.get(index) {
                 Some(s) => &s.metrics,
                 None => &tracker.combined,
             };
-            let label = if k == 0 {
-                name.to_string()
-            } else {
-                String::new()
-            };
+            let label = if k == 0 { name.to_string() } else { String::new() };
             rows.push((label, tracker.name.clone(), metrics));
         }
     }
@@ -236,40 +205,21 @@ fn render_table(evaluation: &Evaluation, markdown: bool) -> String {
         out.push('\n');
         let line = |cells: &[String]| format!("| {} |\n", cells.join(" | "));
         out.push_str(&line(&header));
-        let rule: Vec<String> = (0..header.len())
-            .map(|i| {
-                if i < labels {
-                    "---".into()
-                } else {
-                    "---:".into()
-                }
-            })
-            .collect();
+        let rule: Vec<String> =
+            (0..header.len()).map(|i| if i < labels { "---".into() } else { "---:".into() }).collect();
         out.push_str(&line(&rule));
         for row in &body {
             let cells: Vec<String> = row
                 .iter()
                 .enumerate()
-                .map(|(i, c)| {
-                    if i == 0 && c == "COMBINED" {
-                        "**COMBINED**".into()
-                    } else {
-                        c.clone()
-                    }
-                })
+                .map(|(i, c)| if i == 0 && c == "COMBINED" { "**COMBINED**".into() } else { c.clone() })
                 .collect();
             out.push_str(&line(&cells));
         }
         return out;
     }
     let widths: Vec<usize> = (0..header.len())
-        .map(|i| {
-            std::iter::once(&header)
-                .chain(&body)
-                .map(|r| r[i].len())
-                .max()
-                .unwrap_or(0)
-        })
+        .map(|i| std::iter::once(&header).chain(&body).map(|r| r[i].len()).max().unwrap_or(0))
         .collect();
     let line = |cells: &[String]| {
         let mut text = String::new();
@@ -368,7 +318,9 @@ fn render_json(evaluation: &Evaluation) -> String {
             let sequences: Vec<String> = tracker
                 .sequences
                 .iter()
-                .map(|s| format!("        {{\"name\": {}, \"metrics\": {}}}", json_string(&s.name), json_metrics(&s.metrics)))
+                .map(|s| {
+                    format!("        {{\"name\": {}, \"metrics\": {}}}", json_string(&s.name), json_metrics(&s.metrics))
+                })
                 .collect();
             format!(
                 "    {{\n      \"name\": {},\n      \"sequences\": [\n{}\n      ],\n      \"combined\": {}\n    }}",
@@ -402,10 +354,7 @@ mod tests {
     use crate::eval::{Benchmark, MetricSet, SequenceResult, TrackerResult, evaluate_sequence};
 
     fn evaluation(trackers: &[&str]) -> Evaluation {
-        let sequence = Sequence::from_frames(
-            "S",
-            &[(vec![0], vec![0], vec![0.9]), (vec![0], vec![0], vec![0.8])],
-        );
+        let sequence = Sequence::from_frames("S", &[(vec![0], vec![0], vec![0.9]), (vec![0], vec![0], vec![0.8])]);
         let metrics = evaluate_sequence(&sequence, MetricSet::ALL, &mut Workspace::new()).unwrap();
         Evaluation {
             benchmark: Benchmark::Mot17,
@@ -415,10 +364,7 @@ mod tests {
                 .iter()
                 .map(|name| TrackerResult {
                     name: name.to_string(),
-                    sequences: vec![SequenceResult {
-                        name: "S".into(),
-                        metrics: metrics.clone(),
-                    }],
+                    sequences: vec![SequenceResult { name: "S".into(), metrics: metrics.clone() }],
                     combined: metrics.clone(),
                 })
                 .collect(),
@@ -444,17 +390,11 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert!(lines[0].starts_with("Benchmark: MOT17 rules"));
         assert!(lines[1].starts_with("Sequence  Tracker"), "{text}");
-        assert!(
-            lines[2].starts_with("S         baseline  100.00  100.00"),
-            "{text}"
-        );
+        assert!(lines[2].starts_with("S         baseline  100.00  100.00"), "{text}");
         assert!(lines[3].starts_with("          dice"), "{text}");
         assert!(text.contains("COMBINED  baseline"));
         let markdown = render(&evaluation(&["baseline"]), Format::Markdown);
-        assert!(
-            markdown.contains("| Sequence | MOTA | IDF1 |"),
-            "{markdown}"
-        );
+        assert!(markdown.contains("| Sequence | MOTA | IDF1 |"), "{markdown}");
     }
 
     #[test]

@@ -109,11 +109,7 @@ fn hota_detailed(r: &HotaResult) -> Vec<(String, PyValue)> {
 fn hota_summary(r: &HotaResult) -> Vec<(&'static str, Summary)> {
     let s = r.finalize();
     let mean = |v: &PerAlpha| Summary::Percent(hota::mean(v));
-    let (h0, l0, hl0) = if r.early_return {
-        (0.0, 1.0, 0.0)
-    } else {
-        (s.hota_0(), s.loc_a_0(), s.hota_loc_a_0())
-    };
+    let (h0, l0, hl0) = if r.early_return { (0.0, 1.0, 0.0) } else { (s.hota_0(), s.loc_a_0(), s.hota_loc_a_0()) };
     vec![
         ("HOTA", mean(&s.hota)),
         ("DetA", mean(&s.det_a)),
@@ -135,22 +131,10 @@ fn clear_detailed(c: &ClearCounts) -> Vec<(String, PyValue)> {
     let s = c.finalize();
     let early = c.python.early_return;
     let ratio = |x: f64| {
-        if early {
-            PyValue::Int(0)
-        } else {
-            PyValue::Float(x)
-        }
+        if early { PyValue::Int(0) } else { PyValue::Float(x) }
     };
-    let motp_sum = if c.python.motp_sum_is_float {
-        PyValue::Float(c.motp_sum)
-    } else {
-        PyValue::Int(0)
-    };
-    let frag = if c.python.frag_is_float {
-        PyValue::Float(c.fragmentations as f64)
-    } else {
-        int(c.fragmentations)
-    };
+    let motp_sum = if c.python.motp_sum_is_float { PyValue::Float(c.motp_sum) } else { PyValue::Int(0) };
+    let frag = if c.python.frag_is_float { PyValue::Float(c.fragmentations as f64) } else { int(c.fragmentations) };
     let fields = [
         ("MOTA", ratio(s.mota)),
         ("MOTP", ratio(s.motp)),
@@ -175,10 +159,7 @@ fn clear_detailed(c: &ClearCounts) -> Vec<(String, PyValue)> {
         ("Frag", frag),
         ("CLR_Frames", int(c.frames)),
     ];
-    fields
-        .into_iter()
-        .map(|(name, value)| (name.to_string(), value))
-        .collect()
+    fields.into_iter().map(|(name, value)| (name.to_string(), value)).collect()
 }
 
 fn clear_summary(c: &ClearCounts) -> Vec<(&'static str, Summary)> {
@@ -208,11 +189,7 @@ fn clear_summary(c: &ClearCounts) -> Vec<(&'static str, Summary)> {
 fn identity_detailed(c: &IdentityCounts) -> Vec<(String, PyValue)> {
     let s = c.finalize();
     let ratio = |x: f64| {
-        if c.early_return {
-            PyValue::Int(0)
-        } else {
-            PyValue::Float(x)
-        }
+        if c.early_return { PyValue::Int(0) } else { PyValue::Float(x) }
     };
     [
         ("IDF1", ratio(s.idf1)),
@@ -253,12 +230,9 @@ pub fn detailed_fields(metrics: &Metrics) -> Vec<(String, PyValue)> {
         out.extend(identity_detailed(i));
     }
     let c = &metrics.count;
-    for (name, value) in [
-        ("Dets", c.tracker_dets),
-        ("GT_Dets", c.gt_dets),
-        ("IDs", c.tracker_ids),
-        ("GT_IDs", c.gt_ids),
-    ] {
+    for (name, value) in
+        [("Dets", c.tracker_dets), ("GT_Dets", c.gt_dets), ("IDs", c.tracker_ids), ("GT_IDs", c.gt_ids)]
+    {
         out.push((name.to_string(), int(value)));
     }
     out
@@ -320,22 +294,12 @@ pub fn summary_fields(metrics: &Metrics) -> Vec<(&'static str, String)> {
         all.extend(identity_summary(i));
     }
     let c = &metrics.count;
-    for (name, value) in [
-        ("Dets", c.tracker_dets),
-        ("GT_Dets", c.gt_dets),
-        ("IDs", c.tracker_ids),
-        ("GT_IDs", c.gt_ids),
-    ] {
+    for (name, value) in
+        [("Dets", c.tracker_dets), ("GT_Dets", c.gt_dets), ("IDs", c.tracker_ids), ("GT_IDs", c.gt_ids)]
+    {
         all.push((name, Summary::Integer(value as i64)));
     }
-    SUMMARY_ORDER
-        .iter()
-        .filter_map(|name| {
-            all.iter()
-                .find(|(n, _)| n == name)
-                .map(|(n, v)| (*n, v.text()))
-        })
-        .collect()
+    SUMMARY_ORDER.iter().filter_map(|name| all.iter().find(|(n, _)| n == name).map(|(n, v)| (*n, v.text()))).collect()
 }
 
 /// A field as Python's `csv.writer` writes it (quoted only when it must be).
@@ -364,11 +328,7 @@ pub fn summary_txt(tracker: &TrackerResult) -> String {
     let fields = summary_fields(&tracker.combined);
     let mut out = String::new();
     csv_row(&mut out, fields.iter().map(|(name, _)| *name), ' ');
-    csv_row(
-        &mut out,
-        fields.iter().map(|(_, value)| value.as_str()),
-        ' ',
-    );
+    csv_row(&mut out, fields.iter().map(|(_, value)| value.as_str()), ' ');
     out
 }
 
@@ -376,18 +336,10 @@ pub fn summary_txt(tracker: &TrackerResult) -> String {
 pub fn detailed_csv(tracker: &TrackerResult) -> String {
     let combined = detailed_fields(&tracker.combined);
     let mut out = String::new();
-    csv_row(
-        &mut out,
-        std::iter::once("seq").chain(combined.iter().map(|(name, _)| name.as_str())),
-        ',',
-    );
+    csv_row(&mut out, std::iter::once("seq").chain(combined.iter().map(|(name, _)| name.as_str())), ',');
     let mut row = |name: &str, fields: &[(String, PyValue)]| {
         let values: Vec<String> = fields.iter().map(|(_, v)| v.to_python_string()).collect();
-        csv_row(
-            &mut out,
-            std::iter::once(name).chain(values.iter().map(String::as_str)),
-            ',',
-        );
+        csv_row(&mut out, std::iter::once(name).chain(values.iter().map(String::as_str)), ',');
     };
     for sequence in &tracker.sequences {
         row(&sequence.name, &detailed_fields(&sequence.metrics));
@@ -401,9 +353,7 @@ pub fn console_tables(tracker: &TrackerResult, metrics: MetricSet) -> String {
     let mut out = String::new();
     type SummaryOf = fn(&Metrics) -> Vec<(&'static str, Summary)>;
     let families: [(&str, bool, SummaryOf); 4] = [
-        ("HOTA", metrics.hota, |m| {
-            m.hota.as_ref().map(hota_summary).unwrap_or_default()
-        }),
+        ("HOTA", metrics.hota, |m| m.hota.as_ref().map(hota_summary).unwrap_or_default()),
         ("CLEAR", metrics.clear, |m| {
             let mut fields = m.clear.as_ref().map(clear_summary).unwrap_or_default();
             // The console puts sMOTA after MLR (TrackEval's summary_fields order).
@@ -413,23 +363,13 @@ pub fn console_tables(tracker: &TrackerResult, metrics: MetricSet) -> String {
             }
             fields
         }),
-        ("Identity", metrics.identity, |m| {
-            m.identity
-                .as_ref()
-                .map(identity_summary)
-                .unwrap_or_default()
-        }),
+        ("Identity", metrics.identity, |m| m.identity.as_ref().map(identity_summary).unwrap_or_default()),
         ("Count", true, |m| {
             let c = &m.count;
-            [
-                ("Dets", c.tracker_dets),
-                ("GT_Dets", c.gt_dets),
-                ("IDs", c.tracker_ids),
-                ("GT_IDs", c.gt_ids),
-            ]
-            .into_iter()
-            .map(|(n, v)| (n, Summary::Integer(v as i64)))
-            .collect()
+            [("Dets", c.tracker_dets), ("GT_Dets", c.gt_dets), ("IDs", c.tracker_ids), ("GT_IDs", c.gt_ids)]
+                .into_iter()
+                .map(|(n, v)| (n, Summary::Integer(v as i64)))
+                .collect()
         }),
     ];
     for (family, enabled, fields_of) in families {
@@ -437,11 +377,7 @@ pub fn console_tables(tracker: &TrackerResult, metrics: MetricSet) -> String {
             continue;
         }
         let header = fields_of(&tracker.combined);
-        let _ = write!(
-            out,
-            "\n{:<35}",
-            format!("{family}: {}-pedestrian", tracker.name)
-        );
+        let _ = write!(out, "\n{:<35}", format!("{family}: {}-pedestrian", tracker.name));
         for (name, _) in &header {
             let _ = write!(out, "{name:<10}");
         }

@@ -13,8 +13,8 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let temporary = parent.join(format!(".{file_name}.tmp{}", std::process::id()));
     let result = (|| -> Result<()> {
-        let mut file = std::fs::File::create(&temporary)
-            .with_context(|| format!("cannot create {}", temporary.display()))?;
+        let mut file =
+            std::fs::File::create(&temporary).with_context(|| format!("cannot create {}", temporary.display()))?;
         file.write_all(bytes).with_context(|| format!("cannot write {}", temporary.display()))?;
         file.sync_all().ok();
         std::fs::rename(&temporary, path)

@@ -158,7 +158,11 @@ impl DetectionFile {
             let row = &row[..];
             let row_number = index + 1;
             if let Some(column) = row.iter().position(|v| !v.is_finite()) {
-                return Err(InputError::row(path, row_number, format!("non-finite value {} in column {}", row[column], column + 1)));
+                return Err(InputError::row(
+                    path,
+                    row_number,
+                    format!("non-finite value {} in column {}", row[column], column + 1),
+                ));
             }
             let frame = row[0];
             if frame.fract() != 0.0 || frame < 1.0 || frame > f64::from(length) {
@@ -218,7 +222,8 @@ struct NpyRows<R: std::io::Read> {
 impl<R: std::io::Read> NpyRows<R> {
     /// Reads and checks the header (2-D, C order, '<f8' or '<f4').
     fn open(path: &Path, reader: R) -> Result<Self, InputError> {
-        let npy = npyz::NpyFile::new(reader).map_err(|e| InputError::file(path, format!("not a valid .npy file: {e}")))?;
+        let npy =
+            npyz::NpyFile::new(reader).map_err(|e| InputError::file(path, format!("not a valid .npy file: {e}")))?;
         if npy.order() == npyz::Order::Fortran {
             return Err(InputError::file(path, "Fortran-order arrays are not supported; save the matrix in C order"));
         }
@@ -240,9 +245,10 @@ impl<R: std::io::Read> NpyRows<R> {
             Element::F8 => 8,
             Element::F4 => 4,
         };
-        let row_bytes = columns.checked_mul(size).filter(|&b| b <= 1 << 24).ok_or_else(|| {
-            InputError::file(path, format!("expected a detection matrix, found {columns} columns"))
-        })?;
+        let row_bytes = columns
+            .checked_mul(size)
+            .filter(|&b| b <= 1 << 24)
+            .ok_or_else(|| InputError::file(path, format!("expected a detection matrix, found {columns} columns")))?;
         Ok(Self { rows, columns, element, reader: npy.into_inner(), buffer: vec![0; row_bytes] })
     }
 
@@ -252,7 +258,12 @@ impl<R: std::io::Read> NpyRows<R> {
             if e.kind() == std::io::ErrorKind::UnexpectedEof {
                 InputError::file(
                     path,
-                    format!("truncated data: the header announces {} rows of {} values, the data ends in row {}", self.rows, self.columns, index + 1),
+                    format!(
+                        "truncated data: the header announces {} rows of {} values, the data ends in row {}",
+                        self.rows,
+                        self.columns,
+                        index + 1
+                    ),
                 )
             } else {
                 InputError::file(path, format!("cannot read detection file: {e}"))

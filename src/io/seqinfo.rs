@@ -59,7 +59,11 @@ impl SeqInfo {
             let value = value.trim();
             let number = |what: &str| -> Result<u32, InputError> {
                 value.parse::<u32>().map_err(|_| {
-                    InputError::line(path, line_number, format!("{what} must be a non-negative integer, found {value:?}"))
+                    InputError::line(
+                        path,
+                        line_number,
+                        format!("{what} must be a non-negative integer, found {value:?}"),
+                    )
                 })
             };
             match key.as_str() {
@@ -99,7 +103,10 @@ mod tests {
     fn parses_a_motchallenge_file() {
         let text = "[Sequence]\nname=MOT16-02\nimDir=img1\nframeRate=30\nseqLength=600\nimWidth=1920\nimHeight=1080\nimExt=.jpg\n";
         let info = SeqInfo::parse(Path::new("x/seqinfo.ini"), text).unwrap();
-        assert_eq!(info, SeqInfo { name: "MOT16-02".into(), length: 600, frame_rate: 30.0, image_width: 1920, image_height: 1080 });
+        assert_eq!(
+            info,
+            SeqInfo { name: "MOT16-02".into(), length: 600, frame_rate: 30.0, image_width: 1920, image_height: 1080 }
+        );
     }
 
     #[test]

@@ -24,12 +24,8 @@ pub fn zip_bytes(entries: &[(String, Vec<u8>)]) -> Result<Vec<u8>> {
         .system(System::Unix);
     let mut writer = ZipWriter::new(Cursor::new(Vec::new()));
     for (name, contents) in sorted {
-        writer
-            .start_file(name.as_str(), options)
-            .with_context(|| format!("cannot add {name} to the zip"))?;
-        writer
-            .write_all(contents)
-            .with_context(|| format!("cannot write {name} into the zip"))?;
+        writer.start_file(name.as_str(), options).with_context(|| format!("cannot add {name} to the zip"))?;
+        writer.write_all(contents).with_context(|| format!("cannot write {name} into the zip"))?;
     }
     let cursor = writer.finish().context("cannot finish the zip")?;
     Ok(cursor.into_inner())

@@ -70,22 +70,14 @@ mod tests {
     #[test]
     fn mot16_has_seven_test_sequences() {
         let names = Benchmark::Mot16.test_sequences();
-        assert_eq!(
-            names,
-            [
-                "MOT16-01", "MOT16-03", "MOT16-06", "MOT16-07", "MOT16-08", "MOT16-12", "MOT16-14"
-            ]
-        );
+        assert_eq!(names, ["MOT16-01", "MOT16-03", "MOT16-06", "MOT16-07", "MOT16-08", "MOT16-12", "MOT16-14"]);
     }
 
     #[test]
     fn mot17_has_21_test_and_21_train_sequences() {
         let test = Benchmark::Mot17.test_sequences();
         assert_eq!(test.len(), 21);
-        assert_eq!(
-            &test[..3],
-            ["MOT17-01-DPM", "MOT17-01-FRCNN", "MOT17-01-SDP"]
-        );
+        assert_eq!(&test[..3], ["MOT17-01-DPM", "MOT17-01-FRCNN", "MOT17-01-SDP"]);
         let train = Benchmark::Mot17.train_sequences();
         assert_eq!(train.len(), 21);
         assert_eq!(train[20], "MOT17-13-SDP");

@@ -110,11 +110,7 @@ impl fmt::Display for Rejection {
             )?;
         }
         for (path, reason) in &self.unexpected {
-            write!(
-                f,
-                "\n  {}: unexpected result file: {reason}",
-                path.display()
-            )?;
+            write!(f, "\n  {}: unexpected result file: {reason}", path.display())?;
         }
         for problem in &self.problems {
             write!(f, "\n  {problem}")?;
@@ -156,11 +152,8 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
         split: Split::Test,
     }];
     if let Some(train_dir) = &config.train_results_dir {
-        let train = Source {
-            dir: train_dir.clone(),
-            expected: config.benchmark.train_sequences(),
-            split: Split::Train,
-        };
+        let train =
+            Source { dir: train_dir.clone(), expected: config.benchmark.train_sequences(), split: Split::Train };
         if same_folder(train_dir, &config.results_dir) {
             sources[0].expected.extend(train.expected);
         } else {
@@ -181,30 +174,18 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
                 skipped.push(path);
                 continue;
             }
-            let stem = path
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_default();
+            let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
             if source.expected.contains(&stem) {
                 present.insert(stem.clone());
-                let split = if config.benchmark.train_sequences().contains(&stem) {
-                    Split::Train
-                } else {
-                    source.split
-                };
+                let split =
+                    if config.benchmark.train_sequences().contains(&stem) { Split::Train } else { source.split };
                 found.push((stem, path, split));
             } else {
                 let reason = unexpected_reason(config, &stem);
                 rejection.unexpected.push((path, reason));
             }
         }
-        missing.extend(
-            source
-                .expected
-                .iter()
-                .filter(|name| !present.contains(*name))
-                .cloned(),
-        );
+        missing.extend(source.expected.iter().filter(|name| !present.contains(*name)).cloned());
     }
     missing.sort();
     if !config.allow_missing {
@@ -224,27 +205,18 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
         let bytes = match std::fs::read(&path) {
             Ok(bytes) => bytes,
             Err(e) => {
-                rejection
-                    .problems
-                    .push(InputError::file(&path, format!("cannot read: {e}")));
+                rejection.problems.push(InputError::file(&path, format!("cannot read: {e}")));
                 continue;
             }
         };
         let Ok(text) = std::str::from_utf8(&bytes) else {
-            rejection
-                .problems
-                .push(InputError::file(&path, "not a text file (invalid UTF-8)"));
+            rejection.problems.push(InputError::file(&path, "not a text file (invalid UTF-8)"));
             continue;
         };
         match results_file::validate(&path, text, sequence_length) {
             Ok(summary) => {
                 entries.push((entry_name(&sequence), bytes.clone()));
-                sequences.push(PackedSequence {
-                    sequence,
-                    source: path,
-                    summary,
-                    sequence_length,
-                });
+                sequences.push(PackedSequence { sequence, source: path, summary, sequence_length });
             }
             Err(problem) => rejection.problems.push(problem),
         }
@@ -262,19 +234,12 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
     sequences.sort_by(|a, b| a.sequence.cmp(&b.sequence));
     let zip = archive::zip_bytes(&entries)?;
     write_atomic(&config.out, &zip)?;
-    Ok(Packed {
-        sequences,
-        missing,
-        skipped,
-        out: config.out.clone(),
-        zip_bytes: zip.len(),
-    })
+    Ok(Packed { sequences, missing, skipped, out: config.out.clone(), zip_bytes: zip.len() })
 }
 
 /// The entries of a folder, sorted by name.
 fn list_folder(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
-    let reader = std::fs::read_dir(dir)
-        .with_context(|| format!("cannot read the results folder {}", dir.display()))?;
+    let reader = std::fs::read_dir(dir).with_context(|| format!("cannot read the results folder {}", dir.display()))?;
     let mut paths = Vec::new();
     for entry in reader {
         let entry = entry.with_context(|| format!("cannot list {}", dir.display()))?;
@@ -298,9 +263,7 @@ fn unexpected_reason(config: &SubmitConfig, stem: &str) -> String {
     if benchmark.train_sequences().iter().any(|s| s == stem) {
         return match (benchmark, &config.train_results_dir) {
             (Benchmark::Mot17, None) => {
-                format!(
-                    "{stem} is a {benchmark} train sequence (pass --with-train DIR to include train results)"
-                )
+                format!("{stem} is a {benchmark} train sequence (pass --with-train DIR to include train results)")
             }
             _ => format!("{stem} is a {benchmark} train sequence, not expected in this folder"),
         };
@@ -311,27 +274,15 @@ fn unexpected_reason(config: &SubmitConfig, stem: &str) -> String {
 /// The seqLength of a sequence, from `--mot-dir`: `<mot-dir>/<SEQ>/seqinfo.ini` for test
 /// sequences (required once `--mot-dir` is given); train sequences are looked up in the
 /// sibling `train/` folder when it exists, and go unchecked otherwise.
-fn sequence_length(
-    config: &SubmitConfig,
-    sequence: &str,
-    split: Split,
-) -> Result<Option<u32>, InputError> {
+fn sequence_length(config: &SubmitConfig, sequence: &str, split: Split) -> Result<Option<u32>, InputError> {
     let Some(mot_dir) = &config.mot_dir else {
         return Ok(None);
     };
     match split {
         Split::Test => SeqInfo::read(&mot_dir.join(sequence)).map(|info| Some(info.length)),
         Split::Train => {
-            let dir = mot_dir
-                .parent()
-                .unwrap_or(Path::new("."))
-                .join("train")
-                .join(sequence);
-            if dir.join("seqinfo.ini").is_file() {
-                SeqInfo::read(&dir).map(|info| Some(info.length))
-            } else {
-                Ok(None)
-            }
+            let dir = mot_dir.parent().unwrap_or(Path::new(".")).join("train").join(sequence);
+            if dir.join("seqinfo.ini").is_file() { SeqInfo::read(&dir).map(|info| Some(info.length)) } else { Ok(None) }
         }
     }
 }
@@ -369,22 +320,13 @@ mod tests {
         write_results(&config.results_dir, &names);
         std::fs::write(config.results_dir.join("MOT16-01.txt"), "1,1,0,0,-5,5\n").unwrap();
         std::fs::write(config.results_dir.join("MOT16-02.txt"), ROW).unwrap();
-        let Err(SubmitError::Rejected(rejection)) = pack(&config) else {
-            panic!("must be rejected")
-        };
+        let Err(SubmitError::Rejected(rejection)) = pack(&config) else { panic!("must be rejected") };
         assert_eq!(rejection.missing, ["MOT16-03", "MOT16-12"]);
         assert_eq!(rejection.unexpected.len(), 1);
-        assert!(
-            rejection.unexpected[0]
-                .1
-                .contains("MOT16-02 is a MOT16 train sequence")
-        );
+        assert!(rejection.unexpected[0].1.contains("MOT16-02 is a MOT16 train sequence"));
         assert_eq!(rejection.problems.len(), 1);
         let text = rejection.to_string();
-        assert!(
-            text.starts_with("the results do not validate (3 problems), no zip written:"),
-            "{text}"
-        );
+        assert!(text.starts_with("the results do not validate (3 problems), no zip written:"), "{text}");
         assert!(!config.out.exists());
     }
 
@@ -422,10 +364,8 @@ mod tests {
         write_results(&config.results_dir, &Benchmark::Mot17.test_sequences());
         write_results(&train_dir, &Benchmark::Mot17.train_sequences());
         let mot17 = temp.path().join("MOT17");
-        for (split, names) in [
-            ("test", Benchmark::Mot17.test_sequences()),
-            ("train", vec!["MOT17-02-SDP".to_string()]),
-        ] {
+        for (split, names) in [("test", Benchmark::Mot17.test_sequences()), ("train", vec!["MOT17-02-SDP".to_string()])]
+        {
             for name in names {
                 let dir = mot17.join(split).join(&name);
                 std::fs::create_dir_all(&dir).unwrap();
@@ -435,25 +375,12 @@ mod tests {
         config.mot_dir = Some(mot17.join("test"));
         config.train_results_dir = Some(train_dir.clone());
         let packed = pack(&config).unwrap();
-        let length_of = |name: &str| {
-            packed
-                .sequences
-                .iter()
-                .find(|s| s.sequence == name)
-                .unwrap()
-                .sequence_length
-        };
+        let length_of = |name: &str| packed.sequences.iter().find(|s| s.sequence == name).unwrap().sequence_length;
         assert_eq!(length_of("MOT17-01-DPM"), Some(5));
         assert_eq!(length_of("MOT17-02-SDP"), Some(5));
-        assert_eq!(
-            length_of("MOT17-02-DPM"),
-            None,
-            "no seqinfo.ini there: unchecked"
-        );
+        assert_eq!(length_of("MOT17-02-DPM"), None, "no seqinfo.ini there: unchecked");
         std::fs::write(train_dir.join("MOT17-02-SDP.txt"), "6,1,0,0,1,1\n").unwrap();
-        let Err(SubmitError::Rejected(rejection)) = pack(&config) else {
-            panic!("frame 6 > seqLength 5")
-        };
+        let Err(SubmitError::Rejected(rejection)) = pack(&config) else { panic!("frame 6 > seqLength 5") };
         assert!(
             rejection.problems[0]
                 .to_string()

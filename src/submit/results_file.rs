@@ -31,11 +31,7 @@ pub struct ResultsFileSummary {
 
 /// Checks the text of one result file. `sequence_length` (from `seqinfo.ini`) bounds the
 /// frame numbers when given. Returns the first problem, naming the file and line.
-pub fn validate(
-    path: &Path,
-    text: &str,
-    sequence_length: Option<u32>,
-) -> Result<ResultsFileSummary, InputError> {
+pub fn validate(path: &Path, text: &str, sequence_length: Option<u32>) -> Result<ResultsFileSummary, InputError> {
     let mut first_line_of: HashMap<(u64, u64), usize> = HashMap::new();
     let mut frames = BTreeSet::new();
     let mut ids = BTreeSet::new();
@@ -65,38 +61,22 @@ pub fn validate(
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| {
-                    error(format!(
-                        "column {} must be a finite number, found {field:?}",
-                        column + 1
-                    ))
-                })?;
+                .ok_or_else(|| error(format!("column {} must be a finite number, found {field:?}", column + 1)))?;
             values.push(value);
         }
-        let frame = whole_number(values[0]).filter(|&f| f >= 1).ok_or_else(|| {
-            error(format!(
-                "frame must be a whole number >= 1, found {}",
-                fields[0]
-            ))
-        })?;
-        let id = whole_number(values[1]).filter(|&i| i >= 1).ok_or_else(|| {
-            error(format!(
-                "id must be a whole number >= 1, found {}",
-                fields[1]
-            ))
-        })?;
+        let frame = whole_number(values[0])
+            .filter(|&f| f >= 1)
+            .ok_or_else(|| error(format!("frame must be a whole number >= 1, found {}", fields[0])))?;
+        let id = whole_number(values[1])
+            .filter(|&i| i >= 1)
+            .ok_or_else(|| error(format!("id must be a whole number >= 1, found {}", fields[1])))?;
         if values[4] <= 0.0 || values[5] <= 0.0 {
-            return Err(error(format!(
-                "box width and height must be positive, found w={} h={}",
-                fields[4], fields[5]
-            )));
+            return Err(error(format!("box width and height must be positive, found w={} h={}", fields[4], fields[5])));
         }
         if let Some(length) = sequence_length
             && frame > u64::from(length)
         {
-            return Err(error(format!(
-                "frame {frame} is beyond the sequence's seqLength {length}"
-            )));
+            return Err(error(format!("frame {frame} is beyond the sequence's seqLength {length}")));
         }
         if let Some(&class) = values.get(CLASS_COLUMN)
             && class.trunc() as i64 > MAX_TRACKER_CLASS
@@ -107,21 +87,14 @@ pub fn validate(
             )));
         }
         if let Some(first) = first_line_of.insert((frame, id), line_number) {
-            return Err(error(format!(
-                "id {id} appears twice in frame {frame} (first on line {first})"
-            )));
+            return Err(error(format!("id {id} appears twice in frame {frame} (first on line {first})")));
         }
         frames.insert(frame);
         ids.insert(id);
         rows += 1;
         last_frame = last_frame.max(frame);
     }
-    Ok(ResultsFileSummary {
-        rows,
-        frames: frames.len(),
-        ids: ids.len(),
-        last_frame,
-    })
+    Ok(ResultsFileSummary { rows, frames: frames.len(), ids: ids.len(), last_frame })
 }
 
 /// `value` as an integer when it is a whole number that fits (`3` and `3.0`, not `3.5`).
@@ -140,29 +113,9 @@ mod tests {
     #[test]
     fn counts_rows_frames_and_ids() {
         let text = "1,1,10.5,20,30,60,1,-1,-1,-1\n1,2,50,20,30,60,1,-1,-1,-1\n\n3 1 11 21 30 60 1 -1 -1 -1\n";
-        assert_eq!(
-            check(text),
-            Ok(ResultsFileSummary {
-                rows: 3,
-                frames: 2,
-                ids: 2,
-                last_frame: 3
-            })
-        );
-        assert_eq!(
-            check(""),
-            Ok(ResultsFileSummary {
-                rows: 0,
-                frames: 0,
-                ids: 0,
-                last_frame: 0
-            })
-        );
-        assert_eq!(
-            check("2.0,7.0,0,0,1,1\n").map(|s| s.rows),
-            Ok(1),
-            "six columns and whole floats are fine"
-        );
+        assert_eq!(check(text), Ok(ResultsFileSummary { rows: 3, frames: 2, ids: 2, last_frame: 3 }));
+        assert_eq!(check(""), Ok(ResultsFileSummary { rows: 0, frames: 0, ids: 0, last_frame: 0 }));
+        assert_eq!(check("2.0,7.0,0,0,1,1\n").map(|s| s.rows), Ok(1), "six columns and whole floats are fine");
     }
 
     #[test]
@@ -170,57 +123,21 @@ mod tests {
         let ok = "1,1,0,0,10,10,1,-1,-1,-1\n";
         let cases = [
             ("1,1,0,0,10\n", "r/MOT16-01.txt:2: expected 6 to 10 columns"),
-            (
-                "1,1,0,0,10,nan,1,-1,-1,-1\n",
-                "r/MOT16-01.txt:2: column 6 must be a finite number",
-            ),
-            (
-                "1,1,0,x,10,10\n",
-                "r/MOT16-01.txt:2: column 4 must be a finite number, found \"x\"",
-            ),
-            (
-                "0,1,0,0,10,10\n",
-                "r/MOT16-01.txt:2: frame must be a whole number >= 1, found 0",
-            ),
-            (
-                "1.5,1,0,0,10,10\n",
-                "r/MOT16-01.txt:2: frame must be a whole number >= 1",
-            ),
-            (
-                "2,0,0,0,10,10\n",
-                "r/MOT16-01.txt:2: id must be a whole number >= 1, found 0",
-            ),
-            (
-                "2,-3,0,0,10,10\n",
-                "r/MOT16-01.txt:2: id must be a whole number >= 1, found -3",
-            ),
-            (
-                "2,1,0,0,0,10\n",
-                "r/MOT16-01.txt:2: box width and height must be positive, found w=0 h=10",
-            ),
-            (
-                "2,1,0,0,10,-1\n",
-                "r/MOT16-01.txt:2: box width and height must be positive",
-            ),
-            (
-                "11,1,0,0,10,10\n",
-                "r/MOT16-01.txt:2: frame 11 is beyond the sequence's seqLength 10",
-            ),
-            (
-                "1,1,5,5,10,10\n",
-                "r/MOT16-01.txt:2: id 1 appears twice in frame 1 (first on line 1)",
-            ),
-            (
-                "2,1,0,0,10,10,1,4.48,2,0\n",
-                "r/MOT16-01.txt:2: column 8 is 4.48",
-            ),
+            ("1,1,0,0,10,nan,1,-1,-1,-1\n", "r/MOT16-01.txt:2: column 6 must be a finite number"),
+            ("1,1,0,x,10,10\n", "r/MOT16-01.txt:2: column 4 must be a finite number, found \"x\""),
+            ("0,1,0,0,10,10\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1, found 0"),
+            ("1.5,1,0,0,10,10\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1"),
+            ("2,0,0,0,10,10\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found 0"),
+            ("2,-3,0,0,10,10\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found -3"),
+            ("2,1,0,0,0,10\n", "r/MOT16-01.txt:2: box width and height must be positive, found w=0 h=10"),
+            ("2,1,0,0,10,-1\n", "r/MOT16-01.txt:2: box width and height must be positive"),
+            ("11,1,0,0,10,10\n", "r/MOT16-01.txt:2: frame 11 is beyond the sequence's seqLength 10"),
+            ("1,1,5,5,10,10\n", "r/MOT16-01.txt:2: id 1 appears twice in frame 1 (first on line 1)"),
+            ("2,1,0,0,10,10,1,4.48,2,0\n", "r/MOT16-01.txt:2: column 8 is 4.48"),
         ];
         for (second_line, expected) in cases {
             let message = check(&format!("{ok}{second_line}")).unwrap_err();
-            assert!(
-                message.starts_with(expected),
-                "{message:?} should start with {expected:?}"
-            );
+            assert!(message.starts_with(expected), "{message:?} should start with {expected:?}");
         }
     }
 

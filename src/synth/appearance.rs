@@ -44,10 +44,7 @@ pub fn base_vectors(scene: &Scene, random: &mut Random) -> BTreeMap<u32, Feature
     }
     for actor in &scene.actors {
         if let Look::Like(model) = actor.look {
-            let model = bases
-                .get(&model)
-                .copied()
-                .unwrap_or_else(|| random_unit(random));
+            let model = bases.get(&model).copied().unwrap_or_else(|| random_unit(random));
             let offset = random_unit(random);
             let mut base = [0.0; FEATURE_DIM];
             for (index, value) in base.iter_mut().enumerate() {
@@ -87,20 +84,12 @@ mod tests {
         let a1 = observe(&bases[&1], 1.0, 0.0, &mut random);
         let a2 = observe(&bases[&1], 1.0, 0.0, &mut random);
         let other = observe(&bases[&2], 1.0, 0.0, &mut random);
-        assert!(
-            cosine_distance(&a1, &a2) < 0.1,
-            "{}",
-            cosine_distance(&a1, &a2)
-        );
+        assert!(cosine_distance(&a1, &a2) < 0.1, "{}", cosine_distance(&a1, &a2));
         assert!(cosine_distance(&a1, &other) > 0.6);
         // 6 looks like 5: within Deep SORT's 0.2 gate, so appearance alone cannot tell them apart.
         let look_alike = observe(&bases[&6], 1.0, 0.0, &mut random);
         let model = observe(&bases[&5], 1.0, 0.0, &mut random);
-        assert!(
-            cosine_distance(&look_alike, &model) < 0.2,
-            "{}",
-            cosine_distance(&look_alike, &model)
-        );
+        assert!(cosine_distance(&look_alike, &model) < 0.2, "{}", cosine_distance(&look_alike, &model));
         let norm: f64 = a1.iter().map(|v| v * v).sum::<f64>().sqrt();
         assert!((norm - 1.0).abs() < 1e-12);
     }

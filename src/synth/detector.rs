@@ -85,15 +85,8 @@ pub fn detect(scene: &Scene, gt: &[GtRow], random: &mut Random) -> Vec<Detection
             let score = (0.30 + 0.55 * visible + 0.08 * random.normal()
                 - if row.tlwh.h < SMALL_HEIGHT { 0.12 } else { 0.0 })
             .clamp(0.02, 0.99);
-            let extra_noise = if kind == Kind::Reflection {
-                REFLECTION_FEATURE_NOISE
-            } else {
-                0.0
-            };
-            let base = bases
-                .get(&row.id)
-                .copied()
-                .unwrap_or_else(|| random_unit(&mut appearance_random));
+            let extra_noise = if kind == Kind::Reflection { REFLECTION_FEATURE_NOISE } else { 0.0 };
+            let base = bases.get(&row.id).copied().unwrap_or_else(|| random_unit(&mut appearance_random));
             if let Some(detection) = finish(
                 frame,
                 tlwh,
@@ -114,9 +107,7 @@ pub fn detect(scene: &Scene, gt: &[GtRow], random: &mut Random) -> Vec<Detection
                 };
                 let score = random.range(0.05, 0.4);
                 let feature = observe(&base, visible * 0.6, extra_noise, &mut appearance_random);
-                if let Some(mut detection) =
-                    finish(frame, doubled, score, feature, Some(row.id), width, height)
-                {
+                if let Some(mut detection) = finish(frame, doubled, score, feature, Some(row.id), width, height) {
                     detection.doubled = true;
                     detections.push(detection);
                 }
@@ -130,22 +121,11 @@ pub fn detect(scene: &Scene, gt: &[GtRow], random: &mut Random) -> Vec<Detection
             let foot_y = random.range(scene.horizon + 60.0, height);
             let h = scene.person_height(foot_y) * random.range(0.5, 1.1);
             let w = h * random.range(0.3, 0.55);
-            let tlwh = Tlwh {
-                x: random.range(-0.2 * w, width - 0.8 * w),
-                y: foot_y - h,
-                w,
-                h,
-            };
+            let tlwh = Tlwh { x: random.range(-0.2 * w, width - 0.8 * w), y: foot_y - h, w, h };
             let score = random.range(0.02, 0.5);
-            if let Some(detection) = finish(
-                frame,
-                tlwh,
-                score,
-                random_unit(&mut appearance_random),
-                None,
-                width,
-                height,
-            ) {
+            if let Some(detection) =
+                finish(frame, tlwh, score, random_unit(&mut appearance_random), None, width, height)
+            {
                 detections.push(detection);
             }
         }
@@ -157,13 +137,8 @@ pub fn detect(scene: &Scene, gt: &[GtRow], random: &mut Random) -> Vec<Detection
 
 /// The probability of detecting a person with `visible` fraction and box height `h`.
 fn detection_probability(visible: f64, h: f64) -> f64 {
-    let ramp = (visible - MIN_DETECTABLE_VISIBILITY)
-        / (FULL_DETECTION_VISIBILITY - MIN_DETECTABLE_VISIBILITY);
-    let small = if h < SMALL_HEIGHT {
-        SMALL_DETECTION_FACTOR
-    } else {
-        1.0
-    };
+    let ramp = (visible - MIN_DETECTABLE_VISIBILITY) / (FULL_DETECTION_VISIBILITY - MIN_DETECTABLE_VISIBILITY);
+    let small = if h < SMALL_HEIGHT { SMALL_DETECTION_FACTOR } else { 1.0 };
     DETECTION_RATE * ramp.clamp(0.0, 1.0) * small
 }
 
@@ -189,12 +164,7 @@ fn noisy_box(row: &GtRow, random: &mut Random) -> Tlwh {
     let h = target.h * (1.0 + size_sigma * random.normal()) + PIXEL_NOISE * random.normal();
     let cx = target.x + target.w / 2.0 + centre_sigma * 0.6 * random.normal();
     let cy = target.y + target.h / 2.0 + centre_sigma * random.normal();
-    Tlwh {
-        x: cx - w / 2.0,
-        y: cy - h / 2.0,
-        w,
-        h,
-    }
+    Tlwh { x: cx - w / 2.0, y: cy - h / 2.0, w, h }
 }
 
 /// Clips a box to the image, rounds it and the score as written, and makes the detection;
@@ -216,20 +186,8 @@ fn finish(
         return None;
     }
     let (x, y) = (rounded(left, 2), rounded(top, 2));
-    let tlwh = Tlwh {
-        x,
-        y,
-        w: rounded(right - left, 2),
-        h: rounded(bottom - top, 2),
-    };
-    Some(Detection {
-        frame,
-        tlwh,
-        score: rounded(score, 3),
-        feature,
-        source,
-        doubled: false,
-    })
+    let tlwh = Tlwh { x, y, w: rounded(right - left, 2), h: rounded(bottom - top, 2) };
+    Some(Detection { frame, tlwh, score: rounded(score, 3), feature, source, doubled: false })
 }
 
 #[cfg(test)]
@@ -247,47 +205,10 @@ mod tests {
     #[test]
     fn boxes_are_clipped_and_rounded() {
         let feature = [0.0; 128];
-        let d = finish(
-            3,
-            Tlwh {
-                x: -10.0,
-                y: 5.123456,
-                w: 50.0,
-                h: 100.0,
-            },
-            0.12345,
-            feature,
-            None,
-            1920.0,
-            1080.0,
-        )
-        .unwrap();
-        assert_eq!(
-            d.tlwh,
-            Tlwh {
-                x: 0.0,
-                y: 5.12,
-                w: 40.0,
-                h: 100.0
-            }
-        );
+        let d = finish(3, Tlwh { x: -10.0, y: 5.123456, w: 50.0, h: 100.0 }, 0.12345, feature, None, 1920.0, 1080.0)
+            .unwrap();
+        assert_eq!(d.tlwh, Tlwh { x: 0.0, y: 5.12, w: 40.0, h: 100.0 });
         assert_eq!(d.score, 0.123);
-        assert!(
-            finish(
-                3,
-                Tlwh {
-                    x: 1918.0,
-                    y: 5.0,
-                    w: 50.0,
-                    h: 100.0
-                },
-                0.5,
-                feature,
-                None,
-                1920.0,
-                1080.0
-            )
-            .is_none()
-        );
+        assert!(finish(3, Tlwh { x: 1918.0, y: 5.0, w: 50.0, h: 100.0 }, 0.5, feature, None, 1920.0, 1080.0).is_none());
     }
 }

@@ -52,10 +52,7 @@ pub fn det_text(detections: &[Detection]) -> String {
     let mut text = String::new();
     for d in detections {
         let b = d.tlwh;
-        text.push_str(&format!(
-            "{},-1,{:.2},{:.2},{:.2},{:.2},{:.3},-1,-1,-1\n",
-            d.frame, b.x, b.y, b.w, b.h, d.score
-        ));
+        text.push_str(&format!("{},-1,{:.2},{:.2},{:.2},{:.2},{:.3},-1,-1,-1\n", d.frame, b.x, b.y, b.w, b.h, d.score));
     }
     text
 }
@@ -64,11 +61,8 @@ pub fn det_text(detections: &[Detection]) -> String {
 /// [`det_text`].
 pub fn npy_bytes(detections: &[Detection]) -> Vec<u8> {
     let columns = DETECTION_COLUMNS + FEATURE_DIM;
-    let mut header = format!(
-        "{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}",
-        detections.len(),
-        columns
-    );
+    let mut header =
+        format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}", detections.len(), columns);
     // numpy pads the header with spaces so that the data starts at a multiple of 64 bytes.
     let preamble = 6 + 2 + 2;
     while (preamble + header.len() + 1) % 64 != 0 {
@@ -81,18 +75,7 @@ pub fn npy_bytes(detections: &[Detection]) -> Vec<u8> {
     bytes.extend_from_slice(header.as_bytes());
     for d in detections {
         let b = d.tlwh;
-        let row = [
-            f64::from(d.frame),
-            -1.0,
-            b.x,
-            b.y,
-            b.w,
-            b.h,
-            d.score,
-            -1.0,
-            -1.0,
-            -1.0,
-        ];
+        let row = [f64::from(d.frame), -1.0, b.x, b.y, b.w, b.h, d.score, -1.0, -1.0, -1.0];
         for value in row {
             bytes.extend_from_slice(&(value as f32).to_le_bytes());
         }
@@ -113,12 +96,7 @@ mod tests {
         feature[0] = 1.0;
         Detection {
             frame: 7,
-            tlwh: Tlwh {
-                x: 1.5,
-                y: 2.25,
-                w: 30.0,
-                h: 75.12,
-            },
+            tlwh: Tlwh { x: 1.5, y: 2.25, w: 30.0, h: 75.12 },
             score: 0.875,
             feature,
             source: None,
@@ -128,10 +106,7 @@ mod tests {
 
     #[test]
     fn det_rows_have_the_motchallenge_layout() {
-        assert_eq!(
-            det_text(&[detection()]),
-            "7,-1,1.50,2.25,30.00,75.12,0.875,-1,-1,-1\n"
-        );
+        assert_eq!(det_text(&[detection()]), "7,-1,1.50,2.25,30.00,75.12,0.875,-1,-1,-1\n");
     }
 
     #[test]
@@ -143,11 +118,6 @@ mod tests {
         assert_eq!(npy.shape(), &[2, 138]);
         assert_eq!(npy.dtype(), npyz::DType::Plain("<f4".parse().unwrap()));
         let values: Vec<f32> = npy.into_vec().unwrap();
-        assert_eq!(
-            &values[..11],
-            &[
-                7.0, -1.0, 1.5, 2.25, 30.0, 75.12, 0.875, -1.0, -1.0, -1.0, 1.0
-            ]
-        );
+        assert_eq!(&values[..11], &[7.0, -1.0, 1.5, 2.25, 30.0, 75.12, 0.875, -1.0, -1.0, -1.0, 1.0]);
     }
 }

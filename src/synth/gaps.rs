@@ -57,11 +57,7 @@ impl GapCounts {
 
 /// The gaps of every evaluated pedestrian (gt conf 1, class 1), by id then frame.
 pub fn detection_gaps(gt: &[GtRow], detections: &[Detection]) -> Vec<Gap> {
-    let evaluated: BTreeSet<u32> = gt
-        .iter()
-        .filter(|r| r.considered && r.class == 1)
-        .map(|r| r.id)
-        .collect();
+    let evaluated: BTreeSet<u32> = gt.iter().filter(|r| r.considered && r.class == 1).map(|r| r.id).collect();
     let mut detected: BTreeMap<u32, BTreeSet<u32>> = BTreeMap::new();
     for detection in detections.iter().filter(|d| !d.doubled) {
         if let Some(id) = detection.source.filter(|id| evaluated.contains(id)) {
@@ -73,11 +69,7 @@ pub fn detection_gaps(gt: &[GtRow], detections: &[Detection]) -> Vec<Gap> {
         let frames: Vec<u32> = frames.into_iter().collect();
         for pair in frames.windows(2) {
             if pair[1] > pair[0] + 1 {
-                gaps.push(Gap {
-                    id,
-                    first: pair[0] + 1,
-                    length: pair[1] - pair[0] - 1,
-                });
+                gaps.push(Gap { id, first: pair[0] + 1, length: pair[1] - pair[0] - 1 });
             }
         }
     }
@@ -90,29 +82,8 @@ mod tests {
 
     #[test]
     fn lengths_are_classified_at_the_tracker_limits() {
-        let gap = |length| Gap {
-            id: 1,
-            first: 1,
-            length,
-        };
-        let counts = GapCounts::of(&[
-            gap(1),
-            gap(4),
-            gap(5),
-            gap(29),
-            gap(30),
-            gap(59),
-            gap(60),
-            gap(200),
-        ]);
-        assert_eq!(
-            counts,
-            GapCounts {
-                flicker: 2,
-                short: 2,
-                medium: 2,
-                long: 2
-            }
-        );
+        let gap = |length| Gap { id: 1, first: 1, length };
+        let counts = GapCounts::of(&[gap(1), gap(4), gap(5), gap(29), gap(30), gap(59), gap(60), gap(200)]);
+        assert_eq!(counts, GapCounts { flicker: 2, short: 2, medium: 2, long: 2 });
     }
 }

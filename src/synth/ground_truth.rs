@@ -38,15 +38,10 @@ pub fn ground_truth(scene: &Scene) -> Vec<GtRow> {
         for &(index, tlwh) in &present {
             let actor = &scene.actors[index];
             let foot = tlwh.bottom();
-            let mut covers: Vec<Tlwh> = scene
-                .occluders
-                .iter()
-                .filter(|o| o.rect.bottom() > foot)
-                .map(|o| o.rect)
-                .collect();
+            let mut covers: Vec<Tlwh> =
+                scene.occluders.iter().filter(|o| o.rect.bottom() > foot).map(|o| o.rect).collect();
             for &(other, other_box) in &present {
-                let nearer =
-                    other_box.bottom() > foot || (other_box.bottom() == foot && other < index);
+                let nearer = other_box.bottom() > foot || (other_box.bottom() == foot && other < index);
                 if other != index && scene.actors[other].kind.occludes() && nearer {
                     covers.push(other_box);
                 }
@@ -88,10 +83,7 @@ mod tests {
         let person_1: Vec<&GtRow> = rows.iter().filter(|r| r.id == 1).collect();
         assert_eq!(person_1.len(), 300);
         assert!(person_1[0].visibility.fraction > 0.999);
-        assert!(
-            person_1.iter().any(|r| r.visibility.fraction == 0.0),
-            "pillar A hides person 1 fully"
-        );
+        assert!(person_1.iter().any(|r| r.visibility.fraction == 0.0), "pillar A hides person 1 fully");
         assert!(person_1[299].visibility.fraction > 0.999);
         let occluder_rows = rows.iter().filter(|r| r.kind.is_none()).count();
         assert_eq!(occluder_rows, 300 * scene.occluders.len());

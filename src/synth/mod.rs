@@ -73,11 +73,7 @@ pub struct SequenceStats {
 impl SyntheticSequence {
     /// The numbers that describe this sequence.
     pub fn stats(&self) -> SequenceStats {
-        let evaluated: Vec<&GtRow> = self
-            .gt
-            .iter()
-            .filter(|r| r.considered && r.class == 1)
-            .collect();
+        let evaluated: Vec<&GtRow> = self.gt.iter().filter(|r| r.considered && r.class == 1).collect();
         let mut ids: Vec<u32> = evaluated.iter().map(|r| r.id).collect();
         ids.sort();
         ids.dedup();
@@ -88,16 +84,8 @@ impl SyntheticSequence {
             evaluated_boxes: evaluated.len(),
             evaluated_ids: ids.len(),
             detections: self.detections.len(),
-            false_positives: self
-                .detections
-                .iter()
-                .filter(|d| d.source.is_none())
-                .count(),
-            low_scores: self
-                .detections
-                .iter()
-                .filter(|d| d.score < MIN_CONFIDENCE)
-                .count(),
+            false_positives: self.detections.iter().filter(|d| d.source.is_none()).count(),
+            low_scores: self.detections.iter().filter(|d| d.score < MIN_CONFIDENCE).count(),
             gaps: GapCounts::of(&self.gaps),
         }
     }
@@ -113,41 +101,21 @@ pub fn generate(seed: u64) -> Vec<SyntheticSequence> {
             let gt = ground_truth::ground_truth(&scene);
             let detections = detector::detect(&scene, &gt, &mut random);
             let gaps = gaps::detection_gaps(&gt, &detections);
-            SyntheticSequence {
-                scene,
-                gt,
-                detections,
-                gaps,
-            }
+            SyntheticSequence { scene, gt, detections, gaps }
         })
         .collect()
 }
 
 /// Every file of the benchmark as (path relative to the output folder, bytes), sorted.
 pub fn benchmark_files(seed: u64, sequences: &[SyntheticSequence]) -> Vec<(PathBuf, Vec<u8>)> {
-    let mut files = vec![(
-        PathBuf::from("README.md"),
-        readme::readme_text(seed, sequences).into_bytes(),
-    )];
+    let mut files = vec![(PathBuf::from("README.md"), readme::readme_text(seed, sequences).into_bytes())];
     for sequence in sequences {
         let name = sequence.scene.name;
         let dir = Path::new("train").join(name);
-        files.push((
-            dir.join("seqinfo.ini"),
-            files::seqinfo_text(&sequence.scene).into_bytes(),
-        ));
-        files.push((
-            dir.join("gt/gt.txt"),
-            files::gt_text(&sequence.gt).into_bytes(),
-        ));
-        files.push((
-            dir.join("det/det.txt"),
-            files::det_text(&sequence.detections).into_bytes(),
-        ));
-        files.push((
-            Path::new("detections").join(format!("{name}.npy")),
-            files::npy_bytes(&sequence.detections),
-        ));
+        files.push((dir.join("seqinfo.ini"), files::seqinfo_text(&sequence.scene).into_bytes()));
+        files.push((dir.join("gt/gt.txt"), files::gt_text(&sequence.gt).into_bytes()));
+        files.push((dir.join("det/det.txt"), files::det_text(&sequence.detections).into_bytes()));
+        files.push((Path::new("detections").join(format!("{name}.npy")), files::npy_bytes(&sequence.detections)));
     }
     files.sort_by(|a, b| a.0.cmp(&b.0));
     files
@@ -171,10 +139,7 @@ pub fn write_benchmark(out: &Path, seed: u64) -> Result<Written> {
         write_atomic(&path, &bytes)?;
         written.push((path, bytes.len()));
     }
-    Ok(Written {
-        sequences: sequences.iter().map(SyntheticSequence::stats).collect(),
-        files: written,
-    })
+    Ok(Written { sequences: sequences.iter().map(SyntheticSequence::stats).collect(), files: written })
 }
 
 #[cfg(test)]
@@ -187,21 +152,10 @@ mod tests {
             let sequences = generate(seed);
             let counts: Vec<GapCounts> = sequences.iter().map(|s| s.stats().gaps).collect();
             for (sequence, count) in sequences.iter().zip(&counts) {
-                assert!(
-                    count.short >= 3,
-                    "seed {seed} {}: {count:?}",
-                    sequence.scene.name
-                );
-                assert!(
-                    count.medium >= 1,
-                    "seed {seed} {}: {count:?}",
-                    sequence.scene.name
-                );
+                assert!(count.short >= 3, "seed {seed} {}: {count:?}", sequence.scene.name);
+                assert!(count.medium >= 1, "seed {seed} {}: {count:?}", sequence.scene.name);
             }
-            assert!(
-                counts.iter().map(|c| c.long).sum::<usize>() >= 2,
-                "seed {seed}: {counts:?}"
-            );
+            assert!(counts.iter().map(|c| c.long).sum::<usize>() >= 2, "seed {seed}: {counts:?}");
         }
     }
 
@@ -209,37 +163,12 @@ mod tests {
     fn the_benchmark_has_distractors_zero_marked_rows_and_low_scores() {
         for sequence in generate(DEFAULT_SEED) {
             let stats = sequence.stats();
-            assert!(
-                sequence.gt.iter().any(|r| r.class == 7),
-                "{}: a static person",
-                stats.name
-            );
-            assert!(
-                sequence.gt.iter().any(|r| !r.considered),
-                "{}: zero-marked rows",
-                stats.name
-            );
-            assert!(
-                stats.low_scores > 10 && stats.false_positives > 10,
-                "{stats:?}"
-            );
-            assert!(
-                sequence
-                    .detections
-                    .iter()
-                    .all(|d| (0.0..=1.0).contains(&d.score))
-            );
-            assert!(
-                sequence
-                    .detections
-                    .iter()
-                    .all(|d| d.tlwh.w > 0.0 && d.tlwh.h > 0.0)
-            );
-            assert!(
-                sequence.gt.iter().any(|r| r.considered && r.tlwh.h < 90.0),
-                "{}: small boxes",
-                stats.name
-            );
+            assert!(sequence.gt.iter().any(|r| r.class == 7), "{}: a static person", stats.name);
+            assert!(sequence.gt.iter().any(|r| !r.considered), "{}: zero-marked rows", stats.name);
+            assert!(stats.low_scores > 10 && stats.false_positives > 10, "{stats:?}");
+            assert!(sequence.detections.iter().all(|d| (0.0..=1.0).contains(&d.score)));
+            assert!(sequence.detections.iter().all(|d| d.tlwh.w > 0.0 && d.tlwh.h > 0.0));
+            assert!(sequence.gt.iter().any(|r| r.considered && r.tlwh.h < 90.0), "{}: small boxes", stats.name);
         }
     }
 }

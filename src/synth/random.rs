@@ -23,12 +23,7 @@ impl Random {
     /// A stream for `seed`, its state filled by SplitMix64 (never all zero).
     pub fn new(seed: u64) -> Self {
         let mut mix = seed;
-        let state = [
-            split_mix_64(&mut mix),
-            split_mix_64(&mut mix),
-            split_mix_64(&mut mix),
-            split_mix_64(&mut mix),
-        ];
+        let state = [split_mix_64(&mut mix), split_mix_64(&mut mix), split_mix_64(&mut mix), split_mix_64(&mut mix)];
         Self { state }
     }
 
@@ -104,10 +99,7 @@ mod tests {
         let mut again = Random::new(2024);
         assert_eq!(first, (0..3).map(|_| again.next_u64()).collect::<Vec<_>>());
         assert_ne!(Random::new(2025).next_u64(), first[0]);
-        assert_ne!(
-            Random::derived(2024, 1).next_u64(),
-            Random::derived(2024, 2).next_u64()
-        );
+        assert_ne!(Random::derived(2024, 1).next_u64(), Random::derived(2024, 2).next_u64());
     }
 
     #[test]

@@ -8,10 +8,7 @@ use std::fmt::Write;
 /// The README text for `sequences` generated with `seed`.
 pub fn readme_text(seed: u64, sequences: &[SyntheticSequence]) -> String {
     let mut text = String::new();
-    let _ = writeln!(
-        text,
-        "# Synthetic occlusion benchmark (generated, seed {seed})\n"
-    );
+    let _ = writeln!(text, "# Synthetic occlusion benchmark (generated, seed {seed})\n");
     let _ = writeln!(
         text,
         "Written by `mottrack synth --seed {seed}`; regenerate instead of editing. Nothing here comes from\n\
@@ -59,10 +56,7 @@ pub fn readme_text(seed: u64, sequences: &[SyntheticSequence]) -> String {
             stats.gaps.long,
             MEMORY_LIMIT
         );
-        let _ = writeln!(
-            text,
-            "| id | class | role | gaps of 5+ frames (first frame + length) |\n|---|---|---|---|"
-        );
+        let _ = writeln!(text, "| id | class | role | gaps of 5+ frames (first frame + length) |\n|---|---|---|---|");
         for actor in &scene.actors {
             let gaps: Vec<String> = sequence
                 .gaps
@@ -70,11 +64,7 @@ pub fn readme_text(seed: u64, sequences: &[SyntheticSequence]) -> String {
                 .filter(|g| g.id == actor.id && g.length >= FLICKER_BELOW)
                 .map(|g| format!("{}+{}", g.first, g.length))
                 .collect();
-            let considered = if actor.kind.considered() {
-                ""
-            } else {
-                ", conf 0"
-            };
+            let considered = if actor.kind.considered() { "" } else { ", conf 0" };
             let _ = writeln!(
                 text,
                 "| {} | {}{} | {} | {} |",

@@ -151,12 +151,7 @@ impl Scene {
         let (x, y) = actor.foot(frame)?;
         let h = (y - self.horizon) * self.height_slope * actor.scale;
         let w = h * PERSON_ASPECT;
-        Some(Tlwh {
-            x: x - w / 2.0,
-            y: y - h,
-            w,
-            h,
-        })
+        Some(Tlwh { x: x - w / 2.0, y: y - h, w, h })
     }
 
     /// The perspective height of a person standing at foot row `y`.
@@ -166,33 +161,9 @@ impl Scene {
 }
 
 /// A pedestrian walking at constant velocity from `from` to `to` (frame, foot x, foot y).
-fn walk(
-    id: u32,
-    kind: Kind,
-    from: (u32, f64, f64),
-    to: (u32, f64, f64),
-    role: &'static str,
-) -> Actor {
-    let path = vec![
-        Waypoint {
-            frame: from.0,
-            x: from.1,
-            y: from.2,
-        },
-        Waypoint {
-            frame: to.0,
-            x: to.1,
-            y: to.2,
-        },
-    ];
-    Actor {
-        id,
-        kind,
-        look: Look::Own,
-        scale: 1.0,
-        path,
-        role,
-    }
+fn walk(id: u32, kind: Kind, from: (u32, f64, f64), to: (u32, f64, f64), role: &'static str) -> Actor {
+    let path = vec![Waypoint { frame: from.0, x: from.1, y: from.2 }, Waypoint { frame: to.0, x: to.1, y: to.2 }];
+    Actor { id, kind, look: Look::Own, scale: 1.0, path, role }
 }
 
 fn looking_like(mut actor: Actor, other: u32) -> Actor {
@@ -206,12 +177,7 @@ fn scaled(mut actor: Actor, scale: f64) -> Actor {
 }
 
 fn occluder(id: u32, class: u32, x: f64, y: f64, w: f64, h: f64, name: &'static str) -> Occluder {
-    Occluder {
-        id,
-        class,
-        rect: Tlwh { x, y, w, h },
-        name,
-    }
+    Occluder { id, class, rect: Tlwh { x, y, w, h }, name }
 }
 
 /// Class id of a parked vehicle.
@@ -303,13 +269,7 @@ mod tests {
 
     #[test]
     fn paths_interpolate_linearly() {
-        let actor = walk(
-            1,
-            Kind::Pedestrian,
-            (11, 100.0, 500.0),
-            (21, 200.0, 600.0),
-            "",
-        );
+        let actor = walk(1, Kind::Pedestrian, (11, 100.0, 500.0), (21, 200.0, 600.0), "");
         assert_eq!(actor.foot(10), None);
         assert_eq!(actor.foot(11), Some((100.0, 500.0)));
         assert_eq!(actor.foot(16), Some((150.0, 550.0)));
@@ -329,26 +289,15 @@ mod tests {
     #[test]
     fn ids_are_unique_and_look_alikes_exist() {
         for scene in scenes() {
-            let mut ids: Vec<u32> = scene
-                .actors
-                .iter()
-                .map(|a| a.id)
-                .chain(scene.occluders.iter().map(|o| o.id))
-                .collect();
+            let mut ids: Vec<u32> =
+                scene.actors.iter().map(|a| a.id).chain(scene.occluders.iter().map(|o| o.id)).collect();
             let count = ids.len();
             ids.sort();
             ids.dedup();
             assert_eq!(ids.len(), count, "{}", scene.name);
             for actor in &scene.actors {
                 if let Look::Like(other) = actor.look {
-                    assert!(
-                        scene
-                            .actors
-                            .iter()
-                            .any(|a| a.id == other && a.look == Look::Own),
-                        "{}",
-                        scene.name
-                    );
+                    assert!(scene.actors.iter().any(|a| a.id == other && a.look == Look::Own), "{}", scene.name);
                 }
                 assert!(actor.path.windows(2).all(|w| w[0].frame < w[1].frame));
                 assert!(actor.path.last().unwrap().frame <= scene.frames);

@@ -17,17 +17,9 @@ pub struct Visibility {
 pub fn visibility(target: Tlwh, covers: &[Tlwh], width: f64, height: f64) -> Visibility {
     let area = target.w * target.h;
     if area <= 0.0 {
-        return Visibility {
-            fraction: 0.0,
-            visible_box: None,
-        };
+        return Visibility { fraction: 0.0, visible_box: None };
     }
-    let image = Tlwh {
-        x: 0.0,
-        y: 0.0,
-        w: width,
-        h: height,
-    };
+    let image = Tlwh { x: 0.0, y: 0.0, w: width, h: height };
     let mut xs = vec![target.x, target.right(), 0.0, width];
     let mut ys = vec![target.y, target.bottom(), 0.0, height];
     for cover in covers {
@@ -58,99 +50,38 @@ pub fn visibility(target: Tlwh, covers: &[Tlwh], width: f64, height: f64) -> Vis
         }
     }
     let fraction = (visible_area / area).clamp(0.0, 1.0);
-    let visible_box = (visible_area > 0.0).then_some(Tlwh {
-        x: left,
-        y: top,
-        w: right - left,
-        h: bottom - top,
-    });
-    Visibility {
-        fraction,
-        visible_box,
-    }
+    let visible_box = (visible_area > 0.0).then_some(Tlwh { x: left, y: top, w: right - left, h: bottom - top });
+    Visibility { fraction, visible_box }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    const BOX: Tlwh = Tlwh {
-        x: 100.0,
-        y: 100.0,
-        w: 40.0,
-        h: 100.0,
-    };
+    const BOX: Tlwh = Tlwh { x: 100.0, y: 100.0, w: 40.0, h: 100.0 };
 
     #[test]
     fn an_uncovered_box_is_fully_visible() {
         let v = visibility(BOX, &[], 1920.0, 1080.0);
-        assert_eq!(
-            v,
-            Visibility {
-                fraction: 1.0,
-                visible_box: Some(BOX)
-            }
-        );
+        assert_eq!(v, Visibility { fraction: 1.0, visible_box: Some(BOX) });
     }
 
     #[test]
     fn overlapping_covers_are_counted_once() {
-        let lower_half = Tlwh {
-            x: 0.0,
-            y: 150.0,
-            w: 500.0,
-            h: 100.0,
-        };
-        let left_quarter = Tlwh {
-            x: 90.0,
-            y: 0.0,
-            w: 20.0,
-            h: 400.0,
-        };
+        let lower_half = Tlwh { x: 0.0, y: 150.0, w: 500.0, h: 100.0 };
+        let left_quarter = Tlwh { x: 90.0, y: 0.0, w: 20.0, h: 400.0 };
         let v = visibility(BOX, &[lower_half, left_quarter, lower_half], 1920.0, 1080.0);
         // Visible: x 110..140 over y 100..150 = 30 * 50 of 40 * 100.
         assert_eq!(v.fraction, 30.0 * 50.0 / (40.0 * 100.0));
-        assert_eq!(
-            v.visible_box,
-            Some(Tlwh {
-                x: 110.0,
-                y: 100.0,
-                w: 30.0,
-                h: 50.0
-            })
-        );
+        assert_eq!(v.visible_box, Some(Tlwh { x: 110.0, y: 100.0, w: 30.0, h: 50.0 }));
     }
 
     #[test]
     fn the_image_border_truncates() {
-        let entering = Tlwh {
-            x: -30.0,
-            y: 0.0,
-            w: 40.0,
-            h: 10.0,
-        };
-        assert_eq!(
-            visibility(entering, &[], 1920.0, 1080.0).fraction,
-            10.0 / 40.0
-        );
-        let hidden = visibility(
-            BOX,
-            &[Tlwh {
-                x: 0.0,
-                y: 0.0,
-                w: 1000.0,
-                h: 1000.0,
-            }],
-            1920.0,
-            1080.0,
-        );
-        assert_eq!(
-            hidden,
-            Visibility {
-                fraction: 0.0,
-                visible_box: None
-            }
-        );
+        let entering = Tlwh { x: -30.0, y: 0.0, w: 40.0, h: 10.0 };
+        assert_eq!(visibility(entering, &[], 1920.0, 1080.0).fraction, 10.0 / 40.0);
+        let hidden = visibility(BOX, &[Tlwh { x: 0.0, y: 0.0, w: 1000.0, h: 1000.0 }], 1920.0, 1080.0);
+        assert_eq!(hidden, Visibility { fraction: 0.0, visible_box: None });
     }
 
     proptest::proptest! {

@@ -84,7 +84,9 @@ fn min_distance(samples: &[f32], feature: &[f32]) -> f32 {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 unsafe fn min_distance_avx(samples: &[f32], feature: &[f32]) -> f32 {
-    use std::arch::x86_64::{__m256, _mm256_add_ps, _mm256_loadu_ps, _mm256_mul_ps, _mm256_setzero_ps, _mm256_storeu_ps};
+    use std::arch::x86_64::{
+        __m256, _mm256_add_ps, _mm256_loadu_ps, _mm256_mul_ps, _mm256_setzero_ps, _mm256_storeu_ps,
+    };
     let dimension = feature.len();
     debug_assert!(dimension.is_multiple_of(8) && dimension > 0 && samples.len().is_multiple_of(dimension));
     let count = samples.len() / dimension;
@@ -105,7 +107,8 @@ unsafe fn min_distance_avx(samples: &[f32], feature: &[f32]) -> f32 {
     // inside `samples` and `feature`.
     while sample + 4 <= count {
         let base = sample * dimension;
-        let (mut a0, mut a1, mut a2, mut a3) = (_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps());
+        let (mut a0, mut a1, mut a2, mut a3) =
+            (_mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps(), _mm256_setzero_ps());
         let mut k = 0;
         while k < dimension {
             unsafe {

@@ -239,7 +239,8 @@ mod tests {
 
     #[test]
     fn missing_and_unknown_keys_are_errors() {
-        let text: String = BUILT_IN[0].1.lines().filter(|l| !l.starts_with("n_init")).map(|l| format!("{l}\n")).collect();
+        let text: String =
+            BUILT_IN[0].1.lines().filter(|l| !l.starts_with("n_init")).map(|l| format!("{l}\n")).collect();
         let error = format!("{:#}", TrackerConfig::from_toml(&text, "x.toml").unwrap_err());
         assert!(error.contains("n_init"), "{error}");
         let text = format!("extra = 1\n{}", BUILT_IN[0].1);
@@ -249,7 +250,9 @@ mod tests {
         assert!(TrackerConfig::from_toml(&text, "x.toml").is_err());
         let text = BUILT_IN[2].1.replace("memory_max_cosine_distance = \"off\"", "memory_max_cosine_distance = 0.3 ");
         let config = TrackerConfig::from_toml(&text, "x.toml").unwrap();
-        assert!(matches!(config.memory, MemoryConfig::Dice { memory_max_cosine_distance: OptionalGate(Some(v)), .. } if v == 0.3));
+        assert!(
+            matches!(config.memory, MemoryConfig::Dice { memory_max_cosine_distance: OptionalGate(Some(v)), .. } if v == 0.3)
+        );
         let text = BUILT_IN[2].1.replace("memory_max_cosine_distance = \"off\"", "memory_max_cosine_distance = \"of\"");
         assert!(TrackerConfig::from_toml(&text, "x.toml").is_err());
     }

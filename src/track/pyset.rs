@@ -163,10 +163,8 @@ mod tests {
         let cases = include_str!("../../tests/data/pyset_cases.txt");
         let mut count = 0;
         for line in cases.lines().filter(|l| !l.starts_with('#') && !l.is_empty()) {
-            let parts: Vec<Vec<usize>> = line
-                .split('|')
-                .map(|p| p.split_whitespace().map(|v| v.parse().expect("a number")).collect())
-                .collect();
+            let parts: Vec<Vec<usize>> =
+                line.split('|').map(|p| p.split_whitespace().map(|v| v.parse().expect("a number")).collect()).collect();
             assert_eq!(set_difference_order(&parts[0], &parts[1]), parts[2], "case {line}");
             count += 1;
         }

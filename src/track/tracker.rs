@@ -233,22 +233,24 @@ impl Tracker {
             .collect();
         let gating_threshold = self.config.appearance.gating_threshold;
         let rows: Vec<usize> = (0..candidate_tracks.len()).collect();
-        let stage = min_cost_matching(&mut self.workspace, memory_max_distance, &rows, &unmatched_detections, |r, d| {
-            let track = candidate_tracks[r];
-            let detection = &detections[d];
-            #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN counts as gated
-            if memory_gate_mahalanobis && !(track.kalman.gating_distance(&detection.xyah) <= gating_threshold) {
-                return None;
-            }
-            if let Some(max_cosine) = memory_max_cosine_distance.0 {
-                match track.gallery.min_cosine_distance(detection.feature) {
-                    Some(distance) if distance <= max_cosine => {}
-                    _ => return None,
+        let stage =
+            min_cost_matching(&mut self.workspace, memory_max_distance, &rows, &unmatched_detections, |r, d| {
+                let track = candidate_tracks[r];
+                let detection = &detections[d];
+                #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN counts as gated
+                if memory_gate_mahalanobis && !(track.kalman.gating_distance(&detection.xyah) <= gating_threshold) {
+                    return None;
                 }
-            }
-            Some(1.0 - dice(&track.tlwh(), &detection.tlwh))
-        });
-        let matched_candidates: Vec<(u64, usize)> = stage.matches.iter().map(|&(r, d)| (candidate_tracks[r].id, d)).collect();
+                if let Some(max_cosine) = memory_max_cosine_distance.0 {
+                    match track.gallery.min_cosine_distance(detection.feature) {
+                        Some(distance) if distance <= max_cosine => {}
+                        _ => return None,
+                    }
+                }
+                Some(1.0 - dice(&track.tlwh(), &detection.tlwh))
+            });
+        let matched_candidates: Vec<(u64, usize)> =
+            stage.matches.iter().map(|&(r, d)| (candidate_tracks[r].id, d)).collect();
         for (id, d) in matched_candidates {
             self.stats.reidentifications += 1;
             let index = match live_index(&self.tracks, id) {
@@ -295,7 +297,13 @@ mod tests {
     /// One standing person at (100, 100, 50, 100), visible in frames `1..=visible`, hidden
     /// for `hidden` frames, then visible again for 5 frames with box `back` and `back_feature`.
     /// Returns the ids written per frame.
-    fn occlusion(config: TrackerConfig, visible: u32, hidden: u32, back: Tlwh, back_feature: usize) -> (Vec<Vec<u64>>, Tracker) {
+    fn occlusion(
+        config: TrackerConfig,
+        visible: u32,
+        hidden: u32,
+        back: Tlwh,
+        back_feature: usize,
+    ) -> (Vec<Vec<u64>>, Tracker) {
         let before = Tlwh::new(100.0, 100.0, 50.0, 100.0);
         let original = feature(0);
         let returned = feature(back_feature);

@@ -58,8 +58,21 @@ pub fn write_npy(path: &std::path::Path, descr: &str, fortran: bool, shape: &[us
 }
 
 /// `mottrack run --mot-dir MOT --detections DETS --out OUT` plus `extra` arguments.
-pub fn run_command(mot_dir: &std::path::Path, detections: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> assert_cmd::Command {
+pub fn run_command(
+    mot_dir: &std::path::Path,
+    detections: &std::path::Path,
+    out: &std::path::Path,
+    extra: &[&str],
+) -> assert_cmd::Command {
     let mut command = mottrack();
-    command.arg("run").args(extra).arg("--mot-dir").arg(mot_dir).arg("--detections").arg(detections).arg("--out").arg(out);
+    command
+        .arg("run")
+        .args(extra)
+        .arg("--mot-dir")
+        .arg(mot_dir)
+        .arg("--detections")
+        .arg(detections)
+        .arg("--out")
+        .arg(out);
     command
 }
