@@ -12,7 +12,7 @@ fn shared() -> Option<PathBuf> {
     if path.join("reference/trackeval").is_dir() {
         Some(path)
     } else {
-        eprintln!("skipping: ../shared/reference/trackeval is not available");
+        eprintln!("SKIPPED: ../shared/reference/trackeval is not available; this test needs the shared benchmark data");
         None
     }
 }
