@@ -105,6 +105,8 @@ proptest! {
 
     #[test]
     fn a_perfect_tracker_scores_one(gt in scene()) {
+        // With no gt box at all TrackEval's early return leaves MOTA at 0: not this property.
+        prop_assume!(!gt.is_empty());
         let tracker: Vec<Box> = gt.iter().map(|&(f, id, x, y, w, h)| (f, 100 + 7 * id, x, y, w, h)).collect();
         let m = evaluate(&gt, &tracker);
         let clear = m.clear.unwrap().finalize();
