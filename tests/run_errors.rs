@@ -278,3 +278,10 @@ fn run_rejects_an_absurd_sequence_length() {
     let output = fixture.run().failure().code(1).get_output().clone();
     assert!(String::from_utf8_lossy(&output.stderr).contains("seqLength 4000000000 is larger than 1000000 frames"));
 }
+
+#[test]
+fn run_rejects_a_header_announcing_more_rows_than_the_file_holds() {
+    let fixture = Fixture::new();
+    write_npy(&fixture.path("dets/SEQ-01.npy"), "<f8", false, &[1 << 40, 14], &row(1.0));
+    fixture.fails_with(&["SEQ-01.npy", "truncated data: the header announces 1099511627776 rows of 14 values"]);
+}

@@ -126,18 +126,21 @@ fn submit_lists_every_missing_sequence_in_one_error() {
 #[test]
 fn submit_rejects_each_bad_row_naming_file_and_line() {
     let cases = [
-        ("1,1,0,0,10,10\n2,1,0,0,10\n", "MOT16-06.txt:2: expected 6 to 10 columns"),
-        ("1,1,0,0,10,10\n2,1,0,0,10,inf\n", "MOT16-06.txt:2: column 6 must be a finite number"),
+        ("1,1,0,0,10,10,1\n2,1,0,0,10\n", "MOT16-06.txt:2: expected 7 to 10 columns"),
+        ("1,1,0,0,10,10,1\n2,1,0,0,10,inf,1\n", "MOT16-06.txt:2: column 6 must be a finite number"),
         (
-            "1,1,0,0,10,10\n2,1,0,0,10,abc,1,-1,-1,-1\n",
+            "1,1,0,0,10,10,1\n2,1,0,0,10,abc,1,-1,-1,-1\n",
             "MOT16-06.txt:2: column 6 must be a finite number, found \"abc\"",
         ),
-        ("1,0,0,0,10,10\n", "MOT16-06.txt:1: id must be a whole number >= 1, found 0"),
-        ("1,-2,0,0,10,10\n", "MOT16-06.txt:1: id must be a whole number >= 1, found -2"),
-        ("1,1,0,0,0,10\n", "MOT16-06.txt:1: box width and height must be positive"),
-        ("1,1,0,0,10,-4\n", "MOT16-06.txt:1: box width and height must be positive"),
-        ("0,1,0,0,10,10\n", "MOT16-06.txt:1: frame must be a whole number >= 1, found 0"),
-        ("1,1,0,0,10,10\n\n1,1,50,0,10,10\n", "MOT16-06.txt:3: id 1 appears twice in frame 1 (first on line 1)"),
+        ("1,0,0,0,10,10,1\n", "MOT16-06.txt:1: id must be a whole number >= 1, found 0"),
+        ("1,-2,0,0,10,10,1\n", "MOT16-06.txt:1: id must be a whole number >= 1, found -2"),
+        ("1,1,0,0,0,10,1\n", "MOT16-06.txt:1: box width and height must be positive"),
+        ("1,1,0,0,10,-4,1\n", "MOT16-06.txt:1: box width and height must be positive"),
+        ("0,1,0,0,10,10,1\n", "MOT16-06.txt:1: frame must be a whole number >= 1, found 0"),
+        ("1,1,0,0,10,10,1\n1,1,50,0,10,10,1\n", "MOT16-06.txt:2: id 1 appears twice in frame 1 (first on line 1)"),
+        ("1,1,0,0,10,10,1\n\n2,1,50,0,10,10,1\n", "MOT16-06.txt:2: empty line"),
+        ("1,1,0,0,10,10,1\n1,2,50,0,10,10\n", "MOT16-06.txt:2: expected 7 to 10 columns"),
+        ("1,1,0,0,10,10,1,-1,-1,-1\n1,2,50,0,10,10,1\n", "MOT16-06.txt:2: frame 1 mixes rows of 10 columns (line 1) and 7 columns"),
         ("1,1,0,0,10,10,1,3.2,1.1,0\n", "MOT16-06.txt:1: column 8 is 3.2"),
     ];
     for (contents, expected) in cases {
@@ -161,8 +164,8 @@ fn submit_rejects_each_bad_row_naming_file_and_line() {
 fn submit_reports_problems_in_several_files_together_and_keeps_an_old_zip() {
     let temp = tempfile::tempdir().unwrap();
     let results = results_folder(temp.path(), &MOT16_TEST);
-    std::fs::write(results.join("MOT16-01.txt"), "1,1,0,0,10,10\n1,1,0,0,10,10\n").unwrap();
-    std::fs::write(results.join("MOT16-12.txt"), "1,1,0,0,10,nan\n").unwrap();
+    std::fs::write(results.join("MOT16-01.txt"), "1,1,0,0,10,10,1\n1,1,0,0,10,10,1\n").unwrap();
+    std::fs::write(results.join("MOT16-12.txt"), "1,1,0,0,10,nan,1\n").unwrap();
     std::fs::write(results.join("notes.txt"), "").unwrap();
     let out = temp.path().join("out.zip");
     std::fs::write(&out, b"previous").unwrap();

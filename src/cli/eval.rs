@@ -109,16 +109,17 @@ pub fn execute(args: EvalArgs) -> Result<ExitCode> {
         // The readable formats print this line themselves.
         eprintln!("note: {}", eval::report::benchmark_note(&evaluation));
     }
+    // The report file first: if it cannot be written, no TrackEval file is left behind.
+    if let Some(path) = &args.output {
+        crate::io::atomic::write_atomic(path, report.as_bytes())?;
+    }
     if let Some(dir) = &args.trackeval_dir {
         eval::trackeval_files::write(dir, &evaluation)?;
     }
-    match &args.output {
-        Some(path) => crate::io::atomic::write_atomic(path, report.as_bytes())?,
-        None => {
-            let mut stdout = std::io::stdout().lock();
-            stdout.write_all(report.as_bytes())?;
-            stdout.flush()?;
-        }
+    if args.output.is_none() {
+        let mut stdout = std::io::stdout().lock();
+        stdout.write_all(report.as_bytes())?;
+        stdout.flush()?;
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -97,7 +97,19 @@ impl DetectionFile {
             }
         })?;
         // Rows are decoded as they stream in: no copy of the whole file in memory.
+        let file_length = file.metadata().map(|m| m.len()).unwrap_or(u64::MAX);
         let mut matrix = NpyRows::open(path, std::io::BufReader::with_capacity(1 << 16, file))?;
+        // A corrupt header must not make us reserve memory the file cannot fill.
+        let needed = (matrix.rows as u64).checked_mul(matrix.buffer.len() as u64).unwrap_or(u64::MAX);
+        if needed > file_length {
+            return Err(InputError::file(
+                path,
+                format!(
+                    "truncated data: the header announces {} rows of {} values, more than the file's {file_length} bytes hold",
+                    matrix.rows, matrix.columns
+                ),
+            ));
+        }
         let (rows, columns) = (matrix.rows, matrix.columns);
         Self::from_rows(path, rows, columns, |index, row| matrix.next_row(path, index, row), length, dimension)
     }
@@ -150,7 +162,7 @@ impl DetectionFile {
         }
         let lead = layout.leading_columns();
         let mut frames = vec![Vec::new(); length as usize];
-        let mut features = Vec::with_capacity(rows * dimension);
+        let mut features = Vec::with_capacity(rows.saturating_mul(dimension).min(1 << 26));
         let mut raw = vec![0.0_f32; dimension];
         let mut row = vec![0.0_f64; columns];
         for index in 0..rows {

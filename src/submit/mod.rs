@@ -318,7 +318,7 @@ mod tests {
         let mut names = Benchmark::Mot16.test_sequences();
         names.retain(|n| n != "MOT16-03" && n != "MOT16-12");
         write_results(&config.results_dir, &names);
-        std::fs::write(config.results_dir.join("MOT16-01.txt"), "1,1,0,0,-5,5\n").unwrap();
+        std::fs::write(config.results_dir.join("MOT16-01.txt"), "1,1,0,0,-5,5,1\n").unwrap();
         std::fs::write(config.results_dir.join("MOT16-02.txt"), ROW).unwrap();
         let Err(SubmitError::Rejected(rejection)) = pack(&config) else { panic!("must be rejected") };
         assert_eq!(rejection.missing, ["MOT16-03", "MOT16-12"]);
@@ -379,7 +379,7 @@ mod tests {
         assert_eq!(length_of("MOT17-01-DPM"), Some(5));
         assert_eq!(length_of("MOT17-02-SDP"), Some(5));
         assert_eq!(length_of("MOT17-02-DPM"), None, "no seqinfo.ini there: unchecked");
-        std::fs::write(train_dir.join("MOT17-02-SDP.txt"), "6,1,0,0,1,1\n").unwrap();
+        std::fs::write(train_dir.join("MOT17-02-SDP.txt"), "6,1,0,0,1,1,1\n").unwrap();
         let Err(SubmitError::Rejected(rejection)) = pack(&config) else { panic!("frame 6 > seqLength 5") };
         assert!(
             rejection.problems[0]

@@ -7,8 +7,9 @@ use crate::error::InputError;
 use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
 
-/// The fewest columns a result row may have (`frame,id,x,y,w,h`); TrackEval refuses fewer.
-pub const MIN_COLUMNS: usize = 6;
+/// The fewest columns a result row may have (`frame,id,x,y,w,h,conf`): TrackEval reads the
+/// confidence column unconditionally, and `mottrack eval` refuses fewer.
+pub const MIN_COLUMNS: usize = 7;
 /// The most columns of the MOTChallenge result format.
 pub const MAX_COLUMNS: usize = 10;
 /// The 0-based column TrackEval reads as the class of a tracker row (when there are >= 8).
@@ -33,6 +34,8 @@ pub struct ResultsFileSummary {
 /// frame numbers when given. Returns the first problem, naming the file and line.
 pub fn validate(path: &Path, text: &str, sequence_length: Option<u32>) -> Result<ResultsFileSummary, InputError> {
     let mut first_line_of: HashMap<(u64, u64), usize> = HashMap::new();
+    // TrackEval converts each frame's rows into one array, so a frame's rows share a width.
+    let mut width_of_frame: HashMap<u64, (usize, usize)> = HashMap::new();
     let mut frames = BTreeSet::new();
     let mut ids = BTreeSet::new();
     let mut rows = 0;
@@ -40,10 +43,10 @@ pub fn validate(path: &Path, text: &str, sequence_length: Option<u32>) -> Result
     for (index, raw) in text.lines().enumerate() {
         let line_number = index + 1;
         let line = raw.trim();
-        if line.is_empty() {
-            continue;
-        }
         let error = |message: String| InputError::line(path, line_number, message);
+        if line.is_empty() {
+            return Err(error("empty line (TrackEval cannot read a file with blank lines)".to_string()));
+        }
         let fields: Vec<&str> = if line.contains(',') {
             line.split(',').map(str::trim).collect()
         } else {
@@ -86,6 +89,13 @@ pub fn validate(path: &Path, text: &str, sequence_length: Option<u32>) -> Result
                 fields[CLASS_COLUMN]
             )));
         }
+        let (width, first_line) = *width_of_frame.entry(frame).or_insert((fields.len(), line_number));
+        if width != fields.len() {
+            return Err(error(format!(
+                "frame {frame} mixes rows of {width} columns (line {first_line}) and {} columns",
+                fields.len()
+            )));
+        }
         if let Some(first) = first_line_of.insert((frame, id), line_number) {
             return Err(error(format!("id {id} appears twice in frame {frame} (first on line {first})")));
         }
@@ -112,27 +122,29 @@ mod tests {
 
     #[test]
     fn counts_rows_frames_and_ids() {
-        let text = "1,1,10.5,20,30,60,1,-1,-1,-1\n1,2,50,20,30,60,1,-1,-1,-1\n\n3 1 11 21 30 60 1 -1 -1 -1\n";
+        let text = "1,1,10.5,20,30,60,1,-1,-1,-1\n1,2,50,20,30,60,1,-1,-1,-1\n3 1 11 21 30 60 1 -1 -1 -1\n";
         assert_eq!(check(text), Ok(ResultsFileSummary { rows: 3, frames: 2, ids: 2, last_frame: 3 }));
         assert_eq!(check(""), Ok(ResultsFileSummary { rows: 0, frames: 0, ids: 0, last_frame: 0 }));
-        assert_eq!(check("2.0,7.0,0,0,1,1\n").map(|s| s.rows), Ok(1), "six columns and whole floats are fine");
+        assert_eq!(check("2.0,7.0,0,0,1,1,1\n").map(|s| s.rows), Ok(1), "seven columns and whole floats are fine");
     }
 
     #[test]
     fn each_problem_names_file_and_line() {
         let ok = "1,1,0,0,10,10,1,-1,-1,-1\n";
         let cases = [
-            ("1,1,0,0,10\n", "r/MOT16-01.txt:2: expected 6 to 10 columns"),
+            ("1,1,0,0,10\n", "r/MOT16-01.txt:2: expected 7 to 10 columns"),
             ("1,1,0,0,10,nan,1,-1,-1,-1\n", "r/MOT16-01.txt:2: column 6 must be a finite number"),
-            ("1,1,0,x,10,10\n", "r/MOT16-01.txt:2: column 4 must be a finite number, found \"x\""),
-            ("0,1,0,0,10,10\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1, found 0"),
-            ("1.5,1,0,0,10,10\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1"),
-            ("2,0,0,0,10,10\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found 0"),
-            ("2,-3,0,0,10,10\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found -3"),
-            ("2,1,0,0,0,10\n", "r/MOT16-01.txt:2: box width and height must be positive, found w=0 h=10"),
-            ("2,1,0,0,10,-1\n", "r/MOT16-01.txt:2: box width and height must be positive"),
-            ("11,1,0,0,10,10\n", "r/MOT16-01.txt:2: frame 11 is beyond the sequence's seqLength 10"),
-            ("1,1,5,5,10,10\n", "r/MOT16-01.txt:2: id 1 appears twice in frame 1 (first on line 1)"),
+            ("1,1,0,x,10,10,1\n", "r/MOT16-01.txt:2: column 4 must be a finite number, found \"x\""),
+            ("0,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1, found 0"),
+            ("1.5,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1"),
+            ("2,0,0,0,10,10,1\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found 0"),
+            ("2,-3,0,0,10,10,1\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found -3"),
+            ("2,1,0,0,0,10,1\n", "r/MOT16-01.txt:2: box width and height must be positive, found w=0 h=10"),
+            ("2,1,0,0,10,-1,1\n", "r/MOT16-01.txt:2: box width and height must be positive"),
+            ("11,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: frame 11 is beyond the sequence's seqLength 10"),
+            ("1,1,5,5,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: id 1 appears twice in frame 1 (first on line 1)"),
+            ("1,2,5,5,10,10,1\n", "r/MOT16-01.txt:2: frame 1 mixes rows of 10 columns (line 1) and 7 columns"),
+            ("\n1,2,5,5,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: empty line"),
             ("2,1,0,0,10,10,1,4.48,2,0\n", "r/MOT16-01.txt:2: column 8 is 4.48"),
         ];
         for (second_line, expected) in cases {
@@ -143,7 +155,7 @@ mod tests {
 
     #[test]
     fn without_a_sequence_length_any_frame_is_accepted() {
-        let summary = validate(Path::new("a.txt"), "900,1,0,0,1,1\n", None).unwrap();
+        let summary = validate(Path::new("a.txt"), "900,1,0,0,1,1,1\n", None).unwrap();
         assert_eq!(summary.last_frame, 900);
     }
 
