@@ -69,6 +69,10 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
     }
     for loaded in &plan.configs {
         let dir = plan.out_dir.join(&loaded.config.name);
+        refuse_mixed_results(&dir, &loaded.text)?;
+    }
+    for loaded in &plan.configs {
+        let dir = plan.out_dir.join(&loaded.config.name);
         write_atomic(&dir.join("config.toml"), loaded.text.as_bytes())
             .with_context(|| format!("cannot write the config copy for {}", loaded.config.name))?;
     }
@@ -153,6 +157,25 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
         .collect();
     bar.finish_and_clear();
     Ok(reports)
+}
+
+/// A results folder must not end up holding files of two different configs: if `dir` has
+/// result files and a `config.toml` that differs from `text`, the run is refused.
+fn refuse_mixed_results(dir: &Path, text: &str) -> Result<()> {
+    let Ok(existing) = std::fs::read_to_string(dir.join("config.toml")) else { return Ok(()) };
+    if existing == text {
+        return Ok(());
+    }
+    let has_results = std::fs::read_dir(dir)
+        .map(|entries| entries.filter_map(|e| e.ok()).any(|e| e.path().extension().is_some_and(|x| x == "txt")))
+        .unwrap_or(false);
+    if has_results {
+        return Err(anyhow!(
+            "{} holds results of a different config (its config.toml differs); remove the folder or choose another --out",
+            dir.display()
+        ));
+    }
+    Ok(())
 }
 
 /// `<out>/<variant>/<SEQ>.txt`.

@@ -2,6 +2,7 @@
 //! the summary and detailed files must be byte-identical, the JSON counts equal to the
 //! detailed CSV, and the per-frame shortcuts equal to always running the full solver.
 
+mod common;
 use assert_cmd::Command;
 use mottrack::eval::data::{GroundTruth, Workspace, prepare};
 use mottrack::eval::{Benchmark, MetricSet, evaluate_sequence, parse};
@@ -12,7 +13,7 @@ fn shared() -> Option<PathBuf> {
     if path.join("reference/trackeval").is_dir() {
         Some(path)
     } else {
-        eprintln!("SKIPPED: ../shared/reference/trackeval is not available; this test needs the shared benchmark data");
+        common::skip("../shared/reference/trackeval");
         None
     }
 }

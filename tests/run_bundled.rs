@@ -59,3 +59,28 @@ fn run_skips_evaluation_with_no_eval() {
     assert!(output.stdout.is_empty());
     assert!(out.path().join("baseline/SYNTH-01.txt").is_file());
 }
+
+#[test]
+fn every_variant_gives_identical_files_on_the_bundled_benchmark_at_any_thread_count() {
+    let runs: Vec<tempfile::TempDir> = ["1", "2"]
+        .iter()
+        .map(|threads| {
+            let out = tempfile::tempdir().unwrap();
+            mottrack()
+                .current_dir(env!("CARGO_MANIFEST_DIR"))
+                .args(["run", "--quiet", "--no-eval", "--threads", threads, "--out"])
+                .arg(out.path())
+                .assert()
+                .success();
+            out
+        })
+        .collect();
+    for variant in ["baseline", "dice", "dice-memory"] {
+        for sequence in ["SYNTH-01", "SYNTH-02", "SYNTH-03"] {
+            let file = format!("{variant}/{sequence}.txt");
+            let one = std::fs::read(runs[0].path().join(&file)).unwrap();
+            let two = std::fs::read(runs[1].path().join(&file)).unwrap();
+            assert!(!one.is_empty() && one == two, "{file} differs between 1 and 2 threads");
+        }
+    }
+}

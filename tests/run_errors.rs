@@ -285,3 +285,32 @@ fn run_rejects_a_header_announcing_more_rows_than_the_file_holds() {
     write_npy(&fixture.path("dets/SEQ-01.npy"), "<f8", false, &[1 << 40, 14], &row(1.0));
     fixture.fails_with(&["SEQ-01.npy", "truncated data: the header announces 1099511627776 rows of 14 values"]);
 }
+
+#[test]
+fn run_refuses_to_mix_results_of_two_configs_in_one_folder() {
+    let fixture = Fixture::new();
+    fixture.run().success();
+    let config = std::fs::read_to_string(format!("{}/configs/baseline.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    let changed = config.replace("max_age = 30", "max_age = 5");
+    assert_ne!(changed, config);
+    std::fs::write(fixture.path("changed.toml"), changed).unwrap();
+    let before = std::fs::read(fixture.path("out/baseline/config.toml")).unwrap();
+    let output = mottrack()
+        .args(["run", "--feature-dim", "4", "--quiet", "--config"])
+        .arg(fixture.path("changed.toml"))
+        .arg("--mot-dir")
+        .arg(fixture.path("train"))
+        .arg("--detections")
+        .arg(fixture.path("dets"))
+        .arg("--out")
+        .arg(fixture.path("out"))
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    assert!(String::from_utf8_lossy(&output.stderr).contains("holds results of a different config"));
+    assert_eq!(std::fs::read(fixture.path("out/baseline/config.toml")).unwrap(), before, "the old config is kept");
+    // The same config again is fine.
+    fixture.run().success();
+}

@@ -43,6 +43,8 @@ fn baseline_agrees_with_reference_deep_sort_on_mot17_09_frcnn() {
     let fraction = identical as f64 / total as f64;
     eprintln!("MOT17-09-FRCNN: {identical} of {total} rows identical ({:.4} %)", 100.0 * fraction);
     assert!(fraction >= 0.999, "only {identical} of {total} rows identical");
+    // Today the file is byte-identical; the README says so, and this keeps it true.
+    assert_eq!(ours, expected, "MOT17-09-FRCNN is no longer byte-identical to the reference");
 }
 
 #[test]

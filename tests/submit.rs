@@ -1,5 +1,6 @@
 //! End-to-end tests of `mottrack submit`: run the binary on temporary results folders.
 
+mod common;
 use assert_cmd::Command;
 use predicates::prelude::*;
 use std::io::Cursor;
@@ -140,7 +141,10 @@ fn submit_rejects_each_bad_row_naming_file_and_line() {
         ("1,1,0,0,10,10,1\n1,1,50,0,10,10,1\n", "MOT16-06.txt:2: id 1 appears twice in frame 1 (first on line 1)"),
         ("1,1,0,0,10,10,1\n\n2,1,50,0,10,10,1\n", "MOT16-06.txt:2: empty line"),
         ("1,1,0,0,10,10,1\n1,2,50,0,10,10\n", "MOT16-06.txt:2: expected 7 to 10 columns"),
-        ("1,1,0,0,10,10,1,-1,-1,-1\n1,2,50,0,10,10,1\n", "MOT16-06.txt:2: frame 1 mixes rows of 10 columns (line 1) and 7 columns"),
+        (
+            "1,1,0,0,10,10,1,-1,-1,-1\n1,2,50,0,10,10,1\n",
+            "MOT16-06.txt:2: frame 1 mixes rows of 10 columns (line 1) and 7 columns",
+        ),
         ("1,1,0,0,10,10,1,3.2,1.1,0\n", "MOT16-06.txt:1: column 8 is 3.2"),
     ];
     for (contents, expected) in cases {
@@ -295,7 +299,7 @@ fn submit_refuses_train_results_without_with_train() {
 fn submit_accepts_frames_within_the_real_mot16_and_mot17_test_seqinfo() {
     let shared = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data"));
     if !shared.join("MOT16/test/MOT16-01/seqinfo.ini").is_file() {
-        eprintln!("skipped: {} is absent (the real MOT16/MOT17 seqinfo files live there)", shared.display());
+        common::skip(&shared.display().to_string());
         return;
     }
     let temp = tempfile::tempdir().unwrap();

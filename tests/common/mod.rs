@@ -3,15 +3,25 @@
 
 use std::path::PathBuf;
 
-/// `../shared` beside the project, or `None` (with a message) when it is absent.
+/// `../shared` beside the project, or `None` (with a message) when it is absent. With
+/// `MOTTRACK_REQUIRE_SHARED=1` (set by `.ci/run`) a missing `../shared` fails the test
+/// instead, so CI cannot pass by skipping.
 pub fn shared() -> Option<PathBuf> {
     let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"));
-    if path.is_dir() {
+    if path.join("data").is_dir() && path.join("reference").is_dir() {
         Some(path)
     } else {
-        eprintln!("SKIPPED: {} not found; this test needs the shared benchmark data", path.display());
+        skip(&path.display().to_string());
         None
     }
+}
+
+/// Reports a skipped test, or panics when `MOTTRACK_REQUIRE_SHARED=1`.
+pub fn skip(what: &str) {
+    if std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
+        panic!("{what} not found, and MOTTRACK_REQUIRE_SHARED=1 requires the shared benchmark data");
+    }
+    eprintln!("SKIPPED: {what} not found; this test needs the shared benchmark data");
 }
 
 /// The `mottrack` binary under test.
