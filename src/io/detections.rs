@@ -100,7 +100,7 @@ impl DetectionFile {
         let file_length = file.metadata().map(|m| m.len()).unwrap_or(u64::MAX);
         let mut matrix = NpyRows::open(path, std::io::BufReader::with_capacity(1 << 16, file))?;
         // A corrupt header must not make us reserve memory the file cannot fill.
-        let needed = (matrix.rows as u64).checked_mul(matrix.buffer.len() as u64).unwrap_or(u64::MAX);
+        let needed = (matrix.rows as u64).saturating_mul(matrix.buffer.len() as u64);
         if needed > file_length {
             return Err(InputError::file(
                 path,
