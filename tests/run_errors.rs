@@ -2,7 +2,7 @@
 //! non-zero exit, and no result file.
 
 mod common;
-use common::{mottrack, write_npy};
+use common::{mottrack, run_command, write_npy};
 use std::path::{Path, PathBuf};
 
 const D: usize = 4;
@@ -37,16 +37,13 @@ impl Fixture {
         write_npy(&self.path("dets/SEQ-01.npy"), "<f8", false, &[rows.len(), columns], &values);
     }
 
+    /// `mottrack run` on this fixture with `extra` arguments.
+    fn command(&self, extra: &[&str]) -> assert_cmd::Command {
+        run_command(&self.path("train"), &self.path("dets"), &self.path("out"), extra)
+    }
+
     fn run(&self) -> assert_cmd::assert::Assert {
-        mottrack()
-            .args(["run", "--variant", "baseline", "--feature-dim", "4", "--quiet"])
-            .arg("--mot-dir")
-            .arg(self.path("train"))
-            .arg("--detections")
-            .arg(self.path("dets"))
-            .arg("--out")
-            .arg(self.path("out"))
-            .assert()
+        self.command(&["--variant", "baseline", "--feature-dim", "4", "--quiet"]).assert()
     }
 
     /// Runs, expects failure with one error line containing every `needle`, and no result.
@@ -179,14 +176,8 @@ fn run_says_where_it_looked_for_a_missing_npy() {
 fn run_says_where_it_looked_for_a_missing_seqinfo() {
     let fixture = Fixture::new();
     std::fs::remove_file(fixture.path("train/SEQ-01/seqinfo.ini")).unwrap();
-    let output = mottrack()
-        .args(["run", "--variant", "baseline", "--quiet", "--seq", "SEQ-01"])
-        .arg("--mot-dir")
-        .arg(fixture.path("train"))
-        .arg("--detections")
-        .arg(fixture.path("dets"))
-        .arg("--out")
-        .arg(fixture.path("out"))
+    let output = fixture
+        .command(&["--variant", "baseline", "--quiet", "--seq", "SEQ-01"])
         .assert()
         .failure()
         .code(1)
@@ -295,15 +286,9 @@ fn run_refuses_to_mix_results_of_two_configs_in_one_folder() {
     assert_ne!(changed, config);
     std::fs::write(fixture.path("changed.toml"), changed).unwrap();
     let before = std::fs::read(fixture.path("out/baseline/config.toml")).unwrap();
-    let output = mottrack()
-        .args(["run", "--feature-dim", "4", "--quiet", "--config"])
-        .arg(fixture.path("changed.toml"))
-        .arg("--mot-dir")
-        .arg(fixture.path("train"))
-        .arg("--detections")
-        .arg(fixture.path("dets"))
-        .arg("--out")
-        .arg(fixture.path("out"))
+    let config_path = fixture.path("changed.toml");
+    let output = fixture
+        .command(&["--feature-dim", "4", "--quiet", "--config", config_path.to_str().unwrap()])
         .assert()
         .failure()
         .code(1)
