@@ -84,3 +84,31 @@ fn every_variant_gives_identical_files_on_the_bundled_benchmark_at_any_thread_co
         }
     }
 }
+
+#[test]
+fn eval_tracker_picks_some_trackers_of_a_results_folder() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let out = tempfile::tempdir().unwrap();
+    mottrack().current_dir(root).args(["run", "--quiet", "--no-eval", "--out"]).arg(out.path()).assert().success();
+    let output = mottrack()
+        .current_dir(root)
+        .args(["eval", "--quiet", "--format", "json", "--tracker", "dice-memory", "--results"])
+        .arg(out.path())
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
+    let names: Vec<&str> = json["trackers"].as_array().unwrap().iter().map(|t| t["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["dice-memory"]);
+    let output = mottrack()
+        .current_dir(root)
+        .args(["eval", "--quiet", "--tracker", "nope", "--results"])
+        .arg(out.path())
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    assert!(String::from_utf8_lossy(&output.stderr).contains("tracker nope not found"));
+}

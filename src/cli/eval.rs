@@ -49,6 +49,11 @@ pub struct EvalArgs {
     #[arg(long = "seq", value_name = "NAME")]
     pub sequences: Vec<String>,
 
+    /// Evaluate only this tracker, a subfolder of --results (repeat for several). Default:
+    /// every tracker found.
+    #[arg(long = "tracker", value_name = "NAME")]
+    pub trackers: Vec<String>,
+
     /// Metric families to compute, comma-separated (TrackEval's Count is always included).
     #[arg(long, value_enum, value_delimiter = ',', default_value = "clear,identity,hota")]
     pub metrics: Vec<Metric>,
@@ -88,6 +93,7 @@ impl EvalArgs {
             results: self.results.clone(),
             benchmark: self.benchmark,
             sequences: self.sequences.clone(),
+            trackers: self.trackers.clone(),
             metrics: MetricSet {
                 hota: self.metrics.contains(&Metric::Hota),
                 clear: self.metrics.contains(&Metric::Clear),

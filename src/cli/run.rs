@@ -118,19 +118,12 @@ pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
 /// Evaluates the variants just run (only those, not other folders under `--out`) and
 /// prints them in one comparison.
 fn compare(plan: &RunPlan, args: &RunArgs) -> anyhow::Result<()> {
-    let names: Vec<String> = plan.sequences.iter().map(|s| s.name.clone()).collect();
-    let mut combined: Option<crate::eval::Evaluation> = None;
-    for loaded in &plan.configs {
-        let mut config = crate::eval::EvalConfig::new(&args.mot_dir, args.out.join(&loaded.config.name));
-        config.sequences = names.clone();
-        config.threads = args.threads;
-        let evaluation =
-            crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating {}: {e:#}", loaded.config.name))?;
-        match combined.as_mut() {
-            None => combined = Some(evaluation),
-            Some(all) => all.trackers.extend(evaluation.trackers),
-        }
-    }
+    let mut config = crate::eval::EvalConfig::new(&args.mot_dir, &args.out);
+    config.sequences = plan.sequences.iter().map(|s| s.name.clone()).collect();
+    config.trackers = plan.configs.iter().map(|c| c.config.name.clone()).collect();
+    config.threads = args.threads;
+    // One evaluation for all variants: the gt is read and preprocessed once.
+    let combined = Some(crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?);
     if let Some(evaluation) = combined {
         let report = crate::eval::render(&evaluation, args.format);
         if args.format == crate::eval::Format::Table && !args.quiet {

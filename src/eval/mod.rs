@@ -77,6 +77,8 @@ pub struct EvalConfig {
     pub benchmark: Option<Benchmark>,
     /// Sequences to evaluate; empty = every sequence folder with gt.
     pub sequences: Vec<String>,
+    /// Trackers (subfolders of `results`) to evaluate; empty = every one found.
+    pub trackers: Vec<String>,
     /// Metric families.
     pub metrics: MetricSet,
     /// Worker threads (0 = one per core).
@@ -94,6 +96,7 @@ impl EvalConfig {
             results: results.into(),
             benchmark: None,
             sequences: Vec::new(),
+            trackers: Vec::new(),
             metrics: MetricSet::ALL,
             threads: 0,
             quiet: true,
@@ -231,7 +234,13 @@ fn choose_benchmark(given: Option<Benchmark>, sequences: &[SequenceInput]) -> Re
 pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
     let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
     let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
-    let trackers = layout::find_trackers(&config.results, &sequences)?;
+    let mut trackers = layout::find_trackers(&config.results, &sequences)?;
+    if !config.trackers.is_empty() {
+        if let Some(missing) = config.trackers.iter().find(|name| !trackers.iter().any(|t| &t.name == *name)) {
+            anyhow::bail!("tracker {missing} not found: no results for it in {}", config.results.display());
+        }
+        trackers.retain(|t| config.trackers.contains(&t.name));
+    }
     layout::check_tracker_files(&trackers, &sequences)?;
     let pool = crate::cli::thread_pool(config.threads)?;
     pool.install(|| run(&sequences, &trackers, benchmark, config)).map(|trackers| Evaluation {
