@@ -11,9 +11,8 @@ use crate::eval::clear::ClearCounts;
 use crate::eval::hota::{self, HotaResult, PerAlpha};
 use crate::eval::identity::IdentityCounts;
 use crate::eval::pyformat::{general, repr};
-use crate::eval::{Evaluation, MetricSet, Metrics, TrackerResult};
+use crate::eval::{Evaluation, Metrics, TrackerResult};
 use anyhow::Result;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// File name of the summary.
@@ -106,26 +105,6 @@ fn hota_detailed(r: &HotaResult) -> Vec<(String, PyValue)> {
     out
 }
 
-fn hota_summary(r: &HotaResult) -> Vec<(&'static str, Summary)> {
-    let s = r.finalize();
-    let mean = |v: &PerAlpha| Summary::Percent(hota::mean(v));
-    let (h0, l0, hl0) = if r.early_return { (0.0, 1.0, 0.0) } else { (s.hota_0(), s.loc_a_0(), s.hota_loc_a_0()) };
-    vec![
-        ("HOTA", mean(&s.hota)),
-        ("DetA", mean(&s.det_a)),
-        ("AssA", mean(&s.ass_a)),
-        ("DetRe", mean(&s.det_re)),
-        ("DetPr", mean(&s.det_pr)),
-        ("AssRe", mean(&s.ass_re)),
-        ("AssPr", mean(&s.ass_pr)),
-        ("LocA", mean(&s.loc_a)),
-        ("OWTA", mean(&s.owta)),
-        ("HOTA(0)", Summary::Percent(h0)),
-        ("LocA(0)", Summary::Percent(l0)),
-        ("HOTALocA(0)", Summary::Percent(hl0)),
-    ]
-}
-
 /// The detailed-CSV columns of CLEAR.
 fn clear_detailed(c: &ClearCounts) -> Vec<(String, PyValue)> {
     let s = c.finalize();
@@ -162,30 +141,6 @@ fn clear_detailed(c: &ClearCounts) -> Vec<(String, PyValue)> {
     fields.into_iter().map(|(name, value)| (name.to_string(), value)).collect()
 }
 
-fn clear_summary(c: &ClearCounts) -> Vec<(&'static str, Summary)> {
-    let s = c.finalize();
-    let i = |x: u64| Summary::Integer(x as i64);
-    vec![
-        ("MOTA", Summary::Percent(s.mota)),
-        ("MOTP", Summary::Percent(s.motp)),
-        ("MODA", Summary::Percent(s.moda)),
-        ("CLR_Re", Summary::Percent(s.recall)),
-        ("CLR_Pr", Summary::Percent(s.precision)),
-        ("MTR", Summary::Percent(s.mostly_tracked_ratio)),
-        ("PTR", Summary::Percent(s.partially_tracked_ratio)),
-        ("MLR", Summary::Percent(s.mostly_lost_ratio)),
-        ("CLR_TP", i(c.true_positives)),
-        ("CLR_FN", i(c.false_negatives)),
-        ("CLR_FP", i(c.false_positives)),
-        ("IDSW", i(c.id_switches)),
-        ("MT", i(c.mostly_tracked)),
-        ("PT", i(c.partially_tracked)),
-        ("ML", i(c.mostly_lost)),
-        ("Frag", i(c.fragmentations)),
-        ("sMOTA", Summary::Percent(s.smota)),
-    ]
-}
-
 fn identity_detailed(c: &IdentityCounts) -> Vec<(String, PyValue)> {
     let s = c.finalize();
     let ratio = |x: f64| {
@@ -202,19 +157,6 @@ fn identity_detailed(c: &IdentityCounts) -> Vec<(String, PyValue)> {
     .into_iter()
     .map(|(name, value)| (name.to_string(), value))
     .collect()
-}
-
-fn identity_summary(c: &IdentityCounts) -> Vec<(&'static str, Summary)> {
-    let s = c.finalize();
-    let i = |x: u64| Summary::Integer(x as i64);
-    vec![
-        ("IDF1", Summary::Percent(s.idf1)),
-        ("IDR", Summary::Percent(s.recall)),
-        ("IDP", Summary::Percent(s.precision)),
-        ("IDTP", i(c.true_positives)),
-        ("IDFN", i(c.false_negatives)),
-        ("IDFP", i(c.false_positives)),
-    ]
 }
 
 /// Every detailed-CSV column of `metrics` (HOTA, CLEAR, Identity, Count), with its value.
@@ -281,25 +223,27 @@ const SUMMARY_ORDER: [&str; 39] = [
     "GT_IDs",
 ];
 
+/// The fields `names` of `metrics` (those computed), with the values of
+/// [`report::fields`](crate::eval::report::fields), the one place that maps TrackEval's
+/// field names to values.
+fn summary(metrics: &Metrics, names: &[&'static str]) -> Vec<(&'static str, Summary)> {
+    let all = crate::eval::report::fields(metrics);
+    names
+        .iter()
+        .filter_map(|name| all.iter().find(|(n, _)| n == name))
+        .map(|&(name, value)| {
+            let value = match value {
+                crate::eval::report::FieldValue::Float(x) => Summary::Percent(x),
+                crate::eval::report::FieldValue::Integer(i) => Summary::Integer(i as i64),
+            };
+            (name, value)
+        })
+        .collect()
+}
+
 /// The summary fields of `metrics` as TrackEval prints them, in `default_order`.
 pub fn summary_fields(metrics: &Metrics) -> Vec<(&'static str, String)> {
-    let mut all: Vec<(&'static str, Summary)> = Vec::new();
-    if let Some(h) = &metrics.hota {
-        all.extend(hota_summary(h));
-    }
-    if let Some(c) = &metrics.clear {
-        all.extend(clear_summary(c));
-    }
-    if let Some(i) = &metrics.identity {
-        all.extend(identity_summary(i));
-    }
-    let c = &metrics.count;
-    for (name, value) in
-        [("Dets", c.tracker_dets), ("GT_Dets", c.gt_dets), ("IDs", c.tracker_ids), ("GT_IDs", c.gt_ids)]
-    {
-        all.push((name, Summary::Integer(value as i64)));
-    }
-    SUMMARY_ORDER.iter().filter_map(|name| all.iter().find(|(n, _)| n == name).map(|(n, v)| (*n, v.text()))).collect()
+    summary(metrics, &SUMMARY_ORDER).into_iter().map(|(name, value)| (name, value.text())).collect()
 }
 
 /// A field as Python's `csv.writer` writes it (quoted only when it must be).
@@ -345,56 +289,6 @@ pub fn detailed_csv(tracker: &TrackerResult) -> String {
         row(&sequence.name, &detailed_fields(&sequence.metrics));
     }
     row("COMBINED", &combined);
-    out
-}
-
-/// TrackEval's console tables of one tracker (HOTA, CLEAR, Identity, Count).
-pub fn console_tables(tracker: &TrackerResult, metrics: MetricSet) -> String {
-    let mut out = String::new();
-    type SummaryOf = fn(&Metrics) -> Vec<(&'static str, Summary)>;
-    let families: [(&str, bool, SummaryOf); 4] = [
-        ("HOTA", metrics.hota, |m| m.hota.as_ref().map(hota_summary).unwrap_or_default()),
-        ("CLEAR", metrics.clear, |m| {
-            let mut fields = m.clear.as_ref().map(clear_summary).unwrap_or_default();
-            // The console puts sMOTA after MLR (TrackEval's summary_fields order).
-            if let Some(position) = fields.iter().position(|(n, _)| *n == "sMOTA") {
-                let smota = fields.remove(position);
-                fields.insert(8, smota);
-            }
-            fields
-        }),
-        ("Identity", metrics.identity, |m| m.identity.as_ref().map(identity_summary).unwrap_or_default()),
-        ("Count", true, |m| {
-            let c = &m.count;
-            [("Dets", c.tracker_dets), ("GT_Dets", c.gt_dets), ("IDs", c.tracker_ids), ("GT_IDs", c.gt_ids)]
-                .into_iter()
-                .map(|(n, v)| (n, Summary::Integer(v as i64)))
-                .collect()
-        }),
-    ];
-    for (family, enabled, fields_of) in families {
-        if !enabled {
-            continue;
-        }
-        let header = fields_of(&tracker.combined);
-        let _ = write!(out, "\n{:<35}", format!("{family}: {}-pedestrian", tracker.name));
-        for (name, _) in &header {
-            let _ = write!(out, "{name:<10}");
-        }
-        out.push('\n');
-        let rows = tracker
-            .sequences
-            .iter()
-            .map(|s| (s.name.as_str(), &s.metrics))
-            .chain(std::iter::once(("COMBINED", &tracker.combined)));
-        for (name, m) in rows {
-            let _ = write!(out, "{name:<35}");
-            for (_, value) in fields_of(m) {
-                let _ = write!(out, "{:<10}", value.text());
-            }
-            out.push('\n');
-        }
-    }
     out
 }
 
