@@ -6,7 +6,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use mottrack::assignment::{CostMatrix, Solver};
 use mottrack::geometry::Xyah;
 use mottrack::track::appearance::{Gallery, normalize};
-use mottrack::track::kalman::KalmanState;
+use mottrack::track::motion::deepsort::KalmanState;
 use std::hint::black_box;
 
 /// A deterministic pseudo-random stream (SplitMix64) in [0, 1).

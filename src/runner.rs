@@ -150,8 +150,9 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
             report.reidentifications = output.stats.reidentifications;
             report.restored = output.stats.restored;
             let path = result_path(&plan.out_dir, &config.name, &sequence.name);
-            report.outcome =
-                write_atomic(&path, format_rows(&output.rows).as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
+            report.outcome = write_atomic(&path, format_rows(&output.rows, config.output.format).as_bytes())
+                .map(|()| path)
+                .map_err(|e| format!("{e:#}"));
             report
         })
         .collect();

@@ -3,7 +3,7 @@
 use crate::cli::{EXIT_FAILURE, thread_pool};
 use crate::io::sequences::discover;
 use crate::runner::{JobReport, RunPlan, run};
-use crate::track::config::{BUILT_IN, LoadedConfig, TrackerConfig};
+use crate::track::config::{DEFAULT_VARIANTS, LoadedConfig, TrackerConfig, built_in_names};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -23,9 +23,9 @@ pub struct RunArgs {
     /// Sequence to run (repeatable); default: every sequence folder under --mot-dir.
     #[arg(long = "seq", value_name = "NAME")]
     pub sequences: Vec<String>,
-    /// Built-in variant to run (repeatable): baseline, dice, dice-memory. Default: all three
-    /// (or none when --config is given).
-    #[arg(long = "variant", value_name = "NAME", value_parser = ["baseline", "dice", "dice-memory"])]
+    /// Built-in variant to run (repeatable): one of the configs/*.toml names (baseline, dice,
+    /// dice-memory, ...). Default: baseline, dice and dice-memory (or none when --config is given).
+    #[arg(long = "variant", value_name = "NAME", value_parser = clap::builder::PossibleValuesParser::new(built_in_names()))]
     pub variants: Vec<String>,
     /// A tracker config file to run (repeatable); see configs/*.toml for every key.
     #[arg(long = "config", value_name = "FILE")]
@@ -65,7 +65,7 @@ fn parse_dimension(text: &str) -> Result<usize, String> {
 pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
     let mut configs: Vec<LoadedConfig> = Vec::new();
     let variants: Vec<String> = if args.variants.is_empty() && args.configs.is_empty() {
-        BUILT_IN.iter().map(|(name, _)| name.to_string()).collect()
+        DEFAULT_VARIANTS.iter().map(|name| name.to_string()).collect()
     } else {
         args.variants.clone()
     };

@@ -1,5 +1,7 @@
 //! Appearance: L2-normalised float32 embeddings, the per-track gallery of recent samples
-//! (budget 100) and the nearest-neighbour cosine distance of Deep SORT's metric.
+//! (budget 100) and the nearest-neighbour cosine distance of Deep SORT's metric; and
+//! StrongSORT's float64 EMA feature. [`TrackAppearance`] is what a track holds, chosen by
+//! the config's `[appearance]` table.
 //!
 //! The reference computes `1 - a @ b.T` in float32 on row-normalised features and takes
 //! the minimum over a track's samples. Normalising is done once per detection here (the
@@ -208,9 +210,160 @@ impl Gallery {
     }
 }
 
+/// numpy's pairwise summation of a float64 slice (`np.add.reduce` along a contiguous axis:
+/// eight accumulators in blocks of up to 128, halves above), used for the squared norm.
+fn pairwise_sum64(values: &[f64]) -> f64 {
+    let n = values.len();
+    if n < 8 {
+        values.iter().fold(0.0_f64, |acc, &v| acc + v)
+    } else if n <= 128 {
+        let mut r = [0.0_f64; 8];
+        r.copy_from_slice(&values[..8]);
+        let mut i = 8;
+        while i + 8 <= n {
+            for (j, slot) in r.iter_mut().enumerate() {
+                *slot += values[i + j];
+            }
+            i += 8;
+        }
+        let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+        for &v in &values[i..] {
+            result += v;
+        }
+        result
+    } else {
+        let half = n / 2;
+        let split = half - half % 8;
+        pairwise_sum64(&values[..split]) + pairwise_sum64(&values[split..])
+    }
+}
+
+/// Divides a float64 feature by its L2 norm (`x / np.linalg.norm(x, axis=1)` of one row).
+pub fn normalize64(feature: &[f64]) -> Vec<f64> {
+    let squares: Vec<f64> = feature.iter().map(|&v| v * v).collect();
+    let norm = pairwise_sum64(&squares).sqrt();
+    feature.iter().map(|&v| v / norm).collect()
+}
+
+/// Plain float64 dot product.
+#[inline]
+fn dot64(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |acc, (x, y)| acc + x * y)
+}
+
+/// The appearance state of one track.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrackAppearance {
+    /// No appearance (the config has no stage that uses it).
+    None,
+    /// Deep SORT: the gallery of confirmed samples plus the features gathered since the
+    /// last end of frame (flattened).
+    Nearest {
+        /// Samples kept (`nn_budget`).
+        budget: usize,
+        /// The samples the distance compares against.
+        gallery: Gallery,
+        /// Features associated since the gallery was last updated.
+        pending: Vec<f32>,
+    },
+    /// StrongSORT's EMA feature (float64).
+    Ema {
+        /// Weight of the old feature.
+        alpha: f64,
+        /// The smoothed, renormalised feature.
+        feature: Vec<f64>,
+        /// `feature` normalised once more, as the reference's distance does.
+        unit: Vec<f64>,
+    },
+}
+
+impl TrackAppearance {
+    /// The appearance of a track started by a detection with feature `feature` (float32,
+    /// normalised) / `feature64` (float64, normalised).
+    pub fn new(config: &crate::track::config::AppearanceConfig, feature: &[f32], feature64: &[f64]) -> Self {
+        use crate::track::config::AppearanceConfig;
+        match *config {
+            AppearanceConfig::None {} => Self::None,
+            AppearanceConfig::Nearest { nn_budget } => {
+                Self::Nearest { budget: nn_budget, gallery: Gallery::new(feature.len()), pending: feature.to_vec() }
+            }
+            AppearanceConfig::Ema { alpha } => {
+                Self::Ema { alpha, feature: feature64.to_vec(), unit: normalize64(feature64) }
+            }
+        }
+    }
+
+    /// Takes in the feature of a matched detection.
+    pub fn update(&mut self, feature: &[f32], feature64: &[f64]) {
+        match self {
+            Self::None => {}
+            Self::Nearest { pending, .. } => pending.extend_from_slice(feature),
+            Self::Ema { alpha, feature: smooth, unit } => {
+                if smooth.len() != feature64.len() {
+                    return;
+                }
+                let alpha = *alpha;
+                for (s, &f) in smooth.iter_mut().zip(feature64) {
+                    *s = alpha * *s + (1.0 - alpha) * f;
+                }
+                *smooth = normalize64(smooth);
+                *unit = normalize64(smooth);
+            }
+        }
+    }
+
+    /// The end of a frame for a confirmed track: Deep SORT moves the pending features into
+    /// the gallery (at most `budget` kept).
+    pub fn end_frame(&mut self) {
+        if let Self::Nearest { budget, gallery, pending } = self {
+            gallery.extend(pending, *budget);
+            pending.clear();
+        }
+    }
+
+    /// The appearance distance of a detection to this track: Deep SORT's smallest float32
+    /// cosine distance to the gallery, or `1 - unit . feature64` for the EMA; `None` when
+    /// there is nothing to compare.
+    #[inline]
+    pub fn distance(&self, feature: &[f32], feature64: &[f64]) -> Option<f64> {
+        match self {
+            Self::None => None,
+            Self::Nearest { gallery, .. } => gallery.min_cosine_distance(feature),
+            Self::Ema { unit, .. } => {
+                if unit.len() != feature64.len() || unit.is_empty() {
+                    return None;
+                }
+                Some(1.0 - dot64(unit, feature64))
+            }
+        }
+    }
+
+    /// Deep SORT's gallery, for the `nearest` kind.
+    pub fn gallery(&self) -> Option<&Gallery> {
+        match self {
+            Self::Nearest { gallery, .. } => Some(gallery),
+            _ => None,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ema_smooths_renormalises_and_measures_cosine_distance() {
+        let config = crate::track::config::AppearanceConfig::Ema { alpha: 0.9 };
+        let mut appearance = TrackAppearance::new(&config, &[], &[1.0, 0.0]);
+        assert!(appearance.distance(&[], &[1.0, 0.0]).unwrap().abs() < 1e-15);
+        appearance.update(&[], &[0.0, 1.0]);
+        let TrackAppearance::Ema { feature, .. } = &appearance else { panic!() };
+        let norm = (0.81_f64 + 0.01).sqrt();
+        assert!((feature[0] - 0.9 / norm).abs() < 1e-15 && (feature[1] - 0.1 / norm).abs() < 1e-15);
+        let d = appearance.distance(&[], &[0.0, 1.0]).unwrap();
+        assert!((d - (1.0 - 0.1 / norm)).abs() < 1e-12);
+        assert_eq!(appearance.distance(&[], &[]), None);
+    }
 
     #[test]
     fn vector_paths_give_identical_bits() {

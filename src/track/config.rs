@@ -1,6 +1,54 @@
-//! Tracker configuration as data: one struct of small strategy enums that carry their
-//! thresholds. A variant is a config file (`configs/*.toml`); every key is required, so a
-//! config records everything that ran and a results folder can be reproduced from it.
+//! Tracker configuration as data: a config file (`configs/*.toml`) chooses every part of the
+//! tracker and records every parameter. Parsing is strict: unknown keys are errors and no key
+//! has a default, so a config records everything that ran and a results folder (which keeps
+//! a copy of the exact text) can be reproduced from it.
+//!
+//! # Schema
+//!
+//! ```toml
+//! name = "baseline"                 # the variant name: results go to <out>/<name>/
+//!
+//! [detections]                      # which detections of a frame enter the tracker
+//! min_confidence = 0.3              # keep conf >= this
+//! nms_max_overlap = 1.0             # Deep SORT NMS (1.0: no suppression, still sorts)
+//! min_height = 0.0                  # drop boxes lower than this
+//!
+//! [motion]                          # the motion model of every track
+//! kind = "deepsort"                 # "deepsort" | "deepsort-nsa"
+//!
+//! [appearance]                      # the appearance state of every track
+//! kind = "nearest"                  # "none" | "nearest" (nn_budget) | "ema" (alpha)
+//! nn_budget = 100
+//!
+//! [[stages]]                        # association stages, run in this order
+//! kind = "cascade"                  # "cascade" | "appearance" | "overlap" | "memory"
+//! ...                               # the stage's own parameters (see StageConfig)
+//!
+//! [lifecycle]                       # birth, confirmation, deletion
+//! kind = "deepsort"
+//! max_age = 30
+//! n_init = 3
+//!
+//! [output]                          # which tracks are written, and how
+//! tracks = "confirmed"
+//! max_time_since_update = 1
+//! box = "kalman"
+//! format = "%.2f"
+//! ```
+//!
+//! # Parameter paths
+//!
+//! Every parameter has a dotted path (used by [`set_parameter`], e.g. for tuning):
+//! `section.key` for the tables (`detections.min_confidence`, `motion.kind`,
+//! `appearance.nn_budget`, `lifecycle.max_age`, `output.max_time_since_update`), and
+//! `stages.<stage>.key` for a stage, where `<stage>` is the stage's `kind` when exactly one
+//! stage has that kind (`stages.cascade.max_cosine_distance`, `stages.overlap.max_distance`,
+//! `stages.memory.max_age`) or its 0-based position (`stages.1.max_distance`).
+//!
+//! Adding a part: add a variant to the matching enum here ([`MotionConfig`],
+//! [`AppearanceConfig`], [`StageConfig`], [`LifecycleConfig`], or a value of an
+//! [`OutputConfig`] field), implement it in its own file under `src/track/`, and build it in
+//! `motion::MotionModel::new` / `stages::build`.
 
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
@@ -14,14 +62,16 @@ pub struct TrackerConfig {
     pub name: String,
     /// Which detections enter the tracker.
     pub detections: DetectionConfig,
-    /// The appearance (matching cascade) stage.
+    /// The motion model.
+    pub motion: MotionConfig,
+    /// The per-track appearance state (used by appearance stages).
     pub appearance: AppearanceConfig,
-    /// The overlap stage that follows the cascade.
-    pub overlap: OverlapConfig,
+    /// The association stages, in order.
+    pub stages: Vec<StageConfig>,
     /// Track birth and death.
     pub lifecycle: LifecycleConfig,
-    /// The occlusion memory, or `mode = "off"`.
-    pub memory: MemoryConfig,
+    /// What is written.
+    pub output: OutputConfig,
 }
 
 /// Detection filtering (deep_sort_app's command-line options).
@@ -37,65 +87,201 @@ pub struct DetectionConfig {
     pub min_height: f64,
 }
 
-/// The appearance stage.
+/// The motion model (`src/track/motion/`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AppearanceConfig {
-    /// Cosine-distance gate of the cascade.
-    pub max_cosine_distance: f64,
-    /// Samples kept per track (the gallery budget).
-    pub nn_budget: usize,
-    /// Squared-Mahalanobis gate (chi-square 95 % quantile, 4 dof).
-    pub gating_threshold: f64,
+#[serde(tag = "kind", deny_unknown_fields)]
+pub enum MotionConfig {
+    /// Deep SORT's constant-velocity Kalman filter in `(cx, cy, a, h)`.
+    #[serde(rename = "deepsort")]
+    DeepSort {},
+    /// StrongSORT's NSA Kalman filter: Deep SORT's, with the measurement noise scaled by
+    /// `(1 - confidence)^2` in the update (gating keeps the unscaled noise).
+    #[serde(rename = "deepsort-nsa")]
+    DeepSortNsa {},
 }
 
-/// The box-overlap measure of the second stage.
+/// The appearance state a track keeps (`src/track/appearance.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum AppearanceConfig {
+    /// No appearance: no stage may use it, and features are not needed.
+    None {},
+    /// Deep SORT: the last `nn_budget` float32 normalised features of a confirmed track;
+    /// the distance is the smallest cosine distance to any of them.
+    Nearest {
+        /// Samples kept per track (Deep SORT's `nn_budget`).
+        nn_budget: usize,
+    },
+    /// StrongSORT's EMA: one float64 feature per track, `alpha * old + (1 - alpha) * new`,
+    /// renormalised after each update.
+    Ema {
+        /// Weight of the old feature.
+        alpha: f64,
+    },
+}
+
+/// The overlap measure of a stage.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum OverlapMetric {
-    /// Intersection over union (Deep SORT).
+    /// Intersection over union (Deep SORT; continuous areas, no +1 pixel convention).
     Iou,
     /// Sørensen–Dice coefficient (the thesis).
     Dice,
 }
 
-/// The overlap stage: cost `1 - overlap(predicted track box, detection box)`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OverlapConfig {
-    /// IoU or Dice.
-    pub metric: OverlapMetric,
-    /// Pairs with cost above this are not matched.
-    pub max_distance: f64,
+/// The linear-assignment solver of a stage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SolverKind {
+    /// `scipy.optimize.linear_sum_assignment` (tie-breaking included).
+    Scipy,
 }
 
-/// Track birth and death.
+/// One association stage (`src/track/stages/`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LifecycleConfig {
-    /// A track is deleted when it has not been updated for more than this many frames.
-    pub max_age: u32,
-    /// A tentative track is confirmed once it has this many hits.
-    pub n_init: u32,
-}
-
-/// The occlusion memory of `dice-memory`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "mode", rename_all = "lowercase", deny_unknown_fields)]
-pub enum MemoryConfig {
-    /// No memory (Deep SORT).
-    Off {},
-    /// Re-identify unmatched detections against remembered tracks by Dice overlap.
-    Dice {
-        /// An entry leaves when `frame - last_seen > memory_max_age`.
-        memory_max_age: u32,
-        /// Pairs with cost `1 - dice` above this are not matched.
-        memory_max_distance: f64,
-        /// `"off"`, or a cosine-distance gate against the remembered appearance samples.
-        memory_max_cosine_distance: OptionalGate,
-        /// Also apply the cascade's Mahalanobis gate to memory candidates.
-        memory_gate_mahalanobis: bool,
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum StageConfig {
+    /// Deep SORT's matching cascade over the confirmed tracks: tracks missed for 1, 2, ...,
+    /// `cascade_depth` frames choose in turn; cost = the appearance distance, gated by the
+    /// squared Mahalanobis distance.
+    Cascade {
+        /// Pairs with an appearance distance above this are not matched.
+        max_cosine_distance: f64,
+        /// Squared-Mahalanobis gate (chi-square 95 % quantile, 4 dof: 9.4877).
+        gating_threshold: f64,
+        /// Number of cascade levels (Deep SORT passes `max_age`).
+        cascade_depth: u32,
+        /// Assignment solver.
+        solver: SolverKind,
     },
+    /// One global appearance matching over the confirmed tracks (StrongSORT `--woC`), cost
+    /// `appearance_weight * appearance + (1 - appearance_weight) * mahalanobis` (StrongSORT
+    /// `--MC` with 0.98; 1.0 is pure appearance), pairs beyond the Mahalanobis gate excluded.
+    Appearance {
+        /// Pairs with a cost above this are not matched.
+        max_cosine_distance: f64,
+        /// Squared-Mahalanobis gate.
+        gating_threshold: f64,
+        /// Weight of the appearance distance in the cost.
+        appearance_weight: f64,
+        /// Assignment solver.
+        solver: SolverKind,
+    },
+    /// Deep SORT's overlap stage: the tentative tracks and the tracks missed only in this
+    /// frame (in the previous stage's order) against the detections left, cost
+    /// `1 - overlap(predicted box, detection)`.
+    Overlap {
+        /// IoU or Dice.
+        metric: OverlapMetric,
+        /// Pairs with a cost above this are not matched.
+        max_distance: f64,
+        /// Assignment solver.
+        solver: SolverKind,
+    },
+    /// The occlusion memory of `dice-memory` (`stages/memory.rs`): confirmed tracks that
+    /// stopped matching are remembered (whole state) and matched against the detections
+    /// left by `1 - overlap(predicted box, detection)`, giving back their identity.
+    Memory {
+        /// An entry leaves when `frame - last_seen > max_age`.
+        max_age: u32,
+        /// IoU or Dice.
+        metric: OverlapMetric,
+        /// Pairs with cost above this are not matched.
+        max_distance: f64,
+        /// `"off"`, or a cosine-distance gate against the remembered appearance.
+        max_cosine_distance: OptionalGate,
+        /// `"off"`, or a squared-Mahalanobis gate on memory candidates.
+        gating_threshold: OptionalGate,
+        /// Assignment solver.
+        solver: SolverKind,
+    },
+}
+
+impl StageConfig {
+    /// The `kind` value, as written in a config.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Cascade { .. } => "cascade",
+            Self::Appearance { .. } => "appearance",
+            Self::Overlap { .. } => "overlap",
+            Self::Memory { .. } => "memory",
+        }
+    }
+
+    /// True when the stage compares appearance features.
+    pub fn uses_appearance(&self) -> bool {
+        match self {
+            Self::Cascade { .. } | Self::Appearance { .. } => true,
+            Self::Overlap { .. } => false,
+            Self::Memory { max_cosine_distance, .. } => max_cosine_distance.0.is_some(),
+        }
+    }
+
+    /// True when the stage needs the Mahalanobis gating distance of a Kalman filter.
+    pub fn uses_mahalanobis(&self) -> bool {
+        match self {
+            Self::Cascade { .. } | Self::Appearance { .. } => true,
+            Self::Overlap { .. } => false,
+            Self::Memory { gating_threshold, .. } => gating_threshold.0.is_some(),
+        }
+    }
+}
+
+/// Track birth, confirmation and deletion (`src/track/lifecycle.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum LifecycleConfig {
+    /// Deep SORT: every unmatched detection starts a tentative track (ids 1, 2, ... per
+    /// sequence); confirmed after `n_init` hits; a tentative track dies on its first miss,
+    /// a confirmed one when missed for more than `max_age` frames.
+    #[serde(rename = "deepsort")]
+    DeepSort {
+        /// A track is deleted when it has not been updated for more than this many frames.
+        max_age: u32,
+        /// A tentative track is confirmed once it has this many hits.
+        n_init: u32,
+    },
+}
+
+/// Which tracks are written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OutputTracks {
+    /// Confirmed tracks only.
+    Confirmed,
+}
+
+/// Which box of a written track.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OutputBox {
+    /// The motion model's current box (the Kalman mean: updated, or predicted when missed).
+    Kalman,
+}
+
+/// How numbers are printed in result files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum OutputFormat {
+    /// `frame,id,x,y,w,h,1,-1,-1,-1` with C's `%.2f` boxes.
+    #[serde(rename = "%.2f")]
+    Fixed2,
+}
+
+/// The output rule (`src/track/output.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputConfig {
+    /// Which tracks.
+    pub tracks: OutputTracks,
+    /// Write a track only if it was updated at most this many frames ago (Deep SORT: 1,
+    /// a track missed in this frame is written with its predicted box).
+    pub max_time_since_update: u32,
+    /// Which box.
+    #[serde(rename = "box")]
+    pub box_: OutputBox,
+    /// Number format.
+    pub format: OutputFormat,
 }
 
 /// A threshold that can be switched off: the string `"off"` or a number in a config file.
@@ -134,6 +320,15 @@ pub const BUILT_IN: [(&str, &str); 3] = [
     ("dice-memory", include_str!("../../configs/dice-memory.toml")),
 ];
 
+/// The variants `mottrack run` runs when none is named: the Deep SORT family whose
+/// comparison the README shows.
+pub const DEFAULT_VARIANTS: [&str; 3] = ["baseline", "dice", "dice-memory"];
+
+/// The names of the built-in variants, in [`BUILT_IN`] order.
+pub fn built_in_names() -> Vec<&'static str> {
+    BUILT_IN.iter().map(|(name, _)| *name).collect()
+}
+
 /// A config together with the exact text it was read from (copied into results folders).
 #[derive(Debug, Clone)]
 pub struct LoadedConfig {
@@ -151,7 +346,19 @@ impl TrackerConfig {
         Ok(config)
     }
 
-    /// Checks value ranges.
+    /// True when any stage (or the output) uses appearance features; a config without
+    /// runs on detections without features.
+    pub fn needs_features(&self) -> bool {
+        self.stages.iter().any(StageConfig::uses_appearance)
+    }
+
+    /// True when the appearance state is float64 (StrongSORT's EMA) rather than Deep SORT's
+    /// normalised float32.
+    pub fn needs_float64_features(&self) -> bool {
+        self.needs_features() && matches!(self.appearance, AppearanceConfig::Ema { .. })
+    }
+
+    /// Checks value ranges and that the parts fit together.
     pub fn validate(&self) -> Result<()> {
         if self.name.is_empty() || self.name.contains(['/', '\\']) || self.name.starts_with('.') {
             bail!("name {:?} must be a plain folder name", self.name);
@@ -162,25 +369,76 @@ impl TrackerConfig {
             }
             Ok(())
         };
+        let positive = |key: &str, value: f64| -> Result<()> {
+            if value.is_nan() || value <= 0.0 {
+                bail!("{key} = {value} must be positive");
+            }
+            Ok(())
+        };
         unit("detections.nms_max_overlap", self.detections.nms_max_overlap)?;
-        unit("appearance.max_cosine_distance", self.appearance.max_cosine_distance)?;
-        unit("overlap.max_distance", self.overlap.max_distance)?;
         if !self.detections.min_confidence.is_finite() || !self.detections.min_height.is_finite() {
             bail!("detections.min_confidence and min_height must be finite");
         }
-        if self.appearance.nn_budget == 0 {
-            bail!("appearance.nn_budget must be at least 1");
+        match self.appearance {
+            AppearanceConfig::None {} => {}
+            AppearanceConfig::Nearest { nn_budget } => {
+                if nn_budget == 0 {
+                    bail!("appearance.nn_budget must be at least 1");
+                }
+            }
+            AppearanceConfig::Ema { alpha } => {
+                if !(0.0..=1.0).contains(&alpha) {
+                    bail!("appearance.alpha = {alpha} is outside 0..=1");
+                }
+            }
         }
-        if self.appearance.gating_threshold.is_nan() || self.appearance.gating_threshold <= 0.0 {
-            bail!("appearance.gating_threshold must be positive");
+        if self.stages.is_empty() {
+            bail!("no [[stages]]: a tracker needs at least one association stage");
         }
-        if self.lifecycle.n_init == 0 {
-            bail!("lifecycle.n_init must be at least 1");
+        let kalman = matches!(self.motion, MotionConfig::DeepSort {} | MotionConfig::DeepSortNsa {});
+        for (index, stage) in self.stages.iter().enumerate() {
+            let at = |key: &str| format!("stages.{index}.{key} ({})", stage.kind());
+            if stage.uses_appearance() && self.appearance == (AppearanceConfig::None {}) {
+                bail!("stage {index} ({}) compares appearance, but appearance.kind is \"none\"", stage.kind());
+            }
+            if stage.uses_mahalanobis() && !kalman {
+                bail!("stage {index} ({}) needs a Mahalanobis gate, which this motion model has not", stage.kind());
+            }
+            match stage {
+                StageConfig::Cascade { max_cosine_distance, gating_threshold, cascade_depth, .. } => {
+                    unit(&at("max_cosine_distance"), *max_cosine_distance)?;
+                    positive(&at("gating_threshold"), *gating_threshold)?;
+                    if *cascade_depth == 0 {
+                        bail!("{} must be at least 1", at("cascade_depth"));
+                    }
+                }
+                StageConfig::Appearance { max_cosine_distance, gating_threshold, appearance_weight, .. } => {
+                    unit(&at("max_cosine_distance"), *max_cosine_distance)?;
+                    positive(&at("gating_threshold"), *gating_threshold)?;
+                    if !(0.0..=1.0).contains(appearance_weight) {
+                        bail!("{} = {appearance_weight} is outside 0..=1", at("appearance_weight"));
+                    }
+                }
+                StageConfig::Overlap { max_distance, .. } => unit(&at("max_distance"), *max_distance)?,
+                StageConfig::Memory { max_distance, max_cosine_distance, gating_threshold, .. } => {
+                    unit(&at("max_distance"), *max_distance)?;
+                    if let Some(value) = max_cosine_distance.0 {
+                        unit(&at("max_cosine_distance"), value)?;
+                    }
+                    if let Some(value) = gating_threshold.0 {
+                        positive(&at("gating_threshold"), value)?;
+                    }
+                }
+            }
         }
-        if let MemoryConfig::Dice { memory_max_distance, memory_max_cosine_distance, .. } = &self.memory {
-            unit("memory.memory_max_distance", *memory_max_distance)?;
-            if let Some(value) = memory_max_cosine_distance.0 {
-                unit("memory.memory_max_cosine_distance", value)?;
+        if self.stages.iter().filter(|s| matches!(s, StageConfig::Memory { .. })).count() > 1 {
+            bail!("at most one memory stage");
+        }
+        match self.lifecycle {
+            LifecycleConfig::DeepSort { n_init, .. } => {
+                if n_init == 0 {
+                    bail!("lifecycle.n_init must be at least 1");
+                }
             }
         }
         Ok(())
@@ -189,8 +447,7 @@ impl TrackerConfig {
     /// The built-in config called `name`.
     pub fn built_in(name: &str) -> Result<LoadedConfig> {
         let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) else {
-            let names: Vec<&str> = BUILT_IN.iter().map(|(n, _)| *n).collect();
-            bail!("unknown variant {name:?}; built-in variants are {}", names.join(", "));
+            bail!("unknown variant {name:?}; built-in variants are {}", built_in_names().join(", "));
         };
         let config = Self::from_toml(text, &format!("configs/{name}.toml (built in)"))?;
         Ok(LoadedConfig { config, text: text.to_string() })
@@ -204,36 +461,107 @@ impl TrackerConfig {
     }
 }
 
+/// Sets the parameter at a dotted `path` (see the module doc) in a parsed config document,
+/// e.g. `set_parameter(&mut table, "stages.cascade.max_cosine_distance", 0.3.into())`. The
+/// key must already exist (so a typo cannot add a new one); parse the result with
+/// `TrackerConfig::deserialize` / [`TrackerConfig::from_toml`] to validate it.
+pub fn set_parameter(document: &mut toml::Table, path: &str, value: toml::Value) -> Result<()> {
+    let parts: Vec<&str> = path.split('.').collect();
+    let (last, parents) = parts.split_last().filter(|(l, _)| !l.is_empty()).context("empty parameter path")?;
+    let mut table = document;
+    let mut i = 0;
+    while i < parents.len() {
+        let part = parents[i];
+        let entry = table.get_mut(part).with_context(|| format!("{path}: no key {part:?}"))?;
+        table = match entry {
+            toml::Value::Table(inner) => inner,
+            toml::Value::Array(items) => {
+                let selector =
+                    parents.get(i + 1).with_context(|| format!("{path}: {part} needs a stage kind or index"))?;
+                i += 1;
+                let index = match selector.parse::<usize>() {
+                    Ok(index) if index < items.len() => index,
+                    Ok(index) => bail!("{path}: there is no {part} entry {index} (there are {})", items.len()),
+                    Err(_) => {
+                        let found: Vec<usize> = (0..items.len())
+                            .filter(|&k| items[k].get("kind").and_then(|v| v.as_str()) == Some(selector))
+                            .collect();
+                        match found[..] {
+                            [index] => index,
+                            [] => bail!("{path}: no {part} entry has kind {selector:?}"),
+                            _ => bail!("{path}: several {part} entries have kind {selector:?}; use the index"),
+                        }
+                    }
+                };
+                items[index].as_table_mut().with_context(|| format!("{path}: {part}.{selector} is not a table"))?
+            }
+            _ => bail!("{path}: {part} is not a table"),
+        };
+        i += 1;
+    }
+    let slot = table.get_mut(*last).with_context(|| format!("{path}: no key {last:?}"))?;
+    *slot = value;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn config(name: &str) -> TrackerConfig {
+        TrackerConfig::built_in(name).unwrap().config
+    }
+
     #[test]
     fn built_in_configs_parse_and_carry_the_spec_values() {
-        let baseline = TrackerConfig::built_in("baseline").unwrap().config;
+        let baseline = config("baseline");
         assert_eq!(baseline.detections.min_confidence, 0.3);
         assert_eq!(baseline.detections.nms_max_overlap, 1.0);
-        assert_eq!(baseline.appearance.max_cosine_distance, 0.2);
-        assert_eq!(baseline.appearance.nn_budget, 100);
-        assert_eq!(baseline.appearance.gating_threshold, 9.4877);
-        assert_eq!(baseline.overlap, OverlapConfig { metric: OverlapMetric::Iou, max_distance: 0.7 });
-        assert_eq!(baseline.lifecycle, LifecycleConfig { max_age: 30, n_init: 3 });
-        assert_eq!(baseline.memory, MemoryConfig::Off {});
-        let dice = TrackerConfig::built_in("dice").unwrap().config;
-        assert_eq!(dice.overlap.metric, OverlapMetric::Dice);
-        assert_eq!(dice.memory, MemoryConfig::Off {});
-        let memory = TrackerConfig::built_in("dice-memory").unwrap().config;
+        assert_eq!(baseline.motion, MotionConfig::DeepSort {});
+        assert_eq!(baseline.appearance, AppearanceConfig::Nearest { nn_budget: 100 });
         assert_eq!(
-            memory.memory,
-            MemoryConfig::Dice {
-                memory_max_age: 60,
-                memory_max_distance: 0.7,
-                memory_max_cosine_distance: OptionalGate(None),
-                memory_gate_mahalanobis: false
+            baseline.stages,
+            vec![
+                StageConfig::Cascade {
+                    max_cosine_distance: 0.2,
+                    gating_threshold: 9.4877,
+                    cascade_depth: 30,
+                    solver: SolverKind::Scipy
+                },
+                StageConfig::Overlap { metric: OverlapMetric::Iou, max_distance: 0.7, solver: SolverKind::Scipy },
+            ]
+        );
+        assert_eq!(baseline.lifecycle, LifecycleConfig::DeepSort { max_age: 30, n_init: 3 });
+        assert_eq!(
+            baseline.output,
+            OutputConfig {
+                tracks: OutputTracks::Confirmed,
+                max_time_since_update: 1,
+                box_: OutputBox::Kalman,
+                format: OutputFormat::Fixed2
+            }
+        );
+        assert!(baseline.needs_features() && !baseline.needs_float64_features());
+        let dice = config("dice");
+        assert_eq!(
+            dice.stages[1],
+            StageConfig::Overlap { metric: OverlapMetric::Dice, max_distance: 0.7, solver: SolverKind::Scipy }
+        );
+        assert_eq!(dice.stages.len(), 2);
+        let memory = config("dice-memory");
+        assert_eq!(
+            memory.stages[2],
+            StageConfig::Memory {
+                max_age: 60,
+                metric: OverlapMetric::Dice,
+                max_distance: 0.7,
+                max_cosine_distance: OptionalGate(None),
+                gating_threshold: OptionalGate(None),
+                solver: SolverKind::Scipy
             }
         );
         for (name, _) in BUILT_IN {
-            assert_eq!(TrackerConfig::built_in(name).unwrap().config.name, name);
+            assert_eq!(config(name).name, name);
         }
     }
 
@@ -245,15 +573,47 @@ mod tests {
         assert!(error.contains("n_init"), "{error}");
         let text = format!("extra = 1\n{}", BUILT_IN[0].1);
         assert!(TrackerConfig::from_toml(&text, "x.toml").is_err());
-        // An unknown key in the memory table of a variant without memory is an error too.
-        let text = format!("{}memory_max_age = 60\n", BUILT_IN[0].1);
+        // An unknown key in a stage, or a key of another stage kind, is an error.
+        let text = BUILT_IN[0].1.replace("metric = \"iou\"", "metric = \"iou\"\nmax_age = 60");
         assert!(TrackerConfig::from_toml(&text, "x.toml").is_err());
-        let text = BUILT_IN[2].1.replace("memory_max_cosine_distance = \"off\"", "memory_max_cosine_distance = 0.3 ");
+        let text = BUILT_IN[2].1.replace("max_cosine_distance = \"off\"", "max_cosine_distance = 0.3 ");
         let config = TrackerConfig::from_toml(&text, "x.toml").unwrap();
         assert!(
-            matches!(config.memory, MemoryConfig::Dice { memory_max_cosine_distance: OptionalGate(Some(v)), .. } if v == 0.3)
+            matches!(config.stages[2], StageConfig::Memory { max_cosine_distance: OptionalGate(Some(v)), .. } if v == 0.3)
         );
-        let text = BUILT_IN[2].1.replace("memory_max_cosine_distance = \"off\"", "memory_max_cosine_distance = \"of\"");
+        let text = BUILT_IN[2].1.replace("max_cosine_distance = \"off\"", "max_cosine_distance = \"of\"");
         assert!(TrackerConfig::from_toml(&text, "x.toml").is_err());
+        let text = BUILT_IN[0].1.replace("kind = \"overlap\"", "kind = \"overlapp\"");
+        assert!(TrackerConfig::from_toml(&text, "x.toml").is_err());
+    }
+
+    #[test]
+    fn parts_must_fit_together() {
+        let text: String = BUILT_IN[0]
+            .1
+            .replace("kind = \"nearest\"", "kind = \"none\"")
+            .lines()
+            .filter(|l| !l.starts_with("nn_budget"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let error = format!("{:#}", TrackerConfig::from_toml(&text, "x.toml").unwrap_err());
+        assert!(error.contains("compares appearance"), "{error}");
+    }
+
+    #[test]
+    fn parameters_are_addressed_by_dotted_paths() {
+        let mut table: toml::Table = toml::from_str(BUILT_IN[2].1).unwrap();
+        set_parameter(&mut table, "lifecycle.max_age", 20.into()).unwrap();
+        set_parameter(&mut table, "stages.cascade.max_cosine_distance", 0.3.into()).unwrap();
+        set_parameter(&mut table, "stages.1.max_distance", 0.6.into()).unwrap();
+        set_parameter(&mut table, "stages.memory.max_age", 90.into()).unwrap();
+        assert!(set_parameter(&mut table, "lifecycle.max_agee", 1.into()).is_err());
+        assert!(set_parameter(&mut table, "stages.7.max_distance", 1.into()).is_err());
+        assert!(set_parameter(&mut table, "stages.nothing.max_distance", 1.into()).is_err());
+        let config = TrackerConfig::from_toml(&toml::to_string(&table).unwrap(), "x").unwrap();
+        assert_eq!(config.lifecycle, LifecycleConfig::DeepSort { max_age: 20, n_init: 3 });
+        assert!(matches!(config.stages[0], StageConfig::Cascade { max_cosine_distance: 0.3, .. }));
+        assert!(matches!(config.stages[1], StageConfig::Overlap { max_distance: 0.6, .. }));
+        assert!(matches!(config.stages[2], StageConfig::Memory { max_age: 90, .. }));
     }
 }

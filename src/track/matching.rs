@@ -6,6 +6,7 @@
 //! them (that order decides the order of later stages and of new track ids).
 
 use crate::assignment::Solver;
+use crate::track::config::SolverKind;
 use crate::track::pyset::set_difference_order;
 
 /// The outcome of one association step.
@@ -19,10 +20,10 @@ pub struct Matching {
     pub unmatched_detections: Vec<usize>,
 }
 
-/// Scratch space reused across calls.
+/// Scratch space reused across calls: the solvers and the cost buffer.
 #[derive(Debug, Default)]
 pub struct Workspace {
-    solver: Solver,
+    scipy: Solver,
     costs: Vec<f64>,
 }
 
@@ -30,6 +31,14 @@ impl Workspace {
     /// An empty workspace.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Solves the `rows x cols` assignment in `self.costs` with `solver`.
+    fn solve(&mut self, solver: SolverKind, rows: usize, cols: usize) -> Vec<(usize, usize)> {
+        match solver {
+            // Every cost is finite (callers clip), so the solver cannot fail.
+            SolverKind::Scipy => self.scipy.solve_slice(rows, cols, &self.costs).unwrap_or_default(),
+        }
     }
 }
 
@@ -40,6 +49,7 @@ impl Workspace {
 /// reference clips them, and a solved pair with such a cost counts as unmatched.
 pub fn min_cost_matching(
     workspace: &mut Workspace,
+    solver: SolverKind,
     max_distance: f64,
     track_indices: &[usize],
     detection_indices: &[usize],
@@ -66,9 +76,9 @@ pub fn min_cost_matching(
             costs.push(value);
         }
     }
-    // Every cost is a finite number <= max_distance + 1e-5 (NaN was gated above), so the
-    // solver cannot fail.
-    let pairs = workspace.solver.solve_slice(rows, cols, costs).unwrap_or_default();
+    // Every cost is a finite number <= max_distance + 1e-5 (NaN was gated above).
+    let pairs = workspace.solve(solver, rows, cols);
+    let costs = &workspace.costs;
     let mut row_used = vec![false; rows];
     let mut col_used = vec![false; cols];
     for &(r, c) in &pairs {
@@ -94,18 +104,21 @@ pub fn min_cost_matching(
 
 /// The matching cascade: for `level` in `0..depth`, the tracks of `track_indices` with
 /// `time_since_update == 1 + level` (taken from `time_since_update(track)`) are matched
-/// against the still unmatched detections. Unmatched tracks come back in the order of
-/// CPython's `set(track_indices) - set(matched)`, which the overlap stage's rows follow.
+/// against the still unmatched detections (`detection_indices` at first). Unmatched tracks
+/// come back in the order of CPython's `set(track_indices) - set(matched)`, which the
+/// overlap stage's rows follow.
+#[allow(clippy::too_many_arguments)]
 pub fn matching_cascade(
     workspace: &mut Workspace,
+    solver: SolverKind,
     max_distance: f64,
     depth: u32,
     track_indices: &[usize],
-    detection_count: usize,
+    detection_indices: &[usize],
     time_since_update: impl Fn(usize) -> u32,
     mut cost: impl FnMut(usize, usize) -> Option<f64>,
 ) -> Matching {
-    let mut unmatched_detections: Vec<usize> = (0..detection_count).collect();
+    let mut unmatched_detections: Vec<usize> = detection_indices.to_vec();
     let mut matches = Vec::new();
     for level in 0..depth {
         if unmatched_detections.is_empty() {
@@ -116,7 +129,7 @@ pub fn matching_cascade(
         if level_tracks.is_empty() {
             continue;
         }
-        let step = min_cost_matching(workspace, max_distance, &level_tracks, &unmatched_detections, &mut cost);
+        let step = min_cost_matching(workspace, solver, max_distance, &level_tracks, &unmatched_detections, &mut cost);
         matches.extend(step.matches);
         unmatched_detections = step.unmatched_detections;
     }
@@ -136,7 +149,8 @@ mod tests {
         // but over the gate.
         let costs = [[0.1, 0.9, 0.95], [0.8, 0.9, 0.85]];
         let mut ws = Workspace::new();
-        let m = min_cost_matching(&mut ws, 0.7, &[10, 11], &[0, 1, 2], |t, d| Some(costs[t - 10][d]));
+        let m =
+            min_cost_matching(&mut ws, SolverKind::Scipy, 0.7, &[10, 11], &[0, 1, 2], |t, d| Some(costs[t - 10][d]));
         assert_eq!(m.matches, vec![(10, 0)]);
         assert_eq!(m.unmatched_tracks, vec![11]);
         // Column 1 or 2 is free, the other was assigned to track 11 and rejected.
@@ -148,10 +162,10 @@ mod tests {
     #[test]
     fn gated_pairs_are_never_matched() {
         let mut ws = Workspace::new();
-        let m = min_cost_matching(&mut ws, 0.2, &[0], &[0], |_, _| None);
+        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.2, &[0], &[0], |_, _| None);
         assert!(m.matches.is_empty());
         assert_eq!((m.unmatched_tracks, m.unmatched_detections), (vec![0], vec![0]));
-        let m = min_cost_matching(&mut ws, 0.2, &[], &[3, 4], |_, _| Some(0.0));
+        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.2, &[], &[3, 4], |_, _| Some(0.0));
         assert_eq!(m.unmatched_detections, vec![3, 4]);
     }
 
@@ -160,7 +174,7 @@ mod tests {
         // Track 0 unseen for 3 frames, track 1 for 1 frame; both fit detection 0 equally.
         let tsu = [3, 1];
         let mut ws = Workspace::new();
-        let m = matching_cascade(&mut ws, 0.2, 30, &[0, 1], 1, |k| tsu[k], |_, _| Some(0.1));
+        let m = matching_cascade(&mut ws, SolverKind::Scipy, 0.2, 30, &[0, 1], &[0], |k| tsu[k], |_, _| Some(0.1));
         assert_eq!(m.matches, vec![(1, 0)]);
         assert_eq!(m.unmatched_tracks, vec![0]);
         assert!(m.unmatched_detections.is_empty());

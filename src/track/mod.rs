@@ -1,15 +1,51 @@
-//! The Deep SORT tracker and its variants: Kalman motion model, appearance galleries,
-//! scipy-exact association stages, track lifecycle and the occlusion memory, configured
-//! by a [`config::TrackerConfig`].
+//! The tracker, as data: one [`tracker::Tracker`] assembled from parts that its
+//! [`config::TrackerConfig`] (a `configs/*.toml` file) chooses.
+//!
+//! # The frame loop ([`tracker::Tracker::step`])
+//!
+//! 1. [`preprocess`] selects the frame's detections (confidence, height, NMS order); the
+//!    [`sequence`] runner turns them into [`detection::Detection`]s.
+//! 2. Every live track is predicted by its motion model ([`motion`]); every stage's
+//!    `begin_frame` hook runs (the memory predicts its parked tracks and forgets old ones).
+//! 3. The association stages ([`stages`]) run in config order on one
+//!    [`stages::Association`] (matches, unmatched tracks, unmatched detections, in the
+//!    exact orders the references produce); each stage owns its rule and solver
+//!    ([`matching`]: gated min-cost matching with scipy's tie-breaking, the cascade).
+//! 4. Matched tracks are updated (motion, appearance) and the [`lifecycle`] rule confirms
+//!    them; unmatched tracks are offered to the stages' `track_missed` hook, then the
+//!    lifecycle marks them missed (and may delete them); every unmatched detection starts a
+//!    tentative track with the next id.
+//! 5. Deleted tracks are offered to the stages (`track_deleted`: the memory parks them),
+//!    then dropped; confirmed tracks end the frame in their appearance state
+//!    ([`appearance`]: Deep SORT's gallery takes the pending features).
+//! 6. The [`output`] rule picks the rows written.
+//!
+//! # Parts
+//!
+//! - `[motion]` → [`motion::MotionModel`] / [`motion::Motion`] (Deep SORT's xyah Kalman
+//!   filter, StrongSORT's NSA variant);
+//! - `[appearance]` → [`appearance::TrackAppearance`] (none, Deep SORT's float32 gallery,
+//!   StrongSORT's float64 EMA); only kept when some stage compares appearance
+//!   ([`config::TrackerConfig::needs_features`]);
+//! - `[[stages]]` → `Vec<Box<dyn stages::Stage>>` built by [`stages::build`];
+//! - `[lifecycle]` → [`lifecycle::Lifecycle`]; `[output]` → [`output::frame_rows`] and the
+//!   number format of [`sequence::format_rows`].
+//!
+//! To add a tracker family: add its parts (a motion model file under `motion/`, stage files
+//! under `stages/`, lifecycle/output variants) and the config enum variants that select
+//! them, then write its `configs/<name>.toml` and list it in [`config::BUILT_IN`].
 
 pub mod appearance;
 pub mod config;
-pub mod kalman;
+pub mod detection;
+pub mod lifecycle;
 pub mod matching;
-pub mod memory;
+pub mod motion;
+pub mod output;
 pub mod preprocess;
 pub mod pyset;
 pub mod sequence;
+pub mod stages;
 #[allow(clippy::module_inception)] // track::track::Track, one concept per file
 pub mod track;
 pub mod tracker;

@@ -1,77 +1,43 @@
-//! The multi-target tracker: one frame at a time, predict every track, associate in stages
-//! (appearance cascade, overlap stage, then the occlusion memory when configured), update
-//! the lifecycle and the appearance galleries. One type serves every variant; the
-//! [`TrackerConfig`] decides the overlap metric and whether the memory runs.
+//! The multi-target tracker: one type for every variant, assembled from the parts its
+//! [`TrackerConfig`] chooses (motion model, appearance state, association stages,
+//! lifecycle, output rule). See the [`crate::track`] module doc for the frame loop.
 
-use crate::geometry::{Tlwh, Xyah, dice, iou};
-use crate::track::config::{MemoryConfig, OverlapMetric, TrackerConfig};
-use crate::track::matching::{Workspace, matching_cascade, min_cost_matching};
-use crate::track::memory::OcclusionMemory;
+use crate::track::appearance::TrackAppearance;
+use crate::track::config::TrackerConfig;
+use crate::track::detection::Detection;
+use crate::track::lifecycle::Lifecycle;
+use crate::track::matching::Workspace;
+use crate::track::motion::MotionModel;
+use crate::track::output::{TrackBox, frame_rows};
+use crate::track::stages::memory::OcclusionMemory;
+use crate::track::stages::{self, Association, Stage, StageContext, TrackerStats};
 use crate::track::track::{Track, TrackState};
-
-/// A detection as the tracker sees it.
-#[derive(Debug, Clone, Copy)]
-pub struct Detection<'a> {
-    /// The box.
-    pub tlwh: Tlwh,
-    /// The box in measurement space.
-    pub xyah: Xyah,
-    /// The L2-normalised appearance feature.
-    pub feature: &'a [f32],
-}
-
-impl<'a> Detection<'a> {
-    /// A detection from its box and normalised feature.
-    pub fn new(tlwh: Tlwh, feature: &'a [f32]) -> Self {
-        Self { tlwh, xyah: tlwh.to_xyah(), feature }
-    }
-}
-
-/// One output row: a confirmed track's box in a frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrackBox {
-    /// Track identity.
-    pub id: u64,
-    /// The box written.
-    pub tlwh: Tlwh,
-}
-
-/// Counters a run reports.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct TrackerStats {
-    /// Detections matched by the occlusion memory (identities given back).
-    pub reidentifications: u64,
-    /// Of those, tracks that Deep SORT had already deleted and that were restored.
-    pub restored: u64,
-    /// Track ids handed out.
-    pub ids_created: u64,
-}
 
 /// The tracker state of one sequence.
 #[derive(Debug)]
 pub struct Tracker {
     config: TrackerConfig,
+    motion: MotionModel,
+    lifecycle: Lifecycle,
+    stages: Vec<Box<dyn Stage>>,
+    /// Whether tracks keep an appearance state (some stage compares features).
+    appearance: bool,
     tracks: Vec<Track>,
-    memory: OcclusionMemory,
     next_id: u64,
     workspace: Workspace,
     stats: TrackerStats,
-}
-
-fn overlap(metric: OverlapMetric, a: &Tlwh, b: &Tlwh) -> f64 {
-    match metric {
-        OverlapMetric::Iou => iou(a, b),
-        OverlapMetric::Dice => dice(a, b),
-    }
 }
 
 impl Tracker {
     /// A tracker with no tracks; ids start at 1.
     pub fn new(config: TrackerConfig) -> Self {
         Self {
+            motion: MotionModel::new(&config.motion),
+            lifecycle: Lifecycle::new(&config.lifecycle),
+            stages: stages::build(&config),
+            appearance: config.needs_features(),
             config,
             tracks: Vec::new(),
-            memory: OcclusionMemory::new(),
             next_id: 1,
             workspace: Workspace::new(),
             stats: TrackerStats::default(),
@@ -83,9 +49,9 @@ impl Tracker {
         &self.tracks
     }
 
-    /// The occlusion memory.
-    pub fn memory(&self) -> &OcclusionMemory {
-        &self.memory
+    /// The occlusion memory, when a memory stage is configured.
+    pub fn memory(&self) -> Option<&OcclusionMemory> {
+        self.stages.iter().find_map(|stage| stage.memory())
     }
 
     /// Counters so far.
@@ -94,196 +60,96 @@ impl Tracker {
     }
 
     /// Processes one frame's detections (already filtered and ordered) and returns the
-    /// boxes to write: confirmed tracks updated in this frame or missed in this frame only.
+    /// boxes to write (the output rule's tracks, in track-list order).
     pub fn step(&mut self, frame: u32, detections: &[Detection<'_>]) -> Vec<TrackBox> {
         for track in &mut self.tracks {
             track.predict();
         }
-        self.memory.predict();
-        if let MemoryConfig::Dice { memory_max_age, .. } = self.config.memory {
-            self.memory.forget_older_than(frame, memory_max_age);
+        for stage in &mut self.stages {
+            stage.begin_frame(frame);
         }
 
-        let (mut matches, mut unmatched_tracks, unmatched_detections) = self.associate(detections);
-        let unmatched_detections = self.reidentify(&mut matches, unmatched_detections, detections);
-        unmatched_tracks.retain(|t| !matches.iter().any(|&(m, _)| m == *t));
-
-        let n_init = self.config.lifecycle.n_init;
-        let max_age = self.config.lifecycle.max_age;
-        for &(t, d) in &matches {
-            let track = &mut self.tracks[t];
-            track.update(&detections[d].xyah, detections[d].feature, frame, n_init);
-            self.memory.remove(track.id);
+        let mut association = Association {
+            matches: Vec::with_capacity(detections.len()),
+            unmatched_tracks: (0..self.tracks.len()).collect(),
+            unmatched_detections: (0..detections.len()).collect(),
+        };
+        let mut context = StageContext {
+            frame,
+            tracks: &mut self.tracks,
+            detections,
+            workspace: &mut self.workspace,
+            stats: &mut self.stats,
+        };
+        for stage in &mut self.stages {
+            stage.associate(&mut context, &mut association);
         }
-        let memory_on = self.memory_enabled();
-        for &t in &unmatched_tracks {
+
+        for &(t, d) in &association.matches {
             let track = &mut self.tracks[t];
-            if memory_on && track.is_confirmed() && track.time_since_update == 1 {
-                self.memory.remember(track);
+            track.update(&detections[d], frame);
+            self.lifecycle.matched(track);
+            for stage in &mut self.stages {
+                stage.track_matched(track);
             }
-            track.mark_missed(max_age);
         }
-        for &d in &unmatched_detections {
-            let track = Track::new(self.next_id, &detections[d].xyah, detections[d].feature, frame);
-            self.tracks.push(track);
+        for &t in &association.unmatched_tracks {
+            let track = &mut self.tracks[t];
+            for stage in &mut self.stages {
+                stage.track_missed(track);
+            }
+            self.lifecycle.missed(track);
+        }
+        for &d in &association.unmatched_detections {
+            let detection = &detections[d];
+            let appearance = if self.appearance {
+                TrackAppearance::new(&self.config.appearance, detection.feature, detection.feature64)
+            } else {
+                TrackAppearance::None
+            };
+            self.tracks.push(Track::new(self.next_id, self.motion.initiate(detection), appearance, frame));
             self.next_id += 1;
             self.stats.ids_created += 1;
         }
 
-        let budget = self.config.appearance.nn_budget;
-        let deleted: Vec<Track> = self.tracks.extract_if(.., |track| track.state == TrackState::Deleted).collect();
-        if memory_on {
+        if self.tracks.iter().any(|t| t.state == TrackState::Deleted) {
+            let deleted: Vec<Track> = self.tracks.extract_if(.., |t| t.state == TrackState::Deleted).collect();
             for track in deleted {
-                // A remembered track is parked in the memory; others are dropped.
-                let _ = self.memory.park(track);
+                // A stage may keep a deleted track (the memory parks it); others are dropped.
+                let mut offered = Some(track);
+                for stage in &mut self.stages {
+                    let Some(track) = offered.take() else { break };
+                    offered = stage.track_deleted(track);
+                }
             }
         }
         for track in &mut self.tracks {
             if track.is_confirmed() {
-                track.flush_features(budget);
+                track.appearance.end_frame();
             }
         }
 
-        self.tracks
-            .iter()
-            .filter(|t| t.is_confirmed() && t.time_since_update <= 1)
-            .map(|t| TrackBox { id: t.id, tlwh: t.tlwh() })
-            .collect()
-    }
-
-    fn memory_enabled(&self) -> bool {
-        matches!(self.config.memory, MemoryConfig::Dice { .. })
-    }
-
-    /// The cascade and the overlap stage: (matches, unmatched tracks, unmatched detections).
-    fn associate(&mut self, detections: &[Detection<'_>]) -> (Vec<(usize, usize)>, Vec<usize>, Vec<usize>) {
-        let (confirmed, unconfirmed): (Vec<usize>, Vec<usize>) =
-            (0..self.tracks.len()).partition(|&k| self.tracks[k].is_confirmed());
-        let appearance = &self.config.appearance;
-        let tracks = &self.tracks;
-        let cascade = matching_cascade(
-            &mut self.workspace,
-            appearance.max_cosine_distance,
-            self.config.lifecycle.max_age,
-            &confirmed,
-            detections.len(),
-            |k| tracks[k].time_since_update,
-            |t, d| {
-                let track = &tracks[t];
-                let detection = &detections[d];
-                // The gate replaces the cost, so the cosine distance is only needed inside it.
-                // `!(d <= gate)` also gates a NaN distance.
-                #[allow(clippy::neg_cmp_op_on_partial_ord)]
-                if !(track.kalman.gating_distance(&detection.xyah) <= appearance.gating_threshold) {
-                    return None;
-                }
-                track.gallery.min_cosine_distance(detection.feature)
-            },
-        );
-        let (recent, stale): (Vec<usize>, Vec<usize>) =
-            cascade.unmatched_tracks.iter().partition(|&&k| tracks[k].time_since_update == 1);
-        let candidates: Vec<usize> = unconfirmed.iter().chain(&recent).copied().collect();
-        let metric = self.config.overlap.metric;
-        let stage = min_cost_matching(
-            &mut self.workspace,
-            self.config.overlap.max_distance,
-            &candidates,
-            &cascade.unmatched_detections,
-            |t, d| {
-                let track = &tracks[t];
-                if track.time_since_update > 1 {
-                    return None;
-                }
-                Some(1.0 - overlap(metric, &track.tlwh(), &detections[d].tlwh))
-            },
-        );
-        let mut matches = cascade.matches;
-        matches.extend(stage.matches);
-        let mut unmatched_tracks = stale;
-        unmatched_tracks.extend(stage.unmatched_tracks);
-        (matches, unmatched_tracks, stage.unmatched_detections)
-    }
-
-    /// The memory's re-identification stage; returns the detections still unmatched.
-    /// Restored tracks are appended to the live list and their matches added.
-    fn reidentify(
-        &mut self,
-        matches: &mut Vec<(usize, usize)>,
-        unmatched_detections: Vec<usize>,
-        detections: &[Detection<'_>],
-    ) -> Vec<usize> {
-        let MemoryConfig::Dice { memory_max_distance, memory_max_cosine_distance, memory_gate_mahalanobis, .. } =
-            self.config.memory
-        else {
-            return unmatched_detections;
-        };
-        if self.memory.is_empty() || unmatched_detections.is_empty() {
-            return unmatched_detections;
-        }
-        // Entries whose track a stage matched in this frame leave the memory now.
-        let matched_ids: Vec<u64> = matches.iter().map(|&(t, _)| self.tracks[t].id).collect();
-        let candidates: Vec<u64> = self.memory.ids().into_iter().filter(|id| !matched_ids.contains(id)).collect();
-        if candidates.is_empty() {
-            return unmatched_detections;
-        }
-        let live_index = |tracks: &[Track], id: u64| tracks.iter().position(|t| t.id == id);
-        let candidate_tracks: Vec<&Track> = candidates
-            .iter()
-            .filter_map(|&id| self.memory.parked(id).or_else(|| live_index(&self.tracks, id).map(|k| &self.tracks[k])))
-            .collect();
-        let gating_threshold = self.config.appearance.gating_threshold;
-        let rows: Vec<usize> = (0..candidate_tracks.len()).collect();
-        let stage =
-            min_cost_matching(&mut self.workspace, memory_max_distance, &rows, &unmatched_detections, |r, d| {
-                let track = candidate_tracks[r];
-                let detection = &detections[d];
-                #[allow(clippy::neg_cmp_op_on_partial_ord)] // NaN counts as gated
-                if memory_gate_mahalanobis && !(track.kalman.gating_distance(&detection.xyah) <= gating_threshold) {
-                    return None;
-                }
-                if let Some(max_cosine) = memory_max_cosine_distance.0 {
-                    match track.gallery.min_cosine_distance(detection.feature) {
-                        Some(distance) if distance <= max_cosine => {}
-                        _ => return None,
-                    }
-                }
-                Some(1.0 - dice(&track.tlwh(), &detection.tlwh))
-            });
-        let matched_candidates: Vec<(u64, usize)> =
-            stage.matches.iter().map(|&(r, d)| (candidate_tracks[r].id, d)).collect();
-        for (id, d) in matched_candidates {
-            self.stats.reidentifications += 1;
-            let index = match live_index(&self.tracks, id) {
-                Some(index) => index,
-                None => {
-                    let Some(entry) = self.memory.remove(id) else { continue };
-                    let Some(mut track) = entry.parked else { continue };
-                    track.state = TrackState::Confirmed;
-                    self.tracks.push(track);
-                    self.stats.restored += 1;
-                    self.tracks.len() - 1
-                }
-            };
-            matches.push((index, d));
-        }
-        stage.unmatched_detections
+        frame_rows(&self.config.output, &self.tracks)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::{Tlwh, dice, iou};
     use crate::track::appearance::normalize;
-    use crate::track::config::{OptionalGate, TrackerConfig};
+    use crate::track::config::{OptionalGate, StageConfig, TrackerConfig};
 
     fn config(name: &str) -> TrackerConfig {
         TrackerConfig::built_in(name).unwrap().config
     }
 
     fn with_memory(mut config: TrackerConfig, cosine: Option<f64>, mahalanobis: bool) -> TrackerConfig {
-        if let MemoryConfig::Dice { memory_max_cosine_distance, memory_gate_mahalanobis, .. } = &mut config.memory {
-            *memory_max_cosine_distance = OptionalGate(cosine);
-            *memory_gate_mahalanobis = mahalanobis;
+        for stage in &mut config.stages {
+            if let StageConfig::Memory { max_cosine_distance, gating_threshold, .. } = stage {
+                *max_cosine_distance = OptionalGate(cosine);
+                *gating_threshold = OptionalGate(mahalanobis.then_some(9.4877));
+            }
         }
         config
     }
@@ -340,7 +206,7 @@ mod tests {
         assert_eq!(tracker.stats().reidentifications, 1);
         assert_eq!(tracker.stats().restored, 1);
         assert_eq!(tracker.stats().ids_created, 1, "the id counter does not move");
-        assert!(tracker.memory().is_empty(), "a matched entry leaves the memory");
+        assert!(tracker.memory().unwrap().is_empty(), "a matched entry leaves the memory");
     }
 
     #[test]
@@ -376,7 +242,7 @@ mod tests {
             tracker.step(frame, &[Detection::new(SAME_PLACE, &f)]);
         }
         tracker.step(3, &[]);
-        assert!(tracker.memory().is_empty());
+        assert!(tracker.memory().unwrap().is_empty());
         assert!(tracker.tracks().is_empty(), "a tentative track dies on its first miss");
         for frame in 4..=40 {
             tracker.step(frame, &[]);
@@ -393,17 +259,17 @@ mod tests {
         for frame in 1..=5 {
             tracker.step(frame, &[Detection::new(SAME_PLACE, &f)]);
         }
-        assert!(tracker.memory().is_empty());
+        assert!(tracker.memory().unwrap().is_empty());
         tracker.step(6, &[]);
-        assert!(tracker.memory().contains(1));
-        assert!(tracker.memory().parked(1).is_none(), "still alive: the entry is the live track");
+        assert!(tracker.memory().unwrap().contains(1));
+        assert!(tracker.memory().unwrap().parked(1).is_none(), "still alive: the entry is the live track");
         for frame in 7..=37 {
             tracker.step(frame, &[]);
         }
         assert!(tracker.tracks().is_empty(), "Deep SORT deleted it");
-        let parked = tracker.memory().parked(1).expect("the memory keeps the deleted track");
+        let parked = tracker.memory().unwrap().parked(1).expect("the memory keeps the deleted track");
         assert_eq!(parked.time_since_update, 32, "parked tracks are predicted every frame");
-        assert_eq!(parked.gallery.len(), 5);
+        assert_eq!(parked.appearance.gallery().unwrap().len(), 5);
     }
 
     #[test]
@@ -413,8 +279,8 @@ mod tests {
         let (_, tracker) = occlusion(config("dice-memory"), 10, 40, SAME_PLACE, 1);
         let track = &tracker.tracks()[0];
         assert_eq!(track.id, 1);
-        assert_eq!(track.gallery.len(), 10 + 5, "ten old samples restored plus five new");
-        assert!(track.gallery.min_cosine_distance(&feature(0)).unwrap() < 1e-6);
+        assert_eq!(track.appearance.gallery().unwrap().len(), 10 + 5, "ten old samples restored plus five new");
+        assert!(track.appearance.gallery().unwrap().min_cosine_distance(&feature(0)).unwrap() < 1e-6);
         // Behaviour: after the restore, a detection with the original appearance at the
         // same place is matched by the cascade (appearance), keeping id 1.
         let mut tracker = tracker;

@@ -1,4 +1,5 @@
-//! The constant-velocity Kalman filter of Deep SORT in `(cx, cy, a, h)` measurement space,
+//! The constant-velocity Kalman filter of Deep SORT (and StrongSORT's NSA variant of its
+//! update) in `(cx, cy, a, h)` measurement space,
 //! state `[cx, cy, a, h, vcx, vcy, va, vh]`, dt = 1, noise scaled by the box height.
 //!
 //! The covariance only ever has non-zeros at `(i,i), (i,i+4), (i+4,i), (i+4,i+4)` for
@@ -86,10 +87,30 @@ impl KalmanState {
         std::array::from_fn(|i| self.covariance[(i, i)] + r[i])
     }
 
+    /// The diagonal of `S` with StrongSORT's NSA noise: every standard deviation of R
+    /// multiplied by `scale = 1 - confidence` before squaring (`R = 0` at confidence 1).
+    fn scaled_innovation_variances(&self, scale: f64) -> [f64; 4] {
+        let position = STD_WEIGHT_POSITION * self.mean[3];
+        let r = squared([position, position, 1e-1, position].map(|std| scale * std));
+        std::array::from_fn(|i| self.covariance[(i, i)] + r[i])
+    }
+
     /// The correction step with a measurement `(cx, cy, a, h)`.
     pub fn update(&mut self, measurement: &Xyah) {
-        let z = [measurement.cx, measurement.cy, measurement.a, measurement.h];
         let s = self.innovation_variances();
+        self.correct(measurement, s);
+    }
+
+    /// StrongSORT's NSA correction step: the measurement noise is scaled by
+    /// `(1 - confidence)^2` (kalman_filter.py `project` with the detection's confidence).
+    pub fn update_nsa(&mut self, measurement: &Xyah, confidence: f64) {
+        let s = self.scaled_innovation_variances(1.0 - confidence);
+        self.correct(measurement, s);
+    }
+
+    /// The correction with the innovation variances `s`.
+    fn correct(&mut self, measurement: &Xyah, s: [f64; 4]) {
+        let z = [measurement.cx, measurement.cy, measurement.a, measurement.h];
         let p = &mut self.covariance;
         for i in 0..4 {
             // cho_solve on OpenBLAS multiplies by the reciprocal of the Cholesky diagonal.
@@ -178,6 +199,20 @@ mod tests {
         assert!(s.mean[0] > 100.0 && s.mean[0] < 110.0);
         assert!(s.mean[4] > 0.0, "velocity picks up the innovation");
         assert!(s.covariance[(0, 0)] < before.covariance[(0, 0)]);
+    }
+
+    #[test]
+    fn nsa_update_snaps_onto_a_confident_detection_and_equals_the_plain_update_at_zero() {
+        let z = Xyah { cx: 110.0, cy: 205.0, a: 0.45, h: 84.0 };
+        let mut s = state();
+        s.predict();
+        let mut plain = s.clone();
+        let mut zero = s.clone();
+        plain.update(&z);
+        zero.update_nsa(&z, 0.0);
+        assert_eq!(plain, zero, "(1 - 0) * std is std exactly");
+        s.update_nsa(&z, 1.0);
+        assert!((s.mean[0] - 110.0).abs() < 1e-9 && (s.mean[3] - 84.0).abs() < 1e-9);
     }
 
     #[test]

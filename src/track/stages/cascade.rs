@@ -1,0 +1,52 @@
+//! Deep SORT's matching cascade (deepsort.md): the confirmed tracks are matched by
+//! appearance, those missed for one frame first, then two, ..., `cascade_depth`; pairs
+//! beyond the squared-Mahalanobis gate are excluded. The tracks left over follow the
+//! tentative tracks, in CPython's set order, as the reference hands them on.
+
+use crate::track::config::SolverKind;
+use crate::track::matching::matching_cascade;
+use crate::track::stages::{Association, Stage, StageContext, split_confirmed, within};
+
+/// The `cascade` stage.
+#[derive(Debug, Clone)]
+pub struct Cascade {
+    /// Appearance gate.
+    pub max_cosine_distance: f64,
+    /// Squared-Mahalanobis gate.
+    pub gating_threshold: f64,
+    /// Number of levels.
+    pub cascade_depth: u32,
+    /// Solver.
+    pub solver: SolverKind,
+}
+
+impl Stage for Cascade {
+    fn associate(&mut self, context: &mut StageContext<'_, '_>, association: &mut Association) {
+        let (confirmed, unconfirmed) = split_confirmed(context.tracks, association);
+        let tracks = &*context.tracks;
+        let detections = context.detections;
+        let gate = self.gating_threshold;
+        let step = matching_cascade(
+            context.workspace,
+            self.solver,
+            self.max_cosine_distance,
+            self.cascade_depth,
+            &confirmed,
+            &association.unmatched_detections,
+            |k| tracks[k].time_since_update,
+            |t, d| {
+                let track = &tracks[t];
+                let detection = &detections[d];
+                // The gate replaces the cost, so the appearance distance is only needed inside it.
+                if !within(track.motion.gating_distance(&detection.xyah)?, gate) {
+                    return None;
+                }
+                track.appearance.distance(detection.feature, detection.feature64)
+            },
+        );
+        association.matches.extend(step.matches);
+        association.unmatched_tracks = unconfirmed;
+        association.unmatched_tracks.extend(step.unmatched_tracks);
+        association.unmatched_detections = step.unmatched_detections;
+    }
+}
