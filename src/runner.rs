@@ -6,7 +6,8 @@ use crate::io::atomic::write_atomic;
 use crate::io::detections::DetectionFile;
 use crate::io::sequences::Sequence;
 use crate::track::config::LoadedConfig;
-use crate::track::sequence::{format_rows, track_sequence};
+use crate::track::output::format_output;
+use crate::track::sequence::track_sequence;
 use anyhow::{Context, Result, anyhow};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
@@ -77,12 +78,14 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
             .with_context(|| format!("cannot write the config copy for {}", loaded.config.name))?;
     }
 
+    let float64 = plan.configs.iter().any(|c| c.config.needs_float64_features());
     let loaded: Vec<Result<Arc<DetectionFile>, String>> = plan
         .sequences
         .par_iter()
         .map(|sequence| {
             let path = plan.detections_dir.join(format!("{}.npy", sequence.name));
-            DetectionFile::read(&path, sequence.info.length, plan.feature_dim).map(Arc::new).map_err(|e| e.to_string())
+            let read = if float64 { DetectionFile::read_with_float64 } else { DetectionFile::read };
+            read(&path, sequence.info.length, plan.feature_dim).map(Arc::new).map_err(|e| e.to_string())
         })
         .collect();
     if !plan.quiet {
@@ -150,7 +153,7 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
             report.reidentifications = output.stats.reidentifications;
             report.restored = output.stats.restored;
             let path = result_path(&plan.out_dir, &config.name, &sequence.name);
-            report.outcome = write_atomic(&path, format_rows(&output.rows, config.output.format).as_bytes())
+            report.outcome = write_atomic(&path, format_output(&output.rows, config.output.format).as_bytes())
                 .map(|()| path)
                 .map_err(|e| format!("{e:#}"));
             report

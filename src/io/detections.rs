@@ -11,7 +11,7 @@
 
 use crate::error::InputError;
 use crate::geometry::Tlwh;
-use crate::track::appearance::normalize;
+use crate::track::appearance::{normalize, normalize64};
 use std::path::{Path, PathBuf};
 
 /// Box coordinates beyond this many pixels are rejected as corrupt (they would overflow
@@ -68,6 +68,9 @@ pub struct DetectionFile {
     /// `frames[f - 1]` holds frame f's detections in file order, for f in 1..=length.
     pub frames: Vec<Vec<DetectionRow>>,
     features: Vec<f32>,
+    /// The float64 features, L2-normalised in float64 (StrongSORT's appearance); empty
+    /// unless read with [`DetectionFile::read_with_float64`].
+    features64: Vec<f64>,
 }
 
 impl DetectionFile {
@@ -86,9 +89,25 @@ impl DetectionFile {
         &self.features[index * self.dimension..(index + 1) * self.dimension]
     }
 
+    /// The float64-normalised feature of a detection; empty unless the file was read with
+    /// [`DetectionFile::read_with_float64`].
+    pub fn feature64(&self, index: usize) -> &[f64] {
+        self.features64.get(index * self.dimension..(index + 1) * self.dimension).unwrap_or(&[])
+    }
+
     /// Reads and validates `path` for a sequence of `length` frames with features of
     /// `dimension` values.
     pub fn read(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
+        Self::read_features(path, length, dimension, false)
+    }
+
+    /// [`DetectionFile::read`], also keeping every feature as float64 (normalised in
+    /// float64), for trackers whose appearance is float64 (StrongSORT).
+    pub fn read_with_float64(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
+        Self::read_features(path, length, dimension, true)
+    }
+
+    fn read_features(path: &Path, length: u32, dimension: usize, float64: bool) -> Result<Self, InputError> {
         let file = std::fs::File::open(path).map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
                 InputError::file(path, "detection file not found (expected <detections>/<SEQ>.npy)")
@@ -111,7 +130,8 @@ impl DetectionFile {
             ));
         }
         let (rows, columns) = (matrix.rows, matrix.columns);
-        Self::from_rows(path, rows, columns, |index, row| matrix.next_row(path, index, row), length, dimension)
+        let fill = |index, row: &mut [f64]| matrix.next_row(path, index, row);
+        Self::from_rows(path, rows, columns, fill, length, dimension, float64)
     }
 
     /// Validates a row-major `rows x columns` matrix (see [`DetectionFile::read`]).
@@ -130,7 +150,7 @@ impl DetectionFile {
             row.copy_from_slice(&values[index * columns..(index + 1) * columns]);
             Ok(())
         };
-        Self::from_rows(path, rows, columns, row_values, length, dimension)
+        Self::from_rows(path, rows, columns, row_values, length, dimension, false)
     }
 
     /// Validates `rows` rows of `columns` values, each fetched by `fill(row index, buffer)`.
@@ -141,6 +161,7 @@ impl DetectionFile {
         mut fill: impl FnMut(usize, &mut [f64]) -> Result<(), InputError>,
         length: u32,
         dimension: usize,
+        float64: bool,
     ) -> Result<Self, InputError> {
         let layout = if columns == 10 + dimension {
             Layout::Mot16Poi
@@ -163,6 +184,7 @@ impl DetectionFile {
         let lead = layout.leading_columns();
         let mut frames = vec![Vec::new(); length as usize];
         let mut features = Vec::with_capacity(rows.saturating_mul(dimension).min(1 << 26));
+        let mut features64 = Vec::with_capacity(if float64 { rows.saturating_mul(dimension).min(1 << 26) } else { 0 });
         let mut raw = vec![0.0_f32; dimension];
         let mut row = vec![0.0_f64; columns];
         for index in 0..rows {
@@ -209,9 +231,12 @@ impl DetectionFile {
                 return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
             }
             features.extend_from_slice(&normalized);
+            if float64 {
+                features64.extend_from_slice(&normalize64(&row[lead..]));
+            }
             frames[frame as usize - 1].push(DetectionRow { tlwh, confidence: row[6], feature_index: index });
         }
-        Ok(Self { path: path.to_path_buf(), layout, dimension, frames, features })
+        Ok(Self { path: path.to_path_buf(), layout, dimension, frames, features, features64 })
     }
 }
 

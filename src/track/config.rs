@@ -134,8 +134,12 @@ pub enum OverlapMetric {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SolverKind {
-    /// `scipy.optimize.linear_sum_assignment` (tie-breaking included).
+    /// `scipy.optimize.linear_sum_assignment` (tie-breaking included; Deep SORT).
     Scipy,
+    /// lap 0.4.0's `lapjv(cost, extend_cost=True)` (SORT, OC-SORT).
+    Lapjv,
+    /// scikit-learn 0.22's `linear_assignment` (Munkres; StrongSORT).
+    Munkres,
 }
 
 /// One association stage (`src/track/stages/`).
@@ -314,10 +318,11 @@ impl<'de> Deserialize<'de> for OptionalGate {
 }
 
 /// The built-in variants: (name, TOML text), the files in `configs/`.
-pub const BUILT_IN: [(&str, &str); 3] = [
+pub const BUILT_IN: [(&str, &str); 4] = [
     ("baseline", include_str!("../../configs/baseline.toml")),
     ("dice", include_str!("../../configs/dice.toml")),
     ("dice-memory", include_str!("../../configs/dice-memory.toml")),
+    ("strongsort", include_str!("../../configs/strongsort.toml")),
 ];
 
 /// The variants `mottrack run` runs when none is named: the Deep SORT family whose

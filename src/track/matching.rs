@@ -6,6 +6,8 @@
 //! them (that order decides the order of later stages and of new track ids).
 
 use crate::assignment::Solver;
+use crate::assignment::lapjv::{Lapjv, LapjvOptions};
+use crate::assignment::munkres::Munkres;
 use crate::track::config::SolverKind;
 use crate::track::pyset::set_difference_order;
 
@@ -24,6 +26,8 @@ pub struct Matching {
 #[derive(Debug, Default)]
 pub struct Workspace {
     scipy: Solver,
+    lapjv: Lapjv,
+    munkres: Munkres,
     costs: Vec<f64>,
 }
 
@@ -35,9 +39,15 @@ impl Workspace {
 
     /// Solves the `rows x cols` assignment in `self.costs` with `solver`.
     fn solve(&mut self, solver: SolverKind, rows: usize, cols: usize) -> Vec<(usize, usize)> {
+        // Every cost is finite (callers clip), so no solver can fail.
         match solver {
-            // Every cost is finite (callers clip), so the solver cannot fail.
             SolverKind::Scipy => self.scipy.solve_slice(rows, cols, &self.costs).unwrap_or_default(),
+            SolverKind::Lapjv => self
+                .lapjv
+                .solve(rows, cols, &self.costs, LapjvOptions::extended())
+                .map(|solution| solution.pairs().collect())
+                .unwrap_or_default(),
+            SolverKind::Munkres => self.munkres.solve(rows, cols, &self.costs).unwrap_or_default(),
         }
     }
 }
@@ -167,6 +177,17 @@ mod tests {
         assert_eq!((m.unmatched_tracks, m.unmatched_detections), (vec![0], vec![0]));
         let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.2, &[], &[3, 4], |_, _| Some(0.0));
         assert_eq!(m.unmatched_detections, vec![3, 4]);
+    }
+
+    #[test]
+    fn every_solver_finds_the_unique_optimum() {
+        let costs = [[0.1, 0.5, 0.6], [0.5, 0.2, 0.6]];
+        for solver in [SolverKind::Scipy, SolverKind::Lapjv, SolverKind::Munkres] {
+            let mut ws = Workspace::new();
+            let m = min_cost_matching(&mut ws, solver, 0.7, &[0, 1], &[0, 1, 2], |t, d| Some(costs[t][d]));
+            assert_eq!(m.matches, vec![(0, 0), (1, 1)], "{solver:?}");
+            assert_eq!(m.unmatched_detections, vec![2], "{solver:?}");
+        }
     }
 
     #[test]

@@ -2,7 +2,8 @@
 //! with which box.
 
 use crate::geometry::Tlwh;
-use crate::track::config::{OutputBox, OutputConfig, OutputTracks};
+use crate::track::config::{OutputBox, OutputConfig, OutputFormat, OutputTracks};
+use crate::track::sequence::{ResultRow, format_rows};
 use crate::track::track::Track;
 
 /// One output row: a track's box in a frame.
@@ -29,4 +30,11 @@ pub fn frame_rows(config: &OutputConfig, tracks: &[Track]) -> Vec<TrackBox> {
             },
         })
         .collect()
+}
+
+/// A sequence's result file text in the config's number format.
+pub fn format_output(rows: &[ResultRow], format: OutputFormat) -> String {
+    match format {
+        OutputFormat::Fixed2 => format_rows(rows),
+    }
 }

@@ -2,7 +2,7 @@
 
 use crate::geometry::Tlwh;
 use crate::io::detections::DetectionFile;
-use crate::track::config::{OutputFormat, TrackerConfig};
+use crate::track::config::TrackerConfig;
 use crate::track::detection::Detection;
 use crate::track::preprocess::select;
 use crate::track::stages::TrackerStats;
@@ -47,7 +47,7 @@ pub fn track_sequence(
                 xyah: row.tlwh.to_xyah(),
                 confidence: row.confidence,
                 feature: detections.feature(row.feature_index),
-                feature64: &[],
+                feature64: detections.feature64(row.feature_index),
             })
             .collect();
         for output in tracker.step(frame, &frame_detections) {
@@ -58,16 +58,9 @@ pub fn track_sequence(
     SequenceOutput { rows, stats: tracker.stats() }
 }
 
-/// Formats rows as a MOTChallenge result file in the config's output format.
-pub fn format_rows(rows: &[ResultRow], format: OutputFormat) -> String {
-    match format {
-        OutputFormat::Fixed2 => format_fixed2(rows),
-    }
-}
-
-/// `frame,id,x,y,w,h,1,-1,-1,-1`, boxes with two decimals (Python's `%.2f`: round half to
-/// even on the exact binary value).
-fn format_fixed2(rows: &[ResultRow]) -> String {
+/// Formats rows as a MOTChallenge result file: `frame,id,x,y,w,h,1,-1,-1,-1`, boxes with
+/// two decimals (Python's `%.2f`: round half to even on the exact binary value).
+pub fn format_rows(rows: &[ResultRow]) -> String {
     let mut text = String::with_capacity(rows.len() * 48);
     for row in rows {
         let b = row.tlwh;
@@ -206,6 +199,6 @@ mod tests {
     fn formats_like_python_percent_two_f() {
         let rows = [ResultRow { frame: 3, id: 1, tlwh: Tlwh::new(405.0, -0.001, 0.125, 2.675) }];
         // 2.675 is just below the half in binary; 0.125 is an exact tie (to even).
-        assert_eq!(format_rows(&rows, OutputFormat::Fixed2), "3,1,405.00,-0.00,0.12,2.67,1,-1,-1,-1\n");
+        assert_eq!(format_rows(&rows), "3,1,405.00,-0.00,0.12,2.67,1,-1,-1,-1\n");
     }
 }
