@@ -140,6 +140,8 @@ mod tests {
     use crate::track::appearance::normalize;
     use crate::track::config::{OptionalGate, StageConfig, TrackerConfig};
 
+    const BUILT_IN_BASELINE: &str = crate::track::config::BUILT_IN[0].1;
+
     fn config(name: &str) -> TrackerConfig {
         TrackerConfig::built_in(name).unwrap().config
     }
@@ -327,5 +329,32 @@ mod tests {
             tracker.step(2, &[Detection::new(b, &g)]);
             assert_eq!(tracker.tracks().last().map(|t| t.id), Some(expected_id), "{name}");
         }
+    }
+
+    #[test]
+    fn a_config_without_appearance_stages_runs_without_features() {
+        let text: String = BUILT_IN_BASELINE
+            .replace("kind = \"nearest\"", "kind = \"none\"")
+            .split("[[stages]]")
+            .enumerate()
+            .filter(|(k, _)| *k != 1) // drop the cascade
+            .map(|(_, part)| part.to_string())
+            .collect::<Vec<_>>()
+            .join("[[stages]]")
+            .lines()
+            .filter(|l| !l.starts_with("nn_budget"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let config = TrackerConfig::from_toml(&text, "overlap-only").unwrap();
+        assert_eq!(config.stages.len(), 1);
+        assert!(!config.needs_features());
+        let mut tracker = Tracker::new(config);
+        let mut written = Vec::new();
+        for frame in 1..=10 {
+            let b = Tlwh::new(100.0 + 3.0 * f64::from(frame), 100.0, 50.0, 100.0);
+            written.extend(tracker.step(frame, &[Detection::without_feature(b, 0.9)]).into_iter().map(|b| b.id));
+        }
+        assert_eq!(written, vec![1; 8], "confirmed at the third frame, one id throughout");
+        assert_eq!(tracker.tracks()[0].appearance, TrackAppearance::None);
     }
 }

@@ -56,3 +56,62 @@ impl Stage for GlobalAppearance {
         association.unmatched_detections = step.unmatched_detections;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Tlwh;
+    use crate::track::appearance::TrackAppearance;
+    use crate::track::config::{AppearanceConfig, MotionConfig};
+    use crate::track::detection::Detection;
+    use crate::track::matching::Workspace;
+    use crate::track::motion::MotionModel;
+    use crate::track::stages::TrackerStats;
+    use crate::track::track::{Track, TrackState};
+
+    const PLACE: Tlwh = Tlwh::new(100.0, 100.0, 40.0, 100.0);
+
+    /// One confirmed EMA track with feature (1, 0) at `PLACE`, predicted into the next frame,
+    /// against one detection; returns whether the stage matched them.
+    fn matched(stage: &mut GlobalAppearance, tlwh: Tlwh, feature: [f64; 2]) -> bool {
+        let start = Detection { feature64: &[1.0, 0.0], ..Detection::without_feature(PLACE, 0.9) };
+        let motion = MotionModel::new(&MotionConfig::DeepSortNsa {}).initiate(&start);
+        let appearance = TrackAppearance::new(&AppearanceConfig::Ema { alpha: 0.9 }, &[], start.feature64);
+        let mut track = Track::new(1, motion, appearance, 1);
+        track.state = TrackState::Confirmed;
+        track.predict();
+        let mut tracks = vec![track];
+        let detections = [Detection { feature64: &feature, ..Detection::without_feature(tlwh, 0.9) }];
+        let (mut workspace, mut stats) = (Workspace::new(), TrackerStats::default());
+        let mut context = StageContext {
+            frame: 2,
+            tracks: &mut tracks,
+            detections: &detections,
+            workspace: &mut workspace,
+            stats: &mut stats,
+        };
+        let mut association =
+            Association { matches: Vec::new(), unmatched_tracks: vec![0], unmatched_detections: vec![0] };
+        stage.associate(&mut context, &mut association);
+        assert_eq!(association.matches.len() + association.unmatched_tracks.len(), 1);
+        !association.matches.is_empty()
+    }
+
+    #[test]
+    fn the_cost_mixes_appearance_with_mahalanobis_and_the_gate_excludes() {
+        let mut mixed = GlobalAppearance {
+            max_cosine_distance: 0.35,
+            gating_threshold: 9.4877,
+            appearance_weight: 0.98,
+            solver: SolverKind::Munkres,
+        };
+        let mut pure = GlobalAppearance { appearance_weight: 1.0, ..mixed.clone() };
+        // Cosine distance 0.355 at the predicted place (Mahalanobis 0): 0.98 * 0.355 < 0.35.
+        let slightly_off = [0.645, (1.0_f64 - 0.645 * 0.645).sqrt()];
+        assert!(matched(&mut mixed, PLACE, slightly_off));
+        assert!(!matched(&mut pure, PLACE, slightly_off));
+        // The same appearance far away is beyond the Mahalanobis gate.
+        assert!(matched(&mut mixed, PLACE, [1.0, 0.0]));
+        assert!(!matched(&mut mixed, Tlwh::new(300.0, 100.0, 40.0, 100.0), [1.0, 0.0]));
+    }
+}
