@@ -387,10 +387,12 @@ impl Lapjv {
         let mut final_j: i32 = -1;
         let mut n_ready: usize = 0;
         let row = &cost[start_i * n..(start_i + 1) * n];
-        for i in 0..n {
-            self.cols[i] = i as i32;
-            self.pred[i] = start_i as i32;
-            self.d[i] = row[i] - self.v[i];
+        for (i, col) in self.cols.iter_mut().enumerate() {
+            *col = i as i32;
+        }
+        self.pred.fill(start_i as i32);
+        for ((d, &c), &v) in self.d.iter_mut().zip(row).zip(&self.v) {
+            *d = c - v;
         }
         while final_j == -1 {
             if lo == hi {
