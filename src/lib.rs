@@ -11,6 +11,7 @@ pub mod error;
 pub mod eval;
 pub mod geometry;
 pub mod io;
+pub mod postprocess;
 pub mod progress;
 pub mod runner;
 pub mod submit;
