@@ -1,8 +1,10 @@
 //! Criterion benchmarks of the tracker's hot kernels: the appearance distances (tracks x
-//! gallery samples x detections x 128), the assignment solver, the Kalman filter, and a
+//! gallery samples x detections x 128), the assignment solvers, the Kalman filter, and a
 //! whole sequence when the shared MOT17 detections are present.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use mottrack::assignment::lapjv::{Lapjv, LapjvOptions};
+use mottrack::assignment::munkres::Munkres;
 use mottrack::assignment::{CostMatrix, Solver};
 use mottrack::geometry::Xyah;
 use mottrack::track::appearance::{Gallery, normalize};
@@ -48,6 +50,14 @@ fn assignment(c: &mut Criterion) {
         let mut solver = Solver::new();
         c.bench_function(&format!("linear sum assignment {rows}x{cols}"), |b| {
             b.iter(|| solver.solve(black_box(&cost)).map(|p| p.len()).unwrap_or(0))
+        });
+        let mut lap = Lapjv::new();
+        c.bench_function(&format!("lapjv extend_cost cost_limit=0.8 {rows}x{cols}"), |b| {
+            b.iter(|| lap.solve(rows, cols, black_box(cost.as_slice()), LapjvOptions::limited(0.8)).map(|s| s.cost))
+        });
+        let mut munkres = Munkres::new();
+        c.bench_function(&format!("munkres {rows}x{cols}"), |b| {
+            b.iter(|| munkres.solve(rows, cols, black_box(cost.as_slice())).map(|p| p.len()))
         });
     }
 }
