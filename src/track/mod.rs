@@ -34,6 +34,25 @@
 //! To add a tracker family: add its parts (a motion model file under `motion/`, stage files
 //! under `stages/`, lifecycle/output variants) and the config enum variants that select
 //! them, then write its `configs/<name>.toml` and list it in [`config::BUILT_IN`].
+//!
+//! # How the peer trackers map onto the parts (peers.md)
+//!
+//! - SORT: `[appearance] kind = "none"`; motion `xysr` (filterpy's `[x, y, s, r]` filter);
+//!   one IoU stage (`solver = "lapjv"`, SORT's one-match shortcut and `>= iou_threshold`
+//!   rejection as the stage's rule); a lifecycle with `hit_streak`/`min_hits` and
+//!   `time_since_update > max_age` deletion; an output rule with the "first `min_hits`
+//!   update calls output every matched track" condition and reversed track order.
+//! - OC-SORT: SORT's parts with the `ocsort` motion model (ORU re-update), a first stage
+//!   whose cost adds the velocity-direction term, the OCR stage on last observations, a
+//!   `score > det_thresh` detection rule, and `box = last observation`, `round(., 1)` output.
+//! - ByteTrack: a detection split into high (`> track_thresh`) and low bands, each stage
+//!   choosing its band; fused `1 - IoU * score` costs with +1-pixel IoU; `lapjv` with
+//!   `cost_limit`; a lifecycle with Tracked/Lost states, `max_time_lost`, a birth threshold
+//!   and "activate at once in the first frame"; duplicate removal as an end-of-frame hook.
+//!
+//! Stage-local state (the memory's entries, an observation history) lives in the stage;
+//! per-track state that several parts read (hits, `time_since_update`, the motion state)
+//! lives in [`track::Track`].
 
 pub mod appearance;
 pub mod config;

@@ -6,7 +6,7 @@
 //! - `cascade` ([`cascade`]): Deep SORT's appearance matching cascade;
 //! - `appearance` ([`appearance`]): one global appearance matching (StrongSORT `--woC`,
 //!   with the `--MC` cost mix);
-//! - `overlap` ([`overlap`]): Deep SORT's IoU (or Dice) stage;
+//! - `overlap` ([`overlap`](mod@overlap)): Deep SORT's IoU (or Dice) stage;
 //! - `memory` ([`memory`]): the occlusion memory of `dice-memory`, whose policy also hooks
 //!   into the frame (prediction of remembered tracks, remembering on a miss, parking deleted
 //!   tracks, forgetting) through the [`Stage`] callbacks.
