@@ -82,8 +82,9 @@ fn whole_sequence(c: &mut Criterion) {
         eprintln!("SKIPPED whole-sequence benchmark: {} not found", path.display());
         return;
     }
-    let file = mottrack::io::detections::DetectionFile::read(&path, 837, 128).expect("valid detections");
-    for name in ["baseline", "dice", "dice-memory"] {
+    // Float64 features too, for StrongSORT (the others ignore them).
+    let file = mottrack::io::detections::DetectionFile::read_with_float64(&path, 837, 128).expect("valid detections");
+    for name in ["baseline", "dice", "dice-memory", "strongsort"] {
         let config = mottrack::track::config::TrackerConfig::built_in(name).expect("built-in").config;
         c.bench_function(&format!("track MOT17-05-FRCNN (837 frames) {name}"), |b| {
             b.iter(|| mottrack::track::sequence::track_sequence(&file, &config, |_| {}).rows.len())
