@@ -45,6 +45,7 @@ pub struct Munkres {
     marked: Vec<u8>,
     zeros: Vec<u8>,
     covered: Vec<u8>,
+    row_count: Vec<usize>,
     row_uncovered: Vec<bool>,
     col_uncovered: Vec<bool>,
     path: Vec<(usize, usize)>,
@@ -160,18 +161,24 @@ impl Munkres {
         self.zeros.clear();
         self.zeros.extend(self.c.iter().map(|&c| u8::from(c == 0.0)));
         self.covered.clear();
+        self.row_count.clear();
         for i in 0..n {
             let row_factor = u8::from(self.row_uncovered[i]);
+            let mut count = 0;
             for j in 0..m {
-                self.covered.push(self.zeros[i * m + j] * row_factor * u8::from(self.col_uncovered[j]));
+                let z = self.zeros[i * m + j] * row_factor * u8::from(self.col_uncovered[j]);
+                self.covered.push(z);
+                count += usize::from(z);
             }
+            self.row_count.push(count);
         }
         loop {
-            // np.argmax of the int matrix: the first 1 in row-major order, else (0, 0).
-            let Some(flat) = self.covered.iter().position(|&z| z != 0) else {
+            // np.argmax of the int matrix: the first 1 in row-major order, else (0, 0). The
+            // per-row counts only find the row faster.
+            let Some(row) = self.row_count.iter().position(|&count| count > 0) else {
                 return Step::Six;
             };
-            let (row, col) = (flat / m, flat % m);
+            let col = self.covered[row * m..(row + 1) * m].iter().position(|&z| z != 0).unwrap_or(0);
             self.marked[row * m + col] = PRIME;
             let marks = &self.marked[row * m..(row + 1) * m];
             match marks.iter().position(|&mark| mark == STAR) {
@@ -183,9 +190,13 @@ impl Munkres {
                     self.row_uncovered[row] = false;
                     self.col_uncovered[star_col] = true;
                     for i in 0..n {
-                        self.covered[i * m + star_col] = self.zeros[i * m + star_col] * u8::from(self.row_uncovered[i]);
+                        let cell = &mut self.covered[i * m + star_col];
+                        let z = self.zeros[i * m + star_col] * u8::from(self.row_uncovered[i]);
+                        self.row_count[i] = self.row_count[i] + usize::from(z) - usize::from(*cell);
+                        *cell = z;
                     }
                     self.covered[row * m..(row + 1) * m].fill(0);
+                    self.row_count[row] = 0;
                 }
             }
         }
