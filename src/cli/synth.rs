@@ -19,10 +19,38 @@ pub struct SynthArgs {
     /// the same seed gives the same bytes on every platform.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_SEED)]
     pub seed: u64,
+    /// Instead of the benchmark, write one crowded sequence CROWD-K: K people in every frame
+    /// of 1920x1080, walking at constant velocity, new ones entering as others leave (gt,
+    /// det.txt and Deep SORT .npy in the same layout), e.g. `--crowd 200 --frames 300`.
+    #[arg(long, value_name = "K")]
+    pub crowd: Option<usize>,
+    /// Frames of the crowd sequence (with --crowd).
+    #[arg(long, value_name = "N", default_value_t = 300, requires = "crowd")]
+    pub frames: u32,
 }
 
 /// Runs `mottrack synth`.
 pub fn execute(args: SynthArgs) -> anyhow::Result<ExitCode> {
+    if let Some(people) = args.crowd {
+        let spec = crate::synth::crowd::CrowdSpec { people, frames: args.frames, seed: args.seed };
+        let (s, files) = crate::synth::crowd::write_crowd(&args.out, spec)?;
+        let bytes: usize = files.iter().map(|(_, size)| size).sum();
+        println!(
+            "{}: {} frames, {} gt rows, {} ids, {} detections ({} missed, {} false pos, {} score<0.3); {} bytes under {} (seed {})",
+            s.name,
+            s.frames,
+            s.gt_rows,
+            s.ids,
+            s.detections,
+            s.missed,
+            s.false_positives,
+            s.low_scores,
+            bytes,
+            args.out.display(),
+            args.seed
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
     let written = write_benchmark(&args.out, args.seed)?;
     println!(
         "sequence   frames  gt rows  eval boxes  ids  detections  false pos  score<0.3  gaps 1-4  5-29  30-59  60+"

@@ -169,7 +169,7 @@ fn noisy_box(row: &GtRow, random: &mut Random) -> Tlwh {
 
 /// Clips a box to the image, rounds it and the score as written, and makes the detection;
 /// `None` when too little of the box is left.
-fn finish(
+pub fn finish(
     frame: u32,
     tlwh: Tlwh,
     score: f64,

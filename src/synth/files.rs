@@ -60,30 +60,41 @@ pub fn det_text(detections: &[Detection]) -> String {
 /// The `.npy` bytes (format version 1.0, dtype `<f4`, shape `(N, 138)`), same rows as
 /// [`det_text`].
 pub fn npy_bytes(detections: &[Detection]) -> Vec<u8> {
+    let mut bytes = npy_header(detections.len());
+    bytes.reserve(detections.len() * (DETECTION_COLUMNS + FEATURE_DIM) * 4);
+    for d in detections {
+        push_npy_row(d, &mut bytes);
+    }
+    bytes
+}
+
+/// The `.npy` preamble and header of a `<f4`, C-order, `rows` x 138 matrix, padded so that
+/// the data starts at a multiple of 64 bytes as numpy writes it.
+pub fn npy_header(rows: usize) -> Vec<u8> {
     let columns = DETECTION_COLUMNS + FEATURE_DIM;
-    let mut header =
-        format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}", detections.len(), columns);
-    // numpy pads the header with spaces so that the data starts at a multiple of 64 bytes.
+    let mut header = format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({rows}, {columns}), }}");
     let preamble = 6 + 2 + 2;
     while (preamble + header.len() + 1) % 64 != 0 {
         header.push(' ');
     }
     header.push('\n');
-    let mut bytes = Vec::with_capacity(preamble + header.len() + detections.len() * columns * 4);
+    let mut bytes = Vec::with_capacity(preamble + header.len());
     bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
     bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
     bytes.extend_from_slice(header.as_bytes());
-    for d in detections {
-        let b = d.tlwh;
-        let row = [f64::from(d.frame), -1.0, b.x, b.y, b.w, b.h, d.score, -1.0, -1.0, -1.0];
-        for value in row {
-            bytes.extend_from_slice(&(value as f32).to_le_bytes());
-        }
-        for value in d.feature {
-            bytes.extend_from_slice(&(value as f32).to_le_bytes());
-        }
-    }
     bytes
+}
+
+/// Appends one detection's `.npy` row (`frame,-1,x,y,w,h,score,-1,-1,-1,f_0..f_127` as `<f4`).
+pub fn push_npy_row(d: &Detection, bytes: &mut Vec<u8>) {
+    let b = d.tlwh;
+    let row = [f64::from(d.frame), -1.0, b.x, b.y, b.w, b.h, d.score, -1.0, -1.0, -1.0];
+    for value in row {
+        bytes.extend_from_slice(&(value as f32).to_le_bytes());
+    }
+    for value in d.feature {
+        bytes.extend_from_slice(&(value as f32).to_le_bytes());
+    }
 }
 
 #[cfg(test)]

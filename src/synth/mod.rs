@@ -11,6 +11,7 @@
 //! [`readme`] describes it. Output for a seed is the same, byte for byte, on every platform.
 
 pub mod appearance;
+pub mod crowd;
 pub mod detector;
 pub mod files;
 pub mod gaps;
