@@ -218,9 +218,7 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<ClearCount
         if state.score.len() < n * m {
             state.score.resize(n * m, 0.0);
         }
-        for &position in frame.nonzero {
-            let position = position as usize;
-            let similarity = frame.similarity[position];
+        for (position, similarity) in frame.entries() {
             if similarity >= THRESHOLD - EPS {
                 let previous = prev_timestep_tracker_id[frame.gt_ids[position / m] as usize];
                 state.score[position] = if frame.tracker_ids[position % m] == previous {

@@ -54,24 +54,44 @@ pub fn box_iou(a: &Corners, b: &Corners) -> f64 {
     intersection / union
 }
 
-/// One frame of a [`Sequence`]: relabelled ids and the gt x tracker IoU matrix.
+/// One frame of a [`Sequence`]: relabelled ids and the non-zero entries of the gt x tracker
+/// IoU matrix (stored sparsely: in a crowd almost every pair has IoU 0).
 #[derive(Debug, Clone, Copy)]
 pub struct Frame<'a> {
     /// Relabelled gt ids (`0..num_gt_ids`), in file order.
     pub gt_ids: &'a [u32],
     /// Relabelled tracker ids (`0..num_tracker_ids`), in file order.
     pub tracker_ids: &'a [u32],
-    /// Row-major `gt_ids.len() x tracker_ids.len()` IoU matrix.
-    pub similarity: &'a [f64],
-    /// Row-major positions of the non-zero entries of `similarity`.
+    /// Row-major positions (`i * tracker_ids.len() + j`) of the non-zero IoUs, increasing.
     pub nonzero: &'a [u32],
+    /// The non-zero IoUs: `values[k]` is the IoU at `nonzero[k]`.
+    pub values: &'a [f64],
 }
 
 impl Frame<'_> {
-    /// IoU of gt row `i` and tracker row `j`.
+    /// IoU of gt row `i` and tracker row `j` (0 where no entry is stored).
     #[inline]
     pub fn similarity(&self, i: usize, j: usize) -> f64 {
-        self.similarity[i * self.tracker_ids.len() + j]
+        let position = (i * self.tracker_ids.len() + j) as u32;
+        match self.nonzero.binary_search(&position) {
+            Ok(k) => self.values[k],
+            Err(_) => 0.0,
+        }
+    }
+
+    /// `(row-major position, IoU)` of every non-zero entry, by increasing position.
+    #[inline]
+    pub fn entries(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.nonzero.iter().zip(self.values).map(|(&p, &v)| (p as usize, v))
+    }
+
+    /// The dense row-major IoU matrix (for tests and small frames).
+    pub fn dense_similarity(&self) -> Vec<f64> {
+        let mut dense = vec![0.0; self.gt_ids.len() * self.tracker_ids.len()];
+        for (position, value) in self.entries() {
+            dense[position] = value;
+        }
+        dense
     }
 }
 
@@ -85,13 +105,13 @@ pub struct Sequence {
     pub num_gt_ids: usize,
     /// Number of distinct tracker ids (after preprocessing).
     pub num_tracker_ids: usize,
-    /// Per frame, the start of its gt ids, tracker ids, similarity block and non-zero
-    /// positions; one extra entry at the end.
-    starts: Vec<[usize; 4]>,
+    /// Per frame, the start of its gt ids, tracker ids and non-zero entries; one extra
+    /// entry at the end.
+    starts: Vec<[usize; 3]>,
     gt_ids: Vec<u32>,
     tracker_ids: Vec<u32>,
-    similarity: Vec<f64>,
     nonzero: Vec<u32>,
+    values: Vec<f64>,
 }
 
 impl Sequence {
@@ -113,12 +133,14 @@ impl Sequence {
         self.start_frame();
         self.gt_ids.extend_from_slice(gt_ids);
         self.tracker_ids.extend_from_slice(tracker_ids);
-        self.similarity.extend_from_slice(similarity);
-        self.nonzero.extend(similarity.iter().enumerate().filter(|(_, s)| **s != 0.0).map(|(k, _)| k as u32));
+        for (k, &value) in similarity.iter().enumerate().filter(|(_, s)| **s != 0.0) {
+            self.nonzero.push(k as u32);
+            self.values.push(value);
+        }
     }
 
     fn start_frame(&mut self) {
-        self.starts.push([self.gt_ids.len(), self.tracker_ids.len(), self.similarity.len(), self.nonzero.len()]);
+        self.starts.push([self.gt_ids.len(), self.tracker_ids.len(), self.nonzero.len()]);
     }
 
     fn finish_frames(&mut self) {
@@ -142,13 +164,13 @@ impl Sequence {
 
     /// Frame index `t` (0-based).
     pub fn frame(&self, t: usize) -> Frame<'_> {
-        let [g0, k0, s0, n0] = self.starts[t];
-        let [g1, k1, s1, n1] = self.starts[t + 1];
+        let [g0, k0, n0] = self.starts[t];
+        let [g1, k1, n1] = self.starts[t + 1];
         Frame {
             gt_ids: &self.gt_ids[g0..g1],
             tracker_ids: &self.tracker_ids[k0..k1],
-            similarity: &self.similarity[s0..s1],
             nonzero: &self.nonzero[n0..n1],
+            values: &self.values[n0..n1],
         }
     }
 
@@ -499,48 +521,35 @@ pub fn prepare_into(
     sequence_data.gt_ids.extend_from_slice(&gt.kept_ids);
     sequence_data.tracker_ids.clear();
     sequence_data.tracker_ids.extend(kept_tracker.iter().map(|&i| ids.get(tracker.rows[i as usize].id)));
-    sequence_data.similarity.clear();
     sequence_data.nonzero.clear();
-    let mut similarity_len = 0;
-    for t in 0..gt.num_frames() {
-        similarity_len +=
-            (gt.kept_offsets[t + 1] - gt.kept_offsets[t]) * (kept_tracker_offsets[t + 1] - kept_tracker_offsets[t]);
-    }
-    sequence_data.similarity.reserve_exact(similarity_len);
+    sequence_data.values.clear();
     let mut by_left: Vec<(Corners, usize)> = Vec::new();
+    let mut row_entries: Vec<(u32, f64)> = Vec::new();
     for t in 0..gt.num_frames() {
         let gt_rows = &gt.kept_rows[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
         let tracker_rows = &kept_tracker[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
-        sequence_data.starts.push([
-            gt.kept_offsets[t],
-            kept_tracker_offsets[t],
-            sequence_data.similarity.len(),
-            sequence_data.nonzero.len(),
-        ]);
-        let frame_start = sequence_data.similarity.len();
+        sequence_data.starts.push([gt.kept_offsets[t], kept_tracker_offsets[t], sequence_data.nonzero.len()]);
         // Boxes sorted by left edge: a gt box only meets tracker boxes that start left of its
         // right edge (the others have IoU exactly 0, see `box_iou`).
         by_left.clear();
         by_left.extend(tracker_rows.iter().enumerate().map(|(j, &k)| (tracker_corners[k as usize], j)));
         by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
         let m = tracker_rows.len();
-        for &g in gt_rows {
+        for (i, &g) in gt_rows.iter().enumerate() {
             let a = &gt.corners[g as usize];
-            let row_start = sequence_data.similarity.len();
-            sequence_data.similarity.resize(row_start + m, 0.0);
-            let row = &mut sequence_data.similarity[row_start..];
-            let first = sequence_data.nonzero.len();
+            row_entries.clear();
             for (b, j) in by_left.iter() {
                 if b.x0 >= a.x1 {
                     break;
                 }
                 let iou = box_iou(a, b);
                 if iou != 0.0 {
-                    row[*j] = iou;
-                    sequence_data.nonzero.push((row_start - frame_start + j) as u32);
+                    row_entries.push(((i * m + j) as u32, iou));
                 }
             }
-            sequence_data.nonzero[first..].sort_unstable();
+            row_entries.sort_unstable_by_key(|e| e.0);
+            sequence_data.nonzero.extend(row_entries.iter().map(|e| e.0));
+            sequence_data.values.extend(row_entries.iter().map(|e| e.1));
         }
     }
     sequence_data.finish_frames();
@@ -675,7 +684,7 @@ mod tests {
         assert_eq!(sequence.frame(0).tracker_ids, &[0]);
         assert_eq!(sequence.frame(1).tracker_ids, &[0, 1]);
         assert_eq!(sequence.frame(1).gt_ids, &[] as &[u32]);
-        assert_eq!(sequence.frame(0).similarity, &[1.0]);
+        assert_eq!(sequence.frame(0).dense_similarity(), [1.0]);
     }
 
     #[test]
@@ -685,7 +694,7 @@ mod tests {
             prepare(&gt, &tracker("1,4,100,0,10,10,1,-1,-1,-1\n", 1), Path::new("t.txt"), &mut Workspace::new())
                 .unwrap();
         assert_eq!((sequence.num_gt_dets(), sequence.num_tracker_dets()), (2, 1));
-        assert_eq!(sequence.frame(0).similarity, &[0.0, 1.0]);
+        assert_eq!(sequence.frame(0).dense_similarity(), [0.0, 1.0]);
     }
 
     #[test]

@@ -8,7 +8,7 @@
 use crate::assignment::AssignmentError;
 use crate::eval::data::{EPS, Sequence};
 use crate::eval::matching::Matcher;
-use crate::eval::numeric::{numpy_mean, numpy_sum, numpy_sum_sparse};
+use crate::eval::numeric::{numpy_mean, numpy_sum_sparse};
 
 /// Number of localisation thresholds.
 pub const NUM_ALPHAS: usize = 19;
@@ -244,25 +244,34 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
     let mut tracker_id_count = vec![0.0f64; num_tracker];
     let mut row_sums: Vec<f64> = Vec::new();
     let mut column_sums: Vec<f64> = Vec::new();
+    let mut row_entries: Vec<(usize, f64)> = Vec::new();
 
     // Pass 1: id-pair potential, each IoU normalised by the frame's row and column sums.
     for frame in sequence.frames() {
         let m = frame.tracker_ids.len();
         if m > 0 && !frame.gt_ids.is_empty() {
+            // numpy's row sums of the dense rows; the zeros change no partial sum, only
+            // where each non-zero entry falls in numpy's blocks, which the sparse sum keeps.
             row_sums.clear();
+            row_sums.resize(frame.gt_ids.len(), 0.0);
+            let mut k = 0;
+            while k < frame.nonzero.len() {
+                let i = frame.nonzero[k] as usize / m;
+                let row_end = (i + 1) * m;
+                let end = k + frame.nonzero[k..].partition_point(|&p| (p as usize) < row_end);
+                row_entries.clear();
+                row_entries.extend((k..end).map(|q| (frame.nonzero[q] as usize - i * m, frame.values[q])));
+                row_sums[i] = numpy_sum_sparse(m, &row_entries);
+                k = end;
+            }
             column_sums.clear();
             column_sums.resize(m, 0.0);
-            for row in frame.similarity.chunks_exact(m) {
-                row_sums.push(numpy_sum(row));
-            }
             // Column sums row by row; adding the zeros would change nothing.
-            for &position in frame.nonzero {
-                column_sums[position as usize % m] += frame.similarity[position as usize];
+            for (position, similarity) in frame.entries() {
+                column_sums[position % m] += similarity;
             }
-            for &position in frame.nonzero {
-                let position = position as usize;
+            for (position, similarity) in frame.entries() {
                 let (i, j) = (position / m, position % m);
-                let similarity = frame.similarity[position];
                 let denominator = (column_sums[j] + row_sums[i]) - similarity;
                 if denominator > EPS {
                     potential[frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] +=
@@ -306,12 +315,11 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         if score.len() < n * m {
             score.resize(n * m, 0.0);
         }
-        for &position in frame.nonzero {
-            let position = position as usize;
+        for (position, similarity) in frame.entries() {
             let (g, k) = (frame.gt_ids[position / m] as usize, frame.tracker_ids[position % m] as usize);
             let p = potential[g * num_tracker + k];
             let alignment = p / ((gt_id_count[g] + tracker_id_count[k]) - p);
-            score[position] = alignment * frame.similarity[position];
+            score[position] = alignment * similarity;
         }
         // Pairs with score 0 have IoU < 0.05 (see module docs of `matching`): never kept.
         let matched = matcher.matches_at(n, m, &score[..n * m], frame.nonzero, 0.0, &mut pairs);

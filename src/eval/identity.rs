@@ -85,9 +85,8 @@ pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCoun
     let mut potential = vec![0u32; num_gt * num_tracker];
     for frame in sequence.frames() {
         let m = frame.tracker_ids.len();
-        for &position in frame.nonzero {
-            let position = position as usize;
-            if frame.similarity[position] >= THRESHOLD {
+        for (position, similarity) in frame.entries() {
+            if similarity >= THRESHOLD {
                 let (i, j) = (position / m, position % m);
                 potential[frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] += 1;
             }
