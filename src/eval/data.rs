@@ -534,11 +534,16 @@ pub fn prepare_into(
         by_left.clear();
         by_left.extend(tracker_rows.iter().enumerate().map(|(j, &k)| (tracker_corners[k as usize], j)));
         by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
+        // Nor does it meet those whose right edge is at or left of its left edge: with every
+        // span `x1 - x0` at most `reach` (plus a slack far above rounding error), the boxes
+        // with `x0 < a.x0 - reach` are such a prefix. A non-finite box disables the skip.
+        let reach = left_reach(&by_left);
         let m = tracker_rows.len();
         for (i, &g) in gt_rows.iter().enumerate() {
             let a = &gt.corners[g as usize];
             row_entries.clear();
-            for (b, j) in by_left.iter() {
+            let first = by_left.partition_point(|(b, _)| b.x0 < a.x0 - reach);
+            for (b, j) in by_left[first..].iter() {
                 if b.x0 >= a.x1 {
                     break;
                 }
@@ -554,6 +559,21 @@ pub fn prepare_into(
     }
     sequence_data.finish_frames();
     Ok(())
+}
+
+/// How far left of a box's left edge a box that overlaps it can start: the largest span
+/// `x1 - x0` of `boxes` plus a slack of 1e-6 of the coordinates' size (rounding errors are
+/// about 1e-16 of it); infinite when a coordinate is not finite.
+fn left_reach(boxes: &[(Corners, usize)]) -> f64 {
+    let (mut span, mut size) = (0.0f64, 1.0f64);
+    for (b, _) in boxes {
+        if !(b.x0.is_finite() && b.x1.is_finite()) {
+            return f64::INFINITY;
+        }
+        span = span.max(b.x1 - b.x0);
+        size = size.max(b.x0.abs()).max(b.x1.abs());
+    }
+    span + 1e-6 * size
 }
 
 /// The distractor-removal score of a gt and a tracker box: IoU, zeroed below 0.5.

@@ -24,7 +24,7 @@ use crate::assignment::{AssignmentError, Solver};
 /// Relative margin by which a component's optimum must beat every other matching.
 const UNIQUE_MARGIN: f64 = 1e-9;
 /// Largest component (rows x cols) solved on its own.
-const MAX_COMPONENT_CELLS: usize = 600;
+const MAX_COMPONENT_CELLS: usize = 1 << 16;
 
 /// Reusable buffers for [`Matcher::matches`].
 #[derive(Debug, Default)]
