@@ -678,6 +678,35 @@ mod tests {
         parse::parse(Path::new("t.txt"), text.as_bytes(), FileKind::Tracker, "S", length).unwrap()
     }
 
+    proptest::proptest! {
+        /// The sparse IoU matrix (with the sweep's skips) equals every pair's `box_iou`.
+        #[test]
+        fn the_sparse_iou_matrix_holds_every_non_zero_pair(
+            gt_boxes in proptest::collection::vec((-50.0f64..500.0, 0.0f64..300.0, -5.0f64..120.0, 1.0f64..200.0), 1..25),
+            tracker_boxes in proptest::collection::vec((-50.0f64..500.0, 0.0f64..300.0, -5.0f64..120.0, 1.0f64..200.0), 1..25),
+        ) {
+            let text = |boxes: &[(f64, f64, f64, f64)], gt: bool| -> String {
+                boxes.iter().enumerate().map(|(i, (x, y, w, h))| {
+                    if gt { format!("1,{},{x},{y},{w},{h},1,1,1\n", i + 1) } else { format!("1,{},{x},{y},{w},{h},1,-1,-1,-1\n", i + 1) }
+                }).collect()
+            };
+            let truth = gt(&text(&gt_boxes, true), 1, Benchmark::Mot15);
+            let table = tracker(&text(&tracker_boxes, false), 1);
+            let sequence = prepare(&truth, &table, Path::new("t.txt"), &mut Workspace::new()).unwrap();
+            let frame = sequence.frame(0);
+            let dense = frame.dense_similarity();
+            let m = tracker_boxes.len();
+            for (i, g) in gt_boxes.iter().enumerate() {
+                for (j, k) in tracker_boxes.iter().enumerate() {
+                    let a = Corners::from(&Tlwh::new(g.0, g.1, g.2, g.3));
+                    let b = Corners::from(&Tlwh::new(k.0, k.1, k.2, k.3));
+                    proptest::prop_assert_eq!(dense[i * m + j].to_bits(), box_iou(&a, &b).to_bits());
+                    proptest::prop_assert_eq!(frame.similarity(i, j).to_bits(), box_iou(&a, &b).to_bits());
+                }
+            }
+        }
+    }
+
     #[test]
     fn iou_follows_trackeval() {
         let a = Corners::from(&Tlwh::new(0.0, 0.0, 2.0, 2.0));
