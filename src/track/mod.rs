@@ -7,9 +7,12 @@ pub mod config;
 pub mod kalman;
 pub mod matching;
 pub mod memory;
+pub mod motion;
+pub mod peers;
 pub mod preprocess;
 pub mod pyset;
 pub mod sequence;
+pub mod stages;
 #[allow(clippy::module_inception)] // track::track::Track, one concept per file
 pub mod track;
 pub mod tracker;

@@ -1,0 +1,4 @@
+//! Motion models of the trackers.
+
+pub mod ocsort;
+pub mod xysr;

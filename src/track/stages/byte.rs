@@ -1,0 +1,85 @@
+//! ByteTrack's association step (`matching.linear_assignment`, yolox/tracker/matching.py):
+//! `lapjv(cost, extend_cost=True, cost_limit=thresh)`, which minimises the sum of
+//! `cost - thresh` over the pairs it keeps; no post-filter. Its three uses differ only in
+//! the cost (`1 - IoU` with the +1 convention, fused with the detection score or not) and
+//! the threshold: high-score detections against tracked and lost tracks (fused,
+//! `match_thresh`), low-score detections against the still unmatched tracked ones (plain,
+//! 0.5), and the remaining high-score ones against unconfirmed tracks (fused, 0.7).
+
+use crate::track::motion::xysr::Corners;
+use crate::track::stages::box_costs::{fuse_score, iou_plus_one};
+use crate::track::stages::lap::lapjv;
+use anyhow::Result;
+
+/// Matches and leftovers of one step, each ascending.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ByteMatching {
+    /// `(track, detection)` pairs, ascending by track.
+    pub matches: Vec<(usize, usize)>,
+    /// Unmatched tracks (rows), ascending.
+    pub unmatched_tracks: Vec<usize>,
+    /// Unmatched detections (columns), ascending.
+    pub unmatched_detections: Vec<usize>,
+}
+
+/// The `1 - IoU` distance matrix of tracks (rows) and detections (columns), fused with the
+/// detection scores (`fuse_score`) when `scores` is given.
+pub fn distances(tracks: &[Corners], detections: &[Corners], scores: Option<&[f64]>) -> Vec<f64> {
+    let mut cost = Vec::with_capacity(tracks.len() * detections.len());
+    for track in tracks {
+        for (d, detection) in detections.iter().enumerate() {
+            let distance = 1.0 - iou_plus_one(track, detection);
+            cost.push(match scores {
+                Some(scores) => fuse_score(distance, scores[d]),
+                None => distance,
+            });
+        }
+    }
+    cost
+}
+
+/// `linear_assignment(cost, thresh)` on a `tracks x detections` matrix.
+pub fn linear_assignment(tracks: usize, detections: usize, cost: &[f64], threshold: f64) -> Result<ByteMatching> {
+    if tracks == 0 || detections == 0 {
+        return Ok(ByteMatching {
+            matches: Vec::new(),
+            unmatched_tracks: (0..tracks).collect(),
+            unmatched_detections: (0..detections).collect(),
+        });
+    }
+    let solution = lapjv(tracks, detections, cost, Some(threshold))?;
+    Ok(ByteMatching {
+        matches: solution.pairs().collect(),
+        unmatched_tracks: (0..tracks).filter(|&t| solution.x[t].is_none()).collect(),
+        unmatched_detections: (0..detections).filter(|&d| solution.y[d].is_none()).collect(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_at_or_above_the_limit_are_left_unmatched() {
+        // Costs 0.2 (kept) and 0.95 (above the 0.9 limit: left unmatched).
+        let cost = [0.2, 1.0, 1.0, 0.95];
+        let m = linear_assignment(2, 2, &cost, 0.9).unwrap();
+        assert_eq!(m.matches, vec![(0, 0)]);
+        assert_eq!(m.unmatched_tracks, vec![1]);
+        assert_eq!(m.unmatched_detections, vec![1]);
+    }
+
+    #[test]
+    fn empty_sides_leave_everything_unmatched() {
+        let m = linear_assignment(0, 3, &[], 0.9).unwrap();
+        assert_eq!(m.unmatched_detections, vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn fused_distance_uses_the_detection_score() {
+        let tracks = [[0.0, 0.0, 9.0, 9.0]];
+        let detections = [[0.0, 0.0, 9.0, 9.0], [0.0, 0.0, 9.0, 9.0]];
+        let cost = distances(&tracks, &detections, Some(&[0.8, 0.5]));
+        assert_eq!(cost, vec![1.0 - 0.8, 1.0 - 0.5]);
+    }
+}
