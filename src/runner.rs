@@ -5,8 +5,9 @@
 use crate::io::atomic::write_atomic;
 use crate::io::detections::DetectionFile;
 use crate::io::sequences::Sequence;
-use crate::track::config::LoadedConfig;
+use crate::track::peers::run::track_peer_sequence;
 use crate::track::sequence::{format_rows, track_sequence};
+use crate::track::variant::VariantConfig;
 use anyhow::{Context, Result, anyhow};
 use rayon::prelude::*;
 use std::collections::BTreeSet;
@@ -20,7 +21,7 @@ pub struct RunPlan {
     /// The sequences, in report order.
     pub sequences: Vec<Sequence>,
     /// The variants, in report order.
-    pub configs: Vec<LoadedConfig>,
+    pub configs: Vec<VariantConfig>,
     /// Folder of `<SEQ>.npy` detection files.
     pub detections_dir: PathBuf,
     /// Results go to `<out_dir>/<variant>/<SEQ>.txt`.
@@ -63,18 +64,18 @@ pub struct JobReport {
 /// Runs the plan on the current rayon pool; returns one report per job in plan order
 /// (variants, then sequences).
 pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
-    let names: BTreeSet<&str> = plan.configs.iter().map(|c| c.config.name.as_str()).collect();
+    let names: BTreeSet<&str> = plan.configs.iter().map(|c| c.name()).collect();
     if names.len() != plan.configs.len() {
         return Err(anyhow!("two configs share a name; each variant needs its own name (its results folder)"));
     }
     for loaded in &plan.configs {
-        let dir = plan.out_dir.join(&loaded.config.name);
-        refuse_mixed_results(&dir, &loaded.text)?;
+        let dir = plan.out_dir.join(loaded.name());
+        refuse_mixed_results(&dir, loaded.text())?;
     }
     for loaded in &plan.configs {
-        let dir = plan.out_dir.join(&loaded.config.name);
-        write_atomic(&dir.join("config.toml"), loaded.text.as_bytes())
-            .with_context(|| format!("cannot write the config copy for {}", loaded.config.name))?;
+        let dir = plan.out_dir.join(loaded.name());
+        write_atomic(&dir.join("config.toml"), loaded.text().as_bytes())
+            .with_context(|| format!("cannot write the config copy for {}", loaded.name()))?;
     }
 
     let loaded: Vec<Result<Arc<DetectionFile>, String>> = plan
@@ -106,11 +107,12 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
     let reports: Vec<JobReport> = jobs
         .par_iter()
         .map(|&(c, s)| {
-            let config = &plan.configs[c].config;
+            let variant = &plan.configs[c];
+            let name = variant.name();
             let sequence = &plan.sequences[s];
-            bar.set_message(format!("{} / {}", config.name, sequence.name));
+            bar.set_message(format!("{} / {}", name, sequence.name));
             let mut report = JobReport {
-                variant: config.name.clone(),
+                variant: name.to_string(),
                 sequence: sequence.name.clone(),
                 frames: sequence.info.length,
                 detections: 0,
@@ -127,7 +129,7 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
                 Ok(file) => file,
                 Err(error) => {
                     // A stale file from an earlier run must not pass for this run's result.
-                    let _ = std::fs::remove_file(result_path(&plan.out_dir, &config.name, &sequence.name));
+                    let _ = std::fs::remove_file(result_path(&plan.out_dir, name, &sequence.name));
                     bar.inc(u64::from(sequence.info.length));
                     report.outcome = Err(error.clone());
                     report.input_error = true;
@@ -137,21 +139,39 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
             report.detections = file.len();
             let start = Instant::now();
             let mut last = 0;
-            let output = track_sequence(file, config, |frame| {
+            let on_frame = |frame: u32| {
                 if frame - last >= 64 || frame == sequence.info.length {
                     bar.inc(u64::from(frame - last));
                     last = frame;
                 }
-            });
+            };
+            let path = result_path(&plan.out_dir, name, &sequence.name);
+            let output = match variant {
+                VariantConfig::DeepSort(loaded) => {
+                    let output = track_sequence(file, &loaded.config, on_frame);
+                    report.ids_created = output.stats.ids_created;
+                    report.reidentifications = output.stats.reidentifications;
+                    report.restored = output.stats.restored;
+                    output.rows
+                }
+                VariantConfig::Peer { variant, .. } => match track_peer_sequence(file, &variant.peer, on_frame) {
+                    Ok(output) => {
+                        report.ids_created = output.ids_created;
+                        output.rows
+                    }
+                    Err(error) => {
+                        let _ = std::fs::remove_file(&path);
+                        report.seconds = start.elapsed().as_secs_f64();
+                        report.outcome = Err(format!("{error:#}"));
+                        return report;
+                    }
+                },
+            };
             report.seconds = start.elapsed().as_secs_f64();
-            report.rows = output.rows.len();
-            report.ids_written = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
-            report.ids_created = output.stats.ids_created;
-            report.reidentifications = output.stats.reidentifications;
-            report.restored = output.stats.restored;
-            let path = result_path(&plan.out_dir, &config.name, &sequence.name);
+            report.rows = output.len();
+            report.ids_written = output.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
             report.outcome =
-                write_atomic(&path, format_rows(&output.rows).as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
+                write_atomic(&path, format_rows(&output).as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
             report
         })
         .collect();

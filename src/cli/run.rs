@@ -3,7 +3,8 @@
 use crate::cli::{EXIT_FAILURE, thread_pool};
 use crate::io::sequences::discover;
 use crate::runner::{JobReport, RunPlan, run};
-use crate::track::config::{BUILT_IN, LoadedConfig, TrackerConfig};
+use crate::track::config::BUILT_IN;
+use crate::track::variant::VariantConfig;
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -23,9 +24,15 @@ pub struct RunArgs {
     /// Sequence to run (repeatable); default: every sequence folder under --mot-dir.
     #[arg(long = "seq", value_name = "NAME")]
     pub sequences: Vec<String>,
-    /// Built-in variant to run (repeatable): baseline, dice, dice-memory. Default: all three
-    /// (or none when --config is given).
-    #[arg(long = "variant", value_name = "NAME", value_parser = ["baseline", "dice", "dice-memory"])]
+    /// Built-in variant to run (repeatable): baseline, dice, dice-memory (Deep SORT and the
+    /// thesis variants), or the peer trackers sort, bytetrack, ocsort (boxes and scores only,
+    /// exact to their reference code). Default: baseline, dice and dice-memory (or none when
+    /// --config is given).
+    #[arg(
+        long = "variant",
+        value_name = "NAME",
+        value_parser = ["baseline", "dice", "dice-memory", "sort", "bytetrack", "ocsort"]
+    )]
     pub variants: Vec<String>,
     /// A tracker config file to run (repeatable); see configs/*.toml for every key.
     #[arg(long = "config", value_name = "FILE")]
@@ -36,7 +43,8 @@ pub struct RunArgs {
     /// Worker threads (0: one per core). Output is identical for any value.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
-    /// Dimension D of the appearance features in the .npy files.
+    /// Dimension D of the appearance features in the .npy files (0: boxes and scores only,
+    /// for the trackers without appearance: sort, bytetrack, ocsort).
     #[arg(long, value_name = "D", default_value_t = 128, value_parser = parse_dimension)]
     pub feature_dim: usize,
     /// No progress bar, no log lines (errors are still printed).
@@ -56,24 +64,29 @@ pub struct RunArgs {
 
 fn parse_dimension(text: &str) -> Result<usize, String> {
     match text.parse::<usize>() {
-        Ok(value) if (1..=65536).contains(&value) => Ok(value),
-        _ => Err(format!("expected a feature dimension from 1 to 65536, found {text:?}")),
+        Ok(value) if value <= 65536 => Ok(value),
+        _ => Err(format!("expected a feature dimension from 0 to 65536, found {text:?}")),
     }
 }
 
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let mut configs: Vec<LoadedConfig> = Vec::new();
+    let mut configs: Vec<VariantConfig> = Vec::new();
     let variants: Vec<String> = if args.variants.is_empty() && args.configs.is_empty() {
         BUILT_IN.iter().map(|(name, _)| name.to_string()).collect()
     } else {
         args.variants.clone()
     };
     for name in &variants {
-        configs.push(TrackerConfig::built_in(name)?);
+        configs.push(VariantConfig::built_in(name)?);
     }
     for path in &args.configs {
-        configs.push(TrackerConfig::read(path)?);
+        configs.push(VariantConfig::read(path)?);
+    }
+    if args.feature_dim == 0
+        && let Some(config) = configs.iter().find(|c| c.needs_features())
+    {
+        anyhow::bail!("variant {:?} uses appearance features, which --feature-dim 0 leaves out", config.name());
     }
     let sequences = discover(&args.mot_dir, &args.sequences)?;
     let plan = RunPlan {
@@ -120,7 +133,7 @@ pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
 fn compare(plan: &RunPlan, args: &RunArgs) -> anyhow::Result<()> {
     let mut config = crate::eval::EvalConfig::new(&args.mot_dir, &args.out);
     config.sequences = plan.sequences.iter().map(|s| s.name.clone()).collect();
-    config.trackers = plan.configs.iter().map(|c| c.config.name.clone()).collect();
+    config.trackers = plan.configs.iter().map(|c| c.name().to_string()).collect();
     config.threads = args.threads;
     // One evaluation for all variants: the gt is read and preprocessed once.
     let combined = Some(crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?);

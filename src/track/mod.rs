@@ -16,3 +16,4 @@ pub mod stages;
 #[allow(clippy::module_inception)] // track::track::Track, one concept per file
 pub mod track;
 pub mod tracker;
+pub mod variant;
