@@ -78,12 +78,16 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
             .with_context(|| format!("cannot write the config copy for {}", loaded.name()))?;
     }
 
+    // Box-only trackers do not need the features: they are not converted or kept.
+    let keep_features = plan.configs.iter().any(VariantConfig::needs_features);
     let loaded: Vec<Result<Arc<DetectionFile>, String>> = plan
         .sequences
         .par_iter()
         .map(|sequence| {
             let path = plan.detections_dir.join(format!("{}.npy", sequence.name));
-            DetectionFile::read(&path, sequence.info.length, plan.feature_dim).map(Arc::new).map_err(|e| e.to_string())
+            DetectionFile::read_with(&path, sequence.info.length, plan.feature_dim, keep_features)
+                .map(Arc::new)
+                .map_err(|e| e.to_string())
         })
         .collect();
     if !plan.quiet {

@@ -121,7 +121,7 @@ fn crowd(dir: &Path) {
             let jitter = |u: f64| (u - 0.5) * 4.0;
             let (x, y) = (p[0] + p[3] * t + jitter(uniform()), p[1] + p[4] * t + jitter(uniform()));
             let (w, h) = (p[2] + jitter(uniform()), p[2] * 2.4 + jitter(uniform()));
-            let score = (0.05 + uniform()).min(1.0);
+            let score = (0.25 + uniform()).min(1.0);
             values.extend([f64::from(frame), -1.0, x, y, w, h, score]);
             rows += 1;
             if uniform() < 0.05 {

@@ -89,6 +89,13 @@ impl DetectionFile {
     /// Reads and validates `path` for a sequence of `length` frames with features of
     /// `dimension` values.
     pub fn read(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
+        Self::read_with(path, length, dimension, true)
+    }
+
+    /// As [`DetectionFile::read`], but the features (still `dimension` columns) are neither
+    /// validated nor kept when `keep_features` is false: for trackers that use boxes and
+    /// scores only. [`DetectionFile::feature`] is then empty.
+    pub fn read_with(path: &Path, length: u32, dimension: usize, keep_features: bool) -> Result<Self, InputError> {
         let file = std::fs::File::open(path).map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
                 InputError::file(path, "detection file not found (expected <detections>/<SEQ>.npy)")
@@ -111,7 +118,8 @@ impl DetectionFile {
             ));
         }
         let (rows, columns) = (matrix.rows, matrix.columns);
-        Self::from_rows(path, rows, columns, |index, row| matrix.next_row(path, index, row), length, dimension)
+        let fill = |index, row: &mut [f64]| matrix.next_row(path, index, row);
+        Self::from_rows(path, rows, columns, fill, length, dimension, keep_features)
     }
 
     /// Validates a row-major `rows x columns` matrix (see [`DetectionFile::read`]).
@@ -130,7 +138,7 @@ impl DetectionFile {
             row.copy_from_slice(&values[index * columns..(index + 1) * columns]);
             Ok(())
         };
-        Self::from_rows(path, rows, columns, row_values, length, dimension)
+        Self::from_rows(path, rows, columns, row_values, length, dimension, true)
     }
 
     /// Validates `rows` rows of `columns` values, each fetched by `fill(row index, buffer)`.
@@ -141,6 +149,7 @@ impl DetectionFile {
         mut fill: impl FnMut(usize, &mut [f64]) -> Result<(), InputError>,
         length: u32,
         dimension: usize,
+        keep_features: bool,
     ) -> Result<Self, InputError> {
         let layout = if columns == 10 + dimension {
             Layout::Mot16Poi
@@ -162,7 +171,8 @@ impl DetectionFile {
         }
         let lead = layout.leading_columns();
         let mut frames = vec![Vec::new(); length as usize];
-        let mut features = Vec::with_capacity(rows.saturating_mul(dimension).min(1 << 26));
+        let kept = if keep_features { dimension } else { 0 };
+        let mut features = Vec::with_capacity(rows.saturating_mul(kept).min(1 << 26));
         let mut raw = vec![0.0_f32; dimension];
         let mut row = vec![0.0_f64; columns];
         for index in 0..rows {
@@ -200,6 +210,10 @@ impl DetectionFile {
                     format!("box {name} = {value:e} lies beyond {MAX_COORDINATE:e} pixels"),
                 ));
             }
+            frames[frame as usize - 1].push(DetectionRow { tlwh, confidence: row[6], feature_index: index });
+            if !keep_features {
+                continue;
+            }
             // Features are float32 values stored as float64: the cast is exact for them.
             for (slot, &v) in raw.iter_mut().zip(&row[lead..]) {
                 *slot = v as f32;
@@ -209,8 +223,8 @@ impl DetectionFile {
                 return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
             }
             features.extend_from_slice(&normalized);
-            frames[frame as usize - 1].push(DetectionRow { tlwh, confidence: row[6], feature_index: index });
         }
+        let dimension = if keep_features { dimension } else { 0 };
         Ok(Self { path: path.to_path_buf(), layout, dimension, frames, features })
     }
 }
