@@ -5,6 +5,7 @@
 use crate::io::atomic::write_atomic;
 use crate::io::detections::DetectionFile;
 use crate::io::sequences::Sequence;
+use crate::track::config::OutputFormat;
 use crate::track::peers::run::track_peer_sequence;
 use crate::track::sequence::{format_rows, track_sequence};
 use crate::track::variant::VariantConfig;
@@ -150,18 +151,18 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
                 }
             };
             let path = result_path(&plan.out_dir, name, &sequence.name);
-            let output = match variant {
+            let (output, format) = match variant {
                 VariantConfig::DeepSort(loaded) => {
                     let output = track_sequence(file, &loaded.config, on_frame);
                     report.ids_created = output.stats.ids_created;
                     report.reidentifications = output.stats.reidentifications;
                     report.restored = output.stats.restored;
-                    output.rows
+                    (output.rows, loaded.config.output.format)
                 }
                 VariantConfig::Peer { variant, .. } => match track_peer_sequence(file, &variant.peer, on_frame) {
                     Ok(output) => {
                         report.ids_created = output.ids_created;
-                        output.rows
+                        (output.rows, OutputFormat::Fixed2)
                     }
                     Err(error) => {
                         let _ = std::fs::remove_file(&path);
@@ -174,8 +175,9 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
             report.seconds = start.elapsed().as_secs_f64();
             report.rows = output.len();
             report.ids_written = output.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
-            report.outcome =
-                write_atomic(&path, format_rows(&output).as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
+            report.outcome = write_atomic(&path, format_rows(&output, format).as_bytes())
+                .map(|()| path)
+                .map_err(|e| format!("{e:#}"));
             report
         })
         .collect();

@@ -13,6 +13,11 @@ pub const PEER_BUILT_IN: [(&str, &str); 3] = [
     ("ocsort", include_str!("../../configs/ocsort.toml")),
 ];
 
+/// The names of every built-in variant: the Deep SORT family, then the peers.
+pub fn built_in_names() -> Vec<&'static str> {
+    crate::track::config::BUILT_IN.iter().chain(&PEER_BUILT_IN).map(|(name, _)| *name).collect()
+}
+
 /// A loaded variant and the exact text it was read from.
 #[derive(Debug, Clone)]
 pub enum VariantConfig {
@@ -46,7 +51,10 @@ impl VariantConfig {
 
     /// Whether the tracker reads appearance features.
     pub fn needs_features(&self) -> bool {
-        matches!(self, Self::DeepSort(_))
+        match self {
+            Self::DeepSort(loaded) => loaded.config.needs_features(),
+            Self::Peer { .. } => false,
+        }
     }
 
     /// Parses TOML text: a file with a `[peer]` table is a peer tracker.
@@ -67,12 +75,7 @@ impl VariantConfig {
             return Self::from_toml(text, &format!("configs/{name}.toml (built in)"));
         }
         TrackerConfig::built_in(name).map(Self::DeepSort).map_err(|_| {
-            let names: Vec<&str> = crate::track::config::BUILT_IN
-                .iter()
-                .map(|(n, _)| *n)
-                .chain(PEER_BUILT_IN.iter().map(|(n, _)| *n))
-                .collect();
-            anyhow::anyhow!("unknown variant {name:?}; built-in variants are {}", names.join(", "))
+            anyhow::anyhow!("unknown variant {name:?}; built-in variants are {}", built_in_names().join(", "))
         })
     }
 

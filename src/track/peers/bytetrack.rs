@@ -8,7 +8,7 @@
 //! frame's removals are added) are kept, since they decide which tracks can be re-found.
 
 use crate::geometry::{Tlwh, Xyah};
-use crate::track::kalman::KalmanState;
+use crate::track::motion::deepsort::KalmanState;
 use crate::track::motion::xysr::Corners;
 use crate::track::peers::config::ByteTrackConfig;
 use crate::track::stages::box_costs::iou_plus_one;
