@@ -55,7 +55,9 @@ fn compare(shared: &Path, out: &Path, variant: &str, reference: &str, tolerance:
             match ours.get(key) {
                 Some(o) if o.iter().zip(b).all(|(x, y)| (x - y).abs() <= tolerance) => matched += 1,
                 other => {
-                    first.get_or_insert_with(|| format!("frame {} id {}: reference {b:?}, ours {other:?}", key.0, key.1));
+                    first.get_or_insert_with(|| {
+                        format!("frame {} id {}: reference {b:?}, ours {other:?}", key.0, key.1)
+                    });
                 }
             }
         }
@@ -107,7 +109,13 @@ fn crowd(dir: &Path) {
     let people: Vec<[f64; 5]> = (0..200)
         .map(|_| {
             let w = 20.0 + 80.0 * uniform();
-            [-150.0 + 2100.0 * uniform(), -100.0 + 1100.0 * uniform(), w, (uniform() - 0.5) * 8.0, (uniform() - 0.5) * 4.0]
+            [
+                -150.0 + 2100.0 * uniform(),
+                -100.0 + 1100.0 * uniform(),
+                w,
+                (uniform() - 0.5) * 8.0,
+                (uniform() - 0.5) * 4.0,
+            ]
         })
         .collect();
     let mut values = Vec::new();
@@ -147,8 +155,18 @@ fn a_crowd_of_200_runs_deterministically_on_any_thread_count() {
     for (run, threads) in [(0, "1"), (1, "1"), (2, "2")] {
         let out = dir.path().join(format!("out{run}"));
         let args = [
-            "--variant", "sort", "--variant", "bytetrack", "--variant", "ocsort", "--feature-dim", "0", "--threads",
-            threads, "--quiet", "--no-eval",
+            "--variant",
+            "sort",
+            "--variant",
+            "bytetrack",
+            "--variant",
+            "ocsort",
+            "--feature-dim",
+            "0",
+            "--threads",
+            threads,
+            "--quiet",
+            "--no-eval",
         ];
         common::run_command(&dir.path().join("mot"), &dir.path().join("dets"), &out, &args).assert().success();
         outputs.push(

@@ -162,7 +162,8 @@ mod tests {
     #[test]
     fn missing_and_unknown_peer_keys_are_errors() {
         let text = PEER_BUILT_IN[1].1;
-        let without: String = text.lines().filter(|l| !l.starts_with("match_thresh")).map(|l| format!("{l}\n")).collect();
+        let without: String =
+            text.lines().filter(|l| !l.starts_with("match_thresh")).map(|l| format!("{l}\n")).collect();
         let error = format!("{:#}", VariantConfig::from_toml(&without, "x.toml").unwrap_err());
         assert!(error.contains("match_thresh"), "{error}");
         let extra = text.replace("[peer.tracker]", "[peer.tracker]\nbogus = 1");

@@ -88,6 +88,7 @@ const Q_DIAG: [f64; N] = [1.0, 1.0, 1.0, 1.0, 0.01, 0.01, 0.01 * 0.01];
 /// Initial covariance: `P[4:,4:] *= 1000` then `P *= 10`.
 const P0_DIAG: [f64; N] = [10.0, 10.0, 10.0, 10.0, 1000.0 * 10.0, 1000.0 * 10.0, 1000.0 * 10.0];
 
+#[allow(clippy::needless_range_loop)] // the LAPACK loop structure, index by index
 /// Inverse of a 4x4 matrix by Gaussian elimination with partial pivoting, solving
 /// `S X = I` (LAPACK `gesv`, which `numpy.linalg.inv` calls). On the diagonal innovation
 /// covariances of this filter it gives the exact reciprocals, as LAPACK does.

@@ -164,8 +164,12 @@ impl ByteTracker {
         }
 
         // Second association: low-score detections against still tracked tracks, plain IoU.
-        let remaining: Vec<usize> =
-            first.unmatched_tracks.iter().map(|&t| pool[t]).filter(|&k| self.tracks[k].state == State::Tracked).collect();
+        let remaining: Vec<usize> = first
+            .unmatched_tracks
+            .iter()
+            .map(|&t| pool[t])
+            .filter(|&k| self.tracks[k].state == State::Tracked)
+            .collect();
         let remaining_boxes: Vec<Corners> = remaining.iter().map(|&k| self.tracks[k].tlbr()).collect();
         let low_boxes: Vec<Corners> = low.iter().map(Det::tlbr).collect();
         let cost = distances(&remaining_boxes, &low_boxes, None);
@@ -230,10 +234,12 @@ impl ByteTracker {
             }
         }
 
-        let still: Vec<usize> = self.tracked.iter().copied().filter(|&k| self.tracks[k].state == State::Tracked).collect();
+        let still: Vec<usize> =
+            self.tracked.iter().copied().filter(|&k| self.tracks[k].state == State::Tracked).collect();
         let tracked = joint(&self.tracks, &still, &activated);
         let tracked = joint(&self.tracks, &tracked, &refind);
-        let mut lost = sub(&self.tracks, &self.lost, |k| tracked.iter().any(|&j| self.tracks[j].id == self.tracks[k].id));
+        let mut lost =
+            sub(&self.tracks, &self.lost, |k| tracked.iter().any(|&j| self.tracks[j].id == self.tracks[k].id));
         lost.extend(lost_now);
         let lost = sub(&self.tracks, &lost, |k| self.tracks[k].listed_removed);
         for &k in &removed_now {
@@ -280,7 +286,8 @@ impl ByteTracker {
                 }
             }
         }
-        let keep = |list: &[usize], drop: &[bool]| list.iter().zip(drop).filter(|(_, d)| !**d).map(|(&k, _)| k).collect();
+        let keep =
+            |list: &[usize], drop: &[bool]| list.iter().zip(drop).filter(|(_, d)| !**d).map(|(&k, _)| k).collect();
         (keep(tracked, &drop_a), keep(lost, &drop_b))
     }
 }

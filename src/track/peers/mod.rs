@@ -3,5 +3,5 @@
 
 pub mod bytetrack;
 pub mod config;
-pub mod sort_family;
 pub mod run;
+pub mod sort_family;

@@ -116,7 +116,8 @@ impl SortFamily {
             for det in &dets {
                 for (t, track) in self.tracks.iter().enumerate() {
                     let velocity = track.velocity.unwrap_or([0.0, 0.0]);
-                    let valid = !(previous[t][4] < 0.0);
+                    // valid_mask[previous_obs[:, 4] < 0] = 0 (a NaN score stays valid).
+                    let valid = previous[t][4] >= 0.0 || previous[t][4].is_nan();
                     extra.push(velocity_direction_cost(
                         velocity,
                         &corners(&previous[t]),
@@ -138,7 +139,9 @@ impl SortFamily {
         let mut unmatched_trks = first.unmatched_tracks;
         if c.observation_recovery {
             let det_corners: Vec<Corners> = dets.iter().map(corners).collect();
-            for (d, t) in ocr::recover(&det_corners, &last_boxes, &mut unmatched_dets, &mut unmatched_trks, c.iou_threshold)? {
+            for (d, t) in
+                ocr::recover(&det_corners, &last_boxes, &mut unmatched_dets, &mut unmatched_trks, c.iou_threshold)?
+            {
                 self.tracks[t].update(&dets[d], c.ratio_epsilon, delta_t);
             }
         }
@@ -174,8 +177,7 @@ impl SortFamily {
                     }
                 }
             };
-            if track.time_since_update < 1
-                && (u64::from(track.hit_streak) >= min_hits || self.frame_count <= min_hits)
+            if track.time_since_update < 1 && (u64::from(track.hit_streak) >= min_hits || self.frame_count <= min_hits)
             {
                 out.push(SortRow { id: track.id, corners });
             }

@@ -29,8 +29,11 @@ pub fn recover(
         }
     }
     // `iou_left.max() > threshold` (NaN never passes: numpy's max propagates it).
-    let best = overlaps.iter().copied().fold(f64::NEG_INFINITY, |m, v| if v.is_nan() || m.is_nan() { f64::NAN } else { m.max(v) });
-    if !(best > threshold) {
+    let best = overlaps
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, |m, v| if v.is_nan() || m.is_nan() { f64::NAN } else { m.max(v) });
+    if best.is_nan() || best <= threshold {
         return Ok(Vec::new());
     }
     let cost: Vec<f64> = overlaps.iter().map(|&v| -v).collect();
