@@ -6,8 +6,9 @@ use crate::io::atomic::write_atomic;
 use crate::io::detections::DetectionFile;
 use crate::io::sequences::Sequence;
 use crate::track::config::OutputFormat;
+use crate::track::output::format_output;
 use crate::track::peers::run::track_peer_sequence;
-use crate::track::sequence::{format_rows, track_sequence};
+use crate::track::sequence::track_sequence;
 use crate::track::variant::VariantConfig;
 use anyhow::{Context, Result, anyhow};
 use rayon::prelude::*;
@@ -79,16 +80,22 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
             .with_context(|| format!("cannot write the config copy for {}", loaded.name()))?;
     }
 
-    // Box-only trackers do not need the features: they are not converted or kept.
-    let keep_features = plan.configs.iter().any(VariantConfig::needs_features);
+    let float64 = plan.configs.iter().any(VariantConfig::needs_float64_features);
+    // Box-only trackers do not need the features: then they are not converted or kept.
+    let keep = plan.configs.iter().any(VariantConfig::needs_features);
     let loaded: Vec<Result<Arc<DetectionFile>, String>> = plan
         .sequences
         .par_iter()
         .map(|sequence| {
             let path = plan.detections_dir.join(format!("{}.npy", sequence.name));
-            DetectionFile::read_with(&path, sequence.info.length, plan.feature_dim, keep_features)
-                .map(Arc::new)
-                .map_err(|e| e.to_string())
+            let read = if float64 {
+                DetectionFile::read_with_float64
+            } else if keep {
+                DetectionFile::read
+            } else {
+                DetectionFile::read_boxes
+            };
+            read(&path, sequence.info.length, plan.feature_dim).map(Arc::new).map_err(|e| e.to_string())
         })
         .collect();
     if !plan.quiet {
@@ -175,7 +182,7 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
             report.seconds = start.elapsed().as_secs_f64();
             report.rows = output.len();
             report.ids_written = output.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
-            report.outcome = write_atomic(&path, format_rows(&output, format).as_bytes())
+            report.outcome = write_atomic(&path, format_output(&output, format).as_bytes())
                 .map(|()| path)
                 .map_err(|e| format!("{e:#}"));
             report

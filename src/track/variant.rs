@@ -57,6 +57,14 @@ impl VariantConfig {
         }
     }
 
+    /// Whether the tracker reads float64 appearance features (StrongSORT's EMA).
+    pub fn needs_float64_features(&self) -> bool {
+        match self {
+            Self::DeepSort(loaded) => loaded.config.needs_float64_features(),
+            Self::Peer { .. } => false,
+        }
+    }
+
     /// Parses TOML text: a file with a `[peer]` table is a peer tracker.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
         let table: toml::Table = toml::from_str(text).with_context(|| format!("invalid tracker config {origin}"))?;
