@@ -303,3 +303,68 @@ fn sub(tracks: &[STrack], a: &[usize], gone: impl Fn(usize) -> bool) -> Vec<usiz
     out.retain(|&k| !gone(k));
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::peers::run::{PeerTracker, PeerVariant};
+    use crate::track::variant::PEER_BUILT_IN;
+
+    fn tracker() -> ByteTracker {
+        let text = PEER_BUILT_IN.iter().find(|(n, _)| *n == "bytetrack").unwrap().1;
+        let variant: PeerVariant = toml::from_str(text).unwrap();
+        match variant.peer.tracker {
+            PeerTracker::ByteTrack(c) => ByteTracker::new(c),
+            PeerTracker::SortFamily(_) => panic!(),
+        }
+    }
+
+    fn person(x: f64, score: f64) -> [f64; 5] {
+        [x, 100.0, x + 40.0, 200.0, score]
+    }
+
+    fn ids(rows: &[ByteRow]) -> Vec<u64> {
+        rows.iter().map(|r| r.id).collect()
+    }
+
+    #[test]
+    fn first_frame_tracks_are_active_later_births_need_a_second_hit() {
+        let mut byte = tracker();
+        // 0.7 is a birth (>=); 0.65 is high but below the birth threshold.
+        assert_eq!(ids(&byte.step(&[person(0.0, 0.7), person(300.0, 0.65)]).unwrap()), vec![1]);
+        let rows = byte.step(&[person(1.0, 0.9), person(600.0, 0.9)]).unwrap();
+        assert_eq!(ids(&rows), vec![1], "track 2 is unconfirmed");
+        let rows = byte.step(&[person(2.0, 0.9), person(601.0, 0.9)]).unwrap();
+        assert_eq!(ids(&rows), vec![1, 2]);
+    }
+
+    #[test]
+    fn scores_of_exactly_0_6_and_0_1_are_dropped() {
+        let mut byte = tracker();
+        byte.step(&[person(0.0, 0.9)]).unwrap();
+        // A low-score detection keeps the track (second stage)...
+        assert_eq!(ids(&byte.step(&[person(1.0, 0.3)]).unwrap()), vec![1]);
+        // ... a score of exactly 0.6 is neither high nor low: the track is lost.
+        assert!(byte.step(&[person(2.0, 0.6)]).unwrap().is_empty());
+        assert_eq!(byte.lost.len(), 1);
+        // Re-found by a high-score detection with its old id.
+        assert_eq!(ids(&byte.step(&[person(3.0, 0.9)]).unwrap()), vec![1]);
+        assert!(byte.lost.is_empty());
+    }
+
+    #[test]
+    fn a_lost_track_is_removed_after_max_time_lost_frames() {
+        let mut byte = tracker();
+        byte.step(&[person(0.0, 0.9)]).unwrap();
+        for _ in 0..31 {
+            byte.step(&[person(900.0, 0.2)]).unwrap();
+        }
+        // Lost in frame 2, last seen in frame 1: removed when frame - 1 > 30, at frame 32,
+        // but still in the lost list until the next frame (removed_stracks is consulted
+        // before this frame's removals are added).
+        assert_eq!(byte.lost.len(), 1);
+        assert_eq!(byte.tracks[byte.lost[0]].state, State::Removed);
+        byte.step(&[person(900.0, 0.2)]).unwrap();
+        assert!(byte.lost.is_empty());
+    }
+}

@@ -234,3 +234,71 @@ impl Track {
         self.filter.update(Some(&measurement(&corners(det), ratio_epsilon)));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::peers::run::{PeerTracker, PeerVariant};
+    use crate::track::variant::PEER_BUILT_IN;
+
+    fn config(name: &str) -> SortFamilyConfig {
+        let text = PEER_BUILT_IN.iter().find(|(n, _)| *n == name).unwrap().1;
+        let variant: PeerVariant = toml::from_str(text).unwrap();
+        match variant.peer.tracker {
+            PeerTracker::SortFamily(c) => c,
+            PeerTracker::ByteTrack(_) => panic!(),
+        }
+    }
+
+    fn person(x: f64, score: f64) -> ScoredBox {
+        [x, 100.0, x + 40.0, 200.0, score]
+    }
+
+    fn ids(rows: &[SortRow]) -> Vec<u64> {
+        rows.iter().map(|r| r.id).collect()
+    }
+
+    #[test]
+    fn sort_writes_everything_in_the_first_min_hits_frames_then_needs_a_streak() {
+        let mut sort = SortFamily::new(config("sort"));
+        // Frames 1-3: written at once, newest track first.
+        assert_eq!(ids(&sort.step(&[person(0.0, 0.9), person(300.0, 0.9)]).unwrap()), vec![2, 1]);
+        assert_eq!(ids(&sort.step(&[person(1.0, 0.9), person(301.0, 0.9)]).unwrap()), vec![2, 1]);
+        assert_eq!(
+            ids(&sort.step(&[person(2.0, 0.9), person(302.0, 0.9), person(900.0, 0.9)]).unwrap()),
+            vec![3, 2, 1]
+        );
+        // Frame 4: track 3 has one hit, so it is not written; a missed track is not written.
+        let rows = sort.step(&[person(3.0, 0.9), person(901.0, 0.9)]).unwrap();
+        assert_eq!(ids(&rows), vec![1]);
+        // max_age 1: track 2 (missed in frame 4) survives one more frame, then is deleted.
+        sort.step(&[person(4.0, 0.9), person(902.0, 0.9)]).unwrap();
+        let rows = sort.step(&[person(5.0, 0.9), person(903.0, 0.9), person(305.0, 0.9)]).unwrap();
+        assert_eq!(ids(&rows), vec![3, 1], "track 3 has its third hit; the returning person gets a new id");
+        assert_eq!(sort.ids_created(), 4);
+    }
+
+    #[test]
+    fn ocsort_gates_scores_strictly_and_writes_the_last_observation() {
+        let mut oc = SortFamily::new(config("ocsort"));
+        let rows = oc.step(&[person(0.0, 0.6), person(300.0, 0.61)]).unwrap();
+        assert_eq!(ids(&rows), vec![1], "a score of exactly 0.6 is dropped");
+        // A new track has only the placeholder observation: its Kalman box is written
+        // (r = w / (h + 1e-6), so not exactly the detection).
+        let b = rows[0].corners;
+        assert!((b[0] - 300.0).abs() < 1e-3 && b[0] != 300.0, "{b:?}");
+        let rows = oc.step(&[person(302.5, 0.9)]).unwrap();
+        assert_eq!(rows[0].corners, [302.5, 100.0, 342.5, 200.0], "the matched detection itself");
+    }
+
+    #[test]
+    fn a_negative_observation_sum_counts_as_no_observation() {
+        let mut oc = SortFamily::new(config("ocsort"));
+        let left = |x: f64| [x, -300.0, x + 40.0, -200.0, 0.9];
+        oc.step(&[left(-100.0)]).unwrap();
+        let rows = oc.step(&[left(-99.0)]).unwrap();
+        // x1 + y1 + x2 + y2 + score < 0: the Kalman box, not the detection, is written.
+        assert_ne!(rows[0].corners, [-99.0, -300.0, -59.0, -200.0]);
+        assert!(oc.tracks[0].velocity.is_none(), "no velocity from a placeholder");
+    }
+}

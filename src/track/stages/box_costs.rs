@@ -114,8 +114,11 @@ mod tests {
         let right = [0.0, 1.0];
         let same = velocity_direction_cost(right, &previous, true, &ahead, 1.0, 0.2);
         let opposite = velocity_direction_cost(right, &previous, true, &behind, 1.0, 0.2);
-        assert!((same - 0.1).abs() < 1e-6, "{same}");
-        assert!((opposite + 0.1).abs() < 1e-6, "{opposite}");
+        // cos = 10 / (10 + 1e-6): the angle is not quite 0 (nor pi).
+        let angle = (10.0_f64 / (10.0 + 1e-6)).acos();
+        let expected = ((std::f64::consts::PI / 2.0 - angle) / std::f64::consts::PI) * 0.2;
+        assert_eq!(same, expected);
+        assert!((same - 0.1).abs() < 1e-3 && (opposite + 0.1).abs() < 1e-3, "{same} {opposite}");
         assert_eq!(velocity_direction_cost(right, &previous, false, &ahead, 1.0, 0.2), 0.0);
         assert_eq!(speed_direction(&previous, &ahead), [0.0, 10.0 / (10.0 + 1e-6)]);
     }
