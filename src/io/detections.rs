@@ -107,7 +107,19 @@ impl DetectionFile {
         Self::read_features(path, length, dimension, true)
     }
 
-    fn read_features(path: &Path, length: u32, dimension: usize, float64: bool) -> Result<Self, InputError> {
+    /// [`DetectionFile::read`] without the features (still `dimension` columns, neither
+    /// validated nor kept; [`DetectionFile::feature`] is empty): for trackers that use boxes
+    /// and scores only.
+    pub fn read_boxes(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
+        Self::read_features(path, length, dimension, None)
+    }
+
+    fn read_features(
+        path: &Path,
+        length: u32,
+        dimension: usize,
+        float64: impl Into<Option<bool>>,
+    ) -> Result<Self, InputError> {
         let file = std::fs::File::open(path).map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
                 InputError::file(path, "detection file not found (expected <detections>/<SEQ>.npy)")
@@ -131,7 +143,7 @@ impl DetectionFile {
         }
         let (rows, columns) = (matrix.rows, matrix.columns);
         let fill = |index, row: &mut [f64]| matrix.next_row(path, index, row);
-        Self::from_rows(path, rows, columns, fill, length, dimension, float64)
+        Self::from_rows(path, rows, columns, fill, length, dimension, float64.into())
     }
 
     /// Validates a row-major `rows x columns` matrix (see [`DetectionFile::read`]).
@@ -150,7 +162,7 @@ impl DetectionFile {
             row.copy_from_slice(&values[index * columns..(index + 1) * columns]);
             Ok(())
         };
-        Self::from_rows(path, rows, columns, row_values, length, dimension, false)
+        Self::from_rows(path, rows, columns, row_values, length, dimension, Some(false))
     }
 
     /// Validates `rows` rows of `columns` values, each fetched by `fill(row index, buffer)`.
@@ -161,8 +173,10 @@ impl DetectionFile {
         mut fill: impl FnMut(usize, &mut [f64]) -> Result<(), InputError>,
         length: u32,
         dimension: usize,
-        float64: bool,
+        features: Option<bool>,
     ) -> Result<Self, InputError> {
+        // None: no features kept; Some(float64): float32 features, and float64 ones too.
+        let float64 = features == Some(true);
         let layout = if columns == 10 + dimension {
             Layout::Mot16Poi
         } else if columns == 7 + dimension {
@@ -183,7 +197,9 @@ impl DetectionFile {
         }
         let lead = layout.leading_columns();
         let mut frames = vec![Vec::new(); length as usize];
-        let mut features = Vec::with_capacity(rows.saturating_mul(dimension).min(1 << 26));
+        let kept = if features.is_some() { dimension } else { 0 };
+        let keep_features = features.is_some();
+        let mut features = Vec::with_capacity(rows.saturating_mul(kept).min(1 << 26));
         let mut features64 = Vec::with_capacity(if float64 { rows.saturating_mul(dimension).min(1 << 26) } else { 0 });
         let mut raw = vec![0.0_f32; dimension];
         let mut row = vec![0.0_f64; columns];
@@ -222,6 +238,10 @@ impl DetectionFile {
                     format!("box {name} = {value:e} lies beyond {MAX_COORDINATE:e} pixels"),
                 ));
             }
+            if !keep_features {
+                frames[frame as usize - 1].push(DetectionRow { tlwh, confidence: row[6], feature_index: index });
+                continue;
+            }
             // Features are float32 values stored as float64: the cast is exact for them.
             for (slot, &v) in raw.iter_mut().zip(&row[lead..]) {
                 *slot = v as f32;
@@ -236,6 +256,7 @@ impl DetectionFile {
             }
             frames[frame as usize - 1].push(DetectionRow { tlwh, confidence: row[6], feature_index: index });
         }
+        let dimension = kept;
         Ok(Self { path: path.to_path_buf(), layout, dimension, frames, features, features64 })
     }
 }

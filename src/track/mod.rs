@@ -61,6 +61,7 @@ pub mod lifecycle;
 pub mod matching;
 pub mod motion;
 pub mod output;
+pub mod peers;
 pub mod preprocess;
 pub mod pyset;
 pub mod sequence;
@@ -68,3 +69,4 @@ pub mod stages;
 #[allow(clippy::module_inception)] // track::track::Track, one concept per file
 pub mod track;
 pub mod tracker;
+pub mod variant;

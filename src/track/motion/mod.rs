@@ -11,6 +11,8 @@
 //! [`MotionModel`] variant built from its [`MotionConfig`] variant, and the match arms below.
 
 pub mod deepsort;
+pub mod ocsort;
+pub mod xysr;
 
 use crate::geometry::{Tlwh, Xyah};
 use crate::track::config::MotionConfig;

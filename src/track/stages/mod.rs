@@ -15,9 +15,14 @@
 //! with its parameters, and a line in [`build`].
 
 pub mod appearance;
+pub mod box_costs;
+pub mod byte;
 pub mod cascade;
+pub mod lap;
 pub mod memory;
+pub mod ocr;
 pub mod overlap;
+pub mod sort_iou;
 
 use crate::track::config::{StageConfig, TrackerConfig};
 use crate::track::detection::Detection;
