@@ -16,3 +16,4 @@ pub mod runner;
 pub mod submit;
 pub mod synth;
 pub mod track;
+pub mod tune;

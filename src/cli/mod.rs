@@ -5,6 +5,7 @@ pub mod eval;
 pub mod run;
 pub mod submit;
 pub mod synth;
+pub mod tune;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -36,6 +37,8 @@ pub enum Command {
     Submit(submit::SubmitArgs),
     /// Generate a small synthetic occlusion benchmark (sequences, gt, detections, features).
     Synth(synth::SynthArgs),
+    /// Search tracker parameters over sequences (grid, random or TPE), resumable and shardable.
+    Tune(tune::TuneArgs),
 }
 
 /// Runs a parsed command line.
@@ -45,6 +48,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Eval(args) => eval::execute(args),
         Command::Submit(args) => submit::execute(args),
         Command::Synth(args) => synth::execute(args),
+        Command::Tune(args) => tune::execute(args),
     }
 }
 

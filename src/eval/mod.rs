@@ -22,6 +22,7 @@ pub mod count;
 pub mod data;
 pub mod hota;
 pub mod identity;
+pub mod in_memory;
 pub mod layout;
 pub mod matching;
 pub mod numeric;

@@ -1,0 +1,378 @@
+//! `mottrack tune`: search tracker parameters over sequences, and `mottrack tune merge`.
+
+use crate::cli::thread_pool;
+use crate::eval::Format;
+use crate::tune::journal::{self, Header, Scores, TrialRecord};
+use crate::tune::leaderboard::{Board, rank};
+use crate::tune::objective::{Objective, parse_objectives};
+use crate::tune::sampler::SamplerKind;
+use crate::tune::search::{Settings, record_values, score_config, search, trial_name};
+use crate::tune::space::Space;
+use crate::tune::{data, outputs, trial};
+use anyhow::{Result, anyhow, bail};
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Arguments of `mottrack tune`.
+#[derive(Debug, Args)]
+#[command(
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true,
+    after_help = "Examples:\n  mottrack tune --space configs/tune/dice-memory.toml --trials 40 --out tune-out\n  mottrack tune --space configs/tune/dice-memory.toml --mot-dir MOT17/train --detections dets/MOT17_train \\\n      --seq MOT17-05-FRCNN --seq MOT17-09-FRCNN --val-seq MOT17-09-SDP --sampler tpe --trials 200 --out tune-mot17\n  mottrack tune --space configs/tune/baseline.toml --sampler grid --shard 0/3 --journal j0.jsonl --out shard0\n  mottrack tune merge shard*/journal.jsonl --out merged\n\nThe space file (configs/tune/*.toml) names a base config and ranges for its keys by dotted path:\n  base = \"dice-memory\"\n  lifecycle.max_age = { int = [10, 120] }          # add step = 10 for a grid\n  appearance.max_cosine_distance = { float = [0.05, 0.5] }\n  memory.memory_max_age = { int = [31, 300], log = true }\n  overlap.metric = { choice = [\"iou\", \"dice\"] }\n\nOutputs: the leaderboard on stdout, <out>/best.toml (several objectives: <out>/front/trial-<id>.toml),\n<out>/trials.csv, and the journal <out>/journal.jsonl. Re-running the same command resumes from the journal."
+)]
+pub struct TuneArgs {
+    /// `merge`: combine shard journals.
+    #[command(subcommand)]
+    pub command: Option<TuneCommand>,
+    /// The search space file (see configs/tune/*.toml).
+    #[arg(long, value_name = "FILE", required = true)]
+    pub space: Option<PathBuf>,
+    /// Split folder holding the sequence folders (each with seqinfo.ini and gt/gt.txt).
+    #[arg(long, value_name = "DIR", default_value = "data/synth/train")]
+    pub mot_dir: PathBuf,
+    /// Folder of Deep SORT detection files <SEQ>.npy.
+    #[arg(long, value_name = "DIR", default_value = "data/synth/detections")]
+    pub detections: PathBuf,
+    /// Dimension D of the appearance features in the .npy files.
+    #[arg(long, value_name = "D", default_value_t = 128)]
+    pub feature_dim: usize,
+    /// A tuning sequence (repeatable); default: every sequence of --mot-dir with gt that is
+    /// not a --val-seq.
+    #[arg(long = "seq", value_name = "NAME")]
+    pub sequences: Vec<String>,
+    /// A validation sequence (repeatable): not searched on; the shown trials are re-scored on
+    /// these and both columns are printed, so over-fitting shows.
+    #[arg(long = "val-seq", value_name = "NAME")]
+    pub val_sequences: Vec<String>,
+    /// What to maximise: TrackEval field names of the COMBINED result, comma-separated; a
+    /// leading '-' minimises (e.g. HOTA,-IDSW). Two or more give a Pareto front.
+    #[arg(long, value_name = "FIELDS", default_value = "HOTA", allow_hyphen_values = true)]
+    pub objective: String,
+    /// How trials are chosen.
+    #[arg(long, value_enum, default_value = "random")]
+    pub sampler: SamplerKind,
+    /// Trials of the whole search (over all shards). Default: the whole grid, or 50.
+    #[arg(long, value_name = "N")]
+    pub trials: Option<u64>,
+    /// Seed of the random and tpe samplers.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub seed: u64,
+    /// Trials per tpe batch (decided together, run in parallel). Part of the search: another
+    /// value draws other trials.
+    #[arg(long, value_name = "N", default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
+    pub tpe_batch: u64,
+    /// The journal (one JSON line per finished trial); default <out>/journal.jsonl.
+    #[arg(long, value_name = "FILE")]
+    pub journal: Option<PathBuf>,
+    /// Run only shard I of N (0-based): grid/random trial k belongs to shard k mod N; tpe shard
+    /// I runs its own stream with seed + I. Give each shard its own --journal (or --out), then
+    /// `mottrack tune merge`.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<(u64, u64)>,
+    /// Worker threads (0: one per core). The trials and results are the same for any value.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "tune-out")]
+    pub out: PathBuf,
+    /// Leaderboard format.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+    /// Leaderboard rows (0: all trials).
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    pub top: usize,
+    /// Also find the best config of each tuning sequence: <out>/per-sequence/<SEQ>.toml.
+    #[arg(long)]
+    pub per_sequence: bool,
+    /// No progress bar and no log lines (errors are still printed).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Subcommands of `mottrack tune`.
+#[derive(Debug, Subcommand)]
+pub enum TuneCommand {
+    /// Combine the journals of shards (or of separate runs of one search) into the outputs of
+    /// `tune`: leaderboard, best.toml (or front/), trials.csv.
+    Merge(MergeArgs),
+}
+
+/// Arguments of `mottrack tune merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The journals to merge (all of one search: same space, base config, sampler, seed,
+    /// sequences and objectives).
+    #[arg(value_name = "JOURNAL", required = true)]
+    pub journals: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "tune-out")]
+    pub out: PathBuf,
+    /// Leaderboard format.
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: Format,
+    /// Leaderboard rows (0: all trials).
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    pub top: usize,
+    /// Also write the best config of each tuning sequence.
+    #[arg(long)]
+    pub per_sequence: bool,
+}
+
+fn parse_shard(text: &str) -> Result<(u64, u64), String> {
+    let bad = || format!("expected I/N with 0 <= I < N, e.g. 0/4, found {text:?}");
+    let (i, n) = text.split_once('/').ok_or_else(bad)?;
+    let (i, n): (u64, u64) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    if n == 0 || i >= n {
+        return Err(bad());
+    }
+    Ok((i, n))
+}
+
+/// Runs `mottrack tune`.
+pub fn execute(args: TuneArgs) -> Result<ExitCode> {
+    if let Some(TuneCommand::Merge(merge_args)) = args.command {
+        return merge(merge_args);
+    }
+    let space_path = args.space.clone().ok_or_else(|| anyhow!("--space FILE is required"))?;
+    let space = Space::read(&space_path)?;
+    let pool = thread_pool(args.threads)?;
+    pool.install(|| run_tune(&args, &space))
+}
+
+fn run_tune(args: &TuneArgs, space: &Space) -> Result<ExitCode> {
+    if let Some(name) = args.sequences.iter().find(|s| args.val_sequences.contains(s)) {
+        bail!("{name} is given as both --seq and --val-seq");
+    }
+    let mut names = args.sequences.clone();
+    if names.is_empty() && !args.val_sequences.is_empty() {
+        names = crate::eval::layout::find_sequences(&args.mot_dir, &[])?
+            .into_iter()
+            .map(|s| s.name)
+            .filter(|n| !args.val_sequences.contains(n))
+            .collect();
+        if names.is_empty() {
+            bail!("no tuning sequences left: every sequence of {} is a --val-seq", args.mot_dir.display());
+        }
+    }
+    let tuning = data::load(&args.mot_dir, &args.detections, &names, args.feature_dim)?;
+    let validation = if args.val_sequences.is_empty() {
+        None
+    } else {
+        Some(data::load(&args.mot_dir, &args.detections, &args.val_sequences, args.feature_dim)?)
+    };
+    let settings = Settings {
+        sampler: args.sampler,
+        trials: args.trials,
+        seed: args.seed,
+        tpe_batch: args.tpe_batch,
+        objectives: args.objective.clone(),
+        shard: args.shard.unwrap_or((0, 1)),
+        journal: args.journal.clone().unwrap_or_else(|| args.out.join("journal.jsonl")),
+    };
+    if space.params.is_empty() {
+        bail!("{}: no parameters", space.origin);
+    }
+    if args.sampler == SamplerKind::Grid {
+        space.grid_size()?;
+    }
+    let log = !args.quiet;
+    if log {
+        let total_frames: usize = tuning.iter().map(|s| s.gt.num_frames()).sum();
+        eprintln!(
+            "tuning {} parameters of {} on {} ({} frames); journal {}",
+            space.params.len(),
+            space.base_name,
+            tuning.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", "),
+            total_frames,
+            settings.journal.display()
+        );
+    }
+    let bar = progress_bar(args.quiet);
+    let best = std::sync::Mutex::new(f64::NEG_INFINITY);
+    let first = args.objective.split(',').next().unwrap_or("HOTA").trim().to_string();
+    let started = std::time::Instant::now();
+    let on_trial = |done: u64, record: &TrialRecord| {
+        let objective = Objective {
+            field: first.trim_start_matches('-').to_string(),
+            minimise: first.starts_with('-'),
+        };
+        let score = objective.score(trial::value(&record.scores.combined, &objective.field));
+        let mut best = best.lock().unwrap_or_else(|e| e.into_inner());
+        if score > *best {
+            *best = score;
+        }
+        let shown = if objective.minimise { -*best } else { *best };
+        bar.set_position(done);
+        bar.set_message(format!("best {} {}", objective.label(), pretty(shown)));
+    };
+    let shard_total = shard_trials(space, &settings)?;
+    bar.set_length(shard_total);
+    let outcome = search(space, &tuning, &settings, &on_trial)?;
+    bar.finish_and_clear();
+    let seconds = started.elapsed().as_secs_f64();
+    if log {
+        if outcome.torn {
+            eprintln!("note: ignored the torn last line of {}", settings.journal.display());
+        }
+        eprintln!(
+            "{} trials run ({:.2} trials/s, {:.3} s including the base config), {} found in the journal",
+            outcome.ran,
+            outcome.ran as f64 / seconds.max(1e-9),
+            seconds,
+            outcome.reused
+        );
+    }
+    let val_scores = match &validation {
+        None => None,
+        Some(val) => {
+            let ranking = rank(&outcome.records, &outcome.objectives, None);
+            let shown: Vec<usize> = ranking
+                .order
+                .iter()
+                .copied()
+                .take(if args.top == 0 { usize::MAX } else { args.top })
+                .chain(ranking.front.iter().copied())
+                .collect();
+            let base = crate::track::config::TrackerConfig::from_toml(&space.base_text, "the base config")?;
+            let base_scores = score_config(&base, val)?;
+            let mut by_id = BTreeMap::new();
+            for index in shown {
+                let record = &outcome.records[index];
+                if by_id.contains_key(&record.trial) {
+                    continue;
+                }
+                let config = space.apply(&record_values(space, record)?, &trial_name(space, record.trial))?;
+                by_id.insert(record.trial, score_config(&config, val)?);
+            }
+            Some((base_scores, by_id))
+        }
+    };
+    finish(
+        &args.out,
+        space,
+        &outcome.header,
+        &outcome.objectives,
+        &outcome.records,
+        val_scores.as_ref().map(|(b, v)| (b, v)),
+        args.format,
+        args.top,
+        args.per_sequence,
+        log,
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The number of trials shard `settings.shard` runs.
+fn shard_trials(space: &Space, settings: &Settings) -> Result<u64> {
+    let total = match settings.sampler {
+        SamplerKind::Grid => {
+            let size = space.grid_size()?;
+            settings.trials.map_or(size, |t| t.min(size))
+        }
+        _ => settings.trials.unwrap_or(crate::tune::search::DEFAULT_TRIALS),
+    };
+    let (i, n) = settings.shard;
+    Ok((0..total).filter(|k| k % n == i).count() as u64)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    out: &Path,
+    space: &Space,
+    header: &Header,
+    objectives: &[Objective],
+    records: &[TrialRecord],
+    validation: Option<(&Scores, &BTreeMap<u64, Scores>)>,
+    format: Format,
+    top: usize,
+    per_sequence: bool,
+    log: bool,
+) -> Result<()> {
+    if records.is_empty() {
+        bail!("no finished trials (nothing to rank)");
+    }
+    let ranking = rank(records, objectives, None);
+    let board = Board {
+        header,
+        params: space.params.iter().map(|p| p.path.clone()).collect(),
+        objectives,
+        records,
+        ranking: &ranking,
+        top,
+        validation,
+    };
+    let written = outputs::write(out, space, header, objectives, records, &ranking, per_sequence)?;
+    print!("{}", board.render(format));
+    if log {
+        for path in written {
+            eprintln!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// Runs `mottrack tune merge`.
+fn merge(args: MergeArgs) -> Result<ExitCode> {
+    let mut header: Option<Header> = None;
+    let mut shards_seen = std::collections::BTreeSet::new();
+    let mut records: BTreeMap<u64, TrialRecord> = BTreeMap::new();
+    for path in &args.journals {
+        let Some(contents) = journal::read(path)? else {
+            bail!("{}: not a journal (missing or empty)", path.display());
+        };
+        if contents.torn {
+            eprintln!("note: ignored the torn last line of {}", path.display());
+        }
+        match &header {
+            None => header = Some(contents.header.clone()),
+            Some(first) => {
+                if let Some(what) = first.difference(&contents.header, true) {
+                    bail!("{}: a journal of another search (its {what} differs from {})", path.display(), args.journals[0].display());
+                }
+            }
+        }
+        shards_seen.insert(contents.header.shard[0]);
+        for (id, record) in contents.records {
+            if let Some(previous) = records.get(&id) {
+                if previous != &record {
+                    bail!("{}: trial {id} differs from the same trial in another journal", path.display());
+                }
+            }
+            records.insert(id, record);
+        }
+    }
+    let mut header = header.ok_or_else(|| anyhow!("no journals given"))?;
+    let count = header.shard[1];
+    if shards_seen.len() as u64 != count {
+        let missing: Vec<String> = (0..count).filter(|i| !shards_seen.contains(i)).map(|i| format!("{i}/{count}")).collect();
+        eprintln!("note: merging {} of {count} shards (missing: {})", shards_seen.len(), missing.join(", "));
+    }
+    header.shard = [0, 1];
+    let space = Space::parse_with_base(&header.space, &header.space_origin, Path::new("."), Some(&header.base_config))?;
+    let objectives = parse_objectives(&header.objectives.join(","), &header.base_scores.combined.keys().cloned().collect::<Vec<_>>())?;
+    let records: Vec<TrialRecord> = records.into_values().collect();
+    eprintln!("merged {} trials from {} journals", records.len(), args.journals.len());
+    finish(&args.out, &space, &header, &objectives, &records, None, args.format, args.top, args.per_sequence, true)?;
+    Ok(ExitCode::SUCCESS)
+}
+
+fn pretty(value: f64) -> String {
+    if value.is_finite() && value.abs() <= 1.0 && value.fract() != 0.0 { format!("{:.2}", value * 100.0) } else { format!("{value}") }
+}
+
+fn progress_bar(quiet: bool) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+    if quiet || !std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    if let Ok(style) =
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} trials {per_sec} {msg}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}

@@ -1,0 +1,44 @@
+//! The tuning data, read once for the whole search: each sequence's Deep SORT detections
+//! and its ground truth, parsed and prepared under the benchmark's rules.
+
+use crate::eval::Benchmark;
+use crate::eval::data::GroundTruth;
+use crate::io::detections::DetectionFile;
+use anyhow::{Result, anyhow};
+use rayon::prelude::*;
+use std::path::Path;
+
+/// One sequence ready to be tracked and scored many times.
+#[derive(Debug)]
+pub struct TuneSequence {
+    /// Sequence name.
+    pub name: String,
+    /// Its detections.
+    pub detections: DetectionFile,
+    /// Its ground truth.
+    pub gt: GroundTruth,
+}
+
+/// Reads `names` (sorted and deduplicated, as `mottrack eval` orders them; empty = every
+/// sequence with gt) of `mot_dir` with detections `<detections_dir>/<SEQ>.npy`, on the
+/// current rayon pool. The benchmark rules are inferred from the names as `eval` does.
+pub fn load(mot_dir: &Path, detections_dir: &Path, names: &[String], feature_dim: usize) -> Result<Vec<TuneSequence>> {
+    let inputs = crate::eval::layout::find_sequences(mot_dir, names)?;
+    let benchmark = Benchmark::infer(inputs.iter().map(|s| s.name.as_str()))
+        .map_err(|e| anyhow!(e))?
+        .unwrap_or(Benchmark::Mot17);
+    let loaded: Vec<Result<TuneSequence, String>> = inputs
+        .par_iter()
+        .map(|input| {
+            let path = detections_dir.join(format!("{}.npy", input.name));
+            let detections = DetectionFile::read(&path, input.length, feature_dim).map_err(|e| e.to_string())?;
+            let gt = GroundTruth::read(&input.gt_path, &input.name, input.length, benchmark).map_err(|e| e.to_string())?;
+            Ok(TuneSequence { name: input.name.clone(), detections, gt })
+        })
+        .collect();
+    let errors: Vec<String> = loaded.iter().filter_map(|r| r.as_ref().err().cloned()).collect();
+    if !errors.is_empty() {
+        return Err(anyhow!("{}", errors.join("\nerror: ")));
+    }
+    Ok(loaded.into_iter().flatten().collect())
+}

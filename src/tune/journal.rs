@@ -1,0 +1,195 @@
+//! The journal: a JSON-lines file, a header line describing the search and then one line
+//! per finished trial (id, parameters, per-sequence and combined metrics), each written
+//! whole with one `write` and flushed. Re-running the same command reads it back: finished
+//! trials are not run again, and a torn last line (a run killed while writing) is ignored and
+//! cut off before new lines are appended. A journal of another search (space, base config,
+//! sampler, seed, sequences, objectives or shard) is refused.
+
+use anyhow::{Context, Result, anyhow, bail};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// TrackEval field name to value (counts are JSON integers).
+pub type Fields = serde_json::Map<String, serde_json::Value>;
+
+/// Format version of the header.
+pub const VERSION: u32 = 1;
+
+/// Metrics of one configuration: COMBINED and per sequence.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Scores {
+    /// Every field of the combined result.
+    pub combined: Fields,
+    /// Every field per sequence.
+    pub sequences: BTreeMap<String, Fields>,
+}
+
+/// What a search is: two journals can be merged (or resumed) only when these agree.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// [`VERSION`].
+    pub mottrack_tune: u32,
+    /// Where the space was read from.
+    pub space_origin: String,
+    /// The space file's text.
+    pub space: String,
+    /// The base config's text.
+    pub base_config: String,
+    /// `grid`, `random` or `tpe`.
+    pub sampler: String,
+    /// The seed.
+    pub seed: u64,
+    /// The tpe batch size.
+    pub tpe_batch: u64,
+    /// Objective labels (`HOTA`, `-IDSW`).
+    pub objectives: Vec<String>,
+    /// The tuning sequences, sorted.
+    pub sequences: Vec<String>,
+    /// This journal's shard `[index, count]`.
+    pub shard: [u64; 2],
+    /// The base config's scores on the tuning sequences (a check that the data are the same).
+    pub base_scores: Scores,
+}
+
+impl Header {
+    /// The first field in which `self` and `other` describe different searches (the shard
+    /// index excepted when `ignore_shard_index`).
+    pub fn difference(&self, other: &Header, ignore_shard_index: bool) -> Option<&'static str> {
+        if self.mottrack_tune != other.mottrack_tune {
+            Some("format version")
+        } else if self.space != other.space {
+            Some("search space")
+        } else if self.base_config != other.base_config {
+            Some("base config")
+        } else if self.sampler != other.sampler {
+            Some("sampler")
+        } else if self.seed != other.seed {
+            Some("seed")
+        } else if self.sampler == "tpe" && self.tpe_batch != other.tpe_batch {
+            Some("tpe batch size")
+        } else if self.objectives != other.objectives {
+            Some("objectives")
+        } else if self.sequences != other.sequences {
+            Some("tuning sequences")
+        } else if self.shard[1] != other.shard[1] || (!ignore_shard_index && self.shard[0] != other.shard[0]) {
+            Some("shard")
+        } else if self.base_scores != other.base_scores {
+            Some("data (the base config scores differently)")
+        } else {
+            None
+        }
+    }
+}
+
+/// One finished trial.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    /// Trial id (0-based over the whole search).
+    pub trial: u64,
+    /// Dotted path to value.
+    pub params: serde_json::Map<String, serde_json::Value>,
+    /// Its scores.
+    #[serde(flatten)]
+    pub scores: Scores,
+}
+
+#[derive(Serialize, Deserialize)]
+struct HeaderLine {
+    header: Header,
+}
+
+/// The contents of a journal file.
+#[derive(Debug, Clone)]
+pub struct Contents {
+    /// The header.
+    pub header: Header,
+    /// Finished trials, by id.
+    pub records: BTreeMap<u64, TrialRecord>,
+    /// Byte length of the complete lines (a torn tail starts there).
+    pub complete_len: u64,
+    /// Whether a torn last line was found.
+    pub torn: bool,
+}
+
+/// Reads a journal; `None` when the file does not exist or holds no complete header line.
+pub fn read(path: &Path) -> Result<Option<Contents>> {
+    let bytes = match std::fs::read(path) {
+        Ok(bytes) => bytes,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(anyhow!("cannot read journal {}: {e}", path.display())),
+    };
+    let complete_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let torn = complete_len < bytes.len();
+    let text = std::str::from_utf8(&bytes[..complete_len])
+        .map_err(|_| anyhow!("{}: the journal is not UTF-8 text", path.display()))?;
+    let mut lines = text.lines().enumerate();
+    let Some((_, first)) = lines.next() else { return Ok(None) };
+    let header: HeaderLine = serde_json::from_str(first).map_err(|e| {
+        anyhow!("{}:1: not a mottrack tune journal (its first line is not a header: {e})", path.display())
+    })?;
+    let mut records = BTreeMap::new();
+    for (index, line) in lines {
+        let record: TrialRecord = serde_json::from_str(line)
+            .map_err(|e| anyhow!("{}:{}: not a trial record: {e}", path.display(), index + 1))?;
+        if let Some(previous) = records.get(&record.trial) {
+            if previous != &record {
+                bail!("{}:{}: trial {} appears twice with different contents", path.display(), index + 1, record.trial);
+            }
+            continue;
+        }
+        records.insert(record.trial, record);
+    }
+    Ok(Some(Contents { header: header.header, records, complete_len: complete_len as u64, torn }))
+}
+
+/// An open journal that trial lines are appended to.
+#[derive(Debug)]
+pub struct Writer {
+    file: std::fs::File,
+    path: PathBuf,
+}
+
+impl Writer {
+    /// Creates (or replaces) a journal with `header`.
+    pub fn create(path: &Path, header: &Header) -> Result<Self> {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        }
+        let file = std::fs::File::create(path).with_context(|| format!("cannot create journal {}", path.display()))?;
+        let mut writer = Self { file, path: path.to_path_buf() };
+        let line = serde_json::to_string(&HeaderLine { header: header.clone() })?;
+        writer.write_line(&line)?;
+        Ok(writer)
+    }
+
+    /// Opens an existing journal for appending after its complete lines (a torn tail is cut).
+    pub fn append(path: &Path, complete_len: u64) -> Result<Self> {
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .with_context(|| format!("cannot open journal {}", path.display()))?;
+        file.set_len(complete_len).with_context(|| format!("cannot cut the torn line of {}", path.display()))?;
+        let mut writer = Self { file, path: path.to_path_buf() };
+        use std::io::Seek;
+        writer.file.seek(std::io::SeekFrom::End(0))?;
+        Ok(writer)
+    }
+
+    /// Appends one trial.
+    pub fn record(&mut self, record: &TrialRecord) -> Result<()> {
+        let line = serde_json::to_string(record)?;
+        self.write_line(&line)
+    }
+
+    fn write_line(&mut self, line: &str) -> Result<()> {
+        let mut bytes = Vec::with_capacity(line.len() + 1);
+        bytes.extend_from_slice(line.as_bytes());
+        bytes.push(b'\n');
+        self.file
+            .write_all(&bytes)
+            .and_then(|()| self.file.flush())
+            .with_context(|| format!("cannot write journal {}", self.path.display()))
+    }
+}
