@@ -119,9 +119,13 @@ impl Space {
     /// [`Space::parse`], with the base config's text given (as a journal stores it) instead
     /// of read from the file that `base` names.
     pub fn parse_with_base(text: &str, origin: &str, dir: &Path, base_text: Option<&str>) -> Result<Self> {
-        let table: toml::Table = toml::from_str(text).map_err(|e| anyhow!("{origin}: {}", one_line(&e.to_string())))?;
-        let spans = toml::de::DeTable::parse(text).map_err(|e| anyhow!("{origin}: {}", one_line(&e.to_string())))?;
-        let line_of = |offset: usize| text[..offset.min(text.len())].bytes().filter(|&b| b == b'\n').count() + 1;
+        let line_of = |offset: usize| text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1;
+        let syntax = |e: toml::de::Error| {
+            let line = e.span().map_or(1, |span| line_of(span.start));
+            anyhow!("{origin}:{line}: {}", one_line(e.message()))
+        };
+        let table: toml::Table = toml::from_str(text).map_err(syntax)?;
+        let spans = toml::de::DeTable::parse(text).map_err(syntax)?;
         let mut lines = Vec::new();
         collect_lines(spans.get_ref(), "", &mut lines, &line_of);
         let line = |path: &str| lines.iter().find(|(p, _)| p == path).map(|(_, l)| *l).unwrap_or(1);

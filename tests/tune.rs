@@ -1,0 +1,344 @@
+//! `mottrack tune` end to end on the bundled synthetic benchmark (data/synth): sampler
+//! determinism over thread counts, resuming a killed search, best.toml reproduced through
+//! `mottrack run` + `mottrack eval`, sharded = unsharded, refused journals.
+
+mod common;
+
+use common::mottrack;
+use std::path::{Path, PathBuf};
+
+/// A small space: 3 x 2 x 2 = 12 grid points, also searchable by random and tpe.
+const GRID_SPACE: &str = "base = \"dice-memory\"\nlifecycle.max_age = { int = [20, 60], step = 20 }\nlifecycle.n_init = { int = [2, 3], step = 1 }\noverlap.metric = { choice = [\"iou\", \"dice\"] }\n";
+/// A space with every kind of range.
+const MIXED_SPACE: &str = "base = \"dice-memory\"\nappearance.max_cosine_distance = { float = [0.1, 0.4] }\nlifecycle.max_age = { int = [10, 90] }\nmemory.memory_max_age = { int = [31, 200], log = true }\nmemory.memory_max_cosine_distance = { choice = [\"off\", 0.3] }\n";
+
+fn write_space(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Runs `mottrack tune` (quiet, two synthetic sequences unless `extra` names others) and
+/// returns stdout.
+fn tune(space: &Path, out: &Path, extra: &[&str]) -> String {
+    let mut command = mottrack();
+    command.arg("tune").arg("--space").arg(space).arg("--out").arg(out).arg("--quiet");
+    if !extra.contains(&"--seq") {
+        command.args(["--seq", "SYNTH-01", "--seq", "SYNTH-03"]);
+    }
+    command.args(extra);
+    let output = command.output().unwrap();
+    assert!(output.status.success(), "tune failed: {}", String::from_utf8_lossy(&output.stderr));
+    String::from_utf8(output.stdout).unwrap()
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
+}
+
+/// Trial lines of a journal as JSON values, by id (asserting no id appears twice).
+fn journal_trials(path: &Path) -> Vec<serde_json::Value> {
+    let text = read(path);
+    let mut trials: Vec<serde_json::Value> =
+        text.lines().skip(1).map(|l| serde_json::from_str(l).unwrap()).collect();
+    let mut ids: Vec<u64> = trials.iter().map(|t| t["trial"].as_u64().unwrap()).collect();
+    ids.sort();
+    let count = ids.len();
+    ids.dedup();
+    assert_eq!(ids.len(), count, "a trial appears twice in {}", path.display());
+    trials.sort_by_key(|t| t["trial"].as_u64().unwrap());
+    trials
+}
+
+#[test]
+fn every_sampler_is_deterministic_over_thread_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let mixed = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    let grid = write_space(dir.path(), "grid.toml", GRID_SPACE);
+    let cases: [(&str, &Path, &[&str]); 3] = [
+        ("grid", &grid, &["--sampler", "grid", "--trials", "6"]),
+        ("random", &mixed, &["--sampler", "random", "--trials", "6", "--seed", "3"]),
+        // 10 random start-up trials, then two tpe batches of 2.
+        ("tpe", &mixed, &["--sampler", "tpe", "--trials", "14", "--tpe-batch", "2", "--seed", "3"]),
+    ];
+    for (name, space, args) in cases {
+        let one = dir.path().join(format!("{name}-1"));
+        let two = dir.path().join(format!("{name}-2"));
+        let board_one = tune(space, &one, &[args, &["--threads", "1"]].concat());
+        let board_two = tune(space, &two, &[args, &["--threads", "2"]].concat());
+        assert_eq!(board_one, board_two, "{name}: leaderboards differ between 1 and 2 threads");
+        assert_eq!(read(&one.join("trials.csv")), read(&two.join("trials.csv")), "{name}");
+        assert_eq!(read(&one.join("best.toml")), read(&two.join("best.toml")), "{name}");
+        assert_eq!(journal_trials(&one.join("journal.jsonl")), journal_trials(&two.join("journal.jsonl")), "{name}");
+        let trials = journal_trials(&one.join("journal.jsonl"));
+        let expected = if name == "tpe" { 14 } else { 6 };
+        assert_eq!(trials.len(), expected, "{name}");
+        let distinct: std::collections::BTreeSet<String> = trials.iter().map(|t| t["params"].to_string()).collect();
+        assert!(distinct.len() >= expected - 1, "{name}: trials repeat parameters: {distinct:?}");
+    }
+    // Another seed draws other trials.
+    let other = dir.path().join("random-seed-4");
+    tune(&mixed, &other, &["--sampler", "random", "--trials", "6", "--seed", "4"]);
+    let a: Vec<String> = journal_trials(&dir.path().join("random-1/journal.jsonl")).iter().map(|t| t["params"].to_string()).collect();
+    let b: Vec<String> = journal_trials(&other.join("journal.jsonl")).iter().map(|t| t["params"].to_string()).collect();
+    assert_ne!(a, b);
+}
+
+#[test]
+fn a_torn_journal_resumes_without_running_a_trial_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let space = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    let whole = dir.path().join("whole");
+    let args = ["--sampler", "tpe", "--trials", "14", "--tpe-batch", "2", "--seed", "9", "--seq", "SYNTH-02"];
+    let board = tune(&space, &whole, &args);
+
+    // The journal as a run killed while writing its 7th trial line leaves it.
+    let resumed = dir.path().join("resumed");
+    std::fs::create_dir_all(&resumed).unwrap();
+    let text = read(&whole.join("journal.jsonl"));
+    let lines: Vec<&str> = text.lines().collect();
+    let mut torn: String = lines[..7].iter().map(|l| format!("{l}\n")).collect();
+    torn.push_str(&lines[7][..lines[7].len() / 2]);
+    std::fs::write(resumed.join("journal.jsonl"), &torn).unwrap();
+
+    let output = mottrack()
+        .arg("tune")
+        .arg("--space")
+        .arg(&space)
+        .arg("--out")
+        .arg(&resumed)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("ignored the torn last line"), "{stderr}");
+    assert!(stderr.contains("8 trials run") && stderr.contains("6 found in the journal"), "{stderr}");
+    assert_eq!(String::from_utf8(output.stdout).unwrap(), board);
+    assert_eq!(journal_trials(&resumed.join("journal.jsonl")), journal_trials(&whole.join("journal.jsonl")));
+    assert_eq!(read(&resumed.join("trials.csv")), read(&whole.join("trials.csv")));
+    // The first six lines were kept as they were.
+    assert!(read(&resumed.join("journal.jsonl")).starts_with(&lines[..7].iter().map(|l| format!("{l}\n")).collect::<String>()));
+
+    // Re-running a finished search runs nothing.
+    let output =
+        mottrack().arg("tune").arg("--space").arg(&space).arg("--out").arg(&resumed).args(args).output().unwrap();
+    assert!(String::from_utf8_lossy(&output.stderr).contains("0 trials run"));
+}
+
+#[test]
+fn a_killed_process_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let space = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    let out = dir.path().join("killed");
+    let journal = out.join("journal.jsonl");
+    let args = ["--sampler", "random", "--trials", "40", "--seed", "5", "--seq", "SYNTH-01", "--threads", "1"];
+    let binary = assert_cmd::cargo::cargo_bin("mottrack");
+    let mut child = std::process::Command::new(&binary)
+        .arg("tune")
+        .arg("--space")
+        .arg(&space)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    loop {
+        let lines = std::fs::read_to_string(&journal).map(|t| t.lines().count()).unwrap_or(0);
+        if lines >= 4 || start.elapsed().as_secs() > 120 {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    let before = journal_trials(&journal).len();
+    assert!((3..40).contains(&before), "the kill came after {before} trials");
+    tune(&space, &out, &args);
+    let trials = journal_trials(&journal);
+    assert_eq!(trials.len(), 40);
+    assert_eq!(trials.iter().map(|t| t["trial"].as_u64().unwrap()).collect::<Vec<_>>(), (0..40).collect::<Vec<_>>());
+    let fresh = dir.path().join("fresh");
+    tune(&space, &fresh, &args);
+    assert_eq!(read(&fresh.join("trials.csv")), read(&out.join("trials.csv")), "killed after {before} trials ({status})");
+}
+
+/// The objective values of a config: `mottrack run --config` then `mottrack eval --format json`.
+fn run_and_eval(config: &Path, dir: &Path, sequences: &[&str]) -> serde_json::Value {
+    let results = dir.join("results");
+    let mut run = mottrack();
+    run.arg("run").arg("--config").arg(config).arg("--out").arg(&results).args(["--quiet", "--no-eval"]);
+    for s in sequences {
+        run.args(["--seq", s]);
+    }
+    run.assert().success();
+    let name = read(config).lines().find_map(|l| l.strip_prefix("name = ").map(|n| n.trim_matches('"').to_string())).unwrap();
+    let mut eval = mottrack();
+    eval.arg("eval").arg("--results").arg(results.join(&name)).args(["--format", "json"]);
+    for s in sequences {
+        eval.args(["--seq", s]);
+    }
+    let output = eval.output().unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    json["trackers"][0]["combined"].clone()
+}
+
+#[test]
+fn best_toml_and_the_front_reproduce_their_numbers_through_run_and_eval() {
+    let dir = tempfile::tempdir().unwrap();
+    let space = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    let out = dir.path().join("single");
+    tune(&space, &out, &["--trials", "6", "--seed", "1"]);
+    let journal = journal_trials(&out.join("journal.jsonl"));
+    let best_text = read(&out.join("best.toml"));
+    let best_id: u64 = best_text.split_whitespace().nth(4).unwrap().parse().unwrap();
+    let record = journal.iter().find(|t| t["trial"] == best_id).unwrap();
+    let best_hota = journal.iter().map(|t| t["combined"]["HOTA"].as_f64().unwrap()).fold(f64::MIN, f64::max);
+    assert_eq!(record["combined"]["HOTA"].as_f64().unwrap(), best_hota);
+    assert!(best_text.contains(&format!("HOTA = {best_hota} ")), "{best_text}");
+    let combined = run_and_eval(&out.join("best.toml"), &dir.path().join("single-run"), &["SYNTH-01", "SYNTH-03"]);
+    for field in ["HOTA", "MOTA", "IDF1", "IDSW", "AssA", "DetA"] {
+        assert_eq!(combined[field], record["combined"][field], "{field}");
+    }
+
+    let out = dir.path().join("front");
+    let board = tune(&space, &out, &["--trials", "8", "--seed", "2", "--objective", "IDF1,-IDSW", "--format", "json"]);
+    let board: serde_json::Value = serde_json::from_str(&board).unwrap();
+    let front: Vec<u64> = board["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|r| r["front"] == true)
+        .map(|r| r["trial"].as_str().unwrap().parse().unwrap())
+        .collect();
+    assert!(!front.is_empty());
+    let journal = journal_trials(&out.join("journal.jsonl"));
+    for id in front {
+        let config = out.join("front").join(format!("trial-{id}.toml"));
+        let combined = run_and_eval(&config, &dir.path().join(format!("front-{id}")), &["SYNTH-01", "SYNTH-03"]);
+        let record = journal.iter().find(|t| t["trial"] == id).unwrap();
+        assert_eq!(combined["IDF1"], record["combined"]["IDF1"]);
+        assert_eq!(combined["IDSW"], record["combined"]["IDSW"]);
+        // Nothing in the journal dominates a front member.
+        let (f, s) = (record["combined"]["IDF1"].as_f64().unwrap(), record["combined"]["IDSW"].as_f64().unwrap());
+        assert!(!journal.iter().any(|t| {
+            let (g, w) = (t["combined"]["IDF1"].as_f64().unwrap(), t["combined"]["IDSW"].as_f64().unwrap());
+            g >= f && w <= s && (g > f || w < s)
+        }));
+    }
+    assert!(!out.join("best.toml").exists());
+}
+
+#[test]
+fn three_concurrent_shards_merge_into_the_unsharded_search() {
+    let dir = tempfile::tempdir().unwrap();
+    let grid = write_space(dir.path(), "grid.toml", GRID_SPACE);
+    let mixed = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    let cases: [(&str, &Path, &[&str]); 2] =
+        [("grid", &grid, &["--sampler", "grid"]), ("random", &mixed, &["--sampler", "random", "--trials", "7"])];
+    for (name, space, args) in cases {
+        let whole = dir.path().join(format!("{name}-whole"));
+        let board = tune(space, &whole, &[args, &["--top", "0"]].concat());
+        let binary = assert_cmd::cargo::cargo_bin("mottrack");
+        let children: Vec<std::process::Child> = (0..3)
+            .map(|i| {
+                std::process::Command::new(&binary)
+                    .arg("tune")
+                    .arg("--space")
+                    .arg(space)
+                    .arg("--out")
+                    .arg(dir.path().join(format!("{name}-shard{i}")))
+                    .args(["--quiet", "--threads", "1", "--seq", "SYNTH-01", "--seq", "SYNTH-03", "--shard", &format!("{i}/3")])
+                    .args(args)
+                    .stdout(std::process::Stdio::null())
+                    .spawn()
+                    .unwrap()
+            })
+            .collect();
+        for mut child in children {
+            assert!(child.wait().unwrap().success());
+        }
+        let merged = dir.path().join(format!("{name}-merged"));
+        let mut merge = mottrack();
+        merge.args(["tune", "merge"]);
+        for i in 0..3 {
+            merge.arg(dir.path().join(format!("{name}-shard{i}/journal.jsonl")));
+        }
+        let output = merge.arg("--out").arg(&merged).args(["--top", "0"]).output().unwrap();
+        assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+        assert_eq!(String::from_utf8(output.stdout).unwrap(), board, "{name}");
+        assert_eq!(read(&merged.join("trials.csv")), read(&whole.join("trials.csv")), "{name}");
+        assert_eq!(read(&merged.join("best.toml")), read(&whole.join("best.toml")), "{name}");
+        // Shard 1 ran only the trials k with k mod 3 == 1.
+        let ids: Vec<u64> = journal_trials(&dir.path().join(format!("{name}-shard1/journal.jsonl")))
+            .iter()
+            .map(|t| t["trial"].as_u64().unwrap())
+            .collect();
+        assert!(!ids.is_empty() && ids.iter().all(|k| k % 3 == 1), "{name}: {ids:?}");
+    }
+    // A journal of another search is refused by merge.
+    let output = mottrack()
+        .args(["tune", "merge"])
+        .arg(dir.path().join("grid-shard0/journal.jsonl"))
+        .arg(dir.path().join("random-shard1/journal.jsonl"))
+        .arg("--out")
+        .arg(dir.path().join("bad-merge"))
+        .output()
+        .unwrap();
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("another search"));
+}
+
+#[test]
+fn a_journal_of_another_search_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let grid = write_space(dir.path(), "grid.toml", GRID_SPACE);
+    let mixed = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    let out = dir.path().join("out");
+    tune(&mixed, &out, &["--trials", "2"]);
+    for (space, args, what) in [
+        (&grid, vec!["--sampler", "grid"], "search space"),
+        (&mixed, vec!["--trials", "2", "--seed", "1"], "seed"),
+        (&mixed, vec!["--trials", "2", "--objective", "IDF1"], "objectives"),
+    ] {
+        let output = mottrack()
+            .arg("tune")
+            .arg("--space")
+            .arg(space)
+            .arg("--out")
+            .arg(&out)
+            .args(["--quiet", "--seq", "SYNTH-01", "--seq", "SYNTH-03"])
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(output.status.code(), Some(1));
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains("journal of another search") && stderr.contains(what), "{stderr}");
+    }
+}
+
+#[test]
+fn validation_sequences_and_per_sequence_bests() {
+    let dir = tempfile::tempdir().unwrap();
+    let mixed = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    let out = dir.path().join("out");
+    let board =
+        tune(&mixed, &out, &["--trials", "4", "--seq", "SYNTH-01", "--seq", "SYNTH-02", "--val-seq", "SYNTH-03", "--per-sequence", "--format", "csv"]);
+    let header = board.lines().next().unwrap();
+    assert!(header.contains("HOTA,val HOTA"), "{header}");
+    assert_eq!(board.lines().count(), 6, "{board}");
+    for s in ["SYNTH-01", "SYNTH-02"] {
+        assert!(out.join("per-sequence").join(format!("{s}.toml")).is_file());
+    }
+    // The validation column of the best trial is its score on SYNTH-03 alone.
+    let best_row: Vec<&str> = board.lines().nth(2).unwrap().split(',').collect();
+    let columns: Vec<&str> = header.split(',').collect();
+    let val = best_row[columns.iter().position(|c| *c == "val HOTA").unwrap()].parse::<f64>().unwrap();
+    let combined = run_and_eval(&out.join("best.toml"), &dir.path().join("val"), &["SYNTH-03"]);
+    assert_eq!(combined["HOTA"].as_f64().unwrap(), val);
+}
