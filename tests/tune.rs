@@ -39,8 +39,7 @@ fn read(path: &Path) -> String {
 /// Trial lines of a journal as JSON values, by id (asserting no id appears twice).
 fn journal_trials(path: &Path) -> Vec<serde_json::Value> {
     let text = read(path);
-    let mut trials: Vec<serde_json::Value> =
-        text.lines().skip(1).map(|l| serde_json::from_str(l).unwrap()).collect();
+    let mut trials: Vec<serde_json::Value> = text.lines().skip(1).map(|l| serde_json::from_str(l).unwrap()).collect();
     let mut ids: Vec<u64> = trials.iter().map(|t| t["trial"].as_u64().unwrap()).collect();
     ids.sort();
     let count = ids.len();
@@ -79,7 +78,8 @@ fn every_sampler_is_deterministic_over_thread_counts() {
     // Another seed draws other trials.
     let other = dir.path().join("random-seed-4");
     tune(&mixed, &other, &["--sampler", "random", "--trials", "6", "--seed", "4"]);
-    let a: Vec<String> = journal_trials(&dir.path().join("random-1/journal.jsonl")).iter().map(|t| t["params"].to_string()).collect();
+    let a: Vec<String> =
+        journal_trials(&dir.path().join("random-1/journal.jsonl")).iter().map(|t| t["params"].to_string()).collect();
     let b: Vec<String> = journal_trials(&other.join("journal.jsonl")).iter().map(|t| t["params"].to_string()).collect();
     assert_ne!(a, b);
 }
@@ -101,15 +101,8 @@ fn a_torn_journal_resumes_without_running_a_trial_twice() {
     torn.push_str(&lines[7][..lines[7].len() / 2]);
     std::fs::write(resumed.join("journal.jsonl"), &torn).unwrap();
 
-    let output = mottrack()
-        .arg("tune")
-        .arg("--space")
-        .arg(&space)
-        .arg("--out")
-        .arg(&resumed)
-        .args(args)
-        .output()
-        .unwrap();
+    let output =
+        mottrack().arg("tune").arg("--space").arg(&space).arg("--out").arg(&resumed).args(args).output().unwrap();
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("ignored the torn last line"), "{stderr}");
@@ -118,7 +111,10 @@ fn a_torn_journal_resumes_without_running_a_trial_twice() {
     assert_eq!(journal_trials(&resumed.join("journal.jsonl")), journal_trials(&whole.join("journal.jsonl")));
     assert_eq!(read(&resumed.join("trials.csv")), read(&whole.join("trials.csv")));
     // The first six lines were kept as they were.
-    assert!(read(&resumed.join("journal.jsonl")).starts_with(&lines[..7].iter().map(|l| format!("{l}\n")).collect::<String>()));
+    assert!(
+        read(&resumed.join("journal.jsonl"))
+            .starts_with(&lines[..7].iter().map(|l| format!("{l}\n")).collect::<String>())
+    );
 
     // Re-running a finished search runs nothing.
     let output =
@@ -164,7 +160,11 @@ fn a_killed_process_resumes() {
     assert_eq!(trials.iter().map(|t| t["trial"].as_u64().unwrap()).collect::<Vec<_>>(), (0..40).collect::<Vec<_>>());
     let fresh = dir.path().join("fresh");
     tune(&space, &fresh, &args);
-    assert_eq!(read(&fresh.join("trials.csv")), read(&out.join("trials.csv")), "killed after {before} trials ({status})");
+    assert_eq!(
+        read(&fresh.join("trials.csv")),
+        read(&out.join("trials.csv")),
+        "killed after {before} trials ({status})"
+    );
 }
 
 /// The objective values of a config: `mottrack run --config` then `mottrack eval --format json`.
@@ -176,7 +176,8 @@ fn run_and_eval(config: &Path, dir: &Path, sequences: &[&str]) -> serde_json::Va
         run.args(["--seq", s]);
     }
     run.assert().success();
-    let name = read(config).lines().find_map(|l| l.strip_prefix("name = ").map(|n| n.trim_matches('"').to_string())).unwrap();
+    let name =
+        read(config).lines().find_map(|l| l.strip_prefix("name = ").map(|n| n.trim_matches('"').to_string())).unwrap();
     let mut eval = mottrack();
     eval.arg("eval").arg("--results").arg(results.join(&name)).args(["--format", "json"]);
     for s in sequences {
@@ -253,7 +254,17 @@ fn three_concurrent_shards_merge_into_the_unsharded_search() {
                     .arg(space)
                     .arg("--out")
                     .arg(dir.path().join(format!("{name}-shard{i}")))
-                    .args(["--quiet", "--threads", "1", "--seq", "SYNTH-01", "--seq", "SYNTH-03", "--shard", &format!("{i}/3")])
+                    .args([
+                        "--quiet",
+                        "--threads",
+                        "1",
+                        "--seq",
+                        "SYNTH-01",
+                        "--seq",
+                        "SYNTH-03",
+                        "--shard",
+                        &format!("{i}/3"),
+                    ])
                     .args(args)
                     .stdout(std::process::Stdio::null())
                     .spawn()
@@ -327,8 +338,23 @@ fn validation_sequences_and_per_sequence_bests() {
     let dir = tempfile::tempdir().unwrap();
     let mixed = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
     let out = dir.path().join("out");
-    let board =
-        tune(&mixed, &out, &["--trials", "4", "--seq", "SYNTH-01", "--seq", "SYNTH-02", "--val-seq", "SYNTH-03", "--per-sequence", "--format", "csv"]);
+    let board = tune(
+        &mixed,
+        &out,
+        &[
+            "--trials",
+            "4",
+            "--seq",
+            "SYNTH-01",
+            "--seq",
+            "SYNTH-02",
+            "--val-seq",
+            "SYNTH-03",
+            "--per-sequence",
+            "--format",
+            "csv",
+        ],
+    );
     let header = board.lines().next().unwrap();
     assert!(header.contains("HOTA,val HOTA"), "{header}");
     assert_eq!(board.lines().count(), 6, "{board}");

@@ -55,7 +55,11 @@ fn bad_spaces_are_refused_naming_the_line() {
         ("base = \"dice-memory\"\n[lifecycle]\nmax_age = { int = [120, 10] }\n", 3, "empty range"),
         ("base = \"dice-memory\"\nappearance.max_cosine_distance = { float = [0.5, 0.5] }\n", 2, "empty range"),
         ("base = \"dice-memory\"\noverlap.metric = { choice = [] }\n", 2, "is empty"),
-        ("base = \"dice-memory\"\noverlap.metric = { choice = [\"iou\", \"cosine\"] }\n", 2, "does not give a valid config"),
+        (
+            "base = \"dice-memory\"\noverlap.metric = { choice = [\"iou\", \"cosine\"] }\n",
+            2,
+            "does not give a valid config",
+        ),
         ("base = \"dice-memory\"\noverlap.metric = { choice = [\"iou\", \"iou\"] }\n", 2, "twice"),
         ("base = \"dice-memory\"\nlifecycle.n_init = { int = [0, 4] }\n", 2, "does not give a valid config"),
         ("base = \"dice-memory\"\nmemory.memory_max_age = { int = [0, 300], log = true }\n", 2, "log range"),
@@ -88,7 +92,8 @@ fn bad_spaces_are_refused_naming_the_line() {
     // A grid over a range without a step.
     let path = dir.path().join("nostep.toml");
     std::fs::write(&path, "base = \"baseline\"\nlifecycle.max_age = { int = [10, 120] }\n").unwrap();
-    let output = mottrack().arg("tune").arg("--space").arg(&path).args(["--sampler", "grid", "--quiet"]).output().unwrap();
+    let output =
+        mottrack().arg("tune").arg("--space").arg(&path).args(["--sampler", "grid", "--quiet"]).output().unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.starts_with(&format!("error: {}:2: a grid search needs `step`", path.display())), "{stderr}");
 }

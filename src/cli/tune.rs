@@ -196,10 +196,8 @@ fn run_tune(args: &TuneArgs, space: &Space) -> Result<ExitCode> {
     let first = args.objective.split(',').next().unwrap_or("HOTA").trim().to_string();
     let started = std::time::Instant::now();
     let on_trial = |done: u64, record: &TrialRecord| {
-        let objective = Objective {
-            field: first.trim_start_matches('-').to_string(),
-            minimise: first.starts_with('-'),
-        };
+        let objective =
+            Objective { field: first.trim_start_matches('-').to_string(), minimise: first.starts_with('-') };
         let score = objective.score(trial::value(&record.scores.combined, &objective.field));
         let mut best = best.lock().unwrap_or_else(|e| e.into_inner());
         if score > *best {
@@ -331,16 +329,18 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
             None => header = Some(contents.header.clone()),
             Some(first) => {
                 if let Some(what) = first.difference(&contents.header, true) {
-                    bail!("{}: a journal of another search (its {what} differs from {})", path.display(), args.journals[0].display());
+                    bail!(
+                        "{}: a journal of another search (its {what} differs from {})",
+                        path.display(),
+                        args.journals[0].display()
+                    );
                 }
             }
         }
         shards_seen.insert(contents.header.shard[0]);
         for (id, record) in contents.records {
-            if let Some(previous) = records.get(&id) {
-                if previous != &record {
-                    bail!("{}: trial {id} differs from the same trial in another journal", path.display());
-                }
+            if records.get(&id).is_some_and(|previous| previous != &record) {
+                bail!("{}: trial {id} differs from the same trial in another journal", path.display());
             }
             records.insert(id, record);
         }
@@ -348,12 +348,16 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
     let mut header = header.ok_or_else(|| anyhow!("no journals given"))?;
     let count = header.shard[1];
     if shards_seen.len() as u64 != count {
-        let missing: Vec<String> = (0..count).filter(|i| !shards_seen.contains(i)).map(|i| format!("{i}/{count}")).collect();
+        let missing: Vec<String> =
+            (0..count).filter(|i| !shards_seen.contains(i)).map(|i| format!("{i}/{count}")).collect();
         eprintln!("note: merging {} of {count} shards (missing: {})", shards_seen.len(), missing.join(", "));
     }
     header.shard = [0, 1];
     let space = Space::parse_with_base(&header.space, &header.space_origin, Path::new("."), Some(&header.base_config))?;
-    let objectives = parse_objectives(&header.objectives.join(","), &header.base_scores.combined.keys().cloned().collect::<Vec<_>>())?;
+    let objectives = parse_objectives(
+        &header.objectives.join(","),
+        &header.base_scores.combined.keys().cloned().collect::<Vec<_>>(),
+    )?;
     let records: Vec<TrialRecord> = records.into_values().collect();
     eprintln!("merged {} trials from {} journals", records.len(), args.journals.len());
     finish(&args.out, &space, &header, &objectives, &records, None, args.format, args.top, args.per_sequence, true)?;
@@ -361,7 +365,11 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
 }
 
 fn pretty(value: f64) -> String {
-    if value.is_finite() && value.abs() <= 1.0 && value.fract() != 0.0 { format!("{:.2}", value * 100.0) } else { format!("{value}") }
+    if value.is_finite() && value.abs() <= 1.0 && value.fract() != 0.0 {
+        format!("{:.2}", value * 100.0)
+    } else {
+        format!("{value}")
+    }
 }
 
 fn progress_bar(quiet: bool) -> ProgressBar {

@@ -23,7 +23,8 @@ pub fn evaluate_text(
     let mut table = std::mem::take(&mut work.spare_table);
     let mut scratch = std::mem::take(&mut work.spare_rows);
     let length = gt.num_frames() as u32;
-    let parsed = parse::parse_with_scratch(origin, text, FileKind::Tracker, &gt.sequence, length, &mut table, &mut scratch);
+    let parsed =
+        parse::parse_with_scratch(origin, text, FileKind::Tracker, &gt.sequence, length, &mut table, &mut scratch);
     work.spare_rows = scratch;
     let result = parsed.and_then(|()| evaluate_table(gt, &table, origin, metrics, work));
     work.spare_table = table;
@@ -53,9 +54,9 @@ pub fn evaluate_rows(
     let mut table = std::mem::take(&mut work.spare_table);
     table.offsets.clear();
     table.offsets.push(0);
-    for t in 1..=frames {
+    for count in &counts[1..] {
         let last = *table.offsets.last().expect("pushed");
-        table.offsets.push(last + counts[t]);
+        table.offsets.push(last + count);
     }
     // A stable counting sort by frame.
     let mut next: Vec<usize> = table.offsets[..frames].to_vec();
@@ -71,8 +72,14 @@ pub fn evaluate_rows(
     result
 }
 
-const EMPTY: Row =
-    Row { frame: 0, id: 0, tlwh: crate::geometry::Tlwh { x: 0.0, y: 0.0, w: 0.0, h: 0.0 }, class: 1, line: 0, considered: true };
+const EMPTY: Row = Row {
+    frame: 0,
+    id: 0,
+    tlwh: crate::geometry::Tlwh { x: 0.0, y: 0.0, w: 0.0, h: 0.0 },
+    class: 1,
+    line: 0,
+    considered: true,
+};
 
 fn evaluate_table(
     gt: &GroundTruth,
@@ -100,7 +107,11 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("mottrack-in-memory-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let gt_path = dir.join("gt.txt");
-        std::fs::write(&gt_path, "1,1,10,10,20,40,1,1,1\n2,1,12,10,20,40,1,1,1\n1,2,100,10,20,40,1,1,1\n3,2,104,10,20,40,1,1,1\n").unwrap();
+        std::fs::write(
+            &gt_path,
+            "1,1,10,10,20,40,1,1,1\n2,1,12,10,20,40,1,1,1\n1,2,100,10,20,40,1,1,1\n3,2,104,10,20,40,1,1,1\n",
+        )
+        .unwrap();
         let gt = GroundTruth::read(&gt_path, "X", 3, Benchmark::Mot17).unwrap();
         let text = "2,5,12.5,10,20,40,1,-1,-1,-1\n1,5,10,10,20,40,1,-1,-1,-1\n1,6,99,10,20,40,1,-1,-1,-1\n3,6,104,11,20,40,1,-1,-1,-1\n";
         let result_path = dir.join("X.txt");

@@ -24,15 +24,15 @@ pub struct TuneSequence {
 /// current rayon pool. The benchmark rules are inferred from the names as `eval` does.
 pub fn load(mot_dir: &Path, detections_dir: &Path, names: &[String], feature_dim: usize) -> Result<Vec<TuneSequence>> {
     let inputs = crate::eval::layout::find_sequences(mot_dir, names)?;
-    let benchmark = Benchmark::infer(inputs.iter().map(|s| s.name.as_str()))
-        .map_err(|e| anyhow!(e))?
-        .unwrap_or(Benchmark::Mot17);
+    let benchmark =
+        Benchmark::infer(inputs.iter().map(|s| s.name.as_str())).map_err(|e| anyhow!(e))?.unwrap_or(Benchmark::Mot17);
     let loaded: Vec<Result<TuneSequence, String>> = inputs
         .par_iter()
         .map(|input| {
             let path = detections_dir.join(format!("{}.npy", input.name));
             let detections = DetectionFile::read(&path, input.length, feature_dim).map_err(|e| e.to_string())?;
-            let gt = GroundTruth::read(&input.gt_path, &input.name, input.length, benchmark).map_err(|e| e.to_string())?;
+            let gt =
+                GroundTruth::read(&input.gt_path, &input.name, input.length, benchmark).map_err(|e| e.to_string())?;
             Ok(TuneSequence { name: input.name.clone(), detections, gt })
         })
         .collect();

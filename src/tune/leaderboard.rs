@@ -107,7 +107,9 @@ impl Board<'_> {
                 trial: record.trial.to_string(),
                 params: self.params.iter().map(|p| param_text(record.params.get(p))).collect(),
                 fields: record.scores.combined.clone(),
-                validation: self.validation.map(|(_, by_id)| by_id.get(&record.trial).map(|s| s.combined.clone()).unwrap_or_default()),
+                validation: self
+                    .validation
+                    .map(|(_, by_id)| by_id.get(&record.trial).map(|s| s.combined.clone()).unwrap_or_default()),
                 front: self.ranking.front.contains(&index),
             });
         }

@@ -39,7 +39,10 @@ pub fn parse_objectives(text: &str, known: &[String]) -> Result<Vec<Objective>> 
             None => (part, false),
         };
         if !known.iter().any(|k| k == field) {
-            bail!("unknown objective {part:?}: use TrackEval field names, e.g. HOTA, IDF1, MOTA, AssA, -IDSW (known: {})", known.join(", "));
+            bail!(
+                "unknown objective {part:?}: use TrackEval field names, e.g. HOTA, IDF1, MOTA, AssA, -IDSW (known: {})",
+                known.join(", ")
+            );
         }
         if out.iter().any(|o| o.field == field) {
             bail!("objective {field} is given twice");

@@ -26,7 +26,8 @@ pub fn trial_config(
         Some(name) => record.scores.sequences.get(name).cloned().unwrap_or_default(),
         None => record.scores.combined.clone(),
     };
-    let scores: Vec<String> = objectives.iter().map(|o| format!("{} = {}", o.field, value(&fields, &o.field))).collect();
+    let scores: Vec<String> =
+        objectives.iter().map(|o| format!("{} = {}", o.field, value(&fields, &o.field))).collect();
     let params: Vec<String> = space
         .params
         .iter()
@@ -80,7 +81,10 @@ pub fn write(
         }
         for &index in &ranking.front {
             let record = &records[index];
-            put(dir.join(format!("trial-{}.toml", record.trial)), trial_config(space, header, objectives, record, None)?)?;
+            put(
+                dir.join(format!("trial-{}.toml", record.trial)),
+                trial_config(space, header, objectives, record, None)?,
+            )?;
         }
     }
     if per_sequence {

@@ -159,9 +159,9 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
                 }
                 continue;
             }
-            let config = space
-                .apply(&values, &trial_name(space, id))
-                .map_err(|e| anyhow!("trial {id}: the parameters {:?} give an invalid config: {e:#}", params_json(space, &values)))?;
+            let config = space.apply(&values, &trial_name(space, id)).map_err(|e| {
+                anyhow!("trial {id}: the parameters {:?} give an invalid config: {e:#}", params_json(space, &values))
+            })?;
             pending.push((id, values, config));
         }
         ran += pending.len() as u64;
@@ -173,7 +173,9 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
 
     match settings.sampler {
         SamplerKind::Grid => run(ids.iter().map(|&k| (k, grid_values(space, k))).collect(), &mut records)?,
-        SamplerKind::Random => run(ids.iter().map(|&k| (k, random_values(space, settings.seed, k))).collect(), &mut records)?,
+        SamplerKind::Random => {
+            run(ids.iter().map(|&k| (k, random_values(space, settings.seed, k))).collect(), &mut records)?
+        }
         SamplerKind::Tpe => {
             // Shard I runs its own stream (seed + I) over local indices j: trial id j * N + I.
             let stream = settings.seed.wrapping_add(shard);
@@ -218,21 +220,24 @@ fn run_batch(
     let remaining: Vec<AtomicUsize> = trials.iter().map(|_| AtomicUsize::new(per_trial)).collect();
     let finished = Mutex::new(Vec::with_capacity(trials.len()));
     let jobs: Vec<(usize, usize)> = (0..trials.len()).flat_map(|t| (0..per_trial).map(move |s| (t, s))).collect();
-    jobs.par_iter().map_init(Workspace::new, |work, &(t, s)| -> Result<()> {
-        let (id, values, config) = &trials[t];
-        let metrics = trial::score(&data[s], config, work)?;
-        lock(&slots[t])[s] = Some(metrics);
-        if remaining[t].fetch_sub(1, Ordering::AcqRel) == 1 {
-            let per: Vec<Metrics> = lock(&slots[t]).iter_mut().map(|m| m.take().expect("every sequence scored")).collect();
-            let record = TrialRecord { trial: *id, params: params_json(space, values), scores: trial::scores(names, &per) };
-            lock(writer).record(&record)?;
-            let count = done.fetch_add(1, Ordering::AcqRel) as u64 + 1;
-            on_trial(count, &record);
-            lock(&finished).push(record);
-        }
-        Ok(())
-    })
-    .collect::<Result<Vec<()>>>()?;
+    jobs.par_iter()
+        .map_init(Workspace::new, |work, &(t, s)| -> Result<()> {
+            let (id, values, config) = &trials[t];
+            let metrics = trial::score(&data[s], config, work)?;
+            lock(&slots[t])[s] = Some(metrics);
+            if remaining[t].fetch_sub(1, Ordering::AcqRel) == 1 {
+                let per: Vec<Metrics> =
+                    lock(&slots[t]).iter_mut().map(|m| m.take().expect("every sequence scored")).collect();
+                let record =
+                    TrialRecord { trial: *id, params: params_json(space, values), scores: trial::scores(names, &per) };
+                lock(writer).record(&record)?;
+                let count = done.fetch_add(1, Ordering::AcqRel) as u64 + 1;
+                on_trial(count, &record);
+                lock(&finished).push(record);
+            }
+            Ok(())
+        })
+        .collect::<Result<Vec<()>>>()?;
     let mut finished = finished.into_inner().unwrap_or_else(|e| e.into_inner());
     finished.sort_by_key(|r| r.trial);
     Ok(finished)

@@ -119,7 +119,8 @@ impl Space {
     /// [`Space::parse`], with the base config's text given (as a journal stores it) instead
     /// of read from the file that `base` names.
     pub fn parse_with_base(text: &str, origin: &str, dir: &Path, base_text: Option<&str>) -> Result<Self> {
-        let line_of = |offset: usize| text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1;
+        let line_of =
+            |offset: usize| text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1;
         let syntax = |e: toml::de::Error| {
             let line = e.span().map_or(1, |span| line_of(span.start));
             anyhow!("{origin}:{line}: {}", one_line(e.message()))
@@ -132,7 +133,10 @@ impl Space {
 
         let base = match table.get("base") {
             Some(toml::Value::String(base)) => base.clone(),
-            Some(other) => bail!("{origin}:{}: base must be a string (a built-in variant or a config file), found {other}", line("base")),
+            Some(other) => bail!(
+                "{origin}:{}: base must be a string (a built-in variant or a config file), found {other}",
+                line("base")
+            ),
             None => bail!(
                 "{origin}: no `base = ...` line: name the config to tune, a built-in variant ({}) or a config file",
                 built_in_names()
@@ -152,8 +156,8 @@ impl Space {
                     file.display()
                 );
             }
-            let text =
-                std::fs::read_to_string(&file).with_context(|| format!("cannot read base config {}", file.display()))?;
+            let text = std::fs::read_to_string(&file)
+                .with_context(|| format!("cannot read base config {}", file.display()))?;
             (text, file.display().to_string())
         };
         let base_config = TrackerConfig::from_toml(&base_text, &base_origin)
@@ -220,7 +224,8 @@ impl Space {
         for probe in probes {
             let mut table = self.base_table.clone();
             set(&mut table, &param.path, probe.clone()).map_err(|e| anyhow!("{at}: {e}"))?;
-            to_config(table).map_err(|e| anyhow!("{at}: {} = {probe} does not give a valid config: {e:#}", param.path))?;
+            to_config(table)
+                .map_err(|e| anyhow!("{at}: {} = {probe} does not give a valid config: {e:#}", param.path))?;
         }
         Ok(())
     }
@@ -276,7 +281,8 @@ pub fn config_text(config: &TrackerConfig) -> Result<String> {
 }
 
 fn to_config(table: toml::Table) -> Result<TrackerConfig> {
-    let config: TrackerConfig = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| anyhow!("{}", one_line(&e.to_string())))?;
+    let config: TrackerConfig =
+        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| anyhow!("{}", one_line(&e.to_string())))?;
     config.validate()?;
     Ok(config)
 }
@@ -328,7 +334,9 @@ fn collect_params(
 ) -> Result<()> {
     let at = format!("{origin}:{}", line(path));
     let toml::Value::Table(table) = value else {
-        bail!("{at}: {path} = {value}: expected a range such as {{ int = [10, 120] }}, {{ float = [0.05, 0.5] }} or {{ choice = [\"iou\", \"dice\"] }}");
+        bail!(
+            "{at}: {path} = {value}: expected a range such as {{ int = [10, 120] }}, {{ float = [0.05, 0.5] }} or {{ choice = [\"iou\", \"dice\"] }}"
+        );
     };
     let is_range = ["int", "float", "choice"].iter().any(|k| table.contains_key(*k));
     if !is_range {
@@ -436,7 +444,10 @@ fn lookup<'a>(table: &'a toml::Table, path: &str) -> Result<&'a toml::Value> {
         let Some(value) = current.get(*segment) else {
             let keys: Vec<&str> = current.keys().map(String::as_str).collect();
             let place = if here.is_empty() { "at the top".to_string() } else { format!("in [{here}]") };
-            bail!("unknown key {path}: the base config has no {segment:?} {place} (its keys there: {})", keys.join(", "));
+            bail!(
+                "unknown key {path}: the base config has no {segment:?} {place} (its keys there: {})",
+                keys.join(", ")
+            );
         };
         if i + 1 == segments.len() {
             if value.is_table() {
@@ -494,14 +505,24 @@ mod tests {
     #[test]
     fn bad_spaces_name_the_line() {
         let base = "base = \"baseline\"\n";
-        assert!(error(&format!("{base}\nlifecycle.max_agee = {{ int = [1, 2] }}")).starts_with("s.toml:3: unknown key"));
+        assert!(
+            error(&format!("{base}\nlifecycle.max_agee = {{ int = [1, 2] }}")).starts_with("s.toml:3: unknown key")
+        );
         assert!(error(&format!("{base}lifecycle.max_age = {{ float = [1.0, 2.0] }}")).starts_with("s.toml:2:"));
-        assert!(error(&format!("{base}lifecycle.max_age = {{ int = [5, 2] }}")).contains("s.toml:2: int = [5, 2] is an empty range"));
+        assert!(
+            error(&format!("{base}lifecycle.max_age = {{ int = [5, 2] }}"))
+                .contains("s.toml:2: int = [5, 2] is an empty range")
+        );
         assert!(error(&format!("{base}overlap.metric = {{ choice = [] }}")).contains("s.toml:2:"));
         assert!(error(&format!("{base}overlap.metric = {{ choice = [\"iou\", \"cosine\"] }}")).contains("s.toml:2:"));
         assert!(error(&format!("{base}lifecycle.n_init = {{ int = [0, 3] }}")).contains("s.toml:2:"));
-        assert!(error(&format!("{base}lifecycle.max_age = {{ int = [1, 3], stp = 1 }}")).contains("unknown field `stp`"));
-        assert!(error(&format!("{base}lifecycle.max_age = 30")).contains("s.toml:2: lifecycle.max_age = 30: expected a range"));
+        assert!(
+            error(&format!("{base}lifecycle.max_age = {{ int = [1, 3], stp = 1 }}")).contains("unknown field `stp`")
+        );
+        assert!(
+            error(&format!("{base}lifecycle.max_age = 30"))
+                .contains("s.toml:2: lifecycle.max_age = 30: expected a range")
+        );
         assert!(error(&format!("{base}lifecycle = {{ int = [1, 3] }}")).contains("is a table"));
         assert!(error("lifecycle.max_age = { int = [1, 3] }").contains("no `base"));
         assert!(error("base = \"nope\"\nlifecycle.max_age = { int = [1, 3] }").contains("s.toml:1:"));

@@ -42,10 +42,10 @@ fn to_point(kind: &ParamKind, value: &toml::Value) -> Option<f64> {
 
 fn from_point(kind: &ParamKind, x: f64) -> toml::Value {
     match kind {
-        ParamKind::Int { low, high, log: true, .. } => toml::Value::Integer((x.exp().floor() as i64).clamp(*low, *high)),
-        ParamKind::Float { low, high, log } => {
-            toml::Value::Float((if *log { x.exp() } else { x }).clamp(*low, *high))
+        ParamKind::Int { low, high, log: true, .. } => {
+            toml::Value::Integer((x.exp().floor() as i64).clamp(*low, *high))
         }
+        ParamKind::Float { low, high, log } => toml::Value::Float((if *log { x.exp() } else { x }).clamp(*low, *high)),
         other => {
             let count = other.count().unwrap_or(1);
             other.value_at((x.max(0.0).floor() as u64).min(count - 1))
