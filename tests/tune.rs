@@ -128,7 +128,7 @@ fn a_killed_process_resumes() {
     let space = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
     let out = dir.path().join("killed");
     let journal = out.join("journal.jsonl");
-    let args = ["--sampler", "random", "--trials", "40", "--seed", "5", "--seq", "SYNTH-01", "--threads", "1"];
+    let args = ["--sampler", "random", "--trials", "120", "--seed", "5", "--seq", "SYNTH-01", "--threads", "1"];
     let binary = assert_cmd::cargo::cargo_bin("mottrack");
     let mut child = std::process::Command::new(&binary)
         .arg("tune")
@@ -153,11 +153,11 @@ fn a_killed_process_resumes() {
     child.kill().unwrap();
     let status = child.wait().unwrap();
     let before = journal_trials(&journal).len();
-    assert!((3..40).contains(&before), "the kill came after {before} trials");
+    assert!((3..120).contains(&before), "the kill came after {before} trials");
     tune(&space, &out, &args);
     let trials = journal_trials(&journal);
-    assert_eq!(trials.len(), 40);
-    assert_eq!(trials.iter().map(|t| t["trial"].as_u64().unwrap()).collect::<Vec<_>>(), (0..40).collect::<Vec<_>>());
+    assert_eq!(trials.len(), 120);
+    assert_eq!(trials.iter().map(|t| t["trial"].as_u64().unwrap()).collect::<Vec<_>>(), (0..120).collect::<Vec<_>>());
     let fresh = dir.path().join("fresh");
     tune(&space, &fresh, &args);
     assert_eq!(
@@ -331,6 +331,53 @@ fn a_journal_of_another_search_is_refused() {
         let stderr = String::from_utf8_lossy(&output.stderr);
         assert!(stderr.contains("journal of another search") && stderr.contains(what), "{stderr}");
     }
+    // The same space text over a base config file whose contents changed.
+    let base = dir.path().join("base.toml");
+    std::fs::write(&base, mottrack::track::config::BUILT_IN[2].1).unwrap();
+    let space = write_space(dir.path(), "file.toml", &MIXED_SPACE.replace("\"dice-memory\"", "\"base.toml\""));
+    let out = dir.path().join("file-out");
+    tune(&space, &out, &["--trials", "2"]);
+    std::fs::write(&base, mottrack::track::config::BUILT_IN[2].1.replace("min_height = 0.0", "min_height = 1.0"))
+        .unwrap();
+    let output = mottrack()
+        .arg("tune")
+        .arg("--space")
+        .arg(&space)
+        .arg("--out")
+        .arg(&out)
+        .args(["--quiet", "--seq", "SYNTH-01", "--seq", "SYNTH-03", "--trials", "2"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&output.stderr).contains("its base config differs"));
+}
+
+#[test]
+fn tpe_shards_run_their_own_streams_and_merge() {
+    let dir = tempfile::tempdir().unwrap();
+    let mixed = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    let args = ["--sampler", "tpe", "--trials", "25", "--tpe-batch", "3", "--seq", "SYNTH-02"];
+    for i in 0..2 {
+        tune(&mixed, &dir.path().join(format!("s{i}")), &[&args[..], &["--shard", &format!("{i}/2")]].concat());
+    }
+    let s0 = journal_trials(&dir.path().join("s0/journal.jsonl"));
+    let s1 = journal_trials(&dir.path().join("s1/journal.jsonl"));
+    // 25 trials: 13 for shard 0 (even ids), 12 for shard 1 (odd ids), each its own stream.
+    assert_eq!(s0.len(), 13);
+    assert_eq!(s1.len(), 12);
+    assert!(s0.iter().all(|t| t["trial"].as_u64().unwrap() % 2 == 0));
+    assert_ne!(s0[0]["params"], s1[0]["params"]);
+    let output = mottrack()
+        .args(["tune", "merge"])
+        .arg(dir.path().join("s0/journal.jsonl"))
+        .arg(dir.path().join("s1/journal.jsonl"))
+        .arg("--out")
+        .arg(dir.path().join("merged"))
+        .args(["--format", "csv", "--top", "0"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert_eq!(String::from_utf8(output.stdout).unwrap().lines().count(), 2 + 25);
+    assert_eq!(read(&dir.path().join("merged/trials.csv")).lines().count(), 1 + 25);
 }
 
 #[test]
