@@ -435,43 +435,85 @@ fn pair(table: &toml::Table, key: &str, at: &str) -> Result<[toml::Value; 2]> {
     }
 }
 
-/// The value at a dotted path of the base config.
+/// The child of a table by key, or of an array (`[[stages]]`) by a 0-based index segment.
+fn child<'a>(value: &'a toml::Value, segment: &str) -> Option<&'a toml::Value> {
+    match value {
+        toml::Value::Table(table) => table.get(segment),
+        toml::Value::Array(items) => segment.parse::<usize>().ok().and_then(|i| items.get(i)),
+        _ => None,
+    }
+}
+
+fn child_mut<'a>(value: &'a mut toml::Value, segment: &str) -> Option<&'a mut toml::Value> {
+    match value {
+        toml::Value::Table(table) => table.get_mut(segment),
+        toml::Value::Array(items) => segment.parse::<usize>().ok().and_then(|i| items.get_mut(i)),
+        _ => None,
+    }
+}
+
+/// What a container holds, for messages.
+fn keys_of(value: &toml::Value) -> String {
+    match value {
+        toml::Value::Table(table) => {
+            format!("its keys there: {}", table.keys().map(String::as_str).collect::<Vec<_>>().join(", "))
+        }
+        toml::Value::Array(items) => {
+            format!("an array of {} entries, indices 0 to {}", items.len(), items.len().saturating_sub(1))
+        }
+        other => describe(other),
+    }
+}
+
+/// The value at a dotted path of the base config (a number segment indexes an array of tables).
 fn lookup<'a>(table: &'a toml::Table, path: &str) -> Result<&'a toml::Value> {
-    let mut current = table;
     let segments: Vec<&str> = path.split('.').collect();
+    let mut current: Option<&toml::Value> = None;
     for (i, segment) in segments.iter().enumerate() {
         let here = segments[..i].join(".");
-        let Some(value) = current.get(*segment) else {
-            let keys: Vec<&str> = current.keys().map(String::as_str).collect();
-            let place = if here.is_empty() { "at the top".to_string() } else { format!("in [{here}]") };
-            bail!(
-                "unknown key {path}: the base config has no {segment:?} {place} (its keys there: {})",
-                keys.join(", ")
-            );
-        };
-        if i + 1 == segments.len() {
-            if value.is_table() {
-                bail!("{path} is a table in the base config; name one of its keys");
+        let found = match current {
+            None => table.get(*segment),
+            Some(value) => {
+                if !value.is_table() && !value.is_array() {
+                    bail!("unknown key {path}: {here} is {}, not a table", describe(value));
+                }
+                child(value, segment)
             }
-            return Ok(value);
-        }
-        match value {
-            toml::Value::Table(inner) => current = inner,
-            other => bail!("unknown key {path}: {} is {}, not a table", segments[..=i].join("."), describe(other)),
-        }
+        };
+        let Some(value) = found else {
+            let place = if here.is_empty() { "at the top".to_string() } else { format!("in {here}") };
+            let holds = match current {
+                None => format!("its keys there: {}", table.keys().map(String::as_str).collect::<Vec<_>>().join(", ")),
+                Some(value) => keys_of(value),
+            };
+            bail!("unknown key {path}: the base config has no {segment:?} {place} ({holds})");
+        };
+        current = Some(value);
     }
-    unreachable!("a path has at least one segment")
+    let value = current.expect("a path has at least one segment");
+    if value.is_table() || value.is_array() {
+        bail!(
+            "{path} is {} in the base config; name one of its keys",
+            if value.is_table() { "a table" } else { "an array" }
+        );
+    }
+    Ok(value)
 }
 
 /// Sets an existing key at a dotted path.
 fn set(table: &mut toml::Table, path: &str, value: toml::Value) -> Result<()> {
     lookup(table, path)?;
-    let mut current = table;
     let segments: Vec<&str> = path.split('.').collect();
-    for segment in &segments[..segments.len() - 1] {
-        current = current.get_mut(*segment).and_then(toml::Value::as_table_mut).expect("checked by lookup");
+    let (last, parents) = segments.split_last().expect("a path has at least one segment");
+    let Some((first, rest)) = parents.split_first() else {
+        table.insert(last.to_string(), value);
+        return Ok(());
+    };
+    let mut current = table.get_mut(*first).expect("checked by lookup");
+    for segment in rest {
+        current = child_mut(current, segment).expect("checked by lookup");
     }
-    current.insert(segments[segments.len() - 1].to_string(), value);
+    *child_mut(current, last).expect("checked by lookup") = value;
     Ok(())
 }
 
@@ -526,6 +568,16 @@ mod tests {
         assert!(error(&format!("{base}lifecycle = {{ int = [1, 3] }}")).contains("is a table"));
         assert!(error("lifecycle.max_age = { int = [1, 3] }").contains("no `base"));
         assert!(error("base = \"nope\"\nlifecycle.max_age = { int = [1, 3] }").contains("s.toml:1:"));
+    }
+
+    #[test]
+    fn number_segments_index_arrays_of_tables() {
+        let mut table: toml::Table = toml::from_str("[[stages]]\nx = 1\n[[stages]]\nx = 2\n").unwrap();
+        assert_eq!(lookup(&table, "stages.1.x").unwrap(), &toml::Value::Integer(2));
+        set(&mut table, "stages.0.x", toml::Value::Integer(5)).unwrap();
+        assert_eq!(lookup(&table, "stages.0.x").unwrap(), &toml::Value::Integer(5));
+        assert!(format!("{:#}", lookup(&table, "stages.2.x").unwrap_err()).contains("indices 0 to 1"));
+        assert!(lookup(&table, "stages").unwrap_err().to_string().contains("an array"));
     }
 
     #[test]
