@@ -17,3 +17,4 @@ pub mod runner;
 pub mod submit;
 pub mod synth;
 pub mod track;
+pub mod tune;
