@@ -8,9 +8,9 @@ use common::mottrack;
 use std::path::{Path, PathBuf};
 
 /// A small space: 3 x 2 x 2 = 12 grid points, also searchable by random and tpe.
-const GRID_SPACE: &str = "base = \"dice-memory\"\nlifecycle.max_age = { int = [20, 60], step = 20 }\nlifecycle.n_init = { int = [2, 3], step = 1 }\noverlap.metric = { choice = [\"iou\", \"dice\"] }\n";
+const GRID_SPACE: &str = "base = \"dice-memory\"\nlifecycle.max_age = { int = [20, 60], step = 20 }\nlifecycle.n_init = { int = [2, 3], step = 1 }\nstages.overlap.metric = { choice = [\"iou\", \"dice\"] }\n";
 /// A space with every kind of range.
-const MIXED_SPACE: &str = "base = \"dice-memory\"\nappearance.max_cosine_distance = { float = [0.1, 0.4] }\nlifecycle.max_age = { int = [10, 90] }\nmemory.memory_max_age = { int = [31, 200], log = true }\nmemory.memory_max_cosine_distance = { choice = [\"off\", 0.3] }\n";
+const MIXED_SPACE: &str = "base = \"dice-memory\"\nstages.cascade.max_cosine_distance = { float = [0.1, 0.4] }\nlifecycle.max_age = { int = [10, 90] }\nstages.memory.max_age = { int = [31, 200], log = true }\nstages.memory.max_cosine_distance = { choice = [\"off\", 0.3] }\n";
 
 fn write_space(dir: &Path, name: &str, text: &str) -> PathBuf {
     let path = dir.join(name);

@@ -75,7 +75,7 @@ mod tests {
     #[test]
     fn grid_is_mixed_radix_and_random_is_a_function_of_the_trial() {
         let space = Space::parse(
-            "base = \"baseline\"\nlifecycle.max_age = { int = [10, 30], step = 10 }\noverlap.metric = { choice = [\"iou\", \"dice\"] }\n",
+            "base = \"baseline\"\nlifecycle.max_age = { int = [10, 30], step = 10 }\nstages.overlap.metric = { choice = [\"iou\", \"dice\"] }\n",
             "s",
             Path::new("."),
         )

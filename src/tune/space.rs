@@ -5,9 +5,9 @@
 //! base = "dice-memory"                                  # or "my-config.toml" (relative to this file)
 //! lifecycle.max_age = { int = [10, 120] }               # every integer from 10 to 120
 //! lifecycle.n_init = { int = [1, 5], step = 2 }         # 1, 3, 5 (grid needs a step)
-//! appearance.max_cosine_distance = { float = [0.05, 0.5] }
-//! memory.memory_max_age = { int = [31, 300], log = true }
-//! overlap.metric = { choice = ["iou", "dice"] }
+//! stages.cascade.max_cosine_distance = { float = [0.05, 0.5] }
+//! stages.memory.max_age = { int = [31, 300], log = true }
+//! stages.overlap.metric = { choice = ["iou", "dice"] }
 //! ```
 //!
 //! The tuner knows nothing of the config schema: a parameter is applied to the base config's
@@ -435,86 +435,15 @@ fn pair(table: &toml::Table, key: &str, at: &str) -> Result<[toml::Value; 2]> {
     }
 }
 
-/// The child of a table by key, or of an array (`[[stages]]`) by a 0-based index segment.
-fn child<'a>(value: &'a toml::Value, segment: &str) -> Option<&'a toml::Value> {
-    match value {
-        toml::Value::Table(table) => table.get(segment),
-        toml::Value::Array(items) => segment.parse::<usize>().ok().and_then(|i| items.get(i)),
-        _ => None,
-    }
-}
-
-fn child_mut<'a>(value: &'a mut toml::Value, segment: &str) -> Option<&'a mut toml::Value> {
-    match value {
-        toml::Value::Table(table) => table.get_mut(segment),
-        toml::Value::Array(items) => segment.parse::<usize>().ok().and_then(|i| items.get_mut(i)),
-        _ => None,
-    }
-}
-
-/// What a container holds, for messages.
-fn keys_of(value: &toml::Value) -> String {
-    match value {
-        toml::Value::Table(table) => {
-            format!("its keys there: {}", table.keys().map(String::as_str).collect::<Vec<_>>().join(", "))
-        }
-        toml::Value::Array(items) => {
-            format!("an array of {} entries, indices 0 to {}", items.len(), items.len().saturating_sub(1))
-        }
-        other => describe(other),
-    }
-}
-
-/// The value at a dotted path of the base config (a number segment indexes an array of tables).
+/// The value at a dotted path of the base config: the config module owns what a path means
+/// (`section.key`, `stages.<kind or index>.key`).
 fn lookup<'a>(table: &'a toml::Table, path: &str) -> Result<&'a toml::Value> {
-    let segments: Vec<&str> = path.split('.').collect();
-    let mut current: Option<&toml::Value> = None;
-    for (i, segment) in segments.iter().enumerate() {
-        let here = segments[..i].join(".");
-        let found = match current {
-            None => table.get(*segment),
-            Some(value) => {
-                if !value.is_table() && !value.is_array() {
-                    bail!("unknown key {path}: {here} is {}, not a table", describe(value));
-                }
-                child(value, segment)
-            }
-        };
-        let Some(value) = found else {
-            let place = if here.is_empty() { "at the top".to_string() } else { format!("in {here}") };
-            let holds = match current {
-                None => format!("its keys there: {}", table.keys().map(String::as_str).collect::<Vec<_>>().join(", ")),
-                Some(value) => keys_of(value),
-            };
-            bail!("unknown key {path}: the base config has no {segment:?} {place} ({holds})");
-        };
-        current = Some(value);
-    }
-    let value = current.expect("a path has at least one segment");
-    if value.is_table() || value.is_array() {
-        bail!(
-            "{path} is {} in the base config; name one of its keys",
-            if value.is_table() { "a table" } else { "an array" }
-        );
-    }
-    Ok(value)
+    crate::track::config::parameter(table, path)
 }
 
 /// Sets an existing key at a dotted path.
 fn set(table: &mut toml::Table, path: &str, value: toml::Value) -> Result<()> {
-    lookup(table, path)?;
-    let segments: Vec<&str> = path.split('.').collect();
-    let (last, parents) = segments.split_last().expect("a path has at least one segment");
-    let Some((first, rest)) = parents.split_first() else {
-        table.insert(last.to_string(), value);
-        return Ok(());
-    };
-    let mut current = table.get_mut(*first).expect("checked by lookup");
-    for segment in rest {
-        current = child_mut(current, segment).expect("checked by lookup");
-    }
-    *child_mut(current, last).expect("checked by lookup") = value;
-    Ok(())
+    crate::track::config::set_parameter(table, path, value)
 }
 
 #[cfg(test)]
@@ -532,16 +461,19 @@ mod tests {
     #[test]
     fn parses_ranges_in_path_order_with_their_lines() {
         let space = parse(
-            "base = \"dice-memory\"\nlifecycle.max_age = { int = [10, 120] }\n[overlap]\nmetric = { choice = [\"iou\", \"dice\"] }\n",
+            "base = \"dice-memory\"\nlifecycle.max_age = { int = [10, 120] }\n[stages.overlap]\nmetric = { choice = [\"iou\", \"dice\"] }\n",
         )
         .unwrap();
         assert_eq!(space.params.len(), 2);
         assert_eq!((space.params[0].path.as_str(), space.params[0].line), ("lifecycle.max_age", 2));
-        assert_eq!((space.params[1].path.as_str(), space.params[1].line), ("overlap.metric", 4));
+        assert_eq!((space.params[1].path.as_str(), space.params[1].line), ("stages.overlap.metric", 4));
         let config = space.apply(&[toml::Value::Integer(77), toml::Value::String("iou".into())], "x").unwrap();
-        assert_eq!(config.lifecycle.max_age, 77);
+        assert_eq!(config.lifecycle, crate::track::config::LifecycleConfig::DeepSort { max_age: 77, n_init: 3 });
         assert_eq!(config.name, "x");
-        assert_eq!(config.overlap.metric, crate::track::config::OverlapMetric::Iou);
+        assert!(matches!(
+            config.stages[1],
+            crate::track::config::StageConfig::Overlap { metric: crate::track::config::OverlapMetric::Iou, .. }
+        ));
     }
 
     #[test]
@@ -555,8 +487,10 @@ mod tests {
             error(&format!("{base}lifecycle.max_age = {{ int = [5, 2] }}"))
                 .contains("s.toml:2: int = [5, 2] is an empty range")
         );
-        assert!(error(&format!("{base}overlap.metric = {{ choice = [] }}")).contains("s.toml:2:"));
-        assert!(error(&format!("{base}overlap.metric = {{ choice = [\"iou\", \"cosine\"] }}")).contains("s.toml:2:"));
+        assert!(error(&format!("{base}stages.overlap.metric = {{ choice = [] }}")).contains("s.toml:2:"));
+        assert!(
+            error(&format!("{base}stages.overlap.metric = {{ choice = [\"iou\", \"cosine\"] }}")).contains("s.toml:2:")
+        );
         assert!(error(&format!("{base}lifecycle.n_init = {{ int = [0, 3] }}")).contains("s.toml:2:"));
         assert!(
             error(&format!("{base}lifecycle.max_age = {{ int = [1, 3], stp = 1 }}")).contains("unknown field `stp`")
@@ -582,7 +516,7 @@ mod tests {
 
     #[test]
     fn grid_needs_steps_and_choices() {
-        let space = parse("base = \"baseline\"\nlifecycle.max_age = { int = [10, 40], step = 10 }\noverlap.metric = { choice = [\"iou\", \"dice\"] }\n").unwrap();
+        let space = parse("base = \"baseline\"\nlifecycle.max_age = { int = [10, 40], step = 10 }\nstages.overlap.metric = { choice = [\"iou\", \"dice\"] }\n").unwrap();
         assert_eq!(space.grid_size().unwrap(), 8);
         let space = parse("base = \"baseline\"\nlifecycle.max_age = { int = [10, 40] }\n").unwrap();
         assert!(format!("{:#}", space.grid_size().unwrap_err()).starts_with("s.toml:2: a grid search needs `step`"));

@@ -100,7 +100,7 @@ mod tests {
     #[test]
     fn points_round_trip_and_batches_are_deterministic() {
         let space = Space::parse(
-            "base = \"dice-memory\"\nlifecycle.max_age = { int = [10, 120] }\nmemory.memory_max_age = { int = [31, 300], log = true }\nappearance.max_cosine_distance = { float = [0.05, 0.5] }\noverlap.metric = { choice = [\"iou\", \"dice\"] }\n",
+            "base = \"dice-memory\"\nlifecycle.max_age = { int = [10, 120] }\nstages.memory.max_age = { int = [31, 300], log = true }\nstages.cascade.max_cosine_distance = { float = [0.05, 0.5] }\nstages.overlap.metric = { choice = [\"iou\", \"dice\"] }\n",
             "s",
             Path::new("."),
         )
