@@ -3,7 +3,7 @@
 //! then MOTA, MOTP, MT/PT/ML, IDSW, Frag.
 
 use crate::assignment::AssignmentError;
-use crate::eval::data::{EPS, Sequence};
+use crate::eval::data::{EPS, Frame, Sequence};
 use crate::eval::matching::Matcher;
 use crate::eval::numeric::python_sum;
 
@@ -172,11 +172,56 @@ struct State {
 /// No tracker id (numpy's NaN in TrackEval).
 const NONE: u32 = u32::MAX;
 
+/// What the CLEAR pass decides, frame by frame, for whoever wants the individual events
+/// (`crate::eval::events`): the counts are sums of exactly these decisions.
+///
+/// Per frame the calls come in this order: [`ClearSink::id_switch`] for each switch,
+/// [`ClearSink::run_start`] for each gt that starts a tracked run, then [`ClearSink::frame`]
+/// with the frame's matching. `t` is the 0-based frame index; `i`, `j` are rows of
+/// [`Frame::gt_ids`] and [`Frame::tracker_ids`]; ids are the relabelled ones.
+pub trait ClearSink {
+    /// Whether the sink wants calls at all (`false` lets CLEAR skip them).
+    const ACTIVE: bool = true;
+    /// Gt row `i` is matched to tracker row `j`, and the gt's last match was `previous`.
+    fn id_switch(&mut self, t: usize, frame: &Frame<'_>, i: u32, j: u32, previous: u32) {
+        let _ = (t, frame, i, j, previous);
+    }
+    /// Gt `gt` (relabelled) is matched at `t` and was not matched in the previous frame
+    /// CLEAR looked at: a new tracked run (every run after its first is one Frag).
+    fn run_start(&mut self, t: usize, gt: u32) {
+        let _ = (t, gt);
+    }
+    /// Every frame, with its matched pairs `(i, j)` (empty when CLEAR matched nothing:
+    /// no gt, no tracker box, or the sequence took TrackEval's early return).
+    fn frame(&mut self, t: usize, frame: &Frame<'_>, pairs: &[(u32, u32)]) {
+        let _ = (t, frame, pairs);
+    }
+}
+
+/// No sink: plain [`evaluate`].
+impl ClearSink for () {
+    const ACTIVE: bool = false;
+}
+
 /// CLEAR on one sequence.
 pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<ClearCounts, AssignmentError> {
+    evaluate_with(sequence, matcher, &mut ())
+}
+
+/// CLEAR on one sequence, telling `sink` every decision it makes.
+pub fn evaluate_with<S: ClearSink>(
+    sequence: &Sequence,
+    matcher: &mut Matcher,
+    sink: &mut S,
+) -> Result<ClearCounts, AssignmentError> {
     let mut counts = ClearCounts::default();
     let gt_dets = sequence.num_gt_dets() as u64;
     let tracker_dets = sequence.num_tracker_dets() as u64;
+    if S::ACTIVE && (tracker_dets == 0 || gt_dets == 0) {
+        for (t, frame) in sequence.frames().enumerate() {
+            sink.frame(t, &frame, &[]);
+        }
+    }
     if tracker_dets == 0 {
         counts.false_negatives = gt_dets;
         counts.mostly_lost = sequence.num_gt_ids as u64;
@@ -199,8 +244,11 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<ClearCount
     let mut previously_matched: Vec<u32> = Vec::new();
     let mut state = State::default();
 
-    for frame in sequence.frames() {
+    for (t, frame) in sequence.frames().enumerate() {
         let (n, m) = (frame.gt_ids.len(), frame.tracker_ids.len());
+        if S::ACTIVE && (n == 0 || m == 0) {
+            sink.frame(t, &frame, &[]);
+        }
         if n == 0 {
             counts.false_positives += m as u64;
             continue;
@@ -241,6 +289,9 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<ClearCount
             let k = frame.tracker_ids[j as usize];
             if prev_tracker_id[g] != NONE && prev_tracker_id[g] != k {
                 counts.id_switches += 1;
+                if S::ACTIVE {
+                    sink.id_switch(t, &frame, i, j, prev_tracker_id[g]);
+                }
             }
         }
         for &g in frame.gt_ids {
@@ -271,6 +322,12 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<ClearCount
         }
         for g in starts {
             gt_frag_count[g] += 1;
+            if S::ACTIVE {
+                sink.run_start(t, g as u32);
+            }
+        }
+        if S::ACTIVE {
+            sink.frame(t, &frame, &state.pairs);
         }
 
         let matches = state.pairs.len() as u64;

@@ -92,9 +92,25 @@ pub struct Sequence {
     tracker_ids: Vec<u32>,
     similarity: Vec<f64>,
     nonzero: Vec<u32>,
+    /// Per gt entry, its row in the gt file's table; per tracker entry, its row in the
+    /// tracker file's table (empty for [`Sequence::from_frames`]).
+    source_rows: (Vec<u32>, Vec<u32>),
 }
 
 impl Sequence {
+    /// The rows, in the gt table ([`GroundTruth::table`]) and in the tracker table, of the
+    /// entries of frame `t` (parallel to [`Frame::gt_ids`] and [`Frame::tracker_ids`]);
+    /// `None` for a sequence built by [`Sequence::from_frames`].
+    pub fn source_rows(&self, t: usize) -> Option<(&[u32], &[u32])> {
+        let (gt, tracker) = &self.source_rows;
+        if gt.len() != self.gt_ids.len() || tracker.len() != self.tracker_ids.len() {
+            return None;
+        }
+        let [g0, k0, ..] = self.starts[t];
+        let [g1, k1, ..] = self.starts[t + 1];
+        Some((&gt[g0..g1], &tracker[k0..k1]))
+    }
+
     /// A sequence from its frames `(gt ids, tracker ids, row-major similarity)`; ids must be
     /// relabelled already (`0..num_gt_ids`, `0..num_tracker_ids`, each used at least once).
     pub fn from_frames(name: &str, frames: &[(Vec<u32>, Vec<u32>, Vec<f64>)]) -> Self {
@@ -342,6 +358,11 @@ impl GroundTruth {
     pub fn num_frames(&self) -> usize {
         self.table.num_frames()
     }
+
+    /// The parsed gt file (rows of every class; [`Sequence::source_rows`] index it).
+    pub fn table(&self) -> &FrameTable {
+        &self.table
+    }
 }
 
 /// Reusable buffers for [`prepare`].
@@ -499,6 +520,10 @@ pub fn prepare_into(
     sequence_data.gt_ids.extend_from_slice(&gt.kept_ids);
     sequence_data.tracker_ids.clear();
     sequence_data.tracker_ids.extend(kept_tracker.iter().map(|&i| ids.get(tracker.rows[i as usize].id)));
+    sequence_data.source_rows.0.clear();
+    sequence_data.source_rows.0.extend_from_slice(&gt.kept_rows);
+    sequence_data.source_rows.1.clear();
+    sequence_data.source_rows.1.extend_from_slice(&kept_tracker);
     sequence_data.similarity.clear();
     sequence_data.nonzero.clear();
     let mut similarity_len = 0;

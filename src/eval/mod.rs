@@ -20,6 +20,7 @@ pub mod benchmark;
 pub mod clear;
 pub mod count;
 pub mod data;
+pub mod events;
 pub mod hota;
 pub mod identity;
 pub mod layout;
@@ -226,22 +227,44 @@ fn choose_benchmark(given: Option<Benchmark>, sequences: &[SequenceInput]) -> Re
     }
 }
 
+/// The sequences, trackers and rules an [`EvalConfig`] selects, with the missing-file
+/// checks done.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    /// Sequences, sorted by name.
+    pub sequences: Vec<SequenceInput>,
+    /// Trackers, sorted by name.
+    pub trackers: Vec<TrackerInput>,
+    /// The rules.
+    pub benchmark: Benchmark,
+    /// How they were chosen.
+    pub benchmark_source: BenchmarkSource,
+}
+
+impl Inputs {
+    /// Finds the inputs of `config`, failing on a missing tracker, sequence or file.
+    pub fn find(config: &EvalConfig) -> Result<Self> {
+        let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
+        let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
+        let mut trackers = layout::find_trackers(&config.results, &sequences)?;
+        if !config.trackers.is_empty() {
+            if let Some(missing) = config.trackers.iter().find(|name| !trackers.iter().any(|t| &t.name == *name)) {
+                anyhow::bail!("tracker {missing} not found: no results for it in {}", config.results.display());
+            }
+            trackers.retain(|t| config.trackers.contains(&t.name));
+        }
+        layout::check_tracker_files(&trackers, &sequences)?;
+        Ok(Self { sequences, trackers, benchmark, benchmark_source })
+    }
+}
+
 /// Evaluates every tracker of `config.results` on the sequences of `config.mot_dir`.
 ///
 /// Fails, with one line per problem naming the sequence, the file and the line, if any
 /// file is missing or invalid (TrackEval's checks); nothing is evaluated partially.
 /// Results are identical for any number of threads.
 pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
-    let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
-    let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
-    let mut trackers = layout::find_trackers(&config.results, &sequences)?;
-    if !config.trackers.is_empty() {
-        if let Some(missing) = config.trackers.iter().find(|name| !trackers.iter().any(|t| &t.name == *name)) {
-            anyhow::bail!("tracker {missing} not found: no results for it in {}", config.results.display());
-        }
-        trackers.retain(|t| config.trackers.contains(&t.name));
-    }
-    layout::check_tracker_files(&trackers, &sequences)?;
+    let Inputs { sequences, trackers, benchmark, benchmark_source } = Inputs::find(config)?;
     let pool = crate::cli::thread_pool(config.threads)?;
     pool.install(|| run(&sequences, &trackers, benchmark, config)).map(|trackers| Evaluation {
         benchmark,
