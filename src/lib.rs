@@ -13,6 +13,7 @@ pub mod geometry;
 pub mod io;
 pub mod postprocess;
 pub mod progress;
+pub mod report;
 pub mod runner;
 pub mod submit;
 pub mod synth;

@@ -117,8 +117,12 @@ fn hota_count_arrays(metrics: &Metrics) -> Vec<(&'static str, Vec<u64>)> {
 
 /// The benchmark line of the human-readable formats.
 pub fn benchmark_note(evaluation: &Evaluation) -> String {
-    let b = evaluation.benchmark;
-    match evaluation.benchmark_source {
+    benchmark_note_of(evaluation.benchmark, evaluation.benchmark_source)
+}
+
+/// The benchmark line for rules `b` chosen by `source`.
+pub fn benchmark_note_of(b: crate::eval::Benchmark, source: BenchmarkSource) -> String {
+    match source {
         BenchmarkSource::Given => format!("Benchmark: {b} rules (--benchmark)"),
         BenchmarkSource::Inferred => {
             format!("Benchmark: {b} rules (inferred from the sequence names)")
