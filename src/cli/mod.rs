@@ -1,7 +1,11 @@
 //! The command line: one file per subcommand, each with its clap arguments (doc comments
 //! are the `--help` text) and an `execute` function.
 
+pub mod compare;
 pub mod eval;
+pub mod explain;
+pub mod plot;
+pub mod report;
 pub mod run;
 pub mod submit;
 pub mod synth;
@@ -34,6 +38,14 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Validate a results folder and pack it into a MOTChallenge submission zip.
     Submit(submit::SubmitArgs),
+    /// List every error event (IDSW, Frag, FP, FN) behind the CLEAR counts.
+    Explain(explain::ExplainArgs),
+    /// Compare trackers with a baseline: metric deltas, identity switches fixed and introduced.
+    Compare(compare::CompareArgs),
+    /// Draw one SVG plot: metric bars, alpha curves or an identity timeline.
+    Plot(plot::PlotArgs),
+    /// Write a self-contained HTML report: comparison table, plots, identity-switch events.
+    Report(report::ReportArgs),
     /// Generate a small synthetic occlusion benchmark (sequences, gt, detections, features).
     Synth(synth::SynthArgs),
 }
@@ -45,6 +57,10 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Eval(args) => eval::execute(args),
         Command::Submit(args) => submit::execute(args),
         Command::Synth(args) => synth::execute(args),
+        Command::Explain(args) => explain::execute(args),
+        Command::Compare(args) => compare::execute(args),
+        Command::Plot(args) => plot::execute(args),
+        Command::Report(args) => report::execute(args),
     }
 }
 

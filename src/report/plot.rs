@@ -115,17 +115,17 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
     let slots = groups.len() * (n + 1) - 1;
     let low = groups.iter().flat_map(|(_, v)| v).fold(0.0f64, |a, &b| a.min(b));
     let low = if low < 0.0 { (low / 10.0).floor() * 10.0 } else { 0.0 };
-    let (width, height) = (640u32, 400u32);
+    let (width, height) = (440u32, 360u32);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(format!("HOTA, MOTA, IDF1: {}", title(sequence)), (FONT, 18).into_font().color(&INK))
+            .caption(format!("HOTA, MOTA, IDF1: {}", title(sequence)), (FONT, 19).into_font().color(&INK))
             .margin(12)
             .x_label_area_size(36)
             .y_label_area_size(52)
-            .build_cartesian_2d((0..slots as i32).into_segmented(), low..105.0)
+            .build_cartesian_2d((0..slots as i32).into_segmented(), low..100.0)
             .map_err(plot_error)?;
         let names: Vec<&str> = groups.iter().map(|(n, _)| *n).collect();
         let middle = (n as i32 - 1) / 2;
@@ -142,6 +142,7 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
                 _ => String::new(),
             })
             .y_desc("score (%)")
+            .y_label_formatter(&|y| format!("{y:.0}"))
             .label_style((FONT, 14).into_font().color(&INK))
             .axis_desc_style((FONT, 14).into_font().color(&INK))
             .draw()
@@ -195,7 +196,7 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
         curves.push((tracker, [s.hota, s.det_a, s.ass_a]));
     }
     let alphas = hota::alphas();
-    let (width, height) = (960u32, 340u32);
+    let (width, height) = (820u32, 360u32);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
@@ -223,6 +224,8 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
                 .y_labels(6)
                 .x_desc("α")
                 .y_desc(if p == 0 { "score (%)" } else { "" })
+                .y_label_formatter(&|y| format!("{y:.0}"))
+                .x_label_formatter(&|x| format!("{x:.1}"))
                 .label_style((FONT, 12).into_font().color(&INK))
                 .axis_desc_style((FONT, 13).into_font().color(&INK))
                 .draw()
@@ -238,6 +241,9 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
                 chart
                     .draw_series(points.iter().map(|&point| Circle::new(point, 2, colour.filled())))
                     .map_err(plot_error)?;
+            }
+            if p > 0 {
+                continue;
             }
             chart
                 .configure_series_labels()
@@ -280,7 +286,7 @@ pub struct TimelinePlot {
     pub marks: Vec<Mark>,
 }
 
-/// Pixels per gt row on the timeline.
+/// Least pixels per gt row on the timeline (long sequences; short ones get taller rows).
 const ROW_HEIGHT: u32 = 7;
 
 /// The identity timeline of `tracker` on one sequence: frames on x, one row per gt id
@@ -293,10 +299,11 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
         bail!("sequence {} has no scored gt ids to draw", events.sequence);
     }
     let frames = events.frames.max(1) as f64;
-    let (width, height) = (1200u32, 120 + ROW_HEIGHT * rows as u32);
+    let row_height = (480 / rows as u32).clamp(ROW_HEIGHT, 22);
+    let (width, height) = (1200u32, 110 + row_height * rows as u32);
     let row_of = |gt: i64| events.timeline.iter().position(|r| r.gt_id == gt);
-    // Row r (0 = top) is drawn at y = rows - r - 0.5.
-    let y_of = |r: usize| (rows - r) as f64 - 0.5;
+    // Row r (0 = top) is drawn at y = rows - 1 - r, so that integer ticks are rows.
+    let y_of = |r: usize| (rows - 1 - r) as f64;
     let mut marks = Vec::new();
     let mut svg = String::new();
     {
@@ -313,7 +320,7 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
             .margin(10)
             .x_label_area_size(36)
             .y_label_area_size(48)
-            .build_cartesian_2d(0.5..frames + 0.5, 0.0..rows as f64)
+            .build_cartesian_2d(0.5..frames + 0.5, -0.5..rows as f64 - 0.5)
             .map_err(plot_error)?;
         let ids: Vec<i64> = events.timeline.iter().map(|r| r.gt_id).collect();
         chart
@@ -324,8 +331,8 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
             .x_labels(12)
             .y_labels((rows / 4).clamp(2, 40))
             .y_label_formatter(&|y| {
-                let r = rows as f64 - y - 0.5;
-                if (r - r.round()).abs() < 0.26 && r >= -0.26 {
+                let r = rows as f64 - 1.0 - y;
+                if (r - r.round()).abs() < 0.01 && r >= -0.01 {
                     ids.get(r.round().max(0.0) as usize).map_or(String::new(), |id| id.to_string())
                 } else {
                     String::new()
@@ -360,7 +367,7 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
             .map_err(plot_error)?;
         chart
             .draw_series(switches.iter().map(|&(frame, _, r)| {
-                TriangleMarker::new((frame as f64, y_of(r) + 0.9), 4, BLACK.filled())
+                TriangleMarker::new((frame as f64, y_of(r) + 0.75), 3, BLACK.filled())
             }))
             .map_err(plot_error)?;
         for &(frame, gt_id, r) in &switches {

@@ -1,0 +1,65 @@
+//! `mottrack compare`: trackers against a baseline, every metric with its Δ, and the
+//! identity switches each tracker fixed and introduced.
+
+use crate::cli::explain::{InputArgs, emit};
+use crate::eval::{self, Format, events};
+use crate::report::compare::{Comparison, DEFAULT_WINDOW, render};
+use anyhow::Result;
+use clap::Args;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `mottrack compare`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Examples:\n  mottrack compare --results results/ --baseline baseline\n  mottrack compare --results results/ --baseline baseline dice-memory --format markdown\n  mottrack compare --mot-dir MOT17/train --results results-mot17 --baseline baseline --window 5 --format json\n\nΔ = tracker - baseline: percentage points for scores, counts for counts. A baseline identity switch is fixed when the other tracker makes no switch of the same gt id within --window frames of it (pairs are formed one to one, closest first); a switch of the other tracker with no such baseline switch is introduced."
+)]
+pub struct CompareArgs {
+    /// Inputs (`--tracker` is implied by the names below when they are given).
+    #[command(flatten)]
+    pub input: InputArgs,
+
+    /// The tracker the others are compared with.
+    #[arg(long, value_name = "NAME")]
+    pub baseline: String,
+
+    /// The trackers to compare with the baseline. Default: every other tracker found.
+    #[arg(value_name = "TRACKER")]
+    pub others: Vec<String>,
+
+    /// Two identity switches of the same gt id are the same event when their frames differ
+    /// by at most this many frames.
+    #[arg(long, value_name = "FRAMES", default_value_t = DEFAULT_WINDOW)]
+    pub window: u32,
+
+    /// Output format: `table`, `markdown` (per sequence every metric with Δ columns, then
+    /// the switch counts and lists), `csv` (tracker, sequence, field, value, baseline, delta)
+    /// or `json`.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+
+    /// Write to FILE (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+/// Evaluates and compares the trackers `input` selects (restricted to `baseline` and
+/// `others` when `others` is not empty).
+pub fn comparison(input: &InputArgs, baseline: &str, others: &[String], window: u32) -> Result<Comparison> {
+    let mut config = input.config();
+    if !others.is_empty() {
+        config.trackers = std::iter::once(baseline.to_string()).chain(others.iter().cloned()).collect();
+    } else if !config.trackers.is_empty() && !config.trackers.iter().any(|t| t == baseline) {
+        config.trackers.push(baseline.to_string());
+    }
+    let evaluation = eval::evaluate(&config)?;
+    let explanation = events::explain(&config)?;
+    Comparison::new(evaluation, explanation, baseline, window)
+}
+
+/// Runs `mottrack compare`.
+pub fn execute(args: CompareArgs) -> Result<ExitCode> {
+    let comparison = comparison(&args.input, &args.baseline, &args.others, args.window)?;
+    emit(&render(&comparison, args.format), args.output.as_deref())?;
+    Ok(ExitCode::SUCCESS)
+}

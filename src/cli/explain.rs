@@ -1,0 +1,112 @@
+//! `mottrack explain`: every error event behind the CLEAR counts (identity switches,
+//! fragmentations, false positives, missed targets), one row each, from the very matching
+//! `mottrack eval` does. Also home of [`InputArgs`], the input options that `explain`,
+//! `compare`, `plot` and `report` share.
+
+use crate::eval::events::{self, EventKind};
+use crate::eval::{Benchmark, EvalConfig, MetricSet};
+use crate::report::explain::{EventFormat, EventSelection, render};
+use anyhow::Result;
+use clap::Args;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Which results to read against which ground truth (shared by explain, compare, plot and
+/// report).
+#[derive(Debug, Clone, Args)]
+pub struct InputArgs {
+    /// Results: a folder of `<SEQ>.txt` files (one tracker), or a folder of tracker folders
+    /// each holding `<SEQ>.txt` (what `mottrack run` writes).
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    pub results: PathBuf,
+
+    /// Split folder with one folder per sequence, each holding `seqinfo.ini` and
+    /// `gt/gt.txt` (e.g. MOT17/train).
+    #[arg(long, visible_alias = "data", value_name = "DIR", default_value = "data/synth/train")]
+    pub mot_dir: PathBuf,
+
+    /// Benchmark rules (MOT15: no preprocessing; MOT16/17/20: distractors removed). Default:
+    /// inferred from the sequence names, as `mottrack eval` does.
+    #[arg(long, value_enum, ignore_case = true)]
+    pub benchmark: Option<Benchmark>,
+
+    /// Only this sequence (repeat, or separate with commas). Default: every sequence with
+    /// gt/gt.txt.
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',')]
+    pub sequences: Vec<String>,
+
+    /// Only this tracker, a subfolder of --results (repeat, or separate with commas).
+    /// Default: every tracker found.
+    #[arg(long = "tracker", value_name = "NAME", value_delimiter = ',')]
+    pub trackers: Vec<String>,
+
+    /// Worker threads (0 = one per core). The output does not depend on it.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub threads: usize,
+}
+
+impl InputArgs {
+    /// The evaluation configuration (all metric families, no progress bar).
+    pub fn config(&self) -> EvalConfig {
+        EvalConfig {
+            mot_dir: self.mot_dir.clone(),
+            results: self.results.clone(),
+            benchmark: self.benchmark,
+            sequences: self.sequences.clone(),
+            trackers: self.trackers.clone(),
+            metrics: MetricSet::ALL,
+            threads: self.threads,
+            quiet: true,
+        }
+    }
+}
+
+/// Writes `text` to `output` atomically, or to standard output.
+pub fn emit(text: &str, output: Option<&Path>) -> Result<()> {
+    match output {
+        Some(path) => crate::io::atomic::write_atomic(path, text.as_bytes()),
+        None => {
+            let mut stdout = std::io::stdout().lock();
+            stdout.write_all(text.as_bytes())?;
+            stdout.flush()?;
+            Ok(())
+        }
+    }
+}
+
+/// Arguments of `mottrack explain`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Examples:\n  mottrack explain --results results/ --tracker dice-memory --kind idsw\n  mottrack explain --mot-dir MOT17/train --results res/ --seq MOT17-09-FRCNN --format csv --output events.csv\n  mottrack explain --results results/ --summary --format json\n\nThe events are the CLEAR pass's own decisions (TrackEval's rules, after preprocessing): per sequence they add up to IDSW, Frag, FP and FN of `mottrack eval`, and every listing ends with that check. Frames are 1-based; ids are the files' ids. IDSW columns: previous_id -> tracker_id, since_last_match (frames since the gt was last matched), unmatched_between (the gt was present but unmatched in between, e.g. occluded). Frag: gap = frames between the last match and the resumed run. Boxes (x,y,w,h): the gt's, or the tracker's for an FP."
+)]
+pub struct ExplainArgs {
+    /// Inputs.
+    #[command(flatten)]
+    pub input: InputArgs,
+
+    /// Kinds of event to list, comma-separated: idsw (identity switch), frag
+    /// (fragmentation), fp (false positive), fn (missed target). The totals count all.
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "idsw,frag,fp,fn")]
+    pub kind: Vec<EventKind>,
+
+    /// Per-frame counts (IDSW, Frag, FP, FN of every frame) instead of the events.
+    #[arg(long)]
+    pub summary: bool,
+
+    /// Output format: `table` (aligned, with totals per sequence), `csv` or `json`.
+    #[arg(long, value_enum, default_value_t = EventFormat::Table)]
+    pub format: EventFormat,
+
+    /// Write to FILE (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+/// Runs `mottrack explain`.
+pub fn execute(args: ExplainArgs) -> Result<ExitCode> {
+    let explanation = events::explain(&args.input.config())?;
+    let selection = EventSelection { kinds: args.kind.clone(), summary: args.summary };
+    emit(&render(&explanation, &selection, args.format), args.output.as_deref())?;
+    Ok(ExitCode::SUCCESS)
+}

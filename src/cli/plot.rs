@@ -1,0 +1,78 @@
+//! `mottrack plot`: one SVG plot (bars, alpha curves or an identity timeline).
+
+use crate::cli::explain::{InputArgs, emit};
+use crate::eval::{self, events};
+use crate::report::plot;
+use anyhow::{Result, bail};
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// A kind of plot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PlotKind {
+    /// Grouped bars of HOTA, MOTA and IDF1, one bar per tracker.
+    Bars,
+    /// HOTA, DetA and AssA against the localisation threshold alpha, one line per tracker.
+    Alpha,
+    /// One tracker's identity timeline on one sequence: frames on x, a row per gt id,
+    /// coloured by the covering tracker id, switches marked, missed stretches grey.
+    Timeline,
+}
+
+/// Arguments of `mottrack plot`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Examples:\n  mottrack plot --results results/ --kind bars --output bars.svg              # all sequences combined\n  mottrack plot --results results/ --kind alpha --seq SYNTH-01 --output alpha.svg\n  mottrack plot --mot-dir MOT17/train --results results-mot17 --kind timeline --seq MOT17-05-FRCNN --tracker dice-memory --output tl.svg"
+)]
+pub struct PlotArgs {
+    /// Inputs. `--seq`: the sequence to plot (bars and alpha: none = all combined;
+    /// timeline: required unless there is one). `--tracker`: for a timeline, the tracker
+    /// (required unless there is one).
+    #[command(flatten)]
+    pub input: InputArgs,
+
+    /// What to draw.
+    #[arg(long, value_enum)]
+    pub kind: PlotKind,
+
+    /// The SVG file to write (atomically); `-` for standard output.
+    #[arg(long, value_name = "FILE.svg")]
+    pub output: PathBuf,
+}
+
+/// Runs `mottrack plot`.
+pub fn execute(args: PlotArgs) -> Result<ExitCode> {
+    let input = &args.input;
+    if input.sequences.len() > 1 {
+        bail!("--seq: one sequence per plot (got {})", input.sequences.join(", "));
+    }
+    let sequence = input.sequences.first().map(String::as_str);
+    let svg = match args.kind {
+        PlotKind::Bars | PlotKind::Alpha => {
+            let mut config = input.config();
+            config.sequences.clear();
+            let evaluation = eval::evaluate(&config)?;
+            if args.kind == PlotKind::Bars {
+                plot::bars(&evaluation, sequence)?
+            } else {
+                plot::alpha(&evaluation, sequence)?
+            }
+        }
+        PlotKind::Timeline => {
+            let explanation = events::explain(&input.config())?;
+            let [tracker] = explanation.trackers.as_slice() else {
+                let names: Vec<&str> = explanation.trackers.iter().map(|t| t.name.as_str()).collect();
+                bail!("--kind timeline draws one tracker: pick one with --tracker ({})", names.join(", "));
+            };
+            let [events] = tracker.sequences.as_slice() else {
+                let names: Vec<&str> = tracker.sequences.iter().map(|s| s.sequence.as_str()).collect();
+                bail!("--kind timeline draws one sequence: pick one with --seq ({})", names.join(", "));
+            };
+            plot::timeline(events, &tracker.name)?.svg
+        }
+    };
+    let output = if args.output.as_os_str() == "-" { None } else { Some(args.output.as_path()) };
+    emit(&svg, output)?;
+    Ok(ExitCode::SUCCESS)
+}

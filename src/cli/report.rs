@@ -1,0 +1,60 @@
+//! `mottrack report`: one self-contained HTML page (inline SVG and CSS, no network) with
+//! the comparison table, the plots of every sequence and the top identity-switch events.
+
+use crate::cli::compare::comparison;
+use crate::cli::explain::InputArgs;
+use crate::report::compare::DEFAULT_WINDOW;
+use crate::report::html;
+use anyhow::{Context, Result};
+use clap::Args;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `mottrack report`.
+#[derive(Debug, Args)]
+#[command(
+    after_help = "Examples:\n  mottrack report --results results/ --out report/              # then open report/index.html\n  mottrack report --mot-dir MOT17/train --results results-mot17 --baseline baseline --out report-mot17\n\nThe page needs nothing but itself: open it from disk, attach it to a paper's supplement."
+)]
+pub struct ReportArgs {
+    /// Inputs.
+    #[command(flatten)]
+    pub input: InputArgs,
+
+    /// The folder to write `index.html` into (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+
+    /// The tracker the others are compared with. Default: `baseline` if there is one,
+    /// else the first tracker.
+    #[arg(long, value_name = "NAME")]
+    pub baseline: Option<String>,
+
+    /// Matching window of identity switches, in frames (see `mottrack compare --help`).
+    #[arg(long, value_name = "FRAMES", default_value_t = DEFAULT_WINDOW)]
+    pub window: u32,
+}
+
+/// Writes `DIR/index.html` for the trackers `input` selects; returns its path.
+pub fn write_report(input: &InputArgs, out: &std::path::Path, baseline: Option<&str>, window: u32) -> Result<PathBuf> {
+    let baseline = match baseline {
+        Some(name) => name.to_string(),
+        None => {
+            let trackers = crate::eval::Inputs::find(&input.config())?.trackers;
+            let names: Vec<&str> = trackers.iter().map(|t| t.name.as_str()).collect();
+            if names.contains(&"baseline") { "baseline".to_string() } else { names.first().unwrap_or(&"").to_string() }
+        }
+    };
+    let comparison = comparison(input, &baseline, &[], window)?;
+    let page = html::page(&comparison)?;
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let path = out.join("index.html");
+    crate::io::atomic::write_atomic(&path, page.as_bytes())?;
+    Ok(path)
+}
+
+/// Runs `mottrack report`.
+pub fn execute(args: ReportArgs) -> Result<ExitCode> {
+    let path = write_report(&args.input, &args.out, args.baseline.as_deref(), args.window)?;
+    eprintln!("wrote {}", path.display());
+    Ok(ExitCode::SUCCESS)
+}
