@@ -43,7 +43,7 @@ h1 { font-size: 26px; font-weight: 600; margin: 0 0 4px; letter-spacing: -0.01em
 h2 { font-size: 19px; font-weight: 600; margin: 40px 0 8px; padding-bottom: 4px; border-bottom: 1px solid var(--thin); }
 h3 { font-size: 15px; font-weight: 600; margin: 24px 0 6px; }
 p { margin: 6px 0; max-width: 78ch; }
-.meta { color: var(--muted); font-size: 14px; }
+.meta { color: var(--muted); font-size: 14px; max-width: none; }
 nav { font-size: 14px; margin: 14px 0 0; }
 nav a { margin-right: 14px; }
 a { color: #0b5cad; text-decoration: none; }
@@ -64,8 +64,8 @@ td.baseline-row { color: var(--muted); }
 .caption, figcaption { color: var(--muted); font-size: 13px; margin: 4px 0 0; max-width: 100ch; }
 figure { margin: 14px 0 22px; }
 .plots { display: flex; flex-wrap: wrap; gap: 8px 24px; align-items: flex-start; }
-.plots figure { width: min-content; margin: 10px 0 14px; }
-.plots figcaption { min-width: 100%; }
+.plots figure { margin: 10px 0 14px; max-width: 100%; }
+.plots figcaption { width: 0; min-width: 100%; }
 .plot svg { display: block; max-width: 100%; height: auto; border: 1px solid #eee; }
 .timeline { position: relative; display: inline-block; max-width: 100%; }
 .timeline svg { display: block; max-width: 100%; height: auto; border: 1px solid #eee; }
@@ -295,7 +295,7 @@ fn sequence_section(c: &Comparison, sequence: Option<&str>, out: &mut String) ->
             let totals = events.totals();
             let _ = writeln!(
                 out,
-                "</div><figcaption>Identity timeline of <b>{}</b> on {}: one row per gt id ({} ids), frames on x; a bar's colour is the tracker id matched to the gt (CLEAR matching), a black tick with ▼ an identity switch ({} here), a thin grey line a frame where the gt is present but unmatched; blank: the gt is not in the frame.</figcaption></figure>",
+                "</div><figcaption>Identity timeline of <b>{}</b> on {}: one row per gt id ({} ids), frames on x; a bar's colour is the tracker id matched to the gt (CLEAR matching), a black tick with ▲ an identity switch ({} here), a thin grey line a frame where the gt is present but unmatched; blank: the gt is not in the frame.</figcaption></figure>",
                 escape(&tracker.name),
                 escape(name),
                 events.timeline.len(),

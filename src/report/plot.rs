@@ -70,6 +70,30 @@ fn plot_error<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow!("cannot draw the plot: {e:?}")
 }
 
+/// A one-line legend centred in `area`: a swatch (or a line) in each tracker's colour and
+/// its name.
+fn legend(area: &DrawingArea<SVGBackend, Shift>, names: &[&str], line: bool) -> Result<()> {
+    let font = (FONT, 13).into_font().color(&INK);
+    let widths: Vec<i32> =
+        names.iter().map(|n| area.estimate_text_size(n, &font).map_or(8 * n.len() as i32, |(w, _)| w as i32)).collect();
+    let total: i32 = widths.iter().map(|w| w + 40).sum::<i32>() - 20;
+    let (w, h) = area.dim_in_pixel();
+    let mut x = (w as i32 - total).max(0) / 2;
+    let y = h as i32 / 2;
+    for (k, (name, width)) in names.iter().zip(widths).enumerate() {
+        let colour = tracker_colour(k);
+        if line {
+            area.draw(&PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(3))).map_err(plot_error)?;
+        } else {
+            area.draw(&Rectangle::new([(x + 2, y - 6), (x + 14, y + 6)], colour.filled())).map_err(plot_error)?;
+        }
+        let style = font.clone().pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw(&Text::new(name.to_string(), (x + 21, y), style)).map_err(plot_error)?;
+        x += width + 40;
+    }
+    Ok(())
+}
+
 /// The metrics of each tracker on `sequence` (`None`: all sequences combined).
 fn per_tracker<'a>(evaluation: &'a Evaluation, sequence: Option<&str>) -> Result<Vec<(&'a str, &'a Metrics)>> {
     evaluation
@@ -120,9 +144,14 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
+        let root = root
+            .titled(&format!("HOTA, MOTA, IDF1: {}", title(sequence)), (FONT, 19).into_font().color(&INK))
+            .map_err(plot_error)?;
+        let (strip, root) = root.split_vertically(26);
+        legend(&strip, &trackers.iter().map(|(n, _)| *n).collect::<Vec<_>>(), false)?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(format!("HOTA, MOTA, IDF1: {}", title(sequence)), (FONT, 19).into_font().color(&INK))
             .margin(12)
+            .margin_top(4)
             .x_label_area_size(36)
             .y_label_area_size(52)
             .build_cartesian_2d((0..slots as i32).into_segmented(), low..100.0)
@@ -147,7 +176,7 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
             .axis_desc_style((FONT, 14).into_font().color(&INK))
             .draw()
             .map_err(plot_error)?;
-        for (k, (tracker, _)) in trackers.iter().enumerate() {
+        for (k, _) in trackers.iter().enumerate() {
             let colour = tracker_colour(k);
             let bars = groups.iter().enumerate().map(move |(g, (_, values))| {
                 let slot = (g * (n + 1) + k) as i32;
@@ -156,11 +185,7 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
                     colour.filled(),
                 )
             });
-            chart
-                .draw_series(bars)
-                .map_err(plot_error)?
-                .label(*tracker)
-                .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], colour.filled()));
+            chart.draw_series(bars).map_err(plot_error)?;
             let labels = groups.iter().enumerate().map(move |(g, (_, values))| {
                 let slot = (g * (n + 1) + k) as i32;
                 let anchor = if values[k] >= 0.0 { VPos::Bottom } else { VPos::Top };
@@ -172,14 +197,6 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
             });
             chart.draw_series(labels).map_err(plot_error)?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(GRID)
-            .label_font((FONT, 13).into_font().color(&INK))
-            .draw()
-            .map_err(plot_error)?;
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
@@ -207,6 +224,8 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
                 (FONT, 18).into_font().color(&INK),
             )
             .map_err(plot_error)?;
+        let (strip, root) = root.split_vertically(24);
+        legend(&strip, &curves.iter().map(|(n, _)| *n).collect::<Vec<_>>(), true)?;
         let panels: Vec<DrawingArea<SVGBackend, Shift>> = root.split_evenly((1, 3));
         for (p, (panel, name)) in panels.iter().zip(["HOTA", "DetA", "AssA"]).enumerate() {
             let mut chart = ChartBuilder::on(panel)
@@ -230,29 +249,14 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
                 .axis_desc_style((FONT, 13).into_font().color(&INK))
                 .draw()
                 .map_err(plot_error)?;
-            for (k, (tracker, values)) in curves.iter().enumerate() {
+            for (k, (_, values)) in curves.iter().enumerate() {
                 let colour = tracker_colour(k);
                 let points: Vec<(f64, f64)> = alphas.iter().zip(values[p].iter()).map(|(&a, &v)| (a, 100.0 * v)).collect();
-                chart
-                    .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))
-                    .map_err(plot_error)?
-                    .label(*tracker)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2)));
+                chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(2))).map_err(plot_error)?;
                 chart
                     .draw_series(points.iter().map(|&point| Circle::new(point, 2, colour.filled())))
                     .map_err(plot_error)?;
             }
-            if p > 0 {
-                continue;
-            }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
-                .background_style(WHITE.mix(0.9))
-                .border_style(GRID)
-                .label_font((FONT, 12).into_font().color(&INK))
-                .draw()
-                .map_err(plot_error)?;
         }
         root.present().map_err(plot_error)?;
     }
@@ -312,7 +316,7 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
         let mut chart = ChartBuilder::on(&root)
             .caption(
                 format!(
-                    "{} · {tracker}: identity timeline (colour = tracker id, ▼ = identity switch, grey line = missed)",
+                    "{} · {tracker}: identity timeline (colour = tracker id, ▲ = identity switch, grey line = missed)",
                     events.sequence
                 ),
                 (FONT, 16).into_font().color(&INK),

@@ -1,0 +1,232 @@
+//! The HTML report in a real browser: `mottrack run` on the bundled benchmark, `mottrack
+//! report`, then headless Chromium opens the page. It must load with no script error, no
+//! console error and no network request; the metrics table has one row per (tracker,
+//! sequence) plus one combined row per tracker; every plot is there (bars and alpha curves
+//! per sequence and combined, a timeline per tracker and sequence, one mark per identity
+//! switch); every in-page link has its target. A screenshot is saved in the test's temp
+//! folder (and copied to `$MOTTRACK_SCREENSHOT` when that is set).
+//!
+//! Without a `chromium` on PATH the test skips with a message, unless
+//! `MOTTRACK_REQUIRE_SHARED=1` (CI), where it fails: `.ci/run` installs Chromium.
+
+mod common;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+fn chromium() -> Option<PathBuf> {
+    let path = std::env::var_os("PATH")?;
+    for dir in std::env::split_paths(&path) {
+        for name in ["chromium", "chromium-browser"] {
+            let candidate = dir.join(name);
+            if candidate.is_file() {
+                return Some(candidate);
+            }
+        }
+    }
+    if std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
+        panic!("chromium not found on PATH, and MOTTRACK_REQUIRE_SHARED=1 requires the browser test to run");
+    }
+    eprintln!("SKIPPED: chromium not found on PATH; the browser test of the HTML report needs it");
+    None
+}
+
+/// Runs headless Chromium with `extra` arguments on `page`; returns (stdout, stderr).
+fn run_chromium(browser: &Path, profile: &Path, extra: &[String], page: &Path) -> (String, String) {
+    let mut child = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--enable-logging=stderr",
+            "--v=0",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .args(extra)
+        .arg(format!("file://{}", page.display()))
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("chromium starts");
+    let stdout = child.stdout.take().unwrap();
+    let stderr = child.stderr.take().unwrap();
+    let out = std::thread::spawn(move || std::io::read_to_string(stdout).unwrap_or_default());
+    let err = std::thread::spawn(move || std::io::read_to_string(stderr).unwrap_or_default());
+    let start = Instant::now();
+    loop {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        if start.elapsed() > Duration::from_secs(180) {
+            let _ = child.kill();
+            panic!("chromium did not finish within 180 s");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    (out.join().unwrap(), err.join().unwrap())
+}
+
+/// Collects errors and, after load, the facts the test checks into `<pre id="probe">`.
+const PROBE: &str = r##"<script>
+window.__errors = [];
+window.addEventListener('error', function (e) { window.__errors.push('error: ' + e.message); }, true);
+(function () {
+  var original = console.error;
+  console.error = function () { window.__errors.push('console.error: ' + Array.prototype.join.call(arguments, ' ')); original.apply(console, arguments); };
+})();
+window.addEventListener('load', function () {
+  var rows = document.querySelectorAll('#metrics-table tbody tr');
+  var pairs = [], combined = [];
+  rows.forEach(function (r) { (r.dataset.sequence === 'COMBINED' ? combined : pairs).push(r.dataset.tracker + '|' + r.dataset.sequence); });
+  var count = function (kind) { return document.querySelectorAll('figure[data-plot="' + kind + '"] svg').length; };
+  var broken = [];
+  document.querySelectorAll('a[href^="#"]').forEach(function (a) { if (!document.getElementById(a.getAttribute('href').slice(1))) broken.push(a.getAttribute('href')); });
+  var external = [];
+  document.querySelectorAll('[src], link[href], a[href]:not([href^="#"])').forEach(function (e) { external.push(e.outerHTML.slice(0, 80)); });
+  var probe = document.createElement('pre');
+  probe.id = 'probe';
+  probe.textContent = JSON.stringify({
+    rows: rows.length, pairs: pairs, combined: combined,
+    bars: count('bars'), alpha: count('alpha'), timeline: count('timeline'),
+    marks: document.querySelectorAll('figure[data-plot="timeline"] a.mark').length,
+    svgWidth: Array.prototype.map.call(document.querySelectorAll('figure svg'), function (s) { return s.getBoundingClientRect().width; }),
+    broken: broken, external: external, errors: window.__errors
+  });
+  document.body.appendChild(probe);
+});
+</script>"##;
+
+fn unescape(text: &str) -> String {
+    text.replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", "\"").replace("&amp;", "&")
+}
+
+#[test]
+fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
+    let Some(browser) = chromium() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let results = dir.path().join("results");
+    let root = Path::new(ROOT);
+    let mot_dir = root.join("data/synth/train");
+    common::mottrack()
+        .args(["run", "--quiet", "--no-eval"])
+        .arg("--mot-dir")
+        .arg(&mot_dir)
+        .arg("--detections")
+        .arg(root.join("data/synth/detections"))
+        .arg("--out")
+        .arg(&results)
+        .assert()
+        .success();
+    let report = dir.path().join("report");
+    common::mottrack()
+        .arg("report")
+        .arg("--mot-dir")
+        .arg(&mot_dir)
+        .arg("--results")
+        .arg(&results)
+        .arg("--out")
+        .arg(&report)
+        .assert()
+        .success();
+    let page = report.join("index.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    for needle in ["<script", "<link", "<img", "<iframe", "@import", "url("] {
+        assert!(!html.contains(needle), "the page must be self-contained, found {needle}");
+    }
+
+    // The number of identity switches, from explain.
+    let explain = common::mottrack()
+        .args(["explain", "--format", "json", "--kind", "idsw"])
+        .arg("--mot-dir")
+        .arg(&mot_dir)
+        .arg("--results")
+        .arg(&results)
+        .output()
+        .unwrap();
+    assert!(explain.status.success());
+    let explain: Value = serde_json::from_slice(&explain.stdout).unwrap();
+    let mut switches = 0;
+    let mut trackers = Vec::new();
+    let mut sequences = Vec::new();
+    for t in explain["trackers"].as_array().unwrap() {
+        trackers.push(t["name"].as_str().unwrap().to_string());
+        for s in t["sequences"].as_array().unwrap() {
+            switches += s["totals"]["IDSW"].as_u64().unwrap();
+            let name = s["name"].as_str().unwrap().to_string();
+            if !sequences.contains(&name) {
+                sequences.push(name);
+            }
+        }
+    }
+    assert_eq!(trackers.len(), 3);
+    assert_eq!(sequences.len(), 3);
+    assert!(switches > 0);
+
+    // The page with the probe script, in the same folder.
+    let probe_page = report.join("probe.html");
+    std::fs::write(&probe_page, html.replacen("<head>", &format!("<head>\n{PROBE}"), 1)).unwrap();
+    let profile = dir.path().join("profile");
+    std::fs::create_dir_all(&profile).unwrap();
+    let (dom, log) = run_chromium(
+        &browser,
+        &profile,
+        &["--dump-dom".into(), "--virtual-time-budget=5000".into(), "--window-size=1400,3000".into()],
+        &probe_page,
+    );
+    let marker = "<pre id=\"probe\">";
+    let start = dom.find(marker).unwrap_or_else(|| panic!("the probe did not run; chromium said:\n{log}")) + marker.len();
+    let end = dom[start..].find("</pre>").expect("the probe output ends") + start;
+    let probe: Value = serde_json::from_str(&unescape(&dom[start..end])).expect("the probe output parses");
+    assert_eq!(probe["errors"], serde_json::json!([]), "script or console errors");
+    for line in log.lines() {
+        let lower = line.to_lowercase();
+        assert!(
+            !(line.contains("CONSOLE") && (lower.contains("error") || lower.contains("uncaught"))),
+            "console error: {line}"
+        );
+        assert!(!line.contains("net::ERR_"), "a network request failed: {line}");
+    }
+    assert_eq!(probe["external"], serde_json::json!([]), "no external resources");
+    assert_eq!(probe["broken"], serde_json::json!([]), "in-page links without a target");
+    let pairs: Vec<String> = probe["pairs"].as_array().unwrap().iter().map(|v| v.as_str().unwrap().to_string()).collect();
+    assert_eq!(pairs.len(), trackers.len() * sequences.len(), "one row per (tracker, sequence): {pairs:?}");
+    for t in &trackers {
+        for s in &sequences {
+            assert!(pairs.contains(&format!("{t}|{s}")), "no row for {t} on {s}");
+        }
+    }
+    assert_eq!(probe["combined"].as_array().unwrap().len(), trackers.len());
+    assert_eq!(probe["rows"].as_u64().unwrap() as usize, trackers.len() * (sequences.len() + 1));
+    assert_eq!(probe["bars"].as_u64().unwrap() as usize, sequences.len() + 1, "bars per sequence and combined");
+    assert_eq!(probe["alpha"].as_u64().unwrap() as usize, sequences.len() + 1, "alpha curves per sequence and combined");
+    assert_eq!(probe["timeline"].as_u64().unwrap() as usize, trackers.len() * sequences.len(), "a timeline per pair");
+    assert_eq!(probe["marks"].as_u64().unwrap(), switches, "a mark per identity switch");
+    for width in probe["svgWidth"].as_array().unwrap() {
+        assert!(width.as_f64().unwrap() > 300.0, "every plot is rendered at a readable size: {width}");
+    }
+
+    // The screenshot, of the page itself.
+    let screenshot = dir.path().join("report.png");
+    let (_, log) = run_chromium(
+        &browser,
+        &profile,
+        &[format!("--screenshot={}", screenshot.display()), "--window-size=1400,3000".into()],
+        &page,
+    );
+    let png = std::fs::read(&screenshot).unwrap_or_else(|e| panic!("no screenshot ({e}); chromium said:\n{log}"));
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "the screenshot is a PNG");
+    assert!(png.len() > 50_000, "the screenshot has content ({} bytes)", png.len());
+    eprintln!("screenshot: {}", screenshot.display());
+    if let Some(copy) = std::env::var_os("MOTTRACK_SCREENSHOT") {
+        std::fs::copy(&screenshot, &copy).unwrap();
+    }
+}
