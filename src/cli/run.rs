@@ -52,6 +52,14 @@ pub struct RunArgs {
     /// Format of the comparison printed after the run.
     #[arg(long, value_name = "FORMAT", value_enum, default_value = "table")]
     pub format: crate::eval::Format,
+    /// Add a Δ column after each metric of the comparison (table or markdown): the
+    /// difference from this variant on the same sequence, e.g. `--delta baseline`.
+    #[arg(long, value_name = "VARIANT")]
+    pub delta: Option<String>,
+    /// After the evaluation, write the HTML report (comparison, plots, identity switches;
+    /// see `mottrack report`) to DIR/index.html, compared with --delta or `baseline`.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
 }
 
 fn parse_dimension(text: &str) -> Result<usize, String> {
@@ -63,6 +71,9 @@ fn parse_dimension(text: &str) -> Result<usize, String> {
 
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
+    if args.delta.is_some() && !matches!(args.format, crate::eval::Format::Table | crate::eval::Format::Markdown) {
+        anyhow::bail!("--delta adds a column to the table and markdown formats; for csv or json use `mottrack compare`");
+    }
     let mut configs: Vec<LoadedConfig> = Vec::new();
     let variants: Vec<String> = if args.variants.is_empty() && args.configs.is_empty() {
         DEFAULT_VARIANTS.iter().map(|name| name.to_string()).collect()
@@ -125,13 +136,32 @@ fn compare(plan: &RunPlan, args: &RunArgs) -> anyhow::Result<()> {
     // One evaluation for all variants: the gt is read and preprocessed once.
     let combined = Some(crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?);
     if let Some(evaluation) = combined {
-        let report = crate::eval::render(&evaluation, args.format);
+        let markdown = args.format == crate::eval::Format::Markdown;
+        let report = match &args.delta {
+            Some(baseline) => crate::report::compare::render_delta_table(&evaluation, baseline, markdown)?,
+            None => crate::eval::render(&evaluation, args.format),
+        };
         if args.format == crate::eval::Format::Table && !args.quiet {
             eprintln!();
         }
         print!("{report}");
         if !report.ends_with('\n') {
             println!();
+        }
+    }
+    if let Some(dir) = &args.report {
+        let input = crate::cli::explain::InputArgs {
+            results: args.out.clone(),
+            mot_dir: args.mot_dir.clone(),
+            benchmark: None,
+            sequences: config.sequences.clone(),
+            trackers: config.trackers.clone(),
+            threads: args.threads,
+        };
+        let window = crate::report::compare::DEFAULT_WINDOW;
+        let path = crate::cli::report::write_report(&input, dir, args.delta.as_deref(), window)?;
+        if !args.quiet {
+            eprintln!("report: {}", path.display());
         }
     }
     Ok(())
