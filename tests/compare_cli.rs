@@ -27,7 +27,8 @@ fn bundled_results(dir: &Path) -> (PathBuf, PathBuf) {
 }
 
 fn stdout_of(args: &[&str], mot_dir: &Path, results: &Path) -> String {
-    let output = common::mottrack().args(args).arg("--mot-dir").arg(mot_dir).arg("--results").arg(results).output().unwrap();
+    let output =
+        common::mottrack().args(args).arg("--mot-dir").arg(mot_dir).arg("--results").arg(results).output().unwrap();
     assert!(output.status.success(), "mottrack {args:?} failed: {}", String::from_utf8_lossy(&output.stderr));
     String::from_utf8(output.stdout).unwrap()
 }
@@ -152,7 +153,10 @@ fn plot_draws_every_kind_as_svg() {
         let svg = std::fs::read_to_string(&out).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{kind}");
         for name in ["baseline", "dice", "dice-memory"].iter().filter(|_| kind != "timeline") {
-            assert!(svg.contains(&format!(">\n{name}\n</text>")) || svg.contains(&format!(">{name}</text>")), "{kind}: legend {name}");
+            assert!(
+                svg.contains(&format!(">\n{name}\n</text>")) || svg.contains(&format!(">{name}</text>")),
+                "{kind}: legend {name}"
+            );
         }
     }
     // A timeline needs one tracker.
@@ -241,7 +245,18 @@ fn the_timeline_of_a_long_real_sequence_has_a_row_per_gt_id() {
         .success();
     let svg = std::fs::read_to_string(&out).unwrap();
     let eval: Value = serde_json::from_str(&stdout_of(
-        &["eval", "--quiet", "--format", "json", "--metrics", "clear", "--tracker", "dice-memory", "--seq", "MOT17-05-FRCNN"],
+        &[
+            "eval",
+            "--quiet",
+            "--format",
+            "json",
+            "--metrics",
+            "clear",
+            "--tracker",
+            "dice-memory",
+            "--seq",
+            "MOT17-05-FRCNN",
+        ],
         &mot_dir,
         &results,
     ))

@@ -41,14 +41,8 @@ fn reference_sets(shared: &Path) -> Vec<(&'static str, PathBuf, PathBuf)> {
 }
 
 fn json_of(args: &[&str], mot_dir: &Path, results: &Path) -> Value {
-    let output = common::mottrack()
-        .args(args)
-        .arg("--mot-dir")
-        .arg(mot_dir)
-        .arg("--results")
-        .arg(results)
-        .output()
-        .unwrap();
+    let output =
+        common::mottrack().args(args).arg("--mot-dir").arg(mot_dir).arg("--results").arg(results).output().unwrap();
     assert!(output.status.success(), "mottrack {args:?} failed: {}", String::from_utf8_lossy(&output.stderr));
     serde_json::from_slice(&output.stdout).expect("the JSON parses")
 }
@@ -80,7 +74,11 @@ fn events_add_up_to_clear_counts_on_every_reference_set() {
                     *counted.entry(event["kind"].as_str().unwrap()).or_default() += 1;
                 }
                 let per_frame = summary["trackers"][k]["sequences"][s]["per_frame"].as_array().unwrap();
-                assert_eq!(per_frame.len() as u64, xs["frames"].as_u64().unwrap(), "{name} {sequence}: one summary row a frame");
+                assert_eq!(
+                    per_frame.len() as u64,
+                    xs["frames"].as_u64().unwrap(),
+                    "{name} {sequence}: one summary row a frame"
+                );
                 for (kind, field) in FIELDS {
                     let clear = es["metrics"][field].as_u64().unwrap();
                     let events = counted.get(kind).copied().unwrap_or(0);
@@ -101,7 +99,8 @@ fn events_add_up_to_clear_counts_on_every_reference_set() {
 fn switch_details_are_consistent_on_real_data() {
     let Some(shared) = common::shared() else { return };
     let (_, mot_dir, results) = reference_sets(&shared).remove(0);
-    let explain = json_of(&["explain", "--format", "json", "--kind", "idsw,frag", "--seq", "MOT16-09"], &mot_dir, &results);
+    let explain =
+        json_of(&["explain", "--format", "json", "--kind", "idsw,frag", "--seq", "MOT16-09"], &mot_dir, &results);
     let events = explain["trackers"][0]["sequences"][0]["events"].as_array().unwrap();
     let switches: Vec<&Value> = events.iter().filter(|e| e["kind"] == "idsw").collect();
     assert!(!switches.is_empty());

@@ -183,7 +183,8 @@ fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
         &probe_page,
     );
     let marker = "<pre id=\"probe\">";
-    let start = dom.find(marker).unwrap_or_else(|| panic!("the probe did not run; chromium said:\n{log}")) + marker.len();
+    let start =
+        dom.find(marker).unwrap_or_else(|| panic!("the probe did not run; chromium said:\n{log}")) + marker.len();
     let end = dom[start..].find("</pre>").expect("the probe output ends") + start;
     let probe: Value = serde_json::from_str(&unescape(&dom[start..end])).expect("the probe output parses");
     assert_eq!(probe["errors"], serde_json::json!([]), "script or console errors");
@@ -197,7 +198,8 @@ fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
     }
     assert_eq!(probe["external"], serde_json::json!([]), "no external resources");
     assert_eq!(probe["broken"], serde_json::json!([]), "in-page links without a target");
-    let pairs: Vec<String> = probe["pairs"].as_array().unwrap().iter().map(|v| v.as_str().unwrap().to_string()).collect();
+    let pairs: Vec<String> =
+        probe["pairs"].as_array().unwrap().iter().map(|v| v.as_str().unwrap().to_string()).collect();
     assert_eq!(pairs.len(), trackers.len() * sequences.len(), "one row per (tracker, sequence): {pairs:?}");
     for t in &trackers {
         for s in &sequences {
@@ -207,7 +209,11 @@ fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
     assert_eq!(probe["combined"].as_array().unwrap().len(), trackers.len());
     assert_eq!(probe["rows"].as_u64().unwrap() as usize, trackers.len() * (sequences.len() + 1));
     assert_eq!(probe["bars"].as_u64().unwrap() as usize, sequences.len() + 1, "bars per sequence and combined");
-    assert_eq!(probe["alpha"].as_u64().unwrap() as usize, sequences.len() + 1, "alpha curves per sequence and combined");
+    assert_eq!(
+        probe["alpha"].as_u64().unwrap() as usize,
+        sequences.len() + 1,
+        "alpha curves per sequence and combined"
+    );
     assert_eq!(probe["timeline"].as_u64().unwrap() as usize, trackers.len() * sequences.len(), "a timeline per pair");
     assert_eq!(probe["marks"].as_u64().unwrap(), switches, "a mark per identity switch");
     for width in probe["svgWidth"].as_array().unwrap() {

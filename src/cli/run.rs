@@ -72,7 +72,9 @@ fn parse_dimension(text: &str) -> Result<usize, String> {
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
     if args.delta.is_some() && !matches!(args.format, crate::eval::Format::Table | crate::eval::Format::Markdown) {
-        anyhow::bail!("--delta adds a column to the table and markdown formats; for csv or json use `mottrack compare`");
+        anyhow::bail!(
+            "--delta adds a column to the table and markdown formats; for csv or json use `mottrack compare`"
+        );
     }
     let mut configs: Vec<LoadedConfig> = Vec::new();
     let variants: Vec<String> = if args.variants.is_empty() && args.configs.is_empty() {

@@ -296,12 +296,8 @@ impl<'a> Collector<'a> {
     }
 
     fn finish(self) -> (Vec<Event>, Vec<TimelineRow>) {
-        let mut timeline: Vec<TimelineRow> = self
-            .spans
-            .into_iter()
-            .zip(self.gt_original)
-            .map(|(spans, gt_id)| TimelineRow { gt_id, spans })
-            .collect();
+        let mut timeline: Vec<TimelineRow> =
+            self.spans.into_iter().zip(self.gt_original).map(|(spans, gt_id)| TimelineRow { gt_id, spans }).collect();
         timeline.sort_by_key(|row| row.gt_id);
         (self.events, timeline)
     }
@@ -426,7 +422,10 @@ pub fn explain(config: &EvalConfig) -> Result<Explanation> {
         let mut results = collect_all(results)?.into_iter();
         let trackers = trackers
             .iter()
-            .map(|t| TrackerEvents { name: t.name.clone(), sequences: results.by_ref().take(sequences.len()).collect() })
+            .map(|t| TrackerEvents {
+                name: t.name.clone(),
+                sequences: results.by_ref().take(sequences.len()).collect(),
+            })
             .collect();
         Ok(Explanation { benchmark, benchmark_source, trackers })
     })
@@ -484,12 +483,12 @@ mod tests {
         tracker += &tracker_line(5, 2, 1.0);
         let e = events(&gt, &tracker, 5);
         assert_eq!(e.totals(), EventTotals::of_clear(&e.clear));
-        assert_eq!(e.totals(), EventTotals { id_switches: 1, fragmentations: 1, false_positives: 2, false_negatives: 2 });
-        let switch = e.switches().next().unwrap();
         assert_eq!(
-            (switch.frame, switch.gt_id, switch.previous_id, switch.tracker_id),
-            (5, Some(7), Some(1), Some(2))
+            e.totals(),
+            EventTotals { id_switches: 1, fragmentations: 1, false_positives: 2, false_negatives: 2 }
         );
+        let switch = e.switches().next().unwrap();
+        assert_eq!((switch.frame, switch.gt_id, switch.previous_id, switch.tracker_id), (5, Some(7), Some(1), Some(2)));
         assert_eq!((switch.since_last_match, switch.unmatched_between), (Some(3), Some(true)));
         let frag = e.events.iter().find(|e| e.kind == EventKind::Fragmentation).unwrap();
         assert_eq!((frag.frame, frag.gap, frag.tracker_id), (5, Some(2), Some(2)));

@@ -243,7 +243,13 @@ fn layout(header: &[String], body: &[Vec<String>], labels: usize, markdown: bool
         return out;
     }
     let widths: Vec<usize> = (0..header.len())
-        .map(|i| std::iter::once(header).chain(body.iter().map(|r| r.as_slice())).map(|r| r[i].chars().count()).max().unwrap_or(0))
+        .map(|i| {
+            std::iter::once(header)
+                .chain(body.iter().map(|r| r.as_slice()))
+                .map(|r| r[i].chars().count())
+                .max()
+                .unwrap_or(0)
+        })
         .collect();
     let line = |cells: &[String]| {
         let mut text = String::new();
@@ -332,7 +338,11 @@ pub fn describe_switch(e: &Event) -> String {
 fn render_text(c: &Comparison, markdown: bool) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{}", crate::eval::report::benchmark_note(&c.evaluation));
-    let _ = writeln!(out, "Baseline: {}; Δ = tracker - baseline (percentage points for scores, counts otherwise)", c.baseline);
+    let _ = writeln!(
+        out,
+        "Baseline: {}; Δ = tracker - baseline (percentage points for scores, counts otherwise)",
+        c.baseline
+    );
     let names: Vec<&str> = c.evaluation.trackers.iter().map(|t| t.name.as_str()).collect();
     let Some(base) = c.evaluation.trackers.iter().find(|t| t.name == c.baseline) else { return out };
     let sequences: Vec<&str> = base.sequences.iter().map(|s| s.name.as_str()).chain(["COMBINED"]).collect();
@@ -382,7 +392,9 @@ fn render_text(c: &Comparison, markdown: bool) -> String {
         out.push('\n');
     }
     let header: Vec<String> =
-        ["Tracker", "Sequence", "baseline IDSW", "tracker IDSW", "fixed", "introduced", "persist"].map(String::from).into();
+        ["Tracker", "Sequence", "baseline IDSW", "tracker IDSW", "fixed", "introduced", "persist"]
+            .map(String::from)
+            .into();
     let mut body = Vec::new();
     for d in &c.diffs {
         for (k, s) in d.sequences.iter().enumerate() {
@@ -420,7 +432,8 @@ fn render_text(c: &Comparison, markdown: bool) -> String {
             );
             for s in &d.sequences {
                 for e in if pick { &s.fixed } else { &s.introduced } {
-                    let _ = writeln!(out, "{}{}  {}", if markdown { "- " } else { "  " }, s.sequence, describe_switch(e));
+                    let _ =
+                        writeln!(out, "{}{}  {}", if markdown { "- " } else { "  " }, s.sequence, describe_switch(e));
                 }
             }
         }

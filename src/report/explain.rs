@@ -140,7 +140,11 @@ fn render_csv(explanation: &Explanation, selection: &EventSelection) -> String {
 fn render_table(explanation: &Explanation, selection: &EventSelection) -> String {
     let columns: &[&str] = if selection.summary { &SUMMARY_COLUMNS } else { &EVENT_COLUMNS };
     let mut out = String::new();
-    let _ = writeln!(out, "{}", crate::eval::report::benchmark_note_of(explanation.benchmark, explanation.benchmark_source));
+    let _ = writeln!(
+        out,
+        "{}",
+        crate::eval::report::benchmark_note_of(explanation.benchmark, explanation.benchmark_source)
+    );
     for tracker in &explanation.trackers {
         for s in &tracker.sequences {
             let body = rows(&tracker.name, s, selection);

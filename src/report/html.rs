@@ -179,7 +179,13 @@ fn top_events(c: &Comparison) -> Vec<TopEvent<'_>> {
                 rows.push((c.baseline.as_str(), s.sequence.as_str(), e, format!("fixed by {}", d.tracker), "fixed"));
             }
             for e in &s.introduced {
-                rows.push((d.tracker.as_str(), s.sequence.as_str(), e, format!("introduced by {}", d.tracker), "introduced"));
+                rows.push((
+                    d.tracker.as_str(),
+                    s.sequence.as_str(),
+                    e,
+                    format!("introduced by {}", d.tracker),
+                    "introduced",
+                ));
             }
         }
     }

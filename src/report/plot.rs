@@ -102,12 +102,13 @@ fn per_tracker<'a>(evaluation: &'a Evaluation, sequence: Option<&str>) -> Result
         .map(|t| {
             let metrics = match sequence {
                 None => &t.combined,
-                Some(name) => &t
-                    .sequences
-                    .iter()
-                    .find(|s| s.name == name)
-                    .ok_or_else(|| anyhow!("sequence {name} is not in the results of {}", t.name))?
-                    .metrics,
+                Some(name) => {
+                    &t.sequences
+                        .iter()
+                        .find(|s| s.name == name)
+                        .ok_or_else(|| anyhow!("sequence {name} is not in the results of {}", t.name))?
+                        .metrics
+                }
             };
             Ok((t.name.as_str(), metrics))
         })
@@ -251,7 +252,8 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
                 .map_err(plot_error)?;
             for (k, (_, values)) in curves.iter().enumerate() {
                 let colour = tracker_colour(k);
-                let points: Vec<(f64, f64)> = alphas.iter().zip(values[p].iter()).map(|(&a, &v)| (a, 100.0 * v)).collect();
+                let points: Vec<(f64, f64)> =
+                    alphas.iter().zip(values[p].iter()).map(|(&a, &v)| (a, 100.0 * v)).collect();
                 chart.draw_series(LineSeries::new(points.clone(), colour.stroke_width(2))).map_err(plot_error)?;
                 chart
                     .draw_series(points.iter().map(|&point| Circle::new(point, 2, colour.filled())))
@@ -370,9 +372,11 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
             }))
             .map_err(plot_error)?;
         chart
-            .draw_series(switches.iter().map(|&(frame, _, r)| {
-                TriangleMarker::new((frame as f64, y_of(r) + 0.75), 3, BLACK.filled())
-            }))
+            .draw_series(
+                switches
+                    .iter()
+                    .map(|&(frame, _, r)| TriangleMarker::new((frame as f64, y_of(r) + 0.75), 3, BLACK.filled())),
+            )
             .map_err(plot_error)?;
         for &(frame, gt_id, r) in &switches {
             let (px, py) = chart.backend_coord(&(frame as f64, y_of(r)));
