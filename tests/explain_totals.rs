@@ -91,8 +91,8 @@ fn events_add_up_to_clear_counts_on_every_reference_set() {
             }
         }
     }
-    // 7 + 7 MOT16 sequences, the small sets, and the MOT17 tracker's sequences.
-    assert!(sequences_checked >= 20, "only {sequences_checked} sequences checked");
+    // 7 + 7 MOT16 sequences, 2 + 3 of the small sets, the MOT17 tracker's 21.
+    assert_eq!(sequences_checked, 40, "every sequence of every reference set is checked");
 }
 
 #[test]

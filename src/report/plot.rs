@@ -429,7 +429,8 @@ mod tests {
         assert!(plot.svg.matches("<polygon").count() + plot.svg.matches("<path").count() > 0);
         assert_eq!(plot.marks.len(), 1);
         let m = plot.marks[0];
-        assert!(m.x > 0.5 && m.x < 0.6 && m.y > 0.0 && m.y < 1.0, "{m:?}");
+        // Frame 60 of 100, right of the 58 px of margin and labels; gt 4 is the top row of two.
+        assert!(m.x > 0.55 && m.x < 0.65 && m.y > 0.0 && m.y < 0.5, "{m:?}");
         assert_ne!(id_colour(1), id_colour(2));
     }
 }
