@@ -335,7 +335,7 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
             .bold_line_style(GRID)
             .light_line_style(WHITE)
             .x_labels(12)
-            .y_labels((rows / 4).clamp(2, 40))
+            .y_labels(rows.clamp(2, 40))
             .y_label_formatter(&|y| {
                 let r = rows as f64 - 1.0 - y;
                 if (r - r.round()).abs() < 0.01 && r >= -0.01 {
