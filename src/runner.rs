@@ -159,13 +159,20 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
             };
             let path = result_path(&plan.out_dir, name, &sequence.name);
             let (output, format) = match variant {
-                VariantConfig::DeepSort(loaded) => {
-                    let output = track_sequence(file, &loaded.config, on_frame);
-                    report.ids_created = output.stats.ids_created;
-                    report.reidentifications = output.stats.reidentifications;
-                    report.restored = output.stats.restored;
-                    (output.rows, loaded.config.output.format)
-                }
+                VariantConfig::DeepSort(loaded) => match track_sequence(file, &loaded.config, on_frame) {
+                    Ok(output) => {
+                        report.ids_created = output.stats.ids_created;
+                        report.reidentifications = output.stats.reidentifications;
+                        report.restored = output.stats.restored;
+                        (output.rows, loaded.config.output.format)
+                    }
+                    Err(error) => {
+                        let _ = std::fs::remove_file(&path);
+                        report.seconds = start.elapsed().as_secs_f64();
+                        report.outcome = Err(format!("{error:#}"));
+                        return report;
+                    }
+                },
                 VariantConfig::Peer { variant, .. } => match track_peer_sequence(file, &variant.peer, on_frame) {
                     Ok(output) => {
                         report.ids_created = output.ids_created;

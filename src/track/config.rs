@@ -85,6 +85,25 @@ pub struct DetectionConfig {
     pub nms_max_overlap: f64,
     /// Drop boxes with height `< min_height` pixels.
     pub min_height: f64,
+    /// `"off"`, or keep only detections with `confidence > score_above` (strict: OC-SORT's
+    /// `det_thresh`).
+    pub score_above: OptionalGate,
+    /// The order detections enter the tracker (and so the order of new ids).
+    pub order: DetectionOrder,
+    /// True: a frame without any detection rows is not passed to the tracker at all (no
+    /// prediction, no frame count; ByteTrack's and OC-SORT's evaluators). False: every
+    /// frame is a step (Deep SORT, SORT).
+    pub skip_empty_frames: bool,
+}
+
+/// The order of a frame's detections.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DetectionOrder {
+    /// Deep SORT's NMS order: descending confidence, ties by descending file position.
+    Confidence,
+    /// File order, no NMS (SORT, OC-SORT, ByteTrack).
+    File,
 }
 
 /// The motion model (`src/track/motion/`).
@@ -98,6 +117,21 @@ pub enum MotionConfig {
     /// `(1 - confidence)^2` in the update (gating keeps the unscaled noise).
     #[serde(rename = "deepsort-nsa")]
     DeepSortNsa {},
+    /// SORT's filterpy Kalman filter in `[x, y, s, r]` (`motion/xysr.rs`).
+    #[serde(rename = "xysr")]
+    Xysr {
+        /// `r = w / (h + ratio_epsilon)` in `convert_bbox_to_z` (SORT 0).
+        ratio_epsilon: f64,
+    },
+    /// OC-SORT's filter: SORT's with observation-centric re-update (ORU) after a gap, and
+    /// the observation history that VDC, OCR and the output read (`motion/ocsort.rs`).
+    #[serde(rename = "ocsort")]
+    OcSort {
+        /// `r = w / (h + ratio_epsilon)` (OC-SORT 1e-6).
+        ratio_epsilon: f64,
+        /// Velocity measured from the observation `delta_t` ages back.
+        delta_t: u64,
+    },
 }
 
 /// The appearance state a track keeps (`src/track/appearance.rs`).
@@ -200,6 +234,23 @@ pub enum StageConfig {
         /// Assignment solver.
         solver: SolverKind,
     },
+    /// SORT's IoU association (`stages/sort_iou.rs`) of all tracks' predicted boxes and the
+    /// detections: the one-to-one `iou > threshold` shortcut, else `lapjv(-(iou + vdc))`;
+    /// pairs with `iou < iou_threshold` rejected. With `inertia`, OC-SORT's first round
+    /// (velocity-direction consistency term).
+    #[serde(rename = "sort-iou")]
+    SortIou {
+        /// Minimum IoU of a match.
+        iou_threshold: f64,
+        /// `"off"` (SORT), or the weight of OC-SORT's velocity-direction cost.
+        inertia: OptionalGate,
+    },
+    /// OC-SORT's observation-centric recovery (`stages/ocr.rs`): the leftovers by IoU
+    /// against each track's last observation, `lapjv(-iou)`.
+    Ocr {
+        /// Minimum IoU of a match (the stage runs only if the best IoU exceeds it).
+        iou_threshold: f64,
+    },
 }
 
 impl StageConfig {
@@ -210,6 +261,8 @@ impl StageConfig {
             Self::Appearance { .. } => "appearance",
             Self::Overlap { .. } => "overlap",
             Self::Memory { .. } => "memory",
+            Self::SortIou { .. } => "sort-iou",
+            Self::Ocr { .. } => "ocr",
         }
     }
 
@@ -217,7 +270,7 @@ impl StageConfig {
     pub fn uses_appearance(&self) -> bool {
         match self {
             Self::Cascade { .. } | Self::Appearance { .. } => true,
-            Self::Overlap { .. } => false,
+            Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } => false,
             Self::Memory { max_cosine_distance, .. } => max_cosine_distance.0.is_some(),
         }
     }
@@ -226,7 +279,7 @@ impl StageConfig {
     pub fn uses_mahalanobis(&self) -> bool {
         match self {
             Self::Cascade { .. } | Self::Appearance { .. } => true,
-            Self::Overlap { .. } => false,
+            Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } => false,
             Self::Memory { gating_threshold, .. } => gating_threshold.0.is_some(),
         }
     }
@@ -246,6 +299,16 @@ pub enum LifecycleConfig {
         /// A tentative track is confirmed once it has this many hits.
         n_init: u32,
     },
+    /// SORT and OC-SORT: every unmatched detection starts a track; a track counts as
+    /// confirmed in a frame when its hit streak (consecutive updates) reaches `min_hits`,
+    /// or in the first `min_hits` steps of the sequence; deleted when not updated for more
+    /// than `max_age` steps.
+    Sort {
+        /// Deleted when `time_since_update > max_age`.
+        max_age: u32,
+        /// Hit streak needed (and the number of initial steps in which any track counts).
+        min_hits: u32,
+    },
 }
 
 /// Which tracks are written.
@@ -262,6 +325,20 @@ pub enum OutputTracks {
 pub enum OutputBox {
     /// The motion model's current box (the Kalman mean: updated, or predicted when missed).
     Kalman,
+    /// OC-SORT: the last matched detection, or the motion box while the last observation
+    /// is the placeholder (its coordinate-and-score `sum() < 0`).
+    #[serde(rename = "last-observation")]
+    LastObservation,
+}
+
+/// The order of a frame's rows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OutputOrder {
+    /// Track-list order (creation order).
+    Tracks,
+    /// Reversed track-list order (SORT's and OC-SORT's `reversed(self.trackers)`).
+    Reversed,
 }
 
 /// How numbers are printed in result files.
@@ -284,6 +361,8 @@ pub struct OutputConfig {
     /// Which box.
     #[serde(rename = "box")]
     pub box_: OutputBox,
+    /// Row order within a frame.
+    pub order: OutputOrder,
     /// Number format.
     pub format: OutputFormat,
 }
@@ -318,11 +397,13 @@ impl<'de> Deserialize<'de> for OptionalGate {
 }
 
 /// The built-in variants: (name, TOML text), the files in `configs/`.
-pub const BUILT_IN: [(&str, &str); 4] = [
+pub const BUILT_IN: [(&str, &str); 6] = [
     ("baseline", include_str!("../../configs/baseline.toml")),
     ("dice", include_str!("../../configs/dice.toml")),
     ("dice-memory", include_str!("../../configs/dice-memory.toml")),
     ("strongsort", include_str!("../../configs/strongsort.toml")),
+    ("sort", include_str!("../../configs/sort.toml")),
+    ("ocsort", include_str!("../../configs/ocsort.toml")),
 ];
 
 /// The variants `mottrack run` runs when none is named: the Deep SORT family whose
@@ -381,8 +462,16 @@ impl TrackerConfig {
             Ok(())
         };
         unit("detections.nms_max_overlap", self.detections.nms_max_overlap)?;
-        if !self.detections.min_confidence.is_finite() || !self.detections.min_height.is_finite() {
-            bail!("detections.min_confidence and min_height must be finite");
+        // -inf switches a filter off (SORT keeps every row).
+        if self.detections.min_confidence.is_nan()
+            || self.detections.min_confidence == f64::INFINITY
+            || self.detections.min_height.is_nan()
+            || self.detections.min_height == f64::INFINITY
+        {
+            bail!("detections.min_confidence and min_height must be numbers below inf (-inf: no filter)");
+        }
+        if self.detections.score_above.0.is_some_and(|v| !v.is_finite()) {
+            bail!("detections.score_above must be finite or \"off\"");
         }
         match self.appearance {
             AppearanceConfig::None {} => {}
@@ -401,6 +490,14 @@ impl TrackerConfig {
             bail!("no [[stages]]: a tracker needs at least one association stage");
         }
         let kalman = matches!(self.motion, MotionConfig::DeepSort {} | MotionConfig::DeepSortNsa {});
+        match self.motion {
+            MotionConfig::Xysr { ratio_epsilon } | MotionConfig::OcSort { ratio_epsilon, .. } => {
+                if !ratio_epsilon.is_finite() || ratio_epsilon < 0.0 {
+                    bail!("motion.ratio_epsilon = {ratio_epsilon} must be finite and >= 0");
+                }
+            }
+            MotionConfig::DeepSort {} | MotionConfig::DeepSortNsa {} => {}
+        }
         for (index, stage) in self.stages.iter().enumerate() {
             let at = |key: &str| format!("stages.{index}.{key} ({})", stage.kind());
             if stage.uses_appearance() && self.appearance == (AppearanceConfig::None {}) {
@@ -425,6 +522,23 @@ impl TrackerConfig {
                     }
                 }
                 StageConfig::Overlap { max_distance, .. } => unit(&at("max_distance"), *max_distance)?,
+                StageConfig::SortIou { iou_threshold, inertia } => {
+                    unit(&at("iou_threshold"), *iou_threshold)?;
+                    if let Some(value) = inertia.0 {
+                        if !value.is_finite() {
+                            bail!("{} = {value} must be finite", at("inertia"));
+                        }
+                        if !matches!(self.motion, MotionConfig::OcSort { .. }) {
+                            bail!("{} needs the observation history of motion.kind = \"ocsort\"", at("inertia"));
+                        }
+                    }
+                }
+                StageConfig::Ocr { iou_threshold } => {
+                    unit(&at("iou_threshold"), *iou_threshold)?;
+                    if !matches!(self.motion, MotionConfig::OcSort { .. }) {
+                        bail!("stage {index} (ocr) needs the last observations of motion.kind = \"ocsort\"");
+                    }
+                }
                 StageConfig::Memory { max_distance, max_cosine_distance, gating_threshold, .. } => {
                     unit(&at("max_distance"), *max_distance)?;
                     if let Some(value) = max_cosine_distance.0 {
@@ -445,6 +559,10 @@ impl TrackerConfig {
                     bail!("lifecycle.n_init must be at least 1");
                 }
             }
+            LifecycleConfig::Sort { .. } => {}
+        }
+        if self.output.box_ == OutputBox::LastObservation && !matches!(self.motion, MotionConfig::OcSort { .. }) {
+            bail!("output.box = \"last-observation\" needs motion.kind = \"ocsort\"");
         }
         Ok(())
     }
@@ -611,10 +729,32 @@ mod tests {
                 tracks: OutputTracks::Confirmed,
                 max_time_since_update: 1,
                 box_: OutputBox::Kalman,
+                order: OutputOrder::Tracks,
                 format: OutputFormat::Fixed2
             }
         );
+        assert_eq!(baseline.detections.order, DetectionOrder::Confidence);
         assert!(baseline.needs_features() && !baseline.needs_float64_features());
+        let sort = config("sort");
+        assert_eq!(sort.motion, MotionConfig::Xysr { ratio_epsilon: 0.0 });
+        assert_eq!(sort.stages, vec![StageConfig::SortIou { iou_threshold: 0.3, inertia: OptionalGate(None) }]);
+        assert_eq!(sort.lifecycle, LifecycleConfig::Sort { max_age: 1, min_hits: 3 });
+        assert_eq!((sort.detections.order, sort.detections.skip_empty_frames), (DetectionOrder::File, false));
+        assert_eq!(sort.detections.min_confidence, f64::NEG_INFINITY);
+        assert_eq!(sort.output.order, OutputOrder::Reversed);
+        assert!(!sort.needs_features());
+        let oc = config("ocsort");
+        assert_eq!(oc.motion, MotionConfig::OcSort { ratio_epsilon: 1e-6, delta_t: 3 });
+        assert_eq!(
+            oc.stages,
+            vec![
+                StageConfig::SortIou { iou_threshold: 0.3, inertia: OptionalGate(Some(0.2)) },
+                StageConfig::Ocr { iou_threshold: 0.3 }
+            ]
+        );
+        assert_eq!(oc.lifecycle, LifecycleConfig::Sort { max_age: 30, min_hits: 3 });
+        assert_eq!((oc.detections.score_above, oc.detections.skip_empty_frames), (OptionalGate(Some(0.6)), true));
+        assert_eq!(oc.output.box_, OutputBox::LastObservation);
         let dice = config("dice");
         assert_eq!(
             dice.stages[1],

@@ -16,6 +16,14 @@ pub enum Lifecycle {
         /// Hits needed for confirmation.
         n_init: u32,
     },
+    /// SORT / OC-SORT: confirmed in a frame when the hit streak reaches `min_hits` or in
+    /// the first `min_hits` steps; deleted after more than `max_age` steps without update.
+    Sort {
+        /// Steps without an update a track survives.
+        max_age: u32,
+        /// Hit streak needed.
+        min_hits: u32,
+    },
 }
 
 impl Lifecycle {
@@ -23,6 +31,7 @@ impl Lifecycle {
     pub fn new(config: &LifecycleConfig) -> Self {
         match *config {
             LifecycleConfig::DeepSort { max_age, n_init } => Self::DeepSort { max_age, n_init },
+            LifecycleConfig::Sort { max_age, min_hits } => Self::Sort { max_age, min_hits },
         }
     }
 
@@ -35,6 +44,7 @@ impl Lifecycle {
                     track.state = TrackState::Confirmed;
                 }
             }
+            Self::Sort { .. } => {}
         }
     }
 
@@ -46,6 +56,29 @@ impl Lifecycle {
                 if track.state == TrackState::Tentative || track.time_since_update > max_age {
                     track.state = TrackState::Deleted;
                 }
+            }
+            Self::Sort { max_age, .. } => {
+                if track.time_since_update > max_age {
+                    track.state = TrackState::Deleted;
+                }
+            }
+        }
+    }
+
+    /// True when [`Lifecycle::end_frame`] has work to do.
+    #[inline]
+    pub fn has_end_frame(&self) -> bool {
+        matches!(self, Self::Sort { .. })
+    }
+
+    /// After births and deletions, with `steps` the number of tracker steps so far: SORT's
+    /// per-frame confirmation (`hit_streak >= min_hits or frame_count <= min_hits`).
+    pub fn end_frame(&self, tracks: &mut [Track], steps: u64) {
+        if let Self::Sort { min_hits, .. } = *self {
+            let early = steps <= u64::from(min_hits);
+            for track in tracks {
+                track.state =
+                    if early || track.hit_streak >= min_hits { TrackState::Confirmed } else { TrackState::Tentative };
             }
         }
     }

@@ -2,7 +2,8 @@
 //! with which box.
 
 use crate::geometry::Tlwh;
-use crate::track::config::{OutputBox, OutputConfig, OutputFormat, OutputTracks};
+use crate::track::config::{OutputBox, OutputConfig, OutputFormat, OutputOrder, OutputTracks};
+use crate::track::motion::corners_tlwh;
 use crate::track::sequence::{ResultRow, format_rows};
 use crate::track::track::Track;
 
@@ -15,21 +16,27 @@ pub struct TrackBox {
     pub tlwh: Tlwh,
 }
 
-/// The rows of one frame, in track-list order.
+/// The rows of one frame, in track-list order (or reversed).
 pub fn frame_rows(config: &OutputConfig, tracks: &[Track]) -> Vec<TrackBox> {
-    tracks
-        .iter()
-        .filter(|t| match config.tracks {
+    let written = |t: &&Track| {
+        (match config.tracks {
             OutputTracks::Confirmed => t.is_confirmed(),
-        })
-        .filter(|t| t.time_since_update <= config.max_time_since_update)
-        .map(|t| TrackBox {
-            id: t.id,
-            tlwh: match config.box_ {
-                OutputBox::Kalman => t.tlwh(),
+        }) && t.time_since_update <= config.max_time_since_update
+    };
+    let row = |t: &Track| TrackBox {
+        id: t.id,
+        tlwh: match config.box_ {
+            OutputBox::Kalman => t.tlwh(),
+            OutputBox::LastObservation => match t.motion.observations() {
+                Some(record) => corners_tlwh(&record.last_observation_box()),
+                None => t.tlwh(),
             },
-        })
-        .collect()
+        },
+    };
+    match config.order {
+        OutputOrder::Tracks => tracks.iter().filter(written).map(row).collect(),
+        OutputOrder::Reversed => tracks.iter().rev().filter(written).map(row).collect(),
+    }
 }
 
 /// A sequence's result file text in the config's number format.

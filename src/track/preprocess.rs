@@ -4,16 +4,26 @@
 
 use crate::geometry::Tlwh;
 use crate::io::detections::DetectionRow;
-use crate::track::config::DetectionConfig;
+use crate::track::config::{DetectionConfig, DetectionOrder};
 
 /// The detections of one frame that enter the tracker, in tracker order.
 pub fn select(rows: &[DetectionRow], config: &DetectionConfig) -> Vec<DetectionRow> {
+    let above = config.score_above.0;
     let kept: Vec<DetectionRow> = rows
         .iter()
-        .filter(|row| row.tlwh.h >= config.min_height && row.confidence >= config.min_confidence)
+        .filter(|row| {
+            row.tlwh.h >= config.min_height
+                && row.confidence >= config.min_confidence
+                && above.is_none_or(|a| row.confidence > a)
+        })
         .copied()
         .collect();
-    non_max_suppression(&kept, config.nms_max_overlap).into_iter().map(|i| kept[i]).collect()
+    match config.order {
+        DetectionOrder::Confidence => {
+            non_max_suppression(&kept, config.nms_max_overlap).into_iter().map(|i| kept[i]).collect()
+        }
+        DetectionOrder::File => kept,
+    }
 }
 
 /// Indices of the boxes kept by NMS, highest score first. The overlap of a lower-scored
@@ -70,10 +80,32 @@ mod tests {
 
     #[test]
     fn filters_confidence_inclusively_and_height_strictly() {
-        let config = DetectionConfig { min_confidence: 0.5, nms_max_overlap: 1.0, min_height: 20.0 };
+        let config = DetectionConfig {
+            min_confidence: 0.5,
+            nms_max_overlap: 1.0,
+            min_height: 20.0,
+            score_above: crate::track::config::OptionalGate(None),
+            order: DetectionOrder::Confidence,
+            skip_empty_frames: false,
+        };
         let rows = [row(0.0, 0.5, 0), row(50.0, 0.49, 1)];
         assert_eq!(select(&rows, &config).len(), 1);
         let config = DetectionConfig { min_height: 20.5, ..config };
         assert!(select(&rows, &config).is_empty());
+    }
+
+    #[test]
+    fn file_order_keeps_rows_and_score_above_is_strict() {
+        let config = DetectionConfig {
+            min_confidence: f64::NEG_INFINITY,
+            nms_max_overlap: 1.0,
+            min_height: f64::NEG_INFINITY,
+            score_above: crate::track::config::OptionalGate(Some(0.6)),
+            order: DetectionOrder::File,
+            skip_empty_frames: true,
+        };
+        let rows = [row(0.0, 0.6, 0), row(50.0, 0.61, 1), row(9.0, 0.9, 2), row(1.0, 0.7, 3)];
+        let kept: Vec<usize> = select(&rows, &config).iter().map(|r| r.feature_index).collect();
+        assert_eq!(kept, vec![1, 2, 3], "0.6 itself is dropped; file order");
     }
 }

@@ -29,16 +29,21 @@ pub struct SequenceOutput {
 }
 
 /// Tracks every frame `1..=length` of `detections` with `config`; `on_frame` is called
-/// after each frame (for progress).
+/// after each frame (for progress). Fails when a stage's solver fails (a cost matrix it
+/// cannot solve), naming the file and frame.
 pub fn track_sequence(
     detections: &DetectionFile,
     config: &TrackerConfig,
     mut on_frame: impl FnMut(u32),
-) -> SequenceOutput {
+) -> anyhow::Result<SequenceOutput> {
     let mut tracker = Tracker::new(config.clone());
     let mut rows = Vec::new();
     for (index, frame_rows) in detections.frames.iter().enumerate() {
         let frame = index as u32 + 1;
+        if config.detections.skip_empty_frames && frame_rows.is_empty() {
+            on_frame(frame);
+            continue;
+        }
         let selected = select(frame_rows, &config.detections);
         let frame_detections: Vec<Detection<'_>> = selected
             .iter()
@@ -53,9 +58,12 @@ pub fn track_sequence(
         for output in tracker.step(frame, &frame_detections) {
             rows.push(ResultRow { frame, id: output.id, tlwh: output.tlwh });
         }
+        if let Some(failure) = tracker.failure() {
+            anyhow::bail!("{}: frame {frame}: {failure}", detections.path.display());
+        }
         on_frame(frame);
     }
-    SequenceOutput { rows, stats: tracker.stats() }
+    Ok(SequenceOutput { rows, stats: tracker.stats() })
 }
 
 /// Formats rows as a MOTChallenge result file: `frame,id,x,y,w,h,1,-1,-1,-1`, boxes with

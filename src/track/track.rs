@@ -30,6 +30,9 @@ pub struct Track {
     pub age: u32,
     /// Frames since the last associated detection.
     pub time_since_update: u32,
+    /// Consecutive frames with an associated detection (SORT's `hit_streak`: 0 at birth,
+    /// reset by a prediction after a missed frame).
+    pub hit_streak: u32,
     /// Lifecycle state.
     pub state: TrackState,
     /// The frame of the last associated detection.
@@ -47,6 +50,7 @@ impl Track {
             hits: 1,
             age: 1,
             time_since_update: 0,
+            hit_streak: 0,
             state: TrackState::Tentative,
             last_seen: frame,
             appearance,
@@ -58,6 +62,9 @@ impl Track {
     pub fn predict(&mut self) {
         self.motion.predict();
         self.age += 1;
+        if self.time_since_update > 0 {
+            self.hit_streak = 0;
+        }
         self.time_since_update += 1;
     }
 
@@ -66,6 +73,7 @@ impl Track {
         self.motion.update(detection);
         self.appearance.update(detection.feature, detection.feature64);
         self.hits += 1;
+        self.hit_streak += 1;
         self.time_since_update = 0;
         self.last_seen = frame;
     }

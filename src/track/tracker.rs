@@ -26,6 +26,8 @@ pub struct Tracker {
     next_id: u64,
     workspace: Workspace,
     stats: TrackerStats,
+    /// Steps so far (frames given to [`Tracker::step`]).
+    steps: u64,
 }
 
 impl Tracker {
@@ -41,6 +43,7 @@ impl Tracker {
             next_id: 1,
             workspace: Workspace::new(),
             stats: TrackerStats::default(),
+            steps: 0,
         }
     }
 
@@ -59,11 +62,21 @@ impl Tracker {
         self.stats
     }
 
+    /// The first solver error of any stage (the sequence's run fails with it).
+    pub fn failure(&self) -> Option<&str> {
+        self.stages.iter().find_map(|stage| stage.failure())
+    }
+
     /// Processes one frame's detections (already filtered and ordered) and returns the
     /// boxes to write (the output rule's tracks, in track-list order).
     pub fn step(&mut self, frame: u32, detections: &[Detection<'_>]) -> Vec<TrackBox> {
+        self.steps += 1;
         for track in &mut self.tracks {
             track.predict();
+        }
+        if self.motion.drops_invalid_predictions() {
+            // SORT: tracks whose predicted box is not a number are dropped.
+            self.tracks.retain(|t| !t.motion.corners().iter().any(|v| v.is_nan()));
         }
         for stage in &mut self.stages {
             stage.begin_frame(frame);
@@ -95,6 +108,7 @@ impl Tracker {
         }
         for &t in &association.unmatched_tracks {
             let track = &mut self.tracks[t];
+            track.motion.missed();
             for stage in &mut self.stages {
                 stage.track_missed(track);
             }
@@ -127,6 +141,9 @@ impl Tracker {
             if track.is_confirmed() {
                 track.appearance.end_frame();
             }
+        }
+        if self.lifecycle.has_end_frame() {
+            self.lifecycle.end_frame(&mut self.tracks, self.steps);
         }
 
         frame_rows(&self.config.output, &self.tracks)
@@ -356,5 +373,53 @@ mod tests {
         }
         assert_eq!(written, vec![1; 8], "confirmed at the third frame, one id throughout");
         assert_eq!(tracker.tracks()[0].appearance, TrackAppearance::None);
+    }
+
+    fn person(x: f64, score: f64) -> Detection<'static> {
+        Detection::without_feature(Tlwh::new(x, 100.0, 40.0, 100.0), score)
+    }
+
+    fn step_ids(tracker: &mut Tracker, frame: u32, detections: &[Detection<'_>]) -> Vec<u64> {
+        tracker.step(frame, detections).iter().map(|b| b.id).collect()
+    }
+
+    #[test]
+    fn sort_writes_everything_in_the_first_min_hits_frames_then_needs_a_streak() {
+        let mut sort = Tracker::new(config("sort"));
+        // Frames 1-3: written at once, newest track first.
+        assert_eq!(step_ids(&mut sort, 1, &[person(0.0, 0.9), person(300.0, 0.9)]), vec![2, 1]);
+        assert_eq!(step_ids(&mut sort, 2, &[person(1.0, 0.9), person(301.0, 0.9)]), vec![2, 1]);
+        assert_eq!(step_ids(&mut sort, 3, &[person(2.0, 0.9), person(302.0, 0.9), person(900.0, 0.9)]), vec![3, 2, 1]);
+        // Frame 4: track 3 has one hit, so it is not written; a missed track is not written.
+        assert_eq!(step_ids(&mut sort, 4, &[person(3.0, 0.9), person(901.0, 0.9)]), vec![1]);
+        // max_age 1: track 2 (missed in frame 4) survives one more frame, then is deleted.
+        step_ids(&mut sort, 5, &[person(4.0, 0.9), person(902.0, 0.9)]);
+        let ids = step_ids(&mut sort, 6, &[person(5.0, 0.9), person(903.0, 0.9), person(305.0, 0.9)]);
+        assert_eq!(ids, vec![3, 1], "track 3 has its third hit; the returning person gets a new id");
+        assert_eq!(sort.stats().ids_created, 4);
+    }
+
+    #[test]
+    fn ocsort_writes_the_last_observation() {
+        let mut oc = Tracker::new(config("ocsort"));
+        let rows = oc.step(1, &[person(300.0, 0.61)]);
+        // A new track has only the placeholder observation: its Kalman box is written
+        // (r = w / (h + 1e-6), so not exactly the detection).
+        let b = rows[0].tlwh;
+        assert!((b.x - 300.0).abs() < 1e-3 && b.x != 300.0, "{b:?}");
+        let rows = oc.step(2, &[person(302.5, 0.9)]);
+        assert_eq!(rows[0].tlwh, Tlwh::new(302.5, 100.0, 40.0, 100.0), "the matched detection itself");
+    }
+
+    #[test]
+    fn a_negative_observation_sum_counts_as_no_observation() {
+        let mut oc = Tracker::new(config("ocsort"));
+        let left = |x: f64| Detection::without_feature(Tlwh::new(x, -300.0, 40.0, 100.0), 0.9);
+        oc.step(1, &[left(-100.0)]);
+        let rows = oc.step(2, &[left(-99.0)]);
+        // x1 + y1 + x2 + y2 + score < 0: the Kalman box, not the detection, is written.
+        assert_ne!(rows[0].tlwh, Tlwh::new(-99.0, -300.0, 40.0, 100.0));
+        let record = oc.tracks()[0].motion.observations().unwrap();
+        assert!(record.velocity.is_none(), "no velocity from a placeholder");
     }
 }

@@ -7,11 +7,7 @@ use anyhow::{Context, Result, bail};
 use std::path::Path;
 
 /// The built-in peer variants: (name, TOML text), the files in `configs/`.
-pub const PEER_BUILT_IN: [(&str, &str); 3] = [
-    ("sort", include_str!("../../configs/sort.toml")),
-    ("bytetrack", include_str!("../../configs/bytetrack.toml")),
-    ("ocsort", include_str!("../../configs/ocsort.toml")),
-];
+pub const PEER_BUILT_IN: [(&str, &str); 1] = [("bytetrack", include_str!("../../configs/bytetrack.toml"))];
 
 /// The names of every built-in variant: the Deep SORT family, then the peers.
 pub fn built_in_names() -> Vec<&'static str> {
@@ -108,16 +104,6 @@ impl PeerVariant {
             Ok(())
         };
         match &self.peer.tracker {
-            PeerTracker::SortFamily(c) => {
-                finite("iou_threshold", c.iou_threshold)?;
-                finite("ratio_epsilon", c.ratio_epsilon)?;
-                if let Some(score) = c.min_score {
-                    finite("min_score", score)?;
-                }
-                if let Some(v) = &c.velocity_direction {
-                    finite("velocity_direction.inertia", v.inertia)?;
-                }
-            }
             PeerTracker::ByteTrack(c) => {
                 for (key, value) in [
                     ("track_thresh", c.track_thresh),
@@ -151,17 +137,11 @@ mod tests {
     #[test]
     fn built_in_peer_configs_carry_the_reference_parameters() {
         let VariantConfig::Peer { variant, .. } = VariantConfig::built_in("bytetrack").unwrap() else { panic!() };
-        let PeerTracker::ByteTrack(c) = variant.peer.tracker else { panic!() };
+        let PeerTracker::ByteTrack(c) = variant.peer.tracker;
         assert_eq!((c.track_thresh, c.match_thresh, c.track_buffer, c.frame_rate), (0.6, 0.9, 30.0, 30.0));
         assert_eq!(c.track_thresh + c.birth_margin, 0.7);
-        let VariantConfig::Peer { variant, .. } = VariantConfig::built_in("sort").unwrap() else { panic!() };
-        let PeerTracker::SortFamily(c) = variant.peer.tracker else { panic!() };
-        assert_eq!((c.max_age, c.min_hits, c.iou_threshold, c.min_score), (1, 3, 0.3, None));
-        let VariantConfig::Peer { variant, .. } = VariantConfig::built_in("ocsort").unwrap() else { panic!() };
-        let PeerTracker::SortFamily(c) = variant.peer.tracker else { panic!() };
-        assert_eq!((c.max_age, c.min_hits, c.iou_threshold, c.min_score), (30, 3, 0.3, Some(0.6)));
-        let v = c.velocity_direction.unwrap();
-        assert_eq!((v.delta_t, v.inertia), (3, 0.2));
+        assert!(matches!(VariantConfig::built_in("sort").unwrap(), VariantConfig::DeepSort(_)));
+        assert!(matches!(VariantConfig::built_in("ocsort").unwrap(), VariantConfig::DeepSort(_)));
         assert!(matches!(VariantConfig::built_in("baseline").unwrap(), VariantConfig::DeepSort(_)));
         let error = VariantConfig::built_in("nope").unwrap_err().to_string();
         assert!(error.contains("sort") && error.contains("baseline"), "{error}");
@@ -169,7 +149,7 @@ mod tests {
 
     #[test]
     fn missing_and_unknown_peer_keys_are_errors() {
-        let text = PEER_BUILT_IN[1].1;
+        let text = PEER_BUILT_IN[0].1;
         let without: String =
             text.lines().filter(|l| !l.starts_with("match_thresh")).map(|l| format!("{l}\n")).collect();
         let error = format!("{:#}", VariantConfig::from_toml(&without, "x.toml").unwrap_err());

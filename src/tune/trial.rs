@@ -14,7 +14,7 @@ use std::path::Path;
 
 /// Tracks `sequence` with `config` and evaluates the result (all metric families).
 pub fn score(sequence: &TuneSequence, config: &TrackerConfig, work: &mut Workspace) -> Result<Metrics> {
-    let output = track_sequence(&sequence.detections, config, |_| {});
+    let output = track_sequence(&sequence.detections, config, |_| {})?;
     let text = format_rows(&output.rows);
     let origin = Path::new(&sequence.name);
     evaluate_text(&sequence.gt, text.as_bytes(), origin, MetricSet::ALL, work)

@@ -5,7 +5,10 @@
 //! - `deepsort` ([`deepsort`]): Deep SORT's constant-velocity Kalman filter in
 //!   `(cx, cy, a, h)`, bit-identical to the reference;
 //! - `deepsort-nsa`: the same filter with StrongSORT's NSA update (measurement noise scaled
-//!   by `(1 - confidence)^2`; gating unchanged).
+//!   by `(1 - confidence)^2`; gating unchanged);
+//! - `xysr` ([`xysr`]): SORT's filterpy Kalman filter in `[x, y, s, r]`;
+//! - `ocsort` ([`ocsort`]): OC-SORT's: the xysr filter with observation-centric re-update
+//!   (ORU), plus the observation record (last observation, history, velocity direction).
 //!
 //! Adding a model: a file here with its state type, a [`Motion`] variant holding it, a
 //! [`MotionModel`] variant built from its [`MotionConfig`] variant, and the match arms below.
@@ -18,6 +21,20 @@ use crate::geometry::{Tlwh, Xyah};
 use crate::track::config::MotionConfig;
 use crate::track::detection::Detection;
 use deepsort::KalmanState;
+use ocsort::OcSortTrack;
+use xysr::{Corners, XysrFilter, measurement};
+
+/// `[x1, y1, x2, y2]` of a box as SORT's family builds it from `tlwh`.
+#[inline]
+pub fn tlwh_corners(b: &Tlwh) -> Corners {
+    [b.x, b.y, b.x + b.w, b.y + b.h]
+}
+
+/// `tlwh` of `[x1, y1, x2, y2]`.
+#[inline]
+pub fn corners_tlwh(c: &Corners) -> Tlwh {
+    Tlwh::new(c[0], c[1], c[2] - c[0], c[3] - c[1])
+}
 
 /// A motion model chosen by the config (cheap to copy; shared by all tracks of a tracker).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +44,18 @@ pub enum MotionModel {
         /// NSA update.
         nsa: bool,
     },
+    /// SORT's xysr filter.
+    Xysr {
+        /// `r = w / (h + ratio_epsilon)`.
+        ratio_epsilon: f64,
+    },
+    /// OC-SORT's filter and observation record.
+    OcSort {
+        /// `r = w / (h + ratio_epsilon)`.
+        ratio_epsilon: f64,
+        /// Velocity from the observation `delta_t` ages back.
+        delta_t: u64,
+    },
 }
 
 impl MotionModel {
@@ -35,6 +64,10 @@ impl MotionModel {
         match config {
             MotionConfig::DeepSort {} => Self::DeepSort { nsa: false },
             MotionConfig::DeepSortNsa {} => Self::DeepSort { nsa: true },
+            MotionConfig::Xysr { ratio_epsilon } => Self::Xysr { ratio_epsilon: *ratio_epsilon },
+            MotionConfig::OcSort { ratio_epsilon, delta_t } => {
+                Self::OcSort { ratio_epsilon: *ratio_epsilon, delta_t: *delta_t }
+            }
         }
     }
 
@@ -42,8 +75,29 @@ impl MotionModel {
     pub fn initiate(&self, detection: &Detection<'_>) -> Motion {
         match *self {
             Self::DeepSort { nsa } => Motion::Kalman { filter: KalmanState::initiate(&detection.xyah), nsa },
+            Self::Xysr { ratio_epsilon } => Motion::Xysr {
+                filter: XysrFilter::new(&measurement(&tlwh_corners(&detection.tlwh), ratio_epsilon)),
+                ratio_epsilon,
+            },
+            Self::OcSort { ratio_epsilon, delta_t } => {
+                Motion::OcSort(Box::new(OcSortTrack::new(&scored(detection), ratio_epsilon, delta_t)))
+            }
         }
     }
+
+    /// True for the SORT family's filters, whose tracks are dropped when their prediction is
+    /// not a number.
+    #[inline]
+    pub fn drops_invalid_predictions(&self) -> bool {
+        !matches!(self, Self::DeepSort { .. })
+    }
+}
+
+/// `[x1, y1, x2, y2, score]` of a detection.
+#[inline]
+pub fn scored(detection: &Detection<'_>) -> ocsort::ScoredBox {
+    let [x1, y1, x2, y2] = tlwh_corners(&detection.tlwh);
+    [x1, y1, x2, y2, detection.confidence]
 }
 
 /// The motion state of one track.
@@ -56,6 +110,16 @@ pub enum Motion {
         /// StrongSORT's NSA update.
         nsa: bool,
     },
+    /// SORT's xysr filter.
+    Xysr {
+        /// The filter.
+        filter: XysrFilter,
+        /// `r = w / (h + ratio_epsilon)`.
+        ratio_epsilon: f64,
+    },
+    /// OC-SORT's filter and observation record (boxed: it is large, and the Deep SORT
+    /// family's tracks stay small).
+    OcSort(Box<OcSortTrack>),
 }
 
 impl Motion {
@@ -64,6 +128,19 @@ impl Motion {
     pub fn predict(&mut self) {
         match self {
             Self::Kalman { filter, .. } => filter.predict(),
+            Self::Xysr { filter, .. } => {
+                filter.guard_area_velocity();
+                filter.predict();
+            }
+            Self::OcSort(track) => track.predict(),
+        }
+    }
+
+    /// A frame in which no stage matched the track (OC-SORT's `update(None)`).
+    #[inline]
+    pub fn missed(&mut self) {
+        if let Self::OcSort(track) = self {
+            track.miss();
         }
     }
 
@@ -73,6 +150,30 @@ impl Motion {
         match self {
             Self::Kalman { filter, nsa: false } => filter.update(&detection.xyah),
             Self::Kalman { filter, nsa: true } => filter.update_nsa(&detection.xyah, detection.confidence),
+            Self::Xysr { filter, ratio_epsilon } => {
+                filter.update(&measurement(&tlwh_corners(&detection.tlwh), *ratio_epsilon))
+            }
+            Self::OcSort(track) => track.update(&scored(detection)),
+        }
+    }
+
+    /// The current box as `[x1, y1, x2, y2]` (for the xysr filters, exactly
+    /// `convert_x_to_bbox`).
+    #[inline]
+    pub fn corners(&self) -> Corners {
+        match self {
+            Self::Kalman { .. } => tlwh_corners(&self.tlwh()),
+            Self::Xysr { filter, .. } => filter.corners(),
+            Self::OcSort(track) => track.filter.kf.corners(),
+        }
+    }
+
+    /// OC-SORT's observation record, for that model.
+    #[inline]
+    pub fn observations(&self) -> Option<&OcSortTrack> {
+        match self {
+            Self::OcSort(track) => Some(track),
+            Self::Kalman { .. } | Self::Xysr { .. } => None,
         }
     }
 
@@ -81,6 +182,7 @@ impl Motion {
     pub fn tlwh(&self) -> Tlwh {
         match self {
             Self::Kalman { filter, .. } => filter.xyah().to_tlwh(),
+            Self::Xysr { .. } | Self::OcSort(_) => corners_tlwh(&self.corners()),
         }
     }
 
@@ -90,6 +192,7 @@ impl Motion {
     pub fn gating_distance(&self, measurement: &Xyah) -> Option<f64> {
         match self {
             Self::Kalman { filter, .. } => Some(filter.gating_distance(measurement)),
+            Self::Xysr { .. } | Self::OcSort(_) => None,
         }
     }
 
@@ -97,6 +200,7 @@ impl Motion {
     pub fn kalman(&self) -> Option<&KalmanState> {
         match self {
             Self::Kalman { filter, .. } => Some(filter),
+            Self::Xysr { .. } | Self::OcSort(_) => None,
         }
     }
 }

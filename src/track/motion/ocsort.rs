@@ -4,7 +4,112 @@
 //! arrives again the saved state is restored ("unfreeze") and re-updated along a virtual
 //! linear path from the last observation to the new one, then updated with the new one.
 
-use super::xysr::{Measurement, XysrFilter};
+use super::xysr::{Corners, Measurement, XysrFilter, measurement};
+use crate::track::stages::box_costs::speed_direction;
+
+/// A detection as OC-SORT keeps it: `[x1, y1, x2, y2, score]`.
+pub type ScoredBox = [f64; 5];
+
+/// OC-SORT's "no observation" placeholder.
+pub const PLACEHOLDER: ScoredBox = [-1.0; 5];
+
+/// numpy's `sum()` of a 5-vector (a plain left-to-right loop below 8 elements).
+pub fn sum5(b: &ScoredBox) -> f64 {
+    let mut s = 0.0;
+    for v in b {
+        s += v;
+    }
+    s
+}
+
+/// The corners of a scored box.
+pub fn corners(b: &ScoredBox) -> Corners {
+    [b[0], b[1], b[2], b[3]]
+}
+
+/// The motion state of one OC-SORT track (`KalmanBoxTracker` of ocsort.py): the ORU filter
+/// and the observation record that VDC, OCR and the output read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OcSortTrack {
+    /// The filter.
+    pub filter: ObservationCentricFilter,
+    /// `r = w / (h + ratio_epsilon)`.
+    pub ratio_epsilon: f64,
+    /// Velocity from the observation `delta_t` ages back.
+    pub delta_t: u64,
+    /// Predictions so far (the reference's `age`, from 0).
+    pub age: u64,
+    /// The last matched detection, or [`PLACEHOLDER`].
+    pub last_observation: ScoredBox,
+    /// `(age, observation)`, ascending by age.
+    pub observations: Vec<(u64, ScoredBox)>,
+    /// The normalised direction of the last motion between observations, once known.
+    pub velocity: Option<[f64; 2]>,
+}
+
+impl OcSortTrack {
+    /// A new track at `det` (its observation record starts empty, as in the reference).
+    pub fn new(det: &ScoredBox, ratio_epsilon: f64, delta_t: u64) -> Self {
+        Self {
+            filter: ObservationCentricFilter::new(&measurement(&corners(det), ratio_epsilon)),
+            ratio_epsilon,
+            delta_t,
+            age: 0,
+            last_observation: PLACEHOLDER,
+            observations: Vec::new(),
+            velocity: None,
+        }
+    }
+
+    /// SORT's area guard, the filter prediction, `age += 1`.
+    pub fn predict(&mut self) {
+        self.filter.kf.guard_area_velocity();
+        self.filter.predict();
+        self.age += 1;
+    }
+
+    /// `k_previous_obs(observations, age, delta_t)`: the observation `delta_t` ages back,
+    /// else the nearest younger one within `delta_t`, else the newest, else the placeholder.
+    pub fn previous_observation(&self) -> ScoredBox {
+        if self.observations.is_empty() {
+            return PLACEHOLDER;
+        }
+        self.within_delta_t().unwrap_or(self.observations[self.observations.len() - 1].1)
+    }
+
+    fn within_delta_t(&self) -> Option<ScoredBox> {
+        (0..self.delta_t).find_map(|i| self.observation_at(self.age.wrapping_sub(self.delta_t - i)))
+    }
+
+    fn observation_at(&self, age: u64) -> Option<ScoredBox> {
+        self.observations.binary_search_by_key(&age, |&(a, _)| a).ok().map(|i| self.observations[i].1)
+    }
+
+    /// A matched update: velocity, observation record, filter (with ORU).
+    pub fn update(&mut self, det: &ScoredBox) {
+        if sum5(&self.last_observation) >= 0.0 {
+            let previous = self.within_delta_t().unwrap_or(self.last_observation);
+            self.velocity = Some(speed_direction(&corners(&previous), &corners(det)));
+        }
+        match self.observations.last_mut() {
+            Some(last) if last.0 == self.age => last.1 = *det,
+            _ => self.observations.push((self.age, *det)),
+        }
+        self.last_observation = *det;
+        self.filter.update(Some(&measurement(&corners(det), self.ratio_epsilon)));
+    }
+
+    /// A frame without a match: `update(None)` (the filter freezes at the first miss).
+    pub fn miss(&mut self) {
+        self.filter.update(None);
+    }
+
+    /// The output box: the last observation, or the filter's box while it is the
+    /// placeholder (`sum() < 0`).
+    pub fn last_observation_box(&self) -> Corners {
+        if sum5(&self.last_observation) < 0.0 { self.filter.kf.corners() } else { corners(&self.last_observation) }
+    }
+}
 
 /// A SORT filter with OC-SORT's freeze / re-update.
 #[derive(Debug, Clone, PartialEq)]

@@ -313,10 +313,8 @@ mod tests {
     fn tracker() -> ByteTracker {
         let text = PEER_BUILT_IN.iter().find(|(n, _)| *n == "bytetrack").unwrap().1;
         let variant: PeerVariant = toml::from_str(text).unwrap();
-        match variant.peer.tracker {
-            PeerTracker::ByteTrack(c) => ByteTracker::new(c),
-            PeerTracker::SortFamily(_) => panic!(),
-        }
+        let PeerTracker::ByteTrack(c) = variant.peer.tracker;
+        ByteTracker::new(c)
     }
 
     fn person(x: f64, score: f64) -> [f64; 5] {

@@ -3,53 +3,6 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Which box a SORT-family track writes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum OutputBox {
-    /// The Kalman posterior (SORT).
-    Filter,
-    /// The last matched detection, or the Kalman box while the last observation is
-    /// OC-SORT's placeholder (its `sum() < 0`).
-    LastObservation,
-}
-
-/// OC-SORT's velocity-direction consistency term of the first association.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct VelocityDirectionConfig {
-    /// Ages back to the observation the direction is measured from.
-    pub delta_t: u64,
-    /// Weight of the angle term (`vdc_weight`).
-    pub inertia: f64,
-}
-
-/// SORT and OC-SORT.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SortFamilyConfig {
-    /// Keep detections with `score > min_score` (OC-SORT's det_thresh); absent: all.
-    #[serde(default)]
-    pub min_score: Option<f64>,
-    /// IoU threshold of the association (and of OCR).
-    pub iou_threshold: f64,
-    /// A track is deleted when `time_since_update > max_age`.
-    pub max_age: u32,
-    /// Output once `hit_streak >= min_hits`, or in the first `min_hits` update calls.
-    pub min_hits: u32,
-    /// `r = w / (h + ratio_epsilon)` in the measurement (SORT 0, OC-SORT 1e-6).
-    pub ratio_epsilon: f64,
-    /// The VDC term; absent: plain IoU (SORT).
-    #[serde(default)]
-    pub velocity_direction: Option<VelocityDirectionConfig>,
-    /// OCR: second round against the tracks' last observations.
-    pub observation_recovery: bool,
-    /// ORU: re-update the filter along a virtual path after a gap.
-    pub observation_centric_update: bool,
-    /// Which box is written.
-    pub output_box: OutputBox,
-}
-
 /// ByteTrack.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

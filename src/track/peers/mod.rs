@@ -4,4 +4,3 @@
 pub mod bytetrack;
 pub mod config;
 pub mod run;
-pub mod sort_family;

@@ -1,10 +1,8 @@
 //! Running a peer tracker over a whole sequence of detections.
 
-use crate::geometry::Tlwh;
 use crate::io::detections::DetectionFile;
 use crate::track::peers::bytetrack::ByteTracker;
-use crate::track::peers::config::{ByteTrackConfig, SortFamilyConfig};
-use crate::track::peers::sort_family::SortFamily;
+use crate::track::peers::config::ByteTrackConfig;
 use crate::track::sequence::ResultRow;
 use anyhow::{Context, Result};
 use serde::{Deserialize, Serialize};
@@ -13,8 +11,6 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PeerTracker {
-    /// SORT or OC-SORT.
-    SortFamily(SortFamilyConfig),
     /// ByteTrack.
     ByteTrack(ByteTrackConfig),
 }
@@ -46,14 +42,8 @@ pub fn track_peer_sequence(
     config: &PeerConfig,
     mut on_frame: impl FnMut(u32),
 ) -> Result<PeerOutput> {
-    enum Running {
-        Sort(SortFamily),
-        Byte(ByteTracker),
-    }
-    let mut tracker = match &config.tracker {
-        PeerTracker::SortFamily(c) => Running::Sort(SortFamily::new(c.clone())),
-        PeerTracker::ByteTrack(c) => Running::Byte(ByteTracker::new(c.clone())),
-    };
+    let PeerTracker::ByteTrack(c) = &config.tracker;
+    let mut tracker = ByteTracker::new(c.clone());
     let mut rows = Vec::new();
     let mut boxes: Vec<[f64; 5]> = Vec::new();
     for (index, frame_rows) in detections.frames.iter().enumerate() {
@@ -65,26 +55,13 @@ pub fn track_peer_sequence(
         }));
         if !(boxes.is_empty() && config.skip_empty_frames) {
             let context = || format!("{}: frame {frame}", detections.path.display());
-            match &mut tracker {
-                Running::Sort(t) => {
-                    for row in t.step(&boxes).with_context(context)? {
-                        let [x1, y1, x2, y2] = row.corners;
-                        rows.push(ResultRow { frame, id: row.id, tlwh: Tlwh::new(x1, y1, x2 - x1, y2 - y1) });
-                    }
-                }
-                Running::Byte(t) => {
-                    for row in t.step(&boxes).with_context(context)? {
-                        rows.push(ResultRow { frame, id: row.id, tlwh: row.tlwh });
-                    }
-                }
+            for row in tracker.step(&boxes).with_context(context)? {
+                rows.push(ResultRow { frame, id: row.id, tlwh: row.tlwh });
             }
         }
         on_frame(frame);
     }
-    let ids_created = match &tracker {
-        Running::Sort(t) => t.ids_created(),
-        Running::Byte(t) => t.ids_created(),
-    };
+    let ids_created = tracker.ids_created();
     Ok(PeerOutput { rows, ids_created })
 }
 

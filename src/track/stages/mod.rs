@@ -9,7 +9,10 @@
 //! - `overlap` ([`overlap`](mod@overlap)): Deep SORT's IoU (or Dice) stage;
 //! - `memory` ([`memory`]): the occlusion memory of `dice-memory`, whose policy also hooks
 //!   into the frame (prediction of remembered tracks, remembering on a miss, parking deleted
-//!   tracks, forgetting) through the [`Stage`] callbacks.
+//!   tracks, forgetting) through the [`Stage`] callbacks;
+//! - `sort-iou` ([`sort_iou`]): SORT's IoU association (OC-SORT's first round with its
+//!   velocity-direction term);
+//! - `ocr` ([`ocr`]): OC-SORT's observation-centric recovery.
 //!
 //! Adding a stage: a file here with a type implementing [`Stage`], a [`StageConfig`] variant
 //! with its parameters, and a line in [`build`].
@@ -95,6 +98,12 @@ pub trait Stage: std::fmt::Debug + Send {
     fn memory(&self) -> Option<&memory::OcclusionMemory> {
         None
     }
+
+    /// The first error of the stage's solver in this sequence (the run of the sequence
+    /// fails with it).
+    fn failure(&self) -> Option<&str> {
+        None
+    }
 }
 
 /// The stages of a config, in order.
@@ -133,6 +142,10 @@ pub fn build(config: &TrackerConfig) -> Vec<Box<dyn Stage>> {
                     gating_threshold: gating_threshold.0,
                     solver,
                 })),
+                StageConfig::SortIou { iou_threshold, inertia } => {
+                    Box::new(sort_iou::SortIou { iou_threshold, inertia: inertia.0, failure: None })
+                }
+                StageConfig::Ocr { iou_threshold } => Box::new(ocr::Ocr { iou_threshold, failure: None }),
             }
         })
         .collect()

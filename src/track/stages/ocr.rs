@@ -4,10 +4,56 @@
 //! `lapjv(-iou)` pairs with `iou >= threshold` match, and both unmatched lists are
 //! re-sorted ascending (`np.setdiff1d`).
 
+use crate::track::motion::tlwh_corners;
 use crate::track::motion::xysr::Corners;
 use crate::track::stages::box_costs::iou;
 use crate::track::stages::lap::lapjv;
+use crate::track::stages::{Association, Stage, StageContext};
 use anyhow::Result;
+
+/// The `ocr` stage (needs the `ocsort` motion model's last observations).
+#[derive(Debug, Clone, Default)]
+pub struct Ocr {
+    /// Minimum IoU of a match.
+    pub iou_threshold: f64,
+    /// The first solver error of the sequence.
+    pub failure: Option<String>,
+}
+
+impl Stage for Ocr {
+    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Association) {
+        if frame.unmatched_detections.is_empty() || frame.unmatched_tracks.is_empty() {
+            return;
+        }
+        let detections: Vec<Corners> = context.detections.iter().map(|d| tlwh_corners(&d.tlwh)).collect();
+        let placeholder = [-1.0; 4];
+        let last: Vec<Corners> = context
+            .tracks
+            .iter()
+            .map(|t| {
+                t.motion
+                    .observations()
+                    .map_or(placeholder, |r| crate::track::motion::ocsort::corners(&r.last_observation))
+            })
+            .collect();
+        match recover(
+            &detections,
+            &last,
+            &mut frame.unmatched_detections,
+            &mut frame.unmatched_tracks,
+            self.iou_threshold,
+        ) {
+            Ok(matches) => frame.matches.extend(matches.into_iter().map(|(d, t)| (t, d))),
+            Err(error) => {
+                self.failure.get_or_insert_with(|| format!("{error:#}"));
+            }
+        }
+    }
+
+    fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
+    }
+}
 
 /// Runs the stage; `unmatched_detections` / `unmatched_tracks` are updated in place and the
 /// new `(detection, track)` matches returned in solver row order.

@@ -4,8 +4,77 @@
 //! otherwise `lapjv(-(iou + extra), extend_cost=True)`, and pairs with `iou < threshold`
 //! are rejected (so IoU exactly at the threshold passes on the solver path only).
 
+use crate::track::motion::tlwh_corners;
+use crate::track::motion::xysr::Corners;
+use crate::track::stages::box_costs::{iou, velocity_direction_cost};
 use crate::track::stages::lap::lapjv;
+use crate::track::stages::{Association as Frame, Stage, StageContext};
 use anyhow::Result;
+
+/// The `sort-iou` stage: SORT's association, or OC-SORT's first round with `inertia`.
+#[derive(Debug, Clone, Default)]
+pub struct SortIou {
+    /// Minimum IoU of a match.
+    pub iou_threshold: f64,
+    /// OC-SORT's velocity-direction weight (needs the `ocsort` motion model).
+    pub inertia: Option<f64>,
+    /// The first solver error of the sequence.
+    pub failure: Option<String>,
+}
+
+impl Stage for SortIou {
+    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Frame) {
+        let dets = &frame.unmatched_detections;
+        let trks = &frame.unmatched_tracks;
+        let (rows, cols) = (dets.len(), trks.len());
+        let det_boxes: Vec<Corners> = dets.iter().map(|&d| tlwh_corners(&context.detections[d].tlwh)).collect();
+        let trk_boxes: Vec<Corners> = trks.iter().map(|&t| context.tracks[t].motion.corners()).collect();
+        let mut overlaps = Vec::with_capacity(rows * cols);
+        for det in &det_boxes {
+            for trk in &trk_boxes {
+                overlaps.push(iou(det, trk));
+            }
+        }
+        let mut extra = Vec::new();
+        if let Some(inertia) = self.inertia {
+            let records: Vec<_> = trks
+                .iter()
+                .map(|&t| {
+                    let record = context.tracks[t].motion.observations();
+                    let velocity = record.and_then(|r| r.velocity).unwrap_or([0.0, 0.0]);
+                    let previous =
+                        record.map_or(crate::track::motion::ocsort::PLACEHOLDER, |r| r.previous_observation());
+                    // valid_mask[previous_obs[:, 4] < 0] = 0 (a NaN score stays valid).
+                    let valid = previous[4] >= 0.0 || previous[4].is_nan();
+                    (velocity, [previous[0], previous[1], previous[2], previous[3]], valid)
+                })
+                .collect();
+            extra.reserve(rows * cols);
+            for (k, det) in det_boxes.iter().enumerate() {
+                let score = context.detections[dets[k]].confidence;
+                for (velocity, previous, valid) in &records {
+                    extra.push(velocity_direction_cost(*velocity, previous, *valid, det, score, inertia));
+                }
+            }
+        }
+        match associate(rows, cols, &overlaps, &extra, self.iou_threshold) {
+            Ok(result) => {
+                frame.matches.extend(result.matches.iter().map(|&(d, t)| (trks[t], dets[d])));
+                let unmatched_detections = result.unmatched_detections.iter().map(|&d| dets[d]).collect();
+                let unmatched_tracks = result.unmatched_tracks.iter().map(|&t| trks[t]).collect();
+                frame.unmatched_detections = unmatched_detections;
+                frame.unmatched_tracks = unmatched_tracks;
+            }
+            Err(error) => {
+                self.failure.get_or_insert_with(|| format!("{error:#}"));
+            }
+        }
+    }
+
+    fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
+    }
+}
 
 /// The result of an association, in the reference's orders.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
