@@ -87,7 +87,7 @@ fn whole_sequence(c: &mut Criterion) {
     for name in ["baseline", "dice", "dice-memory", "strongsort"] {
         let config = mottrack::track::config::TrackerConfig::built_in(name).expect("built-in").config;
         c.bench_function(&format!("track MOT17-05-FRCNN (837 frames) {name}"), |b| {
-            b.iter(|| mottrack::track::sequence::track_sequence(&file, &config, |_| {}).rows.len())
+            b.iter(|| mottrack::track::sequence::track_sequence(&file, &config, |_| {}).unwrap().rows.len())
         });
     }
 }

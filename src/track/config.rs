@@ -11,28 +11,32 @@
 //! [detections]                      # which detections of a frame enter the tracker
 //! min_confidence = 0.3              # keep conf >= this
 //! nms_max_overlap = 1.0             # Deep SORT NMS (1.0: no suppression, still sorts)
-//! min_height = 0.0                  # drop boxes lower than this
+//! min_height = 0.0                  # drop boxes lower than this (-inf: no filter)
+//! score_above = "off"               # or keep conf > this (strict; OC-SORT)
+//! order = "confidence"              # "confidence" (NMS order) | "file"
+//! skip_empty_frames = false         # true: frames without rows are no tracker step
 //!
 //! [motion]                          # the motion model of every track
-//! kind = "deepsort"                 # "deepsort" | "deepsort-nsa"
+//! kind = "deepsort"                 # "deepsort" | "deepsort-nsa" | "xysr" | "ocsort"
 //!
 //! [appearance]                      # the appearance state of every track
 //! kind = "nearest"                  # "none" | "nearest" (nn_budget) | "ema" (alpha)
 //! nn_budget = 100
 //!
 //! [[stages]]                        # association stages, run in this order
-//! kind = "cascade"                  # "cascade" | "appearance" | "overlap" | "memory"
+//! kind = "cascade"                  # "cascade" | "appearance" | "overlap" | "memory" | "sort-iou" | "ocr"
 //! ...                               # the stage's own parameters (see StageConfig)
 //!
 //! [lifecycle]                       # birth, confirmation, deletion
-//! kind = "deepsort"
+//! kind = "deepsort"                 # "deepsort" (n_init) | "sort" (min_hits)
 //! max_age = 30
 //! n_init = 3
 //!
 //! [output]                          # which tracks are written, and how
 //! tracks = "confirmed"
 //! max_time_since_update = 1
-//! box = "kalman"
+//! box = "kalman"                    # "kalman" | "last-observation"
+//! order = "tracks"                  # "tracks" | "reversed"
 //! format = "%.2f"
 //! ```
 //!

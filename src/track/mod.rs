@@ -35,20 +35,21 @@
 //! under `stages/`, lifecycle/output variants) and the config enum variants that select
 //! them, then write its `configs/<name>.toml` and list it in [`config::BUILT_IN`].
 //!
-//! # How the peer trackers map onto the parts (peers.md)
+//! # The peer trackers as configs (peers.md)
 //!
-//! - SORT: `[appearance] kind = "none"`; motion `xysr` (filterpy's `[x, y, s, r]` filter);
-//!   one IoU stage (`solver = "lapjv"`, SORT's one-match shortcut and `>= iou_threshold`
-//!   rejection as the stage's rule); a lifecycle with `hit_streak`/`min_hits` and
-//!   `time_since_update > max_age` deletion; an output rule with the "first `min_hits`
-//!   update calls output every matched track" condition and reversed track order.
-//! - OC-SORT: SORT's parts with the `ocsort` motion model (ORU re-update), a first stage
-//!   whose cost adds the velocity-direction term, the OCR stage on last observations, a
-//!   `score > det_thresh` detection rule, and `box = last observation`, `round(., 1)` output.
-//! - ByteTrack: a detection split into high (`> track_thresh`) and low bands, each stage
-//!   choosing its band; fused `1 - IoU * score` costs with +1-pixel IoU; `lapjv` with
-//!   `cost_limit`; a lifecycle with Tracked/Lost states, `max_time_lost`, a birth threshold
-//!   and "activate at once in the first frame"; duplicate removal as an end-of-frame hook.
+//! - SORT (`configs/sort.toml`): `[appearance] kind = "none"`; detections in file order,
+//!   unfiltered; motion `xysr` (filterpy's `[x, y, s, r]` filter, tracks with a NaN
+//!   prediction dropped); one `sort-iou` stage (one-to-one shortcut, lapjv,
+//!   `iou < threshold` rejection); lifecycle `sort` (`hit_streak >= min_hits` or the first
+//!   `min_hits` steps confirm for the frame, `time_since_update > max_age` deletes); output
+//!   of tracks updated in the frame, in reversed track order.
+//! - OC-SORT (`configs/ocsort.toml`): SORT's parts with `score_above = 0.6`, empty frames
+//!   skipped, the `ocsort` motion model (ORU re-update and the observation record), a
+//!   `sort-iou` stage with `inertia` (VDC), the `ocr` stage on last observations, and
+//!   `box = "last-observation"`.
+//! - ByteTrack still runs in its own loop (`peers/bytetrack.rs`, selected through
+//!   [`variant::VariantConfig`] by a `[peer]` table); its stages' cost and solver parts are
+//!   in `stages/byte.rs`.
 //!
 //! Stage-local state (the memory's entries, an observation history) lives in the stage;
 //! per-track state that several parts read (hits, `time_since_update`, the motion state)
