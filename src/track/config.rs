@@ -805,6 +805,22 @@ mod tests {
     }
 
     #[test]
+    fn sort_family_parts_need_the_ocsort_motion_model() {
+        let sort = BUILT_IN.iter().find(|(n, _)| *n == "sort").unwrap().1;
+        let vdc = sort.replace("inertia = \"off\"", "inertia = 0.2");
+        let error = format!("{:#}", TrackerConfig::from_toml(&vdc, "x.toml").unwrap_err());
+        assert!(error.contains("inertia") && error.contains("ocsort"), "{error}");
+        let last = sort.replace("box = \"kalman\"", "box = \"last-observation\"");
+        assert!(TrackerConfig::from_toml(&last, "x.toml").is_err());
+        let oc = BUILT_IN.iter().find(|(n, _)| *n == "ocsort").unwrap().1;
+        let plain = oc.replace("kind = \"ocsort\"", "kind = \"xysr\"").replace("delta_t = 3", "");
+        let error = format!("{:#}", TrackerConfig::from_toml(&plain, "x.toml").unwrap_err());
+        assert!(error.contains("ocsort"), "{error}");
+        let nan = sort.replace("min_confidence = -inf", "min_confidence = nan");
+        assert!(TrackerConfig::from_toml(&nan, "x.toml").is_err());
+    }
+
+    #[test]
     fn parts_must_fit_together() {
         let text: String = BUILT_IN[0]
             .1
