@@ -1,34 +1,324 @@
-//! The batch runner of `mottrack run`: every (variant, sequence) pair is one job in a
-//! rayon pool. A failed job is reported and the others finish; results are written
-//! atomically and reported in a fixed order, so output never depends on the thread count.
+//! The batch runner of `mottrack run`, in two steps:
+//!
+//! 1. [`plan`] checks every job before any work starts: it picks each sequence's input
+//!    (the Deep SORT `.npy` for variants that need appearance features, the sequence's own
+//!    `det/det.txt` for variants that need none), skips appearance variants whose feature
+//!    file is absent from the data root (one [`Skip`] per sequence), reads and validates every
+//!    input, refuses results folders holding another config's results (unless `force`), and
+//!    lists every missing or invalid input in one [`RunError::Inputs`]. Nothing is written.
+//! 2. [`run`] runs every (variant, sequence) job in a rayon pool, writes the result files
+//!    atomically, then each variant's `config.toml`; reports come in a fixed order, so output
+//!    never depends on the thread count.
 
 use crate::io::atomic::write_atomic;
 use crate::io::detections::DetectionFile;
-use crate::io::sequences::Sequence;
+use crate::mot::catalog::{DataRoot, README_DATA_SECTION, Sequence};
+use crate::mot::det_txt;
+use crate::mot::rows::format_rows;
 use crate::track::config::LoadedConfig;
-use crate::track::sequence::{format_rows, track_sequence};
-use anyhow::{Context, Result, anyhow};
+use crate::track::preprocess::select;
+use crate::track::sequence::track_sequence;
+use anyhow::anyhow;
 use rayon::prelude::*;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
+/// Where the Deep SORT feature files are.
+#[derive(Debug, Clone)]
+pub enum FeatureSource {
+    /// `--detections DIR`: `<DIR>/<SEQ>.npy`; a missing file is a missing input.
+    Folder(PathBuf),
+    /// The data root's detection folders ([`DataRoot::feature_candidates`]); a missing file
+    /// skips the variants that need features.
+    DataRoot(DataRoot),
+}
+
 /// What to run.
 #[derive(Debug, Clone)]
-pub struct RunPlan {
+pub struct RunRequest {
     /// The sequences, in report order.
     pub sequences: Vec<Sequence>,
     /// The variants, in report order.
     pub configs: Vec<LoadedConfig>,
-    /// Folder of `<SEQ>.npy` detection files.
-    pub detections_dir: PathBuf,
+    /// Where the feature files are.
+    pub features: FeatureSource,
     /// Results go to `<out_dir>/<variant>/<SEQ>.txt`.
     pub out_dir: PathBuf,
-    /// Feature dimension D of the detection files.
+    /// Feature dimension D of the `.npy` files.
     pub feature_dim: usize,
-    /// Hide progress and logs.
+    /// Run what can run instead of refusing when inputs are missing or invalid.
+    pub skip_missing: bool,
+    /// Replace results folders that hold results of another config.
+    pub force: bool,
+    /// Hide the progress bar.
     pub quiet: bool,
+    /// Problems found while choosing the sequences (unknown names, missing `seqinfo.ini`),
+    /// listed with the missing inputs.
+    pub problems: Vec<String>,
+}
+
+/// The input of a job.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Input {
+    /// A Deep SORT `.npy` with appearance features.
+    Features(PathBuf),
+    /// A sequence's `det/det.txt`, no features.
+    DetTxt(PathBuf),
+}
+
+impl Input {
+    /// The file.
+    pub fn path(&self) -> &Path {
+        match self {
+            Self::Features(path) | Self::DetTxt(path) => path,
+        }
+    }
+}
+
+/// Variants not run on a sequence because they need appearance features and no feature file
+/// was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skip {
+    /// The sequence.
+    pub sequence: String,
+    /// The variants skipped on it.
+    pub variants: Vec<String>,
+    /// The feature files looked for, preferred first.
+    pub looked_for: Vec<PathBuf>,
+}
+
+impl fmt::Display for Skip {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let first = self.looked_for.first().map(|p| p.display().to_string()).unwrap_or_default();
+        let others: Vec<String> = self.looked_for.iter().skip(1).map(|p| p.display().to_string()).collect();
+        write!(
+            f,
+            "skipped {} on {}: {} appearance features, and {first} does not exist",
+            self.variants.join(", "),
+            self.sequence,
+            if self.variants.len() == 1 { "it needs" } else { "they need" }
+        )?;
+        if !others.is_empty() {
+            write!(f, " (nor {})", others.join(", "))?;
+        }
+        write!(f, "; {README_DATA_SECTION} says how to get it")
+    }
+}
+
+/// A warning found while planning (the run goes on).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning(pub String);
+
+/// Why a run did not start. Nothing was written.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// Two configs share a name (their results folder).
+    #[error("two configs share the name {0:?}; each variant needs its own name (its results folder)")]
+    SharedName(String),
+    /// Missing or invalid inputs, all of them.
+    #[error(
+        "{} missing or invalid input{}, nothing was run (pass --skip-missing to run the rest):\n  {}",
+        .0.len(),
+        if .0.len() == 1 { "" } else { "s" },
+        .0.join("\n  ")
+    )]
+    Inputs(Vec<String>),
+    /// Every job was skipped or dropped.
+    #[error("nothing to run: {reason}")]
+    NothingToRun {
+        /// Why.
+        reason: String,
+        /// The skips that left nothing (for the caller to show first).
+        skipped: Vec<Skip>,
+    },
+    /// A results folder holds results of another config.
+    #[error(
+        "{} holds results of a different config (its config.toml differs): pass --force to replace them, or choose another --out",
+        .0.display()
+    )]
+    MixedResults(PathBuf),
+    /// A file or folder could not be written.
+    #[error(transparent)]
+    Io(#[from] anyhow::Error),
+}
+
+/// A checked run: jobs, their loaded inputs, and what was skipped.
+#[derive(Debug)]
+pub struct Plan {
+    /// The request.
+    pub request: RunRequest,
+    /// (config index, sequence index, loaded input index) per job, in report order.
+    pub jobs: Vec<(usize, usize, usize)>,
+    /// The loaded inputs.
+    pub inputs: Vec<(Input, Arc<DetectionFile>)>,
+    /// Variants skipped for lack of features, one entry per sequence.
+    pub skipped: Vec<Skip>,
+    /// Inputs dropped by `skip_missing`, one line each.
+    pub dropped: Vec<String>,
+    /// Warnings (a config that keeps no detection).
+    pub warnings: Vec<Warning>,
+}
+
+impl Plan {
+    /// The sequences that have at least one job, in order.
+    pub fn sequences_run(&self) -> Vec<&Sequence> {
+        let used: BTreeSet<usize> = self.jobs.iter().map(|&(_, s, _)| s).collect();
+        used.into_iter().map(|s| &self.request.sequences[s]).collect()
+    }
+
+    /// The configs that have at least one job, in order.
+    pub fn configs_run(&self) -> Vec<&LoadedConfig> {
+        let used: BTreeSet<usize> = self.jobs.iter().map(|&(c, _, _)| c).collect();
+        used.into_iter().map(|c| &self.request.configs[c]).collect()
+    }
+}
+
+/// Checks every job of `request` (see the module documentation); nothing is written except
+/// that `force` clears results folders of other configs once every check has passed.
+pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
+    let mut names = BTreeSet::new();
+    for loaded in &request.configs {
+        if !names.insert(loaded.config.name.as_str()) {
+            return Err(RunError::SharedName(loaded.config.name.clone()));
+        }
+    }
+    let mut problems: Vec<String> = request.problems.clone();
+    let mut skipped = Vec::new();
+    // (config, sequence, input) before loading.
+    let mut wanted: Vec<(usize, usize, Input)> = Vec::new();
+    for (s, sequence) in request.sequences.iter().enumerate() {
+        let (feature_file, looked_for) = match &request.features {
+            FeatureSource::Folder(dir) => {
+                let path = dir.join(format!("{}.npy", sequence.name));
+                (Some(path.clone()), vec![path])
+            }
+            FeatureSource::DataRoot(root) => {
+                let candidates = root.feature_candidates(sequence);
+                (candidates.iter().find(|p| p.is_file()).cloned(), candidates)
+            }
+        };
+        let mut skipped_here = Vec::new();
+        for (c, loaded) in request.configs.iter().enumerate() {
+            if loaded.config.needs_features() {
+                match &feature_file {
+                    Some(path) => wanted.push((c, s, Input::Features(path.clone()))),
+                    None => skipped_here.push(loaded.config.name.clone()),
+                }
+            } else {
+                wanted.push((c, s, Input::DetTxt(det_txt::path(&sequence.dir))));
+            }
+        }
+        if !skipped_here.is_empty() {
+            skipped.push(Skip { sequence: sequence.name.clone(), variants: skipped_here, looked_for });
+        }
+    }
+
+    // Every distinct input is read once, in parallel.
+    let mut distinct: Vec<(Input, usize)> = Vec::new();
+    for (_, s, input) in &wanted {
+        if !distinct.iter().any(|(i, _)| i == input) {
+            distinct.push((input.clone(), *s));
+        }
+    }
+    let loaded: Vec<Result<DetectionFile, String>> = distinct
+        .par_iter()
+        .map(|(input, s)| {
+            let length = request.sequences[*s].info.length;
+            match input {
+                Input::Features(path) => DetectionFile::read(path, length, request.feature_dim),
+                Input::DetTxt(path) => det_txt::read(path, length),
+            }
+            .map_err(|e| e.to_string())
+        })
+        .collect();
+    let mut inputs = Vec::new();
+    let mut index_of: BTreeMap<Input, usize> = BTreeMap::new();
+    for ((input, _), result) in distinct.into_iter().zip(loaded) {
+        match result {
+            Ok(file) => {
+                index_of.insert(input.clone(), inputs.len());
+                inputs.push((input, Arc::new(file)));
+            }
+            Err(message) => problems.push(message),
+        }
+    }
+    let mut jobs: Vec<(usize, usize, usize)> =
+        wanted.iter().filter_map(|(c, s, input)| index_of.get(input).map(|&i| (*c, *s, i))).collect();
+    jobs.sort();
+
+    let mut dropped = Vec::new();
+    if !problems.is_empty() {
+        if !request.skip_missing {
+            return Err(RunError::Inputs(problems));
+        }
+        dropped = problems;
+    }
+    if jobs.is_empty() {
+        let reason = if !skipped.is_empty() && dropped.is_empty() {
+            let sequences: Vec<&str> = skipped.iter().map(|s| s.sequence.as_str()).collect();
+            format!(
+                "every chosen variant needs appearance features, and no feature file was found for {} \
+                 (see the skip line above)",
+                sequences.join(", ")
+            )
+        } else if !dropped.is_empty() {
+            "every job's input is missing or invalid (see the notes above)".to_string()
+        } else {
+            "no sequence or variant chosen".to_string()
+        };
+        return Err(RunError::NothingToRun { reason, skipped });
+    }
+
+    let warnings = keeps_nothing(&request, &jobs, &inputs);
+
+    let plan = Plan { request, jobs, inputs, skipped, dropped, warnings };
+    let mut to_clear = Vec::new();
+    for loaded in plan.configs_run() {
+        let dir = plan.request.out_dir.join(&loaded.config.name);
+        if holds_other_results(&dir, &loaded.text) {
+            if !plan.request.force {
+                return Err(RunError::MixedResults(dir));
+            }
+            to_clear.push(dir);
+        }
+    }
+    for dir in to_clear {
+        clear_results(&dir)?;
+    }
+    Ok(plan)
+}
+
+/// One warning per config that keeps no detection of any sequence it runs on.
+fn keeps_nothing(
+    request: &RunRequest,
+    jobs: &[(usize, usize, usize)],
+    inputs: &[(Input, Arc<DetectionFile>)],
+) -> Vec<Warning> {
+    let mut warnings = Vec::new();
+    for (c, loaded) in request.configs.iter().enumerate() {
+        let mine: Vec<&(usize, usize, usize)> = jobs.iter().filter(|j| j.0 == c).collect();
+        if mine.is_empty() {
+            continue;
+        }
+        let keeps_any = mine.iter().any(|&&(_, _, i)| {
+            inputs[i].1.frames.iter().any(|rows| !select(rows, &loaded.config.detections).is_empty())
+        });
+        if !keeps_any {
+            let highest = mine.iter().filter_map(|&&(_, _, i)| inputs[i].1.max_confidence()).reduce(f64::max);
+            warnings.push(Warning(format!(
+                "{} keeps no detection (detections.min_confidence = {}, detections.min_height = {}; the highest \
+                 confidence in its inputs is {}): its result files will be empty",
+                loaded.config.name,
+                loaded.config.detections.min_confidence,
+                loaded.config.detections.min_height,
+                highest.map_or_else(|| "none".to_string(), |v| format!("{v}"))
+            )));
+        }
+    }
+    warnings
 }
 
 /// The outcome of one (variant, sequence) job.
@@ -56,85 +346,23 @@ pub struct JobReport {
     pub seconds: f64,
     /// The result file, or the error that stopped this job.
     pub outcome: Result<PathBuf, String>,
-    /// True when the error is the sequence's input (shared by all its variants).
-    pub input_error: bool,
 }
 
-/// Runs the plan on the current rayon pool; returns one report per job in plan order
-/// (variants, then sequences).
-pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
-    let names: BTreeSet<&str> = plan.configs.iter().map(|c| c.config.name.as_str()).collect();
-    if names.len() != plan.configs.len() {
-        return Err(anyhow!("two configs share a name; each variant needs its own name (its results folder)"));
-    }
-    for loaded in &plan.configs {
-        let dir = plan.out_dir.join(&loaded.config.name);
-        refuse_mixed_results(&dir, &loaded.text)?;
-    }
-    for loaded in &plan.configs {
-        let dir = plan.out_dir.join(&loaded.config.name);
-        write_atomic(&dir.join("config.toml"), loaded.text.as_bytes())
-            .with_context(|| format!("cannot write the config copy for {}", loaded.config.name))?;
-    }
-
-    let loaded: Vec<Result<Arc<DetectionFile>, String>> = plan
-        .sequences
+/// Runs the jobs of `plan` on the current rayon pool; returns one report per job in plan
+/// order (variants, then sequences). Each variant's `config.toml` is written once its
+/// result files are, and only if at least one was.
+pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
+    let request = &plan.request;
+    let total_frames: u64 = plan.jobs.iter().map(|&(_, s, _)| u64::from(request.sequences[s].info.length)).sum();
+    let bar = crate::progress::bar(total_frames, "frames", request.quiet);
+    let reports: Vec<JobReport> = plan
+        .jobs
         .par_iter()
-        .map(|sequence| {
-            let path = plan.detections_dir.join(format!("{}.npy", sequence.name));
-            DetectionFile::read(&path, sequence.info.length, plan.feature_dim).map(Arc::new).map_err(|e| e.to_string())
-        })
-        .collect();
-    if !plan.quiet {
-        for (sequence, file) in plan.sequences.iter().zip(&loaded) {
-            if let Ok(file) = file {
-                eprintln!(
-                    "{}: {} detections in {} frames, {}",
-                    sequence.name,
-                    file.len(),
-                    sequence.info.length,
-                    file.layout.describe()
-                );
-            }
-        }
-    }
-
-    let jobs: Vec<(usize, usize)> =
-        (0..plan.configs.len()).flat_map(|c| (0..plan.sequences.len()).map(move |s| (c, s))).collect();
-    let total_frames: u64 = jobs.iter().map(|&(_, s)| u64::from(plan.sequences[s].info.length)).sum();
-    let bar = crate::progress::bar(total_frames, "frames", plan.quiet);
-    let reports: Vec<JobReport> = jobs
-        .par_iter()
-        .map(|&(c, s)| {
-            let config = &plan.configs[c].config;
-            let sequence = &plan.sequences[s];
+        .map(|&(c, s, i)| {
+            let config = &request.configs[c].config;
+            let sequence = &request.sequences[s];
+            let file = &plan.inputs[i].1;
             bar.set_message(format!("{} / {}", config.name, sequence.name));
-            let mut report = JobReport {
-                variant: config.name.clone(),
-                sequence: sequence.name.clone(),
-                frames: sequence.info.length,
-                detections: 0,
-                rows: 0,
-                ids_written: 0,
-                ids_created: 0,
-                reidentifications: 0,
-                restored: 0,
-                seconds: 0.0,
-                outcome: Err(String::new()),
-                input_error: false,
-            };
-            let file = match &loaded[s] {
-                Ok(file) => file,
-                Err(error) => {
-                    // A stale file from an earlier run must not pass for this run's result.
-                    let _ = std::fs::remove_file(result_path(&plan.out_dir, &config.name, &sequence.name));
-                    bar.inc(u64::from(sequence.info.length));
-                    report.outcome = Err(error.clone());
-                    report.input_error = true;
-                    return report;
-                }
-            };
-            report.detections = file.len();
             let start = Instant::now();
             let mut last = 0;
             let output = track_sequence(file, config, |frame| {
@@ -143,39 +371,68 @@ pub fn run(plan: &RunPlan) -> Result<Vec<JobReport>> {
                     last = frame;
                 }
             });
-            report.seconds = start.elapsed().as_secs_f64();
-            report.rows = output.rows.len();
-            report.ids_written = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
-            report.ids_created = output.stats.ids_created;
-            report.reidentifications = output.stats.reidentifications;
-            report.restored = output.stats.restored;
-            let path = result_path(&plan.out_dir, &config.name, &sequence.name);
-            report.outcome =
+            let seconds = start.elapsed().as_secs_f64();
+            let path = result_path(&request.out_dir, &config.name, &sequence.name);
+            let outcome =
                 write_atomic(&path, format_rows(&output.rows).as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
-            report
+            JobReport {
+                variant: config.name.clone(),
+                sequence: sequence.name.clone(),
+                frames: sequence.info.length,
+                detections: file.len(),
+                rows: output.rows.len(),
+                ids_written: output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len(),
+                ids_created: output.stats.ids_created,
+                reidentifications: output.stats.reidentifications,
+                restored: output.stats.restored,
+                seconds,
+                outcome,
+            }
         })
         .collect();
     bar.finish_and_clear();
+    for loaded in plan.configs_run() {
+        let wrote_any = reports.iter().any(|r| r.variant == loaded.config.name && r.outcome.is_ok());
+        if wrote_any {
+            let path = request.out_dir.join(&loaded.config.name).join("config.toml");
+            write_atomic(&path, loaded.text.as_bytes())
+                .map_err(|e| anyhow!("cannot write the config copy for {}: {e:#}", loaded.config.name))?;
+        }
+    }
     Ok(reports)
 }
 
-/// A results folder must not end up holding files of two different configs: if `dir` has
-/// result files and a `config.toml` that differs from `text`, the run is refused.
-fn refuse_mixed_results(dir: &Path, text: &str) -> Result<()> {
-    let Ok(existing) = std::fs::read_to_string(dir.join("config.toml")) else { return Ok(()) };
-    if existing == text {
-        return Ok(());
-    }
-    let has_results = std::fs::read_dir(dir)
-        .map(|entries| entries.filter_map(|e| e.ok()).any(|e| e.path().extension().is_some_and(|x| x == "txt")))
-        .unwrap_or(false);
-    if has_results {
-        return Err(anyhow!(
-            "{} holds results of a different config (its config.toml differs); remove the folder or choose another --out",
-            dir.display()
-        ));
+/// Whether `dir` holds result files and a `config.toml` that differs from `text`.
+fn holds_other_results(dir: &Path, text: &str) -> bool {
+    let Ok(existing) = std::fs::read_to_string(dir.join("config.toml")) else { return false };
+    existing != text && result_files(dir).next().is_some()
+}
+
+fn result_files(dir: &Path) -> impl Iterator<Item = PathBuf> {
+    std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "txt"))
+}
+
+/// Removes the result files and the `config.toml` of a results folder (`--force`).
+fn clear_results(dir: &Path) -> Result<(), RunError> {
+    for path in result_files(dir).chain(std::iter::once(dir.join("config.toml"))) {
+        if path.exists() {
+            std::fs::remove_file(&path).map_err(|e| anyhow!("cannot remove {}: {e}", path.display()))?;
+        }
     }
     Ok(())
+}
+
+/// A rayon pool with `threads` workers (0 = one per core).
+pub fn thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))
 }
 
 /// `<out>/<variant>/<SEQ>.txt`.

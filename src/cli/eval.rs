@@ -1,7 +1,10 @@
 //! `mottrack eval`: evaluate result files against ground truth exactly as TrackEval (the
 //! official MOTChallenge kit) does, and print or write the report.
 
+use crate::cli::Common;
 use crate::eval::{self, Benchmark, EvalConfig, Format, MetricSet};
+use crate::mot::Split;
+use crate::mot::catalog::{BUNDLED, DataRoot};
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 use std::io::Write;
@@ -22,13 +25,14 @@ pub enum Metric {
 /// Arguments of `mottrack eval`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack eval --mot-dir ../shared/data/MOT16/train --results results/\n  mottrack eval --mot-dir MOT17/train --results results/ --seq MOT17-09-FRCNN --format json --output eval.json\n  mottrack eval --mot-dir MOT16/train --results res/ --trackeval-dir te-out/   # TrackEval's own files\n\nThe numbers are TrackEval's (HOTA, CLEAR, Identity, Count), bit for bit."
+    after_help = "Examples:\n  mottrack eval --results results/                       # the bundled benchmark data/synth/train\n  mottrack eval --benchmark MOT16 --results results-mot16/   # data/MOT16/train\n  mottrack eval --seq MOT17-09 --results results/         # its split folder, found in the data root\n  mottrack eval --mot-dir ../shared/data/MOT16/train --results results/\n  mottrack eval --mot-dir MOT17/train --results results/ --seq MOT17-09-FRCNN --format json --output eval.json\n  mottrack eval --mot-dir MOT16/train --results res/ --trackeval-dir te-out/   # TrackEval's own files\n\nThe numbers are TrackEval's (HOTA, CLEAR, Identity, Count), bit for bit."
 )]
 pub struct EvalArgs {
-    /// Split folder with one folder per sequence, each holding `seqinfo.ini` and
-    /// `gt/gt.txt` (e.g. MOT16/train).
-    #[arg(long, value_name = "DIR", default_value = "data/synth/train")]
-    pub mot_dir: PathBuf,
+    /// Override: the split folder with one folder per sequence, each holding `seqinfo.ini`
+    /// and `gt/gt.txt` (e.g. MOT16/train). Default: the split of --benchmark/--split or of
+    /// the --seq names in the data root, or the bundled benchmark's train split.
+    #[arg(long, value_name = "DIR")]
+    pub mot_dir: Option<PathBuf>,
 
     /// Results: a folder of `<SEQ>.txt` files (one tracker), or a folder of tracker or
     /// variant folders each holding `<SEQ>.txt` (what `mottrack run` writes; TrackEval's
@@ -37,21 +41,25 @@ pub struct EvalArgs {
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub results: PathBuf,
 
-    /// Benchmark rules. MOT15: no preprocessing; MOT16/MOT17: tracker boxes on
-    /// distractors removed, only pedestrians scored; MOT20: also non-MOT vehicles as
-    /// distractors. Default: inferred from the sequence names (MOT17 rules when no name
-    /// tells).
-    #[arg(long, value_enum, ignore_case = true)]
-    pub benchmark: Option<Benchmark>,
+    /// Benchmark (any case): its split folder in the data root (without --mot-dir) and its
+    /// rules. MOT15: no preprocessing; MOT16/MOT17: tracker boxes on distractors removed,
+    /// only pedestrians scored; MOT20: also non-MOT vehicles as distractors. Default rules:
+    /// inferred from the sequence names (MOT17 rules when no name tells).
+    #[arg(long, value_name = "NAME")]
+    pub benchmark: Option<String>,
 
-    /// Evaluate only this sequence (repeat for several). Default: every sequence folder of
-    /// --mot-dir that has gt/gt.txt.
-    #[arg(long = "seq", value_name = "NAME")]
+    /// The split of --benchmark (default train).
+    #[arg(long, value_enum, ignore_case = true)]
+    pub split: Option<Split>,
+
+    /// Evaluate only these sequences (repeatable or comma-separated). Default: every
+    /// sequence folder of the split that has gt/gt.txt.
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',')]
     pub sequences: Vec<String>,
 
-    /// Evaluate only this tracker, a subfolder of --results (repeat for several). Default:
-    /// every tracker found.
-    #[arg(long = "tracker", value_name = "NAME")]
+    /// Evaluate only these trackers, subfolders of --results (repeatable or
+    /// comma-separated). Default: every tracker found.
+    #[arg(long = "tracker", value_name = "NAME", value_delimiter = ',')]
     pub trackers: Vec<String>,
 
     /// Metric families to compute, comma-separated (TrackEval's Count is always included).
@@ -76,23 +84,66 @@ pub struct EvalArgs {
     /// results do not depend on it.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
-
-    /// No progress bar.
-    #[arg(long)]
-    pub quiet: bool,
 }
 
 impl EvalArgs {
+    /// The split folder to evaluate on, and the rules `--benchmark` names.
+    fn split_dir(&self, common: &Common) -> Result<(PathBuf, Option<Benchmark>, Vec<String>)> {
+        let rules = match &self.benchmark {
+            Some(name) => Benchmark::from_name(name),
+            None => None,
+        };
+        if let Some(dir) = &self.mot_dir {
+            if let (Some(name), None) = (&self.benchmark, rules) {
+                bail!("--benchmark {name}: with --mot-dir it names the rules, one of MOT15, MOT16, MOT17, MOT20");
+            }
+            return Ok((dir.clone(), rules, self.sequences.clone()));
+        }
+        let root = DataRoot::new(&common.data);
+        let split = self.split.unwrap_or(Split::Train);
+        if let Some(name) = &self.benchmark {
+            let folder = root.benchmark(name)?;
+            return Ok((root.dir.join(folder).join(split.folder()), rules, self.sequences.clone()));
+        }
+        if self.sequences.is_empty() {
+            let folder = root.benchmark(BUNDLED).map_err(|e| {
+                anyhow::anyhow!("{e}; choose the sequences with --benchmark NAME, --seq NAME or --mot-dir DIR")
+            })?;
+            return Ok((root.dir.join(folder).join(split.folder()), None, Vec::new()));
+        }
+        // The split folder the --seq names are in; they must share one.
+        let mut dirs = std::collections::BTreeSet::new();
+        let mut names = Vec::new();
+        for name in &self.sequences {
+            for sequence in root.find(name)? {
+                if self.split.is_none_or(|s| sequence.split == Some(s)) {
+                    dirs.insert(sequence.dir.parent().map(PathBuf::from).unwrap_or_default());
+                    names.push(sequence.name);
+                }
+            }
+        }
+        match dirs.len() {
+            1 => Ok((dirs.into_iter().next().unwrap_or_default(), None, names)),
+            0 => bail!("no sequence {} in the {split} split of {}", self.sequences.join(", "), root.dir.display()),
+            _ => bail!(
+                "the sequences {} lie in different split folders ({}); evaluate one split at a time",
+                self.sequences.join(", "),
+                dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
+            ),
+        }
+    }
+
     /// The validated configuration.
-    pub fn config(&self) -> Result<EvalConfig> {
+    pub fn config(&self, common: &Common) -> Result<EvalConfig> {
         if self.metrics.is_empty() {
             bail!("--metrics needs at least one of clear, identity, hota");
         }
+        let (mot_dir, benchmark, sequences) = self.split_dir(common)?;
         Ok(EvalConfig {
-            mot_dir: self.mot_dir.clone(),
+            mot_dir,
             results: self.results.clone(),
-            benchmark: self.benchmark,
-            sequences: self.sequences.clone(),
+            benchmark,
+            sequences,
             trackers: self.trackers.clone(),
             metrics: MetricSet {
                 hota: self.metrics.contains(&Metric::Hota),
@@ -100,18 +151,18 @@ impl EvalArgs {
                 identity: self.metrics.contains(&Metric::Identity),
             },
             threads: self.threads,
-            quiet: self.quiet,
+            quiet: common.quiet,
         })
     }
 }
 
 /// Runs `mottrack eval`.
-pub fn execute(args: EvalArgs) -> Result<ExitCode> {
-    let config = args.config()?;
+pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
+    let config = args.config(common)?;
     let evaluation = eval::evaluate(&config)?;
     let report = eval::render(&evaluation, args.format);
     let machine_readable = matches!(args.format, Format::Csv | Format::Json);
-    if machine_readable && !args.quiet && evaluation.benchmark_source != eval::BenchmarkSource::Given {
+    if machine_readable && !common.quiet && evaluation.benchmark_source != eval::BenchmarkSource::Given {
         // The readable formats print this line themselves.
         eprintln!("note: {}", eval::report::benchmark_note(&evaluation));
     }

@@ -1,13 +1,19 @@
 //! The command line: one file per subcommand, each with its clap arguments (doc comments
-//! are the `--help` text) and an `execute` function.
+//! are the `--help` text) and an `execute` function. Options every subcommand shares
+//! (`--data`, `-q`, `-v`) are in [`Common`]. To add a subcommand: a file here, a variant of
+//! [`Command`], and one line in [`execute`].
 
+pub mod config;
 pub mod eval;
 pub mod run;
 pub mod submit;
 pub mod synth;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
 use std::process::ExitCode;
+
+pub use crate::runner::thread_pool;
 
 /// Exit status for a failed run (bad input, a sequence that failed, a failed check).
 pub const EXIT_FAILURE: u8 = 1;
@@ -17,12 +23,32 @@ pub const EXIT_FAILURE: u8 = 1;
 #[derive(Debug, Parser)]
 #[command(name = "mottrack", version, about, long_about = None, propagate_version = true)]
 #[command(
-    after_help = "Typical use:\n  mottrack run --mot-dir MOT16/train --detections dets/ --seq MOT16-02\n  mottrack eval --mot-dir MOT16/train --results results/\n  mottrack submit --results results/baseline --benchmark MOT16 --out baseline.zip\n\nExit status: 0 success, 1 failure (bad input, a failed sequence or check), 2 usage error."
+    after_help = "Typical use (data/ holds the MOTChallenge downloads and data/detections/ Deep SORT's .npy files):\n  mottrack run                                   # the bundled benchmark data/synth\n  mottrack run --seq MOT16-02                    # finds data/MOT16/train/MOT16-02\n  mottrack run --benchmark MOT17 --split train --out results-mot17\n  mottrack eval --benchmark MOT17 --results results-mot17\n  mottrack submit --results results-test/dice-memory --benchmark MOT16 --output dice-memory.zip\n\nExit status: 0 success, 1 failure (bad input, a failed sequence or check), 2 usage error."
 )]
 pub struct Cli {
+    /// Options of every subcommand.
+    #[command(flatten)]
+    pub common: Common,
     /// The subcommand.
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// Options every subcommand takes (before or after the subcommand name).
+#[derive(Debug, Clone, Args)]
+pub struct Common {
+    /// Data root: the MOTChallenge downloads unpacked as <DIR>/MOT16/{train,test}/<SEQ>/ (also
+    /// MOT15, MOT17, MOT20) and Deep SORT's feature files as
+    /// <DIR>/detections/MOT16_train/<SEQ>.npy (or MOT16_POI_train). The bundled benchmark
+    /// is <DIR>/synth.
+    #[arg(long, global = true, value_name = "DIR", env = "MOTTRACK_DATA", default_value = "data")]
+    pub data: PathBuf,
+    /// No progress bar, no log lines (errors and warnings are still printed).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// More detail (per-job timing, the benchmark rules chosen, files skipped).
+    #[arg(long, short, global = true, conflicts_with = "quiet")]
+    pub verbose: bool,
 }
 
 /// The subcommands.
@@ -36,22 +62,18 @@ pub enum Command {
     Submit(submit::SubmitArgs),
     /// Generate a small synthetic occlusion benchmark (sequences, gt, detections, features).
     Synth(synth::SynthArgs),
+    /// Show the built-in tracker configs.
+    Config(config::ConfigArgs),
 }
 
 /// Runs a parsed command line.
 pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
+    let common = &cli.common;
     match cli.command {
-        Command::Run(args) => run::execute(args),
-        Command::Eval(args) => eval::execute(args),
-        Command::Submit(args) => submit::execute(args),
-        Command::Synth(args) => synth::execute(args),
+        Command::Run(args) => run::execute(args, common),
+        Command::Eval(args) => eval::execute(args, common),
+        Command::Submit(args) => submit::execute(args, common),
+        Command::Synth(args) => synth::execute(args, common),
+        Command::Config(args) => config::execute(args, common),
     }
-}
-
-/// A rayon pool with `threads` workers (0 = one per core).
-pub fn thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|e| anyhow::anyhow!("cannot start {threads} worker threads: {e}"))
 }

@@ -1,51 +1,74 @@
 //! `mottrack run`: track sequences with one or more variants and write result files.
 
-use crate::cli::{EXIT_FAILURE, thread_pool};
-use crate::io::sequences::discover;
-use crate::runner::{JobReport, RunPlan, run};
-use crate::track::config::{BUILT_IN, LoadedConfig, TrackerConfig};
+use crate::cli::{Common, EXIT_FAILURE, thread_pool};
+use crate::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
+use crate::mot::Split;
+use crate::runner::{FeatureSource, JobReport, Plan, RunError, RunRequest, plan, run};
+use crate::track::config::{LoadedConfig, TrackerConfig};
+use crate::variants::{self, Assignment};
 use clap::Args;
-use std::path::PathBuf;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Arguments of `mottrack run`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack run                                   # all variants on the bundled benchmark\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN --variant baseline\n  mottrack run --config my.toml --out results/\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml."
+    after_help = "Examples:\n  mottrack run                                   # all variants on the bundled benchmark (data/synth)\n  mottrack run --seq MOT16-02                    # data/MOT16/train/MOT16-02 with data/detections/MOT16_train/MOT16-02.npy\n  mottrack run --seq MOT17-09 --variant baseline,dice   # MOT17-09-DPM, -FRCNN and -SDP\n  mottrack run --benchmark MOT16 --split test --out results-test\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN\n  mottrack run --variant dice-memory --set memory.memory_max_age=90\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml.\nVariants that need appearance features are skipped (one line) on sequences without a feature .npy."
 )]
 pub struct RunArgs {
-    /// Split folder holding the sequence folders (each with a seqinfo.ini), e.g. MOT16/train.
-    #[arg(long, value_name = "DIR", default_value = "data/synth/train")]
-    pub mot_dir: PathBuf,
-    /// Folder of Deep SORT detection files <SEQ>.npy (N x (10+D) or N x (7+D), float64 or float32).
-    #[arg(long, value_name = "DIR", default_value = "data/synth/detections")]
-    pub detections: PathBuf,
-    /// Sequence to run (repeatable); default: every sequence folder under --mot-dir.
-    #[arg(long = "seq", value_name = "NAME")]
+    /// Sequences to run (repeatable or comma-separated). A name alone finds its benchmark and
+    /// split in the data root (MOT16-02 is MOT16/train/MOT16-02); a name that starts others
+    /// means all of them (MOT17-09: its DPM, FRCNN and SDP versions). Default: every
+    /// sequence of --benchmark/--split, or of --mot-dir, or the bundled benchmark.
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',')]
     pub sequences: Vec<String>,
-    /// Built-in variant to run (repeatable): baseline, dice, dice-memory. Default: all three
-    /// (or none when --config is given).
-    #[arg(long = "variant", value_name = "NAME", value_parser = ["baseline", "dice", "dice-memory"])]
+    /// Run this benchmark of the data root (MOT15, MOT16, MOT17, MOT20, synth or any folder
+    /// of the data root with train/ and test/; any case), the split chosen with --split.
+    #[arg(long, value_name = "NAME")]
+    pub benchmark: Option<String>,
+    /// The split of --benchmark (default train), or the split --seq names are looked up in.
+    #[arg(long, value_enum, ignore_case = true)]
+    pub split: Option<Split>,
+    /// Override: a split folder holding the sequence folders (each with a seqinfo.ini),
+    /// e.g. MOT16/train, instead of the data root.
+    #[arg(long, value_name = "DIR")]
+    pub mot_dir: Option<PathBuf>,
+    /// Override: the folder of Deep SORT feature files <SEQ>.npy (N x (10+D) or N x (7+D),
+    /// float64 or float32), instead of the data root's detections/<BENCH>_<split>/. A
+    /// missing file is then an error, not a skip.
+    #[arg(long, value_name = "DIR")]
+    pub detections: Option<PathBuf>,
+    /// Built-in variant to run (repeatable or comma-separated; `all` for every one; see
+    /// `mottrack config list`). Default: all (or none when --config is given).
+    #[arg(long = "variant", value_name = "NAME", value_delimiter = ',')]
     pub variants: Vec<String>,
-    /// A tracker config file to run (repeatable); see configs/*.toml for every key.
-    #[arg(long = "config", value_name = "FILE")]
+    /// A tracker config file to run (repeatable); `mottrack config show NAME` prints one.
+    #[arg(long = "config", value_name = "FILE", value_delimiter = ',')]
     pub configs: Vec<PathBuf>,
+    /// Change a config key for this run (repeatable), e.g. memory.memory_max_age=90: each
+    /// chosen variant runs as a changed copy named <variant>+memory_max_age=90, whose
+    /// config.toml records the change.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
     /// Output folder; results go to <out>/<variant>/<SEQ>.txt.
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub out: PathBuf,
+    /// Replace a results folder that holds results of another config (same name, different
+    /// config.toml); without it the run is refused.
+    #[arg(long)]
+    pub force: bool,
+    /// Run what can run when inputs are missing or invalid (each is noted) instead of
+    /// refusing the whole run.
+    #[arg(long)]
+    pub skip_missing: bool,
     /// Worker threads (0: one per core). Output is identical for any value.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
     /// Dimension D of the appearance features in the .npy files.
     #[arg(long, value_name = "D", default_value_t = 128, value_parser = parse_dimension)]
     pub feature_dim: usize,
-    /// No progress bar, no log lines (errors are still printed).
-    #[arg(long, short)]
-    pub quiet: bool,
-    /// Print per-job details (timing, memory re-identifications).
-    #[arg(long, short)]
-    pub verbose: bool,
-    /// Do not evaluate after the run. By default, when every sequence has gt/gt.txt, the
+    /// Do not evaluate after the run. By default, when every sequence run has gt/gt.txt, the
     /// variants are evaluated (TrackEval rules) and compared in one table on stdout.
     #[arg(long)]
     pub no_eval: bool,
@@ -61,78 +84,204 @@ fn parse_dimension(text: &str) -> Result<usize, String> {
     }
 }
 
-/// Runs `mottrack run`.
-pub fn execute(args: RunArgs) -> anyhow::Result<ExitCode> {
-    let mut configs: Vec<LoadedConfig> = Vec::new();
-    let variants: Vec<String> = if args.variants.is_empty() && args.configs.is_empty() {
-        BUILT_IN.iter().map(|(name, _)| name.to_string()).collect()
+/// The configs to run: built-in variants, files, then `--set` changes.
+fn choose_configs(args: &RunArgs) -> anyhow::Result<Vec<LoadedConfig>> {
+    let names: Vec<String> = if args.variants.is_empty() && args.configs.is_empty() {
+        vec![variants::ALL.to_string()]
     } else {
         args.variants.clone()
     };
-    for name in &variants {
-        configs.push(TrackerConfig::built_in(name)?);
-    }
+    let mut configs = variants::built_in(&names)?;
     for path in &args.configs {
         configs.push(TrackerConfig::read(path)?);
     }
-    let sequences = discover(&args.mot_dir, &args.sequences)?;
-    let plan = RunPlan {
+    let assignments: Vec<Assignment> = args.sets.iter().map(|s| Assignment::parse(s)).collect::<Result<_, _>>()?;
+    configs.iter().map(|c| Ok(variants::apply(c, &assignments)?)).collect()
+}
+
+/// The sequences to run, and every problem found choosing them.
+fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<String>) {
+    let mut problems = Vec::new();
+    let mut sequences: Vec<Sequence> = Vec::new();
+    if let Some(mot_dir) = &args.mot_dir {
+        let (found, errors) = catalog::split_folder(mot_dir, &args.sequences);
+        problems.extend(errors.iter().map(ToString::to_string));
+        sequences = found;
+    } else if !args.sequences.is_empty() {
+        for name in &args.sequences {
+            match root.find(name) {
+                Ok(found) => {
+                    let found: Vec<Sequence> = found
+                        .into_iter()
+                        .filter(|s| args.split.is_none_or(|split| s.split == Some(split)))
+                        .filter(|s| {
+                            args.benchmark.as_ref().is_none_or(|b| {
+                                s.benchmark_folder.as_ref().is_some_and(|f| f.eq_ignore_ascii_case(b))
+                            })
+                        })
+                        .collect();
+                    if found.is_empty() {
+                        problems.push(format!(
+                            "sequence {name} is not in the chosen {}{} of {}",
+                            args.benchmark.as_deref().map(|b| format!("benchmark {b} ")).unwrap_or_default(),
+                            args.split.map(|s| format!("{s} split")).unwrap_or_else(|| "split".into()),
+                            root.dir.display()
+                        ));
+                    }
+                    for sequence in found {
+                        if !sequences.iter().any(|s| s.dir == sequence.dir) {
+                            sequences.push(sequence);
+                        }
+                    }
+                }
+                Err(error) => problems.push(error.to_string()),
+            }
+        }
+    } else {
+        let benchmark = args.benchmark.clone().unwrap_or_else(|| BUNDLED.to_string());
+        match root.split(&benchmark, args.split.unwrap_or(Split::Train)) {
+            Ok(found) => sequences = found,
+            Err(error) if args.benchmark.is_none() => problems.push(format!(
+                "no sequences chosen and the bundled benchmark is not there ({error}); pass --seq NAME, \
+                 --benchmark NAME or --mot-dir DIR (data root: {}, holding {})",
+                root.dir.display(),
+                list_or_none(&root.benchmarks())
+            )),
+            Err(error) => problems.push(error.to_string()),
+        }
+    }
+    (sequences, problems)
+}
+
+fn list_or_none(names: &[String]) -> String {
+    if names.is_empty() { "no benchmark folder".to_string() } else { names.join(", ") }
+}
+
+/// Runs `mottrack run`.
+pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
+    let configs = choose_configs(&args)?;
+    let root = DataRoot::new(&common.data);
+    let (sequences, problems) = choose_sequences(&args, &root);
+    let features = match &args.detections {
+        Some(dir) => FeatureSource::Folder(dir.clone()),
+        None => FeatureSource::DataRoot(root.clone()),
+    };
+    let request = RunRequest {
         sequences,
         configs,
-        detections_dir: args.detections.clone(),
+        features,
         out_dir: args.out.clone(),
         feature_dim: args.feature_dim,
-        quiet: args.quiet,
+        skip_missing: args.skip_missing,
+        force: args.force,
+        quiet: common.quiet,
+        problems,
     };
+    let plan = match plan(request) {
+        Ok(plan) => plan,
+        Err(RunError::NothingToRun { reason, skipped }) => {
+            for skip in &skipped {
+                eprintln!("{skip}");
+            }
+            return Err(RunError::NothingToRun { reason, skipped: Vec::new() }.into());
+        }
+        Err(error) => return Err(error.into()),
+    };
+    for skip in &plan.skipped {
+        eprintln!("{skip}");
+    }
+    for dropped in &plan.dropped {
+        eprintln!("note: not run (--skip-missing): {dropped}");
+    }
+    for warning in &plan.warnings {
+        eprintln!("warning: {}", warning.0);
+    }
+    if !common.quiet {
+        for (input, file) in &plan.inputs {
+            let sequence = input.path().file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+            let sequence = if file.has_features() { sequence } else { sequence_of_det_txt(input.path()) };
+            let length = file.frames.len();
+            eprintln!("{sequence}: {} detections in {length} frames, {}", file.len(), file.layout.describe());
+        }
+    }
     let pool = thread_pool(args.threads)?;
     let reports = pool.install(|| run(&plan))?;
     let failed: Vec<&JobReport> = reports.iter().filter(|r| r.outcome.is_err()).collect();
-    if !args.quiet {
-        print_summary(&reports, args.verbose);
+    if !common.quiet {
+        print_summary(&reports, common.verbose);
+        print_written(&plan, &reports, &args.out);
     }
-    let mut reported_inputs = std::collections::BTreeSet::new();
     for report in &failed {
         if let Err(error) = &report.outcome {
-            if report.input_error {
-                // One line per bad input file, not one per variant.
-                if reported_inputs.insert(report.sequence.clone()) {
-                    eprintln!("error: {}: {}", report.sequence, error);
-                }
-            } else {
-                eprintln!("error: {} / {}: {}", report.variant, report.sequence, error);
-            }
+            eprintln!("error: {} / {}: {}", report.variant, report.sequence, error);
         }
     }
-    if failed.is_empty() {
-        let with_gt = plan.sequences.iter().all(|s| s.dir.join("gt").join("gt.txt").is_file());
-        if !args.no_eval && with_gt {
-            compare(&plan, &args)?;
-        }
-        Ok(ExitCode::SUCCESS)
-    } else {
+    if !failed.is_empty() {
         eprintln!("{} of {} jobs failed", failed.len(), reports.len());
-        Ok(ExitCode::from(EXIT_FAILURE))
+        return Ok(ExitCode::from(EXIT_FAILURE));
     }
+    if args.no_eval {
+        if !common.quiet {
+            eprintln!("not evaluated (--no-eval); evaluate with: mottrack eval --results {}", args.out.display());
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    // One evaluation per split folder: the gt is read and preprocessed once for all variants.
+    let mut groups: BTreeMap<PathBuf, Vec<&Sequence>> = BTreeMap::new();
+    for sequence in plan.sequences_run() {
+        groups.entry(sequence.dir.parent().map(Path::to_path_buf).unwrap_or_default()).or_default().push(sequence);
+    }
+    for (split_dir, sequences) in groups {
+        let without_gt: Vec<&str> = sequences.iter().filter(|s| !s.has_gt()).map(|s| s.name.as_str()).collect();
+        if !without_gt.is_empty() {
+            if !common.quiet {
+                eprintln!(
+                    "not evaluated: {} {} no gt/gt.txt (test sequences are scored by the MOTChallenge server: \
+                     pack them with mottrack submit)",
+                    without_gt.join(", "),
+                    if without_gt.len() == 1 { "has" } else { "have" }
+                );
+            }
+            continue;
+        }
+        compare(&plan, &split_dir, &sequences, &args, common)?;
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
-/// Evaluates the variants just run (only those, not other folders under `--out`) and
-/// prints them in one comparison.
-fn compare(plan: &RunPlan, args: &RunArgs) -> anyhow::Result<()> {
-    let mut config = crate::eval::EvalConfig::new(&args.mot_dir, &args.out);
-    config.sequences = plan.sequences.iter().map(|s| s.name.clone()).collect();
-    config.trackers = plan.configs.iter().map(|c| c.config.name.clone()).collect();
+/// `<SEQ>` of `<SEQ>/det/det.txt`.
+fn sequence_of_det_txt(path: &Path) -> String {
+    path.ancestors().nth(2).and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
+}
+
+/// Where the results went.
+fn print_written(plan: &Plan, reports: &[JobReport], out: &Path) {
+    let written = reports.iter().filter(|r| r.outcome.is_ok()).count();
+    let folders: Vec<String> = plan.configs_run().iter().map(|c| format!("{}/", c.config.name)).collect();
+    eprintln!(
+        "wrote {written} result file{} and a config.toml per variant under {}: {}",
+        if written == 1 { "" } else { "s" },
+        out.display(),
+        folders.join(", ")
+    );
+}
+
+/// Evaluates the variants just run on `sequences` (only those, not other folders under
+/// `--out`) and prints them in one comparison.
+fn compare(plan: &Plan, split_dir: &Path, sequences: &[&Sequence], args: &RunArgs, common: &Common) -> anyhow::Result<()> {
+    let mut config = crate::eval::EvalConfig::new(split_dir, &args.out);
+    config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
+    config.trackers = plan.configs_run().iter().map(|c| c.config.name.clone()).collect();
     config.threads = args.threads;
-    // One evaluation for all variants: the gt is read and preprocessed once.
-    let combined = Some(crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?);
-    if let Some(evaluation) = combined {
-        let report = crate::eval::render(&evaluation, args.format);
-        if args.format == crate::eval::Format::Table && !args.quiet {
-            eprintln!();
-        }
-        print!("{report}");
-        if !report.ends_with('\n') {
-            println!();
-        }
+    // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
+    let evaluation = crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
+    let report = crate::eval::render(&evaluation, args.format);
+    if args.format == crate::eval::Format::Table && !common.quiet {
+        eprintln!();
+    }
+    print!("{report}");
+    if !report.ends_with('\n') {
+        println!();
     }
     Ok(())
 }

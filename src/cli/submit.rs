@@ -1,8 +1,11 @@
 //! `mottrack submit`: validate a results folder and pack it into a MOTChallenge
 //! submission zip.
 
+use crate::cli::Common;
+use crate::mot::Split;
+use crate::mot::catalog::DataRoot;
 use crate::submit::layout::Benchmark;
-use crate::submit::{SubmitConfig, SubmitError, pack};
+use crate::submit::{SubmitConfig, SubmitError, pack, tracker_folder};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -10,21 +13,23 @@ use std::process::ExitCode;
 /// Arguments of `mottrack submit`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Example:\n  mottrack submit --results results/dice-memory --benchmark MOT16 \\\n      --mot-dir MOT16/test --out dice-memory-MOT16.zip\n\nEvery file is checked before anything is written; a failed check writes no zip."
+    after_help = "Examples:\n  mottrack submit --results results-test/dice-memory --benchmark MOT16 --output dice-memory-MOT16.zip\n  mottrack submit --results results-test --benchmark mot20 --output mot20.zip   # the one tracker in results-test\n\nEvery file is checked before anything is written (the evaluator's reader, then the server's rules);\na failed check writes no zip. Frames are checked against <data>/<BENCH>/test/<SEQ>/seqinfo.ini when\nthat folder exists (or --mot-dir)."
 )]
 pub struct SubmitArgs {
     /// Results folder of one tracker: one `<SEQ>.txt` per test sequence (MOTChallenge
-    /// format `frame,id,x,y,w,h,conf,x,y,z`, comma or space separated). Files that are
+    /// format `frame,id,x,y,w,h,conf,x,y,z`, comma or space separated), or a folder holding
+    /// one such tracker folder (what `mottrack run` writes with one variant). Files that are
     /// not `.txt` (such as the tracker's config.toml) are skipped; other `.txt` files are
     /// refused.
     #[arg(long, value_name = "DIR")]
     pub results: PathBuf,
-    /// Benchmark: MOT16 expects MOT16-{01,03,06,07,08,12,14}.txt; MOT17 expects
-    /// MOT17-{01,03,06,07,08,12,14}-{DPM,FRCNN,SDP}.txt.
-    #[arg(long, value_enum)]
+    /// Benchmark (any case): MOT16 expects MOT16-{01,03,06,07,08,12,14}.txt; MOT17
+    /// MOT17-{01,03,06,07,08,12,14}-{DPM,FRCNN,SDP}.txt; MOT20 MOT20-{04,06,07,08}.txt;
+    /// MOT15 its 11 test sequences (ADL-Rundle-1.txt, ..., Venice-1.txt).
+    #[arg(long, value_enum, ignore_case = true)]
     pub benchmark: Benchmark,
     /// Test split folder holding `<SEQ>/seqinfo.ini`: frames are then checked against
-    /// each sequence's seqLength.
+    /// each sequence's seqLength. Default: <data>/<BENCH>/test when it exists.
     #[arg(long, value_name = "TEST_SPLIT_DIR")]
     pub mot_dir: Option<PathBuf>,
     /// MOT17 only: also pack the 21 train files MOT17-{02,04,05,09,10,11,13}-{DPM,FRCNN,SDP}.txt
@@ -37,36 +42,53 @@ pub struct SubmitArgs {
     pub allow_missing: bool,
     /// The zip to write (atomically; replaced if it exists).
     #[arg(long, value_name = "FILE.zip")]
-    pub out: PathBuf,
+    pub output: PathBuf,
 }
 
 impl SubmitArgs {
     /// Turns the arguments into one validated config.
-    fn config(self) -> anyhow::Result<SubmitConfig> {
+    fn config(self, results_dir: PathBuf, common: &Common) -> anyhow::Result<SubmitConfig> {
         if self.with_train.is_some() && self.benchmark != Benchmark::Mot17 {
             anyhow::bail!("--with-train is for MOT17 only: a {} submission holds the test sequences", self.benchmark);
         }
+        let mot_dir = self.mot_dir.or_else(|| {
+            let root = DataRoot::new(&common.data);
+            let folder = root.benchmark(self.benchmark.name()).ok()?;
+            let dir = root.dir.join(folder).join(Split::Test.folder());
+            dir.is_dir().then_some(dir)
+        });
+        if common.verbose
+            && let Some(dir) = &mot_dir
+        {
+            eprintln!("note: frames are checked against the seqinfo.ini files of {}", dir.display());
+        }
         Ok(SubmitConfig {
-            results_dir: self.results,
+            results_dir,
             benchmark: self.benchmark,
-            mot_dir: self.mot_dir,
+            mot_dir,
             train_results_dir: self.with_train,
             allow_missing: self.allow_missing,
-            out: self.out,
+            out: self.output,
         })
     }
 }
 
 /// Runs `mottrack submit`.
-pub fn execute(args: SubmitArgs) -> anyhow::Result<ExitCode> {
-    let config = args.config()?;
+pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
+    let (results_dir, tracker) = tracker_folder(&args.results)?;
+    let config = args.config(results_dir, common)?;
+    if let Some(tracker) = &tracker {
+        eprintln!("packing {} (the one tracker in {})", tracker, config.results_dir.parent().unwrap_or(&config.results_dir).display());
+    }
     let packed = match pack(&config) {
         Ok(packed) => packed,
         Err(SubmitError::Rejected(rejection)) => anyhow::bail!("{rejection}"),
         Err(SubmitError::Other(error)) => return Err(error),
     };
-    for path in &packed.skipped {
-        eprintln!("note: skipped {} (not a .txt result file)", path.display());
+    if !common.quiet {
+        for path in &packed.skipped {
+            eprintln!("note: skipped {} (not a .txt result file)", path.display());
+        }
     }
     if !packed.missing.is_empty() {
         eprintln!(
@@ -77,7 +99,7 @@ pub fn execute(args: SubmitArgs) -> anyhow::Result<ExitCode> {
         );
     }
     let width = packed.sequences.iter().map(|s| s.sequence.len()).max().unwrap_or(0) + 4;
-    for sequence in &packed.sequences {
+    for sequence in packed.sequences.iter().filter(|_| !common.quiet) {
         let summary = &sequence.summary;
         let frames = match sequence.sequence_length {
             Some(length) => format!("{} of {length} frames", summary.frames),

@@ -1,5 +1,6 @@
 //! `mottrack synth`: generate the synthetic occlusion benchmark.
 
+use crate::cli::Common;
 use crate::synth::{DEFAULT_SEED, write_benchmark};
 use clap::Args;
 use std::path::PathBuf;
@@ -8,13 +9,17 @@ use std::process::ExitCode;
 /// Arguments of `mottrack synth`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "The committed data/synth is `mottrack synth` with the defaults; a test checks that a fresh\ngeneration equals it byte for byte."
+    after_help = "Examples:\n  mottrack synth --out /tmp/synth-demo\n  mottrack synth --out data/synth --force      # regenerate the committed benchmark (no change with the default seed)\n\nThe committed data/synth is `mottrack synth` with the default seed; a test checks that a fresh\ngeneration equals it byte for byte."
 )]
 pub struct SynthArgs {
-    /// Output folder: writes train/<SEQ>/{seqinfo.ini,gt/gt.txt,det/det.txt},
-    /// detections/<SEQ>.npy and README.md for SYNTH-01..03 (existing files are replaced).
-    #[arg(long, value_name = "DIR", default_value = "data/synth")]
+    /// Output folder (required): writes train/<SEQ>/{seqinfo.ini,gt/gt.txt,det/det.txt},
+    /// detections/<SEQ>.npy and README.md for SYNTH-01..03. A folder that already holds
+    /// files is refused unless --force.
+    #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+    /// Write into a folder that already holds files (replacing the benchmark's files).
+    #[arg(long)]
+    pub force: bool,
     /// Seed of the detector noise and appearance features (the scene geometry is fixed);
     /// the same seed gives the same bytes on every platform.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_SEED)]
@@ -22,8 +27,18 @@ pub struct SynthArgs {
 }
 
 /// Runs `mottrack synth`.
-pub fn execute(args: SynthArgs) -> anyhow::Result<ExitCode> {
+pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
+    let holds_files = std::fs::read_dir(&args.out).map(|mut entries| entries.next().is_some()).unwrap_or(false);
+    if holds_files && !args.force {
+        anyhow::bail!(
+            "{} already holds files: choose an empty or new --out folder, or pass --force to replace the benchmark files in it",
+            args.out.display()
+        );
+    }
     let written = write_benchmark(&args.out, args.seed)?;
+    if common.quiet {
+        return Ok(ExitCode::SUCCESS);
+    }
     println!(
         "sequence   frames  gt rows  eval boxes  ids  detections  false pos  score<0.3  gaps 1-4  5-29  30-59  60+"
     );

@@ -7,7 +7,8 @@
 //! `data/`) is a tracker, e.g. `mottrack run`'s `results/<variant>/<SEQ>.txt`. Other files
 //! (such as a variant's `config.toml`) are ignored.
 
-use crate::io::seqinfo::SeqInfo;
+use crate::mot::seqinfo::SeqInfo;
+use crate::mot::suggest::{did_you_mean, nearest};
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 
@@ -76,7 +77,7 @@ fn has_results(dir: &Path, sequences: &[SequenceInput]) -> bool {
 /// The sequences of `mot_dir`: `requested` ones, or every folder with `gt/gt.txt`.
 pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<SequenceInput>> {
     if !is_dir(mot_dir) {
-        bail!("the --mot-dir folder {} does not exist", mot_dir.display());
+        bail!("the sequence folder {} does not exist", mot_dir.display());
     }
     let names: Vec<String> = if requested.is_empty() {
         subfolders(mot_dir)?
@@ -91,13 +92,26 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
         names
     };
     if names.is_empty() {
-        bail!("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt", mot_dir.display());
+        let below: Vec<String> = crate::mot::Split::ALL
+            .iter()
+            .map(|s| mot_dir.join(s.folder()))
+            .filter(|p| p.is_dir())
+            .map(|p| p.display().to_string())
+            .collect();
+        let hint = if below.is_empty() { String::new() } else { format!("; did you mean {}?", below.join(" or ")) };
+        bail!("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{hint}", mot_dir.display());
     }
     let mut sequences = Vec::with_capacity(names.len());
     for name in names {
         let dir = mot_dir.join(&name);
         if !is_dir(&dir) {
-            bail!("sequence {name}: no folder {} (GT file not found for sequence: {name})", dir.display());
+            let existing = subfolders(mot_dir)?;
+            let suggestions = nearest(&name, existing.iter().map(|(n, _)| n.as_str()));
+            bail!(
+                "sequence {name}: no folder {} (GT file not found for sequence: {name}){}",
+                dir.display(),
+                did_you_mean(&suggestions)
+            );
         }
         let gt_path = dir.join("gt").join("gt.txt");
         if !gt_path.is_file() {
@@ -147,23 +161,51 @@ pub fn find_trackers(results: &Path, sequences: &[SequenceInput]) -> Result<Vec<
     Ok(trackers)
 }
 
-/// TrackEval's upfront check that every tracker has a file for every sequence.
+/// TrackEval's upfront check that every tracker has a file for every sequence: every missing
+/// file is listed, one line each.
 pub fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput]) -> Result<()> {
+    let mut missing = Vec::new();
     for tracker in trackers {
         for sequence in sequences {
             let path = tracker.file(&sequence.name);
             if !path.is_file() {
-                bail!(
+                missing.push(format!(
                     "{}: Tracker file not found: {}/{}.txt (sequence {})",
                     path.display(),
                     tracker.name,
                     sequence.name,
                     sequence.name
-                );
+                ));
             }
         }
     }
-    Ok(())
+    match missing.len() {
+        0 => Ok(()),
+        1 => bail!("{}", missing[0]),
+        n => bail!("{n} tracker files are missing:\n  {}", missing.join("\n  ")),
+    }
+}
+
+/// Keeps the trackers named in `wanted` (all when empty); an unknown name is an error that
+/// lists the trackers there are.
+pub fn select_trackers(trackers: Vec<TrackerInput>, wanted: &[String], results: &Path) -> Result<Vec<TrackerInput>> {
+    if wanted.is_empty() {
+        return Ok(trackers);
+    }
+    let unknown: Vec<&String> = wanted.iter().filter(|name| !trackers.iter().any(|t| &t.name == *name)).collect();
+    if !unknown.is_empty() {
+        let names: Vec<&str> = trackers.iter().map(|t| t.name.as_str()).collect();
+        let suggestions = nearest(unknown[0], names.iter().copied());
+        bail!(
+            "tracker {} not found: no results for {} in {}{}; the trackers there are {}",
+            unknown.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "),
+            if unknown.len() == 1 { "it" } else { "them" },
+            results.display(),
+            did_you_mean(&suggestions),
+            names.join(", ")
+        );
+    }
+    Ok(trackers.into_iter().filter(|t| wanted.contains(&t.name)).collect())
 }
 
 #[cfg(test)]

@@ -16,7 +16,6 @@
 //! # anyhow::Ok(())
 //! ```
 
-pub mod benchmark;
 pub mod clear;
 pub mod count;
 pub mod data;
@@ -25,12 +24,12 @@ pub mod identity;
 pub mod layout;
 pub mod matching;
 pub mod numeric;
-pub mod parse;
 pub mod pyformat;
 pub mod report;
 pub mod trackeval_files;
 
-pub use benchmark::Benchmark;
+pub use crate::mot::benchmark::{self, Benchmark};
+pub use crate::mot::parse;
 pub use report::{Format, render};
 
 use crate::error::InputError;
@@ -234,15 +233,10 @@ fn choose_benchmark(given: Option<Benchmark>, sequences: &[SequenceInput]) -> Re
 pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
     let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
     let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
-    let mut trackers = layout::find_trackers(&config.results, &sequences)?;
-    if !config.trackers.is_empty() {
-        if let Some(missing) = config.trackers.iter().find(|name| !trackers.iter().any(|t| &t.name == *name)) {
-            anyhow::bail!("tracker {missing} not found: no results for it in {}", config.results.display());
-        }
-        trackers.retain(|t| config.trackers.contains(&t.name));
-    }
+    let trackers = layout::find_trackers(&config.results, &sequences)?;
+    let trackers = layout::select_trackers(trackers, &config.trackers, &config.results)?;
     layout::check_tracker_files(&trackers, &sequences)?;
-    let pool = crate::cli::thread_pool(config.threads)?;
+    let pool = crate::runner::thread_pool(config.threads)?;
     pool.install(|| run(&sequences, &trackers, benchmark, config)).map(|trackers| Evaluation {
         benchmark,
         benchmark_source,

@@ -25,6 +25,8 @@ pub enum Layout {
     Mot16Poi,
     /// 7 MOT columns, then the feature.
     Mot17,
+    /// A sequence's own `det/det.txt` (`frame,-1,x,y,w,h,conf,...`): no features.
+    DetTxt,
 }
 
 impl Layout {
@@ -32,7 +34,7 @@ impl Layout {
     pub fn leading_columns(self) -> usize {
         match self {
             Self::Mot16Poi => 10,
-            Self::Mot17 => 7,
+            Self::Mot17 | Self::DetTxt => 7,
         }
     }
 
@@ -41,6 +43,7 @@ impl Layout {
         match self {
             Self::Mot16Poi => "MOT16_POI layout (10 MOT columns + features)",
             Self::Mot17 => "MOT17 layout (7 MOT columns + features)",
+            Self::DetTxt => "det/det.txt (no appearance features)",
         }
     }
 }
@@ -68,12 +71,30 @@ pub struct DetectionFile {
     /// `frames[f - 1]` holds frame f's detections in file order, for f in 1..=length.
     pub frames: Vec<Vec<DetectionRow>>,
     features: Vec<f32>,
+    count: usize,
 }
 
 impl DetectionFile {
     /// Number of detections in the file.
     pub fn len(&self) -> usize {
-        self.features.len() / self.dimension.max(1)
+        self.count
+    }
+
+    /// A detection file without appearance features (`dimension` 0, [`Layout::DetTxt`]):
+    /// what the det.txt reader ([`crate::mot::det_txt`]) yields.
+    pub fn without_features(path: &Path, frames: Vec<Vec<DetectionRow>>) -> Self {
+        let count = frames.iter().map(Vec::len).sum();
+        Self { path: path.to_path_buf(), layout: Layout::DetTxt, dimension: 0, frames, features: Vec::new(), count }
+    }
+
+    /// Whether the detections carry appearance features.
+    pub fn has_features(&self) -> bool {
+        self.dimension > 0
+    }
+
+    /// The highest detection confidence (`None` without detections).
+    pub fn max_confidence(&self) -> Option<f64> {
+        self.frames.iter().flatten().map(|d| d.confidence).reduce(f64::max)
     }
 
     /// True when the file has no detection.
@@ -147,11 +168,21 @@ impl DetectionFile {
         } else if columns == 7 + dimension {
             Layout::Mot17
         } else {
+            let found = match (columns.checked_sub(10), columns.checked_sub(7)) {
+                (Some(poi), Some(mot17)) if poi > 0 => format!(
+                    "the features are {poi}-dimensional in the 10-column MOT16_POI layout or {mot17}-dimensional \
+                     in the 7-column MOT17 layout: pass --feature-dim {poi} (or {mot17})"
+                ),
+                (_, Some(mot17)) if mot17 > 0 => {
+                    format!("the features are {mot17}-dimensional in the 7-column MOT17 layout: pass --feature-dim {mot17}")
+                }
+                _ => "too few columns for any feature".to_string(),
+            };
             return Err(InputError::file(
                 path,
                 format!(
                     "expected {} (10 + {dimension}) or {} (7 + {dimension}) columns, found {columns} \
-                     (set --feature-dim if the features are not {dimension}-dimensional)",
+                     with --feature-dim {dimension}: {found}",
                     10 + dimension,
                     7 + dimension
                 ),
@@ -211,7 +242,7 @@ impl DetectionFile {
             features.extend_from_slice(&normalized);
             frames[frame as usize - 1].push(DetectionRow { tlwh, confidence: row[6], feature_index: index });
         }
-        Ok(Self { path: path.to_path_buf(), layout, dimension, frames, features })
+        Ok(Self { path: path.to_path_buf(), layout, dimension, frames, features, count: rows })
     }
 }
 

@@ -3,5 +3,5 @@
 
 pub mod atomic;
 pub mod detections;
-pub mod seqinfo;
-pub mod sequences;
+
+pub use crate::mot::seqinfo;

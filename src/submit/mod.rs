@@ -11,7 +11,7 @@ pub mod results_file;
 
 use crate::error::InputError;
 use crate::io::atomic::write_atomic;
-use crate::io::seqinfo::SeqInfo;
+use crate::mot::seqinfo::SeqInfo;
 use anyhow::Context;
 use layout::{Benchmark, entry_name};
 use results_file::ResultsFileSummary;
@@ -128,6 +128,39 @@ pub enum SubmitError {
     /// A folder could not be read or the zip could not be written.
     #[error(transparent)]
     Other(#[from] anyhow::Error),
+}
+
+/// The folder of one tracker's result files that `dir` means: `dir` itself when it holds
+/// `.txt` files, else its one subfolder that does (a results folder of `mottrack run` with
+/// one variant), returned with that subfolder's name. Several such subfolders are an error
+/// that names them.
+pub fn tracker_folder(dir: &Path) -> Result<(PathBuf, Option<String>), SubmitError> {
+    let has_txt = |folder: &Path| {
+        std::fs::read_dir(folder)
+            .map(|entries| {
+                entries.filter_map(|e| e.ok()).any(|e| e.path().is_file() && e.path().extension().is_some_and(|x| x == "txt"))
+            })
+            .unwrap_or(false)
+    };
+    if !dir.is_dir() || has_txt(dir) {
+        return Ok((dir.to_path_buf(), None));
+    }
+    let trackers: Vec<(String, PathBuf)> =
+        crate::mot::catalog::subfolders(dir).into_iter().filter(|(_, path)| has_txt(path)).collect();
+    match trackers.as_slice() {
+        [] => Ok((dir.to_path_buf(), None)),
+        [(name, path)] => Ok((path.clone(), Some(name.clone()))),
+        several => {
+            let names: Vec<&str> = several.iter().map(|(n, _)| n.as_str()).collect();
+            Err(SubmitError::Other(anyhow::anyhow!(
+                "{} holds the results of {} trackers ({}); a submission is one tracker: pass --results {}",
+                dir.display(),
+                names.len(),
+                names.join(", "),
+                dir.join(names[0]).display()
+            )))
+        }
+    }
 }
 
 /// A folder to take result files from, and the sequences expected in it.
@@ -262,7 +295,7 @@ fn unexpected_reason(config: &SubmitConfig, stem: &str) -> String {
     let benchmark = config.benchmark;
     if benchmark.train_sequences().iter().any(|s| s == stem) {
         return match (benchmark, &config.train_results_dir) {
-            (Benchmark::Mot17, None) => {
+            (crate::mot::Benchmark::Mot17, None) => {
                 format!("{stem} is a {benchmark} train sequence (pass --with-train DIR to include train results)")
             }
             _ => format!("{stem} is a {benchmark} train sequence, not expected in this folder"),

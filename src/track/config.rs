@@ -186,6 +186,13 @@ impl TrackerConfig {
         Ok(())
     }
 
+    /// Whether this config needs appearance features (a Deep SORT `.npy` file); configs
+    /// that need none run from a sequence's own `det/det.txt`. Every config needs them
+    /// today (all three variants run the appearance cascade).
+    pub fn needs_features(&self) -> bool {
+        true
+    }
+
     /// The built-in config called `name`.
     pub fn built_in(name: &str) -> Result<LoadedConfig> {
         let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) else {

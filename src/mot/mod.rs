@@ -1,0 +1,23 @@
+//! The MOTChallenge data layer: every format that a subcommand reads or writes, in one place.
+//!
+//! - [`benchmark`]: the one [`Benchmark`] type (rules, class sets, train/test sequence lists)
+//!   and [`Split`];
+//! - [`seqinfo`]: `seqinfo.ini`;
+//! - [`parse`]: the TrackEval-exact reader of gt and result files (`eval` and `submit` use it);
+//! - [`rows`]: the result row type and the result writer;
+//! - [`det_txt`]: a sequence's own public detections `det/det.txt`, read into the same
+//!   structure as the Deep SORT `.npy` files (without features);
+//! - [`catalog`]: the one way to find sequences: a data root holding the MOTChallenge
+//!   downloads (`<data>/MOT16/train/MOT16-02/`) and Deep SORT's detection folders
+//!   (`<data>/detections/MOT16_train/MOT16-02.npy`), or an explicit split folder;
+//! - [`suggest`]: the nearest names, for errors that stop at an unknown name.
+
+pub mod benchmark;
+pub mod catalog;
+pub mod det_txt;
+pub mod parse;
+pub mod rows;
+pub mod seqinfo;
+pub mod suggest;
+
+pub use benchmark::{Benchmark, Split};
