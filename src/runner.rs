@@ -119,12 +119,7 @@ pub enum RunError {
     #[error("two configs share the name {0:?}; each variant needs its own name (its results folder)")]
     SharedName(String),
     /// Missing or invalid inputs, all of them.
-    #[error(
-        "{} missing or invalid input{}, nothing was run (pass --skip-missing to run the rest):\n  {}",
-        .0.len(),
-        if .0.len() == 1 { "" } else { "s" },
-        .0.join("\n  ")
-    )]
+    #[error("{}", inputs_message(.0))]
     Inputs(Vec<String>),
     /// Every job was skipped or dropped.
     #[error("nothing to run: {reason}")]
@@ -143,6 +138,17 @@ pub enum RunError {
     /// A file or folder could not be written.
     #[error(transparent)]
     Io(#[from] anyhow::Error),
+}
+
+fn inputs_message(problems: &[String]) -> String {
+    match problems {
+        [one] => format!("{one} (nothing was run; --skip-missing runs the rest)"),
+        _ => format!(
+            "{} missing or invalid inputs, nothing was run (pass --skip-missing to run the rest):\n  {}",
+            problems.len(),
+            problems.join("\n  ")
+        ),
+    }
 }
 
 /// A checked run: jobs, their loaded inputs, and what was skipped.

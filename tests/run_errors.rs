@@ -206,17 +206,26 @@ fn run_rejects_a_missing_sequence_by_name() {
 }
 
 #[test]
-fn a_failing_sequence_does_not_stop_the_others() {
+fn a_missing_input_stops_the_run_before_any_work_unless_skip_missing() {
     let fixture = Fixture::new();
     let seq = fixture.path("train/SEQ-02");
     std::fs::create_dir_all(&seq).unwrap();
     std::fs::write(seq.join("seqinfo.ini"), "[Sequence]\nname=SEQ-02\nseqLength=10\n").unwrap();
-    // SEQ-02 has no detection file.
+    // SEQ-02 has no detection file (and --detections was given: that is an error, not a skip).
     let output = fixture.run().failure().code(1).get_output().clone();
-    assert!(fixture.path("out/baseline/SEQ-01.txt").exists(), "the good sequence is still written");
+    assert!(!fixture.path("out").exists(), "nothing is written, not even a folder");
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("SEQ-02.npy: detection file not found") && stderr.contains("--skip-missing"), "{stderr}");
+    let output = fixture
+        .command(&["--variant", "baseline", "--feature-dim", "4", "--quiet", "--skip-missing"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    assert!(fixture.path("out/baseline/SEQ-01.txt").exists(), "the good sequence is written");
     assert!(!fixture.path("out/baseline/SEQ-02.txt").exists());
     let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(stderr.contains("SEQ-02.npy") && stderr.contains("1 of 2 jobs failed"), "{stderr}");
+    assert!(stderr.contains("note: not run (--skip-missing):") && stderr.contains("SEQ-02.npy"), "{stderr}");
 }
 
 #[test]

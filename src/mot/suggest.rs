@@ -1,6 +1,6 @@
 //! Suggestions for a name that was not found: the known names that start with it
 //! (`MOT17-09` -> `MOT17-09-DPM`, `MOT17-09-FRCNN`, `MOT17-09-SDP`), else the nearest ones by
-//! edit distance (case-insensitive), at most a few.
+//! edit distance (case-insensitive: those at the smallest distance), at most a few.
 
 /// At most this many suggestions are made.
 pub const MAX_SUGGESTIONS: usize = 5;
@@ -28,7 +28,8 @@ pub fn nearest<'a>(wanted: &str, known: impl IntoIterator<Item = &'a str>) -> Ve
         .collect();
     scored.sort();
     scored.dedup();
-    scored.into_iter().take(MAX_SUGGESTIONS).map(|(_, k)| k.to_string()).collect()
+    let best = scored.first().map_or(0, |(d, _)| *d);
+    scored.into_iter().filter(|(d, _)| *d == best).take(MAX_SUGGESTIONS).map(|(_, k)| k.to_string()).collect()
 }
 
 /// `" (did you mean A, B?)"`, or an empty string without suggestions.
@@ -60,7 +61,8 @@ mod tests {
     fn prefixes_first_then_edit_distance() {
         let known = ["MOT17-09-DPM", "MOT17-09-FRCNN", "MOT17-09-SDP", "MOT17-02-DPM"];
         assert_eq!(nearest("MOT17-09", known), ["MOT17-09-DPM", "MOT17-09-FRCNN", "MOT17-09-SDP"]);
-        assert_eq!(nearest("MOT16-2", ["MOT16-02", "MOT16-04", "MOT16-13"]), ["MOT16-02", "MOT16-04"]);
+        assert_eq!(nearest("MOT16-2", ["MOT16-02", "MOT16-04", "MOT16-13"]), ["MOT16-02"]);
+        assert_eq!(nearest("MOT16-3", ["MOT16-02", "MOT16-04"]), ["MOT16-02", "MOT16-04"]);
         assert_eq!(nearest("basline", ["baseline", "dice", "dice-memory"]), ["baseline"]);
         assert!(nearest("zzzzzz", ["baseline"]).is_empty());
         assert_eq!(distance("kitten", "sitting"), 3);

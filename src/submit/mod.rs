@@ -417,7 +417,7 @@ mod tests {
         assert!(
             rejection.problems[0]
                 .to_string()
-                .ends_with("MOT17-02-SDP.txt:1: frame 6 is beyond the sequence's seqLength 5")
+                .ends_with("MOT17-02-SDP.txt:1: sequence MOT17-02-SDP: frame 6 is outside 1..=5 (seqLength); TrackEval: Tracking data contains invalid timesteps in seq MOT17-02-SDP")
         );
     }
 }

@@ -1,7 +1,8 @@
 //! Validation of one MOTChallenge result file (`frame,id,x,y,w,h,conf,x,y,z`, comma or
-//! whitespace separated) before it goes into a submission: every row parses, ids and
-//! sizes are positive, frames start at 1 and stay within `seqLength`, no id twice in a
-//! frame, and the class column (if present) is not a non-pedestrian class.
+//! whitespace separated) before it goes into a submission. First the file is read by the
+//! evaluator's own reader ([`crate::mot::parse`], exactly what TrackEval accepts), then the
+//! server's rules are added: 7 to 10 columns, whole frames and ids >= 1, positive sizes,
+//! frames within `seqLength`, no id twice in a frame, no non-pedestrian class.
 
 use crate::error::InputError;
 use std::collections::{BTreeSet, HashMap};
@@ -33,6 +34,9 @@ pub struct ResultsFileSummary {
 /// Checks the text of one result file. `sequence_length` (from `seqinfo.ini`) bounds the
 /// frame numbers when given. Returns the first problem, naming the file and line.
 pub fn validate(path: &Path, text: &str, sequence_length: Option<u32>) -> Result<ResultsFileSummary, InputError> {
+    let sequence = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let frames_read = sequence_length.unwrap_or(crate::mot::seqinfo::MAX_LENGTH);
+    crate::mot::parse::parse(path, text.as_bytes(), crate::mot::parse::FileKind::Tracker, &sequence, frames_read)?;
     let mut first_line_of: HashMap<(u64, u64), usize> = HashMap::new();
     // TrackEval converts each frame's rows into one array, so a frame's rows share a width.
     let mut width_of_frame: HashMap<u64, (usize, usize)> = HashMap::new();
@@ -122,8 +126,13 @@ mod tests {
 
     #[test]
     fn counts_rows_frames_and_ids() {
-        let text = "1,1,10.5,20,30,60,1,-1,-1,-1\n1,2,50,20,30,60,1,-1,-1,-1\n3 1 11 21 30 60 1 -1 -1 -1\n";
+        let text = "1,1,10.5,20,30,60,1,-1,-1,-1\n1,2,50,20,30,60,1,-1,-1,-1\n3,1,11,21,30,60,1,-1,-1,-1\n";
         assert_eq!(check(text), Ok(ResultsFileSummary { rows: 3, frames: 2, ids: 2, last_frame: 3 }));
+        let text = "1 1 10.5 20 30 60 1 -1 -1 -1\n3 1 11 21 30 60 1 -1 -1 -1\n";
+        assert_eq!(check(text).map(|s| s.rows), Ok(2), "space-separated files are read");
+        // The evaluator takes the delimiter from the first line: a file mixing them is refused.
+        let text = "1,1,10.5,20,30,60,1,-1,-1,-1\n3 1 11 21 30 60 1 -1 -1 -1\n";
+        assert!(check(text).unwrap_err().contains("r/MOT16-01.txt:2: sequence MOT16-01: column 1 is not a number"));
         assert_eq!(check(""), Ok(ResultsFileSummary { rows: 0, frames: 0, ids: 0, last_frame: 0 }));
         assert_eq!(check("2.0,7.0,0,0,1,1,1\n").map(|s| s.rows), Ok(1), "seven columns and whole floats are fine");
     }
@@ -132,19 +141,20 @@ mod tests {
     fn each_problem_names_file_and_line() {
         let ok = "1,1,0,0,10,10,1,-1,-1,-1\n";
         let cases = [
-            ("1,1,0,0,10\n", "r/MOT16-01.txt:2: expected 7 to 10 columns"),
-            ("1,1,0,0,10,nan,1,-1,-1,-1\n", "r/MOT16-01.txt:2: column 6 must be a finite number"),
-            ("1,1,0,x,10,10,1\n", "r/MOT16-01.txt:2: column 4 must be a finite number, found \"x\""),
-            ("0,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1, found 0"),
-            ("1.5,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1"),
+            ("1,1,0,0,10\n", "r/MOT16-01.txt:2: sequence MOT16-01: tracker rows need at least 7 columns"),
+            ("2,1,0,0,10,10,1,-1,-1,-1,5\n", "r/MOT16-01.txt:2: expected 7 to 10 columns"),
+            ("1,1,0,0,10,nan,1,-1,-1,-1\n", "r/MOT16-01.txt:2: sequence MOT16-01: the height must be a finite number"),
+            ("1,1,0,x,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: sequence MOT16-01: column 4 is not a number: \"x\""),
+            ("0,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: frame 0 is outside 1..=10"),
+            ("1.5,1,0,0,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1"),
             ("2,0,0,0,10,10,1\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found 0"),
             ("2,-3,0,0,10,10,1\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found -3"),
             ("2,1,0,0,0,10,1\n", "r/MOT16-01.txt:2: box width and height must be positive, found w=0 h=10"),
             ("2,1,0,0,10,-1,1\n", "r/MOT16-01.txt:2: box width and height must be positive"),
-            ("11,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: frame 11 is beyond the sequence's seqLength 10"),
+            ("11,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: frame 11 is outside 1..=10 (seqLength)"),
             ("1,1,5,5,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: id 1 appears twice in frame 1 (first on line 1)"),
-            ("1,2,5,5,10,10,1\n", "r/MOT16-01.txt:2: frame 1 mixes rows of 10 columns (line 1) and 7 columns"),
-            ("\n1,2,5,5,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: empty line"),
+            ("1,2,5,5,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: frame 1 mixes rows of 10 columns (line 1) and 7 columns"),
+            ("\n1,2,5,5,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: sequence MOT16-01: empty line"),
             ("2,1,0,0,10,10,1,4.48,2,0\n", "r/MOT16-01.txt:2: column 8 is 4.48"),
         ];
         for (second_line, expected) in cases {
