@@ -86,3 +86,98 @@ pub fn run_command(
         .arg(out);
     command
 }
+
+/// The feature dimension of [`DataRoot`] feature files (mottrack's default).
+pub const FEATURE_DIM: usize = 128;
+/// Frames of every [`DataRoot`] sequence.
+pub const FRAMES: u32 = 30;
+
+/// A temp folder holding `data/` laid out as the MOTChallenge downloads unpack, with small
+/// generated sequences: three people walking, gt, det/det.txt, and (on request) Deep SORT
+/// feature files. Commands run with the temp folder as working directory, so `data/` is
+/// the default data root.
+pub struct DataRoot {
+    /// The temp folder (working directory of the commands).
+    pub dir: tempfile::TempDir,
+}
+
+impl DataRoot {
+    /// An empty `data/`.
+    pub fn new() -> Self {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir_all(dir.path().join("data")).unwrap();
+        Self { dir }
+    }
+
+    /// `<temp>/<relative>`.
+    pub fn path(&self, relative: &str) -> PathBuf {
+        self.dir.path().join(relative)
+    }
+
+    /// The boxes of the three people in `frame` (1-based): (id, x, y, w, h).
+    fn people(frame: u32) -> Vec<(u32, f64, f64, f64, f64)> {
+        let t = f64::from(frame);
+        vec![(1, 100.0 + 4.0 * t, 200.0, 40.0, 100.0), (2, 600.0 - 3.0 * t, 220.0, 45.0, 110.0), (3, 300.0, 400.0 + t, 50.0, 120.0)]
+    }
+
+    /// `data/<bench>/<split>/<name>/` with seqinfo.ini, det/det.txt and, with `gt`, gt/gt.txt.
+    pub fn sequence(&self, bench: &str, split: &str, name: &str, gt: bool) -> &Self {
+        let dir = self.path(&format!("data/{bench}/{split}/{name}"));
+        std::fs::create_dir_all(dir.join("det")).unwrap();
+        std::fs::write(
+            dir.join("seqinfo.ini"),
+            format!("[Sequence]\nname={name}\nimDir=img1\nframeRate=30\nseqLength={FRAMES}\nimWidth=1920\nimHeight=1080\nimExt=.jpg\n"),
+        )
+        .unwrap();
+        let mut det = String::new();
+        let mut truth = String::new();
+        for frame in 1..=FRAMES {
+            for (id, x, y, w, h) in Self::people(frame) {
+                det.push_str(&format!("{frame},-1,{},{},{w},{h},0.9,-1,-1,-1\n", x + 1.0, y - 1.0));
+                truth.push_str(&format!("{frame},{id},{x},{y},{w},{h},1,1,1\n"));
+            }
+        }
+        std::fs::write(dir.join("det/det.txt"), det).unwrap();
+        if gt {
+            std::fs::create_dir_all(dir.join("gt")).unwrap();
+            std::fs::write(dir.join("gt/gt.txt"), truth).unwrap();
+        }
+        self
+    }
+
+    /// `data/detections/<folder>/<name>.npy`: the det.txt boxes with a per-person feature
+    /// (N x (10 + 128), float64, the MOT16_POI layout).
+    pub fn features(&self, folder: &str, name: &str) -> PathBuf {
+        let path = self.path(&format!("data/detections/{folder}/{name}.npy"));
+        let mut values = Vec::new();
+        let mut rows = 0;
+        for frame in 1..=FRAMES {
+            for (id, x, y, w, h) in Self::people(frame) {
+                values.extend_from_slice(&[f64::from(frame), -1.0, x + 1.0, y - 1.0, w, h, 0.9, -1.0, -1.0, -1.0]);
+                let mut feature = vec![0.01; FEATURE_DIM];
+                feature[id as usize * 7] = 1.0;
+                values.extend(feature);
+                rows += 1;
+            }
+        }
+        write_npy(&path, "<f8", false, &[rows, 10 + FEATURE_DIM], &values);
+        path
+    }
+
+    /// `mottrack ARGS` run in the temp folder.
+    pub fn mottrack(&self, args: &[&str]) -> assert_cmd::Command {
+        let mut command = mottrack();
+        command.current_dir(self.dir.path()).env_remove("MOTTRACK_DATA").args(args);
+        command
+    }
+}
+
+/// The stderr of a finished command, as text.
+pub fn stderr_of(output: &std::process::Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// The stdout of a finished command, as text.
+pub fn stdout_of(output: &std::process::Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
