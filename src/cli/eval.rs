@@ -169,9 +169,15 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
     // The report file first: if it cannot be written, no TrackEval file is left behind.
     if let Some(path) = &args.output {
         crate::io::atomic::write_atomic(path, report.as_bytes())?;
+        if !common.quiet {
+            eprintln!("wrote {}", path.display());
+        }
     }
     if let Some(dir) = &args.trackeval_dir {
         eval::trackeval_files::write(dir, &evaluation)?;
+        if !common.quiet {
+            eprintln!("wrote TrackEval's files under {}", dir.display());
+        }
     }
     if args.output.is_none() {
         let mut stdout = std::io::stdout().lock();
