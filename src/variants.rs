@@ -90,10 +90,7 @@ pub fn built_in(names: &[String]) -> Result<Vec<LoadedConfig>, VariantError> {
         } else if let Some(known) = built_in_names().into_iter().find(|n| n == name) {
             vec![known]
         } else {
-            return Err(VariantError::Unknown {
-                name: name.clone(),
-                suggestions: nearest(name, built_in_names()),
-            });
+            return Err(VariantError::Unknown { name: name.clone(), suggestions: nearest(name, built_in_names()) });
         };
         for name in expanded {
             if !chosen.contains(&name) {
@@ -101,7 +98,10 @@ pub fn built_in(names: &[String]) -> Result<Vec<LoadedConfig>, VariantError> {
             }
         }
     }
-    chosen.into_iter().map(|name| TrackerConfig::built_in(name).map_err(|e| VariantError::Config(format!("{e:#}")))).collect()
+    chosen
+        .into_iter()
+        .map(|name| TrackerConfig::built_in(name).map_err(|e| VariantError::Config(format!("{e:#}"))))
+        .collect()
 }
 
 /// One `--set KEY=VALUE`.
@@ -129,7 +129,12 @@ impl Assignment {
             .ok()
             .and_then(|mut table| table.remove("v"))
             .unwrap_or_else(|| toml::Value::String(raw.to_string()));
-        Ok(Self { text: text.to_string(), key: key.split('.').map(str::to_string).collect(), raw: raw.to_string(), value })
+        Ok(Self {
+            text: text.to_string(),
+            key: key.split('.').map(str::to_string).collect(),
+            raw: raw.to_string(),
+            value,
+        })
     }
 
     /// The dotted key.
@@ -249,7 +254,8 @@ mod tests {
         assert!(error.contains("has no key memory.memory_max_agee") && error.contains("memory_max_age"), "{error}");
         let error = apply(&memory, &[Assignment::parse("nope.x=1").unwrap()]).unwrap_err().to_string();
         assert!(error.contains("the top level"), "{error}");
-        let error = apply(&memory, &[Assignment::parse("memory.memory_max_age=soon").unwrap()]).unwrap_err().to_string();
+        let error =
+            apply(&memory, &[Assignment::parse("memory.memory_max_age=soon").unwrap()]).unwrap_err().to_string();
         assert!(error.contains("memory.memory_max_age of dice-memory holds an integer, not a string"), "{error}");
         assert!(Assignment::parse("novalue").is_err());
     }

@@ -11,7 +11,10 @@ fn synth_requires_out_and_refuses_a_folder_that_holds_files() {
     std::fs::create_dir_all(data.path("busy")).unwrap();
     std::fs::write(data.path("busy/keep.txt"), "mine").unwrap();
     let output = data.mottrack(&["synth", "--out", "busy"]).assert().failure().code(1).get_output().clone();
-    assert!(stderr_of(&output).contains("error: busy already holds files: choose an empty or new --out folder, or pass --force"));
+    assert!(
+        stderr_of(&output)
+            .contains("error: busy already holds files: choose an empty or new --out folder, or pass --force")
+    );
     assert_eq!(std::fs::read_dir(data.path("busy")).unwrap().count(), 1, "nothing written");
     data.mottrack(&["synth", "--out", "busy", "--force", "-q"]).assert().success();
     assert!(data.path("busy/train/SYNTH-01/seqinfo.ini").is_file());
@@ -21,7 +24,14 @@ fn synth_requires_out_and_refuses_a_folder_that_holds_files() {
 #[test]
 fn the_committed_benchmark_is_not_overwritten_by_default() {
     let root = env!("CARGO_MANIFEST_DIR");
-    let output = mottrack().current_dir(root).args(["synth", "--out", "data/synth"]).assert().failure().code(1).get_output().clone();
+    let output = mottrack()
+        .current_dir(root)
+        .args(["synth", "--out", "data/synth"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
     assert!(stderr_of(&output).contains("data/synth already holds files"));
 }
 
@@ -51,7 +61,9 @@ fn quiet_verbose_and_data_are_accepted_by_every_subcommand() {
 
 #[test]
 fn every_folder_option_is_out_and_every_file_option_is_output() {
-    for (subcommand, folder, file) in [("run", true, false), ("eval", false, true), ("submit", false, true), ("synth", true, false)] {
+    for (subcommand, folder, file) in
+        [("run", true, false), ("eval", false, true), ("submit", false, true), ("synth", true, false)]
+    {
         let output = mottrack().args([subcommand, "--help"]).assert().success().get_output().clone();
         let help = stdout_of(&output);
         assert_eq!(help.contains("--out <DIR>"), folder, "{subcommand}");

@@ -48,7 +48,9 @@ fn with_the_feature_file_the_three_variants_run_and_the_table_is_printed() {
     assert!(stdout.contains("COMBINED"), "{stdout}");
     let stderr = stderr_of(&output);
     assert!(
-        stderr.contains("wrote 3 result files and a config.toml per variant under results: baseline/, dice/, dice-memory/"),
+        stderr.contains(
+            "wrote 3 result files and a config.toml per variant under results: baseline/, dice/, dice-memory/"
+        ),
         "{stderr}"
     );
 }
@@ -65,12 +67,22 @@ fn deep_sort_poi_folder_names_are_accepted() {
 fn a_test_sequence_runs_and_run_says_why_it_did_not_evaluate() {
     let data = mot16();
     data.features("MOT16_test", "MOT16-01");
-    let output = data.mottrack(&["run", "--seq", "MOT16-01", "--variant", "baseline"]).assert().success().get_output().clone();
+    let output =
+        data.mottrack(&["run", "--seq", "MOT16-01", "--variant", "baseline"]).assert().success().get_output().clone();
     assert!(stdout_of(&output).is_empty());
     let stderr = stderr_of(&output);
-    assert!(stderr.contains("not evaluated: MOT16-01 has no gt/gt.txt (test sequences are scored by the MOTChallenge server"), "{stderr}");
+    assert!(
+        stderr
+            .contains("not evaluated: MOT16-01 has no gt/gt.txt (test sequences are scored by the MOTChallenge server"),
+        "{stderr}"
+    );
     assert!(data.path("results/baseline/MOT16-01.txt").is_file());
-    let output = data.mottrack(&["run", "--seq", "MOT16-01", "--variant", "baseline", "--no-eval"]).assert().success().get_output().clone();
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-01", "--variant", "baseline", "--no-eval"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
     assert!(stderr_of(&output).contains("not evaluated (--no-eval)"));
 }
 
@@ -81,7 +93,12 @@ fn a_video_name_means_its_three_detector_versions() {
         data.sequence("MOT17", "train", &format!("MOT17-09-{detector}"), true);
         data.features("MOT17_train", &format!("MOT17-09-{detector}"));
     }
-    let output = data.mottrack(&["run", "--seq", "MOT17-09", "--variant", "baseline", "--no-eval"]).assert().success().get_output().clone();
+    let output = data
+        .mottrack(&["run", "--seq", "MOT17-09", "--variant", "baseline", "--no-eval"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
     for detector in ["DPM", "FRCNN", "SDP"] {
         assert!(data.path(&format!("results/baseline/MOT17-09-{detector}.txt")).is_file(), "{}", stderr_of(&output));
     }
@@ -93,7 +110,12 @@ fn a_whole_split_runs_and_benchmark_names_ignore_case() {
     data.sequence("MOT16", "train", "MOT16-04", true);
     data.features("MOT16_train", "MOT16-02");
     data.features("MOT16_train", "MOT16-04");
-    let output = data.mottrack(&["run", "--benchmark", "mot16", "--split", "TRAIN", "--variant", "baseline,dice"]).assert().success().get_output().clone();
+    let output = data
+        .mottrack(&["run", "--benchmark", "mot16", "--split", "TRAIN", "--variant", "baseline,dice"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
     let stdout = stdout_of(&output);
     assert!(stdout.contains("MOT16-02") && stdout.contains("MOT16-04") && !stdout.contains("dice-memory"), "{stdout}");
 }
@@ -103,9 +125,18 @@ fn some_sequences_without_features_are_skipped_and_the_others_run() {
     let data = mot16();
     data.sequence("MOT16", "train", "MOT16-04", true);
     data.features("MOT16_train", "MOT16-04");
-    let output = data.mottrack(&["run", "--seq", "MOT16-02,MOT16-04", "--variant", "all", "-q"]).assert().success().get_output().clone();
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02,MOT16-04", "--variant", "all", "-q"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
     let stderr = stderr_of(&output);
-    assert_eq!(stderr.lines().filter(|l| l.starts_with("skipped baseline, dice, dice-memory on MOT16-02")).count(), 1, "{stderr}");
+    assert_eq!(
+        stderr.lines().filter(|l| l.starts_with("skipped baseline, dice, dice-memory on MOT16-02")).count(),
+        1,
+        "{stderr}"
+    );
     assert!(data.path("results/dice/MOT16-04.txt").is_file());
     assert!(!data.path("results/dice/MOT16-02.txt").exists());
 }
@@ -120,7 +151,10 @@ fn an_unknown_sequence_suggests_the_nearest_names() {
     let stderr = stderr_of(&output);
     assert!(stderr.contains("MOT16-05 is a MOT16 train sequence: unpack the MOT16 download there"), "{stderr}");
     let output = data.mottrack(&["run", "--benchmark", "MOT20"]).assert().failure().code(1).get_output().clone();
-    assert!(stderr_of(&output).contains("no benchmark MOT20 in the data root data: expected data/MOT20/train; it holds MOT16"));
+    assert!(
+        stderr_of(&output)
+            .contains("no benchmark MOT20 in the data root data: expected data/MOT20/train; it holds MOT16")
+    );
 }
 
 #[test]
@@ -140,14 +174,26 @@ fn every_missing_input_is_listed_in_one_message_before_any_work() {
     std::fs::remove_file(data.path("data/MOT16/train/MOT16-02/seqinfo.ini")).unwrap();
     data.sequence("MOT16", "train", "MOT16-04", true);
     let output = data
-        .mottrack(&["run", "--mot-dir", "data/MOT16/train", "--detections", "data/detections/MOT16_train", "--seq", "MOT16-02,MOT16-04,MOT16-99"])
+        .mottrack(&[
+            "run",
+            "--mot-dir",
+            "data/MOT16/train",
+            "--detections",
+            "data/detections/MOT16_train",
+            "--seq",
+            "MOT16-02,MOT16-04,MOT16-99",
+        ])
         .assert()
         .failure()
         .code(1)
         .get_output()
         .clone();
     let stderr = stderr_of(&output);
-    assert!(stderr.starts_with("error: 3 missing or invalid inputs, nothing was run (pass --skip-missing to run the rest):"), "{stderr}");
+    assert!(
+        stderr
+            .starts_with("error: 3 missing or invalid inputs, nothing was run (pass --skip-missing to run the rest):"),
+        "{stderr}"
+    );
     assert!(stderr.contains("sequence MOT16-99 not found in data/MOT16/train"), "{stderr}");
     assert!(stderr.contains("data/MOT16/train/MOT16-02/seqinfo.ini: missing"), "{stderr}");
     assert!(stderr.contains("data/detections/MOT16_train/MOT16-04.npy: detection file not found"), "{stderr}");
@@ -158,9 +204,20 @@ fn every_missing_input_is_listed_in_one_message_before_any_work() {
 fn a_wrong_feature_dimension_names_the_one_found() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
-    let output = data.mottrack(&["run", "--seq", "MOT16-02", "--feature-dim", "64"]).assert().failure().code(1).get_output().clone();
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02", "--feature-dim", "64"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
     let stderr = stderr_of(&output);
-    assert!(stderr.contains("found 138 with --feature-dim 64: the features are 128-dimensional in the 10-column MOT16_POI layout"), "{stderr}");
+    assert!(
+        stderr.contains(
+            "found 138 with --feature-dim 64: the features are 128-dimensional in the 10-column MOT16_POI layout"
+        ),
+        "{stderr}"
+    );
     assert!(stderr.contains("pass --feature-dim 128"), "{stderr}");
     assert!(!data.path("results").exists());
 }
@@ -171,7 +228,13 @@ fn two_configs_sharing_a_name_are_refused_naming_it() {
     data.features("MOT16_train", "MOT16-02");
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/dice.toml")).unwrap();
     std::fs::write(data.path("mine.toml"), text).unwrap();
-    let output = data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice", "--config", "mine.toml"]).assert().failure().code(1).get_output().clone();
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice", "--config", "mine.toml"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
     assert!(stderr_of(&output).contains("two configs share the name \"dice\""), "{}", stderr_of(&output));
 }
 
@@ -179,22 +242,51 @@ fn two_configs_sharing_a_name_are_refused_naming_it() {
 fn set_runs_a_changed_copy_under_a_new_name_recorded_in_its_config() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
-    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "memory.memory_max_age=90", "-q"]).assert().success();
+    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "memory.memory_max_age=90", "-q"])
+        .assert()
+        .success();
     let config = std::fs::read_to_string(data.path("results/dice-memory+memory_max_age=90/config.toml")).unwrap();
-    assert!(config.contains("name = \"dice-memory+memory_max_age=90\"") && config.contains("memory_max_age = 90"), "{config}");
+    assert!(
+        config.contains("name = \"dice-memory+memory_max_age=90\"") && config.contains("memory_max_age = 90"),
+        "{config}"
+    );
     assert!(data.path("results/dice-memory+memory_max_age=90/MOT16-02.txt").is_file());
-    let output = data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "memory.max_age=90"]).assert().failure().code(1).get_output().clone();
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "memory.max_age=90"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
     let stderr = stderr_of(&output);
-    assert!(stderr.contains("--set memory.max_age=90: dice-memory has no key memory.max_age (the keys of [memory] are"), "{stderr}");
-    let output = data.mottrack(&["run", "--variant", "baseline", "--set", "lifecycle.max_age=old"]).assert().failure().code(1).get_output().clone();
-    assert!(stderr_of(&output).contains("lifecycle.max_age of baseline holds an integer, not a string"), "{}", stderr_of(&output));
+    assert!(
+        stderr.contains("--set memory.max_age=90: dice-memory has no key memory.max_age (the keys of [memory] are"),
+        "{stderr}"
+    );
+    let output = data
+        .mottrack(&["run", "--variant", "baseline", "--set", "lifecycle.max_age=old"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    assert!(
+        stderr_of(&output).contains("lifecycle.max_age of baseline holds an integer, not a string"),
+        "{}",
+        stderr_of(&output)
+    );
 }
 
 #[test]
 fn a_config_that_keeps_no_detection_is_a_warning() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
-    let output = data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline", "--set", "detections.min_confidence=3", "-q"]).assert().success().get_output().clone();
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline", "--set", "detections.min_confidence=3", "-q"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
     let stderr = stderr_of(&output);
     assert!(
         stderr.contains("warning: baseline+min_confidence=3 keeps no detection (detections.min_confidence = 3, detections.min_height = 0; the highest confidence in its inputs is 0.9)"),
@@ -209,8 +301,17 @@ fn force_replaces_results_of_another_config() {
     data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline", "-q"]).assert().success();
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/baseline.toml")).unwrap();
     std::fs::write(data.path("changed.toml"), text.replace("max_age = 30", "max_age = 5")).unwrap();
-    let output = data.mottrack(&["run", "--seq", "MOT16-02", "--config", "changed.toml", "-q"]).assert().failure().code(1).get_output().clone();
-    assert!(stderr_of(&output).contains("results/baseline holds results of a different config (its config.toml differs): pass --force"));
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02", "--config", "changed.toml", "-q"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    assert!(
+        stderr_of(&output)
+            .contains("results/baseline holds results of a different config (its config.toml differs): pass --force")
+    );
     data.mottrack(&["run", "--seq", "MOT16-02", "--config", "changed.toml", "-q", "--force"]).assert().success();
     let config = std::fs::read_to_string(data.path("results/baseline/config.toml")).unwrap();
     assert!(config.contains("max_age = 5"));
@@ -222,7 +323,10 @@ fn without_any_choice_and_no_bundled_benchmark_run_says_what_to_pass() {
     let output = data.mottrack(&["run"]).assert().failure().code(1).get_output().clone();
     let stderr = stderr_of(&output);
     assert!(stderr.contains("no sequences chosen and the bundled benchmark is not there"), "{stderr}");
-    assert!(stderr.contains("pass --seq NAME, --benchmark NAME or --mot-dir DIR (data root: data, holding MOT16)"), "{stderr}");
+    assert!(
+        stderr.contains("pass --seq NAME, --benchmark NAME or --mot-dir DIR (data root: data, holding MOT16)"),
+        "{stderr}"
+    );
 }
 
 #[test]
@@ -230,8 +334,13 @@ fn the_data_root_comes_from_data_or_mottrack_data() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
     std::fs::rename(data.path("data"), data.path("elsewhere")).unwrap();
-    data.mottrack(&["run", "--data", "elsewhere", "--seq", "MOT16-02", "--variant", "baseline", "-q"]).assert().success();
-    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice", "-q"]).env("MOTTRACK_DATA", "elsewhere").assert().success();
+    data.mottrack(&["run", "--data", "elsewhere", "--seq", "MOT16-02", "--variant", "baseline", "-q"])
+        .assert()
+        .success();
+    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice", "-q"])
+        .env("MOTTRACK_DATA", "elsewhere")
+        .assert()
+        .success();
     assert!(data.path("results/dice/MOT16-02.txt").is_file());
 }
 

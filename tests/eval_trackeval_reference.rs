@@ -65,6 +65,7 @@ fn run_eval(reference: &Reference, out: &Path, threads: &str) -> serde_json::Val
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn eval_reproduces_trackeval_files_byte_for_byte() {
     let Some(shared) = shared() else { return };
     for reference in references(&shared) {
@@ -105,6 +106,7 @@ const INTEGER_FIELDS: [&str; 16] = [
 ];
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn eval_json_counts_equal_trackevals_detailed_csv() {
     let Some(shared) = shared() else { return };
     for reference in references(&shared) {
@@ -149,6 +151,7 @@ fn eval_json_counts_equal_trackevals_detailed_csv() {
 /// Every shortcut of the per-frame matching (components, stars, unique optima, the
 /// distractor search) gives exactly what the full solver gives, on real data.
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn eval_shortcuts_equal_the_full_solver_on_real_sequences() {
     let Some(shared) = shared() else { return };
     let cases = [

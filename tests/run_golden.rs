@@ -5,6 +5,7 @@ mod common;
 use common::{lines, run_command, shared};
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn baseline_is_byte_identical_to_reference_deep_sort_on_synthetic_sequences() {
     let Some(shared) = shared() else { return };
     let reference = shared.join("reference/deepsort-synthetic");
@@ -25,6 +26,7 @@ fn baseline_is_byte_identical_to_reference_deep_sort_on_synthetic_sequences() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn baseline_agrees_with_reference_deep_sort_on_mot17_09_frcnn() {
     let Some(shared) = shared() else { return };
     let out = tempfile::tempdir().unwrap();
@@ -48,6 +50,7 @@ fn baseline_agrees_with_reference_deep_sort_on_mot17_09_frcnn() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn every_variant_gives_identical_files_with_one_and_two_threads() {
     let Some(shared) = shared() else { return };
     let data = shared.join("data");
@@ -88,6 +91,7 @@ fn every_variant_gives_identical_files_with_one_and_two_threads() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn results_folders_hold_the_exact_config_that_produced_them() {
     let Some(shared) = shared() else { return };
     let reference = shared.join("reference/deepsort-synthetic");

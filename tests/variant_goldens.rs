@@ -51,6 +51,7 @@ fn every_variant_reproduces_its_committed_golden_on_the_bundled_benchmark() {
 const MOT17_GOLDENS: &[(&str, &str, usize, u64)] = include!("golden/mot17_digests.in");
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn every_variant_reproduces_its_pinned_digest_on_real_mot17_sequences() {
     let Some(shared) = shared() else { return };
     let out = tempfile::tempdir().unwrap();
@@ -96,6 +97,7 @@ fn the_readme_table_of_the_bundled_benchmark_is_what_run_prints() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn the_readme_table_of_the_mot17_train_sequences_is_what_run_prints() {
     let Some(shared) = shared() else { return };
     let out = tempfile::tempdir().unwrap();

@@ -1,8 +1,8 @@
 //! `mottrack run`: track sequences with one or more variants and write result files.
 
 use crate::cli::{Common, EXIT_FAILURE, thread_pool};
-use crate::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use crate::mot::Split;
+use crate::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use crate::runner::{FeatureSource, JobReport, Plan, RunError, RunRequest, plan, run};
 use crate::track::config::{LoadedConfig, TrackerConfig};
 use crate::variants::{self, Assignment};
@@ -115,9 +115,9 @@ fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<Stri
                         .into_iter()
                         .filter(|s| args.split.is_none_or(|split| s.split == Some(split)))
                         .filter(|s| {
-                            args.benchmark.as_ref().is_none_or(|b| {
-                                s.benchmark_folder.as_ref().is_some_and(|f| f.eq_ignore_ascii_case(b))
-                            })
+                            args.benchmark
+                                .as_ref()
+                                .is_none_or(|b| s.benchmark_folder.as_ref().is_some_and(|f| f.eq_ignore_ascii_case(b)))
                         })
                         .collect();
                     if found.is_empty() {
@@ -268,7 +268,13 @@ fn print_written(plan: &Plan, reports: &[JobReport], out: &Path) {
 
 /// Evaluates the variants just run on `sequences` (only those, not other folders under
 /// `--out`) and prints them in one comparison.
-fn compare(plan: &Plan, split_dir: &Path, sequences: &[&Sequence], args: &RunArgs, common: &Common) -> anyhow::Result<()> {
+fn compare(
+    plan: &Plan,
+    split_dir: &Path,
+    sequences: &[&Sequence],
+    args: &RunArgs,
+    common: &Common,
+) -> anyhow::Result<()> {
     let mut config = crate::eval::EvalConfig::new(split_dir, &args.out);
     config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
     config.trackers = plan.configs_run().iter().map(|c| c.config.name.clone()).collect();

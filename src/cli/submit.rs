@@ -78,7 +78,11 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
     let (results_dir, tracker) = tracker_folder(&args.results)?;
     let config = args.config(results_dir, common)?;
     if let Some(tracker) = &tracker {
-        eprintln!("packing {} (the one tracker in {})", tracker, config.results_dir.parent().unwrap_or(&config.results_dir).display());
+        eprintln!(
+            "packing {} (the one tracker in {})",
+            tracker,
+            config.results_dir.parent().unwrap_or(&config.results_dir).display()
+        );
     }
     let packed = match pack(&config) {
         Ok(packed) => packed,

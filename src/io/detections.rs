@@ -174,7 +174,9 @@ impl DetectionFile {
                      in the 7-column MOT17 layout: pass --feature-dim {poi} (or {mot17})"
                 ),
                 (_, Some(mot17)) if mot17 > 0 => {
-                    format!("the features are {mot17}-dimensional in the 7-column MOT17 layout: pass --feature-dim {mot17}")
+                    format!(
+                        "the features are {mot17}-dimensional in the 7-column MOT17 layout: pass --feature-dim {mot17}"
+                    )
                 }
                 _ => "too few columns for any feature".to_string(),
             };

@@ -246,7 +246,8 @@ impl FromStr for Benchmark {
     type Err = String;
 
     fn from_str(text: &str) -> Result<Self, Self::Err> {
-        Self::from_name(text).ok_or_else(|| format!("unknown benchmark {text:?}: expected MOT15, MOT16, MOT17 or MOT20"))
+        Self::from_name(text)
+            .ok_or_else(|| format!("unknown benchmark {text:?}: expected MOT15, MOT16, MOT17 or MOT20"))
     }
 }
 

@@ -111,12 +111,18 @@ pub enum CatalogError {
 }
 
 fn found_list(found: &[String]) -> String {
-    if found.is_empty() { " (the data root holds no benchmark folder)".into() } else { format!("; it holds {}", found.join(", ")) }
+    if found.is_empty() {
+        " (the data root holds no benchmark folder)".into()
+    } else {
+        format!("; it holds {}", found.join(", "))
+    }
 }
 
 fn official_note(name: &str) -> String {
     match Benchmark::of_sequence(name).and_then(|b| b.split_of(name).map(|s| (b, s))) {
-        Some((benchmark, split)) => format!(" ({name} is a {benchmark} {split} sequence: unpack the {benchmark} download there)"),
+        Some((benchmark, split)) => {
+            format!(" ({name} is a {benchmark} {split} sequence: unpack the {benchmark} download there)")
+        }
         None => String::new(),
     }
 }
@@ -146,7 +152,9 @@ impl DataRoot {
     pub fn benchmarks(&self) -> Vec<String> {
         let mut names: Vec<String> = subfolders(&self.dir)
             .into_iter()
-            .filter(|(name, path)| name != DETECTIONS_FOLDER && Split::ALL.iter().any(|s| path.join(s.folder()).is_dir()))
+            .filter(|(name, path)| {
+                name != DETECTIONS_FOLDER && Split::ALL.iter().any(|s| path.join(s.folder()).is_dir())
+            })
             .map(|(name, _)| name)
             .collect();
         names.sort();
@@ -177,7 +185,10 @@ impl DataRoot {
         if let Some(problem) = problems.into_iter().next() {
             return Err(problem);
         }
-        Ok(sequences.into_iter().map(|s| Sequence { benchmark_folder: Some(folder.clone()), split: Some(split), ..s }).collect())
+        Ok(sequences
+            .into_iter()
+            .map(|s| Sequence { benchmark_folder: Some(folder.clone()), split: Some(split), ..s })
+            .collect())
     }
 
     /// The sequences a name means: the folder of that name in any benchmark split, or, when
@@ -237,7 +248,8 @@ impl DataRoot {
         {
             roots.push(implied.to_path_buf());
         }
-        let benchmark = sequence.benchmark_folder.clone().or_else(|| sequence.benchmark().map(|b| b.name().to_string()));
+        let benchmark =
+            sequence.benchmark_folder.clone().or_else(|| sequence.benchmark().map(|b| b.name().to_string()));
         if let (Some(folder), Some(split)) = (&benchmark, sequence.split) {
             let folders = match Benchmark::from_name(folder) {
                 Some(official) => official.detection_folders(split),
@@ -265,10 +277,8 @@ impl DataRoot {
 pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<CatalogError>) {
     let mut problems = Vec::new();
     let split = dir.file_name().and_then(|n| n.to_str()).and_then(|n| n.parse::<Split>().ok());
-    let benchmark_folder = split
-        .and(dir.parent())
-        .and_then(|p| p.file_name())
-        .map(|n| n.to_string_lossy().into_owned());
+    let benchmark_folder =
+        split.and(dir.parent()).and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned());
     let existing = subfolders(dir);
     if !dir.is_dir() {
         let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
@@ -325,13 +335,9 @@ pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<Catalog
     let mut sequences = Vec::new();
     for (name, path) in chosen {
         match read_info(&path) {
-            Ok(info) => sequences.push(Sequence {
-                name,
-                dir: path,
-                info,
-                benchmark_folder: benchmark_folder.clone(),
-                split,
-            }),
+            Ok(info) => {
+                sequences.push(Sequence { name, dir: path, info, benchmark_folder: benchmark_folder.clone(), split })
+            }
             Err(problem) => problems.push(problem),
         }
     }

@@ -35,8 +35,11 @@ pub fn parse(path: &Path, text: &str, length: u32) -> Result<DetectionFile, Inpu
             continue;
         }
         let error = |message: String| InputError::line(path, number + 1, message);
-        let fields: Vec<&str> =
-            if line.contains(',') { line.split(',').map(str::trim).collect() } else { line.split_whitespace().collect() };
+        let fields: Vec<&str> = if line.contains(',') {
+            line.split(',').map(str::trim).collect()
+        } else {
+            line.split_whitespace().collect()
+        };
         if fields.len() < 7 {
             return Err(error(format!("expected at least 7 columns (frame,id,x,y,w,h,conf), found {}", fields.len())));
         }

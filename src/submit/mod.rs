@@ -138,7 +138,9 @@ pub fn tracker_folder(dir: &Path) -> Result<(PathBuf, Option<String>), SubmitErr
     let has_txt = |folder: &Path| {
         std::fs::read_dir(folder)
             .map(|entries| {
-                entries.filter_map(|e| e.ok()).any(|e| e.path().is_file() && e.path().extension().is_some_and(|x| x == "txt"))
+                entries
+                    .filter_map(|e| e.ok())
+                    .any(|e| e.path().is_file() && e.path().extension().is_some_and(|x| x == "txt"))
             })
             .unwrap_or(false)
     };

@@ -153,7 +153,10 @@ mod tests {
             ("2,1,0,0,10,-1,1\n", "r/MOT16-01.txt:2: box width and height must be positive"),
             ("11,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: frame 11 is outside 1..=10 (seqLength)"),
             ("1,1,5,5,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: id 1 appears twice in frame 1 (first on line 1)"),
-            ("1,2,5,5,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: frame 1 mixes rows of 10 columns (line 1) and 7 columns"),
+            (
+                "1,2,5,5,10,10,1\n",
+                "r/MOT16-01.txt:2: sequence MOT16-01: frame 1 mixes rows of 10 columns (line 1) and 7 columns",
+            ),
             ("\n1,2,5,5,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: sequence MOT16-01: empty line"),
             ("2,1,0,0,10,10,1,4.48,2,0\n", "r/MOT16-01.txt:2: column 8 is 4.48"),
         ];

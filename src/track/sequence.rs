@@ -1,7 +1,7 @@
 //! Running one tracker configuration over one whole sequence.
 
-pub use crate::mot::rows::{ResultRow, format_rows, push_fixed2};
 use crate::io::detections::DetectionFile;
+pub use crate::mot::rows::{ResultRow, format_rows, push_fixed2};
 use crate::track::config::TrackerConfig;
 use crate::track::preprocess::select;
 use crate::track::tracker::{Detection, Tracker, TrackerStats};

@@ -117,7 +117,11 @@ impl DataRoot {
     /// The boxes of the three people in `frame` (1-based): (id, x, y, w, h).
     fn people(frame: u32) -> Vec<(u32, f64, f64, f64, f64)> {
         let t = f64::from(frame);
-        vec![(1, 100.0 + 4.0 * t, 200.0, 40.0, 100.0), (2, 600.0 - 3.0 * t, 220.0, 45.0, 110.0), (3, 300.0, 400.0 + t, 50.0, 120.0)]
+        vec![
+            (1, 100.0 + 4.0 * t, 200.0, 40.0, 100.0),
+            (2, 600.0 - 3.0 * t, 220.0, 45.0, 110.0),
+            (3, 300.0, 400.0 + t, 50.0, 120.0),
+        ]
     }
 
     /// `data/<bench>/<split>/<name>/` with seqinfo.ini, det/det.txt and, with `gt`, gt/gt.txt.

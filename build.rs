@@ -1,0 +1,20 @@
+//! Sets `cfg(no_shared)` when the shared benchmark data (`../shared` beside the project) is
+//! absent, so the tests that need it are marked ignored in cargo's own summary
+//! (`#[cfg_attr(no_shared, ignore)]`). With `MOTTRACK_REQUIRE_SHARED=1` (CI) the cfg is never
+//! set: those tests then run and fail when the data is missing. The check runs when this file
+//! or that variable changes; after adding `../shared` later, `touch build.rs`.
+
+use std::path::Path;
+
+fn main() {
+    println!("cargo::rustc-check-cfg=cfg(no_shared)");
+    println!("cargo::rerun-if-changed=build.rs");
+    println!("cargo::rerun-if-env-changed=MOTTRACK_REQUIRE_SHARED");
+    let required = std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1");
+    let manifest = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
+    let shared = Path::new(&manifest).join("../shared");
+    let present = shared.join("data").is_dir() && shared.join("reference").is_dir();
+    if !required && !present {
+        println!("cargo::rustc-cfg=no_shared");
+    }
+}
