@@ -42,20 +42,13 @@ pub enum VariantError {
         keys: Vec<String>,
     },
     /// The changed config does not deserialise or validate.
-    #[error("--set {assignment}: {key} of {config} {}: {message}", type_note(expected, found))]
+    #[error("--set {assignment}: {detail}")]
     Invalid {
         /// The whole argument.
         assignment: String,
-        /// The config's name.
-        config: String,
-        /// The dotted key.
-        key: String,
-        /// The TOML type the key held.
-        expected: String,
-        /// The TOML type given.
-        found: String,
-        /// What the config reader said.
-        message: String,
+        /// The key, the config, the type it held and the type given, and what the config
+        /// reader said.
+        detail: String,
     },
     /// A config file could not be read (the reader's message).
     #[error("{0}")]
@@ -181,11 +174,7 @@ pub fn apply(loaded: &LoadedConfig, assignments: &[Assignment]) -> Result<Loaded
             let message = format!("{:#}", error).replace(&format!("invalid tracker config {config_name}: "), "");
             return Err(VariantError::Invalid {
                 assignment: assignment.text.clone(),
-                config: config_name,
-                key: assignment.dotted(),
-                expected,
-                found,
-                message,
+                detail: format!("{} of {config_name} {}: {message}", assignment.dotted(), type_note(&expected, &found)),
             });
         }
         name = format!("{name}+{last}={}", assignment.raw);
@@ -206,7 +195,7 @@ fn no_such_key(assignment: &Assignment, config: &str, section: &[String], keys: 
     let wanted = assignment.key.get(section.len()).cloned().unwrap_or_default();
     let close = nearest(&wanted, keys.iter().map(String::as_str));
     if !close.is_empty() {
-        keys = close.into_iter().chain(keys.into_iter()).collect();
+        keys = close.into_iter().chain(keys).collect();
         keys.dedup();
     }
     VariantError::NoSuchKey {

@@ -2,7 +2,7 @@
 //!
 //! - [`benchmark`]: the one [`Benchmark`] type (rules, class sets, train/test sequence lists)
 //!   and [`Split`];
-//! - [`seqinfo`]: `seqinfo.ini`;
+//! - [`seqinfo`]: the `seqinfo.ini` reader;
 //! - [`parse`]: the TrackEval-exact reader of gt and result files (`eval` and `submit` use it);
 //! - [`rows`]: the result row type and the result writer;
 //! - [`det_txt`]: a sequence's own public detections `det/det.txt`, read into the same
