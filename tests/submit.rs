@@ -127,23 +127,30 @@ fn submit_lists_every_missing_sequence_in_one_error() {
 #[test]
 fn submit_rejects_each_bad_row_naming_file_and_line() {
     let cases = [
-        ("1,1,0,0,10,10,1\n2,1,0,0,10\n", "MOT16-06.txt:2: expected 7 to 10 columns"),
-        ("1,1,0,0,10,10,1\n2,1,0,0,10,inf,1\n", "MOT16-06.txt:2: column 6 must be a finite number"),
+        ("1,1,0,0,10,10,1\n2,1,0,0,10\n", "MOT16-06.txt:2: sequence MOT16-06: tracker rows need at least 7 columns"),
+        (
+            "1,1,0,0,10,10,1\n2,1,0,0,10,inf,1\n",
+            "MOT16-06.txt:2: sequence MOT16-06: the height must be a finite number",
+        ),
         (
             "1,1,0,0,10,10,1\n2,1,0,0,10,abc,1,-1,-1,-1\n",
-            "MOT16-06.txt:2: column 6 must be a finite number, found \"abc\"",
+            "MOT16-06.txt:2: sequence MOT16-06: column 6 is not a number: \"abc\"",
         ),
         ("1,0,0,0,10,10,1\n", "MOT16-06.txt:1: id must be a whole number >= 1, found 0"),
         ("1,-2,0,0,10,10,1\n", "MOT16-06.txt:1: id must be a whole number >= 1, found -2"),
         ("1,1,0,0,0,10,1\n", "MOT16-06.txt:1: box width and height must be positive"),
         ("1,1,0,0,10,-4,1\n", "MOT16-06.txt:1: box width and height must be positive"),
-        ("0,1,0,0,10,10,1\n", "MOT16-06.txt:1: frame must be a whole number >= 1, found 0"),
+        ("0,1,0,0,10,10,1\n", "MOT16-06.txt:1: sequence MOT16-06: frame 0 is outside 1..="),
+        ("1.5,1,0,0,10,10,1\n", "MOT16-06.txt:1: frame must be a whole number >= 1, found 1.5"),
         ("1,1,0,0,10,10,1\n1,1,50,0,10,10,1\n", "MOT16-06.txt:2: id 1 appears twice in frame 1 (first on line 1)"),
-        ("1,1,0,0,10,10,1\n\n2,1,50,0,10,10,1\n", "MOT16-06.txt:2: empty line"),
-        ("1,1,0,0,10,10,1\n1,2,50,0,10,10\n", "MOT16-06.txt:2: expected 7 to 10 columns"),
+        ("1,1,0,0,10,10,1\n\n2,1,50,0,10,10,1\n", "MOT16-06.txt:2: sequence MOT16-06: empty line"),
+        (
+            "1,1,0,0,10,10,1\n1,2,50,0,10,10\n",
+            "MOT16-06.txt:2: sequence MOT16-06: tracker rows need at least 7 columns",
+        ),
         (
             "1,1,0,0,10,10,1,-1,-1,-1\n1,2,50,0,10,10,1\n",
-            "MOT16-06.txt:2: frame 1 mixes rows of 10 columns (line 1) and 7 columns",
+            "MOT16-06.txt:2: sequence MOT16-06: frame 1 mixes rows of 10 columns (line 1) and 7 columns",
         ),
         ("1,1,0,0,10,10,1,3.2,1.1,0\n", "MOT16-06.txt:1: column 8 is 3.2"),
     ];
@@ -182,7 +189,7 @@ fn submit_reports_problems_in_several_files_together_and_keeps_an_old_zip() {
         .code(1)
         .stderr(predicate::str::contains("(3 problems)"))
         .stderr(predicate::str::contains("MOT16-01.txt:2: id 1 appears twice in frame 1"))
-        .stderr(predicate::str::contains("MOT16-12.txt:1: column 6"))
+        .stderr(predicate::str::contains("MOT16-12.txt:1: sequence MOT16-12: the height must be a finite number"))
         .stderr(predicate::str::contains("notes.txt: unexpected result file: notes is not a MOT16 sequence"));
     assert_eq!(std::fs::read(&out).unwrap(), b"previous", "a failed run leaves the old zip alone");
     let leftovers: Vec<_> = std::fs::read_dir(temp.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
@@ -217,7 +224,7 @@ fn submit_checks_frames_against_seqlength_from_mot_dir() {
     run()
         .assert()
         .code(1)
-        .stderr(predicate::str::contains("MOT16-08.txt:5: frame 4 is beyond the sequence's seqLength 3"));
+        .stderr(predicate::str::contains("MOT16-08.txt:5: sequence MOT16-08: frame 4 is outside 1..=3 (seqLength)"));
     std::fs::remove_file(mot_dir.join("MOT16-14/seqinfo.ini")).unwrap();
     run()
         .assert()
@@ -319,10 +326,9 @@ fn submit_accepts_frames_within_the_real_mot16_and_mot17_test_seqinfo() {
     };
     run("MOT16", &results, "MOT16/test").assert().success().stdout(predicate::str::contains("1 of 450 frames"));
     std::fs::write(results.join("MOT16-01.txt"), "451,1,0,0,10,10,1,-1,-1,-1\n").unwrap();
-    run("MOT16", &results, "MOT16/test")
-        .assert()
-        .code(1)
-        .stderr(predicate::str::contains("MOT16-01.txt:1: frame 451 is beyond the sequence's seqLength 450"));
+    run("MOT16", &results, "MOT16/test").assert().code(1).stderr(predicate::str::contains(
+        "MOT16-01.txt:1: sequence MOT16-01: frame 451 is outside 1..=450 (seqLength)",
+    ));
 
     let mot17 = temp.path().join("mot17");
     std::fs::create_dir_all(&mot17).unwrap();
