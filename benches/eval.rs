@@ -23,10 +23,10 @@ fn benchmarks(c: &mut Criterion) {
     let mot_dir = shared.join("data/MOT16/train");
     let results = shared.join("data/tracker-results/deepsort-fork-MOT16-train");
 
-    let mut config = EvalConfig::new(&mot_dir, &results);
-    config.threads = 1;
+    let config = EvalConfig::new(&mot_dir, &results);
+    let pool = mottrack::runner::thread_pool(1).unwrap();
     c.bench_function("eval deepsort-fork MOT16 train, HOTA+CLEAR+Identity, 1 thread", |b| {
-        b.iter(|| black_box(mottrack::eval::evaluate(&config).unwrap()))
+        b.iter(|| black_box(pool.install(|| mottrack::eval::evaluate(&config)).unwrap()))
     });
 
     let name = "MOT16-04";

@@ -150,7 +150,6 @@ impl EvalArgs {
                 clear: self.metrics.contains(&Metric::Clear),
                 identity: self.metrics.contains(&Metric::Identity),
             },
-            threads: self.threads,
             quiet: common.quiet,
         })
     }
@@ -159,7 +158,8 @@ impl EvalArgs {
 /// Runs `mottrack eval`.
 pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
     let config = args.config(common)?;
-    let evaluation = eval::evaluate(&config)?;
+    let pool = crate::cli::thread_pool(args.threads)?;
+    let evaluation = pool.install(|| eval::evaluate(&config))?;
     let report = eval::render(&evaluation, args.format);
     let machine_readable = matches!(args.format, Format::Csv | Format::Json);
     if machine_readable && !common.quiet && evaluation.benchmark_source != eval::BenchmarkSource::Given {

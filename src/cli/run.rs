@@ -244,7 +244,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
             }
             continue;
         }
-        compare(&plan, &split_dir, &sequences, &args, common)?;
+        pool.install(|| compare(&plan, &split_dir, &sequences, &args, common))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -278,7 +278,6 @@ fn compare(
     let mut config = crate::eval::EvalConfig::new(split_dir, &args.out);
     config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
     config.trackers = plan.configs_run().iter().map(|c| c.config.name.clone()).collect();
-    config.threads = args.threads;
     // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
     let evaluation = crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
     let report = crate::eval::render(&evaluation, args.format);

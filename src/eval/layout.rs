@@ -55,18 +55,10 @@ fn folder_name(path: &Path) -> String {
         .unwrap_or_else(|| "tracker".to_string())
 }
 
-/// Sorted names of the subfolders of `dir` (hidden ones skipped).
+/// Sorted subfolders of `dir` (hidden ones skipped): the data layer's one listing.
 fn subfolders(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
-    let mut found = Vec::new();
-    for entry in std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))? {
-        let entry = entry.with_context(|| format!("cannot list {}", dir.display()))?;
-        let name = entry.file_name().to_string_lossy().into_owned();
-        if !name.starts_with('.') && is_dir(&entry.path()) {
-            found.push((name, entry.path()));
-        }
-    }
-    found.sort();
-    Ok(found)
+    std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))?;
+    Ok(crate::mot::catalog::subfolders(dir))
 }
 
 /// Whether `dir` holds the result file of any of `sequences`.

@@ -80,8 +80,6 @@ pub struct EvalConfig {
     pub trackers: Vec<String>,
     /// Metric families.
     pub metrics: MetricSet,
-    /// Worker threads (0 = one per core).
-    pub threads: usize,
     /// Hide the progress bar.
     pub quiet: bool,
 }
@@ -97,7 +95,6 @@ impl EvalConfig {
             sequences: Vec::new(),
             trackers: Vec::new(),
             metrics: MetricSet::ALL,
-            threads: 0,
             quiet: true,
         }
     }
@@ -229,15 +226,15 @@ fn choose_benchmark(given: Option<Benchmark>, sequences: &[SequenceInput]) -> Re
 ///
 /// Fails, with one line per problem naming the sequence, the file and the line, if any
 /// file is missing or invalid (TrackEval's checks); nothing is evaluated partially.
-/// Results are identical for any number of threads.
+/// It runs on the caller's rayon pool (`pool.install(|| evaluate(..))`); results are
+/// identical for any number of threads.
 pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
     let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
     let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
     let trackers = layout::find_trackers(&config.results, &sequences)?;
     let trackers = layout::select_trackers(trackers, &config.trackers, &config.results)?;
     layout::check_tracker_files(&trackers, &sequences)?;
-    let pool = crate::runner::thread_pool(config.threads)?;
-    pool.install(|| run(&sequences, &trackers, benchmark, config)).map(|trackers| Evaluation {
+    run(&sequences, &trackers, benchmark, config).map(|trackers| Evaluation {
         benchmark,
         benchmark_source,
         metrics: config.metrics,
