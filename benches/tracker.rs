@@ -1,12 +1,14 @@
 //! Criterion benchmarks of the tracker's hot kernels: the appearance distances (tracks x
-//! gallery samples x detections x 128), the assignment solver, the Kalman filter, and a
+//! gallery samples x detections x 128), the assignment solvers, the Kalman filter, and a
 //! whole sequence when the shared MOT17 detections are present.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use mottrack::assignment::lapjv::{Lapjv, LapjvOptions};
+use mottrack::assignment::munkres::Munkres;
 use mottrack::assignment::{CostMatrix, Solver};
 use mottrack::geometry::Xyah;
 use mottrack::track::appearance::{Gallery, normalize};
-use mottrack::track::kalman::KalmanState;
+use mottrack::track::motion::deepsort::KalmanState;
 use std::hint::black_box;
 
 /// A deterministic pseudo-random stream (SplitMix64) in [0, 1).
@@ -49,6 +51,14 @@ fn assignment(c: &mut Criterion) {
         c.bench_function(&format!("linear sum assignment {rows}x{cols}"), |b| {
             b.iter(|| solver.solve(black_box(&cost)).map(|p| p.len()).unwrap_or(0))
         });
+        let mut lap = Lapjv::new();
+        c.bench_function(&format!("lapjv extend_cost cost_limit=0.8 {rows}x{cols}"), |b| {
+            b.iter(|| lap.solve(rows, cols, black_box(cost.as_slice()), LapjvOptions::limited(0.8)).map(|s| s.cost))
+        });
+        let mut munkres = Munkres::new();
+        c.bench_function(&format!("munkres {rows}x{cols}"), |b| {
+            b.iter(|| munkres.solve(rows, cols, black_box(cost.as_slice())).map(|p| p.len()))
+        });
     }
 }
 
@@ -72,8 +82,9 @@ fn whole_sequence(c: &mut Criterion) {
         eprintln!("SKIPPED whole-sequence benchmark: {} not found", path.display());
         return;
     }
-    let file = mottrack::io::detections::DetectionFile::read(&path, 837, 128).expect("valid detections");
-    for name in ["baseline", "dice", "dice-memory"] {
+    // Float64 features too, for StrongSORT (the others ignore them).
+    let file = mottrack::io::detections::DetectionFile::read_with_float64(&path, 837, 128).expect("valid detections");
+    for name in ["baseline", "dice", "dice-memory", "strongsort"] {
         let config = mottrack::track::config::TrackerConfig::built_in(name).expect("built-in").config;
         c.bench_function(&format!("track MOT17-05-FRCNN (837 frames) {name}"), |b| {
             b.iter(|| mottrack::track::sequence::track_sequence(&file, &config, |_| {}).rows.len())

@@ -1,8 +1,9 @@
 //! The batch runner of `mottrack run`, in two steps:
 //!
 //! 1. [`plan`] checks every job before any work starts: it picks each sequence's input
-//!    (the Deep SORT `.npy` for variants that need appearance features, the sequence's own
-//!    `det/det.txt` for variants that need none), skips appearance variants whose feature
+//!    (the Deep SORT `.npy` for variants that need appearance features; for variants that
+//!    need none, its boxes and scores when it exists, else the sequence's own `det/det.txt`),
+//!    skips appearance variants whose feature
 //!    file is absent from the data root (one [`Skip`] per sequence), reads and validates every
 //!    input, refuses results folders holding another config's results (unless `force`), and
 //!    lists every missing or invalid input in one [`RunError::Inputs`]. Nothing is written.
@@ -14,10 +15,12 @@ use crate::io::atomic::write_atomic;
 use crate::io::detections::DetectionFile;
 use crate::mot::catalog::{DataRoot, README_DATA_SECTION, Sequence};
 use crate::mot::det_txt;
-use crate::mot::rows::format_rows;
-use crate::track::config::LoadedConfig;
+use crate::track::config::OutputFormat;
+use crate::track::output::format_output;
+use crate::track::peers::run::{PeerTracker, track_peer_sequence};
 use crate::track::preprocess::select;
 use crate::track::sequence::track_sequence;
+use crate::track::variant::VariantConfig;
 use anyhow::anyhow;
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -36,13 +39,35 @@ pub enum FeatureSource {
     DataRoot(DataRoot),
 }
 
+impl FeatureSource {
+    /// The feature file of `sequence` (for a data root, the first candidate that exists; for a
+    /// folder, `<DIR>/<SEQ>.npy` whether or not it exists) and the files looked for.
+    pub fn feature_file(&self, sequence: &Sequence) -> (Option<PathBuf>, Vec<PathBuf>) {
+        match self {
+            FeatureSource::Folder(dir) => {
+                let path = dir.join(format!("{}.npy", sequence.name));
+                (Some(path.clone()), vec![path])
+            }
+            FeatureSource::DataRoot(root) => {
+                let candidates = root.feature_candidates(sequence);
+                (candidates.iter().find(|p| p.is_file()).cloned(), candidates)
+            }
+        }
+    }
+
+    /// Whether `sequence`'s feature file exists.
+    pub fn has_features(&self, sequence: &Sequence) -> bool {
+        self.feature_file(sequence).0.is_some_and(|p| p.is_file())
+    }
+}
+
 /// What to run.
 #[derive(Debug, Clone)]
 pub struct RunRequest {
     /// The sequences, in report order.
     pub sequences: Vec<Sequence>,
     /// The variants, in report order.
-    pub configs: Vec<LoadedConfig>,
+    pub configs: Vec<VariantConfig>,
     /// Where the feature files are.
     pub features: FeatureSource,
     /// Results go to `<out_dir>/<variant>/<SEQ>.txt`.
@@ -176,7 +201,7 @@ impl Plan {
     }
 
     /// The configs that have at least one job, in order.
-    pub fn configs_run(&self) -> Vec<&LoadedConfig> {
+    pub fn configs_run(&self) -> Vec<&VariantConfig> {
         let used: BTreeSet<usize> = self.jobs.iter().map(|&(c, _, _)| c).collect();
         used.into_iter().map(|c| &self.request.configs[c]).collect()
     }
@@ -187,8 +212,8 @@ impl Plan {
 pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     let mut names = BTreeSet::new();
     for loaded in &request.configs {
-        if !names.insert(loaded.config.name.as_str()) {
-            return Err(RunError::SharedName(loaded.config.name.clone()));
+        if !names.insert(loaded.name()) {
+            return Err(RunError::SharedName(loaded.name().to_string()));
         }
     }
     let mut problems: Vec<String> = request.problems.clone();
@@ -196,25 +221,22 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     // (config, sequence, input) before loading.
     let mut wanted: Vec<(usize, usize, Input)> = Vec::new();
     for (s, sequence) in request.sequences.iter().enumerate() {
-        let (feature_file, looked_for) = match &request.features {
-            FeatureSource::Folder(dir) => {
-                let path = dir.join(format!("{}.npy", sequence.name));
-                (Some(path.clone()), vec![path])
-            }
-            FeatureSource::DataRoot(root) => {
-                let candidates = root.feature_candidates(sequence);
-                (candidates.iter().find(|p| p.is_file()).cloned(), candidates)
-            }
-        };
+        let (feature_file, looked_for) = request.features.feature_file(sequence);
         let mut skipped_here = Vec::new();
         for (c, loaded) in request.configs.iter().enumerate() {
-            if loaded.config.needs_features() {
+            if loaded.needs_features() {
                 match &feature_file {
                     Some(path) => wanted.push((c, s, Input::Features(path.clone()))),
-                    None => skipped_here.push(loaded.config.name.clone()),
+                    None => skipped_here.push(loaded.name().to_string()),
                 }
             } else {
-                wanted.push((c, s, Input::DetTxt(det_txt::path(&sequence.dir))));
+                // Boxes and scores from the `.npy` when there is one, else the sequence's own
+                // det/det.txt.
+                let input = match &feature_file {
+                    Some(path) if path.is_file() => Input::Features(path.clone()),
+                    _ => Input::DetTxt(det_txt::path(&sequence.dir)),
+                };
+                wanted.push((c, s, input));
             }
         }
         if !skipped_here.is_empty() {
@@ -229,12 +251,26 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
             distinct.push((input.clone(), *s));
         }
     }
+    // What each `.npy` must keep: float64 features if a config using it needs them, float32
+    // ones if one needs features, else boxes and scores only.
+    let users = |input: &Input, test: fn(&VariantConfig) -> bool| {
+        wanted.iter().any(|(c, _, i)| i == input && test(&request.configs[*c]))
+    };
     let loaded: Vec<Result<DetectionFile, String>> = distinct
         .par_iter()
         .map(|(input, s)| {
             let length = request.sequences[*s].info.length;
             match input {
-                Input::Features(path) => DetectionFile::read(path, length, request.feature_dim),
+                Input::Features(path) => {
+                    let read = if users(input, VariantConfig::needs_float64_features) {
+                        DetectionFile::read_with_float64
+                    } else if users(input, VariantConfig::needs_features) {
+                        DetectionFile::read
+                    } else {
+                        DetectionFile::read_boxes
+                    };
+                    read(path, length, request.feature_dim)
+                }
                 Input::DetTxt(path) => det_txt::read(path, length),
             }
             .map_err(|e| e.to_string())
@@ -283,8 +319,8 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     let plan = Plan { request, jobs, inputs, skipped, dropped, warnings };
     let mut to_clear = Vec::new();
     for loaded in plan.configs_run() {
-        let dir = plan.request.out_dir.join(&loaded.config.name);
-        if holds_other_results(&dir, &loaded.text) {
+        let dir = plan.request.out_dir.join(loaded.name());
+        if holds_other_results(&dir, loaded.text()) {
             if !plan.request.force {
                 return Err(RunError::MixedResults(dir));
             }
@@ -297,29 +333,69 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     Ok(plan)
 }
 
-/// One warning per config that keeps no detection of any sequence it runs on.
+/// The rule by which a config keeps a detection, in the words of its config keys.
+enum Keeps<'a> {
+    /// An engine config: `[detections]` (height, confidence, NMS).
+    Engine(&'a crate::track::config::DetectionConfig),
+    /// A peer whose score gate keeps `score > threshold`, under the key named.
+    Above(&'static str, f64),
+    /// A peer that takes every row.
+    All,
+}
+
+impl Keeps<'_> {
+    fn of(variant: &VariantConfig) -> Keeps<'_> {
+        match variant {
+            VariantConfig::DeepSort(loaded) => Keeps::Engine(&loaded.config.detections),
+            VariantConfig::Peer { variant, .. } => match &variant.peer.tracker {
+                PeerTracker::SortFamily(c) => {
+                    c.min_score.map_or(Keeps::All, |t| Keeps::Above("peer.tracker.min_score", t))
+                }
+                // Rows between low_thresh and track_thresh still enter its second association.
+                PeerTracker::ByteTrack(c) => Keeps::Above("peer.tracker.low_thresh", c.low_thresh),
+            },
+        }
+    }
+
+    fn any(&self, file: &DetectionFile) -> bool {
+        match self {
+            Keeps::Engine(config) => file.frames.iter().any(|rows| !select(rows, config).is_empty()),
+            Keeps::Above(_, threshold) => file.frames.iter().flatten().any(|d| d.confidence > *threshold),
+            Keeps::All => !file.is_empty(),
+        }
+    }
+
+    fn describe(&self) -> String {
+        match self {
+            Keeps::Engine(c) => {
+                format!("detections.min_confidence = {}, detections.min_height = {}", c.min_confidence, c.min_height)
+            }
+            Keeps::Above(key, threshold) => format!("it keeps scores above {key} = {threshold}"),
+            Keeps::All => "it keeps every row".to_string(),
+        }
+    }
+}
+
+/// One warning per config that keeps no detection of any sequence it runs on (read from the
+/// config's own rule: `detections.*` for engine configs, a peer's own score gate).
 fn keeps_nothing(
     request: &RunRequest,
     jobs: &[(usize, usize, usize)],
     inputs: &[(Input, Arc<DetectionFile>)],
 ) -> Vec<Warning> {
     let mut warnings = Vec::new();
-    for (c, loaded) in request.configs.iter().enumerate() {
+    for (c, variant) in request.configs.iter().enumerate() {
         let mine: Vec<&(usize, usize, usize)> = jobs.iter().filter(|j| j.0 == c).collect();
         if mine.is_empty() {
             continue;
         }
-        let keeps_any = mine.iter().any(|&&(_, _, i)| {
-            inputs[i].1.frames.iter().any(|rows| !select(rows, &loaded.config.detections).is_empty())
-        });
-        if !keeps_any {
+        let keeps = Keeps::of(variant);
+        if !mine.iter().any(|&&(_, _, i)| keeps.any(&inputs[i].1)) {
             let highest = mine.iter().filter_map(|&&(_, _, i)| inputs[i].1.max_confidence()).reduce(f64::max);
             warnings.push(Warning(format!(
-                "{} keeps no detection (detections.min_confidence = {}, detections.min_height = {}; the highest \
-                 confidence in its inputs is {}): its result files will be empty",
-                loaded.config.name,
-                loaded.config.detections.min_confidence,
-                loaded.config.detections.min_height,
+                "{} keeps no detection ({}; the highest confidence in its inputs is {}): its result files will be empty",
+                variant.name(),
+                keeps.describe(),
                 highest.map_or_else(|| "none".to_string(), |v| format!("{v}"))
             )));
         }
@@ -365,44 +441,71 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
         .jobs
         .par_iter()
         .map(|&(c, s, i)| {
-            let config = &request.configs[c].config;
+            let variant = &request.configs[c];
+            let name = variant.name();
             let sequence = &request.sequences[s];
             let file = &plan.inputs[i].1;
-            bar.set_message(format!("{} / {}", config.name, sequence.name));
+            bar.set_message(format!("{} / {}", name, sequence.name));
+            let mut report = JobReport {
+                variant: name.to_string(),
+                sequence: sequence.name.clone(),
+                frames: sequence.info.length,
+                detections: file.len(),
+                rows: 0,
+                ids_written: 0,
+                ids_created: 0,
+                reidentifications: 0,
+                restored: 0,
+                seconds: 0.0,
+                outcome: Err(String::new()),
+            };
             let start = Instant::now();
             let mut last = 0;
-            let output = track_sequence(file, config, |frame| {
+            let on_frame = |frame: u32| {
                 if frame - last >= 64 || frame == sequence.info.length {
                     bar.inc(u64::from(frame - last));
                     last = frame;
                 }
-            });
-            let seconds = start.elapsed().as_secs_f64();
-            let path = result_path(&request.out_dir, &config.name, &sequence.name);
-            let outcome =
-                write_atomic(&path, format_rows(&output.rows).as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
-            JobReport {
-                variant: config.name.clone(),
-                sequence: sequence.name.clone(),
-                frames: sequence.info.length,
-                detections: file.len(),
-                rows: output.rows.len(),
-                ids_written: output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len(),
-                ids_created: output.stats.ids_created,
-                reidentifications: output.stats.reidentifications,
-                restored: output.stats.restored,
-                seconds,
-                outcome,
-            }
+            };
+            let path = result_path(&request.out_dir, name, &sequence.name);
+            let (rows, format) = match variant {
+                VariantConfig::DeepSort(loaded) => {
+                    let output = track_sequence(file, &loaded.config, on_frame);
+                    report.ids_created = output.stats.ids_created;
+                    report.reidentifications = output.stats.reidentifications;
+                    report.restored = output.stats.restored;
+                    (output.rows, loaded.config.output.format)
+                }
+                VariantConfig::Peer { variant, .. } => match track_peer_sequence(file, &variant.peer, on_frame) {
+                    Ok(output) => {
+                        report.ids_created = output.ids_created;
+                        (output.rows, OutputFormat::Fixed2)
+                    }
+                    Err(error) => {
+                        // A stale file from an earlier run must not pass for this run's result.
+                        let _ = std::fs::remove_file(&path);
+                        report.seconds = start.elapsed().as_secs_f64();
+                        report.outcome = Err(format!("{error:#}"));
+                        return report;
+                    }
+                },
+            };
+            report.seconds = start.elapsed().as_secs_f64();
+            report.rows = rows.len();
+            report.ids_written = rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
+            report.outcome = write_atomic(&path, format_output(&rows, format).as_bytes())
+                .map(|()| path)
+                .map_err(|e| format!("{e:#}"));
+            report
         })
         .collect();
     bar.finish_and_clear();
     for loaded in plan.configs_run() {
-        let wrote_any = reports.iter().any(|r| r.variant == loaded.config.name && r.outcome.is_ok());
+        let wrote_any = reports.iter().any(|r| r.variant == loaded.name() && r.outcome.is_ok());
         if wrote_any {
-            let path = request.out_dir.join(&loaded.config.name).join("config.toml");
-            write_atomic(&path, loaded.text.as_bytes())
-                .map_err(|e| anyhow!("cannot write the config copy for {}: {e:#}", loaded.config.name))?;
+            let path = request.out_dir.join(loaded.name()).join("config.toml");
+            write_atomic(&path, loaded.text().as_bytes())
+                .map_err(|e| anyhow!("cannot write the config copy for {}: {e:#}", loaded.name()))?;
         }
     }
     Ok(reports)

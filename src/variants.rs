@@ -1,14 +1,18 @@
 //! Choosing the tracker configs of a run: built-in variant names (from
-//! [`crate::track::config::BUILT_IN`], `all` for every one), and `--set key=value` changes.
+//! [`crate::track::variant::built_in_names`]: the engine's configs and the peers; `all` for
+//! every one), and `--set key=value` changes.
 //!
 //! A change works on the TOML value, not on the config struct, so it follows whatever the
-//! config schema is: the config text is parsed, the dotted key is set (it must exist; a whole
-//! number may replace a float), the result is deserialised and validated as a
-//! [`TrackerConfig`] again, and the changed copy gets a new name, `<name>+<key>=<value>`
+//! config schema is: the config text is parsed, the dotted key is set through
+//! [`crate::track::config::set_parameter`] (the one owner of dotted paths: `detections.min_confidence`,
+//! `stages.memory.max_age` or `stages.2.max_age`, `peer.tracker.max_age`; the key must exist;
+//! a whole number may replace a float), the result is parsed and validated as a
+//! [`VariantConfig`] again, and the changed copy gets a new name, `<name>+<key>=<value>`
 //! (last key segment), which its `config.toml` records.
 
 use crate::mot::suggest::{did_you_mean, nearest};
-use crate::track::config::{BUILT_IN, LoadedConfig, TrackerConfig};
+use crate::track::config::{parameter, set_parameter};
+use crate::track::variant::{VariantConfig, built_in_names};
 
 /// The word that means every built-in variant.
 pub const ALL: &str = "all";
@@ -25,21 +29,17 @@ pub enum VariantError {
         suggestions: Vec<String>,
     },
     /// A `--set` argument without `=`.
-    #[error("--set {0:?}: expected KEY=VALUE, e.g. --set memory.memory_max_age=90")]
+    #[error("--set {0:?}: expected KEY=VALUE, e.g. --set stages.memory.max_age=90")]
     Syntax(String),
     /// The key does not exist in the config.
-    #[error("--set {assignment}: {config} has no key {key}{}", keys_hint(section, keys))]
+    #[error("--set {assignment}: {config} has no such key: {detail}")]
     NoSuchKey {
         /// The whole argument.
         assignment: String,
         /// The config's name.
         config: String,
-        /// The dotted key.
-        key: String,
-        /// The table where the lookup stopped (`memory`, or empty for the top level).
-        section: String,
-        /// The keys that table has.
-        keys: Vec<String>,
+        /// What the path lookup said (the keys where it stopped).
+        detail: String,
     },
     /// The changed config does not deserialise or validate.
     #[error("--set {assignment}: {detail}")]
@@ -55,11 +55,6 @@ pub enum VariantError {
     Config(String),
 }
 
-fn keys_hint(section: &str, keys: &[String]) -> String {
-    let place = if section.is_empty() { "the top level".to_string() } else { format!("[{section}]") };
-    format!(" (the keys of {place} are {})", keys.join(", "))
-}
-
 fn type_note(expected: &str, found: &str) -> String {
     let article = |t: &str| if t.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
     if expected == found {
@@ -69,13 +64,8 @@ fn type_note(expected: &str, found: &str) -> String {
     }
 }
 
-/// The built-in variant names, in `BUILT_IN` order.
-pub fn built_in_names() -> Vec<&'static str> {
-    BUILT_IN.iter().map(|(name, _)| *name).collect()
-}
-
 /// The built-in configs named in `names` (`all` = every one), in order, without repeats.
-pub fn built_in(names: &[String]) -> Result<Vec<LoadedConfig>, VariantError> {
+pub fn built_in(names: &[String]) -> Result<Vec<VariantConfig>, VariantError> {
     let mut chosen: Vec<&str> = Vec::new();
     for name in names {
         let expanded: Vec<&str> = if name.eq_ignore_ascii_case(ALL) {
@@ -93,7 +83,7 @@ pub fn built_in(names: &[String]) -> Result<Vec<LoadedConfig>, VariantError> {
     }
     chosen
         .into_iter()
-        .map(|name| TrackerConfig::built_in(name).map_err(|e| VariantError::Config(format!("{e:#}"))))
+        .map(|name| VariantConfig::built_in(name).map_err(|e| VariantError::Config(format!("{e:#}"))))
         .collect()
 }
 
@@ -136,47 +126,42 @@ impl Assignment {
     }
 }
 
-/// `loaded` with every assignment applied, renamed `<name>+<key>=<value>+...`.
-pub fn apply(loaded: &LoadedConfig, assignments: &[Assignment]) -> Result<LoadedConfig, VariantError> {
+/// `variant` with every assignment applied, renamed `<name>+<key>=<value>+...`.
+pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<VariantConfig, VariantError> {
     if assignments.is_empty() {
-        return Ok(loaded.clone());
+        return Ok(variant.clone());
     }
-    let config_name = loaded.config.name.clone();
+    let config_name = variant.name().to_string();
     let mut root: toml::Table =
-        toml::from_str(&loaded.text).map_err(|e| VariantError::Config(format!("config {config_name}: {e}")))?;
+        toml::from_str(variant.text()).map_err(|e| VariantError::Config(format!("config {config_name}: {e}")))?;
     let mut name = config_name.clone();
     for assignment in assignments {
-        let (last, parents) = assignment.key.split_last().expect("a key has at least one segment");
-        let mut table = &mut root;
-        let mut section = Vec::new();
-        for part in parents {
-            let keys: Vec<String> = table.keys().cloned().collect();
-            match table.get_mut(part) {
-                Some(toml::Value::Table(inner)) => table = inner,
-                _ => {
-                    return Err(no_such_key(assignment, &config_name, &section, keys));
-                }
-            }
-            section.push(part.clone());
-        }
-        let Some(old) = table.get(last) else {
-            return Err(no_such_key(assignment, &config_name, &section, table.keys().cloned().collect()));
-        };
+        let dotted = assignment.dotted();
+        let old = parameter(&root, &dotted).map_err(|e| VariantError::NoSuchKey {
+            assignment: assignment.text.clone(),
+            config: config_name.clone(),
+            detail: format!("{e:#}"),
+        })?;
         let mut value = assignment.value.clone();
         if let (toml::Value::Float(_), toml::Value::Integer(i)) = (old, &value) {
             value = toml::Value::Float(*i as f64);
         }
         let expected = old.type_str().to_string();
         let found = value.type_str().to_string();
-        table.insert(last.clone(), value);
+        set_parameter(&mut root, &dotted, value).map_err(|e| VariantError::NoSuchKey {
+            assignment: assignment.text.clone(),
+            config: config_name.clone(),
+            detail: format!("{e:#}"),
+        })?;
         let text = toml::to_string(&root).map_err(|e| VariantError::Config(e.to_string()))?;
-        if let Err(error) = TrackerConfig::from_toml(&text, &config_name) {
+        if let Err(error) = VariantConfig::from_toml(&text, &config_name) {
             let message = format!("{:#}", error).replace(&format!("invalid tracker config {config_name}: "), "");
             return Err(VariantError::Invalid {
                 assignment: assignment.text.clone(),
-                detail: format!("{} of {config_name} {}: {message}", assignment.dotted(), type_note(&expected, &found)),
+                detail: format!("{dotted} of {config_name} {}: {message}", type_note(&expected, &found)),
             });
         }
+        let last = assignment.key.last().map_or("", String::as_str);
         name = format!("{name}+{last}={}", assignment.raw);
     }
     root.insert("name".to_string(), toml::Value::String(name.clone()));
@@ -186,66 +171,77 @@ pub fn apply(loaded: &LoadedConfig, assignments: &[Assignment]) -> Result<Loaded
     if !text.ends_with('\n') {
         text.push('\n');
     }
-    let config = TrackerConfig::from_toml(&text, &name).map_err(|e| VariantError::Config(format!("{e:#}")))?;
-    Ok(LoadedConfig { config, text })
-}
-
-fn no_such_key(assignment: &Assignment, config: &str, section: &[String], keys: Vec<String>) -> VariantError {
-    let mut keys = keys;
-    let wanted = assignment.key.get(section.len()).cloned().unwrap_or_default();
-    let close = nearest(&wanted, keys.iter().map(String::as_str));
-    if !close.is_empty() {
-        keys = close.into_iter().chain(keys).collect();
-        keys.dedup();
-    }
-    VariantError::NoSuchKey {
-        assignment: assignment.text.clone(),
-        config: config.to_string(),
-        key: assignment.dotted(),
-        section: section.join("."),
-        keys,
-    }
+    VariantConfig::from_toml(&text, &name).map_err(|e| VariantError::Config(format!("{e:#}")))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn engine(variant: &VariantConfig) -> &crate::track::config::TrackerConfig {
+        match variant {
+            VariantConfig::DeepSort(loaded) => &loaded.config,
+            VariantConfig::Peer { .. } => panic!("not an engine config"),
+        }
+    }
+
     #[test]
     fn all_expands_to_every_built_in_variant() {
         let chosen = built_in(&["all".into(), "dice".into()]).unwrap();
-        let names: Vec<&str> = chosen.iter().map(|c| c.config.name.as_str()).collect();
+        let names: Vec<&str> = chosen.iter().map(VariantConfig::name).collect();
         assert_eq!(names, built_in_names());
+        assert!(names.contains(&"sort") && names.contains(&"strongsort"), "{names:?}");
         let error = built_in(&["basline".into()]).unwrap_err().to_string();
         assert!(error.contains("did you mean baseline"), "{error}");
     }
 
     #[test]
     fn set_changes_a_copy_under_a_new_name() {
-        let memory = TrackerConfig::built_in("dice-memory").unwrap();
-        let set = Assignment::parse("memory.memory_max_age=90").unwrap();
+        let memory = VariantConfig::built_in("dice-memory").unwrap();
+        let set = Assignment::parse("stages.memory.max_age=90").unwrap();
         let changed = apply(&memory, &[set]).unwrap();
-        assert_eq!(changed.config.name, "dice-memory+memory_max_age=90");
-        assert!(changed.text.contains("memory_max_age = 90"), "{}", changed.text);
-        assert_eq!(TrackerConfig::from_toml(&changed.text, "x").unwrap(), changed.config);
-        let set = Assignment::parse("memory.memory_max_cosine_distance=0.3").unwrap();
+        assert_eq!(changed.name(), "dice-memory+max_age=90");
+        assert!(changed.text().contains("max_age = 90"), "{}", changed.text());
+        let reread = VariantConfig::from_toml(changed.text(), "x").unwrap();
+        assert_eq!(engine(&reread), engine(&changed));
+        let text = changed.text().to_string();
+        let table: toml::Table = toml::from_str(&text).unwrap();
+        assert_eq!(parameter(&table, "stages.memory.max_age").unwrap().as_integer(), Some(90));
+        assert_eq!(parameter(&table, "lifecycle.max_age").unwrap().as_integer(), Some(30), "only the memory's");
+        let set = Assignment::parse("stages.2.max_cosine_distance=0.3").unwrap();
         assert!(apply(&memory, &[set]).is_ok());
-        let set = Assignment::parse("memory.memory_max_cosine_distance=off").unwrap();
+        let set = Assignment::parse("stages.memory.max_cosine_distance=off").unwrap();
         assert!(apply(&memory, &[set]).is_ok());
-        let set = Assignment::parse("overlap.max_distance=1").unwrap();
-        assert_eq!(apply(&memory, &[set]).unwrap().config.overlap.max_distance, 1.0);
+        let set = Assignment::parse("stages.overlap.max_distance=1").unwrap();
+        let changed = apply(&memory, &[set]).unwrap();
+        let table: toml::Table = toml::from_str(changed.text()).unwrap();
+        assert_eq!(parameter(&table, "stages.overlap.max_distance").unwrap().as_float(), Some(1.0));
+    }
+
+    #[test]
+    fn set_works_on_peer_configs() {
+        let sort = VariantConfig::built_in("sort").unwrap();
+        let changed = apply(&sort, &[Assignment::parse("peer.tracker.max_age=5").unwrap()]).unwrap();
+        assert_eq!(changed.name(), "sort+max_age=5");
+        let VariantConfig::Peer { variant, .. } = &changed else { panic!("a peer") };
+        let crate::track::peers::run::PeerTracker::SortFamily(c) = &variant.peer.tracker else { panic!() };
+        assert_eq!(c.max_age, 5);
+        let error = apply(&sort, &[Assignment::parse("peer.tracker.max_agee=5").unwrap()]).unwrap_err().to_string();
+        assert!(error.contains("sort has no such key") && error.contains("max_age"), "{error}");
     }
 
     #[test]
     fn set_names_a_missing_key_or_a_wrong_type() {
-        let memory = TrackerConfig::built_in("dice-memory").unwrap();
-        let error = apply(&memory, &[Assignment::parse("memory.memory_max_agee=90").unwrap()]).unwrap_err().to_string();
-        assert!(error.contains("has no key memory.memory_max_agee") && error.contains("memory_max_age"), "{error}");
+        let memory = VariantConfig::built_in("dice-memory").unwrap();
+        let error = apply(&memory, &[Assignment::parse("stages.memory.max_agee=90").unwrap()]).unwrap_err().to_string();
+        assert!(error.contains("dice-memory has no such key") && error.contains("max_age"), "{error}");
         let error = apply(&memory, &[Assignment::parse("nope.x=1").unwrap()]).unwrap_err().to_string();
-        assert!(error.contains("the top level"), "{error}");
+        assert!(error.contains("at the top"), "{error}");
+        let error = apply(&memory, &[Assignment::parse("stages.tracking.x=1").unwrap()]).unwrap_err().to_string();
+        assert!(error.contains("kinds: cascade, overlap, memory"), "{error}");
         let error =
-            apply(&memory, &[Assignment::parse("memory.memory_max_age=soon").unwrap()]).unwrap_err().to_string();
-        assert!(error.contains("memory.memory_max_age of dice-memory holds an integer, not a string"), "{error}");
+            apply(&memory, &[Assignment::parse("stages.memory.max_age=soon").unwrap()]).unwrap_err().to_string();
+        assert!(error.contains("stages.memory.max_age of dice-memory holds an integer, not a string"), "{error}");
         assert!(Assignment::parse("novalue").is_err());
     }
 }

@@ -242,15 +242,12 @@ fn two_configs_sharing_a_name_are_refused_naming_it() {
 fn set_runs_a_changed_copy_under_a_new_name_recorded_in_its_config() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
-    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "memory.memory_max_age=90", "-q"])
+    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "stages.memory.max_age=90", "-q"])
         .assert()
         .success();
-    let config = std::fs::read_to_string(data.path("results/dice-memory+memory_max_age=90/config.toml")).unwrap();
-    assert!(
-        config.contains("name = \"dice-memory+memory_max_age=90\"") && config.contains("memory_max_age = 90"),
-        "{config}"
-    );
-    assert!(data.path("results/dice-memory+memory_max_age=90/MOT16-02.txt").is_file());
+    let config = std::fs::read_to_string(data.path("results/dice-memory+max_age=90/config.toml")).unwrap();
+    assert!(config.contains("name = \"dice-memory+max_age=90\"") && config.contains("memory_max_age = 90"), "{config}");
+    assert!(data.path("results/dice-memory+max_age=90/MOT16-02.txt").is_file());
     let output = data
         .mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "memory.max_age=90"])
         .assert()

@@ -2,14 +2,15 @@
 
 use crate::cli::Common;
 use crate::track::config::BUILT_IN;
-use crate::variants::{VariantError, built_in_names};
+use crate::track::variant::{PEER_BUILT_IN, built_in_names};
+use crate::variants::VariantError;
 use clap::{Args, Subcommand};
 use std::process::ExitCode;
 
 /// Arguments of `mottrack config`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack config list\n  mottrack config show dice-memory > my.toml   # edit, then: mottrack run --config my.toml\n  mottrack run --variant dice-memory --set memory.memory_max_age=90   # a changed copy, no file needed"
+    after_help = "Examples:\n  mottrack config list\n  mottrack config show dice-memory > my.toml   # edit, then: mottrack run --config my.toml\n  mottrack run --variant dice-memory --set stages.memory.max_age=90   # a changed copy, no file needed"
 )]
 pub struct ConfigArgs {
     /// What to show.
@@ -33,7 +34,7 @@ pub enum Action {
 pub fn execute(args: ConfigArgs, _common: &Common) -> anyhow::Result<ExitCode> {
     match args.action {
         Action::Show { name } => {
-            let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) else {
+            let Some((_, text)) = BUILT_IN.iter().chain(&PEER_BUILT_IN).find(|(n, _)| *n == name) else {
                 let suggestions = crate::mot::suggest::nearest(&name, built_in_names());
                 return Err(VariantError::Unknown { name, suggestions }.into());
             };

@@ -86,59 +86,66 @@ pub struct EvalArgs {
     pub threads: usize,
 }
 
-impl EvalArgs {
-    /// The split folder to evaluate on, and the rules `--benchmark` names.
-    fn split_dir(&self, common: &Common) -> Result<(PathBuf, Option<Benchmark>, Vec<String>)> {
-        let rules = match &self.benchmark {
-            Some(name) => Benchmark::from_name(name),
-            None => None,
-        };
-        if let Some(dir) = &self.mot_dir {
-            if let (Some(name), None) = (&self.benchmark, rules) {
-                bail!("--benchmark {name}: with --mot-dir it names the rules, one of MOT15, MOT16, MOT17, MOT20");
+/// The split folder to evaluate on, the rules `benchmark` names and the sequence names:
+/// `mot_dir` when given (then `benchmark` names the rules only), else the data root's split
+/// of `benchmark`, or the split the `sequences` names lie in, or the bundled benchmark's.
+/// Shared by `eval`, `explain`, `compare`, `plot` and `report`.
+pub fn split_dir(
+    mot_dir: Option<&std::path::Path>,
+    benchmark: Option<&str>,
+    split: Option<Split>,
+    sequences: &[String],
+    common: &Common,
+) -> Result<(PathBuf, Option<Benchmark>, Vec<String>)> {
+    let rules = benchmark.and_then(Benchmark::from_name);
+    if let Some(dir) = mot_dir {
+        if let (Some(name), None) = (benchmark, rules) {
+            bail!("--benchmark {name}: with --mot-dir it names the rules, one of MOT15, MOT16, MOT17, MOT20");
+        }
+        return Ok((dir.to_path_buf(), rules, sequences.to_vec()));
+    }
+    let root = DataRoot::new(&common.data);
+    let chosen = split.unwrap_or(Split::Train);
+    if let Some(name) = benchmark {
+        let folder = root.benchmark(name)?;
+        return Ok((root.dir.join(folder).join(chosen.folder()), rules, sequences.to_vec()));
+    }
+    if sequences.is_empty() {
+        let folder = root.benchmark(BUNDLED).map_err(|e| {
+            anyhow::anyhow!("{e}; choose the sequences with --benchmark NAME, --seq NAME or --mot-dir DIR")
+        })?;
+        return Ok((root.dir.join(folder).join(chosen.folder()), None, Vec::new()));
+    }
+    // The split folder the --seq names are in; they must share one.
+    let mut dirs = std::collections::BTreeSet::new();
+    let mut names = Vec::new();
+    for name in sequences {
+        for sequence in root.find(name)? {
+            if split.is_none_or(|s| sequence.split == Some(s)) {
+                dirs.insert(sequence.dir.parent().map(PathBuf::from).unwrap_or_default());
+                names.push(sequence.name);
             }
-            return Ok((dir.clone(), rules, self.sequences.clone()));
-        }
-        let root = DataRoot::new(&common.data);
-        let split = self.split.unwrap_or(Split::Train);
-        if let Some(name) = &self.benchmark {
-            let folder = root.benchmark(name)?;
-            return Ok((root.dir.join(folder).join(split.folder()), rules, self.sequences.clone()));
-        }
-        if self.sequences.is_empty() {
-            let folder = root.benchmark(BUNDLED).map_err(|e| {
-                anyhow::anyhow!("{e}; choose the sequences with --benchmark NAME, --seq NAME or --mot-dir DIR")
-            })?;
-            return Ok((root.dir.join(folder).join(split.folder()), None, Vec::new()));
-        }
-        // The split folder the --seq names are in; they must share one.
-        let mut dirs = std::collections::BTreeSet::new();
-        let mut names = Vec::new();
-        for name in &self.sequences {
-            for sequence in root.find(name)? {
-                if self.split.is_none_or(|s| sequence.split == Some(s)) {
-                    dirs.insert(sequence.dir.parent().map(PathBuf::from).unwrap_or_default());
-                    names.push(sequence.name);
-                }
-            }
-        }
-        match dirs.len() {
-            1 => Ok((dirs.into_iter().next().unwrap_or_default(), None, names)),
-            0 => bail!("no sequence {} in the {split} split of {}", self.sequences.join(", "), root.dir.display()),
-            _ => bail!(
-                "the sequences {} lie in different split folders ({}); evaluate one split at a time",
-                self.sequences.join(", "),
-                dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
-            ),
         }
     }
+    match dirs.len() {
+        1 => Ok((dirs.into_iter().next().unwrap_or_default(), None, names)),
+        0 => bail!("no sequence {} in the {chosen} split of {}", sequences.join(", "), root.dir.display()),
+        _ => bail!(
+            "the sequences {} lie in different split folders ({}); evaluate one split at a time",
+            sequences.join(", "),
+            dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
 
+impl EvalArgs {
     /// The validated configuration.
     pub fn config(&self, common: &Common) -> Result<EvalConfig> {
         if self.metrics.is_empty() {
             bail!("--metrics needs at least one of clear, identity, hota");
         }
-        let (mot_dir, benchmark, sequences) = self.split_dir(common)?;
+        let (mot_dir, benchmark, sequences) =
+            split_dir(self.mot_dir.as_deref(), self.benchmark.as_deref(), self.split, &self.sequences, common)?;
         Ok(EvalConfig {
             mot_dir,
             results: self.results.clone(),

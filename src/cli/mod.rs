@@ -3,11 +3,16 @@
 //! (`--data`, `-q`, `-v`) are in [`Common`]. To add a subcommand: a file here, a variant of
 //! [`Command`], and one line in [`execute`].
 
+pub mod compare;
 pub mod config;
 pub mod eval;
+pub mod explain;
+pub mod plot;
+pub mod report;
 pub mod run;
 pub mod submit;
 pub mod synth;
+pub mod tune;
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -60,10 +65,20 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Validate a results folder and pack it into a MOTChallenge submission zip.
     Submit(submit::SubmitArgs),
+    /// List every error event (IDSW, Frag, FP, FN) behind the CLEAR counts.
+    Explain(explain::ExplainArgs),
+    /// Compare trackers with a baseline: metric deltas, identity switches fixed and introduced.
+    Compare(compare::CompareArgs),
+    /// Draw one SVG plot: metric bars, alpha curves or an identity timeline.
+    Plot(plot::PlotArgs),
+    /// Write a self-contained HTML report: comparison table, plots, identity-switch events.
+    Report(report::ReportArgs),
     /// Generate a small synthetic occlusion benchmark (sequences, gt, detections, features).
     Synth(synth::SynthArgs),
     /// Show the built-in tracker configs.
     Config(config::ConfigArgs),
+    /// Search tracker parameters over sequences (grid, random or TPE), resumable and shardable.
+    Tune(tune::TuneArgs),
 }
 
 /// Runs a parsed command line.
@@ -75,5 +90,10 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Submit(args) => submit::execute(args, common),
         Command::Synth(args) => synth::execute(args, common),
         Command::Config(args) => config::execute(args, common),
+        Command::Explain(args) => explain::execute(args, common),
+        Command::Compare(args) => compare::execute(args, common),
+        Command::Plot(args) => plot::execute(args, common),
+        Command::Report(args) => report::execute(args, common),
+        Command::Tune(args) => tune::execute(args, common),
     }
 }

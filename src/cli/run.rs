@@ -4,7 +4,8 @@ use crate::cli::{Common, EXIT_FAILURE, thread_pool};
 use crate::mot::Split;
 use crate::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use crate::runner::{FeatureSource, JobReport, Plan, RunError, RunRequest, plan, run};
-use crate::track::config::{LoadedConfig, TrackerConfig};
+use crate::track::config::DEFAULT_VARIANTS;
+use crate::track::variant::{PEER_BUILT_IN, VariantConfig};
 use crate::variants::{self, Assignment};
 use clap::Args;
 use std::collections::BTreeMap;
@@ -14,7 +15,7 @@ use std::process::ExitCode;
 /// Arguments of `mottrack run`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack run                                   # all variants on the bundled benchmark (data/synth)\n  mottrack run --seq MOT16-02                    # data/MOT16/train/MOT16-02 with data/detections/MOT16_train/MOT16-02.npy\n  mottrack run --seq MOT17-09 --variant baseline,dice   # MOT17-09-DPM, -FRCNN and -SDP\n  mottrack run --benchmark MOT16 --split test --out results-test\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN\n  mottrack run --variant dice-memory --set memory.memory_max_age=90\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml.\nVariants that need appearance features are skipped (one line) on sequences without a feature .npy."
+    after_help = "Examples:\n  mottrack run                                   # baseline, dice, dice-memory on the bundled benchmark (data/synth)\n  mottrack run --seq MOT16-02                    # data/MOT16/train/MOT16-02 with data/detections/MOT16_train/MOT16-02.npy\n  mottrack run --seq MOT17-09 --variant baseline,dice   # MOT17-09-DPM, -FRCNN and -SDP\n  mottrack run --benchmark MOT16 --split test --out results-test\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN\n  mottrack run --variant dice-memory --set stages.memory.max_age=90\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml.\nVariants that need appearance features are skipped (one line) on sequences without a feature .npy;\nwithout --variant, sort, bytetrack and ocsort then run from det/det.txt."
 )]
 pub struct RunArgs {
     /// Sequences to run (repeatable or comma-separated). A name alone finds its benchmark and
@@ -40,15 +41,21 @@ pub struct RunArgs {
     #[arg(long, value_name = "DIR")]
     pub detections: Option<PathBuf>,
     /// Built-in variant to run (repeatable or comma-separated; `all` for every one; see
-    /// `mottrack config list`). Default: all (or none when --config is given).
+    /// `mottrack config list`): baseline, dice, dice-memory, strongsort (appearance
+    /// features), or the peer trackers sort, bytetrack, ocsort (boxes and scores only, from
+    /// the .npy or else the sequence's det/det.txt). Default: baseline, dice and dice-memory,
+    /// plus sort, bytetrack and ocsort when a sequence has no feature file (none with
+    /// --config).
     #[arg(long = "variant", value_name = "NAME", value_delimiter = ',')]
     pub variants: Vec<String>,
     /// A tracker config file to run (repeatable); `mottrack config show NAME` prints one.
     #[arg(long = "config", value_name = "FILE", value_delimiter = ',')]
     pub configs: Vec<PathBuf>,
-    /// Change a config key for this run (repeatable), e.g. memory.memory_max_age=90: each
-    /// chosen variant runs as a changed copy named <variant>+memory_max_age=90, whose
-    /// config.toml records the change.
+    /// Change a config key for this run (repeatable), e.g. stages.memory.max_age=90: each
+    /// chosen variant runs as a changed copy named <variant>+max_age=90, whose config.toml
+    /// records the change. Keys are dotted paths of the config file: `detections.min_confidence`,
+    /// `stages.<kind>.<key>` or `stages.<index>.<key>`, `lifecycle.max_age`, and for the peers
+    /// `peer.tracker.<key>` (`mottrack config show NAME` lists them).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
     /// Output folder; results go to <out>/<variant>/<SEQ>.txt.
@@ -65,7 +72,8 @@ pub struct RunArgs {
     /// Worker threads (0: one per core). Output is identical for any value.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
-    /// Dimension D of the appearance features in the .npy files.
+    /// Dimension D of the appearance features in the .npy files (0: boxes and scores only,
+    /// for the trackers without appearance: sort, bytetrack, ocsort).
     #[arg(long, value_name = "D", default_value_t = 128, value_parser = parse_dimension)]
     pub feature_dim: usize,
     /// Do not evaluate after the run. By default, when every sequence run has gt/gt.txt, the
@@ -75,28 +83,63 @@ pub struct RunArgs {
     /// Format of the comparison printed after the run.
     #[arg(long, value_name = "FORMAT", value_enum, default_value = "table")]
     pub format: crate::eval::Format,
+    /// Add a Δ column after each metric of the comparison (table or markdown): the
+    /// difference from this variant on the same sequence, e.g. `--delta baseline`.
+    #[arg(long, value_name = "VARIANT")]
+    pub delta: Option<String>,
+    /// After the evaluation, write the HTML report (comparison, plots, identity switches;
+    /// see `mottrack report`) to DIR/index.html, compared with --delta or `baseline`.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
 }
 
 fn parse_dimension(text: &str) -> Result<usize, String> {
     match text.parse::<usize>() {
-        Ok(value) if (1..=65536).contains(&value) => Ok(value),
-        _ => Err(format!("expected a feature dimension from 1 to 65536, found {text:?}")),
+        Ok(value) if value <= 65536 => Ok(value),
+        _ => Err(format!("expected a feature dimension from 0 to 65536, found {text:?}")),
     }
 }
 
-/// The configs to run: built-in variants, files, then `--set` changes.
-fn choose_configs(args: &RunArgs) -> anyhow::Result<Vec<LoadedConfig>> {
-    let names: Vec<String> = if args.variants.is_empty() && args.configs.is_empty() {
-        vec![variants::ALL.to_string()]
-    } else {
-        args.variants.clone()
-    };
+/// The configs to run: built-in variants, files, then `--set` changes. `defaulted` is true
+/// when neither --variant nor --config chose them.
+fn choose_configs(args: &RunArgs) -> anyhow::Result<(Vec<VariantConfig>, bool)> {
+    let defaulted = args.variants.is_empty() && args.configs.is_empty();
+    let names: Vec<String> =
+        if defaulted { DEFAULT_VARIANTS.iter().map(|n| n.to_string()).collect() } else { args.variants.clone() };
     let mut configs = variants::built_in(&names)?;
     for path in &args.configs {
-        configs.push(TrackerConfig::read(path)?);
+        configs.push(VariantConfig::read(path)?);
+    }
+    if args.feature_dim == 0
+        && let Some(config) = configs.iter().find(|c| c.needs_features())
+    {
+        anyhow::bail!("variant {:?} uses appearance features, which --feature-dim 0 leaves out", config.name());
     }
     let assignments: Vec<Assignment> = args.sets.iter().map(|s| Assignment::parse(s)).collect::<Result<_, _>>()?;
-    configs.iter().map(|c| Ok(variants::apply(c, &assignments)?)).collect()
+    let configs = configs.iter().map(|c| variants::apply(c, &assignments)).collect::<Result<_, _>>()?;
+    Ok((configs, defaulted))
+}
+
+/// The default variants, plus the built-in peers (which need no features) when a sequence
+/// has no feature file: `mottrack run --seq MOT16-02` on a plain download runs them.
+fn add_featureless_peers(
+    configs: &mut Vec<VariantConfig>,
+    args: &RunArgs,
+    sequences: &[Sequence],
+    features: &FeatureSource,
+) -> anyhow::Result<()> {
+    if sequences.iter().all(|s| features.has_features(s)) {
+        return Ok(());
+    }
+    let assignments: Vec<Assignment> = args.sets.iter().map(|s| Assignment::parse(s)).collect::<Result<_, _>>()?;
+    for (name, _) in PEER_BUILT_IN {
+        let peer = VariantConfig::built_in(name)?;
+        // A --set key that the peers do not have leaves them out.
+        if let Ok(changed) = variants::apply(&peer, &assignments) {
+            configs.push(changed);
+        }
+    }
+    Ok(())
 }
 
 /// The sequences to run, and every problem found choosing them.
@@ -159,13 +202,21 @@ fn list_or_none(names: &[String]) -> String {
 
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
-    let configs = choose_configs(&args)?;
+    if args.delta.is_some() && !matches!(args.format, crate::eval::Format::Table | crate::eval::Format::Markdown) {
+        anyhow::bail!(
+            "--delta adds a column to the table and markdown formats; for csv or json use `mottrack compare`"
+        );
+    }
+    let (mut configs, defaulted) = choose_configs(&args)?;
     let root = DataRoot::new(&common.data);
     let (sequences, problems) = choose_sequences(&args, &root);
     let features = match &args.detections {
         Some(dir) => FeatureSource::Folder(dir.clone()),
         None => FeatureSource::DataRoot(root.clone()),
     };
+    if defaulted {
+        add_featureless_peers(&mut configs, &args, &sequences, &features)?;
+    }
     let request = RunRequest {
         sequences,
         configs,
@@ -257,7 +308,7 @@ fn sequence_of_det_txt(path: &Path) -> String {
 /// Where the results went.
 fn print_written(plan: &Plan, reports: &[JobReport], out: &Path) {
     let written = reports.iter().filter(|r| r.outcome.is_ok()).count();
-    let folders: Vec<String> = plan.configs_run().iter().map(|c| format!("{}/", c.config.name)).collect();
+    let folders: Vec<String> = plan.configs_run().iter().map(|c| format!("{}/", c.name())).collect();
     eprintln!(
         "wrote {written} result file{} and a config.toml per variant under {}: {}",
         if written == 1 { "" } else { "s" },
@@ -277,16 +328,36 @@ fn compare(
 ) -> anyhow::Result<()> {
     let mut config = crate::eval::EvalConfig::new(split_dir, &args.out);
     config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
-    config.trackers = plan.configs_run().iter().map(|c| c.config.name.clone()).collect();
+    config.trackers = plan.configs_run().iter().map(|c| c.name().to_string()).collect();
     // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
     let evaluation = crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
-    let report = crate::eval::render(&evaluation, args.format);
+    let markdown = args.format == crate::eval::Format::Markdown;
+    let report = match &args.delta {
+        Some(baseline) => crate::report::compare::render_delta_table(&evaluation, baseline, markdown)?,
+        None => crate::eval::render(&evaluation, args.format),
+    };
     if args.format == crate::eval::Format::Table && !common.quiet {
         eprintln!();
     }
     print!("{report}");
     if !report.ends_with('\n') {
         println!();
+    }
+    if let Some(dir) = &args.report {
+        let input = crate::cli::explain::InputArgs {
+            results: args.out.clone(),
+            mot_dir: Some(split_dir.to_path_buf()),
+            benchmark: None,
+            split: None,
+            sequences: config.sequences.clone(),
+            trackers: config.trackers.clone(),
+            threads: args.threads,
+        };
+        let window = crate::report::compare::DEFAULT_WINDOW;
+        let path = crate::cli::report::write_report(&input, common, dir, args.delta.as_deref(), window)?;
+        if !common.quiet {
+            eprintln!("report: {}", path.display());
+        }
     }
     Ok(())
 }

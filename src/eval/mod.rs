@@ -19,8 +19,10 @@
 pub mod clear;
 pub mod count;
 pub mod data;
+pub mod events;
 pub mod hota;
 pub mod identity;
+pub mod in_memory;
 pub mod layout;
 pub mod matching;
 pub mod numeric;
@@ -222,6 +224,32 @@ fn choose_benchmark(given: Option<Benchmark>, sequences: &[SequenceInput]) -> Re
     }
 }
 
+/// The sequences, trackers and rules an [`EvalConfig`] selects, with the missing-file
+/// checks done.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    /// Sequences, sorted by name.
+    pub sequences: Vec<SequenceInput>,
+    /// Trackers, sorted by name.
+    pub trackers: Vec<TrackerInput>,
+    /// The rules.
+    pub benchmark: Benchmark,
+    /// How they were chosen.
+    pub benchmark_source: BenchmarkSource,
+}
+
+impl Inputs {
+    /// Finds the inputs of `config`, failing on a missing tracker, sequence or file.
+    pub fn find(config: &EvalConfig) -> Result<Self> {
+        let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
+        let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
+        let trackers = layout::find_trackers(&config.results, &sequences)?;
+        let trackers = layout::select_trackers(trackers, &config.trackers, &config.results)?;
+        layout::check_tracker_files(&trackers, &sequences)?;
+        Ok(Self { sequences, trackers, benchmark, benchmark_source })
+    }
+}
+
 /// Evaluates every tracker of `config.results` on the sequences of `config.mot_dir`.
 ///
 /// Fails, with one line per problem naming the sequence, the file and the line, if any
@@ -229,11 +257,7 @@ fn choose_benchmark(given: Option<Benchmark>, sequences: &[SequenceInput]) -> Re
 /// It runs on the caller's rayon pool (`pool.install(|| evaluate(..))`); results are
 /// identical for any number of threads.
 pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
-    let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
-    let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
-    let trackers = layout::find_trackers(&config.results, &sequences)?;
-    let trackers = layout::select_trackers(trackers, &config.trackers, &config.results)?;
-    layout::check_tracker_files(&trackers, &sequences)?;
+    let Inputs { sequences, trackers, benchmark, benchmark_source } = Inputs::find(config)?;
     run(&sequences, &trackers, benchmark, config).map(|trackers| Evaluation {
         benchmark,
         benchmark_source,

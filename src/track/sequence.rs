@@ -3,8 +3,10 @@
 use crate::io::detections::DetectionFile;
 pub use crate::mot::rows::{ResultRow, format_rows, push_fixed2};
 use crate::track::config::TrackerConfig;
+use crate::track::detection::Detection;
 use crate::track::preprocess::select;
-use crate::track::tracker::{Detection, Tracker, TrackerStats};
+use crate::track::stages::TrackerStats;
+use crate::track::tracker::Tracker;
 
 /// The output of one sequence run.
 #[derive(Debug, Clone, Default)]
@@ -27,8 +29,16 @@ pub fn track_sequence(
     for (index, frame_rows) in detections.frames.iter().enumerate() {
         let frame = index as u32 + 1;
         let selected = select(frame_rows, &config.detections);
-        let frame_detections: Vec<Detection<'_>> =
-            selected.iter().map(|row| Detection::new(row.tlwh, detections.feature(row.feature_index))).collect();
+        let frame_detections: Vec<Detection<'_>> = selected
+            .iter()
+            .map(|row| Detection {
+                tlwh: row.tlwh,
+                xyah: row.tlwh.to_xyah(),
+                confidence: row.confidence,
+                feature: detections.feature(row.feature_index),
+                feature64: detections.feature64(row.feature_index),
+            })
+            .collect();
         for output in tracker.step(frame, &frame_detections) {
             rows.push(ResultRow { frame, id: output.id, tlwh: output.tlwh });
         }
