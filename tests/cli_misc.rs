@@ -37,20 +37,20 @@ fn the_committed_benchmark_is_not_overwritten_by_default() {
 
 #[test]
 fn config_show_prints_a_built_in_config() {
-    for name in ["baseline", "dice", "dice-memory"] {
+    for name in ["baseline", "dice", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort"] {
         let output = mottrack().args(["config", "show", name]).assert().success().get_output().clone();
         let file = std::fs::read_to_string(format!("{}/configs/{name}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
         assert_eq!(stdout_of(&output), file);
     }
     let output = mottrack().args(["config", "list"]).assert().success().get_output().clone();
-    assert_eq!(stdout_of(&output), "baseline\ndice\ndice-memory\n");
+    assert_eq!(stdout_of(&output), "baseline\ndice\ndice-memory\nstrongsort\nsort\nbytetrack\nocsort\n");
     let output = mottrack().args(["config", "show", "dice-memroy"]).assert().failure().code(1).get_output().clone();
     assert!(stderr_of(&output).contains("unknown variant \"dice-memroy\" (did you mean dice-memory?)"));
 }
 
 #[test]
 fn quiet_verbose_and_data_are_accepted_by_every_subcommand() {
-    for subcommand in ["run", "eval", "submit", "synth", "config"] {
+    for subcommand in ["run", "eval", "submit", "synth", "config", "explain", "compare", "plot", "report", "tune"] {
         let output = mottrack().args([subcommand, "--help"]).assert().success().get_output().clone();
         let help = stdout_of(&output);
         for flag in ["-q, --quiet", "-v, --verbose", "--data <DIR>"] {

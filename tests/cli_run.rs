@@ -13,9 +13,9 @@ fn mot16() -> DataRoot {
 }
 
 #[test]
-fn without_features_the_appearance_variants_are_skipped_with_one_line_and_the_run_exits_1() {
+fn without_features_the_appearance_variants_are_skipped_with_one_line_and_the_peers_run_from_det_txt() {
     let data = mot16();
-    let output = data.mottrack(&["run", "--seq", "MOT16-02"]).assert().failure().code(1).get_output().clone();
+    let output = data.mottrack(&["run", "--seq", "MOT16-02"]).assert().success().get_output().clone();
     let stderr = stderr_of(&output);
     let skips: Vec<&str> = stderr.lines().filter(|l| l.starts_with("skipped ")).collect();
     assert_eq!(skips.len(), 1, "one skip line:\n{stderr}");
@@ -26,11 +26,72 @@ fn without_features_the_appearance_variants_are_skipped_with_one_line_and_the_ru
     );
     assert!(skips[0].contains("data/detections/MOT16_POI_train/MOT16-02.npy"), "{}", skips[0]);
     assert!(skips[0].contains("README, \"Getting MOT16/MOT17 and the Deep SORT detection files\""), "{}", skips[0]);
+    assert!(!stderr.contains("FAILED") && !stderr.contains("error:"), "a skip is not a failure:\n{stderr}");
+    assert!(stderr.contains("MOT16-02: 90 detections in 30 frames, det/det.txt (no appearance features)"), "{stderr}");
+    assert!(
+        stderr.contains("wrote 3 result files and a config.toml per variant under results: sort/, bytetrack/, ocsort/"),
+        "{stderr}"
+    );
+    let stdout = stdout_of(&output);
+    for variant in ["sort", "bytetrack", "ocsort"] {
+        assert!(stdout.lines().any(|l| l.contains(variant)), "{variant} missing:\n{stdout}");
+        let rows = std::fs::read_to_string(data.path(&format!("results/{variant}/MOT16-02.txt"))).unwrap();
+        assert!(rows.lines().count() > 0, "{variant} wrote no rows");
+    }
+    for variant in ["baseline", "dice", "dice-memory"] {
+        assert!(!data.path(&format!("results/{variant}")).exists(), "{variant} was skipped: no folder");
+    }
+}
+
+#[test]
+fn when_only_appearance_variants_are_chosen_and_there_are_no_features_the_run_exits_1() {
+    let data = mot16();
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline,dice"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    let stderr = stderr_of(&output);
+    assert_eq!(stderr.lines().filter(|l| l.starts_with("skipped baseline, dice on MOT16-02")).count(), 1, "{stderr}");
     let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
     assert_eq!(errors.len(), 1, "{stderr}");
     assert!(errors[0].starts_with("error: nothing to run: every chosen variant needs appearance features"), "{stderr}");
-    assert!(!stderr.contains("FAILED"), "a skip is not a failure:\n{stderr}");
     assert!(!data.path("results").exists(), "a run that did nothing leaves no folder");
+}
+
+#[test]
+fn peers_read_the_npy_boxes_when_there_is_one() {
+    let data = mot16();
+    data.features("MOT16_train", "MOT16-02");
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "sort", "--no-eval"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let stderr = stderr_of(&output);
+    assert!(stderr.contains("MOT16-02: 90 detections in 30 frames, MOT16_POI layout"), "{stderr}");
+    assert!(!stderr.contains("det/det.txt"), "{stderr}");
+}
+
+#[test]
+fn a_peer_whose_own_gate_drops_every_row_is_a_warning() {
+    let data = mot16();
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "ocsort", "--set", "peer.tracker.min_score=0.95", "-q"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let stderr = stderr_of(&output);
+    assert!(
+        stderr.contains(
+            "warning: ocsort+min_score=0.95 keeps no detection (it keeps scores above peer.tracker.min_score = 0.95; the highest confidence in its inputs is 0.9)"
+        ),
+        "{stderr}"
+    );
 }
 
 #[test]
@@ -133,7 +194,7 @@ fn some_sequences_without_features_are_skipped_and_the_others_run() {
         .clone();
     let stderr = stderr_of(&output);
     assert_eq!(
-        stderr.lines().filter(|l| l.starts_with("skipped baseline, dice, dice-memory on MOT16-02")).count(),
+        stderr.lines().filter(|l| l.starts_with("skipped baseline, dice, dice-memory, strongsort on MOT16-02")).count(),
         1,
         "{stderr}"
     );
@@ -246,7 +307,12 @@ fn set_runs_a_changed_copy_under_a_new_name_recorded_in_its_config() {
         .assert()
         .success();
     let config = std::fs::read_to_string(data.path("results/dice-memory+max_age=90/config.toml")).unwrap();
-    assert!(config.contains("name = \"dice-memory+max_age=90\"") && config.contains("memory_max_age = 90"), "{config}");
+    assert!(config.contains("name = \"dice-memory+max_age=90\""), "{config}");
+    let table: toml::Table = toml::from_str(&config).unwrap();
+    let stages = table["stages"].as_array().unwrap();
+    let memory = stages.iter().find(|s| s["kind"].as_str() == Some("memory")).unwrap();
+    assert_eq!(memory["max_age"].as_integer(), Some(90), "{config}");
+    assert_eq!(table["lifecycle"]["max_age"].as_integer(), Some(30), "only the memory's max_age changed");
     assert!(data.path("results/dice-memory+max_age=90/MOT16-02.txt").is_file());
     let output = data
         .mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "memory.max_age=90"])
@@ -257,7 +323,8 @@ fn set_runs_a_changed_copy_under_a_new_name_recorded_in_its_config() {
         .clone();
     let stderr = stderr_of(&output);
     assert!(
-        stderr.contains("--set memory.max_age=90: dice-memory has no key memory.max_age (the keys of [memory] are"),
+        stderr.contains("--set memory.max_age=90: dice-memory has no such key: unknown key memory.max_age: no \"memory\" at the top (keys there: ")
+            && stderr.contains("stages"),
         "{stderr}"
     );
     let output = data
@@ -345,5 +412,5 @@ fn the_data_root_comes_from_data_or_mottrack_data() {
 fn an_unknown_variant_lists_the_built_in_ones() {
     let data = mot16();
     let output = data.mottrack(&["run", "--variant", "basline"]).assert().failure().code(1).get_output().clone();
-    assert!(stderr_of(&output).contains("unknown variant \"basline\" (did you mean baseline?); built-in variants are baseline, dice, dice-memory (or all)"));
+    assert!(stderr_of(&output).contains("unknown variant \"basline\" (did you mean baseline?); built-in variants are baseline, dice, dice-memory, strongsort, sort, bytetrack, ocsort (or all)"));
 }

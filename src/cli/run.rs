@@ -3,7 +3,7 @@
 use crate::cli::{Common, EXIT_FAILURE, thread_pool};
 use crate::mot::Split;
 use crate::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
-use crate::runner::{FeatureSource, JobReport, Plan, RunError, RunRequest, plan, run};
+use crate::runner::{FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
 use crate::track::config::DEFAULT_VARIANTS;
 use crate::track::variant::{PEER_BUILT_IN, VariantConfig};
 use crate::variants::{self, Assignment};
@@ -249,8 +249,10 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
     }
     if !common.quiet {
         for (input, file) in &plan.inputs {
-            let sequence = input.path().file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-            let sequence = if file.has_features() { sequence } else { sequence_of_det_txt(input.path()) };
+            let sequence = match input {
+                Input::Features(path) => path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+                Input::DetTxt(path) => sequence_of_det_txt(path),
+            };
             let length = file.frames.len();
             eprintln!("{sequence}: {} detections in {length} frames, {}", file.len(), file.layout.describe());
         }
@@ -277,12 +279,19 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         }
         return Ok(ExitCode::SUCCESS);
     }
-    // One evaluation per split folder: the gt is read and preprocessed once for all variants.
-    let mut groups: BTreeMap<PathBuf, Vec<&Sequence>> = BTreeMap::new();
-    for sequence in plan.sequences_run() {
-        groups.entry(sequence.dir.parent().map(Path::to_path_buf).unwrap_or_default()).or_default().push(sequence);
+    // One evaluation per split folder and set of sequences: the gt is read and preprocessed
+    // once for all variants that ran on the same sequences (a variant skipped on some of them
+    // is compared on the ones it ran on).
+    let mut splits: BTreeMap<PathBuf, Vec<usize>> = BTreeMap::new();
+    for &(_, s, _) in &plan.jobs {
+        let dir = plan.request.sequences[s].dir.parent().map(Path::to_path_buf).unwrap_or_default();
+        let members = splits.entry(dir).or_default();
+        if !members.contains(&s) {
+            members.push(s);
+        }
     }
-    for (split_dir, sequences) in groups {
+    for (split_dir, members) in splits {
+        let sequences: Vec<&Sequence> = members.iter().map(|&s| &plan.request.sequences[s]).collect();
         let without_gt: Vec<&str> = sequences.iter().filter(|s| !s.has_gt()).map(|s| s.name.as_str()).collect();
         if !without_gt.is_empty() {
             if !common.quiet {
@@ -295,7 +304,25 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
             }
             continue;
         }
-        pool.install(|| compare(&plan, &split_dir, &sequences, &args, common))?;
+        // (sequence indices, config names) in first-appearance order.
+        let mut groups: Vec<(Vec<usize>, Vec<String>)> = Vec::new();
+        for (c, variant) in plan.request.configs.iter().enumerate() {
+            let mut ran: Vec<usize> =
+                plan.jobs.iter().filter(|j| j.0 == c && members.contains(&j.1)).map(|j| j.1).collect();
+            ran.sort_unstable();
+            ran.dedup();
+            if ran.is_empty() {
+                continue;
+            }
+            match groups.iter_mut().find(|(set, _)| *set == ran) {
+                Some((_, names)) => names.push(variant.name().to_string()),
+                None => groups.push((ran, vec![variant.name().to_string()])),
+            }
+        }
+        for (set, trackers) in groups {
+            let group: Vec<&Sequence> = set.iter().map(|&s| &plan.request.sequences[s]).collect();
+            pool.install(|| compare(&split_dir, &group, &trackers, &args, common))?;
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -320,15 +347,15 @@ fn print_written(plan: &Plan, reports: &[JobReport], out: &Path) {
 /// Evaluates the variants just run on `sequences` (only those, not other folders under
 /// `--out`) and prints them in one comparison.
 fn compare(
-    plan: &Plan,
     split_dir: &Path,
     sequences: &[&Sequence],
+    trackers: &[String],
     args: &RunArgs,
     common: &Common,
 ) -> anyhow::Result<()> {
     let mut config = crate::eval::EvalConfig::new(split_dir, &args.out);
     config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
-    config.trackers = plan.configs_run().iter().map(|c| c.name().to_string()).collect();
+    config.trackers = trackers.to_vec();
     // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
     let evaluation = crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
     let markdown = args.format == crate::eval::Format::Markdown;
