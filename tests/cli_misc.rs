@@ -70,3 +70,51 @@ fn every_folder_option_is_out_and_every_file_option_is_output() {
         assert_eq!(help.contains("--output <FILE"), file, "{subcommand}");
     }
 }
+
+/// MOT16-02 with gt and a feature file, and the results of baseline and dice on it.
+fn mot16_with_results() -> DataRoot {
+    let data = DataRoot::new();
+    data.sequence("MOT16", "train", "MOT16-02", true);
+    data.features("MOT16_train", "MOT16-02");
+    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline,dice", "-q"]).assert().success();
+    data
+}
+
+#[test]
+fn explain_compare_plot_and_report_find_sequences_in_the_data_root() {
+    let data = mot16_with_results();
+    let output = data.mottrack(&["explain", "--seq", "MOT16-02", "--results", "results"]).assert().success();
+    let stdout = stdout_of(output.get_output());
+    assert_eq!(stdout.lines().filter(|l| l.starts_with("totals: ")).count(), 2, "{stdout}");
+    assert!(stdout.contains("equal to CLEAR's counts"), "{stdout}");
+    let output = data.mottrack(&["compare", "--baseline", "baseline", "--benchmark", "mot16"]).assert().success();
+    assert!(stdout_of(output.get_output()).contains("dice"), "{}", stdout_of(output.get_output()));
+    data.mottrack(&["plot", "--kind", "bars", "--seq", "MOT16-02", "--output", "bars.svg"]).assert().success();
+    assert!(std::fs::read_to_string(data.path("bars.svg")).unwrap().starts_with("<svg"));
+    data.mottrack(&["report", "--seq", "MOT16-02", "--out", "report", "-q"]).assert().success();
+    assert!(data.path("report/index.html").is_file());
+    // --data is the data root everywhere; --mot-dir the split-folder override.
+    std::fs::rename(data.path("data"), data.path("elsewhere")).unwrap();
+    let output = data.mottrack(&["explain", "--seq", "MOT16-02"]).assert().failure().code(1).get_output().clone();
+    assert!(
+        stderr_of(&output).contains("the data root data does not exist: pass --data DIR"),
+        "{}",
+        stderr_of(&output)
+    );
+    data.mottrack(&["explain", "--data", "elsewhere", "--seq", "MOT16-02"]).assert().success();
+    data.mottrack(&["explain", "--mot-dir", "elsewhere/MOT16/train", "--seq", "MOT16-02"]).assert().success();
+}
+
+#[test]
+fn tune_finds_its_sequences_and_features_in_the_data_root() {
+    let data = mot16_with_results();
+    std::fs::write(data.path("space.toml"), "base = \"baseline\"\nlifecycle.max_age = { int = [10, 40] }\n").unwrap();
+    let output = data
+        .mottrack(&["tune", "--space", "space.toml", "--seq", "MOT16-02", "--trials", "2", "--out", "tuned", "-q"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    assert!(stdout_of(&output).contains("HOTA"), "{}", stdout_of(&output));
+    assert!(data.path("tuned/best.toml").is_file());
+}
