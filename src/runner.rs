@@ -32,7 +32,8 @@ use std::time::Instant;
 /// Where the Deep SORT feature files are.
 #[derive(Debug, Clone)]
 pub enum FeatureSource {
-    /// `--detections DIR`: `<DIR>/<SEQ>.npy`; a missing file is a missing input.
+    /// `--detections DIR`: `<DIR>/<SEQ>.npy`; a missing file is a missing input of the
+    /// variants that need features (the others then read det/det.txt).
     Folder(PathBuf),
     /// The data root's detection folders ([`DataRoot::feature_candidates`]); a missing file
     /// skips the variants that need features.
