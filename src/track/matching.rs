@@ -9,7 +9,9 @@ use crate::assignment::Solver;
 use crate::assignment::lapjv::{Lapjv, LapjvOptions};
 use crate::assignment::munkres::Munkres;
 use crate::track::config::SolverKind;
+use crate::track::motion::deepsort::Gate;
 use crate::track::pyset::set_difference_order;
+use crate::track::track::Track;
 
 /// The outcome of one association step.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -50,6 +52,16 @@ impl Workspace {
             SolverKind::Munkres => self.munkres.solve(rows, cols, &self.costs).unwrap_or_default(),
         }
     }
+}
+
+/// The [`Gate`] of each track in `indices` with a Kalman state, indexed by track index (the
+/// others are `None`, as are the tracks not listed): stages gate with it pair by pair.
+pub fn track_gates(tracks: &[Track], indices: &[usize]) -> Vec<Option<Gate>> {
+    let mut gates = vec![None; tracks.len()];
+    for &k in indices {
+        gates[k] = tracks[k].motion.kalman().map(|state| state.gate());
+    }
+    gates
 }
 
 /// Solves the assignment between `track_indices` (rows) and `detection_indices` (columns).

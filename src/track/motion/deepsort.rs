@@ -132,15 +132,72 @@ impl KalmanState {
 
     /// Squared Mahalanobis distance of a measurement to the projected state (4 dof).
     pub fn gating_distance(&self, measurement: &Xyah) -> f64 {
+        self.gate().distance(measurement)
+    }
+
+    /// The projected state's part of [`KalmanState::gating_distance`], computed once per
+    /// track and frame (the square roots and reciprocals do not depend on the detection).
+    pub fn gate(&self) -> Gate {
         let s = self.innovation_variances();
-        let z = [measurement.cx, measurement.cy, measurement.a, measurement.h];
-        let t: [f64; 4] = std::array::from_fn(|i| (z[i] - self.mean[i]) * (1.0 / s[i].sqrt()));
-        ((t[0] * t[0] + t[1] * t[1]) + t[2] * t[2]) + t[3] * t[3]
+        Gate {
+            mean: [self.mean[0], self.mean[1], self.mean[2], self.mean[3]],
+            inverse_root: std::array::from_fn(|i| 1.0 / s[i].sqrt()),
+        }
     }
 
     /// The mean as a measurement-space box `(cx, cy, a, h)`.
     pub fn xyah(&self) -> Xyah {
         Xyah { cx: self.mean[0], cy: self.mean[1], a: self.mean[2], h: self.mean[3] }
+    }
+}
+
+/// The projected mean and the reciprocal square roots of the innovation variances of one
+/// track state: everything [`KalmanState::gating_distance`] needs besides the measurement.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gate {
+    mean: [f64; 4],
+    inverse_root: [f64; 4],
+}
+
+impl Gate {
+    /// The scaled innovation `t_i = (z_i - mean_i) * (1 / sqrt(s_i))`.
+    #[inline(always)]
+    fn term(&self, z: f64, i: usize) -> f64 {
+        (z - self.mean[i]) * self.inverse_root[i]
+    }
+
+    /// The squared Mahalanobis distance, bit-identical to [`KalmanState::gating_distance`]
+    /// (`((t0² + t1²) + t2²) + t3²`, the reference's summation order).
+    #[inline]
+    pub fn distance(&self, measurement: &Xyah) -> f64 {
+        let t = [
+            self.term(measurement.cx, 0),
+            self.term(measurement.cy, 1),
+            self.term(measurement.a, 2),
+            self.term(measurement.h, 3),
+        ];
+        ((t[0] * t[0] + t[1] * t[1]) + t[2] * t[2]) + t[3] * t[3]
+    }
+
+    /// `distance(measurement) <= threshold` (false for NaN), deciding early where it can:
+    /// the terms are squares (never negative), and a rounded sum of non-negative numbers is
+    /// never below any of its partial sums (round-to-nearest is monotone), so once a partial
+    /// sum exceeds the threshold the full sum does too, or is NaN; both are gated.
+    #[inline]
+    pub fn within(&self, measurement: &Xyah, threshold: f64) -> bool {
+        let t0 = self.term(measurement.cx, 0);
+        let partial = t0 * t0;
+        if partial > threshold {
+            return false;
+        }
+        let t1 = self.term(measurement.cy, 1);
+        let partial = partial + t1 * t1;
+        if partial > threshold {
+            return false;
+        }
+        let t2 = self.term(measurement.a, 2);
+        let t3 = self.term(measurement.h, 3);
+        (partial + t2 * t2) + t3 * t3 <= threshold
     }
 }
 
@@ -222,5 +279,27 @@ mod tests {
         let near = s.gating_distance(&Xyah { cx: 101.0, cy: 200.0, a: 0.5, h: 80.0 });
         let far = s.gating_distance(&Xyah { cx: 150.0, cy: 200.0, a: 0.5, h: 80.0 });
         assert!(near < CHI2_INV_95_4DOF && far > CHI2_INV_95_4DOF);
+    }
+
+    #[test]
+    fn the_early_rejecting_gate_decides_as_the_full_distance() {
+        let mut s = state();
+        s.predict();
+        let gate = s.gate();
+        let mut checked = 0;
+        for dx in -40..=40 {
+            for dy in [-30.0, -8.0, -2.0, 0.0, 3.0, 9.0, 31.0] {
+                for (da, dh) in [(0.0, 0.0), (0.02, -3.0), (-0.3, 12.0), (f64::NAN, 0.0), (0.0, f64::INFINITY)] {
+                    let z = Xyah { cx: 100.0 + f64::from(dx) * 0.75, cy: 200.0 + dy, a: 0.5 + da, h: 80.0 + dh };
+                    let full = s.gating_distance(&z);
+                    assert_eq!(full.to_bits(), gate.distance(&z).to_bits());
+                    for threshold in [0.5, CHI2_INV_95_4DOF, 30.0, full] {
+                        assert_eq!(gate.within(&z, threshold), full <= threshold, "{z:?} {threshold}");
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 10_000);
     }
 }

@@ -9,7 +9,7 @@
 //! reference's `matching_cascade` returns them.
 
 use crate::track::config::SolverKind;
-use crate::track::matching::min_cost_matching;
+use crate::track::matching::{min_cost_matching, track_gates};
 use crate::track::pyset::set_difference_order;
 use crate::track::stages::{Association, Stage, StageContext, split_confirmed, within};
 
@@ -32,6 +32,7 @@ impl Stage for GlobalAppearance {
         let tracks = &*context.tracks;
         let detections = context.detections;
         let (gate, weight) = (self.gating_threshold, self.appearance_weight);
+        let gates = track_gates(tracks, &confirmed);
         let step = min_cost_matching(
             context.workspace,
             self.solver,
@@ -41,6 +42,11 @@ impl Stage for GlobalAppearance {
             |t, d| {
                 let track = &tracks[t];
                 let detection = &detections[d];
+                if let Some(g) = &gates[t]
+                    && !g.within(&detection.xyah, gate)
+                {
+                    return None;
+                }
                 let mahalanobis = track.motion.gating_distance(&detection.xyah)?;
                 if !within(mahalanobis, gate) {
                     return None;

@@ -4,7 +4,8 @@
 //! tentative tracks, in CPython's set order, as the reference hands them on.
 
 use crate::track::config::SolverKind;
-use crate::track::matching::matching_cascade;
+use crate::track::matching::{matching_cascade, track_gates};
+use crate::track::motion::deepsort::Gate;
 use crate::track::stages::{Association, Stage, StageContext, split_confirmed, within};
 
 /// The `cascade` stage.
@@ -26,6 +27,8 @@ impl Stage for Cascade {
         let tracks = &*context.tracks;
         let detections = context.detections;
         let gate = self.gating_threshold;
+        // The track side of the gating distance, once per track (not per pair).
+        let gates: Vec<Option<Gate>> = track_gates(tracks, &confirmed);
         let step = matching_cascade(
             context.workspace,
             self.solver,
@@ -38,7 +41,11 @@ impl Stage for Cascade {
                 let track = &tracks[t];
                 let detection = &detections[d];
                 // The gate replaces the cost, so the appearance distance is only needed inside it.
-                if !within(track.motion.gating_distance(&detection.xyah)?, gate) {
+                let inside = match &gates[t] {
+                    Some(g) => g.within(&detection.xyah, gate),
+                    None => within(track.motion.gating_distance(&detection.xyah)?, gate),
+                };
+                if !inside {
                     return None;
                 }
                 track.appearance.distance(detection.feature, detection.feature64)
