@@ -37,8 +37,25 @@ impl PySet {
         set
     }
 
+    /// `set_lookkey`: follows the key's probe sequence (the one `add` and `insert_clean`
+    /// placed it by) to the key or the first empty slot; without deletions every slot before
+    /// the key on that path stays occupied, so an empty slot means absent.
     fn contains(&self, key: usize) -> bool {
-        self.table.contains(&Some(key))
+        let mask = self.mask();
+        let mut i = key & mask;
+        let mut perturb = key;
+        loop {
+            let probes = if i + LINEAR_PROBES <= mask { LINEAR_PROBES } else { 0 };
+            for j in 0..=probes {
+                match self.table[i + j] {
+                    None => return false,
+                    Some(existing) if existing == key => return true,
+                    Some(_) => {}
+                }
+            }
+            perturb >>= PERTURB_SHIFT;
+            i = (i * 5 + 1 + perturb) & mask;
+        }
     }
 
     /// `set_add_entry`: probe for the key or the first empty slot; grow when 3/5 full.
@@ -169,5 +186,18 @@ mod tests {
             count += 1;
         }
         assert!(count >= 500, "only {count} cases");
+    }
+
+    #[test]
+    fn lookup_agrees_with_a_scan_of_the_table() {
+        for n in [0, 1, 5, 7, 40, 300, 2000] {
+            let keys: Vec<usize> = (0..n).map(|k| (k * 7919 + 13) % 5003).collect();
+            let set = PySet::from_iter(keys.iter().copied());
+            for probe in 0..5100 {
+                assert_eq!(set.contains(probe), set.table.contains(&Some(probe)), "{n} {probe}");
+            }
+            let copy = set.copy();
+            assert!(keys.iter().all(|&k| copy.contains(k)));
+        }
     }
 }
