@@ -99,8 +99,9 @@ pub struct Solver {
     path: Vec<usize>,
     col4row: Vec<usize>,
     row4col: Vec<usize>,
-    row_visited: Vec<bool>,
-    col_visited: Vec<bool>,
+    /// Rows and columns the last augmenting path search visited (each at most once).
+    visited_rows: Vec<usize>,
+    visited_cols: Vec<usize>,
     remaining: Vec<usize>,
 }
 
@@ -168,22 +169,20 @@ impl Solver {
         reset(&mut self.path, nc, UNASSIGNED);
         reset(&mut self.col4row, nr, UNASSIGNED);
         reset(&mut self.row4col, nc, UNASSIGNED);
-        reset(&mut self.row_visited, nr, false);
-        reset(&mut self.col_visited, nc, false);
         reset(&mut self.remaining, nc, 0);
 
         for current_row in 0..nr {
             let (sink, min_value) = self.augmenting_path(nc, cost, current_row)?;
             self.u[current_row] += min_value;
-            for i in 0..nr {
-                if self.row_visited[i] && i != current_row {
+            // Each visited row and column once (a row is reached through its assigned
+            // column, which then leaves `remaining`); every update is independent of the others.
+            for &i in &self.visited_rows {
+                if i != current_row {
                     self.u[i] += min_value - self.shortest_path_costs[self.col4row[i]];
                 }
             }
-            for j in 0..nc {
-                if self.col_visited[j] {
-                    self.v[j] -= min_value - self.shortest_path_costs[j];
-                }
+            for &j in &self.visited_cols {
+                self.v[j] -= min_value - self.shortest_path_costs[j];
             }
             let mut j = sink;
             loop {
@@ -205,28 +204,35 @@ impl Solver {
         for (it, slot) in self.remaining.iter_mut().enumerate() {
             *slot = nc - it - 1;
         }
-        self.row_visited.fill(false);
-        self.col_visited.fill(false);
+        self.visited_rows.clear();
+        self.visited_cols.clear();
         self.shortest_path_costs.fill(f64::INFINITY);
 
         let mut i = start_row;
         loop {
             let mut index = UNASSIGNED;
             let mut lowest = f64::INFINITY;
-            self.row_visited[i] = true;
+            self.visited_rows.push(i);
             let row = &cost[i * nc..(i + 1) * nc];
             let u_i = self.u[i];
-            for it in 0..num_remaining {
-                let j = self.remaining[it];
-                let r = min_value + row[j] - u_i - self.v[j];
-                if r < self.shortest_path_costs[j] {
-                    self.path[j] = i;
-                    self.shortest_path_costs[j] = r;
-                }
-                let spc = self.shortest_path_costs[j];
-                if spc < lowest || (spc == lowest && self.row4col[j] == UNASSIGNED) {
-                    lowest = spc;
-                    index = it;
+            let (v, spc_of, path, row4col) =
+                (&self.v[..nc], &mut self.shortest_path_costs[..nc], &mut self.path[..nc], &self.row4col[..nc]);
+            for (it, &j) in self.remaining[..num_remaining].iter().enumerate() {
+                debug_assert!(j < nc);
+                // SAFETY: `remaining` only ever holds column indices below `nc` (it is filled
+                // with `0..nc` above and only permuted), and every slice here has length `nc`.
+                unsafe {
+                    let r = min_value + *row.get_unchecked(j) - u_i - *v.get_unchecked(j);
+                    let spc = spc_of.get_unchecked_mut(j);
+                    if r < *spc {
+                        *path.get_unchecked_mut(j) = i;
+                        *spc = r;
+                    }
+                    let spc = *spc;
+                    if spc < lowest || (spc == lowest && *row4col.get_unchecked(j) == UNASSIGNED) {
+                        lowest = spc;
+                        index = it;
+                    }
                 }
             }
             min_value = lowest;
@@ -234,7 +240,7 @@ impl Solver {
                 return Err(AssignmentError::Infeasible);
             }
             let j = self.remaining[index];
-            self.col_visited[j] = true;
+            self.visited_cols.push(j);
             num_remaining -= 1;
             self.remaining[index] = self.remaining[num_remaining];
             if self.row4col[j] == UNASSIGNED {
