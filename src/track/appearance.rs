@@ -189,6 +189,11 @@ impl Gallery {
         if self.dimension == 0 {
             return;
         }
+        if self.samples.capacity() == 0 && !features.is_empty() {
+            // The gallery fills up to its budget in the track's first `budget` frames: one
+            // allocation instead of a series of growing copies.
+            self.samples.reserve_exact(budget.saturating_mul(self.dimension).min(1 << 20));
+        }
         for feature in features.chunks_exact(self.dimension) {
             if self.len() < budget {
                 self.samples.extend_from_slice(feature);

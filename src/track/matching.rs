@@ -88,14 +88,15 @@ pub fn min_cost_matching(
     let (rows, cols) = (track_indices.len(), detection_indices.len());
     let costs = &mut workspace.costs;
     costs.clear();
-    for &track in track_indices {
-        for &detection in detection_indices {
+    costs.resize(rows * cols, clipped);
+    for (&track, row) in track_indices.iter().zip(costs.chunks_exact_mut(cols)) {
+        for (&detection, slot) in detection_indices.iter().zip(row.iter_mut()) {
             // NaN counts as gated, like a cost above the gate.
-            let value = match cost(track, detection) {
-                Some(c) if c <= max_distance => c,
-                _ => clipped,
-            };
-            costs.push(value);
+            if let Some(c) = cost(track, detection)
+                && c <= max_distance
+            {
+                *slot = c;
+            }
         }
     }
     // Every cost is a finite number <= max_distance + 1e-5 (NaN was gated above).
