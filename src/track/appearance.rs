@@ -87,21 +87,13 @@ fn min_distance(samples: &[f32], feature: &[f32]) -> f32 {
 #[target_feature(enable = "avx")]
 unsafe fn min_distance_avx(samples: &[f32], feature: &[f32]) -> f32 {
     use std::arch::x86_64::{
-        __m256, _mm256_add_ps, _mm256_loadu_ps, _mm256_mul_ps, _mm256_setzero_ps, _mm256_storeu_ps,
+        __m256, _mm_add_ps, _mm_storeu_ps, _mm256_add_ps, _mm256_castps256_ps128, _mm256_extractf128_ps,
+        _mm256_hadd_ps, _mm256_loadu_ps, _mm256_mul_ps, _mm256_setzero_ps, _mm256_storeu_ps,
     };
     let dimension = feature.len();
     debug_assert!(dimension.is_multiple_of(8) && dimension > 0 && samples.len().is_multiple_of(dimension));
     let count = samples.len() / dimension;
     let mut best = f32::INFINITY;
-    let mut keep = |register: __m256| {
-        let mut l = [0.0_f32; 8];
-        // SAFETY: `l` has room for eight f32.
-        unsafe { _mm256_storeu_ps(l.as_mut_ptr(), register) };
-        let distance = 1.0_f32 - (((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7])));
-        if distance < best {
-            best = distance;
-        }
-    };
     let x = samples.as_ptr();
     let y = feature.as_ptr();
     let mut sample = 0;
@@ -122,12 +114,33 @@ unsafe fn min_distance_avx(samples: &[f32], feature: &[f32]) -> f32 {
             }
             k += 8;
         }
-        keep(a0);
-        keep(a1);
-        keep(a2);
-        keep(a3);
+        // The four lane sums in registers, in the scalar order: hadd pairs (l0+l1, l2+l3)
+        // and (l4+l5, l6+l7) within each 128-bit half, the second hadd adds those pairs,
+        // and the halves add last: ((l0+l1)+(l2+l3)) + ((l4+l5)+(l6+l7)) for each sample.
+        let mut sums = [0.0_f32; 4];
+        unsafe {
+            let pairs = _mm256_hadd_ps(_mm256_hadd_ps(a0, a1), _mm256_hadd_ps(a2, a3));
+            let total = _mm_add_ps(_mm256_castps256_ps128(pairs), _mm256_extractf128_ps::<1>(pairs));
+            // SAFETY: `sums` has room for four f32.
+            _mm_storeu_ps(sums.as_mut_ptr(), total);
+        }
+        for sum in sums {
+            let distance = 1.0_f32 - sum;
+            if distance < best {
+                best = distance;
+            }
+        }
         sample += 4;
     }
+    let mut keep = |register: __m256| {
+        let mut l = [0.0_f32; 8];
+        // SAFETY: `l` has room for eight f32.
+        unsafe { _mm256_storeu_ps(l.as_mut_ptr(), register) };
+        let distance = 1.0_f32 - (((l[0] + l[1]) + (l[2] + l[3])) + ((l[4] + l[5]) + (l[6] + l[7])));
+        if distance < best {
+            best = distance;
+        }
+    };
     while sample < count {
         let base = sample * dimension;
         let mut a0 = _mm256_setzero_ps();
