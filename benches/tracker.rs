@@ -1,6 +1,8 @@
 //! Criterion benchmarks of the tracker's hot kernels: the appearance distances (tracks x
-//! gallery samples x detections x 128), the assignment solvers, the Kalman filter, and a
-//! whole sequence when the shared MOT17 detections are present.
+//! gallery samples x detections x 128), the assignment solvers, the Kalman filter, a
+//! whole sequence when the shared MOT17 detections are present, and the baseline on
+//! generated crowds of 20 and 200 people (`mottrack synth --crowd`, 100 frames; the growth
+//! 20 -> 200 is issue 12's figure; scripts/bench_crowd.sh times whole processes).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mottrack::assignment::lapjv::{Lapjv, LapjvOptions};
@@ -92,5 +94,26 @@ fn whole_sequence(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, appearance, assignment, kalman, whole_sequence);
+fn crowd(c: &mut Criterion) {
+    let dir = std::env::temp_dir().join(format!("mottrack-bench-crowd-{}", std::process::id()));
+    let mut group = c.benchmark_group("crowd baseline 100 frames");
+    group.sample_size(10);
+    for people in [20, 200] {
+        let spec = mottrack::synth::crowd::CrowdSpec { people, frames: 100, seed: people as u64 };
+        let crowd = mottrack::synth::crowd::generate(spec).expect("a valid crowd");
+        let (_, npy) = crowd.files.iter().find(|(path, _)| path.extension().is_some_and(|e| e == "npy")).expect("npy");
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        let path = dir.join(format!("{}.npy", spec.name()));
+        std::fs::write(&path, npy).expect("write npy");
+        let file = mottrack::io::detections::DetectionFile::read(&path, spec.frames, 128).expect("valid detections");
+        let config = mottrack::track::config::TrackerConfig::built_in("baseline").expect("built-in").config;
+        group.bench_function(format!("{people} people"), |b| {
+            b.iter(|| mottrack::track::sequence::track_sequence(black_box(&file), &config, |_| {}).rows.len())
+        });
+    }
+    group.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, appearance, assignment, kalman, whole_sequence, crowd);
 criterion_main!(benches);
