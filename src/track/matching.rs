@@ -77,6 +77,31 @@ pub fn min_cost_matching(
     detection_indices: &[usize],
     mut cost: impl FnMut(usize, usize) -> Option<f64>,
 ) -> Matching {
+    min_cost_matching_rows(workspace, solver, max_distance, track_indices, detection_indices, |_, track, dets, row| {
+        for (&detection, slot) in dets.iter().zip(row.iter_mut()) {
+            // NaN counts as gated, like a cost above the gate.
+            if let Some(c) = cost(track, detection)
+                && c <= max_distance
+            {
+                *slot = c;
+            }
+        }
+    })
+}
+
+/// [`min_cost_matching`] with the costs given a row at a time, so that a stage can do its
+/// per-track work once per row (and per matrix): `fill_row(r, track, detection_indices, row)`
+/// is called for rows `r = 0, 1, ...` in order, receives the row filled with the clipped value
+/// and must write the cost `c` of every pair it does not gate and whose `c <= max_distance`
+/// (leaving the others clipped, as the reference clips them).
+pub fn min_cost_matching_rows(
+    workspace: &mut Workspace,
+    solver: SolverKind,
+    max_distance: f64,
+    track_indices: &[usize],
+    detection_indices: &[usize],
+    mut fill_row: impl FnMut(usize, usize, &[usize], &mut [f64]),
+) -> Matching {
     if track_indices.is_empty() || detection_indices.is_empty() {
         return Matching {
             matches: Vec::new(),
@@ -89,15 +114,8 @@ pub fn min_cost_matching(
     let costs = &mut workspace.costs;
     costs.clear();
     costs.resize(rows * cols, clipped);
-    for (&track, row) in track_indices.iter().zip(costs.chunks_exact_mut(cols)) {
-        for (&detection, slot) in detection_indices.iter().zip(row.iter_mut()) {
-            // NaN counts as gated, like a cost above the gate.
-            if let Some(c) = cost(track, detection)
-                && c <= max_distance
-            {
-                *slot = c;
-            }
-        }
+    for (r, (&track, row)) in track_indices.iter().zip(costs.chunks_exact_mut(cols)).enumerate() {
+        fill_row(r, track, detection_indices, row);
     }
     // Every cost is a finite number <= max_distance + 1e-5 (NaN was gated above).
     let pairs = workspace.solve(solver, rows, cols);
@@ -129,7 +147,8 @@ pub fn min_cost_matching(
 /// `time_since_update == 1 + level` (taken from `time_since_update(track)`) are matched
 /// against the still unmatched detections (`detection_indices` at first). Unmatched tracks
 /// come back in the order of CPython's `set(track_indices) - set(matched)`, which the
-/// overlap stage's rows follow.
+/// overlap stage's rows follow. The costs come a row at a time, as in
+/// [`min_cost_matching_rows`].
 #[allow(clippy::too_many_arguments)]
 pub fn matching_cascade(
     workspace: &mut Workspace,
@@ -139,7 +158,7 @@ pub fn matching_cascade(
     track_indices: &[usize],
     detection_indices: &[usize],
     time_since_update: impl Fn(usize) -> u32,
-    mut cost: impl FnMut(usize, usize) -> Option<f64>,
+    mut fill_row: impl FnMut(usize, usize, &[usize], &mut [f64]),
 ) -> Matching {
     let mut unmatched_detections: Vec<usize> = detection_indices.to_vec();
     let mut matches = Vec::new();
@@ -152,7 +171,14 @@ pub fn matching_cascade(
         if level_tracks.is_empty() {
             continue;
         }
-        let step = min_cost_matching(workspace, solver, max_distance, &level_tracks, &unmatched_detections, &mut cost);
+        let step = min_cost_matching_rows(
+            workspace,
+            solver,
+            max_distance,
+            &level_tracks,
+            &unmatched_detections,
+            &mut fill_row,
+        );
         matches.extend(step.matches);
         unmatched_detections = step.unmatched_detections;
     }
@@ -208,7 +234,9 @@ mod tests {
         // Track 0 unseen for 3 frames, track 1 for 1 frame; both fit detection 0 equally.
         let tsu = [3, 1];
         let mut ws = Workspace::new();
-        let m = matching_cascade(&mut ws, SolverKind::Scipy, 0.2, 30, &[0, 1], &[0], |k| tsu[k], |_, _| Some(0.1));
+        let m = matching_cascade(&mut ws, SolverKind::Scipy, 0.2, 30, &[0, 1], &[0], |k| tsu[k], |_, _, _, row| {
+            row.fill(0.1)
+        });
         assert_eq!(m.matches, vec![(1, 0)]);
         assert_eq!(m.unmatched_tracks, vec![0]);
         assert!(m.unmatched_detections.is_empty());

@@ -179,6 +179,25 @@ impl Gate {
         ((t[0] * t[0] + t[1] * t[1]) + t[2] * t[2]) + t[3] * t[3]
     }
 
+    /// An interval `[lo, hi]` of measurement centres `cx` outside of which
+    /// [`Gate::within`]`(·, threshold)` is false whatever the other coordinates (a NaN `cx`
+    /// is never within either); `None` when no finite interval can be given.
+    ///
+    /// `within` needs `t0² <= threshold`, so `|t0| <= sqrt(threshold) (1 + ε)`, while
+    /// `|t0| >= |cx - mean0| inverse_root0 (1 - ε)²` after rounding: the half-width
+    /// `sqrt(threshold) / inverse_root0` widened by a relative 1e-9, plus an absolute margin
+    /// for the rounding of `mean0 ± half-width`, is a strict superset.
+    pub fn cx_window(&self, threshold: f64) -> Option<(f64, f64)> {
+        let inverse_root = self.inverse_root[0];
+        let centre = self.mean[0];
+        if !(threshold.is_finite() && threshold >= 0.0 && inverse_root.is_finite() && inverse_root > 0.0) {
+            return None;
+        }
+        let half = threshold.sqrt() / inverse_root * (1.0 + 1e-9) + 1e-9 * (centre.abs() + 1.0);
+        let (lo, hi) = (centre - half, centre + half);
+        (lo.is_finite() && hi.is_finite()).then_some((lo, hi))
+    }
+
     /// `distance(measurement) <= threshold` (false for NaN), deciding early where it can:
     /// the terms are squares (never negative), and a rounded sum of non-negative numbers is
     /// never below any of its partial sums (round-to-nearest is monotone), so once a partial
@@ -295,6 +314,13 @@ mod tests {
                     assert_eq!(full.to_bits(), gate.distance(&z).to_bits());
                     for threshold in [0.5, CHI2_INV_95_4DOF, 30.0, full] {
                         assert_eq!(gate.within(&z, threshold), full <= threshold, "{z:?} {threshold}");
+                        let window = gate.cx_window(threshold);
+                        assert_eq!(window.is_some(), threshold.is_finite(), "{threshold}");
+                        if let Some((lo, hi)) = window
+                            && gate.within(&z, threshold)
+                        {
+                            assert!(lo <= z.cx && z.cx <= hi, "{z:?} {threshold}");
+                        }
                         checked += 1;
                     }
                 }
