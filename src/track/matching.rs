@@ -234,9 +234,16 @@ mod tests {
         // Track 0 unseen for 3 frames, track 1 for 1 frame; both fit detection 0 equally.
         let tsu = [3, 1];
         let mut ws = Workspace::new();
-        let m = matching_cascade(&mut ws, SolverKind::Scipy, 0.2, 30, &[0, 1], &[0], |k| tsu[k], |_, _, _, row| {
-            row.fill(0.1)
-        });
+        let m = matching_cascade(
+            &mut ws,
+            SolverKind::Scipy,
+            0.2,
+            30,
+            &[0, 1],
+            &[0],
+            |k| tsu[k],
+            |_, _, _, row| row.fill(0.1),
+        );
         assert_eq!(m.matches, vec![(1, 0)]);
         assert_eq!(m.unmatched_tracks, vec![0]);
         assert!(m.unmatched_detections.is_empty());
