@@ -103,6 +103,8 @@ pub struct Solver {
     visited_rows: Vec<usize>,
     visited_cols: Vec<usize>,
     remaining: Vec<usize>,
+    /// `nc - 1, ..., 0`, copied into `remaining` at the start of every search.
+    descending: Vec<usize>,
 }
 
 const UNASSIGNED: usize = usize::MAX;
@@ -131,7 +133,8 @@ impl Solver {
         if rows == 0 || cols == 0 {
             return Ok(Vec::new());
         }
-        if data.iter().any(|c| c.is_nan() || *c == f64::NEG_INFINITY) {
+        // A non-short-circuiting scan, so that it vectorises (most matrices are valid).
+        if data.iter().fold(false, |bad, &c| bad | c.is_nan() | (c == f64::NEG_INFINITY)) {
             return Err(AssignmentError::InvalidEntry);
         }
         let transpose = cols < rows;
@@ -170,6 +173,9 @@ impl Solver {
         reset(&mut self.col4row, nr, UNASSIGNED);
         reset(&mut self.row4col, nc, UNASSIGNED);
         reset(&mut self.remaining, nc, 0);
+        // Every search starts from the free columns `nc - 1, ..., 0` (scipy's order).
+        self.descending.clear();
+        self.descending.extend((0..nc).rev());
 
         for current_row in 0..nr {
             let (sink, min_value) = self.augmenting_path(nc, cost, current_row)?;
@@ -201,9 +207,7 @@ impl Solver {
     fn augmenting_path(&mut self, nc: usize, cost: &[f64], start_row: usize) -> Result<(usize, f64), AssignmentError> {
         let mut min_value = 0.0_f64;
         let mut num_remaining = nc;
-        for (it, slot) in self.remaining.iter_mut().enumerate() {
-            *slot = nc - it - 1;
-        }
+        self.remaining.copy_from_slice(&self.descending);
         self.visited_rows.clear();
         self.visited_cols.clear();
         self.shortest_path_costs.fill(f64::INFINITY);

@@ -38,8 +38,18 @@ fn pairwise_sum(values: &[f32]) -> f32 {
 
 /// Divides a float32 feature by its float32 L2 norm, as `x / np.linalg.norm(x)` does.
 pub fn normalize(feature: &[f32]) -> Vec<f32> {
-    let squares: Vec<f32> = feature.iter().map(|&v| v * v).collect();
-    let norm = pairwise_sum(&squares).sqrt();
+    let mut stack = [0.0_f32; 256];
+    let mut heap = Vec::new();
+    let squares: &mut [f32] = if feature.len() <= stack.len() {
+        &mut stack[..feature.len()]
+    } else {
+        heap.resize(feature.len(), 0.0);
+        &mut heap
+    };
+    for (square, &v) in squares.iter_mut().zip(feature) {
+        *square = v * v;
+    }
+    let norm = pairwise_sum(squares).sqrt();
     feature.iter().map(|&v| v / norm).collect()
 }
 
