@@ -126,7 +126,7 @@ fn the_table_closes_each_sequence_with_the_clear_check() {
     let (_, mot_dir, results) = reference_sets(&shared).remove(1);
     let output = common::mottrack()
         .args(["explain", "--kind", "idsw", "--seq", "MOT16-05"])
-        .arg("--data")
+        .arg("--mot-dir")
         .arg(&mot_dir)
         .arg("--results")
         .arg(&results)

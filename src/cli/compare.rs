@@ -1,6 +1,7 @@
 //! `mottrack compare`: trackers against a baseline, every metric with its Δ, and the
 //! identity switches each tracker fixed and introduced.
 
+use crate::cli::Common;
 use crate::cli::explain::{InputArgs, emit};
 use crate::eval::{self, Format, events};
 use crate::report::compare::{Comparison, DEFAULT_WINDOW, render};
@@ -45,21 +46,27 @@ pub struct CompareArgs {
 
 /// Evaluates and compares the trackers `input` selects (restricted to `baseline` and
 /// `others` when `others` is not empty).
-pub fn comparison(input: &InputArgs, baseline: &str, others: &[String], window: u32) -> Result<Comparison> {
-    let mut config = input.config();
+pub fn comparison(
+    input: &InputArgs,
+    common: &Common,
+    baseline: &str,
+    others: &[String],
+    window: u32,
+) -> Result<Comparison> {
+    let mut config = input.config(common)?;
     if !others.is_empty() {
         config.trackers = std::iter::once(baseline.to_string()).chain(others.iter().cloned()).collect();
     } else if !config.trackers.is_empty() && !config.trackers.iter().any(|t| t == baseline) {
         config.trackers.push(baseline.to_string());
     }
-    let evaluation = eval::evaluate(&config)?;
-    let explanation = events::explain(&config)?;
+    let (evaluation, explanation) =
+        input.pool()?.install(|| Ok::<_, anyhow::Error>((eval::evaluate(&config)?, events::explain(&config)?)))?;
     Comparison::new(evaluation, explanation, baseline, window)
 }
 
 /// Runs `mottrack compare`.
-pub fn execute(args: CompareArgs) -> Result<ExitCode> {
-    let comparison = comparison(&args.input, &args.baseline, &args.others, args.window)?;
+pub fn execute(args: CompareArgs, common: &Common) -> Result<ExitCode> {
+    let comparison = comparison(&args.input, common, &args.baseline, &args.others, args.window)?;
     emit(&render(&comparison, args.format), args.output.as_deref())?;
     Ok(ExitCode::SUCCESS)
 }

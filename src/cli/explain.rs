@@ -3,8 +3,10 @@
 //! `mottrack eval` does. Also home of [`InputArgs`], the input options that `explain`,
 //! `compare`, `plot` and `report` share.
 
+use crate::cli::Common;
 use crate::eval::events::{self, EventKind};
-use crate::eval::{Benchmark, EvalConfig, MetricSet};
+use crate::eval::{EvalConfig, MetricSet};
+use crate::mot::Split;
 use crate::report::explain::{EventFormat, EventSelection, render};
 use anyhow::Result;
 use clap::Args;
@@ -21,15 +23,22 @@ pub struct InputArgs {
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub results: PathBuf,
 
-    /// Split folder with one folder per sequence, each holding `seqinfo.ini` and
-    /// `gt/gt.txt` (e.g. MOT17/train).
-    #[arg(long, visible_alias = "data", value_name = "DIR", default_value = "data/synth/train")]
-    pub mot_dir: PathBuf,
+    /// Override: the split folder with one folder per sequence, each holding `seqinfo.ini`
+    /// and `gt/gt.txt` (e.g. MOT17/train). Default: found in the data root (--data) as
+    /// `mottrack eval` finds it: the split of --benchmark/--split or of the --seq names, or the
+    /// bundled benchmark's train split.
+    #[arg(long, value_name = "DIR")]
+    pub mot_dir: Option<PathBuf>,
 
-    /// Benchmark rules (MOT15: no preprocessing; MOT16/17/20: distractors removed). Default:
+    /// Benchmark (any case): its split folder in the data root (without --mot-dir) and its
+    /// rules (MOT15: no preprocessing; MOT16/17/20: distractors removed). Default rules:
     /// inferred from the sequence names, as `mottrack eval` does.
+    #[arg(long, value_name = "NAME")]
+    pub benchmark: Option<String>,
+
+    /// The split of --benchmark (default train).
     #[arg(long, value_enum, ignore_case = true)]
-    pub benchmark: Option<Benchmark>,
+    pub split: Option<Split>,
 
     /// Only this sequence (repeat, or separate with commas). Default: every sequence with
     /// gt/gt.txt.
@@ -47,18 +56,30 @@ pub struct InputArgs {
 }
 
 impl InputArgs {
-    /// The evaluation configuration (all metric families, no progress bar).
-    pub fn config(&self) -> EvalConfig {
-        EvalConfig {
-            mot_dir: self.mot_dir.clone(),
+    /// The evaluation configuration (all metric families, no progress bar), its split folder
+    /// found in the data root of `common` unless --mot-dir.
+    pub fn config(&self, common: &Common) -> Result<EvalConfig> {
+        let (mot_dir, benchmark, sequences) = crate::cli::eval::split_dir(
+            self.mot_dir.as_deref(),
+            self.benchmark.as_deref(),
+            self.split,
+            &self.sequences,
+            common,
+        )?;
+        Ok(EvalConfig {
+            mot_dir,
             results: self.results.clone(),
-            benchmark: self.benchmark,
-            sequences: self.sequences.clone(),
+            benchmark,
+            sequences,
             trackers: self.trackers.clone(),
             metrics: MetricSet::ALL,
-            threads: self.threads,
             quiet: true,
-        }
+        })
+    }
+
+    /// A rayon pool of --threads workers, for the evaluation to run on.
+    pub fn pool(&self) -> Result<rayon::ThreadPool> {
+        crate::cli::thread_pool(self.threads)
     }
 }
 
@@ -104,8 +125,9 @@ pub struct ExplainArgs {
 }
 
 /// Runs `mottrack explain`.
-pub fn execute(args: ExplainArgs) -> Result<ExitCode> {
-    let explanation = events::explain(&args.input.config())?;
+pub fn execute(args: ExplainArgs, common: &Common) -> Result<ExitCode> {
+    let config = args.input.config(common)?;
+    let explanation = args.input.pool()?.install(|| events::explain(&config))?;
     let selection = EventSelection { kinds: args.kind.clone(), summary: args.summary };
     emit(&render(&explanation, &selection, args.format), args.output.as_deref())?;
     Ok(ExitCode::SUCCESS)

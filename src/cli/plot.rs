@@ -1,5 +1,6 @@
 //! `mottrack plot`: one SVG plot (bars, alpha curves or an identity timeline).
 
+use crate::cli::Common;
 use crate::cli::explain::{InputArgs, emit};
 use crate::eval::{self, events};
 use crate::report::plot;
@@ -42,17 +43,21 @@ pub struct PlotArgs {
 }
 
 /// Runs `mottrack plot`.
-pub fn execute(args: PlotArgs) -> Result<ExitCode> {
+pub fn execute(args: PlotArgs, common: &Common) -> Result<ExitCode> {
+    let pool = args.input.pool()?;
     let input = &args.input;
     if input.sequences.len() > 1 {
         bail!("--seq: one sequence per plot (got {})", input.sequences.join(", "));
     }
-    let sequence = input.sequences.first().map(String::as_str);
     let svg = match args.kind {
         PlotKind::Bars | PlotKind::Alpha => {
-            let mut config = input.config();
-            config.sequences.clear();
-            let evaluation = eval::evaluate(&config)?;
+            let mut config = input.config(common)?;
+            let sequence_names = std::mem::take(&mut config.sequences);
+            if sequence_names.len() > 1 {
+                bail!("--seq: one sequence per plot (got {})", sequence_names.join(", "));
+            }
+            let evaluation = pool.install(|| eval::evaluate(&config))?;
+            let sequence = sequence_names.first().map(String::as_str);
             if args.kind == PlotKind::Bars {
                 plot::bars(&evaluation, sequence)?
             } else {
@@ -60,7 +65,8 @@ pub fn execute(args: PlotArgs) -> Result<ExitCode> {
             }
         }
         PlotKind::Timeline => {
-            let explanation = events::explain(&input.config())?;
+            let config = input.config(common)?;
+            let explanation = pool.install(|| events::explain(&config))?;
             let [tracker] = explanation.trackers.as_slice() else {
                 let names: Vec<&str> = explanation.trackers.iter().map(|t| t.name.as_str()).collect();
                 bail!("--kind timeline draws one tracker: pick one with --tracker ({})", names.join(", "));

@@ -1,6 +1,7 @@
 //! `mottrack report`: one self-contained HTML page (inline SVG and CSS, no network) with
 //! the comparison table, the plots of every sequence and the top identity-switch events.
 
+use crate::cli::Common;
 use crate::cli::compare::comparison;
 use crate::cli::explain::InputArgs;
 use crate::report::compare::DEFAULT_WINDOW;
@@ -35,16 +36,22 @@ pub struct ReportArgs {
 }
 
 /// Writes `DIR/index.html` for the trackers `input` selects; returns its path.
-pub fn write_report(input: &InputArgs, out: &std::path::Path, baseline: Option<&str>, window: u32) -> Result<PathBuf> {
+pub fn write_report(
+    input: &InputArgs,
+    common: &Common,
+    out: &std::path::Path,
+    baseline: Option<&str>,
+    window: u32,
+) -> Result<PathBuf> {
     let baseline = match baseline {
         Some(name) => name.to_string(),
         None => {
-            let trackers = crate::eval::Inputs::find(&input.config())?.trackers;
+            let trackers = crate::eval::Inputs::find(&input.config(common)?)?.trackers;
             let names: Vec<&str> = trackers.iter().map(|t| t.name.as_str()).collect();
             if names.contains(&"baseline") { "baseline".to_string() } else { names.first().unwrap_or(&"").to_string() }
         }
     };
-    let comparison = comparison(input, &baseline, &[], window)?;
+    let comparison = comparison(input, common, &baseline, &[], window)?;
     let page = html::page(&comparison)?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join("index.html");
@@ -53,8 +60,10 @@ pub fn write_report(input: &InputArgs, out: &std::path::Path, baseline: Option<&
 }
 
 /// Runs `mottrack report`.
-pub fn execute(args: ReportArgs) -> Result<ExitCode> {
-    let path = write_report(&args.input, &args.out, args.baseline.as_deref(), args.window)?;
-    eprintln!("wrote {}", path.display());
+pub fn execute(args: ReportArgs, common: &Common) -> Result<ExitCode> {
+    let path = write_report(&args.input, common, &args.out, args.baseline.as_deref(), args.window)?;
+    if !common.quiet {
+        eprintln!("wrote {}", path.display());
+    }
     Ok(ExitCode::SUCCESS)
 }

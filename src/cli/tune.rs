@@ -1,7 +1,8 @@
 //! `mottrack tune`: search tracker parameters over sequences, and `mottrack tune merge`.
 
-use crate::cli::thread_pool;
+use crate::cli::{Common, thread_pool};
 use crate::eval::Format;
+use crate::mot::catalog::DataRoot;
 use crate::tune::journal::{self, Header, Scores, TrialRecord};
 use crate::tune::leaderboard::{Board, rank};
 use crate::tune::objective::{Objective, parse_objectives};
@@ -31,12 +32,16 @@ pub struct TuneArgs {
     /// The search space file (see configs/tune/*.toml).
     #[arg(long, value_name = "FILE", required = true)]
     pub space: Option<PathBuf>,
-    /// Split folder holding the sequence folders (each with seqinfo.ini and gt/gt.txt).
-    #[arg(long, value_name = "DIR", default_value = "data/synth/train")]
-    pub mot_dir: PathBuf,
-    /// Folder of Deep SORT detection files <SEQ>.npy.
-    #[arg(long, value_name = "DIR", default_value = "data/synth/detections")]
-    pub detections: PathBuf,
+    /// Override: the split folder holding the sequence folders (each with seqinfo.ini and
+    /// gt/gt.txt). Default: the split folder of the --seq/--val-seq names in the data root
+    /// (--data; MOT16-02 is <data>/MOT16/train), or the bundled <data>/synth/train.
+    #[arg(long, value_name = "DIR")]
+    pub mot_dir: Option<PathBuf>,
+    /// Override: the folder of Deep SORT detection files <SEQ>.npy. Default: the data root's
+    /// feature folder of those sequences (<data>/detections/MOT16_train, ...), or
+    /// <data>/synth/detections.
+    #[arg(long, value_name = "DIR")]
+    pub detections: Option<PathBuf>,
     /// Dimension D of the appearance features in the .npy files.
     #[arg(long, value_name = "D", default_value_t = 128)]
     pub feature_dim: usize,
@@ -88,9 +93,47 @@ pub struct TuneArgs {
     /// Also find the best config of each tuning sequence: <out>/per-sequence/<SEQ>.toml.
     #[arg(long)]
     pub per_sequence: bool,
-    /// No progress bar and no log lines (errors are still printed).
-    #[arg(long, short)]
-    pub quiet: bool,
+}
+
+/// The split folder and the feature folder of a tuning run: --mot-dir/--detections, else
+/// found in the data root from the sequence names, else the bundled benchmark's.
+fn folders(args: &TuneArgs, common: &Common) -> Result<(PathBuf, PathBuf)> {
+    let root = DataRoot::new(&common.data);
+    let names: Vec<&String> = args.sequences.iter().chain(&args.val_sequences).collect();
+    let mut found = Vec::new();
+    if args.mot_dir.is_none() {
+        for name in &names {
+            found.extend(root.find(name)?);
+        }
+    }
+    let mot_dir = match (&args.mot_dir, found.first()) {
+        (Some(dir), _) => dir.clone(),
+        (None, Some(first)) => {
+            let split = first.dir.parent().map(Path::to_path_buf).unwrap_or_default();
+            if let Some(other) = found.iter().find(|s| s.dir.parent() != Some(split.as_path())) {
+                bail!(
+                    "{} and {} lie in different split folders; tune on one split (or pass --mot-dir)",
+                    first.name,
+                    other.name
+                );
+            }
+            split
+        }
+        (None, None) => root.dir.join("synth").join("train"),
+    };
+    let detections = match (&args.detections, found.first()) {
+        (Some(dir), _) => dir.clone(),
+        (None, Some(first)) => {
+            let candidates = root.feature_candidates(first);
+            let existing = candidates.iter().find(|p| p.is_file()).or(candidates.first());
+            existing.and_then(|p| p.parent()).map(Path::to_path_buf).unwrap_or_default()
+        }
+        (None, None) => match &args.mot_dir {
+            Some(dir) => dir.parent().map(|p| p.join("detections")).unwrap_or_default(),
+            None => root.dir.join("synth").join("detections"),
+        },
+    };
+    Ok((mot_dir, detections))
 }
 
 /// Subcommands of `mottrack tune`.
@@ -133,36 +176,37 @@ fn parse_shard(text: &str) -> Result<(u64, u64), String> {
 }
 
 /// Runs `mottrack tune`.
-pub fn execute(args: TuneArgs) -> Result<ExitCode> {
+pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
     if let Some(TuneCommand::Merge(merge_args)) = args.command {
         return merge(merge_args);
     }
     let space_path = args.space.clone().ok_or_else(|| anyhow!("--space FILE is required"))?;
     let space = Space::read(&space_path)?;
     let pool = thread_pool(args.threads)?;
-    pool.install(|| run_tune(&args, &space))
+    let (mot_dir, detections) = folders(&args, common)?;
+    pool.install(|| run_tune(&args, &space, &mot_dir, &detections, common.quiet))
 }
 
-fn run_tune(args: &TuneArgs, space: &Space) -> Result<ExitCode> {
+fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, quiet: bool) -> Result<ExitCode> {
     if let Some(name) = args.sequences.iter().find(|s| args.val_sequences.contains(s)) {
         bail!("{name} is given as both --seq and --val-seq");
     }
     let mut names = args.sequences.clone();
     if names.is_empty() && !args.val_sequences.is_empty() {
-        names = crate::eval::layout::find_sequences(&args.mot_dir, &[])?
+        names = crate::eval::layout::find_sequences(mot_dir, &[])?
             .into_iter()
             .map(|s| s.name)
             .filter(|n| !args.val_sequences.contains(n))
             .collect();
         if names.is_empty() {
-            bail!("no tuning sequences left: every sequence of {} is a --val-seq", args.mot_dir.display());
+            bail!("no tuning sequences left: every sequence of {} is a --val-seq", mot_dir.display());
         }
     }
-    let tuning = data::load(&args.mot_dir, &args.detections, &names, args.feature_dim)?;
+    let tuning = data::load(mot_dir, detections, &names, args.feature_dim)?;
     let validation = if args.val_sequences.is_empty() {
         None
     } else {
-        Some(data::load(&args.mot_dir, &args.detections, &args.val_sequences, args.feature_dim)?)
+        Some(data::load(mot_dir, detections, &args.val_sequences, args.feature_dim)?)
     };
     let settings = Settings {
         sampler: args.sampler,
@@ -179,7 +223,7 @@ fn run_tune(args: &TuneArgs, space: &Space) -> Result<ExitCode> {
     if args.sampler == SamplerKind::Grid {
         space.grid_size()?;
     }
-    let log = !args.quiet;
+    let log = !quiet;
     if log {
         let total_frames: usize = tuning.iter().map(|s| s.gt.num_frames()).sum();
         eprintln!(
@@ -191,7 +235,7 @@ fn run_tune(args: &TuneArgs, space: &Space) -> Result<ExitCode> {
             settings.journal.display()
         );
     }
-    let bar = progress_bar(args.quiet);
+    let bar = progress_bar(quiet);
     let best = std::sync::Mutex::new(f64::NEG_INFINITY);
     let first = args.objective.split(',').next().unwrap_or("HOTA").trim().to_string();
     let started = std::time::Instant::now();

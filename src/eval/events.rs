@@ -400,14 +400,11 @@ fn events_of_pair(gt: &GroundTruth, input: &SequenceInput, path: &std::path::Pat
 }
 
 /// The events of every tracker and sequence that `config` selects (its `metrics` are
-/// ignored: events need CLEAR only). Fails like [`crate::eval::evaluate`] on bad input.
+/// ignored: events need CLEAR only), on the caller's rayon pool. Fails like
+/// [`crate::eval::evaluate`] on bad input.
 pub fn explain(config: &EvalConfig) -> Result<Explanation> {
     let Inputs { sequences, trackers, benchmark, benchmark_source } = Inputs::find(config)?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(config.threads)
-        .build()
-        .map_err(|e| anyhow!("cannot start {} worker threads: {e}", config.threads))?;
-    pool.install(|| {
+    {
         let ground_truths: Vec<Result<GroundTruth>> = sequences
             .par_iter()
             .map(|s| GroundTruth::read(&s.gt_path, &s.name, s.length, benchmark).map_err(anyhow::Error::from))
@@ -428,7 +425,7 @@ pub fn explain(config: &EvalConfig) -> Result<Explanation> {
             })
             .collect();
         Ok(Explanation { benchmark, benchmark_source, trackers })
-    })
+    }
 }
 
 /// All values, or every error (one line each).

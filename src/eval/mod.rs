@@ -16,7 +16,6 @@
 //! # anyhow::Ok(())
 //! ```
 
-pub mod benchmark;
 pub mod clear;
 pub mod count;
 pub mod data;
@@ -27,12 +26,12 @@ pub mod in_memory;
 pub mod layout;
 pub mod matching;
 pub mod numeric;
-pub mod parse;
 pub mod pyformat;
 pub mod report;
 pub mod trackeval_files;
 
-pub use benchmark::Benchmark;
+pub use crate::mot::benchmark::{self, Benchmark};
+pub use crate::mot::parse;
 pub use report::{Format, render};
 
 use crate::error::InputError;
@@ -83,8 +82,6 @@ pub struct EvalConfig {
     pub trackers: Vec<String>,
     /// Metric families.
     pub metrics: MetricSet,
-    /// Worker threads (0 = one per core).
-    pub threads: usize,
     /// Hide the progress bar.
     pub quiet: bool,
 }
@@ -100,7 +97,6 @@ impl EvalConfig {
             sequences: Vec::new(),
             trackers: Vec::new(),
             metrics: MetricSet::ALL,
-            threads: 0,
             quiet: true,
         }
     }
@@ -247,13 +243,8 @@ impl Inputs {
     pub fn find(config: &EvalConfig) -> Result<Self> {
         let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
         let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
-        let mut trackers = layout::find_trackers(&config.results, &sequences)?;
-        if !config.trackers.is_empty() {
-            if let Some(missing) = config.trackers.iter().find(|name| !trackers.iter().any(|t| &t.name == *name)) {
-                anyhow::bail!("tracker {missing} not found: no results for it in {}", config.results.display());
-            }
-            trackers.retain(|t| config.trackers.contains(&t.name));
-        }
+        let trackers = layout::find_trackers(&config.results, &sequences)?;
+        let trackers = layout::select_trackers(trackers, &config.trackers, &config.results)?;
         layout::check_tracker_files(&trackers, &sequences)?;
         Ok(Self { sequences, trackers, benchmark, benchmark_source })
     }
@@ -263,11 +254,11 @@ impl Inputs {
 ///
 /// Fails, with one line per problem naming the sequence, the file and the line, if any
 /// file is missing or invalid (TrackEval's checks); nothing is evaluated partially.
-/// Results are identical for any number of threads.
+/// It runs on the caller's rayon pool (`pool.install(|| evaluate(..))`); results are
+/// identical for any number of threads.
 pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
     let Inputs { sequences, trackers, benchmark, benchmark_source } = Inputs::find(config)?;
-    let pool = crate::cli::thread_pool(config.threads)?;
-    pool.install(|| run(&sequences, &trackers, benchmark, config)).map(|trackers| Evaluation {
+    run(&sequences, &trackers, benchmark, config).map(|trackers| Evaluation {
         benchmark,
         benchmark_source,
         metrics: config.metrics,

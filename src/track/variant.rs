@@ -7,11 +7,21 @@ use anyhow::{Context, Result, bail};
 use std::path::Path;
 
 /// The built-in peer variants: (name, TOML text), the files in `configs/`.
-pub const PEER_BUILT_IN: [(&str, &str); 1] = [("bytetrack", include_str!("../../configs/bytetrack.toml"))];
+/// SORT and OC-SORT are engine configs (also in [`crate::track::config::BUILT_IN`]);
+/// ByteTrack is still a `[peer]` config. These are the built-in trackers that need no
+/// appearance features, in publication order.
+pub const PEER_BUILT_IN: [(&str, &str); 3] = [
+    ("sort", include_str!("../../configs/sort.toml")),
+    ("bytetrack", include_str!("../../configs/bytetrack.toml")),
+    ("ocsort", include_str!("../../configs/ocsort.toml")),
+];
 
-/// The names of every built-in variant: the Deep SORT family, then the peers.
+/// The names of every built-in variant: the Deep SORT family, then the peers in
+/// publication order (SORT, ByteTrack, OC-SORT).
 pub fn built_in_names() -> Vec<&'static str> {
-    crate::track::config::BUILT_IN.iter().chain(&PEER_BUILT_IN).map(|(name, _)| *name).collect()
+    let peers: Vec<&'static str> = PEER_BUILT_IN.iter().map(|(name, _)| *name).collect();
+    let family = crate::track::config::BUILT_IN.iter().map(|(name, _)| *name).filter(|n| !peers.contains(n));
+    family.chain(peers.iter().copied()).collect()
 }
 
 /// A loaded variant and the exact text it was read from.
@@ -149,7 +159,7 @@ mod tests {
 
     #[test]
     fn missing_and_unknown_peer_keys_are_errors() {
-        let text = PEER_BUILT_IN[0].1;
+        let text = PEER_BUILT_IN[1].1;
         let without: String =
             text.lines().filter(|l| !l.starts_with("match_thresh")).map(|l| format!("{l}\n")).collect();
         let error = format!("{:#}", VariantConfig::from_toml(&without, "x.toml").unwrap_err());

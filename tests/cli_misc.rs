@@ -1,0 +1,120 @@
+//! `mottrack synth` and `mottrack config` messages, and the options every subcommand shares.
+
+mod common;
+use common::{DataRoot, mottrack, stderr_of, stdout_of};
+
+#[test]
+fn synth_requires_out_and_refuses_a_folder_that_holds_files() {
+    let data = DataRoot::new();
+    let output = data.mottrack(&["synth"]).assert().failure().code(2).get_output().clone();
+    assert!(stderr_of(&output).contains("--out <DIR>"), "{}", stderr_of(&output));
+    std::fs::create_dir_all(data.path("busy")).unwrap();
+    std::fs::write(data.path("busy/keep.txt"), "mine").unwrap();
+    let output = data.mottrack(&["synth", "--out", "busy"]).assert().failure().code(1).get_output().clone();
+    assert!(
+        stderr_of(&output)
+            .contains("error: busy already holds files: choose an empty or new --out folder, or pass --force")
+    );
+    assert_eq!(std::fs::read_dir(data.path("busy")).unwrap().count(), 1, "nothing written");
+    data.mottrack(&["synth", "--out", "busy", "--force", "-q"]).assert().success();
+    assert!(data.path("busy/train/SYNTH-01/seqinfo.ini").is_file());
+    assert!(data.path("busy/keep.txt").is_file());
+}
+
+#[test]
+fn the_committed_benchmark_is_not_overwritten_by_default() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let output = mottrack()
+        .current_dir(root)
+        .args(["synth", "--out", "data/synth"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    assert!(stderr_of(&output).contains("data/synth already holds files"));
+}
+
+#[test]
+fn config_show_prints_a_built_in_config() {
+    for name in ["baseline", "dice", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort"] {
+        let output = mottrack().args(["config", "show", name]).assert().success().get_output().clone();
+        let file = std::fs::read_to_string(format!("{}/configs/{name}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
+        assert_eq!(stdout_of(&output), file);
+    }
+    let output = mottrack().args(["config", "list"]).assert().success().get_output().clone();
+    assert_eq!(stdout_of(&output), "baseline\ndice\ndice-memory\nstrongsort\nsort\nbytetrack\nocsort\n");
+    let output = mottrack().args(["config", "show", "dice-memroy"]).assert().failure().code(1).get_output().clone();
+    assert!(stderr_of(&output).contains("unknown variant \"dice-memroy\" (did you mean dice-memory?)"));
+}
+
+#[test]
+fn quiet_verbose_and_data_are_accepted_by_every_subcommand() {
+    for subcommand in ["run", "eval", "submit", "synth", "config", "explain", "compare", "plot", "report", "tune"] {
+        let output = mottrack().args([subcommand, "--help"]).assert().success().get_output().clone();
+        let help = stdout_of(&output);
+        for flag in ["-q, --quiet", "-v, --verbose", "--data <DIR>"] {
+            assert!(help.contains(flag), "{subcommand} --help lacks {flag}");
+        }
+    }
+}
+
+#[test]
+fn every_folder_option_is_out_and_every_file_option_is_output() {
+    for (subcommand, folder, file) in
+        [("run", true, false), ("eval", false, true), ("submit", false, true), ("synth", true, false)]
+    {
+        let output = mottrack().args([subcommand, "--help"]).assert().success().get_output().clone();
+        let help = stdout_of(&output);
+        assert_eq!(help.contains("--out <DIR>"), folder, "{subcommand}");
+        assert_eq!(help.contains("--output <FILE"), file, "{subcommand}");
+    }
+}
+
+/// MOT16-02 with gt and a feature file, and the results of baseline and dice on it.
+fn mot16_with_results() -> DataRoot {
+    let data = DataRoot::new();
+    data.sequence("MOT16", "train", "MOT16-02", true);
+    data.features("MOT16_train", "MOT16-02");
+    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline,dice", "-q"]).assert().success();
+    data
+}
+
+#[test]
+fn explain_compare_plot_and_report_find_sequences_in_the_data_root() {
+    let data = mot16_with_results();
+    let output = data.mottrack(&["explain", "--seq", "MOT16-02", "--results", "results"]).assert().success();
+    let stdout = stdout_of(output.get_output());
+    assert_eq!(stdout.lines().filter(|l| l.starts_with("totals: ")).count(), 2, "{stdout}");
+    assert!(stdout.contains("equal to CLEAR's counts"), "{stdout}");
+    let output = data.mottrack(&["compare", "--baseline", "baseline", "--benchmark", "mot16"]).assert().success();
+    assert!(stdout_of(output.get_output()).contains("dice"), "{}", stdout_of(output.get_output()));
+    data.mottrack(&["plot", "--kind", "bars", "--seq", "MOT16-02", "--output", "bars.svg"]).assert().success();
+    assert!(std::fs::read_to_string(data.path("bars.svg")).unwrap().starts_with("<svg"));
+    data.mottrack(&["report", "--seq", "MOT16-02", "--out", "report", "-q"]).assert().success();
+    assert!(data.path("report/index.html").is_file());
+    // --data is the data root everywhere; --mot-dir the split-folder override.
+    std::fs::rename(data.path("data"), data.path("elsewhere")).unwrap();
+    let output = data.mottrack(&["explain", "--seq", "MOT16-02"]).assert().failure().code(1).get_output().clone();
+    assert!(
+        stderr_of(&output).contains("the data root data does not exist: pass --data DIR"),
+        "{}",
+        stderr_of(&output)
+    );
+    data.mottrack(&["explain", "--data", "elsewhere", "--seq", "MOT16-02"]).assert().success();
+    data.mottrack(&["explain", "--mot-dir", "elsewhere/MOT16/train", "--seq", "MOT16-02"]).assert().success();
+}
+
+#[test]
+fn tune_finds_its_sequences_and_features_in_the_data_root() {
+    let data = mot16_with_results();
+    std::fs::write(data.path("space.toml"), "base = \"baseline\"\nlifecycle.max_age = { int = [10, 40] }\n").unwrap();
+    let output = data
+        .mottrack(&["tune", "--space", "space.toml", "--seq", "MOT16-02", "--trials", "2", "--out", "tuned", "-q"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    assert!(stdout_of(&output).contains("HOTA"), "{}", stdout_of(&output));
+    assert!(data.path("tuned/best.toml").is_file());
+}
