@@ -16,7 +16,7 @@ use crate::io::detections::DetectionFile;
 use crate::mot::catalog::{DataRoot, README_DATA_SECTION, Sequence};
 use crate::mot::det_txt;
 use crate::track::config::OutputFormat;
-use crate::track::output::format_output;
+use crate::track::output::{format_output, result_text};
 use crate::track::peers::run::{PeerTracker, track_peer_sequence};
 use crate::track::preprocess::select;
 use crate::track::sequence::track_sequence;
@@ -469,13 +469,15 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
                 }
             };
             let path = result_path(&request.out_dir, name, &sequence.name);
-            let (rows, format) = match variant {
+            let (text, rows_written, ids_written) = match variant {
                 VariantConfig::DeepSort(loaded) => match track_sequence(file, &loaded.config, on_frame) {
                     Ok(output) => {
                         report.ids_created = output.stats.ids_created;
                         report.reidentifications = output.stats.reidentifications;
                         report.restored = output.stats.restored;
-                        (output.rows, loaded.config.output.format)
+                        let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
+                        let (text, rows) = result_text(&output.rows, &loaded.config);
+                        (text, rows, ids)
                     }
                     Err(error) => {
                         let _ = std::fs::remove_file(&path);
@@ -487,7 +489,8 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
                 VariantConfig::Peer { variant, .. } => match track_peer_sequence(file, &variant.peer, on_frame) {
                     Ok(output) => {
                         report.ids_created = output.ids_created;
-                        (output.rows, OutputFormat::Fixed2)
+                        let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
+                        (format_output(&output.rows, OutputFormat::Fixed2), output.rows.len(), ids)
                     }
                     Err(error) => {
                         // A stale file from an earlier run must not pass for this run's result.
@@ -499,11 +502,9 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
                 },
             };
             report.seconds = start.elapsed().as_secs_f64();
-            report.rows = rows.len();
-            report.ids_written = rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
-            report.outcome = write_atomic(&path, format_output(&rows, format).as_bytes())
-                .map(|()| path)
-                .map_err(|e| format!("{e:#}"));
+            report.rows = rows_written;
+            report.ids_written = ids_written;
+            report.outcome = write_atomic(&path, text.as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
             report
         })
         .collect();

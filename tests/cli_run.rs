@@ -20,7 +20,7 @@ fn without_features_the_appearance_variants_are_skipped_with_one_line_and_the_pe
     let skips: Vec<&str> = stderr.lines().filter(|l| l.starts_with("skipped ")).collect();
     assert_eq!(skips.len(), 1, "one skip line:\n{stderr}");
     assert!(
-        skips[0].starts_with("skipped baseline, dice, dice-memory on MOT16-02: they need appearance features, and data/detections/MOT16_train/MOT16-02.npy does not exist"),
+        skips[0].starts_with("skipped baseline, dice, dice-memory, strongsort on MOT16-02: they need appearance features, and data/detections/MOT16_train/MOT16-02.npy does not exist"),
         "{}",
         skips[0]
     );
@@ -38,7 +38,7 @@ fn without_features_the_appearance_variants_are_skipped_with_one_line_and_the_pe
         let rows = std::fs::read_to_string(data.path(&format!("results/{variant}/MOT16-02.txt"))).unwrap();
         assert!(rows.lines().count() > 0, "{variant} wrote no rows");
     }
-    for variant in ["baseline", "dice", "dice-memory"] {
+    for variant in ["baseline", "dice", "dice-memory", "strongsort"] {
         assert!(!data.path(&format!("results/{variant}")).exists(), "{variant} was skipped: no folder");
     }
 }
@@ -95,13 +95,13 @@ fn a_peer_whose_own_gate_drops_every_row_is_a_warning() {
 }
 
 #[test]
-fn with_the_feature_file_the_three_variants_run_and_the_table_is_printed() {
+fn with_the_feature_file_every_variant_runs_and_the_table_is_printed() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
     let output = data.mottrack(&["run", "--seq", "MOT16-02"]).assert().success().get_output().clone();
     let stdout = stdout_of(&output);
     assert!(stdout.starts_with("Benchmark: MOT16 rules (inferred from the sequence names)"), "{stdout}");
-    for variant in ["baseline", "dice", "dice-memory"] {
+    for variant in ["baseline", "dice", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort"] {
         assert!(stdout.lines().any(|l| l.contains(variant)), "{variant} missing:\n{stdout}");
         assert!(data.path(&format!("results/{variant}/MOT16-02.txt")).is_file());
         assert!(data.path(&format!("results/{variant}/config.toml")).is_file());
@@ -110,7 +110,7 @@ fn with_the_feature_file_the_three_variants_run_and_the_table_is_printed() {
     let stderr = stderr_of(&output);
     assert!(
         stderr.contains(
-            "wrote 3 result files and a config.toml per variant under results: baseline/, dice/, dice-memory/"
+            "wrote 7 result files and a config.toml per variant under results: baseline/, dice/, dice-memory/, strongsort/, sort/, bytetrack/, ocsort/"
         ),
         "{stderr}"
     );

@@ -100,3 +100,59 @@ fn equals_bytetrack_dti_on_all_reference_files() {
 fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
 }
+
+/// The `[postprocess]` stage end to end: `mottrack run --set postprocess.*` writes exactly
+/// dti's rows (the interpolated ones with every digit), and `mottrack eval` scores them as the
+/// reference README says (MOTA 54.85 -> 57.47, HOTA 46.91 -> 48.88 for the baseline).
+#[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
+fn the_postprocess_stage_of_run_writes_dti_rows() {
+    let Some(shared) = common::shared() else { return };
+    let root = shared.join("reference/interpolation");
+    let out = tempfile::tempdir().unwrap();
+    for (dir, gap, len) in [("bytetrack-dti-nmin25-ndti20", "18", "26"), ("bytetrack-dti-nmin5-ndti20", "18", "6")] {
+        let results = out.path().join(dir);
+        common::mottrack()
+            .args(["run", "--quiet", "--no-eval", "--data"])
+            .arg(shared.join("data"))
+            .args(["--seq", "MOT17-05-FRCNN,MOT17-09-FRCNN,MOT17-09-SDP", "--variant", "baseline,dice-memory"])
+            .args(["--set", &format!("postprocess.interpolate_max_gap={gap}")])
+            .args(["--set", &format!("postprocess.interpolate_min_track_len={len}")])
+            .arg("--out")
+            .arg(&results)
+            .assert()
+            .success();
+        for variant in ["baseline", "dice-memory"] {
+            let folder = format!("{variant}+interpolate_max_gap={gap}+interpolate_min_track_len={len}");
+            for seq in ["MOT17-05-FRCNN", "MOT17-09-FRCNN", "MOT17-09-SDP"] {
+                let ours_path = results.join(&folder).join(format!("{seq}.txt"));
+                let reference_path = root.join(dir).join(variant).join(format!("{seq}.txt"));
+                let ours = parse(&read(&ours_path), &ours_path.display().to_string());
+                let reference = parse(&read(&reference_path), &reference_path.display().to_string());
+                compare(ours, reference, &format!("run {dir}/{variant}/{seq}"));
+            }
+        }
+        if dir.contains("nmin25") {
+            let output = common::mottrack()
+                .args(["eval", "--quiet", "--format", "json", "--mot-dir"])
+                .arg(shared.join("data/MOT17/train"))
+                .arg("--results")
+                .arg(&results)
+                .args(["--seq", "MOT17-05-FRCNN,MOT17-09-FRCNN,MOT17-09-SDP"])
+                .assert()
+                .success()
+                .get_output()
+                .stdout
+                .clone();
+            let json: serde_json::Value = serde_json::from_slice(&output).unwrap();
+            let baseline = json["trackers"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|t| t["name"].as_str().unwrap().starts_with("baseline+"))
+                .expect("the interpolated baseline");
+            let percent = |key: &str| (baseline["combined"][key].as_f64().unwrap() * 10000.0).round() / 100.0;
+            assert_eq!((percent("MOTA"), percent("HOTA"), percent("IDF1")), (57.47, 48.88, 59.65));
+        }
+    }
+}

@@ -4,8 +4,7 @@ use crate::cli::{Common, EXIT_FAILURE, thread_pool};
 use crate::mot::Split;
 use crate::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use crate::runner::{FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
-use crate::track::config::DEFAULT_VARIANTS;
-use crate::track::variant::{PEER_BUILT_IN, VariantConfig};
+use crate::track::variant::{VariantConfig, built_in_names};
 use crate::variants::{self, Assignment};
 use clap::Args;
 use std::collections::BTreeMap;
@@ -100,12 +99,12 @@ fn parse_dimension(text: &str) -> Result<usize, String> {
     }
 }
 
-/// The configs to run: built-in variants, files, then `--set` changes. `defaulted` is true
-/// when neither --variant nor --config chose them.
-fn choose_configs(args: &RunArgs) -> anyhow::Result<(Vec<VariantConfig>, bool)> {
+/// The configs to run: the named built-in variants (every built-in one when neither
+/// --variant nor --config is given), files, then `--set` changes.
+fn choose_configs(args: &RunArgs) -> anyhow::Result<Vec<VariantConfig>> {
     let defaulted = args.variants.is_empty() && args.configs.is_empty();
     let names: Vec<String> =
-        if defaulted { DEFAULT_VARIANTS.iter().map(|n| n.to_string()).collect() } else { args.variants.clone() };
+        if defaulted { built_in_names().iter().map(|n| n.to_string()).collect() } else { args.variants.clone() };
     let mut configs = variants::built_in(&names)?;
     for path in &args.configs {
         configs.push(VariantConfig::read(path)?);
@@ -116,30 +115,26 @@ fn choose_configs(args: &RunArgs) -> anyhow::Result<(Vec<VariantConfig>, bool)> 
         anyhow::bail!("variant {:?} uses appearance features, which --feature-dim 0 leaves out", config.name());
     }
     let assignments: Vec<Assignment> = args.sets.iter().map(|s| Assignment::parse(s)).collect::<Result<_, _>>()?;
-    let configs = configs.iter().map(|c| variants::apply(c, &assignments)).collect::<Result<_, _>>()?;
-    Ok((configs, defaulted))
-}
-
-/// The default variants, plus the built-in peers (which need no features) when a sequence
-/// has no feature file: `mottrack run --seq MOT16-02` on a plain download runs them.
-fn add_featureless_peers(
-    configs: &mut Vec<VariantConfig>,
-    args: &RunArgs,
-    sequences: &[Sequence],
-    features: &FeatureSource,
-) -> anyhow::Result<()> {
-    if sequences.iter().all(|s| features.has_features(s)) {
-        return Ok(());
+    if !defaulted {
+        let configs = configs.iter().map(|c| variants::apply(c, &assignments)).collect::<Result<_, _>>()?;
+        return Ok(configs);
     }
-    let assignments: Vec<Assignment> = args.sets.iter().map(|s| Assignment::parse(s)).collect::<Result<_, _>>()?;
-    for (name, _) in PEER_BUILT_IN {
-        let peer = VariantConfig::built_in(name)?;
-        // A --set key that the peers do not have leaves them out.
-        if let Ok(changed) = variants::apply(&peer, &assignments) {
-            configs.push(changed);
+    // Every built-in variant: a --set key that some of them do not have leaves those out
+    // (e.g. `--set stages.memory.max_age=90` runs dice-memory only).
+    let mut applied = Vec::new();
+    let mut first_error = None;
+    for config in &configs {
+        match variants::apply(config, &assignments) {
+            Ok(changed) => applied.push(changed),
+            Err(error) => {
+                first_error.get_or_insert(error);
+            }
         }
     }
-    Ok(())
+    match first_error {
+        Some(error) if applied.is_empty() => Err(error.into()),
+        _ => Ok(applied),
+    }
 }
 
 /// The sequences to run, and every problem found choosing them.
@@ -207,16 +202,13 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
             "--delta adds a column to the table and markdown formats; for csv or json use `mottrack compare`"
         );
     }
-    let (mut configs, defaulted) = choose_configs(&args)?;
+    let configs = choose_configs(&args)?;
     let root = DataRoot::new(&common.data);
     let (sequences, problems) = choose_sequences(&args, &root);
     let features = match &args.detections {
         Some(dir) => FeatureSource::Folder(dir.clone()),
         None => FeatureSource::DataRoot(root.clone()),
     };
-    if defaulted {
-        add_featureless_peers(&mut configs, &args, &sequences, &features)?;
-    }
     let request = RunRequest {
         sequences,
         configs,

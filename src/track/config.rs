@@ -38,6 +38,10 @@
 //! box = "kalman"                    # "kalman" | "last-observation"
 //! order = "tracks"                  # "tracks" | "reversed"
 //! format = "%.2f"
+//!
+//! [postprocess]                     # applied to a sequence's rows before writing/evaluating
+//! interpolate_max_gap = 0           # dti gap filling: gaps of at most this many frames; 0 = off
+//! interpolate_min_track_len = 0     # only in tracks with at least this many rows
 //! ```
 //!
 //! # Parameter paths
@@ -76,7 +80,24 @@ pub struct TrackerConfig {
     pub lifecycle: LifecycleConfig,
     /// What is written.
     pub output: OutputConfig,
+    /// What is done to a sequence's rows before they are written or evaluated.
+    pub postprocess: PostprocessConfig,
 }
+
+/// Post-processing of one sequence's rows (the config's `[postprocess]` table), applied
+/// before the rows are written or evaluated ([`crate::track::output::result_text`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PostprocessConfig {
+    /// Linear interpolation equal to ByteTrack's `dti`: fill gaps of at most this many
+    /// missing frames inside a track (`n_dti - 2` in dti's terms); 0 turns it off.
+    pub interpolate_max_gap: u32,
+    /// Only in tracks with at least this many rows (`n_min + 1` in dti's terms).
+    pub interpolate_min_track_len: u32,
+}
+
+/// The largest `postprocess.interpolate_max_gap` accepted.
+pub const MAX_INTERPOLATION_GAP: u32 = 10_000;
 
 /// Detection filtering (deep_sort_app's command-line options).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -410,10 +431,6 @@ pub const BUILT_IN: [(&str, &str); 6] = [
     ("ocsort", include_str!("../../configs/ocsort.toml")),
 ];
 
-/// The variants `mottrack run` runs when none is named: the Deep SORT family whose
-/// comparison the README shows.
-pub const DEFAULT_VARIANTS: [&str; 3] = ["baseline", "dice", "dice-memory"];
-
 /// The names of the built-in variants, in [`BUILT_IN`] order.
 pub fn built_in_names() -> Vec<&'static str> {
     BUILT_IN.iter().map(|(name, _)| *name).collect()
@@ -450,6 +467,12 @@ impl TrackerConfig {
 
     /// Checks value ranges and that the parts fit together.
     pub fn validate(&self) -> Result<()> {
+        if self.postprocess.interpolate_max_gap > MAX_INTERPOLATION_GAP {
+            bail!(
+                "postprocess.interpolate_max_gap = {} is above {MAX_INTERPOLATION_GAP} frames",
+                self.postprocess.interpolate_max_gap
+            );
+        }
         if self.name.is_empty() || self.name.contains(['/', '\\']) || self.name.starts_with('.') {
             bail!("name {:?} must be a plain folder name", self.name);
         }

@@ -6,7 +6,8 @@ use crate::eval::data::Workspace;
 use crate::eval::in_memory::evaluate_text;
 use crate::eval::{MetricSet, Metrics};
 use crate::track::config::TrackerConfig;
-use crate::track::sequence::{format_rows, track_sequence};
+use crate::track::output::result_text;
+use crate::track::sequence::track_sequence;
 use crate::tune::data::TuneSequence;
 use crate::tune::journal::{Fields, Scores};
 use anyhow::{Result, anyhow};
@@ -15,7 +16,7 @@ use std::path::Path;
 /// Tracks `sequence` with `config` and evaluates the result (all metric families).
 pub fn score(sequence: &TuneSequence, config: &TrackerConfig, work: &mut Workspace) -> Result<Metrics> {
     let output = track_sequence(&sequence.detections, config, |_| {})?;
-    let text = format_rows(&output.rows);
+    let (text, _) = result_text(&output.rows, config);
     let origin = Path::new(&sequence.name);
     evaluate_text(&sequence.gt, text.as_bytes(), origin, MetricSet::ALL, work)
         .map_err(|e| anyhow!("{} / {}: {e}", config.name, sequence.name))
