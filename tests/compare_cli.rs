@@ -104,7 +104,7 @@ fn compare_switch_diff_is_consistent_with_explain_on_the_bundled_benchmark() {
     assert!(table.contains("Δ"));
     assert!(!table.contains("\ndice "), "only the named trackers are compared");
     let markdown = stdout_of(&["compare", "--baseline", "baseline", "--format", "markdown"], &mot_dir, &results);
-    assert!(markdown.contains("| Metric | baseline | dice | Δ | dice-memory | Δ |"), "{markdown}");
+    assert!(markdown.contains("| Metric | baseline | bytetrack | Δ | dice | Δ | dice-memory | Δ |"), "{markdown}");
     let csv = stdout_of(&["compare", "--baseline", "baseline", "--format", "csv"], &mot_dir, &results);
     assert!(csv.starts_with("tracker,sequence,field,value,baseline,delta\n"));
     assert!(csv.lines().any(|l| l.starts_with("dice-memory,COMBINED,IDSW,")));
@@ -193,7 +193,8 @@ fn run_prints_deltas_and_writes_the_report() {
     let text = String::from_utf8(output.stdout).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines[0].ends_with("; Δ = difference from baseline"), "{text}");
-    assert!(lines[1].starts_with("Sequence  Tracker       HOTA      Δ"), "{text}");
+    let header: Vec<&str> = lines[1].split_whitespace().collect();
+    assert_eq!(header[..5], ["Sequence", "Tracker", "HOTA", "Δ", "DetA"], "{text}");
     // The baseline's own Δ cells are empty; the others' are signed.
     let dice_memory = lines.iter().find(|l| l.contains("dice-memory")).unwrap();
     assert!(dice_memory.split_whitespace().any(|c| c.starts_with('+') || c.starts_with('-')), "{dice_memory}");
