@@ -9,7 +9,8 @@ use mottrack::assignment::lapjv::{Lapjv, LapjvOptions};
 use mottrack::assignment::munkres::Munkres;
 use mottrack::assignment::{CostMatrix, Solver};
 use mottrack::geometry::Xyah;
-use mottrack::track::appearance::{Gallery, normalize};
+use mottrack::numeric::normalize;
+use mottrack::track::appearance::Gallery;
 use mottrack::track::motion::deepsort::KalmanState;
 use std::hint::black_box;
 

@@ -12,6 +12,7 @@ pub mod eval;
 pub mod geometry;
 pub mod io;
 pub mod mot;
+pub mod numeric;
 pub mod postprocess;
 pub mod progress;
 pub mod report;

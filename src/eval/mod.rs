@@ -25,7 +25,7 @@ pub mod identity;
 pub mod in_memory;
 pub mod layout;
 pub mod matching;
-pub mod numeric;
+pub use crate::numeric;
 pub mod pyformat;
 pub mod report;
 pub mod trackeval_files;

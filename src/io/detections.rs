@@ -11,7 +11,7 @@
 
 use crate::error::InputError;
 use crate::geometry::Tlwh;
-use crate::track::appearance::{normalize, normalize64};
+use crate::numeric::{normalize, normalize64};
 use std::path::{Path, PathBuf};
 
 /// Box coordinates beyond this many pixels are rejected as corrupt (they would overflow

@@ -8,50 +8,7 @@
 //! reference repeats it on every call, with the same result), so the hot loop is a plain
 //! float32 dot product that the compiler vectorises.
 
-/// numpy's pairwise summation of a float32 slice (`np.add.reduce`), used for the
-/// squared norm so that the normalised feature is bit-identical to the reference.
-fn pairwise_sum(values: &[f32]) -> f32 {
-    let n = values.len();
-    if n < 8 {
-        values.iter().fold(0.0_f32, |acc, &v| acc + v)
-    } else if n <= 128 {
-        let mut r = [0.0_f32; 8];
-        r.copy_from_slice(&values[..8]);
-        let mut i = 8;
-        while i + 8 <= n {
-            for (j, slot) in r.iter_mut().enumerate() {
-                *slot += values[i + j];
-            }
-            i += 8;
-        }
-        let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
-        for &v in &values[i..] {
-            result += v;
-        }
-        result
-    } else {
-        let half = n / 2;
-        let split = half - half % 8;
-        pairwise_sum(&values[..split]) + pairwise_sum(&values[split..])
-    }
-}
-
-/// Divides a float32 feature by its float32 L2 norm, as `x / np.linalg.norm(x)` does.
-pub fn normalize(feature: &[f32]) -> Vec<f32> {
-    let mut stack = [0.0_f32; 256];
-    let mut heap = Vec::new();
-    let squares: &mut [f32] = if feature.len() <= stack.len() {
-        &mut stack[..feature.len()]
-    } else {
-        heap.resize(feature.len(), 0.0);
-        &mut heap
-    };
-    for (square, &v) in squares.iter_mut().zip(feature) {
-        *square = v * v;
-    }
-    let norm = pairwise_sum(squares).sqrt();
-    feature.iter().map(|&v| v / norm).collect()
-}
+use crate::numeric::normalize64;
 
 /// Float32 dot product with eight independent accumulators: lane `j` sums the products
 /// of elements `j, j+8, j+16, ...` in order, then the lanes are combined pairwise. The
@@ -238,41 +195,6 @@ impl Gallery {
     }
 }
 
-/// numpy's pairwise summation of a float64 slice (`np.add.reduce` along a contiguous axis:
-/// eight accumulators in blocks of up to 128, halves above), used for the squared norm.
-fn pairwise_sum64(values: &[f64]) -> f64 {
-    let n = values.len();
-    if n < 8 {
-        values.iter().fold(0.0_f64, |acc, &v| acc + v)
-    } else if n <= 128 {
-        let mut r = [0.0_f64; 8];
-        r.copy_from_slice(&values[..8]);
-        let mut i = 8;
-        while i + 8 <= n {
-            for (j, slot) in r.iter_mut().enumerate() {
-                *slot += values[i + j];
-            }
-            i += 8;
-        }
-        let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
-        for &v in &values[i..] {
-            result += v;
-        }
-        result
-    } else {
-        let half = n / 2;
-        let split = half - half % 8;
-        pairwise_sum64(&values[..split]) + pairwise_sum64(&values[split..])
-    }
-}
-
-/// Divides a float64 feature by its L2 norm (`x / np.linalg.norm(x, axis=1)` of one row).
-pub fn normalize64(feature: &[f64]) -> Vec<f64> {
-    let squares: Vec<f64> = feature.iter().map(|&v| v * v).collect();
-    let norm = pairwise_sum64(&squares).sqrt();
-    feature.iter().map(|&v| v / norm).collect()
-}
-
 /// Plain float64 dot product.
 #[inline]
 fn dot64(a: &[f64], b: &[f64]) -> f64 {
@@ -378,6 +300,7 @@ impl TrackAppearance {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::numeric::{normalize, pairwise_sum};
 
     #[test]
     fn ema_smooths_renormalises_and_measures_cosine_distance() {

@@ -154,7 +154,7 @@ impl Tracker {
 mod tests {
     use super::*;
     use crate::geometry::{Tlwh, dice, iou};
-    use crate::track::appearance::normalize;
+    use crate::numeric::normalize;
     use crate::track::config::{OptionalGate, StageConfig, TrackerConfig};
 
     const BUILT_IN_BASELINE: &str = crate::track::config::BUILT_IN[0].1;

@@ -1,5 +1,7 @@
-//! Floating-point sums in the exact order TrackEval's numpy and Python code use, so that
-//! every result is bit-identical (evaluation.md §4.1).
+//! Floating-point sums in the exact order numpy and Python use, so that every result is
+//! bit-identical to the reference code: TrackEval's metrics (evaluation.md §4.1), Deep SORT's
+//! and StrongSORT's feature norms. The one implementation of numpy's pairwise summation,
+//! for float32 and float64 ([`pairwise_sum`]).
 //!
 //! * [`numpy_sum`]: `np.sum` / `np.mean` on contiguous float64 data: chunks of 8192 elements
 //!   added one after the other to a zero start, each chunk by numpy's pairwise summation
@@ -21,9 +23,33 @@ const UNROLL: usize = 8;
 pub fn numpy_sum(values: &[f64]) -> f64 {
     let mut total = 0.0;
     for chunk in values.chunks(NUMPY_BUFFER_SIZE) {
-        total += pairwise(chunk);
+        total += pairwise_sum(chunk);
     }
     total
+}
+
+/// Divides a float32 feature by its float32 L2 norm, as `x / np.linalg.norm(x)` does.
+pub fn normalize(feature: &[f32]) -> Vec<f32> {
+    let mut stack = [0.0_f32; 256];
+    let mut heap = Vec::new();
+    let squares: &mut [f32] = if feature.len() <= stack.len() {
+        &mut stack[..feature.len()]
+    } else {
+        heap.resize(feature.len(), 0.0);
+        &mut heap
+    };
+    for (square, &v) in squares.iter_mut().zip(feature) {
+        *square = v * v;
+    }
+    let norm = pairwise_sum(squares).sqrt();
+    feature.iter().map(|&v| v / norm).collect()
+}
+
+/// Divides a float64 feature by its L2 norm (`x / np.linalg.norm(x, axis=1)` of one row).
+pub fn normalize64(feature: &[f64]) -> Vec<f64> {
+    let squares: Vec<f64> = feature.iter().map(|&v| v * v).collect();
+    let norm = pairwise_sum(&squares).sqrt();
+    feature.iter().map(|&v| v / norm).collect()
 }
 
 /// `np.mean(values)`: [`numpy_sum`] divided by the length.
@@ -31,17 +57,33 @@ pub fn numpy_mean(values: &[f64]) -> f64 {
     numpy_sum(values) / values.len() as f64
 }
 
-/// numpy's `pairwise_sum` on one chunk.
-fn pairwise(a: &[f64]) -> f64 {
+/// A float type numpy sums pairwise (`f32`, `f64`).
+pub trait PairwiseFloat: Copy + std::ops::Add<Output = Self> + std::ops::AddAssign {
+    /// Zero.
+    const ZERO: Self;
+}
+
+impl PairwiseFloat for f32 {
+    const ZERO: Self = 0.0;
+}
+
+impl PairwiseFloat for f64 {
+    const ZERO: Self = 0.0;
+}
+
+/// numpy's pairwise summation of one contiguous block (`np.add.reduce` without the 8192
+/// chunking of [`numpy_sum`]): `n < 8`: a plain loop; `n <= 128`: eight interleaved
+/// accumulators; larger: two halves split at a multiple of 8.
+pub fn pairwise_sum<T: PairwiseFloat>(a: &[T]) -> T {
     let n = a.len();
     if n < UNROLL {
-        let mut result = 0.0;
+        let mut result = T::ZERO;
         for &value in a {
             result += value;
         }
         result
     } else if n <= PAIRWISE_BLOCK {
-        let mut r = [0.0; UNROLL];
+        let mut r = [T::ZERO; UNROLL];
         r.copy_from_slice(&a[..UNROLL]);
         let whole = n - n % UNROLL;
         let mut i = UNROLL;
@@ -59,7 +101,7 @@ fn pairwise(a: &[f64]) -> f64 {
     } else {
         let half = n / 2;
         let split = half - half % UNROLL;
-        pairwise(&a[..split]) + pairwise(&a[split..])
+        pairwise_sum(&a[..split]) + pairwise_sum(&a[split..])
     }
 }
 
