@@ -15,9 +15,7 @@ use crate::io::atomic::write_atomic;
 use crate::io::detections::DetectionFile;
 use crate::mot::catalog::{DataRoot, README_DATA_SECTION, Sequence};
 use crate::mot::det_txt;
-use crate::track::config::OutputFormat;
 use crate::track::output::format_output;
-use crate::track::peers::run::{PeerTracker, track_peer_sequence};
 use crate::track::preprocess::select;
 use crate::track::sequence::track_sequence;
 use crate::track::variant::VariantConfig;
@@ -338,25 +336,16 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
 enum Keeps<'a> {
     /// An engine config: `[detections]` (height, confidence, NMS).
     Engine(&'a crate::track::config::DetectionConfig),
-    /// A peer whose score gate keeps `score > threshold`, under the key named.
-    Above(&'static str, f64),
 }
 
 impl Keeps<'_> {
     fn of(variant: &VariantConfig) -> Keeps<'_> {
-        match variant {
-            VariantConfig::DeepSort(loaded) => Keeps::Engine(&loaded.config.detections),
-            VariantConfig::Peer { variant, .. } => match &variant.peer.tracker {
-                // Rows between low_thresh and track_thresh still enter its second association.
-                PeerTracker::ByteTrack(c) => Keeps::Above("peer.tracker.low_thresh", c.low_thresh),
-            },
-        }
+        Keeps::Engine(&variant.config.detections)
     }
 
     fn any(&self, file: &DetectionFile) -> bool {
         match self {
             Keeps::Engine(config) => file.frames.iter().any(|rows| !select(rows, config).is_empty()),
-            Keeps::Above(_, threshold) => file.frames.iter().flatten().any(|d| d.confidence > *threshold),
         }
     }
 
@@ -372,7 +361,6 @@ impl Keeps<'_> {
                 }
                 rule
             }
-            Keeps::Above(key, threshold) => format!("it keeps scores above {key} = {threshold}"),
         }
     }
 }
@@ -469,34 +457,20 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
                 }
             };
             let path = result_path(&request.out_dir, name, &sequence.name);
-            let (rows, format) = match variant {
-                VariantConfig::DeepSort(loaded) => match track_sequence(file, &loaded.config, on_frame) {
-                    Ok(output) => {
-                        report.ids_created = output.stats.ids_created;
-                        report.reidentifications = output.stats.reidentifications;
-                        report.restored = output.stats.restored;
-                        (output.rows, loaded.config.output.format)
-                    }
-                    Err(error) => {
-                        let _ = std::fs::remove_file(&path);
-                        report.seconds = start.elapsed().as_secs_f64();
-                        report.outcome = Err(format!("{error:#}"));
-                        return report;
-                    }
-                },
-                VariantConfig::Peer { variant, .. } => match track_peer_sequence(file, &variant.peer, on_frame) {
-                    Ok(output) => {
-                        report.ids_created = output.ids_created;
-                        (output.rows, OutputFormat::Fixed2)
-                    }
-                    Err(error) => {
-                        // A stale file from an earlier run must not pass for this run's result.
-                        let _ = std::fs::remove_file(&path);
-                        report.seconds = start.elapsed().as_secs_f64();
-                        report.outcome = Err(format!("{error:#}"));
-                        return report;
-                    }
-                },
+            let (rows, format) = match track_sequence(file, &variant.config, on_frame) {
+                Ok(output) => {
+                    report.ids_created = output.stats.ids_created;
+                    report.reidentifications = output.stats.reidentifications;
+                    report.restored = output.stats.restored;
+                    (output.rows, variant.config.output.format)
+                }
+                Err(error) => {
+                    // A stale file from an earlier run must not pass for this run's result.
+                    let _ = std::fs::remove_file(&path);
+                    report.seconds = start.elapsed().as_secs_f64();
+                    report.outcome = Err(format!("{error:#}"));
+                    return report;
+                }
             };
             report.seconds = start.elapsed().as_secs_f64();
             report.rows = rows.len();

@@ -136,6 +136,10 @@ pub enum MotionConfig {
         /// Velocity measured from the observation `delta_t` ages back.
         delta_t: u64,
     },
+    /// ByteTrack's: Deep SORT's xyah filter fed the corner round trip of a detection
+    /// (`[x1, y1, x2 - x1, y2 - y1]` with `x2 = x + w`), as `STrack` builds it.
+    #[serde(rename = "bytetrack")]
+    ByteTrack {},
 }
 
 /// The appearance state a track keeps (`src/track/appearance.rs`).
@@ -255,6 +259,43 @@ pub enum StageConfig {
         /// Minimum IoU of a match (the stage runs only if the best IoU exceeds it).
         iou_threshold: f64,
     },
+    /// One of ByteTrack's three associations (`stages/byte.rs`): the chosen tracks against
+    /// the unmatched detections of one score band, cost `1 - IoU` (+1 pixel convention),
+    /// optionally fused with the score (`1 - IoU * score`), `lapjv` with `cost_limit`.
+    Byte {
+        /// Which tracks take part.
+        tracks: ByteTracks,
+        /// Which detections: `"high"` (`score > track_thresh`) or `"low"` (`score < track_thresh`).
+        scores: ScoreBand,
+        /// The band boundary (exactly this score is in neither band).
+        track_thresh: f64,
+        /// Fuse the detection score into the distance (ByteTrack's `not mot20`).
+        fuse_score: bool,
+        /// `lapjv`'s `cost_limit`: pairs are kept only below it.
+        match_thresh: f64,
+    },
+}
+
+/// The tracks of a ByteTrack association.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ByteTracks {
+    /// Activated tracked tracks, then the lost list (`joint_stracks(tracked, lost)`).
+    TrackedAndLost,
+    /// Activated tracks still in the tracked state (the first association's leftovers).
+    Tracked,
+    /// Tracks not activated yet (born after the first frame, never matched since).
+    Unconfirmed,
+}
+
+/// A detection score band of a ByteTrack association.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ScoreBand {
+    /// `score > track_thresh`.
+    High,
+    /// `score < track_thresh`.
+    Low,
 }
 
 impl StageConfig {
@@ -267,6 +308,7 @@ impl StageConfig {
             Self::Memory { .. } => "memory",
             Self::SortIou { .. } => "sort-iou",
             Self::Ocr { .. } => "ocr",
+            Self::Byte { .. } => "byte",
         }
     }
 
@@ -274,7 +316,7 @@ impl StageConfig {
     pub fn uses_appearance(&self) -> bool {
         match self {
             Self::Cascade { .. } | Self::Appearance { .. } => true,
-            Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } => false,
+            Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } | Self::Byte { .. } => false,
             Self::Memory { max_cosine_distance, .. } => max_cosine_distance.0.is_some(),
         }
     }
@@ -283,7 +325,7 @@ impl StageConfig {
     pub fn uses_mahalanobis(&self) -> bool {
         match self {
             Self::Cascade { .. } | Self::Appearance { .. } => true,
-            Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } => false,
+            Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } | Self::Byte { .. } => false,
             Self::Memory { gating_threshold, .. } => gating_threshold.0.is_some(),
         }
     }
@@ -313,14 +355,35 @@ pub enum LifecycleConfig {
         /// Hit streak needed (and the number of initial steps in which any track counts).
         min_hits: u32,
     },
+    /// ByteTrack (`lifecycle.rs`, `byte_lists.rs`): unmatched high-score detections with
+    /// `score >= birth_score` start tracks (activated at once only in the first step);
+    /// an activated track missed by every stage is lost, an unconfirmed one removed; a lost
+    /// track is removed after more than `max_time_lost` steps (and lingers one step in the
+    /// lost list); tracked/lost duplicates are removed at the end of each step.
+    #[serde(rename = "bytetrack")]
+    ByteTrack {
+        /// Steps a lost track is kept (`int(frame_rate / 30 * track_buffer)`).
+        max_time_lost: u64,
+        /// New tracks need `score >= birth_score` (`det_thresh = track_thresh + 0.1`).
+        birth_score: f64,
+        /// Tracked and lost tracks with `1 - IoU` below this are duplicates.
+        duplicate_distance: f64,
+    },
 }
 
 /// Which tracks are written.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum OutputTracks {
     /// Confirmed tracks only.
     Confirmed,
+    /// ByteTrack's evaluator: activated tracked tracks whose box passes the filter.
+    Activated {
+        /// Written only when `w * h > min_box_area` ...
+        min_box_area: f64,
+        /// ... and not `w / h > max_aspect_ratio`.
+        max_aspect_ratio: f64,
+    },
 }
 
 /// Which box of a written track.
@@ -401,13 +464,14 @@ impl<'de> Deserialize<'de> for OptionalGate {
 }
 
 /// The built-in variants: (name, TOML text), the files in `configs/`.
-pub const BUILT_IN: [(&str, &str); 6] = [
+pub const BUILT_IN: [(&str, &str); 7] = [
     ("baseline", include_str!("../../configs/baseline.toml")),
     ("dice", include_str!("../../configs/dice.toml")),
     ("dice-memory", include_str!("../../configs/dice-memory.toml")),
     ("strongsort", include_str!("../../configs/strongsort.toml")),
     ("sort", include_str!("../../configs/sort.toml")),
     ("ocsort", include_str!("../../configs/ocsort.toml")),
+    ("bytetrack", include_str!("../../configs/bytetrack.toml")),
 ];
 
 /// The variants `mottrack run` runs when none is named: the Deep SORT family whose
@@ -493,14 +557,17 @@ impl TrackerConfig {
         if self.stages.is_empty() {
             bail!("no [[stages]]: a tracker needs at least one association stage");
         }
-        let kalman = matches!(self.motion, MotionConfig::DeepSort {} | MotionConfig::DeepSortNsa {});
+        let kalman = matches!(
+            self.motion,
+            MotionConfig::DeepSort {} | MotionConfig::DeepSortNsa {} | MotionConfig::ByteTrack {}
+        );
         match self.motion {
             MotionConfig::Xysr { ratio_epsilon } | MotionConfig::OcSort { ratio_epsilon, .. } => {
                 if !ratio_epsilon.is_finite() || ratio_epsilon < 0.0 {
                     bail!("motion.ratio_epsilon = {ratio_epsilon} must be finite and >= 0");
                 }
             }
-            MotionConfig::DeepSort {} | MotionConfig::DeepSortNsa {} => {}
+            MotionConfig::DeepSort {} | MotionConfig::DeepSortNsa {} | MotionConfig::ByteTrack {} => {}
         }
         for (index, stage) in self.stages.iter().enumerate() {
             let at = |key: &str| format!("stages.{index}.{key} ({})", stage.kind());
@@ -543,6 +610,13 @@ impl TrackerConfig {
                         bail!("stage {index} (ocr) needs the last observations of motion.kind = \"ocsort\"");
                     }
                 }
+                StageConfig::Byte { track_thresh, match_thresh, .. } => {
+                    unit(&at("track_thresh"), *track_thresh)?;
+                    unit(&at("match_thresh"), *match_thresh)?;
+                    if !matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. }) {
+                        bail!("stage {index} (byte) needs the track states of lifecycle.kind = \"bytetrack\"");
+                    }
+                }
                 StageConfig::Memory { max_distance, max_cosine_distance, gating_threshold, .. } => {
                     unit(&at("max_distance"), *max_distance)?;
                     if let Some(value) = max_cosine_distance.0 {
@@ -564,6 +638,21 @@ impl TrackerConfig {
                 }
             }
             LifecycleConfig::Sort { .. } => {}
+            LifecycleConfig::ByteTrack { birth_score, duplicate_distance, .. } => {
+                unit("lifecycle.birth_score", birth_score)?;
+                unit("lifecycle.duplicate_distance", duplicate_distance)?;
+                if self.motion != (MotionConfig::ByteTrack {}) {
+                    bail!("lifecycle.kind = \"bytetrack\" needs motion.kind = \"bytetrack\"");
+                }
+            }
+        }
+        if let OutputTracks::Activated { min_box_area, max_aspect_ratio } = self.output.tracks {
+            if !min_box_area.is_finite() || !max_aspect_ratio.is_finite() {
+                bail!("output.tracks.activated.min_box_area and max_aspect_ratio must be finite");
+            }
+            if !matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. }) {
+                bail!("output.tracks.activated needs lifecycle.kind = \"bytetrack\"");
+            }
         }
         if self.output.box_ == OutputBox::LastObservation && !matches!(self.motion, MotionConfig::OcSort { .. }) {
             bail!("output.box = \"last-observation\" needs motion.kind = \"ocsort\"");

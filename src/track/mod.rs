@@ -47,22 +47,27 @@
 //!   skipped, the `ocsort` motion model (ORU re-update and the observation record), a
 //!   `sort-iou` stage with `inertia` (VDC), the `ocr` stage on last observations, and
 //!   `box = "last-observation"`.
-//! - ByteTrack still runs in its own loop (`peers/bytetrack.rs`, selected through
-//!   [`variant::VariantConfig`] by a `[peer]` table); its stages' cost and solver parts are
-//!   in `stages/byte.rs`.
+//! - ByteTrack (`configs/bytetrack.toml`): detections with `score > 0.1` in file order,
+//!   empty frames skipped; motion `bytetrack` (Deep SORT's xyah filter measuring the corner
+//!   round trip); three `byte` stages (high-score detections against activated tracked and
+//!   lost tracks with the fused score, low-score ones against the remaining tracked ones,
+//!   the high-score leftovers against unconfirmed tracks); lifecycle `bytetrack` (births
+//!   with `score >= 0.7`, tracked/lost/removed states on [`track::ByteState`], the
+//!   reference's list order and duplicate removal in [`byte_lists`], only activated and lost
+//!   tracks predicted); output of activated tracked tracks through the box-size filter.
 //!
 //! Stage-local state (the memory's entries, an observation history) lives in the stage;
 //! per-track state that several parts read (hits, `time_since_update`, the motion state)
 //! lives in [`track::Track`].
 
 pub mod appearance;
+pub mod byte_lists;
 pub mod config;
 pub mod detection;
 pub mod lifecycle;
 pub mod matching;
 pub mod motion;
 pub mod output;
-pub mod peers;
 pub mod preprocess;
 pub mod pyset;
 pub mod sequence;

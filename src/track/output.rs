@@ -5,7 +5,7 @@ use crate::geometry::Tlwh;
 use crate::track::config::{OutputBox, OutputConfig, OutputFormat, OutputOrder, OutputTracks};
 use crate::track::motion::corners_tlwh;
 use crate::track::sequence::{ResultRow, format_rows};
-use crate::track::track::Track;
+use crate::track::track::{ByteStatus, Track};
 
 /// One output row: a track's box in a frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -21,6 +21,13 @@ pub fn frame_rows(config: &OutputConfig, tracks: &[Track]) -> Vec<TrackBox> {
     let written = |t: &&Track| {
         (match config.tracks {
             OutputTracks::Confirmed => t.is_confirmed(),
+            OutputTracks::Activated { min_box_area, max_aspect_ratio } => {
+                let b = t.tlwh();
+                t.byte.status == ByteStatus::Tracked
+                    && t.byte.activated
+                    && b.w * b.h > min_box_area
+                    && !(b.w / b.h > max_aspect_ratio)
+            }
         }) && t.time_since_update <= config.max_time_since_update
     };
     let row = |t: &Track| TrackBox {

@@ -17,6 +17,47 @@ pub enum TrackState {
     Deleted,
 }
 
+/// ByteTrack's state of a track (`STrack.state`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ByteStatus {
+    /// In the tracked list.
+    Tracked,
+    /// In the lost list.
+    Lost,
+    /// Removed (a lost track may linger one step in the lost list).
+    Removed,
+}
+
+/// The per-track state of ByteTrack's lifecycle (unused by the other families).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ByteState {
+    /// `STrack.state`.
+    pub status: ByteStatus,
+    /// `is_activated`: matched at least once after birth (or born in the first step).
+    pub activated: bool,
+    /// The step of the last update (`STrack.frame_id`).
+    pub last_step: u64,
+    /// The step of birth (`start_frame`).
+    pub start_step: u64,
+    /// In the lost list (as of the end of the previous step).
+    pub in_lost_list: bool,
+    /// Its id is in the tracker's `removed_stracks` list (forever).
+    pub listed_removed: bool,
+}
+
+impl Default for ByteState {
+    fn default() -> Self {
+        Self {
+            status: ByteStatus::Tracked,
+            activated: false,
+            last_step: 0,
+            start_step: 0,
+            in_lost_list: false,
+            listed_removed: false,
+        }
+    }
+}
+
 /// A single target.
 #[derive(Debug, Clone)]
 pub struct Track {
@@ -39,6 +80,8 @@ pub struct Track {
     pub last_seen: u32,
     /// The appearance state the appearance stages compare against.
     pub appearance: TrackAppearance,
+    /// ByteTrack's lifecycle state.
+    pub byte: ByteState,
 }
 
 impl Track {
@@ -54,6 +97,7 @@ impl Track {
             state: TrackState::Tentative,
             last_seen: frame,
             appearance,
+            byte: ByteState::default(),
         }
     }
 

@@ -72,7 +72,9 @@ impl Tracker {
     pub fn step(&mut self, frame: u32, detections: &[Detection<'_>]) -> Vec<TrackBox> {
         self.steps += 1;
         for track in &mut self.tracks {
-            track.predict();
+            if self.lifecycle.predicts(track) {
+                track.predict();
+            }
         }
         if self.motion.drops_invalid_predictions() {
             // SORT: tracks whose predicted box is not a number are dropped.
@@ -101,7 +103,7 @@ impl Tracker {
         for &(t, d) in &association.matches {
             let track = &mut self.tracks[t];
             track.update(&detections[d], frame);
-            self.lifecycle.matched(track);
+            self.lifecycle.matched(track, self.steps);
             for stage in &mut self.stages {
                 stage.track_matched(track);
             }
@@ -116,12 +118,17 @@ impl Tracker {
         }
         for &d in &association.unmatched_detections {
             let detection = &detections[d];
+            if !self.lifecycle.admits(detection) {
+                continue;
+            }
             let appearance = if self.appearance {
                 TrackAppearance::new(&self.config.appearance, detection.feature, detection.feature64)
             } else {
                 TrackAppearance::None
             };
-            self.tracks.push(Track::new(self.next_id, self.motion.initiate(detection), appearance, frame));
+            let mut track = Track::new(self.next_id, self.motion.initiate(detection), appearance, frame);
+            self.lifecycle.born(&mut track, self.steps);
+            self.tracks.push(track);
             self.next_id += 1;
             self.stats.ids_created += 1;
         }

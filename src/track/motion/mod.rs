@@ -6,6 +6,7 @@
 //!   `(cx, cy, a, h)`, bit-identical to the reference;
 //! - `deepsort-nsa`: the same filter with StrongSORT's NSA update (measurement noise scaled
 //!   by `(1 - confidence)^2`; gating unchanged);
+//! - `bytetrack`: the same filter fed ByteTrack's corner round trip of each detection;
 //! - `xysr` ([`xysr`]): SORT's filterpy Kalman filter in `[x, y, s, r]`;
 //! - `ocsort` ([`ocsort`]): OC-SORT's: the xysr filter with observation-centric re-update
 //!   (ORU), plus the observation record (last observation, history, velocity direction).
@@ -39,10 +40,13 @@ pub fn corners_tlwh(c: &Corners) -> Tlwh {
 /// A motion model chosen by the config (cheap to copy; shared by all tracks of a tracker).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum MotionModel {
-    /// Deep SORT's xyah Kalman filter; `nsa` selects StrongSORT's confidence-scaled update.
+    /// Deep SORT's xyah Kalman filter; `nsa` selects StrongSORT's confidence-scaled update,
+    /// `corners` ByteTrack's measurement (the corner round trip, [`corner_round_trip`]).
     DeepSort {
         /// NSA update.
         nsa: bool,
+        /// Measure `[x1, y1, x2 - x1, y2 - y1]` rather than the detection's `tlwh`.
+        corners: bool,
     },
     /// SORT's xysr filter.
     Xysr {
@@ -62,8 +66,9 @@ impl MotionModel {
     /// The model a config asks for.
     pub fn new(config: &MotionConfig) -> Self {
         match config {
-            MotionConfig::DeepSort {} => Self::DeepSort { nsa: false },
-            MotionConfig::DeepSortNsa {} => Self::DeepSort { nsa: true },
+            MotionConfig::DeepSort {} => Self::DeepSort { nsa: false, corners: false },
+            MotionConfig::DeepSortNsa {} => Self::DeepSort { nsa: true, corners: false },
+            MotionConfig::ByteTrack {} => Self::DeepSort { nsa: false, corners: true },
             MotionConfig::Xysr { ratio_epsilon } => Self::Xysr { ratio_epsilon: *ratio_epsilon },
             MotionConfig::OcSort { ratio_epsilon, delta_t } => {
                 Self::OcSort { ratio_epsilon: *ratio_epsilon, delta_t: *delta_t }
@@ -74,7 +79,14 @@ impl MotionModel {
     /// The state of a new track started by `detection`.
     pub fn initiate(&self, detection: &Detection<'_>) -> Motion {
         match *self {
-            Self::DeepSort { nsa } => Motion::Kalman { filter: KalmanState::initiate(&detection.xyah), nsa },
+            Self::DeepSort { nsa, corners: false } => {
+                Motion::Kalman { filter: KalmanState::initiate(&detection.xyah), nsa, corners: false }
+            }
+            Self::DeepSort { nsa, corners: true } => Motion::Kalman {
+                filter: KalmanState::initiate(&corner_round_trip(&detection.tlwh).to_xyah()),
+                nsa,
+                corners: true,
+            },
             Self::Xysr { ratio_epsilon } => Motion::Xysr {
                 filter: XysrFilter::new(&measurement(&tlwh_corners(&detection.tlwh), ratio_epsilon)),
                 ratio_epsilon,
@@ -93,6 +105,13 @@ impl MotionModel {
     }
 }
 
+/// ByteTrack's detection box: `tlwh` through `[x1, y1, x2, y2]` and back,
+/// `[x1, y1, x2 - x1, y2 - y1]` (not always bit-identical to `tlwh`).
+#[inline]
+pub fn corner_round_trip(b: &Tlwh) -> Tlwh {
+    Tlwh::new(b.x, b.y, (b.x + b.w) - b.x, (b.y + b.h) - b.y)
+}
+
 /// `[x1, y1, x2, y2, score]` of a detection.
 #[inline]
 pub fn scored(detection: &Detection<'_>) -> ocsort::ScoredBox {
@@ -109,6 +128,8 @@ pub enum Motion {
         filter: KalmanState,
         /// StrongSORT's NSA update.
         nsa: bool,
+        /// ByteTrack's measurement, [`corner_round_trip`].
+        corners: bool,
     },
     /// SORT's xysr filter.
     Xysr {
@@ -136,6 +157,14 @@ impl Motion {
         }
     }
 
+    /// ByteTrack's `mean_state[7] = 0` before predicting a track that is not tracked.
+    #[inline]
+    pub fn stop_height_velocity(&mut self) {
+        if let Self::Kalman { filter, .. } = self {
+            filter.mean[7] = 0.0;
+        }
+    }
+
     /// A frame in which no stage matched the track (OC-SORT's `update(None)`).
     #[inline]
     pub fn missed(&mut self) {
@@ -148,8 +177,11 @@ impl Motion {
     #[inline]
     pub fn update(&mut self, detection: &Detection<'_>) {
         match self {
-            Self::Kalman { filter, nsa: false } => filter.update(&detection.xyah),
-            Self::Kalman { filter, nsa: true } => filter.update_nsa(&detection.xyah, detection.confidence),
+            Self::Kalman { filter, nsa: false, corners: false } => filter.update(&detection.xyah),
+            Self::Kalman { filter, nsa: false, corners: true } => {
+                filter.update(&corner_round_trip(&detection.tlwh).to_xyah())
+            }
+            Self::Kalman { filter, nsa: true, .. } => filter.update_nsa(&detection.xyah, detection.confidence),
             Self::Xysr { filter, ratio_epsilon } => {
                 filter.update(&measurement(&tlwh_corners(&detection.tlwh), *ratio_epsilon))
             }

@@ -5,11 +5,96 @@
 //! the threshold: high-score detections against tracked and lost tracks (fused,
 //! `match_thresh`), low-score detections against the still unmatched tracked ones (plain,
 //! 0.5), and the remaining high-score ones against unconfirmed tracks (fused, 0.7).
+//! [`ByteStage`] is one such association as an engine stage (`kind = "byte"`).
 
+use crate::track::config::{ByteTracks, ScoreBand};
 use crate::track::motion::xysr::Corners;
+use crate::track::motion::{corner_round_trip, tlwh_corners};
 use crate::track::stages::box_costs::{fuse_score, iou_plus_one};
 use crate::track::stages::lap::lapjv;
+use crate::track::stages::{Association, Stage, StageContext};
+use crate::track::track::{ByteStatus, Track};
 use anyhow::Result;
+
+/// The `byte` stage: the chosen tracks (in track-list order) against the unmatched
+/// detections of one score band (in file order).
+#[derive(Debug, Clone)]
+pub struct ByteStage {
+    /// Which tracks.
+    pub tracks: ByteTracks,
+    /// Which detections.
+    pub scores: ScoreBand,
+    /// The band boundary.
+    pub track_thresh: f64,
+    /// Fuse the score into the distance.
+    pub fuse_score: bool,
+    /// `lapjv`'s cost limit.
+    pub match_thresh: f64,
+    /// The first solver error of the sequence.
+    pub failure: Option<String>,
+}
+
+impl ByteStage {
+    fn takes(&self, track: &Track) -> bool {
+        let b = &track.byte;
+        match self.tracks {
+            ByteTracks::TrackedAndLost => b.status != ByteStatus::Tracked || b.activated,
+            ByteTracks::Tracked => b.status == ByteStatus::Tracked && b.activated,
+            ByteTracks::Unconfirmed => b.status == ByteStatus::Tracked && !b.activated,
+        }
+    }
+
+    fn in_band(&self, score: f64) -> bool {
+        match self.scores {
+            ScoreBand::High => score > self.track_thresh,
+            ScoreBand::Low => score < self.track_thresh,
+        }
+    }
+}
+
+impl Stage for ByteStage {
+    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Association) {
+        let tracks: Vec<usize> =
+            frame.unmatched_tracks.iter().copied().filter(|&k| self.takes(&context.tracks[k])).collect();
+        let detections: Vec<usize> = frame
+            .unmatched_detections
+            .iter()
+            .copied()
+            .filter(|&d| self.in_band(context.detections[d].confidence))
+            .collect();
+        if tracks.is_empty() || detections.is_empty() {
+            return;
+        }
+        let track_boxes: Vec<Corners> = tracks.iter().map(|&k| context.tracks[k].motion.corners()).collect();
+        let detection_boxes: Vec<Corners> =
+            detections.iter().map(|&d| tlwh_corners(&corner_round_trip(&context.detections[d].tlwh))).collect();
+        let scores: Vec<f64> = detections.iter().map(|&d| context.detections[d].confidence).collect();
+        let cost = distances(&track_boxes, &detection_boxes, self.fuse_score.then_some(scores.as_slice()));
+        match linear_assignment(tracks.len(), detections.len(), &cost, self.match_thresh) {
+            Ok(result) => {
+                if result.matches.is_empty() {
+                    return;
+                }
+                let mut matched_tracks = vec![false; context.tracks.len()];
+                let mut matched_detections = vec![false; context.detections.len()];
+                for &(t, d) in &result.matches {
+                    frame.matches.push((tracks[t], detections[d]));
+                    matched_tracks[tracks[t]] = true;
+                    matched_detections[detections[d]] = true;
+                }
+                frame.unmatched_tracks.retain(|&k| !matched_tracks[k]);
+                frame.unmatched_detections.retain(|&d| !matched_detections[d]);
+            }
+            Err(error) => {
+                self.failure.get_or_insert_with(|| format!("{error:#}"));
+            }
+        }
+    }
+
+    fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
+    }
+}
 
 /// Matches and leftovers of one step, each ascending.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]

@@ -12,7 +12,8 @@
 //!   tracks, forgetting) through the [`Stage`] callbacks;
 //! - `sort-iou` ([`sort_iou`]): SORT's IoU association (OC-SORT's first round with its
 //!   velocity-direction term);
-//! - `ocr` ([`ocr`]): OC-SORT's observation-centric recovery.
+//! - `ocr` ([`ocr`]): OC-SORT's observation-centric recovery;
+//! - `byte` ([`byte`]): one of ByteTrack's three associations (score band, track set).
 //!
 //! Adding a stage: a file here with a type implementing [`Stage`], a [`StageConfig`] variant
 //! with its parameters, and a line in [`build`].
@@ -146,6 +147,9 @@ pub fn build(config: &TrackerConfig) -> Vec<Box<dyn Stage>> {
                     Box::new(sort_iou::SortIou { iou_threshold, inertia: inertia.0, failure: None })
                 }
                 StageConfig::Ocr { iou_threshold } => Box::new(ocr::Ocr { iou_threshold, failure: None }),
+                StageConfig::Byte { tracks, scores, track_thresh, fuse_score, match_thresh } => {
+                    Box::new(byte::ByteStage { tracks, scores, track_thresh, fuse_score, match_thresh, failure: None })
+                }
             }
         })
         .collect()
