@@ -366,7 +366,7 @@ impl Keeps<'_> {
 }
 
 /// One warning per config that keeps no detection of any sequence it runs on (read from the
-/// config's own rule: `detections.*` for engine configs, a peer's own score gate).
+/// config's own `detections.*` rule).
 fn keeps_nothing(
     request: &RunRequest,
     jobs: &[(usize, usize, usize)],

@@ -5,7 +5,7 @@
 //! A change works on the TOML value, not on the config struct, so it follows whatever the
 //! config schema is: the config text is parsed, the dotted key is set through
 //! [`crate::track::config::set_parameter`] (the one owner of dotted paths: `detections.min_confidence`,
-//! `stages.memory.max_age` or `stages.2.max_age`, `peer.tracker.max_age`; the key must exist;
+//! `stages.memory.max_age` or `stages.2.max_age`, `lifecycle.max_time_lost`; the key must exist;
 //! a whole number may replace a float), the result is parsed and validated as a
 //! [`VariantConfig`] again, and the changed copy gets a new name, `<name>+<key>=<value>`
 //! (last key segment), which its `config.toml` records.
@@ -179,10 +179,7 @@ mod tests {
     use super::*;
 
     fn engine(variant: &VariantConfig) -> &crate::track::config::TrackerConfig {
-        match variant {
-            VariantConfig::DeepSort(loaded) => &loaded.config,
-            VariantConfig::Peer { .. } => panic!("not an engine config"),
-        }
+        &variant.config
     }
 
     #[test]
@@ -221,20 +218,19 @@ mod tests {
     #[test]
     fn set_works_on_peer_configs() {
         let byte = VariantConfig::built_in("bytetrack").unwrap();
-        let changed = apply(&byte, &[Assignment::parse("peer.tracker.match_thresh=0.8").unwrap()]).unwrap();
+        let changed = apply(&byte, &[Assignment::parse("stages.0.match_thresh=0.8").unwrap()]).unwrap();
         assert_eq!(changed.name(), "bytetrack+match_thresh=0.8");
-        let VariantConfig::Peer { variant, .. } = &changed else { panic!("a peer") };
-        let crate::track::peers::run::PeerTracker::ByteTrack(c) = &variant.peer.tracker;
-        assert_eq!(c.match_thresh, 0.8);
-        let error =
-            apply(&byte, &[Assignment::parse("peer.tracker.match_threshh=5").unwrap()]).unwrap_err().to_string();
+        let crate::track::config::StageConfig::Byte { match_thresh, .. } = &changed.config.stages[0] else {
+            panic!("a byte stage")
+        };
+        assert_eq!(*match_thresh, 0.8);
+        let error = apply(&byte, &[Assignment::parse("stages.0.match_threshh=5").unwrap()]).unwrap_err().to_string();
         assert!(error.contains("bytetrack has no such key") && error.contains("match_thresh"), "{error}");
         // SORT is an engine config: its keys are the engine's.
         let sort = VariantConfig::built_in("sort").unwrap();
         let changed = apply(&sort, &[Assignment::parse("lifecycle.max_age=5").unwrap()]).unwrap();
         assert_eq!(changed.name(), "sort+max_age=5");
-        let VariantConfig::DeepSort(loaded) = &changed else { panic!("an engine config") };
-        assert_eq!(loaded.config.lifecycle, crate::track::config::LifecycleConfig::Sort { max_age: 5, min_hits: 3 });
+        assert_eq!(changed.config.lifecycle, crate::track::config::LifecycleConfig::Sort { max_age: 5, min_hits: 3 });
     }
 
     #[test]

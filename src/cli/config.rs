@@ -2,7 +2,7 @@
 
 use crate::cli::Common;
 use crate::track::config::BUILT_IN;
-use crate::track::variant::{PEER_BUILT_IN, built_in_names};
+use crate::track::variant::built_in_names;
 use crate::variants::VariantError;
 use clap::{Args, Subcommand};
 use std::process::ExitCode;
@@ -34,7 +34,7 @@ pub enum Action {
 pub fn execute(args: ConfigArgs, _common: &Common) -> anyhow::Result<ExitCode> {
     match args.action {
         Action::Show { name } => {
-            let Some((_, text)) = BUILT_IN.iter().chain(&PEER_BUILT_IN).find(|(n, _)| *n == name) else {
+            let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) else {
                 let suggestions = crate::mot::suggest::nearest(&name, built_in_names());
                 return Err(VariantError::Unknown { name, suggestions }.into());
             };

@@ -54,8 +54,8 @@ pub struct RunArgs {
     /// Change a config key for this run (repeatable), e.g. stages.memory.max_age=90: each
     /// chosen variant runs as a changed copy named <variant>+max_age=90, whose config.toml
     /// records the change. Keys are dotted paths of the config file: `detections.min_confidence`,
-    /// `stages.<kind>.<key>` or `stages.<index>.<key>`, `lifecycle.max_age`, and for the peers
-    /// `peer.tracker.<key>` (`mottrack config show NAME` lists them).
+    /// `stages.<kind>.<key>` or `stages.<index>.<key>` (e.g. `stages.0.match_thresh` for
+    /// ByteTrack), `lifecycle.max_age` (`mottrack config show NAME` lists them).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
     /// Output folder; results go to <out>/<variant>/<SEQ>.txt.

@@ -429,4 +429,74 @@ mod tests {
         let record = oc.tracks()[0].motion.observations().unwrap();
         assert!(record.velocity.is_none(), "no velocity from a placeholder");
     }
+
+    /// One ByteTrack step on `[x1, y1, x2, y2, score]` boxes, through the preprocessing.
+    fn byte_step(tracker: &mut Tracker, frame: u32, boxes: &[[f64; 5]]) -> Vec<u64> {
+        let detections: Vec<Detection<'_>> = boxes
+            .iter()
+            .filter(|b| b[4] > 0.1)
+            .map(|b| Detection::without_feature(Tlwh::new(b[0], b[1], b[2] - b[0], b[3] - b[1]), b[4]))
+            .collect();
+        tracker.step(frame, &detections).iter().map(|b| b.id).collect()
+    }
+
+    fn standing(x: f64, score: f64) -> [f64; 5] {
+        [x, 100.0, x + 40.0, 200.0, score]
+    }
+
+    #[test]
+    fn bytetrack_first_frame_tracks_are_active_later_births_need_a_second_hit() {
+        let mut byte = Tracker::new(config("bytetrack"));
+        // 0.7 is a birth (>=); 0.65 is high but below the birth threshold.
+        assert_eq!(byte_step(&mut byte, 1, &[standing(0.0, 0.7), standing(300.0, 0.65)]), vec![1]);
+        let ids = byte_step(&mut byte, 2, &[standing(1.0, 0.9), standing(600.0, 0.9)]);
+        assert_eq!(ids, vec![1], "track 2 is unconfirmed");
+        assert_eq!(byte_step(&mut byte, 3, &[standing(2.0, 0.9), standing(601.0, 0.9)]), vec![1, 2]);
+        assert_eq!(byte.stats().ids_created, 2);
+    }
+
+    #[test]
+    fn bytetrack_scores_of_exactly_0_6_are_in_neither_band() {
+        use crate::track::track::ByteStatus;
+        let mut byte = Tracker::new(config("bytetrack"));
+        byte_step(&mut byte, 1, &[standing(0.0, 0.9)]);
+        // A low-score detection keeps the track (second stage)...
+        assert_eq!(byte_step(&mut byte, 2, &[standing(1.0, 0.3)]), vec![1]);
+        // ... a score of exactly 0.6 is neither high nor low: the track is lost.
+        assert!(byte_step(&mut byte, 3, &[standing(2.0, 0.6)]).is_empty());
+        assert_eq!(byte.tracks().len(), 1);
+        assert_eq!(byte.tracks()[0].byte.status, ByteStatus::Lost);
+        // Re-found by a high-score detection with its old id.
+        assert_eq!(byte_step(&mut byte, 4, &[standing(3.0, 0.9)]), vec![1]);
+        assert_eq!(byte.tracks()[0].byte.status, ByteStatus::Tracked);
+    }
+
+    #[test]
+    fn bytetrack_removes_a_lost_track_after_max_time_lost_steps_one_step_late() {
+        use crate::track::track::ByteStatus;
+        let mut byte = Tracker::new(config("bytetrack"));
+        byte_step(&mut byte, 1, &[standing(0.0, 0.9)]);
+        for frame in 2..=32 {
+            byte_step(&mut byte, frame, &[standing(900.0, 0.2)]);
+        }
+        // Lost in step 2, last seen in step 1: removed when step - 1 > 30, at step 32, but
+        // still in the lost list until the next step.
+        assert_eq!(byte.tracks().len(), 1);
+        assert_eq!(byte.tracks()[0].byte.status, ByteStatus::Removed);
+        byte_step(&mut byte, 33, &[standing(900.0, 0.2)]);
+        assert!(byte.tracks().is_empty());
+    }
+
+    #[test]
+    fn bytetrack_keeps_the_list_order_tracked_then_lost() {
+        let mut byte = Tracker::new(config("bytetrack"));
+        byte_step(&mut byte, 1, &[standing(0.0, 0.9), standing(300.0, 0.9), standing(600.0, 0.9)]);
+        // Track 1 is lost; tracks 2 and 3 stay tracked, so the list is [2, 3, 1].
+        byte_step(&mut byte, 2, &[standing(301.0, 0.9), standing(601.0, 0.9)]);
+        let ids: Vec<u64> = byte.tracks().iter().map(|t| t.id).collect();
+        assert_eq!(ids, vec![2, 3, 1]);
+        // Re-found tracks join the tracked list after the births.
+        let ids = byte_step(&mut byte, 3, &[standing(2.0, 0.9), standing(302.0, 0.9), standing(602.0, 0.9)]);
+        assert_eq!(ids, vec![2, 3, 1]);
+    }
 }
