@@ -23,10 +23,9 @@ pub fn frame_rows(config: &OutputConfig, tracks: &[Track]) -> Vec<TrackBox> {
             OutputTracks::Confirmed => t.is_confirmed(),
             OutputTracks::Activated { min_box_area, max_aspect_ratio } => {
                 let b = t.tlwh();
-                t.byte.status == ByteStatus::Tracked
-                    && t.byte.activated
-                    && b.w * b.h > min_box_area
-                    && !(b.w / b.h > max_aspect_ratio)
+                // `vertical = w / h > max_aspect_ratio` (a NaN ratio is not vertical).
+                let vertical = b.w / b.h > max_aspect_ratio;
+                t.byte.status == ByteStatus::Tracked && t.byte.activated && b.w * b.h > min_box_area && !vertical
             }
         }) && t.time_since_update <= config.max_time_since_update
     };
