@@ -17,23 +17,23 @@
 //! skip_empty_frames = false         # true: frames without rows are no tracker step
 //!
 //! [motion]                          # the motion model of every track
-//! kind = "deepsort"                 # "deepsort" | "deepsort-nsa" | "xysr" | "ocsort"
+//! kind = "deepsort"                 # "deepsort" | "deepsort-nsa" | "xysr" | "ocsort" | "bytetrack"
 //!
 //! [appearance]                      # the appearance state of every track
 //! kind = "nearest"                  # "none" | "nearest" (nn_budget) | "ema" (alpha)
 //! nn_budget = 100
 //!
 //! [[stages]]                        # association stages, run in this order
-//! kind = "cascade"                  # "cascade" | "appearance" | "overlap" | "memory" | "sort-iou" | "ocr"
+//! kind = "cascade"                  # "cascade" | "appearance" | "overlap" | "memory" | "sort-iou" | "ocr" | "byte"
 //! ...                               # the stage's own parameters (see StageConfig)
 //!
 //! [lifecycle]                       # birth, confirmation, deletion
-//! kind = "deepsort"                 # "deepsort" (n_init) | "sort" (min_hits)
+//! kind = "deepsort"                 # "deepsort" (n_init) | "sort" (min_hits) | "bytetrack"
 //! max_age = 30
 //! n_init = 3
 //!
 //! [output]                          # which tracks are written, and how
-//! tracks = "confirmed"
+//! tracks = "confirmed"              # or a [output.tracks.activated] table (ByteTrack)
 //! max_time_since_update = 1
 //! box = "kalman"                    # "kalman" | "last-observation"
 //! order = "tracks"                  # "tracks" | "reversed"
