@@ -414,3 +414,36 @@ fn an_unknown_variant_lists_the_built_in_ones() {
     let output = data.mottrack(&["run", "--variant", "basline"]).assert().failure().code(1).get_output().clone();
     assert!(stderr_of(&output).contains("unknown variant \"basline\" (did you mean baseline?); built-in variants are baseline, dice, dice-memory, strongsort, sort, bytetrack, ocsort (or all)"));
 }
+
+/// Config values that name frame counts are bounded, and the cascade's cost does not grow with
+/// its depth: a depth of 10 000 runs as fast as 30 and gives the same file.
+#[test]
+fn frame_count_parameters_are_bounded_and_cost_nothing_when_large() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        common::mottrack()
+            .current_dir(root)
+            .args(["run", "--quiet", "--no-eval", "--seq", "SYNTH-01", "--out"])
+            .arg(out.path())
+            .args(extra)
+            .timeout(std::time::Duration::from_secs(60))
+            .output()
+            .unwrap()
+    };
+    let deep = run(&["--variant", "baseline", "--set", "stages.cascade.cascade_depth=10000"]);
+    assert!(deep.status.success(), "{}", String::from_utf8_lossy(&deep.stderr));
+    let plain = run(&["--variant", "baseline", "--force"]);
+    assert!(plain.status.success(), "{}", String::from_utf8_lossy(&plain.stderr));
+    let a = std::fs::read(out.path().join("baseline+cascade_depth=10000/SYNTH-01.txt")).unwrap();
+    let b = std::fs::read(out.path().join("baseline/SYNTH-01.txt")).unwrap();
+    assert_eq!(a, b, "levels past the oldest track match nothing");
+    for (variant, set) in
+        [("baseline", "stages.cascade.cascade_depth=4294967295"), ("ocsort", "motion.delta_t=100000000000")]
+    {
+        let output = run(&["--variant", variant, "--set", set]);
+        assert_eq!(output.status.code(), Some(1), "{set}");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert!(stderr.contains("must be from 1 to 10000 frames"), "{set}: {stderr}");
+    }
+}

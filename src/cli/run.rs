@@ -14,7 +14,7 @@ use std::process::ExitCode;
 /// Arguments of `mottrack run`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack run                                   # baseline, dice, dice-memory on the bundled benchmark (data/synth)\n  mottrack run --seq MOT16-02                    # data/MOT16/train/MOT16-02 with data/detections/MOT16_train/MOT16-02.npy\n  mottrack run --seq MOT17-09 --variant baseline,dice   # MOT17-09-DPM, -FRCNN and -SDP\n  mottrack run --benchmark MOT16 --split test --out results-test\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN\n  mottrack run --variant dice-memory --set stages.memory.max_age=90\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml.\nVariants that need appearance features are skipped (one line) on sequences without a feature .npy;\nwithout --variant, sort, bytetrack and ocsort then run from det/det.txt."
+    after_help = "Examples:\n  mottrack run                                   # every built-in tracker on the bundled benchmark (data/synth)\n  mottrack run --seq MOT16-02                    # data/MOT16/train/MOT16-02 with data/detections/MOT16_train/MOT16-02.npy\n  mottrack run --seq MOT17-09 --variant baseline,dice   # MOT17-09-DPM, -FRCNN and -SDP\n  mottrack run --benchmark MOT16 --split test --out results-test\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN\n  mottrack run --variant dice-memory --set stages.memory.max_age=90\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml.\nVariants that need appearance features are skipped (one line) on sequences without a feature .npy;\nthe featureless ones (sort, bytetrack, ocsort) then run from det/det.txt."
 )]
 pub struct RunArgs {
     /// Sequences to run (repeatable or comma-separated). A name alone finds its benchmark and
@@ -36,15 +36,15 @@ pub struct RunArgs {
     pub mot_dir: Option<PathBuf>,
     /// Override: the folder of Deep SORT feature files <SEQ>.npy (N x (10+D) or N x (7+D),
     /// float64 or float32), instead of the data root's detections/<BENCH>_<split>/. A
-    /// missing file is then an error, not a skip.
+    /// missing file is then an error for the variants that need features (not a skip); the
+    /// featureless ones fall back to det/det.txt.
     #[arg(long, value_name = "DIR")]
     pub detections: Option<PathBuf>,
     /// Built-in variant to run (repeatable or comma-separated; `all` for every one; see
     /// `mottrack config list`): baseline, dice, dice-memory, strongsort (appearance
     /// features), or the peer trackers sort, bytetrack, ocsort (boxes and scores only, from
-    /// the .npy or else the sequence's det/det.txt). Default: baseline, dice and dice-memory,
-    /// plus sort, bytetrack and ocsort when a sequence has no feature file (none with
-    /// --config).
+    /// the .npy or else the sequence's det/det.txt). Default: every built-in variant (none
+    /// with --config); with --set, those that have the key.
     #[arg(long = "variant", value_name = "NAME", value_delimiter = ',')]
     pub variants: Vec<String>,
     /// A tracker config file to run (repeatable); `mottrack config show NAME` prints one.
@@ -53,8 +53,8 @@ pub struct RunArgs {
     /// Change a config key for this run (repeatable), e.g. stages.memory.max_age=90: each
     /// chosen variant runs as a changed copy named <variant>+max_age=90, whose config.toml
     /// records the change. Keys are dotted paths of the config file: `detections.min_confidence`,
-    /// `stages.<kind>.<key>` or `stages.<index>.<key>`, `lifecycle.max_age`, and for the peers
-    /// `peer.tracker.<key>` (`mottrack config show NAME` lists them).
+    /// `stages.<kind>.<key>` or `stages.<index>.<key>` (e.g. `stages.0.match_thresh` for
+    /// ByteTrack), `lifecycle.max_age` (`mottrack config show NAME` lists them).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
     /// Output folder; results go to <out>/<variant>/<SEQ>.txt.

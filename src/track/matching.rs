@@ -162,7 +162,10 @@ pub fn matching_cascade(
 ) -> Matching {
     let mut unmatched_detections: Vec<usize> = detection_indices.to_vec();
     let mut matches = Vec::new();
-    for level in 0..depth {
+    // Level `l` holds the tracks with time_since_update == 1 + l: the levels past the oldest
+    // track are empty, so the cost does not grow with `depth` (exact: they match nothing).
+    let oldest = track_indices.iter().map(|&k| time_since_update(k)).max().unwrap_or(0);
+    for level in 0..depth.min(oldest) {
         if unmatched_detections.is_empty() {
             break;
         }

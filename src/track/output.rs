@@ -6,7 +6,7 @@ use crate::postprocess::interpolate::{Interpolation, format_output_rows, interpo
 use crate::track::config::{OutputBox, OutputConfig, OutputFormat, OutputOrder, OutputTracks, TrackerConfig};
 use crate::track::motion::corners_tlwh;
 use crate::track::sequence::{ResultRow, format_rows, push_fixed2};
-use crate::track::track::Track;
+use crate::track::track::{ByteStatus, Track};
 
 /// One output row: a track's box in a frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,6 +22,12 @@ pub fn frame_rows(config: &OutputConfig, tracks: &[Track]) -> Vec<TrackBox> {
     let written = |t: &&Track| {
         (match config.tracks {
             OutputTracks::Confirmed => t.is_confirmed(),
+            OutputTracks::Activated { min_box_area, max_aspect_ratio } => {
+                let b = t.tlwh();
+                // `vertical = w / h > max_aspect_ratio` (a NaN ratio is not vertical).
+                let vertical = b.w / b.h > max_aspect_ratio;
+                t.byte.status == ByteStatus::Tracked && t.byte.activated && b.w * b.h > min_box_area && !vertical
+            }
         }) && t.time_since_update <= config.max_time_since_update
     };
     let row = |t: &Track| TrackBox {

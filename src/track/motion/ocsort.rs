@@ -78,7 +78,10 @@ impl OcSortTrack {
     }
 
     fn within_delta_t(&self) -> Option<ScoredBox> {
-        (0..self.delta_t).find_map(|i| self.observation_at(self.age.wrapping_sub(self.delta_t - i)))
+        // Ages below 0 do not exist: start where `age - (delta_t - i)` is at least 0, so the
+        // cost does not grow with delta_t (the skipped ages were never found).
+        (self.delta_t.saturating_sub(self.age)..self.delta_t)
+            .find_map(|i| self.observation_at(self.age.wrapping_sub(self.delta_t - i)))
     }
 
     fn observation_at(&self, age: u64) -> Option<ScoredBox> {
