@@ -213,6 +213,7 @@ fn run_prints_deltas_and_writes_the_report() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn the_timeline_of_a_long_real_sequence_has_a_row_per_gt_id() {
     let Some(shared) = common::shared() else { return };
     let dir = tempfile::tempdir().unwrap();

@@ -50,6 +50,7 @@ fn json_of(args: &[&str], mot_dir: &Path, results: &Path) -> Value {
 const FIELDS: [(&str, &str); 4] = [("idsw", "IDSW"), ("frag", "Frag"), ("fp", "CLR_FP"), ("fn", "CLR_FN")];
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn events_add_up_to_clear_counts_on_every_reference_set() {
     let Some(shared) = common::shared() else { return };
     let mut sequences_checked = 0;
@@ -96,6 +97,7 @@ fn events_add_up_to_clear_counts_on_every_reference_set() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn switch_details_are_consistent_on_real_data() {
     let Some(shared) = common::shared() else { return };
     let (_, mot_dir, results) = reference_sets(&shared).remove(0);
@@ -121,6 +123,7 @@ fn switch_details_are_consistent_on_real_data() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn the_table_closes_each_sequence_with_the_clear_check() {
     let Some(shared) = common::shared() else { return };
     let (_, mot_dir, results) = reference_sets(&shared).remove(1);

@@ -58,6 +58,7 @@ fn compare(ours: Vec<(u32, u64, [f64; 4])>, reference: Vec<(u32, u64, [f64; 4])>
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn equals_bytetrack_dti_on_all_reference_files() {
     let Some(shared) = common::shared() else { return };
     let root = shared.join("reference/interpolation");

@@ -71,6 +71,7 @@ fn compare(shared: &Path, out: &Path, variant: &str, reference: &str, tolerance:
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn sort_bytetrack_and_ocsort_reproduce_their_references() {
     let Some(shared) = common::shared() else { return };
     let out = tempfile::tempdir().unwrap();
@@ -82,6 +83,7 @@ fn sort_bytetrack_and_ocsort_reproduce_their_references() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn bytetrack_match_thresh_0_8_is_a_config_change() {
     let Some(shared) = common::shared() else { return };
     let out = tempfile::tempdir().unwrap();

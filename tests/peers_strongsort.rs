@@ -24,6 +24,7 @@ fn rows(path: &Path) -> BTreeMap<(u32, u64), [f64; 4]> {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn strongsort_reproduces_the_reference_on_three_mot17_sequences() {
     let Some(shared) = shared() else { return };
     let out = tempfile::tempdir().unwrap();

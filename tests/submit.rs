@@ -303,6 +303,7 @@ fn submit_refuses_train_results_without_with_train() {
 }
 
 #[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn submit_accepts_frames_within_the_real_mot16_and_mot17_test_seqinfo() {
     let shared = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data"));
     if !shared.join("MOT16/test/MOT16-01/seqinfo.ini").is_file() {
