@@ -1,11 +1,11 @@
-//! The README's first command: `mottrack run` on the bundled benchmark runs the three
-//! variants and prints their comparison (needs nothing outside the repository).
+//! The README's first command: `mottrack run` on the bundled benchmark runs every built-in
+//! tracker and prints their comparison (needs nothing outside the repository).
 
 mod common;
 use common::mottrack;
 
 #[test]
-fn run_on_the_bundled_benchmark_prints_the_three_variant_comparison() {
+fn run_on_the_bundled_benchmark_prints_the_comparison_of_every_tracker() {
     let root = env!("CARGO_MANIFEST_DIR");
     let out = tempfile::tempdir().unwrap();
     let output = mottrack()
@@ -19,7 +19,7 @@ fn run_on_the_bundled_benchmark_prints_the_three_variant_comparison() {
     let json: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
     let trackers = json["trackers"].as_array().expect("a tracker list");
     let names: Vec<&str> = trackers.iter().map(|t| t["name"].as_str().unwrap_or("")).collect();
-    assert_eq!(names, ["baseline", "dice", "dice-memory"]);
+    assert_eq!(names, ["baseline", "bytetrack", "dice", "dice-memory", "ocsort", "sort", "strongsort"]);
     for tracker in trackers {
         let sequences: Vec<&str> =
             tracker["sequences"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap_or("")).collect();
