@@ -447,3 +447,32 @@ fn frame_count_parameters_are_bounded_and_cost_nothing_when_large() {
         assert!(stderr.contains("must be from 1 to 10000 frames"), "{set}: {stderr}");
     }
 }
+
+#[test]
+fn a_run_with_several_evaluations_writes_one_report_page_each() {
+    // Appearance variants run on MOT16-04 only, the peers on both: two evaluations.
+    let data = mot16();
+    data.sequence("MOT16", "train", "MOT16-04", true);
+    data.features("MOT16_train", "MOT16-04");
+    let output = data
+        .mottrack(&["run", "--seq", "MOT16-02,MOT16-04", "--variant", "baseline,sort", "--report", "rep"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let stderr = stderr_of(&output);
+    let first = data.path("rep/MOT16-train/index.html");
+    let second = data.path("rep/MOT16-train-2/index.html");
+    assert!(first.is_file() && second.is_file(), "{stderr}");
+    assert!(!data.path("rep/index.html").exists(), "no page at the top when there are several");
+    assert_eq!(stderr.lines().filter(|l| l.starts_with("report: ")).count(), 2, "{stderr}");
+    let pages = [std::fs::read_to_string(first).unwrap(), std::fs::read_to_string(second).unwrap()];
+    assert!(pages.iter().any(|p| p.contains("baseline")) && pages.iter().any(|p| p.contains("sort")));
+    assert_ne!(pages[0], pages[1]);
+
+    // One evaluation: the page is DIR/index.html, as documented.
+    data.mottrack(&["run", "--seq", "MOT16-04", "--variant", "baseline,sort", "--report", "one", "--out", "r2"])
+        .assert()
+        .success();
+    assert!(data.path("one/index.html").is_file());
+}

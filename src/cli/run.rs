@@ -87,7 +87,9 @@ pub struct RunArgs {
     #[arg(long, value_name = "VARIANT")]
     pub delta: Option<String>,
     /// After the evaluation, write the HTML report (comparison, plots, identity switches;
-    /// see `mottrack report`) to DIR/index.html, compared with --delta or `baseline`.
+    /// see `mottrack report`) to DIR/index.html, compared with --delta or `baseline`. A run
+    /// that makes several evaluations (two splits, or variants run on different sequences)
+    /// writes one page each, to DIR/<BENCH>-<split>/index.html.
     #[arg(long, value_name = "DIR")]
     pub report: Option<PathBuf>,
 }
@@ -282,6 +284,8 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
             members.push(s);
         }
     }
+    // Every evaluation group first, so that `--report` knows whether one page is enough.
+    let mut evaluations: Vec<(PathBuf, Vec<usize>, Vec<String>)> = Vec::new();
     for (split_dir, members) in splits {
         let sequences: Vec<&Sequence> = members.iter().map(|&s| &plan.request.sequences[s]).collect();
         let without_gt: Vec<&str> = sequences.iter().filter(|s| !s.has_gt()).map(|s| s.name.as_str()).collect();
@@ -311,12 +315,40 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
                 None => groups.push((ran, vec![variant.name().to_string()])),
             }
         }
-        for (set, trackers) in groups {
-            let group: Vec<&Sequence> = set.iter().map(|&s| &plan.request.sequences[s]).collect();
-            pool.install(|| compare(&split_dir, &group, &trackers, &args, common))?;
-        }
+        evaluations.extend(groups.into_iter().map(|(set, trackers)| (split_dir.clone(), set, trackers)));
+    }
+    let report_dirs = args.report.as_deref().map(|dir| report_dirs(dir, &evaluations)).unwrap_or_default();
+    for (k, (split_dir, set, trackers)) in evaluations.iter().enumerate() {
+        let group: Vec<&Sequence> = set.iter().map(|&s| &plan.request.sequences[s]).collect();
+        let report = report_dirs.get(k).map(PathBuf::as_path);
+        pool.install(|| compare(split_dir, &group, trackers, report, &args, common))?;
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Where `--report DIR` writes each evaluation's page: `DIR/index.html` when the run makes one
+/// evaluation; with several (sequences of two splits, or variants that ran on different sets of
+/// sequences), one sub-folder each, named after the split (`DIR/MOT17-train/`) and numbered when a
+/// split has several groups (`DIR/MOT17-train-2/`), so that no page replaces another.
+fn report_dirs(dir: &Path, evaluations: &[(PathBuf, Vec<usize>, Vec<String>)]) -> Vec<PathBuf> {
+    if evaluations.len() <= 1 {
+        return vec![dir.to_path_buf(); evaluations.len()];
+    }
+    let label = |split: &Path| -> String {
+        let names: Vec<String> =
+            split.components().rev().take(2).map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
+        names.into_iter().rev().collect::<Vec<_>>().join("-")
+    };
+    let mut seen: BTreeMap<String, usize> = BTreeMap::new();
+    evaluations
+        .iter()
+        .map(|(split, _, _)| {
+            let base = label(split);
+            let count = seen.entry(base.clone()).or_default();
+            *count += 1;
+            if *count == 1 { dir.join(base) } else { dir.join(format!("{base}-{count}")) }
+        })
+        .collect()
 }
 
 /// `<SEQ>` of `<SEQ>/det/det.txt`.
@@ -342,6 +374,7 @@ fn compare(
     split_dir: &Path,
     sequences: &[&Sequence],
     trackers: &[String],
+    report_dir: Option<&Path>,
     args: &RunArgs,
     common: &Common,
 ) -> anyhow::Result<()> {
@@ -362,7 +395,7 @@ fn compare(
     if !report.ends_with('\n') {
         println!();
     }
-    if let Some(dir) = &args.report {
+    if let Some(dir) = report_dir {
         let input = crate::cli::explain::InputArgs {
             results: args.out.clone(),
             mot_dir: Some(split_dir.to_path_buf()),
