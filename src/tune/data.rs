@@ -4,7 +4,7 @@
 use crate::eval::Benchmark;
 use crate::eval::data::GroundTruth;
 use crate::io::detections::DetectionFile;
-use anyhow::{Result, anyhow};
+use crate::tune::error::{Result, TuneError};
 use rayon::prelude::*;
 use std::path::Path;
 
@@ -23,9 +23,11 @@ pub struct TuneSequence {
 /// sequence with gt) of `mot_dir` with detections `<detections_dir>/<SEQ>.npy`, on the
 /// current rayon pool. The benchmark rules are inferred from the names as `eval` does.
 pub fn load(mot_dir: &Path, detections_dir: &Path, names: &[String], feature_dim: usize) -> Result<Vec<TuneSequence>> {
-    let inputs = crate::eval::layout::find_sequences(mot_dir, names)?;
-    let benchmark =
-        Benchmark::infer(inputs.iter().map(|s| s.name.as_str())).map_err(|e| anyhow!(e))?.unwrap_or(Benchmark::Mot17);
+    let inputs =
+        crate::eval::layout::find_sequences(mot_dir, names).map_err(|e| TuneError::Data(vec![format!("{e:#}")]))?;
+    let benchmark = Benchmark::infer(inputs.iter().map(|s| s.name.as_str()))
+        .map_err(|e| TuneError::Data(vec![e.to_string()]))?
+        .unwrap_or(Benchmark::Mot17);
     let loaded: Vec<Result<TuneSequence, String>> = inputs
         .par_iter()
         .map(|input| {
@@ -38,7 +40,7 @@ pub fn load(mot_dir: &Path, detections_dir: &Path, names: &[String], feature_dim
         .collect();
     let errors: Vec<String> = loaded.iter().filter_map(|r| r.as_ref().err().cloned()).collect();
     if !errors.is_empty() {
-        return Err(anyhow!("{}", errors.join("\nerror: ")));
+        return Err(TuneError::Data(errors));
     }
     Ok(loaded.into_iter().flatten().collect())
 }

@@ -5,7 +5,7 @@
 //! cut off before new lines are appended. A journal of another search (space, base config,
 //! sampler, seed, sequences, objectives or shard) is refused.
 
-use anyhow::{Context, Result, anyhow, bail};
+use crate::tune::error::{Result, TuneError, fail};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -118,24 +118,33 @@ pub fn read(path: &Path) -> Result<Option<Contents>> {
     let bytes = match std::fs::read(path) {
         Ok(bytes) => bytes,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(anyhow!("cannot read journal {}: {e}", path.display())),
+        Err(e) => return Err(TuneError::io("cannot read journal", path)(e)),
     };
     let complete_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let torn = complete_len < bytes.len();
     let text = std::str::from_utf8(&bytes[..complete_len])
-        .map_err(|_| anyhow!("{}: the journal is not UTF-8 text", path.display()))?;
+        .map_err(|_| TuneError::Journal(format!("{}: the journal is not UTF-8 text", path.display())))?;
     let mut lines = text.lines().enumerate();
     let Some((_, first)) = lines.next() else { return Ok(None) };
     let header: HeaderLine = serde_json::from_str(first).map_err(|e| {
-        anyhow!("{}:1: not a mottrack tune journal (its first line is not a header: {e})", path.display())
+        TuneError::Journal(format!(
+            "{}:1: not a mottrack tune journal (its first line is not a header: {e})",
+            path.display()
+        ))
     })?;
     let mut records = BTreeMap::new();
     for (index, line) in lines {
         let record: TrialRecord = serde_json::from_str(line)
-            .map_err(|e| anyhow!("{}:{}: not a trial record: {e}", path.display(), index + 1))?;
+            .map_err(|e| TuneError::Journal(format!("{}:{}: not a trial record: {e}", path.display(), index + 1)))?;
         if let Some(previous) = records.get(&record.trial) {
             if previous != &record {
-                bail!("{}:{}: trial {} appears twice with different contents", path.display(), index + 1, record.trial);
+                fail!(
+                    Journal,
+                    "{}:{}: trial {} appears twice with different contents",
+                    path.display(),
+                    index + 1,
+                    record.trial
+                );
             }
             continue;
         }
@@ -155,31 +164,29 @@ impl Writer {
     /// Creates (or replaces) a journal with `header`.
     pub fn create(path: &Path, header: &Header) -> Result<Self> {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+            std::fs::create_dir_all(dir).map_err(TuneError::io("cannot create", dir))?;
         }
-        let file = std::fs::File::create(path).with_context(|| format!("cannot create journal {}", path.display()))?;
+        let file = std::fs::File::create(path).map_err(TuneError::io("cannot create journal", path))?;
         let mut writer = Self { file, path: path.to_path_buf() };
-        let line = serde_json::to_string(&HeaderLine { header: header.clone() })?;
+        let line = serde_json::to_string(&HeaderLine { header: header.clone() }).map_err(journal_json)?;
         writer.write_line(&line)?;
         Ok(writer)
     }
 
     /// Opens an existing journal for appending after its complete lines (a torn tail is cut).
     pub fn append(path: &Path, complete_len: u64) -> Result<Self> {
-        let file = std::fs::OpenOptions::new()
-            .write(true)
-            .open(path)
-            .with_context(|| format!("cannot open journal {}", path.display()))?;
-        file.set_len(complete_len).with_context(|| format!("cannot cut the torn line of {}", path.display()))?;
+        let file =
+            std::fs::OpenOptions::new().write(true).open(path).map_err(TuneError::io("cannot open journal", path))?;
+        file.set_len(complete_len).map_err(TuneError::io("cannot cut the torn line of", path))?;
         let mut writer = Self { file, path: path.to_path_buf() };
         use std::io::Seek;
-        writer.file.seek(std::io::SeekFrom::End(0))?;
+        writer.file.seek(std::io::SeekFrom::End(0)).map_err(TuneError::io("cannot open journal", path))?;
         Ok(writer)
     }
 
     /// Appends one trial.
     pub fn record(&mut self, record: &TrialRecord) -> Result<()> {
-        let line = serde_json::to_string(record)?;
+        let line = serde_json::to_string(record).map_err(journal_json)?;
         self.write_line(&line)
     }
 
@@ -190,6 +197,10 @@ impl Writer {
         self.file
             .write_all(&bytes)
             .and_then(|()| self.file.flush())
-            .with_context(|| format!("cannot write journal {}", self.path.display()))
+            .map_err(TuneError::io("cannot write journal", &self.path))
     }
+}
+
+fn journal_json(e: serde_json::Error) -> TuneError {
+    TuneError::Journal(format!("cannot encode a journal line: {e}"))
 }

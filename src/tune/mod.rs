@@ -7,9 +7,10 @@
 //! appends each finished trial to the [`journal`], which makes searches resumable, shardable
 //! (`--shard I/N`) and mergeable. [`objective`]s are fields of the COMBINED result; several
 //! give a [`pareto`] front. [`leaderboard`] ranks and prints; [`outputs`] writes `best.toml`
-//! (or the front's configs) and `trials.csv`.
+//! (or the front's configs) and `trials.csv`. Every failure is a [`error::TuneError`].
 
 pub mod data;
+pub mod error;
 pub mod journal;
 pub mod leaderboard;
 pub mod objective;

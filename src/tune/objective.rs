@@ -1,7 +1,7 @@
 //! Objectives: TrackEval field names (`HOTA`, `IDF1`, `MOTA`, ...) of the COMBINED result,
 //! maximised, or minimised with a leading `-` (`-IDSW`).
 
-use anyhow::{Result, bail};
+use crate::tune::error::{Result, fail};
 
 /// One objective.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -39,13 +39,14 @@ pub fn parse_objectives(text: &str, known: &[String]) -> Result<Vec<Objective>> 
             None => (part, false),
         };
         if !known.iter().any(|k| k == field) {
-            bail!(
+            fail!(
+                Objective,
                 "unknown objective {part:?}: use TrackEval field names, e.g. HOTA, IDF1, MOTA, AssA, -IDSW (known: {})",
                 known.join(", ")
             );
         }
         if out.iter().any(|o| o.field == field) {
-            bail!("objective {field} is given twice");
+            fail!(Objective, "objective {field} is given twice");
         }
         out.push(Objective { field: field.to_string(), minimise });
     }

@@ -4,13 +4,13 @@
 //! numbers reported for it; its comment lines say where it came from.
 
 use crate::io::atomic::write_atomic;
+use crate::tune::error::{Result, TuneError};
 use crate::tune::journal::{Header, TrialRecord};
 use crate::tune::leaderboard::{Ranking, rank, trials_csv};
 use crate::tune::objective::Objective;
 use crate::tune::search::{record_values, trial_name};
 use crate::tune::space::{Space, config_text};
 use crate::tune::trial::value;
-use anyhow::Result;
 use std::path::{Path, PathBuf};
 
 /// The config file of a trial, with comments naming the search and the scores.
@@ -62,7 +62,7 @@ pub fn write(
 ) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let mut put = |path: PathBuf, text: String| -> Result<()> {
-        write_atomic(&path, text.as_bytes())?;
+        write_atomic(&path, text.as_bytes()).map_err(|e| TuneError::Output(format!("{e:#}")))?;
         written.push(path);
         Ok(())
     };

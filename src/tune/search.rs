@@ -6,12 +6,12 @@ use crate::eval::Metrics;
 use crate::eval::data::Workspace;
 use crate::track::config::TrackerConfig;
 use crate::tune::data::TuneSequence;
+use crate::tune::error::{Result, TuneError, fail};
 use crate::tune::journal::{self, Header, Scores, TrialRecord, Writer};
 use crate::tune::objective::{Objective, parse_objectives};
 use crate::tune::sampler::{SamplerKind, grid_values, random_values};
 use crate::tune::space::Space;
 use crate::tune::{tpe, trial};
-use anyhow::{Result, anyhow, bail};
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -70,12 +70,12 @@ pub fn record_values(space: &Space, record: &TrialRecord) -> Result<Vec<toml::Va
         .params
         .iter()
         .map(|param| {
-            let value = record
-                .params
-                .get(&param.path)
-                .ok_or_else(|| anyhow!("journal trial {} has no value for {}", record.trial, param.path))?;
-            serde_json::from_value::<toml::Value>(value.clone())
-                .map_err(|e| anyhow!("journal trial {}: {} = {value}: {e}", record.trial, param.path))
+            let value = record.params.get(&param.path).ok_or_else(|| {
+                TuneError::Journal(format!("journal trial {} has no value for {}", record.trial, param.path))
+            })?;
+            serde_json::from_value::<toml::Value>(value.clone()).map_err(|e| {
+                TuneError::Journal(format!("journal trial {}: {} = {value}: {e}", record.trial, param.path))
+            })
         })
         .collect()
 }
@@ -102,7 +102,7 @@ pub fn score_config(config: &TrackerConfig, data: &[TuneSequence]) -> Result<Sco
 /// Runs (or resumes) the search of `space` on `data` (sorted by name) in the current pool.
 pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_trial: OnTrial<'_>) -> Result<Outcome> {
     let (shard, shards) = settings.shard;
-    let base = TrackerConfig::from_toml(&space.base_text, "the base config")?;
+    let base = TrackerConfig::from_toml(&space.base_text, "the base config").map_err(TuneError::config)?;
     let base_scores = score_config(&base, data)?;
     let known: Vec<String> = base_scores.combined.keys().cloned().collect();
     let objectives = parse_objectives(&settings.objectives, &known)?;
@@ -123,7 +123,8 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
     let (writer, mut records, torn) = match journal::read(&settings.journal)? {
         Some(contents) => {
             if let Some(what) = contents.header.difference(&header, false) {
-                bail!(
+                fail!(
+                    Journal,
                     "{} is the journal of another search (its {what} differs); choose another --journal or --out, or remove it",
                     settings.journal.display()
                 );
@@ -152,7 +153,8 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
         for (id, values) in batch {
             if let Some(record) = records.get(&id) {
                 if record_values(space, record)? != values {
-                    bail!(
+                    fail!(
+                        Journal,
                         "{}: trial {id} has other parameters than this search draws; the journal is not of this search",
                         settings.journal.display()
                     );
@@ -160,7 +162,10 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
                 continue;
             }
             let config = space.apply(&values, &trial_name(space, id)).map_err(|e| {
-                anyhow!("trial {id}: the parameters {:?} give an invalid config: {e:#}", params_json(space, &values))
+                TuneError::Config(format!(
+                    "trial {id}: the parameters {:?} give an invalid config: {e:#}",
+                    params_json(space, &values)
+                ))
             })?;
             pending.push((id, values, config));
         }

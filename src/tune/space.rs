@@ -17,7 +17,7 @@
 //! an error naming the space file's line before any trial runs.
 
 use crate::track::config::{BUILT_IN, TrackerConfig};
-use anyhow::{Context, Result, anyhow, bail};
+use crate::tune::error::{Result, TuneError, fail};
 use std::path::{Path, PathBuf};
 
 /// One tunable key.
@@ -105,8 +105,7 @@ const SPEC_FIELDS: [&str; 5] = ["int", "float", "choice", "step", "log"];
 impl Space {
     /// Reads a space file; a relative config-file `base` is resolved beside it.
     pub fn read(path: &Path) -> Result<Self> {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("cannot read search space {}", path.display()))?;
+        let text = std::fs::read_to_string(path).map_err(TuneError::io("cannot read search space", path))?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self::parse(&text, &path.display().to_string(), &dir)
     }
@@ -123,7 +122,7 @@ impl Space {
             |offset: usize| text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1;
         let syntax = |e: toml::de::Error| {
             let line = e.span().map_or(1, |span| line_of(span.start));
-            anyhow!("{origin}:{line}: {}", one_line(e.message()))
+            TuneError::Space(format!("{origin}:{line}: {}", one_line(e.message())))
         };
         let table: toml::Table = toml::from_str(text).map_err(syntax)?;
         let spans = toml::de::DeTable::parse(text).map_err(syntax)?;
@@ -133,11 +132,13 @@ impl Space {
 
         let base = match table.get("base") {
             Some(toml::Value::String(base)) => base.clone(),
-            Some(other) => bail!(
+            Some(other) => fail!(
+                Space,
                 "{origin}:{}: base must be a string (a built-in variant or a config file), found {other}",
                 line("base")
             ),
-            None => bail!(
+            None => fail!(
+                Space,
                 "{origin}: no `base = ...` line: name the config to tune, a built-in variant ({}) or a config file",
                 built_in_names()
             ),
@@ -149,20 +150,21 @@ impl Space {
         } else {
             let file = if Path::new(&base).is_absolute() { PathBuf::from(&base) } else { dir.join(&base) };
             if !file.is_file() {
-                bail!(
+                fail!(
+                    Space,
                     "{origin}:{}: base {base:?} is neither a built-in variant ({}) nor a config file ({} does not exist)",
                     line("base"),
                     built_in_names(),
                     file.display()
                 );
             }
-            let text = std::fs::read_to_string(&file)
-                .with_context(|| format!("cannot read base config {}", file.display()))?;
+            let text = std::fs::read_to_string(&file).map_err(TuneError::io("cannot read base config", &file))?;
             (text, file.display().to_string())
         };
         let base_config = TrackerConfig::from_toml(&base_text, &base_origin)
-            .with_context(|| format!("{origin}:{}: the base config is invalid", line("base")))?;
-        let base_table: toml::Table = toml::from_str(&base_text).map_err(|e| anyhow!("{base_origin}: {e}"))?;
+            .map_err(|e| TuneError::Config(format!("{origin}:{}: the base config is invalid: {e:#}", line("base"))))?;
+        let base_table: toml::Table =
+            toml::from_str(&base_text).map_err(|e| TuneError::Config(format!("{base_origin}: {e}")))?;
 
         let mut params = Vec::new();
         for (key, value) in &table {
@@ -172,7 +174,7 @@ impl Space {
             collect_params(key, value, &line, origin, &mut params)?;
         }
         if params.is_empty() {
-            bail!("{origin}: no parameters: add ranges such as `lifecycle.max_age = {{ int = [10, 120] }}`");
+            fail!(Space, "{origin}: no parameters: add ranges such as `lifecycle.max_age = {{ int = [10, 120] }}`");
         }
         params.sort_by(|a, b| a.path.cmp(&b.path));
         let space = Self {
@@ -194,11 +196,12 @@ impl Space {
     /// each end of its range (each choice) gives a valid config.
     fn check_param(&self, param: &Param) -> Result<()> {
         let at = format!("{}:{}", self.origin, param.line);
-        let existing = lookup(&self.base_table, &param.path).map_err(|e| anyhow!("{at}: {e}"))?;
+        let existing = lookup(&self.base_table, &param.path).map_err(|e| TuneError::Space(format!("{at}: {e}")))?;
         let probes: Vec<toml::Value> = match &param.kind {
             ParamKind::Int { low, high, step, .. } => {
                 if !existing.is_integer() {
-                    bail!(
+                    fail!(
+                        Space,
                         "{at}: {} is {} in the base config, not an integer: an int range does not fit",
                         param.path,
                         describe(existing)
@@ -209,7 +212,8 @@ impl Space {
             }
             ParamKind::Float { low, high, .. } => {
                 if !existing.is_float() {
-                    bail!(
+                    fail!(
+                        Space,
                         "{at}: {} is {} in the base config, not a float: a float range does not fit",
                         param.path,
                         describe(existing)
@@ -223,9 +227,10 @@ impl Space {
         };
         for probe in probes {
             let mut table = self.base_table.clone();
-            set(&mut table, &param.path, probe.clone()).map_err(|e| anyhow!("{at}: {e}"))?;
-            to_config(table)
-                .map_err(|e| anyhow!("{at}: {} = {probe} does not give a valid config: {e:#}", param.path))?;
+            set(&mut table, &param.path, probe.clone()).map_err(|e| TuneError::Space(format!("{at}: {e}")))?;
+            to_config(table).map_err(|e| {
+                TuneError::Space(format!("{at}: {} = {probe} does not give a valid config: {e:#}", param.path))
+            })?;
         }
         Ok(())
     }
@@ -248,13 +253,15 @@ impl Space {
         let mut size: u64 = 1;
         for param in &self.params {
             match &param.kind {
-                ParamKind::Int { stepped: false, .. } => bail!(
+                ParamKind::Int { stepped: false, .. } => fail!(
+                    Space,
                     "{}:{}: a grid search needs `step` on int ranges ({}), e.g. {{ int = [10, 120], step = 10 }}",
                     self.origin,
                     param.line,
                     param.path
                 ),
-                ParamKind::Float { .. } => bail!(
+                ParamKind::Float { .. } => fail!(
+                    Space,
                     "{}:{}: a grid search cannot search the float range of {}; use a choice, or --sampler random or tpe",
                     self.origin,
                     param.line,
@@ -262,7 +269,9 @@ impl Space {
                 ),
                 kind => {
                     let count = kind.count().unwrap_or(1);
-                    size = size.checked_mul(count).ok_or_else(|| anyhow!("{}: the grid is too large", self.origin))?;
+                    size = size
+                        .checked_mul(count)
+                        .ok_or_else(|| TuneError::Space(format!("{}: the grid is too large", self.origin)))?;
                 }
             }
         }
@@ -272,18 +281,20 @@ impl Space {
 
 /// Serialises a config back to TOML, checking that the text reads back to the same config.
 pub fn config_text(config: &TrackerConfig) -> Result<String> {
-    let text = toml::to_string(config).map_err(|e| anyhow!("cannot write the config as TOML: {e}"))?;
-    let back = TrackerConfig::from_toml(&text, "the written config")?;
+    let text =
+        toml::to_string(config).map_err(|e| TuneError::Config(format!("cannot write the config as TOML: {e}")))?;
+    let back = TrackerConfig::from_toml(&text, "the written config").map_err(TuneError::config)?;
     if &back != config {
-        bail!("the config does not read back from its TOML text unchanged");
+        fail!(Config, "the config does not read back from its TOML text unchanged");
     }
     Ok(text)
 }
 
 fn to_config(table: toml::Table) -> Result<TrackerConfig> {
-    let config: TrackerConfig =
-        toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| anyhow!("{}", one_line(&e.to_string())))?;
-    config.validate()?;
+    let config: TrackerConfig = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| TuneError::Config(one_line(&e.to_string())))?;
+    config.validate().map_err(TuneError::config)?;
     Ok(config)
 }
 
@@ -334,14 +345,15 @@ fn collect_params(
 ) -> Result<()> {
     let at = format!("{origin}:{}", line(path));
     let toml::Value::Table(table) = value else {
-        bail!(
+        fail!(
+            Space,
             "{at}: {path} = {value}: expected a range such as {{ int = [10, 120] }}, {{ float = [0.05, 0.5] }} or {{ choice = [\"iou\", \"dice\"] }}"
         );
     };
     let is_range = ["int", "float", "choice"].iter().any(|k| table.contains_key(*k));
     if !is_range {
         if table.is_empty() {
-            bail!("{at}: {path} is empty: expected a range such as {{ int = [10, 120] }}");
+            fail!(Space, "{at}: {path} is empty: expected a range such as {{ int = [10, 120] }}");
         }
         for (key, inner) in table {
             collect_params(&format!("{path}.{key}"), inner, line, origin, out)?;
@@ -349,36 +361,36 @@ fn collect_params(
         return Ok(());
     }
     if let Some(unknown) = table.keys().find(|k| !SPEC_FIELDS.contains(&k.as_str())) {
-        bail!("{at}: unknown field `{unknown}` in the range of {path} (expected {})", SPEC_FIELDS.join(", "));
+        fail!(Space, "{at}: unknown field `{unknown}` in the range of {path} (expected {})", SPEC_FIELDS.join(", "));
     }
     let kinds: Vec<&str> = ["int", "float", "choice"].into_iter().filter(|k| table.contains_key(*k)).collect();
     if kinds.len() > 1 {
-        bail!("{at}: the range of {path} has both {} and {}: give one", kinds[0], kinds[1]);
+        fail!(Space, "{at}: the range of {path} has both {} and {}: give one", kinds[0], kinds[1]);
     }
     let log = match table.get("log") {
         None => false,
         Some(toml::Value::Boolean(b)) => *b,
-        Some(other) => bail!("{at}: log must be true or false, found {other}"),
+        Some(other) => fail!(Space, "{at}: log must be true or false, found {other}"),
     };
     let step = match table.get("step") {
         None => None,
         Some(toml::Value::Integer(s)) if *s >= 1 => Some(*s),
-        Some(other) => bail!("{at}: step must be an integer of at least 1, found {other}"),
+        Some(other) => fail!(Space, "{at}: step must be an integer of at least 1, found {other}"),
     };
     let kind = match kinds[0] {
         "int" => {
             let [low, high] = pair(table, "int", &at)?;
             let (Some(low), Some(high)) = (low.as_integer(), high.as_integer()) else {
-                bail!("{at}: int = [{low}, {high}]: both ends must be integers");
+                fail!(Space, "{at}: int = [{low}, {high}]: both ends must be integers");
             };
             if low > high {
-                bail!("{at}: int = [{low}, {high}] is an empty range (low > high)");
+                fail!(Space, "{at}: int = [{low}, {high}] is an empty range (low > high)");
             }
             if log && low < 1 {
-                bail!("{at}: a log range needs a low end of at least 1, found {low}");
+                fail!(Space, "{at}: a log range needs a low end of at least 1, found {low}");
             }
             if log && step.is_some() {
-                bail!("{at}: give either log or step, not both");
+                fail!(Space, "{at}: give either log or step, not both");
             }
             ParamKind::Int { low, high, step: step.unwrap_or(1), stepped: step.is_some(), log }
         }
@@ -386,39 +398,39 @@ fn collect_params(
             let [low, high] = pair(table, "float", &at)?;
             let number = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
             let (Some(low), Some(high)) = (number(&low), number(&high)) else {
-                bail!("{at}: float = [{low}, {high}]: both ends must be numbers");
+                fail!(Space, "{at}: float = [{low}, {high}]: both ends must be numbers");
             };
             if !low.is_finite() || !high.is_finite() {
-                bail!("{at}: float = [{low}, {high}]: both ends must be finite");
+                fail!(Space, "{at}: float = [{low}, {high}]: both ends must be finite");
             }
             if low >= high {
-                bail!("{at}: float = [{low}, {high}] is an empty range (low >= high)");
+                fail!(Space, "{at}: float = [{low}, {high}] is an empty range (low >= high)");
             }
             if log && low <= 0.0 {
-                bail!("{at}: a log range needs a positive low end, found {low}");
+                fail!(Space, "{at}: a log range needs a positive low end, found {low}");
             }
             if step.is_some() {
-                bail!("{at}: step applies to int ranges only");
+                fail!(Space, "{at}: step applies to int ranges only");
             }
             ParamKind::Float { low, high, log }
         }
         _ => {
             let Some(toml::Value::Array(values)) = table.get("choice") else {
-                bail!("{at}: choice must be a list, e.g. choice = [\"iou\", \"dice\"]");
+                fail!(Space, "{at}: choice must be a list, e.g. choice = [\"iou\", \"dice\"]");
             };
             if values.is_empty() {
-                bail!("{at}: choice = [] is empty: give at least one value");
+                fail!(Space, "{at}: choice = [] is empty: give at least one value");
             }
             for (i, value) in values.iter().enumerate() {
                 if values[..i].contains(value) {
-                    bail!("{at}: choice lists {value} twice");
+                    fail!(Space, "{at}: choice lists {value} twice");
                 }
                 if value.is_table() || value.is_array() {
-                    bail!("{at}: a choice must be a plain value (string, number or boolean), found {value}");
+                    fail!(Space, "{at}: a choice must be a plain value (string, number or boolean), found {value}");
                 }
             }
             if log || step.is_some() {
-                bail!("{at}: log and step apply to int and float ranges, not to a choice");
+                fail!(Space, "{at}: log and step apply to int and float ranges, not to a choice");
             }
             ParamKind::Choice(values.clone())
         }
@@ -430,7 +442,7 @@ fn collect_params(
 fn pair(table: &toml::Table, key: &str, at: &str) -> Result<[toml::Value; 2]> {
     match table.get(key) {
         Some(toml::Value::Array(values)) if values.len() == 2 => Ok([values[0].clone(), values[1].clone()]),
-        Some(other) => bail!("{at}: {key} must be a list of two numbers [low, high], found {other}"),
+        Some(other) => fail!(Space, "{at}: {key} must be a list of two numbers [low, high], found {other}"),
         None => unreachable!("checked by the caller"),
     }
 }
@@ -438,12 +450,12 @@ fn pair(table: &toml::Table, key: &str, at: &str) -> Result<[toml::Value; 2]> {
 /// The value at a dotted path of the base config: the config module owns what a path means
 /// (`section.key`, `stages.<kind or index>.key`).
 fn lookup<'a>(table: &'a toml::Table, path: &str) -> Result<&'a toml::Value> {
-    crate::track::config::parameter(table, path)
+    crate::track::config::parameter(table, path).map_err(TuneError::config)
 }
 
 /// Sets an existing key at a dotted path.
 fn set(table: &mut toml::Table, path: &str, value: toml::Value) -> Result<()> {
-    crate::track::config::set_parameter(table, path, value)
+    crate::track::config::set_parameter(table, path, value).map_err(TuneError::config)
 }
 
 #[cfg(test)]

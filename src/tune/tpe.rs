@@ -7,8 +7,8 @@
 //! by the stream seed and the batch number. So a trial's parameters depend only on the seed
 //! and the results of earlier batches, and a resumed search continues the same stream.
 
+use crate::tune::error::{Result, TuneError};
 use crate::tune::space::{ParamKind, Space};
-use anyhow::{Result, anyhow};
 use rand::SeedableRng;
 
 /// Random trials before the estimator takes over.
@@ -23,7 +23,7 @@ fn range(kind: &ParamKind) -> Result<tpe::range::Range> {
         ParamKind::Float { low, high, log: false } => tpe::range(*low, above(*high)),
         other => tpe::range(0.0, other.count().unwrap_or(1) as f64),
     };
-    r.map_err(|e| anyhow!("tpe range: {e:?}"))
+    r.map_err(|e| TuneError::Sampler(format!("tpe range: {e:?}")))
 }
 
 /// The next float up, so that a closed range's upper end lies inside tpe's half-open one.
@@ -73,9 +73,10 @@ pub fn batch(
             // tpe minimises; a NaN objective is the worst.
             let loss = if objective.is_nan() { f64::MAX } else { -objective };
             let slot = space.params.iter().position(|p| p.path == param.path).expect("own param");
-            let point = to_point(&param.kind, &values[slot])
-                .ok_or_else(|| anyhow!("a journal value of {} does not fit its range", param.path))?;
-            optimizer.tell(point, loss).map_err(|e| anyhow!("tpe: {e:?}"))?;
+            let point = to_point(&param.kind, &values[slot]).ok_or_else(|| {
+                TuneError::Journal(format!("a journal value of {} does not fit its range", param.path))
+            })?;
+            optimizer.tell(point, loss).map_err(|e| TuneError::Sampler(format!("tpe: {e:?}")))?;
         }
         optimizers.push(optimizer);
     }
@@ -84,7 +85,7 @@ pub fn batch(
     for _ in 0..count {
         let mut values = Vec::with_capacity(space.params.len());
         for (param, optimizer) in space.params.iter().zip(&mut optimizers) {
-            let x = optimizer.ask(&mut rng).map_err(|e| anyhow!("tpe: {e:?}"))?;
+            let x = optimizer.ask(&mut rng).map_err(|e| TuneError::Sampler(format!("tpe: {e:?}")))?;
             values.push(from_point(&param.kind, x));
         }
         trials.push(values);

@@ -9,17 +9,18 @@ use crate::track::config::TrackerConfig;
 use crate::track::output::result_text;
 use crate::track::sequence::track_sequence;
 use crate::tune::data::TuneSequence;
+use crate::tune::error::{Result, TuneError};
 use crate::tune::journal::{Fields, Scores};
-use anyhow::{Result, anyhow};
 use std::path::Path;
 
 /// Tracks `sequence` with `config` and evaluates the result (all metric families).
 pub fn score(sequence: &TuneSequence, config: &TrackerConfig, work: &mut Workspace) -> Result<Metrics> {
-    let output = track_sequence(&sequence.detections, config, |_| {})?;
+    let output = track_sequence(&sequence.detections, config, |_| {})
+        .map_err(|e| TuneError::Trial(format!("{} / {}: {e:#}", config.name, sequence.name)))?;
     let (text, _) = result_text(&output.rows, config);
     let origin = Path::new(&sequence.name);
     evaluate_text(&sequence.gt, text.as_bytes(), origin, MetricSet::ALL, work)
-        .map_err(|e| anyhow!("{} / {}: {e}", config.name, sequence.name))
+        .map_err(|e| TuneError::Trial(format!("{} / {}: {e}", config.name, sequence.name)))
 }
 
 /// Every TrackEval field of `metrics` (counts as integers).
