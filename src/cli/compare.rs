@@ -61,7 +61,7 @@ pub fn comparison(
     }
     let (evaluation, explanation) =
         input.pool()?.install(|| Ok::<_, anyhow::Error>((eval::evaluate(&config)?, events::explain(&config)?)))?;
-    Comparison::new(evaluation, explanation, baseline, window)
+    Ok(Comparison::new(evaluation, explanation, baseline, window)?)
 }
 
 /// Runs `mottrack compare`.

@@ -13,7 +13,9 @@
 use crate::eval::events::{Event, Explanation, SequenceEvents};
 use crate::eval::report::{FieldValue, fields};
 use crate::eval::{Evaluation, Format, Metrics};
-use anyhow::{Result, bail};
+use crate::report::error::ReportError;
+
+type Result<T> = std::result::Result<T, ReportError>;
 use serde_json::{Value, json};
 use std::fmt::Write as _;
 
@@ -110,7 +112,11 @@ impl Comparison {
     pub fn new(evaluation: Evaluation, events: Explanation, baseline: &str, window: u32) -> Result<Self> {
         let Some(base) = events.trackers.iter().find(|t| t.name == baseline) else {
             let names: Vec<&str> = events.trackers.iter().map(|t| t.name.as_str()).collect();
-            bail!("baseline {baseline} is not among the trackers ({})", names.join(", "));
+            return Err(ReportError::UnknownTracker {
+                flag: "baseline",
+                name: baseline.to_string(),
+                known: names.iter().map(|n| n.to_string()).collect(),
+            });
         };
         let diffs = events
             .trackers
@@ -286,7 +292,11 @@ fn layout(header: &[String], body: &[Vec<String>], labels: usize, markdown: bool
 pub fn render_delta_table(evaluation: &Evaluation, baseline: &str, markdown: bool) -> Result<String> {
     if !evaluation.trackers.iter().any(|t| t.name == baseline) {
         let names: Vec<&str> = evaluation.trackers.iter().map(|t| t.name.as_str()).collect();
-        bail!("--delta {baseline}: no such tracker (trackers: {})", names.join(", "));
+        return Err(ReportError::UnknownTracker {
+            flag: "--delta",
+            name: baseline.to_string(),
+            known: names.iter().map(|n| n.to_string()).collect(),
+        });
     }
     let mut header: Vec<String> = vec!["Sequence".into(), "Tracker".into()];
     for (_, heading) in WIDE_COLUMNS {

@@ -10,8 +10,10 @@
 
 use crate::eval::events::Event;
 use crate::report::compare::{Comparison, delta_sign, field, show, show_delta};
+use crate::report::error::ReportError;
 use crate::report::plot::{self, hex, tracker_colour};
-use anyhow::Result;
+
+type Result<T> = std::result::Result<T, ReportError>;
 use std::fmt::Write as _;
 
 /// The metric columns of the HTML table, as `(field, heading)`.

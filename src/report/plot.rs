@@ -6,7 +6,9 @@
 use crate::eval::events::SequenceEvents;
 use crate::eval::hota::{self, PerAlpha};
 use crate::eval::{Evaluation, Metrics};
-use anyhow::{Result, anyhow, bail};
+use crate::report::error::ReportError;
+
+type Result<T> = std::result::Result<T, ReportError>;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -66,8 +68,8 @@ fn id_colour(id: i64) -> RGBColor {
     ID_COLOURS[(h as usize + id.rem_euclid(20) as usize) % ID_COLOURS.len()]
 }
 
-fn plot_error<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow!("cannot draw the plot: {e:?}")
+fn plot_error<E: std::fmt::Debug>(e: E) -> ReportError {
+    ReportError::Plot(format!("{e:?}"))
 }
 
 /// A one-line legend centred in `area`: a swatch (or a line) in each tracker's colour and
@@ -106,7 +108,9 @@ fn per_tracker<'a>(evaluation: &'a Evaluation, sequence: Option<&str>) -> Result
                     &t.sequences
                         .iter()
                         .find(|s| s.name == name)
-                        .ok_or_else(|| anyhow!("sequence {name} is not in the results of {}", t.name))?
+                        .ok_or_else(|| {
+                            ReportError::Missing(format!("sequence {name} is not in the results of {}", t.name))
+                        })?
                         .metrics
                 }
             };
@@ -132,7 +136,9 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
                 1 => m.clear.map(|c| c.finalize().mota),
                 _ => m.identity.map(|i| i.finalize().idf1),
             };
-            values.push(100.0 * value.ok_or_else(|| anyhow!("{name} of {tracker} was not computed"))?);
+            values.push(
+                100.0 * value.ok_or_else(|| ReportError::Missing(format!("{name} of {tracker} was not computed")))?,
+            );
         }
         groups.push((name, values));
     }
@@ -209,7 +215,7 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
     let trackers = per_tracker(evaluation, sequence)?;
     let mut curves: Vec<(&str, [PerAlpha; 3])> = Vec::new();
     for (tracker, m) in &trackers {
-        let h = m.hota.as_ref().ok_or_else(|| anyhow!("HOTA of {tracker} was not computed"))?;
+        let h = m.hota.as_ref().ok_or_else(|| ReportError::Missing(format!("HOTA of {tracker} was not computed")))?;
         let s = h.finalize();
         curves.push((tracker, [s.hota, s.det_a, s.ass_a]));
     }
@@ -302,7 +308,7 @@ const ROW_HEIGHT: u32 = 7;
 pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> {
     let rows = events.timeline.len();
     if rows == 0 {
-        bail!("sequence {} has no scored gt ids to draw", events.sequence);
+        return Err(ReportError::Missing(format!("sequence {} has no scored gt ids to draw", events.sequence)));
     }
     let frames = events.frames.max(1) as f64;
     let row_height = (480 / rows as u32).clamp(ROW_HEIGHT, 22);
