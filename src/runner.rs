@@ -153,6 +153,15 @@ pub enum RunError {
         /// The skips that left nothing (for the caller to show first).
         skipped: Vec<Skip>,
     },
+    /// A sequence name that is not a plain folder name (its result file would lie outside
+    /// the results folder).
+    #[error("sequence {name:?}: {reason}")]
+    BadSequenceName {
+        /// The name.
+        name: String,
+        /// Why it is refused.
+        reason: String,
+    },
     /// A results folder holds results of another config.
     #[error(
         "{} holds results of a different config (its config.toml differs): pass --force to replace them, or choose another --out",
@@ -216,6 +225,12 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
         }
     }
     let mut problems: Vec<String> = request.problems.clone();
+    // Every result path must stay inside the results folder.
+    for sequence in &request.sequences {
+        if let Err(reason) = crate::mot::catalog::sequence_name(&sequence.name) {
+            return Err(RunError::BadSequenceName { name: sequence.name.clone(), reason });
+        }
+    }
     let mut skipped = Vec::new();
     // (config, sequence, input) before loading.
     let mut wanted: Vec<(usize, usize, Input)> = Vec::new();
@@ -468,7 +483,7 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
                 }
                 Err(error) => {
                     // A stale file from an earlier run must not pass for this run's result.
-                    let _ = std::fs::remove_file(&path);
+                    remove_stale_result(&path);
                     report.seconds = start.elapsed().as_secs_f64();
                     report.outcome = Err(format!("{error:#}"));
                     return report;
@@ -516,6 +531,15 @@ fn clear_results(dir: &Path) -> Result<(), RunError> {
         }
     }
     Ok(())
+}
+
+/// Removes `path`, a result file inside the results folder (the sequence and variant names
+/// are plain folder names), when it is a regular file: a link is never followed, and a
+/// folder or special file of that name is left alone.
+fn remove_stale_result(path: &Path) {
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
+        let _ = std::fs::remove_file(path);
+    }
 }
 
 /// A rayon pool with `threads` workers (0 = one per core).

@@ -54,7 +54,7 @@ pub struct EvalArgs {
 
     /// Evaluate only these sequences (repeatable or comma-separated). Default: every
     /// sequence folder of the split that has gt/gt.txt.
-    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',')]
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
 
     /// Evaluate only these trackers, subfolders of --results (repeatable or

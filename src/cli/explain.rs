@@ -42,7 +42,7 @@ pub struct InputArgs {
 
     /// Only this sequence (repeat, or separate with commas). Default: every sequence with
     /// gt/gt.txt.
-    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',')]
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
 
     /// Only this tracker, a subfolder of --results (repeat, or separate with commas).

@@ -21,7 +21,7 @@ pub struct RunArgs {
     /// split in the data root (MOT16-02 is MOT16/train/MOT16-02); a name that starts others
     /// means all of them (MOT17-09: its DPM, FRCNN and SDP versions). Default: every
     /// sequence of --benchmark/--split, or of --mot-dir, or the bundled benchmark.
-    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',')]
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
     /// Run this benchmark of the data root (MOT15, MOT16, MOT17, MOT20, synth or any folder
     /// of the data root with train/ and test/; any case), the split chosen with --split.

@@ -47,11 +47,11 @@ pub struct TuneArgs {
     pub feature_dim: usize,
     /// A tuning sequence (repeatable); default: every sequence of --mot-dir with gt that is
     /// not a --val-seq.
-    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',')]
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
     /// A validation sequence (repeatable): not searched on; the shown trials are re-scored on
     /// these and both columns are printed, so over-fitting shows.
-    #[arg(long = "val-seq", value_name = "NAME", value_delimiter = ',')]
+    #[arg(long = "val-seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
     pub val_sequences: Vec<String>,
     /// What to maximise: TrackEval field names of the COMBINED result, comma-separated; a
     /// leading '-' minimises (e.g. HOTA,-IDSW). Two or more give a Pareto front.

@@ -78,7 +78,13 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
             .map(|(name, _)| name)
             .collect()
     } else {
-        let mut names = requested.to_vec();
+        let mut names = Vec::with_capacity(requested.len());
+        for name in requested {
+            match crate::mot::catalog::sequence_name(name) {
+                Ok(name) => names.push(name),
+                Err(reason) => bail!("sequence {name:?}: {reason}"),
+            }
+        }
         names.sort();
         names.dedup();
         names

@@ -60,6 +60,9 @@ impl Sequence {
 /// it can, the fix.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CatalogError {
+    /// A sequence name that is not a plain folder name.
+    #[error("sequence {0:?}: {reason}", reason = sequence_name(.0).err().unwrap_or_default())]
+    BadName(String),
     /// The data root does not exist.
     #[error(
         "the data root {} does not exist: pass --data DIR (or set MOTTRACK_DATA), or --mot-dir for a split folder",
@@ -135,6 +138,41 @@ fn one_level_down(below: &[PathBuf]) -> String {
     format!("; did you mean {}?", names.join(" or "))
 }
 
+/// The longest sequence name accepted (a folder name on every common file system).
+pub const MAX_NAME_BYTES: usize = 255;
+
+/// A sequence name as given (`--seq`), checked to be a plain folder name under the split
+/// folder: `./S` and `S/` mean `S`; empty names, `.`, `..`, paths (`a/b`, `/abs/S`,
+/// `../e/S`), hidden names (`.S`, which listings skip), control characters (NUL, newline)
+/// and names over [`MAX_NAME_BYTES`] bytes are refused with the reason. The clap value parser
+/// of every `--seq`.
+pub fn sequence_name(text: &str) -> Result<String, String> {
+    let plain = "a sequence is a plain folder name found under the split folder";
+    if text.starts_with('/') {
+        return Err(format!("{plain}, not an absolute path"));
+    }
+    let mut name = text.trim_end_matches('/');
+    while let Some(rest) = name.strip_prefix("./") {
+        name = rest.trim_start_matches('/');
+    }
+    if name.is_empty() {
+        return Err(format!("{plain}; this one is empty"));
+    }
+    if name.chars().any(char::is_control) {
+        return Err(format!("{plain}; this one holds a control character (NUL, newline, ...)"));
+    }
+    if name.contains(['/', '\\']) || name == "." || name == ".." {
+        return Err(format!("{plain}, not a path"));
+    }
+    if name.starts_with('.') {
+        return Err(format!("{plain}; names starting with '.' are hidden and skipped"));
+    }
+    if name.len() > MAX_NAME_BYTES {
+        return Err(format!("{plain}; this one has {} bytes (at most {MAX_NAME_BYTES})", name.len()));
+    }
+    Ok(name.to_string())
+}
+
 /// The data root.
 #[derive(Debug, Clone)]
 pub struct DataRoot {
@@ -194,6 +232,7 @@ impl DataRoot {
     /// The sequences a name means: the folder of that name in any benchmark split, or, when
     /// there is none, every sequence whose name starts with `name-` (`MOT17-09`).
     pub fn find(&self, name: &str) -> Result<Vec<Sequence>, CatalogError> {
+        let name = &sequence_name(name).map_err(|_| CatalogError::BadName(name.to_string()))?;
         if !self.dir.is_dir() {
             return Err(CatalogError::NoDataRoot(self.dir.clone()));
         }
@@ -306,7 +345,11 @@ pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<Catalog
         with_info
     } else {
         let mut chosen: Vec<(String, PathBuf)> = Vec::new();
-        for name in names {
+        for given in names {
+            let Ok(name) = &sequence_name(given) else {
+                problems.push(CatalogError::BadName(given.clone()));
+                continue;
+            };
             if chosen.iter().any(|(n, _)| n == name) {
                 continue;
             }
