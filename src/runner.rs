@@ -6,20 +6,22 @@
 //!    skips appearance variants whose feature
 //!    file is absent from the data root (one [`Skip`] per sequence), reads and validates every
 //!    input, refuses results folders holding another config's results (unless `force`), and
-//!    lists every missing or invalid input in one [`RunError::Inputs`]. Nothing is written.
+//!    lists every missing or invalid input in one [`RunError::Inputs`], then locks the
+//!    results folder ([`crate::io::lock`]; a second run on it fails at once, naming this
+//!    one) and removes the temporary files killed runs left there. No result is written.
 //! 2. [`run`] runs every (variant, sequence) job in a rayon pool, writes the result files
 //!    atomically, then each variant's `config.toml`; reports come in a fixed order, so output
 //!    never depends on the thread count.
 
-use crate::io::atomic::write_atomic;
+use crate::io::atomic::{WriteError, remove_stale_temporaries, write_atomic};
 use crate::io::detections::DetectionFile;
+use crate::io::lock::{FolderLock, LockError, lock_folder};
 use crate::mot::catalog::{DataRoot, README_DATA_SECTION, Sequence};
 use crate::mot::det_txt;
 use crate::track::output::result_text;
 use crate::track::preprocess::select;
 use crate::track::sequence::track_sequence;
 use crate::track::variant::VariantConfig;
-use anyhow::anyhow;
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
@@ -168,9 +170,36 @@ pub enum RunError {
         .0.display()
     )]
     MixedResults(PathBuf),
+    /// Another run holds the results folder, or its lock could not be taken.
+    #[error(transparent)]
+    Locked(#[from] LockError),
     /// A file or folder could not be written.
     #[error(transparent)]
-    Io(#[from] anyhow::Error),
+    Write(#[from] WriteError),
+    /// The config copy of a variant could not be written.
+    #[error("cannot write the config copy for {variant}: {source}")]
+    ConfigCopy {
+        /// The variant.
+        variant: String,
+        /// Why.
+        source: WriteError,
+    },
+    /// A result file of another config could not be removed (`--force`).
+    #[error("cannot remove {}: {source}", path.display())]
+    Remove {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The worker threads could not be started.
+    #[error("cannot start {threads} worker threads: {message}")]
+    Threads {
+        /// How many were asked for.
+        threads: usize,
+        /// Why they could not.
+        message: String,
+    },
 }
 
 fn inputs_message(problems: &[String]) -> String {
@@ -199,6 +228,12 @@ pub struct Plan {
     pub dropped: Vec<String>,
     /// Warnings (a config that keeps no detection).
     pub warnings: Vec<Warning>,
+    /// Temporary files of killed runs removed from the results folders, with the PID of
+    /// the process that left each.
+    pub removed_temporaries: Vec<(PathBuf, u32)>,
+    /// The lock on the results folder, held from the check of its folders to the end of
+    /// [`run`] (dropping the plan releases it).
+    pub lock: FolderLock,
 }
 
 impl Plan {
@@ -216,7 +251,9 @@ impl Plan {
 }
 
 /// Checks every job of `request` (see the module documentation); nothing is written except
-/// that `force` clears results folders of other configs once every check has passed.
+/// the results folder's lock file (taken once the inputs are read, held by the plan), the
+/// removal of temporary files that killed runs left in it, and, with `force`, the clearing
+/// of results folders of other configs once every check has passed.
 pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     let mut names = BTreeSet::new();
     for loaded in &request.configs {
@@ -330,7 +367,15 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
 
     let warnings = keeps_nothing(&request, &jobs, &inputs);
 
-    let plan = Plan { request, jobs, inputs, skipped, dropped, warnings };
+    // From here on the results folder is this run's alone: another run on it fails at once
+    // (naming this one), so its config.toml always describes every file beside it.
+    let lock = lock_folder(&request.out_dir, "mottrack run")?;
+    let mut plan = Plan { request, jobs, inputs, skipped, dropped, warnings, removed_temporaries: Vec::new(), lock };
+    let mut removed = remove_stale_temporaries(&plan.request.out_dir);
+    for loaded in plan.configs_run() {
+        removed.extend(remove_stale_temporaries(&plan.request.out_dir.join(loaded.name())));
+    }
+    plan.removed_temporaries = removed;
     let mut to_clear = Vec::new();
     for loaded in plan.configs_run() {
         let dir = plan.request.out_dir.join(loaded.name());
@@ -502,7 +547,7 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
         if wrote_any {
             let path = request.out_dir.join(loaded.name()).join("config.toml");
             write_atomic(&path, loaded.text().as_bytes())
-                .map_err(|e| anyhow!("cannot write the config copy for {}: {e:#}", loaded.name()))?;
+                .map_err(|source| RunError::ConfigCopy { variant: loaded.name().to_string(), source })?;
         }
     }
     Ok(reports)
@@ -526,8 +571,8 @@ fn result_files(dir: &Path) -> impl Iterator<Item = PathBuf> {
 /// Removes the result files and the `config.toml` of a results folder (`--force`).
 fn clear_results(dir: &Path) -> Result<(), RunError> {
     for path in result_files(dir).chain(std::iter::once(dir.join("config.toml"))) {
-        if path.exists() {
-            std::fs::remove_file(&path).map_err(|e| anyhow!("cannot remove {}: {e}", path.display()))?;
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| !m.is_dir()) {
+            std::fs::remove_file(&path).map_err(|source| RunError::Remove { path: path.clone(), source })?;
         }
     }
     Ok(())
@@ -543,11 +588,11 @@ fn remove_stale_result(path: &Path) {
 }
 
 /// A rayon pool with `threads` workers (0 = one per core).
-pub fn thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
+pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RunError> {
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map_err(|e| anyhow!("cannot start {threads} worker threads: {e}"))
+        .map_err(|e| RunError::Threads { threads, message: e.to_string() })
 }
 
 /// `<out>/<variant>/<SEQ>.txt`.

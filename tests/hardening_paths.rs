@@ -50,14 +50,10 @@ fn seq_must_be_a_plain_folder_name_under_the_split_folder() {
     let before = files_under(data.dir.path());
     let absolute = data.path("e/V").display().to_string();
     for bad in [absolute.as_str(), "../../../e/V", "a/b", "", ".", "..", "S-01/..", "x\ny", ".hidden"] {
-        for command in [&["run", "--mot-dir", "data/B/train", "--variant", "sort", "--out", "out", "--seq"][..], &[
-            "eval",
-            "--mot-dir",
-            "data/B/train",
-            "--results",
-            "out",
-            "--seq",
-        ]] {
+        for command in [
+            &["run", "--mot-dir", "data/B/train", "--variant", "sort", "--out", "out", "--seq"][..],
+            &["eval", "--mot-dir", "data/B/train", "--results", "out", "--seq"],
+        ] {
             let mut args = command.to_vec();
             args.push(bad);
             let output = data.mottrack(&args).output().unwrap();
@@ -73,7 +69,7 @@ fn seq_must_be_a_plain_folder_name_under_the_split_folder() {
     let stderr = stderr_of(&output);
     assert!(output.status.success(), "{stderr}");
     assert!(stderr.contains("wrote 1 result file "), "{stderr}");
-    assert_eq!(files_under(&data.path("out")), ["sort/S-01.txt", "sort/config.toml"]);
+    assert_eq!(files_under(&data.path("out")), [".mottrack.lock", "sort/S-01.txt", "sort/config.toml"]);
 }
 
 #[test]
@@ -85,5 +81,336 @@ fn the_library_refuses_path_like_names_too() {
     let (found, problems) = mottrack::mot::catalog::split_folder(&data.path("data/B/train"), &["../../../e/V".into()]);
     assert!(found.is_empty());
     assert!(problems[0].to_string().contains("plain folder name"), "{}", problems[0]);
-    let _ = stdout_of;
+}
+
+/// The fixture after `mottrack run --variant sort` on both sequences (results in `out/sort`).
+fn with_results() -> DataRoot {
+    let data = fixture();
+    let output = run(&data, &[]);
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    data
+}
+
+fn mkfifo(path: &Path) {
+    let status = std::process::Command::new("mkfifo").arg(path).status().unwrap();
+    assert!(status.success());
+}
+
+fn is_fifo(path: &Path) -> bool {
+    use std::os::unix::fs::FileTypeExt;
+    std::fs::symlink_metadata(path).unwrap().file_type().is_fifo()
+}
+
+/// The 7 MOT16 test result files (one row each) in `dir`.
+fn mot16_results(dir: &Path) {
+    std::fs::create_dir_all(dir).unwrap();
+    for n in ["01", "03", "06", "07", "08", "12", "14"] {
+        std::fs::write(dir.join(format!("MOT16-{n}.txt")), "1,1,10,20,30,60,1,-1,-1,-1\n").unwrap();
+    }
+}
+
+const EVAL: &[&str] = &["eval", "--mot-dir", "data/B/train", "--results", "out", "--format", "csv", "--quiet"];
+
+#[test]
+fn every_output_goes_to_stdout_fifos_devices_and_files_alike() {
+    let data = with_results();
+    let input = ["--mot-dir", "data/B/train", "--results", "out"];
+    let commands: Vec<Vec<&str>> = vec![
+        EVAL.to_vec(),
+        [&["explain"][..], &input, &["--format", "csv"]].concat(),
+        [&["compare"][..], &input, &["--baseline", "sort", "--format", "csv"]].concat(),
+        [&["plot"][..], &input, &["--kind", "bars"]].concat(),
+    ];
+    for command in &commands {
+        let file = data.path("report.out");
+        let _ = std::fs::remove_file(&file);
+        let output = data.mottrack(&[&command[..], &["--output", "report.out"]].concat()).output().unwrap();
+        assert!(output.status.success(), "{command:?}: {}", stderr_of(&output));
+        let expected = std::fs::read(&file).unwrap();
+        assert!(!expected.is_empty());
+
+        // `-` is standard output, and no file named `-` appears.
+        let output = data.mottrack(&[&command[..], &["--output", "-"]].concat()).output().unwrap();
+        assert!(output.status.success(), "{command:?} -: {}", stderr_of(&output));
+        assert_eq!(output.stdout, expected, "{command:?} --output -");
+        assert!(!data.path("-").exists());
+
+        // /dev/stdout is written through (it used to fail: a rename onto /dev).
+        let output = data.mottrack(&[&command[..], &["--output", "/dev/stdout"]].concat()).output().unwrap();
+        assert!(output.status.success(), "{command:?} /dev/stdout: {}", stderr_of(&output));
+        assert_eq!(output.stdout, expected, "{command:?} --output /dev/stdout");
+
+        // A FIFO stays a FIFO and its reader gets the bytes.
+        let fifo = data.path("pipe");
+        let _ = std::fs::remove_file(&fifo);
+        mkfifo(&fifo);
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(fifo).unwrap())
+        };
+        let output = data.mottrack(&[&command[..], &["--output", "pipe"]].concat()).output().unwrap();
+        assert!(output.status.success(), "{command:?} fifo: {}", stderr_of(&output));
+        assert_eq!(reader.join().unwrap(), expected, "{command:?} --output FIFO");
+        assert!(is_fifo(&fifo), "{command:?}: the FIFO was replaced by a regular file");
+
+        // /dev/null is written through and stays a device.
+        let output = data.mottrack(&[&command[..], &["--output", "/dev/null"]].concat()).output().unwrap();
+        assert!(output.status.success(), "{command:?} /dev/null: {}", stderr_of(&output));
+    }
+    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_file() == false);
+
+    // submit: the zip on standard output, the listing on standard error.
+    mot16_results(&data.path("test-results"));
+    let output = data
+        .mottrack(&["submit", "--results", "test-results", "--benchmark", "MOT16", "--output", "-"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert!(output.stdout.starts_with(b"PK\x03\x04"), "a zip on stdout");
+    assert!(stderr_of(&output).contains("packed 7 MOT16 sequences, 7 rows, into standard output"));
+    let output = data
+        .mottrack(&["submit", "--results", "test-results", "--benchmark", "MOT16", "--output", "sub.zip"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert_eq!(std::fs::read(data.path("sub.zip")).unwrap(), output_zip(&data));
+}
+
+fn output_zip(data: &DataRoot) -> Vec<u8> {
+    data.mottrack(&["submit", "--results", "test-results", "--benchmark", "MOT16", "--output", "-"])
+        .output()
+        .unwrap()
+        .stdout
+}
+
+#[test]
+fn outputs_never_replace_the_inputs() {
+    let data = with_results();
+    let result = data.path("out/sort/S-01.txt");
+    let result_bytes = std::fs::read(&result).unwrap();
+    let gt = data.path("data/B/train/S-02/gt/gt.txt");
+    let gt_bytes = std::fs::read(&gt).unwrap();
+    std::os::unix::fs::symlink(&gt, data.path("gt-link.txt")).unwrap();
+    for (output, what) in [
+        ("out/sort/S-01.txt", "the result file of sort on S-01"),
+        ("data/B/train/S-02/gt/gt.txt", "the gt file of S-02"),
+        ("gt-link.txt", "the gt file of S-02"),
+        ("data/B/train/S-01/seqinfo.ini", "the seqinfo.ini of S-01"),
+    ] {
+        for command in [EVAL, &["explain", "--mot-dir", "data/B/train", "--results", "out"]] {
+            let output = data.mottrack(&[command, &["--output", output]].concat()).output().unwrap();
+            let stderr = stderr_of(&output);
+            assert_eq!(output.status.code(), Some(1), "{command:?} {output:?}: {stderr}");
+            assert!(stderr.contains(&format!("is {what} this command reads")), "{stderr}");
+        }
+    }
+    assert_eq!(std::fs::read(&result).unwrap(), result_bytes);
+    assert_eq!(std::fs::read(&gt).unwrap(), gt_bytes);
+
+    // submit onto one of the files it packs.
+    mot16_results(&data.path("test-results"));
+    let packed = data.path("test-results/MOT16-03.txt");
+    let before = std::fs::read(&packed).unwrap();
+    let output = data
+        .mottrack(&[
+            "submit",
+            "--results",
+            "test-results",
+            "--benchmark",
+            "MOT16",
+            "--output",
+            "test-results/MOT16-03.txt",
+        ])
+        .output()
+        .unwrap();
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("is the result file of MOT16-03 it packs"), "{stderr}");
+    assert_eq!(std::fs::read(&packed).unwrap(), before);
+
+    // synth over a folder of unrelated files: refused without --force; with it, only the
+    // benchmark's own files are written and nothing else is deleted.
+    let folder = data.path("mine");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::write(folder.join("README.md"), "my notes").unwrap();
+    std::fs::write(folder.join("notes.txt"), "keep me").unwrap();
+    let output = data.mottrack(&["synth", "--out", "mine", "--quiet"]).output().unwrap();
+    assert_eq!(output.status.code(), Some(1), "{}", stderr_of(&output));
+    assert!(stderr_of(&output).contains("already holds files"), "{}", stderr_of(&output));
+    assert_eq!(std::fs::read_to_string(folder.join("README.md")).unwrap(), "my notes");
+    let output = data.mottrack(&["synth", "--out", "mine", "--force", "--quiet"]).output().unwrap();
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert_eq!(std::fs::read_to_string(folder.join("notes.txt")).unwrap(), "keep me");
+}
+
+/// Two configs named `sort` (the built-in one, and one with `max_age = 5`) in `a.toml`, `b.toml`.
+fn two_configs_one_name(data: &DataRoot) -> [String; 2] {
+    let output = data.mottrack(&["config", "show", "sort"]).output().unwrap();
+    let a = stdout_of(&output);
+    let b = a.replacen("iou_threshold = 0.3 ", "iou_threshold = 0.99", 1);
+    assert_ne!(a, b);
+    std::fs::write(data.path("a.toml"), &a).unwrap();
+    std::fs::write(data.path("b.toml"), &b).unwrap();
+    [a, b]
+}
+
+#[test]
+fn a_run_fails_at_once_on_a_results_folder_another_holds_naming_the_holder() {
+    let data = fixture();
+    std::fs::create_dir_all(data.path("out")).unwrap();
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(data.path("out/.mottrack.lock"))
+        .unwrap();
+    lock.try_lock().unwrap();
+    std::fs::write(data.path("out/.mottrack.lock"), "pid 4242, mottrack run\n").unwrap();
+    let output = run(&data, &[]);
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("is in use by another mottrack command (pid 4242, mottrack run"), "{stderr}");
+    assert!(!data.path("out/sort").exists(), "nothing written");
+    drop(lock);
+    assert!(run(&data, &[]).status.success());
+}
+
+#[test]
+fn concurrent_runs_on_one_results_folder_never_mix_configs() {
+    let data = fixture();
+    let texts = two_configs_one_name(&data);
+    // Each config alone, for reference.
+    let mut expected = Vec::new();
+    for (file, out) in [("a.toml", "ref-a"), ("b.toml", "ref-b")] {
+        let args = ["run", "--mot-dir", "data/B/train", "--config", file, "--no-eval", "--quiet", "--out", out];
+        assert!(data.mottrack(&args).output().unwrap().status.success());
+        let read = |name: &str| std::fs::read(data.path(&format!("{out}/sort/{name}"))).unwrap();
+        expected.push((read("S-01.txt"), read("S-02.txt")));
+    }
+    assert!(expected[0] != expected[1], "the two configs give different results");
+    for round in 0..5 {
+        let children: Vec<std::process::Child> = (0..6)
+            .map(|i| {
+                let file = if i % 2 == 0 { "a.toml" } else { "b.toml" };
+                let args = [
+                    "run",
+                    "--mot-dir",
+                    "data/B/train",
+                    "--config",
+                    file,
+                    "--no-eval",
+                    "--quiet",
+                    "--force",
+                    "--out",
+                    "shared",
+                ];
+                let mut command = std::process::Command::new(assert_cmd::cargo::cargo_bin("mottrack"));
+                command.current_dir(data.dir.path()).args(args).stderr(std::process::Stdio::piped());
+                command.spawn().unwrap()
+            })
+            .collect();
+        let mut succeeded = 0;
+        for child in children {
+            let output = child.wait_with_output().unwrap();
+            let stderr = stderr_of(&output);
+            if output.status.success() {
+                succeeded += 1;
+            } else {
+                assert!(stderr.contains("is in use by another mottrack command (pid "), "round {round}: {stderr}");
+            }
+        }
+        assert!(succeeded >= 1, "round {round}");
+        let config = std::fs::read_to_string(data.path("shared/sort/config.toml")).unwrap();
+        let which = texts.iter().position(|t| *t == config).expect("config.toml is one of the two configs");
+        let read = |name: &str| std::fs::read(data.path(&format!("shared/sort/{name}"))).unwrap();
+        let files = (read("S-01.txt"), read("S-02.txt"));
+        assert!(files == expected[which], "round {round}: config.toml describes its files");
+    }
+}
+
+#[test]
+fn temporary_files_of_killed_runs_are_removed_and_never_packed_or_read() {
+    let data = with_results();
+    // pid 4294967295 is above any Linux pid_max: never alive. pid 1 always is.
+    let dead = data.path("out/sort/.S-01.txt.tmp4294967295");
+    let alive = data.path("out/sort/.S-01.txt.tmp1");
+    std::fs::write(&dead, "1,1,0,0,1,1,1,-1,-1,-1\n").unwrap();
+    std::fs::write(&alive, "partial").unwrap();
+    // eval never reads them, and says so with -v.
+    let output = data
+        .mottrack(&["-v", "eval", "--mot-dir", "data/B/train", "--results", "out", "--format", "csv"])
+        .output()
+        .unwrap();
+    let stderr = stderr_of(&output);
+    assert!(output.status.success(), "{stderr}");
+    assert!(stderr.contains(".S-01.txt.tmp1 (a hidden or temporary file, never read)"), "{stderr}");
+    let output = run(&data, &[]);
+    let stderr = stderr_of(&output);
+    assert!(output.status.success(), "{stderr}");
+    assert!(
+        stderr.contains(&format!(
+            "note: removed {}, a temporary file left by process 4294967295, which is no longer running",
+            Path::new("out/sort/.S-01.txt.tmp4294967295").display()
+        )),
+        "{stderr}"
+    );
+    assert!(!dead.exists());
+    assert!(alive.exists(), "the temporary file of a live process stays");
+
+    // submit skips them (said with -v) and never packs them.
+    mot16_results(&data.path("test-results"));
+    std::fs::write(data.path("test-results/.MOT16-01.txt.tmp4294967295"), "1,1,0,0,1,1,1\n").unwrap();
+    let output = data
+        .mottrack(&["-v", "submit", "--results", "test-results", "--benchmark", "MOT16", "--output", "sub.zip"])
+        .output()
+        .unwrap();
+    let stderr = stderr_of(&output);
+    assert!(output.status.success(), "{stderr}");
+    assert!(stderr.contains(".MOT16-01.txt.tmp4294967295 (a hidden or temporary file)"), "{stderr}");
+    assert!(stdout_of(&output).contains("packed 7 MOT16 sequences, 7 rows"), "{}", stdout_of(&output));
+    let zip = std::fs::read(data.path("sub.zip")).unwrap();
+    assert!(!zip.windows(4).any(|w| w == b".tmp"), "no temporary file in the zip");
+}
+
+#[test]
+fn links_out_of_a_results_folder_and_non_files_named_seq_txt_are_refused_as_what_they_are() {
+    let data = with_results();
+    std::fs::write(data.path("secret.txt"), "SECRET-FIRST-LINE\n").unwrap();
+    let target = data.path("out/sort/S-02.txt");
+    let secret = data.path("secret.txt");
+    let cases: Vec<(&str, Box<dyn Fn(&Path)>)> = vec![
+        ("is a link to", Box::new(move |p: &Path| std::os::unix::fs::symlink(&secret, p).unwrap())),
+        ("is a folder, not a file", Box::new(|p: &Path| std::fs::create_dir(p).unwrap())),
+        ("is a FIFO, not a file", Box::new(|p: &Path| mkfifo(p))),
+        (
+            "is a dangling link (to nowhere.txt",
+            Box::new(|p: &Path| std::os::unix::fs::symlink("nowhere.txt", p).unwrap()),
+        ),
+    ];
+    for (needle, make) in &cases {
+        std::fs::remove_file(&target).or_else(|_| std::fs::remove_dir(&target)).unwrap();
+        make(&target);
+        let output = data.mottrack(EVAL).timeout(std::time::Duration::from_secs(20)).output().unwrap();
+        let stderr = stderr_of(&output);
+        assert_eq!(output.status.code(), Some(1), "{needle}: {stderr}");
+        assert!(stderr.contains(&format!("S-02.txt: {needle}")), "{needle}: {stderr}");
+        assert!(!stderr.contains("SECRET") && !stderr.contains("not found"), "{stderr}");
+    }
+
+    mot16_results(&data.path("test-results"));
+    let target = data.path("test-results/MOT16-06.txt");
+    for (needle, make) in &cases {
+        std::fs::remove_file(&target).or_else(|_| std::fs::remove_dir(&target)).unwrap();
+        make(&target);
+        let output = data
+            .mottrack(&["submit", "--results", "test-results", "--benchmark", "MOT16", "--output", "sub.zip"])
+            .timeout(std::time::Duration::from_secs(20))
+            .output()
+            .unwrap();
+        let stderr = stderr_of(&output);
+        assert_eq!(output.status.code(), Some(1), "{needle}: {stderr}");
+        assert!(stderr.contains(&format!("MOT16-06.txt: {needle}")), "{needle}: {stderr}");
+        assert!(!stderr.contains("missing") && !stderr.contains("SECRET"), "{needle}: {stderr}");
+        assert!(!data.path("sub.zip").exists());
+    }
 }

@@ -39,7 +39,8 @@ pub struct CompareArgs {
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
 
-    /// Write to FILE (atomically) instead of standard output.
+    /// Write to FILE instead of standard output (`-`: standard output; a FIFO or device is
+    /// written through, a regular file replaced atomically; an input file is refused).
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
 }
@@ -67,6 +68,6 @@ pub fn comparison(
 /// Runs `mottrack compare`.
 pub fn execute(args: CompareArgs, common: &Common) -> Result<ExitCode> {
     let comparison = comparison(&args.input, common, &args.baseline, &args.others, args.window)?;
-    emit(&render(&comparison, args.format), args.output.as_deref())?;
+    emit(&render(&comparison, args.format), args.output.as_deref(), &args.input.config(common)?)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -71,7 +71,9 @@ pub struct EvalArgs {
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
 
-    /// Write the report to FILE (atomically) instead of standard output.
+    /// Write the report to FILE instead of standard output (`-`: standard output). A regular
+    /// file is replaced atomically; a FIFO or device is written through. The evaluation's
+    /// own inputs (gt, seqinfo.ini, result files) are refused.
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
 
@@ -138,6 +140,47 @@ pub fn split_dir(
     }
 }
 
+/// Refuses an `--output` that is one of the files an evaluation of `config` reads: a
+/// `gt.txt`, a `seqinfo.ini` or a tracker's result file (the same file, by device and inode).
+pub fn refuse_inputs(output: &std::path::Path, config: &EvalConfig) -> Result<()> {
+    use crate::eval::layout::{find_sequences, find_trackers};
+    let Ok(sequences) = find_sequences(&config.mot_dir, &config.sequences) else { return Ok(()) };
+    let trackers = find_trackers(&config.results, &sequences).unwrap_or_default();
+    let mut inputs: Vec<(PathBuf, String)> = Vec::new();
+    for sequence in &sequences {
+        inputs.push((sequence.gt_path.clone(), format!("the gt file of {}", sequence.name)));
+        if let Some(dir) = sequence.gt_path.parent().and_then(std::path::Path::parent) {
+            inputs.push((dir.join("seqinfo.ini"), format!("the seqinfo.ini of {}", sequence.name)));
+        }
+        for tracker in &trackers {
+            inputs.push((
+                tracker.file(&sequence.name),
+                format!("the result file of {} on {}", tracker.name, sequence.name),
+            ));
+        }
+    }
+    crate::io::atomic::refuse_input(output, inputs.iter().map(|(p, w)| (p.as_path(), w.clone())))?;
+    Ok(())
+}
+
+/// The hidden files (temporary files of interrupted writers among them) in the tracker
+/// folders of `config`: never read, listed with `-v`.
+fn hidden_files(config: &EvalConfig) -> Vec<PathBuf> {
+    use crate::eval::layout::{find_sequences, find_trackers};
+    let Ok(sequences) = find_sequences(&config.mot_dir, &config.sequences) else { return Vec::new() };
+    let mut found = Vec::new();
+    for tracker in find_trackers(&config.results, &sequences).unwrap_or_default() {
+        for entry in std::fs::read_dir(&tracker.data_dir).into_iter().flatten().flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if crate::io::entry::is_hidden(&name) && name != crate::io::lock::LOCK_FILE {
+                found.push(entry.path());
+            }
+        }
+    }
+    found.sort();
+    found
+}
+
 impl EvalArgs {
     /// The validated configuration.
     pub fn config(&self, common: &Common) -> Result<EvalConfig> {
@@ -167,6 +210,11 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
     let config = args.config(common)?;
     let pool = crate::cli::thread_pool(args.threads)?;
     let evaluation = pool.install(|| eval::evaluate(&config))?;
+    if common.verbose {
+        for path in hidden_files(&config) {
+            eprintln!("note: ignored {} (a hidden or temporary file, never read)", path.display());
+        }
+    }
     let report = eval::render(&evaluation, args.format);
     let machine_readable = matches!(args.format, Format::Csv | Format::Json);
     if machine_readable && !common.quiet && evaluation.benchmark_source != eval::BenchmarkSource::Given {
@@ -175,8 +223,9 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
     }
     // The report file first: if it cannot be written, no TrackEval file is left behind.
     if let Some(path) = &args.output {
-        crate::io::atomic::write_atomic(path, report.as_bytes())?;
-        if !common.quiet {
+        refuse_inputs(path, &config)?;
+        crate::io::atomic::write_output(path, report.as_bytes())?;
+        if !common.quiet && !crate::io::atomic::is_stdout(path) {
             eprintln!("wrote {}", path.display());
         }
     }

@@ -79,14 +79,19 @@ impl InputArgs {
 
     /// A rayon pool of --threads workers, for the evaluation to run on.
     pub fn pool(&self) -> Result<rayon::ThreadPool> {
-        crate::cli::thread_pool(self.threads)
+        Ok(crate::cli::thread_pool(self.threads)?)
     }
 }
 
-/// Writes `text` to `output` atomically, or to standard output.
-pub fn emit(text: &str, output: Option<&Path>) -> Result<()> {
+/// Writes `text` to `output` ([`crate::io::atomic::write_output`]: `-` is standard output,
+/// a FIFO or device is written through), or to standard output; an output that is one of
+/// the inputs of `config` is refused.
+pub fn emit(text: &str, output: Option<&Path>, config: &EvalConfig) -> Result<()> {
     match output {
-        Some(path) => crate::io::atomic::write_atomic(path, text.as_bytes()),
+        Some(path) => {
+            crate::cli::eval::refuse_inputs(path, config)?;
+            Ok(crate::io::atomic::write_output(path, text.as_bytes())?)
+        }
         None => {
             let mut stdout = std::io::stdout().lock();
             stdout.write_all(text.as_bytes())?;
@@ -119,7 +124,8 @@ pub struct ExplainArgs {
     #[arg(long, value_enum, default_value_t = EventFormat::Table)]
     pub format: EventFormat,
 
-    /// Write to FILE (atomically) instead of standard output.
+    /// Write to FILE instead of standard output (`-`: standard output; a FIFO or device is
+    /// written through, a regular file replaced atomically; an input file is refused).
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
 }
@@ -129,6 +135,6 @@ pub fn execute(args: ExplainArgs, common: &Common) -> Result<ExitCode> {
     let config = args.input.config(common)?;
     let explanation = args.input.pool()?.install(|| events::explain(&config))?;
     let selection = EventSelection { kinds: args.kind.clone(), summary: args.summary };
-    emit(&render(&explanation, &selection, args.format), args.output.as_deref())?;
+    emit(&render(&explanation, &selection, args.format), args.output.as_deref(), &config)?;
     Ok(ExitCode::SUCCESS)
 }

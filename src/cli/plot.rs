@@ -37,7 +37,8 @@ pub struct PlotArgs {
     #[arg(long, value_enum)]
     pub kind: PlotKind,
 
-    /// The SVG file to write (atomically); `-` for standard output.
+    /// The SVG file to write; `-` for standard output (a FIFO or device is written through,
+    /// a regular file replaced atomically; an input file is refused).
     #[arg(long, value_name = "FILE.svg")]
     pub output: PathBuf,
 }
@@ -78,7 +79,6 @@ pub fn execute(args: PlotArgs, common: &Common) -> Result<ExitCode> {
             plot::timeline(events, &tracker.name)?.svg
         }
     };
-    let output = if args.output.as_os_str() == "-" { None } else { Some(args.output.as_path()) };
-    emit(&svg, output)?;
+    emit(&svg, Some(args.output.as_path()), &input.config(common)?)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -55,7 +55,8 @@ pub fn write_report(
     let page = html::page(&comparison)?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join("index.html");
-    crate::io::atomic::write_atomic(&path, page.as_bytes())?;
+    crate::cli::eval::refuse_inputs(&path, &input.config(common)?)?;
+    crate::io::atomic::write_output(&path, page.as_bytes())?;
     Ok(path)
 }
 

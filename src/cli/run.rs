@@ -239,6 +239,12 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
     for warning in &plan.warnings {
         eprintln!("warning: {}", warning.0);
     }
+    for (path, pid) in &plan.removed_temporaries {
+        eprintln!(
+            "note: removed {}, a temporary file left by process {pid}, which is no longer running",
+            path.display()
+        );
+    }
     if !common.quiet {
         for (input, file) in &plan.inputs {
             let sequence = match input {

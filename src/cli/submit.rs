@@ -5,7 +5,7 @@ use crate::cli::Common;
 use crate::mot::Split;
 use crate::mot::catalog::DataRoot;
 use crate::submit::layout::Benchmark;
-use crate::submit::{SubmitConfig, SubmitError, pack, tracker_folder};
+use crate::submit::{SubmitConfig, pack, tracker_folder};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -40,7 +40,8 @@ pub struct SubmitArgs {
     /// checks; the server refuses incomplete submissions). Missing ones are listed.
     #[arg(long)]
     pub allow_missing: bool,
-    /// The zip to write (atomically; replaced if it exists).
+    /// The zip to write (atomically; replaced if it exists); `-` for standard output, and a
+    /// FIFO or device is written through. One of the files it packs is refused.
     #[arg(long, value_name = "FILE.zip")]
     pub output: PathBuf,
 }
@@ -84,16 +85,24 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
             config.results_dir.parent().unwrap_or(&config.results_dir).display()
         );
     }
-    let packed = match pack(&config) {
-        Ok(packed) => packed,
-        Err(SubmitError::Rejected(rejection)) => anyhow::bail!("{rejection}"),
-        Err(SubmitError::Other(error)) => return Err(error),
-    };
+    let packed = pack(&config)?;
     if !common.quiet {
-        for path in &packed.skipped {
-            eprintln!("note: skipped {} (not a .txt result file)", path.display());
+        for (path, reason) in &packed.skipped {
+            let hidden = *reason != "not a .txt result file";
+            if !hidden || common.verbose {
+                eprintln!("note: skipped {} ({reason})", path.display());
+            }
         }
     }
+    // With `--output -` the zip is standard output: the listing goes to standard error.
+    let to_stdout = crate::io::atomic::is_stdout(&config.out);
+    let say = |line: String| {
+        if to_stdout {
+            eprintln!("{line}");
+        } else {
+            println!("{line}");
+        }
+    };
     if !packed.missing.is_empty() {
         eprintln!(
             "note: {} expected sequence{} missing and not packed (--allow-missing): {}",
@@ -109,21 +118,21 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
             Some(length) => format!("{} of {length} frames", summary.frames),
             None => format!("{} frames", summary.frames),
         };
-        println!(
+        say(format!(
             "  {:<width$} {:>8} rows  {:>5} ids  {frames}",
             crate::submit::layout::entry_name(&sequence.sequence),
             summary.rows,
             summary.ids
-        );
+        ));
     }
-    println!(
+    say(format!(
         "packed {} {} sequence{}, {} rows, into {} ({} bytes)",
         packed.sequences.len(),
         config.benchmark,
         if packed.sequences.len() == 1 { "" } else { "s" },
         packed.total_rows(),
-        packed.out.display(),
+        if to_stdout { "standard output".to_string() } else { packed.out.display().to_string() },
         packed.zip_bytes
-    );
+    ));
     Ok(ExitCode::SUCCESS)
 }

@@ -7,6 +7,7 @@
 //! `data/`) is a tracker, e.g. `mottrack run`'s `results/<variant>/<SEQ>.txt`. Other files
 //! (such as a variant's `config.toml`) are ignored.
 
+use crate::io::entry::Entry;
 use crate::mot::seqinfo::SeqInfo;
 use crate::mot::suggest::{did_you_mean, nearest};
 use anyhow::{Context, Result, bail};
@@ -61,9 +62,10 @@ fn subfolders(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
     Ok(crate::mot::catalog::subfolders(dir))
 }
 
-/// Whether `dir` holds the result file of any of `sequences`.
+/// Whether `dir` holds the result file of any of `sequences` (or anything of that name,
+/// which [`check_tracker_files`] then reports as what it is).
 fn has_results(dir: &Path, sequences: &[SequenceInput]) -> bool {
-    sequences.iter().any(|s| dir.join(format!("{}.txt", s.name)).is_file())
+    is_dir(dir) && sequences.iter().any(|s| Entry::of(&dir.join(format!("{}.txt", s.name)), dir).exists())
 }
 
 /// The sequences of `mot_dir`: `requested` ones, or every folder with `gt/gt.txt`.
@@ -160,13 +162,19 @@ pub fn find_trackers(results: &Path, sequences: &[SequenceInput]) -> Result<Vec<
 }
 
 /// TrackEval's upfront check that every tracker has a file for every sequence: every missing
-/// file is listed, one line each.
+/// file is listed, one line each, and so is every entry of that name that is not a file of
+/// the tracker's folder (a folder, FIFO, dangling link or link out of the folder: never read).
 pub fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput]) -> Result<()> {
     let mut missing = Vec::new();
+    let mut not_files = false;
     for tracker in trackers {
         for sequence in sequences {
             let path = tracker.file(&sequence.name);
-            if !path.is_file() {
+            let entry = Entry::of(&path, &tracker.data_dir);
+            if let Some(problem) = entry.problem() {
+                not_files = true;
+                missing.push(format!("{}: {problem}", path.display()));
+            } else if entry == Entry::Missing {
                 missing.push(format!(
                     "{}: Tracker file not found: {}/{}.txt (sequence {})",
                     path.display(),
@@ -180,7 +188,11 @@ pub fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput
     match missing.len() {
         0 => Ok(()),
         1 => bail!("{}", missing[0]),
-        n => bail!("{n} tracker files are missing:\n  {}", missing.join("\n  ")),
+        n => bail!(
+            "{n} tracker files are missing{}:\n  {}",
+            if not_files { " or not files" } else { "" },
+            missing.join("\n  ")
+        ),
     }
 }
 

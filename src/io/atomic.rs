@@ -1,30 +1,182 @@
-//! Atomic file output: write a temporary file beside the target, then rename it, so a
-//! failed or interrupted run never leaves a half-written file.
+//! File output, the one way every command writes a file.
+//!
+//! [`write_atomic`] writes a temporary file `.<name>.tmp<PID>` beside the target, then
+//! renames it, so a failed or interrupted run never leaves a half-written file.
+//! [`write_output`] is what every `--output FILE` goes through: `-` is standard output; a
+//! path that exists and is not a regular file (a FIFO, a terminal, `/dev/null`,
+//! `/dev/stdout`) is opened and written through, never replaced by a regular file; a
+//! regular file (or a link to one: its target) or a new path is written atomically.
+//! [`refuse_input`] refuses an output that is one of the command's inputs (same file:
+//! device and inode), and [`remove_stale_temporaries`] removes the temporary files that
+//! killed processes left behind.
 
-use anyhow::{Context, Result};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// Why a file could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum WriteError {
+    /// A file-system operation failed.
+    #[error("cannot {action} {}: {source}", path.display())]
+    Io {
+        /// What was being done ("create folder", "write", "rename ... to").
+        action: String,
+        /// The path it was done to.
+        path: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// The output path is a folder.
+    #[error("{}: is a folder, not a file; give a file name", .0.display())]
+    IsFolder(PathBuf),
+    /// The output is one of the command's inputs.
+    #[error("{}: is {what} this command reads; choose another output path", output.display())]
+    IsInput {
+        /// The output path as given.
+        output: PathBuf,
+        /// What the input is ("the result file ...", "the gt file ...").
+        what: String,
+    },
+}
+
+fn io_error(action: impl Into<String>, path: &Path) -> impl FnOnce(std::io::Error) -> WriteError {
+    let action = action.into();
+    let path = path.to_path_buf();
+    move |source| WriteError::Io { action, path, source }
+}
+
+/// The temporary file [`write_atomic`] writes beside `path` (`.<name>.tmp<PID>`).
+pub fn temporary_path(path: &Path) -> PathBuf {
+    let parent = parent_of(path);
+    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    parent.join(format!(".{file_name}{TEMPORARY_INFIX}{}", std::process::id()))
+}
+
+/// What separates a target's name from the writer's PID in a temporary file name.
+pub const TEMPORARY_INFIX: &str = ".tmp";
+
+fn parent_of(path: &Path) -> &Path {
+    path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."))
+}
 
 /// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename),
 /// creating the parent folder if needed.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let parent = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    std::fs::create_dir_all(parent).with_context(|| format!("cannot create folder {}", parent.display()))?;
-    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let temporary = parent.join(format!(".{file_name}.tmp{}", std::process::id()));
-    let result = (|| -> Result<()> {
-        let mut file =
-            std::fs::File::create(&temporary).with_context(|| format!("cannot create {}", temporary.display()))?;
-        file.write_all(bytes).with_context(|| format!("cannot write {}", temporary.display()))?;
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    let parent = parent_of(path);
+    std::fs::create_dir_all(parent).map_err(io_error("create folder", parent))?;
+    let temporary = temporary_path(path);
+    let result = (|| -> Result<(), WriteError> {
+        let mut file = std::fs::File::create(&temporary).map_err(io_error("create", &temporary))?;
+        file.write_all(bytes).map_err(io_error("write", &temporary))?;
         file.sync_all().ok();
-        std::fs::rename(&temporary, path)
-            .with_context(|| format!("cannot rename {} to {}", temporary.display(), path.display()))?;
+        std::fs::rename(&temporary, path).map_err(io_error(format!("rename {} to", temporary.display()), path))?;
         Ok(())
     })();
     if result.is_err() {
         let _ = std::fs::remove_file(&temporary);
     }
     result
+}
+
+/// Whether `path` means standard output (`-`).
+pub fn is_stdout(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Writes an `--output`: `-` to standard output; an existing path that is not a regular
+/// file (FIFO, character device, `/dev/stdout`, `/dev/fd/N`) opened and written through;
+/// a link to a regular file through its target, atomically; a regular file or a new path
+/// atomically ([`write_atomic`]). A folder is refused.
+pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
+    if is_stdout(path) {
+        let mut stdout = std::io::stdout().lock();
+        stdout.write_all(bytes).map_err(io_error("write", Path::new("standard output")))?;
+        return stdout.flush().map_err(io_error("write", Path::new("standard output")));
+    }
+    let descriptor = path.starts_with("/dev/fd") || path.starts_with("/proc/self/fd") || {
+        let text = path.as_os_str();
+        text == "/dev/stdout" || text == "/dev/stderr"
+    };
+    match std::fs::metadata(path) {
+        Ok(metadata) if metadata.is_dir() => Err(WriteError::IsFolder(path.to_path_buf())),
+        Ok(metadata) if !metadata.is_file() || descriptor => {
+            // Written through: an open descriptor (appended to, as the shell opened it), a
+            // FIFO or a device keeps being what it is.
+            let mut file = std::fs::OpenOptions::new()
+                .write(true)
+                .append(descriptor)
+                .open(path)
+                .map_err(io_error("open", path))?;
+            file.write_all(bytes).map_err(io_error("write", path))?;
+            file.flush().map_err(io_error("write", path))
+        }
+        Ok(_) if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink()) => {
+            let target = path.canonicalize().map_err(io_error("resolve the link", path))?;
+            write_atomic(&target, bytes)
+        }
+        _ => write_atomic(path, bytes),
+    }
+}
+
+/// Whether `a` and `b` are the same existing file (device and inode; links followed).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::metadata(a), std::fs::metadata(b)) {
+        (Ok(a), Ok(b)) => same_inode(&a, &b),
+        _ => false,
+    }
+}
+
+#[cfg(unix)]
+fn same_inode(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    a.dev() == b.dev() && a.ino() == b.ino()
+}
+
+#[cfg(not(unix))]
+fn same_inode(_: &std::fs::Metadata, _: &std::fs::Metadata) -> bool {
+    false
+}
+
+/// Refuses `output` when it is one of `inputs` (each with a few words saying what it is,
+/// e.g. "the result file of dice on S-01"). Only existing regular files can clash:
+/// standard output, FIFOs and devices are never inputs.
+pub fn refuse_input<'a>(output: &Path, inputs: impl IntoIterator<Item = (&'a Path, String)>) -> Result<(), WriteError> {
+    if is_stdout(output) || !std::fs::metadata(output).is_ok_and(|m| m.is_file()) {
+        return Ok(());
+    }
+    for (input, what) in inputs {
+        if same_file(output, input) {
+            return Err(WriteError::IsInput { output: output.to_path_buf(), what });
+        }
+    }
+    Ok(())
+}
+
+/// A temporary file of [`write_atomic`] in `dir` whose writer is no longer running:
+/// `.<name>.tmp<PID>` with no `/proc/<PID>` (on systems without `/proc`, none is stale).
+/// Returns the PID.
+pub fn stale_temporary(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?;
+    let at = rest.rfind(TEMPORARY_INFIX)?;
+    let pid: u32 = rest[at + TEMPORARY_INFIX.len()..].parse().ok()?;
+    if at == 0 || pid == std::process::id() || !Path::new("/proc/self").is_dir() {
+        return None;
+    }
+    (!Path::new("/proc").join(pid.to_string()).exists()).then_some(pid)
+}
+
+/// Removes the stale temporary files (see [`stale_temporary`]) directly in `dir`; returns
+/// the removed paths with their writers' PIDs. Only regular files are removed.
+pub fn remove_stale_temporaries(dir: &Path) -> Vec<(PathBuf, u32)> {
+    let mut removed = Vec::new();
+    for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
+        let Some(pid) = stale_temporary(&entry.file_name().to_string_lossy()) else { continue };
+        if entry.file_type().is_ok_and(|t| t.is_file()) && std::fs::remove_file(entry.path()).is_ok() {
+            removed.push((entry.path(), pid));
+        }
+    }
+    removed.sort();
+    removed
 }
 
 #[cfg(test)]
@@ -40,5 +192,28 @@ mod tests {
         assert_eq!(std::fs::read(&path).unwrap(), b"two");
         let names: Vec<_> = std::fs::read_dir(path.parent().unwrap()).unwrap().collect();
         assert_eq!(names.len(), 1, "no temporary file is left behind");
+    }
+
+    #[test]
+    fn a_link_to_a_file_stays_a_link() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target.txt");
+        std::fs::write(&target, "old").unwrap();
+        let link = dir.path().join("link.txt");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        write_output(&link, b"new").unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        assert!(matches!(write_output(dir.path(), b"x"), Err(WriteError::IsFolder(_))));
+        assert!(same_file(&link, &target) && !same_file(&link, dir.path()));
+    }
+
+    #[test]
+    fn temporary_names_of_dead_writers_are_stale() {
+        assert_eq!(stale_temporary(".S.txt.tmp4294967295"), Some(4294967295));
+        assert_eq!(stale_temporary(&format!(".S.txt.tmp{}", std::process::id())), None, "this process");
+        assert_eq!(stale_temporary(".S.txt.tmp1"), None, "pid 1 is alive");
+        assert_eq!(stale_temporary("S.txt.tmp4294967295"), None, "not hidden");
+        assert_eq!(stale_temporary(".S.txt.tmpx"), None);
     }
 }

@@ -2,7 +2,6 @@
 //! timestamp (1980-01-01 00:00), fixed Unix permissions (0644) and no extra fields, so the
 //! same files always give the same bytes.
 
-use anyhow::{Context, Result};
 use std::io::{Cursor, Write};
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, System, ZipWriter};
@@ -12,8 +11,23 @@ const DEFLATE_LEVEL: i64 = 6;
 /// The permissions of every entry (`rw-r--r--`).
 const ENTRY_PERMISSIONS: u32 = 0o644;
 
+/// Why the zip could not be made (in memory: only the zip library can fail).
+#[derive(Debug, thiserror::Error)]
+#[error("cannot {action} the zip: {message}")]
+pub struct ArchiveError {
+    /// What was being done ("add MOT16-01.txt to").
+    pub action: String,
+    /// The zip library's reason.
+    pub message: String,
+}
+
+fn failed(action: impl Into<String>) -> impl FnOnce(&dyn std::fmt::Display) -> ArchiveError {
+    let action = action.into();
+    move |e| ArchiveError { action, message: e.to_string() }
+}
+
 /// Builds a zip holding `entries` (name, contents), in name order whatever the input order.
-pub fn zip_bytes(entries: &[(String, Vec<u8>)]) -> Result<Vec<u8>> {
+pub fn zip_bytes(entries: &[(String, Vec<u8>)]) -> Result<Vec<u8>, ArchiveError> {
     let mut sorted: Vec<&(String, Vec<u8>)> = entries.iter().collect();
     sorted.sort_by(|a, b| a.0.cmp(&b.0));
     let options = SimpleFileOptions::default()
@@ -24,10 +38,10 @@ pub fn zip_bytes(entries: &[(String, Vec<u8>)]) -> Result<Vec<u8>> {
         .system(System::Unix);
     let mut writer = ZipWriter::new(Cursor::new(Vec::new()));
     for (name, contents) in sorted {
-        writer.start_file(name.as_str(), options).with_context(|| format!("cannot add {name} to the zip"))?;
-        writer.write_all(contents).with_context(|| format!("cannot write {name} into the zip"))?;
+        writer.start_file(name.as_str(), options).map_err(|e| failed(format!("add {name} to"))(&e))?;
+        writer.write_all(contents).map_err(|e| failed(format!("write {name} into"))(&e))?;
     }
-    let cursor = writer.finish().context("cannot finish the zip")?;
+    let cursor = writer.finish().map_err(|e| failed("finish")(&e))?;
     Ok(cursor.into_inner())
 }
 

@@ -10,9 +10,9 @@ pub mod layout;
 pub mod results_file;
 
 use crate::error::InputError;
-use crate::io::atomic::write_atomic;
+use crate::io::atomic::{WriteError, refuse_input, write_output};
+use crate::io::entry::{Entry, is_hidden};
 use crate::mot::seqinfo::SeqInfo;
-use anyhow::Context;
 use layout::{Benchmark, entry_name};
 use results_file::ResultsFileSummary;
 use std::collections::BTreeSet;
@@ -56,8 +56,9 @@ pub struct Packed {
     pub sequences: Vec<PackedSequence>,
     /// Expected sequences that were absent (only with `allow_missing`).
     pub missing: Vec<String>,
-    /// Files and folders in the results folders that are not result files (`config.toml`, ...).
-    pub skipped: Vec<PathBuf>,
+    /// Files and folders in the results folders that are not result files (`config.toml`,
+    /// hidden and temporary files, ...), each with the reason.
+    pub skipped: Vec<(PathBuf, &'static str)>,
     /// The zip's path.
     pub out: PathBuf,
     /// The zip's size in bytes.
@@ -125,9 +126,42 @@ pub enum SubmitError {
     /// The inputs do not validate; nothing was written.
     #[error("{0}")]
     Rejected(Rejection),
-    /// A folder could not be read or the zip could not be written.
+    /// `--results` holds several trackers' folders.
+    #[error(
+        "{} holds the results of {} trackers ({}); a submission is one tracker: pass --results {}",
+        dir.display(),
+        names.len(),
+        names.join(", "),
+        dir.join(&names[0]).display()
+    )]
+    SeveralTrackers {
+        /// The folder.
+        dir: PathBuf,
+        /// The tracker folders in it.
+        names: Vec<String>,
+    },
+    /// A results folder could not be listed.
+    #[error("cannot read the results folder {}: {source}", dir.display())]
+    Unreadable {
+        /// The folder.
+        dir: PathBuf,
+        /// The operating system's reason.
+        source: std::io::Error,
+    },
+    /// No expected result file was found.
+    #[error("no {benchmark} result files in {}, nothing to pack", dir.display())]
+    NothingToPack {
+        /// The benchmark.
+        benchmark: Benchmark,
+        /// The results folder.
+        dir: PathBuf,
+    },
+    /// The zip could not be made.
     #[error(transparent)]
-    Other(#[from] anyhow::Error),
+    Archive(#[from] archive::ArchiveError),
+    /// The zip could not be written, or would replace one of the files packed.
+    #[error(transparent)]
+    Write(#[from] WriteError),
 }
 
 /// The folder of one tracker's result files that `dir` means: `dir` itself when it holds
@@ -154,13 +188,10 @@ pub fn tracker_folder(dir: &Path) -> Result<(PathBuf, Option<String>), SubmitErr
         [(name, path)] => Ok((path.clone(), Some(name.clone()))),
         several => {
             let names: Vec<&str> = several.iter().map(|(n, _)| n.as_str()).collect();
-            Err(SubmitError::Other(anyhow::anyhow!(
-                "{} holds the results of {} trackers ({}); a submission is one tracker: pass --results {}",
-                dir.display(),
-                names.len(),
-                names.join(", "),
-                dir.join(names[0]).display()
-            )))
+            Err(SubmitError::SeveralTrackers {
+                dir: dir.to_path_buf(),
+                names: names.iter().map(|n| n.to_string()).collect(),
+            })
         }
     }
 }
@@ -204,21 +235,30 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
         let listing = list_folder(&source.dir)?;
         let mut present = BTreeSet::new();
         for path in listing {
-            let is_result_file = path.is_file() && path.extension().is_some_and(|e| e == "txt");
-            if !is_result_file {
-                skipped.push(path);
+            let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            if is_hidden(&name) {
+                skipped.push((path, "a hidden or temporary file"));
+                continue;
+            }
+            if path.extension().is_none_or(|e| e != "txt") {
+                skipped.push((path, "not a .txt result file"));
                 continue;
             }
             let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-            if source.expected.contains(&stem) {
-                present.insert(stem.clone());
-                let split =
-                    if config.benchmark.train_sequences().contains(&stem) { Split::Train } else { source.split };
-                found.push((stem, path, split));
-            } else {
+            if !source.expected.contains(&stem) {
                 let reason = unexpected_reason(config, &stem);
                 rejection.unexpected.push((path, reason));
+                continue;
             }
+            // Present, whatever it is: a folder, FIFO or link out of the folder named
+            // `SEQ.txt` is reported as what it is, not as missing.
+            present.insert(stem.clone());
+            if let Some(problem) = Entry::of(&path, &source.dir).problem() {
+                rejection.problems.push(InputError::file(&path, problem));
+                continue;
+            }
+            let split = if config.benchmark.train_sequences().contains(&stem) { Split::Train } else { source.split };
+            found.push((stem, path, split));
         }
         missing.extend(source.expected.iter().filter(|name| !present.contains(*name)).cloned());
     }
@@ -260,25 +300,25 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
         return Err(SubmitError::Rejected(rejection));
     }
     if sequences.is_empty() {
-        return Err(SubmitError::Other(anyhow::anyhow!(
-            "no {} result files in {}, nothing to pack",
-            config.benchmark,
-            config.results_dir.display()
-        )));
+        return Err(SubmitError::NothingToPack { benchmark: config.benchmark, dir: config.results_dir.clone() });
     }
     sequences.sort_by(|a, b| a.sequence.cmp(&b.sequence));
+    refuse_input(
+        &config.out,
+        sequences.iter().map(|s| (s.source.as_path(), format!("the result file of {} it packs", s.sequence))),
+    )?;
     let zip = archive::zip_bytes(&entries)?;
-    write_atomic(&config.out, &zip)?;
+    write_output(&config.out, &zip)?;
     Ok(Packed { sequences, missing, skipped, out: config.out.clone(), zip_bytes: zip.len() })
 }
 
 /// The entries of a folder, sorted by name.
-fn list_folder(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
-    let reader = std::fs::read_dir(dir).with_context(|| format!("cannot read the results folder {}", dir.display()))?;
+fn list_folder(dir: &Path) -> Result<Vec<PathBuf>, SubmitError> {
+    let unreadable = |source| SubmitError::Unreadable { dir: dir.to_path_buf(), source };
+    let reader = std::fs::read_dir(dir).map_err(unreadable)?;
     let mut paths = Vec::new();
     for entry in reader {
-        let entry = entry.with_context(|| format!("cannot list {}", dir.display()))?;
-        paths.push(entry.path());
+        paths.push(entry.map_err(unreadable)?.path());
     }
     paths.sort();
     Ok(paths)

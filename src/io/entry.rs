@@ -1,0 +1,110 @@
+//! What an entry of a results folder is, for the readers that list one (`eval`, `submit`):
+//! a regular file, or something that only looks like one by its name (a folder, FIFO or
+//! device named `SEQ.txt`, a dangling link, a link to a file outside the folder). Each
+//! non-file is reported as what it is, never as "missing" and never followed out of the
+//! folder.
+
+use std::path::{Path, PathBuf};
+
+/// What a path in a results folder is.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Entry {
+    /// Nothing of that name.
+    Missing,
+    /// A regular file, or a link to one inside the folder.
+    File,
+    /// Not a regular file: "a folder", "a FIFO", "a socket", "a device".
+    NotFile(&'static str),
+    /// A link whose target does not exist.
+    DanglingLink(PathBuf),
+    /// A link to a file outside the folder.
+    LinkOutside(PathBuf),
+}
+
+impl Entry {
+    /// What `path`, an entry of `folder`, is.
+    pub fn of(path: &Path, folder: &Path) -> Entry {
+        let Ok(own) = std::fs::symlink_metadata(path) else { return Entry::Missing };
+        if own.file_type().is_symlink() {
+            let target = std::fs::read_link(path).unwrap_or_default();
+            let Ok(resolved) = path.canonicalize() else { return Entry::DanglingLink(target) };
+            let inside = folder.canonicalize().is_ok_and(|f| resolved.starts_with(f));
+            if !inside {
+                return Entry::LinkOutside(resolved);
+            }
+        }
+        match std::fs::metadata(path) {
+            Ok(m) if m.is_file() => Entry::File,
+            Ok(m) => Entry::NotFile(kind(&m.file_type())),
+            Err(_) => Entry::DanglingLink(std::fs::read_link(path).unwrap_or_default()),
+        }
+    }
+
+    /// Whether there is something of that name (a file or not).
+    pub fn exists(&self) -> bool {
+        *self != Entry::Missing
+    }
+
+    /// Why the entry cannot be read as a file, in words that follow its path
+    /// (`results/S.txt: is a folder, not a file`); `None` for a file or a missing entry.
+    pub fn problem(&self) -> Option<String> {
+        match self {
+            Entry::Missing | Entry::File => None,
+            Entry::NotFile(what) => Some(format!("is {what}, not a file")),
+            Entry::DanglingLink(target) => {
+                Some(format!("is a dangling link (to {}, which does not exist)", target.display()))
+            }
+            Entry::LinkOutside(target) => Some(format!(
+                "is a link to {}, outside the results folder: links out of it are refused (copy the file in instead)",
+                target.display()
+            )),
+        }
+    }
+}
+
+fn kind(file_type: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if file_type.is_fifo() {
+            return "a FIFO";
+        }
+        if file_type.is_socket() {
+            return "a socket";
+        }
+        if file_type.is_block_device() || file_type.is_char_device() {
+            return "a device";
+        }
+    }
+    if file_type.is_dir() { "a folder" } else { "not a regular file" }
+}
+
+/// Whether `name` is hidden (starts with `.`), as the temporary files of
+/// [`crate::io::atomic::write_atomic`] are: listings skip them.
+pub fn is_hidden(name: &str) -> bool {
+    name.starts_with('.')
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_kind_of_entry_is_told_apart() {
+        let dir = tempfile::tempdir().unwrap();
+        let folder = dir.path().join("results");
+        std::fs::create_dir_all(folder.join("D.txt")).unwrap();
+        std::fs::write(folder.join("F.txt"), "").unwrap();
+        std::fs::write(dir.path().join("outside.txt"), "secret").unwrap();
+        std::os::unix::fs::symlink(dir.path().join("outside.txt"), folder.join("L.txt")).unwrap();
+        std::os::unix::fs::symlink("F.txt", folder.join("I.txt")).unwrap();
+        std::os::unix::fs::symlink("nowhere.txt", folder.join("N.txt")).unwrap();
+        let of = |name: &str| Entry::of(&folder.join(name), &folder);
+        assert_eq!(of("F.txt"), Entry::File);
+        assert_eq!(of("I.txt"), Entry::File, "a link inside the folder is followed");
+        assert_eq!(of("M.txt"), Entry::Missing);
+        assert_eq!(of("D.txt").problem().unwrap(), "is a folder, not a file");
+        assert!(matches!(of("L.txt"), Entry::LinkOutside(_)));
+        assert!(of("N.txt").problem().unwrap().starts_with("is a dangling link (to nowhere.txt"));
+    }
+}
