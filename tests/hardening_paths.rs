@@ -157,7 +157,8 @@ fn every_output_goes_to_stdout_fifos_devices_and_files_alike() {
         let output = data.mottrack(&[&command[..], &["--output", "/dev/null"]].concat()).output().unwrap();
         assert!(output.status.success(), "{command:?} /dev/null: {}", stderr_of(&output));
     }
-    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_file() == false);
+    use std::os::unix::fs::FileTypeExt;
+    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device(), "/dev/null is still a device");
 
     // submit: the zip on standard output, the listing on standard error.
     mot16_results(&data.path("test-results"));
@@ -378,7 +379,8 @@ fn links_out_of_a_results_folder_and_non_files_named_seq_txt_are_refused_as_what
     std::fs::write(data.path("secret.txt"), "SECRET-FIRST-LINE\n").unwrap();
     let target = data.path("out/sort/S-02.txt");
     let secret = data.path("secret.txt");
-    let cases: Vec<(&str, Box<dyn Fn(&Path)>)> = vec![
+    type Make = Box<dyn Fn(&Path)>;
+    let cases: Vec<(&str, Make)> = vec![
         ("is a link to", Box::new(move |p: &Path| std::os::unix::fs::symlink(&secret, p).unwrap())),
         ("is a folder, not a file", Box::new(|p: &Path| std::fs::create_dir(p).unwrap())),
         ("is a FIFO, not a file", Box::new(|p: &Path| mkfifo(p))),
