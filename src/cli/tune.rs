@@ -184,6 +184,8 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
     let space = Space::read(&space_path)?;
     let pool = thread_pool(args.threads)?;
     let (mot_dir, detections) = folders(&args, common)?;
+    // The output folder (and its journal) is this search's alone while it runs.
+    let _lock = crate::io::lock::lock_folder(&args.out, "mottrack tune")?;
     pool.install(|| run_tune(&args, &space, &mot_dir, &detections, common.quiet))
 }
 
