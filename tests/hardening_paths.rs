@@ -416,3 +416,32 @@ fn links_out_of_a_results_folder_and_non_files_named_seq_txt_are_refused_as_what
         assert!(!data.path("sub.zip").exists());
     }
 }
+
+#[test]
+fn a_tune_fails_at_once_on_an_output_folder_another_holds() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("tune-out");
+    std::fs::create_dir_all(&out).unwrap();
+    let lock =
+        std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(out.join(".mottrack.lock")).unwrap();
+    lock.try_lock().unwrap();
+    std::fs::write(out.join(".mottrack.lock"), "pid 4243, mottrack tune\n").unwrap();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let tune = |out: &Path| {
+        common::mottrack()
+            .args(["--data", &format!("{root}/data"), "tune", "--space", &format!("{root}/configs/tune/sort.toml")])
+            .args(["--trials", "1", "--quiet", "--out"])
+            .arg(out)
+            .output()
+            .unwrap()
+    };
+    let output = tune(&out);
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("is in use by another mottrack command (pid 4243, mottrack tune"), "{stderr}");
+    assert!(!out.join("journal.jsonl").exists(), "nothing written");
+    drop(lock);
+    let output = tune(&out);
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert!(out.join("journal.jsonl").exists());
+}

@@ -184,8 +184,6 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
     let space = Space::read(&space_path)?;
     let pool = thread_pool(args.threads)?;
     let (mot_dir, detections) = folders(&args, common)?;
-    // The output folder (and its journal) is this search's alone while it runs.
-    let _lock = crate::io::lock::lock_folder(&args.out, "mottrack tune")?;
     pool.install(|| run_tune(&args, &space, &mot_dir, &detections, common.quiet))
 }
 
@@ -255,6 +253,9 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
     };
     let shard_total = shard_trials(space, &settings)?;
     bar.set_length(shard_total);
+    // Every check passed: the output folder (and its journal) is this search's alone while
+    // it runs; another search on it fails at once, naming this one.
+    let _lock = crate::io::lock::lock_folder(&args.out, "mottrack tune")?;
     let outcome = search(space, &tuning, &settings, &on_trial)?;
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
