@@ -579,10 +579,12 @@ fn clear_results(dir: &Path) -> Result<(), RunError> {
 }
 
 /// Removes `path`, a result file inside the results folder (the sequence and variant names
-/// are plain folder names), when it is a regular file: a link is never followed, and a
-/// folder or special file of that name is left alone.
+/// are plain folder names), when it is one this tool wrote: a regular file (a link is never
+/// followed, a folder or special file of that name is left alone) in a variant folder with
+/// the `config.toml` of a run beside it.
 fn remove_stale_result(path: &Path) {
-    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
+    let written_by_a_run = path.parent().is_some_and(|dir| dir.join("config.toml").is_file());
+    if written_by_a_run && std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
         let _ = std::fs::remove_file(path);
     }
 }
@@ -598,4 +600,27 @@ pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RunError> {
 /// `<out>/<variant>/<SEQ>.txt`.
 pub fn result_path(out_dir: &Path, variant: &str, sequence: &str) -> PathBuf {
     out_dir.join(variant).join(format!("{sequence}.txt"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stale_result_is_removed_only_when_this_tool_wrote_it() {
+        let temp = tempfile::tempdir().unwrap();
+        let dir = temp.path().join("out/v");
+        std::fs::create_dir_all(&dir).unwrap();
+        let outside = temp.path().join("outside.txt");
+        std::fs::write(&outside, "keep").unwrap();
+        std::fs::write(dir.join("S.txt"), "stale").unwrap();
+        remove_stale_result(&dir.join("S.txt"));
+        assert!(dir.join("S.txt").exists(), "no config.toml: not a run's folder, left alone");
+        std::fs::write(dir.join("config.toml"), "name = \"v\"").unwrap();
+        std::os::unix::fs::symlink(&outside, dir.join("L.txt")).unwrap();
+        remove_stale_result(&dir.join("L.txt"));
+        assert!(outside.exists() && dir.join("L.txt").exists(), "a link is neither followed nor removed");
+        remove_stale_result(&dir.join("S.txt"));
+        assert!(!dir.join("S.txt").exists());
+    }
 }
