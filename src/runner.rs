@@ -177,20 +177,20 @@ pub enum RunError {
     #[error(transparent)]
     Write(#[from] WriteError),
     /// The config copy of a variant could not be written.
-    #[error("cannot write the config copy for {variant}: {source}")]
+    #[error("cannot write the config copy for {variant}: {reason}")]
     ConfigCopy {
         /// The variant.
         variant: String,
         /// Why.
-        source: WriteError,
+        reason: WriteError,
     },
     /// A result file of another config could not be removed (`--force`).
-    #[error("cannot remove {}: {source}", path.display())]
+    #[error("cannot remove {}: {reason}", path.display())]
     Remove {
         /// The file.
         path: PathBuf,
         /// Why.
-        source: std::io::Error,
+        reason: std::io::Error,
     },
     /// The worker threads could not be started.
     #[error("cannot start {threads} worker threads: {message}")]
@@ -547,7 +547,7 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
         if wrote_any {
             let path = request.out_dir.join(loaded.name()).join("config.toml");
             write_atomic(&path, loaded.text().as_bytes())
-                .map_err(|source| RunError::ConfigCopy { variant: loaded.name().to_string(), source })?;
+                .map_err(|reason| RunError::ConfigCopy { variant: loaded.name().to_string(), reason })?;
         }
     }
     Ok(reports)
@@ -572,7 +572,7 @@ fn result_files(dir: &Path) -> impl Iterator<Item = PathBuf> {
 fn clear_results(dir: &Path) -> Result<(), RunError> {
     for path in result_files(dir).chain(std::iter::once(dir.join("config.toml"))) {
         if std::fs::symlink_metadata(&path).is_ok_and(|m| !m.is_dir()) {
-            std::fs::remove_file(&path).map_err(|source| RunError::Remove { path: path.clone(), source })?;
+            std::fs::remove_file(&path).map_err(|reason| RunError::Remove { path: path.clone(), reason })?;
         }
     }
     Ok(())

@@ -17,14 +17,14 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
     /// A file-system operation failed.
-    #[error("cannot {action} {}: {source}", path.display())]
+    #[error("cannot {action} {}: {reason}", path.display())]
     Io {
         /// What was being done ("create folder", "write", "rename ... to").
         action: String,
         /// The path it was done to.
         path: PathBuf,
         /// The operating system's reason.
-        source: std::io::Error,
+        reason: std::io::Error,
     },
     /// The output path is a folder.
     #[error("{}: is a folder, not a file; give a file name", .0.display())]
@@ -42,7 +42,7 @@ pub enum WriteError {
 fn io_error(action: impl Into<String>, path: &Path) -> impl FnOnce(std::io::Error) -> WriteError {
     let action = action.into();
     let path = path.to_path_buf();
-    move |source| WriteError::Io { action, path, source }
+    move |reason| WriteError::Io { action, path, reason }
 }
 
 /// The temporary file [`write_atomic`] writes beside `path` (`.<name>.tmp<PID>`).

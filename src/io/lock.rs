@@ -42,14 +42,14 @@ pub enum LockError {
         holder: String,
     },
     /// The folder or the lock file could not be created, opened or locked.
-    #[error("cannot {action} {}: {source}", path.display())]
+    #[error("cannot {action} {}: {reason}", path.display())]
     Io {
         /// What was being done.
         action: &'static str,
         /// The path.
         path: PathBuf,
         /// The operating system's reason.
-        source: std::io::Error,
+        reason: std::io::Error,
     },
 }
 
@@ -58,7 +58,7 @@ pub enum LockError {
 pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
     let io = |action: &'static str, path: &Path| {
         let path = path.to_path_buf();
-        move |source| LockError::Io { action, path, source }
+        move |reason| LockError::Io { action, path, reason }
     };
     std::fs::create_dir_all(dir).map_err(io("create folder", dir))?;
     let path = dir.join(LOCK_FILE);
@@ -89,7 +89,7 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
             }
             return Err(LockError::Held { dir: dir.to_path_buf(), path, holder });
         }
-        Err(TryLockError::Error(source)) => return Err(LockError::Io { action: "lock", path, source }),
+        Err(TryLockError::Error(reason)) => return Err(LockError::Io { action: "lock", path, reason }),
     }
     // One write of a fixed-width record over the previous one: a reader sees a whole record.
     let mut record = format!("pid {}, {command}", std::process::id());

@@ -141,12 +141,12 @@ pub enum SubmitError {
         names: Vec<String>,
     },
     /// A results folder could not be listed.
-    #[error("cannot read the results folder {}: {source}", dir.display())]
+    #[error("cannot read the results folder {}: {reason}", dir.display())]
     Unreadable {
         /// The folder.
         dir: PathBuf,
         /// The operating system's reason.
-        source: std::io::Error,
+        reason: std::io::Error,
     },
     /// No expected result file was found.
     #[error("no {benchmark} result files in {}, nothing to pack", dir.display())]
@@ -314,7 +314,7 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
 
 /// The entries of a folder, sorted by name.
 fn list_folder(dir: &Path) -> Result<Vec<PathBuf>, SubmitError> {
-    let unreadable = |source| SubmitError::Unreadable { dir: dir.to_path_buf(), source };
+    let unreadable = |reason| SubmitError::Unreadable { dir: dir.to_path_buf(), reason };
     let reader = std::fs::read_dir(dir).map_err(unreadable)?;
     let mut paths = Vec::new();
     for entry in reader {
