@@ -47,11 +47,11 @@ pub struct TuneArgs {
     pub feature_dim: usize,
     /// A tuning sequence (repeatable); default: every sequence of --mot-dir with gt that is
     /// not a --val-seq.
-    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',')]
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
     /// A validation sequence (repeatable): not searched on; the shown trials are re-scored on
     /// these and both columns are printed, so over-fitting shows.
-    #[arg(long = "val-seq", value_name = "NAME", value_delimiter = ',')]
+    #[arg(long = "val-seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
     pub val_sequences: Vec<String>,
     /// What to maximise: TrackEval field names of the COMBINED result, comma-separated; a
     /// leading '-' minimises (e.g. HOTA,-IDSW). Two or more give a Pareto front.
@@ -253,6 +253,9 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
     };
     let shard_total = shard_trials(space, &settings)?;
     bar.set_length(shard_total);
+    // Every check passed: the output folder (and its journal) is this search's alone while
+    // it runs; another search on it fails at once, naming this one.
+    let _lock = crate::io::lock::lock_folder(&args.out, "mottrack tune")?;
     let outcome = search(space, &tuning, &settings, &on_trial)?;
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
