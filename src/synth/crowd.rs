@@ -15,7 +15,7 @@ use super::random::Random;
 use super::scene::Kind;
 use super::visibility::{Tlwh, visibility};
 use crate::io::atomic::write_atomic;
-use anyhow::{Result, bail};
+use crate::synth::SynthError;
 use std::path::{Path, PathBuf};
 
 /// Image width of a crowd sequence.
@@ -161,9 +161,9 @@ fn overlaps(a: &Tlwh, b: &Tlwh) -> bool {
 }
 
 /// Generates the crowd for `spec` (in memory; the `.npy` holds 138 `<f4` columns a detection).
-pub fn generate(spec: CrowdSpec) -> Result<Crowd> {
+pub fn generate(spec: CrowdSpec) -> Result<Crowd, SynthError> {
     if spec.people == 0 || spec.frames == 0 {
-        bail!("a crowd needs at least one person and one frame (got {} people, {} frames)", spec.people, spec.frames);
+        return Err(SynthError::Empty { people: spec.people, frames: spec.frames });
     }
     let mut motion = Random::derived(spec.seed, 1);
     let mut detector = Random::derived(spec.seed, 2);
@@ -275,7 +275,7 @@ pub fn generate(spec: CrowdSpec) -> Result<Crowd> {
 
 /// Generates the crowd for `spec` and writes its files under `out` (each atomically);
 /// returns its numbers and the files written with their sizes.
-pub fn write_crowd(out: &Path, spec: CrowdSpec) -> Result<(CrowdStats, Vec<(PathBuf, usize)>)> {
+pub fn write_crowd(out: &Path, spec: CrowdSpec) -> Result<(CrowdStats, Vec<(PathBuf, usize)>), SynthError> {
     let crowd = generate(spec)?;
     let mut written = Vec::new();
     for (relative, bytes) in &crowd.files {

@@ -22,7 +22,6 @@ pub mod scene;
 pub mod visibility;
 
 use crate::io::atomic::write_atomic;
-use anyhow::Result;
 use detector::Detection;
 use gaps::{Gap, GapCounts};
 use ground_truth::GtRow;
@@ -122,6 +121,22 @@ pub fn benchmark_files(seed: u64, sequences: &[SyntheticSequence]) -> Vec<(PathB
     files
 }
 
+/// Why a synthetic benchmark or crowd was not written.
+#[derive(Debug, thiserror::Error)]
+pub enum SynthError {
+    /// The requested crowd is empty (no people or no frames).
+    #[error("a crowd needs at least one person and one frame (got {people} people, {frames} frames)")]
+    Empty {
+        /// People per frame asked for.
+        people: usize,
+        /// Frames asked for.
+        frames: u32,
+    },
+    /// A file could not be written.
+    #[error(transparent)]
+    Write(#[from] crate::io::atomic::WriteError),
+}
+
 /// What [`write_benchmark`] wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Written {
@@ -132,7 +147,7 @@ pub struct Written {
 }
 
 /// Generates the benchmark for `seed` and writes it under `out` (each file atomically).
-pub fn write_benchmark(out: &Path, seed: u64) -> Result<Written> {
+pub fn write_benchmark(out: &Path, seed: u64) -> Result<Written, SynthError> {
     let sequences = generate(seed);
     let mut written = Vec::new();
     for (relative, bytes) in benchmark_files(seed, &sequences) {
