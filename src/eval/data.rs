@@ -773,7 +773,7 @@ mod tests {
 
     #[test]
     fn ids_are_relabelled_in_sorted_order() {
-        let gt = gt("1,30,0,0,10,10,1,1,1\n1,-4,50,0,10,10,1,1,1\n2,7,0,0,10,10,1,1,1\n", 2, Benchmark::Mot17);
+        let gt = gt("1,30,0,0,10,10,1,1,1\n1,4,50,0,10,10,1,1,1\n2,7,0,0,10,10,1,1,1\n", 2, Benchmark::Mot17);
         let sequence = prepare(
             &gt,
             &tracker("2,1000000000000,0,0,1,1,1\n1,3,0,0,1,1,1\n", 2),

@@ -6,6 +6,7 @@
 use crate::error::InputError;
 use crate::geometry::Tlwh;
 use crate::io::detections::{DetectionFile, DetectionRow, MAX_COORDINATE};
+use crate::mot::text;
 use std::path::{Path, PathBuf};
 
 /// `<sequence_dir>/det/det.txt`.
@@ -15,21 +16,32 @@ pub fn path(sequence_dir: &Path) -> PathBuf {
 
 /// Reads and validates a det.txt for a sequence of `length` frames.
 pub fn read(path: &Path, length: u32) -> Result<DetectionFile, InputError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let text = text::read_string(path, |e| {
         if e.kind() == std::io::ErrorKind::NotFound {
-            InputError::file(path, "detection file not found (expected <SEQ>/det/det.txt)")
+            "detection file not found (expected <SEQ>/det/det.txt)".to_string()
         } else {
-            InputError::file(path, format!("cannot read detection file: {e}"))
+            format!("cannot read detection file: {e}")
         }
     })?;
     parse(path, &text, length)
 }
 
-/// Parses the text of a det.txt (see [`read`]); blank lines are skipped.
+/// Parses the text of a det.txt (see [`read`]); blank lines are skipped. Binary data and
+/// lines over 1 MiB are refused ([`crate::mot::text`]).
 pub fn parse(path: &Path, text: &str, length: u32) -> Result<DetectionFile, InputError> {
+    if text.as_bytes().contains(&0) {
+        text::check(path, text.as_bytes())?;
+    }
     let mut frames = vec![Vec::new(); length as usize];
     let mut index = 0;
     for (number, raw) in text.lines().enumerate() {
+        if raw.len() > text::MAX_LINE_BYTES {
+            return Err(InputError::line(
+                path,
+                number + 1,
+                format!("line longer than {} bytes (1 MiB), not a MOTChallenge text file", text::MAX_LINE_BYTES),
+            ));
+        }
         let line = raw.trim();
         if line.is_empty() {
             continue;
@@ -45,11 +57,9 @@ pub fn parse(path: &Path, text: &str, length: u32) -> Result<DetectionFile, Inpu
         }
         let mut values = [0.0_f64; 7];
         for (column, (slot, field)) in values.iter_mut().zip(&fields).enumerate() {
-            *slot = field
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| error(format!("column {} must be a finite number, found {field:?}", column + 1)))?;
+            *slot = field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                error(format!("column {} must be a finite number, found {}", column + 1, text::quote_str(field)))
+            })?;
         }
         let frame = values[0];
         if frame.fract() != 0.0 || frame < 1.0 || frame > f64::from(length) {

@@ -10,7 +10,8 @@
 //! - [`catalog`]: the one way to find sequences: a data root holding the MOTChallenge
 //!   downloads (`<data>/MOT16/train/MOT16-02/`) and Deep SORT's detection folders
 //!   (`<data>/detections/MOT16_train/MOT16-02.npy`), or an explicit split folder;
-//! - [`suggest`]: the nearest names, for errors that stop at an unknown name.
+//! - [`suggest`]: the nearest names, for errors that stop at an unknown name;
+//! - [`text`]: the limits of every text reader (no NUL bytes, lines up to 1 MiB, short quotes).
 
 pub mod benchmark;
 pub mod catalog;
@@ -19,5 +20,6 @@ pub mod parse;
 pub mod rows;
 pub mod seqinfo;
 pub mod suggest;
+pub mod text;
 
 pub use benchmark::{Benchmark, Split};

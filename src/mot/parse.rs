@@ -15,6 +15,7 @@
 
 use crate::error::InputError;
 use crate::geometry::Tlwh;
+use crate::mot::text;
 use std::path::Path;
 
 /// Which kind of file is read: the checks and messages differ.
@@ -98,15 +99,17 @@ impl FrameTable {
 
 /// Reads and parses a file of `kind` for a sequence of `length` frames.
 pub fn read(path: &Path, kind: FileKind, sequence: &str, length: u32) -> Result<FrameTable, InputError> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        InputError::file(path, format!("cannot read the {} file of sequence {sequence}: {e}", kind.noun()))
-    })?;
-    parse(path, &bytes, kind, sequence, length)
+    let mut buffer = Vec::new();
+    let mut table = FrameTable::default();
+    let mut scratch = Vec::new();
+    read_into(path, kind, sequence, length, &mut buffer, &mut table, &mut scratch)?;
+    Ok(table)
 }
 
 /// [`read`], reusing the allocations of `buffer` (the file's bytes), `table` (the result)
 /// and `scratch` (see [`parse_with_scratch`]), so that a worker evaluating many files does
-/// not fault in fresh memory each time.
+/// not fault in fresh memory each time. The file is read in chunks and refused at the first
+/// NUL byte or over-long line ([`crate::mot::text`]), before the rest is read.
 pub fn read_into(
     path: &Path,
     kind: FileKind,
@@ -116,11 +119,7 @@ pub fn read_into(
     table: &mut FrameTable,
     scratch: &mut Vec<Row>,
 ) -> Result<(), InputError> {
-    use std::io::Read;
-    buffer.clear();
-    std::fs::File::open(path).and_then(|mut file| file.read_to_end(buffer)).map_err(|e| {
-        InputError::file(path, format!("cannot read the {} file of sequence {sequence}: {e}", kind.noun()))
-    })?;
+    text::read_into(path, buffer, |e| format!("cannot read the {} file of sequence {sequence}: {e}", kind.noun()))?;
     parse_with_scratch(path, buffer, kind, sequence, length, table, scratch)
 }
 
@@ -164,7 +163,62 @@ pub fn parse_with_scratch(
     scratch: &mut Vec<Row>,
 ) -> Result<(), InputError> {
     let mut rows = if scratch.capacity() > 0 { std::mem::take(scratch) } else { std::mem::take(&mut table.rows) };
+    let result = scan(path, bytes, kind, sequence, length, &mut rows, |_, _| Ok(()));
+    match result {
+        Ok((frame_rows, in_order)) => {
+            *table = group_by_frame(rows, frame_rows, in_order, scratch);
+            Ok(())
+        }
+        Err(error) => {
+            *scratch = rows;
+            Err(error)
+        }
+    }
+}
+
+/// The numbers of one row as written in the file, for rules added on top of the reader
+/// (the submission server's, [`crate::submit::results_file`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RawRow {
+    /// The first 8 columns (0 beyond the row's columns).
+    pub values: [f64; 8],
+    /// The number of columns of the row (a trailing empty field is not one).
+    pub columns: usize,
+}
+
+/// [`parse`], calling `check` with every row as it is read (file order); an `Err(message)`
+/// from `check` stops the reading with an error naming the file and that row's line.
+pub fn parse_checked(
+    path: &Path,
+    bytes: &[u8],
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+    mut check: impl FnMut(&Row, &RawRow) -> Result<(), String>,
+) -> Result<FrameTable, InputError> {
+    let mut rows = Vec::new();
+    let (frame_rows, in_order) = scan(path, bytes, kind, sequence, length, &mut rows, |row, raw| {
+        check(row, raw).map_err(|message| InputError::line(path, row.line as usize, message))
+    })?;
+    Ok(group_by_frame(rows, frame_rows, in_order, &mut Vec::new()))
+}
+
+/// Reads every row of `bytes` into `rows` (file order), calling `check` after each; returns
+/// the number of rows of every frame (index = frame, 0 unused) and whether the frames are in
+/// non-decreasing order.
+fn scan(
+    path: &Path,
+    bytes: &[u8],
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+    rows: &mut Vec<Row>,
+    mut check: impl FnMut(&Row, &RawRow) -> Result<(), InputError>,
+) -> Result<(Vec<usize>, bool), InputError> {
     rows.clear();
+    if bytes.contains(&0) {
+        return text::check(path, bytes).map(|()| (Vec::new(), true));
+    }
     // Generous: untouched capacity costs nothing.
     rows.reserve(bytes.len() / 16 + 16);
     let mut frame_rows = vec![0usize; length as usize + 1];
@@ -179,16 +233,25 @@ pub fn parse_with_scratch(
         line_number += 1;
         let line_error =
             |message: String| InputError::line(path, line_number as usize, format!("sequence {sequence}: {message}"));
-        let columns = match split_line(bytes, &mut position, delimiter, &mut fields) {
+        let line_start = position;
+        let split = split_line(bytes, &mut position, delimiter, &mut fields);
+        if position - line_start > text::MAX_LINE_BYTES && content_length(bytes, line_start, position, &split) {
+            return Err(InputError::line(
+                path,
+                line_number as usize,
+                format!("line longer than {} bytes (1 MiB), not a MOTChallenge text file", text::MAX_LINE_BYTES),
+            ));
+        }
+        let columns = match split {
             Ok(columns) => columns,
             Err(LineProblem::Empty) => {
                 return Err(line_error("empty line (TrackEval cannot read the file)".into()));
             }
             Err(LineProblem::NotANumber(column, range)) => {
                 return Err(line_error(format!(
-                    "column {} is not a number: {:?}",
+                    "column {} is not a number: {}",
                     column + 1,
-                    String::from_utf8_lossy(&bytes[range]).trim()
+                    text::quote(bytes[range].trim_ascii())
                 )));
             }
         };
@@ -238,12 +301,18 @@ pub fn parse_with_scratch(
         if id.abs() >= 9.0e15 {
             return Err(line_error(format!("the id {id} is too large")));
         }
+        if (id as i64) < 0 {
+            return Err(line_error(format!(
+                "the id {} is negative; mottrack refuses negative ids (as the MOTChallenge server does)",
+                id as i64
+            )));
+        }
         let frame_number = frame_number as u32;
-        let columns = columns.min(u16::MAX as usize) as u16;
+        let stored_columns = columns.min(u16::MAX as usize) as u16;
         let width = &mut frame_columns[frame_number as usize];
         if *width == 0 {
-            *width = columns;
-        } else if *width != columns {
+            *width = stored_columns;
+        } else if *width != stored_columns {
             let first = rows.iter().find(|r: &&Row| r.frame == frame_number).map_or(0, |r| r.line);
             return Err(line_error(format!(
                 "frame {frame_number} mixes rows of {} columns (line {first}) and {columns} columns; TrackEval cannot convert the frame to numbers",
@@ -253,17 +322,40 @@ pub fn parse_with_scratch(
         frame_rows[frame_number as usize] += 1;
         in_order &= frame_number >= last_frame;
         last_frame = frame_number;
-        rows.push(Row {
+        let row = Row {
             frame: frame_number,
             id: id as i64,
             tlwh: Tlwh::new(x, y, w, h),
             considered: confidence as i64 != 0,
             class,
             line: line_number,
-        });
+        };
+        check(&row, &RawRow { values: fields, columns })?;
+        rows.push(row);
+        // The fields of a shorter row must not keep the values of a longer one.
+        if columns < fields.len() {
+            fields = [0.0; 8];
+        }
     }
-    *table = group_by_frame(rows, frame_rows, in_order, scratch);
-    Ok(())
+    Ok((frame_rows, in_order))
+}
+
+/// Whether the line `bytes[start..end]` (`end` after its line end) is longer than
+/// [`text::MAX_LINE_BYTES`] without its line end. A line with a bad field is measured up to
+/// the next `\n` only, so it is not measured at all (its quote is short anyway).
+#[cold]
+fn content_length(bytes: &[u8], start: usize, end: usize, split: &Result<usize, LineProblem>) -> bool {
+    if matches!(split, Err(LineProblem::NotANumber(..))) {
+        return false;
+    }
+    let mut content_end = end;
+    if content_end > start && bytes[content_end - 1] == b'\n' {
+        content_end -= 1;
+    }
+    if content_end > start && bytes[content_end - 1] == b'\r' {
+        content_end -= 1;
+    }
+    content_end - start > text::MAX_LINE_BYTES
 }
 
 /// Splits the line starting at `*position` into numbers (the first 8 go to `out`), moves

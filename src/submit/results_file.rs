@@ -1,10 +1,14 @@
 //! Validation of one MOTChallenge result file (`frame,id,x,y,w,h,conf,x,y,z`, comma or
 //! whitespace separated) before it goes into a submission. First the file is read by the
 //! evaluator's own reader ([`crate::mot::parse`], exactly what TrackEval accepts), then the
-//! server's rules are added: 7 to 10 columns, whole frames and ids >= 1, positive sizes,
-//! frames within `seqLength`, no id twice in a frame, no non-pedestrian class.
+//! server's rules are added on the rows it read: at most 10 columns, whole frames and ids
+//! >= 1, positive sizes, no id twice in a frame, no non-pedestrian class (the reader itself
+//! checks frames within `seqLength`, at least 7 columns, one width per frame, numbers).
+//! So every file `submit` packs is one `mottrack eval` (and TrackEval) reads, and every file
+//! they read is packed unless a server rule refuses it.
 
 use crate::error::InputError;
+use crate::mot::parse::{FileKind, parse_checked};
 use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
 
@@ -34,80 +38,57 @@ pub struct ResultsFileSummary {
 /// Checks the text of one result file. `sequence_length` (from `seqinfo.ini`) bounds the
 /// frame numbers when given. Returns the first problem, naming the file and line.
 pub fn validate(path: &Path, text: &str, sequence_length: Option<u32>) -> Result<ResultsFileSummary, InputError> {
+    validate_bytes(path, text.as_bytes(), sequence_length)
+}
+
+/// [`validate`] of the bytes of a file: every row is read by the evaluator's reader
+/// ([`crate::mot::parse::parse_checked`]: delimiter, line ends, trailing commas and empty
+/// lines exactly as TrackEval), then the server's rules are checked on it.
+pub fn validate_bytes(
+    path: &Path,
+    bytes: &[u8],
+    sequence_length: Option<u32>,
+) -> Result<ResultsFileSummary, InputError> {
     let sequence = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let frames_read = sequence_length.unwrap_or(crate::mot::seqinfo::MAX_LENGTH);
-    crate::mot::parse::parse(path, text.as_bytes(), crate::mot::parse::FileKind::Tracker, &sequence, frames_read)?;
     let mut first_line_of: HashMap<(u64, u64), usize> = HashMap::new();
-    // TrackEval converts each frame's rows into one array, so a frame's rows share a width.
-    let mut width_of_frame: HashMap<u64, (usize, usize)> = HashMap::new();
     let mut frames = BTreeSet::new();
     let mut ids = BTreeSet::new();
     let mut rows = 0;
     let mut last_frame = 0;
-    for (index, raw) in text.lines().enumerate() {
-        let line_number = index + 1;
-        let line = raw.trim();
-        let error = |message: String| InputError::line(path, line_number, message);
-        if line.is_empty() {
-            return Err(error("empty line (TrackEval cannot read a file with blank lines)".to_string()));
-        }
-        let fields: Vec<&str> = if line.contains(',') {
-            line.split(',').map(str::trim).collect()
-        } else {
-            line.split_whitespace().collect()
-        };
-        if !(MIN_COLUMNS..=MAX_COLUMNS).contains(&fields.len()) {
-            return Err(error(format!(
+    parse_checked(path, bytes, FileKind::Tracker, &sequence, frames_read, |row, raw| {
+        let values = &raw.values;
+        if raw.columns > MAX_COLUMNS {
+            return Err(format!(
                 "expected {MIN_COLUMNS} to {MAX_COLUMNS} columns (frame,id,x,y,w,h,conf,x,y,z), found {}",
-                fields.len()
-            )));
-        }
-        let mut values = Vec::with_capacity(fields.len());
-        for (column, field) in fields.iter().enumerate() {
-            let value = field
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| error(format!("column {} must be a finite number, found {field:?}", column + 1)))?;
-            values.push(value);
+                raw.columns
+            ));
         }
         let frame = whole_number(values[0])
             .filter(|&f| f >= 1)
-            .ok_or_else(|| error(format!("frame must be a whole number >= 1, found {}", fields[0])))?;
+            .ok_or_else(|| format!("frame must be a whole number >= 1, found {}", values[0]))?;
         let id = whole_number(values[1])
             .filter(|&i| i >= 1)
-            .ok_or_else(|| error(format!("id must be a whole number >= 1, found {}", fields[1])))?;
+            .ok_or_else(|| format!("id must be a whole number >= 1, found {}", values[1]))?;
         if values[4] <= 0.0 || values[5] <= 0.0 {
-            return Err(error(format!("box width and height must be positive, found w={} h={}", fields[4], fields[5])));
+            return Err(format!("box width and height must be positive, found w={} h={}", values[4], values[5]));
         }
-        if let Some(length) = sequence_length
-            && frame > u64::from(length)
-        {
-            return Err(error(format!("frame {frame} is beyond the sequence's seqLength {length}")));
-        }
-        if let Some(&class) = values.get(CLASS_COLUMN)
-            && class.trunc() as i64 > MAX_TRACKER_CLASS
-        {
-            return Err(error(format!(
+        if raw.columns > CLASS_COLUMN && values[CLASS_COLUMN].trunc() as i64 > MAX_TRACKER_CLASS {
+            return Err(format!(
                 "column 8 is {}: the evaluator reads it as the class and refuses non-pedestrian classes (write -1)",
-                fields[CLASS_COLUMN]
-            )));
+                values[CLASS_COLUMN]
+            ));
         }
-        let (width, first_line) = *width_of_frame.entry(frame).or_insert((fields.len(), line_number));
-        if width != fields.len() {
-            return Err(error(format!(
-                "frame {frame} mixes rows of {width} columns (line {first_line}) and {} columns",
-                fields.len()
-            )));
-        }
-        if let Some(first) = first_line_of.insert((frame, id), line_number) {
-            return Err(error(format!("id {id} appears twice in frame {frame} (first on line {first})")));
+        let line = row.line as usize;
+        if let Some(first) = first_line_of.insert((frame, id), line) {
+            return Err(format!("id {id} appears twice in frame {frame} (first on line {first})"));
         }
         frames.insert(frame);
         ids.insert(id);
         rows += 1;
         last_frame = last_frame.max(frame);
-    }
+        Ok(())
+    })?;
     Ok(ResultsFileSummary { rows, frames: frames.len(), ids: ids.len(), last_frame })
 }
 
@@ -148,7 +129,7 @@ mod tests {
             ("0,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: frame 0 is outside 1..=10"),
             ("1.5,1,0,0,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1"),
             ("2,0,0,0,10,10,1\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found 0"),
-            ("2,-3,0,0,10,10,1\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found -3"),
+            ("2,-3,0,0,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: the id -3 is negative"),
             ("2,1,0,0,0,10,1\n", "r/MOT16-01.txt:2: box width and height must be positive, found w=0 h=10"),
             ("2,1,0,0,10,-1,1\n", "r/MOT16-01.txt:2: box width and height must be positive"),
             ("11,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: frame 11 is outside 1..=10 (seqLength)"),
@@ -164,6 +145,20 @@ mod tests {
             let message = check(&format!("{ok}{second_line}")).unwrap_err();
             assert!(message.starts_with(expected), "{message:?} should start with {expected:?}");
         }
+    }
+
+    #[test]
+    fn files_the_evaluator_reads_are_packed() {
+        // A trailing comma, CR-only and CRLF line ends, runs of spaces: TrackEval reads them.
+        let text = "1,1,0,0,10,10,1,-1,-1,-1,\n2,1,0,0,10,10,1,-1,-1,-1,\n";
+        assert_eq!(check(text).map(|s| s.rows), Ok(2));
+        let text = "1,1,0,0,10,10,1,-1,-1,-1\r2,1,0,0,10,10,1,-1,-1,-1\r";
+        assert_eq!(check(text).map(|s| (s.rows, s.last_frame)), Ok((2, 2)));
+        let text = "1 1 0 0 10 10 1 -1 -1 -1\r\n2  2 0 0 10 10 1 -1 -1 -1\r\n";
+        assert_eq!(check(text).map(|s| s.ids), Ok(2));
+        // A comma on line 1 and spaces on line 2: the evaluator refuses it, so does submit.
+        let text = "1,1,0,0,10,10,1,-1,-1,-1\n2 1 0 0 10 10 1 -1 -1 -1\n";
+        assert!(check(text).unwrap_err().starts_with("r/MOT16-01.txt:2: sequence MOT16-01: column 1 is not a number"));
     }
 
     #[test]

@@ -58,9 +58,40 @@
 //! [`OutputConfig`] field), implement it in its own file under `src/track/`, and build it in
 //! `motion::MotionModel::new` / `stages::build`.
 
-use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// Why a config, or a parameter path into one, is invalid: one line naming the source and,
+/// for TOML syntax and type errors, the line and column (`file:line:col: message`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ConfigError(pub String);
+
+impl std::fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+impl From<crate::error::InputError> for ConfigError {
+    fn from(error: crate::error::InputError) -> Self {
+        Self(error.to_string())
+    }
+}
+
+/// The result type of this module.
+pub type Result<T, E = ConfigError> = std::result::Result<T, E>;
+
+/// `return Err(ConfigError(format!(...)))`.
+macro_rules! bail {
+    ($($arg:tt)*) => {
+        return Err(ConfigError(format!($($arg)*)))
+    };
+}
+
+/// The longest config name accepted, in bytes (it is a folder name).
+pub const MAX_NAME_BYTES: usize = 100;
 
 /// A complete tracker configuration.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -515,8 +546,11 @@ pub struct LoadedConfig {
 impl TrackerConfig {
     /// Parses and validates TOML text; `origin` names the source in errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
-        let config: TrackerConfig = toml::from_str(text).with_context(|| format!("invalid tracker config {origin}"))?;
-        config.validate().with_context(|| format!("invalid tracker config {origin}"))?;
+        if text.contains('\0') {
+            bail!("invalid tracker config {origin}: binary data (a NUL byte), not a TOML file");
+        }
+        let config: TrackerConfig = toml::from_str(text).map_err(|e| toml_error(&e, text, origin))?;
+        config.validate().map_err(|e| ConfigError(format!("invalid tracker config {origin}: {e}")))?;
         Ok(config)
     }
 
@@ -545,8 +579,16 @@ impl TrackerConfig {
         {
             bail!("motion.delta_t = {delta_t} must be from 1 to {MAX_FRAMES} frames");
         }
-        if self.name.is_empty() || self.name.contains(['/', '\\']) || self.name.starts_with('.') {
-            bail!("name {:?} must be a plain folder name", self.name);
+        if self.name.is_empty()
+            || self.name.contains(['/', '\\'])
+            || self.name.starts_with('.')
+            || self.name.chars().any(char::is_control)
+            || self.name.len() > MAX_NAME_BYTES
+        {
+            bail!(
+                "name {} must be a plain folder name (no '/', '\\', leading '.', control characters; at most {MAX_NAME_BYTES} bytes)",
+                crate::mot::text::quote_str(&self.name)
+            );
         }
         let unit = |key: &str, value: f64| -> Result<()> {
             if !(0.0..=2.0).contains(&value) {
@@ -694,17 +736,45 @@ impl TrackerConfig {
     /// The built-in config called `name`.
     pub fn built_in(name: &str) -> Result<LoadedConfig> {
         let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) else {
-            bail!("unknown variant {name:?}; built-in variants are {}", built_in_names().join(", "));
+            bail!(
+                "unknown variant {}; built-in variants are {}",
+                crate::mot::text::quote_str(name),
+                built_in_names().join(", ")
+            );
         };
         let config = Self::from_toml(text, &format!("configs/{name}.toml (built in)"))?;
         Ok(LoadedConfig { config, text: text.to_string() })
     }
 
-    /// Reads a config file.
+    /// Reads a config file (binary data and lines over 1 MiB are refused as they are read,
+    /// see [`crate::mot::text`]).
     pub fn read(path: &Path) -> Result<LoadedConfig> {
-        let text = std::fs::read_to_string(path).with_context(|| format!("cannot read config {}", path.display()))?;
+        let text = crate::mot::text::read_string(path, |e| format!("cannot read config: {e}"))?;
         let config = Self::from_toml(&text, &path.display().to_string())?;
         Ok(LoadedConfig { config, text })
+    }
+}
+
+/// A TOML error as one line: `origin:line:col: message` (the 1-based position of the error's
+/// span in `text`), the message cut to its first line and quoting at most a short excerpt.
+pub fn toml_error(error: &toml::de::Error, text: &str, origin: &str) -> ConfigError {
+    let message = error.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" ");
+    let message = if message.chars().count() > 200 {
+        let head: String = message.chars().take(200).collect();
+        format!("{head}...")
+    } else {
+        message
+    };
+    match error.span() {
+        Some(span) => {
+            let start = span.start.min(text.len());
+            let before = &text.as_bytes()[..start];
+            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+            let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+            ConfigError(format!("{origin}:{line}:{column}: invalid tracker config: {message}"))
+        }
+        None => ConfigError(format!("{origin}: invalid tracker config: {message}")),
     }
 }
 
@@ -797,7 +867,7 @@ pub fn parameter<'a>(document: &'a toml::Table, path: &str) -> Result<&'a toml::
             _ => bail!("{path}: inconsistent path"),
         });
     }
-    value.context("empty parameter path")
+    value.ok_or_else(|| ConfigError("empty parameter path".into()))
 }
 
 /// Sets the parameter at a dotted `path` (see the module doc) in a parsed config document,
@@ -807,11 +877,12 @@ pub fn parameter<'a>(document: &'a toml::Table, path: &str) -> Result<&'a toml::
 pub fn set_parameter(document: &mut toml::Table, path: &str, value: toml::Value) -> Result<()> {
     let steps = route(document, path)?;
     let (Some(Step::Key(first)), rest) = (steps.first(), &steps[1..]) else { bail!("empty parameter path") };
-    let mut slot = document.get_mut(first.as_str()).context("resolved")?;
+    let resolved = || ConfigError(format!("{path}: inconsistent path"));
+    let mut slot = document.get_mut(first.as_str()).ok_or_else(resolved)?;
     for step in rest {
         slot = match (slot, step) {
-            (toml::Value::Table(table), Step::Key(key)) => table.get_mut(key.as_str()).context("resolved")?,
-            (toml::Value::Array(items), Step::Index(index)) => items.get_mut(*index).context("resolved")?,
+            (toml::Value::Table(table), Step::Key(key)) => table.get_mut(key.as_str()).ok_or_else(resolved)?,
+            (toml::Value::Array(items), Step::Index(index)) => items.get_mut(*index).ok_or_else(resolved)?,
             _ => bail!("{path}: inconsistent path"),
         };
     }

@@ -2,8 +2,7 @@
 //! exact text it was read from. Every tracker, Deep SORT's family and the peers SORT,
 //! ByteTrack and OC-SORT alike, is such a config.
 
-use crate::track::config::{LoadedConfig, TrackerConfig};
-use anyhow::Result;
+use crate::track::config::{ConfigError, LoadedConfig, Result, TrackerConfig};
 use std::path::Path;
 
 /// The built-in peer variants: (name, TOML text), the files in `configs/` (also in
@@ -56,7 +55,11 @@ impl LoadedConfig {
     /// The built-in variant called `name`.
     pub fn built_in(name: &str) -> Result<Self> {
         TrackerConfig::built_in(name).map_err(|_| {
-            anyhow::anyhow!("unknown variant {name:?}; built-in variants are {}", built_in_names().join(", "))
+            ConfigError(format!(
+                "unknown variant {}; built-in variants are {}",
+                crate::mot::text::quote_str(name),
+                built_in_names().join(", ")
+            ))
         })
     }
 

@@ -438,12 +438,12 @@ fn pair(table: &toml::Table, key: &str, at: &str) -> Result<[toml::Value; 2]> {
 /// The value at a dotted path of the base config: the config module owns what a path means
 /// (`section.key`, `stages.<kind or index>.key`).
 fn lookup<'a>(table: &'a toml::Table, path: &str) -> Result<&'a toml::Value> {
-    crate::track::config::parameter(table, path)
+    Ok(crate::track::config::parameter(table, path)?)
 }
 
 /// Sets an existing key at a dotted path.
 fn set(table: &mut toml::Table, path: &str, value: toml::Value) -> Result<()> {
-    crate::track::config::set_parameter(table, path, value)
+    Ok(crate::track::config::set_parameter(table, path, value)?)
 }
 
 #[cfg(test)]

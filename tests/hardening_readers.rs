@@ -1,0 +1,290 @@
+//! Issue 13, the readers' part: bounded errors and memory for every text reader (item 6),
+//! one reader's rules for `eval` and `submit` (item 10), negative ids (item 11), and the
+//! `seqinfo.ini` / config-name / TOML-message rules (item 12).
+
+mod common;
+use common::{DataRoot, stderr_of, stdout_of};
+use mottrack::error::{InputError, Location};
+use mottrack::mot::parse::{self, FileKind};
+use mottrack::mot::seqinfo::SeqInfo;
+use mottrack::mot::{det_txt, text};
+use mottrack::submit::results_file;
+use mottrack::track::config::TrackerConfig;
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+const GT_ROW: &str = "1,1,10,10,20,40,1,1,1\n";
+const TRACKER_ROW: &str = "1,1,10,10,20,40,1,-1,-1,-1\n";
+
+/// Every reader that reads a file by path, with the name of what it reads.
+fn read_with_every_reader(dir: &Path, bytes: &[u8]) -> Vec<(&'static str, String)> {
+    let file = dir.join("input.txt");
+    std::fs::write(&file, bytes).unwrap();
+    let sequence = dir.join("SEQ");
+    std::fs::create_dir_all(&sequence).unwrap();
+    std::fs::write(sequence.join("seqinfo.ini"), bytes).unwrap();
+    let message = |result: Result<(), String>| result.expect_err("the reader refuses the file");
+    vec![
+        ("gt", message(parse::read(&file, FileKind::GroundTruth, "S", 10).map(drop).map_err(|e| e.to_string()))),
+        ("tracker", message(parse::read(&file, FileKind::Tracker, "S", 10).map(drop).map_err(|e| e.to_string()))),
+        ("det.txt", message(det_txt::read(&file, 10).map(drop).map_err(|e| e.to_string()))),
+        ("seqinfo", message(SeqInfo::read(&sequence).map(drop).map_err(|e| e.to_string()))),
+        ("config", message(TrackerConfig::read(&file).map(drop).map_err(|e| e.to_string()))),
+    ]
+}
+
+#[test]
+fn a_file_of_zeros_fails_at_once_naming_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let zeros = vec![0u8; 4 << 20];
+    let started = Instant::now();
+    for (reader, message) in read_with_every_reader(dir.path(), &zeros) {
+        assert!(message.contains(":1: binary data (a NUL byte), not a text file"), "{reader}: {message}");
+        assert!(message.len() < 200 && !message.contains('\n'), "{reader}: {message}");
+    }
+    assert!(started.elapsed() < Duration::from_secs(2), "{:?}", started.elapsed());
+    // The reader stops at the first chunk: the buffer never grows to the file's size.
+    let mut buffer = Vec::new();
+    let error = text::read_into(&dir.path().join("input.txt"), &mut buffer, |e| e.to_string()).unwrap_err();
+    assert_eq!(error.location, Location::Line(1));
+    assert!(buffer.capacity() <= 3 << 20, "read {} bytes of a 4 MiB file", buffer.capacity());
+    // A NUL byte after good lines names its own line.
+    let mut bytes = TRACKER_ROW.repeat(3).into_bytes();
+    bytes.extend(b"1,2,3\0,4\n");
+    let error = parse::parse(Path::new("t.txt"), &bytes, FileKind::Tracker, "S", 5).unwrap_err();
+    assert_eq!(error.to_string(), "t.txt:4: binary data (a NUL byte), not a text file");
+}
+
+#[test]
+fn an_endless_line_fails_after_one_mebibyte() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = TRACKER_ROW.as_bytes().to_vec();
+    bytes.extend(std::iter::repeat_n(b'1', 4 << 20));
+    for (reader, message) in read_with_every_reader(dir.path(), &bytes) {
+        let expected = if reader == "seqinfo" || reader == "config" { ":" } else { ":2: line longer than 1048576" };
+        assert!(message.contains("line longer than 1048576 bytes"), "{reader}: {message}");
+        assert!(message.contains(expected), "{reader}: {message}");
+        assert!(message.len() < 300, "{reader}: {message}");
+    }
+    let mut buffer = Vec::new();
+    let error = text::read_into(&dir.path().join("input.txt"), &mut buffer, |e| e.to_string()).unwrap_err();
+    assert_eq!(error.location, Location::Line(2));
+    assert!(buffer.capacity() <= 3 << 20, "read {} bytes of a 4 MiB file", buffer.capacity());
+    // In memory too, also as the last line without a line end and with CR-only line ends.
+    let error = parse::parse(Path::new("t.txt"), &bytes, FileKind::Tracker, "S", 5).unwrap_err();
+    assert!(error.to_string().starts_with("t.txt:2: line longer than 1048576 bytes"), "{error}");
+    let mut cr = TRACKER_ROW.replace('\n', "\r").into_bytes();
+    cr.extend(std::iter::repeat_n(b' ', (1 << 20) + 10));
+    cr.extend(b"\r");
+    let error = parse::parse(Path::new("t.txt"), &cr, FileKind::Tracker, "S", 5).unwrap_err();
+    assert!(error.to_string().starts_with("t.txt:2: line longer"), "{error}");
+    let error = det_txt::parse(Path::new("d.txt"), std::str::from_utf8(&bytes).unwrap(), 5).unwrap_err();
+    assert!(error.to_string().starts_with("d.txt:2: line longer"), "{error}");
+}
+
+#[test]
+fn errors_quote_at_most_eighty_characters_of_a_bad_field() {
+    let field = "x".repeat(500_000);
+    let gt = format!("{GT_ROW}1,2,{field},10,20,40,1,1,1\n");
+    let error = parse::parse(Path::new("gt.txt"), gt.as_bytes(), FileKind::GroundTruth, "S", 5).unwrap_err();
+    let message = error.to_string();
+    assert!(message.starts_with("gt.txt:2: sequence S: column 3 is not a number: \"xxxx"), "{message:.200}");
+    assert!(message.ends_with(&format!("\"{}\"...", "x".repeat(80))), "{message:.200}");
+    assert!(message.len() < 200, "{} characters", message.len());
+    let det = format!("1,-1,1,1,{field},1,1\n");
+    let message = det_txt::parse(Path::new("det.txt"), &det, 3).unwrap_err().to_string();
+    assert!(message.len() < 200 && message.ends_with("\"..."), "{message:.200}");
+    let ini = format!("[Sequence]\nseqLength={field}\n");
+    let message = SeqInfo::parse(Path::new("seqinfo.ini"), &ini).unwrap_err().to_string();
+    assert!(message.starts_with("seqinfo.ini:2: seqLength must be"), "{message:.200}");
+    assert!(message.len() < 200, "{message:.200}");
+    let result = format!("1,1,0,0,10,10,1,-1,-1,{field}\n");
+    let message = results_file::validate(Path::new("r/S.txt"), &result, Some(5)).unwrap_err().to_string();
+    assert!(message.len() < 200 && message.contains("column 10 is not a number"), "{message:.200}");
+    // A control character in a field is escaped: the message stays on one line.
+    let error = parse::parse(Path::new("t.txt"), b"1,2,3\r4,5\x0b,6,7\n", FileKind::Tracker, "S", 5).unwrap_err();
+    assert!(!error.to_string().contains(['\n', '\r', '\x0b']), "{error}");
+    let config =
+        format!("name = \"{field}\"\n{}", &config_text("baseline")[config_text("baseline").find('\n').unwrap()..]);
+    let message = TrackerConfig::from_toml(&config, "c.toml").unwrap_err().to_string();
+    assert!(message.len() < 400 && !message.contains('\n'), "{message:.400}");
+}
+
+fn config_text(name: &str) -> String {
+    TrackerConfig::built_in(name).unwrap().text
+}
+
+#[test]
+fn eval_refuses_a_gt_file_of_zeros_in_one_line() {
+    let data = DataRoot::new();
+    data.sequence("MOT16", "train", "MOT16-02", true);
+    let gt = data.path("data/MOT16/train/MOT16-02/gt/gt.txt");
+    std::fs::write(&gt, vec![0u8; 3 << 20]).unwrap();
+    std::fs::create_dir_all(data.path("results/t")).unwrap();
+    std::fs::write(data.path("results/t/MOT16-02.txt"), TRACKER_ROW).unwrap();
+    let output = data.mottrack(&["eval", "--benchmark", "MOT16", "--results", "results/t"]).assert().failure().code(1);
+    let stderr = stderr_of(output.get_output());
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains("gt.txt:1: binary data (a NUL byte)"), "{stderr}");
+}
+
+/// Texts every reader agrees on: (text, TrackEval's reader accepts it, the server's rules do).
+const RESULT_FILES: [(&str, bool, bool); 12] = [
+    ("1,1,0,0,10,10,1,-1,-1,-1\n2,1,0,0,10,10,1,-1,-1,-1\n", true, true),
+    // A trailing comma is dropped by the csv reader.
+    ("1,1,0,0,10,10,1,-1,-1,-1,\n2,1,0,0,10,10,1,-1,-1,-1,\n", true, true),
+    // CR-only and CRLF line ends.
+    ("1,1,0,0,10,10,1,-1,-1,-1\r2,1,0,0,10,10,1,-1,-1,-1\r", true, true),
+    ("1,1,0,0,10,10,1,-1,-1,-1\r\n2,1,0,0,10,10,1,-1,-1,-1", true, true),
+    // Spaces after the delimiter, runs of spaces as the delimiter.
+    ("1, 1, 0, 0, 10, 10, 1, -1, -1, -1\n", true, true),
+    ("1  1 0 0 10   10 1 -1 -1 -1\n2 1 0 0 10 10 1 -1 -1 -1\n", true, true),
+    // A comma on line 1 makes ',' the delimiter: the spaces of line 2 are one field.
+    ("1,1,0,0,10,10,1,-1,-1,-1\n2 1 0 0 10 10 1 -1 -1 -1\n", false, false),
+    // An empty line.
+    ("1,1,0,0,10,10,1,-1,-1,-1\n\n2,1,0,0,10,10,1,-1,-1,-1\n", false, false),
+    // The evaluator reads these; the server refuses them.
+    ("1,1,0,0,10,10,1,-1,-1,-1,7\n", true, false),
+    ("1.5,1,0,0,10,10,1,-1,-1,-1\n", true, false),
+    ("1,1,0,0,0,10,1,-1,-1,-1\n", true, false),
+    ("1,0,0,0,10,10,1,-1,-1,-1\n", true, false),
+];
+
+#[test]
+fn submit_packs_exactly_what_the_evaluator_reads_and_the_server_allows() {
+    for (text, read, allowed) in RESULT_FILES {
+        let evaluator = parse::parse(Path::new("S.txt"), text.as_bytes(), FileKind::Tracker, "S", 10);
+        assert_eq!(evaluator.is_ok(), read, "{text:?}: {:?}", evaluator.err());
+        let submit = results_file::validate(Path::new("S.txt"), text, Some(10));
+        assert_eq!(submit.is_ok(), allowed, "{text:?}: {:?}", submit.err());
+        if let (Ok(table), Ok(summary)) = (&evaluator, &submit) {
+            assert_eq!(table.rows.len(), summary.rows, "{text:?}");
+        }
+    }
+}
+
+#[test]
+fn submit_packs_files_with_trailing_commas_and_cr_line_ends_and_refuses_mixed_delimiters() {
+    let data = DataRoot::new();
+    let dir = data.path("results-test/t");
+    std::fs::create_dir_all(&dir).unwrap();
+    let texts = [RESULT_FILES[1].0, RESULT_FILES[2].0, RESULT_FILES[3].0, RESULT_FILES[5].0];
+    for (sequence, text) in ["MOT20-04", "MOT20-06", "MOT20-07", "MOT20-08"].iter().zip(texts) {
+        std::fs::write(dir.join(format!("{sequence}.txt")), text).unwrap();
+    }
+    let args = ["submit", "--results", "results-test/t", "--benchmark", "MOT20", "--output", "t.zip"];
+    let output = data.mottrack(&args).assert().success().get_output().clone();
+    assert!(stdout_of(&output).contains("packed 4 MOT20 sequences"), "{}", stdout_of(&output));
+    std::fs::write(dir.join("MOT20-06.txt"), RESULT_FILES[6].0).unwrap();
+    let output = data.mottrack(&args).assert().failure().code(1).get_output().clone();
+    assert!(
+        stderr_of(&output).contains("MOT20-06.txt:2: sequence MOT20-06: column 1 is not a number"),
+        "{}",
+        stderr_of(&output)
+    );
+}
+
+#[test]
+fn negative_ids_are_refused_naming_file_and_line() {
+    for kind in [FileKind::GroundTruth, FileKind::Tracker] {
+        let text = "1,1,10,10,20,40,1,1,1\n2,-3,10,10,20,40,1,1,1\n";
+        let error = parse::parse(Path::new("f.txt"), text.as_bytes(), kind, "S", 5).unwrap_err();
+        assert_eq!(error.location, Location::Line(2));
+        assert!(error.message.contains("the id -3 is negative"), "{}", error.message);
+    }
+    // int(-0.5) == 0: not negative.
+    let table = parse::parse(Path::new("f.txt"), b"1,-0.5,10,10,20,40,1\n", FileKind::Tracker, "S", 5).unwrap();
+    assert_eq!(table.rows[0].id, 0);
+    let data = DataRoot::new();
+    data.sequence("MOT16", "train", "MOT16-02", true);
+    std::fs::create_dir_all(data.path("results/t")).unwrap();
+    std::fs::write(data.path("results/t/MOT16-02.txt"), format!("{TRACKER_ROW}2,-3,1,1,5,5,1,-1,-1,-1\n")).unwrap();
+    let output = data.mottrack(&["eval", "--benchmark", "MOT16", "--results", "results/t"]).assert().failure().code(1);
+    let stderr = stderr_of(output.get_output());
+    assert!(stderr.contains("MOT16-02.txt:2: sequence MOT16-02: the id -3 is negative"), "{stderr}");
+}
+
+fn seqinfo(text: &str) -> Result<SeqInfo, InputError> {
+    SeqInfo::parse(Path::new("S/seqinfo.ini"), text)
+}
+
+#[test]
+fn seqinfo_follows_configparser() {
+    // A UTF-8 byte-order mark is skipped (configparser would refuse it; the issue asks to accept it).
+    assert_eq!(seqinfo("\u{feff}[Sequence]\nname=S\nseqLength=600\n").unwrap().length, 600);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("seqinfo.ini"), "\u{feff}[Sequence]\r\nseqLength=7\r\n").unwrap();
+    assert_eq!(SeqInfo::read(dir.path()).unwrap().length, 7);
+    // Option names are case-insensitive, section names are not.
+    assert_eq!(seqinfo("[Sequence]\nSEQLENGTH = 5\n").unwrap().length, 5);
+    assert_eq!(seqinfo("[Sequence]\nseqLength: 5\n").unwrap().length, 5);
+    let error = seqinfo("[sequence]\nseqLength=5\n").unwrap_err().to_string();
+    assert!(error.contains("no [Sequence] section (section names are case-sensitive"), "{error}");
+    assert!(error.contains("found [sequence]"), "{error}");
+    // Duplicates are configparser's DuplicateOptionError / DuplicateSectionError, in any section.
+    let error = seqinfo("[Sequence]\nseqLength=5\nseqlength=6\n").unwrap_err().to_string();
+    assert_eq!(
+        error,
+        "S/seqinfo.ini:3: option \"seqlength\" appears twice in its section (first on line 2; configparser: DuplicateOptionError)"
+    );
+    let error = seqinfo("[Other]\na=1\nA=2\n[Sequence]\nseqLength=5\n").unwrap_err().to_string();
+    assert!(error.starts_with("S/seqinfo.ini:3: option \"a\" appears twice"), "{error}");
+    let error = seqinfo("[Sequence]\nseqLength=5\n[Sequence]\nname=x\n").unwrap_err().to_string();
+    assert!(error.starts_with("S/seqinfo.ini:3: section [Sequence] appears twice"), "{error}");
+    // An option before any section, a line without a delimiter, an empty option name.
+    assert!(seqinfo("seqLength=5\n[Sequence]\n").unwrap_err().to_string().contains("MissingSectionHeaderError"));
+    assert!(
+        seqinfo("[Sequence]\nseqLength\n").unwrap_err().to_string().starts_with("S/seqinfo.ini:2: expected key=value")
+    );
+    assert!(seqinfo("[Sequence]\n=5\nseqLength=5\n").is_err());
+    // An indented line continues the value above it: "5\n6" is no integer.
+    assert!(seqinfo("[Sequence]\nseqLength=5\n  6\n").is_err());
+    // Comments (also indented) and [DEFAULT] values.
+    assert_eq!(seqinfo("[Sequence]\n  # note\nseqLength=5\n; more\n").unwrap().length, 5);
+    assert_eq!(seqinfo("[DEFAULT]\nseqLength=9\n[Sequence]\nname=S\n").unwrap().length, 9);
+    // Python's int(): "+5", " 05 ", "1_000".
+    assert_eq!(seqinfo("[Sequence]\nseqLength=+1_000\n").unwrap().length, 1000);
+    assert!(seqinfo("[Sequence]\nseqLength=1__0\n").is_err());
+}
+
+#[test]
+fn a_config_name_with_a_newline_or_control_character_is_refused() {
+    let base = config_text("baseline");
+    for bad in ["a\\nb", "tab\\there", "bell\\u0007", "del\\u007f"] {
+        let text = base.replacen("name = \"baseline\"", &format!("name = \"{bad}\""), 1);
+        let error = TrackerConfig::from_toml(&text, "c.toml").unwrap_err().to_string();
+        assert!(error.contains("must be a plain folder name"), "{bad}: {error}");
+        assert!(!error.contains('\n'), "{error}");
+    }
+    let text = base.replacen("name = \"baseline\"", &format!("name = \"{}\"", "n".repeat(101)), 1);
+    assert!(TrackerConfig::from_toml(&text, "c.toml").is_err());
+}
+
+#[test]
+fn toml_errors_are_one_line_with_file_line_and_column() {
+    let base = config_text("baseline");
+    let broken = base.replacen("max_age = 30", "max_age = = 30", 1);
+    let line = broken.lines().position(|l| l.starts_with("max_age = =")).unwrap() + 1;
+    let error = TrackerConfig::from_toml(&broken, "my.toml").unwrap_err().to_string();
+    assert!(error.starts_with(&format!("my.toml:{line}:11: invalid tracker config: ")), "{error}");
+    assert!(!error.contains('\n'), "{error}");
+    let wrong_type = base.replacen("max_age = 30", "max_age = \"thirty\"", 1);
+    let error = TrackerConfig::from_toml(&wrong_type, "my.toml").unwrap_err().to_string();
+    // A type error points at the table holding the key.
+    let table = broken.lines().position(|l| l == "[lifecycle]").unwrap() + 1;
+    assert!(error.starts_with(&format!("my.toml:{table}:1: invalid tracker config: invalid type")), "{error}");
+    assert!(!error.contains('\n'), "{error}");
+    // Through the command line, too.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("my.toml"), &broken).unwrap();
+    let output = common::mottrack()
+        .current_dir(dir.path())
+        .args(["run", "--config", "my.toml", "--out", "out"])
+        .assert()
+        .failure()
+        .get_output()
+        .clone();
+    let stderr = stderr_of(&output);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.contains(&format!("my.toml:{line}:11: invalid tracker config")), "{stderr}");
+}
