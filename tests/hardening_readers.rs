@@ -288,3 +288,128 @@ fn toml_errors_are_one_line_with_file_line_and_column() {
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(stderr.contains(&format!("my.toml:{line}:11: invalid tracker config")), "{stderr}");
 }
+
+/// The README's table of config ranges, as [`mottrack::track::config::RANGES`] gives it.
+fn range_table() -> String {
+    let mut table = String::from("| key | accepted values | unit |\n|---|---|---|\n");
+    for entry in mottrack::track::config::RANGES {
+        table.push_str(&format!("| `{}` | {} | {} |\n", entry.key, entry.range.describe(), entry.unit));
+    }
+    table
+}
+
+#[test]
+fn the_readme_documents_every_config_range() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    let table = range_table();
+    assert!(readme.contains(&table), "README.md should hold this table:\n{table}");
+}
+
+#[test]
+fn every_config_value_is_checked_against_its_range() {
+    use mottrack::track::config::{RANGES, set_parameter};
+    // Every key of a built-in config: one past each end is refused, naming the key and range.
+    let mut checked = 0;
+    for (name, text) in mottrack::track::config::BUILT_IN {
+        let table: toml::Table = toml::from_str(text).unwrap();
+        for entry in RANGES {
+            let path = entry.key.to_string();
+            let Ok(value) = mottrack::track::config::parameter(&table, &path) else { continue };
+            if !(value.is_integer() || value.is_float()) {
+                continue;
+            }
+            let integer = value.is_integer();
+            let range = entry.range;
+            let mut probes = vec![f64::NAN, range.high + if integer { 1.0 } else { range.high.abs() * 1e-9 + 1e-9 }];
+            if !range.minus_infinity {
+                probes.push(if range.low_exclusive { range.low } else { range.low - 1.0 });
+            }
+            for probe in probes {
+                if integer && (probe.is_nan() || probe < 0.0) {
+                    continue;
+                }
+                let value = if integer { toml::Value::Integer(probe as i64) } else { toml::Value::Float(probe) };
+                let mut changed = table.clone();
+                set_parameter(&mut changed, &path, value.clone()).unwrap();
+                let error = TrackerConfig::from_toml(&toml::to_string(&changed).unwrap(), "c.toml")
+                    .expect_err(&format!("{name}: {path} = {value} is refused"))
+                    .to_string();
+                let key = path.rsplit('.').next().unwrap();
+                assert!(error.contains(key) && !error.contains('\n'), "{name}: {path} = {value}: {error}");
+                assert!(error.contains("must be from") || error.contains("is outside"), "{error}");
+                checked += 1;
+            }
+            // Both ends themselves are accepted.
+            for end in [range.low, range.high] {
+                if range.low_exclusive && end == range.low {
+                    continue;
+                }
+                let value = if integer { toml::Value::Integer(end as i64) } else { toml::Value::Float(end) };
+                let mut changed = table.clone();
+                set_parameter(&mut changed, &path, value.clone()).unwrap();
+                if let Err(error) = TrackerConfig::from_toml(&toml::to_string(&changed).unwrap(), "c.toml") {
+                    assert!(!error.to_string().contains(key_of(&path)), "{name}: {path} = {value}: {error}");
+                }
+            }
+        }
+    }
+    assert!(checked > 60, "only {checked} probes");
+}
+
+fn key_of(path: &str) -> &str {
+    path.rsplit('.').next().unwrap()
+}
+
+#[test]
+fn out_of_range_values_are_refused_through_set_and_tune_spaces() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = common::mottrack()
+        .current_dir(dir.path())
+        .args(["run", "--variant", "baseline", "--set", "lifecycle.max_age=4294967295", "--out", "out"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    let stderr = stderr_of(&output);
+    assert!(stderr.contains("lifecycle.max_age = 4294967295 must be from 0 to 10000 frames"), "{stderr}");
+    let space = dir.path().join("space.toml");
+    std::fs::write(&space, "base = \"baseline\"\nappearance.nn_budget = { int = [10, 100000] }\n").unwrap();
+    let error = format!("{:#}", mottrack::tune::space::Space::read(&space).unwrap_err());
+    assert!(
+        error.contains("space.toml:2") && error.contains("appearance.nn_budget = 100000 is outside 1..=1000"),
+        "{error}"
+    );
+    std::fs::write(&space, "base = \"sort\"\nstages.sort-iou.iou_threshold = { float = [0.1, 1.5] }\n").unwrap();
+    let error = format!("{:#}", mottrack::tune::space::Space::read(&space).unwrap_err());
+    assert!(error.contains("stages.0.iou_threshold (sort-iou) = 1.5 is outside 0..=1"), "{error}");
+}
+
+#[test]
+fn flags_have_ranges() {
+    let dir = tempfile::tempdir().unwrap();
+    let refused = |args: &[&str], expected: &str| {
+        let output =
+            common::mottrack().current_dir(dir.path()).args(args).assert().failure().code(2).get_output().clone();
+        let stderr = stderr_of(&output);
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+    };
+    for command in ["run", "eval", "explain", "tune"] {
+        refused(&[command, "--threads", "100000"], "100000 is not in 0..=1024");
+    }
+    refused(&["synth", "--out", "s", "--crowd", "0"], "0 is not in 1..=50000");
+    refused(&["synth", "--out", "s", "--crowd", "50001"], "50001 is not in 1..=50000");
+    refused(&["synth", "--out", "s", "--crowd", "5", "--frames", "10001"], "10001 is not in 1..=10000");
+    refused(&["tune", "--trials", "0"], "0 is not in 1..=1000000");
+    refused(&["tune", "--trials", "1000001"], "1000001 is not in 1..=1000000");
+    let output = common::mottrack()
+        .current_dir(dir.path())
+        .args(["synth", "--out", "s", "--crowd", "50000", "--frames", "1000"])
+        .assert()
+        .failure()
+        .code(1)
+        .get_output()
+        .clone();
+    assert!(stderr_of(&output).contains("at most 20000000 (people x frames)"), "{}", stderr_of(&output));
+    assert!(!dir.path().join("s").exists(), "nothing is written");
+}

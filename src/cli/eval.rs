@@ -82,7 +82,7 @@ pub struct EvalArgs {
 
     /// Worker threads; sequences are evaluated in parallel (0 = one per core). The
     /// results do not depend on it.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::threads_parser())]
     pub threads: usize,
 }
 

@@ -51,7 +51,7 @@ pub struct InputArgs {
     pub trackers: Vec<String>,
 
     /// Worker threads (0 = one per core). The output does not depend on it.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::threads_parser())]
     pub threads: usize,
 }
 

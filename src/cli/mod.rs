@@ -23,6 +23,26 @@ pub use crate::runner::thread_pool;
 /// Exit status for a failed run (bad input, a sequence that failed, a failed check).
 pub const EXIT_FAILURE: u8 = 1;
 
+/// The most worker threads `--threads` accepts.
+pub const MAX_THREADS: u64 = 1024;
+
+/// The parser of every `--threads`: 0 (one per core) to [`MAX_THREADS`].
+pub fn threads_parser() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(0..=MAX_THREADS)
+}
+
+/// The most people `synth --crowd` accepts.
+pub const MAX_CROWD: u64 = 50_000;
+
+/// The most frames `synth --frames` accepts.
+pub const MAX_CROWD_FRAMES: u32 = 10_000;
+
+/// The most rows (people x frames) `synth --crowd` writes.
+pub const MAX_CROWD_ROWS: u64 = 20_000_000;
+
+/// The most trials `tune --trials` accepts.
+pub const MAX_TRIALS: u64 = 1_000_000;
+
 /// mottrack: Deep SORT and its occlusion variants on MOTChallenge benchmarks, with a
 /// TrackEval-exact evaluator and submission packer.
 #[derive(Debug, Parser)]

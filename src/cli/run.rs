@@ -68,8 +68,8 @@ pub struct RunArgs {
     /// refusing the whole run.
     #[arg(long)]
     pub skip_missing: bool,
-    /// Worker threads (0: one per core). Output is identical for any value.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    /// Worker threads (0: one per core; at most 1024). Output is identical for any value.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::threads_parser())]
     pub threads: usize,
     /// Dimension D of the appearance features in the .npy files (0: boxes and scores only,
     /// for the trackers without appearance: sort, bytetrack, ocsort).

@@ -27,10 +27,11 @@ pub struct SynthArgs {
     /// Instead of the benchmark, write one crowded sequence CROWD-K: K people in every frame
     /// of 1920x1080, walking at constant velocity, new ones entering as others leave (gt,
     /// det.txt and Deep SORT .npy in the same layout), e.g. `--crowd 200 --frames 300`.
-    #[arg(long, value_name = "K")]
+    /// At most 50 000 people, and at most 20 000 000 rows (people x frames).
+    #[arg(long, value_name = "K", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=crate::cli::MAX_CROWD))]
     pub crowd: Option<usize>,
-    /// Frames of the crowd sequence (with --crowd).
-    #[arg(long, value_name = "N", default_value_t = 300, requires = "crowd")]
+    /// Frames of the crowd sequence (with --crowd), 1 to 10 000.
+    #[arg(long, value_name = "N", default_value_t = 300, requires = "crowd", value_parser = clap::value_parser!(u32).range(1..=i64::from(crate::cli::MAX_CROWD_FRAMES)))]
     pub frames: u32,
 }
 
@@ -44,6 +45,14 @@ pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
         );
     }
     if let Some(people) = args.crowd {
+        let rows = people as u64 * u64::from(args.frames);
+        if rows > crate::cli::MAX_CROWD_ROWS {
+            anyhow::bail!(
+                "--crowd {people} --frames {} would write {rows} rows per file; at most {} (people x frames)",
+                args.frames,
+                crate::cli::MAX_CROWD_ROWS
+            );
+        }
         let spec = crate::synth::crowd::CrowdSpec { people, frames: args.frames, seed: args.seed };
         let (s, files) = crate::synth::crowd::write_crowd(&args.out, spec)?;
         let bytes: usize = files.iter().map(|(_, size)| size).sum();

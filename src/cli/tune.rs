@@ -42,8 +42,8 @@ pub struct TuneArgs {
     /// <data>/synth/detections.
     #[arg(long, value_name = "DIR")]
     pub detections: Option<PathBuf>,
-    /// Dimension D of the appearance features in the .npy files.
-    #[arg(long, value_name = "D", default_value_t = 128)]
+    /// Dimension D of the appearance features in the .npy files (0 to 65536).
+    #[arg(long, value_name = "D", default_value_t = 128, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=65536))]
     pub feature_dim: usize,
     /// A tuning sequence (repeatable); default: every sequence of --mot-dir with gt that is
     /// not a --val-seq.
@@ -60,8 +60,9 @@ pub struct TuneArgs {
     /// How trials are chosen.
     #[arg(long, value_enum, default_value = "random")]
     pub sampler: SamplerKind,
-    /// Trials of the whole search (over all shards). Default: the whole grid, or 50.
-    #[arg(long, value_name = "N")]
+    /// Trials of the whole search (over all shards), 1 to 1 000 000. Default: the whole
+    /// grid, or 50.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=crate::cli::MAX_TRIALS))]
     pub trials: Option<u64>,
     /// Seed of the random and tpe samplers.
     #[arg(long, value_name = "S", default_value_t = 0)]
@@ -78,8 +79,9 @@ pub struct TuneArgs {
     /// `mottrack tune merge`.
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]
     pub shard: Option<(u64, u64)>,
-    /// Worker threads (0: one per core). The trials and results are the same for any value.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    /// Worker threads (0: one per core; at most 1024). The trials and results are the same
+    /// for any value.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::threads_parser())]
     pub threads: usize,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "tune-out")]

@@ -301,12 +301,6 @@ fn scan(
         if id.abs() >= 9.0e15 {
             return Err(line_error(format!("the id {id} is too large")));
         }
-        if (id as i64) < 0 {
-            return Err(line_error(format!(
-                "the id {} is negative; mottrack refuses negative ids (as the MOTChallenge server does)",
-                id as i64
-            )));
-        }
         let frame_number = frame_number as u32;
         let stored_columns = columns.min(u16::MAX as usize) as u16;
         let width = &mut frame_columns[frame_number as usize];
@@ -330,7 +324,14 @@ fn scan(
             class,
             line: line_number,
         };
+        // Rules on top (submit's) first: they may say more than "negative".
         check(&row, &RawRow { values: fields, columns })?;
+        if row.id < 0 {
+            return Err(line_error(format!(
+                "the id {} is negative; mottrack refuses negative ids (as the MOTChallenge server does)",
+                row.id
+            )));
+        }
         rows.push(row);
         // The fields of a shorter row must not keep the values of a longer one.
         if columns < fields.len() {

@@ -129,7 +129,7 @@ mod tests {
             ("0,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: frame 0 is outside 1..=10"),
             ("1.5,1,0,0,10,10,1,-1,-1,-1\n", "r/MOT16-01.txt:2: frame must be a whole number >= 1"),
             ("2,0,0,0,10,10,1\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found 0"),
-            ("2,-3,0,0,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: the id -3 is negative"),
+            ("2,-3,0,0,10,10,1\n", "r/MOT16-01.txt:2: id must be a whole number >= 1, found -3"),
             ("2,1,0,0,0,10,1\n", "r/MOT16-01.txt:2: box width and height must be positive, found w=0 h=10"),
             ("2,1,0,0,10,-1,1\n", "r/MOT16-01.txt:2: box width and height must be positive"),
             ("11,1,0,0,10,10,1\n", "r/MOT16-01.txt:2: sequence MOT16-01: frame 11 is outside 1..=10 (seqLength)"),
