@@ -449,6 +449,6 @@ fn the_harness_reports_panics_hangs_and_long_messages() {
     let failures = fuzz("hangs", hangs, &seeds, 1, 0, true);
     assert!(matches!(&failures[..], [(Failure::Hang, _)]), "{failures:?}");
     let failures = fuzz("rambles", rambles, &seeds, 1, 0, true);
-    assert!(matches!(&failures[..], [(Failure::BadMessage(_), _)]), "{failures:?}");
+    assert!(matches!(&failures[..], [(Failure::BadMessage(m), _)] if m == "two\nlines"), "{failures:?}");
     assert!(fuzz("rambles", rambles, &seeds, 1, 0, false).is_empty());
 }

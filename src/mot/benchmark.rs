@@ -111,7 +111,7 @@ impl FromStr for Split {
         match text.to_ascii_lowercase().as_str() {
             "train" => Ok(Self::Train),
             "test" => Ok(Self::Test),
-            _ => Err(format!("unknown split {text:?}: expected train or test")),
+            _ => Err(format!("unknown split {}: expected train or test", crate::mot::text::quote_str(text))),
         }
     }
 }
@@ -246,8 +246,9 @@ impl FromStr for Benchmark {
     type Err = String;
 
     fn from_str(text: &str) -> Result<Self, Self::Err> {
-        Self::from_name(text)
-            .ok_or_else(|| format!("unknown benchmark {text:?}: expected MOT15, MOT16, MOT17 or MOT20"))
+        Self::from_name(text).ok_or_else(|| {
+            format!("unknown benchmark {}: expected MOT15, MOT16, MOT17 or MOT20", crate::mot::text::quote_str(text))
+        })
     }
 }
 

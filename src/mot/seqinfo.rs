@@ -110,21 +110,24 @@ fn python_int(text: &str) -> Option<u32> {
 /// The sections of an ini file in file order: (name, options (lower-cased name, 1-based line,
 /// value)); the `DEFAULT` section's options are kept apart.
 struct Ini {
-    sections: Vec<(String, Vec<(String, usize, String)>)>,
-    defaults: Vec<(String, usize, String)>,
+    sections: Vec<(String, Vec<IniOption>)>,
+    defaults: Vec<IniOption>,
 }
+
+/// One option of an ini section: (lower-cased name, 1-based line, value).
+type IniOption = (String, usize, String);
 
 impl Ini {
     /// The value of option `key` (lower case) in section `index`, or its `[DEFAULT]` value.
     fn get(&self, index: usize, key: &str) -> Option<(usize, &str)> {
-        fn find<'a>(options: &'a [(String, usize, String)], key: &str) -> Option<(usize, &'a str)> {
+        fn find<'a>(options: &'a [IniOption], key: &str) -> Option<(usize, &'a str)> {
             options.iter().find(|(name, _, _)| name == key).map(|(_, line, value)| (*line, value.as_str()))
         }
         find(&self.sections[index].1, key).or_else(|| find(&self.defaults, key))
     }
 
     /// The options of section `index` (`None`: `[DEFAULT]`).
-    fn options(&mut self, index: Option<usize>) -> &mut Vec<(String, usize, String)> {
+    fn options(&mut self, index: Option<usize>) -> &mut Vec<IniOption> {
         match index {
             Some(section) => &mut self.sections[section].1,
             None => &mut self.defaults,

@@ -1,11 +1,11 @@
 //! Validation of one MOTChallenge result file (`frame,id,x,y,w,h,conf,x,y,z`, comma or
 //! whitespace separated) before it goes into a submission. First the file is read by the
 //! evaluator's own reader ([`crate::mot::parse`], exactly what TrackEval accepts), then the
-//! server's rules are added on the rows it read: at most 10 columns, whole frames and ids
-//! >= 1, positive sizes, no id twice in a frame, no non-pedestrian class (the reader itself
-//! checks frames within `seqLength`, at least 7 columns, one width per frame, numbers).
-//! So every file `submit` packs is one `mottrack eval` (and TrackEval) reads, and every file
-//! they read is packed unless a server rule refuses it.
+//! server's rules are added on the rows it read: at most 10 columns, whole frames and ids of
+//! at least 1, positive sizes, no id twice in a frame, no non-pedestrian class (the reader
+//! itself checks frames within `seqLength`, at least 7 columns, one width per frame,
+//! numbers). So every file `submit` packs is one `mottrack eval` (and TrackEval) reads, and
+//! every file they read is packed unless a server rule refuses it.
 
 use crate::error::InputError;
 use crate::mot::parse::{FileKind, parse_checked};

@@ -628,7 +628,10 @@ impl<'de> Deserialize<'de> for OptionalGate {
         match Raw::deserialize(deserializer)? {
             Raw::Number(value) => Ok(Self(Some(value))),
             Raw::Text(text) if text == "off" => Ok(Self(None)),
-            Raw::Text(text) => Err(serde::de::Error::custom(format!("expected a number or \"off\", found {text:?}"))),
+            Raw::Text(text) => Err(serde::de::Error::custom(format!(
+                "expected a number or \"off\", found {}",
+                crate::mot::text::quote_str(&text)
+            ))),
         }
     }
 }
