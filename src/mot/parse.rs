@@ -216,8 +216,8 @@ fn scan(
     mut check: impl FnMut(&Row, &RawRow) -> Result<(), InputError>,
 ) -> Result<(Vec<usize>, bool), InputError> {
     rows.clear();
-    if bytes.contains(&0) {
-        return text::check(path, bytes).map(|()| (Vec::new(), true));
+    if let Some(offset) = text::memchr0(bytes) {
+        return Err(text::nul_error(path, bytes, offset));
     }
     // Generous: untouched capacity costs nothing.
     rows.reserve(bytes.len() / 16 + 16);

@@ -49,7 +49,8 @@ pub fn line_of(bytes: &[u8], offset: usize) -> usize {
     line
 }
 
-fn nul_error(path: &Path, bytes: &[u8], offset: usize) -> InputError {
+/// The error for the NUL byte at `offset` of `bytes`: binary data, naming the line.
+pub fn nul_error(path: &Path, bytes: &[u8], offset: usize) -> InputError {
     InputError::line(path, line_of(bytes, offset), "binary data (a NUL byte), not a text file")
 }
 
@@ -99,7 +100,7 @@ impl LineLength {
 }
 
 /// The offset of the first NUL byte.
-fn memchr0(bytes: &[u8]) -> Option<usize> {
+pub fn memchr0(bytes: &[u8]) -> Option<usize> {
     if bytes.contains(&0) { bytes.iter().position(|&b| b == 0) } else { None }
 }
 
