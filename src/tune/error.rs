@@ -77,7 +77,12 @@ mod tests {
         let space = crate::tune::space::Space::parse("base = 3\n", "s.toml", Path::new("."));
         assert!(matches!(&space, Err(TuneError::Space(m)) if m.starts_with("s.toml:1: base must be a string")));
         let missing = crate::tune::space::Space::read(Path::new("/nonexistent/space.toml"));
-        assert!(matches!(&missing, Err(TuneError::Io { action: "cannot read search space", .. })));
+        assert!(matches!(&missing, Err(TuneError::Space(m)) if m.contains("cannot read search space")));
+        let zeros = std::env::temp_dir().join(format!("mottrack-space-{}.toml", std::process::id()));
+        std::fs::write(&zeros, vec![0u8; 4096]).unwrap();
+        let binary = crate::tune::space::Space::read(&zeros);
+        std::fs::remove_file(&zeros).unwrap();
+        assert!(matches!(&binary, Err(TuneError::Space(m)) if m.contains(":1: binary data")), "{binary:?}");
         let journal = std::env::temp_dir().join(format!("mottrack-journal-{}.jsonl", std::process::id()));
         std::fs::write(&journal, "not json\n").unwrap();
         let read = crate::tune::journal::read(&journal);

@@ -105,7 +105,8 @@ const SPEC_FIELDS: [&str; 5] = ["int", "float", "choice", "step", "log"];
 impl Space {
     /// Reads a space file; a relative config-file `base` is resolved beside it.
     pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(TuneError::io("cannot read search space", path))?;
+        let text = crate::mot::text::read_string(path, |e| format!("cannot read search space: {e}"))
+            .map_err(|e| TuneError::Space(e.to_string()))?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self::parse(&text, &path.display().to_string(), &dir)
     }
@@ -158,7 +159,8 @@ impl Space {
                     file.display()
                 );
             }
-            let text = std::fs::read_to_string(&file).map_err(TuneError::io("cannot read base config", &file))?;
+            let text = crate::mot::text::read_string(&file, |e| format!("cannot read base config: {e}"))
+                .map_err(|e| TuneError::Config(e.to_string()))?;
             (text, file.display().to_string())
         };
         let base_config = TrackerConfig::from_toml(&base_text, &base_origin)
