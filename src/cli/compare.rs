@@ -2,7 +2,7 @@
 //! identity switches each tracker fixed and introduced.
 
 use crate::cli::Common;
-use crate::cli::explain::{InputArgs, emit};
+use crate::cli::input::{InputArgs, emit};
 use crate::eval::{self, Format, events};
 use crate::report::compare::{Comparison, DEFAULT_WINDOW, render};
 use anyhow::Result;

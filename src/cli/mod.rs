@@ -7,6 +7,7 @@ pub mod compare;
 pub mod config;
 pub mod eval;
 pub mod explain;
+pub mod input;
 pub mod plot;
 pub mod report;
 pub mod run;

@@ -1,7 +1,7 @@
 //! `mottrack plot`: one SVG plot (bars, alpha curves or an identity timeline).
 
 use crate::cli::Common;
-use crate::cli::explain::{InputArgs, emit};
+use crate::cli::input::{InputArgs, emit};
 use crate::eval::{self, events};
 use crate::report::plot;
 use anyhow::{Result, bail};

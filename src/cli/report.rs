@@ -3,7 +3,7 @@
 
 use crate::cli::Common;
 use crate::cli::compare::comparison;
-use crate::cli::explain::InputArgs;
+use crate::cli::input::InputArgs;
 use crate::report::compare::DEFAULT_WINDOW;
 use crate::report::html;
 use anyhow::{Context, Result};
@@ -55,7 +55,7 @@ pub fn write_report(
     let page = html::page(&comparison)?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join("index.html");
-    crate::cli::eval::refuse_inputs(&path, &input.config(common)?)?;
+    crate::cli::input::refuse_inputs(&path, &input.config(common)?)?;
     crate::io::atomic::write_output(&path, page.as_bytes())?;
     Ok(path)
 }

@@ -402,7 +402,7 @@ fn compare(
         println!();
     }
     if let Some(dir) = report_dir {
-        let input = crate::cli::explain::InputArgs {
+        let input = crate::cli::input::InputArgs {
             results: args.out.clone(),
             mot_dir: Some(split_dir.to_path_buf()),
             benchmark: None,

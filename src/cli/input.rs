@@ -1,0 +1,192 @@
+//! The input options of every subcommand that reads results against ground truth (`eval`,
+//! `explain`, `compare`, `plot`, `report`): [`InputArgs`], how they find the split folder in
+//! the data root ([`split_dir`]), and the output rule they share ([`emit`]: an output that is
+//! one of the inputs is refused).
+
+use crate::cli::Common;
+use crate::eval::{Benchmark, EvalConfig, MetricSet};
+use crate::mot::Split;
+use crate::mot::catalog::{BUNDLED, DataRoot};
+use anyhow::{Result, bail};
+use clap::Args;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Which results to read against which ground truth: the options of `eval`, `explain`,
+/// `compare`, `plot` and `report`, with one meaning everywhere.
+#[derive(Debug, Clone, Args)]
+pub struct InputArgs {
+    /// Results: a folder of `<SEQ>.txt` files (one tracker), or a folder of tracker or
+    /// variant folders each holding `<SEQ>.txt` (what `mottrack run` writes; TrackEval's
+    /// `<tracker>/data/<SEQ>.txt` also works). Every tracker found is read. Non-.txt and
+    /// hidden files are ignored.
+    #[arg(long, value_name = "DIR", default_value = "results")]
+    pub results: PathBuf,
+
+    /// Override: the split folder with one folder per sequence, each holding `seqinfo.ini`
+    /// and `gt/gt.txt` (e.g. MOT17/train). Default: found in the data root (--data) as
+    /// `mottrack eval` finds it: the split of --benchmark/--split or of the --seq names, or the
+    /// bundled benchmark's train split.
+    #[arg(long, value_name = "DIR")]
+    pub mot_dir: Option<PathBuf>,
+
+    /// Benchmark (any case): its split folder in the data root (without --mot-dir) and its
+    /// rules. MOT15: no preprocessing; MOT16/MOT17: tracker boxes on distractors removed,
+    /// only pedestrians scored; MOT20: also non-MOT vehicles as distractors. Default rules:
+    /// inferred from the sequence names (MOT17 rules when no name tells).
+    #[arg(long, value_name = "NAME")]
+    pub benchmark: Option<String>,
+
+    /// The split of --benchmark (default train).
+    #[arg(long, value_enum, ignore_case = true)]
+    pub split: Option<Split>,
+
+    /// Only this sequence (repeat, or separate with commas). Default: every sequence with
+    /// gt/gt.txt.
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
+    pub sequences: Vec<String>,
+
+    /// Only this tracker, a subfolder of --results (repeat, or separate with commas).
+    /// Default: every tracker found.
+    #[arg(long = "tracker", value_name = "NAME", value_delimiter = ',')]
+    pub trackers: Vec<String>,
+
+    /// Worker threads; sequences are evaluated in parallel (0 = one per core). The output
+    /// does not depend on it.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::threads_parser())]
+    pub threads: usize,
+}
+
+impl InputArgs {
+    /// The evaluation configuration (all metric families, no progress bar), its split folder
+    /// found in the data root of `common` unless --mot-dir.
+    pub fn config(&self, common: &Common) -> Result<EvalConfig> {
+        let (mot_dir, benchmark, sequences) =
+            split_dir(self.mot_dir.as_deref(), self.benchmark.as_deref(), self.split, &self.sequences, common)?;
+        Ok(EvalConfig {
+            mot_dir,
+            results: self.results.clone(),
+            benchmark,
+            sequences,
+            trackers: self.trackers.clone(),
+            metrics: MetricSet::ALL,
+            quiet: true,
+        })
+    }
+
+    /// A rayon pool of --threads workers, for the evaluation to run on.
+    pub fn pool(&self) -> Result<rayon::ThreadPool> {
+        Ok(crate::cli::thread_pool(self.threads)?)
+    }
+}
+
+/// Writes `text` to `output` ([`crate::io::atomic::write_output`]: `-` is standard output,
+/// a FIFO or device is written through), or to standard output; an output that is one of
+/// the inputs of `config` is refused.
+pub fn emit(text: &str, output: Option<&Path>, config: &EvalConfig) -> Result<()> {
+    match output {
+        Some(path) => {
+            refuse_inputs(path, config)?;
+            Ok(crate::io::atomic::write_output(path, text.as_bytes())?)
+        }
+        None => {
+            let mut stdout = std::io::stdout().lock();
+            stdout.write_all(text.as_bytes())?;
+            stdout.flush()?;
+            Ok(())
+        }
+    }
+}
+
+/// The split folder to evaluate on, the rules `benchmark` names and the sequence names:
+/// `mot_dir` when given (then `benchmark` names the rules only), else the data root's split
+/// of `benchmark`, or the split the `sequences` names lie in, or the bundled benchmark's.
+/// Shared by `eval`, `explain`, `compare`, `plot` and `report`.
+pub fn split_dir(
+    mot_dir: Option<&std::path::Path>,
+    benchmark: Option<&str>,
+    split: Option<Split>,
+    sequences: &[String],
+    common: &Common,
+) -> Result<(PathBuf, Option<Benchmark>, Vec<String>)> {
+    let rules = benchmark.and_then(Benchmark::from_name);
+    if let Some(dir) = mot_dir {
+        if let (Some(name), None) = (benchmark, rules) {
+            bail!("--benchmark {name}: with --mot-dir it names the rules, one of MOT15, MOT16, MOT17, MOT20");
+        }
+        return Ok((dir.to_path_buf(), rules, sequences.to_vec()));
+    }
+    let root = DataRoot::new(&common.data);
+    let chosen = split.unwrap_or(Split::Train);
+    if let Some(name) = benchmark {
+        let folder = root.benchmark(name)?;
+        return Ok((root.dir.join(folder).join(chosen.folder()), rules, sequences.to_vec()));
+    }
+    if sequences.is_empty() {
+        let folder = root.benchmark(BUNDLED).map_err(|e| {
+            anyhow::anyhow!("{e}; choose the sequences with --benchmark NAME, --seq NAME or --mot-dir DIR")
+        })?;
+        return Ok((root.dir.join(folder).join(chosen.folder()), None, Vec::new()));
+    }
+    // The split folder the --seq names are in; they must share one.
+    let mut dirs = std::collections::BTreeSet::new();
+    let mut names = Vec::new();
+    for name in sequences {
+        for sequence in root.find(name)? {
+            if split.is_none_or(|s| sequence.split == Some(s)) {
+                dirs.insert(sequence.dir.parent().map(PathBuf::from).unwrap_or_default());
+                names.push(sequence.name);
+            }
+        }
+    }
+    match dirs.len() {
+        1 => Ok((dirs.into_iter().next().unwrap_or_default(), None, names)),
+        0 => bail!("no sequence {} in the {chosen} split of {}", sequences.join(", "), root.dir.display()),
+        _ => bail!(
+            "the sequences {} lie in different split folders ({}); evaluate one split at a time",
+            sequences.join(", "),
+            dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
+        ),
+    }
+}
+
+/// Refuses an `--output` that is one of the files an evaluation of `config` reads: a
+/// `gt.txt`, a `seqinfo.ini` or a tracker's result file (the same file, by device and inode).
+pub fn refuse_inputs(output: &std::path::Path, config: &EvalConfig) -> Result<()> {
+    use crate::eval::layout::{find_sequences, find_trackers};
+    let Ok(sequences) = find_sequences(&config.mot_dir, &config.sequences) else { return Ok(()) };
+    let trackers = find_trackers(&config.results, &sequences).unwrap_or_default();
+    let mut inputs: Vec<(PathBuf, String)> = Vec::new();
+    for sequence in &sequences {
+        inputs.push((sequence.gt_path.clone(), format!("the gt file of {}", sequence.name)));
+        if let Some(dir) = sequence.gt_path.parent().and_then(std::path::Path::parent) {
+            inputs.push((dir.join("seqinfo.ini"), format!("the seqinfo.ini of {}", sequence.name)));
+        }
+        for tracker in &trackers {
+            inputs.push((
+                tracker.file(&sequence.name),
+                format!("the result file of {} on {}", tracker.name, sequence.name),
+            ));
+        }
+    }
+    crate::io::atomic::refuse_input(output, inputs.iter().map(|(p, w)| (p.as_path(), w.clone())))?;
+    Ok(())
+}
+
+/// The hidden files (temporary files of interrupted writers among them) in the tracker
+/// folders of `config`: never read, listed with `-v`.
+pub fn hidden_files(config: &EvalConfig) -> Vec<PathBuf> {
+    use crate::eval::layout::{find_sequences, find_trackers};
+    let Ok(sequences) = find_sequences(&config.mot_dir, &config.sequences) else { return Vec::new() };
+    let mut found = Vec::new();
+    for tracker in find_trackers(&config.results, &sequences).unwrap_or_default() {
+        for entry in std::fs::read_dir(&tracker.data_dir).into_iter().flatten().flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if crate::io::entry::is_hidden(&name) && name != crate::io::lock::LOCK_FILE {
+                found.push(entry.path());
+            }
+        }
+    }
+    found.sort();
+    found
+}
