@@ -30,6 +30,13 @@ pub fn numpy_sum(values: &[f64]) -> f64 {
 
 /// Divides a float32 feature by its float32 L2 norm, as `x / np.linalg.norm(x)` does.
 pub fn normalize(feature: &[f32]) -> Vec<f32> {
+    let mut out = feature.to_vec();
+    normalize_in_place(&mut out);
+    out
+}
+
+/// [`normalize`] in place, without allocating for features of up to 256 values.
+pub fn normalize_in_place(feature: &mut [f32]) {
     let mut stack = [0.0_f32; 256];
     let mut heap = Vec::new();
     let squares: &mut [f32] = if feature.len() <= stack.len() {
@@ -38,11 +45,13 @@ pub fn normalize(feature: &[f32]) -> Vec<f32> {
         heap.resize(feature.len(), 0.0);
         &mut heap
     };
-    for (square, &v) in squares.iter_mut().zip(feature) {
+    for (square, &v) in squares.iter_mut().zip(feature.iter()) {
         *square = v * v;
     }
     let norm = pairwise_sum(squares).sqrt();
-    feature.iter().map(|&v| v / norm).collect()
+    for v in feature.iter_mut() {
+        *v /= norm;
+    }
 }
 
 /// Divides a float64 feature by its L2 norm (`x / np.linalg.norm(x, axis=1)` of one row).
@@ -83,18 +92,15 @@ pub fn pairwise_sum<T: PairwiseFloat>(a: &[T]) -> T {
         }
         result
     } else if n <= PAIRWISE_BLOCK {
-        let mut r = [T::ZERO; UNROLL];
-        r.copy_from_slice(&a[..UNROLL]);
-        let whole = n - n % UNROLL;
-        let mut i = UNROLL;
-        while i < whole {
-            for (j, slot) in r.iter_mut().enumerate() {
-                *slot += a[i + j];
+        let (blocks, tail) = a.as_chunks::<UNROLL>();
+        let mut r = blocks[0];
+        for block in &blocks[1..] {
+            for (slot, &value) in r.iter_mut().zip(block) {
+                *slot += value;
             }
-            i += UNROLL;
         }
         let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
-        for &value in &a[whole..] {
+        for &value in tail {
             result += value;
         }
         result
