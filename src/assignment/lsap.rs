@@ -105,6 +105,10 @@ pub struct Solver {
     remaining: Vec<usize>,
     /// `nc - 1, ..., 0`, copied into `remaining` at the start of every search.
     descending: Vec<usize>,
+    /// Tests: run every search through the general loop (the reference for the fast first
+    /// scan).
+    #[cfg(test)]
+    plain: bool,
 }
 
 const UNASSIGNED: usize = usize::MAX;
@@ -133,10 +137,12 @@ impl Solver {
         if rows == 0 || cols == 0 {
             return Ok(Vec::new());
         }
-        // A non-short-circuiting scan, so that it vectorises (most matrices are valid).
-        if data.iter().fold(false, |bad, &c| bad | c.is_nan() | (c == f64::NEG_INFINITY)) {
+        #[cfg(test)]
+        if self.plain && invalid_entry(data) {
             return Err(AssignmentError::InvalidEntry);
         }
+        // NaN and -inf are looked for row by row in `first_scan`, which every row goes
+        // through before any search can read it (see `invalid_entry`).
         let transpose = cols < rows;
         let mut transposed = std::mem::take(&mut self.transposed);
         let (nr, nc, matrix): (usize, usize, &[f64]) = if transpose {
@@ -149,7 +155,11 @@ impl Solver {
         } else {
             (rows, cols, data)
         };
-        let result = self.solve_wide(nr, nc, matrix);
+        let result = self.solve_wide(nr, nc, matrix).map_err(|e| {
+            // An invalid entry is reported before infeasibility, as a scan of the whole
+            // matrix first would: an infeasible search may stop before the row holding it.
+            if e == AssignmentError::Infeasible && invalid_entry(matrix) { AssignmentError::InvalidEntry } else { e }
+        });
         let pairs = result.map(|()| {
             if transpose {
                 // col4row maps each transposed row (an original column) to an original row.
@@ -204,15 +214,37 @@ impl Solver {
     }
 
     /// Finds the shortest augmenting path from `start_row`; returns (sink column, min value).
+    ///
+    /// The first row of every search is scanned with [`Solver::first_scan`] (contiguous, no
+    /// `remaining` permutation yet), which gives the same state as the general loop's first
+    /// iteration; most searches end there (the row's best column is free).
     fn augmenting_path(&mut self, nc: usize, cost: &[f64], start_row: usize) -> Result<(usize, f64), AssignmentError> {
-        let mut min_value = 0.0_f64;
-        let mut num_remaining = nc;
-        self.remaining.copy_from_slice(&self.descending);
         self.visited_rows.clear();
         self.visited_cols.clear();
-        self.shortest_path_costs.fill(f64::INFINITY);
-
-        let mut i = start_row;
+        #[cfg(test)]
+        let plain = self.plain;
+        #[cfg(not(test))]
+        let plain = false;
+        let (mut min_value, mut num_remaining, mut i);
+        if plain {
+            min_value = 0.0_f64;
+            num_remaining = nc;
+            self.remaining.copy_from_slice(&self.descending);
+            self.shortest_path_costs.fill(f64::INFINITY);
+            i = start_row;
+        } else {
+            let (j, value) = self.first_scan(nc, cost, start_row)?;
+            if self.row4col[j] == UNASSIGNED {
+                return Ok((j, value));
+            }
+            // The general loop goes on from the state the first iteration leaves:
+            // `remaining` = nc-1..0 with `j` (at position nc-1-j) swap-removed.
+            min_value = value;
+            self.remaining.copy_from_slice(&self.descending);
+            num_remaining = nc - 1;
+            self.remaining[nc - 1 - j] = self.remaining[num_remaining];
+            i = self.row4col[j];
+        }
         loop {
             let mut index = UNASSIGNED;
             let mut lowest = f64::INFINITY;
@@ -253,6 +285,76 @@ impl Solver {
             i = self.row4col[j];
         }
     }
+}
+
+impl Solver {
+    /// The general loop's first iteration for row `i` (min value 0, every shortest path
+    /// cost infinite, `remaining` = `nc - 1, ..., 0`), done over contiguous columns: sets
+    /// every column's shortest path cost and path, visits `i` and the chosen column, and
+    /// returns (that column, its cost).
+    ///
+    /// The loop keeps the first strictly lowest cost in its order (nc-1 down to 0) and then
+    /// any equal cost of an unassigned column: the column chosen is the lowest-numbered
+    /// unassigned column of minimal cost, else the highest-numbered column of minimal cost.
+    fn first_scan(&mut self, nc: usize, cost: &[f64], i: usize) -> Result<(usize, f64), AssignmentError> {
+        let min_value = 0.0_f64;
+        self.visited_rows.push(i);
+        let row = &cost[i * nc..(i + 1) * nc];
+        let u_i = self.u[i];
+        let (v, spc, path) = (&self.v[..nc], &mut self.shortest_path_costs[..nc], &mut self.path[..nc]);
+        // The loop sets `spc = r, path = i` where `r < inf`; elsewhere `r` is +inf (never NaN:
+        // the costs are checked, the duals finite), so `spc = r` is the same value, and a
+        // path entry of a column whose cost is infinite is never followed (it is set again
+        // before its column can be chosen): both are written unconditionally, vectorised.
+        let mut invalid = false;
+        for (((&c, &v_j), s), p) in row.iter().zip(v).zip(spc.iter_mut()).zip(path.iter_mut()) {
+            invalid |= c.is_nan() | (c == f64::NEG_INFINITY);
+            *s = min_value + c - u_i - v_j;
+            *p = i;
+        }
+        if invalid {
+            // Rows are first scanned in order, before any search visits them.
+            return Err(AssignmentError::InvalidEntry);
+        }
+        let mut lanes = [f64::INFINITY; 4];
+        let (blocks, tail) = spc.as_chunks::<4>();
+        for block in blocks {
+            for (lane, &s) in lanes.iter_mut().zip(block) {
+                *lane = if s < *lane { s } else { *lane };
+            }
+        }
+        let mut lowest = lanes.iter().fold(f64::INFINITY, |m, &s| if s < m { s } else { m });
+        for &s in tail {
+            lowest = if s < lowest { s } else { lowest };
+        }
+        let row4col = &self.row4col[..nc];
+        // Eight columns at a time without early exit inside a block (vectorised), then the
+        // column inside the first block that has one.
+        let free_tie = |j: usize| spc[j] == lowest && row4col[j] == UNASSIGNED;
+        let (spc_blocks, _) = spc.as_chunks::<8>();
+        let (owner_blocks, _) = row4col.as_chunks::<8>();
+        let block = spc_blocks.iter().zip(owner_blocks).position(|(s, o)| {
+            s.iter().zip(o).fold(false, |any, (&s, &o)| any | ((s == lowest) & (o == UNASSIGNED)))
+        });
+        let first_free_tie = match block {
+            Some(b) => (8 * b..8 * b + 8).find(|&j| free_tie(j)),
+            None => (8 * spc_blocks.len()..nc).find(|&j| free_tie(j)),
+        };
+        let j = first_free_tie.or_else(|| (0..nc).rev().find(|&j| spc[j] == lowest)).unwrap_or(0);
+        // The cost kept is the chosen column's own (a -0.0 and a 0.0 tie but differ).
+        let value = spc[j];
+        if value == f64::INFINITY {
+            return Err(AssignmentError::Infeasible);
+        }
+        self.visited_cols.push(j);
+        Ok((j, value))
+    }
+}
+
+/// Whether a cost is NaN or -inf (scipy refuses such a matrix). A non-short-circuiting scan,
+/// so that it vectorises.
+fn invalid_entry(data: &[f64]) -> bool {
+    data.iter().fold(false, |bad, &c| bad | c.is_nan() | (c == f64::NEG_INFINITY))
 }
 
 fn reset<T: Copy>(buffer: &mut Vec<T>, len: usize, value: T) {
@@ -360,5 +462,38 @@ mod tests {
             let theirs: Vec<(usize, usize)> = rows.into_iter().zip(cols).collect();
             prop_assert_eq!(ours, theirs);
         }
+
+        #[test]
+        fn the_fast_first_scan_changes_nothing(cost in gated_strategy()) {
+            // Gated matrices (most entries the clipped value), signed zeros and infinities:
+            // the pairs, duals and error of the general loop alone, bit for bit.
+            let mut fast = Solver::new();
+            let mut plain = Solver { plain: true, ..Solver::new() };
+            let a = fast.solve(&cost);
+            let b = plain.solve(&cost);
+            prop_assert_eq!(&a, &b);
+            if a.is_ok() {
+                let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                prop_assert_eq!(bits(&fast.u), bits(&plain.u));
+                prop_assert_eq!(bits(&fast.v), bits(&plain.v));
+            }
+        }
+    }
+
+    fn gated_strategy() -> impl Strategy<Value = CostMatrix> {
+        (1usize..12, 1usize..12).prop_flat_map(|(rows, cols)| {
+            let entry = prop_oneof![
+                120 => Just(0.20001),
+                20 => Just(0.0),
+                20 => Just(-0.0),
+                20 => Just(0.1),
+                20 => Just(f64::INFINITY),
+                60 => 0.0..0.2f64,
+                1 => Just(f64::NAN),
+                1 => Just(f64::NEG_INFINITY),
+            ];
+            proptest::collection::vec(entry, rows * cols)
+                .prop_map(move |data| CostMatrix::from_row_major(rows, cols, data))
+        })
     }
 }

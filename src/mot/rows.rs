@@ -51,6 +51,17 @@ pub fn push_fixed2(text: &mut String, value: f64) {
         }
         _ => (fraction | (1_u64 << 52), 1075 - exponent),
     };
+    if (1..64).contains(&shift) {
+        // |value| < 2^52 (every box coordinate): `100 m < 2^60` fits in 64 bits.
+        let scaled = mantissa * 100;
+        let quotient = scaled >> shift;
+        let remainder = scaled & ((1_u64 << shift) - 1);
+        let half = 1_u64 << (shift - 1);
+        let hundredths =
+            if remainder > half || (remainder == half && quotient & 1 == 1) { quotient + 1 } else { quotient };
+        push_hundredths(text, negative, hundredths);
+        return;
+    }
     let hundredths: u128 = if shift <= 0 {
         if shift < -10 {
             // |value| >= 2^63: not a box coordinate; leave it to the general formatter.
@@ -77,8 +88,38 @@ pub fn push_fixed2(text: &mut String, value: f64) {
     text.push(char::from(b'0' + cents % 10));
 }
 
+/// Appends `-`? `hundredths / 100` `.` two digits, in one `push_str`.
+fn push_hundredths(text: &mut String, negative: bool, mut hundredths: u64) {
+    let mut digits = [0_u8; 24];
+    let mut start = digits.len();
+    for _ in 0..2 {
+        start -= 1;
+        digits[start] = b'0' + (hundredths % 10) as u8;
+        hundredths /= 10;
+    }
+    start -= 1;
+    digits[start] = b'.';
+    loop {
+        start -= 1;
+        digits[start] = b'0' + (hundredths % 10) as u8;
+        hundredths /= 10;
+        if hundredths == 0 {
+            break;
+        }
+    }
+    if negative {
+        start -= 1;
+        digits[start] = b'-';
+    }
+    push_ascii(text, &digits[start..]);
+}
+
 /// Appends the decimal digits of `value`.
 fn push_integer(text: &mut String, mut value: u128) {
+    if let Ok(small) = u64::try_from(value) {
+        push_integer64(text, small);
+        return;
+    }
     let mut digits = [0_u8; 40];
     let mut start = digits.len();
     loop {
@@ -92,6 +133,29 @@ fn push_integer(text: &mut String, mut value: u128) {
     for &digit in &digits[start..] {
         text.push(char::from(digit));
     }
+}
+
+/// Appends ASCII bytes (digits, '.', '-') without re-validating them as UTF-8.
+#[inline(always)]
+fn push_ascii(text: &mut String, bytes: &[u8]) {
+    debug_assert!(bytes.is_ascii());
+    // SAFETY: the callers pass only ASCII digits, '.' and '-', so the string stays UTF-8.
+    unsafe { text.as_mut_vec() }.extend_from_slice(bytes);
+}
+
+/// [`push_integer`] in 64-bit arithmetic, in one `push_str`.
+fn push_integer64(text: &mut String, mut value: u64) {
+    let mut digits = [0_u8; 20];
+    let mut start = digits.len();
+    loop {
+        start -= 1;
+        digits[start] = b'0' + (value % 10) as u8;
+        value /= 10;
+        if value == 0 {
+            break;
+        }
+    }
+    push_ascii(text, &digits[start..]);
 }
 
 #[cfg(test)]
