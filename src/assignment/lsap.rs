@@ -306,26 +306,30 @@ impl Solver {
         // the costs are checked, the duals finite), so `spc = r` is the same value, and a
         // path entry of a column whose cost is infinite is never followed (it is set again
         // before its column can be chosen): both are written unconditionally, vectorised.
-        let mut invalid = false;
         for (((&c, &v_j), s), p) in row.iter().zip(v).zip(spc.iter_mut()).zip(path.iter_mut()) {
-            invalid |= c.is_nan() | (c == f64::NEG_INFINITY);
             *s = min_value + c - u_i - v_j;
             *p = i;
         }
-        if invalid {
-            // Rows are first scanned in order, before any search visits them.
-            return Err(AssignmentError::InvalidEntry);
-        }
+        // This row's u is still 0 and every v finite, so a NaN cost gives a NaN and a -inf
+        // cost gives -inf, and nothing else does: `!(s > -inf)` finds both.
         let mut lanes = [f64::INFINITY; 4];
+        let mut invalid = [false; 4];
         let (blocks, tail) = spc.as_chunks::<4>();
         for block in blocks {
-            for (lane, &s) in lanes.iter_mut().zip(block) {
+            for ((lane, bad), &s) in lanes.iter_mut().zip(&mut invalid).zip(block) {
                 *lane = if s < *lane { s } else { *lane };
+                *bad |= !(s > f64::NEG_INFINITY);
             }
         }
         let mut lowest = lanes.iter().fold(f64::INFINITY, |m, &s| if s < m { s } else { m });
+        let mut invalid = invalid.iter().any(|&b| b);
         for &s in tail {
             lowest = if s < lowest { s } else { lowest };
+            invalid |= !(s > f64::NEG_INFINITY);
+        }
+        if invalid {
+            // Rows are first scanned in order, before any search reads them.
+            return Err(AssignmentError::InvalidEntry);
         }
         let row4col = &self.row4col[..nc];
         // Eight columns at a time without early exit inside a block (vectorised), then the
@@ -333,9 +337,10 @@ impl Solver {
         let free_tie = |j: usize| spc[j] == lowest && row4col[j] == UNASSIGNED;
         let (spc_blocks, _) = spc.as_chunks::<8>();
         let (owner_blocks, _) = row4col.as_chunks::<8>();
-        let block = spc_blocks.iter().zip(owner_blocks).position(|(s, o)| {
-            s.iter().zip(o).fold(false, |any, (&s, &o)| any | ((s == lowest) & (o == UNASSIGNED)))
-        });
+        let block = spc_blocks
+            .iter()
+            .zip(owner_blocks)
+            .position(|(s, o)| s.iter().zip(o).fold(false, |any, (&s, &o)| any | ((s == lowest) & (o == UNASSIGNED))));
         let first_free_tie = match block {
             Some(b) => (8 * b..8 * b + 8).find(|&j| free_tie(j)),
             None => (8 * spc_blocks.len()..nc).find(|&j| free_tie(j)),

@@ -11,7 +11,7 @@
 
 use crate::error::InputError;
 use crate::geometry::Tlwh;
-use crate::numeric::{normalize64, normalize_in_place};
+use crate::numeric::{normalize_in_place, normalize64};
 use std::path::{Path, PathBuf};
 
 /// Box coordinates beyond this many pixels are rejected as corrupt (they would overflow
@@ -254,7 +254,11 @@ impl DetectionFile {
                 }
                 let frame = head[0];
                 if frame.fract() != 0.0 {
-                    return Err(InputError::row(path, row_number, format!("frame {frame} (column 1) is not an integer")));
+                    return Err(InputError::row(
+                        path,
+                        row_number,
+                        format!("frame {frame} (column 1) is not an integer"),
+                    ));
                 }
                 if frame < 1.0 || frame > f64::from(length) {
                     return Err(InputError::row(
@@ -505,7 +509,10 @@ impl NpyHeader {
             "<f8" => Element::F8,
             "<f4" => Element::F4,
             other => {
-                return Err(InputError::file(path, format!("expected dtype <f8 or <f4, found {}", npy_header::quote(other))));
+                return Err(InputError::file(
+                    path,
+                    format!("expected dtype <f8 or <f4, found {}", npy_header::quote(other)),
+                ));
             }
         };
         let too_big = || InputError::file(path, format!("expected a detection matrix, found {columns} columns"));
@@ -573,7 +580,12 @@ mod npy_header {
                     self.at += 1;
                     Ok(())
                 }
-                Some(b) => Err(format!("expected '{}' at byte {} of the header, found '{}'", byte as char, self.at, (b as char).escape_debug())),
+                Some(b) => Err(format!(
+                    "expected '{}' at byte {} of the header, found '{}'",
+                    byte as char,
+                    self.at,
+                    (b as char).escape_debug()
+                )),
                 None => Err(format!("the header ends where '{}' was expected", byte as char)),
             }
         }
@@ -600,7 +612,8 @@ mod npy_header {
                 self.at += 1;
             }
             let digits = std::str::from_utf8(&self.text[begin..self.at]).unwrap_or("");
-            let value = digits.parse::<u64>().map_err(|_| format!("expected a dimension at byte {begin} of the header"))?;
+            let value =
+                digits.parse::<u64>().map_err(|_| format!("expected a dimension at byte {begin} of the header"))?;
             if self.text.get(self.at) == Some(&b'L') {
                 self.at += 1;
             }
@@ -679,7 +692,9 @@ mod npy_header {
                 ("descr", Value::Str(s) | Value::Other(s)) => descr = Some(s),
                 ("fortran_order", Value::Bool(b)) => fortran_order = Some(b),
                 ("shape", Value::Tuple(t)) => shape = Some(t),
-                ("descr" | "fortran_order" | "shape", _) => return Err(format!("the header's '{}' has the wrong type", quote(&key))),
+                ("descr" | "fortran_order" | "shape", _) => {
+                    return Err(format!("the header's '{}' has the wrong type", quote(&key)));
+                }
                 _ => return Err(format!("the header has an unexpected key '{}'", quote(&key))),
             }
             match parser.peek() {

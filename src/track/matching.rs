@@ -24,6 +24,11 @@ pub struct Matching {
     pub unmatched_detections: Vec<usize>,
 }
 
+/// The largest dense cost matrix an association builds: 2^26 entries (512 MiB of f64). The
+/// reference solves a dense assignment, so a bigger one (e.g. 40 000 detections against
+/// 40 000 tracks, 12.8 GB) fails its sequence with a message instead of aborting the run.
+pub const MAX_COST_ENTRIES: usize = 1 << 26;
+
 /// Scratch space reused across calls: the solvers and the cost buffer.
 #[derive(Debug, Default)]
 pub struct Workspace {
@@ -31,12 +36,20 @@ pub struct Workspace {
     lapjv: Lapjv,
     munkres: Munkres,
     costs: Vec<f64>,
+    /// Why an association could not be computed (the first time), e.g. a matrix over
+    /// [`MAX_COST_ENTRIES`].
+    failure: Option<String>,
 }
 
 impl Workspace {
     /// An empty workspace.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// The first association that could not be computed, if any (the sequence fails).
+    pub fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
     }
 
     /// Solves the `rows x cols` assignment in `self.costs` with `solver`.
@@ -111,6 +124,21 @@ pub fn min_cost_matching_rows(
     }
     let clipped = max_distance + 1e-5;
     let (rows, cols) = (track_indices.len(), detection_indices.len());
+    if rows.checked_mul(cols).is_none_or(|entries| entries > MAX_COST_ENTRIES) {
+        workspace.failure.get_or_insert_with(|| {
+            format!(
+                "a {rows} x {cols} cost matrix ({:.1} GiB) exceeds the limit of {MAX_COST_ENTRIES} entries \
+                 ({} MiB); too many tracks and detections in one frame",
+                rows as f64 * cols as f64 * 8.0 / f64::from(1 << 30),
+                MAX_COST_ENTRIES * 8 >> 20
+            )
+        });
+        return Matching {
+            matches: Vec::new(),
+            unmatched_tracks: track_indices.to_vec(),
+            unmatched_detections: detection_indices.to_vec(),
+        };
+    }
     let costs = &mut workspace.costs;
     costs.clear();
     costs.resize(rows * cols, clipped);
@@ -162,18 +190,23 @@ pub fn matching_cascade(
 ) -> Matching {
     let mut unmatched_detections: Vec<usize> = detection_indices.to_vec();
     let mut matches = Vec::new();
-    // Level `l` holds the tracks with time_since_update == 1 + l: the levels past the oldest
-    // track are empty, so the cost does not grow with `depth` (exact: they match nothing).
-    let oldest = track_indices.iter().map(|&k| time_since_update(k)).max().unwrap_or(0);
-    for level in 0..depth.min(oldest) {
+    // Level `l` holds the tracks with time_since_update == 1 + l. Only the levels some track
+    // is at are visited (the others are empty and match nothing), in increasing order, each
+    // with its tracks in `track_indices` order: the cost depends on the tracks, not on
+    // `depth` or `max_age`.
+    let mut by_level: Vec<(u32, usize)> = track_indices
+        .iter()
+        .map(|&k| (time_since_update(k), k))
+        .filter(|&(age, _)| (1..=depth).contains(&age))
+        .collect();
+    by_level.sort_by_key(|&(age, _)| age); // stable: list order within a level
+    let mut level_tracks: Vec<usize> = Vec::new();
+    for group in by_level.chunk_by(|a, b| a.0 == b.0) {
         if unmatched_detections.is_empty() {
             break;
         }
-        let level_tracks: Vec<usize> =
-            track_indices.iter().copied().filter(|&k| time_since_update(k) == 1 + level).collect();
-        if level_tracks.is_empty() {
-            continue;
-        }
+        level_tracks.clear();
+        level_tracks.extend(group.iter().map(|&(_, k)| k));
         let step = min_cost_matching_rows(
             workspace,
             solver,
@@ -250,5 +283,65 @@ mod tests {
         assert_eq!(m.matches, vec![(1, 0)]);
         assert_eq!(m.unmatched_tracks, vec![0]);
         assert!(m.unmatched_detections.is_empty());
+    }
+
+    #[test]
+    fn cascade_visits_only_the_levels_tracks_are_at() {
+        // Ages 7, 1, 5000, 7 with an unbounded depth: three matrices, youngest first, list
+        // order inside a level; no loop over the empty levels in between.
+        let tsu = [7, 1, 5000, 7];
+        let mut levels = Vec::new();
+        let mut ws = Workspace::new();
+        let m = matching_cascade(
+            &mut ws,
+            SolverKind::Scipy,
+            0.2,
+            u32::MAX,
+            &[0, 1, 2, 3],
+            &[0, 1, 2, 3, 4],
+            |k| tsu[k],
+            |r, t, dets, row| {
+                if r == 0 {
+                    levels.push(Vec::new());
+                }
+                levels.last_mut().unwrap().push(t);
+                // Track k fits detection k only.
+                if let Some(c) = dets.iter().position(|&d| d == t) {
+                    row[c] = 0.1;
+                }
+            },
+        );
+        assert_eq!(levels, vec![vec![1], vec![0, 3], vec![2]]);
+        assert_eq!(m.matches, vec![(1, 1), (0, 0), (3, 3), (2, 2)]);
+        // Depth 7 leaves the track of age 5000 out.
+        let m = matching_cascade(
+            &mut ws,
+            SolverKind::Scipy,
+            0.2,
+            7,
+            &[0, 1, 2, 3],
+            &[0, 1, 2, 3],
+            |k| tsu[k],
+            |_, t, dets, row| {
+                if let Some(c) = dets.iter().position(|&d| d == t) {
+                    row[c] = 0.1;
+                }
+            },
+        );
+        assert_eq!(m.matches.len(), 3);
+    }
+
+    #[test]
+    fn a_matrix_over_the_limit_fails_instead_of_allocating() {
+        let mut ws = Workspace::new();
+        let tracks: Vec<usize> = (0..10_000).collect();
+        let detections: Vec<usize> = (0..10_000).collect();
+        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.7, &tracks, &detections, |_, _| Some(0.1));
+        assert!(m.matches.is_empty() && m.unmatched_tracks.len() == 10_000);
+        let failure = ws.failure().unwrap();
+        assert!(
+            failure.contains("10000 x 10000 cost matrix (0.7 GiB) exceeds the limit of 67108864 entries"),
+            "{failure}"
+        );
     }
 }

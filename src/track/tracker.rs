@@ -64,7 +64,7 @@ impl Tracker {
 
     /// The first solver error of any stage (the sequence's run fails with it).
     pub fn failure(&self) -> Option<&str> {
-        self.stages.iter().find_map(|stage| stage.failure())
+        self.workspace.failure().or_else(|| self.stages.iter().find_map(|stage| stage.failure()))
     }
 
     /// Processes one frame's detections (already filtered and ordered) and returns the
