@@ -426,10 +426,11 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
     let request = &plan.request;
     let total_frames: u64 = plan.jobs.iter().map(|&(_, s, _)| u64::from(request.sequences[s].info.length)).sum();
     let bar = crate::progress::bar(total_frames, "frames", request.quiet);
-    let reports: Vec<JobReport> = plan
-        .jobs
-        .par_iter()
-        .map(|&(c, s, i)| {
+    // Longest jobs (most detections) first, each worker taking the next job when it is
+    // free, so that one long job does not end the run alone; reports keep plan order.
+    let mut order: Vec<usize> = (0..plan.jobs.len()).collect();
+    order.sort_by_key(|&j| std::cmp::Reverse(plan.inputs[plan.jobs[j].2].1.len()));
+    let reports: Vec<JobReport> = in_order_of(&order, &plan.jobs, |&(c, s, i)| {
             let variant = &request.configs[c];
             let name = variant.name();
             let sequence = &request.sequences[s];
@@ -479,8 +480,7 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
             report.ids_written = ids_written;
             report.outcome = write_atomic(&path, text.as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
             report
-        })
-        .collect();
+        });
     bar.finish_and_clear();
     for loaded in plan.configs_run() {
         let wrote_any = reports.iter().any(|r| r.variant == loaded.name() && r.outcome.is_ok());
@@ -491,6 +491,28 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
         }
     }
     Ok(reports)
+}
+
+/// `work(item)` for every item on the current rayon pool, started in `order` (a permutation
+/// of the indices) by whichever worker is free; the results come back in item order.
+fn in_order_of<T: Sync, R: Send>(order: &[usize], items: &[T], work: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let results: Vec<Mutex<Option<R>>> = items.iter().map(|_| Mutex::new(None)).collect();
+    rayon::scope(|scope| {
+        for _ in 0..rayon::current_num_threads().min(items.len()) {
+            scope.spawn(|_| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&index) = order.get(k) else { break };
+                    let result = work(&items[index]);
+                    *results[index].lock().unwrap_or_else(|e| e.into_inner()) = Some(result);
+                }
+            });
+        }
+    });
+    results.into_iter().filter_map(|slot| slot.into_inner().unwrap_or_else(|e| e.into_inner())).collect()
 }
 
 /// Whether `dir` holds result files and a `config.toml` that differs from `text`.
