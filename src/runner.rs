@@ -431,56 +431,56 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
     let mut order: Vec<usize> = (0..plan.jobs.len()).collect();
     order.sort_by_key(|&j| std::cmp::Reverse(plan.inputs[plan.jobs[j].2].1.len()));
     let reports: Vec<JobReport> = in_order_of(&order, &plan.jobs, |&(c, s, i)| {
-            let variant = &request.configs[c];
-            let name = variant.name();
-            let sequence = &request.sequences[s];
-            let file = &plan.inputs[i].1;
-            bar.set_message(format!("{} / {}", name, sequence.name));
-            let mut report = JobReport {
-                variant: name.to_string(),
-                sequence: sequence.name.clone(),
-                frames: sequence.info.length,
-                detections: file.len(),
-                rows: 0,
-                ids_written: 0,
-                ids_created: 0,
-                reidentifications: 0,
-                restored: 0,
-                seconds: 0.0,
-                outcome: Err(String::new()),
-            };
-            let start = Instant::now();
-            let mut last = 0;
-            let on_frame = |frame: u32| {
-                if frame - last >= 64 || frame == sequence.info.length {
-                    bar.inc(u64::from(frame - last));
-                    last = frame;
-                }
-            };
-            let path = result_path(&request.out_dir, name, &sequence.name);
-            let (text, rows_written, ids_written) = match track_sequence(file, &variant.config, on_frame) {
-                Ok(output) => {
-                    report.ids_created = output.stats.ids_created;
-                    report.reidentifications = output.stats.reidentifications;
-                    report.restored = output.stats.restored;
-                    let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
-                    let (text, rows) = result_text(&output.rows, &variant.config);
-                    (text, rows, ids)
-                }
-                Err(error) => {
-                    // A stale file from an earlier run must not pass for this run's result.
-                    let _ = std::fs::remove_file(&path);
-                    report.seconds = start.elapsed().as_secs_f64();
-                    report.outcome = Err(format!("{error:#}"));
-                    return report;
-                }
-            };
-            report.seconds = start.elapsed().as_secs_f64();
-            report.rows = rows_written;
-            report.ids_written = ids_written;
-            report.outcome = write_atomic(&path, text.as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
-            report
-        });
+        let variant = &request.configs[c];
+        let name = variant.name();
+        let sequence = &request.sequences[s];
+        let file = &plan.inputs[i].1;
+        bar.set_message(format!("{} / {}", name, sequence.name));
+        let mut report = JobReport {
+            variant: name.to_string(),
+            sequence: sequence.name.clone(),
+            frames: sequence.info.length,
+            detections: file.len(),
+            rows: 0,
+            ids_written: 0,
+            ids_created: 0,
+            reidentifications: 0,
+            restored: 0,
+            seconds: 0.0,
+            outcome: Err(String::new()),
+        };
+        let start = Instant::now();
+        let mut last = 0;
+        let on_frame = |frame: u32| {
+            if frame - last >= 64 || frame == sequence.info.length {
+                bar.inc(u64::from(frame - last));
+                last = frame;
+            }
+        };
+        let path = result_path(&request.out_dir, name, &sequence.name);
+        let (text, rows_written, ids_written) = match track_sequence(file, &variant.config, on_frame) {
+            Ok(output) => {
+                report.ids_created = output.stats.ids_created;
+                report.reidentifications = output.stats.reidentifications;
+                report.restored = output.stats.restored;
+                let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
+                let (text, rows) = result_text(&output.rows, &variant.config);
+                (text, rows, ids)
+            }
+            Err(error) => {
+                // A stale file from an earlier run must not pass for this run's result.
+                let _ = std::fs::remove_file(&path);
+                report.seconds = start.elapsed().as_secs_f64();
+                report.outcome = Err(format!("{error:#}"));
+                return report;
+            }
+        };
+        report.seconds = start.elapsed().as_secs_f64();
+        report.rows = rows_written;
+        report.ids_written = ids_written;
+        report.outcome = write_atomic(&path, text.as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
+        report
+    });
     bar.finish_and_clear();
     for loaded in plan.configs_run() {
         let wrote_any = reports.iter().any(|r| r.variant == loaded.name() && r.outcome.is_ok());

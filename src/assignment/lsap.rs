@@ -311,21 +311,21 @@ impl Solver {
             *p = i;
         }
         // This row's u is still 0 and every v finite, so a NaN cost gives a NaN and a -inf
-        // cost gives -inf, and nothing else does: `!(s > -inf)` finds both.
+        // cost gives -inf, and nothing else does.
         let mut lanes = [f64::INFINITY; 4];
         let mut invalid = [false; 4];
         let (blocks, tail) = spc.as_chunks::<4>();
         for block in blocks {
             for ((lane, bad), &s) in lanes.iter_mut().zip(&mut invalid).zip(block) {
                 *lane = if s < *lane { s } else { *lane };
-                *bad |= !(s > f64::NEG_INFINITY);
+                *bad |= s.is_nan() | (s == f64::NEG_INFINITY);
             }
         }
         let mut lowest = lanes.iter().fold(f64::INFINITY, |m, &s| if s < m { s } else { m });
         let mut invalid = invalid.iter().any(|&b| b);
         for &s in tail {
             lowest = if s < lowest { s } else { lowest };
-            invalid |= !(s > f64::NEG_INFINITY);
+            invalid |= s.is_nan() | (s == f64::NEG_INFINITY);
         }
         if invalid {
             // Rows are first scanned in order, before any search reads them.

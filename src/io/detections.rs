@@ -498,7 +498,7 @@ impl NpyHeader {
         if read_full(reader, &mut text).map_err(io)? < header_length {
             return Err(invalid(format!("the file ends inside its {header_length}-byte header")));
         }
-        let dict = npy_header::parse(&text).map_err(|why| invalid(why))?;
+        let dict = npy_header::parse(&text).map_err(invalid)?;
         if dict.fortran_order {
             return Err(InputError::file(path, "Fortran-order arrays are not supported; save the matrix in C order"));
         }

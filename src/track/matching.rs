@@ -130,7 +130,7 @@ pub fn min_cost_matching_rows(
                 "a {rows} x {cols} cost matrix ({:.1} GiB) exceeds the limit of {MAX_COST_ENTRIES} entries \
                  ({} MiB); too many tracks and detections in one frame",
                 rows as f64 * cols as f64 * 8.0 / f64::from(1 << 30),
-                MAX_COST_ENTRIES * 8 >> 20
+                (MAX_COST_ENTRIES * 8) >> 20
             )
         });
         return Matching {
