@@ -160,17 +160,27 @@ fn forty_thousand_detections_in_one_frame_fail_that_sequence_alone() {
     fixture.detections("BIG-01", &crowd);
     fixture.sequence("SMALL-01", 3);
     fixture.detections("SMALL-01", &[row(1.0, 10.0, 10.0), row(2.0, 11.0, 10.0), row(3.0, 12.0, 10.0)]);
+    // Every tracker (the default): each one's BIG-01 job fails alone, SMALL-01 is written.
     let start = Instant::now();
-    let output = fixture.run(&["--seq", "BIG-01,SMALL-01"]).assert().failure().get_output().clone();
+    let output = run_command(&fixture.path("train"), &fixture.path("dets"), &fixture.path("out"), &[])
+        .args(["--seq", "BIG-01,SMALL-01", "--quiet", "--no-eval", "--feature-dim", "4"])
+        .assert()
+        .failure()
+        .get_output()
+        .clone();
     let elapsed = start.elapsed();
     let stderr = stderr(&output);
-    assert!(stderr.contains("BIG-01"), "{stderr}");
-    assert!(
-        stderr.contains("40000 x 40000 cost matrix") && stderr.contains("exceeds the limit of 67108864 entries"),
-        "{stderr}"
-    );
     assert!(!stderr.contains("panicked") && !stderr.contains("memory allocation"), "{stderr}");
-    assert!(fixture.path("out/baseline/SMALL-01.txt").is_file(), "the other sequence finishes: {stderr}");
-    assert!(!fixture.path("out/baseline/BIG-01.txt").exists());
-    assert!(elapsed < Duration::from_secs(60), "took {elapsed:?}");
+    for variant in ["baseline", "dice", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort"] {
+        let job = format!("{variant} / BIG-01");
+        let line = stderr.lines().find(|l| l.contains(&job)).unwrap_or_else(|| panic!("{stderr}"));
+        assert!(line.contains("40000 x 40000 cost matrix"), "{line}");
+        assert!(line.contains("exceeds the limit of 67108864 entries"), "{line}");
+        assert!(
+            fixture.path(&format!("out/{variant}/SMALL-01.txt")).is_file(),
+            "{variant}: the other sequence finishes"
+        );
+        assert!(!fixture.path(&format!("out/{variant}/BIG-01.txt")).exists());
+    }
+    assert!(elapsed < Duration::from_secs(90), "took {elapsed:?}");
 }

@@ -29,6 +29,21 @@ pub struct Matching {
 /// 40 000 tracks, 12.8 GB) fails its sequence with a message instead of aborting the run.
 pub const MAX_COST_ENTRIES: usize = 1 << 26;
 
+/// Refuses a dense `rows x cols` cost matrix over [`MAX_COST_ENTRIES`] before it is
+/// allocated, with a message giving its size and the limit. Every stage that builds one
+/// checks here first.
+pub fn check_matrix_size(rows: usize, cols: usize) -> Result<(), String> {
+    if rows.checked_mul(cols).is_some_and(|entries| entries <= MAX_COST_ENTRIES) {
+        return Ok(());
+    }
+    Err(format!(
+        "a {rows} x {cols} cost matrix ({:.1} GiB) exceeds the limit of {MAX_COST_ENTRIES} entries ({} MiB); \
+         too many tracks and detections in one frame",
+        rows as f64 * cols as f64 * 8.0 / f64::from(1 << 30),
+        (MAX_COST_ENTRIES * 8) >> 20
+    ))
+}
+
 /// Scratch space reused across calls: the solvers and the cost buffer.
 #[derive(Debug, Default)]
 pub struct Workspace {
@@ -124,15 +139,8 @@ pub fn min_cost_matching_rows(
     }
     let clipped = max_distance + 1e-5;
     let (rows, cols) = (track_indices.len(), detection_indices.len());
-    if rows.checked_mul(cols).is_none_or(|entries| entries > MAX_COST_ENTRIES) {
-        workspace.failure.get_or_insert_with(|| {
-            format!(
-                "a {rows} x {cols} cost matrix ({:.1} GiB) exceeds the limit of {MAX_COST_ENTRIES} entries \
-                 ({} MiB); too many tracks and detections in one frame",
-                rows as f64 * cols as f64 * 8.0 / f64::from(1 << 30),
-                (MAX_COST_ENTRIES * 8) >> 20
-            )
-        });
+    if let Err(message) = check_matrix_size(rows, cols) {
+        workspace.failure.get_or_insert(message);
         return Matching {
             matches: Vec::new(),
             unmatched_tracks: track_indices.to_vec(),

@@ -65,6 +65,10 @@ impl Stage for ByteStage {
         if tracks.is_empty() || detections.is_empty() {
             return;
         }
+        if let Err(message) = crate::track::matching::check_matrix_size(tracks.len(), detections.len()) {
+            self.failure.get_or_insert(message);
+            return;
+        }
         let track_boxes: Vec<Corners> = tracks.iter().map(|&k| context.tracks[k].motion.corners()).collect();
         let detection_boxes: Vec<Corners> =
             detections.iter().map(|&d| tlwh_corners(&corner_round_trip(&context.detections[d].tlwh))).collect();

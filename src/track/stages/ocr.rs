@@ -25,6 +25,12 @@ impl Stage for Ocr {
         if frame.unmatched_detections.is_empty() || frame.unmatched_tracks.is_empty() {
             return;
         }
+        let size =
+            crate::track::matching::check_matrix_size(frame.unmatched_detections.len(), frame.unmatched_tracks.len());
+        if let Err(message) = size {
+            self.failure.get_or_insert(message);
+            return;
+        }
         let detections: Vec<Corners> = context.detections.iter().map(|d| tlwh_corners(&d.tlwh)).collect();
         let placeholder = [-1.0; 4];
         let last: Vec<Corners> = context

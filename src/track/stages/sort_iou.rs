@@ -27,6 +27,10 @@ impl Stage for SortIou {
         let dets = &frame.unmatched_detections;
         let trks = &frame.unmatched_tracks;
         let (rows, cols) = (dets.len(), trks.len());
+        if let Err(message) = crate::track::matching::check_matrix_size(rows, cols) {
+            self.failure.get_or_insert(message);
+            return;
+        }
         let det_boxes: Vec<Corners> = dets.iter().map(|&d| tlwh_corners(&context.detections[d].tlwh)).collect();
         let trk_boxes: Vec<Corners> = trks.iter().map(|&t| context.tracks[t].motion.corners()).collect();
         let mut overlaps = Vec::with_capacity(rows * cols);
