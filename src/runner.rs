@@ -486,61 +486,61 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
     let request = &plan.request;
     let total_frames: u64 = plan.jobs.iter().map(|&(_, s, _)| u64::from(request.sequences[s].info.length)).sum();
     let bar = crate::progress::bar(total_frames, "frames", request.quiet);
-    let reports: Vec<JobReport> = plan
-        .jobs
-        .par_iter()
-        .map(|&(c, s, i)| {
-            let variant = &request.configs[c];
-            let name = variant.name();
-            let sequence = &request.sequences[s];
-            let file = &plan.inputs[i].1;
-            bar.set_message(format!("{} / {}", name, sequence.name));
-            let mut report = JobReport {
-                variant: name.to_string(),
-                sequence: sequence.name.clone(),
-                frames: sequence.info.length,
-                detections: file.len(),
-                rows: 0,
-                ids_written: 0,
-                ids_created: 0,
-                reidentifications: 0,
-                restored: 0,
-                seconds: 0.0,
-                outcome: Err(String::new()),
-            };
-            let start = Instant::now();
-            let mut last = 0;
-            let on_frame = |frame: u32| {
-                if frame - last >= 64 || frame == sequence.info.length {
-                    bar.inc(u64::from(frame - last));
-                    last = frame;
-                }
-            };
-            let path = result_path(&request.out_dir, name, &sequence.name);
-            let (text, rows_written, ids_written) = match track_sequence(file, &variant.config, on_frame) {
-                Ok(output) => {
-                    report.ids_created = output.stats.ids_created;
-                    report.reidentifications = output.stats.reidentifications;
-                    report.restored = output.stats.restored;
-                    let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
-                    let (text, rows) = result_text(&output.rows, &variant.config);
-                    (text, rows, ids)
-                }
-                Err(error) => {
-                    // A stale file from an earlier run must not pass for this run's result.
-                    remove_stale_result(&path);
-                    report.seconds = start.elapsed().as_secs_f64();
-                    report.outcome = Err(format!("{error:#}"));
-                    return report;
-                }
-            };
-            report.seconds = start.elapsed().as_secs_f64();
-            report.rows = rows_written;
-            report.ids_written = ids_written;
-            report.outcome = write_atomic(&path, text.as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
-            report
-        })
-        .collect();
+    // Longest jobs (most detections) first, each worker taking the next job when it is
+    // free, so that one long job does not end the run alone; reports keep plan order.
+    let mut order: Vec<usize> = (0..plan.jobs.len()).collect();
+    order.sort_by_key(|&j| std::cmp::Reverse(plan.inputs[plan.jobs[j].2].1.len()));
+    let reports: Vec<JobReport> = in_order_of(&order, &plan.jobs, |&(c, s, i)| {
+        let variant = &request.configs[c];
+        let name = variant.name();
+        let sequence = &request.sequences[s];
+        let file = &plan.inputs[i].1;
+        bar.set_message(format!("{} / {}", name, sequence.name));
+        let mut report = JobReport {
+            variant: name.to_string(),
+            sequence: sequence.name.clone(),
+            frames: sequence.info.length,
+            detections: file.len(),
+            rows: 0,
+            ids_written: 0,
+            ids_created: 0,
+            reidentifications: 0,
+            restored: 0,
+            seconds: 0.0,
+            outcome: Err(String::new()),
+        };
+        let start = Instant::now();
+        let mut last = 0;
+        let on_frame = |frame: u32| {
+            if frame - last >= 64 || frame == sequence.info.length {
+                bar.inc(u64::from(frame - last));
+                last = frame;
+            }
+        };
+        let path = result_path(&request.out_dir, name, &sequence.name);
+        let (text, rows_written, ids_written) = match track_sequence(file, &variant.config, on_frame) {
+            Ok(output) => {
+                report.ids_created = output.stats.ids_created;
+                report.reidentifications = output.stats.reidentifications;
+                report.restored = output.stats.restored;
+                let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
+                let (text, rows) = result_text(&output.rows, &variant.config);
+                (text, rows, ids)
+            }
+            Err(error) => {
+                // A stale file from an earlier run must not pass for this run's result.
+                remove_stale_result(&path);
+                report.seconds = start.elapsed().as_secs_f64();
+                report.outcome = Err(format!("{error:#}"));
+                return report;
+            }
+        };
+        report.seconds = start.elapsed().as_secs_f64();
+        report.rows = rows_written;
+        report.ids_written = ids_written;
+        report.outcome = write_atomic(&path, text.as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
+        report
+    });
     bar.finish_and_clear();
     for loaded in plan.configs_run() {
         let wrote_any = reports.iter().any(|r| r.variant == loaded.name() && r.outcome.is_ok());
@@ -551,6 +551,28 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
         }
     }
     Ok(reports)
+}
+
+/// `work(item)` for every item on the current rayon pool, started in `order` (a permutation
+/// of the indices) by whichever worker is free; the results come back in item order.
+fn in_order_of<T: Sync, R: Send>(order: &[usize], items: &[T], work: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let results: Vec<Mutex<Option<R>>> = items.iter().map(|_| Mutex::new(None)).collect();
+    rayon::scope(|scope| {
+        for _ in 0..rayon::current_num_threads().min(items.len()) {
+            scope.spawn(|_| {
+                loop {
+                    let k = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(&index) = order.get(k) else { break };
+                    let result = work(&items[index]);
+                    *results[index].lock().unwrap_or_else(|e| e.into_inner()) = Some(result);
+                }
+            });
+        }
+    });
+    results.into_iter().filter_map(|slot| slot.into_inner().unwrap_or_else(|e| e.into_inner())).collect()
 }
 
 /// Whether `dir` holds result files and a `config.toml` that differs from `text`.
