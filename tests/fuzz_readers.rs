@@ -386,8 +386,6 @@ fn peak_rss() -> Option<u64> {
 #[test]
 fn no_reader_panics_hangs_or_writes_a_bad_message_on_mutated_real_files() {
     let cases = cases();
-    // The `.npy` reader's header messages are still several lines long (issue 13 item 12,
-    // owned by `io::detections`): panics and hangs are failures there, messages only counted.
     let readers: [(&str, &str, Reader, usize, bool); 7] = [
         ("gt.txt", "gt", gt_reader, 0, true),
         ("result file (eval)", "tracker", tracker_reader, 0, true),
@@ -395,7 +393,7 @@ fn no_reader_panics_hangs_or_writes_a_bad_message_on_mutated_real_files() {
         ("det.txt", "det", det_reader, 0, true),
         ("seqinfo.ini", "seqinfo", seqinfo_reader, 0, true),
         ("config", "config", config_reader, 0, true),
-        (".npy", "npy", npy_reader, 128, false),
+        (".npy", "npy", npy_reader, 128, true),
     ];
     let mut all = Vec::new();
     let mut total = 0;
