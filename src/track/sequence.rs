@@ -17,6 +17,19 @@ pub struct SequenceOutput {
     pub stats: TrackerStats,
 }
 
+/// A sequence that could not be tracked: a stage's solver failed on a frame (a cost matrix
+/// it cannot solve, or one over the size limit).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}: frame {frame}: {message}", .path.display())]
+pub struct TrackError {
+    /// The detection file of the sequence.
+    pub path: std::path::PathBuf,
+    /// The 1-based frame.
+    pub frame: u32,
+    /// What failed.
+    pub message: String,
+}
+
 /// Tracks every frame `1..=length` of `detections` with `config`; `on_frame` is called
 /// after each frame (for progress). Fails when a stage's solver fails (a cost matrix it
 /// cannot solve), naming the file and frame.
@@ -24,7 +37,7 @@ pub fn track_sequence(
     detections: &DetectionFile,
     config: &TrackerConfig,
     mut on_frame: impl FnMut(u32),
-) -> anyhow::Result<SequenceOutput> {
+) -> Result<SequenceOutput, TrackError> {
     let mut tracker = Tracker::new(config.clone());
     let mut rows = Vec::new();
     for (index, frame_rows) in detections.frames.iter().enumerate() {
@@ -48,7 +61,7 @@ pub fn track_sequence(
             rows.push(ResultRow { frame, id: output.id, tlwh: output.tlwh });
         }
         if let Some(failure) = tracker.failure() {
-            anyhow::bail!("{}: frame {frame}: {failure}", detections.path.display());
+            return Err(TrackError { path: detections.path.clone(), frame, message: failure.to_string() });
         }
         on_frame(frame);
     }

@@ -7,6 +7,7 @@
 //! 0.5), and the remaining high-score ones against unconfirmed tracks (fused, 0.7).
 //! [`ByteStage`] is one such association as an engine stage (`kind = "byte"`).
 
+use crate::assignment::lapjv::LapjvError;
 use crate::track::config::{ByteTracks, ScoreBand};
 use crate::track::motion::xysr::Corners;
 use crate::track::motion::{corner_round_trip, tlwh_corners};
@@ -14,7 +15,6 @@ use crate::track::stages::box_costs::{fuse_score, iou_plus_one};
 use crate::track::stages::lap::lapjv;
 use crate::track::stages::{Association, Stage, StageContext};
 use crate::track::track::{ByteStatus, Track};
-use anyhow::Result;
 
 /// The `byte` stage: the chosen tracks (in track-list order) against the unmatched
 /// detections of one score band (in file order).
@@ -128,7 +128,12 @@ pub fn distances(tracks: &[Corners], detections: &[Corners], scores: Option<&[f6
 }
 
 /// `linear_assignment(cost, thresh)` on a `tracks x detections` matrix.
-pub fn linear_assignment(tracks: usize, detections: usize, cost: &[f64], threshold: f64) -> Result<ByteMatching> {
+pub fn linear_assignment(
+    tracks: usize,
+    detections: usize,
+    cost: &[f64],
+    threshold: f64,
+) -> Result<ByteMatching, LapjvError> {
     if tracks == 0 || detections == 0 {
         return Ok(ByteMatching {
             matches: Vec::new(),

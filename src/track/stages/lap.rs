@@ -2,8 +2,7 @@
 //! and `lap.lapjv(cost, extend_cost=True, cost_limit=limit)` of lap 0.4.0
 //! ([`crate::assignment::lapjv`]), whose tie-breaking decides the ids.
 
-use crate::assignment::lapjv::{Lapjv, LapjvOptions, LapjvSolution};
-use anyhow::{Result, anyhow};
+use crate::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions, LapjvSolution};
 use std::cell::RefCell;
 
 thread_local! {
@@ -12,10 +11,10 @@ thread_local! {
 }
 
 /// `lapjv(cost, extend_cost=True[, cost_limit])` of a non-empty `rows x cols` matrix.
-pub fn lapjv(rows: usize, cols: usize, cost: &[f64], cost_limit: Option<f64>) -> Result<LapjvSolution> {
+pub fn lapjv(rows: usize, cols: usize, cost: &[f64], cost_limit: Option<f64>) -> Result<LapjvSolution, LapjvError> {
     let options = match cost_limit {
         Some(limit) => LapjvOptions::limited(limit),
         None => LapjvOptions::extended(),
     };
-    SOLVER.with(|solver| solver.borrow_mut().solve(rows, cols, cost, options)).map_err(|e| anyhow!("{e}"))
+    SOLVER.with(|solver| solver.borrow_mut().solve(rows, cols, cost, options))
 }

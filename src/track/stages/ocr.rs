@@ -4,12 +4,12 @@
 //! `lapjv(-iou)` pairs with `iou >= threshold` match, and both unmatched lists are
 //! re-sorted ascending (`np.setdiff1d`).
 
+use crate::assignment::lapjv::LapjvError;
 use crate::track::motion::tlwh_corners;
 use crate::track::motion::xysr::Corners;
 use crate::track::stages::box_costs::iou;
 use crate::track::stages::lap::lapjv;
 use crate::track::stages::{Association, Stage, StageContext};
-use anyhow::Result;
 
 /// The `ocr` stage (needs the `ocsort` motion model's last observations).
 #[derive(Debug, Clone, Default)]
@@ -69,7 +69,7 @@ pub fn recover(
     unmatched_detections: &mut Vec<usize>,
     unmatched_tracks: &mut Vec<usize>,
     threshold: f64,
-) -> Result<Vec<(usize, usize)>> {
+) -> Result<Vec<(usize, usize)>, LapjvError> {
     if unmatched_detections.is_empty() || unmatched_tracks.is_empty() {
         return Ok(Vec::new());
     }

@@ -4,12 +4,12 @@
 //! otherwise `lapjv(-(iou + extra), extend_cost=True)`, and pairs with `iou < threshold`
 //! are rejected (so IoU exactly at the threshold passes on the solver path only).
 
+use crate::assignment::lapjv::LapjvError;
 use crate::track::motion::tlwh_corners;
 use crate::track::motion::xysr::Corners;
 use crate::track::stages::box_costs::{iou, velocity_direction_cost};
 use crate::track::stages::lap::lapjv;
 use crate::track::stages::{Association as Frame, Stage, StageContext};
-use anyhow::Result;
 
 /// The `sort-iou` stage: SORT's association, or OC-SORT's first round with `inertia`.
 #[derive(Debug, Clone, Default)]
@@ -94,7 +94,13 @@ pub struct Association {
 
 /// Associates `detections` rows with `tracks` columns of the row-major `iou` matrix;
 /// `extra` (same shape, or empty) is added to the IoU in the solver's objective only.
-pub fn associate(detections: usize, tracks: usize, iou: &[f64], extra: &[f64], threshold: f64) -> Result<Association> {
+pub fn associate(
+    detections: usize,
+    tracks: usize,
+    iou: &[f64],
+    extra: &[f64],
+    threshold: f64,
+) -> Result<Association, LapjvError> {
     if tracks == 0 {
         return Ok(Association { unmatched_detections: (0..detections).collect(), ..Association::default() });
     }
