@@ -222,7 +222,9 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         quiet: common.quiet,
         problems,
     };
-    let plan = match plan(request) {
+    // Reading and checking the inputs runs on the same --threads workers as the jobs.
+    let pool = thread_pool(args.threads)?;
+    let plan = match pool.install(|| plan(request)) {
         Ok(plan) => plan,
         Err(RunError::NothingToRun { reason, skipped }) => {
             for skip in &skipped {
@@ -257,7 +259,6 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
             eprintln!("{sequence}: {} detections in {length} frames, {}", file.len(), file.layout.describe());
         }
     }
-    let pool = thread_pool(args.threads)?;
     let reports = pool.install(|| run(&plan))?;
     let failed: Vec<&JobReport> = reports.iter().filter(|r| r.outcome.is_err()).collect();
     if !common.quiet {
