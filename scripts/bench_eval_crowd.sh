@@ -26,7 +26,7 @@ measure() {
     local name=$1 frames=$2 data=$work/$1
     if [ ! -f "$data/results/dice-memory/CROWD-200.txt" ]; then
         "$bin" synth --crowd 200 --frames "$frames" --seed 3000 --out "$data" >/dev/null
-        "$bin" run --mot-dir "$data/train" --detections "$data/detections" --threads 1 --quiet --no-eval \
+        "$bin" run --mot-dir "$data/train" --detections "$data/detections" --threads 1 --quiet --no-eval --variant baseline,dice,dice-memory \
             --out "$data/results" >/dev/null
     fi
     for _ in $(seq "$runs"); do

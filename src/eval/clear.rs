@@ -2,8 +2,8 @@
 //! score matching where continuing the previous frame's pair is worth 1000, IoU >= 0.5;
 //! then MOTA, MOTP, MT/PT/ML, IDSW, Frag.
 
-use crate::assignment::AssignmentError;
 use crate::eval::data::{EPS, Frame, Sequence};
+use crate::eval::matching::MatchError;
 use crate::eval::matching::Matcher;
 use crate::eval::numeric::python_sum;
 
@@ -165,7 +165,8 @@ impl ClearCounts {
 /// Reusable per-sequence state.
 #[derive(Debug, Default)]
 struct State {
-    score: Vec<f64>,
+    /// The frame's non-zero scores `(row, col, score)`, row-major.
+    score: Vec<(u32, u32, f64)>,
     pairs: Vec<(u32, u32)>,
 }
 
@@ -204,7 +205,7 @@ impl ClearSink for () {
 }
 
 /// CLEAR on one sequence.
-pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<ClearCounts, AssignmentError> {
+pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<ClearCounts, MatchError> {
     evaluate_with(sequence, matcher, &mut ())
 }
 
@@ -213,7 +214,7 @@ pub fn evaluate_with<S: ClearSink>(
     sequence: &Sequence,
     matcher: &mut Matcher,
     sink: &mut S,
-) -> Result<ClearCounts, AssignmentError> {
+) -> Result<ClearCounts, MatchError> {
     let mut counts = ClearCounts::default();
     let gt_dets = sequence.num_gt_dets() as u64;
     let tracker_dets = sequence.num_tracker_dets() as u64;
@@ -260,27 +261,17 @@ pub fn evaluate_with<S: ClearSink>(
             }
             continue;
         }
-        // Zero IoUs stay zero scores; only the non-zero ones are visited.
-        // `state.score` is all zeros between frames: only the positions written below are
-        // reset.
-        if state.score.len() < n * m {
-            state.score.resize(n * m, 0.0);
-        }
+        // Zero IoUs stay zero scores; only the non-zero ones are given to the matcher.
+        state.score.clear();
         for (position, similarity) in frame.entries() {
             if similarity >= THRESHOLD - EPS {
-                let previous = prev_timestep_tracker_id[frame.gt_ids[position / m] as usize];
-                state.score[position] = if frame.tracker_ids[position % m] == previous {
-                    CONTINUATION_BONUS + similarity
-                } else {
-                    similarity
-                };
+                let (i, j) = (position / m, position % m);
+                let previous = prev_timestep_tracker_id[frame.gt_ids[i] as usize];
+                let score = if frame.tracker_ids[j] == previous { CONTINUATION_BONUS + similarity } else { similarity };
+                state.score.push((i as u32, j as u32, score));
             }
         }
-        let matched = matcher.matches_at(n, m, &state.score[..n * m], frame.nonzero, EPS, &mut state.pairs);
-        for &position in frame.nonzero {
-            state.score[position as usize] = 0.0;
-        }
-        matched?;
+        matcher.matches_sparse(n, m, &state.score, EPS, &mut state.pairs)?;
 
         for &(i, j) in &state.pairs {
             let g = frame.gt_ids[i as usize] as usize;

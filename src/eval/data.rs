@@ -5,7 +5,8 @@
 
 use crate::error::InputError;
 use crate::eval::benchmark::{Benchmark, PEDESTRIAN, VALID_CLASSES};
-use crate::eval::matching::Matcher;
+use crate::eval::id_pairs::PairIndex;
+use crate::eval::matching::{MatchError, Matcher};
 use crate::eval::parse::{self, FileKind, FrameTable, Row};
 use crate::geometry::Tlwh;
 use std::path::{Path, PathBuf};
@@ -66,6 +67,9 @@ pub struct Frame<'a> {
     pub nonzero: &'a [u32],
     /// The non-zero IoUs: `values[k]` is the IoU at `nonzero[k]`.
     pub values: &'a [f64],
+    /// Per non-zero entry, the slot of its (gt id, tracker id) pair in
+    /// [`Sequence::id_pairs`].
+    pub pair_slots: &'a [u32],
 }
 
 impl Frame<'_> {
@@ -112,6 +116,9 @@ pub struct Sequence {
     tracker_ids: Vec<u32>,
     nonzero: Vec<u32>,
     values: Vec<f64>,
+    pair_slots: Vec<u32>,
+    /// The (gt id, tracker id) pairs with a non-zero IoU in some frame, by first occurrence.
+    id_pairs: Vec<(u32, u32)>,
     /// Per gt entry, its row in the gt file's table; per tracker entry, its row in the
     /// tracker file's table (empty for [`Sequence::from_frames`]).
     source_rows: (Vec<u32>, Vec<u32>),
@@ -142,7 +149,32 @@ impl Sequence {
         sequence.finish_frames();
         sequence.num_gt_ids = sequence.gt_ids.iter().map(|&g| g as usize + 1).max().unwrap_or(0);
         sequence.num_tracker_ids = sequence.tracker_ids.iter().map(|&t| t as usize + 1).max().unwrap_or(0);
+        sequence.index_pairs(&mut PairIndex::new());
         sequence
+    }
+
+    /// Numbers the co-occurring id pairs ([`Sequence::id_pairs`], [`Frame::pair_slots`]).
+    fn index_pairs(&mut self, index: &mut PairIndex) {
+        index.clear();
+        self.pair_slots.clear();
+        for t in 0..self.num_timesteps() {
+            let [g0, k0, n0] = self.starts[t];
+            let [g1, k1, n1] = self.starts[t + 1];
+            let m = k1 - k0;
+            let (gt_ids, tracker_ids) = (&self.gt_ids[g0..g1], &self.tracker_ids[k0..k1]);
+            for &position in &self.nonzero[n0..n1] {
+                let (i, j) = (position as usize / m, position as usize % m);
+                self.pair_slots.push(index.slot(gt_ids[i], tracker_ids[j]));
+            }
+        }
+        self.id_pairs.clear();
+        self.id_pairs.extend_from_slice(index.pairs());
+    }
+
+    /// The (gt id, tracker id) pairs with a non-zero IoU in some frame, in order of first
+    /// occurrence; [`Frame::pair_slots`] index it.
+    pub fn id_pairs(&self) -> &[(u32, u32)] {
+        &self.id_pairs
     }
 
     fn push_frame(&mut self, gt_ids: &[u32], tracker_ids: &[u32], similarity: &[f64]) {
@@ -187,6 +219,7 @@ impl Sequence {
             tracker_ids: &self.tracker_ids[k0..k1],
             nonzero: &self.nonzero[n0..n1],
             values: &self.values[n0..n1],
+            pair_slots: &self.pair_slots[n0..n1],
         }
     }
 
@@ -391,13 +424,12 @@ impl GroundTruth {
 #[derive(Debug, Default)]
 pub struct Workspace {
     matcher: Matcher,
-    scores: Vec<f64>,
     pairs: Vec<(u32, u32)>,
     removed: Vec<bool>,
-    row_slot: Vec<u32>,
-    col_seen: Vec<bool>,
-    visited_rows: Vec<u32>,
-    row_scores: Vec<f64>,
+    sweep: Sweep,
+    removal: Vec<(u32, u32, f64)>,
+    relevant: Vec<bool>,
+    pair_index: PairIndex,
     /// Recycled per-job buffers of [`crate::eval`]'s workers.
     pub(crate) spare_sequence: Sequence,
     pub(crate) spare_bytes: Vec<u8>,
@@ -548,48 +580,80 @@ pub fn prepare_into(
     sequence_data.source_rows.1.extend_from_slice(&kept_tracker);
     sequence_data.nonzero.clear();
     sequence_data.values.clear();
-    let mut by_left: Vec<(Corners, usize)> = Vec::new();
-    let mut row_entries: Vec<(u32, f64)> = Vec::new();
+    let sweep = &mut work.sweep;
     for t in 0..gt.num_frames() {
         let gt_rows = &gt.kept_rows[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
         let tracker_rows = &kept_tracker[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
         sequence_data.starts.push([gt.kept_offsets[t], kept_tracker_offsets[t], sequence_data.nonzero.len()]);
-        // Boxes sorted by left edge: a gt box only meets tracker boxes that start left of its
-        // right edge (the others have IoU exactly 0, see `box_iou`).
-        by_left.clear();
-        by_left.extend(tracker_rows.iter().enumerate().map(|(j, &k)| (tracker_corners[k as usize], j)));
-        by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
-        // Nor does it meet those whose right edge is at or left of its left edge: with every
-        // span `x1 - x0` at most `reach` (plus a slack far above rounding error), the boxes
-        // with `x0 < a.x0 - reach` are such a prefix. A non-finite box disables the skip.
-        let reach = left_reach(&by_left);
         let m = tracker_rows.len();
+        if (gt_rows.len() as u64) * (m as u64) > u32::MAX as u64 {
+            return Err(InputError::file(
+                tracker_path,
+                format!(
+                    "sequence {sequence}, frame {}: {} gt x {m} tracker boxes is more than the limit of {} box pairs in one frame",
+                    t + 1,
+                    gt_rows.len(),
+                    u32::MAX
+                ),
+            ));
+        }
+        sweep.set_tracker(tracker_rows.iter().map(|&k| tracker_corners[k as usize]));
         for (i, &g) in gt_rows.iter().enumerate() {
-            let a = &gt.corners[g as usize];
-            row_entries.clear();
-            let first = by_left.partition_point(|(b, _)| b.x0 < a.x0 - reach);
-            for (b, j) in by_left[first..].iter() {
-                if b.x0 >= a.x1 {
-                    break;
-                }
-                let iou = box_iou(a, b);
-                if iou != 0.0 {
-                    row_entries.push(((i * m + j) as u32, iou));
-                }
-            }
-            row_entries.sort_unstable_by_key(|e| e.0);
-            sequence_data.nonzero.extend(row_entries.iter().map(|e| e.0));
-            sequence_data.values.extend(row_entries.iter().map(|e| e.1));
+            let row = sweep.row(&gt.corners[g as usize]);
+            sequence_data.nonzero.extend(row.iter().map(|e| (i * m) as u32 + e.0));
+            sequence_data.values.extend(row.iter().map(|e| e.1));
         }
     }
     sequence_data.finish_frames();
+    sequence_data.index_pairs(&mut work.pair_index);
     Ok(())
+}
+
+/// The tracker boxes of one frame sorted by left edge, to find the non-zero IoUs of a gt
+/// box without trying every pair.
+#[derive(Debug, Default)]
+struct Sweep {
+    by_left: Vec<(Corners, u32)>,
+    reach: f64,
+    row: Vec<(u32, f64)>,
+}
+
+impl Sweep {
+    /// Sorts the frame's tracker boxes (numbered in the given order).
+    fn set_tracker(&mut self, boxes: impl Iterator<Item = Corners>) {
+        self.by_left.clear();
+        self.by_left.extend(boxes.enumerate().map(|(j, b)| (b, j as u32)));
+        self.by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
+        self.reach = left_reach(&self.by_left);
+    }
+
+    /// `(tracker index, IoU)` of every tracker box with a non-zero IoU with `a`, by index.
+    fn row(&mut self, a: &Corners) -> &[(u32, f64)] {
+        self.row.clear();
+        // A gt box only meets tracker boxes that start left of its right edge (the others
+        // have IoU exactly 0, see `box_iou`), nor those whose right edge is at or left of
+        // its left edge: with every span `x1 - x0` at most `reach` (plus a slack far above
+        // rounding error), the boxes with `x0 < a.x0 - reach` are such a prefix. A
+        // non-finite box disables the skip.
+        let first = self.by_left.partition_point(|(b, _)| b.x0 < a.x0 - self.reach);
+        for (b, j) in &self.by_left[first..] {
+            if b.x0 >= a.x1 {
+                break;
+            }
+            let iou = box_iou(a, b);
+            if iou != 0.0 {
+                self.row.push((*j, iou));
+            }
+        }
+        self.row.sort_unstable_by_key(|e| e.0);
+        &self.row
+    }
 }
 
 /// How far left of a box's left edge a box that overlaps it can start: the largest span
 /// `x1 - x0` of `boxes` plus a slack of 1e-6 of the coordinates' size (rounding errors are
 /// about 1e-16 of it); infinite when a coordinate is not finite.
-fn left_reach(boxes: &[(Corners, usize)]) -> f64 {
+fn left_reach(boxes: &[(Corners, u32)]) -> f64 {
     let (mut span, mut size) = (0.0f64, 1.0f64);
     for (b, _) in boxes {
         if !(b.x0.is_finite() && b.x1.is_finite()) {
@@ -601,89 +665,45 @@ fn left_reach(boxes: &[(Corners, usize)]) -> f64 {
     span + 1e-6 * size
 }
 
-/// The distractor-removal score of a gt and a tracker box: IoU, zeroed below 0.5.
-#[inline]
-fn removal_score(a: &Corners, b: &Corners) -> f64 {
-    let iou = box_iou(a, b);
-    if iou < 0.5 - EPS { 0.0 } else { iou }
-}
-
-#[allow(clippy::needless_range_loop)] // rows and columns index several arrays
 /// Marks in `work.removed` the tracker boxes of one frame that the IoU >= 0.5 maximum-sum
 /// assignment matches to a distractor gt row (all gt rows take part, every class and the
 /// zero-marked ones).
 ///
 /// Only the connected components (of the IoU >= 0.5 graph) that contain a distractor row
-/// can remove anything, so only those are explored and solved; when a component's optimum
-/// is not provably unique, the full frame is solved as TrackEval does ([`Matcher`]).
+/// can remove anything, so only those are solved; when a component's optimum is not
+/// provably unique, the full frame is solved as TrackEval does ([`Matcher`]).
 fn remove_distractors(
     gt: &GroundTruth,
     gt_range: std::ops::Range<usize>,
     tracker: &[Corners],
     work: &mut Workspace,
-) -> Result<(), crate::assignment::AssignmentError> {
-    let (n, m) = (gt_range.len(), tracker.len());
+) -> Result<(), MatchError> {
+    let n = gt_range.len();
     let gt_corners = &gt.corners[gt_range.clone()];
-    let is_distractor = |i: usize| gt.benchmark.is_distractor(gt.table.rows[gt_range.start + i].class);
-    // Breadth-first search from the distractor rows; each visited row's scores are kept.
-    work.row_slot.clear();
-    work.row_slot.resize(n, u32::MAX);
-    work.col_seen.clear();
-    work.col_seen.resize(m, false);
-    work.visited_rows.clear();
-    work.row_scores.clear();
+    work.relevant.clear();
+    work.relevant.extend(gt.table.rows[gt_range].iter().map(|r| gt.benchmark.is_distractor(r.class)));
+    work.sweep.set_tracker(tracker.iter().copied());
+    work.removal.clear();
     let mut any_edge = false;
-    for i in (0..n).filter(|&i| is_distractor(i)) {
-        work.row_slot[i] = work.visited_rows.len() as u32;
-        work.visited_rows.push(i as u32);
-        work.row_scores.extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
-        any_edge |= work.row_scores[work.row_scores.len() - m..].iter().any(|&x| x != 0.0);
+    for (i, a) in gt_corners.iter().enumerate() {
+        let relevant = work.relevant[i];
+        for &(j, iou) in work.sweep.row(a) {
+            if iou >= 0.5 - EPS {
+                work.removal.push((i as u32, j, iou));
+                any_edge |= relevant;
+            }
+        }
     }
     if !any_edge {
         return Ok(());
     }
-    let mut next = 0;
-    while next < work.visited_rows.len() {
-        let slot = next;
-        next += 1;
-        for j in 0..m {
-            if work.row_scores[slot * m + j] == 0.0 || work.col_seen[j] {
-                continue;
-            }
-            work.col_seen[j] = true;
-            for i in 0..n {
-                if work.row_slot[i] == u32::MAX && removal_score(&gt_corners[i], &tracker[j]) != 0.0 {
-                    work.row_slot[i] = work.visited_rows.len() as u32;
-                    work.visited_rows.push(i as u32);
-                    work.row_scores.extend(tracker.iter().map(|b| removal_score(&gt_corners[i], b)));
-                }
-            }
-        }
+    let matched =
+        work.matcher.decomposed_sparse(n, tracker.len(), &work.removal, Some(&work.relevant), &mut work.pairs)?;
+    if !matched {
+        work.matcher.full_sparse(n, tracker.len(), &work.removal, &mut work.pairs)?;
     }
-    // The explored components as one sub-problem (rows and columns in frame order).
-    let rows: Vec<usize> = (0..n).filter(|&i| work.row_slot[i] != u32::MAX).collect();
-    let cols: Vec<usize> = (0..m).filter(|&j| work.col_seen[j]).collect();
-    work.scores.clear();
-    for &i in &rows {
-        let slot = work.row_slot[i] as usize;
-        work.scores.extend(cols.iter().map(|&j| work.row_scores[slot * m + j]));
-    }
-    let relevant: Vec<bool> = rows.iter().map(|&i| is_distractor(i)).collect();
-    if work.matcher.decomposed(rows.len(), cols.len(), &work.scores, Some(&relevant), &mut work.pairs)? {
-        for &(a, b) in &work.pairs {
-            if relevant[a as usize] {
-                work.removed[cols[b as usize]] = true;
-            }
-        }
-        return Ok(());
-    }
-    work.scores.clear();
-    for a in gt_corners {
-        work.scores.extend(tracker.iter().map(|b| removal_score(a, b)));
-    }
-    work.matcher.full(n, m, &work.scores, &mut work.pairs)?;
     for &(i, j) in &work.pairs {
-        if is_distractor(i as usize) {
+        if work.relevant[i as usize] {
             work.removed[j as usize] = true;
         }
     }

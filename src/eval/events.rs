@@ -377,7 +377,7 @@ pub fn sequence_events(
     gt: &GroundTruth,
     tracker: &FrameTable,
     work: &mut Workspace,
-) -> Result<SequenceEvents, crate::assignment::AssignmentError> {
+) -> Result<SequenceEvents, crate::eval::matching::MatchError> {
     let mut collector = Collector::new(sequence, gt.table(), tracker);
     let counts = clear::evaluate_with(sequence, work.matcher(), &mut collector)?;
     let (events, timeline) = collector.finish();

@@ -5,8 +5,8 @@
 //! Every sum is done in numpy's or Python's order (see [`crate::eval::numeric`]) so that
 //! the full-precision values equal TrackEval's.
 
-use crate::assignment::AssignmentError;
 use crate::eval::data::{EPS, Sequence};
+use crate::eval::matching::MatchError;
 use crate::eval::matching::Matcher;
 use crate::eval::numeric::{numpy_mean, numpy_sum_sparse};
 
@@ -219,13 +219,14 @@ impl HotaCounts {
 /// A matched pair of one frame: ids and the number of alphas it passes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 struct Match {
-    cell: u32,
+    /// The id pair's slot in `Sequence::id_pairs`.
+    slot: u32,
     alphas_passed: u8,
 }
 
 /// HOTA on one sequence.
 #[allow(clippy::needless_range_loop)] // alphas index several arrays
-pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult, AssignmentError> {
+pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult, MatchError> {
     let mut result = HotaResult::zero();
     let gt_dets = sequence.num_gt_dets() as f64;
     let tracker_dets = sequence.num_tracker_dets() as f64;
@@ -239,7 +240,9 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         return Ok(result);
     }
     let (num_gt, num_tracker) = (sequence.num_gt_ids, sequence.num_tracker_ids);
-    let mut potential = vec![0.0f64; num_gt * num_tracker];
+    // Per co-occurring id pair (`Sequence::id_pairs`), not per cell of the G x T grid.
+    let id_pairs = sequence.id_pairs();
+    let mut potential = vec![0.0f64; id_pairs.len()];
     let mut gt_id_count = vec![0.0f64; num_gt];
     let mut tracker_id_count = vec![0.0f64; num_tracker];
     let mut row_sums: Vec<f64> = Vec::new();
@@ -270,12 +273,11 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
             for (position, similarity) in frame.entries() {
                 column_sums[position % m] += similarity;
             }
-            for (position, similarity) in frame.entries() {
+            for ((position, similarity), &slot) in frame.entries().zip(frame.pair_slots) {
                 let (i, j) = (position / m, position % m);
                 let denominator = (column_sums[j] + row_sums[i]) - similarity;
                 if denominator > EPS {
-                    potential[frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] +=
-                        similarity / denominator;
+                    potential[slot as usize] += similarity / denominator;
                 }
             }
         }
@@ -311,30 +313,26 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         }
         // The alignment is finite (its denominator is at least 1), so a zero IoU gives a
         // zero score: only the non-zero IoUs are visited.
-        // `score` is all zeros between frames: only the positions written below are reset.
-        if score.len() < n * m {
-            score.resize(n * m, 0.0);
-        }
-        for (position, similarity) in frame.entries() {
-            let (g, k) = (frame.gt_ids[position / m] as usize, frame.tracker_ids[position % m] as usize);
-            let p = potential[g * num_tracker + k];
+        score.clear();
+        for ((position, similarity), &slot) in frame.entries().zip(frame.pair_slots) {
+            let (i, j) = (position / m, position % m);
+            let (g, k) = (frame.gt_ids[i] as usize, frame.tracker_ids[j] as usize);
+            let p = potential[slot as usize];
             let alignment = p / ((gt_id_count[g] + tracker_id_count[k]) - p);
-            score[position] = alignment * similarity;
+            score.push((i as u32, j as u32, alignment * similarity));
         }
         // Pairs with score 0 have IoU < 0.05 (see module docs of `matching`): never kept.
-        let matched = matcher.matches_at(n, m, &score[..n * m], frame.nonzero, 0.0, &mut pairs);
-        for &position in frame.nonzero {
-            score[position as usize] = 0.0;
-        }
-        matched?;
+        matcher.matches_sparse(n, m, &score, 0.0, &mut pairs)?;
         passed.clear();
         for &(i, j) in &pairs {
-            let similarity = frame.similarity(i as usize, j as usize);
+            let position = (i as usize * m + j as usize) as u32;
+            let (similarity, slot) = match frame.nonzero.binary_search(&position) {
+                Ok(e) => (frame.values[e], frame.pair_slots[e]),
+                Err(_) => (0.0, u32::MAX),
+            };
             let count = alpha.iter().take_while(|&&a| similarity >= a - EPS).count();
             if count > 0 {
-                let g = frame.gt_ids[i as usize] as usize;
-                let k = frame.tracker_ids[j as usize] as usize;
-                matches.push(Match { cell: (g * num_tracker + k) as u32, alphas_passed: count as u8 });
+                matches.push(Match { slot, alphas_passed: count as u8 });
             }
             passed.push((similarity, count as u8));
         }
@@ -363,16 +361,17 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
     // row-major pairwise order over the whole G x T grid.
     // matches_count per id pair and alpha: a histogram of how many alphas each match of
     // the pair passed, then suffix sums; pairs in row-major cell order.
-    let mut cell_slot: Vec<u32> = vec![u32::MAX; num_gt * num_tracker];
-    let mut pair_counts: Vec<(u32, [u32; NUM_ALPHAS + 1])> = Vec::new();
+    let mut histograms: Vec<[u32; NUM_ALPHAS + 1]> = vec![[0; NUM_ALPHAS + 1]; id_pairs.len()];
     for m in &matches {
-        let slot = &mut cell_slot[m.cell as usize];
-        if *slot == u32::MAX {
-            *slot = pair_counts.len() as u32;
-            pair_counts.push((m.cell, [0; NUM_ALPHAS + 1]));
-        }
-        pair_counts[*slot as usize].1[m.alphas_passed as usize] += 1;
+        histograms[m.slot as usize][m.alphas_passed as usize] += 1;
     }
+    let mut pair_counts: Vec<(usize, [u32; NUM_ALPHAS + 1])> = histograms
+        .iter()
+        .zip(id_pairs)
+        .filter(|(h, _)| h.iter().any(|&c| c > 0))
+        .map(|(h, &(g, k))| (g as usize * num_tracker + k as usize, *h))
+        .collect();
+    drop(histograms);
     pair_counts.sort_unstable_by_key(|p| p.0);
     for (_, histogram) in pair_counts.iter_mut() {
         // histogram[k] becomes the number of matches passing more than k - 1 alphas, i.e.
@@ -390,7 +389,6 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         for &(cell, ref counts) in &pair_counts {
             let count = counts[a + 1] as f64;
             if count > 0.0 {
-                let cell = cell as usize;
                 let gc = gt_id_count[cell / num_tracker];
                 let tc = tracker_id_count[cell % num_tracker];
                 entries[0].push((cell, count * (count / ((gc + tc) - count).max(1.0))));

@@ -4,12 +4,15 @@
 //!
 //! TrackEval solves a (G+T) x (G+T) problem; its optimum is the maximum-weight matching on
 //! the G x T matrix of co-occurrence counts, which is what is solved here, with the shared
-//! scipy-exact solver on the negated counts, restricted to ids that have any co-occurrence
-//! (all-zero rows and columns cannot change the optimum). Only the optimum value is used,
-//! and it is unique, so ties do not matter.
+//! scipy-exact solver on the negated counts, one connected component of the co-occurring
+//! id pairs at a time (ids in different components never compete, and all-zero rows and
+//! columns cannot change the optimum). Only the optimum value is used, and it is unique,
+//! so ties do not matter. Memory grows with the co-occurring pairs and the largest
+//! component, not with G x T; a component too large to solve fails the sequence.
 
-use crate::assignment::{AssignmentError, Solver};
+use crate::assignment::Solver;
 use crate::eval::data::Sequence;
+use crate::eval::matching::{MAX_FULL_CELLS, MatchError};
 
 /// IoU threshold (TrackEval compares `>=` without eps here).
 pub const THRESHOLD: f64 = 0.5;
@@ -72,7 +75,7 @@ impl IdentityCounts {
 }
 
 /// Identity on one sequence.
-pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCounts, AssignmentError> {
+pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCounts, MatchError> {
     let gt_dets = sequence.num_gt_dets() as u64;
     let tracker_dets = sequence.num_tracker_dets() as u64;
     if tracker_dets == 0 {
@@ -82,17 +85,20 @@ pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCoun
         return Ok(IdentityCounts { false_positives: tracker_dets, early_return: true, ..Default::default() });
     }
     let (num_gt, num_tracker) = (sequence.num_gt_ids, sequence.num_tracker_ids);
-    let mut potential = vec![0u32; num_gt * num_tracker];
+    // Co-occurrence counts per id pair that occurs (`Sequence::id_pairs`), not per cell of
+    // the G x T grid.
+    let mut potential = vec![0u32; sequence.id_pairs().len()];
     for frame in sequence.frames() {
-        let m = frame.tracker_ids.len();
-        for (position, similarity) in frame.entries() {
+        for ((_, similarity), &slot) in frame.entries().zip(frame.pair_slots) {
             if similarity >= THRESHOLD {
-                let (i, j) = (position / m, position % m);
-                potential[frame.gt_ids[i] as usize * num_tracker + frame.tracker_ids[j] as usize] += 1;
+                potential[slot as usize] += 1;
             }
         }
     }
-    let matched = max_weight_matching(num_gt, num_tracker, &potential, solver)?;
+    let edges: Vec<(u32, u32, u32)> =
+        sequence.id_pairs().iter().zip(&potential).filter(|(_, w)| **w > 0).map(|(&(g, k), &w)| (g, k, w)).collect();
+    drop(potential);
+    let matched = max_weight_matching(num_gt, num_tracker, &edges, solver)?;
     Ok(IdentityCounts {
         true_positives: matched,
         false_negatives: gt_dets - matched,
@@ -101,31 +107,78 @@ pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCoun
     })
 }
 
-/// The value of a maximum-weight matching of a non-negative integer `rows x cols` matrix.
+/// The value of a maximum-weight matching of the `rows x cols` matrix whose positive
+/// entries are `edges` `(row, col, weight)` (each cell at most once).
+///
+/// The value is the sum over the connected components of the positive entries, each
+/// solved on its own as a dense problem; a component larger than
+/// [`MAX_FULL_CELLS`] rows x cols fails with [`MatchError::TooLarge`].
 pub fn max_weight_matching(
     rows: usize,
     cols: usize,
-    weight: &[u32],
+    edges: &[(u32, u32, u32)],
     solver: &mut Solver,
-) -> Result<u64, AssignmentError> {
-    let used_rows: Vec<usize> =
-        (0..rows).filter(|&r| weight[r * cols..(r + 1) * cols].iter().any(|&w| w > 0)).collect();
-    let mut used_col = vec![false; cols];
-    for &r in &used_rows {
-        for (c, &w) in weight[r * cols..(r + 1) * cols].iter().enumerate() {
-            used_col[c] |= w > 0;
+) -> Result<u64, MatchError> {
+    // Union-find over rows `0..rows` and columns `rows..rows + cols`.
+    let mut parent: Vec<u32> = (0..(rows + cols) as u32).collect();
+    fn find(parent: &mut [u32], mut x: u32) -> u32 {
+        while parent[x as usize] != x {
+            let up = parent[parent[x as usize] as usize];
+            parent[x as usize] = up;
+            x = up;
+        }
+        x
+    }
+    for &(r, c, _) in edges {
+        let (a, b) = (find(&mut parent, r), find(&mut parent, rows as u32 + c));
+        if a != b {
+            parent[a as usize] = b;
         }
     }
-    let used_cols: Vec<usize> = (0..cols).filter(|&c| used_col[c]).collect();
-    if used_rows.is_empty() {
-        return Ok(0);
+    let mut by_component: Vec<(u32, u32, u32, u32)> =
+        edges.iter().map(|&(r, c, w)| (find(&mut parent, r), r, c, w)).collect();
+    by_component.sort_unstable();
+    drop(parent);
+    let mut local_row = vec![u32::MAX; rows];
+    let mut local_col = vec![u32::MAX; cols];
+    let (mut component_rows, mut component_cols, mut cost) = (Vec::new(), Vec::new(), Vec::new());
+    let mut total = 0u64;
+    for component in by_component.chunk_by(|a, b| a.0 == b.0) {
+        if let [(_, _, _, w)] = component {
+            total += *w as u64;
+            continue;
+        }
+        component_rows.clear();
+        component_cols.clear();
+        for &(_, r, c, _) in component {
+            if local_row[r as usize] == u32::MAX {
+                local_row[r as usize] = component_rows.len() as u32;
+                component_rows.push(r);
+            }
+            if local_col[c as usize] == u32::MAX {
+                local_col[c as usize] = component_cols.len() as u32;
+                component_cols.push(c);
+            }
+        }
+        let (r, c) = (component_rows.len(), component_cols.len());
+        if r.checked_mul(c).is_none_or(|cells| cells > MAX_FULL_CELLS) {
+            return Err(MatchError::TooLarge { rows: r, cols: c, limit: MAX_FULL_CELLS });
+        }
+        cost.clear();
+        cost.resize(r * c, 0.0);
+        for &(_, row, col, w) in component {
+            cost[local_row[row as usize] as usize * c + local_col[col as usize] as usize] = -(w as f64);
+        }
+        let pairs = solver.solve_slice(r, c, &cost)?;
+        total += pairs.iter().map(|&(a, b)| (-cost[a * c + b]) as u64).sum::<u64>();
+        for &row in &component_rows {
+            local_row[row as usize] = u32::MAX;
+        }
+        for &col in &component_cols {
+            local_col[col as usize] = u32::MAX;
+        }
     }
-    let mut cost = Vec::with_capacity(used_rows.len() * used_cols.len());
-    for &r in &used_rows {
-        cost.extend(used_cols.iter().map(|&c| -(weight[r * cols + c] as f64)));
-    }
-    let pairs = solver.solve_slice(used_rows.len(), used_cols.len(), &cost)?;
-    Ok(pairs.iter().map(|&(i, j)| weight[used_rows[i] * cols + used_cols[j]] as u64).sum())
+    Ok(total)
 }
 
 #[cfg(test)]
@@ -196,7 +249,11 @@ mod tests {
                 .collect();
             let idfn = trackeval_idfn(rows, cols, potential, &gt_count, &tracker_count);
             let idtp = gt_count.iter().sum::<f64>() - idfn;
-            let matched = max_weight_matching(rows, cols, potential, &mut Solver::new()).unwrap();
+            let edges: Vec<(u32, u32, u32)> = (0..rows * cols)
+                .filter(|&p| potential[p] > 0)
+                .map(|p| ((p / cols) as u32, (p % cols) as u32, potential[p]))
+                .collect();
+            let matched = max_weight_matching(rows, cols, &edges, &mut Solver::new()).unwrap();
             prop_assert_eq!(idtp, matched as f64);
         }
     }

@@ -25,27 +25,65 @@ use crate::assignment::{AssignmentError, Solver};
 const UNIQUE_MARGIN: f64 = 1e-9;
 /// Largest component (rows x cols) solved on its own.
 const MAX_COMPONENT_CELLS: usize = 1 << 16;
+/// Largest problem (rows x cols) the solver runs on as a dense matrix (about 130 MB of
+/// costs); a larger one that the shortcuts cannot split fails with
+/// [`MatchError::TooLarge`] instead of exhausting memory.
+pub const MAX_FULL_CELLS: usize = 1 << 24;
+
+/// Why a matching could not be computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum MatchError {
+    /// The solver failed.
+    #[error(transparent)]
+    Assignment(#[from] AssignmentError),
+    /// The problem has to be solved densely and is larger than [`MAX_FULL_CELLS`].
+    #[error(
+        "a {rows} x {cols} assignment that cannot be split into independent parts is larger than the limit of {limit} cells"
+    )]
+    TooLarge {
+        /// Rows of the problem.
+        rows: usize,
+        /// Columns of the problem.
+        cols: usize,
+        /// The limit on `rows * cols`.
+        limit: usize,
+    },
+}
+
+/// One positive score: component root (filled in by the matcher), row, column, score.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Edge {
+    root: u32,
+    row: u32,
+    col: u32,
+    score: f64,
+}
 
 /// Reusable buffers for [`Matcher::matches`].
 #[derive(Debug, Default)]
 pub struct Matcher {
     solver: Solver,
     cost: Vec<f64>,
+    dense: Vec<f64>,
     row_count: Vec<u32>,
     col_count: Vec<u32>,
     parent: Vec<u32>,
-    edges: Vec<(u32, u32, u32)>,
+    edges: Vec<Edge>,
     component_rows: Vec<u32>,
     component_cols: Vec<u32>,
+    row_local: Vec<u32>,
+    col_local: Vec<u32>,
     sub: Vec<f64>,
     component_size: Vec<(usize, usize)>,
     bucket_start: Vec<usize>,
     col_mark: Vec<u64>,
     col_generation: u64,
     bucket_cursor: Vec<usize>,
-    grouped: Vec<(u32, u32, u32)>,
+    grouped: Vec<Edge>,
     adjacency: Vec<(usize, f64)>,
     adjacency_start: Vec<usize>,
+    found: Vec<(u32, u32, f64)>,
+    sparse_input: Vec<(u32, u32, f64)>,
     /// Always run the solver on the full matrix (the reference path, for tests).
     no_shortcuts: bool,
     /// Never enumerate small components (tests the certificate path).
@@ -89,29 +127,33 @@ impl Matcher {
         score: &[f64],
         floor: f64,
         out: &mut Vec<(u32, u32)>,
-    ) -> Result<(), AssignmentError> {
-        if !self.decomposed_at(rows, cols, score, None, None, out)? {
-            self.full(rows, cols, score, out)?;
-        }
-        out.retain(|&(i, j)| score[i as usize * cols + j as usize] > floor);
-        Ok(())
+    ) -> Result<(), MatchError> {
+        let mut edges = std::mem::take(&mut self.sparse_input);
+        dense_to_edges(rows, cols, score, &mut edges);
+        let result = self.matches_sparse(rows, cols, &edges, floor, out);
+        self.sparse_input = edges;
+        result
     }
 
-    /// [`Matcher::matches`] when every non-zero score is at one of `positions` (row-major,
-    /// increasing); spares scanning the whole matrix.
-    pub fn matches_at(
+    /// [`Matcher::matches`] on a matrix given by its non-zero scores `(row, col, score)`,
+    /// in row-major order (every other score is 0). Memory grows with the scores given,
+    /// not with `rows x cols`, unless the full solver must run.
+    pub fn matches_sparse(
         &mut self,
         rows: usize,
         cols: usize,
-        score: &[f64],
-        positions: &[u32],
+        scores: &[(u32, u32, f64)],
         floor: f64,
         out: &mut Vec<(u32, u32)>,
-    ) -> Result<(), AssignmentError> {
-        if !self.decomposed_at(rows, cols, score, Some(positions), None, out)? {
-            self.full(rows, cols, score, out)?;
+    ) -> Result<(), MatchError> {
+        if self.decomposed_sparse(rows, cols, scores, None, out)? {
+            // `found` holds the pairs with their scores, sorted.
+            out.clear();
+            out.extend(self.found.iter().filter(|p| p.2 > floor).map(|p| (p.0, p.1)));
+            return Ok(());
         }
-        out.retain(|&(i, j)| score[i as usize * cols + j as usize] > floor);
+        self.full_sparse(rows, cols, scores, out)?;
+        out.retain(|&(i, j)| self.dense[i as usize * cols + j as usize] > floor);
         Ok(())
     }
 
@@ -122,13 +164,38 @@ impl Matcher {
         cols: usize,
         score: &[f64],
         out: &mut Vec<(u32, u32)>,
-    ) -> Result<(), AssignmentError> {
+    ) -> Result<(), MatchError> {
         out.clear();
         self.cost.clear();
         self.cost.extend(score.iter().map(|&s| -s));
         let pairs = self.solver.solve_slice(rows, cols, &self.cost)?;
         out.extend(pairs.into_iter().filter(|&(i, j)| score[i * cols + j] > 0.0).map(|(i, j)| (i as u32, j as u32)));
         Ok(())
+    }
+
+    /// [`Matcher::full`] on the sparse `scores` (see [`Matcher::matches_sparse`]): fails
+    /// with [`MatchError::TooLarge`] when `rows x cols` exceeds [`MAX_FULL_CELLS`]. The
+    /// dense scores stay in `self.dense` until the next call.
+    pub fn full_sparse(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        scores: &[(u32, u32, f64)],
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<(), MatchError> {
+        let cells = rows.checked_mul(cols).filter(|&c| c <= MAX_FULL_CELLS);
+        let Some(cells) = cells else {
+            return Err(MatchError::TooLarge { rows, cols, limit: MAX_FULL_CELLS });
+        };
+        let mut dense = std::mem::take(&mut self.dense);
+        dense.clear();
+        dense.resize(cells, 0.0);
+        for &(i, j, s) in scores {
+            dense[i as usize * cols + j as usize] = s;
+        }
+        let result = self.full(rows, cols, &dense, out);
+        self.dense = dense;
+        result
     }
 
     /// The positive pairs of scipy's assignment, sorted by row, found component by
@@ -143,22 +210,27 @@ impl Matcher {
         score: &[f64],
         relevant_rows: Option<&[bool]>,
         out: &mut Vec<(u32, u32)>,
-    ) -> Result<bool, AssignmentError> {
-        self.decomposed_at(rows, cols, score, None, relevant_rows, out)
+    ) -> Result<bool, MatchError> {
+        let mut edges = std::mem::take(&mut self.sparse_input);
+        dense_to_edges(rows, cols, score, &mut edges);
+        let result = self.decomposed_sparse(rows, cols, &edges, relevant_rows, out);
+        self.sparse_input = edges;
+        result
     }
 
-    /// [`Matcher::decomposed`], with the positions of the non-zero scores when known.
-    fn decomposed_at(
+    /// [`Matcher::decomposed`] on the non-zero `scores` in row-major order (see
+    /// [`Matcher::matches_sparse`]).
+    pub fn decomposed_sparse(
         &mut self,
         rows: usize,
         cols: usize,
-        score: &[f64],
-        positions: Option<&[u32]>,
+        scores: &[(u32, u32, f64)],
         relevant_rows: Option<&[bool]>,
         out: &mut Vec<(u32, u32)>,
-    ) -> Result<bool, AssignmentError> {
-        debug_assert_eq!(score.len(), rows * cols);
+    ) -> Result<bool, MatchError> {
+        debug_assert!(scores.windows(2).all(|w| (w[0].0, w[0].1) < (w[1].0, w[1].1)));
         out.clear();
+        self.found.clear();
         if self.no_shortcuts {
             return Ok(false);
         }
@@ -171,33 +243,18 @@ impl Matcher {
         self.col_count.resize(cols, 0);
         self.edges.clear();
         let mut simple = true;
-        let mut add = |i: usize, j: usize, this: &mut Self| {
-            this.row_count[i] += 1;
-            this.col_count[j] += 1;
-            simple &= this.row_count[i] == 1 && this.col_count[j] == 1;
-            this.edges.push((0, i as u32, j as u32));
-        };
-        match positions {
-            Some(positions) => {
-                for &position in positions {
-                    if score[position as usize] != 0.0 {
-                        add(position as usize / cols, position as usize % cols, self);
-                    }
-                }
-            }
-            None => {
-                for (i, row) in score.chunks_exact(cols).enumerate() {
-                    for (j, &value) in row.iter().enumerate() {
-                        if value != 0.0 {
-                            add(i, j, self);
-                        }
-                    }
-                }
+        for &(i, j, score) in scores {
+            if score != 0.0 {
+                self.row_count[i as usize] += 1;
+                self.col_count[j as usize] += 1;
+                simple &= self.row_count[i as usize] == 1 && self.col_count[j as usize] == 1;
+                self.edges.push(Edge { root: 0, row: i, col: j, score });
             }
         }
         if simple {
             // Every positive pair conflicts with no other: all are in every optimum.
-            out.extend(self.edges.iter().map(|&(_, i, j)| (i, j)));
+            self.found.extend(self.edges.iter().map(|e| (e.row, e.col, e.score)));
+            out.extend(self.edges.iter().map(|e| (e.row, e.col)));
             return Ok(true);
         }
         if self.col_mark.len() < cols {
@@ -205,16 +262,16 @@ impl Matcher {
         }
         self.parent.clear();
         self.parent.extend(0..(rows + cols) as u32);
-        for &(_, i, j) in &self.edges {
-            let a = find(&mut self.parent, i);
-            let b = find(&mut self.parent, rows as u32 + j);
+        for e in &self.edges {
+            let a = find(&mut self.parent, e.row);
+            let b = find(&mut self.parent, rows as u32 + e.col);
             if a != b {
                 self.parent[a as usize] = b;
             }
         }
         for index in 0..self.edges.len() {
-            let (_, i, _) = self.edges[index];
-            self.edges[index].0 = find(&mut self.parent, i);
+            let row = self.edges[index].row;
+            self.edges[index].root = find(&mut self.parent, row);
         }
         // Give up early when a component is too large to be solved on its own.
         self.component_size.clear();
@@ -238,105 +295,110 @@ impl Matcher {
         // row-major order, so its rows come sorted).
         self.bucket_start.clear();
         self.bucket_start.resize(rows + cols + 1, 0);
-        for &(root, _, _) in &self.edges {
-            self.bucket_start[root as usize + 1] += 1;
+        for e in &self.edges {
+            self.bucket_start[e.root as usize + 1] += 1;
         }
         for k in 1..self.bucket_start.len() {
             self.bucket_start[k] += self.bucket_start[k - 1];
         }
         self.grouped.clear();
-        self.grouped.resize(self.edges.len(), (0, 0, 0));
+        self.grouped.resize(self.edges.len(), Edge::default());
         self.bucket_cursor.clear();
         self.bucket_cursor.extend_from_slice(&self.bucket_start);
         for &edge in &self.edges {
-            let slot = &mut self.bucket_cursor[edge.0 as usize];
+            let slot = &mut self.bucket_cursor[edge.root as usize];
             self.grouped[*slot] = edge;
             *slot += 1;
         }
         std::mem::swap(&mut self.edges, &mut self.grouped);
+        if self.row_local.len() < rows {
+            self.row_local.resize(rows, 0);
+        }
+        if self.col_local.len() < cols {
+            self.col_local.resize(cols, 0);
+        }
         for root in 0..rows + cols {
             let (start, end) = (self.bucket_start[root], self.bucket_start[root + 1]);
             if start == end {
                 continue;
             }
-            let relevant = relevant_rows.is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.1 as usize]));
-            if relevant && !self.component(start..end, cols, score, out)? {
+            let relevant =
+                relevant_rows.is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.row as usize]));
+            if relevant && !self.component(start..end)? {
                 return Ok(false);
             }
         }
-        out.sort_unstable();
+        self.found.sort_unstable_by_key(|p| (p.0, p.1));
+        out.extend(self.found.iter().map(|p| (p.0, p.1)));
         Ok(true)
     }
 
-    /// Adds the unique optimal matching of the component `self.edges[range]` to `out`, or
-    /// returns `false`.
-    fn component(
-        &mut self,
-        range: std::ops::Range<usize>,
-        cols: usize,
-        score: &[f64],
-        out: &mut Vec<(u32, u32)>,
-    ) -> Result<bool, AssignmentError> {
+    /// Adds the unique optimal matching of the component `self.edges[range]`, with its
+    /// scores, to `self.found`, or returns `false`.
+    fn component(&mut self, range: std::ops::Range<usize>) -> Result<bool, MatchError> {
         let edges = &self.edges[range];
-        let value = |&(_, i, j): &(u32, u32, u32)| score[i as usize * cols + j as usize];
         if edges.len() == 1 {
-            out.push((edges[0].1, edges[0].2));
+            self.found.push((edges[0].row, edges[0].col, edges[0].score));
             return Ok(true);
         }
-        let single_row = edges.iter().all(|e| e.1 == edges[0].1);
-        let single_col = edges.iter().all(|e| e.2 == edges[0].2);
+        let single_row = edges.iter().all(|e| e.row == edges[0].row);
+        let single_col = edges.iter().all(|e| e.col == edges[0].col);
         if single_row || single_col {
             let mut best = 0;
             for (index, edge) in edges.iter().enumerate() {
-                if value(edge) > value(&edges[best]) {
+                if edge.score > edges[best].score {
                     best = index;
                 }
             }
-            let top = value(&edges[best]);
-            let unique = edges
-                .iter()
-                .enumerate()
-                .all(|(index, e)| index == best || value(e) < top - UNIQUE_MARGIN * (1.0 + top));
+            let top = edges[best].score;
+            let unique =
+                edges.iter().enumerate().all(|(index, e)| index == best || e.score < top - UNIQUE_MARGIN * (1.0 + top));
             if unique {
-                out.push((edges[best].1, edges[best].2));
+                self.found.push((edges[best].row, edges[best].col, top));
             }
             return Ok(unique);
         }
         self.component_rows.clear();
-        self.component_rows.extend(edges.iter().map(|e| e.1));
+        self.component_rows.extend(edges.iter().map(|e| e.row));
         self.component_rows.dedup();
         // Any column order will do: a unique optimum does not depend on it.
         self.component_cols.clear();
         self.col_generation += 1;
         for e in edges {
-            let mark = &mut self.col_mark[e.2 as usize];
+            let mark = &mut self.col_mark[e.col as usize];
             if *mark != self.col_generation {
                 *mark = self.col_generation;
-                self.component_cols.push(e.2);
+                self.col_local[e.col as usize] = self.component_cols.len() as u32;
+                self.component_cols.push(e.col);
             }
         }
         let (r, c) = (self.component_rows.len(), self.component_cols.len());
         if r * c > MAX_COMPONENT_CELLS {
             return Ok(false);
         }
+        for (a, &i) in self.component_rows.iter().enumerate() {
+            self.row_local[i as usize] = a as u32;
+        }
         self.sub.clear();
-        for &i in &self.component_rows {
-            for &j in &self.component_cols {
-                self.sub.push(score[i as usize * cols + j as usize]);
+        self.sub.resize(r * c, 0.0);
+        for e in edges {
+            self.sub[self.row_local[e.row as usize] as usize * c + self.col_local[e.col as usize] as usize] = e.score;
+        }
+        let pairs = match if self.no_enumeration { None } else { self.enumerate_small(r, c) } {
+            Some(None) => return Ok(false),
+            Some(Some(pairs)) => pairs,
+            None => {
+                let (best, pairs) = self.solve_max(r, c)?;
+                if !self.certify_unique(r, c, &pairs, UNIQUE_MARGIN * (1.0 + best)) {
+                    return Ok(false);
+                }
+                pairs
             }
+        };
+        for &(a, b) in &pairs {
+            let score = self.sub[a as usize * c + b as usize];
+            self.found.push((self.component_rows[a as usize], self.component_cols[b as usize], score));
         }
-        if let Some(unique) = if self.no_enumeration { None } else { self.enumerate_small(r, c) } {
-            let Some(pairs) = unique else {
-                return Ok(false);
-            };
-            out.extend(pairs.iter().map(|&(a, b)| (self.component_rows[a as usize], self.component_cols[b as usize])));
-            return Ok(true);
-        }
-        let (best, pairs) = self.solve_max(r, c)?;
-        if !self.certify_unique(r, c, &pairs, UNIQUE_MARGIN * (1.0 + best)) {
-            return Ok(false);
-        }
-        out.extend(pairs.iter().map(|&(a, b)| (self.component_rows[a as usize], self.component_cols[b as usize])));
         Ok(true)
     }
 
@@ -495,6 +557,18 @@ impl Matcher {
             }
         }
         Ok((total, positive))
+    }
+}
+
+/// The non-zero entries of the row-major `score` (rows x cols), in row-major order.
+fn dense_to_edges(rows: usize, cols: usize, score: &[f64], out: &mut Vec<(u32, u32, f64)>) {
+    debug_assert_eq!(score.len(), rows * cols);
+    out.clear();
+    if cols == 0 {
+        return;
+    }
+    for (i, row) in score.chunks_exact(cols).enumerate() {
+        out.extend(row.iter().enumerate().filter(|(_, s)| **s != 0.0).map(|(j, &s)| (i as u32, j as u32, s)));
     }
 }
 

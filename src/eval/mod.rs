@@ -21,6 +21,7 @@ pub mod count;
 pub mod data;
 pub mod events;
 pub mod hota;
+pub mod id_pairs;
 pub mod identity;
 pub mod in_memory;
 pub mod layout;
@@ -179,7 +180,7 @@ pub fn evaluate_sequence(
     sequence: &data::Sequence,
     metrics: MetricSet,
     work: &mut Workspace,
-) -> Result<Metrics, crate::assignment::AssignmentError> {
+) -> Result<Metrics, crate::eval::matching::MatchError> {
     Ok(Metrics {
         hota: if metrics.hota { Some(hota::evaluate(sequence, work.matcher())?) } else { None },
         clear: if metrics.clear { Some(clear::evaluate(sequence, work.matcher())?) } else { None },

@@ -1,0 +1,97 @@
+//! The (gt id, tracker id) pairs that co-occur with a non-zero IoU in some frame, numbered
+//! in order of first occurrence: the id x id accumulators of HOTA and Identity are indexed
+//! by these slots, so their memory grows with the pairs that occur, not with G x T.
+
+/// No slot (an empty hash-table cell).
+const EMPTY: u32 = u32::MAX;
+
+/// A hash map from an id pair to its slot (open addressing, linear probing).
+#[derive(Debug, Clone, Default)]
+pub struct PairIndex {
+    /// `(key, slot)` cells; `slot == EMPTY` marks a free cell. Length a power of two.
+    cells: Vec<(u64, u32)>,
+    /// The pairs by slot.
+    pairs: Vec<(u32, u32)>,
+}
+
+impl PairIndex {
+    /// An empty index.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Forgets every pair, keeping the allocations.
+    pub fn clear(&mut self) {
+        self.pairs.clear();
+        self.cells.iter_mut().for_each(|c| c.1 = EMPTY);
+    }
+
+    /// The pairs, by slot.
+    pub fn pairs(&self) -> &[(u32, u32)] {
+        &self.pairs
+    }
+
+    /// The slot of `(gt, tracker)`, numbering it next if it is new.
+    #[inline]
+    pub fn slot(&mut self, gt: u32, tracker: u32) -> u32 {
+        if (self.pairs.len() + 1) * 2 > self.cells.len() {
+            self.grow();
+        }
+        let key = ((gt as u64) << 32) | tracker as u64;
+        let mask = self.cells.len() - 1;
+        let mut at = hash(key) & mask;
+        loop {
+            let cell = &mut self.cells[at];
+            if cell.1 == EMPTY {
+                *cell = (key, self.pairs.len() as u32);
+                self.pairs.push((gt, tracker));
+                return cell.1;
+            }
+            if cell.0 == key {
+                return cell.1;
+            }
+            at = (at + 1) & mask;
+        }
+    }
+
+    fn grow(&mut self) {
+        let size = (self.cells.len() * 2).max(1024);
+        self.cells.clear();
+        self.cells.resize(size, (0, EMPTY));
+        let mask = size - 1;
+        for (slot, &(gt, tracker)) in self.pairs.iter().enumerate() {
+            let key = ((gt as u64) << 32) | tracker as u64;
+            let mut at = hash(key) & mask;
+            while self.cells[at].1 != EMPTY {
+                at = (at + 1) & mask;
+            }
+            self.cells[at] = (key, slot as u32);
+        }
+    }
+}
+
+#[inline]
+fn hash(key: u64) -> usize {
+    (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 20) as usize
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slots_are_numbered_in_first_occurrence_order_and_survive_growth() {
+        let mut index = PairIndex::new();
+        assert_eq!(index.slot(7, 3), 0);
+        assert_eq!(index.slot(3, 7), 1);
+        assert_eq!(index.slot(7, 3), 0);
+        for k in 0..5000 {
+            assert_eq!(index.slot(k, k + 1), k + 2);
+        }
+        assert_eq!(index.slot(3, 7), 1);
+        assert_eq!(index.pairs()[2], (0, 1));
+        assert_eq!(index.pairs().len(), 5002);
+        index.clear();
+        assert_eq!(index.slot(3, 7), 0);
+    }
+}
