@@ -420,6 +420,9 @@ impl GroundTruth {
     }
 }
 
+/// Longest sequence (frames) whose per-frame buffers a [`Workspace`] keeps for the next one.
+pub const MAX_RECYCLED_FRAMES: usize = 1 << 16;
+
 /// Reusable buffers for [`prepare`].
 #[derive(Debug, Default)]
 pub struct Workspace {
@@ -430,6 +433,9 @@ pub struct Workspace {
     removal: Vec<(u32, u32, f64)>,
     relevant: Vec<bool>,
     pair_index: PairIndex,
+    tracker_corners: Vec<Corners>,
+    kept_tracker: Vec<u32>,
+    kept_tracker_offsets: Vec<usize>,
     /// Recycled per-job buffers of [`crate::eval`]'s workers.
     pub(crate) spare_sequence: Sequence,
     pub(crate) spare_bytes: Vec<u8>,
@@ -441,6 +447,21 @@ impl Workspace {
     /// Empty buffers.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Drops the recycled buffers that hold one entry per frame after a sequence of more
+    /// than [`MAX_RECYCLED_FRAMES`] frames, so that a long sequence's memory is released
+    /// with it instead of being kept for the rest of the run.
+    pub(crate) fn trim(&mut self) {
+        if self.spare_sequence.starts.capacity() > MAX_RECYCLED_FRAMES + 1 {
+            self.spare_sequence = Sequence::default();
+        }
+        if self.spare_table.num_frames() > MAX_RECYCLED_FRAMES {
+            self.spare_table = FrameTable::default();
+        }
+        if self.kept_tracker_offsets.capacity() > MAX_RECYCLED_FRAMES + 1 {
+            self.kept_tracker_offsets = Vec::new();
+        }
     }
 
     /// Buffers whose matcher never takes a shortcut (see [`Matcher::without_shortcuts`]).
@@ -508,11 +529,44 @@ pub fn prepare_into(
         ));
     }
 
-    let benchmark = gt.benchmark;
-    let tracker_corners: Vec<Corners> = tracker.rows.iter().map(|r| Corners::from(&r.tlwh)).collect();
-    let mut kept_tracker: Vec<u32> = Vec::with_capacity(tracker.rows.len());
-    let mut kept_tracker_offsets = Vec::with_capacity(tracker.num_frames() + 1);
+    let mut tracker_corners = std::mem::take(&mut work.tracker_corners);
+    let mut kept_tracker = std::mem::take(&mut work.kept_tracker);
+    let mut kept_tracker_offsets = std::mem::take(&mut work.kept_tracker_offsets);
+    tracker_corners.clear();
+    tracker_corners.extend(tracker.rows.iter().map(|r| Corners::from(&r.tlwh)));
+    kept_tracker.clear();
+    kept_tracker_offsets.clear();
     kept_tracker_offsets.push(0);
+    let result = check_and_remove(
+        gt,
+        tracker,
+        tracker_path,
+        work,
+        &tracker_corners,
+        &mut kept_tracker,
+        &mut kept_tracker_offsets,
+    );
+    if result.is_ok() {
+        fill_sequence(gt, tracker, tracker_path, work, &tracker_corners, &kept_tracker, &kept_tracker_offsets, out)?;
+    }
+    (work.tracker_corners, work.kept_tracker, work.kept_tracker_offsets) =
+        (tracker_corners, kept_tracker, kept_tracker_offsets);
+    result
+}
+
+/// The per-frame checks of [`prepare_into`] and distractor removal: the kept tracker rows
+/// (indices into `tracker.rows`), grouped by frame.
+fn check_and_remove(
+    gt: &GroundTruth,
+    tracker: &FrameTable,
+    tracker_path: &Path,
+    work: &mut Workspace,
+    tracker_corners: &[Corners],
+    kept_tracker: &mut Vec<u32>,
+    kept_tracker_offsets: &mut Vec<usize>,
+) -> Result<(), InputError> {
+    let sequence = gt.sequence.as_str();
+    let benchmark = gt.benchmark;
     for t in 0..tracker.num_frames() {
         let tracker_range = tracker.range(t);
         let tracker_rows = &tracker.rows[tracker_range.clone()];
@@ -562,7 +616,22 @@ pub fn prepare_into(
         }
         kept_tracker_offsets.push(kept_tracker.len());
     }
+    Ok(())
+}
 
+/// The normalised sequence from the kept rows.
+#[allow(clippy::too_many_arguments)]
+fn fill_sequence(
+    gt: &GroundTruth,
+    tracker: &FrameTable,
+    tracker_path: &Path,
+    work: &mut Workspace,
+    tracker_corners: &[Corners],
+    kept_tracker: &[u32],
+    kept_tracker_offsets: &[usize],
+    out: &mut Sequence,
+) -> Result<(), InputError> {
+    let sequence = gt.sequence.as_str();
     let ids = IdIndex::new(kept_tracker.iter().map(|&i| tracker.rows[i as usize].id));
     let sequence_data = out;
     sequence_data.name.clear();

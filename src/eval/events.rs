@@ -13,9 +13,8 @@ use crate::eval::clear::{self, ClearCounts, ClearSink};
 use crate::eval::data::{self, Frame, GroundTruth, Sequence, Workspace};
 use crate::eval::layout::SequenceInput;
 use crate::eval::parse::{self, FrameTable};
-use crate::eval::{Benchmark, BenchmarkSource, EvalConfig, Inputs};
+use crate::eval::{Benchmark, BenchmarkSource, EvalConfig, EvalError, Inputs};
 use crate::geometry::Tlwh;
-use anyhow::{Result, anyhow};
 use rayon::prelude::*;
 
 /// The kind of an error event.
@@ -391,28 +390,35 @@ pub fn sequence_events(
 }
 
 /// Reads, checks and prepares one tracker file against `gt`, and collects its events.
-fn events_of_pair(gt: &GroundTruth, input: &SequenceInput, path: &std::path::Path) -> Result<SequenceEvents> {
+fn events_of_pair(
+    gt: &GroundTruth,
+    input: &SequenceInput,
+    path: &std::path::Path,
+) -> Result<SequenceEvents, EvalError> {
     let table = parse::read(path, parse::FileKind::Tracker, &input.name, input.length)?;
     let mut work = Workspace::new();
     let sequence = data::prepare(gt, &table, path, &mut work)?;
-    sequence_events(&sequence, gt, &table, &mut work)
-        .map_err(|e| anyhow!("{}: sequence {}: matching failed: {e}", path.display(), input.name))
+    sequence_events(&sequence, gt, &table, &mut work).map_err(|source| EvalError::Sequence {
+        path: path.to_path_buf(),
+        sequence: input.name.clone(),
+        source,
+    })
 }
 
 /// The events of every tracker and sequence that `config` selects (its `metrics` are
 /// ignored: events need CLEAR only), on the caller's rayon pool. Fails like
 /// [`crate::eval::evaluate`] on bad input.
-pub fn explain(config: &EvalConfig) -> Result<Explanation> {
+pub fn explain(config: &EvalConfig) -> Result<Explanation, EvalError> {
     let Inputs { sequences, trackers, benchmark, benchmark_source } = Inputs::find(config)?;
     {
-        let ground_truths: Vec<Result<GroundTruth>> = sequences
+        let ground_truths: Vec<Result<GroundTruth, EvalError>> = sequences
             .par_iter()
-            .map(|s| GroundTruth::read(&s.gt_path, &s.name, s.length, benchmark).map_err(anyhow::Error::from))
+            .map(|s| GroundTruth::read(&s.gt_path, &s.name, s.length, benchmark).map_err(EvalError::from))
             .collect();
         let ground_truths: Vec<GroundTruth> = collect_all(ground_truths)?;
         let jobs: Vec<(usize, usize)> =
             (0..trackers.len()).flat_map(|k| (0..sequences.len()).map(move |s| (k, s))).collect();
-        let results: Vec<Result<SequenceEvents>> = jobs
+        let results: Vec<Result<SequenceEvents, EvalError>> = jobs
             .par_iter()
             .map(|&(k, s)| events_of_pair(&ground_truths[s], &sequences[s], &trackers[k].file(&sequences[s].name)))
             .collect();
@@ -429,12 +435,19 @@ pub fn explain(config: &EvalConfig) -> Result<Explanation> {
 }
 
 /// All values, or every error (one line each).
-fn collect_all<T>(results: Vec<Result<T>>) -> Result<Vec<T>> {
-    let errors: Vec<String> = results.iter().filter_map(|r| r.as_ref().err().map(|e| format!("{e:#}"))).collect();
-    if !errors.is_empty() {
-        return Err(anyhow!("{}", errors.join("\nerror: ")));
+fn collect_all<T>(results: Vec<Result<T, EvalError>>) -> Result<Vec<T>, EvalError> {
+    let mut values = Vec::with_capacity(results.len());
+    let mut errors = Vec::new();
+    for result in results {
+        match result {
+            Ok(value) => values.push(value),
+            Err(e) => errors.push(e),
+        }
     }
-    Ok(results.into_iter().flatten().collect())
+    if !errors.is_empty() {
+        return Err(EvalError::all(errors));
+    }
+    Ok(values)
 }
 
 #[cfg(test)]

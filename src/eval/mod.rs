@@ -13,12 +13,13 @@
 //! let config = EvalConfig::new("MOT16/train", "results");
 //! let evaluation = evaluate(&config)?;
 //! print!("{}", render(&evaluation, Format::Table));
-//! # anyhow::Ok(())
+//! # Ok::<(), mottrack::eval::EvalError>(())
 //! ```
 
 pub mod clear;
 pub mod count;
 pub mod data;
+pub mod error;
 pub mod events;
 pub mod hota;
 pub mod id_pairs;
@@ -35,11 +36,10 @@ pub use crate::mot::benchmark::{self, Benchmark};
 pub use crate::mot::parse;
 pub use report::{Format, render};
 
-use crate::error::InputError;
-use anyhow::{Result, anyhow};
 use clear::ClearCounts;
 use count::Counts;
 use data::{GroundTruth, Workspace};
+pub use error::EvalError;
 use hota::{HotaCounts, HotaResult};
 use identity::IdentityCounts;
 use layout::{SequenceInput, TrackerInput};
@@ -176,6 +176,9 @@ pub struct Evaluation {
 }
 
 /// Runs the metric families on one normalised sequence.
+///
+/// Fails with [`matching::MatchError::TooLarge`] when a frame or the Identity assignment
+/// cannot be split into parts below the size limit.
 pub fn evaluate_sequence(
     sequence: &data::Sequence,
     metrics: MetricSet,
@@ -196,7 +199,7 @@ fn evaluate_pair(
     length: u32,
     metrics: MetricSet,
     work: &mut Workspace,
-) -> Result<Metrics, InputError> {
+) -> Result<Metrics, EvalError> {
     let mut bytes = std::mem::take(&mut work.spare_bytes);
     let mut table = std::mem::take(&mut work.spare_table);
     let mut sequence = std::mem::take(&mut work.spare_sequence);
@@ -206,20 +209,23 @@ fn evaluate_pair(
     data::prepare_into(gt, &table, tracker_path, work, &mut sequence)?;
     let result = evaluate_sequence(&sequence, metrics, work);
     (work.spare_bytes, work.spare_table, work.spare_sequence) = (bytes, table, sequence);
-    result.map_err(|e| InputError::file(tracker_path, format!("sequence {}: matching failed: {e}", gt.sequence)))
-}
-
-/// All errors of a failed evaluation, one line each, in sequence order.
-fn failure(errors: Vec<String>) -> anyhow::Error {
-    anyhow!("{}", errors.join("\nerror: "))
+    work.trim();
+    result.map_err(|source| EvalError::Sequence {
+        path: tracker_path.to_path_buf(),
+        sequence: gt.sequence.clone(),
+        source,
+    })
 }
 
 /// Chooses the benchmark rules for `sequences`.
-fn choose_benchmark(given: Option<Benchmark>, sequences: &[SequenceInput]) -> Result<(Benchmark, BenchmarkSource)> {
+fn choose_benchmark(
+    given: Option<Benchmark>,
+    sequences: &[SequenceInput],
+) -> Result<(Benchmark, BenchmarkSource), EvalError> {
     if let Some(benchmark) = given {
         return Ok((benchmark, BenchmarkSource::Given));
     }
-    match Benchmark::infer(sequences.iter().map(|s| s.name.as_str())).map_err(|e| anyhow!(e))? {
+    match Benchmark::infer(sequences.iter().map(|s| s.name.as_str())).map_err(EvalError::Benchmark)? {
         Some(benchmark) => Ok((benchmark, BenchmarkSource::Inferred)),
         None => Ok((Benchmark::Mot17, BenchmarkSource::Default)),
     }
@@ -241,12 +247,13 @@ pub struct Inputs {
 
 impl Inputs {
     /// Finds the inputs of `config`, failing on a missing tracker, sequence or file.
-    pub fn find(config: &EvalConfig) -> Result<Self> {
-        let sequences = layout::find_sequences(&config.mot_dir, &config.sequences)?;
+    pub fn find(config: &EvalConfig) -> Result<Self, EvalError> {
+        let sequences = layout::find_sequences(&config.mot_dir, &config.sequences).map_err(EvalError::Layout)?;
         let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
-        let trackers = layout::find_trackers(&config.results, &sequences)?;
-        let trackers = layout::select_trackers(trackers, &config.trackers, &config.results)?;
-        layout::check_tracker_files(&trackers, &sequences)?;
+        let trackers = layout::find_trackers(&config.results, &sequences).map_err(EvalError::Layout)?;
+        let trackers =
+            layout::select_trackers(trackers, &config.trackers, &config.results).map_err(EvalError::Layout)?;
+        layout::check_tracker_files(&trackers, &sequences).map_err(EvalError::Layout)?;
         Ok(Self { sequences, trackers, benchmark, benchmark_source })
     }
 }
@@ -254,10 +261,16 @@ impl Inputs {
 /// Evaluates every tracker of `config.results` on the sequences of `config.mot_dir`.
 ///
 /// Fails, with one line per problem naming the sequence, the file and the line, if any
-/// file is missing or invalid (TrackEval's checks); nothing is evaluated partially.
+/// file is missing or invalid (TrackEval's checks), or if a (tracker, sequence) pair is too
+/// large to evaluate (the other pairs are still evaluated, and every failure is reported);
+/// no partial result is returned.
 /// It runs on the caller's rayon pool (`pool.install(|| evaluate(..))`); results are
 /// identical for any number of threads.
-pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
+///
+/// Memory: the sequences are evaluated one ground truth at a time per thread (each gt is
+/// read when its first tracker file is evaluated and released after its last), and the
+/// buffers recycled between files are trimmed after a long sequence.
+pub fn evaluate(config: &EvalConfig) -> Result<Evaluation, EvalError> {
     let Inputs { sequences, trackers, benchmark, benchmark_source } = Inputs::find(config)?;
     run(&sequences, &trackers, benchmark, config).map(|trackers| Evaluation {
         benchmark,
@@ -267,59 +280,92 @@ pub fn evaluate(config: &EvalConfig) -> Result<Evaluation> {
     })
 }
 
+/// Workspaces shared by the jobs of one evaluation: each job takes one and gives it back,
+/// so that buffers are recycled from one file to the next whatever rayon's splitting.
+#[derive(Default)]
+struct Pool(std::sync::Mutex<Vec<Workspace>>);
+
+impl Pool {
+    fn with<T>(&self, f: impl FnOnce(&mut Workspace) -> T) -> T {
+        let taken = self.0.lock().map(|mut free| free.pop()).unwrap_or(None);
+        let mut work = taken.unwrap_or_default();
+        let result = f(&mut work);
+        if let Ok(mut free) = self.0.lock() {
+            free.push(work);
+        }
+        result
+    }
+}
+
 fn run(
     sequences: &[SequenceInput],
     trackers: &[TrackerInput],
     benchmark: Benchmark,
     config: &EvalConfig,
-) -> Result<Vec<TrackerResult>> {
-    let ground_truths: Vec<Result<GroundTruth, InputError>> = sequences
+) -> Result<Vec<TrackerResult>, EvalError> {
+    let bar = crate::progress::bar((trackers.len() * sequences.len()) as u64, "sequences", config.quiet);
+    let pool = Pool::default();
+    // Sequence by sequence (in parallel), its trackers in parallel: a gt lives only while
+    // its sequence is evaluated.
+    let per_sequence: Vec<Result<Vec<Result<Metrics, EvalError>>, EvalError>> = sequences
         .par_iter()
-        .map_init(
-            || (Vec::new(), Vec::new()),
-            |(buffer, scratch), s| GroundTruth::read_with(&s.gt_path, &s.name, s.length, benchmark, buffer, scratch),
-        )
-        .collect();
-    let errors: Vec<String> = ground_truths.iter().filter_map(|g| g.as_ref().err().map(|e| e.to_string())).collect();
-    if !errors.is_empty() {
-        return Err(failure(errors));
-    }
-    let ground_truths: Vec<GroundTruth> = ground_truths.into_iter().flatten().collect();
-
-    let jobs: Vec<(usize, usize)> =
-        (0..trackers.len()).flat_map(|k| (0..sequences.len()).map(move |s| (k, s))).collect();
-    let bar = crate::progress::bar(jobs.len() as u64, "sequences", config.quiet);
-    let results: Vec<Result<Metrics, InputError>> = jobs
-        .par_iter()
-        .map_init(Workspace::new, |work, &(k, s)| {
-            let result = evaluate_pair(
-                &ground_truths[s],
-                &trackers[k].file(&sequences[s].name),
-                sequences[s].length,
-                config.metrics,
-                work,
-            );
-            bar.inc(1);
-            result
+        .map(|s| {
+            let gt = pool.with(|work| {
+                GroundTruth::read_with(
+                    &s.gt_path,
+                    &s.name,
+                    s.length,
+                    benchmark,
+                    &mut work.spare_bytes,
+                    &mut work.spare_rows,
+                )
+            })?;
+            let results = trackers
+                .par_iter()
+                .map(|tracker| {
+                    let path = tracker.file(&s.name);
+                    let result = pool.with(|work| evaluate_pair(&gt, &path, s.length, config.metrics, work));
+                    bar.inc(1);
+                    result
+                })
+                .collect();
+            Ok(results)
         })
         .collect();
     bar.finish_and_clear();
 
-    let errors: Vec<String> = results.iter().filter_map(|r| r.as_ref().err().map(|e| e.to_string())).collect();
-    if !errors.is_empty() {
-        return Err(failure(errors));
+    // A bad gt is reported alone (its trackers' errors would repeat it).
+    let mut gt_errors = Vec::new();
+    let mut per_sequence_results = Vec::with_capacity(sequences.len());
+    for result in per_sequence {
+        match result {
+            Ok(results) => per_sequence_results.push(results),
+            Err(e) => gt_errors.push(e),
+        }
     }
-    let results: Vec<Metrics> = results.into_iter().flatten().collect();
+    if !gt_errors.is_empty() {
+        return Err(EvalError::all(gt_errors));
+    }
+    // Tracker-major, each tracker's sequences in sorted order.
+    let mut columns: Vec<std::vec::IntoIter<Result<Metrics, EvalError>>> =
+        per_sequence_results.into_iter().map(|r| r.into_iter()).collect();
+    let mut errors = Vec::new();
     let mut output = Vec::with_capacity(trackers.len());
-    // Jobs are tracker-major: each tracker's sequences are one chunk, in sorted order.
-    for (tracker, chunk) in trackers.iter().zip(results.chunks(sequences.len().max(1))) {
-        let per_sequence: Vec<SequenceResult> = sequences
-            .iter()
-            .zip(chunk)
-            .map(|(s, metrics)| SequenceResult { name: s.name.clone(), metrics: metrics.clone() })
-            .collect();
+    for tracker in trackers {
+        let mut per_sequence = Vec::with_capacity(sequences.len());
+        for (s, column) in sequences.iter().zip(columns.iter_mut()) {
+            // Every column holds one result per tracker, in tracker order.
+            match column.next() {
+                Some(Ok(metrics)) => per_sequence.push(SequenceResult { name: s.name.clone(), metrics }),
+                Some(Err(e)) => errors.push(e),
+                None => {}
+            }
+        }
         let combined = Metrics::combine(per_sequence.iter().map(|s| &s.metrics));
         output.push(TrackerResult { name: tracker.name.clone(), sequences: per_sequence, combined });
+    }
+    if !errors.is_empty() {
+        return Err(EvalError::all(errors));
     }
     Ok(output)
 }
