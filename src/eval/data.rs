@@ -436,6 +436,8 @@ pub struct Workspace {
     tracker_corners: Vec<Corners>,
     kept_tracker: Vec<u32>,
     kept_tracker_offsets: Vec<usize>,
+    hota: crate::eval::hota::Buffers,
+    identity: Vec<u32>,
     /// Recycled per-job buffers of [`crate::eval`]'s workers.
     pub(crate) spare_sequence: Sequence,
     pub(crate) spare_bytes: Vec<u8>,
@@ -467,6 +469,16 @@ impl Workspace {
     /// Buffers whose matcher never takes a shortcut (see [`Matcher::without_shortcuts`]).
     pub fn without_shortcuts() -> Self {
         Self { matcher: Matcher::without_shortcuts(), ..Self::default() }
+    }
+
+    /// HOTA on `sequence` with this workspace's buffers.
+    pub fn hota(&mut self, sequence: &Sequence) -> Result<crate::eval::hota::HotaResult, MatchError> {
+        crate::eval::hota::evaluate_in(sequence, &mut self.matcher, &mut self.hota)
+    }
+
+    /// Identity on `sequence` with this workspace's buffers.
+    pub fn identity(&mut self, sequence: &Sequence) -> Result<crate::eval::identity::IdentityCounts, MatchError> {
+        crate::eval::identity::evaluate_in(sequence, self.matcher.solver(), &mut self.identity)
     }
 
     /// The matcher, for the metrics.

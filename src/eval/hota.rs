@@ -224,9 +224,36 @@ struct Match {
     alphas_passed: u8,
 }
 
+/// Buffers [`evaluate_in`] reuses from one sequence to the next.
+#[derive(Debug, Default)]
+pub struct Buffers {
+    potential: Vec<f64>,
+    gt_id_count: Vec<f64>,
+    tracker_id_count: Vec<f64>,
+    row_sums: Vec<f64>,
+    column_sums: Vec<f64>,
+    row_entries: Vec<(usize, f64)>,
+    score: Vec<(u32, u32, f64)>,
+    pairs: Vec<(u32, u32)>,
+    matches: Vec<Match>,
+    passed: Vec<(f64, u8)>,
+    matched_slot: Vec<u32>,
+    pair_counts: Vec<(usize, [u32; NUM_ALPHAS + 1])>,
+    entries: [Vec<(usize, f64)>; 3],
+}
+
 /// HOTA on one sequence.
-#[allow(clippy::needless_range_loop)] // alphas index several arrays
 pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult, MatchError> {
+    evaluate_in(sequence, matcher, &mut Buffers::default())
+}
+
+/// [`evaluate`] with reused buffers.
+#[allow(clippy::needless_range_loop)] // alphas index several arrays
+pub fn evaluate_in(
+    sequence: &Sequence,
+    matcher: &mut Matcher,
+    buffers: &mut Buffers,
+) -> Result<HotaResult, MatchError> {
     let mut result = HotaResult::zero();
     let gt_dets = sequence.num_gt_dets() as f64;
     let tracker_dets = sequence.num_tracker_dets() as f64;
@@ -242,12 +269,28 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
     let (num_gt, num_tracker) = (sequence.num_gt_ids, sequence.num_tracker_ids);
     // Per co-occurring id pair (`Sequence::id_pairs`), not per cell of the G x T grid.
     let id_pairs = sequence.id_pairs();
-    let mut potential = vec![0.0f64; id_pairs.len()];
-    let mut gt_id_count = vec![0.0f64; num_gt];
-    let mut tracker_id_count = vec![0.0f64; num_tracker];
-    let mut row_sums: Vec<f64> = Vec::new();
-    let mut column_sums: Vec<f64> = Vec::new();
-    let mut row_entries: Vec<(usize, f64)> = Vec::new();
+    let Buffers {
+        potential,
+        gt_id_count,
+        tracker_id_count,
+        row_sums,
+        column_sums,
+        row_entries,
+        score,
+        pairs,
+        matches,
+        passed,
+        matched_slot,
+        pair_counts,
+        entries,
+    } = buffers;
+    let fill = |v: &mut Vec<f64>, n: usize| {
+        v.clear();
+        v.resize(n, 0.0);
+    };
+    fill(potential, id_pairs.len());
+    fill(gt_id_count, num_gt);
+    fill(tracker_id_count, num_tracker);
 
     // Pass 1: id-pair potential, each IoU normalised by the frame's row and column sums.
     for frame in sequence.frames() {
@@ -291,12 +334,9 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
 
     // Pass 2: per frame one matching on alignment x IoU, then per alpha the pairs that pass.
     let alpha = alphas();
-    let mut score = Vec::new();
-    let mut pairs = Vec::new();
-    let mut matches: Vec<Match> = Vec::new();
+    matches.clear();
     let [tp, fn_, fp, loc_a] = [0, 1, 2, 3];
     let mut totals = [[0.0f64; NUM_ALPHAS]; 4];
-    let mut passed: Vec<(f64, u8)> = Vec::new();
     for frame in sequence.frames() {
         let (n, m) = (frame.gt_ids.len(), frame.tracker_ids.len());
         if n == 0 {
@@ -322,9 +362,9 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
             score.push((i as u32, j as u32, alignment * similarity));
         }
         // Pairs with score 0 have IoU < 0.05 (see module docs of `matching`): never kept.
-        matcher.matches_sparse(n, m, &score, 0.0, &mut pairs)?;
+        matcher.matches_sparse(n, m, score, 0.0, pairs)?;
         passed.clear();
-        for &(i, j) in &pairs {
+        for &(i, j) in pairs.iter() {
             let position = (i as usize * m + j as usize) as u32;
             let (similarity, slot) = match frame.nonzero.binary_search(&position) {
                 Ok(e) => (frame.values[e], frame.pair_slots[e]),
@@ -339,7 +379,7 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         for a in 0..NUM_ALPHAS {
             let mut kept = 0usize;
             let mut subtotal = 0.0;
-            for &(similarity, count) in &passed {
+            for &(similarity, count) in passed.iter() {
                 if (count as usize) > a {
                     kept += 1;
                     subtotal += similarity;
@@ -361,17 +401,18 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
     // row-major pairwise order over the whole G x T grid.
     // matches_count per id pair and alpha: a histogram of how many alphas each match of
     // the pair passed, then suffix sums; pairs in row-major cell order.
-    let mut histograms: Vec<[u32; NUM_ALPHAS + 1]> = vec![[0; NUM_ALPHAS + 1]; id_pairs.len()];
-    for m in &matches {
-        histograms[m.slot as usize][m.alphas_passed as usize] += 1;
+    matched_slot.clear();
+    matched_slot.resize(id_pairs.len(), u32::MAX);
+    pair_counts.clear();
+    for m in matches.iter() {
+        let slot = &mut matched_slot[m.slot as usize];
+        if *slot == u32::MAX {
+            *slot = pair_counts.len() as u32;
+            let (g, k) = id_pairs[m.slot as usize];
+            pair_counts.push((g as usize * num_tracker + k as usize, [0; NUM_ALPHAS + 1]));
+        }
+        pair_counts[*slot as usize].1[m.alphas_passed as usize] += 1;
     }
-    let mut pair_counts: Vec<(usize, [u32; NUM_ALPHAS + 1])> = histograms
-        .iter()
-        .zip(id_pairs)
-        .filter(|(h, _)| h.iter().any(|&c| c > 0))
-        .map(|(h, &(g, k))| (g as usize * num_tracker + k as usize, *h))
-        .collect();
-    drop(histograms);
     pair_counts.sort_unstable_by_key(|p| p.0);
     for (_, histogram) in pair_counts.iter_mut() {
         // histogram[k] becomes the number of matches passing more than k - 1 alphas, i.e.
@@ -381,12 +422,11 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
         }
     }
     let cells = num_gt * num_tracker;
-    let mut entries: [Vec<(usize, f64)>; 3] = Default::default();
     for a in 0..NUM_ALPHAS {
         for list in entries.iter_mut() {
             list.clear();
         }
-        for &(cell, ref counts) in &pair_counts {
+        for &(cell, ref counts) in pair_counts.iter() {
             let count = counts[a + 1] as f64;
             if count > 0.0 {
                 let gc = gt_id_count[cell / num_tracker];

@@ -76,6 +76,15 @@ impl IdentityCounts {
 
 /// Identity on one sequence.
 pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCounts, MatchError> {
+    evaluate_in(sequence, solver, &mut Vec::new())
+}
+
+/// [`evaluate`], counting co-occurrences in `potential` (reused between sequences).
+pub fn evaluate_in(
+    sequence: &Sequence,
+    solver: &mut Solver,
+    potential: &mut Vec<u32>,
+) -> Result<IdentityCounts, MatchError> {
     let gt_dets = sequence.num_gt_dets() as u64;
     let tracker_dets = sequence.num_tracker_dets() as u64;
     if tracker_dets == 0 {
@@ -87,7 +96,8 @@ pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCoun
     let (num_gt, num_tracker) = (sequence.num_gt_ids, sequence.num_tracker_ids);
     // Co-occurrence counts per id pair that occurs (`Sequence::id_pairs`), not per cell of
     // the G x T grid.
-    let mut potential = vec![0u32; sequence.id_pairs().len()];
+    potential.clear();
+    potential.resize(sequence.id_pairs().len(), 0);
     for frame in sequence.frames() {
         for ((_, similarity), &slot) in frame.entries().zip(frame.pair_slots) {
             if similarity >= THRESHOLD {
@@ -95,9 +105,13 @@ pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCoun
             }
         }
     }
-    let edges: Vec<(u32, u32, u32)> =
-        sequence.id_pairs().iter().zip(&potential).filter(|(_, w)| **w > 0).map(|(&(g, k), &w)| (g, k, w)).collect();
-    drop(potential);
+    let edges: Vec<(u32, u32, u32)> = sequence
+        .id_pairs()
+        .iter()
+        .zip(potential.iter())
+        .filter(|(_, w)| **w > 0)
+        .map(|(&(g, k), &w)| (g, k, w))
+        .collect();
     let matched = max_weight_matching(num_gt, num_tracker, &edges, solver)?;
     Ok(IdentityCounts {
         true_positives: matched,

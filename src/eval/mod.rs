@@ -185,9 +185,9 @@ pub fn evaluate_sequence(
     work: &mut Workspace,
 ) -> Result<Metrics, crate::eval::matching::MatchError> {
     Ok(Metrics {
-        hota: if metrics.hota { Some(hota::evaluate(sequence, work.matcher())?) } else { None },
+        hota: if metrics.hota { Some(work.hota(sequence)?) } else { None },
         clear: if metrics.clear { Some(clear::evaluate(sequence, work.matcher())?) } else { None },
-        identity: if metrics.identity { Some(identity::evaluate(sequence, work.matcher().solver())?) } else { None },
+        identity: if metrics.identity { Some(work.identity(sequence)?) } else { None },
         count: Counts::of(sequence),
     })
 }
@@ -204,6 +204,9 @@ fn evaluate_pair(
     let mut table = std::mem::take(&mut work.spare_table);
     let mut sequence = std::mem::take(&mut work.spare_sequence);
     let mut rows = std::mem::take(&mut work.spare_rows);
+    if let Ok(metadata) = std::fs::metadata(tracker_path) {
+        size_buffers(metadata.len() as usize, &mut bytes, &mut rows, &mut table.rows);
+    }
     parse::read_into(tracker_path, parse::FileKind::Tracker, &gt.sequence, length, &mut bytes, &mut table, &mut rows)?;
     work.spare_rows = rows;
     data::prepare_into(gt, &table, tracker_path, work, &mut sequence)?;
@@ -215,6 +218,26 @@ fn evaluate_pair(
         sequence: gt.sequence.clone(),
         source,
     })
+}
+
+/// Gives the file buffer and the parser's row buffer room for a file of `len` bytes (plus a
+/// quarter, for the next file) before reading: a buffer that is too small is replaced, not
+/// grown, since growing copies (and first touches) its whole old allocation. The parser
+/// fills `rows` (its scratch) when it has capacity, so the larger of `rows` and
+/// `table_rows` is kept there.
+fn size_buffers(len: usize, bytes: &mut Vec<u8>, rows: &mut Vec<parse::Row>, table_rows: &mut Vec<parse::Row>) {
+    if bytes.capacity() < len + 1 {
+        *bytes = Vec::with_capacity(len + len / 4 + 1);
+    }
+    if table_rows.capacity() > rows.capacity() {
+        std::mem::swap(rows, table_rows);
+    }
+    *table_rows = Vec::new();
+    // `parse` reserves one row per 16 bytes.
+    let needed = len / 16 + 16;
+    if rows.capacity() < needed {
+        *rows = Vec::with_capacity(needed + needed / 4);
+    }
 }
 
 /// Chooses the benchmark rules for `sequences`.
