@@ -6,7 +6,7 @@
 use crate::error::InputError;
 use crate::eval::benchmark::{Benchmark, PEDESTRIAN, VALID_CLASSES};
 use crate::eval::id_pairs::PairIndex;
-use crate::eval::matching::{MatchError, Matcher};
+use crate::eval::matching::{MAX_FULL_CELLS, MatchError, Matcher};
 use crate::eval::parse::{self, FileKind, FrameTable, Row};
 use crate::geometry::Tlwh;
 use std::path::{Path, PathBuf};
@@ -679,10 +679,21 @@ fn fill_sequence(
             ));
         }
         sweep.set_tracker(tracker_rows.iter().map(|&k| tracker_corners[k as usize]));
+        let frame_start = sequence_data.nonzero.len();
         for (i, &g) in gt_rows.iter().enumerate() {
             let row = sweep.row(&gt.corners[g as usize]);
             sequence_data.nonzero.extend(row.iter().map(|e| (i * m) as u32 + e.0));
             sequence_data.values.extend(row.iter().map(|e| e.1));
+            if sequence_data.nonzero.len() - frame_start > MAX_FULL_CELLS {
+                return Err(InputError::file(
+                    tracker_path,
+                    format!(
+                        "sequence {sequence}, frame {}: too large to evaluate: more than {MAX_FULL_CELLS} overlapping box pairs ({} gt x {m} tracker boxes)",
+                        t + 1,
+                        gt_rows.len()
+                    ),
+                ));
+            }
         }
     }
     sequence_data.finish_frames();

@@ -22,14 +22,14 @@ pub enum EvalError {
     /// One (tracker, sequence) pair could not be evaluated: an assignment larger than the
     /// limit ([`MatchError::TooLarge`]) or one the solver rejected. The other pairs are
     /// still evaluated, and all failures are reported together ([`EvalError::Several`]).
-    #[error("{}: sequence {sequence}: {}", path.display(), Reason(source))]
+    #[error("{}: sequence {sequence}: {}", path.display(), Reason(cause))]
     Sequence {
         /// The tracker file.
         path: PathBuf,
         /// The sequence.
         sequence: String,
-        /// What failed.
-        source: MatchError,
+        /// What failed (not a `source`: the line already says it).
+        cause: MatchError,
     },
     /// Several problems, in sequence order (each printed on its own `error:` line).
     #[error("{}", Lines(.0))]
@@ -88,7 +88,7 @@ mod tests {
         let too_large = EvalError::Sequence {
             path: PathBuf::from("r/S.txt"),
             sequence: "S".into(),
-            source: MatchError::TooLarge { rows: 5000, cols: 4000, limit: 1 << 24 },
+            cause: MatchError::TooLarge { rows: 5000, cols: 4000, limit: 1 << 24 },
         };
         let input = EvalError::from(InputError::line(Path::new("gt.txt"), 3, "bad"));
         let all = EvalError::all(vec![input, too_large]);

@@ -398,10 +398,10 @@ fn events_of_pair(
     let table = parse::read(path, parse::FileKind::Tracker, &input.name, input.length)?;
     let mut work = Workspace::new();
     let sequence = data::prepare(gt, &table, path, &mut work)?;
-    sequence_events(&sequence, gt, &table, &mut work).map_err(|source| EvalError::Sequence {
+    sequence_events(&sequence, gt, &table, &mut work).map_err(|cause| EvalError::Sequence {
         path: path.to_path_buf(),
         sequence: input.name.clone(),
-        source,
+        cause,
     })
 }
 

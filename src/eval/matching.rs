@@ -18,6 +18,11 @@
 //!
 //! If some component cannot be proven unique, or is too large, the solver runs on the full
 //! matrix, zeros included, so that ties break exactly as in scipy.
+//!
+//! Scores come in sparse (only the non-zero ones), so memory grows with them, not with
+//! rows x cols; only the full solver needs the dense matrix. A problem larger than
+//! [`MAX_FULL_CELLS`] first has components up to that size solved and certified on their
+//! own, and fails with [`MatchError::TooLarge`] only if that does not settle it.
 
 use crate::assignment::{AssignmentError, Solver};
 
@@ -146,7 +151,11 @@ impl Matcher {
         floor: f64,
         out: &mut Vec<(u32, u32)>,
     ) -> Result<(), MatchError> {
-        if self.decomposed_sparse(rows, cols, scores, None, out)? {
+        // When the full problem is too large for the solver, larger components are tried on
+        // their own (still exact when certified unique) before giving up.
+        let component_cap =
+            if rows.saturating_mul(cols) > MAX_FULL_CELLS { MAX_FULL_CELLS } else { MAX_COMPONENT_CELLS };
+        if self.decomposed_capped(rows, cols, scores, None, component_cap, out)? {
             // `found` holds the pairs with their scores, sorted.
             out.clear();
             out.extend(self.found.iter().filter(|p| p.2 > floor).map(|p| (p.0, p.1)));
@@ -228,6 +237,21 @@ impl Matcher {
         relevant_rows: Option<&[bool]>,
         out: &mut Vec<(u32, u32)>,
     ) -> Result<bool, MatchError> {
+        let component_cap =
+            if rows.saturating_mul(cols) > MAX_FULL_CELLS { MAX_FULL_CELLS } else { MAX_COMPONENT_CELLS };
+        self.decomposed_capped(rows, cols, scores, relevant_rows, component_cap, out)
+    }
+
+    /// [`Matcher::decomposed_sparse`] solving components of up to `component_cap` cells.
+    fn decomposed_capped(
+        &mut self,
+        rows: usize,
+        cols: usize,
+        scores: &[(u32, u32, f64)],
+        relevant_rows: Option<&[bool]>,
+        component_cap: usize,
+        out: &mut Vec<(u32, u32)>,
+    ) -> Result<bool, MatchError> {
         debug_assert!(scores.windows(2).all(|w| (w[0].0, w[0].1) < (w[1].0, w[1].1)));
         out.clear();
         self.found.clear();
@@ -288,7 +312,7 @@ impl Matcher {
                 self.component_size[root].1 += 1;
             }
         }
-        if relevant_rows.is_none() && self.component_size.iter().any(|&(r, c)| r * c > MAX_COMPONENT_CELLS) {
+        if relevant_rows.is_none() && self.component_size.iter().any(|&(r, c)| r * c > component_cap) {
             return Ok(false);
         }
         // Group the edges by component (a stable counting sort: each group stays in
@@ -324,7 +348,7 @@ impl Matcher {
             }
             let relevant =
                 relevant_rows.is_none_or(|flags| self.edges[start..end].iter().any(|e| flags[e.row as usize]));
-            if relevant && !self.component(start..end)? {
+            if relevant && !self.component(start..end, component_cap)? {
                 return Ok(false);
             }
         }
@@ -335,7 +359,7 @@ impl Matcher {
 
     /// Adds the unique optimal matching of the component `self.edges[range]`, with its
     /// scores, to `self.found`, or returns `false`.
-    fn component(&mut self, range: std::ops::Range<usize>) -> Result<bool, MatchError> {
+    fn component(&mut self, range: std::ops::Range<usize>, component_cap: usize) -> Result<bool, MatchError> {
         let edges = &self.edges[range];
         if edges.len() == 1 {
             self.found.push((edges[0].row, edges[0].col, edges[0].score));
@@ -373,7 +397,7 @@ impl Matcher {
             }
         }
         let (r, c) = (self.component_rows.len(), self.component_cols.len());
-        if r * c > MAX_COMPONENT_CELLS {
+        if r * c > component_cap {
             return Ok(false);
         }
         for (a, &i) in self.component_rows.iter().enumerate() {

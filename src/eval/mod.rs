@@ -213,10 +213,10 @@ fn evaluate_pair(
     let result = evaluate_sequence(&sequence, metrics, work);
     (work.spare_bytes, work.spare_table, work.spare_sequence) = (bytes, table, sequence);
     work.trim();
-    result.map_err(|source| EvalError::Sequence {
+    result.map_err(|cause| EvalError::Sequence {
         path: tracker_path.to_path_buf(),
         sequence: gt.sequence.clone(),
-        source,
+        cause,
     })
 }
 

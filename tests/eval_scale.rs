@@ -1,0 +1,174 @@
+//! The evaluator at MOT20 scale and beyond (issue 13 item 9): memory grows with the
+//! overlapping box pairs and the co-occurring id pairs, not with boxes x boxes or ids x ids.
+//! Each case runs the `mottrack eval` binary in a child shell under a virtual-memory cap
+//! (`ulimit -v`) and a time cap; the dense matrices of the old code (7.2 GB for one
+//! 30 000 x 30 000 frame, 3.2 GB for 20 000 x 20 000 ids) cannot fit under it.
+
+use std::path::Path;
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+/// Address-space cap for one evaluation (KiB for `ulimit -v`): 1 GiB.
+const MEMORY_CAP_KIB: u64 = 1 << 20;
+/// Wall-clock cap (generous: debug builds, a loaded 2-core machine).
+const TIME_CAP: Duration = Duration::from_secs(120);
+
+fn write(path: &Path, text: &str) {
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    std::fs::write(path, text).unwrap();
+}
+
+/// One sequence `name` of `frames` frames under `root/mot`, its tracker file under
+/// `root/results`.
+fn sequence(root: &Path, name: &str, frames: usize, gt: &str, tracker: &str) {
+    write(&root.join(format!("mot/{name}/seqinfo.ini")), &format!("[Sequence]\nname={name}\nseqLength={frames}\n"));
+    write(&root.join(format!("mot/{name}/gt/gt.txt")), gt);
+    write(&root.join(format!("results/{name}.txt")), tracker);
+}
+
+/// `mottrack eval` on `root` under the memory cap; also checks the time cap.
+fn eval_capped(root: &Path) -> Output {
+    let command = format!(
+        "ulimit -v {MEMORY_CAP_KIB} && exec '{}' eval --mot-dir '{}' --results '{}' --benchmark MOT17 --threads 2 --quiet --trackeval-dir '{}'",
+        env!("CARGO_BIN_EXE_mottrack"),
+        root.join("mot").display(),
+        root.join("results").display(),
+        root.join("te").display(),
+    );
+    let start = Instant::now();
+    let output = Command::new("sh").arg("-c").arg(&command).output().unwrap();
+    let elapsed = start.elapsed();
+    assert!(elapsed < TIME_CAP, "took {elapsed:?}, cap {TIME_CAP:?}");
+    output
+}
+
+/// TrackEval's summary fields (`pedestrian_summary.txt`: a header line and a value line).
+fn summary(root: &Path) -> std::collections::HashMap<String, f64> {
+    let text = std::fs::read_to_string(root.join("te/results/pedestrian_summary.txt")).unwrap();
+    let mut lines = text.lines();
+    let names = lines.next().unwrap().split(' ');
+    let values = lines.next().unwrap().split(' ').map(|v| v.parse::<f64>().unwrap());
+    names.map(str::to_string).zip(values).collect()
+}
+
+/// A `cols x rows` grid of 20 x 20 gt boxes 30 px apart, one frame; each tracker box is its
+/// gt box moved by (1, 1) (IoU 361/439), and every 7th is 31 px wide, reaching into its
+/// right neighbour's gt box (IoU 361/659 with its own, 38/982 with the neighbour): small
+/// components of competing pairs for the matcher, no large one.
+fn grid_frame(frame: usize, first_id: usize, cols: usize, rows: usize) -> (String, String, Vec<f64>) {
+    let (mut gt, mut tracker, mut ious) = (String::new(), String::new(), Vec::new());
+    for r in 0..rows {
+        for c in 0..cols {
+            let k = r * cols + c;
+            let id = first_id + k;
+            let (x, y) = (30 * c, 30 * r);
+            gt.push_str(&format!("{frame},{id},{x},{y},20,20,1,1,1\n"));
+            let wide = k % 7 == 0 && c + 1 < cols;
+            let w = if wide { 31 } else { 20 };
+            tracker.push_str(&format!("{frame},{id},{},{},{w},20,1,-1,-1,-1\n", x + 1, y + 1));
+            ious.push(if wide { 361.0 / 659.0 } else { 361.0 / 439.0 });
+        }
+    }
+    (gt, tracker, ious)
+}
+
+/// HOTA (in %) when every gt box is matched to its own tracker box with the given IoUs and
+/// every id occurs once per pair: AssA = 1 wherever a pair passes, DetA = TP / (2N - TP).
+fn expected_hota(ious: &[f64]) -> f64 {
+    let n = ious.len() as f64;
+    let mut total = 0.0;
+    for a in 0..19 {
+        let alpha = 0.05 * (a + 1) as f64;
+        let tp = ious.iter().filter(|&&iou| iou >= alpha - 1e-9).count() as f64;
+        if tp > 0.0 {
+            total += (tp / (2.0 * n - tp)).sqrt();
+        }
+    }
+    100.0 * total / 19.0
+}
+
+fn check_perfect(root: &Path, ious: &[f64], output: &Output) {
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let s = summary(root);
+    let n = ious.len() as f64;
+    assert_eq!((s["CLR_TP"], s["CLR_FN"], s["CLR_FP"], s["IDSW"]), (n, 0.0, 0.0, 0.0));
+    assert_eq!((s["MOTA"], s["IDF1"], s["IDTP"]), (100.0, 100.0, n));
+    assert!((s["HOTA"] - expected_hota(ious)).abs() < 6e-4, "HOTA {} vs {}", s["HOTA"], expected_hota(ious));
+}
+
+#[test]
+fn one_frame_of_30000_gt_and_30000_tracker_boxes_fits_in_1_gib() {
+    let dir = tempfile::tempdir().unwrap();
+    let (gt, tracker, ious) = grid_frame(1, 1, 200, 150);
+    sequence(dir.path(), "ONE", 1, &gt, &tracker);
+    let output = eval_capped(dir.path());
+    check_perfect(dir.path(), &ious, &output);
+}
+
+#[test]
+fn twenty_thousand_gt_and_tracker_ids_fit_in_1_gib() {
+    // 20 frames of 1000 boxes, every box a new id: 20 000 x 20 000 id pairs, 20 000 occur.
+    let dir = tempfile::tempdir().unwrap();
+    let (mut gt, mut tracker, mut ious) = (String::new(), String::new(), Vec::new());
+    for frame in 1..=20 {
+        let (g, t, i) = grid_frame(frame, 1 + (frame - 1) * 1000, 40, 25);
+        gt.push_str(&g);
+        tracker.push_str(&t);
+        ious.extend(i);
+    }
+    sequence(dir.path(), "IDS", 20, &gt, &tracker);
+    let output = eval_capped(dir.path());
+    check_perfect(dir.path(), &ious, &output);
+}
+
+/// Runs the scene with a `BIG` sequence (one frame: `gt`, `tracker`) and a small one, and
+/// returns stderr, checking exit status 1, no panic and no partial output.
+fn eval_failing(gt: &str, tracker: &str) -> (String, std::path::PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    sequence(dir.path(), "BIG", 1, gt, tracker);
+    let (small_gt, small_tracker, _) = grid_frame(1, 1, 10, 10);
+    sequence(dir.path(), "SMALL", 1, &small_gt, &small_tracker);
+    let output = eval_capped(dir.path());
+    let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!dir.path().join("te").exists(), "no partial output");
+    (stderr, dir.path().join("results/BIG.txt"))
+}
+
+#[test]
+fn a_frame_with_too_many_overlapping_pairs_fails_alone_with_its_size_and_the_limit() {
+    // 4100 identical gt boxes and 4100 identical tracker boxes in one frame: every one of
+    // the 4100^2 pairs overlaps, more than the limit of 2^24 stored pairs per frame.
+    let n = 4100;
+    let gt: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,1,1\n")).collect();
+    let tracker: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,-1,-1,-1\n")).collect();
+    let (stderr, big) = eval_failing(&gt, &tracker);
+    assert_eq!(
+        stderr.trim_end(),
+        format!(
+            "error: {}: sequence BIG, frame 1: too large to evaluate: more than 16777216 overlapping box pairs (4100 gt x 4100 tracker boxes)",
+            big.display()
+        )
+    );
+}
+
+#[test]
+fn a_frame_too_large_for_the_solver_fails_alone_with_its_size_and_the_limit() {
+    // 4100 gt and 4100 tracker boxes (4100^2 cells, more than 2^24): 3800 of each on a
+    // grid, each gt box with its own tracker box, and 300 identical ones, a 300 x 300
+    // component of ties that only the full solver could settle.
+    let (mut gt, mut tracker, _) = grid_frame(1, 1, 100, 38);
+    for id in 3801..=4100 {
+        gt.push_str(&format!("1,{id},5000,5000,20,40,1,1,1\n"));
+        tracker.push_str(&format!("1,{id},5000,5000,20,40,1,-1,-1,-1\n"));
+    }
+    let (stderr, big) = eval_failing(&gt, &tracker);
+    assert_eq!(
+        stderr.trim_end(),
+        format!(
+            "error: {}: sequence BIG: too large to evaluate: a 4100 x 4100 assignment that cannot be split into independent parts is larger than the limit of 16777216 cells",
+            big.display()
+        )
+    );
+}
