@@ -63,7 +63,7 @@ fn grid_frame(frame: usize, first_id: usize, cols: usize, rows: usize) -> (Strin
             let id = first_id + k;
             let (x, y) = (30 * c, 30 * r);
             gt.push_str(&format!("{frame},{id},{x},{y},20,20,1,1,1\n"));
-            let wide = k % 7 == 0 && c + 1 < cols;
+            let wide = k.is_multiple_of(7) && c + 1 < cols;
             let w = if wide { 31 } else { 20 };
             tracker.push_str(&format!("{frame},{id},{},{},{w},20,1,-1,-1,-1\n", x + 1, y + 1));
             ious.push(if wide { 361.0 / 659.0 } else { 361.0 / 439.0 });

@@ -658,7 +658,7 @@ fn fill_sequence(
     sequence_data.source_rows.0.clear();
     sequence_data.source_rows.0.extend_from_slice(&gt.kept_rows);
     sequence_data.source_rows.1.clear();
-    sequence_data.source_rows.1.extend_from_slice(&kept_tracker);
+    sequence_data.source_rows.1.extend_from_slice(kept_tracker);
     sequence_data.nonzero.clear();
     sequence_data.values.clear();
     let sweep = &mut work.sweep;

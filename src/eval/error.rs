@@ -31,6 +31,9 @@ pub enum EvalError {
         /// What failed (not a `source`: the line already says it).
         cause: MatchError,
     },
+    /// An output file could not be written.
+    #[error(transparent)]
+    Write(anyhow::Error),
     /// Several problems, in sequence order (each printed on its own `error:` line).
     #[error("{}", Lines(.0))]
     Several(Vec<EvalError>),

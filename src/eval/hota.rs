@@ -307,7 +307,7 @@ pub fn evaluate_in(
                 let end = k + frame.nonzero[k..].partition_point(|&p| (p as usize) < row_end);
                 row_entries.clear();
                 row_entries.extend((k..end).map(|q| (frame.nonzero[q] as usize - i * m, frame.values[q])));
-                row_sums[i] = numpy_sum_sparse(m, &row_entries);
+                row_sums[i] = numpy_sum_sparse(m, row_entries);
                 k = end;
             }
             column_sums.clear();

@@ -7,6 +7,7 @@
 //! rows already parsed (grouped by frame here, in their given order within a frame).
 
 use crate::error::InputError;
+use crate::eval::EvalError;
 use crate::eval::data::{GroundTruth, Workspace, prepare_into};
 use crate::eval::parse::{self, FileKind, FrameTable, Row};
 use crate::eval::{MetricSet, Metrics, evaluate_sequence};
@@ -19,14 +20,14 @@ pub fn evaluate_text(
     origin: &Path,
     metrics: MetricSet,
     work: &mut Workspace,
-) -> Result<Metrics, InputError> {
+) -> Result<Metrics, EvalError> {
     let mut table = std::mem::take(&mut work.spare_table);
     let mut scratch = std::mem::take(&mut work.spare_rows);
     let length = gt.num_frames() as u32;
     let parsed =
         parse::parse_with_scratch(origin, text, FileKind::Tracker, &gt.sequence, length, &mut table, &mut scratch);
     work.spare_rows = scratch;
-    let result = parsed.and_then(|()| evaluate_table(gt, &table, origin, metrics, work));
+    let result = parsed.map_err(EvalError::from).and_then(|()| evaluate_table(gt, &table, origin, metrics, work));
     work.spare_table = table;
     result
 }
@@ -38,7 +39,7 @@ pub fn evaluate_rows(
     origin: &Path,
     metrics: MetricSet,
     work: &mut Workspace,
-) -> Result<Metrics, InputError> {
+) -> Result<Metrics, EvalError> {
     let frames = gt.num_frames();
     let mut counts = vec![0usize; frames + 1];
     for row in rows {
@@ -47,7 +48,8 @@ pub fn evaluate_rows(
                 origin,
                 row.line as usize,
                 format!("sequence {}: frame {} is outside 1..={frames}", gt.sequence, row.frame),
-            ));
+            )
+            .into());
         }
         counts[row.frame as usize] += 1;
     }
@@ -87,11 +89,14 @@ fn evaluate_table(
     origin: &Path,
     metrics: MetricSet,
     work: &mut Workspace,
-) -> Result<Metrics, InputError> {
+) -> Result<Metrics, EvalError> {
     let mut sequence = std::mem::take(&mut work.spare_sequence);
-    let result = prepare_into(gt, table, origin, work, &mut sequence).and_then(|()| {
-        evaluate_sequence(&sequence, metrics, work)
-            .map_err(|e| InputError::file(origin, format!("sequence {}: matching failed: {e}", gt.sequence)))
+    let result = prepare_into(gt, table, origin, work, &mut sequence).map_err(EvalError::from).and_then(|()| {
+        evaluate_sequence(&sequence, metrics, work).map_err(|cause| EvalError::Sequence {
+            path: origin.to_path_buf(),
+            sequence: gt.sequence.clone(),
+            cause,
+        })
     });
     work.spare_sequence = sequence;
     result

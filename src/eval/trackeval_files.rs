@@ -7,12 +7,12 @@
 //! Python types matter in the detailed file: TrackEval's early-return sequences (no gt or
 //! no tracker boxes) leave int zeros (`0`, not `0.0`), `Frag` is a numpy float (`7.0`).
 
+use crate::eval::EvalError;
 use crate::eval::clear::ClearCounts;
 use crate::eval::hota::{self, HotaResult, PerAlpha};
 use crate::eval::identity::IdentityCounts;
 use crate::eval::pyformat::{general, repr};
 use crate::eval::{Evaluation, Metrics, TrackerResult};
-use anyhow::Result;
 use std::path::Path;
 
 /// File name of the summary.
@@ -294,7 +294,7 @@ pub fn detailed_csv(tracker: &TrackerResult) -> String {
 
 /// Writes `DIR/<tracker>/pedestrian_summary.txt` and `pedestrian_detailed.csv` for every
 /// tracker, each file atomically.
-pub fn write(dir: &Path, evaluation: &Evaluation) -> Result<()> {
+pub fn write(dir: &Path, evaluation: &Evaluation) -> Result<(), EvalError> {
     let files: Vec<(std::path::PathBuf, String)> = evaluation
         .trackers
         .iter()
@@ -306,7 +306,7 @@ pub fn write(dir: &Path, evaluation: &Evaluation) -> Result<()> {
         })
         .collect();
     for (path, text) in files {
-        crate::io::atomic::write_atomic(&path, text.as_bytes())?;
+        crate::io::atomic::write_atomic(&path, text.as_bytes()).map_err(EvalError::Write)?;
     }
     Ok(())
 }
