@@ -139,7 +139,7 @@ fn eval_failing(gt: &str, tracker: &str) -> (String, std::path::PathBuf) {
 #[test]
 fn a_frame_with_too_many_overlapping_pairs_fails_alone_with_its_size_and_the_limit() {
     // 4100 identical gt boxes and 4100 identical tracker boxes in one frame: every one of
-    // the 4100^2 pairs overlaps, more than the limit of 2^24 stored pairs per frame.
+    // the 4100^2 pairs overlaps, more than the limit of 2^23 stored pairs per frame.
     let n = 4100;
     let gt: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,1,1\n")).collect();
     let tracker: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,-1,-1,-1\n")).collect();
@@ -147,7 +147,7 @@ fn a_frame_with_too_many_overlapping_pairs_fails_alone_with_its_size_and_the_lim
     assert_eq!(
         stderr.trim_end(),
         format!(
-            "error: {}: sequence BIG, frame 1: too large to evaluate: more than 16777216 overlapping box pairs (4100 gt x 4100 tracker boxes)",
+            "error: {}: sequence BIG, frame 1: too large to evaluate: more than 8388608 overlapping box pairs (4100 gt x 4100 tracker boxes)",
             big.display()
         )
     );

@@ -6,7 +6,7 @@
 use crate::error::InputError;
 use crate::eval::benchmark::{Benchmark, PEDESTRIAN, VALID_CLASSES};
 use crate::eval::id_pairs::PairIndex;
-use crate::eval::matching::{MAX_FULL_CELLS, MatchError, Matcher};
+use crate::eval::matching::{MatchError, Matcher};
 use crate::eval::parse::{self, FileKind, FrameTable, Row};
 use crate::geometry::Tlwh;
 use std::path::{Path, PathBuf};
@@ -420,6 +420,11 @@ impl GroundTruth {
     }
 }
 
+/// Most overlapping (gt, tracker) box pairs stored for one frame (16 bytes each); a frame
+/// with more fails its sequence with a message instead of exhausting memory. A frame of
+/// 2900 boxes that all overlap each other stays under it.
+pub const MAX_FRAME_PAIRS: usize = 1 << 23;
+
 /// Longest sequence (frames) whose per-frame buffers a [`Workspace`] keeps for the next one.
 pub const MAX_RECYCLED_FRAMES: usize = 1 << 16;
 
@@ -662,6 +667,9 @@ fn fill_sequence(
     sequence_data.nonzero.clear();
     sequence_data.values.clear();
     let sweep = &mut work.sweep;
+    let pair_index = &mut work.pair_index;
+    pair_index.clear();
+    sequence_data.pair_slots.clear();
     for t in 0..gt.num_frames() {
         let gt_rows = &gt.kept_rows[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
         let tracker_rows = &kept_tracker[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
@@ -680,15 +688,19 @@ fn fill_sequence(
         }
         sweep.set_tracker(tracker_rows.iter().map(|&k| tracker_corners[k as usize]));
         let frame_start = sequence_data.nonzero.len();
+        let gt_ids = &gt.kept_ids[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
+        let tracker_ids = &sequence_data.tracker_ids[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
         for (i, &g) in gt_rows.iter().enumerate() {
             let row = sweep.row(&gt.corners[g as usize]);
             sequence_data.nonzero.extend(row.iter().map(|e| (i * m) as u32 + e.0));
             sequence_data.values.extend(row.iter().map(|e| e.1));
-            if sequence_data.nonzero.len() - frame_start > MAX_FULL_CELLS {
+            let gt_id = gt_ids[i];
+            sequence_data.pair_slots.extend(row.iter().map(|e| pair_index.slot(gt_id, tracker_ids[e.0 as usize])));
+            if sequence_data.nonzero.len() - frame_start > MAX_FRAME_PAIRS {
                 return Err(InputError::file(
                     tracker_path,
                     format!(
-                        "sequence {sequence}, frame {}: too large to evaluate: more than {MAX_FULL_CELLS} overlapping box pairs ({} gt x {m} tracker boxes)",
+                        "sequence {sequence}, frame {}: too large to evaluate: more than {MAX_FRAME_PAIRS} overlapping box pairs ({} gt x {m} tracker boxes)",
                         t + 1,
                         gt_rows.len()
                     ),
@@ -697,7 +709,8 @@ fn fill_sequence(
         }
     }
     sequence_data.finish_frames();
-    sequence_data.index_pairs(&mut work.pair_index);
+    sequence_data.id_pairs.clear();
+    sequence_data.id_pairs.extend_from_slice(pair_index.pairs());
     Ok(())
 }
 

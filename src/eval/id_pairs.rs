@@ -5,11 +5,12 @@
 /// No slot (an empty hash-table cell).
 const EMPTY: u32 = u32::MAX;
 
-/// A hash map from an id pair to its slot (open addressing, linear probing).
+/// A hash map from an id pair to its slot (open addressing, linear probing; a cell holds
+/// only the slot, 4 bytes, and the pair is looked up by it).
 #[derive(Debug, Clone, Default)]
 pub struct PairIndex {
-    /// `(key, slot)` cells; `slot == EMPTY` marks a free cell. Length a power of two.
-    cells: Vec<(u64, u32)>,
+    /// Slots, or `EMPTY` for a free cell. Length a power of two, at least twice the pairs.
+    cells: Vec<u32>,
     /// The pairs by slot.
     pairs: Vec<(u32, u32)>,
 }
@@ -23,7 +24,7 @@ impl PairIndex {
     /// Forgets every pair, keeping the allocations.
     pub fn clear(&mut self) {
         self.pairs.clear();
-        self.cells.iter_mut().for_each(|c| c.1 = EMPTY);
+        self.cells.fill(EMPTY);
     }
 
     /// The pairs, by slot.
@@ -37,18 +38,18 @@ impl PairIndex {
         if (self.pairs.len() + 1) * 2 > self.cells.len() {
             self.grow();
         }
-        let key = ((gt as u64) << 32) | tracker as u64;
         let mask = self.cells.len() - 1;
-        let mut at = hash(key) & mask;
+        let mut at = hash(gt, tracker) & mask;
         loop {
-            let cell = &mut self.cells[at];
-            if cell.1 == EMPTY {
-                *cell = (key, self.pairs.len() as u32);
+            let slot = self.cells[at];
+            if slot == EMPTY {
+                let slot = self.pairs.len() as u32;
+                self.cells[at] = slot;
                 self.pairs.push((gt, tracker));
-                return cell.1;
+                return slot;
             }
-            if cell.0 == key {
-                return cell.1;
+            if self.pairs[slot as usize] == (gt, tracker) {
+                return slot;
             }
             at = (at + 1) & mask;
         }
@@ -57,21 +58,21 @@ impl PairIndex {
     fn grow(&mut self) {
         let size = (self.cells.len() * 2).max(1024);
         self.cells.clear();
-        self.cells.resize(size, (0, EMPTY));
+        self.cells.resize(size, EMPTY);
         let mask = size - 1;
         for (slot, &(gt, tracker)) in self.pairs.iter().enumerate() {
-            let key = ((gt as u64) << 32) | tracker as u64;
-            let mut at = hash(key) & mask;
-            while self.cells[at].1 != EMPTY {
+            let mut at = hash(gt, tracker) & mask;
+            while self.cells[at] != EMPTY {
                 at = (at + 1) & mask;
             }
-            self.cells[at] = (key, slot as u32);
+            self.cells[at] = slot as u32;
         }
     }
 }
 
 #[inline]
-fn hash(key: u64) -> usize {
+fn hash(gt: u32, tracker: u32) -> usize {
+    let key = ((gt as u64) << 32) | tracker as u64;
     (key.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 20) as usize
 }
 

@@ -88,6 +88,7 @@ pub struct Matcher {
     adjacency: Vec<(usize, f64)>,
     adjacency_start: Vec<usize>,
     found: Vec<(u32, u32, f64)>,
+    steps: Vec<(usize, f64, usize, f64)>,
     sparse_input: Vec<(u32, u32, f64)>,
     /// Always run the solver on the full matrix (the reference path, for tests).
     no_shortcuts: bool,
@@ -535,24 +536,31 @@ impl Matcher {
         }
         let mut best: Vec<f64> =
             (0..r).map(|a| if row_mate[a] == usize::MAX { 0.0 } else { -self.sub[a * c + row_mate[a]] }).collect();
+        // The steps `(a, w(a, b), a2, w(a2, b))` in row-major order (a2 = usize::MAX for a
+        // free column), computed once; each round relaxes them in that order.
+        self.steps.clear();
+        for a in 0..r {
+            for b in 0..c {
+                let w = self.sub[a * c + b];
+                if w == 0.0 || row_mate[a] == b {
+                    continue;
+                }
+                let a2 = col_mate[b];
+                let taken = if a2 == usize::MAX { 0.0 } else { self.sub[a2 * c + b] };
+                self.steps.push((a, w, a2, taken));
+            }
+        }
         let mut best_after_step = f64::NEG_INFINITY;
         for round in 0..=r {
             let mut changed = false;
-            for a in 0..r {
+            for &(a, w, a2, taken) in &self.steps {
+                // `best[a]` does not change while row `a`'s steps run (a2 != a).
                 let start = best[a];
-                for b in 0..c {
-                    let w = self.sub[a * c + b];
-                    if w == 0.0 || row_mate[a] == b {
-                        continue;
-                    }
-                    let a2 = col_mate[b];
-                    let gain =
-                        if a2 == usize::MAX { start + w + margin } else { start + w - self.sub[a2 * c + b] + margin };
-                    best_after_step = best_after_step.max(gain);
-                    if a2 != usize::MAX && gain > best[a2] {
-                        best[a2] = gain;
-                        changed = true;
-                    }
+                let gain = if a2 == usize::MAX { start + w + margin } else { start + w - taken + margin };
+                best_after_step = best_after_step.max(gain);
+                if a2 != usize::MAX && gain > best[a2] {
+                    best[a2] = gain;
+                    changed = true;
                 }
             }
             if !changed {
