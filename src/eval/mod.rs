@@ -398,6 +398,22 @@ mod tests {
     use super::*;
     use data::Sequence;
 
+    #[test]
+    fn per_frame_buffers_are_released_after_a_long_sequence_and_kept_after_a_short_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let (gt_path, tracker_path) = (dir.path().join("gt.txt"), dir.path().join("t.txt"));
+        std::fs::write(&gt_path, "1,1,10,10,20,40,1,1,1\n").unwrap();
+        std::fs::write(&tracker_path, "1,1,10,10,20,40,1,-1,-1,-1\n").unwrap();
+        let mut work = Workspace::new();
+        for (frames, released) in [(10u32, false), (data::MAX_RECYCLED_FRAMES as u32 + 1, true)] {
+            let gt = GroundTruth::read(&gt_path, "S", frames, Benchmark::Mot17).unwrap();
+            let metrics = evaluate_pair(&gt, &tracker_path, frames, MetricSet::ALL, &mut work).unwrap();
+            assert_eq!(metrics.clear.unwrap().true_positives, 1);
+            assert_eq!(work.spare_sequence.num_timesteps() == 0, released, "{frames} frames");
+            assert_eq!(work.spare_table.num_frames() == 0, released, "{frames} frames");
+        }
+    }
+
     /// TrackEval's `tests/test_metrics.py::_from_dense`: presence masks and a dense
     /// `[t][gt][tracker]` similarity.
     fn from_dense(gt_present: &[Vec<u8>], tracker_present: &[Vec<u8>], similarity: &[Vec<Vec<f64>>]) -> Sequence {
