@@ -15,7 +15,7 @@ pub enum EvalError {
     /// A missing or misplaced folder or file: a sequence, tracker or result file that is
     /// not there, or a results folder that is neither layout.
     #[error(transparent)]
-    Layout(anyhow::Error),
+    Layout(#[from] crate::eval::layout::LayoutError),
     /// The sequence names belong to different benchmarks.
     #[error("{0}")]
     Benchmark(String),
@@ -33,7 +33,7 @@ pub enum EvalError {
     },
     /// An output file could not be written.
     #[error(transparent)]
-    Write(anyhow::Error),
+    Write(#[from] crate::io::atomic::WriteError),
     /// Several problems, in sequence order (each printed on its own `error:` line).
     #[error("{}", Lines(.0))]
     Several(Vec<EvalError>),

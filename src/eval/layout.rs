@@ -10,7 +10,26 @@
 use crate::io::entry::Entry;
 use crate::mot::seqinfo::SeqInfo;
 use crate::mot::suggest::{did_you_mean, nearest};
-use anyhow::{Context, Result, bail};
+
+/// What is missing or misplaced in the sequences' split folder or the results folder.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LayoutError {
+    /// The split folder, a sequence folder, its gt or its seqinfo.ini.
+    #[error("{0}")]
+    Sequences(String),
+    /// The results folder, a tracker folder or a result file.
+    #[error("{0}")]
+    Results(String),
+}
+
+type Result<T> = std::result::Result<T, LayoutError>;
+
+/// Returns early with `LayoutError::$kind(format!(...))`.
+macro_rules! fail {
+    ($kind:ident, $($arg:tt)*) => {
+        return Err(LayoutError::$kind(format!($($arg)*)))
+    };
+}
 use std::path::{Path, PathBuf};
 
 /// A sequence to evaluate.
@@ -57,8 +76,8 @@ fn folder_name(path: &Path) -> String {
 }
 
 /// Sorted subfolders of `dir` (hidden ones skipped): the data layer's one listing.
-fn subfolders(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
-    std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))?;
+fn subfolders(dir: &Path, kind: fn(String) -> LayoutError) -> Result<Vec<(String, PathBuf)>> {
+    std::fs::read_dir(dir).map_err(|e| kind(format!("cannot list {}: {e}", dir.display())))?;
     Ok(crate::mot::catalog::subfolders(dir))
 }
 
@@ -71,10 +90,10 @@ fn has_results(dir: &Path, sequences: &[SequenceInput]) -> bool {
 /// The sequences of `mot_dir`: `requested` ones, or every folder with `gt/gt.txt`.
 pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<SequenceInput>> {
     if !is_dir(mot_dir) {
-        bail!("the sequence folder {} does not exist", mot_dir.display());
+        fail!(Sequences, "the sequence folder {} does not exist", mot_dir.display());
     }
     let names: Vec<String> = if requested.is_empty() {
-        subfolders(mot_dir)?
+        subfolders(mot_dir, LayoutError::Sequences)?
             .into_iter()
             .filter(|(_, path)| path.join("gt").join("gt.txt").is_file())
             .map(|(name, _)| name)
@@ -84,7 +103,7 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
         for name in requested {
             match crate::mot::catalog::sequence_name(name) {
                 Ok(name) => names.push(name),
-                Err(reason) => bail!("sequence {name:?}: {reason}"),
+                Err(reason) => fail!(Sequences, "sequence {name:?}: {reason}"),
             }
         }
         names.sort();
@@ -99,15 +118,20 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
             .map(|p| p.display().to_string())
             .collect();
         let hint = if below.is_empty() { String::new() } else { format!("; did you mean {}?", below.join(" or ")) };
-        bail!("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{hint}", mot_dir.display());
+        fail!(
+            Sequences,
+            "No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{hint}",
+            mot_dir.display()
+        );
     }
     let mut sequences = Vec::with_capacity(names.len());
     for name in names {
         let dir = mot_dir.join(&name);
         if !is_dir(&dir) {
-            let existing = subfolders(mot_dir)?;
+            let existing = subfolders(mot_dir, LayoutError::Sequences)?;
             let suggestions = nearest(&name, existing.iter().map(|(n, _)| n.as_str()));
-            bail!(
+            fail!(
+                Sequences,
                 "sequence {name}: no folder {} (GT file not found for sequence: {name}){}",
                 dir.display(),
                 did_you_mean(&suggestions)
@@ -115,12 +139,12 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
         }
         let gt_path = dir.join("gt").join("gt.txt");
         if !gt_path.is_file() {
-            bail!("{}: GT file not found for sequence: {name}", gt_path.display());
+            fail!(Sequences, "{}: GT file not found for sequence: {name}", gt_path.display());
         }
         if !dir.join("seqinfo.ini").is_file() {
-            bail!("{}: ini file does not exist: {name}/seqinfo.ini", dir.join("seqinfo.ini").display());
+            fail!(Sequences, "{}: ini file does not exist: {name}/seqinfo.ini", dir.join("seqinfo.ini").display());
         }
-        let info = SeqInfo::read(&dir).with_context(|| format!("sequence {name}"))?;
+        let info = SeqInfo::read(&dir).map_err(|e| LayoutError::Sequences(format!("sequence {name}: {e}")))?;
         sequences.push(SequenceInput { name, gt_path, length: info.length });
     }
     Ok(sequences)
@@ -130,7 +154,7 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
 /// folder is a tracker when it (or its `data/`) holds `<SEQ>.txt` of an evaluated sequence.
 pub fn find_trackers(results: &Path, sequences: &[SequenceInput]) -> Result<Vec<TrackerInput>> {
     if !is_dir(results) {
-        bail!("the --results folder {} does not exist", results.display());
+        fail!(Results, "the --results folder {} does not exist", results.display());
     }
     let data_dir = |dir: &Path| {
         let data = dir.join("data");
@@ -146,14 +170,15 @@ pub fn find_trackers(results: &Path, sequences: &[SequenceInput]) -> Result<Vec<
         return Ok(vec![TrackerInput { name: folder_name(results), data_dir }]);
     }
     let mut trackers = Vec::new();
-    for (name, path) in subfolders(results)? {
+    for (name, path) in subfolders(results, LayoutError::Results)? {
         if let Some(data_dir) = data_dir(&path) {
             trackers.push(TrackerInput { name, data_dir });
         }
     }
     if trackers.is_empty() {
         let example = sequences.first().map(|s| s.name.as_str()).unwrap_or("SEQ");
-        bail!(
+        fail!(
+            Results,
             "no result files in {}: expected {example}.txt (or data/{example}.txt) there or in a tracker subfolder",
             results.display()
         );
@@ -187,8 +212,9 @@ pub fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput
     }
     match missing.len() {
         0 => Ok(()),
-        1 => bail!("{}", missing[0]),
-        n => bail!(
+        1 => fail!(Results, "{}", missing[0]),
+        n => fail!(
+            Results,
             "{n} tracker files are missing{}:\n  {}",
             if not_files { " or not files" } else { "" },
             missing.join("\n  ")
@@ -206,7 +232,8 @@ pub fn select_trackers(trackers: Vec<TrackerInput>, wanted: &[String], results: 
     if !unknown.is_empty() {
         let names: Vec<&str> = trackers.iter().map(|t| t.name.as_str()).collect();
         let suggestions = nearest(unknown[0], names.iter().copied());
-        bail!(
+        fail!(
+            Results,
             "tracker {} not found: no results for {} in {}{}; the trackers there are {}",
             unknown.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "),
             if unknown.len() == 1 { "it" } else { "them" },
