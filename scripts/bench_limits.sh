@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Time and peak memory of the two largest-frame cases of the hardening issue, whole process:
+#   eval: one frame of 30 000 gt and 30 000 tracker boxes (a grid; every tracker box
+#         overlaps its own gt box, every 7th also its right neighbour's);
+#   run:  one sequence of 2 frames with 40 000 detections each (plus a 3-frame sequence),
+#         every built-in tracker, --threads 2: each tracker's big job fails alone with the
+#         cost matrix's size and the limit, the small sequence is written.
+# Prints wall seconds, peak RSS (MB, /usr/bin/time) and the exit status of each.
+# Usage: scripts/bench_limits.sh        (needs python3 for writing the inputs; no numpy)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --quiet
+bin=$PWD/target/release/mottrack
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+python3 - "$work" <<'PY'
+import os, struct, sys
+root = sys.argv[1]
+def seqinfo(path, name, length):
+    os.makedirs(path, exist_ok=True)
+    with open(os.path.join(path, "seqinfo.ini"), "w") as f:
+        f.write(f"[Sequence]\nname={name}\nimDir=img1\nframeRate=30\nseqLength={length}\nimWidth=1920\nimHeight=1080\nimExt=.jpg\n")
+# eval: MOT17-style names so that the MOT17 rules apply; one frame.
+seq = os.path.join(root, "eval/train/ONE-01")
+seqinfo(seq, "ONE-01", 1)
+os.makedirs(os.path.join(seq, "gt"))
+os.makedirs(os.path.join(root, "eval/results/grid"))
+with open(os.path.join(seq, "gt/gt.txt"), "w") as gt, open(os.path.join(root, "eval/results/grid/ONE-01.txt"), "w") as tr:
+    for r in range(150):
+        for c in range(200):
+            k = r * 200 + c
+            x, y = 30 * c, 30 * r
+            gt.write(f"1,{k + 1},{x},{y},20,20,1,1,1\n")
+            w = 31 if k % 7 == 0 and c + 1 < 200 else 20
+            tr.write(f"1,{k + 1},{x + 1},{y + 1},{w},20,1,-1,-1,-1\n")
+# run: Deep SORT .npy layout (10 columns + a 4-d feature), float64.
+def npy(path, rows):
+    cols = len(rows[0])
+    header = "{'descr': '<f8', 'fortran_order': False, 'shape': (%d, %d), }" % (len(rows), cols)
+    header += " " * (63 - (len(header) + 10) % 64) + "\n"
+    with open(path, "wb") as f:
+        f.write(b"\x93NUMPY\x01\x00" + struct.pack("<H", len(header)) + header.encode())
+        for row in rows:
+            f.write(struct.pack("<%dd" % cols, *row))
+def row(frame, x, y):
+    return [frame, -1, x, y, 20, 40, 0.9, -1, -1, -1, 1, 0.5, 0.25, 0.125]
+os.makedirs(os.path.join(root, "run/dets"))
+seqinfo(os.path.join(root, "run/train/BIG-01"), "BIG-01", 2)
+npy(os.path.join(root, "run/dets/BIG-01.npy"),
+    [row(f, (i % 200) * 25, (i // 200) * 45) for f in (1, 2) for i in range(40000)])
+seqinfo(os.path.join(root, "run/train/SMALL-01"), "SMALL-01", 3)
+npy(os.path.join(root, "run/dets/SMALL-01.npy"), [row(f, 10 + f, 10) for f in (1, 2, 3)])
+PY
+measure() {
+    local label=$1; shift
+    local status=0
+    /usr/bin/time -f '%e %M' -o "$work/time" "$@" >"$work/stdout" 2>"$work/stderr" || status=$?
+    read -r wall rss < <(tail -n 1 "$work/time")
+    printf '%-58s %8.2f s %8.0f MB  exit %d\n' "$label" "$wall" "$((rss / 1024))" "$status"
+}
+measure "eval: 1 frame, 30 000 gt x 30 000 tracker boxes" \
+    "$bin" eval --mot-dir "$work/eval/train" --results "$work/eval/results" --benchmark MOT17 --threads 1 --quiet
+grep -E '^COMBINED' "$work/stdout" || true
+measure "run: 40 000 detections in a frame, 7 trackers, --threads 2" \
+    "$bin" run --mot-dir "$work/run/train" --detections "$work/run/dets" --seq BIG-01,SMALL-01 --feature-dim 4 \
+    --threads 2 --quiet --no-eval --out "$work/run/out"
+grep -m1 'baseline / BIG-01' "$work/stderr" || true
+echo "small sequence written by $(ls "$work"/run/out/*/SMALL-01.txt | wc -l) of 7 trackers"
