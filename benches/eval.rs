@@ -30,7 +30,7 @@ fn benchmarks(c: &mut Criterion) {
     });
 
     let name = "MOT16-04";
-    let length = mottrack::io::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
+    let length = mottrack::mot::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
     let gt_path = mot_dir.join(name).join("gt/gt.txt");
     let tracker_path = results.join(format!("{name}.txt"));
     c.bench_function("parse + check MOT16-04 gt", |b| {

@@ -176,7 +176,7 @@ fn eval_shortcuts_equal_the_full_solver_on_real_sequences() {
     ];
     for (mot_dir, results, benchmark, sequences) in cases {
         for name in sequences {
-            let length = mottrack::io::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
+            let length = mottrack::mot::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
             let gt = GroundTruth::read(&mot_dir.join(name).join("gt/gt.txt"), name, length, benchmark).unwrap();
             let path = results.join(format!("{name}.txt"));
             let table = parse::read(&path, parse::FileKind::Tracker, name, length).unwrap();

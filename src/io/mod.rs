@@ -5,5 +5,3 @@ pub mod atomic;
 pub mod detections;
 pub mod entry;
 pub mod lock;
-
-pub use crate::mot::seqinfo;
