@@ -1,14 +1,16 @@
 //! The batch runner of `mottrack run`, in two steps:
 //!
-//! 1. [`plan`] checks every job before any work starts: it picks each sequence's input
+//! 1. [`plan`] checks every job before any work starts: it refuses an `--out` inside or
+//!    around the input folders, locks the results folder ([`crate::io::lock`]; a second run
+//!    on it fails at once, naming this one, before any input is read), picks each sequence's input
 //!    (the Deep SORT `.npy` for variants that need appearance features; for variants that
 //!    need none, its boxes and scores when it exists, else the sequence's own `det/det.txt`),
 //!    skips appearance variants whose feature
 //!    file is absent from the data root (one [`Skip`] per sequence), reads and validates every
 //!    input, refuses results folders holding another config's results (unless `force`), and
-//!    lists every missing or invalid input in one [`RunError::Inputs`], then locks the
-//!    results folder ([`crate::io::lock`]; a second run on it fails at once, naming this
-//!    one) and removes the temporary files killed runs left there. No result is written.
+//!    lists every missing or invalid input in one [`RunError::Inputs`], then, every check
+//!    passed, removes the temporary files killed runs left there. No result is written; a
+//!    refused run leaves no lock file or folder it created.
 //! 2. [`run`] runs every (variant, sequence) job in a rayon pool, writes the result files
 //!    atomically, then each variant's `config.toml`; reports come in a fixed order, so output
 //!    never depends on the thread count.
@@ -164,6 +166,22 @@ pub enum RunError {
         /// Why it is refused.
         reason: String,
     },
+    /// `--out` is inside, or holds, an input folder of the run.
+    #[error(
+        "--out {}: {relation} the {what} {} of this run; choose an --out outside the input folders",
+        out.display(),
+        folder.display()
+    )]
+    OutOverlapsInputs {
+        /// The `--out` given.
+        out: PathBuf,
+        /// "is inside" or "holds".
+        relation: &'static str,
+        /// "split folder" or "sequence folder".
+        what: &'static str,
+        /// The input folder.
+        folder: PathBuf,
+    },
     /// A results folder holds results of another config.
     #[error(
         "{} holds results of a different config (its config.toml differs): pass --force to replace them, or choose another --out",
@@ -251,9 +269,11 @@ impl Plan {
 }
 
 /// Checks every job of `request` (see the module documentation); nothing is written except
-/// the results folder's lock file (taken once the inputs are read, held by the plan), the
-/// removal of temporary files that killed runs left in it, and, with `force`, the clearing
-/// of results folders of other configs once every check has passed.
+/// the results folder's lock file (taken before the inputs are read, held by the plan;
+/// removed with the folders it created when the plan is refused), and, once every check has
+/// passed, the clearing of results folders of other configs (with `force`: their
+/// `<SEQ>.txt` files and config.toml only) and the removal of temporary files that killed
+/// runs left in the variant folders.
 pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     let mut names = BTreeSet::new();
     for loaded in &request.configs {
@@ -268,6 +288,11 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
             return Err(RunError::BadSequenceName { name: sequence.name.clone(), reason });
         }
     }
+    refuse_overlap(&request)?;
+    // The results folder is this run's alone from here on (another run on it fails at once,
+    // naming this one, before reading anything), so its config.toml always describes every
+    // file beside it. A refusal below removes the lock file and folders the lock created.
+    let mut lock = UnusedOnError(Some(lock_folder(&request.out_dir, "mottrack run")?));
     let mut skipped = Vec::new();
     // (config, sequence, input) before loading.
     let mut wanted: Vec<(usize, usize, Input)> = Vec::new();
@@ -367,29 +392,120 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
 
     let warnings = keeps_nothing(&request, &jobs, &inputs);
 
-    // From here on the results folder is this run's alone: another run on it fails at once
-    // (naming this one), so its config.toml always describes every file beside it.
-    let lock = lock_folder(&request.out_dir, "mottrack run")?;
-    let mut plan = Plan { request, jobs, inputs, skipped, dropped, warnings, removed_temporaries: Vec::new(), lock };
-    let mut removed = remove_stale_temporaries(&plan.request.out_dir);
-    for loaded in plan.configs_run() {
-        removed.extend(remove_stale_temporaries(&plan.request.out_dir.join(loaded.name())));
-    }
-    plan.removed_temporaries = removed;
+    let names = result_names(&request);
+    let configs_run: BTreeSet<usize> = jobs.iter().map(|&(c, _, _)| c).collect();
     let mut to_clear = Vec::new();
-    for loaded in plan.configs_run() {
-        let dir = plan.request.out_dir.join(loaded.name());
-        if holds_other_results(&dir, loaded.text()) {
-            if !plan.request.force {
+    for &c in &configs_run {
+        let loaded = &request.configs[c];
+        let dir = request.out_dir.join(loaded.name());
+        if holds_other_results(&dir, loaded.text(), &names) {
+            if !request.force {
                 return Err(RunError::MixedResults(dir));
             }
             to_clear.push(dir);
         }
     }
     for dir in to_clear {
-        clear_results(&dir)?;
+        clear_results(&dir, &names)?;
     }
-    Ok(plan)
+    // Every check has passed: the temporary files killed runs left (of this tool's names
+    // only) go just before the jobs run.
+    let mut targets: Vec<&str> = names.iter().map(String::as_str).collect();
+    targets.push(CONFIG_FILE);
+    let mut removed_temporaries = Vec::new();
+    for &c in &configs_run {
+        removed_temporaries
+            .extend(remove_stale_temporaries(&request.out_dir.join(request.configs[c].name()), &targets));
+    }
+    let lock = lock.0.take().expect("the lock is held until here");
+    Ok(Plan { request, jobs, inputs, skipped, dropped, warnings, removed_temporaries, lock })
+}
+
+/// The name of each variant's config copy beside its result files.
+const CONFIG_FILE: &str = "config.toml";
+
+/// The lock of a plan being checked: a refusal removes the lock file and the folders it
+/// created ([`FolderLock::remove_if_unused`]) before releasing it.
+struct UnusedOnError(Option<FolderLock>);
+
+impl Drop for UnusedOnError {
+    fn drop(&mut self) {
+        if let Some(lock) = self.0.take() {
+            lock.remove_if_unused();
+        }
+    }
+}
+
+/// The canonical form of `path`: its longest existing ancestor canonicalized, the rest
+/// appended (an `--out` that does not exist yet).
+fn canonical_or_planned(path: &Path) -> PathBuf {
+    let absolute = if path.is_absolute() {
+        path.to_path_buf()
+    } else {
+        std::env::current_dir().map(|cwd| cwd.join(path)).unwrap_or_else(|_| path.to_path_buf())
+    };
+    let mut rest: Vec<std::ffi::OsString> = Vec::new();
+    let mut current = absolute.as_path();
+    loop {
+        if let Ok(mut canonical) = current.canonicalize() {
+            for part in rest.iter().rev() {
+                canonical.push(part);
+            }
+            return canonical;
+        }
+        match (current.parent(), current.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_os_string());
+                current = parent;
+            }
+            _ => return absolute,
+        }
+    }
+}
+
+/// Refuses an `--out` inside, or holding, the split folder or a sequence folder of the run:
+/// its result files would lie among the inputs (and `--force` would clear inputs).
+fn refuse_overlap(request: &RunRequest) -> Result<(), RunError> {
+    let out = canonical_or_planned(&request.out_dir);
+    let mut folders: Vec<(&'static str, &Path)> = Vec::new();
+    for sequence in &request.sequences {
+        if let Some(split) = sequence.dir.parent().filter(|p| !p.as_os_str().is_empty()) {
+            folders.push(("split folder", split));
+        }
+        folders.push(("sequence folder", &sequence.dir));
+    }
+    for (what, folder) in folders {
+        let Ok(canonical) = folder.canonicalize() else { continue };
+        let relation = if out.starts_with(&canonical) {
+            "is inside"
+        } else if canonical.starts_with(&out) {
+            "holds"
+        } else {
+            continue;
+        };
+        return Err(RunError::OutOverlapsInputs {
+            out: request.out_dir.clone(),
+            relation,
+            what,
+            folder: folder.to_path_buf(),
+        });
+    }
+    Ok(())
+}
+
+/// The names `<SEQ>.txt` a run may write: the run's sequences and every sequence folder of
+/// their split folders. `--force` clears only these (and config.toml).
+fn result_names(request: &RunRequest) -> BTreeSet<String> {
+    let mut names: BTreeSet<String> = request.sequences.iter().map(|s| format!("{}.txt", s.name)).collect();
+    let splits: BTreeSet<&Path> = request.sequences.iter().filter_map(|s| s.dir.parent()).collect();
+    for split in splits {
+        for (name, _) in crate::mot::catalog::subfolders(split) {
+            if crate::mot::catalog::sequence_name(&name).is_ok_and(|valid| valid == name) {
+                names.insert(format!("{name}.txt"));
+            }
+        }
+    }
+    names
 }
 
 /// The rule by which a config keeps a detection, in the words of its config keys.
@@ -542,10 +658,14 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
         report
     });
     bar.finish_and_clear();
+    if !reports.iter().any(|r| r.outcome.is_ok()) {
+        // Nothing written: no lock file or folder is left where nothing is.
+        plan.lock.remove_if_unused();
+    }
     for loaded in plan.configs_run() {
         let wrote_any = reports.iter().any(|r| r.variant == loaded.name() && r.outcome.is_ok());
         if wrote_any {
-            let path = request.out_dir.join(loaded.name()).join("config.toml");
+            let path = request.out_dir.join(loaded.name()).join(CONFIG_FILE);
             write_atomic(&path, loaded.text().as_bytes())
                 .map_err(|reason| RunError::ConfigCopy { variant: loaded.name().to_string(), reason })?;
         }
@@ -575,27 +695,28 @@ fn in_order_of<T: Sync, R: Send>(order: &[usize], items: &[T], work: impl Fn(&T)
     results.into_iter().filter_map(|slot| slot.into_inner().unwrap_or_else(|e| e.into_inner())).collect()
 }
 
-/// Whether `dir` holds result files and a `config.toml` that differs from `text`.
-fn holds_other_results(dir: &Path, text: &str) -> bool {
-    let Ok(existing) = std::fs::read_to_string(dir.join("config.toml")) else { return false };
-    existing != text && result_files(dir).next().is_some()
+/// Whether `dir` holds result files (of `names`) and a `config.toml` that differs from `text`.
+fn holds_other_results(dir: &Path, text: &str, names: &BTreeSet<String>) -> bool {
+    let Ok(existing) = std::fs::read_to_string(dir.join(CONFIG_FILE)) else { return false };
+    existing != text && result_files(dir, names).next().is_some()
 }
 
-fn result_files(dir: &Path) -> impl Iterator<Item = PathBuf> {
-    std::fs::read_dir(dir)
-        .into_iter()
-        .flatten()
-        .filter_map(|e| e.ok())
-        .map(|e| e.path())
-        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "txt"))
+/// The files of `names` in `dir` that are regular files (links are not followed).
+fn result_files<'a>(dir: &'a Path, names: &'a BTreeSet<String>) -> impl Iterator<Item = PathBuf> + 'a {
+    names
+        .iter()
+        .map(|name| dir.join(name))
+        .filter(|path| std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()))
 }
 
-/// Removes the result files and the `config.toml` of a results folder (`--force`).
-fn clear_results(dir: &Path) -> Result<(), RunError> {
-    for path in result_files(dir).chain(std::iter::once(dir.join("config.toml"))) {
-        if std::fs::symlink_metadata(&path).is_ok_and(|m| !m.is_dir()) {
-            std::fs::remove_file(&path).map_err(|reason| RunError::Remove { path: path.clone(), reason })?;
-        }
+/// Removes the result files (of `names`, regular files only) and the `config.toml` of a
+/// results folder (`--force`); every other file stays.
+fn clear_results(dir: &Path, names: &BTreeSet<String>) -> Result<(), RunError> {
+    let config = std::iter::once(dir.join(CONFIG_FILE))
+        .filter(|path| std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()));
+    let paths: Vec<PathBuf> = result_files(dir, names).chain(config).collect();
+    for path in paths {
+        std::fs::remove_file(&path).map_err(|reason| RunError::Remove { path: path.clone(), reason })?;
     }
     Ok(())
 }

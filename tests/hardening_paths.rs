@@ -26,6 +26,16 @@ fn run(data: &DataRoot, extra: &[&str]) -> std::process::Output {
     data.mottrack(&args).output().unwrap()
 }
 
+/// [`run`] with `--out out_dir`.
+fn run_out(data: &DataRoot, out_dir: &str, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["run", "--mot-dir", "data/B/train", "--no-eval", "--out", out_dir];
+    args.extend_from_slice(extra);
+    if !extra.contains(&"--variant") {
+        args.extend(["--variant", "sort"]);
+    }
+    data.mottrack(&args).output().unwrap()
+}
+
 /// Every file under `dir`, relative, sorted.
 fn files_under(dir: &Path) -> Vec<String> {
     let mut found = Vec::new();
@@ -202,7 +212,10 @@ fn outputs_never_replace_the_inputs() {
             let output = data.mottrack(&[command, &["--output", output]].concat()).output().unwrap();
             let stderr = stderr_of(&output);
             assert_eq!(output.status.code(), Some(1), "{command:?} {output:?}: {stderr}");
-            assert!(stderr.contains(&format!("is {what} this command reads")), "{stderr}");
+            assert!(
+                stderr.contains(&format!("is an input of this command ({what}); choose another output path")),
+                "{stderr}"
+            );
         }
     }
     assert_eq!(std::fs::read(&result).unwrap(), result_bytes);
@@ -226,7 +239,7 @@ fn outputs_never_replace_the_inputs() {
         .unwrap();
     let stderr = stderr_of(&output);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("is the result file of MOT16-03 it packs"), "{stderr}");
+    assert!(stderr.contains("is an input of this command (the result file of MOT16-03)"), "{stderr}");
     assert_eq!(std::fs::read(&packed).unwrap(), before);
 
     // synth over a folder of unrelated files: refused without --force; with it, only the
@@ -444,4 +457,236 @@ fn a_tune_fails_at_once_on_an_output_folder_another_holds() {
     let output = tune(&out);
     assert!(output.status.success(), "{}", stderr_of(&output));
     assert!(out.join("journal.jsonl").exists());
+}
+
+/// A config named `gt` (the built-in sort renamed) in `gt2.toml`.
+fn config_named_gt(data: &DataRoot) {
+    let output = data.mottrack(&["config", "show", "sort"]).output().unwrap();
+    let text = stdout_of(&output).replacen("name = \"sort\"", "name = \"gt\"", 1);
+    assert!(text.contains("name = \"gt\""));
+    std::fs::write(data.path("gt2.toml"), text).unwrap();
+}
+
+#[test]
+fn an_out_inside_or_around_the_inputs_is_refused_and_force_clears_only_result_files() {
+    let data = fixture();
+    config_named_gt(&data);
+    let before = files_under(&data.path("data"));
+    let gt = data.path("data/B/train/S-01/gt/gt.txt");
+    let gt_bytes = std::fs::read(&gt).unwrap();
+    for out in ["data/B/train/S-01", "data/B/train/S-01/new", "data/B/train", "data", "."] {
+        let args = ["run", "--mot-dir", "data/B/train", "--config", "gt2.toml", "--no-eval", "--force", "--out", out];
+        let output = data.mottrack(&args).output().unwrap();
+        let stderr = stderr_of(&output);
+        assert_eq!(output.status.code(), Some(1), "--out {out}: {stderr}");
+        assert!(stderr.contains("--out") && stderr.contains("choose an --out outside"), "--out {out}: {stderr}");
+    }
+    assert_eq!(std::fs::read(&gt).unwrap(), gt_bytes);
+    assert_eq!(files_under(&data.path("data")), before, "nothing written or removed under the data");
+
+    // --force replaces the result files and config.toml of the run's sequences only: not other
+    // .txt files, and a link named like a result file is not followed.
+    let data = with_results();
+    std::fs::write(data.path("secret.txt"), "secret").unwrap();
+    std::fs::write(data.path("out/sort/notes.txt"), "my notes").unwrap();
+    std::fs::write(data.path("out/sort/S-99.txt"), "not a sequence of the split").unwrap();
+    std::fs::remove_file(data.path("out/sort/S-02.txt")).unwrap();
+    std::os::unix::fs::symlink("../../secret.txt", data.path("out/sort/S-02.txt")).unwrap();
+    let config = data.path("out/sort/config.toml");
+    std::fs::write(&config, std::fs::read_to_string(&config).unwrap() + "\n# changed\n").unwrap();
+    let output = run(&data, &["--seq", "S-01"]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr_of(&output));
+    let output = run(&data, &["--seq", "S-01", "--force"]);
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert_eq!(std::fs::read_to_string(data.path("out/sort/notes.txt")).unwrap(), "my notes");
+    assert!(data.path("out/sort/S-99.txt").exists());
+    assert_eq!(std::fs::read_to_string(data.path("secret.txt")).unwrap(), "secret");
+    assert!(data.path("out/sort/S-01.txt").is_file());
+}
+
+#[test]
+fn a_planted_link_as_lock_file_or_temporary_file_is_never_followed() {
+    let data = fixture();
+    std::fs::write(data.path("precious.txt"), "precious").unwrap();
+    std::fs::create_dir_all(data.path("out")).unwrap();
+    std::os::unix::fs::symlink("../precious.txt", data.path("out/.mottrack.lock")).unwrap();
+    let output = run(&data, &[]);
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains(".mottrack.lock") && stderr.contains("not a regular file"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(data.path("precious.txt")).unwrap(), "precious");
+    assert!(!data.path("out/sort").exists(), "nothing written");
+}
+
+/// `sub/test/MOT16-NN/seqinfo.ini` (seqLength 5) for the 7 MOT16 test sequences.
+fn mot16_test_split(data: &DataRoot) {
+    for n in ["01", "03", "06", "07", "08", "12", "14"] {
+        let dir = data.path(&format!("sub/test/MOT16-{n}"));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
+    }
+}
+
+#[test]
+fn submit_refuses_to_write_over_a_seqinfo_ini_it_reads() {
+    let data = DataRoot::new();
+    mot16_test_split(&data);
+    mot16_results(&data.path("test-results"));
+    let seqinfo = data.path("sub/test/MOT16-01/seqinfo.ini");
+    let args = ["submit", "--results", "test-results", "--benchmark", "MOT16", "--mot-dir", "sub/test", "--output"];
+    let output = data.mottrack(&[&args[..], &["sub/test/MOT16-01/seqinfo.ini"]].concat()).output().unwrap();
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains(
+            "seqinfo.ini: is an input of this command (the seqinfo.ini of MOT16-01); choose another output path"
+        ),
+        "{stderr}"
+    );
+    assert_eq!(std::fs::read_to_string(&seqinfo).unwrap(), "[Sequence]\nseqLength=5\n");
+    let output = data.mottrack(&[&args[..], &["test-results/MOT16-03.txt"]].concat()).output().unwrap();
+    let stderr = stderr_of(&output);
+    assert!(
+        stderr.contains(
+            "MOT16-03.txt: is an input of this command (the result file of MOT16-03); choose another output path"
+        ),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_run_that_writes_nothing_leaves_no_lock_file_or_folder_and_says_so() {
+    let data = fixture();
+    // The only job fails: its result path is a folder.
+    std::fs::create_dir_all(data.path("rb/sort/S-01.txt/x")).unwrap();
+    let output = run_out(&data, "rb", &["--seq", "S-01"]);
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("wrote no result files"), "{stderr}");
+    assert!(!stderr.contains("sort/\n") && !stderr.contains("config.toml per variant"), "{stderr}");
+    assert!(!data.path("rb/.mottrack.lock").exists(), "{:?}", files_under(&data.path("rb")));
+    assert!(!data.path("rb/sort/config.toml").exists());
+
+    // A run refused after the lock was taken removes the folder it created.
+    let output = run_out(&data, "fresh/deep", &["--variant", "dice", "--detections", "nowhere"]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr_of(&output));
+    assert!(!data.path("fresh").exists(), "{:?}", files_under(&data.path("fresh")));
+}
+
+#[test]
+fn only_this_tools_temporary_names_are_removed_and_only_once_every_check_passed() {
+    let data = with_results();
+    let dead = 4294967295u32;
+    let user = [data.path(&format!("out/sort/.notes.tmp{dead}")), data.path(&format!("out/.x.tmp{dead}"))];
+    for path in &user {
+        std::fs::write(path, "the user's").unwrap();
+    }
+    let ours = data.path(&format!("out/sort/.S-01.txt.tmp{dead}"));
+    std::fs::write(&ours, "partial").unwrap();
+    // Refused (another config's results): nothing removed.
+    let config = data.path("out/sort/config.toml");
+    let original = std::fs::read_to_string(&config).unwrap();
+    std::fs::write(&config, format!("{original}\n# changed\n")).unwrap();
+    let output = run(&data, &[]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr_of(&output));
+    assert!(ours.exists(), "removed before the refusal");
+    std::fs::write(&config, original).unwrap();
+    let config_tmp = data.path(&format!("out/sort/.config.toml.tmp{dead}"));
+    std::fs::write(&config_tmp, "partial").unwrap();
+    let output = run(&data, &[]);
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert!(!ours.exists() && !config_tmp.exists(), "{}", stderr_of(&output));
+    for path in &user {
+        assert_eq!(std::fs::read_to_string(path).unwrap(), "the user's", "{}", path.display());
+    }
+}
+
+/// The peak resident memory of the largest child this process waited for, in KiB.
+fn children_peak_kib() -> i64 {
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: getrusage fills the struct it is given.
+    assert_eq!(unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) }, 0);
+    usage.ru_maxrss
+}
+
+#[test]
+fn submit_fails_early_on_a_huge_binary_file_without_reading_it_whole() {
+    let data = DataRoot::new();
+    mot16_results(&data.path("test-results"));
+    // 300 MB of zeros, sparse on disk.
+    let file = std::fs::File::create(data.path("test-results/MOT16-01.txt")).unwrap();
+    file.set_len(300 << 20).unwrap();
+    let output = data
+        .mottrack(&["submit", "--results", "test-results", "--benchmark", "MOT16", "--output", "sub.zip"])
+        .output()
+        .unwrap();
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("MOT16-01.txt") && stderr.contains("binary data"), "{stderr}");
+    let peak = children_peak_kib();
+    assert!(peak < 150 << 10, "peak RSS of a child: {peak} KiB");
+}
+
+#[test]
+fn an_odd_folder_name_in_the_split_folder_is_skipped_not_fatal() {
+    let data = fixture();
+    let odd = data.path("data/B/train/bad\nname");
+    std::fs::create_dir_all(&odd).unwrap();
+    std::fs::write(odd.join("seqinfo.ini"), "[Sequence]\nseqLength=30\n").unwrap();
+    let output = run(&data, &["-v"]);
+    let stderr = stderr_of(&output);
+    assert!(output.status.success(), "{stderr}");
+    assert!(stderr.contains("wrote 2 result files"), "{stderr}");
+    assert!(stderr.contains("note: skipped the folder") && stderr.contains("not a valid sequence name"), "{stderr}");
+    assert!(!stderr.contains("--seq"), "{stderr}");
+}
+
+#[test]
+fn a_held_lock_fails_before_the_inputs_are_read() {
+    let data = fixture();
+    std::fs::create_dir_all(data.path("out")).unwrap();
+    let lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(data.path("out/.mottrack.lock"))
+        .unwrap();
+    lock.try_lock().unwrap();
+    std::fs::write(data.path("data/B/train/S-01/det/det.txt"), "not,a,detection\n").unwrap();
+    let output = run(&data, &[]);
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("is in use by another mottrack command"), "{stderr}");
+    assert!(!stderr.contains("det.txt"), "the inputs are not read: {stderr}");
+}
+
+#[test]
+fn quiet_silences_notes_but_not_errors() {
+    let data = with_results();
+    let dead = data.path("out/sort/.S-01.txt.tmp4294967295");
+    std::fs::write(&dead, "partial").unwrap();
+    let output = run(&data, &["-q"]);
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert!(!dead.exists());
+    assert_eq!(stderr_of(&output), "", "-q prints nothing on success");
+
+    std::fs::create_dir_all(data.path("tr")).unwrap();
+    mot16_results(&data.path("tr/one"));
+    std::fs::remove_file(data.path("tr/one/MOT16-14.txt")).unwrap();
+    let args = ["submit", "--results", "tr", "--benchmark", "MOT16", "--allow-missing", "--output", "sub.zip"];
+    let output = data.mottrack(&args).output().unwrap();
+    let stderr = stderr_of(&output);
+    assert!(output.status.success(), "{stderr}");
+    assert!(stderr.contains("packing one (the one tracker in tr)") && stderr.contains("MOT16-14"), "{stderr}");
+    let output = data.mottrack(&[&["-q"][..], &args].concat()).output().unwrap();
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert_eq!(stderr_of(&output), "");
+}
+
+#[test]
+fn run_help_names_the_report_sub_folders_as_they_are_made() {
+    let output = common::mottrack().args(["run", "--help"]).output().unwrap();
+    let help = stdout_of(&output).split_whitespace().collect::<Vec<_>>().join(" ");
+    assert!(help.contains("last two components of the split folder"), "{help}");
+    assert!(!help.contains("<BENCH>-<split>"), "{help}");
 }

@@ -89,7 +89,9 @@ pub struct RunArgs {
     /// After the evaluation, write the HTML report (comparison, plots, identity switches;
     /// see `mottrack report`) to DIR/index.html, compared with --delta or `baseline`. A run
     /// that makes several evaluations (two splits, or variants run on different sequences)
-    /// writes one page each, to DIR/<BENCH>-<split>/index.html.
+    /// writes one page each, to DIR/<NAME>/index.html, NAME being the last two components of
+    /// the split folder joined by '-' (e.g. DIR/MOT17-train/), numbered when needed
+    /// (DIR/MOT17-train-2/).
     #[arg(long, value_name = "DIR")]
     pub report: Option<PathBuf>,
 }
@@ -207,6 +209,17 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
     let configs = choose_configs(&args)?;
     let root = DataRoot::new(&common.data);
     let (sequences, problems) = choose_sequences(&args, &root);
+    if common.verbose && args.sequences.is_empty() {
+        let splits: std::collections::BTreeSet<&Path> = sequences.iter().filter_map(|s| s.dir.parent()).collect();
+        for split in splits {
+            for (name, reason) in catalog::odd_folders(split) {
+                eprintln!(
+                    "note: skipped the folder {name:?} of {}: not a valid sequence name ({reason})",
+                    split.display()
+                );
+            }
+        }
+    }
     let features = match &args.detections {
         Some(dir) => FeatureSource::Folder(dir.clone()),
         None => FeatureSource::DataRoot(root.clone()),
@@ -243,7 +256,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
     for warning in &plan.warnings {
         eprintln!("warning: {}", warning.0);
     }
-    for (path, pid) in &plan.removed_temporaries {
+    for (path, pid) in plan.removed_temporaries.iter().filter(|_| !common.quiet) {
         eprintln!(
             "note: removed {}, a temporary file left by process {pid}, which is no longer running",
             path.display()
@@ -363,10 +376,19 @@ fn sequence_of_det_txt(path: &Path) -> String {
     path.ancestors().nth(2).and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned()).unwrap_or_default()
 }
 
-/// Where the results went.
+/// Where the results went: the variants that wrote at least one result file.
 fn print_written(plan: &Plan, reports: &[JobReport], out: &Path) {
     let written = reports.iter().filter(|r| r.outcome.is_ok()).count();
-    let folders: Vec<String> = plan.configs_run().iter().map(|c| format!("{}/", c.name())).collect();
+    if written == 0 {
+        eprintln!("wrote no result files");
+        return;
+    }
+    let folders: Vec<String> = plan
+        .configs_run()
+        .iter()
+        .filter(|c| reports.iter().any(|r| r.variant == c.name() && r.outcome.is_ok()))
+        .map(|c| format!("{}/", c.name()))
+        .collect();
     eprintln!(
         "wrote {written} result file{} and a config.toml per variant under {}: {}",
         if written == 1 { "" } else { "s" },

@@ -78,7 +78,7 @@ impl SubmitArgs {
 pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
     let (results_dir, tracker) = tracker_folder(&args.results)?;
     let config = args.config(results_dir, common)?;
-    if let Some(tracker) = &tracker {
+    if let Some(tracker) = tracker.as_ref().filter(|_| !common.quiet) {
         eprintln!(
             "packing {} (the one tracker in {})",
             tracker,
@@ -103,7 +103,7 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
             println!("{line}");
         }
     };
-    if !packed.missing.is_empty() {
+    if !packed.missing.is_empty() && !common.quiet {
         eprintln!(
             "note: {} expected sequence{} missing and not packed (--allow-missing): {}",
             packed.missing.len(),

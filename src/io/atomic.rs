@@ -30,7 +30,7 @@ pub enum WriteError {
     #[error("{}: is a folder, not a file; give a file name", .0.display())]
     IsFolder(PathBuf),
     /// The output is one of the command's inputs.
-    #[error("{}: is {what} this command reads; choose another output path", output.display())]
+    #[error("{}: is an input of this command ({what}); choose another output path", output.display())]
     IsInput {
         /// The output path as given.
         output: PathBuf,
@@ -65,8 +65,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     let parent = parent_of(path);
     std::fs::create_dir_all(parent).map_err(io_error("create folder", parent))?;
     let temporary = temporary_path(path);
+    // A regular file of that name is a stale one of this PID; anything else (a planted link)
+    // is left alone, and the exclusive, link-refusing create below fails on it.
+    if std::fs::symlink_metadata(&temporary).is_ok_and(|m| m.file_type().is_file()) {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    let mut file = create_new(&temporary).map_err(io_error("create", &temporary))?;
     let result = (|| -> Result<(), WriteError> {
-        let mut file = std::fs::File::create(&temporary).map_err(io_error("create", &temporary))?;
         file.write_all(bytes).map_err(io_error("write", &temporary))?;
         file.sync_all().ok();
         std::fs::rename(&temporary, path).map_err(io_error(format!("rename {} to", temporary.display()), path))?;
@@ -76,6 +81,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
         let _ = std::fs::remove_file(&temporary);
     }
     result
+}
+
+/// Creates `path`, which must not exist; a link of that name is never followed.
+fn create_new(path: &Path) -> std::io::Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.write(true).create_new(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NOFOLLOW);
+    }
+    options.open(path)
 }
 
 /// Whether `path` means standard output (`-`).
@@ -165,12 +182,19 @@ pub fn stale_temporary(name: &str) -> Option<u32> {
     (!Path::new("/proc").join(pid.to_string()).exists()).then_some(pid)
 }
 
-/// Removes the stale temporary files (see [`stale_temporary`]) directly in `dir`; returns
-/// the removed paths with their writers' PIDs. Only regular files are removed.
-pub fn remove_stale_temporaries(dir: &Path) -> Vec<(PathBuf, u32)> {
+/// Removes the stale temporary files (see [`stale_temporary`]) directly in `dir` of the
+/// files named in `targets` (`.<target>.tmp<PID>` for a target `S.txt`: the names
+/// [`write_atomic`] gives, never another hidden file); returns the removed paths with their
+/// writers' PIDs. Only regular files are removed.
+pub fn remove_stale_temporaries(dir: &Path, targets: &[&str]) -> Vec<(PathBuf, u32)> {
     let mut removed = Vec::new();
     for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
-        let Some(pid) = stale_temporary(&entry.file_name().to_string_lossy()) else { continue };
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = stale_temporary(&name) else { continue };
+        let ours = targets.iter().any(|t| name == format!(".{t}{TEMPORARY_INFIX}{pid}"));
+        if !ours {
+            continue;
+        }
         if entry.file_type().is_ok_and(|t| t.is_file()) && std::fs::remove_file(entry.path()).is_ok() {
             removed.push((entry.path(), pid));
         }
@@ -215,5 +239,38 @@ mod tests {
         assert_eq!(stale_temporary(".S.txt.tmp1"), None, "pid 1 is alive");
         assert_eq!(stale_temporary("S.txt.tmp4294967295"), None, "not hidden");
         assert_eq!(stale_temporary(".S.txt.tmpx"), None);
+    }
+
+    #[test]
+    fn a_planted_temporary_link_is_never_followed() {
+        let dir = tempfile::tempdir().unwrap();
+        let precious = dir.path().join("precious.txt");
+        std::fs::write(&precious, "precious").unwrap();
+        let path = dir.path().join("out/S.txt");
+        std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+        std::os::unix::fs::symlink(&precious, temporary_path(&path)).unwrap();
+        let _ = write_atomic(&path, b"result");
+        assert_eq!(std::fs::read_to_string(&precious).unwrap(), "precious");
+        // A stale regular temporary file of this process is replaced.
+        std::fs::remove_file(temporary_path(&path)).unwrap();
+        std::fs::write(temporary_path(&path), "stale").unwrap();
+        write_atomic(&path, b"result").unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), b"result");
+        assert!(!temporary_path(&path).exists());
+    }
+
+    #[test]
+    fn only_the_temporary_names_of_the_given_targets_are_removed() {
+        let dir = tempfile::tempdir().unwrap();
+        for name in
+            [".S.txt.tmp4294967295", ".notes.tmp4294967295", ".config.toml.tmp4294967295", ".T.txt.tmp4294967295"]
+        {
+            std::fs::write(dir.path().join(name), "x").unwrap();
+        }
+        let removed = remove_stale_temporaries(dir.path(), &["S.txt", "config.toml"]);
+        let names: Vec<String> =
+            removed.iter().map(|(p, _)| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
+        assert_eq!(names, [".S.txt.tmp4294967295", ".config.toml.tmp4294967295"].map(String::from));
+        assert!(dir.path().join(".notes.tmp4294967295").exists() && dir.path().join(".T.txt.tmp4294967295").exists());
     }
 }

@@ -18,7 +18,12 @@ pub enum Entry {
     /// A link whose target does not exist.
     DanglingLink(PathBuf),
     /// A link to a file outside the folder.
-    LinkOutside(PathBuf),
+    LinkOutside {
+        /// Where the link leads (resolved).
+        target: PathBuf,
+        /// The folder it leaves, as given.
+        folder: PathBuf,
+    },
 }
 
 impl Entry {
@@ -30,7 +35,7 @@ impl Entry {
             let Ok(resolved) = path.canonicalize() else { return Entry::DanglingLink(target) };
             let inside = folder.canonicalize().is_ok_and(|f| resolved.starts_with(f));
             if !inside {
-                return Entry::LinkOutside(resolved);
+                return Entry::LinkOutside { target: resolved, folder: folder.to_path_buf() };
             }
         }
         match std::fs::metadata(path) {
@@ -54,9 +59,10 @@ impl Entry {
             Entry::DanglingLink(target) => {
                 Some(format!("is a dangling link (to {}, which does not exist)", target.display()))
             }
-            Entry::LinkOutside(target) => Some(format!(
-                "is a link to {}, outside the results folder: links out of it are refused (copy the file in instead)",
-                target.display()
+            Entry::LinkOutside { target, folder } => Some(format!(
+                "is a link to {}, outside the tracker folder {}: links out of it are refused (copy the file in instead)",
+                target.display(),
+                folder.display()
             )),
         }
     }
@@ -104,7 +110,18 @@ mod tests {
         assert_eq!(of("I.txt"), Entry::File, "a link inside the folder is followed");
         assert_eq!(of("M.txt"), Entry::Missing);
         assert_eq!(of("D.txt").problem().unwrap(), "is a folder, not a file");
-        assert!(matches!(of("L.txt"), Entry::LinkOutside(_)));
+        assert!(matches!(of("L.txt"), Entry::LinkOutside { .. }));
         assert!(of("N.txt").problem().unwrap().starts_with("is a dangling link (to nowhere.txt"));
+    }
+
+    #[test]
+    fn a_link_out_names_the_folder_it_leaves() {
+        let dir = tempfile::tempdir().unwrap();
+        let folder = dir.path().join("tracker");
+        std::fs::create_dir_all(&folder).unwrap();
+        std::fs::write(dir.path().join("outside.txt"), "").unwrap();
+        std::os::unix::fs::symlink(dir.path().join("outside.txt"), folder.join("L.txt")).unwrap();
+        let problem = Entry::of(&folder.join("L.txt"), &folder).problem().unwrap();
+        assert!(problem.contains(&format!("outside the tracker folder {}", folder.display())), "{problem}");
     }
 }

@@ -22,6 +22,10 @@ pub struct FolderLock {
     file: File,
     /// Its path.
     pub path: PathBuf,
+    /// Whether this lock created the lock file.
+    created_file: bool,
+    /// The folders this lock created, deepest first.
+    created_folders: Vec<PathBuf>,
 }
 
 /// Why a folder could not be locked.
@@ -40,6 +44,17 @@ pub enum LockError {
         path: PathBuf,
         /// Who holds it, from the lock file ("pid 1234, mottrack run").
         holder: String,
+    },
+    /// Something other than a regular file (a link, a folder, a FIFO) has the lock file's name.
+    #[error(
+        "{}: is {what}, not a regular file; mottrack's lock file must be one (a link is never followed): remove it",
+        path.display()
+    )]
+    NotAFile {
+        /// The lock file's path.
+        path: PathBuf,
+        /// What it is ("a link", "a folder", ...).
+        what: &'static str,
     },
     /// The folder or the lock file could not be created, opened or locked.
     #[error("cannot {action} {}: {reason}", path.display())]
@@ -60,15 +75,48 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
         let path = path.to_path_buf();
         move |reason| LockError::Io { action, path, reason }
     };
+    let created_folders: Vec<PathBuf> = dir
+        .ancestors()
+        .filter(|a| !a.as_os_str().is_empty())
+        .take_while(|a| std::fs::symlink_metadata(a).is_err())
+        .map(Path::to_path_buf)
+        .collect();
     std::fs::create_dir_all(dir).map_err(io("create folder", dir))?;
     let path = dir.join(LOCK_FILE);
-    let mut file = OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .open(&path)
-        .map_err(io("open", &path))?;
+    let not_a_file = |what| LockError::NotAFile { path: path.clone(), what };
+    if let Ok(metadata) = std::fs::symlink_metadata(&path)
+        && !metadata.file_type().is_file()
+    {
+        return Err(not_a_file(what_is(&metadata.file_type())));
+    }
+    // Never through a link (O_NOFOLLOW), never blocking on a FIFO planted in between.
+    let open = |create_new: bool| {
+        let mut options = OpenOptions::new();
+        options.read(true).write(true);
+        if create_new {
+            options.create_new(true);
+        }
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::OpenOptionsExt;
+            options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
+        }
+        options.open(&path)
+    };
+    let (mut file, created_file) = match open(true) {
+        Ok(file) => (file, true),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => match open(false) {
+            Ok(file) => (file, false),
+            Err(e) if e.raw_os_error() == Some(libc::ELOOP) => return Err(not_a_file("a link")),
+            Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
+        },
+        Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
+    };
+    match file.metadata() {
+        Ok(metadata) if metadata.is_file() => {}
+        Ok(metadata) => return Err(not_a_file(what_is(&metadata.file_type()))),
+        Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
+    }
     match file.try_lock() {
         Ok(()) => {}
         Err(TryLockError::WouldBlock) => {
@@ -100,7 +148,33 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
     file.rewind().map_err(io("write", &path))?;
     file.write_all(record.as_bytes()).map_err(io("write", &path))?;
     file.set_len(record.len() as u64).map_err(io("write", &path))?;
-    Ok(FolderLock { file, path })
+    Ok(FolderLock { file, path, created_file, created_folders })
+}
+
+fn what_is(file_type: &std::fs::FileType) -> &'static str {
+    if file_type.is_symlink() {
+        "a link"
+    } else if file_type.is_dir() {
+        "a folder"
+    } else {
+        "a special file"
+    }
+}
+
+impl FolderLock {
+    /// For a command that wrote nothing: removes the lock file if this lock created it, then
+    /// the folders it created that are empty, so that nothing is left where nothing was
+    /// written. The lock itself is held until the value is dropped.
+    pub fn remove_if_unused(&self) {
+        if self.created_file && std::fs::symlink_metadata(&self.path).is_ok_and(|m| m.file_type().is_file()) {
+            let _ = std::fs::remove_file(&self.path);
+        }
+        for folder in &self.created_folders {
+            if std::fs::remove_dir(folder).is_err() {
+                break;
+            }
+        }
+    }
 }
 
 impl Drop for FolderLock {
@@ -123,5 +197,42 @@ mod tests {
         assert!(error.contains("is in use by another mottrack command"), "{error}");
         drop(first);
         lock_folder(&out, "mottrack run").unwrap();
+    }
+
+    #[test]
+    fn a_lock_file_that_is_a_link_or_not_a_file_is_refused_and_never_followed() {
+        let dir = tempfile::tempdir().unwrap();
+        let precious = dir.path().join("precious.txt");
+        std::fs::write(&precious, "precious").unwrap();
+        let out = dir.path().join("out");
+        std::fs::create_dir_all(&out).unwrap();
+        std::os::unix::fs::symlink("../precious.txt", out.join(LOCK_FILE)).unwrap();
+        let error = lock_folder(&out, "mottrack run").unwrap_err().to_string();
+        assert!(error.contains("not a regular file"), "{error}");
+        assert_eq!(std::fs::read_to_string(&precious).unwrap(), "precious");
+        std::fs::remove_file(out.join(LOCK_FILE)).unwrap();
+        std::fs::create_dir(out.join(LOCK_FILE)).unwrap();
+        let error = lock_folder(&out, "mottrack run").unwrap_err().to_string();
+        assert!(error.contains("not a regular file"), "{error}");
+    }
+
+    #[test]
+    fn an_unused_lock_removes_what_it_created() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("a/b");
+        let lock = lock_folder(&out, "mottrack run").unwrap();
+        lock.remove_if_unused();
+        drop(lock);
+        assert!(!dir.path().join("a").exists());
+        // An existing folder stays, and so does a lock file that was there.
+        std::fs::create_dir_all(&out).unwrap();
+        let lock = lock_folder(&out, "mottrack run").unwrap();
+        lock.remove_if_unused();
+        drop(lock);
+        assert!(out.is_dir() && !out.join(LOCK_FILE).exists());
+        drop(lock_folder(&out, "mottrack run").unwrap());
+        let lock = lock_folder(&out, "mottrack run").unwrap();
+        lock.remove_if_unused();
+        assert!(out.join(LOCK_FILE).is_file());
     }
 }

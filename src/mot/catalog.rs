@@ -139,7 +139,7 @@ fn one_level_down(below: &[PathBuf]) -> String {
 }
 
 /// The longest sequence name accepted (a folder name on every common file system).
-pub const MAX_NAME_BYTES: usize = 255;
+pub const MAX_NAME_BYTES: usize = 230;
 
 /// A sequence name as given (`--seq`), checked to be a plain folder name under the split
 /// folder: `./S` and `S/` mean `S`; empty names, `.`, `..`, paths (`a/b`, `/abs/S`,
@@ -336,8 +336,12 @@ pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<Catalog
         );
     }
     let chosen: Vec<(String, PathBuf)> = if names.is_empty() {
-        let with_info: Vec<(String, PathBuf)> =
-            existing.iter().filter(|(_, p)| p.join("seqinfo.ini").is_file()).cloned().collect();
+        // A folder whose name is not a valid sequence name (see [`odd_folders`]) is skipped.
+        let with_info: Vec<(String, PathBuf)> = existing
+            .iter()
+            .filter(|(name, p)| p.join("seqinfo.ini").is_file() && sequence_name(name).is_ok_and(|n| n == *name))
+            .cloned()
+            .collect();
         if with_info.is_empty() {
             let below = Split::ALL.iter().map(|s| dir.join(s.folder())).filter(|p| p.is_dir()).collect();
             return (Vec::new(), vec![CatalogError::NoSequences { dir: dir.to_path_buf(), below }]);
@@ -359,7 +363,10 @@ pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<Catalog
                 continue;
             }
             let prefix = format!("{name}-");
-            let expanded: Vec<&(String, PathBuf)> = existing.iter().filter(|(n, _)| n.starts_with(&prefix)).collect();
+            let expanded: Vec<&(String, PathBuf)> = existing
+                .iter()
+                .filter(|(n, _)| n.starts_with(&prefix) && sequence_name(n).is_ok_and(|valid| valid == *n))
+                .collect();
             if expanded.is_empty() {
                 problems.push(CatalogError::UnknownSequence {
                     name: name.clone(),
@@ -400,6 +407,20 @@ fn read_info(dir: &Path) -> Result<SeqInfo, CatalogError> {
         return Err(CatalogError::NoSeqInfo(path));
     }
     Ok(SeqInfo::read(dir)?)
+}
+
+/// The folders of the split folder `dir` that hold a `seqinfo.ini` but whose names are not
+/// valid sequence names ([`sequence_name`]), with the reason: listing a split skips them.
+pub fn odd_folders(dir: &Path) -> Vec<(String, String)> {
+    subfolders(dir)
+        .into_iter()
+        .filter(|(_, path)| path.join("seqinfo.ini").is_file())
+        .filter_map(|(name, _)| match sequence_name(&name) {
+            Ok(valid) if valid == name => None,
+            Ok(_) => Some((name, "not a plain folder name".to_string())),
+            Err(reason) => Some((name, reason)),
+        })
+        .collect()
 }
 
 /// Sorted (name, path) of the subfolders of `dir` (hidden ones skipped; none if unreadable).
@@ -471,5 +492,24 @@ mod tests {
         assert_eq!(found.len(), 1);
         assert_eq!(problems.len(), 1);
         assert_eq!(found[0].benchmark_folder.as_deref(), Some("MOT16"));
+    }
+
+    #[test]
+    fn a_name_leaves_room_for_its_temporary_file_name() {
+        assert!(sequence_name(&"a".repeat(230)).is_ok());
+        assert!(sequence_name(&"a".repeat(231)).unwrap_err().contains("at most 230"));
+        // `.<SEQ>.txt.tmp<PID>` of the longest name fits NAME_MAX (255).
+        assert!(format!(".{}.txt.tmp{}", "a".repeat(230), u32::MAX).len() <= 255);
+    }
+
+    #[test]
+    fn odd_folder_names_in_a_split_folder_are_skipped() {
+        let temp = tempfile::tempdir().unwrap();
+        sequence(temp.path(), "train/S-01");
+        sequence(temp.path(), "train/bad\nname");
+        let (found, problems) = split_folder(&temp.path().join("train"), &[]);
+        assert!(problems.is_empty(), "{problems:?}");
+        assert_eq!(found.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(), ["S-01"]);
+        assert_eq!(odd_folders(&temp.path().join("train")).len(), 1);
     }
 }

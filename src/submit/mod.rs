@@ -269,28 +269,33 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
 
     let mut sequences = Vec::new();
     let mut entries = Vec::new();
+    // The seqinfo.ini files read: inputs the zip may not replace.
+    let mut infos_read: Vec<(PathBuf, String)> = Vec::new();
     for (sequence, path, split) in found {
         let sequence_length = match sequence_length(config, &sequence, split) {
-            Ok(length) => length,
+            Ok(Some((length, info))) => {
+                infos_read.push((info, format!("the seqinfo.ini of {sequence}")));
+                Some(length)
+            }
+            Ok(None) => None,
             Err(problem) => {
                 rejection.problems.push(problem);
                 continue;
             }
         };
-        let bytes = match std::fs::read(&path) {
-            Ok(bytes) => bytes,
-            Err(e) => {
-                rejection.problems.push(InputError::file(&path, format!("cannot read: {e}")));
-                continue;
-            }
-        };
+        // Bounded: a binary or huge file fails at its first NUL or over-long line.
+        let mut bytes = Vec::new();
+        if let Err(problem) = crate::mot::text::read_into(&path, &mut bytes, |e| format!("cannot read: {e}")) {
+            rejection.problems.push(problem);
+            continue;
+        }
         let Ok(text) = std::str::from_utf8(&bytes) else {
             rejection.problems.push(InputError::file(&path, "not a text file (invalid UTF-8)"));
             continue;
         };
         match results_file::validate(&path, text, sequence_length) {
             Ok(summary) => {
-                entries.push((entry_name(&sequence), bytes.clone()));
+                entries.push((entry_name(&sequence), bytes));
                 sequences.push(PackedSequence { sequence, source: path, summary, sequence_length });
             }
             Err(problem) => rejection.problems.push(problem),
@@ -305,7 +310,10 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
     sequences.sort_by(|a, b| a.sequence.cmp(&b.sequence));
     refuse_input(
         &config.out,
-        sequences.iter().map(|s| (s.source.as_path(), format!("the result file of {} it packs", s.sequence))),
+        sequences
+            .iter()
+            .map(|s| (s.source.as_path(), format!("the result file of {}", s.sequence)))
+            .chain(infos_read.iter().map(|(path, what)| (path.as_path(), what.clone()))),
     )?;
     let zip = archive::zip_bytes(&entries)?;
     write_output(&config.out, &zip)?;
@@ -349,17 +357,22 @@ fn unexpected_reason(config: &SubmitConfig, stem: &str) -> String {
 /// The seqLength of a sequence, from `--mot-dir`: `<mot-dir>/<SEQ>/seqinfo.ini` for test
 /// sequences (required once `--mot-dir` is given); train sequences are looked up in the
 /// sibling `train/` folder when it exists, and go unchecked otherwise.
-fn sequence_length(config: &SubmitConfig, sequence: &str, split: Split) -> Result<Option<u32>, InputError> {
+/// Returns the length with the seqinfo.ini it was read from.
+fn sequence_length(config: &SubmitConfig, sequence: &str, split: Split) -> Result<Option<(u32, PathBuf)>, InputError> {
     let Some(mot_dir) = &config.mot_dir else {
         return Ok(None);
     };
-    match split {
-        Split::Test => SeqInfo::read(&mot_dir.join(sequence)).map(|info| Some(info.length)),
+    let dir = match split {
+        Split::Test => mot_dir.join(sequence),
         Split::Train => {
             let dir = mot_dir.parent().unwrap_or(Path::new(".")).join("train").join(sequence);
-            if dir.join("seqinfo.ini").is_file() { SeqInfo::read(&dir).map(|info| Some(info.length)) } else { Ok(None) }
+            if !dir.join("seqinfo.ini").is_file() {
+                return Ok(None);
+            }
+            dir
         }
-    }
+    };
+    SeqInfo::read(&dir).map(|info| Some((info.length, dir.join("seqinfo.ini"))))
 }
 
 #[cfg(test)]
@@ -461,5 +474,33 @@ mod tests {
                 .to_string()
                 .ends_with("MOT17-02-SDP.txt:1: sequence MOT17-02-SDP: frame 6 is outside 1..=5 (seqLength); TrackEval: Tracking data contains invalid timesteps in seq MOT17-02-SDP")
         );
+    }
+
+    #[test]
+    fn the_seqinfo_files_read_are_inputs_too() {
+        let temp = tempfile::tempdir().unwrap();
+        let mut config = config(temp.path(), Benchmark::Mot17);
+        let train_dir = temp.path().join("train-results");
+        write_results(&config.results_dir, &Benchmark::Mot17.test_sequences());
+        write_results(&train_dir, &Benchmark::Mot17.train_sequences());
+        let mot17 = temp.path().join("MOT17");
+        for (split, name) in [("test", "MOT17-01-DPM"), ("train", "MOT17-02-SDP")] {
+            let dir = mot17.join(split).join(name);
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
+        }
+        for name in Benchmark::Mot17.test_sequences().iter().skip(1) {
+            let dir = mot17.join("test").join(name);
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
+        }
+        config.mot_dir = Some(mot17.join("test"));
+        config.train_results_dir = Some(train_dir);
+        for seqinfo in ["test/MOT17-01-DPM/seqinfo.ini", "train/MOT17-02-SDP/seqinfo.ini"] {
+            config.out = mot17.join(seqinfo);
+            let Err(SubmitError::Write(WriteError::IsInput { what, .. })) = pack(&config) else { panic!("{seqinfo}") };
+            assert!(what.starts_with("the seqinfo.ini of MOT17-0"), "{what}");
+            assert_eq!(std::fs::read_to_string(&config.out).unwrap(), "[Sequence]\nseqLength=5\n");
+        }
     }
 }
