@@ -4,6 +4,36 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+/// The most characters of a bad field (or a name the user gave) that a message quotes.
+pub const QUOTE_CHARS: usize = 80;
+
+/// At most [`QUOTE_CHARS`] characters of `text`, escaped as Rust escapes a string (so on one
+/// line whatever it holds), without quotes, then `...` if it was longer.
+pub fn excerpt(text: &str) -> String {
+    let mut chars = text.chars();
+    let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
+    let more = chars.next().is_some();
+    let debug = format!("{head:?}");
+    let inner = &debug[1..debug.len() - 1];
+    if more { format!("{inner}...") } else { inner.to_string() }
+}
+
+/// [`excerpt`] of `text` (read as UTF-8, lossily) in double quotes: the one way an error
+/// message quotes a field of an input file or a name the user gave.
+pub fn quote(text: &[u8]) -> String {
+    let text = String::from_utf8_lossy(text);
+    let mut chars = text.chars();
+    let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
+    let more = chars.next().is_some();
+    let quoted = format!("{head:?}");
+    if more { format!("{quoted}...") } else { quoted }
+}
+
+/// [`quote`] of a string.
+pub fn quote_str(text: &str) -> String {
+    quote(text.as_bytes())
+}
+
 /// Where in a file a problem was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Location {
@@ -58,6 +88,15 @@ impl std::error::Error for InputError {}
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quotes_are_short_and_one_line() {
+        assert_eq!(quote_str("a\nb"), "\"a\\nb\"");
+        assert_eq!(excerpt("a\nb"), "a\\nb");
+        let long = "x".repeat(200);
+        assert_eq!(quote_str(&long), format!("\"{}\"...", "x".repeat(QUOTE_CHARS)));
+        assert_eq!(excerpt(&long), format!("{}...", "x".repeat(QUOTE_CHARS)));
+    }
 
     #[test]
     fn display_names_file_and_line() {

@@ -537,17 +537,8 @@ mod npy_header {
         pub shape: Vec<u64>,
     }
 
-    /// At most this many characters of a header are quoted in an error.
-    const QUOTE: usize = 60;
-
-    /// `text` for an error message: at most [`QUOTE`] characters, control characters escaped.
-    pub fn quote(text: &str) -> String {
-        let mut out: String = text.chars().take(QUOTE).flat_map(char::escape_debug).collect();
-        if text.chars().count() > QUOTE {
-            out.push_str("...");
-        }
-        out
-    }
+    /// A header's text in an error: at most [`crate::error::QUOTE_CHARS`] characters, escaped.
+    pub use crate::error::excerpt as quote;
 
     enum Value {
         Str(String),

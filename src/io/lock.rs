@@ -126,7 +126,7 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
                 let mut text = String::new();
                 let _ = file.rewind();
                 let _ = file.read_to_string(&mut text);
-                holder = text.lines().next().map(str::trim).unwrap_or_default().chars().take(80).collect();
+                holder = crate::error::excerpt(text.lines().next().map(str::trim).unwrap_or_default());
                 if !holder.is_empty() {
                     break;
                 }

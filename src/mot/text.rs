@@ -12,30 +12,13 @@ use std::path::Path;
 /// The longest line accepted, in bytes (without its line end): 1 MiB.
 pub const MAX_LINE_BYTES: usize = 1 << 20;
 
-/// The most characters of a bad field that an error message quotes.
-pub const QUOTE_CHARS: usize = 80;
+pub use crate::error::{QUOTE_CHARS, quote, quote_str};
 
 /// The size of the chunks [`read`] reads and checks.
 const CHUNK: usize = 64 * 1024;
 
 /// How much [`read_into`] reads before it trusts the file's size enough to allocate it all.
 const EARLY_BYTES: usize = 2 << 20;
-
-/// `text` as a quoted, escaped string of at most [`QUOTE_CHARS`] characters (then `...`):
-/// one line, whatever the field holds.
-pub fn quote(text: &[u8]) -> String {
-    let text = String::from_utf8_lossy(text);
-    let mut chars = text.chars();
-    let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
-    let more = chars.next().is_some();
-    let quoted = format!("{head:?}");
-    if more { format!("{quoted}...") } else { quoted }
-}
-
-/// [`quote`] of a string.
-pub fn quote_str(text: &str) -> String {
-    quote(text.as_bytes())
-}
 
 /// The 1-based line holding byte `offset` of `bytes` (line ends: `\n`, `\r\n`, `\r`).
 pub fn line_of(bytes: &[u8], offset: usize) -> usize {
