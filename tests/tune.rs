@@ -415,3 +415,46 @@ fn validation_sequences_and_per_sequence_bests() {
     let combined = run_and_eval(&out.join("best.toml"), &dir.path().join("val"), &["SYNTH-03"]);
     assert_eq!(combined["HOTA"].as_f64().unwrap(), val);
 }
+
+/// Runs `mottrack tune` with `--journal journal` (one grid trial) and returns its output.
+fn tune_with_journal(dir: &Path, journal: &Path) -> std::process::Output {
+    let space = write_space(dir, "grid.toml", GRID_SPACE);
+    let mut command = mottrack();
+    command.arg("tune").arg("--space").arg(&space).arg("--out").arg(dir.join("out")).arg("--journal").arg(journal);
+    command.args(["--quiet", "--sampler", "grid", "--trials", "1", "--seq", "SYNTH-01"]);
+    command.timeout(std::time::Duration::from_secs(60)).output().unwrap()
+}
+
+#[test]
+fn a_file_that_is_not_a_journal_is_refused_and_left_alone() {
+    let dir = tempfile::tempdir().unwrap();
+    // One line without a line end, two lines, a torn header of another kind of file.
+    for (name, text) in [("notes.txt", "a one-line note"), ("two.txt", "line one\nline two\n"), ("j.json", "{\"a\":")] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, text).unwrap();
+        let output = tune_with_journal(dir.path(), &path);
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(1), "{name}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(stderr.starts_with(&format!("error: {}", path.display())), "{stderr}");
+        assert!(stderr.contains("not a mottrack tune journal") && stderr.contains("--journal"), "{stderr}");
+        assert_eq!(read(&path), text, "{name} was changed");
+    }
+    // An endless file fails at once, a folder says why once.
+    let output = tune_with_journal(dir.path(), Path::new("/dev/zero"));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.starts_with("error: /dev/zero:1: binary data"), "{stderr}");
+    let folder = dir.path().join("jd");
+    std::fs::create_dir(&folder).unwrap();
+    let output = tune_with_journal(dir.path(), &folder);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.matches("folder").count(), 1, "{stderr}");
+    // An empty file is a new journal.
+    let empty = dir.path().join("empty.jsonl");
+    std::fs::write(&empty, "").unwrap();
+    let output = tune_with_journal(dir.path(), &empty);
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert_eq!(journal_trials(&empty).len(), 1);
+}

@@ -8,14 +8,15 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum TuneError {
     /// A file could not be read, created or written.
-    #[error("{action} {}: {source}", .path.display())]
+    /// The system's error is part of the message, not a `source` (it would print twice).
+    #[error("{action} {}: {reason}", .path.display())]
     Io {
         /// What was attempted, e.g. "cannot read search space".
         action: &'static str,
         /// The file.
         path: PathBuf,
         /// The system's error.
-        source: std::io::Error,
+        reason: std::io::Error,
     },
     /// The search-space file is invalid (`file:line: what`).
     #[error("{0}")]
@@ -46,7 +47,7 @@ pub enum TuneError {
 impl TuneError {
     /// An I/O failure on `path`.
     pub fn io<'a>(action: &'static str, path: &'a Path) -> impl FnOnce(std::io::Error) -> Self + 'a {
-        move |source| Self::Io { action, path: path.to_path_buf(), source }
+        move |reason| Self::Io { action, path: path.to_path_buf(), reason }
     }
 
     /// A config error from another module, with its whole cause chain on one line.
@@ -69,6 +70,14 @@ pub(crate) use fail;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_io_error_gives_its_reason_once() {
+        let error = TuneError::io("cannot read journal", Path::new("jd"))(std::io::Error::other("Is a directory"));
+        assert!(std::error::Error::source(&error).is_none());
+        let shown = format!("{:#}", anyhow::Error::from(error));
+        assert_eq!(shown, "cannot read journal jd: Is a directory");
+    }
 
     #[test]
     fn each_failure_has_its_kind() {

@@ -113,25 +113,41 @@ pub struct Contents {
     pub torn: bool,
 }
 
-/// Reads a journal; `None` when the file does not exist or holds no complete header line.
+/// Reads a journal; `None` when the file does not exist, is empty, or holds only the torn
+/// start of a header line (a run killed while creating it). Any other file that is not a
+/// journal is an error, so `--journal notes.txt` never replaces a user's file. The file is
+/// read with the text readers' limits (a NUL byte or an endless line fails at once).
 pub fn read(path: &Path) -> Result<Option<Contents>> {
-    let bytes = match std::fs::read(path) {
-        Ok(bytes) => bytes,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(TuneError::io("cannot read journal", path)(e)),
-    };
+    if std::fs::symlink_metadata(path).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound) {
+        return Ok(None);
+    }
+    let mut bytes = Vec::new();
+    crate::mot::text::read_into(path, &mut bytes, |e| format!("cannot read journal: {e}"))
+        .map_err(|e| TuneError::Journal(e.to_string()))?;
     let complete_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let torn = complete_len < bytes.len();
-    let text = std::str::from_utf8(&bytes[..complete_len])
-        .map_err(|_| TuneError::Journal(format!("{}: the journal is not UTF-8 text", path.display())))?;
-    let mut lines = text.lines().enumerate();
-    let Some((_, first)) = lines.next() else { return Ok(None) };
-    let header: HeaderLine = serde_json::from_str(first).map_err(|e| {
+    let not_a_journal = |line: usize, why: &dyn std::fmt::Display| {
         TuneError::Journal(format!(
-            "{}:1: not a mottrack tune journal (its first line is not a header: {e})",
+            "{}:{line}: not a mottrack tune journal ({why}); choose another --journal or delete the file",
             path.display()
         ))
+    };
+    if complete_len == 0 {
+        // Nothing, or the torn start of the header this program writes first.
+        let start = format!("{{\"header\":{{\"mottrack_tune\":{VERSION},");
+        let torn_header = bytes.len() > 2 && (start.as_bytes().starts_with(&bytes) || bytes.starts_with(start.as_bytes()));
+        if bytes.is_empty() || torn_header {
+            return Ok(None);
+        }
+        return Err(not_a_journal(1, &"its first line is not a header"));
+    }
+    let text = std::str::from_utf8(&bytes[..complete_len]).map_err(|e| {
+        not_a_journal(crate::mot::text::line_of(&bytes, e.valid_up_to()), &"not UTF-8 text")
     })?;
+    let mut lines = text.lines().enumerate();
+    let Some((_, first)) = lines.next() else { return Ok(None) };
+    let header: HeaderLine = serde_json::from_str(first)
+        .map_err(|e| not_a_journal(1, &format!("its first line is not a header: {e}")))?;
     let mut records = BTreeMap::new();
     for (index, line) in lines {
         let record: TrialRecord = serde_json::from_str(line)
