@@ -172,3 +172,54 @@ fn a_frame_too_large_for_the_solver_fails_alone_with_its_size_and_the_limit() {
         )
     );
 }
+
+/// 16 frames of `gt_ids` gt boxes (every gt id in every frame, on a grid 30 px apart) and
+/// as many tracker boxes, `8 x gt_ids` tracker ids: tracker id `8g + k` covers gt `g` in
+/// frame `2k + 1` and gt `g + 1` (mod `gt_ids`) in frame `2k + 2`. Every co-occurrence
+/// count is 1 and the id pairs form one cycle: a single `gt_ids x 8 gt_ids` Identity
+/// component. The best matching gives each gt id one tracker id: IDTP = `gt_ids`.
+fn identity_chain(root: &Path, name: &str, gt_ids: usize) {
+    let cols = 50;
+    let at = |g: usize| (30 * (g % cols), 30 * (g / cols));
+    let (mut gt, mut tracker) = (String::new(), String::new());
+    for frame in 1..=16 {
+        let k = (frame - 1) / 2;
+        for g in 0..gt_ids {
+            let (x, y) = at(g);
+            gt.push_str(&format!("{frame},{},{x},{y},20,20,1,1,1\n", g + 1));
+            // The tracker id on gt g in this frame.
+            let owner = if frame % 2 == 1 { g } else { (g + gt_ids - 1) % gt_ids };
+            tracker.push_str(&format!("{frame},{},{x},{y},20,20,1,-1,-1,-1\n", 8 * owner + k + 1));
+        }
+    }
+    sequence(root, name, 16, &gt, &tracker);
+}
+
+#[test]
+fn one_identity_component_of_1500_gt_and_12000_tracker_ids_is_solved() {
+    let dir = tempfile::tempdir().unwrap();
+    identity_chain(dir.path(), "CHAIN", 1500);
+    let output = eval_capped(dir.path());
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    let s = summary(dir.path());
+    assert_eq!((s["IDTP"], s["IDFN"], s["IDFP"]), (1500.0, 22500.0, 22500.0));
+    // A new tracker id on every gt box in every frame after the first: 15 x 1500 switches.
+    assert_eq!((s["IDF1"], s["CLR_TP"], s["IDSW"], s["MOTA"]), (6.25, 24000.0, 22500.0, 6.25));
+}
+
+#[test]
+fn an_identity_component_too_large_names_the_metric_and_the_way_out() {
+    // 3000 x 24000 = 72 000 000 cells, more than 2^26.
+    let dir = tempfile::tempdir().unwrap();
+    identity_chain(dir.path(), "CHAIN", 3000);
+    let output = eval_capped(dir.path());
+    let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert_eq!(
+        stderr.trim_end(),
+        format!(
+            "error: {}: sequence CHAIN: too large to evaluate: Identity needs a 3000 x 24000 assignment of co-occurring ids that cannot be split into independent parts, more than the limit of 67108864 cells (512 MiB); leave Identity out with --metrics clear,hota",
+            dir.path().join("results/CHAIN.txt").display()
+        )
+    );
+}

@@ -8,11 +8,17 @@
 //! id pairs at a time (ids in different components never compete, and all-zero rows and
 //! columns cannot change the optimum). Only the optimum value is used, and it is unique,
 //! so ties do not matter. Memory grows with the co-occurring pairs and the largest
-//! component, not with G x T; a component too large to solve fails the sequence.
+//! component, not with G x T; a component larger than [`MAX_CELLS`] fails the sequence
+//! ([`MatchError::IdentityTooLarge`]).
 
 use crate::assignment::Solver;
 use crate::eval::data::Sequence;
-use crate::eval::matching::{MAX_FULL_CELLS, MatchError};
+use crate::eval::matching::MatchError;
+
+/// Largest component (gt ids x tracker ids) solved: 2^26 cells, a 512 MiB dense cost
+/// matrix (the tracker's own limit). Components of a long sequence can be larger than any
+/// frame's matching problem, so this is above [`crate::eval::matching::MAX_FULL_CELLS`].
+pub const MAX_CELLS: usize = 1 << 26;
 
 /// IoU threshold (TrackEval compares `>=` without eps here).
 pub const THRESHOLD: f64 = 0.5;
@@ -125,8 +131,9 @@ pub fn evaluate_in(
 /// entries are `edges` `(row, col, weight)` (each cell at most once).
 ///
 /// The value is the sum over the connected components of the positive entries, each
-/// solved on its own as a dense problem; a component larger than
-/// [`MAX_FULL_CELLS`] rows x cols fails with [`MatchError::TooLarge`].
+/// solved on its own as a dense problem (the shorter side as rows, so the solver does not
+/// copy it); a component larger than [`MAX_CELLS`] rows x cols fails with
+/// [`MatchError::IdentityTooLarge`] before anything that size is allocated.
 pub fn max_weight_matching(
     rows: usize,
     cols: usize,
@@ -175,16 +182,21 @@ pub fn max_weight_matching(
             }
         }
         let (r, c) = (component_rows.len(), component_cols.len());
-        if r.checked_mul(c).is_none_or(|cells| cells > MAX_FULL_CELLS) {
-            return Err(MatchError::TooLarge { rows: r, cols: c, limit: MAX_FULL_CELLS });
+        if r.checked_mul(c).is_none_or(|cells| cells > MAX_CELLS) {
+            return Err(MatchError::IdentityTooLarge { rows: r, cols: c, limit: MAX_CELLS });
         }
+        // The matching's value does not depend on the orientation.
+        let transpose = c < r;
+        let (nr, nc) = if transpose { (c, r) } else { (r, c) };
         cost.clear();
-        cost.resize(r * c, 0.0);
+        cost.resize(nr * nc, 0.0);
         for &(_, row, col, w) in component {
-            cost[local_row[row as usize] as usize * c + local_col[col as usize] as usize] = -(w as f64);
+            let (a, b) = (local_row[row as usize] as usize, local_col[col as usize] as usize);
+            let (a, b) = if transpose { (b, a) } else { (a, b) };
+            cost[a * nc + b] = -(w as f64);
         }
-        let pairs = solver.solve_slice(r, c, &cost)?;
-        total += pairs.iter().map(|&(a, b)| (-cost[a * c + b]) as u64).sum::<u64>();
+        let pairs = solver.solve_slice(nr, nc, &cost)?;
+        total += pairs.iter().map(|&(a, b)| (-cost[a * nc + b]) as u64).sum::<u64>();
         for &row in &component_rows {
             local_row[row as usize] = u32::MAX;
         }

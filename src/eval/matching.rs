@@ -53,6 +53,20 @@ pub enum MatchError {
         /// The limit on `rows * cols`.
         limit: usize,
     },
+    /// A connected component of Identity's co-occurring id pairs is larger than
+    /// [`crate::eval::identity::MAX_CELLS`] (its dense cost matrix would not fit).
+    #[error(
+        "Identity needs a {rows} x {cols} assignment of co-occurring ids that cannot be split into independent parts, more than the limit of {limit} cells ({} MiB); leave Identity out with --metrics clear,hota",
+        limit * 8 >> 20
+    )]
+    IdentityTooLarge {
+        /// Gt ids of the component.
+        rows: usize,
+        /// Tracker ids of the component.
+        cols: usize,
+        /// The limit on `rows * cols`.
+        limit: usize,
+    },
 }
 
 /// One positive score: component root (filled in by the matcher), row, column, score.
