@@ -122,7 +122,8 @@ fn twenty_thousand_gt_and_tracker_ids_fit_in_1_gib() {
 }
 
 /// Runs the scene with a `BIG` sequence (one frame: `gt`, `tracker`) and a small one, and
-/// returns stderr, checking exit status 1, no panic and no partial output.
+/// returns stderr, checking exit status 1, no panic, SMALL evaluated and reported, and no
+/// COMBINED row or TrackEval files for the tracker that has a failed sequence.
 fn eval_failing(gt: &str, tracker: &str) -> (String, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     sequence(dir.path(), "BIG", 1, gt, tracker);
@@ -130,9 +131,16 @@ fn eval_failing(gt: &str, tracker: &str) -> (String, std::path::PathBuf) {
     sequence(dir.path(), "SMALL", 1, &small_gt, &small_tracker);
     let output = eval_capped(dir.path());
     let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+    let stdout = String::from_utf8_lossy(&output.stdout).to_string();
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
-    assert!(!dir.path().join("te").exists(), "no partial output");
+    // The 100 boxes of SMALL, each matched to its own tracker box: MOTA 100.00.
+    let small: Vec<&str> = stdout.lines().filter(|l| l.starts_with("SMALL ")).collect();
+    assert_eq!(small.len(), 1, "{stdout}");
+    assert!(small[0].contains(" 100.00 "), "{stdout}");
+    assert!(!stdout.lines().any(|l| l.starts_with("BIG") || l.starts_with("COMBINED")), "{stdout}");
+    assert!(stdout.ends_with("note: COMBINED left out for results (not evaluated: BIG)\n"), "{stdout}");
+    assert!(!dir.path().join("te").exists(), "no TrackEval files for an incomplete tracker");
     (stderr, dir.path().join("results/BIG.txt"))
 }
 
@@ -147,7 +155,7 @@ fn a_frame_with_too_many_overlapping_pairs_fails_alone_with_its_size_and_the_lim
     assert_eq!(
         stderr.trim_end(),
         format!(
-            "error: {}: sequence BIG, frame 1: too large to evaluate: more than 8388608 overlapping box pairs (4100 gt x 4100 tracker boxes)",
+            "error: {}: sequence BIG: too large to evaluate: frame 1: more than 8388608 overlapping box pairs (4100 gt x 4100 tracker boxes)",
             big.display()
         )
     );
@@ -222,4 +230,40 @@ fn an_identity_component_too_large_names_the_metric_and_the_way_out() {
             dir.path().join("results/CHAIN.txt").display()
         )
     );
+}
+
+#[test]
+fn a_failed_pair_leaves_the_other_trackers_complete() {
+    // Trackers `bad` (too large on BIG) and `good` (BIG and SMALL both fine).
+    let dir = tempfile::tempdir().unwrap();
+    let n = 4100;
+    let big_gt: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,1,1\n")).collect();
+    let big_bad: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,-1,-1,-1\n")).collect();
+    sequence(dir.path(), "BIG", 1, &big_gt, &big_bad);
+    let (small_gt, small_tracker, _) = grid_frame(1, 1, 10, 10);
+    sequence(dir.path(), "SMALL", 1, &small_gt, &small_tracker);
+    let results = dir.path().join("results");
+    for tracker in ["bad", "good"] {
+        std::fs::create_dir_all(results.join(tracker)).unwrap();
+        std::fs::copy(results.join("SMALL.txt"), results.join(format!("{tracker}/SMALL.txt"))).unwrap();
+    }
+    std::fs::rename(results.join("BIG.txt"), results.join("bad/BIG.txt")).unwrap();
+    std::fs::write(results.join("good/BIG.txt"), "1,1,10,10,20,40,1,-1,-1,-1\n").unwrap();
+    std::fs::remove_file(results.join("SMALL.txt")).unwrap();
+    let output = eval_capped(dir.path());
+    let stderr = String::from_utf8_lossy(&output.stderr).to_string();
+    let stdout = String::from_utf8_lossy(&output.stdout).to_string();
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(stderr.starts_with(&format!("error: {}: sequence BIG:", results.join("bad/BIG.txt").display())), "{stderr}");
+    let rows: Vec<Vec<&str>> = stdout.lines().map(|l| l.split_whitespace().collect()).collect();
+    let labelled = |first: &str, tracker: &str| rows.iter().filter(|r| r.len() > 2 && r[0] == first && r[1] == tracker).count();
+    // BIG: good only; SMALL: both; COMBINED: good only.
+    assert_eq!((labelled("BIG", "good"), labelled("BIG", "bad")), (1, 0), "{stdout}");
+    assert_eq!(labelled("SMALL", "bad"), 1, "{stdout}");
+    assert!(rows.iter().any(|r| r.len() > 1 && r[0] == "good" && r[1] == "100.00"), "{stdout}");
+    assert_eq!(labelled("COMBINED", "good"), 1, "{stdout}");
+    assert!(stdout.contains("COMBINED left out for bad"), "{stdout}");
+    assert!(dir.path().join("te/good/pedestrian_summary.txt").exists());
+    assert!(!dir.path().join("te/bad").exists());
 }

@@ -24,7 +24,7 @@ pub enum Metric {
 /// Arguments of `mottrack eval`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack eval --results results/                       # the bundled benchmark data/synth/train\n  mottrack eval --benchmark MOT16 --results results-mot16/   # data/MOT16/train\n  mottrack eval --seq MOT17-09 --results results/         # its split folder, found in the data root\n  mottrack eval --mot-dir ../shared/data/MOT16/train --results results/\n  mottrack eval --mot-dir MOT17/train --results results/ --seq MOT17-09-FRCNN --format json --output eval.json\n  mottrack eval --mot-dir MOT16/train --results res/ --trackeval-dir te-out/   # TrackEval's own files\n\nThe numbers are TrackEval's (HOTA, CLEAR, Identity, Count), bit for bit."
+    after_help = "Examples:\n  mottrack eval --results results/                       # the bundled benchmark data/synth/train\n  mottrack eval --benchmark MOT16 --results results-mot16/   # data/MOT16/train\n  mottrack eval --seq MOT17-09 --results results/         # its split folder, found in the data root\n  mottrack eval --mot-dir ../shared/data/MOT16/train --results results/\n  mottrack eval --mot-dir MOT17/train --results results/ --seq MOT17-09-FRCNN --format json --output eval.json\n  mottrack eval --mot-dir MOT16/train --results res/ --trackeval-dir te-out/   # TrackEval's own files\n\nThe numbers are TrackEval's (HOTA, CLEAR, Identity, Count), bit for bit.\n\nA (tracker, sequence) pair too large to evaluate (see the limits in README.md) fails alone: the\nother pairs are evaluated and reported, that tracker gets no COMBINED row (JSON: \"combined\": null and\n\"not_evaluated\") and no TrackEval files, each failure is printed on its own error: line, and the\nexit status is 1. A missing or invalid file fails the whole evaluation."
 )]
 pub struct EvalArgs {
     /// Which results against which ground truth.
@@ -73,7 +73,9 @@ impl EvalArgs {
 pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
     let config = args.config(common)?;
     let pool = args.input.pool()?;
-    let evaluation = pool.install(|| eval::evaluate(&config))?;
+    // Pairs too large to evaluate fail alone: reported after the others, exit status 1.
+    let mut evaluation = pool.install(|| eval::evaluate_partial(&config))?;
+    let failures = std::mem::take(&mut evaluation.failures);
     if common.verbose {
         for path in crate::cli::input::hidden_files(&config) {
             eprintln!("note: ignored {} (a hidden or temporary file, never read)", path.display());
@@ -103,6 +105,9 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
         let mut stdout = std::io::stdout().lock();
         stdout.write_all(report.as_bytes())?;
         stdout.flush()?;
+    }
+    if !failures.is_empty() {
+        return Err(eval::PairFailure::error(failures).into());
     }
     Ok(ExitCode::SUCCESS)
 }

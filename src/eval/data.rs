@@ -4,6 +4,7 @@
 //! (tracker, sequence). Metrics only ever see a [`Sequence`].
 
 use crate::error::InputError;
+use crate::eval::EvalError;
 use crate::eval::benchmark::{Benchmark, PEDESTRIAN, VALID_CLASSES};
 use crate::eval::id_pairs::PairIndex;
 use crate::eval::matching::{MatchError, Matcher};
@@ -425,6 +426,10 @@ impl GroundTruth {
 /// 2900 boxes that all overlap each other stays under it.
 pub const MAX_FRAME_PAIRS: usize = 1 << 23;
 
+/// Most overlapping (gt, tracker) box pairs stored for one sequence, over all its frames; a
+/// sequence with more fails (alone) with [`MatchError::SequencePairs`].
+pub const MAX_SEQUENCE_PAIRS: usize = 1 << 26;
+
 /// Longest sequence (frames) whose per-frame buffers a [`Workspace`] keeps for the next one.
 pub const MAX_RECYCLED_FRAMES: usize = 1 << 16;
 
@@ -500,7 +505,7 @@ pub fn prepare(
     tracker: &FrameTable,
     tracker_path: &Path,
     work: &mut Workspace,
-) -> Result<Sequence, InputError> {
+) -> Result<Sequence, EvalError> {
     let mut sequence = Sequence::default();
     prepare_into(gt, tracker, tracker_path, work, &mut sequence)?;
     Ok(sequence)
@@ -513,7 +518,7 @@ pub fn prepare_into(
     tracker_path: &Path,
     work: &mut Workspace,
     out: &mut Sequence,
-) -> Result<(), InputError> {
+) -> Result<(), EvalError> {
     let sequence = gt.sequence.as_str();
     let tracker_duplicate = first_duplicate(tracker);
     let duplicate_error = |path: &Path, who: &str, d: &Duplicate| {
@@ -529,10 +534,10 @@ pub fn prepare_into(
     };
     match (&tracker_duplicate, &gt.duplicate) {
         (Some(k), Some(g)) if g.frame < k.frame => {
-            return Err(duplicate_error(&gt.path, "ground-truth has", g));
+            return Err(duplicate_error(&gt.path, "ground-truth has", g).into());
         }
-        (Some(k), _) => return Err(duplicate_error(tracker_path, "tracker predicts", k)),
-        (None, Some(g)) => return Err(duplicate_error(&gt.path, "ground-truth has", g)),
+        (Some(k), _) => return Err(duplicate_error(tracker_path, "tracker predicts", k).into()),
+        (None, Some(g)) => return Err(duplicate_error(&gt.path, "ground-truth has", g).into()),
         (None, None) => {}
     }
     if tracker.num_frames() != gt.num_frames() {
@@ -543,7 +548,8 @@ pub fn prepare_into(
                 tracker.num_frames(),
                 gt.num_frames()
             ),
-        ));
+        )
+        .into());
     }
 
     let mut tracker_corners = std::mem::take(&mut work.tracker_corners);
@@ -562,10 +568,11 @@ pub fn prepare_into(
         &tracker_corners,
         &mut kept_tracker,
         &mut kept_tracker_offsets,
-    );
-    if result.is_ok() {
-        fill_sequence(gt, tracker, tracker_path, work, &tracker_corners, &kept_tracker, &kept_tracker_offsets, out)?;
-    }
+    )
+    .map_err(EvalError::from)
+    .and_then(|()| {
+        fill_sequence(gt, tracker, tracker_path, work, &tracker_corners, &kept_tracker, &kept_tracker_offsets, out)
+    });
     (work.tracker_corners, work.kept_tracker, work.kept_tracker_offsets) =
         (tracker_corners, kept_tracker, kept_tracker_offsets);
     result
@@ -647,7 +654,7 @@ fn fill_sequence(
     kept_tracker: &[u32],
     kept_tracker_offsets: &[usize],
     out: &mut Sequence,
-) -> Result<(), InputError> {
+) -> Result<(), EvalError> {
     let sequence = gt.sequence.as_str();
     let ids = IdIndex::new(kept_tracker.iter().map(|&i| tracker.rows[i as usize].id));
     let sequence_data = out;
@@ -684,7 +691,8 @@ fn fill_sequence(
                     gt_rows.len(),
                     u32::MAX
                 ),
-            ));
+            )
+            .into());
         }
         sweep.set_tracker(tracker_rows.iter().map(|&k| tracker_corners[k as usize]));
         let frame_start = sequence_data.nonzero.len();
@@ -696,15 +704,25 @@ fn fill_sequence(
             sequence_data.values.extend(row.iter().map(|e| e.1));
             let gt_id = gt_ids[i];
             sequence_data.pair_slots.extend(row.iter().map(|e| pair_index.slot(gt_id, tracker_ids[e.0 as usize])));
+            let too_large = |cause| EvalError::Sequence {
+                path: tracker_path.to_path_buf(),
+                sequence: sequence.to_string(),
+                cause,
+            };
             if sequence_data.nonzero.len() - frame_start > MAX_FRAME_PAIRS {
-                return Err(InputError::file(
-                    tracker_path,
-                    format!(
-                        "sequence {sequence}, frame {}: too large to evaluate: more than {MAX_FRAME_PAIRS} overlapping box pairs ({} gt x {m} tracker boxes)",
-                        t + 1,
-                        gt_rows.len()
-                    ),
-                ));
+                return Err(too_large(MatchError::FramePairs {
+                    frame: t + 1,
+                    gt: gt_rows.len(),
+                    tracker: m,
+                    limit: MAX_FRAME_PAIRS,
+                }));
+            }
+            if sequence_data.nonzero.len() > MAX_SEQUENCE_PAIRS {
+                return Err(too_large(MatchError::SequencePairs {
+                    frame: t + 1,
+                    pairs: sequence_data.nonzero.len(),
+                    limit: MAX_SEQUENCE_PAIRS,
+                }));
             }
         }
     }

@@ -60,10 +60,8 @@ struct Reason<'a>(&'a MatchError);
 impl fmt::Display for Reason<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.0 {
-            MatchError::TooLarge { .. } | MatchError::IdentityTooLarge { .. } => {
-                write!(f, "too large to evaluate: {}", self.0)
-            }
             MatchError::Assignment(e) => write!(f, "matching failed: {e}"),
+            _ => write!(f, "too large to evaluate: {}", self.0),
         }
     }
 }

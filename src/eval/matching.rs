@@ -53,6 +53,30 @@ pub enum MatchError {
         /// The limit on `rows * cols`.
         limit: usize,
     },
+    /// A frame has more overlapping (gt, tracker) box pairs than
+    /// [`crate::eval::data::MAX_FRAME_PAIRS`].
+    #[error("frame {frame}: more than {limit} overlapping box pairs ({gt} gt x {tracker} tracker boxes)")]
+    FramePairs {
+        /// The 1-based frame.
+        frame: usize,
+        /// Its gt boxes.
+        gt: usize,
+        /// Its tracker boxes.
+        tracker: usize,
+        /// The limit on its overlapping pairs.
+        limit: usize,
+    },
+    /// A sequence has more overlapping (gt, tracker) box pairs, over all its frames, than
+    /// [`crate::eval::data::MAX_SEQUENCE_PAIRS`].
+    #[error("more than {limit} overlapping box pairs in the sequence (frames 1 to {frame} hold {pairs})")]
+    SequencePairs {
+        /// The 1-based frame at which the budget ran out.
+        frame: usize,
+        /// The pairs stored up to and including that frame.
+        pairs: usize,
+        /// The limit on the sequence's overlapping pairs.
+        limit: usize,
+    },
     /// A connected component of Identity's co-occurring id pairs is larger than
     /// [`crate::eval::identity::MAX_CELLS`] (its dense cost matrix would not fit).
     #[error(

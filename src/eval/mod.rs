@@ -156,10 +156,22 @@ pub struct SequenceResult {
 pub struct TrackerResult {
     /// Tracker name.
     pub name: String,
-    /// Per sequence, sorted by name.
+    /// Per sequence evaluated, sorted by name.
     pub sequences: Vec<SequenceResult>,
-    /// All sequences combined.
+    /// The sequences evaluated combined: all of them unless [`TrackerResult::failed`] names
+    /// some, and then not a COMBINED result (the reports leave it out).
     pub combined: Metrics,
+    /// The sequences that could not be evaluated for this tracker (too large: see
+    /// [`Evaluation::failures`]), sorted by name.
+    pub failed: Vec<String>,
+}
+
+impl TrackerResult {
+    /// Whether every sequence was evaluated, so that [`TrackerResult::combined`] is the
+    /// COMBINED result.
+    pub fn is_complete(&self) -> bool {
+        self.failed.is_empty()
+    }
 }
 
 /// The result of [`evaluate`].
@@ -173,6 +185,34 @@ pub struct Evaluation {
     pub metrics: MetricSet,
     /// Per tracker, sorted by name.
     pub trackers: Vec<TrackerResult>,
+    /// The (tracker, sequence) pairs that could not be evaluated (too large, or the solver
+    /// failed), in tracker then sequence order. Only [`evaluate_partial`] returns an
+    /// evaluation with failures.
+    pub failures: Vec<PairFailure>,
+}
+
+/// A (tracker, sequence) pair that could not be evaluated: [`EvalError::Sequence`]'s parts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairFailure {
+    /// The tracker file.
+    pub path: PathBuf,
+    /// The sequence.
+    pub sequence: String,
+    /// What failed.
+    pub cause: crate::eval::matching::MatchError,
+}
+
+impl From<PairFailure> for EvalError {
+    fn from(f: PairFailure) -> Self {
+        EvalError::Sequence { path: f.path, sequence: f.sequence, cause: f.cause }
+    }
+}
+
+impl PairFailure {
+    /// The failures as one error (one `error:` line each).
+    pub fn error(failures: Vec<PairFailure>) -> EvalError {
+        EvalError::all(failures.into_iter().map(EvalError::from).collect())
+    }
 }
 
 /// Runs the metric families on one normalised sequence.
@@ -286,7 +326,7 @@ impl Inputs {
 /// Fails, with one line per problem naming the sequence, the file and the line, if any
 /// file is missing or invalid (TrackEval's checks), or if a (tracker, sequence) pair is too
 /// large to evaluate (the other pairs are still evaluated, and every failure is reported);
-/// no partial result is returned.
+/// no partial result is returned ([`evaluate_partial`] returns one).
 /// It runs on the caller's rayon pool (`pool.install(|| evaluate(..))`); results are
 /// identical for any number of threads.
 ///
@@ -294,12 +334,26 @@ impl Inputs {
 /// read when its first tracker file is evaluated and released after its last), and the
 /// buffers recycled between files are trimmed after a long sequence.
 pub fn evaluate(config: &EvalConfig) -> Result<Evaluation, EvalError> {
+    let mut evaluation = evaluate_partial(config)?;
+    if evaluation.failures.is_empty() {
+        Ok(evaluation)
+    } else {
+        Err(PairFailure::error(std::mem::take(&mut evaluation.failures)))
+    }
+}
+
+/// [`evaluate`], except that a (tracker, sequence) pair that cannot be evaluated (too
+/// large, [`EvalError::Sequence`]) fails alone: it is listed in
+/// [`Evaluation::failures`] and in its tracker's [`TrackerResult::failed`], and every
+/// other pair is evaluated. Missing or invalid files still fail the whole evaluation.
+pub fn evaluate_partial(config: &EvalConfig) -> Result<Evaluation, EvalError> {
     let Inputs { sequences, trackers, benchmark, benchmark_source } = Inputs::find(config)?;
-    run(&sequences, &trackers, benchmark, config).map(|trackers| Evaluation {
+    run(&sequences, &trackers, benchmark, config).map(|(trackers, failures)| Evaluation {
         benchmark,
         benchmark_source,
         metrics: config.metrics,
         trackers,
+        failures,
     })
 }
 
@@ -325,7 +379,7 @@ fn run(
     trackers: &[TrackerInput],
     benchmark: Benchmark,
     config: &EvalConfig,
-) -> Result<Vec<TrackerResult>, EvalError> {
+) -> Result<(Vec<TrackerResult>, Vec<PairFailure>), EvalError> {
     let bar = crate::progress::bar((trackers.len() * sequences.len()) as u64, "sequences", config.quiet);
     let pool = Pool::default();
     // Sequence by sequence (in parallel), its trackers in parallel: a gt lives only while
@@ -372,25 +426,31 @@ fn run(
     // Tracker-major, each tracker's sequences in sorted order.
     let mut columns: Vec<std::vec::IntoIter<Result<Metrics, EvalError>>> =
         per_sequence_results.into_iter().map(|r| r.into_iter()).collect();
-    let mut errors = Vec::new();
+    let (mut errors, mut failures) = (Vec::new(), Vec::new());
     let mut output = Vec::with_capacity(trackers.len());
     for tracker in trackers {
-        let mut per_sequence = Vec::with_capacity(sequences.len());
+        let (mut per_sequence, mut failed) = (Vec::with_capacity(sequences.len()), Vec::new());
         for (s, column) in sequences.iter().zip(columns.iter_mut()) {
             // Every column holds one result per tracker, in tracker order.
             match column.next() {
                 Some(Ok(metrics)) => per_sequence.push(SequenceResult { name: s.name.clone(), metrics }),
+                Some(Err(EvalError::Sequence { path, sequence, cause })) => {
+                    failed.push(s.name.clone());
+                    failures.push(PairFailure { path, sequence, cause });
+                }
                 Some(Err(e)) => errors.push(e),
                 None => {}
             }
         }
         let combined = Metrics::combine(per_sequence.iter().map(|s| &s.metrics));
-        output.push(TrackerResult { name: tracker.name.clone(), sequences: per_sequence, combined });
+        output.push(TrackerResult { name: tracker.name.clone(), sequences: per_sequence, combined, failed });
     }
     if !errors.is_empty() {
+        // Bad input fails the whole evaluation; the pairs too large are reported with it.
+        errors.extend(failures.into_iter().map(EvalError::from));
         return Err(EvalError::all(errors));
     }
-    Ok(output)
+    Ok((output, failures))
 }
 
 #[cfg(test)]

@@ -161,25 +161,51 @@ fn table_cells(metrics: &Metrics) -> [String; 12] {
     ]
 }
 
+/// The sequence names of `evaluation`, sorted: every sequence some tracker has a result for.
+fn sequence_names(evaluation: &Evaluation) -> Vec<&str> {
+    let mut names: Vec<&str> =
+        evaluation.trackers.iter().flat_map(|t| t.sequences.iter().map(|s| s.name.as_str())).collect();
+    names.sort_unstable();
+    names.dedup();
+    names
+}
+
 /// Rows `(sequence label, tracker label, metrics)`: per sequence, one row per tracker
-/// (sequence x tracker when several are compared), then COMBINED.
+/// evaluated on it (sequence x tracker when several are compared), then COMBINED for every
+/// tracker whose sequences were all evaluated.
 fn table_rows(evaluation: &Evaluation) -> Vec<(String, String, &Metrics)> {
     let mut rows = Vec::new();
-    let Some(first) = evaluation.trackers.first() else {
-        return rows;
-    };
-    let sequence_names: Vec<&str> = first.sequences.iter().map(|s| s.name.as_str()).collect();
-    for (index, name) in sequence_names.iter().chain(std::iter::once(&"COMBINED")).enumerate() {
-        for (k, tracker) in evaluation.trackers.iter().enumerate() {
-            let metrics = match tracker.sequences.get(index) {
-                Some(s) => &s.metrics,
-                None => &tracker.combined,
-            };
-            let label = if k == 0 { name.to_string() } else { String::new() };
-            rows.push((label, tracker.name.clone(), metrics));
+    for name in sequence_names(evaluation) {
+        let mut first = true;
+        for tracker in &evaluation.trackers {
+            if let Some(s) = tracker.sequences.iter().find(|s| s.name == name) {
+                let label = if first { name.to_string() } else { String::new() };
+                first = false;
+                rows.push((label, tracker.name.clone(), &s.metrics));
+            }
         }
     }
+    let mut first = true;
+    for tracker in evaluation.trackers.iter().filter(|t| t.is_complete()) {
+        let label = if first { "COMBINED".to_string() } else { String::new() };
+        first = false;
+        rows.push((label, tracker.name.clone(), &tracker.combined));
+    }
     rows
+}
+
+/// `note: COMBINED left out for T (sequences not evaluated: A, B)` per incomplete tracker.
+fn incomplete_notes(evaluation: &Evaluation) -> String {
+    let mut out = String::new();
+    for tracker in evaluation.trackers.iter().filter(|t| !t.is_complete()) {
+        let _ = writeln!(
+            out,
+            "note: COMBINED left out for {} (not evaluated: {})",
+            tracker.name,
+            tracker.failed.join(", ")
+        );
+    }
+    out
 }
 
 fn render_table(evaluation: &Evaluation, markdown: bool) -> String {
@@ -220,6 +246,7 @@ fn render_table(evaluation: &Evaluation, markdown: bool) -> String {
                 .collect();
             out.push_str(&line(&cells));
         }
+        out.push_str(&incomplete_notes(evaluation));
         return out;
     }
     let widths: Vec<usize> = (0..header.len())
@@ -248,6 +275,7 @@ fn render_table(evaluation: &Evaluation, markdown: bool) -> String {
         }
         out.push_str(&line(row));
     }
+    out.push_str(&incomplete_notes(evaluation));
     out
 }
 
@@ -270,7 +298,7 @@ fn render_csv(evaluation: &Evaluation) -> String {
             .sequences
             .iter()
             .map(|s| (s.name.as_str(), &s.metrics))
-            .chain(std::iter::once(("COMBINED", &tracker.combined)));
+            .chain(tracker.is_complete().then_some(("COMBINED", &tracker.combined)));
         for (sequence, metrics) in rows {
             let values: Vec<String> = fields(metrics)
                 .into_iter()
@@ -326,11 +354,18 @@ fn render_json(evaluation: &Evaluation) -> String {
                     format!("        {{\"name\": {}, \"metrics\": {}}}", json_string(&s.name), json_metrics(&s.metrics))
                 })
                 .collect();
+            // An incomplete tracker: `"combined": null` and the sequences not evaluated.
+            let combined = if tracker.is_complete() { json_metrics(&tracker.combined) } else { "null".into() };
+            let failed = if tracker.is_complete() {
+                String::new()
+            } else {
+                let names: Vec<String> = tracker.failed.iter().map(|n| json_string(n)).collect();
+                format!(",\n      \"not_evaluated\": [{}]", names.join(", "))
+            };
             format!(
-                "    {{\n      \"name\": {},\n      \"sequences\": [\n{}\n      ],\n      \"combined\": {}\n    }}",
+                "    {{\n      \"name\": {},\n      \"sequences\": [\n{}\n      ],\n      \"combined\": {combined}{failed}\n    }}",
                 json_string(&tracker.name),
                 sequences.join(",\n"),
-                json_metrics(&tracker.combined)
             )
         })
         .collect();
@@ -370,8 +405,10 @@ mod tests {
                     name: name.to_string(),
                     sequences: vec![SequenceResult { name: "S".into(), metrics: metrics.clone() }],
                     combined: metrics.clone(),
+                    failed: Vec::new(),
                 })
                 .collect(),
+            failures: Vec::new(),
         }
     }
 

@@ -293,11 +293,13 @@ pub fn detailed_csv(tracker: &TrackerResult) -> String {
 }
 
 /// Writes `DIR/<tracker>/pedestrian_summary.txt` and `pedestrian_detailed.csv` for every
-/// tracker, each file atomically.
+/// tracker whose sequences were all evaluated (both files hold COMBINED), each file
+/// atomically.
 pub fn write(dir: &Path, evaluation: &Evaluation) -> Result<(), EvalError> {
     let files: Vec<(std::path::PathBuf, String)> = evaluation
         .trackers
         .iter()
+        .filter(|t| t.is_complete())
         .flat_map(|t| {
             [
                 (dir.join(&t.name).join(SUMMARY_FILE), summary_txt(t)),
