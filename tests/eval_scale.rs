@@ -234,12 +234,10 @@ fn an_identity_component_too_large_names_the_metric_and_the_way_out() {
 
 #[test]
 fn a_failed_pair_leaves_the_other_trackers_complete() {
-    // Trackers `bad` (too large on BIG) and `good` (BIG and SMALL both fine).
+    // Trackers `bad` (an Identity component too large on BIG) and `good` (BIG and SMALL
+    // both fine).
     let dir = tempfile::tempdir().unwrap();
-    let n = 4100;
-    let big_gt: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,1,1\n")).collect();
-    let big_bad: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,-1,-1,-1\n")).collect();
-    sequence(dir.path(), "BIG", 1, &big_gt, &big_bad);
+    identity_chain(dir.path(), "BIG", 3000);
     let (small_gt, small_tracker, _) = grid_frame(1, 1, 10, 10);
     sequence(dir.path(), "SMALL", 1, &small_gt, &small_tracker);
     let results = dir.path().join("results");

@@ -453,6 +453,8 @@ pub struct Workspace {
     pub(crate) spare_bytes: Vec<u8>,
     pub(crate) spare_table: FrameTable,
     pub(crate) spare_rows: Vec<Row>,
+    /// The per-sequence pair budget; `None`: [`MAX_SEQUENCE_PAIRS`] (tests use a small one).
+    pub(crate) sequence_pairs: Option<usize>,
 }
 
 impl Workspace {
@@ -673,6 +675,7 @@ fn fill_sequence(
     sequence_data.source_rows.1.extend_from_slice(kept_tracker);
     sequence_data.nonzero.clear();
     sequence_data.values.clear();
+    let sequence_limit = work.sequence_pairs.unwrap_or(MAX_SEQUENCE_PAIRS);
     let sweep = &mut work.sweep;
     let pair_index = &mut work.pair_index;
     pair_index.clear();
@@ -717,11 +720,11 @@ fn fill_sequence(
                     limit: MAX_FRAME_PAIRS,
                 }));
             }
-            if sequence_data.nonzero.len() > MAX_SEQUENCE_PAIRS {
+            if sequence_data.nonzero.len() > sequence_limit {
                 return Err(too_large(MatchError::SequencePairs {
                     frame: t + 1,
                     pairs: sequence_data.nonzero.len(),
-                    limit: MAX_SEQUENCE_PAIRS,
+                    limit: sequence_limit,
                 }));
             }
         }
@@ -873,6 +876,27 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_sequence_over_its_pair_budget_fails_with_its_size_and_the_limit() {
+        // 3 frames of 20 identical gt and 20 identical tracker boxes: 400 pairs each.
+        let rows = |gt: bool| -> String {
+            (1..=3)
+                .flat_map(|f| (1..=20).map(move |i| (f, i)))
+                .map(|(f, i)| if gt { format!("{f},{i},0,0,10,10,1,1,1\n") } else { format!("{f},{i},0,0,10,10,1,-1,-1,-1\n") })
+                .collect()
+        };
+        let truth = gt(&rows(true), 3, Benchmark::Mot17);
+        let table = tracker(&rows(false), 3);
+        let mut work = Workspace { sequence_pairs: Some(1000), ..Workspace::default() };
+        let error = prepare(&truth, &table, Path::new("t.txt"), &mut work).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "t.txt: sequence S: too large to evaluate: more than 1000 overlapping box pairs in the sequence (1020 by frame 3)"
+        );
+        work.sequence_pairs = Some(1200);
+        assert_eq!(prepare(&truth, &table, Path::new("t.txt"), &mut work).unwrap().frame(2).entries().count(), 400);
     }
 
     #[test]

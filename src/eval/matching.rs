@@ -68,7 +68,7 @@ pub enum MatchError {
     },
     /// A sequence has more overlapping (gt, tracker) box pairs, over all its frames, than
     /// [`crate::eval::data::MAX_SEQUENCE_PAIRS`].
-    #[error("more than {limit} overlapping box pairs in the sequence (frames 1 to {frame} hold {pairs})")]
+    #[error("more than {limit} overlapping box pairs in the sequence ({pairs} by frame {frame})")]
     SequencePairs {
         /// The 1-based frame at which the budget ran out.
         frame: usize,
