@@ -253,9 +253,13 @@ fn a_failed_pair_leaves_the_other_trackers_complete() {
     let stdout = String::from_utf8_lossy(&output.stdout).to_string();
     assert_eq!(output.status.code(), Some(1), "{stderr}");
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
-    assert!(stderr.starts_with(&format!("error: {}: sequence BIG:", results.join("bad/BIG.txt").display())), "{stderr}");
+    assert!(
+        stderr.starts_with(&format!("error: {}: sequence BIG:", results.join("bad/BIG.txt").display())),
+        "{stderr}"
+    );
     let rows: Vec<Vec<&str>> = stdout.lines().map(|l| l.split_whitespace().collect()).collect();
-    let labelled = |first: &str, tracker: &str| rows.iter().filter(|r| r.len() > 2 && r[0] == first && r[1] == tracker).count();
+    let labelled =
+        |first: &str, tracker: &str| rows.iter().filter(|r| r.len() > 2 && r[0] == first && r[1] == tracker).count();
     // BIG: good only; SMALL: both; COMBINED: good only.
     assert_eq!((labelled("BIG", "good"), labelled("BIG", "bad")), (1, 0), "{stdout}");
     assert_eq!(labelled("SMALL", "bad"), 1, "{stdout}");

@@ -707,11 +707,8 @@ fn fill_sequence(
             sequence_data.values.extend(row.iter().map(|e| e.1));
             let gt_id = gt_ids[i];
             sequence_data.pair_slots.extend(row.iter().map(|e| pair_index.slot(gt_id, tracker_ids[e.0 as usize])));
-            let too_large = |cause| EvalError::Sequence {
-                path: tracker_path.to_path_buf(),
-                sequence: sequence.to_string(),
-                cause,
-            };
+            let too_large =
+                |cause| EvalError::Sequence { path: tracker_path.to_path_buf(), sequence: sequence.to_string(), cause };
             if sequence_data.nonzero.len() - frame_start > MAX_FRAME_PAIRS {
                 return Err(too_large(MatchError::FramePairs {
                     frame: t + 1,
@@ -881,12 +878,19 @@ mod tests {
     #[test]
     fn a_sequence_over_its_pair_budget_fails_with_its_size_and_the_limit() {
         // 3 frames of 20 identical gt and 20 identical tracker boxes: 400 pairs each.
-        let rows = |gt: bool| -> String {
-            (1..=3)
-                .flat_map(|f| (1..=20).map(move |i| (f, i)))
-                .map(|(f, i)| if gt { format!("{f},{i},0,0,10,10,1,1,1\n") } else { format!("{f},{i},0,0,10,10,1,-1,-1,-1\n") })
-                .collect()
-        };
+        let rows =
+            |gt: bool| -> String {
+                (1..=3)
+                    .flat_map(|f| (1..=20).map(move |i| (f, i)))
+                    .map(|(f, i)| {
+                        if gt {
+                            format!("{f},{i},0,0,10,10,1,1,1\n")
+                        } else {
+                            format!("{f},{i},0,0,10,10,1,-1,-1,-1\n")
+                        }
+                    })
+                    .collect()
+            };
         let truth = gt(&rows(true), 3, Benchmark::Mot17);
         let table = tracker(&rows(false), 3);
         let mut work = Workspace { sequence_pairs: Some(1000), ..Workspace::default() };

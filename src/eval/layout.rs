@@ -103,7 +103,7 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
         for name in requested {
             match crate::mot::catalog::sequence_name(name) {
                 Ok(name) => names.push(name),
-                Err(reason) => fail!(Sequences, "sequence {name:?}: {reason}"),
+                Err(reason) => fail!(Sequences, "sequence {}: {reason}", crate::mot::text::quote_str(name)),
             }
         }
         names.sort();
@@ -222,6 +222,13 @@ pub fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput
     }
 }
 
+/// A user-given name in a message: as it is when short and plain, else quoted and cut to
+/// [`crate::mot::text::QUOTE_CHARS`] characters.
+fn shown(name: &str) -> String {
+    let quoted = crate::mot::text::quote_str(name);
+    if quoted.len() == name.len() + 2 && !name.contains(char::is_whitespace) { name.to_string() } else { quoted }
+}
+
 /// Keeps the trackers named in `wanted` (all when empty); an unknown name is an error that
 /// lists the trackers there are.
 pub fn select_trackers(trackers: Vec<TrackerInput>, wanted: &[String], results: &Path) -> Result<Vec<TrackerInput>> {
@@ -235,7 +242,7 @@ pub fn select_trackers(trackers: Vec<TrackerInput>, wanted: &[String], results: 
         fail!(
             Results,
             "tracker {} not found: no results for {} in {}{}; the trackers there are {}",
-            unknown.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "),
+            unknown.iter().map(|s| shown(s)).collect::<Vec<_>>().join(", "),
             if unknown.len() == 1 { "it" } else { "them" },
             results.display(),
             did_you_mean(&suggestions),
@@ -248,6 +255,14 @@ pub fn select_trackers(trackers: Vec<TrackerInput>, wanted: &[String], results: 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_long_tracker_name_is_quoted_short() {
+        let long = "x".repeat(100_000);
+        let error = select_trackers(Vec::new(), std::slice::from_ref(&long), Path::new("r")).unwrap_err();
+        let text = error.to_string();
+        assert!(text.len() < 300 && text.starts_with(&format!("tracker \"{}\"...", "x".repeat(80))), "{text}");
+    }
 
     fn touch(path: &Path, text: &str) {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();

@@ -135,19 +135,19 @@ pub fn read(path: &Path) -> Result<Option<Contents>> {
     if complete_len == 0 {
         // Nothing, or the torn start of the header this program writes first.
         let start = format!("{{\"header\":{{\"mottrack_tune\":{VERSION},");
-        let torn_header = bytes.len() > 2 && (start.as_bytes().starts_with(&bytes) || bytes.starts_with(start.as_bytes()));
+        let torn_header =
+            bytes.len() > 2 && (start.as_bytes().starts_with(&bytes) || bytes.starts_with(start.as_bytes()));
         if bytes.is_empty() || torn_header {
             return Ok(None);
         }
         return Err(not_a_journal(1, &"its first line is not a header"));
     }
-    let text = std::str::from_utf8(&bytes[..complete_len]).map_err(|e| {
-        not_a_journal(crate::mot::text::line_of(&bytes, e.valid_up_to()), &"not UTF-8 text")
-    })?;
+    let text = std::str::from_utf8(&bytes[..complete_len])
+        .map_err(|e| not_a_journal(crate::mot::text::line_of(&bytes, e.valid_up_to()), &"not UTF-8 text"))?;
     let mut lines = text.lines().enumerate();
     let Some((_, first)) = lines.next() else { return Ok(None) };
-    let header: HeaderLine = serde_json::from_str(first)
-        .map_err(|e| not_a_journal(1, &format!("its first line is not a header: {e}")))?;
+    let header: HeaderLine =
+        serde_json::from_str(first).map_err(|e| not_a_journal(1, &format!("its first line is not a header: {e}")))?;
     let mut records = BTreeMap::new();
     for (index, line) in lines {
         let record: TrialRecord = serde_json::from_str(line)
