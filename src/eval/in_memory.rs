@@ -91,7 +91,7 @@ fn evaluate_table(
     work: &mut Workspace,
 ) -> Result<Metrics, EvalError> {
     let mut sequence = std::mem::take(&mut work.spare_sequence);
-    let result = prepare_into(gt, table, origin, work, &mut sequence).map_err(EvalError::from).and_then(|()| {
+    let result = prepare_into(gt, table, origin, work, &mut sequence).and_then(|()| {
         evaluate_sequence(&sequence, metrics, work).map_err(|cause| EvalError::Sequence {
             path: origin.to_path_buf(),
             sequence: gt.sequence.clone(),

@@ -81,7 +81,7 @@ pub enum MatchError {
     /// [`crate::eval::identity::MAX_CELLS`] (its dense cost matrix would not fit).
     #[error(
         "Identity needs a {rows} x {cols} assignment of co-occurring ids that cannot be split into independent parts, more than the limit of {limit} cells ({} MiB); leave Identity out with --metrics clear,hota",
-        limit * 8 >> 20
+        (limit * 8) >> 20
     )]
     IdentityTooLarge {
         /// Gt ids of the component.
