@@ -121,12 +121,13 @@ fn twenty_thousand_gt_and_tracker_ids_fit_in_1_gib() {
     check_perfect(dir.path(), &ious, &output);
 }
 
-/// Runs the scene with a `BIG` sequence (one frame: `gt`, `tracker`) and a small one, and
+/// Runs the scene with a `BIG` sequence (`gt`, `tracker`) and a small one, and
 /// returns stderr, checking exit status 1, no panic, SMALL evaluated and reported, and no
 /// COMBINED row or TrackEval files for the tracker that has a failed sequence.
 fn eval_failing(gt: &str, tracker: &str) -> (String, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
-    sequence(dir.path(), "BIG", 1, gt, tracker);
+    let frames = gt.lines().filter_map(|l| l.split(',').next()?.parse::<usize>().ok()).max().unwrap_or(1);
+    sequence(dir.path(), "BIG", frames, gt, tracker);
     let (small_gt, small_tracker, _) = grid_frame(1, 1, 10, 10);
     sequence(dir.path(), "SMALL", 1, &small_gt, &small_tracker);
     let output = eval_capped(dir.path());
@@ -147,7 +148,7 @@ fn eval_failing(gt: &str, tracker: &str) -> (String, std::path::PathBuf) {
 #[test]
 fn a_frame_with_too_many_overlapping_pairs_fails_alone_with_its_size_and_the_limit() {
     // 4100 identical gt boxes and 4100 identical tracker boxes in one frame: every one of
-    // the 4100^2 pairs overlaps, more than the limit of 2^23 stored pairs per frame.
+    // the 4100^2 pairs overlaps, more than the limit of 2^21 stored pairs per frame.
     let n = 4100;
     let gt: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,1,1\n")).collect();
     let tracker: String = (1..=n).map(|id| format!("1,{id},10,10,20,40,1,-1,-1,-1\n")).collect();
@@ -155,7 +156,7 @@ fn a_frame_with_too_many_overlapping_pairs_fails_alone_with_its_size_and_the_lim
     assert_eq!(
         stderr.trim_end(),
         format!(
-            "error: {}: sequence BIG: too large to evaluate: frame 1: more than 8388608 overlapping box pairs (4100 gt x 4100 tracker boxes)",
+            "error: {}: sequence BIG: too large to evaluate: frame 1: more than 2097152 overlapping box pairs (4100 gt x 4100 tracker boxes)",
             big.display()
         )
     );
@@ -268,4 +269,29 @@ fn a_failed_pair_leaves_the_other_trackers_complete() {
     assert!(stdout.contains("COMBINED left out for bad"), "{stdout}");
     assert!(dir.path().join("te/good/pedestrian_summary.txt").exists());
     assert!(!dir.path().join("te/bad").exists());
+}
+
+#[test]
+fn a_sequence_over_its_pair_budget_fails_alone_under_1_gib() {
+    // 8 frames of 1400 identical gt boxes and 1400 identical tracker boxes, the same ids in
+    // every frame: 1 960 000 overlapping box pairs per frame (under the frame limit) and
+    // 1 960 000 id pairs, 4 units each: the budget of 2^24 units runs out in frame 5, at
+    // the first whole gt row past 2^24 - 7 840 000 = 8 937 216 box pairs: 6384 x 1400.
+    let n = 1400;
+    let rows = |gt: bool| -> String {
+        (1..=8)
+            .flat_map(|f| (1..=n).map(move |id| (f, id)))
+            .map(|(f, id)| {
+                if gt { format!("{f},{id},10,10,20,40,1,1,1\n") } else { format!("{f},{id},10,10,20,40,1,-1,-1,-1\n") }
+            })
+            .collect()
+    };
+    let (stderr, big) = eval_failing(&rows(true), &rows(false));
+    assert_eq!(
+        stderr.trim_end(),
+        format!(
+            "error: {}: sequence BIG: too large to evaluate: more than 16777216 units of overlapping box pairs and id pairs in the sequence (frame 5: 8937600 box pairs + 4 x 1960000 id pairs)",
+            big.display()
+        )
+    );
 }

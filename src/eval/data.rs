@@ -423,12 +423,21 @@ impl GroundTruth {
 
 /// Most overlapping (gt, tracker) box pairs stored for one frame (16 bytes each); a frame
 /// with more fails its sequence with a message instead of exhausting memory. A frame of
-/// 2900 boxes that all overlap each other stays under it.
-pub const MAX_FRAME_PAIRS: usize = 1 << 23;
+/// 1400 boxes that all overlap each other stays under it (real frames hold far fewer
+/// pairs); it is below [`MAX_SEQUENCE_PAIRS`] even when every pair is a new id pair.
+pub const MAX_FRAME_PAIRS: usize = 1 << 21;
 
-/// Most overlapping (gt, tracker) box pairs stored for one sequence, over all its frames; a
-/// sequence with more fails (alone) with [`MatchError::SequencePairs`].
-pub const MAX_SEQUENCE_PAIRS: usize = 1 << 26;
+/// The memory budget of one sequence, in units of about 32 bytes: each stored overlapping
+/// box pair costs 1 and each distinct (gt id, tracker id) pair [`ID_PAIR_UNITS`] (the
+/// metrics keep several counts per id pair). 2^24 units keep an evaluation under about
+/// 1 GiB of address space; a sequence over budget fails (alone) with
+/// [`MatchError::SequencePairs`] as soon as it is reached, before more is allocated.
+/// Measured: 64 frames of 160 000 pairs (10.2 M pairs, 160 000 id pairs) use 329 MB; one
+/// frame of 7.84 M pairs that are all distinct id pairs used 1.19 GB.
+pub const MAX_SEQUENCE_PAIRS: usize = 1 << 24;
+
+/// What one distinct id pair counts against [`MAX_SEQUENCE_PAIRS`].
+pub const ID_PAIR_UNITS: usize = 4;
 
 /// Longest sequence (frames) whose per-frame buffers a [`Workspace`] keeps for the next one.
 pub const MAX_RECYCLED_FRAMES: usize = 1 << 16;
@@ -453,7 +462,7 @@ pub struct Workspace {
     pub(crate) spare_bytes: Vec<u8>,
     pub(crate) spare_table: FrameTable,
     pub(crate) spare_rows: Vec<Row>,
-    /// The per-sequence pair budget; `None`: [`MAX_SEQUENCE_PAIRS`] (tests use a small one).
+    /// The per-sequence budget; `None`: [`MAX_SEQUENCE_PAIRS`] (tests use a small one).
     pub(crate) sequence_pairs: Option<usize>,
 }
 
@@ -717,10 +726,12 @@ fn fill_sequence(
                     limit: MAX_FRAME_PAIRS,
                 }));
             }
-            if sequence_data.nonzero.len() > sequence_limit {
+            let (pairs, id_pairs) = (sequence_data.nonzero.len(), pair_index.pairs().len());
+            if pairs + ID_PAIR_UNITS * id_pairs > sequence_limit {
                 return Err(too_large(MatchError::SequencePairs {
                     frame: t + 1,
-                    pairs: sequence_data.nonzero.len(),
+                    pairs,
+                    id_pairs,
                     limit: sequence_limit,
                 }));
             }
@@ -893,13 +904,14 @@ mod tests {
             };
         let truth = gt(&rows(true), 3, Benchmark::Mot17);
         let table = tracker(&rows(false), 3);
-        let mut work = Workspace { sequence_pairs: Some(1000), ..Workspace::default() };
+        // Ids 1..=20 in every frame: 400 id pairs, 4 units each, from frame 1 on.
+        let mut work = Workspace { sequence_pairs: Some(2700), ..Workspace::default() };
         let error = prepare(&truth, &table, Path::new("t.txt"), &mut work).unwrap_err();
         assert_eq!(
             error.to_string(),
-            "t.txt: sequence S: too large to evaluate: more than 1000 overlapping box pairs in the sequence (1020 by frame 3)"
+            "t.txt: sequence S: too large to evaluate: more than 2700 units of overlapping box pairs and id pairs in the sequence (frame 3: 1120 box pairs + 4 x 400 id pairs)"
         );
-        work.sequence_pairs = Some(1200);
+        work.sequence_pairs = Some(2800);
         assert_eq!(prepare(&truth, &table, Path::new("t.txt"), &mut work).unwrap().frame(2).entries().count(), 400);
     }
 

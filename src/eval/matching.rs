@@ -66,15 +66,20 @@ pub enum MatchError {
         /// The limit on its overlapping pairs.
         limit: usize,
     },
-    /// A sequence has more overlapping (gt, tracker) box pairs, over all its frames, than
-    /// [`crate::eval::data::MAX_SEQUENCE_PAIRS`].
-    #[error("more than {limit} overlapping box pairs in the sequence ({pairs} by frame {frame})")]
+    /// A sequence's overlapping box pairs and distinct id pairs, over all its frames, are
+    /// over the budget [`crate::eval::data::MAX_SEQUENCE_PAIRS`].
+    #[error(
+        "more than {limit} units of overlapping box pairs and id pairs in the sequence (frame {frame}: {pairs} box pairs + {} x {id_pairs} id pairs)",
+        crate::eval::data::ID_PAIR_UNITS
+    )]
     SequencePairs {
         /// The 1-based frame at which the budget ran out.
         frame: usize,
-        /// The pairs stored up to and including that frame.
+        /// The box pairs stored until then.
         pairs: usize,
-        /// The limit on the sequence's overlapping pairs.
+        /// The distinct (gt id, tracker id) pairs until then.
+        id_pairs: usize,
+        /// The budget.
         limit: usize,
     },
     /// A connected component of Identity's co-occurring id pairs is larger than
