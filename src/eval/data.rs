@@ -4,6 +4,7 @@
 //! (tracker, sequence). Metrics only ever see a [`Sequence`].
 
 use crate::error::InputError;
+use crate::eval::EvalError;
 use crate::eval::benchmark::{Benchmark, PEDESTRIAN, VALID_CLASSES};
 use crate::eval::id_pairs::PairIndex;
 use crate::eval::matching::{MatchError, Matcher};
@@ -422,8 +423,21 @@ impl GroundTruth {
 
 /// Most overlapping (gt, tracker) box pairs stored for one frame (16 bytes each); a frame
 /// with more fails its sequence with a message instead of exhausting memory. A frame of
-/// 2900 boxes that all overlap each other stays under it.
-pub const MAX_FRAME_PAIRS: usize = 1 << 23;
+/// 1400 boxes that all overlap each other stays under it (real frames hold far fewer
+/// pairs); it is below [`MAX_SEQUENCE_PAIRS`] even when every pair is a new id pair.
+pub const MAX_FRAME_PAIRS: usize = 1 << 21;
+
+/// The memory budget of one sequence, in units of about 32 bytes: each stored overlapping
+/// box pair costs 1 and each distinct (gt id, tracker id) pair [`ID_PAIR_UNITS`] (the
+/// metrics keep several counts per id pair). 2^24 units keep an evaluation under about
+/// 1 GiB of address space; a sequence over budget fails (alone) with
+/// [`MatchError::SequencePairs`] as soon as it is reached, before more is allocated.
+/// Measured: 64 frames of 160 000 pairs (10.2 M pairs, 160 000 id pairs) use 329 MB; one
+/// frame of 7.84 M pairs that are all distinct id pairs used 1.19 GB.
+pub const MAX_SEQUENCE_PAIRS: usize = 1 << 24;
+
+/// What one distinct id pair counts against [`MAX_SEQUENCE_PAIRS`].
+pub const ID_PAIR_UNITS: usize = 4;
 
 /// Longest sequence (frames) whose per-frame buffers a [`Workspace`] keeps for the next one.
 pub const MAX_RECYCLED_FRAMES: usize = 1 << 16;
@@ -448,6 +462,8 @@ pub struct Workspace {
     pub(crate) spare_bytes: Vec<u8>,
     pub(crate) spare_table: FrameTable,
     pub(crate) spare_rows: Vec<Row>,
+    /// The per-sequence budget; `None`: [`MAX_SEQUENCE_PAIRS`] (tests use a small one).
+    pub(crate) sequence_pairs: Option<usize>,
 }
 
 impl Workspace {
@@ -500,7 +516,7 @@ pub fn prepare(
     tracker: &FrameTable,
     tracker_path: &Path,
     work: &mut Workspace,
-) -> Result<Sequence, InputError> {
+) -> Result<Sequence, EvalError> {
     let mut sequence = Sequence::default();
     prepare_into(gt, tracker, tracker_path, work, &mut sequence)?;
     Ok(sequence)
@@ -513,7 +529,7 @@ pub fn prepare_into(
     tracker_path: &Path,
     work: &mut Workspace,
     out: &mut Sequence,
-) -> Result<(), InputError> {
+) -> Result<(), EvalError> {
     let sequence = gt.sequence.as_str();
     let tracker_duplicate = first_duplicate(tracker);
     let duplicate_error = |path: &Path, who: &str, d: &Duplicate| {
@@ -529,10 +545,10 @@ pub fn prepare_into(
     };
     match (&tracker_duplicate, &gt.duplicate) {
         (Some(k), Some(g)) if g.frame < k.frame => {
-            return Err(duplicate_error(&gt.path, "ground-truth has", g));
+            return Err(duplicate_error(&gt.path, "ground-truth has", g).into());
         }
-        (Some(k), _) => return Err(duplicate_error(tracker_path, "tracker predicts", k)),
-        (None, Some(g)) => return Err(duplicate_error(&gt.path, "ground-truth has", g)),
+        (Some(k), _) => return Err(duplicate_error(tracker_path, "tracker predicts", k).into()),
+        (None, Some(g)) => return Err(duplicate_error(&gt.path, "ground-truth has", g).into()),
         (None, None) => {}
     }
     if tracker.num_frames() != gt.num_frames() {
@@ -543,7 +559,8 @@ pub fn prepare_into(
                 tracker.num_frames(),
                 gt.num_frames()
             ),
-        ));
+        )
+        .into());
     }
 
     let mut tracker_corners = std::mem::take(&mut work.tracker_corners);
@@ -562,10 +579,11 @@ pub fn prepare_into(
         &tracker_corners,
         &mut kept_tracker,
         &mut kept_tracker_offsets,
-    );
-    if result.is_ok() {
-        fill_sequence(gt, tracker, tracker_path, work, &tracker_corners, &kept_tracker, &kept_tracker_offsets, out)?;
-    }
+    )
+    .map_err(EvalError::from)
+    .and_then(|()| {
+        fill_sequence(gt, tracker, tracker_path, work, &tracker_corners, &kept_tracker, &kept_tracker_offsets, out)
+    });
     (work.tracker_corners, work.kept_tracker, work.kept_tracker_offsets) =
         (tracker_corners, kept_tracker, kept_tracker_offsets);
     result
@@ -647,7 +665,7 @@ fn fill_sequence(
     kept_tracker: &[u32],
     kept_tracker_offsets: &[usize],
     out: &mut Sequence,
-) -> Result<(), InputError> {
+) -> Result<(), EvalError> {
     let sequence = gt.sequence.as_str();
     let ids = IdIndex::new(kept_tracker.iter().map(|&i| tracker.rows[i as usize].id));
     let sequence_data = out;
@@ -666,6 +684,7 @@ fn fill_sequence(
     sequence_data.source_rows.1.extend_from_slice(kept_tracker);
     sequence_data.nonzero.clear();
     sequence_data.values.clear();
+    let sequence_limit = work.sequence_pairs.unwrap_or(MAX_SEQUENCE_PAIRS);
     let sweep = &mut work.sweep;
     let pair_index = &mut work.pair_index;
     pair_index.clear();
@@ -684,7 +703,8 @@ fn fill_sequence(
                     gt_rows.len(),
                     u32::MAX
                 ),
-            ));
+            )
+            .into());
         }
         sweep.set_tracker(tracker_rows.iter().map(|&k| tracker_corners[k as usize]));
         let frame_start = sequence_data.nonzero.len();
@@ -696,15 +716,24 @@ fn fill_sequence(
             sequence_data.values.extend(row.iter().map(|e| e.1));
             let gt_id = gt_ids[i];
             sequence_data.pair_slots.extend(row.iter().map(|e| pair_index.slot(gt_id, tracker_ids[e.0 as usize])));
+            let too_large =
+                |cause| EvalError::Sequence { path: tracker_path.to_path_buf(), sequence: sequence.to_string(), cause };
             if sequence_data.nonzero.len() - frame_start > MAX_FRAME_PAIRS {
-                return Err(InputError::file(
-                    tracker_path,
-                    format!(
-                        "sequence {sequence}, frame {}: too large to evaluate: more than {MAX_FRAME_PAIRS} overlapping box pairs ({} gt x {m} tracker boxes)",
-                        t + 1,
-                        gt_rows.len()
-                    ),
-                ));
+                return Err(too_large(MatchError::FramePairs {
+                    frame: t + 1,
+                    gt: gt_rows.len(),
+                    tracker: m,
+                    limit: MAX_FRAME_PAIRS,
+                }));
+            }
+            let (pairs, id_pairs) = (sequence_data.nonzero.len(), pair_index.pairs().len());
+            if pairs + ID_PAIR_UNITS * id_pairs > sequence_limit {
+                return Err(too_large(MatchError::SequencePairs {
+                    frame: t + 1,
+                    pairs,
+                    id_pairs,
+                    limit: sequence_limit,
+                }));
             }
         }
     }
@@ -855,6 +884,35 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_sequence_over_its_pair_budget_fails_with_its_size_and_the_limit() {
+        // 3 frames of 20 identical gt and 20 identical tracker boxes: 400 pairs each.
+        let rows =
+            |gt: bool| -> String {
+                (1..=3)
+                    .flat_map(|f| (1..=20).map(move |i| (f, i)))
+                    .map(|(f, i)| {
+                        if gt {
+                            format!("{f},{i},0,0,10,10,1,1,1\n")
+                        } else {
+                            format!("{f},{i},0,0,10,10,1,-1,-1,-1\n")
+                        }
+                    })
+                    .collect()
+            };
+        let truth = gt(&rows(true), 3, Benchmark::Mot17);
+        let table = tracker(&rows(false), 3);
+        // Ids 1..=20 in every frame: 400 id pairs, 4 units each, from frame 1 on.
+        let mut work = Workspace { sequence_pairs: Some(2700), ..Workspace::default() };
+        let error = prepare(&truth, &table, Path::new("t.txt"), &mut work).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "t.txt: sequence S: too large to evaluate: more than 2700 units of overlapping box pairs and id pairs in the sequence (frame 3: 1120 box pairs + 4 x 400 id pairs)"
+        );
+        work.sequence_pairs = Some(2800);
+        assert_eq!(prepare(&truth, &table, Path::new("t.txt"), &mut work).unwrap().frame(2).entries().count(), 400);
     }
 
     #[test]

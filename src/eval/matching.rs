@@ -53,6 +53,49 @@ pub enum MatchError {
         /// The limit on `rows * cols`.
         limit: usize,
     },
+    /// A frame has more overlapping (gt, tracker) box pairs than
+    /// [`crate::eval::data::MAX_FRAME_PAIRS`].
+    #[error("frame {frame}: more than {limit} overlapping box pairs ({gt} gt x {tracker} tracker boxes)")]
+    FramePairs {
+        /// The 1-based frame.
+        frame: usize,
+        /// Its gt boxes.
+        gt: usize,
+        /// Its tracker boxes.
+        tracker: usize,
+        /// The limit on its overlapping pairs.
+        limit: usize,
+    },
+    /// A sequence's overlapping box pairs and distinct id pairs, over all its frames, are
+    /// over the budget [`crate::eval::data::MAX_SEQUENCE_PAIRS`].
+    #[error(
+        "more than {limit} units of overlapping box pairs and id pairs in the sequence (frame {frame}: {pairs} box pairs + {} x {id_pairs} id pairs)",
+        crate::eval::data::ID_PAIR_UNITS
+    )]
+    SequencePairs {
+        /// The 1-based frame at which the budget ran out.
+        frame: usize,
+        /// The box pairs stored until then.
+        pairs: usize,
+        /// The distinct (gt id, tracker id) pairs until then.
+        id_pairs: usize,
+        /// The budget.
+        limit: usize,
+    },
+    /// A connected component of Identity's co-occurring id pairs is larger than
+    /// [`crate::eval::identity::MAX_CELLS`] (its dense cost matrix would not fit).
+    #[error(
+        "Identity needs a {rows} x {cols} assignment of co-occurring ids that cannot be split into independent parts, more than the limit of {limit} cells ({} MiB); leave Identity out with --metrics clear,hota",
+        (limit * 8) >> 20
+    )]
+    IdentityTooLarge {
+        /// Gt ids of the component.
+        rows: usize,
+        /// Tracker ids of the component.
+        cols: usize,
+        /// The limit on `rows * cols`.
+        limit: usize,
+    },
 }
 
 /// One positive score: component root (filled in by the matcher), row, column, score.
