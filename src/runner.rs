@@ -188,6 +188,22 @@ pub enum RunError {
         .0.display()
     )]
     MixedResults(PathBuf),
+    /// `--force` would leave result files of sequences this run does not know beside the new
+    /// `config.toml`, which would then describe them wrongly.
+    #[error(
+        "{}: --force replaces only the results of this run's sequences, and {} {} results of other sequences \
+         (another split or a renamed sequence) that the new config.toml would not describe: move them away, or \
+         choose another --out",
+        .dir.display(),
+        .files.iter().map(|f| f.file_name().unwrap_or_default().to_string_lossy().into_owned()).collect::<Vec<_>>().join(", "),
+        if .files.len() == 1 { "holds" } else { "hold" }
+    )]
+    ForeignResults {
+        /// The variant folder.
+        dir: PathBuf,
+        /// The files that look like results.
+        files: Vec<PathBuf>,
+    },
     /// Another run holds the results folder, or its lock could not be taken.
     #[error(transparent)]
     Locked(#[from] LockError),
@@ -403,6 +419,12 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
                 return Err(RunError::MixedResults(dir));
             }
             to_clear.push(dir);
+        }
+    }
+    for dir in &to_clear {
+        let foreign = foreign_results(dir, &names);
+        if !foreign.is_empty() {
+            return Err(RunError::ForeignResults { dir: dir.clone(), files: foreign });
         }
     }
     for dir in to_clear {
@@ -695,10 +717,46 @@ fn in_order_of<T: Sync, R: Send>(order: &[usize], items: &[T], work: impl Fn(&T)
     results.into_iter().filter_map(|slot| slot.into_inner().unwrap_or_else(|e| e.into_inner())).collect()
 }
 
-/// Whether `dir` holds result files (of `names`) and a `config.toml` that differs from `text`.
+/// Whether `dir` holds result files (of `names`, or other files that look like results:
+/// [`foreign_results`]) and a `config.toml` that differs from `text`.
 fn holds_other_results(dir: &Path, text: &str, names: &BTreeSet<String>) -> bool {
     let Ok(existing) = std::fs::read_to_string(dir.join(CONFIG_FILE)) else { return false };
-    existing != text && result_files(dir, names).next().is_some()
+    existing != text && (result_files(dir, names).next().is_some() || !foreign_results(dir, names).is_empty())
+}
+
+/// The regular, visible `*.txt` files of `dir` other than those of `names` whose first line
+/// reads as a MOTChallenge row (at least six comma-separated numbers): results of sequences
+/// this run does not know (another split, a renamed sequence), which a new `config.toml`
+/// would wrongly describe. A user's `notes.txt` is not one.
+fn foreign_results(dir: &Path, names: &BTreeSet<String>) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return Vec::new() };
+    let mut found: Vec<PathBuf> = entries
+        .flatten()
+        .filter(|entry| {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            name.ends_with(".txt")
+                && !name.starts_with('.')
+                && !names.contains(&name)
+                && entry.file_type().is_ok_and(|t| t.is_file())
+                && looks_like_results(&entry.path())
+        })
+        .map(|entry| entry.path())
+        .collect();
+    found.sort();
+    found
+}
+
+/// Whether the first line of `path` (read from its first 4 KiB) is at least six
+/// comma-separated numbers.
+fn looks_like_results(path: &Path) -> bool {
+    use std::io::Read;
+    let mut head = [0_u8; 4096];
+    let Ok(mut file) = std::fs::File::open(path) else { return false };
+    let Ok(n) = file.read(&mut head) else { return false };
+    let text = String::from_utf8_lossy(&head[..n]);
+    let first = text.lines().next().unwrap_or("");
+    let fields: Vec<&str> = first.split(',').map(str::trim).collect();
+    fields.len() >= 6 && fields.iter().all(|f| f.parse::<f64>().is_ok())
 }
 
 /// The files of `names` in `dir` that are regular files (links are not followed).

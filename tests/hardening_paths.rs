@@ -690,3 +690,31 @@ fn run_help_names_the_report_sub_folders_as_they_are_made() {
     assert!(help.contains("last two components of the split folder"), "{help}");
     assert!(!help.contains("<BENCH>-<split>"), "{help}");
 }
+
+#[test]
+fn results_of_sequences_the_run_does_not_know_are_never_put_under_another_config() {
+    // out/sort holds sort's results of the B split; a run of a changed sort config on another
+    // split (its only sequence O-01) must not leave them beside its config.toml.
+    let data = fixture();
+    data.sequence("C", "train", "O-01", true);
+    assert!(run(&data, &[]).status.success());
+    let old = std::fs::read(data.path("out/sort/S-01.txt")).unwrap();
+    let changed = mottrack::track::config::BUILT_IN.iter().find(|(n, _)| *n == "sort").unwrap().1;
+    let changed = changed.replacen("max_age = 1", "max_age = 5", 1);
+    assert!(changed.contains("max_age = 5"), "the sort config has max_age = 1");
+    std::fs::write(data.path("sortB.toml"), changed).unwrap();
+    let other = |extra: &[&str]| {
+        let mut args = vec!["run", "--mot-dir", "data/C/train", "--config", "sortB.toml", "--no-eval", "--out", "out"];
+        args.extend_from_slice(extra);
+        data.mottrack(&args).output().unwrap()
+    };
+    let output = other(&[]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr_of(&output));
+    assert!(stderr_of(&output).contains("holds results of a different config"), "{}", stderr_of(&output));
+    let output = other(&["--force"]);
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("S-01.txt, S-02.txt hold results of other sequences"), "{stderr}");
+    assert_eq!(std::fs::read(data.path("out/sort/S-01.txt")).unwrap(), old, "nothing replaced");
+    assert!(!data.path("out/sort/O-01.txt").exists(), "nothing written");
+}
