@@ -92,13 +92,15 @@ fn a_torn_journal_resumes_without_running_a_trial_twice() {
     let args = ["--sampler", "tpe", "--trials", "14", "--tpe-batch", "2", "--seed", "9", "--seq", "SYNTH-02"];
     let board = tune(&space, &whole, &args);
 
-    // The journal as a run killed while writing its 7th trial line leaves it.
+    // The journal as a run killed while writing its 7th trial line leaves it, padded with NUL
+    // bytes as a power loss can leave a file.
     let resumed = dir.path().join("resumed");
     std::fs::create_dir_all(&resumed).unwrap();
     let text = read(&whole.join("journal.jsonl"));
     let lines: Vec<&str> = text.lines().collect();
     let mut torn: String = lines[..7].iter().map(|l| format!("{l}\n")).collect();
     torn.push_str(&lines[7][..lines[7].len() / 2]);
+    torn.push_str("\0\0\0\0\0\0\0\0");
     std::fs::write(resumed.join("journal.jsonl"), &torn).unwrap();
 
     let output =
@@ -444,7 +446,7 @@ fn a_file_that_is_not_a_journal_is_refused_and_left_alone() {
     let output = tune_with_journal(dir.path(), Path::new("/dev/zero"));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
-    assert!(stderr.starts_with("error: /dev/zero:1: binary data"), "{stderr}");
+    assert!(stderr.starts_with("error: /dev/zero:1: a line longer than 1048576 bytes"), "{stderr}");
     let folder = dir.path().join("jd");
     std::fs::create_dir(&folder).unwrap();
     let output = tune_with_journal(dir.path(), &folder);

@@ -121,10 +121,11 @@ pub fn read(path: &Path) -> Result<Option<Contents>> {
     if std::fs::symlink_metadata(path).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound) {
         return Ok(None);
     }
-    let mut bytes = Vec::new();
-    crate::mot::text::read_into(path, &mut bytes, |e| format!("cannot read journal: {e}"))
-        .map_err(|e| TuneError::Journal(e.to_string()))?;
+    let bytes = read_bounded(path)?;
     let complete_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    // The text readers' rules apply to the complete lines; a torn last line (a run killed
+    // mid-write, often padded with NUL bytes after a power loss) is cut, not refused.
+    crate::mot::text::check(path, &bytes[..complete_len]).map_err(|e| TuneError::Journal(e.to_string()))?;
     let torn = complete_len < bytes.len();
     let not_a_journal = |line: usize, why: &dyn std::fmt::Display| {
         TuneError::Journal(format!(
@@ -167,6 +168,40 @@ pub fn read(path: &Path) -> Result<Option<Contents>> {
         records.insert(record.trial, record);
     }
     Ok(Some(Contents { header: header.header, records, complete_len: complete_len as u64, torn }))
+}
+
+/// The bytes of the journal at `path`, read in chunks: an unfinished last line longer than
+/// [`crate::mot::text::MAX_LINE_BYTES`] (an endless line, `/dev/zero`) fails at once.
+fn read_bounded(path: &Path) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let io = |e: std::io::Error| TuneError::Journal(format!("{}: cannot read journal: {e}", path.display()));
+    if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+        fail!(Journal, "{}: cannot read journal: is a folder, not a file", path.display());
+    }
+    let mut file = std::fs::File::open(path).map_err(io)?;
+    let mut bytes = Vec::new();
+    let mut chunk = vec![0_u8; 64 * 1024];
+    let mut line_start = 0;
+    loop {
+        let n = file.read(&mut chunk).map_err(io)?;
+        if n == 0 {
+            return Ok(bytes);
+        }
+        let from = bytes.len();
+        bytes.extend_from_slice(&chunk[..n]);
+        if let Some(last) = bytes[from..].iter().rposition(|&b| b == b'\n') {
+            line_start = from + last + 1;
+        }
+        if bytes.len() - line_start > crate::mot::text::MAX_LINE_BYTES {
+            fail!(
+                Journal,
+                "{}:{}: a line longer than {} bytes: not a mottrack tune journal",
+                path.display(),
+                crate::mot::text::line_of(&bytes, line_start),
+                crate::mot::text::MAX_LINE_BYTES
+            );
+        }
+    }
 }
 
 /// An open journal that trial lines are appended to.
