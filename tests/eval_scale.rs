@@ -249,6 +249,9 @@ fn a_failed_pair_leaves_the_other_trackers_complete() {
     std::fs::rename(results.join("BIG.txt"), results.join("bad/BIG.txt")).unwrap();
     std::fs::write(results.join("good/BIG.txt"), "1,1,10,10,20,40,1,-1,-1,-1\n").unwrap();
     std::fs::remove_file(results.join("SMALL.txt")).unwrap();
+    // TrackEval's files of an earlier evaluation of `bad` must not pass for this one's.
+    std::fs::create_dir_all(dir.path().join("te/bad")).unwrap();
+    std::fs::write(dir.path().join("te/bad/pedestrian_summary.txt"), "HOTA\n99\n").unwrap();
     let output = eval_capped(dir.path());
     let stderr = String::from_utf8_lossy(&output.stderr).to_string();
     let stdout = String::from_utf8_lossy(&output.stdout).to_string();
@@ -268,7 +271,8 @@ fn a_failed_pair_leaves_the_other_trackers_complete() {
     assert_eq!(labelled("COMBINED", "good"), 1, "{stdout}");
     assert!(stdout.contains("COMBINED left out for bad"), "{stdout}");
     assert!(dir.path().join("te/good/pedestrian_summary.txt").exists());
-    assert!(!dir.path().join("te/bad").exists());
+    assert!(!dir.path().join("te/bad/pedestrian_summary.txt").exists(), "the stale file is removed");
+    assert!(!dir.path().join("te/bad/pedestrian_detailed.csv").exists());
 }
 
 #[test]

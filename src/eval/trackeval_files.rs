@@ -294,8 +294,17 @@ pub fn detailed_csv(tracker: &TrackerResult) -> String {
 
 /// Writes `DIR/<tracker>/pedestrian_summary.txt` and `pedestrian_detailed.csv` for every
 /// tracker whose sequences were all evaluated (both files hold COMBINED), each file
-/// atomically.
+/// atomically. For a tracker that was not (a sequence failed), those two files of an earlier
+/// evaluation are removed (regular files only), so that none is left to pass for this one's.
 pub fn write(dir: &Path, evaluation: &Evaluation) -> Result<(), EvalError> {
+    for tracker in evaluation.trackers.iter().filter(|t| !t.is_complete()) {
+        for name in [SUMMARY_FILE, DETAILED_FILE] {
+            let path = dir.join(&tracker.name).join(name);
+            if std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file()) {
+                let _ = std::fs::remove_file(&path);
+            }
+        }
+    }
     let files: Vec<(std::path::PathBuf, String)> = evaluation
         .trackers
         .iter()
