@@ -441,6 +441,7 @@ fn a_file_that_is_not_a_journal_is_refused_and_left_alone() {
         assert!(stderr.starts_with(&format!("error: {}", path.display())), "{stderr}");
         assert!(stderr.contains("not a mottrack tune journal") && stderr.contains("--journal"), "{stderr}");
         assert_eq!(read(&path), text, "{name} was changed");
+        assert!(!dir.path().join("out").exists(), "a refused search leaves no lock file or folder");
     }
     // An endless file fails at once, a folder says why once.
     let output = tune_with_journal(dir.path(), Path::new("/dev/zero"));

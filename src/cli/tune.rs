@@ -257,8 +257,16 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
     bar.set_length(shard_total);
     // Every check passed: the output folder (and its journal) is this search's alone while
     // it runs; another search on it fails at once, naming this one.
-    let _lock = crate::io::lock::lock_folder(&args.out, "mottrack tune")?;
-    let outcome = search(space, &tuning, &settings, &on_trial)?;
+    let lock = crate::io::lock::lock_folder(&args.out, "mottrack tune")?;
+    let outcome = match search(space, &tuning, &settings, &on_trial) {
+        Ok(outcome) => outcome,
+        Err(error) => {
+            // A refused or failed search leaves no lock file, nor the folders the lock made
+            // if they stayed empty.
+            lock.remove_if_unused();
+            return Err(error.into());
+        }
+    };
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
     if log {
