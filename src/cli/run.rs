@@ -57,7 +57,9 @@ pub struct RunArgs {
     /// ByteTrack), `lifecycle.max_age` (`mottrack config show NAME` lists them).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-    /// Output folder; results go to <out>/<variant>/<SEQ>.txt.
+    /// Output folder; results go to <out>/<variant>/<SEQ>.txt. It is locked for the run
+    /// (<out>/.mottrack.lock), and may not lie inside, or contain, a split or sequence folder
+    /// the run reads (so `--out .` is refused when the data is below the current folder).
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub out: PathBuf,
     /// Replace a results folder that holds results of another config (same name, different

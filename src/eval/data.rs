@@ -429,8 +429,8 @@ pub const MAX_FRAME_PAIRS: usize = 1 << 21;
 
 /// The memory budget of one sequence, in units of about 32 bytes: each stored overlapping
 /// box pair costs 1 and each distinct (gt id, tracker id) pair [`ID_PAIR_UNITS`] (the
-/// metrics keep several counts per id pair). 2^24 units keep an evaluation under about
-/// 1 GiB of address space; a sequence over budget fails (alone) with
+/// metrics keep several counts per id pair). 2^24 units keep one (tracker, sequence) pair
+/// under about 1 GiB of address space (each worker thread evaluates one pair at a time); a sequence over budget fails (alone) with
 /// [`MatchError::SequencePairs`] as soon as it is reached, before more is allocated.
 /// Measured: 64 frames of 160 000 pairs (10.2 M pairs, 160 000 id pairs) use 329 MB; one
 /// frame of 7.84 M pairs that are all distinct id pairs used 1.19 GB.
