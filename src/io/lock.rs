@@ -103,42 +103,56 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
         }
         options.open(&path)
     };
-    let (mut file, created_file) = match open(true) {
-        Ok(file) => (file, true),
-        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => match open(false) {
-            Ok(file) => (file, false),
-            Err(e) if e.raw_os_error() == Some(libc::ELOOP) => return Err(not_a_file("a link")),
-            Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
-        },
-        Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
-    };
-    match file.metadata() {
-        Ok(metadata) if metadata.is_file() => {}
-        Ok(metadata) => return Err(not_a_file(what_is(&metadata.file_type()))),
-        Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
-    }
-    match file.try_lock() {
-        Ok(()) => {}
-        Err(TryLockError::WouldBlock) => {
-            // The holder writes its record right after locking: give it a moment.
-            let mut holder = String::new();
-            for _ in 0..50 {
-                let mut text = String::new();
-                let _ = file.rewind();
-                let _ = file.read_to_string(&mut text);
-                holder = crate::error::excerpt(text.lines().next().map(str::trim).unwrap_or_default());
-                if !holder.is_empty() {
-                    break;
-                }
-                std::thread::sleep(std::time::Duration::from_millis(10));
-            }
-            if holder.is_empty() {
-                holder = "holder unknown".to_string();
-            }
-            return Err(LockError::Held { dir: dir.to_path_buf(), path, holder });
+    // A lock on a lock file that another command removed in between (a run that wrote
+    // nothing removes the lock file it made) would lock nothing: the path must still name
+    // the locked file, else it is opened again.
+    let mut attempts = 0;
+    let (mut file, created_file) = loop {
+        if attempts > 0 {
+            // The other command may have removed the folder too, when it was empty.
+            std::fs::create_dir_all(dir).map_err(io("create folder", dir))?;
         }
-        Err(TryLockError::Error(reason)) => return Err(LockError::Io { action: "lock", path, reason }),
-    }
+        let (mut file, created_file) = match open(true) {
+            Ok(file) => (file, true),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => match open(false) {
+                Ok(file) => (file, false),
+                Err(e) if e.raw_os_error() == Some(libc::ELOOP) => return Err(not_a_file("a link")),
+                Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
+            },
+            Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
+        };
+        match file.metadata() {
+            Ok(metadata) if metadata.is_file() => {}
+            Ok(metadata) => return Err(not_a_file(what_is(&metadata.file_type()))),
+            Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
+        }
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                // The holder writes its record right after locking: give it a moment.
+                let mut holder = String::new();
+                for _ in 0..50 {
+                    let mut text = String::new();
+                    let _ = file.rewind();
+                    let _ = file.read_to_string(&mut text);
+                    holder = crate::error::excerpt(text.lines().next().map(str::trim).unwrap_or_default());
+                    if !holder.is_empty() {
+                        break;
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+                if holder.is_empty() {
+                    holder = "holder unknown".to_string();
+                }
+                return Err(LockError::Held { dir: dir.to_path_buf(), path, holder });
+            }
+            Err(TryLockError::Error(reason)) => return Err(LockError::Io { action: "lock", path, reason }),
+        }
+        attempts += 1;
+        if same_file(&file, &path) || attempts >= 20 {
+            break (file, created_file);
+        }
+    };
     // One write of a fixed-width record over the previous one: a reader sees a whole record.
     let mut record = format!("pid {}, {command}", std::process::id());
     while record.len() < RECORD_BYTES - 1 {
@@ -149,6 +163,15 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
     file.write_all(record.as_bytes()).map_err(io("write", &path))?;
     file.set_len(record.len() as u64).map_err(io("write", &path))?;
     Ok(FolderLock { file, path, created_file, created_folders })
+}
+
+/// Whether `path` (not followed) is the file `file` has open.
+fn same_file(file: &File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), std::fs::symlink_metadata(path)) {
+        (Ok(open), Ok(named)) => open.dev() == named.dev() && open.ino() == named.ino(),
+        _ => false,
+    }
 }
 
 fn what_is(file_type: &std::fs::FileType) -> &'static str {
@@ -186,6 +209,27 @@ impl Drop for FolderLock {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_lock_file_removed_or_replaced_under_an_open_handle_is_not_the_same_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(LOCK_FILE);
+        std::fs::write(&path, "x").unwrap();
+        let file = File::open(&path).unwrap();
+        assert!(same_file(&file, &path));
+        std::fs::remove_file(&path).unwrap();
+        assert!(!same_file(&file, &path), "removed");
+        std::fs::write(&path, "y").unwrap();
+        assert!(!same_file(&file, &path), "replaced by another file");
+        // A lock whose file was removed while held does not keep the next one out, and the
+        // next one's file is the one at the path (a third is refused).
+        let first = lock_folder(dir.path(), "first").unwrap();
+        std::fs::remove_file(&path).unwrap();
+        drop(first);
+        let second = lock_folder(dir.path(), "second").unwrap();
+        assert!(same_file(&second.file, &path));
+        assert!(matches!(lock_folder(dir.path(), "third"), Err(LockError::Held { .. })));
+    }
 
     #[test]
     fn a_second_lock_names_the_holder_until_the_first_is_dropped() {
