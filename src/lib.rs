@@ -19,6 +19,7 @@ pub mod report;
 pub mod runner;
 pub mod submit;
 pub mod synth;
+pub mod table;
 pub mod track;
 pub mod tune;
 pub mod variants;

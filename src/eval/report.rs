@@ -233,47 +233,26 @@ fn render_table(evaluation: &Evaluation, markdown: bool) -> String {
     let labels = if several { 2 } else { 1 };
     if markdown {
         out.push('\n');
-        let line = |cells: &[String]| format!("| {} |\n", cells.join(" | "));
-        out.push_str(&line(&header));
-        let rule: Vec<String> =
-            (0..header.len()).map(|i| if i < labels { "---".into() } else { "---:".into() }).collect();
-        out.push_str(&line(&rule));
-        for row in &body {
-            let cells: Vec<String> = row
-                .iter()
-                .enumerate()
-                .map(|(i, c)| if i == 0 && c == "COMBINED" { "**COMBINED**".into() } else { c.clone() })
-                .collect();
-            out.push_str(&line(&cells));
-        }
+        let body: Vec<Vec<String>> = body
+            .into_iter()
+            .map(|mut row| {
+                if row[0] == "COMBINED" {
+                    row[0] = "**COMBINED**".into();
+                }
+                row
+            })
+            .collect();
+        out.push_str(&crate::table::markdown(&header, &body, labels));
         out.push_str(&incomplete_notes(evaluation));
         return out;
     }
-    let widths: Vec<usize> = (0..header.len())
-        .map(|i| std::iter::once(&header).chain(&body).map(|r| r[i].len()).max().unwrap_or(0))
-        .collect();
-    let line = |cells: &[String]| {
-        let mut text = String::new();
-        for (i, cell) in cells.iter().enumerate() {
-            if i > 0 {
-                text.push_str("  ");
-            }
-            if i < labels {
-                let _ = write!(text, "{cell:<width$}", width = widths[i]);
-            } else {
-                let _ = write!(text, "{cell:>width$}", width = widths[i]);
-            }
-        }
-        text.trim_end().to_string() + "\n"
-    };
-    out.push_str(&line(&header));
+    let widths = crate::table::widths(&header, &body);
+    out.push_str(&crate::table::line(&header, &widths, labels));
     for (i, row) in body.iter().enumerate() {
         if row[0] == "COMBINED" || (several && !row[0].is_empty() && i > 0) {
-            let total: usize = widths.iter().sum::<usize>() + 2 * (widths.len() - 1);
-            out.push_str(&"-".repeat(total));
-            out.push('\n');
+            out.push_str(&crate::table::rule(&widths));
         }
-        out.push_str(&line(row));
+        out.push_str(&crate::table::line(row, &widths, labels));
     }
     out.push_str(&incomplete_notes(evaluation));
     out

@@ -200,7 +200,8 @@ pub fn field(metrics: &Metrics, name: &str) -> Option<FieldValue> {
     fields(metrics).into_iter().find(|(n, _)| *n == name).map(|(_, v)| v)
 }
 
-/// The columns of the wide table (`run --delta`, the HTML report), as `(field, heading)`.
+/// The columns of the wide table (`run --delta`, `compare`, the HTML report), as
+/// `(field, heading)`.
 pub const WIDE_COLUMNS: [(&str, &str); 14] = [
     ("HOTA", "HOTA"),
     ("DetA", "DetA"),
@@ -237,51 +238,16 @@ pub fn table_rows<'a>(evaluation: &'a Evaluation, baseline: &str) -> Vec<(String
 /// Lays out `rows` as aligned text (first `labels` columns left-aligned) or a Markdown
 /// pipe table; a rule line before each row whose first cell is not empty (but the first).
 fn layout(header: &[String], body: &[Vec<String>], labels: usize, markdown: bool) -> String {
-    let mut out = String::new();
     if markdown {
-        let line = |cells: &[String]| format!("| {} |\n", cells.join(" | "));
-        out.push_str(&line(header));
-        let rule: Vec<String> = (0..header.len()).map(|i| if i < labels { "---" } else { "---:" }.into()).collect();
-        out.push_str(&line(&rule));
-        for row in body {
-            out.push_str(&line(row));
-        }
-        return out;
+        return crate::table::markdown(header, body, labels);
     }
-    let widths: Vec<usize> = (0..header.len())
-        .map(|i| {
-            std::iter::once(header)
-                .chain(body.iter().map(|r| r.as_slice()))
-                .map(|r| r[i].chars().count())
-                .max()
-                .unwrap_or(0)
-        })
-        .collect();
-    let line = |cells: &[String]| {
-        let mut text = String::new();
-        for (i, cell) in cells.iter().enumerate() {
-            if i > 0 {
-                text.push_str("  ");
-            }
-            let pad = widths[i].saturating_sub(cell.chars().count());
-            if i < labels {
-                text.push_str(cell);
-                text.push_str(&" ".repeat(pad));
-            } else {
-                text.push_str(&" ".repeat(pad));
-                text.push_str(cell);
-            }
-        }
-        text.trim_end().to_string() + "\n"
-    };
-    out.push_str(&line(header));
-    let total: usize = widths.iter().sum::<usize>() + 2 * (widths.len().saturating_sub(1));
+    let widths = crate::table::widths(header, body);
+    let mut out = crate::table::line(header, &widths, labels);
     for (i, row) in body.iter().enumerate() {
         if i > 0 && !row[0].is_empty() {
-            out.push_str(&"-".repeat(total));
-            out.push('\n');
+            out.push_str(&crate::table::rule(&widths));
         }
-        out.push_str(&line(row));
+        out.push_str(&crate::table::line(row, &widths, labels));
     }
     out
 }

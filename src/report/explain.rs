@@ -149,28 +149,12 @@ fn render_table(explanation: &Explanation, selection: &EventSelection) -> String
         for s in &tracker.sequences {
             let body = rows(&tracker.name, s, selection);
             let header: Vec<String> = columns.iter().map(|c| c.to_string()).collect();
-            let widths: Vec<usize> = (0..header.len())
-                .map(|i| std::iter::once(&header).chain(&body).map(|r| r[i].len()).max().unwrap_or(0))
-                .collect();
-            let line = |cells: &[String]| {
-                let mut text = String::new();
-                for (i, cell) in cells.iter().enumerate() {
-                    if i > 0 {
-                        text.push_str("  ");
-                    }
-                    let width = widths[i];
-                    if i < 3 && !selection.summary || i < 2 {
-                        let _ = write!(text, "{cell:<width$}");
-                    } else {
-                        let _ = write!(text, "{cell:>width$}");
-                    }
-                }
-                text.trim_end().to_string() + "\n"
-            };
+            let widths = crate::table::widths(&header, &body);
+            let labels = if selection.summary { 2 } else { 3 };
             let _ = writeln!(out, "\n{} on {} ({} frames)", tracker.name, s.sequence, s.frames);
-            out.push_str(&line(&header));
+            out.push_str(&crate::table::line(&header, &widths, labels));
             for row in &body {
-                out.push_str(&line(row));
+                out.push_str(&crate::table::line(row, &widths, labels));
             }
             let _ = writeln!(out, "totals: {}", totals_line(s));
         }

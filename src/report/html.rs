@@ -16,21 +16,8 @@ use crate::report::plot::{self, hex, tracker_colour};
 type Result<T> = std::result::Result<T, ReportError>;
 use std::fmt::Write as _;
 
-/// The metric columns of the HTML table, as `(field, heading)`.
-const COLUMNS: [(&str, &str); 12] = [
-    ("HOTA", "HOTA"),
-    ("DetA", "DetA"),
-    ("AssA", "AssA"),
-    ("MOTA", "MOTA"),
-    ("IDF1", "IDF1"),
-    ("MOTP", "MOTP"),
-    ("IDSW", "IDSW"),
-    ("Frag", "Frag"),
-    ("CLR_FP", "FP"),
-    ("CLR_FN", "FN"),
-    ("MT", "MT"),
-    ("ML", "ML"),
-];
+/// The metric columns of the HTML table: those of the wide text table.
+use crate::report::compare::WIDE_COLUMNS as COLUMNS;
 
 /// At most this many rows in the top identity-switch table.
 const TOP_EVENTS: usize = 25;
