@@ -268,17 +268,20 @@ fn two_configs_one_name(data: &DataRoot) -> [String; 2] {
     [a, b]
 }
 
+/// Holds the results-folder lock of `dir` (created if missing) as another command would,
+/// until the returned file is dropped.
+fn hold_lock(dir: &Path) -> std::fs::File {
+    std::fs::create_dir_all(dir).unwrap();
+    let lock =
+        std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(dir.join(".mottrack.lock")).unwrap();
+    lock.try_lock().unwrap();
+    lock
+}
+
 #[test]
 fn a_run_fails_at_once_on_a_results_folder_another_holds_naming_the_holder() {
     let data = fixture();
-    std::fs::create_dir_all(data.path("out")).unwrap();
-    let lock = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(data.path("out/.mottrack.lock"))
-        .unwrap();
-    lock.try_lock().unwrap();
+    let lock = hold_lock(&data.path("out"));
     std::fs::write(data.path("out/.mottrack.lock"), "pid 4242, mottrack run\n").unwrap();
     let output = run(&data, &[]);
     let stderr = stderr_of(&output);
@@ -434,10 +437,7 @@ fn links_out_of_a_results_folder_and_non_files_named_seq_txt_are_refused_as_what
 fn a_tune_fails_at_once_on_an_output_folder_another_holds() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tune-out");
-    std::fs::create_dir_all(&out).unwrap();
-    let lock =
-        std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(out.join(".mottrack.lock")).unwrap();
-    lock.try_lock().unwrap();
+    let lock = hold_lock(&out);
     std::fs::write(out.join(".mottrack.lock"), "pid 4243, mottrack tune\n").unwrap();
     let root = env!("CARGO_MANIFEST_DIR");
     let tune = |out: &Path| {
@@ -644,14 +644,7 @@ fn an_odd_folder_name_in_the_split_folder_is_skipped_not_fatal() {
 #[test]
 fn a_held_lock_fails_before_the_inputs_are_read() {
     let data = fixture();
-    std::fs::create_dir_all(data.path("out")).unwrap();
-    let lock = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(data.path("out/.mottrack.lock"))
-        .unwrap();
-    lock.try_lock().unwrap();
+    let lock = hold_lock(&data.path("out"));
     std::fs::write(data.path("data/B/train/S-01/det/det.txt"), "not,a,detection\n").unwrap();
     let output = run(&data, &[]);
     let stderr = stderr_of(&output);
