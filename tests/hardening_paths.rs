@@ -644,7 +644,7 @@ fn an_odd_folder_name_in_the_split_folder_is_skipped_not_fatal() {
 #[test]
 fn a_held_lock_fails_before_the_inputs_are_read() {
     let data = fixture();
-    let lock = hold_lock(&data.path("out"));
+    let _lock = hold_lock(&data.path("out"));
     std::fs::write(data.path("data/B/train/S-01/det/det.txt"), "not,a,detection\n").unwrap();
     let output = run(&data, &[]);
     let stderr = stderr_of(&output);
