@@ -15,14 +15,17 @@
 //!    atomically, then each variant's `config.toml`; reports come in a fixed order, so output
 //!    never depends on the thread count.
 
-use crate::io::atomic::{WriteError, remove_stale_temporaries, write_atomic};
-use crate::io::detections::DetectionFile;
+use crate::io::atomic::{AtomicFile, WriteError, remove_stale_temporaries, write_atomic};
+use crate::io::detection_file::DetectionFile;
+use crate::io::detection_stream::{self, DetectionStream};
+use crate::io::detections::{DetectionIndex, DetectionRow, Features, FrameSource, Layout};
 use crate::io::lock::{FolderLock, LockError, lock_folder};
 use crate::mot::catalog::{DataRoot, README_DATA_SECTION, Sequence};
 use crate::mot::det_txt;
-use crate::track::output::result_text;
-use crate::track::preprocess::select;
-use crate::track::sequence::track_sequence;
+use crate::track::output::{format_output, result_text};
+use crate::track::preprocess::passes;
+use crate::track::sequence::{TrackError, track_frames, track_sequence};
+use crate::track::stages::TrackerStats;
 use crate::track::variant::VariantConfig;
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
@@ -247,6 +250,55 @@ fn inputs_message(problems: &[String]) -> String {
     }
 }
 
+/// A job's detections, checked by [`plan`].
+#[derive(Debug)]
+pub enum Detections {
+    /// A Deep SORT `.npy`: checked whole, then read frame by frame by each job, so a job holds
+    /// one frame's detections at a time.
+    Npy(DetectionIndex),
+    /// A sequence's `det/det.txt` (text, no features), held in memory.
+    Text(DetectionFile),
+}
+
+impl Detections {
+    /// Number of detections.
+    pub fn len(&self) -> usize {
+        match self {
+            Self::Npy(index) => index.len(),
+            Self::Text(file) => file.len(),
+        }
+    }
+
+    /// True without detections.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The frames of the sequence.
+    pub fn length(&self) -> u32 {
+        match self {
+            Self::Npy(index) => index.length,
+            Self::Text(file) => file.frames.len() as u32,
+        }
+    }
+
+    /// The column layout.
+    pub fn layout(&self) -> Layout {
+        match self {
+            Self::Npy(index) => index.layout,
+            Self::Text(file) => file.layout,
+        }
+    }
+
+    /// The highest detection confidence (`None` without detections).
+    pub fn max_confidence(&self) -> Option<f64> {
+        match self {
+            Self::Npy(index) => index.max_confidence,
+            Self::Text(file) => file.max_confidence(),
+        }
+    }
+}
+
 /// A checked run: jobs, their loaded inputs, and what was skipped.
 #[derive(Debug)]
 pub struct Plan {
@@ -254,8 +306,8 @@ pub struct Plan {
     pub request: RunRequest,
     /// (config index, sequence index, loaded input index) per job, in report order.
     pub jobs: Vec<(usize, usize, usize)>,
-    /// The loaded inputs.
-    pub inputs: Vec<(Input, Arc<DetectionFile>)>,
+    /// The checked inputs.
+    pub inputs: Vec<(Input, Arc<Detections>)>,
     /// Variants skipped for lack of features, one entry per sequence.
     pub skipped: Vec<Skip>,
     /// Inputs dropped by `skip_missing`, one line each.
@@ -348,33 +400,49 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     let users = |input: &Input, test: fn(&VariantConfig) -> bool| {
         wanted.iter().any(|(c, _, i)| i == input && test(&request.configs[*c]))
     };
-    let loaded: Vec<Result<DetectionFile, String>> = distinct
+    // Which configs keep at least one detection of each input (their `detections.*` filters;
+    // NMS keeps the best of any frame that has one), seen while the input is checked.
+    let loaded: Vec<Result<(Detections, BTreeSet<usize>), String>> = distinct
         .par_iter()
         .map(|(input, s)| {
             let length = request.sequences[*s].info.length;
-            match input {
-                Input::Features(path) => {
-                    let read = if users(input, VariantConfig::needs_float64_features) {
-                        DetectionFile::read_with_float64
-                    } else if users(input, VariantConfig::needs_features) {
-                        DetectionFile::read
-                    } else {
-                        DetectionFile::read_boxes
-                    };
-                    read(path, length, request.feature_dim)
+            let using: BTreeSet<usize> = wanted.iter().filter(|(_, _, i)| i == input).map(|&(c, _, _)| c).collect();
+            let mut keeping = BTreeSet::new();
+            let mut visit = |row: &DetectionRow| {
+                for &c in &using {
+                    if !keeping.contains(&c) && passes(row, &request.configs[c].config.detections) {
+                        keeping.insert(c);
+                    }
                 }
-                Input::DetTxt(path) => det_txt::read(path, length),
-            }
-            .map_err(|e| e.to_string())
+            };
+            let checked = match input {
+                Input::Features(path) => {
+                    let features = if users(input, VariantConfig::needs_float64_features) {
+                        Features::Float64
+                    } else if users(input, VariantConfig::needs_features) {
+                        Features::Float32
+                    } else {
+                        Features::None
+                    };
+                    DetectionIndex::check(path, length, request.feature_dim, features, &mut visit).map(Detections::Npy)
+                }
+                Input::DetTxt(path) => det_txt::read(path, length).map(|file| {
+                    file.frames.iter().flatten().for_each(&mut visit);
+                    Detections::Text(file)
+                }),
+            };
+            checked.map(|detections| (detections, keeping)).map_err(|e| e.to_string())
         })
         .collect();
     let mut inputs = Vec::new();
+    let mut keeping = Vec::new();
     let mut index_of: BTreeMap<Input, usize> = BTreeMap::new();
     for ((input, _), result) in distinct.into_iter().zip(loaded) {
         match result {
-            Ok(file) => {
+            Ok((file, kept)) => {
                 index_of.insert(input.clone(), inputs.len());
                 inputs.push((input, Arc::new(file)));
+                keeping.push(kept);
             }
             Err(message) => problems.push(message),
         }
@@ -406,7 +474,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
         return Err(RunError::NothingToRun { reason, skipped });
     }
 
-    let warnings = keeps_nothing(&request, &jobs, &inputs);
+    let warnings = keeps_nothing(&request, &jobs, &inputs, &keeping);
 
     let names = result_names(&request);
     let configs_run: BTreeSet<usize> = jobs.iter().map(|&(c, _, _)| c).collect();
@@ -541,12 +609,6 @@ impl Keeps<'_> {
         Keeps::Engine(&variant.config.detections)
     }
 
-    fn any(&self, file: &DetectionFile) -> bool {
-        match self {
-            Keeps::Engine(config) => file.frames.iter().any(|rows| !select(rows, config).is_empty()),
-        }
-    }
-
     fn describe(&self) -> String {
         match self {
             Keeps::Engine(c) => {
@@ -568,7 +630,8 @@ impl Keeps<'_> {
 fn keeps_nothing(
     request: &RunRequest,
     jobs: &[(usize, usize, usize)],
-    inputs: &[(Input, Arc<DetectionFile>)],
+    inputs: &[(Input, Arc<Detections>)],
+    keeping: &[BTreeSet<usize>],
 ) -> Vec<Warning> {
     let mut warnings = Vec::new();
     for (c, variant) in request.configs.iter().enumerate() {
@@ -577,7 +640,7 @@ fn keeps_nothing(
             continue;
         }
         let keeps = Keeps::of(variant);
-        if !mine.iter().any(|&&(_, _, i)| keeps.any(&inputs[i].1)) {
+        if !mine.iter().any(|&&(_, _, i)| keeping[i].contains(&c)) {
             let highest = mine.iter().filter_map(|&&(_, _, i)| inputs[i].1.max_confidence()).reduce(f64::max);
             warnings.push(Warning(format!(
                 "{} keeps no detection ({}; the highest confidence in its inputs is {}): its result files will be empty",
@@ -611,7 +674,7 @@ pub struct JobReport {
     pub reidentifications: u64,
     /// Of those, tracks restored after Deep SORT deleted them.
     pub restored: u64,
-    /// Seconds spent tracking (excluding file reading and writing).
+    /// Seconds spent tracking and writing the result (the inputs were checked before).
     pub seconds: f64,
     /// The result file, or the error that stopped this job.
     pub outcome: Result<PathBuf, String>,
@@ -656,27 +719,29 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
             }
         };
         let path = result_path(&request.out_dir, name, &sequence.name);
-        let (text, rows_written, ids_written) = match track_sequence(file, &variant.config, on_frame) {
-            Ok(output) => {
-                report.ids_created = output.stats.ids_created;
-                report.reidentifications = output.stats.reidentifications;
-                report.restored = output.stats.restored;
-                let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
-                let (text, rows) = result_text(&output.rows, &variant.config);
-                (text, rows, ids)
-            }
-            Err(error) => {
-                // A stale file from an earlier run must not pass for this run's result.
-                remove_stale_result(&path);
-                report.seconds = start.elapsed().as_secs_f64();
-                report.outcome = Err(format!("{error:#}"));
-                return report;
-            }
+        let tracked = match &**file {
+            Detections::Npy(index) => detection_stream::open(index)
+                .map_err(|e| JobFailure::Track(e.into()))
+                .and_then(|source| track_into(DetectionStream::new(index, &source), variant, &path, on_frame)),
+            Detections::Text(file) => track_into(file, variant, &path, on_frame),
         };
         report.seconds = start.elapsed().as_secs_f64();
-        report.rows = rows_written;
-        report.ids_written = ids_written;
-        report.outcome = write_atomic(&path, text.as_bytes()).map(|()| path).map_err(|e| format!("{e:#}"));
+        match tracked {
+            Ok(written) => {
+                report.ids_created = written.stats.ids_created;
+                report.reidentifications = written.stats.reidentifications;
+                report.restored = written.stats.restored;
+                report.rows = written.rows;
+                report.ids_written = written.ids;
+                report.outcome = Ok(path);
+            }
+            Err(JobFailure::Track(error)) => {
+                // A stale file from an earlier run must not pass for this run's result.
+                remove_stale_result(&path);
+                report.outcome = Err(format!("{error:#}"));
+            }
+            Err(JobFailure::Write(error)) => report.outcome = Err(format!("{error:#}")),
+        }
         report
     });
     bar.finish_and_clear();
@@ -693,6 +758,54 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
         }
     }
     Ok(reports)
+}
+
+/// What one job wrote.
+struct Written {
+    stats: TrackerStats,
+    rows: usize,
+    ids: usize,
+}
+
+/// Why a job wrote nothing.
+enum JobFailure {
+    Track(TrackError),
+    Write(WriteError),
+}
+
+/// Tracks `source` with `variant` and writes the result file `path` atomically. Without
+/// post-processing each frame's rows go to the file as soon as they are tracked, so a job's
+/// memory does not grow with the sequence; interpolation needs every row first.
+fn track_into(
+    source: impl FrameSource,
+    variant: &VariantConfig,
+    path: &Path,
+    on_frame: impl FnMut(u32),
+) -> Result<Written, JobFailure> {
+    let config = &variant.config;
+    if config.postprocess.interpolate_max_gap > 0 {
+        let output = track_sequence(source, config, on_frame).map_err(JobFailure::Track)?;
+        let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
+        let (text, rows) = result_text(&output.rows, config);
+        write_atomic(path, text.as_bytes()).map_err(JobFailure::Write)?;
+        return Ok(Written { stats: output.stats, rows, ids });
+    }
+    let mut out = AtomicFile::create(path).map_err(JobFailure::Write)?;
+    let mut failed: Option<WriteError> = None;
+    let (mut rows, mut ids) = (0, BTreeSet::new());
+    let stats = track_frames(source, config, on_frame, |frame| {
+        rows += frame.len();
+        ids.extend(frame.iter().map(|r| r.id));
+        if failed.is_none() && !frame.is_empty() {
+            failed = out.write_all(format_output(frame, config.output.format).as_bytes()).err();
+        }
+    })
+    .map_err(JobFailure::Track)?;
+    if let Some(error) = failed {
+        return Err(JobFailure::Write(error));
+    }
+    out.commit().map_err(JobFailure::Write)?;
+    Ok(Written { stats, rows, ids: ids.len() })
 }
 
 /// `work(item)` for every item on the current rayon pool, started in `order` (a permutation

@@ -11,7 +11,7 @@
 //! `MOTTRACK_FUZZ_SEED=S` the mutator's seed; the counts are printed (run with
 //! `--nocapture` to see them).
 
-use mottrack::io::detections::DetectionFile;
+use mottrack::io::detection_file::DetectionFile;
 use mottrack::mot::det_txt;
 use mottrack::mot::parse::{self, FileKind};
 use mottrack::mot::seqinfo::SeqInfo;

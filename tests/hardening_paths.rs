@@ -601,14 +601,6 @@ fn only_this_tools_temporary_names_are_removed_and_only_once_every_check_passed(
     }
 }
 
-/// The peak resident memory of the largest child this process waited for, in KiB.
-fn children_peak_kib() -> i64 {
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    // SAFETY: getrusage fills the struct it is given.
-    assert_eq!(unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage) }, 0);
-    usage.ru_maxrss
-}
-
 #[test]
 fn submit_fails_early_on_a_huge_binary_file_without_reading_it_whole() {
     let data = DataRoot::new();
@@ -616,15 +608,13 @@ fn submit_fails_early_on_a_huge_binary_file_without_reading_it_whole() {
     // 300 MB of zeros, sparse on disk.
     let file = std::fs::File::create(data.path("test-results/MOT16-01.txt")).unwrap();
     file.set_len(300 << 20).unwrap();
-    let output = data
-        .mottrack(&["submit", "--results", "test-results", "--benchmark", "MOT16", "--output", "sub.zip"])
-        .output()
-        .unwrap();
-    let stderr = stderr_of(&output);
-    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    let (results, zip) = (data.path("test-results"), data.path("sub.zip"));
+    let args = ["submit".as_ref(), "--results".as_ref(), results.as_os_str(), "--benchmark".as_ref(), "MOT16".as_ref()];
+    let args: Vec<&std::ffi::OsStr> = args.into_iter().chain(["--output".as_ref(), zip.as_os_str()]).collect();
+    let (code, stderr, peak) = common::peak_memory_kib(&args);
+    assert_eq!(code, Some(1), "{stderr}");
     assert!(stderr.contains("MOT16-01.txt") && stderr.contains("binary data"), "{stderr}");
-    let peak = children_peak_kib();
-    assert!(peak < 150 << 10, "peak RSS of a child: {peak} KiB");
+    assert!(peak < 150 << 10, "peak RSS of submit: {peak} KiB");
 }
 
 #[test]

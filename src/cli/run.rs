@@ -270,8 +270,8 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
                 Input::Features(path) => path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
                 Input::DetTxt(path) => sequence_of_det_txt(path),
             };
-            let length = file.frames.len();
-            eprintln!("{sequence}: {} detections in {length} frames, {}", file.len(), file.layout.describe());
+            let length = file.length();
+            eprintln!("{sequence}: {} detections in {length} frames, {}", file.len(), file.layout().describe());
         }
     }
     let reports = pool.install(|| run(&plan))?;

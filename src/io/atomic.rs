@@ -62,25 +62,71 @@ fn parent_of(path: &Path) -> &Path {
 /// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename),
 /// creating the parent folder if needed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
-    let parent = parent_of(path);
-    std::fs::create_dir_all(parent).map_err(io_error("create folder", parent))?;
-    let temporary = temporary_path(path);
-    // A regular file of that name is a stale one of this PID; anything else (a planted link)
-    // is left alone, and the exclusive, link-refusing create below fails on it.
-    if std::fs::symlink_metadata(&temporary).is_ok_and(|m| m.file_type().is_file()) {
-        let _ = std::fs::remove_file(&temporary);
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(bytes)?;
+    file.commit()
+}
+
+/// A file written piece by piece into its temporary file ([`temporary_path`]) and renamed to
+/// its target by [`AtomicFile::commit`]: until then the target is untouched, and a file
+/// dropped without a commit (an error on the way) leaves no temporary file behind.
+#[derive(Debug)]
+pub struct AtomicFile {
+    target: PathBuf,
+    temporary: PathBuf,
+    file: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl AtomicFile {
+    /// Starts writing `path`, creating its parent folder if needed.
+    pub fn create(path: &Path) -> Result<Self, WriteError> {
+        let parent = parent_of(path);
+        std::fs::create_dir_all(parent).map_err(io_error("create folder", parent))?;
+        let temporary = temporary_path(path);
+        // A regular file of that name is a stale one of this PID; anything else (a planted
+        // link) is left alone, and the exclusive, link-refusing create below fails on it.
+        if std::fs::symlink_metadata(&temporary).is_ok_and(|m| m.file_type().is_file()) {
+            let _ = std::fs::remove_file(&temporary);
+        }
+        let file = create_new(&temporary).map_err(io_error("create", &temporary))?;
+        Ok(Self {
+            target: path.to_path_buf(),
+            temporary,
+            file: Some(std::io::BufWriter::with_capacity(1 << 16, file)),
+        })
     }
-    let mut file = create_new(&temporary).map_err(io_error("create", &temporary))?;
-    let result = (|| -> Result<(), WriteError> {
-        file.write_all(bytes).map_err(io_error("write", &temporary))?;
-        file.sync_all().ok();
-        std::fs::rename(&temporary, path).map_err(io_error(format!("rename {} to", temporary.display()), path))?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
+
+    /// Appends `bytes`.
+    pub fn write_all(&mut self, bytes: &[u8]) -> Result<(), WriteError> {
+        match &mut self.file {
+            Some(file) => file.write_all(bytes).map_err(io_error("write", &self.temporary)),
+            None => Ok(()),
+        }
     }
-    result
+
+    /// Flushes the file to disk and renames it to its target.
+    pub fn commit(mut self) -> Result<(), WriteError> {
+        let Some(file) = self.file.take() else { return Ok(()) };
+        let result = (|| -> Result<(), WriteError> {
+            let file = file.into_inner().map_err(|e| io_error("write", &self.temporary)(e.into_error()))?;
+            file.sync_all().ok();
+            drop(file);
+            std::fs::rename(&self.temporary, &self.target)
+                .map_err(io_error(format!("rename {} to", self.temporary.display()), &self.target))
+        })();
+        if result.is_err() {
+            let _ = std::fs::remove_file(&self.temporary);
+        }
+        result
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        if self.file.take().is_some() {
+            let _ = std::fs::remove_file(&self.temporary);
+        }
+    }
 }
 
 /// Creates `path`, which must not exist; a link of that name is never followed.

@@ -6,18 +6,24 @@
 //! - [`Layout::Mot17`], N x (7 + D): `frame, -1, x, y, w, h, conf, f_0..f_D` (the MOT17
 //!   FRCNN/SDP files).
 //!
-//! The reader validates every value and hands the tracker one list of detections per frame
-//! (file order kept) and L2-normalised float32 features.
+//! [`DetectionIndex::check`] validates every value of a file in one pass over 1 MiB blocks
+//! and keeps only where each frame's rows are (no box, no feature): a checked file costs
+//! memory for its frames, not its detections. A job then reads one frame at a time through a
+//! [`crate::io::detection_stream::DetectionStream`], which decodes the frame's rows with the
+//! same [`RowDecoder`] (file order kept, L2-normalised float32 features); a
+//! [`crate::io::detection_file::DetectionFile`] holds every frame in memory for callers that
+//! track the same file many times (`mottrack tune`). Both hand the tracker [`Frame`]s
+//! through [`FrameSource`].
 
 use crate::error::InputError;
 use crate::geometry::Tlwh;
+use crate::io::npy::{Element, NpyHeader, decode_f32, finite_f32, finite_f32_bytes, finite_f64_bytes, read_full};
 use crate::numeric::{normalize_in_place, normalize64};
 use std::path::{Path, PathBuf};
 
 /// Box coordinates beyond this many pixels are rejected as corrupt (they would overflow
 /// the overlap and Kalman arithmetic).
 pub const MAX_COORDINATE: f64 = 1e7;
-
 /// The column layout of a detection matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Layout {
@@ -55,99 +61,218 @@ pub struct DetectionRow {
     pub tlwh: Tlwh,
     /// The detector confidence.
     pub confidence: f64,
-    /// Index of this detection's feature in [`DetectionFile::feature`].
+    /// Position of this detection in its frame's rows in file order: its feature is
+    /// [`Frame::feature`] of it.
     pub feature_index: usize,
 }
 
-/// A validated detection file, grouped by frame.
+/// What a reader decodes of each detection's appearance feature.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Features {
+    /// Boxes and scores only: the feature columns are neither validated nor decoded.
+    None,
+    /// L2-normalised float32 features (Deep SORT's appearance).
+    Float32,
+    /// The float32 ones and float64 ones normalised in float64 (StrongSORT's appearance).
+    Float64,
+}
+
+/// One frame's detections (file order) and their features, as a [`FrameSource`] lends them.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// The detections, in file order.
+    pub rows: &'a [DetectionRow],
+    features: &'a [f32],
+    features64: &'a [f64],
+    dimension: usize,
+}
+
+impl<'a> Frame<'a> {
+    /// A frame of `rows` whose features are `features` (`dimension` values per row, in row
+    /// order; empty without features) and `features64` (empty unless read as float64).
+    pub fn new(rows: &'a [DetectionRow], features: &'a [f32], features64: &'a [f64], dimension: usize) -> Self {
+        Self { rows, features, features64, dimension }
+    }
+
+    /// The normalised float32 feature of `row` (empty without features).
+    pub fn feature(&self, row: &DetectionRow) -> &'a [f32] {
+        let range = row.feature_index * self.dimension..(row.feature_index + 1) * self.dimension;
+        self.features.get(range).unwrap_or(&[])
+    }
+
+    /// The float64-normalised feature of `row` (empty unless read with [`Features::Float64`]).
+    pub fn feature64(&self, row: &DetectionRow) -> &'a [f64] {
+        let range = row.feature_index * self.dimension..(row.feature_index + 1) * self.dimension;
+        self.features64.get(range).unwrap_or(&[])
+    }
+}
+
+/// Where a tracker gets its detections, one frame at a time, in frame order.
+pub trait FrameSource {
+    /// The file the detections come from (for error messages).
+    fn path(&self) -> &Path;
+    /// The number of frames, `1..=length`.
+    fn length(&self) -> u32;
+    /// Frame `frame` (1-based). A streamed file that changed since it was checked fails here.
+    fn frame(&mut self, frame: u32) -> Result<Frame<'_>, InputError>;
+}
+
+/// Decodes and validates the rows of one detection matrix: the one place a row's values
+/// are checked, for the checking pass and for every later read of the same rows.
 #[derive(Debug, Clone)]
-pub struct DetectionFile {
+pub struct RowDecoder {
+    path: PathBuf,
+    element: Element,
+    columns: usize,
+    lead: usize,
+    dimension: usize,
+    length: u32,
+    features: Features,
+}
+
+impl RowDecoder {
+    /// Bytes per row.
+    pub fn row_bytes(&self) -> usize {
+        self.columns * self.element.size()
+    }
+
+    /// The feature values kept per row (0 with [`Features::None`]).
+    pub fn kept_dimension(&self) -> usize {
+        if self.features == Features::None { 0 } else { self.dimension }
+    }
+
+    /// Decodes and checks the row of 0-based matrix index `index` held in `bytes`; its
+    /// features, when kept, are appended to `out` (and `out64`); the row's
+    /// [`DetectionRow::feature_index`] is `position`. Returns the row's frame and the row.
+    pub fn decode(
+        &self,
+        index: usize,
+        bytes: &[u8],
+        position: usize,
+        out: &mut Vec<f32>,
+        out64: &mut Vec<f64>,
+    ) -> Result<(u32, DetectionRow), InputError> {
+        let path = &self.path;
+        let (element, lead, dimension, length) = (self.element, self.lead, self.dimension, self.length);
+        let row_number = index + 1;
+        let size = element.size();
+        let mut head = [0.0_f64; 10];
+        for (c, slot) in head[..lead].iter_mut().enumerate() {
+            *slot = element.value(bytes, c);
+        }
+        let feature_bytes = &bytes[lead * size..];
+        let keep_features = self.features != Features::None;
+        let first = out.len();
+        let features_finite = match element {
+            // Decoded straight into the feature list when kept (checked there).
+            Element::F4 if keep_features => {
+                out.resize(first + dimension, 0.0);
+                decode_f32(feature_bytes, &mut out[first..]);
+                finite_f32(&out[first..])
+            }
+            Element::F4 => finite_f32_bytes(feature_bytes),
+            Element::F8 => finite_f64_bytes(feature_bytes),
+        };
+        let finite = head[..lead].iter().all(|v| v.is_finite()) && features_finite;
+        if !finite {
+            let column = (0..self.columns).find(|&c| !element.value(bytes, c).is_finite()).unwrap_or(0);
+            return Err(InputError::row(
+                path,
+                row_number,
+                format!("non-finite value {} in column {}", element.value(bytes, column), column + 1),
+            ));
+        }
+        let frame = head[0];
+        if frame.fract() != 0.0 {
+            return Err(InputError::row(path, row_number, format!("frame {frame} (column 1) is not an integer")));
+        }
+        if frame < 1.0 || frame > f64::from(length) {
+            return Err(InputError::row(
+                path,
+                row_number,
+                format!("frame {frame} is outside the sequence's frames 1..={length}"),
+            ));
+        }
+        let tlwh = Tlwh::new(head[2], head[3], head[4], head[5]);
+        if !(tlwh.w > 0.0 && tlwh.h > 0.0 && (tlwh.w * tlwh.h).is_normal()) {
+            return Err(InputError::row(
+                path,
+                row_number,
+                format!("box width and height must be positive, found w={} h={}", tlwh.w, tlwh.h),
+            ));
+        }
+        let coordinates = [("x", tlwh.x), ("y", tlwh.y), ("w", tlwh.w), ("h", tlwh.h)];
+        if let Some((name, value)) = coordinates.iter().find(|(_, v)| v.abs() > MAX_COORDINATE) {
+            return Err(InputError::row(
+                path,
+                row_number,
+                format!("box {name} = {value:e} lies beyond {MAX_COORDINATE:e} pixels"),
+            ));
+        }
+        if keep_features {
+            // Features are float32 values (stored as float32, decoded above, or as float64
+            // whose cast is exact for them).
+            if let Element::F8 = element {
+                out.extend(feature_bytes.as_chunks::<8>().0.iter().map(|b| f64::from_le_bytes(*b) as f32));
+            }
+            let feature = &mut out[first..];
+            normalize_in_place(feature);
+            if !finite_f32(feature) {
+                return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
+            }
+            if self.features == Features::Float64 {
+                let wide: Vec<f64> = (0..dimension).map(|c| element.value(bytes, lead + c)).collect();
+                out64.extend_from_slice(&normalize64(&wide));
+            }
+        }
+        let row = DetectionRow { tlwh, confidence: head[6], feature_index: position };
+        Ok((frame as u32, row))
+    }
+}
+
+/// A run of consecutive matrix rows of one frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Run {
+    /// The 0-based matrix index of the first row.
+    pub first: usize,
+    /// How many rows.
+    pub count: usize,
+}
+
+/// A checked `.npy` detection file: every value validated, and where each frame's rows are
+/// (runs of consecutive rows; one per frame in a file sorted by frame). Holds no detection.
+#[derive(Debug, Clone)]
+pub struct DetectionIndex {
     /// Where it was read from.
     pub path: PathBuf,
     /// The column layout found.
     pub layout: Layout,
-    /// Feature dimension D.
-    pub dimension: usize,
-    /// `frames[f - 1]` holds frame f's detections in file order, for f in 1..=length.
-    pub frames: Vec<Vec<DetectionRow>>,
-    features: Vec<f32>,
-    count: usize,
-    /// The float64 features, L2-normalised in float64 (StrongSORT's appearance); empty
-    /// unless read with [`DetectionFile::read_with_float64`].
-    features64: Vec<f64>,
+    /// The frames of the sequence, `1..=length`.
+    pub length: u32,
+    /// The decoder of its rows.
+    pub decoder: RowDecoder,
+    /// Where the matrix data starts in the file.
+    pub data_offset: u64,
+    /// `runs[f - 1]`: frame f's rows, in file order.
+    pub runs: Vec<Vec<Run>>,
+    /// The number of detections.
+    pub count: usize,
+    /// The highest detection confidence (`None` without detections).
+    pub max_confidence: Option<f64>,
+    /// The file's size and modification time when it was checked; a stream refuses a file
+    /// that no longer has them.
+    pub stamp: (u64, Option<std::time::SystemTime>),
 }
 
-impl DetectionFile {
-    /// Number of detections in the file.
-    pub fn len(&self) -> usize {
-        self.count
-    }
-
-    /// A detection file without appearance features (`dimension` 0, [`Layout::DetTxt`]):
-    /// what the det.txt reader ([`crate::mot::det_txt`]) yields.
-    pub fn without_features(path: &Path, frames: Vec<Vec<DetectionRow>>) -> Self {
-        let count = frames.iter().map(Vec::len).sum();
-        Self {
-            path: path.to_path_buf(),
-            layout: Layout::DetTxt,
-            dimension: 0,
-            frames,
-            features: Vec::new(),
-            count,
-            features64: Vec::new(),
-        }
-    }
-
-    /// Whether the detections carry appearance features.
-    pub fn has_features(&self) -> bool {
-        self.dimension > 0
-    }
-
-    /// The highest detection confidence (`None` without detections).
-    pub fn max_confidence(&self) -> Option<f64> {
-        self.frames.iter().flatten().map(|d| d.confidence).reduce(f64::max)
-    }
-
-    /// True when the file has no detection.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The normalised feature of a detection.
-    pub fn feature(&self, index: usize) -> &[f32] {
-        &self.features[index * self.dimension..(index + 1) * self.dimension]
-    }
-
-    /// The float64-normalised feature of a detection; empty unless the file was read with
-    /// [`DetectionFile::read_with_float64`].
-    pub fn feature64(&self, index: usize) -> &[f64] {
-        self.features64.get(index * self.dimension..(index + 1) * self.dimension).unwrap_or(&[])
-    }
-
-    /// Reads and validates `path` for a sequence of `length` frames with features of
-    /// `dimension` values.
-    pub fn read(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
-        Self::read_features(path, length, dimension, false)
-    }
-
-    /// [`DetectionFile::read`], also keeping every feature as float64 (normalised in
-    /// float64), for trackers whose appearance is float64 (StrongSORT).
-    pub fn read_with_float64(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
-        Self::read_features(path, length, dimension, true)
-    }
-
-    /// [`DetectionFile::read`] without the features (still `dimension` columns, neither
-    /// validated nor kept; [`DetectionFile::feature`] is empty): for trackers that use boxes
-    /// and scores only.
-    pub fn read_boxes(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
-        Self::read_features(path, length, dimension, None)
-    }
-
-    fn read_features(
+impl DetectionIndex {
+    /// Checks `path`, the detections of a sequence of `length` frames with features of
+    /// `dimension` values, validating what `features` will read; `visit` sees every row.
+    pub fn check(
         path: &Path,
         length: u32,
         dimension: usize,
-        float64: impl Into<Option<bool>>,
+        features: Features,
+        visit: impl FnMut(&DetectionRow),
     ) -> Result<Self, InputError> {
         let mut file = std::fs::File::open(path).map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
@@ -156,7 +281,9 @@ impl DetectionFile {
                 InputError::file(path, format!("cannot read detection file: {e}"))
             }
         })?;
-        let file_length = file.metadata().map(|m| m.len()).unwrap_or(u64::MAX);
+        let metadata = file.metadata().ok();
+        let file_length = metadata.as_ref().map_or(u64::MAX, |m| m.len());
+        let stamp = (file_length, metadata.and_then(|m| m.modified().ok()));
         let header = NpyHeader::read(path, &mut file)?;
         // A corrupt header must not make us reserve memory the file cannot fill.
         let needed = (header.rows as u64).saturating_mul(header.row_bytes() as u64);
@@ -169,53 +296,39 @@ impl DetectionFile {
                 ),
             ));
         }
-        Self::from_stream(path, &header, &mut file, length, dimension, float64.into())
+        let mut index = Self::check_stream(path, &header, &mut file, length, dimension, features, visit)?;
+        index.stamp = stamp;
+        Ok(index)
     }
 
-    /// Validates a row-major `rows x columns` matrix (see [`DetectionFile::read`]).
-    pub fn from_matrix(
-        path: &Path,
-        rows: usize,
-        columns: usize,
-        values: &[f64],
-        length: u32,
-        dimension: usize,
-    ) -> Result<Self, InputError> {
-        if values.len() != rows * columns {
-            return Err(InputError::file(path, format!("expected {} values, found {}", rows * columns, values.len())));
-        }
-        let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
-        let header = NpyHeader { rows, columns, element: Element::F8 };
-        Self::from_stream(path, &header, &mut &bytes[..], length, dimension, Some(false))
-    }
-
-    /// Validates the `header.rows` rows of the matrix that `reader` holds after its header,
-    /// read in blocks of about 1 MiB and decoded straight from the bytes.
-    fn from_stream(
+    /// [`DetectionIndex::check`] on the matrix that `reader` holds after `header`.
+    pub fn check_stream(
         path: &Path,
         header: &NpyHeader,
         reader: &mut impl std::io::Read,
         length: u32,
         dimension: usize,
-        features: Option<bool>,
+        features: Features,
+        mut visit: impl FnMut(&DetectionRow),
     ) -> Result<Self, InputError> {
         let (rows, columns) = (header.rows, header.columns);
-        // None: no features kept; Some(float64): float32 features, and float64 ones too.
-        let float64 = features == Some(true);
         let layout = Self::layout(path, columns, dimension)?;
         if rows == 0 {
             return Err(InputError::file(path, "the detection file holds no detections"));
         }
-        let lead = layout.leading_columns();
-        let element = header.element;
-        let size = element.size();
+        let decoder = RowDecoder {
+            path: path.to_path_buf(),
+            element: header.element,
+            columns,
+            lead: layout.leading_columns(),
+            dimension,
+            length,
+            features,
+        };
         let row_bytes = header.row_bytes();
-        let mut frames = vec![Vec::new(); length as usize];
-        let kept = if features.is_some() { dimension } else { 0 };
-        let keep_features = features.is_some();
-        let mut features = Vec::with_capacity(rows.saturating_mul(kept).min(1 << 26));
-        let mut features64 = Vec::with_capacity(if float64 { rows.saturating_mul(dimension).min(1 << 26) } else { 0 });
-        let mut wide = vec![0.0_f64; dimension];
+        let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
+        let mut max_confidence: Option<f64> = None;
+        let (mut scratch, mut scratch64) = (Vec::new(), Vec::new());
         let block_rows = ((1 << 20) / row_bytes.max(1)).clamp(1, rows);
         let mut block = vec![0_u8; block_rows * row_bytes];
         let mut start = 0;
@@ -226,83 +339,16 @@ impl DetectionFile {
             let complete = got / row_bytes;
             for (offset, bytes) in block[..complete * row_bytes].chunks_exact(row_bytes).enumerate() {
                 let index = start + offset;
-                let row_number = index + 1;
-                let mut head = [0.0_f64; 10];
-                for (c, slot) in head[..lead].iter_mut().enumerate() {
-                    *slot = element.value(bytes, c);
+                scratch.clear();
+                scratch64.clear();
+                let (frame, row) = decoder.decode(index, bytes, 0, &mut scratch, &mut scratch64)?;
+                visit(&row);
+                max_confidence = Some(max_confidence.map_or(row.confidence, |m| m.max(row.confidence)));
+                let frame_runs = &mut runs[frame as usize - 1];
+                match frame_runs.last_mut() {
+                    Some(run) if run.first + run.count == index => run.count += 1,
+                    _ => frame_runs.push(Run { first: index, count: 1 }),
                 }
-                let feature_bytes = &bytes[lead * size..];
-                let features_finite = match element {
-                    // Decoded straight into the feature list when kept (checked there).
-                    Element::F4 if keep_features => {
-                        let first = features.len();
-                        features.resize(first + dimension, 0.0);
-                        decode_f32(feature_bytes, &mut features[first..]);
-                        finite_f32(&features[first..])
-                    }
-                    Element::F4 => finite_f32_bytes(feature_bytes),
-                    Element::F8 => finite_f64_bytes(feature_bytes),
-                };
-                let finite = head[..lead].iter().all(|v| v.is_finite()) && features_finite;
-                if !finite {
-                    let column = (0..columns).find(|&c| !element.value(bytes, c).is_finite()).unwrap_or(0);
-                    return Err(InputError::row(
-                        path,
-                        row_number,
-                        format!("non-finite value {} in column {}", element.value(bytes, column), column + 1),
-                    ));
-                }
-                let frame = head[0];
-                if frame.fract() != 0.0 {
-                    return Err(InputError::row(
-                        path,
-                        row_number,
-                        format!("frame {frame} (column 1) is not an integer"),
-                    ));
-                }
-                if frame < 1.0 || frame > f64::from(length) {
-                    return Err(InputError::row(
-                        path,
-                        row_number,
-                        format!("frame {frame} is outside the sequence's frames 1..={length}"),
-                    ));
-                }
-                let tlwh = Tlwh::new(head[2], head[3], head[4], head[5]);
-                if !(tlwh.w > 0.0 && tlwh.h > 0.0 && (tlwh.w * tlwh.h).is_normal()) {
-                    return Err(InputError::row(
-                        path,
-                        row_number,
-                        format!("box width and height must be positive, found w={} h={}", tlwh.w, tlwh.h),
-                    ));
-                }
-                let coordinates = [("x", tlwh.x), ("y", tlwh.y), ("w", tlwh.w), ("h", tlwh.h)];
-                if let Some((name, value)) = coordinates.iter().find(|(_, v)| v.abs() > MAX_COORDINATE) {
-                    return Err(InputError::row(
-                        path,
-                        row_number,
-                        format!("box {name} = {value:e} lies beyond {MAX_COORDINATE:e} pixels"),
-                    ));
-                }
-                let detection = DetectionRow { tlwh, confidence: head[6], feature_index: index };
-                if keep_features {
-                    // Features are float32 values (stored as float32, decoded above, or as
-                    // float64 whose cast is exact for them).
-                    if let Element::F8 = element {
-                        features.extend(feature_bytes.as_chunks::<8>().0.iter().map(|b| f64::from_le_bytes(*b) as f32));
-                    }
-                    let feature = &mut features[index * dimension..];
-                    normalize_in_place(feature);
-                    if !finite_f32(feature) {
-                        return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
-                    }
-                    if float64 {
-                        for (c, slot) in wide.iter_mut().enumerate() {
-                            *slot = element.value(bytes, lead + c);
-                        }
-                        features64.extend_from_slice(&normalize64(&wide));
-                    }
-                }
-                frames[frame as usize - 1].push(detection);
             }
             if complete < wanted {
                 return Err(InputError::file(
@@ -315,8 +361,32 @@ impl DetectionFile {
             }
             start += wanted;
         }
-        let dimension = kept;
-        Ok(Self { path: path.to_path_buf(), layout, dimension, frames, features, count: rows, features64 })
+        Ok(Self {
+            path: path.to_path_buf(),
+            layout,
+            length,
+            decoder,
+            data_offset: header.data_offset,
+            runs,
+            count: rows,
+            max_confidence,
+            stamp: (0, None),
+        })
+    }
+
+    /// The number of detections.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// True when the file has no detection (never, for a checked file).
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// The most rows any frame has.
+    pub fn max_frame_rows(&self) -> usize {
+        self.runs.iter().map(|runs| runs.iter().map(|r| r.count).sum::<usize>()).max().unwrap_or(0)
     }
 
     /// The layout that `columns` columns with `dimension`-value features have.
@@ -349,366 +419,10 @@ impl DetectionFile {
     }
 }
 
-/// Reads into `buffer` until it is full or the stream ends; returns the bytes read.
-fn read_full(reader: &mut impl std::io::Read, buffer: &mut [u8]) -> std::io::Result<usize> {
-    let mut filled = 0;
-    while filled < buffer.len() {
-        match reader.read(&mut buffer[filled..]) {
-            Ok(0) => break,
-            Ok(n) => filled += n,
-            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-            Err(e) => return Err(e),
-        }
-    }
-    Ok(filled)
-}
-
-/// Whether no value is infinite or NaN (all exponent bits set): an integer OR over the
-/// values without an early exit, so that it vectorises (most rows are valid).
-#[inline(always)]
-fn finite_f32(values: &[f32]) -> bool {
-    let mut bad = 0_u32;
-    for v in values {
-        bad |= u32::from(v.to_bits() & 0x7f80_0000 == 0x7f80_0000);
-    }
-    bad == 0
-}
-
-/// [`finite_f32`] on little-endian float32 bytes.
-#[inline(always)]
-fn finite_f32_bytes(bytes: &[u8]) -> bool {
-    let mut bad = 0_u32;
-    for b in bytes.as_chunks::<4>().0 {
-        bad |= u32::from(u32::from_le_bytes(*b) & 0x7f80_0000 == 0x7f80_0000);
-    }
-    bad == 0
-}
-
-/// [`finite_f32`] on little-endian float64 bytes.
-#[inline(always)]
-fn finite_f64_bytes(bytes: &[u8]) -> bool {
-    let mut bad = 0_u32;
-    for b in bytes.as_chunks::<8>().0 {
-        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-        bad |= u32::from(u64::from_le_bytes(*b) & EXPONENT == EXPONENT);
-    }
-    bad == 0
-}
-
-/// Decodes little-endian float32 bytes (`4 * out.len()` of them) into `out`.
-#[inline(always)]
-fn decode_f32(bytes: &[u8], out: &mut [f32]) {
-    let bytes = &bytes[..4 * out.len()];
-    #[cfg(target_endian = "little")]
-    // SAFETY: `bytes` holds exactly `out.len()` float32 values' bytes, `out` is valid for
-    // that many bytes of writes, the two do not overlap, and every bit pattern is a valid f32.
-    unsafe {
-        std::ptr::copy_nonoverlapping(bytes.as_ptr(), out.as_mut_ptr().cast::<u8>(), bytes.len());
-    }
-    #[cfg(not(target_endian = "little"))]
-    for (slot, b) in out.iter_mut().zip(bytes.as_chunks::<4>().0) {
-        *slot = f32::from_le_bytes(*b);
-    }
-}
-
-#[inline(always)]
-fn f32_at(bytes: &[u8]) -> f32 {
-    f32::from_le_bytes(bytes.try_into().unwrap_or([0; 4]))
-}
-
-#[inline(always)]
-fn f64_at(bytes: &[u8]) -> f64 {
-    f64::from_le_bytes(bytes.try_into().unwrap_or([0; 8]))
-}
-
-/// The element type of a `.npy` matrix.
-#[derive(Debug, Clone, Copy)]
-enum Element {
-    F8,
-    F4,
-}
-
-impl Element {
-    fn size(self) -> usize {
-        match self {
-            Element::F8 => 8,
-            Element::F4 => 4,
-        }
-    }
-
-    /// Value `column` of a row's bytes, widened to f64.
-    #[inline(always)]
-    fn value(self, row: &[u8], column: usize) -> f64 {
-        match self {
-            Element::F8 => f64_at(&row[column * 8..column * 8 + 8]),
-            Element::F4 => f64::from(f32_at(&row[column * 4..column * 4 + 4])),
-        }
-    }
-}
-
-/// numpy refuses headers longer than this by default (`max_header_size`); so do we, before
-/// reading them.
-pub const MAX_NPY_HEADER: usize = 10_000;
-
-/// The checked header of a 2-D C-order `<f8` / `<f4` `.npy` matrix.
-#[derive(Debug)]
-struct NpyHeader {
-    rows: usize,
-    columns: usize,
-    element: Element,
-}
-
-impl NpyHeader {
-    fn row_bytes(&self) -> usize {
-        self.columns * self.element.size()
-    }
-
-    /// Reads the magic, version and header dictionary; the stream is left at the data.
-    fn read(path: &Path, reader: &mut impl std::io::Read) -> Result<Self, InputError> {
-        let invalid = |why: String| InputError::file(path, format!("not a valid .npy file: {why}"));
-        let io = |e: std::io::Error| InputError::file(path, format!("cannot read detection file: {e}"));
-        let mut preamble = [0_u8; 8];
-        if read_full(reader, &mut preamble).map_err(io)? < 8 || &preamble[..6] != b"\x93NUMPY" {
-            return Err(invalid("it does not start with the .npy magic string".into()));
-        }
-        let (major, minor) = (preamble[6], preamble[7]);
-        let header_length = match major {
-            1 => {
-                let mut length = [0_u8; 2];
-                if read_full(reader, &mut length).map_err(io)? < 2 {
-                    return Err(invalid("the header length is missing".into()));
-                }
-                usize::from(u16::from_le_bytes(length))
-            }
-            2 | 3 => {
-                let mut length = [0_u8; 4];
-                if read_full(reader, &mut length).map_err(io)? < 4 {
-                    return Err(invalid("the header length is missing".into()));
-                }
-                u32::from_le_bytes(length) as usize
-            }
-            _ => return Err(invalid(format!("unsupported format version {major}.{minor}"))),
-        };
-        if header_length > MAX_NPY_HEADER {
-            return Err(invalid(format!(
-                "the header is {header_length} bytes long, more than the {MAX_NPY_HEADER} numpy accepts"
-            )));
-        }
-        let mut text = vec![0_u8; header_length];
-        if read_full(reader, &mut text).map_err(io)? < header_length {
-            return Err(invalid(format!("the file ends inside its {header_length}-byte header")));
-        }
-        let dict = npy_header::parse(&text).map_err(invalid)?;
-        if dict.fortran_order {
-            return Err(InputError::file(path, "Fortran-order arrays are not supported; save the matrix in C order"));
-        }
-        let [rows, columns] = dict.shape[..] else {
-            return Err(InputError::file(path, format!("expected a 2-D matrix, found shape {:?}", dict.shape)));
-        };
-        let element = match dict.descr.as_str() {
-            "<f8" => Element::F8,
-            "<f4" => Element::F4,
-            other => {
-                return Err(InputError::file(
-                    path,
-                    format!("expected dtype <f8 or <f4, found {}", npy_header::quote(other)),
-                ));
-            }
-        };
-        let too_big = || InputError::file(path, format!("expected a detection matrix, found {columns} columns"));
-        let columns = usize::try_from(columns).map_err(|_| too_big())?;
-        if columns.checked_mul(element.size()).is_none_or(|b| b > 1 << 24) {
-            return Err(too_big());
-        }
-        let rows = usize::try_from(rows)
-            .map_err(|_| InputError::file(path, format!("expected a detection matrix, found {rows} rows")))?;
-        Ok(Self { rows, columns, element })
-    }
-}
-
-/// The `.npy` header dictionary (`{'descr': '<f4', 'fortran_order': False, 'shape': (N, M), }`),
-/// parsed in one left-to-right pass (linear time, bounded nesting).
-mod npy_header {
-    /// The three keys numpy writes.
-    #[derive(Debug)]
-    pub struct Dict {
-        pub descr: String,
-        pub fortran_order: bool,
-        pub shape: Vec<u64>,
-    }
-
-    /// A header's text in an error: at most [`crate::error::QUOTE_CHARS`] characters, escaped.
-    pub use crate::error::excerpt as quote;
-
-    enum Value {
-        Str(String),
-        Bool(bool),
-        Tuple(Vec<u64>),
-        /// A list or any other value (a structured dtype): only its text is kept.
-        Other(String),
-    }
-
-    struct Parser<'a> {
-        text: &'a [u8],
-        at: usize,
-    }
-
-    impl Parser<'_> {
-        fn skip_space(&mut self) {
-            while self.text.get(self.at).is_some_and(|b| b.is_ascii_whitespace()) {
-                self.at += 1;
-            }
-        }
-
-        fn peek(&mut self) -> Option<u8> {
-            self.skip_space();
-            self.text.get(self.at).copied()
-        }
-
-        fn expect(&mut self, byte: u8) -> Result<(), String> {
-            match self.peek() {
-                Some(b) if b == byte => {
-                    self.at += 1;
-                    Ok(())
-                }
-                Some(b) => Err(format!(
-                    "expected '{}' at byte {} of the header, found '{}'",
-                    byte as char,
-                    self.at,
-                    (b as char).escape_debug()
-                )),
-                None => Err(format!("the header ends where '{}' was expected", byte as char)),
-            }
-        }
-
-        fn string(&mut self) -> Result<String, String> {
-            let Some(q @ (b'\'' | b'"')) = self.peek() else {
-                return Err(format!("expected a quoted string at byte {} of the header", self.at));
-            };
-            let begin = self.at + 1;
-            let Some(length) = self.text[begin..].iter().position(|&b| b == q || b == b'\\') else {
-                return Err("a string in the header is not closed".into());
-            };
-            if self.text[begin + length] == b'\\' {
-                return Err("escapes in header strings are not supported".into());
-            }
-            self.at = begin + length + 1;
-            String::from_utf8(self.text[begin..begin + length].to_vec()).map_err(|_| "the header is not UTF-8".into())
-        }
-
-        fn integer(&mut self) -> Result<u64, String> {
-            self.skip_space();
-            let begin = self.at;
-            while self.text.get(self.at).is_some_and(u8::is_ascii_digit) {
-                self.at += 1;
-            }
-            let digits = std::str::from_utf8(&self.text[begin..self.at]).unwrap_or("");
-            let value =
-                digits.parse::<u64>().map_err(|_| format!("expected a dimension at byte {begin} of the header"))?;
-            if self.text.get(self.at) == Some(&b'L') {
-                self.at += 1;
-            }
-            Ok(value)
-        }
-
-        fn value(&mut self) -> Result<Value, String> {
-            match self.peek() {
-                Some(b'\'' | b'"') => Ok(Value::Str(self.string()?)),
-                Some(b'(') => {
-                    self.at += 1;
-                    let mut items = Vec::new();
-                    loop {
-                        if self.peek() == Some(b')') {
-                            self.at += 1;
-                            return Ok(Value::Tuple(items));
-                        }
-                        items.push(self.integer()?);
-                        match self.peek() {
-                            Some(b',') => self.at += 1,
-                            Some(b')') => {}
-                            _ => return Err(format!("expected ',' or ')' in the shape at byte {}", self.at)),
-                        }
-                    }
-                }
-                Some(b'[') => {
-                    // A structured dtype: skip the balanced brackets (strings may hold any byte).
-                    let begin = self.at;
-                    let mut depth = 0_usize;
-                    while let Some(&b) = self.text.get(self.at) {
-                        match b {
-                            b'[' | b'(' => depth += 1,
-                            b']' | b')' => depth -= 1,
-                            b'\'' | b'"' => {
-                                self.string()?;
-                                continue;
-                            }
-                            _ => {}
-                        }
-                        self.at += 1;
-                        if depth == 0 {
-                            let text = String::from_utf8_lossy(&self.text[begin..self.at]).into_owned();
-                            return Ok(Value::Other(text));
-                        }
-                    }
-                    Err("a list in the header is not closed".into())
-                }
-                _ => {
-                    let rest = &self.text[self.at..];
-                    for (word, value) in [(&b"True"[..], true), (&b"False"[..], false)] {
-                        if rest.starts_with(word) {
-                            self.at += word.len();
-                            return Ok(Value::Bool(value));
-                        }
-                    }
-                    Err(format!("unexpected value at byte {} of the header", self.at))
-                }
-            }
-        }
-    }
-
-    /// Parses the header bytes (after the length field).
-    pub fn parse(text: &[u8]) -> Result<Dict, String> {
-        let mut parser = Parser { text, at: 0 };
-        parser.expect(b'{')?;
-        let (mut descr, mut fortran_order, mut shape) = (None, None, None);
-        loop {
-            if parser.peek() == Some(b'}') {
-                parser.at += 1;
-                break;
-            }
-            let key = parser.string()?;
-            parser.expect(b':')?;
-            let value = parser.value()?;
-            match (key.as_str(), value) {
-                ("descr", Value::Str(s) | Value::Other(s)) => descr = Some(s),
-                ("fortran_order", Value::Bool(b)) => fortran_order = Some(b),
-                ("shape", Value::Tuple(t)) => shape = Some(t),
-                ("descr" | "fortran_order" | "shape", _) => {
-                    return Err(format!("the header's '{}' has the wrong type", quote(&key)));
-                }
-                _ => return Err(format!("the header has an unexpected key '{}'", quote(&key))),
-            }
-            match parser.peek() {
-                Some(b',') => parser.at += 1,
-                Some(b'}') => {}
-                _ => return Err(format!("expected ',' or '}}' at byte {} of the header", parser.at)),
-            }
-        }
-        if parser.text[parser.at..].iter().any(|b| !b.is_ascii_whitespace()) {
-            return Err("the header has text after its dictionary".into());
-        }
-        let missing = |key: &str| format!("the header has no '{key}'");
-        Ok(Dict {
-            descr: descr.ok_or_else(|| missing("descr"))?,
-            fortran_order: fortran_order.ok_or_else(|| missing("fortran_order"))?,
-            shape: shape.ok_or_else(|| missing("shape"))?,
-        })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::io::detection_file::DetectionFile;
 
     fn matrix(rows: &[Vec<f64>]) -> (usize, usize, Vec<f64>) {
         (rows.len(), rows[0].len(), rows.concat())
@@ -727,7 +441,7 @@ mod tests {
         let file = DetectionFile::from_matrix(p, n, c, &v, 3, 2).unwrap();
         assert_eq!(file.layout, Layout::Mot16Poi);
         assert_eq!(file.frames[0].len(), 2);
-        assert_eq!(file.frames[0][1].feature_index, 2, "file order is kept inside a frame");
+        assert_eq!(file.frames[0][1].feature_index, 1, "the position in its frame");
         let (n, c, v) = matrix(&[row(1.0, 9)]);
         assert_eq!(DetectionFile::from_matrix(p, n, c, &v, 3, 2).unwrap().layout, Layout::Mot17);
     }

@@ -5,7 +5,8 @@
 
 use crate::error::InputError;
 use crate::geometry::Tlwh;
-use crate::io::detections::{DetectionFile, DetectionRow, MAX_COORDINATE};
+use crate::io::detection_file::DetectionFile;
+use crate::io::detections::{DetectionRow, MAX_COORDINATE};
 use crate::mot::text;
 use std::path::{Path, PathBuf};
 
@@ -91,7 +92,8 @@ mod tests {
         assert_eq!(file.frames[0].len(), 2);
         assert_eq!(file.frames[0][1].confidence, 0.1);
         assert_eq!(file.frames[2][0].tlwh, Tlwh::new(1.0, 2.0, 3.0, 4.0));
-        assert!(file.feature(0).is_empty());
+        assert!(file.frame(1).feature(&file.frames[0][1]).is_empty());
+        assert_eq!(file.frames[0][1].feature_index, 1, "the position in its frame");
     }
 
     #[test]

@@ -6,23 +6,28 @@ use crate::geometry::Tlwh;
 use crate::io::detections::DetectionRow;
 use crate::track::config::{DetectionConfig, DetectionOrder};
 
+/// Whether `row` passes `config`'s height and confidence filters (a frame with such a row
+/// enters at least one detection into the tracker: NMS keeps the best of any set).
+pub fn passes(row: &DetectionRow, config: &DetectionConfig) -> bool {
+    row.tlwh.h >= config.min_height
+        && row.confidence >= config.min_confidence
+        && config.score_above.0.is_none_or(|a| row.confidence > a)
+}
+
 /// The detections of one frame that enter the tracker, in tracker order.
 pub fn select(rows: &[DetectionRow], config: &DetectionConfig) -> Vec<DetectionRow> {
-    let above = config.score_above.0;
-    let kept: Vec<DetectionRow> = rows
-        .iter()
-        .filter(|row| {
-            row.tlwh.h >= config.min_height
-                && row.confidence >= config.min_confidence
-                && above.is_none_or(|a| row.confidence > a)
-        })
-        .copied()
-        .collect();
-    match config.order {
-        DetectionOrder::Confidence => {
-            non_max_suppression(&kept, config.nms_max_overlap).into_iter().map(|i| kept[i]).collect()
-        }
-        DetectionOrder::File => kept,
+    let mut selected = Vec::new();
+    select_into(rows, config, &mut selected);
+    selected
+}
+
+/// [`select`] into `selected` (cleared first), reusing its memory.
+pub fn select_into(rows: &[DetectionRow], config: &DetectionConfig, selected: &mut Vec<DetectionRow>) {
+    selected.clear();
+    selected.extend(rows.iter().filter(|row| passes(row, config)).copied());
+    if config.order == DetectionOrder::Confidence {
+        let kept = std::mem::take(selected);
+        selected.extend(non_max_suppression(&kept, config.nms_max_overlap).into_iter().map(|i| kept[i]));
     }
 }
 

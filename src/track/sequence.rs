@@ -1,10 +1,11 @@
 //! Running one tracker configuration over one whole sequence.
 
-use crate::io::detections::DetectionFile;
+use crate::error::InputError;
+use crate::io::detections::FrameSource;
 pub use crate::mot::rows::{ResultRow, format_rows, push_fixed2};
 use crate::track::config::TrackerConfig;
 use crate::track::detection::Detection;
-use crate::track::preprocess::select;
+use crate::track::preprocess::select_into;
 use crate::track::stages::TrackerStats;
 use crate::track::tracker::Tracker;
 
@@ -18,52 +19,77 @@ pub struct SequenceOutput {
 }
 
 /// A sequence that could not be tracked: a stage's solver failed on a frame (a cost matrix
-/// it cannot solve, or one over the size limit).
+/// it cannot solve, or one over the size limit), or its detections could not be read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}: frame {frame}: {message}", .path.display())]
-pub struct TrackError {
-    /// The detection file of the sequence.
-    pub path: std::path::PathBuf,
-    /// The 1-based frame.
-    pub frame: u32,
-    /// What failed.
-    pub message: String,
+pub enum TrackError {
+    /// A stage's solver failed.
+    #[error("{}: frame {frame}: {message}", .path.display())]
+    Solver {
+        /// The detection file of the sequence.
+        path: std::path::PathBuf,
+        /// The 1-based frame.
+        frame: u32,
+        /// What failed.
+        message: String,
+    },
+    /// A frame's detections could not be read (a file changed after it was checked).
+    #[error(transparent)]
+    Input(#[from] InputError),
 }
 
-/// Tracks every frame `1..=length` of `detections` with `config`; `on_frame` is called
-/// after each frame (for progress). Fails when a stage's solver fails (a cost matrix it
-/// cannot solve), naming the file and frame.
-pub fn track_sequence(
-    detections: &DetectionFile,
+/// Tracks every frame `1..=length` of `source` with `config`, handing each frame's output
+/// rows to `emit` as soon as the frame is tracked (so that a sequence's rows need not be
+/// held whole); `on_frame` is called after each frame (for progress). Fails when a stage's
+/// solver fails (naming the file and frame) or a frame cannot be read.
+pub fn track_frames(
+    mut source: impl FrameSource,
     config: &TrackerConfig,
     mut on_frame: impl FnMut(u32),
-) -> Result<SequenceOutput, TrackError> {
+    mut emit: impl FnMut(&[ResultRow]),
+) -> Result<TrackerStats, TrackError> {
     let mut tracker = Tracker::new(config.clone());
     let mut rows = Vec::new();
-    for (index, frame_rows) in detections.frames.iter().enumerate() {
-        let frame = index as u32 + 1;
-        if config.detections.skip_empty_frames && frame_rows.is_empty() {
+    let mut selected = Vec::new();
+    for frame in 1..=source.length() {
+        let read = source.frame(frame)?;
+        if config.detections.skip_empty_frames && read.rows.is_empty() {
             on_frame(frame);
             continue;
         }
-        let selected = select(frame_rows, &config.detections);
+        select_into(read.rows, &config.detections, &mut selected);
         let frame_detections: Vec<Detection<'_>> = selected
             .iter()
             .map(|row| Detection {
                 tlwh: row.tlwh,
                 xyah: row.tlwh.to_xyah(),
                 confidence: row.confidence,
-                feature: detections.feature(row.feature_index),
-                feature64: detections.feature64(row.feature_index),
+                feature: read.feature(row),
+                feature64: read.feature64(row),
             })
             .collect();
-        for output in tracker.step(frame, &frame_detections) {
-            rows.push(ResultRow { frame, id: output.id, tlwh: output.tlwh });
-        }
+        rows.clear();
+        rows.extend(tracker.step(frame, &frame_detections).into_iter().map(|output| ResultRow {
+            frame,
+            id: output.id,
+            tlwh: output.tlwh,
+        }));
         if let Some(failure) = tracker.failure() {
-            return Err(TrackError { path: detections.path.clone(), frame, message: failure.to_string() });
+            let path = source.path().to_path_buf();
+            return Err(TrackError::Solver { path, frame, message: failure.to_string() });
         }
+        emit(&rows);
         on_frame(frame);
     }
-    Ok(SequenceOutput { rows, stats: tracker.stats() })
+    Ok(tracker.stats())
+}
+
+/// [`track_frames`], collecting every row.
+pub fn track_sequence(
+    source: impl FrameSource,
+    config: &TrackerConfig,
+    on_frame: impl FnMut(u32),
+) -> Result<SequenceOutput, TrackError> {
+    let mut rows = Vec::new();
+    let stats = track_frames(source, config, on_frame, |frame| rows.extend_from_slice(frame))?;
+    Ok(SequenceOutput { rows, stats })
 }

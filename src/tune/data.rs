@@ -3,7 +3,7 @@
 
 use crate::eval::Benchmark;
 use crate::eval::data::GroundTruth;
-use crate::io::detections::DetectionFile;
+use crate::io::detection_file::DetectionFile;
 use crate::tune::error::{Result, TuneError};
 use rayon::prelude::*;
 use std::path::Path;

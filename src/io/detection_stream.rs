@@ -1,0 +1,214 @@
+//! Reading a checked detection file one frame at a time: a job's memory holds one frame's
+//! rows and features, whatever the length of the sequence.
+//!
+//! Each frame's runs of rows ([`DetectionIndex::runs`]) are read with positioned reads into
+//! buffers reused from frame to frame, and decoded by the same [`RowDecoder`] that checked
+//! them. A file replaced or rewritten since it was checked is refused when the stream opens
+//! (size or modification time differ) or, failing that, when a row no longer decodes to the
+//! frame the check found it in.
+
+use crate::error::InputError;
+use crate::io::detections::{DetectionIndex, DetectionRow, Frame, FrameSource};
+use std::path::Path;
+
+/// Bytes read at an offset: a file, or the bytes of a matrix in memory.
+pub trait ReadAt {
+    /// Fills `buffer` with the bytes at `offset`.
+    fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()>;
+}
+
+impl ReadAt for std::fs::File {
+    fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
+        std::os::unix::fs::FileExt::read_exact_at(self, buffer, offset)
+    }
+}
+
+impl ReadAt for [u8] {
+    fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
+        let start = usize::try_from(offset).unwrap_or(usize::MAX);
+        let bytes = start.checked_add(buffer.len()).and_then(|end| self.get(start..end));
+        let bytes = bytes.ok_or_else(|| std::io::Error::from(std::io::ErrorKind::UnexpectedEof))?;
+        buffer.copy_from_slice(bytes);
+        Ok(())
+    }
+}
+
+/// A [`FrameSource`] over a checked file: one frame in memory at a time.
+#[derive(Debug)]
+pub struct DetectionStream<'a, R: ReadAt + ?Sized> {
+    index: &'a DetectionIndex,
+    source: &'a R,
+    bytes: Vec<u8>,
+    rows: Vec<DetectionRow>,
+    features: Vec<f32>,
+    features64: Vec<f64>,
+}
+
+/// The file of a stream, kept open by its caller for the stream's lifetime.
+pub fn open(index: &DetectionIndex) -> Result<std::fs::File, InputError> {
+    let path = &index.path;
+    let file = std::fs::File::open(path).map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+    let metadata = file.metadata().ok();
+    let stamp = (metadata.as_ref().map_or(u64::MAX, |m| m.len()), metadata.and_then(|m| m.modified().ok()));
+    if stamp != index.stamp {
+        return Err(changed(path));
+    }
+    Ok(file)
+}
+
+fn changed(path: &Path) -> InputError {
+    InputError::file(path, "the detection file changed after it was checked; run again")
+}
+
+impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
+    /// A stream of `index`'s frames read from `source` (the file [`open`] gives, or the
+    /// matrix bytes the index was checked on).
+    pub fn new(index: &'a DetectionIndex, source: &'a R) -> Self {
+        let most = index.max_frame_rows();
+        let dimension = index.decoder.kept_dimension();
+        Self {
+            index,
+            source,
+            bytes: Vec::with_capacity(most * index.decoder.row_bytes()),
+            rows: Vec::with_capacity(most),
+            features: Vec::with_capacity(most * dimension),
+            features64: Vec::new(),
+        }
+    }
+}
+
+impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
+    fn path(&self) -> &Path {
+        &self.index.path
+    }
+
+    fn length(&self) -> u32 {
+        self.index.length
+    }
+
+    fn frame(&mut self, frame: u32) -> Result<Frame<'_>, InputError> {
+        let index = self.index;
+        let decoder = &index.decoder;
+        let row_bytes = decoder.row_bytes();
+        self.rows.clear();
+        self.features.clear();
+        self.features64.clear();
+        let runs = frame.checked_sub(1).and_then(|f| index.runs.get(f as usize)).map_or(&[][..], Vec::as_slice);
+        for run in runs {
+            self.bytes.resize(run.count * row_bytes, 0);
+            let offset = index.data_offset + (run.first * row_bytes) as u64;
+            self.source.read_exact_at(&mut self.bytes, offset).map_err(|e| match e.kind() {
+                std::io::ErrorKind::UnexpectedEof => changed(&index.path),
+                _ => InputError::file(&index.path, format!("cannot read detection file: {e}")),
+            })?;
+            for (k, bytes) in self.bytes.chunks_exact(row_bytes).enumerate() {
+                let position = self.rows.len();
+                let (found, row) =
+                    decoder.decode(run.first + k, bytes, position, &mut self.features, &mut self.features64)?;
+                if found != frame {
+                    return Err(changed(&index.path));
+                }
+                self.rows.push(row);
+            }
+        }
+        Ok(Frame::new(&self.rows, &self.features, &self.features64, decoder.kept_dimension()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::detection_file::DetectionFile;
+    use crate::io::detections::{Features, Run};
+    use crate::io::npy::{Element, NpyHeader};
+
+    /// Frame, -1, box, confidence, then a 2-value feature (`a`, 1).
+    fn row(frame: f64, a: f64) -> Vec<f64> {
+        vec![frame, -1.0, a, 20.0, 30.0, 60.0, 0.5 + a / 100.0, a, 1.0]
+    }
+
+    fn checked(rows: &[Vec<f64>], length: u32) -> (DetectionIndex, Vec<u8>) {
+        let bytes: Vec<u8> = rows.concat().iter().flat_map(|v| v.to_le_bytes()).collect();
+        let header = NpyHeader { rows: rows.len(), columns: 9, element: Element::F8, data_offset: 0 };
+        let index =
+            DetectionIndex::check_stream(Path::new("d.npy"), &header, &mut &bytes[..], length, 2, Features::Float32, |_| {})
+                .unwrap();
+        (index, bytes)
+    }
+
+    #[test]
+    fn frames_stream_in_file_order_from_runs_of_an_unsorted_file() {
+        let rows = [row(2.0, 1.0), row(1.0, 2.0), row(1.0, 3.0), row(2.0, 4.0), row(1.0, 5.0)];
+        let (index, bytes) = checked(&rows, 3);
+        assert_eq!(index.runs[0], [Run { first: 1, count: 2 }, Run { first: 4, count: 1 }]);
+        assert_eq!(index.runs[1], [Run { first: 0, count: 1 }, Run { first: 3, count: 1 }]);
+        assert!(index.runs[2].is_empty());
+        assert_eq!((index.len(), index.max_frame_rows(), index.max_confidence), (5, 3, Some(0.55)));
+        let whole = DetectionFile::from_matrix(Path::new("d.npy"), 5, 9, &rows.concat(), 3, 2).unwrap();
+        let mut stream = DetectionStream::new(&index, &bytes[..]);
+        for frame in [1, 2, 3, 1] {
+            let streamed = stream.frame(frame).unwrap();
+            let held = whole.frame(frame);
+            assert_eq!(streamed.rows, held.rows);
+            let xs: Vec<f64> = streamed.rows.iter().map(|r| r.tlwh.x).collect();
+            let expected: &[f64] = match frame {
+                1 => &[2.0, 3.0, 5.0],
+                2 => &[1.0, 4.0],
+                _ => &[],
+            };
+            assert_eq!(xs, expected, "frame {frame}: file order");
+            for (position, r) in streamed.rows.iter().enumerate() {
+                assert_eq!(r.feature_index, position);
+                assert_eq!(streamed.feature(r), held.feature(r));
+                let a = r.tlwh.x as f32;
+                let norm = (a * a + 1.0).sqrt();
+                assert_eq!(streamed.feature(r), [a / norm, 1.0 / norm]);
+            }
+        }
+    }
+
+    #[test]
+    fn a_file_changed_after_its_check_is_refused_not_misread() {
+        let temp = tempfile::tempdir().unwrap();
+        let path = temp.path().join("S.npy");
+        let write = |rows: &[Vec<f64>]| {
+            let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+            let mut dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, 9), }}", rows.len());
+            while (10 + dict.len() + 1) % 64 != 0 {
+                dict.push(' ');
+            }
+            dict.push('\n');
+            bytes.extend_from_slice(&(dict.len() as u16).to_le_bytes());
+            bytes.extend_from_slice(dict.as_bytes());
+            bytes.extend(rows.concat().iter().flat_map(|v| v.to_le_bytes()));
+            std::fs::write(&path, bytes).unwrap();
+        };
+        write(&[row(1.0, 1.0), row(2.0, 2.0)]);
+        let index = DetectionIndex::check(&path, 2, 2, Features::Float32, |_| {}).unwrap();
+        let file = open(&index).unwrap();
+        assert_eq!(DetectionStream::new(&index, &file).frame(2).unwrap().rows.len(), 1);
+        // Same size, other frames: the stamp or the frame check catches it.
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        write(&[row(2.0, 1.0), row(1.0, 2.0)]);
+        let refused = match open(&index) {
+            Err(error) => error,
+            Ok(file) => DetectionStream::new(&index, &file).frame(1).unwrap_err(),
+        };
+        assert!(refused.to_string().contains("changed after it was checked; run again"), "{refused}");
+        // With the stamp of the new file, the frame check still refuses the moved rows.
+        let stale = DetectionIndex { stamp: index_stamp(&path), ..index.clone() };
+        let file = open(&stale).unwrap();
+        let error = DetectionStream::new(&stale, &file).frame(1).unwrap_err();
+        assert!(error.to_string().contains("changed after it was checked"), "{error}");
+        std::fs::write(&path, b"short").unwrap();
+        let truncated = DetectionIndex { stamp: index_stamp(&path), ..index };
+        let file = open(&truncated).unwrap();
+        let error = DetectionStream::new(&truncated, &file).frame(1).unwrap_err();
+        assert!(error.to_string().contains("changed after it was checked"), "{error}");
+    }
+
+    fn index_stamp(path: &Path) -> (u64, Option<std::time::SystemTime>) {
+        let metadata = std::fs::metadata(path).unwrap();
+        (metadata.len(), metadata.modified().ok())
+    }
+}
