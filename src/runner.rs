@@ -683,7 +683,15 @@ pub struct JobReport {
 /// Runs the jobs of `plan` on the current rayon pool; returns one report per job in plan
 /// order (variants, then sequences). Each variant's `config.toml` is written once its
 /// result files are, and only if at least one was.
+///
+/// Each result file is written to its temporary file by its job, then flushed to disk and
+/// renamed by a short-lived I/O thread while the jobs go on: flushes that overlap share the
+/// file system's journal commits, which would otherwise cost each job a disk wait.
 pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
+    std::thread::scope(|io| run_jobs(plan, io))
+}
+
+fn run_jobs<'scope>(plan: &'scope Plan, io: &'scope std::thread::Scope<'scope, '_>) -> Result<Vec<JobReport>, RunError> {
     let request = &plan.request;
     let total_frames: u64 = plan.jobs.iter().map(|&(_, s, _)| u64::from(request.sequences[s].info.length)).sum();
     let bar = crate::progress::bar(total_frames, "frames", request.quiet);
@@ -691,7 +699,7 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
     // free, so that one long job does not end the run alone; reports keep plan order.
     let mut order: Vec<usize> = (0..plan.jobs.len()).collect();
     order.sort_by_key(|&j| std::cmp::Reverse(plan.inputs[plan.jobs[j].2].1.len()));
-    let reports: Vec<JobReport> = in_order_of(&order, &plan.jobs, |&(c, s, i)| {
+    let jobs: Vec<(JobReport, Option<Commit<'scope>>)> = in_order_of(&order, &plan.jobs, |&(c, s, i)| {
         let variant = &request.configs[c];
         let name = variant.name();
         let sequence = &request.sequences[s];
@@ -726,6 +734,7 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
             Detections::Text(file) => track_into(file, variant, &path, on_frame),
         };
         report.seconds = start.elapsed().as_secs_f64();
+        let mut commit = None;
         match tracked {
             Ok(written) => {
                 report.ids_created = written.stats.ids_created;
@@ -734,6 +743,8 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
                 report.rows = written.rows;
                 report.ids_written = written.ids;
                 report.outcome = Ok(path);
+                let file = written.file;
+                commit = Some(io.spawn(move || file.commit()));
             }
             Err(JobFailure::Track(error)) => {
                 // A stale file from an earlier run must not pass for this run's result.
@@ -742,29 +753,51 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
             }
             Err(JobFailure::Write(error)) => report.outcome = Err(format!("{error:#}")),
         }
-        report
+        (report, commit)
     });
+    let reports: Vec<JobReport> = jobs
+        .into_iter()
+        .map(|(mut report, commit)| {
+            if let Some(Err(error)) = commit.map(join) {
+                report.outcome = Err(format!("{error:#}"));
+            }
+            report
+        })
+        .collect();
     bar.finish_and_clear();
     if !reports.iter().any(|r| r.outcome.is_ok()) {
         // Nothing written: no lock file or folder is left where nothing is.
         plan.lock.remove_if_unused();
     }
-    for loaded in plan.configs_run() {
-        let wrote_any = reports.iter().any(|r| r.variant == loaded.name() && r.outcome.is_ok());
-        if wrote_any {
+    let copies: Vec<(&str, Commit<'scope>)> = plan
+        .configs_run()
+        .into_iter()
+        .filter(|loaded| reports.iter().any(|r| r.variant == loaded.name() && r.outcome.is_ok()))
+        .map(|loaded| {
             let path = request.out_dir.join(loaded.name()).join(CONFIG_FILE);
-            write_atomic(&path, loaded.text().as_bytes())
-                .map_err(|reason| RunError::ConfigCopy { variant: loaded.name().to_string(), reason })?;
-        }
+            (loaded.name(), io.spawn(move || write_atomic(&path, loaded.text().as_bytes())))
+        })
+        .collect();
+    for (variant, commit) in copies {
+        join(commit).map_err(|reason| RunError::ConfigCopy { variant: variant.to_string(), reason })?;
     }
     Ok(reports)
 }
 
-/// What one job wrote.
+/// What one job wrote: its result, written to the temporary file of `file`, to be committed.
 struct Written {
     stats: TrackerStats,
     rows: usize,
     ids: usize,
+    file: AtomicFile,
+}
+
+/// A result file being flushed and renamed on an I/O thread.
+type Commit<'scope> = std::thread::ScopedJoinHandle<'scope, Result<(), WriteError>>;
+
+/// The outcome of a [`Commit`] (an I/O thread that panicked re-raises its panic here).
+fn join(commit: Commit<'_>) -> Result<(), WriteError> {
+    commit.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))
 }
 
 /// Why a job wrote nothing.
@@ -773,7 +806,8 @@ enum JobFailure {
     Write(WriteError),
 }
 
-/// Tracks `source` with `variant` and writes the result file `path` atomically. Without
+/// Tracks `source` with `variant` and writes the result file `path` into its temporary file
+/// (the caller commits it). Without
 /// post-processing each frame's rows go to the file as soon as they are tracked, so a job's
 /// memory does not grow with the sequence; interpolation needs every row first.
 fn track_into(
@@ -787,8 +821,9 @@ fn track_into(
         let output = track_sequence(source, config, on_frame).map_err(JobFailure::Track)?;
         let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
         let (text, rows) = result_text(&output.rows, config);
-        write_atomic(path, text.as_bytes()).map_err(JobFailure::Write)?;
-        return Ok(Written { stats: output.stats, rows, ids });
+        let mut file = AtomicFile::create(path).map_err(JobFailure::Write)?;
+        file.write_all(text.as_bytes()).map_err(JobFailure::Write)?;
+        return Ok(Written { stats: output.stats, rows, ids, file });
     }
     let mut out = AtomicFile::create(path).map_err(JobFailure::Write)?;
     let mut failed: Option<WriteError> = None;
@@ -804,8 +839,7 @@ fn track_into(
     if let Some(error) = failed {
         return Err(JobFailure::Write(error));
     }
-    out.commit().map_err(JobFailure::Write)?;
-    Ok(Written { stats, rows, ids: ids.len() })
+    Ok(Written { stats, rows, ids: ids.len(), file: out })
 }
 
 /// `work(item)` for every item on the current rayon pool, started in `order` (a permutation
