@@ -395,11 +395,8 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
             distinct.push((input.clone(), *s));
         }
     }
-    // What each `.npy` must keep: float64 features if a config using it needs them, float32
-    // ones if one needs features, else boxes and scores only.
-    let users = |input: &Input, test: fn(&VariantConfig) -> bool| {
-        wanted.iter().any(|(c, _, i)| i == input && test(&request.configs[*c]))
-    };
+    // What each `.npy` must validate: the features of the configs using it (float64 ones if
+    // one needs them, float32 ones if one needs features, else boxes and scores only).
     // Which configs keep at least one detection of each input (their `detections.*` filters;
     // NMS keeps the best of any frame that has one), seen while the input is checked.
     let loaded: Vec<Result<(Detections, BTreeSet<usize>), String>> = distinct
@@ -417,13 +414,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
             };
             let checked = match input {
                 Input::Features(path) => {
-                    let features = if users(input, VariantConfig::needs_float64_features) {
-                        Features::Float64
-                    } else if users(input, VariantConfig::needs_features) {
-                        Features::Float32
-                    } else {
-                        Features::None
-                    };
+                    let features = using.iter().map(|&c| request.configs[c].features()).max().unwrap_or(Features::None);
                     DetectionIndex::check(path, length, request.feature_dim, features, &mut visit).map(Detections::Npy)
                 }
                 Input::DetTxt(path) => det_txt::read(path, length).map(|file| {
@@ -730,7 +721,10 @@ fn run_jobs<'scope>(plan: &'scope Plan, io: &'scope std::thread::Scope<'scope, '
         let tracked = match &**file {
             Detections::Npy(index) => detection_stream::open(index)
                 .map_err(|e| JobFailure::Track(e.into()))
-                .and_then(|source| track_into(DetectionStream::new(index, &source), variant, &path, on_frame)),
+                .and_then(|source| {
+                    let stream = DetectionStream::new(index, &source, variant.features());
+                    track_into(stream, variant, &path, on_frame)
+                }),
             Detections::Text(file) => track_into(file, variant, &path, on_frame),
         };
         report.seconds = start.elapsed().as_secs_f64();

@@ -105,8 +105,9 @@ impl DetectionFile {
 
     /// Every frame of `index`, read from `source`.
     fn load<R: detection_stream::ReadAt + ?Sized>(index: &DetectionIndex, source: &R) -> Result<Self, InputError> {
-        let mut stream = DetectionStream::new(index, source);
-        let dimension = index.decoder.kept_dimension();
+        let features = index.decoder.features();
+        let mut stream = DetectionStream::new(index, source, features);
+        let dimension = index.decoder.kept_dimension(features);
         let mut frames = Vec::with_capacity(index.length as usize);
         let (mut features, mut features64) = (Vec::new(), Vec::new());
         for frame in 1..=index.length {

@@ -8,7 +8,7 @@
 //! frame the check found it in.
 
 use crate::error::InputError;
-use crate::io::detections::{DetectionIndex, DetectionRow, Frame, FrameSource};
+use crate::io::detections::{DetectionIndex, DetectionRow, Features, Frame, FrameSource};
 use std::path::Path;
 
 /// Bytes read at an offset: a file, or the bytes of a matrix in memory.
@@ -37,10 +37,11 @@ impl ReadAt for [u8] {
 #[derive(Debug)]
 pub struct DetectionStream<'a, R: ReadAt + ?Sized> {
     index: &'a DetectionIndex,
+    features: Features,
     source: &'a R,
     bytes: Vec<u8>,
     rows: Vec<DetectionRow>,
-    features: Vec<f32>,
+    rows_features: Vec<f32>,
     features64: Vec<f64>,
 }
 
@@ -62,16 +63,19 @@ fn changed(path: &Path) -> InputError {
 
 impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
     /// A stream of `index`'s frames read from `source` (the file [`open`] gives, or the
-    /// matrix bytes the index was checked on).
-    pub fn new(index: &'a DetectionIndex, source: &'a R) -> Self {
+    /// matrix bytes the index was checked on), decoding `features` of each row (at most what
+    /// the check validated).
+    pub fn new(index: &'a DetectionIndex, source: &'a R, features: Features) -> Self {
+        let features = features.min(index.decoder.features());
         let most = index.max_frame_rows();
-        let dimension = index.decoder.kept_dimension();
+        let dimension = index.decoder.kept_dimension(features);
         Self {
             index,
+            features,
             source,
             bytes: Vec::with_capacity(most * index.decoder.row_bytes()),
             rows: Vec::with_capacity(most),
-            features: Vec::with_capacity(most * dimension),
+            rows_features: Vec::with_capacity(most * dimension),
             features64: Vec::new(),
         }
     }
@@ -91,7 +95,7 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
         let decoder = &index.decoder;
         let row_bytes = decoder.row_bytes();
         self.rows.clear();
-        self.features.clear();
+        self.rows_features.clear();
         self.features64.clear();
         let runs = frame.checked_sub(1).and_then(|f| index.runs.get(f as usize)).map_or(&[][..], Vec::as_slice);
         for run in runs {
@@ -104,14 +108,14 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
             for (k, bytes) in self.bytes.chunks_exact(row_bytes).enumerate() {
                 let position = self.rows.len();
                 let (found, row) =
-                    decoder.decode(run.first + k, bytes, position, &mut self.features, &mut self.features64)?;
+                    decoder.decode(run.first + k, bytes, position, self.features, &mut self.rows_features, &mut self.features64)?;
                 if found != frame {
                     return Err(changed(&index.path));
                 }
                 self.rows.push(row);
             }
         }
-        Ok(Frame::new(&self.rows, &self.features, &self.features64, decoder.kept_dimension()))
+        Ok(Frame::new(&self.rows, &self.rows_features, &self.features64, decoder.kept_dimension(self.features)))
     }
 }
 
@@ -119,7 +123,7 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
 mod tests {
     use super::*;
     use crate::io::detection_file::DetectionFile;
-    use crate::io::detections::{Features, Run};
+    use crate::io::detections::Run;
     use crate::io::npy::{Element, NpyHeader};
 
     /// Frame, -1, box, confidence, then a 2-value feature (`a`, 1).
@@ -145,7 +149,7 @@ mod tests {
         assert!(index.runs[2].is_empty());
         assert_eq!((index.len(), index.max_frame_rows(), index.max_confidence), (5, 3, Some(0.55)));
         let whole = DetectionFile::from_matrix(Path::new("d.npy"), 5, 9, &rows.concat(), 3, 2).unwrap();
-        let mut stream = DetectionStream::new(&index, &bytes[..]);
+        let mut stream = DetectionStream::new(&index, &bytes[..], Features::Float32);
         for frame in [1, 2, 3, 1] {
             let streamed = stream.frame(frame).unwrap();
             let held = whole.frame(frame);
@@ -186,24 +190,24 @@ mod tests {
         write(&[row(1.0, 1.0), row(2.0, 2.0)]);
         let index = DetectionIndex::check(&path, 2, 2, Features::Float32, |_| {}).unwrap();
         let file = open(&index).unwrap();
-        assert_eq!(DetectionStream::new(&index, &file).frame(2).unwrap().rows.len(), 1);
+        assert_eq!(DetectionStream::new(&index, &file, Features::Float32).frame(2).unwrap().rows.len(), 1);
         // Same size, other frames: the stamp or the frame check catches it.
         std::thread::sleep(std::time::Duration::from_millis(20));
         write(&[row(2.0, 1.0), row(1.0, 2.0)]);
         let refused = match open(&index) {
             Err(error) => error,
-            Ok(file) => DetectionStream::new(&index, &file).frame(1).unwrap_err(),
+            Ok(file) => DetectionStream::new(&index, &file, Features::Float32).frame(1).unwrap_err(),
         };
         assert!(refused.to_string().contains("changed after it was checked; run again"), "{refused}");
         // With the stamp of the new file, the frame check still refuses the moved rows.
         let stale = DetectionIndex { stamp: index_stamp(&path), ..index.clone() };
         let file = open(&stale).unwrap();
-        let error = DetectionStream::new(&stale, &file).frame(1).unwrap_err();
+        let error = DetectionStream::new(&stale, &file, Features::Float32).frame(1).unwrap_err();
         assert!(error.to_string().contains("changed after it was checked"), "{error}");
         std::fs::write(&path, b"short").unwrap();
         let truncated = DetectionIndex { stamp: index_stamp(&path), ..index };
         let file = open(&truncated).unwrap();
-        let error = DetectionStream::new(&truncated, &file).frame(1).unwrap_err();
+        let error = DetectionStream::new(&truncated, &file, Features::Float32).frame(1).unwrap_err();
         assert!(error.to_string().contains("changed after it was checked"), "{error}");
     }
 

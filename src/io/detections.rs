@@ -136,22 +136,30 @@ impl RowDecoder {
         self.columns * self.element.size()
     }
 
-    /// The feature values kept per row (0 with [`Features::None`]).
-    pub fn kept_dimension(&self) -> usize {
-        if self.features == Features::None { 0 } else { self.dimension }
+    /// What the check validated of the features: the most a reader of these rows may decode.
+    pub fn features(&self) -> Features {
+        self.features
+    }
+
+    /// The feature values kept per row when decoding `features` (0 with [`Features::None`]).
+    pub fn kept_dimension(&self, features: Features) -> usize {
+        if features == Features::None { 0 } else { self.dimension }
     }
 
     /// Decodes and checks the row of 0-based matrix index `index` held in `bytes`; its
-    /// features, when kept, are appended to `out` (and `out64`); the row's
+    /// features, when `features` keeps them, are appended to `out` (and `out64`); the row's
     /// [`DetectionRow::feature_index`] is `position`. Returns the row's frame and the row.
+    /// `features` above what the rows were checked for is lowered to it.
     pub fn decode(
         &self,
         index: usize,
         bytes: &[u8],
         position: usize,
+        features: Features,
         out: &mut Vec<f32>,
         out64: &mut Vec<f64>,
     ) -> Result<(u32, DetectionRow), InputError> {
+        let features = features.min(self.features);
         let path = &self.path;
         let (element, lead, dimension, length) = (self.element, self.lead, self.dimension, self.length);
         let row_number = index + 1;
@@ -161,7 +169,7 @@ impl RowDecoder {
             *slot = element.value(bytes, c);
         }
         let feature_bytes = &bytes[lead * size..];
-        let keep_features = self.features != Features::None;
+        let keep_features = features != Features::None;
         let first = out.len();
         let features_finite = match element {
             // Decoded straight into the feature list when kept (checked there).
@@ -220,9 +228,14 @@ impl RowDecoder {
             if !finite_f32(feature) {
                 return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
             }
-            if self.features == Features::Float64 {
-                let wide: Vec<f64> = (0..dimension).map(|c| element.value(bytes, lead + c)).collect();
-                out64.extend_from_slice(&normalize64(&wide));
+            if features == Features::Float64 {
+                let first = out64.len();
+                match element {
+                    Element::F8 => out64.extend(feature_bytes.as_chunks::<8>().0.iter().map(|b| f64::from_le_bytes(*b))),
+                    Element::F4 => out64.extend(feature_bytes.as_chunks::<4>().0.iter().map(|b| f64::from(f32::from_le_bytes(*b)))),
+                }
+                let normalised = normalize64(&out64[first..]);
+                out64[first..].copy_from_slice(&normalised);
             }
         }
         let row = DetectionRow { tlwh, confidence: head[6], feature_index: position };
@@ -341,7 +354,9 @@ impl DetectionIndex {
                 let index = start + offset;
                 scratch.clear();
                 scratch64.clear();
-                let (frame, row) = decoder.decode(index, bytes, 0, &mut scratch, &mut scratch64)?;
+                // Float64 features add no check to the float32 ones: not decoded here.
+                let checked = features.min(Features::Float32);
+                let (frame, row) = decoder.decode(index, bytes, 0, checked, &mut scratch, &mut scratch64)?;
                 visit(&row);
                 max_confidence = Some(max_confidence.map_or(row.confidence, |m| m.max(row.confidence)));
                 let frame_runs = &mut runs[frame as usize - 1];

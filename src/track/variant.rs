@@ -46,6 +46,18 @@ impl LoadedConfig {
         self.config.needs_float64_features()
     }
 
+    /// What the tracker reads of each detection's appearance feature.
+    pub fn features(&self) -> crate::io::detections::Features {
+        use crate::io::detections::Features;
+        if self.needs_float64_features() {
+            Features::Float64
+        } else if self.needs_features() {
+            Features::Float32
+        } else {
+            Features::None
+        }
+    }
+
     /// Parses and validates TOML text; `origin` names the source in errors.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
         let config = TrackerConfig::from_toml(text, origin)?;
