@@ -7,11 +7,14 @@
 //!    need none, its boxes and scores when it exists, else the sequence's own `det/det.txt`),
 //!    skips appearance variants whose feature
 //!    file is absent from the data root (one [`Skip`] per sequence), reads and validates every
-//!    input, refuses results folders holding another config's results (unless `force`), and
+//!    input (a `.npy` whole, keeping only where each frame's rows are: [`DetectionIndex`]),
+//!    refuses results folders holding another config's results (unless `force`), and
 //!    lists every missing or invalid input in one [`RunError::Inputs`], then, every check
 //!    passed, removes the temporary files killed runs left there. No result is written; a
 //!    refused run leaves no lock file or folder it created.
-//! 2. [`run`] runs every (variant, sequence) job in a rayon pool, writes the result files
+//! 2. [`run`] runs every (variant, sequence) job in a rayon pool; a job reads its `.npy` one
+//!    frame at a time and writes each frame's rows as they are tracked, so its memory follows
+//!    the people in a frame, not the length of the sequence. Result files are written
 //!    atomically, then each variant's `config.toml`; reports come in a fixed order, so output
 //!    never depends on the thread count.
 

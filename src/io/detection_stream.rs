@@ -73,7 +73,7 @@ impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
             index,
             features,
             source,
-            bytes: Vec::with_capacity(most * index.decoder.row_bytes()),
+            bytes: vec![0; most * index.decoder.row_bytes()],
             rows: Vec::with_capacity(most),
             rows_features: Vec::with_capacity(most * dimension),
             features64: Vec::new(),
@@ -99,13 +99,13 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
         self.features64.clear();
         let runs = frame.checked_sub(1).and_then(|f| index.runs.get(f as usize)).map_or(&[][..], Vec::as_slice);
         for run in runs {
-            self.bytes.resize(run.count * row_bytes, 0);
+            let bytes = &mut self.bytes[..run.count * row_bytes];
             let offset = index.data_offset + (run.first * row_bytes) as u64;
-            self.source.read_exact_at(&mut self.bytes, offset).map_err(|e| match e.kind() {
+            self.source.read_exact_at(bytes, offset).map_err(|e| match e.kind() {
                 std::io::ErrorKind::UnexpectedEof => changed(&index.path),
                 _ => InputError::file(&index.path, format!("cannot read detection file: {e}")),
             })?;
-            for (k, bytes) in self.bytes.chunks_exact(row_bytes).enumerate() {
+            for (k, bytes) in self.bytes[..run.count * row_bytes].chunks_exact(row_bytes).enumerate() {
                 let position = self.rows.len();
                 let (found, row) =
                     decoder.decode(run.first + k, bytes, position, self.features, &mut self.rows_features, &mut self.features64)?;

@@ -159,9 +159,29 @@ impl RowDecoder {
         out: &mut Vec<f32>,
         out64: &mut Vec<f64>,
     ) -> Result<(u32, DetectionRow), InputError> {
-        let features = features.min(self.features);
+        self.decode_row(index, bytes, position, features.min(self.features), false, out, out64)
+    }
+
+    /// Checks the row of 0-based matrix index `index` held in `bytes` (its features too, when
+    /// the decoder validates them) without decoding its features: the check of a whole file.
+    pub fn check(&self, index: usize, bytes: &[u8]) -> Result<(u32, DetectionRow), InputError> {
+        self.decode_row(index, bytes, 0, Features::None, self.features != Features::None, &mut Vec::new(), &mut Vec::new())
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn decode_row(
+        &self,
+        index: usize,
+        bytes: &[u8],
+        position: usize,
+        features: Features,
+        validate_features: bool,
+        out: &mut Vec<f32>,
+        out64: &mut Vec<f64>,
+    ) -> Result<(u32, DetectionRow), InputError> {
         let path = &self.path;
-        let (element, lead, dimension, length) = (self.element, self.lead, self.dimension, self.length);
+        let (element, lead, length) = (self.element, self.lead, self.length);
         let row_number = index + 1;
         let size = element.size();
         let mut head = [0.0_f64; 10];
@@ -174,7 +194,7 @@ impl RowDecoder {
         let features_finite = match element {
             // Decoded straight into the feature list when kept (checked there).
             Element::F4 if keep_features => {
-                out.resize(first + dimension, 0.0);
+                out.resize(first + self.dimension, 0.0);
                 decode_f32(feature_bytes, &mut out[first..]);
                 finite_f32(&out[first..])
             }
@@ -217,6 +237,9 @@ impl RowDecoder {
                 format!("box {name} = {value:e} lies beyond {MAX_COORDINATE:e} pixels"),
             ));
         }
+        if validate_features && normalises_to_nan(feature_bytes, element) {
+            return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
+        }
         if keep_features {
             // Features are float32 values (stored as float32, decoded above, or as float64
             // whose cast is exact for them).
@@ -241,6 +264,31 @@ impl RowDecoder {
         let row = DetectionRow { tlwh, confidence: head[6], feature_index: position };
         Ok((frame as u32, row))
     }
+}
+
+/// Whether the float32 L2 normalisation of a feature of finite stored values (the feature
+/// bytes of a row) yields a non-finite value, without computing it: exactly when a value
+/// is not finite as float32 (a float64 beyond its range) or every float32 square is zero
+/// (the norm is then 0). Otherwise the sum of the non-negative squares is at least the
+/// largest of them, so no value divided by the norm exceeds 1 by more than rounding.
+fn normalises_to_nan(feature_bytes: &[u8], element: Element) -> bool {
+    let (mut any_square, mut infinite) = (false, false);
+    match element {
+        Element::F4 => {
+            for b in feature_bytes.as_chunks::<4>().0 {
+                let v = f32::from_le_bytes(*b);
+                any_square |= v * v != 0.0;
+            }
+        }
+        Element::F8 => {
+            for b in feature_bytes.as_chunks::<8>().0 {
+                let v = f64::from_le_bytes(*b) as f32;
+                any_square |= v * v != 0.0;
+                infinite |= !v.is_finite();
+            }
+        }
+    }
+    infinite || !any_square
 }
 
 /// A run of consecutive matrix rows of one frame.
@@ -341,7 +389,6 @@ impl DetectionIndex {
         let row_bytes = header.row_bytes();
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
-        let (mut scratch, mut scratch64) = (Vec::new(), Vec::new());
         let block_rows = ((1 << 20) / row_bytes.max(1)).clamp(1, rows);
         let mut block = vec![0_u8; block_rows * row_bytes];
         let mut start = 0;
@@ -352,11 +399,7 @@ impl DetectionIndex {
             let complete = got / row_bytes;
             for (offset, bytes) in block[..complete * row_bytes].chunks_exact(row_bytes).enumerate() {
                 let index = start + offset;
-                scratch.clear();
-                scratch64.clear();
-                // Float64 features add no check to the float32 ones: not decoded here.
-                let checked = features.min(Features::Float32);
-                let (frame, row) = decoder.decode(index, bytes, 0, checked, &mut scratch, &mut scratch64)?;
+                let (frame, row) = decoder.check(index, bytes)?;
                 visit(&row);
                 max_confidence = Some(max_confidence.map_or(row.confidence, |m| m.max(row.confidence)));
                 let frame_runs = &mut runs[frame as usize - 1];
