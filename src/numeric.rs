@@ -35,20 +35,9 @@ pub fn normalize(feature: &[f32]) -> Vec<f32> {
     out
 }
 
-/// [`normalize`] in place, without allocating for features of up to 256 values.
+/// [`normalize`] in place, without allocating.
 pub fn normalize_in_place(feature: &mut [f32]) {
-    let mut stack = [0.0_f32; 256];
-    let mut heap = Vec::new();
-    let squares: &mut [f32] = if feature.len() <= stack.len() {
-        &mut stack[..feature.len()]
-    } else {
-        heap.resize(feature.len(), 0.0);
-        &mut heap
-    };
-    for (square, &v) in squares.iter_mut().zip(feature.iter()) {
-        *square = v * v;
-    }
-    let norm = pairwise_sum(squares).sqrt();
+    let norm = pairwise_sum_of_squares(feature).sqrt();
     for v in feature.iter_mut() {
         *v /= norm;
     }
@@ -56,8 +45,7 @@ pub fn normalize_in_place(feature: &mut [f32]) {
 
 /// Divides a float64 feature by its L2 norm (`x / np.linalg.norm(x, axis=1)` of one row).
 pub fn normalize64(feature: &[f64]) -> Vec<f64> {
-    let squares: Vec<f64> = feature.iter().map(|&v| v * v).collect();
-    let norm = pairwise_sum(&squares).sqrt();
+    let norm = pairwise_sum_of_squares(feature).sqrt();
     feature.iter().map(|&v| v / norm).collect()
 }
 
@@ -67,7 +55,9 @@ pub fn numpy_mean(values: &[f64]) -> f64 {
 }
 
 /// A float type numpy sums pairwise (`f32`, `f64`).
-pub trait PairwiseFloat: Copy + std::ops::Add<Output = Self> + std::ops::AddAssign {
+pub trait PairwiseFloat:
+    Copy + std::ops::Add<Output = Self> + std::ops::AddAssign + std::ops::Mul<Output = Self>
+{
     /// Zero.
     const ZERO: Self;
 }
@@ -108,6 +98,37 @@ pub fn pairwise_sum<T: PairwiseFloat>(a: &[T]) -> T {
         let half = n / 2;
         let split = half - half % UNROLL;
         pairwise_sum(&a[..split]) + pairwise_sum(&a[split..])
+    }
+}
+
+/// [`pairwise_sum`] of the squares `v * v` of `a` (each rounded to `T`, as the array of
+/// squares numpy sums holds them), without materialising the squares: the same additions
+/// in the same order, so the same bits.
+pub fn pairwise_sum_of_squares<T: PairwiseFloat>(a: &[T]) -> T {
+    let n = a.len();
+    if n < UNROLL {
+        let mut result = T::ZERO;
+        for &value in a {
+            result += value * value;
+        }
+        result
+    } else if n <= PAIRWISE_BLOCK {
+        let (blocks, tail) = a.as_chunks::<UNROLL>();
+        let mut r = blocks[0].map(|v| v * v);
+        for block in &blocks[1..] {
+            for (slot, &value) in r.iter_mut().zip(block) {
+                *slot += value * value;
+            }
+        }
+        let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+        for &value in tail {
+            result += value * value;
+        }
+        result
+    } else {
+        let half = n / 2;
+        let split = half - half % UNROLL;
+        pairwise_sum_of_squares(&a[..split]) + pairwise_sum_of_squares(&a[split..])
     }
 }
 
@@ -201,6 +222,18 @@ mod tests {
         let a: Vec<f64> = std::iter::once(1e16).chain(std::iter::repeat_n(1.0, 999)).collect();
         let sequential = python_sum(a.iter().copied());
         assert_ne!(numpy_sum(&a).to_bits(), sequential.to_bits());
+    }
+
+    #[test]
+    fn sum_of_squares_equals_the_sum_of_the_squares_array() {
+        for n in 0..400 {
+            let a32: Vec<f32> = (0..n).map(|i| ((i * 7919 % 113) as f32 - 56.3) * 1.37e-2).collect();
+            let squares32: Vec<f32> = a32.iter().map(|v| v * v).collect();
+            assert_eq!(pairwise_sum_of_squares(&a32).to_bits(), pairwise_sum(&squares32).to_bits(), "f32, n = {n}");
+            let a64: Vec<f64> = a32.iter().map(|&v| f64::from(v) / 3.0).collect();
+            let squares64: Vec<f64> = a64.iter().map(|v| v * v).collect();
+            assert_eq!(pairwise_sum_of_squares(&a64).to_bits(), pairwise_sum(&squares64).to_bits(), "f64, n = {n}");
+        }
     }
 
     proptest! {

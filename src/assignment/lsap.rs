@@ -305,28 +305,11 @@ impl Solver {
         // The loop sets `spc = r, path = i` where `r < inf`; elsewhere `r` is +inf (never NaN:
         // the costs are checked, the duals finite), so `spc = r` is the same value, and a
         // path entry of a column whose cost is infinite is never followed (it is set again
-        // before its column can be chosen): both are written unconditionally, vectorised.
-        for (((&c, &v_j), s), p) in row.iter().zip(v).zip(spc.iter_mut()).zip(path.iter_mut()) {
-            *s = min_value + c - u_i - v_j;
-            *p = i;
-        }
-        // This row's u is still 0 and every v finite, so a NaN cost gives a NaN and a -inf
-        // cost gives -inf, and nothing else does.
-        let mut lanes = [f64::INFINITY; 4];
-        let mut invalid = [false; 4];
-        let (blocks, tail) = spc.as_chunks::<4>();
-        for block in blocks {
-            for ((lane, bad), &s) in lanes.iter_mut().zip(&mut invalid).zip(block) {
-                *lane = if s < *lane { s } else { *lane };
-                *bad |= s.is_nan() | (s == f64::NEG_INFINITY);
-            }
-        }
-        let mut lowest = lanes.iter().fold(f64::INFINITY, |m, &s| if s < m { s } else { m });
-        let mut invalid = invalid.iter().any(|&b| b);
-        for &s in tail {
-            lowest = if s < lowest { s } else { lowest };
-            invalid |= s.is_nan() | (s == f64::NEG_INFINITY);
-        }
+        // before its column can be chosen): both are written unconditionally, the costs in
+        // the pass that also takes their minimum and looks for invalid entries.
+        path.fill(i);
+        let (lowest, invalid) = scan_row(row, v, u_i, min_value, spc);
+        let spc = &*spc;
         if invalid {
             // Rows are first scanned in order, before any search reads them.
             return Err(AssignmentError::InvalidEntry);
@@ -354,6 +337,72 @@ impl Solver {
         self.visited_cols.push(j);
         Ok((j, value))
     }
+}
+
+/// The first scan's one pass over a row: `spc[j] = min_value + row[j] - u_i - v[j]`, their
+/// minimum (`if s < m { s } else { m }` in four lanes over blocks of four columns, the lanes
+/// folded in order, then the tail) and whether any is NaN or -inf. This row's u is still 0
+/// and every v finite, so a NaN cost gives a NaN and a -inf cost gives -inf, and nothing
+/// else does: `s > -inf` fails exactly for those.
+#[inline]
+fn scan_row(row: &[f64], v: &[f64], u_i: f64, min_value: f64, spc: &mut [f64]) -> (f64, bool) {
+    // Once per row: the unchecked loads below rely on it.
+    assert!(row.len() == v.len() && v.len() == spc.len(), "row, duals and costs of one length");
+    let blocks = row.len() / 4;
+    let mut lanes = [f64::INFINITY; 4];
+    #[cfg(target_arch = "x86_64")]
+    let mut valid = {
+        use std::arch::x86_64::{
+            _mm_add_pd, _mm_and_pd, _mm_castsi128_pd, _mm_cmpgt_pd, _mm_loadu_pd, _mm_min_pd, _mm_movemask_pd,
+            _mm_set1_epi64x, _mm_set1_pd, _mm_storeu_pd, _mm_sub_pd,
+        };
+        // SSE2 is part of x86_64. MINPD(a, b) is `a < b ? a : b`, the scalar select.
+        // SAFETY: every access is at 4 * b + {0, 2} + 2 <= 4 * blocks <= len (all three slices).
+        unsafe {
+            let (base, u, neg_inf) = (_mm_set1_pd(min_value), _mm_set1_pd(u_i), _mm_set1_pd(f64::NEG_INFINITY));
+            let (mut low01, mut low23) = (_mm_set1_pd(f64::INFINITY), _mm_set1_pd(f64::INFINITY));
+            let mut ok = _mm_castsi128_pd(_mm_set1_epi64x(-1));
+            for b in 0..blocks {
+                let j = 4 * b;
+                let r01 = _mm_sub_pd(
+                    _mm_sub_pd(_mm_add_pd(base, _mm_loadu_pd(row.as_ptr().add(j))), u),
+                    _mm_loadu_pd(v.as_ptr().add(j)),
+                );
+                let r23 = _mm_sub_pd(
+                    _mm_sub_pd(_mm_add_pd(base, _mm_loadu_pd(row.as_ptr().add(j + 2))), u),
+                    _mm_loadu_pd(v.as_ptr().add(j + 2)),
+                );
+                _mm_storeu_pd(spc.as_mut_ptr().add(j), r01);
+                _mm_storeu_pd(spc.as_mut_ptr().add(j + 2), r23);
+                low01 = _mm_min_pd(r01, low01);
+                low23 = _mm_min_pd(r23, low23);
+                ok = _mm_and_pd(ok, _mm_and_pd(_mm_cmpgt_pd(r01, neg_inf), _mm_cmpgt_pd(r23, neg_inf)));
+            }
+            _mm_storeu_pd(lanes.as_mut_ptr(), low01);
+            _mm_storeu_pd(lanes.as_mut_ptr().add(2), low23);
+            _mm_movemask_pd(ok) == 0b11
+        }
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let mut valid = true;
+    #[cfg(not(target_arch = "x86_64"))]
+    for b in 0..blocks {
+        for k in 0..4 {
+            let j = 4 * b + k;
+            let r = min_value + row[j] - u_i - v[j];
+            spc[j] = r;
+            lanes[k] = if r < lanes[k] { r } else { lanes[k] };
+            valid &= r > f64::NEG_INFINITY;
+        }
+    }
+    let mut lowest = lanes.iter().fold(f64::INFINITY, |m, &s| if s < m { s } else { m });
+    for j in 4 * blocks..row.len() {
+        let r = min_value + row[j] - u_i - v[j];
+        spc[j] = r;
+        lowest = if r < lowest { r } else { lowest };
+        valid &= r > f64::NEG_INFINITY;
+    }
+    (lowest, !valid)
 }
 
 /// Whether a cost is NaN or -inf (scipy refuses such a matrix). A non-short-circuiting scan,
