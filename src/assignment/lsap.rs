@@ -351,37 +351,12 @@ fn scan_row(row: &[f64], v: &[f64], u_i: f64, min_value: f64, spc: &mut [f64]) -
     let blocks = row.len() / 4;
     let mut lanes = [f64::INFINITY; 4];
     #[cfg(target_arch = "x86_64")]
-    let mut valid = {
-        use std::arch::x86_64::{
-            _mm_add_pd, _mm_and_pd, _mm_castsi128_pd, _mm_cmpgt_pd, _mm_loadu_pd, _mm_min_pd, _mm_movemask_pd,
-            _mm_set1_epi64x, _mm_set1_pd, _mm_storeu_pd, _mm_sub_pd,
-        };
-        // SSE2 is part of x86_64. MINPD(a, b) is `a < b ? a : b`, the scalar select.
-        // SAFETY: every access is at 4 * b + {0, 2} + 2 <= 4 * blocks <= len (all three slices).
-        unsafe {
-            let (base, u, neg_inf) = (_mm_set1_pd(min_value), _mm_set1_pd(u_i), _mm_set1_pd(f64::NEG_INFINITY));
-            let (mut low01, mut low23) = (_mm_set1_pd(f64::INFINITY), _mm_set1_pd(f64::INFINITY));
-            let mut ok = _mm_castsi128_pd(_mm_set1_epi64x(-1));
-            for b in 0..blocks {
-                let j = 4 * b;
-                let r01 = _mm_sub_pd(
-                    _mm_sub_pd(_mm_add_pd(base, _mm_loadu_pd(row.as_ptr().add(j))), u),
-                    _mm_loadu_pd(v.as_ptr().add(j)),
-                );
-                let r23 = _mm_sub_pd(
-                    _mm_sub_pd(_mm_add_pd(base, _mm_loadu_pd(row.as_ptr().add(j + 2))), u),
-                    _mm_loadu_pd(v.as_ptr().add(j + 2)),
-                );
-                _mm_storeu_pd(spc.as_mut_ptr().add(j), r01);
-                _mm_storeu_pd(spc.as_mut_ptr().add(j + 2), r23);
-                low01 = _mm_min_pd(r01, low01);
-                low23 = _mm_min_pd(r23, low23);
-                ok = _mm_and_pd(ok, _mm_and_pd(_mm_cmpgt_pd(r01, neg_inf), _mm_cmpgt_pd(r23, neg_inf)));
-            }
-            _mm_storeu_pd(lanes.as_mut_ptr(), low01);
-            _mm_storeu_pd(lanes.as_mut_ptr().add(2), low23);
-            _mm_movemask_pd(ok) == 0b11
-        }
+    let mut valid = if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX; the slices are of one length (checked above).
+        unsafe { scan_blocks_avx(row, v, u_i, min_value, spc, &mut lanes) }
+    } else {
+        // SAFETY: SSE2 is part of x86_64; the slices are of one length (checked above).
+        unsafe { scan_blocks_sse2(row, v, u_i, min_value, spc, &mut lanes) }
     };
     #[cfg(not(target_arch = "x86_64"))]
     let mut valid = true;
@@ -403,6 +378,87 @@ fn scan_row(row: &[f64], v: &[f64], u_i: f64, min_value: f64, spc: &mut [f64]) -
         valid &= r > f64::NEG_INFINITY;
     }
     (lowest, !valid)
+}
+
+/// [`scan_row`]'s blocks of four columns with AVX: one register holds the four lanes.
+/// VMINPD(a, b) is `a < b ? a : b`, the scalar select. Returns whether every value was
+/// valid (`> -inf`); `lanes` receives the four lane minima.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn scan_blocks_avx(
+    row: &[f64],
+    v: &[f64],
+    u_i: f64,
+    min_value: f64,
+    spc: &mut [f64],
+    lanes: &mut [f64; 4],
+) -> bool {
+    use std::arch::x86_64::{
+        _CMP_GT_OQ, _mm256_add_pd, _mm256_and_pd, _mm256_cmp_pd, _mm256_loadu_pd, _mm256_min_pd, _mm256_movemask_pd,
+        _mm256_set1_pd, _mm256_storeu_pd, _mm256_sub_pd,
+    };
+    let blocks = row.len() / 4;
+    let (base, u, neg_inf) = (_mm256_set1_pd(min_value), _mm256_set1_pd(u_i), _mm256_set1_pd(f64::NEG_INFINITY));
+    let mut low = _mm256_set1_pd(f64::INFINITY);
+    let mut ok = _mm256_cmp_pd::<_CMP_GT_OQ>(low, neg_inf);
+    for b in 0..blocks {
+        let j = 4 * b;
+        // SAFETY: j + 4 <= 4 * blocks <= len of all three slices.
+        unsafe {
+            let r = _mm256_sub_pd(
+                _mm256_sub_pd(_mm256_add_pd(base, _mm256_loadu_pd(row.as_ptr().add(j))), u),
+                _mm256_loadu_pd(v.as_ptr().add(j)),
+            );
+            _mm256_storeu_pd(spc.as_mut_ptr().add(j), r);
+            low = _mm256_min_pd(r, low);
+            ok = _mm256_and_pd(ok, _mm256_cmp_pd::<_CMP_GT_OQ>(r, neg_inf));
+        }
+    }
+    // SAFETY: `lanes` holds four f64.
+    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), low) };
+    _mm256_movemask_pd(ok) == 0b1111
+}
+
+/// [`scan_blocks_avx`] with SSE2 (part of x86_64): two registers of two lanes.
+#[cfg(target_arch = "x86_64")]
+unsafe fn scan_blocks_sse2(
+    row: &[f64],
+    v: &[f64],
+    u_i: f64,
+    min_value: f64,
+    spc: &mut [f64],
+    lanes: &mut [f64; 4],
+) -> bool {
+    use std::arch::x86_64::{
+        _mm_add_pd, _mm_and_pd, _mm_cmpgt_pd, _mm_loadu_pd, _mm_min_pd, _mm_movemask_pd, _mm_set1_pd, _mm_storeu_pd,
+        _mm_sub_pd,
+    };
+    let blocks = row.len() / 4;
+    // SAFETY: every access is at 4 * b + {0, 2} + 2 <= 4 * blocks <= len of all three slices.
+    unsafe {
+        let (base, u, neg_inf) = (_mm_set1_pd(min_value), _mm_set1_pd(u_i), _mm_set1_pd(f64::NEG_INFINITY));
+        let (mut low01, mut low23) = (_mm_set1_pd(f64::INFINITY), _mm_set1_pd(f64::INFINITY));
+        let mut ok = _mm_cmpgt_pd(low01, neg_inf);
+        for b in 0..blocks {
+            let j = 4 * b;
+            let r01 = _mm_sub_pd(
+                _mm_sub_pd(_mm_add_pd(base, _mm_loadu_pd(row.as_ptr().add(j))), u),
+                _mm_loadu_pd(v.as_ptr().add(j)),
+            );
+            let r23 = _mm_sub_pd(
+                _mm_sub_pd(_mm_add_pd(base, _mm_loadu_pd(row.as_ptr().add(j + 2))), u),
+                _mm_loadu_pd(v.as_ptr().add(j + 2)),
+            );
+            _mm_storeu_pd(spc.as_mut_ptr().add(j), r01);
+            _mm_storeu_pd(spc.as_mut_ptr().add(j + 2), r23);
+            low01 = _mm_min_pd(r01, low01);
+            low23 = _mm_min_pd(r23, low23);
+            ok = _mm_and_pd(ok, _mm_and_pd(_mm_cmpgt_pd(r01, neg_inf), _mm_cmpgt_pd(r23, neg_inf)));
+        }
+        _mm_storeu_pd(lanes.as_mut_ptr(), low01);
+        _mm_storeu_pd(lanes.as_mut_ptr().add(2), low23);
+        _mm_movemask_pd(ok) == 0b11
+    }
 }
 
 /// Whether a cost is NaN or -inf (scipy refuses such a matrix). A non-short-circuiting scan,
@@ -531,6 +587,56 @@ mod tests {
                 prop_assert_eq!(bits(&fast.u), bits(&plain.u));
                 prop_assert_eq!(bits(&fast.v), bits(&plain.v));
             }
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    proptest! {
+        #[test]
+        fn the_sse2_and_avx_scans_give_identical_bits(
+            entries in proptest::collection::vec(
+                prop_oneof![
+                    4 => -1.0..1.0f64,
+                    1 => Just(0.0),
+                    1 => Just(-0.0),
+                    1 => Just(f64::INFINITY),
+                    1 => Just(f64::NAN),
+                    1 => Just(f64::NEG_INFINITY),
+                ],
+                0..40,
+            ),
+            u_i in -0.5..0.5f64,
+        ) {
+            if !std::arch::is_x86_feature_detected!("avx") {
+                return Ok(());
+            }
+            let n = entries.len();
+            let v: Vec<f64> = (0..n).map(|j| (j as f64 * 0.37).sin() * 0.1).collect();
+            let (mut spc_sse2, mut spc_avx) = (vec![0.0; n], vec![0.0; n]);
+            let (mut lanes_sse2, mut lanes_avx) = ([0.0; 4], [0.0; 4]);
+            // SAFETY: the CPU has AVX (checked above); all slices have length n.
+            let (ok_sse2, ok_avx) = unsafe {
+                (
+                    scan_blocks_sse2(&entries, &v, u_i, 0.0, &mut spc_sse2, &mut lanes_sse2),
+                    scan_blocks_avx(&entries, &v, u_i, 0.0, &mut spc_avx, &mut lanes_avx),
+                )
+            };
+            prop_assert_eq!(ok_sse2, ok_avx);
+            let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            prop_assert_eq!(bits(&lanes_sse2), bits(&lanes_avx));
+            let blocks = 4 * (n / 4);
+            prop_assert_eq!(bits(&spc_sse2[..blocks]), bits(&spc_avx[..blocks]));
+            // And both equal the scalar definition.
+            let mut lanes = [f64::INFINITY; 4];
+            let mut ok = true;
+            for j in 0..blocks {
+                let r = 0.0 + entries[j] - u_i - v[j];
+                prop_assert_eq!(r.to_bits(), spc_avx[j].to_bits());
+                lanes[j % 4] = if r < lanes[j % 4] { r } else { lanes[j % 4] };
+                ok &= r > f64::NEG_INFINITY;
+            }
+            prop_assert_eq!(bits(&lanes), bits(&lanes_avx));
+            prop_assert_eq!(ok, ok_avx);
         }
     }
 
