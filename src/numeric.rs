@@ -60,10 +60,44 @@ pub trait PairwiseFloat:
 {
     /// Zero.
     const ZERO: Self;
+
+    /// The eight accumulators of numpy's unrolled loop over squares: lane `k` is
+    /// `((0 + b0[k]^2) + b1[k]^2) + ...` over the blocks in order.
+    #[inline]
+    fn square_lanes(blocks: &[[Self; UNROLL]]) -> [Self; UNROLL] {
+        let mut r = [Self::ZERO; UNROLL];
+        for block in blocks {
+            for k in 0..UNROLL {
+                r[k] += block[k] * block[k];
+            }
+        }
+        r
+    }
 }
 
 impl PairwiseFloat for f32 {
     const ZERO: Self = 0.0;
+
+    /// Two SSE registers of four lanes (SSE is part of x86_64): the same products and
+    /// sums, lane for lane, without the shuffles the compiler adds to the plain loop.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    fn square_lanes(blocks: &[[f32; UNROLL]]) -> [f32; UNROLL] {
+        use std::arch::x86_64::{_mm_add_ps, _mm_loadu_ps, _mm_mul_ps, _mm_setzero_ps, _mm_storeu_ps};
+        let mut r = [0.0_f32; UNROLL];
+        // SAFETY: every block holds eight f32 (two loads of four), and so does `r`.
+        unsafe {
+            let (mut low, mut high) = (_mm_setzero_ps(), _mm_setzero_ps());
+            for block in blocks {
+                let (a, b) = (_mm_loadu_ps(block.as_ptr()), _mm_loadu_ps(block.as_ptr().add(4)));
+                low = _mm_add_ps(low, _mm_mul_ps(a, a));
+                high = _mm_add_ps(high, _mm_mul_ps(b, b));
+            }
+            _mm_storeu_ps(r.as_mut_ptr(), low);
+            _mm_storeu_ps(r.as_mut_ptr().add(4), high);
+        }
+        r
+    }
 }
 
 impl PairwiseFloat for f64 {
@@ -104,6 +138,7 @@ pub fn pairwise_sum<T: PairwiseFloat>(a: &[T]) -> T {
 /// [`pairwise_sum`] of the squares `v * v` of `a` (each rounded to `T`, as the array of
 /// squares numpy sums holds them), without materialising the squares: the same additions
 /// in the same order, so the same bits.
+#[inline]
 pub fn pairwise_sum_of_squares<T: PairwiseFloat>(a: &[T]) -> T {
     let n = a.len();
     if n < UNROLL {
@@ -113,13 +148,10 @@ pub fn pairwise_sum_of_squares<T: PairwiseFloat>(a: &[T]) -> T {
         }
         result
     } else if n <= PAIRWISE_BLOCK {
+        // numpy starts the accumulators at the first block's squares; starting at zero and
+        // adding them gives the same bits, since `0 + s == s` for every square (never -0.0).
         let (blocks, tail) = a.as_chunks::<UNROLL>();
-        let mut r = blocks[0].map(|v| v * v);
-        for block in &blocks[1..] {
-            for (slot, &value) in r.iter_mut().zip(block) {
-                *slot += value * value;
-            }
-        }
+        let r = T::square_lanes(blocks);
         let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
         for &value in tail {
             result += value * value;
