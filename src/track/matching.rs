@@ -51,6 +51,9 @@ pub struct Workspace {
     lapjv: Lapjv,
     munkres: Munkres,
     costs: Vec<f64>,
+    /// Which rows and columns the solution uses (reused across calls).
+    row_used: Vec<bool>,
+    col_used: Vec<bool>,
     /// Why an association could not be computed (the first time), e.g. a matrix over
     /// [`MAX_COST_ENTRIES`].
     failure: Option<String>,
@@ -156,8 +159,11 @@ pub fn min_cost_matching_rows(
     // Every cost is a finite number <= max_distance + 1e-5 (NaN was gated above).
     let pairs = workspace.solve(solver, rows, cols);
     let costs = &workspace.costs;
-    let mut row_used = vec![false; rows];
-    let mut col_used = vec![false; cols];
+    let (row_used, col_used) = (&mut workspace.row_used, &mut workspace.col_used);
+    row_used.clear();
+    row_used.resize(rows, false);
+    col_used.clear();
+    col_used.resize(cols, false);
     for &(r, c) in &pairs {
         row_used[r] = true;
         col_used[c] = true;
