@@ -88,30 +88,88 @@ pub fn push_fixed2(text: &mut String, value: f64) {
     text.push(char::from(b'0' + cents % 10));
 }
 
-/// Appends `-`? `hundredths / 100` `.` two digits, in one `push_str`.
-fn push_hundredths(text: &mut String, negative: bool, mut hundredths: u64) {
-    let mut digits = [0_u8; 24];
-    let mut start = digits.len();
-    for _ in 0..2 {
-        start -= 1;
-        digits[start] = b'0' + (hundredths % 10) as u8;
-        hundredths /= 10;
+/// `"00"`, `"01"`, ..., `"99"`: two digits per table entry.
+const DIGIT_PAIRS: &[u8; 200] = b"\
+0001020304050607080910111213141516171819\
+2021222324252627282930313233343536373839\
+4041424344454647484950515253545556575859\
+6061626364656667686970717273747576777879\
+8081828384858687888990919293949596979899";
+
+/// Room for the longest number these writers produce: `-` and 20 digits, or `-`, 18
+/// digits, `.` and two decimals.
+const NUMBER: usize = 24;
+
+/// A number's ASCII bytes, written backwards to end at [`NUMBER`]; the second half is
+/// slack so that a fixed-size copy of [`NUMBER`] bytes from any start stays inside.
+struct Digits {
+    bytes: [u8; 2 * NUMBER],
+    start: usize,
+}
+
+impl Digits {
+    #[inline(always)]
+    fn new() -> Self {
+        Self { bytes: [0; 2 * NUMBER], start: NUMBER }
     }
-    start -= 1;
-    digits[start] = b'.';
-    loop {
-        start -= 1;
-        digits[start] = b'0' + (hundredths % 10) as u8;
-        hundredths /= 10;
-        if hundredths == 0 {
-            break;
+
+    /// Prepends two digits `pair` (< 100).
+    #[inline(always)]
+    fn pair(&mut self, pair: u64) {
+        let at = 2 * pair as usize;
+        self.start -= 2;
+        self.bytes[self.start..self.start + 2].copy_from_slice(&DIGIT_PAIRS[at..at + 2]);
+    }
+
+    /// Prepends one byte.
+    #[inline(always)]
+    fn byte(&mut self, byte: u8) {
+        self.start -= 1;
+        self.bytes[self.start] = byte;
+    }
+
+    /// Prepends the decimal digits of `value` (at least one).
+    #[inline(always)]
+    fn integer(&mut self, mut value: u64) {
+        while value >= 100 {
+            self.pair(value % 100);
+            value /= 100;
+        }
+        if value >= 10 {
+            self.pair(value);
+        } else {
+            self.byte(b'0' + value as u8);
         }
     }
-    if negative {
-        start -= 1;
-        digits[start] = b'-';
+
+    /// Appends the bytes written to `text`.
+    #[inline(always)]
+    fn append_to(&self, text: &mut String) {
+        let len = NUMBER - self.start;
+        // SAFETY: the bytes are ASCII digits, '.' and '-', so the string stays UTF-8; the
+        // fixed-size copy reads `start..start + NUMBER`, inside `bytes` (start <= NUMBER),
+        // and writes into the `NUMBER` bytes reserved just before; only `len` of them are
+        // kept.
+        unsafe {
+            let vec = text.as_mut_vec();
+            vec.reserve(NUMBER);
+            let end = vec.len();
+            std::ptr::copy_nonoverlapping(self.bytes.as_ptr().add(self.start), vec.as_mut_ptr().add(end), NUMBER);
+            vec.set_len(end + len);
+        }
     }
-    push_ascii(text, &digits[start..]);
+}
+
+/// Appends `-`? `hundredths / 100` `.` two digits.
+fn push_hundredths(text: &mut String, negative: bool, hundredths: u64) {
+    let mut digits = Digits::new();
+    digits.pair(hundredths % 100);
+    digits.byte(b'.');
+    digits.integer(hundredths / 100);
+    if negative {
+        digits.byte(b'-');
+    }
+    digits.append_to(text);
 }
 
 /// Appends the decimal digits of `value`.
@@ -135,27 +193,11 @@ fn push_integer(text: &mut String, mut value: u128) {
     }
 }
 
-/// Appends ASCII bytes (digits, '.', '-') without re-validating them as UTF-8.
-#[inline(always)]
-fn push_ascii(text: &mut String, bytes: &[u8]) {
-    debug_assert!(bytes.is_ascii());
-    // SAFETY: the callers pass only ASCII digits, '.' and '-', so the string stays UTF-8.
-    unsafe { text.as_mut_vec() }.extend_from_slice(bytes);
-}
-
-/// [`push_integer`] in 64-bit arithmetic, in one `push_str`.
-fn push_integer64(text: &mut String, mut value: u64) {
-    let mut digits = [0_u8; 20];
-    let mut start = digits.len();
-    loop {
-        start -= 1;
-        digits[start] = b'0' + (value % 10) as u8;
-        value /= 10;
-        if value == 0 {
-            break;
-        }
-    }
-    push_ascii(text, &digits[start..]);
+/// [`push_integer`] in 64-bit arithmetic.
+fn push_integer64(text: &mut String, value: u64) {
+    let mut digits = Digits::new();
+    digits.integer(value);
+    digits.append_to(text);
 }
 
 #[cfg(test)]
@@ -212,6 +254,18 @@ mod tests {
         fn fixed2_matches_on_any_bit_pattern(bits in any::<u64>()) {
             let value = f64::from_bits(bits);
             prop_assert_eq!(fixed2(value), format!("{value:.2}"));
+        }
+    }
+
+    #[test]
+    fn digit_pairs_and_integers() {
+        for n in 0..100_u64 {
+            assert_eq!(&DIGIT_PAIRS[2 * n as usize..2 * n as usize + 2], format!("{n:02}").as_bytes());
+        }
+        for value in [0, 1, 9, 10, 99, 100, 101, 999, 1000, 12345, u64::from(u32::MAX), u64::MAX - 1, u64::MAX] {
+            let mut text = String::from("x");
+            push_integer64(&mut text, value);
+            assert_eq!(text, format!("x{value}"));
         }
     }
 
