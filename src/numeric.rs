@@ -35,20 +35,9 @@ pub fn normalize(feature: &[f32]) -> Vec<f32> {
     out
 }
 
-/// [`normalize`] in place, without allocating for features of up to 256 values.
+/// [`normalize`] in place, without allocating.
 pub fn normalize_in_place(feature: &mut [f32]) {
-    let mut stack = [0.0_f32; 256];
-    let mut heap = Vec::new();
-    let squares: &mut [f32] = if feature.len() <= stack.len() {
-        &mut stack[..feature.len()]
-    } else {
-        heap.resize(feature.len(), 0.0);
-        &mut heap
-    };
-    for (square, &v) in squares.iter_mut().zip(feature.iter()) {
-        *square = v * v;
-    }
-    let norm = pairwise_sum(squares).sqrt();
+    let norm = pairwise_sum_of_squares(feature).sqrt();
     for v in feature.iter_mut() {
         *v /= norm;
     }
@@ -56,8 +45,7 @@ pub fn normalize_in_place(feature: &mut [f32]) {
 
 /// Divides a float64 feature by its L2 norm (`x / np.linalg.norm(x, axis=1)` of one row).
 pub fn normalize64(feature: &[f64]) -> Vec<f64> {
-    let squares: Vec<f64> = feature.iter().map(|&v| v * v).collect();
-    let norm = pairwise_sum(&squares).sqrt();
+    let norm = pairwise_sum_of_squares(feature).sqrt();
     feature.iter().map(|&v| v / norm).collect()
 }
 
@@ -67,13 +55,49 @@ pub fn numpy_mean(values: &[f64]) -> f64 {
 }
 
 /// A float type numpy sums pairwise (`f32`, `f64`).
-pub trait PairwiseFloat: Copy + std::ops::Add<Output = Self> + std::ops::AddAssign {
+pub trait PairwiseFloat:
+    Copy + std::ops::Add<Output = Self> + std::ops::AddAssign + std::ops::Mul<Output = Self>
+{
     /// Zero.
     const ZERO: Self;
+
+    /// The eight accumulators of numpy's unrolled loop over squares: lane `k` is
+    /// `((0 + b0[k]^2) + b1[k]^2) + ...` over the blocks in order.
+    #[inline]
+    fn square_lanes(blocks: &[[Self; UNROLL]]) -> [Self; UNROLL] {
+        let mut r = [Self::ZERO; UNROLL];
+        for block in blocks {
+            for k in 0..UNROLL {
+                r[k] += block[k] * block[k];
+            }
+        }
+        r
+    }
 }
 
 impl PairwiseFloat for f32 {
     const ZERO: Self = 0.0;
+
+    /// Two SSE registers of four lanes (SSE is part of x86_64): the same products and
+    /// sums, lane for lane, without the shuffles the compiler adds to the plain loop.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    fn square_lanes(blocks: &[[f32; UNROLL]]) -> [f32; UNROLL] {
+        use std::arch::x86_64::{_mm_add_ps, _mm_loadu_ps, _mm_mul_ps, _mm_setzero_ps, _mm_storeu_ps};
+        let mut r = [0.0_f32; UNROLL];
+        // SAFETY: every block holds eight f32 (two loads of four), and so does `r`.
+        unsafe {
+            let (mut low, mut high) = (_mm_setzero_ps(), _mm_setzero_ps());
+            for block in blocks {
+                let (a, b) = (_mm_loadu_ps(block.as_ptr()), _mm_loadu_ps(block.as_ptr().add(4)));
+                low = _mm_add_ps(low, _mm_mul_ps(a, a));
+                high = _mm_add_ps(high, _mm_mul_ps(b, b));
+            }
+            _mm_storeu_ps(r.as_mut_ptr(), low);
+            _mm_storeu_ps(r.as_mut_ptr().add(4), high);
+        }
+        r
+    }
 }
 
 impl PairwiseFloat for f64 {
@@ -108,6 +132,35 @@ pub fn pairwise_sum<T: PairwiseFloat>(a: &[T]) -> T {
         let half = n / 2;
         let split = half - half % UNROLL;
         pairwise_sum(&a[..split]) + pairwise_sum(&a[split..])
+    }
+}
+
+/// [`pairwise_sum`] of the squares `v * v` of `a` (each rounded to `T`, as the array of
+/// squares numpy sums holds them), without materialising the squares: the same additions
+/// in the same order, so the same bits.
+#[inline]
+pub fn pairwise_sum_of_squares<T: PairwiseFloat>(a: &[T]) -> T {
+    let n = a.len();
+    if n < UNROLL {
+        let mut result = T::ZERO;
+        for &value in a {
+            result += value * value;
+        }
+        result
+    } else if n <= PAIRWISE_BLOCK {
+        // numpy starts the accumulators at the first block's squares; starting at zero and
+        // adding them gives the same bits, since `0 + s == s` for every square (never -0.0).
+        let (blocks, tail) = a.as_chunks::<UNROLL>();
+        let r = T::square_lanes(blocks);
+        let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+        for &value in tail {
+            result += value * value;
+        }
+        result
+    } else {
+        let half = n / 2;
+        let split = half - half % UNROLL;
+        pairwise_sum_of_squares(&a[..split]) + pairwise_sum_of_squares(&a[split..])
     }
 }
 
@@ -201,6 +254,18 @@ mod tests {
         let a: Vec<f64> = std::iter::once(1e16).chain(std::iter::repeat_n(1.0, 999)).collect();
         let sequential = python_sum(a.iter().copied());
         assert_ne!(numpy_sum(&a).to_bits(), sequential.to_bits());
+    }
+
+    #[test]
+    fn sum_of_squares_equals_the_sum_of_the_squares_array() {
+        for n in 0..400 {
+            let a32: Vec<f32> = (0..n).map(|i| ((i * 7919 % 113) as f32 - 56.3) * 1.37e-2).collect();
+            let squares32: Vec<f32> = a32.iter().map(|v| v * v).collect();
+            assert_eq!(pairwise_sum_of_squares(&a32).to_bits(), pairwise_sum(&squares32).to_bits(), "f32, n = {n}");
+            let a64: Vec<f64> = a32.iter().map(|&v| f64::from(v) / 3.0).collect();
+            let squares64: Vec<f64> = a64.iter().map(|v| v * v).collect();
+            assert_eq!(pairwise_sum_of_squares(&a64).to_bits(), pairwise_sum(&squares64).to_bits(), "f64, n = {n}");
+        }
     }
 
     proptest! {
