@@ -86,7 +86,8 @@ fn whole_sequence(c: &mut Criterion) {
         return;
     }
     // Float64 features too, for StrongSORT (the others ignore them).
-    let file = mottrack::io::detection_file::DetectionFile::read_with_float64(&path, 837, 128).expect("valid detections");
+    let file =
+        mottrack::io::detection_file::DetectionFile::read_with_float64(&path, 837, 128).expect("valid detections");
     for name in ["baseline", "dice", "dice-memory", "strongsort"] {
         let config = mottrack::track::config::TrackerConfig::built_in(name).expect("built-in").config;
         c.bench_function(&format!("track MOT17-05-FRCNN (837 frames) {name}"), |b| {
@@ -106,7 +107,8 @@ fn crowd(c: &mut Criterion) {
         std::fs::create_dir_all(&dir).expect("temp dir");
         let path = dir.join(format!("{}.npy", spec.name()));
         std::fs::write(&path, npy).expect("write npy");
-        let file = mottrack::io::detection_file::DetectionFile::read(&path, spec.frames, 128).expect("valid detections");
+        let file =
+            mottrack::io::detection_file::DetectionFile::read(&path, spec.frames, 128).expect("valid detections");
         let config = mottrack::track::config::TrackerConfig::built_in("baseline").expect("built-in").config;
         group.bench_function(format!("{people} people"), |b| {
             b.iter(|| mottrack::track::sequence::track_sequence(black_box(&file), &config, |_| {}).unwrap().rows.len())

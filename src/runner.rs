@@ -685,7 +685,10 @@ pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
     std::thread::scope(|io| run_jobs(plan, io))
 }
 
-fn run_jobs<'scope>(plan: &'scope Plan, io: &'scope std::thread::Scope<'scope, '_>) -> Result<Vec<JobReport>, RunError> {
+fn run_jobs<'scope>(
+    plan: &'scope Plan,
+    io: &'scope std::thread::Scope<'scope, '_>,
+) -> Result<Vec<JobReport>, RunError> {
     let request = &plan.request;
     let total_frames: u64 = plan.jobs.iter().map(|&(_, s, _)| u64::from(request.sequences[s].info.length)).sum();
     let bar = crate::progress::bar(total_frames, "frames", request.quiet);
@@ -722,12 +725,12 @@ fn run_jobs<'scope>(plan: &'scope Plan, io: &'scope std::thread::Scope<'scope, '
         };
         let path = result_path(&request.out_dir, name, &sequence.name);
         let tracked = match &**file {
-            Detections::Npy(index) => detection_stream::open(index)
-                .map_err(|e| JobFailure::Track(e.into()))
-                .and_then(|source| {
+            Detections::Npy(index) => {
+                detection_stream::open(index).map_err(|e| JobFailure::Track(e.into())).and_then(|source| {
                     let stream = DetectionStream::new(index, &source, variant.features());
                     track_into(stream, variant, &path, on_frame)
-                }),
+                })
+            }
             Detections::Text(file) => track_into(file, variant, &path, on_frame),
         };
         report.seconds = start.elapsed().as_secs_f64();

@@ -89,11 +89,7 @@ impl AtomicFile {
             let _ = std::fs::remove_file(&temporary);
         }
         let file = create_new(&temporary).map_err(io_error("create", &temporary))?;
-        Ok(Self {
-            target: path.to_path_buf(),
-            temporary,
-            file: Some(std::io::BufWriter::with_capacity(1 << 16, file)),
-        })
+        Ok(Self { target: path.to_path_buf(), temporary, file: Some(std::io::BufWriter::with_capacity(1 << 16, file)) })
     }
 
     /// Appends `bytes`.

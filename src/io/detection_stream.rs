@@ -48,7 +48,8 @@ pub struct DetectionStream<'a, R: ReadAt + ?Sized> {
 /// The file of a stream, kept open by its caller for the stream's lifetime.
 pub fn open(index: &DetectionIndex) -> Result<std::fs::File, InputError> {
     let path = &index.path;
-    let file = std::fs::File::open(path).map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+    let file =
+        std::fs::File::open(path).map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
     let metadata = file.metadata().ok();
     let stamp = (metadata.as_ref().map_or(u64::MAX, |m| m.len()), metadata.and_then(|m| m.modified().ok()));
     if stamp != index.stamp {
@@ -107,8 +108,14 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
             })?;
             for (k, bytes) in self.bytes[..run.count * row_bytes].chunks_exact(row_bytes).enumerate() {
                 let position = self.rows.len();
-                let (found, row) =
-                    decoder.decode(run.first + k, bytes, position, self.features, &mut self.rows_features, &mut self.features64)?;
+                let (found, row) = decoder.decode(
+                    run.first + k,
+                    bytes,
+                    position,
+                    self.features,
+                    &mut self.rows_features,
+                    &mut self.features64,
+                )?;
                 if found != frame {
                     return Err(changed(&index.path));
                 }
@@ -134,9 +141,16 @@ mod tests {
     fn checked(rows: &[Vec<f64>], length: u32) -> (DetectionIndex, Vec<u8>) {
         let bytes: Vec<u8> = rows.concat().iter().flat_map(|v| v.to_le_bytes()).collect();
         let header = NpyHeader { rows: rows.len(), columns: 9, element: Element::F8, data_offset: 0 };
-        let index =
-            DetectionIndex::check_stream(Path::new("d.npy"), &header, &mut &bytes[..], length, 2, Features::Float32, |_| {})
-                .unwrap();
+        let index = DetectionIndex::check_stream(
+            Path::new("d.npy"),
+            &header,
+            &mut &bytes[..],
+            length,
+            2,
+            Features::Float32,
+            |_| {},
+        )
+        .unwrap();
         (index, bytes)
     }
 

@@ -165,7 +165,15 @@ impl RowDecoder {
     /// Checks the row of 0-based matrix index `index` held in `bytes` (its features too, when
     /// the decoder validates them) without decoding its features: the check of a whole file.
     pub fn check(&self, index: usize, bytes: &[u8]) -> Result<(u32, DetectionRow), InputError> {
-        self.decode_row(index, bytes, 0, Features::None, self.features != Features::None, &mut Vec::new(), &mut Vec::new())
+        self.decode_row(
+            index,
+            bytes,
+            0,
+            Features::None,
+            self.features != Features::None,
+            &mut Vec::new(),
+            &mut Vec::new(),
+        )
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -185,12 +193,23 @@ impl RowDecoder {
         let row_number = index + 1;
         let size = element.size();
         let mut head = [0.0_f64; 10];
-        for (c, slot) in head[..lead].iter_mut().enumerate() {
-            *slot = element.value(bytes, c);
+        match element {
+            Element::F8 => {
+                for (slot, b) in head[..lead].iter_mut().zip(bytes.as_chunks::<8>().0) {
+                    *slot = f64::from_le_bytes(*b);
+                }
+            }
+            Element::F4 => {
+                for (slot, b) in head[..lead].iter_mut().zip(bytes.as_chunks::<4>().0) {
+                    *slot = f64::from(f32::from_le_bytes(*b));
+                }
+            }
         }
         let feature_bytes = &bytes[lead * size..];
         let keep_features = features != Features::None;
         let first = out.len();
+        // Float32 features checked for zero in the same pass as for finiteness.
+        let mut zero = false;
         let features_finite = match element {
             // Decoded straight into the feature list when kept (checked there).
             Element::F4 if keep_features => {
@@ -198,8 +217,17 @@ impl RowDecoder {
                 decode_f32(feature_bytes, &mut out[first..]);
                 finite_f32(&out[first..])
             }
+            Element::F4 if validate_features => {
+                let (finite, nonzero) = finite_and_nonzero_square_f32_bytes(feature_bytes);
+                zero = !nonzero;
+                finite
+            }
             Element::F4 => finite_f32_bytes(feature_bytes),
-            Element::F8 => finite_f64_bytes(feature_bytes),
+            Element::F8 => {
+                let finite = finite_f64_bytes(feature_bytes);
+                zero = finite && validate_features && normalises_to_nan(feature_bytes);
+                finite
+            }
         };
         let finite = head[..lead].iter().all(|v| v.is_finite()) && features_finite;
         if !finite {
@@ -237,7 +265,7 @@ impl RowDecoder {
                 format!("box {name} = {value:e} lies beyond {MAX_COORDINATE:e} pixels"),
             ));
         }
-        if validate_features && normalises_to_nan(feature_bytes, element) {
+        if zero {
             return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
         }
         if keep_features {
@@ -254,8 +282,12 @@ impl RowDecoder {
             if features == Features::Float64 {
                 let first = out64.len();
                 match element {
-                    Element::F8 => out64.extend(feature_bytes.as_chunks::<8>().0.iter().map(|b| f64::from_le_bytes(*b))),
-                    Element::F4 => out64.extend(feature_bytes.as_chunks::<4>().0.iter().map(|b| f64::from(f32::from_le_bytes(*b)))),
+                    Element::F8 => {
+                        out64.extend(feature_bytes.as_chunks::<8>().0.iter().map(|b| f64::from_le_bytes(*b)))
+                    }
+                    Element::F4 => {
+                        out64.extend(feature_bytes.as_chunks::<4>().0.iter().map(|b| f64::from(f32::from_le_bytes(*b))))
+                    }
                 }
                 let normalised = normalize64(&out64[first..]);
                 out64[first..].copy_from_slice(&normalised);
@@ -266,29 +298,37 @@ impl RowDecoder {
     }
 }
 
-/// Whether the float32 L2 normalisation of a feature of finite stored values (the feature
-/// bytes of a row) yields a non-finite value, without computing it: exactly when a value
-/// is not finite as float32 (a float64 beyond its range) or every float32 square is zero
-/// (the norm is then 0). Otherwise the sum of the non-negative squares is at least the
-/// largest of them, so no value divided by the norm exceeds 1 by more than rounding.
-fn normalises_to_nan(feature_bytes: &[u8], element: Element) -> bool {
+/// Whether the float32 L2 normalisation of a float64 feature of finite values (the feature
+/// bytes of a row) yields a non-finite value, without computing it: exactly when a value is
+/// not finite as float32 (beyond its range) or every float32 square is zero (the norm is
+/// then 0). Otherwise the sum of the non-negative squares is at least the largest of them,
+/// so no value divided by the norm exceeds 1 by more than rounding.
+fn normalises_to_nan(feature_bytes: &[u8]) -> bool {
     let (mut any_square, mut infinite) = (false, false);
-    match element {
-        Element::F4 => {
-            for b in feature_bytes.as_chunks::<4>().0 {
-                let v = f32::from_le_bytes(*b);
-                any_square |= v * v != 0.0;
-            }
-        }
-        Element::F8 => {
-            for b in feature_bytes.as_chunks::<8>().0 {
-                let v = f64::from_le_bytes(*b) as f32;
-                any_square |= v * v != 0.0;
-                infinite |= !v.is_finite();
-            }
-        }
+    for b in feature_bytes.as_chunks::<8>().0 {
+        let v = f64::from_le_bytes(*b) as f32;
+        any_square |= v * v != 0.0;
+        infinite |= !v.is_finite();
     }
     infinite || !any_square
+}
+
+/// For little-endian float32 bytes: whether every value is finite, and whether some value's
+/// float32 square is not zero (see [`normalises_to_nan`]: a feature of finite values with no
+/// such square normalises to NaN). `v * v` rounds to zero exactly when `|v| <= 2^-75`
+/// (`v^2 <= 2^-150`, half the smallest subnormal, which rounds to even, zero), so the test
+/// is an integer comparison of the magnitude bits, in one pass with the finiteness test.
+fn finite_and_nonzero_square_f32_bytes(bytes: &[u8]) -> (bool, bool) {
+    const EXPONENT: u32 = 0x7f80_0000;
+    const TWO_TO_MINUS_75: u32 = (127 - 75) << 23;
+    // Signed 32-bit lanes (magnitudes fit), so that the loop vectorises with SSE2 compares.
+    let (mut bad, mut nonzero) = (0_i32, 0_i32);
+    for b in bytes.as_chunks::<4>().0 {
+        let magnitude = (u32::from_le_bytes(*b) & 0x7fff_ffff) as i32;
+        bad |= i32::from(magnitude >= EXPONENT as i32);
+        nonzero |= i32::from(magnitude > TWO_TO_MINUS_75 as i32);
+    }
+    (bad == 0, nonzero != 0)
 }
 
 /// A run of consecutive matrix rows of one frame.
@@ -490,6 +530,30 @@ mod tests {
         let mut r = vec![frame, -1.0, 10.0, 20.0, 30.0, 60.0, 0.9];
         r.resize(columns, 0.5);
         r
+    }
+
+    #[test]
+    fn the_zero_square_test_is_the_float32_multiplication() {
+        assert_eq!(f32::from_bits((127 - 75) << 23), 2.0_f32.powi(-75));
+        let around = |v: f32| [v, f32::from_bits(v.to_bits() - 1), f32::from_bits(v.to_bits() + 1)];
+        let mut values: Vec<f32> = [2.0_f32.powi(-75), 2.0_f32.powi(-74), 1.5 * 2.0_f32.powi(-75), 1e-30, 1.0]
+            .into_iter()
+            .flat_map(around)
+            .collect();
+        values.extend([0.0, -0.0, f32::MIN_POSITIVE, 1e-45, -3e-23, f32::MAX, f32::INFINITY, f32::NAN]);
+        // Every float32 within 2^20 representable steps of the threshold, both signs.
+        let threshold = (127 - 75) << 23;
+        values.extend(
+            (threshold - (1 << 20)..threshold + (1 << 20)).flat_map(|b| [f32::from_bits(b), -f32::from_bits(b)]),
+        );
+        for v in values {
+            let bytes = v.to_le_bytes();
+            let (finite, nonzero) = finite_and_nonzero_square_f32_bytes(&bytes);
+            assert_eq!(finite, v.is_finite(), "{v:e}");
+            if v.is_finite() {
+                assert_eq!(nonzero, v * v != 0.0, "{v:e}");
+            }
+        }
     }
 
     #[test]
