@@ -133,6 +133,8 @@ pub struct Matcher {
     found: Vec<(u32, u32, f64)>,
     steps: Vec<(usize, f64, usize, f64)>,
     sparse_input: Vec<(u32, u32, f64)>,
+    row_top: Vec<(f64, f64, u32)>,
+    col_top: Vec<(f64, f64, u32)>,
     /// Always run the solver on the full matrix (the reference path, for tests).
     no_shortcuts: bool,
     /// Never enumerate small components (tests the certificate path).
@@ -325,6 +327,21 @@ impl Matcher {
             out.extend(self.edges.iter().map(|e| (e.row, e.col)));
             return Ok(true);
         }
+        if self.take_forced_pairs(rows, cols) {
+            if self.edges.is_empty() {
+                self.found.sort_unstable_by_key(|p| (p.0, p.1));
+                out.extend(self.found.iter().map(|p| (p.0, p.1)));
+                return Ok(true);
+            }
+            self.row_count.clear();
+            self.row_count.resize(rows, 0);
+            self.col_count.clear();
+            self.col_count.resize(cols, 0);
+            for e in &self.edges {
+                self.row_count[e.row as usize] += 1;
+                self.col_count[e.col as usize] += 1;
+            }
+        }
         if self.col_mark.len() < cols {
             self.col_mark.resize(cols, 0);
         }
@@ -399,6 +416,64 @@ impl Matcher {
         self.found.sort_unstable_by_key(|p| (p.0, p.1));
         out.extend(self.found.iter().map(|p| (p.0, p.1)));
         Ok(true)
+    }
+
+    /// Moves the forced pairs of `self.edges` to `self.found`, with every other edge of
+    /// their rows and columns dropped, repeatedly on what is left; returns whether any was
+    /// found.
+    ///
+    /// A pair `(i, j)` whose score beats the best other score of row `i` plus the best
+    /// other score of column `j` (by the margin) is in every optimal matching: a matching
+    /// without it gains by dropping the pairs of `i` and `j` for it. So the optimal
+    /// matchings are the forced pairs plus the optimal matchings of the rest, and the
+    /// rest's optimum is unique if and only if the whole one is. In a crowd most gt boxes
+    /// have one such tracker box, which cuts the overlap graph into small pieces.
+    fn take_forced_pairs(&mut self, rows: usize, cols: usize) -> bool {
+        /// Rounds of forcing on what is left (each usually frees few more pairs).
+        const MAX_ROUNDS: usize = 4;
+        const NONE: u32 = u32::MAX;
+        const TAKEN: u32 = u32::MAX - 1;
+        let before = self.found.len();
+        for _ in 0..MAX_ROUNDS {
+            // (best score, second best score, where the best is) per row and column.
+            self.row_top.clear();
+            self.row_top.resize(rows, (0.0, 0.0, NONE));
+            self.col_top.clear();
+            self.col_top.resize(cols, (0.0, 0.0, NONE));
+            for e in &self.edges {
+                for (top, at) in
+                    [(&mut self.row_top[e.row as usize], e.col), (&mut self.col_top[e.col as usize], e.row)]
+                {
+                    if e.score > top.0 {
+                        *top = (e.score, top.0, at);
+                    } else if e.score > top.1 {
+                        top.1 = e.score;
+                    }
+                }
+            }
+            let found_before = self.found.len();
+            for e in &self.edges {
+                let (row, col) = (self.row_top[e.row as usize], self.col_top[e.col as usize]);
+                if row.2 == e.col && col.2 == e.row && e.score - (row.1 + col.1) > UNIQUE_MARGIN * (1.0 + e.score) {
+                    self.found.push((e.row, e.col, e.score));
+                }
+            }
+            if self.found.len() == found_before {
+                break;
+            }
+            // Forced pairs share no row or column (each is the only best of both); mark
+            // their rows and columns by emptying their tops.
+            for &(i, j, _) in &self.found[found_before..] {
+                self.row_top[i as usize].2 = TAKEN;
+                self.col_top[j as usize].2 = TAKEN;
+            }
+            let (row_top, col_top) = (&self.row_top, &self.col_top);
+            self.edges.retain(|e| row_top[e.row as usize].2 != TAKEN && col_top[e.col as usize].2 != TAKEN);
+            if self.edges.is_empty() {
+                break;
+            }
+        }
+        self.found.len() > before
     }
 
     /// Adds the unique optimal matching of the component `self.edges[range]`, with its
@@ -689,8 +764,58 @@ mod tests {
         assert!(!matcher.decomposed(2, 2, &score, None, &mut out).unwrap());
     }
 
+    #[test]
+    fn forced_pairs_are_taken_and_near_ties_left_to_the_solver() {
+        let mut matcher = Matcher::new();
+        let mut out = Vec::new();
+        // A chain 0-0, 0-1, 1-1, 1-2, 2-2: each diagonal pair beats its row's and column's
+        // other best together, so all three are forced and nothing is left.
+        let score = [0.9, 0.2, 0.0, 0.0, 0.8, 0.3, 0.0, 0.0, 0.7];
+        matcher.edges.clear();
+        dense_to_edges(3, 3, &score, &mut matcher.sparse_input);
+        let edges: Vec<Edge> =
+            matcher.sparse_input.iter().map(|&(row, col, score)| Edge { root: 0, row, col, score }).collect();
+        matcher.edges = edges;
+        matcher.found.clear();
+        assert!(matcher.take_forced_pairs(3, 3));
+        assert!(matcher.edges.is_empty());
+        assert!(matcher.decomposed(3, 3, &score, None, &mut out).unwrap());
+        assert_eq!(out, vec![(0, 0), (1, 1), (2, 2)]);
+        // 0.9 is exactly 0.5 + 0.4: {(0, 0)} and {(0, 1), (1, 0)} tie, nothing is forced.
+        let score = [0.9, 0.5, 0.4, 0.0];
+        assert!(!matcher.decomposed(2, 2, &score, None, &mut out).unwrap());
+        // Forcing (1, 1) first leaves the two equal pairs of row 0 to the full solver.
+        let score = [0.3, 0.0, 0.3, 0.0, 0.9, 0.0];
+        assert!(!matcher.decomposed(2, 3, &score, None, &mut out).unwrap());
+        matcher.matches(2, 3, &score, 0.0, &mut out).unwrap();
+        assert_eq!(out, reference(2, 3, &score, 0.0));
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(2000))]
+        /// Crowd-like scores: strong pairs among weak overlaps, with repeated values for
+        /// ties; the forced pairs must leave exactly scipy's answer.
+        #[test]
+        fn forced_pairs_agree_with_the_solver(
+            rows in 1usize..10,
+            cols in 1usize..10,
+            cells in proptest::collection::vec((0u8..7, 0.0f64..1.0), 100),
+        ) {
+            let score: Vec<f64> = cells[..rows * cols]
+                .iter()
+                .map(|&(kind, v)| match kind {
+                    0..=2 => 0.0,
+                    3 => 0.01 + 0.2 * v,
+                    4 => 0.5 + 0.5 * v,
+                    5 => 0.25,
+                    _ => 1000.0 + v,
+                })
+                .collect();
+            let mut out = Vec::new();
+            Matcher::new().matches(rows, cols, &score, f64::EPSILON, &mut out).unwrap();
+            prop_assert_eq!(&out, &reference(rows, cols, &score, f64::EPSILON));
+        }
+
         #[test]
         fn shortcuts_agree_with_the_solver(
             rows in 0usize..8,
