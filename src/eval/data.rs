@@ -689,6 +689,20 @@ fn fill_sequence(
     let pair_index = &mut work.pair_index;
     pair_index.clear();
     sequence_data.pair_slots.clear();
+    // Room for every pair the sequence may store (its box pairs, at most the budget) from
+    // the start: growing by doubling would copy, and first touch, each array again.
+    // Capacity that is never written costs address space only.
+    let most_pairs = (0..gt.num_frames())
+        .map(|t| {
+            let n = gt.kept_offsets[t + 1] - gt.kept_offsets[t];
+            n.saturating_mul(kept_tracker_offsets[t + 1] - kept_tracker_offsets[t])
+        })
+        .fold(0usize, usize::saturating_add)
+        .min(sequence_limit.saturating_add(1));
+    sequence_data.nonzero.reserve(most_pairs);
+    sequence_data.values.reserve(most_pairs);
+    sequence_data.pair_slots.reserve(most_pairs);
+    sequence_data.starts.reserve(gt.num_frames() + 1);
     for t in 0..gt.num_frames() {
         let gt_rows = &gt.kept_rows[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
         let tracker_rows = &kept_tracker[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];

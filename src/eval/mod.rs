@@ -266,9 +266,7 @@ fn evaluate_pair(
 /// fills `rows` (its scratch) when it has capacity, so the larger of `rows` and
 /// `table_rows` is kept there.
 fn size_buffers(len: usize, bytes: &mut Vec<u8>, rows: &mut Vec<parse::Row>, table_rows: &mut Vec<parse::Row>) {
-    if bytes.capacity() < len + 1 {
-        *bytes = Vec::with_capacity(len + len / 4 + 1);
-    }
+    size_file_buffer(len, bytes);
     if table_rows.capacity() > rows.capacity() {
         std::mem::swap(rows, table_rows);
     }
@@ -277,6 +275,14 @@ fn size_buffers(len: usize, bytes: &mut Vec<u8>, rows: &mut Vec<parse::Row>, tab
     let needed = len / 16 + 16;
     if rows.capacity() < needed {
         *rows = Vec::with_capacity(needed + needed / 4);
+    }
+}
+
+/// Gives the file buffer room for a file of `len` bytes (plus a quarter), replacing it if
+/// it is too small (see [`size_buffers`]).
+fn size_file_buffer(len: usize, bytes: &mut Vec<u8>) {
+    if bytes.capacity() < len + 1 {
+        *bytes = Vec::with_capacity(len + len / 4 + 1);
     }
 }
 
@@ -388,6 +394,14 @@ fn run(
         .par_iter()
         .map(|s| {
             let gt = pool.with(|work| {
+                // One file buffer for the gt and every tracker file of the sequence.
+                let largest = std::iter::once(s.gt_path.clone())
+                    .chain(trackers.iter().map(|tracker| tracker.file(&s.name)))
+                    .filter_map(|path| std::fs::metadata(path).ok())
+                    .map(|metadata| metadata.len() as usize)
+                    .max()
+                    .unwrap_or(0);
+                size_file_buffer(largest, &mut work.spare_bytes);
                 GroundTruth::read_with(
                     &s.gt_path,
                     &s.name,

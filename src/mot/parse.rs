@@ -151,8 +151,9 @@ pub fn parse_into(
     parse_with_scratch(path, bytes, kind, sequence, length, table, &mut scratch)
 }
 
-/// [`parse_into`], parsing into `scratch` (whose allocation is kept there for the next file
-/// when the rows have to be regrouped by frame, e.g. for gt files sorted by id).
+/// [`parse_into`], parsing into the allocation of `scratch` when it has one (else into
+/// `table`'s); the table's previous allocation is then left in `scratch` for the next file.
+/// Rows out of frame order (gt files sorted by id) are regrouped in place.
 pub fn parse_with_scratch(
     path: &Path,
     bytes: &[u8],
@@ -166,7 +167,11 @@ pub fn parse_with_scratch(
     let result = scan(path, bytes, kind, sequence, length, &mut rows, |_, _| Ok(()));
     match result {
         Ok((frame_rows, in_order)) => {
-            *table = group_by_frame(rows, frame_rows, in_order, scratch);
+            let previous = std::mem::take(&mut table.rows);
+            *table = group_by_frame(rows, frame_rows, in_order);
+            if scratch.capacity() == 0 {
+                *scratch = previous;
+            }
             Ok(())
         }
         Err(error) => {
@@ -200,7 +205,7 @@ pub fn parse_checked(
     let (frame_rows, in_order) = scan(path, bytes, kind, sequence, length, &mut rows, |row, raw| {
         check(row, raw).map_err(|message| InputError::line(path, row.line as usize, message))
     })?;
-    Ok(group_by_frame(rows, frame_rows, in_order, &mut Vec::new()))
+    Ok(group_by_frame(rows, frame_rows, in_order))
 }
 
 /// Reads every row of `bytes` into `rows` (file order), calling `check` after each; returns
@@ -508,24 +513,34 @@ fn fast_number(bytes: &[u8], p: &mut usize) -> Option<f64> {
 
 /// Stable counting sort of rows by frame; `offsets[f]` holds the number of rows of frame
 /// `f` (1-based; `offsets[0]` is 0).
-fn group_by_frame(rows: Vec<Row>, mut offsets: Vec<usize>, in_order: bool, spare: &mut Vec<Row>) -> FrameTable {
+fn group_by_frame(rows: Vec<Row>, mut offsets: Vec<usize>, in_order: bool) -> FrameTable {
     for f in 1..offsets.len() {
         offsets[f] += offsets[f - 1];
     }
-    let rows = if in_order {
-        rows
-    } else {
+    let mut rows = rows;
+    if !in_order {
+        // Each row's place, then the permutation applied in place, cycle by cycle: no
+        // second copy of the rows is written.
         let mut cursor = offsets.clone();
-        let mut order = vec![0u32; rows.len()];
-        for (index, row) in rows.iter().enumerate() {
-            let slot = &mut cursor[row.frame as usize - 1];
-            order[*slot] = index as u32;
-            *slot += 1;
+        let mut destination: Vec<u32> = rows
+            .iter()
+            .map(|row| {
+                let slot = &mut cursor[row.frame as usize - 1];
+                *slot += 1;
+                (*slot - 1) as u32
+            })
+            .collect();
+        for index in 0..rows.len() {
+            loop {
+                let to = destination[index] as usize;
+                if to == index {
+                    break;
+                }
+                rows.swap(index, to);
+                destination.swap(index, to);
+            }
         }
-        let grouped = order.iter().map(|&index| rows[index as usize]).collect();
-        *spare = rows;
-        grouped
-    };
+    }
     FrameTable { rows, offsets }
 }
 
