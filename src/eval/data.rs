@@ -333,7 +333,6 @@ pub struct GroundTruth {
     /// The rules.
     pub benchmark: Benchmark,
     table: FrameTable,
-    corners: Vec<Corners>,
     /// Per frame: some row has a distractor class.
     has_distractor: Vec<bool>,
     /// Per frame: the first row (index into the table) with a class outside 1..=13.
@@ -370,7 +369,6 @@ impl GroundTruth {
 
     /// Prepares a parsed gt table.
     pub fn new(path: &Path, sequence: &str, table: FrameTable, benchmark: Benchmark) -> Self {
-        let corners = table.rows.iter().map(|r| Corners::from(&r.tlwh)).collect();
         let frames = table.num_frames();
         let mut has_distractor = vec![false; frames];
         let mut invalid_class = vec![None; frames];
@@ -398,7 +396,6 @@ impl GroundTruth {
             sequence: sequence.to_string(),
             path: path.to_path_buf(),
             benchmark,
-            corners,
             has_distractor,
             invalid_class,
             duplicate,
@@ -452,7 +449,6 @@ pub struct Workspace {
     removal: Vec<(u32, u32, f64)>,
     relevant: Vec<bool>,
     pair_index: PairIndex,
-    tracker_corners: Vec<Corners>,
     kept_tracker: Vec<u32>,
     kept_tracker_offsets: Vec<usize>,
     hota: crate::eval::hota::Buffers,
@@ -563,11 +559,8 @@ pub fn prepare_into(
         .into());
     }
 
-    let mut tracker_corners = std::mem::take(&mut work.tracker_corners);
     let mut kept_tracker = std::mem::take(&mut work.kept_tracker);
     let mut kept_tracker_offsets = std::mem::take(&mut work.kept_tracker_offsets);
-    tracker_corners.clear();
-    tracker_corners.extend(tracker.rows.iter().map(|r| Corners::from(&r.tlwh)));
     kept_tracker.clear();
     kept_tracker_offsets.clear();
     kept_tracker_offsets.push(0);
@@ -576,16 +569,14 @@ pub fn prepare_into(
         tracker,
         tracker_path,
         work,
-        &tracker_corners,
         &mut kept_tracker,
         &mut kept_tracker_offsets,
     )
     .map_err(EvalError::from)
     .and_then(|()| {
-        fill_sequence(gt, tracker, tracker_path, work, &tracker_corners, &kept_tracker, &kept_tracker_offsets, out)
+        fill_sequence(gt, tracker, tracker_path, work, &kept_tracker, &kept_tracker_offsets, out)
     });
-    (work.tracker_corners, work.kept_tracker, work.kept_tracker_offsets) =
-        (tracker_corners, kept_tracker, kept_tracker_offsets);
+    (work.kept_tracker, work.kept_tracker_offsets) = (kept_tracker, kept_tracker_offsets);
     result
 }
 
@@ -596,7 +587,6 @@ fn check_and_remove(
     tracker: &FrameTable,
     tracker_path: &Path,
     work: &mut Workspace,
-    tracker_corners: &[Corners],
     kept_tracker: &mut Vec<u32>,
     kept_tracker_offsets: &mut Vec<usize>,
 ) -> Result<(), InputError> {
@@ -639,7 +629,7 @@ fn check_and_remove(
                 ));
             }
             if gt.has_distractor[t] {
-                remove_distractors(gt, gt_range, &tracker_corners[tracker_range.clone()], work).map_err(|e| {
+                remove_distractors(gt, gt_range, tracker_rows, work).map_err(|e| {
                     InputError::file(tracker_path, format!("sequence {sequence}, frame {}: {e}", t + 1))
                 })?;
             }
@@ -661,7 +651,6 @@ fn fill_sequence(
     tracker: &FrameTable,
     tracker_path: &Path,
     work: &mut Workspace,
-    tracker_corners: &[Corners],
     kept_tracker: &[u32],
     kept_tracker_offsets: &[usize],
     out: &mut Sequence,
@@ -720,12 +709,12 @@ fn fill_sequence(
             )
             .into());
         }
-        sweep.set_tracker(tracker_rows.iter().map(|&k| tracker_corners[k as usize]));
+        sweep.set_tracker(tracker_rows.iter().map(|&k| Corners::from(&tracker.rows[k as usize].tlwh)));
         let frame_start = sequence_data.nonzero.len();
         let gt_ids = &gt.kept_ids[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
         let tracker_ids = &sequence_data.tracker_ids[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
         for (i, &g) in gt_rows.iter().enumerate() {
-            let row = sweep.row(&gt.corners[g as usize]);
+            let row = sweep.row(&Corners::from(&gt.table.rows[g as usize].tlwh));
             sequence_data.nonzero.extend(row.iter().map(|e| (i * m) as u32 + e.0));
             sequence_data.values.extend(row.iter().map(|e| e.1));
             let gt_id = gt_ids[i];
@@ -823,19 +812,19 @@ fn left_reach(boxes: &[(Corners, u32)]) -> f64 {
 fn remove_distractors(
     gt: &GroundTruth,
     gt_range: std::ops::Range<usize>,
-    tracker: &[Corners],
+    tracker: &[Row],
     work: &mut Workspace,
 ) -> Result<(), MatchError> {
     let n = gt_range.len();
-    let gt_corners = &gt.corners[gt_range.clone()];
+    let gt_rows = &gt.table.rows[gt_range];
     work.relevant.clear();
-    work.relevant.extend(gt.table.rows[gt_range].iter().map(|r| gt.benchmark.is_distractor(r.class)));
-    work.sweep.set_tracker(tracker.iter().copied());
+    work.relevant.extend(gt_rows.iter().map(|r| gt.benchmark.is_distractor(r.class)));
+    work.sweep.set_tracker(tracker.iter().map(|r| Corners::from(&r.tlwh)));
     work.removal.clear();
     let mut any_edge = false;
-    for (i, a) in gt_corners.iter().enumerate() {
+    for (i, a) in gt_rows.iter().enumerate() {
         let relevant = work.relevant[i];
-        for &(j, iou) in work.sweep.row(a) {
+        for &(j, iou) in work.sweep.row(&Corners::from(&a.tlwh)) {
             if iou >= 0.5 - EPS {
                 work.removal.push((i as u32, j, iou));
                 any_edge |= relevant;
