@@ -13,7 +13,13 @@ pub struct PairIndex {
     cells: Vec<u32>,
     /// The pairs by slot.
     pairs: Vec<(u32, u32)>,
+    /// Per gt id, the last pairs looked up `(tracker id, slot)`: a gt box overlaps mostly
+    /// the same tracker ids from one frame to the next, so most lookups end here.
+    recent: Vec<[(u32, u32); RECENT]>,
 }
+
+/// Pairs remembered per gt id.
+const RECENT: usize = 4;
 
 impl PairIndex {
     /// An empty index.
@@ -25,6 +31,7 @@ impl PairIndex {
     pub fn clear(&mut self) {
         self.pairs.clear();
         self.cells.fill(EMPTY);
+        self.recent.fill([(EMPTY, EMPTY); RECENT]);
     }
 
     /// The pairs, by slot.
@@ -35,6 +42,22 @@ impl PairIndex {
     /// The slot of `(gt, tracker)`, numbering it next if it is new.
     #[inline]
     pub fn slot(&mut self, gt: u32, tracker: u32) -> u32 {
+        if gt as usize >= self.recent.len() {
+            self.recent.resize(gt as usize + 1, [(EMPTY, EMPTY); RECENT]);
+        }
+        let recent = &mut self.recent[gt as usize];
+        if let Some(&(_, slot)) = recent.iter().find(|e| e.0 == tracker) {
+            return slot;
+        }
+        let slot = self.lookup(gt, tracker);
+        let recent = &mut self.recent[gt as usize];
+        recent.copy_within(0..RECENT - 1, 1);
+        recent[0] = (tracker, slot);
+        slot
+    }
+
+    /// [`PairIndex::slot`] through the hash table.
+    fn lookup(&mut self, gt: u32, tracker: u32) -> u32 {
         if (self.pairs.len() + 1) * 2 > self.cells.len() {
             self.grow();
         }
