@@ -564,18 +564,9 @@ pub fn prepare_into(
     kept_tracker.clear();
     kept_tracker_offsets.clear();
     kept_tracker_offsets.push(0);
-    let result = check_and_remove(
-        gt,
-        tracker,
-        tracker_path,
-        work,
-        &mut kept_tracker,
-        &mut kept_tracker_offsets,
-    )
-    .map_err(EvalError::from)
-    .and_then(|()| {
-        fill_sequence(gt, tracker, tracker_path, work, &kept_tracker, &kept_tracker_offsets, out)
-    });
+    let result = check_and_remove(gt, tracker, tracker_path, work, &mut kept_tracker, &mut kept_tracker_offsets)
+        .map_err(EvalError::from)
+        .and_then(|()| fill_sequence(gt, tracker, tracker_path, work, &kept_tracker, &kept_tracker_offsets, out));
     (work.kept_tracker, work.kept_tracker_offsets) = (kept_tracker, kept_tracker_offsets);
     result
 }

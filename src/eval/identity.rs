@@ -140,6 +140,9 @@ pub fn max_weight_matching(
     edges: &[(u32, u32, u32)],
     solver: &mut Solver,
 ) -> Result<u64, MatchError> {
+    let mut remaining = Vec::new();
+    let mut total = take_forced_pairs(rows, cols, edges, &mut remaining);
+    let edges = &remaining[..];
     // Union-find over rows `0..rows` and columns `rows..rows + cols`.
     let mut parent: Vec<u32> = (0..(rows + cols) as u32).collect();
     fn find(parent: &mut [u32], mut x: u32) -> u32 {
@@ -163,7 +166,6 @@ pub fn max_weight_matching(
     let mut local_row = vec![u32::MAX; rows];
     let mut local_col = vec![u32::MAX; cols];
     let (mut component_rows, mut component_cols, mut cost) = (Vec::new(), Vec::new(), Vec::new());
-    let mut total = 0u64;
     for component in by_component.chunk_by(|a, b| a.0 == b.0) {
         if let [(_, _, _, w)] = component {
             total += *w as u64;
@@ -205,6 +207,58 @@ pub fn max_weight_matching(
         }
     }
     Ok(total)
+}
+
+/// Takes forced pairs out of `edges`: returns their total weight and leaves in `remaining`
+/// the edges that touch none of their rows and columns, repeatedly on what is left.
+///
+/// A pair whose weight is at least the best other weight of its row plus that of its
+/// column is in some maximum-weight matching (a matching without it loses nothing by
+/// dropping the pairs of that row and column for it), and such pairs share no row or
+/// column; so the optimum is their weight plus the optimum of the rest. Only the value is
+/// used, so ties do not matter. In a crowd this leaves small components to solve.
+fn take_forced_pairs(rows: usize, cols: usize, edges: &[(u32, u32, u32)], remaining: &mut Vec<(u32, u32, u32)>) -> u64 {
+    /// Rounds of forcing on what is left.
+    const MAX_ROUNDS: usize = 4;
+    const NONE: u32 = u32::MAX;
+    const TAKEN: u32 = u32::MAX - 1;
+    remaining.clear();
+    remaining.extend_from_slice(edges);
+    // (best weight, second best weight, where the best is) per row and column.
+    let mut row_top = vec![(0u32, 0u32, NONE); rows];
+    let mut col_top = vec![(0u32, 0u32, NONE); cols];
+    let mut total = 0u64;
+    for _ in 0..MAX_ROUNDS {
+        row_top.fill((0, 0, NONE));
+        col_top.fill((0, 0, NONE));
+        for &(r, c, w) in remaining.iter() {
+            for (top, at) in [(&mut row_top[r as usize], c), (&mut col_top[c as usize], r)] {
+                if w > top.0 {
+                    *top = (w, top.0, at);
+                } else if w > top.1 {
+                    top.1 = w;
+                }
+            }
+        }
+        let mut forced = 0usize;
+        for &(r, c, w) in remaining.iter() {
+            let (row, col) = (row_top[r as usize], col_top[c as usize]);
+            if row.2 == c && col.2 == r && w as u64 >= row.1 as u64 + col.1 as u64 {
+                total += w as u64;
+                forced += 1;
+                row_top[r as usize].2 = TAKEN;
+                col_top[c as usize].2 = TAKEN;
+            }
+        }
+        if forced == 0 {
+            break;
+        }
+        remaining.retain(|&(r, c, _)| row_top[r as usize].2 != TAKEN && col_top[c as usize].2 != TAKEN);
+        if remaining.is_empty() {
+            break;
+        }
+    }
+    total
 }
 
 #[cfg(test)]
@@ -258,6 +312,24 @@ mod tests {
     }
 
     proptest! {
+        /// Forced pairs and components give the value of one dense solve of the whole matrix.
+        #[test]
+        fn forced_pairs_keep_the_optimum(
+            rows in 1usize..12,
+            cols in 1usize..12,
+            cells in proptest::collection::vec(prop_oneof![Just(0u32), Just(0), Just(0), 1u32..4, 20u32..40], 144),
+        ) {
+            let weights = &cells[..rows * cols];
+            let cost: Vec<f64> = weights.iter().map(|&w| -(w as f64)).collect();
+            let pairs = Solver::new().solve_slice(rows, cols, &cost).unwrap();
+            let dense: u64 = pairs.iter().map(|&(r, c)| weights[r * cols + c] as u64).sum();
+            let edges: Vec<(u32, u32, u32)> = (0..rows * cols)
+                .filter(|&p| weights[p] > 0)
+                .map(|p| ((p / cols) as u32, (p % cols) as u32, weights[p]))
+                .collect();
+            prop_assert_eq!(max_weight_matching(rows, cols, &edges, &mut Solver::new()).unwrap(), dense);
+        }
+
         #[test]
         fn reduced_problem_has_trackevals_optimum(
             rows in 1usize..6,
