@@ -305,9 +305,18 @@ pub fn evaluate_in(
                 let i = frame.nonzero[k] as usize / m;
                 let row_end = (i + 1) * m;
                 let end = k + frame.nonzero[k..].partition_point(|&p| (p as usize) < row_end);
-                row_entries.clear();
-                row_entries.extend((k..end).map(|q| (frame.nonzero[q] as usize - i * m, frame.values[q])));
-                row_sums[i] = numpy_sum_sparse(m, row_entries);
+                row_sums[i] = match end - k {
+                    // The other terms are +0.0, which leaves any non-zero partial sum
+                    // exactly as it is: with one or two non-zero terms there is only one
+                    // rounding, the same in every summation order (numpy's too).
+                    1 => frame.values[k],
+                    2 => frame.values[k] + frame.values[k + 1],
+                    _ => {
+                        row_entries.clear();
+                        row_entries.extend((k..end).map(|q| (frame.nonzero[q] as usize - i * m, frame.values[q])));
+                        numpy_sum_sparse(m, row_entries)
+                    }
+                };
                 k = end;
             }
             column_sums.clear();
@@ -376,15 +385,18 @@ pub fn evaluate_in(
             }
             passed.push((similarity, count as u8));
         }
-        for a in 0..NUM_ALPHAS {
-            let mut kept = 0usize;
-            let mut subtotal = 0.0;
-            for &(similarity, count) in passed.iter() {
-                if (count as usize) > a {
-                    kept += 1;
-                    subtotal += similarity;
-                }
+        // Per alpha, the IoUs of the pairs that pass it, added in pair order (pairs
+        // outside, alphas inside: each alpha still sees its pairs in order).
+        let mut kept_per_alpha = [0usize; NUM_ALPHAS];
+        let mut subtotals = [0.0f64; NUM_ALPHAS];
+        for &(similarity, count) in passed.iter() {
+            for a in 0..count as usize {
+                kept_per_alpha[a] += 1;
+                subtotals[a] += similarity;
             }
+        }
+        for a in 0..NUM_ALPHAS {
+            let (kept, subtotal) = (kept_per_alpha[a], subtotals[a]);
             totals[tp][a] += kept as f64;
             totals[fn_][a] += (n - kept) as f64;
             totals[fp][a] += (m - kept) as f64;
