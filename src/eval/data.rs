@@ -671,7 +671,8 @@ fn fill_sequence(
     sequence_data.pair_slots.clear();
     // Room for every pair the sequence may store (its box pairs, at most the budget) from
     // the start: growing by doubling would copy, and first touch, each array again.
-    // Capacity that is never written costs address space only.
+    // Capacity that is never written costs address space only. The arrays are empty, so a
+    // small one is replaced, not grown (`reserve` would copy its whole old capacity).
     let most_pairs = (0..gt.num_frames())
         .map(|t| {
             let n = gt.kept_offsets[t + 1] - gt.kept_offsets[t];
@@ -679,10 +680,15 @@ fn fill_sequence(
         })
         .fold(0usize, usize::saturating_add)
         .min(sequence_limit.saturating_add(1));
-    sequence_data.nonzero.reserve(most_pairs);
-    sequence_data.values.reserve(most_pairs);
-    sequence_data.pair_slots.reserve(most_pairs);
-    sequence_data.starts.reserve(gt.num_frames() + 1);
+    fn room<T>(v: &mut Vec<T>, len: usize) {
+        if v.capacity() < len {
+            *v = Vec::with_capacity(len);
+        }
+    }
+    room(&mut sequence_data.nonzero, most_pairs);
+    room(&mut sequence_data.values, most_pairs);
+    room(&mut sequence_data.pair_slots, most_pairs);
+    room(&mut sequence_data.starts, gt.num_frames() + 1);
     for t in 0..gt.num_frames() {
         let gt_rows = &gt.kept_rows[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
         let tracker_rows = &kept_tracker[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
