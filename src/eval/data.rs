@@ -90,6 +90,22 @@ impl Frame<'_> {
         self.nonzero.iter().zip(self.values).map(|(&p, &v)| (p as usize, v))
     }
 
+    /// `(gt row, tracker row, IoU, pair slot)` of every non-zero entry, by increasing
+    /// position (one division per row, not per entry).
+    #[inline]
+    pub fn cells(&self) -> impl Iterator<Item = (usize, usize, f64, u32)> + '_ {
+        let m = self.tracker_ids.len().max(1);
+        let (mut row, mut row_start) = (0usize, 0usize);
+        self.nonzero.iter().zip(self.values).zip(self.pair_slots).map(move |((&position, &value), &slot)| {
+            let position = position as usize;
+            if position >= row_start + m {
+                row = position / m;
+                row_start = row * m;
+            }
+            (row, position - row_start, value, slot)
+        })
+    }
+
     /// The dense row-major IoU matrix (for tests and small frames).
     pub fn dense_similarity(&self) -> Vec<f64> {
         let mut dense = vec![0.0; self.gt_ids.len() * self.tracker_ids.len()];
@@ -875,6 +891,10 @@ mod tests {
             let frame = sequence.frame(0);
             let dense = frame.dense_similarity();
             let m = tracker_boxes.len();
+            let cells: Vec<(usize, f64, u32)> = frame.cells().map(|(i, j, v, slot)| (i * m + j, v, slot)).collect();
+            let entries: Vec<(usize, f64, u32)> =
+                frame.entries().zip(frame.pair_slots).map(|((p, v), &slot)| (p, v, slot)).collect();
+            proptest::prop_assert_eq!(cells, entries);
             for (i, g) in gt_boxes.iter().enumerate() {
                 for (j, k) in tracker_boxes.iter().enumerate() {
                     let a = Corners::from(&Tlwh::new(g.0, g.1, g.2, g.3));

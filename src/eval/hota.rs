@@ -304,7 +304,11 @@ pub fn evaluate_in(
             while k < frame.nonzero.len() {
                 let i = frame.nonzero[k] as usize / m;
                 let row_end = (i + 1) * m;
-                let end = k + frame.nonzero[k..].partition_point(|&p| (p as usize) < row_end);
+                // Rows hold a few entries: a linear scan beats a binary search.
+                let mut end = k + 1;
+                while end < frame.nonzero.len() && (frame.nonzero[end] as usize) < row_end {
+                    end += 1;
+                }
                 row_sums[i] = match end - k {
                     // The other terms are +0.0, which leaves any non-zero partial sum
                     // exactly as it is: with one or two non-zero terms there is only one
@@ -322,11 +326,10 @@ pub fn evaluate_in(
             column_sums.clear();
             column_sums.resize(m, 0.0);
             // Column sums row by row; adding the zeros would change nothing.
-            for (position, similarity) in frame.entries() {
-                column_sums[position % m] += similarity;
+            for (_, j, similarity, _) in frame.cells() {
+                column_sums[j] += similarity;
             }
-            for ((position, similarity), &slot) in frame.entries().zip(frame.pair_slots) {
-                let (i, j) = (position / m, position % m);
+            for (i, j, similarity, slot) in frame.cells() {
                 let denominator = (column_sums[j] + row_sums[i]) - similarity;
                 if denominator > EPS {
                     potential[slot as usize] += similarity / denominator;
@@ -363,8 +366,7 @@ pub fn evaluate_in(
         // The alignment is finite (its denominator is at least 1), so a zero IoU gives a
         // zero score: only the non-zero IoUs are visited.
         score.clear();
-        for ((position, similarity), &slot) in frame.entries().zip(frame.pair_slots) {
-            let (i, j) = (position / m, position % m);
+        for (i, j, similarity, slot) in frame.cells() {
             let (g, k) = (frame.gt_ids[i] as usize, frame.tracker_ids[j] as usize);
             let p = potential[slot as usize];
             let alignment = p / ((gt_id_count[g] + tracker_id_count[k]) - p);
