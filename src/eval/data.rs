@@ -764,6 +764,8 @@ fn fill_sequence(
 #[derive(Debug, Default)]
 struct Sweep {
     by_left: Vec<(Corners, u32)>,
+    /// The left edges of `by_left` (a dense array for the binary search).
+    lefts: Vec<f64>,
     reach: f64,
     row: Vec<(u32, f64)>,
 }
@@ -774,6 +776,8 @@ impl Sweep {
         self.by_left.clear();
         self.by_left.extend(boxes.enumerate().map(|(j, b)| (b, j as u32)));
         self.by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
+        self.lefts.clear();
+        self.lefts.extend(self.by_left.iter().map(|(b, _)| b.x0));
         self.reach = left_reach(&self.by_left);
     }
 
@@ -785,7 +789,7 @@ impl Sweep {
         // its left edge: with every span `x1 - x0` at most `reach` (plus a slack far above
         // rounding error), the boxes with `x0 < a.x0 - reach` are such a prefix. A
         // non-finite box disables the skip.
-        let first = self.by_left.partition_point(|(b, _)| b.x0 < a.x0 - self.reach);
+        let first = self.lefts.partition_point(|&x0| x0 < a.x0 - self.reach);
         for (b, j) in &self.by_left[first..] {
             if b.x0 >= a.x1 {
                 break;
@@ -795,7 +799,9 @@ impl Sweep {
                 self.row.push((*j, iou));
             }
         }
-        self.row.sort_unstable_by_key(|e| e.0);
+        if self.row.len() > 1 {
+            self.row.sort_unstable_by_key(|e| e.0);
+        }
         &self.row
     }
 }
