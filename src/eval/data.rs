@@ -90,6 +90,22 @@ impl Frame<'_> {
         self.nonzero.iter().zip(self.values).map(|(&p, &v)| (p as usize, v))
     }
 
+    /// `(gt row, tracker row, IoU, pair slot)` of every non-zero entry, by increasing
+    /// position (one division per row, not per entry).
+    #[inline]
+    pub fn cells(&self) -> impl Iterator<Item = (usize, usize, f64, u32)> + '_ {
+        let m = self.tracker_ids.len().max(1);
+        let (mut row, mut row_start) = (0usize, 0usize);
+        self.nonzero.iter().zip(self.values).zip(self.pair_slots).map(move |((&position, &value), &slot)| {
+            let position = position as usize;
+            if position >= row_start + m {
+                row = position / m;
+                row_start = row * m;
+            }
+            (row, position - row_start, value, slot)
+        })
+    }
+
     /// The dense row-major IoU matrix (for tests and small frames).
     pub fn dense_similarity(&self) -> Vec<f64> {
         let mut dense = vec![0.0; self.gt_ids.len() * self.tracker_ids.len()];
@@ -333,7 +349,6 @@ pub struct GroundTruth {
     /// The rules.
     pub benchmark: Benchmark,
     table: FrameTable,
-    corners: Vec<Corners>,
     /// Per frame: some row has a distractor class.
     has_distractor: Vec<bool>,
     /// Per frame: the first row (index into the table) with a class outside 1..=13.
@@ -370,7 +385,6 @@ impl GroundTruth {
 
     /// Prepares a parsed gt table.
     pub fn new(path: &Path, sequence: &str, table: FrameTable, benchmark: Benchmark) -> Self {
-        let corners = table.rows.iter().map(|r| Corners::from(&r.tlwh)).collect();
         let frames = table.num_frames();
         let mut has_distractor = vec![false; frames];
         let mut invalid_class = vec![None; frames];
@@ -398,7 +412,6 @@ impl GroundTruth {
             sequence: sequence.to_string(),
             path: path.to_path_buf(),
             benchmark,
-            corners,
             has_distractor,
             invalid_class,
             duplicate,
@@ -452,7 +465,6 @@ pub struct Workspace {
     removal: Vec<(u32, u32, f64)>,
     relevant: Vec<bool>,
     pair_index: PairIndex,
-    tracker_corners: Vec<Corners>,
     kept_tracker: Vec<u32>,
     kept_tracker_offsets: Vec<usize>,
     hota: crate::eval::hota::Buffers,
@@ -563,29 +575,15 @@ pub fn prepare_into(
         .into());
     }
 
-    let mut tracker_corners = std::mem::take(&mut work.tracker_corners);
     let mut kept_tracker = std::mem::take(&mut work.kept_tracker);
     let mut kept_tracker_offsets = std::mem::take(&mut work.kept_tracker_offsets);
-    tracker_corners.clear();
-    tracker_corners.extend(tracker.rows.iter().map(|r| Corners::from(&r.tlwh)));
     kept_tracker.clear();
     kept_tracker_offsets.clear();
     kept_tracker_offsets.push(0);
-    let result = check_and_remove(
-        gt,
-        tracker,
-        tracker_path,
-        work,
-        &tracker_corners,
-        &mut kept_tracker,
-        &mut kept_tracker_offsets,
-    )
-    .map_err(EvalError::from)
-    .and_then(|()| {
-        fill_sequence(gt, tracker, tracker_path, work, &tracker_corners, &kept_tracker, &kept_tracker_offsets, out)
-    });
-    (work.tracker_corners, work.kept_tracker, work.kept_tracker_offsets) =
-        (tracker_corners, kept_tracker, kept_tracker_offsets);
+    let result = check_and_remove(gt, tracker, tracker_path, work, &mut kept_tracker, &mut kept_tracker_offsets)
+        .map_err(EvalError::from)
+        .and_then(|()| fill_sequence(gt, tracker, tracker_path, work, &kept_tracker, &kept_tracker_offsets, out));
+    (work.kept_tracker, work.kept_tracker_offsets) = (kept_tracker, kept_tracker_offsets);
     result
 }
 
@@ -596,7 +594,6 @@ fn check_and_remove(
     tracker: &FrameTable,
     tracker_path: &Path,
     work: &mut Workspace,
-    tracker_corners: &[Corners],
     kept_tracker: &mut Vec<u32>,
     kept_tracker_offsets: &mut Vec<usize>,
 ) -> Result<(), InputError> {
@@ -639,7 +636,7 @@ fn check_and_remove(
                 ));
             }
             if gt.has_distractor[t] {
-                remove_distractors(gt, gt_range, &tracker_corners[tracker_range.clone()], work).map_err(|e| {
+                remove_distractors(gt, gt_range, tracker_rows, work).map_err(|e| {
                     InputError::file(tracker_path, format!("sequence {sequence}, frame {}: {e}", t + 1))
                 })?;
             }
@@ -661,7 +658,6 @@ fn fill_sequence(
     tracker: &FrameTable,
     tracker_path: &Path,
     work: &mut Workspace,
-    tracker_corners: &[Corners],
     kept_tracker: &[u32],
     kept_tracker_offsets: &[usize],
     out: &mut Sequence,
@@ -689,6 +685,26 @@ fn fill_sequence(
     let pair_index = &mut work.pair_index;
     pair_index.clear();
     sequence_data.pair_slots.clear();
+    // Room for every pair the sequence may store (its box pairs, at most the budget) from
+    // the start: growing by doubling would copy, and first touch, each array again.
+    // Capacity that is never written costs address space only. The arrays are empty, so a
+    // small one is replaced, not grown (`reserve` would copy its whole old capacity).
+    let most_pairs = (0..gt.num_frames())
+        .map(|t| {
+            let n = gt.kept_offsets[t + 1] - gt.kept_offsets[t];
+            n.saturating_mul(kept_tracker_offsets[t + 1] - kept_tracker_offsets[t])
+        })
+        .fold(0usize, usize::saturating_add)
+        .min(sequence_limit.saturating_add(1));
+    fn room<T>(v: &mut Vec<T>, len: usize) {
+        if v.capacity() < len {
+            *v = Vec::with_capacity(len);
+        }
+    }
+    room(&mut sequence_data.nonzero, most_pairs);
+    room(&mut sequence_data.values, most_pairs);
+    room(&mut sequence_data.pair_slots, most_pairs);
+    room(&mut sequence_data.starts, gt.num_frames() + 1);
     for t in 0..gt.num_frames() {
         let gt_rows = &gt.kept_rows[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
         let tracker_rows = &kept_tracker[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
@@ -706,12 +722,12 @@ fn fill_sequence(
             )
             .into());
         }
-        sweep.set_tracker(tracker_rows.iter().map(|&k| tracker_corners[k as usize]));
+        sweep.set_tracker(tracker_rows.iter().map(|&k| Corners::from(&tracker.rows[k as usize].tlwh)));
         let frame_start = sequence_data.nonzero.len();
         let gt_ids = &gt.kept_ids[gt.kept_offsets[t]..gt.kept_offsets[t + 1]];
         let tracker_ids = &sequence_data.tracker_ids[kept_tracker_offsets[t]..kept_tracker_offsets[t + 1]];
         for (i, &g) in gt_rows.iter().enumerate() {
-            let row = sweep.row(&gt.corners[g as usize]);
+            let row = sweep.row(&Corners::from(&gt.table.rows[g as usize].tlwh));
             sequence_data.nonzero.extend(row.iter().map(|e| (i * m) as u32 + e.0));
             sequence_data.values.extend(row.iter().map(|e| e.1));
             let gt_id = gt_ids[i];
@@ -748,6 +764,8 @@ fn fill_sequence(
 #[derive(Debug, Default)]
 struct Sweep {
     by_left: Vec<(Corners, u32)>,
+    /// The left edges of `by_left` (a dense array for the binary search).
+    lefts: Vec<f64>,
     reach: f64,
     row: Vec<(u32, f64)>,
 }
@@ -758,6 +776,8 @@ impl Sweep {
         self.by_left.clear();
         self.by_left.extend(boxes.enumerate().map(|(j, b)| (b, j as u32)));
         self.by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
+        self.lefts.clear();
+        self.lefts.extend(self.by_left.iter().map(|(b, _)| b.x0));
         self.reach = left_reach(&self.by_left);
     }
 
@@ -769,7 +789,7 @@ impl Sweep {
         // its left edge: with every span `x1 - x0` at most `reach` (plus a slack far above
         // rounding error), the boxes with `x0 < a.x0 - reach` are such a prefix. A
         // non-finite box disables the skip.
-        let first = self.by_left.partition_point(|(b, _)| b.x0 < a.x0 - self.reach);
+        let first = self.lefts.partition_point(|&x0| x0 < a.x0 - self.reach);
         for (b, j) in &self.by_left[first..] {
             if b.x0 >= a.x1 {
                 break;
@@ -779,7 +799,9 @@ impl Sweep {
                 self.row.push((*j, iou));
             }
         }
-        self.row.sort_unstable_by_key(|e| e.0);
+        if self.row.len() > 1 {
+            self.row.sort_unstable_by_key(|e| e.0);
+        }
         &self.row
     }
 }
@@ -809,19 +831,19 @@ fn left_reach(boxes: &[(Corners, u32)]) -> f64 {
 fn remove_distractors(
     gt: &GroundTruth,
     gt_range: std::ops::Range<usize>,
-    tracker: &[Corners],
+    tracker: &[Row],
     work: &mut Workspace,
 ) -> Result<(), MatchError> {
     let n = gt_range.len();
-    let gt_corners = &gt.corners[gt_range.clone()];
+    let gt_rows = &gt.table.rows[gt_range];
     work.relevant.clear();
-    work.relevant.extend(gt.table.rows[gt_range].iter().map(|r| gt.benchmark.is_distractor(r.class)));
-    work.sweep.set_tracker(tracker.iter().copied());
+    work.relevant.extend(gt_rows.iter().map(|r| gt.benchmark.is_distractor(r.class)));
+    work.sweep.set_tracker(tracker.iter().map(|r| Corners::from(&r.tlwh)));
     work.removal.clear();
     let mut any_edge = false;
-    for (i, a) in gt_corners.iter().enumerate() {
+    for (i, a) in gt_rows.iter().enumerate() {
         let relevant = work.relevant[i];
-        for &(j, iou) in work.sweep.row(a) {
+        for &(j, iou) in work.sweep.row(&Corners::from(&a.tlwh)) {
             if iou >= 0.5 - EPS {
                 work.removal.push((i as u32, j, iou));
                 any_edge |= relevant;
@@ -875,6 +897,10 @@ mod tests {
             let frame = sequence.frame(0);
             let dense = frame.dense_similarity();
             let m = tracker_boxes.len();
+            let cells: Vec<(usize, f64, u32)> = frame.cells().map(|(i, j, v, slot)| (i * m + j, v, slot)).collect();
+            let entries: Vec<(usize, f64, u32)> =
+                frame.entries().zip(frame.pair_slots).map(|((p, v), &slot)| (p, v, slot)).collect();
+            proptest::prop_assert_eq!(cells, entries);
             for (i, g) in gt_boxes.iter().enumerate() {
                 for (j, k) in tracker_boxes.iter().enumerate() {
                     let a = Corners::from(&Tlwh::new(g.0, g.1, g.2, g.3));

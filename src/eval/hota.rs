@@ -304,20 +304,32 @@ pub fn evaluate_in(
             while k < frame.nonzero.len() {
                 let i = frame.nonzero[k] as usize / m;
                 let row_end = (i + 1) * m;
-                let end = k + frame.nonzero[k..].partition_point(|&p| (p as usize) < row_end);
-                row_entries.clear();
-                row_entries.extend((k..end).map(|q| (frame.nonzero[q] as usize - i * m, frame.values[q])));
-                row_sums[i] = numpy_sum_sparse(m, row_entries);
+                // Rows hold a few entries: a linear scan beats a binary search.
+                let mut end = k + 1;
+                while end < frame.nonzero.len() && (frame.nonzero[end] as usize) < row_end {
+                    end += 1;
+                }
+                row_sums[i] = match end - k {
+                    // The other terms are +0.0, which leaves any non-zero partial sum
+                    // exactly as it is: with one or two non-zero terms there is only one
+                    // rounding, the same in every summation order (numpy's too).
+                    1 => frame.values[k],
+                    2 => frame.values[k] + frame.values[k + 1],
+                    _ => {
+                        row_entries.clear();
+                        row_entries.extend((k..end).map(|q| (frame.nonzero[q] as usize - i * m, frame.values[q])));
+                        numpy_sum_sparse(m, row_entries)
+                    }
+                };
                 k = end;
             }
             column_sums.clear();
             column_sums.resize(m, 0.0);
             // Column sums row by row; adding the zeros would change nothing.
-            for (position, similarity) in frame.entries() {
-                column_sums[position % m] += similarity;
+            for (_, j, similarity, _) in frame.cells() {
+                column_sums[j] += similarity;
             }
-            for ((position, similarity), &slot) in frame.entries().zip(frame.pair_slots) {
-                let (i, j) = (position / m, position % m);
+            for (i, j, similarity, slot) in frame.cells() {
                 let denominator = (column_sums[j] + row_sums[i]) - similarity;
                 if denominator > EPS {
                     potential[slot as usize] += similarity / denominator;
@@ -354,8 +366,7 @@ pub fn evaluate_in(
         // The alignment is finite (its denominator is at least 1), so a zero IoU gives a
         // zero score: only the non-zero IoUs are visited.
         score.clear();
-        for ((position, similarity), &slot) in frame.entries().zip(frame.pair_slots) {
-            let (i, j) = (position / m, position % m);
+        for (i, j, similarity, slot) in frame.cells() {
             let (g, k) = (frame.gt_ids[i] as usize, frame.tracker_ids[j] as usize);
             let p = potential[slot as usize];
             let alignment = p / ((gt_id_count[g] + tracker_id_count[k]) - p);
@@ -376,15 +387,18 @@ pub fn evaluate_in(
             }
             passed.push((similarity, count as u8));
         }
-        for a in 0..NUM_ALPHAS {
-            let mut kept = 0usize;
-            let mut subtotal = 0.0;
-            for &(similarity, count) in passed.iter() {
-                if (count as usize) > a {
-                    kept += 1;
-                    subtotal += similarity;
-                }
+        // Per alpha, the IoUs of the pairs that pass it, added in pair order (pairs
+        // outside, alphas inside: each alpha still sees its pairs in order).
+        let mut kept_per_alpha = [0usize; NUM_ALPHAS];
+        let mut subtotals = [0.0f64; NUM_ALPHAS];
+        for &(similarity, count) in passed.iter() {
+            for a in 0..count as usize {
+                kept_per_alpha[a] += 1;
+                subtotals[a] += similarity;
             }
+        }
+        for a in 0..NUM_ALPHAS {
+            let (kept, subtotal) = (kept_per_alpha[a], subtotals[a]);
             totals[tp][a] += kept as f64;
             totals[fn_][a] += (n - kept) as f64;
             totals[fp][a] += (m - kept) as f64;
