@@ -15,8 +15,8 @@
 //! 2. [`run`] runs every (variant, sequence) job in a rayon pool; a job reads its `.npy` one
 //!    frame at a time and writes each frame's rows as they are tracked, so its memory follows
 //!    the people in a frame, not the length of the sequence. Result files are written
-//!    atomically, then each variant's `config.toml`; reports come in a fixed order, so output
-//!    never depends on the thread count.
+//!    atomically, each variant's `config.toml` after its first one; reports come in a fixed
+//!    order, so output never depends on the thread count.
 
 use crate::io::atomic::{AtomicFile, WriteError, remove_stale_temporaries, write_atomic};
 use crate::io::detection_file::DetectionFile;
@@ -675,20 +675,31 @@ pub struct JobReport {
 }
 
 /// Runs the jobs of `plan` on the current rayon pool; returns one report per job in plan
-/// order (variants, then sequences). Each variant's `config.toml` is written once its
-/// result files are, and only if at least one was.
+/// order (variants, then sequences). Each variant's `config.toml` is written right after
+/// its first result file is in place, and only if one is.
 ///
 /// Each result file is written to its temporary file by its job, then flushed to disk and
 /// renamed by a short-lived I/O thread while the jobs go on: flushes that overlap share the
 /// file system's journal commits, which would otherwise cost each job a disk wait.
 pub fn run(plan: &Plan) -> Result<Vec<JobReport>, RunError> {
-    std::thread::scope(|io| run_jobs(plan, io))
+    // Each variant's config.toml copy, written by the I/O thread of its first committed
+    // result file (so a variant none of whose results was written gets none).
+    let copies: Vec<std::sync::OnceLock<Result<(), WriteError>>> =
+        plan.request.configs.iter().map(|_| std::sync::OnceLock::new()).collect();
+    let reports = std::thread::scope(|io| run_jobs(plan, &copies, io));
+    for (loaded, copy) in plan.request.configs.iter().zip(copies) {
+        if let Some(Err(reason)) = copy.into_inner() {
+            return Err(RunError::ConfigCopy { variant: loaded.name().to_string(), reason });
+        }
+    }
+    Ok(reports)
 }
 
 fn run_jobs<'scope>(
     plan: &'scope Plan,
+    copies: &'scope [std::sync::OnceLock<Result<(), WriteError>>],
     io: &'scope std::thread::Scope<'scope, '_>,
-) -> Result<Vec<JobReport>, RunError> {
+) -> Vec<JobReport> {
     let request = &plan.request;
     let total_frames: u64 = plan.jobs.iter().map(|&(_, s, _)| u64::from(request.sequences[s].info.length)).sum();
     let bar = crate::progress::bar(total_frames, "frames", request.quiet);
@@ -743,8 +754,14 @@ fn run_jobs<'scope>(
                 report.rows = written.rows;
                 report.ids_written = written.ids;
                 report.outcome = Ok(path);
-                let file = written.file;
-                commit = Some(io.spawn(move || file.commit()));
+                let (file, copy) = (written.file, &copies[c]);
+                commit = Some(io.spawn(move || {
+                    file.commit()?;
+                    // The variant's config.toml, once its first result file is in place.
+                    let config = request.out_dir.join(name).join(CONFIG_FILE);
+                    copy.get_or_init(|| write_atomic(&config, variant.text().as_bytes()));
+                    Ok(())
+                }));
             }
             Err(JobFailure::Track(error)) => {
                 // A stale file from an earlier run must not pass for this run's result.
@@ -769,19 +786,7 @@ fn run_jobs<'scope>(
         // Nothing written: no lock file or folder is left where nothing is.
         plan.lock.remove_if_unused();
     }
-    let copies: Vec<(&str, Commit<'scope>)> = plan
-        .configs_run()
-        .into_iter()
-        .filter(|loaded| reports.iter().any(|r| r.variant == loaded.name() && r.outcome.is_ok()))
-        .map(|loaded| {
-            let path = request.out_dir.join(loaded.name()).join(CONFIG_FILE);
-            (loaded.name(), io.spawn(move || write_atomic(&path, loaded.text().as_bytes())))
-        })
-        .collect();
-    for (variant, commit) in copies {
-        join(commit).map_err(|reason| RunError::ConfigCopy { variant: variant.to_string(), reason })?;
-    }
-    Ok(reports)
+    reports
 }
 
 /// What one job wrote: its result, written to the temporary file of `file`, to be committed.
