@@ -461,3 +461,21 @@ fn a_file_that_is_not_a_journal_is_refused_and_left_alone() {
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     assert_eq!(journal_trials(&empty).len(), 1);
 }
+
+/// StrongSORT's appearance is float64: `tune` must read the float64 features too, or its
+/// trials silently score a StrongSORT without appearance (which `run` never is).
+#[test]
+fn a_strongsort_search_scores_what_run_and_eval_give() {
+    let dir = tempfile::tempdir().unwrap();
+    let space = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/tune/strongsort.toml");
+    let out = dir.path().join("strongsort");
+    tune(&space, &out, &["--trials", "2", "--seed", "3"]);
+    let journal = journal_trials(&out.join("journal.jsonl"));
+    let best_text = read(&out.join("best.toml"));
+    let best_id: u64 = best_text.split_whitespace().nth(4).unwrap().parse().unwrap();
+    let record = journal.iter().find(|t| t["trial"] == best_id).unwrap();
+    let combined = run_and_eval(&out.join("best.toml"), &dir.path().join("run"), &["SYNTH-01", "SYNTH-03"]);
+    for field in ["HOTA", "MOTA", "IDF1", "IDSW", "AssA", "DetA"] {
+        assert_eq!(combined[field], record["combined"][field], "{field}");
+    }
+}

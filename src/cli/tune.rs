@@ -3,6 +3,7 @@
 use crate::cli::{Common, thread_pool};
 use crate::eval::Format;
 use crate::mot::catalog::DataRoot;
+use crate::track::variant::VariantConfig;
 use crate::tune::journal::{self, Header, Scores, TrialRecord};
 use crate::tune::leaderboard::{Board, rank};
 use crate::tune::objective::{Objective, parse_objectives};
@@ -204,11 +205,13 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
             bail!("no tuning sequences left: every sequence of {} is a --val-seq", mot_dir.display());
         }
     }
-    let tuning = data::load(mot_dir, detections, &names, args.feature_dim)?;
+    // What the base tracker reads of the features (tuned keys change numbers, not stages).
+    let features = VariantConfig::from_toml(&space.base_text, &space.base)?.features();
+    let tuning = data::load(mot_dir, detections, &names, args.feature_dim, features)?;
     let validation = if args.val_sequences.is_empty() {
         None
     } else {
-        Some(data::load(mot_dir, detections, &args.val_sequences, args.feature_dim)?)
+        Some(data::load(mot_dir, detections, &args.val_sequences, args.feature_dim, features)?)
     };
     let settings = Settings {
         sampler: args.sampler,

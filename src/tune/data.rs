@@ -4,6 +4,7 @@
 use crate::eval::Benchmark;
 use crate::eval::data::GroundTruth;
 use crate::io::detection_file::DetectionFile;
+use crate::io::detections::Features;
 use crate::tune::error::{Result, TuneError};
 use rayon::prelude::*;
 use std::path::Path;
@@ -20,9 +21,16 @@ pub struct TuneSequence {
 }
 
 /// Reads `names` (sorted and deduplicated, as `mottrack eval` orders them; empty = every
-/// sequence with gt) of `mot_dir` with detections `<detections_dir>/<SEQ>.npy`, on the
-/// current rayon pool. The benchmark rules are inferred from the names as `eval` does.
-pub fn load(mot_dir: &Path, detections_dir: &Path, names: &[String], feature_dim: usize) -> Result<Vec<TuneSequence>> {
+/// sequence with gt) of `mot_dir` with detections `<detections_dir>/<SEQ>.npy` decoded as
+/// `features` (what the tuned tracker reads: float64 ones for StrongSORT), on the current
+/// rayon pool. The benchmark rules are inferred from the names as `eval` does.
+pub fn load(
+    mot_dir: &Path,
+    detections_dir: &Path,
+    names: &[String],
+    feature_dim: usize,
+    features: Features,
+) -> Result<Vec<TuneSequence>> {
     let inputs =
         crate::eval::layout::find_sequences(mot_dir, names).map_err(|e| TuneError::Data(vec![format!("{e:#}")]))?;
     let benchmark = Benchmark::infer(inputs.iter().map(|s| s.name.as_str()))
@@ -32,7 +40,10 @@ pub fn load(mot_dir: &Path, detections_dir: &Path, names: &[String], feature_dim
         .par_iter()
         .map(|input| {
             let path = detections_dir.join(format!("{}.npy", input.name));
-            let detections = DetectionFile::read(&path, input.length, feature_dim).map_err(|e| e.to_string())?;
+            // Features are validated (and float32 ones kept) even for trackers without appearance.
+            let features = features.max(Features::Float32);
+            let detections =
+                DetectionFile::read_as(&path, input.length, feature_dim, features).map_err(|e| e.to_string())?;
             let gt =
                 GroundTruth::read(&input.gt_path, &input.name, input.length, benchmark).map_err(|e| e.to_string())?;
             Ok(TuneSequence { name: input.name.clone(), detections, gt })

@@ -191,6 +191,8 @@ pub fn stdout_of(output: &std::process::Output) -> String {
 /// processes never count).
 pub fn peak_memory_kib(args: &[&std::ffi::OsStr]) -> (Option<i32>, String, i64) {
     use std::io::Read;
+    // Reaped by the wait4 below, which also reports the child's own rusage.
+    #[allow(clippy::zombie_processes)]
     let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("mottrack"))
         .args(args)
         .env_remove("MOTTRACK_DATA")
