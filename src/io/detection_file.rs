@@ -71,12 +71,6 @@ impl DetectionFile {
         Self::read_as(path, length, dimension, Features::Float64)
     }
 
-    /// [`DetectionFile::read`] without the features (still `dimension` columns, neither
-    /// validated nor kept): for trackers that use boxes and scores only.
-    pub fn read_boxes(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
-        Self::read_as(path, length, dimension, Features::None)
-    }
-
     /// Reads and validates `path`, decoding what `features` says.
     pub fn read_as(path: &Path, length: u32, dimension: usize, features: Features) -> Result<Self, InputError> {
         let index = DetectionIndex::check(path, length, dimension, features, |_| {})?;

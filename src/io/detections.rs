@@ -208,8 +208,10 @@ impl RowDecoder {
         let feature_bytes = &bytes[lead * size..];
         let keep_features = features != Features::None;
         let first = out.len();
-        // Float32 features checked for zero in the same pass as for finiteness.
+        // Float32 features checked for zero in the same pass as for finiteness (a file
+        // without features, `--feature-dim 0`, has none to check).
         let mut zero = false;
+        let validate_features = validate_features && !feature_bytes.is_empty();
         let features_finite = match element {
             // Decoded straight into the feature list when kept (checked there).
             Element::F4 if keep_features => {
@@ -554,6 +556,15 @@ mod tests {
                 assert_eq!(nonzero, v * v != 0.0, "{v:e}");
             }
         }
+    }
+
+    #[test]
+    fn a_file_without_features_is_valid_when_features_are_checked() {
+        // `--feature-dim 0`: seven columns, nothing to normalise.
+        let (n, c, v) = matrix(&[row(1.0, 7), row(2.0, 7)]);
+        let file = DetectionFile::from_matrix(Path::new("d.npy"), n, c, &v, 2, 0).unwrap();
+        assert_eq!((file.len(), file.layout, file.dimension), (2, Layout::Mot17, 0));
+        assert!(file.frame(1).feature(&file.frames[0][0]).is_empty());
     }
 
     #[test]
