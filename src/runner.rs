@@ -253,6 +253,16 @@ fn inputs_message(problems: &[String]) -> String {
     }
 }
 
+/// A variant's results folder when the run was planned.
+#[derive(Debug, Clone, Copy)]
+pub struct Folder {
+    /// The folder existed (a run that writes nothing into a folder it created removes it).
+    pub existed: bool,
+    /// It held the `config.toml` of a run, so its `<SEQ>.txt` files are this tool's: a
+    /// failed job removes its stale one.
+    pub written_by_a_run: bool,
+}
+
 /// A job's detections, checked by [`plan`].
 #[derive(Debug)]
 pub enum Detections {
@@ -323,6 +333,8 @@ pub struct Plan {
     /// The lock on the results folder, held from the check of its folders to the end of
     /// [`run`] (dropping the plan releases it).
     pub lock: FolderLock,
+    /// Each config's results folder as the plan found it.
+    pub folders: Vec<Folder>,
 }
 
 impl Plan {
@@ -501,8 +513,19 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
         removed_temporaries
             .extend(remove_stale_temporaries(&request.out_dir.join(request.configs[c].name()), &targets));
     }
+    // Fixed before any job runs (jobs write config.toml copies as they go): which variant
+    // folders exist, and which hold a run's config.toml (their stale results are this tool's).
+    let folders = request
+        .configs
+        .iter()
+        .map(|loaded| {
+            let dir = request.out_dir.join(loaded.name());
+            let config = std::fs::symlink_metadata(dir.join(CONFIG_FILE)).is_ok_and(|m| m.file_type().is_file());
+            Folder { existed: std::fs::symlink_metadata(&dir).is_ok(), written_by_a_run: config }
+        })
+        .collect();
     let lock = lock.0.take().expect("the lock is held until here");
-    Ok(Plan { request, jobs, inputs, skipped, dropped, warnings, removed_temporaries, lock })
+    Ok(Plan { request, jobs, inputs, skipped, dropped, warnings, removed_temporaries, lock, folders })
 }
 
 /// The name of each variant's config copy beside its result files.
@@ -755,35 +778,47 @@ fn run_jobs<'scope>(
                 report.ids_written = written.ids;
                 report.outcome = Ok(path);
                 let (file, copy) = (written.file, &copies[c]);
-                commit = Some(io.spawn(move || {
+                let finish = move || {
                     file.commit()?;
                     // The variant's config.toml, once its first result file is in place.
                     let config = request.out_dir.join(name).join(CONFIG_FILE);
                     copy.get_or_init(|| write_atomic(&config, variant.text().as_bytes()));
                     Ok(())
-                }));
+                };
+                commit = Some(Commit::start(io, finish));
             }
-            Err(JobFailure::Track(error)) => {
-                // A stale file from an earlier run must not pass for this run's result.
-                remove_stale_result(&path);
-                report.outcome = Err(format!("{error:#}"));
+            Err(failure) => {
+                report.outcome = Err(match failure {
+                    JobFailure::Track(error) => format!("{error:#}"),
+                    JobFailure::Write(error) => format!("{error:#}"),
+                });
             }
-            Err(JobFailure::Write(error)) => report.outcome = Err(format!("{error:#}")),
         }
         (report, commit)
     });
     let reports: Vec<JobReport> = jobs
         .into_iter()
-        .map(|(mut report, commit)| {
-            if let Some(Err(error)) = commit.map(join) {
+        .zip(&plan.jobs)
+        .map(|((mut report, commit), &(c, _, _))| {
+            if let Some(Err(error)) = commit.map(Commit::join) {
                 report.outcome = Err(format!("{error:#}"));
+            }
+            if report.outcome.is_err() && plan.folders[c].written_by_a_run {
+                // A stale file from an earlier run must not pass for this run's result.
+                remove_stale_result(&result_path(&request.out_dir, &report.variant, &report.sequence));
             }
             report
         })
         .collect();
     bar.finish_and_clear();
+    // A variant folder this run created and wrote nothing into (every job of it failed)
+    // is removed; then, with nothing written at all, the lock file and folders it created.
+    for (loaded, folder) in request.configs.iter().zip(&plan.folders) {
+        if !folder.existed && !reports.iter().any(|r| r.variant == loaded.name() && r.outcome.is_ok()) {
+            let _ = std::fs::remove_dir(request.out_dir.join(loaded.name()));
+        }
+    }
     if !reports.iter().any(|r| r.outcome.is_ok()) {
-        // Nothing written: no lock file or folder is left where nothing is.
         plan.lock.remove_if_unused();
     }
     reports
@@ -797,12 +832,43 @@ struct Written {
     file: AtomicFile,
 }
 
-/// A result file being flushed and renamed on an I/O thread.
-type Commit<'scope> = std::thread::ScopedJoinHandle<'scope, Result<(), WriteError>>;
+/// A result file being flushed and renamed: on an I/O thread, or done already where no
+/// thread could be started.
+enum Commit<'scope> {
+    Thread(std::thread::ScopedJoinHandle<'scope, Result<(), WriteError>>),
+    Done(Result<(), WriteError>),
+}
 
-/// The outcome of a [`Commit`] (an I/O thread that panicked re-raises its panic here).
-fn join(commit: Commit<'_>) -> Result<(), WriteError> {
-    commit.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+impl<'scope> Commit<'scope> {
+    /// Runs `finish` on a new I/O thread of `io`, or here when the system refuses a thread.
+    fn start(
+        io: &'scope std::thread::Scope<'scope, '_>,
+        finish: impl FnOnce() -> Result<(), WriteError> + Send + 'scope,
+    ) -> Self {
+        // The closure comes back when the thread cannot be created: run it here instead.
+        let finish = std::sync::Mutex::new(Some(finish));
+        let finish = std::sync::Arc::new(finish);
+        let shared = std::sync::Arc::clone(&finish);
+        let spawned = std::thread::Builder::new().spawn_scoped(io, move || {
+            let take = shared.lock().unwrap_or_else(|e| e.into_inner()).take();
+            take.map_or(Ok(()), |finish| finish())
+        });
+        match spawned {
+            Ok(handle) => Commit::Thread(handle),
+            Err(_) => {
+                let take = finish.lock().unwrap_or_else(|e| e.into_inner()).take();
+                Commit::Done(take.map_or(Ok(()), |finish| finish()))
+            }
+        }
+    }
+
+    /// The outcome (an I/O thread that panicked re-raises its panic here).
+    fn join(self) -> Result<(), WriteError> {
+        match self {
+            Commit::Thread(handle) => handle.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+            Commit::Done(result) => result,
+        }
+    }
 }
 
 /// Why a job wrote nothing.
@@ -836,9 +902,11 @@ fn track_into(
     let stats = track_frames(source, config, on_frame, |frame| {
         rows += frame.len();
         ids.extend(frame.iter().map(|r| r.id));
-        if failed.is_none() && !frame.is_empty() {
+        if !frame.is_empty() {
             failed = out.write_all(format_output(frame, config.output.format).as_bytes()).err();
         }
+        // A failed write (a full disk) ends the job: the rest would not be written either.
+        failed.is_none()
     })
     .map_err(JobFailure::Track)?;
     if let Some(error) = failed {
@@ -932,12 +1000,11 @@ fn clear_results(dir: &Path, names: &BTreeSet<String>) -> Result<(), RunError> {
 }
 
 /// Removes `path`, a result file inside the results folder (the sequence and variant names
-/// are plain folder names), when it is one this tool wrote: a regular file (a link is never
-/// followed, a folder or special file of that name is left alone) in a variant folder with
-/// the `config.toml` of a run beside it.
+/// are plain folder names) of a variant folder that held a run's `config.toml` when the run
+/// was planned ([`Folder::written_by_a_run`]): a regular file only (a link is never
+/// followed, a folder or special file of that name is left alone).
 fn remove_stale_result(path: &Path) {
-    let written_by_a_run = path.parent().is_some_and(|dir| dir.join("config.toml").is_file());
-    if written_by_a_run && std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
         let _ = std::fs::remove_file(path);
     }
 }
@@ -960,19 +1027,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_stale_result_is_removed_only_when_this_tool_wrote_it() {
+    fn a_stale_result_is_removed_only_as_a_regular_file() {
         let temp = tempfile::tempdir().unwrap();
         let dir = temp.path().join("out/v");
         std::fs::create_dir_all(&dir).unwrap();
         let outside = temp.path().join("outside.txt");
         std::fs::write(&outside, "keep").unwrap();
         std::fs::write(dir.join("S.txt"), "stale").unwrap();
-        remove_stale_result(&dir.join("S.txt"));
-        assert!(dir.join("S.txt").exists(), "no config.toml: not a run's folder, left alone");
-        std::fs::write(dir.join("config.toml"), "name = \"v\"").unwrap();
         std::os::unix::fs::symlink(&outside, dir.join("L.txt")).unwrap();
+        std::fs::create_dir(dir.join("F.txt")).unwrap();
         remove_stale_result(&dir.join("L.txt"));
+        remove_stale_result(&dir.join("F.txt"));
         assert!(outside.exists() && dir.join("L.txt").exists(), "a link is neither followed nor removed");
+        assert!(dir.join("F.txt").is_dir(), "a folder of that name stays");
         remove_stale_result(&dir.join("S.txt"));
         assert!(!dir.join("S.txt").exists());
     }

@@ -185,35 +185,38 @@ fn forty_thousand_detections_in_one_frame_fail_that_sequence_alone() {
     assert!(elapsed < Duration::from_secs(90), "took {elapsed:?}");
 }
 
-/// Issue 12: the detections are read one frame at a time and each frame's rows written as
-/// soon as they are tracked, so a run's peak memory follows the people in a frame, not the
-/// frames: 1500 frames of a 40-person crowd peak within a few MiB of 150 frames of it (when the
-/// detections were held whole, the long run peaked 33 MB higher).
+/// A run all of whose jobs fail writes nothing: no result, no temporary file, and neither the
+/// variant folders its jobs had started writing into nor the results folder it created are
+/// left behind; a variant folder that was there stays.
 #[test]
-fn a_runs_memory_follows_the_people_in_a_frame_not_the_frames() {
-    let temp = tempfile::tempdir().unwrap();
-    let mut peaks = Vec::new();
-    for frames in [150, 1500] {
-        let data = temp.path().join(format!("f{frames}"));
-        let synth = mottrack()
-            .args(["synth", "--crowd", "40", "--frames", &frames.to_string(), "--seed", "1", "--out"])
-            .arg(&data)
-            .output()
-            .unwrap();
-        assert!(synth.status.success(), "{}", stderr(&synth));
-        let (train, dets, out) = (data.join("train"), data.join("detections"), data.join("out"));
-        let args: Vec<&std::ffi::OsStr> = ["run", "--variant", "baseline", "--threads", "1", "--quiet", "--no-eval"]
-            .iter()
-            .map(std::ffi::OsStr::new)
-            .chain(["--mot-dir".as_ref(), train.as_os_str(), "--detections".as_ref(), dets.as_os_str()])
-            .chain(["--out".as_ref(), out.as_os_str()])
-            .collect();
-        let (code, stderr, peak) = common::peak_memory_kib(&args);
-        assert_eq!(code, Some(0), "{stderr}");
-        let rows = std::fs::read_to_string(out.join("baseline/CROWD-40.txt")).unwrap().lines().count();
-        assert!(rows > 30 * frames, "{rows} rows for {frames} frames");
-        peaks.push(peak);
-    }
-    let (short, long) = (peaks[0], peaks[1]);
-    assert!(long < short + (6 << 10), "peak {long} KiB for 1500 frames against {short} KiB for 150");
+fn a_run_whose_every_job_fails_leaves_no_folder_behind() {
+    let fixture = Fixture::new();
+    fixture.sequence("BIG-01", 2);
+    let crowd: Vec<Vec<f64>> = (1..=2)
+        .flat_map(|frame| {
+            (0..40_000).map(move |i| row(f64::from(frame), f64::from(i % 200) * 25.0, f64::from(i / 200) * 45.0))
+        })
+        .collect();
+    fixture.detections("BIG-01", &crowd);
+    let run = |out: &str| {
+        run_command(&fixture.path("train"), &fixture.path("dets"), &fixture.path(out), &[])
+            .args(["--seq", "BIG-01", "--variant", "sort,bytetrack", "--quiet", "--no-eval", "--feature-dim", "4"])
+            .assert()
+            .failure()
+            .get_output()
+            .clone()
+    };
+    let output = run("fresh");
+    assert!(stderr(&output).contains("exceeds the limit"), "{}", stderr(&output));
+    assert!(!fixture.path("fresh").exists(), "{}", stderr(&output));
+    std::fs::create_dir_all(fixture.path("kept/sort")).unwrap();
+    std::fs::write(fixture.path("kept/notes.md"), "mine").unwrap();
+    run("kept");
+    let mut left: Vec<String> = std::fs::read_dir(fixture.path("kept"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["notes.md", "sort"], "the folder that was there stays, bytetrack/ goes");
+    assert_eq!(std::fs::read_dir(fixture.path("kept/sort")).unwrap().count(), 0, "no temporary file");
 }

@@ -105,7 +105,14 @@ impl AtomicFile {
         let Some(file) = self.file.take() else { return Ok(()) };
         let result = (|| -> Result<(), WriteError> {
             let file = file.into_inner().map_err(|e| io_error("write", &self.temporary)(e.into_error()))?;
-            file.sync_all().ok();
+            // A flush that fails (a full disk or quota found only now, an I/O error) means the
+            // file may be incomplete; a file system without flushes is not an error.
+            match file.sync_all() {
+                Err(e) if !matches!(e.raw_os_error(), Some(libc::EINVAL | libc::ENOTSUP)) => {
+                    return Err(io_error("flush", &self.temporary)(e));
+                }
+                _ => {}
+            }
             drop(file);
             std::fs::rename(&self.temporary, &self.target)
                 .map_err(io_error(format!("rename {} to", self.temporary.display()), &self.target))

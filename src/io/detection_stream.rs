@@ -8,18 +8,25 @@
 //! frame the check found it in.
 
 use crate::error::InputError;
-use crate::io::detections::{DetectionIndex, DetectionRow, Features, Frame, FrameSource};
+use crate::io::detections::{DetectionIndex, DetectionRow, Features, Frame, FrameSource, Stamp, stamp_of};
 use std::path::Path;
 
 /// Bytes read at an offset: a file, or the bytes of a matrix in memory.
 pub trait ReadAt {
     /// Fills `buffer` with the bytes at `offset`.
     fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()>;
+
+    /// The source's [`Stamp`] now (`None` for bytes in memory, which cannot change).
+    fn stamp(&self) -> Option<Stamp>;
 }
 
 impl ReadAt for std::fs::File {
     fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
         std::os::unix::fs::FileExt::read_exact_at(self, buffer, offset)
+    }
+
+    fn stamp(&self) -> Option<Stamp> {
+        stamp_of(self)
     }
 }
 
@@ -30,6 +37,10 @@ impl ReadAt for [u8] {
         let bytes = bytes.ok_or_else(|| std::io::Error::from(std::io::ErrorKind::UnexpectedEof))?;
         buffer.copy_from_slice(bytes);
         Ok(())
+    }
+
+    fn stamp(&self) -> Option<Stamp> {
+        None
     }
 }
 
@@ -50,9 +61,7 @@ pub fn open(index: &DetectionIndex) -> Result<std::fs::File, InputError> {
     let path = &index.path;
     let file =
         std::fs::File::open(path).map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
-    let metadata = file.metadata().ok();
-    let stamp = (metadata.as_ref().map_or(u64::MAX, |m| m.len()), metadata.and_then(|m| m.modified().ok()));
-    if stamp != index.stamp {
+    if stamp_of(&file) != index.stamp {
         return Err(changed(path));
     }
     Ok(file)
@@ -123,6 +132,13 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
             }
         }
         Ok(Frame::new(&self.rows, &self.rows_features, &self.features64, decoder.kept_dimension(self.features)))
+    }
+
+    fn finish(&mut self) -> Result<(), InputError> {
+        match self.source.stamp() {
+            Some(now) if Some(now) != self.index.stamp => Err(changed(&self.index.path)),
+            _ => Ok(()),
+        }
     }
 }
 
@@ -204,7 +220,16 @@ mod tests {
         write(&[row(1.0, 1.0), row(2.0, 2.0)]);
         let index = DetectionIndex::check(&path, 2, 2, Features::Float32, |_| {}).unwrap();
         let file = open(&index).unwrap();
-        assert_eq!(DetectionStream::new(&index, &file, Features::Float32).frame(2).unwrap().rows.len(), 1);
+        let mut stream = DetectionStream::new(&index, &file, Features::Float32);
+        assert_eq!(stream.frame(2).unwrap().rows.len(), 1);
+        stream.finish().unwrap();
+        // Rewritten in place while a job reads it (same inode and size, new time): the
+        // stream's end refuses it, so a result never mixes two versions of the file.
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        let bytes = std::fs::read(&path).unwrap();
+        std::io::Write::write_all(&mut std::fs::OpenOptions::new().write(true).open(&path).unwrap(), &bytes).unwrap();
+        let error = stream.finish().unwrap_err();
+        assert!(error.to_string().contains("changed after it was checked"), "{error}");
         // Same size, other frames: the stamp or the frame check catches it.
         std::thread::sleep(std::time::Duration::from_millis(20));
         write(&[row(2.0, 1.0), row(1.0, 2.0)]);
@@ -225,8 +250,8 @@ mod tests {
         assert!(error.to_string().contains("changed after it was checked"), "{error}");
     }
 
-    fn index_stamp(path: &Path) -> (u64, Option<std::time::SystemTime>) {
+    fn index_stamp(path: &Path) -> Option<Stamp> {
         let metadata = std::fs::metadata(path).unwrap();
-        (metadata.len(), metadata.modified().ok())
+        Some((metadata.len(), metadata.modified().ok()))
     }
 }

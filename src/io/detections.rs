@@ -115,6 +115,21 @@ pub trait FrameSource {
     fn length(&self) -> u32;
     /// Frame `frame` (1-based). A streamed file that changed since it was checked fails here.
     fn frame(&mut self, frame: u32) -> Result<Frame<'_>, InputError>;
+
+    /// Called after the last frame: a streamed file that changed while it was read (rewritten
+    /// in place, so that its rows may mix two versions) fails here.
+    fn finish(&mut self) -> Result<(), InputError> {
+        Ok(())
+    }
+}
+
+/// A file's size and modification time: what tells a checked file from a rewritten one.
+pub type Stamp = (u64, Option<std::time::SystemTime>);
+
+/// The [`Stamp`] of an open file (`None` when it cannot be read).
+pub fn stamp_of(file: &std::fs::File) -> Option<Stamp> {
+    let metadata = file.metadata().ok()?;
+    Some((metadata.len(), metadata.modified().ok()))
 }
 
 /// Decodes and validates the rows of one detection matrix: the one place a row's values
@@ -363,8 +378,8 @@ pub struct DetectionIndex {
     /// The highest detection confidence (`None` without detections).
     pub max_confidence: Option<f64>,
     /// The file's size and modification time when it was checked; a stream refuses a file
-    /// that no longer has them.
-    pub stamp: (u64, Option<std::time::SystemTime>),
+    /// that no longer has them (`None`: checked from bytes in memory, nothing to compare).
+    pub stamp: Option<Stamp>,
 }
 
 impl DetectionIndex {
@@ -384,9 +399,8 @@ impl DetectionIndex {
                 InputError::file(path, format!("cannot read detection file: {e}"))
             }
         })?;
-        let metadata = file.metadata().ok();
-        let file_length = metadata.as_ref().map_or(u64::MAX, |m| m.len());
-        let stamp = (file_length, metadata.and_then(|m| m.modified().ok()));
+        let stamp = stamp_of(&file);
+        let file_length = stamp.map_or(u64::MAX, |(length, _)| length);
         let header = NpyHeader::read(path, &mut file)?;
         // A corrupt header must not make us reserve memory the file cannot fill.
         let needed = (header.rows as u64).saturating_mul(header.row_bytes() as u64);
@@ -470,7 +484,7 @@ impl DetectionIndex {
             runs,
             count: rows,
             max_confidence,
-            stamp: (0, None),
+            stamp: None,
         })
     }
 

@@ -39,13 +39,14 @@ pub enum TrackError {
 
 /// Tracks every frame `1..=length` of `source` with `config`, handing each frame's output
 /// rows to `emit` as soon as the frame is tracked (so that a sequence's rows need not be
-/// held whole); `on_frame` is called after each frame (for progress). Fails when a stage's
-/// solver fails (naming the file and frame) or a frame cannot be read.
+/// held whole; `emit` returns false to stop, e.g. when its output failed); `on_frame` is
+/// called after each frame (for progress). Fails when a stage's solver fails (naming the
+/// file and frame) or a frame cannot be read, or the source changed while it was read.
 pub fn track_frames(
     mut source: impl FrameSource,
     config: &TrackerConfig,
     mut on_frame: impl FnMut(u32),
-    mut emit: impl FnMut(&[ResultRow]),
+    mut emit: impl FnMut(&[ResultRow]) -> bool,
 ) -> Result<TrackerStats, TrackError> {
     let mut tracker = Tracker::new(config.clone());
     let mut rows = Vec::new();
@@ -77,9 +78,12 @@ pub fn track_frames(
             let path = source.path().to_path_buf();
             return Err(TrackError::Solver { path, frame, message: failure.to_string() });
         }
-        emit(&rows);
+        if !emit(&rows) {
+            return Ok(tracker.stats());
+        }
         on_frame(frame);
     }
+    source.finish()?;
     Ok(tracker.stats())
 }
 
@@ -90,6 +94,9 @@ pub fn track_sequence(
     on_frame: impl FnMut(u32),
 ) -> Result<SequenceOutput, TrackError> {
     let mut rows = Vec::new();
-    let stats = track_frames(source, config, on_frame, |frame| rows.extend_from_slice(frame))?;
+    let stats = track_frames(source, config, on_frame, |frame| {
+        rows.extend_from_slice(frame);
+        true
+    })?;
     Ok(SequenceOutput { rows, stats })
 }

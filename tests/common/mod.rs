@@ -186,20 +186,26 @@ pub fn stdout_of(output: &std::process::Output) -> String {
     String::from_utf8_lossy(&output.stdout).into_owned()
 }
 
-/// Runs `mottrack ARGS` to its end and returns its exit code, its stderr, and its own peak
-/// resident memory in KiB (the rusage `wait4` reports for that one child, so other tests'
-/// processes never count).
+/// Runs `mottrack ARGS` to its end and returns its exit code, its stderr, and its peak
+/// resident memory in KiB (the rusage `wait4` reports for that one child, so other children
+/// never count). The child is forked (not spawned sharing this process's memory), so its
+/// peak includes no more of this process than what is resident at the fork: a test that
+/// compares peaks keeps this process small (its own test binary).
 pub fn peak_memory_kib(args: &[&std::ffi::OsStr]) -> (Option<i32>, String, i64) {
     use std::io::Read;
-    // Reaped by the wait4 below, which also reports the child's own rusage.
-    #[allow(clippy::zombie_processes)]
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("mottrack"))
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("mottrack"));
+    child
         .args(args)
         .env_remove("MOTTRACK_DATA")
         .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("mottrack starts");
+        .stderr(std::process::Stdio::piped());
+    // An empty pre_exec makes std fork and exec instead of posix_spawn (which runs the child
+    // in this process's memory until its exec, and the kernel counts that memory's peak).
+    // SAFETY: the closure does nothing, so it is async-signal-safe.
+    unsafe { std::os::unix::process::CommandExt::pre_exec(&mut child, || Ok(())) };
+    // Reaped by the wait4 below, which also reports the child's own rusage.
+    #[allow(clippy::zombie_processes)]
+    let mut child = child.spawn().expect("mottrack starts");
     let mut stderr = String::new();
     child.stderr.take().expect("piped").read_to_string(&mut stderr).expect("stderr is text");
     let mut status = 0;
