@@ -845,7 +845,8 @@ impl<'scope> Commit<'scope> {
         io: &'scope std::thread::Scope<'scope, '_>,
         finish: impl FnOnce() -> Result<(), WriteError> + Send + 'scope,
     ) -> Self {
-        // The closure comes back when the thread cannot be created: run it here instead.
+        // A failed spawn drops the closure it was given, so the closure is shared: the thread
+        // takes it, or, when no thread could be created, this caller does.
         let finish = std::sync::Mutex::new(Some(finish));
         let finish = std::sync::Arc::new(finish);
         let shared = std::sync::Arc::clone(&finish);
