@@ -51,6 +51,16 @@ fn row(frame: f64, x: f64, y: f64) -> Vec<f64> {
     r
 }
 
+/// 40 000 detections in each of two frames: the second frame's overlap stage would need a
+/// 40 000 x 40 000 dense matrix (12.8 GB).
+fn big_crowd() -> Vec<Vec<f64>> {
+    (1..=2)
+        .flat_map(|frame| {
+            (0..40_000).map(move |i| row(f64::from(frame), f64::from(i % 200) * 25.0, f64::from(i / 200) * 45.0))
+        })
+        .collect()
+}
+
 fn stderr(output: &std::process::Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
@@ -152,12 +162,7 @@ fn forty_thousand_detections_in_one_frame_fail_that_sequence_alone() {
     // BIG: 40 000 detections in each of two frames; the second frame's overlap stage would
     // need a 40 000 x 40 000 dense matrix (12.8 GB).
     fixture.sequence("BIG-01", 2);
-    let crowd: Vec<Vec<f64>> = (1..=2)
-        .flat_map(|frame| {
-            (0..40_000).map(move |i| row(f64::from(frame), f64::from(i % 200) * 25.0, f64::from(i / 200) * 45.0))
-        })
-        .collect();
-    fixture.detections("BIG-01", &crowd);
+    fixture.detections("BIG-01", &big_crowd());
     fixture.sequence("SMALL-01", 3);
     fixture.detections("SMALL-01", &[row(1.0, 10.0, 10.0), row(2.0, 11.0, 10.0), row(3.0, 12.0, 10.0)]);
     // Every tracker (the default): each one's BIG-01 job fails alone, SMALL-01 is written.
@@ -192,12 +197,7 @@ fn forty_thousand_detections_in_one_frame_fail_that_sequence_alone() {
 fn a_run_whose_every_job_fails_leaves_no_folder_behind() {
     let fixture = Fixture::new();
     fixture.sequence("BIG-01", 2);
-    let crowd: Vec<Vec<f64>> = (1..=2)
-        .flat_map(|frame| {
-            (0..40_000).map(move |i| row(f64::from(frame), f64::from(i % 200) * 25.0, f64::from(i / 200) * 45.0))
-        })
-        .collect();
-    fixture.detections("BIG-01", &crowd);
+    fixture.detections("BIG-01", &big_crowd());
     let run = |out: &str| {
         run_command(&fixture.path("train"), &fixture.path("dets"), &fixture.path(out), &[])
             .args(["--seq", "BIG-01", "--variant", "sort,bytetrack", "--quiet", "--no-eval", "--feature-dim", "4"])
