@@ -444,6 +444,12 @@ mod tests {
         assert_eq!(pack(&config).unwrap().sequences.len(), 42);
     }
 
+    /// `dir/seqinfo.ini` of a 5-frame sequence.
+    fn seqinfo_of_five_frames(dir: &Path) {
+        std::fs::create_dir_all(dir).unwrap();
+        std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
+    }
+
     #[test]
     fn train_frames_are_checked_against_the_sibling_train_split_when_it_exists() {
         let temp = tempfile::tempdir().unwrap();
@@ -455,9 +461,7 @@ mod tests {
         for (split, names) in [("test", Benchmark::Mot17.test_sequences()), ("train", vec!["MOT17-02-SDP".to_string()])]
         {
             for name in names {
-                let dir = mot17.join(split).join(&name);
-                std::fs::create_dir_all(&dir).unwrap();
-                std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
+                seqinfo_of_five_frames(&mot17.join(split).join(&name));
             }
         }
         config.mot_dir = Some(mot17.join("test"));
@@ -485,14 +489,10 @@ mod tests {
         write_results(&train_dir, &Benchmark::Mot17.train_sequences());
         let mot17 = temp.path().join("MOT17");
         for (split, name) in [("test", "MOT17-01-DPM"), ("train", "MOT17-02-SDP")] {
-            let dir = mot17.join(split).join(name);
-            std::fs::create_dir_all(&dir).unwrap();
-            std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
+            seqinfo_of_five_frames(&mot17.join(split).join(name));
         }
         for name in Benchmark::Mot17.test_sequences().iter().skip(1) {
-            let dir = mot17.join("test").join(name);
-            std::fs::create_dir_all(&dir).unwrap();
-            std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
+            seqinfo_of_five_frames(&mot17.join("test").join(name));
         }
         config.mot_dir = Some(mot17.join("test"));
         config.train_results_dir = Some(train_dir);
