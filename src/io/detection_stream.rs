@@ -2,8 +2,9 @@
 //! rows and features, whatever the length of the sequence.
 //!
 //! Each frame's runs of rows ([`DetectionIndex::runs`]) are read with positioned reads into
-//! buffers reused from frame to frame, and decoded by the same [`RowDecoder`] that checked
-//! them. A file replaced or rewritten since it was checked is refused when the stream opens
+//! a window reused from frame to frame ([`WINDOW`] bytes, or one frame if that is larger,
+//! so that a sorted file of small frames takes one read for many frames), and decoded by
+//! the same [`RowDecoder`] that checked them. A file replaced or rewritten since it was checked is refused when the stream opens
 //! (size or modification time differ) or, failing that, when a row no longer decodes to the
 //! frame the check found it in.
 
@@ -44,13 +45,20 @@ impl ReadAt for [u8] {
     }
 }
 
-/// A [`FrameSource`] over a checked file: one frame in memory at a time.
+/// The bytes a stream reads at once when its next frame is not in the window: enough for
+/// a few dozen frames of a bundled sequence, a few frames of a crowd.
+pub const WINDOW: usize = 256 << 10;
+
+/// A [`FrameSource`] over a checked file: one window of it in memory at a time.
 #[derive(Debug)]
 pub struct DetectionStream<'a, R: ReadAt + ?Sized> {
     index: &'a DetectionIndex,
     features: Features,
     source: &'a R,
-    bytes: Vec<u8>,
+    /// Bytes of the file from `window_offset` on (`window_len` of them valid).
+    window: Vec<u8>,
+    window_offset: u64,
+    window_len: usize,
     rows: Vec<DetectionRow>,
     rows_features: Vec<f32>,
     features64: Vec<f64>,
@@ -83,7 +91,12 @@ impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
             index,
             features,
             source,
-            bytes: vec![0; most * index.decoder.row_bytes()],
+            window: vec![
+                0;
+                (most * index.decoder.row_bytes()).max(WINDOW.min(index.len() * index.decoder.row_bytes()))
+            ],
+            window_offset: 0,
+            window_len: 0,
             rows: Vec::with_capacity(most),
             rows_features: Vec::with_capacity(most * dimension),
             features64: Vec::new(),
@@ -108,14 +121,23 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
         self.rows_features.clear();
         self.features64.clear();
         let runs = frame.checked_sub(1).and_then(|f| index.runs.get(f as usize)).map_or(&[][..], Vec::as_slice);
+        let data_end = index.data_offset + (index.len() * row_bytes) as u64;
         for run in runs {
-            let bytes = &mut self.bytes[..run.count * row_bytes];
+            let length = run.count * row_bytes;
             let offset = index.data_offset + (run.first * row_bytes) as u64;
-            self.source.read_exact_at(bytes, offset).map_err(|e| match e.kind() {
-                std::io::ErrorKind::UnexpectedEof => changed(&index.path),
-                _ => InputError::file(&index.path, format!("cannot read detection file: {e}")),
-            })?;
-            for (k, bytes) in self.bytes[..run.count * row_bytes].chunks_exact(row_bytes).enumerate() {
+            let inside =
+                offset >= self.window_offset && offset + length as u64 <= self.window_offset + self.window_len as u64;
+            if !inside {
+                // The run and what follows it, up to the window's size and the end of the rows.
+                let wanted = (data_end.saturating_sub(offset) as usize).min(self.window.len()).max(length);
+                self.source.read_exact_at(&mut self.window[..wanted], offset).map_err(|e| match e.kind() {
+                    std::io::ErrorKind::UnexpectedEof => changed(&index.path),
+                    _ => InputError::file(&index.path, format!("cannot read detection file: {e}")),
+                })?;
+                (self.window_offset, self.window_len) = (offset, wanted);
+            }
+            let start = (offset - self.window_offset) as usize;
+            for (k, bytes) in self.window[start..start + length].chunks_exact(row_bytes).enumerate() {
                 let position = self.rows.len();
                 let (found, row) = decoder.decode(
                     run.first + k,
@@ -199,6 +221,37 @@ mod tests {
                 assert_eq!(streamed.feature(r), [a / norm, 1.0 / norm]);
             }
         }
+    }
+
+    /// Bytes in memory that count the reads made of them.
+    struct Counted<'a>(&'a [u8], std::cell::Cell<usize>);
+
+    impl ReadAt for Counted<'_> {
+        fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
+            self.1.set(self.1.get() + 1);
+            self.0.read_exact_at(buffer, offset)
+        }
+
+        fn stamp(&self) -> Option<Stamp> {
+            None
+        }
+    }
+
+    #[test]
+    fn one_read_serves_the_frames_a_window_holds() {
+        // 3000 frames of two 72-byte rows, sorted: 432 000 bytes, two windows' worth.
+        let rows: Vec<Vec<f64>> = (0..6000).map(|i| row(f64::from(i / 2 + 1), f64::from(i % 7))).collect();
+        let (index, bytes) = checked(&rows, 3000);
+        let source = Counted(&bytes, std::cell::Cell::new(0));
+        let whole = DetectionFile::from_matrix(Path::new("d.npy"), 6000, 9, &rows.concat(), 3000, 2).unwrap();
+        let mut stream = DetectionStream::new(&index, &source, Features::Float32);
+        for frame in 1..=3000 {
+            assert_eq!(stream.frame(frame).unwrap().rows, whole.frame(frame).rows, "frame {frame}");
+        }
+        assert_eq!(source.1.get(), bytes.len().div_ceil(WINDOW));
+        // Going back re-reads from that frame on, and still decodes the same rows.
+        assert_eq!(stream.frame(1).unwrap().rows, whole.frame(1).rows);
+        assert_eq!(source.1.get(), bytes.len().div_ceil(WINDOW) + 1);
     }
 
     #[test]
