@@ -1,5 +1,5 @@
-//! Reading a checked detection file one frame at a time: a job's memory holds one frame's
-//! rows and features, whatever the length of the sequence.
+//! Reading a checked detection file one frame at a time: a job's memory holds one window of
+//! the file and one frame's rows and features, whatever the length of the sequence.
 //!
 //! Each frame's runs of rows ([`DetectionIndex::runs`]) are read with positioned reads into
 //! a window reused from frame to frame ([`WINDOW`] bytes, or one frame if that is larger,
