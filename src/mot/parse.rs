@@ -120,7 +120,17 @@ pub fn read_into(
     scratch: &mut Vec<Row>,
 ) -> Result<(), InputError> {
     text::read_into(path, buffer, |e| format!("cannot read the {} file of sequence {sequence}: {e}", kind.noun()))?;
-    parse_with_scratch(path, buffer, kind, sequence, length, table, scratch)
+    // `text::read_into` has refused NUL bytes already.
+    parse_scratch(path, buffer, kind, sequence, length, table, scratch, Nul::Checked)
+}
+
+/// Whether the bytes given to [`scan`] still need the NUL-byte check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Nul {
+    /// Refuse a NUL byte (bytes from anywhere).
+    Check,
+    /// The bytes passed [`text::read_into`]'s checks.
+    Checked,
 }
 
 /// Why a line could not be split into numbers.
@@ -163,8 +173,22 @@ pub fn parse_with_scratch(
     table: &mut FrameTable,
     scratch: &mut Vec<Row>,
 ) -> Result<(), InputError> {
+    parse_scratch(path, bytes, kind, sequence, length, table, scratch, Nul::Check)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn parse_scratch(
+    path: &Path,
+    bytes: &[u8],
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+    table: &mut FrameTable,
+    scratch: &mut Vec<Row>,
+    nul: Nul,
+) -> Result<(), InputError> {
     let mut rows = if scratch.capacity() > 0 { std::mem::take(scratch) } else { std::mem::take(&mut table.rows) };
-    let result = scan(path, bytes, kind, sequence, length, &mut rows, |_, _| Ok(()));
+    let result = scan(path, bytes, kind, sequence, length, &mut rows, nul, |_, _| Ok(()));
     match result {
         Ok((frame_rows, in_order)) => {
             let previous = std::mem::take(&mut table.rows);
@@ -202,7 +226,7 @@ pub fn parse_checked(
     mut check: impl FnMut(&Row, &RawRow) -> Result<(), String>,
 ) -> Result<FrameTable, InputError> {
     let mut rows = Vec::new();
-    let (frame_rows, in_order) = scan(path, bytes, kind, sequence, length, &mut rows, |row, raw| {
+    let (frame_rows, in_order) = scan(path, bytes, kind, sequence, length, &mut rows, Nul::Check, |row, raw| {
         check(row, raw).map_err(|message| InputError::line(path, row.line as usize, message))
     })?;
     Ok(group_by_frame(rows, frame_rows, in_order))
@@ -211,6 +235,7 @@ pub fn parse_checked(
 /// Reads every row of `bytes` into `rows` (file order), calling `check` after each; returns
 /// the number of rows of every frame (index = frame, 0 unused) and whether the frames are in
 /// non-decreasing order.
+#[allow(clippy::too_many_arguments)]
 fn scan(
     path: &Path,
     bytes: &[u8],
@@ -218,10 +243,13 @@ fn scan(
     sequence: &str,
     length: u32,
     rows: &mut Vec<Row>,
+    nul: Nul,
     mut check: impl FnMut(&Row, &RawRow) -> Result<(), InputError>,
 ) -> Result<(Vec<usize>, bool), InputError> {
     rows.clear();
-    if let Some(offset) = text::memchr0(bytes) {
+    if nul == Nul::Check
+        && let Some(offset) = text::memchr0(bytes)
+    {
         return Err(text::nul_error(path, bytes, offset));
     }
     // Generous: untouched capacity costs nothing.
@@ -239,7 +267,13 @@ fn scan(
         let line_error =
             |message: String| InputError::line(path, line_number as usize, format!("sequence {sequence}: {message}"));
         let line_start = position;
-        let split = split_line(bytes, &mut position, delimiter, &mut fields);
+        let split = match fast_line(bytes, position, delimiter, &mut fields) {
+            Some((columns, end)) => {
+                position = end;
+                Ok(columns)
+            }
+            None => split_line(bytes, &mut position, delimiter, &mut fields),
+        };
         if position - line_start > text::MAX_LINE_BYTES && content_length(bytes, line_start, position, &split) {
             return Err(InputError::line(
                 path,
@@ -459,6 +493,70 @@ fn split_line(bytes: &[u8], position: &mut usize, delimiter: u8, out: &mut [f64;
     }
 }
 
+/// [`split_line`] for the common line only: numbers of at most 15 digits (`-` sign,
+/// optional `.` and fraction) separated by single `delimiter`s (not a space), ending in
+/// `\n` or at the end of the data. Returns the number of fields and the position after the
+/// line, or `None` (the line is then read by [`split_line`]); where it returns a value,
+/// `out` and the result are those of [`split_line`].
+#[inline]
+fn fast_line(bytes: &[u8], start: usize, delimiter: u8, out: &mut [f64; 8]) -> Option<(usize, usize)> {
+    if delimiter == b' ' {
+        return None;
+    }
+    let line = &bytes[start..];
+    let mut i = 0usize;
+    let mut column = 0usize;
+    loop {
+        let negative = line.get(i) == Some(&b'-');
+        i += negative as usize;
+        let integer_start = i;
+        let mut mantissa = 0u64;
+        while let Some(&c) = line.get(i) {
+            let digit = c.wrapping_sub(b'0');
+            if digit > 9 {
+                break;
+            }
+            mantissa = mantissa.wrapping_mul(10).wrapping_add(digit as u64);
+            i += 1;
+        }
+        let integer_digits = i - integer_start;
+        if integer_digits == 0 {
+            return None;
+        }
+        let mut fraction = 0usize;
+        if line.get(i) == Some(&b'.') {
+            i += 1;
+            let fraction_start = i;
+            while let Some(&c) = line.get(i) {
+                let digit = c.wrapping_sub(b'0');
+                if digit > 9 {
+                    break;
+                }
+                mantissa = mantissa.wrapping_mul(10).wrapping_add(digit as u64);
+                i += 1;
+            }
+            fraction = i - fraction_start;
+        }
+        // At most 15 digits: the mantissa is below 2^53 and the value exact before the
+        // one correctly rounded division, as in `fast_number`.
+        if integer_digits + fraction > 15 {
+            return None;
+        }
+        let value = mantissa as f64;
+        let value = if fraction == 0 { value } else { value / POWERS_OF_TEN[fraction] };
+        if column < out.len() {
+            out[column] = if negative { -value } else { value };
+        }
+        column += 1;
+        match line.get(i) {
+            None => return Some((column, bytes.len())),
+            Some(&b'\n') => return Some((column, start + i + 1)),
+            Some(&c) if c == delimiter => i += 1,
+            Some(_) => return None,
+        }
+    }
+}
+
 /// The position after the line end at `p` (`\n`, `\r\n`, `\r`, or the end of the data).
 #[inline]
 fn skip_line_end(bytes: &[u8], mut p: usize) -> usize {
@@ -647,6 +745,42 @@ mod tests {
         assert_eq!(parse_number(b"."), None);
         assert_eq!(parse_number(b"-"), None);
         assert_eq!(parse_number(b""), None);
+    }
+
+    proptest::proptest! {
+        /// Where the fast line reader takes a line, it reads what `split_line` reads: the
+        /// same fields, bit for bit, the same count and the same end.
+        #[test]
+        fn the_fast_line_reader_agrees_with_split_line(
+            tokens in proptest::collection::vec(proptest::sample::select(vec![
+                "0", "7", "1015", "-", ".", "31", "000", "9999999", ",", ",", ",", "\t", " ", "\n", "\r", "x", "+", "e",
+            ]), 0..40),
+            delimiter in proptest::sample::select(b",\t ".to_vec()),
+            start in 0usize..8,
+        ) {
+            let text = tokens.concat().into_bytes();
+            let start = start.min(text.len());
+            let (mut fast, mut general) = ([7.5f64; 8], [7.5f64; 8]);
+            if let Some((columns, end)) = fast_line(&text, start, delimiter, &mut fast) {
+                let mut position = start;
+                let split = split_line(&text, &mut position, delimiter, &mut general);
+                proptest::prop_assert!(matches!(split, Ok(c) if c == columns), "{:?}", String::from_utf8_lossy(&text));
+                proptest::prop_assert_eq!(position, end);
+                proptest::prop_assert_eq!(fast.map(f64::to_bits), general.map(f64::to_bits));
+            }
+        }
+    }
+
+    #[test]
+    fn the_fast_line_reader_takes_the_common_lines() {
+        let mut out = [0.0; 8];
+        let line = b"3,1,1015.31,-854.91,44.86,107.07,1,-1,-1,-1\n2";
+        assert_eq!(fast_line(line, 0, b',', &mut out), Some((10, line.len() - 1)));
+        assert_eq!(out, [3.0, 1.0, 1015.31, -854.91, 44.86, 107.07, 1.0, -1.0]);
+        assert_eq!(fast_line(b"1\t2.", 0, b'\t', &mut out), Some((2, 4)));
+        for other in [&b"1,2\r\n"[..], b"1,2,\n", b".5,1\n", b"1, 2\n", b"1234567890123456\n", b"\n", b""] {
+            assert_eq!(fast_line(other, 0, b',', &mut out), None, "{}", String::from_utf8_lossy(other));
+        }
     }
 
     #[test]

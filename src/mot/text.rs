@@ -135,16 +135,15 @@ pub fn read_into(
         if from >= EARLY_BYTES && from < size_hint && buffer.capacity() < size_hint + 1 {
             buffer.reserve(size_hint + 1 - from);
         }
+        // Into the spare capacity, which is not zeroed first (`read_to_end` reads into
+        // uninitialised memory); at most a chunk, so that each chunk is checked as it comes.
         let spare = buffer.capacity() - from;
-        buffer.resize(from + if spare > 0 { spare.min(CHUNK) } else { CHUNK }, 0);
-        let read = loop {
-            match file.read(&mut buffer[from..]) {
-                Ok(read) => break read,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
-                Err(e) => {
-                    buffer.truncate(from);
-                    return Err(io_error(e));
-                }
+        let limit = if spare > 0 { spare.min(CHUNK) } else { CHUNK };
+        let read = match (&mut file).take(limit as u64).read_to_end(buffer) {
+            Ok(read) => read,
+            Err(e) => {
+                buffer.truncate(from);
+                return Err(io_error(e));
             }
         };
         buffer.truncate(from + read);
