@@ -763,6 +763,8 @@ fn fill_sequence(
 /// box without trying every pair.
 #[derive(Debug, Default)]
 struct Sweep {
+    boxes: Vec<Corners>,
+    order: Vec<(u64, u32)>,
     by_left: Vec<(Corners, u32)>,
     /// The left edges of `by_left` (a dense array for the binary search).
     lefts: Vec<f64>,
@@ -773,9 +775,16 @@ struct Sweep {
 impl Sweep {
     /// Sorts the frame's tracker boxes (numbered in the given order).
     fn set_tracker(&mut self, boxes: impl Iterator<Item = Corners>) {
+        self.boxes.clear();
+        self.boxes.extend(boxes);
+        // Sorting (key, index) pairs moves 16 bytes, not a whole box; the key orders as
+        // `f64::total_cmp` does. The order of equal left edges does not matter (rows are
+        // sorted by index, and the scan stops at a left edge).
+        self.order.clear();
+        self.order.extend(self.boxes.iter().enumerate().map(|(j, b)| (total_order_key(b.x0), j as u32)));
+        self.order.sort_unstable();
         self.by_left.clear();
-        self.by_left.extend(boxes.enumerate().map(|(j, b)| (b, j as u32)));
-        self.by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
+        self.by_left.extend(self.order.iter().map(|&(_, j)| (self.boxes[j as usize], j)));
         self.lefts.clear();
         self.lefts.extend(self.by_left.iter().map(|(b, _)| b.x0));
         self.reach = left_reach(&self.by_left);
@@ -794,16 +803,34 @@ impl Sweep {
             if b.x0 >= a.x1 {
                 break;
             }
+            // Boxes apart in y, or ending left of `a`: `box_iou` finds a width or height
+            // `<= 0` for them and returns 0 (a cheaper test, rejecting only those; NaN
+            // compares false and goes to `box_iou`).
+            if b.x1 <= a.x0 || b.y0 >= a.y1 || b.y1 <= a.y0 {
+                continue;
+            }
             let iou = box_iou(a, b);
             if iou != 0.0 {
                 self.row.push((*j, iou));
             }
         }
-        if self.row.len() > 1 {
-            self.row.sort_unstable_by_key(|e| e.0);
+        // A row holds a few entries: insertion sort by index (the indices are distinct).
+        for k in 1..self.row.len() {
+            let mut q = k;
+            while q > 0 && self.row[q - 1].0 > self.row[q].0 {
+                self.row.swap(q - 1, q);
+                q -= 1;
+            }
         }
         &self.row
     }
+}
+
+/// An unsigned key that orders as [`f64::total_cmp`] orders `x`.
+#[inline]
+fn total_order_key(x: f64) -> u64 {
+    let bits = x.to_bits();
+    if bits >> 63 == 1 { !bits } else { bits | (1 << 63) }
 }
 
 /// How far left of a box's left edge a box that overlaps it can start: the largest span
@@ -939,6 +966,16 @@ mod tests {
         );
         work.sequence_pairs = Some(2800);
         assert_eq!(prepare(&truth, &table, Path::new("t.txt"), &mut work).unwrap().frame(2).entries().count(), 400);
+    }
+
+    #[test]
+    fn the_sort_key_orders_as_total_cmp() {
+        let values = [-f64::INFINITY, -3.5, -0.0, 0.0, 1e-300, 2.0, 1e300, f64::INFINITY, f64::NAN, -f64::NAN];
+        for a in values {
+            for b in values {
+                assert_eq!(total_order_key(a).cmp(&total_order_key(b)), a.total_cmp(&b), "{a} {b}");
+            }
+        }
     }
 
     #[test]
