@@ -509,40 +509,27 @@ fn fast_line(bytes: &[u8], start: usize, delimiter: u8, out: &mut [f64; 8]) -> O
     loop {
         let negative = line.get(i) == Some(&b'-');
         i += negative as usize;
-        let integer_start = i;
-        let mut mantissa = 0u64;
-        while let Some(&c) = line.get(i) {
-            let digit = c.wrapping_sub(b'0');
-            if digit > 9 {
-                break;
-            }
-            mantissa = mantissa.wrapping_mul(10).wrapping_add(digit as u64);
-            i += 1;
-        }
-        let integer_digits = i - integer_start;
+        let (integer, integer_digits) = digit_run(line, i);
         if integer_digits == 0 {
             return None;
         }
-        let mut fraction = 0usize;
+        i += integer_digits;
+        let (mut mantissa, mut fraction) = (integer, 0usize);
         if line.get(i) == Some(&b'.') {
-            i += 1;
-            let fraction_start = i;
-            while let Some(&c) = line.get(i) {
-                let digit = c.wrapping_sub(b'0');
-                if digit > 9 {
-                    break;
-                }
-                mantissa = mantissa.wrapping_mul(10).wrapping_add(digit as u64);
-                i += 1;
+            let (value, digits) = digit_run(line, i + 1);
+            i += 1 + digits;
+            if integer_digits + digits > 15 {
+                return None;
             }
-            fraction = i - fraction_start;
+            mantissa = integer * U64_POWERS_OF_TEN[digits] + value;
+            fraction = digits;
         }
-        // At most 15 digits: the mantissa is below 2^53 and the value exact before the
-        // one correctly rounded division, as in `fast_number`.
+        // At most 15 digits: the mantissa (the digits read as one integer) is below 2^53
+        // and exact before the one correctly rounded division, as in `fast_number`.
         if integer_digits + fraction > 15 {
             return None;
         }
-        let value = mantissa as f64;
+        let value = mantissa as i64 as f64;
         let value = if fraction == 0 { value } else { value / POWERS_OF_TEN[fraction] };
         if column < out.len() {
             out[column] = if negative { -value } else { value };
@@ -555,6 +542,63 @@ fn fast_line(bytes: &[u8], start: usize, delimiter: u8, out: &mut [f64; 8]) -> O
             Some(_) => return None,
         }
     }
+}
+
+/// `10^k` for `k` in `0..=15`.
+const U64_POWERS_OF_TEN: [u64; 16] = {
+    let mut powers = [1u64; 16];
+    let mut k = 1;
+    while k < 16 {
+        powers[k] = powers[k - 1] * 10;
+        k += 1;
+    }
+    powers
+};
+
+/// The run of ASCII digits at `line[i..]`: its value (wrapping beyond 19 digits) and its
+/// length. Up to 7 digits are found and converted with a few word operations when 8 bytes
+/// are there; longer runs and the end of the data go digit by digit.
+#[inline]
+fn digit_run(line: &[u8], i: usize) -> (u64, usize) {
+    if let Some(chunk) = line.get(i..i + 8) {
+        let word = u64::from_le_bytes(chunk.try_into().unwrap_or([0; 8]));
+        // Digits become their values 0..=9; every other byte becomes 10 or more (the map is
+        // one to one and sends exactly b'0'..=b'9' to 0..=9).
+        let values = word ^ 0x3030_3030_3030_3030;
+        // The high bit of each byte that is 10 or more (a carry out of such a byte can only
+        // mark a byte after it, so the lowest mark is exact).
+        let not_digit = (values.wrapping_add(0x7676_7676_7676_7676) | values) & 0x8080_8080_8080_8080;
+        let count = (not_digit.trailing_zeros() / 8) as usize;
+        if count < 8 {
+            if count == 0 {
+                return (0, 0);
+            }
+            // The digits moved to the top bytes: leading zeros below them.
+            return (eight_digits(values << (8 * (8 - count))), count);
+        }
+    }
+    let mut value = 0u64;
+    let mut k = i;
+    while let Some(&c) = line.get(k) {
+        let digit = c.wrapping_sub(b'0');
+        if digit > 9 {
+            break;
+        }
+        value = value.wrapping_mul(10).wrapping_add(digit as u64);
+        k += 1;
+    }
+    (value, k - i)
+}
+
+/// The value of 8 decimal digits held one per byte (0..=9 each), the first (most
+/// significant) in the lowest byte: pairs, then quadruples, then the whole.
+#[inline]
+fn eight_digits(digits: u64) -> u64 {
+    let pairs = (digits.wrapping_mul(10)).wrapping_add(digits >> 8);
+    const MASK: u64 = 0x0000_00FF_0000_00FF;
+    const HIGH: u64 = 100 + (1_000_000 << 32);
+    const LOW: u64 = 1 + (10_000 << 32);
+    ((pairs & MASK).wrapping_mul(HIGH).wrapping_add(((pairs >> 16) & MASK).wrapping_mul(LOW))) >> 32
 }
 
 /// The position after the line end at `p` (`\n`, `\r\n`, `\r`, or the end of the data).
@@ -767,6 +811,26 @@ mod tests {
                 proptest::prop_assert!(matches!(split, Ok(c) if c == columns), "{:?}", String::from_utf8_lossy(&text));
                 proptest::prop_assert_eq!(position, end);
                 proptest::prop_assert_eq!(fast.map(f64::to_bits), general.map(f64::to_bits));
+            }
+        }
+    }
+
+    #[test]
+    fn digit_runs_are_read_as_one_digit_at_a_time_reads_them() {
+        let mut seed = 12345u64;
+        for _ in 0..20000 {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let length = (seed >> 60) as usize;
+            let mut text: Vec<u8> = (0..length).map(|k| b'0' + ((seed >> (4 * k % 56)) % 10) as u8).collect();
+            text.push([b',', b'.', b'\n', b'x', b'/', b':', 0x89, 0xff][(seed >> 33) as usize % 8]);
+            text.extend(b"12345678".iter().take((seed >> 40) as usize % 9));
+            for i in 0..text.len() {
+                let mut value = 0u64;
+                let count = text[i..].iter().take_while(|b| b.is_ascii_digit()).count();
+                for &b in &text[i..i + count] {
+                    value = value.wrapping_mul(10).wrapping_add((b - b'0') as u64);
+                }
+                assert_eq!(digit_run(&text, i), (value, count), "{:?} at {i}", String::from_utf8_lossy(&text));
             }
         }
     }
