@@ -184,8 +184,14 @@ pub fn numpy_sum_sparse(len: usize, entries: &[(usize, f64)]) -> f64 {
 
 /// [`pairwise`] over the range `start..start + n`, whose non-zero entries are `entries`.
 fn pairwise_sparse(start: usize, n: usize, entries: &[(usize, f64)]) -> f64 {
-    if entries.is_empty() {
-        return 0.0;
+    // Every partial sum starts from +0.0 and the other terms are +0.0: one or two non-zero
+    // terms meet in one rounding whatever the order (`0.0 +` turns a -0.0 into +0.0, as
+    // the sum from zero does).
+    match entries {
+        [] => return 0.0,
+        [(_, a)] => return 0.0 + a,
+        [(_, a), (_, b)] => return (0.0 + a) + (0.0 + b),
+        _ => {}
     }
     if n < UNROLL {
         let mut result = 0.0;

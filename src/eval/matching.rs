@@ -329,7 +329,10 @@ impl Matcher {
         }
         if self.take_forced_pairs(rows, cols) {
             if self.edges.is_empty() {
-                self.found.sort_unstable_by_key(|p| (p.0, p.1));
+                // One round of forcing finds its pairs in edge (row-major) order.
+                if !self.found.is_sorted_by_key(|p| (p.0, p.1)) {
+                    self.found.sort_unstable_by_key(|p| (p.0, p.1));
+                }
                 out.extend(self.found.iter().map(|p| (p.0, p.1)));
                 return Ok(true);
             }
@@ -413,7 +416,9 @@ impl Matcher {
                 return Ok(false);
             }
         }
-        self.found.sort_unstable_by_key(|p| (p.0, p.1));
+        if !self.found.is_sorted_by_key(|p| (p.0, p.1)) {
+            self.found.sort_unstable_by_key(|p| (p.0, p.1));
+        }
         out.extend(self.found.iter().map(|p| (p.0, p.1)));
         Ok(true)
     }

@@ -509,6 +509,22 @@ fn fast_line(bytes: &[u8], start: usize, delimiter: u8, out: &mut [f64; 8]) -> O
     loop {
         let negative = line.get(i) == Some(&b'-');
         i += negative as usize;
+        // The commonest field, one digit (a class, a flag, an id): no digit run to find.
+        if let Some(&[first, next]) = line.get(i..i + 2).map(|pair| <&[u8; 2]>::try_from(pair).unwrap_or(&[0, 0])) {
+            let digit = first.wrapping_sub(b'0');
+            if digit <= 9 && (next == delimiter || next == b'\n') {
+                if column < out.len() {
+                    let value = digit as f64;
+                    out[column] = if negative { -value } else { value };
+                }
+                column += 1;
+                i += 2;
+                if next == b'\n' {
+                    return Some((column, start + i));
+                }
+                continue;
+            }
+        }
         let (integer, integer_digits) = digit_run(line, i);
         if integer_digits == 0 {
             return None;
