@@ -770,6 +770,12 @@ struct Sweep {
     lefts: Vec<f64>,
     reach: f64,
     row: Vec<(u32, f64)>,
+    /// Where to start scanning, by bucket of the scan's lower bound (see
+    /// [`Sweep::bucket`]): `starts[b]` boxes have a left edge in a bucket before `b`.
+    /// Empty when the edges are not finite (the binary search is used then).
+    starts: Vec<u32>,
+    base: f64,
+    cell: f64,
 }
 
 impl Sweep {
@@ -788,6 +794,30 @@ impl Sweep {
         self.lefts.clear();
         self.lefts.extend(self.by_left.iter().map(|(b, _)| b.x0));
         self.reach = left_reach(&self.by_left);
+        self.starts.clear();
+        let (Some(&first), Some(&last)) = (self.lefts.first(), self.lefts.last()) else { return };
+        let buckets = self.lefts.len();
+        (self.base, self.cell) = (first, (last - first) / buckets as f64);
+        if !(self.cell > 0.0 && self.cell.is_finite() && self.reach.is_finite()) {
+            return;
+        }
+        self.starts.resize(buckets + 3, 0);
+        for k in 0..self.lefts.len() {
+            let b = self.bucket(self.lefts[k]);
+            self.starts[b + 1] += 1;
+        }
+        for b in 1..self.starts.len() {
+            self.starts[b] += self.starts[b - 1];
+        }
+    }
+
+    /// The bucket of `x`: `(x - base) / cell` rounded down, within `0..=len + 1`; it never
+    /// decreases as `x` grows (every step is monotonic), so the boxes in buckets before
+    /// that of `x` have left edges below `x`.
+    #[inline]
+    fn bucket(&self, x: f64) -> usize {
+        let f = (x - self.base) / self.cell;
+        if f > 0.0 { (f as usize).min(self.lefts.len() + 1) } else { 0 }
     }
 
     /// `(tracker index, IoU)` of every tracker box with a non-zero IoU with `a`, by index.
@@ -798,7 +828,14 @@ impl Sweep {
         // its left edge: with every span `x1 - x0` at most `reach` (plus a slack far above
         // rounding error), the boxes with `x0 < a.x0 - reach` are such a prefix. A
         // non-finite box disables the skip.
-        let first = self.lefts.partition_point(|&x0| x0 < a.x0 - self.reach);
+        // Starting earlier only scans more boxes (each still tested exactly): the bucket
+        // table gives a start at or before the first box with `x0 >= a.x0 - reach`.
+        let bound = a.x0 - self.reach;
+        let first = if self.starts.is_empty() {
+            self.lefts.partition_point(|&x0| x0 < bound)
+        } else {
+            self.starts[self.bucket(bound)] as usize
+        };
         for (b, j) in &self.by_left[first..] {
             if b.x0 >= a.x1 {
                 break;

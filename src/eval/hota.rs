@@ -216,14 +216,6 @@ impl HotaCounts {
     }
 }
 
-/// A matched pair of one frame: ids and the number of alphas it passes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
-struct Match {
-    /// The id pair's slot in `Sequence::id_pairs`.
-    slot: u32,
-    alphas_passed: u8,
-}
-
 /// Buffers [`evaluate_in`] reuses from one sequence to the next.
 #[derive(Debug, Default)]
 pub struct Buffers {
@@ -235,7 +227,6 @@ pub struct Buffers {
     row_entries: Vec<(usize, f64)>,
     score: Vec<(u32, u32, f64)>,
     pairs: Vec<(u32, u32)>,
-    matches: Vec<Match>,
     passed: Vec<(f64, u8)>,
     matched_slot: Vec<u32>,
     pair_counts: Vec<(usize, [u32; NUM_ALPHAS + 1])>,
@@ -278,7 +269,6 @@ pub fn evaluate_in(
         row_entries,
         score,
         pairs,
-        matches,
         passed,
         matched_slot,
         pair_counts,
@@ -346,7 +336,10 @@ pub fn evaluate_in(
 
     // Pass 2: per frame one matching on alignment x IoU, then per alpha the pairs that pass.
     let alpha = alphas();
-    matches.clear();
+    // matches_count per id pair and alpha (see below), filled as the matches come.
+    matched_slot.clear();
+    matched_slot.resize(id_pairs.len(), u32::MAX);
+    pair_counts.clear();
     let [tp, fn_, fp, loc_a] = [0, 1, 2, 3];
     let mut totals = [[0.0f64; NUM_ALPHAS]; 4];
     for frame in sequence.frames() {
@@ -383,7 +376,14 @@ pub fn evaluate_in(
             };
             let count = alpha.iter().take_while(|&&a| similarity >= a - EPS).count();
             if count > 0 {
-                matches.push(Match { slot, alphas_passed: count as u8 });
+                // The match's pair: a histogram of how many alphas its matches pass.
+                let index = &mut matched_slot[slot as usize];
+                if *index == u32::MAX {
+                    *index = pair_counts.len() as u32;
+                    let (g, k) = id_pairs[slot as usize];
+                    pair_counts.push((g as usize * num_tracker + k as usize, [0; NUM_ALPHAS + 1]));
+                }
+                pair_counts[*index as usize].1[count] += 1;
             }
             passed.push((similarity, count as u8));
         }
@@ -415,18 +415,6 @@ pub fn evaluate_in(
     // row-major pairwise order over the whole G x T grid.
     // matches_count per id pair and alpha: a histogram of how many alphas each match of
     // the pair passed, then suffix sums; pairs in row-major cell order.
-    matched_slot.clear();
-    matched_slot.resize(id_pairs.len(), u32::MAX);
-    pair_counts.clear();
-    for m in matches.iter() {
-        let slot = &mut matched_slot[m.slot as usize];
-        if *slot == u32::MAX {
-            *slot = pair_counts.len() as u32;
-            let (g, k) = id_pairs[m.slot as usize];
-            pair_counts.push((g as usize * num_tracker + k as usize, [0; NUM_ALPHAS + 1]));
-        }
-        pair_counts[*slot as usize].1[m.alphas_passed as usize] += 1;
-    }
     pair_counts.sort_unstable_by_key(|p| p.0);
     for (_, histogram) in pair_counts.iter_mut() {
         // histogram[k] becomes the number of matches passing more than k - 1 alphas, i.e.
