@@ -368,11 +368,22 @@ pub fn evaluate_in(
         // Pairs with score 0 have IoU < 0.05 (see module docs of `matching`): never kept.
         matcher.matches_sparse(n, m, score, 0.0, pairs)?;
         passed.clear();
+        // The pairs come by increasing position, as the entries do: one walk finds them
+        // (a binary search if they ever do not).
+        let (mut cursor, mut previous) = (0usize, 0u32);
         for &(i, j) in pairs.iter() {
             let position = (i as usize * m + j as usize) as u32;
-            let (similarity, slot) = match frame.nonzero.binary_search(&position) {
-                Ok(e) => (frame.values[e], frame.pair_slots[e]),
-                Err(_) => (0.0, u32::MAX),
+            if position < previous {
+                cursor = frame.nonzero.partition_point(|&p| p < position);
+            }
+            previous = position;
+            while cursor < frame.nonzero.len() && frame.nonzero[cursor] < position {
+                cursor += 1;
+            }
+            let (similarity, slot) = if frame.nonzero.get(cursor) == Some(&position) {
+                (frame.values[cursor], frame.pair_slots[cursor])
+            } else {
+                (0.0, u32::MAX)
             };
             let count = alpha.iter().take_while(|&&a| similarity >= a - EPS).count();
             if count > 0 {
