@@ -449,11 +449,16 @@ impl Matcher {
                 for (top, at) in
                     [(&mut self.row_top[e.row as usize], e.col), (&mut self.col_top[e.col as usize], e.row)]
                 {
-                    if e.score > top.0 {
-                        *top = (e.score, top.0, at);
-                    } else if e.score > top.1 {
-                        top.1 = e.score;
-                    }
+                    // Selects rather than branches (the outcome is unpredictable).
+                    let (above_best, above_second) = (e.score > top.0, e.score > top.1);
+                    let second = if above_best {
+                        top.0
+                    } else if above_second {
+                        e.score
+                    } else {
+                        top.1
+                    };
+                    *top = if above_best { (e.score, second, at) } else { (top.0, second, top.2) };
                 }
             }
             let found_before = self.found.len();
