@@ -94,15 +94,10 @@ impl Frame<'_> {
     /// position (one division per row, not per entry).
     #[inline]
     pub fn cells(&self) -> impl Iterator<Item = (usize, usize, f64, u32)> + '_ {
-        let m = self.tracker_ids.len().max(1);
-        let (mut row, mut row_start) = (0usize, 0usize);
+        let divide = Divisor::new(self.tracker_ids.len().max(1) as u32);
         self.nonzero.iter().zip(self.values).zip(self.pair_slots).map(move |((&position, &value), &slot)| {
-            let position = position as usize;
-            if position >= row_start + m {
-                row = position / m;
-                row_start = row * m;
-            }
-            (row, position - row_start, value, slot)
+            let (row, column) = divide.div_rem(position);
+            (row as usize, column as usize, value, slot)
         })
     }
 
@@ -113,6 +108,29 @@ impl Frame<'_> {
             dense[position] = value;
         }
         dense
+    }
+}
+
+/// Division of `u32`s by a fixed divisor without a division instruction or a branch (a row
+/// changes after a few entries, unpredictably): `n / d = (M * n) >> 64` with
+/// `M = floor((2^64 - 1) / d) + 1`, exact for every 32-bit `n` and `d >= 2` (Lemire, Kaser
+/// and Kurz, "Faster remainder by direct computation", 2019).
+#[derive(Debug, Clone, Copy)]
+struct Divisor {
+    d: u32,
+    magic: u64,
+}
+
+impl Divisor {
+    fn new(d: u32) -> Self {
+        Self { d, magic: if d > 1 { u64::MAX / d as u64 + 1 } else { 0 } }
+    }
+
+    /// `(n / d, n % d)`.
+    #[inline]
+    fn div_rem(&self, n: u32) -> (u32, u32) {
+        let quotient = if self.d > 1 { ((self.magic as u128 * n as u128) >> 64) as u32 } else { n };
+        (quotient, n - quotient * self.d)
     }
 }
 
@@ -843,7 +861,7 @@ impl Sweep {
             // Boxes apart in y, or ending left of `a`: `box_iou` finds a width or height
             // `<= 0` for them and returns 0 (a cheaper test, rejecting only those; NaN
             // compares false and goes to `box_iou`).
-            if b.x1 <= a.x0 || b.y0 >= a.y1 || b.y1 <= a.y0 {
+            if (b.x1 <= a.x0) | (b.y0 >= a.y1) | (b.y1 <= a.y0) {
                 continue;
             }
             let iou = box_iou(a, b);
@@ -1011,6 +1029,24 @@ mod tests {
         for a in values {
             for b in values {
                 assert_eq!(total_order_key(a).cmp(&total_order_key(b)), a.total_cmp(&b), "{a} {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_divisor_divides_exactly() {
+        let mut seed = 7u64;
+        let mut numbers = vec![0u32, 1, 2, 3, u32::MAX, u32::MAX - 1, 1 << 31, (1 << 31) - 1];
+        let mut divisors = vec![1u32, 2, 3, 7, 200, 1 << 16, u32::MAX, u32::MAX - 1, (1 << 31) + 1];
+        for _ in 0..2000 {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            numbers.push((seed >> 32) as u32 >> (seed % 32));
+            divisors.push(((seed >> 16) as u32 >> (seed % 31)).max(1));
+        }
+        for &d in &divisors {
+            let divisor = Divisor::new(d);
+            for &n in &numbers {
+                assert_eq!(divisor.div_rem(n), (n / d, n % d), "{n} / {d}");
             }
         }
     }
