@@ -788,6 +788,8 @@ struct Sweep {
     lefts: Vec<f64>,
     reach: f64,
     row: Vec<(u32, f64)>,
+    /// Scratch: the candidates of one row (positions in `by_left`).
+    kept: Vec<u32>,
     /// Where to start scanning, by bucket of the scan's lower bound (see
     /// [`Sweep::bucket`]): `starts[b]` boxes have a left edge in a bucket before `b`.
     /// Empty when the edges are not finite (the binary search is used then).
@@ -854,16 +856,23 @@ impl Sweep {
         } else {
             self.starts[self.bucket(bound)] as usize
         };
-        for (b, j) in &self.by_left[first..] {
+        // The candidates first, without a branch on the unpredictable test: every box is
+        // written to the next slot, which only a kept one takes.
+        self.kept.resize(self.by_left.len(), 0);
+        let mut kept = 0;
+        for (k, (b, _)) in self.by_left.iter().enumerate().skip(first) {
             if b.x0 >= a.x1 {
                 break;
             }
             // Boxes apart in y, or ending left of `a`: `box_iou` finds a width or height
             // `<= 0` for them and returns 0 (a cheaper test, rejecting only those; NaN
             // compares false and goes to `box_iou`).
-            if (b.x1 <= a.x0) | (b.y0 >= a.y1) | (b.y1 <= a.y0) {
-                continue;
-            }
+            let apart = (b.x1 <= a.x0) | (b.y0 >= a.y1) | (b.y1 <= a.y0);
+            self.kept[kept] = k as u32;
+            kept += !apart as usize;
+        }
+        for &k in &self.kept[..kept] {
+            let (b, j) = &self.by_left[k as usize];
             let iou = box_iou(a, b);
             if iou != 0.0 {
                 self.row.push((*j, iou));
