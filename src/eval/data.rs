@@ -94,15 +94,10 @@ impl Frame<'_> {
     /// position (one division per row, not per entry).
     #[inline]
     pub fn cells(&self) -> impl Iterator<Item = (usize, usize, f64, u32)> + '_ {
-        let m = self.tracker_ids.len().max(1);
-        let (mut row, mut row_start) = (0usize, 0usize);
+        let divide = Divisor::new(self.tracker_ids.len().max(1) as u32);
         self.nonzero.iter().zip(self.values).zip(self.pair_slots).map(move |((&position, &value), &slot)| {
-            let position = position as usize;
-            if position >= row_start + m {
-                row = position / m;
-                row_start = row * m;
-            }
-            (row, position - row_start, value, slot)
+            let (row, column) = divide.div_rem(position);
+            (row as usize, column as usize, value, slot)
         })
     }
 
@@ -113,6 +108,29 @@ impl Frame<'_> {
             dense[position] = value;
         }
         dense
+    }
+}
+
+/// Division of `u32`s by a fixed divisor without a division instruction or a branch (a row
+/// changes after a few entries, unpredictably): `n / d = (M * n) >> 64` with
+/// `M = floor((2^64 - 1) / d) + 1`, exact for every 32-bit `n` and `d >= 2` (Lemire, Kaser
+/// and Kurz, "Faster remainder by direct computation", 2019).
+#[derive(Debug, Clone, Copy)]
+struct Divisor {
+    d: u32,
+    magic: u64,
+}
+
+impl Divisor {
+    fn new(d: u32) -> Self {
+        Self { d, magic: if d > 1 { u64::MAX / d as u64 + 1 } else { 0 } }
+    }
+
+    /// `(n / d, n % d)`.
+    #[inline]
+    fn div_rem(&self, n: u32) -> (u32, u32) {
+        let quotient = if self.d > 1 { ((self.magic as u128 * n as u128) >> 64) as u32 } else { n };
+        (quotient, n - quotient * self.d)
     }
 }
 
@@ -763,22 +781,63 @@ fn fill_sequence(
 /// box without trying every pair.
 #[derive(Debug, Default)]
 struct Sweep {
+    boxes: Vec<Corners>,
+    order: Vec<(u64, u32)>,
     by_left: Vec<(Corners, u32)>,
     /// The left edges of `by_left` (a dense array for the binary search).
     lefts: Vec<f64>,
     reach: f64,
     row: Vec<(u32, f64)>,
+    /// Scratch: the candidates of one row (positions in `by_left`).
+    kept: Vec<u32>,
+    /// Where to start scanning, by bucket of the scan's lower bound (see
+    /// [`Sweep::bucket`]): `starts[b]` boxes have a left edge in a bucket before `b`.
+    /// Empty when the edges are not finite (the binary search is used then).
+    starts: Vec<u32>,
+    base: f64,
+    cell: f64,
 }
 
 impl Sweep {
     /// Sorts the frame's tracker boxes (numbered in the given order).
     fn set_tracker(&mut self, boxes: impl Iterator<Item = Corners>) {
+        self.boxes.clear();
+        self.boxes.extend(boxes);
+        // Sorting (key, index) pairs moves 16 bytes, not a whole box; the key orders as
+        // `f64::total_cmp` does. The order of equal left edges does not matter (rows are
+        // sorted by index, and the scan stops at a left edge).
+        self.order.clear();
+        self.order.extend(self.boxes.iter().enumerate().map(|(j, b)| (total_order_key(b.x0), j as u32)));
+        self.order.sort_unstable();
         self.by_left.clear();
-        self.by_left.extend(boxes.enumerate().map(|(j, b)| (b, j as u32)));
-        self.by_left.sort_unstable_by(|p, q| p.0.x0.total_cmp(&q.0.x0));
+        self.by_left.extend(self.order.iter().map(|&(_, j)| (self.boxes[j as usize], j)));
         self.lefts.clear();
         self.lefts.extend(self.by_left.iter().map(|(b, _)| b.x0));
         self.reach = left_reach(&self.by_left);
+        self.starts.clear();
+        let (Some(&first), Some(&last)) = (self.lefts.first(), self.lefts.last()) else { return };
+        let buckets = self.lefts.len();
+        (self.base, self.cell) = (first, (last - first) / buckets as f64);
+        if !(self.cell > 0.0 && self.cell.is_finite() && self.reach.is_finite()) {
+            return;
+        }
+        self.starts.resize(buckets + 3, 0);
+        for k in 0..self.lefts.len() {
+            let b = self.bucket(self.lefts[k]);
+            self.starts[b + 1] += 1;
+        }
+        for b in 1..self.starts.len() {
+            self.starts[b] += self.starts[b - 1];
+        }
+    }
+
+    /// The bucket of `x`: `(x - base) / cell` rounded down, within `0..=len + 1`; it never
+    /// decreases as `x` grows (every step is monotonic), so the boxes in buckets before
+    /// that of `x` have left edges below `x`.
+    #[inline]
+    fn bucket(&self, x: f64) -> usize {
+        let f = (x - self.base) / self.cell;
+        if f > 0.0 { (f as usize).min(self.lefts.len() + 1) } else { 0 }
     }
 
     /// `(tracker index, IoU)` of every tracker box with a non-zero IoU with `a`, by index.
@@ -789,21 +848,53 @@ impl Sweep {
         // its left edge: with every span `x1 - x0` at most `reach` (plus a slack far above
         // rounding error), the boxes with `x0 < a.x0 - reach` are such a prefix. A
         // non-finite box disables the skip.
-        let first = self.lefts.partition_point(|&x0| x0 < a.x0 - self.reach);
-        for (b, j) in &self.by_left[first..] {
+        // Starting earlier only scans more boxes (each still tested exactly): the bucket
+        // table gives a start at or before the first box with `x0 >= a.x0 - reach`.
+        let bound = a.x0 - self.reach;
+        let first = if self.starts.is_empty() {
+            self.lefts.partition_point(|&x0| x0 < bound)
+        } else {
+            self.starts[self.bucket(bound)] as usize
+        };
+        // The candidates first, without a branch on the unpredictable test: every box is
+        // written to the next slot, which only a kept one takes.
+        self.kept.resize(self.by_left.len(), 0);
+        let mut kept = 0;
+        for (k, (b, _)) in self.by_left.iter().enumerate().skip(first) {
             if b.x0 >= a.x1 {
                 break;
             }
+            // Boxes apart in y, or ending left of `a`: `box_iou` finds a width or height
+            // `<= 0` for them and returns 0 (a cheaper test, rejecting only those; NaN
+            // compares false and goes to `box_iou`).
+            let apart = (b.x1 <= a.x0) | (b.y0 >= a.y1) | (b.y1 <= a.y0);
+            self.kept[kept] = k as u32;
+            kept += !apart as usize;
+        }
+        for &k in &self.kept[..kept] {
+            let (b, j) = &self.by_left[k as usize];
             let iou = box_iou(a, b);
             if iou != 0.0 {
                 self.row.push((*j, iou));
             }
         }
-        if self.row.len() > 1 {
-            self.row.sort_unstable_by_key(|e| e.0);
+        // A row holds a few entries: insertion sort by index (the indices are distinct).
+        for k in 1..self.row.len() {
+            let mut q = k;
+            while q > 0 && self.row[q - 1].0 > self.row[q].0 {
+                self.row.swap(q - 1, q);
+                q -= 1;
+            }
         }
         &self.row
     }
+}
+
+/// An unsigned key that orders as [`f64::total_cmp`] orders `x`.
+#[inline]
+fn total_order_key(x: f64) -> u64 {
+    let bits = x.to_bits();
+    if bits >> 63 == 1 { !bits } else { bits | (1 << 63) }
 }
 
 /// How far left of a box's left edge a box that overlaps it can start: the largest span
@@ -939,6 +1030,34 @@ mod tests {
         );
         work.sequence_pairs = Some(2800);
         assert_eq!(prepare(&truth, &table, Path::new("t.txt"), &mut work).unwrap().frame(2).entries().count(), 400);
+    }
+
+    #[test]
+    fn the_sort_key_orders_as_total_cmp() {
+        let values = [-f64::INFINITY, -3.5, -0.0, 0.0, 1e-300, 2.0, 1e300, f64::INFINITY, f64::NAN, -f64::NAN];
+        for a in values {
+            for b in values {
+                assert_eq!(total_order_key(a).cmp(&total_order_key(b)), a.total_cmp(&b), "{a} {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_divisor_divides_exactly() {
+        let mut seed = 7u64;
+        let mut numbers = vec![0u32, 1, 2, 3, u32::MAX, u32::MAX - 1, 1 << 31, (1 << 31) - 1];
+        let mut divisors = vec![1u32, 2, 3, 7, 200, 1 << 16, u32::MAX, u32::MAX - 1, (1 << 31) + 1];
+        for _ in 0..2000 {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            numbers.push((seed >> 32) as u32 >> (seed % 32));
+            divisors.push(((seed >> 16) as u32 >> (seed % 31)).max(1));
+        }
+        for &d in &divisors {
+            let divisor = Divisor::new(d);
+            for &n in &numbers {
+                assert_eq!(divisor.div_rem(n), (n / d, n % d), "{n} / {d}");
+            }
+        }
     }
 
     #[test]

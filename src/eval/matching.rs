@@ -329,7 +329,10 @@ impl Matcher {
         }
         if self.take_forced_pairs(rows, cols) {
             if self.edges.is_empty() {
-                self.found.sort_unstable_by_key(|p| (p.0, p.1));
+                // One round of forcing finds its pairs in edge (row-major) order.
+                if !self.found.is_sorted_by_key(|p| (p.0, p.1)) {
+                    self.found.sort_unstable_by_key(|p| (p.0, p.1));
+                }
                 out.extend(self.found.iter().map(|p| (p.0, p.1)));
                 return Ok(true);
             }
@@ -413,7 +416,9 @@ impl Matcher {
                 return Ok(false);
             }
         }
-        self.found.sort_unstable_by_key(|p| (p.0, p.1));
+        if !self.found.is_sorted_by_key(|p| (p.0, p.1)) {
+            self.found.sort_unstable_by_key(|p| (p.0, p.1));
+        }
         out.extend(self.found.iter().map(|p| (p.0, p.1)));
         Ok(true)
     }
@@ -444,11 +449,16 @@ impl Matcher {
                 for (top, at) in
                     [(&mut self.row_top[e.row as usize], e.col), (&mut self.col_top[e.col as usize], e.row)]
                 {
-                    if e.score > top.0 {
-                        *top = (e.score, top.0, at);
-                    } else if e.score > top.1 {
-                        top.1 = e.score;
-                    }
+                    // Selects rather than branches (the outcome is unpredictable).
+                    let (above_best, above_second) = (e.score > top.0, e.score > top.1);
+                    let second = if above_best {
+                        top.0
+                    } else if above_second {
+                        e.score
+                    } else {
+                        top.1
+                    };
+                    *top = if above_best { (e.score, second, at) } else { (top.0, second, top.2) };
                 }
             }
             let found_before = self.found.len();

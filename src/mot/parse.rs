@@ -120,7 +120,17 @@ pub fn read_into(
     scratch: &mut Vec<Row>,
 ) -> Result<(), InputError> {
     text::read_into(path, buffer, |e| format!("cannot read the {} file of sequence {sequence}: {e}", kind.noun()))?;
-    parse_with_scratch(path, buffer, kind, sequence, length, table, scratch)
+    // `text::read_into` has refused NUL bytes already.
+    parse_scratch(path, buffer, kind, sequence, length, table, scratch, Nul::Checked)
+}
+
+/// Whether the bytes given to [`scan`] still need the NUL-byte check.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Nul {
+    /// Refuse a NUL byte (bytes from anywhere).
+    Check,
+    /// The bytes passed [`text::read_into`]'s checks.
+    Checked,
 }
 
 /// Why a line could not be split into numbers.
@@ -163,8 +173,22 @@ pub fn parse_with_scratch(
     table: &mut FrameTable,
     scratch: &mut Vec<Row>,
 ) -> Result<(), InputError> {
+    parse_scratch(path, bytes, kind, sequence, length, table, scratch, Nul::Check)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn parse_scratch(
+    path: &Path,
+    bytes: &[u8],
+    kind: FileKind,
+    sequence: &str,
+    length: u32,
+    table: &mut FrameTable,
+    scratch: &mut Vec<Row>,
+    nul: Nul,
+) -> Result<(), InputError> {
     let mut rows = if scratch.capacity() > 0 { std::mem::take(scratch) } else { std::mem::take(&mut table.rows) };
-    let result = scan(path, bytes, kind, sequence, length, &mut rows, |_, _| Ok(()));
+    let result = scan(path, bytes, kind, sequence, length, &mut rows, nul, |_, _| Ok(()));
     match result {
         Ok((frame_rows, in_order)) => {
             let previous = std::mem::take(&mut table.rows);
@@ -202,7 +226,7 @@ pub fn parse_checked(
     mut check: impl FnMut(&Row, &RawRow) -> Result<(), String>,
 ) -> Result<FrameTable, InputError> {
     let mut rows = Vec::new();
-    let (frame_rows, in_order) = scan(path, bytes, kind, sequence, length, &mut rows, |row, raw| {
+    let (frame_rows, in_order) = scan(path, bytes, kind, sequence, length, &mut rows, Nul::Check, |row, raw| {
         check(row, raw).map_err(|message| InputError::line(path, row.line as usize, message))
     })?;
     Ok(group_by_frame(rows, frame_rows, in_order))
@@ -211,6 +235,7 @@ pub fn parse_checked(
 /// Reads every row of `bytes` into `rows` (file order), calling `check` after each; returns
 /// the number of rows of every frame (index = frame, 0 unused) and whether the frames are in
 /// non-decreasing order.
+#[allow(clippy::too_many_arguments)]
 fn scan(
     path: &Path,
     bytes: &[u8],
@@ -218,10 +243,13 @@ fn scan(
     sequence: &str,
     length: u32,
     rows: &mut Vec<Row>,
+    nul: Nul,
     mut check: impl FnMut(&Row, &RawRow) -> Result<(), InputError>,
 ) -> Result<(Vec<usize>, bool), InputError> {
     rows.clear();
-    if let Some(offset) = text::memchr0(bytes) {
+    if nul == Nul::Check
+        && let Some(offset) = text::memchr0(bytes)
+    {
         return Err(text::nul_error(path, bytes, offset));
     }
     // Generous: untouched capacity costs nothing.
@@ -239,7 +267,13 @@ fn scan(
         let line_error =
             |message: String| InputError::line(path, line_number as usize, format!("sequence {sequence}: {message}"));
         let line_start = position;
-        let split = split_line(bytes, &mut position, delimiter, &mut fields);
+        let split = match fast_line(bytes, position, delimiter, &mut fields) {
+            Some((columns, end)) => {
+                position = end;
+                Ok(columns)
+            }
+            None => split_line(bytes, &mut position, delimiter, &mut fields),
+        };
         if position - line_start > text::MAX_LINE_BYTES && content_length(bytes, line_start, position, &split) {
             return Err(InputError::line(
                 path,
@@ -459,6 +493,130 @@ fn split_line(bytes: &[u8], position: &mut usize, delimiter: u8, out: &mut [f64;
     }
 }
 
+/// [`split_line`] for the common line only: numbers of at most 15 digits (`-` sign,
+/// optional `.` and fraction) separated by single `delimiter`s (not a space), ending in
+/// `\n` or at the end of the data. Returns the number of fields and the position after the
+/// line, or `None` (the line is then read by [`split_line`]); where it returns a value,
+/// `out` and the result are those of [`split_line`].
+#[inline]
+fn fast_line(bytes: &[u8], start: usize, delimiter: u8, out: &mut [f64; 8]) -> Option<(usize, usize)> {
+    if delimiter == b' ' {
+        return None;
+    }
+    let line = &bytes[start..];
+    let mut i = 0usize;
+    let mut column = 0usize;
+    loop {
+        let negative = line.get(i) == Some(&b'-');
+        i += negative as usize;
+        // The commonest field, one digit (a class, a flag, an id): no digit run to find.
+        if let Some(&[first, next]) = line.get(i..i + 2).map(|pair| <&[u8; 2]>::try_from(pair).unwrap_or(&[0, 0])) {
+            let digit = first.wrapping_sub(b'0');
+            if digit <= 9 && (next == delimiter || next == b'\n') {
+                if column < out.len() {
+                    let value = digit as f64;
+                    out[column] = if negative { -value } else { value };
+                }
+                column += 1;
+                i += 2;
+                if next == b'\n' {
+                    return Some((column, start + i));
+                }
+                continue;
+            }
+        }
+        let (integer, integer_digits) = digit_run(line, i);
+        if integer_digits == 0 {
+            return None;
+        }
+        i += integer_digits;
+        let (mut mantissa, mut fraction) = (integer, 0usize);
+        if line.get(i) == Some(&b'.') {
+            let (value, digits) = digit_run(line, i + 1);
+            i += 1 + digits;
+            if integer_digits + digits > 15 {
+                return None;
+            }
+            mantissa = integer * U64_POWERS_OF_TEN[digits] + value;
+            fraction = digits;
+        }
+        // At most 15 digits: the mantissa (the digits read as one integer) is below 2^53
+        // and exact before the one correctly rounded division, as in `fast_number`.
+        if integer_digits + fraction > 15 {
+            return None;
+        }
+        let value = mantissa as i64 as f64;
+        let value = if fraction == 0 { value } else { value / POWERS_OF_TEN[fraction] };
+        if column < out.len() {
+            out[column] = if negative { -value } else { value };
+        }
+        column += 1;
+        match line.get(i) {
+            None => return Some((column, bytes.len())),
+            Some(&b'\n') => return Some((column, start + i + 1)),
+            Some(&c) if c == delimiter => i += 1,
+            Some(_) => return None,
+        }
+    }
+}
+
+/// `10^k` for `k` in `0..=15`.
+const U64_POWERS_OF_TEN: [u64; 16] = {
+    let mut powers = [1u64; 16];
+    let mut k = 1;
+    while k < 16 {
+        powers[k] = powers[k - 1] * 10;
+        k += 1;
+    }
+    powers
+};
+
+/// The run of ASCII digits at `line[i..]`: its value (wrapping beyond 19 digits) and its
+/// length. Up to 7 digits are found and converted with a few word operations when 8 bytes
+/// are there; longer runs and the end of the data go digit by digit.
+#[inline]
+fn digit_run(line: &[u8], i: usize) -> (u64, usize) {
+    if let Some(chunk) = line.get(i..i + 8) {
+        let word = u64::from_le_bytes(chunk.try_into().unwrap_or([0; 8]));
+        // Digits become their values 0..=9; every other byte becomes 10 or more (the map is
+        // one to one and sends exactly b'0'..=b'9' to 0..=9).
+        let values = word ^ 0x3030_3030_3030_3030;
+        // The high bit of each byte that is 10 or more (a carry out of such a byte can only
+        // mark a byte after it, so the lowest mark is exact).
+        let not_digit = (values.wrapping_add(0x7676_7676_7676_7676) | values) & 0x8080_8080_8080_8080;
+        let count = (not_digit.trailing_zeros() / 8) as usize;
+        if count < 8 {
+            if count == 0 {
+                return (0, 0);
+            }
+            // The digits moved to the top bytes: leading zeros below them.
+            return (eight_digits(values << (8 * (8 - count))), count);
+        }
+    }
+    let mut value = 0u64;
+    let mut k = i;
+    while let Some(&c) = line.get(k) {
+        let digit = c.wrapping_sub(b'0');
+        if digit > 9 {
+            break;
+        }
+        value = value.wrapping_mul(10).wrapping_add(digit as u64);
+        k += 1;
+    }
+    (value, k - i)
+}
+
+/// The value of 8 decimal digits held one per byte (0..=9 each), the first (most
+/// significant) in the lowest byte: pairs, then quadruples, then the whole.
+#[inline]
+fn eight_digits(digits: u64) -> u64 {
+    let pairs = (digits.wrapping_mul(10)).wrapping_add(digits >> 8);
+    const MASK: u64 = 0x0000_00FF_0000_00FF;
+    const HIGH: u64 = 100 + (1_000_000 << 32);
+    const LOW: u64 = 1 + (10_000 << 32);
+    ((pairs & MASK).wrapping_mul(HIGH).wrapping_add(((pairs >> 16) & MASK).wrapping_mul(LOW))) >> 32
+}
+
 /// The position after the line end at `p` (`\n`, `\r\n`, `\r`, or the end of the data).
 #[inline]
 fn skip_line_end(bytes: &[u8], mut p: usize) -> usize {
@@ -647,6 +805,62 @@ mod tests {
         assert_eq!(parse_number(b"."), None);
         assert_eq!(parse_number(b"-"), None);
         assert_eq!(parse_number(b""), None);
+    }
+
+    proptest::proptest! {
+        /// Where the fast line reader takes a line, it reads what `split_line` reads: the
+        /// same fields, bit for bit, the same count and the same end.
+        #[test]
+        fn the_fast_line_reader_agrees_with_split_line(
+            tokens in proptest::collection::vec(proptest::sample::select(vec![
+                "0", "7", "1015", "-", ".", "31", "000", "9999999", ",", ",", ",", "\t", " ", "\n", "\r", "x", "+", "e",
+            ]), 0..40),
+            delimiter in proptest::sample::select(b",\t ".to_vec()),
+            start in 0usize..8,
+        ) {
+            let text = tokens.concat().into_bytes();
+            let start = start.min(text.len());
+            let (mut fast, mut general) = ([7.5f64; 8], [7.5f64; 8]);
+            if let Some((columns, end)) = fast_line(&text, start, delimiter, &mut fast) {
+                let mut position = start;
+                let split = split_line(&text, &mut position, delimiter, &mut general);
+                proptest::prop_assert!(matches!(split, Ok(c) if c == columns), "{:?}", String::from_utf8_lossy(&text));
+                proptest::prop_assert_eq!(position, end);
+                proptest::prop_assert_eq!(fast.map(f64::to_bits), general.map(f64::to_bits));
+            }
+        }
+    }
+
+    #[test]
+    fn digit_runs_are_read_as_one_digit_at_a_time_reads_them() {
+        let mut seed = 12345u64;
+        for _ in 0..20000 {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let length = (seed >> 60) as usize;
+            let mut text: Vec<u8> = (0..length).map(|k| b'0' + ((seed >> (4 * k % 56)) % 10) as u8).collect();
+            text.push([b',', b'.', b'\n', b'x', b'/', b':', 0x89, 0xff][(seed >> 33) as usize % 8]);
+            text.extend(b"12345678".iter().take((seed >> 40) as usize % 9));
+            for i in 0..text.len() {
+                let mut value = 0u64;
+                let count = text[i..].iter().take_while(|b| b.is_ascii_digit()).count();
+                for &b in &text[i..i + count] {
+                    value = value.wrapping_mul(10).wrapping_add((b - b'0') as u64);
+                }
+                assert_eq!(digit_run(&text, i), (value, count), "{:?} at {i}", String::from_utf8_lossy(&text));
+            }
+        }
+    }
+
+    #[test]
+    fn the_fast_line_reader_takes_the_common_lines() {
+        let mut out = [0.0; 8];
+        let line = b"3,1,1015.31,-854.91,44.86,107.07,1,-1,-1,-1\n2";
+        assert_eq!(fast_line(line, 0, b',', &mut out), Some((10, line.len() - 1)));
+        assert_eq!(out, [3.0, 1.0, 1015.31, -854.91, 44.86, 107.07, 1.0, -1.0]);
+        assert_eq!(fast_line(b"1\t2.", 0, b'\t', &mut out), Some((2, 4)));
+        for other in [&b"1,2\r\n"[..], b"1,2,\n", b".5,1\n", b"1, 2\n", b"1234567890123456\n", b"\n", b""] {
+            assert_eq!(fast_line(other, 0, b',', &mut out), None, "{}", String::from_utf8_lossy(other));
+        }
     }
 
     #[test]
