@@ -186,7 +186,8 @@ pub fn numpy_sum_sparse(len: usize, entries: &[(usize, f64)]) -> f64 {
 fn pairwise_sparse(start: usize, n: usize, entries: &[(usize, f64)]) -> f64 {
     // Every partial sum starts from +0.0 and the other terms are +0.0: one or two non-zero
     // terms meet in one rounding whatever the order (`0.0 +` turns a -0.0 into +0.0, as
-    // the sum from zero does).
+    // the sum from zero does). Only two NaNs of different payloads could tell the orders
+    // apart, and no caller sums such NaNs.
     match entries {
         [] => return 0.0,
         [(_, a)] => return 0.0 + a,

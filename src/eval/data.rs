@@ -91,7 +91,7 @@ impl Frame<'_> {
     }
 
     /// `(gt row, tracker row, IoU, pair slot)` of every non-zero entry, by increasing
-    /// position (one division per row, not per entry).
+    /// position (row and column by a multiply-shift per entry, no division).
     #[inline]
     pub fn cells(&self) -> impl Iterator<Item = (usize, usize, f64, u32)> + '_ {
         let divide = Divisor::new(self.tracker_ids.len().max(1) as u32);

@@ -422,10 +422,10 @@ pub fn evaluate_in(
     result.false_negatives = totals[fn_];
     result.false_positives = totals[fp];
 
-    // Association: matches_count per (gt id, tracker id) and alpha, summed in numpy's
-    // row-major pairwise order over the whole G x T grid.
-    // matches_count per id pair and alpha: a histogram of how many alphas each match of
-    // the pair passed, then suffix sums; pairs in row-major cell order.
+    // Association: matches_count per (gt id, tracker id) and alpha. Pass 2 counted, per id
+    // pair, how many alphas each of its matches passed; the suffix sums below turn that
+    // histogram into matches_count, and the sums further down run in numpy's row-major
+    // pairwise order over the whole G x T grid (pairs in row-major cell order).
     pair_counts.sort_unstable_by_key(|p| p.0);
     for (_, histogram) in pair_counts.iter_mut() {
         // histogram[k] becomes the number of matches passing more than k - 1 alphas, i.e.

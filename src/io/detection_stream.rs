@@ -45,8 +45,8 @@ impl ReadAt for [u8] {
     }
 }
 
-/// The bytes a stream reads at once when its next frame is not in the window: enough for
-/// a few dozen frames of a bundled sequence, a few frames of a crowd.
+/// The bytes a stream reads at once when its next frame continues a file sorted by frame:
+/// about 240 frames of a bundled sequence, one or two of a 200-person crowd.
 pub const WINDOW: usize = 256 << 10;
 
 /// A [`FrameSource`] over a checked file: one window of it in memory at a time.
@@ -128,8 +128,19 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
             let inside =
                 offset >= self.window_offset && offset + length as u64 <= self.window_offset + self.window_len as u64;
             if !inside {
-                // The run and what follows it, up to the window's size and the end of the rows.
-                let wanted = (data_end.saturating_sub(offset) as usize).min(self.window.len()).max(length);
+                // Reading on from where the window ends (a file sorted by frame): the run and
+                // what follows it, up to the window's size and the end of the rows. Anywhere
+                // else (a file in another order, whose frames' rows lie far apart): the run
+                // alone, so that a scattered file is not read many times over.
+                let window_end = self.window_offset + self.window_len as u64;
+                let onward = self.window_len == 0 || (offset >= self.window_offset && offset <= window_end);
+                let wanted = if onward {
+                    (data_end.saturating_sub(offset) as usize).min(self.window.len()).max(length)
+                } else {
+                    length
+                };
+                // Until the read succeeds, the window holds nothing valid.
+                self.window_len = 0;
                 self.source.read_exact_at(&mut self.window[..wanted], offset).map_err(|e| match e.kind() {
                     std::io::ErrorKind::UnexpectedEof => changed(&index.path),
                     _ => InputError::file(&index.path, format!("cannot read detection file: {e}")),
@@ -249,9 +260,38 @@ mod tests {
             assert_eq!(stream.frame(frame).unwrap().rows, whole.frame(frame).rows, "frame {frame}");
         }
         assert_eq!(source.1.get(), bytes.len().div_ceil(WINDOW));
-        // Going back re-reads from that frame on, and still decodes the same rows.
+        // Going back reads that frame's run alone, and still decodes the same rows.
         assert_eq!(stream.frame(1).unwrap().rows, whole.frame(1).rows);
         assert_eq!(source.1.get(), bytes.len().div_ceil(WINDOW) + 1);
+    }
+
+    /// Bytes in memory that count the bytes read from them.
+    struct Volume<'a>(&'a [u8], std::cell::Cell<usize>);
+
+    impl ReadAt for Volume<'_> {
+        fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
+            self.1.set(self.1.get() + buffer.len());
+            self.0.read_exact_at(buffer, offset)
+        }
+
+        fn stamp(&self) -> Option<Stamp> {
+            None
+        }
+    }
+
+    #[test]
+    fn a_file_in_another_order_is_read_about_once() {
+        // 6000 rows of 3000 frames in a scattered order (row i is in frame 1 + 1777 i mod
+        // 3000): every frame's two rows lie far apart.
+        let rows: Vec<Vec<f64>> = (0..6000).map(|i| row(f64::from(1 + (i * 1777) % 3000), f64::from(i % 7))).collect();
+        let (index, bytes) = checked(&rows, 3000);
+        let source = Volume(&bytes, std::cell::Cell::new(0));
+        let whole = DetectionFile::from_matrix(Path::new("d.npy"), 6000, 9, &rows.concat(), 3000, 2).unwrap();
+        let mut stream = DetectionStream::new(&index, &source, Features::Float32);
+        for frame in 1..=3000 {
+            assert_eq!(stream.frame(frame).unwrap().rows, whole.frame(frame).rows, "frame {frame}");
+        }
+        assert!(source.1.get() <= 2 * bytes.len(), "{} bytes read of a {}-byte file", source.1.get(), bytes.len());
     }
 
     #[test]

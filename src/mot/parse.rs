@@ -832,7 +832,7 @@ mod tests {
     }
 
     #[test]
-    fn digit_runs_are_read_as_one_digit_at_a_time_reads_them() {
+    fn digit_runs_read_as_words_give_what_one_digit_at_a_time_gives() {
         let mut seed = 12345u64;
         for _ in 0..20000 {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
