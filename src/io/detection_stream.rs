@@ -234,49 +234,53 @@ mod tests {
         }
     }
 
-    /// Bytes in memory that count the reads made of them.
-    struct Counted<'a>(&'a [u8], std::cell::Cell<usize>);
+    /// Bytes in memory that count the reads made of them and the bytes those read.
+    struct Counted<'a> {
+        bytes: &'a [u8],
+        reads: std::cell::Cell<usize>,
+        volume: std::cell::Cell<usize>,
+    }
+
+    impl<'a> Counted<'a> {
+        fn new(bytes: &'a [u8]) -> Self {
+            Self { bytes, reads: Default::default(), volume: Default::default() }
+        }
+    }
 
     impl ReadAt for Counted<'_> {
         fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
-            self.1.set(self.1.get() + 1);
-            self.0.read_exact_at(buffer, offset)
+            self.reads.set(self.reads.get() + 1);
+            self.volume.set(self.volume.get() + buffer.len());
+            self.bytes.read_exact_at(buffer, offset)
         }
 
         fn stamp(&self) -> Option<Stamp> {
             None
         }
+    }
+
+    /// Streams frames `1..=frames` of `rows`, then the frames `again`, checking each against
+    /// the whole file in memory: the file's size, the reads made and the bytes they read.
+    fn stream_counted(rows: &[Vec<f64>], frames: u32, again: &[u32]) -> (usize, usize, usize) {
+        let (index, bytes) = checked(rows, frames);
+        let source = Counted::new(&bytes);
+        let whole = DetectionFile::from_matrix(Path::new("d.npy"), rows.len(), 9, &rows.concat(), frames, 2).unwrap();
+        let mut stream = DetectionStream::new(&index, &source, Features::Float32);
+        for frame in (1..=frames).chain(again.iter().copied()) {
+            assert_eq!(stream.frame(frame).unwrap().rows, whole.frame(frame).rows, "frame {frame}");
+        }
+        (bytes.len(), source.reads.get(), source.volume.get())
     }
 
     #[test]
     fn one_read_serves_the_frames_a_window_holds() {
         // 3000 frames of two 72-byte rows, sorted: 432 000 bytes, two windows' worth.
         let rows: Vec<Vec<f64>> = (0..6000).map(|i| row(f64::from(i / 2 + 1), f64::from(i % 7))).collect();
-        let (index, bytes) = checked(&rows, 3000);
-        let source = Counted(&bytes, std::cell::Cell::new(0));
-        let whole = DetectionFile::from_matrix(Path::new("d.npy"), 6000, 9, &rows.concat(), 3000, 2).unwrap();
-        let mut stream = DetectionStream::new(&index, &source, Features::Float32);
-        for frame in 1..=3000 {
-            assert_eq!(stream.frame(frame).unwrap().rows, whole.frame(frame).rows, "frame {frame}");
-        }
-        assert_eq!(source.1.get(), bytes.len().div_ceil(WINDOW));
+        let (size, reads, _) = stream_counted(&rows, 3000, &[]);
+        assert_eq!(reads, size.div_ceil(WINDOW));
         // Going back reads that frame's run alone, and still decodes the same rows.
-        assert_eq!(stream.frame(1).unwrap().rows, whole.frame(1).rows);
-        assert_eq!(source.1.get(), bytes.len().div_ceil(WINDOW) + 1);
-    }
-
-    /// Bytes in memory that count the bytes read from them.
-    struct Volume<'a>(&'a [u8], std::cell::Cell<usize>);
-
-    impl ReadAt for Volume<'_> {
-        fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
-            self.1.set(self.1.get() + buffer.len());
-            self.0.read_exact_at(buffer, offset)
-        }
-
-        fn stamp(&self) -> Option<Stamp> {
-            None
-        }
+        let (_, reads, _) = stream_counted(&rows, 3000, &[1]);
+        assert_eq!(reads, size.div_ceil(WINDOW) + 1);
     }
 
     #[test]
@@ -284,14 +288,8 @@ mod tests {
         // 6000 rows of 3000 frames in a scattered order (row i is in frame 1 + 1777 i mod
         // 3000): every frame's two rows lie far apart.
         let rows: Vec<Vec<f64>> = (0..6000).map(|i| row(f64::from(1 + (i * 1777) % 3000), f64::from(i % 7))).collect();
-        let (index, bytes) = checked(&rows, 3000);
-        let source = Volume(&bytes, std::cell::Cell::new(0));
-        let whole = DetectionFile::from_matrix(Path::new("d.npy"), 6000, 9, &rows.concat(), 3000, 2).unwrap();
-        let mut stream = DetectionStream::new(&index, &source, Features::Float32);
-        for frame in 1..=3000 {
-            assert_eq!(stream.frame(frame).unwrap().rows, whole.frame(frame).rows, "frame {frame}");
-        }
-        assert!(source.1.get() <= 2 * bytes.len(), "{} bytes read of a {}-byte file", source.1.get(), bytes.len());
+        let (size, _, read) = stream_counted(&rows, 3000, &[]);
+        assert!(read <= 2 * size, "{read} bytes read of a {size}-byte file");
     }
 
     #[test]
