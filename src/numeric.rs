@@ -28,25 +28,20 @@ pub fn numpy_sum(values: &[f64]) -> f64 {
     total
 }
 
-/// Divides a float32 feature by its float32 L2 norm, as `x / np.linalg.norm(x)` does.
-pub fn normalize(feature: &[f32]) -> Vec<f32> {
+/// Divides a feature by its L2 norm in its own precision, as `x / np.linalg.norm(x)` does
+/// for a float32 row and `x / np.linalg.norm(x, axis=1)` for a float64 one.
+pub fn normalize<T: PairwiseFloat>(feature: &[T]) -> Vec<T> {
     let mut out = feature.to_vec();
     normalize_in_place(&mut out);
     out
 }
 
 /// [`normalize`] in place, without allocating.
-pub fn normalize_in_place(feature: &mut [f32]) {
+pub fn normalize_in_place<T: PairwiseFloat>(feature: &mut [T]) {
     let norm = pairwise_sum_of_squares(feature).sqrt();
     for v in feature.iter_mut() {
         *v /= norm;
     }
-}
-
-/// Divides a float64 feature by its L2 norm (`x / np.linalg.norm(x, axis=1)` of one row).
-pub fn normalize64(feature: &[f64]) -> Vec<f64> {
-    let norm = pairwise_sum_of_squares(feature).sqrt();
-    feature.iter().map(|&v| v / norm).collect()
 }
 
 /// `np.mean(values)`: [`numpy_sum`] divided by the length.
@@ -56,10 +51,13 @@ pub fn numpy_mean(values: &[f64]) -> f64 {
 
 /// A float type numpy sums pairwise (`f32`, `f64`).
 pub trait PairwiseFloat:
-    Copy + std::ops::Add<Output = Self> + std::ops::AddAssign + std::ops::Mul<Output = Self>
+    Copy + std::ops::Add<Output = Self> + std::ops::AddAssign + std::ops::Mul<Output = Self> + std::ops::DivAssign
 {
     /// Zero.
     const ZERO: Self;
+
+    /// The correctly rounded square root.
+    fn sqrt(self) -> Self;
 
     /// The eight accumulators of numpy's unrolled loop over squares: lane `k` is
     /// `((0 + b0[k]^2) + b1[k]^2) + ...` over the blocks in order.
@@ -77,6 +75,10 @@ pub trait PairwiseFloat:
 
 impl PairwiseFloat for f32 {
     const ZERO: Self = 0.0;
+
+    fn sqrt(self) -> Self {
+        f32::sqrt(self)
+    }
 
     /// Two SSE registers of four lanes (SSE is part of x86_64): the same products and
     /// sums, lane for lane, without the shuffles the compiler adds to the plain loop.
@@ -102,6 +104,10 @@ impl PairwiseFloat for f32 {
 
 impl PairwiseFloat for f64 {
     const ZERO: Self = 0.0;
+
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
 }
 
 /// numpy's pairwise summation of one contiguous block (`np.add.reduce` without the 8192

@@ -3,11 +3,7 @@
 //! child forks (a child's peak memory includes its parent's resident memory at the fork).
 
 mod common;
-use common::mottrack;
-
-fn stderr(output: &std::process::Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
+use common::{mottrack, stderr_of};
 
 /// Issue 12: the detections are read one frame at a time and each frame's rows written as
 /// soon as they are tracked, so a run's peak memory follows the people in a frame, not the
@@ -24,7 +20,7 @@ fn a_runs_memory_follows_the_people_in_a_frame_not_the_frames() {
             .arg(&data)
             .output()
             .unwrap();
-        assert!(synth.status.success(), "{}", stderr(&synth));
+        assert!(synth.status.success(), "{}", stderr_of(&synth));
         let (train, dets, out) = (data.join("train"), data.join("detections"), data.join("out"));
         let args: Vec<&std::ffi::OsStr> = ["run", "--variant", "baseline", "--threads", "1", "--quiet", "--no-eval"]
             .iter()

@@ -169,6 +169,20 @@ fn a_killed_process_resumes() {
     );
 }
 
+/// The `best.toml` of the search in `out`, run and evaluated in `dir` on SYNTH-01 and
+/// SYNTH-03, gives the scores its journal records for it; returns the journal and that record.
+fn best_reproduces(out: &Path, dir: &Path) -> (Vec<serde_json::Value>, serde_json::Value) {
+    let journal = journal_trials(&out.join("journal.jsonl"));
+    let best_text = read(&out.join("best.toml"));
+    let best_id: u64 = best_text.split_whitespace().nth(4).unwrap().parse().unwrap();
+    let record = journal.iter().find(|t| t["trial"] == best_id).unwrap().clone();
+    let combined = run_and_eval(&out.join("best.toml"), dir, &["SYNTH-01", "SYNTH-03"]);
+    for field in ["HOTA", "MOTA", "IDF1", "IDSW", "AssA", "DetA"] {
+        assert_eq!(combined[field], record["combined"][field], "{field}");
+    }
+    (journal, record)
+}
+
 /// The objective values of a config: `mottrack run --config` then `mottrack eval --format json`.
 fn run_and_eval(config: &Path, dir: &Path, sequences: &[&str]) -> serde_json::Value {
     let results = dir.join("results");
@@ -197,17 +211,11 @@ fn best_toml_and_the_front_reproduce_their_numbers_through_run_and_eval() {
     let space = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
     let out = dir.path().join("single");
     tune(&space, &out, &["--trials", "6", "--seed", "1"]);
-    let journal = journal_trials(&out.join("journal.jsonl"));
-    let best_text = read(&out.join("best.toml"));
-    let best_id: u64 = best_text.split_whitespace().nth(4).unwrap().parse().unwrap();
-    let record = journal.iter().find(|t| t["trial"] == best_id).unwrap();
+    let (journal, record) = best_reproduces(&out, &dir.path().join("single-run"));
     let best_hota = journal.iter().map(|t| t["combined"]["HOTA"].as_f64().unwrap()).fold(f64::MIN, f64::max);
     assert_eq!(record["combined"]["HOTA"].as_f64().unwrap(), best_hota);
+    let best_text = read(&out.join("best.toml"));
     assert!(best_text.contains(&format!("HOTA = {best_hota} ")), "{best_text}");
-    let combined = run_and_eval(&out.join("best.toml"), &dir.path().join("single-run"), &["SYNTH-01", "SYNTH-03"]);
-    for field in ["HOTA", "MOTA", "IDF1", "IDSW", "AssA", "DetA"] {
-        assert_eq!(combined[field], record["combined"][field], "{field}");
-    }
 
     let out = dir.path().join("front");
     let board = tune(&space, &out, &["--trials", "8", "--seed", "2", "--objective", "IDF1,-IDSW", "--format", "json"]);
@@ -470,12 +478,5 @@ fn a_strongsort_search_scores_what_run_and_eval_give() {
     let space = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/tune/strongsort.toml");
     let out = dir.path().join("strongsort");
     tune(&space, &out, &["--trials", "2", "--seed", "3"]);
-    let journal = journal_trials(&out.join("journal.jsonl"));
-    let best_text = read(&out.join("best.toml"));
-    let best_id: u64 = best_text.split_whitespace().nth(4).unwrap().parse().unwrap();
-    let record = journal.iter().find(|t| t["trial"] == best_id).unwrap();
-    let combined = run_and_eval(&out.join("best.toml"), &dir.path().join("run"), &["SYNTH-01", "SYNTH-03"]);
-    for field in ["HOTA", "MOTA", "IDF1", "IDSW", "AssA", "DetA"] {
-        assert_eq!(combined[field], record["combined"][field], "{field}");
-    }
+    best_reproduces(&out, &dir.path().join("run"));
 }

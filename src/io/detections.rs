@@ -18,7 +18,7 @@
 use crate::error::InputError;
 use crate::geometry::Tlwh;
 use crate::io::npy::{Element, NpyHeader, decode_f32, finite_f32, finite_f32_bytes, finite_f64_bytes, read_full};
-use crate::numeric::{normalize_in_place, normalize64};
+use crate::numeric::normalize_in_place;
 use std::path::{Path, PathBuf};
 
 /// Box coordinates beyond this many pixels are rejected as corrupt (they would overflow
@@ -306,8 +306,7 @@ impl RowDecoder {
                         out64.extend(feature_bytes.as_chunks::<4>().0.iter().map(|b| f64::from(f32::from_le_bytes(*b))))
                     }
                 }
-                let normalised = normalize64(&out64[first..]);
-                out64[first..].copy_from_slice(&normalised);
+                normalize_in_place(&mut out64[first..]);
             }
         }
         let row = DetectionRow { tlwh, confidence: head[6], feature_index: position };

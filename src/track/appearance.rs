@@ -8,7 +8,7 @@
 //! reference repeats it on every call, with the same result), so the hot loop is a plain
 //! float32 dot product that the compiler vectorises.
 
-use crate::numeric::normalize64;
+use crate::numeric::normalize;
 
 /// Float32 dot product with eight independent accumulators: lane `j` sums the products
 /// of elements `j, j+8, j+16, ...` in order, then the lanes are combined pairwise. The
@@ -238,7 +238,7 @@ impl TrackAppearance {
                 Self::Nearest { budget: nn_budget, gallery: Gallery::new(feature.len()), pending: feature.to_vec() }
             }
             AppearanceConfig::Ema { alpha } => {
-                Self::Ema { alpha, feature: feature64.to_vec(), unit: normalize64(feature64) }
+                Self::Ema { alpha, feature: feature64.to_vec(), unit: normalize(feature64) }
             }
         }
     }
@@ -256,8 +256,8 @@ impl TrackAppearance {
                 for (s, &f) in smooth.iter_mut().zip(feature64) {
                     *s = alpha * *s + (1.0 - alpha) * f;
                 }
-                *smooth = normalize64(smooth);
-                *unit = normalize64(smooth);
+                *smooth = normalize(smooth);
+                *unit = normalize(smooth);
             }
         }
     }
@@ -352,7 +352,7 @@ mod tests {
 
     #[test]
     fn normalized_features_have_unit_length() {
-        let v = normalize(&[3.0, 4.0]);
+        let v = normalize(&[3.0_f32, 4.0]);
         assert_eq!(v, vec![0.6, 0.8]);
         let long: Vec<f32> = (0..128).map(|i| (i as f32).sin()).collect();
         let n = normalize(&long);
