@@ -13,6 +13,7 @@
 
 use crate::assignment::Solver;
 use crate::eval::data::Sequence;
+use crate::eval::forced;
 use crate::eval::matching::MatchError;
 
 /// Largest component (gt ids x tracker ids) solved: 2^26 cells, a 512 MiB dense cost
@@ -218,46 +219,18 @@ pub fn max_weight_matching(
 /// column; so the optimum is their weight plus the optimum of the rest. Only the value is
 /// used, so ties do not matter. In a crowd this leaves small components to solve.
 fn take_forced_pairs(rows: usize, cols: usize, edges: &[(u32, u32, u32)], remaining: &mut Vec<(u32, u32, u32)>) -> u64 {
-    /// Rounds of forcing on what is left.
-    const MAX_ROUNDS: usize = 4;
-    const NONE: u32 = u32::MAX;
-    const TAKEN: u32 = u32::MAX - 1;
     remaining.clear();
     remaining.extend_from_slice(edges);
-    // (best weight, second best weight, where the best is) per row and column.
-    let mut row_top = vec![(0u32, 0u32, NONE); rows];
-    let mut col_top = vec![(0u32, 0u32, NONE); cols];
     let mut total = 0u64;
-    for _ in 0..MAX_ROUNDS {
-        row_top.fill((0, 0, NONE));
-        col_top.fill((0, 0, NONE));
-        for &(r, c, w) in remaining.iter() {
-            for (top, at) in [(&mut row_top[r as usize], c), (&mut col_top[c as usize], r)] {
-                if w > top.0 {
-                    *top = (w, top.0, at);
-                } else if w > top.1 {
-                    top.1 = w;
-                }
-            }
-        }
-        let mut forced = 0usize;
-        for &(r, c, w) in remaining.iter() {
-            let (row, col) = (row_top[r as usize], col_top[c as usize]);
-            if row.2 == c && col.2 == r && w as u64 >= row.1 as u64 + col.1 as u64 {
-                total += w as u64;
-                forced += 1;
-                row_top[r as usize].2 = TAKEN;
-                col_top[c as usize].2 = TAKEN;
-            }
-        }
-        if forced == 0 {
-            break;
-        }
-        remaining.retain(|&(r, c, _)| row_top[r as usize].2 != TAKEN && col_top[c as usize].2 != TAKEN);
-        if remaining.is_empty() {
-            break;
-        }
-    }
+    forced::take_forced_pairs(
+        &mut forced::Tops::default(),
+        rows,
+        cols,
+        remaining,
+        |&e| e,
+        |w, row2, col2| u64::from(w) >= u64::from(row2) + u64::from(col2),
+        |&(_, _, w)| total += u64::from(w),
+    );
     total
 }
 

@@ -25,6 +25,7 @@
 //! own, and fails with [`MatchError::TooLarge`] only if that does not settle it.
 
 use crate::assignment::{AssignmentError, Solver};
+use crate::eval::forced;
 
 /// Relative margin by which a component's optimum must beat every other matching.
 const UNIQUE_MARGIN: f64 = 1e-9;
@@ -133,8 +134,7 @@ pub struct Matcher {
     found: Vec<(u32, u32, f64)>,
     steps: Vec<(usize, f64, usize, f64)>,
     sparse_input: Vec<(u32, u32, f64)>,
-    row_top: Vec<(f64, f64, u32)>,
-    col_top: Vec<(f64, f64, u32)>,
+    tops: forced::Tops<f64>,
     /// Always run the solver on the full matrix (the reference path, for tests).
     no_shortcuts: bool,
     /// Never enumerate small components (tests the certificate path).
@@ -435,56 +435,16 @@ impl Matcher {
     /// rest's optimum is unique if and only if the whole one is. In a crowd most gt boxes
     /// have one such tracker box, which cuts the overlap graph into small pieces.
     fn take_forced_pairs(&mut self, rows: usize, cols: usize) -> bool {
-        /// Rounds of forcing on what is left (each usually frees few more pairs).
-        const MAX_ROUNDS: usize = 4;
-        const NONE: u32 = u32::MAX;
-        const TAKEN: u32 = u32::MAX - 1;
-        let before = self.found.len();
-        for _ in 0..MAX_ROUNDS {
-            // (best score, second best score, where the best is) per row and column.
-            self.row_top.clear();
-            self.row_top.resize(rows, (0.0, 0.0, NONE));
-            self.col_top.clear();
-            self.col_top.resize(cols, (0.0, 0.0, NONE));
-            for e in &self.edges {
-                for (top, at) in
-                    [(&mut self.row_top[e.row as usize], e.col), (&mut self.col_top[e.col as usize], e.row)]
-                {
-                    // Selects rather than branches (the outcome is unpredictable).
-                    let (above_best, above_second) = (e.score > top.0, e.score > top.1);
-                    let second = if above_best {
-                        top.0
-                    } else if above_second {
-                        e.score
-                    } else {
-                        top.1
-                    };
-                    *top = if above_best { (e.score, second, at) } else { (top.0, second, top.2) };
-                }
-            }
-            let found_before = self.found.len();
-            for e in &self.edges {
-                let (row, col) = (self.row_top[e.row as usize], self.col_top[e.col as usize]);
-                if row.2 == e.col && col.2 == e.row && e.score - (row.1 + col.1) > UNIQUE_MARGIN * (1.0 + e.score) {
-                    self.found.push((e.row, e.col, e.score));
-                }
-            }
-            if self.found.len() == found_before {
-                break;
-            }
-            // Forced pairs share no row or column (each is the only best of both); mark
-            // their rows and columns by emptying their tops.
-            for &(i, j, _) in &self.found[found_before..] {
-                self.row_top[i as usize].2 = TAKEN;
-                self.col_top[j as usize].2 = TAKEN;
-            }
-            let (row_top, col_top) = (&self.row_top, &self.col_top);
-            self.edges.retain(|e| row_top[e.row as usize].2 != TAKEN && col_top[e.col as usize].2 != TAKEN);
-            if self.edges.is_empty() {
-                break;
-            }
-        }
-        self.found.len() > before
+        let found = &mut self.found;
+        forced::take_forced_pairs(
+            &mut self.tops,
+            rows,
+            cols,
+            &mut self.edges,
+            |e| (e.row, e.col, e.score),
+            |w, row2, col2| w - (row2 + col2) > UNIQUE_MARGIN * (1.0 + w),
+            |e| found.push((e.row, e.col, e.score)),
+        )
     }
 
     /// Adds the unique optimal matching of the component `self.edges[range]`, with its

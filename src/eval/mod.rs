@@ -21,6 +21,7 @@ pub mod count;
 pub mod data;
 pub mod error;
 pub mod events;
+pub mod forced;
 pub mod hota;
 pub mod id_pairs;
 pub mod identity;
