@@ -8,7 +8,7 @@
 //! reference repeats it on every call, with the same result), so the hot loop is a plain
 //! float32 dot product that the compiler vectorises.
 
-use crate::numeric::normalize;
+use crate::numeric::{normalize, normalize_in_place};
 
 /// Float32 dot product with eight independent accumulators: lane `j` sums the products
 /// of elements `j, j+8, j+16, ...` in order, then the lanes are combined pairwise. The
@@ -256,8 +256,10 @@ impl TrackAppearance {
                 for (s, &f) in smooth.iter_mut().zip(feature64) {
                     *s = alpha * *s + (1.0 - alpha) * f;
                 }
-                *smooth = normalize(smooth);
-                *unit = normalize(smooth);
+                normalize_in_place(smooth);
+                unit.clear();
+                unit.extend_from_slice(smooth);
+                normalize_in_place(unit);
             }
         }
     }
