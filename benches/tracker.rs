@@ -43,6 +43,28 @@ fn appearance(c: &mut Criterion) {
             total
         })
     });
+    // The same scan over the galleries of 1, 16 and 200 tracks (100 samples each, one
+    // detection per track, as in a 200-people crowd where a track gates about one
+    // detection): 50 KB and 800 KB stay in this machine's 2 MB L2, 10 MB comes from L3. The
+    // time per sample is the floor of the crowd's appearance stage.
+    let mut group = c.benchmark_group("gallery scan working set (100 samples per track)");
+    for tracks in [1usize, 16, 200] {
+        let galleries: Vec<Gallery> = (0..tracks)
+            .map(|_| {
+                let mut g = Gallery::new(128);
+                for f in features(100, &mut seed) {
+                    g.extend(&f, 100);
+                }
+                g
+            })
+            .collect();
+        let probe = &detections[0];
+        group.throughput(criterion::Throughput::Elements(100 * tracks as u64));
+        group.bench_function(format!("{tracks} tracks ({} KB)", tracks * 100 * 128 * 4 / 1000), |b| {
+            b.iter(|| galleries.iter().map(|g| g.min_cosine_distance(black_box(probe)).unwrap_or(0.0)).sum::<f64>())
+        });
+    }
+    group.finish();
 }
 
 fn assignment(c: &mut Criterion) {
