@@ -878,17 +878,25 @@ impl Sweep {
                 self.row.push((*j, iou));
             }
         }
-        // A row holds a few entries: insertion sort by index (the indices are distinct).
-        for k in 1..self.row.len() {
-            let mut q = k;
-            while q > 0 && self.row[q - 1].0 > self.row[q].0 {
-                self.row.swap(q - 1, q);
-                q -= 1;
+        // By index (the indices are distinct). A row usually holds a few entries: insertion
+        // sort; a long one (boxes piled on each other) would make that quadratic per row.
+        if self.row.len() > SHORT_ROW {
+            self.row.sort_unstable_by_key(|&(j, _)| j);
+        } else {
+            for k in 1..self.row.len() {
+                let mut q = k;
+                while q > 0 && self.row[q - 1].0 > self.row[q].0 {
+                    self.row.swap(q - 1, q);
+                    q -= 1;
+                }
             }
         }
         &self.row
     }
 }
+
+/// The longest IoU row [`Sweep::row`] sorts by insertion.
+const SHORT_ROW: usize = 16;
 
 /// An unsigned key that orders as [`f64::total_cmp`] orders `x`.
 #[inline]
@@ -1000,6 +1008,27 @@ mod tests {
                     proptest::prop_assert_eq!(frame.similarity(i, j).to_bits(), box_iou(&a, &b).to_bits());
                 }
             }
+        }
+    }
+
+    #[test]
+    fn long_rows_of_piled_boxes_are_sorted_by_index() {
+        // 40 gt and 40 tracker boxes that all overlap, the tracker ones numbered against
+        // their left edges: every row is longer than SHORT_ROW and its entries arrive in
+        // reverse index order.
+        let n = 40;
+        let gt_text: String = (0..n).map(|i| format!("1,{},{},10,50,120,1,1,1\n", i + 1, 100 + i)).collect();
+        let tracker_text: String = (0..n).map(|i| format!("1,{},{},12,50,120,1,-1,-1,-1\n", i + 1, 140 - i)).collect();
+        let truth = gt(&gt_text, 1, Benchmark::Mot15);
+        let table = tracker(&tracker_text, 1);
+        let sequence = prepare(&truth, &table, Path::new("t.txt"), &mut Workspace::new()).unwrap();
+        let frame = sequence.frame(0);
+        let cells: Vec<(usize, usize)> = frame.cells().map(|(i, j, _, _)| (i, j)).collect();
+        let every: Vec<(usize, usize)> = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).collect();
+        assert!(n > SHORT_ROW);
+        assert_eq!(cells, every);
+        for (i, j, value, _) in frame.cells() {
+            assert_eq!(value.to_bits(), frame.similarity(i, j).to_bits());
         }
     }
 
