@@ -3,6 +3,10 @@
 //! (`--data`, `-q`, `-v`) are in [`Common`]. To add a subcommand: a file here, a variant of
 //! [`Command`], and one line in [`execute`].
 
+// The doc comments here are `--help` text, written for a terminal: `<SEQ>.npy` is a
+// placeholder there, not an HTML tag.
+#![allow(rustdoc::invalid_html_tags)]
+
 pub mod compare;
 pub mod config;
 pub mod eval;

@@ -2,7 +2,8 @@
 //! score matching where continuing the previous frame's pair is worth 1000, IoU >= 0.5;
 //! then MOTA, MOTP, MT/PT/ML, IDSW, Frag.
 
-use crate::eval::data::{EPS, Frame, Sequence};
+use crate::eval::data::{Frame, Sequence};
+use crate::eval::iou::EPS;
 use crate::eval::matching::MatchError;
 use crate::eval::matching::Matcher;
 use crate::eval::numeric::python_sum;

@@ -5,7 +5,8 @@
 //! Every sum is done in numpy's or Python's order (see [`crate::eval::numeric`]) so that
 //! the full-precision values equal TrackEval's.
 
-use crate::eval::data::{EPS, Sequence};
+use crate::eval::data::Sequence;
+use crate::eval::iou::EPS;
 use crate::eval::matching::MatchError;
 use crate::eval::matching::Matcher;
 use crate::eval::numeric::{numpy_mean, numpy_sum_sparse};

@@ -26,6 +26,7 @@ pub mod hota;
 pub mod id_pairs;
 pub mod identity;
 pub mod in_memory;
+pub mod iou;
 pub mod layout;
 pub mod matching;
 pub use crate::numeric;

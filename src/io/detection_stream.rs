@@ -4,7 +4,8 @@
 //! Each frame's runs of rows ([`DetectionIndex::runs`]) are read with positioned reads into
 //! a window reused from frame to frame ([`WINDOW`] bytes, or one frame if that is larger,
 //! so that a sorted file of small frames takes one read for many frames), and decoded by
-//! the same [`RowDecoder`] that checked them. A file replaced or rewritten since it was checked is refused when the stream opens
+//! the same [`RowDecoder`](crate::io::detections::RowDecoder) that checked them. A file
+//! replaced or rewritten since it was checked is refused when the stream opens
 //! (size or modification time differ) or, failing that, when a row no longer decodes to the
 //! frame the check found it in.
 
