@@ -114,59 +114,58 @@ impl PairwiseFloat for f64 {
 /// chunking of [`numpy_sum`]): `n < 8`: a plain loop; `n <= 128`: eight interleaved
 /// accumulators; larger: two halves split at a multiple of 8.
 pub fn pairwise_sum<T: PairwiseFloat>(a: &[T]) -> T {
-    let n = a.len();
-    if n < UNROLL {
-        let mut result = T::ZERO;
-        for &value in a {
-            result += value;
-        }
-        result
-    } else if n <= PAIRWISE_BLOCK {
-        let (blocks, tail) = a.as_chunks::<UNROLL>();
-        let mut r = blocks[0];
-        for block in &blocks[1..] {
-            for (slot, &value) in r.iter_mut().zip(block) {
-                *slot += value;
+    pairwise(
+        a,
+        |v| v,
+        |blocks| {
+            let mut r = blocks[0];
+            for block in &blocks[1..] {
+                for (slot, &value) in r.iter_mut().zip(block) {
+                    *slot += value;
+                }
             }
-        }
-        let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
-        for &value in tail {
-            result += value;
-        }
-        result
-    } else {
-        let half = n / 2;
-        let split = half - half % UNROLL;
-        pairwise_sum(&a[..split]) + pairwise_sum(&a[split..])
-    }
+            r
+        },
+    )
 }
 
 /// [`pairwise_sum`] of the squares `v * v` of `a` (each rounded to `T`, as the array of
 /// squares numpy sums holds them), without materialising the squares: the same additions
-/// in the same order, so the same bits.
+/// in the same order, so the same bits. numpy starts the accumulators at the first block's
+/// squares; [`PairwiseFloat::square_lanes`] starts them at zero and adds those squares,
+/// which gives the same bits, since `0 + s == s` for every square (never -0.0).
 #[inline]
 pub fn pairwise_sum_of_squares<T: PairwiseFloat>(a: &[T]) -> T {
+    pairwise(a, |v| v * v, T::square_lanes)
+}
+
+/// numpy's pairwise summation of `term(v)` over `a`; `lanes` gives the eight accumulators
+/// over the whole blocks of a run of `8..=128` terms (at least one block).
+#[inline]
+fn pairwise<T: PairwiseFloat>(
+    a: &[T],
+    term: impl Fn(T) -> T + Copy,
+    lanes: impl Fn(&[[T; UNROLL]]) -> [T; UNROLL] + Copy,
+) -> T {
     let n = a.len();
     if n < UNROLL {
         let mut result = T::ZERO;
         for &value in a {
-            result += value * value;
+            result += term(value);
         }
         result
     } else if n <= PAIRWISE_BLOCK {
-        // numpy starts the accumulators at the first block's squares; starting at zero and
-        // adding them gives the same bits, since `0 + s == s` for every square (never -0.0).
         let (blocks, tail) = a.as_chunks::<UNROLL>();
-        let r = T::square_lanes(blocks);
+        let r = lanes(blocks);
         let mut result = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
         for &value in tail {
-            result += value * value;
+            result += term(value);
         }
         result
     } else {
         let half = n / 2;
         let split = half - half % UNROLL;
-        pairwise_sum_of_squares(&a[..split]) + pairwise_sum_of_squares(&a[split..])
+        pairwise(&a[..split], term, lanes) + pairwise(&a[split..], term, lanes)
     }
 }
 
