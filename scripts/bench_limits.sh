@@ -2,6 +2,9 @@
 # Time and peak memory of the two largest-frame cases of the hardening issue, whole process:
 #   eval: one frame of 30 000 gt and 30 000 tracker boxes (a grid; every tracker box
 #         overlaps its own gt box, every 7th also its right neighbour's);
+#   eval: 3 frames of 1400 gt and 1400 tracker boxes piled on one another (every pair
+#         overlaps: 1.96 M pairs a frame, under the limit of 2^21; long IoU rows, a dense
+#         matching);
 #   run:  one sequence of 2 frames with 40 000 detections each (plus a 3-frame sequence),
 #         every built-in tracker, --threads 2: each tracker's big job fails alone with the
 #         cost matrix's size and the limit, the small sequence is written.
@@ -33,6 +36,18 @@ with open(os.path.join(seq, "gt/gt.txt"), "w") as gt, open(os.path.join(root, "e
             gt.write(f"1,{k + 1},{x},{y},20,20,1,1,1\n")
             w = 31 if k % 7 == 0 and c + 1 < 200 else 20
             tr.write(f"1,{k + 1},{x + 1},{y + 1},{w},20,1,-1,-1,-1\n")
+# eval: boxes piled within 5 px of each other, 3 frames (tracker ids against gt order).
+seq = os.path.join(root, "piled/train/PILE-01")
+seqinfo(seq, "PILE-01", 3)
+os.makedirs(os.path.join(seq, "gt"))
+os.makedirs(os.path.join(root, "piled/results/pile"))
+with open(os.path.join(seq, "gt/gt.txt"), "w") as gt, open(os.path.join(root, "piled/results/pile/PILE-01.txt"), "w") as tr:
+    n = 1400
+    for f in (1, 2, 3):
+        for i in range(n):
+            x, y = 100 + (i * 37 % 500) / 100, 100 + (i * 53 % 500) / 100
+            gt.write(f"{f},{i + 1},{x:.2f},{y:.2f},50,120,1,1,1\n")
+            tr.write(f"{f},{n - i},{x + 1:.2f},{y:.2f},50,120,1,-1,-1,-1\n")
 # run: Deep SORT .npy layout (10 columns + a 4-d feature), float64.
 def npy(path, rows):
     cols = len(rows[0])
@@ -60,6 +75,9 @@ measure() {
 }
 measure "eval: 1 frame, 30 000 gt x 30 000 tracker boxes" \
     "$bin" eval --mot-dir "$work/eval/train" --results "$work/eval/results" --benchmark MOT17 --threads 1 --quiet
+grep -E '^COMBINED' "$work/stdout" || true
+measure "eval: 3 frames of 1400 x 1400 piled boxes (all overlap)" \
+    "$bin" eval --mot-dir "$work/piled/train" --results "$work/piled/results" --benchmark MOT17 --threads 1 --quiet
 grep -E '^COMBINED' "$work/stdout" || true
 measure "run: 40 000 detections in a frame, 7 trackers, --threads 2" \
     "$bin" run --mot-dir "$work/run/train" --detections "$work/run/dets" --seq BIG-01,SMALL-01 --feature-dim 4 \
