@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Time and peak memory of the two largest-frame cases of the hardening issue, whole process:
+# Time and peak memory of the largest-frame cases, whole process:
 #   eval: one frame of 30 000 gt and 30 000 tracker boxes (a grid; every tracker box
 #         overlaps its own gt box, every 7th also its right neighbour's);
 #   eval: 3 frames of 1400 gt and 1400 tracker boxes piled on one another (every pair
@@ -10,10 +10,11 @@
 #         cost matrix's size and the limit, the small sequence is written.
 # Prints wall seconds, peak RSS (MB, /usr/bin/time) and the exit status of each.
 # Usage: scripts/bench_limits.sh        (needs python3 for writing the inputs; no numpy)
+#   BIN=/path/to/other/mottrack scripts/bench_limits.sh   times another build on the same inputs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
-bin=$PWD/target/release/mottrack
+bin=${BIN:-$PWD/target/release/mottrack}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 python3 - "$work" <<'PY'

@@ -12,6 +12,9 @@
 //!   every non-zero term at its place in the summation tree gives the same bits.
 //! * [`python_sum`]: Python's builtin `sum`, a sequential loop from 0.
 
+/// `np.finfo(float).eps`: the tolerance TrackEval puts on every threshold and in its IoU.
+pub const EPS: f64 = f64::EPSILON;
+
 /// numpy's reduction buffer: a long reduction is done in chunks of this many elements.
 const NUMPY_BUFFER_SIZE: usize = 8192;
 /// numpy's `PW_BLOCKSIZE`: longer runs are split in two.
@@ -139,8 +142,9 @@ pub fn pairwise_sum_of_squares<T: PairwiseFloat>(a: &[T]) -> T {
     pairwise(a, |v| v * v, T::square_lanes)
 }
 
-/// numpy's pairwise summation of `term(v)` over `a`; `lanes` gives the eight accumulators
-/// over the whole blocks of a run of `8..=128` terms (at least one block).
+/// numpy's pairwise summation of `term(v)` over `a`. `lanes(blocks)` must return the eight
+/// accumulators of a run of `8..=128` values (at least one whole block): lane `k` the sum of
+/// `term(block[k])` over the blocks in order, so `lanes` applies `term` itself.
 #[inline]
 fn pairwise<T: PairwiseFloat>(
     a: &[T],

@@ -2,8 +2,9 @@
 //! 0.22.2.post1 on every case of `tests/data/assignment_oracle.txt` (see its header for how the
 //! cases and outputs were made): same assignment, same -1s, same cost to the bit, same errors.
 
-use mottrack::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions, numpy_sum};
+use mottrack::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions};
 use mottrack::assignment::munkres::{Munkres, MunkresError};
+use mottrack::numeric::numpy_sum;
 
 const DATA: &str = include_str!("data/assignment_oracle.txt");
 
@@ -103,7 +104,7 @@ fn munkres_equals_sklearn_0_22_2_on_every_oracle_case() {
 }
 
 #[test]
-fn lapjv_cost_is_numpy_pairwise_sum() {
+fn the_lapjv_cost_sum_is_numpy_pairwise_sum() {
     let mut checked = 0;
     for line in DATA.lines().filter(|l| l.starts_with("S ")) {
         let (case, want) = line.split_once(" => ").unwrap();

@@ -26,6 +26,8 @@
 //! `max()` of an empty matrix), or where its C code would read out of bounds or loop forever
 //! (possible only with NaN or infinite costs), [`Lapjv::solve`] returns a [`LapjvError`].
 
+use crate::numeric::numpy_sum;
+
 /// The `LARGE` constant of lap's `lapjv.h`.
 const LARGE: f64 = 1_000_000.0;
 
@@ -498,43 +500,6 @@ fn numpy_max(values: &[f64]) -> f64 {
     max
 }
 
-/// `ndarray.sum()` of a contiguous 1-D float64 array: numpy's pairwise summation
-/// (`pairwise_sum_DOUBLE`: plain loop below 8 elements, eight interleaved accumulators up to
-/// 128, halving above), added to the identity 0.0.
-pub fn numpy_sum(values: &[f64]) -> f64 {
-    0.0 + pairwise_sum(values)
-}
-
-fn pairwise_sum(a: &[f64]) -> f64 {
-    let n = a.len();
-    if n < 8 {
-        let mut res = 0.0;
-        for &value in a {
-            res += value;
-        }
-        res
-    } else if n <= 128 {
-        let mut r = [a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]];
-        let mut i = 8;
-        while i < n - (n % 8) {
-            for (j, acc) in r.iter_mut().enumerate() {
-                *acc += a[i + j];
-            }
-            i += 8;
-        }
-        let mut res = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
-        while i < n {
-            res += a[i];
-            i += 1;
-        }
-        res
-    } else {
-        let mut n2 = n / 2;
-        n2 -= n2 % 8;
-        pairwise_sum(&a[..n2]) + pairwise_sum(&a[n2..])
-    }
-}
-
 fn reset<T: Copy>(buffer: &mut Vec<T>, len: usize, value: T) {
     buffer.clear();
     buffer.resize(len, value);
@@ -545,7 +510,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn pairwise_sum_blocks() {
+    fn the_cost_is_numpy_s_pairwise_sum() {
         let values: Vec<f64> = (0..300).map(|i| (i as f64) * 0.1).collect();
         // Interleaved accumulators differ from a left fold in the last bits.
         let fold: f64 = values.iter().sum();

@@ -533,19 +533,20 @@ mod tests {
     }
 
     #[test]
-    fn an_isolated_pair_s_cost_still_moves_the_clipped_assignments() {
+    fn isolated_pair_cost_moves_clipped_assignments() {
         // A gated cost matrix as Deep SORT's cascade builds it (clipped entries at
         // 0.2 + 1e-5): the pair (2, 1) is alone in its row and column, so it is matched
-        // whatever its cost below 0.2, but its value still decides which clipped column row 0
+        // whatever its cost up to 0.2, but its value still decides which clipped column row 0
         // gets, and with it the order of the unmatched detections (and of new track ids).
         // So a pair's exact distance is needed even when the matching of pairs below the gate
-        // cannot change. scipy 1.17.1 gives these two solutions.
+        // cannot change. scipy 1.17.1 gives these solutions.
         let s = 0.2 + 1e-5;
         let solve = |v: f64| {
             let cost = CostMatrix::from_row_major(3, 5, vec![s, s, s, 0.2, s, 0.1, s, s, 0.0788, s, s, v, s, s, s]);
             linear_sum_assignment(&cost).unwrap()
         };
         assert_eq!(solve(0.0), vec![(0, 2), (1, 3), (2, 1)]);
+        assert_eq!(solve(0.19), vec![(0, 0), (1, 3), (2, 1)]);
         assert_eq!(solve(0.2), vec![(0, 0), (1, 3), (2, 1)]);
     }
 

@@ -3,10 +3,10 @@
 //! then MOTA, MOTP, MT/PT/ML, IDSW, Frag.
 
 use crate::eval::data::{Frame, Sequence};
-use crate::eval::iou::EPS;
 use crate::eval::matching::MatchError;
 use crate::eval::matching::Matcher;
 use crate::eval::numeric::python_sum;
+use crate::numeric::EPS;
 
 /// IoU threshold of a CLEAR match.
 pub const THRESHOLD: f64 = 0.5;

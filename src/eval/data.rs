@@ -7,9 +7,10 @@ use crate::error::InputError;
 use crate::eval::EvalError;
 use crate::eval::benchmark::{Benchmark, PEDESTRIAN, VALID_CLASSES};
 use crate::eval::id_pairs::PairIndex;
-use crate::eval::iou::{Corners, EPS, Sweep};
+use crate::eval::iou::{Corners, Sweep};
 use crate::eval::matching::{MatchError, Matcher};
 use crate::eval::parse::{self, FileKind, FrameTable, Row};
+use crate::numeric::EPS;
 use std::path::{Path, PathBuf};
 
 /// One frame of a [`Sequence`]: relabelled ids and the non-zero entries of the gt x tracker
@@ -794,12 +795,18 @@ mod tests {
     }
 
     proptest::proptest! {
-        /// The sparse IoU matrix (with the sweep's skips) equals every pair's `box_iou`.
+        /// The sparse IoU matrix (with the sweep's skips) equals every pair's `box_iou`. With
+        /// a small `spread` the boxes pile up, and rows outgrow SHORT_ROW.
         #[test]
         fn the_sparse_iou_matrix_holds_every_non_zero_pair(
-            gt_boxes in proptest::collection::vec((-50.0f64..500.0, 0.0f64..300.0, -5.0f64..120.0, 1.0f64..200.0), 1..25),
-            tracker_boxes in proptest::collection::vec((-50.0f64..500.0, 0.0f64..300.0, -5.0f64..120.0, 1.0f64..200.0), 1..25),
+            spread in proptest::prop_oneof![proptest::strategy::Just(1.0f64), proptest::strategy::Just(0.04)],
+            gt_boxes in proptest::collection::vec((-50.0f64..500.0, 0.0f64..300.0, -5.0f64..120.0, 1.0f64..200.0), 1..40),
+            tracker_boxes in proptest::collection::vec((-50.0f64..500.0, 0.0f64..300.0, -5.0f64..120.0, 1.0f64..200.0), 1..40),
         ) {
+            let pile = |boxes: Vec<(f64, f64, f64, f64)>| -> Vec<(f64, f64, f64, f64)> {
+                boxes.into_iter().map(|(x, y, w, h)| (x * spread, y * spread, w, h)).collect()
+            };
+            let (gt_boxes, tracker_boxes) = (pile(gt_boxes), pile(tracker_boxes));
             let text = |boxes: &[(f64, f64, f64, f64)], gt: bool| -> String {
                 boxes.iter().enumerate().map(|(i, (x, y, w, h))| {
                     if gt { format!("1,{},{x},{y},{w},{h},1,1,1\n", i + 1) } else { format!("1,{},{x},{y},{w},{h},1,-1,-1,-1\n", i + 1) }
@@ -843,7 +850,9 @@ mod tests {
         assert!(n > SHORT_ROW);
         assert_eq!(cells, every);
         for (i, j, value, _) in frame.cells() {
-            assert_eq!(value.to_bits(), frame.similarity(i, j).to_bits());
+            let a = Corners::from(&Tlwh::new((100 + i) as f64, 10.0, 50.0, 120.0));
+            let b = Corners::from(&Tlwh::new((140 - j) as f64, 12.0, 50.0, 120.0));
+            assert_eq!(value.to_bits(), box_iou(&a, &b).to_bits(), "({i}, {j})");
         }
     }
 
@@ -892,18 +901,6 @@ mod tests {
                 assert_eq!(divisor.div_rem(n), (n / d, n % d), "{n} / {d}");
             }
         }
-    }
-
-    #[test]
-    fn iou_follows_trackeval() {
-        let a = Corners::from(&Tlwh::new(0.0, 0.0, 2.0, 2.0));
-        let b = Corners::from(&Tlwh::new(1.0, 1.0, 2.0, 2.0));
-        assert_eq!(box_iou(&a, &b), 1.0 / 7.0);
-        let empty = Corners::from(&Tlwh::new(0.0, 0.0, 0.0, 5.0));
-        assert_eq!(box_iou(&a, &empty), 0.0);
-        assert_eq!(box_iou(&empty, &empty), 0.0);
-        let negative = Corners::from(&Tlwh::new(0.0, 0.0, -2.0, -2.0));
-        assert_eq!(box_iou(&negative, &negative), 0.0);
     }
 
     #[test]

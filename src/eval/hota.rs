@@ -6,10 +6,10 @@
 //! the full-precision values equal TrackEval's.
 
 use crate::eval::data::Sequence;
-use crate::eval::iou::EPS;
 use crate::eval::matching::MatchError;
 use crate::eval::matching::Matcher;
 use crate::eval::numeric::{numpy_mean, numpy_sum_sparse};
+use crate::numeric::EPS;
 
 /// Number of localisation thresholds.
 pub const NUM_ALPHAS: usize = 19;

@@ -1,12 +1,11 @@
 //! The gt x tracker IoU of one frame as TrackEval computes it ([`box_iou`] on [`Corners`]),
-//! and the [`Sweep`] that finds a gt box's non-zero IoUs without trying every tracker box:
+//! and the `Sweep` (crate-internal) that finds a gt box's non-zero IoUs without trying every
+//! tracker box:
 //! the tracker boxes sorted by left edge, a bucket table to start the scan, and a cheap
 //! rejection of boxes apart in y.
 
 use crate::geometry::Tlwh;
-
-/// `np.finfo(float).eps`, the tolerance TrackEval puts on every threshold.
-pub const EPS: f64 = f64::EPSILON;
+use crate::numeric::EPS;
 
 /// A box as TrackEval's `_calculate_box_ious` sees it: corners `x0, y0, x1 = x0 + w,
 /// y1 = y0 + h` and `area = (x1 - x0) * (y1 - y0)` (not `w * h`, which can differ in the
@@ -52,7 +51,7 @@ pub fn box_iou(a: &Corners, b: &Corners) -> f64 {
 /// The tracker boxes of one frame sorted by left edge, to find the non-zero IoUs of a gt
 /// box without trying every pair.
 #[derive(Debug, Default)]
-pub struct Sweep {
+pub(crate) struct Sweep {
     boxes: Vec<Corners>,
     order: Vec<(u64, u32)>,
     by_left: Vec<(Corners, u32)>,
@@ -72,7 +71,7 @@ pub struct Sweep {
 
 impl Sweep {
     /// Sorts the frame's tracker boxes (numbered in the given order).
-    pub fn set_tracker(&mut self, boxes: impl Iterator<Item = Corners>) {
+    pub(crate) fn set_tracker(&mut self, boxes: impl Iterator<Item = Corners>) {
         self.boxes.clear();
         self.boxes.extend(boxes);
         // Sorting (key, index) pairs moves 16 bytes, not a whole box; the key orders as
@@ -113,7 +112,7 @@ impl Sweep {
     }
 
     /// `(tracker index, IoU)` of every tracker box with a non-zero IoU with `a`, by index.
-    pub fn row(&mut self, a: &Corners) -> &[(u32, f64)] {
+    pub(crate) fn row(&mut self, a: &Corners) -> &[(u32, f64)] {
         self.row.clear();
         // A gt box only meets tracker boxes that start left of its right edge (the others
         // have IoU exactly 0, see `box_iou`), nor those whose right edge is at or left of
@@ -168,7 +167,7 @@ impl Sweep {
 }
 
 /// The longest IoU row [`Sweep::row`] sorts by insertion.
-pub const SHORT_ROW: usize = 16;
+pub(crate) const SHORT_ROW: usize = 16;
 
 /// An unsigned key that orders as [`f64::total_cmp`] orders `x`.
 #[inline]
@@ -195,6 +194,18 @@ fn left_reach(boxes: &[(Corners, u32)]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn iou_follows_trackeval() {
+        let a = Corners::from(&Tlwh::new(0.0, 0.0, 2.0, 2.0));
+        let b = Corners::from(&Tlwh::new(1.0, 1.0, 2.0, 2.0));
+        assert_eq!(box_iou(&a, &b), 1.0 / 7.0);
+        let empty = Corners::from(&Tlwh::new(0.0, 0.0, 0.0, 5.0));
+        assert_eq!(box_iou(&a, &empty), 0.0);
+        assert_eq!(box_iou(&empty, &empty), 0.0);
+        let negative = Corners::from(&Tlwh::new(0.0, 0.0, -2.0, -2.0));
+        assert_eq!(box_iou(&negative, &negative), 0.0);
+    }
 
     #[test]
     fn the_sort_key_orders_as_total_cmp() {
