@@ -13,8 +13,8 @@
 #   BIN=/path/to/other/mottrack scripts/bench_limits.sh   times another build on the same inputs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --quiet
-bin=${BIN:-$PWD/target/release/mottrack}
+[[ -n ${BIN:-} ]] || cargo build --release --quiet
+bin=${BIN:-${CARGO_TARGET_DIR:-$PWD/target}/release/mottrack}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 python3 - "$work" <<'PY'

@@ -122,5 +122,5 @@ fn the_lapjv_cost_sum_is_numpy_pairwise_sum() {
         assert!(same_f64(got, want), "n={n} a={a}: {got} != {want}");
         checked += 1;
     }
-    assert_eq!(checked, 110);
+    assert_eq!(checked, 116);
 }

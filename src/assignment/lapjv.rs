@@ -510,12 +510,17 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_cost_is_numpy_s_pairwise_sum() {
-        let values: Vec<f64> = (0..300).map(|i| (i as f64) * 0.1).collect();
-        // Interleaved accumulators differ from a left fold in the last bits.
-        let fold: f64 = values.iter().sum();
-        assert!((numpy_sum(&values) - fold).abs() < 1e-9);
-        assert_eq!(numpy_sum(&[]), 0.0);
-        assert_eq!(numpy_sum(&[-0.0]).to_bits(), 0.0f64.to_bits());
+    fn the_cost_is_numpy_s_pairwise_sum_of_the_chosen_entries() {
+        // 20 x 20 with the diagonal cheapest: lap's `opt` is numpy's pairwise sum of the 20
+        // chosen costs in row order, which differs from a left fold in the last bits here.
+        let n = 20;
+        let diagonal: Vec<f64> =
+            (0..n).map(|i| (i * 7 % 97) as f64 / 7.0 + if i % 3 == 0 { 0.5e5 } else { 0.0 }).collect();
+        let cost: Vec<f64> = (0..n * n).map(|k| if k / n == k % n { diagonal[k / n] } else { 1e5 }).collect();
+        let solution = lapjv(n, n, &cost, LapjvOptions::default()).unwrap();
+        assert!(solution.pairs().eq((0..n).map(|i| (i, i))));
+        assert_eq!(solution.cost.to_bits(), numpy_sum(&diagonal).to_bits());
+        let fold: f64 = diagonal.iter().sum();
+        assert_ne!(solution.cost.to_bits(), fold.to_bits());
     }
 }

@@ -834,6 +834,22 @@ mod tests {
     }
 
     #[test]
+    fn a_flat_box_starting_far_left_still_meets_the_gt_box() {
+        // A case proptest once saved for the sparse-IoU property test (kept as a plain test
+        // since that test's inputs changed): a flat tracker box that starts far left of the gt
+        // box it overlaps, so the sweep has to reach back to it.
+        let (g, t) =
+            ((113.28785932771996, 0.0, 48.88716990550877, 55.520666697568394), (0.0, 0.0, 116.31205881593256, 1.0));
+        let truth = gt(&format!("1,1,{},{},{},{},1,1,1\n", g.0, g.1, g.2, g.3), 1, Benchmark::Mot15);
+        let table = tracker(&format!("1,1,{},{},{},{},1,-1,-1,-1\n", t.0, t.1, t.2, t.3), 1);
+        let sequence = prepare(&truth, &table, Path::new("t.txt"), &mut Workspace::new()).unwrap();
+        let expected =
+            box_iou(&Corners::from(&Tlwh::new(g.0, g.1, g.2, g.3)), &Corners::from(&Tlwh::new(t.0, t.1, t.2, t.3)));
+        assert!(expected > 0.0);
+        assert_eq!(sequence.frame(0).similarity(0, 0).to_bits(), expected.to_bits());
+    }
+
+    #[test]
     fn long_rows_of_piled_boxes_are_sorted_by_index() {
         // 40 gt and 40 tracker boxes that all overlap, the tracker ones numbered against
         // their left edges: every row is longer than SHORT_ROW and its entries arrive in
