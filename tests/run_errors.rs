@@ -308,3 +308,56 @@ fn run_refuses_to_mix_results_of_two_configs_in_one_folder() {
     // The same config again is fine.
     fixture.run().success();
 }
+
+/// Plans a baseline run of the fixture (which checks its `.npy`), lets `change` rewrite the
+/// file, then runs the plan: the job's outcome.
+fn run_after_the_check(fixture: &Fixture, change: impl FnOnce(&Path)) -> Result<PathBuf, String> {
+    use mottrack::runner::{FeatureSource, RunRequest, plan, run};
+    let (sequences, problems) = mottrack::mot::catalog::split_folder(&fixture.path("train"), &["SEQ-01".to_string()]);
+    assert!(problems.is_empty(), "{problems:?}");
+    let request = RunRequest {
+        sequences,
+        configs: mottrack::variants::built_in(&["baseline".to_string()]).unwrap(),
+        features: FeatureSource::Folder(fixture.path("dets")),
+        out_dir: fixture.path("out"),
+        feature_dim: D,
+        skip_missing: false,
+        force: false,
+        quiet: true,
+        problems: Vec::new(),
+    };
+    let plan = plan(request).unwrap();
+    change(&fixture.path("dets/SEQ-01.npy"));
+    let mut reports = run(&plan).unwrap();
+    assert_eq!(reports.len(), 1);
+    reports.remove(0).outcome
+}
+
+#[test]
+fn a_detection_file_rewritten_between_the_check_and_the_job_is_refused() {
+    // Rewritten with another frame order, same size: the size and modification time the
+    // check saw no longer match when the job opens it.
+    let fixture = Fixture::new();
+    let outcome = run_after_the_check(&fixture, |_| fixture.write_detections(&[row(2.0), row(1.0), row(3.0)]));
+    let error = outcome.unwrap_err();
+    assert!(error.contains("changed after it was checked; run again"), "{error}");
+    assert!(error.contains(&display(&fixture.path("dets/SEQ-01.npy"))), "{error}");
+    assert!(!fixture.path("out/baseline/SEQ-01.txt").exists(), "a result file was left behind");
+
+    // The same rewrite with the old modification time put back: each row's frame is checked
+    // against the check's, so the job still refuses instead of tracking the wrong frames.
+    let fixture = Fixture::new();
+    let outcome = run_after_the_check(&fixture, |path| {
+        let modified = std::fs::metadata(path).unwrap().modified().unwrap();
+        fixture.write_detections(&[row(2.0), row(1.0), row(3.0)]);
+        std::fs::File::options().write(true).open(path).unwrap().set_modified(modified).unwrap();
+        assert_eq!(std::fs::metadata(path).unwrap().modified().unwrap(), modified);
+    });
+    let error = outcome.unwrap_err();
+    assert!(error.contains("changed after it was checked; run again"), "{error}");
+    assert!(!fixture.path("out/baseline/SEQ-01.txt").exists(), "a result file was left behind");
+
+    // Untouched, the same plan runs.
+    let fixture = Fixture::new();
+    assert!(run_after_the_check(&fixture, |_| {}).unwrap().is_file());
+}
