@@ -495,7 +495,7 @@ fn split_line(bytes: &[u8], position: &mut usize, delimiter: u8, out: &mut [f64;
 
 /// [`split_line`] for the common line only: numbers of at most 15 digits (`-` sign,
 /// optional `.` and fraction) separated by single `delimiter`s (not a space), ending in
-/// `\n` or at the end of the data. Returns the number of fields and the position after the
+/// `\n`, `\r\n` or at the end of the data. Returns the number of fields and the position after the
 /// line, or `None` (the line is then read by [`split_line`]); where it returns a value,
 /// `out` and the result are those of [`split_line`].
 #[inline]
@@ -512,14 +512,15 @@ fn fast_line(bytes: &[u8], start: usize, delimiter: u8, out: &mut [f64; 8]) -> O
         // The commonest field, one digit (a class, a flag, an id): no digit run to find.
         if let Some(&[first, next]) = line.get(i..i + 2).map(|pair| <&[u8; 2]>::try_from(pair).unwrap_or(&[0, 0])) {
             let digit = first.wrapping_sub(b'0');
-            if digit <= 9 && (next == delimiter || next == b'\n') {
+            let crlf = next == b'\r' && line.get(i + 2) == Some(&b'\n');
+            if digit <= 9 && (next == delimiter || next == b'\n' || crlf) {
                 if column < out.len() {
                     let value = digit as f64;
                     out[column] = if negative { -value } else { value };
                 }
                 column += 1;
-                i += 2;
-                if next == b'\n' {
+                i += 2 + crlf as usize;
+                if next != delimiter {
                     return Some((column, start + i));
                 }
                 continue;
@@ -554,6 +555,7 @@ fn fast_line(bytes: &[u8], start: usize, delimiter: u8, out: &mut [f64; 8]) -> O
         match line.get(i) {
             None => return Some((column, bytes.len())),
             Some(&b'\n') => return Some((column, start + i + 1)),
+            Some(&b'\r') if line.get(i + 1) == Some(&b'\n') => return Some((column, start + i + 2)),
             Some(&c) if c == delimiter => i += 1,
             Some(_) => return None,
         }
@@ -813,7 +815,7 @@ mod tests {
         #[test]
         fn the_fast_line_reader_agrees_with_split_line(
             tokens in proptest::collection::vec(proptest::sample::select(vec![
-                "0", "7", "1015", "-", ".", "31", "000", "9999999", ",", ",", ",", "\t", " ", "\n", "\r", "x", "+", "e",
+                "0", "7", "1015", "-", ".", "31", "000", "9999999", ",", ",", ",", "\t", " ", "\n", "\r", "\r\n", "x", "+", "e",
             ]), 0..40),
             delimiter in proptest::sample::select(b",\t ".to_vec()),
             start in 0usize..8,
@@ -858,7 +860,19 @@ mod tests {
         assert_eq!(fast_line(line, 0, b',', &mut out), Some((10, line.len() - 1)));
         assert_eq!(out, [3.0, 1.0, 1015.31, -854.91, 44.86, 107.07, 1.0, -1.0]);
         assert_eq!(fast_line(b"1\t2.", 0, b'\t', &mut out), Some((2, 4)));
-        for other in [&b"1,2\r\n"[..], b"1,2,\n", b".5,1\n", b"1, 2\n", b"1234567890123456\n", b"\n", b""] {
+        assert_eq!(fast_line(b"1,2\r\n", 0, b',', &mut out), Some((2, 5)));
+        assert_eq!(fast_line(b"1,2.5\r\n3", 0, b',', &mut out), Some((2, 7)));
+        for other in [
+            &b"1,2\r"[..],
+            b"1,2\rx",
+            b"1,2.5\r3\n",
+            b"1,2,\n",
+            b".5,1\n",
+            b"1, 2\n",
+            b"1234567890123456\n",
+            b"\n",
+            b"",
+        ] {
             assert_eq!(fast_line(other, 0, b',', &mut out), None, "{}", String::from_utf8_lossy(other));
         }
     }
