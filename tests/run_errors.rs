@@ -335,23 +335,33 @@ fn run_after_the_check(fixture: &Fixture, change: impl FnOnce(&Path)) -> Result<
 
 #[test]
 fn a_detection_file_rewritten_between_the_check_and_the_job_is_refused() {
-    // Rewritten with another frame order, same size: the size and modification time the
-    // check saw no longer match when the job opens it.
+    // Rewritten with the same frames but another box, and a later modification time: only
+    // the size and time the check saw (its stamp) can tell, and they no longer match.
     let fixture = Fixture::new();
-    let outcome = run_after_the_check(&fixture, |_| fixture.write_detections(&[row(2.0), row(1.0), row(3.0)]));
+    let outcome = run_after_the_check(&fixture, |path| {
+        let modified = std::fs::metadata(path).unwrap().modified().unwrap();
+        let mut moved = row(2.0);
+        moved[2] = 11.0;
+        fixture.write_detections(&[row(1.0), moved, row(3.0)]);
+        let later = modified + std::time::Duration::from_secs(2);
+        std::fs::File::options().write(true).open(path).unwrap().set_modified(later).unwrap();
+        assert_eq!(std::fs::metadata(path).unwrap().modified().unwrap(), later);
+    });
     let error = outcome.unwrap_err();
     assert!(error.contains("changed after it was checked; run again"), "{error}");
     assert!(error.contains(&display(&fixture.path("dets/SEQ-01.npy"))), "{error}");
     assert!(!fixture.path("out/baseline/SEQ-01.txt").exists(), "a result file was left behind");
 
-    // The same rewrite with the old modification time put back: each row's frame is checked
-    // against the check's, so the job still refuses instead of tracking the wrong frames.
+    // Rewritten with another frame order, same size, and the old modification time put
+    // back, so the stamp matches: each row's frame is checked against the check's, and the
+    // job still refuses instead of tracking the wrong frames.
     let fixture = Fixture::new();
     let outcome = run_after_the_check(&fixture, |path| {
-        let modified = std::fs::metadata(path).unwrap().modified().unwrap();
+        let before = std::fs::metadata(path).unwrap();
         fixture.write_detections(&[row(2.0), row(1.0), row(3.0)]);
-        std::fs::File::options().write(true).open(path).unwrap().set_modified(modified).unwrap();
-        assert_eq!(std::fs::metadata(path).unwrap().modified().unwrap(), modified);
+        std::fs::File::options().write(true).open(path).unwrap().set_modified(before.modified().unwrap()).unwrap();
+        let after = std::fs::metadata(path).unwrap();
+        assert_eq!((after.len(), after.modified().unwrap()), (before.len(), before.modified().unwrap()));
     });
     let error = outcome.unwrap_err();
     assert!(error.contains("changed after it was checked; run again"), "{error}");
