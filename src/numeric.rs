@@ -8,8 +8,8 @@
 //!   (`n < 8`: plain loop; `n <= 128`: eight interleaved accumulators; larger: split in two
 //!   halves at a multiple of 8). The chunks are numpy's behaviour before 2.3 (1.26.4 runs
 //!   TrackEval and made lap's oracle; `tests/data/assignment_oracle.txt` holds a case where
-//!   the chunks show). numpy 2.3 reworked its buffering (numpy PR #27883): a review found
-//!   numpy 2.4.6 summing such arrays in one pairwise tree, which differs above 8192 elements.
+//!   the chunks show). numpy 2.3 reworked its buffering (numpy PR #27883): numpy 2.4.6 sums
+//!   that case's array in one pairwise tree, which differs above 8192 elements.
 //! * [`numpy_sum_sparse`]: the same sum for a long, mostly-zero array given only its
 //!   non-zero entries. Adding 0.0 never changes a float, so skipping zeros while keeping
 //!   every non-zero term at its place in the summation tree gives the same bits.

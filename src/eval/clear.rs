@@ -5,8 +5,7 @@
 use crate::eval::data::{Frame, Sequence};
 use crate::eval::matching::MatchError;
 use crate::eval::matching::Matcher;
-use crate::eval::numeric::python_sum;
-use crate::numeric::EPS;
+use crate::eval::numeric::{EPS, python_sum};
 
 /// IoU threshold of a CLEAR match.
 pub const THRESHOLD: f64 = 0.5;

@@ -8,8 +8,7 @@
 use crate::eval::data::Sequence;
 use crate::eval::matching::MatchError;
 use crate::eval::matching::Matcher;
-use crate::eval::numeric::{numpy_mean, numpy_sum_sparse};
-use crate::numeric::EPS;
+use crate::eval::numeric::{EPS, numpy_mean, numpy_sum_sparse};
 
 /// Number of localisation thresholds.
 pub const NUM_ALPHAS: usize = 19;

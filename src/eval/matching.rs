@@ -329,11 +329,8 @@ impl Matcher {
         }
         if self.take_forced_pairs(rows, cols) {
             if self.edges.is_empty() {
-                // One round of forcing usually finds its pairs in edge (row-major) order; the
-                // sort is for the rounds that do not.
-                if !self.found.is_sorted_by_key(|p| (p.0, p.1)) {
-                    self.found.sort_unstable_by_key(|p| (p.0, p.1));
-                }
+                // Usually in order already, which the sort finds in one pass.
+                self.found.sort_unstable_by_key(|p| (p.0, p.1));
                 out.extend(self.found.iter().map(|p| (p.0, p.1)));
                 return Ok(true);
             }
@@ -417,9 +414,7 @@ impl Matcher {
                 return Ok(false);
             }
         }
-        if !self.found.is_sorted_by_key(|p| (p.0, p.1)) {
-            self.found.sort_unstable_by_key(|p| (p.0, p.1));
-        }
+        self.found.sort_unstable_by_key(|p| (p.0, p.1));
         out.extend(self.found.iter().map(|p| (p.0, p.1)));
         Ok(true)
     }

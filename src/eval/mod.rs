@@ -2,10 +2,10 @@
 //!
 //! [`evaluate`] finds the sequences and trackers ([`layout`]), parses and checks the files
 //! ([`parse`]), normalises each (tracker, sequence) pair into a [`data::Sequence`]
-//! ([`data`]: distractor removal, id relabelling, the IoU matrices of [`iou`]), runs the metric families on it
-//! ([`hota`], [`clear`], [`identity`], [`count`]) in parallel, and combines the sequences
-//! in sorted order as TrackEval does. [`render`] formats the result ([`report`]);
-//! [`trackeval_files`] writes TrackEval's own `pedestrian_summary.txt` and
+//! ([`data`]: distractor removal, id relabelling, the IoU matrices of [`iou`]), runs the
+//! metric families on it ([`hota`], [`clear`], [`identity`], [`count`]) in parallel, and
+//! combines the sequences in sorted order as TrackEval does. [`render`] formats the result
+//! ([`report`]); [`trackeval_files`] writes TrackEval's own `pedestrian_summary.txt` and
 //! `pedestrian_detailed.csv`, byte for byte.
 //!
 //! ```no_run

@@ -144,24 +144,11 @@ enum LineProblem {
 /// Parses the bytes of a file (see the module documentation).
 pub fn parse(path: &Path, bytes: &[u8], kind: FileKind, sequence: &str, length: u32) -> Result<FrameTable, InputError> {
     let mut table = FrameTable::default();
-    parse_into(path, bytes, kind, sequence, length, &mut table)?;
+    parse_with_scratch(path, bytes, kind, sequence, length, &mut table, &mut Vec::new())?;
     Ok(table)
 }
 
-/// [`parse`] into `table`, reusing its allocations.
-pub fn parse_into(
-    path: &Path,
-    bytes: &[u8],
-    kind: FileKind,
-    sequence: &str,
-    length: u32,
-    table: &mut FrameTable,
-) -> Result<(), InputError> {
-    let mut scratch = std::mem::take(&mut table.rows);
-    parse_with_scratch(path, bytes, kind, sequence, length, table, &mut scratch)
-}
-
-/// [`parse_into`], parsing into the allocation of `scratch` when it has one (else into
+/// [`parse`] into `table`, parsing into the allocation of `scratch` when it has one (else into
 /// `table`'s); the table's previous allocation is then left in `scratch` for the next file.
 /// Rows out of frame order (gt files sorted by id) are regrouped in place.
 pub fn parse_with_scratch(
