@@ -3,8 +3,8 @@
 //! issue's speed target), gt parsing, preprocessing and each metric family on MOT16-04.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mottrack::eval::data::{GroundTruth, Workspace, prepare};
-use mottrack::eval::{Benchmark, EvalConfig, clear, hota, identity, parse};
+use mottrack_eval::data::{GroundTruth, Workspace, prepare};
+use mottrack_eval::{Benchmark, EvalConfig, clear, hota, identity, parse};
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -24,13 +24,13 @@ fn benchmarks(c: &mut Criterion) {
     let results = shared.join("data/tracker-results/deepsort-fork-MOT16-train");
 
     let config = EvalConfig::new(&mot_dir, &results);
-    let pool = mottrack::runner::thread_pool(1).unwrap();
+    let pool = mottrack_run::thread_pool(1).unwrap();
     c.bench_function("eval deepsort-fork MOT16 train, HOTA+CLEAR+Identity, 1 thread", |b| {
-        b.iter(|| black_box(pool.install(|| mottrack::eval::evaluate(&config)).unwrap()))
+        b.iter(|| black_box(pool.install(|| mottrack_eval::evaluate(&config)).unwrap()))
     });
 
     let name = "MOT16-04";
-    let length = mottrack::mot::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
+    let length = mottrack_data::mot::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
     let gt_path = mot_dir.join(name).join("gt/gt.txt");
     let tracker_path = results.join(format!("{name}.txt"));
     c.bench_function("parse + check MOT16-04 gt", |b| {

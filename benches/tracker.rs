@@ -5,13 +5,13 @@
 //! 20 -> 200 is issue 12's figure; scripts/bench_crowd.sh times whole processes).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mottrack::assignment::lapjv::{Lapjv, LapjvOptions};
-use mottrack::assignment::munkres::Munkres;
-use mottrack::assignment::{CostMatrix, Solver};
-use mottrack::geometry::Xyah;
-use mottrack::numeric::normalize;
-use mottrack::track::appearance::Gallery;
-use mottrack::track::motion::deepsort::KalmanState;
+use mottrack_core::assignment::lapjv::{Lapjv, LapjvOptions};
+use mottrack_core::assignment::munkres::Munkres;
+use mottrack_core::assignment::{CostMatrix, Solver};
+use mottrack_core::geometry::Xyah;
+use mottrack_core::numeric::normalize;
+use mottrack_track::appearance::Gallery;
+use mottrack_track::motion::deepsort::KalmanState;
 use std::hint::black_box;
 
 /// A deterministic pseudo-random stream (SplitMix64) in [0, 1).
@@ -109,11 +109,11 @@ fn whole_sequence(c: &mut Criterion) {
     }
     // Float64 features too, for StrongSORT (the others ignore them).
     let file =
-        mottrack::io::detection_file::DetectionFile::read_with_float64(&path, 837, 128).expect("valid detections");
+        mottrack_data::io::detection_file::DetectionFile::read_with_float64(&path, 837, 128).expect("valid detections");
     for name in ["baseline", "dice", "dice-memory", "strongsort"] {
-        let config = mottrack::track::config::TrackerConfig::built_in(name).expect("built-in").config;
+        let config = mottrack_track::config::TrackerConfig::built_in(name).expect("built-in").config;
         c.bench_function(&format!("track MOT17-05-FRCNN (837 frames) {name}"), |b| {
-            b.iter(|| mottrack::track::sequence::track_sequence(&file, &config, |_| {}).unwrap().rows.len())
+            b.iter(|| mottrack_track::sequence::track_sequence(&file, &config, |_| {}).unwrap().rows.len())
         });
     }
 }
@@ -123,17 +123,17 @@ fn crowd(c: &mut Criterion) {
     let mut group = c.benchmark_group("crowd baseline 100 frames");
     group.sample_size(10);
     for people in [20, 200] {
-        let spec = mottrack::synth::crowd::CrowdSpec { people, frames: 100, seed: people as u64 };
-        let crowd = mottrack::synth::crowd::generate(spec).expect("a valid crowd");
+        let spec = mottrack_synth::crowd::CrowdSpec { people, frames: 100, seed: people as u64 };
+        let crowd = mottrack_synth::crowd::generate(spec).expect("a valid crowd");
         let (_, npy) = crowd.files.iter().find(|(path, _)| path.extension().is_some_and(|e| e == "npy")).expect("npy");
         std::fs::create_dir_all(&dir).expect("temp dir");
         let path = dir.join(format!("{}.npy", spec.name()));
         std::fs::write(&path, npy).expect("write npy");
         let file =
-            mottrack::io::detection_file::DetectionFile::read(&path, spec.frames, 128).expect("valid detections");
-        let config = mottrack::track::config::TrackerConfig::built_in("baseline").expect("built-in").config;
+            mottrack_data::io::detection_file::DetectionFile::read(&path, spec.frames, 128).expect("valid detections");
+        let config = mottrack_track::config::TrackerConfig::built_in("baseline").expect("built-in").config;
         group.bench_function(format!("{people} people"), |b| {
-            b.iter(|| mottrack::track::sequence::track_sequence(black_box(&file), &config, |_| {}).unwrap().rows.len())
+            b.iter(|| mottrack_track::sequence::track_sequence(black_box(&file), &config, |_| {}).unwrap().rows.len())
         });
     }
     group.finish();

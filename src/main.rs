@@ -1,5 +1,7 @@
-//! The `mottrack` binary: parses the command line and turns the library's result into an
-//! exit code. Everything else lives in the library.
+//! The `mottrack` binary: parses the command line, turns it into settings and calls the
+//! library crates; the exit code says how it went.
+
+mod cli;
 
 use clap::Parser;
 use std::process::ExitCode;
@@ -9,12 +11,12 @@ use std::process::ExitCode;
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn main() -> ExitCode {
-    let cli = mottrack::cli::Cli::parse();
-    match mottrack::cli::execute(cli) {
+    let cli = cli::Cli::parse();
+    match cli::execute(cli) {
         Ok(code) => code,
         Err(error) => {
             eprintln!("error: {error:#}");
-            ExitCode::from(mottrack::cli::EXIT_FAILURE)
+            ExitCode::from(cli::EXIT_FAILURE)
         }
     }
 }

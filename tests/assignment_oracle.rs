@@ -2,9 +2,9 @@
 //! 0.22.2.post1 on every case of `tests/data/assignment_oracle.txt` (see its header for how the
 //! cases and outputs were made): same assignment, same -1s, same cost to the bit, same errors.
 
-use mottrack::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions};
-use mottrack::assignment::munkres::{Munkres, MunkresError};
-use mottrack::numeric::numpy_sum;
+use mottrack_core::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions};
+use mottrack_core::assignment::munkres::{Munkres, MunkresError};
+use mottrack_core::numeric::numpy_sum;
 
 const DATA: &str = include_str!("data/assignment_oracle.txt");
 

@@ -2,8 +2,8 @@
 //! matrices, outputs of lap 0.4.0 / sklearn 0.22.2.post1 on hand-made ties), edge cases, and
 //! proptests that each returns an optimal assignment.
 
-use mottrack::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions, LapjvSolution, lapjv};
-use mottrack::assignment::munkres::{Munkres, MunkresError, linear_assignment};
+use mottrack_core::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions, LapjvSolution, lapjv};
+use mottrack_core::assignment::munkres::{Munkres, MunkresError, linear_assignment};
 use proptest::prelude::*;
 
 fn some(v: &[i64]) -> Vec<Option<usize>> {

@@ -4,8 +4,8 @@
 
 mod common;
 use assert_cmd::Command;
-use mottrack::eval::data::{GroundTruth, Workspace, prepare};
-use mottrack::eval::{Benchmark, MetricSet, evaluate_sequence, parse};
+use mottrack_eval::data::{GroundTruth, Workspace, prepare};
+use mottrack_eval::{Benchmark, MetricSet, evaluate_sequence, parse};
 use std::path::{Path, PathBuf};
 
 fn shared() -> Option<PathBuf> {
@@ -176,7 +176,7 @@ fn eval_shortcuts_equal_the_full_solver_on_real_sequences() {
     ];
     for (mot_dir, results, benchmark, sequences) in cases {
         for name in sequences {
-            let length = mottrack::mot::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
+            let length = mottrack_data::mot::seqinfo::SeqInfo::read(&mot_dir.join(name)).unwrap().length;
             let gt = GroundTruth::read(&mot_dir.join(name).join("gt/gt.txt"), name, length, benchmark).unwrap();
             let path = results.join(format!("{name}.txt"));
             let table = parse::read(&path, parse::FileKind::Tracker, name, length).unwrap();

@@ -11,12 +11,12 @@
 //! `MOTTRACK_FUZZ_SEED=S` the mutator's seed; the counts are printed (run with
 //! `--nocapture` to see them).
 
-use mottrack::io::detection_file::DetectionFile;
-use mottrack::mot::det_txt;
-use mottrack::mot::parse::{self, FileKind};
-use mottrack::mot::seqinfo::SeqInfo;
-use mottrack::submit::results_file;
-use mottrack::track::config::TrackerConfig;
+use mottrack_data::io::detection_file::DetectionFile;
+use mottrack_data::mot::det_txt;
+use mottrack_data::mot::parse::{self, FileKind};
+use mottrack_data::mot::seqinfo::SeqInfo;
+use mottrack_submit::results_file;
+use mottrack_track::config::TrackerConfig;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};

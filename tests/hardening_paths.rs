@@ -85,10 +85,10 @@ fn seq_must_be_a_plain_folder_name_under_the_split_folder() {
 #[test]
 fn the_library_refuses_path_like_names_too() {
     let data = fixture();
-    let root = mottrack::mot::catalog::DataRoot::new(data.path("data"));
+    let root = mottrack_data::mot::catalog::DataRoot::new(data.path("data"));
     let error = root.find("../../e/V").unwrap_err().to_string();
     assert!(error.contains("plain folder name"), "{error}");
-    let (found, problems) = mottrack::mot::catalog::split_folder(&data.path("data/B/train"), &["../../../e/V".into()]);
+    let (found, problems) = mottrack_data::mot::catalog::split_folder(&data.path("data/B/train"), &["../../../e/V".into()]);
     assert!(found.is_empty());
     assert!(problems[0].to_string().contains("plain folder name"), "{}", problems[0]);
 }
@@ -682,7 +682,7 @@ fn results_of_sequences_the_run_does_not_know_are_never_put_under_another_config
     data.sequence("C", "train", "O-01", true);
     assert!(run(&data, &[]).status.success());
     let old = std::fs::read(data.path("out/sort/S-01.txt")).unwrap();
-    let changed = mottrack::track::config::BUILT_IN.iter().find(|(n, _)| *n == "sort").unwrap().1;
+    let changed = mottrack_track::config::BUILT_IN.iter().find(|(n, _)| *n == "sort").unwrap().1;
     let changed = changed.replacen("max_age = 1", "max_age = 5", 1);
     assert!(changed.contains("max_age = 5"), "the sort config has max_age = 1");
     std::fs::write(data.path("sortB.toml"), changed).unwrap();

@@ -4,12 +4,12 @@
 
 mod common;
 use common::{DataRoot, stderr_of, stdout_of};
-use mottrack::error::{InputError, Location};
-use mottrack::mot::parse::{self, FileKind};
-use mottrack::mot::seqinfo::SeqInfo;
-use mottrack::mot::{det_txt, text};
-use mottrack::submit::results_file;
-use mottrack::track::config::TrackerConfig;
+use mottrack_core::error::{InputError, Location};
+use mottrack_data::mot::parse::{self, FileKind};
+use mottrack_data::mot::seqinfo::SeqInfo;
+use mottrack_data::mot::{det_txt, text};
+use mottrack_submit::results_file;
+use mottrack_track::config::TrackerConfig;
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -289,10 +289,10 @@ fn toml_errors_are_one_line_with_file_line_and_column() {
     assert!(stderr.contains(&format!("my.toml:{line}:11: invalid tracker config")), "{stderr}");
 }
 
-/// The README's table of config ranges, as [`mottrack::track::config::RANGES`] gives it.
+/// The README's table of config ranges, as [`mottrack_track::config::RANGES`] gives it.
 fn range_table() -> String {
     let mut table = String::from("| key | accepted values | unit |\n|---|---|---|\n");
-    for entry in mottrack::track::config::RANGES {
+    for entry in mottrack_track::config::RANGES {
         table.push_str(&format!("| `{}` | {} | {} |\n", entry.key, entry.range.describe(), entry.unit));
     }
     table
@@ -307,14 +307,14 @@ fn the_readme_documents_every_config_range() {
 
 #[test]
 fn every_config_value_is_checked_against_its_range() {
-    use mottrack::track::config::{RANGES, set_parameter};
+    use mottrack_track::config::{RANGES, set_parameter};
     // Every key of a built-in config: one past each end is refused, naming the key and range.
     let mut checked = 0;
-    for (name, text) in mottrack::track::config::BUILT_IN {
+    for (name, text) in mottrack_track::config::BUILT_IN {
         let table: toml::Table = toml::from_str(text).unwrap();
         for entry in RANGES {
             let path = entry.key.to_string();
-            let Ok(value) = mottrack::track::config::parameter(&table, &path) else { continue };
+            let Ok(value) = mottrack_track::config::parameter(&table, &path) else { continue };
             if !(value.is_integer() || value.is_float()) {
                 continue;
             }
@@ -375,13 +375,13 @@ fn out_of_range_values_are_refused_through_set_and_tune_spaces() {
     assert!(stderr.contains("lifecycle.max_age = 4294967295 must be from 0 to 10000 frames"), "{stderr}");
     let space = dir.path().join("space.toml");
     std::fs::write(&space, "base = \"baseline\"\nappearance.nn_budget = { int = [10, 100000] }\n").unwrap();
-    let error = format!("{:#}", mottrack::tune::space::Space::read(&space).unwrap_err());
+    let error = format!("{:#}", mottrack_tune::space::Space::read(&space).unwrap_err());
     assert!(
         error.contains("space.toml:2") && error.contains("appearance.nn_budget = 100000 is outside 1..=1000"),
         "{error}"
     );
     std::fs::write(&space, "base = \"sort\"\nstages.sort-iou.iou_threshold = { float = [0.1, 1.5] }\n").unwrap();
-    let error = format!("{:#}", mottrack::tune::space::Space::read(&space).unwrap_err());
+    let error = format!("{:#}", mottrack_tune::space::Space::read(&space).unwrap_err());
     assert!(error.contains("stages.0.iou_threshold (sort-iou) = 1.5 is outside 0..=1"), "{error}");
 }
 

@@ -9,9 +9,9 @@ mod common;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use mottrack::geometry::Tlwh;
-use mottrack::postprocess::interpolate::{Interpolation, format_output_rows, interpolate};
-use mottrack::track::sequence::ResultRow;
+use mottrack_core::geometry::Tlwh;
+use mottrack_track::postprocess::interpolate::{Interpolation, format_output_rows, interpolate};
+use mottrack_track::sequence::ResultRow;
 
 /// (frame, id, x, y, w, h) of each line of a MOTChallenge-style text.
 fn parse(text: &str, what: &str) -> Vec<(u32, u64, [f64; 4])> {

@@ -312,18 +312,18 @@ fn run_refuses_to_mix_results_of_two_configs_in_one_folder() {
 /// Plans a baseline run of the fixture (which checks its `.npy`), lets `change` rewrite the
 /// file, then runs the plan: the job's outcome.
 fn run_after_the_check(fixture: &Fixture, change: impl FnOnce(&Path)) -> Result<PathBuf, String> {
-    use mottrack::runner::{FeatureSource, RunRequest, plan, run};
-    let (sequences, problems) = mottrack::mot::catalog::split_folder(&fixture.path("train"), &["SEQ-01".to_string()]);
+    use mottrack_run::{FeatureSource, RunRequest, plan, run};
+    let (sequences, problems) = mottrack_data::mot::catalog::split_folder(&fixture.path("train"), &["SEQ-01".to_string()]);
     assert!(problems.is_empty(), "{problems:?}");
     let request = RunRequest {
         sequences,
-        configs: mottrack::variants::built_in(&["baseline".to_string()]).unwrap(),
+        configs: mottrack_track::variants::built_in(&["baseline".to_string()]).unwrap(),
         features: FeatureSource::Folder(fixture.path("dets")),
         out_dir: fixture.path("out"),
         feature_dim: D,
         skip_missing: false,
         force: false,
-        quiet: true,
+        progress: Default::default(),
         problems: Vec::new(),
     };
     let plan = plan(request).unwrap();

@@ -1,7 +1,7 @@
 //! End-to-end tests of `mottrack synth` and of the committed benchmark in `data/synth`.
 
 use assert_cmd::Command;
-use mottrack::mot::seqinfo::SeqInfo;
+use mottrack_data::mot::seqinfo::SeqInfo;
 use predicates::prelude::*;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -343,11 +343,11 @@ fn a_journal_of_another_search_is_refused() {
     }
     // The same space text over a base config file whose contents changed.
     let base = dir.path().join("base.toml");
-    std::fs::write(&base, mottrack::track::config::BUILT_IN[2].1).unwrap();
+    std::fs::write(&base, mottrack_track::config::BUILT_IN[2].1).unwrap();
     let space = write_space(dir.path(), "file.toml", &MIXED_SPACE.replace("\"dice-memory\"", "\"base.toml\""));
     let out = dir.path().join("file-out");
     tune(&space, &out, &["--trials", "2"]);
-    std::fs::write(&base, mottrack::track::config::BUILT_IN[2].1.replace("min_height = 0.0", "min_height = 1.0"))
+    std::fs::write(&base, mottrack_track::config::BUILT_IN[2].1.replace("min_height = 0.0", "min_height = 1.0"))
         .unwrap();
     let output = mottrack()
         .arg("tune")

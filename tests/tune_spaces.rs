@@ -4,8 +4,8 @@
 mod common;
 
 use common::mottrack;
-use mottrack::tune::sampler::{grid_values, random_values};
-use mottrack::tune::space::{ParamKind, Space};
+use mottrack_tune::sampler::{grid_values, random_values};
+use mottrack_tune::space::{ParamKind, Space};
 use std::path::Path;
 
 #[test]
@@ -41,7 +41,7 @@ fn every_shipped_space_parses_and_applies_to_its_base_config() {
         names.push(stem);
     }
     names.sort();
-    let mut built_in: Vec<String> = mottrack::track::config::BUILT_IN.iter().map(|(n, _)| n.to_string()).collect();
+    let mut built_in: Vec<String> = mottrack_track::config::BUILT_IN.iter().map(|(n, _)| n.to_string()).collect();
     built_in.sort();
     assert_eq!(names, built_in, "one shipped space per built-in variant");
 }

@@ -3,8 +3,8 @@
 
 use crate::cli::Common;
 use crate::cli::input::{InputArgs, emit};
-use crate::eval::{self, Format, events};
-use crate::report::compare::{Comparison, DEFAULT_WINDOW, render};
+use mottrack_eval::{self as eval, Format, events};
+use mottrack_report::compare::{Comparison, DEFAULT_WINDOW, render};
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;

@@ -1,9 +1,9 @@
 //! `mottrack config`: the built-in tracker configs.
 
 use crate::cli::Common;
-use crate::track::config::BUILT_IN;
-use crate::track::variant::built_in_names;
-use crate::variants::VariantError;
+use mottrack_track::config::BUILT_IN;
+use mottrack_track::variant::built_in_names;
+use mottrack_track::variants::VariantError;
 use clap::{Args, Subcommand};
 use std::process::ExitCode;
 
@@ -35,7 +35,7 @@ pub fn execute(args: ConfigArgs, _common: &Common) -> anyhow::Result<ExitCode> {
     match args.action {
         Action::Show { name } => {
             let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) else {
-                let suggestions = crate::mot::suggest::nearest(&name, built_in_names());
+                let suggestions = mottrack_data::mot::suggest::nearest(&name, built_in_names());
                 return Err(VariantError::Unknown { name, suggestions }.into());
             };
             print!("{text}");

@@ -3,7 +3,7 @@
 
 use crate::cli::Common;
 use crate::cli::input::InputArgs;
-use crate::eval::{self, EvalConfig, Format, MetricSet};
+use mottrack_eval::{self as eval, EvalConfig, Format, MetricSet};
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 use std::io::Write;
@@ -64,7 +64,7 @@ impl EvalArgs {
             clear: self.metrics.contains(&Metric::Clear),
             identity: self.metrics.contains(&Metric::Identity),
         };
-        config.quiet = common.quiet;
+        config.progress = crate::cli::progress::hook(common.quiet);
         Ok(config)
     }
 }
@@ -90,8 +90,8 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
     // The report file first: if it cannot be written, no TrackEval file is left behind.
     if let Some(path) = &args.output {
         crate::cli::input::refuse_inputs(path, &config)?;
-        crate::io::atomic::write_output(path, report.as_bytes())?;
-        if !common.quiet && !crate::io::atomic::is_stdout(path) {
+        mottrack_data::io::atomic::write_output(path, report.as_bytes())?;
+        if !common.quiet && !mottrack_data::io::atomic::is_stdout(path) {
             eprintln!("wrote {}", path.display());
         }
     }

@@ -4,8 +4,8 @@
 
 use crate::cli::Common;
 use crate::cli::input::{InputArgs, emit};
-use crate::eval::events::{self, EventKind};
-use crate::report::explain::{EventFormat, EventSelection, render};
+use mottrack_eval::events::{self, EventKind};
+use mottrack_report::explain::{EventFormat, EventSelection, render};
 use anyhow::Result;
 use clap::Args;
 use std::path::PathBuf;

@@ -4,9 +4,9 @@
 //! one of the inputs is refused).
 
 use crate::cli::Common;
-use crate::eval::{Benchmark, EvalConfig, MetricSet};
-use crate::mot::Split;
-use crate::mot::catalog::{BUNDLED, DataRoot};
+use mottrack_eval::{Benchmark, EvalConfig, MetricSet};
+use mottrack_data::mot::Split;
+use mottrack_data::mot::catalog::{BUNDLED, DataRoot};
 use anyhow::{Result, bail};
 use clap::Args;
 use std::io::Write;
@@ -43,7 +43,7 @@ pub struct InputArgs {
 
     /// Only this sequence (repeat, or separate with commas). Default: every sequence with
     /// gt/gt.txt.
-    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
 
     /// Only this tracker, a subfolder of --results (repeat, or separate with commas).
@@ -70,7 +70,7 @@ impl InputArgs {
             sequences,
             trackers: self.trackers.clone(),
             metrics: MetricSet::ALL,
-            quiet: true,
+            progress: Default::default(),
         })
     }
 
@@ -80,14 +80,14 @@ impl InputArgs {
     }
 }
 
-/// Writes `text` to `output` ([`crate::io::atomic::write_output`]: `-` is standard output,
+/// Writes `text` to `output` ([`mottrack_data::io::atomic::write_output`]: `-` is standard output,
 /// a FIFO or device is written through), or to standard output; an output that is one of
 /// the inputs of `config` is refused.
 pub fn emit(text: &str, output: Option<&Path>, config: &EvalConfig) -> Result<()> {
     match output {
         Some(path) => {
             refuse_inputs(path, config)?;
-            Ok(crate::io::atomic::write_output(path, text.as_bytes())?)
+            Ok(mottrack_data::io::atomic::write_output(path, text.as_bytes())?)
         }
         None => {
             let mut stdout = std::io::stdout().lock();
@@ -153,7 +153,7 @@ pub fn split_dir(
 /// Refuses an `--output` that is one of the files an evaluation of `config` reads: a
 /// `gt.txt`, a `seqinfo.ini` or a tracker's result file (the same file, by device and inode).
 pub fn refuse_inputs(output: &std::path::Path, config: &EvalConfig) -> Result<()> {
-    use crate::eval::layout::{find_sequences, find_trackers};
+    use mottrack_eval::layout::{find_sequences, find_trackers};
     let Ok(sequences) = find_sequences(&config.mot_dir, &config.sequences) else { return Ok(()) };
     let trackers = find_trackers(&config.results, &sequences).unwrap_or_default();
     let mut inputs: Vec<(PathBuf, String)> = Vec::new();
@@ -169,20 +169,20 @@ pub fn refuse_inputs(output: &std::path::Path, config: &EvalConfig) -> Result<()
             ));
         }
     }
-    crate::io::atomic::refuse_input(output, inputs.iter().map(|(p, w)| (p.as_path(), w.clone())))?;
+    mottrack_data::io::atomic::refuse_input(output, inputs.iter().map(|(p, w)| (p.as_path(), w.clone())))?;
     Ok(())
 }
 
 /// The hidden files (temporary files of interrupted writers among them) in the tracker
 /// folders of `config`: never read, listed with `-v`.
 pub fn hidden_files(config: &EvalConfig) -> Vec<PathBuf> {
-    use crate::eval::layout::{find_sequences, find_trackers};
+    use mottrack_eval::layout::{find_sequences, find_trackers};
     let Ok(sequences) = find_sequences(&config.mot_dir, &config.sequences) else { return Vec::new() };
     let mut found = Vec::new();
     for tracker in find_trackers(&config.results, &sequences).unwrap_or_default() {
         for entry in std::fs::read_dir(&tracker.data_dir).into_iter().flatten().flatten() {
             let name = entry.file_name().to_string_lossy().into_owned();
-            if crate::io::entry::is_hidden(&name) && name != crate::io::lock::LOCK_FILE {
+            if mottrack_data::io::entry::is_hidden(&name) && name != mottrack_data::io::lock::LOCK_FILE {
                 found.push(entry.path());
             }
         }

@@ -13,6 +13,7 @@ pub mod eval;
 pub mod explain;
 pub mod input;
 pub mod plot;
+pub mod progress;
 pub mod report;
 pub mod run;
 pub mod submit;
@@ -23,7 +24,7 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-pub use crate::runner::thread_pool;
+pub use mottrack_run::thread_pool;
 
 /// Exit status for a failed run (bad input, a sequence that failed, a failed check).
 pub const EXIT_FAILURE: u8 = 1;

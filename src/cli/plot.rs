@@ -2,8 +2,8 @@
 
 use crate::cli::Common;
 use crate::cli::input::{InputArgs, emit};
-use crate::eval::{self, events};
-use crate::report::plot;
+use mottrack_eval::{self as eval, events};
+use mottrack_report::plot;
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;

@@ -4,8 +4,8 @@
 use crate::cli::Common;
 use crate::cli::compare::comparison;
 use crate::cli::input::InputArgs;
-use crate::report::compare::DEFAULT_WINDOW;
-use crate::report::html;
+use mottrack_report::compare::DEFAULT_WINDOW;
+use mottrack_report::html;
 use anyhow::{Context, Result};
 use clap::Args;
 use std::path::PathBuf;
@@ -46,7 +46,7 @@ pub fn write_report(
     let baseline = match baseline {
         Some(name) => name.to_string(),
         None => {
-            let trackers = crate::eval::Inputs::find(&input.config(common)?)?.trackers;
+            let trackers = mottrack_eval::Inputs::find(&input.config(common)?)?.trackers;
             let names: Vec<&str> = trackers.iter().map(|t| t.name.as_str()).collect();
             if names.contains(&"baseline") { "baseline".to_string() } else { names.first().unwrap_or(&"").to_string() }
         }
@@ -56,7 +56,7 @@ pub fn write_report(
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join("index.html");
     crate::cli::input::refuse_inputs(&path, &input.config(common)?)?;
-    crate::io::atomic::write_output(&path, page.as_bytes())?;
+    mottrack_data::io::atomic::write_output(&path, page.as_bytes())?;
     Ok(path)
 }
 

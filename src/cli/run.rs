@@ -1,11 +1,11 @@
 //! `mottrack run`: track sequences with one or more variants and write result files.
 
 use crate::cli::{Common, EXIT_FAILURE, thread_pool};
-use crate::mot::Split;
-use crate::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
-use crate::runner::{FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
-use crate::track::variant::{VariantConfig, built_in_names};
-use crate::variants::{self, Assignment};
+use mottrack_data::mot::Split;
+use mottrack_data::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
+use mottrack_run::{FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
+use mottrack_track::variant::{VariantConfig, built_in_names};
+use mottrack_track::variants::{self, Assignment};
 use clap::Args;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -21,7 +21,7 @@ pub struct RunArgs {
     /// split in the data root (MOT16-02 is MOT16/train/MOT16-02); a name that starts others
     /// means all of them (MOT17-09: its DPM, FRCNN and SDP versions). Default: every
     /// sequence of --benchmark/--split, or of --mot-dir, or the bundled benchmark.
-    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
     /// Run this benchmark of the data root (MOT15, MOT16, MOT17, MOT20, synth or any folder
     /// of the data root with train/ and test/; any case), the split chosen with --split.
@@ -83,7 +83,7 @@ pub struct RunArgs {
     pub no_eval: bool,
     /// Format of the comparison printed after the run.
     #[arg(long, value_name = "FORMAT", value_enum, default_value = "table")]
-    pub format: crate::eval::Format,
+    pub format: mottrack_eval::Format,
     /// Add a Δ column after each metric of the comparison (table or markdown): the
     /// difference from this variant on the same sequence, e.g. `--delta baseline`.
     #[arg(long, value_name = "VARIANT")]
@@ -203,7 +203,7 @@ fn list_or_none(names: &[String]) -> String {
 
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
-    if args.delta.is_some() && !matches!(args.format, crate::eval::Format::Table | crate::eval::Format::Markdown) {
+    if args.delta.is_some() && !matches!(args.format, mottrack_eval::Format::Table | mottrack_eval::Format::Markdown) {
         anyhow::bail!(
             "--delta adds a column to the table and markdown formats; for csv or json use `mottrack compare`"
         );
@@ -234,7 +234,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         feature_dim: args.feature_dim,
         skip_missing: args.skip_missing,
         force: args.force,
-        quiet: common.quiet,
+        progress: crate::cli::progress::hook(common.quiet),
         problems,
     };
     // Reading and checking the inputs runs on the same --threads workers as the jobs.
@@ -409,17 +409,17 @@ fn compare(
     args: &RunArgs,
     common: &Common,
 ) -> anyhow::Result<()> {
-    let mut config = crate::eval::EvalConfig::new(split_dir, &args.out);
+    let mut config = mottrack_eval::EvalConfig::new(split_dir, &args.out);
     config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
     config.trackers = trackers.to_vec();
     // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
-    let evaluation = crate::eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
-    let markdown = args.format == crate::eval::Format::Markdown;
+    let evaluation = mottrack_eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
+    let markdown = args.format == mottrack_eval::Format::Markdown;
     let report = match &args.delta {
-        Some(baseline) => crate::report::compare::render_delta_table(&evaluation, baseline, markdown)?,
-        None => crate::eval::render(&evaluation, args.format),
+        Some(baseline) => mottrack_report::compare::render_delta_table(&evaluation, baseline, markdown)?,
+        None => mottrack_eval::render(&evaluation, args.format),
     };
-    if args.format == crate::eval::Format::Table && !common.quiet {
+    if args.format == mottrack_eval::Format::Table && !common.quiet {
         eprintln!();
     }
     print!("{report}");
@@ -436,7 +436,7 @@ fn compare(
             trackers: config.trackers.clone(),
             threads: args.threads,
         };
-        let window = crate::report::compare::DEFAULT_WINDOW;
+        let window = mottrack_report::compare::DEFAULT_WINDOW;
         let path = crate::cli::report::write_report(&input, common, dir, args.delta.as_deref(), window)?;
         if !common.quiet {
             eprintln!("report: {}", path.display());

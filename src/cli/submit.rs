@@ -2,10 +2,10 @@
 //! submission zip.
 
 use crate::cli::Common;
-use crate::mot::Split;
-use crate::mot::catalog::DataRoot;
-use crate::submit::layout::Benchmark;
-use crate::submit::{SubmitConfig, pack, tracker_folder};
+use mottrack_data::mot::Split;
+use mottrack_data::mot::catalog::DataRoot;
+use mottrack_submit::layout::Benchmark;
+use mottrack_submit::{SubmitConfig, pack, tracker_folder};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -95,7 +95,7 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
         }
     }
     // With `--output -` the zip is standard output: the listing goes to standard error.
-    let to_stdout = crate::io::atomic::is_stdout(&config.out);
+    let to_stdout = mottrack_data::io::atomic::is_stdout(&config.out);
     let say = |line: String| {
         if to_stdout {
             eprintln!("{line}");
@@ -120,7 +120,7 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
         };
         say(format!(
             "  {:<width$} {:>8} rows  {:>5} ids  {frames}",
-            crate::submit::layout::entry_name(&sequence.sequence),
+            mottrack_submit::layout::entry_name(&sequence.sequence),
             summary.rows,
             summary.ids
         ));

@@ -1,7 +1,7 @@
 //! `mottrack synth`: generate the synthetic occlusion benchmark.
 
 use crate::cli::Common;
-use crate::synth::{DEFAULT_SEED, write_benchmark};
+use mottrack_synth::{DEFAULT_SEED, write_benchmark};
 use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -53,8 +53,8 @@ pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
                 crate::cli::MAX_CROWD_ROWS
             );
         }
-        let spec = crate::synth::crowd::CrowdSpec { people, frames: args.frames, seed: args.seed };
-        let (s, files) = crate::synth::crowd::write_crowd(&args.out, spec)?;
+        let spec = mottrack_synth::crowd::CrowdSpec { people, frames: args.frames, seed: args.seed };
+        let (s, files) = mottrack_synth::crowd::write_crowd(&args.out, spec)?;
         let bytes: usize = files.iter().map(|(_, size)| size).sum();
         if !common.quiet {
             println!(

@@ -1,16 +1,16 @@
 //! `mottrack tune`: search tracker parameters over sequences, and `mottrack tune merge`.
 
 use crate::cli::{Common, thread_pool};
-use crate::eval::Format;
-use crate::mot::catalog::DataRoot;
-use crate::track::variant::VariantConfig;
-use crate::tune::journal::{self, Header, Scores, TrialRecord};
-use crate::tune::leaderboard::{Board, rank};
-use crate::tune::objective::{Objective, parse_objectives};
-use crate::tune::sampler::SamplerKind;
-use crate::tune::search::{Settings, record_values, score_config, search, trial_name};
-use crate::tune::space::Space;
-use crate::tune::{data, outputs, trial};
+use mottrack_eval::Format;
+use mottrack_data::mot::catalog::DataRoot;
+use mottrack_track::variant::VariantConfig;
+use mottrack_tune::journal::{self, Header, Scores, TrialRecord};
+use mottrack_tune::leaderboard::{Board, rank};
+use mottrack_tune::objective::{Objective, parse_objectives};
+use mottrack_tune::sampler::SamplerKind;
+use mottrack_tune::search::{Settings, record_values, score_config, search, trial_name};
+use mottrack_tune::space::Space;
+use mottrack_tune::{data, outputs, trial};
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -48,11 +48,11 @@ pub struct TuneArgs {
     pub feature_dim: usize,
     /// A tuning sequence (repeatable); default: every sequence of --mot-dir with gt that is
     /// not a --val-seq.
-    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
+    #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
     /// A validation sequence (repeatable): not searched on; the shown trials are re-scored on
     /// these and both columns are printed, so over-fitting shows.
-    #[arg(long = "val-seq", value_name = "NAME", value_delimiter = ',', value_parser = crate::mot::catalog::sequence_name)]
+    #[arg(long = "val-seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub val_sequences: Vec<String>,
     /// What to maximise: TrackEval field names of the COMBINED result, comma-separated; a
     /// leading '-' minimises (e.g. HOTA,-IDSW). Two or more give a Pareto front.
@@ -196,7 +196,7 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
     }
     let mut names = args.sequences.clone();
     if names.is_empty() && !args.val_sequences.is_empty() {
-        names = crate::eval::layout::find_sequences(mot_dir, &[])?
+        names = mottrack_eval::layout::find_sequences(mot_dir, &[])?
             .into_iter()
             .map(|s| s.name)
             .filter(|n| !args.val_sequences.contains(n))
@@ -260,7 +260,7 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
     bar.set_length(shard_total);
     // Every check passed: the output folder (and its journal) is this search's alone while
     // it runs; another search on it fails at once, naming this one.
-    let lock = crate::io::lock::lock_folder(&args.out, "mottrack tune")?;
+    let lock = mottrack_data::io::lock::lock_folder(&args.out, "mottrack tune")?;
     let outcome = match search(space, &tuning, &settings, &on_trial) {
         Ok(outcome) => outcome,
         Err(error) => {
@@ -295,7 +295,7 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
                 .take(if args.top == 0 { usize::MAX } else { args.top })
                 .chain(ranking.front.iter().copied())
                 .collect();
-            let base = crate::track::config::TrackerConfig::from_toml(&space.base_text, "the base config")?;
+            let base = mottrack_track::config::TrackerConfig::from_toml(&space.base_text, "the base config")?;
             let base_scores = score_config(&base, val)?;
             let mut by_id = BTreeMap::new();
             for index in shown {
@@ -331,7 +331,7 @@ fn shard_trials(space: &Space, settings: &Settings) -> Result<u64> {
             let size = space.grid_size()?;
             settings.trials.map_or(size, |t| t.min(size))
         }
-        _ => settings.trials.unwrap_or(crate::tune::search::DEFAULT_TRIALS),
+        _ => settings.trials.unwrap_or(mottrack_tune::search::DEFAULT_TRIALS),
     };
     let (i, n) = settings.shard;
     Ok((0..total).filter(|k| k % n == i).count() as u64)

@@ -1,0 +1,11 @@
+//! The shared base of mottrack's crates: box geometry, numpy-exact arithmetic, the
+//! scipy-exact assignment solvers, input errors that name file and line, text tables and
+//! the progress hook.
+
+pub mod assignment;
+pub mod error;
+pub mod geometry;
+pub mod numeric;
+pub mod progress;
+pub mod random;
+pub mod table;

@@ -1,0 +1,349 @@
+//! Reading a checked detection file one frame at a time: a job's memory holds one window of
+//! the file and one frame's rows and features, whatever the length of the sequence.
+//!
+//! Each frame's runs of rows ([`DetectionIndex::runs`]) are read with positioned reads into
+//! a window reused from frame to frame ([`WINDOW`] bytes, or one frame if that is larger,
+//! so that a sorted file of small frames takes one read for many frames), and decoded by
+//! the same [`RowDecoder`](crate::io::detections::RowDecoder) that checked them. A file
+//! replaced or rewritten since it was checked is refused when the stream opens
+//! (size or modification time differ) or, failing that, when a row no longer decodes to the
+//! frame the check found it in.
+
+use mottrack_core::error::InputError;
+use crate::io::detections::{DetectionIndex, DetectionRow, Features, Frame, FrameSource, Stamp, stamp_of};
+use std::path::Path;
+
+/// Bytes read at an offset: a file, or the bytes of a matrix in memory.
+pub trait ReadAt {
+    /// Fills `buffer` with the bytes at `offset`.
+    fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()>;
+
+    /// The source's [`Stamp`] now (`None` for bytes in memory, which cannot change).
+    fn stamp(&self) -> Option<Stamp>;
+}
+
+impl ReadAt for std::fs::File {
+    fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
+        std::os::unix::fs::FileExt::read_exact_at(self, buffer, offset)
+    }
+
+    fn stamp(&self) -> Option<Stamp> {
+        stamp_of(self)
+    }
+}
+
+impl ReadAt for [u8] {
+    fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
+        let start = usize::try_from(offset).unwrap_or(usize::MAX);
+        let bytes = start.checked_add(buffer.len()).and_then(|end| self.get(start..end));
+        let bytes = bytes.ok_or_else(|| std::io::Error::from(std::io::ErrorKind::UnexpectedEof))?;
+        buffer.copy_from_slice(bytes);
+        Ok(())
+    }
+
+    fn stamp(&self) -> Option<Stamp> {
+        None
+    }
+}
+
+/// The bytes a stream reads at once when its next frame continues a file sorted by frame:
+/// about 240 frames of a bundled sequence, one or two of a 200-person crowd.
+pub const WINDOW: usize = 256 << 10;
+
+/// A [`FrameSource`] over a checked file: one window of it in memory at a time.
+#[derive(Debug)]
+pub struct DetectionStream<'a, R: ReadAt + ?Sized> {
+    index: &'a DetectionIndex,
+    features: Features,
+    source: &'a R,
+    /// Bytes of the file from `window_offset` on (`window_len` of them valid).
+    window: Vec<u8>,
+    window_offset: u64,
+    window_len: usize,
+    rows: Vec<DetectionRow>,
+    rows_features: Vec<f32>,
+    features64: Vec<f64>,
+}
+
+/// The file of a stream, kept open by its caller for the stream's lifetime.
+pub fn open(index: &DetectionIndex) -> Result<std::fs::File, InputError> {
+    let path = &index.path;
+    let file =
+        std::fs::File::open(path).map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+    if stamp_of(&file) != index.stamp {
+        return Err(changed(path));
+    }
+    Ok(file)
+}
+
+fn changed(path: &Path) -> InputError {
+    InputError::file(path, "the detection file changed after it was checked; run again")
+}
+
+impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
+    /// A stream of `index`'s frames read from `source` (the file [`open`] gives, or the
+    /// matrix bytes the index was checked on), decoding `features` of each row (at most what
+    /// the check validated).
+    pub fn new(index: &'a DetectionIndex, source: &'a R, features: Features) -> Self {
+        let features = features.min(index.decoder.features());
+        let most = index.max_frame_rows();
+        let dimension = index.decoder.kept_dimension(features);
+        Self {
+            index,
+            features,
+            source,
+            window: vec![
+                0;
+                (most * index.decoder.row_bytes()).max(WINDOW.min(index.len() * index.decoder.row_bytes()))
+            ],
+            window_offset: 0,
+            window_len: 0,
+            rows: Vec::with_capacity(most),
+            rows_features: Vec::with_capacity(most * dimension),
+            features64: Vec::new(),
+        }
+    }
+}
+
+impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
+    fn path(&self) -> &Path {
+        &self.index.path
+    }
+
+    fn length(&self) -> u32 {
+        self.index.length
+    }
+
+    fn frame(&mut self, frame: u32) -> Result<Frame<'_>, InputError> {
+        let index = self.index;
+        let decoder = &index.decoder;
+        let row_bytes = decoder.row_bytes();
+        self.rows.clear();
+        self.rows_features.clear();
+        self.features64.clear();
+        let runs = frame.checked_sub(1).and_then(|f| index.runs.get(f as usize)).map_or(&[][..], Vec::as_slice);
+        let data_end = index.data_offset + (index.len() * row_bytes) as u64;
+        for run in runs {
+            let length = run.count * row_bytes;
+            let offset = index.data_offset + (run.first * row_bytes) as u64;
+            let inside =
+                offset >= self.window_offset && offset + length as u64 <= self.window_offset + self.window_len as u64;
+            if !inside {
+                // Reading on from where the window ends (a file sorted by frame): the run and
+                // what follows it, up to the window's size and the end of the rows. Anywhere
+                // else (a file in another order, whose frames' rows lie far apart): the run
+                // alone, so that a scattered file is not read many times over.
+                let window_end = self.window_offset + self.window_len as u64;
+                let onward = self.window_len == 0 || (offset >= self.window_offset && offset <= window_end);
+                let wanted = if onward {
+                    (data_end.saturating_sub(offset) as usize).min(self.window.len()).max(length)
+                } else {
+                    length
+                };
+                // Until the read succeeds, the window holds nothing valid.
+                self.window_len = 0;
+                self.source.read_exact_at(&mut self.window[..wanted], offset).map_err(|e| match e.kind() {
+                    std::io::ErrorKind::UnexpectedEof => changed(&index.path),
+                    _ => InputError::file(&index.path, format!("cannot read detection file: {e}")),
+                })?;
+                (self.window_offset, self.window_len) = (offset, wanted);
+            }
+            let start = (offset - self.window_offset) as usize;
+            for (k, bytes) in self.window[start..start + length].chunks_exact(row_bytes).enumerate() {
+                let position = self.rows.len();
+                let (found, row) = decoder.decode(
+                    run.first + k,
+                    bytes,
+                    position,
+                    self.features,
+                    &mut self.rows_features,
+                    &mut self.features64,
+                )?;
+                if found != frame {
+                    return Err(changed(&index.path));
+                }
+                self.rows.push(row);
+            }
+        }
+        Ok(Frame::new(&self.rows, &self.rows_features, &self.features64, decoder.kept_dimension(self.features)))
+    }
+
+    fn finish(&mut self) -> Result<(), InputError> {
+        match self.source.stamp() {
+            Some(now) if Some(now) != self.index.stamp => Err(changed(&self.index.path)),
+            _ => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::detection_file::DetectionFile;
+    use crate::io::detections::Run;
+    use crate::io::npy::{Element, NpyHeader};
+
+    /// Frame, -1, box, confidence, then a 2-value feature (`a`, 1).
+    fn row(frame: f64, a: f64) -> Vec<f64> {
+        vec![frame, -1.0, a, 20.0, 30.0, 60.0, 0.5 + a / 100.0, a, 1.0]
+    }
+
+    fn checked(rows: &[Vec<f64>], length: u32) -> (DetectionIndex, Vec<u8>) {
+        let bytes: Vec<u8> = rows.concat().iter().flat_map(|v| v.to_le_bytes()).collect();
+        let header = NpyHeader { rows: rows.len(), columns: 9, element: Element::F8, data_offset: 0 };
+        let index = DetectionIndex::check_stream(
+            Path::new("d.npy"),
+            &header,
+            &mut &bytes[..],
+            length,
+            2,
+            Features::Float32,
+            |_| {},
+        )
+        .unwrap();
+        (index, bytes)
+    }
+
+    #[test]
+    fn frames_stream_in_file_order_from_runs_of_an_unsorted_file() {
+        let rows = [row(2.0, 1.0), row(1.0, 2.0), row(1.0, 3.0), row(2.0, 4.0), row(1.0, 5.0)];
+        let (index, bytes) = checked(&rows, 3);
+        assert_eq!(index.runs[0], [Run { first: 1, count: 2 }, Run { first: 4, count: 1 }]);
+        assert_eq!(index.runs[1], [Run { first: 0, count: 1 }, Run { first: 3, count: 1 }]);
+        assert!(index.runs[2].is_empty());
+        assert_eq!((index.len(), index.max_frame_rows(), index.max_confidence), (5, 3, Some(0.55)));
+        let whole = DetectionFile::from_matrix(Path::new("d.npy"), 5, 9, &rows.concat(), 3, 2).unwrap();
+        let mut stream = DetectionStream::new(&index, &bytes[..], Features::Float32);
+        for frame in [1, 2, 3, 1] {
+            let streamed = stream.frame(frame).unwrap();
+            let held = whole.frame(frame);
+            assert_eq!(streamed.rows, held.rows);
+            let xs: Vec<f64> = streamed.rows.iter().map(|r| r.tlwh.x).collect();
+            let expected: &[f64] = match frame {
+                1 => &[2.0, 3.0, 5.0],
+                2 => &[1.0, 4.0],
+                _ => &[],
+            };
+            assert_eq!(xs, expected, "frame {frame}: file order");
+            for (position, r) in streamed.rows.iter().enumerate() {
+                assert_eq!(r.feature_index, position);
+                assert_eq!(streamed.feature(r), held.feature(r));
+                let a = r.tlwh.x as f32;
+                let norm = (a * a + 1.0).sqrt();
+                assert_eq!(streamed.feature(r), [a / norm, 1.0 / norm]);
+            }
+        }
+    }
+
+    /// Bytes in memory that count the reads made of them and the bytes those read.
+    struct Counted<'a> {
+        bytes: &'a [u8],
+        reads: std::cell::Cell<usize>,
+        volume: std::cell::Cell<usize>,
+    }
+
+    impl<'a> Counted<'a> {
+        fn new(bytes: &'a [u8]) -> Self {
+            Self { bytes, reads: Default::default(), volume: Default::default() }
+        }
+    }
+
+    impl ReadAt for Counted<'_> {
+        fn read_exact_at(&self, buffer: &mut [u8], offset: u64) -> std::io::Result<()> {
+            self.reads.set(self.reads.get() + 1);
+            self.volume.set(self.volume.get() + buffer.len());
+            self.bytes.read_exact_at(buffer, offset)
+        }
+
+        fn stamp(&self) -> Option<Stamp> {
+            None
+        }
+    }
+
+    /// Streams frames `1..=frames` of `rows`, then the frames `again`, checking each against
+    /// the whole file in memory: the file's size, the reads made and the bytes they read.
+    fn stream_counted(rows: &[Vec<f64>], frames: u32, again: &[u32]) -> (usize, usize, usize) {
+        let (index, bytes) = checked(rows, frames);
+        let source = Counted::new(&bytes);
+        let whole = DetectionFile::from_matrix(Path::new("d.npy"), rows.len(), 9, &rows.concat(), frames, 2).unwrap();
+        let mut stream = DetectionStream::new(&index, &source, Features::Float32);
+        for frame in (1..=frames).chain(again.iter().copied()) {
+            assert_eq!(stream.frame(frame).unwrap().rows, whole.frame(frame).rows, "frame {frame}");
+        }
+        (bytes.len(), source.reads.get(), source.volume.get())
+    }
+
+    #[test]
+    fn one_read_serves_the_frames_a_window_holds() {
+        // 3000 frames of two 72-byte rows, sorted: 432 000 bytes, two windows' worth.
+        let rows: Vec<Vec<f64>> = (0..6000).map(|i| row(f64::from(i / 2 + 1), f64::from(i % 7))).collect();
+        let (size, reads, _) = stream_counted(&rows, 3000, &[]);
+        assert_eq!(reads, size.div_ceil(WINDOW));
+        // Going back reads that frame's run alone, and still decodes the same rows.
+        let (_, reads, _) = stream_counted(&rows, 3000, &[1]);
+        assert_eq!(reads, size.div_ceil(WINDOW) + 1);
+    }
+
+    #[test]
+    fn a_file_in_another_order_is_read_about_once() {
+        // 6000 rows of 3000 frames in a scattered order (row i is in frame 1 + 1777 i mod
+        // 3000): every frame's two rows lie far apart.
+        let rows: Vec<Vec<f64>> = (0..6000).map(|i| row(f64::from(1 + (i * 1777) % 3000), f64::from(i % 7))).collect();
+        let (size, _, read) = stream_counted(&rows, 3000, &[]);
+        assert!(read <= 2 * size, "{read} bytes read of a {size}-byte file");
+    }
+
+    #[test]
+    fn a_file_changed_after_its_check_is_refused_not_misread() {
+        let temp = tempfile::tempdir().unwrap();
+        let path = temp.path().join("S.npy");
+        let write = |rows: &[Vec<f64>]| {
+            let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+            let mut dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, 9), }}", rows.len());
+            while (10 + dict.len() + 1) % 64 != 0 {
+                dict.push(' ');
+            }
+            dict.push('\n');
+            bytes.extend_from_slice(&(dict.len() as u16).to_le_bytes());
+            bytes.extend_from_slice(dict.as_bytes());
+            bytes.extend(rows.concat().iter().flat_map(|v| v.to_le_bytes()));
+            std::fs::write(&path, bytes).unwrap();
+        };
+        write(&[row(1.0, 1.0), row(2.0, 2.0)]);
+        let index = DetectionIndex::check(&path, 2, 2, Features::Float32, |_| {}).unwrap();
+        let file = open(&index).unwrap();
+        let mut stream = DetectionStream::new(&index, &file, Features::Float32);
+        assert_eq!(stream.frame(2).unwrap().rows.len(), 1);
+        stream.finish().unwrap();
+        // Rewritten in place while a job reads it (same inode and size, new time): the
+        // stream's end refuses it, so a result never mixes two versions of the file.
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        let bytes = std::fs::read(&path).unwrap();
+        std::io::Write::write_all(&mut std::fs::OpenOptions::new().write(true).open(&path).unwrap(), &bytes).unwrap();
+        let error = stream.finish().unwrap_err();
+        assert!(error.to_string().contains("changed after it was checked"), "{error}");
+        // Same size, other frames: the stamp or the frame check catches it.
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        write(&[row(2.0, 1.0), row(1.0, 2.0)]);
+        let refused = match open(&index) {
+            Err(error) => error,
+            Ok(file) => DetectionStream::new(&index, &file, Features::Float32).frame(1).unwrap_err(),
+        };
+        assert!(refused.to_string().contains("changed after it was checked; run again"), "{refused}");
+        // With the stamp of the new file, the frame check still refuses the moved rows.
+        let stale = DetectionIndex { stamp: index_stamp(&path), ..index.clone() };
+        let file = open(&stale).unwrap();
+        let error = DetectionStream::new(&stale, &file, Features::Float32).frame(1).unwrap_err();
+        assert!(error.to_string().contains("changed after it was checked"), "{error}");
+        std::fs::write(&path, b"short").unwrap();
+        let truncated = DetectionIndex { stamp: index_stamp(&path), ..index };
+        let file = open(&truncated).unwrap();
+        let error = DetectionStream::new(&truncated, &file, Features::Float32).frame(1).unwrap_err();
+        assert!(error.to_string().contains("changed after it was checked"), "{error}");
+    }
+
+    fn index_stamp(path: &Path) -> Option<Stamp> {
+        let metadata = std::fs::metadata(path).unwrap();
+        Some((metadata.len(), metadata.modified().ok()))
+    }
+}

@@ -1,0 +1,282 @@
+//! The advisory lock of an output folder: `<dir>/.mottrack.lock`, locked (`flock`, through
+//! [`std::fs::File::try_lock`]) for as long as a command writes the folder and holding the
+//! writer's PID, so that a second command on the same folder fails at once with a message
+//! naming the holder instead of mixing its files with the first one's. The lock goes with
+//! the process (closed file, exit or kill); the lock file itself stays, hidden, and is
+//! skipped by every listing.
+
+use std::fs::{File, OpenOptions, TryLockError};
+use std::io::{Read, Seek, Write};
+use std::path::{Path, PathBuf};
+
+/// The lock file's name inside the locked folder.
+pub const LOCK_FILE: &str = ".mottrack.lock";
+
+/// The width of the holder record in the lock file.
+const RECORD_BYTES: usize = 64;
+
+/// A held folder lock; dropping it releases the lock.
+#[derive(Debug)]
+pub struct FolderLock {
+    /// The locked file (the lock lives as long as it is open).
+    file: File,
+    /// Its path.
+    pub path: PathBuf,
+    /// Whether this lock created the lock file.
+    created_file: bool,
+    /// The folders this lock created, deepest first.
+    created_folders: Vec<PathBuf>,
+}
+
+/// Why a folder could not be locked.
+#[derive(Debug, thiserror::Error)]
+pub enum LockError {
+    /// Another process holds the lock.
+    #[error(
+        "{} is in use by another mottrack command ({holder}; lock file {}): wait for it to finish, or choose another output folder",
+        dir.display(),
+        path.display()
+    )]
+    Held {
+        /// The folder.
+        dir: PathBuf,
+        /// The lock file.
+        path: PathBuf,
+        /// Who holds it, from the lock file ("pid 1234, mottrack run").
+        holder: String,
+    },
+    /// Something other than a regular file (a link, a folder, a FIFO) has the lock file's name.
+    #[error(
+        "{}: is {what}, not a regular file; mottrack's lock file must be one (a link is never followed): remove it",
+        path.display()
+    )]
+    NotAFile {
+        /// The lock file's path.
+        path: PathBuf,
+        /// What it is ("a link", "a folder", ...).
+        what: &'static str,
+    },
+    /// The folder or the lock file could not be created, opened or locked.
+    #[error("cannot {action} {}: {reason}", path.display())]
+    Io {
+        /// What was being done.
+        action: &'static str,
+        /// The path.
+        path: PathBuf,
+        /// The operating system's reason.
+        reason: std::io::Error,
+    },
+}
+
+/// Locks `dir` (created if missing) for `command` (a few words, e.g. "mottrack run"), or
+/// fails at once with [`LockError::Held`] naming the holder.
+pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
+    let io = |action: &'static str, path: &Path| {
+        let path = path.to_path_buf();
+        move |reason| LockError::Io { action, path, reason }
+    };
+    let created_folders: Vec<PathBuf> = dir
+        .ancestors()
+        .filter(|a| !a.as_os_str().is_empty())
+        .take_while(|a| std::fs::symlink_metadata(a).is_err())
+        .map(Path::to_path_buf)
+        .collect();
+    std::fs::create_dir_all(dir).map_err(io("create folder", dir))?;
+    let path = dir.join(LOCK_FILE);
+    let not_a_file = |what| LockError::NotAFile { path: path.clone(), what };
+    if let Ok(metadata) = std::fs::symlink_metadata(&path)
+        && !metadata.file_type().is_file()
+    {
+        return Err(not_a_file(what_is(&metadata.file_type())));
+    }
+    // Never through a link (O_NOFOLLOW), never blocking on a FIFO planted in between.
+    let open = |create_new: bool| {
+        let mut options = OpenOptions::new();
+        options.read(true).write(true);
+        if create_new {
+            options.create_new(true);
+        }
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::OpenOptionsExt;
+            options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
+        }
+        options.open(&path)
+    };
+    // A lock on a lock file that another command removed in between (a run that wrote
+    // nothing removes the lock file it made) would lock nothing: the path must still name
+    // the locked file, else it is opened again.
+    let mut attempts = 0;
+    let (mut file, created_file) = loop {
+        if attempts > 0 {
+            // The other command may have removed the folder too, when it was empty.
+            std::fs::create_dir_all(dir).map_err(io("create folder", dir))?;
+        }
+        let (mut file, created_file) = match open(true) {
+            Ok(file) => (file, true),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => match open(false) {
+                Ok(file) => (file, false),
+                Err(e) if e.raw_os_error() == Some(libc::ELOOP) => return Err(not_a_file("a link")),
+                Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
+            },
+            Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
+        };
+        match file.metadata() {
+            Ok(metadata) if metadata.is_file() => {}
+            Ok(metadata) => return Err(not_a_file(what_is(&metadata.file_type()))),
+            Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
+        }
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(TryLockError::WouldBlock) => {
+                // The holder writes its record right after locking: give it a moment.
+                let mut holder = String::new();
+                for _ in 0..50 {
+                    let mut text = String::new();
+                    let _ = file.rewind();
+                    let _ = file.read_to_string(&mut text);
+                    holder = mottrack_core::error::excerpt(text.lines().next().map(str::trim).unwrap_or_default());
+                    if !holder.is_empty() {
+                        break;
+                    }
+                    std::thread::sleep(std::time::Duration::from_millis(10));
+                }
+                if holder.is_empty() {
+                    holder = "holder unknown".to_string();
+                }
+                return Err(LockError::Held { dir: dir.to_path_buf(), path, holder });
+            }
+            Err(TryLockError::Error(reason)) => return Err(LockError::Io { action: "lock", path, reason }),
+        }
+        attempts += 1;
+        if same_file(&file, &path) || attempts >= 20 {
+            break (file, created_file);
+        }
+    };
+    // One write of a fixed-width record over the previous one: a reader sees a whole record.
+    let mut record = format!("pid {}, {command}", std::process::id());
+    while record.len() < RECORD_BYTES - 1 {
+        record.push(' ');
+    }
+    record.push('\n');
+    file.rewind().map_err(io("write", &path))?;
+    file.write_all(record.as_bytes()).map_err(io("write", &path))?;
+    file.set_len(record.len() as u64).map_err(io("write", &path))?;
+    Ok(FolderLock { file, path, created_file, created_folders })
+}
+
+/// Whether `path` (not followed) is the file `file` has open.
+fn same_file(file: &File, path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    match (file.metadata(), std::fs::symlink_metadata(path)) {
+        (Ok(open), Ok(named)) => open.dev() == named.dev() && open.ino() == named.ino(),
+        _ => false,
+    }
+}
+
+fn what_is(file_type: &std::fs::FileType) -> &'static str {
+    if file_type.is_symlink() {
+        "a link"
+    } else if file_type.is_dir() {
+        "a folder"
+    } else {
+        "a special file"
+    }
+}
+
+impl FolderLock {
+    /// For a command that wrote nothing: removes the lock file if this lock created it, then
+    /// the folders it created that are empty, so that nothing is left where nothing was
+    /// written. The lock itself is held until the value is dropped.
+    pub fn remove_if_unused(&self) {
+        if self.created_file && std::fs::symlink_metadata(&self.path).is_ok_and(|m| m.file_type().is_file()) {
+            let _ = std::fs::remove_file(&self.path);
+        }
+        for folder in &self.created_folders {
+            if std::fs::remove_dir(folder).is_err() {
+                break;
+            }
+        }
+    }
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        let _ = self.file.unlock();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lock_file_removed_or_replaced_under_an_open_handle_is_not_the_same_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join(LOCK_FILE);
+        std::fs::write(&path, "x").unwrap();
+        let file = File::open(&path).unwrap();
+        assert!(same_file(&file, &path));
+        std::fs::remove_file(&path).unwrap();
+        assert!(!same_file(&file, &path), "removed");
+        std::fs::write(&path, "y").unwrap();
+        assert!(!same_file(&file, &path), "replaced by another file");
+        // A lock whose file was removed while held does not keep the next one out, and the
+        // next one's file is the one at the path (a third is refused).
+        let first = lock_folder(dir.path(), "first").unwrap();
+        std::fs::remove_file(&path).unwrap();
+        drop(first);
+        let second = lock_folder(dir.path(), "second").unwrap();
+        assert!(same_file(&second.file, &path));
+        assert!(matches!(lock_folder(dir.path(), "third"), Err(LockError::Held { .. })));
+    }
+
+    #[test]
+    fn a_second_lock_names_the_holder_until_the_first_is_dropped() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let first = lock_folder(&out, "mottrack run").unwrap();
+        let error = lock_folder(&out, "mottrack run").unwrap_err().to_string();
+        assert!(error.contains(&format!("pid {}, mottrack run", std::process::id())), "{error}");
+        assert!(error.contains("is in use by another mottrack command"), "{error}");
+        drop(first);
+        lock_folder(&out, "mottrack run").unwrap();
+    }
+
+    #[test]
+    fn a_lock_file_that_is_a_link_or_not_a_file_is_refused_and_never_followed() {
+        let dir = tempfile::tempdir().unwrap();
+        let precious = dir.path().join("precious.txt");
+        std::fs::write(&precious, "precious").unwrap();
+        let out = dir.path().join("out");
+        std::fs::create_dir_all(&out).unwrap();
+        std::os::unix::fs::symlink("../precious.txt", out.join(LOCK_FILE)).unwrap();
+        let error = lock_folder(&out, "mottrack run").unwrap_err().to_string();
+        assert!(error.contains("not a regular file"), "{error}");
+        assert_eq!(std::fs::read_to_string(&precious).unwrap(), "precious");
+        std::fs::remove_file(out.join(LOCK_FILE)).unwrap();
+        std::fs::create_dir(out.join(LOCK_FILE)).unwrap();
+        let error = lock_folder(&out, "mottrack run").unwrap_err().to_string();
+        assert!(error.contains("not a regular file"), "{error}");
+    }
+
+    #[test]
+    fn an_unused_lock_removes_what_it_created() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("a/b");
+        let lock = lock_folder(&out, "mottrack run").unwrap();
+        lock.remove_if_unused();
+        drop(lock);
+        assert!(!dir.path().join("a").exists());
+        // An existing folder stays, and so does a lock file that was there.
+        std::fs::create_dir_all(&out).unwrap();
+        let lock = lock_folder(&out, "mottrack run").unwrap();
+        lock.remove_if_unused();
+        drop(lock);
+        assert!(out.is_dir() && !out.join(LOCK_FILE).exists());
+        drop(lock_folder(&out, "mottrack run").unwrap());
+        let lock = lock_folder(&out, "mottrack run").unwrap();
+        lock.remove_if_unused();
+        assert!(out.join(LOCK_FILE).is_file());
+    }
+}

@@ -1,0 +1,515 @@
+//! The one way to find sequences and their detection files.
+//!
+//! A data root (`--data DIR`, default `data/`, or `MOTTRACK_DATA`) holds the layout that the
+//! MOTChallenge downloads unpack to, and Deep SORT's detection folders:
+//!
+//! ```text
+//! <data>/MOT16/train/MOT16-02/{seqinfo.ini,gt/gt.txt,det/det.txt}   (also MOT15, MOT17, MOT20)
+//! <data>/MOT16/test/MOT16-01/...
+//! <data>/detections/MOT16_train/MOT16-02.npy                        (or MOT16_POI_train)
+//! <data>/synth/train/SYNTH-01/...  and  <data>/synth/detections/SYNTH-01.npy   (bundled)
+//! ```
+//!
+//! Every folder of the data root with a `train/` or `test/` subfolder is a benchmark folder
+//! (matched case-insensitively); a sequence name alone finds its benchmark and split, and a
+//! name that is the start of others (`MOT17-09`) means all of them (`MOT17-09-DPM`, `-FRCNN`,
+//! `-SDP`). An explicit split folder (`--mot-dir`) is the other way in ([`split_folder`]).
+
+use mottrack_core::error::InputError;
+use crate::mot::benchmark::{Benchmark, Split};
+use crate::mot::seqinfo::SeqInfo;
+use crate::mot::suggest::{did_you_mean, nearest};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// The name of the data root's folder of Deep SORT detection folders.
+pub const DETECTIONS_FOLDER: &str = "detections";
+/// The benchmark folder run when nothing is chosen: the bundled synthetic benchmark.
+pub const BUNDLED: &str = "synth";
+/// The README section that says how to get MOTChallenge data and feature files.
+pub const README_DATA_SECTION: &str = "README, \"Getting MOT16/MOT17 and the Deep SORT detection files\"";
+
+/// A sequence folder and its `seqinfo.ini`.
+#[derive(Debug, Clone)]
+pub struct Sequence {
+    /// The folder name (used for file names such as `<SEQ>.txt` and `<SEQ>.npy`).
+    pub name: String,
+    /// The sequence folder.
+    pub dir: PathBuf,
+    /// Its `seqinfo.ini`.
+    pub info: SeqInfo,
+    /// The benchmark folder it was found in (`MOT16`, `synth`), when known.
+    pub benchmark_folder: Option<String>,
+    /// Its split, when known.
+    pub split: Option<Split>,
+}
+
+impl Sequence {
+    /// Whether the sequence has ground truth (`gt/gt.txt`).
+    pub fn has_gt(&self) -> bool {
+        self.dir.join("gt").join("gt.txt").is_file()
+    }
+
+    /// The official benchmark of the sequence: from its folder, else from its name.
+    pub fn benchmark(&self) -> Option<Benchmark> {
+        self.benchmark_folder.as_deref().and_then(Benchmark::from_name).or_else(|| Benchmark::of_sequence(&self.name))
+    }
+}
+
+/// Why a sequence or benchmark was not found. Each names the path it stopped at and, where
+/// it can, the fix.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum CatalogError {
+    /// A sequence name that is not a plain folder name.
+    #[error("sequence {0:?}: {reason}", reason = sequence_name(.0).err().unwrap_or_default())]
+    BadName(String),
+    /// The data root does not exist.
+    #[error(
+        "the data root {} does not exist: pass --data DIR (or set MOTTRACK_DATA), or --mot-dir for a split folder",
+        .0.display()
+    )]
+    NoDataRoot(PathBuf),
+    /// No benchmark folder of that name.
+    #[error("no benchmark {name} in the data root {}: expected {}{}", root.display(), root.join(name).join("train").display(), found_list(found))]
+    UnknownBenchmark {
+        /// The name asked for.
+        name: String,
+        /// The data root.
+        root: PathBuf,
+        /// The benchmark folders that exist.
+        found: Vec<String>,
+    },
+    /// The benchmark has no folder for that split.
+    #[error("{} does not exist (the {benchmark} download unpacks to {benchmark}/train and {benchmark}/test)", dir.display())]
+    NoSplit {
+        /// The benchmark folder name.
+        benchmark: String,
+        /// The missing split folder.
+        dir: PathBuf,
+    },
+    /// A sequence name found nowhere.
+    #[error("sequence {name} not found in {}{}{}", looked_in.display(), official_note(name), did_you_mean(suggestions))]
+    UnknownSequence {
+        /// The name asked for.
+        name: String,
+        /// The folder (split folder or data root) searched.
+        looked_in: PathBuf,
+        /// Nearest existing names.
+        suggestions: Vec<String>,
+    },
+    /// A folder that holds no sequence folders.
+    #[error("{} holds no sequence folders (with a seqinfo.ini){}", dir.display(), one_level_down(below))]
+    NoSequences {
+        /// The folder.
+        dir: PathBuf,
+        /// Split folders one level down (`MOT16/train`) when the parent was given.
+        below: Vec<PathBuf>,
+    },
+    /// A sequence folder without a `seqinfo.ini`.
+    #[error("{}: missing (every sequence folder needs its seqinfo.ini)", .0.display())]
+    NoSeqInfo(PathBuf),
+    /// An unreadable or invalid `seqinfo.ini`.
+    #[error(transparent)]
+    Input(#[from] InputError),
+}
+
+fn found_list(found: &[String]) -> String {
+    if found.is_empty() {
+        " (the data root holds no benchmark folder)".into()
+    } else {
+        format!("; it holds {}", found.join(", "))
+    }
+}
+
+fn official_note(name: &str) -> String {
+    match Benchmark::of_sequence(name).and_then(|b| b.split_of(name).map(|s| (b, s))) {
+        Some((benchmark, split)) => {
+            format!(" ({name} is a {benchmark} {split} sequence: unpack the {benchmark} download there)")
+        }
+        None => String::new(),
+    }
+}
+
+fn one_level_down(below: &[PathBuf]) -> String {
+    if below.is_empty() {
+        return String::new();
+    }
+    let names: Vec<String> = below.iter().map(|p| p.display().to_string()).collect();
+    format!("; did you mean {}?", names.join(" or "))
+}
+
+/// The longest sequence name accepted (a folder name on every common file system).
+pub const MAX_NAME_BYTES: usize = 230;
+
+/// A sequence name as given (`--seq`), checked to be a plain folder name under the split
+/// folder: `./S` and `S/` mean `S`; empty names, `.`, `..`, paths (`a/b`, `/abs/S`,
+/// `../e/S`), hidden names (`.S`, which listings skip), control characters (NUL, newline)
+/// and names over [`MAX_NAME_BYTES`] bytes are refused with the reason. The clap value parser
+/// of every `--seq`.
+pub fn sequence_name(text: &str) -> Result<String, String> {
+    let plain = "a sequence is a plain folder name found under the split folder";
+    if text.starts_with('/') {
+        return Err(format!("{plain}, not an absolute path"));
+    }
+    let mut name = text.trim_end_matches('/');
+    while let Some(rest) = name.strip_prefix("./") {
+        name = rest.trim_start_matches('/');
+    }
+    if name.is_empty() {
+        return Err(format!("{plain}; this one is empty"));
+    }
+    if name.chars().any(char::is_control) {
+        return Err(format!("{plain}; this one holds a control character (NUL, newline, ...)"));
+    }
+    if name.contains(['/', '\\']) || name == "." || name == ".." {
+        return Err(format!("{plain}, not a path"));
+    }
+    if name.starts_with('.') {
+        return Err(format!("{plain}; names starting with '.' are hidden and skipped"));
+    }
+    if name.len() > MAX_NAME_BYTES {
+        return Err(format!("{plain}; this one has {} bytes (at most {MAX_NAME_BYTES})", name.len()));
+    }
+    Ok(name.to_string())
+}
+
+/// The data root.
+#[derive(Debug, Clone)]
+pub struct DataRoot {
+    /// Its folder.
+    pub dir: PathBuf,
+}
+
+impl DataRoot {
+    /// The data root at `dir`.
+    pub fn new(dir: impl Into<PathBuf>) -> Self {
+        Self { dir: dir.into() }
+    }
+
+    /// Its benchmark folders (folders with a `train/` or `test/` subfolder), sorted.
+    pub fn benchmarks(&self) -> Vec<String> {
+        let mut names: Vec<String> = subfolders(&self.dir)
+            .into_iter()
+            .filter(|(name, path)| {
+                name != DETECTIONS_FOLDER && Split::ALL.iter().any(|s| path.join(s.folder()).is_dir())
+            })
+            .map(|(name, _)| name)
+            .collect();
+        names.sort();
+        names
+    }
+
+    /// The folder name of benchmark `name` as spelled on disk (case-insensitive match).
+    pub fn benchmark(&self, name: &str) -> Result<String, CatalogError> {
+        if !self.dir.is_dir() {
+            return Err(CatalogError::NoDataRoot(self.dir.clone()));
+        }
+        let found = self.benchmarks();
+        found.iter().find(|f| f.eq_ignore_ascii_case(name)).cloned().ok_or_else(|| CatalogError::UnknownBenchmark {
+            name: Benchmark::from_name(name).map_or_else(|| name.to_string(), |b| b.name().to_string()),
+            root: self.dir.clone(),
+            found,
+        })
+    }
+
+    /// Every sequence of a benchmark's split.
+    pub fn split(&self, benchmark: &str, split: Split) -> Result<Vec<Sequence>, CatalogError> {
+        let folder = self.benchmark(benchmark)?;
+        let dir = self.dir.join(&folder).join(split.folder());
+        if !dir.is_dir() {
+            return Err(CatalogError::NoSplit { benchmark: folder, dir });
+        }
+        let (sequences, problems) = split_folder(&dir, &[]);
+        if let Some(problem) = problems.into_iter().next() {
+            return Err(problem);
+        }
+        Ok(sequences
+            .into_iter()
+            .map(|s| Sequence { benchmark_folder: Some(folder.clone()), split: Some(split), ..s })
+            .collect())
+    }
+
+    /// The sequences a name means: the folder of that name in any benchmark split, or, when
+    /// there is none, every sequence whose name starts with `name-` (`MOT17-09`).
+    pub fn find(&self, name: &str) -> Result<Vec<Sequence>, CatalogError> {
+        let name = &sequence_name(name).map_err(|_| CatalogError::BadName(name.to_string()))?;
+        if !self.dir.is_dir() {
+            return Err(CatalogError::NoDataRoot(self.dir.clone()));
+        }
+        let mut all: Vec<(String, Split, String, PathBuf)> = Vec::new();
+        for benchmark in self.benchmarks() {
+            for split in Split::ALL {
+                for (sequence, path) in subfolders(&self.dir.join(&benchmark).join(split.folder())) {
+                    all.push((benchmark.clone(), split, sequence, path));
+                }
+            }
+        }
+        let exact: Vec<_> = all.iter().filter(|(_, _, s, _)| s == name).collect();
+        let chosen: Vec<_> = if exact.is_empty() {
+            let prefix = format!("{name}-");
+            all.iter().filter(|(_, _, s, _)| s.starts_with(&prefix)).collect()
+        } else {
+            exact
+        };
+        if chosen.is_empty() {
+            return Err(CatalogError::UnknownSequence {
+                name: name.to_string(),
+                looked_in: self.dir.clone(),
+                suggestions: nearest(name, all.iter().map(|(_, _, s, _)| s.as_str())),
+            });
+        }
+        chosen
+            .into_iter()
+            .map(|(benchmark, split, sequence, path)| {
+                Ok(Sequence {
+                    name: sequence.clone(),
+                    dir: path.clone(),
+                    info: read_info(path)?,
+                    benchmark_folder: Some(benchmark.clone()),
+                    split: Some(*split),
+                })
+            })
+            .collect()
+    }
+
+    /// Where the Deep SORT feature file of `sequence` may be, preferred first:
+    /// `<data>/detections/<BENCH>_<split>/<SEQ>.npy` (and `<BENCH>_POI_<split>` for MOT16/17;
+    /// for a sequence found through `--mot-dir`, also under the data root that folder lies
+    /// in), then the benchmark folder's own `detections/<SEQ>.npy` (the bundled layout).
+    pub fn feature_candidates(&self, sequence: &Sequence) -> Vec<PathBuf> {
+        let file = format!("{}.npy", sequence.name);
+        let mut candidates = Vec::new();
+        let benchmark_dir = sequence.dir.parent().and_then(Path::parent);
+        let mut roots = vec![self.dir.clone()];
+        if let Some(implied) = benchmark_dir.and_then(Path::parent)
+            && sequence.split.is_some()
+            && !same_folder(implied, &self.dir)
+        {
+            roots.push(implied.to_path_buf());
+        }
+        let benchmark =
+            sequence.benchmark_folder.clone().or_else(|| sequence.benchmark().map(|b| b.name().to_string()));
+        if let (Some(folder), Some(split)) = (&benchmark, sequence.split) {
+            let folders = match Benchmark::from_name(folder) {
+                Some(official) => official.detection_folders(split),
+                None => vec![format!("{folder}_{split}")],
+            };
+            for root in &roots {
+                for name in &folders {
+                    candidates.push(root.join(DETECTIONS_FOLDER).join(name).join(&file));
+                }
+            }
+        }
+        if let Some(benchmark_dir) = benchmark_dir {
+            candidates.push(benchmark_dir.join(DETECTIONS_FOLDER).join(&file));
+        }
+        candidates.dedup();
+        candidates
+    }
+}
+
+/// The sequences of a split folder: those in `names` (in that order, duplicates dropped) or,
+/// when `names` is empty, every subfolder with a `seqinfo.ini` in name order. Every problem
+/// is returned (unknown names with the nearest existing ones, missing or invalid
+/// `seqinfo.ini`), not just the first. The split and benchmark are taken from the folder
+/// names when they tell (`.../MOT16/train`).
+pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<CatalogError>) {
+    let mut problems = Vec::new();
+    let split = dir.file_name().and_then(|n| n.to_str()).and_then(|n| n.parse::<Split>().ok());
+    let benchmark_folder =
+        split.and(dir.parent()).and_then(|p| p.file_name()).map(|n| n.to_string_lossy().into_owned());
+    let existing = subfolders(dir);
+    if !dir.is_dir() {
+        let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let siblings = subfolders(parent);
+        let wanted = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        return (
+            Vec::new(),
+            vec![CatalogError::UnknownSequence {
+                name: format!("folder {wanted}"),
+                looked_in: parent.to_path_buf(),
+                suggestions: nearest(&wanted, siblings.iter().map(|(n, _)| n.as_str()))
+                    .into_iter()
+                    .map(|n| parent.join(n).display().to_string())
+                    .collect(),
+            }],
+        );
+    }
+    let chosen: Vec<(String, PathBuf)> = if names.is_empty() {
+        // A folder whose name is not a valid sequence name (see [`odd_folders`]) is skipped.
+        let with_info: Vec<(String, PathBuf)> = existing
+            .iter()
+            .filter(|(name, p)| p.join("seqinfo.ini").is_file() && sequence_name(name).is_ok_and(|n| n == *name))
+            .cloned()
+            .collect();
+        if with_info.is_empty() {
+            let below = Split::ALL.iter().map(|s| dir.join(s.folder())).filter(|p| p.is_dir()).collect();
+            return (Vec::new(), vec![CatalogError::NoSequences { dir: dir.to_path_buf(), below }]);
+        }
+        with_info
+    } else {
+        let mut chosen: Vec<(String, PathBuf)> = Vec::new();
+        for given in names {
+            let Ok(name) = &sequence_name(given) else {
+                problems.push(CatalogError::BadName(given.clone()));
+                continue;
+            };
+            if chosen.iter().any(|(n, _)| n == name) {
+                continue;
+            }
+            let path = dir.join(name);
+            if path.is_dir() {
+                chosen.push((name.clone(), path));
+                continue;
+            }
+            let prefix = format!("{name}-");
+            let expanded: Vec<&(String, PathBuf)> = existing
+                .iter()
+                .filter(|(n, _)| n.starts_with(&prefix) && sequence_name(n).is_ok_and(|valid| valid == *n))
+                .collect();
+            if expanded.is_empty() {
+                problems.push(CatalogError::UnknownSequence {
+                    name: name.clone(),
+                    looked_in: dir.to_path_buf(),
+                    suggestions: nearest(name, existing.iter().map(|(n, _)| n.as_str())),
+                });
+            }
+            for found in expanded {
+                if !chosen.iter().any(|(n, _)| n == &found.0) {
+                    chosen.push(found.clone());
+                }
+            }
+        }
+        chosen
+    };
+    let mut sequences = Vec::new();
+    for (name, path) in chosen {
+        match read_info(&path) {
+            Ok(info) => {
+                sequences.push(Sequence { name, dir: path, info, benchmark_folder: benchmark_folder.clone(), split })
+            }
+            Err(problem) => problems.push(problem),
+        }
+    }
+    (sequences, problems)
+}
+
+fn same_folder(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
+
+fn read_info(dir: &Path) -> Result<SeqInfo, CatalogError> {
+    let path = dir.join("seqinfo.ini");
+    if !path.is_file() {
+        return Err(CatalogError::NoSeqInfo(path));
+    }
+    Ok(SeqInfo::read(dir)?)
+}
+
+/// The folders of the split folder `dir` that hold a `seqinfo.ini` but whose names are not
+/// valid sequence names ([`sequence_name`]), with the reason: listing a split skips them.
+pub fn odd_folders(dir: &Path) -> Vec<(String, String)> {
+    subfolders(dir)
+        .into_iter()
+        .filter(|(_, path)| path.join("seqinfo.ini").is_file())
+        .filter_map(|(name, _)| match sequence_name(&name) {
+            Ok(valid) if valid == name => None,
+            Ok(_) => Some((name, "not a plain folder name".to_string())),
+            Err(reason) => Some((name, reason)),
+        })
+        .collect()
+}
+
+/// Sorted (name, path) of the subfolders of `dir` (hidden ones skipped; none if unreadable).
+pub fn subfolders(dir: &Path) -> Vec<(String, PathBuf)> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return Vec::new() };
+    let mut found: Vec<(String, PathBuf)> = entries
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().is_dir())
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
+        .filter(|(name, _)| !name.starts_with('.'))
+        .collect();
+    found.sort();
+    found
+}
+
+impl fmt::Display for Sequence {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (&self.benchmark_folder, self.split) {
+            (Some(benchmark), Some(split)) => write!(f, "{benchmark}/{split}/{}", self.name),
+            _ => f.write_str(&self.name),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sequence(root: &Path, relative: &str) {
+        let dir = root.join(relative);
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
+    }
+
+    #[test]
+    fn a_name_finds_its_benchmark_split_and_detector_versions() {
+        let temp = tempfile::tempdir().unwrap();
+        let root = temp.path();
+        sequence(root, "MOT16/train/MOT16-02");
+        sequence(root, "MOT16/test/MOT16-01");
+        for detector in ["DPM", "FRCNN", "SDP"] {
+            sequence(root, &format!("MOT17/train/MOT17-09-{detector}"));
+        }
+        let data = DataRoot::new(root);
+        assert_eq!(data.benchmarks(), ["MOT16", "MOT17"]);
+        let found = data.find("MOT16-02").unwrap();
+        assert_eq!((found[0].split, found[0].benchmark_folder.as_deref()), (Some(Split::Train), Some("MOT16")));
+        assert_eq!(data.find("MOT16-01").unwrap()[0].split, Some(Split::Test));
+        let names: Vec<String> = data.find("MOT17-09").unwrap().into_iter().map(|s| s.name).collect();
+        assert_eq!(names, ["MOT17-09-DPM", "MOT17-09-FRCNN", "MOT17-09-SDP"]);
+        let error = data.find("MOT16-2").unwrap_err().to_string();
+        assert!(error.contains("did you mean MOT16-02"), "{error}");
+        assert_eq!(data.split("mot16", Split::Train).unwrap().len(), 1);
+        let candidates = data.feature_candidates(&found[0]);
+        assert_eq!(candidates[0], root.join("detections/MOT16_train/MOT16-02.npy"));
+        assert_eq!(candidates[1], root.join("detections/MOT16_POI_train/MOT16-02.npy"));
+        let error = data.benchmark("MOT20").unwrap_err().to_string();
+        assert!(error.contains("it holds MOT16, MOT17"), "{error}");
+    }
+
+    #[test]
+    fn a_parent_of_split_folders_points_one_level_down() {
+        let temp = tempfile::tempdir().unwrap();
+        sequence(temp.path(), "MOT16/train/MOT16-02");
+        let (_, problems) = split_folder(&temp.path().join("MOT16"), &[]);
+        let message = problems[0].to_string();
+        assert!(message.contains("did you mean") && message.contains("MOT16/train"), "{message}");
+        let (found, problems) = split_folder(&temp.path().join("MOT16/train"), &["MOT16-02".into(), "X".into()]);
+        assert_eq!(found.len(), 1);
+        assert_eq!(problems.len(), 1);
+        assert_eq!(found[0].benchmark_folder.as_deref(), Some("MOT16"));
+    }
+
+    #[test]
+    fn a_name_leaves_room_for_its_temporary_file_name() {
+        assert!(sequence_name(&"a".repeat(230)).is_ok());
+        assert!(sequence_name(&"a".repeat(231)).unwrap_err().contains("at most 230"));
+        // `.<SEQ>.txt.tmp<PID>` of the longest name fits NAME_MAX (255).
+        assert!(format!(".{}.txt.tmp{}", "a".repeat(230), u32::MAX).len() <= 255);
+    }
+
+    #[test]
+    fn odd_folder_names_in_a_split_folder_are_skipped() {
+        let temp = tempfile::tempdir().unwrap();
+        sequence(temp.path(), "train/S-01");
+        sequence(temp.path(), "train/bad\nname");
+        let (found, problems) = split_folder(&temp.path().join("train"), &[]);
+        assert!(problems.is_empty(), "{problems:?}");
+        assert_eq!(found.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(), ["S-01"]);
+        assert_eq!(odd_folders(&temp.path().join("train")).len(), 1);
+    }
+}

@@ -1,0 +1,80 @@
+//! ByteTrack's track lists at the end of a step (`BYTETracker.update`'s last part): the
+//! tracker's track list is kept as the reference's `[tracked..., lost...]`, which decides
+//! the row order of later cost matrices and of the output.
+//!
+//! - tracked = the previous tracked list still tracked, then this step's births, then the
+//!   lost tracks re-found (`joint_stracks(joint_stracks(tracked, activated), refind)`);
+//! - lost = the previous lost list not re-found, then the tracks lost in this step, without
+//!   the tracks already listed as removed (`sub_stracks(..., removed_stracks)` is taken
+//!   before this step's removals are listed, so a lost track removed now lingers one step);
+//! - lost tracks not updated for more than `max_time_lost` steps are removed;
+//! - of a tracked and a lost track with `1 - IoU < duplicate_distance` (+1 pixel IoU), the
+//!   one tracked for fewer steps goes (the tracked one on a tie).
+
+use crate::stages::box_costs::iou_plus_one;
+use crate::track::{ByteStatus, Track};
+
+/// Applies the end-of-step rules to `tracks` (the previous lists in order, births appended).
+pub fn end_step(tracks: &mut Vec<Track>, step: u64, max_time_lost: u64, duplicate_distance: f64) {
+    let mut removed_now = Vec::new();
+    for (k, track) in tracks.iter_mut().enumerate() {
+        if track.byte.in_lost_list && step - track.byte.last_step > max_time_lost {
+            track.byte.status = ByteStatus::Removed;
+            removed_now.push(k);
+        }
+    }
+    let born = |t: &Track| t.byte.start_step == step && !t.byte.in_lost_list;
+    let tracked_now = |t: &Track| t.byte.status == ByteStatus::Tracked;
+    let indices = 0..tracks.len();
+    let mut tracked: Vec<usize> = Vec::with_capacity(tracks.len());
+    tracked.extend(
+        indices.clone().filter(|&k| !tracks[k].byte.in_lost_list && !born(&tracks[k]) && tracked_now(&tracks[k])),
+    );
+    tracked.extend(indices.clone().filter(|&k| born(&tracks[k])));
+    tracked.extend(indices.clone().filter(|&k| tracks[k].byte.in_lost_list && tracked_now(&tracks[k])));
+    let mut lost: Vec<usize> = Vec::new();
+    let listed = |t: &Track| t.byte.listed_removed;
+    lost.extend(
+        indices.clone().filter(|&k| tracks[k].byte.in_lost_list && !tracked_now(&tracks[k]) && !listed(&tracks[k])),
+    );
+    lost.extend(indices.filter(|&k| {
+        let t = &tracks[k];
+        !t.byte.in_lost_list && !born(t) && t.byte.status == ByteStatus::Lost && !listed(t)
+    }));
+    for k in removed_now {
+        tracks[k].byte.listed_removed = true;
+    }
+
+    // remove_duplicate_stracks.
+    let mut drop_tracked = vec![false; tracked.len()];
+    let mut drop_lost = vec![false; lost.len()];
+    if !lost.is_empty() {
+        let lost_boxes: Vec<_> = lost.iter().map(|&k| tracks[k].motion.corners()).collect();
+        for (p, &a) in tracked.iter().enumerate() {
+            let ta = &tracks[a];
+            let box_a = ta.motion.corners();
+            for (q, &b) in lost.iter().enumerate() {
+                if 1.0 - iou_plus_one(&box_a, &lost_boxes[q]) < duplicate_distance {
+                    let tb = &tracks[b];
+                    let time_p = ta.byte.last_step as i64 - ta.byte.start_step as i64;
+                    let time_q = tb.byte.last_step as i64 - tb.byte.start_step as i64;
+                    if time_p > time_q {
+                        drop_lost[q] = true;
+                    } else {
+                        drop_tracked[p] = true;
+                    }
+                }
+            }
+        }
+    }
+
+    let mut slots: Vec<Option<Track>> = tracks.drain(..).map(Some).collect();
+    for (list, drop, in_lost) in [(&tracked, &drop_tracked, false), (&lost, &drop_lost, true)] {
+        for (&k, &dropped) in list.iter().zip(drop.iter()) {
+            if !dropped && let Some(mut track) = slots[k].take() {
+                track.byte.in_lost_list = in_lost;
+                tracks.push(track);
+            }
+        }
+    }
+}

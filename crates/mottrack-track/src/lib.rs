@@ -1,0 +1,80 @@
+//! The tracker, as data: one [`tracker::Tracker`] assembled from parts that its
+//! [`config::TrackerConfig`] (a `configs/*.toml` file) chooses.
+//!
+//! # The frame loop ([`tracker::Tracker::step`])
+//!
+//! 1. [`preprocess`] selects the frame's detections (confidence, height, NMS order); the
+//!    [`sequence`] runner turns them into [`detection::Detection`]s.
+//! 2. Every live track is predicted by its motion model ([`motion`]); every stage's
+//!    `begin_frame` hook runs (the memory predicts its parked tracks and forgets old ones).
+//! 3. The association stages ([`stages`]) run in config order on one
+//!    [`stages::Association`] (matches, unmatched tracks, unmatched detections, in the
+//!    exact orders the references produce); each stage owns its rule and solver
+//!    ([`matching`]: gated min-cost matching with scipy's tie-breaking, the cascade).
+//! 4. Matched tracks are updated (motion, appearance) and the [`lifecycle`] rule confirms
+//!    them; unmatched tracks are offered to the stages' `track_missed` hook, then the
+//!    lifecycle marks them missed (and may delete them); every unmatched detection starts a
+//!    tentative track with the next id.
+//! 5. Deleted tracks are offered to the stages (`track_deleted`: the memory parks them),
+//!    then dropped; confirmed tracks end the frame in their appearance state
+//!    ([`appearance`]: Deep SORT's gallery takes the pending features).
+//! 6. The [`output`] rule picks the rows written.
+//!
+//! # Parts
+//!
+//! - `[motion]` → [`motion::MotionModel`] / [`motion::Motion`] (Deep SORT's xyah Kalman
+//!   filter, StrongSORT's NSA variant);
+//! - `[appearance]` → [`appearance::TrackAppearance`] (none, Deep SORT's float32 gallery,
+//!   StrongSORT's float64 EMA); only kept when some stage compares appearance
+//!   ([`config::TrackerConfig::needs_features`]);
+//! - `[[stages]]` → `Vec<Box<dyn stages::Stage>>` built by [`stages::build`];
+//! - `[lifecycle]` → [`lifecycle::Lifecycle`]; `[output]` → [`output::frame_rows`] and the
+//!   number format of [`sequence::format_rows`].
+//!
+//! To add a tracker family: add its parts (a motion model file under `motion/`, stage files
+//! under `stages/`, lifecycle/output variants) and the config enum variants that select
+//! them, then write its `configs/<name>.toml` and list it in [`config::BUILT_IN`].
+//!
+//! # The peer trackers as configs (peers.md)
+//!
+//! - SORT (`configs/sort.toml`): `[appearance] kind = "none"`; detections in file order,
+//!   unfiltered; motion `xysr` (filterpy's `[x, y, s, r]` filter, tracks with a NaN
+//!   prediction dropped); one `sort-iou` stage (one-to-one shortcut, lapjv,
+//!   `iou < threshold` rejection); lifecycle `sort` (`hit_streak >= min_hits` or the first
+//!   `min_hits` steps confirm for the frame, `time_since_update > max_age` deletes); output
+//!   of tracks updated in the frame, in reversed track order.
+//! - OC-SORT (`configs/ocsort.toml`): SORT's parts with `score_above = 0.6`, empty frames
+//!   skipped, the `ocsort` motion model (ORU re-update and the observation record), a
+//!   `sort-iou` stage with `inertia` (VDC), the `ocr` stage on last observations, and
+//!   `box = "last-observation"`.
+//! - ByteTrack (`configs/bytetrack.toml`): detections with `score > 0.1` in file order,
+//!   empty frames skipped; motion `bytetrack` (Deep SORT's xyah filter measuring the corner
+//!   round trip); three `byte` stages (high-score detections against activated tracked and
+//!   lost tracks with the fused score, low-score ones against the remaining tracked ones,
+//!   the high-score leftovers against unconfirmed tracks); lifecycle `bytetrack` (births
+//!   with `score >= 0.7`, tracked/lost/removed states on [`track::ByteState`], the
+//!   reference's list order and duplicate removal in [`byte_lists`], only activated and lost
+//!   tracks predicted); output of activated tracked tracks through the box-size filter.
+//!
+//! Stage-local state (the memory's entries, an observation history) lives in the stage;
+//! per-track state that several parts read (hits, `time_since_update`, the motion state)
+//! lives in [`track::Track`].
+
+pub mod appearance;
+pub mod byte_lists;
+pub mod config;
+pub mod detection;
+pub mod lifecycle;
+pub mod matching;
+pub mod motion;
+pub mod output;
+pub mod preprocess;
+pub mod postprocess;
+pub mod pyset;
+pub mod sequence;
+pub mod stages;
+#[allow(clippy::module_inception)] // track::track::Track, one concept per file
+pub mod track;
+pub mod tracker;
+pub mod variant;
+pub mod variants;

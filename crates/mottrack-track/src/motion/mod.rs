@@ -1,0 +1,238 @@
+//! Motion models: how a track's box is predicted from frame to frame and corrected by a
+//! matched detection. The config's `[motion]` table picks one ([`MotionModel::new`]); every
+//! track holds its state as a [`Motion`].
+//!
+//! - `deepsort` ([`deepsort`]): Deep SORT's constant-velocity Kalman filter in
+//!   `(cx, cy, a, h)`, bit-identical to the reference;
+//! - `deepsort-nsa`: the same filter with StrongSORT's NSA update (measurement noise scaled
+//!   by `(1 - confidence)^2`; gating unchanged);
+//! - `bytetrack`: the same filter fed ByteTrack's corner round trip of each detection;
+//! - `xysr` ([`xysr`]): SORT's filterpy Kalman filter in `[x, y, s, r]`;
+//! - `ocsort` ([`ocsort`]): OC-SORT's: the xysr filter with observation-centric re-update
+//!   (ORU), plus the observation record (last observation, history, velocity direction).
+//!
+//! Adding a model: a file here with its state type, a [`Motion`] variant holding it, a
+//! [`MotionModel`] variant built from its [`MotionConfig`] variant, and the match arms below.
+
+pub mod deepsort;
+pub mod ocsort;
+pub mod xysr;
+
+use mottrack_core::geometry::{Tlwh, Xyah};
+use crate::config::MotionConfig;
+use crate::detection::Detection;
+use deepsort::KalmanState;
+use ocsort::OcSortTrack;
+use xysr::{Corners, XysrFilter, measurement};
+
+/// `[x1, y1, x2, y2]` of a box as SORT's family builds it from `tlwh`.
+#[inline]
+pub fn tlwh_corners(b: &Tlwh) -> Corners {
+    [b.x, b.y, b.x + b.w, b.y + b.h]
+}
+
+/// `tlwh` of `[x1, y1, x2, y2]`.
+#[inline]
+pub fn corners_tlwh(c: &Corners) -> Tlwh {
+    Tlwh::new(c[0], c[1], c[2] - c[0], c[3] - c[1])
+}
+
+/// A motion model chosen by the config (cheap to copy; shared by all tracks of a tracker).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MotionModel {
+    /// Deep SORT's xyah Kalman filter; `nsa` selects StrongSORT's confidence-scaled update,
+    /// `corners` ByteTrack's measurement (the corner round trip, [`corner_round_trip`]).
+    DeepSort {
+        /// NSA update.
+        nsa: bool,
+        /// Measure `[x1, y1, x2 - x1, y2 - y1]` rather than the detection's `tlwh`.
+        corners: bool,
+    },
+    /// SORT's xysr filter.
+    Xysr {
+        /// `r = w / (h + ratio_epsilon)`.
+        ratio_epsilon: f64,
+    },
+    /// OC-SORT's filter and observation record.
+    OcSort {
+        /// `r = w / (h + ratio_epsilon)`.
+        ratio_epsilon: f64,
+        /// Velocity from the observation `delta_t` ages back.
+        delta_t: u64,
+    },
+}
+
+impl MotionModel {
+    /// The model a config asks for.
+    pub fn new(config: &MotionConfig) -> Self {
+        match config {
+            MotionConfig::DeepSort {} => Self::DeepSort { nsa: false, corners: false },
+            MotionConfig::DeepSortNsa {} => Self::DeepSort { nsa: true, corners: false },
+            MotionConfig::ByteTrack {} => Self::DeepSort { nsa: false, corners: true },
+            MotionConfig::Xysr { ratio_epsilon } => Self::Xysr { ratio_epsilon: *ratio_epsilon },
+            MotionConfig::OcSort { ratio_epsilon, delta_t } => {
+                Self::OcSort { ratio_epsilon: *ratio_epsilon, delta_t: *delta_t }
+            }
+        }
+    }
+
+    /// The state of a new track started by `detection`.
+    pub fn initiate(&self, detection: &Detection<'_>) -> Motion {
+        match *self {
+            Self::DeepSort { nsa, corners: false } => {
+                Motion::Kalman { filter: KalmanState::initiate(&detection.xyah), nsa, corners: false }
+            }
+            Self::DeepSort { nsa, corners: true } => Motion::Kalman {
+                filter: KalmanState::initiate(&corner_round_trip(&detection.tlwh).to_xyah()),
+                nsa,
+                corners: true,
+            },
+            Self::Xysr { ratio_epsilon } => Motion::Xysr {
+                filter: XysrFilter::new(&measurement(&tlwh_corners(&detection.tlwh), ratio_epsilon)),
+                ratio_epsilon,
+            },
+            Self::OcSort { ratio_epsilon, delta_t } => {
+                Motion::OcSort(Box::new(OcSortTrack::new(&scored(detection), ratio_epsilon, delta_t)))
+            }
+        }
+    }
+
+    /// True for the SORT family's filters, whose tracks are dropped when their prediction is
+    /// not a number.
+    #[inline]
+    pub fn drops_invalid_predictions(&self) -> bool {
+        !matches!(self, Self::DeepSort { .. })
+    }
+}
+
+/// ByteTrack's detection box: `tlwh` through `[x1, y1, x2, y2]` and back,
+/// `[x1, y1, x2 - x1, y2 - y1]` (not always bit-identical to `tlwh`).
+#[inline]
+pub fn corner_round_trip(b: &Tlwh) -> Tlwh {
+    Tlwh::new(b.x, b.y, (b.x + b.w) - b.x, (b.y + b.h) - b.y)
+}
+
+/// `[x1, y1, x2, y2, score]` of a detection.
+#[inline]
+pub fn scored(detection: &Detection<'_>) -> ocsort::ScoredBox {
+    let [x1, y1, x2, y2] = tlwh_corners(&detection.tlwh);
+    [x1, y1, x2, y2, detection.confidence]
+}
+
+/// The motion state of one track.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Motion {
+    /// Deep SORT's xyah Kalman filter.
+    Kalman {
+        /// Mean and covariance.
+        filter: KalmanState,
+        /// StrongSORT's NSA update.
+        nsa: bool,
+        /// ByteTrack's measurement, [`corner_round_trip`].
+        corners: bool,
+    },
+    /// SORT's xysr filter.
+    Xysr {
+        /// The filter.
+        filter: XysrFilter,
+        /// `r = w / (h + ratio_epsilon)`.
+        ratio_epsilon: f64,
+    },
+    /// OC-SORT's filter and observation record (boxed: it is large, and the Deep SORT
+    /// family's tracks stay small).
+    OcSort(Box<OcSortTrack>),
+}
+
+impl Motion {
+    /// Advances the state by one frame.
+    #[inline]
+    pub fn predict(&mut self) {
+        match self {
+            Self::Kalman { filter, .. } => filter.predict(),
+            Self::Xysr { filter, .. } => {
+                filter.guard_area_velocity();
+                filter.predict();
+            }
+            Self::OcSort(track) => track.predict(),
+        }
+    }
+
+    /// ByteTrack's `mean_state[7] = 0` before predicting a track that is not tracked.
+    #[inline]
+    pub fn stop_height_velocity(&mut self) {
+        if let Self::Kalman { filter, .. } = self {
+            filter.mean[7] = 0.0;
+        }
+    }
+
+    /// A frame in which no stage matched the track (OC-SORT's `update(None)`).
+    #[inline]
+    pub fn missed(&mut self) {
+        if let Self::OcSort(track) = self {
+            track.miss();
+        }
+    }
+
+    /// Corrects the state with a matched detection.
+    #[inline]
+    pub fn update(&mut self, detection: &Detection<'_>) {
+        match self {
+            Self::Kalman { filter, nsa: false, corners: false } => filter.update(&detection.xyah),
+            Self::Kalman { filter, nsa: false, corners: true } => {
+                filter.update(&corner_round_trip(&detection.tlwh).to_xyah())
+            }
+            Self::Kalman { filter, nsa: true, .. } => filter.update_nsa(&detection.xyah, detection.confidence),
+            Self::Xysr { filter, ratio_epsilon } => {
+                filter.update(&measurement(&tlwh_corners(&detection.tlwh), *ratio_epsilon))
+            }
+            Self::OcSort(track) => track.update(&scored(detection)),
+        }
+    }
+
+    /// The current box as `[x1, y1, x2, y2]` (for the xysr filters, exactly
+    /// `convert_x_to_bbox`).
+    #[inline]
+    pub fn corners(&self) -> Corners {
+        match self {
+            Self::Kalman { .. } => tlwh_corners(&self.tlwh()),
+            Self::Xysr { filter, .. } => filter.corners(),
+            Self::OcSort(track) => track.filter.kf.corners(),
+        }
+    }
+
+    /// OC-SORT's observation record, for that model.
+    #[inline]
+    pub fn observations(&self) -> Option<&OcSortTrack> {
+        match self {
+            Self::OcSort(track) => Some(track),
+            Self::Kalman { .. } | Self::Xysr { .. } => None,
+        }
+    }
+
+    /// The current (predicted or corrected) box.
+    #[inline]
+    pub fn tlwh(&self) -> Tlwh {
+        match self {
+            Self::Kalman { filter, .. } => filter.xyah().to_tlwh(),
+            Self::Xysr { .. } | Self::OcSort(_) => corners_tlwh(&self.corners()),
+        }
+    }
+
+    /// The squared Mahalanobis distance of a measurement to the projected state (4 dof),
+    /// for models that have one (`None` otherwise: the pair counts as gated).
+    #[inline]
+    pub fn gating_distance(&self, measurement: &Xyah) -> Option<f64> {
+        match self {
+            Self::Kalman { filter, .. } => Some(filter.gating_distance(measurement)),
+            Self::Xysr { .. } | Self::OcSort(_) => None,
+        }
+    }
+
+    /// The Kalman state of an xyah filter.
+    pub fn kalman(&self) -> Option<&KalmanState> {
+        match self {
+            Self::Kalman { filter, .. } => Some(filter),
+            Self::Xysr { .. } | Self::OcSort(_) => None,
+        }
+    }
+}

@@ -1,0 +1,196 @@
+//! Linear gap interpolation equal to `dti` of ByteTrack's `tools/interpolation.py`
+//! ("disconnected track interpolation"; ByteTrack and OC-SORT apply it to their MOT17/MOT20
+//! results).
+//!
+//! For every track with at least [`Interpolation::min_track_len`] rows, every pair of
+//! consecutive rows of that track (in input order) whose frames `a < b` are more than one and
+//! at most `max_gap + 1` apart gets one new row per missing frame `f` in `a+1..b`, with each
+//! box component `(f − a) · (right − left) / (b − a) + left` in float64, in that operation
+//! order (as numpy evaluates dti's expression). dti's `n_min` and `n_dti` map to
+//! `min_track_len = n_min + 1` (its test is `n_frame > n_min`) and `max_gap = n_dti − 2` (its
+//! test is `1 < b − a < n_dti`); its defaults `n_min = 25, n_dti = 20` are
+//! [`Interpolation::DTI_DEFAULTS`], its `__main__`'s `n_min = 5` is [`Interpolation::DTI_MAIN`].
+//! As in dti (whose per-track dict is keyed by frame), a frame produced twice for one track,
+//! possible only when the track's rows are not in frame order, keeps the later box at the
+//! first position.
+//!
+//! Order of the result: dti concatenates, per track id ascending, the track's rows in input
+//! order followed by its new rows in frame order, and then sorts by frame with numpy's
+//! unstable quicksort, so its order within a frame is not portable. Here the same
+//! concatenation is sorted by frame with a *stable* sort: within a frame rows come by
+//! ascending id, and (only with duplicate input rows) original rows before new ones.
+
+use crate::sequence::{ResultRow, push_fixed2};
+
+/// Parameters of [`interpolate`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Interpolation {
+    /// G: fill gaps of at most G missing frames; 0 turns interpolation off.
+    pub max_gap: u32,
+    /// L: only tracks with at least L rows are interpolated.
+    pub min_track_len: usize,
+}
+
+impl Interpolation {
+    /// dti's defaults `n_min=25, n_dti=20`: G = 18, L = 26.
+    pub const DTI_DEFAULTS: Self = Self { max_gap: 18, min_track_len: 26 };
+    /// dti as ByteTrack's `interpolation.py` `__main__` calls it, `n_min=5, n_dti=20`: G = 18, L = 6.
+    pub const DTI_MAIN: Self = Self { max_gap: 18, min_track_len: 6 };
+}
+
+/// A result row after interpolation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutputRow {
+    /// The row.
+    pub row: ResultRow,
+    /// Whether [`interpolate`] created it (false: an input row, unchanged).
+    pub interpolated: bool,
+}
+
+/// One sequence's `rows` with the interpolated rows added, in the order documented in the
+/// module comment. With `max_gap == 0` the rows come back unchanged, sorted by frame (stable).
+pub fn interpolate(rows: &[ResultRow], params: Interpolation) -> Vec<OutputRow> {
+    // Indices grouped by id ascending, each group in input order.
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    order.sort_by_key(|&i| rows[i].id);
+    let mut out: Vec<OutputRow> = Vec::with_capacity(rows.len() + rows.len() / 8);
+    let mut new_rows: Vec<ResultRow> = Vec::new();
+    let mut start = 0;
+    while start < order.len() {
+        let id = rows[order[start]].id;
+        let end = start + order[start..].iter().take_while(|&&i| rows[i].id == id).count();
+        let track = &order[start..end];
+        out.extend(track.iter().map(|&i| OutputRow { row: rows[i], interpolated: false }));
+        if params.max_gap > 0 && track.len() >= params.min_track_len {
+            new_rows.clear();
+            fill_track(rows, track, params.max_gap, &mut new_rows);
+            out.extend(new_rows.iter().map(|&row| OutputRow { row, interpolated: true }));
+        }
+        start = end;
+    }
+    out.sort_by_key(|r| r.row.frame);
+    out
+}
+
+/// dti's inner loop for one track: appends its new rows to `new_rows` (dict semantics).
+fn fill_track(rows: &[ResultRow], track: &[usize], max_gap: u32, new_rows: &mut Vec<ResultRow>) {
+    let mut highest: Option<u32> = None;
+    for pair in track.windows(2) {
+        let (left, right) = (rows[pair[0]], rows[pair[1]]);
+        let gap = i64::from(right.frame) - i64::from(left.frame);
+        if gap <= 1 || gap > i64::from(max_gap) + 1 {
+            continue;
+        }
+        let span = gap as f64;
+        let (l, r) = (left.tlwh, right.tlwh);
+        for step in 1..gap {
+            let frame = left.frame + step as u32;
+            let t = step as f64;
+            let mut tlwh = l;
+            tlwh.x = t * (r.x - l.x) / span + l.x;
+            tlwh.y = t * (r.y - l.y) / span + l.y;
+            tlwh.w = t * (r.w - l.w) / span + l.w;
+            tlwh.h = t * (r.h - l.h) / span + l.h;
+            let row = ResultRow { frame, id: left.id, tlwh };
+            match highest {
+                Some(top) if frame <= top => match new_rows.iter_mut().find(|n| n.frame == frame) {
+                    Some(existing) => *existing = row,
+                    None => new_rows.push(row),
+                },
+                _ => {
+                    highest = Some(frame);
+                    new_rows.push(row);
+                }
+            }
+        }
+    }
+}
+
+/// Formats rows as a MOTChallenge result file, `frame,id,x,y,w,h,1,-1,-1,-1` per row, like
+/// [`crate::sequence::format_rows`]: input rows keep its `%.2f` boxes, interpolated
+/// rows print each box number as Rust's `{}` of the f64, the shortest decimal that parses
+/// back to the same double, without exponent (e.g. `581.2425000000001`, `19.857499999999998`,
+/// `117`, `-0`), so no precision is lost.
+pub fn format_output_rows(rows: &[OutputRow]) -> String {
+    use std::fmt::Write;
+    let mut text = String::with_capacity(rows.len() * 56);
+    for OutputRow { row, interpolated } in rows {
+        let _ = write!(text, "{},{},", row.frame, row.id);
+        let b = row.tlwh;
+        for value in [b.x, b.y, b.w, b.h] {
+            if *interpolated {
+                let _ = write!(text, "{value}");
+            } else {
+                push_fixed2(&mut text, value);
+            }
+            text.push(',');
+        }
+        text.push_str("1,-1,-1,-1\n");
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mottrack_core::geometry::Tlwh;
+
+    fn row(frame: u32, id: u64, x: f64) -> ResultRow {
+        ResultRow { frame, id, tlwh: Tlwh::new(x, 2.0 * x, 10.0, 20.0 + x) }
+    }
+
+    fn frames_of(out: &[OutputRow], id: u64) -> Vec<(u32, bool)> {
+        out.iter().filter(|r| r.row.id == id).map(|r| (r.row.frame, r.interpolated)).collect()
+    }
+
+    #[test]
+    fn fills_gaps_up_to_max_gap_only_for_long_tracks() {
+        // id 1: frames 1, 3 (gap 1), 6 (gap 2), 10 (gap 3); id 2 has too few rows.
+        let rows = [row(1, 1, 0.0), row(3, 1, 2.0), row(6, 1, 5.0), row(10, 1, 9.0), row(1, 2, 0.0), row(5, 2, 4.0)];
+        let params = Interpolation { max_gap: 2, min_track_len: 4 };
+        let out = interpolate(&rows, params);
+        assert_eq!(
+            frames_of(&out, 1),
+            vec![(1, false), (2, true), (3, false), (4, true), (5, true), (6, false), (10, false)]
+        );
+        assert_eq!(frames_of(&out, 2), vec![(1, false), (5, false)]);
+        // Linear: x = frame - 1 on this track.
+        for r in out.iter().filter(|r| r.interpolated) {
+            assert_eq!(r.row.tlwh.x, f64::from(r.row.frame - 1));
+        }
+        // Exactly L rows qualify (dti: n_frame > n_min = L - 1).
+        let out = interpolate(&rows, Interpolation { max_gap: 3, min_track_len: 2 });
+        assert_eq!(frames_of(&out, 2).len(), 5);
+        let off = interpolate(&rows, Interpolation { max_gap: 0, min_track_len: 0 });
+        assert!(off.iter().all(|r| !r.interpolated) && off.len() == rows.len());
+    }
+
+    #[test]
+    fn order_is_by_frame_then_id() {
+        let rows = [row(4, 7, 1.0), row(1, 7, 0.0), row(1, 3, 0.0), row(3, 3, 1.0)];
+        let out = interpolate(&rows, Interpolation { max_gap: 5, min_track_len: 2 });
+        let keys: Vec<(u32, u64)> = out.iter().map(|r| (r.row.frame, r.row.id)).collect();
+        // id 7's rows are out of frame order (4 then 1): no gap is filled, as in dti.
+        assert_eq!(keys, vec![(1, 3), (1, 7), (2, 3), (3, 3), (4, 7)]);
+    }
+
+    #[test]
+    fn writer_keeps_fixed2_for_inputs_and_full_precision_for_new_rows() {
+        let rows = [
+            ResultRow { frame: 1, id: 1, tlwh: Tlwh::new(0.1, 0.2, 10.0, 20.0) },
+            ResultRow { frame: 4, id: 1, tlwh: Tlwh::new(0.4, 0.3, 10.0, 21.0) },
+        ];
+        let out = interpolate(&rows, Interpolation { max_gap: 2, min_track_len: 1 });
+        let text = format_output_rows(&out);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "1,1,0.10,0.20,10.00,20.00,1,-1,-1,-1");
+        assert_eq!(lines[3], "4,1,0.40,0.30,10.00,21.00,1,-1,-1,-1");
+        for (line, r) in lines.iter().zip(&out).filter(|(_, r)| r.interpolated) {
+            let fields: Vec<f64> = line.split(',').skip(2).take(4).map(|f| f.parse().unwrap()).collect();
+            let b = r.row.tlwh;
+            assert_eq!(fields, vec![b.x, b.y, b.w, b.h], "{line}");
+        }
+        // 1 * (0.4 - 0.1) / 3 + 0.1 in float64.
+        assert_eq!(lines[1], "2,1,0.2,0.23333333333333334,10,20.333333333333332,1,-1,-1,-1");
+    }
+}

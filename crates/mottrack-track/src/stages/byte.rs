@@ -1,0 +1,179 @@
+//! ByteTrack's association step (`matching.linear_assignment`, yolox/tracker/matching.py):
+//! `lapjv(cost, extend_cost=True, cost_limit=thresh)`, which minimises the sum of
+//! `cost - thresh` over the pairs it keeps; no post-filter. Its three uses differ only in
+//! the cost (`1 - IoU` with the +1 convention, fused with the detection score or not) and
+//! the threshold: high-score detections against tracked and lost tracks (fused,
+//! `match_thresh`), low-score detections against the still unmatched tracked ones (plain,
+//! 0.5), and the remaining high-score ones against unconfirmed tracks (fused, 0.7).
+//! [`ByteStage`] is one such association as an engine stage (`kind = "byte"`).
+
+use mottrack_core::assignment::lapjv::LapjvError;
+use crate::config::{ByteTracks, ScoreBand};
+use crate::motion::xysr::Corners;
+use crate::motion::{corner_round_trip, tlwh_corners};
+use crate::stages::box_costs::{fuse_score, iou_plus_one};
+use crate::stages::lap::lapjv;
+use crate::stages::{Association, Stage, StageContext};
+use crate::track::{ByteStatus, Track};
+
+/// The `byte` stage: the chosen tracks (in track-list order) against the unmatched
+/// detections of one score band (in file order).
+#[derive(Debug, Clone)]
+pub struct ByteStage {
+    /// Which tracks.
+    pub tracks: ByteTracks,
+    /// Which detections.
+    pub scores: ScoreBand,
+    /// The band boundary.
+    pub track_thresh: f64,
+    /// Fuse the score into the distance.
+    pub fuse_score: bool,
+    /// `lapjv`'s cost limit.
+    pub match_thresh: f64,
+    /// The first solver error of the sequence.
+    pub failure: Option<String>,
+}
+
+impl ByteStage {
+    fn takes(&self, track: &Track) -> bool {
+        let b = &track.byte;
+        match self.tracks {
+            ByteTracks::TrackedAndLost => b.status != ByteStatus::Tracked || b.activated,
+            ByteTracks::Tracked => b.status == ByteStatus::Tracked && b.activated,
+            ByteTracks::Unconfirmed => b.status == ByteStatus::Tracked && !b.activated,
+        }
+    }
+
+    fn in_band(&self, score: f64) -> bool {
+        match self.scores {
+            ScoreBand::High => score > self.track_thresh,
+            ScoreBand::Low => score < self.track_thresh,
+        }
+    }
+}
+
+impl Stage for ByteStage {
+    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Association) {
+        let tracks: Vec<usize> =
+            frame.unmatched_tracks.iter().copied().filter(|&k| self.takes(&context.tracks[k])).collect();
+        let detections: Vec<usize> = frame
+            .unmatched_detections
+            .iter()
+            .copied()
+            .filter(|&d| self.in_band(context.detections[d].confidence))
+            .collect();
+        if tracks.is_empty() || detections.is_empty() {
+            return;
+        }
+        if let Err(message) = crate::matching::check_matrix_size(tracks.len(), detections.len()) {
+            self.failure.get_or_insert(message);
+            return;
+        }
+        let track_boxes: Vec<Corners> = tracks.iter().map(|&k| context.tracks[k].motion.corners()).collect();
+        let detection_boxes: Vec<Corners> =
+            detections.iter().map(|&d| tlwh_corners(&corner_round_trip(&context.detections[d].tlwh))).collect();
+        let scores: Vec<f64> = detections.iter().map(|&d| context.detections[d].confidence).collect();
+        let cost = distances(&track_boxes, &detection_boxes, self.fuse_score.then_some(scores.as_slice()));
+        match linear_assignment(tracks.len(), detections.len(), &cost, self.match_thresh) {
+            Ok(result) => {
+                if result.matches.is_empty() {
+                    return;
+                }
+                let mut matched_tracks = vec![false; context.tracks.len()];
+                let mut matched_detections = vec![false; context.detections.len()];
+                for &(t, d) in &result.matches {
+                    frame.matches.push((tracks[t], detections[d]));
+                    matched_tracks[tracks[t]] = true;
+                    matched_detections[detections[d]] = true;
+                }
+                frame.unmatched_tracks.retain(|&k| !matched_tracks[k]);
+                frame.unmatched_detections.retain(|&d| !matched_detections[d]);
+            }
+            Err(error) => {
+                self.failure.get_or_insert_with(|| format!("{error:#}"));
+            }
+        }
+    }
+
+    fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
+    }
+}
+
+/// Matches and leftovers of one step, each ascending.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct ByteMatching {
+    /// `(track, detection)` pairs, ascending by track.
+    pub matches: Vec<(usize, usize)>,
+    /// Unmatched tracks (rows), ascending.
+    pub unmatched_tracks: Vec<usize>,
+    /// Unmatched detections (columns), ascending.
+    pub unmatched_detections: Vec<usize>,
+}
+
+/// The `1 - IoU` distance matrix of tracks (rows) and detections (columns), fused with the
+/// detection scores (`fuse_score`) when `scores` is given.
+pub fn distances(tracks: &[Corners], detections: &[Corners], scores: Option<&[f64]>) -> Vec<f64> {
+    let mut cost = Vec::with_capacity(tracks.len() * detections.len());
+    for track in tracks {
+        for (d, detection) in detections.iter().enumerate() {
+            let distance = 1.0 - iou_plus_one(track, detection);
+            cost.push(match scores {
+                Some(scores) => fuse_score(distance, scores[d]),
+                None => distance,
+            });
+        }
+    }
+    cost
+}
+
+/// `linear_assignment(cost, thresh)` on a `tracks x detections` matrix.
+pub fn linear_assignment(
+    tracks: usize,
+    detections: usize,
+    cost: &[f64],
+    threshold: f64,
+) -> Result<ByteMatching, LapjvError> {
+    if tracks == 0 || detections == 0 {
+        return Ok(ByteMatching {
+            matches: Vec::new(),
+            unmatched_tracks: (0..tracks).collect(),
+            unmatched_detections: (0..detections).collect(),
+        });
+    }
+    let solution = lapjv(tracks, detections, cost, Some(threshold))?;
+    Ok(ByteMatching {
+        matches: solution.pairs().collect(),
+        unmatched_tracks: (0..tracks).filter(|&t| solution.x[t].is_none()).collect(),
+        unmatched_detections: (0..detections).filter(|&d| solution.y[d].is_none()).collect(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_at_or_above_the_limit_are_left_unmatched() {
+        // Costs 0.2 (kept) and 0.95 (above the 0.9 limit: left unmatched).
+        let cost = [0.2, 1.0, 1.0, 0.95];
+        let m = linear_assignment(2, 2, &cost, 0.9).unwrap();
+        assert_eq!(m.matches, vec![(0, 0)]);
+        assert_eq!(m.unmatched_tracks, vec![1]);
+        assert_eq!(m.unmatched_detections, vec![1]);
+    }
+
+    #[test]
+    fn empty_sides_leave_everything_unmatched() {
+        let m = linear_assignment(0, 3, &[], 0.9).unwrap();
+        assert_eq!(m.unmatched_detections, vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn fused_distance_uses_the_detection_score() {
+        let tracks = [[0.0, 0.0, 9.0, 9.0]];
+        let detections = [[0.0, 0.0, 9.0, 9.0], [0.0, 0.0, 9.0, 9.0]];
+        let cost = distances(&tracks, &detections, Some(&[0.8, 0.5]));
+        assert_eq!(cost, vec![1.0 - 0.8, 1.0 - 0.5]);
+    }
+}

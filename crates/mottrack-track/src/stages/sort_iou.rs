@@ -1,0 +1,203 @@
+//! SORT's association (`associate_detections_to_trackers`, sort.py), which OC-SORT's first
+//! round (`associate`, with its velocity-direction term) shares: if the `iou > threshold`
+//! indicator has at most one 1 in every row and column, those pairs are the matches;
+//! otherwise `lapjv(-(iou + extra), extend_cost=True)`, and pairs with `iou < threshold`
+//! are rejected (so IoU exactly at the threshold passes on the solver path only).
+
+use mottrack_core::assignment::lapjv::LapjvError;
+use crate::motion::tlwh_corners;
+use crate::motion::xysr::Corners;
+use crate::stages::box_costs::{iou, velocity_direction_cost};
+use crate::stages::lap::lapjv;
+use crate::stages::{Association as Frame, Stage, StageContext};
+
+/// The `sort-iou` stage: SORT's association, or OC-SORT's first round with `inertia`.
+#[derive(Debug, Clone, Default)]
+pub struct SortIou {
+    /// Minimum IoU of a match.
+    pub iou_threshold: f64,
+    /// OC-SORT's velocity-direction weight (needs the `ocsort` motion model).
+    pub inertia: Option<f64>,
+    /// The first solver error of the sequence.
+    pub failure: Option<String>,
+}
+
+impl Stage for SortIou {
+    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Frame) {
+        let dets = &frame.unmatched_detections;
+        let trks = &frame.unmatched_tracks;
+        let (rows, cols) = (dets.len(), trks.len());
+        if let Err(message) = crate::matching::check_matrix_size(rows, cols) {
+            self.failure.get_or_insert(message);
+            return;
+        }
+        let det_boxes: Vec<Corners> = dets.iter().map(|&d| tlwh_corners(&context.detections[d].tlwh)).collect();
+        let trk_boxes: Vec<Corners> = trks.iter().map(|&t| context.tracks[t].motion.corners()).collect();
+        let mut overlaps = Vec::with_capacity(rows * cols);
+        for det in &det_boxes {
+            for trk in &trk_boxes {
+                overlaps.push(iou(det, trk));
+            }
+        }
+        let mut extra = Vec::new();
+        if let Some(inertia) = self.inertia {
+            let records: Vec<_> = trks
+                .iter()
+                .map(|&t| {
+                    let record = context.tracks[t].motion.observations();
+                    let velocity = record.and_then(|r| r.velocity).unwrap_or([0.0, 0.0]);
+                    let previous =
+                        record.map_or(crate::motion::ocsort::PLACEHOLDER, |r| r.previous_observation());
+                    // valid_mask[previous_obs[:, 4] < 0] = 0 (a NaN score stays valid).
+                    let valid = previous[4] >= 0.0 || previous[4].is_nan();
+                    (velocity, [previous[0], previous[1], previous[2], previous[3]], valid)
+                })
+                .collect();
+            extra.reserve(rows * cols);
+            for (k, det) in det_boxes.iter().enumerate() {
+                let score = context.detections[dets[k]].confidence;
+                for (velocity, previous, valid) in &records {
+                    extra.push(velocity_direction_cost(*velocity, previous, *valid, det, score, inertia));
+                }
+            }
+        }
+        match associate(rows, cols, &overlaps, &extra, self.iou_threshold) {
+            Ok(result) => {
+                frame.matches.extend(result.matches.iter().map(|&(d, t)| (trks[t], dets[d])));
+                let unmatched_detections = result.unmatched_detections.iter().map(|&d| dets[d]).collect();
+                let unmatched_tracks = result.unmatched_tracks.iter().map(|&t| trks[t]).collect();
+                frame.unmatched_detections = unmatched_detections;
+                frame.unmatched_tracks = unmatched_tracks;
+            }
+            Err(error) => {
+                self.failure.get_or_insert_with(|| format!("{error:#}"));
+            }
+        }
+    }
+
+    fn failure(&self) -> Option<&str> {
+        self.failure.as_deref()
+    }
+}
+
+/// The result of an association, in the reference's orders.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Association {
+    /// `(detection, track)` pairs, ascending by detection.
+    pub matches: Vec<(usize, usize)>,
+    /// Detections no pair used (ascending), then detections of rejected pairs (pair order):
+    /// new tracks are created in this order.
+    pub unmatched_detections: Vec<usize>,
+    /// Tracks likewise.
+    pub unmatched_tracks: Vec<usize>,
+}
+
+/// Associates `detections` rows with `tracks` columns of the row-major `iou` matrix;
+/// `extra` (same shape, or empty) is added to the IoU in the solver's objective only.
+pub fn associate(
+    detections: usize,
+    tracks: usize,
+    iou: &[f64],
+    extra: &[f64],
+    threshold: f64,
+) -> Result<Association, LapjvError> {
+    if tracks == 0 {
+        return Ok(Association { unmatched_detections: (0..detections).collect(), ..Association::default() });
+    }
+    let mut candidates: Vec<(usize, usize)> = Vec::new();
+    if detections > 0 {
+        let mut row_counts = vec![0_usize; detections];
+        let mut col_counts = vec![0_usize; tracks];
+        for d in 0..detections {
+            for t in 0..tracks {
+                if iou[d * tracks + t] > threshold {
+                    row_counts[d] += 1;
+                    col_counts[t] += 1;
+                }
+            }
+        }
+        let row_max = row_counts.iter().copied().max().unwrap_or(0);
+        let col_max = col_counts.iter().copied().max().unwrap_or(0);
+        if row_max == 1 && col_max == 1 {
+            for d in 0..detections {
+                for t in 0..tracks {
+                    if iou[d * tracks + t] > threshold {
+                        candidates.push((d, t));
+                    }
+                }
+            }
+        } else {
+            let cost: Vec<f64> = if extra.is_empty() {
+                iou.iter().map(|&v| -v).collect()
+            } else {
+                iou.iter().zip(extra).map(|(&v, &e)| -(v + e)).collect()
+            };
+            candidates = lapjv(detections, tracks, &cost, None)?.pairs().collect();
+        }
+    }
+    Ok(split(&candidates, iou, detections, tracks, threshold))
+}
+
+/// Splits candidate pairs into matches and unmatched lists as the reference does.
+fn split(candidates: &[(usize, usize)], iou: &[f64], detections: usize, tracks: usize, threshold: f64) -> Association {
+    let mut det_used = vec![false; detections];
+    let mut trk_used = vec![false; tracks];
+    for &(d, t) in candidates {
+        det_used[d] = true;
+        trk_used[t] = true;
+    }
+    let mut unmatched_detections: Vec<usize> = (0..detections).filter(|&d| !det_used[d]).collect();
+    let mut unmatched_tracks: Vec<usize> = (0..tracks).filter(|&t| !trk_used[t]).collect();
+    let mut matches = Vec::with_capacity(candidates.len());
+    for &(d, t) in candidates {
+        if iou[d * tracks + t] < threshold {
+            unmatched_detections.push(d);
+            unmatched_tracks.push(t);
+        } else {
+            matches.push((d, t));
+        }
+    }
+    Association { matches, unmatched_detections, unmatched_tracks }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_tracks_means_every_detection_is_new() {
+        let a = associate(3, 0, &[], &[], 0.3).unwrap();
+        assert_eq!(a.unmatched_detections, vec![0, 1, 2]);
+        assert!(a.matches.is_empty() && a.unmatched_tracks.is_empty());
+    }
+
+    #[test]
+    fn a_unique_indicator_is_taken_without_the_solver() {
+        // 2 detections x 2 tracks, one IoU above 0.3 in each row and column.
+        let iou = [0.0, 0.8, 0.5, 0.0];
+        let a = associate(2, 2, &iou, &[], 0.3).unwrap();
+        assert_eq!(a.matches, vec![(0, 1), (1, 0)]);
+        assert!(a.unmatched_detections.is_empty());
+    }
+
+    #[test]
+    fn solver_pairs_below_the_threshold_are_rejected_after_the_unused_ones() {
+        // Detection 0 overlaps both tracks; detection 1 overlaps nothing (IoU 0 pair);
+        // detection 2 is left out by the solver.
+        let iou = [0.6, 0.5, 0.0, 0.1, 0.0, 0.0];
+        let a = associate(3, 2, &iou, &[], 0.3).unwrap();
+        assert_eq!(a.matches.len(), 1);
+        assert_eq!(a.matches[0].0, 0);
+        // The solver's left-out detection first, then the rejected pair's.
+        assert_eq!(a.unmatched_detections.len(), 2);
+        assert_eq!(a.unmatched_tracks.len(), 1);
+    }
+
+    #[test]
+    fn iou_exactly_at_the_threshold_passes_the_solver_path_only() {
+        let iou = [0.3];
+        let a = associate(1, 1, &iou, &[], 0.3).unwrap();
+        // Indicator all zero: max row count 0 != 1, so the solver runs and keeps the pair.
+        assert_eq!(a.matches, vec![(0, 0)]);
+    }
+}

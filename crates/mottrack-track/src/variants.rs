@@ -1,0 +1,250 @@
+//! Choosing the tracker configs of a run: built-in variant names (from
+//! [`crate::variant::built_in_names`]: the engine's configs and the peers; `all` for
+//! every one), and `--set key=value` changes.
+//!
+//! A change works on the TOML value, not on the config struct, so it follows whatever the
+//! config schema is: the config text is parsed, the dotted key is set through
+//! [`crate::config::set_parameter`] (the one owner of dotted paths: `detections.min_confidence`,
+//! `stages.memory.max_age` or `stages.2.max_age`, `lifecycle.max_time_lost`; the key must exist;
+//! a whole number may replace a float), the result is parsed and validated as a
+//! [`VariantConfig`] again, and the changed copy gets a new name, `<name>+<key>=<value>`
+//! (last key segment), which its `config.toml` records.
+
+use mottrack_data::mot::suggest::{did_you_mean, nearest};
+use crate::config::{parameter, set_parameter};
+use crate::variant::{VariantConfig, built_in_names};
+
+/// The word that means every built-in variant.
+pub const ALL: &str = "all";
+
+/// Why a variant could not be chosen or changed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum VariantError {
+    /// No built-in variant of that name.
+    #[error("unknown variant {name:?}{}; built-in variants are {} (or all)", did_you_mean(suggestions), built_in_names().join(", "))]
+    Unknown {
+        /// The name asked for.
+        name: String,
+        /// Nearest names.
+        suggestions: Vec<String>,
+    },
+    /// A `--set` argument without `=`.
+    #[error("--set {0:?}: expected KEY=VALUE, e.g. --set stages.memory.max_age=90")]
+    Syntax(String),
+    /// The key does not exist in the config.
+    #[error("--set {assignment}: {config} has no such key: {detail}")]
+    NoSuchKey {
+        /// The whole argument.
+        assignment: String,
+        /// The config's name.
+        config: String,
+        /// What the path lookup said (the keys where it stopped).
+        detail: String,
+    },
+    /// The changed config does not deserialise or validate.
+    #[error("--set {assignment}: {detail}")]
+    Invalid {
+        /// The whole argument.
+        assignment: String,
+        /// The key, the config, the type it held and the type given, and what the config
+        /// reader said.
+        detail: String,
+    },
+    /// A config file could not be read (the reader's message).
+    #[error("{0}")]
+    Config(String),
+}
+
+fn type_note(expected: &str, found: &str) -> String {
+    let article = |t: &str| if t.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+    if expected == found {
+        format!("cannot be that {found}")
+    } else {
+        format!("holds {} {expected}, not {} {found}", article(expected), article(found))
+    }
+}
+
+/// The built-in configs named in `names` (`all` = every one), in order, without repeats.
+pub fn built_in(names: &[String]) -> Result<Vec<VariantConfig>, VariantError> {
+    let mut chosen: Vec<&str> = Vec::new();
+    for name in names {
+        let expanded: Vec<&str> = if name.eq_ignore_ascii_case(ALL) {
+            built_in_names()
+        } else if let Some(known) = built_in_names().into_iter().find(|n| n == name) {
+            vec![known]
+        } else {
+            return Err(VariantError::Unknown { name: name.clone(), suggestions: nearest(name, built_in_names()) });
+        };
+        for name in expanded {
+            if !chosen.contains(&name) {
+                chosen.push(name);
+            }
+        }
+    }
+    chosen
+        .into_iter()
+        .map(|name| VariantConfig::built_in(name).map_err(|e| VariantError::Config(format!("{e:#}"))))
+        .collect()
+}
+
+/// One `--set KEY=VALUE`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assignment {
+    /// The argument as given.
+    pub text: String,
+    /// The dotted key, split.
+    pub key: Vec<String>,
+    /// The value as written.
+    pub raw: String,
+    /// The value as TOML (a bare word that is not TOML is a string: `off`).
+    pub value: toml::Value,
+}
+
+impl Assignment {
+    /// Parses `KEY=VALUE`.
+    pub fn parse(text: &str) -> Result<Self, VariantError> {
+        let Some((key, raw)) = text.split_once('=') else { return Err(VariantError::Syntax(text.to_string())) };
+        let (key, raw) = (key.trim(), raw.trim());
+        if key.is_empty() || key.split('.').any(str::is_empty) {
+            return Err(VariantError::Syntax(text.to_string()));
+        }
+        let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
+            .ok()
+            .and_then(|mut table| table.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        Ok(Self {
+            text: text.to_string(),
+            key: key.split('.').map(str::to_string).collect(),
+            raw: raw.to_string(),
+            value,
+        })
+    }
+
+    /// The dotted key.
+    pub fn dotted(&self) -> String {
+        self.key.join(".")
+    }
+}
+
+/// `variant` with every assignment applied, renamed `<name>+<key>=<value>+...`.
+pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<VariantConfig, VariantError> {
+    if assignments.is_empty() {
+        return Ok(variant.clone());
+    }
+    let config_name = variant.name().to_string();
+    let mut root: toml::Table =
+        toml::from_str(variant.text()).map_err(|e| VariantError::Config(format!("config {config_name}: {e}")))?;
+    let mut name = config_name.clone();
+    for assignment in assignments {
+        let dotted = assignment.dotted();
+        let old = parameter(&root, &dotted).map_err(|e| VariantError::NoSuchKey {
+            assignment: assignment.text.clone(),
+            config: config_name.clone(),
+            detail: format!("{e:#}"),
+        })?;
+        let mut value = assignment.value.clone();
+        if let (toml::Value::Float(_), toml::Value::Integer(i)) = (old, &value) {
+            value = toml::Value::Float(*i as f64);
+        }
+        let expected = old.type_str().to_string();
+        let found = value.type_str().to_string();
+        set_parameter(&mut root, &dotted, value).map_err(|e| VariantError::NoSuchKey {
+            assignment: assignment.text.clone(),
+            config: config_name.clone(),
+            detail: format!("{e:#}"),
+        })?;
+        let text = toml::to_string(&root).map_err(|e| VariantError::Config(e.to_string()))?;
+        if let Err(error) = VariantConfig::from_toml(&text, &config_name) {
+            let message = format!("{:#}", error).replace(&format!("invalid tracker config {config_name}: "), "");
+            return Err(VariantError::Invalid {
+                assignment: assignment.text.clone(),
+                detail: format!("{dotted} of {config_name} {}: {message}", type_note(&expected, &found)),
+            });
+        }
+        let last = assignment.key.last().map_or("", String::as_str);
+        name = format!("{name}+{last}={}", assignment.raw);
+    }
+    root.insert("name".to_string(), toml::Value::String(name.clone()));
+    let body = toml::to_string(&root).map_err(|e| VariantError::Config(e.to_string()))?;
+    let changes: Vec<&str> = assignments.iter().map(|a| a.text.as_str()).collect();
+    let mut text = format!("# {config_name} with --set {}\n{body}", changes.join(" --set "));
+    if !text.ends_with('\n') {
+        text.push('\n');
+    }
+    VariantConfig::from_toml(&text, &name).map_err(|e| VariantError::Config(format!("{e:#}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn engine(variant: &VariantConfig) -> &crate::config::TrackerConfig {
+        &variant.config
+    }
+
+    #[test]
+    fn all_expands_to_every_built_in_variant() {
+        let chosen = built_in(&["all".into(), "dice".into()]).unwrap();
+        let names: Vec<&str> = chosen.iter().map(VariantConfig::name).collect();
+        assert_eq!(names, built_in_names());
+        assert!(names.contains(&"sort") && names.contains(&"strongsort"), "{names:?}");
+        let error = built_in(&["basline".into()]).unwrap_err().to_string();
+        assert!(error.contains("did you mean baseline"), "{error}");
+    }
+
+    #[test]
+    fn set_changes_a_copy_under_a_new_name() {
+        let memory = VariantConfig::built_in("dice-memory").unwrap();
+        let set = Assignment::parse("stages.memory.max_age=90").unwrap();
+        let changed = apply(&memory, &[set]).unwrap();
+        assert_eq!(changed.name(), "dice-memory+max_age=90");
+        assert!(changed.text().contains("max_age = 90"), "{}", changed.text());
+        let reread = VariantConfig::from_toml(changed.text(), "x").unwrap();
+        assert_eq!(engine(&reread), engine(&changed));
+        let text = changed.text().to_string();
+        let table: toml::Table = toml::from_str(&text).unwrap();
+        assert_eq!(parameter(&table, "stages.memory.max_age").unwrap().as_integer(), Some(90));
+        assert_eq!(parameter(&table, "lifecycle.max_age").unwrap().as_integer(), Some(30), "only the memory's");
+        let set = Assignment::parse("stages.2.max_cosine_distance=0.3").unwrap();
+        assert!(apply(&memory, &[set]).is_ok());
+        let set = Assignment::parse("stages.memory.max_cosine_distance=off").unwrap();
+        assert!(apply(&memory, &[set]).is_ok());
+        let set = Assignment::parse("stages.overlap.max_distance=1").unwrap();
+        let changed = apply(&memory, &[set]).unwrap();
+        let table: toml::Table = toml::from_str(changed.text()).unwrap();
+        assert_eq!(parameter(&table, "stages.overlap.max_distance").unwrap().as_float(), Some(1.0));
+    }
+
+    #[test]
+    fn set_works_on_peer_configs() {
+        let byte = VariantConfig::built_in("bytetrack").unwrap();
+        let changed = apply(&byte, &[Assignment::parse("stages.0.match_thresh=0.8").unwrap()]).unwrap();
+        assert_eq!(changed.name(), "bytetrack+match_thresh=0.8");
+        let crate::config::StageConfig::Byte { match_thresh, .. } = &changed.config.stages[0] else {
+            panic!("a byte stage")
+        };
+        assert_eq!(*match_thresh, 0.8);
+        let error = apply(&byte, &[Assignment::parse("stages.0.match_threshh=5").unwrap()]).unwrap_err().to_string();
+        assert!(error.contains("bytetrack has no such key") && error.contains("match_thresh"), "{error}");
+        // SORT is an engine config: its keys are the engine's.
+        let sort = VariantConfig::built_in("sort").unwrap();
+        let changed = apply(&sort, &[Assignment::parse("lifecycle.max_age=5").unwrap()]).unwrap();
+        assert_eq!(changed.name(), "sort+max_age=5");
+        assert_eq!(changed.config.lifecycle, crate::config::LifecycleConfig::Sort { max_age: 5, min_hits: 3 });
+    }
+
+    #[test]
+    fn set_names_a_missing_key_or_a_wrong_type() {
+        let memory = VariantConfig::built_in("dice-memory").unwrap();
+        let error = apply(&memory, &[Assignment::parse("stages.memory.max_agee=90").unwrap()]).unwrap_err().to_string();
+        assert!(error.contains("dice-memory has no such key") && error.contains("max_age"), "{error}");
+        let error = apply(&memory, &[Assignment::parse("nope.x=1").unwrap()]).unwrap_err().to_string();
+        assert!(error.contains("at the top"), "{error}");
+        let error = apply(&memory, &[Assignment::parse("stages.tracking.x=1").unwrap()]).unwrap_err().to_string();
+        assert!(error.contains("kinds: cascade, overlap, memory"), "{error}");
+        let error =
+            apply(&memory, &[Assignment::parse("stages.memory.max_age=soon").unwrap()]).unwrap_err().to_string();
+        assert!(error.contains("stages.memory.max_age of dice-memory holds an integer, not a string"), "{error}");
+        assert!(Assignment::parse("novalue").is_err());
+    }
+}

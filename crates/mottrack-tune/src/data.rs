@@ -1,0 +1,57 @@
+//! The tuning data, read once for the whole search: each sequence's Deep SORT detections
+//! and its ground truth, parsed and prepared under the benchmark's rules.
+
+use mottrack_eval::Benchmark;
+use mottrack_eval::data::GroundTruth;
+use mottrack_data::io::detection_file::DetectionFile;
+use mottrack_data::io::detections::Features;
+use crate::error::{Result, TuneError};
+use rayon::prelude::*;
+use std::path::Path;
+
+/// One sequence ready to be tracked and scored many times.
+#[derive(Debug)]
+pub struct TuneSequence {
+    /// Sequence name.
+    pub name: String,
+    /// Its detections.
+    pub detections: DetectionFile,
+    /// Its ground truth.
+    pub gt: GroundTruth,
+}
+
+/// Reads `names` (sorted and deduplicated, as `mottrack eval` orders them; empty = every
+/// sequence with gt) of `mot_dir` with detections `<detections_dir>/<SEQ>.npy` decoded as
+/// `features` (what the tuned tracker reads: float64 ones for StrongSORT), on the current
+/// rayon pool. The benchmark rules are inferred from the names as `eval` does.
+pub fn load(
+    mot_dir: &Path,
+    detections_dir: &Path,
+    names: &[String],
+    feature_dim: usize,
+    features: Features,
+) -> Result<Vec<TuneSequence>> {
+    let inputs =
+        mottrack_eval::layout::find_sequences(mot_dir, names).map_err(|e| TuneError::Data(vec![format!("{e:#}")]))?;
+    let benchmark = Benchmark::infer(inputs.iter().map(|s| s.name.as_str()))
+        .map_err(|e| TuneError::Data(vec![e.to_string()]))?
+        .unwrap_or(Benchmark::Mot17);
+    let loaded: Vec<Result<TuneSequence, String>> = inputs
+        .par_iter()
+        .map(|input| {
+            let path = detections_dir.join(format!("{}.npy", input.name));
+            // Features are validated (and float32 ones kept) even for trackers without appearance.
+            let features = features.max(Features::Float32);
+            let detections =
+                DetectionFile::read_as(&path, input.length, feature_dim, features).map_err(|e| e.to_string())?;
+            let gt =
+                GroundTruth::read(&input.gt_path, &input.name, input.length, benchmark).map_err(|e| e.to_string())?;
+            Ok(TuneSequence { name: input.name.clone(), detections, gt })
+        })
+        .collect();
+    let errors: Vec<String> = loaded.iter().filter_map(|r| r.as_ref().err().cloned()).collect();
+    if !errors.is_empty() {
+        return Err(TuneError::Data(errors));
+    }
+    Ok(loaded.into_iter().flatten().collect())
+}

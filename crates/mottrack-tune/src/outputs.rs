@@ -1,0 +1,102 @@
+//! The files a search leaves in `--out`: `best.toml` (one objective) or `front/trial-<id>.toml`
+//! (the Pareto front), `per-sequence/<SEQ>.toml` (with `--per-sequence`) and `trials.csv`.
+//! Each config file is a complete tracker config that `mottrack run --config` runs to the
+//! numbers reported for it; its comment lines say where it came from.
+
+use mottrack_data::io::atomic::write_atomic;
+use crate::error::{Result, TuneError};
+use crate::journal::{Header, TrialRecord};
+use crate::leaderboard::{Ranking, rank, trials_csv};
+use crate::objective::Objective;
+use crate::search::{record_values, trial_name};
+use crate::space::{Space, config_text};
+use crate::trial::value;
+use std::path::{Path, PathBuf};
+
+/// The config file of a trial, with comments naming the search and the scores.
+pub fn trial_config(
+    space: &Space,
+    header: &Header,
+    objectives: &[Objective],
+    record: &TrialRecord,
+    sequence: Option<&str>,
+) -> Result<String> {
+    let config = space.apply(&record_values(space, record)?, &trial_name(space, record.trial))?;
+    let fields = match sequence {
+        Some(name) => record.scores.sequences.get(name).cloned().unwrap_or_default(),
+        None => record.scores.combined.clone(),
+    };
+    let scores: Vec<String> =
+        objectives.iter().map(|o| format!("{} = {}", o.field, value(&fields, &o.field))).collect();
+    let params: Vec<String> = space
+        .params
+        .iter()
+        .map(|p| format!("{} = {}", p.path, record.params.get(&p.path).map(|v| v.to_string()).unwrap_or_default()))
+        .collect();
+    let over = match sequence {
+        Some(name) => name.to_string(),
+        None => format!("COMBINED over {}", header.sequences.join(", ")),
+    };
+    Ok(format!(
+        "# mottrack tune: trial {} of {} (base {}, {} sampler, seed {})\n# {} ({over})\n# parameters: {}\n{}",
+        record.trial,
+        header.space_origin,
+        space.base,
+        header.sampler,
+        header.seed,
+        scores.join(", "),
+        params.join(", "),
+        config_text(&config)?
+    ))
+}
+
+/// Writes the outputs; returns the files written.
+pub fn write(
+    out: &Path,
+    space: &Space,
+    header: &Header,
+    objectives: &[Objective],
+    records: &[TrialRecord],
+    ranking: &Ranking,
+    per_sequence: bool,
+) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let mut put = |path: PathBuf, text: String| -> Result<()> {
+        write_atomic(&path, text.as_bytes()).map_err(|e| TuneError::Output(format!("{e:#}")))?;
+        written.push(path);
+        Ok(())
+    };
+    if objectives.len() == 1 {
+        if let Some(&best) = ranking.front.first() {
+            put(out.join("best.toml"), trial_config(space, header, objectives, &records[best], None)?)?;
+        }
+    } else {
+        let dir = out.join("front");
+        if let Ok(entries) = std::fs::read_dir(&dir) {
+            for entry in entries.flatten() {
+                if entry.path().extension().is_some_and(|e| e == "toml") {
+                    let _ = std::fs::remove_file(entry.path());
+                }
+            }
+        }
+        for &index in &ranking.front {
+            let record = &records[index];
+            put(
+                dir.join(format!("trial-{}.toml", record.trial)),
+                trial_config(space, header, objectives, record, None)?,
+            )?;
+        }
+    }
+    if per_sequence {
+        for name in &header.sequences {
+            let ranking = rank(records, &objectives[..1], Some(name));
+            if let Some(&best) = ranking.front.first() {
+                let text = trial_config(space, header, &objectives[..1], &records[best], Some(name))?;
+                put(out.join("per-sequence").join(format!("{name}.toml")), text)?;
+            }
+        }
+    }
+    let params: Vec<String> = space.params.iter().map(|p| p.path.clone()).collect();
+    put(out.join("trials.csv"), trials_csv(header, &params, objectives, records))?;
+    Ok(written)
+}

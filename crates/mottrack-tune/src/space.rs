@@ -1,0 +1,538 @@
+//! A search space file: a base config (a built-in variant or a config file) and ranges for
+//! config keys named by their dotted path.
+//!
+//! ```toml
+//! base = "dice-memory"                                  # or "my-config.toml" (relative to this file)
+//! lifecycle.max_age = { int = [10, 120] }               # every integer from 10 to 120
+//! lifecycle.n_init = { int = [1, 5], step = 2 }         # 1, 3, 5 (grid needs a step)
+//! stages.cascade.max_cosine_distance = { float = [0.05, 0.5] }
+//! stages.memory.max_age = { int = [31, 300], log = true }
+//! stages.overlap.metric = { choice = ["iou", "dice"] }
+//! ```
+//!
+//! The tuner knows nothing of the config schema: a parameter is applied to the base config's
+//! TOML value at its dotted path, which must already exist there with a value of the same
+//! type, and the result is deserialised into a [`TrackerConfig`] and validated. Both ends of
+//! every range and every choice are checked that way when the space is read, so a mistake is
+//! an error naming the space file's line before any trial runs.
+
+use mottrack_track::config::{BUILT_IN, TrackerConfig};
+use crate::error::{Result, TuneError, fail};
+use std::path::{Path, PathBuf};
+
+/// One tunable key.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Param {
+    /// Dotted path into the config, e.g. `lifecycle.max_age`.
+    pub path: String,
+    /// 1-based line of the space file where the range is given.
+    pub line: usize,
+    /// The range.
+    pub kind: ParamKind,
+}
+
+/// The values a parameter can take.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamKind {
+    /// Integers `low, low + step, ...` up to `high` (inclusive); `log` samples log-uniformly.
+    Int {
+        /// Lowest value.
+        low: i64,
+        /// Highest value (inclusive).
+        high: i64,
+        /// Spacing (1 when not given).
+        step: i64,
+        /// Whether a step was given (a grid needs one).
+        stepped: bool,
+        /// Log-uniform sampling.
+        log: bool,
+    },
+    /// Reals in `[low, high]`; `log` samples log-uniformly.
+    Float {
+        /// Lower end.
+        low: f64,
+        /// Upper end.
+        high: f64,
+        /// Log-uniform sampling.
+        log: bool,
+    },
+    /// One of a list of TOML values.
+    Choice(Vec<toml::Value>),
+}
+
+impl ParamKind {
+    /// The number of values of an int range (with its step) or a choice; `None` for floats.
+    pub fn count(&self) -> Option<u64> {
+        match self {
+            Self::Int { low, high, step, .. } => Some(((high - low) / step) as u64 + 1),
+            Self::Float { .. } => None,
+            Self::Choice(values) => Some(values.len() as u64),
+        }
+    }
+
+    /// The `index`-th value of an int range or a choice (`index < count`).
+    pub fn value_at(&self, index: u64) -> toml::Value {
+        match self {
+            Self::Int { low, step, .. } => toml::Value::Integer(low + index as i64 * step),
+            Self::Float { low, .. } => toml::Value::Float(*low),
+            Self::Choice(values) => values[index as usize].clone(),
+        }
+    }
+}
+
+/// A parsed and checked search space.
+#[derive(Debug, Clone)]
+pub struct Space {
+    /// Where the space was read from (for messages).
+    pub origin: String,
+    /// The space file's text.
+    pub text: String,
+    /// What `base` said (a variant name or a path as written).
+    pub base: String,
+    /// The base config's text.
+    pub base_text: String,
+    /// The base config's `name`.
+    pub base_name: String,
+    /// The base config as a TOML table.
+    base_table: toml::Table,
+    /// The parameters, in dotted-path order.
+    pub params: Vec<Param>,
+}
+
+/// The fields a range table may have.
+const SPEC_FIELDS: [&str; 5] = ["int", "float", "choice", "step", "log"];
+
+impl Space {
+    /// Reads a space file; a relative config-file `base` is resolved beside it.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = mottrack_data::mot::text::read_string(path, |e| format!("cannot read search space: {e}"))
+            .map_err(|e| TuneError::Space(e.to_string()))?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::parse(&text, &path.display().to_string(), &dir)
+    }
+
+    /// Parses space text; `origin` names it in errors, `dir` resolves a relative base file.
+    pub fn parse(text: &str, origin: &str, dir: &Path) -> Result<Self> {
+        Self::parse_with_base(text, origin, dir, None)
+    }
+
+    /// [`Space::parse`], with the base config's text given (as a journal stores it) instead
+    /// of read from the file that `base` names.
+    pub fn parse_with_base(text: &str, origin: &str, dir: &Path, base_text: Option<&str>) -> Result<Self> {
+        let line_of =
+            |offset: usize| text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1;
+        let syntax = |e: toml::de::Error| {
+            let line = e.span().map_or(1, |span| line_of(span.start));
+            TuneError::Space(format!("{origin}:{line}: {}", one_line(e.message())))
+        };
+        let table: toml::Table = toml::from_str(text).map_err(syntax)?;
+        let spans = toml::de::DeTable::parse(text).map_err(syntax)?;
+        let mut lines = Vec::new();
+        collect_lines(spans.get_ref(), "", &mut lines, &line_of);
+        let line = |path: &str| lines.iter().find(|(p, _)| p == path).map(|(_, l)| *l).unwrap_or(1);
+
+        let base = match table.get("base") {
+            Some(toml::Value::String(base)) => base.clone(),
+            Some(other) => fail!(
+                Space,
+                "{origin}:{}: base must be a string (a built-in variant or a config file), found {other}",
+                line("base")
+            ),
+            None => fail!(
+                Space,
+                "{origin}: no `base = ...` line: name the config to tune, a built-in variant ({}) or a config file",
+                built_in_names()
+            ),
+        };
+        let (base_text, base_origin) = if let Some(text) = base_text {
+            (text.to_string(), format!("the base config {base} stored in the journal"))
+        } else if let Some((_, text)) = BUILT_IN.iter().find(|(name, _)| *name == base) {
+            (text.to_string(), format!("configs/{base}.toml (built in)"))
+        } else {
+            let file = if Path::new(&base).is_absolute() { PathBuf::from(&base) } else { dir.join(&base) };
+            if !file.is_file() {
+                fail!(
+                    Space,
+                    "{origin}:{}: base {base:?} is neither a built-in variant ({}) nor a config file ({} does not exist)",
+                    line("base"),
+                    built_in_names(),
+                    file.display()
+                );
+            }
+            let text = mottrack_data::mot::text::read_string(&file, |e| format!("cannot read base config: {e}"))
+                .map_err(|e| TuneError::Config(e.to_string()))?;
+            (text, file.display().to_string())
+        };
+        let base_config = TrackerConfig::from_toml(&base_text, &base_origin)
+            .map_err(|e| TuneError::Config(format!("{origin}:{}: the base config is invalid: {e:#}", line("base"))))?;
+        let base_table: toml::Table =
+            toml::from_str(&base_text).map_err(|e| TuneError::Config(format!("{base_origin}: {e}")))?;
+
+        let mut params = Vec::new();
+        for (key, value) in &table {
+            if key == "base" {
+                continue;
+            }
+            collect_params(key, value, &line, origin, &mut params)?;
+        }
+        if params.is_empty() {
+            fail!(Space, "{origin}: no parameters: add ranges such as `lifecycle.max_age = {{ int = [10, 120] }}`");
+        }
+        params.sort_by(|a, b| a.path.cmp(&b.path));
+        let space = Self {
+            origin: origin.to_string(),
+            text: text.to_string(),
+            base,
+            base_text,
+            base_name: base_config.name.clone(),
+            base_table,
+            params,
+        };
+        for param in &space.params {
+            space.check_param(param)?;
+        }
+        Ok(space)
+    }
+
+    /// Checks that `param`'s path exists in the base config with a value of its type, and that
+    /// each end of its range (each choice) gives a valid config.
+    fn check_param(&self, param: &Param) -> Result<()> {
+        let at = format!("{}:{}", self.origin, param.line);
+        let existing = lookup(&self.base_table, &param.path).map_err(|e| TuneError::Space(format!("{at}: {e}")))?;
+        let probes: Vec<toml::Value> = match &param.kind {
+            ParamKind::Int { low, high, step, .. } => {
+                if !existing.is_integer() {
+                    fail!(
+                        Space,
+                        "{at}: {} is {} in the base config, not an integer: an int range does not fit",
+                        param.path,
+                        describe(existing)
+                    );
+                }
+                let last = low + (high - low) / step * step;
+                vec![toml::Value::Integer(*low), toml::Value::Integer(last)]
+            }
+            ParamKind::Float { low, high, .. } => {
+                if !existing.is_float() {
+                    fail!(
+                        Space,
+                        "{at}: {} is {} in the base config, not a float: a float range does not fit",
+                        param.path,
+                        describe(existing)
+                    );
+                }
+                vec![toml::Value::Float(*low), toml::Value::Float(*high)]
+            }
+            // A choice may switch a value's type only where the schema accepts it (a gate that
+            // is "off" or a number): each value is checked below.
+            ParamKind::Choice(values) => values.clone(),
+        };
+        for probe in probes {
+            let mut table = self.base_table.clone();
+            set(&mut table, &param.path, probe.clone()).map_err(|e| TuneError::Space(format!("{at}: {e}")))?;
+            to_config(table).map_err(|e| {
+                TuneError::Space(format!("{at}: {} = {probe} does not give a valid config: {e:#}", param.path))
+            })?;
+        }
+        Ok(())
+    }
+
+    /// The base config with `values` (one per parameter, in [`Space::params`] order) applied
+    /// and `name` as its name, deserialised and validated.
+    pub fn apply(&self, values: &[toml::Value], name: &str) -> Result<TrackerConfig> {
+        let mut table = self.base_table.clone();
+        for (param, value) in self.params.iter().zip(values) {
+            set(&mut table, &param.path, value.clone())?;
+        }
+        if table.contains_key("name") {
+            table.insert("name".into(), toml::Value::String(name.to_string()));
+        }
+        to_config(table)
+    }
+
+    /// The number of grid points, or an error naming the first line that a grid cannot search.
+    pub fn grid_size(&self) -> Result<u64> {
+        let mut size: u64 = 1;
+        for param in &self.params {
+            match &param.kind {
+                ParamKind::Int { stepped: false, .. } => fail!(
+                    Space,
+                    "{}:{}: a grid search needs `step` on int ranges ({}), e.g. {{ int = [10, 120], step = 10 }}",
+                    self.origin,
+                    param.line,
+                    param.path
+                ),
+                ParamKind::Float { .. } => fail!(
+                    Space,
+                    "{}:{}: a grid search cannot search the float range of {}; use a choice, or --sampler random or tpe",
+                    self.origin,
+                    param.line,
+                    param.path
+                ),
+                kind => {
+                    let count = kind.count().unwrap_or(1);
+                    size = size
+                        .checked_mul(count)
+                        .ok_or_else(|| TuneError::Space(format!("{}: the grid is too large", self.origin)))?;
+                }
+            }
+        }
+        Ok(size)
+    }
+}
+
+/// Serialises a config back to TOML, checking that the text reads back to the same config.
+pub fn config_text(config: &TrackerConfig) -> Result<String> {
+    let text =
+        toml::to_string(config).map_err(|e| TuneError::Config(format!("cannot write the config as TOML: {e}")))?;
+    let back = TrackerConfig::from_toml(&text, "the written config").map_err(TuneError::config)?;
+    if &back != config {
+        fail!(Config, "the config does not read back from its TOML text unchanged");
+    }
+    Ok(text)
+}
+
+fn to_config(table: toml::Table) -> Result<TrackerConfig> {
+    let config: TrackerConfig = toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| TuneError::Config(one_line(&e.to_string())))?;
+    config.validate().map_err(TuneError::config)?;
+    Ok(config)
+}
+
+fn built_in_names() -> String {
+    BUILT_IN.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
+}
+
+fn one_line(text: &str) -> String {
+    text.split('\n').map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" ")
+}
+
+fn describe(value: &toml::Value) -> String {
+    match value {
+        toml::Value::String(_) => format!("a string ({value})"),
+        toml::Value::Integer(_) => format!("an integer ({value})"),
+        toml::Value::Float(_) => format!("a float ({value})"),
+        toml::Value::Boolean(_) => format!("a boolean ({value})"),
+        toml::Value::Table(_) => "a table".to_string(),
+        toml::Value::Array(_) => "an array".to_string(),
+        toml::Value::Datetime(_) => "a date".to_string(),
+    }
+}
+
+/// Records the line of every key (dotted paths) of a span-carrying table.
+fn collect_lines(
+    table: &toml::de::DeTable<'_>,
+    prefix: &str,
+    out: &mut Vec<(String, usize)>,
+    line_of: &dyn Fn(usize) -> usize,
+) {
+    for (key, value) in table.iter() {
+        let path = if prefix.is_empty() { key.get_ref().to_string() } else { format!("{prefix}.{}", key.get_ref()) };
+        out.push((path.clone(), line_of(key.span().start)));
+        if let toml::de::DeValue::Table(inner) = value.get_ref() {
+            collect_lines(inner, &path, out, line_of);
+        }
+    }
+}
+
+/// Walks the space's tables: a table with an `int`, `float` or `choice` key is a range,
+/// any other table holds more keys.
+fn collect_params(
+    path: &str,
+    value: &toml::Value,
+    line: &dyn Fn(&str) -> usize,
+    origin: &str,
+    out: &mut Vec<Param>,
+) -> Result<()> {
+    let at = format!("{origin}:{}", line(path));
+    let toml::Value::Table(table) = value else {
+        fail!(
+            Space,
+            "{at}: {path} = {value}: expected a range such as {{ int = [10, 120] }}, {{ float = [0.05, 0.5] }} or {{ choice = [\"iou\", \"dice\"] }}"
+        );
+    };
+    let is_range = ["int", "float", "choice"].iter().any(|k| table.contains_key(*k));
+    if !is_range {
+        if table.is_empty() {
+            fail!(Space, "{at}: {path} is empty: expected a range such as {{ int = [10, 120] }}");
+        }
+        for (key, inner) in table {
+            collect_params(&format!("{path}.{key}"), inner, line, origin, out)?;
+        }
+        return Ok(());
+    }
+    if let Some(unknown) = table.keys().find(|k| !SPEC_FIELDS.contains(&k.as_str())) {
+        fail!(Space, "{at}: unknown field `{unknown}` in the range of {path} (expected {})", SPEC_FIELDS.join(", "));
+    }
+    let kinds: Vec<&str> = ["int", "float", "choice"].into_iter().filter(|k| table.contains_key(*k)).collect();
+    if kinds.len() > 1 {
+        fail!(Space, "{at}: the range of {path} has both {} and {}: give one", kinds[0], kinds[1]);
+    }
+    let log = match table.get("log") {
+        None => false,
+        Some(toml::Value::Boolean(b)) => *b,
+        Some(other) => fail!(Space, "{at}: log must be true or false, found {other}"),
+    };
+    let step = match table.get("step") {
+        None => None,
+        Some(toml::Value::Integer(s)) if *s >= 1 => Some(*s),
+        Some(other) => fail!(Space, "{at}: step must be an integer of at least 1, found {other}"),
+    };
+    let kind = match kinds[0] {
+        "int" => {
+            let [low, high] = pair(table, "int", &at)?;
+            let (Some(low), Some(high)) = (low.as_integer(), high.as_integer()) else {
+                fail!(Space, "{at}: int = [{low}, {high}]: both ends must be integers");
+            };
+            if low > high {
+                fail!(Space, "{at}: int = [{low}, {high}] is an empty range (low > high)");
+            }
+            if log && low < 1 {
+                fail!(Space, "{at}: a log range needs a low end of at least 1, found {low}");
+            }
+            if log && step.is_some() {
+                fail!(Space, "{at}: give either log or step, not both");
+            }
+            ParamKind::Int { low, high, step: step.unwrap_or(1), stepped: step.is_some(), log }
+        }
+        "float" => {
+            let [low, high] = pair(table, "float", &at)?;
+            let number = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+            let (Some(low), Some(high)) = (number(&low), number(&high)) else {
+                fail!(Space, "{at}: float = [{low}, {high}]: both ends must be numbers");
+            };
+            if !low.is_finite() || !high.is_finite() {
+                fail!(Space, "{at}: float = [{low}, {high}]: both ends must be finite");
+            }
+            if low >= high {
+                fail!(Space, "{at}: float = [{low}, {high}] is an empty range (low >= high)");
+            }
+            if log && low <= 0.0 {
+                fail!(Space, "{at}: a log range needs a positive low end, found {low}");
+            }
+            if step.is_some() {
+                fail!(Space, "{at}: step applies to int ranges only");
+            }
+            ParamKind::Float { low, high, log }
+        }
+        _ => {
+            let Some(toml::Value::Array(values)) = table.get("choice") else {
+                fail!(Space, "{at}: choice must be a list, e.g. choice = [\"iou\", \"dice\"]");
+            };
+            if values.is_empty() {
+                fail!(Space, "{at}: choice = [] is empty: give at least one value");
+            }
+            for (i, value) in values.iter().enumerate() {
+                if values[..i].contains(value) {
+                    fail!(Space, "{at}: choice lists {value} twice");
+                }
+                if value.is_table() || value.is_array() {
+                    fail!(Space, "{at}: a choice must be a plain value (string, number or boolean), found {value}");
+                }
+            }
+            if log || step.is_some() {
+                fail!(Space, "{at}: log and step apply to int and float ranges, not to a choice");
+            }
+            ParamKind::Choice(values.clone())
+        }
+    };
+    out.push(Param { path: path.to_string(), line: line(path), kind });
+    Ok(())
+}
+
+fn pair(table: &toml::Table, key: &str, at: &str) -> Result<[toml::Value; 2]> {
+    match table.get(key) {
+        Some(toml::Value::Array(values)) if values.len() == 2 => Ok([values[0].clone(), values[1].clone()]),
+        Some(other) => fail!(Space, "{at}: {key} must be a list of two numbers [low, high], found {other}"),
+        None => unreachable!("checked by the caller"),
+    }
+}
+
+/// The value at a dotted path of the base config: the config module owns what a path means
+/// (`section.key`, `stages.<kind or index>.key`).
+fn lookup<'a>(table: &'a toml::Table, path: &str) -> Result<&'a toml::Value> {
+    mottrack_track::config::parameter(table, path).map_err(TuneError::config)
+}
+
+/// Sets an existing key at a dotted path.
+fn set(table: &mut toml::Table, path: &str, value: toml::Value) -> Result<()> {
+    mottrack_track::config::set_parameter(table, path, value).map_err(TuneError::config)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Space> {
+        Space::parse(text, "s.toml", Path::new("."))
+    }
+
+    fn error(text: &str) -> String {
+        format!("{:#}", parse(text).unwrap_err())
+    }
+
+    #[test]
+    fn parses_ranges_in_path_order_with_their_lines() {
+        let space = parse(
+            "base = \"dice-memory\"\nlifecycle.max_age = { int = [10, 120] }\n[stages.overlap]\nmetric = { choice = [\"iou\", \"dice\"] }\n",
+        )
+        .unwrap();
+        assert_eq!(space.params.len(), 2);
+        assert_eq!((space.params[0].path.as_str(), space.params[0].line), ("lifecycle.max_age", 2));
+        assert_eq!((space.params[1].path.as_str(), space.params[1].line), ("stages.overlap.metric", 4));
+        let config = space.apply(&[toml::Value::Integer(77), toml::Value::String("iou".into())], "x").unwrap();
+        assert_eq!(config.lifecycle, mottrack_track::config::LifecycleConfig::DeepSort { max_age: 77, n_init: 3 });
+        assert_eq!(config.name, "x");
+        assert!(matches!(
+            config.stages[1],
+            mottrack_track::config::StageConfig::Overlap { metric: mottrack_track::config::OverlapMetric::Iou, .. }
+        ));
+    }
+
+    #[test]
+    fn bad_spaces_name_the_line() {
+        let base = "base = \"baseline\"\n";
+        assert!(
+            error(&format!("{base}\nlifecycle.max_agee = {{ int = [1, 2] }}")).starts_with("s.toml:3: unknown key")
+        );
+        assert!(error(&format!("{base}lifecycle.max_age = {{ float = [1.0, 2.0] }}")).starts_with("s.toml:2:"));
+        assert!(
+            error(&format!("{base}lifecycle.max_age = {{ int = [5, 2] }}"))
+                .contains("s.toml:2: int = [5, 2] is an empty range")
+        );
+        assert!(error(&format!("{base}stages.overlap.metric = {{ choice = [] }}")).contains("s.toml:2:"));
+        assert!(
+            error(&format!("{base}stages.overlap.metric = {{ choice = [\"iou\", \"cosine\"] }}")).contains("s.toml:2:")
+        );
+        assert!(error(&format!("{base}lifecycle.n_init = {{ int = [0, 3] }}")).contains("s.toml:2:"));
+        assert!(
+            error(&format!("{base}lifecycle.max_age = {{ int = [1, 3], stp = 1 }}")).contains("unknown field `stp`")
+        );
+        assert!(
+            error(&format!("{base}lifecycle.max_age = 30"))
+                .contains("s.toml:2: lifecycle.max_age = 30: expected a range")
+        );
+        assert!(error(&format!("{base}lifecycle = {{ int = [1, 3] }}")).contains("is a table"));
+        assert!(error("lifecycle.max_age = { int = [1, 3] }").contains("no `base"));
+        assert!(error("base = \"nope\"\nlifecycle.max_age = { int = [1, 3] }").contains("s.toml:1:"));
+    }
+
+    #[test]
+    fn number_segments_index_arrays_of_tables() {
+        let mut table: toml::Table = toml::from_str("[[stages]]\nx = 1\n[[stages]]\nx = 2\n").unwrap();
+        assert_eq!(lookup(&table, "stages.1.x").unwrap(), &toml::Value::Integer(2));
+        set(&mut table, "stages.0.x", toml::Value::Integer(5)).unwrap();
+        assert_eq!(lookup(&table, "stages.0.x").unwrap(), &toml::Value::Integer(5));
+        assert!(format!("{:#}", lookup(&table, "stages.2.x").unwrap_err()).contains("indices 0 to 1"));
+        assert!(lookup(&table, "stages").unwrap_err().to_string().contains("an array"));
+    }
+
+    #[test]
+    fn grid_needs_steps_and_choices() {
+        let space = parse("base = \"baseline\"\nlifecycle.max_age = { int = [10, 40], step = 10 }\nstages.overlap.metric = { choice = [\"iou\", \"dice\"] }\n").unwrap();
+        assert_eq!(space.grid_size().unwrap(), 8);
+        let space = parse("base = \"baseline\"\nlifecycle.max_age = { int = [10, 40] }\n").unwrap();
+        assert!(format!("{:#}", space.grid_size().unwrap_err()).starts_with("s.toml:2: a grid search needs `step`"));
+    }
+}
