@@ -7,9 +7,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 status=0
 
-echo "== crate graph (normal dependencies, default features)"
-cargo tree --workspace --depth 1 -e normal --prefix depth --format '{p}' 2>/dev/null \
-    | awk '$0 ~ /^0/ {crate=$1} {print}' | sed 's/^0//; s/^1/    /'
+echo "== crate graph (direct normal dependencies of each workspace crate, default features)"
+for manifest in Cargo.toml crates/*/Cargo.toml; do
+    crate=$(sed -n 's/^name = "\(.*\)"/\1/p' "$manifest" | head -1)
+    deps=$(cargo tree -p "$crate" --depth 1 -e normal --prefix none --format '{p}' 2>/dev/null \
+        | tail -n +2 | awk '{print $1}' | sort -u | tr '\n' ' ')
+    echo "$crate -> $deps"
+done
 for manifest in crates/*/Cargo.toml; do
     crate=$(basename "$(dirname "$manifest")")
     bad=$(cargo tree -p "$crate" -e normal --no-default-features --prefix none --format '{p}' 2>/dev/null \
@@ -69,12 +73,15 @@ for src in sorted(pathlib.Path('crates').glob('*/src')) + [pathlib.Path('src')]:
 sys.exit(1 if failed else 0)
 PY
 
-echo "== files over 600 lines (src/, crates/*/src/, tests aside)"
-over=$(find src crates/*/src -name '*.rs' | while read -r f; do
-    # Count the lines before the unit tests.
-    n=$(awk '/^#\[cfg\(test\)\]/ {exit} {n++} END {print n+0}' "$f")
-    [ "$n" -gt 600 ] && echo "$n $f"
-done | sort -rn)
-if [ -n "$over" ]; then echo "$over" | sed 's/^/FAIL: /'; status=1; fi
+echo "== files over 600 lines (src/, crates/*/src/; unit-test files named tests.rs aside)"
+over=$(find src crates/*/src -name '*.rs' ! -name tests.rs -exec wc -l {} + | grep -v ' total$' \
+    | awk '$1 > 600' | sort -rn)
+if [ -n "$over" ]; then echo "$over" | sed 's/^ */FAIL: /'; status=1; fi
+
+echo "== dead code (cargo check --workspace)"
+dead=$(cargo check --workspace --message-format short 2>&1 | grep -cE 'never (used|read|constructed)|is never' || true)
+echo "$dead dead-code warnings"
+[ "$dead" -eq 0 ] || status=1
+
 [ $status -eq 0 ] && echo "all layer checks pass"
 exit $status
