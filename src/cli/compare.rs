@@ -2,7 +2,7 @@
 //! identity switches each tracker fixed and introduced.
 
 use crate::cli::Common;
-use crate::cli::input::{InputArgs, emit};
+use crate::cli::input::{Input, InputArgs, emit};
 use mottrack_eval::{self as eval, Format, events};
 use mottrack_report::compare::{Comparison, DEFAULT_WINDOW, render};
 use anyhow::Result;
@@ -48,13 +48,12 @@ pub struct CompareArgs {
 /// Evaluates and compares the trackers `input` selects (restricted to `baseline` and
 /// `others` when `others` is not empty).
 pub fn comparison(
-    input: &InputArgs,
-    common: &Common,
+    input: &Input,
     baseline: &str,
     others: &[String],
     window: u32,
 ) -> Result<Comparison> {
-    let mut config = input.config(common)?;
+    let mut config = input.config.clone();
     if !others.is_empty() {
         config.trackers = std::iter::once(baseline.to_string()).chain(others.iter().cloned()).collect();
     } else if !config.trackers.is_empty() && !config.trackers.iter().any(|t| t == baseline) {
@@ -67,7 +66,8 @@ pub fn comparison(
 
 /// Runs `mottrack compare`.
 pub fn execute(args: CompareArgs, common: &Common) -> Result<ExitCode> {
-    let comparison = comparison(&args.input, common, &args.baseline, &args.others, args.window)?;
-    emit(&render(&comparison, args.format), args.output.as_deref(), &args.input.config(common)?)?;
+    let input = args.input.resolve(common)?;
+    let comparison = comparison(&input, &args.baseline, &args.others, args.window)?;
+    emit(&render(&comparison, args.format), args.output.as_deref(), &input.config)?;
     Ok(ExitCode::SUCCESS)
 }

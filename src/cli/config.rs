@@ -38,11 +38,11 @@ pub fn execute(args: ConfigArgs, _common: &Common) -> anyhow::Result<ExitCode> {
                 let suggestions = mottrack_data::mot::suggest::nearest(&name, built_in_names());
                 return Err(VariantError::Unknown { name, suggestions }.into());
             };
-            print!("{text}");
+            crate::cli::print_out(text)?;
         }
         Action::List => {
             for name in built_in_names() {
-                println!("{name}");
+                outln!("{name}");
             }
         }
     }

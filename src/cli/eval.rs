@@ -2,11 +2,10 @@
 //! official MOTChallenge kit) does, and print or write the report.
 
 use crate::cli::Common;
-use crate::cli::input::InputArgs;
-use mottrack_eval::{self as eval, EvalConfig, Format, MetricSet};
+use crate::cli::input::{Input, InputArgs};
+use mottrack_eval::{self as eval, Format, MetricSet};
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
-use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -53,31 +52,33 @@ pub struct EvalArgs {
 }
 
 impl EvalArgs {
-    /// The validated configuration.
-    pub fn config(&self, common: &Common) -> Result<EvalConfig> {
+    /// The settings these arguments give.
+    pub fn resolve(&self, common: &Common) -> Result<Input> {
         if self.metrics.is_empty() {
             bail!("--metrics needs at least one of clear, identity, hota");
         }
-        let mut config = self.input.config(common)?;
+        let mut input = self.input.resolve(common)?;
+        let config = &mut input.config;
         config.metrics = MetricSet {
             hota: self.metrics.contains(&Metric::Hota),
             clear: self.metrics.contains(&Metric::Clear),
             identity: self.metrics.contains(&Metric::Identity),
         };
         config.progress = crate::cli::progress::hook(common.quiet);
-        Ok(config)
+        Ok(input)
     }
 }
 
 /// Runs `mottrack eval`.
 pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
-    let config = args.config(common)?;
-    let pool = args.input.pool()?;
+    let input = args.resolve(common)?;
+    let pool = input.pool()?;
+    let config = &input.config;
     // Pairs too large to evaluate fail alone: reported after the others, exit status 1.
-    let mut evaluation = pool.install(|| eval::evaluate_partial(&config))?;
+    let mut evaluation = pool.install(|| eval::evaluate_partial(config))?;
     let failures = std::mem::take(&mut evaluation.failures);
     if common.verbose {
-        for path in crate::cli::input::hidden_files(&config) {
+        for path in crate::cli::input::hidden_files(config) {
             eprintln!("note: ignored {} (a hidden or temporary file, never read)", path.display());
         }
     }
@@ -89,7 +90,7 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
     }
     // The report file first: if it cannot be written, no TrackEval file is left behind.
     if let Some(path) = &args.output {
-        crate::cli::input::refuse_inputs(path, &config)?;
+        crate::cli::input::refuse_inputs(path, config)?;
         mottrack_data::io::atomic::write_output(path, report.as_bytes())?;
         if !common.quiet && !mottrack_data::io::atomic::is_stdout(path) {
             eprintln!("wrote {}", path.display());
@@ -102,9 +103,7 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
         }
     }
     if args.output.is_none() {
-        let mut stdout = std::io::stdout().lock();
-        stdout.write_all(report.as_bytes())?;
-        stdout.flush()?;
+        crate::cli::print_out(&report)?;
     }
     if !failures.is_empty() {
         return Err(eval::PairFailure::error(failures).into());

@@ -42,9 +42,10 @@ pub struct ExplainArgs {
 
 /// Runs `mottrack explain`.
 pub fn execute(args: ExplainArgs, common: &Common) -> Result<ExitCode> {
-    let config = args.input.config(common)?;
-    let explanation = args.input.pool()?.install(|| events::explain(&config))?;
+    let input = args.input.resolve(common)?;
+    let config = &input.config;
+    let explanation = input.pool()?.install(|| events::explain(config))?;
     let selection = EventSelection { kinds: args.kind.clone(), summary: args.summary };
-    emit(&render(&explanation, &selection, args.format), args.output.as_deref(), &config)?;
+    emit(&render(&explanation, &selection, args.format), args.output.as_deref(), config)?;
     Ok(ExitCode::SUCCESS)
 }

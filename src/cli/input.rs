@@ -9,7 +9,6 @@ use mottrack_data::mot::Split;
 use mottrack_data::mot::catalog::{BUNDLED, DataRoot};
 use anyhow::{Result, bail};
 use clap::Args;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Which results to read against which ground truth: the options of `eval`, `explain`,
@@ -58,12 +57,12 @@ pub struct InputArgs {
 }
 
 impl InputArgs {
-    /// The evaluation configuration (all metric families, no progress bar), its split folder
-    /// found in the data root of `common` unless --mot-dir.
-    pub fn config(&self, common: &Common) -> Result<EvalConfig> {
+    /// The settings these arguments give: the split folder found in the data root of
+    /// `common` unless --mot-dir, all metric families, no progress bar.
+    pub fn resolve(&self, common: &Common) -> Result<Input> {
         let (mot_dir, benchmark, sequences) =
             split_dir(self.mot_dir.as_deref(), self.benchmark.as_deref(), self.split, &self.sequences, common)?;
-        Ok(EvalConfig {
+        let config = EvalConfig {
             mot_dir,
             results: self.results.clone(),
             benchmark,
@@ -71,10 +70,21 @@ impl InputArgs {
             trackers: self.trackers.clone(),
             metrics: MetricSet::ALL,
             progress: Default::default(),
-        })
+        };
+        Ok(Input { config, threads: self.threads })
     }
+}
 
-    /// A rayon pool of --threads workers, for the evaluation to run on.
+/// What [`InputArgs`] resolve to, once per command: what to evaluate, and on how many
+/// threads. `run --report` builds one from its own settings.
+#[derive(Debug, Clone)]
+pub struct Input {
+    pub config: EvalConfig,
+    pub threads: usize,
+}
+
+impl Input {
+    /// A rayon pool of `threads` workers, for the evaluation to run on.
     pub fn pool(&self) -> Result<rayon::ThreadPool> {
         Ok(crate::cli::thread_pool(self.threads)?)
     }
@@ -89,12 +99,7 @@ pub fn emit(text: &str, output: Option<&Path>, config: &EvalConfig) -> Result<()
             refuse_inputs(path, config)?;
             Ok(mottrack_data::io::atomic::write_output(path, text.as_bytes())?)
         }
-        None => {
-            let mut stdout = std::io::stdout().lock();
-            stdout.write_all(text.as_bytes())?;
-            stdout.flush()?;
-            Ok(())
-        }
+        None => Ok(crate::cli::print_out(text)?),
     }
 }
 

@@ -7,6 +7,17 @@
 // placeholder there, not an HTML tag.
 #![allow(rustdoc::invalid_html_tags)]
 
+/// `println!` that returns its write error instead of panicking: a closed pipe then ends the
+/// command quietly (see [`is_broken_pipe`]).
+macro_rules! outln {
+    () => {
+        $crate::cli::print_out("\n")?
+    };
+    ($($arg:tt)*) => {
+        $crate::cli::print_out(&format!("{}\n", format_args!($($arg)*)))?
+    };
+}
+
 pub mod compare;
 pub mod config;
 pub mod eval;
@@ -25,6 +36,22 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 pub use mottrack_run::thread_pool;
+
+/// Writes `text` to standard output and flushes it.
+pub fn print_out(text: &str) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    stdout.write_all(text.as_bytes())?;
+    stdout.flush()
+}
+
+/// Whether `error` comes from writing into a closed pipe (`mottrack explain | head -1`): the
+/// reader has all it wanted, so the command ends with status 0 and prints nothing.
+pub fn is_broken_pipe(error: &anyhow::Error) -> bool {
+    error.chain().any(|cause| {
+        cause.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
 
 /// Exit status for a failed run (bad input, a sequence that failed, a failed check).
 pub const EXIT_FAILURE: u8 = 1;

@@ -45,14 +45,14 @@ pub struct PlotArgs {
 
 /// Runs `mottrack plot`.
 pub fn execute(args: PlotArgs, common: &Common) -> Result<ExitCode> {
-    let pool = args.input.pool()?;
-    let input = &args.input;
-    if input.sequences.len() > 1 {
-        bail!("--seq: one sequence per plot (got {})", input.sequences.join(", "));
+    if args.input.sequences.len() > 1 {
+        bail!("--seq: one sequence per plot (got {})", args.input.sequences.join(", "));
     }
+    let input = args.input.resolve(common)?;
+    let pool = input.pool()?;
     let svg = match args.kind {
         PlotKind::Bars | PlotKind::Alpha => {
-            let mut config = input.config(common)?;
+            let mut config = input.config.clone();
             let sequence_names = std::mem::take(&mut config.sequences);
             if sequence_names.len() > 1 {
                 bail!("--seq: one sequence per plot (got {})", sequence_names.join(", "));
@@ -66,8 +66,7 @@ pub fn execute(args: PlotArgs, common: &Common) -> Result<ExitCode> {
             }
         }
         PlotKind::Timeline => {
-            let config = input.config(common)?;
-            let explanation = pool.install(|| events::explain(&config))?;
+            let explanation = pool.install(|| events::explain(&input.config))?;
             let [tracker] = explanation.trackers.as_slice() else {
                 let names: Vec<&str> = explanation.trackers.iter().map(|t| t.name.as_str()).collect();
                 bail!("--kind timeline draws one tracker: pick one with --tracker ({})", names.join(", "));
@@ -79,6 +78,6 @@ pub fn execute(args: PlotArgs, common: &Common) -> Result<ExitCode> {
             plot::timeline(events, &tracker.name)?.svg
         }
     };
-    emit(&svg, Some(args.output.as_path()), &input.config(common)?)?;
+    emit(&svg, Some(args.output.as_path()), &input.config)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -3,7 +3,7 @@
 
 use crate::cli::Common;
 use crate::cli::compare::comparison;
-use crate::cli::input::InputArgs;
+use crate::cli::input::{Input, InputArgs};
 use mottrack_report::compare::DEFAULT_WINDOW;
 use mottrack_report::html;
 use anyhow::{Context, Result};
@@ -37,8 +37,7 @@ pub struct ReportArgs {
 
 /// Writes `DIR/index.html` for the trackers `input` selects; returns its path.
 pub fn write_report(
-    input: &InputArgs,
-    common: &Common,
+    input: &Input,
     out: &std::path::Path,
     baseline: Option<&str>,
     window: u32,
@@ -46,23 +45,24 @@ pub fn write_report(
     let baseline = match baseline {
         Some(name) => name.to_string(),
         None => {
-            let trackers = mottrack_eval::Inputs::find(&input.config(common)?)?.trackers;
+            let trackers = mottrack_eval::Inputs::find(&input.config)?.trackers;
             let names: Vec<&str> = trackers.iter().map(|t| t.name.as_str()).collect();
             if names.contains(&"baseline") { "baseline".to_string() } else { names.first().unwrap_or(&"").to_string() }
         }
     };
-    let comparison = comparison(input, common, &baseline, &[], window)?;
+    let comparison = comparison(input, &baseline, &[], window)?;
     let page = html::page(&comparison)?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join("index.html");
-    crate::cli::input::refuse_inputs(&path, &input.config(common)?)?;
+    crate::cli::input::refuse_inputs(&path, &input.config)?;
     mottrack_data::io::atomic::write_output(&path, page.as_bytes())?;
     Ok(path)
 }
 
 /// Runs `mottrack report`.
 pub fn execute(args: ReportArgs, common: &Common) -> Result<ExitCode> {
-    let path = write_report(&args.input, common, &args.out, args.baseline.as_deref(), args.window)?;
+    let input = args.input.resolve(common)?;
+    let path = write_report(&input, &args.out, args.baseline.as_deref(), args.window)?;
     if !common.quiet {
         eprintln!("wrote {}", path.display());
     }

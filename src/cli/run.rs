@@ -422,22 +422,14 @@ fn compare(
     if args.format == mottrack_eval::Format::Table && !common.quiet {
         eprintln!();
     }
-    print!("{report}");
+    crate::cli::print_out(&report)?;
     if !report.ends_with('\n') {
-        println!();
+        outln!();
     }
     if let Some(dir) = report_dir {
-        let input = crate::cli::input::InputArgs {
-            results: args.out.clone(),
-            mot_dir: Some(split_dir.to_path_buf()),
-            benchmark: None,
-            split: None,
-            sequences: config.sequences.clone(),
-            trackers: config.trackers.clone(),
-            threads: args.threads,
-        };
+        let input = crate::cli::input::Input { config, threads: args.threads };
         let window = mottrack_report::compare::DEFAULT_WINDOW;
-        let path = crate::cli::report::write_report(&input, common, dir, args.delta.as_deref(), window)?;
+        let path = crate::cli::report::write_report(&input, dir, args.delta.as_deref(), window)?;
         if !common.quiet {
             eprintln!("report: {}", path.display());
         }

@@ -96,11 +96,12 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
     }
     // With `--output -` the zip is standard output: the listing goes to standard error.
     let to_stdout = mottrack_data::io::atomic::is_stdout(&config.out);
-    let say = |line: String| {
+    let say = |line: String| -> std::io::Result<()> {
         if to_stdout {
             eprintln!("{line}");
+            Ok(())
         } else {
-            println!("{line}");
+            crate::cli::print_out(&format!("{line}\n"))
         }
     };
     if !packed.missing.is_empty() && !common.quiet {
@@ -123,7 +124,7 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
             mottrack_submit::layout::entry_name(&sequence.sequence),
             summary.rows,
             summary.ids
-        ));
+        ))?;
     }
     say(format!(
         "packed {} {} sequence{}, {} rows, into {} ({} bytes)",
@@ -133,6 +134,6 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
         packed.total_rows(),
         if to_stdout { "standard output".to_string() } else { packed.out.display().to_string() },
         packed.zip_bytes
-    ));
+    ))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -57,7 +57,7 @@ pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
         let (s, files) = mottrack_synth::crowd::write_crowd(&args.out, spec)?;
         let bytes: usize = files.iter().map(|(_, size)| size).sum();
         if !common.quiet {
-            println!(
+            outln!(
                 "{}: {} frames, {} gt rows, {} ids, {} detections ({} missed, {} false pos, {} score<0.3); {} bytes under {} (seed {})",
                 s.name,
                 s.frames,
@@ -78,11 +78,11 @@ pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
     if common.quiet {
         return Ok(ExitCode::SUCCESS);
     }
-    println!(
+    outln!(
         "sequence   frames  gt rows  eval boxes  ids  detections  false pos  score<0.3  gaps 1-4  5-29  30-59  60+"
     );
     for s in &written.sequences {
-        println!(
+        outln!(
             "{:<10} {:>6} {:>8} {:>11} {:>4} {:>11} {:>10} {:>10} {:>9} {:>5} {:>6} {:>4}",
             s.name,
             s.frames,
@@ -99,6 +99,6 @@ pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
         );
     }
     let bytes: usize = written.files.iter().map(|(_, size)| size).sum();
-    println!("wrote {} files, {} bytes, under {} (seed {})", written.files.len(), bytes, args.out.display(), args.seed);
+    outln!("wrote {} files, {} bytes, under {} (seed {})", written.files.len(), bytes, args.out.display(), args.seed);
     Ok(ExitCode::SUCCESS)
 }

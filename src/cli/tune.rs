@@ -364,7 +364,7 @@ fn finish(
         validation,
     };
     let written = outputs::write(out, space, header, objectives, records, &ranking, per_sequence)?;
-    print!("{}", board.render(format));
+    crate::cli::print_out(&board.render(format))?;
     if log {
         for path in written {
             eprintln!("wrote {}", path.display());
