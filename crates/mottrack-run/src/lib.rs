@@ -25,7 +25,7 @@ use mottrack_data::io::detections::{DetectionIndex, DetectionRow, Features, Fram
 use mottrack_data::io::lock::{FolderLock, LockError, lock_folder};
 use mottrack_data::mot::catalog::{DataRoot, README_DATA_SECTION, Sequence};
 use mottrack_data::mot::det_txt;
-use mottrack_track::output::{format_output, result_text};
+use mottrack_track::postprocess::{format_output, result_text};
 use mottrack_track::preprocess::passes;
 use mottrack_track::sequence::{TrackError, track_frames, track_sequence};
 use mottrack_track::stages::TrackerStats;

@@ -11,7 +11,7 @@
 //! - of a tracked and a lost track with `1 - IoU < duplicate_distance` (+1 pixel IoU), the
 //!   one tracked for fewer steps goes (the tracked one on a tie).
 
-use crate::stages::box_costs::iou_plus_one;
+use crate::corners::iou_plus_one;
 use crate::track::{ByteStatus, Track};
 
 /// Applies the end-of-step rules to `tracks` (the previous lists in order, births appended).

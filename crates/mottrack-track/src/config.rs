@@ -116,7 +116,7 @@ pub struct TrackerConfig {
 }
 
 /// Post-processing of one sequence's rows (the config's `[postprocess]` table), applied
-/// before the rows are written or evaluated ([`crate::output::result_text`]).
+/// before the rows are written or evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PostprocessConfig {

@@ -69,6 +69,7 @@ pub mod matching;
 pub mod motion;
 pub mod output;
 pub mod preprocess;
+pub mod corners;
 pub mod postprocess;
 pub mod pyset;
 pub mod sequence;

@@ -2,7 +2,7 @@
 
 use mottrack_core::error::InputError;
 use mottrack_data::io::detections::FrameSource;
-pub use mottrack_data::mot::rows::{ResultRow, format_rows, push_fixed2};
+use mottrack_data::mot::rows::ResultRow;
 use crate::config::TrackerConfig;
 use crate::detection::Detection;
 use crate::preprocess::select_into;

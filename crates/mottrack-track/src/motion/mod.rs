@@ -20,22 +20,11 @@ pub mod xysr;
 
 use mottrack_core::geometry::{Tlwh, Xyah};
 use crate::config::MotionConfig;
+use crate::corners::{Corners, corners_tlwh, tlwh_corners};
 use crate::detection::Detection;
 use deepsort::KalmanState;
 use ocsort::OcSortTrack;
-use xysr::{Corners, XysrFilter, measurement};
-
-/// `[x1, y1, x2, y2]` of a box as SORT's family builds it from `tlwh`.
-#[inline]
-pub fn tlwh_corners(b: &Tlwh) -> Corners {
-    [b.x, b.y, b.x + b.w, b.y + b.h]
-}
-
-/// `tlwh` of `[x1, y1, x2, y2]`.
-#[inline]
-pub fn corners_tlwh(c: &Corners) -> Tlwh {
-    Tlwh::new(c[0], c[1], c[2] - c[0], c[3] - c[1])
-}
+use xysr::{XysrFilter, measurement};
 
 /// A motion model chosen by the config (cheap to copy; shared by all tracks of a tracker).
 #[derive(Debug, Clone, Copy, PartialEq)]

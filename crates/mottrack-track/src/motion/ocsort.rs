@@ -4,8 +4,8 @@
 //! arrives again the saved state is restored ("unfreeze") and re-updated along a virtual
 //! linear path from the last observation to the new one, then updated with the new one.
 
-use super::xysr::{Corners, Measurement, XysrFilter, measurement};
-use crate::stages::box_costs::speed_direction;
+use super::xysr::{Measurement, XysrFilter, measurement};
+use crate::corners::{Corners, speed_direction};
 
 /// A detection as OC-SORT keeps it: `[x1, y1, x2, y2, score]`.
 pub type ScoredBox = [f64; 5];

@@ -8,13 +8,13 @@
 //! dense sum over the inner index in ascending order, in filterpy's operation order, so
 //! the arithmetic is the reference's.
 
+use crate::corners::Corners;
+
 /// State dimension.
 const N: usize = 7;
 /// Measurement dimension.
 const M: usize = 4;
 
-/// A box as `[x1, y1, x2, y2]` (top-left and bottom-right corners).
-pub type Corners = [f64; 4];
 /// A measurement `[x, y, s, r]`: centre, area `w h`, aspect ratio `w / h`.
 pub type Measurement = [f64; 4];
 

@@ -20,7 +20,7 @@
 //! concatenation is sorted by frame with a *stable* sort: within a frame rows come by
 //! ascending id, and (only with duplicate input rows) original rows before new ones.
 
-use crate::sequence::{ResultRow, push_fixed2};
+use mottrack_data::mot::rows::{ResultRow, push_fixed2};
 
 /// Parameters of [`interpolate`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -107,7 +107,7 @@ fn fill_track(rows: &[ResultRow], track: &[usize], max_gap: u32, new_rows: &mut 
 }
 
 /// Formats rows as a MOTChallenge result file, `frame,id,x,y,w,h,1,-1,-1,-1` per row, like
-/// [`crate::sequence::format_rows`]: input rows keep its `%.2f` boxes, interpolated
+/// [`mottrack_data::mot::rows::format_rows`]: input rows keep its `%.2f` boxes, interpolated
 /// rows print each box number as Rust's `{}` of the f64, the shortest decimal that parses
 /// back to the same double, without exponent (e.g. `581.2425000000001`, `19.857499999999998`,
 /// `117`, `-0`), so no precision is lost.

@@ -9,9 +9,9 @@
 
 use mottrack_core::assignment::lapjv::LapjvError;
 use crate::config::{ByteTracks, ScoreBand};
-use crate::motion::xysr::Corners;
-use crate::motion::{corner_round_trip, tlwh_corners};
-use crate::stages::box_costs::{fuse_score, iou_plus_one};
+use crate::corners::{Corners, iou_plus_one, tlwh_corners};
+use crate::motion::corner_round_trip;
+use crate::stages::box_costs::fuse_score;
 use crate::stages::lap::lapjv;
 use crate::stages::{Association, Stage, StageContext};
 use crate::track::{ByteStatus, Track};

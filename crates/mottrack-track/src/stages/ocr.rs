@@ -5,9 +5,7 @@
 //! re-sorted ascending (`np.setdiff1d`).
 
 use mottrack_core::assignment::lapjv::LapjvError;
-use crate::motion::tlwh_corners;
-use crate::motion::xysr::Corners;
-use crate::stages::box_costs::iou;
+use crate::corners::{Corners, iou, tlwh_corners};
 use crate::stages::lap::lapjv;
 use crate::stages::{Association, Stage, StageContext};
 

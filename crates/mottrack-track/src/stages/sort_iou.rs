@@ -5,9 +5,8 @@
 //! are rejected (so IoU exactly at the threshold passes on the solver path only).
 
 use mottrack_core::assignment::lapjv::LapjvError;
-use crate::motion::tlwh_corners;
-use crate::motion::xysr::Corners;
-use crate::stages::box_costs::{iou, velocity_direction_cost};
+use crate::corners::{Corners, iou, tlwh_corners};
+use crate::stages::box_costs::velocity_direction_cost;
 use crate::stages::lap::lapjv;
 use crate::stages::{Association as Frame, Stage, StageContext};
 
