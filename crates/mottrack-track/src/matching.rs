@@ -6,22 +6,56 @@
 //! them (that order decides the order of later stages and of new track ids).
 
 use mottrack_core::assignment::Solver;
-use mottrack_core::assignment::lapjv::{Lapjv, LapjvOptions};
+use mottrack_core::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions};
 use mottrack_core::assignment::munkres::Munkres;
 use crate::config::SolverKind;
 use crate::motion::deepsort::Gate;
 use crate::pyset::set_difference_order;
 use crate::track::Track;
 
-/// The outcome of one association step.
+/// The result of an association, in the exact orders the references produce (Deep SORT's
+/// `(matches, unmatched_tracks, unmatched_detections)`). Every matching function and every
+/// stage returns it, and the tracker passes one from stage to stage through a frame, so the
+/// orders matter: they are the row and column orders of later stages' cost matrices (and
+/// so decide ties), and the unmatched detections' order is the order of new track ids.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
-pub struct Matching {
+pub struct Association {
     /// `(track index, detection index)` pairs.
     pub matches: Vec<(usize, usize)>,
-    /// Tracks left unmatched.
+    /// Tracks not matched, in the order the next stage sees them (at the start of a frame,
+    /// the track list order).
     pub unmatched_tracks: Vec<usize>,
-    /// Detections left unmatched, in the order later stages see them.
+    /// Detections not matched, in the order the next stage sees them (at the start of a
+    /// frame, the frame's order after NMS).
     pub unmatched_detections: Vec<usize>,
+}
+
+impl Association {
+    /// Nothing matched: every track and detection listed unmatched, in the given orders.
+    pub fn unmatched(tracks: &[usize], detections: &[usize]) -> Self {
+        Self { matches: Vec::new(), unmatched_tracks: tracks.to_vec(), unmatched_detections: detections.to_vec() }
+    }
+}
+
+/// Why a frame's association could not be computed (the run of the sequence fails).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum SolverError {
+    /// A dense cost matrix over [`MAX_COST_ENTRIES`], refused before it is allocated.
+    #[error(
+        "a {rows} x {cols} cost matrix ({:.1} GiB) exceeds the limit of {MAX_COST_ENTRIES} entries ({} MiB); \
+         too many tracks and detections in one frame",
+        *rows as f64 * *cols as f64 * 8.0 / f64::from(1 << 30),
+        (MAX_COST_ENTRIES * 8) >> 20
+    )]
+    TooLarge {
+        /// Rows of the matrix.
+        rows: usize,
+        /// Columns of the matrix.
+        cols: usize,
+    },
+    /// lap's `lapjv` gave no assignment (SORT, OC-SORT, ByteTrack).
+    #[error(transparent)]
+    Lapjv(#[from] LapjvError),
 }
 
 /// The largest dense cost matrix an association builds: 2^26 entries (512 MiB of f64). The
@@ -30,18 +64,12 @@ pub struct Matching {
 pub const MAX_COST_ENTRIES: usize = 1 << 26;
 
 /// Refuses a dense `rows x cols` cost matrix over [`MAX_COST_ENTRIES`] before it is
-/// allocated, with a message giving its size and the limit. Every stage that builds one
-/// checks here first.
-pub fn check_matrix_size(rows: usize, cols: usize) -> Result<(), String> {
+/// allocated. Every stage that builds one checks here first.
+pub fn check_matrix_size(rows: usize, cols: usize) -> Result<(), SolverError> {
     if rows.checked_mul(cols).is_some_and(|entries| entries <= MAX_COST_ENTRIES) {
         return Ok(());
     }
-    Err(format!(
-        "a {rows} x {cols} cost matrix ({:.1} GiB) exceeds the limit of {MAX_COST_ENTRIES} entries ({} MiB); \
-         too many tracks and detections in one frame",
-        rows as f64 * cols as f64 * 8.0 / f64::from(1 << 30),
-        (MAX_COST_ENTRIES * 8) >> 20
-    ))
+    Err(SolverError::TooLarge { rows, cols })
 }
 
 /// Scratch space reused across calls: the solvers and the cost buffer.
@@ -54,20 +82,12 @@ pub struct Workspace {
     /// Which rows and columns the solution uses (reused across calls).
     row_used: Vec<bool>,
     col_used: Vec<bool>,
-    /// Why an association could not be computed (the first time), e.g. a matrix over
-    /// [`MAX_COST_ENTRIES`].
-    failure: Option<String>,
 }
 
 impl Workspace {
     /// An empty workspace.
     pub fn new() -> Self {
         Self::default()
-    }
-
-    /// The first association that could not be computed, if any (the sequence fails).
-    pub fn failure(&self) -> Option<&str> {
-        self.failure.as_deref()
     }
 
     /// Solves the `rows x cols` assignment in `self.costs` with `solver`.
@@ -107,7 +127,7 @@ pub fn min_cost_matching(
     track_indices: &[usize],
     detection_indices: &[usize],
     mut cost: impl FnMut(usize, usize) -> Option<f64>,
-) -> Matching {
+) -> Result<Association, SolverError> {
     min_cost_matching_rows(workspace, solver, max_distance, track_indices, detection_indices, |_, track, dets, row| {
         for (&detection, slot) in dets.iter().zip(row.iter_mut()) {
             // NaN counts as gated, like a cost above the gate.
@@ -132,24 +152,13 @@ pub fn min_cost_matching_rows(
     track_indices: &[usize],
     detection_indices: &[usize],
     mut fill_row: impl FnMut(usize, usize, &[usize], &mut [f64]),
-) -> Matching {
+) -> Result<Association, SolverError> {
     if track_indices.is_empty() || detection_indices.is_empty() {
-        return Matching {
-            matches: Vec::new(),
-            unmatched_tracks: track_indices.to_vec(),
-            unmatched_detections: detection_indices.to_vec(),
-        };
+        return Ok(Association::unmatched(track_indices, detection_indices));
     }
     let clipped = max_distance + 1e-5;
     let (rows, cols) = (track_indices.len(), detection_indices.len());
-    if let Err(message) = check_matrix_size(rows, cols) {
-        workspace.failure.get_or_insert(message);
-        return Matching {
-            matches: Vec::new(),
-            unmatched_tracks: track_indices.to_vec(),
-            unmatched_detections: detection_indices.to_vec(),
-        };
-    }
+    check_matrix_size(rows, cols)?;
     let costs = &mut workspace.costs;
     costs.clear();
     costs.resize(rows * cols, clipped);
@@ -168,7 +177,7 @@ pub fn min_cost_matching_rows(
         row_used[r] = true;
         col_used[c] = true;
     }
-    let mut result = Matching {
+    let mut result = Association {
         matches: Vec::with_capacity(pairs.len()),
         unmatched_tracks: (0..rows).filter(|&r| !row_used[r]).map(|r| track_indices[r]).collect(),
         unmatched_detections: (0..cols).filter(|&c| !col_used[c]).map(|c| detection_indices[c]).collect(),
@@ -182,7 +191,7 @@ pub fn min_cost_matching_rows(
             result.matches.push((track, detection));
         }
     }
-    result
+    Ok(result)
 }
 
 /// The matching cascade: for `level` in `0..depth`, the tracks of `track_indices` with
@@ -201,7 +210,7 @@ pub fn matching_cascade(
     detection_indices: &[usize],
     time_since_update: impl Fn(usize) -> u32,
     mut fill_row: impl FnMut(usize, usize, &[usize], &mut [f64]),
-) -> Matching {
+) -> Result<Association, SolverError> {
     let mut unmatched_detections: Vec<usize> = detection_indices.to_vec();
     let mut matches = Vec::new();
     // Level `l` holds the tracks with time_since_update == 1 + l. Only the levels some track
@@ -228,14 +237,14 @@ pub fn matching_cascade(
             &level_tracks,
             &unmatched_detections,
             &mut fill_row,
-        );
+        )?;
         matches.extend(step.matches);
         unmatched_detections = step.unmatched_detections;
     }
     // `list(set(track_indices) - set(matched tracks))`, in CPython's iteration order.
     let matched: Vec<usize> = matches.iter().map(|&(t, _)| t).collect();
     let unmatched_tracks = set_difference_order(track_indices, &matched);
-    Matching { matches, unmatched_tracks, unmatched_detections }
+    Ok(Association { matches, unmatched_tracks, unmatched_detections })
 }
 
 #[cfg(test)]
@@ -248,8 +257,8 @@ mod tests {
         // but over the gate.
         let costs = [[0.1, 0.9, 0.95], [0.8, 0.9, 0.85]];
         let mut ws = Workspace::new();
-        let m =
-            min_cost_matching(&mut ws, SolverKind::Scipy, 0.7, &[10, 11], &[0, 1, 2], |t, d| Some(costs[t - 10][d]));
+        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.7, &[10, 11], &[0, 1, 2], |t, d| Some(costs[t - 10][d]))
+            .unwrap();
         assert_eq!(m.matches, vec![(10, 0)]);
         assert_eq!(m.unmatched_tracks, vec![11]);
         // Column 1 or 2 is free, the other was assigned to track 11 and rejected.
@@ -261,10 +270,10 @@ mod tests {
     #[test]
     fn gated_pairs_are_never_matched() {
         let mut ws = Workspace::new();
-        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.2, &[0], &[0], |_, _| None);
+        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.2, &[0], &[0], |_, _| None).unwrap();
         assert!(m.matches.is_empty());
         assert_eq!((m.unmatched_tracks, m.unmatched_detections), (vec![0], vec![0]));
-        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.2, &[], &[3, 4], |_, _| Some(0.0));
+        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.2, &[], &[3, 4], |_, _| Some(0.0)).unwrap();
         assert_eq!(m.unmatched_detections, vec![3, 4]);
     }
 
@@ -273,7 +282,7 @@ mod tests {
         let costs = [[0.1, 0.5, 0.6], [0.5, 0.2, 0.6]];
         for solver in [SolverKind::Scipy, SolverKind::Lapjv, SolverKind::Munkres] {
             let mut ws = Workspace::new();
-            let m = min_cost_matching(&mut ws, solver, 0.7, &[0, 1], &[0, 1, 2], |t, d| Some(costs[t][d]));
+            let m = min_cost_matching(&mut ws, solver, 0.7, &[0, 1], &[0, 1, 2], |t, d| Some(costs[t][d])).unwrap();
             assert_eq!(m.matches, vec![(0, 0), (1, 1)], "{solver:?}");
             assert_eq!(m.unmatched_detections, vec![2], "{solver:?}");
         }
@@ -293,7 +302,7 @@ mod tests {
             &[0],
             |k| tsu[k],
             |_, _, _, row| row.fill(0.1),
-        );
+        ).unwrap();
         assert_eq!(m.matches, vec![(1, 0)]);
         assert_eq!(m.unmatched_tracks, vec![0]);
         assert!(m.unmatched_detections.is_empty());
@@ -324,7 +333,7 @@ mod tests {
                     row[c] = 0.1;
                 }
             },
-        );
+        ).unwrap();
         assert_eq!(levels, vec![vec![1], vec![0, 3], vec![2]]);
         assert_eq!(m.matches, vec![(1, 1), (0, 0), (3, 3), (2, 2)]);
         // Depth 7 leaves the track of age 5000 out.
@@ -341,7 +350,7 @@ mod tests {
                     row[c] = 0.1;
                 }
             },
-        );
+        ).unwrap();
         assert_eq!(m.matches.len(), 3);
     }
 
@@ -350,9 +359,8 @@ mod tests {
         let mut ws = Workspace::new();
         let tracks: Vec<usize> = (0..10_000).collect();
         let detections: Vec<usize> = (0..10_000).collect();
-        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.7, &tracks, &detections, |_, _| Some(0.1));
-        assert!(m.matches.is_empty() && m.unmatched_tracks.len() == 10_000);
-        let failure = ws.failure().unwrap();
+        let error = min_cost_matching(&mut ws, SolverKind::Scipy, 0.7, &tracks, &detections, |_, _| Some(0.1));
+        let failure = error.unwrap_err().to_string();
         assert!(
             failure.contains("10000 x 10000 cost matrix (0.7 GiB) exceeds the limit of 67108864 entries"),
             "{failure}"

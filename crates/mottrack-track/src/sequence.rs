@@ -5,6 +5,7 @@ use mottrack_data::io::detections::FrameSource;
 use mottrack_data::mot::rows::ResultRow;
 use crate::config::TrackerConfig;
 use crate::detection::Detection;
+use crate::matching::SolverError;
 use crate::preprocess::select_into;
 use crate::stages::TrackerStats;
 use crate::tracker::Tracker;
@@ -23,14 +24,14 @@ pub struct SequenceOutput {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrackError {
     /// A stage's solver failed.
-    #[error("{}: frame {frame}: {message}", .path.display())]
+    #[error("{}: frame {frame}: {error}", .path.display())]
     Solver {
         /// The detection file of the sequence.
         path: std::path::PathBuf,
         /// The 1-based frame.
         frame: u32,
         /// What failed.
-        message: String,
+        error: SolverError,
     },
     /// A frame's detections could not be read (a file changed after it was checked).
     #[error(transparent)]
@@ -68,16 +69,11 @@ pub fn track_frames(
                 feature64: read.feature64(row),
             })
             .collect();
+        let boxes = tracker
+            .step(frame, &frame_detections)
+            .map_err(|error| TrackError::Solver { path: source.path().to_path_buf(), frame, error })?;
         rows.clear();
-        rows.extend(tracker.step(frame, &frame_detections).into_iter().map(|output| ResultRow {
-            frame,
-            id: output.id,
-            tlwh: output.tlwh,
-        }));
-        if let Some(failure) = tracker.failure() {
-            let path = source.path().to_path_buf();
-            return Err(TrackError::Solver { path, frame, message: failure.to_string() });
-        }
+        rows.extend(boxes.into_iter().map(|output| ResultRow { frame, id: output.id, tlwh: output.tlwh }));
         if !emit(&rows) {
             return Ok(tracker.stats());
         }

@@ -6,11 +6,11 @@ use crate::appearance::TrackAppearance;
 use crate::config::TrackerConfig;
 use crate::detection::Detection;
 use crate::lifecycle::Lifecycle;
-use crate::matching::Workspace;
+use crate::matching::{Association, SolverError, Workspace};
 use crate::motion::MotionModel;
 use crate::output::{TrackBox, frame_rows};
 use crate::stages::memory::OcclusionMemory;
-use crate::stages::{self, Association, Stage, StageContext, TrackerStats};
+use crate::stages::{self, Stage, StageContext, TrackerStats};
 use crate::track::{Track, TrackState};
 
 /// The tracker state of one sequence.
@@ -62,14 +62,11 @@ impl Tracker {
         self.stats
     }
 
-    /// The first solver error of any stage (the sequence's run fails with it).
-    pub fn failure(&self) -> Option<&str> {
-        self.workspace.failure().or_else(|| self.stages.iter().find_map(|stage| stage.failure()))
-    }
-
     /// Processes one frame's detections (already filtered and ordered) and returns the
-    /// boxes to write (the output rule's tracks, in track-list order).
-    pub fn step(&mut self, frame: u32, detections: &[Detection<'_>]) -> Vec<TrackBox> {
+    /// boxes to write (the output rule's tracks, in track-list order). Fails when a stage's
+    /// solver fails (the tracker is then in the middle of the frame: the run of the sequence
+    /// ends with the error).
+    pub fn step(&mut self, frame: u32, detections: &[Detection<'_>]) -> Result<Vec<TrackBox>, SolverError> {
         self.steps += 1;
         for track in &mut self.tracks {
             if self.lifecycle.predicts(track) {
@@ -97,7 +94,7 @@ impl Tracker {
             stats: &mut self.stats,
         };
         for stage in &mut self.stages {
-            stage.associate(&mut context, &mut association);
+            stage.associate(&mut context, &mut association)?;
         }
 
         for &(t, d) in &association.matches {
@@ -153,7 +150,7 @@ impl Tracker {
             self.lifecycle.end_frame(&mut self.tracks, self.steps);
         }
 
-        frame_rows(&self.config.output, &self.tracks)
+        Ok(frame_rows(&self.config.output, &self.tracks))
     }
 }
 
@@ -209,7 +206,7 @@ mod tests {
             } else {
                 Vec::new()
             };
-            ids.push(tracker.step(frame, &detections).iter().map(|b| b.id).collect());
+            ids.push(tracker.step(frame, &detections).unwrap().iter().map(|b| b.id).collect());
         }
         (ids, tracker)
     }
@@ -265,15 +262,15 @@ mod tests {
         let f = feature(0);
         // Two hits only (n_init = 3): still tentative when it disappears.
         for frame in 1..=2 {
-            tracker.step(frame, &[Detection::new(SAME_PLACE, &f)]);
+            tracker.step(frame, &[Detection::new(SAME_PLACE, &f)]).unwrap();
         }
-        tracker.step(3, &[]);
+        tracker.step(3, &[]).unwrap();
         assert!(tracker.memory().unwrap().is_empty());
         assert!(tracker.tracks().is_empty(), "a tentative track dies on its first miss");
         for frame in 4..=40 {
-            tracker.step(frame, &[]);
+            tracker.step(frame, &[]).unwrap();
         }
-        tracker.step(41, &[Detection::new(SAME_PLACE, &f)]);
+        tracker.step(41, &[Detection::new(SAME_PLACE, &f)]).unwrap();
         assert_eq!(tracker.tracks()[0].id, 2);
         assert_eq!(tracker.stats().reidentifications, 0);
     }
@@ -283,14 +280,14 @@ mod tests {
         let mut tracker = Tracker::new(config("dice-memory"));
         let f = feature(0);
         for frame in 1..=5 {
-            tracker.step(frame, &[Detection::new(SAME_PLACE, &f)]);
+            tracker.step(frame, &[Detection::new(SAME_PLACE, &f)]).unwrap();
         }
         assert!(tracker.memory().unwrap().is_empty());
-        tracker.step(6, &[]);
+        tracker.step(6, &[]).unwrap();
         assert!(tracker.memory().unwrap().contains(1));
         assert!(tracker.memory().unwrap().parked(1).is_none(), "still alive: the entry is the live track");
         for frame in 7..=37 {
-            tracker.step(frame, &[]);
+            tracker.step(frame, &[]).unwrap();
         }
         assert!(tracker.tracks().is_empty(), "Deep SORT deleted it");
         let parked = tracker.memory().unwrap().parked(1).expect("the memory keeps the deleted track");
@@ -311,7 +308,7 @@ mod tests {
         // same place is matched by the cascade (appearance), keeping id 1.
         let mut tracker = tracker;
         let original = feature(0);
-        let boxes = tracker.step(56, &[Detection::new(SAME_PLACE, &original)]);
+        let boxes = tracker.step(56, &[Detection::new(SAME_PLACE, &original)]).unwrap();
         assert_eq!(boxes.iter().map(|b| b.id).collect::<Vec<_>>(), vec![1]);
     }
 
@@ -349,8 +346,8 @@ mod tests {
         let g = feature(3); // a different appearance, so the cascade cannot match
         for (name, expected_id) in [("baseline", 2), ("dice", 1)] {
             let mut tracker = Tracker::new(config(name));
-            tracker.step(1, &[Detection::new(a, &f)]);
-            tracker.step(2, &[Detection::new(b, &g)]);
+            tracker.step(1, &[Detection::new(a, &f)]).unwrap();
+            tracker.step(2, &[Detection::new(b, &g)]).unwrap();
             assert_eq!(tracker.tracks().last().map(|t| t.id), Some(expected_id), "{name}");
         }
     }
@@ -376,7 +373,7 @@ mod tests {
         let mut written = Vec::new();
         for frame in 1..=10 {
             let b = Tlwh::new(100.0 + 3.0 * f64::from(frame), 100.0, 50.0, 100.0);
-            written.extend(tracker.step(frame, &[Detection::without_feature(b, 0.9)]).into_iter().map(|b| b.id));
+            written.extend(tracker.step(frame, &[Detection::without_feature(b, 0.9)]).unwrap().into_iter().map(|b| b.id));
         }
         assert_eq!(written, vec![1; 8], "confirmed at the third frame, one id throughout");
         assert_eq!(tracker.tracks()[0].appearance, TrackAppearance::None);
@@ -387,7 +384,7 @@ mod tests {
     }
 
     fn step_ids(tracker: &mut Tracker, frame: u32, detections: &[Detection<'_>]) -> Vec<u64> {
-        tracker.step(frame, detections).iter().map(|b| b.id).collect()
+        tracker.step(frame, detections).unwrap().iter().map(|b| b.id).collect()
     }
 
     #[test]
@@ -409,12 +406,12 @@ mod tests {
     #[test]
     fn ocsort_writes_the_last_observation() {
         let mut oc = Tracker::new(config("ocsort"));
-        let rows = oc.step(1, &[person(300.0, 0.61)]);
+        let rows = oc.step(1, &[person(300.0, 0.61)]).unwrap();
         // A new track has only the placeholder observation: its Kalman box is written
         // (r = w / (h + 1e-6), so not exactly the detection).
         let b = rows[0].tlwh;
         assert!((b.x - 300.0).abs() < 1e-3 && b.x != 300.0, "{b:?}");
-        let rows = oc.step(2, &[person(302.5, 0.9)]);
+        let rows = oc.step(2, &[person(302.5, 0.9)]).unwrap();
         assert_eq!(rows[0].tlwh, Tlwh::new(302.5, 100.0, 40.0, 100.0), "the matched detection itself");
     }
 
@@ -422,8 +419,8 @@ mod tests {
     fn a_negative_observation_sum_counts_as_no_observation() {
         let mut oc = Tracker::new(config("ocsort"));
         let left = |x: f64| Detection::without_feature(Tlwh::new(x, -300.0, 40.0, 100.0), 0.9);
-        oc.step(1, &[left(-100.0)]);
-        let rows = oc.step(2, &[left(-99.0)]);
+        oc.step(1, &[left(-100.0)]).unwrap();
+        let rows = oc.step(2, &[left(-99.0)]).unwrap();
         // x1 + y1 + x2 + y2 + score < 0: the Kalman box, not the detection, is written.
         assert_ne!(rows[0].tlwh, Tlwh::new(-99.0, -300.0, 40.0, 100.0));
         let record = oc.tracks()[0].motion.observations().unwrap();
@@ -437,7 +434,7 @@ mod tests {
             .filter(|b| b[4] > 0.1)
             .map(|b| Detection::without_feature(Tlwh::new(b[0], b[1], b[2] - b[0], b[3] - b[1]), b[4]))
             .collect();
-        tracker.step(frame, &detections).iter().map(|b| b.id).collect()
+        tracker.step(frame, &detections).unwrap().iter().map(|b| b.id).collect()
     }
 
     fn standing(x: f64, score: f64) -> [f64; 5] {

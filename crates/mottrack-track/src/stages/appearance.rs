@@ -9,9 +9,9 @@
 //! reference's `matching_cascade` returns them.
 
 use crate::config::SolverKind;
-use crate::matching::{min_cost_matching, track_gates};
+use crate::matching::{Association, SolverError, min_cost_matching, track_gates};
 use crate::pyset::set_difference_order;
-use crate::stages::{Association, Stage, StageContext, split_confirmed, within};
+use crate::stages::{Stage, StageContext, split_confirmed, within};
 
 /// The `appearance` stage.
 #[derive(Debug, Clone)]
@@ -27,7 +27,11 @@ pub struct GlobalAppearance {
 }
 
 impl Stage for GlobalAppearance {
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, association: &mut Association) {
+    fn associate(
+        &mut self,
+        context: &mut StageContext<'_, '_>,
+        association: &mut Association,
+    ) -> Result<(), SolverError> {
         let (confirmed, unconfirmed) = split_confirmed(context.tracks, association);
         let tracks = &*context.tracks;
         let detections = context.detections;
@@ -54,12 +58,13 @@ impl Stage for GlobalAppearance {
                 let appearance = track.appearance.distance(detection.feature, detection.feature64)?;
                 Some(weight * appearance + (1.0 - weight) * mahalanobis)
             },
-        );
+        )?;
         let matched: Vec<usize> = step.matches.iter().map(|&(t, _)| t).collect();
         association.matches.extend(step.matches);
         association.unmatched_tracks = unconfirmed;
         association.unmatched_tracks.extend(set_difference_order(&confirmed, &matched));
         association.unmatched_detections = step.unmatched_detections;
+        Ok(())
     }
 }
 
@@ -98,7 +103,7 @@ mod tests {
         };
         let mut association =
             Association { matches: Vec::new(), unmatched_tracks: vec![0], unmatched_detections: vec![0] };
-        stage.associate(&mut context, &mut association);
+        stage.associate(&mut context, &mut association).unwrap();
         assert_eq!(association.matches.len() + association.unmatched_tracks.len(), 1);
         !association.matches.is_empty()
     }

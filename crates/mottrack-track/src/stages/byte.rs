@@ -12,8 +12,9 @@ use crate::config::{ByteTracks, ScoreBand};
 use crate::corners::{Corners, iou_plus_one, tlwh_corners};
 use crate::motion::corner_round_trip;
 use crate::stages::box_costs::fuse_score;
+use crate::matching::{Association, SolverError, check_matrix_size};
 use crate::stages::lap::lapjv;
-use crate::stages::{Association, Stage, StageContext};
+use crate::stages::{Stage, StageContext};
 use crate::track::{ByteStatus, Track};
 
 /// The `byte` stage: the chosen tracks (in track-list order) against the unmatched
@@ -30,8 +31,6 @@ pub struct ByteStage {
     pub fuse_score: bool,
     /// `lapjv`'s cost limit.
     pub match_thresh: f64,
-    /// The first solver error of the sequence.
-    pub failure: Option<String>,
 }
 
 impl ByteStage {
@@ -53,7 +52,7 @@ impl ByteStage {
 }
 
 impl Stage for ByteStage {
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Association) {
+    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Association) -> Result<(), SolverError> {
         let tracks: Vec<usize> =
             frame.unmatched_tracks.iter().copied().filter(|&k| self.takes(&context.tracks[k])).collect();
         let detections: Vec<usize> = frame
@@ -63,52 +62,29 @@ impl Stage for ByteStage {
             .filter(|&d| self.in_band(context.detections[d].confidence))
             .collect();
         if tracks.is_empty() || detections.is_empty() {
-            return;
+            return Ok(());
         }
-        if let Err(message) = crate::matching::check_matrix_size(tracks.len(), detections.len()) {
-            self.failure.get_or_insert(message);
-            return;
-        }
+        check_matrix_size(tracks.len(), detections.len())?;
         let track_boxes: Vec<Corners> = tracks.iter().map(|&k| context.tracks[k].motion.corners()).collect();
         let detection_boxes: Vec<Corners> =
             detections.iter().map(|&d| tlwh_corners(&corner_round_trip(&context.detections[d].tlwh))).collect();
         let scores: Vec<f64> = detections.iter().map(|&d| context.detections[d].confidence).collect();
         let cost = distances(&track_boxes, &detection_boxes, self.fuse_score.then_some(scores.as_slice()));
-        match linear_assignment(tracks.len(), detections.len(), &cost, self.match_thresh) {
-            Ok(result) => {
-                if result.matches.is_empty() {
-                    return;
-                }
-                let mut matched_tracks = vec![false; context.tracks.len()];
-                let mut matched_detections = vec![false; context.detections.len()];
-                for &(t, d) in &result.matches {
-                    frame.matches.push((tracks[t], detections[d]));
-                    matched_tracks[tracks[t]] = true;
-                    matched_detections[detections[d]] = true;
-                }
-                frame.unmatched_tracks.retain(|&k| !matched_tracks[k]);
-                frame.unmatched_detections.retain(|&d| !matched_detections[d]);
-            }
-            Err(error) => {
-                self.failure.get_or_insert_with(|| format!("{error:#}"));
-            }
+        let result = linear_assignment(tracks.len(), detections.len(), &cost, self.match_thresh)?;
+        if result.matches.is_empty() {
+            return Ok(());
         }
+        let mut matched_tracks = vec![false; context.tracks.len()];
+        let mut matched_detections = vec![false; context.detections.len()];
+        for &(t, d) in &result.matches {
+            frame.matches.push((tracks[t], detections[d]));
+            matched_tracks[tracks[t]] = true;
+            matched_detections[detections[d]] = true;
+        }
+        frame.unmatched_tracks.retain(|&k| !matched_tracks[k]);
+        frame.unmatched_detections.retain(|&d| !matched_detections[d]);
+        Ok(())
     }
-
-    fn failure(&self) -> Option<&str> {
-        self.failure.as_deref()
-    }
-}
-
-/// Matches and leftovers of one step, each ascending.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
-pub struct ByteMatching {
-    /// `(track, detection)` pairs, ascending by track.
-    pub matches: Vec<(usize, usize)>,
-    /// Unmatched tracks (rows), ascending.
-    pub unmatched_tracks: Vec<usize>,
-    /// Unmatched detections (columns), ascending.
-    pub unmatched_detections: Vec<usize>,
 }
 
 /// The `1 - IoU` distance matrix of tracks (rows) and detections (columns), fused with the
@@ -127,22 +103,20 @@ pub fn distances(tracks: &[Corners], detections: &[Corners], scores: Option<&[f6
     cost
 }
 
-/// `linear_assignment(cost, thresh)` on a `tracks x detections` matrix.
+/// `linear_assignment(cost, thresh)` on a `tracks x detections` matrix: the matches
+/// ascending by track, the unmatched tracks (rows) and detections (columns) ascending.
 pub fn linear_assignment(
     tracks: usize,
     detections: usize,
     cost: &[f64],
     threshold: f64,
-) -> Result<ByteMatching, LapjvError> {
+) -> Result<Association, LapjvError> {
     if tracks == 0 || detections == 0 {
-        return Ok(ByteMatching {
-            matches: Vec::new(),
-            unmatched_tracks: (0..tracks).collect(),
-            unmatched_detections: (0..detections).collect(),
-        });
+        let (tracks, detections): (Vec<usize>, Vec<usize>) = ((0..tracks).collect(), (0..detections).collect());
+        return Ok(Association::unmatched(&tracks, &detections));
     }
     let solution = lapjv(tracks, detections, cost, Some(threshold))?;
-    Ok(ByteMatching {
+    Ok(Association {
         matches: solution.pairs().collect(),
         unmatched_tracks: (0..tracks).filter(|&t| solution.x[t].is_none()).collect(),
         unmatched_detections: (0..detections).filter(|&d| solution.y[d].is_none()).collect(),

@@ -4,9 +4,9 @@
 //! tentative tracks, in CPython's set order, as the reference hands them on.
 
 use crate::config::SolverKind;
-use crate::matching::{matching_cascade, track_gates};
+use crate::matching::{Association, SolverError, matching_cascade, track_gates};
 use crate::motion::deepsort::Gate;
-use crate::stages::{Association, Stage, StageContext, split_confirmed, within};
+use crate::stages::{Stage, StageContext, split_confirmed, within};
 
 /// The `cascade` stage.
 #[derive(Debug, Clone)]
@@ -22,7 +22,11 @@ pub struct Cascade {
 }
 
 impl Stage for Cascade {
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, association: &mut Association) {
+    fn associate(
+        &mut self,
+        context: &mut StageContext<'_, '_>,
+        association: &mut Association,
+    ) -> Result<(), SolverError> {
         let (confirmed, unconfirmed) = split_confirmed(context.tracks, association);
         let tracks = &*context.tracks;
         let detections = context.detections;
@@ -82,10 +86,11 @@ impl Stage for Cascade {
                     }
                 }
             },
-        );
+        )?;
         association.matches.extend(step.matches);
         association.unmatched_tracks = unconfirmed;
         association.unmatched_tracks.extend(step.unmatched_tracks);
         association.unmatched_detections = step.unmatched_detections;
+        Ok(())
     }
 }

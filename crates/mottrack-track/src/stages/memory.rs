@@ -18,8 +18,8 @@
 //! owns the [`Track`] (motion state, hits, appearance) and is predicted here.
 
 use crate::config::{OverlapMetric, SolverKind};
-use crate::matching::min_cost_matching;
-use crate::stages::{Association, Stage, StageContext, overlap, within};
+use crate::matching::{Association, SolverError, min_cost_matching};
+use crate::stages::{Stage, StageContext, overlap, within};
 use crate::track::{Track, TrackState};
 use std::collections::BTreeMap;
 
@@ -142,15 +142,19 @@ impl Stage for MemoryStage {
         self.memory.forget_older_than(frame, self.rule.max_age);
     }
 
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, association: &mut Association) {
+    fn associate(
+        &mut self,
+        context: &mut StageContext<'_, '_>,
+        association: &mut Association,
+    ) -> Result<(), SolverError> {
         if self.memory.is_empty() || association.unmatched_detections.is_empty() {
-            return;
+            return Ok(());
         }
         // Entries whose track a stage matched in this frame leave the memory afterwards.
         let matched_ids: Vec<u64> = association.matches.iter().map(|&(t, _)| context.tracks[t].id).collect();
         let candidates: Vec<u64> = self.memory.ids().into_iter().filter(|id| !matched_ids.contains(id)).collect();
         if candidates.is_empty() {
-            return;
+            return Ok(());
         }
         let live_index = |tracks: &[Track], id: u64| tracks.iter().position(|t| t.id == id);
         let tracks = &*context.tracks;
@@ -182,7 +186,7 @@ impl Stage for MemoryStage {
                 }
                 Some(1.0 - overlap(rule.metric, &track.tlwh(), &detection.tlwh))
             },
-        );
+        )?;
         let matched_candidates: Vec<(u64, usize)> =
             step.matches.iter().map(|&(r, d)| (candidate_tracks[r].id, d)).collect();
         for (id, d) in matched_candidates {
@@ -202,6 +206,7 @@ impl Stage for MemoryStage {
             association.unmatched_tracks.retain(|&t| t != index);
         }
         association.unmatched_detections = step.unmatched_detections;
+        Ok(())
     }
 
     fn track_matched(&mut self, track: &Track) {

@@ -30,24 +30,8 @@ pub mod sort_iou;
 
 use crate::config::{StageConfig, TrackerConfig};
 use crate::detection::Detection;
-use crate::matching::Workspace;
+use crate::matching::{Association, SolverError, Workspace};
 use crate::track::Track;
-
-/// The state of one frame's association, passed from stage to stage.
-///
-/// The orders matter: they are the row and column orders of later stages' cost matrices
-/// (and so decide ties) and the unmatched detections' order is the order of new track ids.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
-pub struct Association {
-    /// `(track index, detection index)` pairs matched so far.
-    pub matches: Vec<(usize, usize)>,
-    /// Tracks not matched yet, in the order the next stage sees them (at first, the track
-    /// list order).
-    pub unmatched_tracks: Vec<usize>,
-    /// Detections not matched yet, in the order the next stage sees them (at first, the
-    /// frame's order after NMS).
-    pub unmatched_detections: Vec<usize>,
-}
 
 /// Counters a run reports.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -81,8 +65,13 @@ pub trait Stage: std::fmt::Debug + Send {
     /// Called once per frame after every live track was predicted.
     fn begin_frame(&mut self, _frame: u32) {}
 
-    /// Matches some of `association`'s unmatched tracks and detections.
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, association: &mut Association);
+    /// Matches some of `association`'s unmatched tracks and detections; fails when its
+    /// solver cannot (the run of the sequence fails with the error).
+    fn associate(
+        &mut self,
+        context: &mut StageContext<'_, '_>,
+        association: &mut Association,
+    ) -> Result<(), SolverError>;
 
     /// A track was updated with a detection (after all stages ran).
     fn track_matched(&mut self, _track: &Track) {}
@@ -97,12 +86,6 @@ pub trait Stage: std::fmt::Debug + Send {
 
     /// The occlusion memory, for a memory stage.
     fn memory(&self) -> Option<&memory::OcclusionMemory> {
-        None
-    }
-
-    /// The first error of the stage's solver in this sequence (the run of the sequence
-    /// fails with it).
-    fn failure(&self) -> Option<&str> {
         None
     }
 }
@@ -144,11 +127,11 @@ pub fn build(config: &TrackerConfig) -> Vec<Box<dyn Stage>> {
                     solver,
                 })),
                 StageConfig::SortIou { iou_threshold, inertia } => {
-                    Box::new(sort_iou::SortIou { iou_threshold, inertia: inertia.0, failure: None })
+                    Box::new(sort_iou::SortIou { iou_threshold, inertia: inertia.0 })
                 }
-                StageConfig::Ocr { iou_threshold } => Box::new(ocr::Ocr { iou_threshold, failure: None }),
+                StageConfig::Ocr { iou_threshold } => Box::new(ocr::Ocr { iou_threshold }),
                 StageConfig::Byte { tracks, scores, track_thresh, fuse_score, match_thresh } => {
-                    Box::new(byte::ByteStage { tracks, scores, track_thresh, fuse_score, match_thresh, failure: None })
+                    Box::new(byte::ByteStage { tracks, scores, track_thresh, fuse_score, match_thresh })
                 }
             }
         })

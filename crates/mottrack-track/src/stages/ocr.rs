@@ -6,29 +6,23 @@
 
 use mottrack_core::assignment::lapjv::LapjvError;
 use crate::corners::{Corners, iou, tlwh_corners};
+use crate::matching::{Association, SolverError, check_matrix_size};
 use crate::stages::lap::lapjv;
-use crate::stages::{Association, Stage, StageContext};
+use crate::stages::{Stage, StageContext};
 
 /// The `ocr` stage (needs the `ocsort` motion model's last observations).
 #[derive(Debug, Clone, Default)]
 pub struct Ocr {
     /// Minimum IoU of a match.
     pub iou_threshold: f64,
-    /// The first solver error of the sequence.
-    pub failure: Option<String>,
 }
 
 impl Stage for Ocr {
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Association) {
+    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Association) -> Result<(), SolverError> {
         if frame.unmatched_detections.is_empty() || frame.unmatched_tracks.is_empty() {
-            return;
+            return Ok(());
         }
-        let size =
-            crate::matching::check_matrix_size(frame.unmatched_detections.len(), frame.unmatched_tracks.len());
-        if let Err(message) = size {
-            self.failure.get_or_insert(message);
-            return;
-        }
+        check_matrix_size(frame.unmatched_detections.len(), frame.unmatched_tracks.len())?;
         let detections: Vec<Corners> = context.detections.iter().map(|d| tlwh_corners(&d.tlwh)).collect();
         let placeholder = [-1.0; 4];
         let last: Vec<Corners> = context
@@ -40,22 +34,15 @@ impl Stage for Ocr {
                     .map_or(placeholder, |r| crate::motion::ocsort::corners(&r.last_observation))
             })
             .collect();
-        match recover(
+        let matches = recover(
             &detections,
             &last,
             &mut frame.unmatched_detections,
             &mut frame.unmatched_tracks,
             self.iou_threshold,
-        ) {
-            Ok(matches) => frame.matches.extend(matches.into_iter().map(|(d, t)| (t, d))),
-            Err(error) => {
-                self.failure.get_or_insert_with(|| format!("{error:#}"));
-            }
-        }
-    }
-
-    fn failure(&self) -> Option<&str> {
-        self.failure.as_deref()
+        )?;
+        frame.matches.extend(matches.into_iter().map(|(d, t)| (t, d)));
+        Ok(())
     }
 }
 

@@ -4,8 +4,8 @@
 //! Tracks missed for longer skip the stage and stay unmatched, ahead of its leftovers.
 
 use crate::config::{OverlapMetric, SolverKind};
-use crate::matching::min_cost_matching;
-use crate::stages::{Association, Stage, StageContext, overlap};
+use crate::matching::{Association, SolverError, min_cost_matching};
+use crate::stages::{Stage, StageContext, overlap};
 
 /// The `overlap` stage.
 #[derive(Debug, Clone)]
@@ -19,7 +19,11 @@ pub struct Overlap {
 }
 
 impl Stage for Overlap {
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, association: &mut Association) {
+    fn associate(
+        &mut self,
+        context: &mut StageContext<'_, '_>,
+        association: &mut Association,
+    ) -> Result<(), SolverError> {
         let tracks = &*context.tracks;
         let (candidates, stale): (Vec<usize>, Vec<usize>) = association
             .unmatched_tracks
@@ -40,10 +44,11 @@ impl Stage for Overlap {
                 }
                 Some(1.0 - overlap(metric, &track.tlwh(), &detections[d].tlwh))
             },
-        );
+        )?;
         association.matches.extend(step.matches);
         association.unmatched_tracks = stale;
         association.unmatched_tracks.extend(step.unmatched_tracks);
         association.unmatched_detections = step.unmatched_detections;
+        Ok(())
     }
 }

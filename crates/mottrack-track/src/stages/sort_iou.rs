@@ -6,9 +6,10 @@
 
 use mottrack_core::assignment::lapjv::LapjvError;
 use crate::corners::{Corners, iou, tlwh_corners};
+use crate::matching::{Association, SolverError, check_matrix_size};
 use crate::stages::box_costs::velocity_direction_cost;
 use crate::stages::lap::lapjv;
-use crate::stages::{Association as Frame, Stage, StageContext};
+use crate::stages::{Stage, StageContext};
 
 /// The `sort-iou` stage: SORT's association, or OC-SORT's first round with `inertia`.
 #[derive(Debug, Clone, Default)]
@@ -17,19 +18,14 @@ pub struct SortIou {
     pub iou_threshold: f64,
     /// OC-SORT's velocity-direction weight (needs the `ocsort` motion model).
     pub inertia: Option<f64>,
-    /// The first solver error of the sequence.
-    pub failure: Option<String>,
 }
 
 impl Stage for SortIou {
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Frame) {
+    fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Association) -> Result<(), SolverError> {
         let dets = &frame.unmatched_detections;
         let trks = &frame.unmatched_tracks;
         let (rows, cols) = (dets.len(), trks.len());
-        if let Err(message) = crate::matching::check_matrix_size(rows, cols) {
-            self.failure.get_or_insert(message);
-            return;
-        }
+        check_matrix_size(rows, cols)?;
         let det_boxes: Vec<Corners> = dets.iter().map(|&d| tlwh_corners(&context.detections[d].tlwh)).collect();
         let trk_boxes: Vec<Corners> = trks.iter().map(|&t| context.tracks[t].motion.corners()).collect();
         let mut overlaps = Vec::with_capacity(rows * cols);
@@ -60,39 +56,21 @@ impl Stage for SortIou {
                 }
             }
         }
-        match associate(rows, cols, &overlaps, &extra, self.iou_threshold) {
-            Ok(result) => {
-                frame.matches.extend(result.matches.iter().map(|&(d, t)| (trks[t], dets[d])));
-                let unmatched_detections = result.unmatched_detections.iter().map(|&d| dets[d]).collect();
-                let unmatched_tracks = result.unmatched_tracks.iter().map(|&t| trks[t]).collect();
-                frame.unmatched_detections = unmatched_detections;
-                frame.unmatched_tracks = unmatched_tracks;
-            }
-            Err(error) => {
-                self.failure.get_or_insert_with(|| format!("{error:#}"));
-            }
-        }
+        let result = associate(rows, cols, &overlaps, &extra, self.iou_threshold)?;
+        frame.matches.extend(result.matches.iter().map(|&(t, d)| (trks[t], dets[d])));
+        let unmatched_detections = result.unmatched_detections.iter().map(|&d| dets[d]).collect();
+        let unmatched_tracks = result.unmatched_tracks.iter().map(|&t| trks[t]).collect();
+        frame.unmatched_detections = unmatched_detections;
+        frame.unmatched_tracks = unmatched_tracks;
+        Ok(())
     }
-
-    fn failure(&self) -> Option<&str> {
-        self.failure.as_deref()
-    }
-}
-
-/// The result of an association, in the reference's orders.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
-pub struct Association {
-    /// `(detection, track)` pairs, ascending by detection.
-    pub matches: Vec<(usize, usize)>,
-    /// Detections no pair used (ascending), then detections of rejected pairs (pair order):
-    /// new tracks are created in this order.
-    pub unmatched_detections: Vec<usize>,
-    /// Tracks likewise.
-    pub unmatched_tracks: Vec<usize>,
 }
 
 /// Associates `detections` rows with `tracks` columns of the row-major `iou` matrix;
-/// `extra` (same shape, or empty) is added to the IoU in the solver's objective only.
+/// `extra` (same shape, or empty) is added to the IoU in the solver's objective only. The
+/// matches come ascending by detection; the unmatched detections are those no pair used
+/// (ascending), then those of rejected pairs (pair order), which is the order new tracks
+/// are created in; the unmatched tracks likewise.
 pub fn associate(
     detections: usize,
     tracks: usize,
@@ -101,7 +79,7 @@ pub fn associate(
     threshold: f64,
 ) -> Result<Association, LapjvError> {
     if tracks == 0 {
-        return Ok(Association { unmatched_detections: (0..detections).collect(), ..Association::default() });
+        return Ok(Association::unmatched(&[], &(0..detections).collect::<Vec<_>>()));
     }
     let mut candidates: Vec<(usize, usize)> = Vec::new();
     if detections > 0 {
@@ -153,10 +131,10 @@ fn split(candidates: &[(usize, usize)], iou: &[f64], detections: usize, tracks: 
             unmatched_detections.push(d);
             unmatched_tracks.push(t);
         } else {
-            matches.push((d, t));
+            matches.push((t, d));
         }
     }
-    Association { matches, unmatched_detections, unmatched_tracks }
+    Association { matches, unmatched_tracks, unmatched_detections }
 }
 
 #[cfg(test)]
@@ -175,7 +153,8 @@ mod tests {
         // 2 detections x 2 tracks, one IoU above 0.3 in each row and column.
         let iou = [0.0, 0.8, 0.5, 0.0];
         let a = associate(2, 2, &iou, &[], 0.3).unwrap();
-        assert_eq!(a.matches, vec![(0, 1), (1, 0)]);
+        let by_detection: Vec<(usize, usize)> = a.matches.iter().map(|&(t, d)| (d, t)).collect();
+        assert_eq!(by_detection, vec![(0, 1), (1, 0)]);
         assert!(a.unmatched_detections.is_empty());
     }
 
@@ -186,7 +165,7 @@ mod tests {
         let iou = [0.6, 0.5, 0.0, 0.1, 0.0, 0.0];
         let a = associate(3, 2, &iou, &[], 0.3).unwrap();
         assert_eq!(a.matches.len(), 1);
-        assert_eq!(a.matches[0].0, 0);
+        assert_eq!(a.matches[0].1, 0, "detection 0");
         // The solver's left-out detection first, then the rejected pair's.
         assert_eq!(a.unmatched_detections.len(), 2);
         assert_eq!(a.unmatched_tracks.len(), 1);
