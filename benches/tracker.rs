@@ -10,8 +10,7 @@ use mottrack_core::assignment::munkres::Munkres;
 use mottrack_core::assignment::{CostMatrix, Solver};
 use mottrack_core::geometry::Xyah;
 use mottrack_core::numeric::normalize;
-use mottrack_track::appearance::Gallery;
-use mottrack_track::motion::deepsort::KalmanState;
+use mottrack_track::{Gallery, KalmanState};
 use std::hint::black_box;
 
 /// A deterministic pseudo-random stream (SplitMix64) in [0, 1).
@@ -111,9 +110,9 @@ fn whole_sequence(c: &mut Criterion) {
     let file =
         mottrack_data::io::detection_file::DetectionFile::read_with_float64(&path, 837, 128).expect("valid detections");
     for name in ["baseline", "dice", "dice-memory", "strongsort"] {
-        let config = mottrack_track::config::TrackerConfig::built_in(name).expect("built-in").config;
+        let config = mottrack_track::config::VariantConfig::built_in(name).expect("built-in").config;
         c.bench_function(&format!("track MOT17-05-FRCNN (837 frames) {name}"), |b| {
-            b.iter(|| mottrack_track::sequence::track_sequence(&file, &config, |_| {}).unwrap().rows.len())
+            b.iter(|| mottrack_track::track_sequence(&file, &config, |_| {}).unwrap().rows.len())
         });
     }
 }
@@ -131,9 +130,9 @@ fn crowd(c: &mut Criterion) {
         std::fs::write(&path, npy).expect("write npy");
         let file =
             mottrack_data::io::detection_file::DetectionFile::read(&path, spec.frames, 128).expect("valid detections");
-        let config = mottrack_track::config::TrackerConfig::built_in("baseline").expect("built-in").config;
+        let config = mottrack_track::config::VariantConfig::built_in("baseline").expect("built-in").config;
         group.bench_function(format!("{people} people"), |b| {
-            b.iter(|| mottrack_track::sequence::track_sequence(black_box(&file), &config, |_| {}).unwrap().rows.len())
+            b.iter(|| mottrack_track::track_sequence(black_box(&file), &config, |_| {}).unwrap().rows.len())
         });
     }
     group.finish();

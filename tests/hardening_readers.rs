@@ -9,7 +9,7 @@ use mottrack_data::mot::parse::{self, FileKind};
 use mottrack_data::mot::seqinfo::SeqInfo;
 use mottrack_data::mot::{det_txt, text};
 use mottrack_submit::results_file;
-use mottrack_track::config::TrackerConfig;
+use mottrack_track::config::{TrackerConfig, VariantConfig};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -29,7 +29,7 @@ fn read_with_every_reader(dir: &Path, bytes: &[u8]) -> Vec<(&'static str, String
         ("tracker", message(parse::read(&file, FileKind::Tracker, "S", 10).map(drop).map_err(|e| e.to_string()))),
         ("det.txt", message(det_txt::read(&file, 10).map(drop).map_err(|e| e.to_string()))),
         ("seqinfo", message(SeqInfo::read(&sequence).map(drop).map_err(|e| e.to_string()))),
-        ("config", message(TrackerConfig::read(&file).map(drop).map_err(|e| e.to_string()))),
+        ("config", message(VariantConfig::read(&file).map(drop).map_err(|e| e.to_string()))),
     ]
 }
 
@@ -111,7 +111,7 @@ fn errors_quote_at_most_eighty_characters_of_a_bad_field() {
 }
 
 fn config_text(name: &str) -> String {
-    TrackerConfig::built_in(name).unwrap().text
+    VariantConfig::built_in(name).unwrap().text
 }
 
 #[test]

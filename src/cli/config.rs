@@ -1,8 +1,7 @@
 //! `mottrack config`: the built-in tracker configs.
 
 use crate::cli::Common;
-use mottrack_track::config::BUILT_IN;
-use mottrack_track::variant::built_in_names;
+use mottrack_track::config::{BUILT_IN, built_in_names};
 use mottrack_track::variants::VariantError;
 use clap::{Args, Subcommand};
 use std::process::ExitCode;

@@ -4,7 +4,7 @@ use crate::cli::{Common, EXIT_FAILURE, thread_pool};
 use mottrack_data::mot::Split;
 use mottrack_data::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use mottrack_run::{FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
-use mottrack_track::variant::{VariantConfig, built_in_names};
+use mottrack_track::config::{VariantConfig, built_in_names};
 use mottrack_track::variants::{self, Assignment};
 use clap::Args;
 use std::collections::BTreeMap;

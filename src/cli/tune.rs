@@ -3,7 +3,7 @@
 use crate::cli::{Common, thread_pool};
 use mottrack_eval::Format;
 use mottrack_data::mot::catalog::DataRoot;
-use mottrack_track::variant::VariantConfig;
+use mottrack_track::config::VariantConfig;
 use mottrack_tune::journal::{self, Header, Scores, TrialRecord};
 use mottrack_tune::leaderboard::{Board, rank};
 use mottrack_tune::objective::{Objective, parse_objectives};

@@ -291,6 +291,7 @@ impl TrackAppearance {
     }
 
     /// Deep SORT's gallery, for the `nearest` kind.
+    #[cfg(test)]
     pub fn gallery(&self) -> Option<&Gallery> {
         match self {
             Self::Nearest { gallery, .. } => Some(gallery),

@@ -18,6 +18,7 @@ pub struct Detection<'a> {
     pub feature64: &'a [f64],
 }
 
+#[cfg(test)]
 impl<'a> Detection<'a> {
     /// A detection from its box and normalised float32 feature (confidence 1).
     pub fn new(tlwh: Tlwh, feature: &'a [f32]) -> Self {

@@ -1,35 +1,42 @@
-//! The tracker, as data: one [`tracker::Tracker`] assembled from parts that its
-//! [`config::TrackerConfig`] (a `configs/*.toml` file) chooses.
+//! The tracker, as data: one tracker (`tracker.rs`) assembled from parts that its
+//! [`config::TrackerConfig`] (a `configs/*.toml` file) chooses. [`track_sequence`] and
+//! [`track_frames`] run it over a sequence; [`postprocess`] turns the rows into the result
+//! file text; [`variants`] chooses built-in configs by name and applies `--set` changes.
 //!
-//! # The frame loop ([`tracker::Tracker::step`])
+//! # The frame loop (`Tracker::step`)
 //!
-//! 1. [`preprocess`] selects the frame's detections (confidence, height, NMS order); the
-//!    [`sequence`] runner turns them into [`detection::Detection`]s.
-//! 2. Every live track is predicted by its motion model ([`motion`]); every stage's
+//! 1. `preprocess.rs` selects the frame's detections (confidence, height, NMS order); the
+//!    sequence runner (`sequence.rs`) turns them into `Detection`s.
+//! 2. Every live track is predicted by its motion model (`motion/`); every stage's
 //!    `begin_frame` hook runs (the memory predicts its parked tracks and forgets old ones).
-//! 3. The association stages ([`stages`]) run in config order on one
-//!    [`stages::Association`] (matches, unmatched tracks, unmatched detections, in the
-//!    exact orders the references produce); each stage owns its rule and solver
-//!    ([`matching`]: gated min-cost matching with scipy's tie-breaking, the cascade).
-//! 4. Matched tracks are updated (motion, appearance) and the [`lifecycle`] rule confirms
-//!    them; unmatched tracks are offered to the stages' `track_missed` hook, then the
-//!    lifecycle marks them missed (and may delete them); every unmatched detection starts a
-//!    tentative track with the next id.
+//! 3. The association stages (`stages/`) run in config order on one `Association`
+//!    (`matching.rs`: matches, unmatched tracks, unmatched detections, in the exact orders
+//!    the references produce); each stage owns its rule and solver (`matching.rs`: gated
+//!    min-cost matching with scipy's tie-breaking, the cascade). A solver that fails ends
+//!    the frame and the sequence's run with a [`SolverError`].
+//! 4. Matched tracks are updated (motion, appearance) and the lifecycle rule
+//!    (`lifecycle.rs`) confirms them; unmatched tracks are offered to the stages'
+//!    `track_missed` hook, then the lifecycle marks them missed (and may delete them); every
+//!    unmatched detection starts a tentative track with the next id.
 //! 5. Deleted tracks are offered to the stages (`track_deleted`: the memory parks them),
 //!    then dropped; confirmed tracks end the frame in their appearance state
-//!    ([`appearance`]: Deep SORT's gallery takes the pending features).
-//! 6. The [`output`] rule picks the rows written.
+//!    (`appearance.rs`: Deep SORT's gallery takes the pending features).
+//! 6. The output rule (`output.rs`) picks the rows written.
 //!
 //! # Parts
 //!
-//! - `[motion]` → [`motion::MotionModel`] / [`motion::Motion`] (Deep SORT's xyah Kalman
-//!   filter, StrongSORT's NSA variant);
-//! - `[appearance]` → [`appearance::TrackAppearance`] (none, Deep SORT's float32 gallery,
-//!   StrongSORT's float64 EMA); only kept when some stage compares appearance
+//! Each part is built from its config table by its own module; the config (`config/`)
+//! imports none of them.
+//!
+//! - `[motion]` → `MotionModel` / `Motion` (`motion/`: Deep SORT's xyah Kalman filter,
+//!   StrongSORT's NSA variant, SORT's and OC-SORT's xysr filters);
+//! - `[appearance]` → `TrackAppearance` (`appearance.rs`: none, Deep SORT's float32
+//!   gallery, StrongSORT's float64 EMA); only kept when some stage compares appearance
 //!   ([`config::TrackerConfig::needs_features`]);
-//! - `[[stages]]` → `Vec<Box<dyn stages::Stage>>` built by [`stages::build`];
-//! - `[lifecycle]` → [`lifecycle::Lifecycle`]; `[output]` → [`output::frame_rows`] and the
-//!   number format of [`sequence::format_rows`].
+//! - `[[stages]]` → `Vec<Box<dyn Stage>>` built by `stages::build`;
+//! - `[lifecycle]` → `Lifecycle` (`lifecycle.rs`); `[output]` → `output::frame_rows` and
+//!   the number format of [`postprocess::format_output`]; `[postprocess]` →
+//!   [`postprocess::result_text`].
 //!
 //! To add a tracker family: add its parts (a motion model file under `motion/`, stage files
 //! under `stages/`, lifecycle/output variants) and the config enum variants that select
@@ -52,30 +59,35 @@
 //!   round trip); three `byte` stages (high-score detections against activated tracked and
 //!   lost tracks with the fused score, low-score ones against the remaining tracked ones,
 //!   the high-score leftovers against unconfirmed tracks); lifecycle `bytetrack` (births
-//!   with `score >= 0.7`, tracked/lost/removed states on [`track::ByteState`], the
-//!   reference's list order and duplicate removal in [`byte_lists`], only activated and lost
-//!   tracks predicted); output of activated tracked tracks through the box-size filter.
+//!   with `score >= 0.7`, tracked/lost/removed states on `ByteState` in `track.rs`, the
+//!   reference's list order and duplicate removal in `byte_lists.rs`, only activated and
+//!   lost tracks predicted); output of activated tracked tracks through the box-size filter.
 //!
 //! Stage-local state (the memory's entries, an observation history) lives in the stage;
 //! per-track state that several parts read (hits, `time_since_update`, the motion state)
-//! lives in [`track::Track`].
+//! lives in the track (`track.rs`).
 
-pub mod appearance;
-pub mod byte_lists;
+mod appearance;
+mod byte_lists;
 pub mod config;
-pub mod detection;
-pub mod lifecycle;
-pub mod matching;
-pub mod motion;
-pub mod output;
-pub mod preprocess;
-pub mod corners;
+mod corners;
+mod detection;
+mod lifecycle;
+mod matching;
+mod motion;
+mod output;
 pub mod postprocess;
-pub mod pyset;
-pub mod sequence;
-pub mod stages;
-#[allow(clippy::module_inception)] // track::track::Track, one concept per file
-pub mod track;
-pub mod tracker;
-pub mod variant;
+mod preprocess;
+mod pyset;
+mod sequence;
+mod stages;
+mod track;
+mod tracker;
 pub mod variants;
+
+pub use appearance::Gallery;
+pub use matching::SolverError;
+pub use motion::deepsort::KalmanState;
+pub use preprocess::passes;
+pub use sequence::{SequenceOutput, TrackError, track_frames, track_sequence};
+pub use stages::TrackerStats;

@@ -9,45 +9,13 @@ use crate::track::{ByteStatus, Track, TrackState};
 
 /// The lifecycle rule chosen by the config.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Lifecycle {
-    /// Deep SORT: confirmed after `n_init` hits; a tentative track dies on its first miss,
-    /// a confirmed one after more than `max_age` frames without an update.
-    DeepSort {
-        /// Frames without an update a confirmed track survives.
-        max_age: u32,
-        /// Hits needed for confirmation.
-        n_init: u32,
-    },
-    /// SORT / OC-SORT: confirmed in a frame when the hit streak reaches `min_hits` or in
-    /// the first `min_hits` steps; deleted after more than `max_age` steps without update.
-    Sort {
-        /// Steps without an update a track survives.
-        max_age: u32,
-        /// Hit streak needed.
-        min_hits: u32,
-    },
-    /// ByteTrack: tracked, lost and removed states with the reference's list order
-    /// ([`crate::byte_lists`]).
-    ByteTrack {
-        /// Steps a lost track is kept.
-        max_time_lost: u64,
-        /// Births need `score >= birth_score`.
-        birth_score: f64,
-        /// Tracked/lost duplicates: `1 - IoU < duplicate_distance`.
-        duplicate_distance: f64,
-    },
+pub struct Lifecycle {
+    config: LifecycleConfig,
 }
 
 impl Lifecycle {
-    /// The rule a config asks for.
     pub fn new(config: &LifecycleConfig) -> Self {
-        match *config {
-            LifecycleConfig::DeepSort { max_age, n_init } => Self::DeepSort { max_age, n_init },
-            LifecycleConfig::Sort { max_age, min_hits } => Self::Sort { max_age, min_hits },
-            LifecycleConfig::ByteTrack { max_time_lost, birth_score, duplicate_distance } => {
-                Self::ByteTrack { max_time_lost, birth_score, duplicate_distance }
-            }
-        }
+        Self { config: *config }
     }
 
     /// Before the prediction of a step: whether the track is predicted. ByteTrack predicts
@@ -55,31 +23,31 @@ impl Lifecycle {
     /// those not tracked (`mean_state[7] = 0`).
     #[inline]
     pub fn predicts(&self, track: &mut Track) -> bool {
-        match self {
-            Self::ByteTrack { .. } => match track.byte.status {
+        match self.config {
+            LifecycleConfig::ByteTrack { .. } => match track.byte.status {
                 ByteStatus::Tracked => track.byte.activated,
                 ByteStatus::Lost | ByteStatus::Removed => {
                     track.motion.stop_height_velocity();
                     true
                 }
             },
-            Self::DeepSort { .. } | Self::Sort { .. } => true,
+            LifecycleConfig::DeepSort { .. } | LifecycleConfig::Sort { .. } => true,
         }
     }
 
     /// Whether an unmatched detection starts a track (ByteTrack: `score >= det_thresh`).
     #[inline]
     pub fn admits(&self, detection: &Detection<'_>) -> bool {
-        match *self {
-            Self::ByteTrack { birth_score, .. } => detection.confidence >= birth_score,
-            Self::DeepSort { .. } | Self::Sort { .. } => true,
+        match self.config {
+            LifecycleConfig::ByteTrack { birth_score, .. } => detection.confidence >= birth_score,
+            LifecycleConfig::DeepSort { .. } | LifecycleConfig::Sort { .. } => true,
         }
     }
 
     /// A track was born in step `step` (ByteTrack: activated at once only in step 1).
     #[inline]
     pub fn born(&self, track: &mut Track, step: u64) {
-        if let Self::ByteTrack { .. } = self {
+        if let LifecycleConfig::ByteTrack { .. } = self.config {
             track.byte.activated = step == 1;
             track.byte.last_step = step;
             track.byte.start_step = step;
@@ -92,14 +60,14 @@ impl Lifecycle {
     /// After a track was updated with a detection in step `step`.
     #[inline]
     pub fn matched(&self, track: &mut Track, step: u64) {
-        match *self {
-            Self::DeepSort { n_init, .. } => {
+        match self.config {
+            LifecycleConfig::DeepSort { n_init, .. } => {
                 if track.state == TrackState::Tentative && track.hits >= n_init {
                     track.state = TrackState::Confirmed;
                 }
             }
-            Self::Sort { .. } => {}
-            Self::ByteTrack { .. } => {
+            LifecycleConfig::Sort { .. } => {}
+            LifecycleConfig::ByteTrack { .. } => {
                 track.byte.status = ByteStatus::Tracked;
                 track.byte.activated = true;
                 track.byte.last_step = step;
@@ -112,18 +80,18 @@ impl Lifecycle {
     /// track is lost, an unconfirmed one removed at once).
     #[inline]
     pub fn missed(&self, track: &mut Track) {
-        match *self {
-            Self::DeepSort { max_age, .. } => {
+        match self.config {
+            LifecycleConfig::DeepSort { max_age, .. } => {
                 if track.state == TrackState::Tentative || track.time_since_update > max_age {
                     track.state = TrackState::Deleted;
                 }
             }
-            Self::Sort { max_age, .. } => {
+            LifecycleConfig::Sort { max_age, .. } => {
                 if track.time_since_update > max_age {
                     track.state = TrackState::Deleted;
                 }
             }
-            Self::ByteTrack { .. } => {
+            LifecycleConfig::ByteTrack { .. } => {
                 if track.byte.status == ByteStatus::Tracked {
                     if track.byte.activated {
                         track.byte.status = ByteStatus::Lost;
@@ -139,15 +107,15 @@ impl Lifecycle {
     /// True when [`Lifecycle::end_frame`] has work to do.
     #[inline]
     pub fn has_end_frame(&self) -> bool {
-        matches!(self, Self::Sort { .. } | Self::ByteTrack { .. })
+        matches!(self.config, LifecycleConfig::Sort { .. } | LifecycleConfig::ByteTrack { .. })
     }
 
     /// After births and deletions, with `steps` the number of tracker steps so far: SORT's
     /// per-frame confirmation (`hit_streak >= min_hits or frame_count <= min_hits`);
     /// ByteTrack's removals and list order ([`crate::byte_lists::end_step`]).
     pub fn end_frame(&self, tracks: &mut Vec<Track>, steps: u64) {
-        match *self {
-            Self::Sort { min_hits, .. } => {
+        match self.config {
+            LifecycleConfig::Sort { min_hits, .. } => {
                 let early = steps <= u64::from(min_hits);
                 for track in tracks {
                     track.state = if early || track.hit_streak >= min_hits {
@@ -157,10 +125,10 @@ impl Lifecycle {
                     };
                 }
             }
-            Self::ByteTrack { max_time_lost, duplicate_distance, .. } => {
+            LifecycleConfig::ByteTrack { max_time_lost, duplicate_distance, .. } => {
                 crate::byte_lists::end_step(tracks, steps, max_time_lost, duplicate_distance)
             }
-            Self::DeepSort { .. } => {}
+            LifecycleConfig::DeepSort { .. } => {}
         }
     }
 }
@@ -182,7 +150,7 @@ mod tests {
 
     #[test]
     fn confirms_on_the_second_update_with_n_init_three() {
-        let rule = Lifecycle::DeepSort { max_age: 30, n_init: 3 };
+        let rule = Lifecycle::new(&LifecycleConfig::DeepSort { max_age: 30, n_init: 3 });
         let (mut track, detection) = track(1);
         track.predict();
         track.update(&detection, 2);
@@ -196,7 +164,7 @@ mod tests {
 
     #[test]
     fn tentative_dies_on_first_miss_confirmed_after_max_age() {
-        let rule = Lifecycle::DeepSort { max_age: 30, n_init: 3 };
+        let rule = Lifecycle::new(&LifecycleConfig::DeepSort { max_age: 30, n_init: 3 });
         let (mut tentative, _) = track(1);
         tentative.predict();
         rule.missed(&mut tentative);

@@ -14,14 +14,8 @@ pub fn passes(row: &DetectionRow, config: &DetectionConfig) -> bool {
         && config.score_above.0.is_none_or(|a| row.confidence > a)
 }
 
-/// The detections of one frame that enter the tracker, in tracker order.
-pub fn select(rows: &[DetectionRow], config: &DetectionConfig) -> Vec<DetectionRow> {
-    let mut selected = Vec::new();
-    select_into(rows, config, &mut selected);
-    selected
-}
-
-/// [`select`] into `selected` (cleared first), reusing its memory.
+/// The detections of one frame that enter the tracker, in tracker order, into `selected`
+/// (cleared first, so that its memory is reused).
 pub fn select_into(rows: &[DetectionRow], config: &DetectionConfig, selected: &mut Vec<DetectionRow>) {
     selected.clear();
     selected.extend(rows.iter().filter(|row| passes(row, config)).copied());
@@ -66,6 +60,12 @@ pub fn non_max_suppression(rows: &[DetectionRow], max_overlap: f64) -> Vec<usize
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn select(rows: &[DetectionRow], config: &DetectionConfig) -> Vec<DetectionRow> {
+        let mut selected = Vec::new();
+        select_into(rows, config, &mut selected);
+        selected
+    }
 
     fn row(x: f64, confidence: f64, index: usize) -> DetectionRow {
         DetectionRow { tlwh: Tlwh::new(x, 0.0, 10.0, 20.0), confidence, feature_index: index }

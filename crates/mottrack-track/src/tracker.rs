@@ -9,7 +9,6 @@ use crate::lifecycle::Lifecycle;
 use crate::matching::{Association, SolverError, Workspace};
 use crate::motion::MotionModel;
 use crate::output::{TrackBox, frame_rows};
-use crate::stages::memory::OcclusionMemory;
 use crate::stages::{self, Stage, StageContext, TrackerStats};
 use crate::track::{Track, TrackState};
 
@@ -48,12 +47,14 @@ impl Tracker {
     }
 
     /// The live tracks, in list order (creation order, restored tracks appended).
+    #[cfg(test)]
     pub fn tracks(&self) -> &[Track] {
         &self.tracks
     }
 
     /// The occlusion memory, when a memory stage is configured.
-    pub fn memory(&self) -> Option<&OcclusionMemory> {
+    #[cfg(test)]
+    pub fn memory(&self) -> Option<&stages::memory::OcclusionMemory> {
         self.stages.iter().find_map(|stage| stage.memory())
     }
 
@@ -87,7 +88,6 @@ impl Tracker {
             unmatched_detections: (0..detections.len()).collect(),
         };
         let mut context = StageContext {
-            frame,
             tracks: &mut self.tracks,
             detections,
             workspace: &mut self.workspace,
@@ -164,7 +164,7 @@ mod tests {
     const BUILT_IN_BASELINE: &str = crate::config::BUILT_IN[0].1;
 
     fn config(name: &str) -> TrackerConfig {
-        TrackerConfig::built_in(name).unwrap().config
+        crate::config::VariantConfig::built_in(name).unwrap().config
     }
 
     fn with_memory(mut config: TrackerConfig, cosine: Option<f64>, mahalanobis: bool) -> TrackerConfig {

@@ -1,5 +1,5 @@
 //! Choosing the tracker configs of a run: built-in variant names (from
-//! [`crate::variant::built_in_names`]: the engine's configs and the peers; `all` for
+//! [`crate::config::built_in_names`]: the engine's configs and the peers; `all` for
 //! every one), and `--set key=value` changes.
 //!
 //! A change works on the TOML value, not on the config struct, so it follows whatever the
@@ -11,8 +11,7 @@
 //! (last key segment), which its `config.toml` records.
 
 use mottrack_data::mot::suggest::{did_you_mean, nearest};
-use crate::config::{parameter, set_parameter};
-use crate::variant::{VariantConfig, built_in_names};
+use crate::config::{VariantConfig, built_in_names, parameter, set_parameter};
 
 /// The word that means every built-in variant.
 pub const ALL: &str = "all";

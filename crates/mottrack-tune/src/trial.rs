@@ -7,7 +7,7 @@ use mottrack_eval::in_memory::evaluate_text;
 use mottrack_eval::{MetricSet, Metrics};
 use mottrack_track::config::TrackerConfig;
 use mottrack_track::postprocess::result_text;
-use mottrack_track::sequence::track_sequence;
+use mottrack_track::track_sequence;
 use crate::data::TuneSequence;
 use crate::error::{Result, TuneError};
 use crate::journal::{Fields, Scores};

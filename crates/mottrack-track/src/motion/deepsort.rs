@@ -22,6 +22,7 @@ pub const STD_WEIGHT_POSITION: f64 = 1. / 20.;
 pub const STD_WEIGHT_VELOCITY: f64 = 1. / 160.;
 /// The 0.95 quantile of the chi-square distribution with 4 degrees of freedom, the
 /// Mahalanobis gate of the matching cascade.
+#[cfg(test)]
 pub const CHI2_INV_95_4DOF: f64 = 9.4877;
 
 /// A Gaussian track state: mean and covariance.

@@ -95,7 +95,6 @@ mod tests {
         let detections = [Detection { feature64: &feature, ..Detection::without_feature(tlwh, 0.9) }];
         let (mut workspace, mut stats) = (Workspace::new(), TrackerStats::default());
         let mut context = StageContext {
-            frame: 2,
             tracks: &mut tracks,
             detections: &detections,
             workspace: &mut workspace,

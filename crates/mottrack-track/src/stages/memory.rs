@@ -44,17 +44,13 @@ impl OcclusionMemory {
         Self::default()
     }
 
-    /// Number of entries.
-    pub fn len(&self) -> usize {
-        self.entries.len()
-    }
-
     /// True when nothing is remembered.
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
     }
 
     /// True when the track `id` is remembered.
+    #[cfg(test)]
     pub fn contains(&self, id: u64) -> bool {
         self.entries.contains_key(&id)
     }
@@ -223,6 +219,7 @@ impl Stage for MemoryStage {
         self.memory.park(track)
     }
 
+    #[cfg(test)]
     fn memory(&self) -> Option<&OcclusionMemory> {
         Some(&self.memory)
     }

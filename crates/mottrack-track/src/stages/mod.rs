@@ -47,8 +47,6 @@ pub struct TrackerStats {
 /// What a stage may see and change while it associates.
 #[derive(Debug)]
 pub struct StageContext<'c, 'd> {
-    /// The frame number.
-    pub frame: u32,
     /// The live tracks (a stage may append restored tracks).
     pub tracks: &'c mut Vec<Track>,
     /// This frame's detections.
@@ -85,6 +83,7 @@ pub trait Stage: std::fmt::Debug + Send {
     }
 
     /// The occlusion memory, for a memory stage.
+    #[cfg(test)]
     fn memory(&self) -> Option<&memory::OcclusionMemory> {
         None
     }

@@ -1,0 +1,177 @@
+//! Reading configs: TOML text (strictly, then validated), config files and the built-in
+//! configs, each kept with the exact text it was read from; and why reading failed.
+
+use std::path::Path;
+use mottrack_core::error::InputError;
+use mottrack_data::io::detections::Features;
+use mottrack_data::mot::text::{quote_str, read_string};
+use super::schema::TrackerConfig;
+
+/// The built-in variants, (name, TOML text) of the files in `configs/`: the Deep SORT
+/// family, then the peers in publication order (SORT, ByteTrack, OC-SORT).
+pub const BUILT_IN: [(&str, &str); 7] = [
+    ("baseline", include_str!("../../../../configs/baseline.toml")),
+    ("dice", include_str!("../../../../configs/dice.toml")),
+    ("dice-memory", include_str!("../../../../configs/dice-memory.toml")),
+    ("strongsort", include_str!("../../../../configs/strongsort.toml")),
+    ("sort", include_str!("../../../../configs/sort.toml")),
+    ("bytetrack", include_str!("../../../../configs/bytetrack.toml")),
+    ("ocsort", include_str!("../../../../configs/ocsort.toml")),
+];
+
+/// The names of the built-in variants, in [`BUILT_IN`] order.
+pub fn built_in_names() -> Vec<&'static str> {
+    BUILT_IN.iter().map(|(name, _)| *name).collect()
+}
+
+/// Why a config, or a parameter path into one, is invalid: one line naming the source and,
+/// for TOML syntax and type errors, the line and column.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// A TOML syntax or type error at a place in the text (1-based line and column).
+    #[error("{origin}:{line}:{column}: invalid tracker config: {message}")]
+    Syntax { origin: String, line: usize, column: usize, message: String },
+    /// A TOML error the parser gave no place for.
+    #[error("{origin}: invalid tracker config: {message}")]
+    Unplaced { origin: String, message: String },
+    /// The text holds a NUL byte.
+    #[error("invalid tracker config {origin}: binary data (a NUL byte), not a TOML file")]
+    Binary { origin: String },
+    /// The config parsed but breaks one of [`TrackerConfig::validate`]'s rules.
+    #[error("invalid tracker config {origin}: {rule}")]
+    Invalid { origin: String, rule: String },
+    /// A rule of [`TrackerConfig::validate`] (a value outside its range, parts that do not
+    /// fit together).
+    #[error("{0}")]
+    Rule(String),
+    /// A dotted parameter path that names no parameter of the document.
+    #[error("{0}")]
+    Path(String),
+    /// No built-in config of that name.
+    #[error("unknown variant {}; built-in variants are {}", quote_str(name), built_in_names().join(", "))]
+    UnknownBuiltIn { name: String },
+    /// The config file could not be read.
+    #[error(transparent)]
+    Read(#[from] InputError),
+}
+
+/// A config together with the exact text it was read from (copied into results folders):
+/// a variant to run. Every tracker, Deep SORT's family and the peers SORT, ByteTrack and
+/// OC-SORT alike, is such a config.
+#[derive(Debug, Clone)]
+pub struct VariantConfig {
+    pub config: TrackerConfig,
+    /// The TOML text as read.
+    pub text: String,
+}
+
+impl TrackerConfig {
+    /// Parses and validates TOML text; `origin` names the source in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, ConfigError> {
+        if text.contains('\0') {
+            return Err(ConfigError::Binary { origin: origin.to_string() });
+        }
+        let config: TrackerConfig = toml::from_str(text).map_err(|e| toml_error(&e, text, origin))?;
+        config.validate().map_err(|e| ConfigError::Invalid { origin: origin.to_string(), rule: e.to_string() })?;
+        Ok(config)
+    }
+}
+
+impl VariantConfig {
+    /// The variant name (its results folder).
+    pub fn name(&self) -> &str {
+        &self.config.name
+    }
+
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// Whether the tracker reads appearance features.
+    pub fn needs_features(&self) -> bool {
+        self.config.needs_features()
+    }
+
+    /// What the tracker reads of each detection's appearance feature.
+    pub fn features(&self) -> Features {
+        if self.config.needs_float64_features() {
+            Features::Float64
+        } else if self.needs_features() {
+            Features::Float32
+        } else {
+            Features::None
+        }
+    }
+
+    /// Parses and validates TOML text; `origin` names the source in errors.
+    pub fn from_toml(text: &str, origin: &str) -> Result<Self, ConfigError> {
+        let config = TrackerConfig::from_toml(text, origin)?;
+        Ok(Self { config, text: text.to_string() })
+    }
+
+    /// The built-in variant called `name`.
+    pub fn built_in(name: &str) -> Result<Self, ConfigError> {
+        let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) else {
+            return Err(ConfigError::UnknownBuiltIn { name: name.to_string() });
+        };
+        Self::from_toml(text, &format!("configs/{name}.toml (built in)"))
+    }
+
+    /// Reads a config file (binary data and lines over 1 MiB are refused as they are read,
+    /// see [`mottrack_data::mot::text`]).
+    pub fn read(path: &Path) -> Result<Self, ConfigError> {
+        let text = read_string(path, |e| format!("cannot read config: {e}"))?;
+        Self::from_toml(&text, &path.display().to_string())
+    }
+}
+
+/// A TOML error as one line: `origin:line:col: message` (the 1-based position of the error's
+/// span in `text`), the message cut to its first line and quoting at most a short excerpt.
+fn toml_error(error: &toml::de::Error, text: &str, origin: &str) -> ConfigError {
+    let message = error.message().lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" ");
+    let message = if message.chars().count() > 200 {
+        let head: String = message.chars().take(200).collect();
+        format!("{head}...")
+    } else {
+        message
+    };
+    match error.span() {
+        Some(span) => {
+            let start = span.start.min(text.len());
+            let before = &text.as_bytes()[..start];
+            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+            let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+            let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+            ConfigError::Syntax { origin: origin.to_string(), line, column, message }
+        }
+        None => ConfigError::Unplaced { origin: origin.to_string(), message },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::{LifecycleConfig, MotionConfig};
+
+    #[test]
+    fn built_in_bytetrack_carries_the_reference_parameters() {
+        let byte = VariantConfig::built_in("bytetrack").unwrap();
+        assert_eq!(byte.config.motion, MotionConfig::ByteTrack {});
+        assert_eq!(
+            byte.config.lifecycle,
+            LifecycleConfig::ByteTrack { max_time_lost: 30, birth_score: 0.7, duplicate_distance: 0.15 }
+        );
+        assert_eq!(byte.config.stages.len(), 3);
+        let error = VariantConfig::built_in("nope").unwrap_err().to_string();
+        assert!(error.contains("sort") && error.contains("baseline"), "{error}");
+    }
+
+    #[test]
+    fn the_peers_are_the_built_ins_that_need_no_features() {
+        let featureless: Vec<&str> = built_in_names()
+            .into_iter()
+            .filter(|name| !VariantConfig::built_in(name).unwrap().needs_features())
+            .collect();
+        assert_eq!(featureless, ["sort", "bytetrack", "ocsort"], "the peers, last, in publication order");
+    }
+}
