@@ -154,7 +154,6 @@ impl Gallery {
         Self { dimension, samples: Vec::new(), next: 0 }
     }
 
-    /// Number of samples held.
     pub fn len(&self) -> usize {
         self.samples.len().checked_div(self.dimension).unwrap_or(0)
     }

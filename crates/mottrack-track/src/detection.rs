@@ -6,7 +6,6 @@ use mottrack_core::geometry::{Tlwh, Xyah};
 /// One detection of a frame, after the confidence filter and NMS.
 #[derive(Debug, Clone, Copy)]
 pub struct Detection<'a> {
-    /// The box.
     pub tlwh: Tlwh,
     /// The box in measurement space `(cx, cy, a, h)`.
     pub xyah: Xyah,

@@ -48,9 +48,7 @@ pub enum SolverError {
         (MAX_COST_ENTRIES * 8) >> 20
     )]
     TooLarge {
-        /// Rows of the matrix.
         rows: usize,
-        /// Columns of the matrix.
         cols: usize,
     },
     /// lap's `lapjv` gave no assignment (SORT, OC-SORT, ByteTrack).
@@ -85,7 +83,6 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// An empty workspace.
     pub fn new() -> Self {
         Self::default()
     }

@@ -9,7 +9,6 @@ use crate::track::{ByteStatus, Track};
 /// One output row: a track's box in a frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackBox {
-    /// Track identity.
     pub id: u64,
     /// The box written.
     pub tlwh: Tlwh,

@@ -15,7 +15,6 @@ use crate::tracker::Tracker;
 pub struct SequenceOutput {
     /// Rows in frame order, then track-list order.
     pub rows: Vec<ResultRow>,
-    /// Tracker counters.
     pub stats: TrackerStats,
 }
 
@@ -30,7 +29,6 @@ pub enum TrackError {
         path: std::path::PathBuf,
         /// The 1-based frame.
         frame: u32,
-        /// What failed.
         error: SolverError,
     },
     /// A frame's detections could not be read (a file changed after it was checked).

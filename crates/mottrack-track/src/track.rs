@@ -58,12 +58,10 @@ impl Default for ByteState {
     }
 }
 
-/// A single target.
 #[derive(Debug, Clone)]
 pub struct Track {
     /// The identity written to the output (1-based, per sequence).
     pub id: u64,
-    /// The motion state.
     pub motion: Motion,
     /// Number of detections associated so far.
     pub hits: u32,
@@ -74,7 +72,6 @@ pub struct Track {
     /// Consecutive frames with an associated detection (SORT's `hit_streak`: 0 at birth,
     /// reset by a prediction after a missed frame).
     pub hit_streak: u32,
-    /// Lifecycle state.
     pub state: TrackState,
     /// The frame of the last associated detection.
     pub last_seen: u32,

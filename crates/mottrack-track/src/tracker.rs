@@ -58,7 +58,6 @@ impl Tracker {
         self.stages.iter().find_map(|stage| stage.memory())
     }
 
-    /// Counters so far.
     pub fn stats(&self) -> TrackerStats {
         self.stats
     }
@@ -373,7 +372,8 @@ mod tests {
         let mut written = Vec::new();
         for frame in 1..=10 {
             let b = Tlwh::new(100.0 + 3.0 * f64::from(frame), 100.0, 50.0, 100.0);
-            written.extend(tracker.step(frame, &[Detection::without_feature(b, 0.9)]).unwrap().into_iter().map(|b| b.id));
+            let boxes = tracker.step(frame, &[Detection::without_feature(b, 0.9)]).unwrap();
+            written.extend(boxes.into_iter().map(|b| b.id));
         }
         assert_eq!(written, vec![1; 8], "confirmed at the third frame, one id throughout");
         assert_eq!(tracker.tracks()[0].appearance, TrackAppearance::None);

@@ -22,9 +22,7 @@ pub enum VariantError {
     /// No built-in variant of that name.
     #[error("unknown variant {name:?}{}; built-in variants are {} (or all)", did_you_mean(suggestions), built_in_names().join(", "))]
     Unknown {
-        /// The name asked for.
         name: String,
-        /// Nearest names.
         suggestions: Vec<String>,
     },
     /// A `--set` argument without `=`.
@@ -33,9 +31,7 @@ pub enum VariantError {
     /// The key does not exist in the config.
     #[error("--set {assignment}: {config} has no such key: {detail}")]
     NoSuchKey {
-        /// The whole argument.
         assignment: String,
-        /// The config's name.
         config: String,
         /// What the path lookup said (the keys where it stopped).
         detail: String,
@@ -43,7 +39,6 @@ pub enum VariantError {
     /// The changed config does not deserialise or validate.
     #[error("--set {assignment}: {detail}")]
     Invalid {
-        /// The whole argument.
         assignment: String,
         /// The key, the config, the type it held and the type given, and what the config
         /// reader said.

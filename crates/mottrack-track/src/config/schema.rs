@@ -11,7 +11,6 @@ pub struct TrackerConfig {
     pub name: String,
     /// Which detections enter the tracker.
     pub detections: DetectionConfig,
-    /// The motion model.
     pub motion: MotionConfig,
     /// The per-track appearance state (used by appearance stages).
     pub appearance: AppearanceConfig,
@@ -157,7 +156,6 @@ pub enum StageConfig {
         gating_threshold: f64,
         /// Number of cascade levels (Deep SORT passes `max_age`).
         cascade_depth: u32,
-        /// Assignment solver.
         solver: SolverKind,
     },
     /// One global appearance matching over the confirmed tracks (StrongSORT `--woC`), cost
@@ -170,7 +168,6 @@ pub enum StageConfig {
         gating_threshold: f64,
         /// Weight of the appearance distance in the cost.
         appearance_weight: f64,
-        /// Assignment solver.
         solver: SolverKind,
     },
     /// Deep SORT's overlap stage: the tentative tracks and the tracks missed only in this
@@ -181,7 +178,6 @@ pub enum StageConfig {
         metric: OverlapMetric,
         /// Pairs with a cost above this are not matched.
         max_distance: f64,
-        /// Assignment solver.
         solver: SolverKind,
     },
     /// The occlusion memory of `dice-memory` (`stages/memory.rs`): confirmed tracks that
@@ -198,7 +194,6 @@ pub enum StageConfig {
         max_cosine_distance: OptionalGate,
         /// `"off"`, or a squared-Mahalanobis gate on memory candidates.
         gating_threshold: OptionalGate,
-        /// Assignment solver.
         solver: SolverKind,
     },
     /// SORT's IoU association (`stages/sort_iou.rs`) of all tracks' predicted boxes and the
@@ -379,17 +374,14 @@ pub enum OutputFormat {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputConfig {
-    /// Which tracks.
     pub tracks: OutputTracks,
     /// Write a track only if it was updated at most this many frames ago (Deep SORT: 1,
     /// a track missed in this frame is written with its predicted box).
     pub max_time_since_update: u32,
-    /// Which box.
     #[serde(rename = "box")]
     pub box_: OutputBox,
     /// Row order within a frame.
     pub order: OutputOrder,
-    /// Number format.
     pub format: OutputFormat,
 }
 

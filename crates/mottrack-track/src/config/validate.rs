@@ -1,8 +1,10 @@
 //! Validation of a parsed config: every numeric value against its documented range
 //! ([`RANGES`]), and the rules on which parts fit together.
 
-use super::schema::{AppearanceConfig, LifecycleConfig, MotionConfig, OptionalGate, OutputBox, OutputTracks, StageConfig, TrackerConfig};
 use super::ConfigError;
+use super::schema::{
+    AppearanceConfig, LifecycleConfig, MotionConfig, OptionalGate, OutputBox, OutputTracks, StageConfig, TrackerConfig,
+};
 
 /// The longest config name accepted, in bytes (it is a folder name).
 const MAX_NAME_BYTES: usize = 100;
@@ -17,9 +19,7 @@ const MAX_FRAMES: u32 = 10_000;
 /// filter switched off); integers are checked the same way.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Range {
-    /// The lowest value.
     pub low: f64,
-    /// The highest value.
     pub high: f64,
     /// Whether the low end is exclusive (`(0, high]`: must be positive).
     pub low_exclusive: bool,
@@ -66,7 +66,6 @@ impl Range {
 pub struct KeyRange {
     /// The key's path; a stage key is `stages.<kind>.<key>`.
     pub key: &'static str,
-    /// The accepted values.
     pub range: Range,
     /// What the value is, for the documentation.
     pub unit: &'static str,
@@ -190,31 +189,36 @@ impl TrackerConfig {
 
     /// Checks every value against its range in [`RANGES`].
     fn check_ranges(&self) -> Result<(), ConfigError> {
-        let mut checks: Vec<(String, f64)> = Vec::new();
-        let mut add = |key: &str, value: f64| checks.push((key.to_string(), value));
+        // (the key as the error names it, the key of its range in RANGES, the value)
+        let mut checks: Vec<(String, String, f64)> = Vec::new();
+        let mut add = |range_key: Option<String>, key: &str, value: f64| {
+            checks.push((key.to_string(), range_key.unwrap_or_else(|| key.to_string()), value))
+        };
         let d = &self.detections;
-        add("detections.min_confidence", d.min_confidence);
-        add("detections.nms_max_overlap", d.nms_max_overlap);
-        add("detections.min_height", d.min_height);
+        add(None, "detections.min_confidence", d.min_confidence);
+        add(None, "detections.nms_max_overlap", d.nms_max_overlap);
+        add(None, "detections.min_height", d.min_height);
         if let Some(value) = d.score_above.0 {
-            add("detections.score_above", value);
+            add(None, "detections.score_above", value);
         }
         match self.motion {
-            MotionConfig::Xysr { ratio_epsilon } => add("motion.ratio_epsilon", ratio_epsilon),
+            MotionConfig::Xysr { ratio_epsilon } => add(None, "motion.ratio_epsilon", ratio_epsilon),
             MotionConfig::OcSort { ratio_epsilon, delta_t } => {
-                add("motion.ratio_epsilon", ratio_epsilon);
-                add("motion.delta_t", delta_t as f64);
+                add(None, "motion.ratio_epsilon", ratio_epsilon);
+                add(None, "motion.delta_t", delta_t as f64);
             }
             MotionConfig::DeepSort {} | MotionConfig::DeepSortNsa {} | MotionConfig::ByteTrack {} => {}
         }
         match self.appearance {
             AppearanceConfig::None {} => {}
-            AppearanceConfig::Nearest { nn_budget } => add("appearance.nn_budget", nn_budget as f64),
-            AppearanceConfig::Ema { alpha } => add("appearance.alpha", alpha),
+            AppearanceConfig::Nearest { nn_budget } => add(None, "appearance.nn_budget", nn_budget as f64),
+            AppearanceConfig::Ema { alpha } => add(None, "appearance.alpha", alpha),
         }
         for (index, stage) in self.stages.iter().enumerate() {
             let kind = stage.kind();
-            let mut add_stage = |key: &str, value: f64| add(&format!("stages.{index}.{key} ({kind})"), value);
+            let mut add_stage = |key: &str, value: f64| {
+                add(Some(format!("stages.{kind}.{key}")), &format!("stages.{index}.{key} ({kind})"), value)
+            };
             match *stage {
                 StageConfig::Cascade { max_cosine_distance, gating_threshold, cascade_depth, .. } => {
                     add_stage("max_cosine_distance", max_cosine_distance);
@@ -252,37 +256,28 @@ impl TrackerConfig {
         }
         match self.lifecycle {
             LifecycleConfig::DeepSort { max_age, n_init } => {
-                add("lifecycle.max_age", f64::from(max_age));
-                add("lifecycle.n_init", f64::from(n_init));
+                add(None, "lifecycle.max_age", f64::from(max_age));
+                add(None, "lifecycle.n_init", f64::from(n_init));
             }
             LifecycleConfig::Sort { max_age, min_hits } => {
-                add("lifecycle.max_age", f64::from(max_age));
-                add("lifecycle.min_hits", f64::from(min_hits));
+                add(None, "lifecycle.max_age", f64::from(max_age));
+                add(None, "lifecycle.min_hits", f64::from(min_hits));
             }
             LifecycleConfig::ByteTrack { max_time_lost, birth_score, duplicate_distance } => {
-                add("lifecycle.max_time_lost", max_time_lost as f64);
-                add("lifecycle.birth_score", birth_score);
-                add("lifecycle.duplicate_distance", duplicate_distance);
+                add(None, "lifecycle.max_time_lost", max_time_lost as f64);
+                add(None, "lifecycle.birth_score", birth_score);
+                add(None, "lifecycle.duplicate_distance", duplicate_distance);
             }
         }
-        add("output.max_time_since_update", f64::from(self.output.max_time_since_update));
+        add(None, "output.max_time_since_update", f64::from(self.output.max_time_since_update));
         if let OutputTracks::Activated { min_box_area, max_aspect_ratio } = self.output.tracks {
-            add("output.tracks.activated.min_box_area", min_box_area);
-            add("output.tracks.activated.max_aspect_ratio", max_aspect_ratio);
+            add(None, "output.tracks.activated.min_box_area", min_box_area);
+            add(None, "output.tracks.activated.max_aspect_ratio", max_aspect_ratio);
         }
-        add("postprocess.interpolate_max_gap", f64::from(self.postprocess.interpolate_max_gap));
-        add("postprocess.interpolate_min_track_len", f64::from(self.postprocess.interpolate_min_track_len));
-        for (key, value) in checks {
-            // "stages.0.max_age (memory)" -> "stages.memory.max_age" in RANGES.
-            let generic = match key.strip_prefix("stages.") {
-                Some(rest) => {
-                    let (_, rest) = rest.split_once('.').unwrap_or(("", rest));
-                    let (field, kind) = rest.split_once(" (").unwrap_or((rest, ""));
-                    format!("stages.{}.{field}", kind.trim_end_matches(')'))
-                }
-                None => key.clone(),
-            };
-            let Some(&KeyRange { range, unit, .. }) = RANGES.iter().find(|r| r.key == generic) else {
+        add(None, "postprocess.interpolate_max_gap", f64::from(self.postprocess.interpolate_max_gap));
+        add(None, "postprocess.interpolate_min_track_len", f64::from(self.postprocess.interpolate_min_track_len));
+        for (key, range_key, value) in checks {
+            let Some(&KeyRange { range, unit, .. }) = RANGES.iter().find(|r| r.key == range_key) else {
                 bail!("{key}: no documented range (a bug: add it to RANGES)");
             };
             if !range.contains(value) {

@@ -28,9 +28,7 @@ pub const CHI2_INV_95_4DOF: f64 = 9.4877;
 /// A Gaussian track state: mean and covariance.
 #[derive(Debug, Clone, PartialEq)]
 pub struct KalmanState {
-    /// State mean.
     pub mean: StateVector,
-    /// State covariance.
     pub covariance: StateCovariance,
 }
 

@@ -113,7 +113,6 @@ pub fn scored(detection: &Detection<'_>) -> ocsort::ScoredBox {
 pub enum Motion {
     /// Deep SORT's xyah Kalman filter.
     Kalman {
-        /// Mean and covariance.
         filter: KalmanState,
         /// StrongSORT's NSA update.
         nsa: bool,
@@ -122,7 +121,6 @@ pub enum Motion {
     },
     /// SORT's xysr filter.
     Xysr {
-        /// The filter.
         filter: XysrFilter,
         /// `r = w / (h + ratio_epsilon)`.
         ratio_epsilon: f64,

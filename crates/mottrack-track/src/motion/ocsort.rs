@@ -31,7 +31,6 @@ pub fn corners(b: &ScoredBox) -> Corners {
 /// and the observation record that VDC, OCR and the output read.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OcSortTrack {
-    /// The filter.
     pub filter: ObservationCentricFilter,
     /// `r = w / (h + ratio_epsilon)`.
     pub ratio_epsilon: f64,
@@ -117,7 +116,6 @@ impl OcSortTrack {
 /// A SORT filter with OC-SORT's freeze / re-update.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObservationCentricFilter {
-    /// The underlying filter.
     pub kf: XysrFilter,
     /// One entry per `update` call: the measurement, or `None` for a miss.
     history: Vec<Option<Measurement>>,

@@ -10,9 +10,7 @@
 
 use crate::corners::Corners;
 
-/// State dimension.
 const N: usize = 7;
-/// Measurement dimension.
 const M: usize = 4;
 
 /// A measurement `[x, y, s, r]`: centre, area `w h`, aspect ratio `w / h`.
@@ -141,7 +139,6 @@ pub fn measurement(corners: &Corners, ratio_epsilon: f64) -> Measurement {
 pub struct XysrFilter {
     /// State `[x, y, s, r, vx, vy, vs]`.
     pub x: [f64; N],
-    /// State covariance.
     pub p: Mat<N, N>,
 }
 

@@ -41,7 +41,6 @@ impl Interpolation {
 /// A result row after interpolation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OutputRow {
-    /// The row.
     pub row: ResultRow,
     /// Whether [`interpolate`] created it (false: an input row, unchanged).
     pub interpolated: bool,

@@ -22,7 +22,6 @@ pub struct GlobalAppearance {
     pub gating_threshold: f64,
     /// Weight of the appearance distance.
     pub appearance_weight: f64,
-    /// Solver.
     pub solver: SolverKind,
 }
 

@@ -21,11 +21,8 @@ use crate::track::{ByteStatus, Track};
 /// detections of one score band (in file order).
 #[derive(Debug, Clone)]
 pub struct ByteStage {
-    /// Which tracks.
     pub tracks: ByteTracks,
-    /// Which detections.
     pub scores: ScoreBand,
-    /// The band boundary.
     pub track_thresh: f64,
     /// Fuse the score into the distance.
     pub fuse_score: bool,

@@ -15,9 +15,7 @@ pub struct Cascade {
     pub max_cosine_distance: f64,
     /// Squared-Mahalanobis gate.
     pub gating_threshold: f64,
-    /// Number of levels.
     pub cascade_depth: u32,
-    /// Solver.
     pub solver: SolverKind,
 }
 

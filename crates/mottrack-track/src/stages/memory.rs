@@ -39,7 +39,6 @@ pub struct OcclusionMemory {
 }
 
 impl OcclusionMemory {
-    /// An empty memory.
     pub fn new() -> Self {
         Self::default()
     }
@@ -106,7 +105,6 @@ impl OcclusionMemory {
 pub struct MemoryRule {
     /// Entries with `frame - last_seen > max_age` are forgotten.
     pub max_age: u32,
-    /// The overlap measure.
     pub metric: OverlapMetric,
     /// Gate on `1 - overlap`.
     pub max_distance: f64,
@@ -114,7 +112,6 @@ pub struct MemoryRule {
     pub max_cosine_distance: Option<f64>,
     /// Optional squared-Mahalanobis gate.
     pub gating_threshold: Option<f64>,
-    /// Solver.
     pub solver: SolverKind,
 }
 

@@ -53,7 +53,6 @@ pub struct StageContext<'c, 'd> {
     pub detections: &'c [Detection<'d>],
     /// Solver scratch space.
     pub workspace: &'c mut Workspace,
-    /// Run counters.
     pub stats: &'c mut TrackerStats,
 }
 

@@ -14,7 +14,6 @@ pub struct Overlap {
     pub metric: OverlapMetric,
     /// Gate on `1 - overlap`.
     pub max_distance: f64,
-    /// Solver.
     pub solver: SolverKind,
 }
 
