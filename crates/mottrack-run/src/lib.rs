@@ -25,11 +25,9 @@ use mottrack_data::io::detections::{DetectionIndex, DetectionRow, Features, Fram
 use mottrack_data::io::lock::{FolderLock, LockError, lock_folder};
 use mottrack_data::mot::catalog::{DataRoot, README_DATA_SECTION, Sequence};
 use mottrack_data::mot::det_txt;
-use mottrack_track::output::{format_output, result_text};
-use mottrack_track::preprocess::passes;
-use mottrack_track::sequence::{TrackError, track_frames, track_sequence};
-use mottrack_track::stages::TrackerStats;
-use mottrack_track::variant::VariantConfig;
+use mottrack_track::postprocess::{format_output, result_text};
+use mottrack_track::config::VariantConfig;
+use mottrack_track::{TrackError, TrackerStats, passes, track_frames, track_sequence};
 use mottrack_core::progress::ProgressHook;
 use rayon::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};

@@ -154,7 +154,6 @@ impl Gallery {
         Self { dimension, samples: Vec::new(), next: 0 }
     }
 
-    /// Number of samples held.
     pub fn len(&self) -> usize {
         self.samples.len().checked_div(self.dimension).unwrap_or(0)
     }
@@ -291,6 +290,7 @@ impl TrackAppearance {
     }
 
     /// Deep SORT's gallery, for the `nearest` kind.
+    #[cfg(test)]
     pub fn gallery(&self) -> Option<&Gallery> {
         match self {
             Self::Nearest { gallery, .. } => Some(gallery),

@@ -6,7 +6,6 @@ use mottrack_core::geometry::{Tlwh, Xyah};
 /// One detection of a frame, after the confidence filter and NMS.
 #[derive(Debug, Clone, Copy)]
 pub struct Detection<'a> {
-    /// The box.
     pub tlwh: Tlwh,
     /// The box in measurement space `(cx, cy, a, h)`.
     pub xyah: Xyah,
@@ -18,6 +17,7 @@ pub struct Detection<'a> {
     pub feature64: &'a [f64],
 }
 
+#[cfg(test)]
 impl<'a> Detection<'a> {
     /// A detection from its box and normalised float32 feature (confidence 1).
     pub fn new(tlwh: Tlwh, feature: &'a [f32]) -> Self {

@@ -1,5 +1,5 @@
 //! Choosing the tracker configs of a run: built-in variant names (from
-//! [`crate::variant::built_in_names`]: the engine's configs and the peers; `all` for
+//! [`crate::config::built_in_names`]: the engine's configs and the peers; `all` for
 //! every one), and `--set key=value` changes.
 //!
 //! A change works on the TOML value, not on the config struct, so it follows whatever the
@@ -11,8 +11,7 @@
 //! (last key segment), which its `config.toml` records.
 
 use mottrack_data::mot::suggest::{did_you_mean, nearest};
-use crate::config::{parameter, set_parameter};
-use crate::variant::{VariantConfig, built_in_names};
+use crate::config::{VariantConfig, built_in_names, parameter, set_parameter};
 
 /// The word that means every built-in variant.
 pub const ALL: &str = "all";
@@ -23,9 +22,7 @@ pub enum VariantError {
     /// No built-in variant of that name.
     #[error("unknown variant {name:?}{}; built-in variants are {} (or all)", did_you_mean(suggestions), built_in_names().join(", "))]
     Unknown {
-        /// The name asked for.
         name: String,
-        /// Nearest names.
         suggestions: Vec<String>,
     },
     /// A `--set` argument without `=`.
@@ -34,9 +31,7 @@ pub enum VariantError {
     /// The key does not exist in the config.
     #[error("--set {assignment}: {config} has no such key: {detail}")]
     NoSuchKey {
-        /// The whole argument.
         assignment: String,
-        /// The config's name.
         config: String,
         /// What the path lookup said (the keys where it stopped).
         detail: String,
@@ -44,7 +39,6 @@ pub enum VariantError {
     /// The changed config does not deserialise or validate.
     #[error("--set {assignment}: {detail}")]
     Invalid {
-        /// The whole argument.
         assignment: String,
         /// The key, the config, the type it held and the type given, and what the config
         /// reader said.

@@ -4,8 +4,8 @@
 //! arrives again the saved state is restored ("unfreeze") and re-updated along a virtual
 //! linear path from the last observation to the new one, then updated with the new one.
 
-use super::xysr::{Corners, Measurement, XysrFilter, measurement};
-use crate::stages::box_costs::speed_direction;
+use super::xysr::{Measurement, XysrFilter, measurement};
+use crate::corners::{Corners, speed_direction};
 
 /// A detection as OC-SORT keeps it: `[x1, y1, x2, y2, score]`.
 pub type ScoredBox = [f64; 5];
@@ -31,7 +31,6 @@ pub fn corners(b: &ScoredBox) -> Corners {
 /// and the observation record that VDC, OCR and the output read.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OcSortTrack {
-    /// The filter.
     pub filter: ObservationCentricFilter,
     /// `r = w / (h + ratio_epsilon)`.
     pub ratio_epsilon: f64,
@@ -117,7 +116,6 @@ impl OcSortTrack {
 /// A SORT filter with OC-SORT's freeze / re-update.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObservationCentricFilter {
-    /// The underlying filter.
     pub kf: XysrFilter,
     /// One entry per `update` call: the measurement, or `None` for a miss.
     history: Vec<Option<Measurement>>,

@@ -8,13 +8,11 @@
 //! dense sum over the inner index in ascending order, in filterpy's operation order, so
 //! the arithmetic is the reference's.
 
-/// State dimension.
+use crate::corners::Corners;
+
 const N: usize = 7;
-/// Measurement dimension.
 const M: usize = 4;
 
-/// A box as `[x1, y1, x2, y2]` (top-left and bottom-right corners).
-pub type Corners = [f64; 4];
 /// A measurement `[x, y, s, r]`: centre, area `w h`, aspect ratio `w / h`.
 pub type Measurement = [f64; 4];
 
@@ -141,7 +139,6 @@ pub fn measurement(corners: &Corners, ratio_epsilon: f64) -> Measurement {
 pub struct XysrFilter {
     /// State `[x, y, s, r, vx, vy, vs]`.
     pub x: [f64; N],
-    /// State covariance.
     pub p: Mat<N, N>,
 }
 

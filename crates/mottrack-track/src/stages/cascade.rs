@@ -4,9 +4,9 @@
 //! tentative tracks, in CPython's set order, as the reference hands them on.
 
 use crate::config::SolverKind;
-use crate::matching::{matching_cascade, track_gates};
+use crate::matching::{Association, SolverError, matching_cascade, track_gates};
 use crate::motion::deepsort::Gate;
-use crate::stages::{Association, Stage, StageContext, split_confirmed, within};
+use crate::stages::{Stage, StageContext, split_confirmed, within};
 
 /// The `cascade` stage.
 #[derive(Debug, Clone)]
@@ -15,14 +15,16 @@ pub struct Cascade {
     pub max_cosine_distance: f64,
     /// Squared-Mahalanobis gate.
     pub gating_threshold: f64,
-    /// Number of levels.
     pub cascade_depth: u32,
-    /// Solver.
     pub solver: SolverKind,
 }
 
 impl Stage for Cascade {
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, association: &mut Association) {
+    fn associate(
+        &mut self,
+        context: &mut StageContext<'_, '_>,
+        association: &mut Association,
+    ) -> Result<(), SolverError> {
         let (confirmed, unconfirmed) = split_confirmed(context.tracks, association);
         let tracks = &*context.tracks;
         let detections = context.detections;
@@ -82,10 +84,11 @@ impl Stage for Cascade {
                     }
                 }
             },
-        );
+        )?;
         association.matches.extend(step.matches);
         association.unmatched_tracks = unconfirmed;
         association.unmatched_tracks.extend(step.unmatched_tracks);
         association.unmatched_detections = step.unmatched_detections;
+        Ok(())
     }
 }

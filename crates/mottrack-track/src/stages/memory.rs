@@ -18,8 +18,8 @@
 //! owns the [`Track`] (motion state, hits, appearance) and is predicted here.
 
 use crate::config::{OverlapMetric, SolverKind};
-use crate::matching::min_cost_matching;
-use crate::stages::{Association, Stage, StageContext, overlap, within};
+use crate::matching::{Association, SolverError, min_cost_matching};
+use crate::stages::{Stage, StageContext, overlap, within};
 use crate::track::{Track, TrackState};
 use std::collections::BTreeMap;
 
@@ -39,14 +39,8 @@ pub struct OcclusionMemory {
 }
 
 impl OcclusionMemory {
-    /// An empty memory.
     pub fn new() -> Self {
         Self::default()
-    }
-
-    /// Number of entries.
-    pub fn len(&self) -> usize {
-        self.entries.len()
     }
 
     /// True when nothing is remembered.
@@ -55,6 +49,7 @@ impl OcclusionMemory {
     }
 
     /// True when the track `id` is remembered.
+    #[cfg(test)]
     pub fn contains(&self, id: u64) -> bool {
         self.entries.contains_key(&id)
     }
@@ -110,7 +105,6 @@ impl OcclusionMemory {
 pub struct MemoryRule {
     /// Entries with `frame - last_seen > max_age` are forgotten.
     pub max_age: u32,
-    /// The overlap measure.
     pub metric: OverlapMetric,
     /// Gate on `1 - overlap`.
     pub max_distance: f64,
@@ -118,7 +112,6 @@ pub struct MemoryRule {
     pub max_cosine_distance: Option<f64>,
     /// Optional squared-Mahalanobis gate.
     pub gating_threshold: Option<f64>,
-    /// Solver.
     pub solver: SolverKind,
 }
 
@@ -142,15 +135,19 @@ impl Stage for MemoryStage {
         self.memory.forget_older_than(frame, self.rule.max_age);
     }
 
-    fn associate(&mut self, context: &mut StageContext<'_, '_>, association: &mut Association) {
+    fn associate(
+        &mut self,
+        context: &mut StageContext<'_, '_>,
+        association: &mut Association,
+    ) -> Result<(), SolverError> {
         if self.memory.is_empty() || association.unmatched_detections.is_empty() {
-            return;
+            return Ok(());
         }
         // Entries whose track a stage matched in this frame leave the memory afterwards.
         let matched_ids: Vec<u64> = association.matches.iter().map(|&(t, _)| context.tracks[t].id).collect();
         let candidates: Vec<u64> = self.memory.ids().into_iter().filter(|id| !matched_ids.contains(id)).collect();
         if candidates.is_empty() {
-            return;
+            return Ok(());
         }
         let live_index = |tracks: &[Track], id: u64| tracks.iter().position(|t| t.id == id);
         let tracks = &*context.tracks;
@@ -182,7 +179,7 @@ impl Stage for MemoryStage {
                 }
                 Some(1.0 - overlap(rule.metric, &track.tlwh(), &detection.tlwh))
             },
-        );
+        )?;
         let matched_candidates: Vec<(u64, usize)> =
             step.matches.iter().map(|&(r, d)| (candidate_tracks[r].id, d)).collect();
         for (id, d) in matched_candidates {
@@ -202,6 +199,7 @@ impl Stage for MemoryStage {
             association.unmatched_tracks.retain(|&t| t != index);
         }
         association.unmatched_detections = step.unmatched_detections;
+        Ok(())
     }
 
     fn track_matched(&mut self, track: &Track) {
@@ -218,6 +216,7 @@ impl Stage for MemoryStage {
         self.memory.park(track)
     }
 
+    #[cfg(test)]
     fn memory(&self) -> Option<&OcclusionMemory> {
         Some(&self.memory)
     }
