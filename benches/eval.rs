@@ -3,8 +3,9 @@
 //! issue's speed target), gt parsing, preprocessing and each metric family on MOT16-04.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mottrack_eval::data::{GroundTruth, Workspace, prepare};
-use mottrack_eval::{Benchmark, EvalConfig, clear, hota, identity, parse};
+use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_data::mot::parse;
+use mottrack_eval::{EvalConfig, GroundTruth, Workspace, clear, hota, identity, prepare};
 use std::hint::black_box;
 use std::path::PathBuf;
 

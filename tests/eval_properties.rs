@@ -2,8 +2,9 @@
 //! parsing, preprocessing, metrics): a perfect tracker scores 1, relabelling tracker ids
 //! changes nothing, TP + FN = GT_Dets, and combining sequences does not depend on order.
 
-use mottrack_eval::data::{GroundTruth, Workspace, prepare};
-use mottrack_eval::{Benchmark, MetricSet, Metrics, evaluate_sequence, hota, parse};
+use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_data::mot::parse;
+use mottrack_eval::{GroundTruth, MetricSet, Metrics, Workspace, evaluate_sequence, hota, prepare};
 use proptest::prelude::*;
 use std::path::Path;
 

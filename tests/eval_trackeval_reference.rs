@@ -4,8 +4,9 @@
 
 mod common;
 use assert_cmd::Command;
-use mottrack_eval::data::{GroundTruth, Workspace, prepare};
-use mottrack_eval::{Benchmark, MetricSet, evaluate_sequence, parse};
+use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_data::mot::parse;
+use mottrack_eval::{GroundTruth, MetricSet, Workspace, evaluate_sequence, prepare};
 use std::path::{Path, PathBuf};
 
 fn shared() -> Option<PathBuf> {

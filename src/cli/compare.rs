@@ -3,7 +3,7 @@
 
 use crate::cli::Common;
 use crate::cli::input::{InputArgs, emit};
-use mottrack_eval::{self as eval, Format, events};
+use mottrack_eval::report::Format;
 use mottrack_report::compare::{Comparison, DEFAULT_WINDOW, render};
 use anyhow::Result;
 use clap::Args;
@@ -60,8 +60,7 @@ pub fn comparison(
     } else if !config.trackers.is_empty() && !config.trackers.iter().any(|t| t == baseline) {
         config.trackers.push(baseline.to_string());
     }
-    let (evaluation, explanation) =
-        input.pool()?.install(|| Ok::<_, anyhow::Error>((eval::evaluate(&config)?, events::explain(&config)?)))?;
+    let (evaluation, explanation) = input.pool()?.install(|| mottrack_eval::evaluate_and_explain(&config))?;
     Ok(Comparison::new(evaluation, explanation, baseline, window)?)
 }
 

@@ -3,7 +3,8 @@
 
 use crate::cli::Common;
 use crate::cli::input::InputArgs;
-use mottrack_eval::{self as eval, EvalConfig, Format, MetricSet};
+use mottrack_eval::report::Format;
+use mottrack_eval::{self as eval, EvalConfig, MetricSet};
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
 use std::io::Write;
@@ -81,7 +82,7 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
             eprintln!("note: ignored {} (a hidden or temporary file, never read)", path.display());
         }
     }
-    let report = eval::render(&evaluation, args.format);
+    let report = eval::report::render(&evaluation, args.format);
     let machine_readable = matches!(args.format, Format::Csv | Format::Json);
     if machine_readable && !common.quiet && evaluation.benchmark_source != eval::BenchmarkSource::Given {
         // The readable formats print this line themselves.

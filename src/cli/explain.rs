@@ -4,7 +4,7 @@
 
 use crate::cli::Common;
 use crate::cli::input::{InputArgs, emit};
-use mottrack_eval::events::{self, EventKind};
+use mottrack_eval::events::EventKind;
 use mottrack_report::explain::{EventFormat, EventSelection, render};
 use anyhow::Result;
 use clap::Args;
@@ -43,7 +43,7 @@ pub struct ExplainArgs {
 /// Runs `mottrack explain`.
 pub fn execute(args: ExplainArgs, common: &Common) -> Result<ExitCode> {
     let config = args.input.config(common)?;
-    let explanation = args.input.pool()?.install(|| events::explain(&config))?;
+    let explanation = args.input.pool()?.install(|| mottrack_eval::explain(&config))?;
     let selection = EventSelection { kinds: args.kind.clone(), summary: args.summary };
     emit(&render(&explanation, &selection, args.format), args.output.as_deref(), &config)?;
     Ok(ExitCode::SUCCESS)

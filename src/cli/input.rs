@@ -4,7 +4,8 @@
 //! one of the inputs is refused).
 
 use crate::cli::Common;
-use mottrack_eval::{Benchmark, EvalConfig, MetricSet};
+use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_eval::{EvalConfig, MetricSet};
 use mottrack_data::mot::Split;
 use mottrack_data::mot::catalog::{BUNDLED, DataRoot};
 use anyhow::{Result, bail};

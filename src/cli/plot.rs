@@ -2,7 +2,7 @@
 
 use crate::cli::Common;
 use crate::cli::input::{InputArgs, emit};
-use mottrack_eval::{self as eval, events};
+use mottrack_eval as eval;
 use mottrack_report::plot;
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
@@ -67,7 +67,7 @@ pub fn execute(args: PlotArgs, common: &Common) -> Result<ExitCode> {
         }
         PlotKind::Timeline => {
             let config = input.config(common)?;
-            let explanation = pool.install(|| events::explain(&config))?;
+            let explanation = pool.install(|| eval::explain(&config))?;
             let [tracker] = explanation.trackers.as_slice() else {
                 let names: Vec<&str> = explanation.trackers.iter().map(|t| t.name.as_str()).collect();
                 bail!("--kind timeline draws one tracker: pick one with --tracker ({})", names.join(", "));

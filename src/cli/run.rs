@@ -83,7 +83,7 @@ pub struct RunArgs {
     pub no_eval: bool,
     /// Format of the comparison printed after the run.
     #[arg(long, value_name = "FORMAT", value_enum, default_value = "table")]
-    pub format: mottrack_eval::Format,
+    pub format: mottrack_eval::report::Format,
     /// Add a Δ column after each metric of the comparison (table or markdown): the
     /// difference from this variant on the same sequence, e.g. `--delta baseline`.
     #[arg(long, value_name = "VARIANT")]
@@ -203,7 +203,7 @@ fn list_or_none(names: &[String]) -> String {
 
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
-    if args.delta.is_some() && !matches!(args.format, mottrack_eval::Format::Table | mottrack_eval::Format::Markdown) {
+    if args.delta.is_some() && !matches!(args.format, mottrack_eval::report::Format::Table | mottrack_eval::report::Format::Markdown) {
         anyhow::bail!(
             "--delta adds a column to the table and markdown formats; for csv or json use `mottrack compare`"
         );
@@ -414,12 +414,12 @@ fn compare(
     config.trackers = trackers.to_vec();
     // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
     let evaluation = mottrack_eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
-    let markdown = args.format == mottrack_eval::Format::Markdown;
+    let markdown = args.format == mottrack_eval::report::Format::Markdown;
     let report = match &args.delta {
         Some(baseline) => mottrack_report::compare::render_delta_table(&evaluation, baseline, markdown)?,
-        None => mottrack_eval::render(&evaluation, args.format),
+        None => mottrack_eval::report::render(&evaluation, args.format),
     };
-    if args.format == mottrack_eval::Format::Table && !common.quiet {
+    if args.format == mottrack_eval::report::Format::Table && !common.quiet {
         eprintln!();
     }
     print!("{report}");

@@ -1,7 +1,7 @@
 //! `mottrack tune`: search tracker parameters over sequences, and `mottrack tune merge`.
 
 use crate::cli::{Common, thread_pool};
-use mottrack_eval::Format;
+use mottrack_eval::report::Format;
 use mottrack_data::mot::catalog::DataRoot;
 use mottrack_track::variant::VariantConfig;
 use mottrack_tune::journal::{self, Header, Scores, TrialRecord};

@@ -2,13 +2,13 @@
 //! score matching where continuing the previous frame's pair is worth 1000, IoU >= 0.5;
 //! then MOTA, MOTP, MT/PT/ML, IDSW, Frag.
 
-use crate::data::{Frame, Sequence};
-use crate::matching::MatchError;
+use crate::error::MatchError;
 use crate::matching::Matcher;
-use crate::numeric::{EPS, python_sum};
+use crate::sequence::{Frame, Sequence};
+use mottrack_core::numeric::{EPS, python_sum};
 
 /// IoU threshold of a CLEAR match.
-pub const THRESHOLD: f64 = 0.5;
+const THRESHOLD: f64 = 0.5;
 /// Score bonus of a pair that was matched in the previous frame.
 const CONTINUATION_BONUS: f64 = 1000.0;
 /// A gt tracked in more than this fraction of its frames is mostly tracked.
@@ -174,13 +174,13 @@ struct State {
 const NONE: u32 = u32::MAX;
 
 /// What the CLEAR pass decides, frame by frame, for whoever wants the individual events
-/// (`crate::events`): the counts are sums of exactly these decisions.
+/// (the `events` module): the counts are sums of exactly these decisions.
 ///
 /// Per frame the calls come in this order: [`ClearSink::id_switch`] for each switch,
 /// [`ClearSink::run_start`] for each gt that starts a tracked run, then [`ClearSink::frame`]
 /// with the frame's matching. `t` is the 0-based frame index; `i`, `j` are rows of
 /// [`Frame::gt_ids`] and [`Frame::tracker_ids`]; ids are the relabelled ones.
-pub trait ClearSink {
+pub(crate) trait ClearSink {
     /// Whether the sink wants calls at all (`false` lets CLEAR skip them).
     const ACTIVE: bool = true;
     /// Gt row `i` is matched to tracker row `j`, and the gt's last match was `previous`.
@@ -210,7 +210,7 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<ClearCount
 }
 
 /// CLEAR on one sequence, telling `sink` every decision it makes.
-pub fn evaluate_with<S: ClearSink>(
+pub(crate) fn evaluate_with<S: ClearSink>(
     sequence: &Sequence,
     matcher: &mut Matcher,
     sink: &mut S,
@@ -357,7 +357,7 @@ mod tests {
     type Frames = Vec<(Vec<u32>, Vec<u32>, Vec<f64>)>;
 
     fn run(frames: Frames) -> ClearCounts {
-        evaluate(&Sequence::from_frames("probe", &frames), &mut Matcher::new()).unwrap()
+        evaluate(&Sequence::from_frames("probe", &frames), &mut Matcher::default()).unwrap()
     }
 
     /// TrackEval's `[TP, IDSW, FP, FN, Frag, MT, PT, ML]`.

@@ -1,6 +1,6 @@
 //! TrackEval's `Count` metric: numbers of boxes and ids after preprocessing.
 
-use crate::data::Sequence;
+use crate::sequence::Sequence;
 
 /// Box and id counts of one sequence or several added together.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -17,7 +17,7 @@ pub struct Counts {
 
 impl Counts {
     /// The counts of a sequence.
-    pub fn of(sequence: &Sequence) -> Self {
+    pub(crate) fn of(sequence: &Sequence) -> Self {
         Self {
             tracker_dets: sequence.num_tracker_dets() as u64,
             gt_dets: sequence.num_gt_dets() as u64,

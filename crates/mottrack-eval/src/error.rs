@@ -1,8 +1,11 @@
 //! Why an evaluation failed: [`EvalError`], returned by every fallible public function of
-//! [`crate`]; the command line formats it (`error: ` and one line per problem).
+//! [`crate`] (the command line formats it: `error: ` and one line per problem), and
+//! [`MatchError`], why one (tracker, sequence) pair could not be evaluated.
 
+use crate::layout::LayoutError;
+use crate::limits::ID_PAIR_UNITS;
+use mottrack_core::assignment::AssignmentError;
 use mottrack_core::error::InputError;
-use crate::matching::MatchError;
 use std::fmt;
 use std::path::PathBuf;
 
@@ -15,7 +18,7 @@ pub enum EvalError {
     /// A missing or misplaced folder or file: a sequence, tracker or result file that is
     /// not there, or a results folder that is neither layout.
     #[error(transparent)]
-    Layout(#[from] crate::layout::LayoutError),
+    Layout(#[from] LayoutError),
     /// The sequence names belong to different benchmarks.
     #[error("{0}")]
     Benchmark(String),
@@ -41,17 +44,74 @@ pub enum EvalError {
 
 impl EvalError {
     /// One error from several: the only one, or [`EvalError::Several`].
-    pub fn all(mut errors: Vec<EvalError>) -> Self {
+    pub(crate) fn all(mut errors: Vec<EvalError>) -> Self {
         if errors.len() == 1 { errors.remove(0) } else { Self::Several(errors) }
     }
+}
 
-    /// The individual problems (one for every variant but [`EvalError::Several`]).
-    pub fn problems(&self) -> Vec<&EvalError> {
-        match self {
-            Self::Several(errors) => errors.iter().flat_map(|e| e.problems()).collect(),
-            other => vec![other],
-        }
-    }
+/// Why a matching could not be computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum MatchError {
+    /// The solver failed.
+    #[error(transparent)]
+    Assignment(#[from] AssignmentError),
+    /// The problem has to be solved densely and is larger than
+    /// [`MAX_FULL_CELLS`](crate::limits::MAX_FULL_CELLS).
+    #[error(
+        "a {rows} x {cols} assignment that cannot be split into independent parts is larger than the limit of {limit} cells"
+    )]
+    TooLarge {
+        /// Rows of the problem.
+        rows: usize,
+        /// Columns of the problem.
+        cols: usize,
+        /// The limit on `rows * cols`.
+        limit: usize,
+    },
+    /// A frame has more overlapping (gt, tracker) box pairs than
+    /// [`MAX_FRAME_PAIRS`](crate::limits::MAX_FRAME_PAIRS).
+    #[error("frame {frame}: more than {limit} overlapping box pairs ({gt} gt x {tracker} tracker boxes)")]
+    FramePairs {
+        /// The 1-based frame.
+        frame: usize,
+        /// Its gt boxes.
+        gt: usize,
+        /// Its tracker boxes.
+        tracker: usize,
+        /// The limit on its overlapping pairs.
+        limit: usize,
+    },
+    /// A sequence's overlapping box pairs and distinct id pairs, over all its frames, are
+    /// over the budget [`MAX_SEQUENCE_PAIRS`](crate::limits::MAX_SEQUENCE_PAIRS).
+    #[error(
+        "more than {limit} units of overlapping box pairs and id pairs in the sequence (frame {frame}: {pairs} box pairs + {} x {id_pairs} id pairs)",
+        ID_PAIR_UNITS
+    )]
+    SequencePairs {
+        /// The 1-based frame at which the budget ran out.
+        frame: usize,
+        /// The box pairs stored until then.
+        pairs: usize,
+        /// The distinct (gt id, tracker id) pairs until then.
+        id_pairs: usize,
+        /// The budget.
+        limit: usize,
+    },
+    /// A connected component of Identity's co-occurring id pairs is larger than
+    /// [`MAX_IDENTITY_CELLS`](crate::limits::MAX_IDENTITY_CELLS) (its dense cost matrix
+    /// would not fit).
+    #[error(
+        "Identity needs a {rows} x {cols} assignment of co-occurring ids that cannot be split into independent parts, more than the limit of {limit} cells ({} MiB); leave Identity out with --metrics clear,hota",
+        (limit * 8) >> 20
+    )]
+    IdentityTooLarge {
+        /// Gt ids of the component.
+        rows: usize,
+        /// Tracker ids of the component.
+        cols: usize,
+        /// The limit on `rows * cols`.
+        limit: usize,
+    },
 }
 
 /// A [`MatchError`] as the tail of a sequence's error line.
@@ -85,6 +145,16 @@ impl fmt::Display for Lines<'_> {
 mod tests {
     use super::*;
     use std::path::Path;
+
+    impl EvalError {
+        /// The individual problems (one for every variant but [`EvalError::Several`]).
+        fn problems(&self) -> Vec<&EvalError> {
+            match self {
+                Self::Several(errors) => errors.iter().flat_map(|e| e.problems()).collect(),
+                other => vec![other],
+            }
+        }
+    }
 
     #[test]
     fn several_errors_are_one_line_each_and_name_file_and_sequence() {

@@ -10,12 +10,14 @@
 //! Ids are the file's own ids (not TrackEval's relabelled ones); frames are 1-based.
 
 use crate::clear::{self, ClearCounts, ClearSink};
-use crate::data::{self, Frame, GroundTruth, Sequence, Workspace};
-use crate::layout::SequenceInput;
-use crate::parse::{self, FrameTable};
-use crate::{Benchmark, BenchmarkSource, EvalConfig, EvalError, Inputs};
+use crate::error::MatchError;
+use crate::evaluation::BenchmarkSource;
+use crate::ground_truth::GroundTruth;
+use crate::matching::Matcher;
+use crate::sequence::{Frame, Sequence};
 use mottrack_core::geometry::Tlwh;
-use rayon::prelude::*;
+use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_data::mot::parse::FrameTable;
 
 /// The kind of an error event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -132,7 +134,7 @@ impl EventTotals {
     }
 
     /// The totals of `events`.
-    pub fn of<'a>(events: impl IntoIterator<Item = &'a Event>) -> Self {
+    pub(crate) fn of<'a>(events: impl IntoIterator<Item = &'a Event>) -> Self {
         let mut totals = Self::default();
         for event in events {
             totals.add(event.kind);
@@ -199,7 +201,7 @@ pub struct TrackerEvents {
     pub sequences: Vec<SequenceEvents>,
 }
 
-/// The result of [`explain`].
+/// The result of [`explain`](crate::explain).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Explanation {
     /// The rules used.
@@ -370,16 +372,16 @@ impl ClearSink for Collector<'_> {
     }
 }
 
-/// The events of one prepared sequence (built by [`data::prepare`] from `gt` and
-/// `tracker`, so that it has its source rows).
-pub fn sequence_events(
+/// The events of one prepared sequence (built from `gt` and `tracker`, so that it has its
+/// source rows).
+pub(crate) fn sequence_events(
     sequence: &Sequence,
     gt: &GroundTruth,
     tracker: &FrameTable,
-    work: &mut Workspace,
-) -> Result<SequenceEvents, crate::matching::MatchError> {
+    matcher: &mut Matcher,
+) -> Result<SequenceEvents, MatchError> {
     let mut collector = Collector::new(sequence, gt.table(), tracker);
-    let counts = clear::evaluate_with(sequence, work.matcher(), &mut collector)?;
+    let counts = clear::evaluate_with(sequence, matcher, &mut collector)?;
     let (events, timeline) = collector.finish();
     Ok(SequenceEvents {
         sequence: sequence.name.clone(),
@@ -390,71 +392,11 @@ pub fn sequence_events(
     })
 }
 
-/// Reads, checks and prepares one tracker file against `gt`, and collects its events.
-fn events_of_pair(
-    gt: &GroundTruth,
-    input: &SequenceInput,
-    path: &std::path::Path,
-) -> Result<SequenceEvents, EvalError> {
-    let table = parse::read(path, parse::FileKind::Tracker, &input.name, input.length)?;
-    let mut work = Workspace::new();
-    let sequence = data::prepare(gt, &table, path, &mut work)?;
-    sequence_events(&sequence, gt, &table, &mut work).map_err(|cause| EvalError::Sequence {
-        path: path.to_path_buf(),
-        sequence: input.name.clone(),
-        cause,
-    })
-}
-
-/// The events of every tracker and sequence that `config` selects (its `metrics` are
-/// ignored: events need CLEAR only), on the caller's rayon pool. Fails like
-/// [`crate::evaluate`] on bad input.
-pub fn explain(config: &EvalConfig) -> Result<Explanation, EvalError> {
-    let Inputs { sequences, trackers, benchmark, benchmark_source } = Inputs::find(config)?;
-    {
-        let ground_truths: Vec<Result<GroundTruth, EvalError>> = sequences
-            .par_iter()
-            .map(|s| GroundTruth::read(&s.gt_path, &s.name, s.length, benchmark).map_err(EvalError::from))
-            .collect();
-        let ground_truths: Vec<GroundTruth> = collect_all(ground_truths)?;
-        let jobs: Vec<(usize, usize)> =
-            (0..trackers.len()).flat_map(|k| (0..sequences.len()).map(move |s| (k, s))).collect();
-        let results: Vec<Result<SequenceEvents, EvalError>> = jobs
-            .par_iter()
-            .map(|&(k, s)| events_of_pair(&ground_truths[s], &sequences[s], &trackers[k].file(&sequences[s].name)))
-            .collect();
-        let mut results = collect_all(results)?.into_iter();
-        let trackers = trackers
-            .iter()
-            .map(|t| TrackerEvents {
-                name: t.name.clone(),
-                sequences: results.by_ref().take(sequences.len()).collect(),
-            })
-            .collect();
-        Ok(Explanation { benchmark, benchmark_source, trackers })
-    }
-}
-
-/// All values, or every error (one line each).
-fn collect_all<T>(results: Vec<Result<T, EvalError>>) -> Result<Vec<T>, EvalError> {
-    let mut values = Vec::with_capacity(results.len());
-    let mut errors = Vec::new();
-    for result in results {
-        match result {
-            Ok(value) => values.push(value),
-            Err(e) => errors.push(e),
-        }
-    }
-    if !errors.is_empty() {
-        return Err(EvalError::all(errors));
-    }
-    Ok(values)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::parse::{FileKind, parse};
+    use crate::pair::{Workspace, prepare};
+    use mottrack_data::mot::parse::{FileKind, parse};
     use std::path::Path;
 
     /// A sequence from gt and tracker lines (MOTChallenge text), prepared with MOT15 rules
@@ -464,8 +406,8 @@ mod tests {
         let gt = GroundTruth::new(Path::new("gt.txt"), "S", gt_table, Benchmark::Mot15);
         let table = parse(Path::new("t.txt"), tracker.as_bytes(), FileKind::Tracker, "S", frames).unwrap();
         let mut work = Workspace::new();
-        let sequence = data::prepare(&gt, &table, Path::new("t.txt"), &mut work).unwrap();
-        sequence_events(&sequence, &gt, &table, &mut work).unwrap()
+        let sequence = prepare(&gt, &table, Path::new("t.txt"), &mut work).unwrap();
+        sequence_events(&sequence, &gt, &table, work.matcher()).unwrap()
     }
 
     fn gt_line(frame: u32, id: i64, x: f64) -> String {

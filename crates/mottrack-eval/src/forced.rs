@@ -2,8 +2,8 @@
 //! and of its column, by enough over the second best of each, is in an optimal matching;
 //! taking such edges out (and the other edges of their rows and columns), a few rounds in a
 //! row, leaves a crowd's overlap graph in small pieces. Used by the per-frame matching
-//! ([`super::matching`], which needs the pair to be in *every* optimal matching: a margin)
-//! and by Identity's id matching ([`super::identity`], which needs only the value).
+//! (which needs the pair to be in *every* optimal matching: a margin) and by Identity's id
+//! matching (which needs only the value).
 
 /// Rounds of forcing on what is left (each usually frees few more pairs).
 const MAX_ROUNDS: usize = 4;
@@ -13,7 +13,7 @@ const TAKEN: u32 = u32::MAX - 1;
 /// Per row and per column: (best weight, second best weight, where the best is). Reused
 /// across calls.
 #[derive(Debug, Default)]
-pub struct Tops<W> {
+pub(crate) struct Tops<W> {
     rows: Vec<(W, W, u32)>,
     cols: Vec<(W, W, u32)>,
 }
@@ -24,7 +24,7 @@ pub struct Tops<W> {
 /// col2)` says whether an edge of weight `w` that is the best of its row and of its column,
 /// whose second best weights are `row2` and `col2`, is forced. Forced pairs of one round
 /// share no row or column (each is the best of both). Returns whether any pair was taken.
-pub fn take_forced_pairs<E, W: Copy + PartialOrd + Default>(
+pub(crate) fn take_forced_pairs<E, W: Copy + PartialOrd + Default>(
     tops: &mut Tops<W>,
     rows: usize,
     cols: usize,

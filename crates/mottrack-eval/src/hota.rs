@@ -2,13 +2,13 @@
 //! a first pass over all frames, one maximum-score matching per frame weighted by it, then
 //! detection and association accuracy at 19 localisation thresholds alpha = 0.05..0.95.
 //!
-//! Every sum is done in numpy's or Python's order (see [`crate::numeric`]) so that
+//! Every sum is done in numpy's or Python's order (see [`mottrack_core::numeric`]) so that
 //! the full-precision values equal TrackEval's.
 
-use crate::data::Sequence;
-use crate::matching::MatchError;
+use crate::error::MatchError;
 use crate::matching::Matcher;
-use crate::numeric::{EPS, numpy_mean, numpy_sum_sparse};
+use crate::sequence::Sequence;
+use mottrack_core::numeric::{EPS, numpy_mean, numpy_sum_sparse};
 
 /// Number of localisation thresholds.
 pub const NUM_ALPHAS: usize = 19;
@@ -22,7 +22,7 @@ pub fn alphas() -> PerAlpha {
 }
 
 /// The detailed-CSV labels of the alphas, `int(100 * alpha)`: 5, 10, ..., 95.
-pub fn alpha_labels() -> [u32; NUM_ALPHAS] {
+pub(crate) fn alpha_labels() -> [u32; NUM_ALPHAS] {
     std::array::from_fn(|i| 5 * (i as u32 + 1))
 }
 
@@ -74,17 +74,17 @@ pub struct HotaScores {
 
 impl HotaScores {
     /// `HOTA(0)`: HOTA at the first alpha (0.05).
-    pub fn hota_0(&self) -> f64 {
+    pub(crate) fn hota_0(&self) -> f64 {
         self.hota[0]
     }
 
     /// `LocA(0)`.
-    pub fn loc_a_0(&self) -> f64 {
+    pub(crate) fn loc_a_0(&self) -> f64 {
         self.loc_a[0]
     }
 
     /// `HOTALocA(0)` = HOTA(0) * LocA(0).
-    pub fn hota_loc_a_0(&self) -> f64 {
+    pub(crate) fn hota_loc_a_0(&self) -> f64 {
         self.hota[0] * self.loc_a[0]
     }
 }
@@ -136,7 +136,7 @@ impl HotaResult {
 /// HOTA results of several sequences added together, in sequence order (TrackEval's
 /// `combine_sequences`: counts summed, AssA/AssRe/AssPr/LocA weighted by HOTA_TP).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HotaCounts {
+pub(crate) struct HotaCounts {
     true_positives: PerAlpha,
     false_negatives: PerAlpha,
     false_positives: PerAlpha,
@@ -200,7 +200,7 @@ impl std::iter::Sum for HotaCounts {
 
 impl HotaCounts {
     /// The combined result (then [`HotaResult::finalize`] for the scores).
-    pub fn combine(&self) -> HotaResult {
+    pub(crate) fn combine(&self) -> HotaResult {
         let tp = &self.true_positives;
         let average = |weighted: &PerAlpha| map2(weighted, tp, |x, w| x / w.max(1.0));
         HotaResult {
@@ -218,7 +218,7 @@ impl HotaCounts {
 
 /// Buffers [`evaluate_in`] reuses from one sequence to the next.
 #[derive(Debug, Default)]
-pub struct Buffers {
+pub(crate) struct Buffers {
     potential: Vec<f64>,
     gt_id_count: Vec<f64>,
     tracker_id_count: Vec<f64>,
@@ -240,7 +240,7 @@ pub fn evaluate(sequence: &Sequence, matcher: &mut Matcher) -> Result<HotaResult
 
 /// [`evaluate`] with reused buffers.
 #[allow(clippy::needless_range_loop)] // alphas index several arrays
-pub fn evaluate_in(
+pub(crate) fn evaluate_in(
     sequence: &Sequence,
     matcher: &mut Matcher,
     buffers: &mut Buffers,
@@ -474,7 +474,7 @@ mod tests {
     #[test]
     fn perfect_single_track() {
         let frames: Vec<_> = (0..3).map(|_| (vec![0], vec![0], vec![1.0])).collect();
-        let r = evaluate(&Sequence::from_frames("s", &frames), &mut Matcher::new()).unwrap();
+        let r = evaluate(&Sequence::from_frames("s", &frames), &mut Matcher::default()).unwrap();
         let s = r.finalize();
         assert_eq!(mean(&s.hota), 1.0);
         assert_eq!(r.true_positives, [3.0; NUM_ALPHAS]);
@@ -483,7 +483,8 @@ mod tests {
     #[test]
     fn half_overlap_passes_half_the_alphas() {
         // One pair with IoU 0.5: passes alpha 0.05..0.5 (10 alphas); A = 1.
-        let r = evaluate(&Sequence::from_frames("s", &[(vec![0], vec![0], vec![0.5])]), &mut Matcher::new()).unwrap();
+        let r =
+            evaluate(&Sequence::from_frames("s", &[(vec![0], vec![0], vec![0.5])]), &mut Matcher::default()).unwrap();
         assert_eq!(r.true_positives.iter().filter(|&&tp| tp == 1.0).count(), 10);
         assert_eq!(r.loc_a[0], 0.5);
         assert_eq!(r.loc_a[18], 1.0);
@@ -494,7 +495,7 @@ mod tests {
 
     #[test]
     fn empty_tracker_early_return() {
-        let r = evaluate(&Sequence::from_frames("s", &[(vec![0], vec![], vec![])]), &mut Matcher::new()).unwrap();
+        let r = evaluate(&Sequence::from_frames("s", &[(vec![0], vec![], vec![])]), &mut Matcher::default()).unwrap();
         assert!(r.early_return);
         assert_eq!(r.false_negatives, [1.0; NUM_ALPHAS]);
         assert_eq!(r.loc_a, [1.0; NUM_ALPHAS]);

@@ -22,11 +22,6 @@ pub struct PairIndex {
 const RECENT: usize = 4;
 
 impl PairIndex {
-    /// An empty index.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
     /// Forgets every pair, keeping the allocations.
     pub fn clear(&mut self) {
         self.pairs.clear();
@@ -105,7 +100,7 @@ mod tests {
 
     #[test]
     fn slots_are_numbered_in_first_occurrence_order_and_survive_growth() {
-        let mut index = PairIndex::new();
+        let mut index = PairIndex::default();
         assert_eq!(index.slot(7, 3), 0);
         assert_eq!(index.slot(3, 7), 1);
         assert_eq!(index.slot(7, 3), 0);

@@ -8,21 +8,17 @@
 //! id pairs at a time (ids in different components never compete, and all-zero rows and
 //! columns cannot change the optimum). Only the optimum value is used, and it is unique,
 //! so ties do not matter. Memory grows with the co-occurring pairs and the largest
-//! component, not with G x T; a component larger than [`MAX_CELLS`] fails the sequence
+//! component, not with G x T; a component larger than [`MAX_IDENTITY_CELLS`] fails the sequence
 //! ([`MatchError::IdentityTooLarge`]).
 
-use mottrack_core::assignment::Solver;
-use crate::data::Sequence;
+use crate::error::MatchError;
 use crate::forced;
-use crate::matching::MatchError;
-
-/// Largest component (gt ids x tracker ids) solved: 2^26 cells, a 512 MiB dense cost
-/// matrix (the tracker's own limit). Components of a long sequence can be larger than any
-/// frame's matching problem, so this is above [`crate::matching::MAX_FULL_CELLS`].
-pub const MAX_CELLS: usize = 1 << 26;
+use crate::limits::MAX_IDENTITY_CELLS;
+use crate::sequence::Sequence;
+use mottrack_core::assignment::Solver;
 
 /// IoU threshold (TrackEval compares `>=` without eps here).
-pub const THRESHOLD: f64 = 0.5;
+const THRESHOLD: f64 = 0.5;
 
 /// Identity counts of one sequence or several added together.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -87,7 +83,7 @@ pub fn evaluate(sequence: &Sequence, solver: &mut Solver) -> Result<IdentityCoun
 }
 
 /// [`evaluate`], counting co-occurrences in `potential` (reused between sequences).
-pub fn evaluate_in(
+pub(crate) fn evaluate_in(
     sequence: &Sequence,
     solver: &mut Solver,
     potential: &mut Vec<u32>,
@@ -133,9 +129,9 @@ pub fn evaluate_in(
 ///
 /// The value is the sum over the connected components of the positive entries, each
 /// solved on its own as a dense problem (the shorter side as rows, so the solver does not
-/// copy it); a component larger than [`MAX_CELLS`] rows x cols fails with
+/// copy it); a component larger than [`MAX_IDENTITY_CELLS`] rows x cols fails with
 /// [`MatchError::IdentityTooLarge`] before anything that size is allocated.
-pub fn max_weight_matching(
+pub(crate) fn max_weight_matching(
     rows: usize,
     cols: usize,
     edges: &[(u32, u32, u32)],
@@ -185,8 +181,8 @@ pub fn max_weight_matching(
             }
         }
         let (r, c) = (component_rows.len(), component_cols.len());
-        if r.checked_mul(c).is_none_or(|cells| cells > MAX_CELLS) {
-            return Err(MatchError::IdentityTooLarge { rows: r, cols: c, limit: MAX_CELLS });
+        if r.checked_mul(c).is_none_or(|cells| cells > MAX_IDENTITY_CELLS) {
+            return Err(MatchError::IdentityTooLarge { rows: r, cols: c, limit: MAX_IDENTITY_CELLS });
         }
         // The matching's value does not depend on the orientation.
         let transpose = c < r;

@@ -2,15 +2,15 @@
 //! score many configurations in one process (`mottrack tune`).
 //!
 //! [`evaluate_text`] takes the bytes a result file would hold and runs the same parser,
-//! checks, preprocessing and metrics as [`crate::evaluate`] does for a file, so its
-//! numbers are those of `mottrack eval` on that file, bit for bit. [`evaluate_rows`] takes
-//! rows already parsed (grouped by frame here, in their given order within a frame).
+//! checks, preprocessing and metrics as the driver does for a file (the pair path of
+//! `pair::evaluate_table`), so its numbers are those of `mottrack eval` on that file, bit
+//! for bit.
 
-use mottrack_core::error::InputError;
-use crate::EvalError;
-use crate::data::{GroundTruth, Workspace, prepare_into};
-use crate::parse::{self, FileKind, FrameTable, Row};
-use crate::{MetricSet, Metrics, evaluate_sequence};
+use crate::error::EvalError;
+use crate::evaluation::{MetricSet, Metrics};
+use crate::ground_truth::GroundTruth;
+use crate::pair::{Workspace, evaluate_table};
+use mottrack_data::mot::parse::{self, FileKind};
 use std::path::Path;
 
 /// Scores result-file bytes `text` of `gt`'s sequence; `origin` names the rows in errors.
@@ -27,85 +27,70 @@ pub fn evaluate_text(
     let parsed =
         parse::parse_with_scratch(origin, text, FileKind::Tracker, &gt.sequence, length, &mut table, &mut scratch);
     work.spare_rows = scratch;
-    let result = parsed.map_err(EvalError::from).and_then(|()| evaluate_table(gt, &table, origin, metrics, work));
+    let result = parsed.map_err(EvalError::from).and_then(|()| evaluate_table(gt, &table, origin, &metrics, work));
     work.spare_table = table;
-    result
-}
-
-/// Scores tracker `rows` of `gt`'s sequence (frames must lie in `1..=seqLength`).
-pub fn evaluate_rows(
-    gt: &GroundTruth,
-    rows: &[Row],
-    origin: &Path,
-    metrics: MetricSet,
-    work: &mut Workspace,
-) -> Result<Metrics, EvalError> {
-    let frames = gt.num_frames();
-    let mut counts = vec![0usize; frames + 1];
-    for row in rows {
-        if row.frame == 0 || row.frame as usize > frames {
-            return Err(InputError::line(
-                origin,
-                row.line as usize,
-                format!("sequence {}: frame {} is outside 1..={frames}", gt.sequence, row.frame),
-            )
-            .into());
-        }
-        counts[row.frame as usize] += 1;
-    }
-    let mut table = std::mem::take(&mut work.spare_table);
-    table.offsets.clear();
-    table.offsets.push(0);
-    for count in &counts[1..] {
-        let last = *table.offsets.last().expect("pushed");
-        table.offsets.push(last + count);
-    }
-    // A stable counting sort by frame.
-    let mut next: Vec<usize> = table.offsets[..frames].to_vec();
-    table.rows.clear();
-    table.rows.resize(rows.len(), rows.first().copied().unwrap_or(EMPTY));
-    for row in rows {
-        let slot = &mut next[row.frame as usize - 1];
-        table.rows[*slot] = *row;
-        *slot += 1;
-    }
-    let result = evaluate_table(gt, &table, origin, metrics, work);
-    work.spare_table = table;
-    result
-}
-
-const EMPTY: Row = Row {
-    frame: 0,
-    id: 0,
-    tlwh: mottrack_core::geometry::Tlwh { x: 0.0, y: 0.0, w: 0.0, h: 0.0 },
-    class: 1,
-    line: 0,
-    considered: true,
-};
-
-fn evaluate_table(
-    gt: &GroundTruth,
-    table: &FrameTable,
-    origin: &Path,
-    metrics: MetricSet,
-    work: &mut Workspace,
-) -> Result<Metrics, EvalError> {
-    let mut sequence = std::mem::take(&mut work.spare_sequence);
-    let result = prepare_into(gt, table, origin, work, &mut sequence).and_then(|()| {
-        evaluate_sequence(&sequence, metrics, work).map_err(|cause| EvalError::Sequence {
-            path: origin.to_path_buf(),
-            sequence: gt.sequence.clone(),
-            cause,
-        })
-    });
-    work.spare_sequence = sequence;
+    work.trim();
     result
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Benchmark;
+    use mottrack_core::error::InputError;
+    use mottrack_data::mot::benchmark::Benchmark;
+    use mottrack_data::mot::parse::Row;
+
+    /// Scores tracker `rows` of `gt`'s sequence (frames must lie in `1..=seqLength`),
+    /// grouped by frame (in their given order within a frame).
+    fn evaluate_rows(
+        gt: &GroundTruth,
+        rows: &[Row],
+        origin: &Path,
+        metrics: MetricSet,
+        work: &mut Workspace,
+    ) -> Result<Metrics, EvalError> {
+        let frames = gt.num_frames();
+        let mut counts = vec![0usize; frames + 1];
+        for row in rows {
+            if row.frame == 0 || row.frame as usize > frames {
+                return Err(InputError::line(
+                    origin,
+                    row.line as usize,
+                    format!("sequence {}: frame {} is outside 1..={frames}", gt.sequence, row.frame),
+                )
+                .into());
+            }
+            counts[row.frame as usize] += 1;
+        }
+        let mut table = std::mem::take(&mut work.spare_table);
+        table.offsets.clear();
+        table.offsets.push(0);
+        for count in &counts[1..] {
+            let last = *table.offsets.last().expect("pushed");
+            table.offsets.push(last + count);
+        }
+        // A stable counting sort by frame.
+        let mut next: Vec<usize> = table.offsets[..frames].to_vec();
+        table.rows.clear();
+        table.rows.resize(rows.len(), rows.first().copied().unwrap_or(EMPTY));
+        for row in rows {
+            let slot = &mut next[row.frame as usize - 1];
+            table.rows[*slot] = *row;
+            *slot += 1;
+        }
+        let result = evaluate_table(gt, &table, origin, &metrics, work);
+        work.spare_table = table;
+        result
+    }
+
+    const EMPTY: Row = Row {
+        frame: 0,
+        id: 0,
+        tlwh: mottrack_core::geometry::Tlwh { x: 0.0, y: 0.0, w: 0.0, h: 0.0 },
+        class: 1,
+        line: 0,
+        considered: true,
+    };
 
     #[test]
     fn rows_text_and_file_give_the_same_metrics() {

@@ -189,7 +189,7 @@ pub fn find_trackers(results: &Path, sequences: &[SequenceInput]) -> Result<Vec<
 /// TrackEval's upfront check that every tracker has a file for every sequence: every missing
 /// file is listed, one line each, and so is every entry of that name that is not a file of
 /// the tracker's folder (a folder, FIFO, dangling link or link out of the folder: never read).
-pub fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput]) -> Result<()> {
+pub(crate) fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput]) -> Result<()> {
     let mut missing = Vec::new();
     let mut not_files = false;
     for tracker in trackers {
@@ -231,7 +231,11 @@ fn shown(name: &str) -> String {
 
 /// Keeps the trackers named in `wanted` (all when empty); an unknown name is an error that
 /// lists the trackers there are.
-pub fn select_trackers(trackers: Vec<TrackerInput>, wanted: &[String], results: &Path) -> Result<Vec<TrackerInput>> {
+pub(crate) fn select_trackers(
+    trackers: Vec<TrackerInput>,
+    wanted: &[String],
+    results: &Path,
+) -> Result<Vec<TrackerInput>> {
     if wanted.is_empty() {
         return Ok(trackers);
     }

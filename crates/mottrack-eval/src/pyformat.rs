@@ -79,7 +79,7 @@ pub fn repr(x: f64) -> String {
 
 /// Python's `format(x, 'g')` with `precision` significant digits (`'{0:1.5g}'` is
 /// `general(x, 5)`).
-pub fn general(x: f64, precision: usize) -> String {
+pub(crate) fn general(x: f64, precision: usize) -> String {
     if let Some(text) = special(x, "0") {
         return text;
     }

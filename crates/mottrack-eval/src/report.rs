@@ -3,9 +3,10 @@
 //! compared), `markdown` (the same as a pipe table), `csv` and `json` (every TrackEval
 //! field, raw fractions, counts as integers).
 
+use crate::evaluation::{BenchmarkSource, Evaluation, Metrics};
 use crate::hota;
 use crate::pyformat::repr;
-use crate::{BenchmarkSource, Evaluation, Metrics};
+use mottrack_data::mot::benchmark::Benchmark;
 use std::fmt::Write as _;
 
 /// An output format of `mottrack eval`.
@@ -122,7 +123,7 @@ pub fn benchmark_note(evaluation: &Evaluation) -> String {
 }
 
 /// The benchmark line for rules `b` chosen by `source`.
-pub fn benchmark_note_of(b: crate::Benchmark, source: BenchmarkSource) -> String {
+pub fn benchmark_note_of(b: Benchmark, source: BenchmarkSource) -> String {
     match source {
         BenchmarkSource::Given => format!("Benchmark: {b} rules (--benchmark)"),
         BenchmarkSource::Inferred => {
@@ -369,8 +370,9 @@ pub fn render(evaluation: &Evaluation, format: Format) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::{Sequence, Workspace};
-    use crate::{Benchmark, MetricSet, SequenceResult, TrackerResult, evaluate_sequence};
+    use crate::evaluation::{MetricSet, SequenceResult, TrackerResult};
+    use crate::pair::{Workspace, evaluate_sequence};
+    use crate::sequence::Sequence;
 
     fn evaluation(trackers: &[&str]) -> Evaluation {
         let sequence = Sequence::from_frames("S", &[(vec![0], vec![0], vec![0.9]), (vec![0], vec![0], vec![0.8])]);

@@ -7,22 +7,23 @@
 //! Python types matter in the detailed file: TrackEval's early-return sequences (no gt or
 //! no tracker boxes) leave int zeros (`0`, not `0.0`), `Frag` is a numpy float (`7.0`).
 
-use crate::EvalError;
 use crate::clear::ClearCounts;
+use crate::error::EvalError;
+use crate::evaluation::{Evaluation, Metrics, TrackerResult};
 use crate::hota::{self, HotaResult, PerAlpha};
 use crate::identity::IdentityCounts;
 use crate::pyformat::{general, repr};
-use crate::{Evaluation, Metrics, TrackerResult};
+use crate::report::{FieldValue, fields};
 use std::path::Path;
 
 /// File name of the summary.
-pub const SUMMARY_FILE: &str = "pedestrian_summary.txt";
+const SUMMARY_FILE: &str = "pedestrian_summary.txt";
 /// File name of the detailed results.
-pub const DETAILED_FILE: &str = "pedestrian_detailed.csv";
+const DETAILED_FILE: &str = "pedestrian_detailed.csv";
 
 /// A value with the Python type TrackEval gives it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum PyValue {
+enum PyValue {
     /// A Python/numpy int.
     Int(i64),
     /// A Python/numpy float.
@@ -31,18 +32,10 @@ pub enum PyValue {
 
 impl PyValue {
     /// `str(value)`.
-    pub fn to_python_string(self) -> String {
+    fn to_python_string(self) -> String {
         match self {
             Self::Int(i) => i.to_string(),
             Self::Float(f) => repr(f),
-        }
-    }
-
-    /// As a float.
-    pub fn as_f64(self) -> f64 {
-        match self {
-            Self::Int(i) => i as f64,
-            Self::Float(f) => f,
         }
     }
 }
@@ -160,7 +153,7 @@ fn identity_detailed(c: &IdentityCounts) -> Vec<(String, PyValue)> {
 }
 
 /// Every detailed-CSV column of `metrics` (HOTA, CLEAR, Identity, Count), with its value.
-pub fn detailed_fields(metrics: &Metrics) -> Vec<(String, PyValue)> {
+fn detailed_fields(metrics: &Metrics) -> Vec<(String, PyValue)> {
     let mut out = Vec::new();
     if let Some(h) = &metrics.hota {
         out.extend(hota_detailed(h));
@@ -223,18 +216,17 @@ const SUMMARY_ORDER: [&str; 39] = [
     "GT_IDs",
 ];
 
-/// The fields `names` of `metrics` (those computed), with the values of
-/// [`report::fields`](crate::report::fields), the one place that maps TrackEval's
-/// field names to values.
+/// The fields `names` of `metrics` (those computed), with the values of [`fields`], the
+/// one place that maps TrackEval's field names to values.
 fn summary(metrics: &Metrics, names: &[&'static str]) -> Vec<(&'static str, Summary)> {
-    let all = crate::report::fields(metrics);
+    let all = fields(metrics);
     names
         .iter()
         .filter_map(|name| all.iter().find(|(n, _)| n == name))
         .map(|&(name, value)| {
             let value = match value {
-                crate::report::FieldValue::Float(x) => Summary::Percent(x),
-                crate::report::FieldValue::Integer(i) => Summary::Integer(i as i64),
+                FieldValue::Float(x) => Summary::Percent(x),
+                FieldValue::Integer(i) => Summary::Integer(i as i64),
             };
             (name, value)
         })
@@ -242,7 +234,7 @@ fn summary(metrics: &Metrics, names: &[&'static str]) -> Vec<(&'static str, Summ
 }
 
 /// The summary fields of `metrics` as TrackEval prints them, in `default_order`.
-pub fn summary_fields(metrics: &Metrics) -> Vec<(&'static str, String)> {
+fn summary_fields(metrics: &Metrics) -> Vec<(&'static str, String)> {
     summary(metrics, &SUMMARY_ORDER).into_iter().map(|(name, value)| (name, value.text())).collect()
 }
 
@@ -268,7 +260,7 @@ fn csv_row<'a>(out: &mut String, fields: impl IntoIterator<Item = &'a str>, deli
 }
 
 /// `pedestrian_summary.txt` of one tracker.
-pub fn summary_txt(tracker: &TrackerResult) -> String {
+fn summary_txt(tracker: &TrackerResult) -> String {
     let fields = summary_fields(&tracker.combined);
     let mut out = String::new();
     csv_row(&mut out, fields.iter().map(|(name, _)| *name), ' ');
@@ -277,7 +269,7 @@ pub fn summary_txt(tracker: &TrackerResult) -> String {
 }
 
 /// `pedestrian_detailed.csv` of one tracker.
-pub fn detailed_csv(tracker: &TrackerResult) -> String {
+fn detailed_csv(tracker: &TrackerResult) -> String {
     let combined = detailed_fields(&tracker.combined);
     let mut out = String::new();
     csv_row(&mut out, std::iter::once("seq").chain(combined.iter().map(|(name, _)| name.as_str())), ',');

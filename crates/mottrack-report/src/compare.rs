@@ -12,7 +12,8 @@
 
 use mottrack_eval::events::{Event, Explanation, SequenceEvents};
 use mottrack_eval::report::{FieldValue, fields};
-use mottrack_eval::{Evaluation, Format, Metrics};
+use mottrack_eval::report::Format;
+use mottrack_eval::{Evaluation, Metrics};
 use crate::error::ReportError;
 
 type Result<T> = std::result::Result<T, ReportError>;

@@ -4,7 +4,7 @@
 //! self-contained HTML page holding all of them ([`html`]). Failures are [`error::ReportError`].
 //!
 //! The numbers all come from [`mottrack_eval`]: [`mottrack_eval::evaluate`] for the metrics and
-//! [`mottrack_eval::events::explain`] for the events, which are the CLEAR pass's own decisions.
+//! [`mottrack_eval::explain`] for the events, which are the CLEAR pass's own decisions.
 
 pub mod compare;
 pub mod error;

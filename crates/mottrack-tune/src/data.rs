@@ -1,8 +1,8 @@
 //! The tuning data, read once for the whole search: each sequence's Deep SORT detections
 //! and its ground truth, parsed and prepared under the benchmark's rules.
 
-use mottrack_eval::Benchmark;
-use mottrack_eval::data::GroundTruth;
+use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_eval::GroundTruth;
 use mottrack_data::io::detection_file::DetectionFile;
 use mottrack_data::io::detections::Features;
 use crate::error::{Result, TuneError};

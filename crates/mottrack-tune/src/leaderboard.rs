@@ -5,7 +5,7 @@
 //! One objective: ranked by it (ties: lower trial id first). Several: the Pareto front
 //! (non-dominated trials) first, then the rest, each group ranked by the first objective.
 
-use mottrack_eval::Format;
+use mottrack_eval::report::Format;
 use crate::journal::{Fields, Header, Scores, TrialRecord};
 use crate::objective::Objective;
 use crate::pareto;

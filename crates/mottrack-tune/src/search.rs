@@ -3,7 +3,7 @@
 //! rayon pool. A trial is journaled as soon as its last sequence is scored.
 
 use mottrack_eval::Metrics;
-use mottrack_eval::data::Workspace;
+use mottrack_eval::Workspace;
 use mottrack_track::config::TrackerConfig;
 use crate::data::TuneSequence;
 use crate::error::{Result, TuneError, fail};

@@ -2,9 +2,7 @@
 //! `mottrack run` would write (the same formatting, read back by the evaluator's parser in
 //! memory), so a trial's numbers are those of `mottrack run` + `mottrack eval`.
 
-use mottrack_eval::data::Workspace;
-use mottrack_eval::in_memory::evaluate_text;
-use mottrack_eval::{MetricSet, Metrics};
+use mottrack_eval::{MetricSet, Metrics, Workspace, evaluate_text};
 use mottrack_track::config::TrackerConfig;
 use mottrack_track::output::result_text;
 use mottrack_track::sequence::track_sequence;

@@ -24,80 +24,17 @@
 //! [`MAX_FULL_CELLS`] first has components up to that size solved and certified on their
 //! own, and fails with [`MatchError::TooLarge`] only if that does not settle it.
 
-use mottrack_core::assignment::{AssignmentError, Solver};
+use crate::error::MatchError;
 use crate::forced;
+use crate::limits::MAX_FULL_CELLS;
+use mottrack_core::assignment::Solver;
+
+mod unique;
 
 /// Relative margin by which a component's optimum must beat every other matching.
 const UNIQUE_MARGIN: f64 = 1e-9;
 /// Largest component (rows x cols) solved on its own.
 const MAX_COMPONENT_CELLS: usize = 1 << 16;
-/// Largest problem (rows x cols) the solver runs on as a dense matrix (about 130 MB of
-/// costs); a larger one that the shortcuts cannot split fails with
-/// [`MatchError::TooLarge`] instead of exhausting memory.
-pub const MAX_FULL_CELLS: usize = 1 << 24;
-
-/// Why a matching could not be computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-pub enum MatchError {
-    /// The solver failed.
-    #[error(transparent)]
-    Assignment(#[from] AssignmentError),
-    /// The problem has to be solved densely and is larger than [`MAX_FULL_CELLS`].
-    #[error(
-        "a {rows} x {cols} assignment that cannot be split into independent parts is larger than the limit of {limit} cells"
-    )]
-    TooLarge {
-        /// Rows of the problem.
-        rows: usize,
-        /// Columns of the problem.
-        cols: usize,
-        /// The limit on `rows * cols`.
-        limit: usize,
-    },
-    /// A frame has more overlapping (gt, tracker) box pairs than
-    /// [`crate::data::MAX_FRAME_PAIRS`].
-    #[error("frame {frame}: more than {limit} overlapping box pairs ({gt} gt x {tracker} tracker boxes)")]
-    FramePairs {
-        /// The 1-based frame.
-        frame: usize,
-        /// Its gt boxes.
-        gt: usize,
-        /// Its tracker boxes.
-        tracker: usize,
-        /// The limit on its overlapping pairs.
-        limit: usize,
-    },
-    /// A sequence's overlapping box pairs and distinct id pairs, over all its frames, are
-    /// over the budget [`crate::data::MAX_SEQUENCE_PAIRS`].
-    #[error(
-        "more than {limit} units of overlapping box pairs and id pairs in the sequence (frame {frame}: {pairs} box pairs + {} x {id_pairs} id pairs)",
-        crate::data::ID_PAIR_UNITS
-    )]
-    SequencePairs {
-        /// The 1-based frame at which the budget ran out.
-        frame: usize,
-        /// The box pairs stored until then.
-        pairs: usize,
-        /// The distinct (gt id, tracker id) pairs until then.
-        id_pairs: usize,
-        /// The budget.
-        limit: usize,
-    },
-    /// A connected component of Identity's co-occurring id pairs is larger than
-    /// [`crate::identity::MAX_CELLS`] (its dense cost matrix would not fit).
-    #[error(
-        "Identity needs a {rows} x {cols} assignment of co-occurring ids that cannot be split into independent parts, more than the limit of {limit} cells ({} MiB); leave Identity out with --metrics clear,hota",
-        (limit * 8) >> 20
-    )]
-    IdentityTooLarge {
-        /// Gt ids of the component.
-        rows: usize,
-        /// Tracker ids of the component.
-        cols: usize,
-        /// The limit on `rows * cols`.
-        limit: usize,
-    },
-}
 
 /// One positive score: component root (filled in by the matcher), row, column, score.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -133,6 +70,7 @@ pub struct Matcher {
     adjacency_start: Vec<usize>,
     found: Vec<(u32, u32, f64)>,
     steps: Vec<(usize, f64, usize, f64)>,
+    #[cfg(test)]
     sparse_input: Vec<(u32, u32, f64)>,
     tops: forced::Tops<f64>,
     /// Always run the solver on the full matrix (the reference path, for tests).
@@ -151,14 +89,9 @@ fn find(parent: &mut [u32], mut x: u32) -> u32 {
 }
 
 impl Matcher {
-    /// A matcher with empty buffers.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
     /// A matcher that never takes a shortcut: the solver always runs on the full matrix,
     /// exactly as TrackEval does. Slower; the shortcuts are tested against it.
-    pub fn without_shortcuts() -> Self {
+    pub(crate) fn without_shortcuts() -> Self {
         Self { no_shortcuts: true, ..Self::default() }
     }
 
@@ -171,7 +104,8 @@ impl Matcher {
     /// non-negative row-major `score` (rows x cols) whose score is `> floor`. `floor` must
     /// be at least 0, and every positive score must exceed it (all callers use 0 or eps with
     /// scores that are either 0 or well above it).
-    pub fn matches(
+    #[cfg(test)]
+    pub(crate) fn matches(
         &mut self,
         rows: usize,
         cols: usize,
@@ -189,7 +123,7 @@ impl Matcher {
     /// [`Matcher::matches`] on a matrix given by its non-zero scores `(row, col, score)`,
     /// in row-major order (every other score is 0). Memory grows with the scores given,
     /// not with `rows x cols`, unless the full solver must run.
-    pub fn matches_sparse(
+    pub(crate) fn matches_sparse(
         &mut self,
         rows: usize,
         cols: usize,
@@ -213,13 +147,7 @@ impl Matcher {
     }
 
     /// scipy's assignment on the full matrix; pairs with a positive score, sorted by row.
-    pub fn full(
-        &mut self,
-        rows: usize,
-        cols: usize,
-        score: &[f64],
-        out: &mut Vec<(u32, u32)>,
-    ) -> Result<(), MatchError> {
+    fn full(&mut self, rows: usize, cols: usize, score: &[f64], out: &mut Vec<(u32, u32)>) -> Result<(), MatchError> {
         out.clear();
         self.cost.clear();
         self.cost.extend(score.iter().map(|&s| -s));
@@ -231,7 +159,7 @@ impl Matcher {
     /// [`Matcher::full`] on the sparse `scores` (see [`Matcher::matches_sparse`]): fails
     /// with [`MatchError::TooLarge`] when `rows x cols` exceeds [`MAX_FULL_CELLS`]. The
     /// dense scores stay in `self.dense` until the next call.
-    pub fn full_sparse(
+    pub(crate) fn full_sparse(
         &mut self,
         rows: usize,
         cols: usize,
@@ -258,7 +186,8 @@ impl Matcher {
     /// `relevant_rows` (when given) are skipped. Returns `false`, with `out` unspecified,
     /// when some component's optimum cannot be proven unique: the caller must then solve the
     /// full problem.
-    pub fn decomposed(
+    #[cfg(test)]
+    pub(crate) fn decomposed(
         &mut self,
         rows: usize,
         cols: usize,
@@ -275,7 +204,7 @@ impl Matcher {
 
     /// [`Matcher::decomposed`] on the non-zero `scores` in row-major order (see
     /// [`Matcher::matches_sparse`]).
-    pub fn decomposed_sparse(
+    pub(crate) fn decomposed_sparse(
         &mut self,
         rows: usize,
         cols: usize,
@@ -510,173 +439,10 @@ impl Matcher {
         }
         Ok(true)
     }
-
-    /// For a component with few matchings: enumerates all of them (each node of the
-    /// smaller side takes one of its edges or none) and returns `Some(Some(pairs))` when the
-    /// best beats every other by the margin, `Some(None)` when it does not, and `None` when
-    /// there are too many matchings to enumerate.
-    fn enumerate_small(&mut self, r: usize, c: usize) -> Option<Option<Vec<(u32, u32)>>> {
-        /// Most matchings enumerated (a bound on the product of (degree + 1)).
-        const MAX_MATCHINGS: usize = 64;
-        let transposed = c < r;
-        let (outer, inner) = if transposed { (c, r) } else { (r, c) };
-        let at = |sub: &[f64], a: usize, b: usize| {
-            if transposed { sub[b * c + a] } else { sub[a * c + b] }
-        };
-        self.adjacency.clear();
-        self.adjacency_start.clear();
-        let mut matchings = 1usize;
-        for a in 0..outer {
-            self.adjacency_start.push(self.adjacency.len());
-            let before = self.adjacency.len();
-            for b in 0..inner {
-                let w = at(&self.sub, a, b);
-                if w != 0.0 {
-                    self.adjacency.push((b, w));
-                }
-            }
-            matchings = matchings.saturating_mul(self.adjacency.len() - before + 1);
-        }
-        self.adjacency_start.push(self.adjacency.len());
-        if matchings > MAX_MATCHINGS {
-            return None;
-        }
-        struct Search<'a> {
-            adjacency: &'a [(usize, f64)],
-            start: &'a [usize],
-            used: Vec<bool>,
-            chosen: Vec<Option<usize>>,
-            best: f64,
-            second: f64,
-            best_choice: Vec<Option<usize>>,
-        }
-        fn visit(s: &mut Search<'_>, a: usize, value: f64) {
-            if a + 1 == s.start.len() {
-                if value > s.best {
-                    s.second = s.best;
-                    s.best = value;
-                    s.best_choice.clone_from(&s.chosen);
-                } else if value > s.second {
-                    s.second = value;
-                }
-                return;
-            }
-            s.chosen[a] = None;
-            visit(s, a + 1, value);
-            for &(b, w) in &s.adjacency[s.start[a]..s.start[a + 1]] {
-                if !s.used[b] {
-                    s.used[b] = true;
-                    s.chosen[a] = Some(b);
-                    visit(s, a + 1, value + w);
-                    s.used[b] = false;
-                }
-            }
-            s.chosen[a] = None;
-        }
-        let mut search = Search {
-            adjacency: &self.adjacency,
-            start: &self.adjacency_start,
-            used: vec![false; inner],
-            chosen: vec![None; outer],
-            best: f64::NEG_INFINITY,
-            second: f64::NEG_INFINITY,
-            best_choice: Vec::new(),
-        };
-        visit(&mut search, 0, 0.0);
-        if search.second >= search.best - UNIQUE_MARGIN * (1.0 + search.best) {
-            return Some(None);
-        }
-        let mut pairs: Vec<(u32, u32)> = search
-            .best_choice
-            .iter()
-            .enumerate()
-            .filter_map(|(a, b)| b.map(|b| if transposed { (b as u32, a as u32) } else { (a as u32, b as u32) }))
-            .collect();
-        pairs.sort_unstable();
-        Some(Some(pairs))
-    }
-
-    /// Whether the optimal matching `pairs` of `self.sub` (r x c) beats every other matching
-    /// by more than `margin`.
-    ///
-    /// Every other matching is `pairs` changed along alternating paths and cycles. Seen
-    /// from the rows, such a structure starts at a free row (gain 0) or by dropping a row's
-    /// pair (gain -w), and steps from row `a` over a column `b` it takes from row `a2`
-    /// (gain `w(a, b) - w(a2, b)`), ending at a row or at a free column (gain `w(a, b)`).
-    /// Bellman-Ford finds the best gain; every step is charged `margin` extra, so near-ties
-    /// count as ties (a false alarm only costs a full solve).
-    #[allow(clippy::needless_range_loop)] // rows and columns index several arrays
-    fn certify_unique(&mut self, r: usize, c: usize, pairs: &[(u32, u32)], margin: f64) -> bool {
-        let mut row_mate = vec![usize::MAX; r];
-        let mut col_mate = vec![usize::MAX; c];
-        for &(a, b) in pairs {
-            let w = self.sub[a as usize * c + b as usize];
-            if w <= margin {
-                // Dropping this pair alone loses no more than the margin.
-                return false;
-            }
-            row_mate[a as usize] = b as usize;
-            col_mate[b as usize] = a as usize;
-        }
-        let mut best: Vec<f64> =
-            (0..r).map(|a| if row_mate[a] == usize::MAX { 0.0 } else { -self.sub[a * c + row_mate[a]] }).collect();
-        // The steps `(a, w(a, b), a2, w(a2, b))` in row-major order (a2 = usize::MAX for a
-        // free column), computed once; each round relaxes them in that order.
-        self.steps.clear();
-        for a in 0..r {
-            for b in 0..c {
-                let w = self.sub[a * c + b];
-                if w == 0.0 || row_mate[a] == b {
-                    continue;
-                }
-                let a2 = col_mate[b];
-                let taken = if a2 == usize::MAX { 0.0 } else { self.sub[a2 * c + b] };
-                self.steps.push((a, w, a2, taken));
-            }
-        }
-        let mut best_after_step = f64::NEG_INFINITY;
-        for round in 0..=r {
-            let mut changed = false;
-            for &(a, w, a2, taken) in &self.steps {
-                // `best[a]` does not change while row `a`'s steps run (a2 != a).
-                let start = best[a];
-                let gain = if a2 == usize::MAX { start + w + margin } else { start + w - taken + margin };
-                best_after_step = best_after_step.max(gain);
-                if a2 != usize::MAX && gain > best[a2] {
-                    best[a2] = gain;
-                    changed = true;
-                }
-            }
-            if !changed {
-                return best_after_step < -margin;
-            }
-            if round == r {
-                // Still improving after r rounds: a cycle that gains.
-                return false;
-            }
-        }
-        false
-    }
-
-    /// Maximum-score matching of `self.sub` (r x c): value and positive pairs.
-    fn solve_max(&mut self, r: usize, c: usize) -> Result<(f64, Vec<(u32, u32)>), AssignmentError> {
-        self.cost.clear();
-        self.cost.extend(self.sub.iter().map(|&s| -s));
-        let pairs = self.solver.solve_slice(r, c, &self.cost)?;
-        let mut total = 0.0;
-        let mut positive = Vec::with_capacity(pairs.len());
-        for (a, b) in pairs {
-            let value = self.sub[a * c + b];
-            if value > 0.0 {
-                total += value;
-                positive.push((a as u32, b as u32));
-            }
-        }
-        Ok((total, positive))
-    }
 }
 
 /// The non-zero entries of the row-major `score` (rows x cols), in row-major order.
+#[cfg(test)]
 fn dense_to_edges(rows: usize, cols: usize, score: &[f64], out: &mut Vec<(u32, u32, f64)>) {
     debug_assert_eq!(score.len(), rows * cols);
     out.clear();
@@ -689,115 +455,4 @@ fn dense_to_edges(rows: usize, cols: usize, score: &[f64], out: &mut Vec<(u32, u
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use mottrack_core::assignment::CostMatrix;
-    use proptest::prelude::*;
-
-    fn reference(rows: usize, cols: usize, score: &[f64], floor: f64) -> Vec<(u32, u32)> {
-        let cost = CostMatrix::from_row_major(rows, cols, score.iter().map(|s| -s).collect());
-        Solver::new()
-            .solve(&cost)
-            .unwrap()
-            .into_iter()
-            .filter(|&(i, j)| score[i * cols + j] > floor)
-            .map(|(i, j)| (i as u32, j as u32))
-            .collect()
-    }
-
-    #[test]
-    fn cardinality_probe_keeps_the_max_sum_not_the_max_count() {
-        // evaluation.md §7: TrackEval takes 2 pairs (sum 1.98), not 3.
-        let score = [0.99, 0.5, 0.0, 0.0, 0.99, 0.5, 0.5, 0.0, 0.0];
-        let mut out = Vec::new();
-        Matcher::new().matches(3, 3, &score, f64::EPSILON, &mut out).unwrap();
-        assert_eq!(out, vec![(0, 0), (1, 1)]);
-    }
-
-    #[test]
-    fn certificate_accepts_a_unique_optimum_and_rejects_a_tie() {
-        let mut matcher = Matcher { no_enumeration: true, ..Matcher::default() };
-        let mut out = Vec::new();
-        // One component: the diagonal (0.9 + 0.8 + 0.7) beats everything else.
-        let score = [0.9, 0.3, 0.0, 0.2, 0.8, 0.4, 0.0, 0.5, 0.7];
-        assert!(matcher.decomposed(3, 3, &score, None, &mut out).unwrap());
-        assert_eq!(out, vec![(0, 0), (1, 1), (2, 2)]);
-        // 0.6 + 0.6 = 0.9 + 0.3: two optima, the full solver must decide.
-        let score = [0.9, 0.6, 0.6, 0.3];
-        assert!(!matcher.decomposed(2, 2, &score, None, &mut out).unwrap());
-        // {(0, 0)} and {(0, 1), (1, 0)} both sum to 1: an alternating path of zero gain.
-        let score = [1.0, 0.5, 0.5, 0.0];
-        assert!(!matcher.decomposed(2, 2, &score, None, &mut out).unwrap());
-    }
-
-    #[test]
-    fn forced_pairs_are_taken_and_near_ties_left_to_the_solver() {
-        let mut matcher = Matcher::new();
-        let mut out = Vec::new();
-        // A chain 0-0, 0-1, 1-1, 1-2, 2-2: each diagonal pair beats its row's and column's
-        // other best together, so all three are forced and nothing is left.
-        let score = [0.9, 0.2, 0.0, 0.0, 0.8, 0.3, 0.0, 0.0, 0.7];
-        matcher.edges.clear();
-        dense_to_edges(3, 3, &score, &mut matcher.sparse_input);
-        let edges: Vec<Edge> =
-            matcher.sparse_input.iter().map(|&(row, col, score)| Edge { root: 0, row, col, score }).collect();
-        matcher.edges = edges;
-        matcher.found.clear();
-        assert!(matcher.take_forced_pairs(3, 3));
-        assert!(matcher.edges.is_empty());
-        assert!(matcher.decomposed(3, 3, &score, None, &mut out).unwrap());
-        assert_eq!(out, vec![(0, 0), (1, 1), (2, 2)]);
-        // 0.9 is exactly 0.5 + 0.4: {(0, 0)} and {(0, 1), (1, 0)} tie, nothing is forced.
-        let score = [0.9, 0.5, 0.4, 0.0];
-        assert!(!matcher.decomposed(2, 2, &score, None, &mut out).unwrap());
-        // Forcing (1, 1) first leaves the two equal pairs of row 0 to the full solver.
-        let score = [0.3, 0.0, 0.3, 0.0, 0.9, 0.0];
-        assert!(!matcher.decomposed(2, 3, &score, None, &mut out).unwrap());
-        matcher.matches(2, 3, &score, 0.0, &mut out).unwrap();
-        assert_eq!(out, reference(2, 3, &score, 0.0));
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(2000))]
-        /// Crowd-like scores: strong pairs among weak overlaps, with repeated values for
-        /// ties; the forced pairs must leave exactly scipy's answer.
-        #[test]
-        fn forced_pairs_agree_with_the_solver(
-            rows in 1usize..10,
-            cols in 1usize..10,
-            cells in proptest::collection::vec((0u8..7, 0.0f64..1.0), 100),
-        ) {
-            let score: Vec<f64> = cells[..rows * cols]
-                .iter()
-                .map(|&(kind, v)| match kind {
-                    0..=2 => 0.0,
-                    3 => 0.01 + 0.2 * v,
-                    4 => 0.5 + 0.5 * v,
-                    5 => 0.25,
-                    _ => 1000.0 + v,
-                })
-                .collect();
-            let mut out = Vec::new();
-            Matcher::new().matches(rows, cols, &score, f64::EPSILON, &mut out).unwrap();
-            prop_assert_eq!(&out, &reference(rows, cols, &score, f64::EPSILON));
-        }
-
-        #[test]
-        fn shortcuts_agree_with_the_solver(
-            rows in 0usize..8,
-            cols in 0usize..8,
-            values in proptest::collection::vec(
-                prop_oneof![Just(0.0), Just(0.0), Just(0.0), Just(0.0), Just(0.5), Just(0.75), 0.5f64..1.0, Just(1000.6)],
-                64,
-            ),
-        ) {
-            let score = &values[..rows * cols];
-            let mut out = Vec::new();
-            Matcher::new().matches(rows, cols, score, f64::EPSILON, &mut out).unwrap();
-            prop_assert_eq!(&out, &reference(rows, cols, score, f64::EPSILON));
-            let mut certified = Matcher { no_enumeration: true, ..Matcher::default() };
-            certified.matches(rows, cols, score, f64::EPSILON, &mut out).unwrap();
-            prop_assert_eq!(&out, &reference(rows, cols, score, f64::EPSILON));
-        }
-    }
-}
+mod tests;
