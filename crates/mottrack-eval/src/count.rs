@@ -16,7 +16,6 @@ pub struct Counts {
 }
 
 impl Counts {
-    /// The counts of a sequence.
     pub(crate) fn of(sequence: &Sequence) -> Self {
         Self {
             tracker_dets: sequence.num_tracker_dets() as u64,

@@ -31,7 +31,6 @@ pub struct EvalConfig {
     pub sequences: Vec<String>,
     /// Trackers (subfolders of `results`) to evaluate; empty = every one found.
     pub trackers: Vec<String>,
-    /// Metric families.
     pub metrics: MetricSet,
     /// Where progress is reported (pairs evaluated).
     pub progress: ProgressHook,
@@ -75,9 +74,7 @@ pub struct Inputs {
     pub sequences: Vec<SequenceInput>,
     /// Trackers, sorted by name.
     pub trackers: Vec<TrackerInput>,
-    /// The rules.
     pub benchmark: Benchmark,
-    /// How they were chosen.
     pub benchmark_source: BenchmarkSource,
 }
 

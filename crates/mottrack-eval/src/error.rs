@@ -29,7 +29,6 @@ pub enum EvalError {
     Sequence {
         /// The tracker file.
         path: PathBuf,
-        /// The sequence.
         sequence: String,
         /// What failed (not a `source`: the line already says it).
         cause: MatchError,

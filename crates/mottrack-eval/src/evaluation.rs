@@ -74,16 +74,13 @@ impl Metrics {
 /// One sequence's results.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SequenceResult {
-    /// Sequence name.
     pub name: String,
-    /// Its metrics.
     pub metrics: Metrics,
 }
 
 /// One tracker's results: per sequence (sorted by name) and combined.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackerResult {
-    /// Tracker name.
     pub name: String,
     /// Per sequence evaluated, sorted by name.
     pub sequences: Vec<SequenceResult>,
@@ -106,9 +103,7 @@ impl TrackerResult {
 /// The result of [`evaluate`](crate::evaluate).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
-    /// The rules used.
     pub benchmark: Benchmark,
-    /// How they were chosen.
     pub benchmark_source: BenchmarkSource,
     /// The metric families computed.
     pub metrics: MetricSet,
@@ -125,9 +120,7 @@ pub struct Evaluation {
 pub struct PairFailure {
     /// The tracker file.
     pub path: PathBuf,
-    /// The sequence.
     pub sequence: String,
-    /// What failed.
     pub cause: MatchError,
 }
 

@@ -19,7 +19,6 @@ use mottrack_core::geometry::Tlwh;
 use mottrack_data::mot::benchmark::Benchmark;
 use mottrack_data::mot::parse::FrameTable;
 
-/// The kind of an error event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum EventKind {
@@ -56,7 +55,6 @@ impl EventKind {
 /// One error event. Fields that do not apply to its kind are `None`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
-    /// What happened.
     pub kind: EventKind,
     /// Frame (1-based, as in the files).
     pub frame: u32,
@@ -94,7 +92,6 @@ pub struct Span {
 /// The identity timeline of one gt id.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimelineRow {
-    /// The gt id.
     pub gt_id: i64,
     /// Its spans in frame order; frames in no span are frames where the gt is absent.
     pub spans: Vec<Span>,
@@ -103,18 +100,13 @@ pub struct TimelineRow {
 /// Counts of each kind of event.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct EventTotals {
-    /// Identity switches.
     pub id_switches: u64,
-    /// Fragmentations.
     pub fragmentations: u64,
-    /// False positives.
     pub false_positives: u64,
-    /// Missed targets.
     pub false_negatives: u64,
 }
 
 impl EventTotals {
-    /// The count of `kind`.
     pub fn get(&self, kind: EventKind) -> u64 {
         match kind {
             EventKind::IdSwitch => self.id_switches,
@@ -156,7 +148,6 @@ impl EventTotals {
 /// The events and timeline of one tracker on one sequence.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SequenceEvents {
-    /// Sequence name.
     pub sequence: String,
     /// Number of frames (`seqLength`).
     pub frames: u32,
@@ -195,18 +186,14 @@ impl SequenceEvents {
 /// The events of one tracker, per sequence (sorted by name).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackerEvents {
-    /// Tracker name.
     pub name: String,
-    /// Per sequence.
     pub sequences: Vec<SequenceEvents>,
 }
 
 /// The result of [`explain`](crate::explain).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Explanation {
-    /// The rules used.
     pub benchmark: Benchmark,
-    /// How they were chosen.
     pub benchmark_source: BenchmarkSource,
     /// Per tracker, sorted by name.
     pub trackers: Vec<TrackerEvents>,

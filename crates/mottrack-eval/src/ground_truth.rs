@@ -103,11 +103,9 @@ pub(crate) fn join_ids<T: ToString>(ids: &[T]) -> String {
 /// The ground truth of one sequence, parsed and checked once and shared by every tracker.
 #[derive(Debug, Clone)]
 pub struct GroundTruth {
-    /// Sequence name.
     pub sequence: String,
     /// The gt file.
     pub path: PathBuf,
-    /// The rules.
     pub benchmark: Benchmark,
     pub(crate) table: FrameTable,
     /// Per frame: some row has a distractor class.
@@ -184,7 +182,6 @@ impl GroundTruth {
         }
     }
 
-    /// Number of frames.
     pub fn num_frames(&self) -> usize {
         self.table.num_frames()
     }

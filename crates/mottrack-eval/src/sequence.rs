@@ -89,7 +89,6 @@ impl Divisor {
 /// `get_preprocessed_seq_data` returns.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Sequence {
-    /// Sequence name.
     pub(crate) name: String,
     /// Number of distinct gt ids (after preprocessing).
     pub(crate) num_gt_ids: usize,
