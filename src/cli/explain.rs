@@ -4,7 +4,7 @@
 
 use crate::cli::Common;
 use crate::cli::input::{InputArgs, emit};
-use mottrack_eval::events::{self, EventKind};
+use mottrack_eval::events::EventKind;
 use mottrack_report::explain::{EventFormat, EventSelection, render};
 use anyhow::Result;
 use clap::Args;
@@ -44,7 +44,7 @@ pub struct ExplainArgs {
 pub fn execute(args: ExplainArgs, common: &Common) -> Result<ExitCode> {
     let input = args.input.resolve(common)?;
     let config = &input.config;
-    let explanation = input.pool()?.install(|| events::explain(config))?;
+    let explanation = input.pool()?.install(|| mottrack_eval::explain(config))?;
     let selection = EventSelection { kinds: args.kind.clone(), summary: args.summary };
     emit(&render(&explanation, &selection, args.format), args.output.as_deref(), config)?;
     Ok(ExitCode::SUCCESS)

@@ -10,14 +10,15 @@
 //! Ids are the file's own ids (not TrackEval's relabelled ones); frames are 1-based.
 
 use crate::clear::{self, ClearCounts, ClearSink};
-use crate::data::{self, Frame, GroundTruth, Sequence, Workspace};
-use crate::layout::SequenceInput;
-use crate::parse::{self, FrameTable};
-use crate::{Benchmark, BenchmarkSource, EvalConfig, EvalError, Inputs};
+use crate::error::MatchError;
+use crate::evaluation::BenchmarkSource;
+use crate::ground_truth::GroundTruth;
+use crate::matching::Matcher;
+use crate::sequence::{Frame, Sequence};
 use mottrack_core::geometry::Tlwh;
-use rayon::prelude::*;
+use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_data::mot::parse::FrameTable;
 
-/// The kind of an error event.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum EventKind {
@@ -54,7 +55,6 @@ impl EventKind {
 /// One error event. Fields that do not apply to its kind are `None`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
-    /// What happened.
     pub kind: EventKind,
     /// Frame (1-based, as in the files).
     pub frame: u32,
@@ -92,7 +92,6 @@ pub struct Span {
 /// The identity timeline of one gt id.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimelineRow {
-    /// The gt id.
     pub gt_id: i64,
     /// Its spans in frame order; frames in no span are frames where the gt is absent.
     pub spans: Vec<Span>,
@@ -101,18 +100,13 @@ pub struct TimelineRow {
 /// Counts of each kind of event.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct EventTotals {
-    /// Identity switches.
     pub id_switches: u64,
-    /// Fragmentations.
     pub fragmentations: u64,
-    /// False positives.
     pub false_positives: u64,
-    /// Missed targets.
     pub false_negatives: u64,
 }
 
 impl EventTotals {
-    /// The count of `kind`.
     pub fn get(&self, kind: EventKind) -> u64 {
         match kind {
             EventKind::IdSwitch => self.id_switches,
@@ -132,7 +126,7 @@ impl EventTotals {
     }
 
     /// The totals of `events`.
-    pub fn of<'a>(events: impl IntoIterator<Item = &'a Event>) -> Self {
+    pub(crate) fn of<'a>(events: impl IntoIterator<Item = &'a Event>) -> Self {
         let mut totals = Self::default();
         for event in events {
             totals.add(event.kind);
@@ -154,7 +148,6 @@ impl EventTotals {
 /// The events and timeline of one tracker on one sequence.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SequenceEvents {
-    /// Sequence name.
     pub sequence: String,
     /// Number of frames (`seqLength`).
     pub frames: u32,
@@ -193,18 +186,14 @@ impl SequenceEvents {
 /// The events of one tracker, per sequence (sorted by name).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackerEvents {
-    /// Tracker name.
     pub name: String,
-    /// Per sequence.
     pub sequences: Vec<SequenceEvents>,
 }
 
-/// The result of [`explain`].
+/// The result of [`explain`](crate::explain).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Explanation {
-    /// The rules used.
     pub benchmark: Benchmark,
-    /// How they were chosen.
     pub benchmark_source: BenchmarkSource,
     /// Per tracker, sorted by name.
     pub trackers: Vec<TrackerEvents>,
@@ -370,16 +359,16 @@ impl ClearSink for Collector<'_> {
     }
 }
 
-/// The events of one prepared sequence (built by [`data::prepare`] from `gt` and
-/// `tracker`, so that it has its source rows).
-pub fn sequence_events(
+/// The events of one prepared sequence (built from `gt` and `tracker`, so that it has its
+/// source rows).
+pub(crate) fn sequence_events(
     sequence: &Sequence,
     gt: &GroundTruth,
     tracker: &FrameTable,
-    work: &mut Workspace,
-) -> Result<SequenceEvents, crate::matching::MatchError> {
+    matcher: &mut Matcher,
+) -> Result<SequenceEvents, MatchError> {
     let mut collector = Collector::new(sequence, gt.table(), tracker);
-    let counts = clear::evaluate_with(sequence, work.matcher(), &mut collector)?;
+    let counts = clear::evaluate_with(sequence, matcher, &mut collector)?;
     let (events, timeline) = collector.finish();
     Ok(SequenceEvents {
         sequence: sequence.name.clone(),
@@ -390,71 +379,11 @@ pub fn sequence_events(
     })
 }
 
-/// Reads, checks and prepares one tracker file against `gt`, and collects its events.
-fn events_of_pair(
-    gt: &GroundTruth,
-    input: &SequenceInput,
-    path: &std::path::Path,
-) -> Result<SequenceEvents, EvalError> {
-    let table = parse::read(path, parse::FileKind::Tracker, &input.name, input.length)?;
-    let mut work = Workspace::new();
-    let sequence = data::prepare(gt, &table, path, &mut work)?;
-    sequence_events(&sequence, gt, &table, &mut work).map_err(|cause| EvalError::Sequence {
-        path: path.to_path_buf(),
-        sequence: input.name.clone(),
-        cause,
-    })
-}
-
-/// The events of every tracker and sequence that `config` selects (its `metrics` are
-/// ignored: events need CLEAR only), on the caller's rayon pool. Fails like
-/// [`crate::evaluate`] on bad input.
-pub fn explain(config: &EvalConfig) -> Result<Explanation, EvalError> {
-    let Inputs { sequences, trackers, benchmark, benchmark_source } = Inputs::find(config)?;
-    {
-        let ground_truths: Vec<Result<GroundTruth, EvalError>> = sequences
-            .par_iter()
-            .map(|s| GroundTruth::read(&s.gt_path, &s.name, s.length, benchmark).map_err(EvalError::from))
-            .collect();
-        let ground_truths: Vec<GroundTruth> = collect_all(ground_truths)?;
-        let jobs: Vec<(usize, usize)> =
-            (0..trackers.len()).flat_map(|k| (0..sequences.len()).map(move |s| (k, s))).collect();
-        let results: Vec<Result<SequenceEvents, EvalError>> = jobs
-            .par_iter()
-            .map(|&(k, s)| events_of_pair(&ground_truths[s], &sequences[s], &trackers[k].file(&sequences[s].name)))
-            .collect();
-        let mut results = collect_all(results)?.into_iter();
-        let trackers = trackers
-            .iter()
-            .map(|t| TrackerEvents {
-                name: t.name.clone(),
-                sequences: results.by_ref().take(sequences.len()).collect(),
-            })
-            .collect();
-        Ok(Explanation { benchmark, benchmark_source, trackers })
-    }
-}
-
-/// All values, or every error (one line each).
-fn collect_all<T>(results: Vec<Result<T, EvalError>>) -> Result<Vec<T>, EvalError> {
-    let mut values = Vec::with_capacity(results.len());
-    let mut errors = Vec::new();
-    for result in results {
-        match result {
-            Ok(value) => values.push(value),
-            Err(e) => errors.push(e),
-        }
-    }
-    if !errors.is_empty() {
-        return Err(EvalError::all(errors));
-    }
-    Ok(values)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::parse::{FileKind, parse};
+    use crate::pair::{Workspace, prepare};
+    use mottrack_data::mot::parse::{FileKind, parse};
     use std::path::Path;
 
     /// A sequence from gt and tracker lines (MOTChallenge text), prepared with MOT15 rules
@@ -464,8 +393,8 @@ mod tests {
         let gt = GroundTruth::new(Path::new("gt.txt"), "S", gt_table, Benchmark::Mot15);
         let table = parse(Path::new("t.txt"), tracker.as_bytes(), FileKind::Tracker, "S", frames).unwrap();
         let mut work = Workspace::new();
-        let sequence = data::prepare(&gt, &table, Path::new("t.txt"), &mut work).unwrap();
-        sequence_events(&sequence, &gt, &table, &mut work).unwrap()
+        let sequence = prepare(&gt, &table, Path::new("t.txt"), &mut work).unwrap();
+        sequence_events(&sequence, &gt, &table, work.matcher()).unwrap()
     }
 
     fn gt_line(frame: u32, id: i64, x: f64) -> String {
