@@ -4,11 +4,11 @@
 use crate::cli::Common;
 use crate::cli::compare::comparison;
 use crate::cli::input::{Input, InputArgs};
-use mottrack_report::compare::DEFAULT_WINDOW;
+use mottrack_report::compare::{Comparison, DEFAULT_WINDOW};
 use mottrack_report::html;
 use anyhow::{Context, Result};
 use clap::Args;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Arguments of `mottrack report`.
@@ -35,23 +35,28 @@ pub struct ReportArgs {
     pub window: u32,
 }
 
-/// Writes `DIR/index.html` for the trackers `input` selects; returns its path.
-pub fn write_report(
-    input: &Input,
-    out: &std::path::Path,
-    baseline: Option<&str>,
-    window: u32,
-) -> Result<PathBuf> {
-    let baseline = match baseline {
+/// The tracker the report compares the others with: `baseline` if given, else `baseline`
+/// if `input` has one, else its first tracker.
+pub fn baseline_of(input: &Input, baseline: Option<&str>) -> Result<String> {
+    Ok(match baseline {
         Some(name) => name.to_string(),
         None => {
             let trackers = mottrack_eval::Inputs::find(&input.config)?.trackers;
             let names: Vec<&str> = trackers.iter().map(|t| t.name.as_str()).collect();
             if names.contains(&"baseline") { "baseline".to_string() } else { names.first().unwrap_or(&"").to_string() }
         }
-    };
-    let comparison = comparison(input, &baseline, &[], window)?;
-    let page = html::page(&comparison)?;
+    })
+}
+
+/// Writes `DIR/index.html` for the trackers `input` selects; returns its path.
+pub fn write_report(input: &Input, out: &Path, baseline: Option<&str>, window: u32) -> Result<PathBuf> {
+    let comparison = comparison(input, &baseline_of(input, baseline)?, &[], window)?;
+    write_page(&comparison, input, out)
+}
+
+/// Writes `comparison` as `DIR/index.html`; returns its path.
+pub fn write_page(comparison: &Comparison, input: &Input, out: &Path) -> Result<PathBuf> {
+    let page = html::page(comparison)?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
     let path = out.join("index.html");
     crate::cli::input::refuse_inputs(&path, &input.config)?;

@@ -413,11 +413,31 @@ fn compare(
     config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
     config.trackers = trackers.to_vec();
     // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
-    let evaluation = mottrack_eval::evaluate(&config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
+    // With --report, one pass gives the metrics and the events of the page.
+    let input = crate::cli::input::Input { config, threads: args.threads };
+    let mut comparison = None;
+    if report_dir.is_some() {
+        let baseline = crate::cli::report::baseline_of(&input, args.delta.as_deref())
+            .map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
+        if input.config.trackers.contains(&baseline) {
+            let window = mottrack_report::compare::DEFAULT_WINDOW;
+            let compared = crate::cli::compare::comparison(&input, &baseline, &[], window)
+                .map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
+            comparison = Some(compared);
+        }
+    }
+    let evaluated;
+    let evaluation = match &comparison {
+        Some(comparison) => &comparison.evaluation,
+        None => {
+            evaluated = mottrack_eval::evaluate(&input.config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
+            &evaluated
+        }
+    };
     let markdown = args.format == mottrack_eval::report::Format::Markdown;
     let report = match &args.delta {
-        Some(baseline) => mottrack_report::compare::render_delta_table(&evaluation, baseline, markdown)?,
-        None => mottrack_eval::report::render(&evaluation, args.format),
+        Some(baseline) => mottrack_report::compare::render_delta_table(evaluation, baseline, markdown)?,
+        None => mottrack_eval::report::render(evaluation, args.format),
     };
     if args.format == mottrack_eval::report::Format::Table && !common.quiet {
         eprintln!();
@@ -427,9 +447,13 @@ fn compare(
         outln!();
     }
     if let Some(dir) = report_dir {
-        let input = crate::cli::input::Input { config, threads: args.threads };
-        let window = mottrack_report::compare::DEFAULT_WINDOW;
-        let path = crate::cli::report::write_report(&input, dir, args.delta.as_deref(), window)?;
+        let path = match &comparison {
+            Some(comparison) => crate::cli::report::write_page(comparison, &input, dir)?,
+            None => {
+                let window = mottrack_report::compare::DEFAULT_WINDOW;
+                crate::cli::report::write_report(&input, dir, args.delta.as_deref(), window)?
+            }
+        };
         if !common.quiet {
             eprintln!("report: {}", path.display());
         }
