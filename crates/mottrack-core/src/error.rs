@@ -10,28 +10,30 @@ pub const QUOTE_CHARS: usize = 80;
 /// At most [`QUOTE_CHARS`] characters of `text`, escaped as Rust escapes a string (so on one
 /// line whatever it holds), without quotes, then `...` if it was longer.
 pub fn excerpt(text: &str) -> String {
-    let mut chars = text.chars();
-    let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
-    let more = chars.next().is_some();
-    let debug = format!("{head:?}");
-    let inner = &debug[1..debug.len() - 1];
-    if more { format!("{inner}...") } else { inner.to_string() }
+    let (escaped, more) = escaped_head(text);
+    if more { format!("{escaped}...") } else { escaped }
 }
 
 /// [`excerpt`] of `text` (read as UTF-8, lossily) in double quotes: the one way an error
 /// message quotes a field of an input file or a name the user gave.
 pub fn quote(text: &[u8]) -> String {
-    let text = String::from_utf8_lossy(text);
-    let mut chars = text.chars();
-    let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
-    let more = chars.next().is_some();
-    let quoted = format!("{head:?}");
-    if more { format!("{quoted}...") } else { quoted }
+    quote_str(&String::from_utf8_lossy(text))
 }
 
 /// [`quote`] of a string.
 pub fn quote_str(text: &str) -> String {
-    quote(text.as_bytes())
+    let (escaped, more) = escaped_head(text);
+    if more { format!("\"{escaped}\"...") } else { format!("\"{escaped}\"") }
+}
+
+/// The first [`QUOTE_CHARS`] characters of `text` escaped as `{:?}` escapes them, without
+/// the quotes, and whether `text` had more.
+fn escaped_head(text: &str) -> (String, bool) {
+    let mut chars = text.chars();
+    let head: String = chars.by_ref().take(QUOTE_CHARS).collect();
+    let more = chars.next().is_some();
+    let debug = format!("{head:?}");
+    (debug[1..debug.len() - 1].to_string(), more)
 }
 
 /// Where in a file a problem was found.
@@ -48,9 +50,7 @@ pub enum Location {
 /// An error in a user-supplied input file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputError {
-    /// The file that holds the problem.
     pub path: PathBuf,
-    /// Where in the file.
     pub location: Location,
     /// What is wrong, in one sentence without trailing period.
     pub message: String,

@@ -5,31 +5,22 @@
 /// A box as `(x, y, w, h)`: top-left corner, width and height, in pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tlwh {
-    /// Left edge.
     pub x: f64,
-    /// Top edge.
     pub y: f64,
-    /// Width.
     pub w: f64,
-    /// Height.
     pub h: f64,
 }
 
 /// A box as `(cx, cy, a, h)`: centre, aspect ratio `w / h` and height.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Xyah {
-    /// Centre x.
     pub cx: f64,
-    /// Centre y.
     pub cy: f64,
-    /// Aspect ratio `w / h`.
     pub a: f64,
-    /// Height.
     pub h: f64,
 }
 
 impl Tlwh {
-    /// A box from its four components.
     pub const fn new(x: f64, y: f64, w: f64, h: f64) -> Self {
         Self { x, y, w, h }
     }

@@ -59,7 +59,6 @@ pub fn numpy_mean(values: &[f64]) -> f64 {
 pub trait PairwiseFloat:
     Copy + std::ops::Add<Output = Self> + std::ops::AddAssign + std::ops::Mul<Output = Self> + std::ops::DivAssign
 {
-    /// Zero.
     const ZERO: Self;
 
     /// The correctly rounded square root.
@@ -141,7 +140,7 @@ pub fn pairwise_sum<T: PairwiseFloat>(a: &[T]) -> T {
 /// squares; [`PairwiseFloat::square_lanes`] starts them at zero and adds those squares,
 /// which gives the same bits, since `0 + s == s` for every square (never -0.0).
 #[inline]
-pub fn pairwise_sum_of_squares<T: PairwiseFloat>(a: &[T]) -> T {
+fn pairwise_sum_of_squares<T: PairwiseFloat>(a: &[T]) -> T {
     pairwise(a, |v| v * v, T::square_lanes)
 }
 

@@ -26,6 +26,7 @@
 //! `max()` of an empty matrix), or where its C code would read out of bounds or loop forever
 //! (possible only with NaN or infinite costs), [`Lapjv::solve`] returns a [`LapjvError`].
 
+use super::reset;
 use crate::numeric::numpy_sum;
 
 /// The `LARGE` constant of lap's `lapjv.h`.
@@ -498,11 +499,6 @@ fn numpy_max(values: &[f64]) -> f64 {
         }
     }
     max
-}
-
-fn reset<T: Copy>(buffer: &mut Vec<T>, len: usize, value: T) {
-    buffer.clear();
-    buffer.resize(len, value);
 }
 
 #[cfg(test)]

@@ -17,6 +17,8 @@
 //! value non-finite (e.g. a row of +inf, or any -inf); [`Munkres::solve`] returns
 //! [`MunkresError::NoConvergence`] there instead.
 
+use super::reset;
+
 /// Why [`Munkres::solve`] gave no assignment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 pub enum MunkresError {
@@ -286,9 +288,4 @@ fn nan_min(values: impl Iterator<Item = f64>) -> f64 {
         }
     }
     min
-}
-
-fn reset<T: Copy>(buffer: &mut Vec<T>, len: usize, value: T) {
-    buffer.clear();
-    buffer.resize(len, value);
 }
