@@ -24,8 +24,7 @@ pub const DEFAULT_WINDOW: u32 = 10;
 
 /// The switches of one tracker on one sequence against the baseline's.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SwitchDiff {
-    /// Sequence name.
+pub(crate) struct SwitchDiff {
     pub sequence: String,
     /// Number of baseline switches.
     pub baseline: usize,
@@ -41,7 +40,7 @@ pub struct SwitchDiff {
 
 /// Pairs the identity switches of `baseline` and `other` on one sequence (see the module
 /// documentation for the rule).
-pub fn switch_diff(baseline: &SequenceEvents, other: &SequenceEvents, window: u32) -> SwitchDiff {
+pub(crate) fn switch_diff(baseline: &SequenceEvents, other: &SequenceEvents, window: u32) -> SwitchDiff {
     let a: Vec<&Event> = baseline.switches().collect();
     let b: Vec<&Event> = other.switches().collect();
     let mut candidates: Vec<(u32, u32, usize, usize)> = Vec::new();
@@ -76,8 +75,7 @@ pub fn switch_diff(baseline: &SequenceEvents, other: &SequenceEvents, window: u3
 
 /// One tracker against the baseline.
 #[derive(Debug, Clone, PartialEq)]
-pub struct TrackerDiff {
-    /// Tracker name.
+pub(crate) struct TrackerDiff {
     pub tracker: String,
     /// Per sequence, in the evaluation's order.
     pub sequences: Vec<SwitchDiff>,
@@ -85,7 +83,7 @@ pub struct TrackerDiff {
 
 impl TrackerDiff {
     /// `(baseline, other, fixed, introduced)` over all sequences.
-    pub fn totals(&self) -> (usize, usize, usize, usize) {
+    pub(crate) fn totals(&self) -> (usize, usize, usize, usize) {
         self.sequences.iter().fold((0, 0, 0, 0), |(a, b, f, i), s| {
             (a + s.baseline, b + s.other, f + s.fixed.len(), i + s.introduced.len())
         })
@@ -95,16 +93,15 @@ impl TrackerDiff {
 /// Trackers compared with a baseline: their metrics and their switch diffs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Comparison {
-    /// Name of the baseline tracker.
-    pub baseline: String,
+    pub(crate) baseline: String,
     /// The matching window in frames.
-    pub window: u32,
+    pub(crate) window: u32,
     /// Metrics of every tracker (the baseline among them).
-    pub evaluation: Evaluation,
+    pub(crate) evaluation: Evaluation,
     /// Events of every tracker, in the same order.
-    pub events: Explanation,
+    pub(crate) events: Explanation,
     /// Every other tracker against the baseline, in the evaluation's order.
-    pub diffs: Vec<TrackerDiff>,
+    pub(crate) diffs: Vec<TrackerDiff>,
 }
 
 impl Comparison {
@@ -129,16 +126,11 @@ impl Comparison {
             .collect();
         Ok(Self { baseline: baseline.to_string(), window, evaluation, events, diffs })
     }
-
-    /// The switch diff of `tracker` on `sequence`, if `tracker` is not the baseline.
-    pub fn diff(&self, tracker: &str, sequence: &str) -> Option<&SwitchDiff> {
-        self.diffs.iter().find(|d| d.tracker == tracker)?.sequences.iter().find(|s| s.sequence == sequence)
-    }
 }
 
 /// Whether a larger value of the field is better (`Some(true)`), worse (`Some(false)`),
 /// or neither (counts of boxes and ids, frames).
-pub fn higher_is_better(field: &str) -> Option<bool> {
+pub(crate) fn higher_is_better(field: &str) -> Option<bool> {
     match field {
         "CLR_FN" | "CLR_FP" | "IDSW" | "ML" | "Frag" | "FP_per_frame" | "MLR" | "IDFN" | "IDFP" => Some(false),
         "CLR_Frames" | "Dets" | "GT_Dets" | "IDs" | "GT_IDs" | "PT" | "PTR" | "MOTP_sum" => None,
@@ -152,7 +144,7 @@ fn is_fraction(field: &str) -> bool {
 }
 
 /// A field's value as shown: percentages with 2 decimals, counts as integers.
-pub fn show(field: &str, value: FieldValue) -> String {
+pub(crate) fn show(field: &str, value: FieldValue) -> String {
     match value {
         FieldValue::Integer(i) => i.to_string(),
         FieldValue::Float(x) if is_fraction(field) => format!("{:.2}", 100.0 * x),
@@ -161,7 +153,7 @@ pub fn show(field: &str, value: FieldValue) -> String {
 }
 
 /// The difference `value - baseline` as shown (`+1.23`, `-4`, `0`).
-pub fn show_delta(field: &str, value: FieldValue, baseline: FieldValue) -> String {
+pub(crate) fn show_delta(field: &str, value: FieldValue, baseline: FieldValue) -> String {
     match (value, baseline) {
         (FieldValue::Integer(a), FieldValue::Integer(b)) => {
             let d = a as i64 - b as i64;
@@ -178,7 +170,7 @@ pub fn show_delta(field: &str, value: FieldValue, baseline: FieldValue) -> Strin
 }
 
 /// The sign of `value - baseline`: 1 better, -1 worse, 0 same or neutral.
-pub fn delta_sign(field: &str, value: FieldValue, baseline: FieldValue) -> i32 {
+pub(crate) fn delta_sign(field: &str, value: FieldValue, baseline: FieldValue) -> i32 {
     let d = match (value, baseline) {
         (FieldValue::Integer(a), FieldValue::Integer(b)) => a as f64 - b as f64,
         (FieldValue::Float(a), FieldValue::Float(b)) => {
@@ -196,13 +188,13 @@ pub fn delta_sign(field: &str, value: FieldValue, baseline: FieldValue) -> i32 {
 }
 
 /// The value of `field` in `metrics`.
-pub fn field(metrics: &Metrics, name: &str) -> Option<FieldValue> {
+pub(crate) fn field(metrics: &Metrics, name: &str) -> Option<FieldValue> {
     fields(metrics).into_iter().find(|(n, _)| *n == name).map(|(_, v)| v)
 }
 
 /// The columns of the wide table (`run --delta`, `compare`, the HTML report), as
 /// `(field, heading)`.
-pub const WIDE_COLUMNS: [(&str, &str); 14] = [
+pub(crate) const WIDE_COLUMNS: [(&str, &str); 14] = [
     ("HOTA", "HOTA"),
     ("DetA", "DetA"),
     ("AssA", "AssA"),
@@ -221,7 +213,7 @@ pub const WIDE_COLUMNS: [(&str, &str); 14] = [
 
 /// Rows `(sequence, tracker, metrics, baseline metrics)` in table order: per sequence one
 /// row per tracker, then COMBINED.
-pub fn table_rows<'a>(evaluation: &'a Evaluation, baseline: &str) -> Vec<(String, &'a str, &'a Metrics, &'a Metrics)> {
+pub(crate) fn table_rows<'a>(evaluation: &'a Evaluation, baseline: &str) -> Vec<(String, &'a str, &'a Metrics, &'a Metrics)> {
     let mut rows = Vec::new();
     let Some(base) = evaluation.trackers.iter().find(|t| t.name == baseline) else { return rows };
     let names: Vec<&str> = base.sequences.iter().map(|s| s.name.as_str()).collect();
@@ -297,7 +289,7 @@ pub fn render_delta_table(evaluation: &Evaluation, baseline: &str, markdown: boo
 
 /// One line describing a switch: `frame 123, gt 17: 5 -> 9 (last matched 31 frames before,
 /// unmatched in between)`.
-pub fn describe_switch(e: &Event) -> String {
+pub(crate) fn describe_switch(e: &Event) -> String {
     let ids = |v: Option<i64>| v.map_or("?".to_string(), |v| v.to_string());
     let since = e.since_last_match.unwrap_or(0);
     let how = if e.unmatched_between == Some(true) { "unmatched in between" } else { "taken over directly" };

@@ -9,15 +9,20 @@ pub enum ReportError {
     UnknownTracker {
         /// How the name was given: `--delta` or `baseline`.
         flag: &'static str,
-        /// The name given.
         name: String,
         /// The trackers that were evaluated.
         known: Vec<String>,
     },
-    /// The results hold nothing to draw or compare for what was asked.
-    #[error("{0}")]
-    Missing(String),
-    /// The plotting backend failed.
+    /// A sequence to plot is not in a tracker's results.
+    #[error("sequence {sequence} is not in the results of {tracker}")]
+    UnknownSequence { sequence: String, tracker: String },
+    /// A metric a plot needs was not computed for a tracker.
+    #[error("{metric} of {tracker} was not computed")]
+    NotComputed { metric: &'static str, tracker: String },
+    /// A timeline was asked of a sequence without scored gt ids.
+    #[error("sequence {sequence} has no scored gt ids to draw")]
+    NothingToDraw { sequence: String },
+    /// The plotting backend failed (its error, debug-formatted).
     #[error("cannot draw the plot: {0}")]
     Plot(String),
 }

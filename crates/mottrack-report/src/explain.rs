@@ -103,7 +103,7 @@ fn rows(tracker: &str, s: &SequenceEvents, selection: &EventSelection) -> Vec<Ve
 }
 
 /// The totals line of a sequence: event counts, and CLEAR's own counts beside them.
-pub fn totals_line(s: &SequenceEvents) -> String {
+pub(crate) fn totals_line(s: &SequenceEvents) -> String {
     let ours = s.totals();
     let clear = EventTotals::of_clear(&s.clear);
     let verdict = if ours == clear { "equal to CLEAR's counts" } else { "DIFFERENT from CLEAR's counts" };
@@ -168,7 +168,7 @@ fn totals_json(t: &EventTotals) -> Value {
 }
 
 /// One event as JSON (fields that do not apply are left out).
-pub fn event_json(e: &Event) -> Value {
+pub(crate) fn event_json(e: &Event) -> Value {
     let mut object = serde_json::Map::new();
     object.insert("kind".into(), json!(e.kind.name()));
     object.insert("frame".into(), json!(e.frame));

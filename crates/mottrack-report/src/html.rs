@@ -67,7 +67,6 @@ figure { margin: 14px 0 22px; }
 @media print { main { max-width: none; padding: 0; } h2 { break-after: avoid; } figure { break-inside: avoid; } }
 "#;
 
-/// HTML-escapes `text`.
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
@@ -78,12 +77,12 @@ fn slug(text: &str) -> String {
 }
 
 /// The anchor of a timeline figure.
-pub fn timeline_anchor(tracker: &str, sequence: &str) -> String {
+pub(crate) fn timeline_anchor(tracker: &str, sequence: &str) -> String {
     format!("timeline-{}-{}", slug(tracker), slug(sequence))
 }
 
 /// The anchor of an identity switch's mark.
-pub fn switch_anchor(tracker: &str, sequence: &str, frame: u32, gt_id: i64) -> String {
+pub(crate) fn switch_anchor(tracker: &str, sequence: &str, frame: u32, gt_id: i64) -> String {
     format!("sw-{}-{}-{frame}-{gt_id}", slug(tracker), slug(sequence))
 }
 

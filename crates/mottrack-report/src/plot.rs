@@ -53,12 +53,12 @@ const INK: RGBColor = RGBColor(34, 34, 34);
 const GRID: RGBColor = RGBColor(225, 225, 225);
 
 /// The colour of the `k`-th tracker.
-pub fn tracker_colour(k: usize) -> RGBColor {
+pub(crate) fn tracker_colour(k: usize) -> RGBColor {
     TRACKER_COLOURS[k % TRACKER_COLOURS.len()]
 }
 
 /// `#rrggbb` of a colour (for the HTML legend).
-pub fn hex(c: RGBColor) -> String {
+pub(crate) fn hex(c: RGBColor) -> String {
     format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
 }
 
@@ -108,8 +108,9 @@ fn per_tracker<'a>(evaluation: &'a Evaluation, sequence: Option<&str>) -> Result
                     &t.sequences
                         .iter()
                         .find(|s| s.name == name)
-                        .ok_or_else(|| {
-                            ReportError::Missing(format!("sequence {name} is not in the results of {}", t.name))
+                        .ok_or_else(|| ReportError::UnknownSequence {
+                            sequence: name.to_string(),
+                            tracker: t.name.clone(),
                         })?
                         .metrics
                 }
@@ -137,7 +138,9 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
                 _ => m.identity.map(|i| i.finalize().idf1),
             };
             values.push(
-                100.0 * value.ok_or_else(|| ReportError::Missing(format!("{name} of {tracker} was not computed")))?,
+                100.0
+                    * value
+                        .ok_or_else(|| ReportError::NotComputed { metric: name, tracker: tracker.to_string() })?,
             );
         }
         groups.push((name, values));
@@ -215,7 +218,8 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
     let trackers = per_tracker(evaluation, sequence)?;
     let mut curves: Vec<(&str, [PerAlpha; 3])> = Vec::new();
     for (tracker, m) in &trackers {
-        let h = m.hota.as_ref().ok_or_else(|| ReportError::Missing(format!("HOTA of {tracker} was not computed")))?;
+        let h =
+            m.hota.as_ref().ok_or_else(|| ReportError::NotComputed { metric: "HOTA", tracker: tracker.to_string() })?;
         let s = h.finalize();
         curves.push((tracker, [s.hota, s.det_a, s.ass_a]));
     }
@@ -274,10 +278,8 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
 /// Where an identity switch is drawn on a [`TimelinePlot`], as fractions of its width and
 /// height (for links that point at it).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Mark {
-    /// Frame of the switch.
+pub(crate) struct Mark {
     pub frame: u32,
-    /// Gt id of the switch.
     pub gt_id: i64,
     /// Horizontal position, 0..1 of the width.
     pub x: f64,
@@ -288,14 +290,11 @@ pub struct Mark {
 /// An identity timeline and where its switches are.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TimelinePlot {
-    /// The SVG document.
     pub svg: String,
-    /// Width in pixels.
-    pub width: u32,
-    /// Height in pixels.
-    pub height: u32,
+    pub(crate) width: u32,
+    pub(crate) height: u32,
     /// One per identity switch.
-    pub marks: Vec<Mark>,
+    pub(crate) marks: Vec<Mark>,
 }
 
 /// Least pixels per gt row on the timeline (long sequences; short ones get taller rows).
@@ -308,7 +307,7 @@ const ROW_HEIGHT: u32 = 7;
 pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> {
     let rows = events.timeline.len();
     if rows == 0 {
-        return Err(ReportError::Missing(format!("sequence {} has no scored gt ids to draw", events.sequence)));
+        return Err(ReportError::NothingToDraw { sequence: events.sequence.clone() });
     }
     let frames = events.frames.max(1) as f64;
     let row_height = (480 / rows as u32).clamp(ROW_HEIGHT, 22);
