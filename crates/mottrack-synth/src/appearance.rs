@@ -67,7 +67,8 @@ pub fn observe(base: &Feature, visibility: f64, extra_noise: f64, random: &mut R
 }
 
 /// Cosine distance of two unit vectors.
-pub fn cosine_distance(a: &Feature, b: &Feature) -> f64 {
+#[cfg(test)]
+pub(crate) fn cosine_distance(a: &Feature, b: &Feature) -> f64 {
     1.0 - a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>()
 }
 

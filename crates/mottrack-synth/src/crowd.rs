@@ -13,17 +13,18 @@ use super::files;
 use super::ground_truth::GtRow;
 use mottrack_core::random::Random;
 use super::scene::Kind;
-use super::visibility::{Tlwh, visibility};
+use super::visibility::visibility;
+use mottrack_core::geometry::Tlwh;
 use mottrack_data::io::atomic::write_atomic;
 use crate::SynthError;
 use std::path::{Path, PathBuf};
 
 /// Image width of a crowd sequence.
-pub const WIDTH: u32 = 1920;
+const WIDTH: u32 = 1920;
 /// Image height of a crowd sequence.
-pub const HEIGHT: u32 = 1080;
+const HEIGHT: u32 = 1080;
 /// Frames per second written to `seqinfo.ini`.
-pub const FRAME_RATE: u32 = 25;
+const FRAME_RATE: u32 = 25;
 /// Box heights are drawn uniformly from this range (pixels).
 const HEIGHT_RANGE: (f64, f64) = (60.0, 170.0);
 /// Width over height of a person's box (MOT pedestrians are about 0.41), before a ±10 % spread.
@@ -70,9 +71,7 @@ impl CrowdSpec {
 /// Numbers that describe a generated crowd.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CrowdStats {
-    /// The sequence name.
     pub name: String,
-    /// Frames.
     pub frames: u32,
     /// gt rows (people × frames).
     pub gt_rows: usize,
@@ -93,7 +92,6 @@ pub struct CrowdStats {
 pub struct Crowd {
     /// `train/CROWD-K/{seqinfo.ini,gt/gt.txt,det/det.txt}` and `detections/CROWD-K.npy`.
     pub files: Vec<(PathBuf, Vec<u8>)>,
-    /// What it holds.
     pub stats: CrowdStats,
 }
 

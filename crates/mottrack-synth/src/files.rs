@@ -100,7 +100,7 @@ pub fn push_npy_row(d: &Detection, bytes: &mut Vec<u8>) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::visibility::Tlwh;
+    use mottrack_core::geometry::Tlwh;
 
     fn detection() -> Detection {
         let mut feature = [0.0; FEATURE_DIM];

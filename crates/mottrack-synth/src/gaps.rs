@@ -18,7 +18,6 @@ pub const MEMORY_LIMIT: u32 = 60;
 /// One run of missed frames of one identity.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Gap {
-    /// The gt id.
     pub id: u32,
     /// The first missed frame.
     pub first: u32,

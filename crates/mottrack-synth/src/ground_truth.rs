@@ -3,16 +3,15 @@
 //! people), and the static occluders as their own gt rows.
 
 use super::scene::{Kind, Scene};
-use super::visibility::{Tlwh, Visibility, visibility};
+use super::visibility::{Visibility, visibility};
+use mottrack_core::geometry::Tlwh;
 
 /// One gt row (`frame,id,x,y,w,h,conf,class,visibility`), plus what the detector needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GtRow {
     /// The frame (1-based).
     pub frame: u32,
-    /// The gt id.
     pub id: u32,
-    /// The full box.
     pub tlwh: Tlwh,
     /// The conf flag (evaluated or not).
     pub considered: bool,

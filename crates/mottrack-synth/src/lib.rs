@@ -5,25 +5,27 @@
 //! carries distractor classes and zero-marked rows, noisy detections, and Deep SORT `.npy`
 //! features.
 //!
-//! [`scene`] scripts the geometry, [`ground_truth`] and [`visibility`] compute the gt,
-//! [`detector`] and [`appearance`] simulate detections and features from the seed's
-//! [`random`] stream, [`files`] formats them, [`gaps`] measures what the benchmark holds,
-//! [`readme`] describes it. Output for a seed is the same, byte for byte, on every platform.
+//! `scene` scripts the geometry, `ground_truth` and `visibility` compute the gt, `detector`
+//! and `appearance` simulate detections and features from the seed's
+//! [`Random`](mottrack_core::random::Random) stream, `files` formats them, `gaps` measures
+//! what the benchmark holds, `readme` describes it; [`crowd`] makes the crowded sequences.
+//! Output for a seed is the same, byte for byte, on every platform.
 
-pub mod appearance;
+mod appearance;
 pub mod crowd;
-pub mod detector;
-pub mod files;
-pub mod gaps;
-pub mod ground_truth;
+mod detector;
+mod files;
+mod gaps;
+mod ground_truth;
+mod readme;
+mod scene;
+mod visibility;
 
-pub mod readme;
-pub mod scene;
-pub mod visibility;
+pub use gaps::GapCounts;
 
 use mottrack_data::io::atomic::write_atomic;
 use detector::Detection;
-use gaps::{Gap, GapCounts};
+use gaps::Gap;
 use ground_truth::GtRow;
 use mottrack_core::random::Random;
 use scene::Scene;
@@ -36,10 +38,8 @@ pub const MIN_CONFIDENCE: f64 = 0.3;
 
 /// One generated sequence.
 #[derive(Debug, Clone)]
-pub struct SyntheticSequence {
-    /// Its script.
+struct SyntheticSequence {
     pub scene: Scene,
-    /// Its gt rows.
     pub gt: Vec<GtRow>,
     /// Its detections, in file order.
     pub detections: Vec<Detection>,
@@ -50,9 +50,7 @@ pub struct SyntheticSequence {
 /// Numbers that describe one generated sequence.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SequenceStats {
-    /// The sequence name.
     pub name: String,
-    /// Frames.
     pub frames: u32,
     /// Rows of gt.txt (all classes).
     pub gt_rows: usize,
@@ -66,7 +64,6 @@ pub struct SequenceStats {
     pub false_positives: usize,
     /// Detections scored below [`MIN_CONFIDENCE`].
     pub low_scores: usize,
-    /// Gap counts by length class.
     pub gaps: GapCounts,
 }
 
@@ -92,7 +89,7 @@ impl SyntheticSequence {
 }
 
 /// Generates the benchmark for `seed`.
-pub fn generate(seed: u64) -> Vec<SyntheticSequence> {
+fn generate(seed: u64) -> Vec<SyntheticSequence> {
     scene::scenes()
         .into_iter()
         .enumerate()
@@ -107,7 +104,7 @@ pub fn generate(seed: u64) -> Vec<SyntheticSequence> {
 }
 
 /// Every file of the benchmark as (path relative to the output folder, bytes), sorted.
-pub fn benchmark_files(seed: u64, sequences: &[SyntheticSequence]) -> Vec<(PathBuf, Vec<u8>)> {
+fn benchmark_files(seed: u64, sequences: &[SyntheticSequence]) -> Vec<(PathBuf, Vec<u8>)> {
     let mut files = vec![(PathBuf::from("README.md"), readme::readme_text(seed, sequences).into_bytes())];
     for sequence in sequences {
         let name = sequence.scene.name;
@@ -140,7 +137,6 @@ pub enum SynthError {
 /// What [`write_benchmark`] wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Written {
-    /// Per-sequence numbers.
     pub sequences: Vec<SequenceStats>,
     /// Every file written, with its size.
     pub files: Vec<(PathBuf, usize)>,

@@ -5,7 +5,7 @@
 //! image row `y` is `(y - horizon) * height_slope` pixels tall and 0.41 times as wide.
 //! The geometry is fixed; the seed only drives the detector noise and the features.
 
-use super::visibility::Tlwh;
+use mottrack_core::geometry::Tlwh;
 
 /// Width over height of a standing person's box (MOT pedestrians are about 0.41).
 const PERSON_ASPECT: f64 = 0.41;
@@ -71,11 +71,8 @@ pub struct Waypoint {
 /// A person (or person-like distractor) of a scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Actor {
-    /// The gt id.
     pub id: u32,
-    /// What it is.
     pub kind: Kind,
-    /// Its appearance.
     pub look: Look,
     /// Size relative to the perspective height (children < 1).
     pub scale: f64,
@@ -88,30 +85,24 @@ pub struct Actor {
 /// A static rectangle that hides people whose feet are above (farther than) its bottom.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Occluder {
-    /// The gt id.
     pub id: u32,
     /// The MOT17 class id (3 car, 9 occluder).
     pub class: u32,
     /// Where it is.
     pub rect: Tlwh,
-    /// What it is.
     pub name: &'static str,
 }
 
 /// One synthetic sequence's script.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
-    /// The sequence name.
     pub name: &'static str,
     /// One line on what the scene is about.
     pub summary: &'static str,
     /// Number of frames (frames are 1..=frames).
     pub frames: u32,
-    /// Frames per second.
     pub frame_rate: u32,
-    /// Image width.
     pub width: u32,
-    /// Image height.
     pub height: u32,
     /// The image row of the horizon (people there have zero height).
     pub horizon: f64,

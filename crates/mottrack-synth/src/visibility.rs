@@ -2,7 +2,7 @@
 //! covered by any nearer rectangle (occluders, nearer people), computed exactly on the grid
 //! of all rectangle edges.
 
-pub use mottrack_core::geometry::Tlwh;
+use mottrack_core::geometry::Tlwh;
 
 /// The visible part of a box.
 #[derive(Debug, Clone, Copy, PartialEq)]
