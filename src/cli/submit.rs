@@ -4,7 +4,7 @@
 use crate::cli::Common;
 use mottrack_data::mot::Split;
 use mottrack_data::mot::catalog::DataRoot;
-use mottrack_submit::layout::Benchmark;
+use mottrack_data::mot::benchmark::Benchmark;
 use mottrack_submit::{SubmitConfig, pack, tracker_folder};
 use clap::Args;
 use std::path::PathBuf;
@@ -120,7 +120,7 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
         };
         say(format!(
             "  {:<width$} {:>8} rows  {:>5} ids  {frames}",
-            mottrack_submit::layout::entry_name(&sequence.sequence),
+            mottrack_submit::entry_name(&sequence.sequence),
             summary.rows,
             summary.ids
         ));

@@ -2,22 +2,28 @@
 //! in a results folder, validate every one of them before anything is written, and pack
 //! them at the zip root in a deterministic zip, written atomically.
 //!
-//! [`layout`] knows the expected sequences, [`results_file`] validates one file,
-//! [`archive`] makes the deterministic zip bytes; [`pack`] ties them together.
+//! Which sequences a submission holds is [`Benchmark`]'s; [`results_file`] validates one
+//! file, `archive` makes the deterministic zip bytes; [`pack`] ties them together.
 
-pub mod archive;
-pub mod layout;
+mod archive;
 pub mod results_file;
+
+pub use archive::ArchiveError;
 
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::{WriteError, refuse_input, write_output};
 use mottrack_data::io::entry::{Entry, is_hidden};
 use mottrack_data::mot::seqinfo::SeqInfo;
-use layout::{Benchmark, entry_name};
+use mottrack_data::mot::benchmark::Benchmark;
 use results_file::ResultsFileSummary;
 use std::collections::BTreeSet;
 use std::fmt;
 use std::path::{Path, PathBuf};
+
+/// The file name of a sequence's results (`<SEQ>.txt`), in a results folder and at the zip root.
+pub fn entry_name(sequence: &str) -> String {
+    format!("{sequence}.txt")
+}
 
 /// One validated request to pack a submission.
 #[derive(Debug, Clone)]
@@ -32,7 +38,6 @@ pub struct SubmitConfig {
     pub train_results_dir: Option<PathBuf>,
     /// Pack what is there instead of refusing when expected files are missing.
     pub allow_missing: bool,
-    /// The zip to write.
     pub out: PathBuf,
 }
 
@@ -43,7 +48,6 @@ pub struct PackedSequence {
     pub sequence: String,
     /// The file it came from.
     pub source: PathBuf,
-    /// What it holds.
     pub summary: ResultsFileSummary,
     /// The seqLength its frames were checked against, when a seqinfo.ini was found.
     pub sequence_length: Option<u32>,
@@ -59,7 +63,6 @@ pub struct Packed {
     /// Files and folders in the results folders that are not result files (`config.toml`,
     /// hidden and temporary files, ...), each with the reason.
     pub skipped: Vec<(PathBuf, &'static str)>,
-    /// The zip's path.
     pub out: PathBuf,
     /// The zip's size in bytes.
     pub zip_bytes: usize,
@@ -135,7 +138,6 @@ pub enum SubmitError {
         dir.join(&names[0]).display()
     )]
     SeveralTrackers {
-        /// The folder.
         dir: PathBuf,
         /// The tracker folders in it.
         names: Vec<String>,
@@ -143,7 +145,6 @@ pub enum SubmitError {
     /// A results folder could not be listed.
     #[error("cannot read the results folder {}: {reason}", dir.display())]
     Unreadable {
-        /// The folder.
         dir: PathBuf,
         /// The operating system's reason.
         reason: std::io::Error,
@@ -151,14 +152,13 @@ pub enum SubmitError {
     /// No expected result file was found.
     #[error("no {benchmark} result files in {}, nothing to pack", dir.display())]
     NothingToPack {
-        /// The benchmark.
         benchmark: Benchmark,
         /// The results folder.
         dir: PathBuf,
     },
     /// The zip could not be made.
     #[error(transparent)]
-    Archive(#[from] archive::ArchiveError),
+    Archive(#[from] ArchiveError),
     /// The zip could not be written, or would replace one of the files packed.
     #[error(transparent)]
     Write(#[from] WriteError),
@@ -345,7 +345,7 @@ fn unexpected_reason(config: &SubmitConfig, stem: &str) -> String {
     let benchmark = config.benchmark;
     if benchmark.train_sequences().iter().any(|s| s == stem) {
         return match (benchmark, &config.train_results_dir) {
-            (mottrack_data::mot::Benchmark::Mot17, None) => {
+            (mottrack_data::mot::benchmark::Benchmark::Mot17, None) => {
                 format!("{stem} is a {benchmark} train sequence (pass --with-train DIR to include train results)")
             }
             _ => format!("{stem} is a {benchmark} train sequence, not expected in this folder"),
