@@ -213,7 +213,10 @@ pub(crate) const WIDE_COLUMNS: [(&str, &str); 14] = [
 
 /// Rows `(sequence, tracker, metrics, baseline metrics)` in table order: per sequence one
 /// row per tracker, then COMBINED.
-pub(crate) fn table_rows<'a>(evaluation: &'a Evaluation, baseline: &str) -> Vec<(String, &'a str, &'a Metrics, &'a Metrics)> {
+pub(crate) fn table_rows<'a>(
+    evaluation: &'a Evaluation,
+    baseline: &str,
+) -> Vec<(String, &'a str, &'a Metrics, &'a Metrics)> {
     let mut rows = Vec::new();
     let Some(base) = evaluation.trackers.iter().find(|t| t.name == baseline) else { return rows };
     let names: Vec<&str> = base.sequences.iter().map(|s| s.name.as_str()).collect();

@@ -138,9 +138,7 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
                 _ => m.identity.map(|i| i.finalize().idf1),
             };
             values.push(
-                100.0
-                    * value
-                        .ok_or_else(|| ReportError::NotComputed { metric: name, tracker: tracker.to_string() })?,
+                100.0 * value.ok_or_else(|| ReportError::NotComputed { metric: name, tracker: tracker.to_string() })?,
             );
         }
         groups.push((name, values));

@@ -12,11 +12,8 @@ use std::path::Path;
 /// One sequence ready to be tracked and scored many times.
 #[derive(Debug)]
 pub struct TuneSequence {
-    /// Sequence name.
     pub name: String,
-    /// Its detections.
     pub detections: DetectionFile,
-    /// Its ground truth.
     pub gt: GroundTruth,
 }
 

@@ -1,47 +1,102 @@
-//! The one error type of `mottrack tune`'s library side: what went wrong, by kind, with a
-//! message that names the file and line where there is one. `cli` formats it.
+//! The one error type of `mottrack tune`'s library side: what went wrong, by kind, with the
+//! file and line where there is one. `cli` formats it.
 
+use mottrack_core::error::InputError;
+use mottrack_data::io::atomic::WriteError;
 use std::fmt::Display;
 use std::path::{Path, PathBuf};
 
 /// A failed search, by the part that failed.
+///
+/// Wrapped errors are part of the message, never a `source` (the command line prints the
+/// source chain, so they would print twice).
 #[derive(Debug, thiserror::Error)]
 pub enum TuneError {
     /// A file could not be read, created or written.
-    /// The system's error is part of the message, not a `source` (it would print twice).
     #[error("{action} {}: {reason}", .path.display())]
     Io {
         /// What was attempted, e.g. "cannot read search space".
         action: &'static str,
-        /// The file.
         path: PathBuf,
-        /// The system's error.
         reason: std::io::Error,
     },
-    /// The search-space file is invalid (`file:line: what`).
+    /// The search-space file is invalid (or unreadable): its file, line and problem.
     #[error("{0}")]
-    Space(String),
-    /// A config (the base, or one a trial's parameters give) is invalid.
+    Space(InputError),
+    /// A config (the base, or one a trial's parameters give) is invalid; the message holds
+    /// the config reader's own error chain.
     #[error("{0}")]
     Config(String),
-    /// The journal is not a journal of this search, or is damaged.
+    /// The base config a space names is unreadable or invalid: the file (the space file,
+    /// at its `base` line, or the base config file) and the problem.
     #[error("{0}")]
-    Journal(String),
-    /// An objective on the command line is unknown or repeated.
+    BaseConfig(InputError),
+    /// The journal file is unreadable, damaged or not a journal: its file, line and problem.
     #[error("{0}")]
-    Objective(String),
+    Journal(InputError),
+    /// The journal is that of a search with another header.
+    #[error(
+        "{} is the journal of another search (its {differs} differs); choose another --journal or --out, or remove it",
+        .journal.display()
+    )]
+    OtherSearch {
+        journal: PathBuf,
+        /// The header field that differs.
+        differs: String,
+    },
+    /// A journal trial holds other parameters than this search draws for its id.
+    #[error(
+        "{}: trial {trial} has other parameters than this search draws; the journal is not of this search",
+        .journal.display()
+    )]
+    OtherParameters { journal: PathBuf, trial: u64 },
+    /// A journal trial has no value for a parameter of the space.
+    #[error("journal trial {trial} has no value for {param}")]
+    MissingValue { trial: u64, param: String },
+    /// A journal trial's value of a parameter is not a config value.
+    #[error("journal trial {trial}: {param} = {value}: {reason}")]
+    BadValue {
+        trial: u64,
+        param: String,
+        /// The value as the journal holds it (JSON).
+        value: String,
+        reason: String,
+    },
+    /// A journal value lies outside its parameter's range.
+    #[error("a journal value of {param} does not fit its range")]
+    OutOfRange { param: String },
+    /// A journal line could not be encoded.
+    #[error("cannot encode a journal line: {0}")]
+    JournalEncode(serde_json::Error),
+    /// An objective on the command line is not a TrackEval field.
+    #[error(
+        "unknown objective {objective:?}: use TrackEval field names, e.g. HOTA, IDF1, MOTA, AssA, -IDSW (known: {})",
+        .known.join(", ")
+    )]
+    UnknownObjective {
+        /// As given (with its `-`).
+        objective: String,
+        /// The valid field names.
+        known: Vec<String>,
+    },
+    /// An objective is given twice.
+    #[error("objective {field} is given twice")]
+    RepeatedObjective { field: String },
     /// The tuning sequences could not be read: one message per file.
     #[error("{}", .0.join("\nerror: "))]
     Data(Vec<String>),
-    /// Tracking or scoring a trial failed.
-    #[error("{0}")]
-    Trial(String),
+    /// Tracking or scoring a trial's config on a sequence failed.
+    #[error("{config} / {sequence}: {reason}")]
+    Trial { config: String, sequence: String, reason: String },
     /// An output file (`best.toml`, `trials.csv`, ...) could not be written.
-    #[error("{0}")]
-    Output(String),
-    /// The sampler refused a range or a value.
-    #[error("{0}")]
-    Sampler(String),
+    #[error("{0:#}")]
+    Output(WriteError),
+    /// The TPE sampler refused a parameter's range.
+    #[error("tpe range: {0:?}")]
+    TpeRange(tpe::range::RangeError),
+    /// The TPE sampler refused a journal value.
+    #[error("tpe: {0:?}")]
+    TpeTell(tpe::TellError),
 }
 
 impl TuneError {
@@ -59,14 +114,6 @@ impl TuneError {
 /// `Result` with [`TuneError`].
 pub type Result<T, E = TuneError> = std::result::Result<T, E>;
 
-/// Returns early with `TuneError::$kind(format!(...))`.
-macro_rules! fail {
-    ($kind:ident, $($arg:tt)*) => {
-        return Err($crate::error::TuneError::$kind(format!($($arg)*)))
-    };
-}
-pub(crate) use fail;
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -82,20 +129,24 @@ mod tests {
     #[test]
     fn each_failure_has_its_kind() {
         let known = vec!["HOTA".to_string()];
-        assert!(matches!(crate::objective::parse_objectives("HOTTA", &known), Err(TuneError::Objective(_))));
+        assert!(matches!(crate::objective::parse_objectives("HOTTA", &known), Err(TuneError::UnknownObjective { .. })));
         let space = crate::space::Space::parse("base = 3\n", "s.toml", Path::new("."));
-        assert!(matches!(&space, Err(TuneError::Space(m)) if m.starts_with("s.toml:1: base must be a string")));
+        assert!(
+            matches!(&space, Err(TuneError::Space(e)) if e.to_string().starts_with("s.toml:1: base must be a string"))
+        );
         let missing = crate::space::Space::read(Path::new("/nonexistent/space.toml"));
-        assert!(matches!(&missing, Err(TuneError::Space(m)) if m.contains("cannot read search space")));
+        assert!(matches!(&missing, Err(TuneError::Space(e)) if e.to_string().contains("cannot read search space")));
         let zeros = std::env::temp_dir().join(format!("mottrack-space-{}.toml", std::process::id()));
         std::fs::write(&zeros, vec![0u8; 4096]).unwrap();
         let binary = crate::space::Space::read(&zeros);
         std::fs::remove_file(&zeros).unwrap();
-        assert!(matches!(&binary, Err(TuneError::Space(m)) if m.contains(":1: binary data")), "{binary:?}");
+        assert!(matches!(&binary, Err(TuneError::Space(e)) if e.to_string().contains(":1: binary data")), "{binary:?}");
         let journal = std::env::temp_dir().join(format!("mottrack-journal-{}.jsonl", std::process::id()));
         std::fs::write(&journal, "not json\n").unwrap();
         let read = crate::journal::read(&journal);
         std::fs::remove_file(&journal).unwrap();
-        assert!(matches!(&read, Err(TuneError::Journal(m)) if m.contains(":1: not a mottrack tune journal")));
+        assert!(
+            matches!(&read, Err(TuneError::Journal(e)) if e.to_string().contains(":1: not a mottrack tune journal"))
+        );
     }
 }

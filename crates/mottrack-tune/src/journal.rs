@@ -5,7 +5,8 @@
 //! cut off before new lines are appended. A journal of another search (space, base config,
 //! sampler, seed, sequences, objectives or shard) is refused.
 
-use crate::error::{Result, TuneError, fail};
+use crate::error::{Result, TuneError};
+use mottrack_core::error::InputError;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -15,7 +16,7 @@ use std::path::{Path, PathBuf};
 pub type Fields = serde_json::Map<String, serde_json::Value>;
 
 /// Format version of the header.
-pub const VERSION: u32 = 1;
+pub(crate) const VERSION: u32 = 1;
 
 /// Metrics of one configuration: COMBINED and per sequence.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -39,7 +40,6 @@ pub struct Header {
     pub base_config: String,
     /// `grid`, `random` or `tpe`.
     pub sampler: String,
-    /// The seed.
     pub seed: u64,
     /// The tpe batch size.
     pub tpe_batch: u64,
@@ -90,7 +90,6 @@ pub struct TrialRecord {
     pub trial: u64,
     /// Dotted path to value.
     pub params: serde_json::Map<String, serde_json::Value>,
-    /// Its scores.
     #[serde(flatten)]
     pub scores: Scores,
 }
@@ -103,7 +102,6 @@ struct HeaderLine {
 /// The contents of a journal file.
 #[derive(Debug, Clone)]
 pub struct Contents {
-    /// The header.
     pub header: Header,
     /// Finished trials, by id.
     pub records: BTreeMap<u64, TrialRecord>,
@@ -125,12 +123,13 @@ pub fn read(path: &Path) -> Result<Option<Contents>> {
     let complete_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     // The text readers' rules apply to the complete lines; a torn last line (a run killed
     // mid-write, often padded with NUL bytes after a power loss) is cut, not refused.
-    mottrack_data::mot::text::check(path, &bytes[..complete_len]).map_err(|e| TuneError::Journal(e.to_string()))?;
+    mottrack_data::mot::text::check(path, &bytes[..complete_len]).map_err(TuneError::Journal)?;
     let torn = complete_len < bytes.len();
     let not_a_journal = |line: usize, why: &dyn std::fmt::Display| {
-        TuneError::Journal(format!(
-            "{}:{line}: not a mottrack tune journal ({why}); choose another --journal or delete the file",
-            path.display()
+        TuneError::Journal(InputError::line(
+            path,
+            line,
+            format!("not a mottrack tune journal ({why}); choose another --journal or delete the file"),
         ))
     };
     if complete_len == 0 {
@@ -152,16 +151,14 @@ pub fn read(path: &Path) -> Result<Option<Contents>> {
     let mut records = BTreeMap::new();
     for (index, line) in lines {
         let record: TrialRecord = serde_json::from_str(line)
-            .map_err(|e| TuneError::Journal(format!("{}:{}: not a trial record: {e}", path.display(), index + 1)))?;
+            .map_err(|e| TuneError::Journal(InputError::line(path, index + 1, format!("not a trial record: {e}"))))?;
         if let Some(previous) = records.get(&record.trial) {
             if previous != &record {
-                fail!(
-                    Journal,
-                    "{}:{}: trial {} appears twice with different contents",
-                    path.display(),
+                return Err(TuneError::Journal(InputError::line(
+                    path,
                     index + 1,
-                    record.trial
-                );
+                    format!("trial {} appears twice with different contents", record.trial),
+                )));
             }
             continue;
         }
@@ -174,9 +171,9 @@ pub fn read(path: &Path) -> Result<Option<Contents>> {
 /// [`mottrack_data::mot::text::MAX_LINE_BYTES`] (an endless line, `/dev/zero`) fails at once.
 fn read_bounded(path: &Path) -> Result<Vec<u8>> {
     use std::io::Read;
-    let io = |e: std::io::Error| TuneError::Journal(format!("{}: cannot read journal: {e}", path.display()));
+    let io = |e: std::io::Error| TuneError::Journal(InputError::file(path, format!("cannot read journal: {e}")));
     if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
-        fail!(Journal, "{}: cannot read journal: is a folder, not a file", path.display());
+        return Err(TuneError::Journal(InputError::file(path, "cannot read journal: is a folder, not a file")));
     }
     let mut file = std::fs::File::open(path).map_err(io)?;
     let mut bytes = Vec::new();
@@ -193,39 +190,40 @@ fn read_bounded(path: &Path) -> Result<Vec<u8>> {
             line_start = from + last + 1;
         }
         if bytes.len() - line_start > mottrack_data::mot::text::MAX_LINE_BYTES {
-            fail!(
-                Journal,
-                "{}:{}: a line longer than {} bytes: not a mottrack tune journal",
-                path.display(),
+            return Err(TuneError::Journal(InputError::line(
+                path,
                 mottrack_data::mot::text::line_of(&bytes, line_start),
-                mottrack_data::mot::text::MAX_LINE_BYTES
-            );
+                format!(
+                    "a line longer than {} bytes: not a mottrack tune journal",
+                    mottrack_data::mot::text::MAX_LINE_BYTES
+                ),
+            )));
         }
     }
 }
 
 /// An open journal that trial lines are appended to.
 #[derive(Debug)]
-pub struct Writer {
+pub(crate) struct Writer {
     file: std::fs::File,
     path: PathBuf,
 }
 
 impl Writer {
     /// Creates (or replaces) a journal with `header`.
-    pub fn create(path: &Path, header: &Header) -> Result<Self> {
+    pub(crate) fn create(path: &Path, header: &Header) -> Result<Self> {
         if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(dir).map_err(TuneError::io("cannot create", dir))?;
         }
         let file = std::fs::File::create(path).map_err(TuneError::io("cannot create journal", path))?;
         let mut writer = Self { file, path: path.to_path_buf() };
-        let line = serde_json::to_string(&HeaderLine { header: header.clone() }).map_err(journal_json)?;
+        let line = serde_json::to_string(&HeaderLine { header: header.clone() }).map_err(TuneError::JournalEncode)?;
         writer.write_line(&line)?;
         Ok(writer)
     }
 
     /// Opens an existing journal for appending after its complete lines (a torn tail is cut).
-    pub fn append(path: &Path, complete_len: u64) -> Result<Self> {
+    pub(crate) fn append(path: &Path, complete_len: u64) -> Result<Self> {
         let file =
             std::fs::OpenOptions::new().write(true).open(path).map_err(TuneError::io("cannot open journal", path))?;
         file.set_len(complete_len).map_err(TuneError::io("cannot cut the torn line of", path))?;
@@ -236,8 +234,8 @@ impl Writer {
     }
 
     /// Appends one trial.
-    pub fn record(&mut self, record: &TrialRecord) -> Result<()> {
-        let line = serde_json::to_string(record).map_err(journal_json)?;
+    pub(crate) fn record(&mut self, record: &TrialRecord) -> Result<()> {
+        let line = serde_json::to_string(record).map_err(TuneError::JournalEncode)?;
         self.write_line(&line)
     }
 
@@ -250,8 +248,4 @@ impl Writer {
             .and_then(|()| self.file.flush())
             .map_err(TuneError::io("cannot write journal", &self.path))
     }
-}
-
-fn journal_json(e: serde_json::Error) -> TuneError {
-    TuneError::Journal(format!("cannot encode a journal line: {e}"))
 }

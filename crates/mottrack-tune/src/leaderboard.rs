@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
 /// Main metrics shown beside the objectives.
-pub const MAIN_METRICS: [&str; 4] = ["HOTA", "MOTA", "IDF1", "IDSW"];
+pub(crate) const MAIN_METRICS: [&str; 4] = ["HOTA", "MOTA", "IDF1", "IDSW"];
 
 /// The trials in rank order, and which of them form the front (the best one for a single
 /// objective).
@@ -64,15 +64,12 @@ pub fn rank(records: &[TrialRecord], objectives: &[Objective], sequence: Option<
 /// What a leaderboard shows.
 #[derive(Debug, Clone)]
 pub struct Board<'a> {
-    /// The search.
     pub header: &'a Header,
     /// Parameter paths, in space order.
     pub params: Vec<String>,
-    /// The objectives.
     pub objectives: &'a [Objective],
     /// Every finished trial.
     pub records: &'a [TrialRecord],
-    /// Their ranking.
     pub ranking: &'a Ranking,
     /// Rows to show (0: all).
     pub top: usize,
@@ -133,7 +130,6 @@ impl Board<'_> {
         columns
     }
 
-    /// Renders the leaderboard.
     pub fn render(&self, format: Format) -> String {
         let rows = self.rows();
         let columns = self.columns();
@@ -276,7 +272,12 @@ fn csv_cell(text: &str) -> String {
 
 /// `trials.csv`: every trial in id order with its parameters, then every COMBINED field,
 /// then the objectives per sequence (`SEQ/FIELD`), raw values.
-pub fn trials_csv(header: &Header, params: &[String], objectives: &[Objective], records: &[TrialRecord]) -> String {
+pub(crate) fn trials_csv(
+    header: &Header,
+    params: &[String],
+    objectives: &[Objective],
+    records: &[TrialRecord],
+) -> String {
     let fields: Vec<&String> = header.base_scores.combined.keys().collect();
     let mut head: Vec<String> = vec!["trial".into()];
     head.extend(params.iter().cloned());

@@ -1,23 +1,25 @@
 //! `mottrack tune`: parameter search over sequences.
 //!
 //! A [`space::Space`] names a base config and ranges for some of its keys; a sampler
-//! ([`sampler`]: grid, random, or [`tpe`]) decides each trial's parameters; every trial tracks
+//! ([`sampler`]: grid, random, or TPE) decides each trial's parameters; every trial tracks
 //! every tuning sequence ([`data`], read once) and scores it in memory with the TrackEval-exact
 //! evaluator ([`trial`]); [`search`] runs all (trial, sequence) jobs in one rayon pool and
 //! appends each finished trial to the [`journal`], which makes searches resumable, shardable
 //! (`--shard I/N`) and mergeable. [`objective`]s are fields of the COMBINED result; several
-//! give a [`pareto`] front. [`leaderboard`] ranks and prints; [`outputs`] writes `best.toml`
-//! (or the front's configs) and `trials.csv`. Every failure is a [`error::TuneError`].
+//! give a Pareto front. [`leaderboard`] ranks and prints; [`outputs`] writes `best.toml`
+//! (or the front's configs) and `trials.csv`. Every failure is a [`TuneError`].
 
 pub mod data;
-pub mod error;
+mod error;
 pub mod journal;
 pub mod leaderboard;
 pub mod objective;
 pub mod outputs;
-pub mod pareto;
+mod pareto;
 pub mod sampler;
 pub mod search;
 pub mod space;
-pub mod tpe;
+mod tpe;
 pub mod trial;
+
+pub use error::TuneError;

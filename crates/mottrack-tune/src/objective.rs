@@ -1,7 +1,7 @@
 //! Objectives: TrackEval field names (`HOTA`, `IDF1`, `MOTA`, ...) of the COMBINED result,
 //! maximised, or minimised with a leading `-` (`-IDSW`).
 
-use crate::error::{Result, fail};
+use crate::error::{Result, TuneError};
 
 /// One objective.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -39,14 +39,10 @@ pub fn parse_objectives(text: &str, known: &[String]) -> Result<Vec<Objective>> 
             None => (part, false),
         };
         if !known.iter().any(|k| k == field) {
-            fail!(
-                Objective,
-                "unknown objective {part:?}: use TrackEval field names, e.g. HOTA, IDF1, MOTA, AssA, -IDSW (known: {})",
-                known.join(", ")
-            );
+            return Err(TuneError::UnknownObjective { objective: part.to_string(), known: known.to_vec() });
         }
         if out.iter().any(|o| o.field == field) {
-            fail!(Objective, "objective {field} is given twice");
+            return Err(TuneError::RepeatedObjective { field: field.to_string() });
         }
         out.push(Objective { field: field.to_string(), minimise });
     }

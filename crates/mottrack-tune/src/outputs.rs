@@ -14,7 +14,7 @@ use crate::trial::value;
 use std::path::{Path, PathBuf};
 
 /// The config file of a trial, with comments naming the search and the scores.
-pub fn trial_config(
+pub(crate) fn trial_config(
     space: &Space,
     header: &Header,
     objectives: &[Objective],
@@ -62,7 +62,7 @@ pub fn write(
 ) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let mut put = |path: PathBuf, text: String| -> Result<()> {
-        write_atomic(&path, text.as_bytes()).map_err(|e| TuneError::Output(format!("{e:#}")))?;
+        write_atomic(&path, text.as_bytes()).map_err(TuneError::Output)?;
         written.push(path);
         Ok(())
     };

@@ -50,7 +50,7 @@ pub fn random_values(space: &Space, seed: u64, trial: u64) -> Vec<toml::Value> {
 }
 
 /// One uniform (or log-uniform) draw from a range.
-pub fn draw(kind: &ParamKind, random: &mut Random) -> toml::Value {
+pub(crate) fn draw(kind: &ParamKind, random: &mut Random) -> toml::Value {
     match kind {
         ParamKind::Int { low, high, log: true, .. } => {
             let (a, b) = ((*low as f64).ln(), (*high as f64 + 1.0).ln());

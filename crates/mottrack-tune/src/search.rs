@@ -6,7 +6,7 @@ use mottrack_eval::Metrics;
 use mottrack_eval::data::Workspace;
 use mottrack_track::config::TrackerConfig;
 use crate::data::TuneSequence;
-use crate::error::{Result, TuneError, fail};
+use crate::error::{Result, TuneError};
 use crate::journal::{self, Header, Scores, TrialRecord, Writer};
 use crate::objective::{Objective, parse_objectives};
 use crate::sampler::{SamplerKind, grid_values, random_values};
@@ -23,11 +23,9 @@ pub const DEFAULT_TRIALS: u64 = 50;
 /// How to search.
 #[derive(Debug, Clone)]
 pub struct Settings {
-    /// The sampler.
     pub sampler: SamplerKind,
     /// Trials of the whole search (all shards); `None`: the whole grid, or [`DEFAULT_TRIALS`].
     pub trials: Option<u64>,
-    /// The seed.
     pub seed: u64,
     /// Trials per tpe batch (part of the search's identity: it changes what tpe draws).
     pub tpe_batch: u64,
@@ -35,7 +33,6 @@ pub struct Settings {
     pub objectives: String,
     /// This process's shard `(index, count)`.
     pub shard: (u64, u64),
-    /// The journal file.
     pub journal: PathBuf,
 }
 
@@ -44,7 +41,6 @@ pub struct Settings {
 pub struct Outcome {
     /// The journal's header.
     pub header: Header,
-    /// The objectives.
     pub objectives: Vec<Objective>,
     /// Every finished trial of the journal, by id.
     pub records: Vec<TrialRecord>,
@@ -70,11 +66,15 @@ pub fn record_values(space: &Space, record: &TrialRecord) -> Result<Vec<toml::Va
         .params
         .iter()
         .map(|param| {
-            let value = record.params.get(&param.path).ok_or_else(|| {
-                TuneError::Journal(format!("journal trial {} has no value for {}", record.trial, param.path))
-            })?;
-            serde_json::from_value::<toml::Value>(value.clone()).map_err(|e| {
-                TuneError::Journal(format!("journal trial {}: {} = {value}: {e}", record.trial, param.path))
+            let value = record
+                .params
+                .get(&param.path)
+                .ok_or_else(|| TuneError::MissingValue { trial: record.trial, param: param.path.clone() })?;
+            serde_json::from_value::<toml::Value>(value.clone()).map_err(|e| TuneError::BadValue {
+                trial: record.trial,
+                param: param.path.clone(),
+                value: value.to_string(),
+                reason: e.to_string(),
             })
         })
         .collect()
@@ -123,11 +123,7 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
     let (writer, mut records, torn) = match journal::read(&settings.journal)? {
         Some(contents) => {
             if let Some(what) = contents.header.difference(&header, false) {
-                fail!(
-                    Journal,
-                    "{} is the journal of another search (its {what} differs); choose another --journal or --out, or remove it",
-                    settings.journal.display()
-                );
+                return Err(TuneError::OtherSearch { journal: settings.journal.clone(), differs: what.to_string() });
             }
             (Writer::append(&settings.journal, contents.complete_len)?, contents.records, contents.torn)
         }
@@ -153,11 +149,7 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
         for (id, values) in batch {
             if let Some(record) = records.get(&id) {
                 if record_values(space, record)? != values {
-                    fail!(
-                        Journal,
-                        "{}: trial {id} has other parameters than this search draws; the journal is not of this search",
-                        settings.journal.display()
-                    );
+                    return Err(TuneError::OtherParameters { journal: settings.journal.clone(), trial: id });
                 }
                 continue;
             }

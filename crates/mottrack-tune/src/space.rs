@@ -17,7 +17,8 @@
 //! an error naming the space file's line before any trial runs.
 
 use mottrack_track::config::{BUILT_IN, TrackerConfig};
-use crate::error::{Result, TuneError, fail};
+use crate::error::{Result, TuneError};
+use mottrack_core::error::InputError;
 use std::path::{Path, PathBuf};
 
 /// One tunable key.
@@ -27,7 +28,6 @@ pub struct Param {
     pub path: String,
     /// 1-based line of the space file where the range is given.
     pub line: usize,
-    /// The range.
     pub kind: ParamKind,
 }
 
@@ -36,7 +36,6 @@ pub struct Param {
 pub enum ParamKind {
     /// Integers `low, low + step, ...` up to `high` (inclusive); `log` samples log-uniformly.
     Int {
-        /// Lowest value.
         low: i64,
         /// Highest value (inclusive).
         high: i64,
@@ -49,9 +48,7 @@ pub enum ParamKind {
     },
     /// Reals in `[low, high]`; `log` samples log-uniformly.
     Float {
-        /// Lower end.
         low: f64,
-        /// Upper end.
         high: f64,
         /// Log-uniform sampling.
         log: bool,
@@ -71,7 +68,7 @@ impl ParamKind {
     }
 
     /// The `index`-th value of an int range or a choice (`index < count`).
-    pub fn value_at(&self, index: u64) -> toml::Value {
+    pub(crate) fn value_at(&self, index: u64) -> toml::Value {
         match self {
             Self::Int { low, step, .. } => toml::Value::Integer(low + index as i64 * step),
             Self::Float { low, .. } => toml::Value::Float(*low),
@@ -85,11 +82,9 @@ impl ParamKind {
 pub struct Space {
     /// Where the space was read from (for messages).
     pub origin: String,
-    /// The space file's text.
     pub text: String,
     /// What `base` said (a variant name or a path as written).
     pub base: String,
-    /// The base config's text.
     pub base_text: String,
     /// The base config's `name`.
     pub base_name: String,
@@ -106,7 +101,7 @@ impl Space {
     /// Reads a space file; a relative config-file `base` is resolved beside it.
     pub fn read(path: &Path) -> Result<Self> {
         let text = mottrack_data::mot::text::read_string(path, |e| format!("cannot read search space: {e}"))
-            .map_err(|e| TuneError::Space(e.to_string()))?;
+            .map_err(TuneError::Space)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self::parse(&text, &path.display().to_string(), &dir)
     }
@@ -123,7 +118,7 @@ impl Space {
             |offset: usize| text.as_bytes()[..offset.min(text.len())].iter().filter(|&&b| b == b'\n').count() + 1;
         let syntax = |e: toml::de::Error| {
             let line = e.span().map_or(1, |span| line_of(span.start));
-            TuneError::Space(format!("{origin}:{line}: {}", one_line(e.message())))
+            space_error(origin, line, one_line(e.message()))
         };
         let table: toml::Table = toml::from_str(text).map_err(syntax)?;
         let spans = toml::de::DeTable::parse(text).map_err(syntax)?;
@@ -133,16 +128,22 @@ impl Space {
 
         let base = match table.get("base") {
             Some(toml::Value::String(base)) => base.clone(),
-            Some(other) => fail!(
-                Space,
-                "{origin}:{}: base must be a string (a built-in variant or a config file), found {other}",
-                line("base")
-            ),
-            None => fail!(
-                Space,
-                "{origin}: no `base = ...` line: name the config to tune, a built-in variant ({}) or a config file",
-                built_in_names()
-            ),
+            Some(other) => {
+                return Err(space_error(
+                    origin,
+                    line("base"),
+                    format!("base must be a string (a built-in variant or a config file), found {other}"),
+                ));
+            }
+            None => {
+                return Err(space_file_error(
+                    origin,
+                    format!(
+                        "no `base = ...` line: name the config to tune, a built-in variant ({}) or a config file",
+                        built_in_names()
+                    ),
+                ));
+            }
         };
         let (base_text, base_origin) = if let Some(text) = base_text {
             (text.to_string(), format!("the base config {base} stored in the journal"))
@@ -151,20 +152,27 @@ impl Space {
         } else {
             let file = if Path::new(&base).is_absolute() { PathBuf::from(&base) } else { dir.join(&base) };
             if !file.is_file() {
-                fail!(
-                    Space,
-                    "{origin}:{}: base {base:?} is neither a built-in variant ({}) nor a config file ({} does not exist)",
+                return Err(space_error(
+                    origin,
                     line("base"),
-                    built_in_names(),
-                    file.display()
-                );
+                    format!(
+                        "base {base:?} is neither a built-in variant ({}) nor a config file ({} does not exist)",
+                        built_in_names(),
+                        file.display()
+                    ),
+                ));
             }
             let text = mottrack_data::mot::text::read_string(&file, |e| format!("cannot read base config: {e}"))
-                .map_err(|e| TuneError::Config(e.to_string()))?;
+                .map_err(TuneError::BaseConfig)?;
             (text, file.display().to_string())
         };
-        let base_config = TrackerConfig::from_toml(&base_text, &base_origin)
-            .map_err(|e| TuneError::Config(format!("{origin}:{}: the base config is invalid: {e:#}", line("base"))))?;
+        let base_config = TrackerConfig::from_toml(&base_text, &base_origin).map_err(|e| {
+            TuneError::BaseConfig(InputError::line(
+                Path::new(origin),
+                line("base"),
+                format!("the base config is invalid: {e:#}"),
+            ))
+        })?;
         let base_table: toml::Table =
             toml::from_str(&base_text).map_err(|e| TuneError::Config(format!("{base_origin}: {e}")))?;
 
@@ -176,7 +184,10 @@ impl Space {
             collect_params(key, value, &line, origin, &mut params)?;
         }
         if params.is_empty() {
-            fail!(Space, "{origin}: no parameters: add ranges such as `lifecycle.max_age = {{ int = [10, 120] }}`");
+            return Err(space_file_error(
+                origin,
+                format!("no parameters: add ranges such as `lifecycle.max_age = {{ int = [10, 120] }}`"),
+            ));
         }
         params.sort_by(|a, b| a.path.cmp(&b.path));
         let space = Self {
@@ -197,29 +208,27 @@ impl Space {
     /// Checks that `param`'s path exists in the base config with a value of its type, and that
     /// each end of its range (each choice) gives a valid config.
     fn check_param(&self, param: &Param) -> Result<()> {
-        let at = format!("{}:{}", self.origin, param.line);
-        let existing = lookup(&self.base_table, &param.path).map_err(|e| TuneError::Space(format!("{at}: {e}")))?;
+        let bad = |message: String| space_error(&self.origin, param.line, message);
+        let existing = lookup(&self.base_table, &param.path).map_err(|e| bad(e.to_string()))?;
         let probes: Vec<toml::Value> = match &param.kind {
             ParamKind::Int { low, high, step, .. } => {
                 if !existing.is_integer() {
-                    fail!(
-                        Space,
-                        "{at}: {} is {} in the base config, not an integer: an int range does not fit",
+                    return Err(bad(format!(
+                        "{} is {} in the base config, not an integer: an int range does not fit",
                         param.path,
                         describe(existing)
-                    );
+                    )));
                 }
                 let last = low + (high - low) / step * step;
                 vec![toml::Value::Integer(*low), toml::Value::Integer(last)]
             }
             ParamKind::Float { low, high, .. } => {
                 if !existing.is_float() {
-                    fail!(
-                        Space,
-                        "{at}: {} is {} in the base config, not a float: a float range does not fit",
+                    return Err(bad(format!(
+                        "{} is {} in the base config, not a float: a float range does not fit",
                         param.path,
                         describe(existing)
-                    );
+                    )));
                 }
                 vec![toml::Value::Float(*low), toml::Value::Float(*high)]
             }
@@ -229,10 +238,9 @@ impl Space {
         };
         for probe in probes {
             let mut table = self.base_table.clone();
-            set(&mut table, &param.path, probe.clone()).map_err(|e| TuneError::Space(format!("{at}: {e}")))?;
-            to_config(table).map_err(|e| {
-                TuneError::Space(format!("{at}: {} = {probe} does not give a valid config: {e:#}", param.path))
-            })?;
+            set(&mut table, &param.path, probe.clone()).map_err(|e| bad(e.to_string()))?;
+            to_config(table)
+                .map_err(|e| bad(format!("{} = {probe} does not give a valid config: {e:#}", param.path)))?;
         }
         Ok(())
     }
@@ -255,25 +263,31 @@ impl Space {
         let mut size: u64 = 1;
         for param in &self.params {
             match &param.kind {
-                ParamKind::Int { stepped: false, .. } => fail!(
-                    Space,
-                    "{}:{}: a grid search needs `step` on int ranges ({}), e.g. {{ int = [10, 120], step = 10 }}",
-                    self.origin,
-                    param.line,
-                    param.path
-                ),
-                ParamKind::Float { .. } => fail!(
-                    Space,
-                    "{}:{}: a grid search cannot search the float range of {}; use a choice, or --sampler random or tpe",
-                    self.origin,
-                    param.line,
-                    param.path
-                ),
+                ParamKind::Int { stepped: false, .. } => {
+                    return Err(space_error(
+                        &self.origin,
+                        param.line,
+                        format!(
+                            "a grid search needs `step` on int ranges ({}), e.g. {{ int = [10, 120], step = 10 }}",
+                            param.path
+                        ),
+                    ));
+                }
+                ParamKind::Float { .. } => {
+                    return Err(space_error(
+                        &self.origin,
+                        param.line,
+                        format!(
+                            "a grid search cannot search the float range of {}; use a choice, or --sampler random or tpe",
+                            param.path
+                        ),
+                    ));
+                }
                 kind => {
                     let count = kind.count().unwrap_or(1);
                     size = size
                         .checked_mul(count)
-                        .ok_or_else(|| TuneError::Space(format!("{}: the grid is too large", self.origin)))?;
+                        .ok_or_else(|| space_file_error(&self.origin, "the grid is too large".to_string()))?;
                 }
             }
         }
@@ -287,7 +301,7 @@ pub fn config_text(config: &TrackerConfig) -> Result<String> {
         toml::to_string(config).map_err(|e| TuneError::Config(format!("cannot write the config as TOML: {e}")))?;
     let back = TrackerConfig::from_toml(&text, "the written config").map_err(TuneError::config)?;
     if &back != config {
-        fail!(Config, "the config does not read back from its TOML text unchanged");
+        return Err(TuneError::Config("the config does not read back from its TOML text unchanged".to_string()));
     }
     Ok(text)
 }
@@ -298,6 +312,16 @@ fn to_config(table: toml::Table) -> Result<TrackerConfig> {
         .map_err(|e: toml::de::Error| TuneError::Config(one_line(&e.to_string())))?;
     config.validate().map_err(TuneError::config)?;
     Ok(config)
+}
+
+/// A [`TuneError::Space`] on line `line` of the space file `origin`.
+fn space_error(origin: &str, line: usize, message: impl Into<String>) -> TuneError {
+    TuneError::Space(InputError::line(Path::new(origin), line, message))
+}
+
+/// A [`TuneError::Space`] about the space file `origin` as a whole.
+fn space_file_error(origin: &str, message: impl Into<String>) -> TuneError {
+    TuneError::Space(InputError::file(Path::new(origin), message))
 }
 
 fn built_in_names() -> String {
@@ -345,17 +369,16 @@ fn collect_params(
     origin: &str,
     out: &mut Vec<Param>,
 ) -> Result<()> {
-    let at = format!("{origin}:{}", line(path));
+    let bad = |message: String| space_error(origin, line(path), message);
     let toml::Value::Table(table) = value else {
-        fail!(
-            Space,
-            "{at}: {path} = {value}: expected a range such as {{ int = [10, 120] }}, {{ float = [0.05, 0.5] }} or {{ choice = [\"iou\", \"dice\"] }}"
-        );
+        return Err(bad(format!(
+            "{path} = {value}: expected a range such as {{ int = [10, 120] }}, {{ float = [0.05, 0.5] }} or {{ choice = [\"iou\", \"dice\"] }}"
+        )));
     };
     let is_range = ["int", "float", "choice"].iter().any(|k| table.contains_key(*k));
     if !is_range {
         if table.is_empty() {
-            fail!(Space, "{at}: {path} is empty: expected a range such as {{ int = [10, 120] }}");
+            return Err(bad(format!("{path} is empty: expected a range such as {{ int = [10, 120] }}")));
         }
         for (key, inner) in table {
             collect_params(&format!("{path}.{key}"), inner, line, origin, out)?;
@@ -363,76 +386,81 @@ fn collect_params(
         return Ok(());
     }
     if let Some(unknown) = table.keys().find(|k| !SPEC_FIELDS.contains(&k.as_str())) {
-        fail!(Space, "{at}: unknown field `{unknown}` in the range of {path} (expected {})", SPEC_FIELDS.join(", "));
+        return Err(bad(format!(
+            "unknown field `{unknown}` in the range of {path} (expected {})",
+            SPEC_FIELDS.join(", ")
+        )));
     }
     let kinds: Vec<&str> = ["int", "float", "choice"].into_iter().filter(|k| table.contains_key(*k)).collect();
     if kinds.len() > 1 {
-        fail!(Space, "{at}: the range of {path} has both {} and {}: give one", kinds[0], kinds[1]);
+        return Err(bad(format!("the range of {path} has both {} and {}: give one", kinds[0], kinds[1])));
     }
     let log = match table.get("log") {
         None => false,
         Some(toml::Value::Boolean(b)) => *b,
-        Some(other) => fail!(Space, "{at}: log must be true or false, found {other}"),
+        Some(other) => return Err(bad(format!("log must be true or false, found {other}"))),
     };
     let step = match table.get("step") {
         None => None,
         Some(toml::Value::Integer(s)) if *s >= 1 => Some(*s),
-        Some(other) => fail!(Space, "{at}: step must be an integer of at least 1, found {other}"),
+        Some(other) => return Err(bad(format!("step must be an integer of at least 1, found {other}"))),
     };
     let kind = match kinds[0] {
         "int" => {
-            let [low, high] = pair(table, "int", &at)?;
+            let [low, high] = pair(table, "int", &bad)?;
             let (Some(low), Some(high)) = (low.as_integer(), high.as_integer()) else {
-                fail!(Space, "{at}: int = [{low}, {high}]: both ends must be integers");
+                return Err(bad(format!("int = [{low}, {high}]: both ends must be integers")));
             };
             if low > high {
-                fail!(Space, "{at}: int = [{low}, {high}] is an empty range (low > high)");
+                return Err(bad(format!("int = [{low}, {high}] is an empty range (low > high)")));
             }
             if log && low < 1 {
-                fail!(Space, "{at}: a log range needs a low end of at least 1, found {low}");
+                return Err(bad(format!("a log range needs a low end of at least 1, found {low}")));
             }
             if log && step.is_some() {
-                fail!(Space, "{at}: give either log or step, not both");
+                return Err(bad("give either log or step, not both".to_string()));
             }
             ParamKind::Int { low, high, step: step.unwrap_or(1), stepped: step.is_some(), log }
         }
         "float" => {
-            let [low, high] = pair(table, "float", &at)?;
+            let [low, high] = pair(table, "float", &bad)?;
             let number = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
             let (Some(low), Some(high)) = (number(&low), number(&high)) else {
-                fail!(Space, "{at}: float = [{low}, {high}]: both ends must be numbers");
+                return Err(bad(format!("float = [{low}, {high}]: both ends must be numbers")));
             };
             if !low.is_finite() || !high.is_finite() {
-                fail!(Space, "{at}: float = [{low}, {high}]: both ends must be finite");
+                return Err(bad(format!("float = [{low}, {high}]: both ends must be finite")));
             }
             if low >= high {
-                fail!(Space, "{at}: float = [{low}, {high}] is an empty range (low >= high)");
+                return Err(bad(format!("float = [{low}, {high}] is an empty range (low >= high)")));
             }
             if log && low <= 0.0 {
-                fail!(Space, "{at}: a log range needs a positive low end, found {low}");
+                return Err(bad(format!("a log range needs a positive low end, found {low}")));
             }
             if step.is_some() {
-                fail!(Space, "{at}: step applies to int ranges only");
+                return Err(bad("step applies to int ranges only".to_string()));
             }
             ParamKind::Float { low, high, log }
         }
         _ => {
             let Some(toml::Value::Array(values)) = table.get("choice") else {
-                fail!(Space, "{at}: choice must be a list, e.g. choice = [\"iou\", \"dice\"]");
+                return Err(bad("choice must be a list, e.g. choice = [\"iou\", \"dice\"]".to_string()));
             };
             if values.is_empty() {
-                fail!(Space, "{at}: choice = [] is empty: give at least one value");
+                return Err(bad("choice = [] is empty: give at least one value".to_string()));
             }
             for (i, value) in values.iter().enumerate() {
                 if values[..i].contains(value) {
-                    fail!(Space, "{at}: choice lists {value} twice");
+                    return Err(bad(format!("choice lists {value} twice")));
                 }
                 if value.is_table() || value.is_array() {
-                    fail!(Space, "{at}: a choice must be a plain value (string, number or boolean), found {value}");
+                    return Err(bad(format!(
+                        "a choice must be a plain value (string, number or boolean), found {value}"
+                    )));
                 }
             }
             if log || step.is_some() {
-                fail!(Space, "{at}: log and step apply to int and float ranges, not to a choice");
+                return Err(bad("log and step apply to int and float ranges, not to a choice".to_string()));
             }
             ParamKind::Choice(values.clone())
         }
@@ -441,10 +469,10 @@ fn collect_params(
     Ok(())
 }
 
-fn pair(table: &toml::Table, key: &str, at: &str) -> Result<[toml::Value; 2]> {
+fn pair(table: &toml::Table, key: &str, bad: &dyn Fn(String) -> TuneError) -> Result<[toml::Value; 2]> {
     match table.get(key) {
         Some(toml::Value::Array(values)) if values.len() == 2 => Ok([values[0].clone(), values[1].clone()]),
-        Some(other) => fail!(Space, "{at}: {key} must be a list of two numbers [low, high], found {other}"),
+        Some(other) => Err(bad(format!("{key} must be a list of two numbers [low, high], found {other}"))),
         None => unreachable!("checked by the caller"),
     }
 }

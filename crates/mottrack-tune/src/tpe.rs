@@ -12,7 +12,7 @@ use crate::space::{ParamKind, Space};
 use rand::SeedableRng;
 
 /// Random trials before the estimator takes over.
-pub const STARTUP_TRIALS: u64 = 10;
+pub(crate) const STARTUP_TRIALS: u64 = 10;
 
 /// The optimizer's view of a parameter: the continuous range it searches and the mapping
 /// between a config value and a point of that range.
@@ -23,7 +23,7 @@ fn range(kind: &ParamKind) -> Result<tpe::range::Range> {
         ParamKind::Float { low, high, log: false } => tpe::range(*low, above(*high)),
         other => tpe::range(0.0, other.count().unwrap_or(1) as f64),
     };
-    r.map_err(|e| TuneError::Sampler(format!("tpe range: {e:?}")))
+    r.map_err(TuneError::TpeRange)
 }
 
 /// The next float up, so that a closed range's upper end lies inside tpe's half-open one.
@@ -73,10 +73,9 @@ pub fn batch(
             // tpe minimises; a NaN objective is the worst.
             let loss = if objective.is_nan() { f64::MAX } else { -objective };
             let slot = space.params.iter().position(|p| p.path == param.path).expect("own param");
-            let point = to_point(&param.kind, &values[slot]).ok_or_else(|| {
-                TuneError::Journal(format!("a journal value of {} does not fit its range", param.path))
-            })?;
-            optimizer.tell(point, loss).map_err(|e| TuneError::Sampler(format!("tpe: {e:?}")))?;
+            let point = to_point(&param.kind, &values[slot])
+                .ok_or_else(|| TuneError::OutOfRange { param: param.path.clone() })?;
+            optimizer.tell(point, loss).map_err(TuneError::TpeTell)?;
         }
         optimizers.push(optimizer);
     }
@@ -85,7 +84,8 @@ pub fn batch(
     for _ in 0..count {
         let mut values = Vec::with_capacity(space.params.len());
         for (param, optimizer) in space.params.iter().zip(&mut optimizers) {
-            let x = optimizer.ask(&mut rng).map_err(|e| TuneError::Sampler(format!("tpe: {e:?}")))?;
+            // The default estimators cannot fail (their error type is `Infallible`).
+            let Ok(x) = optimizer.ask(&mut rng);
             values.push(from_point(&param.kind, x));
         }
         trials.push(values);

@@ -16,11 +16,15 @@ use std::path::Path;
 /// Tracks `sequence` with `config` and evaluates the result (all metric families).
 pub fn score(sequence: &TuneSequence, config: &TrackerConfig, work: &mut Workspace) -> Result<Metrics> {
     let output = track_sequence(&sequence.detections, config, |_| {})
-        .map_err(|e| TuneError::Trial(format!("{} / {}: {e:#}", config.name, sequence.name)))?;
+        .map_err(|e| trial_error(config, sequence, format!("{e:#}")))?;
     let (text, _) = result_text(&output.rows, config);
     let origin = Path::new(&sequence.name);
     evaluate_text(&sequence.gt, text.as_bytes(), origin, MetricSet::ALL, work)
-        .map_err(|e| TuneError::Trial(format!("{} / {}: {e}", config.name, sequence.name)))
+        .map_err(|e| trial_error(config, sequence, e.to_string()))
+}
+
+fn trial_error(config: &TrackerConfig, sequence: &TuneSequence, reason: String) -> TuneError {
+    TuneError::Trial { config: config.name.clone(), sequence: sequence.name.clone(), reason }
 }
 
 /// Every TrackEval field of `metrics` (counts as integers).

@@ -60,7 +60,6 @@ impl CostMatrix {
     pub fn as_slice(&self) -> &[f64] {
         &self.data
     }
-
 }
 
 /// Why an assignment could not be computed.

@@ -189,7 +189,6 @@ fn gated_strategy() -> impl Strategy<Value = CostMatrix> {
             1 => Just(f64::NAN),
             1 => Just(f64::NEG_INFINITY),
         ];
-        proptest::collection::vec(entry, rows * cols)
-            .prop_map(move |data| CostMatrix::from_row_major(rows, cols, data))
+        proptest::collection::vec(entry, rows * cols).prop_map(move |data| CostMatrix::from_row_major(rows, cols, data))
     })
 }
