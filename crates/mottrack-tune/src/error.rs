@@ -42,7 +42,7 @@ pub enum TuneError {
     OtherSearch {
         journal: PathBuf,
         /// The header field that differs.
-        differs: String,
+        differs: &'static str,
     },
     /// A journal trial holds other parameters than this search draws for its id.
     #[error(

@@ -123,7 +123,7 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
     let (writer, mut records, torn) = match journal::read(&settings.journal)? {
         Some(contents) => {
             if let Some(what) = contents.header.difference(&header, false) {
-                return Err(TuneError::OtherSearch { journal: settings.journal.clone(), differs: what.to_string() });
+                return Err(TuneError::OtherSearch { journal: settings.journal.clone(), differs: what });
             }
             (Writer::append(&settings.journal, contents.complete_len)?, contents.records, contents.torn)
         }
