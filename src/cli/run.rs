@@ -428,7 +428,7 @@ fn compare(
     }
     let evaluated;
     let evaluation = match &comparison {
-        Some(comparison) => &comparison.evaluation,
+        Some(comparison) => comparison.evaluation(),
         None => {
             evaluated = mottrack_eval::evaluate(&input.config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
             &evaluated

@@ -106,6 +106,11 @@ pub struct Comparison {
 }
 
 impl Comparison {
+    /// Metrics of every tracker (the baseline among them).
+    pub fn evaluation(&self) -> &Evaluation {
+        &self.evaluation
+    }
+
     /// Builds the comparison; fails if `baseline` is not among the trackers.
     pub fn new(evaluation: Evaluation, events: Explanation, baseline: &str, window: u32) -> Result<Self> {
         let Some(base) = events.trackers.iter().find(|t| t.name == baseline) else {
