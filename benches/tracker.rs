@@ -109,7 +109,7 @@ fn whole_sequence(c: &mut Criterion) {
     }
     // Float64 features too, for StrongSORT (the others ignore them).
     let file =
-        mottrack_data::io::detection_file::DetectionFile::read_with_float64(&path, 837, 128).expect("valid detections");
+        mottrack_data::io::detections::DetectionFile::read_with_float64(&path, 837, 128).expect("valid detections");
     for name in ["baseline", "dice", "dice-memory", "strongsort"] {
         let config = mottrack_track::config::TrackerConfig::built_in(name).expect("built-in").config;
         c.bench_function(&format!("track MOT17-05-FRCNN (837 frames) {name}"), |b| {
@@ -130,7 +130,7 @@ fn crowd(c: &mut Criterion) {
         let path = dir.join(format!("{}.npy", spec.name()));
         std::fs::write(&path, npy).expect("write npy");
         let file =
-            mottrack_data::io::detection_file::DetectionFile::read(&path, spec.frames, 128).expect("valid detections");
+            mottrack_data::io::detections::DetectionFile::read(&path, spec.frames, 128).expect("valid detections");
         let config = mottrack_track::config::TrackerConfig::built_in("baseline").expect("built-in").config;
         group.bench_function(format!("{people} people"), |b| {
             b.iter(|| mottrack_track::sequence::track_sequence(black_box(&file), &config, |_| {}).unwrap().rows.len())

@@ -117,7 +117,7 @@ fn submission(data: &DataRoot, tracker: &str, sequences: &[String]) {
 #[test]
 fn submit_accepts_a_parent_folder_holding_one_tracker_and_says_which_it_packed() {
     let data = DataRoot::new();
-    let names = mottrack_data::mot::Benchmark::Mot16.test_sequences();
+    let names = mottrack_data::mot::benchmark::Benchmark::Mot16.test_sequences();
     submission(&data, "dice-memory", &names);
     let output = data
         .mottrack(&["submit", "--results", "results-test", "--benchmark", "mot16", "--output", "s.zip"])
@@ -153,7 +153,7 @@ fn submit_packs_the_mot20_and_mot15_test_layouts() {
         .get_output()
         .clone();
     assert!(stdout_of(&output).contains("packed 4 MOT20 sequences"), "{}", stdout_of(&output));
-    let mot15 = mottrack_data::mot::Benchmark::Mot15.test_sequences();
+    let mot15 = mottrack_data::mot::benchmark::Benchmark::Mot15.test_sequences();
     assert_eq!(mot15.len(), 11);
     submission(&data, "t15", &mot15);
     let output = data
@@ -178,7 +178,7 @@ fn submit_packs_the_mot20_and_mot15_test_layouts() {
 fn submit_checks_frames_against_the_data_roots_test_split() {
     let data = DataRoot::new();
     data.sequence("MOT16", "test", "MOT16-01", false);
-    let names = mottrack_data::mot::Benchmark::Mot16.test_sequences();
+    let names = mottrack_data::mot::benchmark::Benchmark::Mot16.test_sequences();
     submission(&data, "t", &names);
     std::fs::write(data.path("results-test/t/MOT16-01.txt"), "31,1,1,1,10,10,1,-1,-1,-1\n").unwrap();
     let output = data

@@ -11,7 +11,7 @@
 //! `MOTTRACK_FUZZ_SEED=S` the mutator's seed; the counts are printed (run with
 //! `--nocapture` to see them).
 
-use mottrack_data::io::detection_file::DetectionFile;
+use mottrack_data::io::detections::DetectionFile;
 use mottrack_data::mot::det_txt;
 use mottrack_data::mot::parse::{self, FileKind};
 use mottrack_data::mot::seqinfo::SeqInfo;

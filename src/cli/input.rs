@@ -5,7 +5,7 @@
 
 use crate::cli::Common;
 use mottrack_eval::{Benchmark, EvalConfig, MetricSet};
-use mottrack_data::mot::Split;
+use mottrack_data::mot::benchmark::Split;
 use mottrack_data::mot::catalog::{BUNDLED, DataRoot};
 use anyhow::{Result, bail};
 use clap::Args;

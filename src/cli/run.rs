@@ -1,7 +1,7 @@
 //! `mottrack run`: track sequences with one or more variants and write result files.
 
 use crate::cli::{Common, EXIT_FAILURE, thread_pool};
-use mottrack_data::mot::Split;
+use mottrack_data::mot::benchmark::Split;
 use mottrack_data::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use mottrack_run::{FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
 use mottrack_track::variant::{VariantConfig, built_in_names};

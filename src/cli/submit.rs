@@ -2,7 +2,7 @@
 //! submission zip.
 
 use crate::cli::Common;
-use mottrack_data::mot::Split;
+use mottrack_data::mot::benchmark::Split;
 use mottrack_data::mot::catalog::DataRoot;
 use mottrack_submit::layout::Benchmark;
 use mottrack_submit::{SubmitConfig, pack, tracker_folder};

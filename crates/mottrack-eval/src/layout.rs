@@ -103,7 +103,7 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
         for name in requested {
             match mottrack_data::mot::catalog::sequence_name(name) {
                 Ok(name) => names.push(name),
-                Err(reason) => fail!(Sequences, "sequence {}: {reason}", mottrack_data::mot::text::quote_str(name)),
+                Err(reason) => fail!(Sequences, "sequence {}: {reason}", mottrack_core::error::quote_str(name)),
             }
         }
         names.sort();
@@ -111,7 +111,7 @@ pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<Sequen
         names
     };
     if names.is_empty() {
-        let below: Vec<String> = mottrack_data::mot::Split::ALL
+        let below: Vec<String> = mottrack_data::mot::benchmark::Split::ALL
             .iter()
             .map(|s| mot_dir.join(s.folder()))
             .filter(|p| p.is_dir())
@@ -223,9 +223,9 @@ pub fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput
 }
 
 /// A user-given name in a message: as it is when short and plain, else quoted and cut to
-/// [`mottrack_data::mot::text::QUOTE_CHARS`] characters.
+/// [`mottrack_core::error::QUOTE_CHARS`] characters.
 fn shown(name: &str) -> String {
-    let quoted = mottrack_data::mot::text::quote_str(name);
+    let quoted = mottrack_core::error::quote_str(name);
     if quoted.len() == name.len() + 2 && !name.contains(char::is_whitespace) { name.to_string() } else { quoted }
 }
 

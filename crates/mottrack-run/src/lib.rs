@@ -19,9 +19,9 @@
 //!    order, so output never depends on the thread count.
 
 use mottrack_data::io::atomic::{AtomicFile, WriteError, remove_stale_temporaries, write_atomic};
-use mottrack_data::io::detection_file::DetectionFile;
-use mottrack_data::io::detection_stream::{self, DetectionStream};
-use mottrack_data::io::detections::{DetectionIndex, DetectionRow, Features, FrameSource, Layout};
+use mottrack_data::io::detections::{
+    DetectionFile, DetectionIndex, DetectionRow, DetectionStream, Features, FrameSource, Layout,
+};
 use mottrack_data::io::lock::{FolderLock, LockError, lock_folder};
 use mottrack_data::mot::catalog::{DataRoot, README_DATA_SECTION, Sequence};
 use mottrack_data::mot::det_txt;
@@ -762,7 +762,7 @@ fn run_jobs<'scope>(
         let path = result_path(&request.out_dir, name, &sequence.name);
         let tracked = match &**file {
             Detections::Npy(index) => {
-                detection_stream::open(index).map_err(|e| JobFailure::Track(e.into())).and_then(|source| {
+                index.open().map_err(|e| JobFailure::Track(e.into())).and_then(|source| {
                     let stream = DetectionStream::new(index, &source, variant.features());
                     track_into(stream, variant, &path, on_frame)
                 })

@@ -345,7 +345,7 @@ fn unexpected_reason(config: &SubmitConfig, stem: &str) -> String {
     let benchmark = config.benchmark;
     if benchmark.train_sequences().iter().any(|s| s == stem) {
         return match (benchmark, &config.train_results_dir) {
-            (mottrack_data::mot::Benchmark::Mot17, None) => {
+            (mottrack_data::mot::benchmark::Benchmark::Mot17, None) => {
                 format!("{stem} is a {benchmark} train sequence (pass --with-train DIR to include train results)")
             }
             _ => format!("{stem} is a {benchmark} train sequence, not expected in this folder"),

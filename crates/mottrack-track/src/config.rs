@@ -630,7 +630,7 @@ impl<'de> Deserialize<'de> for OptionalGate {
             Raw::Text(text) if text == "off" => Ok(Self(None)),
             Raw::Text(text) => Err(serde::de::Error::custom(format!(
                 "expected a number or \"off\", found {}",
-                mottrack_data::mot::text::quote_str(&text)
+                mottrack_core::error::quote_str(&text)
             ))),
         }
     }
@@ -694,7 +694,7 @@ impl TrackerConfig {
         {
             bail!(
                 "name {} must be a plain folder name (no '/', '\\', leading '.', control characters; at most {MAX_NAME_BYTES} bytes)",
-                mottrack_data::mot::text::quote_str(&self.name)
+                mottrack_core::error::quote_str(&self.name)
             );
         }
         self.check_ranges()?;
@@ -855,7 +855,7 @@ impl TrackerConfig {
         let Some((_, text)) = BUILT_IN.iter().find(|(n, _)| *n == name) else {
             bail!(
                 "unknown variant {}; built-in variants are {}",
-                mottrack_data::mot::text::quote_str(name),
+                mottrack_core::error::quote_str(name),
                 built_in_names().join(", ")
             );
         };

@@ -69,7 +69,7 @@ impl LoadedConfig {
         TrackerConfig::built_in(name).map_err(|_| {
             ConfigError(format!(
                 "unknown variant {}; built-in variants are {}",
-                mottrack_data::mot::text::quote_str(name),
+                mottrack_core::error::quote_str(name),
                 built_in_names().join(", ")
             ))
         })

@@ -3,7 +3,7 @@
 
 use mottrack_eval::Benchmark;
 use mottrack_eval::data::GroundTruth;
-use mottrack_data::io::detection_file::DetectionFile;
+use mottrack_data::io::detections::DetectionFile;
 use mottrack_data::io::detections::Features;
 use crate::error::{Result, TuneError};
 use rayon::prelude::*;

@@ -46,14 +46,14 @@ fn io_error(action: impl Into<String>, path: &Path) -> impl FnOnce(std::io::Erro
 }
 
 /// The temporary file [`write_atomic`] writes beside `path` (`.<name>.tmp<PID>`).
-pub fn temporary_path(path: &Path) -> PathBuf {
+fn temporary_path(path: &Path) -> PathBuf {
     let parent = parent_of(path);
     let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     parent.join(format!(".{file_name}{TEMPORARY_INFIX}{}", std::process::id()))
 }
 
 /// What separates a target's name from the writer's PID in a temporary file name.
-pub const TEMPORARY_INFIX: &str = ".tmp";
+const TEMPORARY_INFIX: &str = ".tmp";
 
 fn parent_of(path: &Path) -> &Path {
     path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."))
@@ -185,7 +185,7 @@ pub fn write_output(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
 }
 
 /// Whether `a` and `b` are the same existing file (device and inode; links followed).
-pub fn same_file(a: &Path, b: &Path) -> bool {
+fn same_file(a: &Path, b: &Path) -> bool {
     match (std::fs::metadata(a), std::fs::metadata(b)) {
         (Ok(a), Ok(b)) => same_inode(&a, &b),
         _ => false,
@@ -221,7 +221,7 @@ pub fn refuse_input<'a>(output: &Path, inputs: impl IntoIterator<Item = (&'a Pat
 /// A temporary file of [`write_atomic`] in `dir` whose writer is no longer running:
 /// `.<name>.tmp<PID>` with no `/proc/<PID>` (on systems without `/proc`, none is stale).
 /// Returns the PID.
-pub fn stale_temporary(name: &str) -> Option<u32> {
+fn stale_temporary(name: &str) -> Option<u32> {
     let rest = name.strip_prefix('.')?;
     let at = rest.rfind(TEMPORARY_INFIX)?;
     let pid: u32 = rest[at + TEMPORARY_INFIX.len()..].parse().ok()?;

@@ -2,9 +2,7 @@
 //! ordered) before any algorithm sees it; every error names the file and line or row.
 
 pub mod atomic;
-pub mod detection_file;
-pub mod detection_stream;
 pub mod detections;
 pub mod entry;
 pub mod lock;
-pub mod npy;
+mod npy;

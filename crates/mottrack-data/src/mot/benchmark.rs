@@ -71,7 +71,7 @@ const MOT16_TRAIN_VIDEOS: [&str; 7] = ["02", "04", "05", "09", "10", "11", "13"]
 /// The video numbers of the MOT16/MOT17 test split.
 const MOT16_TEST_VIDEOS: [&str; 7] = ["01", "03", "06", "07", "08", "12", "14"];
 /// The public detection sets of MOT17; every video is one sequence per set.
-pub const MOT17_DETECTORS: [&str; 3] = ["DPM", "FRCNN", "SDP"];
+const MOT17_DETECTORS: [&str; 3] = ["DPM", "FRCNN", "SDP"];
 /// The video numbers of the MOT20 train split.
 const MOT20_TRAIN_VIDEOS: [&str; 4] = ["01", "02", "03", "05"];
 /// The video numbers of the MOT20 test split.
@@ -113,7 +113,7 @@ impl FromStr for Split {
         match text.to_ascii_lowercase().as_str() {
             "train" => Ok(Self::Train),
             "test" => Ok(Self::Test),
-            _ => Err(format!("unknown split {}: expected train or test", crate::mot::text::quote_str(text))),
+            _ => Err(format!("unknown split {}: expected train or test", mottrack_core::error::quote_str(text))),
         }
     }
 }
@@ -164,13 +164,13 @@ impl Benchmark {
     }
 
     /// The split a sequence of this benchmark belongs to, if it is one of its sequences.
-    pub fn split_of(self, sequence: &str) -> Option<Split> {
+    pub(crate) fn split_of(self, sequence: &str) -> Option<Split> {
         Split::ALL.into_iter().find(|&split| self.sequences(split).iter().any(|s| s == sequence))
     }
 
     /// Deep SORT's folder names for the detection files of a split, preferred first:
     /// `MOT16_train`, then `MOT16_POI_train` (the name of the files Deep SORT published).
-    pub fn detection_folders(self, split: Split) -> Vec<String> {
+    pub(crate) fn detection_folders(self, split: Split) -> Vec<String> {
         let mut folders = vec![format!("{}_{split}", self.name())];
         if matches!(self, Self::Mot16 | Self::Mot17) {
             folders.push(format!("{}_POI_{split}", self.name()));
@@ -189,7 +189,7 @@ impl Benchmark {
     }
 
     /// The benchmark a sequence name belongs to, if it can be told from the name.
-    pub fn of_sequence(name: &str) -> Option<Self> {
+    pub(crate) fn of_sequence(name: &str) -> Option<Self> {
         let prefixes =
             [("MOT15-", Self::Mot15), ("MOT16-", Self::Mot16), ("MOT17-", Self::Mot17), ("MOT20-", Self::Mot20)];
         if let Some((_, benchmark)) = prefixes.iter().find(|(prefix, _)| name.starts_with(prefix)) {
@@ -249,7 +249,7 @@ impl FromStr for Benchmark {
 
     fn from_str(text: &str) -> Result<Self, Self::Err> {
         Self::from_name(text).ok_or_else(|| {
-            format!("unknown benchmark {}: expected MOT15, MOT16, MOT17 or MOT20", crate::mot::text::quote_str(text))
+            format!("unknown benchmark {}: expected MOT15, MOT16, MOT17 or MOT20", mottrack_core::error::quote_str(text))
         })
     }
 }

@@ -23,7 +23,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// The name of the data root's folder of Deep SORT detection folders.
-pub const DETECTIONS_FOLDER: &str = "detections";
+const DETECTIONS_FOLDER: &str = "detections";
 /// The benchmark folder run when nothing is chosen: the bundled synthetic benchmark.
 pub const BUNDLED: &str = "synth";
 /// The README section that says how to get MOTChallenge data and feature files.

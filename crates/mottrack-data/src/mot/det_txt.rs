@@ -3,11 +3,10 @@
 //! [`DetectionFile`] structure as the Deep SORT `.npy` files, without appearance features:
 //! the input of trackers that need none (SORT, ByteTrack, OC-SORT).
 
-use mottrack_core::error::InputError;
-use mottrack_core::geometry::Tlwh;
-use crate::io::detection_file::DetectionFile;
-use crate::io::detections::{DetectionRow, MAX_COORDINATE};
+use crate::io::detections::{DetectionFile, DetectionRow, MAX_COORDINATE};
 use crate::mot::text;
+use mottrack_core::error::{InputError, quote_str};
+use mottrack_core::geometry::Tlwh;
 use std::path::{Path, PathBuf};
 
 /// `<sequence_dir>/det/det.txt`.
@@ -59,7 +58,7 @@ pub fn parse(path: &Path, text: &str, length: u32) -> Result<DetectionFile, Inpu
         let mut values = [0.0_f64; 7];
         for (column, (slot, field)) in values.iter_mut().zip(&fields).enumerate() {
             *slot = field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                error(format!("column {} must be a finite number, found {}", column + 1, text::quote_str(field)))
+                error(format!("column {} must be a finite number, found {}", column + 1, quote_str(field)))
             })?;
         }
         let frame = values[0];

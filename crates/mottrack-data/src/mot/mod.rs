@@ -1,7 +1,7 @@
 //! The MOTChallenge data layer: every format that a subcommand reads or writes, in one place.
 //!
-//! - [`benchmark`]: the one [`Benchmark`] type (rules, class sets, train/test sequence lists)
-//!   and [`Split`];
+//! - [`benchmark`]: the one [`benchmark::Benchmark`] type (rules, class sets, train/test
+//!   sequence lists) and [`benchmark::Split`];
 //! - [`seqinfo`]: the `seqinfo.ini` reader;
 //! - [`parse`]: the TrackEval-exact reader of gt and result files (`eval` and `submit` use it);
 //! - [`rows`]: the result row type and the result writer;
@@ -21,5 +21,3 @@ pub mod rows;
 pub mod seqinfo;
 pub mod suggest;
 pub mod text;
-
-pub use benchmark::{Benchmark, Split};

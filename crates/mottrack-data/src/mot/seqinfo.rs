@@ -1,7 +1,7 @@
 //! `seqinfo.ini`: the sequence name, length, frame rate and image size of a
 //! MOTChallenge sequence.
 
-use mottrack_core::error::InputError;
+use mottrack_core::error::{InputError, quote_str};
 use crate::mot::text;
 use std::path::Path;
 
@@ -50,7 +50,7 @@ impl SeqInfo {
                 match near {
                     Some((name, _)) => format!(
                         "no [Sequence] section (section names are case-sensitive, as in TrackEval's configparser; found [{}])",
-                        text::quote_str(name).trim_matches('"')
+                        quote_str(name).trim_matches('"')
                     ),
                     None => "no [Sequence] section".to_string(),
                 },
@@ -62,7 +62,7 @@ impl SeqInfo {
                 InputError::line(
                     path,
                     line,
-                    format!("{what} must be a non-negative integer, found {}", text::quote_str(value)),
+                    format!("{what} must be a non-negative integer, found {}", quote_str(value)),
                 )
             })
         };
@@ -74,7 +74,7 @@ impl SeqInfo {
         let image_height = get("imheight").map(|entry| number("imHeight", entry)).transpose()?.unwrap_or(0);
         let frame_rate = match get("framerate") {
             Some((line, value)) => value.trim().parse::<f64>().map_err(|_| {
-                InputError::line(path, line, format!("frameRate must be a number, found {}", text::quote_str(value)))
+                InputError::line(path, line, format!("frameRate must be a number, found {}", quote_str(value)))
             })?,
             None => 0.0,
         };
@@ -196,7 +196,7 @@ impl Ini {
                     line_number,
                     format!(
                         "expected a section header such as [Sequence] first, found {} (configparser: MissingSectionHeaderError)",
-                        text::quote_str(line)
+                        quote_str(line)
                     ),
                 ));
             };
@@ -204,7 +204,7 @@ impl Ini {
                 return Err(InputError::line(
                     path,
                     line_number,
-                    format!("expected key=value, found {}", text::quote_str(line)),
+                    format!("expected key=value, found {}", quote_str(line)),
                 ));
             };
             let key = line[..split].trim().to_lowercase();
@@ -212,7 +212,7 @@ impl Ini {
                 return Err(InputError::line(
                     path,
                     line_number,
-                    format!("expected key=value, found {}", text::quote_str(line)),
+                    format!("expected key=value, found {}", quote_str(line)),
                 ));
             }
             let value = line[split + 1..].trim().to_string();
@@ -223,7 +223,7 @@ impl Ini {
                     line_number,
                     format!(
                         "option {} appears twice in its section (first on line {first}; configparser: DuplicateOptionError)",
-                        text::quote_str(&key)
+                        quote_str(&key)
                     ),
                 ));
             }

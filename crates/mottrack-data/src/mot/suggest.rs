@@ -3,7 +3,7 @@
 //! edit distance (case-insensitive: those at the smallest distance), at most a few.
 
 /// At most this many suggestions are made.
-pub const MAX_SUGGESTIONS: usize = 5;
+const MAX_SUGGESTIONS: usize = 5;
 
 /// The names in `known` closest to `wanted`, best first (empty when none is close).
 pub fn nearest<'a>(wanted: &str, known: impl IntoIterator<Item = &'a str>) -> Vec<String> {

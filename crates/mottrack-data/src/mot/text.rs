@@ -1,7 +1,8 @@
 //! The limits every text reader applies (gt.txt, det.txt, result files, `seqinfo.ini`,
 //! tracker configs): binary data (a NUL byte) and lines longer than [`MAX_LINE_BYTES`] are
-//! refused at once, naming the file and line, and an error quotes at most [`QUOTE_CHARS`]
-//! characters of a bad field, on one line. [`read`] checks while it reads, in chunks, so a
+//! refused at once, naming the file and line, and an error quotes at most
+//! `mottrack_core::error::QUOTE_CHARS` characters of a bad field, on one line
+//! (`mottrack_core::error::quote`). [`read`] checks while it reads, in chunks, so a
 //! huge file of zeros or one endless line fails after the first megabyte, not after the
 //! whole file is in memory.
 
@@ -11,8 +12,6 @@ use std::path::Path;
 
 /// The longest line accepted, in bytes (without its line end): 1 MiB.
 pub const MAX_LINE_BYTES: usize = 1 << 20;
-
-pub use mottrack_core::error::{QUOTE_CHARS, quote, quote_str};
 
 /// The size of the chunks [`read`] reads and checks.
 const CHUNK: usize = 64 * 1024;
@@ -33,7 +32,7 @@ pub fn line_of(bytes: &[u8], offset: usize) -> usize {
 }
 
 /// The error for the NUL byte at `offset` of `bytes`: binary data, naming the line.
-pub fn nul_error(path: &Path, bytes: &[u8], offset: usize) -> InputError {
+pub(crate) fn nul_error(path: &Path, bytes: &[u8], offset: usize) -> InputError {
     InputError::line(path, line_of(bytes, offset), "binary data (a NUL byte), not a text file")
 }
 
@@ -83,7 +82,7 @@ impl LineLength {
 }
 
 /// The offset of the first NUL byte.
-pub fn memchr0(bytes: &[u8]) -> Option<usize> {
+pub(crate) fn memchr0(bytes: &[u8]) -> Option<usize> {
     if bytes.contains(&0) { bytes.iter().position(|&b| b == 0) } else { None }
 }
 
@@ -180,6 +179,7 @@ pub fn read_string(path: &Path, io_message: impl Fn(&std::io::Error) -> String) 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use mottrack_core::error::{QUOTE_CHARS, quote};
 
     #[test]
     fn quotes_are_short_and_one_line() {

@@ -4,13 +4,14 @@
 //! Each frame's runs of rows ([`DetectionIndex::runs`]) are read with positioned reads into
 //! a window reused from frame to frame ([`WINDOW`] bytes, or one frame if that is larger,
 //! so that a sorted file of small frames takes one read for many frames), and decoded by
-//! the same [`RowDecoder`](crate::io::detections::RowDecoder) that checked them. A file
+//! the same row decoder that checked them. A file
 //! replaced or rewritten since it was checked is refused when the stream opens
 //! (size or modification time differ) or, failing that, when a row no longer decodes to the
 //! frame the check found it in.
 
+use super::index::{DetectionIndex, Stamp, stamp_of};
+use super::{DetectionRow, Features, Frame, FrameSource};
 use mottrack_core::error::InputError;
-use crate::io::detections::{DetectionIndex, DetectionRow, Features, Frame, FrameSource, Stamp, stamp_of};
 use std::path::Path;
 
 /// Bytes read at an offset: a file, or the bytes of a matrix in memory.
@@ -48,7 +49,7 @@ impl ReadAt for [u8] {
 
 /// The bytes a stream reads at once when its next frame continues a file sorted by frame:
 /// about 240 frames of a bundled sequence, one or two of a 200-person crowd.
-pub const WINDOW: usize = 256 << 10;
+const WINDOW: usize = 256 << 10;
 
 /// A [`FrameSource`] over a checked file: one window of it in memory at a time.
 #[derive(Debug)]
@@ -65,15 +66,18 @@ pub struct DetectionStream<'a, R: ReadAt + ?Sized> {
     features64: Vec<f64>,
 }
 
-/// The file of a stream, kept open by its caller for the stream's lifetime.
-pub fn open(index: &DetectionIndex) -> Result<std::fs::File, InputError> {
-    let path = &index.path;
-    let file =
-        std::fs::File::open(path).map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
-    if stamp_of(&file) != index.stamp {
-        return Err(changed(path));
+impl DetectionIndex {
+    /// The checked file, opened for a stream over it (kept open by the caller for the
+    /// stream's lifetime); refused when its size or modification time changed since the check.
+    pub fn open(&self) -> Result<std::fs::File, InputError> {
+        let path = &self.path;
+        let file =
+            std::fs::File::open(path).map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+        if stamp_of(&file) != self.stamp {
+            return Err(changed(path));
+        }
+        Ok(file)
     }
-    Ok(file)
 }
 
 fn changed(path: &Path) -> InputError {
@@ -81,8 +85,8 @@ fn changed(path: &Path) -> InputError {
 }
 
 impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
-    /// A stream of `index`'s frames read from `source` (the file [`open`] gives, or the
-    /// matrix bytes the index was checked on), decoding `features` of each row (at most what
+    /// A stream of `index`'s frames read from `source` (the file [`DetectionIndex::open`]
+    /// gives, or the matrix bytes the index was checked on), decoding `features` of each row (at most what
     /// the check validated).
     pub fn new(index: &'a DetectionIndex, source: &'a R, features: Features) -> Self {
         let features = features.min(index.decoder.features());
@@ -179,8 +183,8 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::detection_file::DetectionFile;
-    use crate::io::detections::Run;
+    use super::super::DetectionFile;
+    use super::super::index::Run;
     use crate::io::npy::{Element, NpyHeader};
 
     /// Frame, -1, box, confidence, then a 2-value feature (`a`, 1).
@@ -311,7 +315,7 @@ mod tests {
         };
         write(&[row(1.0, 1.0), row(2.0, 2.0)]);
         let index = DetectionIndex::check(&path, 2, 2, Features::Float32, |_| {}).unwrap();
-        let file = open(&index).unwrap();
+        let file = index.open().unwrap();
         let mut stream = DetectionStream::new(&index, &file, Features::Float32);
         assert_eq!(stream.frame(2).unwrap().rows.len(), 1);
         stream.finish().unwrap();
@@ -325,19 +329,19 @@ mod tests {
         // Same size, other frames: the stamp or the frame check catches it.
         std::thread::sleep(std::time::Duration::from_millis(20));
         write(&[row(2.0, 1.0), row(1.0, 2.0)]);
-        let refused = match open(&index) {
+        let refused = match index.open() {
             Err(error) => error,
             Ok(file) => DetectionStream::new(&index, &file, Features::Float32).frame(1).unwrap_err(),
         };
         assert!(refused.to_string().contains("changed after it was checked; run again"), "{refused}");
         // With the stamp of the new file, the frame check still refuses the moved rows.
         let stale = DetectionIndex { stamp: index_stamp(&path), ..index.clone() };
-        let file = open(&stale).unwrap();
+        let file = stale.open().unwrap();
         let error = DetectionStream::new(&stale, &file, Features::Float32).frame(1).unwrap_err();
         assert!(error.to_string().contains("changed after it was checked"), "{error}");
         std::fs::write(&path, b"short").unwrap();
         let truncated = DetectionIndex { stamp: index_stamp(&path), ..index };
-        let file = open(&truncated).unwrap();
+        let file = truncated.open().unwrap();
         let error = DetectionStream::new(&truncated, &file, Features::Float32).frame(1).unwrap_err();
         assert!(error.to_string().contains("changed after it was checked"), "{error}");
     }

@@ -3,10 +3,10 @@
 //! `det/det.txt` (no features). It is read through a [`DetectionStream`] after the check, so
 //! its rows and features are exactly what a streamed run sees.
 
+use super::index::DetectionIndex;
+use super::stream::{DetectionStream, ReadAt};
+use super::{DetectionRow, Features, Frame, FrameSource, Layout};
 use mottrack_core::error::InputError;
-use crate::io::detection_stream::{self, DetectionStream};
-use crate::io::detections::{DetectionIndex, DetectionRow, Features, Frame, FrameSource, Layout};
-use crate::io::npy::{Element, NpyHeader};
 use std::path::{Path, PathBuf};
 
 /// Every frame of a detection file.
@@ -48,9 +48,9 @@ impl DetectionFile {
     }
 
     /// A detection file without appearance features (`dimension` 0, [`Layout::DetTxt`]):
-    /// what the det.txt reader ([`crate::mot::det_txt`]) yields. Each row's
+    /// what a reader of a featureless format (a sequence's `det/det.txt`) yields. Each row's
     /// [`DetectionRow::feature_index`] becomes its position in its frame.
-    pub fn without_features(path: &Path, mut frames: Vec<Vec<DetectionRow>>) -> Self {
+    pub(crate) fn without_features(path: &Path, mut frames: Vec<Vec<DetectionRow>>) -> Self {
         for rows in &mut frames {
             for (position, row) in rows.iter_mut().enumerate() {
                 row.feature_index = position;
@@ -74,12 +74,13 @@ impl DetectionFile {
     /// Reads and validates `path`, decoding what `features` says.
     pub fn read_as(path: &Path, length: u32, dimension: usize, features: Features) -> Result<Self, InputError> {
         let index = DetectionIndex::check(path, length, dimension, features, |_| {})?;
-        let file = detection_stream::open(&index)?;
+        let file = index.open()?;
         Self::load(&index, &file)
     }
 
     /// Validates a row-major `rows x columns` float64 matrix as [`DetectionFile::read`] does.
-    pub fn from_matrix(
+    #[cfg(test)]
+    pub(crate) fn from_matrix(
         path: &Path,
         rows: usize,
         columns: usize,
@@ -87,6 +88,7 @@ impl DetectionFile {
         length: u32,
         dimension: usize,
     ) -> Result<Self, InputError> {
+        use crate::io::npy::{Element, NpyHeader};
         if values.len() != rows * columns {
             return Err(InputError::file(path, format!("expected {} values, found {}", rows * columns, values.len())));
         }
@@ -98,7 +100,7 @@ impl DetectionFile {
     }
 
     /// Every frame of `index`, read from `source`.
-    fn load<R: detection_stream::ReadAt + ?Sized>(index: &DetectionIndex, source: &R) -> Result<Self, InputError> {
+    fn load<R: ReadAt + ?Sized>(index: &DetectionIndex, source: &R) -> Result<Self, InputError> {
         let features = index.decoder.features();
         let mut stream = DetectionStream::new(index, source, features);
         let dimension = index.decoder.kept_dimension(features);

@@ -1,0 +1,202 @@
+//! Checking a `.npy` detection file: [`DetectionIndex::check`] validates every row and keeps
+//! where each frame's rows are.
+
+use super::decoder::RowDecoder;
+use super::{DetectionRow, Features, Layout};
+use crate::io::npy::{NpyHeader, read_full};
+use mottrack_core::error::InputError;
+use std::path::{Path, PathBuf};
+
+/// A file's size and modification time: what tells a checked file from a rewritten one.
+pub type Stamp = (u64, Option<std::time::SystemTime>);
+
+/// The [`Stamp`] of an open file (`None` when it cannot be read).
+pub(super) fn stamp_of(file: &std::fs::File) -> Option<Stamp> {
+    let metadata = file.metadata().ok()?;
+    Some((metadata.len(), metadata.modified().ok()))
+}
+
+/// A run of consecutive matrix rows of one frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Run {
+    /// The 0-based matrix index of the first row.
+    pub first: usize,
+    /// How many rows.
+    pub(crate) count: usize,
+}
+
+/// A checked `.npy` detection file: every value validated, and where each frame's rows are
+/// (runs of consecutive rows; one per frame in a file sorted by frame). Holds no detection.
+#[derive(Debug, Clone)]
+pub struct DetectionIndex {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// The column layout found.
+    pub layout: Layout,
+    /// The frames of the sequence, `1..=length`.
+    pub length: u32,
+    /// The decoder of its rows.
+    pub(crate) decoder: RowDecoder,
+    /// Where the matrix data starts in the file.
+    pub(crate) data_offset: u64,
+    /// `runs[f - 1]`: frame f's rows, in file order.
+    pub(crate) runs: Vec<Vec<Run>>,
+    /// The number of detections.
+    pub(crate) count: usize,
+    /// The highest detection confidence (`None` without detections).
+    pub max_confidence: Option<f64>,
+    /// The file's size and modification time when it was checked; a stream refuses a file
+    /// that no longer has them (`None`: checked from bytes in memory, nothing to compare).
+    pub(crate) stamp: Option<Stamp>,
+}
+
+impl DetectionIndex {
+    /// Checks `path`, the detections of a sequence of `length` frames with features of
+    /// `dimension` values, validating what `features` will read; `visit` sees every row.
+    pub fn check(
+        path: &Path,
+        length: u32,
+        dimension: usize,
+        features: Features,
+        visit: impl FnMut(&DetectionRow),
+    ) -> Result<Self, InputError> {
+        let mut file = std::fs::File::open(path).map_err(|e| {
+            if e.kind() == std::io::ErrorKind::NotFound {
+                InputError::file(path, "detection file not found (expected <detections>/<SEQ>.npy)")
+            } else {
+                InputError::file(path, format!("cannot read detection file: {e}"))
+            }
+        })?;
+        let stamp = stamp_of(&file);
+        let file_length = stamp.map_or(u64::MAX, |(length, _)| length);
+        let header = NpyHeader::read(path, &mut file)?;
+        // A corrupt header must not make us reserve memory the file cannot fill.
+        let needed = (header.rows as u64).saturating_mul(header.row_bytes() as u64);
+        if needed > file_length {
+            return Err(InputError::file(
+                path,
+                format!(
+                    "truncated data: the header announces {} rows of {} values, more than the file's {file_length} bytes hold",
+                    header.rows, header.columns
+                ),
+            ));
+        }
+        let mut index = Self::check_stream(path, &header, &mut file, length, dimension, features, visit)?;
+        index.stamp = stamp;
+        Ok(index)
+    }
+
+    /// [`DetectionIndex::check`] on the matrix that `reader` holds after `header`.
+    pub(crate) fn check_stream(
+        path: &Path,
+        header: &NpyHeader,
+        reader: &mut impl std::io::Read,
+        length: u32,
+        dimension: usize,
+        features: Features,
+        mut visit: impl FnMut(&DetectionRow),
+    ) -> Result<Self, InputError> {
+        let (rows, columns) = (header.rows, header.columns);
+        let layout = Self::layout(path, columns, dimension)?;
+        if rows == 0 {
+            return Err(InputError::file(path, "the detection file holds no detections"));
+        }
+        let decoder = RowDecoder {
+            path: path.to_path_buf(),
+            element: header.element,
+            columns,
+            lead: layout.leading_columns(),
+            dimension,
+            length,
+            features,
+        };
+        let row_bytes = header.row_bytes();
+        let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
+        let mut max_confidence: Option<f64> = None;
+        let block_rows = ((1 << 20) / row_bytes.max(1)).clamp(1, rows);
+        let mut block = vec![0_u8; block_rows * row_bytes];
+        let mut start = 0;
+        while start < rows {
+            let wanted = block_rows.min(rows - start);
+            let got = read_full(reader, &mut block[..wanted * row_bytes])
+                .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+            let complete = got / row_bytes;
+            for (offset, bytes) in block[..complete * row_bytes].chunks_exact(row_bytes).enumerate() {
+                let index = start + offset;
+                let (frame, row) = decoder.check(index, bytes)?;
+                visit(&row);
+                max_confidence = Some(max_confidence.map_or(row.confidence, |m| m.max(row.confidence)));
+                let frame_runs = &mut runs[frame as usize - 1];
+                match frame_runs.last_mut() {
+                    Some(run) if run.first + run.count == index => run.count += 1,
+                    _ => frame_runs.push(Run { first: index, count: 1 }),
+                }
+            }
+            if complete < wanted {
+                return Err(InputError::file(
+                    path,
+                    format!(
+                        "truncated data: the header announces {rows} rows of {columns} values, the data ends in row {}",
+                        start + complete + 1
+                    ),
+                ));
+            }
+            start += wanted;
+        }
+        Ok(Self {
+            path: path.to_path_buf(),
+            layout,
+            length,
+            decoder,
+            data_offset: header.data_offset,
+            runs,
+            count: rows,
+            max_confidence,
+            stamp: None,
+        })
+    }
+
+    /// The number of detections.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// True when the file has no detection (never, for a checked file).
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// The most rows any frame has.
+    pub(crate) fn max_frame_rows(&self) -> usize {
+        self.runs.iter().map(|runs| runs.iter().map(|r| r.count).sum::<usize>()).max().unwrap_or(0)
+    }
+
+    /// The layout that `columns` columns with `dimension`-value features have.
+    fn layout(path: &Path, columns: usize, dimension: usize) -> Result<Layout, InputError> {
+        if columns == 10 + dimension {
+            return Ok(Layout::Mot16Poi);
+        }
+        if columns == 7 + dimension {
+            return Ok(Layout::Mot17);
+        }
+        let found = match (columns.checked_sub(10), columns.checked_sub(7)) {
+            (Some(poi), Some(mot17)) if poi > 0 => format!(
+                "the features are {poi}-dimensional in the 10-column MOT16_POI layout or {mot17}-dimensional \
+                 in the 7-column MOT17 layout: pass --feature-dim {poi} (or {mot17})"
+            ),
+            (_, Some(mot17)) if mot17 > 0 => {
+                format!("the features are {mot17}-dimensional in the 7-column MOT17 layout: pass --feature-dim {mot17}")
+            }
+            _ => "too few columns for any feature".to_string(),
+        };
+        Err(InputError::file(
+            path,
+            format!(
+                "expected {} (10 + {dimension}) or {} (7 + {dimension}) columns, found {columns} \
+                 with --feature-dim {dimension}: {found}",
+                10 + dimension,
+                7 + dimension
+            ),
+        ))
+    }
+}
