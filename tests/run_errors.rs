@@ -330,7 +330,7 @@ fn run_after_the_check(fixture: &Fixture, change: impl FnOnce(&Path)) -> Result<
     change(&fixture.path("dets/SEQ-01.npy"));
     let mut reports = run(&plan).unwrap();
     assert_eq!(reports.len(), 1);
-    reports.remove(0).outcome
+    reports.remove(0).outcome.map_err(|error| error.to_string())
 }
 
 #[test]

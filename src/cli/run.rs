@@ -256,7 +256,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         eprintln!("note: not run (--skip-missing): {dropped}");
     }
     for warning in &plan.warnings {
-        eprintln!("warning: {}", warning.0);
+        eprintln!("warning: {warning}");
     }
     for (path, pid) in plan.removed_temporaries.iter().filter(|_| !common.quiet) {
         eprintln!(

@@ -1,0 +1,178 @@
+//! Why a run did not start, or left variants out: [`RunError`], [`Skip`] and what they hold.
+
+use mottrack_core::error::InputError;
+use mottrack_data::io::atomic::WriteError;
+use mottrack_data::io::lock::LockError;
+use mottrack_data::mot::catalog::README_DATA_SECTION;
+use std::fmt;
+use std::path::PathBuf;
+
+/// Variants not run on a sequence because they need appearance features and no feature file
+/// was found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Skip {
+    /// The sequence.
+    pub sequence: String,
+    /// The variants skipped on it.
+    pub variants: Vec<String>,
+    /// The feature files looked for, preferred first.
+    pub looked_for: Vec<PathBuf>,
+}
+
+impl fmt::Display for Skip {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let first = self.looked_for.first().map(|p| p.display().to_string()).unwrap_or_default();
+        let others: Vec<String> = self.looked_for.iter().skip(1).map(|p| p.display().to_string()).collect();
+        write!(
+            f,
+            "skipped {} on {}: {} appearance features, and {first} does not exist",
+            self.variants.join(", "),
+            self.sequence,
+            if self.variants.len() == 1 { "it needs" } else { "they need" }
+        )?;
+        if !others.is_empty() {
+            write!(f, " (nor {})", others.join(", "))?;
+        }
+        write!(f, "; {README_DATA_SECTION} says how to get it")
+    }
+}
+
+/// A missing or invalid input of a run (one line of [`RunError::Inputs`], or of
+/// [`crate::Plan::dropped`] with `skip_missing`).
+#[derive(Debug, thiserror::Error)]
+pub enum InputProblem {
+    /// A problem found while choosing the sequences ([`crate::RunRequest::problems`]).
+    #[error("{0}")]
+    Chosen(String),
+    /// A detection file that is missing or invalid.
+    #[error(transparent)]
+    Invalid(#[from] InputError),
+}
+
+/// Why no job is left to run.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NoJobs {
+    /// Every chosen variant needs appearance features and these sequences have no feature file.
+    #[error(
+        "every chosen variant needs appearance features, and no feature file was found for {} \
+         (see the skip line above)",
+        .sequences.join(", ")
+    )]
+    NoFeatures {
+        /// The sequences skipped.
+        sequences: Vec<String>,
+    },
+    /// Every job's input was dropped (`skip_missing`).
+    #[error("every job's input is missing or invalid (see the notes above)")]
+    InputsInvalid,
+    /// No sequence or no variant.
+    #[error("no sequence or variant chosen")]
+    NoneChosen,
+}
+
+/// Why a run did not start. Nothing was written.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// Two configs share a name (their results folder).
+    #[error("two configs share the name {0:?}; each variant needs its own name (its results folder)")]
+    SharedName(String),
+    /// Missing or invalid inputs, all of them.
+    #[error("{}", inputs_message(.0))]
+    Inputs(Vec<InputProblem>),
+    /// Every job was skipped or dropped.
+    #[error("nothing to run: {reason}")]
+    NothingToRun {
+        /// Why.
+        reason: NoJobs,
+        /// The skips that left nothing (for the caller to show first).
+        skipped: Vec<Skip>,
+    },
+    /// A sequence name that is not a plain folder name (its result file would lie outside
+    /// the results folder).
+    #[error("sequence {name:?}: {reason}")]
+    BadSequenceName {
+        /// The name.
+        name: String,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// `--out` is inside, or holds, an input folder of the run.
+    #[error(
+        "--out {}: {relation} the {what} {} of this run; choose an --out outside the input folders",
+        out.display(),
+        folder.display()
+    )]
+    OutOverlapsInputs {
+        /// The `--out` given.
+        out: PathBuf,
+        /// "is inside" or "holds".
+        relation: &'static str,
+        /// "split folder" or "sequence folder".
+        what: &'static str,
+        /// The input folder.
+        folder: PathBuf,
+    },
+    /// A results folder holds results of another config.
+    #[error(
+        "{} holds results of a different config (its config.toml differs): pass --force to replace them, or choose another --out",
+        .0.display()
+    )]
+    MixedResults(PathBuf),
+    /// `--force` would leave result files of sequences this run does not know beside the new
+    /// `config.toml`, which would then describe them wrongly.
+    #[error(
+        "{}: --force replaces only the results of this run's sequences, and {} {} results of other sequences \
+         (another split or a renamed sequence) that the new config.toml would not describe: move them away, or \
+         choose another --out",
+        .dir.display(),
+        .files.iter().map(|f| f.file_name().unwrap_or_default().to_string_lossy().into_owned()).collect::<Vec<_>>().join(", "),
+        if .files.len() == 1 { "holds" } else { "hold" }
+    )]
+    ForeignResults {
+        /// The variant folder.
+        dir: PathBuf,
+        /// The files that look like results.
+        files: Vec<PathBuf>,
+    },
+    /// Another run holds the results folder, or its lock could not be taken.
+    #[error(transparent)]
+    Locked(#[from] LockError),
+    /// A file or folder could not be written.
+    #[error(transparent)]
+    Write(#[from] WriteError),
+    /// The config copy of a variant could not be written.
+    #[error("cannot write the config copy for {variant}: {reason}")]
+    ConfigCopy {
+        /// The variant.
+        variant: String,
+        /// Why.
+        reason: WriteError,
+    },
+    /// A result file of another config could not be removed (`--force`).
+    #[error("cannot remove {}: {reason}", path.display())]
+    Remove {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        reason: std::io::Error,
+    },
+    /// The worker threads could not be started.
+    #[error("cannot start {threads} worker threads: {reason}")]
+    Threads {
+        /// How many were asked for.
+        threads: usize,
+        /// Why they could not.
+        reason: rayon::ThreadPoolBuildError,
+    },
+}
+
+fn inputs_message(problems: &[InputProblem]) -> String {
+    match problems {
+        [one] => format!("{one} (nothing was run; --skip-missing runs the rest)"),
+        _ => format!(
+            "{} missing or invalid inputs, nothing was run (pass --skip-missing to run the rest):\n  {}",
+            problems.len(),
+            problems.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  ")
+        ),
+    }
+}

@@ -1,0 +1,68 @@
+//! What a run is asked to do: the sequences, the configs, where the feature files are and
+//! where the results go.
+
+use mottrack_core::progress::ProgressHook;
+use mottrack_data::mot::catalog::{DataRoot, Sequence};
+use mottrack_track::variant::VariantConfig;
+use std::path::PathBuf;
+
+/// Where the Deep SORT feature files are.
+#[derive(Debug, Clone)]
+pub enum FeatureSource {
+    /// `--detections DIR`: `<DIR>/<SEQ>.npy`; a missing file is a missing input of the
+    /// variants that need features (the others then read det/det.txt).
+    Folder(PathBuf),
+    /// The data root's detection folders ([`DataRoot::feature_candidates`]); a missing file
+    /// skips the variants that need features.
+    DataRoot(DataRoot),
+}
+
+impl FeatureSource {
+    /// The feature file of `sequence` (for a data root, the first candidate that exists; for a
+    /// folder, `<DIR>/<SEQ>.npy` whether or not it exists) and the files looked for.
+    pub fn feature_file(&self, sequence: &Sequence) -> (Option<PathBuf>, Vec<PathBuf>) {
+        match self {
+            FeatureSource::Folder(dir) => {
+                let path = dir.join(format!("{}.npy", sequence.name));
+                (Some(path.clone()), vec![path])
+            }
+            FeatureSource::DataRoot(root) => {
+                let candidates = root.feature_candidates(sequence);
+                (candidates.iter().find(|p| p.is_file()).cloned(), candidates)
+            }
+        }
+    }
+}
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct RunRequest {
+    /// The sequences, in report order.
+    pub sequences: Vec<Sequence>,
+    /// The variants, in report order.
+    pub configs: Vec<VariantConfig>,
+    /// Where the feature files are.
+    pub features: FeatureSource,
+    /// Results go to `<out_dir>/<variant>/<SEQ>.txt`.
+    pub out_dir: PathBuf,
+    /// Feature dimension D of the `.npy` files.
+    pub feature_dim: usize,
+    /// Run what can run instead of refusing when inputs are missing or invalid.
+    pub skip_missing: bool,
+    /// Replace results folders that hold results of another config.
+    pub force: bool,
+    /// Where progress is reported (frames tracked).
+    pub progress: ProgressHook,
+    /// Problems found while choosing the sequences (unknown names, missing `seqinfo.ini`),
+    /// listed with the missing inputs.
+    pub problems: Vec<String>,
+}
+
+/// The input of a job.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Input {
+    /// A Deep SORT `.npy` with appearance features.
+    Features(PathBuf),
+    /// A sequence's `det/det.txt`, no features.
+    DetTxt(PathBuf),
+}

@@ -1,0 +1,126 @@
+//! The results folder: where each job's result file goes, which files of a folder are a
+//! run's results, and their removal (`--force`, a failed job's stale file).
+
+use crate::error::RunError;
+use crate::request::RunRequest;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// The name of each variant's config copy beside its result files.
+pub(crate) const CONFIG_FILE: &str = "config.toml";
+
+/// `<out>/<variant>/<SEQ>.txt`.
+pub(crate) fn result_path(out_dir: &Path, variant: &str, sequence: &str) -> PathBuf {
+    out_dir.join(variant).join(format!("{sequence}.txt"))
+}
+
+/// The names `<SEQ>.txt` a run may write: the run's sequences and every sequence folder of
+/// their split folders. `--force` clears only these (and config.toml).
+pub(crate) fn result_names(request: &RunRequest) -> BTreeSet<String> {
+    let mut names: BTreeSet<String> = request.sequences.iter().map(|s| format!("{}.txt", s.name)).collect();
+    let splits: BTreeSet<&Path> = request.sequences.iter().filter_map(|s| s.dir.parent()).collect();
+    for split in splits {
+        for (name, _) in mottrack_data::mot::catalog::subfolders(split) {
+            if mottrack_data::mot::catalog::sequence_name(&name).is_ok_and(|valid| valid == name) {
+                names.insert(format!("{name}.txt"));
+            }
+        }
+    }
+    names
+}
+
+/// Whether `dir` holds result files (of `names`, or other files that look like results:
+/// [`foreign_results`]) and a `config.toml` that differs from `text`.
+pub(crate) fn holds_other_results(dir: &Path, text: &str, names: &BTreeSet<String>) -> bool {
+    let Ok(existing) = std::fs::read_to_string(dir.join(CONFIG_FILE)) else { return false };
+    existing != text && (result_files(dir, names).next().is_some() || !foreign_results(dir, names).is_empty())
+}
+
+/// The regular, visible `*.txt` files of `dir` other than those of `names` whose first line
+/// reads as a MOTChallenge row (at least six comma-separated numbers): results of sequences
+/// this run does not know (another split, a renamed sequence), which a new `config.toml`
+/// would wrongly describe. A user's `notes.txt` is not one.
+pub(crate) fn foreign_results(dir: &Path, names: &BTreeSet<String>) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return Vec::new() };
+    let mut found: Vec<PathBuf> = entries
+        .flatten()
+        .filter(|entry| {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            name.ends_with(".txt")
+                && !name.starts_with('.')
+                && !names.contains(&name)
+                && entry.file_type().is_ok_and(|t| t.is_file())
+                && looks_like_results(&entry.path())
+        })
+        .map(|entry| entry.path())
+        .collect();
+    found.sort();
+    found
+}
+
+/// Whether the first line of `path` (read from its first 4 KiB) is at least six
+/// comma-separated numbers.
+fn looks_like_results(path: &Path) -> bool {
+    use std::io::Read;
+    let mut head = [0_u8; 4096];
+    let Ok(mut file) = std::fs::File::open(path) else { return false };
+    let Ok(n) = file.read(&mut head) else { return false };
+    let text = String::from_utf8_lossy(&head[..n]);
+    let first = text.lines().next().unwrap_or("");
+    let fields: Vec<&str> = first.split(',').map(str::trim).collect();
+    fields.len() >= 6 && fields.iter().all(|f| f.parse::<f64>().is_ok())
+}
+
+/// The files of `names` in `dir` that are regular files (links are not followed).
+fn result_files<'a>(dir: &'a Path, names: &'a BTreeSet<String>) -> impl Iterator<Item = PathBuf> + 'a {
+    names
+        .iter()
+        .map(|name| dir.join(name))
+        .filter(|path| std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()))
+}
+
+/// Removes the result files (of `names`, regular files only) and the `config.toml` of a
+/// results folder (`--force`); every other file stays.
+pub(crate) fn clear_results(dir: &Path, names: &BTreeSet<String>) -> Result<(), RunError> {
+    let config = std::iter::once(dir.join(CONFIG_FILE))
+        .filter(|path| std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()));
+    let paths: Vec<PathBuf> = result_files(dir, names).chain(config).collect();
+    for path in paths {
+        std::fs::remove_file(&path).map_err(|reason| RunError::Remove { path: path.clone(), reason })?;
+    }
+    Ok(())
+}
+
+/// Removes `path`, a result file inside the results folder (the sequence and variant names
+/// are plain folder names) of a variant folder that held a run's `config.toml` when the run
+/// was planned (its `Folder::written_by_a_run`): a regular file only (a link is never
+/// followed, a folder or special file of that name is left alone).
+pub(crate) fn remove_stale_result(path: &Path) {
+    if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
+        let _ = std::fs::remove_file(path);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_stale_result_is_removed_only_as_a_regular_file() {
+        let temp = tempfile::tempdir().unwrap();
+        let dir = temp.path().join("out/v");
+        std::fs::create_dir_all(&dir).unwrap();
+        let outside = temp.path().join("outside.txt");
+        std::fs::write(&outside, "keep").unwrap();
+        std::fs::write(dir.join("S.txt"), "stale").unwrap();
+        std::os::unix::fs::symlink(&outside, dir.join("L.txt")).unwrap();
+        std::fs::create_dir(dir.join("F.txt")).unwrap();
+        remove_stale_result(&dir.join("L.txt"));
+        remove_stale_result(&dir.join("F.txt"));
+        assert!(outside.exists() && dir.join("L.txt").exists(), "a link is neither followed nor removed");
+        assert!(dir.join("F.txt").is_dir(), "a folder of that name stays");
+        remove_stale_result(&dir.join("S.txt"));
+        assert!(!dir.join("S.txt").exists());
+    }
+}
+
