@@ -14,7 +14,6 @@ pub enum Detections {
 }
 
 impl Detections {
-    /// Number of detections.
     pub fn len(&self) -> usize {
         match self {
             Self::Npy(index) => index.len(),
@@ -35,7 +34,6 @@ impl Detections {
         }
     }
 
-    /// The column layout.
     pub fn layout(&self) -> Layout {
         match self {
             Self::Npy(index) => index.layout,

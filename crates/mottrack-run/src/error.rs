@@ -3,7 +3,7 @@
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::WriteError;
 use mottrack_data::io::lock::LockError;
-use mottrack_data::mot::catalog::README_DATA_SECTION;
+use mottrack_data::mot::catalog::{NameError, README_DATA_SECTION};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -11,7 +11,6 @@ use std::path::PathBuf;
 /// was found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Skip {
-    /// The sequence.
     pub sequence: String,
     /// The variants skipped on it.
     pub variants: Vec<String>,
@@ -91,10 +90,9 @@ pub enum RunError {
     /// the results folder).
     #[error("sequence {name:?}: {reason}")]
     BadSequenceName {
-        /// The name.
         name: String,
         /// Why it is refused.
-        reason: String,
+        reason: NameError,
     },
     /// `--out` is inside, or holds, an input folder of the run.
     #[error(
@@ -143,7 +141,6 @@ pub enum RunError {
     /// The config copy of a variant could not be written.
     #[error("cannot write the config copy for {variant}: {reason}")]
     ConfigCopy {
-        /// The variant.
         variant: String,
         /// Why.
         reason: WriteError,

@@ -26,7 +26,6 @@ pub enum Warning {
         .highest.map_or_else(|| "none".to_string(), |v| format!("{v}"))
     )]
     KeepsNothing {
-        /// The variant.
         variant: String,
         /// Its rule, in the words of its config keys (`detections.min_confidence = 0.3, ...`).
         rule: String,
@@ -48,7 +47,6 @@ pub(crate) struct Folder {
 /// A checked run: jobs, their loaded inputs, and what was skipped.
 #[derive(Debug)]
 pub struct Plan {
-    /// The request.
     pub request: RunRequest,
     /// (config index, sequence index, loaded input index) per job, in report order.
     pub jobs: Vec<(usize, usize, usize)>,

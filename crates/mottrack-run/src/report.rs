@@ -8,9 +8,7 @@ use std::path::PathBuf;
 /// The outcome of one (variant, sequence) job.
 #[derive(Debug)]
 pub struct JobReport {
-    /// Variant name.
     pub variant: String,
-    /// Sequence name.
     pub sequence: String,
     /// Frames tracked.
     pub frames: u32,

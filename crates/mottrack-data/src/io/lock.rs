@@ -20,7 +20,6 @@ const RECORD_BYTES: usize = 64;
 pub struct FolderLock {
     /// The locked file (the lock lives as long as it is open).
     file: File,
-    /// Its path.
     pub path: PathBuf,
     /// Whether this lock created the lock file.
     created_file: bool,
@@ -61,7 +60,6 @@ pub enum LockError {
     Io {
         /// What was being done.
         action: &'static str,
-        /// The path.
         path: PathBuf,
         /// The operating system's reason.
         reason: std::io::Error,

@@ -111,11 +111,8 @@ pub const MAX_NPY_HEADER: usize = 10_000;
 /// The checked header of a 2-D C-order `<f8` / `<f4` `.npy` matrix.
 #[derive(Debug)]
 pub struct NpyHeader {
-    /// Matrix rows.
     pub rows: usize,
-    /// Matrix columns.
     pub columns: usize,
-    /// The element type.
     pub element: Element,
     /// Where the data starts: the bytes of the magic, version, length and dictionary.
     pub data_offset: u64,

@@ -29,7 +29,8 @@ pub const BUNDLED: &str = "synth";
 /// The README section that says how to get MOTChallenge data and feature files.
 pub const README_DATA_SECTION: &str = "README, \"Getting MOT16/MOT17 and the Deep SORT detection files\"";
 
-/// A sequence folder and its `seqinfo.ini`.
+/// A sequence folder and its `seqinfo.ini`: the one sequence type of every layer (found by
+/// [`DataRoot::find`], [`DataRoot::split`] or [`split_folder`]).
 #[derive(Debug, Clone)]
 pub struct Sequence {
     /// The folder name (used for file names such as `<SEQ>.txt` and `<SEQ>.npy`).
@@ -45,9 +46,14 @@ pub struct Sequence {
 }
 
 impl Sequence {
-    /// Whether the sequence has ground truth (`gt/gt.txt`).
+    /// Its ground truth `<dir>/gt/gt.txt`, whether or not it exists.
+    pub fn gt_path(&self) -> PathBuf {
+        self.dir.join("gt").join("gt.txt")
+    }
+
+    /// Whether the sequence has ground truth ([`Sequence::gt_path`] is a file).
     pub fn has_gt(&self) -> bool {
-        self.dir.join("gt").join("gt.txt").is_file()
+        self.gt_path().is_file()
     }
 
     /// The official benchmark of the sequence: from its folder, else from its name.
@@ -61,7 +67,7 @@ impl Sequence {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CatalogError {
     /// A sequence name that is not a plain folder name.
-    #[error("sequence {0:?}: {reason}", reason = sequence_name(.0).err().unwrap_or_default())]
+    #[error("sequence {0:?}: {reason}", reason = sequence_name(.0).err().map(|e| e.to_string()).unwrap_or_default())]
     BadName(String),
     /// The data root does not exist.
     #[error(
@@ -141,42 +147,68 @@ fn one_level_down(below: &[PathBuf]) -> String {
 /// The longest sequence name accepted (a folder name on every common file system).
 pub const MAX_NAME_BYTES: usize = 230;
 
+/// What every refusal of a sequence name starts with.
+const PLAIN: &str = "a sequence is a plain folder name found under the split folder";
+
+/// Why [`sequence_name`] refuses a name.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NameError {
+    /// `/abs/S`.
+    #[error("{}, not an absolute path", PLAIN)]
+    Absolute,
+    /// Nothing left once `./` and trailing `/` are dropped.
+    #[error("{}; this one is empty", PLAIN)]
+    Empty,
+    /// A control character (NUL, newline, ...).
+    #[error("{}; this one holds a control character (NUL, newline, ...)", PLAIN)]
+    Control,
+    /// `a/b`, `a\b`, `.` or `..`.
+    #[error("{}, not a path", PLAIN)]
+    Path,
+    /// `.S`, which listings skip.
+    #[error("{}; names starting with '.' are hidden and skipped", PLAIN)]
+    Hidden,
+    /// Longer than [`MAX_NAME_BYTES`].
+    #[error("{}; this one has {bytes} bytes (at most {MAX_NAME_BYTES})", PLAIN)]
+    TooLong {
+        /// The name's length in bytes.
+        bytes: usize,
+    },
+}
+
 /// A sequence name as given (`--seq`), checked to be a plain folder name under the split
 /// folder: `./S` and `S/` mean `S`; empty names, `.`, `..`, paths (`a/b`, `/abs/S`,
 /// `../e/S`), hidden names (`.S`, which listings skip), control characters (NUL, newline)
 /// and names over [`MAX_NAME_BYTES`] bytes are refused with the reason. The clap value parser
 /// of every `--seq`.
-pub fn sequence_name(text: &str) -> Result<String, String> {
-    let plain = "a sequence is a plain folder name found under the split folder";
+pub fn sequence_name(text: &str) -> Result<String, NameError> {
     if text.starts_with('/') {
-        return Err(format!("{plain}, not an absolute path"));
+        return Err(NameError::Absolute);
     }
     let mut name = text.trim_end_matches('/');
     while let Some(rest) = name.strip_prefix("./") {
         name = rest.trim_start_matches('/');
     }
     if name.is_empty() {
-        return Err(format!("{plain}; this one is empty"));
+        return Err(NameError::Empty);
     }
     if name.chars().any(char::is_control) {
-        return Err(format!("{plain}; this one holds a control character (NUL, newline, ...)"));
+        return Err(NameError::Control);
     }
     if name.contains(['/', '\\']) || name == "." || name == ".." {
-        return Err(format!("{plain}, not a path"));
+        return Err(NameError::Path);
     }
     if name.starts_with('.') {
-        return Err(format!("{plain}; names starting with '.' are hidden and skipped"));
+        return Err(NameError::Hidden);
     }
     if name.len() > MAX_NAME_BYTES {
-        return Err(format!("{plain}; this one has {} bytes (at most {MAX_NAME_BYTES})", name.len()));
+        return Err(NameError::TooLong { bytes: name.len() });
     }
     Ok(name.to_string())
 }
 
-/// The data root.
 #[derive(Debug, Clone)]
 pub struct DataRoot {
-    /// Its folder.
     pub dir: PathBuf,
 }
 
@@ -418,7 +450,7 @@ pub fn odd_folders(dir: &Path) -> Vec<(String, String)> {
         .filter_map(|(name, _)| match sequence_name(&name) {
             Ok(valid) if valid == name => None,
             Ok(_) => Some((name, "not a plain folder name".to_string())),
-            Err(reason) => Some((name, reason)),
+            Err(reason) => Some((name, reason.to_string())),
         })
         .collect()
 }
@@ -497,7 +529,7 @@ mod tests {
     #[test]
     fn a_name_leaves_room_for_its_temporary_file_name() {
         assert!(sequence_name(&"a".repeat(230)).is_ok());
-        assert!(sequence_name(&"a".repeat(231)).unwrap_err().contains("at most 230"));
+        assert!(sequence_name(&"a".repeat(231)).unwrap_err().to_string().contains("at most 230"));
         // `.<SEQ>.txt.tmp<PID>` of the longest name fits NAME_MAX (255).
         assert!(format!(".{}.txt.tmp{}", "a".repeat(230), u32::MAX).len() <= 255);
     }

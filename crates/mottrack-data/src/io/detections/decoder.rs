@@ -22,7 +22,6 @@ pub(crate) struct RowDecoder {
 }
 
 impl RowDecoder {
-    /// Bytes per row.
     pub fn row_bytes(&self) -> usize {
         self.columns * self.element.size()
     }

@@ -70,7 +70,6 @@ impl Layout {
 pub struct DetectionRow {
     /// The box in pixels.
     pub tlwh: Tlwh,
-    /// The detector confidence.
     pub confidence: f64,
     /// Position of this detection in its frame's rows in file order: its feature is
     /// [`Frame::feature`] of it.
