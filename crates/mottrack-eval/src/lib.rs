@@ -9,11 +9,11 @@
 //! `pedestrian_detailed.csv`, byte for byte.
 //!
 //! ```no_run
-//! use mottrack::eval::{EvalConfig, Format, evaluate, render};
+//! use mottrack_eval::{EvalConfig, Format, evaluate, render};
 //! let config = EvalConfig::new("MOT16/train", "results");
 //! let evaluation = evaluate(&config)?;
 //! print!("{}", render(&evaluation, Format::Table));
-//! # Ok::<(), mottrack::eval::EvalError>(())
+//! # Ok::<(), mottrack_eval::EvalError>(())
 //! ```
 
 pub mod clear;
