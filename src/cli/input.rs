@@ -4,9 +4,8 @@
 //! one of the inputs is refused).
 
 use crate::cli::Common;
-use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_data::mot::benchmark::{Benchmark, Split};
 use mottrack_eval::{EvalConfig, MetricSet};
-use mottrack_data::mot::Split;
 use mottrack_data::mot::catalog::{BUNDLED, DataRoot};
 use anyhow::{Result, bail};
 use clap::Args;

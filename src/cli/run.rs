@@ -1,7 +1,7 @@
 //! `mottrack run`: track sequences with one or more variants and write result files.
 
 use crate::cli::{Common, EXIT_FAILURE, thread_pool};
-use mottrack_data::mot::Split;
+use mottrack_data::mot::benchmark::Split;
 use mottrack_data::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use mottrack_run::{FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
 use mottrack_track::config::{VariantConfig, built_in_names};
@@ -256,7 +256,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         eprintln!("note: not run (--skip-missing): {dropped}");
     }
     for warning in &plan.warnings {
-        eprintln!("warning: {}", warning.0);
+        eprintln!("warning: {warning}");
     }
     for (path, pid) in plan.removed_temporaries.iter().filter(|_| !common.quiet) {
         eprintln!(

@@ -4,7 +4,8 @@
 use std::path::Path;
 use mottrack_core::error::InputError;
 use mottrack_data::io::detections::Features;
-use mottrack_data::mot::text::{quote_str, read_string};
+use mottrack_core::error::quote_str;
+use mottrack_data::mot::text::read_string;
 use super::schema::TrackerConfig;
 
 /// The built-in variants, (name, TOML text) of the files in `configs/`: the Deep SORT

@@ -411,7 +411,7 @@ impl<'de> Deserialize<'de> for OptionalGate {
             Raw::Text(text) if text == "off" => Ok(Self(None)),
             Raw::Text(text) => Err(serde::de::Error::custom(format!(
                 "expected a number or \"off\", found {}",
-                mottrack_data::mot::text::quote_str(&text)
+                mottrack_core::error::quote_str(&text)
             ))),
         }
     }

@@ -138,7 +138,7 @@ impl TrackerConfig {
         {
             bail!(
                 "name {} must be a plain folder name (no '/', '\\', leading '.', control characters; at most {MAX_NAME_BYTES} bytes)",
-                mottrack_data::mot::text::quote_str(&self.name)
+                mottrack_core::error::quote_str(&self.name)
             );
         }
         self.check_ranges()?;
