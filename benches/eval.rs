@@ -25,7 +25,7 @@ fn benchmarks(c: &mut Criterion) {
     let results = shared.join("data/tracker-results/deepsort-fork-MOT16-train");
 
     let config = EvalConfig::new(&mot_dir, &results);
-    let pool = mottrack_run::thread_pool(1).unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     c.bench_function("eval deepsort-fork MOT16 train, HOTA+CLEAR+Identity, 1 thread", |b| {
         b.iter(|| black_box(pool.install(|| mottrack_eval::evaluate(&config)).unwrap()))
     });

@@ -86,7 +86,7 @@ pub struct Input {
 impl Input {
     /// A rayon pool of `threads` workers, for the evaluation to run on.
     pub fn pool(&self) -> Result<rayon::ThreadPool> {
-        Ok(crate::cli::thread_pool(self.threads)?)
+        crate::cli::thread_pool(self.threads)
     }
 }
 

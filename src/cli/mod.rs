@@ -35,7 +35,15 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-pub use mottrack_run::thread_pool;
+
+/// A rayon pool of `threads` workers (0 = one per core): `--threads` of every subcommand.
+pub fn thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
+    use anyhow::Context;
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .with_context(|| format!("cannot start {threads} worker threads"))
+}
 
 /// Writes `text` to standard output and flushes it.
 pub fn print_out(text: &str) -> std::io::Result<()> {

@@ -153,14 +153,6 @@ pub enum RunError {
         /// Why.
         reason: std::io::Error,
     },
-    /// The worker threads could not be started.
-    #[error("cannot start {threads} worker threads: {reason}")]
-    Threads {
-        /// How many were asked for.
-        threads: usize,
-        /// Why they could not.
-        reason: rayon::ThreadPoolBuildError,
-    },
 }
 
 fn inputs_message(problems: &[InputProblem]) -> String {

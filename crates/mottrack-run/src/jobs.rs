@@ -245,11 +245,3 @@ fn in_order_of<T: Sync, R: Send>(order: &[usize], items: &[T], work: impl Fn(&T)
     });
     results.into_iter().filter_map(|slot| slot.into_inner().unwrap_or_else(|e| e.into_inner())).collect()
 }
-
-/// A rayon pool with `threads` workers (0 = one per core).
-pub fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, RunError> {
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .map_err(|reason| RunError::Threads { threads, reason })
-}

@@ -34,7 +34,7 @@ mod results;
 
 pub use detections::Detections;
 pub use error::{InputProblem, NoJobs, RunError, Skip};
-pub use jobs::{run, thread_pool};
+pub use jobs::run;
 pub use plan::{Plan, Warning, plan};
 pub use report::{JobError, JobReport};
 pub use request::{FeatureSource, Input, RunRequest};

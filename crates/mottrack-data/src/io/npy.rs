@@ -172,7 +172,7 @@ impl NpyHeader {
             other => {
                 return Err(InputError::file(
                     path,
-                    format!("expected dtype <f8 or <f4, found {}", npy_header::quote(other)),
+                    format!("expected dtype <f8 or <f4, found {}", mottrack_core::error::excerpt(other)),
                 ));
             }
         };
@@ -198,9 +198,6 @@ mod npy_header {
         pub fortran_order: bool,
         pub shape: Vec<u64>,
     }
-
-    /// A header's text in an error: at most [`mottrack_core::error::QUOTE_CHARS`] characters, escaped.
-    pub use mottrack_core::error::excerpt as quote;
 
     enum Value {
         Str(String),
@@ -346,9 +343,9 @@ mod npy_header {
                 ("fortran_order", Value::Bool(b)) => fortran_order = Some(b),
                 ("shape", Value::Tuple(t)) => shape = Some(t),
                 ("descr" | "fortran_order" | "shape", _) => {
-                    return Err(format!("the header's '{}' has the wrong type", quote(&key)));
+                    return Err(format!("the header's '{}' has the wrong type", mottrack_core::error::excerpt(&key)));
                 }
-                _ => return Err(format!("the header has an unexpected key '{}'", quote(&key))),
+                _ => return Err(format!("the header has an unexpected key '{}'", mottrack_core::error::excerpt(&key))),
             }
             match parser.peek() {
                 Some(b',') => parser.at += 1,
