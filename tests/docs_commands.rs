@@ -230,7 +230,11 @@ fn the_command_reader_follows_the_rule_at_the_top_of_this_file() {
     let args: Vec<Vec<&str>> = commands.iter().map(|c| c.args.iter().map(String::as_str).collect()).collect();
     assert_eq!(
         args,
-        [vec!["run"], vec!["eval", "--results", "my results", "--format", "json"], vec!["synth", "--out", "synth-demo"]]
+        [
+            vec!["run"],
+            vec!["eval", "--results", "my results", "--format", "json"],
+            vec!["synth", "--out", "synth-demo"]
+        ]
     );
     assert_eq!(commands[1].line, 5);
     assert_eq!(commands[1].stdout_to.as_deref(), Some("out.json"));
