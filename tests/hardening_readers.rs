@@ -299,10 +299,10 @@ fn range_table() -> String {
 }
 
 #[test]
-fn the_readme_documents_every_config_range() {
-    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+fn the_trackers_doc_documents_every_config_range() {
+    let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/trackers.md")).unwrap();
     let table = range_table();
-    assert!(readme.contains(&table), "README.md should hold this table:\n{table}");
+    assert!(readme.contains(&table), "docs/trackers.md should hold this table:\n{table}");
 }
 
 #[test]

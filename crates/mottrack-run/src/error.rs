@@ -3,7 +3,7 @@
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::WriteError;
 use mottrack_data::io::lock::LockError;
-use mottrack_data::mot::catalog::{NameError, README_DATA_SECTION};
+use mottrack_data::mot::catalog::{NameError, DATA_DOC_SECTION};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -32,7 +32,7 @@ impl fmt::Display for Skip {
         if !others.is_empty() {
             write!(f, " (nor {})", others.join(", "))?;
         }
-        write!(f, "; {README_DATA_SECTION} says how to get it")
+        write!(f, "; {DATA_DOC_SECTION} says how to get it")
     }
 }
 

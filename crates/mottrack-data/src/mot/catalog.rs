@@ -26,8 +26,8 @@ use std::path::{Path, PathBuf};
 const DETECTIONS_FOLDER: &str = "detections";
 /// The benchmark folder run when nothing is chosen: the bundled synthetic benchmark.
 pub const BUNDLED: &str = "synth";
-/// The README section that says how to get MOTChallenge data and feature files.
-pub const README_DATA_SECTION: &str = "README, \"Getting MOT16/MOT17 and the Deep SORT detection files\"";
+/// The docs section that says how to get MOTChallenge data and feature files.
+pub const DATA_DOC_SECTION: &str = "docs/data.md, \"Getting MOT16/MOT17 and the Deep SORT detection files\"";
 
 /// A sequence folder and its `seqinfo.ini`: the one sequence type of every layer (found by
 /// [`DataRoot::find`], [`DataRoot::split`] or [`split_folder`]).
