@@ -15,43 +15,57 @@ use std::path::{Path, PathBuf};
 /// `compare`, `plot` and `report`, with one meaning everywhere.
 #[derive(Debug, Clone, Args)]
 pub struct InputArgs {
-    /// Results: a folder of `<SEQ>.txt` files (one tracker), or a folder of tracker or
-    /// variant folders each holding `<SEQ>.txt` (what `mottrack run` writes; TrackEval's
+    /// Results of one or more trackers
+    ///
+    /// A folder of `<SEQ>.txt` files (one tracker), or a folder of tracker or variant
+    /// folders each holding `<SEQ>.txt` (what `mottrack run` writes; TrackEval's
     /// `<tracker>/data/<SEQ>.txt` also works). Every tracker found is read. Non-.txt and
     /// hidden files are ignored.
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub results: PathBuf,
 
-    /// Override: the split folder with one folder per sequence, each holding `seqinfo.ini`
-    /// and `gt/gt.txt` (e.g. MOT17/train). Default: found in the data root (--data) as
+    /// Override: the split folder (e.g. MOT17/train)
+    ///
+    /// The split folder with one folder per sequence, each holding `seqinfo.ini` and
+    /// `gt/gt.txt` (e.g. MOT17/train). Default: found in the data root (--data) as
     /// `mottrack eval` finds it: the split of --benchmark/--split or of the --seq names, or the
     /// bundled benchmark's train split.
     #[arg(long, value_name = "DIR")]
     pub mot_dir: Option<PathBuf>,
 
-    /// Benchmark (any case): its split folder in the data root (without --mot-dir) and its
-    /// rules. MOT15: no preprocessing; MOT16/MOT17: tracker boxes on distractors removed,
+    /// Benchmark whose split and rules to use
+    ///
+    /// Any case. Gives its split folder in the data root (without --mot-dir) and its rules.
+    /// MOT15: no preprocessing; MOT16/MOT17: tracker boxes on distractors removed,
     /// only pedestrians scored; MOT20: also non-MOT vehicles as distractors. Default rules:
     /// inferred from the sequence names (MOT17 rules when no name tells).
     #[arg(long, value_name = "NAME")]
     pub benchmark: Option<String>,
 
-    /// The split of --benchmark (default train).
+    /// Split of --benchmark
+    ///
+    /// Default: train.
     #[arg(long, value_enum, ignore_case = true)]
     pub split: Option<Split>,
 
-    /// Only this sequence (repeat, or separate with commas). Default: every sequence with
+    /// Only this sequence (repeatable, comma-separated)
+    ///
+    /// Repeat the option, or separate the names with commas. Default: every sequence with
     /// gt/gt.txt.
     #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
 
-    /// Only this tracker, a subfolder of --results (repeat, or separate with commas).
+    /// Only this tracker (repeatable, comma-separated)
+    ///
+    /// A subfolder of --results. Repeat the option, or separate the names with commas.
     /// Default: every tracker found.
     #[arg(long = "tracker", value_name = "NAME", value_delimiter = ',')]
     pub trackers: Vec<String>,
 
-    /// Worker threads; sequences are evaluated in parallel (0 = one per core). The output
-    /// does not depend on it.
+    /// Worker threads (0: one per core)
+    ///
+    /// Sequences are evaluated in parallel (0 = one per core). The output does not depend
+    /// on it.
     #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::threads_parser())]
     pub threads: usize,
 }

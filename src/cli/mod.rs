@@ -76,12 +76,33 @@ pub const MAX_CROWD_ROWS: u64 = 20_000_000;
 /// The most trials `tune --trials` accepts.
 pub const MAX_TRIALS: u64 = 1_000_000;
 
-/// mottrack: Deep SORT and its occlusion variants on MOTChallenge benchmarks, with a
-/// TrackEval-exact evaluator and submission packer.
+/// mottrack: Deep SORT and its occlusion variants on MOTChallenge benchmarks
+///
+/// With a TrackEval-exact evaluator and submission packer.
 #[derive(Debug, Parser)]
-#[command(name = "mottrack", version, about, long_about = None, propagate_version = true)]
+#[command(name = "mottrack", version, propagate_version = true)]
 #[command(
-    after_help = "Typical use (data/ holds the MOTChallenge downloads and data/detections/ Deep SORT's .npy files):\n  mottrack run                                   # the bundled benchmark data/synth\n  mottrack run --seq MOT16-02                    # finds data/MOT16/train/MOT16-02\n  mottrack run --benchmark MOT17 --split train --out results-mot17\n  mottrack eval --benchmark MOT17 --results results-mot17\n  mottrack submit --results results-test/dice-memory --benchmark MOT16 --output dice-memory.zip\n\nExit status: 0 success, 1 failure (bad input, a failed sequence or check), 2 usage error."
+    after_help = "Examples and details: mottrack --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  # every built-in tracker on the bundled benchmark data/synth\n",
+        "  mottrack run\n",
+        "\n",
+        "  # finds data/MOT16/train/MOT16-02\n",
+        "  mottrack run --seq MOT16-02\n",
+        "\n",
+        "  mottrack run --benchmark MOT17 --split train --out results-mot17\n",
+        "\n",
+        "  mottrack eval --benchmark MOT17 --results results-mot17\n",
+        "\n",
+        "  mottrack submit --results results-test/dice-memory --benchmark MOT16 \\\n",
+        "      --output dice-memory.zip\n",
+        "\n",
+        "data/ holds the MOTChallenge downloads and data/detections/ Deep SORT's .npy files ",
+        "(see --data).\n",
+        "\n",
+        "Exit status: 0 success, 1 failure (bad input, a failed sequence or check), 2 usage error.",
+    )
 )]
 pub struct Cli {
     /// Options of every subcommand.
@@ -95,16 +116,21 @@ pub struct Cli {
 /// Options every subcommand takes (before or after the subcommand name).
 #[derive(Debug, Clone, Args)]
 pub struct Common {
-    /// Data root: the MOTChallenge downloads unpacked as <DIR>/MOT16/{train,test}/<SEQ>/ (also
-    /// MOT15, MOT17, MOT20) and Deep SORT's feature files as
-    /// <DIR>/detections/MOT16_train/<SEQ>.npy (or MOT16_POI_train). The bundled benchmark
-    /// is <DIR>/synth.
+    /// Data root
+    ///
+    /// The MOTChallenge downloads unpacked as <DIR>/MOT16/{train,test}/<SEQ>/ (also MOT15,
+    /// MOT17, MOT20) and Deep SORT's feature files as <DIR>/detections/MOT16_train/<SEQ>.npy
+    /// (or MOT16_POI_train). The bundled benchmark is <DIR>/synth.
     #[arg(long, global = true, value_name = "DIR", env = "MOTTRACK_DATA", default_value = "data")]
     pub data: PathBuf,
-    /// No progress bar, no log lines (errors and warnings are still printed).
+    /// No progress bar, no log lines
+    ///
+    /// Errors and warnings are still printed.
     #[arg(long, short, global = true)]
     pub quiet: bool,
-    /// More detail (per-job timing, the benchmark rules chosen, files skipped).
+    /// More detail (timing, rules, skipped files)
+    ///
+    /// Per-job timing, the benchmark rules chosen, files skipped.
     #[arg(long, short, global = true, conflicts_with = "quiet")]
     pub verbose: bool,
 }
@@ -112,25 +138,42 @@ pub struct Common {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run tracker variants on sequences and write MOTChallenge result files.
+    /// Run tracker variants on sequences and write MOTChallenge result files
+    ///
+    /// One result file per variant and sequence, then (when the sequences have ground truth)
+    /// the evaluation of every variant in one comparison.
     Run(run::RunArgs),
-    /// Evaluate result files against ground truth exactly as TrackEval does.
+    /// Evaluate result files against ground truth exactly as TrackEval does
+    ///
+    /// HOTA, CLEAR, Identity and Count, bit for bit as the official MOTChallenge kit.
     Eval(eval::EvalArgs),
-    /// Validate a results folder and pack it into a MOTChallenge submission zip.
+    /// Validate a results folder and pack it into a submission zip
+    ///
+    /// The zip is what the MOTChallenge server takes; every file is checked first.
     Submit(submit::SubmitArgs),
-    /// List every error event (IDSW, Frag, FP, FN) behind the CLEAR counts.
+    /// List every error event (IDSW, Frag, FP, FN) behind the CLEAR counts
+    ///
+    /// One row per identity switch, fragmentation, false positive or missed target.
     Explain(explain::ExplainArgs),
-    /// Compare trackers with a baseline: metric deltas, identity switches fixed and introduced.
+    /// Compare trackers with a baseline: metric deltas, switches fixed
+    ///
+    /// Every metric with its Δ, and the identity switches each tracker fixed and introduced.
     Compare(compare::CompareArgs),
-    /// Draw one SVG plot: metric bars, alpha curves or an identity timeline.
+    /// Draw one SVG plot: metric bars, alpha curves or an identity timeline
     Plot(plot::PlotArgs),
-    /// Write a self-contained HTML report: comparison table, plots, identity-switch events.
+    /// Write a self-contained HTML report
+    ///
+    /// Comparison table, plots, identity-switch events.
     Report(report::ReportArgs),
-    /// Generate a small synthetic occlusion benchmark (sequences, gt, detections, features).
+    /// Generate a small synthetic occlusion benchmark
+    ///
+    /// Sequences, gt, detections, features.
     Synth(synth::SynthArgs),
-    /// Show the built-in tracker configs.
+    /// Show the built-in tracker configs
     Config(config::ConfigArgs),
-    /// Search tracker parameters over sequences (grid, random or TPE), resumable and shardable.
+    /// Search tracker parameters over sequences (grid, random or TPE)
+    ///
+    /// Resumable and shardable.
     Tune(tune::TuneArgs),
 }
 
