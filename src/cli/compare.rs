@@ -13,34 +13,57 @@ use std::process::ExitCode;
 /// Arguments of `mottrack compare`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack compare --results results/ --baseline baseline\n  mottrack compare --results results/ --baseline baseline dice-memory --format markdown\n  mottrack compare --mot-dir MOT17/train --results results-mot17 --baseline baseline --window 5 --format json\n\nΔ = tracker - baseline: percentage points for scores, counts for counts. A baseline identity switch is fixed when the other tracker makes no switch of the same gt id within --window frames of it (pairs are formed one to one, closest first); a switch of the other tracker with no such baseline switch is introduced."
+    after_help = "Examples and details: mottrack compare --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  mottrack compare --results results/ --baseline baseline\n",
+        "\n",
+        "  mottrack compare --results results/ --baseline baseline dice-memory \\\n",
+        "      --format markdown\n",
+        "\n",
+        "  mottrack compare --mot-dir MOT17/train --results results-mot17 \\\n",
+        "      --baseline baseline --window 5 --format json\n",
+        "\n",
+        "Δ = tracker - baseline: percentage points for scores, counts for counts. A baseline ",
+        "identity switch is fixed when the other tracker makes no switch of the same gt id ",
+        "within --window frames of it (pairs are formed one to one, closest first); a switch of ",
+        "the other tracker with no such baseline switch is introduced.",
+    )
 )]
 pub struct CompareArgs {
     /// Inputs (`--tracker` is implied by the names below when they are given).
     #[command(flatten)]
     pub input: InputArgs,
 
-    /// The tracker the others are compared with.
+    /// The tracker the others are compared with
     #[arg(long, value_name = "NAME")]
     pub baseline: String,
 
-    /// The trackers to compare with the baseline. Default: every other tracker found.
+    /// Trackers to compare with the baseline
+    ///
+    /// Default: every other tracker found.
     #[arg(value_name = "TRACKER")]
     pub others: Vec<String>,
 
+    /// Switch matching window, in frames
+    ///
     /// Two identity switches of the same gt id are the same event when their frames differ
     /// by at most this many frames.
     #[arg(long, value_name = "FRAMES", default_value_t = DEFAULT_WINDOW)]
     pub window: u32,
 
-    /// Output format: `table`, `markdown` (per sequence every metric with Δ columns, then
-    /// the switch counts and lists), `csv` (tracker, sequence, field, value, baseline, delta)
-    /// or `json`.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    /// table, markdown, csv or json
+    ///
+    /// Output format: `table` (a readable console table) or `markdown` (the same table in
+    /// Markdown, for a README): per sequence every metric with Δ columns, then the switch
+    /// counts and lists; `csv` (tracker, sequence, field, value, baseline, delta) or `json`.
+    #[arg(long, value_enum, default_value_t = Format::Table, hide_possible_values = true)]
     pub format: Format,
 
-    /// Write to FILE instead of standard output (`-`: standard output; a FIFO or device is
-    /// written through, a regular file replaced atomically; an input file is refused).
+    /// Write to FILE instead of standard output
+    ///
+    /// `-`: standard output; a FIFO or device is written through, a regular file replaced
+    /// atomically; an input file is refused.
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
 }

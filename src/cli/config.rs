@@ -10,7 +10,17 @@ use std::process::ExitCode;
 /// Arguments of `mottrack config`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack config list\n  mottrack config show dice-memory > my.toml   # edit, then: mottrack run --config my.toml\n  mottrack run --variant dice-memory --set stages.memory.max_age=90   # a changed copy, no file needed"
+    after_help = "Examples and details: mottrack config --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  mottrack config list\n",
+        "\n",
+        "  # edit, then: mottrack run --config my.toml\n",
+        "  mottrack config show dice-memory > my.toml\n",
+        "\n",
+        "  # a changed copy, no file needed\n",
+        "  mottrack run --variant dice-memory --set stages.memory.max_age=90",
+    )
 )]
 pub struct ConfigArgs {
     /// What to show.
@@ -21,12 +31,36 @@ pub struct ConfigArgs {
 /// `config` actions.
 #[derive(Debug, Subcommand)]
 pub enum Action {
-    /// Print a built-in config (TOML, every key; the file `run` copies into its results folder).
+    /// Print a built-in config as TOML
+    ///
+    /// Every key; the file `run` copies into its results folder.
+    #[command(
+        after_help = "Examples and details: mottrack config show --help",
+        after_long_help = concat!(
+            "Examples:\n",
+            "  # edit, then: mottrack run --config my.toml\n",
+            "  mottrack config show dice-memory > my.toml",
+        )
+    )]
     Show {
-        /// The variant name.
+        /// The variant name
+        ///
+        /// One of `mottrack config list`.
         name: String,
     },
-    /// List the built-in variant names.
+    /// List the built-in variant names
+    #[command(
+        after_help = "Examples and details: mottrack config list --help",
+        after_long_help = concat!(
+            "Examples:\n",
+            "  mottrack config list\n",
+            "\n",
+            "  # every built-in config as a file of its own\n",
+            "  for name in $(mottrack config list); do\n",
+            "      mottrack config show $name > $name.toml\n",
+            "  done",
+        )
+    )]
     List,
 }
 

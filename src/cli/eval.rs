@@ -23,30 +23,80 @@ pub enum Metric {
 /// Arguments of `mottrack eval`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack eval --results results/                       # the bundled benchmark data/synth/train\n  mottrack eval --benchmark MOT16 --results results-mot16/   # data/MOT16/train\n  mottrack eval --seq MOT17-09 --results results/         # its split folder, found in the data root\n  mottrack eval --mot-dir ../shared/data/MOT16/train --results results/\n  mottrack eval --mot-dir MOT17/train --results results/ --seq MOT17-09-FRCNN --format json --output eval.json\n  mottrack eval --mot-dir MOT16/train --results res/ --trackeval-dir te-out/   # TrackEval's own files\n\nThe numbers are TrackEval's (HOTA, CLEAR, Identity, Count), bit for bit.\n\nA (tracker, sequence) pair too large to evaluate (see the limits in README.md) fails alone: the\nother pairs are evaluated and reported, that tracker gets no COMBINED row (JSON: \"combined\": null and\n\"not_evaluated\") and no TrackEval files, each failure is printed on its own error: line, and the\nexit status is 1. A missing or invalid file fails the whole evaluation."
+    after_help = "Examples and details: mottrack eval --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  # the bundled benchmark data/synth/train\n",
+        "  mottrack eval --results results/\n",
+        "\n",
+        "  # data/MOT16/train\n",
+        "  mottrack eval --benchmark MOT16 --results results-mot16/\n",
+        "\n",
+        "  # its split folder, found in the data root\n",
+        "  mottrack eval --seq MOT17-09 --results results/\n",
+        "\n",
+        "  mottrack eval --mot-dir ../shared/data/MOT16/train --results results/\n",
+        "\n",
+        "  mottrack eval --mot-dir MOT17/train --results results/ --seq MOT17-09-FRCNN \\\n",
+        "      --format json --output eval.json\n",
+        "\n",
+        "  # TrackEval's own files\n",
+        "  mottrack eval --mot-dir MOT16/train --results res/ --trackeval-dir te-out/\n",
+        "\n",
+        "The numbers are TrackEval's (HOTA, CLEAR, Identity, Count), bit for bit.\n",
+        "\n",
+        "A (tracker, sequence) pair too large to evaluate (see the limits in README.md) fails ",
+        "alone: the other pairs are evaluated and reported, that tracker gets no COMBINED row ",
+        "(JSON: \"combined\": null and \"not_evaluated\") and no TrackEval files, each failure is ",
+        "printed on its own error: line, and the exit status is 1. A missing or invalid file ",
+        "fails the whole evaluation.",
+    )
 )]
 pub struct EvalArgs {
     /// Which results against which ground truth.
     #[command(flatten)]
     pub input: InputArgs,
 
+    /// Metric families
+    ///
     /// Metric families to compute, comma-separated (TrackEval's Count is always included).
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "clear,identity,hota")]
+    /// Possible values:
+    ///
+    /// - clear: CLEAR MOT: MOTA, MOTP, MODA, recall, precision, MT/PT/ML, IDSW, Frag
+    ///
+    /// - identity: Identity: IDF1, IDR, IDP
+    ///
+    /// - hota: HOTA, DetA, AssA, LocA over the 19 localisation thresholds
+    #[arg(long, value_enum, value_delimiter = ',', default_value = "clear,identity,hota", hide_possible_values = true)]
     pub metrics: Vec<Metric>,
 
-    /// Report format: `table` (readable, percentages), `markdown`, `csv` or `json` (every
-    /// TrackEval field, raw fractions, counts as integers).
-    #[arg(long, value_enum, default_value_t = Format::Table)]
+    /// table, markdown, csv or json
+    ///
+    /// Report format. Possible values:
+    ///
+    /// - table: a readable console table (percentages, as papers print them)
+    ///
+    /// - markdown: the same table in Markdown, for a README
+    ///
+    /// - csv: one row per tracker and sequence with every field, raw values
+    ///
+    /// - json: every TrackEval field, raw fractions, counts as integers: `{"benchmark",
+    ///   "trackers": [{"name", "sequences": [{"name", "metrics"}], "combined"}]}`
+    #[arg(long, value_enum, default_value_t = Format::Table, hide_possible_values = true)]
     pub format: Format,
 
-    /// Write the report to FILE instead of standard output (`-`: standard output). A regular
-    /// file is replaced atomically; a FIFO or device is written through. The evaluation's
-    /// own inputs (gt, seqinfo.ini, result files) are refused.
+    /// Write the report to FILE
+    ///
+    /// Instead of standard output (`-`: standard output). A regular file is replaced
+    /// atomically; a FIFO or device is written through. The evaluation's own inputs (gt,
+    /// seqinfo.ini, result files) are refused.
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
 
-    /// Also write TrackEval's own result files, byte-identical to TrackEval's:
-    /// `DIR/<tracker>/pedestrian_summary.txt` and `DIR/<tracker>/pedestrian_detailed.csv`.
+    /// Also write TrackEval's own result files
+    ///
+    /// Byte-identical to TrackEval's: `DIR/<tracker>/pedestrian_summary.txt` and
+    /// `DIR/<tracker>/pedestrian_detailed.csv`.
     #[arg(long, value_name = "DIR")]
     pub trackeval_dir: Option<PathBuf>,
 }

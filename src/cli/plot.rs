@@ -24,7 +24,21 @@ pub enum PlotKind {
 /// Arguments of `mottrack plot`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack plot --results results/ --kind bars --output bars.svg              # all sequences combined\n  mottrack plot --results results/ --kind alpha --seq SYNTH-01 --output alpha.svg\n  mottrack plot --mot-dir MOT17/train --results results-mot17 --kind timeline --seq MOT17-05-FRCNN --tracker dice-memory --output tl.svg"
+    after_help = "Examples and details: mottrack plot --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  # all sequences combined\n",
+        "  mottrack plot --results results/ --kind bars --output bars.svg\n",
+        "\n",
+        "  mottrack plot --results results/ --kind alpha --seq SYNTH-01 --output alpha.svg\n",
+        "\n",
+        "  mottrack plot --mot-dir MOT17/train --results results-mot17 --kind timeline \\\n",
+        "      --seq MOT17-05-FRCNN --tracker dice-memory --output tl.svg\n",
+        "\n",
+        "--seq: the sequence to plot (bars and alpha: none = all combined; timeline: required ",
+        "unless there is one). --tracker: for a timeline, the tracker (required unless there is ",
+        "one).",
+    )
 )]
 pub struct PlotArgs {
     /// Inputs. `--seq`: the sequence to plot (bars and alpha: none = all combined;
@@ -33,12 +47,14 @@ pub struct PlotArgs {
     #[command(flatten)]
     pub input: InputArgs,
 
-    /// What to draw.
+    /// What to draw
     #[arg(long, value_enum)]
     pub kind: PlotKind,
 
-    /// The SVG file to write; `-` for standard output (a FIFO or device is written through,
-    /// a regular file replaced atomically; an input file is refused).
+    /// The SVG file to write (`-`: standard output)
+    ///
+    /// A FIFO or device is written through, a regular file replaced atomically; an input
+    /// file is refused.
     #[arg(long, value_name = "FILE.svg")]
     pub output: PathBuf,
 }

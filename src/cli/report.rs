@@ -14,22 +14,37 @@ use std::process::ExitCode;
 /// Arguments of `mottrack report`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack report --results results/ --out report/              # then open report/index.html\n  mottrack report --mot-dir MOT17/train --results results-mot17 --baseline baseline --out report-mot17\n\nThe page needs nothing but itself: open it from disk, attach it to a paper's supplement."
+    after_help = "Examples and details: mottrack report --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  # then open report/index.html\n",
+        "  mottrack report --results results/ --out report/\n",
+        "\n",
+        "  mottrack report --mot-dir MOT17/train --results results-mot17 \\\n",
+        "      --baseline baseline --out report-mot17\n",
+        "\n",
+        "The page needs nothing but itself: open it from disk, attach it to a paper's supplement.",
+    )
 )]
 pub struct ReportArgs {
     /// Inputs.
     #[command(flatten)]
     pub input: InputArgs,
 
-    /// The folder to write `index.html` into (created if missing).
+    /// The folder to write `index.html` into
+    ///
+    /// Created if missing.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
 
-    /// The tracker the others are compared with. Default: `baseline` if there is one,
-    /// else the first tracker.
+    /// The tracker the others are compared with
+    ///
+    /// Default: `baseline` if there is one, else the first tracker.
     #[arg(long, value_name = "NAME")]
     pub baseline: Option<String>,
 
+    /// Switch matching window, in frames
+    ///
     /// Matching window of identity switches, in frames (see `mottrack compare --help`).
     #[arg(long, value_name = "FRAMES", default_value_t = DEFAULT_WINDOW)]
     pub window: u32,

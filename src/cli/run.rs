@@ -14,80 +14,147 @@ use std::process::ExitCode;
 /// Arguments of `mottrack run`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack run                                   # every built-in tracker on the bundled benchmark (data/synth)\n  mottrack run --seq MOT16-02                    # data/MOT16/train/MOT16-02 with data/detections/MOT16_train/MOT16-02.npy\n  mottrack run --seq MOT17-09 --variant baseline,dice   # MOT17-09-DPM, -FRCNN and -SDP\n  mottrack run --benchmark MOT16 --split test --out results-test\n  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train --seq MOT17-09-FRCNN\n  mottrack run --variant dice-memory --set stages.memory.max_age=90\n\nResults: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and <out>/<variant>/config.toml.\nVariants that need appearance features are skipped (one line) on sequences without a feature .npy;\nthe featureless ones (sort, bytetrack, ocsort) then run from det/det.txt."
+    after_help = "Examples and details: mottrack run --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  # every built-in tracker on the bundled benchmark (data/synth)\n",
+        "  mottrack run\n",
+        "\n",
+        "  # data/MOT16/train/MOT16-02 with data/detections/MOT16_train/MOT16-02.npy\n",
+        "  mottrack run --seq MOT16-02\n",
+        "\n",
+        "  # MOT17-09-DPM, -FRCNN and -SDP\n",
+        "  mottrack run --seq MOT17-09 --variant baseline,dice\n",
+        "\n",
+        "  mottrack run --benchmark MOT16 --split test --out results-test\n",
+        "\n",
+        "  mottrack run --mot-dir MOT17/train --detections deep_sort_dets/MOT17_train \\\n",
+        "      --seq MOT17-09-FRCNN\n",
+        "\n",
+        "  mottrack run --variant dice-memory --set stages.memory.max_age=90\n",
+        "\n",
+        "Results: <out>/<variant>/<SEQ>.txt (frame,id,x,y,w,h,1,-1,-1,-1) and ",
+        "<out>/<variant>/config.toml.\n",
+        "\n",
+        "Variants that need appearance features are skipped (one line) on sequences without a ",
+        "feature .npy; the featureless ones (sort, bytetrack, ocsort) then run from det/det.txt.",
+    )
 )]
 pub struct RunArgs {
-    /// Sequences to run (repeatable or comma-separated). A name alone finds its benchmark and
-    /// split in the data root (MOT16-02 is MOT16/train/MOT16-02); a name that starts others
-    /// means all of them (MOT17-09: its DPM, FRCNN and SDP versions). Default: every
-    /// sequence of --benchmark/--split, or of --mot-dir, or the bundled benchmark.
+    /// Sequences to run (repeatable, comma-separated)
+    ///
+    /// A name alone finds its benchmark and split in the data root (MOT16-02 is
+    /// MOT16/train/MOT16-02); a name that starts others means all of them (MOT17-09: its
+    /// DPM, FRCNN and SDP versions). Default: every sequence of --benchmark/--split, or of
+    /// --mot-dir, or the bundled benchmark.
     #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
-    /// Run this benchmark of the data root (MOT15, MOT16, MOT17, MOT20, synth or any folder
-    /// of the data root with train/ and test/; any case), the split chosen with --split.
+    /// Run this benchmark of the data root
+    ///
+    /// A benchmark of the data root: MOT15, MOT16, MOT17, MOT20, synth or any folder of the
+    /// data root with train/ and test/ (any case); the split chosen with --split.
     #[arg(long, value_name = "NAME")]
     pub benchmark: Option<String>,
+    /// Split (default train)
+    ///
     /// The split of --benchmark (default train), or the split --seq names are looked up in.
     #[arg(long, value_enum, ignore_case = true)]
     pub split: Option<Split>,
-    /// Override: a split folder holding the sequence folders (each with a seqinfo.ini),
-    /// e.g. MOT16/train, instead of the data root.
+    /// Override: the split folder (e.g. MOT16/train)
+    ///
+    /// A split folder holding the sequence folders (each with a seqinfo.ini), e.g.
+    /// MOT16/train, instead of the data root.
     #[arg(long, value_name = "DIR")]
     pub mot_dir: Option<PathBuf>,
-    /// Override: the folder of Deep SORT feature files <SEQ>.npy (N x (10+D) or N x (7+D),
-    /// float64 or float32), instead of the data root's detections/<BENCH>_<split>/. A
-    /// missing file is then an error for the variants that need features (not a skip); the
-    /// featureless ones fall back to det/det.txt.
+    /// Override: the folder of feature files <SEQ>.npy
+    ///
+    /// The folder of Deep SORT feature files <SEQ>.npy (N x (10+D) or N x (7+D), float64 or
+    /// float32), instead of the data root's detections/<BENCH>_<split>/. A missing file is
+    /// then an error for the variants that need features (not a skip); the featureless ones
+    /// fall back to det/det.txt.
     #[arg(long, value_name = "DIR")]
     pub detections: Option<PathBuf>,
-    /// Built-in variant to run (repeatable or comma-separated; `all` for every one; see
-    /// `mottrack config list`): baseline, dice, dice-memory, strongsort (appearance
-    /// features), or the peer trackers sort, bytetrack, ocsort (boxes and scores only, from
-    /// the .npy or else the sequence's det/det.txt). Default: every built-in variant (none
-    /// with --config); with --set, those that have the key.
+    /// Built-in variant to run (repeatable; `all`)
+    ///
+    /// Repeatable or comma-separated; `all` for every one; see `mottrack config list`:
+    /// baseline, dice, dice-memory, strongsort (appearance features), or the peer trackers
+    /// sort, bytetrack, ocsort (boxes and scores only, from the .npy or else the sequence's
+    /// det/det.txt). Default: every built-in variant (none with --config); with --set, those
+    /// that have the key.
     #[arg(long = "variant", value_name = "NAME", value_delimiter = ',')]
     pub variants: Vec<String>,
-    /// A tracker config file to run (repeatable); `mottrack config show NAME` prints one.
+    /// A tracker config file to run (repeatable)
+    ///
+    /// `mottrack config show NAME` prints one.
     #[arg(long = "config", value_name = "FILE", value_delimiter = ',')]
     pub configs: Vec<PathBuf>,
-    /// Change a config key for this run (repeatable), e.g. stages.memory.max_age=90: each
-    /// chosen variant runs as a changed copy named <variant>+max_age=90, whose config.toml
-    /// records the change. Keys are dotted paths of the config file: `detections.min_confidence`,
-    /// `stages.<kind>.<key>` or `stages.<index>.<key>` (e.g. `stages.0.match_thresh` for
-    /// ByteTrack), `lifecycle.max_age` (`mottrack config show NAME` lists them).
+    /// Change a config key for this run (repeatable)
+    ///
+    /// E.g. stages.memory.max_age=90: each chosen variant runs as a changed copy named
+    /// <variant>+max_age=90, whose config.toml records the change. Keys are dotted paths of
+    /// the config file: `detections.min_confidence`, `stages.<kind>.<key>` or
+    /// `stages.<index>.<key>` (e.g. `stages.0.match_thresh` for ByteTrack),
+    /// `lifecycle.max_age` (`mottrack config show NAME` lists them).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-    /// Output folder; results go to <out>/<variant>/<SEQ>.txt. It is locked for the run
+    /// Output folder
+    ///
+    /// Results go to <out>/<variant>/<SEQ>.txt. It is locked for the run
     /// (<out>/.mottrack.lock), and may not lie inside, or contain, a split or sequence folder
     /// the run reads (so `--out .` is refused when the data is below the current folder).
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub out: PathBuf,
+    /// Replace results of another config
+    ///
     /// Replace a results folder that holds results of another config (same name, different
     /// config.toml); without it the run is refused.
     #[arg(long)]
     pub force: bool,
+    /// Run what can run when inputs are missing
+    ///
     /// Run what can run when inputs are missing or invalid (each is noted) instead of
     /// refusing the whole run.
     #[arg(long)]
     pub skip_missing: bool,
-    /// Worker threads (0: one per core; at most 1024). Output is identical for any value.
+    /// Worker threads (0: one per core)
+    ///
+    /// At most 1024. Output is identical for any value.
     #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::threads_parser())]
     pub threads: usize,
+    /// Feature dimension D (0: boxes only)
+    ///
     /// Dimension D of the appearance features in the .npy files (0: boxes and scores only,
     /// for the trackers without appearance: sort, bytetrack, ocsort).
     #[arg(long, value_name = "D", default_value_t = 128, value_parser = parse_dimension)]
     pub feature_dim: usize,
-    /// Do not evaluate after the run. By default, when every sequence run has gt/gt.txt, the
-    /// variants are evaluated (TrackEval rules) and compared in one table on stdout.
+    /// Do not evaluate after the run
+    ///
+    /// By default, when every sequence run has gt/gt.txt, the variants are evaluated
+    /// (TrackEval rules) and compared in one table on stdout.
     #[arg(long)]
     pub no_eval: bool,
-    /// Format of the comparison printed after the run.
-    #[arg(long, value_name = "FORMAT", value_enum, default_value = "table")]
+    /// table, markdown, csv or json
+    ///
+    /// Format of the comparison printed after the run. Possible values:
+    ///
+    /// - table: a readable console table (percentages, as papers print them)
+    ///
+    /// - markdown: the same table in Markdown, for a README
+    ///
+    /// - csv: one row per tracker and sequence with every field, raw values
+    ///
+    /// - json: `{"benchmark", "trackers": [{"name", "sequences": [{"name", "metrics"}],
+    ///   "combined"}]}`
+    #[arg(long, value_name = "FORMAT", value_enum, default_value = "table", hide_possible_values = true)]
     pub format: mottrack_eval::Format,
+    /// Add Δ columns against this variant
+    ///
     /// Add a Δ column after each metric of the comparison (table or markdown): the
     /// difference from this variant on the same sequence, e.g. `--delta baseline`.
     #[arg(long, value_name = "VARIANT")]
     pub delta: Option<String>,
+    /// Also write the HTML report to DIR
+    ///
     /// After the evaluation, write the HTML report (comparison, plots, identity switches;
     /// see `mottrack report`) to DIR/index.html, compared with --delta or `baseline`. A run
     /// that makes several evaluations (two splits, or variants run on different sequences)

@@ -13,34 +13,69 @@ use std::process::ExitCode;
 /// Arguments of `mottrack submit`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack submit --results results-test/dice-memory --benchmark MOT16 --output dice-memory-MOT16.zip\n  mottrack submit --results results-test --benchmark mot20 --output mot20.zip   # the one tracker in results-test\n\nEvery file is checked before anything is written (the evaluator's reader, then the server's rules);\na failed check writes no zip. Frames are checked against <data>/<BENCH>/test/<SEQ>/seqinfo.ini when\nthat folder exists (or --mot-dir)."
+    override_usage = concat!(
+        "mottrack submit [OPTIONS] --results <DIR> --benchmark <BENCHMARK> \\\n",
+        "       --output <FILE.zip>",
+    ),
+    after_help = "Examples and details: mottrack submit --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  mottrack submit --results results-test/dice-memory --benchmark MOT16 \\\n",
+        "      --output dice-memory-MOT16.zip\n",
+        "\n",
+        "  # the one tracker in results-test\n",
+        "  mottrack submit --results results-test --benchmark mot20 --output mot20.zip\n",
+        "\n",
+        "Every file is checked before anything is written (the evaluator's reader, then the ",
+        "server's rules); a failed check writes no zip. Frames are checked against ",
+        "<data>/<BENCH>/test/<SEQ>/seqinfo.ini when that folder exists (or --mot-dir).",
+    )
 )]
 pub struct SubmitArgs {
-    /// Results folder of one tracker: one `<SEQ>.txt` per test sequence (MOTChallenge
-    /// format `frame,id,x,y,w,h,conf,x,y,z`, comma or space separated), or a folder holding
-    /// one such tracker folder (what `mottrack run` writes with one variant). Files that are
-    /// not `.txt` (such as the tracker's config.toml) are skipped; other `.txt` files are
-    /// refused.
+    /// Results folder of one tracker
+    ///
+    /// One `<SEQ>.txt` per test sequence (MOTChallenge format `frame,id,x,y,w,h,conf,x,y,z`,
+    /// comma or space separated), or a folder holding one such tracker folder (what
+    /// `mottrack run` writes with one variant). Files that are not `.txt` (such as the
+    /// tracker's config.toml) are skipped; other `.txt` files are refused.
     #[arg(long, value_name = "DIR")]
     pub results: PathBuf,
-    /// Benchmark (any case): MOT16 expects MOT16-{01,03,06,07,08,12,14}.txt; MOT17
+    /// MOT15, MOT16, MOT17 or MOT20 (any case)
+    ///
+    /// MOT16 expects MOT16-{01,03,06,07,08,12,14}.txt; MOT17
     /// MOT17-{01,03,06,07,08,12,14}-{DPM,FRCNN,SDP}.txt; MOT20 MOT20-{04,06,07,08}.txt;
-    /// MOT15 its 11 test sequences (ADL-Rundle-1.txt, ..., Venice-1.txt).
-    #[arg(long, value_enum, ignore_case = true)]
+    /// MOT15 its 11 test sequences (ADL-Rundle-1.txt, ..., Venice-1.txt). Possible values:
+    ///
+    /// - MOT15: 2D MOT 2015: no distractor preprocessing, no class filter
+    ///
+    /// - MOT16: distractor removal, pedestrians (class 1) only
+    ///
+    /// - MOT17: same rules as MOT16
+    ///
+    /// - MOT20: as MOT17, with class 6 (non_mot_vehicle) also a distractor
+    #[arg(long, value_enum, ignore_case = true, hide_possible_values = true)]
     pub benchmark: Benchmark,
-    /// Test split folder holding `<SEQ>/seqinfo.ini`: frames are then checked against
+    /// Test split folder, to check frame counts
+    ///
+    /// The test split folder holding `<SEQ>/seqinfo.ini`: frames are then checked against
     /// each sequence's seqLength. Default: <data>/<BENCH>/test when it exists.
-    #[arg(long, value_name = "TEST_SPLIT_DIR")]
+    #[arg(long, value_name = "DIR")]
     pub mot_dir: Option<PathBuf>,
+    /// MOT17: also pack the train files from DIR
+    ///
     /// MOT17 only: also pack the 21 train files MOT17-{02,04,05,09,10,11,13}-{DPM,FRCNN,SDP}.txt
     /// from this folder (it may be the --results folder).
     #[arg(long, value_name = "DIR")]
     pub with_train: Option<PathBuf>,
+    /// Pack even if expected sequences are missing
+    ///
     /// Pack the files that are there even if expected sequences are missing (for partial
     /// checks; the server refuses incomplete submissions). Missing ones are listed.
     #[arg(long)]
     pub allow_missing: bool,
-    /// The zip to write (atomically; replaced if it exists); `-` for standard output, and a
+    /// The zip to write (`-`: standard output)
+    ///
+    /// Written atomically; replaced if it exists. With `-` it goes to standard output, and a
     /// FIFO or device is written through. One of the files it packs is refused.
     #[arg(long, value_name = "FILE.zip")]
     pub output: PathBuf,

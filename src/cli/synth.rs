@@ -9,28 +9,51 @@ use std::process::ExitCode;
 /// Arguments of `mottrack synth`.
 #[derive(Debug, Args)]
 #[command(
-    after_help = "Examples:\n  mottrack synth --out /tmp/synth-demo\n  mottrack synth --out data/synth --force      # regenerate the committed benchmark (no change with the default seed)\n\nThe committed data/synth is `mottrack synth` with the default seed; a test checks that a fresh\ngeneration equals it byte for byte."
+    after_help = "Examples and details: mottrack synth --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  mottrack synth --out /tmp/synth-demo\n",
+        "\n",
+        "  # regenerate the committed benchmark (no change with the default seed)\n",
+        "  mottrack synth --out data/synth --force\n",
+        "\n",
+        "  # one crowded sequence instead of the benchmark\n",
+        "  mottrack synth --out /tmp/crowd --crowd 200 --frames 300\n",
+        "\n",
+        "The committed data/synth is `mottrack synth` with the default seed; a test checks that ",
+        "a fresh generation equals it byte for byte.",
+    )
 )]
 pub struct SynthArgs {
-    /// Output folder (required): writes train/<SEQ>/{seqinfo.ini,gt/gt.txt,det/det.txt},
-    /// detections/<SEQ>.npy and README.md for SYNTH-01..03. A folder that already holds
-    /// files is refused unless --force.
+    /// Output folder (required)
+    ///
+    /// Writes train/<SEQ>/{seqinfo.ini,gt/gt.txt,det/det.txt}, detections/<SEQ>.npy and
+    /// README.md for SYNTH-01..03. A folder that already holds files is refused unless
+    /// --force.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Write into a folder that already holds files (replacing the benchmark's files).
+    /// Write into a folder that already holds files
+    ///
+    /// Replacing the benchmark's files.
     #[arg(long)]
     pub force: bool,
+    /// Seed of the detector noise and features
+    ///
     /// Seed of the detector noise and appearance features (the scene geometry is fixed);
     /// the same seed gives the same bytes on every platform.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_SEED)]
     pub seed: u64,
+    /// Write one crowded sequence of K people instead
+    ///
     /// Instead of the benchmark, write one crowded sequence CROWD-K: K people in every frame
     /// of 1920x1080, walking at constant velocity, new ones entering as others leave (gt,
     /// det.txt and Deep SORT .npy in the same layout), e.g. `--crowd 200 --frames 300`.
     /// At most 50 000 people, and at most 20 000 000 rows (people x frames).
     #[arg(long, value_name = "K", value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=crate::cli::MAX_CROWD))]
     pub crowd: Option<usize>,
-    /// Frames of the crowd sequence (with --crowd), 1 to 10 000.
+    /// Frames of the crowd sequence (1 to 10 000)
+    ///
+    /// With --crowd.
     #[arg(long, value_name = "N", default_value_t = 300, requires = "crowd", value_parser = clap::value_parser!(u32).range(1..=i64::from(crate::cli::MAX_CROWD_FRAMES)))]
     pub frames: u32,
 }

@@ -24,75 +24,135 @@ use std::process::ExitCode;
 #[command(
     args_conflicts_with_subcommands = true,
     subcommand_negates_reqs = true,
-    after_help = "Examples:\n  mottrack tune --space configs/tune/dice-memory.toml --trials 40 --out tune-out\n  mottrack tune --space configs/tune/dice-memory.toml --mot-dir MOT17/train --detections dets/MOT17_train \\\n      --seq MOT17-05-FRCNN --seq MOT17-09-FRCNN --val-seq MOT17-09-SDP --sampler tpe --trials 200 --out tune-mot17\n  mottrack tune --space configs/tune/baseline.toml --sampler grid --shard 0/3 --journal j0.jsonl --out shard0\n  mottrack tune merge shard*/journal.jsonl --out merged\n\nThe space file (configs/tune/*.toml) names a base config and ranges for its keys by dotted path:\n  base = \"dice-memory\"\n  lifecycle.max_age = { int = [10, 120] }          # add step = 10 for a grid\n  stages.cascade.max_cosine_distance = { float = [0.05, 0.5] }\n  stages.memory.max_age = { int = [31, 300], log = true }\n  stages.overlap.metric = { choice = [\"iou\", \"dice\"] }\n\nOutputs: the leaderboard on stdout, <out>/best.toml (several objectives: <out>/front/trial-<id>.toml),\n<out>/trials.csv, and the journal <out>/journal.jsonl. Re-running the same command resumes from the journal."
+    after_help = "Examples and details: mottrack tune --help",
+    after_long_help = concat!(
+        "Examples:\n",
+        "  mottrack tune --space configs/tune/dice-memory.toml --trials 40 --out tune-out\n",
+        "\n",
+        "  mottrack tune --space configs/tune/dice-memory.toml --mot-dir MOT17/train \\\n",
+        "      --detections dets/MOT17_train --seq MOT17-05-FRCNN --seq MOT17-09-FRCNN \\\n",
+        "      --val-seq MOT17-09-SDP --sampler tpe --trials 200 --out tune-mot17\n",
+        "\n",
+        "  # shard 0 of 3 (the others: --shard 1/3 --out shard1, --shard 2/3 --out shard2)\n",
+        "  mottrack tune --space configs/tune/baseline.toml --trials 60 --shard 0/3 \\\n",
+        "      --out shard0\n",
+        "\n",
+        "  # their journals merged\n",
+        "  mottrack tune merge shard*/journal.jsonl --out merged\n",
+        "\n",
+        "The space file (configs/tune/*.toml) names a base config and ranges for its keys by ",
+        "dotted path:\n",
+        "  base = \"dice-memory\"\n",
+        "  # add step = 10 for a grid\n",
+        "  lifecycle.max_age = { int = [10, 120] }\n",
+        "  stages.cascade.max_cosine_distance = { float = [0.05, 0.5] }\n",
+        "  stages.memory.max_age = { int = [31, 300], log = true }\n",
+        "  stages.overlap.metric = { choice = [\"iou\", \"dice\"] }\n",
+        "\n",
+        "Outputs: the leaderboard on stdout, <out>/best.toml (several objectives: ",
+        "<out>/front/trial-<id>.toml), <out>/trials.csv, and the journal <out>/journal.jsonl. ",
+        "Re-running the same command resumes from the journal.",
+    )
 )]
 pub struct TuneArgs {
     /// `merge`: combine shard journals.
     #[command(subcommand)]
     pub command: Option<TuneCommand>,
-    /// The search space file (see configs/tune/*.toml).
+    /// The search space file (configs/tune/*.toml)
     #[arg(long, value_name = "FILE", required = true)]
     pub space: Option<PathBuf>,
-    /// Override: the split folder holding the sequence folders (each with seqinfo.ini and
-    /// gt/gt.txt). Default: the split folder of the --seq/--val-seq names in the data root
-    /// (--data; MOT16-02 is <data>/MOT16/train), or the bundled <data>/synth/train.
+    /// Override: the split folder
+    ///
+    /// The split folder holding the sequence folders (each with seqinfo.ini and gt/gt.txt).
+    /// Default: the split folder of the --seq/--val-seq names in the data root (--data;
+    /// MOT16-02 is <data>/MOT16/train), or the bundled <data>/synth/train.
     #[arg(long, value_name = "DIR")]
     pub mot_dir: Option<PathBuf>,
-    /// Override: the folder of Deep SORT detection files <SEQ>.npy. Default: the data root's
-    /// feature folder of those sequences (<data>/detections/MOT16_train, ...), or
+    /// Override: the folder of <SEQ>.npy files
+    ///
+    /// The folder of Deep SORT detection files <SEQ>.npy. Default: the data root's feature
+    /// folder of those sequences (<data>/detections/MOT16_train, ...), or
     /// <data>/synth/detections.
     #[arg(long, value_name = "DIR")]
     pub detections: Option<PathBuf>,
-    /// Dimension D of the appearance features in the .npy files (0 to 65536).
+    /// Feature dimension D (0 to 65536)
+    ///
+    /// Dimension D of the appearance features in the .npy files.
     #[arg(long, value_name = "D", default_value_t = 128, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(0..=65536))]
     pub feature_dim: usize,
-    /// A tuning sequence (repeatable); default: every sequence of --mot-dir with gt that is
-    /// not a --val-seq.
+    /// A tuning sequence (repeatable)
+    ///
+    /// Default: every sequence of --mot-dir with gt that is not a --val-seq.
     #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
-    /// A validation sequence (repeatable): not searched on; the shown trials are re-scored on
-    /// these and both columns are printed, so over-fitting shows.
+    /// A validation sequence (repeatable)
+    ///
+    /// Not searched on; the shown trials are re-scored on these and both columns are
+    /// printed, so over-fitting shows.
     #[arg(long = "val-seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub val_sequences: Vec<String>,
+    /// Fields to maximise, e.g. HOTA,-IDSW
+    ///
     /// What to maximise: TrackEval field names of the COMBINED result, comma-separated; a
     /// leading '-' minimises (e.g. HOTA,-IDSW). Two or more give a Pareto front.
     #[arg(long, value_name = "FIELDS", default_value = "HOTA", allow_hyphen_values = true)]
     pub objective: String,
-    /// How trials are chosen.
-    #[arg(long, value_enum, default_value = "random")]
+    /// grid, random or tpe
+    ///
+    /// How trials are chosen. Possible values:
+    ///
+    /// - grid: every combination of choices and stepped int ranges, first parameter slowest
+    ///
+    /// - random: independent uniform (or log-uniform) draws, one seeded stream per trial
+    ///
+    /// - tpe: Tree-structured Parzen Estimator (the `tpe` crate): random start-up trials,
+    ///   then batches of trials drawn from the history
+    #[arg(long, value_enum, default_value = "random", hide_possible_values = true)]
     pub sampler: SamplerKind,
-    /// Trials of the whole search (over all shards), 1 to 1 000 000. Default: the whole
-    /// grid, or 50.
+    /// Trials of the whole search (1 to 1 000 000)
+    ///
+    /// Over all shards. Default: the whole grid, or 50.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=crate::cli::MAX_TRIALS))]
     pub trials: Option<u64>,
-    /// Seed of the random and tpe samplers.
+    /// Seed of the random and tpe samplers
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub seed: u64,
-    /// Trials per tpe batch (decided together, run in parallel). Part of the search: another
-    /// value draws other trials.
+    /// Trials per tpe batch
+    ///
+    /// Decided together, run in parallel. Part of the search: another value draws other
+    /// trials.
     #[arg(long, value_name = "N", default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
     pub tpe_batch: u64,
-    /// The journal (one JSON line per finished trial); default <out>/journal.jsonl.
+    /// The journal (default <out>/journal.jsonl)
+    ///
+    /// One JSON line per finished trial.
     #[arg(long, value_name = "FILE")]
     pub journal: Option<PathBuf>,
-    /// Run only shard I of N (0-based): grid/random trial k belongs to shard k mod N; tpe shard
-    /// I runs its own stream with seed + I. Give each shard its own --journal (or --out), then
-    /// `mottrack tune merge`.
+    /// Run only shard I of N (0-based)
+    ///
+    /// Grid/random trial k belongs to shard k mod N; tpe shard I runs its own stream with
+    /// seed + I. Give each shard its own --journal (or --out), then `mottrack tune merge`.
     #[arg(long, value_name = "I/N", value_parser = parse_shard)]
     pub shard: Option<(u64, u64)>,
-    /// Worker threads (0: one per core; at most 1024). The trials and results are the same
-    /// for any value.
+    /// Worker threads (0: one per core)
+    ///
+    /// At most 1024. The trials and results are the same for any value.
     #[arg(long, value_name = "N", default_value_t = 0, value_parser = crate::cli::threads_parser())]
     pub threads: usize,
-    /// Output folder.
+    /// Output folder
     #[arg(long, value_name = "DIR", default_value = "tune-out")]
     pub out: PathBuf,
-    /// Leaderboard format.
-    #[arg(long, value_enum, default_value = "table")]
+    /// table, markdown, csv or json
+    ///
+    /// Leaderboard format: `table` (a readable console table, a row per trial shown),
+    /// `markdown` (the same table in Markdown), `csv` (the same rows, raw values) or `json`.
+    #[arg(long, value_enum, default_value = "table", hide_possible_values = true)]
     pub format: Format,
-    /// Leaderboard rows (0: all trials).
+    /// Leaderboard rows (0: all trials)
     #[arg(long, value_name = "N", default_value_t = 10)]
     pub top: usize,
+    /// Also find the best config of each sequence
+    ///
     /// Also find the best config of each tuning sequence: <out>/per-sequence/<SEQ>.toml.
     #[arg(long)]
     pub per_sequence: bool,
@@ -142,28 +202,48 @@ fn folders(args: &TuneArgs, common: &Common) -> Result<(PathBuf, PathBuf)> {
 /// Subcommands of `mottrack tune`.
 #[derive(Debug, Subcommand)]
 pub enum TuneCommand {
+    /// Combine the journals of shards into the outputs of `tune`
+    ///
     /// Combine the journals of shards (or of separate runs of one search) into the outputs of
     /// `tune`: leaderboard, best.toml (or front/), trials.csv.
+    #[command(
+        after_help = "Examples and details: mottrack tune merge --help",
+        after_long_help = concat!(
+            "Examples:\n",
+            "  # three shards of one random search, then their merge\n",
+            "  mottrack tune --space configs/tune/baseline.toml --trials 60 --shard 0/3 \\\n",
+            "      --out shard0\n",
+            "  mottrack tune --space configs/tune/baseline.toml --trials 60 --shard 1/3 \\\n",
+            "      --out shard1\n",
+            "  mottrack tune --space configs/tune/baseline.toml --trials 60 --shard 2/3 \\\n",
+            "      --out shard2\n",
+            "  mottrack tune merge shard*/journal.jsonl --out merged",
+        )
+    )]
     Merge(MergeArgs),
 }
 
 /// Arguments of `mottrack tune merge`.
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// The journals to merge (all of one search: same space, base config, sampler, seed,
-    /// sequences and objectives).
+    /// The journals to merge (all of one search)
+    ///
+    /// All of one search: same space, base config, sampler, seed, sequences and objectives.
     #[arg(value_name = "JOURNAL", required = true)]
     pub journals: Vec<PathBuf>,
-    /// Output folder.
+    /// Output folder
     #[arg(long, value_name = "DIR", default_value = "tune-out")]
     pub out: PathBuf,
-    /// Leaderboard format.
-    #[arg(long, value_enum, default_value = "table")]
+    /// table, markdown, csv or json
+    ///
+    /// Leaderboard format: `table` (a readable console table, a row per trial shown),
+    /// `markdown` (the same table in Markdown), `csv` (the same rows, raw values) or `json`.
+    #[arg(long, value_enum, default_value = "table", hide_possible_values = true)]
     pub format: Format,
-    /// Leaderboard rows (0: all trials).
+    /// Leaderboard rows (0: all trials)
     #[arg(long, value_name = "N", default_value_t = 10)]
     pub top: usize,
-    /// Also write the best config of each tuning sequence.
+    /// Also write the best config of each tuning sequence
     #[arg(long)]
     pub per_sequence: bool,
 }
