@@ -3,19 +3,13 @@
 //! detailed CSV, and the per-frame shortcuts equal to always running the full solver.
 
 mod common;
-use assert_cmd::Command;
 use mottrack::eval::data::{GroundTruth, Workspace, prepare};
 use mottrack::eval::{Benchmark, MetricSet, evaluate_sequence, parse};
 use std::path::{Path, PathBuf};
 
+/// `../shared` with TrackEval's reference outputs (see [`common::shared_with`]).
 fn shared() -> Option<PathBuf> {
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"));
-    if path.join("reference/trackeval").is_dir() {
-        Some(path)
-    } else {
-        common::skip("../shared/reference/trackeval");
-        None
-    }
+    common::shared_with(&["reference/trackeval"])
 }
 
 /// A TrackEval reference: gt split folder, results folder, tracker name, folder of
@@ -49,8 +43,7 @@ fn references(shared: &Path) -> Vec<Reference> {
 }
 
 fn run_eval(reference: &Reference, out: &Path, threads: &str) -> serde_json::Value {
-    let output = Command::cargo_bin("mottrack")
-        .unwrap()
+    let output = common::mottrack()
         .args(["eval", "--quiet", "--format", "json", "--threads", threads])
         .arg("--mot-dir")
         .arg(&reference.mot_dir)

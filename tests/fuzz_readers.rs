@@ -1,8 +1,9 @@
 //! Issue 13, "It must show" 2: a fuzz harness over every input reader, on stable Rust. A small
 //! seeded mutator (bit flips, interesting bytes and tokens, deleted, repeated and swapped
 //! ranges) turns real files (the bundled `data/synth` files, `configs/`, and `../shared`'s
-//! MOT16/17 files when present) into malformed inputs for the gt, result-file (`eval`'s reader
-//! and `submit`'s rules), det.txt, seqinfo.ini, config and `.npy` readers. Every input is at
+//! MOT16/17 files when present, as they must be with `MOTTRACK_REQUIRE_SHARED=1`) into
+//! malformed inputs for the gt, result-file (`eval`'s reader and `submit`'s rules), det.txt,
+//! seqinfo.ini, config and `.npy` readers. Every input is at
 //! most [`MAX_INPUT`] bytes and runs in a worker thread under a [`TIME_CAP`]; a panic, a hang,
 //! an error message of several lines or over [`MAX_MESSAGE`] characters fails the test, and so
 //! does a peak memory over [`MAX_PEAK_RSS`] for the whole run.
@@ -20,6 +21,8 @@ use mottrack::track::config::TrackerConfig;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
+
+mod common;
 
 /// Inputs per reader by default: the whole harness stays well under a minute in CI.
 const DEFAULT_CASES: usize = 1500;
@@ -221,8 +224,8 @@ fn text_seeds(kind: &str) -> Vec<Vec<u8>> {
         configs.sort();
         files.extend(configs);
     }
-    let shared = root.join("../shared/data");
-    if shared.is_dir() {
+    if let Some(shared) = common::shared() {
+        let shared = shared.join("data");
         let mot = shared.join("MOT16/train/MOT16-02");
         match kind {
             "gt" => files.push(mot.join("gt/gt.txt")),
@@ -230,20 +233,17 @@ fn text_seeds(kind: &str) -> Vec<Vec<u8>> {
             "seqinfo" => files.push(mot.join("seqinfo.ini")),
             "tracker" => {
                 let results = shared.join("tracker-results");
-                if let Ok(entries) = std::fs::read_dir(&results) {
-                    let mut trackers: Vec<PathBuf> = entries.map(|e| e.unwrap().path()).collect();
-                    trackers.sort();
-                    if let Some(tracker) = trackers.first() {
-                        files.push(tracker.join("MOT16-02.txt"));
-                    }
-                }
+                let entries = std::fs::read_dir(&results).unwrap_or_else(|e| panic!("{}: {e}", results.display()));
+                let mut trackers: Vec<PathBuf> = entries.map(|e| e.unwrap().path()).collect();
+                trackers.sort();
+                files.push(trackers.first().expect("a tracker in ../shared/data/tracker-results").join("MOT16-02.txt"));
             }
             _ => {}
         }
     }
     let mut seeds = Vec::new();
     for file in files {
-        let Ok(bytes) = std::fs::read(&file) else { continue };
+        let bytes = std::fs::read(&file).unwrap_or_else(|e| panic!("seed file {}: {e}", file.display()));
         let mut cut = bytes.len().min(64 * 1024);
         while cut < bytes.len() && cut > 0 && bytes[cut - 1] != b'\n' {
             cut -= 1;

@@ -7,7 +7,8 @@
 //! folder (and copied to `$MOTTRACK_SCREENSHOT` when that is set).
 //!
 //! Without a `chromium` on PATH the test skips with a message, unless
-//! `MOTTRACK_REQUIRE_SHARED=1` (CI), where it fails: `.ci/run` installs Chromium.
+//! `MOTTRACK_REQUIRE_SHARED=1` (CI), where it fails ([`common::program`]): `.ci/run`
+//! installs Chromium.
 
 mod common;
 use serde_json::Value;
@@ -18,20 +19,7 @@ use std::time::{Duration, Instant};
 const ROOT: &str = env!("CARGO_MANIFEST_DIR");
 
 fn chromium() -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    for dir in std::env::split_paths(&path) {
-        for name in ["chromium", "chromium-browser"] {
-            let candidate = dir.join(name);
-            if candidate.is_file() {
-                return Some(candidate);
-            }
-        }
-    }
-    if std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
-        panic!("chromium not found on PATH, and MOTTRACK_REQUIRE_SHARED=1 requires the browser test to run");
-    }
-    eprintln!("SKIPPED: chromium not found on PATH; the browser test of the HTML report needs it");
-    None
+    common::program(&["chromium", "chromium-browser"], "the browser test of the HTML report needs it")
 }
 
 /// Runs headless Chromium with `extra` arguments on `page`; returns (stdout, stderr).

@@ -305,11 +305,10 @@ fn submit_refuses_train_results_without_with_train() {
 #[test]
 #[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn submit_accepts_frames_within_the_real_mot16_and_mot17_test_seqinfo() {
-    let shared = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/data"));
-    if !shared.join("MOT16/test/MOT16-01/seqinfo.ini").is_file() {
-        common::skip(&shared.display().to_string());
+    let Some(shared) = common::shared_with(&["data/MOT16/test/MOT16-01/seqinfo.ini", "data/MOT17/test"]) else {
         return;
-    }
+    };
+    let shared = shared.join("data");
     let temp = tempfile::tempdir().unwrap();
     let results = results_folder(temp.path(), &MOT16_TEST);
     // MOT16-01 has seqLength 450: the last frame passes, the one after it does not.

@@ -1,27 +1,59 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+/// The project's root (the folder of its `Cargo.toml`).
+pub fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Whether `MOTTRACK_REQUIRE_SHARED=1` (set by `.ci/run`): then every input a test needs
+/// must be there, and a missing one fails the test instead of skipping it.
+pub fn required() -> bool {
+    std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1")
+}
+
+/// Reports that `what` is missing, so that the test (or the part of it that needs `what`,
+/// for the reason `why`) does not run; or panics when `MOTTRACK_REQUIRE_SHARED=1`. The one
+/// place where a test may skip.
+pub fn missing(what: &str, why: &str) {
+    if required() {
+        panic!("{what} not found, and MOTTRACK_REQUIRE_SHARED=1 requires it ({why})");
+    }
+    eprintln!("SKIPPED: {what} not found ({why})");
+}
 
 /// `../shared` beside the project, or `None` (with a message) when it is absent. With
 /// `MOTTRACK_REQUIRE_SHARED=1` (set by `.ci/run`) a missing `../shared` fails the test
 /// instead, so CI cannot pass by skipping.
 pub fn shared() -> Option<PathBuf> {
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"));
-    if path.join("data").is_dir() && path.join("reference").is_dir() {
-        Some(path)
-    } else {
-        skip(&path.display().to_string());
-        None
+    shared_with(&[])
+}
+
+/// [`shared`], which must also hold each of `paths` (relative to it).
+pub fn shared_with(paths: &[&str]) -> Option<PathBuf> {
+    let path = root().join("../shared");
+    let needed = ["data", "reference"].iter().chain(paths).map(|p| path.join(p));
+    match needed.into_iter().find(|p| !p.exists()) {
+        None => Some(path),
+        Some(absent) => {
+            missing(&absent.display().to_string(), "the test needs the shared benchmark data");
+            None
+        }
     }
 }
 
-/// Reports a skipped test, or panics when `MOTTRACK_REQUIRE_SHARED=1`.
-pub fn skip(what: &str) {
-    if std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
-        panic!("{what} not found, and MOTTRACK_REQUIRE_SHARED=1 requires the shared benchmark data");
+/// The first of the programs `names` found on `PATH`, or `None` (with a message, or a
+/// panic when `MOTTRACK_REQUIRE_SHARED=1`) when there is none; `why` says what needs it.
+pub fn program(names: &[&str], why: &str) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    let found =
+        std::env::split_paths(&path).flat_map(|dir| names.iter().map(move |n| dir.join(n))).find(|c| c.is_file());
+    if found.is_none() {
+        missing(&format!("{} on PATH", names.join(" or ")), why);
     }
-    eprintln!("SKIPPED: {what} not found; this test needs the shared benchmark data");
+    found
 }
 
 /// The `mottrack` binary under test.
@@ -30,7 +62,7 @@ pub fn mottrack() -> assert_cmd::Command {
 }
 
 /// Lines of a text file.
-pub fn lines(path: &std::path::Path) -> Vec<String> {
+pub fn lines(path: &Path) -> Vec<String> {
     std::fs::read_to_string(path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
         .lines()
@@ -40,7 +72,7 @@ pub fn lines(path: &std::path::Path) -> Vec<String> {
 
 /// Writes a 2-D `.npy` file (C order) with the given dtype descr ('<f8' or '<f4') and
 /// optional header overrides, for bad-input tests.
-pub fn write_npy(path: &std::path::Path, descr: &str, fortran: bool, shape: &[usize], values: &[f64]) {
+pub fn write_npy(path: &Path, descr: &str, fortran: bool, shape: &[usize], values: &[f64]) {
     let shape_text = match shape {
         [n] => format!("({n},)"),
         _ => format!("({})", shape.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ")),
@@ -68,12 +100,7 @@ pub fn write_npy(path: &std::path::Path, descr: &str, fortran: bool, shape: &[us
 }
 
 /// `mottrack run --mot-dir MOT --detections DETS --out OUT` plus `extra` arguments.
-pub fn run_command(
-    mot_dir: &std::path::Path,
-    detections: &std::path::Path,
-    out: &std::path::Path,
-    extra: &[&str],
-) -> assert_cmd::Command {
+pub fn run_command(mot_dir: &Path, detections: &Path, out: &Path, extra: &[&str]) -> assert_cmd::Command {
     let mut command = mottrack();
     command
         .arg("run")
