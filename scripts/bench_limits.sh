@@ -7,7 +7,15 @@
 #         matching);
 #   run:  one sequence of 2 frames with 40 000 detections each (plus a 3-frame sequence),
 #         every built-in tracker, --threads 2: each tracker's big job fails alone with the
-#         cost matrix's size and the limit, the small sequence is written.
+#         cost matrix's size and the limit, the small sequence is written;
+#   run:  a .npy whose header announces 16 MiB of unbalanced brackets (refused before it is
+#         read), and five malformed headers under the limit (each refused in linear time);
+#   eval: a 4 MiB gt.txt of NUL bytes (refused at its first chunk);
+#   run:  the bundled benchmark, baseline, one thread, with lifecycle.max_age and
+#         stages.0.cascade_depth at 10 000 against the defaults (30): fastest of 7
+#         interleaved runs each, and their ratio (it should stay near 1).
+# These are the times the tests (tests/run_scale.rs, tests/eval_scale.rs,
+# tests/hardening_readers.rs) do not assert: wall clocks vary with the machine's load.
 # Prints wall seconds, peak RSS (MB, /usr/bin/time) and the exit status of each.
 # Usage: scripts/bench_limits.sh        (needs python3 for writing the inputs; no numpy)
 #   BIN=/path/to/other/mottrack scripts/bench_limits.sh   times another build on the same inputs.
@@ -66,6 +74,26 @@ npy(os.path.join(root, "run/dets/BIG-01.npy"),
     [row(f, (i % 200) * 25, (i // 200) * 45) for f in (1, 2) for i in range(40000)])
 seqinfo(os.path.join(root, "run/train/SMALL-01"), "SMALL-01", 3)
 npy(os.path.join(root, "run/dets/SMALL-01.npy"), [row(f, 10 + f, 10) for f in (1, 2, 3)])
+# run: .npy version-2 headers, one detections folder each, for a 10-frame SEQ-01.
+seqinfo(os.path.join(root, "header/train/SEQ-01"), "SEQ-01", 10)
+def raw_npy(folder, header):
+    os.makedirs(os.path.join(root, "header", folder))
+    with open(os.path.join(root, "header", folder, "SEQ-01.npy"), "wb") as f:
+        f.write(b"\x93NUMPY\x02\x00" + struct.pack("<I", len(header)) + header)
+shape = b"{'descr': '<f8', 'fortran_order': False, 'shape': "
+raw_npy("big", shape + b"(" * ((16 << 20) - len(shape)))
+for k, header in enumerate([shape + b"(" * 9900, b"{'descr': [" + b"[" * 9900, b"{'descr': '" + b"x" * 9900,
+                            shape + b"(3, 14), 'extra': 1}", b"{'descr': '<f8', 'fortran_order': False}"]):
+    raw_npy(f"malformed{k + 1}", header)
+# eval: a gt.txt of 4 MiB of NUL bytes.
+seq = os.path.join(root, "zeros/train/ZERO-01")
+seqinfo(seq, "ZERO-01", 10)
+os.makedirs(os.path.join(seq, "gt"))
+with open(os.path.join(seq, "gt/gt.txt"), "wb") as f:
+    f.write(bytes(4 << 20))
+os.makedirs(os.path.join(root, "zeros/results/t"))
+with open(os.path.join(root, "zeros/results/t/ZERO-01.txt"), "w") as f:
+    f.write("1,1,10,10,20,40,1,-1,-1,-1\n")
 PY
 measure() {
     local label=$1; shift
@@ -85,3 +113,40 @@ measure "run: 40 000 detections in a frame, 7 trackers, --threads 2" \
     --threads 2 --quiet --no-eval --out "$work/run/out"
 grep -m1 'baseline / BIG-01' "$work/stderr" || true
 echo "small sequence written by $(ls "$work"/run/out/*/SMALL-01.txt | wc -l) of 7 trackers"
+# baseline on the 10-frame SEQ-01 with the .npy of header/FOLDER (the last argument)
+header_run=("$bin" run --mot-dir "$work/header/train" --seq SEQ-01 --variant baseline --feature-dim 4 --quiet --no-eval
+    --out "$work/header/out" --detections)
+measure "run: a .npy header of 16 MiB (refused before it is read)" "${header_run[@]}" "$work/header/big"
+grep -m1 'error:' "$work/stderr" | cut -c1-150 || true
+for k in 1 2 3 4 5; do
+    measure "run: malformed .npy header $k of 5 (under the limit)" "${header_run[@]}" "$work/header/malformed$k"
+done
+measure "eval: a 4 MiB gt.txt of NUL bytes" \
+    "$bin" eval --mot-dir "$work/zeros/train" --results "$work/zeros/results" --benchmark MOT17 --threads 1 --quiet
+grep -m1 'error:' "$work/stderr" | cut -c1-150 || true
+# cascade: fastest of 7 interleaved runs of each (the other work on the machine slows some).
+cascade_run() { # OUT [ARGS...]: baseline on the bundled benchmark, one thread
+    local out=$1; shift
+    "$bin" run --variant baseline --threads 1 --quiet --no-eval --force --out "$out" "$@" >/dev/null 2>&1
+}
+best_default=999 best_deep=999
+for _ in 1 2 3 4 5 6 7; do
+    for kind in default deep; do
+        start=$(date +%s.%N)
+        if [[ $kind == default ]]; then
+            cascade_run "$work/cascade-default"
+        else
+            cascade_run "$work/cascade-deep" --set lifecycle.max_age=10000 --set stages.0.cascade_depth=10000
+        fi
+        end=$(date +%s.%N)
+        t=$(awk -v a="$start" -v b="$end" 'BEGIN {print b - a}')
+        if [[ $kind == default ]]; then
+            best_default=$(awk -v a="$best_default" -v b="$t" 'BEGIN {print (b < a) ? b : a}')
+        else
+            best_deep=$(awk -v a="$best_deep" -v b="$t" 'BEGIN {print (b < a) ? b : a}')
+        fi
+    done
+done
+printf '%-58s %8.3f s\n' "run: bundled, baseline, 1 thread, defaults (best of 7)" "$best_default"
+printf '%-58s %8.3f s  x%.2f\n' "run: bundled, max_age = cascade_depth = 10 000 (best of 7)" "$best_deep" \
+    "$(awk -v a="$best_deep" -v b="$best_default" 'BEGIN {print a / b}')"

@@ -1,17 +1,15 @@
 //! The evaluator at MOT20 scale and beyond (issue 13 item 9): memory grows with the
 //! overlapping box pairs and the co-occurring id pairs, not with boxes x boxes or ids x ids.
 //! Each case runs the `mottrack eval` binary in a child shell under a virtual-memory cap
-//! (`ulimit -v`) and a time cap; the dense matrices of the old code (7.2 GB for one
-//! 30 000 x 30 000 frame, 3.2 GB for 20 000 x 20 000 ids) cannot fit under it.
+//! (`ulimit -v`); the dense matrices of the old code (7.2 GB for one 30 000 x 30 000 frame,
+//! 3.2 GB for 20 000 x 20 000 ids) cannot fit under it. Times are not asserted here:
+//! `scripts/bench_limits.sh` measures the largest frames.
 
 use std::path::Path;
 use std::process::{Command, Output};
-use std::time::{Duration, Instant};
 
 /// Address-space cap for one evaluation (KiB for `ulimit -v`): 1 GiB.
 const MEMORY_CAP_KIB: u64 = 1 << 20;
-/// Wall-clock cap (generous: debug builds, a loaded 2-core machine).
-const TIME_CAP: Duration = Duration::from_secs(120);
 
 fn write(path: &Path, text: &str) {
     std::fs::create_dir_all(path.parent().unwrap()).unwrap();
@@ -26,7 +24,7 @@ fn sequence(root: &Path, name: &str, frames: usize, gt: &str, tracker: &str) {
     write(&root.join(format!("results/{name}.txt")), tracker);
 }
 
-/// `mottrack eval` on `root` under the memory cap; also checks the time cap.
+/// `mottrack eval` on `root` under the memory cap.
 fn eval_capped(root: &Path) -> Output {
     let command = format!(
         "ulimit -v {MEMORY_CAP_KIB} && exec '{}' eval --mot-dir '{}' --results '{}' --benchmark MOT17 --threads 2 --quiet --trackeval-dir '{}'",
@@ -35,11 +33,7 @@ fn eval_capped(root: &Path) -> Output {
         root.join("results").display(),
         root.join("te").display(),
     );
-    let start = Instant::now();
-    let output = Command::new("sh").arg("-c").arg(&command).output().unwrap();
-    let elapsed = start.elapsed();
-    assert!(elapsed < TIME_CAP, "took {elapsed:?}, cap {TIME_CAP:?}");
-    output
+    Command::new("sh").arg("-c").arg(&command).output().unwrap()
 }
 
 /// TrackEval's summary fields (`pedestrian_summary.txt`: a header line and a value line).

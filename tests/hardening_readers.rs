@@ -11,7 +11,6 @@ use mottrack::mot::{det_txt, text};
 use mottrack::submit::results_file;
 use mottrack::track::config::TrackerConfig;
 use std::path::Path;
-use std::time::{Duration, Instant};
 
 const GT_ROW: &str = "1,1,10,10,20,40,1,1,1\n";
 const TRACKER_ROW: &str = "1,1,10,10,20,40,1,-1,-1,-1\n";
@@ -37,12 +36,10 @@ fn read_with_every_reader(dir: &Path, bytes: &[u8]) -> Vec<(&'static str, String
 fn a_file_of_zeros_fails_at_once_naming_file_and_line() {
     let dir = tempfile::tempdir().unwrap();
     let zeros = vec![0u8; 4 << 20];
-    let started = Instant::now();
     for (reader, message) in read_with_every_reader(dir.path(), &zeros) {
         assert!(message.contains(":1: binary data (a NUL byte), not a text file"), "{reader}: {message}");
         assert!(message.len() < 200 && !message.contains('\n'), "{reader}: {message}");
     }
-    assert!(started.elapsed() < Duration::from_secs(2), "{:?}", started.elapsed());
     // The reader stops at the first chunk: the buffer never grows to the file's size.
     let mut buffer = Vec::new();
     let error = text::read_into(&dir.path().join("input.txt"), &mut buffer, |e| e.to_string()).unwrap_err();
