@@ -24,24 +24,14 @@ fn evaluated() -> DataRoot {
 #[test]
 fn eval_finds_the_split_in_the_data_root_by_benchmark_or_sequence_name() {
     let data = evaluated();
-    let output = data
-        .mottrack(&["eval", "--benchmark", "mot16", "--results", "results"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&["eval", "--benchmark", "mot16", "--results", "results"]);
     let stdout = stdout_of(&output);
     assert!(
         stdout.starts_with("Benchmark: MOT16 rules (--benchmark)") || stdout.starts_with("Benchmark: MOT16"),
         "{stdout}"
     );
     assert!(stdout.contains("alpha") && stdout.contains("beta") && stdout.contains("MOT16-04"), "{stdout}");
-    let output = data
-        .mottrack(&["eval", "--seq", "MOT16-02", "--tracker", "beta", "--results", "results"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&["eval", "--seq", "MOT16-02", "--tracker", "beta", "--results", "results"]);
     let stdout = stdout_of(&output);
     assert!(stdout.contains("MOT16-02") && !stdout.contains("MOT16-04") && !stdout.contains("alpha"), "{stdout}");
 }
@@ -51,13 +41,7 @@ fn eval_lists_every_missing_tracker_file_at_once() {
     let data = evaluated();
     std::fs::remove_file(data.path("results/alpha/MOT16-04.txt")).unwrap();
     std::fs::remove_file(data.path("results/beta/MOT16-02.txt")).unwrap();
-    let output = data
-        .mottrack(&["eval", "--benchmark", "MOT16", "--results", "results"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["eval", "--benchmark", "MOT16", "--results", "results"]);
     let stderr = stderr_of(&output);
     assert!(stderr.starts_with("error: 2 tracker files are missing:"), "{stderr}");
     assert!(stderr.contains("results/alpha/MOT16-04.txt: Tracker file not found: alpha/MOT16-04.txt"), "{stderr}");
@@ -67,13 +51,7 @@ fn eval_lists_every_missing_tracker_file_at_once() {
 #[test]
 fn an_unknown_tracker_lists_the_trackers_there_are() {
     let data = evaluated();
-    let output = data
-        .mottrack(&["eval", "--benchmark", "MOT16", "--results", "results", "--tracker", "alpah"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["eval", "--benchmark", "MOT16", "--results", "results", "--tracker", "alpah"]);
     let stderr = stderr_of(&output);
     assert!(stderr.contains("tracker alpah not found: no results for it in results (did you mean alpha?); the trackers there are alpha, beta"), "{stderr}");
 }
@@ -81,25 +59,24 @@ fn an_unknown_tracker_lists_the_trackers_there_are() {
 #[test]
 fn an_unknown_sequence_in_eval_suggests_the_nearest() {
     let data = evaluated();
-    let output = data
-        .mottrack(&["eval", "--mot-dir", "data/MOT16/train", "--seq", "MOT16-4", "--results", "results"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["eval", "--mot-dir", "data/MOT16/train", "--seq", "MOT16-4", "--results", "results"]);
     assert!(stderr_of(&output).contains("(did you mean MOT16-04?)"), "{}", stderr_of(&output));
 }
 
 #[test]
 fn eval_writes_the_report_to_output_and_says_so() {
     let data = evaluated();
-    let output = data
-        .mottrack(&["eval", "--benchmark", "MOT16", "--results", "results", "--format", "csv", "--output", "eval.csv"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&[
+        "eval",
+        "--benchmark",
+        "MOT16",
+        "--results",
+        "results",
+        "--format",
+        "csv",
+        "--output",
+        "eval.csv",
+    ]);
     assert!(stdout_of(&output).is_empty());
     assert!(std::fs::read_to_string(data.path("eval.csv")).unwrap().contains("alpha"));
     assert!(stderr_of(&output).contains("wrote eval.csv"), "{}", stderr_of(&output));
@@ -119,12 +96,7 @@ fn submit_accepts_a_parent_folder_holding_one_tracker_and_says_which_it_packed()
     let data = DataRoot::new();
     let names = mottrack::mot::Benchmark::Mot16.test_sequences();
     submission(&data, "dice-memory", &names);
-    let output = data
-        .mottrack(&["submit", "--results", "results-test", "--benchmark", "mot16", "--output", "s.zip"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&["submit", "--results", "results-test", "--benchmark", "mot16", "--output", "s.zip"]);
     assert!(
         stderr_of(&output).contains("packing dice-memory (the one tracker in results-test)"),
         "{}",
@@ -132,13 +104,7 @@ fn submit_accepts_a_parent_folder_holding_one_tracker_and_says_which_it_packed()
     );
     assert!(stdout_of(&output).contains("packed 7 MOT16 sequences"));
     submission(&data, "baseline", &names);
-    let output = data
-        .mottrack(&["submit", "--results", "results-test", "--benchmark", "MOT16", "--output", "s.zip"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["submit", "--results", "results-test", "--benchmark", "MOT16", "--output", "s.zip"]);
     assert!(stderr_of(&output).contains("results-test holds the results of 2 trackers (baseline, dice-memory); a submission is one tracker: pass --results results-test/baseline"), "{}", stderr_of(&output));
 }
 
@@ -146,31 +112,18 @@ fn submit_accepts_a_parent_folder_holding_one_tracker_and_says_which_it_packed()
 fn submit_packs_the_mot20_and_mot15_test_layouts() {
     let data = DataRoot::new();
     submission(&data, "t20", &["MOT20-04", "MOT20-06", "MOT20-07", "MOT20-08"].map(String::from));
-    let output = data
-        .mottrack(&["submit", "--results", "results-test/t20", "--benchmark", "MOT20", "--output", "mot20.zip"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output =
+        data.succeeds(&["submit", "--results", "results-test/t20", "--benchmark", "MOT20", "--output", "mot20.zip"]);
     assert!(stdout_of(&output).contains("packed 4 MOT20 sequences"), "{}", stdout_of(&output));
     let mot15 = mottrack::mot::Benchmark::Mot15.test_sequences();
     assert_eq!(mot15.len(), 11);
     submission(&data, "t15", &mot15);
-    let output = data
-        .mottrack(&["submit", "--results", "results-test/t15", "--benchmark", "mot15", "--output", "mot15.zip"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output =
+        data.succeeds(&["submit", "--results", "results-test/t15", "--benchmark", "mot15", "--output", "mot15.zip"]);
     assert!(stdout_of(&output).contains("packed 11 MOT15 sequences") && stdout_of(&output).contains("Venice-1.txt"));
     std::fs::remove_file(data.path("results-test/t20/MOT20-06.txt")).unwrap();
-    let output = data
-        .mottrack(&["submit", "--results", "results-test/t20", "--benchmark", "MOT20", "--output", "mot20.zip"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output =
+        data.fails(&["submit", "--results", "results-test/t20", "--benchmark", "MOT20", "--output", "mot20.zip"]);
     assert!(stderr_of(&output).contains("missing 1 result file: MOT20-06"));
 }
 
@@ -181,22 +134,16 @@ fn submit_checks_frames_against_the_data_roots_test_split() {
     let names = mottrack::mot::Benchmark::Mot16.test_sequences();
     submission(&data, "t", &names);
     std::fs::write(data.path("results-test/t/MOT16-01.txt"), "31,1,1,1,10,10,1,-1,-1,-1\n").unwrap();
-    let output = data
-        .mottrack(&[
-            "submit",
-            "--results",
-            "results-test/t",
-            "--benchmark",
-            "MOT16",
-            "--output",
-            "s.zip",
-            "--allow-missing",
-        ])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&[
+        "submit",
+        "--results",
+        "results-test/t",
+        "--benchmark",
+        "MOT16",
+        "--output",
+        "s.zip",
+        "--allow-missing",
+    ]);
     assert!(
         stderr_of(&output).contains("MOT16-01.txt:1: sequence MOT16-01: frame 31 is outside 1..=30 (seqLength)"),
         "{}",

@@ -10,7 +10,7 @@ fn synth_requires_out_and_refuses_a_folder_that_holds_files() {
     assert!(stderr_of(&output).contains("--out <DIR>"), "{}", stderr_of(&output));
     std::fs::create_dir_all(data.path("busy")).unwrap();
     std::fs::write(data.path("busy/keep.txt"), "mine").unwrap();
-    let output = data.mottrack(&["synth", "--out", "busy"]).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&["synth", "--out", "busy"]);
     assert!(
         stderr_of(&output)
             .contains("error: busy already holds files: choose an empty or new --out folder, or pass --force")
@@ -24,34 +24,27 @@ fn synth_requires_out_and_refuses_a_folder_that_holds_files() {
 #[test]
 fn the_committed_benchmark_is_not_overwritten_by_default() {
     let root = env!("CARGO_MANIFEST_DIR");
-    let output = mottrack()
-        .current_dir(root)
-        .args(["synth", "--out", "data/synth"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(mottrack().current_dir(root).args(["synth", "--out", "data/synth"]));
     assert!(stderr_of(&output).contains("data/synth already holds files"));
 }
 
 #[test]
 fn config_show_prints_a_built_in_config() {
     for name in ["baseline", "dice", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort"] {
-        let output = mottrack().args(["config", "show", name]).assert().success().get_output().clone();
+        let output = common::succeeds(mottrack().args(["config", "show", name]));
         let file = std::fs::read_to_string(format!("{}/configs/{name}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
         assert_eq!(stdout_of(&output), file);
     }
-    let output = mottrack().args(["config", "list"]).assert().success().get_output().clone();
+    let output = common::succeeds(mottrack().args(["config", "list"]));
     assert_eq!(stdout_of(&output), "baseline\ndice\ndice-memory\nstrongsort\nsort\nbytetrack\nocsort\n");
-    let output = mottrack().args(["config", "show", "dice-memroy"]).assert().failure().code(1).get_output().clone();
+    let output = common::fails(mottrack().args(["config", "show", "dice-memroy"]));
     assert!(stderr_of(&output).contains("unknown variant \"dice-memroy\" (did you mean dice-memory?)"));
 }
 
 #[test]
 fn quiet_verbose_and_data_are_accepted_by_every_subcommand() {
     for subcommand in ["run", "eval", "submit", "synth", "config", "explain", "compare", "plot", "report", "tune"] {
-        let output = mottrack().args([subcommand, "--help"]).assert().success().get_output().clone();
+        let output = common::succeeds(mottrack().args([subcommand, "--help"]));
         let help = stdout_of(&output);
         for flag in ["-q, --quiet", "-v, --verbose", "--data <DIR>"] {
             assert!(help.contains(flag), "{subcommand} --help lacks {flag}");
@@ -64,7 +57,7 @@ fn every_folder_option_is_out_and_every_file_option_is_output() {
     for (subcommand, folder, file) in
         [("run", true, false), ("eval", false, true), ("submit", false, true), ("synth", true, false)]
     {
-        let output = mottrack().args([subcommand, "--help"]).assert().success().get_output().clone();
+        let output = common::succeeds(mottrack().args([subcommand, "--help"]));
         let help = stdout_of(&output);
         assert_eq!(help.contains("--out <DIR>"), folder, "{subcommand}");
         assert_eq!(help.contains("--output <FILE"), file, "{subcommand}");
@@ -95,7 +88,7 @@ fn explain_compare_plot_and_report_find_sequences_in_the_data_root() {
     assert!(data.path("report/index.html").is_file());
     // --data is the data root everywhere; --mot-dir the split-folder override.
     std::fs::rename(data.path("data"), data.path("elsewhere")).unwrap();
-    let output = data.mottrack(&["explain", "--seq", "MOT16-02"]).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&["explain", "--seq", "MOT16-02"]);
     assert!(
         stderr_of(&output).contains("the data root data does not exist: pass --data DIR"),
         "{}",
@@ -109,12 +102,8 @@ fn explain_compare_plot_and_report_find_sequences_in_the_data_root() {
 fn tune_finds_its_sequences_and_features_in_the_data_root() {
     let data = mot16_with_results();
     std::fs::write(data.path("space.toml"), "base = \"baseline\"\nlifecycle.max_age = { int = [10, 40] }\n").unwrap();
-    let output = data
-        .mottrack(&["tune", "--space", "space.toml", "--seq", "MOT16-02", "--trials", "2", "--out", "tuned", "-q"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output =
+        data.succeeds(&["tune", "--space", "space.toml", "--seq", "MOT16-02", "--trials", "2", "--out", "tuned", "-q"]);
     assert!(stdout_of(&output).contains("HOTA"), "{}", stdout_of(&output));
     assert!(data.path("tuned/best.toml").is_file());
 }

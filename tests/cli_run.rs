@@ -15,7 +15,7 @@ fn mot16() -> DataRoot {
 #[test]
 fn without_features_the_appearance_variants_are_skipped_with_one_line_and_the_peers_run_from_det_txt() {
     let data = mot16();
-    let output = data.mottrack(&["run", "--seq", "MOT16-02"]).assert().success().get_output().clone();
+    let output = data.succeeds(&["run", "--seq", "MOT16-02"]);
     let stderr = stderr_of(&output);
     let skips: Vec<&str> = stderr.lines().filter(|l| l.starts_with("skipped ")).collect();
     assert_eq!(skips.len(), 1, "one skip line:\n{stderr}");
@@ -46,13 +46,7 @@ fn without_features_the_appearance_variants_are_skipped_with_one_line_and_the_pe
 #[test]
 fn when_only_appearance_variants_are_chosen_and_there_are_no_features_the_run_exits_1() {
     let data = mot16();
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline,dice"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["run", "--seq", "MOT16-02", "--variant", "baseline,dice"]);
     let stderr = stderr_of(&output);
     assert_eq!(stderr.lines().filter(|l| l.starts_with("skipped baseline, dice on MOT16-02")).count(), 1, "{stderr}");
     let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
@@ -65,12 +59,7 @@ fn when_only_appearance_variants_are_chosen_and_there_are_no_features_the_run_ex
 fn peers_read_the_npy_boxes_when_there_is_one() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "sort", "--no-eval"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&["run", "--seq", "MOT16-02", "--variant", "sort", "--no-eval"]);
     let stderr = stderr_of(&output);
     assert!(stderr.contains("MOT16-02: 90 detections in 30 frames, MOT16_POI layout"), "{stderr}");
     assert!(!stderr.contains("det/det.txt"), "{stderr}");
@@ -79,12 +68,16 @@ fn peers_read_the_npy_boxes_when_there_is_one() {
 #[test]
 fn a_peer_whose_own_gate_drops_every_row_is_a_warning() {
     let data = mot16();
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "ocsort", "--set", "detections.score_above=0.95", "-q"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&[
+        "run",
+        "--seq",
+        "MOT16-02",
+        "--variant",
+        "ocsort",
+        "--set",
+        "detections.score_above=0.95",
+        "-q",
+    ]);
     let stderr = stderr_of(&output);
     assert!(
         stderr.contains(
@@ -98,7 +91,7 @@ fn a_peer_whose_own_gate_drops_every_row_is_a_warning() {
 fn with_the_feature_file_every_variant_runs_and_the_table_is_printed() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
-    let output = data.mottrack(&["run", "--seq", "MOT16-02"]).assert().success().get_output().clone();
+    let output = data.succeeds(&["run", "--seq", "MOT16-02"]);
     let stdout = stdout_of(&output);
     assert!(stdout.starts_with("Benchmark: MOT16 rules (inferred from the sequence names)"), "{stdout}");
     for variant in ["baseline", "dice", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort"] {
@@ -128,8 +121,7 @@ fn deep_sort_poi_folder_names_are_accepted() {
 fn a_test_sequence_runs_and_run_says_why_it_did_not_evaluate() {
     let data = mot16();
     data.features("MOT16_test", "MOT16-01");
-    let output =
-        data.mottrack(&["run", "--seq", "MOT16-01", "--variant", "baseline"]).assert().success().get_output().clone();
+    let output = data.succeeds(&["run", "--seq", "MOT16-01", "--variant", "baseline"]);
     assert!(stdout_of(&output).is_empty());
     let stderr = stderr_of(&output);
     assert!(
@@ -138,12 +130,7 @@ fn a_test_sequence_runs_and_run_says_why_it_did_not_evaluate() {
         "{stderr}"
     );
     assert!(data.path("results/baseline/MOT16-01.txt").is_file());
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-01", "--variant", "baseline", "--no-eval"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&["run", "--seq", "MOT16-01", "--variant", "baseline", "--no-eval"]);
     assert!(stderr_of(&output).contains("not evaluated (--no-eval)"));
 }
 
@@ -154,12 +141,7 @@ fn a_video_name_means_its_three_detector_versions() {
         data.sequence("MOT17", "train", &format!("MOT17-09-{detector}"), true);
         data.features("MOT17_train", &format!("MOT17-09-{detector}"));
     }
-    let output = data
-        .mottrack(&["run", "--seq", "MOT17-09", "--variant", "baseline", "--no-eval"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&["run", "--seq", "MOT17-09", "--variant", "baseline", "--no-eval"]);
     for detector in ["DPM", "FRCNN", "SDP"] {
         assert!(data.path(&format!("results/baseline/MOT17-09-{detector}.txt")).is_file(), "{}", stderr_of(&output));
     }
@@ -171,12 +153,7 @@ fn a_whole_split_runs_and_benchmark_names_ignore_case() {
     data.sequence("MOT16", "train", "MOT16-04", true);
     data.features("MOT16_train", "MOT16-02");
     data.features("MOT16_train", "MOT16-04");
-    let output = data
-        .mottrack(&["run", "--benchmark", "mot16", "--split", "TRAIN", "--variant", "baseline,dice"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&["run", "--benchmark", "mot16", "--split", "TRAIN", "--variant", "baseline,dice"]);
     let stdout = stdout_of(&output);
     assert!(stdout.contains("MOT16-02") && stdout.contains("MOT16-04") && !stdout.contains("dice-memory"), "{stdout}");
 }
@@ -186,12 +163,7 @@ fn some_sequences_without_features_are_skipped_and_the_others_run() {
     let data = mot16();
     data.sequence("MOT16", "train", "MOT16-04", true);
     data.features("MOT16_train", "MOT16-04");
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02,MOT16-04", "--variant", "all", "-q"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&["run", "--seq", "MOT16-02,MOT16-04", "--variant", "all", "-q"]);
     let stderr = stderr_of(&output);
     assert_eq!(
         stderr.lines().filter(|l| l.starts_with("skipped baseline, dice, dice-memory, strongsort on MOT16-02")).count(),
@@ -205,13 +177,13 @@ fn some_sequences_without_features_are_skipped_and_the_others_run() {
 #[test]
 fn an_unknown_sequence_suggests_the_nearest_names() {
     let data = mot16();
-    let output = data.mottrack(&["run", "--seq", "MOT16-2"]).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&["run", "--seq", "MOT16-2"]);
     let stderr = stderr_of(&output);
     assert!(stderr.contains("sequence MOT16-2 not found in data (did you mean MOT16-02?)"), "{stderr}");
-    let output = data.mottrack(&["run", "--seq", "MOT16-05"]).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&["run", "--seq", "MOT16-05"]);
     let stderr = stderr_of(&output);
     assert!(stderr.contains("MOT16-05 is a MOT16 train sequence: unpack the MOT16 download there"), "{stderr}");
-    let output = data.mottrack(&["run", "--benchmark", "MOT20"]).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&["run", "--benchmark", "MOT20"]);
     assert!(
         stderr_of(&output)
             .contains("no benchmark MOT20 in the data root data: expected data/MOT20/train; it holds MOT16")
@@ -221,10 +193,10 @@ fn an_unknown_sequence_suggests_the_nearest_names() {
 #[test]
 fn a_split_folders_parent_points_one_level_down() {
     let data = mot16();
-    let output = data.mottrack(&["run", "--mot-dir", "data/MOT16"]).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&["run", "--mot-dir", "data/MOT16"]);
     let stderr = stderr_of(&output);
     assert!(stderr.contains("data/MOT16 holds no sequence folders (with a seqinfo.ini); did you mean data/MOT16/train or data/MOT16/test?"), "{stderr}");
-    let output = data.mottrack(&["eval", "--mot-dir", "data/MOT16"]).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&["eval", "--mot-dir", "data/MOT16"]);
     assert!(stderr_of(&output).contains("did you mean data/MOT16/train or data/MOT16/test?"));
 }
 
@@ -234,21 +206,15 @@ fn every_missing_input_is_listed_in_one_message_before_any_work() {
     data.features("MOT16_train", "MOT16-02");
     std::fs::remove_file(data.path("data/MOT16/train/MOT16-02/seqinfo.ini")).unwrap();
     data.sequence("MOT16", "train", "MOT16-04", true);
-    let output = data
-        .mottrack(&[
-            "run",
-            "--mot-dir",
-            "data/MOT16/train",
-            "--detections",
-            "data/detections/MOT16_train",
-            "--seq",
-            "MOT16-02,MOT16-04,MOT16-99",
-        ])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&[
+        "run",
+        "--mot-dir",
+        "data/MOT16/train",
+        "--detections",
+        "data/detections/MOT16_train",
+        "--seq",
+        "MOT16-02,MOT16-04,MOT16-99",
+    ]);
     let stderr = stderr_of(&output);
     assert!(
         stderr
@@ -265,13 +231,7 @@ fn every_missing_input_is_listed_in_one_message_before_any_work() {
 fn a_wrong_feature_dimension_names_the_one_found() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02", "--feature-dim", "64"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["run", "--seq", "MOT16-02", "--feature-dim", "64"]);
     let stderr = stderr_of(&output);
     assert!(
         stderr.contains(
@@ -289,13 +249,7 @@ fn two_configs_sharing_a_name_are_refused_naming_it() {
     data.features("MOT16_train", "MOT16-02");
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/dice.toml")).unwrap();
     std::fs::write(data.path("mine.toml"), text).unwrap();
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice", "--config", "mine.toml"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["run", "--seq", "MOT16-02", "--variant", "dice", "--config", "mine.toml"]);
     assert!(stderr_of(&output).contains("two configs share the name \"dice\""), "{}", stderr_of(&output));
 }
 
@@ -314,26 +268,14 @@ fn set_runs_a_changed_copy_under_a_new_name_recorded_in_its_config() {
     assert_eq!(memory["max_age"].as_integer(), Some(90), "{config}");
     assert_eq!(table["lifecycle"]["max_age"].as_integer(), Some(30), "only the memory's max_age changed");
     assert!(data.path("results/dice-memory+max_age=90/MOT16-02.txt").is_file());
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "memory.max_age=90"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["run", "--seq", "MOT16-02", "--variant", "dice-memory", "--set", "memory.max_age=90"]);
     let stderr = stderr_of(&output);
     assert!(
         stderr.contains("--set memory.max_age=90: dice-memory has no such key: unknown key memory.max_age: no \"memory\" at the top (keys there: ")
             && stderr.contains("stages"),
         "{stderr}"
     );
-    let output = data
-        .mottrack(&["run", "--variant", "baseline", "--set", "lifecycle.max_age=old"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["run", "--variant", "baseline", "--set", "lifecycle.max_age=old"]);
     assert!(
         stderr_of(&output).contains("lifecycle.max_age of baseline holds an integer, not a string"),
         "{}",
@@ -345,12 +287,16 @@ fn set_runs_a_changed_copy_under_a_new_name_recorded_in_its_config() {
 fn a_config_that_keeps_no_detection_is_a_warning() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline", "--set", "detections.min_confidence=3", "-q"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&[
+        "run",
+        "--seq",
+        "MOT16-02",
+        "--variant",
+        "baseline",
+        "--set",
+        "detections.min_confidence=3",
+        "-q",
+    ]);
     let stderr = stderr_of(&output);
     assert!(
         stderr.contains("warning: baseline+min_confidence=3 keeps no detection (detections.min_confidence = 3, detections.min_height = 0; the highest confidence in its inputs is 0.9)"),
@@ -365,13 +311,7 @@ fn force_replaces_results_of_another_config() {
     data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline", "-q"]).assert().success();
     let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/baseline.toml")).unwrap();
     std::fs::write(data.path("changed.toml"), text.replace("max_age = 30", "max_age = 5")).unwrap();
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02", "--config", "changed.toml", "-q"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = data.fails(&["run", "--seq", "MOT16-02", "--config", "changed.toml", "-q"]);
     assert!(
         stderr_of(&output)
             .contains("results/baseline holds results of a different config (its config.toml differs): pass --force")
@@ -384,7 +324,7 @@ fn force_replaces_results_of_another_config() {
 #[test]
 fn without_any_choice_and_no_bundled_benchmark_run_says_what_to_pass() {
     let data = mot16();
-    let output = data.mottrack(&["run"]).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&["run"]);
     let stderr = stderr_of(&output);
     assert!(stderr.contains("no sequences chosen and the bundled benchmark is not there"), "{stderr}");
     assert!(
@@ -411,7 +351,7 @@ fn the_data_root_comes_from_data_or_mottrack_data() {
 #[test]
 fn an_unknown_variant_lists_the_built_in_ones() {
     let data = mot16();
-    let output = data.mottrack(&["run", "--variant", "basline"]).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&["run", "--variant", "basline"]);
     assert!(stderr_of(&output).contains("unknown variant \"basline\" (did you mean baseline?); built-in variants are baseline, dice, dice-memory, strongsort, sort, bytetrack, ocsort (or all)"));
 }
 
@@ -454,12 +394,7 @@ fn a_run_with_several_evaluations_writes_one_report_page_each() {
     let data = mot16();
     data.sequence("MOT16", "train", "MOT16-04", true);
     data.features("MOT16_train", "MOT16-04");
-    let output = data
-        .mottrack(&["run", "--seq", "MOT16-02,MOT16-04", "--variant", "baseline,sort", "--report", "rep"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = data.succeeds(&["run", "--seq", "MOT16-02,MOT16-04", "--variant", "baseline,sort", "--report", "rep"]);
     let stderr = stderr_of(&output);
     let first = data.path("rep/MOT16-train/index.html");
     let second = data.path("rep/MOT16-train-2/index.html");

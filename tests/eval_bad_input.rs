@@ -1,9 +1,10 @@
 //! `mottrack eval` on broken inputs: each of TrackEval's checks gives one clear error line
 //! naming the sequence, the file and the line, exit status 1, and no output file.
 
+mod common;
 use assert_cmd::Command;
 use predicates::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 const GOOD_GT: &str = "1,1,10,10,20,40,1,1,1\n2,1,11,10,20,40,1,1,1\n1,2,100,10,20,40,1,1,1\n";
 const GOOD_TRACKER: &str = "1,7,10,10,20,40,0.9,-1,-1,-1\n2,7,11,10,20,40,0.9,-1,-1,-1\n";
@@ -32,10 +33,10 @@ impl Scene {
         std::fs::write(path, text).unwrap();
     }
 
-    /// Runs `mottrack eval` with an output file and a TrackEval folder.
-    fn eval(&self, extra: &[&str]) -> assert_cmd::assert::Assert {
-        Command::cargo_bin("mottrack")
-            .unwrap()
+    /// `mottrack eval` with an output file and a TrackEval folder.
+    fn eval_command(&self, extra: &[&str]) -> Command {
+        let mut command = common::mottrack();
+        command
             .arg("eval")
             .arg("--mot-dir")
             .arg(self.path("mot"))
@@ -46,27 +47,23 @@ impl Scene {
             .arg("--trackeval-dir")
             .arg(self.path("out/trackeval"))
             .args(["--format", "json", "--quiet"])
-            .args(extra)
-            .assert()
+            .args(extra);
+        command
+    }
+
+    /// Runs `mottrack eval` with an output file and a TrackEval folder.
+    fn eval(&self, extra: &[&str]) -> assert_cmd::assert::Assert {
+        self.eval_command(extra).assert()
     }
 
     /// The run failed with one error line containing every piece of `expected`, and wrote
     /// nothing.
     fn fails_with(&self, extra: &[&str], expected: &[&str]) {
-        let assert = self.eval(extra).failure().code(1);
-        let stderr = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
-        let lines: Vec<&str> = stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "one error line, got: {stderr}");
-        assert!(lines[0].starts_with("error: "), "{stderr}");
-        for piece in expected {
-            assert!(lines[0].contains(piece), "{piece:?} missing from: {stderr}");
-        }
-        assert!(!exists(&self.path("out")), "nothing is written on failure");
+        let stderr = common::fails_with(&mut self.eval_command(extra), expected);
+        assert_eq!(stderr.lines().count(), 1, "one error line and nothing else, got: {stderr}");
+        assert!(stderr.starts_with("error: "), "{stderr}");
+        assert!(!self.path("out").exists(), "nothing is written on failure");
     }
-}
-
-fn exists(path: &Path) -> bool {
-    path.exists()
 }
 
 #[test]
@@ -231,8 +228,7 @@ fn eval_reports_every_failing_sequence() {
     scene.write("mot/SEQ-B/seqinfo.ini", "[Sequence]\nseqLength=3\n");
     scene.write("mot/SEQ-B/gt/gt.txt", GOOD_GT);
     scene.write("results/SEQ-B.txt", "1,7,10,10,20,40,0.9,-1,-1,-1\n1,7,10,10,20,40,0.9,-1,-1,-1\n");
-    let assert = scene.eval(&[]).failure().code(1);
-    let stderr = String::from_utf8_lossy(&assert.get_output().stderr).into_owned();
+    let stderr = common::stderr_of(&common::fails(&mut scene.eval_command(&[])));
     assert_eq!(stderr.lines().count(), 2, "{stderr}");
     assert!(stderr.lines().next().unwrap().contains("SEQ-A.txt:1:"), "sequence order: {stderr}");
     assert!(stderr.contains("SEQ-B.txt:2:"), "{stderr}");
@@ -241,7 +237,7 @@ fn eval_reports_every_failing_sequence() {
 
 #[test]
 fn eval_help_documents_every_flag() {
-    Command::cargo_bin("mottrack").unwrap().args(["eval", "--help"]).assert().success().stdout(
+    common::mottrack().args(["eval", "--help"]).assert().success().stdout(
         predicate::str::contains("--mot-dir")
             .and(predicate::str::contains("--results"))
             .and(predicate::str::contains("--benchmark"))

@@ -170,10 +170,10 @@ fn submit_packs_files_with_trailing_commas_and_cr_line_ends_and_refuses_mixed_de
         std::fs::write(dir.join(format!("{sequence}.txt")), text).unwrap();
     }
     let args = ["submit", "--results", "results-test/t", "--benchmark", "MOT20", "--output", "t.zip"];
-    let output = data.mottrack(&args).assert().success().get_output().clone();
+    let output = data.succeeds(&args);
     assert!(stdout_of(&output).contains("packed 4 MOT20 sequences"), "{}", stdout_of(&output));
     std::fs::write(dir.join("MOT20-06.txt"), RESULT_FILES[6].0).unwrap();
-    let output = data.mottrack(&args).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&args);
     assert!(
         stderr_of(&output).contains("MOT20-06.txt:2: sequence MOT20-06: column 1 is not a number"),
         "{}",
@@ -360,14 +360,15 @@ fn key_of(path: &str) -> &str {
 #[test]
 fn out_of_range_values_are_refused_through_set_and_tune_spaces() {
     let dir = tempfile::tempdir().unwrap();
-    let output = common::mottrack()
-        .current_dir(dir.path())
-        .args(["run", "--variant", "baseline", "--set", "lifecycle.max_age=4294967295", "--out", "out"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(common::mottrack().current_dir(dir.path()).args([
+        "run",
+        "--variant",
+        "baseline",
+        "--set",
+        "lifecycle.max_age=4294967295",
+        "--out",
+        "out",
+    ]));
     let stderr = stderr_of(&output);
     assert!(stderr.contains("lifecycle.max_age = 4294967295 must be from 0 to 10000 frames"), "{stderr}");
     let space = dir.path().join("space.toml");
@@ -399,14 +400,11 @@ fn flags_have_ranges() {
     refused(&["synth", "--out", "s", "--crowd", "5", "--frames", "10001"], "10001 is not in 1..=10000");
     refused(&["tune", "--trials", "0"], "0 is not in 1..=1000000");
     refused(&["tune", "--trials", "1000001"], "1000001 is not in 1..=1000000");
-    let output = common::mottrack()
-        .current_dir(dir.path())
-        .args(["synth", "--out", "s", "--crowd", "50000", "--frames", "1000"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(
+        common::mottrack()
+            .current_dir(dir.path())
+            .args(["synth", "--out", "s", "--crowd", "50000", "--frames", "1000"]),
+    );
     assert!(stderr_of(&output).contains("at most 20000000 (people x frames)"), "{}", stderr_of(&output));
     assert!(!dir.path().join("s").exists(), "nothing is written");
 }

@@ -8,14 +8,9 @@ use common::mottrack;
 fn run_on_the_bundled_benchmark_prints_the_comparison_of_every_tracker() {
     let root = env!("CARGO_MANIFEST_DIR");
     let out = tempfile::tempdir().unwrap();
-    let output = mottrack()
-        .current_dir(root)
-        .args(["run", "--quiet", "--format", "json", "--out"])
-        .arg(out.path())
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = common::succeeds(
+        mottrack().current_dir(root).args(["run", "--quiet", "--format", "json", "--out"]).arg(out.path()),
+    );
     let json: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
     let trackers = json["trackers"].as_array().expect("a tracker list");
     let names: Vec<&str> = trackers.iter().map(|t| t["name"].as_str().unwrap_or("")).collect();
@@ -33,14 +28,7 @@ fn run_on_the_bundled_benchmark_prints_the_comparison_of_every_tracker() {
         assert!(mota > 0.0 && mota < 1.0);
     }
     // The table format (the default) has a COMBINED row per variant.
-    let output = mottrack()
-        .current_dir(root)
-        .args(["run", "--quiet", "--out"])
-        .arg(out.path())
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = common::succeeds(mottrack().current_dir(root).args(["run", "--quiet", "--out"]).arg(out.path()));
     let table = String::from_utf8_lossy(&output.stdout);
     assert!(table.contains("COMBINED") && table.contains("dice-memory"), "{table}");
 }
@@ -48,14 +36,12 @@ fn run_on_the_bundled_benchmark_prints_the_comparison_of_every_tracker() {
 #[test]
 fn run_skips_evaluation_with_no_eval() {
     let out = tempfile::tempdir().unwrap();
-    let output = mottrack()
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .args(["run", "--quiet", "--no-eval", "--variant", "baseline", "--out"])
-        .arg(out.path())
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = common::succeeds(
+        mottrack()
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(["run", "--quiet", "--no-eval", "--variant", "baseline", "--out"])
+            .arg(out.path()),
+    );
     assert!(output.stdout.is_empty());
     assert!(out.path().join("baseline/SYNTH-01.txt").is_file());
 }
@@ -90,25 +76,17 @@ fn eval_tracker_picks_some_trackers_of_a_results_folder() {
     let root = env!("CARGO_MANIFEST_DIR");
     let out = tempfile::tempdir().unwrap();
     mottrack().current_dir(root).args(["run", "--quiet", "--no-eval", "--out"]).arg(out.path()).assert().success();
-    let output = mottrack()
-        .current_dir(root)
-        .args(["eval", "--quiet", "--format", "json", "--tracker", "dice-memory", "--results"])
-        .arg(out.path())
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = common::succeeds(
+        mottrack()
+            .current_dir(root)
+            .args(["eval", "--quiet", "--format", "json", "--tracker", "dice-memory", "--results"])
+            .arg(out.path()),
+    );
     let json: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
     let names: Vec<&str> = json["trackers"].as_array().unwrap().iter().map(|t| t["name"].as_str().unwrap()).collect();
     assert_eq!(names, ["dice-memory"]);
-    let output = mottrack()
-        .current_dir(root)
-        .args(["eval", "--quiet", "--tracker", "nope", "--results"])
-        .arg(out.path())
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(
+        mottrack().current_dir(root).args(["eval", "--quiet", "--tracker", "nope", "--results"]).arg(out.path()),
+    );
     assert!(String::from_utf8_lossy(&output.stderr).contains("tracker nope not found"));
 }

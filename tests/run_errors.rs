@@ -42,19 +42,18 @@ impl Fixture {
         run_command(&self.path("train"), &self.path("dets"), &self.path("out"), extra)
     }
 
+    /// `mottrack run` of baseline on this fixture.
+    fn baseline(&self) -> assert_cmd::Command {
+        self.command(&["--variant", "baseline", "--feature-dim", "4", "--quiet"])
+    }
+
     fn run(&self) -> assert_cmd::assert::Assert {
-        self.command(&["--variant", "baseline", "--feature-dim", "4", "--quiet"]).assert()
+        self.baseline().assert()
     }
 
     /// Runs, expects failure with one error line containing every `needle`, and no result.
     fn fails_with(&self, needles: &[&str]) {
-        let output = self.run().failure().code(1).get_output().clone();
-        let stderr = String::from_utf8_lossy(&output.stderr).to_string();
-        let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
-        assert_eq!(errors.len(), 1, "expected one error line, got:\n{stderr}");
-        for needle in needles {
-            assert!(errors[0].contains(needle), "{needle:?} not in {:?}", errors[0]);
-        }
+        common::fails_with(&mut self.baseline(), needles);
         assert!(!self.path("out/baseline/SEQ-01.txt").exists(), "a result file was left behind");
     }
 }
@@ -78,7 +77,7 @@ fn run_succeeds_on_the_valid_fixture() {
 fn run_rejects_a_malformed_seqinfo_line() {
     let fixture = Fixture::new();
     std::fs::write(fixture.path("train/SEQ-01/seqinfo.ini"), "[Sequence]\nname=SEQ-01\nseqLength=ten\n").unwrap();
-    let output = fixture.run().failure().code(1).get_output().clone();
+    let output = common::fails(&mut fixture.baseline());
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("seqinfo.ini:3: seqLength must be a non-negative integer"), "{stderr}");
 }
@@ -87,7 +86,7 @@ fn run_rejects_a_malformed_seqinfo_line() {
 fn run_rejects_a_seqinfo_line_without_a_value() {
     let fixture = Fixture::new();
     std::fs::write(fixture.path("train/SEQ-01/seqinfo.ini"), "[Sequence]\nseqLength=10\nname\n").unwrap();
-    let output = fixture.run().failure().code(1).get_output().clone();
+    let output = common::fails(&mut fixture.baseline());
     assert!(String::from_utf8_lossy(&output.stderr).contains("seqinfo.ini:3: expected key=value"));
 }
 
@@ -176,13 +175,7 @@ fn run_says_where_it_looked_for_a_missing_npy() {
 fn run_says_where_it_looked_for_a_missing_seqinfo() {
     let fixture = Fixture::new();
     std::fs::remove_file(fixture.path("train/SEQ-01/seqinfo.ini")).unwrap();
-    let output = fixture
-        .command(&["--variant", "baseline", "--quiet", "--seq", "SEQ-01"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(&mut fixture.command(&["--variant", "baseline", "--quiet", "--seq", "SEQ-01"]));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains(&display(&fixture.path("train/SEQ-01/seqinfo.ini"))), "{stderr}");
     assert!(!fixture.path("out/baseline/SEQ-01.txt").exists());
@@ -193,15 +186,9 @@ fn run_rejects_a_missing_sequence_by_name() {
     let fixture = Fixture::new();
     let output = fixture.run().get_output().clone();
     assert!(output.status.success());
-    let output = mottrack()
-        .args(["run", "--quiet", "--seq", "NOPE-01"])
-        .arg("--mot-dir")
-        .arg(fixture.path("train"))
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(
+        mottrack().args(["run", "--quiet", "--seq", "NOPE-01"]).arg("--mot-dir").arg(fixture.path("train")),
+    );
     assert!(String::from_utf8_lossy(&output.stderr).contains("sequence NOPE-01 not found"));
 }
 
@@ -212,16 +199,18 @@ fn a_missing_input_stops_the_run_before_any_work_unless_skip_missing() {
     std::fs::create_dir_all(&seq).unwrap();
     std::fs::write(seq.join("seqinfo.ini"), "[Sequence]\nname=SEQ-02\nseqLength=10\n").unwrap();
     // SEQ-02 has no detection file (and --detections was given: that is an error, not a skip).
-    let output = fixture.run().failure().code(1).get_output().clone();
+    let output = common::fails(&mut fixture.baseline());
     assert!(!fixture.path("out").exists(), "nothing is written, not even a folder");
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("SEQ-02.npy: detection file not found") && stderr.contains("--skip-missing"), "{stderr}");
-    let output = fixture
-        .command(&["--variant", "baseline", "--feature-dim", "4", "--quiet", "--skip-missing"])
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = common::succeeds(&mut fixture.command(&[
+        "--variant",
+        "baseline",
+        "--feature-dim",
+        "4",
+        "--quiet",
+        "--skip-missing",
+    ]));
     assert!(fixture.path("out/baseline/SEQ-01.txt").exists(), "the good sequence is written");
     assert!(!fixture.path("out/baseline/SEQ-02.txt").exists());
     let stderr = String::from_utf8_lossy(&output.stderr);
@@ -232,16 +221,13 @@ fn a_missing_input_stops_the_run_before_any_work_unless_skip_missing() {
 fn run_rejects_an_invalid_config() {
     let fixture = Fixture::new();
     std::fs::write(fixture.path("bad.toml"), "name = \"x\"\n").unwrap();
-    let output = mottrack()
-        .args(["run", "--quiet", "--config"])
-        .arg(fixture.path("bad.toml"))
-        .arg("--mot-dir")
-        .arg(fixture.path("train"))
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(
+        mottrack()
+            .args(["run", "--quiet", "--config"])
+            .arg(fixture.path("bad.toml"))
+            .arg("--mot-dir")
+            .arg(fixture.path("train")),
+    );
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("bad.toml") && stderr.contains("missing field"), "{stderr}");
 }
@@ -275,7 +261,7 @@ fn run_rejects_an_absurd_sequence_length() {
     let fixture = Fixture::new();
     std::fs::write(fixture.path("train/SEQ-01/seqinfo.ini"), "[Sequence]\nname=SEQ-01\nseqLength=4000000000\n")
         .unwrap();
-    let output = fixture.run().failure().code(1).get_output().clone();
+    let output = common::fails(&mut fixture.baseline());
     assert!(String::from_utf8_lossy(&output.stderr).contains("seqLength 4000000000 is larger than 1000000 frames"));
 }
 
@@ -296,13 +282,13 @@ fn run_refuses_to_mix_results_of_two_configs_in_one_folder() {
     std::fs::write(fixture.path("changed.toml"), changed).unwrap();
     let before = std::fs::read(fixture.path("out/baseline/config.toml")).unwrap();
     let config_path = fixture.path("changed.toml");
-    let output = fixture
-        .command(&["--feature-dim", "4", "--quiet", "--config", config_path.to_str().unwrap()])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(&mut fixture.command(&[
+        "--feature-dim",
+        "4",
+        "--quiet",
+        "--config",
+        config_path.to_str().unwrap(),
+    ]));
     assert!(String::from_utf8_lossy(&output.stderr).contains("holds results of a different config"));
     assert_eq!(std::fs::read(fixture.path("out/baseline/config.toml")).unwrap(), before, "the old config is kept");
     // The same config again is fine.

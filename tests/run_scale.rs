@@ -3,7 +3,7 @@
 //! 12's npy frame). Their times are measured by `scripts/bench_limits.sh`, not asserted here.
 
 mod common;
-use common::{mottrack, run_command, write_npy};
+use common::{mottrack, run_command, stderr_of, write_npy};
 use std::path::{Path, PathBuf};
 
 const D: usize = 4;
@@ -60,10 +60,6 @@ fn big_crowd() -> Vec<Vec<f64>> {
         .collect()
 }
 
-fn stderr(output: &std::process::Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
 /// A `.npy` whose version-2 header announces `length` bytes of `header`.
 fn write_raw_npy(path: &Path, header: &[u8]) {
     let mut bytes = b"\x93NUMPY\x02\x00".to_vec();
@@ -82,7 +78,7 @@ fn a_16_mb_npy_header_is_refused_before_it_is_read() {
     header.resize(16 << 20, b'(');
     write_raw_npy(&fixture.path("dets/SEQ-01.npy"), &header);
     let output = fixture.run(&["--seq", "SEQ-01"]).assert().failure().get_output().clone();
-    let stderr = stderr(&output);
+    let stderr = stderr_of(&output);
     assert!(stderr.contains("SEQ-01.npy: not a valid .npy file: the header is 16777216 bytes long"), "{stderr}");
     assert!(stderr.contains("10000"), "{stderr}");
     assert!(stderr.lines().count() <= 3 && stderr.len() < 600, "one short message: {stderr}");
@@ -100,8 +96,8 @@ fn a_malformed_header_under_the_limit_fails_in_linear_time_with_one_line() {
         b"{'descr': '<f8', 'fortran_order': False}".to_vec(),
     ] {
         write_raw_npy(&fixture.path("dets/SEQ-01.npy"), &header);
-        let output = fixture.run(&["--seq", "SEQ-01"]).assert().failure().code(1).get_output().clone();
-        let stderr = stderr(&output);
+        let output = common::fails(&mut fixture.run(&["--seq", "SEQ-01"]));
+        let stderr = stderr_of(&output);
         assert!(stderr.contains("SEQ-01.npy: not a valid .npy file: "), "{stderr}");
         assert!(stderr.len() < 600 && !stderr.contains("panicked"), "{stderr}");
     }
@@ -112,8 +108,8 @@ fn a_frame_of_one_and_a_half_is_not_an_integer() {
     let fixture = Fixture::new();
     fixture.sequence("SEQ-01", 10);
     fixture.detections("SEQ-01", &[row(1.0, 10.0, 10.0), row(1.5, 10.0, 10.0)]);
-    let output = fixture.run(&["--seq", "SEQ-01"]).assert().failure().code(1).get_output().clone();
-    let stderr = stderr(&output);
+    let output = common::fails(&mut fixture.run(&["--seq", "SEQ-01"]));
+    let stderr = stderr_of(&output);
     assert!(stderr.contains("SEQ-01.npy: row 2: frame 1.5 (column 1) is not an integer"), "{stderr}");
 }
 
@@ -153,7 +149,7 @@ fn forty_thousand_detections_in_one_frame_fail_that_sequence_alone() {
         .failure()
         .get_output()
         .clone();
-    let stderr = stderr(&output);
+    let stderr = stderr_of(&output);
     assert!(!stderr.contains("panicked") && !stderr.contains("memory allocation"), "{stderr}");
     for variant in ["baseline", "dice", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort"] {
         let job = format!("{variant} / BIG-01");
@@ -185,8 +181,8 @@ fn a_run_whose_every_job_fails_leaves_no_folder_behind() {
             .clone()
     };
     let output = run("fresh");
-    assert!(stderr(&output).contains("exceeds the limit"), "{}", stderr(&output));
-    assert!(!fixture.path("fresh").exists(), "{}", stderr(&output));
+    assert!(stderr_of(&output).contains("exceeds the limit"), "{}", stderr_of(&output));
+    assert!(!fixture.path("fresh").exists(), "{}", stderr_of(&output));
     std::fs::create_dir_all(fixture.path("kept/sort")).unwrap();
     std::fs::write(fixture.path("kept/notes.md"), "mine").unwrap();
     run("kept");

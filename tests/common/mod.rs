@@ -114,6 +114,28 @@ pub fn run_command(mot_dir: &Path, detections: &Path, out: &Path, extra: &[&str]
     command
 }
 
+/// Runs `command`, which must succeed, and returns its output.
+pub fn succeeds(command: &mut assert_cmd::Command) -> std::process::Output {
+    command.assert().success().get_output().clone()
+}
+
+/// Runs `command`, which must fail with exit status 1, and returns its output.
+pub fn fails(command: &mut assert_cmd::Command) -> std::process::Output {
+    command.assert().failure().code(1).get_output().clone()
+}
+
+/// Runs `command`, which must fail with exit status 1 and exactly one `error:` line on stderr
+/// holding every one of `needles`; returns the stderr.
+pub fn fails_with(command: &mut assert_cmd::Command, needles: &[&str]) -> String {
+    let stderr = stderr_of(&fails(command));
+    let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(errors.len(), 1, "expected one error line, got:\n{stderr}");
+    for needle in needles {
+        assert!(errors[0].contains(needle), "{needle:?} not in {:?}", errors[0]);
+    }
+    stderr
+}
+
 /// The feature dimension of [`DataRoot`] feature files (mottrack's default).
 pub const FEATURE_DIM: usize = 128;
 /// Frames of every [`DataRoot`] sequence.
@@ -200,6 +222,16 @@ impl DataRoot {
         let mut command = mottrack();
         command.current_dir(self.dir.path()).env_remove("MOTTRACK_DATA").args(args);
         command
+    }
+
+    /// `mottrack ARGS` in the temp folder, which must succeed: its output.
+    pub fn succeeds(&self, args: &[&str]) -> std::process::Output {
+        succeeds(&mut self.mottrack(args))
+    }
+
+    /// `mottrack ARGS` in the temp folder, which must fail with exit status 1: its output.
+    pub fn fails(&self, args: &[&str]) -> std::process::Output {
+        fails(&mut self.mottrack(args))
     }
 }
 
