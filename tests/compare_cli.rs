@@ -3,44 +3,18 @@
 //! SVG drawn for every kind, and the timeline of a long real sequence has a row per gt id.
 
 mod common;
+use common::{bundled_results, bundled_run, on_results, results_command};
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
-/// Runs every variant on the bundled benchmark into `dir/results`.
-fn bundled_results(dir: &Path) -> (PathBuf, PathBuf) {
-    let root = Path::new(ROOT);
-    let mot_dir = root.join("data/synth/train");
-    let results = dir.join("results");
-    common::mottrack()
-        .args(["run", "--quiet", "--no-eval"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--detections")
-        .arg(root.join("data/synth/detections"))
-        .arg("--out")
-        .arg(&results)
-        .assert()
-        .success();
-    (mot_dir, results)
-}
-
-fn stdout_of(args: &[&str], mot_dir: &Path, results: &Path) -> String {
-    let output =
-        common::mottrack().args(args).arg("--mot-dir").arg(mot_dir).arg("--results").arg(results).output().unwrap();
-    assert!(output.status.success(), "mottrack {args:?} failed: {}", String::from_utf8_lossy(&output.stderr));
-    String::from_utf8(output.stdout).unwrap()
-}
+use std::path::Path;
 
 /// Checks the switch diff of `compare --format json` against `explain` of both trackers.
 fn check_switch_diff(mot_dir: &Path, results: &Path, extra: &[&str]) -> (u64, u64) {
     let mut args = vec!["compare", "--format", "json", "--baseline", "baseline"];
     args.extend_from_slice(extra);
-    let compare: Value = serde_json::from_str(&stdout_of(&args, mot_dir, results)).unwrap();
+    let compare: Value = serde_json::from_str(&on_results(&args, mot_dir, results)).unwrap();
     let mut explain_args = vec!["explain", "--format", "json", "--kind", "idsw"];
     explain_args.extend(extra.iter().filter(|a| a.starts_with("--seq")));
-    let explain: Value = serde_json::from_str(&stdout_of(&explain_args, mot_dir, results)).unwrap();
+    let explain: Value = serde_json::from_str(&on_results(&explain_args, mot_dir, results)).unwrap();
     let idsw_of = |tracker: &str, sequence: &str| -> u64 {
         let t = explain["trackers"].as_array().unwrap().iter().find(|t| t["name"] == tracker).unwrap();
         let s = t["sequences"].as_array().unwrap().iter().find(|s| s["name"] == sequence).unwrap();
@@ -99,13 +73,13 @@ fn compare_switch_diff_is_consistent_with_explain_on_the_bundled_benchmark() {
     let (fixed, _) = check_switch_diff(&mot_dir, &results, &[]);
     // The occlusion benchmark is built so that the memory bridges occlusions.
     assert!(fixed > 0);
-    let table = stdout_of(&["compare", "--baseline", "baseline", "dice-memory"], &mot_dir, &results);
+    let table = on_results(&["compare", "--baseline", "baseline", "dice-memory"], &mot_dir, &results);
     assert!(table.contains("Identity switches against baseline"), "{table}");
     assert!(table.contains("Δ"));
     assert!(!table.contains("\ndice "), "only the named trackers are compared");
-    let markdown = stdout_of(&["compare", "--baseline", "baseline", "--format", "markdown"], &mot_dir, &results);
+    let markdown = on_results(&["compare", "--baseline", "baseline", "--format", "markdown"], &mot_dir, &results);
     assert!(markdown.contains("| Metric | baseline | bytetrack | Δ | dice | Δ | dice-memory | Δ |"), "{markdown}");
-    let csv = stdout_of(&["compare", "--baseline", "baseline", "--format", "csv"], &mot_dir, &results);
+    let csv = on_results(&["compare", "--baseline", "baseline", "--format", "csv"], &mot_dir, &results);
     assert!(csv.starts_with("tracker,sequence,field,value,baseline,delta\n"));
     assert!(csv.lines().any(|l| l.starts_with("dice-memory,COMBINED,IDSW,")));
 }
@@ -114,16 +88,8 @@ fn compare_switch_diff_is_consistent_with_explain_on_the_bundled_benchmark() {
 fn compare_rejects_an_unknown_baseline_with_one_error_line() {
     let dir = tempfile::tempdir().unwrap();
     let (mot_dir, results) = bundled_results(dir.path());
-    let output = common::mottrack()
-        .args(["compare", "--baseline", "nope"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--results")
-        .arg(&results)
-        .output()
-        .unwrap();
-    assert_eq!(output.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&output.stderr);
+    let output = common::fails(&mut results_command(&["compare", "--baseline", "nope"], &mot_dir, &results));
+    let stderr = common::stderr_of(&output);
     assert!(stderr.starts_with("error: baseline nope is not among the trackers"), "{stderr}");
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
 }
@@ -139,17 +105,8 @@ fn plot_draws_every_kind_as_svg() {
         ("timeline", vec!["--seq", "SYNTH-01", "--tracker", "dice-memory"]),
     ] {
         let out = dir.path().join(format!("{kind}.svg"));
-        common::mottrack()
-            .args(["plot", "--kind", kind])
-            .args(&extra)
-            .arg("--mot-dir")
-            .arg(&mot_dir)
-            .arg("--results")
-            .arg(&results)
-            .arg("--output")
-            .arg(&out)
-            .assert()
-            .success();
+        let args = [&["plot", "--kind", kind][..], &extra].concat();
+        results_command(&args, &mot_dir, &results).arg("--output").arg(&out).assert().success();
         let svg = std::fs::read_to_string(&out).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{kind}");
         for name in ["baseline", "dice", "dice-memory"].iter().filter(|_| kind != "timeline") {
@@ -160,31 +117,16 @@ fn plot_draws_every_kind_as_svg() {
         }
     }
     // A timeline needs one tracker.
-    let output = common::mottrack()
-        .args(["plot", "--kind", "timeline", "--seq", "SYNTH-01", "--output", "-"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--results")
-        .arg(&results)
-        .output()
-        .unwrap();
-    assert_eq!(output.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&output.stderr).contains("pick one with --tracker"));
+    let args = ["plot", "--kind", "timeline", "--seq", "SYNTH-01", "--output", "-"];
+    let output = common::fails(&mut results_command(&args, &mot_dir, &results));
+    assert!(common::stderr_of(&output).contains("pick one with --tracker"));
 }
 
 #[test]
 fn run_prints_deltas_and_writes_the_report() {
     let dir = tempfile::tempdir().unwrap();
-    let root = Path::new(ROOT);
     let report = dir.path().join("report");
-    let output = common::mottrack()
-        .args(["run", "--quiet", "--delta", "baseline"])
-        .arg("--mot-dir")
-        .arg(root.join("data/synth/train"))
-        .arg("--detections")
-        .arg(root.join("data/synth/detections"))
-        .arg("--out")
-        .arg(dir.path().join("results"))
+    let output = bundled_run(&dir.path().join("results"), &["--quiet", "--delta", "baseline"])
         .arg("--report")
         .arg(&report)
         .output()
@@ -200,15 +142,8 @@ fn run_prints_deltas_and_writes_the_report() {
     assert!(dice_memory.split_whitespace().any(|c| c.starts_with('+') || c.starts_with('-')), "{dice_memory}");
     let html = std::fs::read_to_string(report.join("index.html")).unwrap();
     assert!(html.contains("data-tracker=\"dice-memory\" data-sequence=\"SYNTH-03\""));
-    let bad = common::mottrack()
-        .args(["run", "--quiet", "--delta", "baseline", "--format", "json", "--out"])
-        .arg(dir.path().join("r2"))
-        .arg("--mot-dir")
-        .arg(root.join("data/synth/train"))
-        .arg("--detections")
-        .arg(root.join("data/synth/detections"))
-        .output()
-        .unwrap();
+    let bad =
+        bundled_run(&dir.path().join("r2"), &["--quiet", "--delta", "baseline", "--format", "json"]).output().unwrap();
     assert_eq!(bad.status.code(), Some(1));
 }
 
@@ -219,34 +154,20 @@ fn the_timeline_of_a_long_real_sequence_has_a_row_per_gt_id() {
     let dir = tempfile::tempdir().unwrap();
     let mot_dir = shared.join("data/MOT17/train");
     let results = dir.path().join("results");
-    let sequences = ["MOT17-05-FRCNN", "MOT17-09-FRCNN", "MOT17-09-SDP"];
-    let mut run = common::mottrack();
-    run.args(["run", "--quiet", "--no-eval", "--variant", "baseline", "--variant", "dice-memory"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--detections")
-        .arg(shared.join("data/detections/MOT17_train"))
-        .arg("--out")
-        .arg(&results);
-    for s in sequences {
-        run.args(["--seq", s]);
-    }
-    run.assert().success();
-    let seq = format!("--seq={}", sequences.join(","));
+    common::mot17_run(
+        &shared,
+        &results,
+        &["--quiet", "--no-eval", "--variant", "baseline", "--variant", "dice-memory"],
+    )
+    .assert()
+    .success();
+    let seq = format!("--seq={}", common::MOT17_FEATURE_SEQUENCES.join(","));
     check_switch_diff(&mot_dir, &results, &[&seq]);
     let out = dir.path().join("timeline.svg");
-    common::mottrack()
-        .args(["plot", "--kind", "timeline", "--seq", "MOT17-05-FRCNN", "--tracker", "dice-memory"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--results")
-        .arg(&results)
-        .arg("--output")
-        .arg(&out)
-        .assert()
-        .success();
+    let args = ["plot", "--kind", "timeline", "--seq", "MOT17-05-FRCNN", "--tracker", "dice-memory"];
+    results_command(&args, &mot_dir, &results).arg("--output").arg(&out).assert().success();
     let svg = std::fs::read_to_string(&out).unwrap();
-    let eval: Value = serde_json::from_str(&stdout_of(
+    let eval: Value = serde_json::from_str(&on_results(
         &[
             "eval",
             "--quiet",

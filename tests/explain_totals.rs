@@ -41,10 +41,7 @@ fn reference_sets(shared: &Path) -> Vec<(&'static str, PathBuf, PathBuf)> {
 }
 
 fn json_of(args: &[&str], mot_dir: &Path, results: &Path) -> Value {
-    let output =
-        common::mottrack().args(args).arg("--mot-dir").arg(mot_dir).arg("--results").arg(results).output().unwrap();
-    assert!(output.status.success(), "mottrack {args:?} failed: {}", String::from_utf8_lossy(&output.stderr));
-    serde_json::from_slice(&output.stdout).expect("the JSON parses")
+    serde_json::from_str(&common::on_results(args, mot_dir, results)).expect("the JSON parses")
 }
 
 const FIELDS: [(&str, &str); 4] = [("idsw", "IDSW"), ("frag", "Frag"), ("fp", "CLR_FP"), ("fn", "CLR_FN")];
@@ -127,16 +124,7 @@ fn switch_details_are_consistent_on_real_data() {
 fn the_table_closes_each_sequence_with_the_clear_check() {
     let Some(shared) = common::shared() else { return };
     let (_, mot_dir, results) = reference_sets(&shared).remove(1);
-    let output = common::mottrack()
-        .args(["explain", "--kind", "idsw", "--seq", "MOT16-05"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--results")
-        .arg(&results)
-        .output()
-        .unwrap();
-    assert!(output.status.success());
-    let text = String::from_utf8(output.stdout).unwrap();
+    let text = common::on_results(&["explain", "--kind", "idsw", "--seq", "MOT16-05"], &mot_dir, &results);
     let totals: Vec<&str> = text.lines().filter(|l| l.starts_with("totals: ")).collect();
     assert_eq!(totals.len(), 1, "{text}");
     assert!(totals[0].contains("equal to CLEAR's counts"), "{}", totals[0]);

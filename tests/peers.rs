@@ -4,11 +4,9 @@
 //! within half a unit of the reference's last printed digit, and there are no other rows.
 
 mod common;
-
+use common::MOT17_FEATURE_SEQUENCES as SEQUENCES;
 use std::collections::HashMap;
 use std::path::Path;
-
-const SEQUENCES: [&str; 3] = ["MOT17-05-FRCNN", "MOT17-09-FRCNN", "MOT17-09-SDP"];
 
 /// SORT prints `%.2f` like mottrack: the boxes agree to the last digit.
 const SORT_TOLERANCE: f64 = 0.005 + 1e-9;
@@ -32,14 +30,7 @@ fn rows(path: &Path) -> (usize, HashMap<(u32, u64), [f64; 4]>) {
 
 /// Runs mottrack with `args` on the three sequences into `out`.
 fn run(shared: &Path, out: &Path, args: &[&str]) {
-    let mut extra: Vec<&str> = args.to_vec();
-    for seq in SEQUENCES {
-        extra.extend(["--seq", seq]);
-    }
-    extra.extend(["--quiet", "--no-eval"]);
-    common::run_command(&shared.join("data/MOT17/train"), &shared.join("data/detections/MOT17_train"), out, &extra)
-        .assert()
-        .success();
+    common::mot17_run(shared, out, args).args(["--quiet", "--no-eval"]).assert().success();
 }
 
 /// Per sequence: "matched / reference rows, extra rows", and the first mismatch.

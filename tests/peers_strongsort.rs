@@ -3,11 +3,9 @@
 //! a generated crowd of 200 people (no failure, deterministic).
 
 mod common;
-use common::{run_command, shared, write_npy};
+use common::{MOT17_FEATURE_SEQUENCES as SEQUENCES, mot17_run, run_command, shared, write_npy};
 use std::collections::BTreeMap;
 use std::path::Path;
-
-const SEQUENCES: [&str; 3] = ["MOT17-05-FRCNN", "MOT17-09-FRCNN", "MOT17-09-SDP"];
 
 /// `(frame, id) -> (x, y, w, h)` of a result file; panics on a repeated (frame, id).
 fn rows(path: &Path) -> BTreeMap<(u32, u64), [f64; 4]> {
@@ -28,11 +26,7 @@ fn rows(path: &Path) -> BTreeMap<(u32, u64), [f64; 4]> {
 fn strongsort_reproduces_the_reference_on_three_mot17_sequences() {
     let Some(shared) = shared() else { return };
     let out = tempfile::tempdir().unwrap();
-    let mut args = vec!["--variant", "strongsort", "--quiet", "--no-eval", "--threads", "1"];
-    for sequence in SEQUENCES {
-        args.extend(["--seq", sequence]);
-    }
-    run_command(&shared.join("data/MOT17/train"), &shared.join("data/detections/MOT17_train"), out.path(), &args)
+    mot17_run(&shared, out.path(), &["--variant", "strongsort", "--quiet", "--no-eval", "--threads", "1"])
         .assert()
         .success();
     for sequence in SEQUENCES {

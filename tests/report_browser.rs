@@ -16,8 +16,6 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
 fn chromium() -> Option<PathBuf> {
     common::program(&["chromium", "chromium-browser"], "the browser test of the HTML report needs it")
 }
@@ -101,30 +99,9 @@ fn unescape(text: &str) -> String {
 fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
     let Some(browser) = chromium() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let results = dir.path().join("results");
-    let root = Path::new(ROOT);
-    let mot_dir = root.join("data/synth/train");
-    common::mottrack()
-        .args(["run", "--quiet", "--no-eval"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--detections")
-        .arg(root.join("data/synth/detections"))
-        .arg("--out")
-        .arg(&results)
-        .assert()
-        .success();
+    let (mot_dir, results) = common::bundled_results(dir.path());
     let report = dir.path().join("report");
-    common::mottrack()
-        .arg("report")
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--results")
-        .arg(&results)
-        .arg("--out")
-        .arg(&report)
-        .assert()
-        .success();
+    common::results_command(&["report"], &mot_dir, &results).arg("--out").arg(&report).assert().success();
     let page = report.join("index.html");
     let html = std::fs::read_to_string(&page).unwrap();
     for needle in ["<script", "<link", "<img", "<iframe", "@import", "url("] {
@@ -132,16 +109,8 @@ fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
     }
 
     // The number of identity switches, from explain.
-    let explain = common::mottrack()
-        .args(["explain", "--format", "json", "--kind", "idsw"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--results")
-        .arg(&results)
-        .output()
-        .unwrap();
-    assert!(explain.status.success());
-    let explain: Value = serde_json::from_slice(&explain.stdout).unwrap();
+    let explain = common::on_results(&["explain", "--format", "json", "--kind", "idsw"], &mot_dir, &results);
+    let explain: Value = serde_json::from_str(&explain).unwrap();
     let mut switches = 0;
     let mut trackers = Vec::new();
     let mut sequences = Vec::new();

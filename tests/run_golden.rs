@@ -2,7 +2,7 @@
 //! deterministic across thread counts.
 
 mod common;
-use common::{lines, run_command, shared};
+use common::{MOT17_FEATURE_SEQUENCES, lines, mot17_run, run_command, shared};
 
 #[test]
 #[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
@@ -53,34 +53,16 @@ fn baseline_agrees_with_reference_deep_sort_on_mot17_09_frcnn() {
 #[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
 fn every_variant_gives_identical_files_with_one_and_two_threads() {
     let Some(shared) = shared() else { return };
-    let data = shared.join("data");
     let runs: Vec<tempfile::TempDir> = ["1", "2"]
         .iter()
         .map(|threads| {
             let out = tempfile::tempdir().unwrap();
-            run_command(
-                &data.join("MOT17/train"),
-                &data.join("detections/MOT17_train"),
-                out.path(),
-                &[
-                    "--quiet",
-                    "--threads",
-                    threads,
-                    "--seq",
-                    "MOT17-05-FRCNN",
-                    "--seq",
-                    "MOT17-09-FRCNN",
-                    "--seq",
-                    "MOT17-09-SDP",
-                ],
-            )
-            .assert()
-            .success();
+            mot17_run(&shared, out.path(), &["--quiet", "--threads", threads]).assert().success();
             out
         })
         .collect();
     for variant in ["baseline", "dice", "dice-memory"] {
-        for sequence in ["MOT17-05-FRCNN", "MOT17-09-FRCNN", "MOT17-09-SDP", "config"] {
+        for sequence in MOT17_FEATURE_SEQUENCES.into_iter().chain(["config"]) {
             let file = if sequence == "config" { "config.toml".to_string() } else { format!("{sequence}.txt") };
             let one = std::fs::read(runs[0].path().join(variant).join(&file)).unwrap();
             let two = std::fs::read(runs[1].path().join(variant).join(&file)).unwrap();

@@ -6,8 +6,7 @@
 //! And the README's comparison tables are asserted against what `mottrack run` prints.
 
 mod common;
-use common::{mottrack, run_command, shared};
-use std::path::Path;
+use common::{bundled_run, mot17_run, mottrack, root, shared};
 
 const VARIANTS: [&str; 3] = ["baseline", "dice", "dice-memory"];
 
@@ -21,21 +20,10 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     hash
 }
 
-fn root() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
 #[test]
 fn every_variant_reproduces_its_committed_golden_on_the_bundled_benchmark() {
     let out = tempfile::tempdir().unwrap();
-    run_command(
-        &root().join("data/synth/train"),
-        &root().join("data/synth/detections"),
-        out.path(),
-        &["--quiet", "--no-eval"],
-    )
-    .assert()
-    .success();
+    bundled_run(out.path(), &["--quiet", "--no-eval"]).assert().success();
     for variant in VARIANTS {
         for sequence in ["SYNTH-01", "SYNTH-02", "SYNTH-03"] {
             let file = format!("{variant}/{sequence}.txt");
@@ -55,14 +43,7 @@ const MOT17_GOLDENS: &[(&str, &str, usize, u64)] = include!("golden/mot17_digest
 fn every_variant_reproduces_its_pinned_digest_on_real_mot17_sequences() {
     let Some(shared) = shared() else { return };
     let out = tempfile::tempdir().unwrap();
-    run_command(
-        &shared.join("data/MOT17/train"),
-        &shared.join("data/detections/MOT17_train"),
-        out.path(),
-        &["--quiet", "--no-eval", "--seq", "MOT17-05-FRCNN", "--seq", "MOT17-09-FRCNN", "--seq", "MOT17-09-SDP"],
-    )
-    .assert()
-    .success();
+    mot17_run(&shared, out.path(), &["--quiet", "--no-eval"]).assert().success();
     assert_eq!(MOT17_GOLDENS.len(), 9);
     for &(variant, sequence, rows, digest) in MOT17_GOLDENS {
         let bytes = std::fs::read(out.path().join(variant).join(format!("{sequence}.txt"))).unwrap();
@@ -83,14 +64,7 @@ fn readme_block(first: &str) -> String {
 #[test]
 fn the_readme_table_of_the_bundled_benchmark_is_what_run_prints() {
     let out = tempfile::tempdir().unwrap();
-    let output = mottrack()
-        .current_dir(root())
-        .args(["run", "--quiet", "--out"])
-        .arg(out.path())
-        .assert()
-        .success()
-        .get_output()
-        .clone();
+    let output = common::succeeds(mottrack().current_dir(root()).args(["run", "--quiet", "--out"]).arg(out.path()));
     let printed = String::from_utf8(output.stdout).unwrap();
     let expected = readme_block("Benchmark: MOT17 rules (the sequence names match no benchmark");
     assert_eq!(printed, expected, "the README's first table no longer matches `mottrack run`");
@@ -101,16 +75,7 @@ fn the_readme_table_of_the_bundled_benchmark_is_what_run_prints() {
 fn the_readme_table_of_the_mot17_train_sequences_is_what_run_prints() {
     let Some(shared) = shared() else { return };
     let out = tempfile::tempdir().unwrap();
-    let output = run_command(
-        &shared.join("data/MOT17/train"),
-        &shared.join("data/detections/MOT17_train"),
-        out.path(),
-        &["--quiet", "--seq", "MOT17-05-FRCNN", "--seq", "MOT17-09-FRCNN", "--seq", "MOT17-09-SDP"],
-    )
-    .assert()
-    .success()
-    .get_output()
-    .clone();
+    let output = common::succeeds(&mut mot17_run(&shared, out.path(), &["--quiet"]));
     let printed = String::from_utf8(output.stdout).unwrap();
     let expected = readme_block("Benchmark: MOT17 rules (inferred from the sequence names)");
     assert_eq!(printed, expected, "the README's MOT17 table no longer matches `mottrack run`");

@@ -114,6 +114,47 @@ pub fn run_command(mot_dir: &Path, detections: &Path, out: &Path, extra: &[&str]
     command
 }
 
+/// `mottrack run` on the bundled benchmark (`data/synth`) into `out`, plus `extra` arguments.
+pub fn bundled_run(out: &Path, extra: &[&str]) -> assert_cmd::Command {
+    run_command(&root().join("data/synth/train"), &root().join("data/synth/detections"), out, extra)
+}
+
+/// Every built-in tracker on the bundled benchmark into `dir/results` (no evaluation);
+/// returns (gt split folder, results folder).
+pub fn bundled_results(dir: &Path) -> (PathBuf, PathBuf) {
+    let results = dir.join("results");
+    bundled_run(&results, &["--quiet", "--no-eval"]).assert().success();
+    (root().join("data/synth/train"), results)
+}
+
+/// The three MOT17 train sequences of `../shared` that have Deep SORT features.
+pub const MOT17_FEATURE_SEQUENCES: [&str; 3] = ["MOT17-05-FRCNN", "MOT17-09-FRCNN", "MOT17-09-SDP"];
+
+/// `mottrack run` on [`MOT17_FEATURE_SEQUENCES`] (`shared` is `../shared`) into `out`, plus
+/// `extra` arguments.
+pub fn mot17_run(shared: &Path, out: &Path, extra: &[&str]) -> assert_cmd::Command {
+    let mut command =
+        run_command(&shared.join("data/MOT17/train"), &shared.join("data/detections/MOT17_train"), out, extra);
+    for sequence in MOT17_FEATURE_SEQUENCES {
+        command.args(["--seq", sequence]);
+    }
+    command
+}
+
+/// `mottrack ARGS --mot-dir MOT --results RESULTS`.
+pub fn results_command(args: &[&str], mot_dir: &Path, results: &Path) -> assert_cmd::Command {
+    let mut command = mottrack();
+    command.args(args).arg("--mot-dir").arg(mot_dir).arg("--results").arg(results);
+    command
+}
+
+/// The stdout of `mottrack ARGS --mot-dir MOT --results RESULTS`, which must succeed.
+pub fn on_results(args: &[&str], mot_dir: &Path, results: &Path) -> String {
+    let output = results_command(args, mot_dir, results).output().unwrap();
+    assert!(output.status.success(), "mottrack {args:?} failed: {}", stderr_of(&output));
+    String::from_utf8(output.stdout).expect("stdout is UTF-8")
+}
+
 /// Runs `command`, which must succeed, and returns its output.
 pub fn succeeds(command: &mut assert_cmd::Command) -> std::process::Output {
     command.assert().success().get_output().clone()
