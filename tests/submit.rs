@@ -29,6 +29,13 @@ fn results_folder(root: &Path, sequences: &[&str]) -> PathBuf {
     dir
 }
 
+/// `mottrack submit --benchmark BENCHMARK --results RESULTS --output OUTPUT`.
+fn submit(benchmark: &str, results: &Path, output: &Path) -> assert_cmd::Command {
+    let mut command = mottrack();
+    command.args(["submit", "--benchmark", benchmark, "--results"]).arg(results).arg("--output").arg(output);
+    command
+}
+
 fn zip_names(bytes: &[u8]) -> Vec<String> {
     let mut archive = zip::ZipArchive::new(Cursor::new(bytes)).expect("a readable zip");
     (0..archive.len()).map(|index| archive.by_index(index).unwrap().name().unwrap().into_owned()).collect()
@@ -40,11 +47,7 @@ fn submit_packs_a_valid_mot16_folder_into_a_deterministic_zip() {
     let results = results_folder(temp.path(), &MOT16_TEST);
     let out = temp.path().join("out.zip");
     let run = |out: &Path| {
-        mottrack()
-            .args(["submit", "--benchmark", "MOT16", "--results"])
-            .arg(&results)
-            .arg("--output")
-            .arg(out)
+        submit("MOT16", &results, out)
             .assert()
             .success()
             .stdout(predicate::str::contains("packed 7 MOT16 sequences, 28 rows, into"))
@@ -77,11 +80,7 @@ fn submit_refuses_a_folder_lacking_mot16_03_and_names_it() {
     let present: Vec<&str> = MOT16_TEST.iter().copied().filter(|s| *s != "MOT16-03").collect();
     let results = results_folder(temp.path(), &present);
     let out = temp.path().join("out.zip");
-    mottrack()
-        .args(["submit", "--benchmark", "MOT16", "--results"])
-        .arg(&results)
-        .arg("--output")
-        .arg(&out)
+    submit("MOT16", &results, &out)
         .assert()
         .code(1)
         .stderr(predicate::str::contains("missing 1 result file: MOT16-03"));
@@ -94,11 +93,8 @@ fn submit_with_allow_missing_packs_the_others_and_says_what_is_missing() {
     let present: Vec<&str> = MOT16_TEST.iter().copied().filter(|s| *s != "MOT16-03" && *s != "MOT16-14").collect();
     let results = results_folder(temp.path(), &present);
     let out = temp.path().join("partial.zip");
-    mottrack()
-        .args(["submit", "--benchmark", "MOT16", "--allow-missing", "--results"])
-        .arg(&results)
-        .arg("--output")
-        .arg(&out)
+    submit("MOT16", &results, &out)
+        .arg("--allow-missing")
         .assert()
         .success()
         .stdout(predicate::str::contains("packed 5 MOT16 sequences, 20 rows"))
@@ -114,11 +110,7 @@ fn submit_with_allow_missing_packs_the_others_and_says_what_is_missing() {
 fn submit_lists_every_missing_sequence_in_one_error() {
     let temp = tempfile::tempdir().unwrap();
     let results = results_folder(temp.path(), &["MOT16-01", "MOT16-08"]);
-    mottrack()
-        .args(["submit", "--benchmark", "MOT16", "--results"])
-        .arg(&results)
-        .arg("--output")
-        .arg(temp.path().join("out.zip"))
+    submit("MOT16", &results, &temp.path().join("out.zip"))
         .assert()
         .code(1)
         .stderr(predicate::str::contains("missing 5 result files: MOT16-03, MOT16-06, MOT16-07, MOT16-12, MOT16-14"));
@@ -159,11 +151,7 @@ fn submit_rejects_each_bad_row_naming_file_and_line() {
         let results = results_folder(temp.path(), &MOT16_TEST);
         std::fs::write(results.join("MOT16-06.txt"), contents).unwrap();
         let out = temp.path().join("out.zip");
-        mottrack()
-            .args(["submit", "--benchmark", "MOT16", "--results"])
-            .arg(&results)
-            .arg("--output")
-            .arg(&out)
+        submit("MOT16", &results, &out)
             .assert()
             .code(1)
             .stderr(predicate::str::contains(expected).and(predicate::str::contains("no zip written")));
@@ -180,11 +168,7 @@ fn submit_reports_problems_in_several_files_together_and_keeps_an_old_zip() {
     std::fs::write(results.join("notes.txt"), "").unwrap();
     let out = temp.path().join("out.zip");
     std::fs::write(&out, b"previous").unwrap();
-    mottrack()
-        .args(["submit", "--benchmark", "MOT16", "--results"])
-        .arg(&results)
-        .arg("--output")
-        .arg(&out)
+    submit("MOT16", &results, &out)
         .assert()
         .code(1)
         .stderr(predicate::str::contains("(3 problems)"))
@@ -209,14 +193,8 @@ fn submit_checks_frames_against_seqlength_from_mot_dir() {
         std::fs::write(mot_dir.join(sequence).join("seqinfo.ini"), ini).unwrap();
     }
     let run = || {
-        let mut command = mottrack();
-        command
-            .args(["submit", "--benchmark", "MOT16", "--results"])
-            .arg(&results)
-            .arg("--mot-dir")
-            .arg(&mot_dir)
-            .arg("--output")
-            .arg(temp.path().join("out.zip"));
+        let mut command = submit("MOT16", &results, &temp.path().join("out.zip"));
+        command.arg("--mot-dir").arg(&mot_dir);
         command
     };
     run().assert().success().stdout(predicate::str::contains("3 of 3 frames"));
@@ -253,22 +231,11 @@ fn submit_packs_mot17_test_and_train_files() {
         std::fs::write(train_dir.join(format!("{name}.txt")), VALID).unwrap();
     }
     let out = temp.path().join("mot17.zip");
-    mottrack()
-        .args(["submit", "--benchmark", "MOT17", "--results"])
-        .arg(&results)
-        .arg("--output")
-        .arg(&out)
-        .assert()
-        .success()
-        .stdout(predicate::str::contains("packed 21 MOT17 sequences"));
+    submit("MOT17", &results, &out).assert().success().stdout(predicate::str::contains("packed 21 MOT17 sequences"));
     assert_eq!(zip_names(&std::fs::read(&out).unwrap()).len(), 21);
-    mottrack()
-        .args(["submit", "--benchmark", "MOT17", "--results"])
-        .arg(&results)
+    submit("MOT17", &results, &out)
         .arg("--with-train")
         .arg(&train_dir)
-        .arg("--output")
-        .arg(&out)
         .assert()
         .success()
         .stdout(predicate::str::contains("packed 42 MOT17 sequences, 168 rows"));
@@ -282,21 +249,13 @@ fn submit_refuses_train_results_without_with_train() {
     let temp = tempfile::tempdir().unwrap();
     let results = results_folder(temp.path(), &MOT16_TEST);
     std::fs::write(results.join("MOT16-02.txt"), VALID).unwrap();
-    mottrack()
-        .args(["submit", "--benchmark", "MOT16", "--results"])
-        .arg(&results)
-        .arg("--output")
-        .arg(temp.path().join("out.zip"))
+    submit("MOT16", &results, &temp.path().join("out.zip"))
         .assert()
         .code(1)
         .stderr(predicate::str::contains("MOT16-02.txt: unexpected result file: MOT16-02 is a MOT16 train sequence"));
-    mottrack()
-        .args(["submit", "--benchmark", "MOT16", "--results"])
-        .arg(&results)
+    submit("MOT16", &results, &temp.path().join("out.zip"))
         .arg("--with-train")
         .arg(&results)
-        .arg("--output")
-        .arg(temp.path().join("out.zip"))
         .assert()
         .code(1)
         .stderr(predicate::str::contains("--with-train is for MOT17 only"));
@@ -314,14 +273,8 @@ fn submit_accepts_frames_within_the_real_mot16_and_mot17_test_seqinfo() {
     // MOT16-01 has seqLength 450: the last frame passes, the one after it does not.
     std::fs::write(results.join("MOT16-01.txt"), "450,1,0,0,10,10,1,-1,-1,-1\n").unwrap();
     let run = |benchmark: &str, results: &Path, split: &str| {
-        let mut command = mottrack();
-        command
-            .args(["submit", "--benchmark", benchmark, "--results"])
-            .arg(results)
-            .arg("--mot-dir")
-            .arg(shared.join(split))
-            .arg("--output")
-            .arg(temp.path().join(format!("{benchmark}.zip")));
+        let mut command = submit(benchmark, results, &temp.path().join(format!("{benchmark}.zip")));
+        command.arg("--mot-dir").arg(shared.join(split));
         command
     };
     run("MOT16", &results, "MOT16/test").assert().success().stdout(predicate::str::contains("1 of 450 frames"));
