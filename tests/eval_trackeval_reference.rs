@@ -3,6 +3,7 @@
 //! detailed CSV, and the per-frame shortcuts equal to always running the full solver.
 
 mod common;
+use assert_cmd::Command;
 use mottrack::eval::data::{GroundTruth, Workspace, prepare};
 use mottrack::eval::{Benchmark, MetricSet, evaluate_sequence, parse};
 use std::path::{Path, PathBuf};
@@ -43,7 +44,8 @@ fn references(shared: &Path) -> Vec<Reference> {
 }
 
 fn run_eval(reference: &Reference, out: &Path, threads: &str) -> serde_json::Value {
-    let output = common::mottrack()
+    let output = Command::cargo_bin("mottrack")
+        .unwrap()
         .args(["eval", "--quiet", "--format", "json", "--threads", threads])
         .arg("--mot-dir")
         .arg(&reference.mot_dir)
