@@ -9,14 +9,9 @@ use mottrack_data::mot::parse;
 use mottrack_eval::{GroundTruth, MetricSet, Workspace, evaluate_sequence, prepare};
 use std::path::{Path, PathBuf};
 
+/// `../shared` with TrackEval's reference outputs (see [`common::shared_with`]).
 fn shared() -> Option<PathBuf> {
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"));
-    if path.join("reference/trackeval").is_dir() {
-        Some(path)
-    } else {
-        common::skip("../shared/reference/trackeval");
-        None
-    }
+    common::shared_with(&["reference/trackeval"])
 }
 
 /// A TrackEval reference: gt split folder, results folder, tracker name, folder of

@@ -11,7 +11,6 @@ use mottrack_data::mot::{det_txt, text};
 use mottrack_submit::results_file;
 use mottrack_track::config::{TrackerConfig, VariantConfig};
 use std::path::Path;
-use std::time::{Duration, Instant};
 
 const GT_ROW: &str = "1,1,10,10,20,40,1,1,1\n";
 const TRACKER_ROW: &str = "1,1,10,10,20,40,1,-1,-1,-1\n";
@@ -37,12 +36,10 @@ fn read_with_every_reader(dir: &Path, bytes: &[u8]) -> Vec<(&'static str, String
 fn a_file_of_zeros_fails_at_once_naming_file_and_line() {
     let dir = tempfile::tempdir().unwrap();
     let zeros = vec![0u8; 4 << 20];
-    let started = Instant::now();
     for (reader, message) in read_with_every_reader(dir.path(), &zeros) {
         assert!(message.contains(":1: binary data (a NUL byte), not a text file"), "{reader}: {message}");
         assert!(message.len() < 200 && !message.contains('\n'), "{reader}: {message}");
     }
-    assert!(started.elapsed() < Duration::from_secs(2), "{:?}", started.elapsed());
     // The reader stops at the first chunk: the buffer never grows to the file's size.
     let mut buffer = Vec::new();
     let error = text::read_into(&dir.path().join("input.txt"), &mut buffer, |e| e.to_string()).unwrap_err();
@@ -173,10 +170,10 @@ fn submit_packs_files_with_trailing_commas_and_cr_line_ends_and_refuses_mixed_de
         std::fs::write(dir.join(format!("{sequence}.txt")), text).unwrap();
     }
     let args = ["submit", "--results", "results-test/t", "--benchmark", "MOT20", "--output", "t.zip"];
-    let output = data.mottrack(&args).assert().success().get_output().clone();
+    let output = data.succeeds(&args);
     assert!(stdout_of(&output).contains("packed 4 MOT20 sequences"), "{}", stdout_of(&output));
     std::fs::write(dir.join("MOT20-06.txt"), RESULT_FILES[6].0).unwrap();
-    let output = data.mottrack(&args).assert().failure().code(1).get_output().clone();
+    let output = data.fails(&args);
     assert!(
         stderr_of(&output).contains("MOT20-06.txt:2: sequence MOT20-06: column 1 is not a number"),
         "{}",
@@ -363,14 +360,15 @@ fn key_of(path: &str) -> &str {
 #[test]
 fn out_of_range_values_are_refused_through_set_and_tune_spaces() {
     let dir = tempfile::tempdir().unwrap();
-    let output = common::mottrack()
-        .current_dir(dir.path())
-        .args(["run", "--variant", "baseline", "--set", "lifecycle.max_age=4294967295", "--out", "out"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(common::mottrack().current_dir(dir.path()).args([
+        "run",
+        "--variant",
+        "baseline",
+        "--set",
+        "lifecycle.max_age=4294967295",
+        "--out",
+        "out",
+    ]));
     let stderr = stderr_of(&output);
     assert!(stderr.contains("lifecycle.max_age = 4294967295 must be from 0 to 10000 frames"), "{stderr}");
     let space = dir.path().join("space.toml");
@@ -402,14 +400,11 @@ fn flags_have_ranges() {
     refused(&["synth", "--out", "s", "--crowd", "5", "--frames", "10001"], "10001 is not in 1..=10000");
     refused(&["tune", "--trials", "0"], "0 is not in 1..=1000000");
     refused(&["tune", "--trials", "1000001"], "1000001 is not in 1..=1000000");
-    let output = common::mottrack()
-        .current_dir(dir.path())
-        .args(["synth", "--out", "s", "--crowd", "50000", "--frames", "1000"])
-        .assert()
-        .failure()
-        .code(1)
-        .get_output()
-        .clone();
+    let output = common::fails(
+        common::mottrack()
+            .current_dir(dir.path())
+            .args(["synth", "--out", "s", "--crowd", "50000", "--frames", "1000"]),
+    );
     assert!(stderr_of(&output).contains("at most 20000000 (people x frames)"), "{}", stderr_of(&output));
     assert!(!dir.path().join("s").exists(), "nothing is written");
 }

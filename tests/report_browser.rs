@@ -7,7 +7,8 @@
 //! folder (and copied to `$MOTTRACK_SCREENSHOT` when that is set).
 //!
 //! Without a `chromium` on PATH the test skips with a message, unless
-//! `MOTTRACK_REQUIRE_SHARED=1` (CI), where it fails: `.ci/run` installs Chromium.
+//! `MOTTRACK_REQUIRE_SHARED=1` (CI), where it fails ([`common::program`]): `.ci/run`
+//! installs Chromium.
 
 mod common;
 use serde_json::Value;
@@ -15,23 +16,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-const ROOT: &str = env!("CARGO_MANIFEST_DIR");
-
 fn chromium() -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    for dir in std::env::split_paths(&path) {
-        for name in ["chromium", "chromium-browser"] {
-            let candidate = dir.join(name);
-            if candidate.is_file() {
-                return Some(candidate);
-            }
-        }
-    }
-    if std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
-        panic!("chromium not found on PATH, and MOTTRACK_REQUIRE_SHARED=1 requires the browser test to run");
-    }
-    eprintln!("SKIPPED: chromium not found on PATH; the browser test of the HTML report needs it");
-    None
+    common::program(&["chromium", "chromium-browser"], "the browser test of the HTML report needs it")
 }
 
 /// Runs headless Chromium with `extra` arguments on `page`; returns (stdout, stderr).
@@ -113,30 +99,9 @@ fn unescape(text: &str) -> String {
 fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
     let Some(browser) = chromium() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let results = dir.path().join("results");
-    let root = Path::new(ROOT);
-    let mot_dir = root.join("data/synth/train");
-    common::mottrack()
-        .args(["run", "--quiet", "--no-eval"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--detections")
-        .arg(root.join("data/synth/detections"))
-        .arg("--out")
-        .arg(&results)
-        .assert()
-        .success();
+    let (mot_dir, results) = common::bundled_results(dir.path());
     let report = dir.path().join("report");
-    common::mottrack()
-        .arg("report")
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--results")
-        .arg(&results)
-        .arg("--out")
-        .arg(&report)
-        .assert()
-        .success();
+    common::results_command(&["report"], &mot_dir, &results).arg("--out").arg(&report).assert().success();
     let page = report.join("index.html");
     let html = std::fs::read_to_string(&page).unwrap();
     for needle in ["<script", "<link", "<img", "<iframe", "@import", "url("] {
@@ -144,16 +109,8 @@ fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
     }
 
     // The number of identity switches, from explain.
-    let explain = common::mottrack()
-        .args(["explain", "--format", "json", "--kind", "idsw"])
-        .arg("--mot-dir")
-        .arg(&mot_dir)
-        .arg("--results")
-        .arg(&results)
-        .output()
-        .unwrap();
-    assert!(explain.status.success());
-    let explain: Value = serde_json::from_slice(&explain.stdout).unwrap();
+    let explain = common::on_results(&["explain", "--format", "json", "--kind", "idsw"], &mot_dir, &results);
+    let explain: Value = serde_json::from_str(&explain).unwrap();
     let mut switches = 0;
     let mut trackers = Vec::new();
     let mut sequences = Vec::new();

@@ -1,27 +1,59 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+/// The project's root (the folder of its `Cargo.toml`).
+pub fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Whether `MOTTRACK_REQUIRE_SHARED=1` (set by `.ci/run`): then every input a test needs
+/// must be there, and a missing one fails the test instead of skipping it.
+pub fn required() -> bool {
+    std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1")
+}
+
+/// Reports that `what` is missing, so that the test (or the part of it that needs `what`,
+/// for the reason `why`) does not run; or panics when `MOTTRACK_REQUIRE_SHARED=1`. The one
+/// place where a test may skip.
+pub fn missing(what: &str, why: &str) {
+    if required() {
+        panic!("{what} not found, and MOTTRACK_REQUIRE_SHARED=1 requires it ({why})");
+    }
+    eprintln!("SKIPPED: {what} not found ({why})");
+}
 
 /// `../shared` beside the project, or `None` (with a message) when it is absent. With
 /// `MOTTRACK_REQUIRE_SHARED=1` (set by `.ci/run`) a missing `../shared` fails the test
 /// instead, so CI cannot pass by skipping.
 pub fn shared() -> Option<PathBuf> {
-    let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../shared"));
-    if path.join("data").is_dir() && path.join("reference").is_dir() {
-        Some(path)
-    } else {
-        skip(&path.display().to_string());
-        None
+    shared_with(&[])
+}
+
+/// [`shared`], which must also hold each of `paths` (relative to it).
+pub fn shared_with(paths: &[&str]) -> Option<PathBuf> {
+    let path = root().join("../shared");
+    let needed = ["data", "reference"].iter().chain(paths).map(|p| path.join(p));
+    match needed.into_iter().find(|p| !p.exists()) {
+        None => Some(path),
+        Some(absent) => {
+            missing(&absent.display().to_string(), "the test needs the shared benchmark data");
+            None
+        }
     }
 }
 
-/// Reports a skipped test, or panics when `MOTTRACK_REQUIRE_SHARED=1`.
-pub fn skip(what: &str) {
-    if std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1") {
-        panic!("{what} not found, and MOTTRACK_REQUIRE_SHARED=1 requires the shared benchmark data");
+/// The first of the programs `names` found on `PATH`, or `None` (with a message, or a
+/// panic when `MOTTRACK_REQUIRE_SHARED=1`) when there is none; `why` says what needs it.
+pub fn program(names: &[&str], why: &str) -> Option<PathBuf> {
+    let path = std::env::var_os("PATH").unwrap_or_default();
+    let found =
+        std::env::split_paths(&path).flat_map(|dir| names.iter().map(move |n| dir.join(n))).find(|c| c.is_file());
+    if found.is_none() {
+        missing(&format!("{} on PATH", names.join(" or ")), why);
     }
-    eprintln!("SKIPPED: {what} not found; this test needs the shared benchmark data");
+    found
 }
 
 /// The `mottrack` binary under test.
@@ -30,7 +62,7 @@ pub fn mottrack() -> assert_cmd::Command {
 }
 
 /// Lines of a text file.
-pub fn lines(path: &std::path::Path) -> Vec<String> {
+pub fn lines(path: &Path) -> Vec<String> {
     std::fs::read_to_string(path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
         .lines()
@@ -40,7 +72,7 @@ pub fn lines(path: &std::path::Path) -> Vec<String> {
 
 /// Writes a 2-D `.npy` file (C order) with the given dtype descr ('<f8' or '<f4') and
 /// optional header overrides, for bad-input tests.
-pub fn write_npy(path: &std::path::Path, descr: &str, fortran: bool, shape: &[usize], values: &[f64]) {
+pub fn write_npy(path: &Path, descr: &str, fortran: bool, shape: &[usize], values: &[f64]) {
     let shape_text = match shape {
         [n] => format!("({n},)"),
         _ => format!("({})", shape.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ")),
@@ -68,12 +100,7 @@ pub fn write_npy(path: &std::path::Path, descr: &str, fortran: bool, shape: &[us
 }
 
 /// `mottrack run --mot-dir MOT --detections DETS --out OUT` plus `extra` arguments.
-pub fn run_command(
-    mot_dir: &std::path::Path,
-    detections: &std::path::Path,
-    out: &std::path::Path,
-    extra: &[&str],
-) -> assert_cmd::Command {
+pub fn run_command(mot_dir: &Path, detections: &Path, out: &Path, extra: &[&str]) -> assert_cmd::Command {
     let mut command = mottrack();
     command
         .arg("run")
@@ -85,6 +112,69 @@ pub fn run_command(
         .arg("--out")
         .arg(out);
     command
+}
+
+/// `mottrack run` on the bundled benchmark (`data/synth`) into `out`, plus `extra` arguments.
+pub fn bundled_run(out: &Path, extra: &[&str]) -> assert_cmd::Command {
+    run_command(&root().join("data/synth/train"), &root().join("data/synth/detections"), out, extra)
+}
+
+/// Every built-in tracker on the bundled benchmark into `dir/results` (no evaluation);
+/// returns (gt split folder, results folder).
+pub fn bundled_results(dir: &Path) -> (PathBuf, PathBuf) {
+    let results = dir.join("results");
+    bundled_run(&results, &["--quiet", "--no-eval"]).assert().success();
+    (root().join("data/synth/train"), results)
+}
+
+/// The three MOT17 train sequences of `../shared` that have Deep SORT features.
+pub const MOT17_FEATURE_SEQUENCES: [&str; 3] = ["MOT17-05-FRCNN", "MOT17-09-FRCNN", "MOT17-09-SDP"];
+
+/// `mottrack run` on [`MOT17_FEATURE_SEQUENCES`] (`shared` is `../shared`) into `out`, plus
+/// `extra` arguments.
+pub fn mot17_run(shared: &Path, out: &Path, extra: &[&str]) -> assert_cmd::Command {
+    let mut command =
+        run_command(&shared.join("data/MOT17/train"), &shared.join("data/detections/MOT17_train"), out, extra);
+    for sequence in MOT17_FEATURE_SEQUENCES {
+        command.args(["--seq", sequence]);
+    }
+    command
+}
+
+/// `mottrack ARGS --mot-dir MOT --results RESULTS`.
+pub fn results_command(args: &[&str], mot_dir: &Path, results: &Path) -> assert_cmd::Command {
+    let mut command = mottrack();
+    command.args(args).arg("--mot-dir").arg(mot_dir).arg("--results").arg(results);
+    command
+}
+
+/// The stdout of `mottrack ARGS --mot-dir MOT --results RESULTS`, which must succeed.
+pub fn on_results(args: &[&str], mot_dir: &Path, results: &Path) -> String {
+    let output = results_command(args, mot_dir, results).output().unwrap();
+    assert!(output.status.success(), "mottrack {args:?} failed: {}", stderr_of(&output));
+    String::from_utf8(output.stdout).expect("stdout is UTF-8")
+}
+
+/// Runs `command`, which must succeed, and returns its output.
+pub fn succeeds(command: &mut assert_cmd::Command) -> std::process::Output {
+    command.assert().success().get_output().clone()
+}
+
+/// Runs `command`, which must fail with exit status 1, and returns its output.
+pub fn fails(command: &mut assert_cmd::Command) -> std::process::Output {
+    command.assert().failure().code(1).get_output().clone()
+}
+
+/// Runs `command`, which must fail with exit status 1 and exactly one `error:` line on stderr
+/// holding every one of `needles`; returns the stderr.
+pub fn fails_with(command: &mut assert_cmd::Command, needles: &[&str]) -> String {
+    let stderr = stderr_of(&fails(command));
+    let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
+    assert_eq!(errors.len(), 1, "expected one error line, got:\n{stderr}");
+    for needle in needles {
+        assert!(errors[0].contains(needle), "{needle:?} not in {:?}", errors[0]);
+    }
+    stderr
 }
 
 /// The feature dimension of [`DataRoot`] feature files (mottrack's default).
@@ -173,6 +263,16 @@ impl DataRoot {
         let mut command = mottrack();
         command.current_dir(self.dir.path()).env_remove("MOTTRACK_DATA").args(args);
         command
+    }
+
+    /// `mottrack ARGS` in the temp folder, which must succeed: its output.
+    pub fn succeeds(&self, args: &[&str]) -> std::process::Output {
+        succeeds(&mut self.mottrack(args))
+    }
+
+    /// `mottrack ARGS` in the temp folder, which must fail with exit status 1: its output.
+    pub fn fails(&self, args: &[&str]) -> std::process::Output {
+        fails(&mut self.mottrack(args))
     }
 }
 
