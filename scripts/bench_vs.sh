@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pairs=${1:-11}
-old=${OLD:?set OLD to the other build's mottrack binary}
+old=${OLD:?set OLD to the mottrack binary of the other build}
 cargo build --release --quiet
 new=target/release/mottrack
 shared=../shared/data

@@ -233,3 +233,39 @@ fn a_closed_pipe_ends_explain_quietly() {
         assert_eq!(stderr_of(&output), "", "round {round}");
     }
 }
+
+/// `run --report` evaluates once for the table and the page: its table is `run`'s.
+#[test]
+fn run_report_prints_the_table_run_prints() {
+    let dir = tempfile::tempdir().unwrap();
+    let plain = common::bundled_run(&dir.path().join("plain"), &["--quiet"]).output().unwrap();
+    assert!(plain.status.success(), "{}", stderr_of(&plain));
+    let report = dir.path().join("report");
+    let report_arg = format!("--report={}", report.display());
+    let with_report = common::bundled_run(&dir.path().join("with-report"), &["--quiet", &report_arg]).output().unwrap();
+    assert!(with_report.status.success(), "{}", stderr_of(&with_report));
+    assert_eq!(stdout_of(&with_report), stdout_of(&plain));
+    assert!(std::fs::read_to_string(report.join("index.html")).unwrap().contains("dice-memory"));
+}
+
+/// A closed stdout stops the table, not the run: the report is still written, status 0.
+#[test]
+fn a_closed_pipe_does_not_stop_run_report() {
+    let dir = tempfile::tempdir().unwrap();
+    let report = dir.path().join("report");
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("mottrack"))
+        .args(["run", "--quiet", "--mot-dir"])
+        .arg(common::root().join("data/synth/train"))
+        .arg("--detections")
+        .arg(common::root().join("data/synth/detections"))
+        .arg("--out")
+        .arg(dir.path().join("results"))
+        .arg("--report")
+        .arg(&report)
+        .stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    drop(child.stdout.take());
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(0), "{}", stderr_of(&output));
+    assert_eq!(stderr_of(&output), "");
+    assert!(report.join("index.html").is_file(), "the report is written although stdout is closed");
+}

@@ -45,16 +45,30 @@ pub fn thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
         .with_context(|| format!("cannot start {threads} worker threads"))
 }
 
-/// Writes `text` to standard output and flushes it.
+/// Set once standard output is found closed: nothing more is written to it.
+static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Writes `text` to standard output and flushes it. A closed pipe (`mottrack explain | head
+/// -1`) is not an error: the reader has what it wanted, so later writes are dropped and the
+/// command finishes its other work (files, reports) with the exit status it would have had.
 pub fn print_out(text: &str) -> std::io::Result<()> {
     use std::io::Write;
+    use std::sync::atomic::Ordering;
+    if STDOUT_CLOSED.load(Ordering::Relaxed) {
+        return Ok(());
+    }
     let mut stdout = std::io::stdout().lock();
-    stdout.write_all(text.as_bytes())?;
-    stdout.flush()
+    match stdout.write_all(text.as_bytes()).and_then(|()| stdout.flush()) {
+        Err(error) if error.kind() == std::io::ErrorKind::BrokenPipe => {
+            STDOUT_CLOSED.store(true, Ordering::Relaxed);
+            Ok(())
+        }
+        result => result,
+    }
 }
 
-/// Whether `error` comes from writing into a closed pipe (`mottrack explain | head -1`): the
-/// reader has all it wanted, so the command ends with status 0 and prints nothing.
+/// Whether `error` comes from writing into a closed pipe where [`print_out`] was not the
+/// writer (e.g. `--output -`): the command then ends with status 0 and prints nothing.
 pub fn is_broken_pipe(error: &anyhow::Error) -> bool {
     error.chain().any(|cause| {
         cause.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)

@@ -9,8 +9,9 @@ struct Bar(ProgressBar);
 
 impl Progress for Bar {
     fn start(&self, total: u64, unit: &str) {
+        // A hook may run several phases (start ... finish, then start again).
+        self.0.reset();
         self.0.set_length(total);
-        self.0.set_position(0);
         let template = format!("{{spinner}} [{{elapsed_precise}}] {{bar:40}} {{pos}}/{{len}} {unit} {{msg}}");
         if let Ok(style) = ProgressStyle::with_template(&template) {
             self.0.set_style(style);
