@@ -137,13 +137,14 @@ pub struct Cli {
 
 /// Options every subcommand takes (before or after the subcommand name).
 #[derive(Debug, Clone, Args)]
+#[command(next_help_heading = "Global options")]
 pub struct Common {
     /// Data root
     ///
     /// The MOTChallenge downloads unpacked as <DIR>/MOT16/{train,test}/<SEQ>/ (also MOT15,
     /// MOT17, MOT20) and Deep SORT's feature files as <DIR>/detections/MOT16_train/<SEQ>.npy
     /// (or MOT16_POI_train). The bundled benchmark is <DIR>/synth.
-    #[arg(long, global = true, value_name = "DIR", env = "MOTTRACK_DATA", default_value = "data")]
+    #[arg(long, global = true, value_name = "DIR", env = "MOTTRACK_DATA", hide_env_values = true, default_value = "data")]
     pub data: PathBuf,
     /// No progress bar, no log lines
     ///
