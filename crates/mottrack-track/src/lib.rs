@@ -89,5 +89,5 @@ pub use appearance::Gallery;
 pub use matching::SolverError;
 pub use motion::deepsort::KalmanState;
 pub use preprocess::passes;
-pub use sequence::{SequenceOutput, TrackError, track_frames, track_sequence};
+pub use sequence::{OnlineTracker, SequenceOutput, TrackError, track_frames, track_sequence};
 pub use stages::TrackerStats;

@@ -12,6 +12,9 @@ pub struct TrackBox {
     pub id: u64,
     /// The box written.
     pub tlwh: Tlwh,
+    /// The detection (index into the step's detections) that updated or started the track
+    /// in this step, if any.
+    pub detection: Option<usize>,
 }
 
 /// The rows of one frame, in track-list order (or reversed).
@@ -29,6 +32,7 @@ pub fn frame_rows(config: &OutputConfig, tracks: &[Track]) -> Vec<TrackBox> {
     };
     let row = |t: &Track| TrackBox {
         id: t.id,
+        detection: t.detection,
         tlwh: match config.box_ {
             OutputBox::Kalman => t.tlwh(),
             OutputBox::LastObservation => match t.motion.observations() {

@@ -1,7 +1,7 @@
 //! Running one tracker configuration over one whole sequence.
 
 use mottrack_core::error::InputError;
-use mottrack_data::io::detections::FrameSource;
+use mottrack_data::io::detections::{DetectionRow, Frame, FrameSource};
 use mottrack_data::mot::rows::ResultRow;
 use crate::config::TrackerConfig;
 use crate::detection::Detection;
@@ -36,43 +36,96 @@ pub enum TrackError {
     Input(#[from] InputError),
 }
 
+/// The tracker of one sequence, fed one frame at a time: the per-frame steps of
+/// [`track_frames`] (which drives one over a [`FrameSource`]) for callers that hold the
+/// detections themselves (the Python binding). Each [`OnlineTracker::step`] takes a frame's
+/// detections in file order, selects them as the config says (filters, NMS order, empty
+/// frames skipped) and returns the rows `mottrack run` writes for the frame, in order,
+/// before any `[postprocess]` (see [`crate::postprocess::result_text`]).
+#[derive(Debug)]
+pub struct OnlineTracker {
+    tracker: Tracker,
+    /// The frame's selected detections (reused between frames).
+    selected: Vec<DetectionRow>,
+    /// Per row of the latest step: the input row (file position) it was matched to.
+    detections: Vec<Option<usize>>,
+}
+
+impl OnlineTracker {
+    /// A tracker with no tracks; ids start at 1.
+    pub fn new(config: TrackerConfig) -> Self {
+        Self { tracker: Tracker::new(config), selected: Vec::new(), detections: Vec::new() }
+    }
+
+    pub fn config(&self) -> &TrackerConfig {
+        self.tracker.config()
+    }
+
+    pub fn stats(&self) -> TrackerStats {
+        self.tracker.stats()
+    }
+
+    /// Tracks frame `frame` (1-based; a run steps through every frame of its sequence, in
+    /// order, empty ones included) of `detections` (file order, features as
+    /// [`FrameSource`]s lend them: L2-normalised, float64 ones only for configs that need
+    /// them), replacing `rows` with the frame's output rows. Returns false, with `rows`
+    /// empty, when the config skips the frame (empty frames under `skip_empty_frames`).
+    /// [`OnlineTracker::matched_detections`] then tells, per row, the detection it came from.
+    /// Fails when a stage's solver fails (the tracker is then unusable).
+    pub fn step(&mut self, frame: u32, detections: &Frame<'_>, rows: &mut Vec<ResultRow>) -> Result<bool, SolverError> {
+        rows.clear();
+        self.detections.clear();
+        let config = self.tracker.config();
+        if config.detections.skip_empty_frames && detections.rows.is_empty() {
+            return Ok(false);
+        }
+        select_into(detections.rows, &config.detections, &mut self.selected);
+        let frame_detections: Vec<Detection<'_>> = self
+            .selected
+            .iter()
+            .map(|row| Detection {
+                tlwh: row.tlwh,
+                xyah: row.tlwh.to_xyah(),
+                confidence: row.confidence,
+                feature: detections.feature(row),
+                feature64: detections.feature64(row),
+            })
+            .collect();
+        let boxes = self.tracker.step(frame, &frame_detections)?;
+        rows.extend(boxes.iter().map(|output| ResultRow { frame, id: output.id, tlwh: output.tlwh }));
+        let selected = &self.selected;
+        self.detections.extend(boxes.iter().map(|output| output.detection.map(|d| selected[d].feature_index)));
+        Ok(true)
+    }
+
+    /// Per row of the latest [`OnlineTracker::step`]: the detection the row's track was
+    /// updated with or started from in that frame (its [`DetectionRow::feature_index`], the
+    /// position in the frame's rows), or `None` (a track written from its prediction).
+    pub fn matched_detections(&self) -> &[Option<usize>] {
+        &self.detections
+    }
+}
+
 /// Tracks every frame `1..=length` of `source` with `config`, handing each frame's output
 /// rows to `emit` as soon as the frame is tracked (so that a sequence's rows need not be
 /// held whole; `emit` returns false to stop, e.g. when its output failed); `on_frame` is
 /// called after each frame (for progress). Fails when a stage's solver fails (naming the
 /// file and frame) or a frame cannot be read, or the source changed while it was read.
+/// Each frame is one [`OnlineTracker::step`].
 pub fn track_frames(
     mut source: impl FrameSource,
     config: &TrackerConfig,
     mut on_frame: impl FnMut(u32),
     mut emit: impl FnMut(&[ResultRow]) -> bool,
 ) -> Result<TrackerStats, TrackError> {
-    let mut tracker = Tracker::new(config.clone());
+    let mut tracker = OnlineTracker::new(config.clone());
     let mut rows = Vec::new();
-    let mut selected = Vec::new();
     for frame in 1..=source.length() {
         let read = source.frame(frame)?;
-        if config.detections.skip_empty_frames && read.rows.is_empty() {
-            on_frame(frame);
-            continue;
-        }
-        select_into(read.rows, &config.detections, &mut selected);
-        let frame_detections: Vec<Detection<'_>> = selected
-            .iter()
-            .map(|row| Detection {
-                tlwh: row.tlwh,
-                xyah: row.tlwh.to_xyah(),
-                confidence: row.confidence,
-                feature: read.feature(row),
-                feature64: read.feature64(row),
-            })
-            .collect();
-        let boxes = tracker
-            .step(frame, &frame_detections)
+        let tracked = tracker
+            .step(frame, &read, &mut rows)
             .map_err(|error| TrackError::Solver { path: source.path().to_path_buf(), frame, error })?;
-        rows.clear();
-        rows.extend(boxes.into_iter().map(|output| ResultRow { frame, id: output.id, tlwh: output.tlwh }));
-        if !emit(&rows) {
+        if tracked && !emit(&rows) {
             return Ok(tracker.stats());
         }
         on_frame(frame);

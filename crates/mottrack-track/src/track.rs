@@ -79,6 +79,10 @@ pub struct Track {
     pub appearance: TrackAppearance,
     /// ByteTrack's lifecycle state.
     pub byte: ByteState,
+    /// The detection (index into the step's detections) that updated or started the track
+    /// in the latest step, `None` when it had none then (what [`crate::OnlineTracker`]
+    /// reports per output row).
+    pub detection: Option<usize>,
 }
 
 impl Track {
@@ -95,6 +99,7 @@ impl Track {
             last_seen: frame,
             appearance,
             byte: ByteState::default(),
+            detection: None,
         }
     }
 

@@ -58,6 +58,11 @@ impl Tracker {
         self.stages.iter().find_map(|stage| stage.memory())
     }
 
+    /// The config the tracker was built from.
+    pub fn config(&self) -> &TrackerConfig {
+        &self.config
+    }
+
     pub fn stats(&self) -> TrackerStats {
         self.stats
     }
@@ -69,6 +74,7 @@ impl Tracker {
     pub fn step(&mut self, frame: u32, detections: &[Detection<'_>]) -> Result<Vec<TrackBox>, SolverError> {
         self.steps += 1;
         for track in &mut self.tracks {
+            track.detection = None;
             if self.lifecycle.predicts(track) {
                 track.predict();
             }
@@ -99,6 +105,7 @@ impl Tracker {
         for &(t, d) in &association.matches {
             let track = &mut self.tracks[t];
             track.update(&detections[d], frame);
+            track.detection = Some(d);
             self.lifecycle.matched(track, self.steps);
             for stage in &mut self.stages {
                 stage.track_matched(track);
@@ -123,6 +130,7 @@ impl Tracker {
                 TrackAppearance::None
             };
             let mut track = Track::new(self.next_id, self.motion.initiate(detection), appearance, frame);
+            track.detection = Some(d);
             self.lifecycle.born(&mut track, self.steps);
             self.tracks.push(track);
             self.next_id += 1;
