@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds and tests the Python package (crates/mottrack-py) from a fresh clone:
 #   1. a venv under target/py-venv (python3 -m venv; $PYTHON picks the interpreter);
-#   2. pip installs pytest, numpy and ./crates/mottrack-py (maturin, from PyPI, builds it
-#      with CARGO_TARGET_DIR=target/py so it never waits for or fights the outer cargo's
-#      build directory lock);
+#   2. pip installs pytest, numpy, maturin (the build backend, from PyPI) and then
+#      ./crates/mottrack-py, built by that maturin (no build isolation: no index lookups
+#      after the first run) with CARGO_TARGET_DIR=target/py, so that it never waits for or
+#      fights the outer cargo's build directory lock;
 #   3. builds the release CLI (target/release/mottrack) unless $MOTTRACK_BIN names one:
 #      the tests compare the package against `mottrack run`;
 #   4. runs pytest on crates/mottrack-py/tests with MOTTRACK_REPO set to the repo root.
@@ -22,11 +23,14 @@ if [ ! -x "$venv/bin/python" ]; then
     echo "test_python.sh: creating $venv" >&2
     "$python" -m venv "$venv"
 fi
+# The venv first on PATH: maturin's build hook runs the `maturin` executable.
+export PATH="$venv/bin:$PATH"
 pip=("$venv/bin/python" -m pip --disable-pip-version-check --quiet)
-"${pip[@]}" install pytest numpy
+"${pip[@]}" install pytest numpy "maturin>=1.9,<2.0"
 # The package itself; pip builds it in place (the workspace around the crate is needed).
 echo "test_python.sh: pip install ./crates/mottrack-py" >&2
-CARGO_TARGET_DIR="$repo/target/py" "${pip[@]}" install --force-reinstall --no-deps ./crates/mottrack-py
+CARGO_TARGET_DIR="$repo/target/py" "${pip[@]}" install --no-build-isolation --force-reinstall --no-deps \
+    ./crates/mottrack-py
 
 if [ -z "${MOTTRACK_BIN:-}" ]; then
     echo "test_python.sh: cargo build --release --bin mottrack" >&2
