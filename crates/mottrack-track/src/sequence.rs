@@ -147,3 +147,88 @@ pub fn track_sequence(
     })?;
     Ok(SequenceOutput { rows, stats })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::VariantConfig;
+    use mottrack_core::geometry::Tlwh;
+    use std::path::Path;
+
+    /// Frames held in memory, without features.
+    struct Frames(Vec<Vec<DetectionRow>>);
+
+    impl FrameSource for Frames {
+        fn path(&self) -> &Path {
+            Path::new("memory")
+        }
+        fn length(&self) -> u32 {
+            self.0.len() as u32
+        }
+        fn frame(&mut self, frame: u32) -> Result<Frame<'_>, InputError> {
+            Ok(Frame::new(&self.0[frame as usize - 1], &[], &[], 0))
+        }
+    }
+
+    /// Two people walking apart, listed in alternating order, and an empty frame 4.
+    fn frames() -> Vec<Vec<DetectionRow>> {
+        (1..=8)
+            .map(|f| {
+                let x = 3.0 * f64::from(f);
+                let mut people = vec![
+                    DetectionRow { tlwh: Tlwh::new(100.0 + x, 100.0, 40.0, 100.0), confidence: 0.9, feature_index: 0 },
+                    DetectionRow { tlwh: Tlwh::new(500.0 - x, 120.0, 40.0, 100.0), confidence: 0.8, feature_index: 1 },
+                ];
+                if f % 2 == 0 {
+                    people.reverse();
+                    for (i, p) in people.iter_mut().enumerate() {
+                        p.feature_index = i;
+                    }
+                }
+                if f == 4 { Vec::new() } else { people }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn track_frames_is_online_tracker_stepped_over_every_frame() {
+        for name in ["sort", "bytetrack", "ocsort"] {
+            let config = VariantConfig::built_in(name).unwrap().config;
+            let whole = track_sequence(Frames(frames()), &config, |_| {}).unwrap();
+            let mut online = OnlineTracker::new(config.clone());
+            let (mut rows, mut all) = (Vec::new(), Vec::new());
+            let mut skipped = Vec::new();
+            for (f, detections) in frames().iter().enumerate() {
+                let frame = f as u32 + 1;
+                if !online.step(frame, &Frame::new(detections, &[], &[], 0), &mut rows).unwrap() {
+                    skipped.push(frame);
+                }
+                assert_eq!(online.matched_detections().len(), rows.len());
+                all.extend_from_slice(&rows);
+            }
+            assert_eq!(all, whole.rows, "{name}");
+            assert_eq!(online.stats(), whole.stats, "{name}");
+            let expect_skip: &[u32] = if config.detections.skip_empty_frames { &[4] } else { &[] };
+            assert_eq!(skipped, expect_skip, "{name}");
+        }
+    }
+
+    #[test]
+    fn matched_detections_name_the_input_row_of_each_output_row() {
+        let config = VariantConfig::built_in("ocsort").unwrap().config;
+        let mut online = OnlineTracker::new(config);
+        let mut rows = Vec::new();
+        for (f, detections) in frames().iter().enumerate() {
+            online.step(f as u32 + 1, &Frame::new(detections, &[], &[], 0), &mut rows).unwrap();
+            for (row, detection) in rows.iter().zip(online.matched_detections()) {
+                // OC-SORT writes a matched track's last observation: the detection's box.
+                let d = detection.expect("every track is matched in every frame");
+                let b = detections[d].tlwh;
+                assert!((row.tlwh.x - b.x).abs() < 1e-6 && (row.tlwh.y - b.y).abs() < 1e-6, "frame {}", f + 1);
+            }
+            if f >= 4 {
+                assert_eq!(rows.len(), 2, "frame {}", f + 1);
+            }
+        }
+    }
+}
