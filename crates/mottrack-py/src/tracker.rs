@@ -93,6 +93,11 @@ where
     })
 }
 
+/// `numpy.size(value)`.
+fn size(value: &Bound<'_, PyAny>) -> PyResult<usize> {
+    value.py().import("numpy")?.call_method1("size", (value,))?.extract()
+}
+
 /// The rows and features of one frame, owned (so that the tracker can run without the GIL).
 #[derive(Default)]
 struct FrameInput {
@@ -140,7 +145,12 @@ impl Tracker {
         features: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<()> {
         let at = |message: String| InputError::new_err(format!("Tracker.update: frame {frame}: {message}"));
-        let boxes: PyReadonlyArray2<'_, f64> = float64(boxes, "boxes").map_err(|e| at(e.to_string()))?;
+        // An empty frame may come as any empty array (`[]`, `np.empty(0)`): a (0, 4) one.
+        let boxes: PyReadonlyArray2<'_, f64> = match float64(boxes, "boxes") {
+            Ok(array) => array,
+            Err(_) if size(boxes)? == 0 => numpy::PyArray2::<f64>::zeros(boxes.py(), [0, 4], false).readonly(),
+            Err(e) => return Err(at(e.to_string())),
+        };
         let scores: PyReadonlyArray1<'_, f64> = float64(scores, "scores").map_err(|e| at(e.to_string()))?;
         let (boxes, scores) = (boxes.as_array(), scores.as_array());
         let n = boxes.nrows();

@@ -128,3 +128,5 @@ def test_empty_frames_and_list_inputs():
     got = tracker.update(2, [[10, 20, 30, 60]], [0.9])
     assert got.shape == (1, 7) and got[0, 1] == 1 and got[0, 6] == 0
     assert tracker.update(3, np.empty((0, 4), dtype=np.float32), []).shape == (0, 7)
+    assert tracker.update(4, [], []).shape == (0, 7)
+    assert tracker.update(5, np.empty(0), np.empty(0), np.empty((0, 128))).shape == (0, 7)
