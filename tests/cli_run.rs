@@ -25,7 +25,11 @@ fn without_features_the_appearance_variants_are_skipped_with_one_line_and_the_pe
         skips[0]
     );
     assert!(skips[0].contains("data/detections/MOT16_POI_train/MOT16-02.npy"), "{}", skips[0]);
-    assert!(skips[0].contains("docs/data.md, \"Getting MOT16/MOT17 and the Deep SORT detection files\""), "{}", skips[0]);
+    assert!(
+        skips[0].contains("docs/data.md, \"Getting MOT16/MOT17 and the Deep SORT detection files\""),
+        "{}",
+        skips[0]
+    );
     assert!(!stderr.contains("FAILED") && !stderr.contains("error:"), "a skip is not a failure:\n{stderr}");
     assert!(stderr.contains("MOT16-02: 90 detections in 30 frames, det/det.txt (no appearance features)"), "{stderr}");
     assert!(

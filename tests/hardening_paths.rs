@@ -88,7 +88,8 @@ fn the_library_refuses_path_like_names_too() {
     let root = mottrack_data::mot::catalog::DataRoot::new(data.path("data"));
     let error = root.find("../../e/V").unwrap_err().to_string();
     assert!(error.contains("plain folder name"), "{error}");
-    let (found, problems) = mottrack_data::mot::catalog::split_folder(&data.path("data/B/train"), &["../../../e/V".into()]);
+    let (found, problems) =
+        mottrack_data::mot::catalog::split_folder(&data.path("data/B/train"), &["../../../e/V".into()]);
     assert!(found.is_empty());
     assert!(problems[0].to_string().contains("plain folder name"), "{}", problems[0]);
 }

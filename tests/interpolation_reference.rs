@@ -10,8 +10,8 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use mottrack_core::geometry::Tlwh;
-use mottrack_track::postprocess::{Interpolation, format_output_rows, interpolate};
 use mottrack_data::mot::rows::ResultRow;
+use mottrack_track::postprocess::{Interpolation, format_output_rows, interpolate};
 
 /// (frame, id, x, y, w, h) of each line of a MOTChallenge-style text.
 fn parse(text: &str, what: &str) -> Vec<(u32, u64, [f64; 4])> {

@@ -24,10 +24,39 @@ fn no_crate_has_an_import_cycle() {
 #[test]
 fn the_cycle_check_sees_grouped_imports_re_exports_and_parents() {
     let cases: [(&str, &[(&str, &str)]); 4] = [
-        ("grouped use", &[("lib.rs", "mod a;\nmod b;\n"), ("a.rs", "use crate::{b};\npub fn f() { b::g(); }\n"), ("b.rs", "pub fn g() { crate::a::f(); }\n")]),
-        ("root re-export", &[("lib.rs", "mod a;\nmod b;\npub use b::B;\n"), ("a.rs", "use crate::B;\npub fn f() {}\n"), ("b.rs", "pub struct B;\npub fn g() { crate::a::f(); }\n")]),
-        ("super::super", &[("lib.rs", "mod a;\nmod x;\n"), ("a.rs", "pub fn f() { crate::x::y::g(); }\n"), ("x/mod.rs", "mod y;\n"), ("x/y.rs", "pub fn g() { super::super::a::f(); }\n")]),
-        ("code after a test module", &[("lib.rs", "mod a;\nmod b;\n"), ("a.rs", "#[cfg(test)]\nmod tests {\n    fn t() {}\n}\npub fn f() { crate::b::g(); }\n"), ("b.rs", "pub fn g() { crate::a::f(); }\n")]),
+        (
+            "grouped use",
+            &[
+                ("lib.rs", "mod a;\nmod b;\n"),
+                ("a.rs", "use crate::{b};\npub fn f() { b::g(); }\n"),
+                ("b.rs", "pub fn g() { crate::a::f(); }\n"),
+            ],
+        ),
+        (
+            "root re-export",
+            &[
+                ("lib.rs", "mod a;\nmod b;\npub use b::B;\n"),
+                ("a.rs", "use crate::B;\npub fn f() {}\n"),
+                ("b.rs", "pub struct B;\npub fn g() { crate::a::f(); }\n"),
+            ],
+        ),
+        (
+            "super::super",
+            &[
+                ("lib.rs", "mod a;\nmod x;\n"),
+                ("a.rs", "pub fn f() { crate::x::y::g(); }\n"),
+                ("x/mod.rs", "mod y;\n"),
+                ("x/y.rs", "pub fn g() { super::super::a::f(); }\n"),
+            ],
+        ),
+        (
+            "code after a test module",
+            &[
+                ("lib.rs", "mod a;\nmod b;\n"),
+                ("a.rs", "#[cfg(test)]\nmod tests {\n    fn t() {}\n}\npub fn f() { crate::b::g(); }\n"),
+                ("b.rs", "pub fn g() { crate::a::f(); }\n"),
+            ],
+        ),
     ];
     for (name, files) in cases {
         let dir = tempfile::tempdir().unwrap();

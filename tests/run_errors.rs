@@ -299,7 +299,8 @@ fn run_refuses_to_mix_results_of_two_configs_in_one_folder() {
 /// file, then runs the plan: the job's outcome.
 fn run_after_the_check(fixture: &Fixture, change: impl FnOnce(&Path)) -> Result<PathBuf, String> {
     use mottrack_run::{FeatureSource, RunRequest, plan, run};
-    let (sequences, problems) = mottrack_data::mot::catalog::split_folder(&fixture.path("train"), &["SEQ-01".to_string()]);
+    let (sequences, problems) =
+        mottrack_data::mot::catalog::split_folder(&fixture.path("train"), &["SEQ-01".to_string()]);
     assert!(problems.is_empty(), "{problems:?}");
     let request = RunRequest {
         sequences,

@@ -56,7 +56,8 @@ fn every_variant_reproduces_its_pinned_digest_on_real_mot17_sequences() {
 /// The fenced block of the README that starts with a line beginning with `first`.
 fn readme_block(first: &str) -> String {
     let readme = std::fs::read_to_string(root().join("docs/trackers.md")).unwrap();
-    let start = readme.find(&format!("\n{first}")).unwrap_or_else(|| panic!("docs/trackers.md has no line {first:?}")) + 1;
+    let start =
+        readme.find(&format!("\n{first}")).unwrap_or_else(|| panic!("docs/trackers.md has no line {first:?}")) + 1;
     let end = start + readme[start..].find("\n```").expect("the block ends") + 1;
     readme[start..end].to_string()
 }

@@ -3,10 +3,10 @@
 
 use crate::cli::Common;
 use crate::cli::input::{Input, InputArgs, emit};
-use mottrack_eval::report::Format;
-use mottrack_report::compare::{Comparison, DEFAULT_WINDOW, render};
 use anyhow::Result;
 use clap::Args;
+use mottrack_eval::report::Format;
+use mottrack_report::compare::{Comparison, DEFAULT_WINDOW, render};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -70,12 +70,7 @@ pub struct CompareArgs {
 
 /// Evaluates and compares the trackers `input` selects (restricted to `baseline` and
 /// `others` when `others` is not empty).
-pub fn comparison(
-    input: &Input,
-    baseline: &str,
-    others: &[String],
-    window: u32,
-) -> Result<Comparison> {
+pub fn comparison(input: &Input, baseline: &str, others: &[String], window: u32) -> Result<Comparison> {
     let mut config = input.config.clone();
     if !others.is_empty() {
         config.trackers = std::iter::once(baseline.to_string()).chain(others.iter().cloned()).collect();

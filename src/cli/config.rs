@@ -1,9 +1,9 @@
 //! `mottrack config`: the built-in tracker configs.
 
 use crate::cli::Common;
+use clap::{Args, Subcommand};
 use mottrack_track::config::{BUILT_IN, built_in_names};
 use mottrack_track::variants::VariantError;
-use clap::{Args, Subcommand};
 use std::process::ExitCode;
 
 /// Arguments of `mottrack config`.

@@ -3,10 +3,10 @@
 
 use crate::cli::Common;
 use crate::cli::input::{Input, InputArgs};
-use mottrack_eval::report::Format;
-use mottrack_eval::{self as eval, MetricSet};
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
+use mottrack_eval::report::Format;
+use mottrack_eval::{self as eval, MetricSet};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

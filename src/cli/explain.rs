@@ -4,10 +4,10 @@
 
 use crate::cli::Common;
 use crate::cli::input::{InputArgs, emit};
-use mottrack_eval::events::EventKind;
-use mottrack_report::explain::{EventFormat, EventSelection, render};
 use anyhow::Result;
 use clap::Args;
+use mottrack_eval::events::EventKind;
+use mottrack_report::explain::{EventFormat, EventSelection, render};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

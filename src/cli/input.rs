@@ -4,11 +4,11 @@
 //! one of the inputs is refused).
 
 use crate::cli::Common;
-use mottrack_data::mot::benchmark::{Benchmark, Split};
-use mottrack_eval::{EvalConfig, MetricSet};
-use mottrack_data::mot::catalog::{BUNDLED, DataRoot};
 use anyhow::{Result, bail};
 use clap::Args;
+use mottrack_data::mot::benchmark::{Benchmark, Split};
+use mottrack_data::mot::catalog::{BUNDLED, DataRoot};
+use mottrack_eval::{EvalConfig, MetricSet};
 use std::path::{Path, PathBuf};
 
 /// Which results to read against which ground truth: the options of `eval`, `explain`,

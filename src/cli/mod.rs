@@ -35,7 +35,6 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-
 /// A rayon pool of `threads` workers (0 = one per core): `--threads` of every subcommand.
 pub fn thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
     use anyhow::Context;
@@ -70,9 +69,9 @@ pub fn print_out(text: &str) -> std::io::Result<()> {
 /// Whether `error` comes from writing into a closed pipe where [`print_out`] was not the
 /// writer (e.g. `--output -`): the command then ends with status 0 and prints nothing.
 pub fn is_broken_pipe(error: &anyhow::Error) -> bool {
-    error.chain().any(|cause| {
-        cause.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
-    })
+    error
+        .chain()
+        .any(|cause| cause.downcast_ref::<std::io::Error>().is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe))
 }
 
 /// Exit status for a failed run (bad input, a sequence that failed, a failed check).
@@ -144,7 +143,14 @@ pub struct Common {
     /// The MOTChallenge downloads unpacked as <DIR>/MOT16/{train,test}/<SEQ>/ (also MOT15,
     /// MOT17, MOT20) and Deep SORT's feature files as <DIR>/detections/MOT16_train/<SEQ>.npy
     /// (or MOT16_POI_train). The bundled benchmark is <DIR>/synth.
-    #[arg(long, global = true, value_name = "DIR", env = "MOTTRACK_DATA", hide_env_values = true, default_value = "data")]
+    #[arg(
+        long,
+        global = true,
+        value_name = "DIR",
+        env = "MOTTRACK_DATA",
+        hide_env_values = true,
+        default_value = "data"
+    )]
     pub data: PathBuf,
     /// No progress bar, no log lines
     ///

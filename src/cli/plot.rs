@@ -2,10 +2,10 @@
 
 use crate::cli::Common;
 use crate::cli::input::{InputArgs, emit};
-use mottrack_eval as eval;
-use mottrack_report::plot;
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
+use mottrack_eval as eval;
+use mottrack_report::plot;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

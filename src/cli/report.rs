@@ -4,10 +4,10 @@
 use crate::cli::Common;
 use crate::cli::compare::comparison;
 use crate::cli::input::{Input, InputArgs};
-use mottrack_report::compare::{Comparison, DEFAULT_WINDOW};
-use mottrack_report::html;
 use anyhow::{Context, Result};
 use clap::Args;
+use mottrack_report::compare::{Comparison, DEFAULT_WINDOW};
+use mottrack_report::html;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 

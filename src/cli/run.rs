@@ -1,12 +1,12 @@
 //! `mottrack run`: track sequences with one or more variants and write result files.
 
 use crate::cli::{Common, EXIT_FAILURE, thread_pool};
+use clap::Args;
 use mottrack_data::mot::benchmark::Split;
 use mottrack_data::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use mottrack_run::{FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
 use mottrack_track::config::{VariantConfig, built_in_names};
 use mottrack_track::variants::{self, Assignment};
-use clap::Args;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -270,7 +270,9 @@ fn list_or_none(names: &[String]) -> String {
 
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
-    if args.delta.is_some() && !matches!(args.format, mottrack_eval::report::Format::Table | mottrack_eval::report::Format::Markdown) {
+    if args.delta.is_some()
+        && !matches!(args.format, mottrack_eval::report::Format::Table | mottrack_eval::report::Format::Markdown)
+    {
         anyhow::bail!(
             "--delta adds a column to the table and markdown formats; for csv or json use `mottrack compare`"
         );
@@ -497,7 +499,8 @@ fn compare(
     let evaluation = match &comparison {
         Some(comparison) => comparison.evaluation(),
         None => {
-            evaluated = mottrack_eval::evaluate(&input.config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
+            evaluated =
+                mottrack_eval::evaluate(&input.config).map_err(|e| anyhow::anyhow!("evaluating the run: {e:#}"))?;
             &evaluated
         }
     };

@@ -2,11 +2,11 @@
 //! submission zip.
 
 use crate::cli::Common;
+use clap::Args;
+use mottrack_data::mot::benchmark::Benchmark;
 use mottrack_data::mot::benchmark::Split;
 use mottrack_data::mot::catalog::DataRoot;
-use mottrack_data::mot::benchmark::Benchmark;
 use mottrack_submit::{SubmitConfig, pack, tracker_folder};
-use clap::Args;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

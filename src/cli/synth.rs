@@ -1,8 +1,8 @@
 //! `mottrack synth`: generate the synthetic occlusion benchmark.
 
 use crate::cli::Common;
-use mottrack_synth::{DEFAULT_SEED, write_benchmark};
 use clap::Args;
+use mottrack_synth::{DEFAULT_SEED, write_benchmark};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -101,9 +101,7 @@ pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
     if common.quiet {
         return Ok(ExitCode::SUCCESS);
     }
-    outln!(
-        "sequence   frames  gt rows  eval boxes  ids  detections  false pos  score<0.3  gaps 1-4  5-29  30-59  60+"
-    );
+    outln!("sequence   frames  gt rows  eval boxes  ids  detections  false pos  score<0.3  gaps 1-4  5-29  30-59  60+");
     for s in &written.sequences {
         outln!(
             "{:<10} {:>6} {:>8} {:>11} {:>4} {:>11} {:>10} {:>10} {:>9} {:>5} {:>6} {:>4}",

@@ -1,8 +1,11 @@
 //! `mottrack tune`: search tracker parameters over sequences, and `mottrack tune merge`.
 
 use crate::cli::{Common, thread_pool};
-use mottrack_eval::report::Format;
+use anyhow::{Result, anyhow, bail};
+use clap::{Args, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use mottrack_data::mot::catalog::DataRoot;
+use mottrack_eval::report::Format;
 use mottrack_track::config::VariantConfig;
 use mottrack_tune::journal::{self, Header, Scores, TrialRecord};
 use mottrack_tune::leaderboard::{Board, rank};
@@ -11,9 +14,6 @@ use mottrack_tune::sampler::SamplerKind;
 use mottrack_tune::search::{Settings, record_values, score_config, search, trial_name};
 use mottrack_tune::space::Space;
 use mottrack_tune::{data, outputs, trial};
-use anyhow::{Result, anyhow, bail};
-use clap::{Args, Subcommand};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};

@@ -10,11 +10,11 @@
 //! first (ties: earlier baseline frame first). A baseline switch left unpaired is *fixed*,
 //! a switch of the other tracker left unpaired is *introduced*, paired ones *persist*.
 
-use mottrack_eval::events::{Event, Explanation, SequenceEvents};
-use mottrack_eval::report::{FieldValue, fields};
-use mottrack_eval::report::Format;
-use mottrack_eval::{Evaluation, Metrics};
 use crate::error::ReportError;
+use mottrack_eval::events::{Event, Explanation, SequenceEvents};
+use mottrack_eval::report::Format;
+use mottrack_eval::report::{FieldValue, fields};
+use mottrack_eval::{Evaluation, Metrics};
 
 type Result<T> = std::result::Result<T, ReportError>;
 use serde_json::{Value, json};
@@ -529,9 +529,9 @@ pub fn render(c: &Comparison, format: Format) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use mottrack_core::geometry::Tlwh;
     use mottrack_eval::clear::ClearCounts;
     use mottrack_eval::events::EventKind;
-    use mottrack_core::geometry::Tlwh;
 
     fn switch(frame: u32, gt: i64) -> Event {
         Event {

@@ -8,10 +8,10 @@
 //! `#sw-<TRACKER>-<SEQ>-<FRAME>-<GT>` per identity switch, placed on its mark in the
 //! timeline (highlighted when followed).
 
-use mottrack_eval::events::Event;
 use crate::compare::{Comparison, delta_sign, field, show, show_delta};
 use crate::error::ReportError;
 use crate::plot::{self, hex, tracker_colour};
+use mottrack_eval::events::Event;
 
 type Result<T> = std::result::Result<T, ReportError>;
 use std::fmt::Write as _;

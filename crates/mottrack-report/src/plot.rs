@@ -3,10 +3,10 @@
 //! ([`alpha`], TrackEval's curves), and the identity timeline of one tracker on one
 //! sequence ([`timeline`]).
 
+use crate::error::ReportError;
 use mottrack_eval::events::SequenceEvents;
 use mottrack_eval::hota::{self, PerAlpha};
 use mottrack_eval::{Evaluation, Metrics};
-use crate::error::ReportError;
 
 type Result<T> = std::result::Result<T, ReportError>;
 use plotters::coord::Shift;
@@ -393,9 +393,9 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use mottrack_core::geometry::Tlwh;
     use mottrack_eval::clear::ClearCounts;
     use mottrack_eval::events::{Event, EventKind, Span, TimelineRow};
-    use mottrack_core::geometry::Tlwh;
 
     #[test]
     fn the_timeline_marks_each_switch_inside_the_plot() {

@@ -3,7 +3,7 @@
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::WriteError;
 use mottrack_data::io::lock::LockError;
-use mottrack_data::mot::catalog::{NameError, DATA_DOC_SECTION};
+use mottrack_data::mot::catalog::{DATA_DOC_SECTION, NameError};
 use std::fmt;
 use std::path::PathBuf;
 

@@ -8,10 +8,10 @@ use crate::report::{JobError, JobReport};
 use crate::results::{CONFIG_FILE, remove_stale_result, result_path};
 use mottrack_data::io::atomic::{AtomicFile, WriteError, write_atomic};
 use mottrack_data::io::detections::{DetectionStream, FrameSource};
-use mottrack_track::postprocess::{format_output, result_text};
-use mottrack_track::{track_frames, track_sequence};
 use mottrack_track::TrackerStats;
 use mottrack_track::config::VariantConfig;
+use mottrack_track::postprocess::{format_output, result_text};
+use mottrack_track::{track_frames, track_sequence};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -78,12 +78,10 @@ fn run_jobs<'scope>(
         };
         let path = result_path(&request.out_dir, name, &sequence.name);
         let tracked = match &**file {
-            Detections::Npy(index) => {
-                index.open().map_err(|e| JobError::Track(e.into())).and_then(|source| {
-                    let stream = DetectionStream::new(index, &source, variant.features());
-                    track_into(stream, variant, &path, on_frame)
-                })
-            }
+            Detections::Npy(index) => index.open().map_err(|e| JobError::Track(e.into())).and_then(|source| {
+                let stream = DetectionStream::new(index, &source, variant.features());
+                track_into(stream, variant, &path, on_frame)
+            }),
             Detections::Text(file) => track_into(file, variant, &path, on_frame),
         };
         report.seconds = start.elapsed().as_secs_f64();

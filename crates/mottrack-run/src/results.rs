@@ -123,4 +123,3 @@ mod tests {
         assert!(!dir.join("S.txt").exists());
     }
 }
-

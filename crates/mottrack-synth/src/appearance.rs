@@ -3,8 +3,8 @@
 //! is that base plus Gaussian noise that grows as the person is hidden, normalised to unit
 //! length, as the Deep SORT feature extractor's outputs are.
 
-use mottrack_core::random::Random;
 use super::scene::{Look, Scene};
+use mottrack_core::random::Random;
 use std::collections::BTreeMap;
 
 /// Feature length of the Deep SORT appearance descriptor.

@@ -11,12 +11,12 @@ use super::appearance::{Feature, observe, random_unit};
 use super::detector::{Detection, finish};
 use super::files;
 use super::ground_truth::GtRow;
-use mottrack_core::random::Random;
 use super::scene::Kind;
 use super::visibility::visibility;
-use mottrack_core::geometry::Tlwh;
-use mottrack_data::io::atomic::write_atomic;
 use crate::SynthError;
+use mottrack_core::geometry::Tlwh;
+use mottrack_core::random::Random;
+use mottrack_data::io::atomic::write_atomic;
 use std::path::{Path, PathBuf};
 
 /// Image width of a crowd sequence.

@@ -7,9 +7,9 @@
 
 use super::appearance::{Feature, base_vectors, observe, random_unit};
 use super::ground_truth::GtRow;
-use mottrack_core::random::Random;
 use super::scene::{Kind, Scene};
 use mottrack_core::geometry::Tlwh;
+use mottrack_core::random::Random;
 
 /// Below this visible fraction a person is never detected.
 const MIN_DETECTABLE_VISIBILITY: f64 = 0.25;

@@ -23,11 +23,11 @@ mod visibility;
 
 pub use gaps::GapCounts;
 
-use mottrack_data::io::atomic::write_atomic;
 use detector::Detection;
 use gaps::Gap;
 use ground_truth::GtRow;
 use mottrack_core::random::Random;
+use mottrack_data::io::atomic::write_atomic;
 use scene::Scene;
 use std::path::{Path, PathBuf};
 

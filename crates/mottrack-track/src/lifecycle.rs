@@ -136,11 +136,11 @@ impl Lifecycle {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mottrack_core::geometry::Tlwh;
     use crate::appearance::TrackAppearance;
     use crate::config::MotionConfig;
     use crate::detection::Detection;
     use crate::motion::MotionModel;
+    use mottrack_core::geometry::Tlwh;
 
     fn track(id: u64) -> (Track, Detection<'static>) {
         let detection = Detection::without_feature(Tlwh::new(25.0, 0.0, 50.0, 100.0), 1.0);

@@ -5,13 +5,13 @@
 //! unmatched tracks and unmatched detections, in the exact order the reference produces
 //! them (that order decides the order of later stages and of new track ids).
 
-use mottrack_core::assignment::Solver;
-use mottrack_core::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions};
-use mottrack_core::assignment::munkres::Munkres;
 use crate::config::SolverKind;
 use crate::motion::deepsort::Gate;
 use crate::pyset::set_difference_order;
 use crate::track::Track;
+use mottrack_core::assignment::Solver;
+use mottrack_core::assignment::lapjv::{Lapjv, LapjvError, LapjvOptions};
+use mottrack_core::assignment::munkres::Munkres;
 
 /// The result of an association, in the exact orders the references produce (Deep SORT's
 /// `(matches, unmatched_tracks, unmatched_detections)`). Every matching function and every
@@ -47,10 +47,7 @@ pub enum SolverError {
         *rows as f64 * *cols as f64 * 8.0 / f64::from(1 << 30),
         (MAX_COST_ENTRIES * 8) >> 20
     )]
-    TooLarge {
-        rows: usize,
-        cols: usize,
-    },
+    TooLarge { rows: usize, cols: usize },
     /// lap's `lapjv` gave no assignment (SORT, OC-SORT, ByteTrack).
     #[error(transparent)]
     Lapjv(#[from] LapjvError),
@@ -254,8 +251,9 @@ mod tests {
         // but over the gate.
         let costs = [[0.1, 0.9, 0.95], [0.8, 0.9, 0.85]];
         let mut ws = Workspace::new();
-        let m = min_cost_matching(&mut ws, SolverKind::Scipy, 0.7, &[10, 11], &[0, 1, 2], |t, d| Some(costs[t - 10][d]))
-            .unwrap();
+        let m =
+            min_cost_matching(&mut ws, SolverKind::Scipy, 0.7, &[10, 11], &[0, 1, 2], |t, d| Some(costs[t - 10][d]))
+                .unwrap();
         assert_eq!(m.matches, vec![(10, 0)]);
         assert_eq!(m.unmatched_tracks, vec![11]);
         // Column 1 or 2 is free, the other was assigned to track 11 and rejected.
@@ -299,7 +297,8 @@ mod tests {
             &[0],
             |k| tsu[k],
             |_, _, _, row| row.fill(0.1),
-        ).unwrap();
+        )
+        .unwrap();
         assert_eq!(m.matches, vec![(1, 0)]);
         assert_eq!(m.unmatched_tracks, vec![0]);
         assert!(m.unmatched_detections.is_empty());
@@ -330,7 +329,8 @@ mod tests {
                     row[c] = 0.1;
                 }
             },
-        ).unwrap();
+        )
+        .unwrap();
         assert_eq!(levels, vec![vec![1], vec![0, 3], vec![2]]);
         assert_eq!(m.matches, vec![(1, 1), (0, 0), (3, 3), (2, 2)]);
         // Depth 7 leaves the track of age 5000 out.
@@ -347,7 +347,8 @@ mod tests {
                     row[c] = 0.1;
                 }
             },
-        ).unwrap();
+        )
+        .unwrap();
         assert_eq!(m.matches.len(), 3);
     }
 

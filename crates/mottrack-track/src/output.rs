@@ -1,10 +1,10 @@
 //! The output rule (the config's `[output]` table): which tracks are written in a frame and
 //! with which box.
 
-use mottrack_core::geometry::Tlwh;
 use crate::config::{OutputBox, OutputConfig, OutputOrder, OutputTracks};
 use crate::corners::corners_tlwh;
 use crate::track::{ByteStatus, Track};
+use mottrack_core::geometry::Tlwh;
 
 /// One output row: a track's box in a frame.
 #[derive(Debug, Clone, Copy, PartialEq)]

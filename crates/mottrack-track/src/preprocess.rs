@@ -2,9 +2,9 @@
 //! Deep SORT's non-maximum suppression, which also fixes the detection order (descending
 //! confidence, ties by descending file position: what a stable argsort gives).
 
+use crate::config::{DetectionConfig, DetectionOrder};
 use mottrack_core::geometry::Tlwh;
 use mottrack_data::io::detections::DetectionRow;
-use crate::config::{DetectionConfig, DetectionOrder};
 
 /// Whether `row` passes `config`'s height and confidence filters (a frame with such a row
 /// enters at least one detection into the tracker: NMS keeps the best of any set).

@@ -1,14 +1,14 @@
 //! Running one tracker configuration over one whole sequence.
 
-use mottrack_core::error::InputError;
-use mottrack_data::io::detections::{DetectionRow, Frame, FrameSource};
-use mottrack_data::mot::rows::ResultRow;
 use crate::config::TrackerConfig;
 use crate::detection::Detection;
 use crate::matching::SolverError;
 use crate::preprocess::select_into;
 use crate::stages::TrackerStats;
 use crate::tracker::Tracker;
+use mottrack_core::error::InputError;
+use mottrack_data::io::detections::{DetectionRow, Frame, FrameSource};
+use mottrack_data::mot::rows::ResultRow;
 
 /// The output of one sequence run.
 #[derive(Debug, Clone, Default)]
@@ -122,9 +122,11 @@ pub fn track_frames(
     let mut rows = Vec::new();
     for frame in 1..=source.length() {
         let read = source.frame(frame)?;
-        let tracked = tracker
-            .step(frame, &read, &mut rows)
-            .map_err(|error| TrackError::Solver { path: source.path().to_path_buf(), frame, error })?;
+        let tracked = tracker.step(frame, &read, &mut rows).map_err(|error| TrackError::Solver {
+            path: source.path().to_path_buf(),
+            frame,
+            error,
+        })?;
         if tracked && !emit(&rows) {
             return Ok(tracker.stats());
         }

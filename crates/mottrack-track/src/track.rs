@@ -1,10 +1,10 @@
 //! One track: identity, motion state, lifecycle counters and appearance state. What the
 //! counters mean for birth and death is the lifecycle's rule (`lifecycle.rs`).
 
-use mottrack_core::geometry::Tlwh;
 use crate::appearance::TrackAppearance;
 use crate::detection::Detection;
 use crate::motion::Motion;
+use mottrack_core::geometry::Tlwh;
 
 /// Lifecycle state of a track.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

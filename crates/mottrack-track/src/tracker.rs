@@ -164,9 +164,9 @@ impl Tracker {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::config::{OptionalGate, StageConfig, TrackerConfig};
     use mottrack_core::geometry::{Tlwh, dice, iou};
     use mottrack_core::numeric::normalize;
-    use crate::config::{OptionalGate, StageConfig, TrackerConfig};
 
     const BUILT_IN_BASELINE: &str = crate::config::BUILT_IN[0].1;
 

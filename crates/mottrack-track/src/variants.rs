@@ -10,8 +10,8 @@
 //! [`VariantConfig`] again, and the changed copy gets a new name, `<name>+<key>=<value>`
 //! (last key segment), which its `config.toml` records.
 
-use mottrack_data::mot::suggest::{did_you_mean, nearest};
 use crate::config::{VariantConfig, built_in_names, parameter, set_parameter};
+use mottrack_data::mot::suggest::{did_you_mean, nearest};
 
 /// The word that means every built-in variant.
 pub const ALL: &str = "all";
@@ -21,10 +21,7 @@ pub const ALL: &str = "all";
 pub enum VariantError {
     /// No built-in variant of that name.
     #[error("unknown variant {name:?}{}; built-in variants are {} (or all)", did_you_mean(suggestions), built_in_names().join(", "))]
-    Unknown {
-        name: String,
-        suggestions: Vec<String>,
-    },
+    Unknown { name: String, suggestions: Vec<String> },
     /// A `--set` argument without `=`.
     #[error("--set {0:?}: expected KEY=VALUE, e.g. --set stages.memory.max_age=90")]
     Syntax(String),

@@ -1,11 +1,11 @@
 //! The tuning data, read once for the whole search: each sequence's Deep SORT detections
 //! and its ground truth, parsed and prepared under the benchmark's rules.
 
-use mottrack_data::mot::benchmark::Benchmark;
-use mottrack_eval::GroundTruth;
+use crate::error::{Result, TuneError};
 use mottrack_data::io::detections::DetectionFile;
 use mottrack_data::io::detections::Features;
-use crate::error::{Result, TuneError};
+use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_eval::GroundTruth;
 use rayon::prelude::*;
 use std::path::Path;
 

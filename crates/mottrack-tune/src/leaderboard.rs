@@ -5,11 +5,11 @@
 //! One objective: ranked by it (ties: lower trial id first). Several: the Pareto front
 //! (non-dominated trials) first, then the rest, each group ranked by the first objective.
 
-use mottrack_eval::report::Format;
 use crate::journal::{Fields, Header, Scores, TrialRecord};
 use crate::objective::Objective;
 use crate::pareto;
 use crate::trial::value;
+use mottrack_eval::report::Format;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 

@@ -3,7 +3,6 @@
 //! Each config file is a complete tracker config that `mottrack run --config` runs to the
 //! numbers reported for it; its comment lines say where it came from.
 
-use mottrack_data::io::atomic::write_atomic;
 use crate::error::{Result, TuneError};
 use crate::journal::{Header, TrialRecord};
 use crate::leaderboard::{Ranking, rank, trials_csv};
@@ -11,6 +10,7 @@ use crate::objective::Objective;
 use crate::search::{record_values, trial_name};
 use crate::space::{Space, config_text};
 use crate::trial::value;
+use mottrack_data::io::atomic::write_atomic;
 use std::path::{Path, PathBuf};
 
 /// The config file of a trial, with comments naming the search and the scores.

@@ -5,8 +5,8 @@
 //! id, never on the order in which trials run: that makes resuming, thread counts and
 //! shards irrelevant to what is tried.
 
-use mottrack_core::random::Random;
 use crate::space::{ParamKind, Space};
+use mottrack_core::random::Random;
 
 /// How trial parameters are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -2,9 +2,6 @@
 //! of this shard with the sampler, and run every pending (trial, sequence) job in the current
 //! rayon pool. A trial is journaled as soon as its last sequence is scored.
 
-use mottrack_eval::Metrics;
-use mottrack_eval::Workspace;
-use mottrack_track::config::TrackerConfig;
 use crate::data::TuneSequence;
 use crate::error::{Result, TuneError};
 use crate::journal::{self, Header, Scores, TrialRecord, Writer};
@@ -12,6 +9,9 @@ use crate::objective::{Objective, parse_objectives};
 use crate::sampler::{SamplerKind, grid_values, random_values};
 use crate::space::Space;
 use crate::{tpe, trial};
+use mottrack_eval::Metrics;
+use mottrack_eval::Workspace;
+use mottrack_track::config::TrackerConfig;
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::sync::Mutex;

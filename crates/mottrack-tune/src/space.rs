@@ -16,9 +16,9 @@
 //! every range and every choice are checked that way when the space is read, so a mistake is
 //! an error naming the space file's line before any trial runs.
 
-use mottrack_track::config::{BUILT_IN, TrackerConfig};
 use crate::error::{Result, TuneError};
 use mottrack_core::error::InputError;
+use mottrack_track::config::{BUILT_IN, TrackerConfig};
 use std::path::{Path, PathBuf};
 
 /// One tunable key.

@@ -2,13 +2,13 @@
 //! `mottrack run` would write (the same formatting, read back by the evaluator's parser in
 //! memory), so a trial's numbers are those of `mottrack run` + `mottrack eval`.
 
+use crate::data::TuneSequence;
+use crate::error::{Result, TuneError};
+use crate::journal::{Fields, Scores};
 use mottrack_eval::{MetricSet, Metrics, Workspace, evaluate_text};
 use mottrack_track::config::TrackerConfig;
 use mottrack_track::postprocess::result_text;
 use mottrack_track::track_sequence;
-use crate::data::TuneSequence;
-use crate::error::{Result, TuneError};
-use crate::journal::{Fields, Scores};
 use std::path::Path;
 
 /// Tracks `sequence` with `config` and evaluates the result (all metric families).

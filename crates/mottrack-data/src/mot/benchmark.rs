@@ -249,7 +249,10 @@ impl FromStr for Benchmark {
 
     fn from_str(text: &str) -> Result<Self, Self::Err> {
         Self::from_name(text).ok_or_else(|| {
-            format!("unknown benchmark {}: expected MOT15, MOT16, MOT17 or MOT20", mottrack_core::error::quote_str(text))
+            format!(
+                "unknown benchmark {}: expected MOT15, MOT16, MOT17 or MOT20",
+                mottrack_core::error::quote_str(text)
+            )
         })
     }
 }

@@ -15,10 +15,10 @@
 //! name that is the start of others (`MOT17-09`) means all of them (`MOT17-09-DPM`, `-FRCNN`,
 //! `-SDP`). An explicit split folder (`--mot-dir`) is the other way in ([`split_folder`]).
 
-use mottrack_core::error::InputError;
 use crate::mot::benchmark::{Benchmark, Split};
 use crate::mot::seqinfo::SeqInfo;
 use crate::mot::suggest::{did_you_mean, nearest};
+use mottrack_core::error::InputError;
 use std::fmt;
 use std::path::{Path, PathBuf};
 

@@ -1,8 +1,8 @@
 //! `seqinfo.ini`: the sequence name, length, frame rate and image size of a
 //! MOTChallenge sequence.
 
-use mottrack_core::error::{InputError, quote_str};
 use crate::mot::text;
+use mottrack_core::error::{InputError, quote_str};
 use std::path::Path;
 
 /// The longest sequence accepted (MOTChallenge sequences have at most a few thousand frames).

@@ -1,12 +1,12 @@
 //! Reading configs: TOML text (strictly, then validated), config files and the built-in
 //! configs, each kept with the exact text it was read from; and why reading failed.
 
-use std::path::Path;
-use mottrack_core::error::InputError;
-use mottrack_data::io::detections::Features;
-use mottrack_core::error::quote_str;
-use mottrack_data::mot::text::read_string;
 use super::schema::TrackerConfig;
+use mottrack_core::error::InputError;
+use mottrack_core::error::quote_str;
+use mottrack_data::io::detections::Features;
+use mottrack_data::mot::text::read_string;
+use std::path::Path;
 
 /// The built-in variants, (name, TOML text) of the files in `configs/`: the Deep SORT
 /// family, then the peers in publication order (SORT, ByteTrack, OC-SORT).

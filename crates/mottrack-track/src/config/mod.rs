@@ -74,9 +74,9 @@ macro_rules! bail {
 mod load;
 mod paths;
 mod schema;
-mod validate;
 #[cfg(test)]
 mod tests;
+mod validate;
 
 pub use load::{BUILT_IN, ConfigError, VariantConfig, built_in_names};
 pub use paths::{parameter, set_parameter};

@@ -81,8 +81,7 @@ fn built_in_configs_parse_and_carry_the_spec_values() {
 
 #[test]
 fn missing_and_unknown_keys_are_errors() {
-    let text: String =
-        BUILT_IN[0].1.lines().filter(|l| !l.starts_with("n_init")).map(|l| format!("{l}\n")).collect();
+    let text: String = BUILT_IN[0].1.lines().filter(|l| !l.starts_with("n_init")).map(|l| format!("{l}\n")).collect();
     let error = format!("{:#}", TrackerConfig::from_toml(&text, "x.toml").unwrap_err());
     assert!(error.contains("n_init"), "{error}");
     let text = format!("extra = 1\n{}", BUILT_IN[0].1);

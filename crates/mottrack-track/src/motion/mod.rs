@@ -18,11 +18,11 @@ pub mod deepsort;
 pub mod ocsort;
 pub mod xysr;
 
-use mottrack_core::geometry::{Tlwh, Xyah};
 use crate::config::MotionConfig;
 use crate::corners::{Corners, corners_tlwh, tlwh_corners};
 use crate::detection::Detection;
 use deepsort::KalmanState;
+use mottrack_core::geometry::{Tlwh, Xyah};
 use ocsort::OcSortTrack;
 use xysr::{XysrFilter, measurement};
 

@@ -7,9 +7,9 @@ mod interpolate;
 
 pub use interpolate::{Interpolation, OutputRow, format_output_rows, interpolate};
 
+use crate::config::{OutputFormat, TrackerConfig};
 use mottrack_core::geometry::Tlwh;
 use mottrack_data::mot::rows::{ResultRow, format_rows, push_fixed2};
-use crate::config::{OutputFormat, TrackerConfig};
 
 /// A sequence's result file text in the config's number format.
 pub fn format_output(rows: &[ResultRow], format: OutputFormat) -> String {

@@ -70,7 +70,6 @@ impl Stage for GlobalAppearance {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mottrack_core::geometry::Tlwh;
     use crate::appearance::TrackAppearance;
     use crate::config::{AppearanceConfig, MotionConfig};
     use crate::detection::Detection;
@@ -78,6 +77,7 @@ mod tests {
     use crate::motion::MotionModel;
     use crate::stages::TrackerStats;
     use crate::track::{Track, TrackState};
+    use mottrack_core::geometry::Tlwh;
 
     const PLACE: Tlwh = Tlwh::new(100.0, 100.0, 40.0, 100.0);
 
@@ -93,12 +93,8 @@ mod tests {
         let mut tracks = vec![track];
         let detections = [Detection { feature64: &feature, ..Detection::without_feature(tlwh, 0.9) }];
         let (mut workspace, mut stats) = (Workspace::new(), TrackerStats::default());
-        let mut context = StageContext {
-            tracks: &mut tracks,
-            detections: &detections,
-            workspace: &mut workspace,
-            stats: &mut stats,
-        };
+        let mut context =
+            StageContext { tracks: &mut tracks, detections: &detections, workspace: &mut workspace, stats: &mut stats };
         let mut association =
             Association { matches: Vec::new(), unmatched_tracks: vec![0], unmatched_detections: vec![0] };
         stage.associate(&mut context, &mut association).unwrap();

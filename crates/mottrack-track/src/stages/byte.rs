@@ -7,15 +7,15 @@
 //! 0.5), and the remaining high-score ones against unconfirmed tracks (fused, 0.7).
 //! [`ByteStage`] is one such association as an engine stage (`kind = "byte"`).
 
-use mottrack_core::assignment::lapjv::LapjvError;
 use crate::config::{ByteTracks, ScoreBand};
 use crate::corners::{Corners, iou_plus_one, tlwh_corners};
+use crate::matching::{Association, SolverError, check_matrix_size};
 use crate::motion::corner_round_trip;
 use crate::stages::box_costs::fuse_score;
-use crate::matching::{Association, SolverError, check_matrix_size};
 use crate::stages::lap::lapjv;
 use crate::stages::{Stage, StageContext};
 use crate::track::{ByteStatus, Track};
+use mottrack_core::assignment::lapjv::LapjvError;
 
 /// The `byte` stage: the chosen tracks (in track-list order) against the unmatched
 /// detections of one score band (in file order).

@@ -225,11 +225,11 @@ impl Stage for MemoryStage {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mottrack_core::geometry::Tlwh;
     use crate::appearance::TrackAppearance;
     use crate::config::MotionConfig;
     use crate::detection::Detection;
     use crate::motion::MotionModel;
+    use mottrack_core::geometry::Tlwh;
 
     fn confirmed(id: u64, frame: u32) -> Track {
         let detection = Detection::without_feature(Tlwh::new(5.0, 0.0, 10.0, 20.0), 1.0);

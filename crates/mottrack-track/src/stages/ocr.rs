@@ -4,11 +4,11 @@
 //! `lapjv(-iou)` pairs with `iou >= threshold` match, and both unmatched lists are
 //! re-sorted ascending (`np.setdiff1d`).
 
-use mottrack_core::assignment::lapjv::LapjvError;
 use crate::corners::{Corners, iou, tlwh_corners};
 use crate::matching::{Association, SolverError, check_matrix_size};
 use crate::stages::lap::lapjv;
 use crate::stages::{Stage, StageContext};
+use mottrack_core::assignment::lapjv::LapjvError;
 
 /// The `ocr` stage (needs the `ocsort` motion model's last observations).
 #[derive(Debug, Clone, Default)]
@@ -29,9 +29,7 @@ impl Stage for Ocr {
             .tracks
             .iter()
             .map(|t| {
-                t.motion
-                    .observations()
-                    .map_or(placeholder, |r| crate::motion::ocsort::corners(&r.last_observation))
+                t.motion.observations().map_or(placeholder, |r| crate::motion::ocsort::corners(&r.last_observation))
             })
             .collect();
         let matches = recover(

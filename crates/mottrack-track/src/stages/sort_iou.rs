@@ -4,12 +4,12 @@
 //! otherwise `lapjv(-(iou + extra), extend_cost=True)`, and pairs with `iou < threshold`
 //! are rejected (so IoU exactly at the threshold passes on the solver path only).
 
-use mottrack_core::assignment::lapjv::LapjvError;
 use crate::corners::{Corners, iou, tlwh_corners};
 use crate::matching::{Association, SolverError, check_matrix_size};
 use crate::stages::box_costs::velocity_direction_cost;
 use crate::stages::lap::lapjv;
 use crate::stages::{Stage, StageContext};
+use mottrack_core::assignment::lapjv::LapjvError;
 
 /// The `sort-iou` stage: SORT's association, or OC-SORT's first round with `inertia`.
 #[derive(Debug, Clone, Default)]
@@ -41,8 +41,7 @@ impl Stage for SortIou {
                 .map(|&t| {
                     let record = context.tracks[t].motion.observations();
                     let velocity = record.and_then(|r| r.velocity).unwrap_or([0.0, 0.0]);
-                    let previous =
-                        record.map_or(crate::motion::ocsort::PLACEHOLDER, |r| r.previous_observation());
+                    let previous = record.map_or(crate::motion::ocsort::PLACEHOLDER, |r| r.previous_observation());
                     // valid_mask[previous_obs[:, 4] < 0] = 0 (a NaN score stays valid).
                     let valid = previous[4] >= 0.0 || previous[4].is_nan();
                     (velocity, [previous[0], previous[1], previous[2], previous[3]], valid)

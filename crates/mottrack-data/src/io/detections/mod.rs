@@ -34,7 +34,7 @@ use std::path::Path;
 
 /// Box coordinates beyond this many pixels are rejected as corrupt (they would overflow
 /// the overlap and Kalman arithmetic).
-pub(crate) const MAX_COORDINATE: f64 = 1e7;
+pub const MAX_COORDINATE: f64 = 1e7;
 /// The column layout of a detection matrix.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Layout {

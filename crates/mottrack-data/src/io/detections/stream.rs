@@ -71,8 +71,8 @@ impl DetectionIndex {
     /// stream's lifetime); refused when its size or modification time changed since the check.
     pub fn open(&self) -> Result<std::fs::File, InputError> {
         let path = &self.path;
-        let file =
-            std::fs::File::open(path).map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+        let file = std::fs::File::open(path)
+            .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
         if stamp_of(&file) != self.stamp {
             return Err(changed(path));
         }
@@ -182,9 +182,9 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use super::super::DetectionFile;
     use super::super::index::Run;
+    use super::*;
     use crate::io::npy::{Element, NpyHeader};
 
     /// Frame, -1, box, confidence, then a 2-value feature (`a`, 1).

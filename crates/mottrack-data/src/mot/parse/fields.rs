@@ -15,7 +15,12 @@ pub(super) enum LineProblem {
 /// reader with `skipinitialspace`: spaces before a field are skipped, a trailing empty
 /// field is dropped, and with the space delimiter runs of spaces separate fields.
 #[inline]
-pub(super) fn split_line(bytes: &[u8], position: &mut usize, delimiter: u8, out: &mut [f64; 8]) -> Result<usize, LineProblem> {
+pub(super) fn split_line(
+    bytes: &[u8],
+    position: &mut usize,
+    delimiter: u8,
+    out: &mut [f64; 8],
+) -> Result<usize, LineProblem> {
     let n = bytes.len();
     let mut p = *position;
     let mut column = 0usize;
