@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Checks the workspace's layering: no library crate depends on clap, anyhow or indicatif
-# (outside its optional `clap` feature), no import cycle between the modules of one crate,
+# (not even as an optional feature), no import cycle between the modules of one crate,
 # no source file over 600 lines (tests aside) and no dead code. Runs every check; exits 1 if any
 # fails. tests/layers.rs runs the same cycle, dependency and size checks under `cargo test`.
 # Usage: scripts/check_layers.sh
@@ -17,7 +17,7 @@ for manifest in Cargo.toml crates/*/Cargo.toml; do
 done
 for manifest in crates/*/Cargo.toml; do
     crate=$(basename "$(dirname "$manifest")")
-    tree=$(cargo tree -p "$crate" -e normal --no-default-features --prefix none --format '{p}')
+    tree=$(cargo tree -p "$crate" -e normal --all-features --prefix none --format '{p}')
     bad=$(grep -E '^(clap|anyhow|indicatif) ' <<<"$tree" || true)
     if [ -n "$bad" ]; then echo "FAIL: $crate depends on: $bad"; status=1; fi
 done

@@ -1,6 +1,6 @@
 //! The workspace's layering, checked on every test run: no import cycle between the modules
 //! of a crate (`scripts/layers/cycles.py`, itself checked on fixtures with cycles), no
-//! library crate depending on clap (except behind its `clap` feature), anyhow or indicatif,
+//! library crate depending on clap, anyhow or indicatif,
 //! and no source file over 600 lines (unit-test files named `tests.rs` aside).
 
 mod common;
@@ -79,13 +79,12 @@ fn library_crates_use_neither_clap_anyhow_nor_indicatif() {
         let Ok(text) = std::fs::read_to_string(&manifest) else { continue };
         let table: toml::Table = toml::from_str(&text).unwrap();
         let Some(dependencies) = table.get("dependencies").and_then(toml::Value::as_table) else { continue };
-        for (name, spec) in dependencies {
-            let optional = spec.get("optional").and_then(toml::Value::as_bool) == Some(true);
-            match name.as_str() {
-                "anyhow" | "indicatif" => panic!("{}: depends on {name}", manifest.display()),
-                "clap" if !optional => panic!("{}: clap must be optional (the `clap` feature)", manifest.display()),
-                _ => {}
-            }
+        for name in dependencies.keys() {
+            assert!(
+                !matches!(name.as_str(), "clap" | "anyhow" | "indicatif"),
+                "{}: depends on {name}",
+                manifest.display()
+            );
         }
     }
 }

@@ -57,7 +57,7 @@ pub struct CompareArgs {
     /// Output format: `table` (a readable console table) or `markdown` (the same table in
     /// Markdown, for a README): per sequence every metric with Δ columns, then the switch
     /// counts and lists; `csv` (tracker, sequence, field, value, baseline, delta) or `json`.
-    #[arg(long, value_enum, default_value_t = Format::Table, hide_possible_values = true)]
+    #[arg(long, value_parser = crate::cli::named::<Format>(), default_value = "table", hide_possible_values = true)]
     pub format: Format,
 
     /// Write to FILE instead of standard output

@@ -83,7 +83,7 @@ pub struct EvalArgs {
     ///
     /// - json: every TrackEval field, raw fractions, counts as integers: `{"benchmark",
     ///   "trackers": [{"name", "sequences": [{"name", "metrics"}], "combined"}]}`
-    #[arg(long, value_enum, default_value_t = Format::Table, hide_possible_values = true)]
+    #[arg(long, value_parser = crate::cli::named::<Format>(), default_value = "table", hide_possible_values = true)]
     pub format: Format,
 
     /// Write the report to FILE

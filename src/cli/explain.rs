@@ -50,7 +50,7 @@ pub struct ExplainArgs {
     /// - fp: false positive: a tracker box matched to no gt
     ///
     /// - fn: missed target (false negative): a gt box matched to no tracker box
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "idsw,frag,fp,fn", hide_possible_values = true)]
+    #[arg(long, value_parser = crate::cli::named::<EventKind>(), value_delimiter = ',', default_value = "idsw,frag,fp,fn", hide_possible_values = true)]
     pub kind: Vec<EventKind>,
 
     /// Per-frame counts instead of the events
@@ -70,7 +70,7 @@ pub struct ExplainArgs {
     ///
     /// - json: `{"benchmark", "trackers": [{"name", "sequences": [{"name", "frames",
     ///   "totals", "clear", "events"}]}]}`
-    #[arg(long, value_enum, default_value_t = EventFormat::Table, hide_possible_values = true)]
+    #[arg(long, value_parser = crate::cli::named::<EventFormat>(), default_value = "table", hide_possible_values = true)]
     pub format: EventFormat,
 
     /// Write to FILE instead of standard output

@@ -45,7 +45,7 @@ pub struct InputArgs {
     /// Split of --benchmark
     ///
     /// Default: train.
-    #[arg(long, value_enum, ignore_case = true)]
+    #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true)]
     pub split: Option<Split>,
 
     /// Only this sequence (repeatable, comma-separated)

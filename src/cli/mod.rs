@@ -44,6 +44,15 @@ pub fn thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
         .with_context(|| format!("cannot start {threads} worker threads"))
 }
 
+/// The value parser of a flag that takes one of a library enum's names
+/// ([`mottrack_core::named::Named`]): clap lists the names and checks them (`ignore_case`
+/// is honoured).
+pub fn named<T: mottrack_core::named::Named + Send + Sync>() -> impl clap::builder::TypedValueParser<Value = T> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(T::NAMES.iter().map(|(_, name)| *name))
+        .map(|name| T::from_name(&name).expect("clap accepted one of the names"))
+}
+
 /// Set once standard output is found closed: nothing more is written to it.
 static STDOUT_CLOSED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 

@@ -58,7 +58,7 @@ pub struct RunArgs {
     /// Split (default train)
     ///
     /// The split of --benchmark (default train), or the split --seq names are looked up in.
-    #[arg(long, value_enum, ignore_case = true)]
+    #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true)]
     pub split: Option<Split>,
     /// Override: the split folder (e.g. MOT16/train)
     ///
@@ -145,7 +145,7 @@ pub struct RunArgs {
     ///
     /// - json: `{"benchmark", "trackers": [{"name", "sequences": [{"name", "metrics"}],
     ///   "combined"}]}`
-    #[arg(long, value_name = "FORMAT", value_enum, default_value = "table", hide_possible_values = true)]
+    #[arg(long, value_name = "FORMAT", value_parser = crate::cli::named::<mottrack_eval::report::Format>(), default_value = "table", hide_possible_values = true)]
     pub format: mottrack_eval::report::Format,
     /// Add Δ columns against this variant
     ///

@@ -53,7 +53,7 @@ pub struct SubmitArgs {
     /// - MOT17: same rules as MOT16
     ///
     /// - MOT20: as MOT17, with class 6 (non_mot_vehicle) also a distractor
-    #[arg(long, value_enum, ignore_case = true, hide_possible_values = true)]
+    #[arg(long, value_parser = crate::cli::named::<Benchmark>(), ignore_case = true, hide_possible_values = true)]
     pub benchmark: Benchmark,
     /// Test split folder, to check frame counts
     ///

@@ -107,7 +107,7 @@ pub struct TuneArgs {
     ///
     /// - tpe: Tree-structured Parzen Estimator (the `tpe` crate): random start-up trials,
     ///   then batches of trials drawn from the history
-    #[arg(long, value_enum, default_value = "random", hide_possible_values = true)]
+    #[arg(long, value_parser = crate::cli::named::<SamplerKind>(), default_value = "random", hide_possible_values = true)]
     pub sampler: SamplerKind,
     /// Trials of the whole search (1 to 1 000 000)
     ///
@@ -146,7 +146,7 @@ pub struct TuneArgs {
     ///
     /// Leaderboard format: `table` (a readable console table, a row per trial shown),
     /// `markdown` (the same table in Markdown), `csv` (the same rows, raw values) or `json`.
-    #[arg(long, value_enum, default_value = "table", hide_possible_values = true)]
+    #[arg(long, value_parser = crate::cli::named::<Format>(), default_value = "table", hide_possible_values = true)]
     pub format: Format,
     /// Leaderboard rows (0: all trials)
     #[arg(long, value_name = "N", default_value_t = 10)]
@@ -238,7 +238,7 @@ pub struct MergeArgs {
     ///
     /// Leaderboard format: `table` (a readable console table, a row per trial shown),
     /// `markdown` (the same table in Markdown), `csv` (the same rows, raw values) or `json`.
-    #[arg(long, value_enum, default_value = "table", hide_possible_values = true)]
+    #[arg(long, value_parser = crate::cli::named::<Format>(), default_value = "table", hide_possible_values = true)]
     pub format: Format,
     /// Leaderboard rows (0: all trials)
     #[arg(long, value_name = "N", default_value_t = 10)]

@@ -5,6 +5,7 @@
 pub mod assignment;
 pub mod error;
 pub mod geometry;
+pub mod named;
 pub mod numeric;
 pub mod progress;
 pub mod random;

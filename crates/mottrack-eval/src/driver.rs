@@ -222,6 +222,9 @@ impl<V> Run<V> {
     }
 }
 
+/// One sequence's outcome: its gt failed, or each tracker's pair result.
+type SequenceOutcome<V> = Result<Vec<Result<V, EvalError>>, EvalError>;
+
 /// Computes `output` for every (tracker, sequence) pair of `inputs`.
 fn run<O: Output>(inputs: &Inputs, config: &EvalConfig, output: &O) -> Result<Run<O::Value>, EvalError> {
     let Inputs { sequences, trackers, benchmark, .. } = inputs;
@@ -231,7 +234,7 @@ fn run<O: Output>(inputs: &Inputs, config: &EvalConfig, output: &O) -> Result<Ru
     let pool = Pool::default();
     // Sequence by sequence (in parallel), its trackers in parallel: a gt lives only while
     // its sequence is evaluated.
-    let per_sequence: Vec<Result<Vec<Result<O::Value, EvalError>>, EvalError>> = sequences
+    let per_sequence: Vec<SequenceOutcome<O::Value>> = sequences
         .par_iter()
         .map(|s| {
             let gt = pool.with(|work| {

@@ -20,20 +20,24 @@ use mottrack_data::mot::benchmark::Benchmark;
 use mottrack_data::mot::parse::FrameTable;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum EventKind {
     /// Identity switch: a gt is matched to another tracker id than at its last match.
-    #[cfg_attr(feature = "clap", value(name = "idsw"))]
     IdSwitch,
     /// Fragmentation: a gt's tracked run resumes after it was not matched.
-    #[cfg_attr(feature = "clap", value(name = "frag"))]
     Fragmentation,
     /// False positive: a tracker box matched to no gt.
-    #[cfg_attr(feature = "clap", value(name = "fp"))]
     FalsePositive,
     /// Missed target (false negative): a gt box matched to no tracker box.
-    #[cfg_attr(feature = "clap", value(name = "fn"))]
     FalseNegative,
+}
+
+impl mottrack_core::named::Named for EventKind {
+    const NAMES: &'static [(Self, &'static str)] = &[
+        (EventKind::IdSwitch, "idsw"),
+        (EventKind::Fragmentation, "frag"),
+        (EventKind::FalsePositive, "fp"),
+        (EventKind::FalseNegative, "fn"),
+    ];
 }
 
 impl EventKind {

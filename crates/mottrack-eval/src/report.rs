@@ -11,7 +11,6 @@ use std::fmt::Write as _;
 
 /// An output format of `mottrack eval`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Format {
     /// A readable console table (percentages, as papers print them).
     Table,
@@ -21,6 +20,11 @@ pub enum Format {
     Csv,
     /// `{"benchmark", "trackers": [{"name", "sequences": [{"name", "metrics"}], "combined"}]}`.
     Json,
+}
+
+impl mottrack_core::named::Named for Format {
+    const NAMES: &'static [(Self, &'static str)] =
+        &[(Format::Table, "table"), (Format::Markdown, "markdown"), (Format::Csv, "csv"), (Format::Json, "json")];
 }
 
 /// A field value for CSV and JSON.

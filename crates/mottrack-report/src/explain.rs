@@ -8,7 +8,6 @@ use std::fmt::Write as _;
 
 /// An output format of `mottrack explain`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum EventFormat {
     /// Aligned columns, one event per line, with totals per sequence.
     Table,
@@ -16,6 +15,11 @@ pub enum EventFormat {
     Csv,
     /// `{"benchmark", "trackers": [{"name", "sequences": [{"name", "frames", "totals", "clear", "events"}]}]}`.
     Json,
+}
+
+impl mottrack_core::named::Named for EventFormat {
+    const NAMES: &'static [(Self, &'static str)] =
+        &[(EventFormat::Table, "table"), (EventFormat::Csv, "csv"), (EventFormat::Json, "json")];
 }
 
 /// What to render.

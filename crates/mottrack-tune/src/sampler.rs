@@ -10,7 +10,6 @@ use mottrack_core::random::Random;
 
 /// How trial parameters are chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum SamplerKind {
     /// Every combination of choices and stepped int ranges, first parameter slowest.
     Grid,
@@ -19,6 +18,11 @@ pub enum SamplerKind {
     /// Tree-structured Parzen Estimator (the `tpe` crate): random start-up trials, then
     /// batches of trials drawn from the history.
     Tpe,
+}
+
+impl mottrack_core::named::Named for SamplerKind {
+    const NAMES: &'static [(Self, &'static str)] =
+        &[(SamplerKind::Grid, "grid"), (SamplerKind::Random, "random"), (SamplerKind::Tpe, "tpe")];
 }
 
 impl SamplerKind {

@@ -186,7 +186,7 @@ impl Space {
         if params.is_empty() {
             return Err(space_file_error(
                 origin,
-                format!("no parameters: add ranges such as `lifecycle.max_age = {{ int = [10, 120] }}`"),
+                "no parameters: add ranges such as `lifecycle.max_age = { int = [10, 120] }`".to_string(),
             ));
         }
         params.sort_by(|a, b| a.path.cmp(&b.path));

@@ -9,24 +9,28 @@ use std::str::FromStr;
 
 /// A MOTChallenge benchmark.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Benchmark {
     /// 2D MOT 2015: no distractor preprocessing, no class filter.
-    #[cfg_attr(feature = "clap", value(name = "MOT15"))]
     #[serde(rename = "MOT15")]
     Mot15,
     /// MOT16: distractor removal, pedestrians (class 1) only.
-    #[cfg_attr(feature = "clap", value(name = "MOT16"))]
     #[serde(rename = "MOT16")]
     Mot16,
     /// MOT17: same rules as MOT16.
-    #[cfg_attr(feature = "clap", value(name = "MOT17"))]
     #[serde(rename = "MOT17")]
     Mot17,
     /// MOT20: as MOT17, with class 6 (non_mot_vehicle) also a distractor.
-    #[cfg_attr(feature = "clap", value(name = "MOT20"))]
     #[serde(rename = "MOT20")]
     Mot20,
+}
+
+impl mottrack_core::named::Named for Benchmark {
+    const NAMES: &'static [(Self, &'static str)] = &[
+        (Benchmark::Mot15, "MOT15"),
+        (Benchmark::Mot16, "MOT16"),
+        (Benchmark::Mot17, "MOT17"),
+        (Benchmark::Mot20, "MOT20"),
+    ];
 }
 
 /// gt class 1: the only class that is scored.
@@ -79,12 +83,15 @@ const MOT20_TEST_VIDEOS: [&str; 4] = ["04", "06", "07", "08"];
 
 /// A split of a benchmark: the folder `<BENCH>/train` or `<BENCH>/test`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum Split {
     /// Sequences with public ground truth.
     Train,
     /// Sequences evaluated by the MOTChallenge server only.
     Test,
+}
+
+impl mottrack_core::named::Named for Split {
+    const NAMES: &'static [(Self, &'static str)] = &[(Split::Train, "train"), (Split::Test, "test")];
 }
 
 impl Split {
