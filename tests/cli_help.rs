@@ -218,17 +218,8 @@ fn a_closed_pipe_ends_explain_quietly() {
     assert!(output.status.success(), "{}", stderr_of(&output));
     assert!(output.stdout.len() > 2 << 20, "only {} bytes", output.stdout.len());
     for round in 0..3 {
-        let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("mottrack"))
-            .current_dir(dir.path())
-            .args(args)
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        // The reader goes away before reading anything (`mottrack explain | head -0`).
-        drop(child.stdout.take());
-        let output = child.wait_with_output().unwrap();
+        let mut command = std::process::Command::new(assert_cmd::cargo::cargo_bin("mottrack"));
+        let output = with_closed_stdout(command.current_dir(dir.path()).args(args));
         assert_eq!(output.status.code(), Some(0), "round {round}: {}", stderr_of(&output));
         assert_eq!(stderr_of(&output), "", "round {round}");
     }
@@ -253,23 +244,20 @@ fn run_report_prints_the_table_run_prints() {
 fn a_closed_pipe_does_not_stop_run_report() {
     let dir = tempfile::tempdir().unwrap();
     let report = dir.path().join("report");
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("mottrack"))
-        .args(["run", "--quiet", "--mot-dir"])
-        .arg(common::root().join("data/synth/train"))
-        .arg("--detections")
-        .arg(common::root().join("data/synth/detections"))
-        .arg("--out")
-        .arg(dir.path().join("results"))
-        .arg("--report")
-        .arg(&report)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    drop(child.stdout.take());
-    let output = child.wait_with_output().unwrap();
+    let mut command = std::process::Command::new(assert_cmd::cargo::cargo_bin("mottrack"));
+    command.args(["run", "--quiet", "--mot-dir"]).arg(common::root().join("data/synth/train"));
+    command.arg("--detections").arg(common::root().join("data/synth/detections"));
+    command.arg("--out").arg(dir.path().join("results")).arg("--report").arg(&report);
+    let output = with_closed_stdout(&mut command);
     assert_eq!(output.status.code(), Some(0), "{}", stderr_of(&output));
     assert_eq!(stderr_of(&output), "");
     assert!(report.join("index.html").is_file(), "the report is written although stdout is closed");
+}
+
+/// Runs `command` with a stdout pipe whose reader goes away before reading anything
+/// (`mottrack ... | head -0`).
+fn with_closed_stdout(command: &mut std::process::Command) -> std::process::Output {
+    let mut child = command.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    drop(child.stdout.take());
+    child.wait_with_output().unwrap()
 }
