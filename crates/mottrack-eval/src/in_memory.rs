@@ -4,13 +4,14 @@
 //! [`evaluate_text`] takes the bytes a result file would hold and runs the same parser,
 //! checks, preprocessing and metrics as the driver does for a file (the pair path of
 //! `pair::evaluate_table`), so its numbers are those of `mottrack eval` on that file, bit
-//! for bit.
+//! for bit. [`evaluate_rows`] takes the parsed rows instead, for callers that hold them.
 
 use crate::error::EvalError;
 use crate::evaluation::{MetricSet, Metrics};
 use crate::ground_truth::GroundTruth;
 use crate::pair::{Workspace, evaluate_table};
-use mottrack_data::mot::parse::{self, FileKind};
+use mottrack_core::error::InputError;
+use mottrack_data::mot::parse::{self, FileKind, Row};
 use std::path::Path;
 
 /// Scores result-file bytes `text` of `gt`'s sequence; `origin` names the rows in errors.
@@ -33,64 +34,64 @@ pub fn evaluate_text(
     result
 }
 
+/// Scores tracker `rows` of `gt`'s sequence (frames must lie in `1..=seqLength`),
+/// grouped by frame (in their given order within a frame), as [`evaluate_text`] scores
+/// the same rows written out: without text.
+pub fn evaluate_rows(
+    gt: &GroundTruth,
+    rows: &[Row],
+    origin: &Path,
+    metrics: MetricSet,
+    work: &mut Workspace,
+) -> Result<Metrics, EvalError> {
+    let frames = gt.num_frames();
+    let mut counts = vec![0usize; frames + 1];
+    for row in rows {
+        if row.frame == 0 || row.frame as usize > frames {
+            return Err(InputError::line(
+                origin,
+                row.line as usize,
+                format!("sequence {}: frame {} is outside 1..={frames}", gt.sequence, row.frame),
+            )
+            .into());
+        }
+        counts[row.frame as usize] += 1;
+    }
+    let mut table = std::mem::take(&mut work.spare_table);
+    table.offsets.clear();
+    table.offsets.push(0);
+    for count in &counts[1..] {
+        let last = *table.offsets.last().expect("pushed");
+        table.offsets.push(last + count);
+    }
+    // A stable counting sort by frame.
+    let mut next: Vec<usize> = table.offsets[..frames].to_vec();
+    table.rows.clear();
+    table.rows.resize(rows.len(), rows.first().copied().unwrap_or(EMPTY_ROW));
+    for row in rows {
+        let slot = &mut next[row.frame as usize - 1];
+        table.rows[*slot] = *row;
+        *slot += 1;
+    }
+    let result = evaluate_table(gt, &table, origin, &metrics, work);
+    work.spare_table = table;
+    work.trim();
+    result
+}
+
+const EMPTY_ROW: Row = Row {
+    frame: 0,
+    id: 0,
+    tlwh: mottrack_core::geometry::Tlwh { x: 0.0, y: 0.0, w: 0.0, h: 0.0 },
+    class: 1,
+    line: 0,
+    considered: true,
+};
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use mottrack_core::error::InputError;
     use mottrack_data::mot::benchmark::Benchmark;
-    use mottrack_data::mot::parse::Row;
-
-    /// Scores tracker `rows` of `gt`'s sequence (frames must lie in `1..=seqLength`),
-    /// grouped by frame (in their given order within a frame).
-    fn evaluate_rows(
-        gt: &GroundTruth,
-        rows: &[Row],
-        origin: &Path,
-        metrics: MetricSet,
-        work: &mut Workspace,
-    ) -> Result<Metrics, EvalError> {
-        let frames = gt.num_frames();
-        let mut counts = vec![0usize; frames + 1];
-        for row in rows {
-            if row.frame == 0 || row.frame as usize > frames {
-                return Err(InputError::line(
-                    origin,
-                    row.line as usize,
-                    format!("sequence {}: frame {} is outside 1..={frames}", gt.sequence, row.frame),
-                )
-                .into());
-            }
-            counts[row.frame as usize] += 1;
-        }
-        let mut table = std::mem::take(&mut work.spare_table);
-        table.offsets.clear();
-        table.offsets.push(0);
-        for count in &counts[1..] {
-            let last = *table.offsets.last().expect("pushed");
-            table.offsets.push(last + count);
-        }
-        // A stable counting sort by frame.
-        let mut next: Vec<usize> = table.offsets[..frames].to_vec();
-        table.rows.clear();
-        table.rows.resize(rows.len(), rows.first().copied().unwrap_or(EMPTY));
-        for row in rows {
-            let slot = &mut next[row.frame as usize - 1];
-            table.rows[*slot] = *row;
-            *slot += 1;
-        }
-        let result = evaluate_table(gt, &table, origin, &metrics, work);
-        work.spare_table = table;
-        result
-    }
-
-    const EMPTY: Row = Row {
-        frame: 0,
-        id: 0,
-        tlwh: mottrack_core::geometry::Tlwh { x: 0.0, y: 0.0, w: 0.0, h: 0.0 },
-        class: 1,
-        line: 0,
-        considered: true,
-    };
 
     #[test]
     fn rows_text_and_file_give_the_same_metrics() {

@@ -46,7 +46,7 @@ pub use driver::{EvalConfig, Inputs, evaluate, evaluate_and_explain, evaluate_pa
 pub use error::{EvalError, MatchError};
 pub use evaluation::{BenchmarkSource, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult};
 pub use ground_truth::GroundTruth;
-pub use in_memory::evaluate_text;
+pub use in_memory::{evaluate_rows, evaluate_text};
 pub use matching::Matcher;
 pub use pair::{Workspace, evaluate_sequence, prepare};
 pub use sequence::Sequence;

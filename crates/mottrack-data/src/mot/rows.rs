@@ -35,20 +35,56 @@ pub fn format_rows(rows: &[ResultRow]) -> String {
 
 /// Appends `value` with exactly two decimals, rounded half to even on the exact binary
 /// value (what Python's `%.2f` and Rust's `{:.2}` print), without the general float
-/// formatting machinery: the value is `m * 2^-k` exactly, so `round(100 m / 2^k)` is an
-/// integer division with the remainder deciding the rounding.
+/// formatting machinery (see [`fixed2_hundredths`]).
 pub fn push_fixed2(text: &mut String, value: f64) {
     use std::fmt::Write;
+    let Some((negative, hundredths)) = fixed2_hundredths(value) else {
+        let _ = write!(text, "{value:.2}");
+        return;
+    };
+    if let Ok(small) = u64::try_from(hundredths) {
+        push_hundredths(text, negative, small);
+        return;
+    }
+    if negative {
+        text.push('-');
+    }
+    push_integer(text, hundredths / 100);
+    text.push('.');
+    let cents = (hundredths % 100) as u8;
+    text.push(char::from(b'0' + cents / 10));
+    text.push(char::from(b'0' + cents % 10));
+}
+
+/// The number the `%.2f` text of `value` ([`push_fixed2`]) reads back as, computed without
+/// text: `hundredths / 100` is the correctly rounded quotient of two exact doubles, which is
+/// the double nearest the decimal, as a correct parser gives it.
+pub fn fixed2_value(value: f64) -> f64 {
+    match fixed2_hundredths(value) {
+        Some((negative, hundredths)) if hundredths < 1 << 53 => {
+            let magnitude = hundredths as f64 / 100.0;
+            if negative { -magnitude } else { magnitude }
+        }
+        _ => {
+            let mut text = String::new();
+            push_fixed2(&mut text, value);
+            text.parse().unwrap_or(value)
+        }
+    }
+}
+
+/// `value` rounded to hundredths, half to even on the exact binary value: (sign, |hundredths|).
+/// The value is `m * 2^-k` exactly, so `round(100 m / 2^k)` is an integer division with the
+/// remainder deciding the rounding. `None` for NaN, infinities and |value| >= 2^63, which
+/// are left to the general formatter.
+fn fixed2_hundredths(value: f64) -> Option<(bool, u128)> {
     let bits = value.to_bits();
     let negative = bits >> 63 == 1;
     let exponent = ((bits >> 52) & 0x7ff) as i32;
     let fraction = bits & ((1_u64 << 52) - 1);
     let (mantissa, shift) = match exponent {
         0 => (fraction, 1074),
-        0x7ff => {
-            let _ = write!(text, "{value:.2}");
-            return;
-        }
+        0x7ff => return None,
         _ => (fraction | (1_u64 << 52), 1075 - exponent),
     };
     if (1..64).contains(&shift) {
@@ -59,14 +95,11 @@ pub fn push_fixed2(text: &mut String, value: f64) {
         let half = 1_u64 << (shift - 1);
         let hundredths =
             if remainder > half || (remainder == half && quotient & 1 == 1) { quotient + 1 } else { quotient };
-        push_hundredths(text, negative, hundredths);
-        return;
+        return Some((negative, u128::from(hundredths)));
     }
     let hundredths: u128 = if shift <= 0 {
         if shift < -10 {
-            // |value| >= 2^63: not a box coordinate; leave it to the general formatter.
-            let _ = write!(text, "{value:.2}");
-            return;
+            return None;
         }
         (u128::from(mantissa) << -shift) * 100
     } else if shift >= 120 {
@@ -78,14 +111,7 @@ pub fn push_fixed2(text: &mut String, value: f64) {
         let half = 1_u128 << (shift - 1);
         if remainder > half || (remainder == half && quotient & 1 == 1) { quotient + 1 } else { quotient }
     };
-    if negative {
-        text.push('-');
-    }
-    push_integer(text, hundredths / 100);
-    text.push('.');
-    let cents = (hundredths % 100) as u8;
-    text.push(char::from(b'0' + cents / 10));
-    text.push(char::from(b'0' + cents % 10));
+    Some((negative, hundredths))
 }
 
 /// `"00"`, `"01"`, ..., `"99"`: two digits per table entry.
@@ -248,6 +274,15 @@ mod tests {
             // Values near a two-decimal tie.
             let near = hundredths as f64 / 100.0 + 0.005;
             prop_assert_eq!(fixed2(near), format!("{near:.2}"));
+        }
+
+        #[test]
+        fn fixed2_value_is_the_text_read_back(value in -1e7..1e7f64, hundredths in -100_000_000i64..100_000_000, bits in any::<u64>()) {
+            let near = hundredths as f64 / 100.0 + 0.005;
+            for v in [value, near, hundredths as f64 / 100.0, f64::from_bits(bits)] {
+                let back: f64 = fixed2(v).parse().unwrap();
+                prop_assert_eq!(fixed2_value(v).to_bits(), back.to_bits(), "{:e}", v);
+            }
         }
 
         #[test]

@@ -9,7 +9,7 @@ pub use interpolate::{Interpolation, OutputRow, format_output_rows, interpolate}
 
 use crate::config::{OutputFormat, TrackerConfig};
 use mottrack_core::geometry::Tlwh;
-use mottrack_data::mot::rows::{ResultRow, format_rows, push_fixed2};
+use mottrack_data::mot::rows::{ResultRow, fixed2_value, format_rows};
 
 /// A sequence's result file text in the config's number format.
 pub fn format_output(rows: &[ResultRow], format: OutputFormat) -> String {
@@ -20,30 +20,82 @@ pub fn format_output(rows: &[ResultRow], format: OutputFormat) -> String {
 
 /// The box as the `%.2f` writer prints it, read back.
 fn as_written(tlwh: Tlwh) -> Tlwh {
-    let mut text = String::with_capacity(16);
-    let mut value = |v: f64| {
-        text.clear();
-        push_fixed2(&mut text, v);
-        text.parse::<f64>().unwrap_or(v)
-    };
-    Tlwh::new(value(tlwh.x), value(tlwh.y), value(tlwh.w), value(tlwh.h))
+    Tlwh::new(fixed2_value(tlwh.x), fixed2_value(tlwh.y), fixed2_value(tlwh.w), fixed2_value(tlwh.h))
 }
 
-/// A sequence's result file text as `config` writes it: the `[postprocess]` stage (linear
-/// gap interpolation, when `interpolate_max_gap > 0`) applied to `rows`, then formatted.
-/// Original rows keep the `[output]` format; interpolated rows carry every digit of their
-/// float64 values (see [`format_output_rows`]). Returns the text and the number of rows.
-/// `mottrack run` and `mottrack tune` both write through here, so both score the same rows.
-pub fn result_text(rows: &[ResultRow], config: &TrackerConfig) -> (String, usize) {
+/// The `[postprocess]` stage (linear gap interpolation, when `interpolate_max_gap > 0`)
+/// applied to `rows`, or `None` when it is off. dti reads the written file, so it
+/// interpolates between the boxes as written (`%.2f`): the new rows are exactly dti's on
+/// `mottrack run`'s un-interpolated output.
+fn interpolated(rows: &[ResultRow], config: &TrackerConfig) -> Option<Vec<OutputRow>> {
     let post = config.postprocess;
     if post.interpolate_max_gap == 0 {
-        return (format_output(rows, config.output.format), rows.len());
+        return None;
     }
     let params =
         Interpolation { max_gap: post.interpolate_max_gap, min_track_len: post.interpolate_min_track_len as usize };
-    // dti reads the written file: interpolate between the boxes as written (`%.2f`), so
-    // the new rows are exactly dti's on `mottrack run`'s un-interpolated output.
     let written: Vec<ResultRow> = rows.iter().map(|r| ResultRow { tlwh: as_written(r.tlwh), ..*r }).collect();
-    let out = interpolate(&written, params);
-    (format_output_rows(&out), out.len())
+    Some(interpolate(&written, params))
+}
+
+/// A sequence's result file text as `config` writes it: the `[postprocess]` stage applied
+/// to `rows`, then formatted. Original rows keep the `[output]` format; interpolated rows
+/// carry every digit of their float64 values (see [`format_output_rows`]). Returns the text
+/// and the number of rows. `mottrack run` writes through here; [`result_rows`] gives the
+/// same rows without the text.
+pub fn result_text(rows: &[ResultRow], config: &TrackerConfig) -> (String, usize) {
+    match interpolated(rows, config) {
+        None => (format_output(rows, config.output.format), rows.len()),
+        Some(out) => (format_output_rows(&out), out.len()),
+    }
+}
+
+/// The rows of [`result_text`]'s file as a reader gets them back, in file order, without
+/// formatting them: every number is the double its text parses to (`%.2f` boxes rounded
+/// as written; interpolated boxes keep every digit). `mottrack tune` scores these.
+pub fn result_rows(rows: &[ResultRow], config: &TrackerConfig) -> Vec<ResultRow> {
+    match interpolated(rows, config) {
+        None => match config.output.format {
+            OutputFormat::Fixed2 => rows.iter().map(|r| ResultRow { tlwh: as_written(r.tlwh), ..*r }).collect(),
+        },
+        Some(out) => out.into_iter().map(|r| r.row).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::VariantConfig;
+
+    /// `result_rows` equals the text of `result_text` parsed back, bit for bit, with and
+    /// without interpolation, on boxes near two-decimal ties.
+    #[test]
+    fn result_rows_are_the_text_read_back() {
+        let mut rows = Vec::new();
+        for id in 1..4_u64 {
+            for frame in (1..40_u32).filter(|f| f % (id as u32 + 1) != 0 || *f < 3) {
+                let v = f64::from(frame) * 1.005 + id as f64 * 0.125 - 0.0049999;
+                rows.push(ResultRow { frame, id, tlwh: Tlwh::new(v, -v / 3.0, 10.0 + v / 7.0, 2.675 * v) });
+            }
+        }
+        rows.sort_by_key(|r| (r.frame, r.id));
+        for gap in [0, 5] {
+            let mut config = VariantConfig::built_in("bytetrack").unwrap().config;
+            config.postprocess.interpolate_max_gap = gap;
+            config.postprocess.interpolate_min_track_len = 2;
+            let (text, count) = result_text(&rows, &config);
+            let back = result_rows(&rows, &config);
+            assert_eq!(count, back.len());
+            assert!(gap == 0 || count > rows.len(), "interpolation added rows");
+            for (line, row) in text.lines().zip(&back) {
+                let fields: Vec<&str> = line.split(',').collect();
+                assert_eq!(fields[0].parse::<u32>().unwrap(), row.frame);
+                assert_eq!(fields[1].parse::<u64>().unwrap(), row.id);
+                let b = row.tlwh;
+                for (field, value) in fields[2..6].iter().zip([b.x, b.y, b.w, b.h]) {
+                    assert_eq!(field.parse::<f64>().unwrap().to_bits(), value.to_bits(), "{line}");
+                }
+            }
+        }
+    }
 }
