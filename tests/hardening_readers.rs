@@ -286,10 +286,10 @@ fn toml_errors_are_one_line_with_file_line_and_column() {
     assert!(stderr.contains(&format!("my.toml:{line}:11: invalid tracker config")), "{stderr}");
 }
 
-/// The README's table of config ranges, as [`mottrack_track::config::RANGES`] gives it.
+/// The docs' table of config ranges, as [`mottrack_track::config::documented_ranges`] gives it.
 fn range_table() -> String {
     let mut table = String::from("| key | accepted values | unit |\n|---|---|---|\n");
-    for entry in mottrack_track::config::RANGES {
+    for entry in mottrack_track::config::documented_ranges() {
         table.push_str(&format!("| `{}` | {} | {} |\n", entry.key, entry.range.describe(), entry.unit));
     }
     table
@@ -304,12 +304,12 @@ fn the_trackers_doc_documents_every_config_range() {
 
 #[test]
 fn every_config_value_is_checked_against_its_range() {
-    use mottrack_track::config::{RANGES, set_parameter};
+    use mottrack_track::config::{documented_ranges, set_parameter};
     // Every key of a built-in config: one past each end is refused, naming the key and range.
     let mut checked = 0;
     for (name, text) in mottrack_track::config::BUILT_IN {
         let table: toml::Table = toml::from_str(text).unwrap();
-        for entry in RANGES {
+        for entry in documented_ranges() {
             let path = entry.key.to_string();
             let Ok(value) = mottrack_track::config::parameter(&table, &path) else { continue };
             if !(value.is_integer() || value.is_float()) {

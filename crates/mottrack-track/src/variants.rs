@@ -146,7 +146,8 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
         })?;
         let text = toml::to_string(&root).map_err(|e| VariantError::Config(e.to_string()))?;
         if let Err(error) = VariantConfig::from_toml(&text, &config_name) {
-            let message = format!("{:#}", error).replace(&format!("invalid tracker config {config_name}: "), "");
+            // The text is ours: its line numbers mean nothing to the user.
+            let message = error.rule();
             return Err(VariantError::Invalid {
                 assignment: assignment.text.clone(),
                 detail: format!("{dotted} of {config_name} {}: {message}", type_note(&expected, &found)),

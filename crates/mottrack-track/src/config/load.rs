@@ -1,7 +1,9 @@
 //! Reading configs: TOML text (strictly, then validated), config files and the built-in
 //! configs, each kept with the exact text it was read from; and why reading failed.
 
+use super::ranges::{self, OutOfRange, Step};
 use super::schema::TrackerConfig;
+use super::units::Range;
 use mottrack_core::error::InputError;
 use mottrack_core::error::quote_str;
 use mottrack_data::io::detections::Features;
@@ -38,6 +40,9 @@ pub enum ConfigError {
     /// The text holds a NUL byte.
     #[error("invalid tracker config {origin}: binary data (a NUL byte), not a TOML file")]
     Binary { origin: String },
+    /// A value outside its unit's range, at a place in the text.
+    #[error("{origin}:{line}:{column}: invalid tracker config: {rule}")]
+    OutOfRange { origin: String, line: usize, column: usize, rule: String },
     /// The config parsed but breaks one of [`TrackerConfig::validate`]'s rules.
     #[error("invalid tracker config {origin}: {rule}")]
     Invalid { origin: String, rule: String },
@@ -54,6 +59,12 @@ pub enum ConfigError {
     /// The config file could not be read.
     #[error(transparent)]
     Read(#[from] InputError),
+}
+
+/// Why [`TrackerConfig::validate_located`] refused a config.
+pub(super) enum Failure {
+    Range(OutOfRange),
+    Rule(ConfigError),
 }
 
 /// A config together with the exact text it was read from (copied into results folders):
@@ -73,8 +84,62 @@ impl TrackerConfig {
             return Err(ConfigError::Binary { origin: origin.to_string() });
         }
         let config: TrackerConfig = toml::from_str(text).map_err(|e| toml_error(&e, text, origin))?;
-        config.validate().map_err(|e| ConfigError::Invalid { origin: origin.to_string(), rule: e.to_string() })?;
+        config.validate_located().map_err(|failure| match failure {
+            Failure::Range(range) => match place(text, &range.steps) {
+                Some((line, column)) => {
+                    ConfigError::OutOfRange { origin: origin.to_string(), line, column, rule: range.message }
+                }
+                None => ConfigError::Invalid { origin: origin.to_string(), rule: range.message },
+            },
+            Failure::Rule(e) => ConfigError::Invalid { origin: origin.to_string(), rule: e.to_string() },
+        })?;
         Ok(config)
+    }
+}
+
+/// The 1-based line and column of the value at `steps` in the TOML `text`.
+fn place(text: &str, steps: &[Step]) -> Option<(usize, usize)> {
+    let document = toml::de::DeTable::parse(text).ok()?;
+    let mut table = document.get_ref();
+    let mut span = None;
+    let mut steps = steps.iter().peekable();
+    while let Some(step) = steps.next() {
+        let Step::Key(key) = step else { return None };
+        let value = table.get(*key)?;
+        let value = match (value.get_ref(), steps.peek()) {
+            (toml::de::DeValue::Array(items), Some(Step::Index(index))) => {
+                steps.next();
+                items.get(*index)?
+            }
+            _ => value,
+        };
+        span = Some(value.span());
+        match value.get_ref() {
+            toml::de::DeValue::Table(inner) => table = inner,
+            _ if steps.peek().is_none() => break,
+            _ => return None,
+        }
+    }
+    span.map(|span| line_column(text, span.start))
+}
+
+/// The 1-based line and column (in characters) of byte `offset` of `text`.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text.as_bytes()[..offset.min(text.len())];
+    let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
+    let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+    (line, String::from_utf8_lossy(&before[line_start..]).chars().count() + 1)
+}
+
+impl ConfigError {
+    /// The message without the place: what was wrong, for callers that made the text
+    /// themselves (`--set`, tune spaces) and name the place their own way.
+    pub fn rule(&self) -> String {
+        match self {
+            Self::Syntax { message, .. } | Self::Unplaced { message, .. } => message.clone(),
+            Self::Invalid { rule, .. } | Self::OutOfRange { rule, .. } => rule.clone(),
+            other => other.to_string(),
+        }
     }
 }
 
@@ -138,15 +203,46 @@ fn toml_error(error: &toml::de::Error, text: &str, origin: &str) -> ConfigError 
     };
     match error.span() {
         Some(span) => {
-            let start = span.start.min(text.len());
-            let before = &text.as_bytes()[..start];
-            let line = before.iter().filter(|&&b| b == b'\n').count() + 1;
-            let line_start = before.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
-            let column = String::from_utf8_lossy(&before[line_start..]).chars().count() + 1;
+            let (line, column) = line_column(text, span.start);
             ConfigError::Syntax { origin: origin.to_string(), line, column, message }
         }
         None => ConfigError::Unplaced { origin: origin.to_string(), message },
     }
+}
+
+/// One documented numeric key: its path (a stage key is `stages.<kind>.<key>`), range and
+/// what it measures, with `(or "off")` when the value may be `"off"`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeyRange {
+    pub key: String,
+    pub range: Range,
+    pub unit: String,
+}
+
+/// Every numeric key of the built-in configs with its range, in schema order, each key once:
+/// the table of `docs/trackers.md`.
+pub fn documented_ranges() -> Vec<KeyRange> {
+    let mut keys: Vec<KeyRange> = Vec::new();
+    for (name, text) in BUILT_IN {
+        let config: TrackerConfig = toml::from_str(text).unwrap_or_else(|e| panic!("built-in {name}: {e}"));
+        ranges::walk(&config, &mut |steps, kind, unit, or_off, _| {
+            let key = ranges::display_key(steps, kind, true);
+            if !keys.iter().any(|k| k.key == key) {
+                let measures =
+                    if or_off { format!("{} (or \"off\")", unit.measures) } else { unit.measures.to_string() };
+                let at = keys.iter().rposition(|k| section(&k.key) == section(&key)).map_or(keys.len(), |i| i + 1);
+                keys.insert(at, KeyRange { key, range: unit.range, unit: measures });
+            }
+            true
+        });
+    }
+    let sections = ranges::sections();
+    keys.sort_by_key(|k| sections.iter().position(|s| *s == section(&k.key)));
+    keys
+}
+
+fn section(key: &str) -> &str {
+    key.split('.').next().unwrap_or(key)
 }
 
 #[cfg(test)]

@@ -56,13 +56,14 @@
 //!
 //! Adding a part: add a variant to the matching enum here ([`MotionConfig`],
 //! [`AppearanceConfig`], [`StageConfig`], [`LifecycleConfig`], or a value of an
-//! [`OutputConfig`] field, in `schema.rs`) and its range to [`RANGES`] (`validate.rs`);
+//! [`OutputConfig`] field, in `schema.rs`), each numeric field naming its unit
+//! (`units.rs`, which owns the ranges);
 //! implement it in its own file of the tracker's modules, which builds its part from the
 //! config (`MotionModel::new`, `stages::build`, `Lifecycle::new`). This module imports none
 //! of the parts.
 //!
-//! The schema's types are in `schema.rs`, value ranges and the rules on how parts fit
-//! together in `validate.rs`, dotted-path editing in `paths.rs`, reading (text, files, the
+//! The schema's types are in `schema.rs`, the units of numeric values and their ranges
+//! in `units.rs`, the rules on how parts fit together in `validate.rs`, dotted-path editing in `paths.rs`, reading (text, files, the
 //! built-in configs) and its errors in `load.rs`.
 
 macro_rules! bail {
@@ -73,16 +74,18 @@ macro_rules! bail {
 
 mod load;
 mod paths;
+mod ranges;
 mod schema;
 #[cfg(test)]
 mod tests;
+mod units;
 mod validate;
 
-pub use load::{BUILT_IN, ConfigError, VariantConfig, built_in_names};
+pub use load::{BUILT_IN, ConfigError, KeyRange, VariantConfig, built_in_names, documented_ranges};
 pub use paths::{parameter, set_parameter};
 pub use schema::{
     AppearanceConfig, ByteTracks, DetectionConfig, DetectionOrder, LifecycleConfig, MotionConfig, OptionalGate,
     OutputBox, OutputConfig, OutputFormat, OutputOrder, OutputTracks, OverlapMetric, PostprocessConfig, ScoreBand,
     SolverKind, StageConfig, TrackerConfig,
 };
-pub use validate::{KeyRange, RANGES, Range};
+pub use units::Range;

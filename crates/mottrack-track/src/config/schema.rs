@@ -1,6 +1,11 @@
 //! The config schema: plain serde types, one per table of a config file. Unknown keys are
 //! errors and no key has a default.
 
+use super::units::{
+    AnyScore, AnyScoreOrOff, AppearanceCost, Area, AspectRatio, CosineDistance, Epsilon, FeatureBudget, Frames,
+    FramesFromOne, Hits, HitsFromOne, Inertia, Iou, IouDistance, Mahalanobis, MatchCost, Overlap, OverlapDistance,
+    PixelsOrOff, Rows, Score, Weight,
+};
 use serde::{Deserialize, Serialize};
 
 /// A complete tracker configuration.
@@ -31,8 +36,10 @@ pub struct TrackerConfig {
 pub struct PostprocessConfig {
     /// Linear interpolation equal to ByteTrack's `dti`: fill gaps of at most this many
     /// missing frames inside a track (`n_dti - 2` in dti's terms); 0 turns it off.
+    #[serde(serialize_with = "Frames::serialize")]
     pub interpolate_max_gap: u32,
     /// Only in tracks with at least this many rows (`n_min + 1` in dti's terms).
+    #[serde(serialize_with = "Rows::serialize")]
     pub interpolate_min_track_len: u32,
 }
 
@@ -41,14 +48,18 @@ pub struct PostprocessConfig {
 #[serde(deny_unknown_fields)]
 pub struct DetectionConfig {
     /// Keep detections with `confidence >= min_confidence`.
+    #[serde(serialize_with = "AnyScoreOrOff::serialize")]
     pub min_confidence: f64,
     /// Non-maximum suppression: drop a box whose overlap with a higher-scored box, over
     /// its own "+1" pixel area, exceeds this (1.0 keeps everything, but still sorts).
+    #[serde(serialize_with = "Overlap::serialize")]
     pub nms_max_overlap: f64,
     /// Drop boxes with height `< min_height` pixels.
+    #[serde(serialize_with = "PixelsOrOff::serialize")]
     pub min_height: f64,
     /// `"off"`, or keep only detections with `confidence > score_above` (strict: OC-SORT's
     /// `det_thresh`).
+    #[serde(serialize_with = "AnyScore::serialize_or_off")]
     pub score_above: OptionalGate,
     /// The order detections enter the tracker (and so the order of new ids).
     pub order: DetectionOrder,
@@ -83,6 +94,7 @@ pub enum MotionConfig {
     #[serde(rename = "xysr")]
     Xysr {
         /// `r = w / (h + ratio_epsilon)` in `convert_bbox_to_z` (SORT 0).
+        #[serde(serialize_with = "Epsilon::serialize")]
         ratio_epsilon: f64,
     },
     /// OC-SORT's filter: SORT's with observation-centric re-update (ORU) after a gap, and
@@ -90,8 +102,10 @@ pub enum MotionConfig {
     #[serde(rename = "ocsort")]
     OcSort {
         /// `r = w / (h + ratio_epsilon)` (OC-SORT 1e-6).
+        #[serde(serialize_with = "Epsilon::serialize")]
         ratio_epsilon: f64,
         /// Velocity measured from the observation `delta_t` ages back.
+        #[serde(serialize_with = "FramesFromOne::serialize")]
         delta_t: u64,
     },
     /// ByteTrack's: Deep SORT's xyah filter fed the corner round trip of a detection
@@ -110,12 +124,14 @@ pub enum AppearanceConfig {
     /// the distance is the smallest cosine distance to any of them.
     Nearest {
         /// Samples kept per track (Deep SORT's `nn_budget`).
+        #[serde(serialize_with = "FeatureBudget::serialize")]
         nn_budget: usize,
     },
     /// StrongSORT's EMA: one float64 feature per track, `alpha * old + (1 - alpha) * new`,
     /// renormalised after each update.
     Ema {
         /// Weight of the old feature.
+        #[serde(serialize_with = "Weight::serialize")]
         alpha: f64,
     },
 }
@@ -151,10 +167,13 @@ pub enum StageConfig {
     /// squared Mahalanobis distance.
     Cascade {
         /// Pairs with an appearance distance above this are not matched.
+        #[serde(serialize_with = "CosineDistance::serialize")]
         max_cosine_distance: f64,
         /// Squared-Mahalanobis gate (chi-square 95 % quantile, 4 dof: 9.4877).
+        #[serde(serialize_with = "Mahalanobis::serialize")]
         gating_threshold: f64,
         /// Number of cascade levels (Deep SORT passes `max_age`).
+        #[serde(serialize_with = "FramesFromOne::serialize")]
         cascade_depth: u32,
         solver: SolverKind,
     },
@@ -163,10 +182,13 @@ pub enum StageConfig {
     /// `--MC` with 0.98; 1.0 is pure appearance), pairs beyond the Mahalanobis gate excluded.
     Appearance {
         /// Pairs with a cost above this are not matched.
+        #[serde(serialize_with = "AppearanceCost::serialize")]
         max_cosine_distance: f64,
         /// Squared-Mahalanobis gate.
+        #[serde(serialize_with = "Mahalanobis::serialize")]
         gating_threshold: f64,
         /// Weight of the appearance distance in the cost.
+        #[serde(serialize_with = "Weight::serialize")]
         appearance_weight: f64,
         solver: SolverKind,
     },
@@ -177,6 +199,7 @@ pub enum StageConfig {
         /// IoU or Dice.
         metric: OverlapMetric,
         /// Pairs with a cost above this are not matched.
+        #[serde(serialize_with = "OverlapDistance::serialize")]
         max_distance: f64,
         solver: SolverKind,
     },
@@ -185,14 +208,18 @@ pub enum StageConfig {
     /// left by `1 - overlap(predicted box, detection)`, giving back their identity.
     Memory {
         /// An entry leaves when `frame - last_seen > max_age`.
+        #[serde(serialize_with = "Frames::serialize")]
         max_age: u32,
         /// IoU or Dice.
         metric: OverlapMetric,
         /// Pairs with cost above this are not matched.
+        #[serde(serialize_with = "OverlapDistance::serialize")]
         max_distance: f64,
         /// `"off"`, or a cosine-distance gate against the remembered appearance.
+        #[serde(serialize_with = "CosineDistance::serialize_or_off")]
         max_cosine_distance: OptionalGate,
         /// `"off"`, or a squared-Mahalanobis gate on memory candidates.
+        #[serde(serialize_with = "Mahalanobis::serialize_or_off")]
         gating_threshold: OptionalGate,
         solver: SolverKind,
     },
@@ -203,14 +230,17 @@ pub enum StageConfig {
     #[serde(rename = "sort-iou")]
     SortIou {
         /// Minimum IoU of a match.
+        #[serde(serialize_with = "Iou::serialize")]
         iou_threshold: f64,
         /// `"off"` (SORT), or the weight of OC-SORT's velocity-direction cost.
+        #[serde(serialize_with = "Inertia::serialize_or_off")]
         inertia: OptionalGate,
     },
     /// OC-SORT's observation-centric recovery (`stages/ocr.rs`): the leftovers by IoU
     /// against each track's last observation, `lapjv(-iou)`.
     Ocr {
         /// Minimum IoU of a match (the stage runs only if the best IoU exceeds it).
+        #[serde(serialize_with = "Iou::serialize")]
         iou_threshold: f64,
     },
     /// One of ByteTrack's three associations (`stages/byte.rs`): the chosen tracks against
@@ -222,10 +252,12 @@ pub enum StageConfig {
         /// Which detections: `"high"` (`score > track_thresh`) or `"low"` (`score < track_thresh`).
         scores: ScoreBand,
         /// The band boundary (exactly this score is in neither band).
+        #[serde(serialize_with = "Score::serialize")]
         track_thresh: f64,
         /// Fuse the detection score into the distance (ByteTrack's `not mot20`).
         fuse_score: bool,
         /// `lapjv`'s `cost_limit`: pairs are kept only below it.
+        #[serde(serialize_with = "MatchCost::serialize")]
         match_thresh: f64,
     },
 }
@@ -295,8 +327,10 @@ pub enum LifecycleConfig {
     #[serde(rename = "deepsort")]
     DeepSort {
         /// A track is deleted when it has not been updated for more than this many frames.
+        #[serde(serialize_with = "Frames::serialize")]
         max_age: u32,
         /// A tentative track is confirmed once it has this many hits.
+        #[serde(serialize_with = "HitsFromOne::serialize")]
         n_init: u32,
     },
     /// SORT and OC-SORT: every unmatched detection starts a track; a track counts as
@@ -305,8 +339,10 @@ pub enum LifecycleConfig {
     /// than `max_age` steps.
     Sort {
         /// Deleted when `time_since_update > max_age`.
+        #[serde(serialize_with = "Frames::serialize")]
         max_age: u32,
         /// Hit streak needed (and the number of initial steps in which any track counts).
+        #[serde(serialize_with = "Hits::serialize")]
         min_hits: u32,
     },
     /// ByteTrack (`lifecycle.rs`, `byte_lists.rs`): unmatched high-score detections with
@@ -317,10 +353,13 @@ pub enum LifecycleConfig {
     #[serde(rename = "bytetrack")]
     ByteTrack {
         /// Steps a lost track is kept (`int(frame_rate / 30 * track_buffer)`).
+        #[serde(serialize_with = "Frames::serialize")]
         max_time_lost: u64,
         /// New tracks need `score >= birth_score` (`det_thresh = track_thresh + 0.1`).
+        #[serde(serialize_with = "Score::serialize")]
         birth_score: f64,
         /// Tracked and lost tracks with `1 - IoU` below this are duplicates.
+        #[serde(serialize_with = "IouDistance::serialize")]
         duplicate_distance: f64,
     },
 }
@@ -334,8 +373,10 @@ pub enum OutputTracks {
     /// ByteTrack's evaluator: activated tracked tracks whose box passes the filter.
     Activated {
         /// Written only when `w * h > min_box_area` ...
+        #[serde(serialize_with = "Area::serialize")]
         min_box_area: f64,
         /// ... and not `w / h > max_aspect_ratio`.
+        #[serde(serialize_with = "AspectRatio::serialize")]
         max_aspect_ratio: f64,
     },
 }
@@ -377,6 +418,7 @@ pub struct OutputConfig {
     pub tracks: OutputTracks,
     /// Write a track only if it was updated at most this many frames ago (Deep SORT: 1,
     /// a track missed in this frame is written with its predicted box).
+    #[serde(serialize_with = "Frames::serialize")]
     pub max_time_since_update: u32,
     #[serde(rename = "box")]
     pub box_: OutputBox,

@@ -145,3 +145,61 @@ fn parameters_are_addressed_by_dotted_paths() {
     assert!(matches!(config.stages[1], StageConfig::Overlap { max_distance: 0.6, .. }));
     assert!(matches!(config.stages[2], StageConfig::Memory { max_age: 90, .. }));
 }
+
+/// Every number in a built-in config (and every gate that may be a number) has a unit:
+/// a field added without one would escape the range check.
+#[test]
+fn every_numeric_key_of_the_built_ins_has_a_unit() {
+    fn leaves(value: &toml::Value, path: String, kind: Option<&str>, out: &mut Vec<String>) {
+        match value {
+            toml::Value::Table(table) => {
+                for (key, value) in table {
+                    let path = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+                    leaves(value, path, kind, out);
+                }
+            }
+            toml::Value::Array(items) => {
+                for item in items {
+                    let kind = item.get("kind").and_then(toml::Value::as_str);
+                    leaves(item, format!("{path}.{}", kind.unwrap_or("?")), kind, out);
+                }
+            }
+            toml::Value::Integer(_) | toml::Value::Float(_) => out.push(path),
+            toml::Value::String(text) if text == "off" => out.push(path),
+            _ => {}
+        }
+    }
+    let documented: Vec<String> = documented_ranges().into_iter().map(|k| k.key).collect();
+    let mut numeric = Vec::new();
+    for (_, text) in BUILT_IN {
+        leaves(&toml::from_str(text).unwrap(), String::new(), None, &mut numeric);
+    }
+    for key in &numeric {
+        assert!(documented.contains(key), "{key} has no unit (add serialize_with = \"<Unit>::serialize\")");
+    }
+    assert_eq!(documented.len(), 35);
+}
+
+/// A value out of range in a file is reported at its own line and column, named by its
+/// path (with the stage's kind).
+#[test]
+fn an_out_of_range_value_names_its_place_and_path() {
+    let text = BUILT_IN[2].1.replacen("max_distance = ", "max_distance = 1.5 #", 1);
+    let line = text.lines().position(|l| l.starts_with("max_distance = 1.5")).unwrap() + 1;
+    let error = TrackerConfig::from_toml(&text, "x.toml").unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        format!(
+            "x.toml:{line}:16: invalid tracker config: stages.1.max_distance (overlap) = 1.5 is outside 0..=1 (1 - overlap)"
+        )
+    );
+    assert_eq!(error.rule(), "stages.1.max_distance (overlap) = 1.5 is outside 0..=1 (1 - overlap)");
+    let text = BUILT_IN[0].1.replacen("max_age = 30", "max_age = 20000", 1);
+    let error = TrackerConfig::from_toml(&text, "b.toml").unwrap_err().to_string();
+    assert!(error.contains("lifecycle.max_age = 20000 must be from 0 to 10000 frames"), "{error}");
+    assert!(config("baseline").validate().is_ok());
+    let mut bad = config("baseline");
+    bad.detections.nms_max_overlap = f64::NAN;
+    let error = bad.validate().unwrap_err().to_string();
+    assert_eq!(error, "detections.nms_max_overlap = NaN is outside 0..=1 (overlap)");
+}
