@@ -22,7 +22,7 @@ pub enum ReportError {
     /// A timeline was asked of a sequence without scored gt ids.
     #[error("sequence {sequence} has no scored gt ids to draw")]
     NothingToDraw { sequence: String },
-    /// The plotting backend failed (its error, debug-formatted).
+    /// The plotting backend failed.
     #[error("cannot draw the plot: {0}")]
-    Plot(String),
+    Plot(Box<dyn std::error::Error + Send + Sync>),
 }

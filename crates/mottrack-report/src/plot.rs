@@ -68,8 +68,8 @@ fn id_colour(id: i64) -> RGBColor {
     ID_COLOURS[(h as usize + id.rem_euclid(20) as usize) % ID_COLOURS.len()]
 }
 
-fn plot_error<E: std::fmt::Debug>(e: E) -> ReportError {
-    ReportError::Plot(format!("{e:?}"))
+fn plot_error<E: std::error::Error + Send + Sync + 'static>(e: E) -> ReportError {
+    ReportError::Plot(Box::new(e))
 }
 
 /// A one-line legend centred in `area`: a swatch (or a line) in each tracker's colour and

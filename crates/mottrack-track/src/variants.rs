@@ -10,7 +10,7 @@
 //! [`VariantConfig`] again, and the changed copy gets a new name, `<name>+<key>=<value>`
 //! (last key segment), which its `config.toml` records.
 
-use crate::config::{VariantConfig, built_in_names, parameter, set_parameter};
+use crate::config::{ConfigError, VariantConfig, built_in_names, parameter, set_parameter};
 use mottrack_data::mot::suggest::{did_you_mean, nearest};
 
 /// The word that means every built-in variant.
@@ -22,9 +22,9 @@ pub enum VariantError {
     /// No built-in variant of that name.
     #[error("unknown variant {name:?}{}; built-in variants are {} (or all)", did_you_mean(suggestions), built_in_names().join(", "))]
     Unknown { name: String, suggestions: Vec<String> },
-    /// A `--set` argument without `=`.
-    #[error("--set {0:?}: expected KEY=VALUE, e.g. --set stages.memory.max_age=90")]
-    Syntax(String),
+    /// A `--set` argument without `=` (the argument).
+    #[error("--set {assignment:?}: expected KEY=VALUE, e.g. --set stages.memory.max_age=90")]
+    Syntax { assignment: String },
     /// The key does not exist in the config.
     #[error("--set {assignment}: {config} has no such key: {detail}")]
     NoSuchKey {
@@ -41,9 +41,15 @@ pub enum VariantError {
         /// reader said.
         detail: String,
     },
-    /// A config file could not be read (the reader's message).
+    /// A config could not be read or, changed, read back.
     #[error("{0}")]
-    Config(String),
+    Config(#[from] ConfigError),
+    /// A config's TOML text could not be parsed.
+    #[error("config {config}: {}", .reason.to_string().replace('\n', " "))]
+    TomlRead { config: String, reason: toml::de::Error },
+    /// A changed config could not be written as TOML.
+    #[error("config {config}: {reason}")]
+    TomlWrite { config: String, reason: toml::ser::Error },
 }
 
 fn type_note(expected: &str, found: &str) -> String {
@@ -72,10 +78,7 @@ pub fn built_in(names: &[String]) -> Result<Vec<VariantConfig>, VariantError> {
             }
         }
     }
-    chosen
-        .into_iter()
-        .map(|name| VariantConfig::built_in(name).map_err(|e| VariantError::Config(format!("{e:#}"))))
-        .collect()
+    chosen.into_iter().map(|name| VariantConfig::built_in(name).map_err(VariantError::Config)).collect()
 }
 
 /// One `--set KEY=VALUE`.
@@ -94,10 +97,12 @@ pub struct Assignment {
 impl Assignment {
     /// Parses `KEY=VALUE`.
     pub fn parse(text: &str) -> Result<Self, VariantError> {
-        let Some((key, raw)) = text.split_once('=') else { return Err(VariantError::Syntax(text.to_string())) };
+        let Some((key, raw)) = text.split_once('=') else {
+            return Err(VariantError::Syntax { assignment: text.to_string() });
+        };
         let (key, raw) = (key.trim(), raw.trim());
         if key.is_empty() || key.split('.').any(str::is_empty) {
-            return Err(VariantError::Syntax(text.to_string()));
+            return Err(VariantError::Syntax { assignment: text.to_string() });
         }
         let value = toml::from_str::<toml::Table>(&format!("v = {raw}"))
             .ok()
@@ -123,8 +128,8 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
         return Ok(variant.clone());
     }
     let config_name = variant.name().to_string();
-    let mut root: toml::Table =
-        toml::from_str(variant.text()).map_err(|e| VariantError::Config(format!("config {config_name}: {e}")))?;
+    let mut root: toml::Table = toml::from_str(variant.text())
+        .map_err(|reason| VariantError::TomlRead { config: config_name.clone(), reason })?;
     let mut name = config_name.clone();
     for assignment in assignments {
         let dotted = assignment.dotted();
@@ -144,7 +149,8 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
             config: config_name.clone(),
             detail: format!("{e:#}"),
         })?;
-        let text = toml::to_string(&root).map_err(|e| VariantError::Config(e.to_string()))?;
+        let text =
+            toml::to_string(&root).map_err(|reason| VariantError::TomlWrite { config: config_name.clone(), reason })?;
         if let Err(error) = VariantConfig::from_toml(&text, &config_name) {
             // The text is ours: its line numbers mean nothing to the user.
             let message = error.rule();
@@ -157,13 +163,14 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
         name = format!("{name}+{last}={}", assignment.raw);
     }
     root.insert("name".to_string(), toml::Value::String(name.clone()));
-    let body = toml::to_string(&root).map_err(|e| VariantError::Config(e.to_string()))?;
+    let body =
+        toml::to_string(&root).map_err(|reason| VariantError::TomlWrite { config: config_name.clone(), reason })?;
     let changes: Vec<&str> = assignments.iter().map(|a| a.text.as_str()).collect();
     let mut text = format!("# {config_name} with --set {}\n{body}", changes.join(" --set "));
     if !text.ends_with('\n') {
         text.push('\n');
     }
-    VariantConfig::from_toml(&text, &name).map_err(|e| VariantError::Config(format!("{e:#}")))
+    VariantConfig::from_toml(&text, &name).map_err(VariantError::Config)
 }
 
 #[cfg(test)]

@@ -3,7 +3,9 @@
 
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::WriteError;
-use std::fmt::Display;
+use mottrack_eval::EvalError;
+use mottrack_track::TrackError;
+use mottrack_track::config::ConfigError;
 use std::path::{Path, PathBuf};
 
 /// A failed search, by the part that failed.
@@ -23,10 +25,27 @@ pub enum TuneError {
     /// The search-space file is invalid (or unreadable): its file, line and problem.
     #[error("{0}")]
     Space(InputError),
-    /// A config (the base, or one a trial's parameters give) is invalid; the message holds
-    /// the config reader's own error chain.
+    /// A config (the base, or one a trial's parameters give) is invalid, or a parameter
+    /// path names nothing in it.
     #[error("{0}")]
-    Config(String),
+    Config(ConfigError),
+    /// A config's TOML does not read as a config (`origin` names it).
+    #[error("{origin}: {}", one_line(&.reason.to_string()))]
+    ConfigToml { origin: String, reason: toml::de::Error },
+    /// A config could not be written as TOML.
+    #[error("cannot write the config as TOML: {0}")]
+    ConfigWrite(toml::ser::Error),
+    /// A config's TOML text does not read back to the same config.
+    #[error("the config does not read back from its TOML text unchanged")]
+    NotRoundTrip,
+    /// A trial's parameters give an invalid config.
+    #[error("trial {trial}: the parameters {params} give an invalid config: {reason}")]
+    TrialConfig {
+        trial: u64,
+        /// The parameters as JSON.
+        params: String,
+        reason: Box<TuneError>,
+    },
     /// The base config a space names is unreadable or invalid: the file (the space file,
     /// at its `base` line, or the base config file) and the problem.
     #[error("{0}")]
@@ -87,7 +106,7 @@ pub enum TuneError {
     Data(Vec<String>),
     /// Tracking or scoring a trial's config on a sequence failed.
     #[error("{config} / {sequence}: {reason}")]
-    Trial { config: String, sequence: String, reason: String },
+    Trial { config: String, sequence: String, reason: Box<TrialFailure> },
     /// An output file (`best.toml`, `trials.csv`, ...) could not be written.
     #[error("{0:#}")]
     Output(WriteError),
@@ -105,10 +124,24 @@ impl TuneError {
         move |reason| Self::Io { action, path: path.to_path_buf(), reason }
     }
 
-    /// A config error from another module, with its whole cause chain on one line.
-    pub fn config(error: impl Display) -> Self {
-        Self::Config(format!("{error:#}"))
+    /// A config error of the config module.
+    pub fn config(error: ConfigError) -> Self {
+        Self::Config(error)
     }
+}
+
+/// Why a trial's config could not be tracked or scored on a sequence.
+#[derive(Debug, thiserror::Error)]
+pub enum TrialFailure {
+    #[error("{}", one_line(&format!("{0:#}", .0)))]
+    Track(TrackError),
+    #[error("{0}")]
+    Eval(EvalError),
+}
+
+/// `text` on one line (TOML errors quote the offending line over several).
+pub(crate) fn one_line(text: &str) -> String {
+    text.lines().map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" ")
 }
 
 /// `Result` with [`TuneError`].

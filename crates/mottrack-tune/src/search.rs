@@ -153,11 +153,10 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
                 }
                 continue;
             }
-            let config = space.apply(&values, &trial_name(space, id)).map_err(|e| {
-                TuneError::Config(format!(
-                    "trial {id}: the parameters {:?} give an invalid config: {e:#}",
-                    params_json(space, &values)
-                ))
+            let config = space.apply(&values, &trial_name(space, id)).map_err(|e| TuneError::TrialConfig {
+                trial: id,
+                params: format!("{:?}", params_json(space, &values)),
+                reason: Box::new(e),
             })?;
             pending.push((id, values, config));
         }

@@ -16,6 +16,7 @@
 //! every range and every choice are checked that way when the space is read, so a mistake is
 //! an error naming the space file's line before any trial runs.
 
+use crate::error::one_line;
 use crate::error::{Result, TuneError};
 use mottrack_core::error::InputError;
 use mottrack_track::config::{BUILT_IN, TrackerConfig};
@@ -173,8 +174,8 @@ impl Space {
                 format!("the base config is invalid: {e:#}"),
             ))
         })?;
-        let base_table: toml::Table =
-            toml::from_str(&base_text).map_err(|e| TuneError::Config(format!("{base_origin}: {e}")))?;
+        let base_table: toml::Table = toml::from_str(&base_text)
+            .map_err(|reason| TuneError::ConfigToml { origin: base_origin.clone(), reason })?;
 
         let mut params = Vec::new();
         for (key, value) in &table {
@@ -297,11 +298,10 @@ impl Space {
 
 /// Serialises a config back to TOML, checking that the text reads back to the same config.
 pub fn config_text(config: &TrackerConfig) -> Result<String> {
-    let text =
-        toml::to_string(config).map_err(|e| TuneError::Config(format!("cannot write the config as TOML: {e}")))?;
+    let text = toml::to_string(config).map_err(TuneError::ConfigWrite)?;
     let back = TrackerConfig::from_toml(&text, "the written config").map_err(TuneError::config)?;
     if &back != config {
-        return Err(TuneError::Config("the config does not read back from its TOML text unchanged".to_string()));
+        return Err(TuneError::NotRoundTrip);
     }
     Ok(text)
 }
@@ -309,7 +309,7 @@ pub fn config_text(config: &TrackerConfig) -> Result<String> {
 fn to_config(table: toml::Table) -> Result<TrackerConfig> {
     let config: TrackerConfig = toml::Value::Table(table)
         .try_into()
-        .map_err(|e: toml::de::Error| TuneError::Config(one_line(&e.to_string())))?;
+        .map_err(|reason| TuneError::ConfigToml { origin: "the config".to_string(), reason })?;
     config.validate().map_err(TuneError::config)?;
     Ok(config)
 }
@@ -326,10 +326,6 @@ fn space_file_error(origin: &str, message: impl Into<String>) -> TuneError {
 
 fn built_in_names() -> String {
     BUILT_IN.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
-}
-
-fn one_line(text: &str) -> String {
-    text.split('\n').map(str::trim).filter(|l| !l.is_empty()).collect::<Vec<_>>().join(" ")
 }
 
 fn describe(value: &toml::Value) -> String {

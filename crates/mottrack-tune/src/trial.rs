@@ -4,7 +4,7 @@
 //! `mottrack eval`.
 
 use crate::data::TuneSequence;
-use crate::error::{Result, TuneError};
+use crate::error::{Result, TrialFailure, TuneError};
 use crate::journal::{Fields, Scores};
 use mottrack_data::mot::parse::Row;
 use mottrack_data::mot::rows::ResultRow;
@@ -17,7 +17,7 @@ use std::path::Path;
 /// Tracks `sequence` with `config` and evaluates the result (all metric families).
 pub fn score(sequence: &TuneSequence, config: &TrackerConfig, work: &mut Workspace) -> Result<Metrics> {
     let output = track_sequence(&sequence.detections, config, |_| {})
-        .map_err(|e| trial_error(config, sequence, format!("{e:#}")))?;
+        .map_err(|e| trial_error(config, sequence, TrialFailure::Track(e)))?;
     let origin = Path::new(&sequence.name);
     let scored = match as_read(&result_rows(&output.rows, config), sequence.gt.num_frames()) {
         Some(rows) => evaluate_rows(&sequence.gt, &rows, origin, MetricSet::ALL, work),
@@ -27,7 +27,7 @@ pub fn score(sequence: &TuneSequence, config: &TrackerConfig, work: &mut Workspa
             evaluate_text(&sequence.gt, text.as_bytes(), origin, MetricSet::ALL, work)
         }
     };
-    scored.map_err(|e| trial_error(config, sequence, e.to_string()))
+    scored.map_err(|e| trial_error(config, sequence, TrialFailure::Eval(e)))
 }
 
 /// The rows as the evaluator's reader returns `frame,id,x,y,w,h,1,-1,-1,-1` lines (class
@@ -53,8 +53,8 @@ fn as_read(rows: &[ResultRow], frames: usize) -> Option<Vec<Row>> {
         .collect()
 }
 
-fn trial_error(config: &TrackerConfig, sequence: &TuneSequence, reason: String) -> TuneError {
-    TuneError::Trial { config: config.name.clone(), sequence: sequence.name.clone(), reason }
+fn trial_error(config: &TrackerConfig, sequence: &TuneSequence, reason: TrialFailure) -> TuneError {
+    TuneError::Trial { config: config.name.clone(), sequence: sequence.name.clone(), reason: Box::new(reason) }
 }
 
 /// Every TrackEval field of `metrics` (counts as integers).

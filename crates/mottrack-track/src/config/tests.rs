@@ -150,18 +150,18 @@ fn parameters_are_addressed_by_dotted_paths() {
 /// a field added without one would escape the range check.
 #[test]
 fn every_numeric_key_of_the_built_ins_has_a_unit() {
-    fn leaves(value: &toml::Value, path: String, kind: Option<&str>, out: &mut Vec<String>) {
+    fn leaves(value: &toml::Value, path: String, out: &mut Vec<String>) {
         match value {
             toml::Value::Table(table) => {
                 for (key, value) in table {
                     let path = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
-                    leaves(value, path, kind, out);
+                    leaves(value, path, out);
                 }
             }
             toml::Value::Array(items) => {
                 for item in items {
                     let kind = item.get("kind").and_then(toml::Value::as_str);
-                    leaves(item, format!("{path}.{}", kind.unwrap_or("?")), kind, out);
+                    leaves(item, format!("{path}.{}", kind.unwrap_or("?")), out);
                 }
             }
             toml::Value::Integer(_) | toml::Value::Float(_) => out.push(path),
@@ -172,7 +172,7 @@ fn every_numeric_key_of_the_built_ins_has_a_unit() {
     let documented: Vec<String> = documented_ranges().into_iter().map(|k| k.key).collect();
     let mut numeric = Vec::new();
     for (_, text) in BUILT_IN {
-        leaves(&toml::from_str(text).unwrap(), String::new(), None, &mut numeric);
+        leaves(&toml::from_str(text).unwrap(), String::new(), &mut numeric);
     }
     for key in &numeric {
         assert!(documented.contains(key), "{key} has no unit (add serialize_with = \"<Unit>::serialize\")");
