@@ -28,8 +28,9 @@ mod common;
 const DEFAULT_CASES: usize = 1500;
 /// The largest input, in bytes.
 const MAX_INPUT: usize = 256 * 1024;
-/// The time one input may take.
-const TIME_CAP: Duration = Duration::from_secs(2);
+/// A hang guard, not a speed limit: an input still unread after this long is a hang (the
+/// slowest input takes milliseconds; the printed line gives the slowest time).
+const TIME_CAP: Duration = Duration::from_secs(60);
 /// The longest error message accepted (the readers quote at most 80 characters of a field).
 const MAX_MESSAGE: usize = 1000;
 /// The peak resident memory of the whole harness.

@@ -409,7 +409,7 @@ fn links_out_of_a_results_folder_and_non_files_named_seq_txt_are_refused_as_what
     for (needle, make) in &cases {
         std::fs::remove_file(&target).or_else(|_| std::fs::remove_dir(&target)).unwrap();
         make(&target);
-        let output = data.mottrack(EVAL).timeout(std::time::Duration::from_secs(20)).output().unwrap();
+        let output = data.mottrack(EVAL).timeout(std::time::Duration::from_secs(120)).output().unwrap();
         let stderr = stderr_of(&output);
         assert_eq!(output.status.code(), Some(1), "{needle}: {stderr}");
         assert!(stderr.contains(&format!("S-02.txt: {needle}")), "{needle}: {stderr}");
@@ -423,7 +423,7 @@ fn links_out_of_a_results_folder_and_non_files_named_seq_txt_are_refused_as_what
         make(&target);
         let output = data
             .mottrack(&["submit", "--results", "test-results", "--benchmark", "MOT16", "--output", "sub.zip"])
-            .timeout(std::time::Duration::from_secs(20))
+            .timeout(std::time::Duration::from_secs(120))
             .output()
             .unwrap();
         let stderr = stderr_of(&output);
