@@ -44,13 +44,18 @@ pub(crate) struct SwitchDiff {
 pub(crate) fn switch_diff(baseline: &SequenceEvents, other: &SequenceEvents, window: u32) -> SwitchDiff {
     let a: Vec<&Event> = baseline.switches().collect();
     let b: Vec<&Event> = other.switches().collect();
+    // Every (baseline, other) pair of one gt id within the window: `other`'s switches sorted
+    // by (gt id, frame), each baseline switch looking up its window by binary search.
+    let mut index: Vec<(_, u32, usize)> = b.iter().enumerate().map(|(j, y)| (y.gt_id, y.frame, j)).collect();
+    index.sort_unstable();
     let mut candidates: Vec<(u32, u32, usize, usize)> = Vec::new();
     for (i, x) in a.iter().enumerate() {
-        for (j, y) in b.iter().enumerate() {
-            let distance = x.frame.abs_diff(y.frame);
-            if x.gt_id == y.gt_id && distance <= window {
-                candidates.push((distance, x.frame, i, j));
-            }
+        let start = index.partition_point(|&(gt, frame, _)| (gt, frame) < (x.gt_id, x.frame.saturating_sub(window)));
+        for &(_, frame, j) in index[start..]
+            .iter()
+            .take_while(|&&(gt, frame, _)| gt == x.gt_id && frame <= x.frame.saturating_add(window))
+        {
+            candidates.push((x.frame.abs_diff(frame), x.frame, i, j));
         }
     }
     candidates.sort_unstable();
@@ -570,6 +575,53 @@ mod tests {
         assert_eq!((d.baseline, d.other), (4, 4));
         let wide = switch_diff(&base, &other, 11);
         assert_eq!(wide.fixed.len(), 1);
+    }
+
+    /// The indexed pairing equals the all-pairs rule it replaces, on random switch sets
+    /// with repeated frames and gt ids.
+    #[test]
+    fn indexed_pairing_equals_all_pairs() {
+        fn all_pairs(a: &[Event], b: &[Event], window: u32) -> Vec<(u32, u32, usize, usize)> {
+            let mut candidates = Vec::new();
+            for (i, x) in a.iter().enumerate() {
+                for (j, y) in b.iter().enumerate() {
+                    let distance = x.frame.abs_diff(y.frame);
+                    if x.gt_id == y.gt_id && distance <= window {
+                        candidates.push((distance, x.frame, i, j));
+                    }
+                }
+            }
+            candidates.sort_unstable();
+            candidates
+        }
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        let mut next = |n: u64| {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state % n
+        };
+        for round in 0..200 {
+            let window = next(8) as u32;
+            let mut draw = |count: u64| -> Vec<Event> {
+                (0..count).map(|_| switch(next(60) as u32 + 1, next(4) as i64)).collect()
+            };
+            let (a, b) = (draw(round % 40), draw((round * 7) % 40));
+            let d = switch_diff(&events(a.clone()), &events(b.clone()), window);
+            // Replay the greedy matching on the all-pairs candidates.
+            let (mut used_a, mut used_b) = (vec![false; a.len()], vec![false; b.len()]);
+            let mut persisting = Vec::new();
+            for (_, _, i, j) in all_pairs(&a, &b, window) {
+                if !used_a[i] && !used_b[j] {
+                    (used_a[i], used_b[j]) = (true, true);
+                    persisting.push((a[i].clone(), b[j].clone()));
+                }
+            }
+            persisting.sort_by_key(|(x, _)| x.frame);
+            assert_eq!(d.persisting, persisting, "round {round}");
+            assert_eq!(d.fixed.len(), used_a.iter().filter(|u| !**u).count());
+            assert_eq!(d.introduced.len(), used_b.iter().filter(|u| !**u).count());
+        }
     }
 
     #[test]
