@@ -480,3 +480,27 @@ fn a_strongsort_search_scores_what_run_and_eval_give() {
     tune(&space, &out, &["--trials", "2", "--seed", "3"]);
     best_reproduces(&out, &dir.path().join("run"));
 }
+
+/// More shards than trials: the empty shard succeeds with a journal of only the header, and
+/// merging every shard (the empty one too) gives the unsharded search.
+#[test]
+fn an_empty_shard_succeeds_and_merges() {
+    let dir = tempfile::tempdir().unwrap();
+    let space = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    let whole = dir.path().join("whole");
+    tune(&space, &whole, &["--trials", "3"]);
+    let mut journals = Vec::new();
+    for shard in 0..4 {
+        let journal = dir.path().join(format!("j{shard}.jsonl"));
+        let shard_arg = format!("{shard}/4");
+        let journal_arg = journal.to_str().unwrap().to_string();
+        let out = dir.path().join(format!("shard{shard}"));
+        tune(&space, &out, &["--trials", "3", "--shard", &shard_arg, "--journal", &journal_arg]);
+        journals.push(journal);
+    }
+    assert_eq!(journal_trials(&journals[3]).len(), 0, "shard 3 of 4 has none of 3 trials");
+    let merged = dir.path().join("merged");
+    let output = mottrack().arg("tune").arg("merge").args(&journals).arg("--out").arg(&merged).output().unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+    assert_eq!(read(&merged.join("best.toml")), read(&whole.join("best.toml")));
+}

@@ -364,6 +364,18 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
             outcome.reused
         );
     }
+    if shard_total == 0 && outcome.records.is_empty() {
+        // More shards than trials: this shard's share is empty, which is no failure (a
+        // Slurm array's merge job waits for every shard to succeed).
+        let (i, n) = settings.shard;
+        if log {
+            eprintln!(
+                "shard {i}/{n} has no trials to run; its journal {} holds only the search's header (merge it with the others)",
+                settings.journal.display()
+            );
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     let val_scores = match &validation {
         None => None,
         Some(val) => {
