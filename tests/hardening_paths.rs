@@ -702,3 +702,20 @@ fn results_of_sequences_the_run_does_not_know_are_never_put_under_another_config
     assert_eq!(std::fs::read(data.path("out/sort/S-01.txt")).unwrap(), old, "nothing replaced");
     assert!(!data.path("out/sort/O-01.txt").exists(), "nothing written");
 }
+
+/// A finished run leaves its lock file empty: two runs of the same input give folders that
+/// `diff -r` finds equal (no stale pid).
+#[test]
+fn a_finished_run_leaves_an_empty_lock_file() {
+    let dir = tempfile::tempdir().unwrap();
+    for out in ["a", "b"] {
+        let output = common::mottrack()
+            .current_dir(common::root())
+            .args(["run", "--variant", "sort", "--quiet", "--no-eval", "--out"])
+            .arg(dir.path().join(out))
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{}", stderr_of(&output));
+        assert_eq!(std::fs::read(dir.path().join(out).join(".mottrack.lock")).unwrap(), b"");
+    }
+}

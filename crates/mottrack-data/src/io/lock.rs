@@ -2,8 +2,8 @@
 //! [`std::fs::File::try_lock`]) for as long as a command writes the folder and holding the
 //! writer's PID, so that a second command on the same folder fails at once with a message
 //! naming the holder instead of mixing its files with the first one's. The lock goes with
-//! the process (closed file, exit or kill); the lock file itself stays, hidden, and is
-//! skipped by every listing.
+//! the process (closed file, exit or kill); the lock file itself stays, hidden, empty once
+//! the command finishes, and is skipped by every listing.
 
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
@@ -199,7 +199,10 @@ impl FolderLock {
 }
 
 impl Drop for FolderLock {
+    /// Empties the holder record, then releases the lock: a finished command leaves an empty
+    /// lock file, the same after every run (so `diff -r` of two runs shows no difference).
     fn drop(&mut self) {
+        let _ = self.file.set_len(0);
         let _ = self.file.unlock();
     }
 }
@@ -238,6 +241,7 @@ mod tests {
         assert!(error.contains(&format!("pid {}, mottrack run", std::process::id())), "{error}");
         assert!(error.contains("is in use by another mottrack command"), "{error}");
         drop(first);
+        assert_eq!(std::fs::read(out.join(LOCK_FILE)).unwrap(), b"", "a released lock holds no pid");
         lock_folder(&out, "mottrack run").unwrap();
     }
 
