@@ -158,6 +158,57 @@ fn overlaps(a: &Tlwh, b: &Tlwh) -> bool {
     a.x < b.right() && b.x < a.right() && a.y < b.bottom() && b.y < a.bottom()
 }
 
+/// A uniform grid over the image of the boxes of one frame, for the occlusion test: the
+/// boxes that may overlap a box are those sharing a cell with it (boxes reaching outside
+/// the image are clamped to the border cells, which keeps every overlap).
+struct Grid {
+    columns: usize,
+    rows: usize,
+    cells: Vec<Vec<u32>>,
+}
+
+/// The grid's cell side in pixels (about the smallest person's height).
+const CELL: f64 = 64.0;
+
+impl Grid {
+    fn new(width: f64, height: f64) -> Self {
+        let columns = (width / CELL).ceil() as usize;
+        let rows = (height / CELL).ceil() as usize;
+        Self { columns, rows, cells: vec![Vec::new(); columns * rows] }
+    }
+
+    /// The cells `b` touches: columns and rows, inclusive.
+    fn span(&self, b: &Tlwh) -> (usize, usize, usize, usize) {
+        let cell = |v: f64, count: usize| ((v / CELL).floor().max(0.0) as usize).min(count - 1);
+        (cell(b.x, self.columns), cell(b.right(), self.columns), cell(b.y, self.rows), cell(b.bottom(), self.rows))
+    }
+
+    fn fill(&mut self, boxes: &[Tlwh]) {
+        self.cells.iter_mut().for_each(Vec::clear);
+        for (index, b) in boxes.iter().enumerate() {
+            let (x0, x1, y0, y1) = self.span(b);
+            for row in y0..=y1 {
+                for column in x0..=x1 {
+                    self.cells[row * self.columns + column].push(index as u32);
+                }
+            }
+        }
+    }
+
+    /// The boxes sharing a cell with `b`, ascending, each once.
+    fn near(&self, b: &Tlwh, out: &mut Vec<u32>) {
+        out.clear();
+        let (x0, x1, y0, y1) = self.span(b);
+        for row in y0..=y1 {
+            for column in x0..=x1 {
+                out.extend_from_slice(&self.cells[row * self.columns + column]);
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+    }
+}
+
 /// Generates the crowd for `spec` (in memory; the `.npy` holds 138 `<f4` columns a detection).
 pub fn generate(spec: CrowdSpec) -> Result<Crowd, SynthError> {
     if spec.people == 0 || spec.frames == 0 {
@@ -179,6 +230,8 @@ pub fn generate(spec: CrowdSpec) -> Result<Crowd, SynthError> {
     let mut npy_rows = Vec::new();
     let (mut detections, mut missed, mut false_positives, mut low_scores) = (0, 0, 0, 0);
     let mut frame_detections: Vec<Detection> = Vec::new();
+    let mut grid = Grid::new(width, height);
+    let mut near = Vec::new();
     for frame in 1..=spec.frames {
         for walker in walkers.iter_mut() {
             if outside(&walker.tlwh(frame)) {
@@ -187,13 +240,15 @@ pub fn generate(spec: CrowdSpec) -> Result<Crowd, SynthError> {
             }
         }
         let boxes: Vec<Tlwh> = walkers.iter().map(|w| w.tlwh(frame)).collect();
+        grid.fill(&boxes);
         frame_detections.clear();
         for (index, walker) in walkers.iter().enumerate() {
             let target = boxes[index];
             let foot = target.bottom();
-            let covers: Vec<Tlwh> = boxes
+            grid.near(&target, &mut near);
+            let covers: Vec<Tlwh> = near
                 .iter()
-                .enumerate()
+                .map(|&other| (other as usize, &boxes[other as usize]))
                 .filter(|&(other, b)| {
                     other != index
                         && (b.bottom() > foot || (b.bottom() == foot && other < index))
