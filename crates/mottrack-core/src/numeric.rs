@@ -13,6 +13,8 @@
 //! * [`numpy_sum_sparse`]: the same sum for a long, mostly-zero array given only its
 //!   non-zero entries. Adding 0.0 never changes a float, so skipping zeros while keeping
 //!   every non-zero term at its place in the summation tree gives the same bits.
+//!   [`numpy_sum_sparse_unbuffered`] is numpy >= 2.3's order for that sum: one pairwise
+//!   tree over the whole array.
 //! * [`python_sum`]: Python's builtin `sum`, a sequential loop from 0.
 
 /// `np.finfo(float).eps`: the tolerance TrackEval puts on every threshold and in its IoU.
@@ -193,6 +195,14 @@ pub fn numpy_sum_sparse(len: usize, entries: &[(usize, f64)]) -> f64 {
     total
 }
 
+/// [`numpy_sum_sparse`] as numpy >= 2.3 sums a contiguous array: one pairwise tree over all
+/// `len` elements, without the 8192-element chunks (equal up to 8192 elements).
+pub fn numpy_sum_sparse_unbuffered(len: usize, entries: &[(usize, f64)]) -> f64 {
+    debug_assert!(entries.windows(2).all(|w| w[0].0 < w[1].0));
+    debug_assert!(entries.last().is_none_or(|e| e.0 < len));
+    0.0 + pairwise_sparse(0, len, entries)
+}
+
 /// [`pairwise`] over the range `start..start + n`, whose non-zero entries are `entries`.
 fn pairwise_sparse(start: usize, n: usize, entries: &[(usize, f64)]) -> f64 {
     // Every partial sum starts from +0.0 and the other terms are +0.0: one or two non-zero
@@ -301,6 +311,10 @@ mod tests {
             let entries: Vec<(usize, f64)> =
                 dense.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(i, v)| (i, *v)).collect();
             prop_assert_eq!(numpy_sum_sparse(len, &entries).to_bits(), numpy_sum(&dense).to_bits());
+            prop_assert_eq!(
+                numpy_sum_sparse_unbuffered(len, &entries).to_bits(),
+                (0.0 + pairwise_sum(&dense)).to_bits()
+            );
         }
     }
 }

@@ -11,6 +11,7 @@ use crate::error::EvalError;
 use crate::evaluation::{BenchmarkSource, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult};
 use crate::events::{Explanation, TrackerEvents};
 use crate::ground_truth::GroundTruth;
+use crate::hota::NumpySums;
 use crate::layout::{self, SequenceInput, TrackerInput};
 use crate::pair::{Events, MetricsAndEvents, Output, Workspace, evaluate_file, size_file_buffer};
 use mottrack_core::progress::ProgressHook;
@@ -32,6 +33,8 @@ pub struct EvalConfig {
     /// Trackers (subfolders of `results`) to evaluate; empty = every one found.
     pub trackers: Vec<String>,
     pub metrics: MetricSet,
+    /// The numpy whose summation order HOTA's long sums follow (TrackEval's last bits).
+    pub numpy_sums: NumpySums,
     /// Where progress is reported (pairs evaluated).
     pub progress: ProgressHook,
 }
@@ -47,6 +50,7 @@ impl EvalConfig {
             sequences: Vec::new(),
             trackers: Vec::new(),
             metrics: MetricSet::ALL,
+            numpy_sums: NumpySums::default(),
             progress: ProgressHook::default(),
         }
     }
@@ -187,13 +191,12 @@ fn explanation(inputs: &Inputs, trackers: Vec<TrackerRun<crate::events::Sequence
 
 /// Workspaces shared by the jobs of one evaluation: each job takes one and gives it back,
 /// so that buffers are recycled from one file to the next whatever rayon's splitting.
-#[derive(Default)]
-struct Pool(std::sync::Mutex<Vec<Workspace>>);
+struct Pool(std::sync::Mutex<Vec<Workspace>>, NumpySums);
 
 impl Pool {
     fn with<T>(&self, f: impl FnOnce(&mut Workspace) -> T) -> T {
         let taken = self.0.lock().map(|mut free| free.pop()).unwrap_or(None);
-        let mut work = taken.unwrap_or_default();
+        let mut work = taken.unwrap_or_else(|| Workspace::with_numpy_sums(self.1));
         let result = f(&mut work);
         if let Ok(mut free) = self.0.lock() {
             free.push(work);
@@ -231,7 +234,7 @@ fn run<O: Output>(inputs: &Inputs, config: &EvalConfig, output: &O) -> Result<Ru
     let benchmark = *benchmark;
     let bar = &config.progress;
     bar.start((trackers.len() * sequences.len()) as u64, "sequences");
-    let pool = Pool::default();
+    let pool = Pool(std::sync::Mutex::default(), config.numpy_sums);
     // Sequence by sequence (in parallel), its trackers in parallel: a gt lives only while
     // its sequence is evaluated.
     let per_sequence: Vec<SequenceOutcome<O::Value>> = sequences

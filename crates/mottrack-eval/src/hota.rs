@@ -8,13 +8,35 @@
 use crate::error::MatchError;
 use crate::matching::Matcher;
 use crate::sequence::Sequence;
-use mottrack_core::numeric::{EPS, numpy_mean, numpy_sum_sparse};
+use mottrack_core::numeric::{EPS, numpy_mean, numpy_sum_sparse, numpy_sum_sparse_unbuffered};
 
 /// Number of localisation thresholds.
 pub const NUM_ALPHAS: usize = 19;
 
 /// A value per alpha.
 pub type PerAlpha = [f64; NUM_ALPHAS];
+
+/// The order of TrackEval's long `np.sum`s (the G x T grids, long rows), which decides the
+/// last bit of AssA, AssRe, AssPr and the values built on them: numpy < 2.3 reduces in
+/// chunks of 8192 elements, numpy >= 2.3 in one pairwise tree.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NumpySums {
+    /// numpy < 2.3, the official kit's (the default).
+    #[default]
+    Chunked,
+    /// numpy >= 2.3.
+    Whole,
+}
+
+impl NumpySums {
+    /// `np.sum` of a `len`-element array that is zero except at `entries`.
+    fn sum_sparse(self, len: usize, entries: &[(usize, f64)]) -> f64 {
+        match self {
+            Self::Chunked => numpy_sum_sparse(len, entries),
+            Self::Whole => numpy_sum_sparse_unbuffered(len, entries),
+        }
+    }
+}
 
 /// `np.arange(0.05, 0.99, 0.05)`: `0.05 + i * 0.05`, bit for bit.
 pub fn alphas() -> PerAlpha {
@@ -219,6 +241,7 @@ impl HotaCounts {
 /// Buffers [`evaluate_in`] reuses from one sequence to the next.
 #[derive(Debug, Default)]
 pub(crate) struct Buffers {
+    pub(crate) sums: NumpySums,
     potential: Vec<f64>,
     gt_id_count: Vec<f64>,
     tracker_id_count: Vec<f64>,
@@ -260,7 +283,9 @@ pub(crate) fn evaluate_in(
     let (num_gt, num_tracker) = (sequence.num_gt_ids, sequence.num_tracker_ids);
     // Per co-occurring id pair (`Sequence::id_pairs`), not per cell of the G x T grid.
     let id_pairs = sequence.id_pairs();
+    let sums = buffers.sums;
     let Buffers {
+        sums: _,
         potential,
         gt_id_count,
         tracker_id_count,
@@ -308,7 +333,7 @@ pub(crate) fn evaluate_in(
                     _ => {
                         row_entries.clear();
                         row_entries.extend((k..end).map(|q| (frame.nonzero[q] as usize - i * m, frame.values[q])));
-                        numpy_sum_sparse(m, row_entries)
+                        sums.sum_sparse(m, row_entries)
                     }
                 };
                 k = end;
@@ -450,9 +475,9 @@ pub(crate) fn evaluate_in(
             }
         }
         let weight = result.true_positives[a].max(1.0);
-        result.ass_a[a] = numpy_sum_sparse(cells, &entries[0]) / weight;
-        result.ass_re[a] = numpy_sum_sparse(cells, &entries[1]) / weight;
-        result.ass_pr[a] = numpy_sum_sparse(cells, &entries[2]) / weight;
+        result.ass_a[a] = sums.sum_sparse(cells, &entries[0]) / weight;
+        result.ass_re[a] = sums.sum_sparse(cells, &entries[1]) / weight;
+        result.ass_pr[a] = sums.sum_sparse(cells, &entries[2]) / weight;
     }
     result.loc_a = map2(&totals[loc_a], &result.true_positives, |sum, tp| sum.max(1e-10) / tp.max(1e-10));
     Ok(result)

@@ -62,18 +62,42 @@ fn int(x: u64) -> PyValue {
     PyValue::Int(x as i64)
 }
 
-/// The detailed-CSV columns of HOTA, in TrackEval's order.
-fn hota_detailed(r: &HotaResult) -> Vec<(String, PyValue)> {
+/// One value of TrackEval's per-metric result dicts (`res[seq][cls][metric][field]`), with
+/// its Python type.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TrackEvalValue {
+    /// A Python/numpy int.
+    Int(i64),
+    /// A Python/numpy float.
+    Float(f64),
+    /// A float array over the 19 alphas (HOTA's fields).
+    Alphas(PerAlpha),
+}
+
+impl From<PyValue> for TrackEvalValue {
+    fn from(value: PyValue) -> Self {
+        match value {
+            PyValue::Int(i) => Self::Int(i),
+            PyValue::Float(x) => Self::Float(x),
+        }
+    }
+}
+
+/// A metric's fields, in the detailed CSV's order.
+pub type MetricValues = Vec<(&'static str, TrackEvalValue)>;
+
+/// HOTA's fields, in TrackEval's detailed order (the scalars, then the arrays).
+fn hota_values(r: &HotaResult) -> MetricValues {
     let s = r.finalize();
-    let mut out = Vec::with_capacity(3 + 12 * 20);
+    let mut out = Vec::with_capacity(15);
     if r.early_return {
-        out.push(("HOTA(0)".into(), PyValue::Int(0)));
-        out.push(("LocA(0)".into(), PyValue::Float(1.0)));
-        out.push(("HOTALocA(0)".into(), PyValue::Int(0)));
+        out.push(("HOTA(0)", TrackEvalValue::Int(0)));
+        out.push(("LocA(0)", TrackEvalValue::Float(1.0)));
+        out.push(("HOTALocA(0)", TrackEvalValue::Int(0)));
     } else {
-        out.push(("HOTA(0)".into(), PyValue::Float(s.hota_0())));
-        out.push(("LocA(0)".into(), PyValue::Float(s.loc_a_0())));
-        out.push(("HOTALocA(0)".into(), PyValue::Float(s.hota_loc_a_0())));
+        out.push(("HOTA(0)", TrackEvalValue::Float(s.hota_0())));
+        out.push(("LocA(0)", TrackEvalValue::Float(s.loc_a_0())));
+        out.push(("HOTALocA(0)", TrackEvalValue::Float(s.hota_loc_a_0())));
     }
     let arrays: [(&str, &PerAlpha); 12] = [
         ("HOTA", &s.hota),
@@ -89,17 +113,12 @@ fn hota_detailed(r: &HotaResult) -> Vec<(String, PyValue)> {
         ("HOTA_FN", &r.false_negatives),
         ("HOTA_FP", &r.false_positives),
     ];
-    for (name, values) in arrays {
-        for (label, &value) in hota::alpha_labels().iter().zip(values) {
-            out.push((format!("{name}___{label}"), PyValue::Float(value)));
-        }
-        out.push((format!("{name}___AUC"), PyValue::Float(hota::mean(values))));
-    }
+    out.extend(arrays.into_iter().map(|(name, values)| (name, TrackEvalValue::Alphas(*values))));
     out
 }
 
 /// The detailed-CSV columns of CLEAR.
-fn clear_detailed(c: &ClearCounts) -> Vec<(String, PyValue)> {
+fn clear_values(c: &ClearCounts) -> MetricValues {
     let s = c.finalize();
     let early = c.python.early_return;
     let ratio = |x: f64| {
@@ -131,10 +150,10 @@ fn clear_detailed(c: &ClearCounts) -> Vec<(String, PyValue)> {
         ("Frag", frag),
         ("CLR_Frames", int(c.frames)),
     ];
-    fields.into_iter().map(|(name, value)| (name.to_string(), value)).collect()
+    fields.into_iter().map(|(name, value)| (name, value.into())).collect()
 }
 
-fn identity_detailed(c: &IdentityCounts) -> Vec<(String, PyValue)> {
+fn identity_values(c: &IdentityCounts) -> MetricValues {
     let s = c.finalize();
     let ratio = |x: f64| {
         if c.early_return { PyValue::Int(0) } else { PyValue::Float(x) }
@@ -148,27 +167,47 @@ fn identity_detailed(c: &IdentityCounts) -> Vec<(String, PyValue)> {
         ("IDFP", int(c.false_positives)),
     ]
     .into_iter()
-    .map(|(name, value)| (name.to_string(), value))
+    .map(|(name, value)| (name, value.into()))
     .collect()
 }
 
-/// Every detailed-CSV column of `metrics` (HOTA, CLEAR, Identity, Count), with its value.
-fn detailed_fields(metrics: &Metrics) -> Vec<(String, PyValue)> {
-    let mut out = Vec::new();
+/// TrackEval's results of `metrics` (one sequence or COMBINED) per metric computed, in
+/// TrackEval's order: `("HOTA" | "CLEAR" | "Identity" | "Count", fields)`, each metric's
+/// fields in its detailed-CSV order, HOTA's per-alpha fields as whole arrays.
+pub fn results(metrics: &Metrics) -> Vec<(&'static str, MetricValues)> {
+    let mut out = Vec::with_capacity(4);
     if let Some(h) = &metrics.hota {
-        out.extend(hota_detailed(h));
+        out.push(("HOTA", hota_values(h)));
     }
     if let Some(c) = &metrics.clear {
-        out.extend(clear_detailed(c));
+        out.push(("CLEAR", clear_values(c)));
     }
     if let Some(i) = &metrics.identity {
-        out.extend(identity_detailed(i));
+        out.push(("Identity", identity_values(i)));
     }
     let c = &metrics.count;
-    for (name, value) in
-        [("Dets", c.tracker_dets), ("GT_Dets", c.gt_dets), ("IDs", c.tracker_ids), ("GT_IDs", c.gt_ids)]
-    {
-        out.push((name.to_string(), int(value)));
+    let counts = [("Dets", c.tracker_dets), ("GT_Dets", c.gt_dets), ("IDs", c.tracker_ids), ("GT_IDs", c.gt_ids)];
+    out.push(("Count", counts.into_iter().map(|(name, value)| (name, int(value).into())).collect()));
+    out
+}
+
+/// Every detailed-CSV column of `metrics` (HOTA, CLEAR, Identity, Count), with its value:
+/// [`results`] with each array as one column per alpha and its mean (`___AUC`).
+fn detailed_fields(metrics: &Metrics) -> Vec<(String, PyValue)> {
+    let mut out = Vec::new();
+    for (_, values) in results(metrics) {
+        for (name, value) in values {
+            match value {
+                TrackEvalValue::Int(i) => out.push((name.to_string(), PyValue::Int(i))),
+                TrackEvalValue::Float(x) => out.push((name.to_string(), PyValue::Float(x))),
+                TrackEvalValue::Alphas(values) => {
+                    for (label, &value) in hota::alpha_labels().iter().zip(&values) {
+                        out.push((format!("{name}___{label}"), PyValue::Float(value)));
+                    }
+                    out.push((format!("{name}___AUC"), PyValue::Float(hota::mean(&values))));
+                }
+            }
+        }
     }
     out
 }

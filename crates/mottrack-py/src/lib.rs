@@ -10,6 +10,7 @@
 
 mod errors;
 mod evaluate;
+mod inputs;
 mod tracker;
 
 use errors::{ArgumentError, ConfigError, InputError, MottrackError, TrackingError};

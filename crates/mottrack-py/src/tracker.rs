@@ -73,7 +73,7 @@ fn load_config(name_or_path: &Bound<'_, PyAny>) -> PyResult<VariantConfig> {
 
 /// A float64 view of `value`: the array itself when it is a float64 array, else
 /// `numpy.asarray(value, dtype="float64")`.
-fn float64<'py, A>(value: &Bound<'py, PyAny>, what: &str) -> PyResult<A>
+pub(crate) fn float64<'py, A>(value: &Bound<'py, PyAny>, what: &str) -> PyResult<A>
 where
     A: for<'a> FromPyObject<'a, 'py>,
 {

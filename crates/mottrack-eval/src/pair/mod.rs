@@ -11,7 +11,7 @@ use crate::error::{EvalError, MatchError};
 use crate::evaluation::{MetricSet, Metrics};
 use crate::events::{self, SequenceEvents};
 use crate::ground_truth::GroundTruth;
-use crate::hota;
+use crate::hota::{self, NumpySums};
 use crate::identity;
 use crate::matching::Matcher;
 use crate::prepare::{self as preparing, prepare_into};
@@ -45,6 +45,13 @@ impl Workspace {
     /// matrix, exactly as TrackEval does (slower; the shortcuts are tested against it).
     pub fn without_shortcuts() -> Self {
         Self { matcher: Matcher::without_shortcuts(), ..Self::default() }
+    }
+
+    /// Buffers whose HOTA sums follow `sums` (default: [`NumpySums::Chunked`]).
+    pub fn with_numpy_sums(sums: NumpySums) -> Self {
+        let mut work = Self::default();
+        work.hota.sums = sums;
+        work
     }
 
     /// The matcher, for the metrics ([`crate::hota::evaluate`], [`crate::clear::evaluate`]).
