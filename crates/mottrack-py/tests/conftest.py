@@ -26,6 +26,18 @@ def require(path: Path) -> Path:
     pytest.skip(message)
 
 
+def require_module(name: str):
+    """The module `name` (e.g. the oracle trackeval), or skip (fail under
+    MOTTRACK_REQUIRE_SHARED=1) without it; scripts/test_python.sh installs the oracles."""
+    try:
+        return __import__(name)
+    except ImportError as err:
+        message = f"{name} is not installed ({err}); scripts/test_python.sh installs it"
+        if os.environ.get("MOTTRACK_REQUIRE_SHARED") == "1":
+            pytest.fail(message)
+        pytest.skip(message)
+
+
 @pytest.fixture(scope="session")
 def shared() -> Path:
     require(SHARED / "data")

@@ -132,6 +132,19 @@ class Evaluator:
                 write_detailed_results(details, cls, output_fol)
 
     def evaluate(self, dataset_list, metrics_list, show_progressbar=False):
+        """Evaluates every tracker of every dataset (see ``_evaluate``); with TIME_PROGRESS
+        (serial, DISPLAY_LESS_PROGRESS false) it ends with TrackEval's timing analysis,
+        which here has the one line of ``Evaluator.evaluate``."""
+        start = time.perf_counter()
+        result = self._evaluate(dataset_list, metrics_list)
+        config = self.config
+        if config["TIME_PROGRESS"] and not config["USE_PARALLEL"] and not config["DISPLAY_LESS_PROGRESS"]:
+            print("")
+            print("Timing analysis:")
+            print("%-70s %2.4f sec" % ("Evaluator.evaluate", time.perf_counter() - start))
+        return result
+
+    def _evaluate(self, dataset_list, metrics_list):
         """Evaluates every tracker of every dataset; returns ``(output_res, output_msg)``:
         ``output_res[dataset][tracker][seq or "COMBINED_SEQ"]["pedestrian"][metric][field]``
         (HOTA's per-alpha fields as numpy arrays over the 19 alphas) and
