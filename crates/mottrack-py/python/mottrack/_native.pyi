@@ -1,7 +1,7 @@
 """Type stubs of the native module (crates/mottrack-py/src)."""
 
 import os
-from typing import Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -25,14 +25,22 @@ class Report:
     @property
     def benchmark(self) -> str: ...
     def to_dict(self) -> Dict[str, Dict[str, Dict[str, Value]]]: ...
+    def to_pandas(self) -> Any: ...
+    def trackeval_results(self) -> Dict[str, Dict[str, Dict[str, Dict[str, Any]]]]: ...
+    def write_trackeval(self, folder: Path) -> None: ...
+
+Arrays = Mapping[str, npt.ArrayLike]
 
 def evaluate(
-    gt: Path,
-    results: Path,
+    gt: Union[Path, Arrays],
+    results: Union[Path, Mapping[str, Arrays]],
     *,
+    lengths: Optional[Mapping[str, int]] = None,
     benchmark: Optional[str] = None,
     sequences: Union[str, Sequence[str], None] = None,
+    metrics: Optional[Sequence[str]] = None,
     threads: Optional[int] = None,
+    numpy_sums: Optional[str] = None,
 ) -> Report: ...
 def built_in_trackers() -> List[str]: ...
 
