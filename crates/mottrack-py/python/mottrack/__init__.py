@@ -1,5 +1,6 @@
-"""mottrack from Python: TrackEval-exact MOTChallenge evaluation (:func:`evaluate`) and the
-mottrack trackers fed frame by frame (:class:`Tracker`). See docs/python.md.
+"""mottrack from Python: TrackEval-exact MOTChallenge evaluation (:func:`evaluate`, and the
+TrackEval drop-in :mod:`mottrack.compat.trackeval`) and the mottrack trackers, frame by
+frame (:class:`Tracker`) or over whole sequences (:func:`track`). See docs/python.md.
 """
 
 from ._native import (
@@ -14,6 +15,7 @@ from ._native import (
     built_in_trackers,
     evaluate,
 )
+from ._track import track
 
 __all__ = [
     "ArgumentError",
@@ -26,4 +28,5 @@ __all__ = [
     "__version__",
     "built_in_trackers",
     "evaluate",
+    "track",
 ]
