@@ -40,10 +40,10 @@ setup() {
     local pip=("$venv/bin/python" -m pip --disable-pip-version-check --quiet)
     case "$numpy_spec" in
         numpy\<2*)
-            "${pip[@]}" install pytest "$numpy_spec" "scipy>=1.11,<1.14" "pandas<2.3" "maturin>=1.9,<2.0"
+            "${pip[@]}" install pytest "$numpy_spec" "scipy>=1.11,<1.14" "pandas<2.3" "maturin>=1.9,<2.0" "optuna>=4,<5"
             "${pip[@]}" install --no-deps trackeval==1.3.0 ;;
         *)
-            "${pip[@]}" install pytest "$numpy_spec" scipy pandas "maturin>=1.9,<2.0" trackeval==1.3.0 ;;
+            "${pip[@]}" install pytest "$numpy_spec" scipy pandas "maturin>=1.9,<2.0" "optuna>=4,<5" trackeval==1.3.0 ;;
     esac
     # The package itself; pip builds it in place (the workspace around the crate is needed).
     # The venv first on PATH: maturin's build hook runs the `maturin` executable.

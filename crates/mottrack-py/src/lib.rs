@@ -11,6 +11,7 @@
 mod errors;
 mod evaluate;
 mod inputs;
+mod objective;
 mod tracker;
 
 use errors::{ArgumentError, ConfigError, InputError, MottrackError, TrackingError};
@@ -28,6 +29,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<evaluate::Report>()?;
     m.add_class::<tracker::Tracker>()?;
     m.add_function(wrap_pyfunction!(evaluate::evaluate, m)?)?;
+    m.add_class::<objective::Objective>()?;
     m.add_function(wrap_pyfunction!(tracker::built_in_trackers, m)?)?;
+    m.add_function(wrap_pyfunction!(objective::space_params, m)?)?;
     Ok(())
 }

@@ -24,7 +24,7 @@ pub fn built_in_trackers() -> Vec<&'static str> {
 
 /// A Python value as the TOML value `--set KEY=VALUE` would give, and its text for the
 /// variant name.
-fn toml_value(key: &str, value: &Bound<'_, PyAny>) -> PyResult<(toml::Value, String)> {
+pub(crate) fn toml_value(key: &str, value: &Bound<'_, PyAny>) -> PyResult<(toml::Value, String)> {
     let value = if value.is_none() {
         toml::Value::String("off".to_string())
     } else if let Ok(b) = value.cast::<PyBool>() {
@@ -48,8 +48,31 @@ fn toml_value(key: &str, value: &Bound<'_, PyAny>) -> PyResult<(toml::Value, Str
     Ok((value, raw))
 }
 
+/// `variant` with the `{dotted key: value}` changes of `set`, as `mottrack run --set`.
+pub(crate) fn apply_set(variant: &VariantConfig, set: &Bound<'_, PyDict>) -> PyResult<VariantConfig> {
+    let mut assignments = Vec::new();
+    for (key, value) in set.iter() {
+        let key: String = key
+            .extract()
+            .map_err(|_| ConfigError::new_err("set: keys must be dotted config keys (str)".to_string()))?;
+        if key.is_empty() || key.split('.').any(str::is_empty) {
+            return Err(ConfigError::new_err(format!(
+                "set: {key:?} is not a dotted config key, e.g. \"stages.memory.max_age\""
+            )));
+        }
+        let (value, raw) = toml_value(&key, &value)?;
+        assignments.push(Assignment {
+            text: format!("{key}={raw}"),
+            key: key.split('.').map(str::to_string).collect(),
+            raw,
+            value,
+        });
+    }
+    variants::apply(variant, &assignments).map_err(|e| ConfigError::new_err(e.to_string()))
+}
+
 /// The config `name_or_path` names: a built-in tracker, else a config file.
-fn load_config(name_or_path: &Bound<'_, PyAny>) -> PyResult<VariantConfig> {
+pub(crate) fn load_config(name_or_path: &Bound<'_, PyAny>) -> PyResult<VariantConfig> {
     let path: PathBuf = name_or_path.extract().map_err(|_| {
         ArgumentError::new_err(format!(
             "expected a built-in tracker name or a config file path, found {}",
@@ -268,25 +291,7 @@ impl Tracker {
     ) -> PyResult<Self> {
         let mut variant = load_config(name_or_config_path)?;
         if let Some(set) = set {
-            let mut assignments = Vec::new();
-            for (key, value) in set.iter() {
-                let key: String = key
-                    .extract()
-                    .map_err(|_| ConfigError::new_err("set: keys must be dotted config keys (str)".to_string()))?;
-                if key.is_empty() || key.split('.').any(str::is_empty) {
-                    return Err(ConfigError::new_err(format!(
-                        "set: {key:?} is not a dotted config key, e.g. \"stages.memory.max_age\""
-                    )));
-                }
-                let (value, raw) = toml_value(&key, &value)?;
-                assignments.push(Assignment {
-                    text: format!("{key}={raw}"),
-                    key: key.split('.').map(str::to_string).collect(),
-                    raw,
-                    value,
-                });
-            }
-            variant = variants::apply(&variant, &assignments).map_err(|e| ConfigError::new_err(e.to_string()))?;
+            variant = apply_set(&variant, set)?;
         }
         if let Some(rate) = frame_rate
             && !(rate.is_finite() && rate > 0.0)

@@ -1,6 +1,6 @@
 """Optuna glue: :func:`suggest` maps a ``mottrack tune`` search space (``configs/tune/*.toml``)
-onto an Optuna trial, so that ``mottrack.Objective`` can be optimised by any Optuna sampler
-and storage (see examples/optuna_journal.py)."""
+onto an Optuna trial, so that :class:`mottrack.Objective` can be optimised by any Optuna
+sampler and storage (see examples/optuna_journal.py)."""
 
 from ._native import space_params
 
