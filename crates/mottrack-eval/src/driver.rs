@@ -33,8 +33,6 @@ pub struct EvalConfig {
     /// Trackers (subfolders of `results`) to evaluate; empty = every one found.
     pub trackers: Vec<String>,
     pub metrics: MetricSet,
-    /// The numpy whose summation order HOTA's long sums follow (TrackEval's last bits).
-    pub numpy_sums: NumpySums,
     /// Where progress is reported (pairs evaluated).
     pub progress: ProgressHook,
 }
@@ -50,7 +48,6 @@ impl EvalConfig {
             sequences: Vec::new(),
             trackers: Vec::new(),
             metrics: MetricSet::ALL,
-            numpy_sums: NumpySums::default(),
             progress: ProgressHook::default(),
         }
     }
@@ -108,12 +105,7 @@ impl Inputs {
 /// read when its first tracker file is evaluated and released after its last), and the
 /// buffers recycled between files are trimmed after a long sequence.
 pub fn evaluate(config: &EvalConfig) -> Result<Evaluation, EvalError> {
-    let mut evaluation = evaluate_partial(config)?;
-    if evaluation.failures.is_empty() {
-        Ok(evaluation)
-    } else {
-        Err(PairFailure::error(std::mem::take(&mut evaluation.failures)))
-    }
+    evaluate_with(config, NumpySums::default())
 }
 
 /// [`evaluate`], except that a (tracker, sequence) pair that cannot be evaluated (too
@@ -121,8 +113,23 @@ pub fn evaluate(config: &EvalConfig) -> Result<Evaluation, EvalError> {
 /// [`Evaluation::failures`] and in its tracker's [`TrackerResult::failed`], and every
 /// other pair is evaluated. Missing or invalid files still fail the whole evaluation.
 pub fn evaluate_partial(config: &EvalConfig) -> Result<Evaluation, EvalError> {
+    evaluate_partial_with(config, NumpySums::default())
+}
+
+/// [`evaluate`] with HOTA's long sums in the order of `sums`' numpy (TrackEval's last bits
+/// on that numpy); [`evaluate`] is `NumpySums::Chunked`, the official kit's.
+pub fn evaluate_with(config: &EvalConfig, sums: NumpySums) -> Result<Evaluation, EvalError> {
+    let mut evaluation = evaluate_partial_with(config, sums)?;
+    if evaluation.failures.is_empty() {
+        Ok(evaluation)
+    } else {
+        Err(PairFailure::error(std::mem::take(&mut evaluation.failures)))
+    }
+}
+
+fn evaluate_partial_with(config: &EvalConfig, sums: NumpySums) -> Result<Evaluation, EvalError> {
     let inputs = Inputs::find(config)?;
-    let run = run(&inputs, config, &config.metrics)?;
+    let run = run(&inputs, config, &config.metrics, sums)?;
     Ok(evaluation(&inputs, config.metrics, run.trackers, run.failures))
 }
 
@@ -130,7 +137,7 @@ pub fn evaluate_partial(config: &EvalConfig) -> Result<Evaluation, EvalError> {
 /// ignored: events need CLEAR only), on the caller's rayon pool. Fails like [`evaluate`].
 pub fn explain(config: &EvalConfig) -> Result<Explanation, EvalError> {
     let inputs = Inputs::find(config)?;
-    let run = run(&inputs, config, &Events)?.complete()?;
+    let run = run(&inputs, config, &Events, NumpySums::default())?.complete()?;
     Ok(explanation(&inputs, run))
 }
 
@@ -139,7 +146,7 @@ pub fn explain(config: &EvalConfig) -> Result<Explanation, EvalError> {
 /// [`evaluate`].
 pub fn evaluate_and_explain(config: &EvalConfig) -> Result<(Evaluation, Explanation), EvalError> {
     let inputs = Inputs::find(config)?;
-    let run = run(&inputs, config, &MetricsAndEvents(config.metrics))?.complete()?;
+    let run = run(&inputs, config, &MetricsAndEvents(config.metrics), NumpySums::default())?.complete()?;
     let (metrics, events): (Vec<TrackerRun<Metrics>>, Vec<TrackerRun<_>>) = run
         .into_iter()
         .map(|tracker| {
@@ -229,12 +236,17 @@ impl<V> Run<V> {
 type SequenceOutcome<V> = Result<Vec<Result<V, EvalError>>, EvalError>;
 
 /// Computes `output` for every (tracker, sequence) pair of `inputs`.
-fn run<O: Output>(inputs: &Inputs, config: &EvalConfig, output: &O) -> Result<Run<O::Value>, EvalError> {
+fn run<O: Output>(
+    inputs: &Inputs,
+    config: &EvalConfig,
+    output: &O,
+    sums: NumpySums,
+) -> Result<Run<O::Value>, EvalError> {
     let Inputs { sequences, trackers, benchmark, .. } = inputs;
     let benchmark = *benchmark;
     let bar = &config.progress;
     bar.start((trackers.len() * sequences.len()) as u64, "sequences");
-    let pool = Pool(std::sync::Mutex::default(), config.numpy_sums);
+    let pool = Pool(std::sync::Mutex::default(), sums);
     // Sequence by sequence (in parallel), its trackers in parallel: a gt lives only while
     // its sequence is evaluated.
     let per_sequence: Vec<SequenceOutcome<O::Value>> = sequences

@@ -42,7 +42,7 @@ pub mod report;
 mod sequence;
 pub mod trackeval_files;
 
-pub use driver::{EvalConfig, Inputs, evaluate, evaluate_and_explain, evaluate_partial, explain};
+pub use driver::{EvalConfig, Inputs, evaluate, evaluate_and_explain, evaluate_partial, evaluate_with, explain};
 pub use error::{EvalError, MatchError};
 pub use evaluation::{BenchmarkSource, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult};
 pub use ground_truth::GroundTruth;

@@ -212,8 +212,7 @@ pub fn evaluate(
         config.benchmark = benchmark;
         config.sequences = sequences;
         config.metrics = metrics;
-        config.numpy_sums = sums;
-        py.detach(|| install(&|| mottrack_eval::evaluate(&config)))
+        py.detach(|| install(&|| mottrack_eval::evaluate_with(&config, sums)))
     };
     Ok(Report { evaluation: evaluation.map_err(eval_error)? })
 }

@@ -125,25 +125,27 @@ def test_compat_equals_trackeval(case):
             assert ours == (work / "trackeval" / tracker / file).read_bytes(), f"{tracker}/{file}"
 
 
-def test_compat_files_equal_the_reference_on_numpy_1(case, shared):
+REFERENCES = {
+    "mot_small-MOT15": ("mmtest", "mot_small/trackers/mot_challenge/MOT15-train/mmtest"),
+    "mot_small-MOT17": ("mmtest", "mot_small/trackers/mot_challenge/MOT17-train/mmtest"),
+    "mot17-train-tracker": ("mot17-train-tracker", "mot17-train-tracker"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(REFERENCES))
+def test_compat_files_equal_the_reference_on_numpy_1(name, shared, mottrack_bin, tmp_path):
     """TrackEval's reference files were made on numpy 1.x: the summary is the same on any
-    numpy, the detailed file byte for byte on numpy < 2.3."""
-    name, config, work, _ = case
-    references = {
-        "mot_small-MOT15": ("mmtest", "mot_small/trackers/mot_challenge/MOT15-train/mmtest"),
-        "mot_small-MOT17": ("mmtest", "mot_small/trackers/mot_challenge/MOT17-train/mmtest"),
-        "mot17-train-tracker": ("mot17-train-tracker", "mot17-train-tracker"),
-    }
-    if name not in references:
-        pytest.skip(f"no TrackEval reference files for {name}")
-    tracker, folder = references[name]
+    numpy, the detailed file byte for byte on numpy < 2.3 (on 2.3 and later some last
+    bits differ, as TrackEval's own do: the comparison with PyPI trackeval covers it)."""
+    tracker, folder = REFERENCES[name]
     reference = require(shared / "reference/trackeval" / folder)
-    ours = work / "mottrack" / tracker
-    if not ours.exists():
-        run(compat, config, work / "mottrack")
+    run(compat, case_config(name, shared, mottrack_bin, tmp_path), tmp_path / "mottrack")
+    ours = tmp_path / "mottrack" / tracker
     assert (ours / "pedestrian_summary.txt").read_bytes() == (reference / "pedestrian_summary.txt").read_bytes()
-    if numpy_sums() == "1":
-        assert (ours / "pedestrian_detailed.csv").read_bytes() == (reference / "pedestrian_detailed.csv").read_bytes()
+    same = (ours / "pedestrian_detailed.csv").read_bytes() == (reference / "pedestrian_detailed.csv").read_bytes()
+    # mot_small's sums are all shorter than numpy 1.x's 8192-element chunks.
+    expected = numpy_sums() == "1" or name.startswith("mot_small")
+    assert same == expected, "the numpy version decides"
 
 
 def test_evaluate_dict_equals_trackeval(case):
