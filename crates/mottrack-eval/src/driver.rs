@@ -11,6 +11,7 @@ use crate::error::EvalError;
 use crate::evaluation::{BenchmarkSource, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult};
 use crate::events::{Explanation, TrackerEvents};
 use crate::ground_truth::GroundTruth;
+use crate::hota::NumpySums;
 use crate::layout::{self, SequenceInput, TrackerInput};
 use crate::pair::{Events, MetricsAndEvents, Output, Workspace, evaluate_file, size_file_buffer};
 use mottrack_core::progress::ProgressHook;
@@ -104,12 +105,7 @@ impl Inputs {
 /// read when its first tracker file is evaluated and released after its last), and the
 /// buffers recycled between files are trimmed after a long sequence.
 pub fn evaluate(config: &EvalConfig) -> Result<Evaluation, EvalError> {
-    let mut evaluation = evaluate_partial(config)?;
-    if evaluation.failures.is_empty() {
-        Ok(evaluation)
-    } else {
-        Err(PairFailure::error(std::mem::take(&mut evaluation.failures)))
-    }
+    evaluate_with(config, NumpySums::default())
 }
 
 /// [`evaluate`], except that a (tracker, sequence) pair that cannot be evaluated (too
@@ -117,8 +113,23 @@ pub fn evaluate(config: &EvalConfig) -> Result<Evaluation, EvalError> {
 /// [`Evaluation::failures`] and in its tracker's [`TrackerResult::failed`], and every
 /// other pair is evaluated. Missing or invalid files still fail the whole evaluation.
 pub fn evaluate_partial(config: &EvalConfig) -> Result<Evaluation, EvalError> {
+    evaluate_partial_with(config, NumpySums::default())
+}
+
+/// [`evaluate`] with HOTA's long sums in the order of `sums`' numpy (TrackEval's last bits
+/// on that numpy); [`evaluate`] is `NumpySums::Chunked`, the official kit's.
+pub fn evaluate_with(config: &EvalConfig, sums: NumpySums) -> Result<Evaluation, EvalError> {
+    let mut evaluation = evaluate_partial_with(config, sums)?;
+    if evaluation.failures.is_empty() {
+        Ok(evaluation)
+    } else {
+        Err(PairFailure::error(std::mem::take(&mut evaluation.failures)))
+    }
+}
+
+fn evaluate_partial_with(config: &EvalConfig, sums: NumpySums) -> Result<Evaluation, EvalError> {
     let inputs = Inputs::find(config)?;
-    let run = run(&inputs, config, &config.metrics)?;
+    let run = run(&inputs, config, &config.metrics, sums)?;
     Ok(evaluation(&inputs, config.metrics, run.trackers, run.failures))
 }
 
@@ -126,7 +137,7 @@ pub fn evaluate_partial(config: &EvalConfig) -> Result<Evaluation, EvalError> {
 /// ignored: events need CLEAR only), on the caller's rayon pool. Fails like [`evaluate`].
 pub fn explain(config: &EvalConfig) -> Result<Explanation, EvalError> {
     let inputs = Inputs::find(config)?;
-    let run = run(&inputs, config, &Events)?.complete()?;
+    let run = run(&inputs, config, &Events, NumpySums::default())?.complete()?;
     Ok(explanation(&inputs, run))
 }
 
@@ -135,7 +146,7 @@ pub fn explain(config: &EvalConfig) -> Result<Explanation, EvalError> {
 /// [`evaluate`].
 pub fn evaluate_and_explain(config: &EvalConfig) -> Result<(Evaluation, Explanation), EvalError> {
     let inputs = Inputs::find(config)?;
-    let run = run(&inputs, config, &MetricsAndEvents(config.metrics))?.complete()?;
+    let run = run(&inputs, config, &MetricsAndEvents(config.metrics), NumpySums::default())?.complete()?;
     let (metrics, events): (Vec<TrackerRun<Metrics>>, Vec<TrackerRun<_>>) = run
         .into_iter()
         .map(|tracker| {
@@ -187,13 +198,12 @@ fn explanation(inputs: &Inputs, trackers: Vec<TrackerRun<crate::events::Sequence
 
 /// Workspaces shared by the jobs of one evaluation: each job takes one and gives it back,
 /// so that buffers are recycled from one file to the next whatever rayon's splitting.
-#[derive(Default)]
-struct Pool(std::sync::Mutex<Vec<Workspace>>);
+struct Pool(std::sync::Mutex<Vec<Workspace>>, NumpySums);
 
 impl Pool {
     fn with<T>(&self, f: impl FnOnce(&mut Workspace) -> T) -> T {
         let taken = self.0.lock().map(|mut free| free.pop()).unwrap_or(None);
-        let mut work = taken.unwrap_or_default();
+        let mut work = taken.unwrap_or_else(|| Workspace::with_numpy_sums(self.1));
         let result = f(&mut work);
         if let Ok(mut free) = self.0.lock() {
             free.push(work);
@@ -226,12 +236,17 @@ impl<V> Run<V> {
 type SequenceOutcome<V> = Result<Vec<Result<V, EvalError>>, EvalError>;
 
 /// Computes `output` for every (tracker, sequence) pair of `inputs`.
-fn run<O: Output>(inputs: &Inputs, config: &EvalConfig, output: &O) -> Result<Run<O::Value>, EvalError> {
+fn run<O: Output>(
+    inputs: &Inputs,
+    config: &EvalConfig,
+    output: &O,
+    sums: NumpySums,
+) -> Result<Run<O::Value>, EvalError> {
     let Inputs { sequences, trackers, benchmark, .. } = inputs;
     let benchmark = *benchmark;
     let bar = &config.progress;
     bar.start((trackers.len() * sequences.len()) as u64, "sequences");
-    let pool = Pool::default();
+    let pool = Pool(std::sync::Mutex::default(), sums);
     // Sequence by sequence (in parallel), its trackers in parallel: a gt lives only while
     // its sequence is evaluated.
     let per_sequence: Vec<SequenceOutcome<O::Value>> = sequences

@@ -1,5 +1,6 @@
-"""mottrack from Python: TrackEval-exact MOTChallenge evaluation (:func:`evaluate`) and the
-mottrack trackers fed frame by frame (:class:`Tracker`). See docs/python.md.
+"""mottrack from Python: TrackEval-exact MOTChallenge evaluation (:func:`evaluate`, and the
+TrackEval drop-in :mod:`mottrack.compat.trackeval`) and the mottrack trackers, frame by
+frame (:class:`Tracker`) or over whole sequences (:func:`track`). See docs/python.md.
 """
 
 from ._native import (
@@ -7,6 +8,7 @@ from ._native import (
     ConfigError,
     InputError,
     MottrackError,
+    Objective,
     Report,
     Tracker,
     TrackingError,
@@ -14,16 +16,19 @@ from ._native import (
     built_in_trackers,
     evaluate,
 )
+from ._track import track
 
 __all__ = [
     "ArgumentError",
     "ConfigError",
     "InputError",
     "MottrackError",
+    "Objective",
     "Report",
     "Tracker",
     "TrackingError",
     "__version__",
     "built_in_trackers",
     "evaluate",
+    "track",
 ]

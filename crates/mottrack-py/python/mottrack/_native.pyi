@@ -1,7 +1,7 @@
 """Type stubs of the native module (crates/mottrack-py/src)."""
 
 import os
-from typing import Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -25,14 +25,22 @@ class Report:
     @property
     def benchmark(self) -> str: ...
     def to_dict(self) -> Dict[str, Dict[str, Dict[str, Value]]]: ...
+    def to_pandas(self) -> Any: ...  # pandas.DataFrame
+    def trackeval_results(self) -> Dict[str, Dict[str, Dict[str, Dict[str, Any]]]]: ...
+    def write_trackeval(self, folder: Path) -> None: ...
+
+Arrays = Mapping[str, npt.ArrayLike]
 
 def evaluate(
-    gt: Path,
-    results: Path,
+    gt: Union[Path, Arrays],
+    results: Union[Path, Mapping[str, Arrays]],
     *,
+    lengths: Optional[Mapping[str, int]] = None,
     benchmark: Optional[str] = None,
     sequences: Union[str, Sequence[str], None] = None,
+    metrics: Optional[Sequence[str]] = None,
     threads: Optional[int] = None,
+    numpy_sums: Optional[str] = None,
 ) -> Report: ...
 def built_in_trackers() -> List[str]: ...
 
@@ -59,3 +67,27 @@ class Tracker:
         features: Optional[npt.ArrayLike] = None,
     ) -> npt.NDArray[np.float64]: ...
     def finish(self) -> str: ...
+
+class Objective:
+    def __init__(
+        self,
+        base: Path,
+        mot_dir: Path,
+        detections: Path,
+        *,
+        sequences: Union[str, Sequence[str], None] = None,
+        objective: str = "HOTA",
+        val_sequences: Union[str, Sequence[str], None] = None,
+        feature_dim: int = 128,
+    ) -> None: ...
+    def __call__(self, params: Mapping[str, Union[bool, int, float, str, None]]) -> float: ...
+    def report(self, params: Mapping[str, Any], split: str = "tune") -> Dict[str, Dict[str, Value]]: ...
+    def config_text(self, params: Mapping[str, Any]) -> str: ...
+    @property
+    def direction(self) -> str: ...
+    @property
+    def sequences(self) -> List[str]: ...
+    @property
+    def val_sequences(self) -> List[str]: ...
+
+def space_params(path: Path) -> List[tuple]: ...
