@@ -64,7 +64,10 @@ for numpy in ${MOTTRACK_NUMPY:-2 1}; do
     setup "$venv" "$spec"
     echo "test_python.sh: pytest with $("$venv/bin/python" -c 'import numpy; print("numpy", numpy.__version__)')" >&2
     result=0
-    "$venv/bin/python" -m pytest -q -p no:cacheprovider "$repo/crates/mottrack-py/tests" "$@" || result=$?
+    # The Slurm test runs once, beside numpy 2 (it exercises the CLI, not numpy).
+    once=()
+    [ "$numpy" = 1 ] && once=(--deselect "$repo/crates/mottrack-py/tests/test_slurm.py::test_tune_array_under_real_slurm")
+    "$venv/bin/python" -m pytest -q -p no:cacheprovider "$repo/crates/mottrack-py/tests" "${once[@]}" "$@" || result=$?
     if [ "$result" -eq 5 ]; then
         echo "test_python.sh: pytest collected no tests" >&2
         result=1

@@ -1,20 +1,17 @@
 """scripts/slurm/tune-array.sh under a real single-node Slurm (slurmctld + slurmd on
 localhost, started by scripts/slurm/test-local.sh): the array's merged best equals the
-unsharded run's. Runs once, in the numpy 2 venv of scripts/test_python.sh."""
+unsharded run's. scripts/test_python.sh runs it once, in its numpy 2 venv (deselected beside numpy 1.26)."""
 
 import os
 import shutil
 import subprocess
 
-import numpy as np
 import pytest
 
 from conftest import REPO
 
 
 def test_tune_array_under_real_slurm(shared, mottrack_bin):
-    if int(np.__version__.split(".")[0]) < 2:
-        pytest.skip("the Slurm test runs once, in the numpy 2 venv")
     can_install = os.geteuid() == 0 and shutil.which("apt-get")
     if not shutil.which("slurmctld") and not can_install:
         message = "Slurm (slurm-wlm, munge) is not installed and cannot be installed here (needs root and apt-get)"
