@@ -254,5 +254,7 @@ def test_the_comparisons_covered_everything():
     """Runs last (file order): every case compared something."""
     print(f"\ncompat.trackeval vs TrackEval: {COMPARED}")
     if COMPARED["sequences"] == 0:
+        if os.environ.get("MOTTRACK_REQUIRE_SHARED") == "1":
+            pytest.fail("no comparison case ran")
         pytest.skip("no case ran")
     assert COMPARED["alphas"] > 0 and COMPARED["fields"] > COMPARED["alphas"] / 19
