@@ -55,7 +55,10 @@ fn when_only_appearance_variants_are_chosen_and_there_are_no_features_the_run_ex
     assert_eq!(stderr.lines().filter(|l| l.starts_with("skipped baseline, dice on MOT16-02")).count(), 1, "{stderr}");
     let errors: Vec<&str> = stderr.lines().filter(|l| l.starts_with("error:")).collect();
     assert_eq!(errors.len(), 1, "{stderr}");
-    assert!(errors[0].starts_with("error: nothing to run: every chosen variant needs appearance features"), "{stderr}");
+    assert!(
+        errors[0].starts_with("error: nothing to run: every chosen variant needs appearance features or camera motion"),
+        "{stderr}"
+    );
     assert!(!data.path("results").exists(), "a run that did nothing leaves no folder");
 }
 

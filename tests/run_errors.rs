@@ -306,6 +306,7 @@ fn run_after_the_check(fixture: &Fixture, change: impl FnOnce(&Path)) -> Result<
         sequences,
         configs: mottrack_track::variants::built_in(&["baseline".to_string()]).unwrap(),
         features: FeatureSource::Folder(fixture.path("dets")),
+        camera_motion: mottrack_run::CameraMotionFiles::Folder(fixture.path("cmc")),
         out_dir: fixture.path("out"),
         feature_dim: D,
         skip_missing: false,

@@ -1,7 +1,8 @@
 //! The input options of every subcommand that reads results against ground truth (`eval`,
 //! `explain`, `compare`, `plot`, `report`): [`InputArgs`], how they find the split folder in
 //! the data root ([`split_dir`]), and the output rule they share ([`emit`]: an output that is
-//! one of the inputs is refused).
+//! one of the inputs is refused); and [`CameraMotionArgs`], the `--cmc` option of the
+//! subcommands that track (`run`, `tune`), resolved here once.
 
 use crate::cli::Common;
 use anyhow::{Result, bail};
@@ -86,6 +87,30 @@ impl InputArgs {
             progress: Default::default(),
         };
         Ok(Input { config, threads: self.threads })
+    }
+}
+
+/// Where the camera-motion files are: the `--cmc` option of `run` and `tune`, with one
+/// meaning everywhere.
+#[derive(Debug, Clone, Args)]
+pub struct CameraMotionArgs {
+    /// Override: the folder of camera-motion files GMC-<VIDEO>.txt
+    ///
+    /// The folder of precomputed camera-motion files (BoT-SORT's GMC-<VIDEO>.txt, VIDEO =
+    /// the sequence name without -DPM/-FRCNN/-SDP), instead of the data root's cmc/. Used by
+    /// configs with motion.cmc = "file" (botsort, botsort-reid); a sequence without its file
+    /// skips them with one line.
+    #[arg(long = "cmc", value_name = "DIR")]
+    pub cmc: Option<PathBuf>,
+}
+
+impl CameraMotionArgs {
+    /// The camera-motion files these arguments give, for the data root of `common`.
+    pub fn resolve(&self, common: &Common) -> mottrack_run::CameraMotionFiles {
+        match &self.cmc {
+            Some(dir) => mottrack_run::CameraMotionFiles::Folder(dir.clone()),
+            None => mottrack_run::CameraMotionFiles::DataRoot(DataRoot::new(&common.data)),
+        }
     }
 }
 

@@ -74,6 +74,8 @@ pub struct RunArgs {
     /// fall back to det/det.txt.
     #[arg(long, value_name = "DIR")]
     pub detections: Option<PathBuf>,
+    #[command(flatten)]
+    pub camera_motion: crate::cli::input::CameraMotionArgs,
     /// Built-in variant to run (repeatable; `all`)
     ///
     /// Repeatable or comma-separated; `all` for every one; see `mottrack config list`:
@@ -299,6 +301,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         sequences,
         configs,
         features,
+        camera_motion: args.camera_motion.resolve(common),
         out_dir: args.out.clone(),
         feature_dim: args.feature_dim,
         skip_missing: args.skip_missing,

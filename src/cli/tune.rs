@@ -75,6 +75,8 @@ pub struct TuneArgs {
     /// <data>/synth/detections.
     #[arg(long, value_name = "DIR")]
     pub detections: Option<PathBuf>,
+    #[command(flatten)]
+    pub camera_motion: crate::cli::input::CameraMotionArgs,
     /// Feature dimension D (0 to 65536)
     ///
     /// Dimension D of the appearance features in the .npy files.
@@ -267,10 +269,21 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
     let space = Space::read(&space_path)?;
     let pool = thread_pool(args.threads)?;
     let (mot_dir, detections) = folders(&args, common)?;
-    pool.install(|| run_tune(&args, &space, &mot_dir, &detections, common.quiet))
+    let camera_dir = match args.camera_motion.resolve(common) {
+        mottrack_run::CameraMotionFiles::Folder(dir) => dir,
+        mottrack_run::CameraMotionFiles::DataRoot(root) => root.dir.join(mottrack_data::mot::cmc::CMC_FOLDER),
+    };
+    pool.install(|| run_tune(&args, &space, &mot_dir, &detections, &camera_dir, common.quiet))
 }
 
-fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, quiet: bool) -> Result<ExitCode> {
+fn run_tune(
+    args: &TuneArgs,
+    space: &Space,
+    mot_dir: &Path,
+    detections: &Path,
+    camera_dir: &Path,
+    quiet: bool,
+) -> Result<ExitCode> {
     if let Some(name) = args.sequences.iter().find(|s| args.val_sequences.contains(s)) {
         bail!("{name} is given as both --seq and --val-seq");
     }
@@ -286,12 +299,14 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
         }
     }
     // What the base tracker reads of the features (tuned keys change numbers, not stages).
-    let features = VariantConfig::from_toml(&space.base_text, &space.base)?.features();
-    let tuning = data::load(mot_dir, detections, &names, args.feature_dim, features)?;
+    let base = VariantConfig::from_toml(&space.base_text, &space.base)?;
+    let features = base.features();
+    let camera = (base.config.motion.cmc() == mottrack_track::config::CameraMotionSource::File).then_some(camera_dir);
+    let tuning = data::load(mot_dir, detections, &names, args.feature_dim, features, camera)?;
     let validation = if args.val_sequences.is_empty() {
         None
     } else {
-        Some(data::load(mot_dir, detections, &args.val_sequences, args.feature_dim, features)?)
+        Some(data::load(mot_dir, detections, &args.val_sequences, args.feature_dim, features, camera)?)
     };
     let settings = Settings {
         sampler: args.sampler,

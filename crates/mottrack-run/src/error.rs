@@ -7,15 +7,26 @@ use mottrack_data::mot::catalog::{DATA_DOC_SECTION, NameError};
 use std::fmt;
 use std::path::PathBuf;
 
-/// Variants not run on a sequence because they need appearance features and no feature file
-/// was found.
+/// Variants not run on a sequence because they need appearance features (or camera motion)
+/// and no feature (camera-motion) file was found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Skip {
     pub sequence: String,
     /// The variants skipped on it.
     pub variants: Vec<String>,
-    /// The feature files looked for, preferred first.
+    /// The files looked for, preferred first.
     pub looked_for: Vec<PathBuf>,
+    /// What is missing.
+    pub missing: Missing,
+}
+
+/// The input a [`Skip`] lacks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Missing {
+    /// A feature `.npy`.
+    Features,
+    /// A camera-motion file `GMC-<VIDEO>.txt`.
+    CameraMotion,
 }
 
 impl fmt::Display for Skip {
@@ -24,10 +35,14 @@ impl fmt::Display for Skip {
         let others: Vec<String> = self.looked_for.iter().skip(1).map(|p| p.display().to_string()).collect();
         write!(
             f,
-            "skipped {} on {}: {} appearance features, and {first} does not exist",
+            "skipped {} on {}: {} {}, and {first} does not exist",
             self.variants.join(", "),
             self.sequence,
-            if self.variants.len() == 1 { "it needs" } else { "they need" }
+            if self.variants.len() == 1 { "it needs" } else { "they need" },
+            match self.missing {
+                Missing::Features => "appearance features",
+                Missing::CameraMotion => "camera motion (motion.cmc = \"file\")",
+            }
         )?;
         if !others.is_empty() {
             write!(f, " (nor {})", others.join(", "))?;
@@ -51,10 +66,11 @@ pub enum InputProblem {
 /// Why no job is left to run.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum NoJobs {
-    /// Every chosen variant needs appearance features and these sequences have no feature file.
+    /// Every chosen variant needs appearance features (or camera motion) and these
+    /// sequences have no feature (camera-motion) file.
     #[error(
-        "every chosen variant needs appearance features, and no feature file was found for {} \
-         (see the skip line above)",
+        "every chosen variant needs appearance features or camera motion, and no such file was found for {} \
+         (see the skip lines above)",
         .sequences.join(", ")
     )]
     NoFeatures {

@@ -9,11 +9,13 @@ use crate::results::{CONFIG_FILE, remove_stale_result, result_path};
 use mottrack_data::io::atomic::{AtomicFile, WriteError, write_atomic};
 use mottrack_data::io::detections::{DetectionStream, FrameSource};
 use mottrack_track::TrackerStats;
+use mottrack_track::camera::CameraMotion;
 use mottrack_track::config::VariantConfig;
 use mottrack_track::postprocess::{format_output, result_text};
-use mottrack_track::{track_frames, track_sequence};
+use mottrack_track::{track_frames_with_camera, track_sequence_with_camera};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Runs the jobs of `plan` on the current rayon pool; returns one report per job in plan
@@ -77,12 +79,13 @@ fn run_jobs<'scope>(
             }
         };
         let path = result_path(&request.out_dir, name, &sequence.name);
+        let camera = plan.camera_motion.get(&s).cloned();
         let tracked = match &**file {
             Detections::Npy(index) => index.open().map_err(|e| JobError::Track(e.into())).and_then(|source| {
                 let stream = DetectionStream::new(index, &source, variant.features());
-                track_into(stream, variant, &path, on_frame)
+                track_into(stream, variant, camera, &path, on_frame)
             }),
-            Detections::Text(file) => track_into(file, variant, &path, on_frame),
+            Detections::Text(file) => track_into(file, variant, camera, &path, on_frame),
         };
         report.seconds = start.elapsed().as_secs_f64();
         let mut commit = None;
@@ -191,12 +194,13 @@ impl<'scope> Commit<'scope> {
 fn track_into(
     source: impl FrameSource,
     variant: &VariantConfig,
+    camera: Option<Arc<CameraMotion>>,
     path: &Path,
     on_frame: impl FnMut(u32),
 ) -> Result<Written, JobError> {
     let config = &variant.config;
     if config.postprocess.interpolate_max_gap > 0 {
-        let output = track_sequence(source, config, on_frame).map_err(JobError::Track)?;
+        let output = track_sequence_with_camera(source, config, camera, on_frame).map_err(JobError::Track)?;
         let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
         let (text, rows) = result_text(&output.rows, config);
         let mut file = AtomicFile::create(path).map_err(JobError::Write)?;
@@ -206,7 +210,7 @@ fn track_into(
     let mut out = AtomicFile::create(path).map_err(JobError::Write)?;
     let mut failed: Option<WriteError> = None;
     let (mut rows, mut ids) = (0, BTreeSet::new());
-    let stats = track_frames(source, config, on_frame, |frame| {
+    let stats = track_frames_with_camera(source, config, camera, on_frame, |frame| {
         rows += frame.len();
         ids.extend(frame.iter().map(|r| r.id));
         if !frame.is_empty() {

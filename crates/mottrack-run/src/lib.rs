@@ -33,8 +33,8 @@ mod request;
 mod results;
 
 pub use detections::Detections;
-pub use error::{InputProblem, NoJobs, RunError, Skip};
+pub use error::{InputProblem, Missing, NoJobs, RunError, Skip};
 pub use jobs::run;
 pub use plan::{Plan, Warning, plan};
 pub use report::{JobError, JobReport};
-pub use request::{FeatureSource, Input, RunRequest};
+pub use request::{CameraMotionFiles, FeatureSource, Input, RunRequest};

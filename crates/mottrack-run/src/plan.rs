@@ -2,13 +2,14 @@
 //! missing, and the checks of the results folder, all before anything is written.
 
 use crate::detections::Detections;
-use crate::error::{InputProblem, NoJobs, RunError, Skip};
+use crate::error::{InputProblem, Missing, NoJobs, RunError, Skip};
 use crate::request::{Input, RunRequest};
 use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_other_results, result_names};
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::remove_stale_temporaries;
 use mottrack_data::io::detections::{DetectionIndex, DetectionRow, Features};
 use mottrack_data::io::lock::{FolderLock, lock_folder};
+use mottrack_data::mot::cmc::{self, CameraMotion};
 use mottrack_data::mot::det_txt;
 use mottrack_track::config::VariantConfig;
 use mottrack_track::passes;
@@ -52,6 +53,9 @@ pub struct Plan {
     pub jobs: Vec<(usize, usize, usize)>,
     /// The checked inputs.
     pub inputs: Vec<(Input, Arc<Detections>)>,
+    /// The checked camera motion of each sequence (by index) that a job with
+    /// `motion.cmc = "file"` runs on.
+    pub camera_motion: BTreeMap<usize, Arc<CameraMotion>>,
     /// Variants skipped for lack of features, one entry per sequence.
     pub skipped: Vec<Skip>,
     /// Inputs dropped by `skip_missing`, one line each.
@@ -104,10 +108,27 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     let mut skipped = Vec::new();
     // (config, sequence, input) before loading.
     let mut wanted: Vec<(usize, usize, Input)> = Vec::new();
+    // (sequence, camera-motion file) for the sequences a config with camera motion runs on.
+    let mut camera_files: Vec<(usize, PathBuf)> = Vec::new();
     for (s, sequence) in request.sequences.iter().enumerate() {
         let (feature_file, looked_for) = request.features.feature_file(sequence);
+        let (camera_file, camera_looked_for) = request.camera_motion.file(sequence);
         let mut skipped_here = Vec::new();
+        let mut no_camera = Vec::new();
         for (c, loaded) in request.configs.iter().enumerate() {
+            if loaded.config.motion.cmc() == mottrack_track::config::CameraMotionSource::File {
+                match &camera_file {
+                    Some(path) => {
+                        if !camera_files.iter().any(|(k, _)| *k == s) {
+                            camera_files.push((s, path.clone()));
+                        }
+                    }
+                    None => {
+                        no_camera.push(loaded.name().to_string());
+                        continue;
+                    }
+                }
+            }
             if loaded.needs_features() {
                 match &feature_file {
                     Some(path) => wanted.push((c, s, Input::Features(path.clone()))),
@@ -123,9 +144,43 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
                 wanted.push((c, s, input));
             }
         }
-        if !skipped_here.is_empty() {
-            skipped.push(Skip { sequence: sequence.name.clone(), variants: skipped_here, looked_for });
+        if !no_camera.is_empty() {
+            skipped.push(Skip {
+                sequence: sequence.name.clone(),
+                variants: no_camera,
+                looked_for: camera_looked_for,
+                missing: Missing::CameraMotion,
+            });
         }
+        if !skipped_here.is_empty() {
+            skipped.push(Skip {
+                sequence: sequence.name.clone(),
+                variants: skipped_here,
+                looked_for,
+                missing: Missing::Features,
+            });
+        }
+    }
+    // Every camera-motion file is read and checked against its sequence's length.
+    let mut camera_motion = BTreeMap::new();
+    let mut bad_camera = BTreeSet::new();
+    for (s, path) in camera_files {
+        let length = request.sequences[s].info.length;
+        match cmc::read(&path).and_then(|camera| camera.check_covers(length).map(|()| camera)) {
+            Ok(camera) => {
+                camera_motion.insert(s, Arc::new(camera));
+            }
+            Err(error) => {
+                problems.push(InputProblem::Invalid(error));
+                bad_camera.insert(s);
+            }
+        }
+    }
+    if !bad_camera.is_empty() {
+        wanted.retain(|(c, s, _)| {
+            !(bad_camera.contains(s)
+                && request.configs[*c].config.motion.cmc() == mottrack_track::config::CameraMotionSource::File)
+        });
     }
 
     // Every distinct input is read once, in parallel.
@@ -245,7 +300,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
         })
         .collect();
     let lock = lock.0.take().expect("the lock is held until here");
-    Ok(Plan { request, jobs, inputs, skipped, dropped, warnings, removed_temporaries, lock, folders })
+    Ok(Plan { request, jobs, inputs, camera_motion, skipped, dropped, warnings, removed_temporaries, lock, folders })
 }
 
 /// The lock of a plan being checked: a refusal removes the lock file and the folders it

@@ -34,6 +34,28 @@ impl FeatureSource {
     }
 }
 
+/// Where the camera-motion files `GMC-<VIDEO>.txt` are (for configs with
+/// `motion.cmc = "file"`); a missing file skips those configs on the sequence.
+#[derive(Debug, Clone)]
+pub enum CameraMotionFiles {
+    /// `--cmc DIR`: `<DIR>/GMC-<VIDEO>.txt`.
+    Folder(PathBuf),
+    /// The data root's `cmc/` folder ([`DataRoot::cmc_candidates`]).
+    DataRoot(DataRoot),
+}
+
+impl CameraMotionFiles {
+    /// The camera-motion file of `sequence` (the first candidate that exists) and the files
+    /// looked for.
+    pub fn file(&self, sequence: &Sequence) -> (Option<PathBuf>, Vec<PathBuf>) {
+        let candidates = match self {
+            CameraMotionFiles::Folder(dir) => vec![dir.join(mottrack_data::mot::cmc::file_name(&sequence.name))],
+            CameraMotionFiles::DataRoot(root) => root.cmc_candidates(sequence),
+        };
+        (candidates.iter().find(|p| p.is_file()).cloned(), candidates)
+    }
+}
+
 /// What to run.
 #[derive(Debug, Clone)]
 pub struct RunRequest {
@@ -43,6 +65,8 @@ pub struct RunRequest {
     pub configs: Vec<VariantConfig>,
     /// Where the feature files are.
     pub features: FeatureSource,
+    /// Where the camera-motion files are.
+    pub camera_motion: CameraMotionFiles,
     /// Results go to `<out_dir>/<variant>/<SEQ>.txt`.
     pub out_dir: PathBuf,
     /// Feature dimension D of the `.npy` files.

@@ -236,7 +236,7 @@ impl TrackAppearance {
             AppearanceConfig::Nearest { nn_budget } => {
                 Self::Nearest { budget: nn_budget, gallery: Gallery::new(feature.len()), pending: feature.to_vec() }
             }
-            AppearanceConfig::Ema { alpha } => {
+            AppearanceConfig::Ema { alpha } | AppearanceConfig::EmaAbove { alpha, .. } => {
                 Self::Ema { alpha, feature: feature64.to_vec(), unit: normalize(feature64) }
             }
         }

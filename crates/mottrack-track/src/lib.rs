@@ -69,6 +69,7 @@
 
 mod appearance;
 mod byte_lists;
+pub mod camera;
 pub mod config;
 mod corners;
 mod detection;
@@ -89,5 +90,8 @@ pub use appearance::Gallery;
 pub use matching::SolverError;
 pub use motion::deepsort::KalmanState;
 pub use preprocess::passes;
-pub use sequence::{OnlineTracker, SequenceOutput, TrackError, track_frames, track_sequence};
+pub use sequence::{
+    OnlineTracker, SequenceOutput, TrackError, track_frames, track_frames_with_camera, track_sequence,
+    track_sequence_with_camera,
+};
 pub use stages::TrackerStats;

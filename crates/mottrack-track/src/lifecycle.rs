@@ -144,7 +144,8 @@ mod tests {
 
     fn track(id: u64) -> (Track, Detection<'static>) {
         let detection = Detection::without_feature(Tlwh::new(25.0, 0.0, 50.0, 100.0), 1.0);
-        let motion = MotionModel::new(&MotionConfig::DeepSort {}).initiate(&detection);
+        let motion = MotionModel::new(&MotionConfig::DeepSort { cmc: crate::config::CameraMotionSource::Off })
+            .initiate(&detection);
         (Track::new(id, motion, TrackAppearance::None, 1), detection)
     }
 

@@ -51,6 +51,10 @@ pub enum SolverError {
     /// lap's `lapjv` gave no assignment (SORT, OC-SORT, ByteTrack).
     #[error(transparent)]
     Lapjv(#[from] LapjvError),
+    /// The config compensates camera motion and the camera-motion file has no line for
+    /// this tracker step (one line per step).
+    #[error("the camera-motion file has {lines} lines and has none for tracker step {step}")]
+    NoCameraMotion { step: u64, lines: usize },
 }
 
 /// The largest dense cost matrix an association builds: 2^26 entries (512 MiB of f64). The

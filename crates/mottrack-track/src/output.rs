@@ -28,6 +28,11 @@ pub fn frame_rows(config: &OutputConfig, tracks: &[Track]) -> Vec<TrackBox> {
                 let vertical = b.w / b.h > max_aspect_ratio;
                 t.byte.status == ByteStatus::Tracked && t.byte.activated && b.w * b.h > min_box_area && !vertical
             }
+            OutputTracks::Tracked { min_box_area, max_aspect_ratio } => {
+                let b = t.tlwh();
+                let vertical = b.w / b.h > max_aspect_ratio;
+                t.byte.status == ByteStatus::Tracked && b.w * b.h > min_box_area && !vertical
+            }
         }) && t.time_since_update <= config.max_time_since_update
     };
     let row = |t: &Track| TrackBox {

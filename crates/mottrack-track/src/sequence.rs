@@ -1,6 +1,7 @@
 //! Running one tracker configuration over one whole sequence.
 
-use crate::config::TrackerConfig;
+use crate::camera::CameraMotion;
+use crate::config::{CameraMotionSource, TrackerConfig};
 use crate::detection::Detection;
 use crate::matching::SolverError;
 use crate::preprocess::select_into;
@@ -9,6 +10,7 @@ use crate::tracker::Tracker;
 use mottrack_core::error::InputError;
 use mottrack_data::io::detections::{DetectionRow, Frame, FrameSource};
 use mottrack_data::mot::rows::ResultRow;
+use std::sync::Arc;
 
 /// The output of one sequence run.
 #[derive(Debug, Clone, Default)]
@@ -31,9 +33,16 @@ pub enum TrackError {
         frame: u32,
         error: SolverError,
     },
-    /// A frame's detections could not be read (a file changed after it was checked).
+    /// A frame's detections could not be read (a file changed after it was checked), or
+    /// the camera-motion file does not cover the sequence.
     #[error(transparent)]
     Input(#[from] InputError),
+    /// The config compensates camera motion and no camera-motion file was given.
+    #[error("{}: the config has motion.cmc = \"file\" and no camera-motion file was given", .path.display())]
+    NoCameraMotion {
+        /// The detection file of the sequence.
+        path: std::path::PathBuf,
+    },
 }
 
 /// The tracker of one sequence, fed one frame at a time: the per-frame steps of
@@ -54,7 +63,14 @@ pub struct OnlineTracker {
 impl OnlineTracker {
     /// A tracker with no tracks; ids start at 1.
     pub fn new(config: TrackerConfig) -> Self {
-        Self { tracker: Tracker::new(config), selected: Vec::new(), detections: Vec::new() }
+        Self::with_camera(config, None)
+    }
+
+    /// [`OnlineTracker::new`] with the sequence's camera motion (line `k` is the warp of the
+    /// `k`-th step), used when the config has `motion.cmc = "file"`; a step past the end of
+    /// the file fails with [`SolverError::NoCameraMotion`].
+    pub fn with_camera(config: TrackerConfig, camera: Option<Arc<CameraMotion>>) -> Self {
+        Self { tracker: Tracker::with_camera(config, camera), selected: Vec::new(), detections: Vec::new() }
     }
 
     pub fn config(&self) -> &TrackerConfig {
@@ -80,15 +96,23 @@ impl OnlineTracker {
             return Ok(false);
         }
         select_into(detections.rows, &config.detections, &mut self.selected);
+        // BoT-SORT embeds only the detections above its high threshold.
+        let embedded = match config.appearance {
+            crate::config::AppearanceConfig::EmaAbove { score_above, .. } => score_above,
+            _ => f64::NEG_INFINITY,
+        };
         let frame_detections: Vec<Detection<'_>> = self
             .selected
             .iter()
-            .map(|row| Detection {
-                tlwh: row.tlwh,
-                xyah: row.tlwh.to_xyah(),
-                confidence: row.confidence,
-                feature: detections.feature(row),
-                feature64: detections.feature64(row),
+            .map(|row| {
+                let keep = row.confidence > embedded;
+                Detection {
+                    tlwh: row.tlwh,
+                    xyah: row.tlwh.to_xyah(),
+                    confidence: row.confidence,
+                    feature: if keep { detections.feature(row) } else { &[] },
+                    feature64: if keep { detections.feature64(row) } else { &[] },
+                }
             })
             .collect();
         let boxes = self.tracker.step(frame, &frame_detections)?;
@@ -113,12 +137,30 @@ impl OnlineTracker {
 /// file and frame) or a frame cannot be read, or the source changed while it was read.
 /// Each frame is one [`OnlineTracker::step`].
 pub fn track_frames(
+    source: impl FrameSource,
+    config: &TrackerConfig,
+    on_frame: impl FnMut(u32),
+    emit: impl FnMut(&[ResultRow]) -> bool,
+) -> Result<TrackerStats, TrackError> {
+    track_frames_with_camera(source, config, None, on_frame, emit)
+}
+
+/// [`track_frames`] with the sequence's camera motion, which a config with
+/// `motion.cmc = "file"` needs (it must have a line per frame; the others ignore it).
+pub fn track_frames_with_camera(
     mut source: impl FrameSource,
     config: &TrackerConfig,
+    camera: Option<Arc<CameraMotion>>,
     mut on_frame: impl FnMut(u32),
     mut emit: impl FnMut(&[ResultRow]) -> bool,
 ) -> Result<TrackerStats, TrackError> {
-    let mut tracker = OnlineTracker::new(config.clone());
+    if config.motion.cmc() == CameraMotionSource::File {
+        match &camera {
+            Some(camera) => camera.check_covers(source.length())?,
+            None => return Err(TrackError::NoCameraMotion { path: source.path().to_path_buf() }),
+        }
+    }
+    let mut tracker = OnlineTracker::with_camera(config.clone(), camera);
     let mut rows = Vec::new();
     for frame in 1..=source.length() {
         let read = source.frame(frame)?;
@@ -142,8 +184,18 @@ pub fn track_sequence(
     config: &TrackerConfig,
     on_frame: impl FnMut(u32),
 ) -> Result<SequenceOutput, TrackError> {
+    track_sequence_with_camera(source, config, None, on_frame)
+}
+
+/// [`track_frames_with_camera`], collecting every row.
+pub fn track_sequence_with_camera(
+    source: impl FrameSource,
+    config: &TrackerConfig,
+    camera: Option<Arc<CameraMotion>>,
+    on_frame: impl FnMut(u32),
+) -> Result<SequenceOutput, TrackError> {
     let mut rows = Vec::new();
-    let stats = track_frames(source, config, on_frame, |frame| {
+    let stats = track_frames_with_camera(source, config, camera, on_frame, |frame| {
         rows.extend_from_slice(frame);
         true
     })?;

@@ -3,6 +3,7 @@
 //! lifecycle, output rule). See the [`crate`] module doc for the frame loop.
 
 use crate::appearance::TrackAppearance;
+use crate::camera::CameraMotion;
 use crate::config::TrackerConfig;
 use crate::detection::Detection;
 use crate::lifecycle::Lifecycle;
@@ -27,12 +28,23 @@ pub struct Tracker {
     stats: TrackerStats,
     /// Steps so far (frames given to [`Tracker::step`]).
     steps: u64,
+    /// The camera motion, one warp per step, when the config compensates it.
+    camera: Option<std::sync::Arc<CameraMotion>>,
 }
 
 impl Tracker {
     /// A tracker with no tracks; ids start at 1.
+    #[cfg(test)]
     pub fn new(config: TrackerConfig) -> Self {
+        Self::with_camera(config, None)
+    }
+
+    /// [`Tracker::new`] with the camera motion of the sequence (used when the config's
+    /// `motion.cmc` is `"file"`; ignored otherwise).
+    pub fn with_camera(config: TrackerConfig, camera: Option<std::sync::Arc<CameraMotion>>) -> Self {
+        let camera = camera.filter(|_| config.motion.cmc() == crate::config::CameraMotionSource::File);
         Self {
+            camera,
             motion: MotionModel::new(&config.motion),
             lifecycle: Lifecycle::new(&config.lifecycle),
             stages: stages::build(&config),
@@ -85,6 +97,17 @@ impl Tracker {
         }
         for stage in &mut self.stages {
             stage.begin_frame(frame);
+        }
+        if let Some(camera) = &self.camera {
+            let warp = camera
+                .warp(self.steps)
+                .ok_or(SolverError::NoCameraMotion { step: self.steps, lines: camera.warps.len() })?;
+            for track in &mut self.tracks {
+                track.motion.warp(warp);
+            }
+            for stage in &mut self.stages {
+                stage.camera_moved(warp);
+            }
         }
 
         let mut association = Association {

@@ -15,18 +15,23 @@ pub struct TuneSequence {
     pub name: String,
     pub detections: DetectionFile,
     pub gt: GroundTruth,
+    /// The camera motion, when the tuned tracker compensates it.
+    pub camera: Option<std::sync::Arc<mottrack_data::mot::cmc::CameraMotion>>,
 }
 
 /// Reads `names` (sorted and deduplicated, as `mottrack eval` orders them; empty = every
 /// sequence with gt) of `mot_dir` with detections `<detections_dir>/<SEQ>.npy` decoded as
 /// `features` (what the tuned tracker reads: float64 ones for StrongSORT), on the current
-/// rayon pool. The benchmark rules are inferred from the names as `eval` does.
+/// rayon pool. The benchmark rules are inferred from the names as `eval` does. With
+/// `camera_dir`, each sequence's camera motion `<camera_dir>/GMC-<VIDEO>.txt` is read too
+/// (a missing or short file is an error naming it).
 pub fn load(
     mot_dir: &Path,
     detections_dir: &Path,
     names: &[String],
     feature_dim: usize,
     features: Features,
+    camera_dir: Option<&Path>,
 ) -> Result<Vec<TuneSequence>> {
     let inputs =
         mottrack_eval::layout::find_sequences(mot_dir, names).map_err(|e| TuneError::Data(vec![format!("{e:#}")]))?;
@@ -43,7 +48,17 @@ pub fn load(
                 DetectionFile::read_as(&path, input.length, feature_dim, features).map_err(|e| e.to_string())?;
             let gt =
                 GroundTruth::read(&input.gt_path, &input.name, input.length, benchmark).map_err(|e| e.to_string())?;
-            Ok(TuneSequence { name: input.name.clone(), detections, gt })
+            let camera = match camera_dir {
+                Some(dir) => {
+                    let path = dir.join(mottrack_data::mot::cmc::file_name(&input.name));
+                    let camera = mottrack_data::mot::cmc::read(&path)
+                        .and_then(|camera| camera.check_covers(input.length).map(|()| camera))
+                        .map_err(|e| e.to_string())?;
+                    Some(std::sync::Arc::new(camera))
+                }
+                None => None,
+            };
+            Ok(TuneSequence { name: input.name.clone(), detections, gt, camera })
         })
         .collect();
     let errors: Vec<String> = loaded.iter().filter_map(|r| r.as_ref().err().cloned()).collect();

@@ -11,12 +11,12 @@ use mottrack_data::mot::rows::ResultRow;
 use mottrack_eval::{MetricSet, Metrics, Workspace, evaluate_rows, evaluate_text};
 use mottrack_track::config::TrackerConfig;
 use mottrack_track::postprocess::{result_rows, result_text};
-use mottrack_track::track_sequence;
+use mottrack_track::track_sequence_with_camera;
 use std::path::Path;
 
 /// Tracks `sequence` with `config` and evaluates the result (all metric families).
 pub fn score(sequence: &TuneSequence, config: &TrackerConfig, work: &mut Workspace) -> Result<Metrics> {
-    let output = track_sequence(&sequence.detections, config, |_| {})
+    let output = track_sequence_with_camera(&sequence.detections, config, sequence.camera.clone(), |_| {})
         .map_err(|e| trial_error(config, sequence, TrialFailure::Track(e)))?;
     let origin = Path::new(&sequence.name);
     let scored = match as_read(&result_rows(&output.rows, config), sequence.gt.num_frames()) {

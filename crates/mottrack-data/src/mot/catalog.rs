@@ -338,6 +338,22 @@ impl DataRoot {
         candidates.dedup();
         candidates
     }
+
+    /// Where the camera-motion file of `sequence` may be, preferred first:
+    /// `<data>/cmc/GMC-<VIDEO>.txt` ([`crate::mot::cmc::file_name`]), then the same under
+    /// the data root a `--mot-dir` split folder lies in.
+    pub fn cmc_candidates(&self, sequence: &Sequence) -> Vec<PathBuf> {
+        let file = crate::mot::cmc::file_name(&sequence.name);
+        let mut candidates = vec![self.dir.join(crate::mot::cmc::CMC_FOLDER).join(&file)];
+        let implied = sequence.dir.parent().and_then(Path::parent).and_then(Path::parent);
+        if let Some(implied) = implied
+            && sequence.split.is_some()
+            && !same_folder(implied, &self.dir)
+        {
+            candidates.push(implied.join(crate::mot::cmc::CMC_FOLDER).join(&file));
+        }
+        candidates
+    }
 }
 
 /// The sequences of a split folder: those in `names` (in that order, duplicates dropped) or,

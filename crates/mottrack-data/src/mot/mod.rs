@@ -10,11 +10,13 @@
 //! - [`catalog`]: the one way to find sequences: a data root holding the MOTChallenge
 //!   downloads (`<data>/MOT16/train/MOT16-02/`) and Deep SORT's detection folders
 //!   (`<data>/detections/MOT16_train/MOT16-02.npy`), or an explicit split folder;
+//! - [`cmc`]: precomputed camera motion, BoT-SORT's `GMC-<VIDEO>.txt` files;
 //! - [`suggest`]: the nearest names, for errors that stop at an unknown name;
 //! - [`text`]: the limits of every text reader (no NUL bytes, lines up to 1 MiB, short quotes).
 
 pub mod benchmark;
 pub mod catalog;
+pub mod cmc;
 pub mod det_txt;
 pub mod parse;
 pub mod rows;

@@ -68,9 +68,8 @@ fn indexed_pairing_equals_all_pairs() {
     };
     for round in 0..200 {
         let window = next(8) as u32;
-        let mut draw = |count: u64| -> Vec<Event> {
-            (0..count).map(|_| switch(next(60) as u32 + 1, next(4) as i64)).collect()
-        };
+        let mut draw =
+            |count: u64| -> Vec<Event> { (0..count).map(|_| switch(next(60) as u32 + 1, next(4) as i64)).collect() };
         let (a, b) = (draw(round % 40), draw((round * 7) % 40));
         let d = switch_diff(&events(a.clone()), &events(b.clone()), window);
         // Replay the greedy matching on the all-pairs candidates.

@@ -12,7 +12,7 @@ use std::path::Path;
 
 /// The built-in variants, (name, TOML text) of the files in `configs/`: the Deep SORT
 /// family, then the peers in publication order (SORT, ByteTrack, OC-SORT).
-pub const BUILT_IN: [(&str, &str); 7] = [
+pub const BUILT_IN: [(&str, &str); 9] = [
     ("baseline", include_str!("../../../../configs/baseline.toml")),
     ("dice", include_str!("../../../../configs/dice.toml")),
     ("dice-memory", include_str!("../../../../configs/dice-memory.toml")),
@@ -20,6 +20,8 @@ pub const BUILT_IN: [(&str, &str); 7] = [
     ("sort", include_str!("../../../../configs/sort.toml")),
     ("bytetrack", include_str!("../../../../configs/bytetrack.toml")),
     ("ocsort", include_str!("../../../../configs/ocsort.toml")),
+    ("botsort", include_str!("../../../../configs/botsort.toml")),
+    ("botsort-reid", include_str!("../../../../configs/botsort-reid.toml")),
 ];
 
 /// The names of the built-in variants, in [`BUILT_IN`] order.
@@ -253,7 +255,7 @@ mod tests {
     #[test]
     fn built_in_bytetrack_carries_the_reference_parameters() {
         let byte = VariantConfig::built_in("bytetrack").unwrap();
-        assert_eq!(byte.config.motion, MotionConfig::ByteTrack {});
+        assert_eq!(byte.config.motion, MotionConfig::ByteTrack { cmc: crate::config::CameraMotionSource::Off });
         assert_eq!(
             byte.config.lifecycle,
             LifecycleConfig::ByteTrack { max_time_lost: 30, birth_score: 0.7, duplicate_distance: 0.15 }

@@ -17,7 +17,8 @@
 //! skip_empty_frames = false         # true: frames without rows are no tracker step
 //!
 //! [motion]                          # the motion model of every track
-//! kind = "deepsort"                 # "deepsort" | "deepsort-nsa" | "xysr" | "ocsort" | "bytetrack"
+//! kind = "deepsort"                 # "deepsort" | "deepsort-nsa" | "xysr" | "ocsort" | "bytetrack" | "botsort"
+//! cmc = "off"                       # "file": camera-motion compensation from GMC-<VIDEO>.txt
 //!
 //! [appearance]                      # the appearance state of every track
 //! kind = "nearest"                  # "none" | "nearest" (nn_budget) | "ema" (alpha)
@@ -84,8 +85,8 @@ mod validate;
 pub use load::{BUILT_IN, ConfigError, KeyRange, VariantConfig, built_in_names, documented_ranges};
 pub use paths::{parameter, set_parameter};
 pub use schema::{
-    AppearanceConfig, ByteTracks, DetectionConfig, DetectionOrder, LifecycleConfig, MotionConfig, OptionalGate,
-    OutputBox, OutputConfig, OutputFormat, OutputOrder, OutputTracks, OverlapMetric, PostprocessConfig, ScoreBand,
-    SolverKind, StageConfig, TrackerConfig,
+    AppearanceConfig, ByteTracks, CameraMotionSource, DetectionConfig, DetectionOrder, LifecycleConfig, MotionConfig,
+    OptionalGate, OutputBox, OutputConfig, OutputFormat, OutputOrder, OutputTracks, OverlapMetric, PostprocessConfig,
+    ScoreBand, SolverKind, StageConfig, TrackerConfig,
 };
 pub use units::Range;

@@ -3,8 +3,8 @@
 
 use super::units::{
     AnyScore, AnyScoreOrOff, AppearanceCost, Area, AspectRatio, CosineDistance, Epsilon, FeatureBudget, Frames,
-    FramesFromOne, Hits, HitsFromOne, Inertia, Iou, IouDistance, Mahalanobis, MatchCost, Overlap, OverlapDistance,
-    PixelsOrOff, Rows, Score, Weight,
+    FramesFromOne, HalfCosineDistance, Hits, HitsFromOne, Inertia, Iou, IouDistance, Mahalanobis, MatchCost, Overlap,
+    OverlapDistance, PixelsOrOff, Rows, Score, Weight,
 };
 use serde::{Deserialize, Serialize};
 
@@ -79,23 +79,25 @@ pub enum DetectionOrder {
     File,
 }
 
-/// The motion model (`motion/`).
+/// The motion model (`motion/`). Every model takes `cmc`: `"off"`, or `"file"` to warp the
+/// track states by the sequence's precomputed camera motion after each prediction.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", deny_unknown_fields)]
 pub enum MotionConfig {
     /// Deep SORT's constant-velocity Kalman filter in `(cx, cy, a, h)`.
     #[serde(rename = "deepsort")]
-    DeepSort {},
+    DeepSort { cmc: CameraMotionSource },
     /// StrongSORT's NSA Kalman filter: Deep SORT's, with the measurement noise scaled by
     /// `(1 - confidence)^2` in the update (gating keeps the unscaled noise).
     #[serde(rename = "deepsort-nsa")]
-    DeepSortNsa {},
+    DeepSortNsa { cmc: CameraMotionSource },
     /// SORT's filterpy Kalman filter in `[x, y, s, r]` (`motion/xysr.rs`).
     #[serde(rename = "xysr")]
     Xysr {
         /// `r = w / (h + ratio_epsilon)` in `convert_bbox_to_z` (SORT 0).
         #[serde(serialize_with = "Epsilon::serialize")]
         ratio_epsilon: f64,
+        cmc: CameraMotionSource,
     },
     /// OC-SORT's filter: SORT's with observation-centric re-update (ORU) after a gap, and
     /// the observation history that VDC, OCR and the output read (`motion/ocsort.rs`).
@@ -107,11 +109,45 @@ pub enum MotionConfig {
         /// Velocity measured from the observation `delta_t` ages back.
         #[serde(serialize_with = "FramesFromOne::serialize")]
         delta_t: u64,
+        cmc: CameraMotionSource,
     },
     /// ByteTrack's: Deep SORT's xyah filter fed the corner round trip of a detection
     /// (`[x1, y1, x2 - x1, y2 - y1]` with `x2 = x + w`), as `STrack` builds it.
     #[serde(rename = "bytetrack")]
-    ByteTrack {},
+    ByteTrack { cmc: CameraMotionSource },
+    /// BoT-SORT's: a constant-velocity Kalman filter in `(cx, cy, w, h)` with noise scaled
+    /// by width and height, fed the corner round trip of a detection (`motion/xywh.rs`).
+    #[serde(rename = "botsort")]
+    BotSort { cmc: CameraMotionSource },
+}
+
+/// Where a motion model's camera-motion compensation comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CameraMotionSource {
+    /// No compensation.
+    Off,
+    /// The sequence's `GMC-<VIDEO>.txt` (one 2x3 warp per tracker step, BoT-SORT's files).
+    File,
+}
+
+impl MotionConfig {
+    /// The camera-motion setting.
+    pub fn cmc(&self) -> CameraMotionSource {
+        match *self {
+            Self::DeepSort { cmc }
+            | Self::DeepSortNsa { cmc }
+            | Self::Xysr { cmc, .. }
+            | Self::OcSort { cmc, .. }
+            | Self::ByteTrack { cmc }
+            | Self::BotSort { cmc } => cmc,
+        }
+    }
+
+    /// True for the families whose state is Deep SORT's xyah filter (Mahalanobis gates).
+    pub fn is_xyah(&self) -> bool {
+        matches!(self, Self::DeepSort { .. } | Self::DeepSortNsa { .. } | Self::ByteTrack { .. })
+    }
 }
 
 /// The appearance state a track keeps (`appearance.rs`).
@@ -133,6 +169,18 @@ pub enum AppearanceConfig {
         /// Weight of the old feature.
         #[serde(serialize_with = "Weight::serialize")]
         alpha: f64,
+    },
+    /// BoT-SORT's: the EMA of [`AppearanceConfig::Ema`], fed only the features of
+    /// detections with `confidence > score_above` (BoT-SORT embeds the high-score boxes
+    /// only; a track matched to another detection keeps its feature).
+    #[serde(rename = "ema-above")]
+    EmaAbove {
+        /// Weight of the old feature.
+        #[serde(serialize_with = "Weight::serialize")]
+        alpha: f64,
+        /// Features of detections with a confidence at most this are not used.
+        #[serde(serialize_with = "AnyScore::serialize")]
+        score_above: f64,
     },
 }
 
@@ -260,6 +308,26 @@ pub enum StageConfig {
         #[serde(serialize_with = "MatchCost::serialize")]
         match_thresh: f64,
     },
+    /// BoT-SORT's ReID association: a `byte` stage whose cost is
+    /// `min(byte cost, appearance)` with appearance the cosine distance of the track's EMA
+    /// feature and the detection's, halved, set to 1 above `appearance_thresh` or where
+    /// `1 - IoU > proximity_thresh`.
+    #[serde(rename = "byte-reid")]
+    ByteReid {
+        tracks: ByteTracks,
+        scores: ScoreBand,
+        #[serde(serialize_with = "Score::serialize")]
+        track_thresh: f64,
+        fuse_score: bool,
+        #[serde(serialize_with = "MatchCost::serialize")]
+        match_thresh: f64,
+        /// Pairs with `1 - IoU` above this take no appearance cost.
+        #[serde(serialize_with = "IouDistance::serialize")]
+        proximity_thresh: f64,
+        /// Halved cosine distances above this count as 1.
+        #[serde(serialize_with = "HalfCosineDistance::serialize")]
+        appearance_thresh: f64,
+    },
 }
 
 /// The tracks of a ByteTrack association.
@@ -295,13 +363,14 @@ impl StageConfig {
             Self::SortIou { .. } => "sort-iou",
             Self::Ocr { .. } => "ocr",
             Self::Byte { .. } => "byte",
+            Self::ByteReid { .. } => "byte-reid",
         }
     }
 
     /// True when the stage compares appearance features.
     pub fn uses_appearance(&self) -> bool {
         match self {
-            Self::Cascade { .. } | Self::Appearance { .. } => true,
+            Self::Cascade { .. } | Self::Appearance { .. } | Self::ByteReid { .. } => true,
             Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } | Self::Byte { .. } => false,
             Self::Memory { max_cosine_distance, .. } => max_cosine_distance.0.is_some(),
         }
@@ -312,6 +381,7 @@ impl StageConfig {
         match self {
             Self::Cascade { .. } | Self::Appearance { .. } => true,
             Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } | Self::Byte { .. } => false,
+            Self::ByteReid { .. } => false,
             Self::Memory { gating_threshold, .. } => gating_threshold.0.is_some(),
         }
     }
@@ -372,6 +442,16 @@ pub enum OutputTracks {
     Confirmed,
     /// ByteTrack's evaluator: activated tracked tracks whose box passes the filter.
     Activated {
+        /// Written only when `w * h > min_box_area` ...
+        #[serde(serialize_with = "Area::serialize")]
+        min_box_area: f64,
+        /// ... and not `w / h > max_aspect_ratio`.
+        #[serde(serialize_with = "AspectRatio::serialize")]
+        max_aspect_ratio: f64,
+    },
+    /// BoT-SORT's evaluator: every track in the tracked state, activated or not, whose box
+    /// passes the same filter.
+    Tracked {
         /// Written only when `w * h > min_box_area` ...
         #[serde(serialize_with = "Area::serialize")]
         min_box_area: f64,
@@ -469,6 +549,7 @@ impl TrackerConfig {
     /// True when the appearance state is float64 (StrongSORT's EMA) rather than Deep SORT's
     /// normalised float32.
     pub fn needs_float64_features(&self) -> bool {
-        self.needs_features() && matches!(self.appearance, AppearanceConfig::Ema { .. })
+        self.needs_features()
+            && matches!(self.appearance, AppearanceConfig::Ema { .. } | AppearanceConfig::EmaAbove { .. })
     }
 }

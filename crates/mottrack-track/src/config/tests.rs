@@ -9,7 +9,7 @@ fn built_in_configs_parse_and_carry_the_spec_values() {
     let baseline = config("baseline");
     assert_eq!(baseline.detections.min_confidence, 0.3);
     assert_eq!(baseline.detections.nms_max_overlap, 1.0);
-    assert_eq!(baseline.motion, MotionConfig::DeepSort {});
+    assert_eq!(baseline.motion, MotionConfig::DeepSort { cmc: crate::config::CameraMotionSource::Off });
     assert_eq!(baseline.appearance, AppearanceConfig::Nearest { nn_budget: 100 });
     assert_eq!(
         baseline.stages,
@@ -37,7 +37,7 @@ fn built_in_configs_parse_and_carry_the_spec_values() {
     assert_eq!(baseline.detections.order, DetectionOrder::Confidence);
     assert!(baseline.needs_features() && !baseline.needs_float64_features());
     let sort = config("sort");
-    assert_eq!(sort.motion, MotionConfig::Xysr { ratio_epsilon: 0.0 });
+    assert_eq!(sort.motion, MotionConfig::Xysr { ratio_epsilon: 0.0, cmc: crate::config::CameraMotionSource::Off });
     assert_eq!(sort.stages, vec![StageConfig::SortIou { iou_threshold: 0.3, inertia: OptionalGate(None) }]);
     assert_eq!(sort.lifecycle, LifecycleConfig::Sort { max_age: 1, min_hits: 3 });
     assert_eq!((sort.detections.order, sort.detections.skip_empty_frames), (DetectionOrder::File, false));
@@ -45,7 +45,10 @@ fn built_in_configs_parse_and_carry_the_spec_values() {
     assert_eq!(sort.output.order, OutputOrder::Reversed);
     assert!(!sort.needs_features());
     let oc = config("ocsort");
-    assert_eq!(oc.motion, MotionConfig::OcSort { ratio_epsilon: 1e-6, delta_t: 3 });
+    assert_eq!(
+        oc.motion,
+        MotionConfig::OcSort { ratio_epsilon: 1e-6, delta_t: 3, cmc: crate::config::CameraMotionSource::Off }
+    );
     assert_eq!(
         oc.stages,
         vec![

@@ -136,6 +136,8 @@ units! {
     IouDistance = Range::closed(0.0, 1.0), "1 - IoU", false;
     /// A cosine distance.
     CosineDistance = Range::closed(0.0, 2.0), "cosine distance", false;
+    /// Half a cosine distance (BoT-SORT's ReID gate).
+    HalfCosineDistance = Range::closed(0.0, 1.0), "cosine distance / 2", false;
     /// A fused appearance cost.
     AppearanceCost = Range::closed(0.0, 2.0), "cost", false;
     /// ByteTrack's fused matching cost.

@@ -43,10 +43,7 @@ impl TrackerConfig {
         if self.stages.is_empty() {
             bail!("no [[stages]]: a tracker needs at least one association stage");
         }
-        let kalman = matches!(
-            self.motion,
-            MotionConfig::DeepSort {} | MotionConfig::DeepSortNsa {} | MotionConfig::ByteTrack {}
-        );
+        let kalman = self.motion.is_xyah();
         for (index, stage) in self.stages.iter().enumerate() {
             if stage.uses_appearance() && self.appearance == (AppearanceConfig::None {}) {
                 bail!("stage {index} ({}) compares appearance, but appearance.kind is \"none\"", stage.kind());
@@ -62,8 +59,17 @@ impl TrackerConfig {
                 StageConfig::Ocr { .. } if !ocsort => {
                     bail!("stage {index} (ocr) needs the last observations of motion.kind = \"ocsort\"")
                 }
-                StageConfig::Byte { .. } if !matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. }) => {
-                    bail!("stage {index} (byte) needs the track states of lifecycle.kind = \"bytetrack\"")
+                StageConfig::Byte { .. } | StageConfig::ByteReid { .. }
+                    if !matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. }) =>
+                {
+                    bail!("stage {index} ({}) needs the track states of lifecycle.kind = \"bytetrack\"", stage.kind())
+                }
+                StageConfig::ByteReid { .. }
+                    if !matches!(self.appearance, AppearanceConfig::Ema { .. } | AppearanceConfig::EmaAbove { .. }) =>
+                {
+                    bail!(
+                        "stage {index} (byte-reid) needs a float64 EMA feature: appearance.kind = \"ema\" or \"ema-above\""
+                    )
                 }
                 _ => {}
             }
@@ -71,13 +77,15 @@ impl TrackerConfig {
         if self.stages.iter().filter(|s| matches!(s, StageConfig::Memory { .. })).count() > 1 {
             bail!("at most one memory stage");
         }
-        if matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. }) && self.motion != (MotionConfig::ByteTrack {}) {
-            bail!("lifecycle.kind = \"bytetrack\" needs motion.kind = \"bytetrack\"");
+        if matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. })
+            && !matches!(self.motion, MotionConfig::ByteTrack { .. } | MotionConfig::BotSort { .. })
+        {
+            bail!("lifecycle.kind = \"bytetrack\" needs motion.kind = \"bytetrack\" or \"botsort\"");
         }
-        if matches!(self.output.tracks, OutputTracks::Activated { .. })
+        if matches!(self.output.tracks, OutputTracks::Activated { .. } | OutputTracks::Tracked { .. })
             && !matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. })
         {
-            bail!("output.tracks.activated needs lifecycle.kind = \"bytetrack\"");
+            bail!("output.tracks.activated and output.tracks.tracked need lifecycle.kind = \"bytetrack\"");
         }
         if self.output.box_ == OutputBox::LastObservation && !matches!(self.motion, MotionConfig::OcSort { .. }) {
             bail!("output.box = \"last-observation\" needs motion.kind = \"ocsort\"");

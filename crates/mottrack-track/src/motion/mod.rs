@@ -9,7 +9,10 @@
 //! - `bytetrack`: the same filter fed ByteTrack's corner round trip of each detection;
 //! - `xysr` ([`xysr`]): SORT's filterpy Kalman filter in `[x, y, s, r]`;
 //! - `ocsort` ([`ocsort`]): OC-SORT's: the xysr filter with observation-centric re-update
-//!   (ORU), plus the observation record (last observation, history, velocity direction).
+//!   (ORU), plus the observation record (last observation, history, velocity direction);
+//! - `botsort` ([`xywh`]): BoT-SORT's `(cx, cy, w, h)` filter fed the corner round trip.
+//!
+//! Every model can be moved by a camera-motion warp ([`Motion::warp`], [`crate::camera`]).
 //!
 //! Adding a model: a file here with its state type, a [`Motion`] variant holding it, a
 //! [`MotionModel`] variant built from its [`MotionConfig`] variant, and the match arms below.
@@ -17,6 +20,7 @@
 pub mod deepsort;
 pub mod ocsort;
 pub mod xysr;
+pub mod xywh;
 
 use crate::config::MotionConfig;
 use crate::corners::{Corners, corners_tlwh, tlwh_corners};
@@ -25,6 +29,7 @@ use deepsort::KalmanState;
 use mottrack_core::geometry::{Tlwh, Xyah};
 use ocsort::OcSortTrack;
 use xysr::{XysrFilter, measurement};
+use xywh::XywhFilter;
 
 /// A motion model chosen by the config (cheap to copy; shared by all tracks of a tracker).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,19 +54,22 @@ pub enum MotionModel {
         /// Velocity from the observation `delta_t` ages back.
         delta_t: u64,
     },
+    /// BoT-SORT's xywh filter.
+    Xywh,
 }
 
 impl MotionModel {
     /// The model a config asks for.
     pub fn new(config: &MotionConfig) -> Self {
         match config {
-            MotionConfig::DeepSort {} => Self::DeepSort { nsa: false, corners: false },
-            MotionConfig::DeepSortNsa {} => Self::DeepSort { nsa: true, corners: false },
-            MotionConfig::ByteTrack {} => Self::DeepSort { nsa: false, corners: true },
-            MotionConfig::Xysr { ratio_epsilon } => Self::Xysr { ratio_epsilon: *ratio_epsilon },
-            MotionConfig::OcSort { ratio_epsilon, delta_t } => {
+            MotionConfig::DeepSort { .. } => Self::DeepSort { nsa: false, corners: false },
+            MotionConfig::DeepSortNsa { .. } => Self::DeepSort { nsa: true, corners: false },
+            MotionConfig::ByteTrack { .. } => Self::DeepSort { nsa: false, corners: true },
+            MotionConfig::Xysr { ratio_epsilon, .. } => Self::Xysr { ratio_epsilon: *ratio_epsilon },
+            MotionConfig::OcSort { ratio_epsilon, delta_t, .. } => {
                 Self::OcSort { ratio_epsilon: *ratio_epsilon, delta_t: *delta_t }
             }
+            MotionConfig::BotSort { .. } => Self::Xywh,
         }
     }
 
@@ -83,6 +91,7 @@ impl MotionModel {
             Self::OcSort { ratio_epsilon, delta_t } => {
                 Motion::OcSort(Box::new(OcSortTrack::new(&scored(detection), ratio_epsilon, delta_t)))
             }
+            Self::Xywh => Motion::Xywh(XywhFilter::initiate(&xywh::measurement(&corner_round_trip(&detection.tlwh)))),
         }
     }
 
@@ -90,7 +99,7 @@ impl MotionModel {
     /// not a number.
     #[inline]
     pub fn drops_invalid_predictions(&self) -> bool {
-        !matches!(self, Self::DeepSort { .. })
+        !matches!(self, Self::DeepSort { .. } | Self::Xywh)
     }
 }
 
@@ -128,6 +137,8 @@ pub enum Motion {
     /// OC-SORT's filter and observation record (boxed: it is large, and the Deep SORT
     /// family's tracks stay small).
     OcSort(Box<OcSortTrack>),
+    /// BoT-SORT's xywh filter.
+    Xywh(XywhFilter),
 }
 
 impl Motion {
@@ -141,14 +152,28 @@ impl Motion {
                 filter.predict();
             }
             Self::OcSort(track) => track.predict(),
+            Self::Xywh(filter) => filter.predict(),
         }
     }
 
-    /// ByteTrack's `mean_state[7] = 0` before predicting a track that is not tracked.
+    /// ByteTrack's `mean_state[7] = 0` (BoT-SORT's `mean_state[6] = mean_state[7] = 0`)
+    /// before predicting a track that is not tracked.
     #[inline]
     pub fn stop_height_velocity(&mut self) {
-        if let Self::Kalman { filter, .. } = self {
-            filter.mean[7] = 0.0;
+        match self {
+            Self::Kalman { filter, .. } => filter.mean[7] = 0.0,
+            Self::Xywh(filter) => filter.stop_size_velocity(),
+            Self::Xysr { .. } | Self::OcSort(_) => {}
+        }
+    }
+
+    /// Moves the state by a camera-motion warp ([`crate::camera`]).
+    pub fn warp(&mut self, warp: &crate::camera::Warp) {
+        match self {
+            Self::Kalman { filter, .. } => crate::camera::warp_xyah(&mut filter.mean, warp),
+            Self::Xysr { filter, .. } => crate::camera::warp_xysr(&mut filter.x, &mut filter.p, warp),
+            Self::OcSort(track) => track.warp(warp),
+            Self::Xywh(filter) => filter.warp(warp),
         }
     }
 
@@ -173,6 +198,7 @@ impl Motion {
                 filter.update(&measurement(&tlwh_corners(&detection.tlwh), *ratio_epsilon))
             }
             Self::OcSort(track) => track.update(&scored(detection)),
+            Self::Xywh(filter) => filter.update(&xywh::measurement(&corner_round_trip(&detection.tlwh))),
         }
     }
 
@@ -181,7 +207,7 @@ impl Motion {
     #[inline]
     pub fn corners(&self) -> Corners {
         match self {
-            Self::Kalman { .. } => tlwh_corners(&self.tlwh()),
+            Self::Kalman { .. } | Self::Xywh(_) => tlwh_corners(&self.tlwh()),
             Self::Xysr { filter, .. } => filter.corners(),
             Self::OcSort(track) => track.filter.kf.corners(),
         }
@@ -192,7 +218,7 @@ impl Motion {
     pub fn observations(&self) -> Option<&OcSortTrack> {
         match self {
             Self::OcSort(track) => Some(track),
-            Self::Kalman { .. } | Self::Xysr { .. } => None,
+            Self::Kalman { .. } | Self::Xysr { .. } | Self::Xywh(_) => None,
         }
     }
 
@@ -201,6 +227,7 @@ impl Motion {
     pub fn tlwh(&self) -> Tlwh {
         match self {
             Self::Kalman { filter, .. } => filter.xyah().to_tlwh(),
+            Self::Xywh(filter) => filter.tlwh(),
             Self::Xysr { .. } | Self::OcSort(_) => corners_tlwh(&self.corners()),
         }
     }
@@ -211,7 +238,7 @@ impl Motion {
     pub fn gating_distance(&self, measurement: &Xyah) -> Option<f64> {
         match self {
             Self::Kalman { filter, .. } => Some(filter.gating_distance(measurement)),
-            Self::Xysr { .. } | Self::OcSort(_) => None,
+            Self::Xysr { .. } | Self::OcSort(_) | Self::Xywh(_) => None,
         }
     }
 
@@ -219,7 +246,7 @@ impl Motion {
     pub fn kalman(&self) -> Option<&KalmanState> {
         match self {
             Self::Kalman { filter, .. } => Some(filter),
-            Self::Xysr { .. } | Self::OcSort(_) => None,
+            Self::Xysr { .. } | Self::OcSort(_) | Self::Xywh(_) => None,
         }
     }
 }

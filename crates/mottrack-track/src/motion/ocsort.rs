@@ -106,6 +106,26 @@ impl OcSortTrack {
         self.filter.update(None);
     }
 
+    /// Deep OC-SORT's `apply_affine_correction` (original filter): the last observation
+    /// (when its sum is positive), the observations of ages `age - delta_t ..= age`, the
+    /// filter and the state saved for the re-update ([`crate::camera`]).
+    pub fn warp(&mut self, warp: &crate::camera::Warp) {
+        if sum5(&self.last_observation) > 0.0 {
+            crate::camera::warp_corners(&mut self.last_observation[..4], warp);
+        }
+        let oldest = self.age.saturating_sub(self.delta_t);
+        for (age, observation) in &mut self.observations {
+            if *age >= oldest && *age <= self.age {
+                crate::camera::warp_corners(&mut observation[..4], warp);
+            }
+        }
+        let kf = &mut self.filter.kf;
+        crate::camera::warp_xysr(&mut kf.x, &mut kf.p, warp);
+        if let Some((saved, _)) = &mut self.filter.saved {
+            crate::camera::warp_xysr(&mut saved.x, &mut saved.p, warp);
+        }
+    }
+
     /// The output box: the last observation, or the filter's box while it is the
     /// placeholder (`sum() < 0`).
     pub fn last_observation_box(&self) -> Corners {

@@ -85,7 +85,8 @@ mod tests {
     /// against one detection; returns whether the stage matched them.
     fn matched(stage: &mut GlobalAppearance, tlwh: Tlwh, feature: [f64; 2]) -> bool {
         let start = Detection { feature64: &[1.0, 0.0], ..Detection::without_feature(PLACE, 0.9) };
-        let motion = MotionModel::new(&MotionConfig::DeepSortNsa {}).initiate(&start);
+        let motion = MotionModel::new(&MotionConfig::DeepSortNsa { cmc: crate::config::CameraMotionSource::Off })
+            .initiate(&start);
         let appearance = TrackAppearance::new(&AppearanceConfig::Ema { alpha: 0.9 }, &[], start.feature64);
         let mut track = Track::new(1, motion, appearance, 1);
         track.state = TrackState::Confirmed;

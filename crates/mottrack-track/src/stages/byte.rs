@@ -28,6 +28,17 @@ pub struct ByteStage {
     pub fuse_score: bool,
     /// `lapjv`'s cost limit.
     pub match_thresh: f64,
+    /// BoT-SORT's appearance term.
+    pub reid: Option<Reid>,
+}
+
+/// BoT-SORT's ReID gates.
+#[derive(Debug, Clone, Copy)]
+pub struct Reid {
+    /// Pairs with `1 - IoU` above this take no appearance cost.
+    pub proximity_thresh: f64,
+    /// Halved cosine distances above this count as 1.
+    pub appearance_thresh: f64,
 }
 
 impl ByteStage {
@@ -66,7 +77,25 @@ impl Stage for ByteStage {
         let detection_boxes: Vec<Corners> =
             detections.iter().map(|&d| tlwh_corners(&corner_round_trip(&context.detections[d].tlwh))).collect();
         let scores: Vec<f64> = detections.iter().map(|&d| context.detections[d].confidence).collect();
-        let cost = distances(&track_boxes, &detection_boxes, self.fuse_score.then_some(scores.as_slice()));
+        let mut cost = distances(&track_boxes, &detection_boxes, self.fuse_score.then_some(scores.as_slice()));
+        if let Some(reid) = self.reid {
+            let plain = distances(&track_boxes, &detection_boxes, None);
+            for (row, &k) in tracks.iter().enumerate() {
+                let appearance = &context.tracks[k].appearance;
+                for (col, &d) in detections.iter().enumerate() {
+                    let detection = &context.detections[d];
+                    let at = row * detections.len() + col;
+                    let mut embedding = appearance
+                        .distance(detection.feature, detection.feature64)
+                        .map_or(1.0, |distance| distance.max(0.0) / 2.0);
+                    if embedding > reid.appearance_thresh || plain[at] > reid.proximity_thresh {
+                        embedding = 1.0;
+                    }
+                    // np.minimum: a NaN on either side gives NaN.
+                    cost[at] = if cost[at].is_nan() || embedding.is_nan() { f64::NAN } else { cost[at].min(embedding) };
+                }
+            }
+        }
         let result = linear_assignment(tracks.len(), detections.len(), &cost, self.match_thresh)?;
         if result.matches.is_empty() {
             return Ok(());

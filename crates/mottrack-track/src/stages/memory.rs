@@ -70,6 +70,15 @@ impl OcclusionMemory {
         }
     }
 
+    /// Moves every parked track by a camera-motion warp (live ones are warped with the list).
+    pub fn warp(&mut self, warp: &crate::camera::Warp) {
+        for entry in self.entries.values_mut() {
+            if let Some(track) = entry.parked.as_mut() {
+                track.motion.warp(warp);
+            }
+        }
+    }
+
     /// Advances every parked track by one frame (live ones are predicted with the list).
     pub fn predict(&mut self) {
         for entry in self.entries.values_mut() {
@@ -133,6 +142,10 @@ impl Stage for MemoryStage {
     fn begin_frame(&mut self, frame: u32) {
         self.memory.predict();
         self.memory.forget_older_than(frame, self.rule.max_age);
+    }
+
+    fn camera_moved(&mut self, warp: &crate::camera::Warp) {
+        self.memory.warp(warp);
     }
 
     fn associate(
@@ -233,7 +246,8 @@ mod tests {
 
     fn confirmed(id: u64, frame: u32) -> Track {
         let detection = Detection::without_feature(Tlwh::new(5.0, 0.0, 10.0, 20.0), 1.0);
-        let motion = MotionModel::new(&MotionConfig::DeepSort {}).initiate(&detection);
+        let motion = MotionModel::new(&MotionConfig::DeepSort { cmc: crate::config::CameraMotionSource::Off })
+            .initiate(&detection);
         let mut track = Track::new(id, motion, TrackAppearance::None, frame);
         track.state = TrackState::Confirmed;
         track

@@ -13,7 +13,8 @@
 //! - `sort-iou` ([`sort_iou`]): SORT's IoU association (OC-SORT's first round with its
 //!   velocity-direction term);
 //! - `ocr` ([`ocr`]): OC-SORT's observation-centric recovery;
-//! - `byte` ([`byte`]): one of ByteTrack's three associations (score band, track set).
+//! - `byte` ([`byte`]): one of ByteTrack's three associations (score band, track set);
+//!   `byte-reid` is BoT-SORT's, with its appearance term.
 //!
 //! Adding a stage: a file here with a type implementing [`Stage`], a [`StageConfig`] variant
 //! with its parameters, and a line in [`build`].
@@ -61,6 +62,10 @@ pub struct StageContext<'c, 'd> {
 pub trait Stage: std::fmt::Debug + Send {
     /// Called once per frame after every live track was predicted.
     fn begin_frame(&mut self, _frame: u32) {}
+
+    /// The camera moved by `warp` in this frame (after [`Stage::begin_frame`]; the live
+    /// tracks are warped already): a stage warps the tracks it keeps.
+    fn camera_moved(&mut self, _warp: &crate::camera::Warp) {}
 
     /// Matches some of `association`'s unmatched tracks and detections; fails when its
     /// solver cannot (the run of the sequence fails with the error).
@@ -129,8 +134,24 @@ pub fn build(config: &TrackerConfig) -> Vec<Box<dyn Stage>> {
                 }
                 StageConfig::Ocr { iou_threshold } => Box::new(ocr::Ocr { iou_threshold }),
                 StageConfig::Byte { tracks, scores, track_thresh, fuse_score, match_thresh } => {
-                    Box::new(byte::ByteStage { tracks, scores, track_thresh, fuse_score, match_thresh })
+                    Box::new(byte::ByteStage { tracks, scores, track_thresh, fuse_score, match_thresh, reid: None })
                 }
+                StageConfig::ByteReid {
+                    tracks,
+                    scores,
+                    track_thresh,
+                    fuse_score,
+                    match_thresh,
+                    proximity_thresh,
+                    appearance_thresh,
+                } => Box::new(byte::ByteStage {
+                    tracks,
+                    scores,
+                    track_thresh,
+                    fuse_score,
+                    match_thresh,
+                    reid: Some(byte::Reid { proximity_thresh, appearance_thresh }),
+                }),
             }
         })
         .collect()

@@ -1,0 +1,172 @@
+//! Precomputed camera motion (CMC): BoT-SORT's `GMC-<VIDEO>.txt` files, one 2x3 similarity
+//! matrix per frame. Each line is tab-separated (a trailing tab is allowed): column 0 a
+//! 0-based frame index, columns 1-6 `H00 H01 H02 H10 H11 H12`. As BoT-SORT's
+//! `GMC.applyFile` does, line `k` is the warp of the `k`-th tracker step and column 0 is not
+//! used for lookup (it is checked to count up from 0, so that a shuffled file is an error).
+//!
+//! The file of a sequence is `<DIR>/GMC-<VIDEO>.txt`, where VIDEO is the sequence name
+//! without a `-DPM`, `-FRCNN` or `-SDP` suffix ([`file_name`]); a data root keeps them in
+//! `<data>/cmc/` ([`crate::mot::catalog::DataRoot::cmc_dir`]).
+
+use crate::mot::text;
+use mottrack_core::error::{InputError, quote_str};
+use std::path::{Path, PathBuf};
+
+/// The folder of a data root that holds the CMC files.
+pub const CMC_FOLDER: &str = "cmc";
+
+/// One frame's warp `[H00, H01, H02, H10, H11, H12]`: `x' = H00 x + H01 y + H02`,
+/// `y' = H10 x + H11 y + H12`.
+pub type Warp = [f64; 6];
+
+/// The identity warp.
+pub const IDENTITY: Warp = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+
+/// The warps of one video, line by line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CameraMotion {
+    /// The file read.
+    pub path: PathBuf,
+    /// One warp per line, in file order.
+    pub warps: Vec<Warp>,
+}
+
+impl CameraMotion {
+    /// The warp of the `step`-th tracker step (1-based), `None` past the end of the file.
+    #[inline]
+    pub fn warp(&self, step: u64) -> Option<&Warp> {
+        usize::try_from(step).ok().and_then(|s| s.checked_sub(1)).and_then(|k| self.warps.get(k))
+    }
+
+    /// Fails unless the file has a line for each of `steps` steps.
+    pub fn check_covers(&self, steps: u32) -> Result<(), InputError> {
+        if self.warps.len() < steps as usize {
+            return Err(InputError::file(
+                &self.path,
+                format!("has {} lines, but the sequence has {steps} frames (one line per frame)", self.warps.len()),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The video of a sequence name: without a `-DPM`, `-FRCNN` or `-SDP` suffix.
+pub fn video_name(sequence: &str) -> &str {
+    for suffix in ["-FRCNN", "-DPM", "-SDP"] {
+        if let Some(video) = sequence.strip_suffix(suffix) {
+            return video;
+        }
+    }
+    sequence
+}
+
+/// `GMC-<VIDEO>.txt` of a sequence name.
+pub fn file_name(sequence: &str) -> String {
+    format!("GMC-{}.txt", video_name(sequence))
+}
+
+/// Reads and validates a CMC file.
+pub fn read(path: &Path) -> Result<CameraMotion, InputError> {
+    let text = text::read_string(path, |e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            "camera-motion file not found (expected GMC-<VIDEO>.txt)".to_string()
+        } else {
+            format!("cannot read camera-motion file: {e}")
+        }
+    })?;
+    parse(path, &text)
+}
+
+/// Parses the text of a CMC file (see the module documentation). Blank lines are refused
+/// after the first data line only at the end (trailing blank lines are allowed).
+pub fn parse(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
+    if text.as_bytes().contains(&0) {
+        text::check(path, text.as_bytes())?;
+    }
+    let lines: Vec<&str> = text.lines().collect();
+    let last = lines.iter().rposition(|l| !l.trim().is_empty()).map_or(0, |k| k + 1);
+    let mut warps = Vec::with_capacity(last);
+    for (number, raw) in lines[..last].iter().enumerate() {
+        let error = |message: String| InputError::line(path, number + 1, message);
+        if raw.len() > text::MAX_LINE_BYTES {
+            return Err(error(format!("line longer than {} bytes (1 MiB)", text::MAX_LINE_BYTES)));
+        }
+        let line = raw.trim_end_matches(['\r', '\n']);
+        let line = line.strip_suffix('\t').unwrap_or(line);
+        let fields: Vec<&str> = line.split('\t').map(str::trim).collect();
+        if fields.len() != 7 {
+            return Err(error(format!(
+                "expected 7 tab-separated columns (frame index, H00 H01 H02 H10 H11 H12), found {}",
+                fields.len()
+            )));
+        }
+        let index = fields[0]
+            .parse::<u64>()
+            .map_err(|_| error(format!("column 1 (frame index): {} is not a whole number", quote_str(fields[0]))))?;
+        if index != number as u64 {
+            return Err(error(format!("frame index {index}, expected {number} (one line per frame, in order from 0)")));
+        }
+        let mut warp = [0.0; 6];
+        for (k, slot) in warp.iter_mut().enumerate() {
+            let field = fields[k + 1];
+            *slot = field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
+                error(format!(
+                    "column {} (H{}): {} is not a finite number",
+                    k + 2,
+                    ["00", "01", "02", "10", "11", "12"][k],
+                    quote_str(field)
+                ))
+            })?;
+        }
+        warps.push(warp);
+    }
+    if warps.is_empty() {
+        return Err(InputError::file(path, "camera-motion file has no lines"));
+    }
+    Ok(CameraMotion { path: path.to_path_buf(), warps })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_botsort_lines_with_their_trailing_tab() {
+        let text = "0\t1.000000\t0.000000\t0.000000\t0.000000\t1.000000\t0.000000\t\n\
+                    1\t1.004654\t-0.003387\t2.570496\t0.003387\t1.004654\t-2.006500\t\n";
+        let cmc = parse(Path::new("GMC-X.txt"), text).unwrap();
+        assert_eq!(cmc.warps.len(), 2);
+        assert_eq!(cmc.warps[0], IDENTITY);
+        assert_eq!(cmc.warps[1], [1.004654, -0.003387, 2.570496, 0.003387, 1.004654, -2.0065]);
+        assert_eq!(cmc.warp(2), Some(&cmc.warps[1]));
+        assert_eq!(cmc.warp(0), None);
+        assert_eq!(cmc.warp(3), None);
+        assert!(cmc.check_covers(2).is_ok());
+        let short = cmc.check_covers(3).unwrap_err().to_string();
+        assert!(short.contains("GMC-X.txt") && short.contains("has 2 lines"), "{short}");
+    }
+
+    #[test]
+    fn bad_lines_name_the_file_and_line() {
+        for (text, expect) in [
+            ("0\t1\t0\t0\t0\t1\t0\n1\t1\t0\t0\t0\t1\n", "line 2"),
+            ("0\t1\t0\t0\t0\t1\tx\n", "H12"),
+            ("0\t1\t0\t0\t0\t1\tinf\n", "finite"),
+            ("1\t1\t0\t0\t0\t1\t0\n", "expected 0"),
+            ("", "no lines"),
+            ("0 1 0 0 0 1 0\n", "tab-separated"),
+        ] {
+            let error = parse(Path::new("GMC-Y.txt"), text).unwrap_err().to_string();
+            assert!(error.contains("GMC-Y.txt") && error.contains(expect), "{text:?}: {error}");
+        }
+    }
+
+    #[test]
+    fn video_names_drop_the_detector_suffix() {
+        assert_eq!(file_name("MOT17-05-FRCNN"), "GMC-MOT17-05.txt");
+        assert_eq!(file_name("MOT17-09-SDP"), "GMC-MOT17-09.txt");
+        assert_eq!(file_name("MOT17-02-DPM"), "GMC-MOT17-02.txt");
+        assert_eq!(file_name("MOT20-01"), "GMC-MOT20-01.txt");
+        assert_eq!(file_name("SYNTH-01"), "GMC-SYNTH-01.txt");
+    }
+}

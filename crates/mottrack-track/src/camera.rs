@@ -1,0 +1,102 @@
+//! Camera-motion compensation (`motion.cmc = "file"`): after a step's prediction every
+//! track's state is moved by the step's warp `[H00, H01, H02, H10, H11, H12]`
+//! ([`mottrack_data::mot::cmc`], one line per tracker step), each motion model as its
+//! reference does it:
+//!
+//! - `botsort` (xywh): BoT-SORT's `multi_gmc` on mean and covariance ([`crate::motion::xywh`]);
+//! - the xyah filters (`deepsort`, `deepsort-nsa`, `bytetrack`): StrongSORT's
+//!   `camera_update`: both corners of the mean box are warped and `mean[:4]` becomes the
+//!   `(cx, cy, w / h, h)` of the warped box; velocities and covariance are kept;
+//! - `xysr` and `ocsort`: Deep OC-SORT's `apply_affine_correction` for the original filter:
+//!   the centre by `R c + t`, its velocity by `R v`, their 2x2 covariance blocks by
+//!   `R P R^T`; for OC-SORT also the last observation and the observations within
+//!   `delta_t` ages (corners by `R p + t`) and the state saved for the re-update.
+
+pub use mottrack_data::mot::cmc::{CameraMotion, IDENTITY, Warp};
+
+/// `(x', y') = R (x, y) + t`.
+#[inline]
+pub fn point(warp: &Warp, x: f64, y: f64) -> (f64, f64) {
+    (warp[0] * x + warp[1] * y + warp[2], warp[3] * x + warp[4] * y + warp[5])
+}
+
+/// `R (x, y)`, without the translation.
+#[inline]
+pub fn vector(warp: &Warp, x: f64, y: f64) -> (f64, f64) {
+    (warp[0] * x + warp[1] * y, warp[3] * x + warp[4] * y)
+}
+
+/// StrongSORT's `camera_update` on an xyah Kalman mean.
+pub fn warp_xyah(mean: &mut nalgebra::SVector<f64, 8>, warp: &Warp) {
+    let (cx, cy, a, h) = (mean[0], mean[1], mean[2], mean[3]);
+    let w = a * h;
+    let (x1, y1) = (cx - w / 2., cy - h / 2.);
+    let (x2, y2) = (x1 + w, y1 + h);
+    let (x1, y1) = point(warp, x1, y1);
+    let (x2, y2) = point(warp, x2, y2);
+    let (w, h) = (x2 - x1, y2 - y1);
+    mean[0] = x1 + w / 2.;
+    mean[1] = y1 + h / 2.;
+    mean[2] = w / h;
+    mean[3] = h;
+}
+
+/// Deep OC-SORT's correction of the original xysr filter: `x[:2] = R x[:2] + t`,
+/// `x[4:6] = R x[4:6]`, `P[:2, :2]` and `P[4:6, 4:6]` by `R P R^T`.
+pub fn warp_xysr(x: &mut [f64], p: &mut [[f64; 7]; 7], warp: &Warp) {
+    (x[0], x[1]) = point(warp, x[0], x[1]);
+    (x[4], x[5]) = vector(warp, x[4], x[5]);
+    for start in [0, 4] {
+        let block = [[p[start][start], p[start][start + 1]], [p[start + 1][start], p[start + 1][start + 1]]];
+        let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
+        // (R P) R^T
+        let mut rp = [[0.0; 2]; 2];
+        for i in 0..2 {
+            for j in 0..2 {
+                rp[i][j] = r[i][0] * block[0][j] + r[i][1] * block[1][j];
+            }
+        }
+        for i in 0..2 {
+            for j in 0..2 {
+                p[start + i][start + j] = rp[i][0] * r[j][0] + rp[i][1] * r[j][1];
+            }
+        }
+    }
+}
+
+/// Both corners of `[x1, y1, x2, y2]` by `R p + t`.
+pub fn warp_corners(corners: &mut [f64], warp: &Warp) {
+    (corners[0], corners[1]) = point(warp, corners[0], corners[1]);
+    (corners[2], corners[3]) = point(warp, corners[2], corners[3]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_pure_translation_moves_the_xyah_box_and_keeps_its_shape() {
+        let mut mean = nalgebra::SVector::<f64, 8>::from([100.0, 200.0, 0.5, 80.0, 1.0, 2.0, 0.0, 0.0]);
+        warp_xyah(&mut mean, &[1.0, 0.0, 10.0, 0.0, 1.0, -4.0]);
+        assert!((mean[0] - 110.0).abs() < 1e-9 && (mean[1] - 196.0).abs() < 1e-9);
+        assert!((mean[2] - 0.5).abs() < 1e-12 && (mean[3] - 80.0).abs() < 1e-9);
+        assert_eq!((mean[4], mean[5]), (1.0, 2.0));
+        // A zoom by 2 about the origin doubles the box.
+        warp_xyah(&mut mean, &[2.0, 0.0, 0.0, 0.0, 2.0, 0.0]);
+        assert!((mean[3] - 160.0).abs() < 1e-9 && (mean[0] - 220.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_xysr_correction_rotates_centre_velocity_and_their_covariance() {
+        let mut x = [10.0, 0.0, 100.0, 0.5, 1.0, 0.0, 0.0];
+        let mut p = [[0.0; 7]; 7];
+        p[0][0] = 4.0;
+        p[1][1] = 1.0;
+        // A quarter turn: (x, y) -> (-y, x).
+        warp_xysr(&mut x, &mut p, &[0.0, -1.0, 0.0, 1.0, 0.0, 0.0]);
+        assert_eq!(&x[..2], &[0.0, 10.0]);
+        assert_eq!(&x[4..6], &[0.0, 1.0]);
+        assert_eq!((p[0][0], p[1][1]), (1.0, 4.0));
+        assert_eq!(x[2], 100.0);
+    }
+}
