@@ -47,9 +47,15 @@ impl fmt::Display for Skip {
         if !others.is_empty() {
             write!(f, " (nor {})", others.join(", "))?;
         }
-        write!(f, "; {DATA_DOC_SECTION} says how to get it")
+        match self.missing {
+            Missing::Features => write!(f, "; {DATA_DOC_SECTION} says how to get it"),
+            Missing::CameraMotion => write!(f, "; {CAMERA_MOTION_DOC_SECTION} says where the files come from"),
+        }
     }
 }
+
+/// Where the documentation tells about the camera-motion files.
+pub const CAMERA_MOTION_DOC_SECTION: &str = "docs/trackers.md, \"Camera motion\"";
 
 /// A missing or invalid input of a run (one line of [`RunError::Inputs`], or of
 /// [`crate::Plan::dropped`] with `skip_missing`).

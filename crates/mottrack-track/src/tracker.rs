@@ -102,11 +102,15 @@ impl Tracker {
             let warp = camera
                 .warp(self.steps)
                 .ok_or(SolverError::NoCameraMotion { step: self.steps, lines: camera.warps.len() })?;
-            for track in &mut self.tracks {
-                track.motion.warp(warp);
-            }
-            for stage in &mut self.stages {
-                stage.camera_moved(warp);
+            // An identity warp leaves every state as it is (exactly so in BoT-SORT's
+            // products; the box round trip of the xyah rule would round).
+            if *warp != crate::camera::IDENTITY {
+                for track in &mut self.tracks {
+                    track.motion.warp(warp);
+                }
+                for stage in &mut self.stages {
+                    stage.camera_moved(warp);
+                }
             }
         }
 

@@ -149,7 +149,7 @@ mod tests {
     #[test]
     fn bad_lines_name_the_file_and_line() {
         for (text, expect) in [
-            ("0\t1\t0\t0\t0\t1\t0\n1\t1\t0\t0\t0\t1\n", "line 2"),
+            ("0\t1\t0\t0\t0\t1\t0\n1\t1\t0\t0\t0\t1\n", "GMC-Y.txt:2"),
             ("0\t1\t0\t0\t0\t1\tx\n", "H12"),
             ("0\t1\t0\t0\t0\t1\tinf\n", "finite"),
             ("1\t1\t0\t0\t0\t1\t0\n", "expected 0"),

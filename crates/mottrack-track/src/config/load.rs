@@ -271,6 +271,6 @@ mod tests {
             .into_iter()
             .filter(|name| !VariantConfig::built_in(name).unwrap().needs_features())
             .collect();
-        assert_eq!(featureless, ["sort", "bytetrack", "ocsort"], "the peers, last, in publication order");
+        assert_eq!(featureless, ["sort", "bytetrack", "ocsort", "botsort"], "the peers, in publication order");
     }
 }
