@@ -199,7 +199,7 @@ fn track_into(
     on_frame: impl FnMut(u32),
 ) -> Result<Written, JobError> {
     let config = &variant.config;
-    if config.postprocess.interpolate_max_gap > 0 {
+    if config.postprocess.needs_all_rows() {
         let output = track_sequence_with_camera(source, config, camera, on_frame).map_err(JobError::Track)?;
         let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
         let (text, rows) = result_text(&output.rows, config);

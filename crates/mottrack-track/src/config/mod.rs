@@ -43,6 +43,9 @@
 //! [postprocess]                     # applied to a sequence's rows before writing/evaluating
 //! interpolate_max_gap = 0           # dti gap filling: gaps of at most this many frames; 0 = off
 //! interpolate_min_track_len = 0     # only in tracks with at least this many rows
+//! smoothing = "off"                 # "gsi": StrongSORT's Gaussian-smoothed interpolation
+//! gsi_interval = 20                 # GSI's interval (gaps of at most 18 frames filled)
+//! gsi_tau = 10.0                    # GSI's tau (RBF length scale)
 //! ```
 //!
 //! # Parameter paths
@@ -87,6 +90,6 @@ pub use paths::{parameter, set_parameter};
 pub use schema::{
     AppearanceConfig, ByteTracks, CameraMotionSource, DetectionConfig, DetectionOrder, LifecycleConfig, MotionConfig,
     OptionalGate, OutputBox, OutputConfig, OutputFormat, OutputOrder, OutputTracks, OverlapMetric, PostprocessConfig,
-    ScoreBand, SolverKind, StageConfig, TrackerConfig,
+    ScoreBand, Smoothing, SolverKind, StageConfig, TrackerConfig,
 };
 pub use units::Range;

@@ -3,8 +3,8 @@
 
 use super::units::{
     AnyScore, AnyScoreOrOff, AppearanceCost, Area, AspectRatio, CosineDistance, Epsilon, FeatureBudget, Frames,
-    FramesFromOne, HalfCosineDistance, Hits, HitsFromOne, Inertia, Iou, IouDistance, Mahalanobis, MatchCost, Overlap,
-    OverlapDistance, PixelsOrOff, Rows, Score, Weight,
+    FramesFromOne, HalfCosineDistance, Hits, HitsFromOne, Inertia, Iou, IouDistance, LengthScale, Mahalanobis,
+    MatchCost, Overlap, OverlapDistance, PixelsOrOff, Rows, Score, Weight,
 };
 use serde::{Deserialize, Serialize};
 
@@ -31,7 +31,7 @@ pub struct TrackerConfig {
 
 /// Post-processing of one sequence's rows (the config's `[postprocess]` table), applied
 /// before the rows are written or evaluated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PostprocessConfig {
     /// Linear interpolation equal to ByteTrack's `dti`: fill gaps of at most this many
@@ -41,6 +41,32 @@ pub struct PostprocessConfig {
     /// Only in tracks with at least this many rows (`n_min + 1` in dti's terms).
     #[serde(serialize_with = "Rows::serialize")]
     pub interpolate_min_track_len: u32,
+    /// `"off"`, or `"gsi"`: StrongSORT's Gaussian-smoothed interpolation, after the linear
+    /// interpolation.
+    pub smoothing: Smoothing,
+    /// GSI's `interval`: gaps with `f_pre + 1 < f < f_pre + interval` are filled first.
+    #[serde(serialize_with = "FramesFromOne::serialize")]
+    pub gsi_interval: u32,
+    /// GSI's `tau`: the RBF length scale is `clip(tau ln(tau^3 / n), 1 / tau, tau^2)`.
+    #[serde(serialize_with = "LengthScale::serialize")]
+    pub gsi_tau: f64,
+}
+
+/// The smoothing of `[postprocess]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Smoothing {
+    /// None.
+    Off,
+    /// StrongSORT's GSI (`postprocess/gsi.rs`).
+    Gsi,
+}
+
+impl PostprocessConfig {
+    /// True when a sequence's rows must all be known before any is written.
+    pub fn needs_all_rows(&self) -> bool {
+        self.interpolate_max_gap > 0 || self.smoothing != Smoothing::Off
+    }
 }
 
 /// Detection filtering (deep_sort_app's command-line options).

@@ -148,6 +148,8 @@ units! {
     Weight = Range::closed(0.0, 1.0), "weight", false;
     /// OC-SORT's direction-consistency weight.
     Inertia = Range::closed(0.0, 10.0), "weight", false;
+    /// GSI's length-scale parameter tau.
+    LengthScale = Range::closed(1.0, 1000.0), "frames", false;
     /// A box area.
     Area = Range::closed(0.0, 1e12), "square pixels", false;
     /// A width-to-height ratio.

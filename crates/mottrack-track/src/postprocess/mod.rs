@@ -3,11 +3,13 @@
 //! ByteTrack's `dti` (also used by OC-SORT), and a writer that keeps interpolated boxes at
 //! full precision.
 
+mod gsi;
 mod interpolate;
 
+pub use gsi::{Gsi, smooth};
 pub use interpolate::{Interpolation, OutputRow, format_output_rows, interpolate};
 
-use crate::config::{OutputFormat, TrackerConfig};
+use crate::config::{OutputFormat, Smoothing, TrackerConfig};
 use mottrack_core::geometry::Tlwh;
 use mottrack_data::mot::rows::{ResultRow, fixed2_value, format_rows};
 
@@ -23,19 +25,29 @@ fn as_written(tlwh: Tlwh) -> Tlwh {
     Tlwh::new(fixed2_value(tlwh.x), fixed2_value(tlwh.y), fixed2_value(tlwh.w), fixed2_value(tlwh.h))
 }
 
-/// The `[postprocess]` stage (linear gap interpolation, when `interpolate_max_gap > 0`)
-/// applied to `rows`, or `None` when it is off. dti reads the written file, so it
+/// The `[postprocess]` stage (linear gap interpolation, when `interpolate_max_gap > 0`,
+/// then GSI smoothing, when `smoothing = "gsi"`) applied to `rows`, or `None` when both are
+/// off. dti reads the written file, so it
 /// interpolates between the boxes as written (`%.2f`): the new rows are exactly dti's on
 /// `mottrack run`'s un-interpolated output.
 fn interpolated(rows: &[ResultRow], config: &TrackerConfig) -> Option<Vec<OutputRow>> {
     let post = config.postprocess;
-    if post.interpolate_max_gap == 0 {
+    if !post.needs_all_rows() {
         return None;
     }
     let params =
         Interpolation { max_gap: post.interpolate_max_gap, min_track_len: post.interpolate_min_track_len as usize };
     let written: Vec<ResultRow> = rows.iter().map(|r| ResultRow { tlwh: as_written(r.tlwh), ..*r }).collect();
-    Some(interpolate(&written, params))
+    let out = interpolate(&written, params);
+    if post.smoothing == Smoothing::Off {
+        return Some(out);
+    }
+    // GSI reads the file written so far (every value as written: the interpolated rows'
+    // shortest decimals read back exactly); its rows carry every digit, in frame order.
+    let input: Vec<ResultRow> = out.iter().map(|r| r.row).collect();
+    let mut smoothed = smooth(&input, Gsi { interval: post.gsi_interval, tau: post.gsi_tau });
+    smoothed.sort_by_key(|r| (r.frame, r.id));
+    Some(smoothed.into_iter().map(|row| OutputRow { row, interpolated: true }).collect())
 }
 
 /// A sequence's result file text as `config` writes it: the `[postprocess]` stage applied
