@@ -49,6 +49,20 @@ pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
     out
 }
 
+/// `a . b` with four interleaved partial sums (the reference's BLAS sums in blocks too; the
+/// order is not its).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut lanes = [0.0; 4];
+    let (chunks_a, chunks_b) = (a.chunks_exact(4), b.chunks_exact(4));
+    let tail: f64 = chunks_a.remainder().iter().zip(chunks_b.remainder()).map(|(x, y)| x * y).sum();
+    for (x, y) in chunks_a.zip(chunks_b) {
+        for k in 0..4 {
+            lanes[k] += x[k] * y[k];
+        }
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
+}
+
 /// `LinearInterpolation` of one id's rows (frame order).
 fn interpolate(track: &[ResultRow], interval: u32) -> Vec<ResultRow> {
     let mut out = Vec::with_capacity(track.len());
@@ -82,18 +96,21 @@ fn gaussian_smooth(track: &[ResultRow], tau: f64) -> Vec<ResultRow> {
     let n = track.len();
     let scale = (tau * (tau.powi(3) / n as f64).ln()).clamp(1.0 / tau, tau * tau);
     let t: Vec<f64> = track.iter().map(|r| f64::from(r.frame) / scale).collect();
-    let kernel = |i: usize, j: usize| {
-        let d = t[i] - t[j];
-        (-0.5 * (d * d)).exp()
-    };
-    // K + alpha I, lower Cholesky factor (row-major, lower triangle).
+    // K (symmetric, row-major) and the lower Cholesky factor of K + alpha I.
+    let mut kernel = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..=i {
+            let d = t[i] - t[j];
+            let k = (-0.5 * (d * d)).exp();
+            kernel[i * n + j] = k;
+            kernel[j * n + i] = k;
+        }
+    }
     let mut l = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..=i {
-            let mut sum = kernel(i, j) + if i == j { JITTER } else { 0.0 };
-            for k in 0..j {
-                sum -= l[i * n + k] * l[j * n + k];
-            }
+            let (row_i, row_j) = (&l[i * n..i * n + j], &l[j * n..j * n + j]);
+            let sum = kernel[i * n + j] + if i == j { JITTER } else { 0.0 } - dot(row_i, row_j);
             l[i * n + j] = if i == j { sum.max(0.0).sqrt() } else { sum / l[j * n + j] };
         }
     }
@@ -120,7 +137,7 @@ fn gaussian_smooth(track: &[ResultRow], tau: f64) -> Vec<ResultRow> {
             }
             z[i] = sum / l[i * n + i];
         }
-        (0..n).map(|i| (0..n).map(|j| kernel(i, j) * z[j]).sum::<f64>()).collect::<Vec<f64>>()
+        kernel.chunks_exact(n).map(|row| row.iter().zip(&z).map(|(k, a)| k * a).sum::<f64>()).collect::<Vec<f64>>()
     });
     track
         .iter()
