@@ -55,6 +55,9 @@ pub enum SolverError {
     /// this tracker step (one line per step).
     #[error("the camera-motion file has {lines} lines and has none for tracker step {step}")]
     NoCameraMotion { step: u64, lines: usize },
+    /// The config compensates camera motion and the tracker was given none.
+    #[error("the config has motion.cmc = \"file\" and no camera motion was given")]
+    CameraMotionMissing,
 }
 
 /// The largest dense cost matrix an association builds: 2^26 entries (512 MiB of f64). The

@@ -30,6 +30,8 @@ pub struct Tracker {
     steps: u64,
     /// The camera motion, one warp per step, when the config compensates it.
     camera: Option<std::sync::Arc<CameraMotion>>,
+    /// The config compensates camera motion (a step without [`Tracker::camera`] fails).
+    needs_camera: bool,
 }
 
 impl Tracker {
@@ -42,9 +44,10 @@ impl Tracker {
     /// [`Tracker::new`] with the camera motion of the sequence (used when the config's
     /// `motion.cmc` is `"file"`; ignored otherwise).
     pub fn with_camera(config: TrackerConfig, camera: Option<std::sync::Arc<CameraMotion>>) -> Self {
-        let camera = camera.filter(|_| config.motion.cmc() == crate::config::CameraMotionSource::File);
+        let needs_camera = config.motion.cmc() == crate::config::CameraMotionSource::File;
         Self {
-            camera,
+            camera: camera.filter(|_| needs_camera),
+            needs_camera,
             motion: MotionModel::new(&config.motion),
             lifecycle: Lifecycle::new(&config.lifecycle),
             stages: stages::build(&config),
@@ -97,6 +100,9 @@ impl Tracker {
         }
         for stage in &mut self.stages {
             stage.begin_frame(frame);
+        }
+        if self.needs_camera && self.camera.is_none() {
+            return Err(SolverError::CameraMotionMissing);
         }
         if let Some(camera) = &self.camera {
             let warp = camera
@@ -530,5 +536,25 @@ mod tests {
         // Re-found tracks join the tracked list after the births.
         let ids = byte_step(&mut byte, 3, &[standing(2.0, 0.9), standing(302.0, 0.9), standing(602.0, 0.9)]);
         assert_eq!(ids, vec![2, 3, 1]);
+    }
+
+    #[test]
+    fn a_config_with_camera_motion_and_no_camera_fails_instead_of_ignoring_it() {
+        let d = [Detection::without_feature(SAME_PLACE, 0.9)];
+        let mut tracker = Tracker::new(config("botsort"));
+        assert_eq!(tracker.step(1, &d).unwrap_err(), SolverError::CameraMotionMissing);
+        let camera = std::sync::Arc::new(CameraMotion {
+            path: "GMC-X.txt".into(),
+            warps: vec![crate::camera::IDENTITY, [1.0, 0.0, 5.0, 0.0, 1.0, 0.0]],
+        });
+        let mut tracker = Tracker::with_camera(config("botsort"), Some(camera));
+        let first = tracker.step(1, &d).unwrap();
+        assert_eq!(first.len(), 1);
+        // Frame 2 without detections: the track is predicted and moved 5 pixels right.
+        let before = tracker.tracks()[0].tlwh();
+        tracker.step(2, &[]).unwrap();
+        let after = tracker.tracks()[0].tlwh();
+        assert!((after.x - before.x - 5.0).abs() < 1e-9, "{before:?} {after:?}");
+        assert_eq!(tracker.step(3, &d).unwrap_err(), SolverError::NoCameraMotion { step: 3, lines: 2 });
     }
 }
