@@ -103,15 +103,16 @@ fn botsort_reproduces_the_original_on_mot17_with_its_camera_motion() {
 
 #[test]
 fn botsort_reproduces_the_original_on_the_bundled_sequences_with_an_identity_camera() {
+    // The bundled data/cmc/ holds the identity camera motion of the static synthetic camera.
     let out = tempfile::tempdir().unwrap();
     let cmc = out.path().join("cmc");
     for (name, frames) in [("SYNTH-01", 300), ("SYNTH-02", 300), ("SYNTH-03", 270)] {
         identity_cmc(&cmc, name, frames);
+        let bundled = common::root().join(format!("data/cmc/GMC-{name}.txt"));
+        assert_eq!(std::fs::read(bundled).unwrap(), std::fs::read(cmc.join(format!("GMC-{name}.txt"))).unwrap());
     }
     let results = out.path().join("results");
-    common::bundled_run(&results, &["--variant", "botsort,botsort-reid", "--quiet", "--no-eval", "--cmc", path(&cmc)])
-        .assert()
-        .success();
+    common::bundled_run(&results, &["--variant", "botsort,botsort-reid", "--quiet", "--no-eval"]).assert().success();
     check(&results, &["SYNTH-01", "SYNTH-02", "SYNTH-03"]);
 }
 

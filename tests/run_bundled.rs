@@ -14,7 +14,10 @@ fn run_on_the_bundled_benchmark_prints_the_comparison_of_every_tracker() {
     let json: serde_json::Value = serde_json::from_slice(&output.stdout).expect("JSON on stdout");
     let trackers = json["trackers"].as_array().expect("a tracker list");
     let names: Vec<&str> = trackers.iter().map(|t| t["name"].as_str().unwrap_or("")).collect();
-    assert_eq!(names, ["baseline", "bytetrack", "dice", "dice-memory", "ocsort", "sort", "strongsort"]);
+    assert_eq!(
+        names,
+        ["baseline", "botsort", "botsort-reid", "bytetrack", "dice", "dice-memory", "ocsort", "sort", "strongsort"]
+    );
     for tracker in trackers {
         let sequences: Vec<&str> =
             tracker["sequences"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap_or("")).collect();

@@ -94,7 +94,7 @@ impl InputArgs {
 /// meaning everywhere.
 #[derive(Debug, Clone, Args)]
 pub struct CameraMotionArgs {
-    /// Override: the folder of camera-motion files GMC-<VIDEO>.txt
+    /// Override: the folder of camera-motion files
     ///
     /// The folder of precomputed camera-motion files (BoT-SORT's GMC-<VIDEO>.txt, VIDEO =
     /// the sequence name without -DPM/-FRCNN/-SDP), instead of the data root's cmc/. Used by

@@ -37,7 +37,9 @@ use std::process::ExitCode;
         "<out>/<variant>/config.toml.\n",
         "\n",
         "Variants that need appearance features are skipped (one line) on sequences without a ",
-        "feature .npy; the featureless ones (sort, bytetrack, ocsort) then run from det/det.txt.",
+        "feature .npy; the featureless ones (sort, bytetrack, ocsort, botsort) then run from det/det.txt.\n",
+        "Variants with motion.cmc = \"file\" (botsort, botsort-reid) are skipped (one line) on ",
+        "sequences without a camera-motion file <data>/cmc/GMC-<VIDEO>.txt (or --cmc DIR).",
     )
 )]
 pub struct RunArgs {

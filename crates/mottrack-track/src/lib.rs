@@ -62,6 +62,10 @@
 //!   with `score >= 0.7`, tracked/lost/removed states on `ByteState` in `track.rs`, the
 //!   reference's list order and duplicate removal in `byte_lists.rs`, only activated and
 //!   lost tracks predicted); output of activated tracked tracks through the box-size filter.
+//! - BoT-SORT (`configs/botsort.toml`, `botsort-reid.toml`): ByteTrack's parts on the `botsort`
+//!   motion model (the xywh filter, `motion/xywh.rs`) with `cmc = "file"` (`camera.rs`: every
+//!   track warped after the prediction), the output of every tracked track
+//!   (`[output.tracks.tracked]`); with ReID, `byte-reid` stages and the `ema-above` appearance.
 //!
 //! Stage-local state (the memory's entries, an observation history) lives in the stage;
 //! per-track state that several parts read (hits, `time_since_update`, the motion state)
