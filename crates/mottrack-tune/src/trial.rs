@@ -98,15 +98,26 @@ mod tests {
         let work = &mut Workspace::new();
         for (name, _) in BUILT_IN {
             let variant = VariantConfig::built_in(name).unwrap();
-            let sequences =
-                crate::data::load(&root.join("train"), &root.join("detections"), &[], 128, variant.features()).unwrap();
+            // The bundled identity camera motion, for the configs that compensate it.
+            let cmc = root.join("../cmc");
+            let sequences = crate::data::load(
+                &root.join("train"),
+                &root.join("detections"),
+                &[],
+                128,
+                variant.features(),
+                Some(&cmc),
+            )
+            .unwrap();
             let base = variant.config;
             for gap in [0, 20] {
                 let mut config = base.clone();
                 config.postprocess.interpolate_max_gap = gap;
                 config.postprocess.interpolate_min_track_len = 2;
                 for sequence in &sequences {
-                    let output = track_sequence(&sequence.detections, &config, |_| {}).unwrap();
+                    let output =
+                        track_sequence_with_camera(&sequence.detections, &config, sequence.camera.clone(), |_| {})
+                            .unwrap();
                     let (text, _) = result_text(&output.rows, &config);
                     let origin = Path::new(&sequence.name);
                     let from_text = evaluate_text(&sequence.gt, text.as_bytes(), origin, MetricSet::ALL, work).unwrap();
