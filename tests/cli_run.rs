@@ -17,8 +17,10 @@ fn without_features_the_appearance_variants_are_skipped_with_one_line_and_the_pe
     let data = mot16();
     let output = data.succeeds(&["run", "--seq", "MOT16-02"]);
     let stderr = stderr_of(&output);
-    let skips: Vec<&str> = stderr.lines().filter(|l| l.starts_with("skipped ")).collect();
+    // (BoT-SORT needs no features but camera motion, which the fixture has not: its own line.)
+    let skips: Vec<&str> = stderr.lines().filter(|l| l.starts_with("skipped ") && !l.contains("botsort")).collect();
     assert_eq!(skips.len(), 1, "one skip line:\n{stderr}");
+    assert_eq!(stderr.lines().filter(|l| l.starts_with("skipped botsort, botsort-reid")).count(), 1, "{stderr}");
     assert!(
         skips[0].starts_with("skipped baseline, dice, dice-memory, strongsort on MOT16-02: they need appearance features, and data/detections/MOT16_train/MOT16-02.npy does not exist"),
         "{}",
@@ -359,7 +361,7 @@ fn the_data_root_comes_from_data_or_mottrack_data() {
 fn an_unknown_variant_lists_the_built_in_ones() {
     let data = mot16();
     let output = data.fails(&["run", "--variant", "basline"]);
-    assert!(stderr_of(&output).contains("unknown variant \"basline\" (did you mean baseline?); built-in variants are baseline, dice, dice-memory, strongsort, sort, bytetrack, ocsort (or all)"));
+    assert!(stderr_of(&output).contains("unknown variant \"basline\" (did you mean baseline?); built-in variants are baseline, dice, dice-memory, strongsort, sort, bytetrack, ocsort, botsort, botsort-reid (or all)"));
 }
 
 /// Config values that name frame counts are bounded, and the cascade's cost does not grow with

@@ -78,7 +78,12 @@ fn compare_switch_diff_is_consistent_with_explain_on_the_bundled_benchmark() {
     assert!(table.contains("Δ"));
     assert!(!table.contains("\ndice "), "only the named trackers are compared");
     let markdown = on_results(&["compare", "--baseline", "baseline", "--format", "markdown"], &mot_dir, &results);
-    assert!(markdown.contains("| Metric | baseline | bytetrack | Δ | dice | Δ | dice-memory | Δ |"), "{markdown}");
+    assert!(
+        markdown.contains(
+            "| Metric | baseline | botsort | Δ | botsort-reid | Δ | bytetrack | Δ | dice | Δ | dice-memory | Δ |"
+        ),
+        "{markdown}"
+    );
     let csv = on_results(&["compare", "--baseline", "baseline", "--format", "csv"], &mot_dir, &results);
     assert!(csv.starts_with("tracker,sequence,field,value,baseline,delta\n"));
     assert!(csv.lines().any(|l| l.starts_with("dice-memory,COMBINED,IDSW,")));

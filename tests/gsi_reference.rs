@@ -99,7 +99,7 @@ fn gsi_composes_with_linear_interpolation_and_its_parameters_are_config_keys() {
         .replace("name = \"strongsort\"", "name = \"gsi5\"")
         .replace("interpolate_max_gap = 0 ", "interpolate_max_gap = 18 ")
         .replace("interpolate_min_track_len = 0 ", "interpolate_min_track_len = 26 ")
-        .replace("smoothing = \"off\" ", "smoothing = \"gsi\" ")
+        .replace("smoothing = \"none\" ", "smoothing = \"gsi\" ")
         .replace("gsi_interval = 20 ", "gsi_interval = 5 ")
         .replace("gsi_tau = 10.0 ", "gsi_tau = 5.0 ");
     for key in ["max_gap = 18", "len = 26", "\"gsi\"", "interval = 5", "tau = 5.0"] {

@@ -18,7 +18,7 @@
 //!
 //! [motion]                          # the motion model of every track
 //! kind = "deepsort"                 # "deepsort" | "deepsort-nsa" | "xysr" | "ocsort" | "bytetrack" | "botsort"
-//! cmc = "off"                       # "file": camera-motion compensation from GMC-<VIDEO>.txt
+//! cmc = "none"                      # "file": camera-motion compensation from GMC-<VIDEO>.txt
 //!
 //! [appearance]                      # the appearance state of every track
 //! kind = "nearest"                  # "none" | "nearest" (nn_budget) | "ema" (alpha)
@@ -43,7 +43,7 @@
 //! [postprocess]                     # applied to a sequence's rows before writing/evaluating
 //! interpolate_max_gap = 0           # dti gap filling: gaps of at most this many frames; 0 = off
 //! interpolate_min_track_len = 0     # only in tracks with at least this many rows
-//! smoothing = "off"                 # "gsi": StrongSORT's Gaussian-smoothed interpolation
+//! smoothing = "none"                # "gsi": StrongSORT's Gaussian-smoothed interpolation
 //! gsi_interval = 20                 # GSI's interval (gaps of at most 18 frames filled)
 //! gsi_tau = 10.0                    # GSI's tau (RBF length scale)
 //! ```

@@ -41,7 +41,7 @@ pub struct PostprocessConfig {
     /// Only in tracks with at least this many rows (`n_min + 1` in dti's terms).
     #[serde(serialize_with = "Rows::serialize")]
     pub interpolate_min_track_len: u32,
-    /// `"off"`, or `"gsi"`: StrongSORT's Gaussian-smoothed interpolation, after the linear
+    /// `"none"`, or `"gsi"`: StrongSORT's Gaussian-smoothed interpolation, after the linear
     /// interpolation.
     pub smoothing: Smoothing,
     /// GSI's `interval`: gaps with `f_pre + 1 < f < f_pre + interval` are filled first.
@@ -56,7 +56,8 @@ pub struct PostprocessConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Smoothing {
-    /// None.
+    /// None (`"none"`).
+    #[serde(rename = "none")]
     Off,
     /// StrongSORT's GSI (`postprocess/gsi.rs`).
     Gsi,
@@ -105,7 +106,7 @@ pub enum DetectionOrder {
     File,
 }
 
-/// The motion model (`motion/`). Every model takes `cmc`: `"off"`, or `"file"` to warp the
+/// The motion model (`motion/`). Every model takes `cmc`: `"none"`, or `"file"` to warp the
 /// track states by the sequence's precomputed camera motion after each prediction.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", deny_unknown_fields)]
@@ -151,7 +152,8 @@ pub enum MotionConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CameraMotionSource {
-    /// No compensation.
+    /// No compensation (`"none"`).
+    #[serde(rename = "none")]
     Off,
     /// The sequence's `GMC-<VIDEO>.txt` (one 2x3 warp per tracker step, BoT-SORT's files).
     File,
