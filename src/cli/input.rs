@@ -42,11 +42,27 @@ pub struct InputArgs {
     #[arg(long, value_name = "NAME")]
     pub benchmark: Option<String>,
 
-    /// Split of --benchmark
+    /// Split of --benchmark: train, val, test or val-half
     ///
-    /// Default: train.
+    /// Default: train. `val` is DanceTrack's and SportsMOT's validation folder; `val-half`
+    /// is the second half of every train sequence (frames seqLength/2+2 on, ByteTrack's and
+    /// BoT-SORT's ablation split), gt and results cut to it. A benchmark folder's
+    /// `splits_txt/<split>.txt`, when present, lists the split's sequences.
     #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true)]
     pub split: Option<Split>,
+
+    /// Only the sequences of this seqmap file
+    ///
+    /// TrackEval's format: a header line, then one sequence name first on each line.
+    #[arg(long, value_name = "FILE", conflicts_with = "sequences")]
+    pub seqmap: Option<PathBuf>,
+
+    /// The subfolder of each tracker folder that holds its files
+    ///
+    /// TrackEval's TRACKER_SUB_FOLDER. Default: `data/` when there, else the tracker folder
+    /// itself.
+    #[arg(long, value_name = "NAME")]
+    pub tracker_sub_folder: Option<String>,
 
     /// Only this sequence (repeatable, comma-separated)
     ///
@@ -74,13 +90,29 @@ impl InputArgs {
     /// The settings these arguments give: the split folder found in the data root of
     /// `common` unless --mot-dir, all metric families, no progress bar.
     pub fn resolve(&self, common: &Common) -> Result<Input> {
-        let (mot_dir, benchmark, sequences) =
+        let (mot_dir, benchmark, mut sequences) =
             split_dir(self.mot_dir.as_deref(), self.benchmark.as_deref(), self.split, &self.sequences, common)?;
+        let mut listed = false;
+        if let Some(seqmap) = &self.seqmap {
+            sequences = mottrack_data::mot::sequences::read_seqmap(seqmap)?;
+        } else if let (Some(split), true) = (self.split, self.sequences.is_empty()) {
+            if let Some(names) = mot_dir
+                .parent()
+                .map(|benchmark_dir| mottrack_data::mot::sequences::split_list(benchmark_dir, split))
+                .transpose()?
+                .flatten()
+            {
+                (sequences, listed) = (names, true);
+            }
+        }
         let config = EvalConfig {
             mot_dir,
             results: self.results.clone(),
             benchmark,
             sequences,
+            listed,
+            split: self.split,
+            tracker_sub_folder: self.tracker_sub_folder.clone(),
             trackers: self.trackers.clone(),
             metrics: MetricSet::ALL,
             progress: Default::default(),
@@ -172,15 +204,12 @@ pub fn split_dir(
 /// Refuses an `--output` that is one of the files an evaluation of `config` reads: a
 /// `gt.txt`, a `seqinfo.ini` or a tracker's result file (the same file, by device and inode).
 pub fn refuse_inputs(output: &std::path::Path, config: &EvalConfig) -> Result<()> {
-    use mottrack_eval::layout::{find_sequences, find_trackers};
-    let Ok(sequences) = find_sequences(&config.mot_dir, &config.sequences) else { return Ok(()) };
-    let trackers = find_trackers(&config.results, &sequences).unwrap_or_default();
+    let Ok(sequences) = sequences_of(config) else { return Ok(()) };
+    let trackers = trackers_of(config, &sequences);
     let mut inputs: Vec<(PathBuf, String)> = Vec::new();
     for sequence in &sequences {
-        inputs.push((sequence.gt_path.clone(), format!("the gt file of {}", sequence.name)));
-        if let Some(dir) = sequence.gt_path.parent().and_then(std::path::Path::parent) {
-            inputs.push((dir.join("seqinfo.ini"), format!("the seqinfo.ini of {}", sequence.name)));
-        }
+        inputs.push((sequence.gt_path(), format!("the gt file of {}", sequence.name)));
+        inputs.push((sequence.dir.join("seqinfo.ini"), format!("the seqinfo.ini of {}", sequence.name)));
         for tracker in &trackers {
             inputs.push((
                 tracker.file(&sequence.name),
@@ -195,10 +224,9 @@ pub fn refuse_inputs(output: &std::path::Path, config: &EvalConfig) -> Result<()
 /// The hidden files (temporary files of interrupted writers among them) in the tracker
 /// folders of `config`: never read, listed with `-v`.
 pub fn hidden_files(config: &EvalConfig) -> Vec<PathBuf> {
-    use mottrack_eval::layout::{find_sequences, find_trackers};
-    let Ok(sequences) = find_sequences(&config.mot_dir, &config.sequences) else { return Vec::new() };
+    let Ok(sequences) = sequences_of(config) else { return Vec::new() };
     let mut found = Vec::new();
-    for tracker in find_trackers(&config.results, &sequences).unwrap_or_default() {
+    for tracker in trackers_of(config, &sequences) {
         for entry in std::fs::read_dir(&tracker.data_dir).into_iter().flatten().flatten() {
             let name = entry.file_name().to_string_lossy().into_owned();
             if mottrack_data::io::entry::is_hidden(&name) && name != mottrack_data::io::lock::LOCK_FILE {
@@ -208,4 +236,18 @@ pub fn hidden_files(config: &EvalConfig) -> Vec<PathBuf> {
     }
     found.sort();
     found
+}
+
+/// The sequences with gt that `config` can select (its names, or every one).
+fn sequences_of(config: &EvalConfig) -> Result<Vec<mottrack_data::mot::catalog::Sequence>> {
+    Ok(mottrack_data::mot::sequences::with_gt(&config.mot_dir, &config.sequences, config.split)?)
+}
+
+/// The trackers of `config.results` with files of `sequences` (none when there are none).
+fn trackers_of(
+    config: &EvalConfig,
+    sequences: &[mottrack_data::mot::catalog::Sequence],
+) -> Vec<mottrack_eval::layout::TrackerInput> {
+    mottrack_eval::layout::find_trackers(&config.results, sequences, config.tracker_sub_folder.as_deref())
+        .unwrap_or_default()
 }

@@ -276,7 +276,7 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
     }
     let mut names = args.sequences.clone();
     if names.is_empty() && !args.val_sequences.is_empty() {
-        names = mottrack_eval::layout::find_sequences(mot_dir, &[])?
+        names = mottrack_data::mot::sequences::with_gt(mot_dir, &[], None)?
             .into_iter()
             .map(|s| s.name)
             .filter(|n| !args.val_sequences.contains(n))
@@ -287,12 +287,14 @@ fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, q
     }
     // What the base tracker reads of the features (tuned keys change numbers, not stages).
     let features = VariantConfig::from_toml(&space.base_text, &space.base)?.features();
-    let tuning = data::load(mot_dir, detections, &names, args.feature_dim, features)?;
-    let validation = if args.val_sequences.is_empty() {
-        None
-    } else {
-        Some(data::load(mot_dir, detections, &args.val_sequences, args.feature_dim, features)?)
+    let detection_file = |s: &mottrack_data::mot::catalog::Sequence| detections.join(format!("{}.npy", s.name));
+    let load = |names: &[String]| -> Result<Vec<data::TuneSequence>> {
+        let sequences = mottrack_data::mot::sequences::with_gt(mot_dir, names, None)
+            .map_err(|e| mottrack_tune::TuneError::Data(vec![e.to_string()]))?;
+        Ok(data::load(&sequences, &detection_file, args.feature_dim, features)?)
     };
+    let tuning = load(&names)?;
+    let validation = if args.val_sequences.is_empty() { None } else { Some(load(&args.val_sequences)?) };
     let settings = Settings {
         sampler: args.sampler,
         trials: args.trials,

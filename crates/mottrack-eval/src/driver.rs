@@ -8,14 +8,15 @@
 //! alone, and only [`evaluate_partial`] returns the other pairs' results then.
 
 use crate::error::EvalError;
-use crate::evaluation::{BenchmarkSource, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult};
+use crate::evaluation::{BenchmarkSource, Coverage, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult};
 use crate::events::{Explanation, TrackerEvents};
 use crate::ground_truth::GroundTruth;
 use crate::hota::NumpySums;
-use crate::layout::{self, SequenceInput, TrackerInput};
+use crate::layout::{self, TrackerInput};
 use crate::pair::{Events, MetricsAndEvents, Output, Workspace, evaluate_file, size_file_buffer};
 use mottrack_core::progress::ProgressHook;
-use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_data::mot::benchmark::{Benchmark, Split};
+use mottrack_data::mot::catalog::Sequence;
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -28,8 +29,18 @@ pub struct EvalConfig {
     pub results: PathBuf,
     /// Benchmark rules; `None` infers them from the sequence names.
     pub benchmark: Option<Benchmark>,
-    /// Sequences to evaluate; empty = every sequence folder with gt.
+    /// Sequences to evaluate; empty = the sequences with gt that the results hold.
     pub sequences: Vec<String>,
+    /// Whether `sequences` was chosen for the user (a seqmap or split list) rather than
+    /// named: with names, a missing result file is an error; without, see
+    /// [`Evaluation::coverage`].
+    pub listed: bool,
+    /// The split, when it is not the folder's name: `val-half` evaluates the second half
+    /// of each sequence (gt and results cut to its frames).
+    pub split: Option<Split>,
+    /// The subfolder of each tracker folder that holds its files (TrackEval's
+    /// `TRACKER_SUB_FOLDER`); `None`: `data/` or the tracker folder itself.
+    pub tracker_sub_folder: Option<String>,
     /// Trackers (subfolders of `results`) to evaluate; empty = every one found.
     pub trackers: Vec<String>,
     pub metrics: MetricSet,
@@ -46,6 +57,9 @@ impl EvalConfig {
             results: results.into(),
             benchmark: None,
             sequences: Vec::new(),
+            listed: false,
+            split: None,
+            tracker_sub_folder: None,
             trackers: Vec::new(),
             metrics: MetricSet::ALL,
             progress: ProgressHook::default(),
@@ -56,12 +70,12 @@ impl EvalConfig {
 /// Chooses the benchmark rules for `sequences`.
 fn choose_benchmark(
     given: Option<Benchmark>,
-    sequences: &[SequenceInput],
+    sequences: &[Sequence],
 ) -> Result<(Benchmark, BenchmarkSource), EvalError> {
     if let Some(benchmark) = given {
         return Ok((benchmark, BenchmarkSource::Given));
     }
-    match Benchmark::infer(sequences.iter().map(|s| s.name.as_str())).map_err(EvalError::Benchmark)? {
+    match Benchmark::infer(sequences.iter().map(|s| s.name.as_str()))? {
         Some(benchmark) => Ok((benchmark, BenchmarkSource::Inferred)),
         None => Ok((Benchmark::Mot17, BenchmarkSource::Default)),
     }
@@ -72,25 +86,42 @@ fn choose_benchmark(
 #[derive(Debug, Clone)]
 pub struct Inputs {
     /// Sequences, sorted by name.
-    pub sequences: Vec<SequenceInput>,
+    pub sequences: Vec<Sequence>,
     /// Trackers, sorted by name.
     pub trackers: Vec<TrackerInput>,
     pub benchmark: Benchmark,
     pub benchmark_source: BenchmarkSource,
+    /// How many sequences of the split these are, when not named one by one.
+    pub coverage: Option<Coverage>,
 }
 
 impl Inputs {
     /// Finds the inputs of `config`, failing on a missing tracker, sequence or file.
+    ///
+    /// Without sequence names, the sequences are those with gt that the trackers' result
+    /// files cover: a tracker that lacks one another tracker has is an error.
     pub fn find(config: &EvalConfig) -> Result<Self, EvalError> {
-        let sequences = layout::find_sequences(&config.mot_dir, &config.sequences).map_err(EvalError::Layout)?;
+        let named = !config.sequences.is_empty() && !config.listed;
+        let split = config.split;
+        let sequences = mottrack_data::mot::sequences::with_gt(&config.mot_dir, &config.sequences, split)
+            .map_err(layout::LayoutError::from)?;
+        let sub_folder = config.tracker_sub_folder.as_deref();
+        let trackers = layout::find_trackers(&config.results, &sequences, sub_folder)?;
+        let trackers = layout::select_trackers(trackers, &config.trackers, &config.results)?;
+        let (sequences, coverage) = if named {
+            (sequences, None)
+        } else {
+            let total = sequences.len();
+            let held = layout::held_sequences(&trackers, sequences)?;
+            let coverage = Coverage::of(&held, total, config.benchmark);
+            (held, coverage)
+        };
         let (benchmark, benchmark_source) = choose_benchmark(config.benchmark, &sequences)?;
-        let trackers = layout::find_trackers(&config.results, &sequences).map_err(EvalError::Layout)?;
-        let trackers =
-            layout::select_trackers(trackers, &config.trackers, &config.results).map_err(EvalError::Layout)?;
-        layout::check_tracker_files(&trackers, &sequences).map_err(EvalError::Layout)?;
-        Ok(Self { sequences, trackers, benchmark, benchmark_source })
+        layout::check_tracker_files(&trackers, &sequences)?;
+        Ok(Self { sequences, trackers, benchmark, benchmark_source, coverage })
     }
 }
+
 
 /// Evaluates every tracker of `config.results` on the sequences of `config.mot_dir`.
 ///
@@ -179,7 +210,14 @@ fn evaluation(
             TrackerResult { name: tracker.name.clone(), sequences, combined, failed: run.failed }
         })
         .collect();
-    Evaluation { benchmark: inputs.benchmark, benchmark_source: inputs.benchmark_source, metrics, trackers, failures }
+    Evaluation {
+        benchmark: inputs.benchmark,
+        benchmark_source: inputs.benchmark_source,
+        coverage: inputs.coverage.clone().filter(|c| !c.is_complete()),
+        metrics,
+        trackers,
+        failures,
+    }
 }
 
 /// The [`Explanation`] of a complete run's events.
@@ -254,7 +292,7 @@ fn run<O: Output>(
         .map(|s| {
             let gt = pool.with(|work| {
                 // One file buffer for the gt and every tracker file of the sequence.
-                let largest = std::iter::once(s.gt_path.clone())
+                let largest = std::iter::once(s.gt_path())
                     .chain(trackers.iter().map(|tracker| tracker.file(&s.name)))
                     .filter_map(|path| std::fs::metadata(path).ok())
                     .map(|metadata| metadata.len() as usize)
@@ -262,9 +300,9 @@ fn run<O: Output>(
                     .unwrap_or(0);
                 size_file_buffer(largest, &mut work.spare_bytes);
                 GroundTruth::read_with(
-                    &s.gt_path,
+                    &s.gt_path(),
                     &s.name,
-                    s.length,
+                    s.frames(),
                     benchmark,
                     &mut work.spare_bytes,
                     &mut work.spare_rows,
@@ -274,7 +312,7 @@ fn run<O: Output>(
                 .par_iter()
                 .map(|tracker| {
                     let path = tracker.file(&s.name);
-                    let result = pool.with(|work| evaluate_file(&gt, &path, s.length, output, work));
+                    let result = pool.with(|work| evaluate_file(&gt, &path, s.frames(), output, work));
                     bar.advance(1);
                     result
                 })

@@ -20,8 +20,8 @@ pub enum EvalError {
     #[error(transparent)]
     Layout(#[from] LayoutError),
     /// The sequence names belong to different benchmarks.
-    #[error("{0}")]
-    Benchmark(String),
+    #[error(transparent)]
+    Benchmark(#[from] mottrack_data::mot::benchmark::InferError),
     /// One (tracker, sequence) pair could not be evaluated: an assignment larger than the
     /// limit ([`MatchError::TooLarge`]) or one the solver rejected. The other pairs are
     /// still evaluated, and all failures are reported together ([`EvalError::Several`]).

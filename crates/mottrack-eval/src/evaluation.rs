@@ -8,6 +8,7 @@ use crate::error::{EvalError, MatchError};
 use crate::hota::{HotaCounts, HotaResult};
 use crate::identity::IdentityCounts;
 use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_data::mot::catalog::Sequence;
 use std::path::PathBuf;
 
 /// The metric families to compute (TrackEval's Count is always computed).
@@ -105,6 +106,9 @@ impl TrackerResult {
 pub struct Evaluation {
     pub benchmark: Benchmark,
     pub benchmark_source: BenchmarkSource,
+    /// How many of the split's sequences were evaluated, when fewer than all and not named
+    /// one by one.
+    pub coverage: Option<Coverage>,
     /// The metric families computed.
     pub metrics: MetricSet,
     /// Per tracker, sorted by name.
@@ -134,5 +138,46 @@ impl PairFailure {
     /// The failures as one error (one `error:` line each).
     pub fn error(failures: Vec<PairFailure>) -> EvalError {
         EvalError::all(failures.into_iter().map(EvalError::from).collect())
+    }
+}
+
+/// How many of a split's sequences an evaluation covers ("3 of 21 MOT17 train sequences"),
+/// known when the sequences were found rather than named.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Coverage {
+    /// Sequences evaluated.
+    pub evaluated: usize,
+    /// Sequences of the split: the benchmark's list for MOT15-MOT20, else the split
+    /// folder's sequences with gt.
+    pub total: usize,
+    /// `MOT17 train`, or the folder's name when it tells no benchmark and split.
+    pub split: String,
+}
+
+impl Coverage {
+    pub(crate) fn of(sequences: &[Sequence], folder_total: usize, given: Option<Benchmark>) -> Option<Self> {
+        let first = sequences.first()?;
+        let folder = first.benchmark_folder.clone();
+        let official = given.or_else(|| first.benchmark());
+        let split = first.split;
+        let (total, label) = match (official, split) {
+            (Some(benchmark), Some(split)) if !benchmark.sequences(split).is_empty() => {
+                (benchmark.sequences(split).len(), format!("{benchmark} {split}"))
+            }
+            (_, Some(split)) => (folder_total, format!("{} {split}", folder.unwrap_or_default()).trim().to_string()),
+            _ => (folder_total, first.dir.parent().map(|p| p.display().to_string()).unwrap_or_default()),
+        };
+        Some(Self { evaluated: sequences.len(), total: total.max(sequences.len()), split: label })
+    }
+
+    /// Whether every sequence of the split is evaluated.
+    pub fn is_complete(&self) -> bool {
+        self.evaluated >= self.total
+    }
+}
+
+impl std::fmt::Display for Coverage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} of {} {} sequences", self.evaluated, self.total, self.split)
     }
 }

@@ -3,7 +3,7 @@
 //! by every tracker evaluated on it; and the duplicate-id check both files go through.
 
 use mottrack_core::error::InputError;
-use mottrack_data::mot::benchmark::{Benchmark, PEDESTRIAN, VALID_CLASSES};
+use mottrack_data::mot::benchmark::{Benchmark, FrameWindow, PEDESTRIAN, VALID_CLASSES};
 use mottrack_data::mot::parse::{self, FileKind, FrameTable, Row};
 use std::path::{Path, PathBuf};
 
@@ -124,21 +124,35 @@ pub struct GroundTruth {
 impl GroundTruth {
     /// Reads `path` (the gt of `sequence`, `length` frames) under `benchmark`'s rules.
     pub fn read(path: &Path, sequence: &str, length: u32, benchmark: Benchmark) -> Result<Self, InputError> {
-        Self::read_with(path, sequence, length, benchmark, &mut Vec::new(), &mut Vec::new())
+        Self::read_with(path, sequence, FrameWindow::all(length), benchmark, &mut Vec::new(), &mut Vec::new())
     }
 
-    /// [`GroundTruth::read`], reading the file into `buffer` and parsing into `scratch`
-    /// (both reused between files).
-    pub(crate) fn read_with(
+    /// [`GroundTruth::read`] of the frames of `window` only (renumbered from 1) of a
+    /// sequence of `length` frames.
+    pub fn read_frames(
         path: &Path,
         sequence: &str,
         length: u32,
+        window: FrameWindow,
+        benchmark: Benchmark,
+    ) -> Result<Self, InputError> {
+        let window = FrameWindow { last: window.last.min(length), ..window };
+        Self::read_with(path, sequence, window, benchmark, &mut Vec::new(), &mut Vec::new())
+    }
+
+    /// [`GroundTruth::read`] of the frames `window` (of `window.last` frames in all),
+    /// reading the file into `buffer` and parsing into `scratch` (both reused between files).
+    pub(crate) fn read_with(
+        path: &Path,
+        sequence: &str,
+        window: FrameWindow,
         benchmark: Benchmark,
         buffer: &mut Vec<u8>,
         scratch: &mut Vec<Row>,
     ) -> Result<Self, InputError> {
         let mut table = FrameTable::default();
-        parse::read_into(path, FileKind::GroundTruth, sequence, length, buffer, &mut table, scratch)?;
+        parse::read_into(path, FileKind::GroundTruth, sequence, window.last, buffer, &mut table, scratch)?;
+        table.keep(window);
         Ok(Self::new(path, sequence, table, benchmark))
     }
 

@@ -8,40 +8,141 @@
 //! (such as a variant's `config.toml`) are ignored.
 
 use mottrack_data::io::entry::Entry;
-use mottrack_data::mot::seqinfo::SeqInfo;
+use mottrack_data::mot::catalog::Sequence;
+use mottrack_data::mot::sequences::SequenceError;
 use mottrack_data::mot::suggest::{did_you_mean, nearest};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// What is missing or misplaced in the sequences' split folder or the results folder.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum LayoutError {
-    /// The split folder, a sequence folder, its gt or its seqinfo.ini.
-    #[error("{0}")]
-    Sequences(String),
-    /// The results folder, a tracker folder or a result file.
-    #[error("{0}")]
-    Results(String),
+    /// The split folder, a sequence folder, its gt or its seqinfo.ini (the data layer's
+    /// finder, [`mottrack_data::mot::sequences`]).
+    #[error(transparent)]
+    Sequences(#[from] SequenceError),
+    /// `--results` does not exist.
+    #[error("the --results folder {} does not exist", .0.display())]
+    NoResults(PathBuf),
+    /// `--results` is a file.
+    #[error("--results {} is a file: pass the folder that holds it (--results {})", .0.display(), parent_shown(.0))]
+    ResultsIsFile(PathBuf),
+    /// A folder that cannot be listed.
+    #[error("cannot list {}: {source}", dir.display())]
+    Unlistable {
+        /// The folder.
+        dir: PathBuf,
+        /// Why.
+        source: Arc<std::io::Error>,
+    },
+    /// No tracker has a result file of any evaluated sequence.
+    #[error("no result files in {}: expected {example}.txt (or data/{example}.txt) there or in a tracker subfolder", dir.display())]
+    NoResultFiles {
+        /// The results folder.
+        dir: PathBuf,
+        /// A sequence name to show.
+        example: String,
+    },
+    /// Result files that are missing or are not files, one per (tracker, sequence) pair.
+    #[error("{}", missing_lines(.0))]
+    MissingFiles(Vec<MissingFile>),
+    /// Trackers that lack sequences other trackers have (evaluating what the results hold).
+    #[error("{}", uneven_lines(.0))]
+    Uneven(Vec<Uneven>),
+    /// Tracker names not found.
+    #[error("tracker {} not found: no results for {} in {}{}; the trackers there are {}",
+        unknown.iter().map(|s| shown(s)).collect::<Vec<_>>().join(", "),
+        if unknown.len() == 1 { "it" } else { "them" },
+        dir.display(), did_you_mean(suggestions), found.join(", "))]
+    UnknownTrackers {
+        /// The names not found.
+        unknown: Vec<String>,
+        /// The results folder.
+        dir: PathBuf,
+        /// The nearest names to the first.
+        suggestions: Vec<String>,
+        /// The trackers there are.
+        found: Vec<String>,
+    },
+}
+
+fn parent_shown(path: &Path) -> String {
+    path.parent().filter(|p| !p.as_os_str().is_empty()).map_or_else(|| ".".into(), |p| p.display().to_string())
+}
+
+/// A result file that TrackEval's check would miss.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MissingFile {
+    /// The file.
+    pub path: PathBuf,
+    /// The tracker.
+    pub tracker: String,
+    /// The sequence.
+    pub sequence: String,
+    /// Why it is not a file (a folder, FIFO, dangling link, ...), or `None` when missing.
+    pub problem: Option<String>,
+}
+
+/// A tracker without some sequences that other trackers of the results folder have.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Uneven {
+    /// The tracker.
+    pub tracker: String,
+    /// The sequences it lacks.
+    pub missing: Vec<String>,
+    /// A tracker that has the first of them.
+    pub other: String,
+}
+
+fn missing_line(file: &MissingFile) -> String {
+    match &file.problem {
+        Some(problem) => format!("{}: {problem}", file.path.display()),
+        None => format!(
+            "{}: Tracker file not found: {}/{}.txt (sequence {})",
+            file.path.display(),
+            file.tracker,
+            file.sequence,
+            file.sequence
+        ),
+    }
+}
+
+fn missing_lines(files: &[MissingFile]) -> String {
+    match files {
+        [one] => missing_line(one),
+        _ => format!(
+            "{} tracker files are missing{}:\n  {}",
+            files.len(),
+            if files.iter().any(|f| f.problem.is_some()) { " or not files" } else { "" },
+            files.iter().map(missing_line).collect::<Vec<_>>().join("\n  ")
+        ),
+    }
+}
+
+fn uneven_lines(uneven: &[Uneven]) -> String {
+    let lines: Vec<String> = uneven
+        .iter()
+        .map(|u| {
+            format!(
+                "tracker {} has no result for {} ({} has); pass --seq to evaluate the sequences they share",
+                u.tracker,
+                list_short(&u.missing),
+                u.other
+            )
+        })
+        .collect();
+    lines.join("\nerror: ")
+}
+
+/// Names joined by commas, the first 5 and a count of the rest.
+fn list_short(names: &[String]) -> String {
+    if names.len() <= 5 {
+        return names.join(", ");
+    }
+    format!("{} and {} more", names[..5].join(", "), names.len() - 5)
 }
 
 type Result<T> = std::result::Result<T, LayoutError>;
-
-/// Returns early with `LayoutError::$kind(format!(...))`.
-macro_rules! fail {
-    ($kind:ident, $($arg:tt)*) => {
-        return Err(LayoutError::$kind(format!($($arg)*)))
-    };
-}
-use std::path::{Path, PathBuf};
-
-/// A sequence to evaluate.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SequenceInput {
-    /// Folder name (the sequence name, as in TrackEval's seqmap).
-    pub name: String,
-    /// `SEQ/gt/gt.txt`.
-    pub gt_path: PathBuf,
-    /// `seqLength`.
-    pub length: u32,
-}
 
 /// A tracker to evaluate.
 #[derive(Debug, Clone, PartialEq)]
@@ -76,91 +177,32 @@ fn folder_name(path: &Path) -> String {
 }
 
 /// Sorted subfolders of `dir` (hidden ones skipped): the data layer's one listing.
-fn subfolders(dir: &Path, kind: fn(String) -> LayoutError) -> Result<Vec<(String, PathBuf)>> {
-    std::fs::read_dir(dir).map_err(|e| kind(format!("cannot list {}: {e}", dir.display())))?;
+fn subfolders(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
+    std::fs::read_dir(dir).map_err(|e| LayoutError::Unlistable { dir: dir.to_path_buf(), source: Arc::new(e) })?;
     Ok(mottrack_data::mot::catalog::subfolders(dir))
 }
 
 /// Whether `dir` holds the result file of any of `sequences` (or anything of that name,
 /// which [`check_tracker_files`] then reports as what it is).
-fn has_results(dir: &Path, sequences: &[SequenceInput]) -> bool {
+fn has_results(dir: &Path, sequences: &[Sequence]) -> bool {
     is_dir(dir) && sequences.iter().any(|s| Entry::of(&dir.join(format!("{}.txt", s.name)), dir).exists())
 }
 
-/// The sequences of `mot_dir`: `requested` ones, or every folder with `gt/gt.txt`.
-pub fn find_sequences(mot_dir: &Path, requested: &[String]) -> Result<Vec<SequenceInput>> {
-    if !is_dir(mot_dir) {
-        fail!(Sequences, "the sequence folder {} does not exist", mot_dir.display());
-    }
-    let names: Vec<String> = if requested.is_empty() {
-        subfolders(mot_dir, LayoutError::Sequences)?
-            .into_iter()
-            .filter(|(_, path)| path.join("gt").join("gt.txt").is_file())
-            .map(|(name, _)| name)
-            .collect()
-    } else {
-        let mut names = Vec::with_capacity(requested.len());
-        for name in requested {
-            match mottrack_data::mot::catalog::sequence_name(name) {
-                Ok(name) => names.push(name),
-                Err(reason) => fail!(Sequences, "sequence {}: {reason}", mottrack_core::error::quote_str(name)),
-            }
-        }
-        names.sort();
-        names.dedup();
-        names
-    };
-    if names.is_empty() {
-        let below: Vec<String> = mottrack_data::mot::benchmark::Split::ALL
-            .iter()
-            .map(|s| mot_dir.join(s.folder()))
-            .filter(|p| p.is_dir())
-            .map(|p| p.display().to_string())
-            .collect();
-        let hint = if below.is_empty() { String::new() } else { format!("; did you mean {}?", below.join(" or ")) };
-        fail!(
-            Sequences,
-            "No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{hint}",
-            mot_dir.display()
-        );
-    }
-    let mut sequences = Vec::with_capacity(names.len());
-    for name in names {
-        let dir = mot_dir.join(&name);
-        if !is_dir(&dir) {
-            let existing = subfolders(mot_dir, LayoutError::Sequences)?;
-            let suggestions = nearest(&name, existing.iter().map(|(n, _)| n.as_str()));
-            fail!(
-                Sequences,
-                "sequence {name}: no folder {} (GT file not found for sequence: {name}){}",
-                dir.display(),
-                did_you_mean(&suggestions)
-            );
-        }
-        let gt_path = dir.join("gt").join("gt.txt");
-        if !gt_path.is_file() {
-            fail!(Sequences, "{}: GT file not found for sequence: {name}", gt_path.display());
-        }
-        if !dir.join("seqinfo.ini").is_file() {
-            fail!(Sequences, "{}: ini file does not exist: {name}/seqinfo.ini", dir.join("seqinfo.ini").display());
-        }
-        let info = SeqInfo::read(&dir).map_err(|e| LayoutError::Sequences(format!("sequence {name}: {e}")))?;
-        sequences.push(SequenceInput { name, gt_path, length: info.length });
-    }
-    Ok(sequences)
-}
-
 /// The trackers of a results folder (see the module documentation), sorted by name: a
-/// folder is a tracker when it (or its `data/`) holds `<SEQ>.txt` of an evaluated sequence.
-pub fn find_trackers(results: &Path, sequences: &[SequenceInput]) -> Result<Vec<TrackerInput>> {
+/// folder is a tracker when it (or its `sub_folder`, default `data/`, TrackEval's
+/// `TRACKER_SUB_FOLDER`) holds `<SEQ>.txt` of an evaluated sequence.
+pub fn find_trackers(results: &Path, sequences: &[Sequence], sub_folder: Option<&str>) -> Result<Vec<TrackerInput>> {
     if !is_dir(results) {
-        fail!(Results, "the --results folder {} does not exist", results.display());
+        if results.is_file() {
+            return Err(LayoutError::ResultsIsFile(results.to_path_buf()));
+        }
+        return Err(LayoutError::NoResults(results.to_path_buf()));
     }
     let data_dir = |dir: &Path| {
-        let data = dir.join("data");
+        let data = dir.join(sub_folder.unwrap_or("data"));
         if has_results(&data, sequences) {
             Some(data)
-        } else if has_results(dir, sequences) {
+        } else if sub_folder.is_none() && has_results(dir, sequences) {
             Some(dir.to_path_buf())
         } else {
             None
@@ -170,56 +212,62 @@ pub fn find_trackers(results: &Path, sequences: &[SequenceInput]) -> Result<Vec<
         return Ok(vec![TrackerInput { name: folder_name(results), data_dir }]);
     }
     let mut trackers = Vec::new();
-    for (name, path) in subfolders(results, LayoutError::Results)? {
+    for (name, path) in subfolders(results)? {
         if let Some(data_dir) = data_dir(&path) {
             trackers.push(TrackerInput { name, data_dir });
         }
     }
     if trackers.is_empty() {
-        let example = sequences.first().map(|s| s.name.as_str()).unwrap_or("SEQ");
-        fail!(
-            Results,
-            "no result files in {}: expected {example}.txt (or data/{example}.txt) there or in a tracker subfolder",
-            results.display()
-        );
+        let example = sequences.first().map(|s| s.name.clone()).unwrap_or_else(|| "SEQ".into());
+        return Err(LayoutError::NoResultFiles { dir: results.to_path_buf(), example });
     }
     Ok(trackers)
+}
+
+/// Keeps the sequences that some tracker has a result file (or entry) for, in order; a
+/// tracker that lacks a kept sequence is an error naming it, the sequences and a tracker
+/// that has them.
+pub(crate) fn held_sequences(trackers: &[TrackerInput], sequences: Vec<Sequence>) -> Result<Vec<Sequence>> {
+    let has = |tracker: &TrackerInput, sequence: &Sequence| {
+        Entry::of(&tracker.file(&sequence.name), &tracker.data_dir) != Entry::Missing
+    };
+    let held: Vec<Sequence> = sequences.into_iter().filter(|s| trackers.iter().any(|t| has(t, s))).collect();
+    let mut uneven = Vec::new();
+    for tracker in trackers {
+        let missing: Vec<&Sequence> = held.iter().filter(|s| !has(tracker, s)).collect();
+        if let Some(first) = missing.first() {
+            let other = trackers.iter().find(|t| has(t, first)).map(|t| t.name.clone()).unwrap_or_default();
+            uneven.push(Uneven {
+                tracker: tracker.name.clone(),
+                missing: missing.iter().map(|s| s.name.clone()).collect(),
+                other,
+            });
+        }
+    }
+    if uneven.is_empty() { Ok(held) } else { Err(LayoutError::Uneven(uneven)) }
 }
 
 /// TrackEval's upfront check that every tracker has a file for every sequence: every missing
 /// file is listed, one line each, and so is every entry of that name that is not a file of
 /// the tracker's folder (a folder, FIFO, dangling link or link out of the folder: never read).
-pub(crate) fn check_tracker_files(trackers: &[TrackerInput], sequences: &[SequenceInput]) -> Result<()> {
+pub(crate) fn check_tracker_files(trackers: &[TrackerInput], sequences: &[Sequence]) -> Result<()> {
     let mut missing = Vec::new();
-    let mut not_files = false;
     for tracker in trackers {
         for sequence in sequences {
             let path = tracker.file(&sequence.name);
             let entry = Entry::of(&path, &tracker.data_dir);
-            if let Some(problem) = entry.problem() {
-                not_files = true;
-                missing.push(format!("{}: {problem}", path.display()));
-            } else if entry == Entry::Missing {
-                missing.push(format!(
-                    "{}: Tracker file not found: {}/{}.txt (sequence {})",
-                    path.display(),
-                    tracker.name,
-                    sequence.name,
-                    sequence.name
-                ));
+            let problem = entry.problem().map(|p| p.to_string());
+            if problem.is_some() || entry == Entry::Missing {
+                missing.push(MissingFile {
+                    path,
+                    tracker: tracker.name.clone(),
+                    sequence: sequence.name.clone(),
+                    problem,
+                });
             }
         }
     }
-    match missing.len() {
-        0 => Ok(()),
-        1 => fail!(Results, "{}", missing[0]),
-        n => fail!(
-            Results,
-            "{n} tracker files are missing{}:\n  {}",
-            if not_files { " or not files" } else { "" },
-            missing.join("\n  ")
-        ),
-    }
+    if missing.is_empty() { Ok(()) } else { Err(LayoutError::MissingFiles(missing)) }
 }
 
 /// A user-given name in a message: as it is when short and plain, else quoted and cut to
@@ -239,19 +287,11 @@ pub(crate) fn select_trackers(
     if wanted.is_empty() {
         return Ok(trackers);
     }
-    let unknown: Vec<&String> = wanted.iter().filter(|name| !trackers.iter().any(|t| &t.name == *name)).collect();
+    let unknown: Vec<String> = wanted.iter().filter(|name| !trackers.iter().any(|t| &t.name == *name)).cloned().collect();
     if !unknown.is_empty() {
-        let names: Vec<&str> = trackers.iter().map(|t| t.name.as_str()).collect();
-        let suggestions = nearest(unknown[0], names.iter().copied());
-        fail!(
-            Results,
-            "tracker {} not found: no results for {} in {}{}; the trackers there are {}",
-            unknown.iter().map(|s| shown(s)).collect::<Vec<_>>().join(", "),
-            if unknown.len() == 1 { "it" } else { "them" },
-            results.display(),
-            did_you_mean(&suggestions),
-            names.join(", ")
-        );
+        let found: Vec<String> = trackers.iter().map(|t| t.name.clone()).collect();
+        let suggestions = nearest(&unknown[0], found.iter().map(String::as_str));
+        return Err(LayoutError::UnknownTrackers { unknown, dir: results.to_path_buf(), suggestions, found });
     }
     Ok(trackers.into_iter().filter(|t| wanted.contains(&t.name)).collect())
 }
@@ -274,20 +314,6 @@ mod tests {
     }
 
     #[test]
-    fn finds_sequences_with_gt() {
-        let dir = tempfile::tempdir().unwrap();
-        touch(&dir.path().join("B/gt/gt.txt"), "");
-        touch(&dir.path().join("B/seqinfo.ini"), "[Sequence]\nseqLength=5\n");
-        touch(&dir.path().join("A/gt/gt.txt"), "");
-        touch(&dir.path().join("A/seqinfo.ini"), "[Sequence]\nseqLength=3\n");
-        std::fs::create_dir_all(dir.path().join("C")).unwrap();
-        let found = find_sequences(dir.path(), &[]).unwrap();
-        assert_eq!(found.iter().map(|s| (s.name.as_str(), s.length)).collect::<Vec<_>>(), vec![("A", 3), ("B", 5)]);
-        let error = find_sequences(dir.path(), &["C".into()]).unwrap_err();
-        assert!(error.to_string().contains("GT file not found for sequence: C"), "{error}");
-    }
-
-    #[test]
     fn finds_trackers_in_all_layouts() {
         let dir = tempfile::tempdir().unwrap();
         let root = dir.path();
@@ -297,8 +323,10 @@ mod tests {
         touch(&root.join("multi/dice/config.toml"), "");
         touch(&root.join("multi/baseline/data/S.txt"), "");
         touch(&root.join("multi/notes/readme.md"), "");
-        let sequences = [SequenceInput { name: "S".into(), gt_path: PathBuf::new(), length: 1 }];
-        let find_trackers = |dir: &Path| find_trackers(dir, &sequences);
+        touch(&root.join("seq/S/seqinfo.ini"), "[Sequence]\nseqLength=1\n");
+        touch(&root.join("seq/S/gt/gt.txt"), "");
+        let sequences = mottrack_data::mot::sequences::with_gt(&root.join("seq"), &[], None).unwrap();
+        let find_trackers = |dir: &Path| find_trackers(dir, &sequences, None);
         touch(&root.join("te/pedestrian_summary.txt"), "");
         let single = find_trackers(&root.join("single")).unwrap();
         assert_eq!((single[0].name.as_str(), single[0].data_dir.clone()), ("single", root.join("single")));

@@ -121,9 +121,20 @@ fn hota_count_arrays(metrics: &Metrics) -> Vec<(&'static str, Vec<u64>)> {
     }
 }
 
-/// The benchmark line of the human-readable formats.
+/// The benchmark line of the human-readable formats (and, when the evaluation covers part
+/// of its split, how much: "COMBINED covers 3 of 21 MOT17 train sequences").
 pub fn benchmark_note(evaluation: &Evaluation) -> String {
-    benchmark_note_of(evaluation.benchmark, evaluation.benchmark_source)
+    let note = benchmark_note_of(evaluation.benchmark, evaluation.benchmark_source);
+    match coverage_note(evaluation) {
+        Some(coverage) => format!("{note}; {coverage}"),
+        None => note,
+    }
+}
+
+/// "COMBINED covers 3 of 21 MOT17 train sequences", when the evaluation covers part of its
+/// split.
+pub fn coverage_note(evaluation: &Evaluation) -> Option<String> {
+    evaluation.coverage.as_ref().map(|c| format!("COMBINED covers {c}"))
 }
 
 /// The benchmark line for rules `b` chosen by `source`.
@@ -277,6 +288,9 @@ fn render_csv(evaluation: &Evaluation) -> String {
             text.to_string()
         }
     };
+    if let Some(coverage) = coverage_note(evaluation) {
+        let _ = writeln!(out, "# {coverage}");
+    }
     let _ = writeln!(out, "benchmark,tracker,sequence,{}", names.join(","));
     for tracker in &evaluation.trackers {
         let rows = tracker
@@ -354,8 +368,18 @@ fn render_json(evaluation: &Evaluation) -> String {
             )
         })
         .collect();
+    let coverage = match &evaluation.coverage {
+        Some(c) => format!(
+            "\n  \"coverage\": {{\"evaluated\": {}, \"total\": {}, \"split\": {}, \"text\": {}}},",
+            c.evaluated,
+            c.total,
+            json_string(&c.split),
+            json_string(&c.to_string())
+        ),
+        None => String::new(),
+    };
     format!(
-        "{{\n  \"benchmark\": {},\n  \"trackers\": [\n{}\n  ]\n}}\n",
+        "{{\n  \"benchmark\": {},{coverage}\n  \"trackers\": [\n{}\n  ]\n}}\n",
         json_string(&evaluation.benchmark.to_string()),
         trackers.join(",\n")
     )
@@ -384,6 +408,7 @@ mod tests {
         Evaluation {
             benchmark: Benchmark::Mot17,
             benchmark_source: BenchmarkSource::Default,
+            coverage: None,
             metrics: MetricSet::ALL,
             trackers: trackers
                 .iter()

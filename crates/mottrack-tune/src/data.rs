@@ -5,9 +5,10 @@ use crate::error::{Result, TuneError};
 use mottrack_data::io::detections::DetectionFile;
 use mottrack_data::io::detections::Features;
 use mottrack_data::mot::benchmark::Benchmark;
+use mottrack_data::mot::catalog::Sequence;
 use mottrack_eval::GroundTruth;
 use rayon::prelude::*;
-use std::path::Path;
+use std::path::PathBuf;
 
 /// One sequence ready to be tracked and scored many times.
 #[derive(Debug)]
@@ -17,33 +18,31 @@ pub struct TuneSequence {
     pub gt: GroundTruth,
 }
 
-/// Reads `names` (sorted and deduplicated, as `mottrack eval` orders them; empty = every
-/// sequence with gt) of `mot_dir` with detections `<detections_dir>/<SEQ>.npy` decoded as
-/// `features` (what the tuned tracker reads: float64 ones for StrongSORT), on the current
-/// rayon pool. The benchmark rules are inferred from the names as `eval` does.
+/// Reads `sequences` (the data layer's, as `mottrack eval` finds them) with detections
+/// `detection_file(sequence)` decoded as `features` (what the tuned tracker reads: float64
+/// ones for StrongSORT), on the current rayon pool. The benchmark rules are inferred from the
+/// names as `eval` does.
 pub fn load(
-    mot_dir: &Path,
-    detections_dir: &Path,
-    names: &[String],
+    sequences: &[Sequence],
+    detection_file: &(dyn Fn(&Sequence) -> PathBuf + Sync),
     feature_dim: usize,
     features: Features,
 ) -> Result<Vec<TuneSequence>> {
-    let inputs =
-        mottrack_eval::layout::find_sequences(mot_dir, names).map_err(|e| TuneError::Data(vec![format!("{e:#}")]))?;
-    let benchmark = Benchmark::infer(inputs.iter().map(|s| s.name.as_str()))
+    let benchmark = Benchmark::infer(sequences.iter().map(|s| s.name.as_str()))
         .map_err(|e| TuneError::Data(vec![e.to_string()]))?
         .unwrap_or(Benchmark::Mot17);
-    let loaded: Vec<Result<TuneSequence, String>> = inputs
+    let loaded: Vec<Result<TuneSequence, String>> = sequences
         .par_iter()
-        .map(|input| {
-            let path = detections_dir.join(format!("{}.npy", input.name));
+        .map(|sequence| {
+            let path = detection_file(sequence);
+            let length = sequence.info.length;
             // Features are validated (and float32 ones kept) even for trackers without appearance.
             let features = features.max(Features::Float32);
             let detections =
-                DetectionFile::read_as(&path, input.length, feature_dim, features).map_err(|e| e.to_string())?;
-            let gt =
-                GroundTruth::read(&input.gt_path, &input.name, input.length, benchmark).map_err(|e| e.to_string())?;
-            Ok(TuneSequence { name: input.name.clone(), detections, gt })
+                DetectionFile::read_as(&path, length, feature_dim, features).map_err(|e| e.to_string())?;
+            let gt = GroundTruth::read(&sequence.gt_path(), &sequence.name, length, benchmark)
+                .map_err(|e| e.to_string())?;
+            Ok(TuneSequence { name: sequence.name.clone(), detections, gt })
         })
         .collect();
     let errors: Vec<String> = loaded.iter().filter_map(|r| r.as_ref().err().cloned()).collect();

@@ -81,35 +81,92 @@ const MOT20_TRAIN_VIDEOS: [&str; 4] = ["01", "02", "03", "05"];
 /// The video numbers of the MOT20 test split.
 const MOT20_TEST_VIDEOS: [&str; 4] = ["04", "06", "07", "08"];
 
-/// A split of a benchmark: the folder `<BENCH>/train` or `<BENCH>/test`.
+/// A split of a benchmark: the folder `<BENCH>/train`, `<BENCH>/val` (DanceTrack, SportsMOT)
+/// or `<BENCH>/test`, or the second half of every train sequence (`val-half`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Split {
     /// Sequences with public ground truth.
     Train,
-    /// Sequences evaluated by the MOTChallenge server only.
+    /// Validation sequences with public ground truth (DanceTrack, SportsMOT).
+    Val,
+    /// Sequences evaluated by the benchmark's server only.
     Test,
+    /// The train folder's sequences, second half of each: frames `seqLength / 2 + 2` to
+    /// `seqLength`, numbered from 1 (ByteTrack's and BoT-SORT's ablation split, whose 0-based
+    /// frame indices start at `seqLength / 2 + 1`).
+    ValHalf,
 }
 
 impl mottrack_core::named::Named for Split {
-    const NAMES: &'static [(Self, &'static str)] = &[(Split::Train, "train"), (Split::Test, "test")];
+    const NAMES: &'static [(Self, &'static str)] =
+        &[(Split::Train, "train"), (Split::Val, "val"), (Split::Test, "test"), (Split::ValHalf, "val-half")];
+}
+
+/// The frames of a sequence that a split uses: `first..=last` (1-based) of its `seqLength`,
+/// renumbered from 1 when read.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct FrameWindow {
+    /// The first frame used (1-based).
+    pub first: u32,
+    /// The last frame used.
+    pub last: u32,
+}
+
+impl FrameWindow {
+    /// Every frame of a sequence of `length` frames.
+    pub fn all(length: u32) -> Self {
+        Self { first: 1, last: length }
+    }
+
+    /// Frames used, renumbered `1..=len()`.
+    pub fn len(self) -> u32 {
+        (self.last + 1).saturating_sub(self.first)
+    }
+
+    /// Whether no frame is used.
+    pub fn is_empty(self) -> bool {
+        self.len() == 0
+    }
+
+    /// Whether every frame of a sequence of `length` frames is used.
+    pub fn is_whole(self, length: u32) -> bool {
+        self == Self::all(length)
+    }
 }
 
 impl Split {
-    /// Both splits, train first.
-    pub const ALL: [Split; 2] = [Split::Train, Split::Test];
+    /// The splits that are folders of a benchmark folder, in listing order.
+    pub const ALL: [Split; 3] = [Split::Train, Split::Val, Split::Test];
 
-    /// The folder name, `train` or `test`.
+    /// The folder its sequences are in: `train`, `val` or `test` (`val-half`: `train`).
     pub fn folder(self) -> &'static str {
         match self {
-            Self::Train => "train",
+            Self::Train | Self::ValHalf => "train",
+            Self::Val => "val",
             Self::Test => "test",
+        }
+    }
+
+    /// Its name (`--split`): the folder's, or `val-half`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::ValHalf => "val-half",
+            other => other.folder(),
+        }
+    }
+
+    /// The frames of a sequence of `length` frames that it uses.
+    pub fn frames(self, length: u32) -> FrameWindow {
+        match self {
+            Self::ValHalf => FrameWindow { first: length / 2 + 2, last: length },
+            _ => FrameWindow::all(length),
         }
     }
 }
 
 impl fmt::Display for Split {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.folder())
+        f.write_str(self.name())
     }
 }
 
@@ -119,10 +176,42 @@ impl FromStr for Split {
     fn from_str(text: &str) -> Result<Self, Self::Err> {
         match text.to_ascii_lowercase().as_str() {
             "train" => Ok(Self::Train),
+            "val" => Ok(Self::Val),
             "test" => Ok(Self::Test),
-            _ => Err(format!("unknown split {}: expected train or test", mottrack_core::error::quote_str(text))),
+            "val-half" => Ok(Self::ValHalf),
+            _ => Err(format!(
+                "unknown split {}: expected train, val, test or val-half",
+                mottrack_core::error::quote_str(text)
+            )),
         }
     }
+}
+
+/// Why [`Benchmark::infer`] cannot choose the rules for a set of sequence names.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum InferError {
+    /// Two names of different benchmarks.
+    #[error("sequences of different benchmarks: {first_name} is {first}, {name} is {other}; choose the rules with --benchmark")]
+    Mixed {
+        /// The first name of a known benchmark.
+        first_name: String,
+        /// Its benchmark.
+        first: Benchmark,
+        /// A name of another benchmark.
+        name: String,
+        /// That benchmark.
+        other: Benchmark,
+    },
+    /// A name of a known benchmark beside one of none.
+    #[error("{name} is a {benchmark} sequence but {unknown} belongs to no known benchmark; choose the rules with --benchmark")]
+    Unknown {
+        /// The name of a known benchmark.
+        name: String,
+        /// Its benchmark.
+        benchmark: Benchmark,
+        /// The name of no known benchmark.
+        unknown: String,
+    },
 }
 
 impl Benchmark {
@@ -155,6 +244,8 @@ impl Benchmark {
             (Self::Mot17, Split::Test) => videos("MOT17", &MOT16_TEST_VIDEOS, &MOT17_DETECTORS),
             (Self::Mot20, Split::Train) => videos("MOT20", &MOT20_TRAIN_VIDEOS, &[]),
             (Self::Mot20, Split::Test) => videos("MOT20", &MOT20_TEST_VIDEOS, &[]),
+            (_, Split::Val) => Vec::new(),
+            (_, Split::ValHalf) => self.sequences(Split::Train),
         };
         names.sort();
         names
@@ -178,6 +269,7 @@ impl Benchmark {
     /// Deep SORT's folder names for the detection files of a split, preferred first:
     /// `MOT16_train`, then `MOT16_POI_train` (the name of the files Deep SORT published).
     pub(crate) fn detection_folders(self, split: Split) -> Vec<String> {
+        let split = split.folder();
         let mut folders = vec![format!("{}_{split}", self.name())];
         if matches!(self, Self::Mot16 | Self::Mot17) {
             folders.push(format!("{}_POI_{split}", self.name()));
@@ -207,25 +299,28 @@ impl Benchmark {
 
     /// The benchmark of a set of sequences: `Ok(Some(b))` when every name belongs to `b`,
     /// `Ok(None)` when no name tells, an error naming two sequences of different benchmarks.
-    pub fn infer<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Option<Self>, String> {
+    pub fn infer<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<Option<Self>, InferError> {
         let mut found: Option<(Self, &str)> = None;
         let mut unknown: Option<&str> = None;
         for name in names {
             match (Self::of_sequence(name), found) {
                 (Some(b), None) => found = Some((b, name)),
                 (Some(b), Some((first, first_name))) if b != first => {
-                    return Err(format!(
-                        "sequences of different benchmarks: {first_name} is {first}, {name} is {b}; choose the rules with --benchmark"
-                    ));
+                    return Err(InferError::Mixed {
+                        first_name: first_name.to_string(),
+                        first,
+                        name: name.to_string(),
+                        other: b,
+                    });
                 }
                 (None, _) => unknown = unknown.or(Some(name)),
                 _ => {}
             }
         }
         match (found, unknown) {
-            (Some((b, name)), Some(other)) => Err(format!(
-                "{name} is a {b} sequence but {other} belongs to no known benchmark; choose the rules with --benchmark"
-            )),
+            (Some((benchmark, name)), Some(unknown)) => {
+                Err(InferError::Unknown { name: name.to_string(), benchmark, unknown: unknown.to_string() })
+            }
             (found, _) => Ok(found.map(|(b, _)| b)),
         }
     }
@@ -308,5 +403,16 @@ mod tests {
         assert!(Benchmark::Mot20.is_distractor(6));
         assert!(!Benchmark::Mot17.is_distractor(PEDESTRIAN));
         assert!(!Benchmark::Mot15.preprocesses());
+    }
+
+    #[test]
+    fn val_half_is_the_second_half_of_the_train_folder() {
+        // MOT17-02: 600 frames; the ablation half has 299 (frames 302..=600).
+        let window = Split::ValHalf.frames(600);
+        assert_eq!((window.first, window.last, window.len()), (302, 600, 299));
+        assert_eq!(Split::ValHalf.folder(), "train");
+        assert_eq!("VAL-HALF".parse::<Split>(), Ok(Split::ValHalf));
+        assert!(Split::Val.frames(5).is_whole(5));
+        assert_eq!(Benchmark::Mot17.sequences(Split::ValHalf).len(), 21);
     }
 }

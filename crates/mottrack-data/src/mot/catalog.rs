@@ -51,6 +51,11 @@ impl Sequence {
         self.dir.join("gt").join("gt.txt")
     }
 
+    /// The frames its split uses (`val-half`: the second half), of `seqLength`.
+    pub fn frames(&self) -> crate::mot::benchmark::FrameWindow {
+        self.split.map_or(crate::mot::benchmark::FrameWindow::all(self.info.length), |s| s.frames(self.info.length))
+    }
+
     /// Whether the sequence has ground truth ([`Sequence::gt_path`] is a file).
     pub fn has_gt(&self) -> bool {
         self.gt_path().is_file()
@@ -64,7 +69,7 @@ impl Sequence {
 
 /// Why a sequence or benchmark was not found. Each names the path it stopped at and, where
 /// it can, the fix.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum CatalogError {
     /// A sequence name that is not a plain folder name.
     #[error("sequence {0:?}: {reason}", reason = sequence_name(.0).err().map(|e| e.to_string()).unwrap_or_default())]
@@ -117,6 +122,9 @@ pub enum CatalogError {
     /// An unreadable or invalid `seqinfo.ini`.
     #[error(transparent)]
     Input(#[from] InputError),
+    /// An unreadable or invalid `splits_txt/<split>.txt`.
+    #[error(transparent)]
+    SplitList(#[from] crate::mot::sequences::SequenceError),
 }
 
 fn found_list(found: &[String]) -> String {
@@ -244,14 +252,16 @@ impl DataRoot {
         })
     }
 
-    /// Every sequence of a benchmark's split.
+    /// Every sequence of a benchmark's split: those its `splits_txt/<split>.txt` lists when
+    /// it has one, else every sequence folder of the split's folder.
     pub fn split(&self, benchmark: &str, split: Split) -> Result<Vec<Sequence>, CatalogError> {
         let folder = self.benchmark(benchmark)?;
         let dir = self.dir.join(&folder).join(split.folder());
         if !dir.is_dir() {
             return Err(CatalogError::NoSplit { benchmark: folder, dir });
         }
-        let (sequences, problems) = split_folder(&dir, &[]);
+        let listed = crate::mot::sequences::split_list(&self.dir.join(&folder), split)?.unwrap_or_default();
+        let (sequences, problems) = split_folder(&dir, &listed);
         if let Some(problem) = problems.into_iter().next() {
             return Err(problem);
         }

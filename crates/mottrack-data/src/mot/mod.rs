@@ -10,6 +10,8 @@
 //! - [`catalog`]: the one way to find sequences: a data root holding the MOTChallenge
 //!   downloads (`<data>/MOT16/train/MOT16-02/`) and Deep SORT's detection folders
 //!   (`<data>/detections/MOT16_train/MOT16-02.npy`), or an explicit split folder;
+//! - [`sequences`]: the sequences with ground truth of a split folder (eval's inputs), seqmap
+//!   files and `splits_txt/` lists;
 //! - [`suggest`]: the nearest names, for errors that stop at an unknown name;
 //! - [`text`]: the limits of every text reader (no NUL bytes, lines up to 1 MiB, short quotes).
 
@@ -19,5 +21,6 @@ pub mod det_txt;
 pub mod parse;
 pub mod rows;
 pub mod seqinfo;
+pub mod sequences;
 pub mod suggest;
 pub mod text;

@@ -17,6 +17,7 @@ use crate::matching::Matcher;
 use crate::prepare::{self as preparing, prepare_into};
 use crate::sequence::Sequence;
 use mottrack_data::mot::parse::{self, FileKind, FrameTable, Row};
+use mottrack_data::mot::benchmark::FrameWindow;
 use std::path::Path;
 
 /// Longest sequence (frames) whose per-frame buffers a [`Workspace`] keeps for the next one.
@@ -215,7 +216,7 @@ pub(crate) fn evaluate_table<O: Output>(
 pub(crate) fn evaluate_file<O: Output>(
     gt: &GroundTruth,
     tracker_path: &Path,
-    length: u32,
+    window: FrameWindow,
     output: &O,
     work: &mut Workspace,
 ) -> Result<O::Value, EvalError> {
@@ -226,8 +227,9 @@ pub(crate) fn evaluate_file<O: Output>(
         size_buffers(metadata.len() as usize, &mut bytes, &mut rows, &mut table.rows);
     }
     let read =
-        parse::read_into(tracker_path, FileKind::Tracker, &gt.sequence, length, &mut bytes, &mut table, &mut rows);
+        parse::read_into(tracker_path, FileKind::Tracker, &gt.sequence, window.last, &mut bytes, &mut table, &mut rows);
     (work.spare_bytes, work.spare_rows) = (bytes, rows);
+    table.keep(window);
     let result = read.map_err(EvalError::from).and_then(|()| evaluate_table(gt, &table, tracker_path, output, work));
     work.spare_table = table;
     work.trim();

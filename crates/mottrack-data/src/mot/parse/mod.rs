@@ -98,6 +98,25 @@ impl FrameTable {
     pub fn range(&self, t: usize) -> std::ops::Range<usize> {
         self.offsets[t]..self.offsets[t + 1]
     }
+
+    /// Keeps the frames of `window` only, renumbered from 1 (`val-half`); the rows keep
+    /// their line numbers. A window of every frame changes nothing.
+    pub fn keep(&mut self, window: crate::mot::benchmark::FrameWindow) {
+        let frames = self.num_frames() as u32;
+        if window.first <= 1 && window.last >= frames {
+            return;
+        }
+        let last = window.last.min(frames) as usize;
+        let first = (window.first.max(1) as usize).min(last + 1);
+        let (start, end) = (self.offsets[first - 1], self.offsets[last]);
+        self.rows.truncate(end);
+        self.rows.drain(..start);
+        let shift = first as u32 - 1;
+        for row in &mut self.rows {
+            row.frame -= shift;
+        }
+        self.offsets = self.offsets[first - 1..=last].iter().map(|o| o - start).collect();
+    }
 }
 
 /// Reads and parses a file of `kind` for a sequence of `length` frames.

@@ -53,3 +53,14 @@ fn empty_file_has_empty_frames() {
     assert_eq!(table.num_frames(), 4);
     assert!(table.rows.is_empty());
 }
+
+#[test]
+fn a_window_keeps_its_frames_renumbered() {
+    use crate::mot::benchmark::FrameWindow;
+    let text = b"1,1,0,0,1,1,1,1\n3,1,0,0,1,1,1,1\n4,2,0,0,1,1,1,1\n5,1,0,0,1,1,1,1\n";
+    let mut table = parse(Path::new("gt.txt"), text, FileKind::GroundTruth, "S", 5).unwrap();
+    table.keep(FrameWindow { first: 4, last: 5 });
+    assert_eq!(table.num_frames(), 2);
+    assert_eq!(table.frame(0).iter().map(|r| (r.frame, r.id, r.line)).collect::<Vec<_>>(), [(1, 2, 3)]);
+    assert_eq!(table.frame(1).iter().map(|r| (r.frame, r.line)).collect::<Vec<_>>(), [(2, 4)]);
+}
