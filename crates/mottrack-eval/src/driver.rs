@@ -8,7 +8,9 @@
 //! alone, and only [`evaluate_partial`] returns the other pairs' results then.
 
 use crate::error::EvalError;
-use crate::evaluation::{BenchmarkSource, Coverage, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult};
+use crate::evaluation::{
+    BenchmarkSource, Coverage, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult,
+};
 use crate::events::{Explanation, TrackerEvents};
 use crate::ground_truth::GroundTruth;
 use crate::hota::NumpySums;
@@ -121,7 +123,6 @@ impl Inputs {
         Ok(Self { sequences, trackers, benchmark, benchmark_source, coverage })
     }
 }
-
 
 /// Evaluates every tracker of `config.results` on the sequences of `config.mot_dir`.
 ///

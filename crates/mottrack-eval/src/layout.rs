@@ -287,7 +287,8 @@ pub(crate) fn select_trackers(
     if wanted.is_empty() {
         return Ok(trackers);
     }
-    let unknown: Vec<String> = wanted.iter().filter(|name| !trackers.iter().any(|t| &t.name == *name)).cloned().collect();
+    let unknown: Vec<String> =
+        wanted.iter().filter(|name| !trackers.iter().any(|t| &t.name == *name)).cloned().collect();
     if !unknown.is_empty() {
         let found: Vec<String> = trackers.iter().map(|t| t.name.clone()).collect();
         let suggestions = nearest(&unknown[0], found.iter().map(String::as_str));

@@ -44,7 +44,9 @@ pub mod trackeval_files;
 
 pub use driver::{EvalConfig, Inputs, evaluate, evaluate_and_explain, evaluate_partial, evaluate_with, explain};
 pub use error::{EvalError, MatchError};
-pub use evaluation::{BenchmarkSource, Coverage, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult};
+pub use evaluation::{
+    BenchmarkSource, Coverage, Evaluation, MetricSet, Metrics, PairFailure, SequenceResult, TrackerResult,
+};
 pub use ground_truth::GroundTruth;
 pub use in_memory::{evaluate_rows, evaluate_text};
 pub use matching::Matcher;

@@ -38,10 +38,9 @@ pub fn load(
             let length = sequence.info.length;
             // Features are validated (and float32 ones kept) even for trackers without appearance.
             let features = features.max(Features::Float32);
-            let detections =
-                DetectionFile::read_as(&path, length, feature_dim, features).map_err(|e| e.to_string())?;
-            let gt = GroundTruth::read(&sequence.gt_path(), &sequence.name, length, benchmark)
-                .map_err(|e| e.to_string())?;
+            let detections = DetectionFile::read_as(&path, length, feature_dim, features).map_err(|e| e.to_string())?;
+            let gt =
+                GroundTruth::read(&sequence.gt_path(), &sequence.name, length, benchmark).map_err(|e| e.to_string())?;
             Ok(TuneSequence { name: sequence.name.clone(), detections, gt })
         })
         .collect();

@@ -191,7 +191,9 @@ impl FromStr for Split {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum InferError {
     /// Two names of different benchmarks.
-    #[error("sequences of different benchmarks: {first_name} is {first}, {name} is {other}; choose the rules with --benchmark")]
+    #[error(
+        "sequences of different benchmarks: {first_name} is {first}, {name} is {other}; choose the rules with --benchmark"
+    )]
     Mixed {
         /// The first name of a known benchmark.
         first_name: String,
@@ -203,7 +205,9 @@ pub enum InferError {
         other: Benchmark,
     },
     /// A name of a known benchmark beside one of none.
-    #[error("{name} is a {benchmark} sequence but {unknown} belongs to no known benchmark; choose the rules with --benchmark")]
+    #[error(
+        "{name} is a {benchmark} sequence but {unknown} belongs to no known benchmark; choose the rules with --benchmark"
+    )]
     Unknown {
         /// The name of a known benchmark.
         name: String,

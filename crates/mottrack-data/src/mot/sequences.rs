@@ -139,8 +139,8 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
         if !ini.is_file() {
             return Err(SequenceError::NoSeqInfo { name, path: ini });
         }
-        let info = SeqInfo::read(&folder)
-            .map_err(|source| SequenceError::Input { sequence: Some(name.clone()), source })?;
+        let info =
+            SeqInfo::read(&folder).map_err(|source| SequenceError::Input { sequence: Some(name.clone()), source })?;
         sequences.push(Sequence { name, dir: folder, info, benchmark_folder: benchmark_folder.clone(), split });
     }
     Ok(sequences)
@@ -160,7 +160,11 @@ pub fn read_seqmap(path: &Path) -> Result<Vec<String>, SequenceError> {
         match sequence_name(name) {
             Ok(valid) => names.push(valid),
             Err(reason) => {
-                return Err(input(InputError::line(path, index + 1, format!("sequence {}: {reason}", quote_str(name)))));
+                return Err(input(InputError::line(
+                    path,
+                    index + 1,
+                    format!("sequence {}: {reason}", quote_str(name)),
+                )));
             }
         }
     }

@@ -16,8 +16,8 @@ use crate::identity;
 use crate::matching::Matcher;
 use crate::prepare::{self as preparing, prepare_into};
 use crate::sequence::Sequence;
-use mottrack_data::mot::parse::{self, FileKind, FrameTable, Row};
 use mottrack_data::mot::benchmark::FrameWindow;
+use mottrack_data::mot::parse::{self, FileKind, FrameTable, Row};
 use std::path::Path;
 
 /// Longest sequence (frames) whose per-frame buffers a [`Workspace`] keeps for the next one.

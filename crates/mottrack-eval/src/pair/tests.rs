@@ -10,7 +10,14 @@ fn per_frame_buffers_are_released_after_a_long_sequence_and_kept_after_a_short_o
     let mut work = Workspace::new();
     for (frames, released) in [(10u32, false), (MAX_RECYCLED_FRAMES as u32 + 1, true)] {
         let gt = GroundTruth::read(&gt_path, "S", frames, Benchmark::Mot17).unwrap();
-        let metrics = evaluate_file(&gt, &tracker_path, mottrack_data::mot::benchmark::FrameWindow::all(frames), &MetricSet::ALL, &mut work).unwrap();
+        let metrics = evaluate_file(
+            &gt,
+            &tracker_path,
+            mottrack_data::mot::benchmark::FrameWindow::all(frames),
+            &MetricSet::ALL,
+            &mut work,
+        )
+        .unwrap();
         assert_eq!(metrics.clear.unwrap().true_positives, 1);
         assert_eq!(work.spare_sequence.num_timesteps() == 0, released, "{frames} frames");
         assert_eq!(work.spare_table.num_frames() == 0, released, "{frames} frames");
