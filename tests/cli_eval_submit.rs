@@ -41,11 +41,49 @@ fn eval_lists_every_missing_tracker_file_at_once() {
     let data = evaluated();
     std::fs::remove_file(data.path("results/alpha/MOT16-04.txt")).unwrap();
     std::fs::remove_file(data.path("results/beta/MOT16-02.txt")).unwrap();
-    let output = data.fails(&["eval", "--benchmark", "MOT16", "--results", "results"]);
+    let output = data.fails(&["eval", "--seq", "MOT16-02,MOT16-04", "--results", "results"]);
     let stderr = stderr_of(&output);
     assert!(stderr.starts_with("error: 2 tracker files are missing:"), "{stderr}");
     assert!(stderr.contains("results/alpha/MOT16-04.txt: Tracker file not found: alpha/MOT16-04.txt"), "{stderr}");
     assert!(stderr.contains("results/beta/MOT16-02.txt: Tracker file not found: beta/MOT16-02.txt"), "{stderr}");
+}
+
+#[test]
+fn without_seq_a_tracker_missing_a_sequence_another_has_is_named() {
+    let data = evaluated();
+    std::fs::remove_file(data.path("results/alpha/MOT16-04.txt")).unwrap();
+    let output = data.fails(&["eval", "--benchmark", "MOT16", "--results", "results"]);
+    let stderr = stderr_of(&output);
+    assert_eq!(
+        stderr.trim_end(),
+        "error: tracker alpha has no result for MOT16-04 (beta has); pass --seq to evaluate the sequences they share"
+    );
+    // What both hold is evaluated, and the report says how much of the split that is.
+    std::fs::remove_file(data.path("results/beta/MOT16-04.txt")).unwrap();
+    let output = data.succeeds(&["eval", "--benchmark", "MOT16", "--results", "results"]);
+    let stdout = stdout_of(&output);
+    assert!(stdout.lines().next().unwrap().ends_with("; COMBINED covers 1 of 7 MOT16 train sequences"), "{stdout}");
+    let output = data.succeeds(&["eval", "--benchmark", "MOT16", "--results", "results", "--format", "json"]);
+    let json: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+    assert_eq!((json["coverage"]["evaluated"].as_u64(), json["coverage"]["total"].as_u64()), (Some(1), Some(7)));
+    assert_eq!(json["coverage"]["text"], "1 of 7 MOT16 train sequences");
+    let output = data.succeeds(&["eval", "--benchmark", "MOT16", "--results", "results", "--format", "csv"]);
+    assert!(stdout_of(&output).starts_with("# COMBINED covers 1 of 7 MOT16 train sequences\nbenchmark,"));
+    let output = data.succeeds(&["eval", "--benchmark", "MOT16", "--results", "results", "--format", "markdown"]);
+    assert!(stdout_of(&output).contains("COMBINED covers 1 of 7 MOT16 train sequences"));
+}
+
+#[test]
+fn results_given_as_a_file_names_its_folder() {
+    let data = evaluated();
+    let output = data.fails(&["eval", "--benchmark", "MOT16", "--results", "results/alpha/MOT16-02.txt"]);
+    let stderr = stderr_of(&output);
+    assert!(
+        stderr.contains(
+            "--results results/alpha/MOT16-02.txt is a file: pass the folder that holds it (--results results/alpha)"
+        ),
+        "{stderr}"
+    );
 }
 
 #[test]

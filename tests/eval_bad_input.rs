@@ -173,7 +173,12 @@ fn eval_rejects_a_missing_tracker_file() {
     let scene = Scene::new(GOOD_GT, GOOD_TRACKER);
     scene.write("mot/SEQ-B/seqinfo.ini", "[Sequence]\nseqLength=3\n");
     scene.write("mot/SEQ-B/gt/gt.txt", GOOD_GT);
-    scene.fails_with(&[], &["results/SEQ-B.txt", "Tracker file not found: results/SEQ-B.txt", "sequence SEQ-B"]);
+    // A named sequence without a result file is an error (without names, what the results
+    // hold is evaluated).
+    scene.fails_with(
+        &["--seq", "SEQ-A,SEQ-B"],
+        &["results/SEQ-B.txt", "Tracker file not found: results/SEQ-B.txt", "sequence SEQ-B"],
+    );
 }
 
 #[test]

@@ -98,7 +98,7 @@ impl InputArgs {
         } else if let (Some(split), true) = (self.split, self.sequences.is_empty()) {
             if let Some(names) = mot_dir
                 .parent()
-                .map(|benchmark_dir| mottrack_data::mot::sequences::split_list(benchmark_dir, split))
+                .map(|benchmark_dir| mottrack_data::mot::catalog::split_list(benchmark_dir, split))
                 .transpose()?
                 .flatten()
             {

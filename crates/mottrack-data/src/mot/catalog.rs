@@ -122,9 +122,6 @@ pub enum CatalogError {
     /// An unreadable or invalid `seqinfo.ini`.
     #[error(transparent)]
     Input(#[from] InputError),
-    /// An unreadable or invalid `splits_txt/<split>.txt`.
-    #[error(transparent)]
-    SplitList(#[from] crate::mot::sequences::SequenceError),
 }
 
 fn found_list(found: &[String]) -> String {
@@ -260,7 +257,7 @@ impl DataRoot {
         if !dir.is_dir() {
             return Err(CatalogError::NoSplit { benchmark: folder, dir });
         }
-        let listed = crate::mot::sequences::split_list(&self.dir.join(&folder), split)?.unwrap_or_default();
+        let listed = split_list(&self.dir.join(&folder), split)?.unwrap_or_default();
         let (sequences, problems) = split_folder(&dir, &listed);
         if let Some(problem) = problems.into_iter().next() {
             return Err(problem);
@@ -436,6 +433,29 @@ pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<Catalog
     (sequences, problems)
 }
 
+/// The name of a benchmark folder's lists of the sequences of each split:
+/// `<BENCH>/splits_txt/<split>.txt` (SportsMOT's layout).
+pub const SPLIT_LISTS: &str = "splits_txt";
+
+/// The sequence names a benchmark folder lists for `split` in `splits_txt/<split>.txt`
+/// (one name a line), if that file exists.
+pub fn split_list(benchmark_dir: &Path, split: Split) -> Result<Option<Vec<String>>, InputError> {
+    let path = benchmark_dir.join(SPLIT_LISTS).join(format!("{}.txt", split.folder()));
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let text = crate::mot::text::read_string(&path, |e| format!("cannot read the split list: {e}"))?;
+    let mut names = Vec::new();
+    for (index, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let name = line.trim();
+        let valid = sequence_name(name).map_err(|reason| {
+            InputError::line(&path, index + 1, format!("sequence {}: {reason}", mottrack_core::error::quote_str(name)))
+        })?;
+        names.push(valid);
+    }
+    Ok(Some(names))
+}
+
 fn same_folder(a: &Path, b: &Path) -> bool {
     match (a.canonicalize(), b.canonicalize()) {
         (Ok(a), Ok(b)) => a == b,
@@ -521,6 +541,18 @@ mod tests {
         assert_eq!(candidates[1], root.join("detections/MOT16_POI_train/MOT16-02.npy"));
         let error = data.benchmark("MOT20").unwrap_err().to_string();
         assert!(error.contains("it holds MOT16, MOT17"), "{error}");
+    }
+
+    #[test]
+    fn a_split_list_names_the_splits_sequences() {
+        let temp = tempfile::tempdir().unwrap();
+        std::fs::create_dir_all(temp.path().join("B/splits_txt")).unwrap();
+        std::fs::write(temp.path().join("B/splits_txt/val.txt"), "v_1\n\nv_2\n").unwrap();
+        assert_eq!(split_list(&temp.path().join("B"), Split::Val).unwrap().unwrap(), ["v_1", "v_2"]);
+        assert!(split_list(&temp.path().join("B"), Split::Train).unwrap().is_none());
+        std::fs::write(temp.path().join("B/splits_txt/val.txt"), "v_1\n../v\n").unwrap();
+        let error = split_list(&temp.path().join("B"), Split::Val).unwrap_err().to_string();
+        assert!(error.contains("val.txt:2"), "{error}");
     }
 
     #[test]

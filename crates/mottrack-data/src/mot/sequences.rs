@@ -1,8 +1,7 @@
 //! The sequences with ground truth in a split folder, found as TrackEval finds them (its
 //! checks and messages, before any file is parsed): every folder with `gt/gt.txt`, the names
 //! asked for, or the names of a seqmap file (TrackEval's format: a header line, then one
-//! sequence name first on each line), and a benchmark folder's `splits_txt/<split>.txt`
-//! lists (SportsMOT, DanceTrack).
+//! sequence name first on each line).
 
 use crate::mot::benchmark::Split;
 use crate::mot::catalog::{Sequence, sequence_name, subfolders};
@@ -85,10 +84,6 @@ fn below_hint(below: &[PathBuf]) -> String {
     let names: Vec<String> = below.iter().map(|p| p.display().to_string()).collect();
     format!("; did you mean {}?", names.join(" or "))
 }
-
-/// The name of a benchmark folder's list of the sequences of a split:
-/// `<BENCH>/splits_txt/<split>.txt`.
-pub const SPLIT_LISTS: &str = "splits_txt";
 
 /// The sequences with ground truth of the split folder `dir`: those named (sorted and
 /// deduplicated, as TrackEval orders them) or, when `names` is empty, every folder with
@@ -174,29 +169,6 @@ pub fn read_seqmap(path: &Path) -> Result<Vec<String>, SequenceError> {
     Ok(names)
 }
 
-/// The sequence names a benchmark folder lists for `split` in `splits_txt/<split>.txt`
-/// (SportsMOT's layout: one name a line), if that file exists.
-pub fn split_list(benchmark_dir: &Path, split: Split) -> Result<Option<Vec<String>>, SequenceError> {
-    let path = benchmark_dir.join(SPLIT_LISTS).join(format!("{}.txt", split.folder()));
-    if !path.is_file() {
-        return Ok(None);
-    }
-    let input = |source| SequenceError::Input { sequence: None, source };
-    let text = crate::mot::text::read_string(&path, |e| format!("cannot read the split list: {e}")).map_err(input)?;
-    let mut names = Vec::new();
-    for (index, line) in text.lines().enumerate() {
-        let name = line.trim();
-        if name.is_empty() {
-            continue;
-        }
-        let valid = sequence_name(name).map_err(|reason| {
-            input(InputError::line(&path, index + 1, format!("sequence {}: {reason}", quote_str(name))))
-        })?;
-        names.push(valid);
-    }
-    Ok(Some(names))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -231,8 +203,5 @@ mod tests {
         touch(&path, "name\n../x\n");
         let error = read_seqmap(&path).unwrap_err().to_string();
         assert!(error.contains("seqmap.txt:2") && error.contains("not a path"), "{error}");
-        touch(&dir.path().join("B/splits_txt/val.txt"), "v_1\nv_2\n");
-        assert_eq!(split_list(&dir.path().join("B"), Split::Val).unwrap().unwrap(), ["v_1", "v_2"]);
-        assert!(split_list(&dir.path().join("B"), Split::Train).unwrap().is_none());
     }
 }
