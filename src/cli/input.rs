@@ -90,8 +90,14 @@ impl InputArgs {
     /// The settings these arguments give: the split folder found in the data root of
     /// `common` unless --mot-dir, all metric families, no progress bar.
     pub fn resolve(&self, common: &Common) -> Result<Input> {
-        let (mot_dir, benchmark, mut sequences) =
-            split_dir(self.mot_dir.as_deref(), self.benchmark.as_deref(), self.split, &self.sequences, common)?;
+        let (mot_dir, benchmark, mut sequences) = split_dir(
+            self.mot_dir.as_deref(),
+            self.benchmark.as_deref(),
+            self.split,
+            &self.sequences,
+            &self.results,
+            common,
+        )?;
         let mut listed = false;
         if let Some(seqmap) = &self.seqmap {
             sequences = mottrack_data::mot::sequences::read_seqmap(seqmap)?;
@@ -151,13 +157,15 @@ pub fn emit(text: &str, output: Option<&Path>, config: &EvalConfig) -> Result<()
 
 /// The split folder to evaluate on, the rules `benchmark` names and the sequence names:
 /// `mot_dir` when given (then `benchmark` names the rules only), else the data root's split
-/// of `benchmark`, or the split the `sequences` names lie in, or the bundled benchmark's.
-/// Shared by `eval`, `explain`, `compare`, `plot` and `report`.
+/// of `benchmark`, or the split the `sequences` names lie in, or the split of the result
+/// files in `results`, or the bundled benchmark's. Shared by `eval`, `explain`, `compare`,
+/// `plot` and `report`.
 pub fn split_dir(
     mot_dir: Option<&std::path::Path>,
     benchmark: Option<&str>,
     split: Option<Split>,
     sequences: &[String],
+    results: &Path,
     common: &Common,
 ) -> Result<(PathBuf, Option<Benchmark>, Vec<String>)> {
     let rules = benchmark.and_then(Benchmark::from_name);
@@ -174,6 +182,19 @@ pub fn split_dir(
         return Ok((root.dir.join(folder).join(chosen.folder()), rules, sequences.to_vec()));
     }
     if sequences.is_empty() {
+        // The split folder of the first result file's sequence that the data root has.
+        for name in result_names(results) {
+            if let Some(sequence) = root
+                .find(&name)
+                .ok()
+                .into_iter()
+                .flatten()
+                .find(|s| s.name == name && split.is_none_or(|x| s.split == Some(x)))
+                && let Some(dir) = sequence.dir.parent()
+            {
+                return Ok((dir.to_path_buf(), None, Vec::new()));
+            }
+        }
         let folder = root.benchmark(BUNDLED).map_err(|e| {
             anyhow::anyhow!("{e}; choose the sequences with --benchmark NAME, --seq NAME or --mot-dir DIR")
         })?;
@@ -250,4 +271,23 @@ fn trackers_of(
 ) -> Vec<mottrack_eval::layout::TrackerInput> {
     mottrack_eval::layout::find_trackers(&config.results, sequences, config.tracker_sub_folder.as_deref())
         .unwrap_or_default()
+}
+
+/// The sequence names of the `<SEQ>.txt` files in `results` and its tracker folders (and
+/// their `data/`), sorted.
+fn result_names(results: &Path) -> Vec<String> {
+    let mut dirs = vec![results.to_path_buf(), results.join("data")];
+    for (_, tracker) in mottrack_data::mot::catalog::subfolders(results) {
+        dirs.push(tracker.join("data"));
+        dirs.push(tracker);
+    }
+    let mut names: Vec<String> = dirs
+        .iter()
+        .flat_map(|dir| std::fs::read_dir(dir).into_iter().flatten().flatten())
+        .filter_map(|entry| entry.file_name().to_str().and_then(|n| n.strip_suffix(".txt")).map(str::to_string))
+        .filter(|name| mottrack_data::mot::catalog::sequence_name(name).is_ok_and(|valid| &valid == name))
+        .collect();
+    names.sort();
+    names.dedup();
+    names
 }

@@ -68,13 +68,13 @@ pub fn execute(args: PlotArgs, common: &Common) -> Result<ExitCode> {
     let pool = input.pool()?;
     let svg = match args.kind {
         PlotKind::Bars | PlotKind::Alpha => {
-            let mut config = input.config.clone();
-            let sequence_names = std::mem::take(&mut config.sequences);
-            if sequence_names.len() > 1 {
-                bail!("--seq: one sequence per plot (got {})", sequence_names.join(", "));
+            // Only the sequence plotted is evaluated (none: what the results hold).
+            let config = &input.config;
+            if config.sequences.len() > 1 {
+                bail!("--seq: one sequence per plot (got {})", config.sequences.join(", "));
             }
-            let evaluation = pool.install(|| eval::evaluate(&config))?;
-            let sequence = sequence_names.first().map(String::as_str);
+            let evaluation = pool.install(|| eval::evaluate(config))?;
+            let sequence = (!config.listed).then(|| config.sequences.first().map(String::as_str)).flatten();
             if args.kind == PlotKind::Bars {
                 plot::bars(&evaluation, sequence)?
             } else {

@@ -480,6 +480,8 @@ fn compare(
 ) -> anyhow::Result<()> {
     let mut config = mottrack_eval::EvalConfig::new(split_dir, &args.out);
     config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
+    // Sequences not named one by one: the report says how much of the split ran.
+    config.listed = args.sequences.is_empty();
     config.trackers = trackers.to_vec();
     // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
     // With --report, one pass gives the metrics and the events of the page.

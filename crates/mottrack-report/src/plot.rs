@@ -120,8 +120,12 @@ fn per_tracker<'a>(evaluation: &'a Evaluation, sequence: Option<&str>) -> Result
         .collect()
 }
 
-fn title(sequence: Option<&str>) -> &str {
-    sequence.unwrap_or("all sequences combined")
+fn title(evaluation: &Evaluation, sequence: Option<&str>) -> String {
+    match (sequence, &evaluation.coverage) {
+        (Some(name), _) => name.to_string(),
+        (None, Some(coverage)) => format!("{coverage} combined"),
+        (None, None) => "all sequences combined".to_string(),
+    }
 }
 
 /// Grouped bars of HOTA, MOTA and IDF1 (in %), one bar per tracker in each group, on
@@ -153,7 +157,7 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root
-            .titled(&format!("HOTA, MOTA, IDF1: {}", title(sequence)), (FONT, 19).into_font().color(&INK))
+            .titled(&format!("HOTA, MOTA, IDF1: {}", title(evaluation, sequence)), (FONT, 19).into_font().color(&INK))
             .map_err(plot_error)?;
         let (strip, root) = root.split_vertically(26);
         legend(&strip, &trackers.iter().map(|(n, _)| *n).collect::<Vec<_>>(), false)?;
@@ -229,7 +233,7 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root
             .titled(
-                &format!("HOTA, DetA, AssA against the localisation threshold α: {}", title(sequence)),
+                &format!("HOTA, DetA, AssA against the localisation threshold α: {}", title(evaluation, sequence)),
                 (FONT, 18).into_font().color(&INK),
             )
             .map_err(plot_error)?;
