@@ -22,6 +22,7 @@ pub mod compare;
 pub mod config;
 pub mod eval;
 pub mod explain;
+pub mod import;
 pub mod input;
 pub mod plot;
 pub mod progress;
@@ -209,6 +210,10 @@ pub enum Command {
     Synth(synth::SynthArgs),
     /// Show the built-in tracker configs
     Config(config::ConfigArgs),
+    /// Bring your own detections and embeddings into the feature layout
+    ///
+    /// From a det.txt, ByteTrack/YOLOX results or BoxMOT's cache, with an N x D embeddings file.
+    Import(import::ImportArgs),
     /// Search tracker parameters over sequences (grid, random or TPE)
     ///
     /// Resumable and shardable.
@@ -224,6 +229,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Submit(args) => submit::execute(args, common),
         Command::Synth(args) => synth::execute(args, common),
         Command::Config(args) => config::execute(args, common),
+        Command::Import(args) => import::execute(args, common),
         Command::Explain(args) => explain::execute(args, common),
         Command::Compare(args) => compare::execute(args, common),
         Command::Plot(args) => plot::execute(args, common),

@@ -4,5 +4,6 @@
 pub mod atomic;
 pub mod detections;
 pub mod entry;
+pub mod import;
 pub mod lock;
 mod npy;

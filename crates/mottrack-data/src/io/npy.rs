@@ -1,7 +1,7 @@
 //! The `.npy` container of the detection files: the header (magic, version, dictionary; 2-D,
 //! C order, `<f8` or `<f4`), and the byte-level helpers the detection reader decodes rows with.
 
-use mottrack_core::error::InputError;
+use mottrack_core::error::{InputError, excerpt};
 use std::path::Path;
 
 /// Reads into `buffer` until it is full or the stream ends; returns the bytes read.
@@ -186,6 +186,88 @@ impl NpyHeader {
         let data_offset = if major == 1 { 10 } else { 12 } + header_length as u64;
         Ok(Self { rows, columns, element, data_offset })
     }
+}
+
+/// A whole 2-D C-order matrix of `<f2`, `<f4` or `<f8` values (an embeddings file), widened
+/// to f64: `(rows, columns, values)` row by row.
+pub(crate) fn read_matrix(path: &Path) -> Result<(usize, usize, Vec<f64>), InputError> {
+    let bytes = std::fs::read(path).map_err(|e| InputError::file(path, format!("cannot read: {e}")))?;
+    let invalid = |why: String| InputError::file(path, format!("not a valid .npy file: {why}"));
+    if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
+        return Err(invalid("it does not start with the .npy magic string".into()));
+    }
+    let (length, start) = match bytes[6] {
+        1 => (usize::from(u16::from_le_bytes([bytes[8], bytes[9]])), 10),
+        2 | 3 if bytes.len() >= 12 => (u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize, 12),
+        major => return Err(invalid(format!("unsupported format version {major}"))),
+    };
+    if length > MAX_NPY_HEADER || start + length > bytes.len() {
+        return Err(invalid(format!("a {length}-byte header does not fit")));
+    }
+    let dict = npy_header::parse(&bytes[start..start + length]).map_err(invalid)?;
+    if dict.fortran_order {
+        return Err(InputError::file(path, "Fortran-order arrays are not supported; save the matrix in C order"));
+    }
+    let [rows, columns] = dict.shape[..] else {
+        return Err(InputError::file(path, format!("expected a 2-D matrix (N x D), found shape {:?}", dict.shape)));
+    };
+    let size = match dict.descr.as_str() {
+        "<f2" => 2,
+        "<f4" => 4,
+        "<f8" => 8,
+        other => {
+            return Err(InputError::file(
+                path,
+                format!("expected dtype float16, float32 or float64 (<f2, <f4, <f8), found {}", excerpt(other)),
+            ));
+        }
+    };
+    let (rows, columns) = (rows as usize, columns as usize);
+    let data = &bytes[start + length..];
+    if rows.checked_mul(columns).and_then(|n| n.checked_mul(size)) != Some(data.len()) {
+        return Err(invalid(format!(
+            "{rows} x {columns} values of {size} bytes do not match its {} data bytes",
+            data.len()
+        )));
+    }
+    let values = match size {
+        2 => data.chunks_exact(2).map(|b| f16_to_f64(u16::from_le_bytes([b[0], b[1]]))).collect(),
+        4 => data.chunks_exact(4).map(|b| f64::from(f32_at(b))).collect(),
+        _ => data.chunks_exact(8).map(f64_at).collect(),
+    };
+    Ok((rows, columns, values))
+}
+
+/// An IEEE half-precision value, exactly.
+fn f16_to_f64(bits: u16) -> f64 {
+    let sign = if bits >> 15 == 1 { -1.0 } else { 1.0 };
+    let exponent = i32::from((bits >> 10) & 0x1f);
+    let fraction = f64::from(bits & 0x3ff);
+    match exponent {
+        0 => sign * fraction * 2f64.powi(-24),
+        31 if fraction == 0.0 => sign * f64::INFINITY,
+        31 => f64::NAN,
+        _ => sign * (1.0 + fraction / 1024.0) * 2f64.powi(exponent - 15),
+    }
+}
+
+/// A `.npy` (version 1.0) of a C-order float64 matrix with `columns` columns.
+pub(crate) fn matrix_bytes(columns: usize, values: &[f64]) -> Vec<u8> {
+    let rows = values.len().checked_div(columns).unwrap_or(0);
+    let mut header = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({rows}, {columns}), }}");
+    // Magic (6) + version (2) + length (2) + header + newline, padded to a multiple of 64.
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+    bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    bytes.extend_from_slice(header.as_bytes());
+    bytes.reserve(values.len() * 8);
+    for value in values {
+        bytes.extend_from_slice(&value.to_le_bytes());
+    }
+    bytes
 }
 
 /// The `.npy` header dictionary (`{'descr': '<f4', 'fortran_order': False, 'shape': (N, M), }`),
