@@ -409,10 +409,11 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         evaluations.extend(groups.into_iter().map(|(set, trackers)| (split_dir.clone(), set, trackers)));
     }
     let report_dirs = args.report.as_deref().map(|dir| report_dirs(dir, &evaluations)).unwrap_or_default();
+    let warnings: Vec<String> = plan.warnings.iter().map(ToString::to_string).collect();
     for (k, (split_dir, set, trackers)) in evaluations.iter().enumerate() {
         let group: Vec<&Sequence> = set.iter().map(|&s| &plan.request.sequences[s]).collect();
         let report = report_dirs.get(k).map(PathBuf::as_path);
-        pool.install(|| compare(split_dir, &group, trackers, report, &args, common))?;
+        pool.install(|| compare(split_dir, &group, trackers, report, &warnings, &args, common))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -475,6 +476,7 @@ fn compare(
     sequences: &[&Sequence],
     trackers: &[String],
     report_dir: Option<&Path>,
+    warnings: &[String],
     args: &RunArgs,
     common: &Common,
 ) -> anyhow::Result<()> {
@@ -510,6 +512,10 @@ fn compare(
     let report = match &args.delta {
         Some(baseline) => mottrack_report::compare::render_delta_table(evaluation, baseline, markdown)?,
         None => mottrack_eval::report::render(evaluation, args.format),
+    };
+    let report = match (args.format, warnings.is_empty()) {
+        (mottrack_eval::report::Format::Json, false) => with_warnings(&report, warnings),
+        _ => report,
     };
     if args.format == mottrack_eval::report::Format::Table && !common.quiet {
         eprintln!();
@@ -556,5 +562,16 @@ fn print_summary(reports: &[JobReport], verbose: bool) {
             "{:<14} {:<18} {:>7} {:>8} {:>6} {:>8} {:>7}{}",
             r.variant, r.sequence, r.frames, r.rows, r.ids_written, r.reidentifications, status, extra
         );
+    }
+}
+
+/// The run's JSON report with its planning warnings as `"warnings": [...]` after the opening
+/// brace (absent when there are none).
+fn with_warnings(json: &str, warnings: &[String]) -> String {
+    let list: Vec<String> =
+        warnings.iter().map(|w| serde_json::to_string(w).unwrap_or_else(|_| "\"\"".into())).collect();
+    match json.strip_prefix("{\n") {
+        Some(rest) => format!("{{\n  \"warnings\": [{}],\n{rest}", list.join(", ")),
+        None => json.to_string(),
     }
 }

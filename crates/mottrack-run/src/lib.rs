@@ -26,6 +26,7 @@
 
 mod detections;
 mod error;
+mod gates;
 mod jobs;
 mod plan;
 mod report;

@@ -3,6 +3,7 @@
 
 use crate::detections::Detections;
 use crate::error::{InputProblem, NoJobs, RunError, Skip};
+use crate::gates::{Gate, GateCount};
 use crate::request::{Input, RunRequest};
 use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_other_results, result_names};
 use mottrack_core::error::InputError;
@@ -31,6 +32,28 @@ pub enum Warning {
         rule: String,
         /// The highest detection confidence in its inputs (`None` without detections).
         highest: Option<f64>,
+    },
+    /// A config's confidence gate keeps less than half of a sequence's detections, or the
+    /// scores lie outside [0, 1] (detections of another detector than the config was made for).
+    #[error(
+        "{variant} on {sequence}: {key} = {threshold} keeps {kept} of {total} detections ({:.1} %){}; change {key} for these detections (--set {key}=VALUE; docs/data.md, \"Detection scores\")",
+        100.0 * *kept as f64 / *total as f64,
+        if *lowest < 0.0 || *highest > 1.0 { format!("; its scores run from {lowest} to {highest}, outside [0, 1]") } else { String::new() }
+    )]
+    ScoreGate {
+        variant: String,
+        sequence: String,
+        /// The config key of the gate.
+        key: String,
+        threshold: f64,
+        /// Detections the gate keeps.
+        kept: usize,
+        /// Detections of the sequence.
+        total: usize,
+        /// The lowest score.
+        lowest: f64,
+        /// The highest score.
+        highest: f64,
     },
 }
 
@@ -139,17 +162,23 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     // one needs them, float32 ones if one needs features, else boxes and scores only).
     // Which configs keep at least one detection of each input (their `detections.*` filters;
     // NMS keeps the best of any frame that has one), seen while the input is checked.
-    let loaded: Vec<Result<(Detections, BTreeSet<usize>), InputError>> = distinct
+    let loaded: Vec<Result<(Detections, BTreeSet<usize>, Vec<(usize, GateCount)>), InputError>> = distinct
         .par_iter()
         .map(|(input, s)| {
             let length = request.sequences[*s].info.length;
             let using: BTreeSet<usize> = wanted.iter().filter(|(_, _, i)| i == input).map(|&(c, _, _)| c).collect();
             let mut keeping = BTreeSet::new();
+            let gates: Vec<(usize, Gate)> =
+                using.iter().filter_map(|&c| Gate::of(&request.configs[c].config).map(|g| (c, g))).collect();
+            let mut counts: Vec<(usize, GateCount)> = gates.iter().map(|&(c, _)| (c, GateCount::new())).collect();
             let mut visit = |row: &DetectionRow| {
                 for &c in &using {
                     if !keeping.contains(&c) && passes(row, &request.configs[c].config.detections) {
                         keeping.insert(c);
                     }
+                }
+                for ((_, gate), (_, count)) in gates.iter().zip(counts.iter_mut()) {
+                    count.add(gate, row);
                 }
             };
             let checked = match input {
@@ -162,18 +191,20 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
                     Detections::Text(file)
                 }),
             };
-            checked.map(|detections| (detections, keeping))
+            checked.map(|detections| (detections, keeping, counts))
         })
         .collect();
     let mut inputs = Vec::new();
     let mut keeping = Vec::new();
+    let mut gate_counts = Vec::new();
     let mut index_of: BTreeMap<Input, usize> = BTreeMap::new();
     for ((input, _), result) in distinct.into_iter().zip(loaded) {
         match result {
-            Ok((file, kept)) => {
+            Ok((file, kept, counts)) => {
                 index_of.insert(input.clone(), inputs.len());
                 inputs.push((input, Arc::new(file)));
                 keeping.push(kept);
+                gate_counts.push(counts);
             }
             Err(error) => problems.push(InputProblem::Invalid(error)),
         }
@@ -200,7 +231,8 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
         return Err(RunError::NothingToRun { reason, skipped });
     }
 
-    let warnings = keeps_nothing(&request, &jobs, &inputs, &keeping);
+    let mut warnings = keeps_nothing(&request, &jobs, &inputs, &keeping);
+    warnings.extend(score_gates(&request, &jobs, &gate_counts, &warnings));
 
     let names = result_names(&request);
     let configs_run: BTreeSet<usize> = jobs.iter().map(|&(c, _, _)| c).collect();
@@ -367,6 +399,37 @@ fn keeps_nothing(
                 highest,
             });
         }
+    }
+    warnings
+}
+
+/// One warning per (config, sequence) job whose confidence gate misfits the scores (see
+/// [`GateCount::misfits`]), in job order; none for a config that keeps nothing at all.
+fn score_gates(
+    request: &RunRequest,
+    jobs: &[(usize, usize, usize)],
+    counts: &[Vec<(usize, GateCount)>],
+    keeps_nothing: &[Warning],
+) -> Vec<Warning> {
+    let mut warnings = Vec::new();
+    for &(c, s, i) in jobs {
+        let variant = request.configs[c].name();
+        if keeps_nothing.iter().any(|w| matches!(w, Warning::KeepsNothing { variant: v, .. } if v == variant)) {
+            continue;
+        }
+        let Some((_, count)) = counts[i].iter().find(|(config, _)| *config == c) else { continue };
+        let built_in = mottrack_track::config::built_in_names().contains(&variant);
+        let Some(gate) = Gate::of(&request.configs[c].config).filter(|_| count.misfits(built_in)) else { continue };
+        warnings.push(Warning::ScoreGate {
+            variant: variant.to_string(),
+            sequence: request.sequences[s].name.clone(),
+            key: gate.key,
+            threshold: gate.threshold,
+            kept: count.kept,
+            total: count.total,
+            lowest: count.lowest,
+            highest: count.highest,
+        });
     }
     warnings
 }
