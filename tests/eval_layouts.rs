@@ -274,7 +274,7 @@ fn mot20_in_trackevals_folder_layout_equals_trackeval_with_its_distractors() {
     write(&gt.join("seqmaps/MOT20-train.txt"), "name\nMOT20-01\nMOT20-02\n");
     let mot_dir = gt.join("MOT20-train");
     let results = trackers.join("MOT20-train");
-    let ours = mottrack(&["--mot-dir", text(&mot_dir), "--results", text(&results), "--tracker-sub-folder", "tracked"]);
+    let ours = mottrack(&["--mot-dir", text(&mot_dir), "--results", text(&results), "--sub-folder", "tracked"]);
     assert_eq!(ours["benchmark"], "MOT20");
     let theirs = trackeval(
         &python,
@@ -291,7 +291,7 @@ fn mot20_in_trackevals_folder_layout_equals_trackeval_with_its_distractors() {
         text(&mot_dir),
         "--results",
         text(&results),
-        "--tracker-sub-folder",
+        "--sub-folder",
         "tracked",
         "--benchmark",
         "MOT17",

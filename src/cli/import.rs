@@ -39,7 +39,7 @@ pub struct ImportArgs {
     /// mot: a MOTChallenge det.txt (frame,id,x,y,w,h,score,...); bytetrack: ByteTrack/YOLOX
     /// result files (the same columns, the id dropped); boxmot: BoxMOT's cached
     /// dets/<SEQ>.txt (`frame x1 y1 x2 y2 conf cls`, `#` comments).
-    #[arg(long, value_parser = crate::cli::named::<ImportFormat>(), ignore_case = true)]
+    #[arg(long, value_name = "NAME", value_parser = crate::cli::named::<ImportFormat>(), ignore_case = true, hide_possible_values = true)]
     pub format: ImportFormat,
 
     /// The detections file
@@ -65,7 +65,7 @@ pub struct ImportArgs {
     ///
     /// Usually `<data>/detections/<BENCH>_<split>/<SEQ>.npy`, where `mottrack run` looks.
     /// Replaced atomically; `<SEQ>.source.toml` is written beside it.
-    #[arg(long, value_name = "OUT.npy")]
+    #[arg(long, value_name = "FILE")]
     pub output: PathBuf,
 }
 

@@ -42,26 +42,26 @@ pub struct InputArgs {
     #[arg(long, value_name = "NAME")]
     pub benchmark: Option<String>,
 
-    /// Split of --benchmark: train, val, test or val-half
+    /// Split of --benchmark: train, val, test, val-half
     ///
     /// Default: train. `val` is DanceTrack's and SportsMOT's validation folder; `val-half`
     /// is the second half of every train sequence (frames seqLength/2+2 on, ByteTrack's and
     /// BoT-SORT's ablation split), gt and results cut to it. A benchmark folder's
     /// `splits_txt/<split>.txt`, when present, lists the split's sequences.
-    #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true)]
+    #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true, hide_possible_values = true)]
     pub split: Option<Split>,
 
-    /// Only the sequences of this seqmap file
+    /// Only the sequences of a seqmap file
     ///
     /// TrackEval's format: a header line, then one sequence name first on each line.
     #[arg(long, value_name = "FILE", conflicts_with = "sequences")]
     pub seqmap: Option<PathBuf>,
 
-    /// The subfolder of each tracker folder that holds its files
+    /// Tracker files in <tracker>/NAME/
     ///
-    /// TrackEval's TRACKER_SUB_FOLDER. Default: `data/` when there, else the tracker folder
+    /// The subfolder of each tracker folder that holds its files: TrackEval's TRACKER_SUB_FOLDER. Default: `data/` when there, else the tracker folder
     /// itself.
-    #[arg(long, value_name = "NAME")]
+    #[arg(long = "sub-folder", value_name = "NAME")]
     pub tracker_sub_folder: Option<String>,
 
     /// Only this sequence (repeatable, comma-separated)

@@ -55,10 +55,12 @@ pub struct RunArgs {
     /// data root with train/ and test/ (any case); the split chosen with --split.
     #[arg(long, value_name = "NAME")]
     pub benchmark: Option<String>,
-    /// Split (default train)
+    /// Split: train (default), val or test
     ///
     /// The split of --benchmark (default train), or the split --seq names are looked up in.
-    #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true)]
+    /// Runs track whole sequences: evaluate a train run's second halves with `mottrack eval
+    /// --split val-half`.
+    #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true, hide_possible_values = true)]
     pub split: Option<Split>,
     /// Override: the split folder (e.g. MOT16/train)
     ///
@@ -270,6 +272,11 @@ fn list_or_none(names: &[String]) -> String {
 
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
+    if args.split == Some(Split::ValHalf) {
+        anyhow::bail!(
+            "--split val-half: run tracks whole sequences; run --split train, then evaluate the second halves with mottrack eval --split val-half"
+        );
+    }
     if args.delta.is_some()
         && !matches!(args.format, mottrack_eval::report::Format::Table | mottrack_eval::report::Format::Markdown)
     {
