@@ -31,6 +31,7 @@ pub mod run;
 pub mod submit;
 pub mod synth;
 pub mod tune;
+pub mod tune_inputs;
 
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;

@@ -4,7 +4,6 @@ use crate::cli::{Common, thread_pool};
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use mottrack_data::mot::catalog::DataRoot;
 use mottrack_eval::report::Format;
 use mottrack_track::config::VariantConfig;
 use mottrack_tune::journal::{self, Header, Scores, TrialRecord};
@@ -58,9 +57,20 @@ pub struct TuneArgs {
     /// `merge`: combine shard journals.
     #[command(subcommand)]
     pub command: Option<TuneCommand>,
-    /// The search space file (configs/tune/*.toml)
-    #[arg(long, value_name = "FILE", required = true)]
+    /// A built-in space's name, or a space file
+    ///
+    /// `bytetrack`, `dice-memory`, ... (`--list-spaces`), or a file like configs/tune/*.toml.
+    #[arg(long, value_name = "NAME|FILE", required_unless_present = "list_spaces")]
     pub space: Option<PathBuf>,
+    /// List the built-in search spaces
+    #[arg(long)]
+    pub list_spaces: bool,
+    /// Benchmark whose split to tune on (as in run)
+    #[arg(long, value_name = "NAME")]
+    pub benchmark: Option<String>,
+    /// Split of --benchmark: train (default), val, test
+    #[arg(long, value_parser = crate::cli::named::<mottrack_data::mot::benchmark::Split>(), ignore_case = true, hide_possible_values = true)]
+    pub split: Option<mottrack_data::mot::benchmark::Split>,
     /// Override: the split folder
     ///
     /// The split folder holding the sequence folders (each with seqinfo.ini and gt/gt.txt).
@@ -70,9 +80,9 @@ pub struct TuneArgs {
     pub mot_dir: Option<PathBuf>,
     /// Override: the folder of <SEQ>.npy files
     ///
-    /// The folder of Deep SORT detection files <SEQ>.npy. Default: the data root's feature
-    /// folder of those sequences (<data>/detections/MOT16_train, ...), or
-    /// <data>/synth/detections.
+    /// The folder of Deep SORT detection files <SEQ>.npy. Default: each sequence's feature
+    /// file in the data root (<data>/detections/MOT16_train, ...), else, for a base config
+    /// without appearance features (sort, bytetrack, ocsort), its det/det.txt.
     #[arg(long, value_name = "DIR")]
     pub detections: Option<PathBuf>,
     /// Feature dimension D (0 to 65536)
@@ -82,7 +92,7 @@ pub struct TuneArgs {
     pub feature_dim: usize,
     /// A tuning sequence (repeatable)
     ///
-    /// Default: every sequence of --mot-dir with gt that is not a --val-seq.
+    /// Default: every sequence with gt of the chosen split that is not a --val-seq.
     #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
     /// A validation sequence (repeatable)
@@ -158,47 +168,6 @@ pub struct TuneArgs {
     pub per_sequence: bool,
 }
 
-/// The split folder and the feature folder of a tuning run: --mot-dir/--detections, else
-/// found in the data root from the sequence names, else the bundled benchmark's.
-fn folders(args: &TuneArgs, common: &Common) -> Result<(PathBuf, PathBuf)> {
-    let root = DataRoot::new(&common.data);
-    let names: Vec<&String> = args.sequences.iter().chain(&args.val_sequences).collect();
-    let mut found = Vec::new();
-    if args.mot_dir.is_none() {
-        for name in &names {
-            found.extend(root.find(name)?);
-        }
-    }
-    let mot_dir = match (&args.mot_dir, found.first()) {
-        (Some(dir), _) => dir.clone(),
-        (None, Some(first)) => {
-            let split = first.dir.parent().map(Path::to_path_buf).unwrap_or_default();
-            if let Some(other) = found.iter().find(|s| s.dir.parent() != Some(split.as_path())) {
-                bail!(
-                    "{} and {} lie in different split folders; tune on one split (or pass --mot-dir)",
-                    first.name,
-                    other.name
-                );
-            }
-            split
-        }
-        (None, None) => root.dir.join("synth").join("train"),
-    };
-    let detections = match (&args.detections, found.first()) {
-        (Some(dir), _) => dir.clone(),
-        (None, Some(first)) => {
-            let candidates = root.feature_candidates(first);
-            let existing = candidates.iter().find(|p| p.is_file()).or(candidates.first());
-            existing.and_then(|p| p.parent()).map(Path::to_path_buf).unwrap_or_default()
-        }
-        (None, None) => match &args.mot_dir {
-            Some(dir) => dir.parent().map(|p| p.join("detections")).unwrap_or_default(),
-            None => root.dir.join("synth").join("detections"),
-        },
-    };
-    Ok((mot_dir, detections))
-}
-
 /// Subcommands of `mottrack tune`.
 #[derive(Debug, Subcommand)]
 pub enum TuneCommand {
@@ -263,38 +232,49 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
     if let Some(TuneCommand::Merge(merge_args)) = args.command {
         return merge(merge_args);
     }
-    let space_path = args.space.clone().ok_or_else(|| anyhow!("--space FILE is required"))?;
-    let space = Space::read(&space_path)?;
+    if args.list_spaces {
+        for (name, text) in mottrack_tune::space::BUILT_IN_SPACES {
+            let about = text.lines().next().unwrap_or("").trim_start_matches('#').trim();
+            let about = about.strip_prefix("mottrack tune search space for ").unwrap_or(about);
+            let about = about.split(". Keys").next().unwrap_or(about);
+            outln!("{name:<12} {about}");
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let space_arg = args.space.clone().ok_or_else(|| anyhow!("--space NAME|FILE is required"))?;
+    let space = match Space::built_in(&space_arg.to_string_lossy()).filter(|_| !space_arg.exists()) {
+        Some(space) => space?,
+        None if !space_arg.exists() && space_arg.extension().is_none() => {
+            let names: Vec<&str> = mottrack_tune::space::BUILT_IN_SPACES.iter().map(|(n, _)| *n).collect();
+            bail!(
+                "--space {}: no such file and no built-in space of that name; the built-in spaces are {} (mottrack tune --list-spaces)",
+                space_arg.display(),
+                names.join(", ")
+            );
+        }
+        None => Space::read(&space_arg)?,
+    };
     let pool = thread_pool(args.threads)?;
-    let (mot_dir, detections) = folders(&args, common)?;
-    pool.install(|| run_tune(&args, &space, &mot_dir, &detections, common.quiet))
+    // What the base tracker reads of the features (tuned keys change numbers, not stages).
+    let base = VariantConfig::from_toml(&space.base_text, &space.base)?;
+    let inputs = crate::cli::tune_inputs::find(&args, common, base.needs_features())?;
+    pool.install(|| run_tune(&args, &space, &inputs, base.features(), common.quiet))
 }
 
-fn run_tune(args: &TuneArgs, space: &Space, mot_dir: &Path, detections: &Path, quiet: bool) -> Result<ExitCode> {
-    if let Some(name) = args.sequences.iter().find(|s| args.val_sequences.contains(s)) {
-        bail!("{name} is given as both --seq and --val-seq");
-    }
-    let mut names = args.sequences.clone();
-    if names.is_empty() && !args.val_sequences.is_empty() {
-        names = mottrack_data::mot::sequences::with_gt(mot_dir, &[], None)?
-            .into_iter()
-            .map(|s| s.name)
-            .filter(|n| !args.val_sequences.contains(n))
-            .collect();
-        if names.is_empty() {
-            bail!("no tuning sequences left: every sequence of {} is a --val-seq", mot_dir.display());
-        }
-    }
-    // What the base tracker reads of the features (tuned keys change numbers, not stages).
-    let features = VariantConfig::from_toml(&space.base_text, &space.base)?.features();
-    let detection_file = |s: &mottrack_data::mot::catalog::Sequence| detections.join(format!("{}.npy", s.name));
-    let load = |names: &[String]| -> Result<Vec<data::TuneSequence>> {
-        let sequences = mottrack_data::mot::sequences::with_gt(mot_dir, names, None)
-            .map_err(|e| mottrack_tune::TuneError::Data(vec![e.to_string()]))?;
-        Ok(data::load(&sequences, &detection_file, args.feature_dim, features)?)
+fn run_tune(
+    args: &TuneArgs,
+    space: &Space,
+    inputs: &crate::cli::tune_inputs::TuneInputs,
+    features: mottrack_data::io::detections::Features,
+    quiet: bool,
+) -> Result<ExitCode> {
+    let detection_file = |s: &mottrack_data::mot::catalog::Sequence| inputs.detections[&s.name].clone();
+    let tuning = data::load(&inputs.tuning, &detection_file, args.feature_dim, features)?;
+    let validation = if inputs.validation.is_empty() {
+        None
+    } else {
+        Some(data::load(&inputs.validation, &detection_file, args.feature_dim, features)?)
     };
-    let tuning = load(&names)?;
-    let validation = if args.val_sequences.is_empty() { None } else { Some(load(&args.val_sequences)?) };
     let settings = Settings {
         sampler: args.sampler,
         trials: args.trials,

@@ -19,7 +19,8 @@ pub struct TuneSequence {
 }
 
 /// Reads `sequences` (the data layer's, as `mottrack eval` finds them) with detections
-/// `detection_file(sequence)` decoded as `features` (what the tuned tracker reads: float64
+/// `detection_file(sequence)` (a `.npy`, or a `det/det.txt` for trackers without appearance)
+/// decoded as `features` (what the tuned tracker reads: float64
 /// ones for StrongSORT), on the current rayon pool. The benchmark rules are inferred from the
 /// names as `eval` does.
 pub fn load(
@@ -38,7 +39,12 @@ pub fn load(
             let length = sequence.info.length;
             // Features are validated (and float32 ones kept) even for trackers without appearance.
             let features = features.max(Features::Float32);
-            let detections = DetectionFile::read_as(&path, length, feature_dim, features).map_err(|e| e.to_string())?;
+            let detections = if path.extension().is_some_and(|e| e == "txt") {
+                mottrack_data::mot::det_txt::read(&path, length)
+            } else {
+                DetectionFile::read_as(&path, length, feature_dim, features)
+            }
+            .map_err(|e| e.to_string())?;
             let gt =
                 GroundTruth::read(&sequence.gt_path(), &sequence.name, length, benchmark).map_err(|e| e.to_string())?;
             Ok(TuneSequence { name: sequence.name.clone(), detections, gt })

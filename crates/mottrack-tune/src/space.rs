@@ -98,7 +98,25 @@ pub struct Space {
 /// The fields a range table may have.
 const SPEC_FIELDS: [&str; 5] = ["int", "float", "choice", "step", "log"];
 
+/// The built-in search spaces, (name, TOML text) of the files in `configs/tune/`: one per
+/// built-in variant, named after it (`mottrack tune --space bytetrack`).
+pub const BUILT_IN_SPACES: [(&str, &str); 7] = [
+    ("baseline", include_str!("../../../configs/tune/baseline.toml")),
+    ("dice", include_str!("../../../configs/tune/dice.toml")),
+    ("dice-memory", include_str!("../../../configs/tune/dice-memory.toml")),
+    ("strongsort", include_str!("../../../configs/tune/strongsort.toml")),
+    ("sort", include_str!("../../../configs/tune/sort.toml")),
+    ("bytetrack", include_str!("../../../configs/tune/bytetrack.toml")),
+    ("ocsort", include_str!("../../../configs/tune/ocsort.toml")),
+];
+
 impl Space {
+    /// The built-in space `name` ([`BUILT_IN_SPACES`]), if there is one.
+    pub fn built_in(name: &str) -> Option<Result<Self>> {
+        let (_, text) = BUILT_IN_SPACES.iter().find(|(n, _)| *n == name)?;
+        Some(Self::parse(text, &format!("the built-in space {name}"), Path::new("")))
+    }
+
     /// Reads a space file; a relative config-file `base` is resolved beside it.
     pub fn read(path: &Path) -> Result<Self> {
         let text = mottrack_data::mot::text::read_string(path, |e| format!("cannot read search space: {e}"))
