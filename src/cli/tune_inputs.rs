@@ -38,7 +38,10 @@ pub fn find(args: &TuneArgs, common: &Common, needs_features: bool) -> Result<Tu
             let found: Vec<&Sequence> = all.iter().filter(|s| &s.name == name).collect();
             if found.is_empty() {
                 let known: Vec<&str> = all.iter().map(|s| s.name.as_str()).collect();
-                let hint = mottrack_data::mot::suggest::did_you_mean(&mottrack_data::mot::suggest::nearest(name, known.into_iter()));
+                let hint = mottrack_data::mot::suggest::did_you_mean(&mottrack_data::mot::suggest::nearest(
+                    name,
+                    known.into_iter(),
+                ));
                 bail!("sequence {name} is not one of the sequences with gt/gt.txt chosen{hint}");
             }
             chosen.extend(found.into_iter().cloned());
@@ -83,7 +86,8 @@ fn candidates(args: &TuneArgs, root: &DataRoot) -> Result<Vec<Sequence>> {
     if let Some(dir) = &args.mot_dir {
         return Ok(mottrack_data::mot::sequences::with_gt(dir, &names, args.split)?);
     }
-    let with_gt = |sequences: Vec<Sequence>| -> Vec<Sequence> { sequences.into_iter().filter(Sequence::has_gt).collect() };
+    let with_gt =
+        |sequences: Vec<Sequence>| -> Vec<Sequence> { sequences.into_iter().filter(Sequence::has_gt).collect() };
     if let Some(benchmark) = &args.benchmark {
         return Ok(with_gt(root.split(benchmark, args.split.unwrap_or(Split::Train))?));
     }
@@ -98,7 +102,11 @@ fn candidates(args: &TuneArgs, root: &DataRoot) -> Result<Vec<Sequence>> {
     if let (Some(first), Some(other)) =
         (found.first(), found.iter().find(|s| found.first().is_some_and(|f| split_of(f) != split_of(s))))
     {
-        bail!("{} and {} lie in different split folders; tune on one split (or pass --mot-dir)", first.name, other.name);
+        bail!(
+            "{} and {} lie in different split folders; tune on one split (or pass --mot-dir)",
+            first.name,
+            other.name
+        );
     }
     // A name that is the start of others means all of them; the split folder's gt decides.
     let expanded: Vec<String> = found.iter().map(|s| s.name.clone()).collect();

@@ -173,10 +173,22 @@ impl Board<'_> {
         );
         match format {
             Format::Table => {
+                // Within 100 columns: parameters as p1, p2, ... with a legend (all details
+                // are in trials.csv), the note wrapped.
+                let first_param = if multi { 3 } else { 2 };
+                let mut header = header;
+                let mut legend = Vec::new();
+                for (k, name) in self.params.iter().enumerate() {
+                    legend.push(format!("p{}={name}", k + 1));
+                    header[first_param + k] = format!("p{}", k + 1);
+                }
                 let widths: Vec<usize> = (0..header.len())
                     .map(|c| body.iter().map(|r| r[c].len()).chain([header[c].len()]).max().unwrap_or(0))
                     .collect();
-                let mut out = note;
+                let mut out = wrap(&note, TABLE_WIDTH);
+                if !legend.is_empty() {
+                    out.push_str(&wrap(&format!("{}\n", legend.join(", ")), TABLE_WIDTH));
+                }
                 for line in std::iter::once(&header).chain(&body) {
                     let cells: Vec<String> = line
                         .iter()
@@ -244,6 +256,30 @@ impl Board<'_> {
 }
 
 /// A metric for people: fractions as percentages with two decimals, counts as integers.
+/// The widest line of the table leaderboard.
+const TABLE_WIDTH: usize = 100;
+
+/// `text` (one line and its newline) wrapped at spaces to lines of at most `width`
+/// characters (a longer word stays whole), continuation lines indented by two spaces.
+fn wrap(text: &str, width: usize) -> String {
+    let mut out = String::new();
+    let mut line = String::new();
+    for word in text.trim_end().split(' ') {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            out.push_str(&line);
+            out.push('\n');
+            line = String::from("  ");
+        }
+        if !line.is_empty() && line != "  " {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    out.push_str(&line);
+    out.push('\n');
+    out
+}
+
 fn display(value: &serde_json::Value) -> String {
     match value {
         serde_json::Value::Number(n) if n.is_u64() || n.is_i64() => n.to_string(),

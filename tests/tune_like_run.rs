@@ -1,0 +1,88 @@
+//! `mottrack tune` finds its data as `run` does: `--benchmark/--split` of the data root,
+//! det.txt for featureless base configs, built-in spaces by name, from any folder; its table
+//! leaderboard fits 100 columns.
+
+mod common;
+use common::{DataRoot, stderr_of, stdout_of};
+
+/// A data root with two MOT16 train sequences (det.txt and gt, no feature files), and an
+/// empty working folder elsewhere.
+fn plain_download() -> (DataRoot, tempfile::TempDir) {
+    let data = DataRoot::new();
+    data.sequence("MOT16", "train", "MOT16-02", true).sequence("MOT16", "train", "MOT16-04", true);
+    (data, tempfile::tempdir().unwrap())
+}
+
+fn tune(data: &DataRoot, cwd: &std::path::Path, args: &[&str]) -> assert_cmd::Command {
+    let mut command = common::mottrack();
+    command.current_dir(cwd).env_remove("MOTTRACK_DATA").arg("tune").arg("--data").arg(data.path("data")).args(args);
+    command
+}
+
+#[test]
+fn a_built_in_space_tunes_a_featureless_tracker_on_det_txt_from_an_empty_folder() {
+    let (data, empty) = plain_download();
+    let output = common::succeeds(&mut tune(
+        &data,
+        empty.path(),
+        &["--benchmark", "MOT16", "--space", "bytetrack", "--trials", "3"],
+    ));
+    let stdout = stdout_of(&output);
+    assert!(stdout.contains("3 trials of the built-in space bytetrack"), "{stdout}");
+    assert!(stdout.contains("MOT16-02, MOT16-04"), "{stdout}");
+    for line in stdout.lines() {
+        assert!(line.chars().count() <= 100, "a leaderboard line of {} columns: {line}", line.chars().count());
+    }
+    assert!(stdout.contains("p1=") && stdout.lines().any(|l| l.starts_with("rank  trial")), "{stdout}");
+    assert!(empty.path().join("tune-out/best.toml").is_file());
+}
+
+#[test]
+fn an_appearance_space_without_feature_files_names_them() {
+    let (data, empty) = plain_download();
+    let output = common::fails(&mut tune(
+        &data,
+        empty.path(),
+        &["--benchmark", "MOT16", "--space", "baseline", "--trials", "2"],
+    ));
+    let stderr = stderr_of(&output);
+    assert!(
+        stderr.contains("MOT16-02: no feature file (") && stderr.contains("detections/MOT16_train/MOT16-02.npy"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("the base config needs appearance features"), "{stderr}");
+}
+
+#[test]
+fn spaces_are_listed_and_an_unknown_one_lists_them() {
+    let (data, empty) = plain_download();
+    let listed = stdout_of(&common::succeeds(&mut tune(&data, empty.path(), &["--list-spaces"])));
+    for name in mottrack_track::config::built_in_names() {
+        assert!(listed.lines().any(|l| l.split_whitespace().next() == Some(name)), "{name} not in {listed}");
+    }
+    let stderr = stderr_of(&common::fails(&mut tune(&data, empty.path(), &["--space", "bytetrak"])));
+    assert!(
+        stderr.contains(
+            "--space bytetrak: no such file and no built-in space of that name; the built-in spaces are baseline,"
+        ),
+        "{stderr}"
+    );
+}
+
+#[test]
+#[cfg_attr(no_shared, ignore = "needs ../shared, the MOTChallenge data")]
+fn thirty_bytetrack_trials_on_mot16_train_run_from_an_empty_folder() {
+    let Some(shared) = common::shared() else { return };
+    let empty = tempfile::tempdir().unwrap();
+    let output = common::mottrack()
+        .current_dir(empty.path())
+        .env_remove("MOTTRACK_DATA")
+        .args(["tune", "--benchmark", "MOT16", "--space", "bytetrack", "--trials", "30", "--data"])
+        .arg(shared.join("data"))
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    let stdout = stdout_of(&output);
+    assert!(stdout.starts_with("30 trials of the built-in space bytetrack"), "{stdout}");
+    assert!(stdout.contains("MOT16-13"), "all 7 train sequences: {stdout}");
+}
