@@ -66,6 +66,14 @@ pub struct CompareArgs {
     /// atomically; an input file is refused.
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+
+    /// Fields of the table, or `all`
+    ///
+    /// TrackEval field names, comma-separated (e.g. HOTA,IDF1,IDSW,CLR_FP); `all` shows
+    /// every field. Default: HOTA,DetA,AssA,MOTA,IDF1,IDSW,CLR_FP,CLR_FN,Frag. The table and
+    /// markdown formats only: csv and json always hold every field.
+    #[arg(long, value_name = "FIELDS", value_delimiter = ',', default_value = DEFAULT_FIELDS, hide_default_value = true)]
+    pub metrics: Vec<String>,
 }
 
 /// Evaluates and compares the trackers `input` selects (restricted to `baseline` and
@@ -81,10 +89,25 @@ pub fn comparison(input: &Input, baseline: &str, others: &[String], window: u32)
     Ok(Comparison::new(evaluation, explanation, baseline, window)?)
 }
 
+/// The fields `compare` shows by default.
+const DEFAULT_FIELDS: &str = "HOTA,DetA,AssA,MOTA,IDF1,IDSW,CLR_FP,CLR_FN,Frag";
+
 /// Runs `mottrack compare`.
 pub fn execute(args: CompareArgs, common: &Common) -> Result<ExitCode> {
     let input = args.input.resolve(common)?;
-    let comparison = comparison(&input, &args.baseline, &args.others, args.window)?;
+    let mut comparison = comparison(&input, &args.baseline, &args.others, args.window)?;
+    if !args.metrics.iter().any(|m| m.eq_ignore_ascii_case("all")) {
+        let known: Vec<&str> = comparison
+            .evaluation()
+            .trackers
+            .first()
+            .map(|t| mottrack_eval::report::fields(&t.combined).into_iter().map(|(name, _)| name).collect())
+            .unwrap_or_default();
+        if let Some(unknown) = args.metrics.iter().find(|m| !known.contains(&m.as_str())) {
+            anyhow::bail!("--metrics: no field {unknown}; the fields are {} (or all)", known.join(", "));
+        }
+        comparison = comparison.showing(args.metrics.clone());
+    }
     emit(&render(&comparison, args.format), args.output.as_deref(), &input.config)?;
     Ok(ExitCode::SUCCESS)
 }

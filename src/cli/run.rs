@@ -318,19 +318,14 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
     let plan = match pool.install(|| plan(request)) {
         Ok(plan) => plan,
         Err(RunError::NothingToRun { reason, skipped }) => {
-            for skip in &skipped {
-                eprintln!("{skip}");
-            }
+            print_skips(&skipped, common.verbose);
             return Err(RunError::NothingToRun { reason, skipped: Vec::new() }.into());
         }
         Err(error) => return Err(error.into()),
     };
-    for skip in &plan.skipped {
-        eprintln!("{skip}");
-    }
-    for dropped in &plan.dropped {
-        eprintln!("note: not run (--skip-missing): {dropped}");
-    }
+    // Work not done is said under -q too, one line per reason.
+    print_skips(&plan.skipped, common.verbose);
+    print_dropped(&plan.dropped, common.verbose);
     for warning in &plan.warnings {
         eprintln!("warning: {warning}");
     }
@@ -580,5 +575,68 @@ fn with_warnings(json: &str, warnings: &[String]) -> String {
     match json.strip_prefix("{\n") {
         Some(rest) => format!("{{\n  \"warnings\": [{}],\n{rest}", list.join(", ")),
         None => json.to_string(),
+    }
+}
+
+/// The skipped variants, one line per set of variants skipped alike: the full line for one
+/// sequence, else a summary with the count (each sequence's line under `-v`).
+fn print_skips(skipped: &[mottrack_run::Skip], verbose: bool) {
+    let mut groups: Vec<(&[String], Vec<&mottrack_run::Skip>)> = Vec::new();
+    for skip in skipped {
+        match groups.iter_mut().find(|(variants, _)| *variants == skip.variants.as_slice()) {
+            Some((_, members)) => members.push(skip),
+            None => groups.push((&skip.variants, vec![skip])),
+        }
+    }
+    for (variants, members) in groups {
+        if let [one] = members.as_slice() {
+            eprintln!("{one}");
+            continue;
+        }
+        eprintln!(
+            "skipped {} on {} sequences: no feature files ({}){}",
+            variants.join(", "),
+            members.len(),
+            mottrack_data::mot::catalog::DATA_DOC_SECTION,
+            if verbose { ":" } else { "; -v lists them" }
+        );
+        if verbose {
+            for skip in members {
+                eprintln!("  {skip}");
+            }
+        }
+    }
+}
+
+/// The inputs dropped by --skip-missing, one line per reason: the full line when one input has
+/// it, else the reason, the count and the first sequences (each line under `-v`).
+fn print_dropped(dropped: &[mottrack_run::InputProblem], verbose: bool) {
+    let reason = |problem: &mottrack_run::InputProblem| match problem {
+        mottrack_run::InputProblem::Invalid(error) => error.message.clone(),
+        other => other.to_string(),
+    };
+    let mut groups: Vec<(String, Vec<&mottrack_run::InputProblem>)> = Vec::new();
+    for problem in dropped {
+        let why = reason(problem);
+        match groups.iter_mut().find(|(r, _)| *r == why) {
+            Some((_, members)) => members.push(problem),
+            None => groups.push((why, vec![problem])),
+        }
+    }
+    for (why, members) in groups {
+        if let [one] = members.as_slice() {
+            eprintln!("note: not run (--skip-missing): {one}");
+            continue;
+        }
+        eprintln!(
+            "note: not run (--skip-missing) on {} inputs: {why}{}",
+            members.len(),
+            if verbose { ":" } else { "; -v lists them" }
+        );
+        if verbose {
+            for problem in members {
+                eprintln!("  {problem}");
+            }
+        }
     }
 }

@@ -108,6 +108,8 @@ pub struct Comparison {
     pub(crate) events: Explanation,
     /// Every other tracker against the baseline, in the evaluation's order.
     pub(crate) diffs: Vec<TrackerDiff>,
+    /// The fields the table and markdown formats show, in TrackEval's order (empty: all).
+    pub(crate) shown: Vec<String>,
 }
 
 impl Comparison {
@@ -135,7 +137,14 @@ impl Comparison {
                 sequences: base.sequences.iter().zip(&t.sequences).map(|(a, b)| switch_diff(a, b, window)).collect(),
             })
             .collect();
-        Ok(Self { baseline: baseline.to_string(), window, evaluation, events, diffs })
+        Ok(Self { baseline: baseline.to_string(), window, evaluation, events, diffs, shown: Vec::new() })
+    }
+
+    /// Shows only `fields` (TrackEval names, e.g. `HOTA`, `IDSW`) in the table and markdown
+    /// formats; CSV and JSON keep every field.
+    pub fn showing(mut self, fields: Vec<String>) -> Self {
+        self.shown = fields;
+        self
     }
 }
 
@@ -341,6 +350,9 @@ fn render_text(c: &Comparison, markdown: bool) -> String {
         }
         let mut body = Vec::new();
         for (name, base_value) in fields(base_metrics) {
+            if !c.shown.is_empty() && !c.shown.iter().any(|f| f == name) {
+                continue;
+            }
             let mut row = vec![name.to_string(), show(name, base_value)];
             for other in names.iter().filter(|n| **n != c.baseline) {
                 match field(metrics_of(other), name) {
