@@ -90,6 +90,9 @@ impl InputArgs {
     /// The settings these arguments give: the split folder found in the data root of
     /// `common` unless --mot-dir, all metric families, no progress bar.
     pub fn resolve(&self, common: &Common) -> Result<Input> {
+        if self.results.is_file() {
+            bail!("{}", mottrack_eval::layout::LayoutError::ResultsIsFile(self.results.clone()));
+        }
         let (mot_dir, benchmark, mut sequences) = split_dir(
             self.mot_dir.as_deref(),
             self.benchmark.as_deref(),

@@ -317,9 +317,10 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
     let pool = thread_pool(args.threads)?;
     let plan = match pool.install(|| plan(request)) {
         Ok(plan) => plan,
-        Err(RunError::NothingToRun { reason, skipped }) => {
+        Err(RunError::NothingToRun { reason, skipped, dropped }) => {
             print_skips(&skipped, common.verbose);
-            return Err(RunError::NothingToRun { reason, skipped: Vec::new() }.into());
+            print_dropped(&dropped, common.verbose);
+            return Err(RunError::NothingToRun { reason, skipped: Vec::new(), dropped: Vec::new() }.into());
         }
         Err(error) => return Err(error.into()),
     };

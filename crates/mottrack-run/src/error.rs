@@ -62,7 +62,7 @@ pub enum NoJobs {
         sequences: Vec<String>,
     },
     /// Every job's input was dropped (`skip_missing`).
-    #[error("every job's input is missing or invalid (see the notes above)")]
+    #[error("every job's input is missing or invalid (the notes above)")]
     InputsInvalid,
     /// No sequence or no variant.
     #[error("no sequence or variant chosen")]
@@ -75,9 +75,15 @@ pub enum RunError {
     /// Two configs share a name (their results folder).
     #[error("two configs share the name {0:?}; each variant needs its own name (its results folder)")]
     SharedName(String),
-    /// Missing or invalid inputs, all of them.
-    #[error("{}", inputs_message(.0))]
-    Inputs(Vec<InputProblem>),
+    /// Missing or invalid inputs, all of them; `others`: other jobs would run without them
+    /// (so `--skip-missing` is worth suggesting).
+    #[error("{}", inputs_message(problems, *others))]
+    Inputs {
+        /// Every problem.
+        problems: Vec<InputProblem>,
+        /// Whether some jobs have valid inputs.
+        others: bool,
+    },
     /// Every job was skipped or dropped.
     #[error("nothing to run: {reason}")]
     NothingToRun {
@@ -85,6 +91,8 @@ pub enum RunError {
         reason: NoJobs,
         /// The skips that left nothing (for the caller to show first).
         skipped: Vec<Skip>,
+        /// The inputs dropped by `skip_missing` (for the caller to show first).
+        dropped: Vec<InputProblem>,
     },
     /// A sequence name that is not a plain folder name (its result file would lie outside
     /// the results folder).
@@ -155,12 +163,14 @@ pub enum RunError {
     },
 }
 
-fn inputs_message(problems: &[InputProblem]) -> String {
-    match problems {
-        [one] => format!("{one} (nothing was run; --skip-missing runs the rest)"),
-        _ => format!(
-            "{} missing or invalid inputs, nothing was run (pass --skip-missing to run the rest):\n  {}",
+fn inputs_message(problems: &[InputProblem], others: bool) -> String {
+    match (problems, others) {
+        ([one], true) => format!("{one} (nothing was run; --skip-missing runs the rest)"),
+        ([one], false) => one.to_string(),
+        (_, others) => format!(
+            "{} missing or invalid inputs, nothing was run{}:\n  {}",
             problems.len(),
+            if others { " (pass --skip-missing to run the rest)" } else { "" },
             problems.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  ")
         ),
     }

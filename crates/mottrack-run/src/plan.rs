@@ -216,7 +216,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     let mut dropped = Vec::new();
     if !problems.is_empty() {
         if !request.skip_missing {
-            return Err(RunError::Inputs(problems));
+            return Err(RunError::Inputs { problems, others: !jobs.is_empty() });
         }
         dropped = problems;
     }
@@ -228,7 +228,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
         } else {
             NoJobs::NoneChosen
         };
-        return Err(RunError::NothingToRun { reason, skipped });
+        return Err(RunError::NothingToRun { reason, skipped, dropped });
     }
 
     let mut warnings = keeps_nothing(&request, &jobs, &inputs, &keeping);

@@ -1,0 +1,66 @@
+//! Messages that used to mislead, each checked: a misspelt `--seq` under `--skip-missing`
+//! keeps its did-you-mean, `--results FILE` names its folder, `--data <BENCH>` points at the
+//! data root, and an error that stops a one-sequence run does not suggest `--skip-missing`.
+
+mod common;
+use common::{DataRoot, stderr_of};
+
+fn mot16() -> DataRoot {
+    let data = DataRoot::new();
+    data.sequence("MOT16", "train", "MOT16-02", true).sequence("MOT16", "train", "MOT16-04", true);
+    data
+}
+
+#[test]
+fn a_misspelt_sequence_under_skip_missing_keeps_its_hint() {
+    let data = mot16();
+    let stderr = stderr_of(&data.fails(&["run", "--seq", "MOT16-2", "--skip-missing"]));
+    assert_eq!(
+        stderr.lines().collect::<Vec<_>>(),
+        [
+            "note: not run (--skip-missing): sequence MOT16-2 not found in data (did you mean MOT16-02?)",
+            "error: nothing to run: every job's input is missing or invalid (the notes above)",
+        ],
+        "{stderr}"
+    );
+}
+
+#[test]
+fn results_given_as_a_file_says_so_in_every_report_command() {
+    let data = mot16();
+    data.succeeds(&["run", "--benchmark", "MOT16", "--variant", "sort", "--no-eval"]);
+    for command in ["eval", "compare", "explain"] {
+        let mut args = vec![command, "--results", "results/sort/MOT16-02.txt"];
+        if command == "compare" {
+            args.extend(["--baseline", "sort"]);
+        }
+        let stderr = stderr_of(&data.fails(&args));
+        assert!(
+            stderr.contains(
+                "--results results/sort/MOT16-02.txt is a file: pass the folder that holds it (--results results/sort)"
+            ),
+            "{command}: {stderr}"
+        );
+        assert!(!stderr.contains("does not exist"), "{command}: {stderr}");
+    }
+}
+
+#[test]
+fn a_benchmark_folder_given_as_the_data_root_points_at_its_parent() {
+    let data = mot16();
+    let stderr = stderr_of(&data.fails(&["run", "--data", "data/MOT16", "--seq", "MOT16-02"]));
+    assert!(stderr.contains("(data/MOT16 is a benchmark folder, not a data root: pass --data data)"), "{stderr}");
+    assert!(!stderr.contains("unpack"), "{stderr}");
+    let stderr = stderr_of(&data.fails(&["eval", "--data", "data/MOT16", "--benchmark", "MOT16"]));
+    assert!(stderr.contains("data/MOT16 is a benchmark folder itself: pass its parent, --data data"), "{stderr}");
+}
+
+#[test]
+fn skip_missing_is_suggested_only_when_other_jobs_could_run() {
+    let data = mot16();
+    std::fs::remove_file(data.path("data/MOT16/train/MOT16-02/det/det.txt")).unwrap();
+    let one = stderr_of(&data.fails(&["run", "--seq", "MOT16-02", "--variant", "sort"]));
+    assert!(one.contains("MOT16-02/det/det.txt: detection file not found") && !one.contains("--skip-missing"), "{one}");
+    let two = stderr_of(&data.fails(&["run", "--seq", "MOT16-02,MOT16-04", "--variant", "sort"]));
+    assert!(two.contains("(nothing was run; --skip-missing runs the rest)"), "{two}");
+}
