@@ -104,15 +104,14 @@ impl InputArgs {
         let mut listed = false;
         if let Some(seqmap) = &self.seqmap {
             sequences = mottrack_data::mot::sequences::read_seqmap(seqmap)?;
-        } else if let (Some(split), true) = (self.split, self.sequences.is_empty()) {
-            if let Some(names) = mot_dir
+        } else if let (Some(split), true) = (self.split, self.sequences.is_empty())
+            && let Some(names) = mot_dir
                 .parent()
                 .map(|benchmark_dir| mottrack_data::mot::catalog::split_list(benchmark_dir, split))
                 .transpose()?
                 .flatten()
-            {
-                (sequences, listed) = (names, true);
-            }
+        {
+            (sequences, listed) = (names, true);
         }
         let config = EvalConfig {
             mot_dir,

@@ -37,11 +37,9 @@ pub fn find(args: &TuneArgs, common: &Common, needs_features: bool) -> Result<Tu
         for name in names {
             let found: Vec<&Sequence> = all.iter().filter(|s| &s.name == name).collect();
             if found.is_empty() {
-                let known: Vec<&str> = all.iter().map(|s| s.name.as_str()).collect();
-                let hint = mottrack_data::mot::suggest::did_you_mean(&mottrack_data::mot::suggest::nearest(
-                    name,
-                    known.into_iter(),
-                ));
+                let known = all.iter().map(|s| s.name.as_str());
+                let hint =
+                    mottrack_data::mot::suggest::did_you_mean(&mottrack_data::mot::suggest::nearest(name, known));
                 bail!("sequence {name} is not one of the sequences with gt/gt.txt chosen{hint}");
             }
             chosen.extend(found.into_iter().cloned());

@@ -57,6 +57,10 @@ pub enum Warning {
     },
 }
 
+/// A checked input: its detections, the configs that keep one of them, and each gated
+/// config's score count.
+type Checked = (Detections, BTreeSet<usize>, Vec<(usize, GateCount)>);
+
 /// A variant's results folder when the run was planned.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Folder {
@@ -162,7 +166,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     // one needs them, float32 ones if one needs features, else boxes and scores only).
     // Which configs keep at least one detection of each input (their `detections.*` filters;
     // NMS keeps the best of any frame that has one), seen while the input is checked.
-    let loaded: Vec<Result<(Detections, BTreeSet<usize>, Vec<(usize, GateCount)>), InputError>> = distinct
+    let loaded: Vec<Result<Checked, InputError>> = distinct
         .par_iter()
         .map(|(input, s)| {
             let length = request.sequences[*s].info.length;

@@ -98,8 +98,10 @@ mod tests {
         let work = &mut Workspace::new();
         for (name, _) in BUILT_IN {
             let variant = VariantConfig::built_in(name).unwrap();
-            let sequences =
-                crate::data::load(&root.join("train"), &root.join("detections"), &[], 128, variant.features()).unwrap();
+            let found = mottrack_data::mot::sequences::with_gt(&root.join("train"), &[], None).unwrap();
+            let npy =
+                |s: &mottrack_data::mot::catalog::Sequence| root.join("detections").join(format!("{}.npy", s.name));
+            let sequences = crate::data::load(&found, &npy, 128, variant.features()).unwrap();
             let base = variant.config;
             for gap in [0, 20] {
                 let mut config = base.clone();
