@@ -101,7 +101,8 @@ impl InputArgs {
             &self.results,
             common,
         )?;
-        let mut listed = false;
+        // Without names, what the results hold is evaluated.
+        let what_is_there = self.sequences.is_empty() && self.seqmap.is_none();
         if let Some(seqmap) = &self.seqmap {
             sequences = mottrack_data::mot::sequences::read_seqmap(seqmap)?;
         } else if let (Some(split), true) = (self.split, self.sequences.is_empty())
@@ -111,14 +112,14 @@ impl InputArgs {
                 .transpose()?
                 .flatten()
         {
-            (sequences, listed) = (names, true);
+            sequences = names;
         }
         let config = EvalConfig {
             mot_dir,
             results: self.results.clone(),
             benchmark,
             sequences,
-            listed,
+            what_is_there,
             split: self.split,
             tracker_sub_folder: self.tracker_sub_folder.clone(),
             trackers: self.trackers.clone(),

@@ -28,6 +28,7 @@ pub mod plot;
 pub mod progress;
 pub mod report;
 pub mod run;
+pub mod run_notes;
 pub mod submit;
 pub mod synth;
 pub mod tune;

@@ -74,7 +74,7 @@ pub fn execute(args: PlotArgs, common: &Common) -> Result<ExitCode> {
                 bail!("--seq: one sequence per plot (got {})", config.sequences.join(", "));
             }
             let evaluation = pool.install(|| eval::evaluate(config))?;
-            let sequence = (!config.listed).then(|| config.sequences.first().map(String::as_str)).flatten();
+            let sequence = (!config.what_is_there).then(|| config.sequences.first().map(String::as_str)).flatten();
             if args.kind == PlotKind::Bars {
                 plot::bars(&evaluation, sequence)?
             } else {

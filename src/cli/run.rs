@@ -318,15 +318,15 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
     let plan = match pool.install(|| plan(request)) {
         Ok(plan) => plan,
         Err(RunError::NothingToRun { reason, skipped, dropped }) => {
-            print_skips(&skipped, common.verbose);
-            print_dropped(&dropped, common.verbose);
+            crate::cli::run_notes::print_skips(&skipped, common.verbose);
+            crate::cli::run_notes::print_dropped(&dropped, common.verbose);
             return Err(RunError::NothingToRun { reason, skipped: Vec::new(), dropped: Vec::new() }.into());
         }
         Err(error) => return Err(error.into()),
     };
     // Work not done is said under -q too, one line per reason.
-    print_skips(&plan.skipped, common.verbose);
-    print_dropped(&plan.dropped, common.verbose);
+    crate::cli::run_notes::print_skips(&plan.skipped, common.verbose);
+    crate::cli::run_notes::print_dropped(&plan.dropped, common.verbose);
     for warning in &plan.warnings {
         eprintln!("warning: {warning}");
     }
@@ -486,7 +486,7 @@ fn compare(
     let mut config = mottrack_eval::EvalConfig::new(split_dir, &args.out);
     config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
     // Sequences not named one by one: the report says how much of the split ran.
-    config.listed = args.sequences.is_empty();
+    config.what_is_there = args.sequences.is_empty();
     config.trackers = trackers.to_vec();
     // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
     // With --report, one pass gives the metrics and the events of the page.
@@ -517,7 +517,7 @@ fn compare(
         None => mottrack_eval::report::render(evaluation, args.format),
     };
     let report = match (args.format, warnings.is_empty()) {
-        (mottrack_eval::report::Format::Json, false) => with_warnings(&report, warnings),
+        (mottrack_eval::report::Format::Json, false) => crate::cli::run_notes::with_warnings(&report, warnings),
         _ => report,
     };
     if args.format == mottrack_eval::report::Format::Table && !common.quiet {
@@ -565,79 +565,5 @@ fn print_summary(reports: &[JobReport], verbose: bool) {
             "{:<14} {:<18} {:>7} {:>8} {:>6} {:>8} {:>7}{}",
             r.variant, r.sequence, r.frames, r.rows, r.ids_written, r.reidentifications, status, extra
         );
-    }
-}
-
-/// The run's JSON report with its planning warnings as `"warnings": [...]` after the opening
-/// brace (absent when there are none).
-fn with_warnings(json: &str, warnings: &[String]) -> String {
-    let list: Vec<String> =
-        warnings.iter().map(|w| serde_json::to_string(w).unwrap_or_else(|_| "\"\"".into())).collect();
-    match json.strip_prefix("{\n") {
-        Some(rest) => format!("{{\n  \"warnings\": [{}],\n{rest}", list.join(", ")),
-        None => json.to_string(),
-    }
-}
-
-/// The skipped variants, one line per set of variants skipped alike: the full line for one
-/// sequence, else a summary with the count (each sequence's line under `-v`).
-fn print_skips(skipped: &[mottrack_run::Skip], verbose: bool) {
-    let mut groups: Vec<(&[String], Vec<&mottrack_run::Skip>)> = Vec::new();
-    for skip in skipped {
-        match groups.iter_mut().find(|(variants, _)| *variants == skip.variants.as_slice()) {
-            Some((_, members)) => members.push(skip),
-            None => groups.push((&skip.variants, vec![skip])),
-        }
-    }
-    for (variants, members) in groups {
-        if let [one] = members.as_slice() {
-            eprintln!("{one}");
-            continue;
-        }
-        eprintln!(
-            "skipped {} on {} sequences: no feature files ({}){}",
-            variants.join(", "),
-            members.len(),
-            mottrack_data::mot::catalog::DATA_DOC_SECTION,
-            if verbose { ":" } else { "; -v lists them" }
-        );
-        if verbose {
-            for skip in members {
-                eprintln!("  {skip}");
-            }
-        }
-    }
-}
-
-/// The inputs dropped by --skip-missing, one line per reason: the full line when one input has
-/// it, else the reason, the count and the first sequences (each line under `-v`).
-fn print_dropped(dropped: &[mottrack_run::InputProblem], verbose: bool) {
-    let reason = |problem: &mottrack_run::InputProblem| match problem {
-        mottrack_run::InputProblem::Invalid(error) => error.message.clone(),
-        other => other.to_string(),
-    };
-    let mut groups: Vec<(String, Vec<&mottrack_run::InputProblem>)> = Vec::new();
-    for problem in dropped {
-        let why = reason(problem);
-        match groups.iter_mut().find(|(r, _)| *r == why) {
-            Some((_, members)) => members.push(problem),
-            None => groups.push((why, vec![problem])),
-        }
-    }
-    for (why, members) in groups {
-        if let [one] = members.as_slice() {
-            eprintln!("note: not run (--skip-missing): {one}");
-            continue;
-        }
-        eprintln!(
-            "note: not run (--skip-missing) on {} inputs: {why}{}",
-            members.len(),
-            if verbose { ":" } else { "; -v lists them" }
-        );
-        if verbose {
-            for problem in members {
-                eprintln!("  {problem}");
-            }
-        }
     }
 }

@@ -257,7 +257,15 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
     let pool = thread_pool(args.threads)?;
     // What the base tracker reads of the features (tuned keys change numbers, not stages).
     let base = VariantConfig::from_toml(&space.base_text, &space.base)?;
-    let inputs = crate::cli::tune_inputs::find(&args, common, base.needs_features())?;
+    let selection = crate::cli::tune_inputs::Selection {
+        mot_dir: args.mot_dir.clone(),
+        detections: args.detections.clone(),
+        benchmark: args.benchmark.clone(),
+        split: args.split,
+        sequences: args.sequences.clone(),
+        val_sequences: args.val_sequences.clone(),
+    };
+    let inputs = crate::cli::tune_inputs::find(&selection, common, base.needs_features())?;
     pool.install(|| run_tune(&args, &space, &inputs, base.features(), common.quiet))
 }
 

@@ -4,12 +4,21 @@
 //! `--detections`), else, for a base config without appearance features, its `det/det.txt`.
 
 use crate::cli::Common;
-use crate::cli::tune::TuneArgs;
 use anyhow::{Result, bail};
 use mottrack_data::mot::benchmark::Split;
 use mottrack_data::mot::catalog::{BUNDLED, DataRoot, Sequence};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+
+/// The options of `tune` that choose its data (as `run`'s do).
+pub struct Selection {
+    pub mot_dir: Option<PathBuf>,
+    pub detections: Option<PathBuf>,
+    pub benchmark: Option<String>,
+    pub split: Option<Split>,
+    pub sequences: Vec<String>,
+    pub val_sequences: Vec<String>,
+}
 
 /// What a tuning run reads.
 pub struct TuneInputs {
@@ -23,7 +32,7 @@ pub struct TuneInputs {
 
 /// Finds the inputs of `args`; `needs_features`: the base config reads appearance features
 /// (no det.txt fallback then).
-pub fn find(args: &TuneArgs, common: &Common, needs_features: bool) -> Result<TuneInputs> {
+pub fn find(args: &Selection, common: &Common, needs_features: bool) -> Result<TuneInputs> {
     if let Some(name) = args.sequences.iter().find(|s| args.val_sequences.contains(s)) {
         bail!("{name} is given as both --seq and --val-seq");
     }
@@ -79,7 +88,7 @@ pub fn find(args: &TuneArgs, common: &Common, needs_features: bool) -> Result<Tu
 }
 
 /// Every sequence with gt that the options can choose from, sorted by name.
-fn candidates(args: &TuneArgs, root: &DataRoot) -> Result<Vec<Sequence>> {
+fn candidates(args: &Selection, root: &DataRoot) -> Result<Vec<Sequence>> {
     let names: Vec<String> = args.sequences.iter().chain(&args.val_sequences).cloned().collect();
     if let Some(dir) = &args.mot_dir {
         return Ok(mottrack_data::mot::sequences::with_gt(dir, &names, args.split)?);
@@ -116,7 +125,7 @@ fn candidates(args: &TuneArgs, root: &DataRoot) -> Result<Vec<Sequence>> {
 
 /// A sequence's detection file, or the paths looked at when there is none.
 fn detection_file(
-    args: &TuneArgs,
+    args: &Selection,
     root: &DataRoot,
     sequence: &Sequence,
     needs_features: bool,

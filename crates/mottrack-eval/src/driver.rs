@@ -31,12 +31,13 @@ pub struct EvalConfig {
     pub results: PathBuf,
     /// Benchmark rules; `None` infers them from the sequence names.
     pub benchmark: Option<Benchmark>,
-    /// Sequences to evaluate; empty = the sequences with gt that the results hold.
+    /// Sequences to evaluate; empty = every sequence folder with gt.
     pub sequences: Vec<String>,
-    /// Whether `sequences` was chosen for the user (a seqmap or split list) rather than
-    /// named: with names, a missing result file is an error; without, see
-    /// [`Evaluation::coverage`].
-    pub listed: bool,
+    /// Evaluate what the results hold: of `sequences` (or of every sequence with gt), those
+    /// that some tracker has a result file for (a tracker lacking one of them is an error),
+    /// and say in [`Evaluation::coverage`] how much of the split that is. False (TrackEval's
+    /// rule): every tracker must have a file for every sequence.
+    pub what_is_there: bool,
     /// The split, when it is not the folder's name: `val-half` evaluates the second half
     /// of each sequence (gt and results cut to its frames).
     pub split: Option<Split>,
@@ -59,7 +60,7 @@ impl EvalConfig {
             results: results.into(),
             benchmark: None,
             sequences: Vec::new(),
-            listed: false,
+            what_is_there: false,
             split: None,
             tracker_sub_folder: None,
             trackers: Vec::new(),
@@ -100,10 +101,10 @@ pub struct Inputs {
 impl Inputs {
     /// Finds the inputs of `config`, failing on a missing tracker, sequence or file.
     ///
-    /// Without sequence names, the sequences are those with gt that the trackers' result
-    /// files cover: a tracker that lacks one another tracker has is an error.
+    /// With [`EvalConfig::what_is_there`], the sequences are those the trackers' result files
+    /// cover: a tracker that lacks one another tracker has is an error.
     pub fn find(config: &EvalConfig) -> Result<Self, EvalError> {
-        let named = !config.sequences.is_empty() && !config.listed;
+        let named = !config.what_is_there;
         let split = config.split;
         let sequences = mottrack_data::mot::sequences::with_gt(&config.mot_dir, &config.sequences, split)
             .map_err(layout::LayoutError::from)?;

@@ -1,6 +1,6 @@
-//! Finding the inputs: the sequence folders of a split (`SEQ/seqinfo.ini`, `SEQ/gt/gt.txt`)
-//! and the trackers of a results folder, with TrackEval's missing-file checks done before
-//! any file is parsed.
+//! Finding the trackers of a results folder, with TrackEval's missing-file checks done before
+//! any file is parsed (the sequences come from the data layer,
+//! [`mottrack_data::mot::sequences`]), and which of the sequences the results hold.
 //!
 //! A results folder is one tracker when it holds `<SEQ>.txt` files itself (or TrackEval's
 //! `data/<SEQ>.txt`); otherwise every subfolder that holds `.txt` files (directly or in
