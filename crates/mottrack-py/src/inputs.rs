@@ -8,7 +8,6 @@ use crate::errors::{ArgumentError, InputError, MottrackError, eval_error};
 use mottrack_data::mot::benchmark::Benchmark;
 use mottrack_data::mot::parse::{self, FileKind};
 use mottrack_eval::hota::NumpySums;
-use mottrack_eval::layout::find_sequences;
 use mottrack_eval::{
     BenchmarkSource, EvalError, Evaluation, GroundTruth, MetricSet, Metrics, SequenceResult, TrackerResult, Workspace,
     evaluate_text,
@@ -128,13 +127,14 @@ impl ArrayInputs {
             let folder: PathBuf = gt.extract().map_err(|_| {
                 ArgumentError::new_err("evaluate: gt must be a split folder or a dict {sequence: (N, 9) array}")
             })?;
-            let found = find_sequences(&folder, selected).map_err(|e| eval_error(EvalError::Layout(e)))?;
+            let found = mottrack_data::mot::sequences::with_gt(&folder, selected, None)
+                .map_err(|e| eval_error(EvalError::Layout(e.into())))?;
             for s in found {
                 sequences.push(SequenceData {
-                    origin: s.gt_path.clone(),
-                    name: s.name,
-                    length: s.length,
-                    gt: GtSource::File(s.gt_path),
+                    origin: s.gt_path(),
+                    name: s.name.clone(),
+                    length: s.info.length,
+                    gt: GtSource::File(s.gt_path()),
                 });
             }
         }
@@ -143,7 +143,7 @@ impl ArrayInputs {
             None => match Benchmark::infer(sequences.iter().map(|s| s.name.as_str())) {
                 Ok(Some(b)) => (b, BenchmarkSource::Inferred),
                 Ok(None) => (Benchmark::Mot17, BenchmarkSource::Default),
-                Err(message) => return Err(InputError::new_err(message)),
+                Err(error) => return Err(InputError::new_err(error.to_string())),
             },
         };
         let mut trackers = Vec::new();
@@ -221,6 +221,7 @@ impl ArrayInputs {
         Ok(Evaluation {
             benchmark: self.benchmark,
             benchmark_source: self.benchmark_source,
+            coverage: None,
             metrics,
             trackers,
             failures: Vec::new(),

@@ -126,7 +126,10 @@ fn load(
     variant: &VariantConfig,
     feature_dim: usize,
 ) -> PyResult<Vec<TuneSequence>> {
-    data::load(mot_dir, detections, &names, feature_dim, variant.features()).map_err(tune_error)
+    let sequences = mottrack_data::mot::sequences::with_gt(mot_dir, &names, None)
+        .map_err(|e| tune_error(mottrack_tune::TuneError::Data(vec![e.to_string()])))?;
+    let npy = |s: &mottrack_data::mot::catalog::Sequence| detections.join(format!("{}.npy", s.name));
+    data::load(&sequences, &npy, feature_dim, variant.features()).map_err(tune_error)
 }
 
 fn names(value: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
