@@ -57,10 +57,12 @@ pub struct RunArgs {
     /// data root with train/ and test/ (any case); the split chosen with --split.
     #[arg(long, value_name = "NAME")]
     pub benchmark: Option<String>,
-    /// Split (default train)
+    /// Split: train (default), val or test
     ///
     /// The split of --benchmark (default train), or the split --seq names are looked up in.
-    #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true)]
+    /// Runs track whole sequences: evaluate a train run's second halves with `mottrack eval
+    /// --split val-half`.
+    #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true, hide_possible_values = true)]
     pub split: Option<Split>,
     /// Override: the split folder (e.g. MOT16/train)
     ///
@@ -274,6 +276,11 @@ fn list_or_none(names: &[String]) -> String {
 
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
+    if args.split == Some(Split::ValHalf) {
+        anyhow::bail!(
+            "--split val-half: run tracks whole sequences; run --split train, then evaluate the second halves with mottrack eval --split val-half"
+        );
+    }
     if args.delta.is_some()
         && !matches!(args.format, mottrack_eval::report::Format::Table | mottrack_eval::report::Format::Markdown)
     {
@@ -315,20 +322,16 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
     let pool = thread_pool(args.threads)?;
     let plan = match pool.install(|| plan(request)) {
         Ok(plan) => plan,
-        Err(RunError::NothingToRun { reason, skipped }) => {
-            for skip in &skipped {
-                eprintln!("{skip}");
-            }
-            return Err(RunError::NothingToRun { reason, skipped: Vec::new() }.into());
+        Err(RunError::NothingToRun { reason, skipped, dropped }) => {
+            crate::cli::run_notes::print_skips(&skipped, common.verbose);
+            crate::cli::run_notes::print_dropped(&dropped, common.verbose);
+            return Err(RunError::NothingToRun { reason, skipped: Vec::new(), dropped: Vec::new() }.into());
         }
         Err(error) => return Err(error.into()),
     };
-    for skip in &plan.skipped {
-        eprintln!("{skip}");
-    }
-    for dropped in &plan.dropped {
-        eprintln!("note: not run (--skip-missing): {dropped}");
-    }
+    // Work not done is said under -q too, one line per reason.
+    crate::cli::run_notes::print_skips(&plan.skipped, common.verbose);
+    crate::cli::run_notes::print_dropped(&plan.dropped, common.verbose);
     for warning in &plan.warnings {
         eprintln!("warning: {warning}");
     }
@@ -414,10 +417,11 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         evaluations.extend(groups.into_iter().map(|(set, trackers)| (split_dir.clone(), set, trackers)));
     }
     let report_dirs = args.report.as_deref().map(|dir| report_dirs(dir, &evaluations)).unwrap_or_default();
+    let warnings: Vec<String> = plan.warnings.iter().map(ToString::to_string).collect();
     for (k, (split_dir, set, trackers)) in evaluations.iter().enumerate() {
         let group: Vec<&Sequence> = set.iter().map(|&s| &plan.request.sequences[s]).collect();
         let report = report_dirs.get(k).map(PathBuf::as_path);
-        pool.install(|| compare(split_dir, &group, trackers, report, &args, common))?;
+        pool.install(|| compare(split_dir, &group, trackers, report, &warnings, &args, common))?;
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -480,11 +484,14 @@ fn compare(
     sequences: &[&Sequence],
     trackers: &[String],
     report_dir: Option<&Path>,
+    warnings: &[String],
     args: &RunArgs,
     common: &Common,
 ) -> anyhow::Result<()> {
     let mut config = mottrack_eval::EvalConfig::new(split_dir, &args.out);
     config.sequences = sequences.iter().map(|s| s.name.clone()).collect();
+    // Sequences not named one by one: the report says how much of the split ran.
+    config.what_is_there = args.sequences.is_empty();
     config.trackers = trackers.to_vec();
     // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
     // With --report, one pass gives the metrics and the events of the page.
@@ -513,6 +520,10 @@ fn compare(
     let report = match &args.delta {
         Some(baseline) => mottrack_report::compare::render_delta_table(evaluation, baseline, markdown)?,
         None => mottrack_eval::report::render(evaluation, args.format),
+    };
+    let report = match (args.format, warnings.is_empty()) {
+        (mottrack_eval::report::Format::Json, false) => crate::cli::run_notes::with_warnings(&report, warnings),
+        _ => report,
     };
     if args.format == mottrack_eval::report::Format::Table && !common.quiet {
         eprintln!();

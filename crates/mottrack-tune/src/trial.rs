@@ -100,15 +100,10 @@ mod tests {
             let variant = VariantConfig::built_in(name).unwrap();
             // The bundled identity camera motion, for the configs that compensate it.
             let cmc = root.join("../cmc");
-            let sequences = crate::data::load(
-                &root.join("train"),
-                &root.join("detections"),
-                &[],
-                128,
-                variant.features(),
-                Some(&cmc),
-            )
-            .unwrap();
+            let found = mottrack_data::mot::sequences::with_gt(&root.join("train"), &[], None).unwrap();
+            let npy =
+                |s: &mottrack_data::mot::catalog::Sequence| root.join("detections").join(format!("{}.npy", s.name));
+            let sequences = crate::data::load(&found, &npy, 128, variant.features(), Some(&cmc)).unwrap();
             let base = variant.config;
             for gap in [0, 20] {
                 let mut config = base.clone();

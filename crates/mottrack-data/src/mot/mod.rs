@@ -11,6 +11,8 @@
 //!   downloads (`<data>/MOT16/train/MOT16-02/`) and Deep SORT's detection folders
 //!   (`<data>/detections/MOT16_train/MOT16-02.npy`), or an explicit split folder;
 //! - [`cmc`]: precomputed camera motion, BoT-SORT's `GMC-<VIDEO>.txt` files;
+//! - [`sequences`]: the sequences with ground truth of a split folder (eval's inputs), seqmap
+//!   files and `splits_txt/` lists;
 //! - [`suggest`]: the nearest names, for errors that stop at an unknown name;
 //! - [`text`]: the limits of every text reader (no NUL bytes, lines up to 1 MiB, short quotes).
 
@@ -21,5 +23,6 @@ pub mod det_txt;
 pub mod parse;
 pub mod rows;
 pub mod seqinfo;
+pub mod sequences;
 pub mod suggest;
 pub mod text;

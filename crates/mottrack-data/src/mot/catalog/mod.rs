@@ -51,6 +51,11 @@ impl Sequence {
         self.dir.join("gt").join("gt.txt")
     }
 
+    /// The frames its split uses (`val-half`: the second half), of `seqLength`.
+    pub fn frames(&self) -> crate::mot::benchmark::FrameWindow {
+        self.split.map_or(crate::mot::benchmark::FrameWindow::all(self.info.length), |s| s.frames(self.info.length))
+    }
+
     /// Whether the sequence has ground truth ([`Sequence::gt_path`] is a file).
     pub fn has_gt(&self) -> bool {
         self.gt_path().is_file()
@@ -64,7 +69,7 @@ impl Sequence {
 
 /// Why a sequence or benchmark was not found. Each names the path it stopped at and, where
 /// it can, the fix.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, Clone, thiserror::Error)]
 pub enum CatalogError {
     /// A sequence name that is not a plain folder name.
     #[error("sequence {0:?}: {reason}", reason = sequence_name(.0).err().map(|e| e.to_string()).unwrap_or_default())]
@@ -76,7 +81,7 @@ pub enum CatalogError {
     )]
     NoDataRoot(PathBuf),
     /// No benchmark folder of that name.
-    #[error("no benchmark {name} in the data root {}: expected {}{}", root.display(), root.join(name).join("train").display(), found_list(found))]
+    #[error("no benchmark {name} in the data root {}: expected {}{}", root.display(), root.join(name).join("train").display(), found_list(found, root))]
     UnknownBenchmark {
         /// The name asked for.
         name: String,
@@ -94,7 +99,7 @@ pub enum CatalogError {
         dir: PathBuf,
     },
     /// A sequence name found nowhere.
-    #[error("sequence {name} not found in {}{}{}", looked_in.display(), official_note(name), did_you_mean(suggestions))]
+    #[error("sequence {name} not found in {}{}{}", looked_in.display(), official_note(name, looked_in), did_you_mean(suggestions))]
     UnknownSequence {
         /// The name asked for.
         name: String,
@@ -119,7 +124,14 @@ pub enum CatalogError {
     Input(#[from] InputError),
 }
 
-fn found_list(found: &[String]) -> String {
+fn found_list(found: &[String], root: &Path) -> String {
+    if let Some(parent) = benchmark_folder_given(root) {
+        return format!(
+            "; {} is a benchmark folder itself: pass its parent, --data {}",
+            root.display(),
+            parent.display()
+        );
+    }
     if found.is_empty() {
         " (the data root holds no benchmark folder)".into()
     } else {
@@ -127,7 +139,22 @@ fn found_list(found: &[String]) -> String {
     }
 }
 
-fn official_note(name: &str) -> String {
+/// The parent of `root` when `root` is a benchmark folder (it holds `train/`, `val/` or
+/// `test/`): the data root the user meant.
+fn benchmark_folder_given(root: &Path) -> Option<PathBuf> {
+    Split::ALL.iter().any(|s| root.join(s.folder()).is_dir()).then(|| {
+        root.parent().filter(|p| !p.as_os_str().is_empty()).map_or_else(|| PathBuf::from(".."), Path::to_path_buf)
+    })
+}
+
+fn official_note(name: &str, looked_in: &Path) -> String {
+    if let Some(parent) = benchmark_folder_given(looked_in) {
+        return format!(
+            " ({} is a benchmark folder, not a data root: pass --data {})",
+            looked_in.display(),
+            parent.display()
+        );
+    }
     match Benchmark::of_sequence(name).and_then(|b| b.split_of(name).map(|s| (b, s))) {
         Some((benchmark, split)) => {
             format!(" ({name} is a {benchmark} {split} sequence: unpack the {benchmark} download there)")
@@ -244,14 +271,16 @@ impl DataRoot {
         })
     }
 
-    /// Every sequence of a benchmark's split.
+    /// Every sequence of a benchmark's split: those its `splits_txt/<split>.txt` lists when
+    /// it has one, else every sequence folder of the split's folder.
     pub fn split(&self, benchmark: &str, split: Split) -> Result<Vec<Sequence>, CatalogError> {
         let folder = self.benchmark(benchmark)?;
         let dir = self.dir.join(&folder).join(split.folder());
         if !dir.is_dir() {
             return Err(CatalogError::NoSplit { benchmark: folder, dir });
         }
-        let (sequences, problems) = split_folder(&dir, &[]);
+        let listed = split_list(&self.dir.join(&folder), split)?.unwrap_or_default();
+        let (sequences, problems) = split_folder(&dir, &listed);
         if let Some(problem) = problems.into_iter().next() {
             return Err(problem);
         }
@@ -442,6 +471,29 @@ pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<Catalog
     (sequences, problems)
 }
 
+/// The name of a benchmark folder's lists of the sequences of each split:
+/// `<BENCH>/splits_txt/<split>.txt` (SportsMOT's layout).
+pub const SPLIT_LISTS: &str = "splits_txt";
+
+/// The sequence names a benchmark folder lists for `split` in `splits_txt/<split>.txt`
+/// (one name a line), if that file exists.
+pub fn split_list(benchmark_dir: &Path, split: Split) -> Result<Option<Vec<String>>, InputError> {
+    let path = benchmark_dir.join(SPLIT_LISTS).join(format!("{}.txt", split.folder()));
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let text = crate::mot::text::read_string(&path, |e| format!("cannot read the split list: {e}"))?;
+    let mut names = Vec::new();
+    for (index, line) in text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let name = line.trim();
+        let valid = sequence_name(name).map_err(|reason| {
+            InputError::line(&path, index + 1, format!("sequence {}: {reason}", mottrack_core::error::quote_str(name)))
+        })?;
+        names.push(valid);
+    }
+    Ok(Some(names))
+}
+
 fn same_folder(a: &Path, b: &Path) -> bool {
     match (a.canonicalize(), b.canonicalize()) {
         (Ok(a), Ok(b)) => a == b,
@@ -494,70 +546,4 @@ impl fmt::Display for Sequence {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn sequence(root: &Path, relative: &str) {
-        let dir = root.join(relative);
-        std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(dir.join("seqinfo.ini"), "[Sequence]\nseqLength=5\n").unwrap();
-    }
-
-    #[test]
-    fn a_name_finds_its_benchmark_split_and_detector_versions() {
-        let temp = tempfile::tempdir().unwrap();
-        let root = temp.path();
-        sequence(root, "MOT16/train/MOT16-02");
-        sequence(root, "MOT16/test/MOT16-01");
-        for detector in ["DPM", "FRCNN", "SDP"] {
-            sequence(root, &format!("MOT17/train/MOT17-09-{detector}"));
-        }
-        let data = DataRoot::new(root);
-        assert_eq!(data.benchmarks(), ["MOT16", "MOT17"]);
-        let found = data.find("MOT16-02").unwrap();
-        assert_eq!((found[0].split, found[0].benchmark_folder.as_deref()), (Some(Split::Train), Some("MOT16")));
-        assert_eq!(data.find("MOT16-01").unwrap()[0].split, Some(Split::Test));
-        let names: Vec<String> = data.find("MOT17-09").unwrap().into_iter().map(|s| s.name).collect();
-        assert_eq!(names, ["MOT17-09-DPM", "MOT17-09-FRCNN", "MOT17-09-SDP"]);
-        let error = data.find("MOT16-2").unwrap_err().to_string();
-        assert!(error.contains("did you mean MOT16-02"), "{error}");
-        assert_eq!(data.split("mot16", Split::Train).unwrap().len(), 1);
-        let candidates = data.feature_candidates(&found[0]);
-        assert_eq!(candidates[0], root.join("detections/MOT16_train/MOT16-02.npy"));
-        assert_eq!(candidates[1], root.join("detections/MOT16_POI_train/MOT16-02.npy"));
-        let error = data.benchmark("MOT20").unwrap_err().to_string();
-        assert!(error.contains("it holds MOT16, MOT17"), "{error}");
-    }
-
-    #[test]
-    fn a_parent_of_split_folders_points_one_level_down() {
-        let temp = tempfile::tempdir().unwrap();
-        sequence(temp.path(), "MOT16/train/MOT16-02");
-        let (_, problems) = split_folder(&temp.path().join("MOT16"), &[]);
-        let message = problems[0].to_string();
-        assert!(message.contains("did you mean") && message.contains("MOT16/train"), "{message}");
-        let (found, problems) = split_folder(&temp.path().join("MOT16/train"), &["MOT16-02".into(), "X".into()]);
-        assert_eq!(found.len(), 1);
-        assert_eq!(problems.len(), 1);
-        assert_eq!(found[0].benchmark_folder.as_deref(), Some("MOT16"));
-    }
-
-    #[test]
-    fn a_name_leaves_room_for_its_temporary_file_name() {
-        assert!(sequence_name(&"a".repeat(230)).is_ok());
-        assert!(sequence_name(&"a".repeat(231)).unwrap_err().to_string().contains("at most 230"));
-        // `.<SEQ>.txt.tmp<PID>` of the longest name fits NAME_MAX (255).
-        assert!(format!(".{}.txt.tmp{}", "a".repeat(230), u32::MAX).len() <= 255);
-    }
-
-    #[test]
-    fn odd_folder_names_in_a_split_folder_are_skipped() {
-        let temp = tempfile::tempdir().unwrap();
-        sequence(temp.path(), "train/S-01");
-        sequence(temp.path(), "train/bad\nname");
-        let (found, problems) = split_folder(&temp.path().join("train"), &[]);
-        assert!(problems.is_empty(), "{problems:?}");
-        assert_eq!(found.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(), ["S-01"]);
-        assert_eq!(odd_folders(&temp.path().join("train")).len(), 1);
-    }
-}
+mod tests;
