@@ -146,13 +146,19 @@ fn a_sequence_without_a_camera_motion_file_skips_the_trackers_that_need_one_with
     identity_cmc(&cmc, "SYNTH-01", 300);
     let output = common::bundled_run(
         &out.path().join("results"),
-        &["--variant", "botsort,baseline", "--no-eval", "--cmc", path(&cmc)],
+        &["--variant", "botsort,baseline", "--no-eval", "--cmc", path(&cmc), "-v"],
     )
     .output()
     .unwrap();
     assert!(output.status.success());
     let stderr = common::stderr_of(&output);
-    let skips: Vec<&str> = stderr.lines().filter(|l| l.starts_with("skipped")).collect();
+    let summary: Vec<&str> = stderr.lines().filter(|l| l.starts_with("skipped")).collect();
+    assert_eq!(
+        summary,
+        ["skipped botsort on 2 sequences: no camera-motion files (docs/trackers.md, \"Camera motion\"):"],
+        "{stderr}"
+    );
+    let skips: Vec<&str> = stderr.lines().filter_map(|l| l.strip_prefix("  skipped").map(|_| l.trim_start())).collect();
     assert_eq!(skips.len(), 2, "{stderr}");
     for (line, name) in skips.iter().zip(["SYNTH-02", "SYNTH-03"]) {
         let expected = cmc.join(format!("GMC-{name}.txt"));

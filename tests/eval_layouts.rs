@@ -9,17 +9,34 @@ mod common;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
-/// The venv's python with trackeval, or `None` (a skip; a failure under
-/// `MOTTRACK_REQUIRE_SHARED=1`).
+/// The venv's python with trackeval (`MOTTRACK_TRACKEVAL_PYTHON`, or the venv
+/// `scripts/trackeval_venv.sh` makes, once per test binary), or `None` (a skip; a failure
+/// under `MOTTRACK_REQUIRE_SHARED=1`).
 fn python() -> Option<PathBuf> {
-    let path = std::env::var_os("MOTTRACK_TRACKEVAL_PYTHON")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| common::root().join("target/trackeval-venv/bin/python"));
-    if path.is_file() {
-        Some(path)
-    } else {
-        common::missing(&path.display().to_string(), "run scripts/trackeval_venv.sh to make trackeval's venv");
-        None
+    static VENV: std::sync::OnceLock<Result<PathBuf, String>> = std::sync::OnceLock::new();
+    let made = VENV.get_or_init(|| {
+        if let Some(path) = std::env::var_os("MOTTRACK_TRACKEVAL_PYTHON") {
+            return Ok(PathBuf::from(path));
+        }
+        let output = std::process::Command::new("bash")
+            .arg(common::root().join("scripts/trackeval_venv.sh"))
+            .output()
+            .map_err(|e| e.to_string())?;
+        if !output.status.success() {
+            return Err(String::from_utf8_lossy(&output.stderr).into_owned());
+        }
+        Ok(PathBuf::from(String::from_utf8_lossy(&output.stdout).trim()))
+    });
+    match made {
+        Ok(path) if common::root().join(path).is_file() => Some(common::root().join(path)),
+        Ok(path) => {
+            common::missing(&path.display().to_string(), "scripts/trackeval_venv.sh makes trackeval's venv");
+            None
+        }
+        Err(why) => {
+            common::missing("trackeval's venv", &format!("scripts/trackeval_venv.sh failed: {why}"));
+            None
+        }
     }
 }
 

@@ -13,26 +13,38 @@ pub fn with_warnings(json: &str, warnings: &[String]) -> String {
     }
 }
 
-/// The skipped variants, one line per set of variants skipped alike: the full line for one
-/// sequence, else a summary with the count (each sequence's line under `-v`).
+/// The skipped variants, one line per set of variants skipped alike for the same missing
+/// input: the full line for one sequence, else a summary with the count (each sequence's
+/// line under `-v`).
 pub fn print_skips(skipped: &[mottrack_run::Skip], verbose: bool) {
-    let mut groups: Vec<(&[String], Vec<&mottrack_run::Skip>)> = Vec::new();
+    type Group<'a> = (&'a [String], mottrack_run::Missing, Vec<&'a mottrack_run::Skip>);
+    let mut groups: Vec<Group<'_>> = Vec::new();
     for skip in skipped {
-        match groups.iter_mut().find(|(variants, _)| *variants == skip.variants.as_slice()) {
-            Some((_, members)) => members.push(skip),
-            None => groups.push((&skip.variants, vec![skip])),
+        match groups
+            .iter_mut()
+            .find(|(variants, missing, _)| *variants == skip.variants.as_slice() && *missing == skip.missing)
+        {
+            Some((_, _, members)) => members.push(skip),
+            None => groups.push((&skip.variants, skip.missing, vec![skip])),
         }
     }
-    for (variants, members) in groups {
+    for (variants, missing, members) in groups {
         if let [one] = members.as_slice() {
             eprintln!("{one}");
             continue;
         }
+        let why = match missing {
+            mottrack_run::Missing::Features => {
+                format!("no feature files ({})", mottrack_data::mot::catalog::DATA_DOC_SECTION)
+            }
+            mottrack_run::Missing::CameraMotion => {
+                format!("no camera-motion files ({})", mottrack_run::CAMERA_MOTION_DOC_SECTION)
+            }
+        };
         eprintln!(
-            "skipped {} on {} sequences: no feature files ({}){}",
+            "skipped {} on {} sequences: {why}{}",
             variants.join(", "),
             members.len(),
-            mottrack_data::mot::catalog::DATA_DOC_SECTION,
             if verbose { ":" } else { "; -v lists them" }
         );
         if verbose {
