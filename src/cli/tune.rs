@@ -257,9 +257,12 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
         None => Space::read(&space_arg)?,
     };
     let pool = thread_pool(args.threads)?;
-    let camera_dir = match args.camera_motion.resolve(common) {
-        mottrack_run::CameraMotionFiles::Folder(dir) => dir,
-        mottrack_run::CameraMotionFiles::DataRoot(root) => root.dir.join(mottrack_data::mot::cmc::CMC_FOLDER),
+    // The same files `run` looks for: `--cmc DIR`, or the data root's (also the one a
+    // `--mot-dir` lies in); the first that exists, else the first looked for (named in the error).
+    let camera_files = args.camera_motion.resolve(common);
+    let camera_file = |sequence: &mottrack_data::mot::catalog::Sequence| {
+        let (found, looked_for) = camera_files.file(sequence);
+        found.or_else(|| looked_for.into_iter().next()).unwrap_or_default()
     };
     // What the base tracker reads of the features (tuned keys change numbers, not stages).
     let base = VariantConfig::from_toml(&space.base_text, &space.base)?;
@@ -272,8 +275,8 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
         val_sequences: args.val_sequences.clone(),
     };
     let inputs = crate::cli::tune_inputs::find(&selection, common, base.needs_features())?;
-    let camera =
-        (base.config.motion.cmc() == mottrack_track::config::CameraMotionSource::File).then_some(camera_dir.as_path());
+    let camera: Option<&(dyn Fn(&mottrack_data::mot::catalog::Sequence) -> PathBuf + Sync)> =
+        (base.config.motion.cmc() == mottrack_track::config::CameraMotionSource::File).then_some(&camera_file);
     pool.install(|| run_tune(&args, &space, &inputs, base.features(), camera, common.quiet))
 }
 
@@ -282,7 +285,7 @@ fn run_tune(
     space: &Space,
     inputs: &crate::cli::tune_inputs::TuneInputs,
     features: mottrack_data::io::detections::Features,
-    camera: Option<&Path>,
+    camera: Option<&(dyn Fn(&mottrack_data::mot::catalog::Sequence) -> PathBuf + Sync)>,
     quiet: bool,
 ) -> Result<ExitCode> {
     let detection_file = |s: &mottrack_data::mot::catalog::Sequence| inputs.detections[&s.name].clone();

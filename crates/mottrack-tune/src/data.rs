@@ -8,7 +8,7 @@ use mottrack_data::mot::benchmark::Benchmark;
 use mottrack_data::mot::catalog::Sequence;
 use mottrack_eval::GroundTruth;
 use rayon::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// One sequence ready to be tracked and scored many times.
 #[derive(Debug)]
@@ -24,15 +24,14 @@ pub struct TuneSequence {
 /// `detection_file(sequence)` (a `.npy`, or a `det/det.txt` for trackers without appearance)
 /// decoded as `features` (what the tuned tracker reads: float64
 /// ones for StrongSORT), on the current rayon pool. The benchmark rules are inferred from the
-/// names as `eval` does. With
-/// `camera_dir`, each sequence's camera motion `<camera_dir>/GMC-<VIDEO>.txt` is read too
-/// (a missing or short file is an error naming it).
+/// names as `eval` does. With `camera_file`, each sequence's camera motion is read from the
+/// file it names (a missing or short file is an error naming it).
 pub fn load(
     sequences: &[Sequence],
     detection_file: &(dyn Fn(&Sequence) -> PathBuf + Sync),
     feature_dim: usize,
     features: Features,
-    camera_dir: Option<&Path>,
+    camera_file: Option<&(dyn Fn(&Sequence) -> PathBuf + Sync)>,
 ) -> Result<Vec<TuneSequence>> {
     let benchmark = Benchmark::infer(sequences.iter().map(|s| s.name.as_str()))
         .map_err(|e| TuneError::Data(vec![e.to_string()]))?
@@ -52,9 +51,9 @@ pub fn load(
             .map_err(|e| e.to_string())?;
             let gt =
                 GroundTruth::read(&sequence.gt_path(), &sequence.name, length, benchmark).map_err(|e| e.to_string())?;
-            let camera = match camera_dir {
-                Some(dir) => {
-                    let path = dir.join(mottrack_data::mot::cmc::file_name(&sequence.name));
+            let camera = match camera_file {
+                Some(camera_file) => {
+                    let path = camera_file(sequence);
                     let camera = mottrack_data::mot::cmc::read(&path)
                         .and_then(|camera| camera.check_covers(length).map(|()| camera))
                         .map_err(|e| e.to_string())?;

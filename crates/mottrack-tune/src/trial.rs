@@ -103,7 +103,9 @@ mod tests {
             let found = mottrack_data::mot::sequences::with_gt(&root.join("train"), &[], None).unwrap();
             let npy =
                 |s: &mottrack_data::mot::catalog::Sequence| root.join("detections").join(format!("{}.npy", s.name));
-            let sequences = crate::data::load(&found, &npy, 128, variant.features(), Some(&cmc)).unwrap();
+            let camera =
+                |s: &mottrack_data::mot::catalog::Sequence| cmc.join(mottrack_data::mot::cmc::file_name(&s.name));
+            let sequences = crate::data::load(&found, &npy, 128, variant.features(), Some(&camera)).unwrap();
             let base = variant.config;
             for gap in [0, 20] {
                 let mut config = base.clone();
