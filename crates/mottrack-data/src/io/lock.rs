@@ -127,8 +127,11 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
         match file.try_lock() {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
-                // The holder writes its record right after locking: give it a moment.
+                // An empty record: the holder is starting (it writes its record right after
+                // locking) or finishing (it empties the record, then unlocks). Give it a
+                // moment, and take the lock if it was finishing.
                 let mut holder = String::new();
+                let mut acquired = false;
                 for _ in 0..50 {
                     let mut text = String::new();
                     let _ = file.rewind();
@@ -137,12 +140,18 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
                     if !holder.is_empty() {
                         break;
                     }
+                    if file.try_lock().is_ok() {
+                        acquired = true;
+                        break;
+                    }
                     std::thread::sleep(std::time::Duration::from_millis(10));
                 }
-                if holder.is_empty() {
-                    holder = "holder unknown".to_string();
+                if !acquired {
+                    if holder.is_empty() {
+                        holder = "holder unknown".to_string();
+                    }
+                    return Err(LockError::Held { dir: dir.to_path_buf(), path, holder });
                 }
-                return Err(LockError::Held { dir: dir.to_path_buf(), path, holder });
             }
             Err(TryLockError::Error(reason)) => return Err(LockError::Io { action: "lock", path, reason }),
         }
