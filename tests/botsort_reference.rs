@@ -8,39 +8,18 @@
 
 mod common;
 use common::{MOT17_FEATURE_SEQUENCES, mottrack, run_command};
-use std::collections::HashMap;
-use std::io::Read;
 use std::path::Path;
 
 const TOLERANCE: f64 = 0.005 + 1e-9;
 const VARIANTS: [&str; 2] = ["botsort", "botsort-reid"];
 
-/// `(frame, id) -> box` of a result file's text.
-fn rows(text: &str, origin: &str) -> HashMap<(u32, u64), [f64; 4]> {
-    let mut map = HashMap::new();
-    for line in text.lines().filter(|l| !l.trim().is_empty()) {
-        let f: Vec<&str> = line.split(',').collect();
-        let key = (f[0].parse().unwrap(), f[1].parse().unwrap());
-        let b = [2, 3, 4, 5].map(|i| f[i].parse::<f64>().unwrap());
-        assert!(map.insert(key, b).is_none(), "{origin}: duplicate row {line}");
-    }
-    map
-}
-
-fn golden(variant: &str, sequence: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/botsort/{variant}/{sequence}.txt.gz"));
-    let file = std::fs::File::open(&path).unwrap_or_else(|e| panic!("cannot open {}: {e}", path.display()));
-    let mut text = String::new();
-    flate2::read::GzDecoder::new(file).read_to_string(&mut text).unwrap();
-    text
-}
-
 /// "matched / reference rows, extra rows" of `variant` on `sequence` (results under `out`),
 /// or the failure.
 fn compare(out: &Path, variant: &str, sequence: &str) -> Result<String, String> {
-    let reference = rows(&golden(variant, sequence), "reference");
+    let golden = common::golden_gz(&format!("botsort/{variant}/{sequence}.txt.gz"));
+    let reference = common::boxes_by_key(&String::from_utf8(golden).unwrap(), "reference");
     let ours_path = out.join(variant).join(format!("{sequence}.txt"));
-    let ours = rows(&std::fs::read_to_string(&ours_path).unwrap(), &ours_path.display().to_string());
+    let ours = common::boxes_by_key(&std::fs::read_to_string(&ours_path).unwrap(), &ours_path.display().to_string());
     assert!(reference.len() > 1000, "{variant}/{sequence}: only {} reference rows", reference.len());
     let mut matched = 0;
     let mut first = None;

@@ -7,8 +7,6 @@
 
 mod common;
 use common::{mottrack, run_command};
-use std::io::Read;
-use std::path::Path;
 
 /// Frames of every golden crowd.
 const FRAMES: u32 = 300;
@@ -16,15 +14,6 @@ const FRAMES: u32 = 300;
 /// FNV-1a (64 bits) of `bytes`: a dependency-free digest of the regenerated inputs.
 fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &b| (hash ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
-}
-
-/// The reference output of `CROWD-K`, decompressed.
-fn golden(people: usize) -> Vec<u8> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/crowd/CROWD-{people}.txt.gz"));
-    let file = std::fs::File::open(&path).unwrap_or_else(|e| panic!("cannot open {}: {e}", path.display()));
-    let mut text = Vec::new();
-    flate2::read::GzDecoder::new(file).read_to_end(&mut text).unwrap();
-    text
 }
 
 /// The first line where `ours` and `expected` differ, with its frame, for the failure message.
@@ -67,7 +56,7 @@ fn check_crowd(people: usize, digests: [(&str, u64); 4]) {
     .assert()
     .success();
     let ours = std::fs::read(out.join("baseline").join(format!("{name}.txt"))).unwrap();
-    let expected = golden(people);
+    let expected = common::golden_gz(&format!("crowd/CROWD-{people}.txt.gz"));
     assert!(
         ours == expected,
         "{name}: the baseline differs from the reference Deep SORT output; {}",

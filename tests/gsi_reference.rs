@@ -9,36 +9,18 @@
 
 mod common;
 use common::{MOT17_FEATURE_SEQUENCES, mottrack, run_command};
-use std::collections::HashMap;
-use std::io::Read;
 use std::path::Path;
 
 const HALF: f64 = 0.005 + 1e-9;
 const ONE: f64 = 0.01 + 1e-9;
 
-fn rows(text: &str) -> HashMap<(u32, u64), [f64; 4]> {
-    let mut map = HashMap::new();
-    for line in text.lines().filter(|l| !l.trim().is_empty()) {
-        let f: Vec<&str> = line.split(',').collect();
-        let key = (f[0].parse().unwrap(), f[1].parse().unwrap());
-        let b = [2, 3, 4, 5].map(|i| f[i].parse::<f64>().unwrap());
-        assert!(map.insert(key, b).is_none(), "duplicate row {line}");
-    }
-    map
-}
-
-fn golden(name: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/gsi/{name}.txt.gz"));
-    let file = std::fs::File::open(&path).unwrap_or_else(|e| panic!("cannot open {}: {e}", path.display()));
-    let mut text = String::new();
-    flate2::read::GzDecoder::new(file).read_to_string(&mut text).unwrap();
-    text
-}
-
 /// (rows within half a unit, rows within one unit, reference rows, extra rows).
 fn compare(ours: &Path, name: &str) -> (usize, usize, usize, usize) {
-    let reference = rows(&golden(name));
-    let ours = rows(&std::fs::read_to_string(ours).unwrap());
+    let reference = common::boxes_by_key(
+        &String::from_utf8(common::golden_gz(&format!("gsi/{name}.txt.gz"))).unwrap(),
+        "reference",
+    );
+    let ours = common::boxes_by_key(&std::fs::read_to_string(ours).unwrap(), &ours.display().to_string());
     let within = |tolerance: f64| {
         reference
             .iter()

@@ -86,3 +86,20 @@ fn thirty_bytetrack_trials_on_mot16_train_run_from_an_empty_folder() {
     assert!(stdout.starts_with("30 trials of the built-in space bytetrack"), "{stdout}");
     assert!(stdout.contains("MOT16-13"), "all 7 train sequences: {stdout}");
 }
+
+/// A folder named like a built-in space does not hide the space (only a file of that name
+/// is a space file).
+#[test]
+fn a_folder_named_like_a_built_in_space_does_not_hide_it() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("sort")).unwrap();
+    let output = common::mottrack()
+        .current_dir(dir.path())
+        .arg("tune")
+        .arg("--data")
+        .arg(common::root().join("data"))
+        .args(["--space", "sort", "--trials", "1", "--out", "o", "-q"])
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+}

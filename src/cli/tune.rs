@@ -244,9 +244,9 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
         return Ok(ExitCode::SUCCESS);
     }
     let space_arg = args.space.clone().ok_or_else(|| anyhow!("--space NAME|FILE is required"))?;
-    let space = match Space::built_in(&space_arg.to_string_lossy()).filter(|_| !space_arg.exists()) {
+    let space = match Space::built_in(&space_arg.to_string_lossy()).filter(|_| !space_arg.is_file()) {
         Some(space) => space?,
-        None if !space_arg.exists() && space_arg.extension().is_none() => {
+        None if !space_arg.is_file() && space_arg.extension().is_none() => {
             let names: Vec<&str> = mottrack_tune::space::BUILT_IN_SPACES.iter().map(|(n, _)| *n).collect();
             bail!(
                 "--space {}: no such file and no built-in space of that name; the built-in spaces are {} (mottrack tune --list-spaces)",

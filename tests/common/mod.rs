@@ -316,3 +316,26 @@ pub fn peak_memory_kib(args: &[&std::ffi::OsStr]) -> (Option<i32>, String, i64) 
     let code = libc::WIFEXITED(status).then(|| libc::WEXITSTATUS(status));
     (code, stderr, usage.ru_maxrss)
 }
+
+/// The decompressed bytes of the golden file `tests/golden/<relative>` (gzip).
+pub fn golden_gz(relative: &str) -> Vec<u8> {
+    use std::io::Read;
+    let path = root().join("tests/golden").join(relative);
+    let file = std::fs::File::open(&path).unwrap_or_else(|e| panic!("cannot open {}: {e}", path.display()));
+    let mut bytes = Vec::new();
+    flate2::read::GzDecoder::new(file).read_to_end(&mut bytes).unwrap();
+    bytes
+}
+
+/// `(frame, id) -> [x, y, w, h]` of a MOTChallenge result file's text; a repeated
+/// `(frame, id)` fails the test, naming `origin`.
+pub fn boxes_by_key(text: &str, origin: &str) -> std::collections::HashMap<(u32, u64), [f64; 4]> {
+    let mut map = std::collections::HashMap::new();
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let f: Vec<&str> = line.split(',').collect();
+        let key = (f[0].parse().unwrap(), f[1].parse().unwrap());
+        let b = [2, 3, 4, 5].map(|i| f[i].parse::<f64>().unwrap());
+        assert!(map.insert(key, b).is_none(), "{origin}: duplicate row {line}");
+    }
+    map
+}
