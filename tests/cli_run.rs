@@ -293,6 +293,37 @@ fn set_runs_a_changed_copy_under_a_new_name_recorded_in_its_config() {
 }
 
 #[test]
+fn set_errors_name_the_variant_and_the_rule_broken_with_the_key_as_written() {
+    let data = mot16();
+    data.features("MOT16_train", "MOT16-02");
+    // Every built-in variant: only dice-memory has the key, and it refuses the value.
+    let output = data.fails(&["run", "--seq", "MOT16-02", "--set", "stages.memory.max_age=-5"]);
+    let stderr = stderr_of(&output);
+    assert!(
+        stderr.contains(
+            "--set stages.memory.max_age=-5: dice-memory: stages.memory.max_age = -5 must be from 0 to 10000 frames"
+        ),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("baseline"), "{stderr}");
+    let output = data.fails(&["run", "--seq", "MOT16-02", "--variant", "sort", "--set", "stages.0.iou_threshold=1.5"]);
+    assert!(
+        stderr_of(&output)
+            .contains("--set stages.0.iou_threshold=1.5: sort: stages.0.iou_threshold = 1.5 is outside 0..=1 (IoU)"),
+        "{}",
+        stderr_of(&output)
+    );
+    // A rule on how parts fit together: no type note, no line of the serialised config.
+    let output = data.fails(&["run", "--seq", "MOT16-02", "--variant", "sort", "--set", "output.box=last-observation"]);
+    let stderr = stderr_of(&output);
+    assert!(
+        stderr.contains("--set output.box=last-observation: output.box of sort: output.box = \"last-observation\" needs motion.kind = \"ocsort\""),
+        "{stderr}"
+    );
+    assert!(!stderr.contains(":1:") && !stderr.contains("cannot be that"), "{stderr}");
+}
+
+#[test]
 fn a_config_that_keeps_no_detection_is_a_warning() {
     let data = mot16();
     data.features("MOT16_train", "MOT16-02");

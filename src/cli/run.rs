@@ -199,18 +199,20 @@ fn choose_configs(args: &RunArgs) -> anyhow::Result<Vec<VariantConfig>> {
         return Ok(configs);
     }
     // Every built-in variant: a --set key that some of them do not have leaves those out
-    // (e.g. `--set stages.memory.max_age=90` runs dice-memory only).
+    // (e.g. `--set stages.memory.max_age=90` runs dice-memory only). A value that a variant
+    // having the key refuses fails the command, naming that variant.
     let mut applied = Vec::new();
-    let mut first_error = None;
+    let mut missing_key = None;
     for config in &configs {
         match variants::apply(config, &assignments) {
             Ok(changed) => applied.push(changed),
-            Err(error) => {
-                first_error.get_or_insert(error);
+            Err(error @ variants::VariantError::NoSuchKey { .. }) => {
+                missing_key.get_or_insert(error);
             }
+            Err(error) => return Err(error.into()),
         }
     }
-    match first_error {
+    match missing_key {
         Some(error) if applied.is_empty() => Err(error.into()),
         _ => Ok(applied),
     }

@@ -10,7 +10,7 @@
 //! [`VariantConfig`] again, and the changed copy gets a new name, `<name>+<key>=<value>`
 //! (last key segment), which its `config.toml` records.
 
-use crate::config::{ConfigError, VariantConfig, built_in_names, parameter, set_parameter};
+use crate::config::{ConfigError, Rule, VariantConfig, built_in_names, parameter, set_parameter, unit_at};
 use mottrack_data::mot::suggest::{did_you_mean, nearest};
 
 /// The word that means every built-in variant.
@@ -26,20 +26,27 @@ pub enum VariantError {
     #[error("--set {assignment:?}: expected KEY=VALUE, e.g. --set stages.memory.max_age=90")]
     Syntax { assignment: String },
     /// The key does not exist in the config.
-    #[error("--set {assignment}: {config} has no such key: {detail}")]
+    #[error("--set {assignment}: {config} has no such key: {reason}")]
     NoSuchKey {
         assignment: String,
         config: String,
         /// What the path lookup said (the keys where it stopped).
-        detail: String,
+        reason: ConfigError,
     },
+    /// The value is outside the range of the key's unit in that config.
+    #[error("--set {assignment}: {config}: {rule}")]
+    OutOfRange { assignment: String, config: String, rule: Rule },
     /// The changed config does not deserialise or validate.
-    #[error("--set {assignment}: {detail}")]
+    #[error("--set {assignment}: {}", invalid_detail(key, config, expected, found, reason))]
     Invalid {
         assignment: String,
-        /// The key, the config, the type it held and the type given, and what the config
-        /// reader said.
-        detail: String,
+        key: String,
+        config: String,
+        /// The TOML type the key held and the type given.
+        expected: &'static str,
+        found: &'static str,
+        /// What the config reader said.
+        reason: ConfigError,
     },
     /// A config could not be read or, changed, read back.
     #[error("{0}")]
@@ -50,6 +57,16 @@ pub enum VariantError {
     /// A changed config could not be written as TOML.
     #[error("config {config}: {reason}")]
     TomlWrite { config: String, reason: toml::ser::Error },
+}
+
+/// `KEY of CONFIG: RULE`, with the types when the reader refused the value's type or form.
+fn invalid_detail(key: &str, config: &str, expected: &str, found: &str, reason: &ConfigError) -> String {
+    match reason {
+        ConfigError::Invalid { rule, .. } | ConfigError::OutOfRange { rule, .. } => {
+            format!("{key} of {config}: {rule}")
+        }
+        other => format!("{key} of {config} {}: {}", type_note(expected, found), other.rule()),
+    }
 }
 
 fn type_note(expected: &str, found: &str) -> String {
@@ -133,30 +150,46 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
     let mut name = config_name.clone();
     for assignment in assignments {
         let dotted = assignment.dotted();
-        let old = parameter(&root, &dotted).map_err(|e| VariantError::NoSuchKey {
+        let old = parameter(&root, &dotted).map_err(|reason| VariantError::NoSuchKey {
             assignment: assignment.text.clone(),
             config: config_name.clone(),
-            detail: format!("{e:#}"),
+            reason,
         })?;
         let mut value = assignment.value.clone();
         if let (toml::Value::Float(_), toml::Value::Integer(i)) = (old, &value) {
             value = toml::Value::Float(*i as f64);
         }
-        let expected = old.type_str().to_string();
-        let found = value.type_str().to_string();
-        set_parameter(&mut root, &dotted, value).map_err(|e| VariantError::NoSuchKey {
+        let (expected, found) = (old.type_str(), value.type_str());
+        let number = match value {
+            toml::Value::Integer(i) => Some(i as f64),
+            toml::Value::Float(f) => Some(f),
+            _ => None,
+        };
+        if let (Some(number), Some(unit)) = (number, unit_at(&variant.config, &dotted))
+            && !unit.range.contains(number)
+        {
+            return Err(VariantError::OutOfRange {
+                assignment: assignment.text.clone(),
+                config: config_name.clone(),
+                rule: Rule::OutOfRange { key: dotted, value: number, unit },
+            });
+        }
+        set_parameter(&mut root, &dotted, value).map_err(|reason| VariantError::NoSuchKey {
             assignment: assignment.text.clone(),
             config: config_name.clone(),
-            detail: format!("{e:#}"),
+            reason,
         })?;
         let text =
             toml::to_string(&root).map_err(|reason| VariantError::TomlWrite { config: config_name.clone(), reason })?;
-        if let Err(error) = VariantConfig::from_toml(&text, &config_name) {
-            // The text is ours: its line numbers mean nothing to the user.
-            let message = error.rule();
+        if let Err(reason) = VariantConfig::from_toml(&text, &config_name) {
+            // The text is ours: its line numbers mean nothing to the user (`rule()` drops them).
             return Err(VariantError::Invalid {
                 assignment: assignment.text.clone(),
-                detail: format!("{dotted} of {config_name} {}: {message}", type_note(&expected, &found)),
+                key: dotted,
+                config: config_name.clone(),
+                expected,
+                found,
+                reason,
             });
         }
         let last = assignment.key.last().map_or("", String::as_str);

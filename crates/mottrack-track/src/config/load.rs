@@ -2,6 +2,7 @@
 //! configs, each kept with the exact text it was read from; and why reading failed.
 
 use super::ranges::{self, OutOfRange, Step};
+use super::rules::{PathError, Rule};
 use super::schema::TrackerConfig;
 use super::units::Range;
 use mottrack_core::error::InputError;
@@ -44,17 +45,17 @@ pub enum ConfigError {
     Binary { origin: String },
     /// A value outside its unit's range, at a place in the text.
     #[error("{origin}:{line}:{column}: invalid tracker config: {rule}")]
-    OutOfRange { origin: String, line: usize, column: usize, rule: String },
+    OutOfRange { origin: String, line: usize, column: usize, rule: Rule },
     /// The config parsed but breaks one of [`TrackerConfig::validate`]'s rules.
     #[error("invalid tracker config {origin}: {rule}")]
-    Invalid { origin: String, rule: String },
+    Invalid { origin: String, rule: Rule },
     /// A rule of [`TrackerConfig::validate`] (a value outside its range, parts that do not
     /// fit together).
-    #[error("{0}")]
-    Rule(String),
+    #[error(transparent)]
+    Rule(Rule),
     /// A dotted parameter path that names no parameter of the document.
-    #[error("{0}")]
-    Path(String),
+    #[error(transparent)]
+    Path(PathError),
     /// No built-in config of that name.
     #[error("unknown variant {}; built-in variants are {}", quote_str(name), built_in_names().join(", "))]
     UnknownBuiltIn { name: String },
@@ -66,7 +67,7 @@ pub enum ConfigError {
 /// Why [`TrackerConfig::validate_located`] refused a config.
 pub(super) enum Failure {
     Range(OutOfRange),
-    Rule(ConfigError),
+    Rule(Rule),
 }
 
 /// A config together with the exact text it was read from (copied into results folders):
@@ -89,11 +90,11 @@ impl TrackerConfig {
         config.validate_located().map_err(|failure| match failure {
             Failure::Range(range) => match place(text, &range.steps) {
                 Some((line, column)) => {
-                    ConfigError::OutOfRange { origin: origin.to_string(), line, column, rule: range.message }
+                    ConfigError::OutOfRange { origin: origin.to_string(), line, column, rule: range.rule }
                 }
-                None => ConfigError::Invalid { origin: origin.to_string(), rule: range.message },
+                None => ConfigError::Invalid { origin: origin.to_string(), rule: range.rule },
             },
-            Failure::Rule(e) => ConfigError::Invalid { origin: origin.to_string(), rule: e.to_string() },
+            Failure::Rule(rule) => ConfigError::Invalid { origin: origin.to_string(), rule },
         })?;
         Ok(config)
     }
@@ -139,7 +140,7 @@ impl ConfigError {
     pub fn rule(&self) -> String {
         match self {
             Self::Syntax { message, .. } | Self::Unplaced { message, .. } => message.clone(),
-            Self::Invalid { rule, .. } | Self::OutOfRange { rule, .. } => rule.clone(),
+            Self::Invalid { rule, .. } | Self::OutOfRange { rule, .. } => rule.to_string(),
             other => other.to_string(),
         }
     }

@@ -70,15 +70,10 @@
 //! in `units.rs`, the rules on how parts fit together in `validate.rs`, dotted-path editing in `paths.rs`, reading (text, files, the
 //! built-in configs) and its errors in `load.rs`.
 
-macro_rules! bail {
-    ($($arg:tt)*) => {
-        return Err($crate::config::ConfigError::Rule(format!($($arg)*)))
-    };
-}
-
 mod load;
 mod paths;
 mod ranges;
+mod rules;
 mod schema;
 #[cfg(test)]
 mod tests;
@@ -86,10 +81,11 @@ mod units;
 mod validate;
 
 pub use load::{BUILT_IN, ConfigError, KeyRange, VariantConfig, built_in_names, documented_ranges};
-pub use paths::{parameter, set_parameter};
+pub use paths::{parameter, set_parameter, unit_at};
+pub use rules::{PathError, Rule};
 pub use schema::{
     AppearanceConfig, ByteTracks, CameraMotionSource, DetectionConfig, DetectionOrder, LifecycleConfig, MotionConfig,
     OptionalGate, OutputBox, OutputConfig, OutputFormat, OutputOrder, OutputTracks, OverlapMetric, PostprocessConfig,
     ScoreBand, Smoothing, SolverKind, StageConfig, TrackerConfig,
 };
-pub use units::Range;
+pub use units::{Range, Unit};

@@ -3,11 +3,15 @@
 //! through here, so a path means the same everywhere.
 
 use super::ConfigError;
+use super::ranges;
+use super::rules::PathError;
+use super::schema::TrackerConfig;
+use super::units::Unit;
 
-/// `return Err(ConfigError::Path(format!(...)))`.
+/// `return Err(ConfigError::Path(PathError::...))`.
 macro_rules! fail {
-    ($($arg:tt)*) => {
-        return Err(ConfigError::Path(format!($($arg)*)))
+    ($error:expr) => {
+        return Err(ConfigError::Path($error))
     };
 }
 
@@ -24,7 +28,7 @@ enum Step {
 fn route(document: &toml::Table, path: &str) -> Result<Vec<Step>, ConfigError> {
     let parts: Vec<&str> = path.split('.').collect();
     if parts.iter().any(|p| p.is_empty()) {
-        fail!("{path:?} is not a parameter path (expected e.g. lifecycle.max_age or stages.overlap.max_distance)");
+        fail!(PathError::Malformed { path: path.to_string() });
     }
     let mut steps = Vec::new();
     let mut table = document;
@@ -34,24 +38,26 @@ fn route(document: &toml::Table, path: &str) -> Result<Vec<Step>, ConfigError> {
         let here = parts[..i].join(".");
         let Some(entry) = table.get(part) else {
             let place = if here.is_empty() { "at the top".to_string() } else { format!("in {here}") };
-            let keys: Vec<&str> = table.keys().map(String::as_str).collect();
-            fail!("unknown key {path}: no {part:?} {place} (keys there: {})", keys.join(", "));
+            let keys = table.keys().cloned().collect();
+            fail!(PathError::UnknownKey { path: path.to_string(), part: part.to_string(), place, keys });
         };
         steps.push(Step::Key(part.to_string()));
         i += 1;
         let value = match entry {
             toml::Value::Array(items) => {
                 let Some(selector) = parts.get(i) else {
-                    fail!("{path} is an array of tables; name an entry by its kind or 0-based index, then a key");
+                    fail!(PathError::NoEntryNamed { path: path.to_string() });
                 };
                 i += 1;
                 let index = match selector.parse::<usize>() {
                     Ok(index) if index < items.len() => index,
                     Ok(index) => {
-                        fail!(
-                            "{path}: there is no {part} entry {index} (indices 0 to {})",
-                            items.len().saturating_sub(1)
-                        )
+                        fail!(PathError::NoIndex {
+                            path: path.to_string(),
+                            part: part.to_string(),
+                            index,
+                            len: items.len()
+                        })
                     }
                     Err(_) => {
                         let found: Vec<usize> = (0..items.len())
@@ -60,11 +66,23 @@ fn route(document: &toml::Table, path: &str) -> Result<Vec<Step>, ConfigError> {
                         match found[..] {
                             [index] => index,
                             [] => {
-                                let kinds: Vec<&str> =
-                                    items.iter().filter_map(|item| item.get("kind").and_then(|v| v.as_str())).collect();
-                                fail!("{path}: no {part} entry has kind {selector:?} (kinds: {})", kinds.join(", "))
+                                let kinds = items
+                                    .iter()
+                                    .filter_map(|item| item.get("kind").and_then(|v| v.as_str()))
+                                    .map(str::to_string)
+                                    .collect();
+                                fail!(PathError::NoKind {
+                                    path: path.to_string(),
+                                    part: part.to_string(),
+                                    kind: selector.to_string(),
+                                    kinds
+                                })
                             }
-                            _ => fail!("{path}: several {part} entries have kind {selector:?}; use the index"),
+                            _ => fail!(PathError::SeveralKinds {
+                                path: path.to_string(),
+                                part: part.to_string(),
+                                kind: selector.to_string()
+                            }),
                         }
                     }
                 };
@@ -76,16 +94,16 @@ fn route(document: &toml::Table, path: &str) -> Result<Vec<Step>, ConfigError> {
         match value {
             toml::Value::Table(inner) => {
                 if i == parts.len() {
-                    fail!("{path} is a table; name one of its keys");
+                    fail!(PathError::Table { path: path.to_string() });
                 }
                 table = inner;
             }
-            toml::Value::Array(_) => fail!("{path}: nested lists are not parameters"),
+            toml::Value::Array(_) => fail!(PathError::NestedList { path: path.to_string() }),
             _ if i == parts.len() => return Ok(steps),
-            _ => fail!("unknown key {path}: {} is a value, not a table", parts[..i].join(".")),
+            _ => fail!(PathError::NotATable { path: path.to_string(), prefix: parts[..i].join(".") }),
         }
     }
-    fail!("empty parameter path")
+    fail!(PathError::Empty)
 }
 
 /// The parameter at a dotted `path` (see the module doc) of a parsed config document.
@@ -97,10 +115,10 @@ pub fn parameter<'a>(document: &'a toml::Table, path: &str) -> Result<&'a toml::
             (None, Step::Key(key)) => &document[key.as_str()],
             (Some(toml::Value::Table(table)), Step::Key(key)) => &table[key.as_str()],
             (Some(toml::Value::Array(items)), Step::Index(index)) => &items[*index],
-            _ => fail!("{path}: inconsistent path"),
+            _ => fail!(PathError::Inconsistent { path: path.to_string() }),
         });
     }
-    value.ok_or_else(|| ConfigError::Path("empty parameter path".into()))
+    value.ok_or(ConfigError::Path(PathError::Empty))
 }
 
 /// Sets the parameter at a dotted `path` (see the module doc) in a parsed config document,
@@ -109,16 +127,37 @@ pub fn parameter<'a>(document: &'a toml::Table, path: &str) -> Result<&'a toml::
 /// `TrackerConfig::deserialize` / [`TrackerConfig::from_toml`] to validate it.
 pub fn set_parameter(document: &mut toml::Table, path: &str, value: toml::Value) -> Result<(), ConfigError> {
     let steps = route(document, path)?;
-    let (Some(Step::Key(first)), rest) = (steps.first(), &steps[1..]) else { fail!("empty parameter path") };
-    let resolved = || ConfigError::Path(format!("{path}: inconsistent path"));
+    let (Some(Step::Key(first)), rest) = (steps.first(), &steps[1..]) else { fail!(PathError::Empty) };
+    let resolved = || ConfigError::Path(PathError::Inconsistent { path: path.to_string() });
     let mut slot = document.get_mut(first.as_str()).ok_or_else(resolved)?;
     for step in rest {
         slot = match (slot, step) {
             (toml::Value::Table(table), Step::Key(key)) => table.get_mut(key.as_str()).ok_or_else(resolved)?,
             (toml::Value::Array(items), Step::Index(index)) => items.get_mut(*index).ok_or_else(resolved)?,
-            _ => fail!("{path}: inconsistent path"),
+            _ => fail!(PathError::Inconsistent { path: path.to_string() }),
         };
     }
     *slot = value;
     Ok(())
+}
+
+/// The unit of the numeric parameter at a dotted `path` of `config` (`None` when the path
+/// names no unit-carrying value), for checking a new value before it is written.
+pub fn unit_at(config: &TrackerConfig, path: &str) -> Option<Unit> {
+    let document = toml::Table::try_from(config).ok()?;
+    let steps = route(&document, path).ok()?;
+    let mut found = None;
+    ranges::walk(config, &mut |at, _, unit, _, _| {
+        let same = at.len() == steps.len()
+            && at.iter().zip(&steps).all(|(a, b)| match (a, b) {
+                (ranges::Step::Key(a), Step::Key(b)) => a == b,
+                (ranges::Step::Index(a), Step::Index(b)) => a == b,
+                _ => false,
+            });
+        if same {
+            found = Some(unit);
+        }
+        !same
+    });
+    found
 }

@@ -1,6 +1,7 @@
 //! Walking a config's unit-carrying values (see `units.rs`) by their dotted paths: the
 //! range check of every value, and the list of documented keys.
 
+use super::rules::Rule;
 use super::schema::TrackerConfig;
 use super::units::{TAG, TAG_OR_OFF, Unit, unit_named};
 use serde::Serialize;
@@ -18,8 +19,8 @@ pub(super) enum Step {
 pub(super) struct OutOfRange {
     /// The path of the value in the config document.
     pub steps: Vec<Step>,
-    /// The message: `stages.0.iou_threshold (sort-iou) = 1.5 is outside 0..=1 (IoU)`.
-    pub message: String,
+    /// The rule: `stages.0.iou_threshold (sort-iou) = 1.5 is outside 0..=1 (IoU)`.
+    pub rule: Rule,
 }
 
 /// What [`walk`] hands over for each unit-carrying value: its path, its stage kind (inside a
@@ -42,13 +43,8 @@ pub(super) fn check(config: &TrackerConfig) -> Result<(), OutOfRange> {
         if unit.range.contains(value) {
             return true;
         }
-        let key = display_key(steps, kind, false);
-        let message = if unit.frames {
-            format!("{key} = {value} must be from {} to {} frames", unit.range.low, unit.range.high)
-        } else {
-            format!("{key} = {value} is outside {} ({})", unit.range.describe(), unit.measures)
-        };
-        failure = Some(OutOfRange { steps: steps.to_vec(), message });
+        let rule = Rule::OutOfRange { key: display_key(steps, kind, false), value, unit };
+        failure = Some(OutOfRange { steps: steps.to_vec(), rule });
         false
     });
     failure.map_or(Ok(()), Err)

@@ -4,20 +4,25 @@
 use super::ConfigError;
 use super::load::Failure;
 use super::ranges;
+use super::rules::{MAX_NAME_BYTES, Rule};
 use super::schema::{
     AppearanceConfig, LifecycleConfig, MotionConfig, OptionalGate, OutputBox, OutputTracks, StageConfig, TrackerConfig,
 };
 
-/// The longest config name accepted, in bytes (it is a folder name).
-const MAX_NAME_BYTES: usize = 100;
+/// `return Err(Rule::...)`.
+macro_rules! bail {
+    ($rule:expr) => {
+        return Err($rule)
+    };
+}
 
 impl TrackerConfig {
     /// Checks value ranges (each value's unit, [`super::units`]) and that the parts fit
     /// together.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.validate_located().map_err(|failure| match failure {
-            Failure::Range(range) => ConfigError::Rule(range.message),
-            Failure::Rule(error) => error,
+            Failure::Range(range) => ConfigError::Rule(range.rule),
+            Failure::Rule(rule) => ConfigError::Rule(rule),
         })
     }
 
@@ -28,67 +33,62 @@ impl TrackerConfig {
     }
 
     /// The rules on names and on which parts fit together.
-    fn validate_parts(&self) -> Result<(), ConfigError> {
+    fn validate_parts(&self) -> Result<(), Rule> {
         if self.name.is_empty()
             || self.name.contains(['/', '\\'])
             || self.name.starts_with('.')
             || self.name.chars().any(char::is_control)
             || self.name.len() > MAX_NAME_BYTES
         {
-            bail!(
-                "name {} must be a plain folder name (no '/', '\\', leading '.', control characters; at most {MAX_NAME_BYTES} bytes)",
-                mottrack_core::error::quote_str(&self.name)
-            );
+            bail!(Rule::Name { name: self.name.clone() });
         }
         if self.stages.is_empty() {
-            bail!("no [[stages]]: a tracker needs at least one association stage");
+            bail!(Rule::NoStages);
         }
         let kalman = self.motion.is_xyah();
         for (index, stage) in self.stages.iter().enumerate() {
             if stage.uses_appearance() && self.appearance == (AppearanceConfig::None {}) {
-                bail!("stage {index} ({}) compares appearance, but appearance.kind is \"none\"", stage.kind());
+                bail!(Rule::NeedsAppearance { stage: index, kind: stage.kind() });
             }
             if stage.uses_mahalanobis() && !kalman {
-                bail!("stage {index} ({}) needs a Mahalanobis gate, which this motion model has not", stage.kind());
+                bail!(Rule::NeedsMahalanobis { stage: index, kind: stage.kind() });
             }
             let ocsort = matches!(self.motion, MotionConfig::OcSort { .. });
             match stage {
                 StageConfig::SortIou { inertia: OptionalGate(Some(_)), .. } if !ocsort => {
-                    bail!("stages.{index}.inertia (sort-iou) needs the observation history of motion.kind = \"ocsort\"")
+                    bail!(Rule::InertiaNeedsOcsort { stage: index })
                 }
                 StageConfig::Ocr { .. } if !ocsort => {
-                    bail!("stage {index} (ocr) needs the last observations of motion.kind = \"ocsort\"")
+                    bail!(Rule::OcrNeedsOcsort { stage: index })
                 }
                 StageConfig::Byte { .. } | StageConfig::ByteReid { .. }
                     if !matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. }) =>
                 {
-                    bail!("stage {index} ({}) needs the track states of lifecycle.kind = \"bytetrack\"", stage.kind())
+                    bail!(Rule::NeedsByteLifecycle { stage: index, kind: stage.kind() })
                 }
                 StageConfig::ByteReid { .. }
                     if !matches!(self.appearance, AppearanceConfig::Ema { .. } | AppearanceConfig::EmaAbove { .. }) =>
                 {
-                    bail!(
-                        "stage {index} (byte-reid) needs a float64 EMA feature: appearance.kind = \"ema\" or \"ema-above\""
-                    )
+                    bail!(Rule::NeedsEmaFeature { stage: index })
                 }
                 _ => {}
             }
         }
         if self.stages.iter().filter(|s| matches!(s, StageConfig::Memory { .. })).count() > 1 {
-            bail!("at most one memory stage");
+            bail!(Rule::SeveralMemoryStages);
         }
         if matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. })
             && !matches!(self.motion, MotionConfig::ByteTrack { .. } | MotionConfig::BotSort { .. })
         {
-            bail!("lifecycle.kind = \"bytetrack\" needs motion.kind = \"bytetrack\" or \"botsort\"");
+            bail!(Rule::ByteLifecycleMotion);
         }
         if matches!(self.output.tracks, OutputTracks::Activated { .. } | OutputTracks::Tracked { .. })
             && !matches!(self.lifecycle, LifecycleConfig::ByteTrack { .. })
         {
-            bail!("output.tracks.activated and output.tracks.tracked need lifecycle.kind = \"bytetrack\"");
+            bail!(Rule::OutputTracksLifecycle);
         }
         if self.output.box_ == OutputBox::LastObservation && !matches!(self.motion, MotionConfig::OcSort { .. }) {
-            bail!("output.box = \"last-observation\" needs motion.kind = \"ocsort\"");
+            bail!(Rule::LastObservationMotion);
         }
         Ok(())
     }

@@ -1,0 +1,80 @@
+//! What a config breaks: a value outside its unit's range, a rule on how parts fit together
+//! ([`Rule`]), or a dotted parameter path that leads nowhere ([`PathError`]).
+
+use super::units::Unit;
+use mottrack_core::error::quote_str;
+
+/// The longest config name accepted, in bytes (it is a folder name).
+pub(super) const MAX_NAME_BYTES: usize = 100;
+
+/// A rule a parsed config breaks.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Rule {
+    /// A numeric value outside its unit's range; `key` as the reader wrote it
+    /// (`stages.0.iou_threshold (sort-iou)`, or the key given to `--set`).
+    #[error("{}", out_of_range(key, *value, unit))]
+    OutOfRange { key: String, value: f64, unit: Unit },
+    #[error(
+        "name {} must be a plain folder name (no '/', '\\', leading '.', control characters; at most {MAX_NAME_BYTES} bytes)",
+        quote_str(name)
+    )]
+    Name { name: String },
+    #[error("no [[stages]]: a tracker needs at least one association stage")]
+    NoStages,
+    #[error("stage {stage} ({kind}) compares appearance, but appearance.kind is \"none\"")]
+    NeedsAppearance { stage: usize, kind: &'static str },
+    #[error("stage {stage} ({kind}) needs a Mahalanobis gate, which this motion model has not")]
+    NeedsMahalanobis { stage: usize, kind: &'static str },
+    #[error("stages.{stage}.inertia (sort-iou) needs the observation history of motion.kind = \"ocsort\"")]
+    InertiaNeedsOcsort { stage: usize },
+    #[error("stage {stage} (ocr) needs the last observations of motion.kind = \"ocsort\"")]
+    OcrNeedsOcsort { stage: usize },
+    #[error("stage {stage} ({kind}) needs the track states of lifecycle.kind = \"bytetrack\"")]
+    NeedsByteLifecycle { stage: usize, kind: &'static str },
+    #[error("stage {stage} (byte-reid) needs a float64 EMA feature: appearance.kind = \"ema\" or \"ema-above\"")]
+    NeedsEmaFeature { stage: usize },
+    #[error("at most one memory stage")]
+    SeveralMemoryStages,
+    #[error("lifecycle.kind = \"bytetrack\" needs motion.kind = \"bytetrack\" or \"botsort\"")]
+    ByteLifecycleMotion,
+    #[error("output.tracks.activated and output.tracks.tracked need lifecycle.kind = \"bytetrack\"")]
+    OutputTracksLifecycle,
+    #[error("output.box = \"last-observation\" needs motion.kind = \"ocsort\"")]
+    LastObservationMotion,
+}
+
+fn out_of_range(key: &str, value: f64, unit: &Unit) -> String {
+    if unit.frames {
+        format!("{key} = {value} must be from {} to {} frames", unit.range.low, unit.range.high)
+    } else {
+        format!("{key} = {value} is outside {} ({})", unit.range.describe(), unit.measures)
+    }
+}
+
+/// A dotted parameter path (`--set`, tune spaces) that names no parameter of a config.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PathError {
+    #[error("{path:?} is not a parameter path (expected e.g. lifecycle.max_age or stages.overlap.max_distance)")]
+    Malformed { path: String },
+    #[error("unknown key {path}: no {part:?} {place} (keys there: {})", keys.join(", "))]
+    UnknownKey { path: String, part: String, place: String, keys: Vec<String> },
+    #[error("{path} is an array of tables; name an entry by its kind or 0-based index, then a key")]
+    NoEntryNamed { path: String },
+    #[error("{path}: there is no {part} entry {index} (indices 0 to {})", len.saturating_sub(1))]
+    NoIndex { path: String, part: String, index: usize, len: usize },
+    #[error("{path}: no {part} entry has kind {kind:?} (kinds: {})", kinds.join(", "))]
+    NoKind { path: String, part: String, kind: String, kinds: Vec<String> },
+    #[error("{path}: several {part} entries have kind {kind:?}; use the index")]
+    SeveralKinds { path: String, part: String, kind: String },
+    #[error("{path} is a table; name one of its keys")]
+    Table { path: String },
+    #[error("{path}: nested lists are not parameters")]
+    NestedList { path: String },
+    #[error("unknown key {path}: {prefix} is a value, not a table")]
+    NotATable { path: String, prefix: String },
+    #[error("empty parameter path")]
+    Empty,
+    /// A resolved path that no longer fits the document (a bug).
+    #[error("{path}: inconsistent path")]
+    Inconsistent { path: String },
+}
