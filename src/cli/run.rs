@@ -4,7 +4,7 @@ use crate::cli::{Common, EXIT_FAILURE, thread_pool};
 use clap::Args;
 use mottrack_data::mot::benchmark::Split;
 use mottrack_data::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
-use mottrack_run::{FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
+use mottrack_run::{ChoiceProblem, FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
 use mottrack_track::config::{VariantConfig, built_in_names};
 use mottrack_track::variants::{self, Assignment};
 use std::collections::BTreeMap;
@@ -219,12 +219,12 @@ fn choose_configs(args: &RunArgs) -> anyhow::Result<Vec<VariantConfig>> {
 }
 
 /// The sequences to run, and every problem found choosing them.
-fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<String>) {
+fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<ChoiceProblem>) {
     let mut problems = Vec::new();
     let mut sequences: Vec<Sequence> = Vec::new();
     if let Some(mot_dir) = &args.mot_dir {
         let (found, errors) = catalog::split_folder(mot_dir, &args.sequences);
-        problems.extend(errors.iter().map(ToString::to_string));
+        problems.extend(errors.into_iter().map(ChoiceProblem::Catalog));
         sequences = found;
     } else if !args.sequences.is_empty() {
         for name in &args.sequences {
@@ -240,12 +240,12 @@ fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<Stri
                         })
                         .collect();
                     if found.is_empty() {
-                        problems.push(format!(
-                            "sequence {name} is not in the chosen {}{} of {}",
-                            args.benchmark.as_deref().map(|b| format!("benchmark {b} ")).unwrap_or_default(),
-                            args.split.map(|s| format!("{s} split")).unwrap_or_else(|| "split".into()),
-                            root.dir.display()
-                        ));
+                        problems.push(ChoiceProblem::OutsideChoice {
+                            name: name.clone(),
+                            benchmark: args.benchmark.clone(),
+                            split: args.split,
+                            root: root.dir.clone(),
+                        });
                     }
                     for sequence in found {
                         if !sequences.iter().any(|s| s.dir == sequence.dir) {
@@ -253,27 +253,22 @@ fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<Stri
                         }
                     }
                 }
-                Err(error) => problems.push(error.to_string()),
+                Err(error) => problems.push(ChoiceProblem::Catalog(error)),
             }
         }
     } else {
         let benchmark = args.benchmark.clone().unwrap_or_else(|| BUNDLED.to_string());
         match root.split(&benchmark, args.split.unwrap_or(Split::Train)) {
             Ok(found) => sequences = found,
-            Err(error) if args.benchmark.is_none() => problems.push(format!(
-                "no sequences chosen and the bundled benchmark is not there ({error}); pass --seq NAME, \
-                 --benchmark NAME or --mot-dir DIR (data root: {}, holding {})",
-                root.dir.display(),
-                list_or_none(&root.benchmarks())
-            )),
-            Err(error) => problems.push(error.to_string()),
+            Err(reason) if args.benchmark.is_none() => problems.push(ChoiceProblem::NoBundled {
+                reason,
+                root: root.dir.clone(),
+                benchmarks: root.benchmarks(),
+            }),
+            Err(error) => problems.push(ChoiceProblem::Catalog(error)),
         }
     }
     (sequences, problems)
-}
-
-fn list_or_none(names: &[String]) -> String {
-    if names.is_empty() { "no benchmark folder".to_string() } else { names.join(", ") }
 }
 
 /// Runs `mottrack run`.

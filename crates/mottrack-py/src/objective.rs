@@ -20,7 +20,7 @@ fn tune_error(error: TuneError) -> PyErr {
     let message = error.to_string();
     match error {
         TuneError::Space(_) => ConfigError::new_err(message),
-        TuneError::Data(_) => InputError::new_err(message),
+        TuneError::Data(_) | TuneError::Sequences(_) | TuneError::Benchmark(_) => InputError::new_err(message),
         _ => MottrackError::new_err(message),
     }
 }
@@ -127,7 +127,7 @@ fn load(
     feature_dim: usize,
 ) -> PyResult<Vec<TuneSequence>> {
     let sequences = mottrack_data::mot::sequences::with_gt(mot_dir, &names, None)
-        .map_err(|e| tune_error(mottrack_tune::TuneError::Data(vec![e.to_string()])))?;
+        .map_err(|e| tune_error(mottrack_tune::TuneError::Sequences(e)))?;
     let npy = |s: &mottrack_data::mot::catalog::Sequence| detections.join(format!("{}.npy", s.name));
     data::load(&sequences, &npy, feature_dim, variant.features(), None).map_err(tune_error)
 }

@@ -3,7 +3,8 @@
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::WriteError;
 use mottrack_data::io::lock::LockError;
-use mottrack_data::mot::catalog::{DATA_DOC_SECTION, NameError};
+use mottrack_data::mot::benchmark::Split;
+use mottrack_data::mot::catalog::{CatalogError, DATA_DOC_SECTION, NameError};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -62,11 +63,35 @@ pub const CAMERA_MOTION_DOC_SECTION: &str = "docs/trackers.md, \"Camera motion\"
 #[derive(Debug, thiserror::Error)]
 pub enum InputProblem {
     /// A problem found while choosing the sequences ([`crate::RunRequest::problems`]).
-    #[error("{0}")]
-    Chosen(String),
+    #[error(transparent)]
+    Chosen(ChoiceProblem),
     /// A detection file that is missing or invalid.
     #[error(transparent)]
     Invalid(#[from] InputError),
+}
+
+/// A problem found while choosing a run's sequences.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum ChoiceProblem {
+    /// A sequence or benchmark that is not where it was looked for.
+    #[error(transparent)]
+    Catalog(CatalogError),
+    /// A sequence found, but outside the benchmark or split chosen.
+    #[error(
+        "sequence {name} is not in the chosen {}{} of {}",
+        benchmark.as_deref().map(|b| format!("benchmark {b} ")).unwrap_or_default(),
+        split.map(|s| format!("{s} split")).unwrap_or_else(|| "split".into()),
+        root.display()
+    )]
+    OutsideChoice { name: String, benchmark: Option<String>, split: Option<Split>, root: PathBuf },
+    /// Nothing chosen and the bundled benchmark is not in the data root.
+    #[error(
+        "no sequences chosen and the bundled benchmark is not there ({reason}); pass --seq NAME, \
+         --benchmark NAME or --mot-dir DIR (data root: {}, holding {})",
+        root.display(),
+        if benchmarks.is_empty() { "no benchmark folder".to_string() } else { benchmarks.join(", ") }
+    )]
+    NoBundled { reason: CatalogError, root: PathBuf, benchmarks: Vec<String> },
 }
 
 /// Why no job is left to run.

@@ -34,7 +34,7 @@ mod request;
 mod results;
 
 pub use detections::Detections;
-pub use error::{CAMERA_MOTION_DOC_SECTION, InputProblem, Missing, NoJobs, RunError, Skip};
+pub use error::{CAMERA_MOTION_DOC_SECTION, ChoiceProblem, InputProblem, Missing, NoJobs, RunError, Skip};
 pub use jobs::run;
 pub use plan::{Plan, Warning, plan};
 pub use report::{JobError, JobReport};

@@ -1,6 +1,7 @@
 //! What a run is asked to do: the sequences, the configs, where the feature files are and
 //! where the results go.
 
+use crate::ChoiceProblem;
 use mottrack_core::progress::ProgressHook;
 use mottrack_data::mot::catalog::{DataRoot, Sequence};
 use mottrack_track::config::VariantConfig;
@@ -79,7 +80,7 @@ pub struct RunRequest {
     pub progress: ProgressHook,
     /// Problems found while choosing the sequences (unknown names, missing `seqinfo.ini`),
     /// listed with the missing inputs.
-    pub problems: Vec<String>,
+    pub problems: Vec<ChoiceProblem>,
 }
 
 /// The input of a job.

@@ -59,29 +59,19 @@ pub fn validate_bytes(
     parse_checked(path, bytes, FileKind::Tracker, &sequence, frames_read, |row, raw| {
         let values = &raw.values;
         if raw.columns > MAX_COLUMNS {
-            return Err(format!(
-                "expected {MIN_COLUMNS} to {MAX_COLUMNS} columns (frame,id,x,y,w,h,conf,x,y,z), found {}",
-                raw.columns
-            ));
+            return Err(ServerRule::Columns { found: raw.columns });
         }
-        let frame = whole_number(values[0])
-            .filter(|&f| f >= 1)
-            .ok_or_else(|| format!("frame must be a whole number >= 1, found {}", values[0]))?;
-        let id = whole_number(values[1])
-            .filter(|&i| i >= 1)
-            .ok_or_else(|| format!("id must be a whole number >= 1, found {}", values[1]))?;
+        let frame = whole_number(values[0]).filter(|&f| f >= 1).ok_or(ServerRule::Frame { found: values[0] })?;
+        let id = whole_number(values[1]).filter(|&i| i >= 1).ok_or(ServerRule::Id { found: values[1] })?;
         if values[4] <= 0.0 || values[5] <= 0.0 {
-            return Err(format!("box width and height must be positive, found w={} h={}", values[4], values[5]));
+            return Err(ServerRule::BoxSize { width: values[4], height: values[5] });
         }
         if raw.columns > CLASS_COLUMN && values[CLASS_COLUMN].trunc() as i64 > MAX_TRACKER_CLASS {
-            return Err(format!(
-                "column 8 is {}: the evaluator reads it as the class and refuses non-pedestrian classes (write -1)",
-                values[CLASS_COLUMN]
-            ));
+            return Err(ServerRule::Class { found: values[CLASS_COLUMN] });
         }
         let line = row.line as usize;
         if let Some(first) = first_line_of.insert((frame, id), line) {
-            return Err(format!("id {id} appears twice in frame {frame} (first on line {first})"));
+            return Err(ServerRule::RepeatedId { id, frame, first });
         }
         frames.insert(frame);
         ids.insert(id);
@@ -90,6 +80,24 @@ pub fn validate_bytes(
         Ok(())
     })?;
     Ok(ResultsFileSummary { rows, frames: frames.len(), ids: ids.len(), last_frame })
+}
+
+/// A rule of the evaluation server that a result row breaks (beyond what the evaluator's
+/// reader checks).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum ServerRule {
+    #[error("expected {MIN_COLUMNS} to {MAX_COLUMNS} columns (frame,id,x,y,w,h,conf,x,y,z), found {found}")]
+    Columns { found: usize },
+    #[error("frame must be a whole number >= 1, found {found}")]
+    Frame { found: f64 },
+    #[error("id must be a whole number >= 1, found {found}")]
+    Id { found: f64 },
+    #[error("box width and height must be positive, found w={width} h={height}")]
+    BoxSize { width: f64, height: f64 },
+    #[error("column 8 is {found}: the evaluator reads it as the class and refuses non-pedestrian classes (write -1)")]
+    Class { found: f64 },
+    #[error("id {id} appears twice in frame {frame} (first on line {first})")]
+    RepeatedId { id: u64, frame: u64, first: usize },
 }
 
 /// `value` as an integer when it is a whole number that fits (`3` and `3.0`, not `3.5`).
@@ -116,6 +124,17 @@ mod tests {
         assert!(check(text).unwrap_err().contains("r/MOT16-01.txt:2: sequence MOT16-01: column 1 is not a number"));
         assert_eq!(check(""), Ok(ResultsFileSummary { rows: 0, frames: 0, ids: 0, last_frame: 0 }));
         assert_eq!(check("2.0,7.0,0,0,1,1,1\n").map(|s| s.rows), Ok(1), "seven columns and whole floats are fine");
+    }
+
+    #[test]
+    fn without_a_seqinfo_the_frame_bound_is_not_called_seqlength() {
+        let error = validate(Path::new("r/MOT16-01.txt"), "1000001,1,0,0,10,10,1\n", None).unwrap_err().to_string();
+        assert!(
+            error.contains("r/MOT16-01.txt:1: sequence MOT16-01: frame 1000001 is outside 1..=1000000 (the largest seqLength accepted)"),
+            "{error}"
+        );
+        let error = validate(Path::new("r/MOT16-01.txt"), "11,1,0,0,10,10,1\n", Some(10)).unwrap_err().to_string();
+        assert!(error.contains("frame 11 is outside 1..=10 (seqLength)"), "{error}");
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! and its ground truth, parsed and prepared under the benchmark's rules.
 
 use crate::error::{Result, TuneError};
+use mottrack_core::error::InputError;
 use mottrack_data::io::detections::DetectionFile;
 use mottrack_data::io::detections::Features;
 use mottrack_data::mot::benchmark::Benchmark;
@@ -34,9 +35,9 @@ pub fn load(
     camera_file: Option<&(dyn Fn(&Sequence) -> PathBuf + Sync)>,
 ) -> Result<Vec<TuneSequence>> {
     let benchmark = Benchmark::infer(sequences.iter().map(|s| s.name.as_str()))
-        .map_err(|e| TuneError::Data(vec![e.to_string()]))?
+        .map_err(TuneError::Benchmark)?
         .unwrap_or(Benchmark::Mot17);
-    let loaded: Vec<Result<TuneSequence, String>> = sequences
+    let loaded: Vec<Result<TuneSequence, InputError>> = sequences
         .par_iter()
         .map(|sequence| {
             let path = detection_file(sequence);
@@ -47,16 +48,13 @@ pub fn load(
                 mottrack_data::mot::det_txt::read(&path, length)
             } else {
                 DetectionFile::read_as(&path, length, feature_dim, features)
-            }
-            .map_err(|e| e.to_string())?;
-            let gt =
-                GroundTruth::read(&sequence.gt_path(), &sequence.name, length, benchmark).map_err(|e| e.to_string())?;
+            }?;
+            let gt = GroundTruth::read(&sequence.gt_path(), &sequence.name, length, benchmark)?;
             let camera = match camera_file {
                 Some(camera_file) => {
                     let path = camera_file(sequence);
                     let camera = mottrack_data::mot::cmc::read(&path)
-                        .and_then(|camera| camera.check_covers(length).map(|()| camera))
-                        .map_err(|e| e.to_string())?;
+                        .and_then(|camera| camera.check_covers(length).map(|()| camera))?;
                     Some(std::sync::Arc::new(camera))
                 }
                 None => None,
@@ -64,9 +62,16 @@ pub fn load(
             Ok(TuneSequence { name: sequence.name.clone(), detections, gt, camera })
         })
         .collect();
-    let errors: Vec<String> = loaded.iter().filter_map(|r| r.as_ref().err().cloned()).collect();
+    let mut sequences = Vec::with_capacity(loaded.len());
+    let mut errors = Vec::new();
+    for result in loaded {
+        match result {
+            Ok(sequence) => sequences.push(sequence),
+            Err(error) => errors.push(error),
+        }
+    }
     if !errors.is_empty() {
         return Err(TuneError::Data(errors));
     }
-    Ok(loaded.into_iter().flatten().collect())
+    Ok(sequences)
 }

@@ -3,6 +3,8 @@
 
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::WriteError;
+use mottrack_data::mot::benchmark::InferError;
+use mottrack_data::mot::sequences::SequenceError;
 use mottrack_eval::EvalError;
 use mottrack_track::TrackError;
 use mottrack_track::config::ConfigError;
@@ -101,9 +103,15 @@ pub enum TuneError {
     /// An objective is given twice.
     #[error("objective {field} is given twice")]
     RepeatedObjective { field: String },
-    /// The tuning sequences could not be read: one message per file.
-    #[error("{}", .0.join("\nerror: "))]
-    Data(Vec<String>),
+    /// The tuning sequences could not be read: one error per file.
+    #[error("{}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("\nerror: "))]
+    Data(Vec<InputError>),
+    /// The tuning sequences could not be found.
+    #[error("{0}")]
+    Sequences(SequenceError),
+    /// The sequence names mix benchmarks, so no one set of evaluation rules applies.
+    #[error("{0}")]
+    Benchmark(InferError),
     /// Tracking or scoring a trial's config on a sequence failed.
     #[error("{config} / {sequence}: {reason}")]
     Trial { config: String, sequence: String, reason: Box<TrialFailure> },

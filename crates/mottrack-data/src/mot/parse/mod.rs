@@ -216,19 +216,19 @@ pub struct RawRow {
     pub columns: usize,
 }
 
-/// [`parse`], calling `check` with every row as it is read (file order); an `Err(message)`
-/// from `check` stops the reading with an error naming the file and that row's line.
-pub fn parse_checked(
+/// [`parse`], calling `check` with every row as it is read (file order); an `Err(rule)`
+/// from `check` stops the reading with an error naming the file, that row's line and the rule.
+pub fn parse_checked<E: std::fmt::Display>(
     path: &Path,
     bytes: &[u8],
     kind: FileKind,
     sequence: &str,
     length: u32,
-    mut check: impl FnMut(&Row, &RawRow) -> Result<(), String>,
+    mut check: impl FnMut(&Row, &RawRow) -> Result<(), E>,
 ) -> Result<FrameTable, InputError> {
     let mut rows = Vec::new();
     let (frame_rows, in_order) = scan(path, bytes, kind, sequence, length, &mut rows, Nul::Check, |row, raw| {
-        check(row, raw).map_err(|message| InputError::line(path, row.line as usize, message))
+        check(row, raw).map_err(|rule| InputError::line(path, row.line as usize, rule.to_string()))
     })?;
     Ok(group_by_frame(rows, frame_rows, in_order))
 }
@@ -316,8 +316,12 @@ fn scan(
         // `as` truncates toward zero, like Python's int().
         let frame_number = frame as i64;
         if frame_number < 1 || frame_number > length as i64 {
+            // Without a seqinfo.ini (`submit` of unknown sequences) the bound is the largest
+            // seqLength accepted.
+            let bound =
+                if length == super::seqinfo::MAX_LENGTH { "the largest seqLength accepted" } else { "seqLength" };
             return Err(line_error(format!(
-                "frame {} is outside 1..={length} (seqLength); TrackEval: {} data contains invalid timesteps in seq {sequence}",
+                "frame {} is outside 1..={length} ({bound}); TrackEval: {} data contains invalid timesteps in seq {sequence}",
                 frame_number,
                 match kind {
                     FileKind::GroundTruth => "Ground-truth",
