@@ -13,17 +13,26 @@ const ENTRY_PERMISSIONS: u32 = 0o644;
 
 /// Why the zip could not be made (in memory: only the zip library can fail).
 #[derive(Debug, thiserror::Error)]
-#[error("cannot {action} the zip: {message}")]
+#[error("cannot {action} the zip: {reason}")]
 pub struct ArchiveError {
     /// What was being done ("add MOT16-01.txt to").
     pub action: String,
     /// The zip library's reason.
-    pub message: String,
+    pub reason: ArchiveReason,
 }
 
-fn failed(action: impl Into<String>) -> impl FnOnce(&dyn std::fmt::Display) -> ArchiveError {
+/// What the zip library said.
+#[derive(Debug, thiserror::Error)]
+pub enum ArchiveReason {
+    #[error(transparent)]
+    Zip(#[from] zip::result::ZipError),
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}
+
+fn failed<E: Into<ArchiveReason>>(action: impl Into<String>) -> impl FnOnce(E) -> ArchiveError {
     let action = action.into();
-    move |e| ArchiveError { action, message: e.to_string() }
+    move |e| ArchiveError { action, reason: e.into() }
 }
 
 /// Builds a zip holding `entries` (name, contents), in name order whatever the input order.
@@ -38,10 +47,10 @@ pub fn zip_bytes(entries: &[(String, Vec<u8>)]) -> Result<Vec<u8>, ArchiveError>
         .system(System::Unix);
     let mut writer = ZipWriter::new(Cursor::new(Vec::new()));
     for (name, contents) in sorted {
-        writer.start_file(name.as_str(), options).map_err(|e| failed(format!("add {name} to"))(&e))?;
-        writer.write_all(contents).map_err(|e| failed(format!("write {name} into"))(&e))?;
+        writer.start_file(name.as_str(), options).map_err(failed(format!("add {name} to")))?;
+        writer.write_all(contents).map_err(failed(format!("write {name} into")))?;
     }
-    let cursor = writer.finish().map_err(|e| failed("finish")(&e))?;
+    let cursor = writer.finish().map_err(failed("finish"))?;
     Ok(cursor.into_inner())
 }
 

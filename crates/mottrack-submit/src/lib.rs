@@ -8,7 +8,7 @@
 mod archive;
 pub mod results_file;
 
-pub use archive::ArchiveError;
+pub use archive::{ArchiveError, ArchiveReason};
 
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::{WriteError, refuse_input, write_output};

@@ -81,7 +81,7 @@ pub enum TuneError {
         param: String,
         /// The value as the journal holds it (JSON).
         value: String,
-        reason: String,
+        reason: serde_json::Error,
     },
     /// A journal value lies outside its parameter's range.
     #[error("a journal value of {param} does not fit its range")]

@@ -74,7 +74,7 @@ pub fn record_values(space: &Space, record: &TrialRecord) -> Result<Vec<toml::Va
                 trial: record.trial,
                 param: param.path.clone(),
                 value: value.to_string(),
-                reason: e.to_string(),
+                reason: e,
             })
         })
         .collect()
