@@ -1,9 +1,10 @@
 //! Messages that used to mislead, each checked: a misspelt `--seq` under `--skip-missing`
 //! keeps its did-you-mean, `--results FILE` names its folder, `--data <BENCH>` points at the
-//! data root, and an error that stops a one-sequence run does not suggest `--skip-missing`.
+//! data root, an error that stops a one-sequence run does not suggest `--skip-missing`, and a
+//! huge or hostile argument is echoed briefly and escaped.
 
 mod common;
-use common::{DataRoot, stderr_of};
+use common::{DataRoot, mottrack, stderr_of};
 
 fn mot16() -> DataRoot {
     let data = DataRoot::new();
@@ -63,4 +64,25 @@ fn skip_missing_is_suggested_only_when_other_jobs_could_run() {
     assert!(one.contains("MOT16-02/det/det.txt: detection file not found") && !one.contains("--skip-missing"), "{one}");
     let two = stderr_of(&data.fails(&["run", "--seq", "MOT16-02,MOT16-04", "--variant", "sort"]));
     assert!(two.contains("(nothing was run; --skip-missing runs the rest)"), "{two}");
+}
+
+#[test]
+fn a_huge_or_hostile_argument_is_not_echoed_whole() {
+    let huge = format!("{}\u{1}", "x".repeat(100_000));
+    for args in [
+        vec!["run", "--seq", huge.as_str()],
+        vec!["run", "--threads", huge.as_str()],
+        vec!["eval", "--seq", "a\u{1b}[31mb"],
+    ] {
+        let output = mottrack().args(&args).assert().failure().code(2).get_output().clone();
+        let stderr = stderr_of(&output);
+        assert!(stderr.len() < 600, "{} bytes: {}", stderr.len(), &stderr[..600.min(stderr.len())]);
+        assert!(!stderr.contains('\u{1b}') && !stderr.contains('\u{1}'), "{stderr:?}");
+        assert!(stderr.contains("error: invalid value '"), "{stderr}");
+    }
+    let stderr = stderr_of(&mottrack().args(["run", "--seq", &huge]).assert().failure().code(2).get_output().clone());
+    assert!(stderr.contains("x...' for '--seq <NAME>': a sequence is a plain folder name"), "{stderr}");
+    let unknown = format!("--bogus{}", "x".repeat(100_000));
+    let stderr = stderr_of(&mottrack().args(["run", &unknown]).assert().failure().code(2).get_output().clone());
+    assert!(stderr.len() < 600 && stderr.contains("unexpected argument '--bogusxxx"), "{stderr}");
 }

@@ -78,6 +78,28 @@ pub fn print_out(text: &str) -> std::io::Result<()> {
     }
 }
 
+/// Exits as clap does for a command line it refused, except that every value the message
+/// echoes (an invalid `--seq`, an unknown argument) is shortened and escaped as mottrack's
+/// own messages quote a name: at most [`mottrack_core::error::QUOTE_CHARS`] characters on
+/// one line, so a 100 KB argument is not printed back whole.
+pub fn exit_refused(mut error: clap::Error) -> ! {
+    use clap::error::ContextValue;
+    use mottrack_core::error::{QUOTE_CHARS, excerpt};
+    let needs = |text: &str| text.chars().count() > QUOTE_CHARS || text.chars().any(char::is_control);
+    let brief = |value: &ContextValue| match value {
+        ContextValue::String(text) if needs(text) => Some(ContextValue::String(excerpt(text))),
+        ContextValue::Strings(texts) if texts.iter().any(|t| needs(t)) => {
+            Some(ContextValue::Strings(texts.iter().map(|t| if needs(t) { excerpt(t) } else { t.clone() }).collect()))
+        }
+        _ => None,
+    };
+    let changes: Vec<_> = error.context().filter_map(|(kind, value)| brief(value).map(|v| (kind, v))).collect();
+    for (kind, value) in changes {
+        error.insert(kind, value);
+    }
+    error.exit()
+}
+
 /// Whether `error` comes from writing into a closed pipe where [`print_out`] was not the
 /// writer (e.g. `--output -`): the command then ends with status 0 and prints nothing.
 pub fn is_broken_pipe(error: &anyhow::Error) -> bool {

@@ -48,3 +48,7 @@ pub fn config_error(error: TrackConfigError) -> PyErr {
         _ => ConfigError::new_err(message),
     }
 }
+
+pub fn input_error(error: mottrack_core::error::InputError) -> PyErr {
+    InputError::new_err(error.to_string())
+}

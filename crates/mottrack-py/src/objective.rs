@@ -5,6 +5,8 @@
 
 use crate::errors::{ArgumentError, ConfigError, InputError, MottrackError};
 use crate::tracker::{apply_set, load_config, toml_value};
+use mottrack_data::mot::cmc::{self, CMC_FOLDER};
+use mottrack_track::config::CameraMotionSource;
 use mottrack_track::config::{TrackerConfig, VariantConfig};
 use mottrack_tune::data::{self, TuneSequence};
 use mottrack_tune::journal::{Fields, Scores};
@@ -125,11 +127,14 @@ fn load(
     names: Vec<String>,
     variant: &VariantConfig,
     feature_dim: usize,
+    cmc: Option<&Path>,
 ) -> PyResult<Vec<TuneSequence>> {
     let sequences = mottrack_data::mot::sequences::with_gt(mot_dir, &names, None)
         .map_err(|e| tune_error(mottrack_tune::TuneError::Sequences(e)))?;
     let npy = |s: &mottrack_data::mot::catalog::Sequence| detections.join(format!("{}.npy", s.name));
-    data::load(&sequences, &npy, feature_dim, variant.features(), None).map_err(tune_error)
+    let camera = cmc.map(|dir| move |s: &mottrack_data::mot::catalog::Sequence| dir.join(cmc::file_name(&s.name)));
+    let camera = camera.as_ref().map(|f| f as &(dyn Fn(&mottrack_data::mot::catalog::Sequence) -> PathBuf + Sync));
+    data::load(&sequences, &npy, feature_dim, variant.features(), camera).map_err(tune_error)
 }
 
 fn names(value: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
@@ -143,7 +148,7 @@ fn names(value: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
 #[pymethods]
 impl Objective {
     #[new]
-    #[pyo3(signature = (base, mot_dir, detections, *, sequences=None, objective="HOTA", val_sequences=None, feature_dim=128))]
+    #[pyo3(signature = (base, mot_dir, detections, *, sequences=None, objective="HOTA", val_sequences=None, feature_dim=128, cmc=None))]
     #[allow(clippy::too_many_arguments)] // Python's keyword arguments
     fn new(
         py: Python<'_>,
@@ -154,6 +159,7 @@ impl Objective {
         objective: &str,
         val_sequences: Option<&Bound<'_, PyAny>>,
         feature_dim: usize,
+        cmc: Option<PathBuf>,
     ) -> PyResult<Self> {
         let space = read_space(base)?;
         let variant = match &space {
@@ -169,10 +175,17 @@ impl Objective {
             return Err(ArgumentError::new_err(format!("objective: one field, found {objective:?}")));
         };
         let (tune_names, val_names) = (names(sequences)?, names(val_sequences)?);
+        // Camera motion as `mottrack tune` finds it: `cmc`, else the data root's `cmc/`
+        // (the split folder's grandparent), for a base that compensates it.
+        let needs_camera = variant.config.motion.cmc() == CameraMotionSource::File;
+        let cmc = cmc.or_else(|| {
+            needs_camera.then(|| mot_dir.parent().and_then(Path::parent).unwrap_or(Path::new(".")).join(CMC_FOLDER))
+        });
+        let cmc = cmc.as_deref();
         let (tune, val) = py.detach(|| {
-            let tune = load(&mot_dir, &detections, tune_names, &variant, feature_dim);
+            let tune = load(&mot_dir, &detections, tune_names, &variant, feature_dim, cmc);
             let val = if !val_names.is_empty() {
-                load(&mot_dir, &detections, val_names, &variant, feature_dim)
+                load(&mot_dir, &detections, val_names, &variant, feature_dim, cmc)
             } else {
                 Ok(Vec::new())
             };

@@ -1,25 +1,33 @@
 //! `mottrack.Tracker`: one sequence's tracker fed frame by frame through
 //! [`mottrack_track::OnlineTracker`].
 
-use crate::errors::{ArgumentError, ConfigError, InputError, TrackingError, config_error};
+use crate::errors::{ArgumentError, ConfigError, InputError, TrackingError, config_error, input_error};
 use mottrack_core::geometry::Tlwh;
 use mottrack_core::numeric::normalize_in_place;
 use mottrack_data::io::detections::{DetectionRow, Frame, MAX_COORDINATE};
 use mottrack_data::mot::rows::ResultRow;
-use mottrack_track::OnlineTracker;
-use mottrack_track::config::{VariantConfig, built_in_names};
+use mottrack_track::camera::Warp;
+use mottrack_track::config::{CameraMotionSource, VariantConfig, built_in_names};
 use mottrack_track::postprocess::result_text;
 use mottrack_track::variants::{self, Assignment};
+use mottrack_track::{OnlineTracker, SolverError};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 use std::path::PathBuf;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 /// The names of the built-in trackers (configs/*.toml), as `mottrack run --variant` takes them.
 #[pyfunction]
 pub fn built_in_trackers() -> Vec<&'static str> {
     built_in_names()
+}
+
+/// The camera-motion file name of a sequence, `GMC-<VIDEO>.txt` (the name without its
+/// `-DPM`/`-FRCNN`/`-SDP` suffix), as `mottrack run` looks it up in `<data>/cmc`.
+#[pyfunction]
+pub fn camera_file_name(sequence: &str) -> String {
+    mottrack_data::mot::cmc::file_name(sequence)
 }
 
 /// A Python value as the TOML value `--set KEY=VALUE` would give, and its text for the
@@ -116,6 +124,26 @@ where
     })
 }
 
+/// A frame's camera warp: a 2x3 array-like (or 6 values), finite.
+fn read_warp(frame: u32, camera: &Bound<'_, PyAny>) -> PyResult<Warp> {
+    let at = |message: String| InputError::new_err(format!("Tracker.update: frame {frame}: camera: {message}"));
+    let numpy = camera.py().import("numpy")?;
+    let array = numpy
+        .call_method1("asarray", (camera, "float64"))
+        .map_err(|e| at(format!("not convertible to a float64 array: {e}")))?;
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if shape != [2, 3] && shape != [6] {
+        return Err(at(format!("expected a 2x3 warp [[a, b, tx], [c, d, ty]] (or 6 values), found shape {shape:?}")));
+    }
+    let values: Vec<f64> = array.call_method0("ravel")?.call_method0("tolist")?.extract()?;
+    let mut warp = [0.0; 6];
+    warp.copy_from_slice(&values);
+    if let Some(v) = warp.iter().find(|v| !v.is_finite()) {
+        return Err(at(format!("non-finite value {v}")));
+    }
+    Ok(warp)
+}
+
 /// `numpy.size(value)`.
 fn size(value: &Bound<'_, PyAny>) -> PyResult<usize> {
     value.py().import("numpy")?.call_method1("size", (value,))?.extract()
@@ -131,13 +159,15 @@ struct FrameInput {
 }
 
 /// One sequence's tracker, fed frame by frame: `Tracker(name_or_config_path, set=None,
-/// frame_rate=None)`.
+/// frame_rate=None, camera=None)`.
 ///
 /// name_or_config_path: a built-in tracker (`mottrack.built_in_trackers()`) or a config
 /// file (TOML, as `mottrack run --config`). set: `{dotted key: value}` changes, as
 /// `mottrack run --set key=value` (None is "off"). frame_rate: the sequence's frame rate,
 /// recorded only: like `mottrack run`, no config reads it (ByteTrack's `max_time_lost` is
-/// set for 30 fps in its config).
+/// set for 30 fps in its config). camera: a camera-motion file (BoT-SORT's
+/// `GMC-<VIDEO>.txt`, one warp per frame) for trackers with `motion.cmc = "file"`
+/// (`botsort`, `botsort-reid`); or give each frame's warp to `update(camera=...)`.
 ///
 /// Call `update` for every frame 1, 2, ... of the sequence, empty frames included, to get
 /// what `mottrack run` writes; `finish()` gives the result file text, post-processing
@@ -283,11 +313,12 @@ impl Tracker {
 #[pymethods]
 impl Tracker {
     #[new]
-    #[pyo3(signature = (name_or_config_path, set=None, frame_rate=None))]
+    #[pyo3(signature = (name_or_config_path, set=None, frame_rate=None, camera=None))]
     fn new(
         name_or_config_path: &Bound<'_, PyAny>,
         set: Option<&Bound<'_, PyDict>>,
         frame_rate: Option<f64>,
+        camera: Option<PathBuf>,
     ) -> PyResult<Self> {
         let mut variant = load_config(name_or_config_path)?;
         if let Some(set) = set {
@@ -298,8 +329,12 @@ impl Tracker {
         {
             return Err(ArgumentError::new_err(format!("frame_rate must be a positive number, found {rate}")));
         }
+        let camera = match camera {
+            Some(path) => Some(Arc::new(mottrack_data::mot::cmc::read(&path).map_err(input_error)?)),
+            None => None,
+        };
         Ok(Self {
-            online: Mutex::new(OnlineTracker::new(variant.config.clone())),
+            online: Mutex::new(OnlineTracker::with_camera(variant.config.clone(), camera)),
             variant,
             frame_rate,
             last_frame: 0,
@@ -329,6 +364,13 @@ impl Tracker {
         self.variant.needs_features()
     }
 
+    /// Whether the config compensates camera motion (`motion.cmc = "file"`): then every
+    /// frame needs a warp, from `Tracker(camera=FILE)` or `update(camera=WARP)`.
+    #[getter]
+    fn needs_camera(&self) -> bool {
+        self.variant.config.motion.cmc() == CameraMotionSource::File
+    }
+
     #[getter]
     fn frame_rate(&self) -> Option<f64> {
         self.frame_rate
@@ -337,13 +379,16 @@ impl Tracker {
     /// Tracks one frame: `boxes` (N, 4) `x, y, w, h` in pixels, `scores` (N,), `features`
     /// (N, D) float32 or float64 (required by appearance trackers, ignored by the others),
     /// in detection-file order. Frames must increase; `mottrack run` steps through every
-    /// frame 1..=length, empty ones (N = 0) included.
+    /// frame 1..=length, empty ones (N = 0) included. `camera`: the camera's warp from the
+    /// previous frame to this one, 2x3 `[[a, b, tx], [c, d, ty]]` (a line of BoT-SORT's GMC
+    /// file), for trackers that compensate camera motion; it replaces the line of the file
+    /// given to `Tracker(camera=...)`.
     ///
     /// Returns an (M, 7) float64 array `[frame, id, x, y, w, h, det_index]`: the rows
     /// `mottrack run` writes for the frame, in its order, unrounded and before any
     /// post-processing; `det_index` is the input row the track was updated with (or started
     /// from) in this frame, -1 for a box written from the track's prediction.
-    #[pyo3(signature = (frame, boxes, scores, features=None))]
+    #[pyo3(signature = (frame, boxes, scores, features=None, camera=None))]
     fn update<'py>(
         &mut self,
         py: Python<'py>,
@@ -351,6 +396,7 @@ impl Tracker {
         boxes: &Bound<'py, PyAny>,
         scores: &Bound<'py, PyAny>,
         features: Option<&Bound<'py, PyAny>>,
+        camera: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         if self.finished {
             return Err(ArgumentError::new_err("Tracker.update: the tracker is finished (finish() was called)"));
@@ -366,8 +412,15 @@ impl Tracker {
             )));
         }
         self.read_input(frame, boxes, scores, features)?;
+        let warp = match camera.filter(|c| !c.is_none()) {
+            Some(camera) => Some(read_warp(frame, camera)?),
+            None => None,
+        };
         self.last_frame = frame;
         let online = self.online.get_mut().unwrap_or_else(|poisoned| poisoned.into_inner());
+        if let Some(warp) = warp {
+            online.set_next_warp(warp);
+        }
         let (input, rows) = (&self.input, &mut self.rows);
         let stepped = py.detach(|| {
             let view = Frame::new(&input.rows, &input.features, &input.features64, input.dimension);
@@ -375,8 +428,14 @@ impl Tracker {
         });
         if let Err(error) = stepped {
             self.finished = true;
+            let hint = if error == SolverError::CameraMotionMissing {
+                ": pass the frame's warp as update(..., camera=[[a, b, tx], [c, d, ty]]) or a \
+                 camera-motion file as Tracker(..., camera=PATH), or set motion.cmc = \"none\""
+            } else {
+                ""
+            };
             return Err(TrackingError::new_err(format!(
-                "Tracker.update: frame {frame}: {error} (the tracker cannot continue)"
+                "Tracker.update: frame {frame}: {error}{hint} (the tracker cannot continue)"
             )));
         }
         self.all_rows.extend_from_slice(&self.rows);

@@ -115,3 +115,30 @@ def test_update_errors():
         tracker.update(1, boxes, scores, np.ones((1, 8)))
     with pytest.raises(mottrack.ArgumentError, match="1-based"):
         mottrack.Tracker("sort").update(0, boxes, scores)
+
+
+def test_camera_motion_errors(tmp_path):
+    boxes, scores = np.array([[1.0, 2.0, 30.0, 60.0]]), np.array([0.9])
+    tracker = mottrack.Tracker("botsort")
+    assert tracker.needs_camera and not mottrack.Tracker("sort").needs_camera
+    with pytest.raises(mottrack.InputError, match=r"camera: expected a 2x3 warp"):
+        tracker.update(1, boxes, scores, camera=np.eye(3))
+    with pytest.raises(mottrack.InputError, match=r"camera: non-finite value"):
+        tracker.update(1, boxes, scores, camera=[[1, 0, np.inf], [0, 1, 0]])
+    with pytest.raises(mottrack.TrackingError, match=r"camera=\[\[a, b, tx\], \[c, d, ty\]\]"):
+        tracker.update(1, boxes, scores)
+    assert mottrack.Tracker("botsort").update(1, boxes, scores, camera=[1, 0, 0, 0, 1, 0]).shape[1] == 7
+    short = tmp_path / "GMC-X.txt"
+    short.write_text("0\t1\t0\t0\t0\t1\t0\t\n")
+    tracker = mottrack.Tracker("botsort", camera=short)
+    tracker.update(1, boxes, scores)
+    with pytest.raises(mottrack.TrackingError, match="has 1 lines and has none for tracker step 2"):
+        tracker.update(2, boxes, scores)
+    with pytest.raises(mottrack.InputError, match="no-such.txt"):
+        mottrack.Tracker("botsort", camera=tmp_path / "no-such.txt")
+    assert mottrack.camera_file_name("MOT17-05-FRCNN") == "GMC-MOT17-05.txt"
+    arrays = {"MOT17-05-FRCNN": np.array([[1, -1, 1, 2, 30, 60, 0.9, -1, -1, -1]], dtype=np.float64)}
+    with pytest.raises(mottrack.InputError, match=r"pass cmc=<folder of GMC-<VIDEO>.txt>.*GMC-MOT17-05.txt"):
+        mottrack.track(arrays, "botsort", lengths={"MOT17-05-FRCNN": 3})
+    with pytest.raises(mottrack.InputError, match=r"GMC-MOT17-05.txt: no camera-motion file"):
+        mottrack.track(arrays, "botsort", lengths={"MOT17-05-FRCNN": 3}, cmc=tmp_path)

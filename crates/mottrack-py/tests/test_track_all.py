@@ -52,12 +52,19 @@ def test_every_tracker_frame_by_frame_and_track_equal_run(name, dataset):
         rows = np.load(detections / f"{seq}.npy")
         lead = 7 if rows.shape[1] == 7 + 128 else 10
         tracker = mottrack.Tracker(name)
+        # Camera motion frame by frame: each frame's line of the file `run` reads.
+        warps = None
+        if tracker.needs_camera:
+            gmc = split.parent.parent / "cmc" / mottrack.camera_file_name(seq)
+            warps = [np.array(line.split("\t")[1:7], dtype=np.float64).reshape(2, 3)
+                     for line in gmc.read_text().splitlines()]
         frames = rows[:, 0].astype(int)
         got = []
         for frame in range(1, length_of(split, seq) + 1):
             picked = rows[frames == frame]
             features = picked[:, lead:] if tracker.needs_features else None
-            got.append(tracker.update(frame, picked[:, 2:6], picked[:, 6], features))
+            camera = warps[frame - 1] if warps is not None else None
+            got.append(tracker.update(frame, picked[:, 2:6], picked[:, 6], features, camera=camera))
         assert mot_rows(np.concatenate(got)) == expected, f"frame by frame {name} {seq}"
         assert expected.count("\n") > 100
 

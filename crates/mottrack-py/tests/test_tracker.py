@@ -10,7 +10,7 @@ import mottrack
 from conftest import require, run_cli
 
 SEQ = "MOT17-05-FRCNN"
-TRACKERS = ["baseline", "dice", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort"]
+TRACKERS = mottrack.built_in_trackers()
 # A config with post-processing: ByteTrack with dti-style interpolation.
 INTERPOLATED = {"postprocess.interpolate_max_gap": 20, "postprocess.interpolate_min_track_len": 5}
 

@@ -81,6 +81,12 @@ impl OnlineTracker {
         self.tracker.stats()
     }
 
+    /// The camera's warp for the next frame given to [`OnlineTracker::step`] (frame by
+    /// frame, instead of a camera-motion file): see [`Tracker::set_next_warp`].
+    pub fn set_next_warp(&mut self, warp: crate::camera::Warp) {
+        self.tracker.set_next_warp(warp);
+    }
+
     /// Tracks frame `frame` (1-based; a run steps through every frame of its sequence, in
     /// order, empty ones included) of `detections` (file order, features as
     /// [`FrameSource`]s lend them: L2-normalised, float64 ones only for configs that need

@@ -3,7 +3,7 @@
 //! lifecycle, output rule). See the [`crate`] module doc for the frame loop.
 
 use crate::appearance::TrackAppearance;
-use crate::camera::CameraMotion;
+use crate::camera::{CameraMotion, Warp};
 use crate::config::TrackerConfig;
 use crate::detection::Detection;
 use crate::lifecycle::Lifecycle;
@@ -30,8 +30,11 @@ pub struct Tracker {
     steps: u64,
     /// The camera motion, one warp per step, when the config compensates it.
     camera: Option<std::sync::Arc<CameraMotion>>,
-    /// The config compensates camera motion (a step without [`Tracker::camera`] fails).
+    /// The config compensates camera motion (a step without a warp fails).
     needs_camera: bool,
+    /// The warp of the next step, given frame by frame ([`Tracker::set_next_warp`]); it
+    /// takes the place of [`Tracker::camera`]'s line.
+    next_warp: Option<Warp>,
 }
 
 impl Tracker {
@@ -48,6 +51,7 @@ impl Tracker {
         Self {
             camera: camera.filter(|_| needs_camera),
             needs_camera,
+            next_warp: None,
             motion: MotionModel::new(&config.motion),
             lifecycle: Lifecycle::new(&config.lifecycle),
             stages: stages::build(&config),
@@ -82,6 +86,13 @@ impl Tracker {
         self.stats
     }
 
+    /// The camera's warp from the previous step's frame to the next step's, for a tracker
+    /// fed frame by frame (it takes the place of the camera-motion file's line; ignored
+    /// when the config does not compensate camera motion).
+    pub fn set_next_warp(&mut self, warp: Warp) {
+        self.next_warp = Some(warp);
+    }
+
     /// Processes one frame's detections (already filtered and ordered) and returns the
     /// boxes to write (the output rule's tracks, in track-list order). Fails when a stage's
     /// solver fails (the tracker is then in the middle of the frame: the run of the sequence
@@ -101,22 +112,28 @@ impl Tracker {
         for stage in &mut self.stages {
             stage.begin_frame(frame);
         }
-        if self.needs_camera && self.camera.is_none() {
+        let warp = match (self.next_warp.take(), &self.camera) {
+            (Some(warp), _) => Some(warp),
+            (None, Some(camera)) => Some(
+                *camera
+                    .warp(self.steps)
+                    .ok_or(SolverError::NoCameraMotion { step: self.steps, lines: camera.warps.len() })?,
+            ),
+            (None, None) => None,
+        };
+        if self.needs_camera && warp.is_none() {
             return Err(SolverError::CameraMotionMissing);
         }
-        if let Some(camera) = &self.camera {
-            let warp = camera
-                .warp(self.steps)
-                .ok_or(SolverError::NoCameraMotion { step: self.steps, lines: camera.warps.len() })?;
-            // An identity warp leaves every state as it is (exactly so in BoT-SORT's
-            // products; the box round trip of the xyah rule would round).
-            if *warp != crate::camera::IDENTITY {
-                for track in &mut self.tracks {
-                    track.motion.warp(warp);
-                }
-                for stage in &mut self.stages {
-                    stage.camera_moved(warp);
-                }
+        // An identity warp leaves every state as it is (exactly so in BoT-SORT's products;
+        // the box round trip of the xyah rule would round).
+        if let Some(warp) = warp.filter(|w| *w != crate::camera::IDENTITY)
+            && self.needs_camera
+        {
+            for track in &mut self.tracks {
+                track.motion.warp(&warp);
+            }
+            for stage in &mut self.stages {
+                stage.camera_moved(&warp);
             }
         }
 

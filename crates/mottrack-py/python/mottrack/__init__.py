@@ -14,6 +14,7 @@ from ._native import (
     TrackingError,
     __version__,
     built_in_trackers,
+    camera_file_name,
     evaluate,
 )
 from ._track import track
@@ -29,6 +30,7 @@ __all__ = [
     "TrackingError",
     "__version__",
     "built_in_trackers",
+    "camera_file_name",
     "evaluate",
     "track",
 ]

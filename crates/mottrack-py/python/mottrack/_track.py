@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._native import InputError, Tracker
+from ._native import InputError, Tracker, camera_file_name
 
 
 def _seq_length(folder):
@@ -28,6 +28,21 @@ def _feature_start(columns, feature_dim, origin):
     raise InputError(
         f"{origin}: expected {10 + feature_dim} (10 + {feature_dim}) or {7 + feature_dim} (7 + {feature_dim}) "
         f"columns, found {columns} (feature_dim={feature_dim})")
+
+
+def _camera_file(seq, cmc, split):
+    """The camera-motion file of `seq`, as `mottrack run` finds it: in the folder `cmc`, else
+    in the data root's ``cmc/`` (the split folder's grandparent)."""
+    if cmc is None and split is None:
+        raise InputError(
+            f"track: the tracker compensates camera motion; pass cmc=<folder of GMC-<VIDEO>.txt> "
+            f"(sequence {seq!r} needs {camera_file_name(seq)})")
+    folder = Path(os.fspath(cmc)) if cmc is not None else split.parent.parent / "cmc"
+    path = folder / camera_file_name(seq)
+    if not path.is_file():
+        raise InputError(
+            f"{path}: no camera-motion file for sequence {seq}; pass cmc=<folder> or set motion.cmc = \"none\"")
+    return str(path)
 
 
 def _inputs(sequences, lengths, detections, names):
@@ -59,7 +74,7 @@ def _inputs(sequences, lengths, detections, names):
 
 
 def track(sequences, tracker="baseline", *, lengths=None, detections=None, names=None, set=None,
-          feature_dim=128, out=None):
+          feature_dim=128, cmc=None, out=None):
     """Runs `tracker` over whole sequences, as `mottrack run` does, and returns
     ``{sequence: result file text}``: the rows of every frame, post-processing
     (interpolation) included, byte for byte what `mottrack run` writes.
@@ -69,15 +84,19 @@ def track(sequences, tracker="baseline", *, lengths=None, detections=None, names
     ``lengths={sequence: frames}``; or a split folder of sequence folders (``SEQ/seqinfo.ini``)
     with ``detections=`` a folder of ``SEQ.npy`` files. names: the sequences to run (default:
     all). tracker, set: as :class:`Tracker`. feature_dim: the feature length (the first
-    feature column is 10 or 7, as the row length says). out: also write
-    ``out/<tracker name>/<SEQ>.txt``.
+    feature column is 10 or 7, as the row length says). cmc: the folder of camera-motion
+    files (``GMC-<VIDEO>.txt``) for trackers that compensate camera motion (default: the
+    data root's ``cmc/`` for a split folder). out: also write ``out/<tracker name>/<SEQ>.txt``.
     """
+    split = None if isinstance(sequences, dict) else Path(os.fspath(sequences))
     texts = {}
     name = None
     for seq, length, rows, origin in _inputs(sequences, lengths, detections, names):
         if rows.ndim != 2 or (len(rows) and rows.shape[1] < 7):
             raise InputError(f"{origin}: expected an (N, >= 7) array of detection rows, found shape {rows.shape}")
         run = Tracker(tracker, set=set)
+        if run.needs_camera:
+            run = Tracker(tracker, set=set, camera=_camera_file(seq, cmc, split))
         name = run.name
         lead = _feature_start(rows.shape[1], feature_dim, origin) if run.needs_features and len(rows) else None
         frames = rows[:, 0]
