@@ -99,11 +99,7 @@ fn botsort_reproduces_the_original_on_the_bundled_sequences_with_an_identity_cam
 fn botsort_reproduces_the_original_on_a_crowd_of_50() {
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().join("data");
-    mottrack()
-        .args(["synth", "--crowd", "50", "--frames", "300", "--seed", "50", "--out"])
-        .arg(&data)
-        .assert()
-        .success();
+    common::synth_crowd(&data, 50, 300);
     let cmc = dir.path().join("cmc");
     identity_cmc(&cmc, "CROWD-50", 300);
     let out = dir.path().join("out");
@@ -185,24 +181,18 @@ fn camera_motion_compensation_is_a_config_option_of_every_kalman_tracker() {
     common::bundled_run(&plain, &["--variant", &variants.join(","), "--seq", "SYNTH-01", "--quiet", "--no-eval"])
         .assert()
         .success();
+    // The variants with motion.cmc = "file", on SYNTH-01 with the camera files of `cmc`.
+    let with_camera = |results: &Path, variants: &str| {
+        common::bundled_run(
+            results,
+            &["--variant", variants, "--seq", "SYNTH-01", "--set", "motion.cmc=file", "--quiet", "--no-eval"],
+        )
+        .args(["--cmc", path(&cmc)])
+        .assert()
+        .success();
+    };
     let warped = out.path().join("warped");
-    common::bundled_run(
-        &warped,
-        &[
-            "--variant",
-            &variants.join(","),
-            "--seq",
-            "SYNTH-01",
-            "--set",
-            "motion.cmc=file",
-            "--quiet",
-            "--no-eval",
-            "--cmc",
-            path(&cmc),
-        ],
-    )
-    .assert()
-    .success();
+    with_camera(&warped, &variants.join(","));
     for variant in variants {
         let a = std::fs::read_to_string(plain.join(variant).join("SYNTH-01.txt")).unwrap();
         let b = std::fs::read_to_string(warped.join(format!("{variant}+cmc=file")).join("SYNTH-01.txt")).unwrap();
@@ -214,23 +204,7 @@ fn camera_motion_compensation_is_a_config_option_of_every_kalman_tracker() {
         (0..300).map(|k| format!("{k}\t1.000000\t0.000000\t3.000000\t0.000000\t1.000000\t0.000000\t\n")).collect();
     std::fs::write(cmc.join("GMC-SYNTH-01.txt"), text).unwrap();
     let moved = out.path().join("moved");
-    common::bundled_run(
-        &moved,
-        &[
-            "--variant",
-            "baseline",
-            "--seq",
-            "SYNTH-01",
-            "--set",
-            "motion.cmc=file",
-            "--quiet",
-            "--no-eval",
-            "--cmc",
-            path(&cmc),
-        ],
-    )
-    .assert()
-    .success();
+    with_camera(&moved, "baseline");
     let a = std::fs::read_to_string(plain.join("baseline/SYNTH-01.txt")).unwrap();
     let b = std::fs::read_to_string(moved.join("baseline+cmc=file/SYNTH-01.txt")).unwrap();
     assert_ne!(a, b, "a 3-pixel pan per frame moves the predictions");

@@ -37,8 +37,7 @@ fn first_difference(ours: &str, expected: &str) -> String {
 fn check_crowd(people: usize, digests: [(&str, u64); 4]) {
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().join("data");
-    let (k, frames) = (people.to_string(), FRAMES.to_string());
-    mottrack().args(["synth", "--crowd", &k, "--frames", &frames, "--seed", &k, "--out"]).arg(&data).assert().success();
+    common::synth_crowd(&data, people as u32, FRAMES as u32);
     let name = format!("CROWD-{people}");
     let mut actual = Vec::new();
     for (relative, _) in digests {

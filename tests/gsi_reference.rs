@@ -62,11 +62,7 @@ fn gsi_reproduces_strongsorts_gsi_on_the_bundled_sequences_and_a_crowd() {
     common::bundled_run(&out, &[&GSI[..], &["--quiet", "--no-eval"]].concat()).assert().success();
     check(&out.join("strongsort+smoothing=gsi"), &["SYNTH-01", "SYNTH-02", "SYNTH-03"]);
     let data = dir.path().join("data");
-    mottrack()
-        .args(["synth", "--crowd", "50", "--frames", "300", "--seed", "50", "--out"])
-        .arg(&data)
-        .assert()
-        .success();
+    common::synth_crowd(&data, 50, 300);
     let crowd = dir.path().join("crowd");
     run_command(&data.join("train"), &data.join("detections"), &crowd, &[&GSI[..], &["--quiet", "--no-eval"]].concat())
         .assert()

@@ -119,6 +119,17 @@ pub fn bundled_run(out: &Path, extra: &[&str]) -> assert_cmd::Command {
     run_command(&root().join("data/synth/train"), &root().join("data/synth/detections"), out, extra)
 }
 
+/// `mottrack synth --crowd PEOPLE --frames FRAMES --seed PEOPLE --out DATA`: the crowd the
+/// references were made on (`DATA/train/CROWD-<PEOPLE>`, `DATA/detections`).
+pub fn synth_crowd(data: &Path, people: u32, frames: u32) {
+    let (people, frames) = (people.to_string(), frames.to_string());
+    mottrack()
+        .args(["synth", "--crowd", &people, "--frames", &frames, "--seed", &people, "--out"])
+        .arg(data)
+        .assert()
+        .success();
+}
+
 /// Every built-in tracker on the bundled benchmark into `dir/results` (no evaluation);
 /// returns (gt split folder, results folder).
 pub fn bundled_results(dir: &Path) -> (PathBuf, PathBuf) {
