@@ -6,7 +6,7 @@
 //! reference outputs are `tests/golden/crowd/CROWD-K.txt.gz`.
 
 mod common;
-use common::{mottrack, run_command};
+use common::run_command;
 
 /// Frames of every golden crowd.
 const FRAMES: u32 = 300;
@@ -37,7 +37,7 @@ fn first_difference(ours: &str, expected: &str) -> String {
 fn check_crowd(people: usize, digests: [(&str, u64); 4]) {
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().join("data");
-    common::synth_crowd(&data, people as u32, FRAMES as u32);
+    common::synth_crowd(&data, people as u32, FRAMES);
     let name = format!("CROWD-{people}");
     let mut actual = Vec::new();
     for (relative, _) in digests {

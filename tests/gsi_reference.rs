@@ -8,7 +8,7 @@
 //! dti interpolation, every row is within half a unit.
 
 mod common;
-use common::{MOT17_FEATURE_SEQUENCES, mottrack, run_command};
+use common::{MOT17_FEATURE_SEQUENCES, run_command};
 use std::path::Path;
 
 const HALF: f64 = 0.005 + 1e-9;

@@ -31,11 +31,11 @@ pub enum VariantError {
         assignment: String,
         config: String,
         /// What the path lookup said (the keys where it stopped).
-        reason: ConfigError,
+        reason: Box<ConfigError>,
     },
     /// The value is outside the range of the key's unit in that config.
     #[error("--set {assignment}: {config}: {rule}")]
-    OutOfRange { assignment: String, config: String, rule: Rule },
+    OutOfRange { assignment: String, config: String, rule: Box<Rule> },
     /// The changed config does not deserialise or validate.
     #[error("--set {assignment}: {}", invalid_detail(key, config, expected, found, reason))]
     Invalid {
@@ -46,7 +46,7 @@ pub enum VariantError {
         expected: &'static str,
         found: &'static str,
         /// What the config reader said.
-        reason: ConfigError,
+        reason: Box<ConfigError>,
     },
     /// A config could not be read or, changed, read back.
     #[error("{0}")]
@@ -153,7 +153,7 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
         let old = parameter(&root, &dotted).map_err(|reason| VariantError::NoSuchKey {
             assignment: assignment.text.clone(),
             config: config_name.clone(),
-            reason,
+            reason: Box::new(reason),
         })?;
         let mut value = assignment.value.clone();
         if let (toml::Value::Float(_), toml::Value::Integer(i)) = (old, &value) {
@@ -171,13 +171,13 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
             return Err(VariantError::OutOfRange {
                 assignment: assignment.text.clone(),
                 config: config_name.clone(),
-                rule: Rule::OutOfRange { key: dotted, value: number, unit },
+                rule: Box::new(Rule::OutOfRange { key: dotted, value: number, unit }),
             });
         }
         set_parameter(&mut root, &dotted, value).map_err(|reason| VariantError::NoSuchKey {
             assignment: assignment.text.clone(),
             config: config_name.clone(),
-            reason,
+            reason: Box::new(reason),
         })?;
         let text =
             toml::to_string(&root).map_err(|reason| VariantError::TomlWrite { config: config_name.clone(), reason })?;
@@ -189,7 +189,7 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
                 config: config_name.clone(),
                 expected,
                 found,
-                reason,
+                reason: Box::new(reason),
             });
         }
         let last = assignment.key.last().map_or("", String::as_str);
