@@ -7,7 +7,7 @@
 //! crowd of 50 (`synth --crowd 50 --frames 300 --seed 50`) with an identity camera motion.
 
 mod common;
-use common::{MOT17_FEATURE_SEQUENCES, mottrack, run_command};
+use common::{MOT17_FEATURE_SEQUENCES, run_command};
 use std::path::Path;
 
 const TOLERANCE: f64 = 0.005 + 1e-9;
