@@ -1,8 +1,9 @@
-//! Issue 13, "It must show" 2: a fuzz harness over every input reader, on stable Rust. A small
+//! A fuzz harness over every input reader, on stable Rust. A small
 //! seeded mutator (bit flips, interesting bytes and tokens, deleted, repeated and swapped
 //! ranges) turns real files (the bundled `data/synth` files, `configs/`, and `../shared`'s
 //! MOT16/17 files when present, as they must be with `MOTTRACK_REQUIRE_SHARED=1`) into
-//! malformed inputs for the gt, result-file (`eval`'s reader and `submit`'s rules), det.txt,
+//! malformed inputs for the gt, result-file (`eval`'s reader, `submit`'s rules and
+//! `submit::pack` on a results folder), det.txt,
 //! seqinfo.ini, config and `.npy` readers. Every input is at
 //! most [`MAX_INPUT`] bytes and runs in a worker thread under a [`TIME_CAP`]; a panic, a hang,
 //! an error message of several lines or over [`MAX_MESSAGE`] characters fails the test, and so
@@ -181,6 +182,47 @@ fn submit_reader(bytes: &[u8], _: &Path) -> Result<(), String> {
         tracker_reader(bytes, Path::new("")).map_err(|e| format!("submit packs what eval refuses: {e}"))?;
     }
     with_length.and(without).map(drop).map_err(|e| e.to_string())
+}
+
+/// `submit::pack` from files: the input is a test result file of a results folder (with
+/// a `seqinfo.ini` of 700 frames), packed into a zip; what it packs, the evaluator reads, and
+/// the zip holds the file's bytes unchanged.
+fn pack_reader(bytes: &[u8], scratch: &Path) -> Result<(), String> {
+    let dir = scratch.with_extension("pack");
+    let _ = std::fs::remove_dir_all(&dir);
+    let (results, split) = (dir.join("results"), dir.join("MOT17/test"));
+    std::fs::create_dir_all(split.join("MOT17-01-DPM")).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(&results).map_err(|e| e.to_string())?;
+    std::fs::write(split.join("MOT17-01-DPM/seqinfo.ini"), "[Sequence]\nname=MOT17-01-DPM\nseqLength=700\n")
+        .map_err(|e| e.to_string())?;
+    std::fs::write(results.join("MOT17-01-DPM.txt"), bytes).map_err(|e| e.to_string())?;
+    let config = mottrack_submit::SubmitConfig {
+        results_dir: results,
+        benchmark: mottrack_data::mot::benchmark::Benchmark::Mot17,
+        mot_dir: Some(split),
+        train_results_dir: None,
+        allow_missing: true,
+        out: dir.join("submission.zip"),
+    };
+    let packed = mottrack_submit::pack(&config);
+    let outcome = match packed {
+        Ok(packed) => {
+            let zip = std::fs::read(&packed.out).map_err(|e| format!("the zip is not there: {e}"))?;
+            let mut archive = zip::ZipArchive::new(std::io::Cursor::new(zip)).map_err(|e| format!("bad zip: {e}"))?;
+            let mut entry = archive.by_name("MOT17-01-DPM.txt").map_err(|e| format!("no entry: {e}"))?;
+            let mut inside = Vec::new();
+            std::io::Read::read_to_end(&mut entry, &mut inside).map_err(|e| e.to_string())?;
+            if inside != bytes {
+                return Err("submit packs what eval refuses: the zip entry differs from the file".to_string());
+            }
+            parse::parse(Path::new("S.txt"), bytes, FileKind::Tracker, "S", 700)
+                .map(drop)
+                .map_err(|e| format!("submit packs what eval refuses: {e}"))
+        }
+        Err(error) => Err(error.to_string()),
+    };
+    let _ = std::fs::remove_dir_all(&dir);
+    outcome
 }
 
 fn det_reader(bytes: &[u8], _: &Path) -> Result<(), String> {
@@ -387,10 +429,12 @@ fn peak_rss() -> Option<u64> {
 #[test]
 fn no_reader_panics_hangs_or_writes_a_bad_message_on_mutated_real_files() {
     let cases = cases();
-    let readers: [(&str, &str, Reader, usize, bool); 7] = [
+    let readers: [(&str, &str, Reader, usize, bool); 8] = [
         ("gt.txt", "gt", gt_reader, 0, true),
         ("result file (eval)", "tracker", tracker_reader, 0, true),
         ("result file (submit)", "tracker", submit_reader, 0, true),
+        // Its refusal lists every problem, one per line.
+        ("result folder (submit::pack)", "tracker", pack_reader, 0, false),
         ("det.txt", "det", det_reader, 0, true),
         ("seqinfo.ini", "seqinfo", seqinfo_reader, 0, true),
         ("config", "config", config_reader, 0, true),
@@ -400,6 +444,8 @@ fn no_reader_panics_hangs_or_writes_a_bad_message_on_mutated_real_files() {
     let mut total = 0;
     for (name, kind, reader, head, strict) in readers {
         let seeds = if kind == "npy" { npy_seeds() } else { text_seeds(kind) };
+        // Packing writes files: a third of the inputs keeps the harness quick.
+        let cases = if name.contains("pack") { cases.div_ceil(3) } else { cases };
         for (failure, input) in fuzz(name, reader, &seeds, cases, head, strict) {
             all.push(format!("{name}: {failure:?} on {:?}", String::from_utf8_lossy(&input[..input.len().min(300)])));
         }
