@@ -1,8 +1,8 @@
 //! Criterion benchmarks of the tracker's hot kernels: the appearance distances (tracks x
 //! gallery samples x detections x 128), the assignment solvers, the Kalman filter, a
 //! whole sequence when the shared MOT17 detections are present, and the baseline on
-//! generated crowds of 20 and 200 people (`mottrack synth --crowd`, 100 frames; the growth
-//! 20 -> 200 is issue 12's figure; scripts/bench_crowd.sh times whole processes).
+//! generated crowds of 20 and 200 people (`mottrack synth --crowd`, 100 frames: the growth
+//! from 20 to 200; scripts/bench_crowd.sh times whole processes).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mottrack_core::assignment::lapjv::{Lapjv, LapjvOptions};

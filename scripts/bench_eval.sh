@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Times the whole `mottrack eval` process (release build, one thread) on the Deep SORT
 # fork's MOT16 train results with HOTA + CLEAR + Identity, and compares the median with
-# TrackEval's 3.4 s on one core (issue 3). Usage: scripts/bench_eval.sh [RUNS]
+# TrackEval's 3.4 s on one core. Usage: scripts/bench_eval.sh [RUNS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs="${1:-21}"

@@ -1,4 +1,4 @@
-//! The evaluator at MOT20 scale and beyond (issue 13 item 9): memory grows with the
+//! The evaluator at MOT20 scale and beyond: memory grows with the
 //! overlapping box pairs and the co-occurring id pairs, not with boxes x boxes or ids x ids.
 //! Each case runs the `mottrack eval` binary in a child shell under a virtual-memory cap
 //! (`ulimit -v`); the dense matrices of the old code (7.2 GB for one 30 000 x 30 000 frame,

@@ -1,4 +1,4 @@
-//! Issue 13, paths and outputs: sequence names cannot escape the results folder, every
+//! Paths and outputs: sequence names cannot escape the results folder, every
 //! `--output` is written the same way, outputs never replace inputs, a results folder is
 //! locked for a run, stale temporary files are cleaned, and odd entries of a results folder
 //! (links out of it, folders or FIFOs named `SEQ.txt`) are refused by what they are.

@@ -1,6 +1,6 @@
-//! Issue 13, the readers' part: bounded errors and memory for every text reader (item 6),
-//! one reader's rules for `eval` and `submit` (item 10), negative ids (item 11), and the
-//! `seqinfo.ini` / config-name / TOML-message rules (item 12).
+//! The readers: bounded errors and memory for every text reader, one reader's rules for
+//! `eval` and `submit`, negative ids, and the `seqinfo.ini` / config-name / TOML-message
+//! rules.
 
 mod common;
 use common::{DataRoot, stderr_of, stdout_of};

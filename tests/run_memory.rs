@@ -1,11 +1,11 @@
-//! Issue 12: a run's peak memory follows the people in a frame, not the number of frames.
+//! A run's peak memory follows the people in a frame, not the number of frames.
 //! In its own test binary, so that no other test's buffers are in this process when the
 //! child forks (a child's peak memory includes its parent's resident memory at the fork).
 
 mod common;
 use common::{mottrack, stderr_of};
 
-/// Issue 12: the detections are read one frame at a time and each frame's rows written as
+/// The detections are read one frame at a time and each frame's rows written as
 /// soon as they are tracked, so a run's peak memory follows the people in a frame, not the
 /// frames: 1500 frames of a 40-person crowd peak within a few MiB of 150 frames of it (when the
 /// detections were held whole, the long run peaked 33 MB higher).

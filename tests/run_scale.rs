@@ -1,6 +1,6 @@
 //! `mottrack run` on inputs whose size or values would make time or memory explode: every
-//! case ends with one clear line, or runs like the ordinary case (issue 13, items 7, 8, 9 and
-//! 12's npy frame). Their times are measured by `scripts/bench_limits.sh`, not asserted here.
+//! case ends with one clear line, or runs like the ordinary case (huge boxes, ids, frames and
+//! an `.npy` frame of 40 000 rows). Their times are measured by `scripts/bench_limits.sh`, not asserted here.
 
 mod common;
 use common::{mottrack, run_command, stderr_of, write_npy};
