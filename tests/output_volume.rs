@@ -1,5 +1,5 @@
 //! Output volume: skipped work is one line per reason (the list under `-v`), and `compare`
-//! shows a short set of fields unless `--metrics` asks for others.
+//! shows a short set of fields unless `--fields` asks for others.
 
 mod common;
 use common::{DataRoot, stderr_of, stdout_of};
@@ -61,11 +61,14 @@ fn compare_shows_a_short_default_set_of_fields_and_takes_others() {
         "{stdout}"
     );
     let stdout =
-        stdout_of(&data.succeeds(&["compare", "--results", "res", "--baseline", "sort", "--metrics", "HOTA,IDSW"]));
+        stdout_of(&data.succeeds(&["compare", "--results", "res", "--baseline", "sort", "--fields", "HOTA,IDSW"]));
     assert_eq!(metric_rows(&stdout), ["HOTA", "IDSW"], "{stdout}");
-    let all = stdout_of(&data.succeeds(&["compare", "--results", "res", "--baseline", "sort", "--metrics", "all"]));
+    let all = stdout_of(&data.succeeds(&["compare", "--results", "res", "--baseline", "sort", "--fields", "all"]));
     assert!(metric_rows(&all).len() > 40, "{all}");
     let stderr =
-        stderr_of(&data.fails(&["compare", "--results", "res", "--baseline", "sort", "--metrics", "HOTA,MOTTA"]));
-    assert!(stderr.contains("--metrics: no field MOTTA; the fields are HOTA, DetA,"), "{stderr}");
+        stderr_of(&data.fails(&["compare", "--results", "res", "--baseline", "sort", "--fields", "HOTA,MOTTA"]));
+    assert!(stderr.contains("--fields: no field MOTTA; the fields are HOTA, DetA,"), "{stderr}");
+    // eval's --metrics chooses families; compare's columns are --fields, and it says so.
+    let stderr = stderr_of(&data.fails(&["compare", "--results", "res", "--baseline", "sort", "--metrics", "clear"]));
+    assert!(stderr.contains("choose the table's columns with --fields"), "{stderr}");
 }

@@ -73,7 +73,11 @@ pub struct CompareArgs {
     /// every field. Default: HOTA,DetA,AssA,MOTA,IDF1,IDSW,CLR_FP,CLR_FN,Frag. The table and
     /// markdown formats only: csv and json always hold every field.
     #[arg(long, value_name = "FIELDS", value_delimiter = ',', default_value = DEFAULT_FIELDS, hide_default_value = true)]
-    pub metrics: Vec<String>,
+    pub fields: Vec<String>,
+
+    /// `eval`'s metric families: refused here, with a pointer to --fields.
+    #[arg(long, hide = true, value_name = "FAMILIES")]
+    pub metrics: Option<String>,
 }
 
 /// Evaluates and compares the trackers `input` selects (restricted to `baseline` and
@@ -96,17 +100,22 @@ const DEFAULT_FIELDS: &str = "HOTA,DetA,AssA,MOTA,IDF1,IDSW,CLR_FP,CLR_FN,Frag";
 pub fn execute(args: CompareArgs, common: &Common) -> Result<ExitCode> {
     let input = args.input.resolve(common)?;
     let mut comparison = comparison(&input, &args.baseline, &args.others, args.window)?;
-    if !args.metrics.iter().any(|m| m.eq_ignore_ascii_case("all")) {
+    if args.metrics.is_some() {
+        anyhow::bail!(
+            "compare shows every metric family; choose the table's columns with --fields (e.g. --fields HOTA,IDF1,IDSW)"
+        );
+    }
+    if !args.fields.iter().any(|m| m.eq_ignore_ascii_case("all")) {
         let known: Vec<&str> = comparison
             .evaluation()
             .trackers
             .first()
             .map(|t| mottrack_eval::report::fields(&t.combined).into_iter().map(|(name, _)| name).collect())
             .unwrap_or_default();
-        if let Some(unknown) = args.metrics.iter().find(|m| !known.contains(&m.as_str())) {
-            anyhow::bail!("--metrics: no field {unknown}; the fields are {} (or all)", known.join(", "));
+        if let Some(unknown) = args.fields.iter().find(|m| !known.contains(&m.as_str())) {
+            anyhow::bail!("--fields: no field {unknown}; the fields are {} (or all)", known.join(", "));
         }
-        comparison = comparison.showing(args.metrics.clone());
+        comparison = comparison.showing(args.fields.clone());
     }
     emit(&render(&comparison, args.format), args.output.as_deref(), &input.config)?;
     Ok(ExitCode::SUCCESS)
