@@ -1,6 +1,6 @@
 //! `mottrack tune` finds its data as `run` does: `--benchmark/--split` of the data root,
-//! det.txt for featureless base configs, built-in spaces by name, from any folder; its table
-//! leaderboard fits 100 columns.
+//! det.txt for featureless base configs, built-in spaces by name, from any folder, and with
+//! `--mot-dir` the rules `--benchmark` names; its table leaderboard fits 100 columns.
 
 mod common;
 use common::{DataRoot, stderr_of, stdout_of};
@@ -102,4 +102,59 @@ fn a_folder_named_like_a_built_in_space_does_not_hide_it() {
         .output()
         .unwrap();
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
+}
+
+#[test]
+fn with_mot_dir_benchmark_names_the_rules_trials_are_scored_by() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = common::root();
+    let (split, detections) = (root.join("data/synth/train"), root.join("data/synth/detections"));
+    let tune = |benchmark: &[&str], out: &str| {
+        let mut command = common::mottrack();
+        command
+            .current_dir(&root)
+            .args(["tune", "--space", "sort", "--trials", "1", "--quiet", "--mot-dir"])
+            .arg(&split)
+            .arg("--detections")
+            .arg(&detections)
+            .args(benchmark)
+            .arg("--out")
+            .arg(dir.path().join(out));
+        command
+    };
+    common::succeeds(&mut tune(&["--benchmark", "MOT15"], "mot15"));
+    common::succeeds(&mut tune(&[], "inferred"));
+    let trials = |out: &str| std::fs::read_to_string(dir.path().join(out).join("trials.csv")).unwrap();
+    assert_ne!(trials("mot15"), trials("inferred"), "MOT15 keeps the boxes on distractors");
+    // The trial's HOTA is eval's under the same rules.
+    let csv = trials("mot15");
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let hota: f64 = row[header.iter().position(|h| *h == "HOTA").unwrap()].parse().unwrap();
+    let results = dir.path().join("results");
+    common::succeeds(
+        common::mottrack()
+            .current_dir(&root)
+            .args(["run", "--quiet", "--no-eval", "--config"])
+            .arg(dir.path().join("mot15/best.toml"))
+            .arg("--out")
+            .arg(&results)
+            .arg("--mot-dir")
+            .arg(&split)
+            .arg("--detections")
+            .arg(&detections),
+    );
+    let eval = stdout_of(&common::succeeds(
+        common::mottrack()
+            .args(["eval", "--quiet", "--format", "json", "--benchmark", "MOT15", "--mot-dir"])
+            .arg(&split)
+            .arg("--results")
+            .arg(&results),
+    ));
+    let json: serde_json::Value = serde_json::from_str(&eval).unwrap();
+    let combined = &json["trackers"][0]["combined"]["HOTA"];
+    assert_eq!(combined.as_f64(), Some(hota), "{eval}");
+    let stderr = stderr_of(&common::fails(&mut tune(&["--benchmark", "DanceTrack"], "dance")));
+    assert!(stderr.contains("--benchmark DanceTrack: with --mot-dir it names the rules, one of MOT15"), "{stderr}");
 }

@@ -289,11 +289,11 @@ fn run_tune(
     quiet: bool,
 ) -> Result<ExitCode> {
     let detection_file = |s: &mottrack_data::mot::catalog::Sequence| inputs.detections[&s.name].clone();
-    let tuning = data::load(&inputs.tuning, &detection_file, args.feature_dim, features, camera)?;
+    let tuning = data::load(&inputs.tuning, &detection_file, args.feature_dim, features, camera, inputs.rules)?;
     let validation = if inputs.validation.is_empty() {
         None
     } else {
-        Some(data::load(&inputs.validation, &detection_file, args.feature_dim, features, camera)?)
+        Some(data::load(&inputs.validation, &detection_file, args.feature_dim, features, camera, inputs.rules)?)
     };
     let settings = Settings {
         sampler: args.sampler,

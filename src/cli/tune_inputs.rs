@@ -5,7 +5,7 @@
 
 use crate::cli::Common;
 use anyhow::{Result, bail};
-use mottrack_data::mot::benchmark::Split;
+use mottrack_data::mot::benchmark::{Benchmark, Split};
 use mottrack_data::mot::catalog::{BUNDLED, DataRoot, Sequence};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -28,6 +28,8 @@ pub struct TuneInputs {
     pub validation: Vec<Sequence>,
     /// Each sequence's detection file: a `.npy`, or a `det/det.txt`.
     pub detections: BTreeMap<String, PathBuf>,
+    /// The evaluation rules `--benchmark` names (else they follow the sequence names).
+    pub rules: Option<Benchmark>,
 }
 
 /// Finds the inputs of `args`; `needs_features`: the base config reads appearance features
@@ -38,6 +40,11 @@ pub fn find(args: &Selection, common: &Common, needs_features: bool) -> Result<T
     }
     if args.split == Some(Split::ValHalf) {
         bail!("--split val-half: tune tracks whole sequences; tune on --split train");
+    }
+    // As `eval`: with --mot-dir, --benchmark names the rules only.
+    let rules = args.benchmark.as_deref().and_then(Benchmark::from_name);
+    if let (Some(_), Some(name), None) = (&args.mot_dir, &args.benchmark, rules) {
+        bail!("--benchmark {name}: with --mot-dir it names the rules, one of MOT15, MOT16, MOT17, MOT20");
     }
     let root = DataRoot::new(&common.data);
     let all = candidates(args, &root)?;
@@ -84,7 +91,7 @@ pub fn find(args: &Selection, common: &Common, needs_features: bool) -> Result<T
     if !missing.is_empty() {
         bail!("{}", missing.join("\nerror: "));
     }
-    Ok(TuneInputs { tuning, validation, detections })
+    Ok(TuneInputs { tuning, validation, detections, rules })
 }
 
 /// Every sequence with gt that the options can choose from, sorted by name.

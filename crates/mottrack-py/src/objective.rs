@@ -134,7 +134,7 @@ fn load(
     let npy = |s: &mottrack_data::mot::catalog::Sequence| detections.join(format!("{}.npy", s.name));
     let camera = cmc.map(|dir| move |s: &mottrack_data::mot::catalog::Sequence| dir.join(cmc::file_name(&s.name)));
     let camera = camera.as_ref().map(|f| f as &(dyn Fn(&mottrack_data::mot::catalog::Sequence) -> PathBuf + Sync));
-    data::load(&sequences, &npy, feature_dim, variant.features(), camera).map_err(tune_error)
+    data::load(&sequences, &npy, feature_dim, variant.features(), camera, None).map_err(tune_error)
 }
 
 fn names(value: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {

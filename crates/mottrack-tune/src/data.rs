@@ -24,8 +24,8 @@ pub struct TuneSequence {
 /// Reads `sequences` (the data layer's, as `mottrack eval` finds them) with detections
 /// `detection_file(sequence)` (a `.npy`, or a `det/det.txt` for trackers without appearance)
 /// decoded as `features` (what the tuned tracker reads: float64
-/// ones for StrongSORT), on the current rayon pool. The benchmark rules are inferred from the
-/// names as `eval` does. With `camera_file`, each sequence's camera motion is read from the
+/// ones for StrongSORT), on the current rayon pool. The benchmark rules are `rules`, else
+/// inferred from the names as `eval` does. With `camera_file`, each sequence's camera motion is read from the
 /// file it names (a missing or short file is an error naming it).
 pub fn load(
     sequences: &[Sequence],
@@ -33,10 +33,14 @@ pub fn load(
     feature_dim: usize,
     features: Features,
     camera_file: Option<&(dyn Fn(&Sequence) -> PathBuf + Sync)>,
+    rules: Option<Benchmark>,
 ) -> Result<Vec<TuneSequence>> {
-    let benchmark = Benchmark::infer(sequences.iter().map(|s| s.name.as_str()))
-        .map_err(TuneError::Benchmark)?
-        .unwrap_or(Benchmark::Mot17);
+    let benchmark = match rules {
+        Some(rules) => rules,
+        None => Benchmark::infer(sequences.iter().map(|s| s.name.as_str()))
+            .map_err(TuneError::Benchmark)?
+            .unwrap_or(Benchmark::Mot17),
+    };
     let loaded: Vec<Result<TuneSequence, InputError>> = sequences
         .par_iter()
         .map(|sequence| {

@@ -105,7 +105,7 @@ mod tests {
                 |s: &mottrack_data::mot::catalog::Sequence| root.join("detections").join(format!("{}.npy", s.name));
             let camera =
                 |s: &mottrack_data::mot::catalog::Sequence| cmc.join(mottrack_data::mot::cmc::file_name(&s.name));
-            let sequences = crate::data::load(&found, &npy, 128, variant.features(), Some(&camera)).unwrap();
+            let sequences = crate::data::load(&found, &npy, 128, variant.features(), Some(&camera), None).unwrap();
             let base = variant.config;
             for gap in [0, 20] {
                 let mut config = base.clone();
