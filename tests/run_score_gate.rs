@@ -1,5 +1,6 @@
 //! The score-gate warning of `mottrack run`: when a tracker's confidence gate keeps less than
-//! half of a sequence's detections, or a built-in config meets scores outside [0, 1], one
+//! half of a sequence's detections, or a built-in config (as shipped, not a file taking its
+//! name) meets scores outside [0, 1], one
 //! line names the sequence, the fraction kept and the config key; `--format json` carries it.
 
 mod common;
@@ -88,4 +89,17 @@ fn mot16_02s_public_dpm_detections_warn_for_bytetrack_and_ocsort() {
         stderr.contains(&format!("warning: ocsort on MOT16-02: detections.score_above = 0.6 {fraction}")),
         "{stderr}"
     );
+}
+
+#[test]
+fn a_config_file_that_takes_a_built_in_name_is_judged_as_a_user_config() {
+    let data = dpm_like();
+    // The built-in ocsort with a gate that keeps every score: a user's own config, though
+    // named "ocsort", whose gate is made for these scores.
+    let text = std::fs::read_to_string(common::root().join("configs/ocsort.toml")).unwrap();
+    let own = text.replace("score_above = 0.6", "score_above = -1.0");
+    assert_ne!(own, text);
+    std::fs::write(data.path("ocsort.toml"), own).unwrap();
+    let output = data.succeeds(&["run", "--config", "ocsort.toml", "--seq", "MOT16-02", "--out", "own", "--no-eval"]);
+    assert!(!stderr_of(&output).contains("warning"), "{}", stderr_of(&output));
 }

@@ -477,7 +477,7 @@ fn score_gates(
             continue;
         }
         let Some((_, count)) = counts[i].iter().find(|(config, _)| *config == c) else { continue };
-        let built_in = mottrack_track::config::built_in_names().contains(&variant);
+        let built_in = request.configs[c].is_built_in();
         let Some(gate) = Gate::of(&request.configs[c].config).filter(|_| count.misfits(built_in)) else { continue };
         warnings.push(Warning::ScoreGate {
             variant: variant.to_string(),

@@ -186,6 +186,12 @@ impl VariantConfig {
         Self::from_toml(text, &format!("configs/{name}.toml (built in)"))
     }
 
+    /// Whether this is a built-in config as shipped (its name and text are the built-in's):
+    /// a config file that takes a built-in's name is not one.
+    pub fn is_built_in(&self) -> bool {
+        BUILT_IN.iter().any(|(name, text)| *name == self.name() && *text == self.text)
+    }
+
     /// Reads a config file (binary data and lines over 1 MiB are refused as they are read,
     /// see [`mottrack_data::mot::text`]).
     pub fn read(path: &Path) -> Result<Self, ConfigError> {
