@@ -1,7 +1,8 @@
 //! `mottrack import` round trips: Deep SORT's own MOT17-09-FRCNN feature file, taken apart
 //! into each format's files (a det.txt and a float64 `.npy`; ByteTrack-style rows and a
 //! float32 `.npy`; BoxMOT's corner boxes and text embeddings), imported back, gives the same
-//! `baseline` result file as the original `.npy`.
+//! `baseline` result file as the original `.npy`; and the inputs it reads are the ones given,
+//! never its output.
 
 mod common;
 use std::path::{Path, PathBuf};
@@ -150,4 +151,29 @@ fn boxmots_cached_dets_and_embs_give_the_original_result() {
         baseline(&shared, &folder, &dir.path().join("out")) == expected,
         "the imported BoxMOT cache tracks differently"
     );
+}
+
+#[test]
+fn seqinfo_is_the_file_given_and_an_input_is_never_the_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::create_dir_all(d.join("S/det")).unwrap();
+    std::fs::write(d.join("S/seqinfo.ini"), "[Sequence]\nname=S\nseqLength=5\n").unwrap();
+    std::fs::write(d.join("short.ini"), "[Sequence]\nname=S\nseqLength=2\n").unwrap();
+    std::fs::write(d.join("S/det/det.txt"), "1,-1,1,2,30,60,0.9\n4,-1,1,2,30,60,0.9\n").unwrap();
+    let import = |extra: &[&str]| {
+        let mut command = common::mottrack();
+        command.current_dir(d).args(["import", "--format", "mot", "--det", "S/det/det.txt"]).args(extra);
+        command
+    };
+    // The ini given, not the seqinfo.ini of its folder (or of the det.txt's sequence).
+    let stderr = common::stderr_of(&common::fails(&mut import(&["--seqinfo", "short.ini", "--output", "o.npy"])));
+    assert!(stderr.contains("S/det/det.txt:2: frame 4 is not a whole number in 1..=2 (seqLength)"), "{stderr}");
+    common::succeeds(&mut import(&["--seqinfo", "S", "--output", "o.npy"]));
+    common::succeeds(&mut import(&["--output", "o.npy"]));
+    std::fs::copy(d.join("o.npy"), d.join("f.npy")).unwrap();
+    let before = std::fs::read(d.join("f.npy")).unwrap();
+    let stderr = common::stderr_of(&common::fails(&mut import(&["--features", "f.npy", "--output", "f.npy"])));
+    assert!(stderr.contains("f.npy: is an input of this command (the embeddings file (--features))"), "{stderr}");
+    assert_eq!(std::fs::read(d.join("f.npy")).unwrap(), before, "the input is untouched");
 }

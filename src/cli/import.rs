@@ -74,18 +74,26 @@ pub fn execute(args: ImportArgs, common: &Common) -> Result<ExitCode> {
     if args.output.extension().is_none_or(|e| e != "npy") {
         bail!("--output {}: the file to write must end in .npy", args.output.display());
     }
-    let sequence_dir = match &args.seqinfo {
-        Some(path) if path.is_dir() => path.clone(),
-        Some(path) => path.parent().map(Path::to_path_buf).unwrap_or_default(),
+    let seqinfo = match &args.seqinfo {
+        Some(path) if path.is_dir() => path.join("seqinfo.ini"),
+        Some(path) => path.clone(),
         None => match args.det.parent().and_then(Path::parent) {
-            Some(dir) if dir.join("seqinfo.ini").is_file() => dir.to_path_buf(),
+            Some(dir) if dir.join("seqinfo.ini").is_file() => dir.join("seqinfo.ini"),
             _ => bail!(
                 "--seqinfo: give the sequence's seqinfo.ini (its seqLength checks the frames); none was found two folders above {}",
                 args.det.display()
             ),
         },
     };
-    let info = SeqInfo::read(&sequence_dir).with_context(|| format!("the sequence of {}", args.det.display()))?;
+    let info = SeqInfo::read_file(&seqinfo).with_context(|| format!("the sequence of {}", args.det.display()))?;
+    let mut inputs = vec![
+        (args.det.as_path(), "the detections file (--det)".to_string()),
+        (seqinfo.as_path(), "the seqinfo.ini".to_string()),
+    ];
+    if let Some(features) = &args.features {
+        inputs.push((features.as_path(), "the embeddings file (--features)".to_string()));
+    }
+    mottrack_data::io::atomic::refuse_input(&args.output, inputs)?;
     let request = ImportRequest {
         format: args.format,
         detections: args.det.clone(),

@@ -26,9 +26,13 @@ pub struct SeqInfo {
 impl SeqInfo {
     /// Reads `<sequence_dir>/seqinfo.ini`.
     pub fn read(sequence_dir: &Path) -> Result<Self, InputError> {
-        let path = sequence_dir.join("seqinfo.ini");
-        let text = text::read_string(&path, |e| format!("cannot read seqinfo.ini: {e}"))?;
-        Self::parse(&path, &text)
+        Self::read_file(&sequence_dir.join("seqinfo.ini"))
+    }
+
+    /// Reads a `seqinfo.ini` file of any name.
+    pub fn read_file(path: &Path) -> Result<Self, InputError> {
+        let text = text::read_string(path, |e| format!("cannot read seqinfo.ini: {e}"))?;
+        Self::parse(path, &text)
     }
 
     /// Parses the text of a `seqinfo.ini` as Python's `configparser` (what TrackEval reads
