@@ -5,7 +5,7 @@ use super::rules::Rule;
 use super::schema::TrackerConfig;
 use super::units::{TAG, TAG_OR_OFF, Unit, unit_named};
 use serde::Serialize;
-use serde::ser::{self, Impossible, Serializer};
+use serde::ser::{self, Serializer};
 
 /// One step of a value's dotted path.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,9 +30,13 @@ pub(super) type Visit<'a> = dyn FnMut(&[Step], Option<&str>, Unit, bool, Option<
 
 /// Every unit-carrying value of `config`, in schema order.
 pub(super) fn walk(config: &TrackerConfig, visit: &mut Visit<'_>) {
+    walk_value(config, visit);
+}
+
+fn walk_value<T: Serialize>(value: &T, visit: &mut Visit<'_>) {
     let mut walker = Walk { steps: Vec::new(), kind: None, unit: None, visit };
     // The walker fails only to stop early.
-    let _ = config.serialize(&mut walker);
+    let _ = value.serialize(&mut walker);
 }
 
 /// Checks every unit-carrying value of `config` against its unit's range, in schema order.
@@ -162,10 +166,10 @@ impl<'w, 'a> Serializer for &'w mut Walk<'a> {
     type Ok = ();
     type Error = Stop;
     type SerializeSeq = Self;
-    type SerializeTuple = Impossible<(), Stop>;
-    type SerializeTupleStruct = Impossible<(), Stop>;
-    type SerializeTupleVariant = Impossible<(), Stop>;
-    type SerializeMap = Impossible<(), Stop>;
+    type SerializeTuple = Self;
+    type SerializeTupleStruct = Self;
+    type SerializeTupleVariant = Self;
+    type SerializeMap = Self;
     type SerializeStruct = Self;
     type SerializeStructVariant = Self;
 
@@ -226,23 +230,20 @@ impl<'w, 'a> Serializer for &'w mut Walk<'a> {
         self.steps.push(Step::Index(0));
         Ok(self)
     }
-    fn serialize_tuple(self, _: usize) -> Result<Self::SerializeTuple, Stop> {
-        Err(Stop)
+    // Tuples are walked as lists; a map's values are walked under the key `*` (its keys are
+    // data, not schema), so that nothing after them is skipped.
+    fn serialize_tuple(self, len: usize) -> Result<Self, Stop> {
+        self.serialize_seq(Some(len))
     }
-    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self::SerializeTupleStruct, Stop> {
-        Err(Stop)
+    fn serialize_tuple_struct(self, _: &'static str, len: usize) -> Result<Self, Stop> {
+        self.serialize_seq(Some(len))
     }
-    fn serialize_tuple_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Self::SerializeTupleVariant, Stop> {
-        Err(Stop)
+    fn serialize_tuple_variant(self, _: &'static str, _: u32, variant: &'static str, len: usize) -> Result<Self, Stop> {
+        self.steps.push(Step::Key(variant));
+        self.serialize_seq(Some(len))
     }
-    fn serialize_map(self, _: Option<usize>) -> Result<Self::SerializeMap, Stop> {
-        Err(Stop)
+    fn serialize_map(self, _: Option<usize>) -> Result<Self, Stop> {
+        Ok(self)
     }
     fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, Stop> {
         Ok(self)
@@ -271,6 +272,57 @@ impl ser::SerializeSeq for &mut Walk<'_> {
     }
 }
 
+impl ser::SerializeTuple for &mut Walk<'_> {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Stop> {
+        ser::SerializeSeq::serialize_element(self, value)
+    }
+    fn end(self) -> Result<(), Stop> {
+        ser::SerializeSeq::end(self)
+    }
+}
+
+impl ser::SerializeTupleStruct for &mut Walk<'_> {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Stop> {
+        ser::SerializeSeq::serialize_element(self, value)
+    }
+    fn end(self) -> Result<(), Stop> {
+        ser::SerializeSeq::end(self)
+    }
+}
+
+impl ser::SerializeTupleVariant for &mut Walk<'_> {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Stop> {
+        ser::SerializeSeq::serialize_element(self, value)
+    }
+    fn end(self) -> Result<(), Stop> {
+        self.steps.pop();
+        ser::SerializeSeq::end(self)
+    }
+}
+
+impl ser::SerializeMap for &mut Walk<'_> {
+    type Ok = ();
+    type Error = Stop;
+    fn serialize_key<T: Serialize + ?Sized>(&mut self, _: &T) -> Result<(), Stop> {
+        Ok(())
+    }
+    fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), Stop> {
+        self.steps.push(Step::Key("*"));
+        let result = value.serialize(&mut **self);
+        self.steps.pop();
+        result
+    }
+    fn end(self) -> Result<(), Stop> {
+        Ok(())
+    }
+}
+
 impl ser::SerializeStruct for &mut Walk<'_> {
     type Ok = ();
     type Error = Stop;
@@ -294,5 +346,30 @@ impl ser::SerializeStructVariant for &mut Walk<'_> {
     fn end(self) -> Result<(), Stop> {
         self.steps.pop();
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::units::Iou;
+
+    #[derive(Serialize)]
+    struct Later {
+        pair: (u32, u32),
+        table: std::collections::BTreeMap<String, u32>,
+        #[serde(serialize_with = "Iou::serialize")]
+        after: f64,
+    }
+
+    #[test]
+    fn values_after_a_tuple_or_a_map_are_walked() {
+        let later = Later { pair: (1, 2), table: [("a".to_string(), 3)].into(), after: 0.5 };
+        let mut seen = Vec::new();
+        walk_value(&later, &mut |steps, _, unit, _, value| {
+            seen.push((steps.to_vec(), unit.measures, value));
+            true
+        });
+        assert_eq!(seen, [(vec![Step::Key("after")], "IoU", Some(0.5))]);
     }
 }
