@@ -19,7 +19,6 @@ from conftest import require, require_module, run_cli
 
 CASES = ["mot_small-MOT15", "mot_small-MOT17", "mot17-train-tracker", "MOT16-trackers", "crowd-100"]
 # Every field and alpha compared, over all cases (checked at the end).
-COMPARED = {"sequences": 0, "fields": 0, "alphas": 0}
 
 
 def link(target, path):
@@ -99,16 +98,16 @@ def same_bits(ours, theirs):
     return np.array_equal(np.asarray(ours, dtype=float), np.asarray(theirs, dtype=float), equal_nan=True)
 
 
-def compare(ours, theirs, path=""):
+def compare(ours, theirs, counts, path=""):
     if isinstance(theirs, dict):
         assert list(ours) == list(theirs), f"{path}: keys {list(ours)} != {list(theirs)}"
         for key in theirs:
-            compare(ours[key], theirs[key], f"{path}/{key}")
+            compare(ours[key], theirs[key], counts, f"{path}/{key}")
         return
     assert kind(ours) == kind(theirs), f"{path}: {kind(ours)} != {kind(theirs)}"
     assert same_bits(ours, theirs), f"{path}: ours {ours!r}, TrackEval {theirs!r}"
-    COMPARED["fields"] += 1
-    COMPARED["alphas"] += theirs.size if isinstance(theirs, np.ndarray) else 0
+    counts["fields"] += 1
+    counts["alphas"] += theirs.size if isinstance(theirs, np.ndarray) else 0
 
 
 def test_compat_equals_trackeval(case):
@@ -117,12 +116,16 @@ def test_compat_equals_trackeval(case):
     assert our_msg == their_msg
     # The printed configs name each run's own OUTPUT_FOLDER.
     assert our_out == their_out.replace(str(work / "trackeval"), str(work / "mottrack")), "the printed output"
-    compare(our_res, their_res)
+    counts = {"sequences": 0, "fields": 0, "alphas": 0}
+    compare(our_res, their_res, counts)
     for tracker, res in their_res["MotChallenge2DBox"].items():
-        COMPARED["sequences"] += len(res) - 1
+        counts["sequences"] += len(res) - 1
         for file in ["pedestrian_summary.txt", "pedestrian_detailed.csv"]:
             ours = (work / "mottrack" / tracker / file).read_bytes()
             assert ours == (work / "trackeval" / tracker / file).read_bytes(), f"{tracker}/{file}"
+    # This case compared something: sequences, fields and the 19 alphas of the HOTA arrays.
+    print(f"\ncompat.trackeval vs TrackEval, {name}: {counts}")
+    assert counts["sequences"] > 0 and counts["alphas"] > 0 and counts["fields"] > counts["alphas"] / 19, counts
 
 
 REFERENCES = {
@@ -249,12 +252,3 @@ def test_unsupported_options_raise_naming_them(shared):
     with pytest.raises(compat.utils.TrackEvalException, match="Tracker file not found"):
         compat.datasets.MotChallenge2DBox({**base, "TRACKER_SUB_FOLDER": "nothing"})
 
-
-def test_the_comparisons_covered_everything():
-    """Runs last (file order): every case compared something."""
-    print(f"\ncompat.trackeval vs TrackEval: {COMPARED}")
-    if COMPARED["sequences"] == 0:
-        if os.environ.get("MOTTRACK_REQUIRE_SHARED") == "1":
-            pytest.fail("no comparison case ran")
-        pytest.skip("no case ran")
-    assert COMPARED["alphas"] > 0 and COMPARED["fields"] > COMPARED["alphas"] / 19
