@@ -32,6 +32,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<objective::Objective>()?;
     m.add_function(wrap_pyfunction!(tracker::built_in_trackers, m)?)?;
     m.add_function(wrap_pyfunction!(tracker::camera_file_name, m)?)?;
+    m.add_function(wrap_pyfunction!(tracker::read_det_txt, m)?)?;
     m.add_function(wrap_pyfunction!(objective::space_params, m)?)?;
     Ok(())
 }

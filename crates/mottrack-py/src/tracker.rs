@@ -23,6 +23,23 @@ pub fn built_in_trackers() -> Vec<&'static str> {
     built_in_names()
 }
 
+/// A sequence's `det/det.txt` read as `mottrack run` reads it (for trackers without
+/// appearance features), as an (N, 7) float64 array `[frame, -1, x, y, w, h, score]` in
+/// frame order, file order within a frame.
+#[pyfunction]
+pub fn read_det_txt<'py>(py: Python<'py>, path: PathBuf, length: u32) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let file = py.detach(|| mottrack_data::mot::det_txt::read(&path, length)).map_err(input_error)?;
+    let mut out = Vec::with_capacity(file.len() * 7);
+    for (index, rows) in file.frames.iter().enumerate() {
+        for row in rows {
+            let b = row.tlwh;
+            out.extend([(index + 1) as f64, -1.0, b.x, b.y, b.w, b.h, row.confidence]);
+        }
+    }
+    let n = out.len() / 7;
+    PyArray1::from_vec(py, out).reshape([n, 7])
+}
+
 /// The camera-motion file name of a sequence, `GMC-<VIDEO>.txt` (the name without its
 /// `-DPM`/`-FRCNN`/`-SDP` suffix), as `mottrack run` looks it up in `<data>/cmc`.
 #[pyfunction]

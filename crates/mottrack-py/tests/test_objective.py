@@ -114,3 +114,18 @@ def test_optuna_journal_example_with_two_workers(data, mottrack_bin, tmp_path):
     assert all(t.state == optuna.trial.TrialState.COMPLETE for t in study.trials)
     best = run_and_evaluate(mottrack_bin, (tmp_path / "best.toml").read_text(), mot_dir, detections, tmp_path / "run")
     assert best["COMBINED"]["HOTA"] == study.best_value
+
+
+def test_objective_of_a_camera_motion_tracker_equals_run(shared, tmp_path, mottrack_bin):
+    split = require(shared / "data/MOT17/train")
+    detections = require(shared / "data/detections/MOT17_train")
+    seq = "MOT17-05-FRCNN"
+    objective = mottrack.Objective("botsort", split, detections, sequences=[seq])
+    value = objective({"stages.0.match_thresh": 0.8})
+    out = tmp_path / "res"
+    run_cli(mottrack_bin, "run", "--mot-dir", str(split), "--detections", str(detections), "--seq", seq,
+            "--variant", "botsort", "--set", "stages.0.match_thresh=0.8", "--no-eval", "--out", str(out))
+    report = mottrack.evaluate(split, out / "botsort+match_thresh=0.8", sequences=[seq])
+    assert value == report.to_dict()[report.trackers[0]]["COMBINED"]["HOTA"]
+    with pytest.raises(mottrack.InputError, match="GMC-MOT17-05.txt"):
+        mottrack.Objective("botsort", split, detections, sequences=[seq], cmc=tmp_path)

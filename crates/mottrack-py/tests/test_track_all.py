@@ -90,3 +90,22 @@ def test_track_arrays_interpolation_and_out(shared, tmp_path, mottrack_bin):
         mottrack.track(bad, "sort", lengths={seq: length_of(split, seq)})
     with pytest.raises(mottrack.InputError, match="no such detection file"):
         mottrack.track(split, "sort", detections=tmp_path, names=[seq])
+
+
+def test_track_without_feature_files_reads_det_txt_as_run_does(shared, tmp_path, mottrack_bin):
+    split, _, names = dataset_folders("MOT17", shared)
+    empty = tmp_path / "no-npy"
+    empty.mkdir()
+    trackers = [t for t in mottrack.built_in_trackers() if not mottrack.Tracker(t).needs_features]
+    assert {"sort", "bytetrack", "ocsort", "botsort"} <= set(trackers)
+    run_cli(mottrack_bin, "run", "--mot-dir", str(split), "--detections", str(empty), "--seq", ",".join(names),
+            "--variant", ",".join(trackers), "--no-eval", "--out", str(tmp_path / "cli"))
+    for name in trackers:
+        texts = mottrack.track(split, name, names=names)
+        for seq in names:
+            expected = (tmp_path / "cli" / name / f"{seq}.txt").read_text()
+            assert expected.count("\n") > 100 and texts[seq] == expected, f"{name} {seq}"
+    rows = mottrack.read_det_txt(split / names[0] / "det" / "det.txt", length_of(split, names[0]))
+    assert rows.shape[1] == 7 and (np.diff(rows[:, 0]) >= 0).all()
+    with pytest.raises(mottrack.InputError, match="compares appearance"):
+        mottrack.track(split, "baseline", names=names)

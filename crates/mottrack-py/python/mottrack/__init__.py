@@ -16,6 +16,7 @@ from ._native import (
     built_in_trackers,
     camera_file_name,
     evaluate,
+    read_det_txt,
 )
 from ._track import track
 
@@ -32,5 +33,6 @@ __all__ = [
     "built_in_trackers",
     "camera_file_name",
     "evaluate",
+    "read_det_txt",
     "track",
 ]

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._native import InputError, Tracker, camera_file_name
+from ._native import InputError, Tracker, camera_file_name, read_det_txt
 
 
 def _seq_length(folder):
@@ -45,8 +45,10 @@ def _camera_file(seq, cmc, split):
     return str(path)
 
 
-def _inputs(sequences, lengths, detections, names):
-    """[(name, length, detections array, origin)] of the sequences asked for."""
+def _inputs(sequences, lengths, detections, names, needs_features):
+    """[(name, length, detections array, origin)] of the sequences asked for: from a dict, or
+    from a split folder's ``SEQ.npy`` files in `detections`, else (for trackers without
+    appearance features) each sequence's ``det/det.txt``, as `mottrack run` does."""
     if isinstance(sequences, dict):
         if lengths is None:
             raise InputError("track: a dict of detection arrays needs lengths={sequence: frames}")
@@ -58,18 +60,23 @@ def _inputs(sequences, lengths, detections, names):
             out.append((name, int(lengths[name]), np.asarray(sequences[name], dtype=np.float64), f"sequences[{name!r}]"))
         return out
     split = Path(os.fspath(sequences))
-    if detections is None:
-        raise InputError("track: a split folder needs detections=<folder of SEQ.npy>")
+    if detections is None and needs_features:
+        raise InputError("track: the tracker compares appearance; pass detections=<folder of SEQ.npy>")
     if names is None:
         names = sorted(p.name for p in split.iterdir() if (p / "seqinfo.ini").is_file()) if split.is_dir() else []
     if not names:
         raise InputError(f"{split}: no sequence folder (SEQ/seqinfo.ini)")
     out = []
     for name in names:
-        path = Path(os.fspath(detections)) / f"{name}.npy"
-        if not path.is_file():
-            raise InputError(f"{path}: no such detection file")
-        out.append((name, _seq_length(split / name), np.load(path), str(path)))
+        length = _seq_length(split / name)
+        path = Path(os.fspath(detections)) / f"{name}.npy" if detections is not None else None
+        if path is not None and path.is_file():
+            out.append((name, length, np.load(path), str(path)))
+        elif not needs_features:
+            det = split / name / "det" / "det.txt"
+            out.append((name, length, read_det_txt(det, length), str(det)))
+        else:
+            raise InputError(f"{path}: no such detection file (the tracker compares appearance)")
     return out
 
 
@@ -82,7 +89,8 @@ def track(sequences, tracker="baseline", *, lengths=None, detections=None, names
     sequences: a dict ``{sequence: array}`` of detection rows in the ``.npy`` layout
     (``frame, id, x, y, w, h, confidence[, 3 more], features...``, one row a detection) with
     ``lengths={sequence: frames}``; or a split folder of sequence folders (``SEQ/seqinfo.ini``)
-    with ``detections=`` a folder of ``SEQ.npy`` files. names: the sequences to run (default:
+    with ``detections=`` a folder of ``SEQ.npy`` files (a tracker without appearance features
+    reads ``SEQ/det/det.txt`` where there is none). names: the sequences to run (default:
     all). tracker, set: as :class:`Tracker`. feature_dim: the feature length (the first
     feature column is 10 or 7, as the row length says). cmc: the folder of camera-motion
     files (``GMC-<VIDEO>.txt``) for trackers that compensate camera motion (default: the
@@ -91,7 +99,8 @@ def track(sequences, tracker="baseline", *, lengths=None, detections=None, names
     split = None if isinstance(sequences, dict) else Path(os.fspath(sequences))
     texts = {}
     name = None
-    for seq, length, rows, origin in _inputs(sequences, lengths, detections, names):
+    needs_features = Tracker(tracker, set=set).needs_features
+    for seq, length, rows, origin in _inputs(sequences, lengths, detections, names, needs_features):
         if rows.ndim != 2 or (len(rows) and rows.shape[1] < 7):
             raise InputError(f"{origin}: expected an (N, >= 7) array of detection rows, found shape {rows.shape}")
         run = Tracker(tracker, set=set)
