@@ -163,6 +163,9 @@ enum Failure {
     BadMessage(String),
 }
 
+/// The start of a message that reports a broken property (not a refusal): always a failure.
+const BROKEN: &str = "submit packs what eval refuses";
+
 /// A reader under test: a name and a function from input bytes to `Ok` or an error message.
 type Reader = fn(&[u8], &Path) -> Result<(), String>;
 
@@ -179,7 +182,7 @@ fn submit_reader(bytes: &[u8], _: &Path) -> Result<(), String> {
     let without = results_file::validate_bytes(Path::new("S.txt"), bytes, None);
     // One reader's rules: whatever submit packs, the evaluator reads.
     if with_length.is_ok() {
-        tracker_reader(bytes, Path::new("")).map_err(|e| format!("submit packs what eval refuses: {e}"))?;
+        tracker_reader(bytes, Path::new("")).map_err(|e| format!("{BROKEN}: {e}"))?;
     }
     with_length.and(without).map(drop).map_err(|e| e.to_string())
 }
@@ -207,17 +210,19 @@ fn pack_reader(bytes: &[u8], scratch: &Path) -> Result<(), String> {
     let packed = mottrack_submit::pack(&config);
     let outcome = match packed {
         Ok(packed) => {
-            let zip = std::fs::read(&packed.out).map_err(|e| format!("the zip is not there: {e}"))?;
-            let mut archive = zip::ZipArchive::new(std::io::Cursor::new(zip)).map_err(|e| format!("bad zip: {e}"))?;
-            let mut entry = archive.by_name("MOT17-01-DPM.txt").map_err(|e| format!("no entry: {e}"))?;
+            let broken = |what: String| format!("{BROKEN}: {what}");
+            let zip = std::fs::read(&packed.out).map_err(|e| broken(format!("the zip is not there: {e}")))?;
+            let mut archive =
+                zip::ZipArchive::new(std::io::Cursor::new(zip)).map_err(|e| broken(format!("bad zip: {e}")))?;
+            let mut entry = archive.by_name("MOT17-01-DPM.txt").map_err(|e| broken(format!("no entry: {e}")))?;
             let mut inside = Vec::new();
-            std::io::Read::read_to_end(&mut entry, &mut inside).map_err(|e| e.to_string())?;
+            std::io::Read::read_to_end(&mut entry, &mut inside).map_err(|e| broken(e.to_string()))?;
             if inside != bytes {
-                return Err("submit packs what eval refuses: the zip entry differs from the file".to_string());
+                return Err(broken("the zip entry differs from the file".to_string()));
             }
             parse::parse(Path::new("S.txt"), bytes, FileKind::Tracker, "S", 700)
                 .map(drop)
-                .map_err(|e| format!("submit packs what eval refuses: {e}"))
+                .map_err(|e| broken(e.to_string()))
         }
         Err(error) => Err(error.to_string()),
     };
@@ -380,6 +385,9 @@ fn fuzz(
         });
         match receiver.recv_timeout(TIME_CAP) {
             Ok(Ok(Ok(()))) => accepted += 1,
+            Ok(Ok(Err(message))) if message.starts_with(BROKEN) => {
+                failures.push((Failure::BadMessage(message.chars().take(400).collect()), input));
+            }
             Ok(Ok(Err(message))) => {
                 refused += 1;
                 if message.contains('\n') || message.chars().count() > MAX_MESSAGE {
@@ -387,8 +395,6 @@ fn fuzz(
                     if strict_messages {
                         failures.push((Failure::BadMessage(message.chars().take(400).collect()), input));
                     }
-                } else if message.contains("submit packs what eval refuses") {
-                    failures.push((Failure::BadMessage(message), input));
                 }
             }
             Ok(Err(panic)) => {
@@ -440,6 +446,14 @@ fn no_reader_panics_hangs_or_writes_a_bad_message_on_mutated_real_files() {
         ("config", "config", config_reader, 0, true),
         (".npy", "npy", npy_reader, 128, true),
     ];
+    // Packing is checked on something: real result files pack.
+    let packed = text_seeds("tracker")
+        .iter()
+        .filter(|seed| {
+            pack_reader(seed, &std::env::temp_dir().join(format!("mottrack-fuzz-{}", std::process::id()))).is_ok()
+        })
+        .count();
+    assert!(packed > 0, "no unmutated result file packs");
     let mut all = Vec::new();
     let mut total = 0;
     for (name, kind, reader, head, strict) in readers {

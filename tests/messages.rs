@@ -83,6 +83,12 @@ fn a_huge_or_hostile_argument_is_not_echoed_whole() {
     let stderr = stderr_of(&mottrack().args(["run", "--seq", &huge]).assert().failure().code(2).get_output().clone());
     assert!(stderr.contains("x...' for '--seq <NAME>': a sequence is a plain folder name"), "{stderr}");
     let unknown = format!("--bogus{}", "x".repeat(100_000));
-    let stderr = stderr_of(&mottrack().args(["run", &unknown]).assert().failure().code(2).get_output().clone());
-    assert!(stderr.len() < 600 && stderr.contains("unexpected argument '--bogusxxx"), "{stderr}");
+    for command in ["run", "compare", "tune"] {
+        let stderr = stderr_of(&mottrack().args([command, &unknown]).assert().failure().code(2).get_output().clone());
+        assert!(stderr.len() < 600 && stderr.contains("unexpected argument '--bogusxxx"), "{command}: {stderr}");
+    }
+    for args in [["run", "--feature-dim"], ["tune", "--shard"]] {
+        let stderr = stderr_of(&mottrack().args(args).arg(&huge).assert().failure().code(2).get_output().clone());
+        assert!(stderr.len() < 600 && stderr.contains("x...' for '"), "{args:?}: {stderr}");
+    }
 }

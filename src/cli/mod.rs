@@ -94,6 +94,10 @@ pub fn exit_refused(mut error: clap::Error) -> ! {
         _ => None,
     };
     let changes: Vec<_> = error.context().filter_map(|(kind, value)| brief(value).map(|v| (kind, v))).collect();
+    if !changes.is_empty() {
+        // Tips such as "to pass '--x...' as a value, use '-- --x...'" repeat the value whole.
+        error.remove(clap::error::ContextKind::Suggested);
+    }
     for (kind, value) in changes {
         error.insert(kind, value);
     }

@@ -174,7 +174,8 @@ pub struct RunArgs {
 fn parse_dimension(text: &str) -> Result<usize, String> {
     match text.parse::<usize>() {
         Ok(value) if value <= 65536 => Ok(value),
-        _ => Err(format!("expected a feature dimension from 0 to 65536, found {text:?}")),
+        // clap prints the value (shortened) before this.
+        _ => Err("expected a feature dimension from 0 to 65536".to_string()),
     }
 }
 

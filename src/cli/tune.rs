@@ -220,7 +220,8 @@ pub struct MergeArgs {
 }
 
 fn parse_shard(text: &str) -> Result<(u64, u64), String> {
-    let bad = || format!("expected I/N with 0 <= I < N, e.g. 0/4, found {text:?}");
+    // clap prints the value (shortened) before this.
+    let bad = || "expected I/N with 0 <= I < N, e.g. 0/4".to_string();
     let (i, n) = text.split_once('/').ok_or_else(bad)?;
     let (i, n): (u64, u64) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
     if n == 0 || i >= n {
