@@ -10,10 +10,10 @@
 # both with REV's built-in variants (VARIANTS, default the seven of 49aac7c), and after each
 # run `mottrack eval --format json` on the results folder it wrote.
 # Compared: every result file (<variant>/<SEQ>.txt) byte for byte, and the exit statuses;
-# each variant's config.toml byte for byte once the keys REV does not have are dropped (keys
-# added since, at their off values, e.g. motion.cmc = "none"); run's and eval's JSON on stdout
-# as "REV's document is contained in the current one": every value REV prints is printed,
-# identical, at the same place (fields added since, e.g. eval's coverage, are not compared).
+# each variant's config.toml, and run's and eval's JSON on stdout, as "REV's document is
+# contained in the current one": every value REV has is there, of the same type and equal, at
+# the same place; keys and fields added since (e.g. motion.cmc, eval's coverage) are not
+# compared, nor are comments or key order (the result files show what the configs do).
 # Prints one line per comparison, `same` or `DIFFERENT` (and `FAILED` for a command that
 # exits non-zero), and exits 1 when anything differs or fails.
 #
@@ -116,7 +116,8 @@ def inside(old, new, path):
             if bad:
                 return bad
         return None
-    return None if old == new else f"{path}: {old!r} != {new!r}"
+    # type() too: in Python True == 1 and 1 == 1.0.
+    return None if type(old) is type(new) and old == new else f"{path}: {old!r} != {new!r}"
 bad = inside(load(old_path), load(new_path), "")
 if bad:
     print(f"{new_path}: {bad}", file=sys.stderr)

@@ -451,3 +451,27 @@ fn a_run_with_several_evaluations_writes_one_report_page_each() {
         .success();
     assert!(data.path("one/index.html").is_file());
 }
+
+#[test]
+fn with_mot_dir_benchmark_names_the_rules_of_the_runs_evaluation() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = common::root();
+    let run = |extra: &[&str], out: &str| {
+        let mut command = common::mottrack();
+        command
+            .current_dir(&root)
+            .args(["run", "--quiet", "--variant", "sort", "--format", "json", "--mot-dir", "data/synth/train"])
+            .args(["--detections", "data/synth/detections"])
+            .args(extra)
+            .arg("--out")
+            .arg(dir.path().join(out));
+        command
+    };
+    let json = |output: &std::process::Output| -> serde_json::Value { serde_json::from_slice(&output.stdout).unwrap() };
+    let mot15 = json(&common::succeeds(&mut run(&["--benchmark", "MOT15"], "a")));
+    let inferred = json(&common::succeeds(&mut run(&[], "b")));
+    assert_eq!(mot15["benchmark"], "MOT15", "{mot15}");
+    assert_ne!(mot15["trackers"], inferred["trackers"], "MOT15 keeps the boxes on distractors");
+    let stderr = stderr_of(&common::fails(&mut run(&["--benchmark", "DanceTrack"], "c")));
+    assert!(stderr.contains("--benchmark DanceTrack: with --mot-dir it names the rules, one of MOT15"), "{stderr}");
+}

@@ -98,13 +98,13 @@ const DEFAULT_FIELDS: &str = "HOTA,DetA,AssA,MOTA,IDF1,IDSW,CLR_FP,CLR_FN,Frag";
 
 /// Runs `mottrack compare`.
 pub fn execute(args: CompareArgs, common: &Common) -> Result<ExitCode> {
-    let input = args.input.resolve(common)?;
-    let mut comparison = comparison(&input, &args.baseline, &args.others, args.window)?;
     if args.metrics.is_some() {
         anyhow::bail!(
             "compare shows every metric family; choose the table's columns with --fields (e.g. --fields HOTA,IDF1,IDSW)"
         );
     }
+    let input = args.input.resolve(common)?;
+    let mut comparison = comparison(&input, &args.baseline, &args.others, args.window)?;
     if !args.fields.iter().any(|m| m.eq_ignore_ascii_case("all")) {
         let known: Vec<&str> = comparison
             .evaluation()

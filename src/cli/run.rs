@@ -2,7 +2,7 @@
 
 use crate::cli::{Common, EXIT_FAILURE, thread_pool};
 use clap::Args;
-use mottrack_data::mot::benchmark::Split;
+use mottrack_data::mot::benchmark::{Benchmark, Split};
 use mottrack_data::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use mottrack_run::{ChoiceProblem, FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
 use mottrack_track::config::{VariantConfig, built_in_names};
@@ -54,7 +54,8 @@ pub struct RunArgs {
     /// Run this benchmark of the data root
     ///
     /// A benchmark of the data root: MOT15, MOT16, MOT17, MOT20, synth or any folder of the
-    /// data root with train/ and test/ (any case); the split chosen with --split.
+    /// data root with train/ and test/ (any case); the split chosen with --split. With
+    /// --mot-dir it names the evaluation rules only (MOT15, MOT16, MOT17 or MOT20), as in eval.
     #[arg(long, value_name = "NAME")]
     pub benchmark: Option<String>,
     /// Split: train (default), val or test
@@ -274,6 +275,11 @@ fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<Choi
 
 /// Runs `mottrack run`.
 pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
+    if let (Some(_), Some(name)) = (&args.mot_dir, &args.benchmark)
+        && Benchmark::from_name(name).is_none()
+    {
+        anyhow::bail!("--benchmark {name}: with --mot-dir it names the rules, one of MOT15, MOT16, MOT17, MOT20");
+    }
     if args.split == Some(Split::ValHalf) {
         anyhow::bail!(
             "--split val-half: run tracks whole sequences; run --split train, then evaluate the second halves with mottrack eval --split val-half"
@@ -491,7 +497,9 @@ fn compare(
     // Sequences not named one by one: the report says how much of the split ran.
     config.what_is_there = args.sequences.is_empty();
     config.trackers = trackers.to_vec();
-    // The rules are inferred from the sequence names (and said), as `mottrack eval` does.
+    // The rules: with --mot-dir those --benchmark names, else inferred from the sequence
+    // names (and said), as `mottrack eval` does.
+    config.benchmark = args.mot_dir.as_ref().and(args.benchmark.as_deref()).and_then(Benchmark::from_name);
     // With --report, one pass gives the metrics and the events of the page.
     let input = crate::cli::input::Input { config, threads: args.threads };
     let mut comparison = None;

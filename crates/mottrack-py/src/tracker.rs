@@ -6,11 +6,11 @@ use mottrack_core::geometry::Tlwh;
 use mottrack_core::numeric::normalize_in_place;
 use mottrack_data::io::detections::{DetectionRow, Frame, MAX_COORDINATE};
 use mottrack_data::mot::rows::ResultRow;
+use mottrack_track::OnlineTracker;
 use mottrack_track::camera::Warp;
 use mottrack_track::config::{CameraMotionSource, VariantConfig, built_in_names};
 use mottrack_track::postprocess::result_text;
 use mottrack_track::variants::{self, Assignment};
-use mottrack_track::{OnlineTracker, SolverError};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
@@ -204,6 +204,8 @@ pub struct Tracker {
     all_rows: Vec<ResultRow>,
     finished: bool,
     input: FrameInput,
+    /// A camera-motion file was given (`Tracker(camera=...)`).
+    camera_file: bool,
 }
 
 impl Tracker {
@@ -350,6 +352,7 @@ impl Tracker {
             Some(path) => Some(Arc::new(mottrack_data::mot::cmc::read(&path).map_err(input_error)?)),
             None => None,
         };
+        let camera_file = camera.is_some();
         Ok(Self {
             online: Mutex::new(OnlineTracker::with_camera(variant.config.clone(), camera)),
             variant,
@@ -360,6 +363,7 @@ impl Tracker {
             all_rows: Vec::new(),
             finished: false,
             input: FrameInput::default(),
+            camera_file,
         })
     }
 
@@ -398,8 +402,9 @@ impl Tracker {
     /// in detection-file order. Frames must increase; `mottrack run` steps through every
     /// frame 1..=length, empty ones (N = 0) included. `camera`: the camera's warp from the
     /// previous frame to this one, 2x3 `[[a, b, tx], [c, d, ty]]` (a line of BoT-SORT's GMC
-    /// file), for trackers that compensate camera motion; it replaces the line of the file
-    /// given to `Tracker(camera=...)`.
+    /// file), for trackers that compensate camera motion; it replaces the file's line for this
+    /// step (`Tracker(camera=...)`). A frame the tracker skips (empty, under
+    /// `skip_empty_frames`) is no step: its warp is dropped, as the file has a line per step.
     ///
     /// Returns an (M, 7) float64 array `[frame, id, x, y, w, h, det_index]`: the rows
     /// `mottrack run` writes for the frame, in its order, unrounded and before any
@@ -433,6 +438,14 @@ impl Tracker {
             Some(camera) => Some(read_warp(frame, camera)?),
             None => None,
         };
+        if warp.is_none() && !self.camera_file && self.needs_camera() {
+            return Err(ArgumentError::new_err(format!(
+                "Tracker.update: frame {frame}: {} compensates camera motion: pass the frame's warp as \
+                 update(..., camera=[[a, b, tx], [c, d, ty]]) or a camera-motion file as Tracker(..., camera=PATH), \
+                 or set motion.cmc = \"none\"",
+                self.variant.name()
+            )));
+        }
         self.last_frame = frame;
         let online = self.online.get_mut().unwrap_or_else(|poisoned| poisoned.into_inner());
         if let Some(warp) = warp {
@@ -445,14 +458,8 @@ impl Tracker {
         });
         if let Err(error) = stepped {
             self.finished = true;
-            let hint = if error == SolverError::CameraMotionMissing {
-                ": pass the frame's warp as update(..., camera=[[a, b, tx], [c, d, ty]]) or a \
-                 camera-motion file as Tracker(..., camera=PATH), or set motion.cmc = \"none\""
-            } else {
-                ""
-            };
             return Err(TrackingError::new_err(format!(
-                "Tracker.update: frame {frame}: {error}{hint} (the tracker cannot continue)"
+                "Tracker.update: frame {frame}: {error} (the tracker cannot continue)"
             )));
         }
         self.all_rows.extend_from_slice(&self.rows);

@@ -18,7 +18,6 @@ from mottrack.compat.trackeval.eval import numpy_sums
 from conftest import require, require_module, run_cli
 
 CASES = ["mot_small-MOT15", "mot_small-MOT17", "mot17-train-tracker", "MOT16-trackers", "crowd-100"]
-# Every field and alpha compared, over all cases (checked at the end).
 
 
 def link(target, path):

@@ -125,9 +125,10 @@ def test_camera_motion_errors(tmp_path):
         tracker.update(1, boxes, scores, camera=np.eye(3))
     with pytest.raises(mottrack.InputError, match=r"camera: non-finite value"):
         tracker.update(1, boxes, scores, camera=[[1, 0, np.inf], [0, 1, 0]])
-    with pytest.raises(mottrack.TrackingError, match=r"camera=\[\[a, b, tx\], \[c, d, ty\]\]"):
+    with pytest.raises(mottrack.ArgumentError, match=r"botsort compensates camera motion: pass .*camera=\[\[a, b, tx\]"):
         tracker.update(1, boxes, scores)
-    assert mottrack.Tracker("botsort").update(1, boxes, scores, camera=[1, 0, 0, 0, 1, 0]).shape[1] == 7
+    # Refused before tracking: the tracker goes on.
+    assert tracker.update(1, boxes, scores, camera=[1, 0, 0, 0, 1, 0]).shape[1] == 7
     short = tmp_path / "GMC-X.txt"
     short.write_text("0\t1\t0\t0\t0\t1\t0\t\n")
     tracker = mottrack.Tracker("botsort", camera=short)
@@ -142,3 +143,22 @@ def test_camera_motion_errors(tmp_path):
         mottrack.track(arrays, "botsort", lengths={"MOT17-05-FRCNN": 3})
     with pytest.raises(mottrack.InputError, match=r"GMC-MOT17-05.txt: no camera-motion file"):
         mottrack.track(arrays, "botsort", lengths={"MOT17-05-FRCNN": 3}, cmc=tmp_path)
+
+
+def test_per_step_warps_equal_the_camera_file_across_an_empty_frame(tmp_path):
+    lines = [f"{k}\t1.0\t0.0\t{2.0 * k}\t0.0\t1.0\t1.0\t" for k in range(12)]
+    gmc = tmp_path / "GMC-X.txt"
+    gmc.write_text("\n".join(lines) + "\n")
+    by_file, by_warp = mottrack.Tracker("botsort", camera=gmc), mottrack.Tracker("botsort")
+    step, rows = 0, 0
+    for frame in range(1, 11):
+        boxes = np.empty((0, 4)) if frame == 4 else np.array(
+            [[100.0 + 3 * frame, 50.0, 30.0, 60.0], [300.0 - 2 * frame, 80.0, 40.0, 80.0]])
+        scores = np.full(len(boxes), 0.9)
+        warp = np.array(lines[step].split("\t")[1:7], dtype=np.float64).reshape(2, 3)
+        a = by_file.update(frame, boxes, scores)
+        b = by_warp.update(frame, boxes, scores, camera=warp)
+        assert np.array_equal(a, b), frame
+        rows += len(a)
+        step += 1 if len(boxes) else 0   # botsort skips empty frames: no step, no line
+    assert rows > 5 and by_file.finish() == by_warp.finish()

@@ -58,12 +58,15 @@ def test_every_tracker_frame_by_frame_and_track_equal_run(name, dataset):
             gmc = split.parent.parent / "cmc" / mottrack.camera_file_name(seq)
             warps = [np.array(line.split("\t")[1:7], dtype=np.float64).reshape(2, 3)
                      for line in gmc.read_text().splitlines()]
+        # The file has a line per tracker step; a frame the config skips is no step.
+        skips = "skip_empty_frames = true" in tracker.config_text
         frames = rows[:, 0].astype(int)
-        got = []
+        got, step = [], 0
         for frame in range(1, length_of(split, seq) + 1):
             picked = rows[frames == frame]
             features = picked[:, lead:] if tracker.needs_features else None
-            camera = warps[frame - 1] if warps is not None else None
+            camera = warps[step] if warps is not None else None
+            step += 0 if skips and len(picked) == 0 else 1
             got.append(tracker.update(frame, picked[:, 2:6], picked[:, 6], features, camera=camera))
         assert mot_rows(np.concatenate(got)) == expected, f"frame by frame {name} {seq}"
         assert expected.count("\n") > 100

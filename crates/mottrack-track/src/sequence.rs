@@ -82,7 +82,9 @@ impl OnlineTracker {
     }
 
     /// The camera's warp for the next frame given to [`OnlineTracker::step`] (frame by
-    /// frame, instead of a camera-motion file): see [`Tracker::set_next_warp`].
+    /// frame, instead of a camera-motion file's line): see [`Tracker::set_next_warp`]. A frame
+    /// the config skips (empty, under `skip_empty_frames`) is no tracker step and drops it, as
+    /// a file's lines are one per step.
     pub fn set_next_warp(&mut self, warp: crate::camera::Warp) {
         self.tracker.set_next_warp(warp);
     }
@@ -99,6 +101,7 @@ impl OnlineTracker {
         self.detections.clear();
         let config = self.tracker.config();
         if config.detections.skip_empty_frames && detections.rows.is_empty() {
+            self.tracker.discard_next_warp();
             return Ok(false);
         }
         select_into(detections.rows, &config.detections, &mut self.selected);

@@ -93,6 +93,12 @@ impl Tracker {
         self.next_warp = Some(warp);
     }
 
+    /// Drops a warp given for a frame the tracker does not step (an empty frame under
+    /// `skip_empty_frames`), so that it cannot move the next frame's tracks.
+    pub(crate) fn discard_next_warp(&mut self) {
+        self.next_warp = None;
+    }
+
     /// Processes one frame's detections (already filtered and ordered) and returns the
     /// boxes to write (the output rule's tracks, in track-list order). Fails when a stage's
     /// solver fails (the tracker is then in the middle of the frame: the run of the sequence

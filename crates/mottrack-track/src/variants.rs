@@ -148,6 +148,8 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
     let mut root: toml::Table = toml::from_str(variant.text())
         .map_err(|reason| VariantError::TomlRead { config: config_name.clone(), reason })?;
     let mut name = config_name.clone();
+    // The config as the assignments so far left it (units are looked up there).
+    let mut current = variant.config.clone();
     for assignment in assignments {
         let dotted = assignment.dotted();
         let old = parameter(&root, &dotted).map_err(|reason| VariantError::NoSuchKey {
@@ -165,7 +167,7 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
             toml::Value::Float(f) => Some(f),
             _ => None,
         };
-        if let (Some(number), Some(unit)) = (number, unit_at(&variant.config, &dotted))
+        if let (Some(number), Some(unit)) = (number, unit_at(&current, &dotted))
             && !unit.range.contains(number)
         {
             return Err(VariantError::OutOfRange {
@@ -181,16 +183,19 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
         })?;
         let text =
             toml::to_string(&root).map_err(|reason| VariantError::TomlWrite { config: config_name.clone(), reason })?;
-        if let Err(reason) = VariantConfig::from_toml(&text, &config_name) {
+        match VariantConfig::from_toml(&text, &config_name) {
+            Ok(changed) => current = changed.config,
             // The text is ours: its line numbers mean nothing to the user (`rule()` drops them).
-            return Err(VariantError::Invalid {
-                assignment: assignment.text.clone(),
-                key: dotted,
-                config: config_name.clone(),
-                expected,
-                found,
-                reason: Box::new(reason),
-            });
+            Err(reason) => {
+                return Err(VariantError::Invalid {
+                    assignment: assignment.text.clone(),
+                    key: dotted,
+                    config: config_name.clone(),
+                    expected,
+                    found,
+                    reason: Box::new(reason),
+                });
+            }
         }
         let last = assignment.key.last().map_or("", String::as_str);
         name = format!("{name}+{last}={}", assignment.raw);
