@@ -79,8 +79,9 @@ pub struct MissingFile {
     pub tracker: String,
     /// The sequence.
     pub sequence: String,
-    /// Why it is not a file (a folder, FIFO, dangling link, ...), or `None` when missing.
-    pub problem: Option<String>,
+    /// What is there: [`Entry::Missing`], or why it is not a file (a folder, FIFO,
+    /// dangling link, ...).
+    pub entry: Entry,
 }
 
 /// A tracker without some sequences that other trackers of the results folder have.
@@ -95,7 +96,7 @@ pub struct Uneven {
 }
 
 fn missing_line(file: &MissingFile) -> String {
-    match &file.problem {
+    match file.entry.problem() {
         Some(problem) => format!("{}: {problem}", file.path.display()),
         None => format!(
             "{}: Tracker file not found: {}/{}.txt (sequence {})",
@@ -113,7 +114,7 @@ fn missing_lines(files: &[MissingFile]) -> String {
         _ => format!(
             "{} tracker files are missing{}:\n  {}",
             files.len(),
-            if files.iter().any(|f| f.problem.is_some()) { " or not files" } else { "" },
+            if files.iter().any(|f| f.entry != Entry::Missing) { " or not files" } else { "" },
             files.iter().map(missing_line).collect::<Vec<_>>().join("\n  ")
         ),
     }
@@ -256,13 +257,12 @@ pub(crate) fn check_tracker_files(trackers: &[TrackerInput], sequences: &[Sequen
         for sequence in sequences {
             let path = tracker.file(&sequence.name);
             let entry = Entry::of(&path, &tracker.data_dir);
-            let problem = entry.problem().map(|p| p.to_string());
-            if problem.is_some() || entry == Entry::Missing {
+            if entry != Entry::File {
                 missing.push(MissingFile {
                     path,
                     tracker: tracker.name.clone(),
                     sequence: sequence.name.clone(),
-                    problem,
+                    entry,
                 });
             }
         }
