@@ -71,9 +71,12 @@ def track(tracker, sequence, features_dtype=None):
 
 
 @pytest.mark.parametrize("name", TRACKERS)
-def test_frame_by_frame_equals_mottrack_run(name, sequence, cli_results):
+def test_frame_by_frame_equals_mottrack_run(name, sequence, cli_results, shared):
     expected = (cli_results / name / f"{SEQ}.txt").read_text()
     tracker = mottrack.Tracker(name)
+    if tracker.needs_camera:
+        # The camera-motion file `run` reads for the sequence.
+        tracker = mottrack.Tracker(name, camera=require(shared / "data/cmc" / mottrack.camera_file_name(SEQ)))
     assert tracker.name == name
     rows = track(tracker, sequence)
     assert mot_rows(rows) == expected
