@@ -36,7 +36,7 @@ fn every_shipped_space_parses_and_applies_to_its_base_config() {
             }
         }
         if let Ok(size) = space.grid_size() {
-            space.apply(&grid_values(&space, size - 1), "g").unwrap();
+            space.apply(&grid_values(&space, u64::try_from(size - 1).unwrap()), "g").unwrap();
         }
         names.push(stem);
     }

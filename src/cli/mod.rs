@@ -133,7 +133,7 @@ pub const MAX_CROWD_FRAMES: u32 = 10_000;
 pub const MAX_CROWD_ROWS: u64 = 20_000_000;
 
 /// The most trials `tune --trials` accepts.
-pub const MAX_TRIALS: u64 = 1_000_000;
+pub const MAX_TRIALS: u64 = mottrack_tune::search::MAX_TRIALS;
 
 /// mottrack: Deep SORT and its occlusion variants on MOTChallenge benchmarks
 ///

@@ -10,7 +10,9 @@ use mottrack_tune::journal::{self, Header, Scores, TrialRecord};
 use mottrack_tune::leaderboard::{Board, rank};
 use mottrack_tune::objective::{Objective, parse_objectives};
 use mottrack_tune::sampler::SamplerKind;
-use mottrack_tune::search::{Settings, record_values, score_config, search, trial_name};
+use mottrack_tune::search::{
+    Settings, record_values, score_config, search, shard_trials, total_trials, trial_name,
+};
 use mottrack_tune::space::Space;
 use mottrack_tune::{data, outputs, trial};
 use std::collections::BTreeMap;
@@ -126,6 +128,12 @@ pub struct TuneArgs {
     /// Over all shards. Default: the whole grid, or 50.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=crate::cli::MAX_TRIALS))]
     pub trials: Option<u64>,
+    /// Stop starting trials after this many seconds
+    ///
+    /// Counted from the start of the command. Trials in flight finish and are journaled; the
+    /// journal stays complete, and the same command resumes the search.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    pub time_budget: Option<std::time::Duration>,
     /// Seed of the random and tpe samplers
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub seed: u64,
@@ -219,6 +227,15 @@ pub struct MergeArgs {
     pub per_sequence: bool,
 }
 
+fn parse_seconds(text: &str) -> Result<std::time::Duration, String> {
+    let bad = || format!("expected a number of seconds from 0 to 31536000 (a year), e.g. 3600 or 0.5, found {text:?}");
+    let seconds: f64 = text.trim().parse().map_err(|_| bad())?;
+    if !(0.0..=31_536_000.0).contains(&seconds) {
+        return Err(bad());
+    }
+    Ok(std::time::Duration::from_secs_f64(seconds))
+}
+
 fn parse_shard(text: &str) -> Result<(u64, u64), String> {
     // clap prints the value (shortened) before this.
     let bad = || "expected I/N with 0 <= I < N, e.g. 0/4".to_string();
@@ -232,6 +249,7 @@ fn parse_shard(text: &str) -> Result<(u64, u64), String> {
 
 /// Runs `mottrack tune`.
 pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
+    let deadline = args.time_budget.map(|budget| std::time::Instant::now() + budget);
     if let Some(TuneCommand::Merge(merge_args)) = args.command {
         return merge(merge_args);
     }
@@ -278,7 +296,7 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
     let inputs = crate::cli::tune_inputs::find(&selection, common, base.needs_features())?;
     let camera: Option<&(dyn Fn(&mottrack_data::mot::catalog::Sequence) -> PathBuf + Sync)> =
         (base.config.motion.cmc() == mottrack_track::config::CameraMotionSource::File).then_some(&camera_file);
-    pool.install(|| run_tune(&args, &space, &inputs, base.features(), camera, common.quiet))
+    pool.install(|| run_tune(&args, &space, &inputs, base.features(), camera, common.quiet, deadline))
 }
 
 fn run_tune(
@@ -288,6 +306,7 @@ fn run_tune(
     features: mottrack_data::io::detections::Features,
     camera: Option<&(dyn Fn(&mottrack_data::mot::catalog::Sequence) -> PathBuf + Sync)>,
     quiet: bool,
+    deadline: Option<std::time::Instant>,
 ) -> Result<ExitCode> {
     let detection_file = |s: &mottrack_data::mot::catalog::Sequence| inputs.detections[&s.name].clone();
     let tuning = data::load(&inputs.tuning, &detection_file, args.feature_dim, features, camera, inputs.rules)?;
@@ -304,13 +323,14 @@ fn run_tune(
         objectives: args.objective.clone(),
         shard: args.shard.unwrap_or((0, 1)),
         journal: args.journal.clone().unwrap_or_else(|| args.out.join("journal.jsonl")),
+        deadline,
     };
     if space.params.is_empty() {
         bail!("{}: no parameters", space.origin);
     }
-    if args.sampler == SamplerKind::Grid {
-        space.grid_size()?;
-    }
+    // Counted, never enumerated: a grid of any size starts at once.
+    let total = total_trials(space, &settings)?;
+    let shard_total = shard_trials(total, settings.shard);
     let log = !quiet;
     if log {
         let total_frames: usize = tuning.iter().map(|s| s.gt.num_frames()).sum();
@@ -322,6 +342,12 @@ fn run_tune(
             total_frames,
             settings.journal.display()
         );
+        if args.sampler == SamplerKind::Grid
+            && let Ok(points) = space.grid_size()
+            && points > u128::from(total)
+        {
+            eprintln!("the grid has {points} points: running its first {total} (--trials)");
+        }
     }
     let bar = progress_bar(quiet);
     let best = std::sync::Mutex::new(f64::NEG_INFINITY);
@@ -339,7 +365,6 @@ fn run_tune(
         bar.set_position(done);
         bar.set_message(format!("best {} {}", objective.label(), pretty(shown)));
     };
-    let shard_total = shard_trials(space, &settings)?;
     bar.set_length(shard_total);
     // Every check passed: the output folder (and its journal) is this search's alone while
     // it runs; another search on it fails at once, naming this one.
@@ -366,6 +391,18 @@ fn run_tune(
             seconds,
             outcome.reused
         );
+    }
+    if outcome.stopped_by_deadline {
+        let seconds = args.time_budget.map_or(0.0, |b| b.as_secs_f64());
+        let finished = outcome.records.iter().filter(|r| r.trial < total && r.trial % settings.shard.1 == settings.shard.0).count();
+        eprintln!(
+            "stopped by --time-budget {seconds} s: {finished} of {shard_total} trials finished, the journal {} is complete; the same command continues the search",
+            settings.journal.display()
+        );
+        if outcome.records.is_empty() {
+            eprintln!("no trial finished within the budget: nothing to rank");
+            return Ok(ExitCode::SUCCESS);
+        }
     }
     if shard_total == 0 && outcome.records.is_empty() {
         // More shards than trials: this shard's share is empty, which is no failure (a
@@ -417,19 +454,6 @@ fn run_tune(
         log,
     )?;
     Ok(ExitCode::SUCCESS)
-}
-
-/// The number of trials shard `settings.shard` runs.
-fn shard_trials(space: &Space, settings: &Settings) -> Result<u64> {
-    let total = match settings.sampler {
-        SamplerKind::Grid => {
-            let size = space.grid_size()?;
-            settings.trials.map_or(size, |t| t.min(size))
-        }
-        _ => settings.trials.unwrap_or(mottrack_tune::search::DEFAULT_TRIALS),
-    };
-    let (i, n) = settings.shard;
-    Ok((0..total).filter(|k| k % n == i).count() as u64)
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -65,6 +65,38 @@ pub enum TuneError {
         /// The header field that differs.
         differs: &'static str,
     },
+    /// A grid search without `--trials` whose grid has more points than a search runs.
+    #[error(
+        "{origin}: the grid has {points} points, more than the {max} trials a search runs at most; give --trials N to run its first N points (with --time-budget SECONDS to stop by time), fewer values per range, or --sampler random or tpe"
+    )]
+    GridTooLarge {
+        /// The space file.
+        origin: String,
+        /// Grid points (`u128::MAX`: at least that many).
+        points: u128,
+        /// The most trials of a search.
+        max: u64,
+    },
+    /// Another process holds the journal's lock (a search is writing it).
+    #[error(
+        "{} is the journal of a search that is running ({holder}): wait for it to finish, or give this search another --journal (or --out)",
+        .journal.display()
+    )]
+    JournalInUse {
+        journal: PathBuf,
+        /// Who holds it ("pid 1234"), as far as known.
+        holder: String,
+    },
+    /// A path the search writes (the journal, an output file) is a link, a folder or a
+    /// special file (a FIFO, a device).
+    #[error("{}: is {what}, not a regular file; {why} (a link is never followed): remove it or choose another path", .path.display())]
+    NotAFile {
+        path: PathBuf,
+        /// "a link", "a FIFO", ...
+        what: &'static str,
+        /// What the path is for, e.g. "a journal must be one".
+        why: &'static str,
+    },
     /// A journal trial holds other parameters than this search draws for its id.
     #[error(
         "{}: trial {trial} has other parameters than this search draws; the journal is not of this search",

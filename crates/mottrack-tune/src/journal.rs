@@ -1,12 +1,16 @@
 //! The journal: a JSON-lines file, a header line describing the search and then one line
 //! per finished trial (id, parameters, per-sequence and combined metrics), each written
-//! whole with one `write` and flushed. Re-running the same command reads it back: finished
-//! trials are not run again, and a torn last line (a run killed while writing) is ignored and
-//! cut off before new lines are appended. A journal of another search (space, base config,
-//! sampler, seed, sequences, objectives or shard) is refused.
+//! whole with one `write` and flushed; a line over 1 MiB is written as part lines
+//! ([`crate::journal_lines`]). A search holds a lock on the journal itself while it writes
+//! it ([`lock`]), so two searches never write one journal. Re-running the same command
+//! reads it back: finished trials are not run again, and a torn tail (a run killed while
+//! writing) is ignored and cut off before new lines are appended. A journal of another
+//! search (space, base config, sampler, seed, sequences, objectives or shard) is refused.
 
 use crate::error::{Result, TuneError};
+use crate::journal_lines;
 use mottrack_core::error::InputError;
+use mottrack_data::io::lock::{LockError, LockedFile, lock_file};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -111,20 +115,60 @@ pub struct Contents {
     pub torn: bool,
 }
 
-/// Reads a journal; `None` when the file does not exist, is empty, or holds only the torn
-/// start of a header line (a run killed while creating it). Any other file that is not a
-/// journal is an error, so `--journal notes.txt` never replaces a user's file. The file is
-/// read with the text readers' limits (a NUL byte or an endless line fails at once).
+/// Reads the journal at `path` for merging: [`read_file`]'s rules, on a file opened without
+/// following a link or blocking on a FIFO; `None` when it does not exist.
 pub fn read(path: &Path) -> Result<Option<Contents>> {
-    if std::fs::symlink_metadata(path).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound) {
-        return Ok(None);
+    let metadata = match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(reason) => return Err(TuneError::Io { action: "cannot read journal", path: path.to_path_buf(), reason }),
+        Ok(metadata) => metadata,
+    };
+    refuse_special(path, &metadata)?;
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(mottrack_data::io::lock::NO_FOLLOW_FLAGS);
     }
-    let bytes = read_bounded(path)?;
-    let complete_len = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-    // The text readers' rules apply to the complete lines; a torn last line (a run killed
-    // mid-write, often padded with NUL bytes after a power loss) is cut, not refused.
-    mottrack_data::mot::text::check(path, &bytes[..complete_len]).map_err(TuneError::Journal)?;
-    let torn = complete_len < bytes.len();
+    let file = options.open(path).map_err(TuneError::io("cannot read journal", path))?;
+    refuse_special(path, &file.metadata().map_err(TuneError::io("cannot read journal", path))?)?;
+    read_file(&file, path)
+}
+
+/// A journal must be a regular file: a link, folder, FIFO or device is refused.
+fn refuse_special(path: &Path, metadata: &std::fs::Metadata) -> Result<()> {
+    if metadata.file_type().is_file() {
+        return Ok(());
+    }
+    Err(TuneError::NotAFile {
+        path: path.to_path_buf(),
+        what: mottrack_data::io::lock::what_is(&metadata.file_type()),
+        why: "a journal must be one",
+    })
+}
+
+/// The journal at `path` opened and locked for this search alone ([`lock_file`]'s rules):
+/// another search holding it, or a path that is not a regular file, is an error at once.
+pub(crate) fn lock(path: &Path) -> Result<LockedFile> {
+    lock_file(path).map_err(|error| match error {
+        LockError::FileHeld { path, holder } => TuneError::JournalInUse { journal: path, holder },
+        LockError::NotAFile { path, what } => TuneError::NotAFile { path, what, why: "a journal must be one" },
+        LockError::Held { path, .. } => TuneError::JournalInUse { journal: path, holder: "holder unknown".into() },
+        LockError::Io { action, path, reason } => TuneError::Io {
+            action: if action == "lock" { "cannot lock journal" } else { "cannot open journal" },
+            path,
+            reason,
+        },
+    })
+}
+
+/// Reads a journal from `file` (at its start); `None` when it is empty or holds only the torn
+/// start of a header (a run killed while creating it). Any other file that is not a journal
+/// is an error, so `--journal notes.txt` never replaces a user's file. The complete lines
+/// follow the text readers' rules (no NUL byte, none over 1 MiB); a torn tail of any size (a
+/// run killed mid-write, often padded with NUL bytes after a power loss) is not read, and is
+/// cut when the search appends.
+pub fn read_file(file: &std::fs::File, path: &Path) -> Result<Option<Contents>> {
     let not_a_journal = |line: usize, why: &dyn std::fmt::Display| {
         TuneError::Journal(InputError::line(
             path,
@@ -132,77 +176,48 @@ pub fn read(path: &Path) -> Result<Option<Contents>> {
             format!("not a mottrack tune journal ({why}); choose another --journal or delete the file"),
         ))
     };
-    if complete_len == 0 {
-        // Nothing, or the torn start of the header this program writes first.
-        let start = format!("{{\"header\":{{\"mottrack_tune\":{VERSION},");
-        let torn_header =
-            bytes.len() > 2 && (start.as_bytes().starts_with(&bytes) || bytes.starts_with(start.as_bytes()));
-        if bytes.is_empty() || torn_header {
-            return Ok(None);
-        }
-        return Err(not_a_journal(1, &"its first line is not a header"));
-    }
-    let text = std::str::from_utf8(&bytes[..complete_len])
-        .map_err(|e| not_a_journal(mottrack_data::mot::text::line_of(&bytes, e.valid_up_to()), &"not UTF-8 text"))?;
-    let mut lines = text.lines().enumerate();
-    let Some((_, first)) = lines.next() else { return Ok(None) };
-    let header: HeaderLine =
-        serde_json::from_str(first).map_err(|e| not_a_journal(1, &format!("its first line is not a header: {e}")))?;
+    let mut header: Option<Header> = None;
     let mut records = BTreeMap::new();
-    for (index, line) in lines {
-        let record: TrialRecord = serde_json::from_str(line)
-            .map_err(|e| TuneError::Journal(InputError::line(path, index + 1, format!("not a trial record: {e}"))))?;
+    let tail = journal_lines::scan(path, file, |text, line| {
+        let Some(_) = &header else {
+            let first: HeaderLine = serde_json::from_str(text)
+                .map_err(|e| not_a_journal(line, &format!("its first line is not a header: {e}")))?;
+            header = Some(first.header);
+            return Ok(());
+        };
+        let record: TrialRecord = serde_json::from_str(text)
+            .map_err(|e| TuneError::Journal(InputError::line(path, line, format!("not a trial record: {e}"))))?;
         if let Some(previous) = records.get(&record.trial) {
             if previous != &record {
                 return Err(TuneError::Journal(InputError::line(
                     path,
-                    index + 1,
+                    line,
                     format!("trial {} appears twice with different contents", record.trial),
                 )));
             }
-            continue;
+            return Ok(());
         }
         records.insert(record.trial, record);
-    }
-    Ok(Some(Contents { header: header.header, records, complete_len: complete_len as u64, torn }))
+        Ok(())
+    })?;
+    let Some(header) = header else {
+        // Nothing, or the torn start of the header this program writes first (whole or as
+        // the first part line).
+        let start = format!("{{\"header\":{{\"mottrack_tune\":{VERSION},");
+        let quoted = serde_json::Value::from(start.as_str()).to_string();
+        let part_start = format!("{{\"part\":{}", &quoted[..quoted.len() - 1]);
+        let head = &tail.head;
+        let torn_header = head.len() > 2
+            && [start.as_bytes(), part_start.as_bytes()].iter().any(|s| s.starts_with(head) || head.starts_with(s));
+        if head.is_empty() || torn_header {
+            return Ok(None);
+        }
+        return Err(not_a_journal(1, &"its first line is not a header"));
+    };
+    Ok(Some(Contents { header, records, complete_len: tail.complete_len, torn: tail.torn }))
 }
 
-/// The bytes of the journal at `path`, read in chunks: an unfinished last line longer than
-/// [`mottrack_data::mot::text::MAX_LINE_BYTES`] (an endless line, `/dev/zero`) fails at once.
-fn read_bounded(path: &Path) -> Result<Vec<u8>> {
-    use std::io::Read;
-    let io = |e: std::io::Error| TuneError::Journal(InputError::file(path, format!("cannot read journal: {e}")));
-    if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
-        return Err(TuneError::Journal(InputError::file(path, "cannot read journal: is a folder, not a file")));
-    }
-    let mut file = std::fs::File::open(path).map_err(io)?;
-    let mut bytes = Vec::new();
-    let mut chunk = vec![0_u8; 64 * 1024];
-    let mut line_start = 0;
-    loop {
-        let n = file.read(&mut chunk).map_err(io)?;
-        if n == 0 {
-            return Ok(bytes);
-        }
-        let from = bytes.len();
-        bytes.extend_from_slice(&chunk[..n]);
-        if let Some(last) = bytes[from..].iter().rposition(|&b| b == b'\n') {
-            line_start = from + last + 1;
-        }
-        if bytes.len() - line_start > mottrack_data::mot::text::MAX_LINE_BYTES {
-            return Err(TuneError::Journal(InputError::line(
-                path,
-                mottrack_data::mot::text::line_of(&bytes, line_start),
-                format!(
-                    "a line longer than {} bytes: not a mottrack tune journal",
-                    mottrack_data::mot::text::MAX_LINE_BYTES
-                ),
-            )));
-        }
-    }
-}
-
-/// An open journal that trial lines are appended to.
+/// An open, locked journal that trial lines are appended to.
 #[derive(Debug)]
 pub(crate) struct Writer {
     file: std::fs::File,
@@ -210,27 +225,28 @@ pub(crate) struct Writer {
 }
 
 impl Writer {
-    /// Creates (or replaces) a journal with `header`.
-    pub(crate) fn create(path: &Path, header: &Header) -> Result<Self> {
-        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir).map_err(TuneError::io("cannot create", dir))?;
-        }
-        let file = std::fs::File::create(path).map_err(TuneError::io("cannot create journal", path))?;
+    /// Starts the journal in `file` (emptied) with `header`.
+    pub(crate) fn start(file: std::fs::File, path: &Path, header: &Header) -> Result<Self> {
+        file.set_len(0).map_err(TuneError::io("cannot create journal", path))?;
         let mut writer = Self { file, path: path.to_path_buf() };
+        writer.seek(0)?;
         let line = serde_json::to_string(&HeaderLine { header: header.clone() }).map_err(TuneError::JournalEncode)?;
         writer.write_line(&line)?;
         Ok(writer)
     }
 
-    /// Opens an existing journal for appending after its complete lines (a torn tail is cut).
-    pub(crate) fn append(path: &Path, complete_len: u64) -> Result<Self> {
-        let file =
-            std::fs::OpenOptions::new().write(true).open(path).map_err(TuneError::io("cannot open journal", path))?;
+    /// Appends to `file` after its complete lines (a torn tail is cut).
+    pub(crate) fn resume(file: std::fs::File, path: &Path, complete_len: u64) -> Result<Self> {
         file.set_len(complete_len).map_err(TuneError::io("cannot cut the torn line of", path))?;
         let mut writer = Self { file, path: path.to_path_buf() };
-        use std::io::Seek;
-        writer.file.seek(std::io::SeekFrom::End(0)).map_err(TuneError::io("cannot open journal", path))?;
+        writer.seek(complete_len)?;
         Ok(writer)
+    }
+
+    fn seek(&mut self, offset: u64) -> Result<()> {
+        use std::io::Seek;
+        self.file.seek(std::io::SeekFrom::Start(offset)).map_err(TuneError::io("cannot open journal", &self.path))?;
+        Ok(())
     }
 
     /// Appends one trial.
@@ -239,10 +255,9 @@ impl Writer {
         self.write_line(&line)
     }
 
-    fn write_line(&mut self, line: &str) -> Result<()> {
-        let mut bytes = Vec::with_capacity(line.len() + 1);
-        bytes.extend_from_slice(line.as_bytes());
-        bytes.push(b'\n');
+    /// Writes `json` as its line (or part lines) with one `write`.
+    fn write_line(&mut self, json: &str) -> Result<()> {
+        let bytes = journal_lines::encode(json)?;
         self.file
             .write_all(&bytes)
             .and_then(|()| self.file.flush())

@@ -12,6 +12,7 @@
 pub mod data;
 mod error;
 pub mod journal;
+mod journal_lines;
 pub mod leaderboard;
 pub mod objective;
 pub mod outputs;

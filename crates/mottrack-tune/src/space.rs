@@ -60,9 +60,13 @@ pub enum ParamKind {
 
 impl ParamKind {
     /// The number of values of an int range (with its step) or a choice; `None` for floats.
+    /// (A range of all 2^64 integers counts `u64::MAX`; no config key accepts one.)
     pub fn count(&self) -> Option<u64> {
         match self {
-            Self::Int { low, high, step, .. } => Some(((high - low) / step) as u64 + 1),
+            Self::Int { low, high, step, .. } => {
+                let steps = (i128::from(*high) - i128::from(*low)) / i128::from(*step);
+                Some(u64::try_from(steps + 1).unwrap_or(u64::MAX))
+            }
             Self::Float { .. } => None,
             Self::Choice(values) => Some(values.len() as u64),
         }
@@ -71,7 +75,10 @@ impl ParamKind {
     /// The `index`-th value of an int range or a choice (`index < count`).
     pub(crate) fn value_at(&self, index: u64) -> toml::Value {
         match self {
-            Self::Int { low, step, .. } => toml::Value::Integer(low + index as i64 * step),
+            Self::Int { low, high, step, .. } => {
+                let value = i128::from(*low) + i128::from(index) * i128::from(*step);
+                toml::Value::Integer(i64::try_from(value).unwrap_or(*high).min(*high))
+            }
             Self::Float { low, .. } => toml::Value::Float(*low),
             Self::Choice(values) => values[index as usize].clone(),
         }
@@ -240,7 +247,8 @@ impl Space {
                         describe(existing)
                     )));
                 }
-                let last = low + (high - low) / step * step;
+                let steps = (i128::from(*high) - i128::from(*low)) / i128::from(*step);
+                let last = i64::try_from(i128::from(*low) + steps * i128::from(*step)).unwrap_or(*high);
                 vec![toml::Value::Integer(*low), toml::Value::Integer(last)]
             }
             ParamKind::Float { low, high, .. } => {
@@ -279,9 +287,11 @@ impl Space {
         to_config(table)
     }
 
-    /// The number of grid points, or an error naming the first line that a grid cannot search.
-    pub fn grid_size(&self) -> Result<u64> {
-        let mut size: u64 = 1;
+    /// The number of grid points (`u128::MAX` if there are more), or an error naming the
+    /// first line that a grid cannot search. Nothing is enumerated: trial k is decoded from
+    /// k alone ([`crate::sampler::grid_values`]).
+    pub fn grid_size(&self) -> Result<u128> {
+        let mut size: u128 = 1;
         for param in &self.params {
             match &param.kind {
                 ParamKind::Int { stepped: false, .. } => {
@@ -305,10 +315,7 @@ impl Space {
                     ));
                 }
                 kind => {
-                    let count = kind.count().unwrap_or(1);
-                    size = size
-                        .checked_mul(count)
-                        .ok_or_else(|| space_file_error(&self.origin, "the grid is too large".to_string()))?;
+                    size = size.saturating_mul(u128::from(kind.count().unwrap_or(1)));
                 }
             }
         }

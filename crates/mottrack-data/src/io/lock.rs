@@ -4,6 +4,9 @@
 //! naming the holder instead of mixing its files with the first one's. The lock goes with
 //! the process (closed file, exit or kill); the lock file itself stays, hidden, empty once
 //! the command finishes, and is skipped by every listing.
+//!
+//! [`lock_file`] locks one file itself by the same rules (a file a command appends to, such
+//! as `tune`'s journal): never through a link, never a FIFO, a device or a folder.
 
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
@@ -11,6 +14,10 @@ use std::path::{Path, PathBuf};
 
 /// The lock file's name inside the locked folder.
 pub const LOCK_FILE: &str = ".mottrack.lock";
+
+/// The open flags of every lock: never through a link (`O_NOFOLLOW`), never blocking on a
+/// FIFO planted in between (`O_NONBLOCK`).
+pub const NO_FOLLOW_FLAGS: i32 = libc::O_NOFOLLOW | libc::O_NONBLOCK;
 
 /// The width of the holder record in the lock file.
 const RECORD_BYTES: usize = 64;
@@ -42,6 +49,14 @@ pub enum LockError {
         /// The lock file.
         path: PathBuf,
         /// Who holds it, from the lock file ("pid 1234, mottrack run").
+        holder: String,
+    },
+    /// Another process holds the lock of a file locked with [`lock_file`].
+    #[error("{} is in use by another mottrack command ({holder}): wait for it to finish, or choose another file", path.display())]
+    FileHeld {
+        /// The locked file.
+        path: PathBuf,
+        /// Who holds it ("pid 1234"), as far as the system tells.
         holder: String,
     },
     /// Something other than a regular file (a link, a folder, a FIFO) has the lock file's name.
@@ -87,20 +102,7 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
     {
         return Err(not_a_file(what_is(&metadata.file_type())));
     }
-    // Never through a link (O_NOFOLLOW), never blocking on a FIFO planted in between.
-    let open = |create_new: bool| {
-        let mut options = OpenOptions::new();
-        options.read(true).write(true);
-        if create_new {
-            options.create_new(true);
-        }
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::OpenOptionsExt;
-            options.custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK);
-        }
-        options.open(&path)
-    };
+    let open = |create_new: bool| open_no_follow(&path, create_new);
     // A lock on a lock file that another command removed in between (a run that wrote
     // nothing removes the lock file it made) would lock nothing: the path must still name
     // the locked file, else it is opened again.
@@ -172,6 +174,87 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
     Ok(FolderLock { file, path, created_file, created_folders })
 }
 
+/// Opens `path` for reading and writing, never through a link (O_NOFOLLOW), never blocking
+/// on a FIFO planted in between (O_NONBLOCK); `create_new`: only if it does not exist.
+fn open_no_follow(path: &Path, create_new: bool) -> std::io::Result<File> {
+    let mut options = OpenOptions::new();
+    options.read(true).write(true);
+    if create_new {
+        options.create_new(true);
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(NO_FOLLOW_FLAGS);
+    }
+    options.open(path)
+}
+
+/// A file locked by [`lock_file`]; the lock lasts as long as `file` is open.
+#[derive(Debug)]
+pub struct LockedFile {
+    /// The open, locked file (read and write, at offset 0).
+    pub file: File,
+    /// Whether [`lock_file`] created it (it did not exist).
+    pub created: bool,
+}
+
+/// Opens `path` (created if missing, with its folder) for reading and writing and locks it
+/// (`flock`) for as long as the returned file is open, or fails at once: with
+/// [`LockError::FileHeld`] naming the holder's pid when the system tells it, or with
+/// [`LockError::NotAFile`] when `path` is a link, a folder, a FIFO or a device (never
+/// followed or opened as such).
+pub fn lock_file(path: &Path) -> Result<LockedFile, LockError> {
+    let not_a_file = |what| LockError::NotAFile { path: path.to_path_buf(), what };
+    if let Ok(metadata) = std::fs::symlink_metadata(path)
+        && !metadata.file_type().is_file()
+    {
+        return Err(not_a_file(what_is(&metadata.file_type())));
+    }
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|reason| LockError::Io { action: "create folder", path: dir.to_path_buf(), reason })?;
+    }
+    let io = |action: &'static str| move |reason| LockError::Io { action, path: path.to_path_buf(), reason };
+    let (file, created) = match open_no_follow(path, true) {
+        Ok(file) => (file, true),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => match open_no_follow(path, false) {
+            Ok(file) => (file, false),
+            Err(e) if e.raw_os_error() == Some(libc::ELOOP) => return Err(not_a_file("a link")),
+            Err(reason) => return Err(io("open")(reason)),
+        },
+        Err(reason) => return Err(io("open")(reason)),
+    };
+    let metadata = file.metadata().map_err(io("open"))?;
+    if !metadata.is_file() {
+        return Err(not_a_file(what_is(&metadata.file_type())));
+    }
+    match file.try_lock() {
+        Ok(()) => Ok(LockedFile { file, created }),
+        Err(TryLockError::WouldBlock) => {
+            let holder = flock_holder(&metadata).map_or_else(|| "holder unknown".to_string(), |pid| format!("pid {pid}"));
+            Err(LockError::FileHeld { path: path.to_path_buf(), holder })
+        }
+        Err(TryLockError::Error(reason)) => Err(io("lock")(reason)),
+    }
+}
+
+/// The pid holding a `flock` on the file of `metadata`, from Linux's `/proc/locks`
+/// (`1: FLOCK  ADVISORY  WRITE 1234 08:01:5678 0 EOF`: pid, then device major:minor in hex
+/// and inode).
+fn flock_holder(metadata: &std::fs::Metadata) -> Option<u32> {
+    use std::os::unix::fs::MetadataExt;
+    let dev = metadata.dev();
+    let (major, minor) = (libc::major(dev), libc::minor(dev));
+    let wanted = format!("{major:02x}:{minor:02x}:{}", metadata.ino());
+    let locks = std::fs::read_to_string("/proc/locks").ok()?;
+    locks.lines().find_map(|line| {
+        let fields: Vec<&str> = line.split_whitespace().collect();
+        let at = fields.iter().position(|f| *f == "FLOCK")?;
+        (fields.get(at + 4) == Some(&wanted.as_str())).then(|| fields.get(at + 3)?.parse().ok()).flatten()
+    })
+}
+
 /// Whether `path` (not followed) is the file `file` has open.
 fn same_file(file: &File, path: &Path) -> bool {
     use std::os::unix::fs::MetadataExt;
@@ -181,11 +264,19 @@ fn same_file(file: &File, path: &Path) -> bool {
     }
 }
 
-fn what_is(file_type: &std::fs::FileType) -> &'static str {
+/// What a path that is not a regular file is, for messages.
+pub fn what_is(file_type: &std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
     if file_type.is_symlink() {
         "a link"
     } else if file_type.is_dir() {
         "a folder"
+    } else if file_type.is_fifo() {
+        "a FIFO"
+    } else if file_type.is_char_device() || file_type.is_block_device() {
+        "a device"
+    } else if file_type.is_socket() {
+        "a socket"
     } else {
         "a special file"
     }

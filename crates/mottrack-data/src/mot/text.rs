@@ -36,6 +36,12 @@ pub(crate) fn nul_error(path: &Path, bytes: &[u8], offset: usize) -> InputError 
     InputError::line(path, line_of(bytes, offset), "binary data (a NUL byte), not a text file")
 }
 
+/// [`check`]'s error for binary data (a NUL byte) on line `line`, for a reader that counts
+/// its own lines.
+pub fn binary_line_error(path: &Path, line: usize) -> InputError {
+    InputError::line(path, line, "binary data (a NUL byte), not a text file")
+}
+
 fn long_line_error(path: &Path, bytes: &[u8], line_start: usize) -> InputError {
     InputError::line(
         path,
