@@ -451,11 +451,11 @@ fn a_file_that_is_not_a_journal_is_refused_and_left_alone() {
         assert_eq!(read(&path), text, "{name} was changed");
         assert!(!dir.path().join("out").exists(), "a refused search leaves no lock file or folder");
     }
-    // An endless file fails at once, a folder says why once.
+    // A device (an endless file) is refused at once, a folder says why once.
     let output = tune_with_journal(dir.path(), Path::new("/dev/zero"));
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(1), "{stderr}");
-    assert!(stderr.starts_with("error: /dev/zero:1: a line longer than 1048576 bytes"), "{stderr}");
+    assert!(stderr.starts_with("error: /dev/zero: is a device, not a regular file"), "{stderr}");
     let folder = dir.path().join("jd");
     std::fs::create_dir(&folder).unwrap();
     let output = tune_with_journal(dir.path(), &folder);

@@ -89,13 +89,15 @@ pub enum TuneError {
     },
     /// A path the search writes (the journal, an output file) is a link, a folder or a
     /// special file (a FIFO, a device).
-    #[error("{}: is {what}, not a regular file; {why} (a link is never followed): remove it or choose another path", .path.display())]
+    #[error("{}: is {what}, not a {expected} (a link is never followed); {fix}", .path.display())]
     NotAFile {
         path: PathBuf,
         /// "a link", "a FIFO", ...
         what: &'static str,
-        /// What the path is for, e.g. "a journal must be one".
-        why: &'static str,
+        /// "regular file" or "folder".
+        expected: &'static str,
+        /// What to do, e.g. "a journal must be one: give another --journal".
+        fix: &'static str,
     },
     /// A journal trial holds other parameters than this search draws for its id.
     #[error(

@@ -135,6 +135,9 @@ pub fn read(path: &Path) -> Result<Option<Contents>> {
     read_file(&file, path)
 }
 
+/// What to do about a journal path that is not a regular file.
+const JOURNAL_FIX: &str = "a journal must be one: give another --journal";
+
 /// A journal must be a regular file: a link, folder, FIFO or device is refused.
 fn refuse_special(path: &Path, metadata: &std::fs::Metadata) -> Result<()> {
     if metadata.file_type().is_file() {
@@ -143,7 +146,7 @@ fn refuse_special(path: &Path, metadata: &std::fs::Metadata) -> Result<()> {
     Err(TuneError::NotAFile {
         path: path.to_path_buf(),
         what: mottrack_data::io::lock::what_is(&metadata.file_type()),
-        why: "a journal must be one",
+        expected: "regular file", fix: JOURNAL_FIX,
     })
 }
 
@@ -152,7 +155,7 @@ fn refuse_special(path: &Path, metadata: &std::fs::Metadata) -> Result<()> {
 pub(crate) fn lock(path: &Path) -> Result<LockedFile> {
     lock_file(path).map_err(|error| match error {
         LockError::FileHeld { path, holder } => TuneError::JournalInUse { journal: path, holder },
-        LockError::NotAFile { path, what } => TuneError::NotAFile { path, what, why: "a journal must be one" },
+        LockError::NotAFile { path, what } => TuneError::NotAFile { path, what, expected: "regular file", fix: JOURNAL_FIX },
         LockError::Held { path, .. } => TuneError::JournalInUse { journal: path, holder: "holder unknown".into() },
         LockError::Io { action, path, reason } => TuneError::Io {
             action: if action == "lock" { "cannot lock journal" } else { "cannot open journal" },

@@ -62,6 +62,7 @@ pub fn write(
 ) -> Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let mut put = |path: PathBuf, text: String| -> Result<()> {
+        refuse_special(&path, false)?;
         write_atomic(&path, text.as_bytes()).map_err(TuneError::Output)?;
         written.push(path);
         Ok(())
@@ -72,6 +73,7 @@ pub fn write(
         }
     } else {
         let dir = out.join("front");
+        refuse_special(&dir, true)?;
         if let Ok(entries) = std::fs::read_dir(&dir) {
             for entry in entries.flatten() {
                 if entry.path().extension().is_some_and(|e| e == "toml") {
@@ -88,6 +90,7 @@ pub fn write(
         }
     }
     if per_sequence {
+        refuse_special(&out.join("per-sequence"), true)?;
         for name in &header.sequences {
             let ranking = rank(records, &objectives[..1], Some(name));
             if let Some(&best) = ranking.front.first() {
@@ -99,4 +102,24 @@ pub fn write(
     let params: Vec<String> = space.params.iter().map(|p| p.path.clone()).collect();
     put(out.join("trials.csv"), trials_csv(header, &params, objectives, records))?;
     Ok(written)
+}
+
+/// An output path that exists must be a regular file (`folder`: a folder), never a link, a
+/// FIFO or a device: one is refused, as the folder lock refuses them, and left alone.
+fn refuse_special(path: &Path, folder: bool) -> Result<()> {
+    let Ok(metadata) = std::fs::symlink_metadata(path) else { return Ok(()) };
+    let kind = metadata.file_type();
+    if (folder && kind.is_dir()) || (!folder && kind.is_file()) {
+        return Ok(());
+    }
+    Err(TuneError::NotAFile {
+        path: path.to_path_buf(),
+        what: mottrack_data::io::lock::what_is(&kind),
+        expected: if folder { "folder" } else { "regular file" },
+        fix: if folder {
+            "remove it, or give another --out"
+        } else {
+            "remove it, or give another --out"
+        },
+    })
 }

@@ -269,6 +269,8 @@ pub fn what_is(file_type: &std::fs::FileType) -> &'static str {
     use std::os::unix::fs::FileTypeExt;
     if file_type.is_symlink() {
         "a link"
+    } else if file_type.is_file() {
+        "a regular file"
     } else if file_type.is_dir() {
         "a folder"
     } else if file_type.is_fifo() {
