@@ -13,6 +13,9 @@ use crate::trial::value;
 use mottrack_data::io::atomic::write_atomic;
 use std::path::{Path, PathBuf};
 
+/// The longest sequence list a config file's comment names in full, in bytes.
+const MAX_NAMES_SHOWN: usize = 4096;
+
 /// The config file of a trial, with comments naming the search and the scores.
 pub(crate) fn trial_config(
     space: &Space,
@@ -35,7 +38,15 @@ pub(crate) fn trial_config(
         .collect();
     let over = match sequence {
         Some(name) => name.to_string(),
-        None => format!("COMBINED over {}", header.sequences.join(", ")),
+        None => {
+            // Thousands of long names would make a comment line that config readers refuse.
+            let names = header.sequences.join(", ");
+            if names.len() <= MAX_NAMES_SHOWN {
+                format!("COMBINED over {names}")
+            } else {
+                format!("COMBINED over {} sequences, listed in trials.csv", header.sequences.len())
+            }
+        }
     };
     Ok(format!(
         "# mottrack tune: trial {} of {} (base {}, {} sampler, seed {})\n# {} ({over})\n# parameters: {}\n{}",
@@ -60,33 +71,19 @@ pub fn write(
     ranking: &Ranking,
     per_sequence: bool,
 ) -> Result<Vec<PathBuf>> {
-    let mut written = Vec::new();
-    let mut put = |path: PathBuf, text: String| -> Result<()> {
-        refuse_special(&path, false)?;
-        write_atomic(&path, text.as_bytes()).map_err(TuneError::Output)?;
-        written.push(path);
-        Ok(())
-    };
+    // Every file is made, and every path checked, before anything is written.
+    let mut files: Vec<(PathBuf, String)> = Vec::new();
+    let front = out.join("front");
     if objectives.len() == 1 {
         if let Some(&best) = ranking.front.first() {
-            put(out.join("best.toml"), trial_config(space, header, objectives, &records[best], None)?)?;
+            files.push((out.join("best.toml"), trial_config(space, header, objectives, &records[best], None)?));
         }
     } else {
-        let dir = out.join("front");
-        refuse_special(&dir, true)?;
-        if let Ok(entries) = std::fs::read_dir(&dir) {
-            for entry in entries.flatten() {
-                if entry.path().extension().is_some_and(|e| e == "toml") {
-                    let _ = std::fs::remove_file(entry.path());
-                }
-            }
-        }
+        refuse_special(&front, true)?;
         for &index in &ranking.front {
             let record = &records[index];
-            put(
-                dir.join(format!("trial-{}.toml", record.trial)),
-                trial_config(space, header, objectives, record, None)?,
-            )?;
+            let text = trial_config(space, header, objectives, record, None)?;
+            files.push((front.join(format!("trial-{}.toml", record.trial)), text));
         }
     }
     if per_sequence {
@@ -95,12 +92,29 @@ pub fn write(
             let ranking = rank(records, &objectives[..1], Some(name));
             if let Some(&best) = ranking.front.first() {
                 let text = trial_config(space, header, &objectives[..1], &records[best], Some(name))?;
-                put(out.join("per-sequence").join(format!("{name}.toml")), text)?;
+                files.push((out.join("per-sequence").join(format!("{name}.toml")), text));
             }
         }
     }
     let params: Vec<String> = space.params.iter().map(|p| p.path.clone()).collect();
-    put(out.join("trials.csv"), trials_csv(header, &params, objectives, records))?;
+    files.push((out.join("trials.csv"), trials_csv(header, &params, objectives, records)));
+    for (path, _) in &files {
+        refuse_special(path, false)?;
+    }
+    if objectives.len() > 1
+        && let Ok(entries) = std::fs::read_dir(&front)
+    {
+        for entry in entries.flatten() {
+            if entry.path().extension().is_some_and(|e| e == "toml") {
+                let _ = std::fs::remove_file(entry.path());
+            }
+        }
+    }
+    let mut written = Vec::new();
+    for (path, text) in files {
+        write_atomic(&path, text.as_bytes()).map_err(TuneError::Output)?;
+        written.push(path);
+    }
     Ok(written)
 }
 
