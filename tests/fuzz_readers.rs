@@ -3,8 +3,8 @@
 //! ranges) turns real files (the bundled `data/synth` files, `configs/`, and `../shared`'s
 //! MOT16/17 files when present, as they must be with `MOTTRACK_REQUIRE_SHARED=1`) into
 //! malformed inputs for the gt, result-file (`eval`'s reader, `submit`'s rules and
-//! `submit::pack` on a results folder), det.txt,
-//! seqinfo.ini, config and `.npy` readers. Every input is at
+//! `submit::pack` on a results folder), det.txt, seqinfo.ini, config and `.npy` readers, and
+//! `tune`'s journal reader (with the header's space parsed as `tune merge` does). Every input is at
 //! most [`MAX_INPUT`] bytes and runs in a worker thread under a [`TIME_CAP`]; a panic, a hang,
 //! an error message of several lines or over [`MAX_MESSAGE`] characters fails the test, and so
 //! does a peak memory over [`MAX_PEAK_RSS`] for the whole run.
@@ -510,4 +510,70 @@ fn the_harness_reports_panics_hangs_and_long_messages() {
     let failures = fuzz("rambles", rambles, &seeds, 1, 0, true);
     assert!(matches!(&failures[..], [(Failure::BadMessage(m), _)] if m == "two\nlines"), "{failures:?}");
     assert!(fuzz("rambles", rambles, &seeds, 1, 0, false).is_empty());
+}
+
+/// The tune journal reader through its file API, then what `tune merge` does with a journal
+/// it accepts: the header's space parsed with its stored base config.
+fn journal_reader(bytes: &[u8], scratch: &Path) -> Result<(), String> {
+    std::fs::write(scratch, bytes).map_err(|e| format!("cannot write the input: {e}"))?;
+    let contents = mottrack_tune::journal::read(scratch).map_err(|e| e.to_string())?;
+    if let Some(contents) = contents {
+        let header = &contents.header;
+        mottrack_tune::space::Space::parse_with_base(
+            &header.space,
+            &header.space_origin,
+            Path::new("."),
+            Some(&header.base_config),
+        )
+        .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// Journal seeds: one a search writes (a header and four trials), the same with a torn last
+/// line, and the same with its header as part lines (as a header over 1 MiB is written).
+fn journal_seeds() -> Vec<Vec<u8>> {
+    let dir = tempfile::tempdir().unwrap();
+    let space = dir.path().join("space.toml");
+    std::fs::write(&space, "base = \"sort\"\nlifecycle.max_age = { int = [1, 4], step = 1 }\n").unwrap();
+    let out = dir.path().join("out");
+    let mut command = common::mottrack();
+    command.arg("tune").arg("--space").arg(&space).arg("--out").arg(&out);
+    command.args(["--quiet", "--sampler", "grid", "--seq", "SYNTH-01", "--threads", "1"]);
+    assert!(command.output().unwrap().status.success(), "tune writes the seed journal");
+    let whole = std::fs::read(out.join("journal.jsonl")).unwrap();
+    let torn = whole[..whole.len() - 40].to_vec();
+    let header_end = whole.iter().position(|&b| b == b'\n').unwrap();
+    let header = std::str::from_utf8(&whole[..header_end]).unwrap();
+    let third = header.char_indices().map(|(i, _)| i).find(|&i| i >= header.len() / 3).unwrap();
+    let quoted = |text: &str| serde_json::Value::from(text).to_string();
+    let parts = [
+        format!("{{\"part\":{}}}", quoted(&header[..third])),
+        format!("{{\"part\":{},\"end\":true}}", quoted(&header[third..])),
+    ];
+    let mut split: Vec<u8> = parts.iter().flat_map(|p| format!("{p}\n").into_bytes()).collect();
+    split.extend_from_slice(&whole[header_end + 1..]);
+    assert!(
+        mottrack_tune::journal::read(&{
+            let path = dir.path().join("split.jsonl");
+            std::fs::write(&path, &split).unwrap();
+            path
+        })
+        .unwrap()
+        .is_some_and(|c| c.records.len() == 4),
+        "the split seed reads back"
+    );
+    vec![whole, torn, split]
+}
+
+#[test]
+fn the_tune_journal_reader_neither_panics_nor_hangs_on_mutated_journals() {
+    let seeds = journal_seeds();
+    let failures = fuzz("tune journal", journal_reader, &seeds, cases(), 0, true);
+    let shown: Vec<String> = failures
+        .iter()
+        .take(20)
+        .map(|(failure, input)| format!("{failure:?} on {:?}", String::from_utf8_lossy(&input[..input.len().min(300)])))
+        .collect();
+    assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), shown.join("\n"));
 }

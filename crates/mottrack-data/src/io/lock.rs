@@ -383,4 +383,30 @@ mod tests {
         lock.remove_if_unused();
         assert!(out.join(LOCK_FILE).is_file());
     }
+
+    #[test]
+    fn a_locked_file_is_refused_to_a_second_locker_naming_the_pid_and_links_are_never_followed() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("sub/journal.jsonl");
+        let first = lock_file(&path).unwrap();
+        assert!(first.created && path.is_file());
+        let error = lock_file(&path).unwrap_err();
+        assert!(matches!(&error, LockError::FileHeld { .. }), "{error}");
+        // flock locks belong to the open file, so a second open in this process is refused too;
+        // /proc/locks names this process.
+        assert!(error.to_string().contains(&format!("pid {}", std::process::id())), "{error}");
+        drop(first);
+        let again = lock_file(&path).unwrap();
+        assert!(!again.created);
+        drop(again);
+        let precious = dir.path().join("precious");
+        std::fs::write(&precious, "precious").unwrap();
+        let link = dir.path().join("link");
+        std::os::unix::fs::symlink(&precious, &link).unwrap();
+        for (bad, what) in [(&link, "a link"), (&dir.path().to_path_buf(), "a folder")] {
+            assert!(matches!(lock_file(bad), Err(LockError::NotAFile { what: w, .. }) if w == what), "{what}");
+        }
+        assert!(matches!(lock_file(Path::new("/dev/null")), Err(LockError::NotAFile { what: "a device", .. })));
+        assert_eq!(std::fs::read_to_string(&precious).unwrap(), "precious");
+    }
 }
