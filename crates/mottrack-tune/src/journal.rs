@@ -171,7 +171,7 @@ pub(crate) fn lock(path: &Path) -> Result<LockedFile> {
 /// follow the text readers' rules (no NUL byte, none over 1 MiB); a torn tail of any size (a
 /// run killed mid-write, often padded with NUL bytes after a power loss) is not read, and is
 /// cut when the search appends.
-pub fn read_file(file: &std::fs::File, path: &Path) -> Result<Option<Contents>> {
+pub(crate) fn read_file(file: &std::fs::File, path: &Path) -> Result<Option<Contents>> {
     let not_a_journal = |line: usize, why: &dyn std::fmt::Display| {
         TuneError::Journal(InputError::line(
             path,
