@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 /// Three stepped int ranges of SORT: 10^4 x 10^4 x 10^3 = 10^11 grid points.
 const HUGE_GRID: &str = "base = \"sort\"\nlifecycle.max_age = { int = [1, 10000], step = 1 }\nlifecycle.min_hits = { int = [1, 10000], step = 1 }\npostprocess.interpolate_max_gap = { int = [1, 1000], step = 1 }\n";
 /// A small random space of SORT.
-const SORT_SPACE: &str = "base = \"sort\"\nlifecycle.max_age = { int = [1, 30] }\nlifecycle.min_hits = { int = [1, 5] }\n";
+const SORT_SPACE: &str =
+    "base = \"sort\"\nlifecycle.max_age = { int = [1, 30] }\nlifecycle.min_hits = { int = [1, 5] }\n";
 /// The 1 MiB line limit of the journal reader (and every text reader).
 const MAX_LINE: usize = 1 << 20;
 
@@ -36,7 +37,8 @@ fn tune(space: &Path, out: &Path, args: &[&str]) -> assert_cmd::Command {
 /// The trial ids of a journal, read back by `mottrack tune merge` (which must accept it).
 fn merged_trials(journal: &Path, dir: &Path) -> usize {
     let out = dir.join(format!("merged-{}", journal.file_name().unwrap().to_string_lossy()));
-    let output = succeeds(mottrack().arg("tune").arg("merge").arg(journal).arg("--out").arg(&out).arg("--top").arg("0"));
+    let output =
+        succeeds(mottrack().arg("tune").arg("merge").arg(journal).arg("--out").arg(&out).arg("--top").arg("0"));
     let csv = std::fs::read_to_string(out.join("trials.csv")).unwrap();
     assert!(stderr_of(&output).contains("merged"), "{}", stderr_of(&output));
     csv.lines().count() - 1
@@ -162,7 +164,16 @@ fn a_second_search_on_a_journal_in_use_fails_at_once_naming_the_holder() {
     let stderr = stderr_of(&succeeds(&mut tune(
         &space,
         &dir.path().join("first"),
-        &["--trials", "1000000", "--time-budget", "0.2", "--seq", "SYNTH-01,SYNTH-02,SYNTH-03", "--journal", journal_arg],
+        &[
+            "--trials",
+            "1000000",
+            "--time-budget",
+            "0.2",
+            "--seq",
+            "SYNTH-01,SYNTH-02,SYNTH-03",
+            "--journal",
+            journal_arg,
+        ],
     )));
     assert!(stderr.contains(&format!("{done} found in the journal")), "{stderr}");
 }
@@ -181,7 +192,8 @@ fn many_sequences(dir: &Path, count: usize) -> PathBuf {
         )
         .unwrap();
         let x = 10 + index % 50;
-        std::fs::write(sequence.join("gt/gt.txt"), format!("1,1,{x},20,30,60,1,1,1\n2,1,{x},21,30,60,1,1,1\n")).unwrap();
+        std::fs::write(sequence.join("gt/gt.txt"), format!("1,1,{x},20,30,60,1,1,1\n2,1,{x},21,30,60,1,1,1\n"))
+            .unwrap();
         std::fs::write(
             sequence.join("det/det.txt"),
             format!("1,-1,{x},20,30,60,0.9,-1,-1,-1\n2,-1,{x},21,30,60,0.9,-1,-1,-1\n"),
@@ -227,7 +239,8 @@ fn torn_tails_of_any_size_are_cut_and_the_search_resumes() {
     let lines: Vec<&[u8]> = text.split_inclusive(|&b| b == b'\n').collect();
     let kept: Vec<u8> = lines[..3].concat();
     let half = &lines[3][..lines[3].len() / 2];
-    for (name, tail) in [("one byte", b"{".to_vec()), ("mid-line", half.to_vec()), ("garbage", vec![b'#'; MAX_LINE + 4096])]
+    for (name, tail) in
+        [("one byte", b"{".to_vec()), ("mid-line", half.to_vec()), ("garbage", vec![b'#'; MAX_LINE + 4096])]
     {
         let out = dir.path().join(name.replace(' ', "-"));
         std::fs::create_dir_all(&out).unwrap();
@@ -260,8 +273,12 @@ fn links_fifos_and_devices_are_refused_as_journals_and_output_files() {
     assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
     let link = dir.path().join("link.jsonl");
     std::os::unix::fs::symlink(&precious, &link).unwrap();
-    let cases: [(&Path, &str); 4] =
-        [(&link, "is a link"), (&fifo, "is a FIFO"), (Path::new("/dev/null"), "is a device"), (dir.path(), "is a folder")];
+    let cases: [(&Path, &str); 4] = [
+        (&link, "is a link"),
+        (&fifo, "is a FIFO"),
+        (Path::new("/dev/null"), "is a device"),
+        (dir.path(), "is a folder"),
+    ];
     for (journal, what) in cases {
         let out = dir.path().join("out");
         let journal_arg = journal.to_str().unwrap();

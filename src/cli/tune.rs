@@ -10,9 +10,7 @@ use mottrack_tune::journal::{self, Header, Scores, TrialRecord};
 use mottrack_tune::leaderboard::{Board, rank};
 use mottrack_tune::objective::{Objective, parse_objectives};
 use mottrack_tune::sampler::SamplerKind;
-use mottrack_tune::search::{
-    Settings, record_values, score_config, search, shard_trials, total_trials, trial_name,
-};
+use mottrack_tune::search::{Settings, record_values, score_config, search, shard_trials, total_trials, trial_name};
 use mottrack_tune::space::Space;
 use mottrack_tune::{data, outputs, trial};
 use std::collections::BTreeMap;
@@ -128,11 +126,11 @@ pub struct TuneArgs {
     /// Over all shards. Default: the whole grid, or 50.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=crate::cli::MAX_TRIALS))]
     pub trials: Option<u64>,
-    /// Stop starting trials after this many seconds
+    /// Stop starting trials after SEC seconds
     ///
     /// Counted from the start of the command. Trials in flight finish and are journaled; the
     /// journal stays complete, and the same command resumes the search.
-    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    #[arg(long, value_name = "SEC", value_parser = parse_seconds)]
     pub time_budget: Option<std::time::Duration>,
     /// Seed of the random and tpe samplers
     #[arg(long, value_name = "S", default_value_t = 0)]
@@ -394,7 +392,11 @@ fn run_tune(
     }
     if outcome.stopped_by_deadline {
         let seconds = args.time_budget.map_or(0.0, |b| b.as_secs_f64());
-        let finished = outcome.records.iter().filter(|r| r.trial < total && r.trial % settings.shard.1 == settings.shard.0).count();
+        let finished = outcome
+            .records
+            .iter()
+            .filter(|r| r.trial < total && r.trial % settings.shard.1 == settings.shard.0)
+            .count();
         eprintln!(
             "stopped by --time-budget {seconds} s: {finished} of {shard_total} trials finished, the journal {} is complete; the same command continues the search",
             settings.journal.display()

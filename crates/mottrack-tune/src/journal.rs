@@ -146,7 +146,8 @@ fn refuse_special(path: &Path, metadata: &std::fs::Metadata) -> Result<()> {
     Err(TuneError::NotAFile {
         path: path.to_path_buf(),
         what: mottrack_data::io::lock::what_is(&metadata.file_type()),
-        expected: "regular file", fix: JOURNAL_FIX,
+        expected: "regular file",
+        fix: JOURNAL_FIX,
     })
 }
 
@@ -155,7 +156,9 @@ fn refuse_special(path: &Path, metadata: &std::fs::Metadata) -> Result<()> {
 pub(crate) fn lock(path: &Path) -> Result<LockedFile> {
     lock_file(path).map_err(|error| match error {
         LockError::FileHeld { path, holder } => TuneError::JournalInUse { journal: path, holder },
-        LockError::NotAFile { path, what } => TuneError::NotAFile { path, what, expected: "regular file", fix: JOURNAL_FIX },
+        LockError::NotAFile { path, what } => {
+            TuneError::NotAFile { path, what, expected: "regular file", fix: JOURNAL_FIX }
+        }
         LockError::Held { path, .. } => TuneError::JournalInUse { journal: path, holder: "holder unknown".into() },
         LockError::Io { action, path, reason } => TuneError::Io {
             action: if action == "lock" { "cannot lock journal" } else { "cannot open journal" },

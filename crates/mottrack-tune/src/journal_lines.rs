@@ -71,11 +71,7 @@ pub(crate) struct Tail {
 /// number of its first line. A complete line with a NUL byte, over [`MAX_LINE_BYTES`], or
 /// not UTF-8, is an error naming it; so is a part line that is not one, or a line that
 /// interrupts split lines.
-pub(crate) fn scan(
-    path: &Path,
-    reader: impl Read,
-    mut each: impl FnMut(&str, usize) -> Result<()>,
-) -> Result<Tail> {
+pub(crate) fn scan(path: &Path, reader: impl Read, mut each: impl FnMut(&str, usize) -> Result<()>) -> Result<Tail> {
     let io = |e: std::io::Error| TuneError::Journal(InputError::file(path, format!("cannot read journal: {e}")));
     let bad = |line: usize, message: String| TuneError::Journal(InputError::line(path, line, message));
     let mut reader = BufReader::with_capacity(64 * 1024, reader);
@@ -110,16 +106,16 @@ pub(crate) fn scan(
             continue;
         }
         if line_len > MAX_LINE_BYTES {
-            return Err(bad(
-                number,
-                format!("a line longer than {MAX_LINE_BYTES} bytes: not a mottrack tune journal"),
-            ));
+            return Err(bad(number, format!("a line longer than {MAX_LINE_BYTES} bytes: not a mottrack tune journal")));
         }
         if line.contains(&0) {
             return Err(TuneError::Journal(mottrack_data::mot::text::binary_line_error(path, number)));
         }
         let text = std::str::from_utf8(&line).map_err(|_| {
-            bad(number, "not a mottrack tune journal (not UTF-8 text); choose another --journal or delete the file".into())
+            bad(
+                number,
+                "not a mottrack tune journal (not UTF-8 text); choose another --journal or delete the file".into(),
+            )
         })?;
         if line.starts_with(PART_START) {
             let part: Part<'_> =

@@ -130,10 +130,6 @@ fn refuse_special(path: &Path, folder: bool) -> Result<()> {
         path: path.to_path_buf(),
         what: mottrack_data::io::lock::what_is(&kind),
         expected: if folder { "folder" } else { "regular file" },
-        fix: if folder {
-            "remove it, or give another --out"
-        } else {
-            "remove it, or give another --out"
-        },
+        fix: "remove it, or give another --out",
     })
 }

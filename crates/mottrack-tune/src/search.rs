@@ -142,15 +142,16 @@ pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_tria
     }
     // The journal is this search's alone from here on; another fails at once.
     let locked = journal::lock(&settings.journal)?;
-    let started = search_locked(space, data, settings, on_trial, total, locked.file);
-    if started.as_ref().is_err_and(|(wrote, _)| !wrote) && locked.created {
+    let written = std::cell::Cell::new(false);
+    let outcome = search_locked(space, data, settings, on_trial, total, locked.file, &written);
+    if outcome.is_err() && !written.get() && locked.created {
         // A search refused before its header leaves no journal it created.
         let _ = std::fs::remove_file(&settings.journal);
     }
-    started.map_err(|(_, error)| error)
+    outcome
 }
 
-/// [`search`] with the journal locked: `Err((whether the journal was written, error))`.
+/// [`search`] with the journal locked; `written` is set once the journal is written to.
 fn search_locked(
     space: &Space,
     data: &[TuneSequence],
@@ -158,13 +159,13 @@ fn search_locked(
     on_trial: OnTrial<'_>,
     total: u64,
     file: std::fs::File,
-) -> std::result::Result<Outcome, (bool, TuneError)> {
-    let unwritten = |e| (false, e);
+    written: &std::cell::Cell<bool>,
+) -> Result<Outcome> {
     let (shard, shards) = settings.shard;
-    let base = TrackerConfig::from_toml(&space.base_text, "the base config").map_err(|e| (false, TuneError::config(e)))?;
-    let base_scores = score_config(&base, data).map_err(unwritten)?;
+    let base = TrackerConfig::from_toml(&space.base_text, "the base config").map_err(TuneError::config)?;
+    let base_scores = score_config(&base, data)?;
     let known: Vec<String> = base_scores.combined.keys().cloned().collect();
-    let objectives = parse_objectives(&settings.objectives, &known).map_err(unwritten)?;
+    let objectives = parse_objectives(&settings.objectives, &known)?;
     let header = Header {
         mottrack_tune: journal::VERSION,
         space_origin: space.origin.clone(),
@@ -179,16 +180,16 @@ fn search_locked(
         base_scores,
     };
     let path = &settings.journal;
-    let (writer, mut records, torn) = match journal::read_file(&file, path).map_err(unwritten)? {
+    let (writer, mut records, torn) = match journal::read_file(&file, path)? {
         Some(contents) => {
             if let Some(what) = contents.header.difference(&header, false) {
-                return Err((true, TuneError::OtherSearch { journal: path.clone(), differs: what }));
+                return Err(TuneError::OtherSearch { journal: path.clone(), differs: what });
             }
-            (Writer::resume(file, path, contents.complete_len).map_err(unwritten)?, contents.records, contents.torn)
+            (Writer::resume(file, path, contents.complete_len)?, contents.records, contents.torn)
         }
-        None => (Writer::start(file, path, &header).map_err(unwritten)?, Default::default(), false),
+        None => (Writer::start(file, path, &header)?, Default::default(), false),
     };
-    let written = |e| (true, e);
+    written.set(true);
     let in_shard = |id: u64| id < total && id % shards == shard;
     let runner = Runner {
         space,
@@ -206,10 +207,8 @@ fn search_locked(
     // The ids of this shard, in order: shard, shard + N, ... below total.
     let ids = (shard..total).step_by(usize::try_from(shards).unwrap_or(usize::MAX));
     match settings.sampler {
-        SamplerKind::Grid => runner.run(ids.map(|k| (k, grid_values(space, k))), &mut records).map_err(written)?,
-        SamplerKind::Random => {
-            runner.run(ids.map(|k| (k, random_values(space, settings.seed, k))), &mut records).map_err(written)?
-        }
+        SamplerKind::Grid => runner.run(ids.map(|k| (k, grid_values(space, k))), &mut records)?,
+        SamplerKind::Random => runner.run(ids.map(|k| (k, random_values(space, settings.seed, k))), &mut records)?,
         SamplerKind::Tpe => {
             // Shard I runs its own stream (seed + I) over local indices j: trial id j * N + I.
             let stream = settings.seed.wrapping_add(shard);
@@ -217,7 +216,7 @@ fn search_locked(
             let startup = tpe::STARTUP_TRIALS.min(local);
             let id_of = |j: u64| j * shards + shard;
             let first = (0..startup).map(|j| (id_of(j), random_values(space, stream, j)));
-            runner.run(first, &mut records).map_err(written)?;
+            runner.run(first, &mut records)?;
             let mut start = startup;
             let mut batch_index = 0;
             while start < local && !runner.stopped.load(Ordering::Acquire) {
@@ -228,10 +227,9 @@ fn search_locked(
                         let value = trial::value(&record.scores.combined, &objectives[0].field);
                         Ok((record_values(space, record)?, objectives[0].score(value)))
                     })
-                    .collect::<Result<_>>()
-                    .map_err(written)?;
-                let drawn = tpe::batch(space, &history, stream, batch_index, count as usize).map_err(written)?;
-                runner.run((start..start + count).map(id_of).zip(drawn), &mut records).map_err(written)?;
+                    .collect::<Result<_>>()?;
+                let drawn = tpe::batch(space, &history, stream, batch_index, count as usize)?;
+                runner.run((start..start + count).map(id_of).zip(drawn), &mut records)?;
                 start += count;
                 batch_index += 1;
             }
@@ -358,7 +356,10 @@ impl<I: Iterator<Item = (u64, Vec<toml::Value>)>> Jobs<'_, I> {
                 match record_values(space, record) {
                     Ok(found) if found == values => continue,
                     Ok(_) => {
-                        return Some(Err(TuneError::OtherParameters { journal: runner.journal.to_path_buf(), trial: id }));
+                        return Some(Err(TuneError::OtherParameters {
+                            journal: runner.journal.to_path_buf(),
+                            trial: id,
+                        }));
                     }
                     Err(e) => return Some(Err(e)),
                 }

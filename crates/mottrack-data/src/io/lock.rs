@@ -212,8 +212,11 @@ pub fn lock_file(path: &Path) -> Result<LockedFile, LockError> {
         return Err(not_a_file(what_is(&metadata.file_type())));
     }
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|reason| LockError::Io { action: "create folder", path: dir.to_path_buf(), reason })?;
+        std::fs::create_dir_all(dir).map_err(|reason| LockError::Io {
+            action: "create folder",
+            path: dir.to_path_buf(),
+            reason,
+        })?;
     }
     let io = |action: &'static str| move |reason| LockError::Io { action, path: path.to_path_buf(), reason };
     let (file, created) = match open_no_follow(path, true) {
@@ -232,7 +235,8 @@ pub fn lock_file(path: &Path) -> Result<LockedFile, LockError> {
     match file.try_lock() {
         Ok(()) => Ok(LockedFile { file, created }),
         Err(TryLockError::WouldBlock) => {
-            let holder = flock_holder(&metadata).map_or_else(|| "holder unknown".to_string(), |pid| format!("pid {pid}"));
+            let holder =
+                flock_holder(&metadata).map_or_else(|| "holder unknown".to_string(), |pid| format!("pid {pid}"));
             Err(LockError::FileHeld { path: path.to_path_buf(), holder })
         }
         Err(TryLockError::Error(reason)) => Err(io("lock")(reason)),
