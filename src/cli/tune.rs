@@ -398,11 +398,11 @@ fn run_tune(
             .filter(|r| r.trial < total && r.trial % settings.shard.1 == settings.shard.0)
             .count();
         eprintln!(
-            "stopped by --time-budget {seconds} s: {finished} of {shard_total} trials finished, the journal {} is complete; the same command continues the search",
+            "note: stopped by --time-budget {seconds} s: {finished} of {shard_total} trials finished, the journal {} is complete; the same command continues the search",
             settings.journal.display()
         );
         if outcome.records.is_empty() {
-            eprintln!("no trial finished within the budget: nothing to rank");
+            eprintln!("note: no trial finished within the budget: nothing to rank");
             return Ok(ExitCode::SUCCESS);
         }
     }

@@ -3,9 +3,10 @@
 //! A [`space::Space`] names a base config and ranges for some of its keys; a sampler
 //! ([`sampler`]: grid, random, or TPE) decides each trial's parameters; every trial tracks
 //! every tuning sequence ([`data`], read once) and scores it in memory with the TrackEval-exact
-//! evaluator ([`trial`]); [`search`] runs all (trial, sequence) jobs in one rayon pool and
-//! appends each finished trial to the [`journal`], which makes searches resumable, shardable
-//! (`--shard I/N`) and mergeable. [`objective`]s are fields of the COMBINED result; several
+//! evaluator ([`trial`]); [`search`] decides trials lazily as the rayon pool's workers pull
+//! their (trial, sequence) jobs, stops starting them at a deadline, and appends each finished
+//! trial to the [`journal`] (locked while written), which makes searches resumable,
+//! shardable (`--shard I/N`) and mergeable. [`objective`]s are fields of the COMBINED result; several
 //! give a Pareto front. [`leaderboard`] ranks and prints; [`outputs`] writes `best.toml`
 //! (or the front's configs) and `trials.csv`. Every failure is a [`TuneError`].
 
