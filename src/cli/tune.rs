@@ -306,13 +306,6 @@ fn run_tune(
     quiet: bool,
     deadline: Option<std::time::Instant>,
 ) -> Result<ExitCode> {
-    let detection_file = |s: &mottrack_data::mot::catalog::Sequence| inputs.detections[&s.name].clone();
-    let tuning = data::load(&inputs.tuning, &detection_file, args.feature_dim, features, camera, inputs.rules)?;
-    let validation = if inputs.validation.is_empty() {
-        None
-    } else {
-        Some(data::load(&inputs.validation, &detection_file, args.feature_dim, features, camera, inputs.rules)?)
-    };
     let settings = Settings {
         sampler: args.sampler,
         trials: args.trials,
@@ -329,14 +322,27 @@ fn run_tune(
     // Counted, never enumerated: a grid of any size starts at once.
     let total = total_trials(space, &settings)?;
     let shard_total = shard_trials(total, settings.shard);
+    let detection_file = |s: &mottrack_data::mot::catalog::Sequence| inputs.detections[&s.name].clone();
+    let tuning = data::load(&inputs.tuning, &detection_file, args.feature_dim, features, camera, inputs.rules)?;
+    let validation = if inputs.validation.is_empty() {
+        None
+    } else {
+        Some(data::load(&inputs.validation, &detection_file, args.feature_dim, features, camera, inputs.rules)?)
+    };
     let log = !quiet;
     if log {
         let total_frames: usize = tuning.iter().map(|s| s.gt.num_frames()).sum();
+        let mut names = tuning.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", ");
+        if names.len() > 300
+            && let (Some(first), Some(last)) = (tuning.first(), tuning.last())
+        {
+            names = format!("{} sequences, {} to {}", tuning.len(), first.name, last.name);
+        }
         eprintln!(
             "tuning {} parameters of {} on {} ({} frames); journal {}",
             space.params.len(),
             space.base_name,
-            tuning.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", "),
+            names,
             total_frames,
             settings.journal.display()
         );
