@@ -112,7 +112,7 @@ fn with_mot_dir_benchmark_names_the_rules_trials_are_scored_by() {
     let tune = |benchmark: &[&str], out: &str| {
         let mut command = common::mottrack();
         command
-            .current_dir(&root)
+            .current_dir(root)
             .args(["tune", "--space", "sort", "--trials", "1", "--quiet", "--mot-dir"])
             .arg(&split)
             .arg("--detections")
@@ -135,7 +135,7 @@ fn with_mot_dir_benchmark_names_the_rules_trials_are_scored_by() {
     let results = dir.path().join("results");
     common::succeeds(
         common::mottrack()
-            .current_dir(&root)
+            .current_dir(root)
             .args(["run", "--quiet", "--no-eval", "--config"])
             .arg(dir.path().join("mot15/best.toml"))
             .arg("--out")

@@ -140,6 +140,9 @@ pub enum TuneError {
     /// The tuning sequences could not be read: one error per file.
     #[error("{}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("\nerror: "))]
     Data(Vec<InputError>),
+    /// A search was given no tuning sequences.
+    #[error("no tuning sequences")]
+    NoSequences,
     /// The tuning sequences could not be found.
     #[error("{0}")]
     Sequences(SequenceError),

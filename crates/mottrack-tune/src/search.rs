@@ -138,7 +138,7 @@ pub fn shard_trials(total: u64, (index, count): (u64, u64)) -> u64 {
 pub fn search(space: &Space, data: &[TuneSequence], settings: &Settings, on_trial: OnTrial<'_>) -> Result<Outcome> {
     let total = total_trials(space, settings)?;
     if data.is_empty() {
-        return Err(TuneError::Data(vec!["no tuning sequences".to_string()]));
+        return Err(TuneError::NoSequences);
     }
     // The journal is this search's alone from here on; another fails at once.
     let locked = journal::lock(&settings.journal)?;
