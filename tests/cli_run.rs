@@ -459,7 +459,7 @@ fn with_mot_dir_benchmark_names_the_rules_of_the_runs_evaluation() {
     let run = |extra: &[&str], out: &str| {
         let mut command = common::mottrack();
         command
-            .current_dir(&root)
+            .current_dir(root)
             .args(["run", "--quiet", "--variant", "sort", "--format", "json", "--mot-dir", "data/synth/train"])
             .args(["--detections", "data/synth/detections"])
             .args(extra)
