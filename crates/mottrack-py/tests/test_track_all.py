@@ -91,8 +91,9 @@ def test_track_arrays_interpolation_and_out(shared, tmp_path, mottrack_bin):
     bad[seq][5, 0] = 10**6
     with pytest.raises(mottrack.InputError, match=r"row 5: frame 1e\+06 is outside"):
         mottrack.track(bad, "sort", lengths={seq: length_of(split, seq)})
+    # sort reads det/det.txt where there is no .npy; an appearance tracker cannot.
     with pytest.raises(mottrack.InputError, match="no such detection file"):
-        mottrack.track(split, "sort", detections=tmp_path, names=[seq])
+        mottrack.track(split, "baseline", detections=tmp_path, names=[seq])
 
 
 def test_track_without_feature_files_reads_det_txt_as_run_does(shared, tmp_path, mottrack_bin):
