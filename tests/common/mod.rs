@@ -338,13 +338,19 @@ pub fn golden_gz(relative: &str) -> Vec<u8> {
     bytes
 }
 
-/// `(frame, id) -> [x, y, w, h]` of a MOTChallenge result file's text; a repeated
-/// `(frame, id)` fails the test, naming `origin`.
+/// `(frame, id) -> [x, y, w, h]` of a MOTChallenge result file's text (ids may print as
+/// floats, `4.0`, as Deep OC-SORT's do); a repeated `(frame, id)` fails the test, naming
+/// `origin`.
 pub fn boxes_by_key(text: &str, origin: &str) -> std::collections::HashMap<(u32, u64), [f64; 4]> {
     let mut map = std::collections::HashMap::new();
     for line in text.lines().filter(|l| !l.trim().is_empty()) {
         let f: Vec<&str> = line.split(',').collect();
-        let key = (f[0].parse().unwrap(), f[1].parse().unwrap());
+        let id = f[1].parse::<u64>().unwrap_or_else(|_| {
+            let id = f[1].parse::<f64>().unwrap();
+            assert!(id.fract() == 0.0 && id >= 0.0, "{origin}: id {id} in {line}");
+            id as u64
+        });
+        let key = (f[0].parse().unwrap(), id);
         let b = [2, 3, 4, 5].map(|i| f[i].parse::<f64>().unwrap());
         assert!(map.insert(key, b).is_none(), "{origin}: duplicate row {line}");
     }

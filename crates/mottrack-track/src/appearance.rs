@@ -196,7 +196,7 @@ impl Gallery {
 
 /// Plain float64 dot product.
 #[inline]
-fn dot64(a: &[f64], b: &[f64]) -> f64 {
+pub fn dot64(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0, |acc, (x, y)| acc + x * y)
 }
 
@@ -224,6 +224,16 @@ pub enum TrackAppearance {
         /// `feature` normalised once more, as the reference's distance does.
         unit: Vec<f64>,
     },
+    /// Deep OC-SORT's dynamic EMA feature (float64): the weight of the old feature grows
+    /// from `alpha` to 1 as the detection's confidence falls to `trust_from`.
+    Trust {
+        /// Weight of the old feature at confidence 1.
+        alpha: f64,
+        /// The confidence of zero trust.
+        trust_from: f64,
+        /// The first detection's feature, then the smoothed, renormalised one.
+        feature: Vec<f64>,
+    },
 }
 
 impl TrackAppearance {
@@ -239,11 +249,14 @@ impl TrackAppearance {
             AppearanceConfig::Ema { alpha } | AppearanceConfig::EmaAbove { alpha, .. } => {
                 Self::Ema { alpha, feature: feature64.to_vec(), unit: normalize(feature64) }
             }
+            AppearanceConfig::EmaTrust { alpha, trust_from } => {
+                Self::Trust { alpha, trust_from, feature: feature64.to_vec() }
+            }
         }
     }
 
-    /// Takes in the feature of a matched detection.
-    pub fn update(&mut self, feature: &[f32], feature64: &[f64]) {
+    /// Takes in the feature of a matched detection of confidence `confidence`.
+    pub fn update(&mut self, feature: &[f32], feature64: &[f64], confidence: f64) {
         match self {
             Self::None => {}
             Self::Nearest { pending, .. } => pending.extend_from_slice(feature),
@@ -260,6 +273,28 @@ impl TrackAppearance {
                 unit.extend_from_slice(smooth);
                 normalize_in_place(unit);
             }
+            Self::Trust { alpha, trust_from, feature: smooth } => {
+                if smooth.len() != feature64.len() {
+                    return;
+                }
+                // ocsort.py: trust = (score - det_thresh) / (1 - det_thresh),
+                // dets_alpha = af + (1 - af) * (1 - trust).
+                let trust = (confidence - *trust_from) / (1.0 - *trust_from);
+                let alpha = *alpha + (1.0 - *alpha) * (1.0 - trust);
+                for (s, &f) in smooth.iter_mut().zip(feature64) {
+                    *s = alpha * *s + (1.0 - alpha) * f;
+                }
+                normalize_in_place(smooth);
+            }
+        }
+    }
+
+    /// The float64 feature of the dynamic EMA (Deep OC-SORT's embedding), if kept.
+    #[inline]
+    pub fn embedding(&self) -> Option<&[f64]> {
+        match self {
+            Self::Trust { feature, .. } if !feature.is_empty() => Some(feature),
+            _ => None,
         }
     }
 
@@ -278,7 +313,7 @@ impl TrackAppearance {
     #[inline]
     pub fn distance(&self, feature: &[f32], feature64: &[f64]) -> Option<f64> {
         match self {
-            Self::None => None,
+            Self::None | Self::Trust { .. } => None,
             Self::Nearest { gallery, .. } => gallery.min_cosine_distance(feature),
             Self::Ema { unit, .. } => {
                 if unit.len() != feature64.len() || unit.is_empty() {
@@ -309,7 +344,7 @@ mod tests {
         let config = crate::config::AppearanceConfig::Ema { alpha: 0.9 };
         let mut appearance = TrackAppearance::new(&config, &[], &[1.0, 0.0]);
         assert!(appearance.distance(&[], &[1.0, 0.0]).unwrap().abs() < 1e-15);
-        appearance.update(&[], &[0.0, 1.0]);
+        appearance.update(&[], &[0.0, 1.0], 1.0);
         let TrackAppearance::Ema { feature, .. } = &appearance else { panic!() };
         let norm = (0.81_f64 + 0.01).sqrt();
         assert!((feature[0] - 0.9 / norm).abs() < 1e-15 && (feature[1] - 0.1 / norm).abs() < 1e-15);

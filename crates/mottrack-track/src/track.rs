@@ -117,7 +117,7 @@ impl Track {
     /// Associates a detection: motion update, appearance update, counters.
     pub fn update(&mut self, detection: &Detection<'_>, frame: u32) {
         self.motion.update(detection);
-        self.appearance.update(detection.feature, detection.feature64);
+        self.appearance.update(detection.feature, detection.feature64, detection.confidence);
         self.hits += 1;
         self.hit_streak += 1;
         self.time_since_update = 0;

@@ -105,6 +105,11 @@ impl Tracker {
     /// ends with the error).
     pub fn step(&mut self, frame: u32, detections: &[Detection<'_>]) -> Result<Vec<TrackBox>, SolverError> {
         self.steps += 1;
+        let before_prediction = self.motion.warps_before_prediction();
+        if before_prediction {
+            // Deep OC-SORT: the frame's line (`file_affines[name][frame - 1]`), before predicting.
+            self.move_camera(u64::from(frame))?;
+        }
         for track in &mut self.tracks {
             track.detection = None;
             if self.lifecycle.predicts(track) {
@@ -118,29 +123,8 @@ impl Tracker {
         for stage in &mut self.stages {
             stage.begin_frame(frame);
         }
-        let warp = match (self.next_warp.take(), &self.camera) {
-            (Some(warp), _) => Some(warp),
-            (None, Some(camera)) => Some(
-                *camera
-                    .warp(self.steps)
-                    .ok_or(SolverError::NoCameraMotion { step: self.steps, lines: camera.warps.len() })?,
-            ),
-            (None, None) => None,
-        };
-        if self.needs_camera && warp.is_none() {
-            return Err(SolverError::CameraMotionMissing);
-        }
-        // An identity warp leaves every state as it is (exactly so in BoT-SORT's products;
-        // the box round trip of the xyah rule would round).
-        if let Some(warp) = warp.filter(|w| *w != crate::camera::IDENTITY)
-            && self.needs_camera
-        {
-            for track in &mut self.tracks {
-                track.motion.warp(&warp);
-            }
-            for stage in &mut self.stages {
-                stage.camera_moved(&warp);
-            }
+        if !before_prediction {
+            self.move_camera(self.steps)?;
         }
 
         let mut association = Association {
@@ -214,6 +198,35 @@ impl Tracker {
         }
 
         Ok(frame_rows(&self.config.output, &self.tracks))
+    }
+
+    /// Moves every track (and the tracks stages keep) by the warp given for this step
+    /// ([`Tracker::set_next_warp`]), else line `line` (1-based) of the camera motion, when the
+    /// config compensates it.
+    fn move_camera(&mut self, line: u64) -> Result<(), SolverError> {
+        let warp = match (self.next_warp.take(), &self.camera) {
+            (Some(warp), _) => Some(warp),
+            (None, Some(camera)) => {
+                Some(*camera.warp(line).ok_or(SolverError::NoCameraMotion { step: line, lines: camera.warps.len() })?)
+            }
+            (None, None) => None,
+        };
+        if self.needs_camera && warp.is_none() {
+            return Err(SolverError::CameraMotionMissing);
+        }
+        // An identity warp leaves every state as it is (exactly so in BoT-SORT's and Deep
+        // OC-SORT's products; the box round trip of the xyah rule would round).
+        if let Some(warp) = warp.filter(|w| *w != crate::camera::IDENTITY)
+            && self.needs_camera
+        {
+            for track in &mut self.tracks {
+                track.motion.warp(&warp);
+            }
+            for stage in &mut self.stages {
+                stage.camera_moved(&warp);
+            }
+        }
+        Ok(())
     }
 }
 

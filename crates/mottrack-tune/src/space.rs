@@ -107,7 +107,7 @@ const SPEC_FIELDS: [&str; 5] = ["int", "float", "choice", "step", "log"];
 
 /// The built-in search spaces, (name, TOML text) of the files in `configs/tune/`: one per
 /// built-in variant, named after it (`mottrack tune --space bytetrack`).
-pub const BUILT_IN_SPACES: [(&str, &str); 9] = [
+pub const BUILT_IN_SPACES: [(&str, &str); 10] = [
     ("baseline", include_str!("../../../configs/tune/baseline.toml")),
     ("dice", include_str!("../../../configs/tune/dice.toml")),
     ("dice-memory", include_str!("../../../configs/tune/dice-memory.toml")),
@@ -117,6 +117,7 @@ pub const BUILT_IN_SPACES: [(&str, &str); 9] = [
     ("ocsort", include_str!("../../../configs/tune/ocsort.toml")),
     ("botsort", include_str!("../../../configs/tune/botsort.toml")),
     ("botsort-reid", include_str!("../../../configs/tune/botsort-reid.toml")),
+    ("deepocsort", include_str!("../../../configs/tune/deepocsort.toml")),
 ];
 
 impl Space {

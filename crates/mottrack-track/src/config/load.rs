@@ -12,8 +12,9 @@ use mottrack_data::mot::text::read_string;
 use std::path::Path;
 
 /// The built-in variants, (name, TOML text) of the files in `configs/`: the Deep SORT
-/// family, then the peers in publication order (SORT, ByteTrack, OC-SORT).
-pub const BUILT_IN: [(&str, &str); 9] = [
+/// family, then the peers in publication order (SORT, ByteTrack, OC-SORT, BoT-SORT, Deep
+/// OC-SORT).
+pub const BUILT_IN: [(&str, &str); 10] = [
     ("baseline", include_str!("../../../../configs/baseline.toml")),
     ("dice", include_str!("../../../../configs/dice.toml")),
     ("dice-memory", include_str!("../../../../configs/dice-memory.toml")),
@@ -23,6 +24,7 @@ pub const BUILT_IN: [(&str, &str); 9] = [
     ("ocsort", include_str!("../../../../configs/ocsort.toml")),
     ("botsort", include_str!("../../../../configs/botsort.toml")),
     ("botsort-reid", include_str!("../../../../configs/botsort-reid.toml")),
+    ("deepocsort", include_str!("../../../../configs/deepocsort.toml")),
 ];
 
 /// The names of the built-in variants, in [`BUILT_IN`] order.

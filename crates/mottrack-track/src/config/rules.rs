@@ -25,10 +25,14 @@ pub enum Rule {
     NeedsAppearance { stage: usize, kind: &'static str },
     #[error("stage {stage} ({kind}) needs a Mahalanobis gate, which this motion model has not")]
     NeedsMahalanobis { stage: usize, kind: &'static str },
-    #[error("stages.{stage}.inertia (sort-iou) needs the observation history of motion.kind = \"ocsort\"")]
-    InertiaNeedsOcsort { stage: usize },
-    #[error("stage {stage} (ocr) needs the last observations of motion.kind = \"ocsort\"")]
+    #[error(
+        "stages.{stage}.inertia ({kind}) needs the observation history of motion.kind = \"ocsort\" or \"deepocsort\""
+    )]
+    InertiaNeedsOcsort { stage: usize, kind: &'static str },
+    #[error("stage {stage} (ocr) needs the last observations of motion.kind = \"ocsort\" or \"deepocsort\"")]
     OcrNeedsOcsort { stage: usize },
+    #[error("stage {stage} (sort-iou-reid) needs the float64 feature of appearance.kind = \"ema-trust\"")]
+    NeedsTrustFeature { stage: usize },
     #[error("stage {stage} ({kind}) needs the track states of lifecycle.kind = \"bytetrack\"")]
     NeedsByteLifecycle { stage: usize, kind: &'static str },
     #[error("stage {stage} (byte-reid) needs a float64 EMA feature: appearance.kind = \"ema\" or \"ema-above\"")]
@@ -39,7 +43,7 @@ pub enum Rule {
     ByteLifecycleMotion,
     #[error("output.tracks.activated and output.tracks.tracked need lifecycle.kind = \"bytetrack\"")]
     OutputTracksLifecycle,
-    #[error("output.box = \"last-observation\" needs motion.kind = \"ocsort\"")]
+    #[error("output.box = \"last-observation\" needs motion.kind = \"ocsort\" or \"deepocsort\"")]
     LastObservationMotion,
 }
 

@@ -146,6 +146,16 @@ pub enum MotionConfig {
     /// by width and height, fed the corner round trip of a detection (`motion/xywh.rs`).
     #[serde(rename = "botsort")]
     BotSort { cmc: CameraMotionSource },
+    /// Deep OC-SORT's "new" filter: `(cx, cy, w, h)` with noise scaled by width and height,
+    /// OC-SORT's re-update after a gap and observation record (`motion/deepocsort.rs`); the
+    /// camera motion moves the tracks before the prediction, by the frame's line.
+    #[serde(rename = "deepocsort")]
+    DeepOcSort {
+        /// Velocity measured from the observation `delta_t` ages back.
+        #[serde(serialize_with = "FramesFromOne::serialize")]
+        delta_t: u64,
+        cmc: CameraMotionSource,
+    },
 }
 
 /// Where a motion model's camera-motion compensation comes from.
@@ -168,8 +178,15 @@ impl MotionConfig {
             | Self::Xysr { cmc, .. }
             | Self::OcSort { cmc, .. }
             | Self::ByteTrack { cmc }
-            | Self::BotSort { cmc } => cmc,
+            | Self::BotSort { cmc }
+            | Self::DeepOcSort { cmc, .. } => cmc,
         }
+    }
+
+    /// True for the models that keep OC-SORT's observation record (VDC, OCR and the
+    /// last-observation output read it).
+    pub fn has_observations(&self) -> bool {
+        matches!(self, Self::OcSort { .. } | Self::DeepOcSort { .. })
     }
 
     /// True for the families whose state is Deep SORT's xyah filter (Mahalanobis gates).
@@ -209,6 +226,19 @@ pub enum AppearanceConfig {
         /// Features of detections with a confidence at most this are not used.
         #[serde(serialize_with = "AnyScore::serialize")]
         score_above: f64,
+    },
+    /// Deep OC-SORT's dynamic EMA: one float64 feature per track, the first detection's,
+    /// then `a * old + (1 - a) * new`, renormalised, with `a = alpha + (1 - alpha) (1 -
+    /// trust)` and `trust = (confidence - trust_from) / (1 - trust_from)`: the less
+    /// confident the detection, the less it changes the feature.
+    #[serde(rename = "ema-trust")]
+    EmaTrust {
+        /// Weight of the old feature for a detection of confidence 1 (`alpha_fixed_emb`).
+        #[serde(serialize_with = "Weight::serialize")]
+        alpha: f64,
+        /// The confidence of zero trust (`det_thresh`), below 1.
+        #[serde(serialize_with = "Weight::serialize")]
+        trust_from: f64,
     },
 }
 
@@ -312,6 +342,25 @@ pub enum StageConfig {
         #[serde(serialize_with = "Inertia::serialize_or_off")]
         inertia: OptionalGate,
     },
+    /// Deep OC-SORT's first round (`stages/sort_iou.rs`): `sort-iou` whose solver objective
+    /// adds the embedding similarity `det . track` (float64) weighted by
+    /// `appearance_weight`, plus with `max_bonus` the adaptive bonus: per row and per column,
+    /// half of `min(best - second best similarity, max_bonus)`.
+    #[serde(rename = "sort-iou-reid")]
+    SortIouReid {
+        /// Minimum IoU of a match.
+        #[serde(serialize_with = "Iou::serialize")]
+        iou_threshold: f64,
+        /// `"off"`, or the weight of OC-SORT's velocity-direction cost.
+        #[serde(serialize_with = "Inertia::serialize_or_off")]
+        inertia: OptionalGate,
+        /// The weight of the embedding similarity (`w_association_emb`).
+        #[serde(serialize_with = "Weight::serialize")]
+        appearance_weight: f64,
+        /// `"off"` (`aw_off`), or the largest similarity gap that counts (`aw_param`).
+        #[serde(serialize_with = "CosineDistance::serialize_or_off")]
+        max_bonus: OptionalGate,
+    },
     /// OC-SORT's observation-centric recovery (`stages/ocr.rs`): the leftovers by IoU
     /// against each track's last observation, `lapjv(-iou)`.
     Ocr {
@@ -389,6 +438,7 @@ impl StageConfig {
             Self::Overlap { .. } => "overlap",
             Self::Memory { .. } => "memory",
             Self::SortIou { .. } => "sort-iou",
+            Self::SortIouReid { .. } => "sort-iou-reid",
             Self::Ocr { .. } => "ocr",
             Self::Byte { .. } => "byte",
             Self::ByteReid { .. } => "byte-reid",
@@ -398,7 +448,7 @@ impl StageConfig {
     /// True when the stage compares appearance features.
     pub fn uses_appearance(&self) -> bool {
         match self {
-            Self::Cascade { .. } | Self::Appearance { .. } | Self::ByteReid { .. } => true,
+            Self::Cascade { .. } | Self::Appearance { .. } | Self::ByteReid { .. } | Self::SortIouReid { .. } => true,
             Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } | Self::Byte { .. } => false,
             Self::Memory { max_cosine_distance, .. } => max_cosine_distance.0.is_some(),
         }
@@ -409,7 +459,7 @@ impl StageConfig {
         match self {
             Self::Cascade { .. } | Self::Appearance { .. } => true,
             Self::Overlap { .. } | Self::SortIou { .. } | Self::Ocr { .. } | Self::Byte { .. } => false,
-            Self::ByteReid { .. } => false,
+            Self::ByteReid { .. } | Self::SortIouReid { .. } => false,
             Self::Memory { gating_threshold, .. } => gating_threshold.0.is_some(),
         }
     }
@@ -480,6 +530,17 @@ pub enum OutputTracks {
     /// BoT-SORT's evaluator: every track in the tracked state, activated or not, whose box
     /// passes the same filter.
     Tracked {
+        /// Written only when `w * h > min_box_area` ...
+        #[serde(serialize_with = "Area::serialize")]
+        min_box_area: f64,
+        /// ... and not `w / h > max_aspect_ratio`.
+        #[serde(serialize_with = "AspectRatio::serialize")]
+        max_aspect_ratio: f64,
+    },
+    /// Deep OC-SORT's `filter_targets`: the confirmed tracks whose written box passes the
+    /// same filter.
+    #[serde(rename = "confirmed-filtered")]
+    ConfirmedFiltered {
         /// Written only when `w * h > min_box_area` ...
         #[serde(serialize_with = "Area::serialize")]
         min_box_area: f64,
@@ -578,6 +639,9 @@ impl TrackerConfig {
     /// normalised float32.
     pub fn needs_float64_features(&self) -> bool {
         self.needs_features()
-            && matches!(self.appearance, AppearanceConfig::Ema { .. } | AppearanceConfig::EmaAbove { .. })
+            && matches!(
+                self.appearance,
+                AppearanceConfig::Ema { .. } | AppearanceConfig::EmaAbove { .. } | AppearanceConfig::EmaTrust { .. }
+            )
     }
 }

@@ -53,10 +53,16 @@ impl TrackerConfig {
             if stage.uses_mahalanobis() && !kalman {
                 bail!(Rule::NeedsMahalanobis { stage: index, kind: stage.kind() });
             }
-            let ocsort = matches!(self.motion, MotionConfig::OcSort { .. });
+            let ocsort = self.motion.has_observations();
             match stage {
-                StageConfig::SortIou { inertia: OptionalGate(Some(_)), .. } if !ocsort => {
-                    bail!(Rule::InertiaNeedsOcsort { stage: index })
+                StageConfig::SortIou { inertia: OptionalGate(Some(_)), .. }
+                | StageConfig::SortIouReid { inertia: OptionalGate(Some(_)), .. }
+                    if !ocsort =>
+                {
+                    bail!(Rule::InertiaNeedsOcsort { stage: index, kind: stage.kind() })
+                }
+                StageConfig::SortIouReid { .. } if !matches!(self.appearance, AppearanceConfig::EmaTrust { .. }) => {
+                    bail!(Rule::NeedsTrustFeature { stage: index })
                 }
                 StageConfig::Ocr { .. } if !ocsort => {
                     bail!(Rule::OcrNeedsOcsort { stage: index })
@@ -87,7 +93,7 @@ impl TrackerConfig {
         {
             bail!(Rule::OutputTracksLifecycle);
         }
-        if self.output.box_ == OutputBox::LastObservation && !matches!(self.motion, MotionConfig::OcSort { .. }) {
+        if self.output.box_ == OutputBox::LastObservation && !self.motion.has_observations() {
             bail!(Rule::LastObservationMotion);
         }
         Ok(())

@@ -10,13 +10,18 @@
 //! - `xysr` ([`xysr`]): SORT's filterpy Kalman filter in `[x, y, s, r]`;
 //! - `ocsort` ([`ocsort`]): OC-SORT's: the xysr filter with observation-centric re-update
 //!   (ORU), plus the observation record (last observation, history, velocity direction);
-//! - `botsort` ([`xywh`]): BoT-SORT's `(cx, cy, w, h)` filter fed the corner round trip.
+//! - `botsort` ([`xywh`]): BoT-SORT's `(cx, cy, w, h)` filter fed the corner round trip;
+//! - `deepocsort` ([`deepocsort`]): Deep OC-SORT's `(cx, cy, w, h)` filter with ORU and
+//!   OC-SORT's observation record.
 //!
-//! Every model can be moved by a camera-motion warp ([`Motion::warp`], [`crate::camera`]).
+//! Every model can be moved by a camera-motion warp ([`Motion::warp`], [`crate::camera`]):
+//! after the prediction, or before it for `deepocsort`
+//! ([`MotionModel::warps_before_prediction`]).
 //!
 //! Adding a model: a file here with its state type, a [`Motion`] variant holding it, a
 //! [`MotionModel`] variant built from its [`MotionConfig`] variant, and the match arms below.
 
+pub mod deepocsort;
 pub mod deepsort;
 pub mod ocsort;
 pub mod xysr;
@@ -25,9 +30,10 @@ pub mod xywh;
 use crate::config::MotionConfig;
 use crate::corners::{Corners, corners_tlwh, tlwh_corners};
 use crate::detection::Detection;
+use deepocsort::DeepOcSortTrack;
 use deepsort::KalmanState;
 use mottrack_core::geometry::{Tlwh, Xyah};
-use ocsort::OcSortTrack;
+use ocsort::{ObservationRecord, OcSortTrack};
 use xysr::{XysrFilter, measurement};
 use xywh::XywhFilter;
 
@@ -56,6 +62,11 @@ pub enum MotionModel {
     },
     /// BoT-SORT's xywh filter.
     Xywh,
+    /// Deep OC-SORT's filter and observation record.
+    DeepOcSort {
+        /// Velocity from the observation `delta_t` ages back.
+        delta_t: u64,
+    },
 }
 
 impl MotionModel {
@@ -70,6 +81,7 @@ impl MotionModel {
                 Self::OcSort { ratio_epsilon: *ratio_epsilon, delta_t: *delta_t }
             }
             MotionConfig::BotSort { .. } => Self::Xywh,
+            MotionConfig::DeepOcSort { delta_t, .. } => Self::DeepOcSort { delta_t: *delta_t },
         }
     }
 
@@ -92,7 +104,18 @@ impl MotionModel {
                 Motion::OcSort(Box::new(OcSortTrack::new(&scored(detection), ratio_epsilon, delta_t)))
             }
             Self::Xywh => Motion::Xywh(XywhFilter::initiate(&xywh::measurement(&corner_round_trip(&detection.tlwh)))),
+            Self::DeepOcSort { delta_t } => {
+                Motion::DeepOcSort(Box::new(DeepOcSortTrack::new(&scored(detection), delta_t)))
+            }
         }
+    }
+
+    /// True when the camera-motion warp of a step moves the tracks before their prediction
+    /// (Deep OC-SORT, with the warp of the frame's line), rather than after it (the others,
+    /// with the step's line).
+    #[inline]
+    pub fn warps_before_prediction(&self) -> bool {
+        matches!(self, Self::DeepOcSort { .. })
     }
 
     /// True for the SORT family's filters, whose tracks are dropped when their prediction is
@@ -139,6 +162,8 @@ pub enum Motion {
     OcSort(Box<OcSortTrack>),
     /// BoT-SORT's xywh filter.
     Xywh(XywhFilter),
+    /// Deep OC-SORT's filter and observation record (boxed, as OC-SORT's).
+    DeepOcSort(Box<DeepOcSortTrack>),
 }
 
 impl Motion {
@@ -153,6 +178,7 @@ impl Motion {
             }
             Self::OcSort(track) => track.predict(),
             Self::Xywh(filter) => filter.predict(),
+            Self::DeepOcSort(track) => track.predict(),
         }
     }
 
@@ -163,7 +189,7 @@ impl Motion {
         match self {
             Self::Kalman { filter, .. } => filter.mean[7] = 0.0,
             Self::Xywh(filter) => filter.stop_size_velocity(),
-            Self::Xysr { .. } | Self::OcSort(_) => {}
+            Self::Xysr { .. } | Self::OcSort(_) | Self::DeepOcSort(_) => {}
         }
     }
 
@@ -174,14 +200,17 @@ impl Motion {
             Self::Xysr { filter, .. } => crate::camera::warp_xysr(&mut filter.x, &mut filter.p, warp),
             Self::OcSort(track) => track.warp(warp),
             Self::Xywh(filter) => filter.warp(warp),
+            Self::DeepOcSort(track) => track.warp(warp),
         }
     }
 
     /// A frame in which no stage matched the track (OC-SORT's `update(None)`).
     #[inline]
     pub fn missed(&mut self) {
-        if let Self::OcSort(track) = self {
-            track.miss();
+        match self {
+            Self::OcSort(track) => track.miss(),
+            Self::DeepOcSort(track) => track.miss(),
+            Self::Kalman { .. } | Self::Xysr { .. } | Self::Xywh(_) => {}
         }
     }
 
@@ -199,6 +228,7 @@ impl Motion {
             }
             Self::OcSort(track) => track.update(&scored(detection)),
             Self::Xywh(filter) => filter.update(&xywh::measurement(&corner_round_trip(&detection.tlwh))),
+            Self::DeepOcSort(track) => track.update(&scored(detection)),
         }
     }
 
@@ -210,14 +240,16 @@ impl Motion {
             Self::Kalman { .. } | Self::Xywh(_) => tlwh_corners(&self.tlwh()),
             Self::Xysr { filter, .. } => filter.corners(),
             Self::OcSort(track) => track.filter.kf.corners(),
+            Self::DeepOcSort(track) => track.filter.corners(),
         }
     }
 
-    /// OC-SORT's observation record, for that model.
+    /// OC-SORT's observation record, for the models that keep one.
     #[inline]
-    pub fn observations(&self) -> Option<&OcSortTrack> {
+    pub fn observations(&self) -> Option<&ObservationRecord> {
         match self {
-            Self::OcSort(track) => Some(track),
+            Self::OcSort(track) => Some(&track.record),
+            Self::DeepOcSort(track) => Some(&track.record),
             Self::Kalman { .. } | Self::Xysr { .. } | Self::Xywh(_) => None,
         }
     }
@@ -228,7 +260,7 @@ impl Motion {
         match self {
             Self::Kalman { filter, .. } => filter.xyah().to_tlwh(),
             Self::Xywh(filter) => filter.tlwh(),
-            Self::Xysr { .. } | Self::OcSort(_) => corners_tlwh(&self.corners()),
+            Self::Xysr { .. } | Self::OcSort(_) | Self::DeepOcSort(_) => corners_tlwh(&self.corners()),
         }
     }
 
@@ -238,7 +270,7 @@ impl Motion {
     pub fn gating_distance(&self, measurement: &Xyah) -> Option<f64> {
         match self {
             Self::Kalman { filter, .. } => Some(filter.gating_distance(measurement)),
-            Self::Xysr { .. } | Self::OcSort(_) | Self::Xywh(_) => None,
+            Self::Xysr { .. } | Self::OcSort(_) | Self::Xywh(_) | Self::DeepOcSort(_) => None,
         }
     }
 
@@ -246,7 +278,7 @@ impl Motion {
     pub fn kalman(&self) -> Option<&KalmanState> {
         match self {
             Self::Kalman { filter, .. } => Some(filter),
-            Self::Xysr { .. } | Self::OcSort(_) | Self::Xywh(_) => None,
+            Self::Xysr { .. } | Self::OcSort(_) | Self::Xywh(_) | Self::DeepOcSort(_) => None,
         }
     }
 }

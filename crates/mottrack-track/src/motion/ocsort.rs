@@ -27,53 +27,37 @@ pub fn corners(b: &ScoredBox) -> Corners {
     [b[0], b[1], b[2], b[3]]
 }
 
-/// The motion state of one OC-SORT track (`KalmanBoxTracker` of ocsort.py): the ORU filter
-/// and the observation record that VDC, OCR and the output read.
+/// The observation record of an OC-SORT track (`KalmanBoxTracker` of ocsort.py): what
+/// VDC, OCR and the output read. The newest observation is the last observation: the
+/// reference keeps one array for both (`last_observation = observations[age] = bbox`),
+/// which matters when the camera-motion correction moves them.
 #[derive(Debug, Clone, PartialEq)]
-pub struct OcSortTrack {
-    pub filter: ObservationCentricFilter,
-    /// `r = w / (h + ratio_epsilon)`.
-    pub ratio_epsilon: f64,
+pub struct ObservationRecord {
     /// Velocity from the observation `delta_t` ages back.
     pub delta_t: u64,
     /// Predictions so far (the reference's `age`, from 0).
     pub age: u64,
-    /// The last matched detection, or [`PLACEHOLDER`].
-    pub last_observation: ScoredBox,
     /// `(age, observation)`, ascending by age.
     pub observations: Vec<(u64, ScoredBox)>,
     /// The normalised direction of the last motion between observations, once known.
     pub velocity: Option<[f64; 2]>,
 }
 
-impl OcSortTrack {
-    /// A new track at `det` (its observation record starts empty, as in the reference).
-    pub fn new(det: &ScoredBox, ratio_epsilon: f64, delta_t: u64) -> Self {
-        Self {
-            filter: ObservationCentricFilter::new(&measurement(&corners(det), ratio_epsilon)),
-            ratio_epsilon,
-            delta_t,
-            age: 0,
-            last_observation: PLACEHOLDER,
-            observations: Vec::new(),
-            velocity: None,
-        }
+impl ObservationRecord {
+    /// An empty record (a new track's detection is not recorded, as in the reference).
+    pub fn new(delta_t: u64) -> Self {
+        Self { delta_t, age: 0, observations: Vec::new(), velocity: None }
     }
 
-    /// SORT's area guard, the filter prediction, `age += 1`.
-    pub fn predict(&mut self) {
-        self.filter.kf.guard_area_velocity();
-        self.filter.predict();
-        self.age += 1;
+    /// The last matched detection, or [`PLACEHOLDER`].
+    pub fn last_observation(&self) -> ScoredBox {
+        self.observations.last().map_or(PLACEHOLDER, |&(_, b)| b)
     }
 
     /// `k_previous_obs(observations, age, delta_t)`: the observation `delta_t` ages back,
     /// else the nearest younger one within `delta_t`, else the newest, else the placeholder.
     pub fn previous_observation(&self) -> ScoredBox {
-        if self.observations.is_empty() {
-            return PLACEHOLDER;
-        }
-        self.within_delta_t().unwrap_or(self.observations[self.observations.len() - 1].1)
+        self.within_delta_t().unwrap_or_else(|| self.last_observation())
     }
 
     fn within_delta_t(&self) -> Option<ScoredBox> {
@@ -87,17 +71,75 @@ impl OcSortTrack {
         self.observations.binary_search_by_key(&age, |&(a, _)| a).ok().map(|i| self.observations[i].1)
     }
 
-    /// A matched update: velocity, observation record, filter (with ORU).
-    pub fn update(&mut self, det: &ScoredBox) {
-        if sum5(&self.last_observation) >= 0.0 {
-            let previous = self.within_delta_t().unwrap_or(self.last_observation);
+    /// Records a matched detection: the velocity direction from the observation `delta_t`
+    /// ages back (else the last one), then the observation itself.
+    pub fn record(&mut self, det: &ScoredBox) {
+        let last = self.last_observation();
+        if sum5(&last) >= 0.0 {
+            let previous = self.within_delta_t().unwrap_or(last);
             self.velocity = Some(speed_direction(&corners(&previous), &corners(det)));
         }
         match self.observations.last_mut() {
-            Some(last) if last.0 == self.age => last.1 = *det,
+            Some(entry) if entry.0 == self.age => entry.1 = *det,
             _ => self.observations.push((self.age, *det)),
         }
-        self.last_observation = *det;
+    }
+
+    /// Deep OC-SORT's `apply_affine_correction` of the record: the last observation (when
+    /// its sum is positive), then the observations of ages `age - delta_t ..= age`, corners
+    /// by `R p + t`. The last observation is one of those when it is recent, so it moves
+    /// twice, as in the reference, where both names hold one array.
+    pub fn warp(&mut self, warp: &crate::camera::Warp) {
+        if let Some(last) = self.observations.last_mut()
+            && sum5(&last.1) > 0.0
+        {
+            crate::camera::warp_corners(&mut last.1[..4], warp);
+        }
+        let oldest = self.age.saturating_sub(self.delta_t);
+        for (age, observation) in &mut self.observations {
+            if *age >= oldest && *age <= self.age {
+                crate::camera::warp_corners(&mut observation[..4], warp);
+            }
+        }
+    }
+
+    /// The output box: the last observation, or `None` while it is the placeholder
+    /// (`sum() < 0`: the filter's box is written).
+    pub fn last_observation_box(&self) -> Option<Corners> {
+        let last = self.last_observation();
+        (sum5(&last) >= 0.0).then(|| corners(&last))
+    }
+}
+
+/// The motion state of one OC-SORT track: the ORU filter and the observation record.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OcSortTrack {
+    pub filter: ObservationCentricFilter,
+    /// `r = w / (h + ratio_epsilon)`.
+    pub ratio_epsilon: f64,
+    pub record: ObservationRecord,
+}
+
+impl OcSortTrack {
+    /// A new track at `det` (its observation record starts empty, as in the reference).
+    pub fn new(det: &ScoredBox, ratio_epsilon: f64, delta_t: u64) -> Self {
+        Self {
+            filter: ObservationCentricFilter::new(&measurement(&corners(det), ratio_epsilon)),
+            ratio_epsilon,
+            record: ObservationRecord::new(delta_t),
+        }
+    }
+
+    /// SORT's area guard, the filter prediction, `age += 1`.
+    pub fn predict(&mut self) {
+        self.filter.kf.guard_area_velocity();
+        self.filter.predict();
+        self.record.age += 1;
+    }
+
+    /// A matched update: velocity, observation record, filter (with ORU).
+    pub fn update(&mut self, det: &ScoredBox) {
+        self.record.record(det);
         self.filter.update(Some(&measurement(&corners(det), self.ratio_epsilon)));
     }
 
@@ -106,30 +148,16 @@ impl OcSortTrack {
         self.filter.update(None);
     }
 
-    /// Deep OC-SORT's `apply_affine_correction` (original filter): the last observation
-    /// (when its sum is positive), the observations of ages `age - delta_t ..= age`, the
-    /// filter and the state saved for the re-update ([`crate::camera`]).
+    /// Deep OC-SORT's `apply_affine_correction` for the original filter: the record
+    /// ([`ObservationRecord::warp`]), the filter and the state saved for the re-update
+    /// ([`crate::camera`]).
     pub fn warp(&mut self, warp: &crate::camera::Warp) {
-        if sum5(&self.last_observation) > 0.0 {
-            crate::camera::warp_corners(&mut self.last_observation[..4], warp);
-        }
-        let oldest = self.age.saturating_sub(self.delta_t);
-        for (age, observation) in &mut self.observations {
-            if *age >= oldest && *age <= self.age {
-                crate::camera::warp_corners(&mut observation[..4], warp);
-            }
-        }
+        self.record.warp(warp);
         let kf = &mut self.filter.kf;
         crate::camera::warp_xysr(&mut kf.x, &mut kf.p, warp);
         if let Some((saved, _)) = &mut self.filter.saved {
             crate::camera::warp_xysr(&mut saved.x, &mut saved.p, warp);
         }
-    }
-
-    /// The output box: the last observation, or the filter's box while it is the
-    /// placeholder (`sum() < 0`).
-    pub fn last_observation_box(&self) -> Corners {
-        if sum5(&self.last_observation) < 0.0 { self.filter.kf.corners() } else { corners(&self.last_observation) }
     }
 }
 

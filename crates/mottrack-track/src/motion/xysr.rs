@@ -16,10 +16,11 @@ const M: usize = 4;
 /// A measurement `[x, y, s, r]`: centre, area `w h`, aspect ratio `w / h`.
 pub type Measurement = [f64; 4];
 
-type Mat<const R: usize, const C: usize> = [[f64; C]; R];
+/// A row-major matrix.
+pub(super) type Mat<const R: usize, const C: usize> = [[f64; C]; R];
 
 /// `a b` with the inner sum in ascending order.
-fn mul<const R: usize, const K: usize, const C: usize>(a: &Mat<R, K>, b: &Mat<K, C>) -> Mat<R, C> {
+pub(super) fn mul<const R: usize, const K: usize, const C: usize>(a: &Mat<R, K>, b: &Mat<K, C>) -> Mat<R, C> {
     let mut out = [[0.0; C]; R];
     for (i, row) in out.iter_mut().enumerate() {
         for (j, cell) in row.iter_mut().enumerate() {
@@ -33,7 +34,7 @@ fn mul<const R: usize, const K: usize, const C: usize>(a: &Mat<R, K>, b: &Mat<K,
     out
 }
 
-fn transpose<const R: usize, const C: usize>(a: &Mat<R, C>) -> Mat<C, R> {
+pub(super) fn transpose<const R: usize, const C: usize>(a: &Mat<R, C>) -> Mat<C, R> {
     let mut out = [[0.0; R]; C];
     for (i, row) in a.iter().enumerate() {
         for (j, &value) in row.iter().enumerate() {
@@ -43,7 +44,7 @@ fn transpose<const R: usize, const C: usize>(a: &Mat<R, C>) -> Mat<C, R> {
     out
 }
 
-fn add<const R: usize, const C: usize>(a: &Mat<R, C>, b: &Mat<R, C>) -> Mat<R, C> {
+pub(super) fn add<const R: usize, const C: usize>(a: &Mat<R, C>, b: &Mat<R, C>) -> Mat<R, C> {
     let mut out = *a;
     for (row, brow) in out.iter_mut().zip(b) {
         for (cell, &value) in row.iter_mut().zip(brow) {
@@ -53,7 +54,7 @@ fn add<const R: usize, const C: usize>(a: &Mat<R, C>, b: &Mat<R, C>) -> Mat<R, C
     out
 }
 
-fn diagonal<const D: usize>(values: [f64; D]) -> Mat<D, D> {
+pub(super) fn diagonal<const D: usize>(values: [f64; D]) -> Mat<D, D> {
     let mut out = [[0.0; D]; D];
     for (i, value) in values.into_iter().enumerate() {
         out[i][i] = value;
@@ -90,7 +91,7 @@ const P0_DIAG: [f64; N] = [10.0, 10.0, 10.0, 10.0, 1000.0 * 10.0, 1000.0 * 10.0,
 /// Inverse of a 4x4 matrix by Gaussian elimination with partial pivoting, solving
 /// `S X = I` (LAPACK `gesv`, which `numpy.linalg.inv` calls). On the diagonal innovation
 /// covariances of this filter it gives the exact reciprocals, as LAPACK does.
-fn inverse(s: &Mat<M, M>) -> Mat<M, M> {
+pub(super) fn inverse(s: &Mat<M, M>) -> Mat<M, M> {
     let mut a = *s;
     let mut x = diagonal([1.0; M]);
     for col in 0..M {

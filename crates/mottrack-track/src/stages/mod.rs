@@ -11,7 +11,7 @@
 //!   into the frame (prediction of remembered tracks, remembering on a miss, parking deleted
 //!   tracks, forgetting) through the [`Stage`] callbacks;
 //! - `sort-iou` ([`sort_iou`]): SORT's IoU association (OC-SORT's first round with its
-//!   velocity-direction term);
+//!   velocity-direction term); `sort-iou-reid` is Deep OC-SORT's, with its embedding term;
 //! - `ocr` ([`ocr`]): OC-SORT's observation-centric recovery;
 //! - `byte` ([`byte`]): one of ByteTrack's three associations (score band, track set);
 //!   `byte-reid` is BoT-SORT's, with its appearance term.
@@ -130,7 +130,14 @@ pub fn build(config: &TrackerConfig) -> Vec<Box<dyn Stage>> {
                     solver,
                 })),
                 StageConfig::SortIou { iou_threshold, inertia } => {
-                    Box::new(sort_iou::SortIou { iou_threshold, inertia: inertia.0 })
+                    Box::new(sort_iou::SortIou { iou_threshold, inertia: inertia.0, reid: None })
+                }
+                StageConfig::SortIouReid { iou_threshold, inertia, appearance_weight, max_bonus } => {
+                    Box::new(sort_iou::SortIou {
+                        iou_threshold,
+                        inertia: inertia.0,
+                        reid: Some(sort_iou::EmbeddingWeights { weight: appearance_weight, max_bonus: max_bonus.0 }),
+                    })
                 }
                 StageConfig::Ocr { iou_threshold } => Box::new(ocr::Ocr { iou_threshold }),
                 StageConfig::Byte { tracks, scores, track_thresh, fuse_score, match_thresh } => {

@@ -10,7 +10,7 @@ use crate::stages::lap::lapjv;
 use crate::stages::{Stage, StageContext};
 use mottrack_core::assignment::lapjv::LapjvError;
 
-/// The `ocr` stage (needs the `ocsort` motion model's last observations).
+/// The `ocr` stage (needs the last observations of the `ocsort` or `deepocsort` motion model).
 #[derive(Debug, Clone, Default)]
 pub struct Ocr {
     /// Minimum IoU of a match.
@@ -29,7 +29,7 @@ impl Stage for Ocr {
             .tracks
             .iter()
             .map(|t| {
-                t.motion.observations().map_or(placeholder, |r| crate::motion::ocsort::corners(&r.last_observation))
+                t.motion.observations().map_or(placeholder, |r| crate::motion::ocsort::corners(&r.last_observation()))
             })
             .collect();
         let matches = recover(

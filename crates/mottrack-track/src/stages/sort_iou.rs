@@ -3,6 +3,8 @@
 //! indicator has at most one 1 in every row and column, those pairs are the matches;
 //! otherwise `lapjv(-(iou + extra), extend_cost=True)`, and pairs with `iou < threshold`
 //! are rejected (so IoU exactly at the threshold passes on the solver path only).
+//! `sort-iou-reid` is Deep OC-SORT's first round: the objective also adds the weighted
+//! embedding similarity ([`embedding_term`]).
 
 use crate::corners::{Corners, iou, tlwh_corners};
 use crate::matching::{Association, SolverError, check_matrix_size};
@@ -18,6 +20,17 @@ pub struct SortIou {
     pub iou_threshold: f64,
     /// OC-SORT's velocity-direction weight (needs the `ocsort` motion model).
     pub inertia: Option<f64>,
+    /// Deep OC-SORT's embedding term.
+    pub reid: Option<EmbeddingWeights>,
+}
+
+/// The weights of Deep OC-SORT's embedding term.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct EmbeddingWeights {
+    /// `w_association_emb`.
+    pub weight: f64,
+    /// `aw_param` (`None`: `aw_off`).
+    pub max_bonus: Option<f64>,
 }
 
 impl Stage for SortIou {
@@ -55,7 +68,15 @@ impl Stage for SortIou {
                 }
             }
         }
-        let result = associate(rows, cols, &overlaps, &extra, self.iou_threshold)?;
+        let mut terms = vec![extra];
+        if let Some(weights) = self.reid {
+            let det_features: Vec<&[f64]> = dets.iter().map(|&d| context.detections[d].feature64).collect();
+            let trk_features: Vec<&[f64]> =
+                trks.iter().map(|&t| context.tracks[t].appearance.embedding().unwrap_or(&[])).collect();
+            terms.push(embedding_term(&det_features, &trk_features, weights));
+        }
+        terms.retain(|t| !t.is_empty());
+        let result = associate(rows, cols, &overlaps, &terms, self.iou_threshold)?;
         frame.matches.extend(result.matches.iter().map(|&(t, d)| (trks[t], dets[d])));
         let unmatched_detections = result.unmatched_detections.iter().map(|&d| dets[d]).collect();
         let unmatched_tracks = result.unmatched_tracks.iter().map(|&t| trks[t]).collect();
@@ -65,8 +86,59 @@ impl Stage for SortIou {
     }
 }
 
+/// Deep OC-SORT's embedding term of the objective (`associate`, grid off): the similarity
+/// `emb = det . track` (rows detections, columns tracks), times `weight` plus, with
+/// `max_bonus`, `compute_aw_new_metric`'s bonus: half of `min(best - second best,
+/// max_bonus)` of the row (when there are two columns or more) plus the same of the
+/// column (two rows or more). A missing feature counts as similarity 0.
+pub fn embedding_term(detections: &[&[f64]], tracks: &[&[f64]], weights: EmbeddingWeights) -> Vec<f64> {
+    let (rows, cols) = (detections.len(), tracks.len());
+    let mut emb = Vec::with_capacity(rows * cols);
+    for det in detections {
+        for trk in tracks {
+            emb.push(if det.len() == trk.len() { crate::appearance::dot64(det, trk) } else { 0.0 });
+        }
+    }
+    let Some(max_bonus) = weights.max_bonus else {
+        return emb.into_iter().map(|e| e * weights.weight).collect();
+    };
+    // The gap between the two largest values of a line (argsort(-line)[0] and [1]).
+    let gap = |values: &mut dyn Iterator<Item = f64>| {
+        let (mut best, mut second) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for v in values {
+            if v > best {
+                second = best;
+                best = v;
+            } else if v > second {
+                second = v;
+            }
+        }
+        let difference = best - second;
+        // Python's min(difference, max_diff): the first unless the second is smaller.
+        if max_bonus < difference { max_bonus } else { difference }
+    };
+    let mut bonus = vec![0.0; rows * cols];
+    if cols >= 2 {
+        for r in 0..rows {
+            let half = gap(&mut emb[r * cols..(r + 1) * cols].iter().copied()) / 2.0;
+            for b in &mut bonus[r * cols..(r + 1) * cols] {
+                *b += half;
+            }
+        }
+    }
+    if rows >= 2 {
+        for c in 0..cols {
+            let half = gap(&mut (0..rows).map(|r| emb[r * cols + c])) / 2.0;
+            for r in 0..rows {
+                bonus[r * cols + c] += half;
+            }
+        }
+    }
+    emb.iter().zip(&bonus).map(|(&e, &b)| e * (weights.weight + b)).collect()
+}
+
 /// Associates `detections` rows with `tracks` columns of the row-major `iou` matrix;
-/// `extra` (same shape, or empty) is added to the IoU in the solver's objective only. The
+/// each of `extra` (same shape) is added in turn to the IoU in the solver's objective only. The
 /// matches come ascending by detection; the unmatched detections are those no pair used
 /// (ascending), then those of rejected pairs (pair order), which is the order new tracks
 /// are created in; the unmatched tracks likewise.
@@ -74,7 +146,7 @@ pub fn associate(
     detections: usize,
     tracks: usize,
     iou: &[f64],
-    extra: &[f64],
+    extra: &[Vec<f64>],
     threshold: f64,
 ) -> Result<Association, LapjvError> {
     if tracks == 0 {
@@ -103,11 +175,9 @@ pub fn associate(
                 }
             }
         } else {
-            let cost: Vec<f64> = if extra.is_empty() {
-                iou.iter().map(|&v| -v).collect()
-            } else {
-                iou.iter().zip(extra).map(|(&v, &e)| -(v + e)).collect()
-            };
+            // -(iou + vdc + emb), added left to right.
+            let cost: Vec<f64> =
+                (0..iou.len()).map(|i| -extra.iter().fold(iou[i], |sum, term| sum + term[i])).collect();
             candidates = lapjv(detections, tracks, &cost, None)?.pairs().collect();
         }
     }
@@ -142,7 +212,7 @@ mod tests {
 
     #[test]
     fn no_tracks_means_every_detection_is_new() {
-        let a = associate(3, 0, &[], &[], 0.3).unwrap();
+        let a = associate(3, 0, &[], &[] as &[Vec<f64>], 0.3).unwrap();
         assert_eq!(a.unmatched_detections, vec![0, 1, 2]);
         assert!(a.matches.is_empty() && a.unmatched_tracks.is_empty());
     }
@@ -151,7 +221,7 @@ mod tests {
     fn a_unique_indicator_is_taken_without_the_solver() {
         // 2 detections x 2 tracks, one IoU above 0.3 in each row and column.
         let iou = [0.0, 0.8, 0.5, 0.0];
-        let a = associate(2, 2, &iou, &[], 0.3).unwrap();
+        let a = associate(2, 2, &iou, &[] as &[Vec<f64>], 0.3).unwrap();
         let by_detection: Vec<(usize, usize)> = a.matches.iter().map(|&(t, d)| (d, t)).collect();
         assert_eq!(by_detection, vec![(0, 1), (1, 0)]);
         assert!(a.unmatched_detections.is_empty());
@@ -162,7 +232,7 @@ mod tests {
         // Detection 0 overlaps both tracks; detection 1 overlaps nothing (IoU 0 pair);
         // detection 2 is left out by the solver.
         let iou = [0.6, 0.5, 0.0, 0.1, 0.0, 0.0];
-        let a = associate(3, 2, &iou, &[], 0.3).unwrap();
+        let a = associate(3, 2, &iou, &[] as &[Vec<f64>], 0.3).unwrap();
         assert_eq!(a.matches.len(), 1);
         assert_eq!(a.matches[0].1, 0, "detection 0");
         // The solver's left-out detection first, then the rejected pair's.
@@ -173,7 +243,7 @@ mod tests {
     #[test]
     fn iou_exactly_at_the_threshold_passes_the_solver_path_only() {
         let iou = [0.3];
-        let a = associate(1, 1, &iou, &[], 0.3).unwrap();
+        let a = associate(1, 1, &iou, &[] as &[Vec<f64>], 0.3).unwrap();
         // Indicator all zero: max row count 0 != 1, so the solver runs and keeps the pair.
         assert_eq!(a.matches, vec![(0, 0)]);
     }
