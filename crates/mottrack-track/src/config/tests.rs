@@ -180,7 +180,7 @@ fn every_numeric_key_of_the_built_ins_has_a_unit() {
     for key in &numeric {
         assert!(documented.contains(key), "{key} has no unit (add serialize_with = \"<Unit>::serialize\")");
     }
-    assert_eq!(documented.len(), 44);
+    assert_eq!(documented.len(), 51);
 }
 
 /// A value out of range in a file is reported at its own line and column, named by its
