@@ -30,9 +30,18 @@ fn the_committed_benchmark_is_not_overwritten_by_default() {
 
 #[test]
 fn config_show_prints_a_built_in_config() {
-    for name in
-        ["baseline", "dice", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort", "botsort", "botsort-reid"]
-    {
+    for name in [
+        "baseline",
+        "dice",
+        "dice-memory",
+        "strongsort",
+        "sort",
+        "bytetrack",
+        "ocsort",
+        "botsort",
+        "botsort-reid",
+        "deepocsort",
+    ] {
         let output = common::succeeds(mottrack().args(["config", "show", name]));
         let file = std::fs::read_to_string(format!("{}/configs/{name}.toml", env!("CARGO_MANIFEST_DIR"))).unwrap();
         assert_eq!(stdout_of(&output), file);
@@ -40,7 +49,7 @@ fn config_show_prints_a_built_in_config() {
     let output = common::succeeds(mottrack().args(["config", "list"]));
     assert_eq!(
         stdout_of(&output),
-        "baseline\ndice\ndice-memory\nstrongsort\nsort\nbytetrack\nocsort\nbotsort\nbotsort-reid\n"
+        "baseline\ndice\ndice-memory\nstrongsort\nsort\nbytetrack\nocsort\nbotsort\nbotsort-reid\ndeepocsort\n"
     );
     let output = common::fails(mottrack().args(["config", "show", "dice-memroy"]));
     assert!(stderr_of(&output).contains("unknown variant \"dice-memroy\" (did you mean dice-memory?)"));

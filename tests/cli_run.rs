@@ -392,7 +392,7 @@ fn the_data_root_comes_from_data_or_mottrack_data() {
 fn an_unknown_variant_lists_the_built_in_ones() {
     let data = mot16();
     let output = data.fails(&["run", "--variant", "basline"]);
-    assert!(stderr_of(&output).contains("unknown variant \"basline\" (did you mean baseline?); built-in variants are baseline, dice, dice-memory, strongsort, sort, bytetrack, ocsort, botsort, botsort-reid (or all)"));
+    assert!(stderr_of(&output).contains("unknown variant \"basline\" (did you mean baseline?); built-in variants are baseline, dice, dice-memory, strongsort, sort, bytetrack, ocsort, botsort, botsort-reid, deepocsort (or all)"));
 }
 
 /// Config values that name frame counts are bounded, and the cascade's cost does not grow with

@@ -80,7 +80,7 @@ fn compare_switch_diff_is_consistent_with_explain_on_the_bundled_benchmark() {
     let markdown = on_results(&["compare", "--baseline", "baseline", "--format", "markdown"], &mot_dir, &results);
     assert!(
         markdown.contains(
-            "| Metric | baseline | botsort | Δ | botsort-reid | Δ | bytetrack | Δ | dice | Δ | dice-memory | Δ |"
+            "| Metric | baseline | botsort | Δ | botsort-reid | Δ | bytetrack | Δ | deepocsort | Δ | dice | Δ | dice-memory | Δ |"
         ),
         "{markdown}"
     );

@@ -317,7 +317,12 @@ fn every_config_value_is_checked_against_its_range() {
             }
             let integer = value.is_integer();
             let range = entry.range;
-            let mut probes = vec![f64::NAN, range.high + if integer { 1.0 } else { range.high.abs() * 1e-9 + 1e-9 }];
+            let above = if range.high_exclusive {
+                range.high
+            } else {
+                range.high + if integer { 1.0 } else { range.high.abs() * 1e-9 + 1e-9 }
+            };
+            let mut probes = vec![f64::NAN, above];
             if !range.minus_infinity {
                 probes.push(if range.low_exclusive { range.low } else { range.low - 1.0 });
             }
@@ -338,7 +343,7 @@ fn every_config_value_is_checked_against_its_range() {
             }
             // Both ends themselves are accepted.
             for end in [range.low, range.high] {
-                if range.low_exclusive && end == range.low {
+                if (range.low_exclusive && end == range.low) || (range.high_exclusive && end == range.high) {
                     continue;
                 }
                 let value = if integer { toml::Value::Integer(end as i64) } else { toml::Value::Float(end) };

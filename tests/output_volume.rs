@@ -24,7 +24,7 @@ fn skipped_variants_are_one_line_per_reason_and_listed_under_verbose() {
     assert_eq!(
         lines,
         [
-            "skipped botsort, botsort-reid on 3 sequences: no camera-motion files (docs/trackers.md, \"Camera motion\"); -v lists them",
+            "skipped botsort, botsort-reid, deepocsort on 3 sequences: no camera-motion files (docs/trackers.md, \"Camera motion\"); -v lists them",
             "skipped baseline, dice, dice-memory, strongsort on 3 sequences: no feature files (docs/data.md, \"Getting MOT16/MOT17 and the Deep SORT detection files\"); -v lists them",
             "note: not run (--skip-missing) on 2 inputs: detection file not found (expected <SEQ>/det/det.txt); -v lists them",
         ],

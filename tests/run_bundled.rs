@@ -16,7 +16,18 @@ fn run_on_the_bundled_benchmark_prints_the_comparison_of_every_tracker() {
     let names: Vec<&str> = trackers.iter().map(|t| t["name"].as_str().unwrap_or("")).collect();
     assert_eq!(
         names,
-        ["baseline", "botsort", "botsort-reid", "bytetrack", "dice", "dice-memory", "ocsort", "sort", "strongsort"]
+        [
+            "baseline",
+            "botsort",
+            "botsort-reid",
+            "bytetrack",
+            "deepocsort",
+            "dice",
+            "dice-memory",
+            "ocsort",
+            "sort",
+            "strongsort"
+        ]
     );
     for tracker in trackers {
         let sequences: Vec<&str> =

@@ -504,3 +504,29 @@ fn an_empty_shard_succeeds_and_merges() {
     assert!(output.status.success(), "{}", String::from_utf8_lossy(&output.stderr));
     assert_eq!(read(&merged.join("best.toml")), read(&whole.join("best.toml")));
 }
+
+#[test]
+fn a_space_that_switches_camera_motion_on_runs_its_trials_with_the_camera_motion() {
+    // Regression: with a base whose motion.cmc is "none", the camera motion was not loaded
+    // and every trial with motion.cmc = "file" failed.
+    let dir = tempfile::tempdir().unwrap();
+    let space =
+        write_space(dir.path(), "cmc.toml", "base = \"ocsort\"\nmotion.cmc = { choice = [\"none\", \"file\"] }\n");
+    // A camera panning 3 pixels a frame, so that compensating it changes the result.
+    let cmc = dir.path().join("cmc");
+    std::fs::create_dir_all(&cmc).unwrap();
+    for (name, frames) in [("SYNTH-01", 300), ("SYNTH-03", 270)] {
+        let text: String = (0..frames)
+            .map(|k| format!("{k}\t1.000000\t0.000000\t3.000000\t0.000000\t1.000000\t0.000000\t\n"))
+            .collect();
+        std::fs::write(cmc.join(format!("GMC-{name}.txt")), text).unwrap();
+    }
+    let out = dir.path().join("out");
+    tune(&space, &out, &["--sampler", "grid", "--trials", "2", "--cmc", cmc.to_str().unwrap()]);
+    let trials = journal_trials(&out.join("journal.jsonl"));
+    assert_eq!(trials.len(), 2);
+    let params: Vec<String> = trials.iter().map(|t| t["params"].to_string()).collect();
+    assert!(params[0].contains("none") && params[1].contains("file"), "{params:?}");
+    assert!(trials[0]["combined"].is_object(), "{:?}", trials[0]);
+    assert_ne!(trials[0]["combined"], trials[1]["combined"], "the panning camera changes the compensated trial");
+}

@@ -292,8 +292,9 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
         val_sequences: args.val_sequences.clone(),
     };
     let inputs = crate::cli::tune_inputs::find(&selection, common, base.needs_features())?;
+    // Loaded when any trial may compensate camera motion (the base, or a tuned motion.cmc).
     let camera: Option<&(dyn Fn(&mottrack_data::mot::catalog::Sequence) -> PathBuf + Sync)> =
-        (base.config.motion.cmc() == mottrack_track::config::CameraMotionSource::File).then_some(&camera_file);
+        space.may_use_camera_motion().then_some(&camera_file);
     pool.install(|| run_tune(&args, &space, &inputs, base.features(), camera, common.quiet, deadline))
 }
 

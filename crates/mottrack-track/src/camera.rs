@@ -1,7 +1,7 @@
-//! Camera-motion compensation (`motion.cmc = "file"`): after a step's prediction every
-//! track's state is moved by the step's warp `[H00, H01, H02, H10, H11, H12]`
-//! ([`mottrack_data::mot::cmc`], one line per tracker step), each motion model as its
-//! reference does it:
+//! Camera-motion compensation (`motion.cmc = "file"`): after a step's prediction (before it
+//! for `deepocsort`) every track's state is moved by the step's warp
+//! `[H00, H01, H02, H10, H11, H12]` ([`mottrack_data::mot::cmc`], one line per tracker step),
+//! each motion model as its reference does it:
 //!
 //! - `botsort` (xywh): BoT-SORT's `multi_gmc` on mean and covariance ([`crate::motion::xywh`]);
 //! - the xyah filters (`deepsort`, `deepsort-nsa`, `bytetrack`): StrongSORT's
@@ -10,7 +10,9 @@
 //! - `xysr` and `ocsort`: Deep OC-SORT's `apply_affine_correction` for the original filter:
 //!   the centre by `R c + t`, its velocity by `R v`, their 2x2 covariance blocks by
 //!   `R P R^T`; for OC-SORT also the last observation and the observations within
-//!   `delta_t` ages (corners by `R p + t`) and the state saved for the re-update.
+//!   `delta_t` ages (corners by `R p + t`) and the state saved for the re-update;
+//! - `deepocsort`: Deep OC-SORT's correction of its new filter, before the prediction, by the
+//!   frame's line ([`crate::motion::deepocsort`]).
 
 pub use mottrack_data::mot::cmc::{CameraMotion, IDENTITY, Warp};
 

@@ -66,6 +66,11 @@
 //!   motion model (the xywh filter, `motion/xywh.rs`) with `cmc = "file"` (`camera.rs`: every
 //!   track warped after the prediction), the output of every tracked track
 //!   (`[output.tracks.tracked]`); with ReID, `byte-reid` stages and the `ema-above` appearance.
+//! - Deep OC-SORT (`configs/deepocsort.toml`): OC-SORT's parts on the `deepocsort` motion
+//!   model (the new xywh filter with ORU, `motion/deepocsort.rs`, warped before the
+//!   prediction), the `ema-trust` appearance, a `sort-iou-reid` first round (VDC plus the
+//!   adaptively weighted embedding similarity) and the `[output.tracks.confirmed-filtered]`
+//!   box filter.
 //!
 //! Stage-local state (the memory's entries, an observation history) lives in the stage;
 //! per-track state that several parts read (hits, `time_since_update`, the motion state)

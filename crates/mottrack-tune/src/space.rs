@@ -121,6 +121,17 @@ pub const BUILT_IN_SPACES: [(&str, &str); 10] = [
 ];
 
 impl Space {
+    /// True when some trial may compensate camera motion, so that the sequences' camera
+    /// motion must be loaded: the base has `motion.cmc = "file"`, or the space chooses
+    /// `motion.cmc` among values that include `"file"`.
+    pub fn may_use_camera_motion(&self) -> bool {
+        let file = |value: &toml::Value| value.as_str() == Some("file");
+        let base = self.base_table.get("motion").and_then(|motion| motion.get("cmc")).is_some_and(file);
+        base || self.params.iter().any(|param| {
+            param.path == "motion.cmc" && matches!(&param.kind, ParamKind::Choice(values) if values.iter().any(file))
+        })
+    }
+
     /// The built-in space `name` ([`BUILT_IN_SPACES`]), if there is one.
     pub fn built_in(name: &str) -> Option<Result<Self>> {
         let (_, text) = BUILT_IN_SPACES.iter().find(|(n, _)| *n == name)?;

@@ -18,14 +18,16 @@
 //!
 //! [motion]                          # the motion model of every track
 //! kind = "deepsort"                 # "deepsort" | "deepsort-nsa" | "xysr" | "ocsort" | "bytetrack" | "botsort"
+//!                                   # | "deepocsort"
 //! cmc = "none"                      # "file": camera-motion compensation from GMC-<VIDEO>.txt
 //!
 //! [appearance]                      # the appearance state of every track
-//! kind = "nearest"                  # "none" | "nearest" (nn_budget) | "ema" (alpha)
+//! kind = "nearest"                  # "none" | "nearest" (nn_budget) | "ema" (alpha) | "ema-above" | "ema-trust"
 //! nn_budget = 100
 //!
 //! [[stages]]                        # association stages, run in this order
-//! kind = "cascade"                  # "cascade" | "appearance" | "overlap" | "memory" | "sort-iou" | "ocr" | "byte"
+//! kind = "cascade"                  # "cascade" | "appearance" | "overlap" | "memory" | "sort-iou"
+//!                                   # | "sort-iou-reid" | "ocr" | "byte" | "byte-reid"
 //! ...                               # the stage's own parameters (see StageConfig)
 //!
 //! [lifecycle]                       # birth, confirmation, deletion
@@ -66,7 +68,7 @@
 //! config (`MotionModel::new`, `stages::build`, `Lifecycle::new`). This module imports none
 //! of the parts.
 //!
-//! The schema's types are in `schema.rs`, the units of numeric values and their ranges
+//! The schema's types are in `schema.rs` (the stages' in `stage.rs`), the units of numeric values and their ranges
 //! in `units.rs`, the rules on how parts fit together in `validate.rs`, dotted-path editing in `paths.rs`, reading (text, files, the
 //! built-in configs) and its errors in `load.rs`.
 
@@ -75,6 +77,7 @@ mod paths;
 mod ranges;
 mod rules;
 mod schema;
+mod stage;
 #[cfg(test)]
 mod tests;
 mod units;
@@ -84,8 +87,8 @@ pub use load::{BUILT_IN, ConfigError, KeyRange, VariantConfig, built_in_names, d
 pub use paths::{parameter, set_parameter, unit_at};
 pub use rules::{PathError, Rule};
 pub use schema::{
-    AppearanceConfig, ByteTracks, CameraMotionSource, DetectionConfig, DetectionOrder, LifecycleConfig, MotionConfig,
-    OptionalGate, OutputBox, OutputConfig, OutputFormat, OutputOrder, OutputTracks, OverlapMetric, PostprocessConfig,
-    ScoreBand, Smoothing, SolverKind, StageConfig, TrackerConfig,
+    AppearanceConfig, CameraMotionSource, DetectionConfig, DetectionOrder, LifecycleConfig, MotionConfig, OutputBox,
+    OutputConfig, OutputFormat, OutputOrder, OutputTracks, PostprocessConfig, Smoothing, TrackerConfig,
 };
+pub use stage::{ByteTracks, OptionalGate, OverlapMetric, ScoreBand, SolverKind, StageConfig};
 pub use units::{Range, Unit};

@@ -17,36 +17,45 @@ pub struct Range {
     pub high: f64,
     /// Whether the low end is exclusive (`(0, high]`: must be positive).
     pub low_exclusive: bool,
+    /// Whether the high end is exclusive (`low..high`: must be below it).
+    pub high_exclusive: bool,
     /// Whether `-inf` (no filter) is accepted too.
     pub minus_infinity: bool,
 }
 
 impl Range {
     const fn closed(low: f64, high: f64) -> Self {
-        Self { low, high, low_exclusive: false, minus_infinity: false }
+        Self { low, high, low_exclusive: false, high_exclusive: false, minus_infinity: false }
+    }
+
+    const fn below(low: f64, high: f64) -> Self {
+        Self { low, high, low_exclusive: false, high_exclusive: true, minus_infinity: false }
     }
 
     const fn positive(high: f64) -> Self {
-        Self { low: 0.0, high, low_exclusive: true, minus_infinity: false }
+        Self { low: 0.0, high, low_exclusive: true, high_exclusive: false, minus_infinity: false }
     }
 
     const fn or_off(low: f64, high: f64) -> Self {
-        Self { low, high, low_exclusive: false, minus_infinity: true }
+        Self { low, high, low_exclusive: false, high_exclusive: false, minus_infinity: true }
     }
 
     /// Whether `value` is accepted (NaN never is).
     pub fn contains(&self, value: f64) -> bool {
         (self.minus_infinity && value == f64::NEG_INFINITY)
-            || (value <= self.high && (value > self.low || (!self.low_exclusive && value == self.low)))
+            || ((value < self.high || (!self.high_exclusive && value == self.high))
+                && (value > self.low || (!self.low_exclusive && value == self.low)))
     }
 
-    /// The range as the error messages and the docs write it, e.g. `0..=1`, `(0, 1e6]`.
+    /// The range as the error messages and the docs write it, e.g. `0..=1`, `0..1` (below 1),
+    /// `(0, 1e6]`.
     pub fn describe(&self) -> String {
         let number = |v: f64| if v.abs() >= 1e5 { format!("{v:e}") } else { format!("{v}") };
         let mut text = if self.low_exclusive {
             format!("({}, {}]", number(self.low), number(self.high))
         } else {
-            format!("{}..={}", number(self.low), number(self.high))
+            let dots = if self.high_exclusive { ".." } else { "..=" };
+            format!("{}{dots}{}", number(self.low), number(self.high))
         };
         if self.minus_infinity {
             text.push_str(" (or -inf: off)");
@@ -150,6 +159,8 @@ units! {
     Inertia = Range::closed(0.0, 10.0), "weight", false;
     /// GSI's length-scale parameter tau.
     LengthScale = Range::closed(1.0, 1000.0), "frames", false;
+    /// A confidence below 1 (Deep OC-SORT's trust divides by `1 - ` it).
+    TrustScore = Range::below(0.0, 1.0), "score", false;
     /// A box area.
     Area = Range::closed(0.0, 1e12), "square pixels", false;
     /// A width-to-height ratio.

@@ -5,9 +5,8 @@ use super::ConfigError;
 use super::load::Failure;
 use super::ranges;
 use super::rules::{MAX_NAME_BYTES, Rule};
-use super::schema::{
-    AppearanceConfig, LifecycleConfig, MotionConfig, OptionalGate, OutputBox, OutputTracks, StageConfig, TrackerConfig,
-};
+use super::schema::{AppearanceConfig, LifecycleConfig, MotionConfig, OutputBox, OutputTracks, TrackerConfig};
+use super::stage::{OptionalGate, StageConfig};
 
 /// `return Err(Rule::...)`.
 macro_rules! bail {
