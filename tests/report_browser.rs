@@ -124,7 +124,7 @@ fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
             }
         }
     }
-    assert_eq!(trackers.len(), 9, "every built-in tracker: {trackers:?}");
+    assert_eq!(trackers.len(), 10, "every built-in tracker: {trackers:?}");
     assert_eq!(sequences.len(), 3);
     assert!(switches > 0);
 
