@@ -121,9 +121,8 @@ pub const BUILT_IN_SPACES: [(&str, &str); 10] = [
 ];
 
 impl Space {
-    /// True when some trial may compensate camera motion, so that the sequences' camera
-    /// motion must be loaded: the base has `motion.cmc = "file"`, or the space chooses
-    /// `motion.cmc` among values that include `"file"`.
+    /// True when some trial may compensate camera motion (so it must be loaded): the base
+    /// has `motion.cmc = "file"`, or the space chooses it among values including `"file"`.
     pub fn may_use_camera_motion(&self) -> bool {
         let file = |value: &toml::Value| value.as_str() == Some("file");
         let base = self.base_table.get("motion").and_then(|motion| motion.get("cmc")).is_some_and(file);
