@@ -107,7 +107,7 @@ const SPEC_FIELDS: [&str; 5] = ["int", "float", "choice", "step", "log"];
 
 /// The built-in search spaces, (name, TOML text) of the files in `configs/tune/`: one per
 /// built-in variant, named after it (`mottrack tune --space bytetrack`).
-pub const BUILT_IN_SPACES: [(&str, &str); 9] = [
+pub const BUILT_IN_SPACES: [(&str, &str); 10] = [
     ("baseline", include_str!("../../../configs/tune/baseline.toml")),
     ("dice", include_str!("../../../configs/tune/dice.toml")),
     ("dice-memory", include_str!("../../../configs/tune/dice-memory.toml")),
@@ -117,9 +117,20 @@ pub const BUILT_IN_SPACES: [(&str, &str); 9] = [
     ("ocsort", include_str!("../../../configs/tune/ocsort.toml")),
     ("botsort", include_str!("../../../configs/tune/botsort.toml")),
     ("botsort-reid", include_str!("../../../configs/tune/botsort-reid.toml")),
+    ("deepocsort", include_str!("../../../configs/tune/deepocsort.toml")),
 ];
 
 impl Space {
+    /// True when some trial may compensate camera motion (so it must be loaded): the base
+    /// has `motion.cmc = "file"`, or the space chooses it among values including `"file"`.
+    pub fn may_use_camera_motion(&self) -> bool {
+        let file = |value: &toml::Value| value.as_str() == Some("file");
+        let base = self.base_table.get("motion").and_then(|motion| motion.get("cmc")).is_some_and(file);
+        base || self.params.iter().any(|param| {
+            param.path == "motion.cmc" && matches!(&param.kind, ParamKind::Choice(values) if values.iter().any(file))
+        })
+    }
+
     /// The built-in space `name` ([`BUILT_IN_SPACES`]), if there is one.
     pub fn built_in(name: &str) -> Option<Result<Self>> {
         let (_, text) = BUILT_IN_SPACES.iter().find(|(n, _)| *n == name)?;

@@ -5,9 +5,8 @@ use super::ConfigError;
 use super::load::Failure;
 use super::ranges;
 use super::rules::{MAX_NAME_BYTES, Rule};
-use super::schema::{
-    AppearanceConfig, LifecycleConfig, MotionConfig, OptionalGate, OutputBox, OutputTracks, StageConfig, TrackerConfig,
-};
+use super::schema::{AppearanceConfig, LifecycleConfig, MotionConfig, OutputBox, OutputTracks, TrackerConfig};
+use super::stage::{OptionalGate, StageConfig};
 
 /// `return Err(Rule::...)`.
 macro_rules! bail {
@@ -53,10 +52,16 @@ impl TrackerConfig {
             if stage.uses_mahalanobis() && !kalman {
                 bail!(Rule::NeedsMahalanobis { stage: index, kind: stage.kind() });
             }
-            let ocsort = matches!(self.motion, MotionConfig::OcSort { .. });
+            let ocsort = self.motion.has_observations();
             match stage {
-                StageConfig::SortIou { inertia: OptionalGate(Some(_)), .. } if !ocsort => {
-                    bail!(Rule::InertiaNeedsOcsort { stage: index })
+                StageConfig::SortIou { inertia: OptionalGate(Some(_)), .. }
+                | StageConfig::SortIouReid { inertia: OptionalGate(Some(_)), .. }
+                    if !ocsort =>
+                {
+                    bail!(Rule::InertiaNeedsOcsort { stage: index, kind: stage.kind() })
+                }
+                StageConfig::SortIouReid { .. } if !matches!(self.appearance, AppearanceConfig::EmaTrust { .. }) => {
+                    bail!(Rule::NeedsTrustFeature { stage: index })
                 }
                 StageConfig::Ocr { .. } if !ocsort => {
                     bail!(Rule::OcrNeedsOcsort { stage: index })
@@ -87,7 +92,7 @@ impl TrackerConfig {
         {
             bail!(Rule::OutputTracksLifecycle);
         }
-        if self.output.box_ == OutputBox::LastObservation && !matches!(self.motion, MotionConfig::OcSort { .. }) {
+        if self.output.box_ == OutputBox::LastObservation && !self.motion.has_observations() {
             bail!(Rule::LastObservationMotion);
         }
         Ok(())
