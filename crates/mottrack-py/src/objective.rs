@@ -177,7 +177,8 @@ impl Objective {
         let (tune_names, val_names) = (names(sequences)?, names(val_sequences)?);
         // Camera motion as `mottrack tune` finds it: `cmc`, else the data root's `cmc/`
         // (the split folder's grandparent), for a base that compensates it.
-        let needs_camera = variant.config.motion.cmc() == CameraMotionSource::File;
+        let needs_camera = variant.config.motion.cmc() == CameraMotionSource::File
+            || space.as_ref().is_some_and(Space::may_use_camera_motion);
         let cmc = cmc.or_else(|| {
             needs_camera.then(|| mot_dir.parent().and_then(Path::parent).unwrap_or(Path::new(".")).join(CMC_FOLDER))
         });
