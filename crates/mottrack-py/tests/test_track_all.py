@@ -52,22 +52,16 @@ def test_every_tracker_frame_by_frame_and_track_equal_run(name, dataset):
         rows = np.load(detections / f"{seq}.npy")
         lead = 7 if rows.shape[1] == 7 + 128 else 10
         tracker = mottrack.Tracker(name)
-        # Camera motion frame by frame: each frame's line of the file `run` reads.
-        warps = None
         if tracker.needs_camera:
+            # The camera-motion file `run` reads (per-frame warps: test_errors.py).
             gmc = split.parent.parent / "cmc" / mottrack.camera_file_name(seq)
-            warps = [np.array(line.split("\t")[1:7], dtype=np.float64).reshape(2, 3)
-                     for line in gmc.read_text().splitlines()]
-        # The file has a line per tracker step; a frame the config skips is no step.
-        skips = "skip_empty_frames = true" in tracker.config_text
+            tracker = mottrack.Tracker(name, camera=gmc)
         frames = rows[:, 0].astype(int)
-        got, step = [], 0
+        got = []
         for frame in range(1, length_of(split, seq) + 1):
             picked = rows[frames == frame]
             features = picked[:, lead:] if tracker.needs_features else None
-            camera = warps[step] if warps is not None else None
-            step += 0 if skips and len(picked) == 0 else 1
-            got.append(tracker.update(frame, picked[:, 2:6], picked[:, 6], features, camera=camera))
+            got.append(tracker.update(frame, picked[:, 2:6], picked[:, 6], features))
         assert mot_rows(np.concatenate(got)) == expected, f"frame by frame {name} {seq}"
         assert expected.count("\n") > 100
 
