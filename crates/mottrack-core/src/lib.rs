@@ -6,6 +6,7 @@ pub mod assignment;
 pub mod error;
 pub mod geometry;
 pub mod named;
+pub mod names;
 pub mod numeric;
 pub mod progress;
 pub mod random;
