@@ -89,6 +89,6 @@ mod tests {
         let widths = widths(&header, &body);
         assert_eq!(line(&body[0], &widths, 1), "名前        1\n");
         assert_eq!(line(&body[1], &widths, 1), "a\\nb|c     22\n");
-        assert_eq!(markdown(&header, &body[1..], 1).lines().nth(2), Some("| a\\nb\\|c | 22 |"));
+        assert_eq!(markdown(&header, &body[1..], 1).lines().nth(2), Some("| a\\\\nb\\|c | 22 |"));
     }
 }
