@@ -35,6 +35,10 @@ pub enum LayoutError {
         /// Why.
         source: Arc<std::io::Error>,
     },
+    /// A tracker folder whose name holds a control character (names are printed in every
+    /// output; the folder is named escaped, on one line).
+    #[error("tracker folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", mottrack_core::error::quote_str(&.0.display().to_string()))]
+    ControlInName(PathBuf),
     /// No tracker has a result file of any evaluated sequence.
     #[error("no result files in {}: expected {example}.txt (or data/{example}.txt) there or in a tracker subfolder", dir.display())]
     NoResultFiles {
@@ -210,11 +214,18 @@ pub fn find_trackers(results: &Path, sequences: &[Sequence], sub_folder: Option<
         }
     };
     if let Some(data_dir) = data_dir(results) {
-        return Ok(vec![TrackerInput { name: folder_name(results), data_dir }]);
+        let name = folder_name(results);
+        if mottrack_core::names::has_control(&name) {
+            return Err(LayoutError::ControlInName(results.to_path_buf()));
+        }
+        return Ok(vec![TrackerInput { name, data_dir }]);
     }
     let mut trackers = Vec::new();
     for (name, path) in subfolders(results)? {
         if let Some(data_dir) = data_dir(&path) {
+            if mottrack_core::names::has_control(&name) {
+                return Err(LayoutError::ControlInName(path));
+            }
             trackers.push(TrackerInput { name, data_dir });
         }
     }

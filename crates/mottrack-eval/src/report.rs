@@ -218,8 +218,8 @@ fn incomplete_notes(evaluation: &Evaluation) -> String {
         let _ = writeln!(
             out,
             "note: COMBINED left out for {} (not evaluated: {})",
-            tracker.name,
-            tracker.failed.join(", ")
+            mottrack_core::names::visible(&tracker.name),
+            mottrack_core::names::visible(&tracker.failed.join(", "))
         );
     }
     out
@@ -244,22 +244,24 @@ fn render_table(evaluation: &Evaluation, markdown: bool) -> String {
     let mut out = String::new();
     out.push_str(&benchmark_note(evaluation));
     if !several && let Some(tracker) = evaluation.trackers.first() {
-        let _ = write!(out, "; tracker: {}", tracker.name);
+        let _ = write!(out, "; tracker: {}", mottrack_core::names::visible(&tracker.name));
     }
     out.push('\n');
     let labels = if several { 2 } else { 1 };
     if markdown {
         out.push('\n');
-        let body: Vec<Vec<String>> = body
-            .into_iter()
-            .map(|mut row| {
-                if row[0] == "COMBINED" {
-                    row[0] = "**COMBINED**".into();
+        // COMBINED in bold: cells are escaped, so the emphasis is added to the laid-out row.
+        let combined = body.iter().position(|row| row[0] == "COMBINED");
+        for (i, line) in mottrack_core::table::markdown(&header, &body, labels).lines().enumerate() {
+            match line.strip_prefix("| COMBINED |") {
+                Some(rest) if combined == Some(i.wrapping_sub(2)) => {
+                    let _ = writeln!(out, "| **COMBINED** |{rest}");
                 }
-                row
-            })
-            .collect();
-        out.push_str(&mottrack_core::table::markdown(&header, &body, labels));
+                _ => {
+                    let _ = writeln!(out, "{line}");
+                }
+            }
+        }
         out.push_str(&incomplete_notes(evaluation));
         return out;
     }
@@ -281,13 +283,7 @@ fn render_csv(evaluation: &Evaluation) -> String {
         return out;
     };
     let names: Vec<&str> = fields(&first.combined).iter().map(|(n, _)| *n).collect();
-    let quote = |text: &str| {
-        if text.contains([',', '"', '\n', '\r']) {
-            format!("\"{}\"", text.replace('"', "\"\""))
-        } else {
-            text.to_string()
-        }
-    };
+    let quote = |text: &str| mottrack_core::names::csv_name(text, ',');
     if let Some(coverage) = coverage_note(evaluation) {
         let _ = writeln!(out, "# {coverage}");
     }

@@ -277,23 +277,17 @@ fn summary_fields(metrics: &Metrics) -> Vec<(&'static str, String)> {
     summary(metrics, &SUMMARY_ORDER).into_iter().map(|(name, value)| (name, value.text())).collect()
 }
 
-/// A field as Python's `csv.writer` writes it (quoted only when it must be).
-fn csv_field(text: &str, delimiter: char) -> String {
-    if text.contains([delimiter, '"', '\r', '\n']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text.to_string()
-    }
-}
+use mottrack_core::names::{csv_field, csv_name};
 
-fn csv_row<'a>(out: &mut String, fields: impl IntoIterator<Item = &'a str>, delimiter: char) {
-    let mut first = true;
-    for field in fields {
-        if !first {
+/// A row as Python's `csv.writer` writes it (fields quoted only when they must be), the
+/// first field a name when `named` (formulas neutralised: [`csv_name`]).
+fn csv_row<'a>(out: &mut String, fields: impl IntoIterator<Item = &'a str>, delimiter: char, named: bool) {
+    for (i, field) in fields.into_iter().enumerate() {
+        if i > 0 {
             out.push(delimiter);
         }
-        first = false;
-        out.push_str(&csv_field(field, delimiter));
+        let text = if i == 0 && named { csv_name(field, delimiter) } else { csv_field(field, delimiter) };
+        out.push_str(&text);
     }
     out.push_str("\r\n");
 }
@@ -302,8 +296,8 @@ fn csv_row<'a>(out: &mut String, fields: impl IntoIterator<Item = &'a str>, deli
 fn summary_txt(tracker: &TrackerResult) -> String {
     let fields = summary_fields(&tracker.combined);
     let mut out = String::new();
-    csv_row(&mut out, fields.iter().map(|(name, _)| *name), ' ');
-    csv_row(&mut out, fields.iter().map(|(_, value)| value.as_str()), ' ');
+    csv_row(&mut out, fields.iter().map(|(name, _)| *name), ' ', false);
+    csv_row(&mut out, fields.iter().map(|(_, value)| value.as_str()), ' ', false);
     out
 }
 
@@ -311,10 +305,10 @@ fn summary_txt(tracker: &TrackerResult) -> String {
 fn detailed_csv(tracker: &TrackerResult) -> String {
     let combined = detailed_fields(&tracker.combined);
     let mut out = String::new();
-    csv_row(&mut out, std::iter::once("seq").chain(combined.iter().map(|(name, _)| name.as_str())), ',');
+    csv_row(&mut out, std::iter::once("seq").chain(combined.iter().map(|(name, _)| name.as_str())), ',', false);
     let mut row = |name: &str, fields: &[(String, PyValue)]| {
         let values: Vec<String> = fields.iter().map(|(_, v)| v.to_python_string()).collect();
-        csv_row(&mut out, std::iter::once(name).chain(values.iter().map(String::as_str)), ',');
+        csv_row(&mut out, std::iter::once(name).chain(values.iter().map(String::as_str)), ',', true);
     };
     for sequence in &tracker.sequences {
         row(&sequence.name, &detailed_fields(&sequence.metrics));
@@ -363,8 +357,11 @@ mod tests {
         assert_eq!(csv_field("a,b", ','), "\"a,b\"");
         assert_eq!(csv_field("say \"hi\"", ','), "\"say \"\"hi\"\"\"");
         let mut out = String::new();
-        csv_row(&mut out, ["a", "b c"], ' ');
+        csv_row(&mut out, ["a", "b c"], ' ', false);
         assert_eq!(out, "a \"b c\"\r\n");
+        let mut out = String::new();
+        csv_row(&mut out, ["=1+1", "-1"], ',', true);
+        assert_eq!(out, "\"'=1+1\",-1\r\n");
     }
 
     #[test]

@@ -18,6 +18,7 @@ use mottrack_eval::{Evaluation, Metrics};
 
 type Result<T> = std::result::Result<T, ReportError>;
 use serde_json::{Value, json};
+use mottrack_core::names::{self, visible};
 use std::fmt::Write as _;
 
 /// Default matching window, in frames, of [`switch_diff`].
@@ -302,7 +303,7 @@ pub fn render_delta_table(evaluation: &Evaluation, baseline: &str, markdown: boo
         body.push(row);
     }
     let mut out = mottrack_eval::report::benchmark_note(evaluation);
-    let _ = writeln!(out, "; Δ = difference from {baseline}");
+    let _ = writeln!(out, "; Δ = difference from {}", visible(baseline));
     if markdown {
         out.push('\n');
     }
@@ -326,13 +327,18 @@ pub(crate) fn describe_switch(e: &Event) -> String {
     )
 }
 
+/// A name in running text: escaped as a Markdown cell is, or shown as [`visible`] text.
+fn heading(name: &str, markdown: bool) -> String {
+    if markdown { names::markdown_cell(name) } else { visible(name) }
+}
+
 fn render_text(c: &Comparison, markdown: bool) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "{}", mottrack_eval::report::benchmark_note(&c.evaluation));
     let _ = writeln!(
         out,
         "Baseline: {}; Δ = tracker - baseline (percentage points for scores, counts otherwise)",
-        c.baseline
+        heading(&c.baseline, markdown)
     );
     let names: Vec<&str> = c.evaluation.trackers.iter().map(|t| t.name.as_str()).collect();
     let Some(base) = c.evaluation.trackers.iter().find(|t| t.name == c.baseline) else { return out };
@@ -365,7 +371,7 @@ fn render_text(c: &Comparison, markdown: bool) -> String {
             }
             body.push(row);
         }
-        let _ = writeln!(out, "\n{}{sequence}", if markdown { "### " } else { "" });
+        let _ = writeln!(out, "\n{}{}", if markdown { "### " } else { "" }, heading(sequence, markdown));
         if markdown {
             out.push('\n');
         }
@@ -379,7 +385,7 @@ fn render_text(c: &Comparison, markdown: bool) -> String {
         out,
         "\n{}Identity switches against {} (the same switch: same gt id, frames at most {} apart)",
         if markdown { "### " } else { "" },
-        c.baseline,
+        heading(&c.baseline, markdown),
         c.window
     );
     if markdown {
@@ -421,13 +427,18 @@ fn render_text(c: &Comparison, markdown: bool) -> String {
                 out,
                 "\n{} {title} by {} ({total}){}",
                 if pick { "Baseline switches" } else { "Switches" },
-                d.tracker,
+                heading(&d.tracker, markdown),
                 if markdown { "\n" } else { ":" }
             );
             for s in &d.sequences {
                 for e in if pick { &s.fixed } else { &s.introduced } {
-                    let _ =
-                        writeln!(out, "{}{}  {}", if markdown { "- " } else { "  " }, s.sequence, describe_switch(e));
+                    let _ = writeln!(
+                        out,
+                        "{}{}  {}",
+                        if markdown { "- " } else { "  " },
+                        heading(&s.sequence, markdown),
+                        describe_switch(e)
+                    );
                 }
             }
         }
@@ -525,7 +536,14 @@ fn render_csv(c: &Comparison) -> String {
                 (FieldValue::Float(a), FieldValue::Float(b)) => mottrack_eval::pyformat::repr(a - b),
                 _ => String::new(),
             };
-            let _ = writeln!(out, "{tracker},{sequence},{name},{},{},{delta}", raw(v), raw(b));
+            let _ = writeln!(
+                out,
+                "{},{},{name},{},{},{delta}",
+                names::csv_name(tracker, ','),
+                names::csv_name(&sequence, ','),
+                raw(v),
+                raw(b)
+            );
         }
     }
     out

@@ -2,6 +2,7 @@
 //! `summary`, per frame), as a readable table, CSV or JSON, each sequence closed by its
 //! totals next to CLEAR's counts of the same pass.
 
+use mottrack_core::names;
 use mottrack_eval::events::{Event, EventKind, EventTotals, Explanation, SequenceEvents};
 use serde_json::{Value, json};
 use std::fmt::Write as _;
@@ -124,17 +125,18 @@ pub(crate) fn totals_line(s: &SequenceEvents) -> String {
     )
 }
 
-fn quote(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
-}
-
 fn render_csv(explanation: &Explanation, selection: &EventSelection) -> String {
     let columns: &[&str] = if selection.summary { &SUMMARY_COLUMNS } else { &EVENT_COLUMNS };
     let mut out = columns.join(",") + "\n";
     for tracker in &explanation.trackers {
         for s in &tracker.sequences {
             for row in rows(&tracker.name, s, selection) {
-                let cells: Vec<String> = row.iter().map(|c| quote(c)).collect();
+                // The first two cells are the tracker's and the sequence's names.
+                let cells: Vec<String> = row
+                    .iter()
+                    .enumerate()
+                    .map(|(i, c)| if i < 2 { names::csv_name(c, ',') } else { names::csv_field(c, ',') })
+                    .collect();
                 let _ = writeln!(out, "{}", cells.join(","));
             }
         }
@@ -156,7 +158,8 @@ fn render_table(explanation: &Explanation, selection: &EventSelection) -> String
             let header: Vec<String> = columns.iter().map(|c| c.to_string()).collect();
             let widths = mottrack_core::table::widths(&header, &body);
             let labels = if selection.summary { 2 } else { 3 };
-            let _ = writeln!(out, "\n{} on {} ({} frames)", tracker.name, s.sequence, s.frames);
+            let _ =
+                writeln!(out, "\n{} on {} ({} frames)", names::visible(&tracker.name), names::visible(&s.sequence), s.frames);
             out.push_str(&mottrack_core::table::line(&header, &widths, labels));
             for row in &body {
                 out.push_str(&mottrack_core::table::line(row, &widths, labels));

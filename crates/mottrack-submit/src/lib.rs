@@ -295,7 +295,14 @@ pub fn pack(config: &SubmitConfig) -> Result<Packed, SubmitError> {
         };
         match results_file::validate(&path, text, sequence_length) {
             Ok(summary) => {
-                entries.push((entry_name(&sequence), bytes));
+                // The names come from the benchmark's list; the zip rule still checks them.
+                match mottrack_core::names::zip_entry(&sequence, ".txt") {
+                    Ok(name) => entries.push((name, bytes)),
+                    Err(problem) => {
+                        rejection.problems.push(InputError::file(&path, problem.to_string()));
+                        continue;
+                    }
+                }
                 sequences.push(PackedSequence { sequence, source: path, summary, sequence_length });
             }
             Err(problem) => rejection.problems.push(problem),

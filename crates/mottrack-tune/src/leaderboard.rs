@@ -302,8 +302,14 @@ fn param_text(value: Option<&serde_json::Value>) -> String {
     }
 }
 
+/// A CSV cell: numbers as they are, anything else (parameter and sequence names, choices)
+/// as a name, formulas neutralised ([`mottrack_core::names::csv_name`]).
 fn csv_cell(text: &str) -> String {
-    if text.contains([',', '"', '\n']) { format!("\"{}\"", text.replace('"', "\"\"")) } else { text.to_string() }
+    if text.parse::<f64>().is_ok() {
+        mottrack_core::names::csv_field(text, ',')
+    } else {
+        mottrack_core::names::csv_name(text, ',')
+    }
 }
 
 /// `trials.csv`: every trial in id order with its parameters, then every COMBINED field,

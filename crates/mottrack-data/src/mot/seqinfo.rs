@@ -86,6 +86,13 @@ impl SeqInfo {
             return Err(InputError::file(path, format!("seqLength {length} is larger than {MAX_LENGTH} frames")));
         }
         let name = match get("name") {
+            Some((line, name)) if mottrack_core::names::has_control(name) => {
+                return Err(InputError::line(
+                    path,
+                    line,
+                    format!("name {} holds a control character (NUL, escape, ...)", quote_str(name)),
+                ));
+            }
             Some((_, name)) => name.to_string(),
             None => path
                 .parent()

@@ -33,6 +33,9 @@ pub enum SequenceError {
         /// Why it is refused.
         reason: crate::mot::catalog::NameError,
     },
+    /// A sequence folder found by listing whose name holds a control character.
+    #[error("sequence folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", quote_str(&.0.display().to_string()))]
+    ControlInFolder(PathBuf),
     /// No folder of the split folder has `gt/gt.txt`.
     #[error("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{}", dir.display(), below_hint(below))]
     NoneWithGt {
@@ -99,7 +102,14 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
             .map_err(|e| SequenceError::Unlistable { dir: dir.to_path_buf(), source: Arc::new(e) })
     };
     let names: Vec<String> = if names.is_empty() {
-        listing()?.into_iter().filter(|(_, path)| path.join("gt").join("gt.txt").is_file()).map(|(n, _)| n).collect()
+        let mut found = Vec::new();
+        for (name, path) in listing()?.into_iter().filter(|(_, path)| path.join("gt").join("gt.txt").is_file()) {
+            if mottrack_core::names::has_control(&name) {
+                return Err(SequenceError::ControlInFolder(path));
+            }
+            found.push(name);
+        }
+        found
     } else {
         let mut checked = Vec::with_capacity(names.len());
         for name in names {
