@@ -1,10 +1,14 @@
 //! SVG plots drawn with `plotters` (its SVG backend): grouped bars of HOTA, MOTA and IDF1
 //! per tracker ([`bars`]), HOTA, DetA and AssA against the localisation threshold alpha
 //! ([`alpha`], TrackEval's curves), and the identity timeline of one tracker on one
-//! sequence ([`timeline`]).
+//! sequence ([`timeline`]), drawn at the plot's resolution: its size is bounded by the
+//! pixels it covers, not by the number of boxes.
+//!
+//! Names are drawn as [`mottrack_core::names::visible`] text (plotters escapes it for SVG).
 
 use crate::error::ReportError;
-use mottrack_eval::events::SequenceEvents;
+use mottrack_core::names::visible;
+use mottrack_eval::events::{SequenceEvents, Span};
 use mottrack_eval::hota::{self, PerAlpha};
 use mottrack_eval::{Evaluation, Metrics};
 
@@ -13,8 +17,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// Colours of the trackers (Okabe-Ito, safe for colour-blind readers).
-const TRACKER_COLOURS: [RGBColor; 7] = [
+/// Colours of the trackers (Okabe-Ito, safe for colour-blind readers, then three of Paul
+/// Tol's muted scheme: every built-in tracker has its own).
+const TRACKER_COLOURS: [RGBColor; 10] = [
     RGBColor(0, 114, 178),
     RGBColor(230, 159, 0),
     RGBColor(0, 158, 115),
@@ -22,6 +27,9 @@ const TRACKER_COLOURS: [RGBColor; 7] = [
     RGBColor(86, 180, 233),
     RGBColor(213, 94, 0),
     RGBColor(120, 120, 120),
+    RGBColor(0, 0, 0),
+    RGBColor(136, 34, 85),
+    RGBColor(153, 153, 51),
 ];
 
 /// Colours of tracker ids on the timeline (20 distinct hues; consecutive ids differ).
@@ -72,29 +80,71 @@ fn plot_error<E: std::error::Error + Send + Sync + 'static>(e: E) -> ReportError
     ReportError::Plot(Box::new(e))
 }
 
-/// A one-line legend centred in `area`: a swatch (or a line) in each tracker's colour and
-/// its name.
-fn legend(area: &DrawingArea<SVGBackend<'_>, Shift>, names: &[&str], line: bool) -> Result<()> {
-    let font = (FONT, 13).into_font().color(&INK);
-    let widths: Vec<i32> =
-        names.iter().map(|n| area.estimate_text_size(n, &font).map_or(8 * n.len() as i32, |(w, _)| w as i32)).collect();
-    let total: i32 = widths.iter().map(|w| w + 40).sum::<i32>() - 20;
-    let (w, h) = area.dim_in_pixel();
-    let mut x = (w as i32 - total).max(0) / 2;
-    let y = h as i32 / 2;
-    for (k, (name, width)) in names.iter().zip(widths).enumerate() {
-        let colour = tracker_colour(k);
-        if line {
-            area.draw(&PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(3))).map_err(plot_error)?;
-        } else {
-            area.draw(&Rectangle::new([(x + 2, y - 6), (x + 14, y + 6)], colour.filled())).map_err(plot_error)?;
+/// Height of one legend line, in pixels.
+const LEGEND_LINE: u32 = 20;
+
+/// The width of `text` at 13 px, in pixels: 8 per terminal column, a little over what
+/// common sans-serif fonts take, so that entries never run into each other.
+fn text_width(text: &str) -> i32 {
+    8 * mottrack_core::names::display_width(text) as i32
+}
+
+/// The legend's lines for `names` in `width` pixels: each line the (index, text width) of
+/// its entries, as many per line as fit.
+fn legend_lines(names: &[String], width: u32) -> Vec<Vec<(usize, i32)>> {
+    let mut lines: Vec<Vec<(usize, i32)>> = vec![Vec::new()];
+    let mut used = 0;
+    for (k, name) in names.iter().enumerate() {
+        let text = text_width(name);
+        let entry = text + 40;
+        if used > 0 && used + entry - 20 > width as i32 - 16 {
+            lines.push(Vec::new());
+            used = 0;
         }
-        let style = font.clone().pos(Pos::new(HPos::Left, VPos::Center));
-        area.draw(&Text::new(name.to_string(), (x + 21, y), style)).map_err(plot_error)?;
-        x += width + 40;
+        used += entry;
+        if let Some(line) = lines.last_mut() {
+            line.push((k, text));
+        }
+    }
+    lines
+}
+
+/// A legend in `area`, one line after another, each centred: a swatch (or a line) in each
+/// tracker's colour and its name. Every name is drawn (wrapped, never dropped).
+fn legend(area: &DrawingArea<SVGBackend<'_>, Shift>, names: &[String], line: bool) -> Result<()> {
+    let font = (FONT, 13).into_font().color(&INK);
+    let (w, _) = area.dim_in_pixel();
+    for (row, entries) in legend_lines(names, w).iter().enumerate() {
+        let total: i32 = entries.iter().map(|(_, t)| t + 40).sum::<i32>() - 20;
+        let mut x = (w as i32 - total).max(0) / 2;
+        let y = (LEGEND_LINE * row as u32 + LEGEND_LINE / 2 + 2) as i32;
+        for &(k, width) in entries {
+            let colour = tracker_colour(k);
+            if line {
+                area.draw(&PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(3))).map_err(plot_error)?;
+            } else {
+                area.draw(&Rectangle::new([(x + 2, y - 6), (x + 14, y + 6)], colour.filled())).map_err(plot_error)?;
+            }
+            let style = font.clone().pos(Pos::new(HPos::Left, VPos::Center));
+            area.draw(&Text::new(names[k].clone(), (x + 21, y), style)).map_err(plot_error)?;
+            x += width + 40;
+        }
     }
     Ok(())
 }
+
+/// The legend strip's height for `names` in `width` pixels.
+fn legend_height(names: &[String], width: u32) -> u32 {
+    LEGEND_LINE * legend_lines(names, width).len() as u32 + 6
+}
+
+/// The names of `trackers` as the legends draw them.
+fn legend_names<T>(trackers: &[(&str, T)]) -> Vec<String> {
+    trackers.iter().map(|(name, _)| visible(name)).collect()
+}
+
+/// Least pixels per bar: its value label (`100.0` at 11 px) fits above it.
+const BAR_SLOT: u32 = 30;
 
 /// The metrics of each tracker on `sequence` (`None`: all sequences combined).
 fn per_tracker<'a>(evaluation: &'a Evaluation, sequence: Option<&str>) -> Result<Vec<(&'a str, &'a Metrics)>> {
@@ -122,7 +172,7 @@ fn per_tracker<'a>(evaluation: &'a Evaluation, sequence: Option<&str>) -> Result
 
 fn title(evaluation: &Evaluation, sequence: Option<&str>) -> String {
     match (sequence, &evaluation.coverage) {
-        (Some(name), _) => name.to_string(),
+        (Some(name), _) => visible(name),
         (None, Some(coverage)) => format!("{coverage} combined"),
         (None, None) => "all sequences combined".to_string(),
     }
@@ -151,7 +201,11 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
     let slots = groups.len() * (n + 1) - 1;
     let low = groups.iter().flat_map(|(_, v)| v).fold(0.0f64, |a, &b| a.min(b));
     let low = if low < 0.0 { (low / 10.0).floor() * 10.0 } else { 0.0 };
-    let (width, height) = (440u32, 360u32);
+    // Wide enough that every bar has room for its label.
+    let width = 440u32.max(BAR_SLOT * slots as u32 + 90);
+    let names = legend_names(&trackers);
+    let strip = legend_height(&names, width);
+    let height = 334 + strip;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
@@ -159,8 +213,8 @@ pub fn bars(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> {
         let root = root
             .titled(&format!("HOTA, MOTA, IDF1: {}", title(evaluation, sequence)), (FONT, 19).into_font().color(&INK))
             .map_err(plot_error)?;
-        let (strip, root) = root.split_vertically(26);
-        legend(&strip, &trackers.iter().map(|(n, _)| *n).collect::<Vec<_>>(), false)?;
+        let (strip, root) = root.split_vertically(strip);
+        legend(&strip, &names, false)?;
         let mut chart = ChartBuilder::on(&root)
             .margin(12)
             .margin_top(4)
@@ -226,7 +280,10 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
         curves.push((tracker, [s.hota, s.det_a, s.ass_a]));
     }
     let alphas = hota::alphas();
-    let (width, height) = (820u32, 360u32);
+    let width = 820u32;
+    let names = legend_names(&curves);
+    let strip = legend_height(&names, width);
+    let height = 336 + strip;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
@@ -237,8 +294,8 @@ pub fn alpha(evaluation: &Evaluation, sequence: Option<&str>) -> Result<String> 
                 (FONT, 18).into_font().color(&INK),
             )
             .map_err(plot_error)?;
-        let (strip, root) = root.split_vertically(24);
-        legend(&strip, &curves.iter().map(|(n, _)| *n).collect::<Vec<_>>(), true)?;
+        let (strip, root) = root.split_vertically(strip);
+        legend(&strip, &names, true)?;
         let panels: Vec<DrawingArea<SVGBackend<'_>, Shift>> = root.split_evenly((1, 3));
         for (p, (panel, name)) in panels.iter().zip(["HOTA", "DetA", "AssA"]).enumerate() {
             let mut chart = ChartBuilder::on(panel)
@@ -295,28 +352,114 @@ pub struct TimelinePlot {
     pub svg: String,
     pub(crate) width: u32,
     pub(crate) height: u32,
-    /// One per identity switch.
+    /// One per identity switch of a drawn row.
     pub(crate) marks: Vec<Mark>,
+    /// The gt ids drawn, of how many (the rows with the most switches when not all fit).
+    pub(crate) rows: (usize, usize),
+    /// Frames per drawn column: 1 when every span is drawn as it is.
+    pub(crate) frames_per_column: u32,
 }
 
 /// Least pixels per gt row on the timeline (long sequences; short ones get taller rows).
 const ROW_HEIGHT: u32 = 7;
+/// The most gt rows a timeline draws.
+pub(crate) const MAX_ROWS: usize = 120;
+/// The most coloured cells (rows times columns) a timeline draws: beyond, several frames
+/// share a column, drawn in the state that covers most of them.
+const MAX_CELLS: u64 = 30_000;
+/// Width of the timeline in pixels, and of its plot area (less the margins and labels).
+const TIMELINE_WIDTH: u32 = 1200;
+const PLOT_WIDTH: u64 = 1130;
+
+/// The state of a gt in a frame: matched to a tracker id, or present but missed.
+type State = Option<i64>;
+
+/// The runs `(first, last, state)` of one row at `per` frames per column: a column takes
+/// the state covering most of its frames (ties: the earliest), equal neighbours merge; with
+/// `per` = 1 the spans themselves.
+fn columns(spans: &[Span], frames: u32, per: u32) -> Vec<(u32, u32, State)> {
+    if per <= 1 {
+        return spans.iter().map(|s| (s.first, s.last, s.tracker_id)).collect();
+    }
+    let mut runs: Vec<(u32, u32, State)> = Vec::new();
+    let mut next = 0;
+    let mut column_start = 1u32;
+    while column_start <= frames && next < spans.len() {
+        let column_end = column_start.saturating_add(per - 1).min(frames);
+        let mut cover: Vec<(State, u32)> = Vec::new();
+        let mut i = next;
+        while i < spans.len() && spans[i].first <= column_end {
+            let s = &spans[i];
+            let overlap = s.last.min(column_end).saturating_sub(s.first.max(column_start)) + 1;
+            if s.last >= column_start {
+                match cover.iter_mut().find(|(state, _)| *state == s.tracker_id) {
+                    Some((_, n)) => *n += overlap,
+                    None => cover.push((s.tracker_id, overlap)),
+                }
+            }
+            i += 1;
+        }
+        // Spans ending in this column are done with.
+        while next < spans.len() && spans[next].last <= column_end {
+            next += 1;
+        }
+        let best = cover.iter().fold(None, |best: Option<(State, u32)>, &(state, n)| match best {
+            Some((_, m)) if m >= n => best,
+            _ => Some((state, n)),
+        });
+        if let Some((state, _)) = best {
+            match runs.last_mut() {
+                Some(last) if last.2 == state && last.1 + 1 == column_start => last.1 = column_end,
+                _ => runs.push((column_start, column_end, state)),
+            }
+        }
+        column_start = match spans.get(next) {
+            // Skip the empty columns before the next span.
+            Some(s) if s.first > column_end + 1 => column_start + (s.first - column_start) / per * per,
+            _ => column_end + 1,
+        };
+    }
+    runs
+}
 
 /// The identity timeline of `tracker` on one sequence: frames on x, one row per gt id
-/// (sorted by id, top to bottom); a bar coloured by the tracker id that covers the gt in
-/// those frames, a thin grey line where the gt is present but unmatched, nothing where it
-/// is absent; each identity switch a black tick with a triangle above it.
+/// (sorted by id, top to bottom; at most [`MAX_ROWS`], those with the most switches); a bar
+/// coloured by the tracker id that covers the gt in those frames, a thin grey line where the
+/// gt is present but unmatched, nothing where it is absent; each identity switch a black
+/// tick with a triangle above it. Drawn at the plot's resolution: when rows times frames
+/// exceed [`MAX_CELLS`] or the plot's pixels, several frames share a column, and ticks
+/// falling in one column of a row are drawn once.
 pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> {
-    let rows = events.timeline.len();
-    if rows == 0 {
+    let total_rows = events.timeline.len();
+    if total_rows == 0 {
         return Err(ReportError::NothingToDraw { sequence: events.sequence.clone() });
     }
-    let frames = events.frames.max(1) as f64;
+    let mut switches_of: std::collections::HashMap<i64, usize> = std::collections::HashMap::new();
+    for e in events.switches() {
+        if let Some(gt) = e.gt_id {
+            *switches_of.entry(gt).or_default() += 1;
+        }
+    }
+    // The rows drawn: all, or those with the most switches (ties: lower gt id), in gt order.
+    let mut drawn: Vec<usize> = (0..total_rows).collect();
+    if total_rows > MAX_ROWS {
+        let count = |r: &usize| switches_of.get(&events.timeline[*r].gt_id).copied().unwrap_or(0);
+        drawn.sort_by(|a, b| count(b).cmp(&count(a)).then(a.cmp(b)));
+        drawn.truncate(MAX_ROWS);
+        drawn.sort_unstable();
+    }
+    let rows = drawn.len();
+    let frames = events.frames.max(1);
+    let per_pixel = (frames as u64).div_ceil(PLOT_WIDTH);
+    let per_budget = (frames as u64 * rows as u64).div_ceil(MAX_CELLS);
+    let per = per_pixel.max(per_budget).max(1) as u32;
     let row_height = (480 / rows as u32).clamp(ROW_HEIGHT, 22);
-    let (width, height) = (1200u32, 110 + row_height * rows as u32);
-    let row_of = |gt: i64| events.timeline.iter().position(|r| r.gt_id == gt);
+    let (width, height) = (TIMELINE_WIDTH, 110 + row_height * rows as u32);
+    let row_of: std::collections::HashMap<i64, usize> =
+        drawn.iter().enumerate().map(|(r, &i)| (events.timeline[i].gt_id, r)).collect();
     // Row r (0 = top) is drawn at y = rows - 1 - r, so that integer ticks are rows.
     let y_of = |r: usize| (rows - 1 - r) as f64;
+    let frames = frames as f64;
     let mut marks = Vec::new();
     let mut svg = String::new();
     {
@@ -325,8 +468,9 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
         let mut chart = ChartBuilder::on(&root)
             .caption(
                 format!(
-                    "{} · {tracker}: identity timeline (colour = tracker id, ▲ = identity switch, grey line = missed)",
-                    events.sequence
+                    "{} · {}: identity timeline (colour = tracker id, ▲ = identity switch, grey line = missed)",
+                    visible(&events.sequence),
+                    visible(tracker)
                 ),
                 (FONT, 16).into_font().color(&INK),
             )
@@ -335,7 +479,7 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
             .y_label_area_size(48)
             .build_cartesian_2d(0.5..frames + 0.5, -0.5..rows as f64 - 0.5)
             .map_err(plot_error)?;
-        let ids: Vec<i64> = events.timeline.iter().map(|r| r.gt_id).collect();
+        let ids: Vec<i64> = drawn.iter().map(|&i| events.timeline[i].gt_id).collect();
         chart
             .configure_mesh()
             .disable_y_mesh()
@@ -359,85 +503,48 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
             .draw()
             .map_err(plot_error)?;
         let missed = RGBColor(170, 170, 170);
-        for (r, row) in events.timeline.iter().enumerate() {
+        for (r, &i) in drawn.iter().enumerate() {
             let y = y_of(r);
-            let shapes = row.spans.iter().map(move |span| {
-                let (x0, x1) = (span.first as f64 - 0.5, span.last as f64 + 0.5);
-                match span.tracker_id {
+            let runs = columns(&events.timeline[i].spans, events.frames.max(1), per);
+            let shapes = runs.into_iter().map(move |(first, last, state)| {
+                let (x0, x1) = (first as f64 - 0.5, last as f64 + 0.5);
+                match state {
                     Some(id) => Rectangle::new([(x0, y - 0.38), (x1, y + 0.38)], id_colour(id).filled()),
                     None => Rectangle::new([(x0, y - 0.06), (x1, y + 0.06)], missed.filled()),
                 }
             });
             chart.draw_series(shapes).map_err(plot_error)?;
         }
-        let switches: Vec<(u32, i64, usize)> =
-            events.switches().filter_map(|e| Some((e.frame, e.gt_id?, row_of(e.gt_id?)?))).collect();
+        let switches: Vec<(u32, i64, usize)> = events
+            .switches()
+            .filter_map(|e| Some((e.frame, e.gt_id?, *row_of.get(&e.gt_id?)?)))
+            .collect();
+        // One tick per (row, column).
+        let mut ticks: Vec<(usize, u32)> = switches.iter().map(|&(frame, _, r)| (r, (frame - 1) / per)).collect();
+        ticks.sort_unstable();
+        ticks.dedup();
+        let tick_x = |column: u32| (column * per + 1) as f64 + (per - 1) as f64 / 2.0;
         chart
-            .draw_series(switches.iter().map(|&(frame, _, r)| {
-                let y = y_of(r);
-                PathElement::new(vec![(frame as f64, y - 0.5), (frame as f64, y + 0.5)], BLACK.stroke_width(1))
+            .draw_series(ticks.iter().map(|&(r, column)| {
+                let (x, y) = (tick_x(column), y_of(r));
+                PathElement::new(vec![(x, y - 0.5), (x, y + 0.5)], BLACK.stroke_width(1))
             }))
             .map_err(plot_error)?;
         chart
             .draw_series(
-                switches
+                ticks
                     .iter()
-                    .map(|&(frame, _, r)| TriangleMarker::new((frame as f64, y_of(r) + 0.75), 3, BLACK.filled())),
+                    .map(|&(r, column)| TriangleMarker::new((tick_x(column), y_of(r) + 0.75), 3, BLACK.filled())),
             )
             .map_err(plot_error)?;
         for &(frame, gt_id, r) in &switches {
-            let (px, py) = chart.backend_coord(&(frame as f64, y_of(r)));
+            let (px, py) = chart.backend_coord(&(tick_x((frame - 1) / per), y_of(r)));
             marks.push(Mark { frame, gt_id, x: px as f64 / width as f64, y: py as f64 / height as f64 });
         }
         root.present().map_err(plot_error)?;
     }
-    Ok(TimelinePlot { svg, width, height, marks })
+    Ok(TimelinePlot { svg, width, height, marks, rows: (rows, total_rows), frames_per_column: per })
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use mottrack_core::geometry::Tlwh;
-    use mottrack_eval::clear::ClearCounts;
-    use mottrack_eval::events::{Event, EventKind, Span, TimelineRow};
-
-    #[test]
-    fn the_timeline_marks_each_switch_inside_the_plot() {
-        let row = |gt, spans| TimelineRow { gt_id: gt, spans };
-        let events = SequenceEvents {
-            sequence: "S".into(),
-            frames: 100,
-            events: vec![Event {
-                kind: EventKind::IdSwitch,
-                frame: 60,
-                gt_id: Some(4),
-                tracker_id: Some(2),
-                previous_id: Some(1),
-                since_last_match: Some(11),
-                unmatched_between: Some(true),
-                gap: None,
-                tlwh: Tlwh { x: 0.0, y: 0.0, w: 1.0, h: 1.0 },
-            }],
-            timeline: vec![
-                row(
-                    4,
-                    vec![
-                        Span { first: 1, last: 49, tracker_id: Some(1) },
-                        Span { first: 50, last: 59, tracker_id: None },
-                        Span { first: 60, last: 100, tracker_id: Some(2) },
-                    ],
-                ),
-                row(9, vec![Span { first: 10, last: 20, tracker_id: Some(3) }]),
-            ],
-            clear: ClearCounts::default(),
-        };
-        let plot = timeline(&events, "t").unwrap();
-        assert!(plot.svg.starts_with("<svg"), "{}", &plot.svg[..100]);
-        assert!(plot.svg.matches("<polygon").count() + plot.svg.matches("<path").count() > 0);
-        assert_eq!(plot.marks.len(), 1);
-        let m = plot.marks[0];
-        // Frame 60 of 100, right of the 58 px of margin and labels; gt 4 is the top row of two.
-        assert!(m.x > 0.55 && m.x < 0.65 && m.y > 0.0 && m.y < 0.5, "{m:?}");
-        assert_ne!(id_colour(1), id_colour(2));
-    }
-}
+mod tests;
