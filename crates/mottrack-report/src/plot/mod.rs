@@ -363,10 +363,10 @@ pub struct TimelinePlot {
 /// Least pixels per gt row on the timeline (long sequences; short ones get taller rows).
 const ROW_HEIGHT: u32 = 7;
 /// The most gt rows a timeline draws.
-pub(crate) const MAX_ROWS: usize = 120;
-/// The most coloured cells (rows times columns) a timeline draws: beyond, several frames
-/// share a column, drawn in the state that covers most of them.
-const MAX_CELLS: u64 = 30_000;
+pub(crate) const MAX_ROWS: usize = 150;
+/// The most bars a timeline draws: beyond, several frames share a column (twice as many
+/// until the bars fit), drawn in the state that covers most of them.
+const MAX_BARS: usize = 12_000;
 /// Width of the timeline in pixels, and of its plot area (less the margins and labels).
 const TIMELINE_WIDTH: u32 = 1200;
 const PLOT_WIDTH: u64 = 1130;
@@ -427,8 +427,8 @@ fn columns(spans: &[Span], frames: u32, per: u32) -> Vec<(u32, u32, State)> {
 /// coloured by the tracker id that covers the gt in those frames, a thin grey line where the
 /// gt is present but unmatched, nothing where it is absent; each identity switch a black
 /// tick with a triangle above it. Drawn at the plot's resolution: when rows times frames
-/// exceed [`MAX_CELLS`] or the plot's pixels, several frames share a column, and ticks
-/// falling in one column of a row are drawn once.
+/// exceed the plot's pixels or [`MAX_BARS`], several frames share a column; ticks falling
+/// in one column of a row are drawn once, and ticks in neighbouring columns as one band.
 pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> {
     let total_rows = events.timeline.len();
     if total_rows == 0 {
@@ -450,9 +450,15 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
     }
     let rows = drawn.len();
     let frames = events.frames.max(1);
-    let per_pixel = (frames as u64).div_ceil(PLOT_WIDTH);
-    let per_budget = (frames as u64 * rows as u64).div_ceil(MAX_CELLS);
-    let per = per_pixel.max(per_budget).max(1) as u32;
+    let mut per = (frames as u64).div_ceil(PLOT_WIDTH).max(1) as u32;
+    let bars = loop {
+        let bars: Vec<Vec<(u32, u32, State)>> =
+            drawn.iter().map(|&i| columns(&events.timeline[i].spans, frames, per)).collect();
+        if bars.iter().map(Vec::len).sum::<usize>() <= MAX_BARS || per >= frames {
+            break bars;
+        }
+        per *= 2;
+    };
     let row_height = (480 / rows as u32).clamp(ROW_HEIGHT, 22);
     let (width, height) = (TIMELINE_WIDTH, 110 + row_height * rows as u32);
     let row_of: std::collections::HashMap<i64, usize> =
@@ -503,9 +509,8 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
             .draw()
             .map_err(plot_error)?;
         let missed = RGBColor(170, 170, 170);
-        for (r, &i) in drawn.iter().enumerate() {
+        for (r, runs) in bars.into_iter().enumerate() {
             let y = y_of(r);
-            let runs = columns(&events.timeline[i].spans, events.frames.max(1), per);
             let shapes = runs.into_iter().map(move |(first, last, state)| {
                 let (x0, x1) = (first as f64 - 0.5, last as f64 + 0.5);
                 match state {
@@ -524,17 +529,32 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
         ticks.sort_unstable();
         ticks.dedup();
         let tick_x = |column: u32| (column * per + 1) as f64 + (per - 1) as f64 / 2.0;
+        // Ticks in neighbouring columns of a row are one black band (a switch in every
+        // column: a flickering id), with one triangle at its start.
+        let mut bands: Vec<(usize, u32, u32)> = Vec::new();
+        for &(r, column) in &ticks {
+            match bands.last_mut() {
+                Some(band) if band.0 == r && band.2 + 1 == column => band.2 = column,
+                _ => bands.push((r, column, column)),
+            }
+        }
         chart
-            .draw_series(ticks.iter().map(|&(r, column)| {
+            .draw_series(bands.iter().filter(|b| b.1 == b.2).map(|&(r, column, _)| {
                 let (x, y) = (tick_x(column), y_of(r));
                 PathElement::new(vec![(x, y - 0.5), (x, y + 0.5)], BLACK.stroke_width(1))
             }))
             .map_err(plot_error)?;
         chart
+            .draw_series(bands.iter().filter(|b| b.1 < b.2).map(|&(r, first, last)| {
+                let (x0, x1, y) = ((first * per) as f64 + 0.5, ((last + 1) * per) as f64 + 0.5, y_of(r));
+                Rectangle::new([(x0, y - 0.5), (x1, y + 0.5)], BLACK.mix(0.75).filled())
+            }))
+            .map_err(plot_error)?;
+        chart
             .draw_series(
-                ticks
+                bands
                     .iter()
-                    .map(|&(r, column)| TriangleMarker::new((tick_x(column), y_of(r) + 0.75), 3, BLACK.filled())),
+                    .map(|&(r, column, _)| TriangleMarker::new((tick_x(column), y_of(r) + 0.75), 3, BLACK.filled())),
             )
             .map_err(plot_error)?;
         for &(frame, gt_id, r) in &switches {

@@ -63,10 +63,21 @@ fn flickering(frames: u32, rows: usize) -> SequenceEvents {
             spans: (1..=frames).map(|f| span(f, f, Some(gt * 10_000 + f as i64))).collect(),
         })
         .collect();
+    let switch = |gt: i64, frame: u32| Event {
+        kind: EventKind::IdSwitch,
+        frame,
+        gt_id: Some(gt),
+        tracker_id: Some(gt * 10_000 + frame as i64),
+        previous_id: Some(gt * 10_000 + frame as i64 - 1),
+        since_last_match: Some(1),
+        unmatched_between: Some(false),
+        gap: None,
+        tlwh: Tlwh { x: 0.0, y: 0.0, w: 1.0, h: 1.0 },
+    };
     SequenceEvents {
         sequence: "S".into(),
         frames,
-        events: Vec::new(),
+        events: (0..rows as i64).flat_map(|gt| (2..=frames).map(move |f| switch(gt, f))).collect(),
         timeline,
         clear: ClearCounts::default(),
     }
@@ -81,7 +92,9 @@ fn a_flickering_timeline_is_bounded_by_its_pixels_not_its_boxes() {
     assert!(small.frames_per_column > 1 && large.frames_per_column > small.frames_per_column);
     for plot in [&small, &large] {
         let rects = plot.svg.matches("<rect").count() as u64;
-        assert!(rects <= MAX_CELLS + 100, "{rects} rects");
-        assert!(plot.svg.len() < 4_000_000, "{} bytes", plot.svg.len());
+        assert!(rects <= MAX_BARS as u64 + 100, "{rects} rects");
+        // A switch in every frame of every row: one band per row, not one tick per switch.
+        assert!(plot.svg.matches("<polygon").count() <= MAX_ROWS + 10);
+        assert!(plot.svg.len() < 1_000_000, "{} bytes", plot.svg.len());
     }
 }
