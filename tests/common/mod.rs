@@ -356,3 +356,35 @@ pub fn boxes_by_key(text: &str, origin: &str) -> std::collections::HashMap<(u32,
     }
     map
 }
+
+/// The one table of hostile names every writer is tested with (as tracker folders, sequence
+/// folders and `seqinfo.ini` names): spreadsheet formulas, cell and row forging for CSV and
+/// Markdown, HTML, entities, wide and combining characters (`ä` precomposed and decomposed),
+/// names equal but for case or punctuation (anchors must differ), a very long name. (The
+/// classic `=cmd|' /C calc'!A0` holds a `/`, which no folder name can: `-C` here.)
+pub fn hostile_names() -> Vec<String> {
+    let mut names: Vec<String> = [
+        "=cmd|' -C calc'!A0",
+        "+1",
+        "-x",
+        "@SUM(1)",
+        "a|b",
+        "a,b\"c",
+        "<script>alert(1)<\\script>",
+        "&amp;",
+        "名前",
+        "\u{e4}",
+        "a\u{308}",
+        "Dice Memory",
+        "dice-memory",
+        "dice_memory",
+        "dice.memory",
+        "x`y`*z*[l](u)",
+        "sp ace~tilde",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    names.push(format!("long-{}-end", "名".repeat(70)));
+    names
+}
