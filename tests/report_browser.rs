@@ -1,10 +1,13 @@
-//! The HTML report in a real browser: `mottrack run` on the bundled benchmark, `mottrack
-//! report`, then headless Chromium opens the page. It must load with no script error, no
+//! The HTML report in a real browser: `mottrack run` on the bundled benchmark (and on the
+//! three MOT17 sequences with features, every built-in tracker), `mottrack report`, then
+//! headless Chromium opens the page at 1400 px. It must load with no script error, no
 //! console error and no network request; the metrics table has one row per (tracker,
 //! sequence) plus one combined row per tracker; every plot is there (bars and alpha curves
-//! per sequence and combined, a timeline per tracker and sequence, one mark per identity
-//! switch); every in-page link has its target. A screenshot is saved in the test's temp
-//! folder (and copied to `$MOTTRACK_SCREENSHOT` when that is set).
+//! per sequence and combined, a timeline per tracker and sequence behind its toggle); every
+//! in-page link has its target. Layout, not only content: nothing overflows 1400 px
+//! horizontally (timelines opened too), every legend shows every tracker, legend entries and
+//! bar labels do not overlap. Screenshots at 1400 px are kept in `target/artifacts/` (or
+//! `$MOTTRACK_ARTIFACTS`), which CI keeps.
 //!
 //! Without a `chromium` on PATH the test skips with a message, unless
 //! `MOTTRACK_REQUIRE_SHARED=1` (CI), where it fails ([`common::program`]): `.ci/run`
@@ -70,6 +73,24 @@ window.addEventListener('error', function (e) { window.__errors.push('error: ' +
   console.error = function () { window.__errors.push('console.error: ' + Array.prototype.join.call(arguments, ' ')); original.apply(console, arguments); };
 })();
 window.addEventListener('load', function () {
+  var closedScroll = document.documentElement.scrollWidth;
+  document.querySelectorAll('details').forEach(function (d) { d.open = true; });
+  var overlaps = function (a, b) { return a.left < b.right - 0.5 && b.left < a.right - 0.5 && a.top < b.bottom - 0.5 && b.top < a.bottom - 0.5; };
+  var legends = [], clashes = [];
+  document.querySelectorAll('figure[data-plot="bars"] svg, figure[data-plot="alpha"] svg').forEach(function (svg) {
+    var texts = Array.prototype.slice.call(svg.querySelectorAll('text'));
+    var box = svg.getBoundingClientRect();
+    legends.push(texts.map(function (t) { return t.textContent.trim(); }));
+    var labels = texts.filter(function (t) { var x = t.textContent.trim(); return /^-?\d+\.\d$/.test(x) || window.__trackers.indexOf(x) >= 0; });
+    if (labels.length < window.__trackers.length) clashes.push('labels not found: ' + labels.length);
+    for (var i = 0; i < labels.length; i++) {
+      var a = labels[i].getBoundingClientRect();
+      if (a.right > box.right + 0.5 || a.left < box.left - 0.5) clashes.push('outside: ' + labels[i].textContent.trim());
+      for (var j = i + 1; j < labels.length; j++) {
+        if (overlaps(a, labels[j].getBoundingClientRect())) clashes.push(labels[i].textContent.trim() + ' / ' + labels[j].textContent.trim());
+      }
+    }
+  });
   var rows = document.querySelectorAll('#metrics-table tbody tr');
   var pairs = [], combined = [];
   rows.forEach(function (r) { (r.dataset.sequence === 'COMBINED' ? combined : pairs).push(r.dataset.tracker + '|' + r.dataset.sequence); });
@@ -85,6 +106,8 @@ window.addEventListener('load', function () {
     bars: count('bars'), alpha: count('alpha'), timeline: count('timeline'),
     marks: document.querySelectorAll('figure[data-plot="timeline"] a.mark').length,
     svgWidth: Array.prototype.map.call(document.querySelectorAll('figure svg'), function (s) { return s.getBoundingClientRect().width; }),
+    scrollWidth: Math.max(closedScroll, document.documentElement.scrollWidth), innerWidth: window.innerWidth,
+    legends: legends, clashes: clashes,
     broken: broken, external: external, errors: window.__errors
   });
   document.body.appendChild(probe);
@@ -95,21 +118,28 @@ fn unescape(text: &str) -> String {
     text.replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", "\"").replace("&amp;", "&")
 }
 
-#[test]
-fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
-    let Some(browser) = chromium() else { return };
-    let dir = tempfile::tempdir().unwrap();
-    let (mot_dir, results) = common::bundled_results(dir.path());
-    let report = dir.path().join("report");
-    common::results_command(&["report"], &mot_dir, &results).arg("--out").arg(&report).assert().success();
+/// Where screenshots go: `$MOTTRACK_ARTIFACTS`, else `target/artifacts` (kept by CI).
+fn artifacts() -> PathBuf {
+    let dir = std::env::var_os("MOTTRACK_ARTIFACTS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| common::root().join("target/artifacts"));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Reports on `results`, opens the page in Chromium at 1400 px and checks it (see the module
+/// documentation); the screenshot is saved as `artifacts()/<name>.png`.
+fn check_report(browser: &Path, mot_dir: &Path, results: &Path, dir: &Path, name: &str) {
+    let report = dir.join("report");
+    common::results_command(&["report"], mot_dir, results).arg("--out").arg(&report).assert().success();
     let page = report.join("index.html");
     let html = std::fs::read_to_string(&page).unwrap();
     for needle in ["<script", "<link", "<img", "<iframe", "@import", "url("] {
         assert!(!html.contains(needle), "the page must be self-contained, found {needle}");
     }
 
-    // The number of identity switches, from explain.
-    let explain = common::on_results(&["explain", "--format", "json", "--kind", "idsw"], &mot_dir, &results);
+    // The trackers and sequences, from explain.
+    let explain = common::on_results(&["explain", "--format", "json", "--kind", "idsw"], mot_dir, results);
     let explain: Value = serde_json::from_str(&explain).unwrap();
     let mut switches = 0;
     let mut trackers = Vec::new();
@@ -130,13 +160,15 @@ fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
 
     // The page with the probe script, in the same folder.
     let probe_page = report.join("probe.html");
-    std::fs::write(&probe_page, html.replacen("<head>", &format!("<head>\n{PROBE}"), 1)).unwrap();
-    let profile = dir.path().join("profile");
+    let names = format!("<script>window.__trackers = {};</script>", serde_json::to_string(&trackers).unwrap());
+    std::fs::write(&probe_page, html.replacen("<head>", &format!("<head>\n{names}\n{PROBE}"), 1)).unwrap();
+    let profile = dir.join("profile");
     std::fs::create_dir_all(&profile).unwrap();
+    let window = "--window-size=1400,3000".to_string();
     let (dom, log) = run_chromium(
-        &browser,
+        browser,
         &profile,
-        &["--dump-dom".into(), "--virtual-time-budget=5000".into(), "--window-size=1400,3000".into()],
+        &["--dump-dom".into(), "--virtual-time-budget=5000".into(), "--hide-scrollbars".into(), window.clone()],
         &probe_page,
     );
     let marker = "<pre id=\"probe\">";
@@ -172,24 +204,56 @@ fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
         "alpha curves per sequence and combined"
     );
     assert_eq!(probe["timeline"].as_u64().unwrap() as usize, trackers.len() * sequences.len(), "a timeline per pair");
-    assert_eq!(probe["marks"].as_u64().unwrap(), switches, "a mark per identity switch");
+    // Marks where the top events link (every link has its target, checked above).
+    let marks = probe["marks"].as_u64().unwrap();
+    assert!(marks > 0 && marks <= 25 * trackers.len() as u64, "{marks} marks");
     for width in probe["svgWidth"].as_array().unwrap() {
         assert!(width.as_f64().unwrap() > 300.0, "every plot is rendered at a readable size: {width}");
     }
 
+    // Layout: nothing wider than the window, every tracker in every legend, no clashes.
+    let (scroll, inner) = (probe["scrollWidth"].as_f64().unwrap(), probe["innerWidth"].as_f64().unwrap());
+    assert_eq!(inner, 1400.0);
+    assert!(scroll <= inner, "the page is {scroll} px wide at a {inner} px window");
+    let legends = probe["legends"].as_array().unwrap();
+    assert_eq!(legends.len(), 2 * (sequences.len() + 1));
+    for texts in legends {
+        for t in &trackers {
+            assert!(texts.as_array().unwrap().iter().any(|x| x == t), "{t} missing from a legend: {texts}");
+        }
+    }
+    assert_eq!(probe["clashes"], serde_json::json!([]), "overlapping legend entries or bar labels");
+
     // The screenshot, of the page itself.
-    let screenshot = dir.path().join("report.png");
+    let screenshot = artifacts().join(format!("{name}.png"));
     let (_, log) = run_chromium(
-        &browser,
+        browser,
         &profile,
-        &[format!("--screenshot={}", screenshot.display()), "--window-size=1400,3000".into()],
+        &[format!("--screenshot={}", screenshot.display()), "--hide-scrollbars".into(), window],
         &page,
     );
     let png = std::fs::read(&screenshot).unwrap_or_else(|e| panic!("no screenshot ({e}); chromium said:\n{log}"));
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "the screenshot is a PNG");
     assert!(png.len() > 50_000, "the screenshot has content ({} bytes)", png.len());
     eprintln!("screenshot: {}", screenshot.display());
-    if let Some(copy) = std::env::var_os("MOTTRACK_SCREENSHOT") {
-        std::fs::copy(&screenshot, &copy).unwrap();
-    }
+}
+
+#[test]
+fn the_report_loads_in_chromium_with_every_table_row_and_plot() {
+    let Some(browser) = chromium() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let (mot_dir, results) = common::bundled_results(dir.path());
+    check_report(&browser, &mot_dir, &results, dir.path(), "report-bundled-1400");
+}
+
+#[test]
+fn the_mot17_report_fits_1400_px_with_every_tracker_in_its_legends() {
+    let Some(shared) = common::shared_with(&["data/MOT17/train", "data/detections/MOT17_train", "data/cmc"]) else {
+        return;
+    };
+    let Some(browser) = chromium() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let results = dir.path().join("results");
+    common::mot17_run(&shared, &results, &["--quiet", "--no-eval"]).assert().success();
+    check_report(&browser, &shared.join("data/MOT17/train"), &results, dir.path(), "report-mot17-1400");
 }
