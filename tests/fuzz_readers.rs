@@ -9,6 +9,11 @@
 //! an error message of several lines or over [`MAX_MESSAGE`] characters fails the test, and so
 //! does a peak memory over [`MAX_PEAK_RSS`] for the whole run.
 //!
+//! The name writers ([`mottrack_core::names`] and the tables built on it) get mutated hostile
+//! names ([`common::hostile_names`]): each output must stay on one line, forge no Markdown
+//! cell or HTML, read back from CSV as the name (formulas with OWASP's `'`), and give an
+//! anchor no other name has.
+//!
 //! `MOTTRACK_FUZZ_CASES=N` sets the number of inputs per reader (default [`DEFAULT_CASES`]),
 //! `MOTTRACK_FUZZ_SEED=S` the mutator's seed; the counts are printed (run with
 //! `--nocapture` to see them).
@@ -576,4 +581,111 @@ fn the_tune_journal_reader_neither_panics_nor_hangs_on_mutated_journals() {
         .map(|(failure, input)| format!("{failure:?} on {:?}", String::from_utf8_lossy(&input[..input.len().min(300)])))
         .collect();
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), shown.join("\n"));
+}
+
+/// The checks every name writer must pass on `name` (see [`mottrack_core::names`]); the first
+/// broken one, if any.
+fn name_writer_problem(name: &str) -> Option<String> {
+    use mottrack_core::names;
+    let layout_chars = |c: char| {
+        c.is_control()
+            || matches!(c, '\u{200B}'..='\u{200F}' | '\u{202A}'..='\u{202E}' | '\u{2060}'..='\u{2069}' | '\u{FEFF}')
+    };
+    let text = names::text_cell(name);
+    if text.chars().any(layout_chars) {
+        return Some(format!("text cell {text:?} holds a control or layout character"));
+    }
+    let header = vec!["Tracker".to_string(), "IDSW".to_string()];
+    let body = vec![vec![name.to_string(), "1".to_string()]];
+    let widths = mottrack_core::table::widths(&header, &body);
+    let line = mottrack_core::table::line(&body[0], &widths, 1);
+    if line.matches('\n').count() != 1 || !line.ends_with('\n') {
+        return Some(format!("table line {line:?} is not one line"));
+    }
+    let markdown = mottrack_core::table::markdown(&header, &body, 1);
+    let unescaped = |line: &str, wanted: char| {
+        let (mut count, mut escaped) = (0, false);
+        for c in line.chars() {
+            if c == '\\' && !escaped {
+                escaped = true;
+                continue;
+            }
+            if c == wanted && !escaped {
+                count += 1;
+            }
+            escaped = false;
+        }
+        count
+    };
+    let lines: Vec<&str> = markdown.lines().collect();
+    if lines.len() != 3 || unescaped(lines[2], '|') != unescaped(lines[0], '|') || unescaped(lines[2], '<') > 0 {
+        return Some(format!("markdown {markdown:?} forges cells, rows or HTML"));
+    }
+    for delimiter in [',', ' '] {
+        let field = names::csv_name(name, delimiter);
+        let inner = match field.strip_prefix('"').and_then(|f| f.strip_suffix('"')) {
+            Some(quoted) if quoted.replace("\"\"", "").contains('"') => {
+                return Some(format!("csv {field:?}: a bare quote"));
+            }
+            Some(quoted) => quoted.replace("\"\"", "\""),
+            None if field.contains([delimiter, '"', '\n', '\r']) => return Some(format!("csv {field:?} unquoted")),
+            None => field.clone(),
+        };
+        let formula =
+            name.starts_with(['=', '+', '-', '@', '\t', '\r', '\u{FF1D}', '\u{FF0B}', '\u{FF0D}', '\u{FF20}']);
+        let expected = if formula { format!("'{name}") } else { name.to_string() };
+        if inner != expected {
+            return Some(format!("csv {field:?} reads back as {inner:?}"));
+        }
+    }
+    let html = names::html(name);
+    if html.contains(['<', '>', '"', '\'']) || html.chars().any(char::is_control) {
+        return Some(format!("html {html:?}"));
+    }
+    for (at, _) in html.match_indices('&') {
+        if !["&amp;", "&lt;", "&gt;", "&quot;", "&#39;"].iter().any(|e| html[at..].starts_with(e)) {
+            return Some(format!("html {html:?}: a bare &"));
+        }
+    }
+    let anchor = names::anchor(&["t", name]);
+    if !anchor.chars().all(|c| c.is_ascii_alphanumeric() || "-_.~".contains(c)) || anchor.len() > 80 {
+        return Some(format!("anchor {anchor:?}"));
+    }
+    if let Ok(entry) = names::zip_entry(name, ".txt") {
+        if entry.contains(['/', '\\', ':']) || entry.starts_with('.') || entry.chars().any(char::is_control) {
+            return Some(format!("zip entry {entry:?}"));
+        }
+    }
+    None
+}
+
+#[test]
+fn no_name_writer_lets_a_mutated_hostile_name_through() {
+    let seeds: Vec<Vec<u8>> = common::hostile_names()
+        .into_iter()
+        .chain(["=cmd|' /C calc'!A0".to_string(), "a\u{202e}b\u{2066}c".to_string(), "x\r\ny".to_string()])
+        .map(String::into_bytes)
+        .collect();
+    let mut rng = Rng(std::env::var("MOTTRACK_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x5eed_0024));
+    let mut anchors: std::collections::HashMap<String, String> = std::collections::HashMap::new();
+    let mut failures = Vec::new();
+    let cases = cases() * 4;
+    for case in 0..cases {
+        let seed = &seeds[case % seeds.len()];
+        let mut bytes = mutate(seed, &mut rng, 0);
+        bytes.truncate(4096);
+        let name = String::from_utf8_lossy(&bytes).into_owned();
+        if let Some(problem) = name_writer_problem(&name) {
+            failures.push(format!("{name:?}: {problem}"));
+        }
+        // Anchors of different names differ.
+        let anchor = mottrack_core::names::anchor(&["t", &name]);
+        if let Some(other) = anchors.insert(anchor.clone(), name.clone())
+            && other != name
+        {
+            failures.push(format!("{name:?} and {other:?} share the anchor {anchor}"));
+        }
+    }
+    println!("fuzz_readers: {cases} names through every name writer, {} failures", failures.len());
+    assert!(failures.is_empty(), "{}", failures.iter().take(20).cloned().collect::<Vec<_>>().join("\n"));
 }

@@ -17,8 +17,8 @@ use mottrack_eval::report::{FieldValue, fields};
 use mottrack_eval::{Evaluation, Metrics};
 
 type Result<T> = std::result::Result<T, ReportError>;
-use serde_json::{Value, json};
 use mottrack_core::names::{self, visible};
+use serde_json::{Value, json};
 use std::fmt::Write as _;
 
 /// Default matching window, in frames, of [`switch_diff`].

@@ -158,8 +158,13 @@ fn render_table(explanation: &Explanation, selection: &EventSelection) -> String
             let header: Vec<String> = columns.iter().map(|c| c.to_string()).collect();
             let widths = mottrack_core::table::widths(&header, &body);
             let labels = if selection.summary { 2 } else { 3 };
-            let _ =
-                writeln!(out, "\n{} on {} ({} frames)", names::visible(&tracker.name), names::visible(&s.sequence), s.frames);
+            let _ = writeln!(
+                out,
+                "\n{} on {} ({} frames)",
+                names::visible(&tracker.name),
+                names::visible(&s.sequence),
+                s.frames
+            );
             out.push_str(&mottrack_core::table::line(&header, &widths, labels));
             for row in &body {
                 out.push_str(&mottrack_core::table::line(row, &widths, labels));

@@ -34,7 +34,10 @@ fn csv_names_are_quoted_and_formulas_neutralised() {
 
 #[test]
 fn html_escapes_text_and_attributes() {
-    assert_eq!(html("<a href=\"x\" onload='y'>&amp;</a>"), "&lt;a href=&quot;x&quot; onload=&#39;y&#39;&gt;&amp;amp;&lt;/a&gt;");
+    assert_eq!(
+        html("<a href=\"x\" onload='y'>&amp;</a>"),
+        "&lt;a href=&quot;x&quot; onload=&#39;y&#39;&gt;&amp;amp;&lt;/a&gt;"
+    );
     assert_eq!(html("a\u{0}b"), "a\\u{0}b");
 }
 

@@ -39,7 +39,9 @@ pub(super) fn top_events(c: &Comparison) -> Vec<TopEvent<'_>> {
     if c.diffs.is_empty() {
         for t in &c.events.trackers {
             for s in &t.sequences {
-                rows.extend(s.switches().map(|e| (s.sequence.as_str(), e, t.name.as_str(), t.name.as_str(), Change::Switch)));
+                rows.extend(
+                    s.switches().map(|e| (s.sequence.as_str(), e, t.name.as_str(), t.name.as_str(), Change::Switch)),
+                );
             }
         }
     }

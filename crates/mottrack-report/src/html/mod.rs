@@ -295,7 +295,13 @@ fn switches_section(c: &Comparison, out: &mut String) -> BTreeSet<String> {
 
 /// The timelines of one sequence, behind a toggle; `budget` is what the page may still spend
 /// on timelines.
-fn timelines(c: &Comparison, name: &str, linked: &BTreeSet<String>, budget: &mut usize, out: &mut String) -> Result<()> {
+fn timelines(
+    c: &Comparison,
+    name: &str,
+    linked: &BTreeSet<String>,
+    budget: &mut usize,
+    out: &mut String,
+) -> Result<()> {
     let count = c.events.trackers.iter().filter(|t| t.sequences.iter().any(|s| s.sequence == name)).count();
     let _ = writeln!(
         out,
@@ -327,7 +333,11 @@ fn timelines(c: &Comparison, name: &str, linked: &BTreeSet<String>, budget: &mut
             continue;
         }
         *budget -= timeline.svg.len();
-        let _ = write!(out, "<figure class=\"plot\" data-plot=\"timeline\" id=\"{id}\"><div class=\"timeline\">{}", timeline.svg);
+        let _ = write!(
+            out,
+            "<figure class=\"plot\" data-plot=\"timeline\" id=\"{id}\"><div class=\"timeline\">{}",
+            timeline.svg
+        );
         for m in &timeline.marks {
             let target = switch_anchor(&tracker.name, name, m.frame, m.gt_id);
             if !linked.contains(&target) {

@@ -520,10 +520,8 @@ pub fn timeline(events: &SequenceEvents, tracker: &str) -> Result<TimelinePlot> 
             });
             chart.draw_series(shapes).map_err(plot_error)?;
         }
-        let switches: Vec<(u32, i64, usize)> = events
-            .switches()
-            .filter_map(|e| Some((e.frame, e.gt_id?, *row_of.get(&e.gt_id?)?)))
-            .collect();
+        let switches: Vec<(u32, i64, usize)> =
+            events.switches().filter_map(|e| Some((e.frame, e.gt_id?, *row_of.get(&e.gt_id?)?))).collect();
         // One tick per (row, column).
         let mut ticks: Vec<(usize, u32)> = switches.iter().map(|&(frame, _, r)| (r, (frame - 1) / per)).collect();
         ticks.sort_unstable();
