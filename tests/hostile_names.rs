@@ -295,3 +295,45 @@ fn control_characters_are_refused_where_names_enter() {
     assert_eq!(out.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("seqinfo.ini:2") && stderr.contains("control character"), "{stderr}");
 }
+
+#[test]
+fn trials_csv_neutralises_hostile_sequence_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let (mot, detections) = (dir.path().join("mot"), dir.path().join("det"));
+    std::fs::create_dir_all(&detections).unwrap();
+    let names = ["=1+1", "a,b\"c"];
+    for (name, from) in names.iter().zip(["SYNTH-01", "SYNTH-02"]) {
+        let source = common::root().join("data/synth/train").join(from);
+        std::fs::create_dir_all(mot.join(name).join("gt")).unwrap();
+        let ini = std::fs::read_to_string(source.join("seqinfo.ini"))
+            .unwrap()
+            .replace(&format!("name={from}"), &format!("name={name}"));
+        std::fs::write(mot.join(name).join("seqinfo.ini"), ini).unwrap();
+        std::fs::copy(source.join("gt/gt.txt"), mot.join(name).join("gt/gt.txt")).unwrap();
+        std::fs::copy(
+            common::root().join("data/synth/detections").join(format!("{from}.npy")),
+            detections.join(format!("{name}.npy")),
+        )
+        .unwrap();
+    }
+    let out = dir.path().join("out");
+    common::mottrack()
+        .args(["tune", "--space", "dice-memory", "--trials", "1", "--quiet", "--mot-dir"])
+        .arg(&mot)
+        .arg("--detections")
+        .arg(&detections)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    let records = parse_csv(&std::fs::read_to_string(out.join("trials.csv")).unwrap());
+    let header = &records[0];
+    assert!(header.contains(&"'=1+1/HOTA".to_string()), "{header:?}");
+    assert!(header.contains(&"a,b\"c/HOTA".to_string()), "{header:?}");
+    for record in &records {
+        assert_eq!(record.len(), header.len(), "a name forged a field: {record:?}");
+        for cell in record {
+            assert!(!cell.starts_with(['=', '@', '+']), "a formula: {cell:?}");
+        }
+    }
+}
