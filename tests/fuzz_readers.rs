@@ -651,10 +651,10 @@ fn name_writer_problem(name: &str) -> Option<String> {
     if !anchor.chars().all(|c| c.is_ascii_alphanumeric() || "-_.~".contains(c)) || anchor.len() > 80 {
         return Some(format!("anchor {anchor:?}"));
     }
-    if let Ok(entry) = names::zip_entry(name, ".txt") {
-        if entry.contains(['/', '\\', ':']) || entry.starts_with('.') || entry.chars().any(char::is_control) {
-            return Some(format!("zip entry {entry:?}"));
-        }
+    if let Ok(entry) = names::zip_entry(name, ".txt")
+        && (entry.contains(['/', '\\', ':']) || entry.starts_with('.') || entry.chars().any(char::is_control))
+    {
+        return Some(format!("zip entry {entry:?}"));
     }
     None
 }
