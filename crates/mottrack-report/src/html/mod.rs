@@ -49,6 +49,7 @@ table { border-collapse: collapse; font-variant-numeric: tabular-nums; margin: 1
 thead tr:first-child th { border-top: 2px solid var(--rule); }
 thead th { border-bottom: 1px solid var(--rule); font-weight: 600; padding: 5px 7px; text-align: right; white-space: nowrap; }
 thead th.label, td.label { text-align: left; }
+.top-events td.label { white-space: normal; }
 tbody td { padding: 3px 7px; text-align: right; white-space: nowrap; }
 tbody tr.group-start td { border-top: 1px solid var(--thin); }
 tbody tr:last-child td { border-bottom: 2px solid var(--rule); }
