@@ -117,7 +117,7 @@ impl Objective {
     fn scores(&self, py: Python<'_>, params: &Bound<'_, PyDict>, split: &str) -> PyResult<Scores> {
         let config = self.config(params)?;
         let data = self.split(split)?;
-        py.detach(|| score_config(&config, data)).map_err(tune_error)
+        py.detach(|| score_config(&config, data).map_err(Box::new)).map_err(|e| tune_error(*e))
     }
 }
 
@@ -130,7 +130,7 @@ fn load(
     cmc: Option<&Path>,
 ) -> PyResult<Vec<TuneSequence>> {
     let sequences = mottrack_data::mot::sequences::with_gt(mot_dir, &names, None)
-        .map_err(|e| tune_error(mottrack_tune::TuneError::Sequences(e)))?;
+        .map_err(|e| tune_error(mottrack_tune::TuneError::Sequences(Box::new(e))))?;
     let npy = |s: &mottrack_data::mot::catalog::Sequence| detections.join(format!("{}.npy", s.name));
     let camera = cmc.map(|dir| move |s: &mottrack_data::mot::catalog::Sequence| dir.join(cmc::file_name(&s.name)));
     let camera = camera.as_ref().map(|f| f as &(dyn Fn(&mottrack_data::mot::catalog::Sequence) -> PathBuf + Sync));

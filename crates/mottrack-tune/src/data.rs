@@ -38,7 +38,7 @@ pub fn load(
     let benchmark = match rules {
         Some(rules) => rules,
         None => Benchmark::infer(sequences.iter().map(|s| s.name.as_str()))
-            .map_err(TuneError::Benchmark)?
+            .map_err(|e| TuneError::Benchmark(Box::new(e)))?
             .unwrap_or(Benchmark::Mot17),
     };
     let loaded: Vec<Result<TuneSequence, InputError>> = sequences

@@ -145,10 +145,10 @@ pub enum TuneError {
     NoSequences,
     /// The tuning sequences could not be found.
     #[error("{0}")]
-    Sequences(SequenceError),
+    Sequences(Box<SequenceError>),
     /// The sequence names mix benchmarks, so no one set of evaluation rules applies.
     #[error("{0}")]
-    Benchmark(InferError),
+    Benchmark(Box<InferError>),
     /// Tracking or scoring a trial's config on a sequence failed.
     #[error("{config} / {sequence}: {reason}")]
     Trial { config: String, sequence: String, reason: Box<TrialFailure> },
