@@ -176,4 +176,21 @@ fn seqinfo_is_the_file_given_and_an_input_is_never_the_output() {
     let stderr = common::stderr_of(&common::fails(&mut import(&["--features", "f.npy", "--output", "f.npy"])));
     assert!(stderr.contains("f.npy: is an input of this command (the embeddings file (--features))"), "{stderr}");
     assert_eq!(std::fs::read(d.join("f.npy")).unwrap(), before, "the input is untouched");
+    // Nor the `.source.toml` written beside the output.
+    std::fs::copy(d.join("S/det/det.txt"), d.join("d.source.toml")).unwrap();
+    let mut command = common::mottrack();
+    command.current_dir(d).args([
+        "import",
+        "--format",
+        "mot",
+        "--det",
+        "d.source.toml",
+        "--seqinfo",
+        "S",
+        "--output",
+        "d.npy",
+    ]);
+    let stderr = common::stderr_of(&common::fails(&mut command));
+    assert!(stderr.contains("d.source.toml: is an input of this command"), "{stderr}");
+    assert!(std::fs::read_to_string(d.join("d.source.toml")).unwrap().starts_with("1,-1,"));
 }

@@ -92,3 +92,29 @@ fn a_huge_or_hostile_argument_is_not_echoed_whole() {
         assert!(stderr.len() < 600 && stderr.contains("x...' for '"), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn a_sequence_may_not_be_named_combined() {
+    let data = mot16();
+    let stderr =
+        stderr_of(&data.mottrack(&["run", "--seq", "COMBINED"]).assert().failure().code(2).get_output().clone());
+    assert!(stderr.contains("COMBINED names the rows that combine all sequences"), "{stderr}");
+    std::fs::rename(data.path("data/MOT16/train/MOT16-04"), data.path("data/MOT16/train/Combined")).unwrap();
+    data.succeeds(&[
+        "run",
+        "--mot-dir",
+        "data/MOT16/train",
+        "--seq",
+        "MOT16-02",
+        "--variant",
+        "sort",
+        "--no-eval",
+        "--out",
+        "res",
+    ]);
+    let stderr = stderr_of(&data.fails(&["eval", "--mot-dir", "data/MOT16/train", "--results", "res"]));
+    assert!(
+        stderr.contains("Combined\": COMBINED names the rows that combine all sequences; rename the folder"),
+        "{stderr}"
+    );
+}

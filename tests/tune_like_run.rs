@@ -158,3 +158,13 @@ fn with_mot_dir_benchmark_names_the_rules_trials_are_scored_by() {
     let stderr = stderr_of(&common::fails(&mut tune(&["--benchmark", "DanceTrack"], "dance")));
     assert!(stderr.contains("--benchmark DanceTrack: with --mot-dir it names the rules, one of MOT15"), "{stderr}");
 }
+
+#[test]
+fn a_featureless_space_reads_det_txt_where_detections_has_no_npy_as_run_does() {
+    let (data, empty) = plain_download();
+    let none = empty.path().join("no-npy");
+    std::fs::create_dir_all(&none).unwrap();
+    let args = ["--benchmark", "MOT16", "--space", "sort", "--trials", "2", "--detections", none.to_str().unwrap()];
+    common::succeeds(&mut tune(&data, empty.path(), &args));
+    assert!(empty.path().join("tune-out/best.toml").is_file());
+}

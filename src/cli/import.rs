@@ -93,7 +93,9 @@ pub fn execute(args: ImportArgs, common: &Common) -> Result<ExitCode> {
     if let Some(features) = &args.features {
         inputs.push((features.as_path(), "the embeddings file (--features)".to_string()));
     }
-    mottrack_data::io::atomic::refuse_input(&args.output, inputs)?;
+    // The `.npy` and the `<SEQ>.source.toml` written beside it.
+    mottrack_data::io::atomic::refuse_input(&args.output, inputs.clone())?;
+    mottrack_data::io::atomic::refuse_input(&args.output.with_extension("source.toml"), inputs)?;
     let request = ImportRequest {
         format: args.format,
         detections: args.det.clone(),

@@ -548,6 +548,8 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
     )?;
     let records: Vec<TrialRecord> = records.into_values().collect();
     eprintln!("merged {} trials from {} journals", records.len(), args.journals.len());
+    // The output folder is the merge's alone while it writes, as a search's is.
+    let _lock = mottrack_data::io::lock::lock_folder(&args.out, "mottrack tune merge")?;
     finish(&args.out, &space, &header, &objectives, &records, None, args.format, args.top, args.per_sequence, true)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -144,7 +144,9 @@ fn detection_file(
     if let Some(found) = candidates.iter().find(|p| p.is_file()) {
         return Ok(found.clone());
     }
-    if needs_features || args.detections.is_some() {
+    // As `run`: a tracker without appearance features reads det/det.txt where there is no
+    // `.npy`, whether or not --detections names a folder.
+    if needs_features {
         return Err(candidates);
     }
     Ok(mottrack_data::mot::det_txt::path(&sequence.dir))

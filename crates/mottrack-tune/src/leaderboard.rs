@@ -164,10 +164,10 @@ impl Board<'_> {
         let note = format!(
             "{} trials of {} ({} sampler, seed {}) on {}; objective: {} of COMBINED{}\n",
             self.records.len(),
-            self.header.space_origin,
+            mottrack_core::names::visible(&self.header.space_origin),
             self.header.sampler,
             self.header.seed,
-            self.header.sequences.join(", "),
+            self.header.sequences.iter().map(|s| mottrack_core::names::visible(s)).collect::<Vec<_>>().join(", "),
             self.objectives.iter().map(Objective::label).collect::<Vec<_>>().join(", "),
             if multi { " (* = Pareto front)" } else { "" }
         );
@@ -203,10 +203,13 @@ impl Board<'_> {
             Format::Markdown => {
                 let mut out = note;
                 out.push('\n');
-                let _ = writeln!(out, "| {} |", header.join(" | "));
+                let row = |cells: &[String]| {
+                    cells.iter().map(|c| mottrack_core::names::markdown_cell(c)).collect::<Vec<_>>().join(" | ")
+                };
+                let _ = writeln!(out, "| {} |", row(&header));
                 let _ = writeln!(out, "|{}", header.iter().map(|_| "---|").collect::<String>());
                 for line in &body {
-                    let _ = writeln!(out, "| {} |", line.join(" | "));
+                    let _ = writeln!(out, "| {} |", row(line));
                 }
                 out
             }

@@ -36,6 +36,10 @@ pub enum SequenceError {
     /// A sequence folder found by listing whose name holds a control character.
     #[error("sequence folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", quote_str(&.0.display().to_string()))]
     ControlInFolder(PathBuf),
+    /// A sequence folder found by listing named `COMBINED` (any case), the name of the
+    /// combined rows.
+    #[error("sequence folder {}: COMBINED names the rows that combine all sequences; rename the folder", quote_str(&.0.display().to_string()))]
+    CombinedFolder(PathBuf),
     /// No folder of the split folder has `gt/gt.txt`.
     #[error("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{}", dir.display(), below_hint(below))]
     NoneWithGt {
@@ -106,6 +110,9 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
         for (name, path) in listing()?.into_iter().filter(|(_, path)| path.join("gt").join("gt.txt").is_file()) {
             if mottrack_core::names::has_control(&name) {
                 return Err(SequenceError::ControlInFolder(path));
+            }
+            if name.eq_ignore_ascii_case("COMBINED") {
+                return Err(SequenceError::CombinedFolder(path));
             }
             found.push(name);
         }

@@ -177,6 +177,9 @@ pub const MAX_NAME_BYTES: usize = 230;
 /// What every refusal of a sequence name starts with.
 const PLAIN: &str = "a sequence is a plain folder name found under the split folder";
 
+/// The name of the rows that combine every sequence (TrackEval's `COMBINED_SEQ`).
+const COMBINED: &str = "COMBINED";
+
 /// Why [`sequence_name`] refuses a name.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 pub enum NameError {
@@ -195,6 +198,9 @@ pub enum NameError {
     /// `.S`, which listings skip.
     #[error("{}; names starting with '.' are hidden and skipped", PLAIN)]
     Hidden,
+    /// `COMBINED` (any case), the name of the combined rows of every report.
+    #[error("{}; COMBINED names the rows that combine all sequences, so no sequence may take it", PLAIN)]
+    Combined,
     /// Longer than [`MAX_NAME_BYTES`].
     #[error("{}; this one has {bytes} bytes (at most {MAX_NAME_BYTES})", PLAIN)]
     TooLong {
@@ -230,6 +236,9 @@ pub fn sequence_name(text: &str) -> Result<String, NameError> {
     }
     if name.len() > MAX_NAME_BYTES {
         return Err(NameError::TooLong { bytes: name.len() });
+    }
+    if name.eq_ignore_ascii_case(COMBINED) {
+        return Err(NameError::Combined);
     }
     Ok(name.to_string())
 }
