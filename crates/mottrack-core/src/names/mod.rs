@@ -14,9 +14,10 @@ pub fn has_control(text: &str) -> bool {
 }
 
 /// Characters that change how the text around them is laid out without being seen: bidi
-/// overrides and isolates, and zero-width marks that could hide or reorder a table's cells.
+/// overrides and isolates, zero-width marks that could hide or reorder a table's cells, and
+/// the line and paragraph separators (U+2028, U+2029) that split a line for many readers.
 fn is_invisible_format(c: char) -> bool {
-    matches!(c, '\u{200B}'..='\u{200F}' | '\u{202A}'..='\u{202E}' | '\u{2060}'..='\u{2069}' | '\u{FEFF}')
+    matches!(c, '\u{200B}'..='\u{200F}' | '\u{2028}'..='\u{202E}' | '\u{2060}'..='\u{2069}' | '\u{FEFF}')
 }
 
 /// `text` with every control character and invisible layout character shown as a Rust

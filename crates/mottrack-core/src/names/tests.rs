@@ -4,6 +4,7 @@ use super::*;
 fn text_cells_are_one_line_and_padded_by_display_width() {
     assert_eq!(text_cell("a\nb\u{1b}[31m"), "a\\nb\\u{1b}[31m");
     assert_eq!(text_cell("evil\u{202e}txt"), "evil\\u{202e}txt");
+    assert_eq!(text_cell("one\u{2028}two\u{2029}"), "one\\u{2028}two\\u{2029}");
     assert_eq!(display_width("名前"), 4);
     assert_eq!(display_width("a\u{308}"), 1);
     assert_eq!(display_width("ä"), 1);
