@@ -21,33 +21,7 @@ fn compare(out: &Path, variant: &str, sequence: &str) -> Result<String, String> 
     let ours_path = out.join(variant).join(format!("{sequence}.txt"));
     let ours = common::boxes_by_key(&std::fs::read_to_string(&ours_path).unwrap(), &ours_path.display().to_string());
     assert!(reference.len() > 1000, "{variant}/{sequence}: only {} reference rows", reference.len());
-    let mut matched = 0;
-    let mut first = None;
-    for (key, b) in &reference {
-        match ours.get(key) {
-            Some(o) if o.iter().zip(b).all(|(x, y)| (x - y).abs() <= TOLERANCE) => matched += 1,
-            other => {
-                first.get_or_insert_with(|| format!("frame {} id {}: reference {b:?}, ours {other:?}", key.0, key.1));
-            }
-        }
-    }
-    let extra = ours.len() - matched.min(ours.len());
-    let line =
-        format!("{variant} {sequence}: {matched} / {} reference rows matched, {extra} extra rows", reference.len());
-    eprintln!("{line}");
-    if matched == reference.len() && ours.len() == reference.len() {
-        Ok(line)
-    } else {
-        Err(format!("{line}; {first:?}"))
-    }
-}
-
-/// An identity camera-motion file `GMC-<name>.txt` of `frames` lines in `dir`.
-fn identity_cmc(dir: &Path, name: &str, frames: u32) {
-    std::fs::create_dir_all(dir).unwrap();
-    let text: String =
-        (0..frames).map(|k| format!("{k}\t1.000000\t0.000000\t0.000000\t0.000000\t1.000000\t0.000000\t\n")).collect();
-    std::fs::write(dir.join(format!("GMC-{name}.txt")), text).unwrap();
+    common::reference_rows_matched(&format!("{variant} {sequence}"), &reference, &ours, TOLERANCE)
 }
 
 fn path(p: &Path) -> &str {
@@ -86,7 +60,7 @@ fn botsort_reproduces_the_original_on_the_bundled_sequences_with_an_identity_cam
     let out = tempfile::tempdir().unwrap();
     let cmc = out.path().join("cmc");
     for (name, frames) in [("SYNTH-01", 300), ("SYNTH-02", 300), ("SYNTH-03", 270)] {
-        identity_cmc(&cmc, name, frames);
+        common::identity_cmc(&cmc, name, frames);
         let bundled = common::root().join(format!("data/cmc/GMC-{name}.txt"));
         assert_eq!(std::fs::read(bundled).unwrap(), std::fs::read(cmc.join(format!("GMC-{name}.txt"))).unwrap());
     }
@@ -101,7 +75,7 @@ fn botsort_reproduces_the_original_on_a_crowd_of_50() {
     let data = dir.path().join("data");
     common::synth_crowd(&data, 50, 300);
     let cmc = dir.path().join("cmc");
-    identity_cmc(&cmc, "CROWD-50", 300);
+    common::identity_cmc(&cmc, "CROWD-50", 300);
     let out = dir.path().join("out");
     run_command(
         &data.join("train"),
@@ -118,7 +92,7 @@ fn botsort_reproduces_the_original_on_a_crowd_of_50() {
 fn a_sequence_without_a_camera_motion_file_skips_the_trackers_that_need_one_with_one_line() {
     let out = tempfile::tempdir().unwrap();
     let cmc = out.path().join("cmc");
-    identity_cmc(&cmc, "SYNTH-01", 300);
+    common::identity_cmc(&cmc, "SYNTH-01", 300);
     let output = common::bundled_run(
         &out.path().join("results"),
         &["--variant", "botsort,baseline", "--no-eval", "--cmc", path(&cmc), "-v"],
@@ -152,7 +126,7 @@ fn a_sequence_without_a_camera_motion_file_skips_the_trackers_that_need_one_with
 fn a_bad_or_short_camera_motion_file_is_an_error_naming_its_file_and_line() {
     let out = tempfile::tempdir().unwrap();
     let cmc = out.path().join("cmc");
-    identity_cmc(&cmc, "SYNTH-01", 300);
+    common::identity_cmc(&cmc, "SYNTH-01", 300);
     let file = cmc.join("GMC-SYNTH-01.txt");
     let text = std::fs::read_to_string(&file).unwrap().replacen("4\t1.000000", "4\tx", 1);
     std::fs::write(&file, &text).unwrap();
@@ -162,7 +136,7 @@ fn a_bad_or_short_camera_motion_file_is_an_error_naming_its_file_and_line() {
     );
     let stderr = common::fails_with(command, &["GMC-SYNTH-01.txt:5:", "H00"]);
     assert!(!stderr.contains("panicked"), "{stderr}");
-    identity_cmc(&cmc, "SYNTH-01", 299);
+    common::identity_cmc(&cmc, "SYNTH-01", 299);
     let command = &mut common::bundled_run(
         &out.path().join("r2"),
         &["--variant", "botsort", "--seq", "SYNTH-01", "--no-eval", "--cmc", path(&cmc)],
@@ -175,7 +149,7 @@ fn camera_motion_compensation_is_a_config_option_of_every_kalman_tracker() {
     // With an identity camera the output is that of the tracker without compensation.
     let out = tempfile::tempdir().unwrap();
     let cmc = out.path().join("cmc");
-    identity_cmc(&cmc, "SYNTH-01", 300);
+    common::identity_cmc(&cmc, "SYNTH-01", 300);
     let variants = ["baseline", "dice-memory", "strongsort", "sort", "bytetrack", "ocsort"];
     let plain = out.path().join("plain");
     common::bundled_run(&plain, &["--variant", &variants.join(","), "--seq", "SYNTH-01", "--quiet", "--no-eval"])

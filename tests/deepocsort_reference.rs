@@ -8,7 +8,7 @@
 //! 50 (`synth --crowd 50 --frames 300 --seed 50`) with an identity camera motion.
 
 mod common;
-use common::{MOT17_FEATURE_SEQUENCES, mottrack, run_command};
+use common::{MOT17_FEATURE_SEQUENCES, run_command};
 use std::path::Path;
 
 const TOLERANCE: f64 = 0.05 + 1e-9;
@@ -21,28 +21,7 @@ fn compare(out: &Path, sequence: &str) -> Result<String, String> {
     let ours_path = out.join("deepocsort").join(format!("{sequence}.txt"));
     let ours = common::boxes_by_key(&std::fs::read_to_string(&ours_path).unwrap(), &ours_path.display().to_string());
     assert!(reference.len() > 500, "{sequence}: only {} reference rows", reference.len());
-    let mut matched = 0;
-    let mut first = None;
-    let mut keys: Vec<_> = reference.keys().collect();
-    keys.sort();
-    for key in keys {
-        let b = &reference[key];
-        match ours.get(key) {
-            Some(o) if o.iter().zip(b).all(|(x, y)| (x - y).abs() <= TOLERANCE) => matched += 1,
-            other => {
-                first.get_or_insert_with(|| format!("frame {} id {}: reference {b:?}, ours {other:?}", key.0, key.1));
-            }
-        }
-    }
-    let extra = ours.len() - matched.min(ours.len());
-    let line =
-        format!("deepocsort {sequence}: {matched} / {} reference rows matched, {extra} extra rows", reference.len());
-    eprintln!("{line}");
-    if matched == reference.len() && ours.len() == reference.len() {
-        Ok(line)
-    } else {
-        Err(format!("{line}; first difference: {first:?}"))
-    }
+    common::reference_rows_matched(&format!("deepocsort {sequence}"), &reference, &ours, TOLERANCE)
 }
 
 fn check(out: &Path, sequences: &[&str]) {
@@ -81,16 +60,9 @@ fn deepocsort_reproduces_the_original_on_the_bundled_sequences_with_an_identity_
 fn deepocsort_reproduces_the_original_on_a_crowd_of_50() {
     let dir = tempfile::tempdir().unwrap();
     let data = dir.path().join("data");
-    mottrack()
-        .args(["synth", "--crowd", "50", "--frames", "300", "--seed", "50", "--out"])
-        .arg(&data)
-        .assert()
-        .success();
+    common::synth_crowd(&data, 50, 300);
     let cmc = dir.path().join("cmc");
-    std::fs::create_dir_all(&cmc).unwrap();
-    let identity: String =
-        (0..300).map(|k| format!("{k}\t1.000000\t0.000000\t0.000000\t0.000000\t1.000000\t0.000000\t\n")).collect();
-    std::fs::write(cmc.join("GMC-CROWD-50.txt"), identity).unwrap();
+    common::identity_cmc(&cmc, "CROWD-50", 300);
     let out = dir.path().join("out");
     run_command(
         &data.join("train"),

@@ -40,22 +40,8 @@ fn compare(shared: &Path, out: &Path, variant: &str, reference: &str, tolerance:
         let (_, ours) = rows(&out.join(variant).join(format!("{seq}.txt")));
         let (count, refs) = rows(&shared.join("reference/peers").join(reference).join(format!("{seq}.txt")));
         assert!(count > 2000, "{reference}/{seq}: only {count} reference rows");
-        let mut matched = 0;
-        let mut first = None;
-        for (key, b) in &refs {
-            match ours.get(key) {
-                Some(o) if o.iter().zip(b).all(|(x, y)| (x - y).abs() <= tolerance) => matched += 1,
-                other => {
-                    first.get_or_insert_with(|| {
-                        format!("frame {} id {}: reference {b:?}, ours {other:?}", key.0, key.1)
-                    });
-                }
-            }
-        }
-        let extra = ours.len() - matched.min(ours.len());
-        eprintln!("{variant} {seq}: {matched} / {} reference rows matched, {extra} extra rows", refs.len());
-        if matched != refs.len() || ours.len() != refs.len() {
-            failures.push(format!("{variant} {seq}: {matched}/{} matched, {extra} extra; {first:?}", refs.len()));
+        if let Err(failure) = common::reference_rows_matched(&format!("{variant} {seq}"), &refs, &ours, tolerance) {
+            failures.push(failure);
         }
     }
     failures

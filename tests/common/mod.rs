@@ -357,6 +357,47 @@ pub fn boxes_by_key(text: &str, origin: &str) -> std::collections::HashMap<(u32,
     map
 }
 
+/// peers.md's exactness criterion: every `reference` row reproduced in `ours` with the same
+/// (frame, id) and every box value within `tolerance`, and no extra rows. `Ok` is the line
+/// "LABEL: M / N reference rows matched, E extra rows" (also printed); `Err` adds the first
+/// difference.
+pub fn reference_rows_matched(
+    label: &str,
+    reference: &std::collections::HashMap<(u32, u64), [f64; 4]>,
+    ours: &std::collections::HashMap<(u32, u64), [f64; 4]>,
+    tolerance: f64,
+) -> Result<String, String> {
+    let mut keys: Vec<_> = reference.keys().collect();
+    keys.sort();
+    let (mut matched, mut first) = (0, None);
+    for key in keys {
+        let b = &reference[key];
+        match ours.get(key) {
+            Some(o) if o.iter().zip(b).all(|(x, y)| (x - y).abs() <= tolerance) => matched += 1,
+            other => {
+                first.get_or_insert_with(|| format!("frame {} id {}: reference {b:?}, ours {other:?}", key.0, key.1));
+            }
+        }
+    }
+    let extra = ours.len() - matched.min(ours.len());
+    let line = format!("{label}: {matched} / {} reference rows matched, {extra} extra rows", reference.len());
+    eprintln!("{line}");
+    if matched == reference.len() && ours.len() == reference.len() {
+        Ok(line)
+    } else {
+        Err(format!("{line}; first difference: {first:?}"))
+    }
+}
+
+/// An identity camera-motion file `GMC-<name>.txt` of `frames` lines in `dir` (what the
+/// references of synthetic sequences were made with).
+pub fn identity_cmc(dir: &Path, name: &str, frames: u32) {
+    std::fs::create_dir_all(dir).unwrap();
+    let text: String =
+        (0..frames).map(|k| format!("{k}\t1.000000\t0.000000\t0.000000\t0.000000\t1.000000\t0.000000\t\n")).collect();
+    std::fs::write(dir.join(format!("GMC-{name}.txt")), text).unwrap();
+}
+
 /// The one table of hostile names every writer is tested with (as tracker folders, sequence
 /// folders and `seqinfo.ini` names): spreadsheet formulas, cell and row forging for CSV and
 /// Markdown, HTML, entities, wide and combining characters (`ä` precomposed and decomposed),
