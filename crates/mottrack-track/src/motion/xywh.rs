@@ -97,18 +97,33 @@ impl XywhFilter {
 
     /// `STrack.multi_gmc` with the warp `[H00, H01, H02, H10, H11, H12]`.
     pub fn warp(&mut self, warp: &Warp) {
-        let mut r8 = Matrix8::zeros();
-        for block in 0..4 {
-            let k = 2 * block;
-            r8[(k, k)] = warp[0];
-            r8[(k, k + 1)] = warp[1];
-            r8[(k + 1, k)] = warp[3];
-            r8[(k + 1, k + 1)] = warp[4];
+        // R8 is zero outside its 2x2 blocks, so each sum of a dense product has two terms;
+        // adding the zero terms cannot change a sum of finite values (save a zero's sign).
+        let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
+        let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
+        if !(finite(warp) && finite(self.mean.as_slice()) && finite(self.covariance.as_slice())) {
+            let r8 = Matrix8::from_fn(|i, j| if i / 2 == j / 2 { r[i % 2][j % 2] } else { 0.0 });
+            self.mean = r8 * self.mean;
+            self.covariance = r8 * self.covariance * r8.transpose();
+        } else {
+            let m = self.mean;
+            self.mean = Vector8::from_fn(|i, _| {
+                let (k, ri) = (i & !1, r[i & 1]);
+                ri[0] * m[k] + ri[1] * m[k + 1]
+            });
+            // R8 P, then (R8 P) R8^T.
+            let p = self.covariance;
+            let rp = Matrix8::from_fn(|i, j| {
+                let (k, ri) = (i & !1, r[i & 1]);
+                ri[0] * p[(k, j)] + ri[1] * p[(k + 1, j)]
+            });
+            self.covariance = Matrix8::from_fn(|i, j| {
+                let (k, rj) = (j & !1, r[j & 1]);
+                rp[(i, k)] * rj[0] + rp[(i, k + 1)] * rj[1]
+            });
         }
-        self.mean = r8 * self.mean;
         self.mean[0] += warp[2];
         self.mean[1] += warp[5];
-        self.covariance = r8 * self.covariance * r8.transpose();
     }
 
     /// BoT-SORT's `mean_state[6] = mean_state[7] = 0` for tracks not tracked.
@@ -159,6 +174,44 @@ mod tests {
         let dense = f * before.covariance * f.transpose() + q;
         assert!((dense - s.covariance).abs().max() < 1e-9);
         assert_eq!(s.mean, f * before.mean);
+    }
+
+    #[test]
+    fn warp_gives_the_dense_products() {
+        // Values with exact zeros, negative zeros and cancelling terms, as well as ordinary ones.
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            match seed % 7 {
+                0 => 0.0,
+                1 => -0.0,
+                2 => 1.0,
+                3 => -1.0,
+                _ => (seed >> 11) as f64 / (1u64 << 53) as f64 * 200.0 - 100.0,
+            }
+        };
+        for _ in 0..2000 {
+            let warp: Warp = std::array::from_fn(|_| next());
+            let mut s =
+                XywhFilter { mean: Vector8::from_fn(|_, _| next()), covariance: Matrix8::from_fn(|_, _| next()) };
+            let mut r8 = Matrix8::zeros();
+            for k in (0..8).step_by(2) {
+                r8[(k, k)] = warp[0];
+                r8[(k, k + 1)] = warp[1];
+                r8[(k + 1, k)] = warp[3];
+                r8[(k + 1, k + 1)] = warp[4];
+            }
+            let mut mean = r8 * s.mean;
+            mean[0] += warp[2];
+            mean[1] += warp[5];
+            let covariance = r8 * s.covariance * r8.transpose();
+            s.warp(&warp);
+            // Equal values; only the sign of a zero may differ.
+            assert_eq!(s.mean, mean);
+            assert_eq!(s.covariance, covariance);
+        }
     }
 
     #[test]
