@@ -77,12 +77,32 @@ pub struct State {
 }
 
 impl State {
-    /// filterpy's `predict` with process noise `q`: `x = F x`, `P = F P F^T + Q`.
+    /// filterpy's `predict` with process noise `q`: `x = F x`, `P = F P F^T + Q`. F is the
+    /// identity plus ones at `(i, i + 4)`, so each dense sum has at most two non-zero terms;
+    /// only those are added (the zero terms of finite values cannot change a sum's value).
     fn predict(&mut self, q: &Mat<N, N>) {
-        let f = transition();
-        let column: Mat<N, 1> = self.x.map(|v| [v]);
-        self.x = mul(&f, &column).map(|[v]| v);
-        self.p = add(&mul(&mul(&f, &self.p), &transpose(&f)), q);
+        if !finite(&self.x) || !self.p.iter().all(|row| finite(row)) {
+            let f = transition();
+            let column: Mat<N, 1> = self.x.map(|v| [v]);
+            self.x = mul(&f, &column).map(|[v]| v);
+            self.p = add(&mul(&mul(&f, &self.p), &transpose(&f)), q);
+            return;
+        }
+        for i in 0..M {
+            self.x[i] += self.x[i + M];
+        }
+        let p = &mut self.p;
+        for i in 0..M {
+            for j in 0..N {
+                p[i][j] += p[i + M][j];
+            }
+        }
+        for row in p.iter_mut() {
+            for j in 0..M {
+                row[j] += row[j + M];
+            }
+        }
+        *p = add(p, q);
     }
 
     /// filterpy's `update` with measurement `z` and noise `r` (Joseph form).
@@ -108,15 +128,44 @@ impl State {
         self.p = add(&left, &mul(&mul(&k, r), &transpose(&k)));
     }
 
-    /// `x = kron(I4, R) x`, `x[:2] += t`, `P = kron(I4, R) P kron(I4, R)^T`.
+    /// `x = kron(I4, R) x`, `x[:2] += t`, `P = kron(I4, R) P kron(I4, R)^T`. Each dense sum
+    /// has two terms inside the 2x2 blocks; only those are added, as in `predict`.
     fn warp(&mut self, warp: &Warp) {
-        let big = block_rotation(warp);
-        let column: Mat<N, 1> = self.x.map(|v| [v]);
-        self.x = mul(&big, &column).map(|[v]| v);
+        if !finite(warp) || !finite(&self.x) || !self.p.iter().all(|row| finite(row)) {
+            let big = block_rotation(warp);
+            let column: Mat<N, 1> = self.x.map(|v| [v]);
+            self.x = mul(&big, &column).map(|[v]| v);
+            self.p = mul(&mul(&big, &self.p), &transpose(&big));
+        } else {
+            let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
+            let (x, p) = (self.x, self.p);
+            self.x = std::array::from_fn(|i| {
+                let (k, ri) = (i & !1, r[i & 1]);
+                ri[0] * x[k] + ri[1] * x[k + 1]
+            });
+            let rp: Mat<N, N> = std::array::from_fn(|i| {
+                let (k, ri) = (i & !1, r[i & 1]);
+                std::array::from_fn(|j| ri[0] * p[k][j] + ri[1] * p[k + 1][j])
+            });
+            if !rp.iter().all(|row| finite(row)) {
+                let big = block_rotation(warp);
+                self.p = mul(&mul(&big, &p), &transpose(&big));
+            } else {
+                self.p = std::array::from_fn(|i| {
+                    std::array::from_fn(|j| {
+                        let (k, rj) = (j & !1, r[j & 1]);
+                        rp[i][k] * rj[0] + rp[i][k + 1] * rj[1]
+                    })
+                });
+            }
+        }
         self.x[0] += warp[2];
         self.x[1] += warp[5];
-        self.p = mul(&mul(&big, &self.p), &transpose(&big));
     }
+}
+
+fn finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
 }
 
 /// What the first miss saves for the re-update (`freeze`).
@@ -297,6 +346,41 @@ mod tests {
 
     fn det(x: f64, w: f64) -> ScoredBox {
         [x, 100.0, x + w, 200.0, 0.9]
+    }
+
+    #[test]
+    fn predict_and_warp_give_the_dense_products() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            match seed % 6 {
+                0 => 0.0,
+                1 => -0.0,
+                2 => 1.0,
+                _ => (seed >> 11) as f64 / (1u64 << 53) as f64 * 200.0 - 100.0,
+            }
+        };
+        for _ in 0..2000 {
+            let mut state = State {
+                x: std::array::from_fn(|_| next()),
+                p: std::array::from_fn(|_| std::array::from_fn(|_| next())),
+            };
+            let q: Mat<N, N> = std::array::from_fn(|_| std::array::from_fn(|_| next()));
+            let warp: Warp = std::array::from_fn(|_| next());
+            let (f, big) = (transition(), block_rotation(&warp));
+            let column: Mat<N, 1> = state.x.map(|v| [v]);
+            let mut x = mul(&big, &mul(&f, &column)).map(|[v]| v);
+            x[0] += warp[2];
+            x[1] += warp[5];
+            let p = add(&mul(&mul(&f, &state.p), &transpose(&f)), &q);
+            let p = mul(&mul(&big, &p), &transpose(&big));
+            state.predict(&q);
+            state.warp(&warp);
+            // Equal values; only the sign of a zero may differ.
+            assert_eq!((state.x, state.p), (x, p));
+        }
     }
 
     #[test]
