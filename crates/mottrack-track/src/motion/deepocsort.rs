@@ -93,8 +93,9 @@ impl State {
         }
         let p = &mut self.p;
         for i in 0..M {
-            for j in 0..N {
-                p[i][j] += p[i + M][j];
+            let velocity = p[i + M];
+            for (cell, v) in p[i].iter_mut().zip(velocity) {
+                *cell += v;
             }
         }
         for row in p.iter_mut() {
