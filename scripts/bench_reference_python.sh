@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Whole-process time of botsort, botsort-reid and GSI against their Python references on
-# MOT17-05-FRCNN, interleaved, RUNS times each; prints the median wall and CPU (user + sys)
-# seconds and the ratios (/usr/bin/time resolves 0.01 s).
+# MOT17-05-FRCNN, interleaved, RUNS times each; prints the median wall (nanosecond clock) and
+# CPU (user + sys, /usr/bin/time, which resolves 0.01 s) seconds and the ratios.
 # usage: scripts/bench_reference_python.sh PYTHON BOTSORT_CHECKOUT STRONGSORT_CHECKOUT [RUNS]
 # (PYTHON: the venv of scripts/reference/botsort/README.md, with scikit-learn 1.3.2 added)
 set -euo pipefail
@@ -26,7 +26,10 @@ names=(py_botsort rs_botsort py_botsort_reid rs_botsort_reid py_gsi rs_gsi)
 for ((r = 0; r < runs; r++)); do
   for n in "${names[@]}"; do
     # wall and CPU (user + sys) seconds of the whole process
-    /usr/bin/time -f "$n %e %U %S" -a -o "$work/times" ${cmd[$n]} >/dev/null
+    start=$(date +%s%N)
+    /usr/bin/time -f "%U %S" -o "$work/cpu" ${cmd[$n]} >/dev/null
+    end=$(date +%s%N)
+    echo "$n $(echo "($end - $start) / 1000000000" | bc -l) $(cat "$work/cpu")" >>"$work/times"
   done
 done
 median() { grep "^$1 " "$work/times" | awk -v c="$2" '{print (c == "cpu") ? $3 + $4 : $2}' | sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
