@@ -68,13 +68,24 @@ pub fn end_step(tracks: &mut Vec<Track>, step: u64, max_time_lost: u64, duplicat
         }
     }
 
+    let kept = |list: &[usize], drop: &[bool], in_lost: bool| {
+        list.iter().zip(drop).filter(|&(_, &dropped)| !dropped).map(|(&k, _)| (k, in_lost)).collect::<Vec<_>>()
+    };
+    let mut order = kept(&tracked, &drop_tracked, false);
+    order.extend(kept(&lost, &drop_lost, true));
+    if order.iter().enumerate().all(|(position, &(k, _))| position == k) {
+        // The usual step: the lists keep their order; only the tail may go.
+        tracks.truncate(order.len());
+        for (track, &(_, in_lost)) in tracks.iter_mut().zip(&order) {
+            track.byte.in_lost_list = in_lost;
+        }
+        return;
+    }
     let mut slots: Vec<Option<Track>> = tracks.drain(..).map(Some).collect();
-    for (list, drop, in_lost) in [(&tracked, &drop_tracked, false), (&lost, &drop_lost, true)] {
-        for (&k, &dropped) in list.iter().zip(drop.iter()) {
-            if !dropped && let Some(mut track) = slots[k].take() {
-                track.byte.in_lost_list = in_lost;
-                tracks.push(track);
-            }
+    for (k, in_lost) in order {
+        if let Some(mut track) = slots[k].take() {
+            track.byte.in_lost_list = in_lost;
+            tracks.push(track);
         }
     }
 }
