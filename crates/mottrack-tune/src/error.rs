@@ -123,6 +123,18 @@ pub enum TuneError {
     /// A journal line could not be encoded.
     #[error("cannot encode a journal line: {0}")]
     JournalEncode(serde_json::Error),
+    /// A journal record longer than the reader reads back: it is not written.
+    #[error(
+        "{}: {what} would take {bytes} bytes, over the {max} bytes one journal record may hold; tune fewer or shorter-named sequences",
+        .journal.display()
+    )]
+    JournalRecordTooLarge {
+        journal: PathBuf,
+        /// Which record.
+        what: String,
+        bytes: usize,
+        max: usize,
+    },
     /// An objective on the command line is not a TrackEval field.
     #[error(
         "unknown objective {objective:?}: use TrackEval field names, e.g. HOTA, IDF1, MOTA, AssA, -IDSW (known: {})",

@@ -1,14 +1,17 @@
 //! The journal: a JSON-lines file, a header line describing the search and then one line
-//! per finished trial (id, parameters, per-sequence and combined metrics), each written
-//! whole with one `write` and flushed; a line over 1 MiB is written as part lines
-//! ([`crate::journal_lines`]). A search holds a lock on the journal itself while it writes
-//! it ([`lock`]), so two searches never write one journal. Re-running the same command
-//! reads it back: finished trials are not run again, and a torn tail (a run killed while
-//! writing) is ignored and cut off before new lines are appended. A journal of another
-//! search (space, base config, sampler, seed, sequences, objectives or shard) is refused.
+//! per finished trial, each written whole with one `write` and flushed. The header lists the
+//! parameters, TrackEval fields and sequences once; a trial line holds its id and values
+//! ([`crate::journal_format`]); a line over 1 MiB is written as part lines
+//! ([`crate::journal_lines`]), and no record is over 64 MiB. A search holds a lock on the
+//! journal itself while it writes it ([`lock`]), so two searches never write one journal.
+//! Re-running the same command reads it back: finished trials are not run again, and a torn
+//! tail (a run killed while writing) is ignored and cut off before new lines are appended. A
+//! journal of another search (space, base config, sampler, seed, sequences, objectives or
+//! shard) is refused.
 
 use crate::error::{Result, TuneError};
-use crate::journal_lines;
+use crate::journal_format::{self, HeaderLine, Layout, OrderedOrNamed};
+use crate::journal_lines::{self, Texts};
 use mottrack_core::error::InputError;
 use mottrack_data::io::lock::{LockError, LockedFile, lock_file};
 use serde::{Deserialize, Serialize};
@@ -19,8 +22,8 @@ use std::path::{Path, PathBuf};
 /// TrackEval field name to value (counts are JSON integers).
 pub type Fields = serde_json::Map<String, serde_json::Value>;
 
-/// Format version of the header.
-pub(crate) const VERSION: u32 = 1;
+/// Format version of the journals written (format 1 is still read).
+pub(crate) const VERSION: u32 = journal_format::FORMAT;
 
 /// Metrics of one configuration: COMBINED and per sequence.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -34,7 +37,7 @@ pub struct Scores {
 /// What a search is: two journals can be merged (or resumed) only when these agree.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Header {
-    /// [`VERSION`].
+    /// The journal's format: [`VERSION`], or 1 for a journal written by an older mottrack.
     pub mottrack_tune: u32,
     /// Where the space was read from.
     pub space_origin: String,
@@ -53,17 +56,20 @@ pub struct Header {
     pub sequences: Vec<String>,
     /// This journal's shard `[index, count]`.
     pub shard: [u64; 2],
+    /// The space's parameters (dotted paths) in the order of a trial's values (empty in a
+    /// format-1 journal, whose trials name them).
+    #[serde(default)]
+    pub params: Vec<String>,
     /// The base config's scores on the tuning sequences (a check that the data are the same).
     pub base_scores: Scores,
 }
 
 impl Header {
     /// The first field in which `self` and `other` describe different searches (the shard
-    /// index excepted when `ignore_shard_index`).
+    /// index excepted when `ignore_shard_index`). The format is none: journals of one search
+    /// in formats 1 and 2 resume and merge together (the parameters follow from the space).
     pub fn difference(&self, other: &Header, ignore_shard_index: bool) -> Option<&'static str> {
-        if self.mottrack_tune != other.mottrack_tune {
-            Some("format version")
-        } else if self.space != other.space {
+        if self.space != other.space {
             Some("search space")
         } else if self.base_config != other.base_config {
             Some("base config")
@@ -98,11 +104,6 @@ pub struct TrialRecord {
     pub scores: Scores,
 }
 
-#[derive(Serialize, Deserialize)]
-struct HeaderLine {
-    header: Header,
-}
-
 /// The contents of a journal file.
 #[derive(Debug, Clone)]
 pub struct Contents {
@@ -113,6 +114,8 @@ pub struct Contents {
     pub complete_len: u64,
     /// Whether a torn last line was found.
     pub torn: bool,
+    /// How its trials are written.
+    layout: Layout,
 }
 
 /// Reads the journal at `path` for merging: [`read_file`]'s rules, on a file opened without
@@ -182,17 +185,18 @@ pub(crate) fn read_file(file: &std::fs::File, path: &Path) -> Result<Option<Cont
             format!("not a mottrack tune journal ({why}); choose another --journal or delete the file"),
         ))
     };
-    let mut header: Option<Header> = None;
+    let mut texts = Texts::new(path, file);
+    let Some((line, first)) = texts.next::<HeaderLine>()? else {
+        return empty_or_torn_header(texts.tail().head, &not_a_journal);
+    };
+    let header = first
+        .map_err(|e| not_a_journal(line, &format!("its first line is not a header: {e}")))?
+        .header()
+        .map_err(|why| TuneError::Journal(InputError::line(path, line, why)))?;
+    let layout = Layout::of(&header);
     let mut records = BTreeMap::new();
-    let tail = journal_lines::scan(path, file, |text, line| {
-        let Some(_) = &header else {
-            let first: HeaderLine = serde_json::from_str(text)
-                .map_err(|e| not_a_journal(line, &format!("its first line is not a header: {e}")))?;
-            header = Some(first.header);
-            return Ok(());
-        };
-        let record: TrialRecord = serde_json::from_str(text)
-            .map_err(|e| TuneError::Journal(InputError::line(path, line, format!("not a trial record: {e}"))))?;
+    while let Some((line, json)) = texts.next::<OrderedOrNamed>()? {
+        let record = layout.decode(json).map_err(|why| TuneError::Journal(InputError::line(path, line, why)))?;
         if let Some(previous) = records.get(&record.trial) {
             if previous != &record {
                 return Err(TuneError::Journal(InputError::line(
@@ -201,26 +205,31 @@ pub(crate) fn read_file(file: &std::fs::File, path: &Path) -> Result<Option<Cont
                     format!("trial {} appears twice with different contents", record.trial),
                 )));
             }
-            return Ok(());
+            continue;
         }
         records.insert(record.trial, record);
-        Ok(())
-    })?;
-    let Some(header) = header else {
-        // Nothing, or the torn start of the header this program writes first (whole or as
-        // the first part line).
-        let start = format!("{{\"header\":{{\"mottrack_tune\":{VERSION},");
+    }
+    let tail = texts.tail();
+    Ok(Some(Contents { header, records, complete_len: tail.complete_len, torn: tail.torn, layout }))
+}
+
+/// `None` for a file that is empty or holds only the torn start of a header this program
+/// writes first (whole or as the first part line, in either format); else an error.
+fn empty_or_torn_header(
+    head: Vec<u8>,
+    not_a_journal: &dyn Fn(usize, &dyn std::fmt::Display) -> TuneError,
+) -> Result<Option<Contents>> {
+    let torn_header = [journal_format::FORMAT_1, journal_format::FORMAT].iter().any(|version| {
+        let start = format!("{{\"header\":{{\"mottrack_tune\":{version},");
         let quoted = serde_json::Value::from(start.as_str()).to_string();
         let part_start = format!("{{\"part\":{}", &quoted[..quoted.len() - 1]);
-        let head = &tail.head;
-        let torn_header = head.len() > 2
-            && [start.as_bytes(), part_start.as_bytes()].iter().any(|s| s.starts_with(head) || head.starts_with(s));
-        if head.is_empty() || torn_header {
-            return Ok(None);
-        }
-        return Err(not_a_journal(1, &"its first line is not a header"));
-    };
-    Ok(Some(Contents { header, records, complete_len: tail.complete_len, torn: tail.torn }))
+        head.len() > 2
+            && [start.as_bytes(), part_start.as_bytes()].iter().any(|s| s.starts_with(&head) || head.starts_with(s))
+    });
+    if head.is_empty() || torn_header {
+        return Ok(None);
+    }
+    Err(not_a_journal(1, &"its first line is not a header"))
 }
 
 /// An open, locked journal that trial lines are appended to.
@@ -228,23 +237,27 @@ pub(crate) fn read_file(file: &std::fs::File, path: &Path) -> Result<Option<Cont
 pub(crate) struct Writer {
     file: std::fs::File,
     path: PathBuf,
+    layout: Layout,
 }
 
 impl Writer {
     /// Starts the journal in `file` (emptied) with `header`.
     pub(crate) fn start(file: std::fs::File, path: &Path, header: &Header) -> Result<Self> {
+        let line = journal_format::header_json(header).map_err(encode_error)?;
+        let bytes = encoded(path, "the header (the search's sequences and base scores)", &line)?;
         file.set_len(0).map_err(TuneError::io("cannot create journal", path))?;
-        let mut writer = Self { file, path: path.to_path_buf() };
+        let mut writer = Self { file, path: path.to_path_buf(), layout: Layout::of(header) };
         writer.seek(0)?;
-        let line = serde_json::to_string(&HeaderLine { header: header.clone() }).map_err(TuneError::JournalEncode)?;
-        writer.write_line(&line)?;
+        writer.write(&bytes)?;
         Ok(writer)
     }
 
-    /// Appends to `file` after its complete lines (a torn tail is cut).
-    pub(crate) fn resume(file: std::fs::File, path: &Path, complete_len: u64) -> Result<Self> {
+    /// Appends to `file`, read as `contents`, after its complete lines (a torn tail is cut),
+    /// in its format.
+    pub(crate) fn resume(file: std::fs::File, path: &Path, contents: &Contents) -> Result<Self> {
+        let complete_len = contents.complete_len;
         file.set_len(complete_len).map_err(TuneError::io("cannot cut the torn line of", path))?;
-        let mut writer = Self { file, path: path.to_path_buf() };
+        let mut writer = Self { file, path: path.to_path_buf(), layout: contents.layout.clone() };
         writer.seek(complete_len)?;
         Ok(writer)
     }
@@ -257,16 +270,30 @@ impl Writer {
 
     /// Appends one trial.
     pub(crate) fn record(&mut self, record: &TrialRecord) -> Result<()> {
-        let line = serde_json::to_string(record).map_err(TuneError::JournalEncode)?;
-        self.write_line(&line)
+        let line = self.layout.encode(record).map_err(encode_error)?;
+        let bytes = encoded(&self.path, &format!("trial {}", record.trial), &line)?;
+        self.write(&bytes)
     }
 
-    /// Writes `json` as its line (or part lines) with one `write`.
-    fn write_line(&mut self, json: &str) -> Result<()> {
-        let bytes = journal_lines::encode(json)?;
+    /// Writes the lines of one record with one `write`.
+    fn write(&mut self, bytes: &[u8]) -> Result<()> {
         self.file
-            .write_all(&bytes)
+            .write_all(bytes)
             .and_then(|()| self.file.flush())
             .map_err(TuneError::io("cannot write journal", &self.path))
     }
+}
+
+fn encode_error(why: String) -> TuneError {
+    TuneError::JournalEncode(<serde_json::Error as serde::ser::Error>::custom(why))
+}
+
+/// The lines of `json`, the record `what`; one over the bound the reader reads is refused.
+fn encoded(path: &Path, what: &str, json: &str) -> Result<Vec<u8>> {
+    journal_lines::encode(json)?.ok_or_else(|| TuneError::JournalRecordTooLarge {
+        journal: path.to_path_buf(),
+        what: what.to_string(),
+        bytes: json.len(),
+        max: journal_lines::MAX_TEXT_BYTES,
+    })
 }

@@ -1,14 +1,16 @@
 //! The journal's lines on disk. Every line is one JSON value of at most
-//! [`MAX_LINE_BYTES`]; a longer JSON text (a header or a trial over thousands of sequences)
-//! is written as consecutive part lines, `{"part":"<text>"}` ... `{"part":"<text>","end":true}`,
-//! whose strings joined give it back. [`scan`] reads a file line by line with bounded memory
-//! and hands each whole JSON text on; an unterminated last line, or part lines without their
-//! last part at the end, of any size, are a torn tail: where it starts is returned, and the
-//! writer cuts it there.
+//! [`MAX_LINE_BYTES`]; a longer JSON text (a header over many thousands of sequences) is
+//! written as consecutive part lines, `{"part":"<text>"}` ... `{"part":"<text>","end":true}`,
+//! whose strings joined give it back, up to [`MAX_TEXT_BYTES`] in all. [`Texts`] reads a file
+//! line by line and parses each JSON text as it streams, split lines included, so memory
+//! holds one line and what is parsed, never the joined text. An unterminated last line, or
+//! part lines without their last part at the end, of any size, are a torn tail: where it
+//! starts is returned, and the writer cuts it there.
 
 use crate::error::{Result, TuneError};
 use mottrack_core::error::InputError;
 use mottrack_data::mot::text::MAX_LINE_BYTES;
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use std::io::{BufRead, BufReader, Read};
@@ -17,8 +19,9 @@ use std::path::Path;
 /// The most text of one part line (its JSON string at most doubles it).
 const PART_BYTES: usize = 256 * 1024;
 
-/// The longest JSON text of split lines (a header over about 100 000 sequences).
-pub(crate) const MAX_TEXT_BYTES: usize = 256 << 20;
+/// The longest JSON text of one journal record, header or trial (64 MiB: a header over about
+/// 150 000 sequences). Split lines joining to more are refused; the writer never writes them.
+pub(crate) const MAX_TEXT_BYTES: usize = 64 << 20;
 
 /// How a part line starts.
 const PART_START: &[u8] = b"{\"part\":";
@@ -32,13 +35,16 @@ struct Part<'a> {
 }
 
 /// The bytes of `json` as journal lines: itself and a line end, or part lines if longer than
-/// [`MAX_LINE_BYTES`].
-pub(crate) fn encode(json: &str) -> Result<Vec<u8>> {
+/// [`MAX_LINE_BYTES`]; `None` when it is longer than [`MAX_TEXT_BYTES`].
+pub(crate) fn encode(json: &str) -> Result<Option<Vec<u8>>> {
+    if json.len() > MAX_TEXT_BYTES {
+        return Ok(None);
+    }
     let mut bytes = Vec::with_capacity(json.len() + 1);
     if json.len() <= MAX_LINE_BYTES {
         bytes.extend_from_slice(json.as_bytes());
         bytes.push(b'\n');
-        return Ok(bytes);
+        return Ok(Some(bytes));
     }
     let mut rest = json;
     while !rest.is_empty() {
@@ -53,13 +59,13 @@ pub(crate) fn encode(json: &str) -> Result<Vec<u8>> {
         bytes.push(b'\n');
         rest = tail;
     }
-    Ok(bytes)
+    Ok(Some(bytes))
 }
 
-/// What [`scan`] found after the last whole JSON text.
+/// What [`Texts`] found after the last whole JSON text.
 #[derive(Debug)]
 pub(crate) struct Tail {
-    /// Byte length of the whole lines (a torn tail starts there).
+    /// Byte length of the whole texts (a torn tail starts there).
     pub complete_len: u64,
     /// Whether a torn tail follows.
     pub torn: bool,
@@ -67,123 +73,262 @@ pub(crate) struct Tail {
     pub head: Vec<u8>,
 }
 
-/// Reads `reader` line by line, calling `each(text, line)` for every whole JSON text with the
-/// number of its first line. A complete line with a NUL byte, over [`MAX_LINE_BYTES`], or
-/// not UTF-8, is an error naming it; so is a part line that is not one, or a line that
-/// interrupts split lines.
-pub(crate) fn scan(path: &Path, reader: impl Read, mut each: impl FnMut(&str, usize) -> Result<()>) -> Result<Tail> {
-    let io = |e: std::io::Error| TuneError::Journal(InputError::file(path, format!("cannot read journal: {e}")));
-    let bad = |line: usize, message: String| TuneError::Journal(InputError::line(path, line, message));
-    let mut reader = BufReader::with_capacity(64 * 1024, reader);
-    let mut head = Vec::new();
-    // The current line: its bytes while within the limit, its start and length.
-    let mut line = Vec::new();
-    let (mut line_start, mut line_len, mut number) = (0_u64, 0_usize, 1_usize);
-    // Split lines read so far: their text, first line and start.
-    let mut joined = String::new();
-    let (mut joined_line, mut joined_start) = (0_usize, None::<u64>);
-    let mut offset = 0_u64;
-    loop {
-        let buffer = reader.fill_buf().map_err(io)?;
-        if buffer.is_empty() {
-            break;
+/// The JSON texts of a journal, read and parsed one at a time ([`Texts::next`]).
+pub(crate) struct Texts<'p, R> {
+    path: &'p Path,
+    reader: BufReader<R>,
+    head: Vec<u8>,
+    /// The last line read (without its line end), while within the limit.
+    line: Vec<u8>,
+    /// Lines read so far.
+    lines: usize,
+    /// Bytes read so far.
+    offset: u64,
+    /// Where the last whole text ends.
+    complete_len: u64,
+    /// Whether the end of the file was reached.
+    ended: bool,
+}
+
+impl<'p, R: Read> Texts<'p, R> {
+    pub(crate) fn new(path: &'p Path, reader: R) -> Self {
+        Self {
+            path,
+            reader: BufReader::with_capacity(64 * 1024, reader),
+            head: Vec::new(),
+            line: Vec::new(),
+            lines: 0,
+            offset: 0,
+            complete_len: 0,
+            ended: false,
         }
-        if head.len() < 64 {
-            head.extend_from_slice(&buffer[..buffer.len().min(64 - head.len())]);
+    }
+
+    /// The next JSON text parsed as `T`, with the number of its first line: `None` at the end
+    /// of the file or at a torn tail. A complete line with a NUL byte, over
+    /// [`MAX_LINE_BYTES`] or not UTF-8 is an error naming it; so is a part line that is not
+    /// one, a line that interrupts split lines, or split lines over [`MAX_TEXT_BYTES`]. A text
+    /// that is not a `T` is returned as its parse error, for the caller to word.
+    pub(crate) fn next<T: DeserializeOwned>(&mut self) -> Result<Option<(usize, serde_json::Result<T>)>> {
+        if !self.read_line()? {
+            return Ok(None);
         }
-        let (taken, ended) = match buffer.iter().position(|&b| b == b'\n') {
-            Some(end) => (end + 1, true),
-            None => (buffer.len(), false),
+        let number = self.lines;
+        if !self.line.starts_with(PART_START) {
+            let parsed = serde_json::from_str(self.text()?);
+            self.complete_len = self.offset;
+            return Ok(Some((number, parsed)));
+        }
+        let mut parts =
+            Parts { texts: self, first_line: number, text: String::new(), at: 0, total: 0, state: State::Open };
+        parts.load()?;
+        let parsed = {
+            let mut deserializer = serde_json::Deserializer::from_reader(&mut parts);
+            T::deserialize(&mut deserializer).and_then(|value| deserializer.end().map(|()| value))
         };
-        let piece = &buffer[..taken - usize::from(ended)];
-        if line_len + piece.len() <= MAX_LINE_BYTES {
-            line.extend_from_slice(piece);
+        // What the parser left of the split lines (all of them after an error) is read too.
+        while let State::Open = parts.state {
+            parts.at = parts.text.len();
+            parts.advance();
         }
-        line_len += piece.len();
-        reader.consume(taken);
-        offset += taken as u64;
-        if !ended {
-            continue;
+        match std::mem::replace(&mut parts.state, State::Open) {
+            State::Failed(error) => Err(error),
+            State::Torn => Ok(None),
+            State::Open | State::Ended => {
+                self.complete_len = self.offset;
+                Ok(Some((number, parsed)))
+            }
         }
-        if line_len > MAX_LINE_BYTES {
-            return Err(bad(number, format!("a line longer than {MAX_LINE_BYTES} bytes: not a mottrack tune journal")));
-        }
-        if line.contains(&0) {
-            return Err(TuneError::Journal(mottrack_data::mot::text::binary_line_error(path, number)));
-        }
-        let text = std::str::from_utf8(&line).map_err(|_| {
-            bad(
-                number,
+    }
+
+    /// Where the whole texts end, and whether a torn tail follows (after [`Texts::next`]
+    /// returned `None`).
+    pub(crate) fn tail(self) -> Tail {
+        Tail { complete_len: self.complete_len, torn: self.complete_len < self.offset, head: self.head }
+    }
+
+    fn bad(&self, line: usize, message: String) -> TuneError {
+        TuneError::Journal(InputError::line(self.path, line, message))
+    }
+
+    /// The last line as text.
+    fn text(&self) -> Result<&str> {
+        std::str::from_utf8(&self.line).map_err(|_| {
+            self.bad(
+                self.lines,
                 "not a mottrack tune journal (not UTF-8 text); choose another --journal or delete the file".into(),
             )
-        })?;
-        if line.starts_with(PART_START) {
-            let part: Part<'_> =
-                serde_json::from_str(text).map_err(|e| bad(number, format!("not a journal part line: {e}")))?;
-            if joined_start.is_none() {
-                (joined_line, joined_start) = (number, Some(line_start));
-            }
-            if joined.len() + part.part.len() > MAX_TEXT_BYTES {
-                return Err(bad(joined_line, format!("split lines of more than {MAX_TEXT_BYTES} bytes")));
-            }
-            joined.push_str(&part.part);
-            if part.end {
-                each(&joined, joined_line)?;
-                joined.clear();
-                joined_start = None;
-            }
-        } else if joined_start.is_some() {
-            return Err(bad(number, format!("the split lines from line {joined_line} end without their last part")));
-        } else {
-            each(text, number)?;
-        }
-        line.clear();
-        line_len = 0;
-        line_start = offset;
-        number += 1;
+        })
     }
-    // Whole lines end at `line_start`; split lines without their end start earlier.
-    let complete_len = joined_start.unwrap_or(line_start);
-    Ok(Tail { complete_len, torn: complete_len < offset, head })
+
+    /// Reads the next complete line into `line`; `false` at the end of the file (an
+    /// unterminated last line, of any size, is left unread as a torn tail).
+    fn read_line(&mut self) -> Result<bool> {
+        let path = self.path;
+        let io = |e: std::io::Error| TuneError::Journal(InputError::file(path, format!("cannot read journal: {e}")));
+        self.line.clear();
+        let mut length = 0_usize;
+        loop {
+            if self.ended {
+                return Ok(false);
+            }
+            let buffer = self.reader.fill_buf().map_err(io)?;
+            if buffer.is_empty() {
+                self.ended = true;
+                return Ok(false);
+            }
+            if self.head.len() < 64 {
+                self.head.extend_from_slice(&buffer[..buffer.len().min(64 - self.head.len())]);
+            }
+            let (taken, ended) = match buffer.iter().position(|&b| b == b'\n') {
+                Some(end) => (end + 1, true),
+                None => (buffer.len(), false),
+            };
+            let piece = &buffer[..taken - usize::from(ended)];
+            if length + piece.len() <= MAX_LINE_BYTES {
+                self.line.extend_from_slice(piece);
+            }
+            length += piece.len();
+            self.reader.consume(taken);
+            self.offset += taken as u64;
+            if ended {
+                break;
+            }
+        }
+        self.lines += 1;
+        if length > MAX_LINE_BYTES {
+            let message = format!("a line longer than {MAX_LINE_BYTES} bytes: not a mottrack tune journal");
+            return Err(self.bad(self.lines, message));
+        }
+        if self.line.contains(&0) {
+            return Err(TuneError::Journal(mottrack_data::mot::text::binary_line_error(self.path, self.lines)));
+        }
+        Ok(true)
+    }
+}
+
+/// Where a run of split lines stands.
+enum State {
+    /// More parts follow.
+    Open,
+    /// The last part was read.
+    Ended,
+    /// The file ended before the last part.
+    Torn,
+    /// A line that is no part, or too much text.
+    Failed(TuneError),
+}
+
+/// The text of split lines as a stream, one part line at a time.
+struct Parts<'t, 'p, R> {
+    texts: &'t mut Texts<'p, R>,
+    first_line: usize,
+    /// The current part's text and how much of it was read.
+    text: String,
+    at: usize,
+    /// Text of all parts so far.
+    total: usize,
+    state: State,
+}
+
+impl<R: Read> Parts<'_, '_, R> {
+    /// Takes the part of the last line read.
+    fn load(&mut self) -> Result<()> {
+        let texts = &*self.texts;
+        let part: Part<'_> = serde_json::from_str(texts.text()?)
+            .map_err(|e| texts.bad(texts.lines, format!("not a journal part line: {e}")))?;
+        self.total += part.part.len();
+        if self.total > MAX_TEXT_BYTES {
+            return Err(texts.bad(
+                self.first_line,
+                format!("split lines of more than {MAX_TEXT_BYTES} bytes, the most one journal record holds"),
+            ));
+        }
+        self.text.clear();
+        self.text.push_str(&part.part);
+        self.at = 0;
+        if part.end {
+            self.state = State::Ended;
+        }
+        Ok(())
+    }
+
+    /// Moves on to the next part line once the current part is read.
+    fn advance(&mut self) {
+        while self.at == self.text.len() && matches!(self.state, State::Open) {
+            self.state = match self.texts.read_line() {
+                Err(error) => State::Failed(error),
+                Ok(false) => State::Torn,
+                Ok(true) if !self.texts.line.starts_with(PART_START) => {
+                    let message = format!("the split lines from line {} end without their last part", self.first_line);
+                    State::Failed(self.texts.bad(self.texts.lines, message))
+                }
+                Ok(true) => match self.load() {
+                    Ok(()) => continue,
+                    Err(error) => State::Failed(error),
+                },
+            };
+        }
+    }
+}
+
+impl<R: Read> Read for Parts<'_, '_, R> {
+    fn read(&mut self, buffer: &mut [u8]) -> std::io::Result<usize> {
+        self.advance();
+        let rest = &self.text.as_bytes()[self.at..];
+        let count = rest.len().min(buffer.len());
+        buffer[..count].copy_from_slice(&rest[..count]);
+        self.at += count;
+        Ok(count)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn texts(bytes: &[u8]) -> Result<(Vec<(String, usize)>, Tail)> {
+    fn texts(bytes: &[u8]) -> Result<(Vec<(serde_json::Value, usize)>, Tail)> {
         let mut seen = Vec::new();
-        let tail = scan(Path::new("j"), bytes, |text, line| {
-            seen.push((text.to_string(), line));
-            Ok(())
-        })?;
-        Ok((seen, tail))
+        let mut reader = Texts::new(Path::new("j"), bytes);
+        while let Some((line, value)) = reader.next::<serde_json::Value>()? {
+            seen.push((value.unwrap(), line));
+        }
+        Ok((seen, reader.tail()))
+    }
+
+    fn encoded(json: &str) -> Vec<u8> {
+        encode(json).unwrap().unwrap()
     }
 
     #[test]
     fn long_texts_are_split_into_bounded_lines_and_read_back_whole() {
         let long = format!("{{\"x\":\"{}é\\\"\"}}", "ab\\\"".repeat(MAX_LINE_BYTES / 2));
-        let mut bytes = encode("{\"header\":1}").unwrap();
-        bytes.extend(encode(&long).unwrap());
-        bytes.extend(encode("{\"trial\":0}").unwrap());
+        let mut bytes = encoded("{\"header\":1}");
+        bytes.extend(encoded(&long));
+        bytes.extend(encoded("{\"trial\":0}"));
         assert!(bytes.split(|&b| b == b'\n').all(|l| l.len() <= MAX_LINE_BYTES));
         let (seen, tail) = texts(&bytes).unwrap();
         assert_eq!(seen.len(), 3);
-        assert_eq!(seen[1].0, long);
-        assert_eq!((seen[0].1, seen[1].1), (1, 2));
+        assert_eq!(seen[1].0, serde_json::from_str::<serde_json::Value>(&long).unwrap());
+        let long_lines = encoded(&long).iter().filter(|&&b| b == b'\n').count();
+        assert!(long_lines > 1);
+        assert_eq!((seen[0].1, seen[1].1, seen[2].1), (1, 2, 2 + long_lines));
         assert!(!tail.torn && tail.complete_len == bytes.len() as u64);
-        // Short texts are written as they are.
-        assert_eq!(encode("{\"a\":1}").unwrap(), b"{\"a\":1}\n");
+        // Short texts are written as they are; a text over the bound is not written.
+        assert_eq!(encoded("{\"a\":1}"), b"{\"a\":1}\n");
+        assert!(encode(&" ".repeat(MAX_TEXT_BYTES + 1)).unwrap().is_none());
     }
 
     #[test]
     fn torn_tails_of_any_size_start_where_the_whole_lines_end() {
-        let mut whole = encode("{\"header\":1}").unwrap();
-        whole.extend(encode("{\"trial\":0}").unwrap());
-        let split = encode(&format!("{{\"x\":\"{}\"}}", "y".repeat(MAX_LINE_BYTES + 10))).unwrap();
+        let mut whole = encoded("{\"header\":1}");
+        whole.extend(encoded("{\"trial\":0}"));
+        let split = encoded(&format!("{{\"x\":\"{}\"}}", "y".repeat(MAX_LINE_BYTES + 10)));
         let garbage = vec![b'z'; MAX_LINE_BYTES + 5];
         let first_part = split.iter().position(|&b| b == b'\n').unwrap() + 1;
-        for tail in [&b"{"[..], &b"{\"trial\":1,\"par"[..], &garbage, &split[..first_part], &split[..split.len() - 1]] {
+        let broken = encoded(&format!("{{\"x\":\"{}\"]]]", "y".repeat(MAX_LINE_BYTES + 10)));
+        let tails = [&b"{"[..], &b"{\"trial\":1,\"par"[..], &garbage, &split[..first_part], &split[..split.len() - 1]];
+        for tail in tails.into_iter().chain([&broken[..broken.len() - 1]]) {
             let bytes = [whole.as_slice(), tail].concat();
             let (seen, found) = texts(&bytes).unwrap();
             assert_eq!(seen.len(), 2);
@@ -196,5 +341,21 @@ mod tests {
         assert!(texts(b"{\"a\":1}\n\0\n").unwrap_err().to_string().starts_with("j:2: binary data"));
         let interrupted = [&split[..first_part], b"{\"trial\":0}\n"].concat();
         assert!(texts(&interrupted).unwrap_err().to_string().contains("j:2: the split lines from line 1"));
+        // Whole split lines that are not JSON are the parse error of their first line.
+        let mut reader = Texts::new(Path::new("j"), &broken[..]);
+        let (line, parsed) = reader.next::<serde_json::Value>().unwrap().unwrap();
+        assert!(line == 1 && parsed.is_err());
+    }
+
+    #[test]
+    fn split_lines_over_the_record_bound_are_refused_naming_their_first_line() {
+        let part = format!("{{\"part\":\"{}\"}}\n", "y".repeat(PART_BYTES));
+        let count = MAX_TEXT_BYTES / PART_BYTES + 1;
+        let bytes = [b"{\"header\":1}\n".as_slice(), &part.repeat(count).into_bytes()].concat();
+        let error = texts(&bytes).unwrap_err().to_string();
+        assert!(error.starts_with("j:2: split lines of more than 67108864 bytes"), "{error}");
+        // Within the bound, the same lines without their last part are a torn tail.
+        let bytes = [b"{\"header\":1}\n".as_slice(), &part.repeat(3).into_bytes()].concat();
+        assert!(texts(&bytes).unwrap().1.torn);
     }
 }

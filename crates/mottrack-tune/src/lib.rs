@@ -13,6 +13,7 @@
 pub mod data;
 mod error;
 pub mod journal;
+mod journal_format;
 mod journal_lines;
 pub mod leaderboard;
 pub mod objective;

@@ -177,6 +177,7 @@ fn search_locked(
         objectives: objectives.iter().map(Objective::label).collect(),
         sequences: data.iter().map(|s| s.name.clone()).collect(),
         shard: [shard, shards],
+        params: space.params.iter().map(|p| p.path.clone()).collect(),
         base_scores,
     };
     let path = &settings.journal;
@@ -185,7 +186,7 @@ fn search_locked(
             if let Some(what) = contents.header.difference(&header, false) {
                 return Err(TuneError::OtherSearch { journal: path.clone(), differs: what });
             }
-            (Writer::resume(file, path, contents.complete_len)?, contents.records, contents.torn)
+            (Writer::resume(file, path, &contents)?, contents.records, contents.torn)
         }
         None => (Writer::start(file, path, &header)?, Default::default(), false),
     };

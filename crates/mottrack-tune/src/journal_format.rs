@@ -1,0 +1,331 @@
+//! The journal's JSON texts. Format 2 lists the search's parameters, TrackEval fields and
+//! sequences once, in the header; a trial carries only values, in those orders:
+//! `{"trial":3,"params":[..],"combined":[..],"sequences":[[..],..]}` (the base config's scores
+//! in the header likewise). Format 1, where every record names its parameters, fields and
+//! sequences, is still read; a search resuming a format-1 journal appends format-1 records,
+//! so a file holds one format.
+
+use crate::journal::{Fields, Header, Scores, TrialRecord};
+use serde::de::{DeserializeOwned, MapAccess, SeqAccess, Visitor};
+use serde::{Deserialize, Deserializer, Serialize};
+use serde_json::Value;
+use std::collections::BTreeMap;
+
+/// The format written.
+pub(crate) const FORMAT: u32 = 2;
+
+/// The first format, still read (and appended to when resumed).
+pub(crate) const FORMAT_1: u32 = 1;
+
+/// How records are written and read: with names (format 1) or in the header's orders.
+#[derive(Debug, Clone)]
+pub(crate) enum Layout {
+    Named,
+    Ordered { params: Vec<String>, fields: Vec<String>, sequences: Vec<String> },
+}
+
+impl Layout {
+    /// The layout of a journal with `header`.
+    pub(crate) fn of(header: &Header) -> Self {
+        if header.mottrack_tune == FORMAT_1 {
+            return Layout::Named;
+        }
+        Layout::Ordered {
+            params: header.params.clone(),
+            fields: header.base_scores.combined.keys().cloned().collect(),
+            sequences: header.sequences.clone(),
+        }
+    }
+
+    /// The JSON of `record`.
+    pub(crate) fn encode(&self, record: &TrialRecord) -> Result<String, String> {
+        match self {
+            Layout::Named => serde_json::to_string(record).map_err(|e| e.to_string()),
+            Layout::Ordered { params, fields, sequences } => {
+                let record = OrderedRecord {
+                    trial: record.trial,
+                    params: ordered(&record.params, params, "parameter")?,
+                    scores: pack(&record.scores, fields, sequences)?,
+                };
+                serde_json::to_string(&record).map_err(|e| e.to_string())
+            }
+        }
+    }
+
+    /// The record parsed as `json` (a record of this layout, or why not).
+    pub(crate) fn decode(&self, json: serde_json::Result<OrderedOrNamed>) -> Result<TrialRecord, String> {
+        match (self, json.map_err(|e| format!("not a trial record: {e}"))?) {
+            (Layout::Named, OrderedOrNamed::Named(record)) => Ok(record),
+            (Layout::Ordered { params, fields, sequences }, OrderedOrNamed::Ordered(record)) => Ok(TrialRecord {
+                trial: record.trial,
+                params: named(record.params, params, "parameter")?,
+                scores: unpack(record.scores, fields, sequences)?,
+            }),
+            (Layout::Named, _) => Err("not a trial record: values without names in a format-1 journal".into()),
+            (Layout::Ordered { .. }, _) => Err("not a trial record: names in a format-2 journal".into()),
+        }
+    }
+}
+
+/// A trial record of either format (told apart by `params`: a list or an object).
+#[derive(Debug)]
+pub(crate) enum OrderedOrNamed {
+    Ordered(OrderedRecord<Value>),
+    Named(TrialRecord),
+}
+
+impl<'de> Deserialize<'de> for OrderedOrNamed {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        struct Any {
+            trial: u64,
+            params: Shape<serde_json::Map<String, Value>, Vec<Value>>,
+            combined: Shape<Fields, Vec<Value>>,
+            sequences: Shape<BTreeMap<String, Fields>, Vec<Vec<Value>>>,
+        }
+        let any = Any::deserialize(deserializer)?;
+        use Shape::{List, Object};
+        Ok(match (any.params, any.combined, any.sequences) {
+            (Object(params), Object(combined), Object(sequences)) => {
+                OrderedOrNamed::Named(TrialRecord { trial: any.trial, params, scores: Scores { combined, sequences } })
+            }
+            (List(params), List(combined), List(sequences)) => OrderedOrNamed::Ordered(OrderedRecord {
+                trial: any.trial,
+                params,
+                scores: Ordered { combined, sequences },
+            }),
+            _ => return Err(serde::de::Error::custom("params, combined and sequences mix objects and lists")),
+        })
+    }
+}
+
+/// Scores as values in the header's orders.
+#[derive(Debug, Serialize)]
+pub(crate) struct Ordered<V> {
+    combined: Vec<V>,
+    /// One list per sequence.
+    sequences: Vec<Vec<V>>,
+}
+
+/// A format-2 trial record.
+#[derive(Debug, Serialize)]
+pub(crate) struct OrderedRecord<V> {
+    trial: u64,
+    params: Vec<V>,
+    #[serde(flatten)]
+    scores: Ordered<V>,
+}
+
+/// A JSON object or list.
+enum Shape<O, L> {
+    Object(O),
+    List(L),
+}
+
+impl<'de, O: DeserializeOwned, L: DeserializeOwned> Deserialize<'de> for Shape<O, L> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Either<O, L>(std::marker::PhantomData<(O, L)>);
+        impl<'de, O: DeserializeOwned, L: DeserializeOwned> Visitor<'de> for Either<O, L> {
+            type Value = Shape<O, L>;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an object or a list")
+            }
+            fn visit_map<M: MapAccess<'de>>(self, map: M) -> Result<Self::Value, M::Error> {
+                O::deserialize(serde::de::value::MapAccessDeserializer::new(map)).map(Shape::Object)
+            }
+            fn visit_seq<S: SeqAccess<'de>>(self, seq: S) -> Result<Self::Value, S::Error> {
+                L::deserialize(serde::de::value::SeqAccessDeserializer::new(seq)).map(Shape::List)
+            }
+        }
+        deserializer.deserialize_any(Either(std::marker::PhantomData))
+    }
+}
+
+/// The header line of either format, as read.
+#[derive(Deserialize)]
+pub(crate) struct HeaderLine {
+    header: HeaderIn,
+}
+
+#[derive(Deserialize)]
+struct HeaderIn {
+    mottrack_tune: u32,
+    space_origin: String,
+    space: String,
+    base_config: String,
+    sampler: String,
+    seed: u64,
+    tpe_batch: u64,
+    objectives: Vec<String>,
+    sequences: Vec<String>,
+    shard: [u64; 2],
+    #[serde(default)]
+    params: Option<Vec<String>>,
+    #[serde(default)]
+    fields: Option<Vec<String>>,
+    base_scores: ScoresIn,
+}
+
+#[derive(Deserialize)]
+struct ScoresIn {
+    combined: Shape<Fields, Vec<Value>>,
+    sequences: Shape<BTreeMap<String, Fields>, Vec<Vec<Value>>>,
+}
+
+impl HeaderLine {
+    /// The header, checked against its format's rules.
+    pub(crate) fn header(self) -> Result<Header, String> {
+        let h = self.header;
+        let (params, base_scores) = match (h.mottrack_tune, h.params, h.fields, h.base_scores) {
+            (
+                FORMAT_1,
+                None,
+                None,
+                ScoresIn { combined: Shape::Object(combined), sequences: Shape::Object(sequences) },
+            ) => (Vec::new(), Scores { combined, sequences }),
+            (
+                FORMAT,
+                Some(params),
+                Some(fields),
+                ScoresIn { combined: Shape::List(combined), sequences: Shape::List(sequences) },
+            ) => {
+                for (what, names) in [("parameter", &params), ("field", &fields), ("sequence", &h.sequences)] {
+                    let mut sorted: Vec<&String> = names.iter().collect();
+                    sorted.sort_unstable();
+                    if let Some(twice) = sorted.windows(2).find(|pair| pair[0] == pair[1]) {
+                        return Err(format!("the header lists the {what} {:?} twice", twice[0]));
+                    }
+                }
+                (params, unpack(Ordered { combined, sequences }, &fields, &h.sequences)?)
+            }
+            (version @ (FORMAT_1 | FORMAT), ..) => {
+                return Err(format!(
+                    "not a format-{version} header (its lists and objects are those of another format)"
+                ));
+            }
+            (version, ..) => {
+                return Err(format!(
+                    "journal format {version}, but this mottrack reads formats {FORMAT_1} and {FORMAT}: use the mottrack that wrote it"
+                ));
+            }
+        };
+        Ok(Header {
+            mottrack_tune: h.mottrack_tune,
+            space_origin: h.space_origin,
+            space: h.space,
+            base_config: h.base_config,
+            sampler: h.sampler,
+            seed: h.seed,
+            tpe_batch: h.tpe_batch,
+            objectives: h.objectives,
+            sequences: h.sequences,
+            shard: h.shard,
+            params,
+            base_scores,
+        })
+    }
+}
+
+/// The JSON of the header line of `header`, in the format of its `mottrack_tune`.
+pub(crate) fn header_json(header: &Header) -> Result<String, String> {
+    #[derive(Serialize)]
+    struct Line<'a, S> {
+        header: Out<'a, S>,
+    }
+    /// `mottrack_tune` first: a torn header is told by its start.
+    #[derive(Serialize)]
+    struct Out<'a, S> {
+        mottrack_tune: u32,
+        space_origin: &'a str,
+        space: &'a str,
+        base_config: &'a str,
+        sampler: &'a str,
+        seed: u64,
+        tpe_batch: u64,
+        objectives: &'a [String],
+        sequences: &'a [String],
+        shard: [u64; 2],
+        #[serde(skip_serializing_if = "Option::is_none")]
+        params: Option<&'a [String]>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        fields: Option<&'a [String]>,
+        base_scores: S,
+    }
+    fn out<'a, S>(
+        header: &'a Header,
+        params: Option<&'a [String]>,
+        fields: Option<&'a [String]>,
+        base_scores: S,
+    ) -> Out<'a, S> {
+        Out {
+            mottrack_tune: header.mottrack_tune,
+            space_origin: &header.space_origin,
+            space: &header.space,
+            base_config: &header.base_config,
+            sampler: &header.sampler,
+            seed: header.seed,
+            tpe_batch: header.tpe_batch,
+            objectives: &header.objectives,
+            sequences: &header.sequences,
+            shard: header.shard,
+            params,
+            fields,
+            base_scores,
+        }
+    }
+    let json = match Layout::of(header) {
+        Layout::Named => serde_json::to_string(&Line { header: out(header, None, None, &header.base_scores) }),
+        Layout::Ordered { params, fields, sequences } => {
+            let scores = pack(&header.base_scores, &fields, &sequences)?;
+            serde_json::to_string(&Line { header: out(header, Some(&params), Some(&fields), scores) })
+        }
+    };
+    json.map_err(|e| e.to_string())
+}
+
+/// The values of `map` in `names` order (every name once, no other).
+fn ordered<'a>(
+    map: &'a serde_json::Map<String, Value>,
+    names: &[String],
+    what: &str,
+) -> Result<Vec<&'a Value>, String> {
+    if map.len() != names.len() {
+        return Err(format!("{} {what}s where the header lists {}", map.len(), names.len()));
+    }
+    names.iter().map(|name| map.get(name).ok_or_else(|| format!("no {what} {name:?}"))).collect()
+}
+
+/// `values` named by `names` (as many).
+fn named(values: Vec<Value>, names: &[String], what: &str) -> Result<serde_json::Map<String, Value>, String> {
+    if values.len() != names.len() {
+        return Err(format!("{} {what} values where the header lists {} {what}s", values.len(), names.len()));
+    }
+    Ok(names.iter().cloned().zip(values).collect())
+}
+
+fn pack<'a>(scores: &'a Scores, fields: &[String], sequences: &[String]) -> Result<Ordered<&'a Value>, String> {
+    if scores.sequences.len() != sequences.len() {
+        return Err(format!(
+            "scores of {} sequences where the header lists {}",
+            scores.sequences.len(),
+            sequences.len()
+        ));
+    }
+    let per = sequences.iter().map(|name| {
+        let fields_of = scores.sequences.get(name).ok_or_else(|| format!("no scores of sequence {name:?}"))?;
+        ordered(fields_of, fields, "field")
+    });
+    Ok(Ordered { combined: ordered(&scores.combined, fields, "field")?, sequences: per.collect::<Result<_, _>>()? })
+}
+
+fn unpack(ordered: Ordered<Value>, fields: &[String], sequences: &[String]) -> Result<Scores, String> {
+    if ordered.sequences.len() != sequences.len() {
+        let count = ordered.sequences.len();
+        return Err(format!("scores of {count} sequences where the header lists {}", sequences.len()));
+    }
+    let per = sequences
+        .iter()
+        .zip(ordered.sequences)
+        .map(|(name, values)| Ok((name.clone(), named(values, fields, "field")?)));
+    Ok(Scores { combined: named(ordered.combined, fields, "field")?, sequences: per.collect::<Result<_, String>>()? })
+}
