@@ -536,7 +536,8 @@ fn journal_reader(bytes: &[u8], scratch: &Path) -> Result<(), String> {
 }
 
 /// Journal seeds: one a search writes (a header and four trials), the same with a torn last
-/// line, and the same with its header as part lines (as a header over 1 MiB is written).
+/// line, the same with its header as part lines (as a header over 1 MiB is written), and a
+/// journal of the first format (trials naming their parameters, fields and sequences).
 fn journal_seeds() -> Vec<Vec<u8>> {
     let dir = tempfile::tempdir().unwrap();
     let space = dir.path().join("space.toml");
@@ -568,7 +569,18 @@ fn journal_seeds() -> Vec<Vec<u8>> {
         .is_some_and(|c| c.records.len() == 4),
         "the split seed reads back"
     );
-    vec![whole, torn, split]
+    let format_1 = std::fs::read(common::root().join("tests/data/tune/journal-format1-sort-shard0of2.jsonl")).unwrap();
+    assert!(
+        mottrack_tune::journal::read(&{
+            let path = dir.path().join("format1.jsonl");
+            std::fs::write(&path, &format_1).unwrap();
+            path
+        })
+        .unwrap()
+        .is_some_and(|c| c.header.mottrack_tune == 1 && c.records.len() == 2),
+        "the format-1 seed reads back"
+    );
+    vec![whole, torn, split, format_1]
 }
 
 #[test]

@@ -2,7 +2,9 @@
 //! `--trials 1000000` start at once in bounded memory, `--time-budget` stops a search with a
 //! complete, resumable journal, the journal is locked while a search writes it, lines stay
 //! under the readers' 1 MiB limit with thousands of long sequence names, torn tails of any
-//! size are cut, and links, FIFOs and devices are refused as the journal or as output files.
+//! size are cut, split lines over the 32 MiB record bound are refused, a journal of the
+//! first format resumes and merges, and links, FIFOs and devices are refused as the journal
+//! or as output files.
 
 mod common;
 
@@ -206,7 +208,9 @@ fn many_sequences(dir: &Path, count: usize) -> PathBuf {
 #[test]
 fn thousands_of_long_sequence_names_give_bounded_lines_that_resume_and_merge_read_back() {
     let dir = tempfile::tempdir().unwrap();
-    let space = write_space(dir.path(), SORT_SPACE);
+    // A long comment in the space makes the header longer than a line may be.
+    let comment = "# a comment line in the search space, copied into the journal's header\n".repeat(20_000);
+    let space = write_space(dir.path(), &format!("{comment}{SORT_SPACE}"));
     let mot_dir = many_sequences(dir.path(), 1200);
     let out = dir.path().join("out");
     let args = ["--mot-dir", mot_dir.to_str().unwrap(), "--trials", "3", "--quiet"];
@@ -216,6 +220,12 @@ fn thousands_of_long_sequence_names_give_bounded_lines_that_resume_and_merge_rea
     let bytes: usize = lengths.iter().sum();
     assert!(bytes > 2 * MAX_LINE, "the header and trials hold over 2 MiB: {bytes}");
     assert!(lengths.iter().all(|&n| n <= MAX_LINE), "a line over 1 MiB: {:?}", lengths.iter().max());
+    // The header is split; the names of sequences and fields are in it once, not in the trials.
+    let text = std::fs::read_to_string(&journal).unwrap();
+    assert!(text.starts_with("{\"part\":\"{\\\"header\\\":"), "{:.100}", text);
+    assert_eq!(text.matches("00000-a-long").count(), 1, "one sequence's name, once in the journal");
+    let trials: Vec<&str> = text.lines().filter(|l| l.starts_with("{\"trial\":")).collect();
+    assert!(trials.len() == 3 && trials.iter().all(|l| !l.contains("HOTA")), "{:.300}", trials.join("\n"));
     // Resumed: nothing runs again; merged: every trial.
     let output = succeeds(&mut tune(&space, &out, &args[..4]));
     assert!(stderr_of(&output).contains("0 trials run"), "{}", stderr_of(&output));
@@ -300,4 +310,76 @@ fn links_fifos_and_devices_are_refused_as_journals_and_output_files() {
     assert!(std::process::Command::new("mkfifo").arg(out.join("best.toml")).status().unwrap().success());
     fails_with(&mut tune(&space, &out, &["--trials", "1"]), &["best.toml: is a FIFO, not a regular file"]);
     assert_eq!(std::fs::read_to_string(&precious).unwrap(), "precious");
+}
+
+/// A journal written by the format-1 mottrack (every trial naming its parameters, fields and
+/// sequences): `tune --space configs/tune/sort.toml --trials 4 --shard 0/2 --threads 1`.
+const FORMAT_1_JOURNAL: &str = "tests/data/tune/journal-format1-sort-shard0of2.jsonl";
+
+/// `mottrack tune --space configs/tune/sort.toml --threads 1 --quiet --out OUT ARGS` on the bundled data.
+fn tune_sort(out: &Path, args: &[&str]) -> assert_cmd::Command {
+    let mut command = mottrack();
+    command.current_dir(common::root()).args(["tune", "--space", "configs/tune/sort.toml", "--threads", "1"]);
+    command.arg("--out").arg(out).args(args);
+    command.timeout(std::time::Duration::from_secs(300));
+    command
+}
+
+#[test]
+fn a_format_1_journal_resumes_in_its_format_and_merges_with_format_2_shards() {
+    let dir = tempfile::tempdir().unwrap();
+    let old = std::fs::read(common::root().join(FORMAT_1_JOURNAL)).unwrap();
+    assert!(old.starts_with(b"{\"header\":{\"mottrack_tune\":1,"));
+    // Resumed: trials 0 and 2 are found, trial 4 runs and is appended as format 1.
+    let resumed = dir.path().join("resumed");
+    std::fs::create_dir_all(&resumed).unwrap();
+    std::fs::write(resumed.join("journal.jsonl"), &old).unwrap();
+    let output = succeeds(&mut tune_sort(&resumed, &["--trials", "6", "--shard", "0/2"]));
+    assert!(stderr_of(&output).contains("1 trials run") && stderr_of(&output).contains("2 found"), "{output:?}");
+    let journal = std::fs::read_to_string(resumed.join("journal.jsonl")).unwrap();
+    assert!(journal.as_bytes().starts_with(&old));
+    let appended = &journal[old.len()..];
+    assert!(appended.starts_with("{\"trial\":4,\"params\":{\"lifecycle.max_age\":") && appended.contains("SYNTH-03"));
+    // The same search from scratch writes format 2, and the same outputs.
+    let fresh = dir.path().join("fresh");
+    succeeds(&mut tune_sort(&fresh, &["--trials", "6", "--shard", "0/2", "--quiet"]));
+    let fresh_journal = std::fs::read_to_string(fresh.join("journal.jsonl")).unwrap();
+    assert!(fresh_journal.starts_with("{\"header\":{\"mottrack_tune\":2,"));
+    assert!(fresh_journal.len() < journal.len(), "{} >= {}", fresh_journal.len(), journal.len());
+    for file in ["trials.csv", "best.toml"] {
+        assert_eq!(std::fs::read(resumed.join(file)).unwrap(), std::fs::read(fresh.join(file)).unwrap(), "{file}");
+    }
+    // Merged with shard 1 in format 2: the unsharded search's outputs.
+    let shard = dir.path().join("shard1");
+    succeeds(&mut tune_sort(&shard, &["--trials", "4", "--shard", "1/2", "--quiet"]));
+    let merged = dir.path().join("merged");
+    let mut merge = mottrack();
+    merge.args(["tune", "merge"]).arg(common::root().join(FORMAT_1_JOURNAL)).arg(shard.join("journal.jsonl"));
+    let output = succeeds(merge.arg("--out").arg(&merged));
+    assert!(stderr_of(&output).contains("merged 4 trials from 2 journals"), "{}", stderr_of(&output));
+    let whole = dir.path().join("whole");
+    succeeds(&mut tune_sort(&whole, &["--trials", "4", "--quiet"]));
+    for file in ["trials.csv", "best.toml"] {
+        assert_eq!(std::fs::read(merged.join(file)).unwrap(), std::fs::read(whole.join(file)).unwrap(), "{file}");
+    }
+    assert_eq!(std::fs::read(common::root().join(FORMAT_1_JOURNAL)).unwrap(), old, "merge leaves journals alone");
+}
+
+#[test]
+fn split_lines_over_the_record_bound_are_refused_naming_the_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let space = write_space(dir.path(), SORT_SPACE);
+    let out = dir.path().join("out");
+    succeeds(&mut tune(&space, &out, &["--trials", "1", "--quiet"]));
+    let journal = out.join("journal.jsonl");
+    let header = std::fs::read(&journal).unwrap();
+    let header = &header[..=header.iter().position(|&b| b == b'\n').unwrap()];
+    // 33 MiB of part lines that never end: more than one record may hold (32 MiB).
+    let part = format!("{{\"part\":\"{}\"}}\n", "y".repeat(1 << 18));
+    let hostile = [header, part.repeat(132).as_bytes()].concat();
+    std::fs::write(&journal, &hostile).unwrap();
+    let needle = "journal.jsonl:2: split lines of more than 33554432 bytes";
+    fails_with(mottrack().args(["tune", "merge"]).arg(&journal).arg("--out").arg(dir.path().join("m")), &[needle]);
+    fails_with(&mut tune(&space, &out, &["--trials", "2"]), &[needle]);
+    assert!(std::fs::read(&journal).unwrap() == hostile, "the file is left alone");
 }

@@ -2,7 +2,7 @@
 //! per finished trial, each written whole with one `write` and flushed. The header lists the
 //! parameters, TrackEval fields and sequences once; a trial line holds its id and values
 //! ([`crate::journal_format`]); a line over 1 MiB is written as part lines
-//! ([`crate::journal_lines`]), and no record is over 64 MiB. A search holds a lock on the
+//! ([`crate::journal_lines`]), and no record is over 32 MiB. A search holds a lock on the
 //! journal itself while it writes it ([`lock`]), so two searches never write one journal.
 //! Re-running the same command reads it back: finished trials are not run again, and a torn
 //! tail (a run killed while writing) is ignored and cut off before new lines are appended. A

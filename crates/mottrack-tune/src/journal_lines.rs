@@ -19,9 +19,10 @@ use std::path::Path;
 /// The most text of one part line (its JSON string at most doubles it).
 const PART_BYTES: usize = 256 * 1024;
 
-/// The longest JSON text of one journal record, header or trial (64 MiB: a header over about
-/// 150 000 sequences). Split lines joining to more are refused; the writer never writes them.
-pub(crate) const MAX_TEXT_BYTES: usize = 64 << 20;
+/// The longest JSON text of one journal record, header or trial (32 MiB: a header over some
+/// 30 000 sequences with 200-character names). Split lines joining to more are refused, so
+/// reading a hostile journal peaks near twice this; the writer never writes them.
+pub(crate) const MAX_TEXT_BYTES: usize = 32 << 20;
 
 /// How a part line starts.
 const PART_START: &[u8] = b"{\"part\":";
@@ -353,7 +354,7 @@ mod tests {
         let count = MAX_TEXT_BYTES / PART_BYTES + 1;
         let bytes = [b"{\"header\":1}\n".as_slice(), &part.repeat(count).into_bytes()].concat();
         let error = texts(&bytes).unwrap_err().to_string();
-        assert!(error.starts_with("j:2: split lines of more than 67108864 bytes"), "{error}");
+        assert!(error.starts_with("j:2: split lines of more than 33554432 bytes"), "{error}");
         // Within the bound, the same lines without their last part are a torn tail.
         let bytes = [b"{\"header\":1}\n".as_slice(), &part.repeat(3).into_bytes()].concat();
         assert!(texts(&bytes).unwrap().1.torn);
