@@ -382,4 +382,14 @@ fn split_lines_over_the_record_bound_are_refused_naming_the_file_and_line() {
     fails_with(mottrack().args(["tune", "merge"]).arg(&journal).arg("--out").arg(dir.path().join("m")), &[needle]);
     fails_with(&mut tune(&space, &out, &["--trials", "2"]), &[needle]);
     assert!(std::fs::read(&journal).unwrap() == hostile, "the file is left alone");
+    // A search whose header would be over the bound is refused before it writes anything.
+    let comment = format!("# {}\n", "c".repeat(1000)).repeat(33 << 10);
+    let space = write_space(dir.path(), &format!("{comment}{SORT_SPACE}"));
+    let out = dir.path().join("too-large");
+    let journal_arg = out.join("journal.jsonl");
+    fails_with(
+        &mut tune(&space, &out, &["--trials", "1"]),
+        &[journal_arg.to_str().unwrap(), "the header", "over the 33554432 bytes one journal record may hold"],
+    );
+    assert!(!journal_arg.exists(), "no journal is left");
 }

@@ -125,7 +125,7 @@ pub enum TuneError {
     JournalEncode(serde_json::Error),
     /// A journal record longer than the reader reads back: it is not written.
     #[error(
-        "{}: {what} would take {bytes} bytes, over the {max} bytes one journal record may hold; tune fewer or shorter-named sequences",
+        "{}: {what} would take {bytes} bytes, over the {max} bytes one journal record may hold; tune fewer sequences, or shorten the space file",
         .journal.display()
     )]
     JournalRecordTooLarge {

@@ -244,7 +244,8 @@ impl Writer {
     /// Starts the journal in `file` (emptied) with `header`.
     pub(crate) fn start(file: std::fs::File, path: &Path, header: &Header) -> Result<Self> {
         let line = journal_format::header_json(header).map_err(encode_error)?;
-        let bytes = encoded(path, "the header (the search's sequences and base scores)", &line)?;
+        let bytes =
+            encoded(path, "the header (the space and base config texts, the sequence names and base scores)", &line)?;
         file.set_len(0).map_err(TuneError::io("cannot create journal", path))?;
         let mut writer = Self { file, path: path.to_path_buf(), layout: Layout::of(header) };
         writer.seek(0)?;

@@ -19,9 +19,9 @@ use std::path::Path;
 /// The most text of one part line (its JSON string at most doubles it).
 const PART_BYTES: usize = 256 * 1024;
 
-/// The longest JSON text of one journal record, header or trial (32 MiB: a header over some
-/// 30 000 sequences with 200-character names). Split lines joining to more are refused, so
-/// reading a hostile journal peaks near twice this; the writer never writes them.
+/// The longest JSON text of one journal record, header or trial (32 MiB: room for a header of
+/// over 30 000 sequences with 200-character names). Split lines joining to more are refused
+/// (the writer never writes them), so a hostile journal costs at most about twice this.
 pub(crate) const MAX_TEXT_BYTES: usize = 32 << 20;
 
 /// How a part line starts.
