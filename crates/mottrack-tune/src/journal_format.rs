@@ -5,7 +5,7 @@
 //! sequences, is still read; a search resuming a format-1 journal appends format-1 records,
 //! so a file holds one format.
 
-use crate::journal::{Fields, Header, Scores, TrialRecord};
+use crate::journal_records::{Fields, Header, Scores, TrialRecord};
 use serde::de::{DeserializeOwned, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::Value;
@@ -328,4 +328,82 @@ fn unpack(ordered: Ordered<Value>, fields: &[String], sequences: &[String]) -> R
         .zip(ordered.sequences)
         .map(|(name, values)| Ok((name.clone(), named(values, fields, "field")?)));
     Ok(Scores { combined: named(ordered.combined, fields, "field")?, sequences: per.collect::<Result<_, String>>()? })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    fn fields(hota: f64, idsw: u64) -> Fields {
+        [("HOTA".to_string(), json!(hota)), ("IDSW".to_string(), json!(idsw))].into_iter().collect()
+    }
+
+    fn scores(base: f64) -> Scores {
+        let sequences = [("S2".to_string(), fields(base / 2.0, 1)), ("S1".to_string(), fields(base, 2))];
+        Scores { combined: fields(base * 3.0 / 4.0, 3), sequences: sequences.into_iter().collect() }
+    }
+
+    fn header() -> Header {
+        Header {
+            mottrack_tune: FORMAT,
+            space_origin: "space.toml".into(),
+            space: "base = \"sort\"\n".into(),
+            base_config: "name = \"sort\"\n".into(),
+            sampler: "random".into(),
+            seed: 7,
+            tpe_batch: 1,
+            objectives: vec!["HOTA".into()],
+            sequences: vec!["S1".into(), "S2".into()],
+            shard: [0, 1],
+            params: vec!["b.x".into(), "a.y".into()],
+            base_scores: scores(0.5),
+        }
+    }
+
+    fn read_header(json: &str) -> Result<Header, String> {
+        serde_json::from_str::<HeaderLine>(json).map_err(|e| e.to_string())?.header()
+    }
+
+    #[test]
+    fn headers_and_records_hold_names_once_and_read_back_equal() {
+        let header = header();
+        let json = header_json(&header).unwrap();
+        assert!(json.starts_with("{\"header\":{\"mottrack_tune\":2,"), "{json}");
+        assert_eq!(read_header(&json).unwrap(), header);
+        let layout = Layout::of(&header);
+        let params = [("a.y".to_string(), json!("iou")), ("b.x".to_string(), json!(3))].into_iter().collect();
+        let record = TrialRecord { trial: 4, params, scores: scores(0.25) };
+        let line = layout.encode(&record).unwrap();
+        let expected =
+            "{\"trial\":4,\"params\":[3,\"iou\"],\"combined\":[0.1875,3],\"sequences\":[[0.25,2],[0.125,1]]}";
+        assert_eq!(line, expected);
+        assert_eq!(layout.decode(serde_json::from_str(&line)).unwrap(), record);
+        // A format-1 record reads back in a format-1 journal only.
+        let named = serde_json::to_string(&record).unwrap();
+        assert_eq!(Layout::Named.decode(serde_json::from_str(&named)).unwrap(), record);
+        assert!(layout.decode(serde_json::from_str(&named)).unwrap_err().contains("names in a format-2 journal"));
+    }
+
+    #[test]
+    fn records_and_headers_that_do_not_fit_their_lists_are_refused_saying_why() {
+        let layout = Layout::of(&header());
+        let decode = |line: &str| layout.decode(serde_json::from_str(line)).unwrap_err();
+        let wrong_count =
+            "{\"trial\":1,\"params\":[3,\"iou\"],\"combined\":[0.1,3,4],\"sequences\":[[0.25,2],[0.125,1]]}";
+        assert!(decode(wrong_count).contains("3 field values where the header lists 2 fields"));
+        let one_sequence = "{\"trial\":1,\"params\":[3,\"iou\"],\"combined\":[0.1,3],\"sequences\":[[0.25,2]]}";
+        assert!(decode(one_sequence).contains("scores of 1 sequences where the header lists 2"));
+        let mixed = "{\"trial\":1,\"params\":{\"a.y\":3},\"combined\":[0.1,3],\"sequences\":[[0.25,2],[0.1,1]]}";
+        assert!(decode(mixed).contains("mix objects and lists"));
+        let json = header_json(&header()).unwrap();
+        let future = json.replacen("\"mottrack_tune\":2", "\"mottrack_tune\":3", 1);
+        assert!(
+            read_header(&future).unwrap_err().contains("journal format 3, but this mottrack reads formats 1 and 2")
+        );
+        let twice = json.replacen("\"sequences\":[\"S1\",\"S2\"]", "\"sequences\":[\"S1\",\"S1\"]", 1);
+        assert!(read_header(&twice).unwrap_err().contains("lists the sequence \"S1\" twice"));
+        let old = json.replacen("\"mottrack_tune\":2", "\"mottrack_tune\":1", 1);
+        assert!(read_header(&old).unwrap_err().contains("not a format-1 header"));
+    }
 }

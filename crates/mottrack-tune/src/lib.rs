@@ -15,6 +15,7 @@ mod error;
 pub mod journal;
 mod journal_format;
 mod journal_lines;
+mod journal_records;
 pub mod leaderboard;
 pub mod objective;
 pub mod outputs;
