@@ -36,17 +36,19 @@ fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()))
 }
 
-/// Trial lines of a journal as JSON values, by id (asserting no id appears twice).
+/// The trials of a journal read back, by id, as JSON values naming their parameters, fields
+/// and sequences (asserting no id appears twice).
 fn journal_trials(path: &Path) -> Vec<serde_json::Value> {
+    // Trial lines start with their id: each appears once.
     let text = read(path);
-    let mut trials: Vec<serde_json::Value> = text.lines().skip(1).map(|l| serde_json::from_str(l).unwrap()).collect();
-    let mut ids: Vec<u64> = trials.iter().map(|t| t["trial"].as_u64().unwrap()).collect();
-    ids.sort();
+    let mut ids: Vec<&str> = text.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
     let count = ids.len();
+    ids.sort();
     ids.dedup();
     assert_eq!(ids.len(), count, "a trial appears twice in {}", path.display());
-    trials.sort_by_key(|t| t["trial"].as_u64().unwrap());
-    trials
+    // Read back as `tune merge` does, each trial with its parameters, fields and sequences named.
+    let contents = mottrack_tune::journal::read(path).unwrap().expect("a journal");
+    contents.records.values().map(|record| serde_json::to_value(record).unwrap()).collect()
 }
 
 #[test]
