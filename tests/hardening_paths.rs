@@ -79,7 +79,7 @@ fn seq_must_be_a_plain_folder_name_under_the_split_folder() {
     let stderr = stderr_of(&output);
     assert!(output.status.success(), "{stderr}");
     assert!(stderr.contains("wrote 1 result file "), "{stderr}");
-    assert_eq!(files_under(&data.path("out")), [".mottrack.lock", "sort/S-01.txt", "sort/config.toml"]);
+    assert_eq!(files_under(&data.path("out")), ["sort/S-01.txt", "sort/config.toml"]);
 }
 
 #[test]
@@ -435,6 +435,39 @@ fn links_out_of_a_results_folder_and_non_files_named_seq_txt_are_refused_as_what
 }
 
 #[test]
+fn a_merge_fails_at_once_on_an_output_folder_another_holds_naming_the_holder() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let searched = dir.path().join("searched");
+    let output = common::mottrack()
+        .args(["--data", &format!("{root}/data"), "tune", "--space", "sort", "--trials", "2", "--quiet", "--out"])
+        .arg(&searched)
+        .output()
+        .unwrap();
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    let merged = dir.path().join("merged");
+    let lock = hold_lock(&merged);
+    std::fs::write(merged.join(".mottrack.lock"), "pid 4244, mottrack tune merge\n").unwrap();
+    let merge = || {
+        common::mottrack()
+            .args(["tune", "merge", "--out"])
+            .arg(&merged)
+            .arg(searched.join("journal.jsonl"))
+            .output()
+            .unwrap()
+    };
+    let output = merge();
+    let stderr = stderr_of(&output);
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("is in use by another mottrack command (pid 4244, mottrack tune merge"), "{stderr}");
+    assert_eq!(files_under(&merged), [".mottrack.lock"], "nothing written");
+    drop(lock);
+    let output = merge();
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    assert!(merged.join("best.toml").is_file() && !merged.join(".mottrack.lock").exists());
+}
+
+#[test]
 fn a_tune_fails_at_once_on_an_output_folder_another_holds() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("tune-out");
@@ -703,19 +736,37 @@ fn results_of_sequences_the_run_does_not_know_are_never_put_under_another_config
     assert!(!data.path("out/sort/O-01.txt").exists(), "nothing written");
 }
 
-/// A finished run leaves its lock file empty: two runs of the same input give folders that
-/// `diff -r` finds equal (no stale pid).
+/// A finished run or tune removes its lock file: two runs of the same input give folders
+/// that `diff -r` finds equal (no stale pid, no lock file).
 #[test]
-fn a_finished_run_leaves_an_empty_lock_file() {
+fn a_finished_run_or_tune_leaves_no_lock_file() {
     let dir = tempfile::tempdir().unwrap();
+    let root = common::root();
     for out in ["a", "b"] {
         let output = common::mottrack()
-            .current_dir(common::root())
+            .current_dir(&root)
             .args(["run", "--variant", "sort", "--quiet", "--no-eval", "--out"])
             .arg(dir.path().join(out))
             .output()
             .unwrap();
         assert!(output.status.success(), "{}", stderr_of(&output));
-        assert_eq!(std::fs::read(dir.path().join(out).join(".mottrack.lock")).unwrap(), b"");
+        assert!(!dir.path().join(out).join(".mottrack.lock").exists(), "{:?}", files_under(&dir.path().join(out)));
+    }
+    assert_eq!(files_under(&dir.path().join("a")), files_under(&dir.path().join("b")));
+    let tune_out = dir.path().join("tune");
+    let merge_out = dir.path().join("merged");
+    for args in [&["tune", "--space", "sort", "--trials", "2", "--quiet", "--out"][..], &["tune", "merge", "--out"]] {
+        let mut command = common::mottrack();
+        command.current_dir(&root).args(args);
+        if args[1] == "merge" {
+            command.arg(&merge_out).arg(tune_out.join("journal.jsonl"));
+        } else {
+            command.arg(&tune_out);
+        }
+        let output = command.output().unwrap();
+        assert!(output.status.success(), "{args:?}: {}", stderr_of(&output));
+    }
+    for out in [&tune_out, &merge_out] {
+        assert!(out.join("best.toml").is_file() && !out.join(".mottrack.lock").exists(), "{:?}", files_under(out));
     }
 }

@@ -530,3 +530,34 @@ fn a_space_that_switches_camera_motion_on_runs_its_trials_with_the_camera_motion
     assert!(trials[0]["combined"].is_object(), "{:?}", trials[0]);
     assert_ne!(trials[0]["combined"], trials[1]["combined"], "the panning camera changes the compensated trial");
 }
+
+#[test]
+fn malformed_shards_are_refused_naming_the_expected_form() {
+    let dir = tempfile::tempdir().unwrap();
+    let space = write_space(dir.path(), "mixed.toml", MIXED_SPACE);
+    // Spaces, signs and leading zeros are refused like any other malformed shard, so that one
+    // shard has one spelling.
+    for bad in [
+        "0 /3", " 0/3", "1/3 ", "1/ 3", "+1/3", "-1/3", "01/3", "1/03", "1/0", "4/3", "3/3", "1", "1/3/4", "/3", "1/",
+        "１/3",
+    ] {
+        let out = dir.path().join("out");
+        let output = mottrack()
+            .arg("tune")
+            .arg("--space")
+            .arg(&space)
+            .arg("--out")
+            .arg(&out)
+            .arg(format!("--shard={bad}"))
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{bad:?}: {stderr}");
+        assert!(stderr.contains("--shard") && stderr.contains("expected I/N"), "{bad:?}: {stderr}");
+        assert!(!out.exists(), "{bad:?}: nothing written");
+    }
+    // The plain forms run.
+    for good in ["0/1", "2/3"] {
+        tune(&space, &dir.path().join(format!("ok-{}", &good[..1])), &["--trials", "3", "--shard", good]);
+    }
+}

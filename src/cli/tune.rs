@@ -235,10 +235,16 @@ fn parse_seconds(text: &str) -> Result<std::time::Duration, String> {
 }
 
 fn parse_shard(text: &str) -> Result<(u64, u64), String> {
-    // clap prints the value (shortened) before this.
-    let bad = || "expected I/N with 0 <= I < N, e.g. 0/4".to_string();
+    // clap prints the value (shortened) before this. Only plain decimal numbers: no sign, no
+    // space, no leading zero, so that one shard has one spelling.
+    let bad = || "expected I/N: two plain decimal numbers with 0 <= I < N, e.g. 0/4".to_string();
+    let number = |part: &str| -> Result<u64, String> {
+        let plain =
+            !part.is_empty() && part.bytes().all(|b| b.is_ascii_digit()) && (part == "0" || !part.starts_with('0'));
+        if plain { part.parse().map_err(|_| bad()) } else { Err(bad()) }
+    };
     let (i, n) = text.split_once('/').ok_or_else(bad)?;
-    let (i, n): (u64, u64) = (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+    let (i, n) = (number(i)?, number(n)?);
     if n == 0 || i >= n {
         return Err(bad());
     }

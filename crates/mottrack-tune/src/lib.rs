@@ -10,6 +10,7 @@
 //! give a Pareto front. [`leaderboard`] ranks and prints; [`outputs`] writes `best.toml`
 //! (or the front's configs) and `trials.csv`. Every failure is a [`TuneError`].
 
+mod choice;
 pub mod data;
 mod error;
 pub mod journal;

@@ -220,6 +220,10 @@ fn search_locked(
             let mut start = startup;
             let mut batch_index = 0;
             while start < local && !runner.stopped.load(Ordering::Acquire) {
+                // Choosing a batch takes time too: the budget is checked before and while it is drawn.
+                if runner.past_deadline() {
+                    break;
+                }
                 let count = settings.tpe_batch.min(local - start);
                 let history: Vec<(Vec<toml::Value>, f64)> = (0..start)
                     .map(|j| {
@@ -228,7 +232,11 @@ fn search_locked(
                         Ok((record_values(space, record)?, objectives[0].score(value)))
                     })
                     .collect::<Result<_>>()?;
-                let drawn = tpe::batch(space, &history, stream, batch_index, count as usize)?;
+                let go_on = || !runner.past_deadline();
+                let drawn = tpe::batch(space, &history, stream, batch_index, count as usize, &go_on)?;
+                if (drawn.len() as u64) < count {
+                    break; // the budget ran out while the batch was drawn
+                }
                 runner.run((start..start + count).map(id_of).zip(drawn), &mut records)?;
                 start += count;
                 batch_index += 1;
@@ -277,6 +285,15 @@ struct Trial {
 type Job = Result<(Arc<Trial>, usize)>;
 
 impl Runner<'_> {
+    /// Whether the deadline has passed (then no trial may start); notes that it stopped the search.
+    fn past_deadline(&self) -> bool {
+        let past = self.deadline.is_some_and(|deadline| Instant::now() >= deadline);
+        if past {
+            self.stopped.store(true, Ordering::Release);
+        }
+        past
+    }
+
     /// Runs the `trials` (id, parameters) not finished in `records` on every sequence, as
     /// (trial, sequence) jobs pulled by the pool's workers; a trial is decided (its config
     /// built) only when a worker is free for its first sequence, and none is started after
@@ -364,8 +381,7 @@ impl<I: Iterator<Item = (u64, Vec<toml::Value>)>> Jobs<'_, I> {
                     Err(e) => return Some(Err(e)),
                 }
             }
-            if runner.deadline.is_some_and(|deadline| Instant::now() >= deadline) {
-                runner.stopped.store(true, Ordering::Release);
+            if runner.past_deadline() {
                 return None;
             }
             let config = match space.apply(&values, &trial_name(space, id)) {

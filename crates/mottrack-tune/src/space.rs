@@ -483,15 +483,8 @@ fn collect_params(
             if values.is_empty() {
                 return Err(bad("choice = [] is empty: give at least one value".to_string()));
             }
-            for (i, value) in values.iter().enumerate() {
-                if values[..i].contains(value) {
-                    return Err(bad(format!("choice lists {value} twice")));
-                }
-                if value.is_table() || value.is_array() {
-                    return Err(bad(format!(
-                        "a choice must be a plain value (string, number or boolean), found {value}"
-                    )));
-                }
+            if let Some(fault) = crate::choice::fault(values) {
+                return Err(bad(fault));
             }
             if log || step.is_some() {
                 return Err(bad("log and step apply to int and float ranges, not to a choice".to_string()));

@@ -2,8 +2,10 @@
 //! [`std::fs::File::try_lock`]) for as long as a command writes the folder and holding the
 //! writer's PID, so that a second command on the same folder fails at once with a message
 //! naming the holder instead of mixing its files with the first one's. The lock goes with
-//! the process (closed file, exit or kill); the lock file itself stays, hidden, empty once
-//! the command finishes, and is skipped by every listing.
+//! the process (closed file, exit or kill). A finished command removes the lock file while
+//! still holding the lock, so that no lock file is left behind; a command that opened it
+//! meanwhile finds, once it holds the lock, that the path names another file (or none) and
+//! opens the path again. A killed command leaves it, hidden and skipped by every listing.
 //!
 //! [`lock_file`] locks one file itself by the same rules (a file a command appends to, such
 //! as `tune`'s journal): never through a link, never a FIFO, a device or a folder.
@@ -28,8 +30,6 @@ pub struct FolderLock {
     /// The locked file (the lock lives as long as it is open).
     file: File,
     pub path: PathBuf,
-    /// Whether this lock created the lock file.
-    created_file: bool,
     /// The folders this lock created, deepest first.
     created_folders: Vec<PathBuf>,
 }
@@ -103,19 +103,19 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
         return Err(not_a_file(what_is(&metadata.file_type())));
     }
     let open = |create_new: bool| open_no_follow(&path, create_new);
-    // A lock on a lock file that another command removed in between (a run that wrote
-    // nothing removes the lock file it made) would lock nothing: the path must still name
-    // the locked file, else it is opened again.
+    // A lock on a lock file that another command removed in between (every command removes
+    // its lock file as it finishes) would lock nothing: the path must still name the locked
+    // file, else it is opened again.
     let mut attempts = 0;
-    let (mut file, created_file) = loop {
+    let mut file = loop {
         if attempts > 0 {
             // The other command may have removed the folder too, when it was empty.
             std::fs::create_dir_all(dir).map_err(io("create folder", dir))?;
         }
-        let (mut file, created_file) = match open(true) {
-            Ok(file) => (file, true),
+        let mut file = match open(true) {
+            Ok(file) => file,
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => match open(false) {
-                Ok(file) => (file, false),
+                Ok(file) => file,
                 Err(e) if e.raw_os_error() == Some(libc::ELOOP) => return Err(not_a_file("a link")),
                 Err(reason) => return Err(LockError::Io { action: "open", path, reason }),
             },
@@ -158,8 +158,13 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
             Err(TryLockError::Error(reason)) => return Err(LockError::Io { action: "lock", path, reason }),
         }
         attempts += 1;
-        if same_file(&file, &path) || attempts >= 20 {
-            break (file, created_file);
+        if same_file(&file, &path) {
+            break file;
+        }
+        if attempts >= 20 {
+            // Never a lock on a file the path no longer names: that would exclude nobody.
+            let holder = "the lock file was replaced 20 times while being locked".to_string();
+            return Err(LockError::Held { dir: dir.to_path_buf(), path, holder });
         }
     };
     // One write of a fixed-width record over the previous one: a reader sees a whole record.
@@ -171,7 +176,7 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
     file.rewind().map_err(io("write", &path))?;
     file.write_all(record.as_bytes()).map_err(io("write", &path))?;
     file.set_len(record.len() as u64).map_err(io("write", &path))?;
-    Ok(FolderLock { file, path, created_file, created_folders })
+    Ok(FolderLock { file, path, created_folders })
 }
 
 /// Opens `path` for reading and writing, never through a link (O_NOFOLLOW), never blocking
@@ -289,13 +294,11 @@ pub fn what_is(file_type: &std::fs::FileType) -> &'static str {
 }
 
 impl FolderLock {
-    /// For a command that wrote nothing: removes the lock file if this lock created it, then
-    /// the folders it created that are empty, so that nothing is left where nothing was
-    /// written. The lock itself is held until the value is dropped.
+    /// For a command that wrote nothing: removes the lock file now, then the folders this lock
+    /// created that are empty, so that nothing is left where nothing was written. The lock
+    /// itself is held until the value is dropped.
     pub fn remove_if_unused(&self) {
-        if self.created_file && std::fs::symlink_metadata(&self.path).is_ok_and(|m| m.file_type().is_file()) {
-            let _ = std::fs::remove_file(&self.path);
-        }
+        self.remove_file();
         for folder in &self.created_folders {
             if std::fs::remove_dir(folder).is_err() {
                 break;
@@ -304,11 +307,21 @@ impl FolderLock {
     }
 }
 
+impl FolderLock {
+    /// Removes the lock file if the path still names it (no other command removes it while
+    /// this one holds the lock); else, or if that fails, empties the holder record.
+    fn remove_file(&self) {
+        if !(same_file(&self.file, &self.path) && std::fs::remove_file(&self.path).is_ok()) {
+            let _ = self.file.set_len(0);
+        }
+    }
+}
+
 impl Drop for FolderLock {
-    /// Empties the holder record, then releases the lock: a finished command leaves an empty
-    /// lock file, the same after every run (so `diff -r` of two runs shows no difference).
+    /// Removes the lock file while still holding the lock, then releases it: a finished
+    /// command leaves no lock file (so `diff -r` of two runs shows no difference).
     fn drop(&mut self) {
-        let _ = self.file.set_len(0);
+        self.remove_file();
         let _ = self.file.unlock();
     }
 }
@@ -347,7 +360,7 @@ mod tests {
         assert!(error.contains(&format!("pid {}, mottrack run", std::process::id())), "{error}");
         assert!(error.contains("is in use by another mottrack command"), "{error}");
         drop(first);
-        assert_eq!(std::fs::read(out.join(LOCK_FILE)).unwrap(), b"", "a released lock holds no pid");
+        assert!(!out.join(LOCK_FILE).exists(), "a released lock leaves no lock file");
         lock_folder(&out, "mottrack run").unwrap();
     }
 
@@ -376,16 +389,48 @@ mod tests {
         lock.remove_if_unused();
         drop(lock);
         assert!(!dir.path().join("a").exists());
-        // An existing folder stays, and so does a lock file that was there.
+        // An existing folder stays; a lock file that was there (left by a killed command) goes.
         std::fs::create_dir_all(&out).unwrap();
         let lock = lock_folder(&out, "mottrack run").unwrap();
         lock.remove_if_unused();
         drop(lock);
         assert!(out.is_dir() && !out.join(LOCK_FILE).exists());
-        drop(lock_folder(&out, "mottrack run").unwrap());
+        std::fs::write(out.join(LOCK_FILE), "pid 1, mottrack run\n").unwrap();
         let lock = lock_folder(&out, "mottrack run").unwrap();
-        lock.remove_if_unused();
         assert!(out.join(LOCK_FILE).is_file());
+        lock.remove_if_unused();
+        assert!(!out.join(LOCK_FILE).exists());
+        drop(lock);
+        assert!(out.is_dir() && !out.join(LOCK_FILE).exists());
+    }
+
+    #[test]
+    fn racing_lockers_exclude_each_other_while_lock_files_come_and_go() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let holders = std::sync::atomic::AtomicUsize::new(0);
+        let (acquired, most) = (std::sync::atomic::AtomicUsize::new(0), std::sync::atomic::AtomicUsize::new(0));
+        use std::sync::atomic::Ordering::SeqCst;
+        std::thread::scope(|scope| {
+            for _ in 0..4 {
+                scope.spawn(|| {
+                    for _ in 0..400 {
+                        // Each locker opens its own file description, as another process would.
+                        let Ok(lock) = lock_folder(&out, "racer") else { continue };
+                        let now = holders.fetch_add(1, SeqCst) + 1;
+                        most.fetch_max(now, SeqCst);
+                        acquired.fetch_add(1, SeqCst);
+                        assert!(same_file(&lock.file, &lock.path), "a held lock is the file at the path");
+                        std::thread::yield_now();
+                        holders.fetch_sub(1, SeqCst);
+                        drop(lock);
+                    }
+                });
+            }
+        });
+        assert_eq!(most.load(SeqCst), 1, "two lockers held the folder at once");
+        assert!(acquired.load(SeqCst) > 0);
+        assert!(!out.join(LOCK_FILE).exists());
     }
 
     #[test]
