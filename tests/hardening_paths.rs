@@ -744,7 +744,7 @@ fn a_finished_run_or_tune_leaves_no_lock_file() {
     let root = common::root();
     for out in ["a", "b"] {
         let output = common::mottrack()
-            .current_dir(&root)
+            .current_dir(root)
             .args(["run", "--variant", "sort", "--quiet", "--no-eval", "--out"])
             .arg(dir.path().join(out))
             .output()
@@ -757,7 +757,7 @@ fn a_finished_run_or_tune_leaves_no_lock_file() {
     let merge_out = dir.path().join("merged");
     for args in [&["tune", "--space", "sort", "--trials", "2", "--quiet", "--out"][..], &["tune", "merge", "--out"]] {
         let mut command = common::mottrack();
-        command.current_dir(&root).args(args);
+        command.current_dir(root).args(args);
         if args[1] == "merge" {
             command.arg(&merge_out).arg(tune_out.join("journal.jsonl"));
         } else {

@@ -107,7 +107,7 @@ pub struct RunArgs {
     /// Output folder
     ///
     /// Results go to <out>/<variant>/<SEQ>.txt. It is locked for the run
-    /// (<out>/.mottrack.lock), and may not lie inside, or contain, a split or sequence folder
+    /// (<out>/.mottrack.lock, removed at the end), and may not lie inside, or contain, a split or sequence folder
     /// the run reads (so `--out .` is refused when the data is below the current folder).
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub out: PathBuf,

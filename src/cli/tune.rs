@@ -128,8 +128,9 @@ pub struct TuneArgs {
     pub trials: Option<u64>,
     /// Stop starting trials after SEC seconds
     ///
-    /// Counted from the start of the command. Trials in flight finish and are journaled; the
-    /// journal stays complete, and the same command resumes the search.
+    /// Counted from the start of the command, also while tpe draws a batch. Trials in flight
+    /// finish and are journaled; the journal stays complete, and the same command resumes the
+    /// search.
     #[arg(long, value_name = "SEC", value_parser = parse_seconds)]
     pub time_budget: Option<std::time::Duration>,
     /// Seed of the random and tpe samplers

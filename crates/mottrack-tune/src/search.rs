@@ -2,7 +2,7 @@
 //! then decide the trials of this shard with the sampler one by one, as the current rayon
 //! pool's workers become free for their (trial, sequence) jobs; nothing is enumerated up
 //! front. A trial is journaled as soon as its last sequence is scored, and no trial starts
-//! after the deadline.
+//! (and no tpe trial is drawn) after the deadline.
 
 use crate::data::TuneSequence;
 use crate::error::{Result, TuneError};
