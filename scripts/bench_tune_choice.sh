@@ -28,7 +28,7 @@ for count, name in [(100000, "c100k"), (10000, "c10k")]:
 PY
 binaries=("$ROOT/target/release/mottrack")
 [ -n "${1:-}" ] && binaries+=("$1")
-tune() { "$@" --data "$ROOT/data" tune --quiet --threads 2 >/dev/null 2>&1; }
+tune() { local bin=$1; shift; "$bin" --data "$ROOT/data" tune --quiet --threads 2 "$@" >/dev/null; }
 wall() { /usr/bin/time -f "%e s wall, %U s user" "$@" 2>&1 >/dev/null | tail -1; }
 for sampler in tpe random; do
   tune "${binaries[0]}" --space "$WORK/c10k.toml" --sampler "$sampler" --trials 1000 --out "$WORK/$sampler"

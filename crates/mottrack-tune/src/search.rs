@@ -250,7 +250,9 @@ fn search_locked(
         ran: runner.ran.load(Ordering::Acquire),
         reused,
         torn,
-        stopped_by_deadline: runner.stopped.load(Ordering::Acquire),
+        // (A deadline met while finished trials are checked again stops nothing that was left.)
+        stopped_by_deadline: runner.stopped.load(Ordering::Acquire)
+            && runner.done.load(Ordering::Acquire) < shard_trials(total, settings.shard),
     })
 }
 
