@@ -118,3 +118,52 @@ fn a_sequence_may_not_be_named_combined() {
         "{stderr}"
     );
 }
+
+#[test]
+fn our_own_messages_shorten_a_huge_value_or_path_as_clap_does() {
+    let data = mot16();
+    let huge = format!("{}\u{1}", "x".repeat(100_000));
+    let setting = |key: &str| format!("{key}{huge}");
+    let cases: Vec<Vec<String>> = vec![
+        vec!["run".into(), "--benchmark".into(), huge.clone()],
+        vec!["eval".into(), "--benchmark".into(), huge.clone()],
+        vec!["run".into(), "--set".into(), huge.clone()],
+        vec!["run".into(), "--set".into(), format!("{huge}=1")],
+        vec!["run".into(), "--set".into(), setting("stages.x=")],
+        vec!["run".into(), "--set".into(), format!("stages.{huge}.x=1")],
+        vec!["run".into(), "--set".into(), setting("lifecycle.max_age=")],
+        vec!["run".into(), "--set".into(), setting("motion.kind=")],
+        vec!["run".into(), "--config".into(), huge.clone()],
+        vec!["run".into(), "--config".into(), format!("{huge}/c.toml")],
+        vec!["run".into(), "--data".into(), huge.clone()],
+        vec!["run".into(), "--mot-dir".into(), huge.clone()],
+        vec![
+            "run".into(),
+            "--seq".into(),
+            "MOT16-02".into(),
+            "--variant".into(),
+            "baseline".into(),
+            "--detections".into(),
+            huge.clone(),
+        ],
+        vec!["eval".into(), "--benchmark".into(), "MOT16".into(), "--results".into(), huge.clone()],
+        vec![
+            "import".into(),
+            "--format".into(),
+            "mot".into(),
+            "--det".into(),
+            huge.clone(),
+            "--output".into(),
+            "x.npy".into(),
+        ],
+    ];
+    for args in cases {
+        let output =
+            data.mottrack(&args.iter().map(String::as_str).collect::<Vec<_>>()).assert().failure().get_output().clone();
+        let stderr = stderr_of(&output);
+        let shown: Vec<String> = args.iter().map(|a| a.chars().take(40).collect()).collect();
+        assert!(stderr.len() < 1000, "{shown:?}: {} bytes: {}", stderr.len(), &stderr[..1000.min(stderr.len())]);
+        assert!(!stderr.contains('\u{1}'), "{shown:?}: {stderr:?}");
+        assert!(stderr.contains("xxxxxxxxxx...") || stderr.contains("xxxxxxxxxx\"..."), "{shown:?}: {stderr}");
+    }
+}

@@ -5,6 +5,7 @@ use crate::cli::Common;
 use crate::cli::input::{Input, InputArgs};
 use anyhow::{Result, bail};
 use clap::{Args, ValueEnum};
+use mottrack_core::error::ShowPath as _;
 use mottrack_eval::report::Format;
 use mottrack_eval::{self as eval, MetricSet};
 use std::path::PathBuf;
@@ -130,7 +131,7 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
     let failures = std::mem::take(&mut evaluation.failures);
     if common.verbose {
         for path in crate::cli::input::hidden_files(config) {
-            eprintln!("note: ignored {} (a hidden or temporary file, never read)", path.display());
+            eprintln!("note: ignored {} (a hidden or temporary file, never read)", path.shown());
         }
     }
     let report = eval::report::render(&evaluation, args.format);
@@ -144,13 +145,13 @@ pub fn execute(args: EvalArgs, common: &Common) -> Result<ExitCode> {
         crate::cli::input::refuse_inputs(path, config)?;
         mottrack_data::io::atomic::write_output(path, report.as_bytes())?;
         if !common.quiet && !mottrack_data::io::atomic::is_stdout(path) {
-            eprintln!("wrote {}", path.display());
+            eprintln!("wrote {}", path.shown());
         }
     }
     if let Some(dir) = &args.trackeval_dir {
         eval::trackeval_files::write(dir, &evaluation)?;
         if !common.quiet {
-            eprintln!("wrote TrackEval's files under {}", dir.display());
+            eprintln!("wrote TrackEval's files under {}", dir.shown());
         }
     }
     if args.output.is_none() {

@@ -4,6 +4,7 @@
 use crate::cli::Common;
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::io::import::{ImportFormat, ImportRequest, import};
 use mottrack_data::mot::seqinfo::SeqInfo;
 use std::path::{Path, PathBuf};
@@ -72,7 +73,7 @@ pub struct ImportArgs {
 /// Runs `mottrack import`.
 pub fn execute(args: ImportArgs, common: &Common) -> Result<ExitCode> {
     if args.output.extension().is_none_or(|e| e != "npy") {
-        bail!("--output {}: the file to write must end in .npy", args.output.display());
+        bail!("--output {}: the file to write must end in .npy", args.output.shown());
     }
     let seqinfo = match &args.seqinfo {
         Some(path) if path.is_dir() => path.join("seqinfo.ini"),
@@ -81,11 +82,11 @@ pub fn execute(args: ImportArgs, common: &Common) -> Result<ExitCode> {
             Some(dir) if dir.join("seqinfo.ini").is_file() => dir.join("seqinfo.ini"),
             _ => bail!(
                 "--seqinfo: give the sequence's seqinfo.ini (its seqLength checks the frames); none was found two folders above {}",
-                args.det.display()
+                args.det.shown()
             ),
         },
     };
-    let info = SeqInfo::read_file(&seqinfo).with_context(|| format!("the sequence of {}", args.det.display()))?;
+    let info = SeqInfo::read_file(&seqinfo).with_context(|| format!("the sequence of {}", args.det.shown()))?;
     let mut inputs = vec![
         (args.det.as_path(), "the detections file (--det)".to_string()),
         (seqinfo.as_path(), "the seqinfo.ini".to_string()),
@@ -107,10 +108,10 @@ pub fn execute(args: ImportArgs, common: &Common) -> Result<ExitCode> {
     if !common.quiet {
         eprintln!(
             "wrote {} ({} detections, {} embedding values each) and {}",
-            args.output.display(),
+            args.output.shown(),
             imported.rows,
             imported.dimension,
-            imported.sidecar.display()
+            imported.sidecar.shown()
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -7,6 +7,7 @@
 use crate::cli::Common;
 use anyhow::{Result, bail};
 use clap::Args;
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::mot::benchmark::{Benchmark, Split};
 use mottrack_data::mot::catalog::{BUNDLED, DataRoot};
 use mottrack_eval::{EvalConfig, MetricSet};
@@ -241,11 +242,11 @@ pub fn split_dir(
     }
     match dirs.len() {
         1 => Ok((dirs.into_iter().next().unwrap_or_default(), None, names)),
-        0 => bail!("no sequence {} in the {chosen} split of {}", sequences.join(", "), root.dir.display()),
+        0 => bail!("no sequence {} in the {chosen} split of {}", sequences.join(", "), root.dir.shown()),
         _ => bail!(
             "the sequences {} lie in different split folders ({}); evaluate one split at a time",
             sequences.join(", "),
-            dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")
+            dirs.iter().map(|d| d.shown()).collect::<Vec<_>>().join(", ")
         ),
     }
 }

@@ -6,6 +6,7 @@ use crate::cli::compare::comparison;
 use crate::cli::input::{Input, InputArgs};
 use anyhow::{Context, Result};
 use clap::Args;
+use mottrack_core::error::ShowPath as _;
 use mottrack_report::compare::{Comparison, DEFAULT_WINDOW};
 use mottrack_report::html;
 use std::path::{Path, PathBuf};
@@ -72,7 +73,7 @@ pub fn write_report(input: &Input, out: &Path, baseline: Option<&str>, window: u
 /// Writes `comparison` as `DIR/index.html`; returns its path.
 pub fn write_page(comparison: &Comparison, input: &Input, out: &Path) -> Result<PathBuf> {
     let page = html::page(comparison)?;
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.shown()))?;
     let path = out.join("index.html");
     crate::cli::input::refuse_inputs(&path, &input.config)?;
     mottrack_data::io::atomic::write_output(&path, page.as_bytes())?;
@@ -84,7 +85,7 @@ pub fn execute(args: ReportArgs, common: &Common) -> Result<ExitCode> {
     let input = args.input.resolve(common)?;
     let path = write_report(&input, &args.out, args.baseline.as_deref(), args.window)?;
     if !common.quiet {
-        eprintln!("wrote {}", path.display());
+        eprintln!("wrote {}", path.shown());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -2,6 +2,7 @@
 
 use crate::cli::{Common, EXIT_FAILURE, thread_pool};
 use clap::Args;
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::mot::benchmark::{Benchmark, Split};
 use mottrack_data::mot::catalog::{self, BUNDLED, DataRoot, Sequence};
 use mottrack_run::{ChoiceProblem, FeatureSource, Input, JobReport, Plan, RunError, RunRequest, plan, run};
@@ -301,7 +302,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
             for (name, reason) in catalog::odd_folders(split) {
                 eprintln!(
                     "note: skipped the folder {name:?} of {}: not a valid sequence name ({reason})",
-                    split.display()
+                    split.shown()
                 );
             }
         }
@@ -340,10 +341,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         eprintln!("warning: {warning}");
     }
     for (path, pid) in plan.removed_temporaries.iter().filter(|_| !common.quiet) {
-        eprintln!(
-            "note: removed {}, a temporary file left by process {pid}, which is no longer running",
-            path.display()
-        );
+        eprintln!("note: removed {}, a temporary file left by process {pid}, which is no longer running", path.shown());
     }
     if !common.quiet {
         for (input, file) in &plan.inputs {
@@ -372,7 +370,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
     }
     if args.no_eval {
         if !common.quiet {
-            eprintln!("not evaluated (--no-eval); evaluate with: mottrack eval --results {}", args.out.display());
+            eprintln!("not evaluated (--no-eval); evaluate with: mottrack eval --results {}", args.out.shown());
         }
         return Ok(ExitCode::SUCCESS);
     }
@@ -476,7 +474,7 @@ fn print_written(plan: &Plan, reports: &[JobReport], out: &Path) {
     eprintln!(
         "wrote {written} result file{} and a config.toml per variant under {}: {}",
         if written == 1 { "" } else { "s" },
-        out.display(),
+        out.shown(),
         folders.join(", ")
     );
 }
@@ -547,7 +545,7 @@ fn compare(
             }
         };
         if !common.quiet {
-            eprintln!("report: {}", path.display());
+            eprintln!("report: {}", path.shown());
         }
     }
     Ok(())

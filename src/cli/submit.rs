@@ -3,6 +3,7 @@
 
 use crate::cli::Common;
 use clap::Args;
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::mot::benchmark::Benchmark;
 use mottrack_data::mot::benchmark::Split;
 use mottrack_data::mot::catalog::DataRoot;
@@ -96,7 +97,7 @@ impl SubmitArgs {
         if common.verbose
             && let Some(dir) = &mot_dir
         {
-            eprintln!("note: frames are checked against the seqinfo.ini files of {}", dir.display());
+            eprintln!("note: frames are checked against the seqinfo.ini files of {}", dir.shown());
         }
         Ok(SubmitConfig {
             results_dir,
@@ -117,7 +118,7 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
         eprintln!(
             "packing {} (the one tracker in {})",
             tracker,
-            config.results_dir.parent().unwrap_or(&config.results_dir).display()
+            config.results_dir.parent().unwrap_or(&config.results_dir).shown()
         );
     }
     let packed = pack(&config)?;
@@ -125,7 +126,7 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
         for (path, reason) in &packed.skipped {
             let hidden = *reason != "not a .txt result file";
             if !hidden || common.verbose {
-                eprintln!("note: skipped {} ({reason})", path.display());
+                eprintln!("note: skipped {} ({reason})", path.shown());
             }
         }
     }
@@ -167,7 +168,7 @@ pub fn execute(args: SubmitArgs, common: &Common) -> anyhow::Result<ExitCode> {
         config.benchmark,
         if packed.sequences.len() == 1 { "" } else { "s" },
         packed.total_rows(),
-        if to_stdout { "standard output".to_string() } else { packed.out.display().to_string() },
+        if to_stdout { "standard output".to_string() } else { packed.out.shown() },
         packed.zip_bytes
     ))?;
     Ok(ExitCode::SUCCESS)

@@ -2,6 +2,7 @@
 
 use crate::cli::Common;
 use clap::Args;
+use mottrack_core::error::ShowPath as _;
 use mottrack_synth::{DEFAULT_SEED, write_benchmark};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -64,7 +65,7 @@ pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
     if holds_files && !args.force {
         anyhow::bail!(
             "{} already holds files: choose an empty or new --out folder, or pass --force to replace the benchmark files in it",
-            args.out.display()
+            args.out.shown()
         );
     }
     if let Some(people) = args.crowd {
@@ -91,7 +92,7 @@ pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
                 s.false_positives,
                 s.low_scores,
                 bytes,
-                args.out.display(),
+                args.out.shown(),
                 args.seed
             );
         }
@@ -120,6 +121,6 @@ pub fn execute(args: SynthArgs, common: &Common) -> anyhow::Result<ExitCode> {
         );
     }
     let bytes: usize = written.files.iter().map(|(_, size)| size).sum();
-    outln!("wrote {} files, {} bytes, under {} (seed {})", written.files.len(), bytes, args.out.display(), args.seed);
+    outln!("wrote {} files, {} bytes, under {} (seed {})", written.files.len(), bytes, args.out.shown(), args.seed);
     Ok(ExitCode::SUCCESS)
 }

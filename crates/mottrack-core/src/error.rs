@@ -26,6 +26,28 @@ pub fn quote_str(text: &str) -> String {
     if more { format!("\"{escaped}\"...") } else { format!("\"{escaped}\"") }
 }
 
+/// A path as every message shows it (a path the user gave may be 100 KB long or hold a
+/// newline): escaped as [`excerpt`] escapes, on one line, without quotes; one longer than
+/// [`QUOTE_CHARS`] characters keeps its first and last halves around `...`, so that the
+/// file name stays. `Path::display` is for files the program writes, not for messages.
+pub trait ShowPath {
+    /// The path shown in a message.
+    fn shown(&self) -> String;
+}
+
+impl ShowPath for Path {
+    fn shown(&self) -> String {
+        let text = self.to_string_lossy();
+        let count = text.chars().count();
+        if count <= QUOTE_CHARS {
+            return escaped_head(&text).0;
+        }
+        let head: String = text.chars().take(QUOTE_CHARS / 2).collect();
+        let tail: String = text.chars().skip(count - QUOTE_CHARS / 2).collect();
+        format!("{}...{}", escaped_head(&head).0, escaped_head(&tail).0)
+    }
+}
+
 /// The first [`QUOTE_CHARS`] characters of `text` escaped as `{:?}` escapes them, without
 /// the quotes, and whether `text` had more.
 fn escaped_head(text: &str) -> (String, bool) {
@@ -76,9 +98,9 @@ impl InputError {
 impl fmt::Display for InputError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.location {
-            Location::File => write!(f, "{}: {}", self.path.display(), self.message),
-            Location::Line(line) => write!(f, "{}:{}: {}", self.path.display(), line, self.message),
-            Location::Row(row) => write!(f, "{}: row {}: {}", self.path.display(), row, self.message),
+            Location::File => write!(f, "{}: {}", self.path.shown(), self.message),
+            Location::Line(line) => write!(f, "{}:{}: {}", self.path.shown(), line, self.message),
+            Location::Row(row) => write!(f, "{}: row {}: {}", self.path.shown(), row, self.message),
         }
     }
 }
@@ -96,6 +118,18 @@ mod tests {
         let long = "x".repeat(200);
         assert_eq!(quote_str(&long), format!("\"{}\"...", "x".repeat(QUOTE_CHARS)));
         assert_eq!(excerpt(&long), format!("{}...", "x".repeat(QUOTE_CHARS)));
+    }
+
+    #[test]
+    fn paths_are_shown_short_and_on_one_line_with_their_file_name() {
+        assert_eq!(Path::new("a/det.txt").shown(), "a/det.txt");
+        assert_eq!(Path::new("a\nb/det.txt").shown(), "a\\nb/det.txt");
+        let long = format!("/{}/det.txt", "x".repeat(100_000));
+        let shown = Path::new(&long).shown();
+        let half = QUOTE_CHARS / 2;
+        assert_eq!(shown, format!("/{}...{}/det.txt", "x".repeat(half - 1), "x".repeat(half - 8)));
+        let error = InputError::line(Path::new(&long), 3, "bad");
+        assert_eq!(error.to_string(), format!("{shown}:3: bad"));
     }
 
     #[test]

@@ -6,6 +6,7 @@ use crate::layout::LayoutError;
 use crate::limits::ID_PAIR_UNITS;
 use mottrack_core::assignment::AssignmentError;
 use mottrack_core::error::InputError;
+use mottrack_core::error::ShowPath as _;
 use std::fmt;
 use std::path::PathBuf;
 
@@ -25,7 +26,7 @@ pub enum EvalError {
     /// One (tracker, sequence) pair could not be evaluated: an assignment larger than the
     /// limit ([`MatchError::TooLarge`]) or one the solver rejected. The other pairs are
     /// still evaluated, and all failures are reported together ([`EvalError::Several`]).
-    #[error("{}: sequence {sequence}: {}", path.display(), Reason(cause))]
+    #[error("{}: sequence {sequence}: {}", path.shown(), Reason(cause))]
     Sequence {
         /// The tracker file.
         path: PathBuf,

@@ -7,6 +7,7 @@
 //! `data/`) is a tracker, e.g. `mottrack run`'s `results/<variant>/<SEQ>.txt`. Other files
 //! (such as a variant's `config.toml`) are ignored.
 
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::io::entry::Entry;
 use mottrack_data::mot::catalog::Sequence;
 use mottrack_data::mot::sequences::SequenceError;
@@ -22,13 +23,13 @@ pub enum LayoutError {
     #[error(transparent)]
     Sequences(#[from] SequenceError),
     /// `--results` does not exist.
-    #[error("the --results folder {} does not exist", .0.display())]
+    #[error("the --results folder {} does not exist", .0.shown())]
     NoResults(PathBuf),
     /// `--results` is a file.
-    #[error("--results {} is a file: pass the folder that holds it (--results {})", .0.display(), parent_shown(.0))]
+    #[error("--results {} is a file: pass the folder that holds it (--results {})", .0.shown(), parent_shown(.0))]
     ResultsIsFile(PathBuf),
     /// A folder that cannot be listed.
-    #[error("cannot list {}: {source}", dir.display())]
+    #[error("cannot list {}: {source}", dir.shown())]
     Unlistable {
         /// The folder.
         dir: PathBuf,
@@ -37,10 +38,10 @@ pub enum LayoutError {
     },
     /// A tracker folder whose name holds a control character (names are printed in every
     /// output; the folder is named escaped, on one line).
-    #[error("tracker folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", mottrack_core::error::quote_str(&.0.display().to_string()))]
+    #[error("tracker folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", mottrack_core::error::quote_str(&.0.to_string_lossy()))]
     ControlInName(PathBuf),
     /// No tracker has a result file of any evaluated sequence.
-    #[error("no result files in {}: expected {example}.txt (or data/{example}.txt) there or in a tracker subfolder", dir.display())]
+    #[error("no result files in {}: expected {example}.txt (or data/{example}.txt) there or in a tracker subfolder", dir.shown())]
     NoResultFiles {
         /// The results folder.
         dir: PathBuf,
@@ -57,7 +58,7 @@ pub enum LayoutError {
     #[error("tracker {} not found: no results for {} in {}{}; the trackers there are {}",
         unknown.iter().map(|s| shown(s)).collect::<Vec<_>>().join(", "),
         if unknown.len() == 1 { "it" } else { "them" },
-        dir.display(), did_you_mean(suggestions), found.join(", "))]
+        dir.shown(), did_you_mean(suggestions), found.join(", "))]
     UnknownTrackers {
         /// The names not found.
         unknown: Vec<String>,
@@ -71,7 +72,7 @@ pub enum LayoutError {
 }
 
 fn parent_shown(path: &Path) -> String {
-    path.parent().filter(|p| !p.as_os_str().is_empty()).map_or_else(|| ".".into(), |p| p.display().to_string())
+    path.parent().filter(|p| !p.as_os_str().is_empty()).map_or_else(|| ".".into(), |p| p.shown())
 }
 
 /// A result file that TrackEval's check would miss.
@@ -101,10 +102,10 @@ pub struct Uneven {
 
 fn missing_line(file: &MissingFile) -> String {
     match file.entry.problem() {
-        Some(problem) => format!("{}: {problem}", file.path.display()),
+        Some(problem) => format!("{}: {problem}", file.path.shown()),
         None => format!(
             "{}: Tracker file not found: {}/{}.txt (sequence {})",
-            file.path.display(),
+            file.path.shown(),
             file.tracker,
             file.sequence,
             file.sequence

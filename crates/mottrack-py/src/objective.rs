@@ -5,6 +5,7 @@
 
 use crate::errors::{ArgumentError, ConfigError, InputError, MottrackError};
 use crate::tracker::{apply_set, load_config, toml_value};
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::mot::cmc::{self, CMC_FOLDER};
 use mottrack_track::config::CameraMotionSource;
 use mottrack_track::config::{TrackerConfig, VariantConfig};
@@ -33,7 +34,7 @@ fn read_space(base: &Bound<'_, PyAny>) -> PyResult<Option<Space>> {
     if path.extension().is_none_or(|e| e != "toml") || !path.is_file() {
         return Ok(None);
     }
-    let text = std::fs::read_to_string(&path).map_err(|e| InputError::new_err(format!("{}: {e}", path.display())))?;
+    let text = std::fs::read_to_string(&path).map_err(|e| InputError::new_err(format!("{}: {e}", path.shown())))?;
     // A space names its `base`; a tracker config has no such key.
     let is_space = text.parse::<toml::Table>().is_ok_and(|t| t.contains_key("base"));
     if !is_space {

@@ -1,6 +1,7 @@
 //! Why a run did not start, or left variants out: [`RunError`], [`Skip`] and what they hold.
 
 use mottrack_core::error::InputError;
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::io::atomic::WriteError;
 use mottrack_data::io::lock::LockError;
 use mottrack_data::mot::benchmark::Split;
@@ -32,8 +33,8 @@ pub enum Missing {
 
 impl fmt::Display for Skip {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let first = self.looked_for.first().map(|p| p.display().to_string()).unwrap_or_default();
-        let others: Vec<String> = self.looked_for.iter().skip(1).map(|p| p.display().to_string()).collect();
+        let first = self.looked_for.first().map(|p| p.shown()).unwrap_or_default();
+        let others: Vec<String> = self.looked_for.iter().skip(1).map(|p| p.shown()).collect();
         write!(
             f,
             "skipped {} on {}: {} {}, and {first} does not exist",
@@ -81,14 +82,14 @@ pub enum ChoiceProblem {
         "sequence {name} is not in the chosen {}{} of {}",
         benchmark.as_deref().map(|b| format!("benchmark {b} ")).unwrap_or_default(),
         split.map(|s| format!("{s} split")).unwrap_or_else(|| "split".into()),
-        root.display()
+        root.shown()
     )]
     OutsideChoice { name: String, benchmark: Option<String>, split: Option<Split>, root: PathBuf },
     /// Nothing chosen and the bundled benchmark is not in the data root.
     #[error(
         "no sequences chosen and the bundled benchmark is not there ({reason}); pass --seq NAME, \
          --benchmark NAME or --mot-dir DIR (data root: {}, holding {})",
-        root.display(),
+        root.shown(),
         if benchmarks.is_empty() { "no benchmark folder".to_string() } else { benchmarks.join(", ") }
     )]
     NoBundled { reason: CatalogError, root: PathBuf, benchmarks: Vec<String> },
@@ -152,8 +153,8 @@ pub enum RunError {
     /// `--out` is inside, or holds, an input folder of the run.
     #[error(
         "--out {}: {relation} the {what} {} of this run; choose an --out outside the input folders",
-        out.display(),
-        folder.display()
+        out.shown(),
+        folder.shown()
     )]
     OutOverlapsInputs {
         /// The `--out` given.
@@ -168,7 +169,7 @@ pub enum RunError {
     /// A results folder holds results of another config.
     #[error(
         "{} holds results of a different config (its config.toml differs): pass --force to replace them, or choose another --out",
-        .0.display()
+        .0.shown()
     )]
     MixedResults(PathBuf),
     /// `--force` would leave result files of sequences this run does not know beside the new
@@ -177,7 +178,7 @@ pub enum RunError {
         "{}: --force replaces only the results of this run's sequences, and {} {} results of other sequences \
          (another split or a renamed sequence) that the new config.toml would not describe: move them away, or \
          choose another --out",
-        .dir.display(),
+        .dir.shown(),
         .files.iter().map(|f| f.file_name().unwrap_or_default().to_string_lossy().into_owned()).collect::<Vec<_>>().join(", "),
         if .files.len() == 1 { "holds" } else { "hold" }
     )]
@@ -201,7 +202,7 @@ pub enum RunError {
         reason: WriteError,
     },
     /// A result file of another config could not be removed (`--force`).
-    #[error("cannot remove {}: {reason}", path.display())]
+    #[error("cannot remove {}: {reason}", path.shown())]
     Remove {
         /// The file.
         path: PathBuf,

@@ -11,6 +11,7 @@ pub mod results_file;
 pub use archive::{ArchiveError, ArchiveReason};
 
 use mottrack_core::error::InputError;
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::io::atomic::{WriteError, refuse_input, write_output};
 use mottrack_data::io::entry::{Entry, is_hidden};
 use mottrack_data::mot::benchmark::Benchmark;
@@ -114,7 +115,7 @@ impl fmt::Display for Rejection {
             )?;
         }
         for (path, reason) in &self.unexpected {
-            write!(f, "\n  {}: unexpected result file: {reason}", path.display())?;
+            write!(f, "\n  {}: unexpected result file: {reason}", path.shown())?;
         }
         for problem in &self.problems {
             write!(f, "\n  {problem}")?;
@@ -132,10 +133,10 @@ pub enum SubmitError {
     /// `--results` holds several trackers' folders.
     #[error(
         "{} holds the results of {} trackers ({}); a submission is one tracker: pass --results {}",
-        dir.display(),
+        dir.shown(),
         names.len(),
         names.join(", "),
-        dir.join(&names[0]).display()
+        dir.join(&names[0]).shown()
     )]
     SeveralTrackers {
         dir: PathBuf,
@@ -143,14 +144,14 @@ pub enum SubmitError {
         names: Vec<String>,
     },
     /// A results folder could not be listed.
-    #[error("cannot read the results folder {}: {reason}", dir.display())]
+    #[error("cannot read the results folder {}: {reason}", dir.shown())]
     Unreadable {
         dir: PathBuf,
         /// The operating system's reason.
         reason: std::io::Error,
     },
     /// No expected result file was found.
-    #[error("no {benchmark} result files in {}, nothing to pack", dir.display())]
+    #[error("no {benchmark} result files in {}, nothing to pack", dir.shown())]
     NothingToPack {
         benchmark: Benchmark,
         /// The results folder.

@@ -8,6 +8,7 @@ use crate::preprocess::select_into;
 use crate::stages::TrackerStats;
 use crate::tracker::Tracker;
 use mottrack_core::error::InputError;
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::io::detections::{DetectionRow, Frame, FrameSource};
 use mottrack_data::mot::rows::ResultRow;
 use std::sync::Arc;
@@ -25,7 +26,7 @@ pub struct SequenceOutput {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TrackError {
     /// A stage's solver failed.
-    #[error("{}: frame {frame}: {error}", .path.display())]
+    #[error("{}: frame {frame}: {error}", .path.shown())]
     Solver {
         /// The detection file of the sequence.
         path: std::path::PathBuf,
@@ -38,7 +39,7 @@ pub enum TrackError {
     #[error(transparent)]
     Input(#[from] InputError),
     /// The config compensates camera motion and no camera-motion file was given.
-    #[error("{}: the config has motion.cmc = \"file\" and no camera-motion file was given", .path.display())]
+    #[error("{}: the config has motion.cmc = \"file\" and no camera-motion file was given", .path.shown())]
     NoCameraMotion {
         /// The detection file of the sequence.
         path: std::path::PathBuf,

@@ -11,6 +11,7 @@
 //! (last key segment), which its `config.toml` records.
 
 use crate::config::{ConfigError, Rule, VariantConfig, built_in_names, parameter, set_parameter, unit_at};
+use mottrack_core::error::{QUOTE_CHARS, excerpt, quote_str};
 use mottrack_data::mot::suggest::{did_you_mean, nearest};
 
 /// The word that means every built-in variant.
@@ -20,13 +21,13 @@ pub const ALL: &str = "all";
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VariantError {
     /// No built-in variant of that name.
-    #[error("unknown variant {name:?}{}; built-in variants are {} (or all)", did_you_mean(suggestions), built_in_names().join(", "))]
+    #[error("unknown variant {}{}; built-in variants are {} (or all)", quote_str(name), did_you_mean(suggestions), built_in_names().join(", "))]
     Unknown { name: String, suggestions: Vec<String> },
     /// A `--set` argument without `=` (the argument).
-    #[error("--set {assignment:?}: expected KEY=VALUE, e.g. --set stages.memory.max_age=90")]
+    #[error("--set {}: expected KEY=VALUE, e.g. --set stages.memory.max_age=90", quote_str(assignment))]
     Syntax { assignment: String },
     /// The key does not exist in the config.
-    #[error("--set {assignment}: {config} has no such key: {reason}")]
+    #[error("--set {}: {config} has no such key: {reason}", excerpt(assignment))]
     NoSuchKey {
         assignment: String,
         config: String,
@@ -34,10 +35,10 @@ pub enum VariantError {
         reason: Box<ConfigError>,
     },
     /// The value is outside the range of the key's unit in that config.
-    #[error("--set {assignment}: {config}: {rule}")]
+    #[error("--set {}: {config}: {rule}", excerpt(assignment))]
     OutOfRange { assignment: String, config: String, rule: Box<Rule> },
     /// The changed config does not deserialise or validate.
-    #[error("--set {assignment}: {}", invalid_detail(key, config, expected, found, reason))]
+    #[error("--set {}: {}", excerpt(assignment), invalid_detail(assignment, key, config, expected, found, reason))]
     Invalid {
         assignment: String,
         key: String,
@@ -49,7 +50,7 @@ pub enum VariantError {
         reason: Box<ConfigError>,
     },
     /// A config could not be read or, changed, read back.
-    #[error("{0}")]
+    #[error(transparent)]
     Config(#[from] ConfigError),
     /// A config's TOML text could not be parsed.
     #[error("config {config}: {}", .reason.to_string().replace('\n', " "))]
@@ -60,13 +61,24 @@ pub enum VariantError {
 }
 
 /// `KEY of CONFIG: RULE`, with the types when the reader refused the value's type or form.
-fn invalid_detail(key: &str, config: &str, expected: &str, found: &str, reason: &ConfigError) -> String {
-    match reason {
+/// The reader's words may repeat the value (`invalid type: string "..."`): a long value is
+/// shortened there as [`excerpt`] shortens it.
+fn invalid_detail(
+    assignment: &str,
+    key: &str,
+    config: &str,
+    expected: &str,
+    found: &str,
+    reason: &ConfigError,
+) -> String {
+    let detail = match reason {
         ConfigError::Invalid { rule, .. } | ConfigError::OutOfRange { rule, .. } => {
             format!("{key} of {config}: {rule}")
         }
         other => format!("{key} of {config} {}: {}", type_note(expected, found), other.rule()),
-    }
+    };
+    let raw = assignment.split_once('=').map_or("", |(_, raw)| raw.trim());
+    if raw.chars().count() > QUOTE_CHARS { detail.replace(raw, &excerpt(raw)) } else { detail }
 }
 
 fn type_note(expected: &str, found: &str) -> String {

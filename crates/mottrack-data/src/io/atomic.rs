@@ -10,6 +10,7 @@
 //! device and inode), and [`remove_stale_temporaries`] removes the temporary files that
 //! killed processes left behind.
 
+use mottrack_core::error::ShowPath as _;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -17,7 +18,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
     /// A file-system operation failed.
-    #[error("cannot {action} {}: {reason}", path.display())]
+    #[error("cannot {action} {}: {reason}", path.shown())]
     Io {
         /// What was being done ("create folder", "write", "rename ... to").
         action: String,
@@ -27,10 +28,10 @@ pub enum WriteError {
         reason: std::io::Error,
     },
     /// The output path is a folder.
-    #[error("{}: is a folder, not a file; give a file name", .0.display())]
+    #[error("{}: is a folder, not a file; give a file name", .0.shown())]
     IsFolder(PathBuf),
     /// The output is one of the command's inputs.
-    #[error("{}: is an input of this command ({what}); choose another output path", output.display())]
+    #[error("{}: is an input of this command ({what}); choose another output path", output.shown())]
     IsInput {
         /// The output path as given.
         output: PathBuf,
@@ -115,7 +116,7 @@ impl AtomicFile {
             }
             drop(file);
             std::fs::rename(&self.temporary, &self.target)
-                .map_err(io_error(format!("rename {} to", self.temporary.display()), &self.target))
+                .map_err(io_error(format!("rename {} to", self.temporary.shown()), &self.target))
         })();
         if result.is_err() {
             let _ = std::fs::remove_file(&self.temporary);

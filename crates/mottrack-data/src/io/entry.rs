@@ -4,6 +4,7 @@
 //! non-file is reported as what it is, never as "missing" and never followed out of the
 //! folder.
 
+use mottrack_core::error::ShowPath as _;
 use std::path::{Path, PathBuf};
 
 /// What a path in a results folder is.
@@ -57,12 +58,12 @@ impl Entry {
             Entry::Missing | Entry::File => None,
             Entry::NotFile(what) => Some(format!("is {what}, not a file")),
             Entry::DanglingLink(target) => {
-                Some(format!("is a dangling link (to {}, which does not exist)", target.display()))
+                Some(format!("is a dangling link (to {}, which does not exist)", target.shown()))
             }
             Entry::LinkOutside { target, folder } => Some(format!(
                 "is a link to {}, outside the tracker folder {}: links out of it are refused (copy the file in instead)",
-                target.display(),
-                folder.display()
+                target.shown(),
+                folder.shown()
             )),
         }
     }

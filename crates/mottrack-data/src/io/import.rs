@@ -16,6 +16,7 @@ use crate::io::atomic::{WriteError, write_atomic};
 use crate::io::npy;
 use crate::mot::text;
 use mottrack_core::error::InputError;
+use mottrack_core::error::ShowPath as _;
 use std::path::{Path, PathBuf};
 
 /// A format `mottrack import` reads.
@@ -66,7 +67,7 @@ pub enum ImportError {
     #[error(transparent)]
     Input(#[from] InputError),
     /// The detections and embeddings have different row counts.
-    #[error("{} has {detections} detections but {} has {features} embedding rows; they must be row-aligned", detections_path.display(), features_path.display())]
+    #[error("{} has {detections} detections but {} has {features} embedding rows; they must be row-aligned", detections_path.shown(), features_path.shown())]
     RowCount {
         /// The detections file.
         detections_path: PathBuf,

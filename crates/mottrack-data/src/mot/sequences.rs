@@ -7,6 +7,7 @@ use crate::mot::benchmark::Split;
 use crate::mot::catalog::{Sequence, sequence_name, subfolders};
 use crate::mot::seqinfo::SeqInfo;
 use crate::mot::suggest::{did_you_mean, nearest};
+use mottrack_core::error::ShowPath as _;
 use mottrack_core::error::{InputError, quote_str};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -15,10 +16,10 @@ use std::sync::Arc;
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum SequenceError {
     /// The split folder does not exist.
-    #[error("the sequence folder {} does not exist", .0.display())]
+    #[error("the sequence folder {} does not exist", .0.shown())]
     NoFolder(PathBuf),
     /// The split folder cannot be listed.
-    #[error("cannot list {}: {source}", dir.display())]
+    #[error("cannot list {}: {source}", dir.shown())]
     Unlistable {
         /// The folder.
         dir: PathBuf,
@@ -34,14 +35,14 @@ pub enum SequenceError {
         reason: crate::mot::catalog::NameError,
     },
     /// A sequence folder found by listing whose name holds a control character.
-    #[error("sequence folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", quote_str(&.0.display().to_string()))]
+    #[error("sequence folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", quote_str(&.0.to_string_lossy()))]
     ControlInFolder(PathBuf),
     /// A sequence folder found by listing named `COMBINED` (any case), the name of the
     /// combined rows.
-    #[error("sequence folder {}: COMBINED names the rows that combine all sequences; rename the folder", quote_str(&.0.display().to_string()))]
+    #[error("sequence folder {}: COMBINED names the rows that combine all sequences; rename the folder", quote_str(&.0.to_string_lossy()))]
     CombinedFolder(PathBuf),
     /// No folder of the split folder has `gt/gt.txt`.
-    #[error("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{}", dir.display(), below_hint(below))]
+    #[error("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{}", dir.shown(), below_hint(below))]
     NoneWithGt {
         /// The split folder.
         dir: PathBuf,
@@ -49,7 +50,7 @@ pub enum SequenceError {
         below: Vec<PathBuf>,
     },
     /// A name with no folder.
-    #[error("sequence {name}: no folder {} (GT file not found for sequence: {name}){}", dir.display(), did_you_mean(suggestions))]
+    #[error("sequence {name}: no folder {} (GT file not found for sequence: {name}){}", dir.shown(), did_you_mean(suggestions))]
     NoSequenceFolder {
         /// The name.
         name: String,
@@ -59,7 +60,7 @@ pub enum SequenceError {
         suggestions: Vec<String>,
     },
     /// A sequence folder without `gt/gt.txt`.
-    #[error("{}: GT file not found for sequence: {name}", path.display())]
+    #[error("{}: GT file not found for sequence: {name}", path.shown())]
     NoGt {
         /// The sequence.
         name: String,
@@ -67,7 +68,7 @@ pub enum SequenceError {
         path: PathBuf,
     },
     /// A sequence folder without `seqinfo.ini`.
-    #[error("{}: ini file does not exist: {name}/seqinfo.ini", path.display())]
+    #[error("{}: ini file does not exist: {name}/seqinfo.ini", path.shown())]
     NoSeqInfo {
         /// The sequence.
         name: String,
@@ -88,7 +89,7 @@ fn below_hint(below: &[PathBuf]) -> String {
     if below.is_empty() {
         return String::new();
     }
-    let names: Vec<String> = below.iter().map(|p| p.display().to_string()).collect();
+    let names: Vec<String> = below.iter().map(|p| p.shown()).collect();
     format!("; did you mean {}?", names.join(" or "))
 }
 

@@ -6,6 +6,7 @@ use super::rules::{PathError, Rule};
 use super::schema::TrackerConfig;
 use super::units::Range;
 use mottrack_core::error::InputError;
+use mottrack_core::error::ShowPath as _;
 use mottrack_core::error::quote_str;
 use mottrack_data::io::detections::Features;
 use mottrack_data::mot::text::read_string;
@@ -198,7 +199,7 @@ impl VariantConfig {
     /// see [`mottrack_data::mot::text`]).
     pub fn read(path: &Path) -> Result<Self, ConfigError> {
         let text = read_string(path, |e| format!("cannot read config: {e}"))?;
-        Self::from_toml(&text, &path.display().to_string())
+        Self::from_toml(&text, &path.shown())
     }
 }
 

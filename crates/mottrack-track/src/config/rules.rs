@@ -2,7 +2,7 @@
 //! ([`Rule`]), or a dotted parameter path that leads nowhere ([`PathError`]).
 
 use super::units::Unit;
-use mottrack_core::error::quote_str;
+use mottrack_core::error::{excerpt, quote_str};
 
 /// The longest config name accepted, in bytes (it is a folder name).
 pub(super) const MAX_NAME_BYTES: usize = 100;
@@ -58,27 +58,30 @@ fn out_of_range(key: &str, value: f64, unit: &Unit) -> String {
 /// A dotted parameter path (`--set`, tune spaces) that names no parameter of a config.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PathError {
-    #[error("{path:?} is not a parameter path (expected e.g. lifecycle.max_age or stages.overlap.max_distance)")]
+    #[error(
+        "{} is not a parameter path (expected e.g. lifecycle.max_age or stages.overlap.max_distance)",
+        quote_str(path)
+    )]
     Malformed { path: String },
-    #[error("unknown key {path}: no {part:?} {place} (keys there: {})", keys.join(", "))]
+    #[error("unknown key {}: no {} {place} (keys there: {})", excerpt(path), quote_str(part), keys.join(", "))]
     UnknownKey { path: String, part: String, place: String, keys: Vec<String> },
-    #[error("{path} is an array of tables; name an entry by its kind or 0-based index, then a key")]
+    #[error("{} is an array of tables; name an entry by its kind or 0-based index, then a key", excerpt(path))]
     NoEntryNamed { path: String },
-    #[error("{path}: there is no {part} entry {index} (indices 0 to {})", len.saturating_sub(1))]
+    #[error("{}: there is no {part} entry {index} (indices 0 to {})", excerpt(path), len.saturating_sub(1))]
     NoIndex { path: String, part: String, index: usize, len: usize },
-    #[error("{path}: no {part} entry has kind {kind:?} (kinds: {})", kinds.join(", "))]
+    #[error("{}: no {part} entry has kind {} (kinds: {})", excerpt(path), quote_str(kind), kinds.join(", "))]
     NoKind { path: String, part: String, kind: String, kinds: Vec<String> },
-    #[error("{path}: several {part} entries have kind {kind:?}; use the index")]
+    #[error("{}: several {part} entries have kind {}; use the index", excerpt(path), quote_str(kind))]
     SeveralKinds { path: String, part: String, kind: String },
-    #[error("{path} is a table; name one of its keys")]
+    #[error("{} is a table; name one of its keys", excerpt(path))]
     Table { path: String },
-    #[error("{path}: nested lists are not parameters")]
+    #[error("{}: nested lists are not parameters", excerpt(path))]
     NestedList { path: String },
-    #[error("unknown key {path}: {prefix} is a value, not a table")]
+    #[error("unknown key {}: {} is a value, not a table", excerpt(path), excerpt(prefix))]
     NotATable { path: String, prefix: String },
     #[error("empty parameter path")]
     Empty,
     /// A resolved path that no longer fits the document (a bug).
-    #[error("{path}: inconsistent path")]
+    #[error("{}: inconsistent path", excerpt(path))]
     Inconsistent { path: String },
 }

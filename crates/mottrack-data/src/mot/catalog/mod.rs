@@ -18,7 +18,7 @@
 use crate::mot::benchmark::{Benchmark, Split};
 use crate::mot::seqinfo::SeqInfo;
 use crate::mot::suggest::{did_you_mean, nearest};
-use mottrack_core::error::InputError;
+use mottrack_core::error::{InputError, ShowPath as _, excerpt, quote_str};
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -72,16 +72,16 @@ impl Sequence {
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum CatalogError {
     /// A sequence name that is not a plain folder name.
-    #[error("sequence {0:?}: {reason}", reason = sequence_name(.0).err().map(|e| e.to_string()).unwrap_or_default())]
+    #[error("sequence {}: {reason}", quote_str(.0), reason = sequence_name(.0).err().map(|e| e.to_string()).unwrap_or_default())]
     BadName(String),
     /// The data root does not exist.
     #[error(
         "the data root {} does not exist: pass --data DIR (or set MOTTRACK_DATA), or --mot-dir for a split folder",
-        .0.display()
+        .0.shown()
     )]
     NoDataRoot(PathBuf),
     /// No benchmark folder of that name.
-    #[error("no benchmark {name} in the data root {}: expected {}{}", root.display(), root.join(name).join("train").display(), found_list(found, root))]
+    #[error("no benchmark {} in the data root {}: expected {}{}", excerpt(name), root.shown(), root.join(name).join("train").shown(), found_list(found, root))]
     UnknownBenchmark {
         /// The name asked for.
         name: String,
@@ -91,7 +91,7 @@ pub enum CatalogError {
         found: Vec<String>,
     },
     /// The benchmark has no folder for that split.
-    #[error("{} does not exist (the {benchmark} download unpacks to {benchmark}/train and {benchmark}/test)", dir.display())]
+    #[error("{} does not exist (the {benchmark} download unpacks to {benchmark}/train and {benchmark}/test)", dir.shown())]
     NoSplit {
         /// The benchmark folder name.
         benchmark: String,
@@ -99,7 +99,7 @@ pub enum CatalogError {
         dir: PathBuf,
     },
     /// A sequence name found nowhere.
-    #[error("sequence {name} not found in {}{}{}", looked_in.display(), official_note(name, looked_in), did_you_mean(suggestions))]
+    #[error("sequence {} not found in {}{}{}", excerpt(name), looked_in.shown(), official_note(name, looked_in), did_you_mean(suggestions))]
     UnknownSequence {
         /// The name asked for.
         name: String,
@@ -109,7 +109,7 @@ pub enum CatalogError {
         suggestions: Vec<String>,
     },
     /// A folder that holds no sequence folders.
-    #[error("{} holds no sequence folders (with a seqinfo.ini){}", dir.display(), one_level_down(below))]
+    #[error("{} holds no sequence folders (with a seqinfo.ini){}", dir.shown(), one_level_down(below))]
     NoSequences {
         /// The folder.
         dir: PathBuf,
@@ -117,7 +117,7 @@ pub enum CatalogError {
         below: Vec<PathBuf>,
     },
     /// A sequence folder without a `seqinfo.ini`.
-    #[error("{}: missing (every sequence folder needs its seqinfo.ini)", .0.display())]
+    #[error("{}: missing (every sequence folder needs its seqinfo.ini)", .0.shown())]
     NoSeqInfo(PathBuf),
     /// An unreadable or invalid `seqinfo.ini`.
     #[error(transparent)]
@@ -126,11 +126,7 @@ pub enum CatalogError {
 
 fn found_list(found: &[String], root: &Path) -> String {
     if let Some(parent) = benchmark_folder_given(root) {
-        return format!(
-            "; {} is a benchmark folder itself: pass its parent, --data {}",
-            root.display(),
-            parent.display()
-        );
+        return format!("; {} is a benchmark folder itself: pass its parent, --data {}", root.shown(), parent.shown());
     }
     if found.is_empty() {
         " (the data root holds no benchmark folder)".into()
@@ -151,8 +147,8 @@ fn official_note(name: &str, looked_in: &Path) -> String {
     if let Some(parent) = benchmark_folder_given(looked_in) {
         return format!(
             " ({} is a benchmark folder, not a data root: pass --data {})",
-            looked_in.display(),
-            parent.display()
+            looked_in.shown(),
+            parent.shown()
         );
     }
     match Benchmark::of_sequence(name).and_then(|b| b.split_of(name).map(|s| (b, s))) {
@@ -167,7 +163,7 @@ fn one_level_down(below: &[PathBuf]) -> String {
     if below.is_empty() {
         return String::new();
     }
-    let names: Vec<String> = below.iter().map(|p| p.display().to_string()).collect();
+    let names: Vec<String> = below.iter().map(|p| p.shown()).collect();
     format!("; did you mean {}?", names.join(" or "))
 }
 
@@ -416,7 +412,7 @@ pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<Catalog
                 looked_in: parent.to_path_buf(),
                 suggestions: nearest(&wanted, siblings.iter().map(|(n, _)| n.as_str()))
                     .into_iter()
-                    .map(|n| parent.join(n).display().to_string())
+                    .map(|n| parent.join(n).shown())
                     .collect(),
             }],
         );
