@@ -167,3 +167,25 @@ fn our_own_messages_shorten_a_huge_value_or_path_as_clap_does() {
         assert!(stderr.contains("xxxxxxxxxx...") || stderr.contains("xxxxxxxxxx\"..."), "{shown:?}: {stderr}");
     }
 }
+
+#[test]
+fn a_bad_seqinfo_is_named_once_in_each_message() {
+    let data = mot16();
+    let ini = data.path("data/MOT16/train/MOT16-02/seqinfo.ini");
+    let text = std::fs::read_to_string(&ini).unwrap().replace("seqLength=30", "seqLength=abc");
+    std::fs::write(&ini, text).unwrap();
+    let problem = "data/MOT16/train/MOT16-02/seqinfo.ini:5: seqLength must be a non-negative integer, found \"abc\"";
+    let stderr = stderr_of(&data.fails(&["eval", "--benchmark", "MOT16"]));
+    assert_eq!(stderr, format!("error: sequence MOT16-02: {problem}\n"));
+    let stderr = stderr_of(&data.fails(&["run", "--benchmark", "MOT16", "--variant", "sort"]));
+    assert_eq!(stderr, format!("error: {problem}\n"));
+    // The bundled benchmark is there: its bad seqinfo.ini is the error, not "not there".
+    let bundled = data.path("data/synth/train/SYNTH-01");
+    std::fs::create_dir_all(&bundled).unwrap();
+    std::fs::write(bundled.join("seqinfo.ini"), "[Sequence]\nname=SYNTH-01\nseqLength=x\n").unwrap();
+    let stderr = stderr_of(&data.fails(&["run", "--variant", "sort"]));
+    assert_eq!(
+        stderr,
+        "error: data/synth/train/SYNTH-01/seqinfo.ini:3: seqLength must be a non-negative integer, found \"x\"\n"
+    );
+}

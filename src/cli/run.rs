@@ -263,11 +263,21 @@ fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<Choi
         let benchmark = args.benchmark.clone().unwrap_or_else(|| BUNDLED.to_string());
         match root.split(&benchmark, args.split.unwrap_or(Split::Train)) {
             Ok(found) => sequences = found,
-            Err(reason) if args.benchmark.is_none() => problems.push(ChoiceProblem::NoBundled {
+            // The bundled benchmark is there when only one of its files is bad: that file is the error.
+            Err(reason)
+                if args.benchmark.is_none()
+                    && !matches!(
+                        reason,
+                        mottrack_data::mot::catalog::CatalogError::Input(_)
+                            | mottrack_data::mot::catalog::CatalogError::NoSeqInfo(_)
+                    ) =>
+            {
+                problems.push(ChoiceProblem::NoBundled {
                 reason,
                 root: root.dir.clone(),
                 benchmarks: root.benchmarks(),
-            }),
+                })
+            }
             Err(error) => problems.push(ChoiceProblem::Catalog(error)),
         }
     }

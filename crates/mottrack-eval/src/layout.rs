@@ -29,12 +29,12 @@ pub enum LayoutError {
     #[error("--results {} is a file: pass the folder that holds it (--results {})", .0.shown(), parent_shown(.0))]
     ResultsIsFile(PathBuf),
     /// A folder that cannot be listed.
-    #[error("cannot list {}: {source}", dir.shown())]
+    #[error("cannot list {}: {reason}", dir.shown())]
     Unlistable {
         /// The folder.
         dir: PathBuf,
-        /// Why.
-        source: Arc<std::io::Error>,
+        /// Why (shown in the message, so not a `source`: `{:#}` would print it twice).
+        reason: Arc<std::io::Error>,
     },
     /// A tracker folder whose name holds a control character (names are printed in every
     /// output; the folder is named escaped, on one line).
@@ -184,7 +184,7 @@ fn folder_name(path: &Path) -> String {
 
 /// Sorted subfolders of `dir` (hidden ones skipped): the data layer's one listing.
 fn subfolders(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
-    std::fs::read_dir(dir).map_err(|e| LayoutError::Unlistable { dir: dir.to_path_buf(), source: Arc::new(e) })?;
+    std::fs::read_dir(dir).map_err(|e| LayoutError::Unlistable { dir: dir.to_path_buf(), reason: Arc::new(e) })?;
     Ok(mottrack_data::mot::catalog::subfolders(dir))
 }
 

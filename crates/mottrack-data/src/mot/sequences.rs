@@ -19,12 +19,12 @@ pub enum SequenceError {
     #[error("the sequence folder {} does not exist", .0.shown())]
     NoFolder(PathBuf),
     /// The split folder cannot be listed.
-    #[error("cannot list {}: {source}", dir.shown())]
+    #[error("cannot list {}: {reason}", dir.shown())]
     Unlistable {
         /// The folder.
         dir: PathBuf,
-        /// Why.
-        source: Arc<std::io::Error>,
+        /// Why (shown in the message, so not a `source`: `{:#}` would print it twice).
+        reason: Arc<std::io::Error>,
     },
     /// A name that is not a plain folder name.
     #[error("sequence {}: {reason}", quote_str(name))]
@@ -76,12 +76,13 @@ pub enum SequenceError {
         path: PathBuf,
     },
     /// An invalid `seqinfo.ini`, or an unreadable or invalid seqmap or split list.
-    #[error("{}{source}", sequence.as_ref().map(|s| format!("sequence {s}: ")).unwrap_or_default())]
+    #[error("{}{problem}", sequence.as_ref().map(|s| format!("sequence {s}: ")).unwrap_or_default())]
     Input {
         /// The sequence whose `seqinfo.ini` it is, if one.
         sequence: Option<String>,
-        /// The problem, naming file and line.
-        source: InputError,
+        /// The problem, naming file and line (in the message, so not a `source`: `{:#}`
+        /// would print it twice).
+        problem: InputError,
     },
 }
 
@@ -104,7 +105,7 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
     let listing = || {
         std::fs::read_dir(dir)
             .map(|_| subfolders(dir))
-            .map_err(|e| SequenceError::Unlistable { dir: dir.to_path_buf(), source: Arc::new(e) })
+            .map_err(|e| SequenceError::Unlistable { dir: dir.to_path_buf(), reason: Arc::new(e) })
     };
     let names: Vec<String> = if names.is_empty() {
         let mut found = Vec::new();
@@ -153,7 +154,7 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
             return Err(SequenceError::NoSeqInfo { name, path: ini });
         }
         let info =
-            SeqInfo::read(&folder).map_err(|source| SequenceError::Input { sequence: Some(name.clone()), source })?;
+            SeqInfo::read(&folder).map_err(|problem| SequenceError::Input { sequence: Some(name.clone()), problem })?;
         sequences.push(Sequence { name, dir: folder, info, benchmark_folder: benchmark_folder.clone(), split });
     }
     Ok(sequences)
@@ -162,7 +163,7 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
 /// The sequence names of a seqmap file (TrackEval's `SEQMAP_FILE`): the first field of every
 /// line after the header, lines with an empty first field skipped.
 pub fn read_seqmap(path: &Path) -> Result<Vec<String>, SequenceError> {
-    let input = |source| SequenceError::Input { sequence: None, source };
+    let input = |problem| SequenceError::Input { sequence: None, problem };
     let text = crate::mot::text::read_string(path, |e| format!("cannot read the seqmap: {e}")).map_err(input)?;
     let mut names = Vec::new();
     for (index, line) in text.lines().enumerate().skip(1) {
