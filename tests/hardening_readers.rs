@@ -413,3 +413,61 @@ fn flags_have_ranges() {
     assert!(stderr_of(&output).contains("at most 20000000 (people x frames)"), "{}", stderr_of(&output));
     assert!(!dir.path().join("s").exists(), "nothing is written");
 }
+
+fn mkfifo(path: &Path) {
+    assert!(std::process::Command::new("mkfifo").arg(path).status().unwrap().success());
+}
+
+#[test]
+fn fifos_and_folders_given_as_input_files_are_refused_before_opening() {
+    let data = DataRoot::new();
+    data.sequence("B", "train", "S-01", true);
+    mkfifo(&data.path("fifo"));
+    std::fs::create_dir_all(data.path("folder.npy")).unwrap();
+    let det = "data/B/train/S-01/det/det.txt";
+    fn import<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+        let mut args = vec!["import", "--format", "mot", "--output", "out.npy"];
+        args.extend_from_slice(extra);
+        args
+    }
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (import(&["--det", det, "--seqinfo", "fifo"]), "fifo: cannot read seqinfo.ini: is a FIFO, not a file"),
+        (import(&["--det", "fifo", "--seqinfo", "data/B/train/S-01"]), "fifo: cannot read the detections: is a FIFO"),
+        (import(&["--det", det, "--features", "fifo"]), "fifo: cannot read the embeddings: is a FIFO"),
+        (import(&["--det", det, "--features", "folder.npy"]), "folder.npy: cannot read: is a folder, not a file"),
+        (import(&["--det", det, "--features", "/dev/zero"]), "/dev/zero: cannot read the embeddings: is a device"),
+        (
+            vec!["run", "--mot-dir", "data/B/train", "--config", "fifo"],
+            "fifo: cannot read config: is a FIFO, not a file",
+        ),
+    ];
+    for (args, expected) in cases {
+        // A reader that opened the FIFO would wait for a writer for ever.
+        let output =
+            data.mottrack(&args).timeout(std::time::Duration::from_secs(60)).assert().failure().get_output().clone();
+        let stderr = stderr_of(&output);
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+    }
+    std::fs::create_dir_all(data.path("npy")).unwrap();
+    mkfifo(&data.path("npy/S-01.npy"));
+    let args = ["run", "--mot-dir", "data/B/train", "--variant", "baseline", "--detections", "npy", "--no-eval"];
+    let output =
+        data.mottrack(&args).timeout(std::time::Duration::from_secs(60)).assert().failure().get_output().clone();
+    let stderr = stderr_of(&output);
+    assert!(stderr.contains("npy/S-01.npy: cannot read detection file: is a FIFO, not a file"), "{stderr}");
+}
+
+#[test]
+fn a_camera_motion_file_that_is_a_folder_is_named_as_one_with_the_fix() {
+    let data = DataRoot::new();
+    data.sequence("B", "train", "S-01", true);
+    std::fs::create_dir_all(data.path("cmc/GMC-S-01.txt")).unwrap();
+    let args = ["run", "--mot-dir", "data/B/train", "--variant", "botsort", "--cmc", "cmc", "--no-eval"];
+    let stderr = stderr_of(&data.fails(&args));
+    assert_eq!(
+        stderr,
+        "error: cmc/GMC-S-01.txt: is a folder, not a file: a camera-motion file GMC-<VIDEO>.txt is one text file; \
+         move it aside (--cmc DIR names the folder that holds the files)\n"
+    );
+    assert!(!stderr.contains("does not exist"), "{stderr}");
+}

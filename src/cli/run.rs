@@ -273,9 +273,9 @@ fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<Choi
                     ) =>
             {
                 problems.push(ChoiceProblem::NoBundled {
-                reason,
-                root: root.dir.clone(),
-                benchmarks: root.benchmarks(),
+                    reason,
+                    root: root.dir.clone(),
+                    benchmarks: root.benchmarks(),
                 })
             }
             Err(error) => problems.push(ChoiceProblem::Catalog(error)),

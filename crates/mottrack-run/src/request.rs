@@ -46,14 +46,15 @@ pub enum CameraMotionFiles {
 }
 
 impl CameraMotionFiles {
-    /// The camera-motion file of `sequence` (the first candidate that exists) and the files
+    /// The camera-motion file of `sequence` (the first candidate that exists, a file or not) and the files
     /// looked for.
     pub fn file(&self, sequence: &Sequence) -> (Option<PathBuf>, Vec<PathBuf>) {
         let candidates = match self {
             CameraMotionFiles::Folder(dir) => vec![dir.join(mottrack_data::mot::cmc::file_name(&sequence.name))],
             CameraMotionFiles::DataRoot(root) => root.cmc_candidates(sequence),
         };
-        (candidates.iter().find(|p| p.is_file()).cloned(), candidates)
+        // Whatever is there (a folder too): reading it says what it is, not "does not exist".
+        (candidates.iter().find(|p| p.exists()).cloned(), candidates)
     }
 }
 

@@ -56,7 +56,7 @@ impl Entry {
     pub fn problem(&self) -> Option<String> {
         match self {
             Entry::Missing | Entry::File => None,
-            Entry::NotFile(what) => Some(format!("is {what}, not a file")),
+            Entry::NotFile(what) => Some(format!("is {what}, not a file")), // as in [`not_a_file`]
             Entry::DanglingLink(target) => {
                 Some(format!("is a dangling link (to {}, which does not exist)", target.shown()))
             }
@@ -67,6 +67,15 @@ impl Entry {
             )),
         }
     }
+}
+
+/// Why `path` (a link followed) cannot be read as an input file, found before it is opened
+/// (opening a FIFO waits for a writer, a device may never end): `is a FIFO, not a file`, as
+/// [`Entry::problem`] words it. `None` for a regular file or nothing there (opening then says
+/// what is wrong). Every reader of an input file asks this first.
+pub fn not_a_file(path: &Path) -> Option<String> {
+    let metadata = std::fs::metadata(path).ok()?;
+    (!metadata.is_file()).then(|| format!("is {}, not a file", kind(&metadata.file_type())))
 }
 
 fn kind(file_type: &std::fs::FileType) -> &'static str {
@@ -113,6 +122,21 @@ mod tests {
         assert_eq!(of("D.txt").problem().unwrap(), "is a folder, not a file");
         assert!(matches!(of("L.txt"), Entry::LinkOutside { .. }));
         assert!(of("N.txt").problem().unwrap().starts_with("is a dangling link (to nowhere.txt"));
+    }
+
+    #[test]
+    fn fifos_devices_and_folders_are_not_input_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("f");
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+        std::os::unix::fs::symlink(&fifo, dir.path().join("link")).unwrap();
+        std::fs::write(dir.path().join("file"), "x").unwrap();
+        assert_eq!(not_a_file(&fifo).as_deref(), Some("is a FIFO, not a file"));
+        assert_eq!(not_a_file(&dir.path().join("link")).as_deref(), Some("is a FIFO, not a file"));
+        assert_eq!(not_a_file(dir.path()).as_deref(), Some("is a folder, not a file"));
+        assert_eq!(not_a_file(Path::new("/dev/null")).as_deref(), Some("is a device, not a file"));
+        assert_eq!(not_a_file(&dir.path().join("file")), None);
+        assert_eq!(not_a_file(&dir.path().join("missing")), None);
     }
 
     #[test]

@@ -191,6 +191,9 @@ impl NpyHeader {
 /// A whole 2-D C-order matrix of `<f2`, `<f4` or `<f8` values (an embeddings file), widened
 /// to f64: `(rows, columns, values)` row by row.
 pub(crate) fn read_matrix(path: &Path) -> Result<(usize, usize, Vec<f64>), InputError> {
+    if let Some(problem) = crate::io::entry::not_a_file(path) {
+        return Err(InputError::file(path, format!("cannot read: {problem}")));
+    }
     let bytes = std::fs::read(path).map_err(|e| InputError::file(path, format!("cannot read: {e}")))?;
     let invalid = |why: String| InputError::file(path, format!("not a valid .npy file: {why}"));
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {

@@ -123,12 +123,13 @@ pub fn read_into(
 ) -> Result<(), InputError> {
     buffer.clear();
     let io_error = |e: std::io::Error| InputError::file(path, io_message(&e));
+    // Before opening: a FIFO would block the open itself.
+    if let Some(problem) = crate::io::entry::not_a_file(path) {
+        return Err(io_error(std::io::Error::other(problem)));
+    }
     let mut file = std::fs::File::open(path).map_err(io_error)?;
     let mut size_hint = 0;
     if let Ok(metadata) = file.metadata() {
-        if metadata.is_dir() {
-            return Err(InputError::file(path, io_message(&std::io::Error::other("is a folder, not a file"))));
-        }
         size_hint = usize::try_from(metadata.len()).unwrap_or(usize::MAX);
     }
     // The first 2 MiB at most until they have passed the checks, then the rest in one go:
