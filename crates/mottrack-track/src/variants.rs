@@ -49,6 +49,36 @@ pub enum VariantError {
         /// What the config reader said.
         reason: Box<ConfigError>,
     },
+    /// A value that is no number (`nan`), or no whole number (`inf`, `1.5`) for a key that
+    /// holds one.
+    #[error("--set {}: {key} of {config} takes {wanted}; {} is not one", excerpt(assignment), excerpt(raw))]
+    NotANumber {
+        assignment: String,
+        key: String,
+        config: String,
+        raw: String,
+        /// `a whole number in 0..=10000 (frames)`.
+        wanted: String,
+    },
+    /// A `kind` changed by `--set`, whose section's other keys are the old kind's.
+    #[error(
+        "--set {}: {section} of {config} is of kind {old:?} with that kind's keys ({}), and kind {} takes other keys \
+         ({}); --set changes one key: to change a kind, write the whole section in a config file \
+         (mottrack config show {config} > my.toml, edit {section}, run --config my.toml)",
+        excerpt(assignment), keys.join(", "), quote_str(new), reason.rule()
+    )]
+    KindChange {
+        assignment: String,
+        /// The dotted section (`stages.0`, `motion`).
+        section: String,
+        config: String,
+        old: String,
+        new: String,
+        /// The section's keys besides `kind`.
+        keys: Vec<String>,
+        /// What the config reader said.
+        reason: Box<ConfigError>,
+    },
     /// A config could not be read or, changed, read back.
     #[error(transparent)]
     Config(#[from] ConfigError),
@@ -88,6 +118,40 @@ fn type_note(expected: &str, found: &str) -> String {
     } else {
         format!("holds {} {expected}, not {} {found}", article(expected), article(found))
     }
+}
+
+/// What a number key takes when `value` (a float) is no number, or no whole number for an
+/// integer key (`a whole number in 0..=10000 (frames)`); `None` when `value` is fine there.
+fn not_a_number(old: &toml::Value, value: &toml::Value, unit: Option<&crate::config::Unit>) -> Option<String> {
+    let number = value.as_float()?;
+    let whole = old.is_integer();
+    if !number.is_nan() && !(whole && (!number.is_finite() || number.fract() != 0.0)) {
+        return None;
+    }
+    let range = unit.map(|u| format!(" in {} ({})", u.range.describe(), u.measures)).unwrap_or_default();
+    Some(format!("{}{range}", if whole { "a whole number" } else { "a number" }))
+}
+
+/// The keys besides `kind` of the section that `key` (ending in `kind`) is in: a table, or an
+/// entry of an array of tables named by index or kind (`stages.0`, `stages.cascade`).
+fn other_keys(root: &toml::Table, key: &[String]) -> Option<Vec<String>> {
+    let mut table = root;
+    let mut parts = key[..key.len().checked_sub(1)?].iter();
+    while let Some(part) = parts.next() {
+        table = match table.get(part)? {
+            toml::Value::Table(inner) => inner,
+            toml::Value::Array(items) => {
+                let selector = parts.next()?;
+                let found = match selector.parse::<usize>() {
+                    Ok(index) => items.get(index),
+                    Err(_) => items.iter().find(|item| item.get("kind").and_then(|k| k.as_str()) == Some(selector)),
+                };
+                found?.as_table()?
+            }
+            _ => return None,
+        };
+    }
+    Some(table.keys().filter(|k| *k != "kind").cloned().collect())
 }
 
 /// The built-in configs named in `names` (`all` = every one), in order, without repeats.
@@ -173,13 +237,30 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
         if let (toml::Value::Float(_), toml::Value::Integer(i)) = (old, &value) {
             value = toml::Value::Float(*i as f64);
         }
+        let unit = unit_at(&current, &dotted);
+        if let (toml::Value::Integer(_), toml::Value::Float(_)) | (toml::Value::Float(_), toml::Value::Float(_)) =
+            (old, &value)
+            && let Some(wanted) = not_a_number(old, &value, unit.as_ref())
+        {
+            return Err(VariantError::NotANumber {
+                assignment: assignment.text.clone(),
+                key: dotted,
+                config: config_name.clone(),
+                raw: assignment.raw.clone(),
+                wanted,
+            });
+        }
+        // The section's kind and its other keys, before the change.
+        let old_kind = (assignment.key.last().map(String::as_str) == Some("kind"))
+            .then(|| old.as_str().map(str::to_string).zip(other_keys(&root, &assignment.key)))
+            .flatten();
         let (expected, found) = (old.type_str(), value.type_str());
         let number = match value {
             toml::Value::Integer(i) => Some(i as f64),
             toml::Value::Float(f) => Some(f),
             _ => None,
         };
-        if let (Some(number), Some(unit)) = (number, unit_at(&current, &dotted))
+        if let (Some(number), Some(unit)) = (number, unit)
             && !unit.range.contains(number)
         {
             return Err(VariantError::OutOfRange {
@@ -199,6 +280,22 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
             Ok(changed) => current = changed.config,
             // The text is ours: its line numbers mean nothing to the user (`rule()` drops them).
             Err(reason) => {
+                if let (Some((old, keys)), Some(new)) = (&old_kind, assignment.value.as_str())
+                    && old != new
+                    && matches!(reason, ConfigError::Syntax { .. } | ConfigError::Unplaced { .. })
+                    && !reason.rule().contains("unknown variant")
+                {
+                    let section = assignment.key[..assignment.key.len() - 1].join(".");
+                    return Err(VariantError::KindChange {
+                        assignment: assignment.text.clone(),
+                        section,
+                        config: config_name.clone(),
+                        old: old.clone(),
+                        new: new.to_string(),
+                        keys: keys.clone(),
+                        reason: Box::new(reason),
+                    });
+                }
                 return Err(VariantError::Invalid {
                     assignment: assignment.text.clone(),
                     key: dotted,
@@ -280,6 +377,63 @@ mod tests {
         let changed = apply(&sort, &[Assignment::parse("lifecycle.max_age=5").unwrap()]).unwrap();
         assert_eq!(changed.name(), "sort+max_age=5");
         assert_eq!(changed.config.lifecycle, crate::config::LifecycleConfig::Sort { max_age: 5, min_hits: 3 });
+    }
+
+    fn set_error(variant: &str, assignment: &str) -> String {
+        let variant = VariantConfig::built_in(variant).unwrap();
+        apply(&variant, &[Assignment::parse(assignment).unwrap()]).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn set_of_nan_or_a_fraction_says_the_key_takes_a_number() {
+        assert_eq!(
+            set_error("baseline", "lifecycle.max_age=nan"),
+            "--set lifecycle.max_age=nan: lifecycle.max_age of baseline takes a whole number in 0..=10000 (frames); \
+             nan is not one"
+        );
+        for value in ["inf", "-inf", "1.5"] {
+            let error = set_error("baseline", &format!("lifecycle.n_init={value}"));
+            assert!(
+                error.ends_with(&format!("takes a whole number in 1..=10000 (hits); {value} is not one")),
+                "{error}"
+            );
+        }
+        let error = set_error("baseline", "detections.min_confidence=nan");
+        assert!(error.ends_with("takes a number in -1e9..=1e9 (or -inf: off) (score); nan is not one"), "{error}");
+        let baseline = VariantConfig::built_in("baseline").unwrap();
+        assert!(apply(&baseline, &[Assignment::parse("detections.min_confidence=-inf").unwrap()]).is_ok());
+        assert!(apply(&baseline, &[Assignment::parse("lifecycle.max_age=5").unwrap()]).is_ok());
+    }
+
+    #[test]
+    fn set_of_a_kind_says_the_other_keys_are_the_old_kinds() {
+        let fix = "--set changes one key: to change a kind, write the whole section in a config file \
+                   (mottrack config show baseline > my.toml, edit";
+        assert_eq!(
+            set_error("baseline", "stages.0.kind=overlap"),
+            format!(
+                "--set stages.0.kind=overlap: stages.0 of baseline is of kind \"cascade\" with that kind's keys \
+                 (cascade_depth, gating_threshold, max_cosine_distance, solver), and kind \"overlap\" takes other keys \
+                 (unknown field `cascade_depth`, expected one of `metric`, `max_distance`, `solver`); {fix} stages.0, \
+                 run --config my.toml)"
+            )
+        );
+        let error = set_error("baseline", "stages.cascade.kind=overlap");
+        assert!(
+            error.contains("stages.cascade of baseline is of kind \"cascade\" with that kind's keys (cascade_depth")
+        );
+        let error = set_error("baseline", "motion.kind=ocsort");
+        assert!(error.contains("and kind \"ocsort\" takes other keys (missing field `ratio_epsilon`)"), "{error}");
+        assert!(error.contains(&format!("{fix} motion, run --config my.toml)")), "{error}");
+        let error = set_error("baseline", "lifecycle.kind=bytetrack");
+        assert!(
+            error.contains("lifecycle of baseline is of kind \"deepsort\" with that kind's keys (max_age, n_init)")
+        );
+        // An unknown kind, or one that breaks a rule, is told as before.
+        let error = set_error("baseline", "motion.kind=xyz");
+        assert!(error.contains("unknown variant `xyz`") && !error.contains("to change a kind"), "{error}");
+        let error = set_error("baseline", "motion.kind=botsort");
+        assert!(error.contains("needs a Mahalanobis gate") && !error.contains("to change a kind"), "{error}");
     }
 
     #[test]
