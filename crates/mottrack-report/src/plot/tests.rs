@@ -98,3 +98,28 @@ fn a_flickering_timeline_is_bounded_by_its_pixels_not_its_boxes() {
         assert!(plot.svg.len() < 1_000_000, "{} bytes", plot.svg.len());
     }
 }
+
+#[test]
+fn every_tracker_has_its_own_colour_in_the_legends_beyond_ten() {
+    let colours: Vec<String> = (0..200).map(|k| hex(tracker_colour(k))).collect();
+    let mut unique = colours.clone();
+    unique.sort();
+    unique.dedup();
+    assert_eq!(unique.len(), colours.len(), "{colours:?}");
+    assert_eq!(hex(tracker_colour(0)), "#0072b2");
+    assert_eq!(hex(hsl(0.0, 1.0, 0.5)), "#ff0000");
+    assert_eq!(hex(hsl(240.0, 1.0, 0.5)), "#0000ff");
+    // Every one of 14 trackers is drawn in its own colour in a legend.
+    let names: Vec<String> = (0..14).map(|k| format!("tracker-{k}")).collect();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (1400, 80)).into_drawing_area();
+        legend(&root, &names, false).unwrap();
+        root.present().unwrap();
+    }
+    let fills: Vec<&str> = svg.split("fill=\"").skip(1).filter_map(|rest| rest.split('"').next()).collect();
+    for k in 0..14 {
+        let colour = hex(tracker_colour(k)).to_uppercase();
+        assert!(fills.iter().any(|f| f.eq_ignore_ascii_case(&colour)), "{colour} not among {fills:?}");
+    }
+}
