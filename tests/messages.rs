@@ -189,3 +189,21 @@ fn a_bad_seqinfo_is_named_once_in_each_message() {
         "error: data/synth/train/SYNTH-01/seqinfo.ini:3: seqLength must be a non-negative integer, found \"x\"\n"
     );
 }
+
+#[test]
+fn run_refuses_a_listed_sequence_folder_named_with_a_control_character() {
+    let data = mot16();
+    std::fs::rename(data.path("data/MOT16/train/MOT16-04"), data.path("data/MOT16/train/MOT16\u{1b}[31m-04")).unwrap();
+    let expected = "error: sequence folder \"data/MOT16/train/MOT16\\u{1b}[31m-04\": its name holds a control \
+                    character (NUL, newline, escape, ...); rename the folder\n";
+    for args in [
+        vec!["run", "--benchmark", "MOT16", "--variant", "sort"],
+        vec!["run", "--mot-dir", "data/MOT16/train", "--variant", "sort"],
+        vec!["eval", "--benchmark", "MOT16"],
+    ] {
+        let stderr = stderr_of(&data.fails(&args));
+        assert_eq!(stderr, expected, "{args:?}");
+    }
+    // Named, the other sequence still runs.
+    data.succeeds(&["run", "--seq", "MOT16-02", "--variant", "sort", "--no-eval"]);
+}

@@ -270,6 +270,7 @@ fn choose_sequences(args: &RunArgs, root: &DataRoot) -> (Vec<Sequence>, Vec<Choi
                         reason,
                         mottrack_data::mot::catalog::CatalogError::Input(_)
                             | mottrack_data::mot::catalog::CatalogError::NoSeqInfo(_)
+                            | mottrack_data::mot::catalog::CatalogError::Folder(_)
                     ) =>
             {
                 problems.push(ChoiceProblem::NoBundled {

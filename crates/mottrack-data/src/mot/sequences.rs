@@ -4,7 +4,7 @@
 //! sequence name first on each line).
 
 use crate::mot::benchmark::Split;
-use crate::mot::catalog::{Sequence, sequence_name, subfolders};
+use crate::mot::catalog::{BadFolder, Sequence, sequence_name, subfolders};
 use crate::mot::seqinfo::SeqInfo;
 use crate::mot::suggest::{did_you_mean, nearest};
 use mottrack_core::error::ShowPath as _;
@@ -34,13 +34,9 @@ pub enum SequenceError {
         /// Why it is refused.
         reason: crate::mot::catalog::NameError,
     },
-    /// A sequence folder found by listing whose name holds a control character.
-    #[error("sequence folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", quote_str(&.0.to_string_lossy()))]
-    ControlInFolder(PathBuf),
-    /// A sequence folder found by listing named `COMBINED` (any case), the name of the
-    /// combined rows.
-    #[error("sequence folder {}: COMBINED names the rows that combine all sequences; rename the folder", quote_str(&.0.to_string_lossy()))]
-    CombinedFolder(PathBuf),
+    /// A sequence folder found by listing whose name cannot name a sequence.
+    #[error(transparent)]
+    Folder(BadFolder),
     /// No folder of the split folder has `gt/gt.txt`.
     #[error("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{}", dir.shown(), below_hint(below))]
     NoneWithGt {
@@ -110,11 +106,8 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
     let names: Vec<String> = if names.is_empty() {
         let mut found = Vec::new();
         for (name, path) in listing()?.into_iter().filter(|(_, path)| path.join("gt").join("gt.txt").is_file()) {
-            if mottrack_core::names::has_control(&name) {
-                return Err(SequenceError::ControlInFolder(path));
-            }
-            if name.eq_ignore_ascii_case("COMBINED") {
-                return Err(SequenceError::CombinedFolder(path));
+            if let Some(bad) = BadFolder::of(&name, &path) {
+                return Err(SequenceError::Folder(bad));
             }
             found.push(name);
         }

@@ -122,6 +122,34 @@ pub enum CatalogError {
     /// An unreadable or invalid `seqinfo.ini`.
     #[error(transparent)]
     Input(#[from] InputError),
+    /// A sequence folder found by listing whose name cannot name a sequence.
+    #[error(transparent)]
+    Folder(BadFolder),
+}
+
+/// A sequence folder found by listing a split folder whose name cannot name a sequence:
+/// refused (not skipped) by every command that lists one, naming the folder escaped.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum BadFolder {
+    /// The name holds a control character.
+    #[error("sequence folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", quote_str(&.0.to_string_lossy()))]
+    Control(PathBuf),
+    /// The name is `COMBINED` (any case), the name of the combined rows.
+    #[error("sequence folder {}: COMBINED names the rows that combine all sequences; rename the folder", quote_str(&.0.to_string_lossy()))]
+    Combined(PathBuf),
+}
+
+impl BadFolder {
+    /// Why the folder `path`, named `name`, cannot name a sequence, if it cannot.
+    pub fn of(name: &str, path: &Path) -> Option<Self> {
+        if mottrack_core::names::has_control(name) {
+            Some(Self::Control(path.to_path_buf()))
+        } else if name.eq_ignore_ascii_case(COMBINED) {
+            Some(Self::Combined(path.to_path_buf()))
+        } else {
+            None
+        }
+    }
 }
 
 fn found_list(found: &[String], root: &Path) -> String {
@@ -418,12 +446,14 @@ pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<Catalog
         );
     }
     let chosen: Vec<(String, PathBuf)> = if names.is_empty() {
-        // A folder whose name is not a valid sequence name (see [`odd_folders`]) is skipped.
-        let with_info: Vec<(String, PathBuf)> = existing
-            .iter()
-            .filter(|(name, p)| p.join("seqinfo.ini").is_file() && sequence_name(name).is_ok_and(|n| n == *name))
-            .cloned()
-            .collect();
+        // A folder named with a control character or COMBINED is refused ([`BadFolder`]);
+        // another whose name is not a valid sequence name (see [`odd_folders`]) is skipped.
+        let listed = existing.iter().filter(|(_, p)| p.join("seqinfo.ini").is_file());
+        if let Some(bad) = listed.clone().find_map(|(name, path)| BadFolder::of(name, path)) {
+            return (Vec::new(), vec![CatalogError::Folder(bad)]);
+        }
+        let with_info: Vec<(String, PathBuf)> =
+            listed.filter(|(name, _)| sequence_name(name).is_ok_and(|n| n == *name)).cloned().collect();
         if with_info.is_empty() {
             let below = Split::ALL.iter().map(|s| dir.join(s.folder())).filter(|p| p.is_dir()).collect();
             return (Vec::new(), vec![CatalogError::NoSequences { dir: dir.to_path_buf(), below }]);
