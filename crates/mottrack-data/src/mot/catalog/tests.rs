@@ -66,12 +66,21 @@ fn a_name_leaves_room_for_its_temporary_file_name() {
 }
 
 #[test]
-fn odd_folder_names_in_a_split_folder_are_skipped() {
+fn odd_folder_names_in_a_split_folder_are_skipped_and_control_characters_refused() {
     let temp = tempfile::tempdir().unwrap();
     sequence(temp.path(), "train/S-01");
-    sequence(temp.path(), "train/bad\nname");
+    sequence(temp.path(), &format!("train/{}", "a".repeat(231)));
     let (found, problems) = split_folder(&temp.path().join("train"), &[]);
     assert!(problems.is_empty(), "{problems:?}");
     assert_eq!(found.iter().map(|s| s.name.as_str()).collect::<Vec<_>>(), ["S-01"]);
     assert_eq!(odd_folders(&temp.path().join("train")).len(), 1);
+    sequence(temp.path(), "train/bad\nname");
+    let (found, problems) = split_folder(&temp.path().join("train"), &[]);
+    assert!(found.is_empty());
+    assert!(matches!(&problems[..], [CatalogError::Folder(BadFolder::Control(_))]), "{problems:?}");
+    assert!(
+        problems[0].to_string().ends_with(
+            "bad\\nname\": its name holds a control character (NUL, newline, escape, ...); rename the folder"
+        )
+    );
 }
