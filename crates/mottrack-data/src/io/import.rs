@@ -168,11 +168,7 @@ fn read_detections(request: &ImportRequest) -> Result<Vec<Detection>, InputError
             continue;
         }
         let error = |message: String| InputError::line(path, number + 1, message);
-        let fields: Vec<&str> = if line.contains(',') {
-            line.split(',').map(str::trim).collect()
-        } else {
-            line.split_whitespace().collect()
-        };
+        let fields = text::fields(line);
         let (needed, names) = match request.format {
             ImportFormat::Boxmot => (6, "frame x1 y1 x2 y2 conf [cls]"),
             _ => (7, "frame,id,x,y,w,h,score"),
@@ -180,16 +176,9 @@ fn read_detections(request: &ImportRequest) -> Result<Vec<Detection>, InputError
         if fields.len() < needed {
             return Err(error(format!("expected at least {needed} columns ({names}), found {}", fields.len())));
         }
-        let mut values = [0.0; 7];
-        for (column, (slot, field)) in values.iter_mut().zip(&fields).enumerate() {
-            *slot = field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                error(format!(
-                    "column {} is not a finite number: {}",
-                    column + 1,
-                    mottrack_core::error::quote_str(field)
-                ))
-            })?;
-        }
+        let values: [f64; 7] = text::finite_numbers(&fields).map_err(|(column, field)| {
+            error(format!("column {column} is not a finite number: {}", mottrack_core::error::quote_str(field)))
+        })?;
         let (frame, tlwh, score) = match request.format {
             ImportFormat::Boxmot => {
                 let [frame, x1, y1, x2, y2, score, _] = values;

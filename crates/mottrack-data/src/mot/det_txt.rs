@@ -47,20 +47,13 @@ pub fn parse(path: &Path, text: &str, length: u32) -> Result<DetectionFile, Inpu
             continue;
         }
         let error = |message: String| InputError::line(path, number + 1, message);
-        let fields: Vec<&str> = if line.contains(',') {
-            line.split(',').map(str::trim).collect()
-        } else {
-            line.split_whitespace().collect()
-        };
+        let fields = text::fields(line);
         if fields.len() < 7 {
             return Err(error(format!("expected at least 7 columns (frame,id,x,y,w,h,conf), found {}", fields.len())));
         }
-        let mut values = [0.0_f64; 7];
-        for (column, (slot, field)) in values.iter_mut().zip(&fields).enumerate() {
-            *slot = field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                error(format!("column {} must be a finite number, found {}", column + 1, quote_str(field)))
-            })?;
-        }
+        let values: [f64; 7] = text::finite_numbers(&fields).map_err(|(column, field)| {
+            error(format!("column {column} must be a finite number, found {}", quote_str(field)))
+        })?;
         let frame = values[0];
         if frame.fract() != 0.0 || frame < 1.0 || frame > f64::from(length) {
             return Err(error(format!("frame {frame} is outside the sequence's frames 1..={length}")));

@@ -183,6 +183,22 @@ pub fn read_string(path: &Path, io_message: impl Fn(&std::io::Error) -> String) 
     }
 }
 
+/// The fields of a (trimmed) line of a MOT text file: split at commas, each trimmed, when it
+/// has one, else at whitespace (BoxMOT's `frame x1 y1 x2 y2 conf cls`).
+pub fn fields(line: &str) -> Vec<&str> {
+    if line.contains(',') { line.split(',').map(str::trim).collect() } else { line.split_whitespace().collect() }
+}
+
+/// The first `N` of `fields` (at least `N`) as finite numbers, or the 1-based column and the
+/// text of the first that is not one (each reader words its own message).
+pub fn finite_numbers<'a, const N: usize>(fields: &[&'a str]) -> Result<[f64; N], (usize, &'a str)> {
+    let mut values = [0.0; N];
+    for (column, (slot, field)) in values.iter_mut().zip(fields).enumerate() {
+        *slot = field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or((column + 1, *field))?;
+    }
+    Ok(values)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -195,6 +211,16 @@ mod tests {
         let long = "x".repeat(1000);
         let quoted = quote(long.as_bytes());
         assert_eq!(quoted, format!("\"{}\"...", "x".repeat(QUOTE_CHARS)));
+    }
+
+    #[test]
+    fn fields_split_at_commas_or_whitespace_and_numbers_must_be_finite() {
+        assert_eq!(fields("1, 2 ,3"), ["1", "2", "3"]);
+        assert_eq!(fields("1  2\t3"), ["1", "2", "3"]);
+        assert_eq!(fields("1,,3"), ["1", "", "3"]);
+        assert_eq!(finite_numbers::<2>(&["1", "2.5", "x"]), Ok([1.0, 2.5]));
+        assert_eq!(finite_numbers::<3>(&["1", "inf", "x"]), Err((2, "inf")));
+        assert_eq!(finite_numbers::<2>(&["NaN", "1"]), Err((1, "NaN")));
     }
 
     #[test]
