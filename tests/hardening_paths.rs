@@ -621,7 +621,8 @@ fn submit_fails_early_on_a_huge_binary_file_without_reading_it_whole() {
 #[test]
 fn an_odd_folder_name_in_the_split_folder_is_skipped_not_fatal() {
     let data = fixture();
-    let odd = data.path("data/B/train/bad\nname");
+    // (A name with a control character is refused instead: tests/messages.rs.)
+    let odd = data.path(&format!("data/B/train/{}", "a".repeat(231)));
     std::fs::create_dir_all(&odd).unwrap();
     std::fs::write(odd.join("seqinfo.ini"), "[Sequence]\nseqLength=30\n").unwrap();
     let output = run(&data, &["-v"]);
