@@ -162,7 +162,7 @@ fn our_own_messages_shorten_a_huge_value_or_path_as_clap_does() {
             data.mottrack(&args.iter().map(String::as_str).collect::<Vec<_>>()).assert().failure().get_output().clone();
         let stderr = stderr_of(&output);
         let shown: Vec<String> = args.iter().map(|a| a.chars().take(40).collect()).collect();
-        assert!(stderr.len() < 1000, "{shown:?}: {} bytes: {}", stderr.len(), &stderr[..1000.min(stderr.len())]);
+        assert!(stderr.len() < 2000, "{shown:?}: {} bytes: {}", stderr.len(), &stderr[..2000.min(stderr.len())]);
         assert!(!stderr.contains('\u{1}'), "{shown:?}: {stderr:?}");
         assert!(stderr.contains("xxxxxxxxxx...") || stderr.contains("xxxxxxxxxx\"..."), "{shown:?}: {stderr}");
     }

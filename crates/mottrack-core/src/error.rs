@@ -26,10 +26,14 @@ pub fn quote_str(text: &str) -> String {
     if more { format!("\"{escaped}\"...") } else { format!("\"{escaped}\"") }
 }
 
+/// The most characters of a path that a message shows.
+pub const PATH_CHARS: usize = 256;
+
 /// A path as every message shows it (a path the user gave may be 100 KB long or hold a
-/// newline): escaped as [`excerpt`] escapes, on one line, without quotes; one longer than
-/// [`QUOTE_CHARS`] characters keeps its first and last halves around `...`, so that the
-/// file name stays. `Path::display` is for files the program writes, not for messages.
+/// newline): its control and invisible layout characters escaped as names are
+/// (`names::visible`), so on one line; one longer than [`PATH_CHARS`] characters
+/// keeps its first and last halves around `...`, so that the file name stays.
+/// `Path::display` is for files the program writes, not for messages.
 pub trait ShowPath {
     /// The path shown in a message.
     fn shown(&self) -> String;
@@ -39,12 +43,12 @@ impl ShowPath for Path {
     fn shown(&self) -> String {
         let text = self.to_string_lossy();
         let count = text.chars().count();
-        if count <= QUOTE_CHARS {
-            return escaped_head(&text).0;
+        if count <= PATH_CHARS {
+            return crate::visible::escape(&text);
         }
-        let head: String = text.chars().take(QUOTE_CHARS / 2).collect();
-        let tail: String = text.chars().skip(count - QUOTE_CHARS / 2).collect();
-        format!("{}...{}", escaped_head(&head).0, escaped_head(&tail).0)
+        let head: String = text.chars().take(PATH_CHARS / 2).collect();
+        let tail: String = text.chars().skip(count - PATH_CHARS / 2).collect();
+        format!("{}...{}", crate::visible::escape(&head), crate::visible::escape(&tail))
     }
 }
 
@@ -124,9 +128,10 @@ mod tests {
     fn paths_are_shown_short_and_on_one_line_with_their_file_name() {
         assert_eq!(Path::new("a/det.txt").shown(), "a/det.txt");
         assert_eq!(Path::new("a\nb/det.txt").shown(), "a\\nb/det.txt");
+        assert_eq!(Path::new("results[\"a\"]").shown(), "results[\"a\"]");
         let long = format!("/{}/det.txt", "x".repeat(100_000));
         let shown = Path::new(&long).shown();
-        let half = QUOTE_CHARS / 2;
+        let half = PATH_CHARS / 2;
         assert_eq!(shown, format!("/{}...{}/det.txt", "x".repeat(half - 1), "x".repeat(half - 8)));
         let error = InputError::line(Path::new(&long), 3, "bad");
         assert_eq!(error.to_string(), format!("{shown}:3: bad"));

@@ -11,3 +11,4 @@ pub mod numeric;
 pub mod progress;
 pub mod random;
 pub mod table;
+mod visible;

@@ -13,28 +13,11 @@ pub fn has_control(text: &str) -> bool {
     text.chars().any(char::is_control)
 }
 
-/// Characters that change how the text around them is laid out without being seen: bidi
-/// overrides and isolates, zero-width marks that could hide or reorder a table's cells, and
-/// the line and paragraph separators (U+2028, U+2029) that split a line for many readers.
-fn is_invisible_format(c: char) -> bool {
-    matches!(c, '\u{200B}'..='\u{200F}' | '\u{2028}'..='\u{202E}' | '\u{2060}'..='\u{2069}' | '\u{FEFF}')
-}
-
-/// `text` with every control character and invisible layout character shown as a Rust
-/// escape (`\n`, `\u{1b}`, `\u{202e}`): on one line, and what is printed is what is there.
+/// `text` with every control character and invisible layout character (bidi overrides and
+/// isolates, zero-width marks, U+2028, U+2029) shown as a Rust escape (`\n`, `\u{1b}`,
+/// `\u{202e}`): on one line, and what is printed is what is there.
 pub fn visible(text: &str) -> String {
-    if !text.chars().any(|c| c.is_control() || is_invisible_format(c)) {
-        return text.to_string();
-    }
-    let mut out = String::with_capacity(text.len() + 8);
-    for c in text.chars() {
-        if c.is_control() || is_invisible_format(c) {
-            out.extend(c.escape_default());
-        } else {
-            out.push(c);
-        }
-    }
-    out
+    crate::visible::escape(text)
 }
 
 /// The columns `text` takes in a terminal (East Asian wide characters count two, combining
