@@ -51,12 +51,14 @@ pub enum VariantError {
     },
     /// A value that is no number (`nan`), or no whole number (`inf`, `1.5`) for a key that
     /// holds one.
-    #[error("--set {}: {key} of {config} takes {wanted}; {} is not one", excerpt(assignment), excerpt(raw))]
+    #[error(
+        "--set {}: {key} of {config} takes {wanted}; {} is not one",
+        excerpt(assignment), excerpt(assignment.split_once('=').map_or("", |(_, raw)| raw.trim()))
+    )]
     NotANumber {
         assignment: String,
         key: String,
         config: String,
-        raw: String,
         /// `a whole number in 0..=10000 (frames)`.
         wanted: String,
     },
@@ -65,15 +67,13 @@ pub enum VariantError {
         "--set {}: {section} of {config} is of kind {old:?} with that kind's keys ({}), and kind {} takes other keys \
          ({}); --set changes one key: to change a kind, write the whole section in a config file \
          (mottrack config show {config} > my.toml, edit {section}, run --config my.toml)",
-        excerpt(assignment), keys.join(", "), quote_str(new), reason.rule()
+        excerpt(assignment), keys.join(", "), quote_str(kind_change(assignment).1), reason.rule(),
+        section = excerpt(kind_change(assignment).0)
     )]
     KindChange {
         assignment: String,
-        /// The dotted section (`stages.0`, `motion`).
-        section: String,
         config: String,
         old: String,
-        new: String,
         /// The section's keys besides `kind`.
         keys: Vec<String>,
         /// What the config reader said.
@@ -118,6 +118,12 @@ fn type_note(expected: &str, found: &str) -> String {
     } else {
         format!("holds {} {expected}, not {} {found}", article(expected), article(found))
     }
+}
+
+/// The section (`stages.0`) and the new kind of a `SECTION.kind=KIND` assignment.
+fn kind_change(assignment: &str) -> (&str, &str) {
+    let (key, kind) = assignment.split_once('=').unwrap_or((assignment, ""));
+    (key.trim().strip_suffix(".kind").unwrap_or(key), kind.trim())
 }
 
 /// What a number key takes when `value` (a float) is no number, or no whole number for an
@@ -246,7 +252,6 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
                 assignment: assignment.text.clone(),
                 key: dotted,
                 config: config_name.clone(),
-                raw: assignment.raw.clone(),
                 wanted,
             });
         }
@@ -285,13 +290,10 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
                     && matches!(reason, ConfigError::Syntax { .. } | ConfigError::Unplaced { .. })
                     && !reason.rule().contains("unknown variant")
                 {
-                    let section = assignment.key[..assignment.key.len() - 1].join(".");
                     return Err(VariantError::KindChange {
                         assignment: assignment.text.clone(),
-                        section,
                         config: config_name.clone(),
                         old: old.clone(),
-                        new: new.to_string(),
                         keys: keys.clone(),
                         reason: Box::new(reason),
                     });
