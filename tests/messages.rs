@@ -118,3 +118,92 @@ fn a_sequence_may_not_be_named_combined() {
         "{stderr}"
     );
 }
+
+#[test]
+fn our_own_messages_shorten_a_huge_value_or_path_as_clap_does() {
+    let data = mot16();
+    let huge = format!("{}\u{1}", "x".repeat(100_000));
+    let setting = |key: &str| format!("{key}{huge}");
+    let cases: Vec<Vec<String>> = vec![
+        vec!["run".into(), "--benchmark".into(), huge.clone()],
+        vec!["eval".into(), "--benchmark".into(), huge.clone()],
+        vec!["run".into(), "--set".into(), huge.clone()],
+        vec!["run".into(), "--set".into(), format!("{huge}=1")],
+        vec!["run".into(), "--set".into(), setting("stages.x=")],
+        vec!["run".into(), "--set".into(), format!("stages.{huge}.x=1")],
+        vec!["run".into(), "--set".into(), setting("lifecycle.max_age=")],
+        vec!["run".into(), "--set".into(), setting("motion.kind=")],
+        vec!["run".into(), "--config".into(), huge.clone()],
+        vec!["run".into(), "--config".into(), format!("{huge}/c.toml")],
+        vec!["run".into(), "--data".into(), huge.clone()],
+        vec!["run".into(), "--mot-dir".into(), huge.clone()],
+        vec![
+            "run".into(),
+            "--seq".into(),
+            "MOT16-02".into(),
+            "--variant".into(),
+            "baseline".into(),
+            "--detections".into(),
+            huge.clone(),
+        ],
+        vec!["eval".into(), "--benchmark".into(), "MOT16".into(), "--results".into(), huge.clone()],
+        vec![
+            "import".into(),
+            "--format".into(),
+            "mot".into(),
+            "--det".into(),
+            huge.clone(),
+            "--output".into(),
+            "x.npy".into(),
+        ],
+    ];
+    for args in cases {
+        let output =
+            data.mottrack(&args.iter().map(String::as_str).collect::<Vec<_>>()).assert().failure().get_output().clone();
+        let stderr = stderr_of(&output);
+        let shown: Vec<String> = args.iter().map(|a| a.chars().take(40).collect()).collect();
+        assert!(stderr.len() < 2000, "{shown:?}: {} bytes: {}", stderr.len(), &stderr[..2000.min(stderr.len())]);
+        assert!(!stderr.contains('\u{1}'), "{shown:?}: {stderr:?}");
+        assert!(stderr.contains("xxxxxxxxxx...") || stderr.contains("xxxxxxxxxx\"..."), "{shown:?}: {stderr}");
+    }
+}
+
+#[test]
+fn a_bad_seqinfo_is_named_once_in_each_message() {
+    let data = mot16();
+    let ini = data.path("data/MOT16/train/MOT16-02/seqinfo.ini");
+    let text = std::fs::read_to_string(&ini).unwrap().replace("seqLength=30", "seqLength=abc");
+    std::fs::write(&ini, text).unwrap();
+    let problem = "data/MOT16/train/MOT16-02/seqinfo.ini:5: seqLength must be a non-negative integer, found \"abc\"";
+    let stderr = stderr_of(&data.fails(&["eval", "--benchmark", "MOT16"]));
+    assert_eq!(stderr, format!("error: sequence MOT16-02: {problem}\n"));
+    let stderr = stderr_of(&data.fails(&["run", "--benchmark", "MOT16", "--variant", "sort"]));
+    assert_eq!(stderr, format!("error: {problem}\n"));
+    // The bundled benchmark is there: its bad seqinfo.ini is the error, not "not there".
+    let bundled = data.path("data/synth/train/SYNTH-01");
+    std::fs::create_dir_all(&bundled).unwrap();
+    std::fs::write(bundled.join("seqinfo.ini"), "[Sequence]\nname=SYNTH-01\nseqLength=x\n").unwrap();
+    let stderr = stderr_of(&data.fails(&["run", "--variant", "sort"]));
+    assert_eq!(
+        stderr,
+        "error: data/synth/train/SYNTH-01/seqinfo.ini:3: seqLength must be a non-negative integer, found \"x\"\n"
+    );
+}
+
+#[test]
+fn run_refuses_a_listed_sequence_folder_named_with_a_control_character() {
+    let data = mot16();
+    std::fs::rename(data.path("data/MOT16/train/MOT16-04"), data.path("data/MOT16/train/MOT16\u{1b}[31m-04")).unwrap();
+    let expected = "error: sequence folder \"data/MOT16/train/MOT16\\u{1b}[31m-04\": its name holds a control \
+                    character (NUL, newline, escape, ...); rename the folder\n";
+    for args in [
+        vec!["run", "--benchmark", "MOT16", "--variant", "sort"],
+        vec!["run", "--mot-dir", "data/MOT16/train", "--variant", "sort"],
+        vec!["eval", "--benchmark", "MOT16"],
+    ] {
+        let stderr = stderr_of(&data.fails(&args));
+        assert_eq!(stderr, expected, "{args:?}");
+    }
+    // Named, the other sequence still runs.
+    data.succeeds(&["run", "--seq", "MOT16-02", "--variant", "sort", "--no-eval"]);
+}

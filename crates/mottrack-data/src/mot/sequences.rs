@@ -4,9 +4,10 @@
 //! sequence name first on each line).
 
 use crate::mot::benchmark::Split;
-use crate::mot::catalog::{Sequence, sequence_name, subfolders};
+use crate::mot::catalog::{BadFolder, Sequence, sequence_name, subfolders};
 use crate::mot::seqinfo::SeqInfo;
 use crate::mot::suggest::{did_you_mean, nearest};
+use mottrack_core::error::ShowPath as _;
 use mottrack_core::error::{InputError, quote_str};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -15,15 +16,15 @@ use std::sync::Arc;
 #[derive(Debug, Clone, thiserror::Error)]
 pub enum SequenceError {
     /// The split folder does not exist.
-    #[error("the sequence folder {} does not exist", .0.display())]
+    #[error("the sequence folder {} does not exist", .0.shown())]
     NoFolder(PathBuf),
     /// The split folder cannot be listed.
-    #[error("cannot list {}: {source}", dir.display())]
+    #[error("cannot list {}: {reason}", dir.shown())]
     Unlistable {
         /// The folder.
         dir: PathBuf,
-        /// Why.
-        source: Arc<std::io::Error>,
+        /// Why (shown in the message, so not a `source`: `{:#}` would print it twice).
+        reason: Arc<std::io::Error>,
     },
     /// A name that is not a plain folder name.
     #[error("sequence {}: {reason}", quote_str(name))]
@@ -33,15 +34,11 @@ pub enum SequenceError {
         /// Why it is refused.
         reason: crate::mot::catalog::NameError,
     },
-    /// A sequence folder found by listing whose name holds a control character.
-    #[error("sequence folder {}: its name holds a control character (NUL, newline, escape, ...); rename the folder", quote_str(&.0.display().to_string()))]
-    ControlInFolder(PathBuf),
-    /// A sequence folder found by listing named `COMBINED` (any case), the name of the
-    /// combined rows.
-    #[error("sequence folder {}: COMBINED names the rows that combine all sequences; rename the folder", quote_str(&.0.display().to_string()))]
-    CombinedFolder(PathBuf),
+    /// A sequence folder found by listing whose name cannot name a sequence.
+    #[error(transparent)]
+    Folder(BadFolder),
     /// No folder of the split folder has `gt/gt.txt`.
-    #[error("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{}", dir.display(), below_hint(below))]
+    #[error("No sequences are selected to be evaluated: no folder of {} has gt/gt.txt{}", dir.shown(), below_hint(below))]
     NoneWithGt {
         /// The split folder.
         dir: PathBuf,
@@ -49,7 +46,7 @@ pub enum SequenceError {
         below: Vec<PathBuf>,
     },
     /// A name with no folder.
-    #[error("sequence {name}: no folder {} (GT file not found for sequence: {name}){}", dir.display(), did_you_mean(suggestions))]
+    #[error("sequence {name}: no folder {} (GT file not found for sequence: {name}){}", dir.shown(), did_you_mean(suggestions))]
     NoSequenceFolder {
         /// The name.
         name: String,
@@ -59,7 +56,7 @@ pub enum SequenceError {
         suggestions: Vec<String>,
     },
     /// A sequence folder without `gt/gt.txt`.
-    #[error("{}: GT file not found for sequence: {name}", path.display())]
+    #[error("{}: GT file not found for sequence: {name}", path.shown())]
     NoGt {
         /// The sequence.
         name: String,
@@ -67,7 +64,7 @@ pub enum SequenceError {
         path: PathBuf,
     },
     /// A sequence folder without `seqinfo.ini`.
-    #[error("{}: ini file does not exist: {name}/seqinfo.ini", path.display())]
+    #[error("{}: ini file does not exist: {name}/seqinfo.ini", path.shown())]
     NoSeqInfo {
         /// The sequence.
         name: String,
@@ -75,12 +72,13 @@ pub enum SequenceError {
         path: PathBuf,
     },
     /// An invalid `seqinfo.ini`, or an unreadable or invalid seqmap or split list.
-    #[error("{}{source}", sequence.as_ref().map(|s| format!("sequence {s}: ")).unwrap_or_default())]
+    #[error("{}{problem}", sequence.as_ref().map(|s| format!("sequence {s}: ")).unwrap_or_default())]
     Input {
         /// The sequence whose `seqinfo.ini` it is, if one.
         sequence: Option<String>,
-        /// The problem, naming file and line.
-        source: InputError,
+        /// The problem, naming file and line (in the message, so not a `source`: `{:#}`
+        /// would print it twice).
+        problem: InputError,
     },
 }
 
@@ -88,7 +86,7 @@ fn below_hint(below: &[PathBuf]) -> String {
     if below.is_empty() {
         return String::new();
     }
-    let names: Vec<String> = below.iter().map(|p| p.display().to_string()).collect();
+    let names: Vec<String> = below.iter().map(|p| p.shown()).collect();
     format!("; did you mean {}?", names.join(" or "))
 }
 
@@ -103,16 +101,13 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
     let listing = || {
         std::fs::read_dir(dir)
             .map(|_| subfolders(dir))
-            .map_err(|e| SequenceError::Unlistable { dir: dir.to_path_buf(), source: Arc::new(e) })
+            .map_err(|e| SequenceError::Unlistable { dir: dir.to_path_buf(), reason: Arc::new(e) })
     };
     let names: Vec<String> = if names.is_empty() {
         let mut found = Vec::new();
         for (name, path) in listing()?.into_iter().filter(|(_, path)| path.join("gt").join("gt.txt").is_file()) {
-            if mottrack_core::names::has_control(&name) {
-                return Err(SequenceError::ControlInFolder(path));
-            }
-            if name.eq_ignore_ascii_case("COMBINED") {
-                return Err(SequenceError::CombinedFolder(path));
+            if let Some(bad) = BadFolder::of(&name, &path) {
+                return Err(SequenceError::Folder(bad));
             }
             found.push(name);
         }
@@ -152,7 +147,7 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
             return Err(SequenceError::NoSeqInfo { name, path: ini });
         }
         let info =
-            SeqInfo::read(&folder).map_err(|source| SequenceError::Input { sequence: Some(name.clone()), source })?;
+            SeqInfo::read(&folder).map_err(|problem| SequenceError::Input { sequence: Some(name.clone()), problem })?;
         sequences.push(Sequence { name, dir: folder, info, benchmark_folder: benchmark_folder.clone(), split });
     }
     Ok(sequences)
@@ -161,7 +156,7 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
 /// The sequence names of a seqmap file (TrackEval's `SEQMAP_FILE`): the first field of every
 /// line after the header, lines with an empty first field skipped.
 pub fn read_seqmap(path: &Path) -> Result<Vec<String>, SequenceError> {
-    let input = |source| SequenceError::Input { sequence: None, source };
+    let input = |problem| SequenceError::Input { sequence: None, problem };
     let text = crate::mot::text::read_string(path, |e| format!("cannot read the seqmap: {e}")).map_err(input)?;
     let mut names = Vec::new();
     for (index, line) in text.lines().enumerate().skip(1) {
