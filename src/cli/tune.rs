@@ -4,6 +4,7 @@ use crate::cli::{Common, thread_pool};
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use mottrack_core::error::ShowPath as _;
 use mottrack_eval::report::Format;
 use mottrack_track::config::VariantConfig;
 use mottrack_tune::journal::{self, Header, Scores, TrialRecord};
@@ -274,7 +275,7 @@ pub fn execute(args: TuneArgs, common: &Common) -> Result<ExitCode> {
             let names: Vec<&str> = mottrack_tune::space::BUILT_IN_SPACES.iter().map(|(n, _)| *n).collect();
             bail!(
                 "--space {}: no such file and no built-in space of that name; the built-in spaces are {} (mottrack tune --list-spaces)",
-                space_arg.display(),
+                space_arg.shown(),
                 names.join(", ")
             );
         }
@@ -352,7 +353,7 @@ fn run_tune(
             space.base_name,
             names,
             total_frames,
-            settings.journal.display()
+            settings.journal.shown()
         );
         if args.sampler == SamplerKind::Grid
             && let Ok(points) = space.grid_size()
@@ -394,7 +395,7 @@ fn run_tune(
     let seconds = started.elapsed().as_secs_f64();
     if log {
         if outcome.torn {
-            eprintln!("note: ignored the torn last line of {}", settings.journal.display());
+            eprintln!("note: ignored the torn last line of {}", settings.journal.shown());
         }
         eprintln!(
             "{} trials run ({:.2} trials/s, {:.3} s including the base config), {} found in the journal",
@@ -413,7 +414,7 @@ fn run_tune(
             .count();
         eprintln!(
             "note: stopped by --time-budget {seconds} s: {finished} of {shard_total} trials finished, the journal {} is complete; the same command continues the search",
-            settings.journal.display()
+            settings.journal.shown()
         );
         if outcome.records.is_empty() {
             eprintln!("note: no trial finished within the budget: nothing to rank");
@@ -427,7 +428,7 @@ fn run_tune(
         if log {
             eprintln!(
                 "shard {i}/{n} has no trials to run; its journal {} holds only the search's header (merge it with the others)",
-                settings.journal.display()
+                settings.journal.shown()
             );
         }
         return Ok(ExitCode::SUCCESS);
@@ -502,7 +503,7 @@ fn finish(
     crate::cli::print_out(&board.render(format))?;
     if log {
         for path in written {
-            eprintln!("wrote {}", path.display());
+            eprintln!("wrote {}", path.shown());
         }
     }
     Ok(())
@@ -515,10 +516,10 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
     let mut records: BTreeMap<u64, TrialRecord> = BTreeMap::new();
     for path in &args.journals {
         let Some(contents) = journal::read(path)? else {
-            bail!("{}: not a journal (missing or empty)", path.display());
+            bail!("{}: not a journal (missing or empty)", path.shown());
         };
         if contents.torn {
-            eprintln!("note: ignored the torn last line of {}", path.display());
+            eprintln!("note: ignored the torn last line of {}", path.shown());
         }
         match &header {
             None => header = Some(contents.header.clone()),
@@ -526,8 +527,8 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
                 if let Some(what) = first.difference(&contents.header, true) {
                     bail!(
                         "{}: a journal of another search (its {what} differs from {})",
-                        path.display(),
-                        args.journals[0].display()
+                        path.shown(),
+                        args.journals[0].shown()
                     );
                 }
             }
@@ -535,7 +536,7 @@ fn merge(args: MergeArgs) -> Result<ExitCode> {
         shards_seen.insert(contents.header.shard[0]);
         for (id, record) in contents.records {
             if records.get(&id).is_some_and(|previous| previous != &record) {
-                bail!("{}: trial {id} differs from the same trial in another journal", path.display());
+                bail!("{}: trial {id} differs from the same trial in another journal", path.shown());
             }
             records.insert(id, record);
         }

@@ -5,6 +5,7 @@
 
 use crate::cli::Common;
 use anyhow::{Result, bail};
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::mot::benchmark::{Benchmark, Split};
 use mottrack_data::mot::catalog::{BUNDLED, DataRoot, Sequence};
 use std::collections::BTreeMap;
@@ -83,7 +84,7 @@ pub fn find(args: &Selection, common: &Common, needs_features: bool) -> Result<T
             Err(looked) => missing.push(format!(
                 "{}: no feature file ({}); the base config needs appearance features ({})",
                 sequence.name,
-                looked.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "),
+                looked.iter().map(|p| p.shown().to_string()).collect::<Vec<_>>().join(", "),
                 mottrack_data::mot::catalog::DATA_DOC_SECTION
             )),
         }

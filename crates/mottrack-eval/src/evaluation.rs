@@ -7,6 +7,7 @@ use crate::count::Counts;
 use crate::error::{EvalError, MatchError};
 use crate::hota::{HotaCounts, HotaResult};
 use crate::identity::IdentityCounts;
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::mot::benchmark::Benchmark;
 use mottrack_data::mot::catalog::Sequence;
 use std::path::PathBuf;
@@ -165,7 +166,7 @@ impl Coverage {
                 (benchmark.sequences(split).len(), format!("{benchmark} {split}"))
             }
             (_, Some(split)) => (folder_total, format!("{} {split}", folder.unwrap_or_default()).trim().to_string()),
-            _ => (folder_total, first.dir.parent().map(|p| p.display().to_string()).unwrap_or_default()),
+            _ => (folder_total, first.dir.parent().map(|p| p.shown()).unwrap_or_default()),
         };
         Some(Self { evaluated: sequences.len(), total: total.max(sequences.len()), split: label })
     }

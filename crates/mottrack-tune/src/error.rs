@@ -2,6 +2,7 @@
 //! file and line where there is one. `cli` formats it.
 
 use mottrack_core::error::InputError;
+use mottrack_core::error::ShowPath as _;
 use mottrack_data::io::atomic::WriteError;
 use mottrack_data::mot::benchmark::InferError;
 use mottrack_data::mot::sequences::SequenceError;
@@ -17,7 +18,7 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, thiserror::Error)]
 pub enum TuneError {
     /// A file could not be read, created or written.
-    #[error("{action} {}: {reason}", .path.display())]
+    #[error("{action} {}: {reason}", .path.shown())]
     Io {
         /// What was attempted, e.g. "cannot read search space".
         action: &'static str,
@@ -58,7 +59,7 @@ pub enum TuneError {
     /// The journal is that of a search with another header.
     #[error(
         "{} is the journal of another search (its {differs} differs); choose another --journal or --out, or remove it",
-        .journal.display()
+        .journal.shown()
     )]
     OtherSearch {
         journal: PathBuf,
@@ -80,7 +81,7 @@ pub enum TuneError {
     /// Another process holds the journal's lock (a search is writing it).
     #[error(
         "{} is the journal of a search that is running ({holder}): wait for it to finish, or give this search another --journal (or --out)",
-        .journal.display()
+        .journal.shown()
     )]
     JournalInUse {
         journal: PathBuf,
@@ -89,7 +90,7 @@ pub enum TuneError {
     },
     /// A path the search writes (the journal, an output file) is a link, a folder or a
     /// special file (a FIFO, a device).
-    #[error("{}: is {what}, not a {expected} (a link is never followed); {fix}", .path.display())]
+    #[error("{}: is {what}, not a {expected} (a link is never followed); {fix}", .path.shown())]
     NotAFile {
         path: PathBuf,
         /// "a link", "a FIFO", ...
@@ -102,7 +103,7 @@ pub enum TuneError {
     /// A journal trial holds other parameters than this search draws for its id.
     #[error(
         "{}: trial {trial} has other parameters than this search draws; the journal is not of this search",
-        .journal.display()
+        .journal.shown()
     )]
     OtherParameters { journal: PathBuf, trial: u64 },
     /// A journal trial has no value for a parameter of the space.
@@ -126,7 +127,7 @@ pub enum TuneError {
     /// A journal record longer than the reader reads back: it is not written.
     #[error(
         "{}: {what} would take {bytes} bytes, over the {max} bytes one journal record may hold; tune fewer sequences, or shorten the space file",
-        .journal.display()
+        .journal.shown()
     )]
     JournalRecordTooLarge {
         journal: PathBuf,

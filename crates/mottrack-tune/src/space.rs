@@ -19,6 +19,7 @@
 use crate::error::one_line;
 use crate::error::{Result, TuneError};
 use mottrack_core::error::InputError;
+use mottrack_core::error::ShowPath as _;
 use mottrack_track::config::{BUILT_IN, TrackerConfig};
 use std::path::{Path, PathBuf};
 
@@ -142,7 +143,7 @@ impl Space {
         let text = mottrack_data::mot::text::read_string(path, |e| format!("cannot read search space: {e}"))
             .map_err(TuneError::Space)?;
         let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-        Self::parse(&text, &path.display().to_string(), &dir)
+        Self::parse(&text, &path.shown(), &dir)
     }
 
     /// Parses space text; `origin` names it in errors, `dir` resolves a relative base file.
@@ -197,13 +198,13 @@ impl Space {
                     format!(
                         "base {base:?} is neither a built-in variant ({}) nor a config file ({} does not exist)",
                         built_in_names(),
-                        file.display()
+                        file.shown()
                     ),
                 ));
             }
             let text = mottrack_data::mot::text::read_string(&file, |e| format!("cannot read base config: {e}"))
                 .map_err(TuneError::BaseConfig)?;
-            (text, file.display().to_string())
+            (text, file.shown())
         };
         let base_config = TrackerConfig::from_toml(&base_text, &base_origin).map_err(|e| {
             TuneError::BaseConfig(InputError::line(

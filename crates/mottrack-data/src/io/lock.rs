@@ -10,6 +10,7 @@
 //! [`lock_file`] locks one file itself by the same rules (a file a command appends to, such
 //! as `tune`'s journal): never through a link, never a FIFO, a device or a folder.
 
+use mottrack_core::error::ShowPath as _;
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
 use std::path::{Path, PathBuf};
@@ -40,8 +41,8 @@ pub enum LockError {
     /// Another process holds the lock.
     #[error(
         "{} is in use by another mottrack command ({holder}; lock file {}): wait for it to finish, or choose another output folder",
-        dir.display(),
-        path.display()
+        dir.shown(),
+        path.shown()
     )]
     Held {
         /// The folder.
@@ -52,7 +53,7 @@ pub enum LockError {
         holder: String,
     },
     /// Another process holds the lock of a file locked with [`lock_file`].
-    #[error("{} is in use by another mottrack command ({holder}): wait for it to finish, or choose another file", path.display())]
+    #[error("{} is in use by another mottrack command ({holder}): wait for it to finish, or choose another file", path.shown())]
     FileHeld {
         /// The locked file.
         path: PathBuf,
@@ -62,7 +63,7 @@ pub enum LockError {
     /// Something other than a regular file (a link, a folder, a FIFO) has the lock file's name.
     #[error(
         "{}: is {what}, not a regular file; mottrack's lock file must be one (a link is never followed): remove it",
-        path.display()
+        path.shown()
     )]
     NotAFile {
         /// The lock file's path.
@@ -71,7 +72,7 @@ pub enum LockError {
         what: &'static str,
     },
     /// The folder or the lock file could not be created, opened or locked.
-    #[error("cannot {action} {}: {reason}", path.display())]
+    #[error("cannot {action} {}: {reason}", path.shown())]
     Io {
         /// What was being done.
         action: &'static str,
