@@ -123,7 +123,10 @@ fn type_note(expected: &str, found: &str) -> String {
 /// The section (`stages.0`) and the new kind of a `SECTION.kind=KIND` assignment.
 fn kind_change(assignment: &str) -> (&str, &str) {
     let (key, kind) = assignment.split_once('=').unwrap_or((assignment, ""));
-    (key.trim().strip_suffix(".kind").unwrap_or(key), kind.trim())
+    // `kind="memory"` is the TOML string memory, as `kind=memory` is.
+    let kind = kind.trim();
+    let unquoted = ['"', '\''].iter().find_map(|&q| kind.strip_prefix(q).and_then(|k| k.strip_suffix(q)));
+    (key.trim().strip_suffix(".kind").unwrap_or(key), unquoted.unwrap_or(kind))
 }
 
 /// What a number key takes when `value` (a float) is no number, or no whole number for an
@@ -426,6 +429,8 @@ mod tests {
         );
         let error = set_error("baseline", "motion.kind=ocsort");
         assert!(error.contains("and kind \"ocsort\" takes other keys (missing field `ratio_epsilon`)"), "{error}");
+        let quoted = set_error("baseline", "motion.kind=\"ocsort\"");
+        assert!(quoted.contains("and kind \"ocsort\" takes other keys"), "{quoted}");
         assert!(error.contains(&format!("{fix} motion, run --config my.toml)")), "{error}");
         let error = set_error("baseline", "lifecycle.kind=bytetrack");
         assert!(

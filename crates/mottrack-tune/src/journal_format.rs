@@ -196,6 +196,10 @@ impl HeaderLine {
                         return Err(format!("the header lists the {what} {:?} twice", twice[0]));
                     }
                 }
+                // Trials are read in the fields' sorted order, the order mottrack writes.
+                if fields.windows(2).any(|pair| pair[0] > pair[1]) {
+                    return Err("the header's fields are not in ascending order, the order mottrack writes them".into());
+                }
                 (params, unpack(Ordered { combined, sequences }, &fields, &h.sequences)?)
             }
             (version @ (FORMAT_1 | FORMAT), ..) => {
@@ -403,6 +407,10 @@ mod tests {
         );
         let twice = json.replacen("\"sequences\":[\"S1\",\"S2\"]", "\"sequences\":[\"S1\",\"S1\"]", 1);
         assert!(read_header(&twice).unwrap_err().contains("lists the sequence \"S1\" twice"));
+        // Fields are read in sorted order; another order would put values on the wrong fields.
+        assert!(json.contains("\"fields\":[\"HOTA\",\"IDSW\"]"), "{json}");
+        let reversed = json.replacen("\"fields\":[\"HOTA\",\"IDSW\"]", "\"fields\":[\"IDSW\",\"HOTA\"]", 1);
+        assert!(read_header(&reversed).unwrap_err().contains("fields are not in ascending order"));
         let old = json.replacen("\"mottrack_tune\":2", "\"mottrack_tune\":1", 1);
         assert!(read_header(&old).unwrap_err().contains("not a format-1 header"));
     }

@@ -21,7 +21,8 @@ const PART_BYTES: usize = 256 * 1024;
 
 /// The longest JSON text of one journal record, header or trial (32 MiB: room for a header of
 /// over 30 000 sequences with 200-character names). Split lines joining to more are refused
-/// (the writer never writes them), so a hostile journal costs at most about twice this.
+/// (the writer never writes them). Parsed, a record can take about 25 times its text (one list
+/// of small numbers).
 pub(crate) const MAX_TEXT_BYTES: usize = 32 << 20;
 
 /// How a part line starts.

@@ -131,8 +131,9 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
             Ok(()) => {}
             Err(TryLockError::WouldBlock) => {
                 // An empty record: the holder is starting (it writes its record right after
-                // locking) or finishing (it empties the record, then unlocks). Give it a
-                // moment, and take the lock if it was finishing.
+                // locking) or finishing (it removes the file, or empties the record when it
+                // cannot, then unlocks). Give it a moment, and take the lock if it was
+                // finishing; a file removed meanwhile is opened again below.
                 let mut holder = String::new();
                 let mut acquired = false;
                 for _ in 0..50 {
@@ -150,6 +151,11 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
                     std::thread::sleep(std::time::Duration::from_millis(10));
                 }
                 if !acquired {
+                    if attempts < 20 && !same_file(&file, &path) {
+                        // The holder removed this file as it finished: open the path again.
+                        attempts += 1;
+                        continue;
+                    }
                     if holder.is_empty() {
                         holder = "holder unknown".to_string();
                     }

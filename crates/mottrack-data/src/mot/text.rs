@@ -192,6 +192,7 @@ pub fn fields(line: &str) -> Vec<&str> {
 /// The first `N` of `fields` (at least `N`) as finite numbers, or the 1-based column and the
 /// text of the first that is not one (each reader words its own message).
 pub fn finite_numbers<'a, const N: usize>(fields: &[&'a str]) -> Result<[f64; N], (usize, &'a str)> {
+    assert!(fields.len() >= N, "finite_numbers: {} fields, {N} wanted", fields.len());
     let mut values = [0.0; N];
     for (column, (slot, field)) in values.iter_mut().zip(fields).enumerate() {
         *slot = field.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or((column + 1, *field))?;

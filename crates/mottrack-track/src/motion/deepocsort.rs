@@ -91,12 +91,19 @@ impl State {
         for i in 0..M {
             self.x[i] += self.x[i + M];
         }
+        let before = self.p;
         let p = &mut self.p;
         for i in 0..M {
             let velocity = p[i + M];
             for (cell, v) in p[i].iter_mut().zip(velocity) {
                 *cell += v;
             }
+        }
+        if !p.iter().all(|row| finite(row)) {
+            // F P overflowed: (F P) F^T meets 0 * inf, as the dense product does.
+            let f = transition();
+            self.p = add(&mul(&mul(&f, &before), &transpose(&f)), q);
+            return;
         }
         for row in p.iter_mut() {
             for j in 0..M {
@@ -356,14 +363,16 @@ mod tests {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
-            match seed % 6 {
-                0 => 0.0,
-                1 => -0.0,
-                2 => 1.0,
+            match seed % 13 {
+                0 | 1 => 0.0,
+                2 | 3 => -0.0,
+                4 | 5 => 1.0,
+                6 => 1e308,
                 _ => (seed >> 11) as f64 / (1u64 << 53) as f64 * 200.0 - 100.0,
             }
         };
-        for _ in 0..2000 {
+        let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x == y || (x.is_nan() && y.is_nan()));
+        for _ in 0..4000 {
             let mut state = State {
                 x: std::array::from_fn(|_| next()),
                 p: std::array::from_fn(|_| std::array::from_fn(|_| next())),
@@ -379,8 +388,9 @@ mod tests {
             let p = mul(&mul(&big, &p), &transpose(&big));
             state.predict(&q);
             state.warp(&warp);
-            // Equal values; only the sign of a zero may differ.
-            assert_eq!((state.x, state.p), (x, p));
+            // Equal values (NaN where the dense sum has one); only the sign of a zero may differ.
+            assert!(same(&state.x, &x));
+            assert!(state.p.iter().zip(&p).all(|(a, b)| same(a, b)));
         }
     }
 

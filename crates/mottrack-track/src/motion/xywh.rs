@@ -99,10 +99,13 @@ impl XywhFilter {
     pub fn warp(&mut self, warp: &Warp) {
         // R8 is zero outside its 2x2 blocks, so each sum of a dense product has two terms;
         // adding the zero terms cannot change a sum of finite values (save a zero's sign).
+        // With a non-finite factor (or R8 P overflowing), `0 * inf` makes NaN: the dense
+        // products are used.
         let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
+        let r8 = || Matrix8::from_fn(|i, j| if i / 2 == j / 2 { r[i % 2][j % 2] } else { 0.0 });
         let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
         if !(finite(warp) && finite(self.mean.as_slice()) && finite(self.covariance.as_slice())) {
-            let r8 = Matrix8::from_fn(|i, j| if i / 2 == j / 2 { r[i % 2][j % 2] } else { 0.0 });
+            let r8 = r8();
             self.mean = r8 * self.mean;
             self.covariance = r8 * self.covariance * r8.transpose();
         } else {
@@ -117,10 +120,14 @@ impl XywhFilter {
                 let (k, ri) = (i & !1, r[i & 1]);
                 ri[0] * p[(k, j)] + ri[1] * p[(k + 1, j)]
             });
-            self.covariance = Matrix8::from_fn(|i, j| {
-                let (k, rj) = (j & !1, r[j & 1]);
-                rp[(i, k)] * rj[0] + rp[(i, k + 1)] * rj[1]
-            });
+            self.covariance = if finite(rp.as_slice()) {
+                Matrix8::from_fn(|i, j| {
+                    let (k, rj) = (j & !1, r[j & 1]);
+                    rp[(i, k)] * rj[0] + rp[(i, k + 1)] * rj[1]
+                })
+            } else {
+                rp * r8().transpose()
+            };
         }
         self.mean[0] += warp[2];
         self.mean[1] += warp[5];
@@ -178,20 +185,23 @@ mod tests {
 
     #[test]
     fn warp_gives_the_dense_products() {
-        // Values with exact zeros, negative zeros and cancelling terms, as well as ordinary ones.
+        // Values with exact zeros, negative zeros, cancelling terms and products that overflow
+        // (where the dense sum meets 0 * inf), as well as ordinary ones.
         let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
         let mut next = move || {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
-            match seed % 7 {
-                0 => 0.0,
-                1 => -0.0,
-                2 => 1.0,
-                3 => -1.0,
+            match seed % 15 {
+                0 | 1 => 0.0,
+                2 | 3 => -0.0,
+                4 | 5 => 1.0,
+                6 | 7 => -1.0,
+                8 => 1e200,
                 _ => (seed >> 11) as f64 / (1u64 << 53) as f64 * 200.0 - 100.0,
             }
         };
+        let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x == y || (x.is_nan() && y.is_nan()));
         for _ in 0..2000 {
             let warp: Warp = std::array::from_fn(|_| next());
             let mut s =
@@ -208,9 +218,9 @@ mod tests {
             mean[1] += warp[5];
             let covariance = r8 * s.covariance * r8.transpose();
             s.warp(&warp);
-            // Equal values; only the sign of a zero may differ.
-            assert_eq!(s.mean, mean);
-            assert_eq!(s.covariance, covariance);
+            // Equal values (NaN where the dense sum has one); only the sign of a zero may differ.
+            assert!(same(s.mean.as_slice(), mean.as_slice()), "{warp:?}");
+            assert!(same(s.covariance.as_slice(), covariance.as_slice()), "{warp:?}");
         }
     }
 
