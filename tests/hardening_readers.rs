@@ -471,3 +471,31 @@ fn a_camera_motion_file_that_is_a_folder_is_named_as_one_with_the_fix() {
     );
     assert!(!stderr.contains("does not exist"), "{stderr}");
 }
+
+#[test]
+fn a_seqinfo_or_gt_that_is_a_fifo_is_refused_not_taken_for_missing() {
+    let run = |data: &DataRoot, args: &[&str]| {
+        let output =
+            data.mottrack(args).timeout(std::time::Duration::from_secs(60)).assert().failure().get_output().clone();
+        stderr_of(&output)
+    };
+    let data = DataRoot::new();
+    data.sequence("B", "train", "S-01", true);
+    let ini = data.path("data/B/train/S-01/seqinfo.ini");
+    std::fs::remove_file(&ini).unwrap();
+    mkfifo(&ini);
+    for args in [
+        &["run", "--mot-dir", "data/B/train", "--variant", "sort", "--no-eval"][..],
+        &["run", "--data", "data", "--benchmark", "B", "--variant", "sort", "--no-eval"],
+    ] {
+        let stderr = run(&data, args);
+        assert!(stderr.contains("seqinfo.ini") && stderr.contains("is a FIFO, not a file"), "{args:?}: {stderr}");
+    }
+    let data = DataRoot::new();
+    data.sequence("B", "train", "S-01", true);
+    let gt = data.path("data/B/train/S-01/gt/gt.txt");
+    std::fs::remove_file(&gt).unwrap();
+    mkfifo(&gt);
+    let stderr = run(&data, &["run", "--mot-dir", "data/B/train", "--variant", "sort"]);
+    assert!(stderr.contains("gt.txt") && stderr.contains("is a FIFO, not a file"), "{stderr}");
+}

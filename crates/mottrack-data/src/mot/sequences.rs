@@ -105,7 +105,7 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
     };
     let names: Vec<String> = if names.is_empty() {
         let mut found = Vec::new();
-        for (name, path) in listing()?.into_iter().filter(|(_, path)| path.join("gt").join("gt.txt").is_file()) {
+        for (name, path) in listing()?.into_iter().filter(|(_, path)| path.join("gt").join("gt.txt").exists()) {
             if let Some(bad) = BadFolder::of(&name, &path) {
                 return Err(SequenceError::Folder(bad));
             }
@@ -139,11 +139,12 @@ pub fn with_gt(dir: &Path, names: &[String], split: Option<Split>) -> Result<Vec
             return Err(SequenceError::NoSequenceFolder { name, dir: folder, suggestions });
         }
         let gt = folder.join("gt").join("gt.txt");
-        if !gt.is_file() {
+        // Present but no file (a FIFO, a folder): refused by its reader, not called missing.
+        if !gt.exists() {
             return Err(SequenceError::NoGt { name, path: gt });
         }
         let ini = folder.join("seqinfo.ini");
-        if !ini.is_file() {
+        if !ini.exists() {
             return Err(SequenceError::NoSeqInfo { name, path: ini });
         }
         let info =

@@ -56,9 +56,10 @@ impl Sequence {
         self.split.map_or(crate::mot::benchmark::FrameWindow::all(self.info.length), |s| s.frames(self.info.length))
     }
 
-    /// Whether the sequence has ground truth ([`Sequence::gt_path`] is a file).
+    /// Whether the sequence has ground truth ([`Sequence::gt_path`] exists; one that is no
+    /// file, e.g. a FIFO, is refused by its reader, not taken for missing).
     pub fn has_gt(&self) -> bool {
-        self.gt_path().is_file()
+        self.gt_path().exists()
     }
 
     /// The official benchmark of the sequence: from its folder, else from its name.
@@ -448,7 +449,7 @@ pub fn split_folder(dir: &Path, names: &[String]) -> (Vec<Sequence>, Vec<Catalog
     let chosen: Vec<(String, PathBuf)> = if names.is_empty() {
         // A folder named with a control character or COMBINED is refused ([`BadFolder`]);
         // another whose name is not a valid sequence name (see [`odd_folders`]) is skipped.
-        let listed = existing.iter().filter(|(_, p)| p.join("seqinfo.ini").is_file());
+        let listed = existing.iter().filter(|(_, p)| p.join("seqinfo.ini").exists());
         if let Some(bad) = listed.clone().find_map(|(name, path)| BadFolder::of(name, path)) {
             return (Vec::new(), vec![CatalogError::Folder(bad)]);
         }
@@ -514,7 +515,7 @@ pub const SPLIT_LISTS: &str = "splits_txt";
 /// (one name a line), if that file exists.
 pub fn split_list(benchmark_dir: &Path, split: Split) -> Result<Option<Vec<String>>, InputError> {
     let path = benchmark_dir.join(SPLIT_LISTS).join(format!("{}.txt", split.folder()));
-    if !path.is_file() {
+    if !path.exists() {
         return Ok(None);
     }
     let text = crate::mot::text::read_string(&path, |e| format!("cannot read the split list: {e}"))?;
@@ -538,7 +539,7 @@ fn same_folder(a: &Path, b: &Path) -> bool {
 
 fn read_info(dir: &Path) -> Result<SeqInfo, CatalogError> {
     let path = dir.join("seqinfo.ini");
-    if !path.is_file() {
+    if !path.exists() {
         return Err(CatalogError::NoSeqInfo(path));
     }
     Ok(SeqInfo::read(dir)?)
@@ -549,7 +550,7 @@ fn read_info(dir: &Path) -> Result<SeqInfo, CatalogError> {
 pub fn odd_folders(dir: &Path) -> Vec<(String, String)> {
     subfolders(dir)
         .into_iter()
-        .filter(|(_, path)| path.join("seqinfo.ini").is_file())
+        .filter(|(_, path)| path.join("seqinfo.ini").exists())
         .filter_map(|(name, _)| match sequence_name(&name) {
             Ok(valid) if valid == name => None,
             Ok(_) => Some((name, "not a plain folder name".to_string())),
