@@ -66,6 +66,39 @@ pub fn warp_xysr(x: &mut [f64], p: &mut [[f64; 7]; 7], warp: &Warp) {
     }
 }
 
+/// BoT-SORT's `multi_gmc` and Deep OC-SORT's correction of an 8-state: `x = R8 x`,
+/// `x[:2] += t`, `P = R8 P R8^T` with `R8 = kron(I4, R)`, each sum as the dense product adds it
+/// (inner index ascending). R8 is zero outside its 2x2 blocks, and the zero terms cannot change
+/// a sum of finite values (save a zero's sign), so only the block's two terms are computed;
+/// where a factor or `R8 P` is not finite, every term is added (`0 * inf` is NaN).
+pub fn warp_kron8(x: &mut [f64; 8], p: &mut [[f64; 8]; 8], warp: &Warp) {
+    let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
+    let r8 = |i: usize, k: usize| if i / 2 == k / 2 { r[i % 2][k % 2] } else { 0.0 };
+    let dense = |term: &dyn Fn(usize) -> f64| (1..8).fold(term(0), |sum, k| sum + term(k));
+    let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
+    let sparse = finite(warp) && finite(x) && p.iter().all(|row| finite(row));
+    let (x0, p0) = (*x, *p);
+    *x = std::array::from_fn(|i| {
+        let (k, ri) = (i & !1, r[i & 1]);
+        if sparse { ri[0] * x0[k] + ri[1] * x0[k + 1] } else { dense(&|k| r8(i, k) * x0[k]) }
+    });
+    let rp: [[f64; 8]; 8] = std::array::from_fn(|i| {
+        let (k, ri) = (i & !1, r[i & 1]);
+        std::array::from_fn(|j| {
+            if sparse { ri[0] * p0[k][j] + ri[1] * p0[k + 1][j] } else { dense(&|k| r8(i, k) * p0[k][j]) }
+        })
+    });
+    let sparse = sparse && rp.iter().all(|row| finite(row));
+    *p = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let (k, rj) = (j & !1, r[j & 1]);
+            if sparse { rp[i][k] * rj[0] + rp[i][k + 1] * rj[1] } else { dense(&|k| rp[i][k] * r8(j, k)) }
+        })
+    });
+    x[0] += warp[2];
+    x[1] += warp[5];
+}
+
 /// Both corners of `[x1, y1, x2, y2]` by `R p + t`.
 pub fn warp_corners(corners: &mut [f64], warp: &Warp) {
     (corners[0], corners[1]) = point(warp, corners[0], corners[1]);

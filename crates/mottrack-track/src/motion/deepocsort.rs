@@ -58,6 +58,7 @@ fn observation() -> Mat<M, N> {
 }
 
 /// `kron(I4, R)` of the warp's 2x2 part.
+#[cfg(test)]
 fn block_rotation(warp: &Warp) -> Mat<N, N> {
     let mut big = [[0.0; N]; N];
     for k in (0..N).step_by(2) {
@@ -136,39 +137,9 @@ impl State {
         self.p = add(&left, &mul(&mul(&k, r), &transpose(&k)));
     }
 
-    /// `x = kron(I4, R) x`, `x[:2] += t`, `P = kron(I4, R) P kron(I4, R)^T`. Each dense sum
-    /// has two terms inside the 2x2 blocks; only those are added, as in `predict`.
+    /// `x = kron(I4, R) x`, `x[:2] += t`, `P = kron(I4, R) P kron(I4, R)^T`.
     fn warp(&mut self, warp: &Warp) {
-        if !finite(warp) || !finite(&self.x) || !self.p.iter().all(|row| finite(row)) {
-            let big = block_rotation(warp);
-            let column: Mat<N, 1> = self.x.map(|v| [v]);
-            self.x = mul(&big, &column).map(|[v]| v);
-            self.p = mul(&mul(&big, &self.p), &transpose(&big));
-        } else {
-            let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
-            let (x, p) = (self.x, self.p);
-            self.x = std::array::from_fn(|i| {
-                let (k, ri) = (i & !1, r[i & 1]);
-                ri[0] * x[k] + ri[1] * x[k + 1]
-            });
-            let rp: Mat<N, N> = std::array::from_fn(|i| {
-                let (k, ri) = (i & !1, r[i & 1]);
-                std::array::from_fn(|j| ri[0] * p[k][j] + ri[1] * p[k + 1][j])
-            });
-            if !rp.iter().all(|row| finite(row)) {
-                let big = block_rotation(warp);
-                self.p = mul(&mul(&big, &p), &transpose(&big));
-            } else {
-                self.p = std::array::from_fn(|i| {
-                    std::array::from_fn(|j| {
-                        let (k, rj) = (j & !1, r[j & 1]);
-                        rp[i][k] * rj[0] + rp[i][k + 1] * rj[1]
-                    })
-                });
-            }
-        }
-        self.x[0] += warp[2];
-        self.x[1] += warp[5];
+        crate::camera::warp_kron8(&mut self.x, &mut self.p, warp);
     }
 }
 

@@ -97,40 +97,11 @@ impl XywhFilter {
 
     /// `STrack.multi_gmc` with the warp `[H00, H01, H02, H10, H11, H12]`.
     pub fn warp(&mut self, warp: &Warp) {
-        // R8 is zero outside its 2x2 blocks, so each sum of a dense product has two terms;
-        // adding the zero terms cannot change a sum of finite values (save a zero's sign).
-        // With a non-finite factor (or R8 P overflowing), `0 * inf` makes NaN: the dense
-        // products are used.
-        let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
-        let r8 = || Matrix8::from_fn(|i, j| if i / 2 == j / 2 { r[i % 2][j % 2] } else { 0.0 });
-        let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
-        if !(finite(warp) && finite(self.mean.as_slice()) && finite(self.covariance.as_slice())) {
-            let r8 = r8();
-            self.mean = r8 * self.mean;
-            self.covariance = r8 * self.covariance * r8.transpose();
-        } else {
-            let m = self.mean;
-            self.mean = Vector8::from_fn(|i, _| {
-                let (k, ri) = (i & !1, r[i & 1]);
-                ri[0] * m[k] + ri[1] * m[k + 1]
-            });
-            // R8 P, then (R8 P) R8^T.
-            let p = self.covariance;
-            let rp = Matrix8::from_fn(|i, j| {
-                let (k, ri) = (i & !1, r[i & 1]);
-                ri[0] * p[(k, j)] + ri[1] * p[(k + 1, j)]
-            });
-            self.covariance = if finite(rp.as_slice()) {
-                Matrix8::from_fn(|i, j| {
-                    let (k, rj) = (j & !1, r[j & 1]);
-                    rp[(i, k)] * rj[0] + rp[(i, k + 1)] * rj[1]
-                })
-            } else {
-                rp * r8().transpose()
-            };
-        }
-        self.mean[0] += warp[2];
-        self.mean[1] += warp[5];
+        let mut x: [f64; 8] = self.mean.into();
+        let mut p: [[f64; 8]; 8] = std::array::from_fn(|i| std::array::from_fn(|j| self.covariance[(i, j)]));
+        crate::camera::warp_kron8(&mut x, &mut p, warp);
+        self.mean = Vector8::from(x);
+        self.covariance = Matrix8::from_fn(|i, j| p[i][j]);
     }
 
     /// BoT-SORT's `mean_state[6] = mean_state[7] = 0` for tracks not tracked.
