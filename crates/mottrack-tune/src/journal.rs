@@ -10,7 +10,7 @@
 //! shard) is refused.
 
 use crate::error::{Result, TuneError};
-use crate::journal_format::{self, HeaderLine, Layout, OrderedOrNamed};
+use crate::journal_format::{self, HeaderLine, Layout};
 use crate::journal_lines::{self, Texts};
 pub use crate::journal_records::{Fields, Header, Scores, TrialRecord};
 use mottrack_core::error::InputError;
@@ -113,8 +113,9 @@ pub(crate) fn read_file(file: &std::fs::File, path: &Path) -> Result<Option<Cont
         .map_err(|why| TuneError::Journal(InputError::line(path, line, why)))?;
     let layout = Layout::of(&header);
     let mut records = BTreeMap::new();
-    while let Some((line, json)) = texts.next::<OrderedOrNamed>()? {
-        let record = layout.decode(json).map_err(|why| TuneError::Journal(InputError::line(path, line, why)))?;
+    let seed = layout.seed();
+    while let Some((line, json)) = texts.next_seed(&seed)? {
+        let record = layout.decode(&seed, json).map_err(|why| TuneError::Journal(InputError::line(path, line, why)))?;
         if let Some(previous) = records.get(&record.trial) {
             if previous != &record {
                 return Err(TuneError::Journal(InputError::line(

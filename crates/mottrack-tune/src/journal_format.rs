@@ -5,6 +5,7 @@
 //! sequences, is still read; a search resuming a format-1 journal appends format-1 records,
 //! so a file holds one format.
 
+use crate::journal_decode::{Bounds, Decoded, RecordSeed};
 use crate::journal_records::{Fields, Header, Scores, TrialRecord};
 use serde::de::{DeserializeOwned, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
@@ -20,15 +21,29 @@ pub(crate) const FORMAT_1: u32 = 1;
 /// How records are written and read: with names (format 1) or in the header's orders.
 #[derive(Debug, Clone)]
 pub(crate) enum Layout {
-    Named,
-    Ordered { params: Vec<String>, fields: Vec<String>, sequences: Vec<String> },
+    /// Format 1, with the header's counts of fields and sequences, and the most parameters a
+    /// trial may name: a parameter is a `key = ...` of the space, so its `=` signs bound them.
+    Named {
+        params: usize,
+        fields: usize,
+        sequences: usize,
+    },
+    Ordered {
+        params: Vec<String>,
+        fields: Vec<String>,
+        sequences: Vec<String>,
+    },
 }
 
 impl Layout {
     /// The layout of a journal with `header`.
     pub(crate) fn of(header: &Header) -> Self {
         if header.mottrack_tune == FORMAT_1 {
-            return Layout::Named;
+            return Layout::Named {
+                params: header.space.matches('=').count(),
+                fields: header.base_scores.combined.len(),
+                sequences: header.sequences.len(),
+            };
         }
         Layout::Ordered {
             params: header.params.clone(),
@@ -40,7 +55,7 @@ impl Layout {
     /// The JSON of `record`.
     pub(crate) fn encode(&self, record: &TrialRecord) -> Result<String, String> {
         match self {
-            Layout::Named => serde_json::to_string(record).map_err(|e| e.to_string()),
+            Layout::Named { .. } => serde_json::to_string(record).map_err(|e| e.to_string()),
             Layout::Ordered { params, fields, sequences } => {
                 let record = OrderedRecord {
                     trial: record.trial,
@@ -52,50 +67,32 @@ impl Layout {
         }
     }
 
-    /// The record parsed as `json` (a record of this layout, or why not).
-    pub(crate) fn decode(&self, json: serde_json::Result<OrderedOrNamed>) -> Result<TrialRecord, String> {
-        match (self, json.map_err(|e| format!("not a trial record: {e}"))?) {
-            (Layout::Named, OrderedOrNamed::Named(record)) => Ok(record),
-            (Layout::Ordered { params, fields, sequences }, OrderedOrNamed::Ordered(record)) => Ok(TrialRecord {
-                trial: record.trial,
-                params: named(record.params, params, "parameter")?,
-                scores: unpack(record.scores, fields, sequences)?,
-            }),
-            (Layout::Named, _) => Err("not a trial record: values without names in a format-1 journal".into()),
-            (Layout::Ordered { .. }, _) => Err("not a trial record: names in a format-2 journal".into()),
-        }
-    }
-}
-
-/// A trial record of either format (told apart by `params`: a list or an object).
-#[derive(Debug)]
-pub(crate) enum OrderedOrNamed {
-    Ordered(OrderedRecord<Value>),
-    Named(TrialRecord),
-}
-
-impl<'de> Deserialize<'de> for OrderedOrNamed {
-    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        #[derive(Deserialize)]
-        struct Any {
-            trial: u64,
-            params: Shape<serde_json::Map<String, Value>, Vec<Value>>,
-            combined: Shape<Fields, Vec<Value>>,
-            sequences: Shape<BTreeMap<String, Fields>, Vec<Vec<Value>>>,
-        }
-        let any = Any::deserialize(deserializer)?;
-        use Shape::{List, Object};
-        Ok(match (any.params, any.combined, any.sequences) {
-            (Object(params), Object(combined), Object(sequences)) => {
-                OrderedOrNamed::Named(TrialRecord { trial: any.trial, params, scores: Scores { combined, sequences } })
+    /// How a trial record of this layout is decoded ([`Layout::decode`]).
+    pub(crate) fn seed(&self) -> RecordSeed {
+        RecordSeed::new(match self {
+            Layout::Named { params, fields, sequences } => {
+                Bounds { named: true, params: *params, fields: *fields, sequences: *sequences }
             }
-            (List(params), List(combined), List(sequences)) => OrderedOrNamed::Ordered(OrderedRecord {
-                trial: any.trial,
-                params,
-                scores: Ordered { combined, sequences },
-            }),
-            _ => return Err(serde::de::Error::custom("params, combined and sequences mix objects and lists")),
+            Layout::Ordered { params, fields, sequences } => {
+                Bounds { named: false, params: params.len(), fields: fields.len(), sequences: sequences.len() }
+            }
         })
+    }
+
+    /// The record parsed as `json` with `seed` (this layout's [`Layout::seed`]), or why not.
+    pub(crate) fn decode(&self, seed: &RecordSeed, json: serde_json::Result<Decoded>) -> Result<TrialRecord, String> {
+        match (self, json.map_err(|e| seed.why(&e))?) {
+            (Layout::Named { .. }, Decoded::Named(record)) => Ok(record),
+            (
+                Layout::Ordered { params, fields, sequences },
+                Decoded::Ordered { trial, params: values, combined, sequences: per },
+            ) => Ok(TrialRecord {
+                trial,
+                params: named(values, params, "parameter")?,
+                scores: unpack(Ordered { combined, sequences: per }, fields, sequences)?,
+            }),
+            _ => Err("not a trial record of this journal's format".into()),
+        }
     }
 }
 
@@ -278,7 +275,7 @@ pub(crate) fn header_json(header: &Header) -> Result<String, String> {
         }
     }
     let json = match Layout::of(header) {
-        Layout::Named => serde_json::to_string(&Line { header: out(header, None, None, &header.base_scores) }),
+        Layout::Named { .. } => serde_json::to_string(&Line { header: out(header, None, None, &header.base_scores) }),
         Layout::Ordered { params, fields, sequences } => {
             let scores = pack(&header.base_scores, &fields, &sequences)?;
             serde_json::to_string(&Line { header: out(header, Some(&params), Some(&fields), scores) })
@@ -365,6 +362,66 @@ mod tests {
         }
     }
 
+    fn decode(layout: &Layout, line: &str) -> Result<TrialRecord, String> {
+        let seed = layout.seed();
+        let parsed = serde::de::DeserializeSeed::deserialize(&seed, &mut serde_json::Deserializer::from_str(line));
+        layout.decode(&seed, parsed)
+    }
+
+    /// An endless record (`{"trial":0,"params":[1,1,1,...`, or a list inside a parameter) as a
+    /// stream that fails once 64 KiB were read.
+    struct Endless {
+        start: &'static [u8],
+        sent: usize,
+    }
+
+    impl std::io::Read for Endless {
+        fn read(&mut self, buffer: &mut [u8]) -> std::io::Result<usize> {
+            if self.sent > 64 << 10 {
+                return Err(std::io::Error::other("read 64 KiB of an endless record"));
+            }
+            for (i, byte) in buffer.iter_mut().enumerate() {
+                let at = self.sent + i;
+                *byte =
+                    self.start.get(at).copied().unwrap_or(if (at - self.start.len()) % 2 == 0 { b'1' } else { b',' });
+            }
+            self.sent += buffer.len();
+            Ok(buffer.len())
+        }
+    }
+
+    #[test]
+    fn a_list_longer_than_the_header_describes_is_refused_as_soon_as_it_is_seen() {
+        let header = header();
+        let space = "base = \"sort\"\nb.x = { int = [1, 5] }\na.y = { choice = [\"iou\"] }\n".into();
+        let format_1 = Header { mottrack_tune: FORMAT_1, space, ..header.clone() };
+        let starts: [(&Header, &[u8], &str); 5] = [
+            (&header, b"{\"trial\":0,\"params\":[", "more than 2 parameter values where the header lists 2"),
+            (&header, b"{\"trial\":0,\"params\":[[", "a list or object where a plain value"),
+            (&header, b"{\"trial\":0,\"combined\":[", "more than 2 field values where the header lists 2"),
+            (&header, b"{\"trial\":0,\"sequences\":[[1,1],[1,1],[", "more than 2 sequence values"),
+            (&format_1, b"{\"trial\":0,\"params\":{\"a\":[", "a list or object where a plain value"),
+        ];
+        for (header, start, why) in starts {
+            let layout = Layout::of(header);
+            let seed = layout.seed();
+            let mut stream = Endless { start, sent: 0 };
+            let parsed =
+                serde::de::DeserializeSeed::deserialize(&seed, &mut serde_json::Deserializer::from_reader(&mut stream));
+            let error = layout.decode(&seed, parsed).unwrap_err();
+            assert!(error.contains(why), "{error}");
+            assert!(stream.sent < 16 << 10, "{} bytes read", stream.sent);
+        }
+        // Format 1 names at most as many parameters as the space has keys (`=` signs).
+        let layout = Layout::of(&format_1);
+        let too_many = "{\"trial\":1,\"params\":{\"a\":1,\"b\":2,\"c\":3,\"d\":4,\"e\":5,\"f\":6},\"combined\":{},\"sequences\":{}}";
+        assert!(
+            decode(&layout, too_many)
+                .unwrap_err()
+                .contains("more than 5 parameter values where the header lists at most 5")
+        );
+    }
+
     fn read_header(json: &str) -> Result<Header, String> {
         serde_json::from_str::<HeaderLine>(json).map_err(|e| e.to_string())?.header()
     }
@@ -382,24 +439,30 @@ mod tests {
         let expected =
             "{\"trial\":4,\"params\":[3,\"iou\"],\"combined\":[0.1875,3],\"sequences\":[[0.25,2],[0.125,1]]}";
         assert_eq!(line, expected);
-        assert_eq!(layout.decode(serde_json::from_str(&line)).unwrap(), record);
+        assert_eq!(decode(&layout, &line).unwrap(), record);
         // A format-1 record reads back in a format-1 journal only.
         let named = serde_json::to_string(&record).unwrap();
-        assert_eq!(Layout::Named.decode(serde_json::from_str(&named)).unwrap(), record);
-        assert!(layout.decode(serde_json::from_str(&named)).unwrap_err().contains("names in a format-2 journal"));
+        let space = "base = \"sort\"\nb.x = { int = [1, 5] }\na.y = { choice = [\"iou\"] }\n".into();
+        let format_1 = Header { mottrack_tune: FORMAT_1, space, ..header.clone() };
+        assert_eq!(decode(&Layout::of(&format_1), &named).unwrap(), record);
+        assert!(decode(&layout, &named).unwrap_err().contains("names in a format-2 journal"));
     }
 
     #[test]
     fn records_and_headers_that_do_not_fit_their_lists_are_refused_saying_why() {
         let layout = Layout::of(&header());
-        let decode = |line: &str| layout.decode(serde_json::from_str(line)).unwrap_err();
+        let decode = |line: &str| decode(&layout, line).unwrap_err();
         let wrong_count =
             "{\"trial\":1,\"params\":[3,\"iou\"],\"combined\":[0.1,3,4],\"sequences\":[[0.25,2],[0.125,1]]}";
-        assert!(decode(wrong_count).contains("3 field values where the header lists 2 fields"));
+        assert!(decode(wrong_count).contains("more than 2 field values where the header lists 2 fields"));
+        let short = "{\"trial\":1,\"params\":[3],\"combined\":[0.1,3],\"sequences\":[[0.25,2],[0.125,1]]}";
+        assert_eq!(decode(short), "1 parameter values where the header lists 2 parameters");
+        let nested = "{\"trial\":1,\"params\":[3,\"iou\"],\"combined\":[[0.1],3],\"sequences\":[[0.25,2],[0.1,1]]}";
+        assert!(decode(nested).contains("a list or object where a plain value"), "{}", decode(nested));
         let one_sequence = "{\"trial\":1,\"params\":[3,\"iou\"],\"combined\":[0.1,3],\"sequences\":[[0.25,2]]}";
         assert!(decode(one_sequence).contains("scores of 1 sequences where the header lists 2"));
         let mixed = "{\"trial\":1,\"params\":{\"a.y\":3},\"combined\":[0.1,3],\"sequences\":[[0.25,2],[0.1,1]]}";
-        assert!(decode(mixed).contains("mix objects and lists"));
+        assert!(decode(mixed).contains("names in a format-2 journal"));
         let json = header_json(&header()).unwrap();
         let future = json.replacen("\"mottrack_tune\":2", "\"mottrack_tune\":3", 1);
         assert!(

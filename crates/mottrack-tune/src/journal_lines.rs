@@ -10,7 +10,7 @@
 use crate::error::{Result, TuneError};
 use mottrack_core::error::InputError;
 use mottrack_data::mot::text::MAX_LINE_BYTES;
-use serde::de::DeserializeOwned;
+use serde::de::{DeserializeOwned, DeserializeSeed};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use std::io::{BufRead, BufReader, Read};
@@ -21,8 +21,8 @@ const PART_BYTES: usize = 256 * 1024;
 
 /// The longest JSON text of one journal record, header or trial (32 MiB: room for a header of
 /// over 30 000 sequences with 200-character names). Split lines joining to more are refused
-/// (the writer never writes them). Parsed, a record can take about 25 times its text (one list
-/// of small numbers).
+/// (the writer never writes them). Parsed, a header can take about 25 times its text (one list
+/// of small numbers); a trial is decoded within its header's lengths ([`crate::journal_decode`]).
 pub(crate) const MAX_TEXT_BYTES: usize = 32 << 20;
 
 /// How a part line starts.
@@ -112,12 +112,21 @@ impl<'p, R: Read> Texts<'p, R> {
     /// one, a line that interrupts split lines, or split lines over [`MAX_TEXT_BYTES`]. A text
     /// that is not a `T` is returned as its parse error, for the caller to word.
     pub(crate) fn next<T: DeserializeOwned>(&mut self) -> Result<Option<(usize, serde_json::Result<T>)>> {
+        self.next_seed(std::marker::PhantomData::<T>)
+    }
+
+    /// [`Texts::next`], the text parsed with `seed` as it streams.
+    pub(crate) fn next_seed<S, T>(&mut self, seed: S) -> Result<Option<(usize, serde_json::Result<T>)>>
+    where
+        S: for<'de> DeserializeSeed<'de, Value = T>,
+    {
         if !self.read_line()? {
             return Ok(None);
         }
         let number = self.lines;
         if !self.line.starts_with(PART_START) {
-            let parsed = serde_json::from_str(self.text()?);
+            let mut deserializer = serde_json::Deserializer::from_str(self.text()?);
+            let parsed = seed.deserialize(&mut deserializer).and_then(|value| deserializer.end().map(|()| value));
             self.complete_len = self.offset;
             return Ok(Some((number, parsed)));
         }
@@ -126,7 +135,7 @@ impl<'p, R: Read> Texts<'p, R> {
         parts.load()?;
         let parsed = {
             let mut deserializer = serde_json::Deserializer::from_reader(&mut parts);
-            T::deserialize(&mut deserializer).and_then(|value| deserializer.end().map(|()| value))
+            seed.deserialize(&mut deserializer).and_then(|value| deserializer.end().map(|()| value))
         };
         // What the parser left of the split lines (all of them after an error) is read too.
         while let State::Open = parts.state {

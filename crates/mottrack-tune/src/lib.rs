@@ -14,6 +14,7 @@ mod choice;
 pub mod data;
 mod error;
 pub mod journal;
+mod journal_decode;
 mod journal_format;
 mod journal_lines;
 mod journal_records;
