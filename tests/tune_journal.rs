@@ -2,7 +2,8 @@
 //! `--trials 1000000` start at once in bounded memory, `--time-budget` stops a search with a
 //! complete, resumable journal, the journal is locked while a search writes it, lines stay
 //! under the readers' 1 MiB limit with thousands of long sequence names, torn tails of any
-//! size are cut, split lines over the 32 MiB record bound are refused, a journal of the
+//! size are cut, split lines over the 32 MiB record bound are refused, so is a header whose
+//! shard or lists break the rules, a journal of the
 //! first format resumes and merges, and links, FIFOs and devices are refused as the journal
 //! or as output files.
 
@@ -392,4 +393,42 @@ fn split_lines_over_the_record_bound_are_refused_naming_the_file_and_line() {
         &[journal_arg.to_str().unwrap(), "the header", "over the 33554432 bytes one journal record may hold"],
     );
     assert!(!journal_arg.exists(), "no journal is left");
+}
+
+#[test]
+fn a_header_whose_shard_or_lists_break_the_rules_is_refused_naming_the_file_line_1_and_the_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let space = write_space(dir.path(), SORT_SPACE);
+    let out = dir.path().join("out");
+    succeeds(&mut tune(&space, &out, &["--trials", "1", "--quiet"]));
+    let good = std::fs::read_to_string(out.join("journal.jsonl")).unwrap();
+    let broken = [
+        (
+            "\"shard\":[0,1]",
+            "\"shard\":[5,2]",
+            "the header's shard [5, 2] is no shard: a shard is [index, count] with index < count",
+        ),
+        ("\"shard\":[0,1]", "\"shard\":[0,0]", "the header's shard [0, 0] is no shard"),
+        (
+            "\"sequences\":[\"SYNTH-01\"]",
+            "\"sequences\":[]",
+            "the header lists no sequences: a search tunes on at least one",
+        ),
+        ("\"objectives\":[\"HOTA\"]", "\"objectives\":[]", "the header lists no objectives"),
+    ];
+    for (i, (from, to, rule)) in broken.into_iter().enumerate() {
+        assert_eq!(good.matches(from).count(), 1, "{from}");
+        let mut text = good.replacen(from, to, 1);
+        if to == "\"sequences\":[]" {
+            // The base config's scores of no sequence too, so that only the rule is broken.
+            let start = text.find("\"sequences\":[[").unwrap();
+            let end = start + text[start..].find("]]").unwrap() + 2;
+            text.replace_range(start..end, to);
+        }
+        let journal = dir.path().join(format!("broken{i}.jsonl"));
+        std::fs::write(&journal, text).unwrap();
+        let at = format!("{}:1: {rule}", journal.display());
+        fails_with(mottrack().args(["tune", "merge"]).arg(&journal).arg("--out").arg(dir.path().join("m")), &[&at]);
+        fails_with(&mut tune(&space, &out, &["--trials", "2", "--journal", journal.to_str().unwrap()]), &[&at]);
+    }
 }

@@ -173,6 +173,18 @@ impl HeaderLine {
     /// The header, checked against its format's rules.
     pub(crate) fn header(self) -> Result<Header, String> {
         let h = self.header;
+        let [index, count] = h.shard;
+        if count == 0 || index >= count {
+            return Err(format!(
+                "the header's shard [{index}, {count}] is no shard: a shard is [index, count] with index < count (--shard 0/2 is [0, 2])"
+            ));
+        }
+        if h.sequences.is_empty() {
+            return Err("the header lists no sequences: a search tunes on at least one".into());
+        }
+        if h.objectives.is_empty() {
+            return Err("the header lists no objectives: a search has at least one".into());
+        }
         let (params, base_scores) = match (h.mottrack_tune, h.params, h.fields, h.base_scores) {
             (
                 FORMAT_1,
