@@ -3,9 +3,8 @@
 //! complete, resumable journal, the journal is locked while a search writes it, lines stay
 //! under the readers' 1 MiB limit with thousands of long sequence names, torn tails of any
 //! size are cut, split lines over the 32 MiB record bound are refused, so is a header whose
-//! shard or lists break the rules, a journal of the
-//! first format resumes and merges, and links, FIFOs and devices are refused as the journal
-//! or as output files.
+//! shard or lists break the rules, a journal of the first format resumes and merges, and
+//! links, FIFOs and devices are refused as the journal or as output files.
 
 mod common;
 
