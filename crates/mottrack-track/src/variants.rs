@@ -130,15 +130,29 @@ fn kind_change(assignment: &str) -> (&str, &str) {
 }
 
 /// What a number key takes when `value` (a float) is no number, or no whole number for an
-/// integer key (`a whole number in 0..=10000 (frames)`); `None` when `value` is fine there.
+/// integer key (`a whole number in 0..=10000 (frames)`), or a whole number in its range
+/// written as a float (`1e3`); `None` when `value` is fine there, or is out of the key's range
+/// (told by the range check).
 fn not_a_number(old: &toml::Value, value: &toml::Value, unit: Option<&crate::config::Unit>) -> Option<String> {
     let number = value.as_float()?;
     let whole = old.is_integer();
+    let range = unit.map(|u| format!(" in {} ({})", u.range.describe(), u.measures)).unwrap_or_default();
+    if whole && number.is_finite() && number.fract() == 0.0 {
+        return unit.is_none_or(|u| u.range.contains(number)).then(|| {
+            format!("a whole number{range} written as an integer, without a fraction or exponent ({number})")
+        });
+    }
     if !number.is_nan() && !(whole && (!number.is_finite() || number.fract() != 0.0)) {
         return None;
     }
-    let range = unit.map(|u| format!(" in {} ({})", u.range.describe(), u.measures)).unwrap_or_default();
     Some(format!("{}{range}", if whole { "a whole number" } else { "a number" }))
+}
+
+/// The value of `raw`, an integer too long for TOML's 64 bits (`99999999999999999999`), as a float.
+fn long_integer(raw: &str) -> Option<f64> {
+    let digits = raw.strip_prefix(['-', '+']).unwrap_or(raw);
+    let plain = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit() || b == b'_');
+    plain.then(|| raw.replace('_', "").parse::<f64>().ok()).flatten()
 }
 
 /// The keys besides `kind` of the section that `key` (ending in `kind`) is in: a table, or an
@@ -245,6 +259,12 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
         let mut value = assignment.value.clone();
         if let (toml::Value::Float(_), toml::Value::Integer(i)) = (old, &value) {
             value = toml::Value::Float(*i as f64);
+        }
+        // An integer over 64 bits is no TOML, but a number: its range is told below.
+        if let (toml::Value::Integer(_) | toml::Value::Float(_), toml::Value::String(raw)) = (old, &value)
+            && let Some(number) = long_integer(raw)
+        {
+            value = toml::Value::Float(number);
         }
         let unit = unit_at(&current, &dotted);
         if let (toml::Value::Integer(_), toml::Value::Float(_)) | (toml::Value::Float(_), toml::Value::Float(_)) =
@@ -405,6 +425,22 @@ mod tests {
         }
         let error = set_error("baseline", "detections.min_confidence=nan");
         assert!(error.ends_with("takes a number in -1e9..=1e9 (or -inf: off) (score); nan is not one"), "{error}");
+        // A whole number written as a float, or an integer over 64 bits, is told by the rule it breaks.
+        assert_eq!(
+            set_error("baseline", "lifecycle.max_age=1e3"),
+            "--set lifecycle.max_age=1e3: lifecycle.max_age of baseline takes a whole number in 0..=10000 (frames) \
+             written as an integer, without a fraction or exponent (1000); 1e3 is not one"
+        );
+        assert!(set_error("baseline", "lifecycle.max_age=30.0").contains("(frames) written as an integer"));
+        for value in ["99999999999999999999", "-99999999999999999999", "1e30"] {
+            let error = set_error("baseline", &format!("lifecycle.max_age={value}"));
+            assert!(error.starts_with(&format!("--set lifecycle.max_age={value}: baseline: lifecycle.max_age = ")));
+            assert!(error.ends_with(" must be from 0 to 10000 frames"), "{error}");
+        }
+        let error = set_error("dice-memory", "stages.memory.max_age=99999999999999999999");
+        assert!(error.contains("dice-memory: stages.memory.max_age = 1") && error.contains("must be"), "{error}");
+        let error = set_error("baseline", "detections.min_confidence=99999999999999999999");
+        assert!(error.contains("baseline: detections.min_confidence = 1") && error.contains("is outside"), "{error}");
         let baseline = VariantConfig::built_in("baseline").unwrap();
         assert!(apply(&baseline, &[Assignment::parse("detections.min_confidence=-inf").unwrap()]).is_ok());
         assert!(apply(&baseline, &[Assignment::parse("lifecycle.max_age=5").unwrap()]).is_ok());
