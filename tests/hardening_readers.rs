@@ -423,6 +423,7 @@ fn fifos_and_folders_given_as_input_files_are_refused_before_opening() {
     let data = DataRoot::new();
     data.sequence("B", "train", "S-01", true);
     mkfifo(&data.path("fifo"));
+    mkfifo(&data.path("fifo.npy"));
     std::fs::create_dir_all(data.path("folder.npy")).unwrap();
     let det = "data/B/train/S-01/det/det.txt";
     fn import<'a>(extra: &[&'a str]) -> Vec<&'a str> {
@@ -434,7 +435,11 @@ fn fifos_and_folders_given_as_input_files_are_refused_before_opening() {
         (import(&["--det", det, "--seqinfo", "fifo"]), "fifo: cannot read seqinfo.ini: is a FIFO, not a file"),
         (import(&["--det", "fifo", "--seqinfo", "data/B/train/S-01"]), "fifo: cannot read the detections: is a FIFO"),
         (import(&["--det", det, "--features", "fifo"]), "fifo: cannot read the embeddings: is a FIFO"),
-        (import(&["--det", det, "--features", "folder.npy"]), "folder.npy: cannot read: is a folder, not a file"),
+        (
+            import(&["--det", det, "--features", "folder.npy"]),
+            "folder.npy: cannot read the embeddings: is a folder, not a file",
+        ),
+        (import(&["--det", det, "--features", "fifo.npy"]), "fifo.npy: cannot read the embeddings: is a FIFO"),
         (import(&["--det", det, "--features", "/dev/zero"]), "/dev/zero: cannot read the embeddings: is a device"),
         (
             vec!["run", "--mot-dir", "data/B/train", "--config", "fifo"],

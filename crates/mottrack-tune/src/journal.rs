@@ -66,7 +66,7 @@ fn refuse_special(path: &Path, metadata: &std::fs::Metadata) -> Result<()> {
     }
     Err(TuneError::NotAFile {
         path: path.to_path_buf(),
-        what: mottrack_data::io::lock::what_is(&metadata.file_type()),
+        what: mottrack_data::io::entry::what_is(&metadata.file_type()),
         expected: "regular file",
         fix: JOURNAL_FIX,
     })

@@ -128,7 +128,7 @@ fn refuse_special(path: &Path, folder: bool) -> Result<()> {
     }
     Err(TuneError::NotAFile {
         path: path.to_path_buf(),
-        what: mottrack_data::io::lock::what_is(&kind),
+        what: mottrack_data::io::entry::what_is(&kind),
         expected: if folder { "folder" } else { "regular file" },
         fix: "remove it, or give another --out",
     })

@@ -14,7 +14,7 @@ pub enum Entry {
     Missing,
     /// A regular file, or a link to one inside the folder.
     File,
-    /// Not a regular file: "a folder", "a FIFO", "a socket", "a device".
+    /// Not a regular file: "a folder", "a FIFO", "a socket", "a device" ([`what_is`]).
     NotFile(&'static str),
     /// A link whose target does not exist.
     DanglingLink(PathBuf),
@@ -41,7 +41,7 @@ impl Entry {
         }
         match std::fs::metadata(path) {
             Ok(m) if m.is_file() => Entry::File,
-            Ok(m) => Entry::NotFile(kind(&m.file_type())),
+            Ok(m) => Entry::NotFile(what_is(&m.file_type())),
             Err(_) => Entry::DanglingLink(std::fs::read_link(path).unwrap_or_default()),
         }
     }
@@ -56,7 +56,7 @@ impl Entry {
     pub fn problem(&self) -> Option<String> {
         match self {
             Entry::Missing | Entry::File => None,
-            Entry::NotFile(what) => Some(format!("is {what}, not a file")), // as in [`not_a_file`]
+            Entry::NotFile(what) => Some(NotAFile { what }.to_string()),
             Entry::DanglingLink(target) => {
                 Some(format!("is a dangling link (to {}, which does not exist)", target.shown()))
             }
@@ -69,30 +69,59 @@ impl Entry {
     }
 }
 
-/// Why `path` (a link followed) cannot be read as an input file, found before it is opened
-/// (opening a FIFO waits for a writer, a device may never end): `is a FIFO, not a file`, as
-/// [`Entry::problem`] words it. `None` for a regular file or nothing there (opening then says
-/// what is wrong). Every reader of an input file asks this first.
-pub fn not_a_file(path: &Path) -> Option<String> {
-    let metadata = std::fs::metadata(path).ok()?;
-    (!metadata.is_file()).then(|| format!("is {}, not a file", kind(&metadata.file_type())))
+/// An input file that is not a regular file (a FIFO, a device, a folder): the error
+/// [`open_input`] returns inside an [`std::io::Error`], worded `is a FIFO, not a file` as
+/// [`Entry::problem`] words it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("is {what}, not a file")]
+pub struct NotAFile {
+    /// What it is ([`what_is`]).
+    pub what: &'static str,
 }
 
-fn kind(file_type: &std::fs::FileType) -> &'static str {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::FileTypeExt;
-        if file_type.is_fifo() {
-            return "a FIFO";
-        }
-        if file_type.is_socket() {
-            return "a socket";
-        }
-        if file_type.is_block_device() || file_type.is_char_device() {
-            return "a device";
-        }
+impl NotAFile {
+    /// The [`NotAFile`] inside `error`, if it is one.
+    pub fn of(error: &std::io::Error) -> Option<&NotAFile> {
+        error.get_ref()?.downcast_ref()
     }
-    if file_type.is_dir() { "a folder" } else { "not a regular file" }
+}
+
+/// Opens the input file `path` (a link followed) for reading without ever blocking on what is
+/// not a file: opened with `O_NONBLOCK` (opening a FIFO would wait for a writer), checked on
+/// the open file itself (so a path swapped for a FIFO after a check cannot slip in), refused
+/// with a [`NotAFile`] unless a regular file, and then made blocking again for reading. Every
+/// reader of an input file opens it with this.
+pub fn open_input(path: &Path) -> std::io::Result<std::fs::File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    let file = std::fs::OpenOptions::new().read(true).custom_flags(libc::O_NONBLOCK).open(path)?;
+    let file_type = file.metadata()?.file_type();
+    if !file_type.is_file() {
+        return Err(std::io::Error::other(NotAFile { what: what_is(&file_type) }));
+    }
+    let flags = rustix::fs::fcntl_getfl(&file)?;
+    rustix::fs::fcntl_setfl(&file, flags - rustix::fs::OFlags::NONBLOCK)?;
+    Ok(file)
+}
+
+/// What a path that is not a regular file is, for messages: `a folder`, `a FIFO`, `a device`,
+/// `a socket`, `a link` (not followed) or `a special file`.
+pub fn what_is(file_type: &std::fs::FileType) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    if file_type.is_symlink() {
+        "a link"
+    } else if file_type.is_file() {
+        "a regular file"
+    } else if file_type.is_dir() {
+        "a folder"
+    } else if file_type.is_fifo() {
+        "a FIFO"
+    } else if file_type.is_char_device() || file_type.is_block_device() {
+        "a device"
+    } else if file_type.is_socket() {
+        "a socket"
+    } else {
+        "a special file"
+    }
 }
 
 /// Whether `name` is hidden (starts with `.`), as the temporary files of
@@ -125,18 +154,57 @@ mod tests {
     }
 
     #[test]
-    fn fifos_devices_and_folders_are_not_input_files() {
+    fn fifos_devices_and_folders_are_not_input_files_and_opening_one_never_blocks() {
         let dir = tempfile::tempdir().unwrap();
         let fifo = dir.path().join("f");
         assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
         std::os::unix::fs::symlink(&fifo, dir.path().join("link")).unwrap();
         std::fs::write(dir.path().join("file"), "x").unwrap();
-        assert_eq!(not_a_file(&fifo).as_deref(), Some("is a FIFO, not a file"));
-        assert_eq!(not_a_file(&dir.path().join("link")).as_deref(), Some("is a FIFO, not a file"));
-        assert_eq!(not_a_file(dir.path()).as_deref(), Some("is a folder, not a file"));
-        assert_eq!(not_a_file(Path::new("/dev/null")).as_deref(), Some("is a device, not a file"));
-        assert_eq!(not_a_file(&dir.path().join("file")), None);
-        assert_eq!(not_a_file(&dir.path().join("missing")), None);
+        let problem = |path: &Path| open_input(path).err().map(|e| (NotAFile::of(&e).cloned(), e.to_string()));
+        let fifo_problem = Some((Some(NotAFile { what: "a FIFO" }), "is a FIFO, not a file".to_string()));
+        assert_eq!(problem(&fifo), fifo_problem);
+        assert_eq!(problem(&dir.path().join("link")), fifo_problem);
+        assert_eq!(problem(dir.path()).unwrap().1, "is a folder, not a file");
+        assert_eq!(problem(Path::new("/dev/null")).unwrap().1, "is a device, not a file");
+        let missing = open_input(&dir.path().join("missing")).unwrap_err();
+        assert!(missing.kind() == std::io::ErrorKind::NotFound && NotAFile::of(&missing).is_none());
+        // A regular file is read as usual, blocking again (the flag is cleared).
+        let file = open_input(&dir.path().join("file")).unwrap();
+        assert!(!rustix::fs::fcntl_getfl(&file).unwrap().contains(rustix::fs::OFlags::NONBLOCK));
+        assert_eq!(std::io::read_to_string(file).unwrap(), "x");
+    }
+
+    #[test]
+    fn a_path_swapped_between_a_file_and_a_fifo_is_read_whole_or_refused_and_never_opened_as_a_fifo() {
+        let dir = tempfile::tempdir().unwrap();
+        let (path, file, fifo) = (dir.path().join("input"), dir.path().join("file"), dir.path().join("fifo"));
+        let swap = dir.path().join("swap");
+        std::fs::write(&file, "x\n").unwrap();
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+        std::fs::hard_link(&file, &path).unwrap();
+        let done = std::sync::atomic::AtomicBool::new(false);
+        std::thread::scope(|scope| {
+            scope.spawn(|| {
+                use std::os::unix::fs::OpenOptionsExt;
+                while !done.load(std::sync::atomic::Ordering::Relaxed) {
+                    for source in [&fifo, &file] {
+                        std::fs::hard_link(source, &swap).unwrap();
+                        std::fs::rename(&swap, &path).unwrap();
+                    }
+                    // A reader blocked in opening the FIFO is let go (it would read nothing).
+                    let writer = std::fs::OpenOptions::new().write(true).custom_flags(libc::O_NONBLOCK).open(&fifo);
+                    drop(writer);
+                }
+            });
+            let mut buffer = Vec::new();
+            let fault =
+                (0..20_000).find_map(|_| match crate::mot::text::read_into(&path, &mut buffer, |e| e.to_string()) {
+                    Ok(()) => (buffer != b"x\n").then(|| format!("a FIFO was read as the input: {buffer:?}")),
+                    Err(error) => Some(error.to_string()).filter(|m| !m.ends_with("is a FIFO, not a file")),
+                });
+            done.store(true, std::sync::atomic::Ordering::Relaxed);
+            assert_eq!(fault, None);
+        });
     }
 
     #[test]

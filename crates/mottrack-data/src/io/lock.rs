@@ -10,6 +10,7 @@
 //! [`lock_file`] locks one file itself by the same rules (a file a command appends to, such
 //! as `tune`'s journal): never through a link, never a FIFO, a device or a folder.
 
+use crate::io::entry::what_is;
 use mottrack_core::error::ShowPath as _;
 use std::fs::{File, OpenOptions, TryLockError};
 use std::io::{Read, Seek, Write};
@@ -277,26 +278,6 @@ fn same_file(file: &File, path: &Path) -> bool {
     match (file.metadata(), std::fs::symlink_metadata(path)) {
         (Ok(open), Ok(named)) => open.dev() == named.dev() && open.ino() == named.ino(),
         _ => false,
-    }
-}
-
-/// What a path that is not a regular file is, for messages.
-pub fn what_is(file_type: &std::fs::FileType) -> &'static str {
-    use std::os::unix::fs::FileTypeExt;
-    if file_type.is_symlink() {
-        "a link"
-    } else if file_type.is_file() {
-        "a regular file"
-    } else if file_type.is_dir() {
-        "a folder"
-    } else if file_type.is_fifo() {
-        "a FIFO"
-    } else if file_type.is_char_device() || file_type.is_block_device() {
-        "a device"
-    } else if file_type.is_socket() {
-        "a socket"
-    } else {
-        "a special file"
     }
 }
 

@@ -191,10 +191,10 @@ impl NpyHeader {
 /// A whole 2-D C-order matrix of `<f2`, `<f4` or `<f8` values (an embeddings file), widened
 /// to f64: `(rows, columns, values)` row by row.
 pub(crate) fn read_matrix(path: &Path) -> Result<(usize, usize, Vec<f64>), InputError> {
-    if let Some(problem) = crate::io::entry::not_a_file(path) {
-        return Err(InputError::file(path, format!("cannot read: {problem}")));
-    }
-    let bytes = std::fs::read(path).map_err(|e| InputError::file(path, format!("cannot read: {e}")))?;
+    let cannot_read = |e: std::io::Error| InputError::file(path, format!("cannot read the embeddings: {e}"));
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut crate::io::entry::open_input(path).map_err(cannot_read)?, &mut bytes)
+        .map_err(cannot_read)?;
     let invalid = |why: String| InputError::file(path, format!("not a valid .npy file: {why}"));
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
         return Err(invalid("it does not start with the .npy magic string".into()));

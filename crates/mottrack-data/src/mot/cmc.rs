@@ -67,17 +67,13 @@ pub fn file_name(sequence: &str) -> String {
 
 /// Reads and validates a CMC file.
 pub fn read(path: &Path) -> Result<CameraMotion, InputError> {
-    if let Some(problem) = crate::io::entry::not_a_file(path) {
-        return Err(InputError::file(
-            path,
+    let text = text::read_string(path, |e| {
+        if let Some(problem) = crate::io::entry::NotAFile::of(e) {
             format!(
                 "{problem}: a camera-motion file GMC-<VIDEO>.txt is one text file; move it aside \
                  (--cmc DIR names the folder that holds the files)"
-            ),
-        ));
-    }
-    let text = text::read_string(path, |e| {
-        if e.kind() == std::io::ErrorKind::NotFound {
+            )
+        } else if e.kind() == std::io::ErrorKind::NotFound {
             "camera-motion file not found (expected GMC-<VIDEO>.txt)".to_string()
         } else {
             format!("cannot read camera-motion file: {e}")

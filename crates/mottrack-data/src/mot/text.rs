@@ -123,11 +123,7 @@ pub fn read_into(
 ) -> Result<(), InputError> {
     buffer.clear();
     let io_error = |e: std::io::Error| InputError::file(path, io_message(&e));
-    // Before opening: a FIFO would block the open itself.
-    if let Some(problem) = crate::io::entry::not_a_file(path) {
-        return Err(io_error(std::io::Error::other(problem)));
-    }
-    let mut file = std::fs::File::open(path).map_err(io_error)?;
+    let mut file = crate::io::entry::open_input(path).map_err(io_error)?;
     let mut size_hint = 0;
     if let Ok(metadata) = file.metadata() {
         size_hint = usize::try_from(metadata.len()).unwrap_or(usize::MAX);

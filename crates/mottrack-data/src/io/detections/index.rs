@@ -60,10 +60,7 @@ impl DetectionIndex {
         features: Features,
         visit: impl FnMut(&DetectionRow),
     ) -> Result<Self, InputError> {
-        if let Some(problem) = crate::io::entry::not_a_file(path) {
-            return Err(InputError::file(path, format!("cannot read detection file: {problem}")));
-        }
-        let mut file = std::fs::File::open(path).map_err(|e| {
+        let mut file = crate::io::entry::open_input(path).map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
                 InputError::file(path, "detection file not found (expected <detections>/<SEQ>.npy)")
             } else {

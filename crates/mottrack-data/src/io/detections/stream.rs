@@ -71,7 +71,7 @@ impl DetectionIndex {
     /// stream's lifetime); refused when its size or modification time changed since the check.
     pub fn open(&self) -> Result<std::fs::File, InputError> {
         let path = &self.path;
-        let file = std::fs::File::open(path)
+        let file = crate::io::entry::open_input(path)
             .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
         if stamp_of(&file) != self.stamp {
             return Err(changed(path));
