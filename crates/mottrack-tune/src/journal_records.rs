@@ -1,14 +1,14 @@
 //! What a journal holds, in memory: the header describing a search, and its finished trials
 //! with their scores (the `journal` module reads and writes them).
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::collections::BTreeMap;
 
 /// TrackEval field name to value (counts are JSON integers).
 pub type Fields = serde_json::Map<String, serde_json::Value>;
 
 /// Metrics of one configuration: COMBINED and per sequence.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Scores {
     /// Every field of the combined result.
     pub combined: Fields,
@@ -17,7 +17,7 @@ pub struct Scores {
 }
 
 /// What a search is: two journals can be merged (or resumed) only when these agree.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Header {
     /// The journal's format: 2 (the one written), or 1 for a journal written by an older mottrack.
     pub mottrack_tune: u32,
@@ -40,7 +40,6 @@ pub struct Header {
     pub shard: [u64; 2],
     /// The space's parameters (dotted paths) in the order of a trial's values (empty in a
     /// format-1 journal, whose trials name them).
-    #[serde(default)]
     pub params: Vec<String>,
     /// The base config's scores on the tuning sequences (a check that the data are the same).
     pub base_scores: Scores,
@@ -75,8 +74,8 @@ impl Header {
     }
 }
 
-/// One finished trial.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// One finished trial (serialised as a format-1 record).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TrialRecord {
     /// Trial id (0-based over the whole search).
     pub trial: u64,

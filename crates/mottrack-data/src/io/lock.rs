@@ -31,7 +31,8 @@ const RECORD_BYTES: usize = 64;
 pub struct FolderLock {
     /// The locked file (the lock lives as long as it is open).
     file: File,
-    pub path: PathBuf,
+    /// The lock file (`<dir>/.mottrack.lock`), removed when the lock is dropped.
+    path: PathBuf,
     /// The folders this lock created, deepest first.
     created_folders: Vec<PathBuf>,
 }
