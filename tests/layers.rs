@@ -1,7 +1,7 @@
 //! The workspace's layering, checked on every test run: no import cycle between the modules
 //! of a crate (`scripts/layers/cycles.py`, itself checked on fixtures with cycles), no
 //! library crate depending on clap, anyhow or indicatif,
-//! and no source file over 600 lines (unit-test files named `tests.rs` aside).
+//! and no source or integration-test file over 600 lines (unit-test files named `tests.rs` aside).
 
 mod common;
 use std::path::Path;
@@ -91,7 +91,7 @@ fn library_crates_use_neither_clap_anyhow_nor_indicatif() {
 
 #[test]
 fn no_source_file_is_over_600_lines() {
-    let mut dirs = vec![common::root().join("src")];
+    let mut dirs = vec![common::root().join("src"), common::root().join("tests")];
     dirs.extend(std::fs::read_dir(common::root().join("crates")).unwrap().map(|e| e.unwrap().path().join("src")));
     let mut long = Vec::new();
     while let Some(dir) = dirs.pop() {
