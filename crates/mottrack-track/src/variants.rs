@@ -260,9 +260,11 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
         if let (toml::Value::Float(_), toml::Value::Integer(i)) = (old, &value) {
             value = toml::Value::Float(*i as f64);
         }
-        // An integer over 64 bits is no TOML, but a number: its range is told below.
-        if let (toml::Value::Integer(_) | toml::Value::Float(_), toml::Value::String(raw)) = (old, &value)
-            && let Some(number) = long_integer(raw)
+        // An integer over 64 bits is no TOML (so taken as a bare word), but a number: its
+        // range is told below. A quoted string of digits stays a string.
+        if let (toml::Value::Integer(_) | toml::Value::Float(_), toml::Value::String(word)) = (old, &value)
+            && *word == assignment.raw
+            && let Some(number) = long_integer(word)
         {
             value = toml::Value::Float(number);
         }
@@ -437,6 +439,8 @@ mod tests {
             assert!(error.starts_with(&format!("--set lifecycle.max_age={value}: baseline: lifecycle.max_age = ")));
             assert!(error.ends_with(" must be from 0 to 10000 frames"), "{error}");
         }
+        let quoted = set_error("baseline", "lifecycle.max_age=\"99999999999999999999\"");
+        assert!(quoted.contains("holds an integer, not a string"), "{quoted}");
         let error = set_error("dice-memory", "stages.memory.max_age=99999999999999999999");
         assert!(error.contains("dice-memory: stages.memory.max_age = 1") && error.contains("must be"), "{error}");
         let error = set_error("baseline", "detections.min_confidence=99999999999999999999");
