@@ -394,8 +394,11 @@ mod tests {
             }
             for (i, byte) in buffer.iter_mut().enumerate() {
                 let at = self.sent + i;
-                *byte =
-                    self.start.get(at).copied().unwrap_or(if (at - self.start.len()) % 2 == 0 { b'1' } else { b',' });
+                *byte = self.start.get(at).copied().unwrap_or(if (at - self.start.len()).is_multiple_of(2) {
+                    b'1'
+                } else {
+                    b','
+                });
             }
             self.sent += buffer.len();
             Ok(buffer.len())
