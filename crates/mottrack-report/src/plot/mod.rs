@@ -17,6 +17,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+mod colour;
+#[cfg(test)]
+use colour::hsl;
+pub(crate) use colour::tracker_colour;
+
 /// Colours of the trackers (Okabe-Ito, safe for colour-blind readers, then three of Paul
 /// Tol's muted scheme: every built-in tracker has its own).
 const TRACKER_COLOURS: [RGBColor; 10] = [
@@ -59,37 +64,6 @@ const ID_COLOURS: [RGBColor; 20] = [
 const FONT: &str = "sans-serif";
 const INK: RGBColor = RGBColor(34, 34, 34);
 const GRID: RGBColor = RGBColor(225, 225, 225);
-
-/// The colour of the `k`-th tracker: [`TRACKER_COLOURS`], then for the 11th tracker on hues
-/// a golden angle apart at two saturations and lightnesses, so that every tracker of a report
-/// has its own colour, the same in every plot and legend of it.
-pub(crate) fn tracker_colour(k: usize) -> RGBColor {
-    if let Some(&colour) = TRACKER_COLOURS.get(k) {
-        return colour;
-    }
-    let extra = k - TRACKER_COLOURS.len();
-    let hue = (extra as f64 * 137.507_764 + 20.0) % 360.0;
-    let (saturation, lightness) = [(0.70, 0.40), (0.55, 0.60), (0.85, 0.30), (0.45, 0.50)][extra % 4];
-    hsl(hue, saturation, lightness)
-}
-
-/// The RGB colour of a hue (degrees), saturation and lightness (0..=1).
-fn hsl(hue: f64, saturation: f64, lightness: f64) -> RGBColor {
-    let chroma = (1.0 - (2.0 * lightness - 1.0).abs()) * saturation;
-    let h = hue / 60.0;
-    let x = chroma * (1.0 - (h % 2.0 - 1.0).abs());
-    let (r, g, b) = match h as u32 {
-        0 => (chroma, x, 0.0),
-        1 => (x, chroma, 0.0),
-        2 => (0.0, chroma, x),
-        3 => (0.0, x, chroma),
-        4 => (x, 0.0, chroma),
-        _ => (chroma, 0.0, x),
-    };
-    let m = lightness - chroma / 2.0;
-    let byte = |v: f64| ((v + m) * 255.0).round().clamp(0.0, 255.0) as u8;
-    RGBColor(byte(r), byte(g), byte(b))
-}
 
 /// `#rrggbb` of a colour (for the HTML legend).
 pub(crate) fn hex(c: RGBColor) -> String {

@@ -101,7 +101,11 @@ fn a_flickering_timeline_is_bounded_by_its_pixels_not_its_boxes() {
 
 #[test]
 fn every_tracker_has_its_own_colour_in_the_legends_beyond_ten() {
-    let colours: Vec<String> = (0..200).map(|k| hex(tracker_colour(k))).collect();
+    // Distinct well past where 8-bit hues a golden angle apart meet (about 1270 trackers),
+    // and the same whatever order they are asked for in.
+    let late = hex(tracker_colour(2999));
+    let colours: Vec<String> = (0..3000).map(|k| hex(tracker_colour(k))).collect();
+    assert_eq!(colours[2999], late);
     let mut unique = colours.clone();
     unique.sort();
     unique.dedup();

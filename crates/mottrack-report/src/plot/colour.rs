@@ -1,0 +1,63 @@
+//! Tracker colours: distinct for every tracker of a report, the same in each of its plots.
+
+use super::TRACKER_COLOURS;
+use plotters::style::RGBColor;
+use std::collections::HashSet;
+use std::sync::Mutex;
+
+/// The colours of trackers 0, 1, ... as far as asked for, and the set of them.
+static GIVEN: Mutex<(Vec<RGBColor>, Option<HashSet<(u8, u8, u8)>>)> = Mutex::new((Vec::new(), None));
+
+/// The colour of the `k`-th tracker: [`TRACKER_COLOURS`], then for the 11th tracker on hues
+/// a golden angle apart at two saturations and lightnesses; one that an earlier tracker has
+/// (8-bit channels make hues meet after about a thousand trackers) moves to the nearest
+/// unused colour in bit order (XOR with 1, 2, 3, ...), so every tracker of a report has its own
+/// colour (up to all 2^24 of them), the same in every plot and legend of it, whatever order
+/// they are asked for in.
+pub(crate) fn tracker_colour(k: usize) -> RGBColor {
+    if let Some(&colour) = TRACKER_COLOURS.get(k) {
+        return colour;
+    }
+    let mut given = GIVEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+    let (colours, used) = &mut *given;
+    let used = used.get_or_insert_with(HashSet::new);
+    while colours.len() <= k {
+        let next = colours.len();
+        let mut colour = TRACKER_COLOURS.get(next).copied().unwrap_or_else(|| golden(next - TRACKER_COLOURS.len()));
+        let bits = |c: RGBColor| (u32::from(c.0) << 16) | (u32::from(c.1) << 8) | u32::from(c.2);
+        let start = bits(colour);
+        let mut step = 1_u32;
+        while !used.insert((colour.0, colour.1, colour.2)) && step < 1 << 24 {
+            let moved = start ^ step;
+            colour = RGBColor((moved >> 16) as u8, (moved >> 8) as u8, moved as u8);
+            step += 1;
+        }
+        colours.push(colour);
+    }
+    colours[k]
+}
+
+/// The colour of the `extra`-th tracker after [`TRACKER_COLOURS`], before any move.
+fn golden(extra: usize) -> RGBColor {
+    let hue = (extra as f64 * 137.507_764 + 20.0) % 360.0;
+    let (saturation, lightness) = [(0.70, 0.40), (0.55, 0.60), (0.85, 0.30), (0.45, 0.50)][extra % 4];
+    hsl(hue, saturation, lightness)
+}
+
+/// The RGB colour of a hue (degrees), saturation and lightness (0..=1).
+pub(crate) fn hsl(hue: f64, saturation: f64, lightness: f64) -> RGBColor {
+    let chroma = (1.0 - (2.0 * lightness - 1.0).abs()) * saturation;
+    let h = hue / 60.0;
+    let x = chroma * (1.0 - (h % 2.0 - 1.0).abs());
+    let (r, g, b) = match h as u32 {
+        0 => (chroma, x, 0.0),
+        1 => (x, chroma, 0.0),
+        2 => (0.0, chroma, x),
+        3 => (0.0, x, chroma),
+        4 => (x, 0.0, chroma),
+        _ => (chroma, 0.0, x),
+    };
+    let m = lightness - chroma / 2.0;
+    let byte = |v: f64| ((v + m) * 255.0).round().clamp(0.0, 255.0) as u8;
+    RGBColor(byte(r), byte(g), byte(b))
+}
