@@ -2,11 +2,16 @@
 
 use super::TRACKER_COLOURS;
 use plotters::style::RGBColor;
-use std::collections::HashSet;
+use std::collections::BTreeSet;
 use std::sync::Mutex;
 
-/// The colours of trackers 0, 1, ... as far as asked for, and the set of them.
-static GIVEN: Mutex<(Vec<RGBColor>, Option<HashSet<(u8, u8, u8)>>)> = Mutex::new((Vec::new(), None));
+/// The colours of trackers 0, 1, ... as far as asked for, and the set of them (`0xrrggbb`).
+struct Given {
+    colours: Vec<RGBColor>,
+    used: BTreeSet<u32>,
+}
+
+static GIVEN: Mutex<Given> = Mutex::new(Given { colours: Vec::new(), used: BTreeSet::new() });
 
 /// The colour of the `k`-th tracker: [`TRACKER_COLOURS`], then for the 11th tracker on hues
 /// a golden angle apart at two saturations and lightnesses; one that an earlier tracker has
@@ -19,20 +24,18 @@ pub(crate) fn tracker_colour(k: usize) -> RGBColor {
         return colour;
     }
     let mut given = GIVEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-    let (colours, used) = &mut *given;
-    let used = used.get_or_insert_with(HashSet::new);
+    let Given { colours, used } = &mut *given;
     while colours.len() <= k {
         let next = colours.len();
-        let mut colour = TRACKER_COLOURS.get(next).copied().unwrap_or_else(|| golden(next - TRACKER_COLOURS.len()));
-        let bits = |c: RGBColor| (u32::from(c.0) << 16) | (u32::from(c.1) << 8) | u32::from(c.2);
-        let start = bits(colour);
+        let colour = TRACKER_COLOURS.get(next).copied().unwrap_or_else(|| golden(next - TRACKER_COLOURS.len()));
+        let start = (u32::from(colour.0) << 16) | (u32::from(colour.1) << 8) | u32::from(colour.2);
+        let mut bits = start;
         let mut step = 1_u32;
-        while !used.insert((colour.0, colour.1, colour.2)) && step < 1 << 24 {
-            let moved = start ^ step;
-            colour = RGBColor((moved >> 16) as u8, (moved >> 8) as u8, moved as u8);
+        while !used.insert(bits) && step < 1 << 24 {
+            bits = start ^ step;
             step += 1;
         }
-        colours.push(colour);
+        colours.push(RGBColor((bits >> 16) as u8, (bits >> 8) as u8, bits as u8));
     }
     colours[k]
 }
