@@ -93,9 +93,37 @@ fn interpolate(track: &[ResultRow], interval: u32) -> Vec<ResultRow> {
 
 /// `GaussianSmooth` of one id's rows (frame order, gaps filled).
 fn gaussian_smooth(track: &[ResultRow], tau: f64) -> Vec<ResultRow> {
+    let (t, columns) = fit_inputs(track, tau);
+    let smoothed = banded(&t, &columns).unwrap_or_else(|| dense(&t, &columns));
+    track
+        .iter()
+        .enumerate()
+        .map(|(i, r)| ResultRow {
+            frame: r.frame,
+            id: r.id,
+            tlwh: mottrack_core::geometry::Tlwh::new(smoothed[0][i], smoothed[1][i], smoothed[2][i], smoothed[3][i]),
+        })
+        .collect()
+}
+
+/// The scaled frames `t_i / l` and the x, y, w, h columns of one id's rows.
+fn fit_inputs(track: &[ResultRow], tau: f64) -> (Vec<f64>, [Vec<f64>; 4]) {
     let n = track.len();
     let scale = (tau * (tau.powi(3) / n as f64).ln()).clamp(1.0 / tau, tau * tau);
     let t: Vec<f64> = track.iter().map(|r| f64::from(r.frame) / scale).collect();
+    let columns: [Vec<f64>; 4] = [
+        track.iter().map(|r| r.tlwh.x).collect(),
+        track.iter().map(|r| r.tlwh.y).collect(),
+        track.iter().map(|r| r.tlwh.w).collect(),
+        track.iter().map(|r| r.tlwh.h).collect(),
+    ];
+    (t, columns)
+}
+
+/// The fitted means `K (K + alpha I)^-1 y` of each column against the scaled frames `t`,
+/// over the whole matrix (the definition the banded solver must reproduce bit for bit).
+fn dense(t: &[f64], columns: &[Vec<f64>; 4]) -> [Vec<f64>; 4] {
+    let n = t.len();
     // K (symmetric, row-major) and the lower Cholesky factor of K + alpha I.
     let mut kernel = vec![0.0; n * n];
     for i in 0..n {
@@ -114,13 +142,7 @@ fn gaussian_smooth(track: &[ResultRow], tau: f64) -> Vec<ResultRow> {
             l[i * n + j] = if i == j { sum.max(0.0).sqrt() } else { sum / l[j * n + j] };
         }
     }
-    let columns: [Vec<f64>; 4] = [
-        track.iter().map(|r| r.tlwh.x).collect(),
-        track.iter().map(|r| r.tlwh.y).collect(),
-        track.iter().map(|r| r.tlwh.w).collect(),
-        track.iter().map(|r| r.tlwh.h).collect(),
-    ];
-    let smoothed = columns.map(|y| {
+    columns.clone().map(|y| {
         // alpha = (L L^T)^-1 y, then the mean K alpha.
         let mut z = y;
         for i in 0..n {
@@ -138,16 +160,177 @@ fn gaussian_smooth(track: &[ResultRow], tau: f64) -> Vec<ResultRow> {
             z[i] = sum / l[i * n + i];
         }
         kernel.chunks_exact(n).map(|row| row.iter().zip(&z).map(|(k, a)| k * a).sum::<f64>()).collect::<Vec<f64>>()
-    });
-    track
-        .iter()
-        .enumerate()
-        .map(|(i, r)| ResultRow {
-            frame: r.frame,
-            id: r.id,
-            tlwh: mottrack_core::geometry::Tlwh::new(smoothed[0][i], smoothed[1][i], smoothed[2][i], smoothed[3][i]),
-        })
-        .collect()
+    })
+}
+
+/// Beyond this squared scaled distance a kernel entry is exactly 0: `exp(-800)` is far below
+/// the smallest subnormal double (`exp(-744.4)`).
+const ZERO_KERNEL_SQUARED_DISTANCE: f64 = 1600.0;
+
+/// [`dense`]'s values, bit for bit, computed only inside the kernel's band, or `None` where
+/// that cannot be guaranteed (then [`dense`] runs).
+///
+/// Row `i` of K is exactly 0 left of its first nonzero entry, and so is row `i` of the
+/// Cholesky factor (in floating point too: every skipped product is `+0 * finite`, and a
+/// four-lane partial sum that starts at +0 stays +0 when it adds ±0). So `dot` starts at
+/// the envelope's first column aligned down to a multiple of 4, which keeps every product
+/// in its lane and leaves each lane's sum unchanged; the factor is identical. In the solves
+/// and the mean, a skipped ±0 term leaves a running sum unchanged unless that sum is zero,
+/// where only its sign can differ; the result is therefore identical unless it is exactly
+/// zero. `None` when a value is not finite (0 * inf is NaN), a pivot is 0, or a mean is 0.
+fn banded(t: &[f64], columns: &[Vec<f64>; 4]) -> Option<[Vec<f64>; 4]> {
+    banded_with(t, columns, factor_dispatch)
+}
+
+/// [`banded`] with the Cholesky factor made by `factor_of(kernel, envelope)`.
+fn banded_with(
+    t: &[f64],
+    columns: &[Vec<f64>; 4],
+    factor_of: impl Fn(&[f64], &[usize]) -> Option<Vec<f64>>,
+) -> Option<[Vec<f64>; 4]> {
+    let n = t.len();
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if !finite(t) || !columns.iter().all(|c| finite(c)) || t.windows(2).any(|w| w[0] > w[1]) {
+        return None;
+    }
+    // The kernel inside the band, and each row's first nonzero column.
+    let mut kernel = vec![0.0; n * n];
+    let mut first = vec![0; n];
+    let mut far = 0;
+    for i in 0..n {
+        while (t[i] - t[far]) * (t[i] - t[far]) > ZERO_KERNEL_SQUARED_DISTANCE {
+            far += 1;
+        }
+        first[i] = i;
+        for j in far..=i {
+            let d = t[i] - t[j];
+            let k = (-0.5 * (d * d)).exp();
+            kernel[i * n + j] = k;
+            kernel[j * n + i] = k;
+            if k != 0.0 && first[i] == i {
+                first[i] = j;
+            }
+        }
+    }
+    // The envelope: start[i] = min over rows k >= i of first[k] (nondecreasing), and
+    // end[i] = the last row whose envelope reaches column i.
+    let mut start = first;
+    for i in (0..n.saturating_sub(1)).rev() {
+        start[i] = start[i].min(start[i + 1]);
+    }
+    let mut end = vec![0; n];
+    let mut last = 0;
+    for (i, e) in end.iter_mut().enumerate() {
+        while last + 1 < n && start[last + 1] <= i {
+            last += 1;
+        }
+        *e = last;
+    }
+    let l = factor_of(&kernel, &start)?;
+    let mut out: [Vec<f64>; 4] = Default::default();
+    for (y, mean) in columns.iter().zip(&mut out) {
+        let mut z = y.clone();
+        for i in 0..n {
+            let mut sum = z[i];
+            for k in start[i]..i {
+                sum -= l[i * n + k] * z[k];
+            }
+            z[i] = sum / l[i * n + i];
+        }
+        for i in (0..n).rev() {
+            let mut sum = z[i];
+            for k in i + 1..=end[i] {
+                sum -= l[k * n + i] * z[k];
+            }
+            z[i] = sum / l[i * n + i];
+        }
+        if !finite(&z) {
+            return None;
+        }
+        *mean = (0..n)
+            .map(|i| {
+                let row = &kernel[i * n + start[i]..=i * n + end[i]];
+                row.iter().zip(&z[start[i]..=end[i]]).map(|(k, a)| k * a).sum::<f64>()
+            })
+            .collect();
+        if mean.iter().any(|m| *m == 0.0) {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+/// The lower Cholesky factor of `kernel + alpha I` (n x n, row-major) inside the envelope
+/// `start` (row `i` is exactly 0 left of `start[i]`), `None` when a pivot is 0 or a value is
+/// not finite. Each dot product starts at `start[i]` aligned down to a multiple of 4, so
+/// that every product keeps its lane of [`dot`]; `lanes` gives the four lane sums.
+#[inline(always)]
+fn factor(kernel: &[f64], start: &[usize], lanes: impl Fn(&[f64], &[f64]) -> [f64; 4]) -> Option<Vec<f64>> {
+    let n = start.len();
+    let mut l = vec![0.0; n * n];
+    for i in 0..n {
+        let from = start[i] / 4 * 4;
+        for j in start[i]..=i {
+            let (row_i, row_j) = (&l[i * n + from..i * n + j], &l[j * n + from..j * n + j]);
+            let whole = row_i.len() / 4 * 4;
+            let lane = lanes(&row_i[..whole], &row_j[..whole]);
+            let tail: f64 = row_i[whole..].iter().zip(&row_j[whole..]).map(|(x, y)| x * y).sum();
+            let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
+            let sum = kernel[i * n + j] + if i == j { JITTER } else { 0.0 } - dot;
+            let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[j * n + j] };
+            if !value.is_finite() || (i == j && value == 0.0) {
+                return None;
+            }
+            l[i * n + j] = value;
+        }
+    }
+    Some(l)
+}
+
+/// [`dot`]'s four lane sums over `a` and `b` (lengths a multiple of 4): lane `k` adds the
+/// products at indices `k mod 4`, in order.
+fn lanes_portable(a: &[f64], b: &[f64]) -> [f64; 4] {
+    let mut lanes = [0.0; 4];
+    for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+        for k in 0..4 {
+            lanes[k] += x[k] * y[k];
+        }
+    }
+    lanes
+}
+
+/// [`lanes_portable`] in one AVX register (separate multiply and add, no FMA: the same bits).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn lanes_avx(a: &[f64], b: &[f64]) -> [f64; 4] {
+    use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    let mut sum = _mm256_setzero_pd();
+    for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+        // SAFETY: x and y hold 4 doubles each.
+        let (x, y) = unsafe { (_mm256_loadu_pd(x.as_ptr()), _mm256_loadu_pd(y.as_ptr())) };
+        sum = _mm256_add_pd(sum, _mm256_mul_pd(x, y));
+    }
+    let mut lanes = [0.0; 4];
+    // SAFETY: lanes holds 4 doubles.
+    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
+    lanes
+}
+
+/// [`factor`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn factor_avx(kernel: &[f64], start: &[usize]) -> Option<Vec<f64>> {
+    factor(kernel, start, |a, b| lanes_avx(a, b))
+}
+
+/// [`factor`] on the widest vector unit the CPU has; every path gives identical bits.
+fn factor_dispatch(kernel: &[f64], start: &[usize]) -> Option<Vec<f64>> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX (checked just above).
+        return unsafe { factor_avx(kernel, start) };
+    }
+    factor(kernel, start, lanes_portable)
 }
 
 #[cfg(test)]
@@ -182,5 +365,81 @@ mod tests {
         }
         let one = smooth(&[row(7, 1, 100.0)], Gsi { interval: 20, tau: 10.0 });
         assert!((one[0].tlwh.x - 100.0).abs() < 1e-6);
+    }
+
+    /// A random track of `n` rows: gaps of up to 30 frames, an occasional repeated frame,
+    /// and values that are sometimes exactly 0 or all equal.
+    fn random_track(random: &mut mottrack_core::random::Random, n: usize) -> Vec<ResultRow> {
+        let mut frame = 1 + random.index(40) as u32;
+        let constant = random.chance(0.1);
+        (0..n)
+            .map(|_| {
+                let value = |random: &mut mottrack_core::random::Random| match random.index(8) {
+                    0 => 0.0,
+                    1 => (random.range(-5.0, 1900.0) * 100.0).round() / 100.0,
+                    _ => random.range(-50.0, 1900.0),
+                };
+                let tlwh = if constant {
+                    Tlwh::new(0.0, 3.5, 40.0, 80.0)
+                } else {
+                    Tlwh::new(value(random), value(random), value(random), value(random))
+                };
+                let row = ResultRow { frame, id: 1, tlwh };
+                frame += match random.index(12) {
+                    0 => 1 + random.index(30) as u32,
+                    1 => 0,
+                    _ => 1,
+                };
+                row
+            })
+            .collect()
+    }
+
+    /// The banded solver gives the dense solver's values bit for bit (or declines) on random
+    /// tracks of many lengths, with gaps, for tau 1, 5, 10 and 1000.
+    #[test]
+    fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
+        let mut random = mottrack_core::random::Random::new(23);
+        let (mut cases, mut banded_cases) = (0, 0);
+        for tau in [1.0, 5.0, 10.0, 1000.0] {
+            for n in [1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 16, 31, 64, 97, 128, 200, 257, 381, 600] {
+                for _ in 0..3 {
+                    let track = random_track(&mut random, n);
+                    let (t, columns) = fit_inputs(&track, tau);
+                    let expected = dense(&t, &columns);
+                    cases += 1;
+                    let portable = banded_with(&t, &columns, |k, s| factor(k, s, lanes_portable));
+                    if let Some(got) = banded(&t, &columns) {
+                        banded_cases += 1;
+                        for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
+                            assert_eq!(a.to_bits(), b.to_bits(), "tau {tau}, {n} rows: {a} vs {b}");
+                        }
+                    }
+                    assert_eq!(
+                        portable.map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())),
+                        banded(&t, &columns).map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>()))
+                    );
+                    let smoothed = gaussian_smooth(&track, tau);
+                    for (i, r) in smoothed.iter().enumerate() {
+                        let got = [r.tlwh.x, r.tlwh.y, r.tlwh.w, r.tlwh.h].map(f64::to_bits);
+                        assert_eq!(got, std::array::from_fn(|k| expected[k][i].to_bits()), "tau {tau}, {n} rows");
+                    }
+                }
+            }
+        }
+        assert!(banded_cases * 10 >= cases * 8, "the banded solver declined {} of {cases}", cases - banded_cases);
+    }
+
+    /// A track whose values are all 0 has zero means: the banded solver declines, and the
+    /// dense one gives them with their signs.
+    #[test]
+    fn zero_means_fall_back_to_the_dense_solver() {
+        let track: Vec<ResultRow> =
+            (1..=50).map(|f| ResultRow { frame: f, id: 1, tlwh: Tlwh::new(0.0, -0.0, 1.0, 2.0) }).collect();
+        let (t, columns) = fit_inputs(&track, 10.0);
+        assert!(banded(&t, &columns).is_none());
+        let out = gaussian_smooth(&track, 10.0);
+        let expected = dense(&t, &columns);
+        assert!(out.iter().zip(&expected[1]).all(|(r, e)| r.tlwh.y.to_bits() == e.to_bits()));
     }
 }
