@@ -253,7 +253,7 @@ fn banded_with(
                 row.iter().zip(&z[start[i]..=end[i]]).map(|(k, a)| k * a).sum::<f64>()
             })
             .collect();
-        if mean.iter().any(|m| *m == 0.0) {
+        if mean.contains(&0.0) {
             return None;
         }
     }
