@@ -25,6 +25,7 @@ pub mod explain;
 pub mod import;
 pub mod input;
 pub mod plot;
+pub mod postprocess;
 pub mod progress;
 pub mod report;
 pub mod run;
@@ -210,6 +211,11 @@ pub enum Command {
     /// One result file per variant and sequence, then (when the sequences have ground truth)
     /// the evaluation of every variant in one comparison.
     Run(run::RunArgs),
+    /// Apply a config's [postprocess] steps (interpolation, GSI) to existing result files
+    ///
+    /// Linear gap interpolation and/or StrongSORT++'s GSI smoothing on a folder of result
+    /// files (of `mottrack run` or another tool), written as `mottrack run` writes them.
+    Postprocess(postprocess::PostprocessArgs),
     /// Evaluate result files against ground truth exactly as TrackEval does
     ///
     /// HOTA, CLEAR, Identity and Count, bit for bit as the official MOTChallenge kit.
@@ -253,6 +259,7 @@ pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
     let common = &cli.common;
     match cli.command {
         Command::Run(args) => run::execute(args, common),
+        Command::Postprocess(args) => postprocess::execute(args, common),
         Command::Eval(args) => eval::execute(args, common),
         Command::Submit(args) => submit::execute(args, common),
         Command::Synth(args) => synth::execute(args, common),

@@ -166,6 +166,28 @@ pub enum RunError {
         /// The input folder.
         folder: PathBuf,
     },
+    /// `mottrack postprocess` with a config whose `[postprocess]` steps are both off.
+    #[error(
+        "config {0:?} has no [postprocess] step on (interpolate_max_gap = 0 and smoothing = \"none\"): \
+         turn one on, e.g. --set postprocess.smoothing=gsi or --set postprocess.interpolate_max_gap=18"
+    )]
+    NoPostprocessing(String),
+    /// Two input files of one sequence.
+    #[error("two input files for sequence {0}; give one result file per sequence")]
+    SharedSequence(String),
+    /// The folder `mottrack postprocess` would write is the folder of an input file.
+    #[error(
+        "{} is the folder of the input {}: the results would replace their own input; choose another --out \
+         or another config name",
+        folder.shown(),
+        input.shown()
+    )]
+    OutIsInput {
+        /// The output folder `<out>/<config name>`.
+        folder: PathBuf,
+        /// The input file.
+        input: PathBuf,
+    },
     /// A results folder holds results of another config.
     #[error(
         "{} holds results of a different config (its config.toml differs): pass --force to replace them, or choose another --out",

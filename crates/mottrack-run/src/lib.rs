@@ -18,6 +18,9 @@
 //!    atomically, each variant's `config.toml` after its first one; reports come in a fixed
 //!    order, so output never depends on the thread count.
 //!
+//! [`postprocess`] applies a config's `[postprocess]` stage to result files already written,
+//! into a results folder under the same rules.
+//!
 //! The modules follow those steps: `request` (what to run), `plan` (the checks; `error` says
 //! why a run is refused, `detections` holds the checked inputs), `jobs` (running them),
 //! `results` (the results folder and its files) and `report` (one [`JobReport`] per job).
@@ -29,6 +32,7 @@ mod error;
 mod gates;
 mod jobs;
 mod plan;
+mod postprocess;
 mod report;
 mod request;
 mod results;
@@ -37,5 +41,6 @@ pub use detections::Detections;
 pub use error::{CAMERA_MOTION_DOC_SECTION, ChoiceProblem, InputProblem, Missing, NoJobs, RunError, Skip};
 pub use jobs::run;
 pub use plan::{Plan, Warning, plan};
+pub use postprocess::{PostprocessReport, PostprocessRequest, Postprocessed, postprocess};
 pub use report::{JobError, JobReport};
 pub use request::{CameraMotionFiles, FeatureSource, Input, RunRequest};

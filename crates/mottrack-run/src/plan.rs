@@ -341,7 +341,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
 
 /// The lock of a plan being checked: a refusal removes the lock file and the folders it
 /// created ([`FolderLock::remove_if_unused`]) before releasing it.
-struct UnusedOnError(Option<FolderLock>);
+pub(crate) struct UnusedOnError(pub(crate) Option<FolderLock>);
 
 impl Drop for UnusedOnError {
     fn drop(&mut self) {
@@ -353,7 +353,7 @@ impl Drop for UnusedOnError {
 
 /// The canonical form of `path`: its longest existing ancestor canonicalized, the rest
 /// appended (an `--out` that does not exist yet).
-fn canonical_or_planned(path: &Path) -> PathBuf {
+pub(crate) fn canonical_or_planned(path: &Path) -> PathBuf {
     let absolute = if path.is_absolute() {
         path.to_path_buf()
     } else {

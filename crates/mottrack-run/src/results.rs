@@ -3,6 +3,7 @@
 
 use crate::error::RunError;
 use crate::request::RunRequest;
+use mottrack_data::mot::catalog::Sequence;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
@@ -17,8 +18,13 @@ pub(crate) fn result_path(out_dir: &Path, variant: &str, sequence: &str) -> Path
 /// The names `<SEQ>.txt` a run may write: the run's sequences and every sequence folder of
 /// their split folders. `--force` clears only these (and config.toml).
 pub(crate) fn result_names(request: &RunRequest) -> BTreeSet<String> {
-    let mut names: BTreeSet<String> = request.sequences.iter().map(|s| format!("{}.txt", s.name)).collect();
-    let splits: BTreeSet<&Path> = request.sequences.iter().filter_map(|s| s.dir.parent()).collect();
+    result_names_of(&request.sequences)
+}
+
+/// [`result_names`] of a run on `sequences`.
+pub(crate) fn result_names_of(sequences: &[Sequence]) -> BTreeSet<String> {
+    let mut names: BTreeSet<String> = sequences.iter().map(|s| format!("{}.txt", s.name)).collect();
+    let splits: BTreeSet<&Path> = sequences.iter().filter_map(|s| s.dir.parent()).collect();
     for split in splits {
         for (name, _) in mottrack_data::mot::catalog::subfolders(split) {
             if mottrack_data::mot::catalog::sequence_name(&name).is_ok_and(|valid| valid == name) {

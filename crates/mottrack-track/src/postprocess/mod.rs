@@ -25,20 +25,29 @@ fn as_written(tlwh: Tlwh) -> Tlwh {
     Tlwh::new(fixed2_value(tlwh.x), fixed2_value(tlwh.y), fixed2_value(tlwh.w), fixed2_value(tlwh.h))
 }
 
-/// The `[postprocess]` stage (linear gap interpolation, when `interpolate_max_gap > 0`,
-/// then GSI smoothing, when `smoothing = "gsi"`) applied to `rows`, or `None` when both are
-/// off. dti reads the written file, so it
-/// interpolates between the boxes as written (`%.2f`): the new rows are exactly dti's on
-/// `mottrack run`'s un-interpolated output.
+/// The `[postprocess]` stage applied to `rows` as `mottrack run` writes them, or `None` when
+/// both steps are off. dti reads the written file, so it interpolates between the boxes as
+/// written (`%.2f`): the new rows are exactly dti's on `mottrack run`'s un-interpolated output.
 fn interpolated(rows: &[ResultRow], config: &TrackerConfig) -> Option<Vec<OutputRow>> {
+    if !config.postprocess.needs_all_rows() {
+        return None;
+    }
+    let written: Vec<ResultRow> = rows.iter().map(|r| ResultRow { tlwh: as_written(r.tlwh), ..*r }).collect();
+    postprocess_written(&written, config)
+}
+
+/// The `[postprocess]` stage (linear gap interpolation, when `interpolate_max_gap > 0`,
+/// then GSI smoothing, when `smoothing = "gsi"`) applied to the rows of a result file as a
+/// reader gets them back (file order, every number the double its text parses to), or
+/// `None` when both steps are off.
+fn postprocess_written(written: &[ResultRow], config: &TrackerConfig) -> Option<Vec<OutputRow>> {
     let post = config.postprocess;
     if !post.needs_all_rows() {
         return None;
     }
     let params =
         Interpolation { max_gap: post.interpolate_max_gap, min_track_len: post.interpolate_min_track_len as usize };
-    let written: Vec<ResultRow> = rows.iter().map(|r| ResultRow { tlwh: as_written(r.tlwh), ..*r }).collect();
-    let out = interpolate(&written, params);
+    let out = interpolate(written, params);
     if post.smoothing == Smoothing::Off {
         return Some(out);
     }
@@ -48,6 +57,16 @@ fn interpolated(rows: &[ResultRow], config: &TrackerConfig) -> Option<Vec<Output
     let mut smoothed = smooth(&input, Gsi { interval: post.gsi_interval, tau: post.gsi_tau });
     smoothed.sort_by_key(|r| (r.frame, r.id));
     Some(smoothed.into_iter().map(|row| OutputRow { row, interpolated: true }).collect())
+}
+
+/// The `[postprocess]` stage applied to the rows of a result file already written (by
+/// `mottrack run` or another tool, as a reader gets them back, in file order), and the
+/// result file text it gives with the number of rows; `None` when both steps are off. On the
+/// rows of a file `mottrack run` wrote without post-processing this is, byte for byte, the
+/// text [`result_text`] gives for the same tracker with it: kept rows are written with two
+/// decimals, new and smoothed rows with every digit (see [`format_output_rows`]).
+pub fn postprocess_text(rows: &[ResultRow], config: &TrackerConfig) -> Option<(String, usize)> {
+    postprocess_written(rows, config).map(|out| (format_output_rows(&out), out.len()))
 }
 
 /// A sequence's result file text as `config` writes it: the `[postprocess]` stage applied
@@ -108,6 +127,44 @@ mod tests {
                     assert_eq!(field.parse::<f64>().unwrap().to_bits(), value.to_bits(), "{line}");
                 }
             }
+        }
+    }
+
+    /// Applying the stage to a written result file read back gives the text `run` writes
+    /// with the stage on, byte for byte (dti, GSI, both).
+    #[test]
+    fn the_stage_on_a_written_file_equals_the_stage_in_the_run() {
+        let mut rows = Vec::new();
+        for id in 1..5_u64 {
+            for frame in (1..60_u32).filter(|f| f % (id as u32 + 2) != 0 || *f < 4) {
+                let v = f64::from(frame) * 1.005 + id as f64 * 7.125 - 0.0049999;
+                rows.push(ResultRow { frame, id, tlwh: Tlwh::new(v, -v / 3.0, 10.0 + v / 7.0, 2.675 * v) });
+            }
+        }
+        rows.sort_by_key(|r| (r.frame, r.id));
+        let plain = VariantConfig::built_in("strongsort").unwrap().config;
+        let file = format_output(&rows, plain.output.format);
+        let read_back: Vec<ResultRow> = file
+            .lines()
+            .map(|line| {
+                let f: Vec<&str> = line.split(',').collect();
+                let v = |k: usize| f[k].parse::<f64>().unwrap();
+                ResultRow {
+                    frame: f[0].parse().unwrap(),
+                    id: f[1].parse().unwrap(),
+                    tlwh: Tlwh::new(v(2), v(3), v(4), v(5)),
+                }
+            })
+            .collect();
+        assert!(postprocess_text(&read_back, &plain).is_none(), "no step, no text");
+        for (gap, smoothing) in [(5, Smoothing::Off), (0, Smoothing::Gsi), (18, Smoothing::Gsi)] {
+            let mut config = plain.clone();
+            config.postprocess.interpolate_max_gap = gap;
+            config.postprocess.interpolate_min_track_len = 2;
+            config.postprocess.smoothing = smoothing;
+            let (text, count) = postprocess_text(&read_back, &config).unwrap();
+            assert_eq!((text, count), result_text(&rows, &config), "gap {gap}, {smoothing:?}");
+            assert!(count > rows.len() || smoothing == Smoothing::Gsi);
         }
     }
 }

@@ -1,0 +1,150 @@
+//! `mottrack postprocess`: a config's `[postprocess]` stage (linear gap interpolation and/or
+//! GSI smoothing) applied to result files already written, by `mottrack run` or by another
+//! tool, into a new results folder `<out>/<config name>/`, with the rules of `run`'s
+//! results folders: the folder is locked for the command, one holding another config's
+//! results is refused unless `force`, every file is written atomically, and the config's
+//! `config.toml` goes beside the results. Every input is read and checked before anything
+//! is written; the rows come out as `run` writes them
+//! ([`mottrack_track::postprocess::postprocess_text`]), so post-processing a `run` result
+//! gives, byte for byte, what `run` writes with the stage on.
+
+use crate::error::{InputProblem, RunError};
+use crate::plan::{UnusedOnError, canonical_or_planned};
+use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_other_results, result_names_of};
+use mottrack_core::error::InputError;
+use mottrack_data::io::atomic::{remove_stale_temporaries, write_atomic};
+use mottrack_data::io::lock::lock_folder;
+use mottrack_data::mot::catalog::Sequence;
+use mottrack_data::mot::parse::{FileKind, read};
+use mottrack_data::mot::rows::ResultRow;
+use mottrack_track::config::VariantConfig;
+use mottrack_track::postprocess::postprocess_text;
+use rayon::prelude::*;
+use std::path::PathBuf;
+
+/// What to post-process.
+#[derive(Debug, Clone)]
+pub struct PostprocessRequest {
+    /// Each result file with its sequence, whose `seqinfo.ini` length bounds the file's
+    /// frames (as the evaluator reads it). The output file is `<SEQ>.txt`.
+    pub files: Vec<(Sequence, PathBuf)>,
+    /// The config whose `[postprocess]` table is applied; its name is the output folder.
+    pub config: VariantConfig,
+    /// The results folder: the files go to `<out_dir>/<config name>/<SEQ>.txt`.
+    pub out_dir: PathBuf,
+    /// Replace a folder holding results of another config.
+    pub force: bool,
+}
+
+/// One file written.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Postprocessed {
+    pub sequence: String,
+    pub path: PathBuf,
+    /// Rows read.
+    pub rows_in: usize,
+    /// Rows written.
+    pub rows_out: usize,
+}
+
+/// What [`postprocess`] did.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PostprocessReport {
+    /// The folder written, `<out_dir>/<config name>`.
+    pub folder: PathBuf,
+    /// One entry per file, in request order.
+    pub written: Vec<Postprocessed>,
+    /// Temporary files that killed runs had left there, removed (path, pid).
+    pub removed_temporaries: Vec<(PathBuf, u32)>,
+}
+
+/// Applies `request.config`'s `[postprocess]` stage to every file of `request` (see the
+/// module documentation). Nothing is written when a check fails: a config with neither step
+/// on, an output folder that is an input folder, an input that is missing or invalid (all of
+/// them listed, each naming its file and line), a folder of another config without `force`.
+/// Runs on the caller's rayon pool; the output does not depend on its size.
+pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, RunError> {
+    let config = &request.config;
+    if !config.config.postprocess.needs_all_rows() {
+        return Err(RunError::NoPostprocessing(config.name().to_string()));
+    }
+    let mut names = std::collections::BTreeSet::new();
+    for (sequence, _) in &request.files {
+        if let Err(reason) = mottrack_data::mot::catalog::sequence_name(&sequence.name) {
+            return Err(RunError::BadSequenceName { name: sequence.name.clone(), reason });
+        }
+        if !names.insert(&sequence.name) {
+            return Err(RunError::SharedSequence(sequence.name.clone()));
+        }
+    }
+    let folder = request.out_dir.join(config.name());
+    let planned = canonical_or_planned(&folder);
+    for (_, path) in &request.files {
+        if let Some(input) = path.parent()
+            && canonical_or_planned(input) == planned
+        {
+            return Err(RunError::OutIsInput { folder: folder.clone(), input: path.clone() });
+        }
+    }
+    let mut lock = UnusedOnError(Some(lock_folder(&request.out_dir, "mottrack postprocess")?));
+    let read: Vec<Result<Vec<ResultRow>, InputError>> =
+        request.files.par_iter().map(|(sequence, path)| read_rows(sequence, path)).collect();
+    let mut problems = Vec::new();
+    let mut tables = Vec::new();
+    for outcome in read {
+        match outcome {
+            Ok(rows) => tables.push(rows),
+            Err(error) => problems.push(InputProblem::Invalid(error)),
+        }
+    }
+    if !problems.is_empty() {
+        return Err(RunError::Inputs { problems, others: false });
+    }
+    let texts: Vec<(String, usize)> = tables
+        .par_iter()
+        .map(|rows| postprocess_text(rows, &config.config).expect("a step is on (checked above)"))
+        .collect();
+    let sequences: Vec<Sequence> = request.files.iter().map(|(s, _)| s.clone()).collect();
+    let names = result_names_of(&sequences);
+    if holds_other_results(&folder, config.text(), &names) {
+        if !request.force {
+            return Err(RunError::MixedResults(folder));
+        }
+        let foreign = foreign_results(&folder, &names);
+        if !foreign.is_empty() {
+            return Err(RunError::ForeignResults { dir: folder, files: foreign });
+        }
+        clear_results(&folder, &names)?;
+    }
+    let mut targets: Vec<&str> = names.iter().map(String::as_str).collect();
+    targets.push(CONFIG_FILE);
+    let removed_temporaries = remove_stale_temporaries(&folder, &targets);
+    let mut written = Vec::new();
+    for (((sequence, _), (text, rows_out)), rows) in request.files.iter().zip(texts).zip(&tables) {
+        let path = folder.join(format!("{}.txt", sequence.name));
+        write_atomic(&path, text.as_bytes())?;
+        written.push(Postprocessed { sequence: sequence.name.clone(), path, rows_in: rows.len(), rows_out });
+    }
+    write_atomic(&folder.join(CONFIG_FILE), config.text().as_bytes())
+        .map_err(|reason| RunError::ConfigCopy { variant: config.name().to_string(), reason })?;
+    // Written: the lock file goes when the lock is released, the folders stay.
+    drop(lock.0.take());
+    Ok(PostprocessReport { folder, written, removed_temporaries })
+}
+
+/// The rows of the result file `path` of `sequence`, in file order, read as the evaluator
+/// reads them (its errors name the file and line); a negative id is refused.
+fn read_rows(sequence: &Sequence, path: &std::path::Path) -> Result<Vec<ResultRow>, InputError> {
+    let table = read(path, FileKind::Tracker, &sequence.name, sequence.info.length)?;
+    let mut rows: Vec<&mottrack_data::mot::parse::Row> = table.rows.iter().collect();
+    // The table groups rows by frame; a file written in frame order keeps its order.
+    rows.sort_by_key(|r| r.line);
+    rows.into_iter()
+        .map(|row| {
+            let id = u64::try_from(row.id).map_err(|_| {
+                InputError::line(path, row.line as usize, format!("id {} is negative; track ids are 0 or more", row.id))
+            })?;
+            Ok(ResultRow { frame: row.frame, id, tlwh: row.tlwh })
+        })
+        .collect()
+}
