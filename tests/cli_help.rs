@@ -71,6 +71,7 @@ fn every_command() -> Vec<Vec<String>> {
     let expected = [
         "",
         "run",
+        "postprocess",
         "eval",
         "submit",
         "explain",

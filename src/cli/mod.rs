@@ -206,17 +206,17 @@ pub struct Common {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run tracker variants on sequences and write MOTChallenge result files
+    /// Run tracker variants on sequences and write MOTChallenge results
     ///
     /// One result file per variant and sequence, then (when the sequences have ground truth)
     /// the evaluation of every variant in one comparison.
     Run(run::RunArgs),
-    /// Apply a config's [postprocess] steps (interpolation, GSI) to existing result files
+    /// Apply a config's [postprocess] steps to written result files
     ///
     /// Linear gap interpolation and/or StrongSORT++'s GSI smoothing on a folder of result
     /// files (of `mottrack run` or another tool), written as `mottrack run` writes them.
     Postprocess(postprocess::PostprocessArgs),
-    /// Evaluate result files against ground truth exactly as TrackEval does
+    /// Evaluate result files against ground truth exactly as TrackEval
     ///
     /// HOTA, CLEAR, Identity and Count, bit for bit as the official MOTChallenge kit.
     Eval(eval::EvalArgs),
@@ -224,7 +224,7 @@ pub enum Command {
     ///
     /// The zip is what the MOTChallenge server takes; every file is checked first.
     Submit(submit::SubmitArgs),
-    /// List every error event (IDSW, Frag, FP, FN) behind the CLEAR counts
+    /// List every IDSW, Frag, FP and FN behind the CLEAR counts
     ///
     /// One row per identity switch, fragmentation, false positive or missed target.
     Explain(explain::ExplainArgs),
@@ -232,7 +232,7 @@ pub enum Command {
     ///
     /// Every metric with its Δ, and the identity switches each tracker fixed and introduced.
     Compare(compare::CompareArgs),
-    /// Draw one SVG plot: metric bars, alpha curves or an identity timeline
+    /// Draw one SVG plot: metric bars, alpha curves or an ID timeline
     Plot(plot::PlotArgs),
     /// Write a self-contained HTML report
     ///

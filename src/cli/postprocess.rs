@@ -15,7 +15,10 @@ use std::process::ExitCode;
 /// Arguments of `mottrack postprocess`.
 #[derive(Debug, Args)]
 #[command(
-    override_usage = "mottrack postprocess [OPTIONS] --results <DIR> (--variant <NAME> | --config <FILE>)",
+    override_usage = concat!(
+        "mottrack postprocess [OPTIONS] --results <DIR> \\\n",
+        "       <--variant <NAME>|--config <FILE>>",
+    ),
     after_help = "Examples and details: mottrack postprocess --help",
     after_long_help = concat!(
         "Examples:\n",
@@ -76,13 +79,13 @@ pub struct PostprocessArgs {
     /// Default: every <SEQ>.txt of --results.
     #[arg(long = "seq", value_name = "NAME", value_delimiter = ',', value_parser = mottrack_data::mot::catalog::sequence_name)]
     pub sequences: Vec<String>,
-    /// Override: the split folder (e.g. MOT17/train) of the sequences
+    /// Override: the split folder (e.g. MOT17/train)
     ///
     /// Where each sequence's seqinfo.ini is, instead of the data root's split of
     /// --benchmark/--split, of the --seq names or of the result files.
     #[arg(long, value_name = "DIR")]
     pub mot_dir: Option<PathBuf>,
-    /// Benchmark of the data root whose split holds the sequences
+    /// Benchmark whose split holds the sequences
     #[arg(long, value_name = "NAME")]
     pub benchmark: Option<String>,
     /// Split of --benchmark: train (default), val or test
