@@ -179,14 +179,14 @@ const ZERO_KERNEL_SQUARED_DISTANCE: f64 = 1600.0;
 /// where only its sign can differ; the result is therefore identical unless it is exactly
 /// zero. `None` when a value is not finite (0 * inf is NaN), a pivot is 0, or a mean is 0.
 fn banded(t: &[f64], columns: &[Vec<f64>; 4]) -> Option<[Vec<f64>; 4]> {
-    banded_with(t, columns, factor_dispatch)
+    banded_with(t, columns, fit_dispatch)
 }
 
-/// [`banded`] with the Cholesky factor made by `factor_of(kernel, envelope)`.
+/// [`banded`] with the fit made by `fit_of(kernel, start, end, columns)` ([`fit`]).
 fn banded_with(
     t: &[f64],
     columns: &[Vec<f64>; 4],
-    factor_of: impl Fn(&[f64], &[usize]) -> Option<Vec<f64>>,
+    fit_of: impl Fn(&[f64], &[usize], &[usize], &[Vec<f64>; 4]) -> Option<[Vec<f64>; 4]>,
 ) -> Option<[Vec<f64>; 4]> {
     let n = t.len();
     let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
@@ -226,35 +226,63 @@ fn banded_with(
         }
         *e = last;
     }
-    let l = factor_of(&kernel, &start)?;
-    let mut out: [Vec<f64>; 4] = Default::default();
-    for (y, mean) in columns.iter().zip(&mut out) {
-        let mut z = y.clone();
-        for i in 0..n {
-            let mut sum = z[i];
-            for k in start[i]..i {
-                sum -= l[i * n + k] * z[k];
+    fit_of(&kernel, &start, &end, columns)
+}
+
+/// The banded fit of the four `columns` on `kernel` with the envelope `start` / `end` (see
+/// [`banded`]): the Cholesky factor ([`factor`], whose dot products `lanes` sums), the two
+/// triangular solves and the mean, each column's arithmetic in the scalar order of [`dense`],
+/// the four columns side by side.
+#[inline(always)]
+fn fit(
+    kernel: &[f64],
+    start: &[usize],
+    end: &[usize],
+    columns: &[Vec<f64>; 4],
+    lanes: impl Fn(&[f64], &[f64]) -> [f64; 4],
+) -> Option<[Vec<f64>; 4]> {
+    let n = start.len();
+    let l = factor(kernel, start, lanes)?;
+    // Row i of z holds row i of the four right-hand sides.
+    let mut z: Vec<[f64; 4]> = (0..n).map(|i| std::array::from_fn(|c| columns[c][i])).collect();
+    for i in 0..n {
+        let mut sum = z[i];
+        for (value, row) in l[i * n + start[i]..i * n + i].iter().zip(&z[start[i]..i]) {
+            for c in 0..4 {
+                sum[c] -= value * row[c];
             }
-            z[i] = sum / l[i * n + i];
         }
-        for i in (0..n).rev() {
-            let mut sum = z[i];
-            for k in i + 1..=end[i] {
-                sum -= l[k * n + i] * z[k];
+        let pivot = l[i * n + i];
+        z[i] = sum.map(|s| s / pivot);
+    }
+    for i in (0..n).rev() {
+        let mut sum = z[i];
+        for k in i + 1..=end[i] {
+            let value = l[k * n + i];
+            for c in 0..4 {
+                sum[c] -= value * z[k][c];
             }
-            z[i] = sum / l[i * n + i];
         }
-        if !finite(&z) {
-            return None;
+        let pivot = l[i * n + i];
+        z[i] = sum.map(|s| s / pivot);
+    }
+    if !z.iter().flatten().all(|v| v.is_finite()) {
+        return None;
+    }
+    let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
+    for i in 0..n {
+        // `Iterator::sum`'s start; a different signed zero could only change a zero mean.
+        let mut mean = [-0.0; 4];
+        for (k, row) in kernel[i * n + start[i]..=i * n + end[i]].iter().zip(&z[start[i]..=end[i]]) {
+            for c in 0..4 {
+                mean[c] += k * row[c];
+            }
         }
-        *mean = (0..n)
-            .map(|i| {
-                let row = &kernel[i * n + start[i]..=i * n + end[i]];
-                row.iter().zip(&z[start[i]..=end[i]]).map(|(k, a)| k * a).sum::<f64>()
-            })
-            .collect();
         if mean.contains(&0.0) {
             return None;
+        }
+        for (column, value) in out.iter_mut().zip(mean) {
+            column.push(value);
         }
     }
     Some(out)
@@ -299,16 +327,30 @@ fn lanes_portable(a: &[f64], b: &[f64]) -> [f64; 4] {
     lanes
 }
 
-/// [`lanes_portable`] in one AVX register (separate multiply and add, no FMA: the same bits).
+/// [`lanes_portable`] in one AVX register (separate multiply and add, no FMA: the same bits),
+/// four chunks per loop turn, added in order.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 fn lanes_avx(a: &[f64], b: &[f64]) -> [f64; 4] {
-    use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    use std::arch::x86_64::{
+        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd,
+    };
+    // SAFETY: x and y hold at least 4 doubles.
+    let product = |x: &[f64], y: &[f64]| -> __m256d {
+        debug_assert!(x.len() >= 4 && y.len() >= 4);
+        unsafe { _mm256_mul_pd(_mm256_loadu_pd(x.as_ptr()), _mm256_loadu_pd(y.as_ptr())) }
+    };
     let mut sum = _mm256_setzero_pd();
-    for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
-        // SAFETY: x and y hold 4 doubles each.
-        let (x, y) = unsafe { (_mm256_loadu_pd(x.as_ptr()), _mm256_loadu_pd(y.as_ptr())) };
-        sum = _mm256_add_pd(sum, _mm256_mul_pd(x, y));
+    let (a16, a4) = a.as_chunks::<16>();
+    let (b16, b4) = b.as_chunks::<16>();
+    for (x, y) in a16.iter().zip(b16) {
+        sum = _mm256_add_pd(sum, product(&x[0..4], &y[0..4]));
+        sum = _mm256_add_pd(sum, product(&x[4..8], &y[4..8]));
+        sum = _mm256_add_pd(sum, product(&x[8..12], &y[8..12]));
+        sum = _mm256_add_pd(sum, product(&x[12..16], &y[12..16]));
+    }
+    for (x, y) in a4.chunks_exact(4).zip(b4.chunks_exact(4)) {
+        sum = _mm256_add_pd(sum, product(x, y));
     }
     let mut lanes = [0.0; 4];
     // SAFETY: lanes holds 4 doubles.
@@ -316,21 +358,21 @@ fn lanes_avx(a: &[f64], b: &[f64]) -> [f64; 4] {
     lanes
 }
 
-/// [`factor`] compiled for AVX.
+/// [`fit`] compiled for AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn factor_avx(kernel: &[f64], start: &[usize]) -> Option<Vec<f64>> {
-    factor(kernel, start, |a, b| lanes_avx(a, b))
+fn fit_avx(kernel: &[f64], start: &[usize], end: &[usize], columns: &[Vec<f64>; 4]) -> Option<[Vec<f64>; 4]> {
+    fit(kernel, start, end, columns, |a, b| lanes_avx(a, b))
 }
 
-/// [`factor`] on the widest vector unit the CPU has; every path gives identical bits.
-fn factor_dispatch(kernel: &[f64], start: &[usize]) -> Option<Vec<f64>> {
+/// [`fit`] on the widest vector unit the CPU has; every path gives identical bits.
+fn fit_dispatch(kernel: &[f64], start: &[usize], end: &[usize], columns: &[Vec<f64>; 4]) -> Option<[Vec<f64>; 4]> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
         // SAFETY: the CPU supports AVX (checked just above).
-        return unsafe { factor_avx(kernel, start) };
+        return unsafe { fit_avx(kernel, start, end, columns) };
     }
-    factor(kernel, start, lanes_portable)
+    fit(kernel, start, end, columns, lanes_portable)
 }
 
 #[cfg(test)]
@@ -408,7 +450,7 @@ mod tests {
                     let (t, columns) = fit_inputs(&track, tau);
                     let expected = dense(&t, &columns);
                     cases += 1;
-                    let portable = banded_with(&t, &columns, |k, s| factor(k, s, lanes_portable));
+                    let portable = banded_with(&t, &columns, |k, s, e, c| fit(k, s, e, c, lanes_portable));
                     if let Some(got) = banded(&t, &columns) {
                         banded_cases += 1;
                         for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
