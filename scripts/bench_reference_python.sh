@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Whole-process time of botsort, botsort-reid and GSI against their Python references on
 # MOT17-05-FRCNN, interleaved, RUNS times each; prints the median wall (nanosecond clock) and
-# CPU (user + sys, /usr/bin/time, which resolves 0.01 s) seconds and the ratios.
+# CPU (user + sys, /usr/bin/time, which resolves 0.01 s) seconds and the ratios. GSI is
+# `mottrack postprocess` against GSI.py (run_gsi.py), both on the same `strongsort` result file.
 # usage: scripts/bench_reference_python.sh PYTHON BOTSORT_CHECKOUT STRONGSORT_CHECKOUT [RUNS]
 # (PYTHON: the venv of scripts/reference/botsort/README.md, with scikit-learn 1.3.2 added)
 set -euo pipefail
@@ -21,7 +22,7 @@ cmd[py_botsort_reid]="${cmd[py_botsort]} --with-reid"
 cmd[py_gsi]="env OPENBLAS_NUM_THREADS=1 $py $root/scripts/reference/gsi/run_gsi.py --repo $strongsort --in $work/ss/strongsort/$seq.txt --out $work/gsi.txt"
 cmd[rs_botsort]="$bin --data $shared run --seq $seq --variant botsort --out $work/rs --no-eval --quiet --force --threads 1"
 cmd[rs_botsort_reid]="$bin --data $shared run --seq $seq --variant botsort-reid --out $work/rs --no-eval --quiet --force --threads 1"
-cmd[rs_gsi]="$bin --data $shared run --seq $seq --variant strongsort --set postprocess.smoothing=gsi --out $work/rs --no-eval --quiet --force --threads 1"
+cmd[rs_gsi]="$bin --data $shared postprocess --results $work/ss/strongsort --seq $seq --variant strongsort --set postprocess.smoothing=gsi --out $work/rs --quiet --force --threads 1"
 names=(py_botsort rs_botsort py_botsort_reid rs_botsort_reid py_gsi rs_gsi)
 for ((r = 0; r < runs; r++)); do
   for n in "${names[@]}"; do
