@@ -41,10 +41,11 @@ pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
         tracks.entry(row.id).or_default().push(*row);
     }
     let mut out = Vec::with_capacity(rows.len());
+    let mut scratch = Scratch::default();
     for (_, mut track) in tracks {
         track.sort_by_key(|r| r.frame);
         let filled = interpolate(&track, params.interval);
-        out.extend(gaussian_smooth(&filled, params.tau));
+        out.extend(gaussian_smooth(&filled, params.tau, &mut scratch));
     }
     out
 }
@@ -92,9 +93,9 @@ fn interpolate(track: &[ResultRow], interval: u32) -> Vec<ResultRow> {
 }
 
 /// `GaussianSmooth` of one id's rows (frame order, gaps filled).
-fn gaussian_smooth(track: &[ResultRow], tau: f64) -> Vec<ResultRow> {
+fn gaussian_smooth(track: &[ResultRow], tau: f64, scratch: &mut Scratch) -> Vec<ResultRow> {
     let (t, columns) = fit_inputs(track, tau);
-    let smoothed = banded(&t, &columns).unwrap_or_else(|| dense(&t, &columns));
+    let smoothed = banded(&t, &columns, scratch).unwrap_or_else(|| dense(&t, &columns));
     track
         .iter()
         .enumerate()
@@ -178,15 +179,33 @@ const ZERO_KERNEL_SQUARED_DISTANCE: f64 = 1600.0;
 /// and the mean, a skipped ±0 term leaves a running sum unchanged unless that sum is zero,
 /// where only its sign can differ; the result is therefore identical unless it is exactly
 /// zero. `None` when a value is not finite (0 * inf is NaN), a pivot is 0, or a mean is 0.
-fn banded(t: &[f64], columns: &[Vec<f64>; 4]) -> Option<[Vec<f64>; 4]> {
-    banded_with(t, columns, fit_dispatch)
+fn banded(t: &[f64], columns: &[Vec<f64>; 4], scratch: &mut Scratch) -> Option<[Vec<f64>; 4]> {
+    banded_with(t, columns, scratch, fit_dispatch)
 }
 
-/// [`banded`] with the fit made by `fit_of(kernel, start, end, columns)` ([`fit`]).
+/// The kernel and factor buffers of [`banded`], kept from track to track: every entry the
+/// fit reads is written (or zeroed) for the current track first, so they are never cleared.
+#[derive(Debug, Default)]
+struct Scratch {
+    kernel: Vec<f64>,
+    factor: Vec<f64>,
+}
+
+/// The first `len` entries of `buffer`, grown with zeros when shorter.
+fn sized(buffer: &mut Vec<f64>, len: usize) -> &mut [f64] {
+    if buffer.len() < len {
+        buffer.resize(len, 0.0);
+    }
+    &mut buffer[..len]
+}
+
+/// [`banded`] with the fit made by `fit_of(kernel, start, end, columns, factor buffer)`
+/// ([`fit`]).
 fn banded_with(
     t: &[f64],
     columns: &[Vec<f64>; 4],
-    fit_of: impl Fn(&[f64], &[usize], &[usize], &[Vec<f64>; 4]) -> Option<[Vec<f64>; 4]>,
+    scratch: &mut Scratch,
+    fit_of: impl Fn(&[f64], &[usize], &[usize], &[Vec<f64>; 4], &mut Vec<f64>) -> Option<[Vec<f64>; 4]>,
 ) -> Option<[Vec<f64>; 4]> {
     let n = t.len();
     let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
@@ -194,7 +213,10 @@ fn banded_with(
         return None;
     }
     // The kernel inside the band, and each row's first nonzero column.
-    let mut kernel = vec![0.0; n * n];
+    // Entry (i, j) of the kernel is written for j in far..=i and its mirror (j, i): the
+    // fit reads no other.
+    let Scratch { kernel, factor } = scratch;
+    let kernel = sized(kernel, n * n);
     let mut first = vec![0; n];
     let mut far = 0;
     for i in 0..n {
@@ -226,7 +248,7 @@ fn banded_with(
         }
         *e = last;
     }
-    fit_of(&kernel, &start, &end, columns)
+    fit_of(kernel, &start, &end, columns, factor)
 }
 
 /// The banded fit of the four `columns` on `kernel` with the envelope `start` / `end` (see
@@ -239,10 +261,13 @@ fn fit(
     start: &[usize],
     end: &[usize],
     columns: &[Vec<f64>; 4],
+    buffer: &mut Vec<f64>,
     lanes: impl Fn(&[f64], &[f64]) -> [f64; 4],
 ) -> Option<[Vec<f64>; 4]> {
     let n = start.len();
-    let l = factor(kernel, start, lanes)?;
+    let l = sized(buffer, n * n);
+    factor(kernel, start, l, lanes)?;
+    let l = &*l;
     // Row i of z holds row i of the four right-hand sides.
     let mut z: Vec<[f64; 4]> = (0..n).map(|i| std::array::from_fn(|c| columns[c][i])).collect();
     for i in 0..n {
@@ -293,11 +318,12 @@ fn fit(
 /// not finite. Each dot product starts at `start[i]` aligned down to a multiple of 4, so
 /// that every product keeps its lane of [`dot`]; `lanes` gives the four lane sums.
 #[inline(always)]
-fn factor(kernel: &[f64], start: &[usize], lanes: impl Fn(&[f64], &[f64]) -> [f64; 4]) -> Option<Vec<f64>> {
+fn factor(kernel: &[f64], start: &[usize], l: &mut [f64], lanes: impl Fn(&[f64], &[f64]) -> [f64; 4]) -> Option<()> {
     let n = start.len();
-    let mut l = vec![0.0; n * n];
     for i in 0..n {
         let from = start[i] / 4 * 4;
+        // Row i is read from `from` on: zero left of the envelope, then computed.
+        l[i * n + from..i * n + start[i]].fill(0.0);
         for j in start[i]..=i {
             let (row_i, row_j) = (&l[i * n + from..i * n + j], &l[j * n + from..j * n + j]);
             let whole = row_i.len() / 4 * 4;
@@ -312,7 +338,7 @@ fn factor(kernel: &[f64], start: &[usize], lanes: impl Fn(&[f64], &[f64]) -> [f6
             l[i * n + j] = value;
         }
     }
-    Some(l)
+    Some(())
 }
 
 /// [`dot`]'s four lane sums over `a` and `b` (lengths a multiple of 4): lane `k` adds the
@@ -361,18 +387,30 @@ fn lanes_avx(a: &[f64], b: &[f64]) -> [f64; 4] {
 /// [`fit`] compiled for AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn fit_avx(kernel: &[f64], start: &[usize], end: &[usize], columns: &[Vec<f64>; 4]) -> Option<[Vec<f64>; 4]> {
-    fit(kernel, start, end, columns, |a, b| lanes_avx(a, b))
+fn fit_avx(
+    kernel: &[f64],
+    start: &[usize],
+    end: &[usize],
+    columns: &[Vec<f64>; 4],
+    buffer: &mut Vec<f64>,
+) -> Option<[Vec<f64>; 4]> {
+    fit(kernel, start, end, columns, buffer, |a, b| lanes_avx(a, b))
 }
 
 /// [`fit`] on the widest vector unit the CPU has; every path gives identical bits.
-fn fit_dispatch(kernel: &[f64], start: &[usize], end: &[usize], columns: &[Vec<f64>; 4]) -> Option<[Vec<f64>; 4]> {
+fn fit_dispatch(
+    kernel: &[f64],
+    start: &[usize],
+    end: &[usize],
+    columns: &[Vec<f64>; 4],
+    buffer: &mut Vec<f64>,
+) -> Option<[Vec<f64>; 4]> {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
         // SAFETY: the CPU supports AVX (checked just above).
-        return unsafe { fit_avx(kernel, start, end, columns) };
+        return unsafe { fit_avx(kernel, start, end, columns, buffer) };
     }
-    fit(kernel, start, end, columns, lanes_portable)
+    fit(kernel, start, end, columns, buffer, lanes_portable)
 }
 
 #[cfg(test)]
@@ -443,6 +481,8 @@ mod tests {
     fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
         let mut random = mottrack_core::random::Random::new(23);
         let (mut cases, mut banded_cases) = (0, 0);
+        // One scratch for every case: stale values of earlier tracks must never be read.
+        let mut scratch = Scratch::default();
         for tau in [1.0, 5.0, 10.0, 1000.0] {
             for n in [1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 16, 31, 64, 97, 128, 200, 257, 381, 600] {
                 for _ in 0..3 {
@@ -450,8 +490,9 @@ mod tests {
                     let (t, columns) = fit_inputs(&track, tau);
                     let expected = dense(&t, &columns);
                     cases += 1;
-                    let portable = banded_with(&t, &columns, |k, s, e, c| fit(k, s, e, c, lanes_portable));
-                    if let Some(got) = banded(&t, &columns) {
+                    let portable =
+                        banded_with(&t, &columns, &mut scratch, |k, s, e, c, b| fit(k, s, e, c, b, lanes_portable));
+                    if let Some(got) = banded(&t, &columns, &mut scratch) {
                         banded_cases += 1;
                         for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
                             assert_eq!(a.to_bits(), b.to_bits(), "tau {tau}, {n} rows: {a} vs {b}");
@@ -459,9 +500,10 @@ mod tests {
                     }
                     assert_eq!(
                         portable.map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())),
-                        banded(&t, &columns).map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>()))
+                        banded(&t, &columns, &mut scratch)
+                            .map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>()))
                     );
-                    let smoothed = gaussian_smooth(&track, tau);
+                    let smoothed = gaussian_smooth(&track, tau, &mut scratch);
                     for (i, r) in smoothed.iter().enumerate() {
                         let got = [r.tlwh.x, r.tlwh.y, r.tlwh.w, r.tlwh.h].map(f64::to_bits);
                         assert_eq!(got, std::array::from_fn(|k| expected[k][i].to_bits()), "tau {tau}, {n} rows");
@@ -479,8 +521,8 @@ mod tests {
         let track: Vec<ResultRow> =
             (1..=50).map(|f| ResultRow { frame: f, id: 1, tlwh: Tlwh::new(0.0, -0.0, 1.0, 2.0) }).collect();
         let (t, columns) = fit_inputs(&track, 10.0);
-        assert!(banded(&t, &columns).is_none());
-        let out = gaussian_smooth(&track, 10.0);
+        assert!(banded(&t, &columns, &mut Scratch::default()).is_none());
+        let out = gaussian_smooth(&track, 10.0, &mut Scratch::default());
         let expected = dense(&t, &columns);
         assert!(out.iter().zip(&expected[1]).all(|(r, e)| r.tlwh.y.to_bits() == e.to_bits()));
     }
