@@ -8,7 +8,9 @@
 //!    target normalisation) and predicted at the same frames, with
 //!    `len_scale = clip(tau * ln(tau^3 / n), 1 / tau, tau^2)` for a track of n rows. That is
 //!    `K (K + 1e-10 I)^-1 y` with `K_ij = exp(-0.5 (t_i / l - t_j / l)^2)`, solved by
-//!    Cholesky.
+//!    Cholesky. The values are those of the dense solve ([`dense`]); [`banded`] gives them
+//!    bit for bit while skipping the kernel's exact zeros, and declines where it cannot
+//!    guarantee that.
 //!
 //! The system is ill-conditioned for long tracks (the smoothing is the part of `y` below
 //! the 1e-10 jitter): `K alpha` cancels terms many orders of magnitude larger than the
