@@ -73,30 +73,100 @@ pub fn warp_xysr(x: &mut [f64], p: &mut [[f64; 7]; 7], warp: &Warp) {
 /// where a factor or `R8 P` is not finite, every term is added (`0 * inf` is NaN).
 pub fn warp_kron8(x: &mut [f64; 8], p: &mut [[f64; 8]; 8], warp: &Warp) {
     let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
-    let r8 = |i: usize, k: usize| if i / 2 == k / 2 { r[i % 2][k % 2] } else { 0.0 };
-    let dense = |term: &dyn Fn(usize) -> f64| (1..8).fold(term(0), |sum, k| sum + term(k));
-    let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
-    let sparse = finite(warp) && finite(x) && p.iter().all(|row| finite(row));
-    let (x0, p0) = (*x, *p);
-    *x = std::array::from_fn(|i| {
-        let (k, ri) = (i & !1, r[i & 1]);
-        if sparse { ri[0] * x0[k] + ri[1] * x0[k + 1] } else { dense(&|k| r8(i, k) * x0[k]) }
-    });
+    // (R8 P)[i]: rows k and k + 1 of P (k = i rounded down to even) by row i % 2 of R.
     let rp: [[f64; 8]; 8] = std::array::from_fn(|i| {
         let (k, ri) = (i & !1, r[i & 1]);
-        std::array::from_fn(|j| {
-            if sparse { ri[0] * p0[k][j] + ri[1] * p0[k + 1][j] } else { dense(&|k| r8(i, k) * p0[k][j]) }
-        })
+        std::array::from_fn(|j| ri[0] * p[k][j] + ri[1] * p[k + 1][j])
     });
-    let sparse = sparse && rp.iter().all(|row| finite(row));
-    *p = std::array::from_fn(|i| {
-        std::array::from_fn(|j| {
+    if !sums_finite(warp, x, &rp) {
+        return warp_kron8_dense(x, p, warp, &rp);
+    }
+    warp_mean(x, warp);
+    for (out, rp) in p.iter_mut().zip(&rp) {
+        *out = std::array::from_fn(|j| {
             let (k, rj) = (j & !1, r[j & 1]);
-            if sparse { rp[i][k] * rj[0] + rp[i][k + 1] * rj[1] } else { dense(&|k| rp[i][k] * r8(j, k)) }
-        })
+            rp[k] * rj[0] + rp[k + 1] * rj[1]
+        });
+    }
+}
+
+/// [`warp_kron8`] on a covariance stored by columns (`p[j][i]` is `P[i][j]`, nalgebra's
+/// storage), with the same sums (a product's two factors commute exactly).
+pub fn warp_kron8_columns(x: &mut [f64; 8], p: &mut [[f64; 8]; 8], warp: &Warp) {
+    let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
+    // rpt[j][i] = (R8 P)[i][j] = R[i % 2][0] P[k][j] + R[i % 2][1] P[k + 1][j].
+    let mut rpt = [[0.0; 8]; 8];
+    for (out, column) in rpt.iter_mut().zip(p.iter()) {
+        for (out, pair) in out.chunks_exact_mut(2).zip(column.chunks_exact(2)) {
+            out[0] = r[0][0] * pair[0] + r[0][1] * pair[1];
+            out[1] = r[1][0] * pair[0] + r[1][1] * pair[1];
+        }
+    }
+    if !sums_finite(warp, x, &rpt) {
+        let mut rows: [[f64; 8]; 8] = std::array::from_fn(|i| std::array::from_fn(|j| p[j][i]));
+        let rp: [[f64; 8]; 8] = std::array::from_fn(|i| std::array::from_fn(|j| rpt[j][i]));
+        warp_kron8_dense(x, &mut rows, warp, &rp);
+        *p = std::array::from_fn(|j| std::array::from_fn(|i| rows[i][j]));
+        return;
+    }
+    warp_mean(x, warp);
+    // Column j of R8 P R8^T: columns k and k + 1 of R8 P by row j % 2 of R.
+    for (j, out) in p.iter_mut().enumerate() {
+        let (k, rj) = (j & !1, r[j & 1]);
+        for ((out, a), b) in out.iter_mut().zip(&rpt[k]).zip(&rpt[k + 1]) {
+            *out = a * rj[0] + b * rj[1];
+        }
+    }
+}
+
+/// `x = R8 x`, `x[:2] += t` by the two-term sums.
+fn warp_mean(x: &mut [f64; 8], warp: &Warp) {
+    let x0 = *x;
+    let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
+    *x = std::array::from_fn(|i| {
+        let (k, ri) = (i & !1, r[i & 1]);
+        ri[0] * x0[k] + ri[1] * x0[k + 1]
     });
     x[0] += warp[2];
     x[1] += warp[5];
+}
+
+/// True when the warp, the mean and `R8 P` (in either order) are finite: with a finite R,
+/// `R8 P` is finite only where P is (a non-finite factor makes its terms non-finite), so
+/// every sum is then of finite values. (`0 * v` is NaN for a `v` that is not finite; eight
+/// lanes, so that it vectorises.)
+#[inline]
+fn sums_finite(warp: &Warp, x: &[f64; 8], rp: &[[f64; 8]; 8]) -> bool {
+    let mut lanes = [0.0_f64; 8];
+    for row in rp.iter().chain([x]) {
+        for (lane, v) in lanes.iter_mut().zip(row) {
+            *lane += v * 0.0;
+        }
+    }
+    let lanes = lanes.iter().chain(warp).fold(0.0, |sum, v| sum + v * 0.0);
+    !lanes.is_nan()
+}
+
+/// [`warp_kron8`] where a sum meets a value that is not finite: every term of the dense
+/// products is added, except in `x` and `R8 P` (`sparse_rp`, its two-term sums) when the
+/// warp, the mean and P are finite, whose sums are then of finite values.
+#[cold]
+fn warp_kron8_dense(x: &mut [f64; 8], p: &mut [[f64; 8]; 8], warp: &Warp, sparse_rp: &[[f64; 8]; 8]) {
+    let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
+    let r8 = |i: usize, k: usize| if i / 2 == k / 2 { r[i % 2][k % 2] } else { 0.0 };
+    let dense = |term: &dyn Fn(usize) -> f64| (1..8).fold(term(0), |sum, k| sum + term(k));
+    let finite = |v: &[f64]| v.iter().all(|v| v.is_finite());
+    let (x0, p0) = (*x, *p);
+    let rp = if finite(warp) && finite(x) && p.iter().all(|row| finite(row)) {
+        warp_mean(x, warp);
+        *sparse_rp
+    } else {
+        *x = std::array::from_fn(|i| dense(&|k| r8(i, k) * x0[k]));
+        x[0] += warp[2];
+        x[1] += warp[5];
+        std::array::from_fn(|i| std::array::from_fn(|j| dense(&|k| r8(i, k) * p0[k][j])))
+    };
+    *p = std::array::from_fn(|i| std::array::from_fn(|j| dense(&|k| rp[i][k] * r8(j, k))));
 }
 
 /// Both corners of `[x1, y1, x2, y2]` by `R p + t`.

@@ -97,11 +97,7 @@ impl XywhFilter {
 
     /// `STrack.multi_gmc` with the warp `[H00, H01, H02, H10, H11, H12]`.
     pub fn warp(&mut self, warp: &Warp) {
-        let mut x: [f64; 8] = self.mean.into();
-        let mut p: [[f64; 8]; 8] = std::array::from_fn(|i| std::array::from_fn(|j| self.covariance[(i, j)]));
-        crate::camera::warp_kron8(&mut x, &mut p, warp);
-        self.mean = Vector8::from(x);
-        self.covariance = Matrix8::from_fn(|i, j| p[i][j]);
+        crate::camera::warp_kron8_columns(&mut self.mean.data.0[0], &mut self.covariance.data.0, warp);
     }
 
     /// BoT-SORT's `mean_state[6] = mean_state[7] = 0` for tracks not tracked.
