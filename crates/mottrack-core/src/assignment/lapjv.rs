@@ -252,15 +252,13 @@ impl Lapjv {
 
     /// `_ccrrt_dense`: column reduction and reduction transfer; returns the number of free rows.
     fn ccrrt(&mut self, n: usize, cost: &[f64]) -> usize {
-        let (x, y, v) = (&mut self.x, &mut self.y, &mut self.v);
+        let (x, y, v) = (&mut self.x[..n], &mut self.y[..n], &mut self.v[..n]);
         // x, v, y already hold -1, LARGE, 0.
-        for i in 0..n {
-            let row = &cost[i * n..(i + 1) * n];
-            for j in 0..n {
-                let c = row[j];
-                if c < v[j] {
-                    v[j] = c;
-                    y[j] = i as i32;
+        for (i, row) in cost[..n * n].chunks_exact(n).enumerate() {
+            for ((&c, v), y) in row.iter().zip(v.iter_mut()).zip(y.iter_mut()) {
+                if c < *v {
+                    *v = c;
+                    *y = i as i32;
                 }
             }
         }
@@ -288,11 +286,11 @@ impl Lapjv {
                 let j = x[i] as usize;
                 let row = &cost[i * n..(i + 1) * n];
                 let mut min = LARGE;
-                for j2 in 0..n {
+                for (j2, (&c, &v)) in row.iter().zip(v.iter()).enumerate() {
                     if j2 == j {
                         continue;
                     }
-                    let c = row[j2] - v[j2];
+                    let c = c - v;
                     if c < min {
                         min = c;
                     }
@@ -305,7 +303,7 @@ impl Lapjv {
 
     /// `_carr_dense`: augmenting row reduction; returns the number of rows still free.
     fn carr(&mut self, n: usize, cost: &[f64], n_free_rows: usize) -> usize {
-        let (x, y, v, free_rows) = (&mut self.x, &mut self.y, &mut self.v, &mut self.free_rows);
+        let (x, y, v, free_rows) = (&mut self.x[..n], &mut self.y[..n], &mut self.v[..n], &mut self.free_rows[..n]);
         let mut current: usize = 0;
         let mut new_free_rows: usize = 0;
         let mut rr_cnt: u64 = 0;
@@ -318,8 +316,8 @@ impl Lapjv {
             let mut v1 = row[0] - v[0];
             let mut j2: i32 = -1;
             let mut v2 = LARGE;
-            for j in 1..n {
-                let c = row[j] - v[j];
+            for (j, (&c, &vj)) in row.iter().zip(v.iter()).enumerate().skip(1) {
+                let c = c - vj;
                 if c < v2 {
                     if c >= v1 {
                         v2 = c;
@@ -427,7 +425,7 @@ impl Lapjv {
     /// `_find_dense`: moves the columns of minimum `d` from `cols[lo..]` to the front; returns
     /// the new end of the SCAN list.
     fn find(&mut self, n: usize, lo: usize) -> usize {
-        let (d, cols) = (&self.d, &mut self.cols);
+        let (d, cols) = (&self.d[..n], &mut self.cols[..n]);
         let mut hi = lo + 1;
         let mut mind = d[cols[lo] as usize];
         for k in lo + 1..n {
@@ -449,7 +447,7 @@ impl Lapjv {
     /// returns a free column reached at the minimum, or -1 (then, and only then, `lo`/`hi`
     /// are written back, as lap does).
     fn scan(&mut self, n: usize, cost: &[f64], plo: &mut usize, phi: &mut usize) -> Result<i32, LapjvError> {
-        let (d, cols, pred, y, v) = (&mut self.d, &mut self.cols, &mut self.pred, &self.y, &self.v);
+        let (d, cols, pred, y, v) = (&mut self.d[..n], &mut self.cols[..n], &mut self.pred[..n], &self.y[..n], &self.v[..n]);
         let mut lo = *plo;
         let mut hi = *phi;
         while lo != hi {
