@@ -81,10 +81,13 @@ fn run_jobs<'scope>(
         let path = result_path(&request.out_dir, name, &sequence.name);
         let camera = plan.camera_motion.get(&s).cloned();
         let tracked = match &**file {
-            Detections::Npy(index) => index.open().map_err(|e| JobError::Track(e.into())).and_then(|source| {
-                let stream = DetectionStream::new(index, &source, variant.features());
-                track_into(stream, variant, camera, &path, on_frame)
-            }),
+            Detections::Npy(index) => match index.held_stream(variant.features()) {
+                Some(stream) => track_into(stream, variant, camera, &path, on_frame),
+                None => index.open().map_err(|e| JobError::Track(e.into())).and_then(|source| {
+                    let stream = DetectionStream::new(index, &source, variant.features());
+                    track_into(stream, variant, camera, &path, on_frame)
+                }),
+            },
             Detections::Text(file) => track_into(file, variant, camera, &path, on_frame),
         };
         report.seconds = start.elapsed().as_secs_f64();

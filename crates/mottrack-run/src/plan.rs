@@ -58,6 +58,12 @@ pub enum Warning {
     },
 }
 
+/// The largest `.npy` file kept in memory from its check (read once, whole), and the most
+/// bytes of such files a run keeps; larger files are read again, a window at a time, by each
+/// job, so that memory follows the detections of a frame, not the length of a sequence.
+const HELD_FILE_BYTES: u64 = 8 << 20;
+const HELD_BYTES: u64 = 32 << 20;
+
 /// A checked input: its detections, the configs that keep one of them, and each gated
 /// config's score count.
 type Checked = (Detections, BTreeSet<usize>, Vec<(usize, GateCount)>);
@@ -221,6 +227,17 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     // one needs them, float32 ones if one needs features, else boxes and scores only).
     // Which configs keep at least one detection of each input (their `detections.*` filters;
     // NMS keeps the best of any frame that has one), seen while the input is checked.
+    // Small `.npy` files are kept from their check, within a budget (first come, first
+    // kept: which ones does not change what the jobs read).
+    let held_left = std::sync::atomic::AtomicU64::new(HELD_BYTES);
+    let hold = |size: u64| {
+        size <= HELD_FILE_BYTES
+            && held_left
+                .fetch_update(std::sync::atomic::Ordering::Relaxed, std::sync::atomic::Ordering::Relaxed, |left| {
+                    left.checked_sub(size)
+                })
+                .is_ok()
+    };
     let loaded: Vec<Result<Checked, InputError>> = distinct
         .par_iter()
         .map(|(input, s)| {
@@ -243,7 +260,8 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
             let checked = match input {
                 Input::Features(path) => {
                     let features = using.iter().map(|&c| request.configs[c].features()).max().unwrap_or(Features::None);
-                    DetectionIndex::check(path, length, request.feature_dim, features, &mut visit).map(Detections::Npy)
+                    DetectionIndex::check_holding(path, length, request.feature_dim, features, hold, &mut visit)
+                        .map(Detections::Npy)
                 }
                 Input::DetTxt(path) => det_txt::read(path, length).map(|file| {
                     file.frames.iter().flatten().for_each(&mut visit);

@@ -40,16 +40,22 @@ impl RowDecoder {
     /// features, when `features` keeps them, are appended to `out` (and `out64`); the row's
     /// [`DetectionRow::feature_index`] is `position`. Returns the row's frame and the row.
     /// `features` above what the rows were checked for is lowered to it.
+    /// `checked`: `bytes` are the very bytes the check validated (held in memory), so the
+    /// finiteness of features that are not kept need not be tested again.
+    #[allow(clippy::too_many_arguments)]
     pub fn decode(
         &self,
         index: usize,
         bytes: &[u8],
         position: usize,
         features: Features,
+        checked: bool,
         out: &mut Vec<f32>,
         out64: &mut Vec<f64>,
     ) -> Result<(u32, DetectionRow), InputError> {
-        self.decode_row(index, bytes, position, features.min(self.features), false, out, out64)
+        let features = features.min(self.features);
+        let skip = checked && features == Features::None;
+        self.decode_row(index, bytes, position, features, false, skip, out, out64)
     }
 
     /// Checks the row of 0-based matrix index `index` held in `bytes` (its features too, when
@@ -61,6 +67,7 @@ impl RowDecoder {
             0,
             Features::None,
             self.features != Features::None,
+            false,
             &mut Vec::new(),
             &mut Vec::new(),
         )
@@ -75,6 +82,7 @@ impl RowDecoder {
         position: usize,
         features: Features,
         validate_features: bool,
+        skip_features: bool,
         out: &mut Vec<f32>,
         out64: &mut Vec<f64>,
     ) -> Result<(u32, DetectionRow), InputError> {
@@ -103,6 +111,8 @@ impl RowDecoder {
         let mut zero = false;
         let validate_features = validate_features && !feature_bytes.is_empty();
         let features_finite = match element {
+            // Checked before and not kept.
+            _ if skip_features => true,
             // Decoded straight into the feature list when kept (checked there).
             Element::F4 if keep_features => {
                 out.resize(first + self.dimension, 0.0);

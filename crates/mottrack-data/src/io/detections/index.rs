@@ -16,6 +16,12 @@ pub(super) fn stamp_of(file: &std::fs::File) -> Option<Stamp> {
     Some((metadata.len(), metadata.modified().ok()))
 }
 
+/// Where a check reads the matrix from.
+enum Source<'a, R> {
+    Reader(&'a mut R),
+    Bytes(&'a [u8]),
+}
+
 /// A run of consecutive matrix rows of one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Run {
@@ -48,6 +54,10 @@ pub struct DetectionIndex {
     /// The file's size and modification time when it was checked; a stream refuses a file
     /// that no longer has them (`None`: checked from bytes in memory, nothing to compare).
     pub(crate) stamp: Option<Stamp>,
+    /// The matrix bytes the check read, when the file was small enough to keep
+    /// ([`DetectionIndex::check_holding`]): streams decode these instead of reading the file
+    /// again.
+    pub(crate) held: Option<std::sync::Arc<[u8]>>,
 }
 
 impl DetectionIndex {
@@ -58,6 +68,20 @@ impl DetectionIndex {
         length: u32,
         dimension: usize,
         features: Features,
+        visit: impl FnMut(&DetectionRow),
+    ) -> Result<Self, InputError> {
+        Self::check_holding(path, length, dimension, features, |_| false, visit)
+    }
+
+    /// [`DetectionIndex::check`], keeping the checked matrix bytes in memory when `hold`, told
+    /// the file's size in bytes, says so: the file is then read once, whole, and its
+    /// streams read nothing ([`DetectionIndex::is_held`]).
+    pub fn check_holding(
+        path: &Path,
+        length: u32,
+        dimension: usize,
+        features: Features,
+        hold: impl FnOnce(u64) -> bool,
         visit: impl FnMut(&DetectionRow),
     ) -> Result<Self, InputError> {
         let mut file = crate::io::entry::open_input(path).map_err(|e| {
@@ -81,9 +105,25 @@ impl DetectionIndex {
                 ),
             ));
         }
-        let mut index = Self::check_stream(path, &header, &mut file, length, dimension, features, visit)?;
+        let mut index = if stamp.is_some() && hold(file_length) {
+            // The matrix and anything after it, in one read.
+            let mut bytes = Vec::with_capacity((file_length.saturating_sub(header.data_offset)) as usize);
+            std::io::Read::read_to_end(&mut file, &mut bytes)
+                .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+            let mut index = Self::check_bytes(path, &header, &bytes, length, dimension, features, visit)?;
+            bytes.truncate(needed as usize);
+            index.held = Some(bytes.into());
+            index
+        } else {
+            Self::check_stream(path, &header, &mut file, length, dimension, features, visit)?
+        };
         index.stamp = stamp;
         Ok(index)
+    }
+
+    /// True when the checked bytes are kept in memory ([`DetectionIndex::check_holding`]).
+    pub fn is_held(&self) -> bool {
+        self.held.is_some()
     }
 
     /// [`DetectionIndex::check`] on the matrix that `reader` holds after `header`.
@@ -91,6 +131,32 @@ impl DetectionIndex {
         path: &Path,
         header: &NpyHeader,
         reader: &mut impl std::io::Read,
+        length: u32,
+        dimension: usize,
+        features: Features,
+        visit: impl FnMut(&DetectionRow),
+    ) -> Result<Self, InputError> {
+        Self::check_source(path, header, Source::Reader(reader), length, dimension, features, visit)
+    }
+
+    /// [`DetectionIndex::check`] on the matrix held in `bytes` (the data after `header`),
+    /// read in place.
+    pub(crate) fn check_bytes(
+        path: &Path,
+        header: &NpyHeader,
+        bytes: &[u8],
+        length: u32,
+        dimension: usize,
+        features: Features,
+        visit: impl FnMut(&DetectionRow),
+    ) -> Result<Self, InputError> {
+        Self::check_source(path, header, Source::<&[u8]>::Bytes(bytes), length, dimension, features, visit)
+    }
+
+    fn check_source<R: std::io::Read>(
+        path: &Path,
+        header: &NpyHeader,
+        mut source: Source<'_, R>,
         length: u32,
         dimension: usize,
         features: Features,
@@ -113,15 +179,29 @@ impl DetectionIndex {
         let row_bytes = header.row_bytes();
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
-        let block_rows = ((1 << 20) / row_bytes.max(1)).clamp(1, rows);
-        let mut block = vec![0_u8; block_rows * row_bytes];
+        // A reader is read in blocks of about 1 MiB, bytes in memory in one.
+        let block_rows = match source {
+            Source::Reader(_) => ((1 << 20) / row_bytes.max(1)).clamp(1, rows),
+            Source::Bytes(_) => rows,
+        };
+        let mut block = Vec::new();
         let mut start = 0;
         while start < rows {
             let wanted = block_rows.min(rows - start);
-            let got = read_full(reader, &mut block[..wanted * row_bytes])
-                .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
-            let complete = got / row_bytes;
-            for (offset, bytes) in block[..complete * row_bytes].chunks_exact(row_bytes).enumerate() {
+            let got: &[u8] = match &mut source {
+                Source::Reader(reader) => {
+                    block.resize(block_rows * row_bytes, 0);
+                    let got = read_full(reader, &mut block[..wanted * row_bytes])
+                        .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+                    &block[..got]
+                }
+                Source::Bytes(bytes) => {
+                    let from = (start * row_bytes).min(bytes.len());
+                    &bytes[from..(from + wanted * row_bytes).min(bytes.len())]
+                }
+            };
+            let complete = got.len() / row_bytes;
+            for (offset, bytes) in got[..complete * row_bytes].chunks_exact(row_bytes).enumerate() {
                 let index = start + offset;
                 let (frame, row) = decoder.check(index, bytes)?;
                 visit(&row);
@@ -153,6 +233,7 @@ impl DetectionIndex {
             count: rows,
             max_confidence,
             stamp: None,
+            held: None,
         })
     }
 

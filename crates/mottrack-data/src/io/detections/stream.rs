@@ -80,6 +80,14 @@ impl DetectionIndex {
     }
 }
 
+impl DetectionIndex {
+    /// A stream over the bytes held since the check ([`DetectionIndex::check_holding`]),
+    /// `None` when they were not kept (then [`DetectionIndex::open`] the file).
+    pub fn held_stream(&self, features: Features) -> Option<DetectionStream<'_, [u8]>> {
+        self.held.as_ref().map(|_| DetectionStream::new(self, &[][..], features))
+    }
+}
+
 fn changed(path: &Path) -> InputError {
     InputError::file(path, "the detection file changed after it was checked; run again")
 }
@@ -96,10 +104,12 @@ impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
             index,
             features,
             source,
-            window: vec![
-                0;
-                (most * index.decoder.row_bytes()).max(WINDOW.min(index.len() * index.decoder.row_bytes()))
-            ],
+            // Held bytes are decoded in place.
+            window: if index.held.is_some() {
+                Vec::new()
+            } else {
+                vec![0; (most * index.decoder.row_bytes()).max(WINDOW.min(index.len() * index.decoder.row_bytes()))]
+            },
             window_offset: 0,
             window_len: 0,
             rows: Vec::with_capacity(most),
@@ -129,6 +139,23 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
         let data_end = index.data_offset + (index.len() * row_bytes) as u64;
         for run in runs {
             let length = run.count * row_bytes;
+            if let Some(held) = &index.held {
+                let start = run.first * row_bytes;
+                for (k, bytes) in held[start..start + length].chunks_exact(row_bytes).enumerate() {
+                    let position = self.rows.len();
+                    let (_, row) = decoder.decode(
+                        run.first + k,
+                        bytes,
+                        position,
+                        self.features,
+                        true,
+                        &mut self.rows_features,
+                        &mut self.features64,
+                    )?;
+                    self.rows.push(row);
+                }
+                continue;
+            }
             let offset = index.data_offset + (run.first * row_bytes) as u64;
             let inside =
                 offset >= self.window_offset && offset + length as u64 <= self.window_offset + self.window_len as u64;
@@ -160,6 +187,7 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
                     bytes,
                     position,
                     self.features,
+                    false,
                     &mut self.rows_features,
                     &mut self.features64,
                 )?;
