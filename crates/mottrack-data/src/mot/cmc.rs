@@ -98,11 +98,16 @@ pub fn parse(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
         }
         let line = raw.trim_end_matches(['\r', '\n']);
         let line = line.strip_suffix('\t').unwrap_or(line);
-        let fields: Vec<&str> = line.split('\t').map(str::trim).collect();
-        if fields.len() != 7 {
+        let (mut fields, mut count) = ([""; 7], 0);
+        for field in line.split('\t') {
+            if let Some(slot) = fields.get_mut(count) {
+                *slot = field.trim();
+            }
+            count += 1;
+        }
+        if count != 7 {
             return Err(error(format!(
-                "expected 7 tab-separated columns (frame index, H00 H01 H02 H10 H11 H12), found {}",
-                fields.len()
+                "expected 7 tab-separated columns (frame index, H00 H01 H02 H10 H11 H12), found {count}"
             )));
         }
         let index = fields[0]
