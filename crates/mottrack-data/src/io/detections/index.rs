@@ -16,12 +16,6 @@ pub(super) fn stamp_of(file: &std::fs::File) -> Option<Stamp> {
     Some((metadata.len(), metadata.modified().ok()))
 }
 
-/// Where a check reads the matrix from.
-enum Source<'a, R> {
-    Reader(&'a mut R),
-    Bytes(&'a [u8]),
-}
-
 /// A run of consecutive matrix rows of one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Run {
@@ -54,10 +48,18 @@ pub struct DetectionIndex {
     /// The file's size and modification time when it was checked; a stream refuses a file
     /// that no longer has them (`None`: checked from bytes in memory, nothing to compare).
     pub(crate) stamp: Option<Stamp>,
-    /// The matrix bytes the check read, when the file was small enough to keep
-    /// ([`DetectionIndex::check_holding`]): streams decode these instead of reading the file
-    /// again.
-    pub(crate) held: Option<std::sync::Arc<[u8]>>,
+    /// The checked rows, when kept ([`DetectionIndex::check_holding`]): streams decode these
+    /// instead of reading the file again.
+    pub(crate) held: Option<std::sync::Arc<Held>>,
+}
+
+/// The rows of a checked file kept in memory: every row's bytes, or only those of its
+/// leading columns (frame, id, box, confidence) when no feature was checked.
+#[derive(Debug)]
+pub(crate) struct Held {
+    pub(crate) bytes: Vec<u8>,
+    /// The bytes kept per row.
+    pub(crate) row_bytes: usize,
 }
 
 impl DetectionIndex {
@@ -73,9 +75,10 @@ impl DetectionIndex {
         Self::check_holding(path, length, dimension, features, |_| false, visit)
     }
 
-    /// [`DetectionIndex::check`], keeping the checked matrix bytes in memory when `hold`, told
-    /// the file's size in bytes, says so: the file is then read once, whole, and its
-    /// streams read nothing ([`DetectionIndex::is_held`]).
+    /// [`DetectionIndex::check`], keeping the checked rows in memory when `hold`, told the
+    /// bytes that takes (every row's, or only its leading columns' without features), says
+    /// so: the file is then read once, and its streams read nothing
+    /// ([`DetectionIndex::is_held`]).
     pub fn check_holding(
         path: &Path,
         length: u32,
@@ -105,18 +108,16 @@ impl DetectionIndex {
                 ),
             ));
         }
-        let mut index = if stamp.is_some() && hold(file_length) {
-            // The matrix and anything after it, in one read.
-            let mut bytes = Vec::with_capacity((file_length.saturating_sub(header.data_offset)) as usize);
-            std::io::Read::read_to_end(&mut file, &mut bytes)
-                .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
-            let mut index = Self::check_bytes(path, &header, &bytes, length, dimension, features, visit)?;
-            bytes.truncate(needed as usize);
-            index.held = Some(bytes.into());
-            index
+        let kept_row_bytes = if features == Features::None {
+            header.element.size() * Self::layout(path, header.columns, dimension)?.leading_columns()
         } else {
-            Self::check_stream(path, &header, &mut file, length, dimension, features, visit)?
+            header.row_bytes()
         };
+        let mut held = (stamp.is_some() && hold((header.rows as u64).saturating_mul(kept_row_bytes as u64)))
+            .then(|| (Vec::with_capacity(header.rows * kept_row_bytes), kept_row_bytes));
+        let mut index =
+            Self::check_rows(path, &header, &mut file, length, dimension, features, held.as_mut(), visit)?;
+        index.held = held.map(|(bytes, row_bytes)| std::sync::Arc::new(Held { bytes, row_bytes }));
         index.stamp = stamp;
         Ok(index)
     }
@@ -127,6 +128,7 @@ impl DetectionIndex {
     }
 
     /// [`DetectionIndex::check`] on the matrix that `reader` holds after `header`.
+    #[cfg(test)]
     pub(crate) fn check_stream(
         path: &Path,
         header: &NpyHeader,
@@ -136,30 +138,20 @@ impl DetectionIndex {
         features: Features,
         visit: impl FnMut(&DetectionRow),
     ) -> Result<Self, InputError> {
-        Self::check_source(path, header, Source::Reader(reader), length, dimension, features, visit)
+        Self::check_rows(path, header, reader, length, dimension, features, None, visit)
     }
 
-    /// [`DetectionIndex::check`] on the matrix held in `bytes` (the data after `header`),
-    /// read in place.
-    pub(crate) fn check_bytes(
+    /// [`DetectionIndex::check_stream`], appending to `keep.0` the first `keep.1` bytes of
+    /// every row checked.
+    #[allow(clippy::too_many_arguments)]
+    fn check_rows(
         path: &Path,
         header: &NpyHeader,
-        bytes: &[u8],
+        reader: &mut impl std::io::Read,
         length: u32,
         dimension: usize,
         features: Features,
-        visit: impl FnMut(&DetectionRow),
-    ) -> Result<Self, InputError> {
-        Self::check_source(path, header, Source::<&[u8]>::Bytes(bytes), length, dimension, features, visit)
-    }
-
-    fn check_source<R: std::io::Read>(
-        path: &Path,
-        header: &NpyHeader,
-        mut source: Source<'_, R>,
-        length: u32,
-        dimension: usize,
-        features: Features,
+        mut keep: Option<&mut (Vec<u8>, usize)>,
         mut visit: impl FnMut(&DetectionRow),
     ) -> Result<Self, InputError> {
         let (rows, columns) = (header.rows, header.columns);
@@ -179,31 +171,20 @@ impl DetectionIndex {
         let row_bytes = header.row_bytes();
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
-        // A reader is read in blocks of about 1 MiB, bytes in memory in one.
-        let block_rows = match source {
-            Source::Reader(_) => ((1 << 20) / row_bytes.max(1)).clamp(1, rows),
-            Source::Bytes(_) => rows,
-        };
-        let mut block = Vec::new();
+        let block_rows = ((1 << 20) / row_bytes.max(1)).clamp(1, rows);
+        let mut block = vec![0_u8; block_rows * row_bytes];
         let mut start = 0;
         while start < rows {
             let wanted = block_rows.min(rows - start);
-            let got: &[u8] = match &mut source {
-                Source::Reader(reader) => {
-                    block.resize(block_rows * row_bytes, 0);
-                    let got = read_full(reader, &mut block[..wanted * row_bytes])
-                        .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
-                    &block[..got]
-                }
-                Source::Bytes(bytes) => {
-                    let from = (start * row_bytes).min(bytes.len());
-                    &bytes[from..(from + wanted * row_bytes).min(bytes.len())]
-                }
-            };
-            let complete = got.len() / row_bytes;
-            for (offset, bytes) in got[..complete * row_bytes].chunks_exact(row_bytes).enumerate() {
+            let got = read_full(reader, &mut block[..wanted * row_bytes])
+                .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+            let complete = got / row_bytes;
+            for (offset, bytes) in block[..complete * row_bytes].chunks_exact(row_bytes).enumerate() {
                 let index = start + offset;
                 let (frame, row) = decoder.check(index, bytes)?;
+                if let Some((kept, width)) = keep.as_deref_mut() {
+                    kept.extend_from_slice(&bytes[..*width]);
+                }
                 visit(&row);
                 max_confidence = Some(max_confidence.map_or(row.confidence, |m| m.max(row.confidence)));
                 let frame_runs = &mut runs[frame as usize - 1];

@@ -8,7 +8,9 @@
 //!
 //! [`DetectionIndex::check`] validates every value of a file in one pass over 1 MiB blocks
 //! and keeps only where each frame's rows are (no box, no feature): a checked file costs
-//! memory for its frames, not its detections. A job then reads one frame at a time through a
+//! memory for its frames, not its detections (or, by [`DetectionIndex::check_holding`], also
+//! keeps the checked rows of a small file, only their leading columns when no feature is
+//! wanted, so that the file is read once). A job then reads one frame at a time through a
 //! [`DetectionStream`], which decodes the frame's rows with the same row decoder that
 //! checked them (file order kept, L2-normalised float32 features); a [`DetectionFile`] holds
 //! every frame in memory for callers that track the same file many times (`mottrack tune`),

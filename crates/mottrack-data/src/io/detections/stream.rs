@@ -7,7 +7,8 @@
 //! the same row decoder that checked them. A file
 //! replaced or rewritten since it was checked is refused when the stream opens
 //! (size or modification time differ) or, failing that, when a row no longer decodes to the
-//! frame the check found it in.
+//! frame the check found it in. Rows the check kept in memory
+//! ([`DetectionIndex::check_holding`]) are decoded in place, with no read.
 
 use super::index::{DetectionIndex, Stamp, stamp_of};
 use super::{DetectionRow, Features, Frame, FrameSource};
@@ -140,8 +141,9 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
         for run in runs {
             let length = run.count * row_bytes;
             if let Some(held) = &index.held {
-                let start = run.first * row_bytes;
-                for (k, bytes) in held[start..start + length].chunks_exact(row_bytes).enumerate() {
+                let width = held.row_bytes;
+                let start = run.first * width;
+                for (k, bytes) in held.bytes[start..start + run.count * width].chunks_exact(width).enumerate() {
                     let position = self.rows.len();
                     let (_, row) = decoder.decode(
                         run.first + k,
@@ -372,6 +374,65 @@ mod tests {
         let file = truncated.open().unwrap();
         let error = DetectionStream::new(&truncated, &file, Features::Float32).frame(1).unwrap_err();
         assert!(error.to_string().contains("changed after it was checked"), "{error}");
+    }
+
+    /// Writes `rows` as a float64 `.npy` at `path`.
+    fn write_npy(path: &Path, rows: &[Vec<f64>]) {
+        let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+        let mut dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, 9), }}", rows.len());
+        while (10 + dict.len() + 1) % 64 != 0 {
+            dict.push(' ');
+        }
+        dict.push('\n');
+        bytes.extend_from_slice(&(dict.len() as u16).to_le_bytes());
+        bytes.extend_from_slice(dict.as_bytes());
+        bytes.extend(rows.concat().iter().flat_map(|v| v.to_le_bytes()));
+        std::fs::write(path, bytes).unwrap();
+    }
+
+    #[test]
+    fn held_rows_stream_as_the_file_does_and_read_nothing() {
+        let temp = tempfile::tempdir().unwrap();
+        let path = temp.path().join("S.npy");
+        let rows = [row(2.0, 1.0), row(1.0, 2.0), row(1.0, 3.0), row(2.0, 4.0), row(3.0, 5.0)];
+        write_npy(&path, &rows);
+        for features in [Features::None, Features::Float32, Features::Float64] {
+            let streamed = DetectionIndex::check(&path, 3, 2, features, |_| {}).unwrap();
+            let mut asked = None;
+            let held = DetectionIndex::check_holding(
+                &path,
+                3,
+                2,
+                features,
+                |bytes| {
+                    asked = Some(bytes);
+                    true
+                },
+                |_| {},
+            )
+            .unwrap();
+            // Without features only the seven leading columns of each row are kept.
+            let width = if features == Features::None { 7 * 8 } else { 9 * 8 };
+            assert_eq!(asked, Some(5 * width as u64), "{features:?}");
+            assert!(held.is_held() && !streamed.is_held());
+            let file = streamed.open().unwrap();
+            let mut from_file = DetectionStream::new(&streamed, &file, features);
+            let mut from_memory = held.held_stream(features).unwrap();
+            for frame in [1, 2, 3, 2] {
+                let (a, b) = (from_file.frame(frame).unwrap(), from_memory.frame(frame).unwrap());
+                assert_eq!(a.rows, b.rows, "{features:?} frame {frame}");
+                for r in a.rows {
+                    assert_eq!(a.feature(r), b.feature(r));
+                    assert_eq!(a.feature64(r), b.feature64(r));
+                }
+            }
+        }
+        let held = DetectionIndex::check_holding(&path, 3, 2, Features::Float32, |_| true, |_| {}).unwrap();
+        let refused = DetectionIndex::check_holding(&path, 3, 2, Features::Float32, |_| false, |_| {}).unwrap();
+        assert!(!refused.is_held() && refused.held_stream(Features::Float32).is_none());
+        // The file gone, the held rows still stream.
+        std::fs::remove_file(&path).unwrap();
+        assert_eq!(held.held_stream(Features::Float32).unwrap().frame(1).unwrap().rows.len(), 2);
     }
 
     fn index_stamp(path: &Path) -> Option<Stamp> {
