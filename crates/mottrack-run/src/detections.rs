@@ -7,7 +7,7 @@ use mottrack_data::io::detections::{DetectionFile, DetectionIndex, Layout};
 #[derive(Debug)]
 pub enum Detections {
     /// A Deep SORT `.npy`: checked whole, then read frame by frame by each job, so a job holds
-    /// one frame's detections at a time (a small file's checked bytes are kept instead).
+    /// one frame's detections at a time (or the checked boxes of a small file are kept instead).
     Npy(DetectionIndex),
     /// A sequence's `det/det.txt` (text, no features), held in memory.
     Text(DetectionFile),

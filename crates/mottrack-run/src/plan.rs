@@ -58,11 +58,13 @@ pub enum Warning {
     },
 }
 
-/// The largest `.npy` file kept in memory from its check (read once, whole), and the most
-/// bytes of such files a run keeps; larger files are read again, a window at a time, by each
-/// job, so that memory follows the detections of a frame, not the length of a sequence.
-const HELD_FILE_BYTES: u64 = 8 << 20;
-const HELD_BYTES: u64 = 32 << 20;
+/// The most bytes of checked rows kept from one `.npy` file, and from all of a run's: a file
+/// none of whose configs reads features is kept (its rows' leading columns, 56 bytes a row of
+/// float64) when that fits, and read once; any other is read again, a window at a time, by
+/// each job (keeping whole rows would cost more in fresh memory than the second read saves),
+/// so that memory follows the detections of a frame, not the length of a sequence.
+const HELD_FILE_BYTES: u64 = 4 << 20;
+const HELD_BYTES: u64 = 16 << 20;
 
 /// A checked input: its detections, the configs that keep one of them, and each gated
 /// config's score count.
@@ -228,7 +230,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     // Which configs keep at least one detection of each input (their `detections.*` filters;
     // NMS keeps the best of any frame that has one), seen while the input is checked.
     // Small `.npy` files are kept from their check, within a budget (first come, first
-    // kept: which ones does not change what the jobs read).
+    // kept: which ones does not change what the jobs decode).
     let held_left = std::sync::atomic::AtomicU64::new(HELD_BYTES);
     let hold = |size: u64| {
         size <= HELD_FILE_BYTES
@@ -260,6 +262,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
             let checked = match input {
                 Input::Features(path) => {
                     let features = using.iter().map(|&c| request.configs[c].features()).max().unwrap_or(Features::None);
+                    let hold = |size| features == Features::None && hold(size);
                     DetectionIndex::check_holding(path, length, request.feature_dim, features, hold, &mut visit)
                         .map(Detections::Npy)
                 }
