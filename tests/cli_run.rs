@@ -362,6 +362,27 @@ fn force_replaces_results_of_another_config() {
 }
 
 #[test]
+fn a_config_toml_that_holds_the_config_already_is_kept_not_rewritten() {
+    use std::os::unix::fs::MetadataExt;
+    let data = mot16();
+    data.features("MOT16_train", "MOT16-02");
+    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline", "-q"]).assert().success();
+    let path = data.path("results/baseline/config.toml");
+    let (text, inode) = (std::fs::read(&path).unwrap(), std::fs::metadata(&path).unwrap().ino());
+    data.mottrack(&["run", "--seq", "MOT16-02", "--variant", "baseline", "-q"]).assert().success();
+    assert_eq!(std::fs::metadata(&path).unwrap().ino(), inode, "the same file, not a new one");
+    assert_eq!(std::fs::read(&path).unwrap(), text);
+    // Another config's text replaces it (with --force), and a removed one is written again.
+    let changed = String::from_utf8(text.clone()).unwrap().replace("max_age = 30", "max_age = 5");
+    std::fs::write(data.path("changed.toml"), &changed).unwrap();
+    data.mottrack(&["run", "--seq", "MOT16-02", "--config", "changed.toml", "-q", "--force"]).assert().success();
+    assert!(std::fs::read_to_string(&path).unwrap().contains("max_age = 5"));
+    std::fs::remove_file(&path).unwrap();
+    data.mottrack(&["run", "--seq", "MOT16-02", "--config", "changed.toml", "-q"]).assert().success();
+    assert!(std::fs::read_to_string(&path).unwrap().contains("max_age = 5"));
+}
+
+#[test]
 fn without_any_choice_and_no_bundled_benchmark_run_says_what_to_pass() {
     let data = mot16();
     let output = data.fails(&["run"]);

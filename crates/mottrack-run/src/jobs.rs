@@ -100,12 +100,18 @@ fn run_jobs<'scope>(
                 report.rows = written.rows;
                 report.ids_written = written.ids;
                 report.outcome = Ok(path);
-                let (file, copy) = (written.file, &copies[c]);
+                let (file, copy, current) = (written.file, &copies[c], plan.folders[c].config_current);
                 let finish = move || {
                     file.commit()?;
-                    // The variant's config.toml, once its first result file is in place.
+                    // The variant's config.toml, once its first result file is in place (one
+                    // that holds its text already is flushed in place).
                     let config = request.out_dir.join(name).join(CONFIG_FILE);
-                    copy.get_or_init(|| write_atomic(&config, variant.text().as_bytes()));
+                    copy.get_or_init(|| {
+                        if current && sync_in_place(&config).is_ok() {
+                            return Ok(());
+                        }
+                        write_atomic(&config, variant.text().as_bytes())
+                    });
                     Ok(())
                 };
                 commit = Some(Commit::start(io, finish));
@@ -140,6 +146,14 @@ fn run_jobs<'scope>(
         plan.lock.remove_if_unused();
     }
     reports
+}
+
+/// Flushes the regular file `path` to disk as it is (anything else is an error).
+fn sync_in_place(path: &Path) -> std::io::Result<()> {
+    if !std::fs::symlink_metadata(path)?.file_type().is_file() {
+        return Err(std::io::ErrorKind::InvalidInput.into());
+    }
+    std::fs::File::open(path)?.sync_all()
 }
 
 /// What one job wrote: its result, written to the temporary file of `file`, to be committed.

@@ -78,6 +78,9 @@ pub(crate) struct Folder {
     /// It held the `config.toml` of a run, so its `<SEQ>.txt` files are this tool's: a
     /// failed job removes its stale one.
     pub(crate) written_by_a_run: bool,
+    /// That `config.toml` is a regular file holding this run's config text already: it is
+    /// flushed to disk in place instead of written again.
+    pub(crate) config_current: bool,
 }
 
 /// A checked run: jobs, their loaded inputs, and what was skipped.
@@ -352,8 +355,12 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
         .iter()
         .map(|loaded| {
             let dir = request.out_dir.join(loaded.name());
-            let config = std::fs::symlink_metadata(dir.join(CONFIG_FILE)).is_ok_and(|m| m.file_type().is_file());
-            Folder { existed: std::fs::symlink_metadata(&dir).is_ok(), written_by_a_run: config }
+            let path = dir.join(CONFIG_FILE);
+            let config = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file());
+            let current = config
+                && std::fs::read(&path).is_ok_and(|bytes| bytes == loaded.text().as_bytes())
+                && std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file());
+            Folder { existed: std::fs::symlink_metadata(&dir).is_ok(), written_by_a_run: config, config_current: current }
         })
         .collect();
     let lock = lock.0.take().expect("the lock is held until here");
