@@ -102,12 +102,20 @@ fn run_jobs<'scope>(
                 report.outcome = Ok(path);
                 let (file, copy, current) = (written.file, &copies[c], plan.folders[c].config_current);
                 let finish = move || {
-                    file.commit()?;
-                    // The variant's config.toml, once its first result file is in place (one
-                    // that holds its text already is flushed in place).
                     let config = request.out_dir.join(name).join(CONFIG_FILE);
+                    // A config.toml that holds the variant's text already is flushed in place,
+                    // at the same time as the result file.
+                    let (committed, in_place) = std::thread::scope(|scope| {
+                        let sync = (current && copy.get().is_none())
+                            .then(|| std::thread::Builder::new().spawn_scoped(scope, || sync_in_place(&config)).ok())
+                            .flatten();
+                        let committed = file.commit();
+                        (committed, sync.is_some_and(|sync| sync.join().is_ok_and(|synced| synced.is_ok())))
+                    });
+                    committed?;
+                    // Else the variant's config.toml, once its first result file is in place.
                     copy.get_or_init(|| {
-                        if current && sync_in_place(&config).is_ok() {
+                        if in_place || (current && sync_in_place(&config).is_ok()) {
                             return Ok(());
                         }
                         write_atomic(&config, variant.text().as_bytes())
@@ -148,12 +156,13 @@ fn run_jobs<'scope>(
     reports
 }
 
-/// Flushes the regular file `path` to disk as it is (anything else is an error).
+/// Flushes the data of the regular file `path` to disk as it is (anything else is an error;
+/// its access time, which reading it may have changed, is not waited for).
 fn sync_in_place(path: &Path) -> std::io::Result<()> {
     if !std::fs::symlink_metadata(path)?.file_type().is_file() {
         return Err(std::io::ErrorKind::InvalidInput.into());
     }
-    std::fs::File::open(path)?.sync_all()
+    std::fs::File::open(path)?.sync_data()
 }
 
 /// What one job wrote: its result, written to the temporary file of `file`, to be committed.
