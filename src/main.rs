@@ -10,7 +10,19 @@ use std::process::ExitCode;
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
+unsafe extern "C" {
+    /// mimalloc's `mi_option_set` (part of the linked mimalloc).
+    fn mi_option_set(option: std::ffi::c_int, value: std::ffi::c_long);
+}
+
+/// `mi_option_purge_delay` in mimalloc's `mi_option_e`.
+const MI_OPTION_PURGE_DELAY: std::ffi::c_int = 15;
+
 fn main() -> ExitCode {
+    // Freed memory is never handed back to the system: the process is short or reuses it,
+    // and a purge (madvise of part of a huge page, as a worker thread ends) costs more.
+    // SAFETY: sets an integer option; mimalloc is initialised before main.
+    unsafe { mi_option_set(MI_OPTION_PURGE_DELAY, -1) };
     let cli = cli::Cli::try_parse().unwrap_or_else(|error| cli::exit_refused(error));
     match cli::execute(cli) {
         Ok(code) => code,
