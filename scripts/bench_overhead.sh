@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # The fixed cost of a whole `mottrack run` process against its tracking: `--version`, then
-# `run --threads 1 --no-eval` of sort, botsort, botsort-reid and deepocsort on MOT17-05-FRCNN
-# (its Deep SORT features and camera motion in ../shared/data), RUNS rounds interleaved, each
-# binary in turn within a round. Prints per binary and command the median wall time
-# and CPU time of the process (`perf stat`'s elapsed time and task-clock; without perf, a
-# nanosecond clock and user + sys of /usr/bin/time, which resolves 0.01 s), and with OLD set, the median of the per-round
-# ratios new/old (< 1: faster now). INSTR=1 adds callgrind's instruction count (one run
-# each; it does not depend on the load). Results are compared byte for byte between binaries.
-# Usage: [OLD=/path/to/other/mottrack] [INSTR=1] scripts/bench_overhead.sh [RUNS]  (default 31)
+# `run --threads 1 --no-eval --force` of sort, botsort, botsort-reid and deepocsort on
+# MOT17-05-FRCNN (its Deep SORT features and camera motion in ../shared/data), RUNS rounds
+# interleaved, each binary in turn within a round. A python3 driver spawns each process and
+# takes its wall time (a nanosecond clock around spawn and wait) and its CPU time (user + sys
+# from wait4's rusage, microseconds). Prints per binary and command the median and the
+# minimum (the figure least moved by other load) of both, and with OLD set the median of the
+# per-round ratios new/old (< 1: faster now); the result files are compared byte for byte.
+# INSTR=1 adds callgrind's instruction count (one run each; it does not depend on the load).
+# Usage: [OLD=/path/to/other/mottrack] [NEW=/path/to/mottrack] [INSTR=1] scripts/bench_overhead.sh [RUNS]
+# (default 31 rounds; without NEW, this checkout's release build, built first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-31}
@@ -15,66 +17,63 @@ shared=../shared/data
 [ -d "$shared" ] || { echo "needs $shared" >&2; exit 1; }
 new=${NEW:-target/release/mottrack}
 [ -n "${NEW:-}" ] || cargo build --release --quiet
-bins=("$new")
-[ -n "${OLD:-}" ] && bins+=("$OLD")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-seq=MOT17-05-FRCNN
-names=(version sort botsort botsort-reid deepocsort)
-perf=0
-perf stat -x, -e task-clock -o "$work/probe" true 2>/dev/null && perf=1
-command_of() { # binary, name, output folder
-    if [ "$2" = version ]; then echo "$1 --version"; return; fi
-    echo "$1 --data $shared run --seq $seq --variant $2 --out $3 --no-eval --quiet --force --threads 1"
-}
-once() { # binary index, name; appends "wall cpu" milliseconds to $work/<index>-<name>
-    local b=$1 n=$2 cmd start end
-    cmd=$(command_of "${bins[$b]}" "$n" "$work/out$b")
-    if [ $perf = 1 ]; then
-        # perf's own elapsed time: the child's, without perf's start-up
-        perf stat -e task-clock -o "$work/cpu" $cmd >/dev/null
-        awk '/msec task-clock/ {c = $1} /seconds time elapsed/ {w = $1 * 1000} END {print w, c}' "$work/cpu" \
-            >>"$work/$b-$n"
-    else
-        start=$(date +%s%N)
-        /usr/bin/time -f "%U %S" -o "$work/cpu" $cmd >/dev/null
-        end=$(date +%s%N)
-        echo "$(((end - start) / 1000)) $(awk '{print 1000 * ($1 + $2)}' "$work/cpu")" | awk '{print $1 / 1000, $2}' \
-            >>"$work/$b-$n"
-    fi
-}
-for b in "${!bins[@]}"; do for n in "${names[@]}"; do once "$b" "$n"; : >"$work/$b-$n"; done; done
-for ((r = 0; r < runs; r++)); do
-    for n in "${names[@]}"; do for b in "${!bins[@]}"; do once "$b" "$n"; done; done
-done
-median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2}'; }
-printf '%-13s %-5s %10s %10s %8s %8s\n' command bin "wall ms" "CPU ms" "wall/old" "CPU/old"
-for n in "${names[@]}"; do
-    for b in "${!bins[@]}"; do
-        wall=$(awk '{print $1}' "$work/$b-$n" | median)
-        cpu=$(awk '{print $2}' "$work/$b-$n" | median)
-        ratios=("" "")
-        if [ "$b" = 0 ] && [ ${#bins[@]} = 2 ]; then
-            paste -d' ' "$work/0-$n" "$work/1-$n" >"$work/pair"
-            ratios=("$(awk '{printf "%.3f\n", $1 / $3}' "$work/pair" | median)"
-                "$(awk '$4 > 0 {printf "%.3f\n", $2 / $4}' "$work/pair" | median)")
-        fi
-        printf '%-13s %-5s %10.2f %10.2f %8s %8s\n' "$n" "$([ "$b" = 0 ] && echo new || echo old)" "$wall" "$cpu" \
-            "${ratios[0]}" "${ratios[1]}"
-    done
-done
-if [ ${#bins[@]} = 2 ]; then
-    for n in sort botsort botsort-reid deepocsort; do
-        cmp -s "$work/out0/$n/$seq.txt" "$work/out1/$n/$seq.txt" || { echo "DIFFERENT: $n/$seq.txt" >&2; exit 1; }
-    done
-    echo "result files byte-identical between the two binaries"
-fi
+python3 - "$runs" "$shared" "$work" "$new" ${OLD:+"$OLD"} <<'EOF'
+import filecmp, os, statistics, sys, time
+runs, shared, work, bins = int(sys.argv[1]), sys.argv[2], sys.argv[3], sys.argv[4:]
+seq = "MOT17-05-FRCNN"
+names = ["version", "sort", "botsort", "botsort-reid", "deepocsort"]
+def command(b, name):
+    if name == "version":
+        return [bins[b], "--version"]
+    return [bins[b], "--data", shared, "run", "--seq", seq, "--variant", name, "--out", f"{work}/out{b}",
+            "--no-eval", "--quiet", "--force", "--threads", "1"]
+def once(b, name):
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    start = time.perf_counter_ns()
+    pid = os.posix_spawn(command(b, name)[0], command(b, name), os.environ,
+                         file_actions=[(os.POSIX_SPAWN_DUP2, devnull, 1)])
+    _, status, usage = os.wait4(pid, 0)
+    wall = (time.perf_counter_ns() - start) / 1e6
+    os.close(devnull)
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit(f"FAILED: {' '.join(command(b, name))}")
+    return wall, (usage.ru_utime + usage.ru_stime) * 1e3
+times = {(b, n): [] for b in range(len(bins)) for n in names}
+for b in range(len(bins)):
+    for n in names:
+        once(b, n)  # warm-up
+for _ in range(runs):
+    for n in names:
+        for b in range(len(bins)):
+            times[(b, n)].append(once(b, n))
+print(f"{'command':13} {'bin':4} {'wall ms':>8} {'CPU ms':>8} {'min wall':>9} {'min CPU':>8} {'wall/old':>9} {'CPU/old':>8}")
+for n in names:
+    for b in range(len(bins)):
+        wall = [t[0] for t in times[(b, n)]]
+        cpu = [t[1] for t in times[(b, n)]]
+        ratios = ["", ""]
+        if b == 0 and len(bins) == 2:
+            pairs = list(zip(times[(0, n)], times[(1, n)]))
+            ratios = [f"{statistics.median(a[0] / o[0] for a, o in pairs):.3f}",
+                      f"{statistics.median(a[1] / o[1] for a, o in pairs if o[1] > 0):.3f}"]
+        print(f"{n:13} {'new' if b == 0 else 'old':4} {statistics.median(wall):8.2f} {statistics.median(cpu):8.2f} "
+              f"{min(wall):9.2f} {min(cpu):8.2f} {ratios[0]:>9} {ratios[1]:>8}")
+if len(bins) == 2:
+    for n in names[1:]:
+        if not filecmp.cmp(f"{work}/out0/{n}/{seq}.txt", f"{work}/out1/{n}/{seq}.txt", shallow=False):
+            sys.exit(f"DIFFERENT: {n}/{seq}.txt")
+    print("result files byte-identical between the two binaries")
+EOF
 if [ "${INSTR:-0}" = 1 ]; then
-    for b in "${!bins[@]}"; do
-        for n in "${names[@]}"; do
-            valgrind --tool=callgrind --callgrind-out-file="$work/cg" $(command_of "${bins[$b]}" "$n" "$work/cg$b") \
-                >/dev/null 2>"$work/cg.log"
-            printf 'instructions %-13s %-4s %8.1f M\n' "$n" "$([ "$b" = 0 ] && echo new || echo old)" \
+    for bin in "$new" ${OLD:+"$OLD"}; do
+        for n in version sort botsort botsort-reid deepocsort; do
+            if [ $n = version ]; then args=(--version); else
+                args=(--data "$shared" run --seq MOT17-05-FRCNN --variant $n --out "$work/cg" --no-eval --quiet --force --threads 1)
+            fi
+            valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" "$bin" "${args[@]}" >/dev/null 2>"$work/cg.log"
+            printf 'instructions %-13s %-4s %8.1f M\n' "$n" "$([ "$bin" = "$new" ] && echo new || echo old)" \
                 "$(awk '/Collected/ {print $4 / 1e6}' "$work/cg.log")"
         done
     done
