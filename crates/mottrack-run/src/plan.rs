@@ -360,7 +360,11 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
             let current = config
                 && std::fs::read(&path).is_ok_and(|bytes| bytes == loaded.text().as_bytes())
                 && std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file());
-            Folder { existed: std::fs::symlink_metadata(&dir).is_ok(), written_by_a_run: config, config_current: current }
+            Folder {
+                existed: std::fs::symlink_metadata(&dir).is_ok(),
+                written_by_a_run: config,
+                config_current: current,
+            }
         })
         .collect();
     let lock = lock.0.take().expect("the lock is held until here");

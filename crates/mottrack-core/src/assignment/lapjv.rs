@@ -447,7 +447,8 @@ impl Lapjv {
     /// returns a free column reached at the minimum, or -1 (then, and only then, `lo`/`hi`
     /// are written back, as lap does).
     fn scan(&mut self, n: usize, cost: &[f64], plo: &mut usize, phi: &mut usize) -> Result<i32, LapjvError> {
-        let (d, cols, pred, y, v) = (&mut self.d[..n], &mut self.cols[..n], &mut self.pred[..n], &self.y[..n], &self.v[..n]);
+        let (d, cols, pred, y, v) =
+            (&mut self.d[..n], &mut self.cols[..n], &mut self.pred[..n], &self.y[..n], &self.v[..n]);
         let mut lo = *plo;
         let mut hi = *phi;
         while lo != hi {

@@ -115,8 +115,7 @@ impl DetectionIndex {
         };
         let mut held = (stamp.is_some() && hold((header.rows as u64).saturating_mul(kept_row_bytes as u64)))
             .then(|| (Vec::with_capacity(header.rows * kept_row_bytes), kept_row_bytes));
-        let mut index =
-            Self::check_rows(path, &header, &mut file, length, dimension, features, held.as_mut(), visit)?;
+        let mut index = Self::check_rows(path, &header, &mut file, length, dimension, features, held.as_mut(), visit)?;
         index.held = held.map(|(bytes, row_bytes)| std::sync::Arc::new(Held { bytes, row_bytes }));
         index.stamp = stamp;
         Ok(index)
