@@ -15,7 +15,8 @@ unsafe extern "C" {
     fn mi_option_set(option: std::ffi::c_int, value: std::ffi::c_long);
 }
 
-/// `mi_option_purge_delay` in mimalloc's `mi_option_e`.
+/// `mi_option_purge_delay` in mimalloc's `mi_option_e` (libmimalloc-sys does not export it; the
+/// test below checks the index).
 const MI_OPTION_PURGE_DELAY: std::ffi::c_int = 15;
 
 fn main() -> ExitCode {
@@ -31,5 +32,20 @@ fn main() -> ExitCode {
             eprintln!("error: {error:#}");
             ExitCode::from(cli::EXIT_FAILURE)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    unsafe extern "C" {
+        fn mi_option_get(option: std::ffi::c_int) -> std::ffi::c_long;
+    }
+
+    /// The index is a position in mimalloc's enum: its default (1000 ms in mimalloc 3) tells
+    /// it from its neighbours (1 and 0), so a mimalloc whose enum moved fails here.
+    #[test]
+    fn the_purge_delay_index_is_mimallocs() {
+        // SAFETY: reads an integer option.
+        assert_eq!(unsafe { mi_option_get(super::MI_OPTION_PURGE_DELAY) }, 1000);
     }
 }
