@@ -28,13 +28,18 @@ fn tune_error(error: TuneError) -> PyErr {
     }
 }
 
+/// The largest file [`read_space`] reads to tell a search space from a tracker config.
+const SPACE_MAX_BYTES: u64 = 1 << 20;
+
 /// A search space file (`configs/tune/*.toml`: `base = ...` and ranges) or not.
 fn read_space(base: &Bound<'_, PyAny>) -> PyResult<Option<Space>> {
     let Ok(path) = base.extract::<PathBuf>() else { return Ok(None) };
     if path.extension().is_none_or(|e| e != "toml") || !path.is_file() {
         return Ok(None);
     }
-    let text = std::fs::read_to_string(&path).map_err(|e| InputError::new_err(format!("{}: {e}", path.shown())))?;
+    // Opened as every input file is (a path swapped for a FIFO is refused, never waited on).
+    let text = mottrack_data::mot::text::read_small_string(&path, SPACE_MAX_BYTES, |e| e.to_string())
+        .map_err(|e| InputError::new_err(e.to_string()))?;
     // A space names its `base`; a tracker config has no such key.
     let is_space = text.parse::<toml::Table>().is_ok_and(|t| t.contains_key("base"));
     if !is_space {

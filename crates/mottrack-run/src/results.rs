@@ -35,11 +35,21 @@ pub(crate) fn result_names_of(sequences: &[Sequence]) -> BTreeSet<String> {
     names
 }
 
+/// The largest `config.toml` a run writes is far below this: a larger one is not a run's.
+const CONFIG_MAX_BYTES: u64 = 1 << 20;
+
 /// Whether `dir` holds result files (of `names`, or other files that look like results:
-/// [`foreign_results`]) and a `config.toml` that differs from `text`.
+/// [`foreign_results`]) and a `config.toml` that differs from `text`. A `config.toml` that
+/// cannot be a run's (not a regular file, over [`CONFIG_MAX_BYTES`], not text) differs; it is
+/// never opened as a FIFO nor read past that size.
 pub(crate) fn holds_other_results(dir: &Path, text: &str, names: &BTreeSet<String>) -> bool {
-    let Ok(existing) = std::fs::read_to_string(dir.join(CONFIG_FILE)) else { return false };
-    existing != text && (result_files(dir, names).next().is_some() || !foreign_results(dir, names).is_empty())
+    let path = dir.join(CONFIG_FILE);
+    if std::fs::symlink_metadata(&path).is_err() {
+        return false;
+    }
+    let existing = mottrack_data::mot::text::read_small_string(&path, CONFIG_MAX_BYTES, |e| e.to_string());
+    !existing.is_ok_and(|existing| existing == text)
+        && (result_files(dir, names).next().is_some() || !foreign_results(dir, names).is_empty())
 }
 
 /// The regular, visible `*.txt` files of `dir` other than those of `names` whose first line
@@ -69,7 +79,7 @@ pub(crate) fn foreign_results(dir: &Path, names: &BTreeSet<String>) -> Vec<PathB
 fn looks_like_results(path: &Path) -> bool {
     use std::io::Read;
     let mut head = [0_u8; 4096];
-    let Ok(mut file) = std::fs::File::open(path) else { return false };
+    let Ok(mut file) = mottrack_data::io::entry::open_input(path) else { return false };
     let Ok(n) = file.read(&mut head) else { return false };
     let text = String::from_utf8_lossy(&head[..n]);
     let first = text.lines().next().unwrap_or("");
@@ -110,6 +120,41 @@ pub(crate) fn remove_stale_result(path: &Path) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`holds_other_results`] of `dir`, or `None` if it has not answered within 10 s.
+    fn holds_other_results_within(dir: &Path, names: &BTreeSet<String>) -> Option<bool> {
+        let (send, receive) = std::sync::mpsc::channel();
+        let (dir, names) = (dir.to_path_buf(), names.clone());
+        std::thread::spawn(move || send.send(holds_other_results(&dir, "ours", &names)));
+        receive.recv_timeout(std::time::Duration::from_secs(10)).ok()
+    }
+
+    #[test]
+    fn a_config_toml_that_is_a_fifo_a_device_or_too_large_is_another_runs_and_never_read() {
+        let temp = tempfile::tempdir().unwrap();
+        let dir = temp.path().join("v");
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("S.txt"), "1,1,1,1,1,1\n").unwrap();
+        let names: BTreeSet<String> = ["S.txt".to_string()].into();
+        let config = dir.join(CONFIG_FILE);
+        std::fs::write(&config, "ours").unwrap();
+        assert_eq!(holds_other_results_within(&dir, &names), Some(false));
+        std::fs::write(&config, "theirs").unwrap();
+        assert_eq!(holds_other_results_within(&dir, &names), Some(true));
+        std::fs::remove_file(&config).unwrap();
+        assert_eq!(holds_other_results_within(&dir, &names), Some(false), "no config.toml");
+        assert!(std::process::Command::new("mkfifo").arg(&config).status().unwrap().success());
+        assert_eq!(holds_other_results_within(&dir, &names), Some(true), "a FIFO");
+        std::fs::remove_file(&config).unwrap();
+        std::os::unix::fs::symlink("/dev/zero", &config).unwrap();
+        assert_eq!(holds_other_results_within(&dir, &names), Some(true), "a link to /dev/zero");
+        std::fs::remove_file(&config).unwrap();
+        // "ours" followed by 2 MiB of a sparse file's zeros: refused for its size.
+        let big = std::fs::File::create(&config).unwrap();
+        std::io::Write::write_all(&mut &big, b"ours").unwrap();
+        big.set_len(2 << 20).unwrap();
+        assert_eq!(holds_other_results_within(&dir, &names), Some(true), "over 1 MiB");
+    }
 
     #[test]
     fn a_stale_result_is_removed_only_as_a_regular_file() {

@@ -166,6 +166,29 @@ pub fn read(path: &Path, io_message: impl Fn(&std::io::Error) -> String) -> Resu
 /// [`read`] as UTF-8 text, without a leading UTF-8 byte-order mark.
 pub fn read_string(path: &Path, io_message: impl Fn(&std::io::Error) -> String) -> Result<String, InputError> {
     let bytes = read(path, io_message)?;
+    utf8_text(path, bytes)
+}
+
+/// [`read_string`] of a file that is small when it is the one expected (a run's
+/// `config.toml`): one over `max_bytes` is refused (`is over N bytes`) after reading at most
+/// one byte more, so a file that never ends costs no more memory than that.
+pub fn read_small_string(
+    path: &Path,
+    max_bytes: u64,
+    io_message: impl Fn(&std::io::Error) -> String,
+) -> Result<String, InputError> {
+    let io_error = |e: std::io::Error| InputError::file(path, io_message(&e));
+    let file = crate::io::entry::open_input(path).map_err(io_error)?;
+    let mut bytes = Vec::new();
+    file.take(max_bytes.saturating_add(1)).read_to_end(&mut bytes).map_err(io_error)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(InputError::file(path, format!("is over {max_bytes} bytes, too large to be read")));
+    }
+    check(path, &bytes)?;
+    utf8_text(path, bytes)
+}
+
+fn utf8_text(path: &Path, bytes: Vec<u8>) -> Result<String, InputError> {
     match String::from_utf8(bytes) {
         Ok(text) => Ok(match text.strip_prefix('\u{feff}') {
             Some(rest) => rest.to_string(),
