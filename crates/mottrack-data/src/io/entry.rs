@@ -87,16 +87,28 @@ impl NotAFile {
 }
 
 /// Opens the input file `path` (a link followed) for reading without ever blocking on what is
-/// not a file: opened with `O_NONBLOCK` (opening a FIFO would wait for a writer), checked on
-/// the open file itself (so a path swapped for a FIFO after a check cannot slip in), refused
-/// with a [`NotAFile`] unless a regular file, and then made blocking again for reading. Every
-/// reader of an input file opens it with this.
+/// not a file. A path that is not a regular file is refused with a [`NotAFile`] by its stat,
+/// unopened (opening a tape, tty or FIFO has side effects); a regular one is opened with
+/// `O_NONBLOCK | O_NOCTTY` and checked again on the open file itself (so a path swapped for
+/// a FIFO after the stat cannot slip in), then made blocking again for reading. When the
+/// open fails (`ENXIO` for a socket, `EACCES`), what the path is is reported if it is not a
+/// file. Every reader of an input file opens it with this.
 pub fn open_input(path: &Path) -> std::io::Result<std::fs::File> {
     use std::os::unix::fs::OpenOptionsExt;
-    let file = std::fs::OpenOptions::new().read(true).custom_flags(libc::O_NONBLOCK).open(path)?;
+    let not_a_file = |file_type: &std::fs::FileType| std::io::Error::other(NotAFile { what: what_is(file_type) });
+    let stat_refusal = || std::fs::metadata(path).ok().filter(|m| !m.is_file()).map(|m| not_a_file(&m.file_type()));
+    if let Some(refusal) = stat_refusal() {
+        return Err(refusal);
+    }
+    let flags = libc::O_NONBLOCK | libc::O_NOCTTY;
+    let file = match std::fs::OpenOptions::new().read(true).custom_flags(flags).open(path) {
+        Ok(file) => file,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Err(e),
+        Err(e) => return Err(stat_refusal().unwrap_or(e)),
+    };
     let file_type = file.metadata()?.file_type();
     if !file_type.is_file() {
-        return Err(std::io::Error::other(NotAFile { what: what_is(&file_type) }));
+        return Err(not_a_file(&file_type));
     }
     let flags = rustix::fs::fcntl_getfl(&file)?;
     rustix::fs::fcntl_setfl(&file, flags - rustix::fs::OFlags::NONBLOCK)?;
@@ -166,6 +178,10 @@ mod tests {
         assert_eq!(problem(&dir.path().join("link")), fifo_problem);
         assert_eq!(problem(dir.path()).unwrap().1, "is a folder, not a file");
         assert_eq!(problem(Path::new("/dev/null")).unwrap().1, "is a device, not a file");
+        // A socket cannot be opened at all (ENXIO): it is still named for what it is.
+        let socket = dir.path().join("s");
+        let _listener = std::os::unix::net::UnixListener::bind(&socket).unwrap();
+        assert_eq!(problem(&socket), Some((Some(NotAFile { what: "a socket" }), "is a socket, not a file".into())));
         let missing = open_input(&dir.path().join("missing")).unwrap_err();
         assert!(missing.kind() == std::io::ErrorKind::NotFound && NotAFile::of(&missing).is_none());
         // A regular file is read as usual, blocking again (the flag is cleared).
