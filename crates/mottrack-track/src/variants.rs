@@ -148,11 +148,14 @@ fn not_a_number(old: &toml::Value, value: &toml::Value, unit: Option<&crate::con
     Some(format!("{}{range}", if whole { "a whole number" } else { "a number" }))
 }
 
-/// The value of `raw`, an integer too long for TOML's 64 bits (`99999999999999999999`), as a float.
+/// The value of `raw`, an integer that TOML refuses only for being too long for its 64 bits
+/// (`99999999999999999999`), as a float: an optional sign, no leading zero, an underscore
+/// only between two digits (`05`, `_5`, `1_0_`, `1__0` are no TOML integers, whatever size).
 fn long_integer(raw: &str) -> Option<f64> {
     let digits = raw.strip_prefix(['-', '+']).unwrap_or(raw);
-    let plain = !digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit() || b == b'_');
-    plain.then(|| raw.replace('_', "").parse::<f64>().ok()).flatten()
+    let groups_ok = digits.split('_').all(|group| !group.is_empty() && group.bytes().all(|b| b.is_ascii_digit()));
+    let leading_zero = digits.len() > 1 && digits.starts_with('0');
+    (groups_ok && !leading_zero).then(|| raw.replace('_', "").parse::<f64>().ok()).flatten()
 }
 
 /// The keys besides `kind` of the section that `key` (ending in `kind`) is in: a table, or an
@@ -296,7 +299,7 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
             return Err(VariantError::OutOfRange {
                 assignment: assignment.text.clone(),
                 config: config_name.clone(),
-                rule: Box::new(Rule::OutOfRange { key: dotted, value: number, unit }),
+                rule: Box::new(Rule::OutOfRange { key: dotted, value: excerpt(&assignment.raw), unit }),
             });
         }
         set_parameter(&mut root, &dotted, value).map_err(|reason| VariantError::NoSuchKey {
@@ -442,9 +445,16 @@ mod tests {
         let quoted = set_error("baseline", "lifecycle.max_age=\"99999999999999999999\"");
         assert!(quoted.contains("holds an integer, not a string"), "{quoted}");
         let error = set_error("dice-memory", "stages.memory.max_age=99999999999999999999");
-        assert!(error.contains("dice-memory: stages.memory.max_age = 1") && error.contains("must be"), "{error}");
-        let error = set_error("baseline", "detections.min_confidence=99999999999999999999");
-        assert!(error.contains("baseline: detections.min_confidence = 1") && error.contains("is outside"), "{error}");
+        assert!(error.ends_with("stages.memory.max_age = 99999999999999999999 must be from 0 to 10000 frames"), "{error}");
+        let error = set_error("baseline", "detections.min_confidence=99_999_999_999_999_999_999");
+        assert!(error.contains("detections.min_confidence = 99_999_999_999_999_999_999 is outside"), "{error}");
+        // Only an integer TOML refuses for its size alone is a number: these are bare words.
+        for value in ["05", "_5", "1_0_", "1__0", "007", "-05", "+_5", "0_5"] {
+            for (key, kind) in [("lifecycle.max_age", "an integer"), ("detections.min_confidence", "a float")] {
+                let error = set_error("baseline", &format!("{key}={value}"));
+                assert!(error.contains(&format!("holds {kind}, not a string")), "{value}: {error}");
+            }
+        }
         let baseline = VariantConfig::built_in("baseline").unwrap();
         assert!(apply(&baseline, &[Assignment::parse("detections.min_confidence=-inf").unwrap()]).is_ok());
         assert!(apply(&baseline, &[Assignment::parse("lifecycle.max_age=5").unwrap()]).is_ok());

@@ -11,9 +11,10 @@ pub(super) const MAX_NAME_BYTES: usize = 100;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Rule {
     /// A numeric value outside its unit's range; `key` as the reader wrote it
-    /// (`stages.0.iou_threshold (sort-iou)`, or the key given to `--set`).
-    #[error("{}", out_of_range(key, *value, unit))]
-    OutOfRange { key: String, value: f64, unit: Unit },
+    /// (`stages.0.iou_threshold (sort-iou)`, or the key given to `--set`), `value` as written
+    /// there (`--set`) or as read.
+    #[error("{}", out_of_range(key, value, unit))]
+    OutOfRange { key: String, value: String, unit: Unit },
     #[error(
         "name {} must be a plain folder name (no '/', '\\', leading '.', control characters; at most {MAX_NAME_BYTES} bytes)",
         quote_str(name)
@@ -47,7 +48,7 @@ pub enum Rule {
     LastObservationMotion,
 }
 
-fn out_of_range(key: &str, value: f64, unit: &Unit) -> String {
+fn out_of_range(key: &str, value: &str, unit: &Unit) -> String {
     if unit.frames {
         format!("{key} = {value} must be from {} to {} frames", unit.range.low, unit.range.high)
     } else {
