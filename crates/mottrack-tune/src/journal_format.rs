@@ -394,11 +394,11 @@ mod tests {
             }
             for (i, byte) in buffer.iter_mut().enumerate() {
                 let at = self.sent + i;
-                *byte = self.start.get(at).copied().unwrap_or(if (at - self.start.len()).is_multiple_of(2) {
-                    b'1'
-                } else {
-                    b','
-                });
+                *byte = match at.checked_sub(self.start.len()) {
+                    None => self.start[at],
+                    Some(after) if after.is_multiple_of(2) => b'1',
+                    Some(_) => b',',
+                };
             }
             self.sent += buffer.len();
             Ok(buffer.len())
