@@ -20,7 +20,8 @@ pub(crate) struct Bounds {
     pub sequences: usize,
 }
 
-/// Elements (list items and object entries, nested ones included) one parameter value may hold.
+/// Elements (list items and object entries, nested ones included) one parameter value may
+/// hold: a parameter is a plain value, or a TOML datetime (one entry); this is spare room.
 const PARAM_ROOM: usize = 16;
 
 /// Decodes one trial record within [`Bounds`]; the first fault found is kept, worded for the
@@ -150,8 +151,11 @@ impl Part<'_> {
 
     fn too_many<E: serde::de::Error>(&self) -> E {
         let (most, what) = self.most();
-        let exact = if self.seed.bounds.named && self.what == Some(Kind::Param) { "at most " } else { "" };
-        self.seed.fail(format!("more than {most} {what} values where the header lists {exact}{most} {what}s"))
+        if self.seed.bounds.named && self.what == Some(Kind::Param) {
+            // A format-1 header lists no parameters: the bound is the space's key count.
+            return self.seed.fail(format!("more parameters than the search space can name (at most {most})"));
+        }
+        self.seed.fail(format!("more than {most} {what} values where the header lists {most} {what}s"))
     }
 }
 
@@ -177,7 +181,7 @@ impl<'de> Visitor<'de> for Part<'_> {
             Some(kind) => {
                 let mut values = Vec::new();
                 while values.len() < most {
-                    match seq.next_element_seed(Plain::of(kind))? {
+                    match seq.next_element_seed(Plain::of(kind, self.seed))? {
                         Some(value) => values.push(value),
                         None => break,
                     }
@@ -224,7 +228,7 @@ impl<'de> Visitor<'de> for Part<'_> {
                     if entries > most {
                         return Err(self.too_many());
                     }
-                    object.insert(key, map.next_value_seed(Plain::of(kind))?);
+                    object.insert(key, map.next_value_seed(Plain::of(kind, self.seed))?);
                 }
                 Ok(Got::Object(object))
             }
@@ -258,37 +262,53 @@ impl<'de> DeserializeSeed<'de> for Surplus<'_, '_> {
 }
 
 /// A plain JSON value (number, string, boolean or null), or a list or object holding at most
-/// `room` elements in all (a parameter's value; a field's value has no room).
+/// `room` elements in all, nested ones included (a parameter's value; a field's value has no
+/// room, so no list or object, not even an empty one).
 struct Plain<'r> {
     room: &'r Cell<usize>,
+    kind: Kind,
+    seed: &'r RecordSeed,
 }
 
 impl Plain<'_> {
-    fn of(kind: Kind) -> PlainRoot {
-        PlainRoot(Cell::new(match kind {
-            Kind::Param => PARAM_ROOM,
+    fn of(kind: Kind, seed: &RecordSeed) -> PlainRoot<'_> {
+        // One unit more than the elements: the end of the innermost list is taken before it is seen.
+        let room = match kind {
+            Kind::Param => PARAM_ROOM + 1,
             Kind::Field => 0,
-        }))
+        };
+        PlainRoot { room: Cell::new(room), kind, seed }
     }
 
+    /// Spends one unit of room before the next element, or the end, of a list or object is
+    /// read (the end's unit is given back), so at most one element past the room is read.
     fn take<E: serde::de::Error>(&self) -> Result<(), E> {
         match self.room.get().checked_sub(1) {
             Some(left) => {
                 self.room.set(left);
                 Ok(())
             }
-            None => Err(E::custom("a list or object where a plain value (a number, string, boolean or null) belongs")),
+            None => Err(self.seed.fail(match self.kind {
+                Kind::Field => "a list or object where a plain value (a number, string, boolean or null) belongs".into(),
+                Kind::Param => format!(
+                    "a parameter value of more than {PARAM_ROOM} list items or object entries (a parameter is a plain value)"
+                ),
+            })),
         }
     }
 }
 
 /// A [`Plain`] with its own room.
-struct PlainRoot(Cell<usize>);
+struct PlainRoot<'s> {
+    room: Cell<usize>,
+    kind: Kind,
+    seed: &'s RecordSeed,
+}
 
-impl<'de> DeserializeSeed<'de> for PlainRoot {
+impl<'de> DeserializeSeed<'de> for PlainRoot<'_> {
     type Value = Value;
     fn deserialize<D: serde::Deserializer<'de>>(self, deserializer: D) -> Result<Value, D::Error> {
-        deserializer.deserialize_any(Plain { room: &self.0 })
+        deserializer.deserialize_any(Plain { room: &self.room, kind: self.kind, seed: self.seed })
     }
 }
 
@@ -329,7 +349,7 @@ impl<'de> Visitor<'de> for Plain<'_> {
         let mut values = Vec::new();
         loop {
             self.take::<S::Error>()?;
-            match seq.next_element_seed(Plain { room: self.room })? {
+            match seq.next_element_seed(Plain { ..self })? {
                 Some(value) => values.push(value),
                 None => {
                     self.room.set(self.room.get() + 1);
@@ -344,7 +364,7 @@ impl<'de> Visitor<'de> for Plain<'_> {
             self.take::<M::Error>()?;
             match map.next_key::<String>()? {
                 Some(key) => {
-                    let value = map.next_value_seed(Plain { room: self.room })?;
+                    let value = map.next_value_seed(Plain { ..self })?;
                     object.insert(key, value);
                 }
                 None => {

@@ -412,10 +412,10 @@ mod tests {
         let format_1 = Header { mottrack_tune: FORMAT_1, space, ..header.clone() };
         let starts: [(&Header, &[u8], &str); 5] = [
             (&header, b"{\"trial\":0,\"params\":[", "more than 2 parameter values where the header lists 2"),
-            (&header, b"{\"trial\":0,\"params\":[[", "a list or object where a plain value"),
+            (&header, b"{\"trial\":0,\"params\":[[", "a parameter value of more than 16 list items"),
             (&header, b"{\"trial\":0,\"combined\":[", "more than 2 field values where the header lists 2"),
             (&header, b"{\"trial\":0,\"sequences\":[[1,1],[1,1],[", "more than 2 sequence values"),
-            (&format_1, b"{\"trial\":0,\"params\":{\"a\":[", "a list or object where a plain value"),
+            (&format_1, b"{\"trial\":0,\"params\":{\"a\":[", "a parameter value of more than 16 list items"),
         ];
         for (header, start, why) in starts {
             let layout = Layout::of(header);
@@ -433,8 +433,23 @@ mod tests {
         assert!(
             decode(&layout, too_many)
                 .unwrap_err()
-                .contains("more than 5 parameter values where the header lists at most 5")
+                == "more parameters than the search space can name (at most 5)"
         );
+        // A parameter value holds at most 16 elements, nested ones included, and the message
+        // is the decoder's own (no serde position inside it).
+        let layout = Layout::of(&header);
+        let with = |value: &str| {
+            format!("{{\"trial\":1,\"params\":[{value},\"iou\"],\"combined\":[0.1,3],\"sequences\":[[0.25,2],[0.1,1]]}}")
+        };
+        let ones = |n: usize| format!("[{}]", vec!["1"; n].join(","));
+        for fits in [ones(16), format!("[{}]", ones(15)), "{\"$__toml_private_datetime\":\"1979-05-27\"}".into()] {
+            assert!(decode(&layout, &with(&fits)).is_ok(), "{fits}");
+        }
+        for over in [ones(17), format!("[{}]", ones(16)), format!("[{},[]]", ones(16))] {
+            let error = decode(&layout, &with(&over)).unwrap_err();
+            let expected = "a parameter value of more than 16 list items or object entries (a parameter is a plain value)";
+            assert_eq!(error, expected, "{over}");
+        }
     }
 
     fn read_header(json: &str) -> Result<Header, String> {
