@@ -299,7 +299,7 @@ pub fn apply(variant: &VariantConfig, assignments: &[Assignment]) -> Result<Vari
             return Err(VariantError::OutOfRange {
                 assignment: assignment.text.clone(),
                 config: config_name.clone(),
-                rule: Box::new(Rule::OutOfRange { key: dotted, value: excerpt(&assignment.raw), unit }),
+                rule: Box::new(Rule::OutOfRange { key: dotted, value: excerpt(&assignment.raw), unit: Box::new(unit) }),
             });
         }
         set_parameter(&mut root, &dotted, value).map_err(|reason| VariantError::NoSuchKey {
@@ -445,7 +445,10 @@ mod tests {
         let quoted = set_error("baseline", "lifecycle.max_age=\"99999999999999999999\"");
         assert!(quoted.contains("holds an integer, not a string"), "{quoted}");
         let error = set_error("dice-memory", "stages.memory.max_age=99999999999999999999");
-        assert!(error.ends_with("stages.memory.max_age = 99999999999999999999 must be from 0 to 10000 frames"), "{error}");
+        assert!(
+            error.ends_with("stages.memory.max_age = 99999999999999999999 must be from 0 to 10000 frames"),
+            "{error}"
+        );
         let error = set_error("baseline", "detections.min_confidence=99_999_999_999_999_999_999");
         assert!(error.contains("detections.min_confidence = 99_999_999_999_999_999_999 is outside"), "{error}");
         // Only an integer TOML refuses for its size alone is a number: these are bare words.

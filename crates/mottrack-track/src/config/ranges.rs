@@ -47,7 +47,8 @@ pub(super) fn check(config: &TrackerConfig) -> Result<(), OutOfRange> {
         if unit.range.contains(value) {
             return true;
         }
-        let rule = Rule::OutOfRange { key: display_key(steps, kind, false), value: value.to_string(), unit };
+        let rule =
+            Rule::OutOfRange { key: display_key(steps, kind, false), value: value.to_string(), unit: Box::new(unit) };
         failure = Some(OutOfRange { steps: steps.to_vec(), rule });
         false
     });

@@ -14,7 +14,7 @@ pub enum Rule {
     /// (`stages.0.iou_threshold (sort-iou)`, or the key given to `--set`), `value` as written
     /// there (`--set`) or as read.
     #[error("{}", out_of_range(key, value, unit))]
-    OutOfRange { key: String, value: String, unit: Unit },
+    OutOfRange { key: String, value: String, unit: Box<Unit> },
     #[error(
         "name {} must be a plain folder name (no '/', '\\', leading '.', control characters; at most {MAX_NAME_BYTES} bytes)",
         quote_str(name)
