@@ -12,7 +12,7 @@ use std::path::Path;
 mod common;
 mod fuzz_harness;
 
-use fuzz_harness::{Rng, cases, fuzz, mutate};
+use fuzz_harness::{MAX_PEAK_RSS, Rng, cases, fuzz, mutate, peak_rss};
 
 /// The tune journal reader through its file API, then what `tune merge` does with a journal
 /// it accepts: the header's space parsed with its stored base config.
@@ -90,6 +90,12 @@ fn the_tune_journal_reader_neither_panics_nor_hangs_on_mutated_journals() {
         .map(|(failure, input)| format!("{failure:?} on {:?}", String::from_utf8_lossy(&input[..input.len().min(300)])))
         .collect();
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), shown.join("\n"));
+    // The journal reader's memory stays bounded however hostile the journal.
+    let peak = peak_rss();
+    println!("fuzz_journal_names: peak RSS {} MiB", peak.map_or("unknown".to_string(), |p| (p >> 20).to_string()));
+    if let Some(peak) = peak {
+        assert!(peak <= MAX_PEAK_RSS, "peak RSS {} MiB", peak >> 20);
+    }
 }
 
 /// The checks every name writer must pass on `name` (see [`mottrack_core::names`]); the first
@@ -195,6 +201,6 @@ fn no_name_writer_lets_a_mutated_hostile_name_through() {
             failures.push(format!("{name:?} and {other:?} share the anchor {anchor}"));
         }
     }
-    println!("fuzz_readers: {cases} names through every name writer, {} failures", failures.len());
+    println!("fuzz_journal_names: {cases} names through every name writer, {} failures", failures.len());
     assert!(failures.is_empty(), "{}", failures.iter().take(20).cloned().collect::<Vec<_>>().join("\n"));
 }

@@ -419,7 +419,7 @@ fn mkfifo(path: &Path) {
 }
 
 #[test]
-fn fifos_and_folders_given_as_input_files_are_refused_before_opening() {
+fn fifos_and_folders_given_as_input_files_are_refused_saying_what_they_are() {
     let data = DataRoot::new();
     data.sequence("B", "train", "S-01", true);
     mkfifo(&data.path("fifo"));

@@ -430,16 +430,14 @@ mod tests {
         // Format 1 names at most as many parameters as the space has keys (`=` signs).
         let layout = Layout::of(&format_1);
         let too_many = "{\"trial\":1,\"params\":{\"a\":1,\"b\":2,\"c\":3,\"d\":4,\"e\":5,\"f\":6},\"combined\":{},\"sequences\":{}}";
-        assert!(
-            decode(&layout, too_many)
-                .unwrap_err()
-                == "more parameters than the search space can name (at most 5)"
-        );
+        assert!(decode(&layout, too_many).unwrap_err() == "more parameters than the search space can name (at most 5)");
         // A parameter value holds at most 16 elements, nested ones included, and the message
         // is the decoder's own (no serde position inside it).
         let layout = Layout::of(&header);
         let with = |value: &str| {
-            format!("{{\"trial\":1,\"params\":[{value},\"iou\"],\"combined\":[0.1,3],\"sequences\":[[0.25,2],[0.1,1]]}}")
+            format!(
+                "{{\"trial\":1,\"params\":[{value},\"iou\"],\"combined\":[0.1,3],\"sequences\":[[0.25,2],[0.1,1]]}}"
+            )
         };
         let ones = |n: usize| format!("[{}]", vec!["1"; n].join(","));
         for fits in [ones(16), format!("[{}]", ones(15)), "{\"$__toml_private_datetime\":\"1979-05-27\"}".into()] {
@@ -447,7 +445,8 @@ mod tests {
         }
         for over in [ones(17), format!("[{}]", ones(16)), format!("[{},[]]", ones(16))] {
             let error = decode(&layout, &with(&over)).unwrap_err();
-            let expected = "a parameter value of more than 16 list items or object entries (a parameter is a plain value)";
+            let expected =
+                "a parameter value of more than 16 list items or object entries (a parameter is a plain value)";
             assert_eq!(error, expected, "{over}");
         }
     }

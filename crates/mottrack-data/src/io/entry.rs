@@ -71,23 +71,23 @@ impl Entry {
 
 /// An input file that is not a regular file (a FIFO, a device, a folder): the error
 /// [`open_input`] returns inside an [`std::io::Error`], worded `is a FIFO, not a file` as
-/// [`Entry::problem`] words it.
+/// [`Entry::problem`] words it; readers of this crate tell it apart with [`NotAFile::of`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("is {what}, not a file")]
-pub struct NotAFile {
+pub(crate) struct NotAFile {
     /// What it is ([`what_is`]).
-    pub what: &'static str,
+    pub(crate) what: &'static str,
 }
 
 impl NotAFile {
     /// The [`NotAFile`] inside `error`, if it is one.
-    pub fn of(error: &std::io::Error) -> Option<&NotAFile> {
+    pub(crate) fn of(error: &std::io::Error) -> Option<&NotAFile> {
         error.get_ref()?.downcast_ref()
     }
 }
 
 /// Opens the input file `path` (a link followed) for reading without ever blocking on what is
-/// not a file. A path that is not a regular file is refused with a [`NotAFile`] by its stat,
+/// not a file. A path that is not a regular file is refused (`is a FIFO, not a file`) by its stat,
 /// unopened (opening a tape, tty or FIFO has side effects); a regular one is opened with
 /// `O_NONBLOCK | O_NOCTTY` and checked again on the open file itself (so a path swapped for
 /// a FIFO after the stat cannot slip in), then made blocking again for reading. When the

@@ -15,10 +15,11 @@ static GIVEN: Mutex<Given> = Mutex::new(Given { colours: Vec::new(), used: BTree
 
 /// The colour of the `k`-th tracker: [`TRACKER_COLOURS`], then for the 11th tracker on hues
 /// a golden angle apart at two saturations and lightnesses; one that an earlier tracker has
-/// (8-bit channels make hues meet after about a thousand trackers) moves to the nearest
-/// unused colour in bit order (XOR with 1, 2, 3, ...), so every tracker of a report has its own
-/// colour (up to all 2^24 of them), the same in every plot and legend of it, whatever order
-/// they are asked for in.
+/// (8-bit channels make hues meet after about a thousand trackers) moves to the first unused
+/// code of its own XOR 1, 2, 3, ..., so every tracker of a report has a unique colour code (up
+/// to all 2^24 of them), the same in every plot and legend of it, whatever order they are
+/// asked for in. Unique codes, not visibly distinct colours: a moved one is often a low bit
+/// away from the colour it clashed with, and looks the same.
 pub(crate) fn tracker_colour(k: usize) -> RGBColor {
     if let Some(&colour) = TRACKER_COLOURS.get(k) {
         return colour;
