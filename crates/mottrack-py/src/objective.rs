@@ -5,7 +5,6 @@
 
 use crate::errors::{ArgumentError, ConfigError, InputError, MottrackError};
 use crate::tracker::{apply_set, load_config, toml_value};
-use mottrack_core::error::ShowPath as _;
 use mottrack_data::mot::cmc::{self, CMC_FOLDER};
 use mottrack_track::config::CameraMotionSource;
 use mottrack_track::config::{TrackerConfig, VariantConfig};
