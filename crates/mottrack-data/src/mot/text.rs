@@ -225,6 +225,21 @@ mod tests {
     use mottrack_core::error::{QUOTE_CHARS, quote};
 
     #[test]
+    fn a_small_file_is_read_whole_and_a_larger_one_refused_naming_the_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("config.toml");
+        std::fs::write(&path, "\u{feff}a = 1\n").unwrap();
+        let read = |max| read_small_string(&path, max, |e| e.to_string());
+        assert_eq!(read(9).unwrap(), "a = 1\n", "9 bytes with the byte-order mark");
+        let error = read(8).unwrap_err().to_string();
+        assert!(error.contains("config.toml") && error.ends_with("is over 8 bytes, too large to be read"), "{error}");
+        std::fs::write(&path, b"a\0").unwrap();
+        assert!(read(9).unwrap_err().to_string().contains("binary data"));
+        let error = read_small_string(Path::new("/dev/zero"), 9, |e| e.to_string()).unwrap_err().to_string();
+        assert!(error.ends_with("is a device, not a file"), "{error}");
+    }
+
+    #[test]
     fn quotes_are_short_and_one_line() {
         assert_eq!(quote(b"abc"), "\"abc\"");
         assert_eq!(quote(b"a\nb"), "\"a\\nb\"");
