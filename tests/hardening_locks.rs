@@ -1,6 +1,7 @@
 //! Results-folder locks: a run, tune or merge on a folder another command holds fails at
 //! once naming the holder and before reading its inputs, concurrent runs on one folder never
-//! mix configs, and a finished command (or one that wrote nothing) leaves no lock file.
+//! mix configs, a finished command (or one that wrote nothing) leaves no lock file, and a
+//! `config.toml` that is a FIFO is another run's, never waited on.
 
 mod common;
 mod hardening_fixture;
@@ -220,4 +221,23 @@ fn a_finished_run_or_tune_leaves_no_lock_file() {
     for out in [&tune_out, &merge_out] {
         assert!(out.join("best.toml").is_file() && !out.join(".mottrack.lock").exists(), "{:?}", files_under(out));
     }
+}
+
+#[test]
+fn a_results_folder_whose_config_toml_is_a_fifo_is_another_runs_and_never_waited_on() {
+    let data = fixture();
+    assert!(run(&data, &[]).status.success());
+    let config = data.path("out/sort/config.toml");
+    std::fs::remove_file(&config).unwrap();
+    assert!(std::process::Command::new("mkfifo").arg(&config).status().unwrap().success());
+    let within = |extra: &[&str]| {
+        let mut args = vec!["run", "--mot-dir", "data/B/train", "--variant", "sort", "--no-eval", "--out", "out"];
+        args.extend_from_slice(extra);
+        data.mottrack(&args).timeout(std::time::Duration::from_secs(60)).output().unwrap()
+    };
+    let refused = within(&[]);
+    assert!(!refused.status.success() && stderr_of(&refused).contains("holds results of a different config"));
+    let forced = within(&["--force"]);
+    assert!(forced.status.success(), "{}", stderr_of(&forced));
+    assert!(config.is_file(), "--force writes config.toml over the FIFO");
 }
