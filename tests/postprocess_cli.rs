@@ -105,6 +105,7 @@ fn bad_rows_are_refused_naming_file_and_line_and_nothing_is_written() {
         (format!("{good}3,-2,12,22,30,40,1,-1,-1,-1\n"), vec!["SYNTH-01.txt:3", "id -2 is negative"]),
         (format!("{good}100000,1,12,22,30,40,1,-1,-1,-1\n"), vec!["SYNTH-01.txt:3"]),
         (format!("{good}3,1,12\n"), vec!["SYNTH-01.txt:3"]),
+        (format!("{good}2,1,12,22,30,40,1,-1,-1,-1\n"), vec!["SYNTH-01.txt:3", "frame 2: the same id more than once"]),
     ] {
         let results = one_file(dir.path(), &text);
         let stderr = fails_with(&mut postprocess(&results, &out, &GSI), &needles);

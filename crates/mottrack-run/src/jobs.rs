@@ -162,7 +162,7 @@ fn sync_in_place(path: &Path) -> std::io::Result<()> {
     if !std::fs::symlink_metadata(path)?.file_type().is_file() {
         return Err(std::io::ErrorKind::InvalidInput.into());
     }
-    std::fs::File::open(path)?.sync_data()
+    mottrack_data::io::entry::open_input(path)?.sync_data()
 }
 
 /// What one job wrote: its result, written to the temporary file of `file`, to be committed.

@@ -5,7 +5,7 @@ use crate::detections::Detections;
 use crate::error::{InputProblem, Missing, NoJobs, RunError, Skip};
 use crate::gates::{Gate, GateCount};
 use crate::request::{Input, RunRequest};
-use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_other_results, result_names};
+use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_config, holds_other_results, result_names};
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::remove_stale_temporaries;
 use mottrack_data::io::detections::{DetectionIndex, DetectionRow, Features};
@@ -357,9 +357,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
             let dir = request.out_dir.join(loaded.name());
             let path = dir.join(CONFIG_FILE);
             let config = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file());
-            let current = config
-                && std::fs::read(&path).is_ok_and(|bytes| bytes == loaded.text().as_bytes())
-                && std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file());
+            let current = config && holds_config(&dir, loaded.text());
             Folder {
                 existed: std::fs::symlink_metadata(&dir).is_ok(),
                 written_by_a_run: config,

@@ -133,17 +133,30 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
 }
 
 /// The rows of the result file `path` of `sequence`, in file order, read as the evaluator
-/// reads them (its errors name the file and line); a negative id is refused.
+/// reads them (its errors name the file and line); a negative id, or an id twice in one
+/// frame (which the evaluator refuses), is refused.
 fn read_rows(sequence: &Sequence, path: &std::path::Path) -> Result<Vec<ResultRow>, InputError> {
     let table = read(path, FileKind::Tracker, &sequence.name, sequence.info.length)?;
     let mut rows: Vec<&mottrack_data::mot::parse::Row> = table.rows.iter().collect();
     // The table groups rows by frame; a file written in frame order keeps its order.
     rows.sort_by_key(|r| r.line);
+    let mut seen = std::collections::HashSet::with_capacity(rows.len());
     rows.into_iter()
         .map(|row| {
             let id = u64::try_from(row.id).map_err(|_| {
                 InputError::line(path, row.line as usize, format!("id {} is negative; track ids are 0 or more", row.id))
             })?;
+            if !seen.insert((row.frame, id)) {
+                return Err(InputError::line(
+                    path,
+                    row.line as usize,
+                    format!(
+                        "sequence {}, frame {}: the same id more than once in a single timestep (id {id}), \
+                         which mottrack eval refuses",
+                        sequence.name, row.frame
+                    ),
+                ));
+            }
             Ok(ResultRow { frame: row.frame, id, tlwh: row.tlwh })
         })
         .collect()

@@ -47,9 +47,14 @@ pub(crate) fn holds_other_results(dir: &Path, text: &str, names: &BTreeSet<Strin
     if std::fs::symlink_metadata(&path).is_err() {
         return false;
     }
-    let existing = mottrack_data::mot::text::read_small_string(&path, CONFIG_MAX_BYTES, |e| e.to_string());
-    !existing.is_ok_and(|existing| existing == text)
-        && (result_files(dir, names).next().is_some() || !foreign_results(dir, names).is_empty())
+    !holds_config(dir, text) && (result_files(dir, names).next().is_some() || !foreign_results(dir, names).is_empty())
+}
+
+/// Whether `dir`'s `config.toml` is a regular file holding exactly `text`, read through the
+/// capped reader (a FIFO, a device or a file over [`CONFIG_MAX_BYTES`] does not).
+pub(crate) fn holds_config(dir: &Path, text: &str) -> bool {
+    mottrack_data::mot::text::read_small_string(&dir.join(CONFIG_FILE), CONFIG_MAX_BYTES, |e| e.to_string())
+        .is_ok_and(|existing| existing == text)
 }
 
 /// The regular, visible `*.txt` files of `dir` other than those of `names` whose first line
