@@ -129,7 +129,8 @@ fn result_files(dir: &Path) -> anyhow::Result<Vec<String>> {
     let entries = std::fs::read_dir(dir).with_context(|| format!("cannot read {}", dir.shown()))?;
     let mut names: Vec<String> = entries
         .flatten()
-        .filter(|entry| entry.file_type().is_ok_and(|t| t.is_file()))
+        // A link to a file counts (its target is read as any input is).
+        .filter(|entry| std::fs::metadata(entry.path()).is_ok_and(|m| m.is_file()))
         .filter_map(|entry| entry.file_name().to_str().and_then(|n| n.strip_suffix(".txt")).map(str::to_string))
         .filter(|name| !name.starts_with('.'))
         .collect();

@@ -39,7 +39,9 @@ pub struct PostprocessRequest {
 /// One file written.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Postprocessed {
+    /// The sequence's name.
     pub sequence: String,
+    /// The result file written.
     pub path: PathBuf,
     /// Rows read.
     pub rows_in: usize,
