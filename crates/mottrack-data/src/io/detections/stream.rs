@@ -331,18 +331,7 @@ mod tests {
     fn a_file_changed_after_its_check_is_refused_not_misread() {
         let temp = tempfile::tempdir().unwrap();
         let path = temp.path().join("S.npy");
-        let write = |rows: &[Vec<f64>]| {
-            let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
-            let mut dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({}, 9), }}", rows.len());
-            while (10 + dict.len() + 1) % 64 != 0 {
-                dict.push(' ');
-            }
-            dict.push('\n');
-            bytes.extend_from_slice(&(dict.len() as u16).to_le_bytes());
-            bytes.extend_from_slice(dict.as_bytes());
-            bytes.extend(rows.concat().iter().flat_map(|v| v.to_le_bytes()));
-            std::fs::write(&path, bytes).unwrap();
-        };
+        let write = |rows: &[Vec<f64>]| write_npy(&path, rows);
         write(&[row(1.0, 1.0), row(2.0, 2.0)]);
         let index = DetectionIndex::check(&path, 2, 2, Features::Float32, |_| {}).unwrap();
         let file = index.open().unwrap();
