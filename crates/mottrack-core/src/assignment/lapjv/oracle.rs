@@ -1,121 +1,14 @@
-//! Exact port of `lap.lapjv` from lap 0.4.0 (gatagat/lap, BSD-2-Clause, Tomas Kazmar):
-//! the Jonker-Volgenant dense solver of `lapjv.cpp` (`_ccrrt_dense` column reduction and
-//! reduction transfer, two rounds of `_carr_dense` augmenting row reduction, then
-//! `_ca_dense` augmentation with `find_path_dense` / `_find_dense` / `_scan_dense`) behind
-//! the Cython wrapper `lapjv(cost, extend_cost=False, cost_limit=np.inf, return_cost=True)`.
-//!
-//! SORT and OC-SORT call `lapjv(-iou, extend_cost=True)`; ByteTrack calls
-//! `lapjv(cost, extend_cost=True, cost_limit=thresh)`. Their ids depend on which of several
-//! equal-cost assignments comes out, so everything that decides ties is kept as in the C code:
-//!
-//! - the constant `LARGE = 1000000` is the initial column minimum, the initial "second
-//!   minimum" and the reduction-transfer start, so costs at or above 1e6 are *not* handled
-//!   like smaller ones (a 2x2 matrix `[[2e6, 3e6], [3e6, 2e6]]` gives the non-optimal
-//!   `x = [1, 0]`, as lap does);
-//! - strict `<` versus `<=` in every comparison, the backwards column loop of the reduction
-//!   transfer, the "last free column of the minimum set wins" in `find_path_dense`, the early
-//!   return of `_scan_dense` (which leaves the scan bounds untouched), the `rr_cnt < current * n`
-//!   guard;
-//! - the wrapper's padding: a non-square matrix with `extend_cost` becomes N x N (N = max side)
-//!   filled with `max(cost) + 1`; with a finite `cost_limit` it becomes 2N x 2N filled with
-//!   `cost_limit`, its top-left N x N corner with `max(cost) + cost_limit + 1` (only when the
-//!   input is not square), and the real costs on top. Columns/rows beyond the input become -1
-//!   (`None` here), and the returned cost is numpy's pairwise `sum` of the chosen real entries.
-//!
-//! Where lap raises (`ValueError` for a non-square matrix without `extend_cost`, or for
-//! `max()` of an empty matrix), or where its C code would read out of bounds or loop forever
-//! (possible only with NaN or infinite costs), [`Lapjv::solve`] returns a [`LapjvError`].
+//! The solver as it was before the constant blocks of the `cost_limit` extension were
+//! skipped: the test oracle that the faster [`super::Lapjv`] must equal bit for bit.
 
-use super::reset;
+use super::{LARGE, LapjvError, LapjvOptions, LapjvSolution, numpy_max};
+use crate::assignment::reset;
 use crate::numeric::numpy_sum;
-
-/// The `LARGE` constant of lap's `lapjv.h`.
-const LARGE: f64 = 1_000_000.0;
-
-/// Options of lap's `lapjv` wrapper.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LapjvOptions {
-    /// `extend_cost`: accept a non-square matrix by padding it to square.
-    pub extend_cost: bool,
-    /// `cost_limit`: when finite (`< inf`), solve the 2N x 2N extension in which leaving a row
-    /// or column unassigned costs `cost_limit / 2` each. NaN behaves like infinity (as in lap,
-    /// which tests `cost_limit < np.inf`).
-    pub cost_limit: f64,
-}
-
-impl Default for LapjvOptions {
-    /// lap's defaults: `extend_cost=False, cost_limit=np.inf`.
-    fn default() -> Self {
-        Self { extend_cost: false, cost_limit: f64::INFINITY }
-    }
-}
-
-impl LapjvOptions {
-    /// `extend_cost=True`, no cost limit (SORT, OC-SORT).
-    pub fn extended() -> Self {
-        Self { extend_cost: true, cost_limit: f64::INFINITY }
-    }
-
-    /// `extend_cost=True, cost_limit=limit` (ByteTrack).
-    pub fn limited(limit: f64) -> Self {
-        Self { extend_cost: true, cost_limit: limit }
-    }
-}
-
-/// What lap's `lapjv(..., return_cost=True)` returns.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LapjvSolution {
-    /// `opt`: the sum (numpy pairwise summation, in row order) of the costs of the assigned
-    /// pairs.
-    pub cost: f64,
-    /// `x`: for each row, its column, or `None` (lap: -1).
-    pub x: Vec<Option<usize>>,
-    /// `y`: for each column, its row, or `None` (lap: -1).
-    pub y: Vec<Option<usize>>,
-}
-
-impl LapjvSolution {
-    /// The assigned `(row, col)` pairs, ascending by row.
-    pub fn pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        self.x.iter().enumerate().filter_map(|(row, col)| col.map(|col| (row, col)))
-    }
-}
-
-/// Why [`Lapjv::solve`] gave no assignment.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-pub enum LapjvError {
-    /// lap: "Square cost array expected. If intentional, pass extend_cost=True."
-    #[error("lapjv: square cost matrix expected, got {rows} x {cols} without extend_cost")]
-    NotSquare {
-        /// Rows of the input.
-        rows: usize,
-        /// Columns of the input.
-        cols: usize,
-    },
-    /// lap: "zero-size array to reduction operation maximum which has no identity" (a
-    /// non-square matrix with an empty side cannot be extended).
-    #[error("lapjv: cannot extend a {rows} x {cols} cost matrix (max of an empty matrix)")]
-    EmptyExtension {
-        /// Rows of the input.
-        rows: usize,
-        /// Columns of the input.
-        cols: usize,
-    },
-    /// The reference would read out of bounds or not terminate (NaN or infinite costs).
-    #[error("lapjv: the solver does not converge on this cost matrix (NaN or infinite costs)")]
-    NoConvergence,
-    /// The padded matrix has more rows than lap's 32-bit indices allow.
-    #[error("lapjv: cost matrix too large ({n} x {n} after padding)")]
-    TooLarge {
-        /// Side of the padded matrix.
-        n: usize,
-    },
-}
 
 /// Reusable buffers for [`Lapjv::solve`]: after the first calls no call allocates except
 /// for the returned vectors.
 #[derive(Debug, Default, Clone)]
-pub struct Lapjv {
+pub(super) struct Oracle {
     extended: Vec<f64>,
     x: Vec<i32>,
     y: Vec<i32>,
@@ -128,20 +21,15 @@ pub struct Lapjv {
     chosen: Vec<f64>,
 }
 
-/// One-shot convenience wrapper around [`Lapjv::solve`].
-pub fn lapjv(rows: usize, cols: usize, cost: &[f64], options: LapjvOptions) -> Result<LapjvSolution, LapjvError> {
-    Lapjv::new().solve(rows, cols, cost, options)
-}
-
-impl Lapjv {
+impl Oracle {
     /// A solver with empty buffers.
-    pub fn new() -> Self {
+    pub(super) fn new() -> Self {
         Self::default()
     }
 
     /// `lap.lapjv(cost, extend_cost, cost_limit)` on the row-major `rows x cols` matrix `cost`
     /// (`cost.len()` must be `rows * cols`, else this is a programming error and panics).
-    pub fn solve(
+    pub(super) fn solve(
         &mut self,
         rows: usize,
         cols: usize,
@@ -483,39 +371,5 @@ impl Lapjv {
         *plo = lo;
         *phi = hi;
         Ok(-1)
-    }
-}
-
-/// `ndarray.max()` of a non-empty float64 array: NaN if any entry is NaN.
-fn numpy_max(values: &[f64]) -> f64 {
-    let mut max = f64::NEG_INFINITY;
-    for &value in values {
-        if value.is_nan() {
-            return f64::NAN;
-        }
-        if value > max {
-            max = value;
-        }
-    }
-    max
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_cost_is_numpy_s_pairwise_sum_of_the_chosen_entries() {
-        // 20 x 20 with the diagonal cheapest: lap's `opt` is numpy's pairwise sum of the 20
-        // chosen costs in row order, which differs from a left fold in the last bits here.
-        let n = 20;
-        let diagonal: Vec<f64> =
-            (0..n).map(|i| (i * 7 % 97) as f64 / 7.0 + if i % 3 == 0 { 0.5e5 } else { 0.0 }).collect();
-        let cost: Vec<f64> = (0..n * n).map(|k| if k / n == k % n { diagonal[k / n] } else { 1e5 }).collect();
-        let solution = lapjv(n, n, &cost, LapjvOptions::default()).unwrap();
-        assert!(solution.pairs().eq((0..n).map(|i| (i, i))));
-        assert_eq!(solution.cost.to_bits(), numpy_sum(&diagonal).to_bits());
-        let fold: f64 = diagonal.iter().sum();
-        assert_ne!(solution.cost.to_bits(), fold.to_bits());
     }
 }
