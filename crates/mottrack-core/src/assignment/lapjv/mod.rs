@@ -334,8 +334,8 @@ impl Lapjv {
             let mut v1 = row[0] - v[0];
             let mut j2: i32 = -1;
             let mut v2 = LARGE;
-            for (j, (&c, &vj)) in row.iter().zip(v.iter()).enumerate().skip(1) {
-                let c = c - vj;
+            for j in 1..n {
+                let c = row[j] - v[j];
                 if c < v2 {
                     if c >= v1 {
                         v2 = c;
