@@ -77,20 +77,36 @@ impl Stage for ByteStage {
         let detection_boxes: Vec<Corners> =
             detections.iter().map(|&d| tlwh_corners(&corner_round_trip(&context.detections[d].tlwh))).collect();
         let scores: Vec<f64> = detections.iter().map(|&d| context.detections[d].confidence).collect();
-        let mut cost = distances(&track_boxes, &detection_boxes, self.fuse_score.then_some(scores.as_slice()));
+        let fused = self.fuse_score.then_some(scores.as_slice());
+        let mut cost = if self.reid.is_some() {
+            distances(&track_boxes, &detection_boxes, None)
+        } else {
+            distances(&track_boxes, &detection_boxes, fused)
+        };
         if let Some(reid) = self.reid {
-            let plain = distances(&track_boxes, &detection_boxes, None);
+            // The unfused distances, and from them the fused ones (the same `fuse_score`).
+            let plain = cost.clone();
+            if let Some(scores) = fused {
+                for (cost, score) in cost.chunks_exact_mut(detections.len()).flat_map(|row| row.iter_mut().zip(scores))
+                {
+                    *cost = fuse_score(*cost, *score);
+                }
+            }
             for (row, &k) in tracks.iter().enumerate() {
                 let appearance = &context.tracks[k].appearance;
                 for (col, &d) in detections.iter().enumerate() {
                     let detection = &context.detections[d];
                     let at = row * detections.len() + col;
-                    let mut embedding = appearance
-                        .distance(detection.feature, detection.feature64)
-                        .map_or(1.0, |distance| distance.max(0.0) / 2.0);
-                    if embedding > reid.appearance_thresh || plain[at] > reid.proximity_thresh {
-                        embedding = 1.0;
-                    }
+                    // A pair beyond the proximity gate takes 1 whatever its appearance
+                    // distance (even NaN: `max(0.0)` drops it), so that is not computed.
+                    let embedding = if plain[at] > reid.proximity_thresh {
+                        1.0
+                    } else {
+                        let embedding = appearance
+                            .distance(detection.feature, detection.feature64)
+                            .map_or(1.0, |distance| distance.max(0.0) / 2.0);
+                        if embedding > reid.appearance_thresh { 1.0 } else { embedding }
+                    };
                     // np.minimum: a NaN on either side gives NaN.
                     cost[at] = if cost[at].is_nan() || embedding.is_nan() { f64::NAN } else { cost[at].min(embedding) };
                 }

@@ -5,8 +5,7 @@ fn the_cost_is_numpy_s_pairwise_sum_of_the_chosen_entries() {
     // 20 x 20 with the diagonal cheapest: lap's `opt` is numpy's pairwise sum of the 20
     // chosen costs in row order, which differs from a left fold in the last bits here.
     let n = 20;
-    let diagonal: Vec<f64> =
-        (0..n).map(|i| (i * 7 % 97) as f64 / 7.0 + if i % 3 == 0 { 0.5e5 } else { 0.0 }).collect();
+    let diagonal: Vec<f64> = (0..n).map(|i| (i * 7 % 97) as f64 / 7.0 + if i % 3 == 0 { 0.5e5 } else { 0.0 }).collect();
     let cost: Vec<f64> = (0..n * n).map(|k| if k / n == k % n { diagonal[k / n] } else { 1e5 }).collect();
     let solution = lapjv(n, n, &cost, LapjvOptions::default()).unwrap();
     assert!(solution.pairs().eq((0..n).map(|i| (i, i))));
@@ -36,7 +35,14 @@ impl Cases {
 }
 
 /// Same assignment, same `None`s, same cost bits (or the same error) as the oracle.
-fn agrees(oracle: &mut oracle::Oracle, solver: &mut Lapjv, rows: usize, cols: usize, cost: &[f64], options: LapjvOptions) {
+fn agrees(
+    oracle: &mut oracle::Oracle,
+    solver: &mut Lapjv,
+    rows: usize,
+    cols: usize,
+    cost: &[f64],
+    options: LapjvOptions,
+) {
     let expected = oracle.solve(rows, cols, cost, options);
     let got = solver.solve(rows, cols, cost, options);
     match (&expected, &got) {
