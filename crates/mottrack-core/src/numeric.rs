@@ -115,6 +115,29 @@ impl PairwiseFloat for f64 {
     fn sqrt(self) -> Self {
         f64::sqrt(self)
     }
+
+    /// Four SSE2 registers of two lanes (SSE2 is part of x86_64): the same products and
+    /// sums, lane for lane, as the plain loop.
+    #[cfg(target_arch = "x86_64")]
+    #[inline]
+    fn square_lanes(blocks: &[[f64; UNROLL]]) -> [f64; UNROLL] {
+        use std::arch::x86_64::{_mm_add_pd, _mm_loadu_pd, _mm_mul_pd, _mm_setzero_pd, _mm_storeu_pd};
+        let mut r = [0.0_f64; UNROLL];
+        // SAFETY: every block holds eight f64 (four loads of two), and so does `r`.
+        unsafe {
+            let mut lanes = [_mm_setzero_pd(); 4];
+            for block in blocks {
+                for (k, lane) in lanes.iter_mut().enumerate() {
+                    let a = _mm_loadu_pd(block.as_ptr().add(2 * k));
+                    *lane = _mm_add_pd(*lane, _mm_mul_pd(a, a));
+                }
+            }
+            for (k, lane) in lanes.iter().enumerate() {
+                _mm_storeu_pd(r.as_mut_ptr().add(2 * k), *lane);
+            }
+        }
+        r
+    }
 }
 
 /// numpy's pairwise summation of one contiguous block (`np.add.reduce` without the 8192
