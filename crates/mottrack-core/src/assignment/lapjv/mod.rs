@@ -188,7 +188,9 @@ impl Lapjv {
         }
         let mut extended = std::mem::take(&mut self.extended);
         let matrix: &[f64] = if padded { &extended } else { cost };
-        let result = self.internal(n, matrix);
+        // The extension's rows and columns from `big` on hold `cost_limit` only.
+        let constant = if limited { Some((big, options.cost_limit)) } else { None };
+        let result = self.internal(n, matrix, constant);
         let solution = result.map(|()| self.wrap(rows, cols, n, matrix, options.extend_cost || limited));
         std::mem::swap(&mut self.extended, &mut extended);
         solution
@@ -219,7 +221,8 @@ impl Lapjv {
     }
 
     /// `lapjv_internal`: fills `self.x` (row -> column) and `self.y` (column -> row).
-    fn internal(&mut self, n: usize, cost: &[f64]) -> Result<(), LapjvError> {
+    /// `constant = Some((b, limit))`: every entry in a row or column `>= b` is `limit`.
+    fn internal(&mut self, n: usize, cost: &[f64], constant: Option<(usize, f64)>) -> Result<(), LapjvError> {
         reset(&mut self.x, n, -1);
         reset(&mut self.y, n, 0);
         reset(&mut self.v, n, LARGE);
@@ -233,7 +236,7 @@ impl Lapjv {
             // (0.0, [], []), which is what the caller builds from empty x and y.
             return Ok(());
         }
-        let mut ret = self.ccrrt(n, cost);
+        let mut ret = self.ccrrt(n, cost, constant);
         let mut round = 0;
         while ret > 0 && round < 2 {
             ret = self.carr(n, cost, ret);
@@ -251,15 +254,30 @@ impl Lapjv {
     }
 
     /// `_ccrrt_dense`: column reduction and reduction transfer; returns the number of free rows.
-    fn ccrrt(&mut self, n: usize, cost: &[f64]) -> usize {
+    fn ccrrt(&mut self, n: usize, cost: &[f64], constant: Option<(usize, f64)>) -> usize {
         let (x, y, v) = (&mut self.x[..n], &mut self.y[..n], &mut self.v[..n]);
-        // x, v, y already hold -1, LARGE, 0.
-        for (i, row) in cost[..n * n].chunks_exact(n).enumerate() {
-            for ((&c, v), y) in row.iter().zip(v.iter_mut()).zip(y.iter_mut()) {
+        // x, v, y already hold -1, LARGE, 0. The column minima (first row of the minimum):
+        // with constant blocks, the rows from `b` on can only lower a column to `limit` at row
+        // `b` (the later equal entries are not `<`), and a constant column's minimum is its
+        // row 0 (`v = limit` when below LARGE, else LARGE is kept; y = 0 either way).
+        let (b, limit) = constant.unwrap_or((n, LARGE));
+        for (i, row) in cost[..b * n].chunks_exact(n).enumerate() {
+            for ((&c, v), y) in row[..b].iter().zip(v.iter_mut()).zip(y.iter_mut()) {
                 if c < *v {
                     *v = c;
                     *y = i as i32;
                 }
+            }
+        }
+        if b < n {
+            for (v, y) in v[..b].iter_mut().zip(y.iter_mut()) {
+                if limit < *v {
+                    *v = limit;
+                    *y = b as i32;
+                }
+            }
+            if limit < LARGE {
+                v[b..].fill(limit);
             }
         }
         let unique = &mut self.unique;
@@ -316,8 +334,8 @@ impl Lapjv {
             let mut v1 = row[0] - v[0];
             let mut j2: i32 = -1;
             let mut v2 = LARGE;
-            for (j, (&c, &vj)) in row.iter().zip(v.iter()).enumerate().skip(1) {
-                let c = c - vj;
+            for j in 1..n {
+                let c = row[j] - v[j];
                 if c < v2 {
                     if c >= v1 {
                         v2 = c;
@@ -501,21 +519,6 @@ fn numpy_max(values: &[f64]) -> f64 {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_cost_is_numpy_s_pairwise_sum_of_the_chosen_entries() {
-        // 20 x 20 with the diagonal cheapest: lap's `opt` is numpy's pairwise sum of the 20
-        // chosen costs in row order, which differs from a left fold in the last bits here.
-        let n = 20;
-        let diagonal: Vec<f64> =
-            (0..n).map(|i| (i * 7 % 97) as f64 / 7.0 + if i % 3 == 0 { 0.5e5 } else { 0.0 }).collect();
-        let cost: Vec<f64> = (0..n * n).map(|k| if k / n == k % n { diagonal[k / n] } else { 1e5 }).collect();
-        let solution = lapjv(n, n, &cost, LapjvOptions::default()).unwrap();
-        assert!(solution.pairs().eq((0..n).map(|i| (i, i))));
-        assert_eq!(solution.cost.to_bits(), numpy_sum(&diagonal).to_bits());
-        let fold: f64 = diagonal.iter().sum();
-        assert_ne!(solution.cost.to_bits(), fold.to_bits());
-    }
-}
+mod oracle;
+#[cfg(test)]
+mod tests;
