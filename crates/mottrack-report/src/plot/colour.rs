@@ -25,8 +25,14 @@ pub(crate) fn tracker_colour(k: usize) -> RGBColor {
         return colour;
     }
     let mut given = GIVEN.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-    let Given { colours, used } = &mut *given;
-    while colours.len() <= k {
+    extend(&mut given, k + 1);
+    given.colours[k]
+}
+
+/// Gives colours to trackers `colours.len()..count`, each after all earlier ones.
+fn extend(given: &mut Given, count: usize) {
+    let Given { colours, used } = given;
+    while colours.len() < count {
         let next = colours.len();
         let colour = TRACKER_COLOURS.get(next).copied().unwrap_or_else(|| golden(next - TRACKER_COLOURS.len()));
         let start = (u32::from(colour.0) << 16) | (u32::from(colour.1) << 8) | u32::from(colour.2);
@@ -38,7 +44,14 @@ pub(crate) fn tracker_colour(k: usize) -> RGBColor {
         }
         colours.push(RGBColor((bits >> 16) as u8, (bits >> 8) as u8, bits as u8));
     }
-    colours[k]
+}
+
+/// The colours of the first `count` trackers, computed afresh (no memo).
+#[cfg(test)]
+pub(crate) fn fresh_colours(count: usize) -> Vec<RGBColor> {
+    let mut given = Given { colours: Vec::new(), used: BTreeSet::new() };
+    extend(&mut given, count);
+    given.colours
 }
 
 /// The colour of the `extra`-th tracker after [`TRACKER_COLOURS`], before any move.

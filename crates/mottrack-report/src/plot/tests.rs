@@ -103,9 +103,16 @@ fn a_flickering_timeline_is_bounded_by_its_pixels_not_its_boxes() {
 fn every_tracker_has_its_own_colour_in_the_legends_beyond_ten() {
     // Distinct well past where 8-bit hues a golden angle apart meet (about 1270 trackers),
     // and the same whatever order they are asked for in.
-    let late = hex(tracker_colour(2999));
-    let colours: Vec<String> = (0..3000).map(|k| hex(tracker_colour(k))).collect();
-    assert_eq!(colours[2999], late);
+    // Asked last first, each tracker gets the colour a fresh assignment of all 3000 gives it,
+    // and a shorter fresh assignment gives a prefix of it.
+    let fresh: Vec<String> = colour::fresh_colours(3000).into_iter().map(hex).collect();
+    let mut colours = vec![String::new(); 3000];
+    for k in (0..3000).rev() {
+        colours[k] = hex(tracker_colour(k));
+    }
+    assert_eq!(colours, fresh);
+    let shorter: Vec<String> = colour::fresh_colours(1500).into_iter().map(hex).collect();
+    assert_eq!(shorter[..], fresh[..1500]);
     let mut unique = colours.clone();
     unique.sort();
     unique.dedup();
