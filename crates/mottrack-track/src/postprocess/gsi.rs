@@ -264,7 +264,7 @@ fn fit(
     end: &[usize],
     columns: &[Vec<f64>; 4],
     buffer: &mut Vec<f64>,
-    lanes: impl Fn(&[f64], &[f64]) -> [f64; 4],
+    lanes: impl Fn(&[f64], [&[f64]; BLOCK]) -> [[f64; 4]; BLOCK],
 ) -> Option<[Vec<f64>; 4]> {
     let n = start.len();
     let l = sized(buffer, n * n);
@@ -318,72 +318,95 @@ fn fit(
 /// The lower Cholesky factor of `kernel + alpha I` (n x n, row-major) inside the envelope
 /// `start` (row `i` is exactly 0 left of `start[i]`), `None` when a pivot is 0 or a value is
 /// not finite. Each dot product starts at `start[i]` aligned down to a multiple of 4, so
-/// that every product keeps its lane of [`dot`]; `lanes` gives the four lane sums.
+/// that every product keeps its lane of [`dot`]. The entries `j` of row `i` go in blocks of
+/// up to eight: `lanes` sums the whole chunks below the first one's aligned column for all
+/// of them at once (independent sums, the same order per lane), then each entry adds its
+/// remaining chunk and tail in [`dot`]'s order.
 #[inline(always)]
-fn factor(kernel: &[f64], start: &[usize], l: &mut [f64], lanes: impl Fn(&[f64], &[f64]) -> [f64; 4]) -> Option<()> {
+fn factor(kernel: &[f64], start: &[usize], l: &mut [f64], lanes: impl Fn(&[f64], [&[f64]; BLOCK]) -> [[f64; 4]; BLOCK]) -> Option<()> {
     let n = start.len();
     for i in 0..n {
         let from = start[i] / 4 * 4;
         // Row i is read from `from` on: zero left of the envelope, then computed.
         l[i * n + from..i * n + start[i]].fill(0.0);
-        for j in start[i]..=i {
-            let (row_i, row_j) = (&l[i * n + from..i * n + j], &l[j * n + from..j * n + j]);
-            let whole = row_i.len() / 4 * 4;
-            let lane = lanes(&row_i[..whole], &row_j[..whole]);
-            let tail: f64 = row_i[whole..].iter().zip(&row_j[whole..]).map(|(x, y)| x * y).sum();
-            let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
-            let sum = kernel[i * n + j] + if i == j { JITTER } else { 0.0 } - dot;
-            let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[j * n + j] };
-            if !value.is_finite() || (i == j && value == 0.0) {
-                return None;
+        let mut j = start[i];
+        while j <= i {
+            // Entries j..=last share the whole chunks [from, chunk); those past chunk + 4
+            // also have [chunk, chunk + 4), added once the first ones are known.
+            let chunk = j / 4 * 4;
+            let last = (chunk + 2 * 4 - 1).min(i);
+            let len = chunk - from;
+            let rows: [&[f64]; BLOCK] = std::array::from_fn(|k| {
+                let r = (j + k).min(last);
+                &l[r * n + from..r * n + from + len]
+            });
+            let mut sums = lanes(&l[i * n + from..i * n + chunk], rows);
+            for (k, jj) in (j..=last).enumerate() {
+                let mut lane_end = chunk;
+                if jj >= chunk + 4 {
+                    lane_end = chunk + 4;
+                    for c in 0..4 {
+                        sums[k][c] += l[i * n + chunk + c] * l[jj * n + chunk + c];
+                    }
+                }
+                let lane = sums[k];
+                let (row_i, row_j) = (&l[i * n + lane_end..i * n + jj], &l[jj * n + lane_end..jj * n + jj]);
+                let tail: f64 = row_i.iter().zip(row_j).map(|(x, y)| x * y).sum();
+                let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
+                let sum = kernel[i * n + jj] + if i == jj { JITTER } else { 0.0 } - dot;
+                let value = if i == jj { sum.max(0.0).sqrt() } else { sum / l[jj * n + jj] };
+                if !value.is_finite() || (i == jj && value == 0.0) {
+                    return None;
+                }
+                l[i * n + jj] = value;
             }
-            l[i * n + j] = value;
+            j = last + 1;
         }
     }
     Some(())
 }
 
-/// [`dot`]'s four lane sums over `a` and `b` (lengths a multiple of 4): lane `k` adds the
-/// products at indices `k mod 4`, in order.
-fn lanes_portable(a: &[f64], b: &[f64]) -> [f64; 4] {
-    let mut lanes = [0.0; 4];
-    for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
-        for k in 0..4 {
-            lanes[k] += x[k] * y[k];
+/// The rows [`factor`] sums at once.
+const BLOCK: usize = 8;
+
+/// [`dot`]'s four lane sums of `a` with each of `rows` (lengths a multiple of 4, each row at
+/// least as long as `a`): lane `k` adds the products at indices `k mod 4`, in order.
+fn lanes_portable(a: &[f64], rows: [&[f64]; BLOCK]) -> [[f64; 4]; BLOCK] {
+    rows.map(|b| {
+        let mut lanes = [0.0; 4];
+        for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+            for k in 0..4 {
+                lanes[k] += x[k] * y[k];
+            }
         }
-    }
-    lanes
+        lanes
+    })
 }
 
-/// [`lanes_portable`] in one AVX register (separate multiply and add, no FMA: the same bits),
-/// four chunks per loop turn, added in order.
+/// [`lanes_portable`] with one AVX register per row (separate multiply and add, no FMA: the
+/// same bits), the rows' sums interleaved.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn lanes_avx(a: &[f64], b: &[f64]) -> [f64; 4] {
-    use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd,
-    };
-    // SAFETY: x and y hold at least 4 doubles.
-    let product = |x: &[f64], y: &[f64]| -> __m256d {
-        debug_assert!(x.len() >= 4 && y.len() >= 4);
-        unsafe { _mm256_mul_pd(_mm256_loadu_pd(x.as_ptr()), _mm256_loadu_pd(y.as_ptr())) }
-    };
-    let mut sum = _mm256_setzero_pd();
-    let (a16, a4) = a.as_chunks::<16>();
-    let (b16, b4) = b.as_chunks::<16>();
-    for (x, y) in a16.iter().zip(b16) {
-        sum = _mm256_add_pd(sum, product(&x[0..4], &y[0..4]));
-        sum = _mm256_add_pd(sum, product(&x[4..8], &y[4..8]));
-        sum = _mm256_add_pd(sum, product(&x[8..12], &y[8..12]));
-        sum = _mm256_add_pd(sum, product(&x[12..16], &y[12..16]));
+fn lanes_avx(a: &[f64], rows: [&[f64]; BLOCK]) -> [[f64; 4]; BLOCK] {
+    use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    let chunks = a.len() / 4;
+    assert!(rows.iter().all(|r| r.len() >= chunks * 4));
+    let mut sums = [_mm256_setzero_pd(); BLOCK];
+    for c in 0..chunks {
+        // SAFETY: a and every row hold at least 4 * chunks doubles (asserted above).
+        unsafe {
+            let x = _mm256_loadu_pd(a.as_ptr().add(4 * c));
+            for (sum, row) in sums.iter_mut().zip(&rows) {
+                *sum = _mm256_add_pd(*sum, _mm256_mul_pd(x, _mm256_loadu_pd(row.as_ptr().add(4 * c))));
+            }
+        }
     }
-    for (x, y) in a4.chunks_exact(4).zip(b4.chunks_exact(4)) {
-        sum = _mm256_add_pd(sum, product(x, y));
-    }
-    let mut lanes = [0.0; 4];
-    // SAFETY: lanes holds 4 doubles.
-    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
-    lanes
+    sums.map(|sum| {
+        let mut lanes = [0.0; 4];
+        // SAFETY: lanes holds 4 doubles.
+        unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
+        lanes
+    })
 }
 
 /// [`fit`] compiled for AVX.

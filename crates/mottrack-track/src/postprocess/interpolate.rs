@@ -118,7 +118,7 @@ pub fn format_output_rows(rows: &[OutputRow]) -> String {
         let b = row.tlwh;
         for value in [b.x, b.y, b.w, b.h] {
             if *interpolated {
-                let _ = write!(text, "{value}");
+                push_shortest(&mut text, value);
             } else {
                 push_fixed2(&mut text, value);
             }
@@ -129,6 +129,41 @@ pub fn format_output_rows(rows: &[OutputRow]) -> String {
     text
 }
 
+/// Appends `value` exactly as `{}` prints it (the shortest decimal that parses back to it,
+/// the closest of them, without exponent): zmij's digits, with its `.0` of whole numbers
+/// dropped, where they are sure to be the same (see [`may_tie`]); otherwise `{}` itself.
+fn push_shortest(text: &mut String, value: f64) {
+    if !may_tie(value) {
+        let mut buffer = zmij::Buffer::new();
+        let printed = buffer.format_finite(value);
+        if !printed.as_bytes().contains(&b'e') {
+            text.push_str(printed.strip_suffix(".0").unwrap_or(printed));
+            return;
+        }
+    }
+    use std::fmt::Write;
+    let _ = write!(text, "{value}");
+}
+
+/// Whether two shortest decimals of `value` can be equally close (zmij then takes the even
+/// one, `{}` the upper one), or `value` is 0, subnormal, whole or not finite. A tie needs
+/// the exact value `M / 2^k` (M odd), whose decimal expansion has `k` digits after the
+/// point, to have at most 18 significant digits (17 printed plus a final 5): at least
+/// `k + floor(log10 |value|) + 1`, bounded below through the binary exponent.
+fn may_tie(value: f64) -> bool {
+    let bits = value.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i32;
+    if exponent == 0 || exponent == 0x7ff {
+        return true;
+    }
+    let mantissa = (bits & ((1_u64 << 52) - 1)) | (1_u64 << 52);
+    // 2^binary <= |value| < 2^(binary + 1).
+    let binary = exponent - 1023;
+    let fraction_bits = 52 - binary - mantissa.trailing_zeros() as i32;
+    let decimal = (f64::from(binary) * std::f64::consts::LOG10_2).floor() as i32;
+    fraction_bits <= 0 || fraction_bits + decimal + 1 <= 18
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,6 +171,34 @@ mod tests {
 
     fn row(frame: u32, id: u64, x: f64) -> ResultRow {
         ResultRow { frame, id, tlwh: Tlwh::new(x, 2.0 * x, 10.0, 20.0 + x) }
+    }
+
+    /// `push_shortest` prints what `{}` prints, on box-like values, their neighbours, whole
+    /// numbers, signed zeros, tiny and huge values and random bit patterns.
+    #[test]
+    fn the_shortest_printer_equals_display() {
+        let mut random = mottrack_core::random::Random::new(62);
+        let mut values = vec![0.0, -0.0, 1.0, -1.0, 117.0, 1e15, 1e16, 1e17, 1e-5, 1e-4, 1e-7, 0.1, 0.3, f64::MAX];
+        values.extend([f64::MIN_POSITIVE, 5e-324, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 123456789012345680.0]);
+        // Ties of two 17-digit decimals: zmij and `{}` round them differently.
+        values.extend([-274226247219773.125, 1234.0 + 2f64.powi(-14), 0.5 + 2f64.powi(-20)]);
+        for k in 1..60 {
+            let v = random.range(-100.0, 2000.0);
+            values.extend([(v * 2f64.powi(k)).round() / 2f64.powi(k), 2f64.powi(k), 2f64.powi(-k), 2f64.powi(k) * 0.1]);
+            values.extend([f64::from_bits(2f64.powi(k).to_bits() - 1), f64::from_bits(2f64.powi(-k).to_bits() - 1)]);
+        }
+        for _ in 0..200_000 {
+            let v = random.range(-100.0, 2000.0);
+            values.extend([v, (v * 100.0).round() / 100.0, v.round(), f64::from_bits(v.to_bits() + 1)]);
+            values.push(v / 3.0 * 7.0 + 0.1);
+            let bits = ((random.range(0.0, 1.0) * 2f64.powi(32)) as u64) << 32 | (random.range(0.0, 1.0) * 2f64.powi(32)) as u64;
+            values.push(f64::from_bits(bits));
+        }
+        for v in values {
+            let mut text = String::new();
+            push_shortest(&mut text, v);
+            assert_eq!(text, format!("{v}"), "{:#x}", v.to_bits());
+        }
     }
 
     fn frames_of(out: &[OutputRow], id: u64) -> Vec<(u32, bool)> {
