@@ -264,7 +264,7 @@ fn fit(
     end: &[usize],
     columns: &[Vec<f64>; 4],
     buffer: &mut Vec<f64>,
-    lanes: impl Fn(&[f64], [&[f64]; BLOCK]) -> [[f64; 4]; BLOCK],
+    lanes: impl Fn([&[f64]; ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; ROWS],
 ) -> Option<[Vec<f64>; 4]> {
     let n = start.len();
     let l = sized(buffer, n * n);
@@ -317,95 +317,113 @@ fn fit(
 
 /// The lower Cholesky factor of `kernel + alpha I` (n x n, row-major) inside the envelope
 /// `start` (row `i` is exactly 0 left of `start[i]`), `None` when a pivot is 0 or a value is
-/// not finite. Each dot product starts at `start[i]` aligned down to a multiple of 4, so
-/// that every product keeps its lane of [`dot`]. The entries `j` of row `i` go in blocks of
-/// up to eight: `lanes` sums the whole chunks below the first one's aligned column for all
-/// of them at once (independent sums, the same order per lane), then each entry adds its
-/// remaining chunk and tail in [`dot`]'s order.
+/// not finite. Each dot product starts at its row's `start` aligned down to a multiple of
+/// 4, so that every product keeps its lane of [`dot`].
+///
+/// Every entry is computed as [`dot`] orders it; only the order of independent entries
+/// changes: rows go in pairs (an entry's chain of sums and its division then overlap with
+/// the other row's), and columns in aligned groups of four, whose whole chunks `lanes` sums
+/// for all eight entries at once. A pair's second row starts its lanes at the first row's
+/// column, over zeros written there: `+0 + (±0)` is `+0`, so its sums are unchanged.
 #[inline(always)]
-fn factor(kernel: &[f64], start: &[usize], l: &mut [f64], lanes: impl Fn(&[f64], [&[f64]; BLOCK]) -> [[f64; 4]; BLOCK]) -> Option<()> {
+fn factor(
+    kernel: &[f64],
+    start: &[usize],
+    l: &mut [f64],
+    lanes: impl Fn([&[f64]; ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; ROWS],
+) -> Option<()> {
     let n = start.len();
-    for i in 0..n {
-        let from = start[i] / 4 * 4;
-        // Row i is read from `from` on: zero left of the envelope, then computed.
-        l[i * n + from..i * n + start[i]].fill(0.0);
-        let mut j = start[i];
-        while j <= i {
-            // Entries j..=last share the whole chunks [from, chunk); those past chunk + 4
-            // also have [chunk, chunk + 4), added once the first ones are known.
-            let chunk = j / 4 * 4;
-            let last = (chunk + 2 * 4 - 1).min(i);
-            let len = chunk - from;
-            let rows: [&[f64]; BLOCK] = std::array::from_fn(|k| {
-                let r = (j + k).min(last);
-                &l[r * n + from..r * n + from + len]
-            });
-            let mut sums = lanes(&l[i * n + from..i * n + chunk], rows);
-            for (k, jj) in (j..=last).enumerate() {
-                let mut lane_end = chunk;
-                if jj >= chunk + 4 {
-                    lane_end = chunk + 4;
-                    for c in 0..4 {
-                        sums[k][c] += l[i * n + chunk + c] * l[jj * n + chunk + c];
-                    }
-                }
-                let lane = sums[k];
-                let (row_i, row_j) = (&l[i * n + lane_end..i * n + jj], &l[jj * n + lane_end..jj * n + jj]);
-                let tail: f64 = row_i.iter().zip(row_j).map(|(x, y)| x * y).sum();
-                let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
-                let sum = kernel[i * n + jj] + if i == jj { JITTER } else { 0.0 } - dot;
-                let value = if i == jj { sum.max(0.0).sqrt() } else { sum / l[jj * n + jj] };
-                if !value.is_finite() || (i == jj && value == 0.0) {
-                    return None;
-                }
-                l[i * n + jj] = value;
-            }
-            j = last + 1;
+    let mut first = 0;
+    while first < n {
+        let last = (first + ROWS - 1).min(n - 1);
+        let from = start[first] / 4 * 4;
+        for r in first..=last {
+            l[r * n + from..r * n + start[r]].fill(0.0);
         }
+        let mut chunk = from;
+        while chunk <= last {
+            // Rows past `last` and columns past the pair are stand-ins whose sums go unused.
+            let rows: [&[f64]; ROWS] = std::array::from_fn(|k| {
+                let r = (first + k).min(last);
+                &l[r * n + from..r * n + chunk]
+            });
+            let columns: [&[f64]; 4] = std::array::from_fn(|k| {
+                let c = (chunk + k).min(last);
+                &l[c * n + from..c * n + chunk]
+            });
+            let sums = lanes(rows, columns);
+            for (k, j) in (chunk..(chunk + 4).min(last + 1)).enumerate() {
+                for (q, i) in (first..=last).enumerate() {
+                    if j < start[i] || j > i {
+                        continue;
+                    }
+                    let lane = sums[q][k];
+                    let (row_i, row_j) = (&l[i * n + chunk..i * n + j], &l[j * n + chunk..j * n + j]);
+                    let tail: f64 = row_i.iter().zip(row_j).map(|(x, y)| x * y).sum();
+                    let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
+                    let sum = kernel[i * n + j] + if i == j { JITTER } else { 0.0 } - dot;
+                    let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[j * n + j] };
+                    if !value.is_finite() || (i == j && value == 0.0) {
+                        return None;
+                    }
+                    l[i * n + j] = value;
+                }
+            }
+            chunk += 4;
+        }
+        first = last + 1;
     }
     Some(())
 }
 
-/// The rows [`factor`] sums at once.
-const BLOCK: usize = 8;
+/// The rows [`factor`] computes side by side.
+const ROWS: usize = 2;
 
-/// [`dot`]'s four lane sums of `a` with each of `rows` (lengths a multiple of 4, each row at
-/// least as long as `a`): lane `k` adds the products at indices `k mod 4`, in order.
-fn lanes_portable(a: &[f64], rows: [&[f64]; BLOCK]) -> [[f64; 4]; BLOCK] {
-    rows.map(|b| {
-        let mut lanes = [0.0; 4];
-        for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
-            for k in 0..4 {
-                lanes[k] += x[k] * y[k];
+/// [`dot`]'s four lane sums of each of `rows` with each of `columns` (lengths a multiple of
+/// 4, every slice as long as the first row): lane `k` adds the products at indices `k mod
+/// 4`, in order, from +0.
+fn lanes_portable(rows: [&[f64]; ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; ROWS] {
+    rows.map(|a| {
+        columns.map(|b| {
+            let mut lanes = [0.0; 4];
+            for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+                for k in 0..4 {
+                    lanes[k] += x[k] * y[k];
+                }
             }
-        }
-        lanes
+            lanes
+        })
     })
 }
 
-/// [`lanes_portable`] with one AVX register per row (separate multiply and add, no FMA: the
-/// same bits), the rows' sums interleaved.
+/// [`lanes_portable`] with one AVX register per (row, column) (separate multiply and add,
+/// no FMA: the same bits), the eight sums interleaved.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn lanes_avx(a: &[f64], rows: [&[f64]; BLOCK]) -> [[f64; 4]; BLOCK] {
+fn lanes_avx(rows: [&[f64]; ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; ROWS] {
     use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd};
-    let chunks = a.len() / 4;
-    assert!(rows.iter().all(|r| r.len() >= chunks * 4));
-    let mut sums = [_mm256_setzero_pd(); BLOCK];
-    for c in 0..chunks {
-        // SAFETY: a and every row hold at least 4 * chunks doubles (asserted above).
+    let len = rows[0].len() / 4 * 4;
+    assert!(rows.iter().chain(&columns).all(|s| s.len() >= len));
+    let mut sums = [[_mm256_setzero_pd(); 4]; ROWS];
+    for at in (0..len).step_by(4) {
+        // SAFETY: every slice holds at least `len` doubles (asserted above).
         unsafe {
-            let x = _mm256_loadu_pd(a.as_ptr().add(4 * c));
-            for (sum, row) in sums.iter_mut().zip(&rows) {
-                *sum = _mm256_add_pd(*sum, _mm256_mul_pd(x, _mm256_loadu_pd(row.as_ptr().add(4 * c))));
+            let y: [_; 4] = std::array::from_fn(|k| _mm256_loadu_pd(columns[k].as_ptr().add(at)));
+            for (row_sums, row) in sums.iter_mut().zip(&rows) {
+                let x = _mm256_loadu_pd(row.as_ptr().add(at));
+                for (sum, y) in row_sums.iter_mut().zip(&y) {
+                    *sum = _mm256_add_pd(*sum, _mm256_mul_pd(x, *y));
+                }
             }
         }
     }
-    sums.map(|sum| {
-        let mut lanes = [0.0; 4];
-        // SAFETY: lanes holds 4 doubles.
-        unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
-        lanes
+    sums.map(|row_sums| {
+        row_sums.map(|sum| {
+            let mut lanes = [0.0; 4];
+            // SAFETY: lanes holds 4 doubles.
+            unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
+            lanes
+        })
     })
 }
 
