@@ -170,6 +170,9 @@ fn dense(t: &[f64], columns: &[Vec<f64>; 4]) -> [Vec<f64>; 4] {
 /// the smallest subnormal double (`exp(-744.4)`).
 const ZERO_KERNEL_SQUARED_DISTANCE: f64 = 1600.0;
 
+/// Bits that no argument of exp has here (a NaN that arithmetic does not make).
+const NO_ARGUMENT: u64 = u64::MAX;
+
 /// [`dense`]'s values, bit for bit, computed only inside the kernel's band, or `None` where
 /// that cannot be guaranteed (then [`dense`] runs).
 ///
@@ -221,6 +224,9 @@ fn banded_with(
     let kernel = sized(kernel, n * n);
     let mut first = vec![0; n];
     let mut far = 0;
+    // exp is a function of its argument's bits, and on consecutive frames an offset i - j
+    // gives the same argument again and again: the last two of each offset are kept.
+    let mut recent = vec![[(NO_ARGUMENT, 0.0); 2]; n];
     for i in 0..n {
         while (t[i] - t[far]) * (t[i] - t[far]) > ZERO_KERNEL_SQUARED_DISTANCE {
             far += 1;
@@ -228,7 +234,18 @@ fn banded_with(
         first[i] = i;
         for j in far..=i {
             let d = t[i] - t[j];
-            let k = (-0.5 * (d * d)).exp();
+            let argument = -0.5 * (d * d);
+            let bits = argument.to_bits();
+            let slots = &mut recent[i - j];
+            let k = if slots[0].0 == bits {
+                slots[0].1
+            } else if slots[1].0 == bits {
+                slots[1].1
+            } else {
+                let k = argument.exp();
+                *slots = [(bits, k), slots[0]];
+                k
+            };
             kernel[i * n + j] = k;
             kernel[j * n + i] = k;
             if k != 0.0 && first[i] == i {
