@@ -281,7 +281,7 @@ fn fit(
     end: &[usize],
     columns: &[Vec<f64>; 4],
     buffer: &mut Vec<f64>,
-    lanes: impl Fn([&[f64]; ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; ROWS],
+    lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
 ) -> Option<[Vec<f64>; 4]> {
     let n = start.len();
     let l = sized(buffer, n * n);
@@ -347,7 +347,7 @@ fn factor(
     kernel: &[f64],
     start: &[usize],
     l: &mut [f64],
-    lanes: impl Fn([&[f64]; ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; ROWS],
+    lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
 ) -> Option<()> {
     let n = start.len();
     let mut first = 0;
@@ -359,16 +359,22 @@ fn factor(
         }
         let mut chunk = from;
         while chunk <= last {
-            // Rows past `last` and columns past the pair are stand-ins whose sums go unused.
-            let rows: [&[f64]; ROWS] = std::array::from_fn(|k| {
-                let r = (first + k).min(last);
-                &l[r * n + from..r * n + chunk]
-            });
+            // Rows past `last` and columns past the rows are stand-ins whose sums go unused.
             let columns: [&[f64]; 4] = std::array::from_fn(|k| {
                 let c = (chunk + k).min(last);
                 &l[c * n + from..c * n + chunk]
             });
-            let sums = lanes(rows, columns);
+            let mut sums = [[[0.0; 4]; 4]; ROWS];
+            for (pair, sums) in sums.chunks_exact_mut(LANE_ROWS).enumerate() {
+                if first + pair * LANE_ROWS > last {
+                    break;
+                }
+                let rows: [&[f64]; LANE_ROWS] = std::array::from_fn(|k| {
+                    let r = (first + pair * LANE_ROWS + k).min(last);
+                    &l[r * n + from..r * n + chunk]
+                });
+                sums.copy_from_slice(&lanes(rows, columns));
+            }
             for (k, j) in (chunk..(chunk + 4).min(last + 1)).enumerate() {
                 for (q, i) in (first..=last).enumerate() {
                     if j < start[i] || j > i {
@@ -394,12 +400,15 @@ fn factor(
 }
 
 /// The rows [`factor`] computes side by side.
-const ROWS: usize = 2;
+const ROWS: usize = 4;
+
+/// The rows whose lanes [`lanes_avx`] sums at once (eight AVX accumulators).
+const LANE_ROWS: usize = 2;
 
 /// [`dot`]'s four lane sums of each of `rows` with each of `columns` (lengths a multiple of
 /// 4, every slice as long as the first row): lane `k` adds the products at indices `k mod
 /// 4`, in order, from +0.
-fn lanes_portable(rows: [&[f64]; ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; ROWS] {
+fn lanes_portable(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS] {
     rows.map(|a| {
         columns.map(|b| {
             let mut lanes = [0.0; 4];
@@ -417,11 +426,11 @@ fn lanes_portable(rows: [&[f64]; ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4];
 /// no FMA: the same bits), the eight sums interleaved.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn lanes_avx(rows: [&[f64]; ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; ROWS] {
+fn lanes_avx(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS] {
     use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd};
     let len = rows[0].len() / 4 * 4;
     assert!(rows.iter().chain(&columns).all(|s| s.len() >= len));
-    let mut sums = [[_mm256_setzero_pd(); 4]; ROWS];
+    let mut sums = [[_mm256_setzero_pd(); 4]; LANE_ROWS];
     for at in (0..len).step_by(4) {
         // SAFETY: every slice holds at least `len` doubles (asserted above).
         unsafe {
