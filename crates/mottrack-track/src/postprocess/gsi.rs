@@ -20,7 +20,6 @@
 //! one unit apart (see docs/trackers.md).
 
 use mottrack_data::mot::rows::ResultRow;
-use std::collections::BTreeMap;
 
 /// GSI's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,16 +37,17 @@ const JITTER: f64 = 1e-10;
 /// GSI of `rows`: every id's rows (in frame order, interpolated ones included), smoothed;
 /// ids ascending, frames ascending within an id.
 pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
-    let mut tracks: BTreeMap<u64, Vec<ResultRow>> = BTreeMap::new();
-    for row in rows {
-        tracks.entry(row.id).or_default().push(*row);
-    }
-    let mut out = Vec::with_capacity(rows.len());
-    let mut scratch = Scratch::default();
-    for (_, mut track) in tracks {
-        track.sort_by_key(|r| r.frame);
-        let filled = interpolate(&track, params.interval);
-        out.extend(gaussian_smooth(&filled, params.tau, &mut scratch));
+    // Each id's rows in frame order (stable: file order within a frame).
+    let mut sorted = rows.to_vec();
+    sorted.sort_by_key(|r| (r.id, r.frame));
+    let filled: Vec<Vec<ResultRow>> =
+        sorted.chunk_by(|a, b| a.id == b.id).map(|track| interpolate(track, params.interval)).collect();
+    // The buffers sized once, for the longest track.
+    let longest = filled.iter().map(Vec::len).max().unwrap_or(0);
+    let mut scratch = Scratch { kernel: vec![0.0; packed(longest)], factor: vec![0.0; packed(longest)] };
+    let mut out = Vec::with_capacity(filled.iter().map(Vec::len).sum());
+    for track in &filled {
+        out.extend(gaussian_smooth(track, params.tau, &mut scratch));
     }
     out
 }
@@ -188,12 +188,19 @@ fn banded(t: &[f64], columns: &[Vec<f64>; 4], scratch: &mut Scratch) -> Option<[
     banded_with(t, columns, scratch, fit_dispatch)
 }
 
-/// The kernel and factor buffers of [`banded`], kept from track to track: every entry the
+/// The kernel and factor buffers of [`banded`] (packed lower triangles), kept from track to track: every entry the
 /// fit reads is written (or zeroed) for the current track first, so they are never cleared.
 #[derive(Debug, Default)]
 struct Scratch {
     kernel: Vec<f64>,
     factor: Vec<f64>,
+}
+
+/// The length of an n x n lower triangle stored packed, and where row `n` of one starts:
+/// entry (i, j), j <= i, is at `packed(i) + j`.
+#[inline(always)]
+fn packed(n: usize) -> usize {
+    n * (n + 1) / 2
 }
 
 /// The first `len` entries of `buffer`, grown with zeros when shorter.
@@ -218,10 +225,10 @@ fn banded_with(
         return None;
     }
     // The kernel inside the band, and each row's first nonzero column.
-    // Entry (i, j) of the kernel is written for j in far..=i and its mirror (j, i): the
-    // fit reads no other.
+    // Entry (i, j) of the kernel is written for j in far..=i (its lower triangle, packed):
+    // the fit reads no other.
     let Scratch { kernel, factor } = scratch;
-    let kernel = sized(kernel, n * n);
+    let kernel = sized(kernel, packed(n));
     let mut first = vec![0; n];
     let mut far = 0;
     // exp is a function of its argument's bits, and on consecutive frames an offset i - j
@@ -246,8 +253,7 @@ fn banded_with(
                 *slots = [(bits, k), slots[0]];
                 k
             };
-            kernel[i * n + j] = k;
-            kernel[j * n + i] = k;
+            kernel[packed(i) + j] = k;
             if k != 0.0 && first[i] == i {
                 first[i] = j;
             }
@@ -284,30 +290,31 @@ fn fit(
     lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
 ) -> Option<[Vec<f64>; 4]> {
     let n = start.len();
-    let l = sized(buffer, n * n);
+    let l = sized(buffer, packed(n));
     factor(kernel, start, l, lanes)?;
     let l = &*l;
     // Row i of z holds row i of the four right-hand sides.
     let mut z: Vec<[f64; 4]> = (0..n).map(|i| std::array::from_fn(|c| columns[c][i])).collect();
     for i in 0..n {
         let mut sum = z[i];
-        for (value, row) in l[i * n + start[i]..i * n + i].iter().zip(&z[start[i]..i]) {
+        let row_i = packed(i);
+        for (value, row) in l[row_i + start[i]..row_i + i].iter().zip(&z[start[i]..i]) {
             for c in 0..4 {
                 sum[c] -= value * row[c];
             }
         }
-        let pivot = l[i * n + i];
+        let pivot = l[row_i + i];
         z[i] = sum.map(|s| s / pivot);
     }
     for i in (0..n).rev() {
         let mut sum = z[i];
         for k in i + 1..=end[i] {
-            let value = l[k * n + i];
+            let value = l[packed(k) + i];
             for c in 0..4 {
                 sum[c] -= value * z[k][c];
             }
         }
-        let pivot = l[i * n + i];
+        let pivot = l[packed(i) + i];
         z[i] = sum.map(|s| s / pivot);
     }
     if !z.iter().flatten().all(|v| v.is_finite()) {
@@ -316,10 +323,18 @@ fn fit(
     let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
     for i in 0..n {
         // `Iterator::sum`'s start; a different signed zero could only change a zero mean.
+        // K_ik in k order: row i of the triangle, then column i below it.
         let mut mean = [-0.0; 4];
-        for (k, row) in kernel[i * n + start[i]..=i * n + end[i]].iter().zip(&z[start[i]..=end[i]]) {
+        let row_i = packed(i);
+        for (k, row) in kernel[row_i + start[i]..=row_i + i].iter().zip(&z[start[i]..=i]) {
             for c in 0..4 {
                 mean[c] += k * row[c];
+            }
+        }
+        for (k, row) in z.iter().enumerate().take(end[i] + 1).skip(i + 1) {
+            let value = kernel[packed(k) + i];
+            for c in 0..4 {
+                mean[c] += value * row[c];
             }
         }
         if mean.contains(&0.0) {
@@ -332,7 +347,8 @@ fn fit(
     Some(out)
 }
 
-/// The lower Cholesky factor of `kernel + alpha I` (n x n, row-major) inside the envelope
+/// The lower Cholesky factor of `kernel + alpha I` (both n x n lower triangles, packed, see
+/// [`packed`]) inside the envelope
 /// `start` (row `i` is exactly 0 left of `start[i]`), `None` when a pivot is 0 or a value is
 /// not finite. Each dot product starts at its row's `start` aligned down to a multiple of
 /// 4, so that every product keeps its lane of [`dot`].
@@ -355,14 +371,14 @@ fn factor(
         let last = (first + ROWS - 1).min(n - 1);
         let from = start[first] / 4 * 4;
         for r in first..=last {
-            l[r * n + from..r * n + start[r]].fill(0.0);
+            l[packed(r) + from..packed(r) + start[r]].fill(0.0);
         }
         let mut chunk = from;
         while chunk <= last {
             // Rows past `last` and columns past the rows are stand-ins whose sums go unused.
             let columns: [&[f64]; 4] = std::array::from_fn(|k| {
                 let c = (chunk + k).min(last);
-                &l[c * n + from..c * n + chunk]
+                &l[packed(c) + from..packed(c) + chunk]
             });
             let mut sums = [[[0.0; 4]; 4]; ROWS];
             for (pair, sums) in sums.chunks_exact_mut(LANE_ROWS).enumerate() {
@@ -371,7 +387,7 @@ fn factor(
                 }
                 let rows: [&[f64]; LANE_ROWS] = std::array::from_fn(|k| {
                     let r = (first + pair * LANE_ROWS + k).min(last);
-                    &l[r * n + from..r * n + chunk]
+                    &l[packed(r) + from..packed(r) + chunk]
                 });
                 sums.copy_from_slice(&lanes(rows, columns));
             }
@@ -381,15 +397,16 @@ fn factor(
                         continue;
                     }
                     let lane = sums[q][k];
-                    let (row_i, row_j) = (&l[i * n + chunk..i * n + j], &l[j * n + chunk..j * n + j]);
+                    let (at_i, at_j) = (packed(i), packed(j));
+                    let (row_i, row_j) = (&l[at_i + chunk..at_i + j], &l[at_j + chunk..at_j + j]);
                     let tail: f64 = row_i.iter().zip(row_j).map(|(x, y)| x * y).sum();
                     let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
-                    let sum = kernel[i * n + j] + if i == j { JITTER } else { 0.0 } - dot;
-                    let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[j * n + j] };
+                    let sum = kernel[at_i + j] + if i == j { JITTER } else { 0.0 } - dot;
+                    let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[at_j + j] };
                     if !value.is_finite() || (i == j && value == 0.0) {
                         return None;
                     }
-                    l[i * n + j] = value;
+                    l[at_i + j] = value;
                 }
             }
             chunk += 4;
