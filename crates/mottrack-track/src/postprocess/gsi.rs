@@ -308,10 +308,13 @@ fn fit(
     }
     for i in (0..n).rev() {
         let mut sum = z[i];
-        for k in i + 1..=end[i] {
-            let value = l[packed(k) + i];
+        // Column i below the diagonal: entry (k, i) is at packed(k) + i.
+        let mut at = packed(i + 1) + i;
+        for (k, z_k) in z.iter().enumerate().take(end[i] + 1).skip(i + 1) {
+            let value = l[at];
+            at += k + 1;
             for c in 0..4 {
-                sum[c] -= value * z[k][c];
+                sum[c] -= value * z_k[c];
             }
         }
         let pivot = l[packed(i) + i];
@@ -320,30 +323,31 @@ fn fit(
     if !z.iter().flatten().all(|v| v.is_finite()) {
         return None;
     }
-    let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
-    for i in 0..n {
-        // `Iterator::sum`'s start; a different signed zero could only change a zero mean.
-        // K_ik in k order: row i of the triangle, then column i below it.
-        let mut mean = [-0.0; 4];
-        let row_i = packed(i);
-        for (k, row) in kernel[row_i + start[i]..=row_i + i].iter().zip(&z[start[i]..=i]) {
+    // mean_i adds K_ik z_k in k order from `Iterator::sum`'s start (a different signed zero
+    // could only change a zero mean): row i of the triangle (k <= i), then column i below
+    // it. Row k is read once: it gives mean_k's first part, then adds its term to every
+    // mean_i, i < k, whose first part is complete, in k order.
+    let mut means = vec![[-0.0; 4]; n];
+    for k in 0..n {
+        let row = &kernel[packed(k) + start[k]..=packed(k) + k];
+        let mut sum = [-0.0; 4];
+        for (value, z_m) in row.iter().zip(&z[start[k]..=k]) {
             for c in 0..4 {
-                mean[c] += k * row[c];
+                sum[c] += value * z_m[c];
             }
         }
-        for (k, row) in z.iter().enumerate().take(end[i] + 1).skip(i + 1) {
-            let value = kernel[packed(k) + i];
+        means[k] = sum;
+        let z_k = z[k];
+        for (mean, value) in means[start[k]..k].iter_mut().zip(row) {
             for c in 0..4 {
-                mean[c] += value * row[c];
+                mean[c] += value * z_k[c];
             }
-        }
-        if mean.contains(&0.0) {
-            return None;
-        }
-        for (column, value) in out.iter_mut().zip(mean) {
-            column.push(value);
         }
     }
+    if means.iter().any(|mean| mean.contains(&0.0)) {
+        return None;
+    }
+    let out: [Vec<f64>; 4] = std::array::from_fn(|c| means.iter().map(|mean| mean[c]).collect());
     Some(out)
 }
 
