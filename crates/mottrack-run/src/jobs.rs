@@ -158,7 +158,7 @@ fn run_jobs<'scope>(
 
 /// Flushes the data of the regular file `path` to disk as it is (anything else is an error;
 /// its access time, which reading it may have changed, is not waited for).
-fn sync_in_place(path: &Path) -> std::io::Result<()> {
+pub(crate) fn sync_in_place(path: &Path) -> std::io::Result<()> {
     if !std::fs::symlink_metadata(path)?.file_type().is_file() {
         return Err(std::io::ErrorKind::InvalidInput.into());
     }
@@ -175,14 +175,14 @@ struct Written {
 
 /// A result file being flushed and renamed: on an I/O thread, or done already where no
 /// thread could be started.
-enum Commit<'scope> {
+pub(crate) enum Commit<'scope> {
     Thread(std::thread::ScopedJoinHandle<'scope, Result<(), WriteError>>),
     Done(Result<(), WriteError>),
 }
 
 impl<'scope> Commit<'scope> {
     /// Runs `finish` on a new I/O thread of `io`, or here when the system refuses a thread.
-    fn start(
+    pub(crate) fn start(
         io: &'scope std::thread::Scope<'scope, '_>,
         finish: impl FnOnce() -> Result<(), WriteError> + Send + 'scope,
     ) -> Self {
@@ -205,7 +205,7 @@ impl<'scope> Commit<'scope> {
     }
 
     /// The outcome (an I/O thread that panicked re-raises its panic here).
-    fn join(self) -> Result<(), WriteError> {
+    pub(crate) fn join(self) -> Result<(), WriteError> {
         match self {
             Commit::Thread(handle) => handle.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
             Commit::Done(result) => result,

@@ -10,7 +10,8 @@
 
 use crate::error::{InputProblem, RunError};
 use crate::plan::{UnusedOnError, canonical_or_planned};
-use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_other_results, result_names_of};
+use crate::jobs::{Commit, sync_in_place};
+use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_config, holds_other_results, result_names_of};
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::{remove_stale_temporaries, write_atomic};
 use mottrack_data::io::lock::lock_folder;
@@ -121,14 +122,37 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
     let mut targets: Vec<&str> = names.iter().map(String::as_str).collect();
     targets.push(CONFIG_FILE);
     let removed_temporaries = remove_stale_temporaries(&folder, &targets);
+    let config_path = folder.join(CONFIG_FILE);
+    let current = holds_config(&folder, config.text());
     let mut written = Vec::new();
-    for (((sequence, _), (text, rows_out)), rows) in request.files.iter().zip(texts).zip(&tables) {
+    // As `run` writes: every result file flushed and renamed on its own I/O thread, and a
+    // config.toml that holds the config's text already flushed in place at the same time.
+    let (committed, in_place) = std::thread::scope(|io| {
+        let sync = current
+            .then(|| std::thread::Builder::new().spawn_scoped(io, || sync_in_place(&config_path)).ok())
+            .flatten();
+        let commits: Vec<Commit<'_>> = request
+            .files
+            .iter()
+            .zip(&texts)
+            .map(|((sequence, _), (text, _))| {
+                let path = folder.join(format!("{}.txt", sequence.name));
+                Commit::start(io, move || write_atomic(&path, text.as_bytes()))
+            })
+            .collect();
+        let committed: Result<Vec<()>, _> = commits.into_iter().map(Commit::join).collect();
+        (committed, sync.is_some_and(|sync| sync.join().is_ok_and(|synced| synced.is_ok())))
+    });
+    committed?;
+    for (((sequence, _), (_, rows_out)), rows) in request.files.iter().zip(&texts).zip(&tables) {
         let path = folder.join(format!("{}.txt", sequence.name));
-        write_atomic(&path, text.as_bytes())?;
-        written.push(Postprocessed { sequence: sequence.name.clone(), path, rows_in: rows.len(), rows_out });
+        written.push(Postprocessed { sequence: sequence.name.clone(), path, rows_in: rows.len(), rows_out: *rows_out });
     }
-    write_atomic(&folder.join(CONFIG_FILE), config.text().as_bytes())
-        .map_err(|reason| RunError::ConfigCopy { variant: config.name().to_string(), reason })?;
+    // Else config.toml, once the result files are in place.
+    if !in_place {
+        write_atomic(&config_path, config.text().as_bytes())
+            .map_err(|reason| RunError::ConfigCopy { variant: config.name().to_string(), reason })?;
+    }
     // Written: the lock file goes when the lock is released, the folders stay.
     drop(lock.0.take());
     Ok(PostprocessReport { folder, written, removed_temporaries })

@@ -112,7 +112,9 @@ fn fill_track(rows: &[ResultRow], track: &[usize], max_gap: u32, new_rows: &mut 
 /// `117`, `-0`), so no precision is lost.
 pub fn format_output_rows(rows: &[OutputRow]) -> String {
     use std::fmt::Write;
-    let mut text = String::with_capacity(rows.len() * 56);
+    // About 48 bytes a `%.2f` row, 96 a row of shortest decimals.
+    let full = rows.iter().filter(|r| r.interpolated).count();
+    let mut text = String::with_capacity(rows.len() * 48 + full * 48);
     for OutputRow { row, interpolated } in rows {
         let _ = write!(text, "{},{},", row.frame, row.id);
         let b = row.tlwh;
