@@ -395,6 +395,14 @@ fn factor(
                 });
                 sums.copy_from_slice(&lanes(rows, columns));
             }
+            if last == first + ROWS - 1 && chunk + 4 <= first && start[last] <= chunk {
+                // Below the diagonal and inside every row's envelope: all sixteen entries.
+                if !below_diagonal(kernel, l, first, chunk, &sums) {
+                    return None;
+                }
+                chunk += 4;
+                continue;
+            }
             for (k, j) in (chunk..(chunk + 4).min(last + 1)).enumerate() {
                 for (q, i) in (first..=last).enumerate() {
                     if j < start[i] || j > i {
@@ -418,6 +426,35 @@ fn factor(
         first = last + 1;
     }
     Some(())
+}
+
+/// [`factor`]'s entries (first + q, chunk + k) for q < ROWS, k < 4, all below the diagonal
+/// and inside their rows' envelopes, from their lane sums `sums[q][k]`, in the same
+/// arithmetic; whether every value is finite (checked once at the end: a decline discards
+/// them all).
+#[inline(always)]
+fn below_diagonal(kernel: &[f64], l: &mut [f64], first: usize, chunk: usize, sums: &[[[f64; 4]; 4]; ROWS]) -> bool {
+    let rows: [usize; ROWS] = std::array::from_fn(|q| packed(first + q));
+    let mut finite = true;
+    for k in 0..4 {
+        let j = chunk + k;
+        let at_j = packed(j);
+        let pivot = l[at_j + j];
+        for q in 0..ROWS {
+            let at_i = rows[q];
+            let lane = sums[q][k];
+            // `Iterator::sum` of the products from chunk to j, from its -0.
+            let mut tail = -0.0;
+            for m in chunk..j {
+                tail += l[at_i + m] * l[at_j + m];
+            }
+            let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
+            let value = (kernel[at_i + j] + 0.0 - dot) / pivot;
+            finite &= value.is_finite();
+            l[at_i + j] = value;
+        }
+    }
+    finite
 }
 
 /// The rows [`factor`] computes side by side.
