@@ -9,8 +9,8 @@
 //! gives, byte for byte, what `run` writes with the stage on.
 
 use crate::error::{InputProblem, RunError};
-use crate::plan::{UnusedOnError, canonical_or_planned};
 use crate::jobs::{Commit, sync_in_place};
+use crate::plan::{UnusedOnError, canonical_or_planned};
 use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_config, holds_other_results, result_names_of};
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::{remove_stale_temporaries, write_atomic};

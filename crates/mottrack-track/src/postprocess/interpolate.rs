@@ -193,7 +193,8 @@ mod tests {
             let v = random.range(-100.0, 2000.0);
             values.extend([v, (v * 100.0).round() / 100.0, v.round(), f64::from_bits(v.to_bits() + 1)]);
             values.push(v / 3.0 * 7.0 + 0.1);
-            let bits = ((random.range(0.0, 1.0) * 2f64.powi(32)) as u64) << 32 | (random.range(0.0, 1.0) * 2f64.powi(32)) as u64;
+            let bits = ((random.range(0.0, 1.0) * 2f64.powi(32)) as u64) << 32
+                | (random.range(0.0, 1.0) * 2f64.powi(32)) as u64;
             values.push(f64::from_bits(bits));
         }
         for v in values {
