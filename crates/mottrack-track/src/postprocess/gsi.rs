@@ -436,8 +436,7 @@ fn factor(
 fn below_diagonal(kernel: &[f64], l: &mut [f64], first: usize, chunk: usize, sums: &[[[f64; 4]; 4]; ROWS]) -> bool {
     let rows: [usize; ROWS] = std::array::from_fn(|q| packed(first + q));
     let mut finite = true;
-    for k in 0..4 {
-        let j = chunk + k;
+    for (k, j) in (chunk..chunk + 4).enumerate() {
         let at_j = packed(j);
         let pivot = l[at_j + j];
         for q in 0..ROWS {

@@ -163,7 +163,8 @@ fn may_tie(value: f64) -> bool {
     let binary = exponent - 1023;
     let fraction_bits = 52 - binary - mantissa.trailing_zeros() as i32;
     let decimal = (f64::from(binary) * std::f64::consts::LOG10_2).floor() as i32;
-    fraction_bits <= 0 || fraction_bits + decimal + 1 <= 18
+    let significant_digits_at_least = fraction_bits + decimal + 1;
+    fraction_bits <= 0 || significant_digits_at_least <= 18
 }
 
 #[cfg(test)]
@@ -183,7 +184,7 @@ mod tests {
         let mut values = vec![0.0, -0.0, 1.0, -1.0, 117.0, 1e15, 1e16, 1e17, 1e-5, 1e-4, 1e-7, 0.1, 0.3, f64::MAX];
         values.extend([f64::MIN_POSITIVE, 5e-324, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 123456789012345680.0]);
         // Ties of two 17-digit decimals: zmij and `{}` round them differently.
-        values.extend([-274226247219773.125, 1234.0 + 2f64.powi(-14), 0.5 + 2f64.powi(-20)]);
+        values.extend([f64::from_bits(0xc2ef_2d08_c1b7_47a4), 1234.0 + 2f64.powi(-14), 0.5 + 2f64.powi(-20)]);
         for k in 1..60 {
             let v = random.range(-100.0, 2000.0);
             values.extend([(v * 2f64.powi(k)).round() / 2f64.powi(k), 2f64.powi(k), 2f64.powi(-k), 2f64.powi(k) * 0.1]);
