@@ -124,7 +124,6 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
     let removed_temporaries = remove_stale_temporaries(&folder, &targets);
     let config_path = folder.join(CONFIG_FILE);
     let current = holds_config(&folder, config.text());
-    let mut written = Vec::new();
     // As `run` writes: every result file flushed and renamed on its own I/O thread, and a
     // config.toml that holds the config's text already flushed in place at the same time.
     let (committed, in_place) = std::thread::scope(|io| {
@@ -144,10 +143,18 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
         (committed, sync.is_some_and(|sync| sync.join().is_ok_and(|synced| synced.is_ok())))
     });
     committed?;
-    for (((sequence, _), (_, rows_out)), rows) in request.files.iter().zip(&texts).zip(&tables) {
-        let path = folder.join(format!("{}.txt", sequence.name));
-        written.push(Postprocessed { sequence: sequence.name.clone(), path, rows_in: rows.len(), rows_out: *rows_out });
-    }
+    let written = request
+        .files
+        .iter()
+        .zip(&texts)
+        .zip(&tables)
+        .map(|(((sequence, _), (_, rows_out)), rows)| Postprocessed {
+            sequence: sequence.name.clone(),
+            path: folder.join(format!("{}.txt", sequence.name)),
+            rows_in: rows.len(),
+            rows_out: *rows_out,
+        })
+        .collect();
     // Else config.toml, once the result files are in place.
     if !in_place {
         write_atomic(&config_path, config.text().as_bytes())
