@@ -1,0 +1,113 @@
+//! The GSI solver against its dense definition, bit for bit.
+
+use super::*;
+use mottrack_core::geometry::Tlwh;
+
+fn row(frame: u32, id: u64, x: f64) -> ResultRow {
+    ResultRow { frame, id, tlwh: Tlwh::new(x, 2.0 * x, 10.0, 20.0) }
+}
+
+#[test]
+fn gaps_shorter_than_the_interval_are_filled_linearly() {
+    let track = [row(1, 1, 0.0), row(4, 1, 3.0), row(30, 1, 9.0)];
+    let filled = interpolate(&track, 20);
+    let frames: Vec<u32> = filled.iter().map(|r| r.frame).collect();
+    assert_eq!(frames, [1, 2, 3, 4, 30], "a gap of 26 frames is not filled");
+    assert_eq!(filled[1].tlwh.x, 1.0);
+    assert_eq!(filled[2].tlwh.y, 4.0);
+    // f_pre + interval itself is not filled: 1 -> 21 with interval 20.
+    assert_eq!(interpolate(&[row(1, 1, 0.0), row(21, 1, 1.0)], 20).len(), 2);
+    assert_eq!(interpolate(&[row(1, 1, 0.0), row(20, 1, 1.0)], 20).len(), 20);
+}
+
+#[test]
+fn a_straight_line_stays_straight_and_a_single_row_stays_put() {
+    let track: Vec<ResultRow> = (1..=40).map(|f| row(f, 3, f64::from(f) * 2.5)).collect();
+    let out = smooth(&track, Gsi { interval: 20, tau: 10.0 });
+    assert_eq!(out.len(), 40);
+    for (a, b) in out.iter().zip(&track) {
+        assert!((a.tlwh.x - b.tlwh.x).abs() < 0.05, "{a:?} {b:?}");
+    }
+    let one = smooth(&[row(7, 1, 100.0)], Gsi { interval: 20, tau: 10.0 });
+    assert!((one[0].tlwh.x - 100.0).abs() < 1e-6);
+}
+
+/// A random track of `n` rows: gaps of up to 30 frames, an occasional repeated frame,
+/// and values that are sometimes exactly 0 or all equal.
+fn random_track(random: &mut mottrack_core::random::Random, n: usize) -> Vec<ResultRow> {
+    let mut frame = 1 + random.index(40) as u32;
+    let constant = random.chance(0.1);
+    (0..n)
+        .map(|_| {
+            let value = |random: &mut mottrack_core::random::Random| match random.index(8) {
+                0 => 0.0,
+                1 => (random.range(-5.0, 1900.0) * 100.0).round() / 100.0,
+                _ => random.range(-50.0, 1900.0),
+            };
+            let tlwh = if constant {
+                Tlwh::new(0.0, 3.5, 40.0, 80.0)
+            } else {
+                Tlwh::new(value(random), value(random), value(random), value(random))
+            };
+            let row = ResultRow { frame, id: 1, tlwh };
+            frame += match random.index(12) {
+                0 => 1 + random.index(30) as u32,
+                1 => 0,
+                _ => 1,
+            };
+            row
+        })
+        .collect()
+}
+
+/// The banded solver gives the dense solver's values bit for bit (or declines) on random
+/// tracks of many lengths, with gaps, for tau 1, 5, 10 and 1000.
+#[test]
+fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
+    let mut random = mottrack_core::random::Random::new(23);
+    let (mut cases, mut banded_cases) = (0, 0);
+    // One scratch for every case: stale values of earlier tracks must never be read.
+    let mut scratch = Scratch::default();
+    for tau in [1.0, 5.0, 10.0, 1000.0] {
+        for n in [1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 16, 31, 64, 97, 128, 200, 257, 381, 600] {
+            for _ in 0..3 {
+                let track = random_track(&mut random, n);
+                let (t, columns) = fit_inputs(&track, tau);
+                let expected = dense(&t, &columns);
+                cases += 1;
+                let portable =
+                    banded_with(&t, &columns, &mut scratch, |k, s, e, c, b| fit(k, s, e, c, b, lanes_portable));
+                if let Some(got) = banded(&t, &columns, &mut scratch) {
+                    banded_cases += 1;
+                    for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
+                        assert_eq!(a.to_bits(), b.to_bits(), "tau {tau}, {n} rows: {a} vs {b}");
+                    }
+                }
+                assert_eq!(
+                    portable.map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())),
+                    banded(&t, &columns, &mut scratch)
+                        .map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>()))
+                );
+                let smoothed = gaussian_smooth(&track, tau, &mut scratch);
+                for (i, r) in smoothed.iter().enumerate() {
+                    let got = [r.tlwh.x, r.tlwh.y, r.tlwh.w, r.tlwh.h].map(f64::to_bits);
+                    assert_eq!(got, std::array::from_fn(|k| expected[k][i].to_bits()), "tau {tau}, {n} rows");
+                }
+            }
+        }
+    }
+    assert!(banded_cases * 10 >= cases * 8, "the banded solver declined {} of {cases}", cases - banded_cases);
+}
+
+/// A track whose values are all 0 has zero means: the banded solver declines, and the
+/// dense one gives them with their signs.
+#[test]
+fn zero_means_fall_back_to_the_dense_solver() {
+    let track: Vec<ResultRow> =
+        (1..=50).map(|f| ResultRow { frame: f, id: 1, tlwh: Tlwh::new(0.0, -0.0, 1.0, 2.0) }).collect();
+    let (t, columns) = fit_inputs(&track, 10.0);
+    assert!(banded(&t, &columns, &mut Scratch::default()).is_none());
+    let out = gaussian_smooth(&track, 10.0, &mut Scratch::default());
+    let expected = dense(&t, &columns);
+    assert!(out.iter().zip(&expected[1]).all(|(r, e)| r.tlwh.y.to_bits() == e.to_bits()));
+}
