@@ -20,7 +20,6 @@
 //! one unit apart (see docs/trackers.md).
 
 use mottrack_data::mot::rows::ResultRow;
-use std::collections::BTreeMap;
 
 /// GSI's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,16 +37,17 @@ const JITTER: f64 = 1e-10;
 /// GSI of `rows`: every id's rows (in frame order, interpolated ones included), smoothed;
 /// ids ascending, frames ascending within an id.
 pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
-    let mut tracks: BTreeMap<u64, Vec<ResultRow>> = BTreeMap::new();
-    for row in rows {
-        tracks.entry(row.id).or_default().push(*row);
-    }
-    let mut out = Vec::with_capacity(rows.len());
-    let mut scratch = Scratch::default();
-    for (_, mut track) in tracks {
-        track.sort_by_key(|r| r.frame);
-        let filled = interpolate(&track, params.interval);
-        out.extend(gaussian_smooth(&filled, params.tau, &mut scratch));
+    // Each id's rows in frame order (stable: file order within a frame).
+    let mut sorted = rows.to_vec();
+    sorted.sort_by_key(|r| (r.id, r.frame));
+    let filled: Vec<Vec<ResultRow>> =
+        sorted.chunk_by(|a, b| a.id == b.id).map(|track| interpolate(track, params.interval)).collect();
+    // The buffers sized once, for the longest track.
+    let longest = filled.iter().map(Vec::len).max().unwrap_or(0);
+    let mut scratch = Scratch { kernel: vec![0.0; packed(longest)], factor: vec![0.0; packed(longest)] };
+    let mut out = Vec::with_capacity(filled.iter().map(Vec::len).sum());
+    for track in &filled {
+        out.extend(gaussian_smooth(track, params.tau, &mut scratch));
     }
     out
 }
@@ -170,6 +170,9 @@ fn dense(t: &[f64], columns: &[Vec<f64>; 4]) -> [Vec<f64>; 4] {
 /// the smallest subnormal double (`exp(-744.4)`).
 const ZERO_KERNEL_SQUARED_DISTANCE: f64 = 1600.0;
 
+/// Bits that no argument of exp has here (a NaN that arithmetic does not make).
+const NO_ARGUMENT: u64 = u64::MAX;
+
 /// [`dense`]'s values, bit for bit, computed only inside the kernel's band, or `None` where
 /// that cannot be guaranteed (then [`dense`] runs).
 ///
@@ -185,12 +188,19 @@ fn banded(t: &[f64], columns: &[Vec<f64>; 4], scratch: &mut Scratch) -> Option<[
     banded_with(t, columns, scratch, fit_dispatch)
 }
 
-/// The kernel and factor buffers of [`banded`], kept from track to track: every entry the
+/// The kernel and factor buffers of [`banded`] (packed lower triangles), kept from track to track: every entry the
 /// fit reads is written (or zeroed) for the current track first, so they are never cleared.
 #[derive(Debug, Default)]
 struct Scratch {
     kernel: Vec<f64>,
     factor: Vec<f64>,
+}
+
+/// The length of an n x n lower triangle stored packed, and where row `n` of one starts:
+/// entry (i, j), j <= i, is at `packed(i) + j`.
+#[inline(always)]
+fn packed(n: usize) -> usize {
+    n * (n + 1) / 2
 }
 
 /// The first `len` entries of `buffer`, grown with zeros when shorter.
@@ -215,12 +225,15 @@ fn banded_with(
         return None;
     }
     // The kernel inside the band, and each row's first nonzero column.
-    // Entry (i, j) of the kernel is written for j in far..=i and its mirror (j, i): the
-    // fit reads no other.
+    // Entry (i, j) of the kernel is written for j in far..=i (its lower triangle, packed):
+    // the fit reads no other.
     let Scratch { kernel, factor } = scratch;
-    let kernel = sized(kernel, n * n);
+    let kernel = sized(kernel, packed(n));
     let mut first = vec![0; n];
     let mut far = 0;
+    // exp is a function of its argument's bits, and on consecutive frames an offset i - j
+    // gives the same argument again and again: the last two of each offset are kept.
+    let mut recent = vec![[(NO_ARGUMENT, 0.0); 2]; n];
     for i in 0..n {
         while (t[i] - t[far]) * (t[i] - t[far]) > ZERO_KERNEL_SQUARED_DISTANCE {
             far += 1;
@@ -228,9 +241,19 @@ fn banded_with(
         first[i] = i;
         for j in far..=i {
             let d = t[i] - t[j];
-            let k = (-0.5 * (d * d)).exp();
-            kernel[i * n + j] = k;
-            kernel[j * n + i] = k;
+            let argument = -0.5 * (d * d);
+            let bits = argument.to_bits();
+            let slots = &mut recent[i - j];
+            let k = if slots[0].0 == bits {
+                slots[0].1
+            } else if slots[1].0 == bits {
+                slots[1].1
+            } else {
+                let k = argument.exp();
+                *slots = [(bits, k), slots[0]];
+                k
+            };
+            kernel[packed(i) + j] = k;
             if k != 0.0 && first[i] == i {
                 first[i] = j;
             }
@@ -264,126 +287,227 @@ fn fit(
     end: &[usize],
     columns: &[Vec<f64>; 4],
     buffer: &mut Vec<f64>,
-    lanes: impl Fn(&[f64], &[f64]) -> [f64; 4],
+    lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
 ) -> Option<[Vec<f64>; 4]> {
     let n = start.len();
-    let l = sized(buffer, n * n);
+    let l = sized(buffer, packed(n));
     factor(kernel, start, l, lanes)?;
     let l = &*l;
     // Row i of z holds row i of the four right-hand sides.
     let mut z: Vec<[f64; 4]> = (0..n).map(|i| std::array::from_fn(|c| columns[c][i])).collect();
     for i in 0..n {
         let mut sum = z[i];
-        for (value, row) in l[i * n + start[i]..i * n + i].iter().zip(&z[start[i]..i]) {
+        let row_i = packed(i);
+        for (value, row) in l[row_i + start[i]..row_i + i].iter().zip(&z[start[i]..i]) {
             for c in 0..4 {
                 sum[c] -= value * row[c];
             }
         }
-        let pivot = l[i * n + i];
+        let pivot = l[row_i + i];
         z[i] = sum.map(|s| s / pivot);
     }
     for i in (0..n).rev() {
         let mut sum = z[i];
-        for k in i + 1..=end[i] {
-            let value = l[k * n + i];
+        // Column i below the diagonal: entry (k, i) is at packed(k) + i.
+        let mut at = packed(i + 1) + i;
+        for (k, z_k) in z.iter().enumerate().take(end[i] + 1).skip(i + 1) {
+            let value = l[at];
+            at += k + 1;
             for c in 0..4 {
-                sum[c] -= value * z[k][c];
+                sum[c] -= value * z_k[c];
             }
         }
-        let pivot = l[i * n + i];
+        let pivot = l[packed(i) + i];
         z[i] = sum.map(|s| s / pivot);
     }
     if !z.iter().flatten().all(|v| v.is_finite()) {
         return None;
     }
-    let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(n));
-    for i in 0..n {
-        // `Iterator::sum`'s start; a different signed zero could only change a zero mean.
-        let mut mean = [-0.0; 4];
-        for (k, row) in kernel[i * n + start[i]..=i * n + end[i]].iter().zip(&z[start[i]..=end[i]]) {
+    // mean_i adds K_ik z_k in k order from `Iterator::sum`'s start (a different signed zero
+    // could only change a zero mean): row i of the triangle (k <= i), then column i below
+    // it. Row k is read once: it gives mean_k's first part, then adds its term to every
+    // mean_i, i < k, whose first part is complete, in k order.
+    let mut means = vec![[-0.0; 4]; n];
+    for k in 0..n {
+        let row = &kernel[packed(k) + start[k]..=packed(k) + k];
+        let mut sum = [-0.0; 4];
+        for (value, z_m) in row.iter().zip(&z[start[k]..=k]) {
             for c in 0..4 {
-                mean[c] += k * row[c];
+                sum[c] += value * z_m[c];
             }
         }
-        if mean.contains(&0.0) {
-            return None;
-        }
-        for (column, value) in out.iter_mut().zip(mean) {
-            column.push(value);
+        means[k] = sum;
+        let z_k = z[k];
+        for (mean, value) in means[start[k]..k].iter_mut().zip(row) {
+            for c in 0..4 {
+                mean[c] += value * z_k[c];
+            }
         }
     }
+    if means.iter().any(|mean| mean.contains(&0.0)) {
+        return None;
+    }
+    let out: [Vec<f64>; 4] = std::array::from_fn(|c| means.iter().map(|mean| mean[c]).collect());
     Some(out)
 }
 
-/// The lower Cholesky factor of `kernel + alpha I` (n x n, row-major) inside the envelope
+/// The lower Cholesky factor of `kernel + alpha I` (both n x n lower triangles, packed, see
+/// [`packed`]) inside the envelope
 /// `start` (row `i` is exactly 0 left of `start[i]`), `None` when a pivot is 0 or a value is
-/// not finite. Each dot product starts at `start[i]` aligned down to a multiple of 4, so
-/// that every product keeps its lane of [`dot`]; `lanes` gives the four lane sums.
+/// not finite. Each dot product starts at its row's `start` aligned down to a multiple of
+/// 4, so that every product keeps its lane of [`dot`].
+///
+/// Every entry is computed as [`dot`] orders it; only the order of independent entries
+/// changes: rows go in pairs (an entry's chain of sums and its division then overlap with
+/// the other row's), and columns in aligned groups of four, whose whole chunks `lanes` sums
+/// for all eight entries at once. A pair's second row starts its lanes at the first row's
+/// column, over zeros written there: `+0 + (±0)` is `+0`, so its sums are unchanged.
 #[inline(always)]
-fn factor(kernel: &[f64], start: &[usize], l: &mut [f64], lanes: impl Fn(&[f64], &[f64]) -> [f64; 4]) -> Option<()> {
+fn factor(
+    kernel: &[f64],
+    start: &[usize],
+    l: &mut [f64],
+    lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
+) -> Option<()> {
     let n = start.len();
-    for i in 0..n {
-        let from = start[i] / 4 * 4;
-        // Row i is read from `from` on: zero left of the envelope, then computed.
-        l[i * n + from..i * n + start[i]].fill(0.0);
-        for j in start[i]..=i {
-            let (row_i, row_j) = (&l[i * n + from..i * n + j], &l[j * n + from..j * n + j]);
-            let whole = row_i.len() / 4 * 4;
-            let lane = lanes(&row_i[..whole], &row_j[..whole]);
-            let tail: f64 = row_i[whole..].iter().zip(&row_j[whole..]).map(|(x, y)| x * y).sum();
-            let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
-            let sum = kernel[i * n + j] + if i == j { JITTER } else { 0.0 } - dot;
-            let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[j * n + j] };
-            if !value.is_finite() || (i == j && value == 0.0) {
-                return None;
-            }
-            l[i * n + j] = value;
+    let mut first = 0;
+    while first < n {
+        let last = (first + ROWS - 1).min(n - 1);
+        let from = start[first] / 4 * 4;
+        for r in first..=last {
+            l[packed(r) + from..packed(r) + start[r]].fill(0.0);
         }
+        let mut chunk = from;
+        while chunk <= last {
+            // Rows past `last` and columns past the rows are stand-ins whose sums go unused.
+            let columns: [&[f64]; 4] = std::array::from_fn(|k| {
+                let c = (chunk + k).min(last);
+                &l[packed(c) + from..packed(c) + chunk]
+            });
+            let mut sums = [[[0.0; 4]; 4]; ROWS];
+            for (pair, sums) in sums.chunks_exact_mut(LANE_ROWS).enumerate() {
+                if first + pair * LANE_ROWS > last {
+                    break;
+                }
+                let rows: [&[f64]; LANE_ROWS] = std::array::from_fn(|k| {
+                    let r = (first + pair * LANE_ROWS + k).min(last);
+                    &l[packed(r) + from..packed(r) + chunk]
+                });
+                sums.copy_from_slice(&lanes(rows, columns));
+            }
+            if last == first + ROWS - 1 && chunk + 4 <= first && start[last] <= chunk {
+                // Below the diagonal and inside every row's envelope: all sixteen entries.
+                if !below_diagonal(kernel, l, first, chunk, &sums) {
+                    return None;
+                }
+                chunk += 4;
+                continue;
+            }
+            for (k, j) in (chunk..(chunk + 4).min(last + 1)).enumerate() {
+                for (q, i) in (first..=last).enumerate() {
+                    if j < start[i] || j > i {
+                        continue;
+                    }
+                    let lane = sums[q][k];
+                    let (at_i, at_j) = (packed(i), packed(j));
+                    let (row_i, row_j) = (&l[at_i + chunk..at_i + j], &l[at_j + chunk..at_j + j]);
+                    let tail: f64 = row_i.iter().zip(row_j).map(|(x, y)| x * y).sum();
+                    let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
+                    let sum = kernel[at_i + j] + if i == j { JITTER } else { 0.0 } - dot;
+                    let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[at_j + j] };
+                    if !value.is_finite() || (i == j && value == 0.0) {
+                        return None;
+                    }
+                    l[at_i + j] = value;
+                }
+            }
+            chunk += 4;
+        }
+        first = last + 1;
     }
     Some(())
 }
 
-/// [`dot`]'s four lane sums over `a` and `b` (lengths a multiple of 4): lane `k` adds the
-/// products at indices `k mod 4`, in order.
-fn lanes_portable(a: &[f64], b: &[f64]) -> [f64; 4] {
-    let mut lanes = [0.0; 4];
-    for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
-        for k in 0..4 {
-            lanes[k] += x[k] * y[k];
+/// [`factor`]'s entries (first + q, chunk + k) for q < ROWS, k < 4, all below the diagonal
+/// and inside their rows' envelopes, from their lane sums `sums[q][k]`, in the same
+/// arithmetic; whether every value is finite (checked once at the end: a decline discards
+/// them all).
+#[inline(always)]
+fn below_diagonal(kernel: &[f64], l: &mut [f64], first: usize, chunk: usize, sums: &[[[f64; 4]; 4]; ROWS]) -> bool {
+    let rows: [usize; ROWS] = std::array::from_fn(|q| packed(first + q));
+    let mut finite = true;
+    for (k, j) in (chunk..chunk + 4).enumerate() {
+        let at_j = packed(j);
+        let pivot = l[at_j + j];
+        for q in 0..ROWS {
+            let at_i = rows[q];
+            let lane = sums[q][k];
+            // `Iterator::sum` of the products from chunk to j, from its -0.
+            let mut tail = -0.0;
+            for m in chunk..j {
+                tail += l[at_i + m] * l[at_j + m];
+            }
+            let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
+            let value = (kernel[at_i + j] + 0.0 - dot) / pivot;
+            finite &= value.is_finite();
+            l[at_i + j] = value;
         }
     }
-    lanes
+    finite
 }
 
-/// [`lanes_portable`] in one AVX register (separate multiply and add, no FMA: the same bits),
-/// four chunks per loop turn, added in order.
+/// The rows [`factor`] computes side by side.
+const ROWS: usize = 4;
+
+/// The rows whose lanes [`lanes_avx`] sums at once (eight AVX accumulators).
+const LANE_ROWS: usize = 2;
+
+/// [`dot`]'s four lane sums of each of `rows` with each of `columns` (lengths a multiple of
+/// 4, every slice as long as the first row): lane `k` adds the products at indices `k mod
+/// 4`, in order, from +0.
+fn lanes_portable(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS] {
+    rows.map(|a| {
+        columns.map(|b| {
+            let mut lanes = [0.0; 4];
+            for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+                for k in 0..4 {
+                    lanes[k] += x[k] * y[k];
+                }
+            }
+            lanes
+        })
+    })
+}
+
+/// [`lanes_portable`] with one AVX register per (row, column) (separate multiply and add,
+/// no FMA: the same bits), the eight sums interleaved.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-fn lanes_avx(a: &[f64], b: &[f64]) -> [f64; 4] {
-    use std::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd,
-    };
-    // SAFETY: x and y hold at least 4 doubles.
-    let product = |x: &[f64], y: &[f64]| -> __m256d {
-        debug_assert!(x.len() >= 4 && y.len() >= 4);
-        unsafe { _mm256_mul_pd(_mm256_loadu_pd(x.as_ptr()), _mm256_loadu_pd(y.as_ptr())) }
-    };
-    let mut sum = _mm256_setzero_pd();
-    let (a16, a4) = a.as_chunks::<16>();
-    let (b16, b4) = b.as_chunks::<16>();
-    for (x, y) in a16.iter().zip(b16) {
-        sum = _mm256_add_pd(sum, product(&x[0..4], &y[0..4]));
-        sum = _mm256_add_pd(sum, product(&x[4..8], &y[4..8]));
-        sum = _mm256_add_pd(sum, product(&x[8..12], &y[8..12]));
-        sum = _mm256_add_pd(sum, product(&x[12..16], &y[12..16]));
+fn lanes_avx(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS] {
+    use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    let len = rows[0].len() / 4 * 4;
+    assert!(rows.iter().chain(&columns).all(|s| s.len() >= len));
+    let mut sums = [[_mm256_setzero_pd(); 4]; LANE_ROWS];
+    for at in (0..len).step_by(4) {
+        // SAFETY: every slice holds at least `len` doubles (asserted above).
+        unsafe {
+            let y: [_; 4] = std::array::from_fn(|k| _mm256_loadu_pd(columns[k].as_ptr().add(at)));
+            for (row_sums, row) in sums.iter_mut().zip(&rows) {
+                let x = _mm256_loadu_pd(row.as_ptr().add(at));
+                for (sum, y) in row_sums.iter_mut().zip(&y) {
+                    *sum = _mm256_add_pd(*sum, _mm256_mul_pd(x, *y));
+                }
+            }
+        }
     }
-    for (x, y) in a4.chunks_exact(4).zip(b4.chunks_exact(4)) {
-        sum = _mm256_add_pd(sum, product(x, y));
-    }
-    let mut lanes = [0.0; 4];
-    // SAFETY: lanes holds 4 doubles.
-    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
-    lanes
+    sums.map(|row_sums| {
+        row_sums.map(|sum| {
+            let mut lanes = [0.0; 4];
+            // SAFETY: lanes holds 4 doubles.
+            unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
+            lanes
+        })
+    })
 }
 
 /// [`fit`] compiled for AVX.
@@ -416,116 +540,4 @@ fn fit_dispatch(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use mottrack_core::geometry::Tlwh;
-
-    fn row(frame: u32, id: u64, x: f64) -> ResultRow {
-        ResultRow { frame, id, tlwh: Tlwh::new(x, 2.0 * x, 10.0, 20.0) }
-    }
-
-    #[test]
-    fn gaps_shorter_than_the_interval_are_filled_linearly() {
-        let track = [row(1, 1, 0.0), row(4, 1, 3.0), row(30, 1, 9.0)];
-        let filled = interpolate(&track, 20);
-        let frames: Vec<u32> = filled.iter().map(|r| r.frame).collect();
-        assert_eq!(frames, [1, 2, 3, 4, 30], "a gap of 26 frames is not filled");
-        assert_eq!(filled[1].tlwh.x, 1.0);
-        assert_eq!(filled[2].tlwh.y, 4.0);
-        // f_pre + interval itself is not filled: 1 -> 21 with interval 20.
-        assert_eq!(interpolate(&[row(1, 1, 0.0), row(21, 1, 1.0)], 20).len(), 2);
-        assert_eq!(interpolate(&[row(1, 1, 0.0), row(20, 1, 1.0)], 20).len(), 20);
-    }
-
-    #[test]
-    fn a_straight_line_stays_straight_and_a_single_row_stays_put() {
-        let track: Vec<ResultRow> = (1..=40).map(|f| row(f, 3, f64::from(f) * 2.5)).collect();
-        let out = smooth(&track, Gsi { interval: 20, tau: 10.0 });
-        assert_eq!(out.len(), 40);
-        for (a, b) in out.iter().zip(&track) {
-            assert!((a.tlwh.x - b.tlwh.x).abs() < 0.05, "{a:?} {b:?}");
-        }
-        let one = smooth(&[row(7, 1, 100.0)], Gsi { interval: 20, tau: 10.0 });
-        assert!((one[0].tlwh.x - 100.0).abs() < 1e-6);
-    }
-
-    /// A random track of `n` rows: gaps of up to 30 frames, an occasional repeated frame,
-    /// and values that are sometimes exactly 0 or all equal.
-    fn random_track(random: &mut mottrack_core::random::Random, n: usize) -> Vec<ResultRow> {
-        let mut frame = 1 + random.index(40) as u32;
-        let constant = random.chance(0.1);
-        (0..n)
-            .map(|_| {
-                let value = |random: &mut mottrack_core::random::Random| match random.index(8) {
-                    0 => 0.0,
-                    1 => (random.range(-5.0, 1900.0) * 100.0).round() / 100.0,
-                    _ => random.range(-50.0, 1900.0),
-                };
-                let tlwh = if constant {
-                    Tlwh::new(0.0, 3.5, 40.0, 80.0)
-                } else {
-                    Tlwh::new(value(random), value(random), value(random), value(random))
-                };
-                let row = ResultRow { frame, id: 1, tlwh };
-                frame += match random.index(12) {
-                    0 => 1 + random.index(30) as u32,
-                    1 => 0,
-                    _ => 1,
-                };
-                row
-            })
-            .collect()
-    }
-
-    /// The banded solver gives the dense solver's values bit for bit (or declines) on random
-    /// tracks of many lengths, with gaps, for tau 1, 5, 10 and 1000.
-    #[test]
-    fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
-        let mut random = mottrack_core::random::Random::new(23);
-        let (mut cases, mut banded_cases) = (0, 0);
-        // One scratch for every case: stale values of earlier tracks must never be read.
-        let mut scratch = Scratch::default();
-        for tau in [1.0, 5.0, 10.0, 1000.0] {
-            for n in [1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 16, 31, 64, 97, 128, 200, 257, 381, 600] {
-                for _ in 0..3 {
-                    let track = random_track(&mut random, n);
-                    let (t, columns) = fit_inputs(&track, tau);
-                    let expected = dense(&t, &columns);
-                    cases += 1;
-                    let portable =
-                        banded_with(&t, &columns, &mut scratch, |k, s, e, c, b| fit(k, s, e, c, b, lanes_portable));
-                    if let Some(got) = banded(&t, &columns, &mut scratch) {
-                        banded_cases += 1;
-                        for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
-                            assert_eq!(a.to_bits(), b.to_bits(), "tau {tau}, {n} rows: {a} vs {b}");
-                        }
-                    }
-                    assert_eq!(
-                        portable.map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())),
-                        banded(&t, &columns, &mut scratch)
-                            .map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>()))
-                    );
-                    let smoothed = gaussian_smooth(&track, tau, &mut scratch);
-                    for (i, r) in smoothed.iter().enumerate() {
-                        let got = [r.tlwh.x, r.tlwh.y, r.tlwh.w, r.tlwh.h].map(f64::to_bits);
-                        assert_eq!(got, std::array::from_fn(|k| expected[k][i].to_bits()), "tau {tau}, {n} rows");
-                    }
-                }
-            }
-        }
-        assert!(banded_cases * 10 >= cases * 8, "the banded solver declined {} of {cases}", cases - banded_cases);
-    }
-
-    /// A track whose values are all 0 has zero means: the banded solver declines, and the
-    /// dense one gives them with their signs.
-    #[test]
-    fn zero_means_fall_back_to_the_dense_solver() {
-        let track: Vec<ResultRow> =
-            (1..=50).map(|f| ResultRow { frame: f, id: 1, tlwh: Tlwh::new(0.0, -0.0, 1.0, 2.0) }).collect();
-        let (t, columns) = fit_inputs(&track, 10.0);
-        assert!(banded(&t, &columns, &mut Scratch::default()).is_none());
-        let out = gaussian_smooth(&track, 10.0, &mut Scratch::default());
-        let expected = dense(&t, &columns);
-        assert!(out.iter().zip(&expected[1]).all(|(r, e)| r.tlwh.y.to_bits() == e.to_bits()));
-    }
-}
+mod tests;
