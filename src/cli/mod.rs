@@ -39,6 +39,17 @@ use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// [`thread_pool`] for a command's own work, built once on the main thread: one worker is the
+/// main thread itself, so that no thread is started for it.
+pub fn main_thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
+    if threads == 1
+        && let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(1).use_current_thread().build()
+    {
+        return Ok(pool);
+    }
+    thread_pool(threads)
+}
+
 /// A rayon pool of `threads` workers (0 = one per core): `--threads` of every subcommand.
 pub fn thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
     use anyhow::Context;

@@ -1,6 +1,6 @@
 //! `mottrack run`: track sequences with one or more variants and write result files.
 
-use crate::cli::{Common, EXIT_FAILURE, thread_pool};
+use crate::cli::{Common, EXIT_FAILURE};
 use clap::Args;
 use mottrack_core::error::ShowPath as _;
 use mottrack_data::mot::benchmark::{Benchmark, Split};
@@ -335,7 +335,7 @@ pub fn execute(args: RunArgs, common: &Common) -> anyhow::Result<ExitCode> {
         problems,
     };
     // Reading and checking the inputs runs on the same --threads workers as the jobs.
-    let pool = thread_pool(args.threads)?;
+    let pool = crate::cli::main_thread_pool(args.threads)?;
     let plan = match pool.install(|| plan(request)) {
         Ok(plan) => plan,
         Err(RunError::NothingToRun { reason, skipped, dropped }) => {

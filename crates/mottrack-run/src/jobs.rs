@@ -52,7 +52,7 @@ fn run_jobs<'scope>(
     // free, so that one long job does not end the run alone; reports keep plan order.
     let mut order: Vec<usize> = (0..plan.jobs.len()).collect();
     order.sort_by_key(|&j| std::cmp::Reverse(plan.inputs[plan.jobs[j].2].1.len()));
-    let jobs: Vec<(JobReport, Option<Commit<'scope>>)> = in_order_of(&order, &plan.jobs, |&(c, s, i)| {
+    let jobs: Vec<(JobReport, Option<Commit<'scope>>)> = in_order_of(&order, &plan.jobs, |&(c, s, i), jobs_left| {
         let variant = &request.configs[c];
         let name = variant.name();
         let sequence = &request.sequences[s];
@@ -122,7 +122,8 @@ fn run_jobs<'scope>(
                     });
                     Ok(())
                 };
-                commit = Some(Commit::start(io, finish));
+                // A worker with no job left to start commits its own file.
+                commit = Some(if jobs_left() { Commit::start(io, finish) } else { Commit::Done(finish()) });
             }
             Err(error) => report.outcome = Err(error),
         }
@@ -252,9 +253,14 @@ fn track_into(
     Ok(Written { stats, rows, ids: ids.len(), file: out })
 }
 
-/// `work(item)` for every item on the current rayon pool, started in `order` (a permutation
-/// of the indices) by whichever worker is free; the results come back in item order.
-fn in_order_of<T: Sync, R: Send>(order: &[usize], items: &[T], work: impl Fn(&T) -> R + Sync) -> Vec<R> {
+/// `work(item, jobs_left)` for every item on the current rayon pool, started in `order` (a
+/// permutation of the indices) by whichever worker is free; `jobs_left()` tells whether some
+/// item is still to be started. The results come back in item order.
+fn in_order_of<T: Sync, R: Send>(
+    order: &[usize],
+    items: &[T],
+    work: impl Fn(&T, &dyn Fn() -> bool) -> R + Sync,
+) -> Vec<R> {
     use std::sync::Mutex;
     use std::sync::atomic::{AtomicUsize, Ordering};
     let next = AtomicUsize::new(0);
@@ -265,7 +271,7 @@ fn in_order_of<T: Sync, R: Send>(order: &[usize], items: &[T], work: impl Fn(&T)
                 loop {
                     let k = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&index) = order.get(k) else { break };
-                    let result = work(&items[index]);
+                    let result = work(&items[index], &|| next.load(Ordering::Relaxed) < order.len());
                     *results[index].lock().unwrap_or_else(|e| e.into_inner()) = Some(result);
                 }
             });

@@ -5,9 +5,9 @@ use crate::detections::Detections;
 use crate::error::{InputProblem, Missing, NoJobs, RunError, Skip};
 use crate::gates::{Gate, GateCount};
 use crate::request::{Input, RunRequest};
-use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_config, holds_other_results, result_names};
+use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_config, holds_results, result_names};
 use mottrack_core::error::InputError;
-use mottrack_data::io::atomic::remove_stale_temporaries;
+use mottrack_data::io::atomic::remove_stale_temporaries_of;
 use mottrack_data::io::detections::{DetectionIndex, DetectionRow, Features};
 use mottrack_data::io::lock::{FolderLock, lock_folder};
 use mottrack_data::mot::cmc::{self, CameraMotion};
@@ -317,47 +317,61 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     let mut warnings = keeps_nothing(&request, &jobs, &inputs, &keeping);
     warnings.extend(score_gates(&request, &jobs, &gate_counts, &warnings));
 
-    let names = result_names(&request);
+    // The result names list the split folders: only when a results folder holds files
+    // that they tell apart.
+    let names = std::cell::OnceCell::new();
+    let names = || names.get_or_init(|| result_names(&request));
     let configs_run: BTreeSet<usize> = jobs.iter().map(|&(c, _, _)| c).collect();
     let mut to_clear = Vec::new();
+    // Each run config's config.toml, read once: (a regular file, holding its text).
+    let mut configs_found: BTreeMap<usize, (bool, bool)> = BTreeMap::new();
     for &c in &configs_run {
         let loaded = &request.configs[c];
         let dir = request.out_dir.join(loaded.name());
-        if holds_other_results(&dir, loaded.text(), &names) {
+        let found = std::fs::symlink_metadata(dir.join(CONFIG_FILE)).ok();
+        let holds = found.is_some() && holds_config(&dir, loaded.text());
+        configs_found.insert(c, (found.as_ref().is_some_and(|m| m.file_type().is_file()), holds));
+        if found.is_some() && !holds && holds_results(&dir, names()) {
             if !request.force {
                 return Err(RunError::MixedResults(dir));
             }
-            to_clear.push(dir);
+            to_clear.push((c, dir));
         }
     }
-    for dir in &to_clear {
-        let foreign = foreign_results(dir, &names);
+    for (_, dir) in &to_clear {
+        let foreign = foreign_results(dir, names());
         if !foreign.is_empty() {
             return Err(RunError::ForeignResults { dir: dir.clone(), files: foreign });
         }
     }
-    for dir in to_clear {
-        clear_results(&dir, &names)?;
+    for (c, dir) in to_clear {
+        clear_results(&dir, names())?;
+        configs_found.remove(&c);
     }
     // Every check has passed: the temporary files killed runs left (of this tool's names
     // only) go just before the jobs run.
-    let mut targets: Vec<&str> = names.iter().map(String::as_str).collect();
-    targets.push(CONFIG_FILE);
     let mut removed_temporaries = Vec::new();
     for &c in &configs_run {
-        removed_temporaries
-            .extend(remove_stale_temporaries(&request.out_dir.join(request.configs[c].name()), &targets));
+        let dir = request.out_dir.join(request.configs[c].name());
+        let ours = |target: &str| target == CONFIG_FILE || names().contains(target);
+        removed_temporaries.extend(remove_stale_temporaries_of(&dir, ours));
     }
     // Fixed before any job runs (jobs write config.toml copies as they go): which variant
     // folders exist, and which hold a run's config.toml (their stale results are this tool's).
     let folders = request
         .configs
         .iter()
-        .map(|loaded| {
+        .enumerate()
+        .map(|(c, loaded)| {
             let dir = request.out_dir.join(loaded.name());
-            let path = dir.join(CONFIG_FILE);
-            let config = std::fs::symlink_metadata(&path).is_ok_and(|m| m.file_type().is_file());
-            let current = config && holds_config(&dir, loaded.text());
+            let (config, current) = configs_found.get(&c).map_or_else(
+                || {
+                    let config =
+                        std::fs::symlink_metadata(dir.join(CONFIG_FILE)).is_ok_and(|m| m.file_type().is_file());
+                    (config, config && holds_config(&dir, loaded.text()))
+                },
+                |&(config, holds)| (config, config && holds),
+            );
             Folder {
                 existed: std::fs::symlink_metadata(&dir).is_ok(),
                 written_by_a_run: config,

@@ -47,7 +47,13 @@ pub(crate) fn holds_other_results(dir: &Path, text: &str, names: &BTreeSet<Strin
     if std::fs::symlink_metadata(&path).is_err() {
         return false;
     }
-    !holds_config(dir, text) && (result_files(dir, names).next().is_some() || !foreign_results(dir, names).is_empty())
+    !holds_config(dir, text) && holds_results(dir, names)
+}
+
+/// Whether `dir` holds result files: of `names`, or others that look like results
+/// ([`foreign_results`]).
+pub(crate) fn holds_results(dir: &Path, names: &BTreeSet<String>) -> bool {
+    result_files(dir, names).next().is_some() || !foreign_results(dir, names).is_empty()
 }
 
 /// Whether `dir`'s `config.toml` is a regular file holding exactly `text`, read through the

@@ -237,12 +237,20 @@ fn stale_temporary(name: &str) -> Option<u32> {
 /// [`write_atomic`] gives, never another hidden file); returns the removed paths with their
 /// writers' PIDs. Only regular files are removed.
 pub fn remove_stale_temporaries(dir: &Path, targets: &[&str]) -> Vec<(PathBuf, u32)> {
+    remove_stale_temporaries_of(dir, |target| targets.contains(&target))
+}
+
+/// [`remove_stale_temporaries`] of the targets `ours` accepts, asked only about the
+/// targets of stale temporary files found.
+pub fn remove_stale_temporaries_of(dir: &Path, mut ours: impl FnMut(&str) -> bool) -> Vec<(PathBuf, u32)> {
     let mut removed = Vec::new();
     for entry in std::fs::read_dir(dir).into_iter().flatten().flatten() {
         let name = entry.file_name().to_string_lossy().into_owned();
         let Some(pid) = stale_temporary(&name) else { continue };
-        let ours = targets.iter().any(|t| name == format!(".{t}{TEMPORARY_INFIX}{pid}"));
-        if !ours {
+        // `.<target>.tmp<PID>`, the PID as written.
+        let target = name[1..].rfind(TEMPORARY_INFIX).map(|at| (&name[1..1 + at], &name[1 + at + TEMPORARY_INFIX.len()..]));
+        let Some((target, written)) = target else { continue };
+        if written != pid.to_string() || !ours(target) {
             continue;
         }
         if entry.file_type().is_ok_and(|t| t.is_file()) && std::fs::remove_file(entry.path()).is_ok() {

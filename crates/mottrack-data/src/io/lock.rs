@@ -184,7 +184,10 @@ pub fn lock_folder(dir: &Path, command: &str) -> Result<FolderLock, LockError> {
     record.push('\n');
     file.rewind().map_err(io("write", &path))?;
     file.write_all(record.as_bytes()).map_err(io("write", &path))?;
-    file.set_len(record.len() as u64).map_err(io("write", &path))?;
+    // Cut only a longer file (a truncate costs an inode update even when it changes nothing).
+    if file.metadata().map_or(true, |m| m.len() != record.len() as u64) {
+        file.set_len(record.len() as u64).map_err(io("write", &path))?;
+    }
     Ok(FolderLock { file, path, created_folders })
 }
 

@@ -170,7 +170,7 @@ impl DetectionIndex {
         let row_bytes = header.row_bytes();
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
-        let block_rows = ((1 << 20) / row_bytes.max(1)).clamp(1, rows);
+        let block_rows = (super::stream::WINDOW / row_bytes.max(1)).clamp(1, rows);
         let mut block = vec![0_u8; block_rows * row_bytes];
         let mut start = 0;
         while start < rows {

@@ -49,8 +49,10 @@ impl ReadAt for [u8] {
 }
 
 /// The bytes a stream reads at once when its next frame continues a file sorted by frame:
-/// about 240 frames of a bundled sequence, one or two of a 200-person crowd.
-const WINDOW: usize = 256 << 10;
+/// about 240 frames of a bundled sequence, one or two of a 200-person crowd. The check
+/// reads through a block of the same size, which the streams after it then reuse instead of
+/// fresh memory.
+pub(crate) const WINDOW: usize = 256 << 10;
 
 /// A [`FrameSource`] over a checked file: one window of it in memory at a time.
 #[derive(Debug)]

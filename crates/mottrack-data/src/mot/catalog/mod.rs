@@ -331,11 +331,24 @@ impl DataRoot {
         if !self.dir.is_dir() {
             return Err(CatalogError::NoDataRoot(self.dir.clone()));
         }
+        let benchmarks = self.benchmarks();
+        // A folder of that name in some split: found without listing the split folders
+        // (the same order as the listing below, which only a prefix or a miss needs).
         let mut all: Vec<(String, Split, String, PathBuf)> = Vec::new();
-        for benchmark in self.benchmarks() {
+        for benchmark in &benchmarks {
             for split in Split::ALL {
-                for (sequence, path) in subfolders(&self.dir.join(&benchmark).join(split.folder())) {
-                    all.push((benchmark.clone(), split, sequence, path));
+                let path = self.dir.join(benchmark).join(split.folder()).join(name);
+                if path.is_dir() {
+                    all.push((benchmark.clone(), split, name.clone(), path));
+                }
+            }
+        }
+        if all.is_empty() {
+            for benchmark in &benchmarks {
+                for split in Split::ALL {
+                    for (sequence, path) in subfolders(&self.dir.join(benchmark).join(split.folder())) {
+                        all.push((benchmark.clone(), split, sequence, path));
+                    }
                 }
             }
         }
@@ -562,9 +575,15 @@ pub fn odd_folders(dir: &Path) -> Vec<(String, String)> {
 /// Sorted (name, path) of the subfolders of `dir` (hidden ones skipped; none if unreadable).
 pub fn subfolders(dir: &Path) -> Vec<(String, PathBuf)> {
     let Ok(entries) = std::fs::read_dir(dir) else { return Vec::new() };
+    // The entry's type from the listing; a link (or an unknown type) is followed.
+    let is_dir = |e: &std::fs::DirEntry| match e.file_type() {
+        Ok(t) if t.is_dir() => true,
+        Ok(t) if !t.is_symlink() => false,
+        _ => e.path().is_dir(),
+    };
     let mut found: Vec<(String, PathBuf)> = entries
         .filter_map(|e| e.ok())
-        .filter(|e| e.path().is_dir())
+        .filter(is_dir)
         .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
         .filter(|(name, _)| !name.starts_with('.'))
         .collect();
