@@ -15,15 +15,34 @@ unsafe extern "C" {
     fn mi_option_set(option: std::ffi::c_int, value: std::ffi::c_long);
 }
 
-/// `mi_option_purge_delay` in mimalloc's `mi_option_e` (libmimalloc-sys does not export it; the
-/// test below checks the index).
+/// `mi_option_purge_delay` and `mi_option_arena_reserve` in mimalloc's `mi_option_e`
+/// (libmimalloc-sys does not export them; the test below checks the indices).
 const MI_OPTION_PURGE_DELAY: std::ffi::c_int = 15;
+const MI_OPTION_ARENA_RESERVE: std::ffi::c_int = 23;
 
-fn main() -> ExitCode {
+/// The first block of address space mimalloc reserves, in KiB (its default, 1 GiB, needs
+/// bitmaps that fill a huge page of their own, zeroed by every run; more is reserved as needed).
+const ARENA_RESERVE_KIB: std::ffi::c_long = 256 << 10;
+
+/// Sets mimalloc's options before the first allocation (the arena is reserved then, before
+/// main): run as a constructor of the binary.
+#[cfg(not(test))]
+#[used]
+#[unsafe(link_section = ".init_array")]
+static SET_ALLOCATOR_OPTIONS: extern "C" fn() = set_allocator_options;
+
+#[cfg_attr(test, allow(dead_code))]
+extern "C" fn set_allocator_options() {
     // Freed memory is never handed back to the system: the process is short or reuses it,
     // and a purge (madvise of part of a huge page, as a worker thread ends) costs more.
-    // SAFETY: sets an integer option; mimalloc is initialised before main.
-    unsafe { mi_option_set(MI_OPTION_PURGE_DELAY, -1) };
+    // SAFETY: sets integer options of the linked mimalloc.
+    unsafe {
+        mi_option_set(MI_OPTION_PURGE_DELAY, -1);
+        mi_option_set(MI_OPTION_ARENA_RESERVE, ARENA_RESERVE_KIB);
+    }
+}
+
+fn main() -> ExitCode {
     let cli = cli::Cli::try_parse().unwrap_or_else(|error| cli::exit_refused(error));
     match cli::execute(cli) {
         Ok(code) => code,
@@ -41,11 +60,13 @@ mod tests {
         fn mi_option_get(option: std::ffi::c_int) -> std::ffi::c_long;
     }
 
-    /// The index is a position in mimalloc's enum: its default (1000 ms in mimalloc 3) tells
-    /// it from its neighbours (1 and 0), so a mimalloc whose enum moved fails here.
+    /// The indices are positions in mimalloc's enum: their defaults (1000 ms and 1 GiB in KiB
+    /// in mimalloc 3) tell them from their neighbours (1 and 0; 0 and 10), so a mimalloc
+    /// whose enum moved fails here (the test binary does not set them).
     #[test]
-    fn the_purge_delay_index_is_mimallocs() {
-        // SAFETY: reads an integer option.
+    fn the_option_indices_are_mimallocs() {
+        // SAFETY: reads integer options.
         assert_eq!(unsafe { mi_option_get(super::MI_OPTION_PURGE_DELAY) }, 1000);
+        assert_eq!(unsafe { mi_option_get(super::MI_OPTION_ARENA_RESERVE) }, 1 << 20);
     }
 }

@@ -181,6 +181,38 @@ fn long_help_has_the_details_and_examples_with_comments_on_their_own_lines() {
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 
+/// (name, about) of each entry of the `Commands:` section of a `-h` (without `help`).
+fn listed_abouts(short_help: &str) -> Vec<(String, String)> {
+    let section = short_help.lines().skip_while(|l| *l != "Commands:").skip(1).take_while(|l| !l.trim().is_empty());
+    section
+        .filter_map(|line| {
+            let line = line.trim_start();
+            let (name, about) = line.split_once(' ')?;
+            (name != "help").then(|| (name.to_string(), about.trim().to_string()))
+        })
+        .collect()
+}
+
+/// Each subcommand's own help opens with the about its parent lists (the arguments of a
+/// subcommand are built when it is used, and a doc comment on them must not replace it).
+#[test]
+fn every_subcommand_help_opens_with_the_about_its_parent_lists() {
+    let mut problems = Vec::new();
+    for command in every_command() {
+        for (name, about) in listed_abouts(&help(&command, "-h")) {
+            let mut sub = command.clone();
+            sub.push(name);
+            for flag in ["-h", "--help"] {
+                let first = help(&sub, flag).lines().next().unwrap_or_default().to_string();
+                if first != about {
+                    problems.push(format!("{}: opens with {first:?}, listed as {about:?}", command_line(&sub, flag)));
+                }
+            }
+        }
+    }
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
 #[test]
 fn the_checks_catch_the_old_layout() {
     // A wrapped option help and a comment beside a command, as `-h` printed them before.

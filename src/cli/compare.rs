@@ -10,7 +10,7 @@ use mottrack_report::compare::{Comparison, DEFAULT_WINDOW, render};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Arguments of `mottrack compare`.
+// Arguments of `mottrack compare` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     after_help = "Examples and details: mottrack compare --help",

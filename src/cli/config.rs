@@ -6,7 +6,7 @@ use mottrack_track::config::{BUILT_IN, built_in_names};
 use mottrack_track::variants::VariantError;
 use std::process::ExitCode;
 
-/// Arguments of `mottrack config`.
+// Arguments of `mottrack config` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     after_help = "Examples and details: mottrack config --help",
@@ -27,7 +27,7 @@ pub struct ConfigArgs {
     pub action: Action,
 }
 
-/// `config` actions.
+// `config` actions (no doc comment: see `cli::Command`).
 #[derive(Debug, Subcommand)]
 pub enum Action {
     /// Print a built-in config as TOML

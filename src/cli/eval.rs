@@ -22,7 +22,7 @@ pub enum Metric {
     Hota,
 }
 
-/// Arguments of `mottrack eval`.
+// Arguments of `mottrack eval` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     after_help = "Examples and details: mottrack eval --help",

@@ -11,7 +11,7 @@ use mottrack_report::explain::{EventFormat, EventSelection, render};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Arguments of `mottrack explain`.
+// Arguments of `mottrack explain` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     after_help = "Examples and details: mottrack explain --help",

@@ -10,7 +10,7 @@ use mottrack_data::mot::seqinfo::SeqInfo;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// Arguments of `mottrack import`.
+// Arguments of `mottrack import` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     after_help = "Examples and details: mottrack import --help",

@@ -13,8 +13,8 @@ use mottrack_data::mot::catalog::{BUNDLED, DataRoot};
 use mottrack_eval::{EvalConfig, MetricSet};
 use std::path::{Path, PathBuf};
 
-/// Which results to read against which ground truth: the options of `eval`, `explain`,
-/// `compare`, `plot` and `report`, with one meaning everywhere.
+// Which results to read against which ground truth: the options of `eval`, `explain`,
+// `compare`, `plot` and `report`, with one meaning everywhere (no doc comment: see `cli::Command`).
 #[derive(Debug, Clone, Args)]
 pub struct InputArgs {
     /// Results of one or more trackers
@@ -132,8 +132,8 @@ impl InputArgs {
     }
 }
 
-/// Where the camera-motion files are: the `--cmc` option of `run` and `tune`, with one
-/// meaning everywhere.
+// Where the camera-motion files are: the `--cmc` option of `run` and `tune`, with one
+// meaning everywhere (no doc comment: see `cli::Command`).
 #[derive(Debug, Clone, Args)]
 pub struct CameraMotionArgs {
     /// Override: the folder of camera-motion files

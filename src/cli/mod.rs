@@ -214,19 +214,20 @@ pub struct Common {
     pub verbose: bool,
 }
 
-/// The subcommands.
+/// The subcommands. Each one's arguments are built only when it is parsed or its help shown,
+/// not at every start; a deferred argument struct's doc comment would then replace the
+/// subcommand's about, so those structs have none (postprocess's has one: it is built at once).
 #[derive(Debug, Subcommand)]
+#[command(defer = true)]
 pub enum Command {
     /// Run tracker variants on sequences and write MOTChallenge results
     ///
     /// One result file per variant and sequence, then (when the sequences have ground truth)
     /// the evaluation of every variant in one comparison.
     Run(run::RunArgs),
-    /// Apply a config's [postprocess] steps to written result files
-    ///
-    /// Linear gap interpolation and/or StrongSORT++'s GSI smoothing on a folder of result
-    /// files (of `mottrack run` or another tool), written as `mottrack run` writes them.
-    Postprocess(postprocess::PostprocessArgs),
+    /// `mottrack postprocess`, built at once.
+    #[command(flatten)]
+    Eager(EagerCommand),
     /// Evaluate result files against ground truth exactly as TrackEval
     ///
     /// HOTA, CLEAR, Identity and Count, bit for bit as the official MOTChallenge kit.
@@ -265,12 +266,22 @@ pub enum Command {
     Tune(tune::TuneArgs),
 }
 
+/// The subcommands whose arguments are built at every start (see [`Command`]).
+#[derive(Debug, Subcommand)]
+pub enum EagerCommand {
+    /// Apply a config's [postprocess] steps to written result files
+    ///
+    /// Linear gap interpolation and/or StrongSORT++'s GSI smoothing on a folder of result
+    /// files (of `mottrack run` or another tool), written as `mottrack run` writes them.
+    Postprocess(postprocess::PostprocessArgs),
+}
+
 /// Runs a parsed command line.
 pub fn execute(cli: Cli) -> anyhow::Result<ExitCode> {
     let common = &cli.common;
     match cli.command {
         Command::Run(args) => run::execute(args, common),
-        Command::Postprocess(args) => postprocess::execute(args, common),
+        Command::Eager(EagerCommand::Postprocess(args)) => postprocess::execute(args, common),
         Command::Eval(args) => eval::execute(args, common),
         Command::Submit(args) => submit::execute(args, common),
         Command::Synth(args) => synth::execute(args, common),

@@ -21,7 +21,7 @@ pub enum PlotKind {
     Timeline,
 }
 
-/// Arguments of `mottrack plot`.
+// Arguments of `mottrack plot` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     after_help = "Examples and details: mottrack plot --help",

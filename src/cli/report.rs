@@ -12,7 +12,7 @@ use mottrack_report::html;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// Arguments of `mottrack report`.
+// Arguments of `mottrack report` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     after_help = "Examples and details: mottrack report --help",

@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// Arguments of `mottrack run`.
+// Arguments of `mottrack run` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     after_help = "Examples and details: mottrack run --help",

@@ -11,7 +11,7 @@ use mottrack_submit::{SubmitConfig, pack, tracker_folder};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Arguments of `mottrack submit`.
+// Arguments of `mottrack submit` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     override_usage = concat!(

@@ -7,7 +7,7 @@ use mottrack_synth::{DEFAULT_SEED, write_benchmark};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Arguments of `mottrack synth`.
+// Arguments of `mottrack synth` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     after_help = "Examples and details: mottrack synth --help",

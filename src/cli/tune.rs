@@ -19,7 +19,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// Arguments of `mottrack tune`.
+// Arguments of `mottrack tune` (no doc comment: see `cli::Command`).
 #[derive(Debug, Args)]
 #[command(
     args_conflicts_with_subcommands = true,
@@ -178,7 +178,7 @@ pub struct TuneArgs {
     pub per_sequence: bool,
 }
 
-/// Subcommands of `mottrack tune`.
+// Subcommands of `mottrack tune` (no doc comment: see `cli::Command`).
 #[derive(Debug, Subcommand)]
 pub enum TuneCommand {
     /// Combine the journals of shards into the outputs of `tune`

@@ -248,7 +248,8 @@ pub fn remove_stale_temporaries_of(dir: &Path, mut ours: impl FnMut(&str) -> boo
         let name = entry.file_name().to_string_lossy().into_owned();
         let Some(pid) = stale_temporary(&name) else { continue };
         // `.<target>.tmp<PID>`, the PID as written.
-        let target = name[1..].rfind(TEMPORARY_INFIX).map(|at| (&name[1..1 + at], &name[1 + at + TEMPORARY_INFIX.len()..]));
+        let target =
+            name[1..].rfind(TEMPORARY_INFIX).map(|at| (&name[1..1 + at], &name[1 + at + TEMPORARY_INFIX.len()..]));
         let Some((target, written)) = target else { continue };
         if written != pid.to_string() || !ours(target) {
             continue;
