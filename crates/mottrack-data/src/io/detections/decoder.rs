@@ -37,7 +37,7 @@ impl RowDecoder {
     }
 
     /// Decodes and checks the row of 0-based matrix index `index` held in `bytes`; its
-    /// features, when `features` keeps them, are appended to `out` (and `out64`); the row's
+    /// features, when `features` keeps them, are appended to `out` (float32) or `out64`; the row's
     /// [`DetectionRow::feature_index`] is `position`. Returns the row's frame and the row.
     /// `features` above what the rows were checked for is lowered to it.
     /// `checked`: `bytes` are the very bytes the check validated (held in memory), so the
@@ -104,7 +104,7 @@ impl RowDecoder {
             }
         }
         let feature_bytes = &bytes[lead * size..];
-        let keep_features = features != Features::None;
+        let (keep32, keep64) = (features == Features::Float32, features == Features::Float64);
         let first = out.len();
         // Float32 features checked for zero in the same pass as for finiteness (a file
         // without features, `--feature-dim 0`, has none to check).
@@ -114,7 +114,7 @@ impl RowDecoder {
             // Checked before and not kept.
             _ if skip_features => true,
             // Decoded straight into the feature list when kept (checked there).
-            Element::F4 if keep_features => {
+            Element::F4 if keep32 => {
                 out.resize(first + self.dimension, 0.0);
                 decode_f32(feature_bytes, &mut out[first..]);
                 finite_f32(&out[first..])
@@ -170,7 +170,7 @@ impl RowDecoder {
         if zero {
             return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
         }
-        if keep_features {
+        if keep32 {
             // Features are float32 values (stored as float32, decoded above, or as float64
             // whose cast is exact for them).
             if let Element::F8 = element {
@@ -181,17 +181,21 @@ impl RowDecoder {
             if !finite_f32(feature) {
                 return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
             }
-            if features == Features::Float64 {
-                let first = out64.len();
-                match element {
-                    Element::F8 => {
-                        out64.extend(feature_bytes.as_chunks::<8>().0.iter().map(|b| f64::from_le_bytes(*b)))
-                    }
-                    Element::F4 => {
-                        out64.extend(feature_bytes.as_chunks::<4>().0.iter().map(|b| f64::from(f32::from_le_bytes(*b))))
-                    }
+        }
+        if keep64 {
+            let first = out64.len();
+            match element {
+                Element::F8 => out64.extend(feature_bytes.as_chunks::<8>().0.iter().map(|b| f64::from_le_bytes(*b))),
+                Element::F4 => {
+                    out64.extend(feature_bytes.as_chunks::<4>().0.iter().map(|b| f64::from(f32::from_le_bytes(*b))))
                 }
-                normalize_in_place(&mut out64[first..]);
+            }
+            let feature = &mut out64[first..];
+            normalize_in_place(feature);
+            // Finite values divided by their norm are all finite unless the norm is zero,
+            // which makes every one of them NaN or infinite: the first tells.
+            if !feature.first().is_none_or(|v| v.is_finite()) {
+                return Err(InputError::row(path, row_number, "the appearance feature is all zeros"));
             }
         }
         let row = DetectionRow { tlwh, confidence: head[6], feature_index: position };

@@ -65,7 +65,7 @@ impl DetectionFile {
         Self::read_as(path, length, dimension, Features::Float32)
     }
 
-    /// [`DetectionFile::read`], also keeping every feature as float64 (normalised in
+    /// [`DetectionFile::read`], keeping every feature as float64 instead (normalised in
     /// float64), for trackers whose appearance is float64 (StrongSORT).
     pub fn read_with_float64(path: &Path, length: u32, dimension: usize) -> Result<Self, InputError> {
         Self::read_as(path, length, dimension, Features::Float64)
@@ -141,8 +141,9 @@ impl DetectionFile {
             return Frame::new(&[], &[], &[], self.dimension);
         };
         let (from, to) = (self.starts[f] * self.dimension, self.starts[f + 1] * self.dimension);
+        let features = if self.features.is_empty() { &[][..] } else { &self.features[from..to] };
         let features64 = if self.features64.is_empty() { &[][..] } else { &self.features64[from..to] };
-        Frame::new(&self.frames[f], &self.features[from..to], features64, self.dimension)
+        Frame::new(&self.frames[f], features, features64, self.dimension)
     }
 }
 

@@ -85,7 +85,8 @@ pub enum Features {
     None,
     /// L2-normalised float32 features (Deep SORT's appearance).
     Float32,
-    /// The float32 ones and float64 ones normalised in float64 (StrongSORT's appearance).
+    /// Features normalised in float64 (the EMA appearances: StrongSORT, BoT-SORT, Deep
+    /// OC-SORT), without the float32 ones. It validates what [`Features::Float32`] does.
     Float64,
 }
 
@@ -106,7 +107,7 @@ impl<'a> Frame<'a> {
         Self { rows, features, features64, dimension }
     }
 
-    /// The normalised float32 feature of `row` (empty without features).
+    /// The normalised float32 feature of `row` (empty unless read with [`Features::Float32`]).
     pub fn feature(&self, row: &DetectionRow) -> &'a [f32] {
         let range = row.feature_index * self.dimension..(row.feature_index + 1) * self.dimension;
         self.features.get(range).unwrap_or(&[])

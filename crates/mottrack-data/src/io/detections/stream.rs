@@ -116,8 +116,8 @@ impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
             window_offset: 0,
             window_len: 0,
             rows: Vec::with_capacity(most),
-            rows_features: Vec::with_capacity(most * dimension),
-            features64: Vec::new(),
+            rows_features: Vec::with_capacity(if features == Features::Float32 { most * dimension } else { 0 }),
+            features64: Vec::with_capacity(if features == Features::Float64 { most * dimension } else { 0 }),
         }
     }
 }
