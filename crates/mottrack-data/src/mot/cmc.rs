@@ -98,13 +98,7 @@ pub fn parse(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
         }
         let line = raw.trim_end_matches(['\r', '\n']);
         let line = line.strip_suffix('\t').unwrap_or(line);
-        let (mut fields, mut count) = ([""; 7], 0);
-        for field in line.split('\t') {
-            if let Some(slot) = fields.get_mut(count) {
-                *slot = field.trim();
-            }
-            count += 1;
-        }
+        let (fields, count) = tab_fields(line);
         if count != 7 {
             return Err(error(format!(
                 "expected 7 tab-separated columns (frame index, H00 H01 H02 H10 H11 H12), found {count}"
@@ -119,14 +113,16 @@ pub fn parse(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
         let mut warp = [0.0; 6];
         for (k, slot) in warp.iter_mut().enumerate() {
             let field = fields[k + 1];
-            *slot = plain_decimal(field).or_else(|| field.parse::<f64>().ok()).filter(|v| v.is_finite()).ok_or_else(|| {
-                error(format!(
-                    "column {} (H{}): {} is not a finite number",
-                    k + 2,
-                    ["00", "01", "02", "10", "11", "12"][k],
-                    quote_str(field)
-                ))
-            })?;
+            *slot = plain_decimal(field).or_else(|| field.parse::<f64>().ok()).filter(|v| v.is_finite()).ok_or_else(
+                || {
+                    error(format!(
+                        "column {} (H{}): {} is not a finite number",
+                        k + 2,
+                        ["00", "01", "02", "10", "11", "12"][k],
+                        quote_str(field)
+                    ))
+                },
+            )?;
         }
         warps.push(warp);
     }
@@ -134,6 +130,23 @@ pub fn parse(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
         return Err(InputError::file(path, "camera-motion file has no lines"));
     }
     Ok(CameraMotion { path: path.to_path_buf(), warps })
+}
+
+/// The first seven tab-separated fields of `line`, trimmed, and the number of fields, as
+/// `line.split('\t')` gives them. Split at each tab byte (the searcher of `str::split` costs
+/// more than these short fields); a tab is ASCII, so every piece is a whole `str`.
+fn tab_fields(line: &str) -> ([&str; 7], usize) {
+    let (mut fields, mut count, mut start) = ([""; 7], 0, 0);
+    for (at, byte) in line.bytes().enumerate().chain(std::iter::once((line.len(), b'\t'))) {
+        if byte == b'\t' {
+            if let Some(slot) = fields.get_mut(count) {
+                *slot = line[start..at].trim();
+            }
+            count += 1;
+            start = at + 1;
+        }
+    }
+    (fields, count)
 }
 
 /// `text` as a number when it is a plain decimal of at most 15 digits (`-1.004654`: an
@@ -172,11 +185,22 @@ mod tests {
     use super::*;
 
     #[test]
+    fn tab_fields_are_those_of_str_split() {
+        for line in ["", "\t", "a", "a\tb", "\ta\t", " a \t b\t\t", "é\tü\t1", "1\t2\t3\t4\t5\t6\t7\t8\t9"] {
+            let split: Vec<&str> = line.split('\t').map(str::trim).collect();
+            let (fields, count) = tab_fields(line);
+            assert_eq!(count, split.len(), "{line:?}");
+            assert_eq!(&fields[..count.min(7)], &split[..count.min(7)], "{line:?}");
+        }
+    }
+
+    #[test]
     fn plain_decimals_read_as_str_parse_reads_them() {
-        let mut texts: Vec<String> = ["1.000000", "-0.000000", "0.003387", "-2.006500", "2.570496", "1.", ".5", "+1.25"]
-            .iter()
-            .map(|t| t.to_string())
-            .collect();
+        let mut texts: Vec<String> =
+            ["1.000000", "-0.000000", "0.003387", "-2.006500", "2.570496", "1.", ".5", "+1.25"]
+                .iter()
+                .map(|t| t.to_string())
+                .collect();
         // A spread of values with 0 to 9 decimals, of every sign.
         let mut state = 0x2545_f491_4f6c_dd1d_u64;
         for _ in 0..20_000 {

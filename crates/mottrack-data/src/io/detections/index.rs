@@ -7,6 +7,12 @@ use crate::io::npy::{NpyHeader, read_full};
 use mottrack_core::error::InputError;
 use std::path::{Path, PathBuf};
 
+/// The bytes a stream reads at once when its next frame continues a file sorted by frame:
+/// about 240 frames of a bundled sequence, one or two of a 200-person crowd. The check reads
+/// through a block of the same size, which the streams after it then reuse instead of fresh
+/// memory.
+pub(crate) const WINDOW: usize = 256 << 10;
+
 /// A file's size and modification time: what tells a checked file from a rewritten one.
 pub type Stamp = (u64, Option<std::time::SystemTime>);
 
@@ -170,7 +176,7 @@ impl DetectionIndex {
         let row_bytes = header.row_bytes();
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
-        let block_rows = (super::stream::WINDOW / row_bytes.max(1)).clamp(1, rows);
+        let block_rows = (WINDOW / row_bytes.max(1)).clamp(1, rows);
         let mut block = vec![0_u8; block_rows * row_bytes];
         let mut start = 0;
         while start < rows {

@@ -10,7 +10,7 @@
 //! frame the check found it in. Rows the check kept in memory
 //! ([`DetectionIndex::check_holding`]) are decoded in place, with no read.
 
-use super::index::{DetectionIndex, Stamp, stamp_of};
+use super::index::{DetectionIndex, Stamp, WINDOW, stamp_of};
 use super::{DetectionRow, Features, Frame, FrameSource};
 use mottrack_core::error::InputError;
 use std::path::Path;
@@ -47,12 +47,6 @@ impl ReadAt for [u8] {
         None
     }
 }
-
-/// The bytes a stream reads at once when its next frame continues a file sorted by frame:
-/// about 240 frames of a bundled sequence, one or two of a 200-person crowd. The check
-/// reads through a block of the same size, which the streams after it then reuse instead of
-/// fresh memory.
-pub(crate) const WINDOW: usize = 256 << 10;
 
 /// A [`FrameSource`] over a checked file: one window of it in memory at a time.
 #[derive(Debug)]

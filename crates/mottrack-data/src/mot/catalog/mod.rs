@@ -331,26 +331,20 @@ impl DataRoot {
         if !self.dir.is_dir() {
             return Err(CatalogError::NoDataRoot(self.dir.clone()));
         }
-        let benchmarks = self.benchmarks();
-        // A folder of that name in some split: found without listing the split folders
-        // (the same order as the listing below, which only a prefix or a miss needs).
-        let mut all: Vec<(String, Split, String, PathBuf)> = Vec::new();
-        for benchmark in &benchmarks {
-            for split in Split::ALL {
-                let path = self.dir.join(benchmark).join(split.folder()).join(name);
-                if path.is_dir() {
-                    all.push((benchmark.clone(), split, name.clone(), path));
-                }
-            }
-        }
+        // A folder of that name in some split is found without listing the split folders (in
+        // the listing's order); only a prefix or a miss lists them.
+        let splits: Vec<(String, Split)> =
+            self.benchmarks().into_iter().flat_map(|b| Split::ALL.map(|s| (b.clone(), s))).collect();
+        let folder = |(benchmark, split): &(String, Split)| self.dir.join(benchmark).join(split.folder());
+        let mut all: Vec<(String, Split, String, PathBuf)> = splits
+            .iter()
+            .map(|s| (s, folder(s).join(name)))
+            .filter(|(_, path)| path.is_dir())
+            .map(|((benchmark, split), path)| (benchmark.clone(), *split, name.clone(), path))
+            .collect();
         if all.is_empty() {
-            for benchmark in &benchmarks {
-                for split in Split::ALL {
-                    for (sequence, path) in subfolders(&self.dir.join(benchmark).join(split.folder())) {
-                        all.push((benchmark.clone(), split, sequence, path));
-                    }
-                }
-            }
+            let listed = |s| subfolders(&folder(s)).into_iter().map(move |(n, p)| (s.0.clone(), s.1, n, p));
+            all = splits.iter().flat_map(listed).collect();
         }
         let exact: Vec<_> = all.iter().filter(|(_, _, s, _)| s == name).collect();
         let chosen: Vec<_> = if exact.is_empty() {
