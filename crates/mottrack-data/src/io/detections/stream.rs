@@ -10,7 +10,7 @@
 //! frame the check found it in. Rows the check kept in memory
 //! ([`DetectionIndex::check_holding`]) are decoded in place, with no read.
 
-use super::index::{DetectionIndex, Stamp, stamp_of};
+use super::index::{DetectionIndex, Stamp, WINDOW, stamp_of};
 use super::{DetectionRow, Features, Frame, FrameSource};
 use mottrack_core::error::InputError;
 use std::path::Path;
@@ -47,10 +47,6 @@ impl ReadAt for [u8] {
         None
     }
 }
-
-/// The bytes a stream reads at once when its next frame continues a file sorted by frame:
-/// about 240 frames of a bundled sequence, one or two of a 200-person crowd.
-const WINDOW: usize = 256 << 10;
 
 /// A [`FrameSource`] over a checked file: one window of it in memory at a time.
 #[derive(Debug)]
@@ -114,8 +110,8 @@ impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
             window_offset: 0,
             window_len: 0,
             rows: Vec::with_capacity(most),
-            rows_features: Vec::with_capacity(most * dimension),
-            features64: Vec::new(),
+            rows_features: Vec::with_capacity(if features == Features::Float32 { most * dimension } else { 0 }),
+            features64: Vec::with_capacity(if features == Features::Float64 { most * dimension } else { 0 }),
         }
     }
 }

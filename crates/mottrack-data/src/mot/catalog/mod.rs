@@ -331,13 +331,20 @@ impl DataRoot {
         if !self.dir.is_dir() {
             return Err(CatalogError::NoDataRoot(self.dir.clone()));
         }
-        let mut all: Vec<(String, Split, String, PathBuf)> = Vec::new();
-        for benchmark in self.benchmarks() {
-            for split in Split::ALL {
-                for (sequence, path) in subfolders(&self.dir.join(&benchmark).join(split.folder())) {
-                    all.push((benchmark.clone(), split, sequence, path));
-                }
-            }
+        // A folder of that name in some split is found without listing the split folders (in
+        // the listing's order); only a prefix or a miss lists them.
+        let splits: Vec<(String, Split)> =
+            self.benchmarks().into_iter().flat_map(|b| Split::ALL.map(|s| (b.clone(), s))).collect();
+        let folder = |(benchmark, split): &(String, Split)| self.dir.join(benchmark).join(split.folder());
+        let mut all: Vec<(String, Split, String, PathBuf)> = splits
+            .iter()
+            .map(|s| (s, folder(s).join(name)))
+            .filter(|(_, path)| path.is_dir())
+            .map(|((benchmark, split), path)| (benchmark.clone(), *split, name.clone(), path))
+            .collect();
+        if all.is_empty() {
+            let listed = |s| subfolders(&folder(s)).into_iter().map(move |(n, p)| (s.0.clone(), s.1, n, p));
+            all = splits.iter().flat_map(listed).collect();
         }
         let exact: Vec<_> = all.iter().filter(|(_, _, s, _)| s == name).collect();
         let chosen: Vec<_> = if exact.is_empty() {
@@ -562,9 +569,15 @@ pub fn odd_folders(dir: &Path) -> Vec<(String, String)> {
 /// Sorted (name, path) of the subfolders of `dir` (hidden ones skipped; none if unreadable).
 pub fn subfolders(dir: &Path) -> Vec<(String, PathBuf)> {
     let Ok(entries) = std::fs::read_dir(dir) else { return Vec::new() };
+    // The entry's type from the listing; a link (or an unknown type) is followed.
+    let is_dir = |e: &std::fs::DirEntry| match e.file_type() {
+        Ok(t) if t.is_dir() => true,
+        Ok(t) if !t.is_symlink() => false,
+        _ => e.path().is_dir(),
+    };
     let mut found: Vec<(String, PathBuf)> = entries
         .filter_map(|e| e.ok())
-        .filter(|e| e.path().is_dir())
+        .filter(is_dir)
         .map(|e| (e.file_name().to_string_lossy().into_owned(), e.path()))
         .filter(|(name, _)| !name.starts_with('.'))
         .collect();
