@@ -3,7 +3,8 @@
 (scripts/reference/botsort, scripts/reference/deepocsort) on MOT17-05-FRCNN with its camera
 motion, RUNS rounds interleaved (each command once per round, in turn), after one warm-up
 each. Wall time is a nanosecond clock around spawn and wait, CPU time user + sys from
-wait4's rusage. Prints medians and ratios; with OLD, also another mottrack build's.
+wait4's rusage; every command starts after a sync, so none is timed flushing another's
+writes. Prints medians and ratios; with OLD, also another mottrack build's.
 
 usage: scripts/bench_reference_trackers.py PYTHON BOT_SORT DEEP_OC_SORT [RUNS] [OLD]
 (PYTHON: the venv of scripts/reference/botsort/README.md; BOT_SORT, DEEP_OC_SORT: the
@@ -36,6 +37,9 @@ env = dict(os.environ, OPENBLAS_NUM_THREADS="1")
 
 
 def once(command):
+    # Written data of the previous command (the Python drivers do not flush theirs) would
+    # otherwise be flushed by the next mottrack's fsync and timed as its own.
+    os.sync()
     devnull = os.open(os.devnull, os.O_WRONLY)
     start = time.perf_counter_ns()
     pid = os.posix_spawn(command[0], command, env, file_actions=[(os.POSIX_SPAWN_DUP2, devnull, 1)])
