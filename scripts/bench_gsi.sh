@@ -24,16 +24,20 @@ import os, shutil, statistics, sys, time
 rounds, commands = int(sys.argv[1]), [c.split("=", 1) for c in sys.argv[2:]]
 times = {name: ([], []) for name, _ in commands}
 null = os.open(os.devnull, os.O_WRONLY)
-for _ in range(rounds):
+for round in range(rounds + 1):
     for name, command in commands:
         argv = command.split()
         argv[0] = shutil.which(argv[0]) or argv[0]
+        # The previous command's unflushed output would be flushed by this one's fsync.
+        os.sync()
         start = time.perf_counter_ns()
         pid = os.posix_spawn(argv[0], argv, os.environ, file_actions=[(os.POSIX_SPAWN_DUP2, null, 1)])
         _, status, usage = os.wait4(pid, 0)
         wall = (time.perf_counter_ns() - start) / 1e6
         if os.waitstatus_to_exitcode(status) != 0:
             sys.exit(f"{name} failed: {command}")
+        if round == 0:
+            continue  # warm-up
         times[name][0].append(wall)
         times[name][1].append((usage.ru_utime + usage.ru_stime) * 1e3)
 python_wall, python_cpu = (statistics.median(v) for v in times["python"])

@@ -25,8 +25,9 @@ const MI_OPTION_ARENA_RESERVE: std::ffi::c_int = 23;
 const ARENA_RESERVE_KIB: std::ffi::c_long = 256 << 10;
 
 /// Sets mimalloc's options before the first allocation (the arena is reserved then, before
-/// main): run as a constructor of the binary.
-#[cfg(not(test))]
+/// main): run as a constructor of the binary (ELF `.init_array`; elsewhere mimalloc keeps its
+/// defaults). Options set here win over mimalloc's `MIMALLOC_*` environment variables.
+#[cfg(all(not(test), target_os = "linux"))]
 #[used]
 #[unsafe(link_section = ".init_array")]
 static SET_ALLOCATOR_OPTIONS: extern "C" fn() = set_allocator_options;

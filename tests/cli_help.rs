@@ -197,9 +197,14 @@ fn listed_abouts(short_help: &str) -> Vec<(String, String)> {
 /// subcommand are built when it is used, and a doc comment on them must not replace it).
 #[test]
 fn every_subcommand_help_opens_with_the_about_its_parent_lists() {
-    let mut problems = Vec::new();
+    let (mut problems, mut checked) = (Vec::new(), 0);
     for command in every_command() {
-        for (name, about) in listed_abouts(&help(&command, "-h")) {
+        let short = help(&command, "-h");
+        let listed = listed_abouts(&short);
+        let names: Vec<String> = listed.iter().map(|(name, _)| name.clone()).collect();
+        assert_eq!(names, subcommands(&short), "{}: the listed abouts", command_line(&command, "-h"));
+        for (name, about) in listed {
+            checked += 1;
             let mut sub = command.clone();
             sub.push(name);
             for flag in ["-h", "--help"] {
@@ -210,6 +215,7 @@ fn every_subcommand_help_opens_with_the_about_its_parent_lists() {
             }
         }
     }
+    assert!(checked >= 10, "only {checked} subcommands found");
     assert!(problems.is_empty(), "{}", problems.join("\n"));
 }
 

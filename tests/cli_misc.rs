@@ -1,4 +1,5 @@
-//! `mottrack synth` and `mottrack config` messages, and the options every subcommand shares.
+//! `mottrack synth` and `mottrack config` messages, the options every subcommand shares, and
+//! the allocator options the binary sets.
 
 mod common;
 use common::{DataRoot, mottrack, stderr_of, stdout_of};
@@ -120,4 +121,16 @@ fn tune_finds_its_sequences_and_features_in_the_data_root() {
         data.succeeds(&["tune", "--space", "space.toml", "--seq", "MOT16-02", "--trials", "2", "--out", "tuned", "-q"]);
     assert!(stdout_of(&output).contains("HOTA"), "{}", stdout_of(&output));
     assert!(data.path("tuned/best.toml").is_file());
+}
+
+/// The binary's constructor sets mimalloc's options before mimalloc reads them (its verbose
+/// mode prints each option as it is first read): a link order that ran it later would show
+/// mimalloc's defaults (1 GiB, 10 ms) here.
+#[cfg(target_os = "linux")]
+#[test]
+fn the_allocator_options_are_set_before_the_first_allocation() {
+    let output = mottrack().arg("--version").env("MIMALLOC_VERBOSE", "1").assert().success().get_output().clone();
+    let log = stderr_of(&output);
+    assert!(log.contains("option 'arena_reserve': 262144 KiB"), "{log}");
+    assert!(log.contains("option 'purge_delay': -1"), "{log}");
 }

@@ -40,7 +40,9 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// [`thread_pool`] for a command's own work, built once on the main thread: one worker is the
-/// main thread itself, so that no thread is started for it.
+/// main thread itself, so that no thread is started for it. Use it through `install` and
+/// `scope` only: the main thread never runs the pool's loop, so a detached `spawn` would wait
+/// for ever.
 pub fn main_thread_pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
     if threads == 1
         && let Ok(pool) = rayon::ThreadPoolBuilder::new().num_threads(1).use_current_thread().build()

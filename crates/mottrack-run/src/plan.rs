@@ -5,7 +5,9 @@ use crate::detections::Detections;
 use crate::error::{InputProblem, Missing, NoJobs, RunError, Skip};
 use crate::gates::{Gate, GateCount};
 use crate::request::{Input, RunRequest};
-use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_config, holds_results, result_names};
+use crate::results::{
+    CONFIG_FILE, FoundConfig, clear_results, foreign_results, found_config, holds_results, result_names,
+};
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::remove_stale_temporaries_of;
 use mottrack_data::io::detections::{DetectionIndex, DetectionRow, Features};
@@ -323,15 +325,14 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
     let names = || names.get_or_init(|| result_names(&request));
     let configs_run: BTreeSet<usize> = jobs.iter().map(|&(c, _, _)| c).collect();
     let mut to_clear = Vec::new();
-    // Each run config's config.toml, read once: (a regular file, holding its text).
-    let mut configs_found: BTreeMap<usize, (bool, bool)> = BTreeMap::new();
+    // Each run config's config.toml, read once.
+    let mut configs_found: BTreeMap<usize, Option<FoundConfig>> = BTreeMap::new();
     for &c in &configs_run {
         let loaded = &request.configs[c];
         let dir = request.out_dir.join(loaded.name());
-        let found = std::fs::symlink_metadata(dir.join(CONFIG_FILE)).ok();
-        let holds = found.is_some() && holds_config(&dir, loaded.text());
-        configs_found.insert(c, (found.as_ref().is_some_and(|m| m.file_type().is_file()), holds));
-        if found.is_some() && !holds && holds_results(&dir, names()) {
+        let found = found_config(&dir, loaded.text());
+        configs_found.insert(c, found);
+        if found.is_some_and(|found| !found.holds) && holds_results(&dir, names()) {
             if !request.force {
                 return Err(RunError::MixedResults(dir));
             }
@@ -364,14 +365,8 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
         .enumerate()
         .map(|(c, loaded)| {
             let dir = request.out_dir.join(loaded.name());
-            let (config, current) = configs_found.get(&c).map_or_else(
-                || {
-                    let config =
-                        std::fs::symlink_metadata(dir.join(CONFIG_FILE)).is_ok_and(|m| m.file_type().is_file());
-                    (config, config && holds_config(&dir, loaded.text()))
-                },
-                |&(config, holds)| (config, config && holds),
-            );
+            let found = configs_found.get(&c).copied().unwrap_or_else(|| found_config(&dir, loaded.text()));
+            let (config, current) = found.map_or((false, false), |found| (found.is_file, found.is_file && found.holds));
             Folder {
                 existed: std::fs::symlink_metadata(&dir).is_ok(),
                 written_by_a_run: config,

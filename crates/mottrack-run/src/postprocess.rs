@@ -23,6 +23,9 @@ use mottrack_track::postprocess::postprocess_text;
 use rayon::prelude::*;
 use std::path::PathBuf;
 
+/// Result files `postprocess` flushes at once.
+const IO_THREADS: usize = 8;
+
 /// What to post-process.
 #[derive(Debug, Clone)]
 pub struct PostprocessRequest {
@@ -124,22 +127,32 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
     let removed_temporaries = remove_stale_temporaries(&folder, &targets);
     let config_path = folder.join(CONFIG_FILE);
     let current = holds_config(&folder, config.text());
-    // As `run` writes: every result file flushed and renamed on its own I/O thread, and a
+    // As `run` writes: result files flushed and renamed side by side, up to IO_THREADS at a
+    // time (the last of each batch on this thread, the others on I/O threads), and a
     // config.toml that holds the config's text already flushed in place at the same time.
+    let files: Vec<(PathBuf, &str)> = request
+        .files
+        .iter()
+        .zip(&texts)
+        .map(|((sequence, _), (text, _))| (folder.join(format!("{}.txt", sequence.name)), text.as_str()))
+        .collect();
     let (committed, in_place) = std::thread::scope(|io| {
         let sync = current
             .then(|| std::thread::Builder::new().spawn_scoped(io, || sync_in_place(&config_path)).ok())
             .flatten();
-        let commits: Vec<Commit<'_>> = request
-            .files
-            .iter()
-            .zip(&texts)
-            .map(|((sequence, _), (text, _))| {
-                let path = folder.join(format!("{}.txt", sequence.name));
-                Commit::start(io, move || write_atomic(&path, text.as_bytes()))
-            })
-            .collect();
-        let committed: Result<Vec<()>, _> = commits.into_iter().map(Commit::join).collect();
+        let mut committed = Ok(());
+        for batch in files.chunks(IO_THREADS) {
+            let Some(((last, last_text), others)) = batch.split_last() else { continue };
+            let commits: Vec<Commit<'_>> = others
+                .iter()
+                .map(|(path, text)| Commit::start(io, move || write_atomic(path, text.as_bytes())))
+                .collect();
+            let here = write_atomic(last, last_text.as_bytes());
+            committed = commits.into_iter().map(Commit::join).chain([here]).collect::<Result<(), _>>();
+            if committed.is_err() {
+                break;
+            }
+        }
         (committed, sync.is_some_and(|sync| sync.join().is_ok_and(|synced| synced.is_ok())))
     });
     committed?;

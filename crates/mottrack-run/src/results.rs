@@ -43,11 +43,22 @@ const CONFIG_MAX_BYTES: u64 = 1 << 20;
 /// cannot be a run's (not a regular file, over [`CONFIG_MAX_BYTES`], not text) differs; it is
 /// never opened as a FIFO nor read past that size.
 pub(crate) fn holds_other_results(dir: &Path, text: &str, names: &BTreeSet<String>) -> bool {
-    let path = dir.join(CONFIG_FILE);
-    if std::fs::symlink_metadata(&path).is_err() {
-        return false;
-    }
-    !holds_config(dir, text) && holds_results(dir, names)
+    found_config(dir, text).is_some_and(|found| !found.holds) && holds_results(dir, names)
+}
+
+/// A `config.toml` found in a results folder.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct FoundConfig {
+    /// It is a regular file (not a link, folder or device).
+    pub(crate) is_file: bool,
+    /// It holds exactly the config's text ([`holds_config`]).
+    pub(crate) holds: bool,
+}
+
+/// `dir`'s `config.toml` compared with `text`, `None` when there is none.
+pub(crate) fn found_config(dir: &Path, text: &str) -> Option<FoundConfig> {
+    let metadata = std::fs::symlink_metadata(dir.join(CONFIG_FILE)).ok()?;
+    Some(FoundConfig { is_file: metadata.file_type().is_file(), holds: holds_config(dir, text) })
 }
 
 /// Whether `dir` holds result files: of `names`, or others that look like results
