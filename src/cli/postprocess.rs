@@ -88,7 +88,10 @@ pub struct PostprocessArgs {
     /// Benchmark whose split holds the sequences
     #[arg(long, value_name = "NAME")]
     pub benchmark: Option<String>,
-    /// Split of --benchmark: train (default), val or test
+    /// Split of --benchmark: train, val, test, val-half
+    ///
+    /// Default: train. `val-half` takes its sequences from the train folder: the result
+    /// files are post-processed whole, as `run` wrote them.
     #[arg(long, value_parser = crate::cli::named::<Split>(), ignore_case = true, hide_possible_values = true)]
     pub split: Option<Split>,
     /// Output folder
