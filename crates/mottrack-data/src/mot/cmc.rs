@@ -8,6 +8,7 @@
 //! without a `-DPM`, `-FRCNN` or `-SDP` suffix ([`file_name`]); a data root keeps them in
 //! `<data>/cmc/` ([`crate::mot::catalog::DataRoot::cmc_dir`]).
 
+use crate::mot::parse::parse_number;
 use crate::mot::text;
 use mottrack_core::error::{InputError, quote_str};
 use std::path::{Path, PathBuf};
@@ -113,16 +114,14 @@ pub fn parse(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
         let mut warp = [0.0; 6];
         for (k, slot) in warp.iter_mut().enumerate() {
             let field = fields[k + 1];
-            *slot = plain_decimal(field).or_else(|| field.parse::<f64>().ok()).filter(|v| v.is_finite()).ok_or_else(
-                || {
-                    error(format!(
-                        "column {} (H{}): {} is not a finite number",
-                        k + 2,
-                        ["00", "01", "02", "10", "11", "12"][k],
-                        quote_str(field)
-                    ))
-                },
-            )?;
+            *slot = parse_number(field.as_bytes()).filter(|v| v.is_finite()).ok_or_else(|| {
+                error(format!(
+                    "column {} (H{}): {} is not a finite number",
+                    k + 2,
+                    ["00", "01", "02", "10", "11", "12"][k],
+                    quote_str(field)
+                ))
+            })?;
         }
         warps.push(warp);
     }
@@ -149,37 +148,6 @@ fn tab_fields(line: &str) -> ([&str; 7], usize) {
     (fields, count)
 }
 
-/// `text` as a number when it is a plain decimal of at most 15 digits (`-1.004654`: an
-/// optional sign, digits, an optional point): the integer of its digits divided by a power of
-/// ten. Both are exact in f64 and the division rounds once, so this is the value `str::parse`
-/// gives, in a fraction of the time. Anything else is `None`.
-fn plain_decimal(text: &str) -> Option<f64> {
-    const POWERS: [f64; 16] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15];
-    let bytes = text.as_bytes();
-    let (negative, digits) = match bytes.first() {
-        Some(b'-') => (true, &bytes[1..]),
-        Some(b'+') => (false, &bytes[1..]),
-        _ => (false, bytes),
-    };
-    let (mut integer, mut count, mut decimals) = (0_u64, 0, None::<usize>);
-    for &b in digits {
-        match b {
-            b'0'..=b'9' if count < 15 => {
-                integer = integer * 10 + u64::from(b - b'0');
-                count += 1;
-                decimals = decimals.map(|d| d + 1);
-            }
-            b'.' if decimals.is_none() => decimals = Some(0),
-            _ => return None,
-        }
-    }
-    if count == 0 {
-        return None;
-    }
-    let value = integer as f64 / POWERS[decimals.unwrap_or(0)];
-    Some(if negative { -value } else { value })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -191,36 +159,6 @@ mod tests {
             let (fields, count) = tab_fields(line);
             assert_eq!(count, split.len(), "{line:?}");
             assert_eq!(&fields[..count.min(7)], &split[..count.min(7)], "{line:?}");
-        }
-    }
-
-    #[test]
-    fn plain_decimals_read_as_str_parse_reads_them() {
-        let mut texts: Vec<String> =
-            ["1.000000", "-0.000000", "0.003387", "-2.006500", "2.570496", "1.", ".5", "+1.25"]
-                .iter()
-                .map(|t| t.to_string())
-                .collect();
-        // A spread of values with 0 to 9 decimals, of every sign.
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        for _ in 0..20_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let decimals = (state % 10) as usize;
-            let integer = (state >> 8) % 10_u64.pow(1 + (state % 14) as u32);
-            let text = format!("{integer}");
-            let (head, tail) = text.split_at(text.len().saturating_sub(decimals));
-            let sign = if state & 1 == 0 { "-" } else { "" };
-            texts.push(format!("{sign}{}.{tail}", if head.is_empty() { "0" } else { head }));
-        }
-        for text in &texts {
-            let expected: f64 = text.parse().unwrap();
-            let got = plain_decimal(text).unwrap_or_else(|| panic!("{text} not read"));
-            assert_eq!(got.to_bits(), expected.to_bits(), "{text}");
-        }
-        for other in ["", "-", ".", "1e5", "1.2.3", "nan", "inf", " 1", "0x10", "1234567890123456"] {
-            assert_eq!(plain_decimal(other), None, "{other:?}");
         }
     }
 

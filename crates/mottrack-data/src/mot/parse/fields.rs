@@ -302,7 +302,7 @@ const POWERS_OF_TEN: [f64; 23] = [
 /// whitespace allowed). Plain decimals with at most 15 significant digits take an exact
 /// fast path (one correctly rounded multiplication or division by an exact power of ten);
 /// everything else goes through the standard library's correctly rounded parser.
-fn parse_number(field: &[u8]) -> Option<f64> {
+pub(crate) fn parse_number(field: &[u8]) -> Option<f64> {
     let field = field.trim_ascii();
     if field.is_empty() {
         return None;
@@ -348,6 +348,37 @@ fn parse_number(field: &[u8]) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn decimals_read_as_str_parse_reads_them() {
+        let mut texts: Vec<String> =
+            ["1.000000", "-0.000000", "0.003387", "-2.006500", "2.570496", "1.", ".5", "+1.25"]
+                .iter()
+                .map(|t| t.to_string())
+                .collect();
+        // Camera-motion values (BoT-SORT's GMC files), then a spread of values with 0 to 9 decimals, of every sign.
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        for _ in 0..20_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let decimals = (state % 10) as usize;
+            let integer = (state >> 8) % 10_u64.pow(1 + (state % 14) as u32);
+            let text = format!("{integer}");
+            let (head, tail) = text.split_at(text.len().saturating_sub(decimals));
+            let sign = if state & 1 == 0 { "-" } else { "" };
+            texts.push(format!("{sign}{}.{tail}", if head.is_empty() { "0" } else { head }));
+        }
+        for text in &texts {
+            let expected: f64 = text.parse().unwrap();
+            let got = parse_number(text.as_bytes()).unwrap_or_else(|| panic!("{text} not read"));
+            assert_eq!(got.to_bits(), expected.to_bits(), "{text}");
+        }
+        for other in ["", "-", ".", "1e5", "1.2.3", "nan", "inf", "0x10", "1234567890123456", "-.5e-3", "007"] {
+            let expected = other.parse::<f64>().ok().map(f64::to_bits);
+            assert_eq!(parse_number(other.as_bytes()).map(f64::to_bits), expected, "{other:?}");
+        }
+    }
 
     #[test]
     fn fast_number_path_agrees_with_the_standard_parser() {

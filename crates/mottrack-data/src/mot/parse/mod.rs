@@ -15,6 +15,8 @@
 
 mod fields;
 
+pub(crate) use fields::parse_number;
+
 use crate::mot::text;
 use fields::{LineProblem, fast_line, memchr_newline, split_line};
 use mottrack_core::error::{InputError, quote};
