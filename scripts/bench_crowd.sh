@@ -17,7 +17,7 @@ shift || true
 crowds=${*:-20 50 100 200}
 frames=${FRAMES:-300}
 cargo build --release --quiet
-gen=target/release/mottrack
+gen=$(scripts/bin_path.sh)
 bin=${BIN:-$gen}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -8,7 +8,7 @@ runs=${1:-11}
 shared=../shared/data
 [ -d "$shared" ] || { echo "SKIPPED: $shared not found"; exit 0; }
 cargo build --release --quiet
-bin=target/release/mottrack
+bin=$(scripts/bin_path.sh)
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 
