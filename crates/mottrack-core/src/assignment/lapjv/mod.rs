@@ -245,8 +245,9 @@ impl Lapjv {
         if ret > 0 {
             self.ca(n, cost, ret)?;
         }
-        let n_i32 = n as i32;
-        if self.x.iter().chain(&self.y).any(|&k| k < 0 || k >= n_i32) {
+        // `k as u32 >= n` is `k < 0 || k >= n` (n <= i32::MAX).
+        let outside = |k: &i32| *k as u32 >= n as u32;
+        if self.x.iter().any(outside) || self.y.iter().any(outside) {
             // Only NaN costs can leave a row or column unassigned; lap would return garbage.
             return Err(LapjvError::NoConvergence);
         }
@@ -401,11 +402,17 @@ impl Lapjv {
     /// `find_path_dense`: one modified Dijkstra search from `start_i`; updates `v` and `pred`
     /// and returns the free column reached.
     fn find_path(&mut self, n: usize, cost: &[f64], start_i: usize) -> Result<usize, LapjvError> {
+        let row = &cost[start_i * n..(start_i + 1) * n];
+        if let Some(j) = first_batch_free_column(row, &self.v[..n], &self.y[..n]) {
+            // Found by the first `find` batch: no SCAN ran, so no `v` changes, and of `pred`
+            // only `pred[j] = start_i` is read (by `ca`).
+            self.pred[j] = start_i as i32;
+            return Ok(j);
+        }
         let mut lo: usize = 0;
         let mut hi: usize = 0;
         let mut final_j: i32 = -1;
         let mut n_ready: usize = 0;
-        let row = &cost[start_i * n..(start_i + 1) * n];
         for (i, col) in self.cols.iter_mut().enumerate() {
             *col = i as i32;
         }
@@ -502,6 +509,30 @@ impl Lapjv {
         *phi = hi;
         Ok(-1)
     }
+}
+
+/// What `find_path_dense`'s first `_find_dense` batch decides, in one pass: the columns of
+/// minimum `d = row - v` are, in `cols` order, the ones with `d == mind` in ascending order
+/// (`_find_dense` on the identity `cols` only swaps visited entries), and the path ends at the
+/// last free one of them. `None` when none is free (the caller then runs the full search).
+fn first_batch_free_column(row: &[f64], v: &[f64], y: &[i32]) -> Option<usize> {
+    let n = row.len();
+    let (v, y) = (&v[..n], &y[..n]);
+    let mut mind = row[0] - v[0];
+    let mut last_free = if y[0] < 0 { 0 } else { usize::MAX };
+    for j in 1..n {
+        let d = row[j] - v[j];
+        if d <= mind {
+            if d < mind {
+                mind = d;
+                last_free = usize::MAX;
+            }
+            if y[j] < 0 {
+                last_free = j;
+            }
+        }
+    }
+    (last_free != usize::MAX).then_some(last_free)
 }
 
 /// `ndarray.max()` of a non-empty float64 array: NaN if any entry is NaN.
