@@ -13,6 +13,11 @@ use std::path::{Path, PathBuf};
 /// memory.
 pub(crate) const WINDOW: usize = 256 << 10;
 
+/// The block a check that holds its rows reads through: no stream reuses it, and at most
+/// 64 KiB it shares the allocator's pages with other small buffers instead of taking (and
+/// faulting in) a large page of its own.
+const HOLDING_BLOCK: usize = 64 << 10;
+
 /// A file's size and modification time: what tells a checked file from a rewritten one.
 pub type Stamp = (u64, Option<std::time::SystemTime>);
 
@@ -120,7 +125,7 @@ impl DetectionIndex {
             header.row_bytes()
         };
         let mut held = (stamp.is_some() && hold((header.rows as u64).saturating_mul(kept_row_bytes as u64)))
-            .then(|| (Vec::with_capacity(header.rows * kept_row_bytes), kept_row_bytes));
+            .then(|| (Vec::new(), kept_row_bytes));
         let mut index = Self::check_rows(path, &header, &mut file, length, dimension, features, held.as_mut(), visit)?;
         index.held = held.map(|(bytes, row_bytes)| std::sync::Arc::new(Held { bytes, row_bytes }));
         index.stamp = stamp;
@@ -176,8 +181,14 @@ impl DetectionIndex {
         let row_bytes = header.row_bytes();
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
-        let block_rows = (WINDOW / row_bytes.max(1)).clamp(1, rows);
+        let block = if keep.is_some() { HOLDING_BLOCK } else { WINDOW };
+        let block_rows = (block / row_bytes.max(1)).clamp(1, rows);
         let mut block = vec![0_u8; block_rows * row_bytes];
+        if let Some((kept, width)) = keep.as_deref_mut() {
+            // Reserved after the small buffers above: a large allocation placed before them
+            // pushes them into memory no earlier allocation touched (one more page fault).
+            kept.reserve_exact(rows * *width);
+        }
         let mut start = 0;
         while start < rows {
             let wanted = block_rows.min(rows - start);
