@@ -8,15 +8,12 @@ use mottrack_core::error::InputError;
 use std::path::{Path, PathBuf};
 
 /// The bytes a stream reads at once when its next frame continues a file sorted by frame:
-/// about 240 frames of a bundled sequence, one or two of a 200-person crowd. The check reads
-/// through a block of the same size, which the streams after it then reuse instead of fresh
-/// memory.
-pub(crate) const WINDOW: usize = 256 << 10;
-
-/// The block a check that holds its rows reads through: no stream reuses it, and at most
-/// 64 KiB it shares the allocator's pages with other small buffers instead of taking (and
-/// faulting in) a large page of its own.
-const HOLDING_BLOCK: usize = 64 << 10;
+/// about 60 frames of a bundled sequence, a few of a MOT17 one. The check reads through a
+/// block of the same size, which the first stream after it then takes as its window
+/// ([`DetectionIndex::take_spare`]). At most 64 KiB, these buffers share the allocator's
+/// pages with other small buffers instead of each taking (and faulting in) a large page:
+/// that costs more than the extra reads.
+pub(crate) const WINDOW: usize = 64 << 10;
 
 /// A file's size and modification time: what tells a checked file from a rewritten one.
 pub type Stamp = (u64, Option<std::time::SystemTime>);
@@ -62,6 +59,8 @@ pub struct DetectionIndex {
     /// The checked rows, when kept ([`DetectionIndex::check_holding`]): streams decode these
     /// instead of reading the file again.
     pub(crate) held: Option<std::sync::Arc<Held>>,
+    /// The block the check read through (when it held no rows), until a stream takes it.
+    pub(crate) spare: std::sync::Arc<std::sync::Mutex<Vec<u8>>>,
 }
 
 /// The rows of a checked file kept in memory: every row's bytes, or only those of its
@@ -181,9 +180,11 @@ impl DetectionIndex {
         let row_bytes = header.row_bytes();
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
-        let block = if keep.is_some() { HOLDING_BLOCK } else { WINDOW };
-        let block_rows = (block / row_bytes.max(1)).clamp(1, rows);
-        let mut block = vec![0_u8; block_rows * row_bytes];
+        let block_rows = (WINDOW / row_bytes.max(1)).clamp(1, rows);
+        // Without held rows, as large as a stream's window over small frames, for the stream
+        // to take.
+        let spare = if keep.is_some() { 0 } else { WINDOW.min(rows * row_bytes) };
+        let mut block = vec![0_u8; (block_rows * row_bytes).max(spare)];
         if let Some((kept, width)) = keep.as_deref_mut() {
             // Reserved after the small buffers above: a large allocation placed before them
             // pushes them into memory no earlier allocation touched (one more page fault).
@@ -231,7 +232,14 @@ impl DetectionIndex {
             max_confidence,
             stamp: None,
             held: None,
+            spare: std::sync::Arc::new(std::sync::Mutex::new(if keep.is_some() { Vec::new() } else { block })),
         })
+    }
+
+    /// The check's block, for the first stream to take as its window (empty afterwards, and
+    /// when the check held its rows).
+    pub(crate) fn take_spare(&self) -> Vec<u8> {
+        self.spare.lock().map(|mut spare| std::mem::take(&mut *spare)).unwrap_or_default()
     }
 
     /// The number of detections.

@@ -105,7 +105,15 @@ impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
             window: if index.held.is_some() {
                 Vec::new()
             } else {
-                vec![0; (most * index.decoder.row_bytes()).max(WINDOW.min(index.len() * index.decoder.row_bytes()))]
+                let size = (most * index.decoder.row_bytes()).max(WINDOW.min(index.len() * index.decoder.row_bytes()));
+                // The check's block when it is large enough (its bytes are never read before
+                // being overwritten).
+                let mut window = index.take_spare();
+                if window.capacity() < size {
+                    window = vec![0; size];
+                }
+                window.resize(size, 0);
+                window
             },
             window_offset: 0,
             window_len: 0,
