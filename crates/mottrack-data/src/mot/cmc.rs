@@ -136,14 +136,14 @@ pub fn parse(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
 /// more than these short fields); a tab is ASCII, so every piece is a whole `str`.
 fn tab_fields(line: &str) -> ([&str; 7], usize) {
     let (mut fields, mut count, mut start) = ([""; 7], 0, 0);
-    for (at, byte) in line.bytes().enumerate().chain(std::iter::once((line.len(), b'\t'))) {
-        if byte == b'\t' {
-            if let Some(slot) = fields.get_mut(count) {
-                *slot = line[start..at].trim();
-            }
-            count += 1;
-            start = at + 1;
+    let bytes = line.as_bytes();
+    // Each tab ends a field, and the end of the line the last one.
+    for at in (0..bytes.len()).filter(|&at| bytes[at] == b'\t').chain([bytes.len()]) {
+        if let Some(slot) = fields.get_mut(count) {
+            *slot = line[start..at].trim();
         }
+        count += 1;
+        start = at + 1;
     }
     (fields, count)
 }
