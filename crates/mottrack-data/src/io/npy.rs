@@ -39,13 +39,16 @@ pub fn finite_f32_bytes(bytes: &[u8]) -> bool {
     bad == 0
 }
 
-/// [`finite_f32`] on little-endian float64 bytes.
+/// [`finite_f32`] on little-endian float64 bytes. The exponent lies in a value's high 32-bit
+/// word, all ones exactly when that word's magnitude bits are at least `0x7ff0_0000`: signed
+/// 32-bit lanes, so that the loop vectorises with SSE2 compares (which have no 64-bit form).
 #[inline(always)]
 pub fn finite_f64_bytes(bytes: &[u8]) -> bool {
-    let mut bad = 0_u32;
+    const EXPONENT: i32 = 0x7ff0_0000;
+    let mut bad = 0_i32;
     for b in bytes.as_chunks::<8>().0 {
-        const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
-        bad |= u32::from(u64::from_le_bytes(*b) & EXPONENT == EXPONENT);
+        let high = u32::from_le_bytes([b[4], b[5], b[6], b[7]]);
+        bad |= i32::from((high & 0x7fff_ffff) as i32 >= EXPONENT);
     }
     bad == 0
 }
@@ -447,5 +450,25 @@ mod npy_header {
             fortran_order: fortran_order.ok_or_else(|| missing("fortran_order"))?,
             shape: shape.ok_or_else(|| missing("shape"))?,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finite_f64_bytes_is_is_finite_of_every_value() {
+        let specials = [0.0, -0.0, 1.0, -1.5, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, f64::INFINITY];
+        let odd = [f64::NEG_INFINITY, f64::NAN, -f64::NAN, f64::from_bits(0x7ff0_0000_0000_0001)];
+        for (k, &value) in specials.iter().chain(&odd).enumerate() {
+            for at in 0..5 {
+                let mut values = vec![1.25; 5];
+                values[at] = value;
+                let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+                assert_eq!(finite_f64_bytes(&bytes), value.is_finite(), "{k}: {value:e} at {at}");
+            }
+        }
+        assert!(finite_f64_bytes(&[]));
     }
 }
