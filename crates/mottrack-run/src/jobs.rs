@@ -228,7 +228,9 @@ fn track_into(
     let config = &variant.config;
     if config.postprocess.needs_all_rows() {
         let output = track_sequence_with_camera(source, config, camera, on_frame).map_err(JobError::Track)?;
-        let ids = output.rows.iter().map(|r| r.id).collect::<BTreeSet<_>>().len();
+        let mut ids = IdSet::default();
+        output.rows.iter().for_each(|r| ids.insert(r.id));
+        let ids = ids.len();
         let (text, rows) = result_text(&output.rows, config);
         let mut file = AtomicFile::create(path).map_err(JobError::Write)?;
         file.write_all(text.as_bytes()).map_err(JobError::Write)?;
@@ -236,10 +238,10 @@ fn track_into(
     }
     let mut out = AtomicFile::create(path).map_err(JobError::Write)?;
     let mut failed: Option<WriteError> = None;
-    let (mut rows, mut ids) = (0, BTreeSet::new());
+    let (mut rows, mut ids) = (0, IdSet::default());
     let stats = track_frames_with_camera(source, config, camera, on_frame, |frame| {
         rows += frame.len();
-        ids.extend(frame.iter().map(|r| r.id));
+        frame.iter().for_each(|r| ids.insert(r.id));
         if !frame.is_empty() {
             failed = out.write_all(format_output(frame, config.output.format).as_bytes()).err();
         }
@@ -251,6 +253,38 @@ fn track_into(
         return Err(JobError::Write(error));
     }
     Ok(Written { stats, rows, ids: ids.len(), file: out })
+}
+
+/// The distinct track ids of a job's rows: a flag per id for the small ids trackers give
+/// (counting from 1), a set for any others.
+#[derive(Default)]
+struct IdSet {
+    small: Vec<bool>,
+    small_count: usize,
+    others: BTreeSet<u64>,
+}
+
+impl IdSet {
+    /// Ids below this have a flag.
+    const SMALL: u64 = 1 << 20;
+
+    fn insert(&mut self, id: u64) {
+        if id >= Self::SMALL {
+            self.others.insert(id);
+            return;
+        }
+        let k = id as usize;
+        if k >= self.small.len() {
+            self.small.resize((k + 1).next_power_of_two(), false);
+        }
+        if !std::mem::replace(&mut self.small[k], true) {
+            self.small_count += 1;
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.small_count + self.others.len()
+    }
 }
 
 /// `work(item, jobs_left)` for every item on the current rayon pool, started in `order` (a
@@ -278,4 +312,18 @@ fn in_order_of<T: Sync, R: Send>(
         }
     });
     results.into_iter().filter_map(|slot| slot.into_inner().unwrap_or_else(|e| e.into_inner())).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_id_set_counts_each_distinct_id_once() {
+        let ids = [3, 1, 3, 0, IdSet::SMALL - 1, IdSet::SMALL, u64::MAX, 1, IdSet::SMALL, 700, 3];
+        let mut set = IdSet::default();
+        ids.iter().for_each(|&id| set.insert(id));
+        assert_eq!(set.len(), ids.iter().collect::<BTreeSet<_>>().len());
+        assert_eq!(set.len(), 7);
+    }
 }

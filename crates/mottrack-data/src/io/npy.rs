@@ -39,18 +39,25 @@ pub fn finite_f32_bytes(bytes: &[u8]) -> bool {
     bad == 0
 }
 
-/// [`finite_f32`] on little-endian float64 bytes. The exponent lies in a value's high 32-bit
-/// word, all ones exactly when that word's magnitude bits are at least `0x7ff0_0000`: signed
-/// 32-bit lanes, so that the loop vectorises with SSE2 compares (which have no 64-bit form).
+/// [`finite_f32`] on little-endian float64 bytes: `x - x` is `+0` for a finite `x` and NaN
+/// otherwise, so the sum of these is zero exactly when every value is finite. Four sums,
+/// so that the loop runs in SSE2 lanes (a 64-bit integer compare has no SSE2 form).
 #[inline(always)]
 pub fn finite_f64_bytes(bytes: &[u8]) -> bool {
-    const EXPONENT: i32 = 0x7ff0_0000;
-    let mut bad = 0_i32;
-    for b in bytes.as_chunks::<8>().0 {
-        let high = u32::from_le_bytes([b[4], b[5], b[6], b[7]]);
-        bad |= i32::from((high & 0x7fff_ffff) as i32 >= EXPONENT);
+    let mut sums = [0.0_f64; 4];
+    let (chunks, rest) = bytes.as_chunks::<32>();
+    for chunk in chunks {
+        for (sum, b) in sums.iter_mut().zip(chunk.as_chunks::<8>().0) {
+            let x = f64::from_le_bytes(*b);
+            *sum += x - x;
+        }
     }
-    bad == 0
+    let mut tail = 0.0;
+    for b in rest.as_chunks::<8>().0 {
+        let x = f64::from_le_bytes(*b);
+        tail += x - x;
+    }
+    sums[0] + sums[1] + sums[2] + sums[3] + tail == 0.0
 }
 
 /// Decodes little-endian float32 bytes (`4 * out.len()` of them) into `out`.
@@ -462,8 +469,8 @@ mod tests {
         let specials = [0.0, -0.0, 1.0, -1.5, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324, f64::INFINITY];
         let odd = [f64::NEG_INFINITY, f64::NAN, -f64::NAN, f64::from_bits(0x7ff0_0000_0000_0001)];
         for (k, &value) in specials.iter().chain(&odd).enumerate() {
-            for at in 0..5 {
-                let mut values = vec![1.25; 5];
+            for at in 0..9 {
+                let mut values = vec![1.25; 9];
                 values[at] = value;
                 let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
                 assert_eq!(finite_f64_bytes(&bytes), value.is_finite(), "{k}: {value:e} at {at}");
