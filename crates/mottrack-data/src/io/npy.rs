@@ -39,7 +39,7 @@ pub fn finite_f32_bytes(bytes: &[u8]) -> bool {
     bad == 0
 }
 
-/// [`finite_f32`] on little-endian float64 bytes: `x - x` is `+0` for a finite `x` and NaN
+/// [`finite_f32`] on little-endian float64 bytes: `x * 0` is a zero for a finite `x` and NaN
 /// otherwise, so the sum of these is zero exactly when every value is finite. Four sums,
 /// so that the loop runs in SSE2 lanes (a 64-bit integer compare has no SSE2 form).
 #[inline(always)]
@@ -49,13 +49,13 @@ pub fn finite_f64_bytes(bytes: &[u8]) -> bool {
     for chunk in chunks {
         for (sum, b) in sums.iter_mut().zip(chunk.as_chunks::<8>().0) {
             let x = f64::from_le_bytes(*b);
-            *sum += x - x;
+            *sum += x * 0.0;
         }
     }
     let mut tail = 0.0;
     for b in rest.as_chunks::<8>().0 {
         let x = f64::from_le_bytes(*b);
-        tail += x - x;
+        tail += x * 0.0;
     }
     sums[0] + sums[1] + sums[2] + sums[3] + tail == 0.0
 }
@@ -470,7 +470,7 @@ mod tests {
         let odd = [f64::NEG_INFINITY, f64::NAN, -f64::NAN, f64::from_bits(0x7ff0_0000_0000_0001)];
         for (k, &value) in specials.iter().chain(&odd).enumerate() {
             for at in 0..9 {
-                let mut values = vec![1.25; 9];
+                let mut values = [1.25; 9];
                 values[at] = value;
                 let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
                 assert_eq!(finite_f64_bytes(&bytes), value.is_finite(), "{k}: {value:e} at {at}");
