@@ -8,10 +8,12 @@ use mottrack_core::error::InputError;
 use std::path::{Path, PathBuf};
 
 /// The bytes a stream reads at once when its next frame continues a file sorted by frame:
-/// about 240 frames of a bundled sequence, one or two of a 200-person crowd. The check reads
-/// through a block of the same size, which the streams after it then reuse instead of fresh
-/// memory.
-pub(crate) const WINDOW: usize = 256 << 10;
+/// about 60 frames of a bundled sequence, a few of a MOT17 one. The check reads through a
+/// block of the same size, which the first stream after it then takes as its window
+/// ([`DetectionIndex::take_spare`]). At most 64 KiB, these buffers share the allocator's
+/// pages with other small buffers instead of each taking (and faulting in) a large page:
+/// that costs more than the extra reads.
+pub(crate) const WINDOW: usize = 64 << 10;
 
 /// A file's size and modification time: what tells a checked file from a rewritten one.
 pub type Stamp = (u64, Option<std::time::SystemTime>);
@@ -57,6 +59,8 @@ pub struct DetectionIndex {
     /// The checked rows, when kept ([`DetectionIndex::check_holding`]): streams decode these
     /// instead of reading the file again.
     pub(crate) held: Option<std::sync::Arc<Held>>,
+    /// The block the check read through (when it held no rows), until a stream takes it.
+    pub(crate) spare: std::sync::Arc<std::sync::Mutex<Vec<u8>>>,
 }
 
 /// The rows of a checked file kept in memory: every row's bytes, or only those of its
@@ -120,7 +124,7 @@ impl DetectionIndex {
             header.row_bytes()
         };
         let mut held = (stamp.is_some() && hold((header.rows as u64).saturating_mul(kept_row_bytes as u64)))
-            .then(|| (Vec::with_capacity(header.rows * kept_row_bytes), kept_row_bytes));
+            .then(|| (Vec::new(), kept_row_bytes));
         let mut index = Self::check_rows(path, &header, &mut file, length, dimension, features, held.as_mut(), visit)?;
         index.held = held.map(|(bytes, row_bytes)| std::sync::Arc::new(Held { bytes, row_bytes }));
         index.stamp = stamp;
@@ -177,7 +181,15 @@ impl DetectionIndex {
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
         let block_rows = (WINDOW / row_bytes.max(1)).clamp(1, rows);
-        let mut block = vec![0_u8; block_rows * row_bytes];
+        // Without held rows, as large as a stream's window over small frames, for the stream
+        // to take.
+        let spare = if keep.is_some() { 0 } else { WINDOW.min(rows * row_bytes) };
+        let mut block = vec![0_u8; (block_rows * row_bytes).max(spare)];
+        if let Some((kept, width)) = keep.as_deref_mut() {
+            // Reserved after the small buffers above: a large allocation placed before them
+            // pushes them into memory no earlier allocation touched (one more page fault).
+            kept.reserve_exact(rows * *width);
+        }
         let mut start = 0;
         while start < rows {
             let wanted = block_rows.min(rows - start);
@@ -220,7 +232,14 @@ impl DetectionIndex {
             max_confidence,
             stamp: None,
             held: None,
+            spare: std::sync::Arc::new(std::sync::Mutex::new(if keep.is_some() { Vec::new() } else { block })),
         })
+    }
+
+    /// The check's block, for the first stream to take as its window (empty afterwards, and
+    /// when the check held its rows).
+    pub(crate) fn take_spare(&self) -> Vec<u8> {
+        self.spare.lock().map(|mut spare| std::mem::take(&mut *spare)).unwrap_or_default()
     }
 
     /// The number of detections.
