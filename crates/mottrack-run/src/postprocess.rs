@@ -5,7 +5,7 @@
 //! results is refused unless `force`, every file is written atomically, and the config's
 //! `config.toml` goes beside the results. Every input is read and checked before anything
 //! is written; the rows come out as `run` writes them
-//! ([`mottrack_track::postprocess::postprocess_text`]), so post-processing a `run` result
+//! ([`mottrack_track::postprocess::postprocess_rows`]), so post-processing a `run` result
 //! gives, byte for byte, what `run` writes with the stage on.
 
 use crate::error::{InputProblem, RunError};
@@ -13,18 +13,21 @@ use crate::jobs::{Commit, sync_in_place};
 use crate::plan::{UnusedOnError, canonical_or_planned};
 use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_config, holds_other_results, result_names_of};
 use mottrack_core::error::InputError;
-use mottrack_data::io::atomic::{remove_stale_temporaries, write_atomic};
+use mottrack_data::io::atomic::{AtomicFile, WriteError, remove_stale_temporaries, write_atomic};
 use mottrack_data::io::lock::lock_folder;
 use mottrack_data::mot::catalog::Sequence;
-use mottrack_data::mot::parse::{FileKind, read};
+use mottrack_data::mot::parse::{FileKind, FrameTable, Row, read};
 use mottrack_data::mot::rows::ResultRow;
 use mottrack_track::config::VariantConfig;
-use mottrack_track::postprocess::postprocess_text;
+use mottrack_track::postprocess::{PostprocessedRows, postprocess_rows};
 use rayon::prelude::*;
 use std::path::PathBuf;
 
 /// Result files `postprocess` flushes at once.
 const IO_THREADS: usize = 8;
+
+/// The size of the pieces a result file's text is written in.
+const TEXT_CHUNK: usize = 1 << 16;
 
 /// What to post-process.
 #[derive(Debug, Clone)]
@@ -106,9 +109,9 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
     if !problems.is_empty() {
         return Err(RunError::Inputs { problems, others: false });
     }
-    let texts: Vec<(String, usize)> = tables
+    let outputs: Vec<PostprocessedRows> = tables
         .par_iter()
-        .map(|rows| postprocess_text(rows, &config.config).expect("a step is on (checked above)"))
+        .map(|rows| postprocess_rows(rows, &config.config).expect("a step is on (checked above)"))
         .collect();
     let sequences: Vec<Sequence> = request.files.iter().map(|(s, _)| s.clone()).collect();
     let names = result_names_of(&sequences);
@@ -130,11 +133,11 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
     // As `run` writes: result files flushed and renamed side by side, up to IO_THREADS at a
     // time (the last of each batch on this thread, the others on I/O threads), and a
     // config.toml that holds the config's text already flushed in place at the same time.
-    let files: Vec<(PathBuf, &str)> = request
+    let files: Vec<(PathBuf, &PostprocessedRows)> = request
         .files
         .iter()
-        .zip(&texts)
-        .map(|((sequence, _), (text, _))| (folder.join(format!("{}.txt", sequence.name)), text.as_str()))
+        .zip(&outputs)
+        .map(|((sequence, _), rows)| (folder.join(format!("{}.txt", sequence.name)), rows))
         .collect();
     let (committed, in_place) = std::thread::scope(|io| {
         let sync = current
@@ -142,12 +145,10 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
             .flatten();
         let mut committed = Ok(());
         for batch in files.chunks(IO_THREADS) {
-            let Some(((last, last_text), others)) = batch.split_last() else { continue };
-            let commits: Vec<Commit<'_>> = others
-                .iter()
-                .map(|(path, text)| Commit::start(io, move || write_atomic(path, text.as_bytes())))
-                .collect();
-            let here = write_atomic(last, last_text.as_bytes());
+            let Some(((last, last_rows), others)) = batch.split_last() else { continue };
+            let commits: Vec<Commit<'_>> =
+                others.iter().map(|(path, rows)| Commit::start(io, move || write_rows(path, rows))).collect();
+            let here = write_rows(last, last_rows);
             committed = commits.into_iter().map(Commit::join).chain([here]).collect::<Result<(), _>>();
             if committed.is_err() {
                 break;
@@ -159,13 +160,13 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
     let written = request
         .files
         .iter()
-        .zip(&texts)
+        .zip(&outputs)
         .zip(&tables)
-        .map(|(((sequence, _), (_, rows_out)), rows)| Postprocessed {
+        .map(|(((sequence, _), out), rows)| Postprocessed {
             sequence: sequence.name.clone(),
             path: folder.join(format!("{}.txt", sequence.name)),
             rows_in: rows.len(),
-            rows_out: *rows_out,
+            rows_out: out.len(),
         })
         .collect();
     // Else config.toml, once the result files are in place.
@@ -178,32 +179,69 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
     Ok(PostprocessReport { folder, written, removed_temporaries })
 }
 
+/// Writes the text of `rows` to `path` atomically, formatted piece by piece into the file.
+fn write_rows(path: &std::path::Path, rows: &PostprocessedRows) -> Result<(), WriteError> {
+    let mut file = AtomicFile::create(path)?;
+    rows.write_text(TEXT_CHUNK, |piece| file.write_all(piece.as_bytes()))?;
+    file.commit()
+}
+
 /// The rows of the result file `path` of `sequence`, in file order, read as the evaluator
 /// reads them (its errors name the file and line); a negative id, or an id twice in one
-/// frame (which the evaluator refuses), is refused.
+/// frame (which the evaluator refuses), is refused: the first such row in file order.
 fn read_rows(sequence: &Sequence, path: &std::path::Path) -> Result<Vec<ResultRow>, InputError> {
     let table = read(path, FileKind::Tracker, &sequence.name, sequence.info.length)?;
-    let mut rows: Vec<&mottrack_data::mot::parse::Row> = table.rows.iter().collect();
+    let repeated = first_repeated_id(&table);
+    let convert = |row: &Row| {
+        let id = u64::try_from(row.id).map_err(|_| {
+            InputError::line(path, row.line as usize, format!("id {} is negative; track ids are 0 or more", row.id))
+        })?;
+        if repeated == Some(row.line) {
+            return Err(InputError::line(
+                path,
+                row.line as usize,
+                format!(
+                    "sequence {}, frame {}: the same id more than once in a single timestep (id {id}), \
+                     which mottrack eval refuses",
+                    sequence.name, row.frame
+                ),
+            ));
+        }
+        Ok(ResultRow { frame: row.frame, id, tlwh: row.tlwh })
+    };
+    let mut rows = Vec::with_capacity(table.rows.len());
     // The table groups rows by frame; a file written in frame order keeps its order.
-    rows.sort_by_key(|r| r.line);
-    let mut seen = std::collections::HashSet::with_capacity(rows.len());
-    rows.into_iter()
-        .map(|row| {
-            let id = u64::try_from(row.id).map_err(|_| {
-                InputError::line(path, row.line as usize, format!("id {} is negative; track ids are 0 or more", row.id))
-            })?;
-            if !seen.insert((row.frame, id)) {
-                return Err(InputError::line(
-                    path,
-                    row.line as usize,
-                    format!(
-                        "sequence {}, frame {}: the same id more than once in a single timestep (id {id}), \
-                         which mottrack eval refuses",
-                        sequence.name, row.frame
-                    ),
-                ));
+    if table.rows.is_sorted_by_key(|r| r.line) {
+        for row in &table.rows {
+            rows.push(convert(row)?);
+        }
+    } else {
+        let mut by_line: Vec<&Row> = table.rows.iter().collect();
+        by_line.sort_by_key(|r| r.line);
+        for row in by_line {
+            rows.push(convert(row)?);
+        }
+    }
+    Ok(rows)
+}
+
+/// The line of the first row (in file order) whose id an earlier row of its frame has.
+fn first_repeated_id(table: &FrameTable) -> Option<u32> {
+    let mut first: Option<u32> = None;
+    let mut ids: Vec<(i64, u32)> = Vec::new();
+    for t in 0..table.num_frames() {
+        let frame = table.frame(t);
+        if frame.len() < 2 {
+            continue;
+        }
+        ids.clear();
+        ids.extend(frame.iter().map(|r| (r.id, r.line)));
+        ids.sort_unstable();
+        for pair in ids.windows(2) {
+            if pair[0].0 == pair[1].0 && first.is_none_or(|line| pair[1].1 < line) {
+                first = Some(pair[1].1);
             }
-            Ok(ResultRow { frame: row.frame, id, tlwh: row.tlwh })
-        })
-        .collect()
+        }
+    }
+    first
 }

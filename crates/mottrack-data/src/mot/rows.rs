@@ -198,8 +198,8 @@ fn push_hundredths(text: &mut String, negative: bool, hundredths: u64) {
     digits.append_to(text);
 }
 
-/// Appends the decimal digits of `value`.
-fn push_integer(text: &mut String, mut value: u128) {
+/// Appends the decimal digits of `value` (what `{}` prints).
+pub fn push_integer(text: &mut String, mut value: u128) {
     if let Ok(small) = u64::try_from(value) {
         push_integer64(text, small);
         return;

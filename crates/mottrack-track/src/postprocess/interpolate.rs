@@ -20,7 +20,7 @@
 //! concatenation is sorted by frame with a *stable* sort: within a frame rows come by
 //! ascending id, and (only with duplicate input rows) original rows before new ones.
 
-use mottrack_data::mot::rows::{ResultRow, push_fixed2};
+use mottrack_data::mot::rows::{ResultRow, push_fixed2, push_integer};
 
 /// Parameters of [`interpolate`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,26 +49,31 @@ pub struct OutputRow {
 /// One sequence's `rows` with the interpolated rows added, in the order documented in the
 /// module comment. With `max_gap == 0` the rows come back unchanged, sorted by frame (stable).
 pub fn interpolate(rows: &[ResultRow], params: Interpolation) -> Vec<OutputRow> {
+    let mut out: Vec<OutputRow> = Vec::with_capacity(rows.len() + rows.len() / 8);
+    interpolate_by_id(rows, params, |row, interpolated| out.push(OutputRow { row, interpolated }));
+    out.sort_by_key(|r| r.row.frame);
+    out
+}
+
+/// [`interpolate`]'s rows before its sort by frame, each passed to `push` with whether it is
+/// new: per id ascending, the id's rows in input order, then its new rows in frame order.
+pub(crate) fn interpolate_by_id(rows: &[ResultRow], params: Interpolation, mut push: impl FnMut(ResultRow, bool)) {
     // Indices grouped by id ascending, each group in input order.
     let mut order: Vec<usize> = (0..rows.len()).collect();
     order.sort_by_key(|&i| rows[i].id);
-    let mut out: Vec<OutputRow> = Vec::with_capacity(rows.len() + rows.len() / 8);
     let mut new_rows: Vec<ResultRow> = Vec::new();
-    let mut start = 0;
-    while start < order.len() {
-        let id = rows[order[start]].id;
-        let end = start + order[start..].iter().take_while(|&&i| rows[i].id == id).count();
-        let track = &order[start..end];
-        out.extend(track.iter().map(|&i| OutputRow { row: rows[i], interpolated: false }));
+    for track in order.chunk_by(|&a, &b| rows[a].id == rows[b].id) {
+        for &i in track {
+            push(rows[i], false);
+        }
         if params.max_gap > 0 && track.len() >= params.min_track_len {
             new_rows.clear();
             fill_track(rows, track, params.max_gap, &mut new_rows);
-            out.extend(new_rows.iter().map(|&row| OutputRow { row, interpolated: true }));
+            for &row in &new_rows {
+                push(row, true);
+            }
         }
-        start = end;
     }
-    out.sort_by_key(|r| r.row.frame);
-    out
 }
 
 /// dti's inner loop for one track: appends its new rows to `new_rows` (dict semantics).
@@ -111,24 +116,32 @@ fn fill_track(rows: &[ResultRow], track: &[usize], max_gap: u32, new_rows: &mut 
 /// back to the same double, without exponent (e.g. `581.2425000000001`, `19.857499999999998`,
 /// `117`, `-0`), so no precision is lost.
 pub fn format_output_rows(rows: &[OutputRow]) -> String {
-    use std::fmt::Write;
     // About 48 bytes a `%.2f` row, 96 a row of shortest decimals.
     let full = rows.iter().filter(|r| r.interpolated).count();
     let mut text = String::with_capacity(rows.len() * 48 + full * 48);
     for OutputRow { row, interpolated } in rows {
-        let _ = write!(text, "{},{},", row.frame, row.id);
-        let b = row.tlwh;
-        for value in [b.x, b.y, b.w, b.h] {
-            if *interpolated {
-                push_shortest(&mut text, value);
-            } else {
-                push_fixed2(&mut text, value);
-            }
-            text.push(',');
-        }
-        text.push_str("1,-1,-1,-1\n");
+        push_output_row(&mut text, row, *interpolated);
     }
     text
+}
+
+/// Appends `row` as [`format_output_rows`] writes it: its box with two decimals (`full`
+/// false) or every digit (`full` true).
+pub(crate) fn push_output_row(text: &mut String, row: &ResultRow, full: bool) {
+    push_integer(text, u128::from(row.frame));
+    text.push(',');
+    push_integer(text, u128::from(row.id));
+    text.push(',');
+    let b = row.tlwh;
+    for value in [b.x, b.y, b.w, b.h] {
+        if full {
+            push_shortest(text, value);
+        } else {
+            push_fixed2(text, value);
+        }
+        text.push(',');
+    }
+    text.push_str("1,-1,-1,-1\n");
 }
 
 /// Appends `value` exactly as `{}` prints it (the shortest decimal that parses back to it,

@@ -9,6 +9,9 @@ mod interpolate;
 pub use gsi::{Gsi, smooth};
 pub use interpolate::{Interpolation, OutputRow, format_output_rows, interpolate};
 
+use gsi::smooth_into;
+use interpolate::{interpolate_by_id, push_output_row};
+
 use crate::config::{OutputFormat, Smoothing, TrackerConfig};
 use mottrack_core::geometry::Tlwh;
 use mottrack_data::mot::rows::{ResultRow, fixed2_value, format_rows};
@@ -25,48 +28,137 @@ fn as_written(tlwh: Tlwh) -> Tlwh {
     Tlwh::new(fixed2_value(tlwh.x), fixed2_value(tlwh.y), fixed2_value(tlwh.w), fixed2_value(tlwh.h))
 }
 
+/// The rows of a sequence's result file after the `[postprocess]` stage, in file order
+/// ([`postprocess_rows`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PostprocessedRows(Rows);
+
+#[derive(Debug, Clone, PartialEq)]
+enum Rows {
+    /// Linear interpolation only: kept rows (`%.2f`) and new ones (every digit).
+    Interpolated(Vec<OutputRow>),
+    /// GSI's: every row smoothed (every digit).
+    Smoothed(Vec<ResultRow>),
+}
+
+impl PostprocessedRows {
+    /// The number of rows.
+    pub fn len(&self) -> usize {
+        match &self.0 {
+            Rows::Interpolated(rows) => rows.len(),
+            Rows::Smoothed(rows) => rows.len(),
+        }
+    }
+
+    /// Whether there is no row.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The result file's text, in pieces of at least `chunk` bytes (the last one shorter),
+    /// each given to `write` in order; nothing for no rows. The same bytes as [`Self::text`].
+    pub fn write_text<E>(&self, chunk: usize, write: impl FnMut(&str) -> Result<(), E>) -> Result<(), E> {
+        match &self.0 {
+            Rows::Interpolated(rows) => write_chunks(rows.iter().map(|r| (&r.row, r.interpolated)), chunk, write),
+            Rows::Smoothed(rows) => write_chunks(rows.iter().map(|r| (r, true)), chunk, write),
+        }
+    }
+
+    /// The result file's text: kept rows with two decimals, new and smoothed rows with
+    /// every digit (see [`format_output_rows`]).
+    pub fn text(&self) -> String {
+        match &self.0 {
+            Rows::Interpolated(rows) => format_output_rows(rows),
+            Rows::Smoothed(rows) => {
+                // About 96 bytes a row of shortest decimals.
+                let mut text = String::with_capacity(rows.len() * 96);
+                for row in rows {
+                    push_output_row(&mut text, row, true);
+                }
+                text
+            }
+        }
+    }
+
+    /// The rows as a reader of the text gets them back (every number the double its text
+    /// parses to).
+    fn into_rows(self) -> Vec<ResultRow> {
+        match self.0 {
+            Rows::Interpolated(rows) => rows.into_iter().map(|r| r.row).collect(),
+            Rows::Smoothed(rows) => rows,
+        }
+    }
+}
+
+/// [`PostprocessedRows::write_text`] of `rows` (each with whether it has every digit).
+fn write_chunks<'a, E>(
+    rows: impl Iterator<Item = (&'a ResultRow, bool)>,
+    chunk: usize,
+    mut write: impl FnMut(&str) -> Result<(), E>,
+) -> Result<(), E> {
+    let mut text = String::with_capacity(chunk + 512);
+    for (row, full) in rows {
+        push_output_row(&mut text, row, full);
+        if text.len() >= chunk {
+            write(&text)?;
+            text.clear();
+        }
+    }
+    if !text.is_empty() {
+        write(&text)?;
+    }
+    Ok(())
+}
+
 /// The `[postprocess]` stage applied to `rows` as `mottrack run` writes them, or `None` when
 /// both steps are off. dti reads the written file, so it interpolates between the boxes as
 /// written (`%.2f`): the new rows are exactly dti's on `mottrack run`'s un-interpolated output.
-fn interpolated(rows: &[ResultRow], config: &TrackerConfig) -> Option<Vec<OutputRow>> {
+fn interpolated(rows: &[ResultRow], config: &TrackerConfig) -> Option<PostprocessedRows> {
     if !config.postprocess.needs_all_rows() {
         return None;
     }
     let written: Vec<ResultRow> = rows.iter().map(|r| ResultRow { tlwh: as_written(r.tlwh), ..*r }).collect();
-    postprocess_written(&written, config)
+    postprocess_rows(&written, config)
 }
 
 /// The `[postprocess]` stage (linear gap interpolation, when `interpolate_max_gap > 0`,
 /// then GSI smoothing, when `smoothing = "gsi"`) applied to the rows of a result file as a
-/// reader gets them back (file order, every number the double its text parses to), or
-/// `None` when both steps are off.
-fn postprocess_written(written: &[ResultRow], config: &TrackerConfig) -> Option<Vec<OutputRow>> {
+/// reader gets them back (by `mottrack run` or another tool, in file order, every number the
+/// double its text parses to), or `None` when both steps are off. On the rows of a file
+/// `mottrack run` wrote without post-processing, its text is, byte for byte, the text
+/// [`result_text`] gives for the same tracker with it: kept rows are written with two
+/// decimals, new and smoothed rows with every digit (see [`format_output_rows`]).
+pub fn postprocess_rows(written: &[ResultRow], config: &TrackerConfig) -> Option<PostprocessedRows> {
     let post = config.postprocess;
     if !post.needs_all_rows() {
         return None;
     }
     let params =
         Interpolation { max_gap: post.interpolate_max_gap, min_track_len: post.interpolate_min_track_len as usize };
-    let out = interpolate(written, params);
     if post.smoothing == Smoothing::Off {
-        return Some(out);
+        return Some(PostprocessedRows(Rows::Interpolated(interpolate(written, params))));
     }
     // GSI reads the file written so far (every value as written: the interpolated rows'
-    // shortest decimals read back exactly); its rows carry every digit, in frame order.
-    let input: Vec<ResultRow> = out.iter().map(|r| r.row).collect();
-    let mut smoothed = smooth(&input, Gsi { interval: post.gsi_interval, tau: post.gsi_tau });
-    smoothed.sort_by_key(|r| (r.frame, r.id));
-    Some(smoothed.into_iter().map(|row| OutputRow { row, interpolated: true }).collect())
+    // shortest decimals read back exactly) and orders each id's rows by frame, keeping the
+    // order of a frame's rows: dti's rows by id give it the same order as the file would.
+    let gsi = Gsi { interval: post.gsi_interval, tau: post.gsi_tau };
+    let mut smoothed = Vec::new();
+    if params.max_gap == 0 {
+        smooth_into(written, gsi, &mut smoothed);
+    } else {
+        let mut input = Vec::with_capacity(written.len() + written.len() / 8);
+        interpolate_by_id(written, params, |row, _| input.push(row));
+        smooth_into(&input, gsi, &mut smoothed);
+    }
+    // Its rows carry every digit, in frame order (ids ascending; ties in GSI's order).
+    let mut order: Vec<usize> = (0..smoothed.len()).collect();
+    order.sort_unstable_by_key(|&i| (smoothed[i].frame, smoothed[i].id, i));
+    Some(PostprocessedRows(Rows::Smoothed(order.into_iter().map(|i| smoothed[i]).collect())))
 }
 
-/// The `[postprocess]` stage applied to the rows of a result file already written (by
-/// `mottrack run` or another tool, as a reader gets them back, in file order), and the
-/// result file text it gives with the number of rows; `None` when both steps are off. On the
-/// rows of a file `mottrack run` wrote without post-processing this is, byte for byte, the
-/// text [`result_text`] gives for the same tracker with it: kept rows are written with two
-/// decimals, new and smoothed rows with every digit (see [`format_output_rows`]).
+/// [`postprocess_rows`] and its result file text with the number of rows.
 pub fn postprocess_text(rows: &[ResultRow], config: &TrackerConfig) -> Option<(String, usize)> {
-    postprocess_written(rows, config).map(|out| (format_output_rows(&out), out.len()))
+    postprocess_rows(rows, config).map(|out| (out.text(), out.len()))
 }
 
 /// A sequence's result file text as `config` writes it: the `[postprocess]` stage applied
@@ -77,7 +169,7 @@ pub fn postprocess_text(rows: &[ResultRow], config: &TrackerConfig) -> Option<(S
 pub fn result_text(rows: &[ResultRow], config: &TrackerConfig) -> (String, usize) {
     match interpolated(rows, config) {
         None => (format_output(rows, config.output.format), rows.len()),
-        Some(out) => (format_output_rows(&out), out.len()),
+        Some(out) => (out.text(), out.len()),
     }
 }
 
@@ -89,7 +181,7 @@ pub fn result_rows(rows: &[ResultRow], config: &TrackerConfig) -> Vec<ResultRow>
         None => match config.output.format {
             OutputFormat::Fixed2 => rows.iter().map(|r| ResultRow { tlwh: as_written(r.tlwh), ..*r }).collect(),
         },
-        Some(out) => out.into_iter().map(|r| r.row).collect(),
+        Some(out) => out.into_rows(),
     }
 }
 
@@ -163,6 +255,17 @@ mod tests {
             config.postprocess.interpolate_min_track_len = 2;
             config.postprocess.smoothing = smoothing;
             let (text, count) = postprocess_text(&read_back, &config).unwrap();
+            let out = postprocess_rows(&read_back, &config).unwrap();
+            for chunk in [1, 100, 1 << 16] {
+                let mut pieces = Vec::new();
+                out.write_text(chunk, |piece| {
+                    pieces.push(piece.to_string());
+                    Ok::<(), ()>(())
+                })
+                .unwrap();
+                assert!(pieces.iter().rev().skip(1).all(|p| p.len() >= chunk), "pieces of at least {chunk} bytes");
+                assert_eq!(pieces.concat(), text, "chunk {chunk}");
+            }
             assert_eq!((text, count), result_text(&rows, &config), "gap {gap}, {smoothing:?}");
             assert!(count > rows.len() || smoothing == Smoothing::Gsi);
         }

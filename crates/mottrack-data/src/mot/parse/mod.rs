@@ -255,8 +255,12 @@ fn scan(
     {
         return Err(text::nul_error(path, bytes, offset));
     }
-    // Generous: untouched capacity costs nothing.
-    rows.reserve(bytes.len() / 16 + 16);
+    // One row a line (a line end is `\n`, or `\r` alone): sized once, no larger.
+    let lines = match count_byte(bytes, b'\n') {
+        0 => count_byte(bytes, b'\r'),
+        lines => lines,
+    };
+    rows.reserve(lines + 1);
     let mut frame_rows = vec![0usize; length as usize + 1];
     let mut frame_columns = vec![0u16; length as usize + 1];
     let mut in_order = true;
@@ -385,6 +389,12 @@ fn scan(
         }
     }
     Ok((frame_rows, in_order))
+}
+
+/// The number of bytes of `bytes` equal to `byte` (counted in blocks of 255 in byte-wide
+/// lanes, which vectorises).
+fn count_byte(bytes: &[u8], byte: u8) -> usize {
+    bytes.chunks(255).map(|block| usize::from(block.iter().fold(0_u8, |n, &b| n + u8::from(b == byte)))).sum()
 }
 
 /// Whether the line `bytes[start..end]` (`end` after its line end) is longer than

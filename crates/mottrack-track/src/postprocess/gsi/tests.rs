@@ -1,7 +1,27 @@
 //! The GSI solver against its dense definition, bit for bit.
 
+use super::banded::{Band, banded_with, fit, lanes_portable};
 use super::*;
-use mottrack_core::geometry::Tlwh;
+
+/// [`interpolate_into`] of a whole track.
+fn interpolate(track: &[ResultRow], interval: u32) -> Vec<ResultRow> {
+    let mut out = Vec::new();
+    interpolate_into(track.iter(), interval, &mut out);
+    out
+}
+
+/// [`fit_inputs_into`] into new buffers.
+fn fit_inputs(track: &[ResultRow], tau: f64) -> (Vec<f64>, Vec<[f64; 4]>) {
+    let (mut t, mut y) = (Vec::new(), Vec::new());
+    fit_inputs_into(track, tau, &mut t, &mut y);
+    (t, y)
+}
+
+/// [`banded`]'s means as columns (the layout of [`dense`]).
+fn banded_columns(t: &[f64], y: &[[f64; 4]], band: &mut Band, portable: bool) -> Option<[Vec<u64>; 4]> {
+    let means = if portable { banded_with(t, y, band, |f| fit(f, lanes_portable)) } else { banded(t, y, band) }?;
+    Some(std::array::from_fn(|c| means.iter().map(|m| m[c].to_bits()).collect()))
+}
 
 fn row(frame: u32, id: u64, x: f64) -> ResultRow {
     ResultRow { frame, id, tlwh: Tlwh::new(x, 2.0 * x, 10.0, 20.0) }
@@ -72,26 +92,23 @@ fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
         for n in [1, 2, 3, 4, 5, 6, 7, 8, 9, 13, 16, 31, 64, 97, 128, 200, 257, 381, 600] {
             for _ in 0..3 {
                 let track = random_track(&mut random, n);
-                let (t, columns) = fit_inputs(&track, tau);
-                let expected = dense(&t, &columns);
+                let (t, y) = fit_inputs(&track, tau);
+                let expected = dense(&t, &y).map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
                 cases += 1;
-                let portable =
-                    banded_with(&t, &columns, &mut scratch, |k, s, e, c, b| fit(k, s, e, c, b, lanes_portable));
-                if let Some(got) = banded(&t, &columns, &mut scratch) {
+                let portable = banded_columns(&t, &y, &mut scratch.band, true);
+                let got = banded_columns(&t, &y, &mut scratch.band, false);
+                if let Some(got) = &got {
                     banded_cases += 1;
-                    for (a, b) in got.iter().flatten().zip(expected.iter().flatten()) {
-                        assert_eq!(a.to_bits(), b.to_bits(), "tau {tau}, {n} rows: {a} vs {b}");
-                    }
+                    assert_eq!(got, &expected, "tau {tau}, {n} rows");
                 }
-                assert_eq!(
-                    portable.map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>())),
-                    banded(&t, &columns, &mut scratch)
-                        .map(|p| p.map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>()))
-                );
-                let smoothed = gaussian_smooth(&track, tau, &mut scratch);
-                for (i, r) in smoothed.iter().enumerate() {
+                assert_eq!(portable, got);
+                let mut smoothed = vec![row(1, 9, 9.0)];
+                gaussian_smooth(&track, tau, &mut scratch, &mut smoothed);
+                assert_eq!(smoothed.len(), n + 1, "appended");
+                for (i, r) in smoothed[1..].iter().enumerate() {
+                    assert_eq!((r.frame, r.id), (track[i].frame, track[i].id));
                     let got = [r.tlwh.x, r.tlwh.y, r.tlwh.w, r.tlwh.h].map(f64::to_bits);
-                    assert_eq!(got, std::array::from_fn(|k| expected[k][i].to_bits()), "tau {tau}, {n} rows");
+                    assert_eq!(got, std::array::from_fn(|k| expected[k][i]), "tau {tau}, {n} rows");
                 }
             }
         }
@@ -105,9 +122,10 @@ fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
 fn zero_means_fall_back_to_the_dense_solver() {
     let track: Vec<ResultRow> =
         (1..=50).map(|f| ResultRow { frame: f, id: 1, tlwh: Tlwh::new(0.0, -0.0, 1.0, 2.0) }).collect();
-    let (t, columns) = fit_inputs(&track, 10.0);
-    assert!(banded(&t, &columns, &mut Scratch::default()).is_none());
-    let out = gaussian_smooth(&track, 10.0, &mut Scratch::default());
-    let expected = dense(&t, &columns);
+    let (t, y) = fit_inputs(&track, 10.0);
+    assert!(banded(&t, &y, &mut Band::default()).is_none());
+    let mut out = Vec::new();
+    gaussian_smooth(&track, 10.0, &mut Scratch::default(), &mut out);
+    let expected = dense(&t, &y);
     assert!(out.iter().zip(&expected[1]).all(|(r, e)| r.tlwh.y.to_bits() == e.to_bits()));
 }

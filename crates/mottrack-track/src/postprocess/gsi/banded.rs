@@ -1,0 +1,402 @@
+//! The banded GSI solver: [`super::dense`]'s values, bit for bit, computed only inside the
+//! kernel's band, in buffers kept from track to track.
+
+use super::JITTER;
+#[cfg(doc)]
+use super::dot;
+
+/// Beyond this squared scaled distance a kernel entry is exactly 0: `exp(-800)` is far below
+/// the smallest subnormal double (`exp(-744.4)`).
+const ZERO_KERNEL_SQUARED_DISTANCE: f64 = 1600.0;
+
+/// Bits that no argument of exp has here (a NaN that arithmetic does not make).
+const NO_ARGUMENT: u64 = u64::MAX;
+
+/// [`super::dense`]'s values, bit for bit, computed only inside the kernel's band, or `None`
+/// where that cannot be guaranteed (then the dense solve runs): the fitted means of the four
+/// columns of `y`, row by row.
+///
+/// Row `i` of K is exactly 0 left of its first nonzero entry, and so is row `i` of the
+/// Cholesky factor (in floating point too: every skipped product is `+0 * finite`, and a
+/// four-lane partial sum that starts at +0 stays +0 when it adds ±0). So `dot` starts at
+/// the envelope's first column aligned down to a multiple of 4, which keeps every product
+/// in its lane and leaves each lane's sum unchanged; the factor is identical. In the solves
+/// and the mean, a skipped ±0 term leaves a running sum unchanged unless that sum is zero,
+/// where only its sign can differ; the result is therefore identical unless it is exactly
+/// zero. `None` when a value is not finite (0 * inf is NaN), a pivot is 0, or a mean is 0.
+pub(super) fn banded<'b>(t: &[f64], y: &[[f64; 4]], band: &'b mut Band) -> Option<&'b [[f64; 4]]> {
+    banded_with(t, y, band, fit_dispatch)
+}
+
+/// The buffers of [`banded`], kept from track to track: every entry the fit reads is
+/// written (or zeroed) for the current track first, so they are never cleared.
+#[derive(Debug, Default)]
+pub(super) struct Band {
+    /// The kernel's and then the factor's packed lower triangles (see [`packed`]).
+    triangles: Vec<f64>,
+    /// Each row's first nonzero column, then the envelope's start.
+    start: Vec<usize>,
+    /// The last row whose envelope reaches each column.
+    end: Vec<usize>,
+    /// The last two exp arguments (bits) and values of each offset `i - j`.
+    recent: Vec<[(u64, f64); 2]>,
+    /// The right-hand sides, solved in place.
+    z: Vec<[f64; 4]>,
+    /// The fitted means.
+    means: Vec<[f64; 4]>,
+}
+
+impl Band {
+    /// Buffers for tracks of up to `rows` rows, allocated once (untouched until used).
+    pub(super) fn for_rows(rows: usize) -> Self {
+        Self {
+            triangles: vec![0.0; 2 * packed(rows)],
+            start: Vec::with_capacity(rows),
+            end: Vec::with_capacity(rows),
+            recent: Vec::with_capacity(rows),
+            z: Vec::with_capacity(rows),
+            means: Vec::with_capacity(rows),
+        }
+    }
+}
+
+/// The length of an n x n lower triangle stored packed, and where row `n` of one starts:
+/// entry (i, j), j <= i, is at `packed(i) + j`.
+#[inline(always)]
+fn packed(n: usize) -> usize {
+    n * (n + 1) / 2
+}
+
+/// The first `len` entries of `buffer`, grown with zeros when shorter.
+fn sized(buffer: &mut Vec<f64>, len: usize) -> &mut [f64] {
+    if buffer.len() < len {
+        buffer.resize(len, 0.0);
+    }
+    &mut buffer[..len]
+}
+
+/// What [`fit`] works on: the kernel (packed), its envelope `start` / `end`, the factor's
+/// buffer, the right-hand sides `z` (solved in place) and the means it writes.
+pub(super) struct Fit<'a> {
+    kernel: &'a [f64],
+    start: &'a [usize],
+    end: &'a [usize],
+    l: &'a mut [f64],
+    z: &'a mut [[f64; 4]],
+    means: &'a mut [[f64; 4]],
+}
+
+/// [`banded`] with the fit made by `fit_of` ([`fit`]).
+pub(super) fn banded_with<'b>(
+    t: &[f64],
+    y: &[[f64; 4]],
+    band: &'b mut Band,
+    fit_of: impl Fn(Fit<'_>) -> Option<()>,
+) -> Option<&'b [[f64; 4]]> {
+    let n = t.len();
+    if !t.iter().chain(y.iter().flatten()).all(|x| x.is_finite()) || t.windows(2).any(|w| w[0] > w[1]) {
+        return None;
+    }
+    let Band { triangles, start, end, recent, z, means } = band;
+    let (kernel, l) = sized(triangles, 2 * packed(n)).split_at_mut(packed(n));
+    // The kernel inside the band, and each row's first nonzero column.
+    // Entry (i, j) of the kernel is written for j in far..=i (its lower triangle, packed):
+    // the fit reads no other.
+    let first = start;
+    first.clear();
+    first.extend(0..n);
+    let mut far = 0;
+    // exp is a function of its argument's bits, and on consecutive frames an offset i - j
+    // gives the same argument again and again: the last two of each offset are kept.
+    recent.clear();
+    recent.resize(n, [(NO_ARGUMENT, 0.0); 2]);
+    for i in 0..n {
+        while (t[i] - t[far]) * (t[i] - t[far]) > ZERO_KERNEL_SQUARED_DISTANCE {
+            far += 1;
+        }
+        for j in far..=i {
+            let d = t[i] - t[j];
+            let argument = -0.5 * (d * d);
+            let bits = argument.to_bits();
+            let slots = &mut recent[i - j];
+            let k = if slots[0].0 == bits {
+                slots[0].1
+            } else if slots[1].0 == bits {
+                slots[1].1
+            } else {
+                let k = argument.exp();
+                *slots = [(bits, k), slots[0]];
+                k
+            };
+            kernel[packed(i) + j] = k;
+            if k != 0.0 && first[i] == i {
+                first[i] = j;
+            }
+        }
+    }
+    // The envelope: start[i] = min over rows k >= i of first[k] (nondecreasing), and
+    // end[i] = the last row whose envelope reaches column i.
+    let start = first;
+    for i in (0..n.saturating_sub(1)).rev() {
+        start[i] = start[i].min(start[i + 1]);
+    }
+    end.clear();
+    let mut last = 0;
+    for i in 0..n {
+        while last + 1 < n && start[last + 1] <= i {
+            last += 1;
+        }
+        end.push(last);
+    }
+    z.clear();
+    z.extend_from_slice(y);
+    // Every mean is written before it is read (see `fit`).
+    means.clear();
+    means.resize(n, [0.0; 4]);
+    fit_of(Fit { kernel, start, end, l, z, means })?;
+    Some(means)
+}
+
+/// The banded fit on `f` (see [`banded`]): the Cholesky factor ([`factor`], whose dot
+/// products `lanes` sums), the two triangular solves and the mean, each column's arithmetic
+/// in the scalar order of the dense solve, the four columns side by side.
+#[inline(always)]
+pub(super) fn fit(
+    f: Fit<'_>,
+    lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
+) -> Option<()> {
+    let Fit { kernel, start, end, l, z, means } = f;
+    let n = start.len();
+    factor(kernel, start, l, lanes)?;
+    let l = &*l;
+    // Row i of z holds row i of the four right-hand sides.
+    for i in 0..n {
+        let mut sum = z[i];
+        let row_i = packed(i);
+        for (value, row) in l[row_i + start[i]..row_i + i].iter().zip(&z[start[i]..i]) {
+            for c in 0..4 {
+                sum[c] -= value * row[c];
+            }
+        }
+        let pivot = l[row_i + i];
+        z[i] = sum.map(|s| s / pivot);
+    }
+    for i in (0..n).rev() {
+        let mut sum = z[i];
+        // Column i below the diagonal: entry (k, i) is at packed(k) + i.
+        let mut at = packed(i + 1) + i;
+        for (k, z_k) in z.iter().enumerate().take(end[i] + 1).skip(i + 1) {
+            let value = l[at];
+            at += k + 1;
+            for c in 0..4 {
+                sum[c] -= value * z_k[c];
+            }
+        }
+        let pivot = l[packed(i) + i];
+        z[i] = sum.map(|s| s / pivot);
+    }
+    if !z.iter().flatten().all(|v| v.is_finite()) {
+        return None;
+    }
+    // mean_i adds K_ik z_k in k order from `Iterator::sum`'s start (a different signed zero
+    // could only change a zero mean): row i of the triangle (k <= i), then column i below
+    // it. Row k is read once: it gives mean_k's first part (written here, before any add
+    // to it), then adds its term to every mean_i, i < k, whose first part is complete, in
+    // k order.
+    for k in 0..n {
+        let row = &kernel[packed(k) + start[k]..=packed(k) + k];
+        let mut sum = [-0.0; 4];
+        for (value, z_m) in row.iter().zip(&z[start[k]..=k]) {
+            for c in 0..4 {
+                sum[c] += value * z_m[c];
+            }
+        }
+        means[k] = sum;
+        let z_k = z[k];
+        for (mean, value) in means[start[k]..k].iter_mut().zip(row) {
+            for c in 0..4 {
+                mean[c] += value * z_k[c];
+            }
+        }
+    }
+    if means.iter().any(|mean| mean.contains(&0.0)) {
+        return None;
+    }
+    Some(())
+}
+
+/// The lower Cholesky factor of `kernel + alpha I` (both n x n lower triangles, packed, see
+/// [`packed`]) inside the envelope
+/// `start` (row `i` is exactly 0 left of `start[i]`), `None` when a pivot is 0 or a value is
+/// not finite. Each dot product starts at its row's `start` aligned down to a multiple of
+/// 4, so that every product keeps its lane of [`dot`].
+///
+/// Every entry is computed as [`dot`] orders it; only the order of independent entries
+/// changes: rows go in pairs (an entry's chain of sums and its division then overlap with
+/// the other row's), and columns in aligned groups of four, whose whole chunks `lanes` sums
+/// for all eight entries at once. A pair's second row starts its lanes at the first row's
+/// column, over zeros written there: `+0 + (±0)` is `+0`, so its sums are unchanged.
+#[inline(always)]
+fn factor(
+    kernel: &[f64],
+    start: &[usize],
+    l: &mut [f64],
+    lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
+) -> Option<()> {
+    let n = start.len();
+    let mut first = 0;
+    while first < n {
+        let last = (first + ROWS - 1).min(n - 1);
+        let from = start[first] / 4 * 4;
+        for r in first..=last {
+            l[packed(r) + from..packed(r) + start[r]].fill(0.0);
+        }
+        let mut chunk = from;
+        while chunk <= last {
+            // Rows past `last` and columns past the rows are stand-ins whose sums go unused.
+            let columns: [&[f64]; 4] = std::array::from_fn(|k| {
+                let c = (chunk + k).min(last);
+                &l[packed(c) + from..packed(c) + chunk]
+            });
+            let mut sums = [[[0.0; 4]; 4]; ROWS];
+            for (pair, sums) in sums.chunks_exact_mut(LANE_ROWS).enumerate() {
+                if first + pair * LANE_ROWS > last {
+                    break;
+                }
+                let rows: [&[f64]; LANE_ROWS] = std::array::from_fn(|k| {
+                    let r = (first + pair * LANE_ROWS + k).min(last);
+                    &l[packed(r) + from..packed(r) + chunk]
+                });
+                sums.copy_from_slice(&lanes(rows, columns));
+            }
+            if last == first + ROWS - 1 && chunk + 4 <= first && start[last] <= chunk {
+                // Below the diagonal and inside every row's envelope: all sixteen entries.
+                if !below_diagonal(kernel, l, first, chunk, &sums) {
+                    return None;
+                }
+                chunk += 4;
+                continue;
+            }
+            for (k, j) in (chunk..(chunk + 4).min(last + 1)).enumerate() {
+                for (q, i) in (first..=last).enumerate() {
+                    if j < start[i] || j > i {
+                        continue;
+                    }
+                    let lane = sums[q][k];
+                    let (at_i, at_j) = (packed(i), packed(j));
+                    let (row_i, row_j) = (&l[at_i + chunk..at_i + j], &l[at_j + chunk..at_j + j]);
+                    let tail: f64 = row_i.iter().zip(row_j).map(|(x, y)| x * y).sum();
+                    let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
+                    let sum = kernel[at_i + j] + if i == j { JITTER } else { 0.0 } - dot;
+                    let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[at_j + j] };
+                    if !value.is_finite() || (i == j && value == 0.0) {
+                        return None;
+                    }
+                    l[at_i + j] = value;
+                }
+            }
+            chunk += 4;
+        }
+        first = last + 1;
+    }
+    Some(())
+}
+
+/// [`factor`]'s entries (first + q, chunk + k) for q < ROWS, k < 4, all below the diagonal
+/// and inside their rows' envelopes, from their lane sums `sums[q][k]`, in the same
+/// arithmetic; whether every value is finite (checked once at the end: a decline discards
+/// them all).
+#[inline(always)]
+fn below_diagonal(kernel: &[f64], l: &mut [f64], first: usize, chunk: usize, sums: &[[[f64; 4]; 4]; ROWS]) -> bool {
+    let rows: [usize; ROWS] = std::array::from_fn(|q| packed(first + q));
+    let mut finite = true;
+    for (k, j) in (chunk..chunk + 4).enumerate() {
+        let at_j = packed(j);
+        let pivot = l[at_j + j];
+        for q in 0..ROWS {
+            let at_i = rows[q];
+            let lane = sums[q][k];
+            // `Iterator::sum` of the products from chunk to j, from its -0.
+            let mut tail = -0.0;
+            for m in chunk..j {
+                tail += l[at_i + m] * l[at_j + m];
+            }
+            let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
+            let value = (kernel[at_i + j] + 0.0 - dot) / pivot;
+            finite &= value.is_finite();
+            l[at_i + j] = value;
+        }
+    }
+    finite
+}
+
+/// The rows [`factor`] computes side by side.
+const ROWS: usize = 4;
+
+/// The rows whose lanes [`lanes_avx`] sums at once (eight AVX accumulators).
+const LANE_ROWS: usize = 2;
+
+/// [`dot`]'s four lane sums of each of `rows` with each of `columns` (lengths a multiple of
+/// 4, every slice as long as the first row): lane `k` adds the products at indices `k mod
+/// 4`, in order, from +0.
+pub(super) fn lanes_portable(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS] {
+    rows.map(|a| {
+        columns.map(|b| {
+            let mut lanes = [0.0; 4];
+            for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+                for k in 0..4 {
+                    lanes[k] += x[k] * y[k];
+                }
+            }
+            lanes
+        })
+    })
+}
+
+/// [`lanes_portable`] with one AVX register per (row, column) (separate multiply and add,
+/// no FMA: the same bits), the eight sums interleaved.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn lanes_avx(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS] {
+    use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    let len = rows[0].len() / 4 * 4;
+    assert!(rows.iter().chain(&columns).all(|s| s.len() >= len));
+    let mut sums = [[_mm256_setzero_pd(); 4]; LANE_ROWS];
+    for at in (0..len).step_by(4) {
+        // SAFETY: every slice holds at least `len` doubles (asserted above).
+        unsafe {
+            let y: [_; 4] = std::array::from_fn(|k| _mm256_loadu_pd(columns[k].as_ptr().add(at)));
+            for (row_sums, row) in sums.iter_mut().zip(&rows) {
+                let x = _mm256_loadu_pd(row.as_ptr().add(at));
+                for (sum, y) in row_sums.iter_mut().zip(&y) {
+                    *sum = _mm256_add_pd(*sum, _mm256_mul_pd(x, *y));
+                }
+            }
+        }
+    }
+    sums.map(|row_sums| {
+        row_sums.map(|sum| {
+            let mut lanes = [0.0; 4];
+            // SAFETY: lanes holds 4 doubles.
+            unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
+            lanes
+        })
+    })
+}
+
+/// [`fit`] compiled for AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn fit_avx(f: Fit<'_>) -> Option<()> {
+    fit(f, |a, b| lanes_avx(a, b))
+}
+
+/// [`fit`] on the widest vector unit the CPU has; every path gives identical bits.
+fn fit_dispatch(f: Fit<'_>) -> Option<()> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU supports AVX (checked just above).
+        return unsafe { fit_avx(f) };
+    }
+    fit(f, lanes_portable)
+}
