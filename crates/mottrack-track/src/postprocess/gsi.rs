@@ -51,10 +51,10 @@ pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
 /// the fit's for the longest track.
 pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, out: &mut Vec<ResultRow>) {
     out.clear();
-    // Each id's rows in frame order, file order within a frame (the index breaks ties, so
-    // the unstable sort gives the stable order).
-    let mut order: Vec<usize> = (0..rows.len()).collect();
-    order.sort_unstable_by_key(|&i| (rows[i].id, rows[i].frame, i));
+    // Each id's rows in frame order, file order within a frame.
+    let order = counting_order(0..rows.len(), |i| u64::from(rows[i].frame))
+        .and_then(|by_frame| counting_order(by_frame.into_iter(), |i| rows[i].id))
+        .unwrap_or_else(|| sorted_order(rows.len(), |i| (rows[i].id, rows[i].frame)));
     let tracks = || order.chunk_by(|&a, &b| rows[a].id == rows[b].id);
     let (mut total, mut longest) = (0, 0);
     for track in tracks() {
@@ -70,6 +70,52 @@ pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, out: &mut Vec<ResultR
         interpolate_into(track.iter().map(|&i| &rows[i]), params.interval, &mut filled);
         gaussian_smooth(&filled, params.tau, &mut scratch, out);
     }
+}
+
+/// The indices of `order` stably sorted by `key` (a counting sort), or `None` when a key is
+/// over `4 * len + 1024` (the counts would outgrow the indices).
+pub(crate) fn counting_order(
+    order: impl ExactSizeIterator<Item = usize> + Clone,
+    key: impl Fn(usize) -> u64,
+) -> Option<Vec<usize>> {
+    let len = order.len();
+    let max = order.clone().map(&key).max().unwrap_or(0);
+    if max > 4 * len as u64 + 1024 {
+        return None;
+    }
+    // starts[k]: where the next index of key k goes.
+    let mut starts = vec![0_usize; max as usize + 2];
+    for i in order.clone() {
+        starts[key(i) as usize + 1] += 1;
+    }
+    for k in 1..starts.len() {
+        starts[k] += starts[k - 1];
+    }
+    let mut sorted = vec![0; len];
+    for i in order {
+        let start = &mut starts[key(i) as usize];
+        sorted[*start] = i;
+        *start += 1;
+    }
+    Some(sorted)
+}
+
+/// The indices `0..len` sorted by `key` and then by index (a stable sort's order): on packed
+/// 128-bit keys, which sort fast, when the index fits in 32 bits.
+pub(crate) fn sorted_order(len: usize, key: impl Fn(usize) -> (u64, u32)) -> Vec<usize> {
+    if let Ok(len) = u32::try_from(len) {
+        let mut packed: Vec<u128> = (0..len)
+            .map(|i| {
+                let (high, low) = key(i as usize);
+                u128::from(high) << 64 | u128::from(low) << 32 | u128::from(i)
+            })
+            .collect();
+        packed.sort_unstable();
+        return packed.into_iter().map(|k| (k as u32) as usize).collect();
+    }
+    let mut order: Vec<usize> = (0..len).collect();
+    order.sort_unstable_by_key(|&i| (key(i), i));
+    order
 }
 
 /// The per-track buffers of [`smooth_into`]: the fit's inputs and [`Band`].

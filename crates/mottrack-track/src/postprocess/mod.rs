@@ -9,7 +9,7 @@ mod interpolate;
 pub use gsi::{Gsi, smooth};
 pub use interpolate::{Interpolation, OutputRow, format_output_rows, interpolate};
 
-use gsi::smooth_into;
+use gsi::{counting_order, smooth_into, sorted_order};
 use interpolate::{interpolate_by_id, push_output_row};
 
 use crate::config::{OutputFormat, Smoothing, TrackerConfig};
@@ -151,8 +151,14 @@ pub fn postprocess_rows(written: &[ResultRow], config: &TrackerConfig) -> Option
         smooth_into(&input, gsi, &mut smoothed);
     }
     // Its rows carry every digit, in frame order (ids ascending; ties in GSI's order).
-    let mut order: Vec<usize> = (0..smoothed.len()).collect();
-    order.sort_unstable_by_key(|&i| (smoothed[i].frame, smoothed[i].id, i));
+    // Sorted by frame, stably: GSI's rows are by id already.
+    let order = counting_order(0..smoothed.len(), |i| u64::from(smoothed[i].frame)).unwrap_or_else(|| {
+        // (frame, id) packed as (frame << 32 | id >> 32, id as u32): the same order.
+        sorted_order(smoothed.len(), |i| {
+            let (frame, id) = (u64::from(smoothed[i].frame), smoothed[i].id);
+            (frame << 32 | id >> 32, id as u32)
+        })
+    });
     Some(PostprocessedRows(Rows::Smoothed(order.into_iter().map(|i| smoothed[i]).collect())))
 }
 
