@@ -309,23 +309,32 @@ fn factor(
 #[inline(always)]
 fn below_diagonal(kernel: &[f64], l: &mut [f64], first: usize, chunk: usize, sums: &[[[f64; 4]; 4]; ROWS]) -> bool {
     let rows: [usize; ROWS] = std::array::from_fn(|q| packed(first + q));
-    let mut finite = true;
-    for (k, j) in (chunk..chunk + 4).enumerate() {
+    // values[k][q]: entry (first + q, chunk + k), kept here until the block is done (no
+    // other entry of the block reads it from `l`); the four rows side by side.
+    let mut values = [[0.0; ROWS]; 4];
+    for k in 0..4 {
+        let j = chunk + k;
         let at_j = packed(j);
         let pivot = l[at_j + j];
-        for q in 0..ROWS {
-            let at_i = rows[q];
-            let lane = sums[q][k];
-            // `Iterator::sum` of the products from chunk to j, from its -0.
-            let mut tail = -0.0;
-            for m in chunk..j {
-                tail += l[at_i + m] * l[at_j + m];
+        let column: [f64; 4] = std::array::from_fn(|m| if m < k { l[at_j + chunk + m] } else { 0.0 });
+        // `Iterator::sum` of the products from chunk to j, from its -0.
+        let mut tail = [-0.0; ROWS];
+        for m in 0..k {
+            for q in 0..ROWS {
+                tail[q] += values[m][q] * column[m];
             }
-            let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
-            let value = (kernel[at_i + j] + 0.0 - dot) / pivot;
-            finite &= value.is_finite();
-            l[at_i + j] = value;
         }
+        for q in 0..ROWS {
+            let lane = sums[q][k];
+            let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail[q];
+            values[k][q] = (kernel[rows[q] + j] + 0.0 - dot) / pivot;
+        }
+    }
+    let mut finite = true;
+    for (q, &at_i) in rows.iter().enumerate() {
+        let row: [f64; 4] = std::array::from_fn(|k| values[k][q]);
+        finite &= row.iter().all(|v| v.is_finite());
+        l[at_i + chunk..at_i + chunk + 4].copy_from_slice(&row);
     }
     finite
 }
