@@ -114,12 +114,14 @@ pub(super) fn banded_with<'b>(
         while (t[i] - t[far]) * (t[i] - t[far]) > ZERO_KERNEL_SQUARED_DISTANCE {
             far += 1;
         }
-        for j in far..=i {
-            let d = t[i] - t[j];
+        let row = &mut kernel[packed(i) + far..=packed(i) + i];
+        // Entry j of the row has the offset i - j: the offsets descend along it.
+        let offsets = recent[..=i - far].iter_mut().rev();
+        for ((entry, &t_j), slots) in row.iter_mut().zip(&t[far..=i]).zip(offsets) {
+            let d = t[i] - t_j;
             let argument = -0.5 * (d * d);
             let bits = argument.to_bits();
-            let slots = &mut recent[i - j];
-            let k = if slots[0].0 == bits {
+            *entry = if slots[0].0 == bits {
                 slots[0].1
             } else if slots[1].0 == bits {
                 slots[1].1
@@ -128,11 +130,8 @@ pub(super) fn banded_with<'b>(
                 *slots = [(bits, k), slots[0]];
                 k
             };
-            kernel[packed(i) + j] = k;
-            if k != 0.0 && first[i] == i {
-                first[i] = j;
-            }
         }
+        first[i] = row.iter().position(|&k| k != 0.0).map_or(i, |p| far + p);
     }
     // The envelope: start[i] = min over rows k >= i of first[k] (nondecreasing), and
     // end[i] = the last row whose envelope reaches column i.
