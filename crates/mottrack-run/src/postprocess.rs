@@ -26,8 +26,9 @@ use std::path::PathBuf;
 /// Result files `postprocess` flushes at once.
 const IO_THREADS: usize = 8;
 
-/// The size of the pieces a result file's text is written in.
-const TEXT_CHUNK: usize = 1 << 16;
+/// The size of the pieces a result file's text is formatted in (the file's buffer gathers
+/// them).
+const TEXT_CHUNK: usize = 4096;
 
 /// What to post-process.
 #[derive(Debug, Clone)]

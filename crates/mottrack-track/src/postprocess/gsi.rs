@@ -52,8 +52,8 @@ pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
 pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, out: &mut Vec<ResultRow>) {
     out.clear();
     // Each id's rows in frame order, file order within a frame.
-    let order = counting_order(0..rows.len(), |i| u64::from(rows[i].frame))
-        .and_then(|by_frame| counting_order(by_frame.into_iter(), |i| rows[i].id))
+    let order = counting_sorted(0..rows.len(), |&i| u64::from(rows[i].frame))
+        .and_then(|by_frame| counting_sorted(by_frame.into_iter(), |&i| rows[i].id))
         .unwrap_or_else(|| sorted_order(rows.len(), |i| (rows[i].id, rows[i].frame)));
     let tracks = || order.chunk_by(|&a, &b| rows[a].id == rows[b].id);
     let (mut total, mut longest) = (0, 0);
@@ -72,29 +72,30 @@ pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, out: &mut Vec<ResultR
     }
 }
 
-/// The indices of `order` stably sorted by `key` (a counting sort), or `None` when a key is
-/// over `4 * len + 1024` (the counts would outgrow the indices).
-pub(crate) fn counting_order(
-    order: impl ExactSizeIterator<Item = usize> + Clone,
-    key: impl Fn(usize) -> u64,
-) -> Option<Vec<usize>> {
-    let len = order.len();
-    let max = order.clone().map(&key).max().unwrap_or(0);
+/// `items` stably sorted by `key` (a counting sort), or `None` when a key is over
+/// `4 * len + 1024` (the counts would outgrow the items).
+pub(crate) fn counting_sorted<T: Copy>(
+    items: impl ExactSizeIterator<Item = T> + Clone,
+    key: impl Fn(&T) -> u64,
+) -> Option<Vec<T>> {
+    let len = items.len();
+    let max = items.clone().map(|item| key(&item)).max().unwrap_or(0);
     if max > 4 * len as u64 + 1024 {
         return None;
     }
-    // starts[k]: where the next index of key k goes.
+    // starts[k]: where the next item of key k goes.
     let mut starts = vec![0_usize; max as usize + 2];
-    for i in order.clone() {
-        starts[key(i) as usize + 1] += 1;
+    for item in items.clone() {
+        starts[key(&item) as usize + 1] += 1;
     }
     for k in 1..starts.len() {
         starts[k] += starts[k - 1];
     }
-    let mut sorted = vec![0; len];
-    for i in order {
-        let start = &mut starts[key(i) as usize];
-        sorted[*start] = i;
+    let Some(first) = items.clone().next() else { return Some(Vec::new()) };
+    let mut sorted = vec![first; len];
+    for item in items {
+        let start = &mut starts[key(&item) as usize];
+        sorted[*start] = item;
         *start += 1;
     }
     Some(sorted)

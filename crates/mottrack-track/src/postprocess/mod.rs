@@ -9,7 +9,7 @@ mod interpolate;
 pub use gsi::{Gsi, smooth};
 pub use interpolate::{Interpolation, OutputRow, format_output_rows, interpolate};
 
-use gsi::{counting_order, smooth_into, sorted_order};
+use gsi::{counting_sorted, smooth_into, sorted_order};
 use interpolate::{interpolate_by_id, push_output_row};
 
 use crate::config::{OutputFormat, Smoothing, TrackerConfig};
@@ -150,16 +150,17 @@ pub fn postprocess_rows(written: &[ResultRow], config: &TrackerConfig) -> Option
         interpolate_by_id(written, params, |row, _| input.push(row));
         smooth_into(&input, gsi, &mut smoothed);
     }
-    // Its rows carry every digit, in frame order (ids ascending; ties in GSI's order).
-    // Sorted by frame, stably: GSI's rows are by id already.
-    let order = counting_order(0..smoothed.len(), |i| u64::from(smoothed[i].frame)).unwrap_or_else(|| {
+    // Its rows carry every digit, in frame order (ids ascending; ties in GSI's order):
+    // sorted by frame, stably, as GSI's rows are by id already.
+    let rows = counting_sorted(smoothed.iter().copied(), |r| u64::from(r.frame)).unwrap_or_else(|| {
         // (frame, id) packed as (frame << 32 | id >> 32, id as u32): the same order.
-        sorted_order(smoothed.len(), |i| {
+        let order = sorted_order(smoothed.len(), |i| {
             let (frame, id) = (u64::from(smoothed[i].frame), smoothed[i].id);
             (frame << 32 | id >> 32, id as u32)
-        })
+        });
+        order.into_iter().map(|i| smoothed[i]).collect()
     });
-    Some(PostprocessedRows(Rows::Smoothed(order.into_iter().map(|i| smoothed[i]).collect())))
+    Some(PostprocessedRows(Rows::Smoothed(rows)))
 }
 
 /// [`postprocess_rows`] and its result file text with the number of rows.
