@@ -148,16 +148,63 @@ pub(crate) fn push_output_row(text: &mut String, row: &ResultRow, full: bool) {
 /// the closest of them, without exponent): zmij's digits, with its `.0` of whole numbers
 /// dropped, where they are sure to be the same (see [`may_tie`]); otherwise `{}` itself.
 fn push_shortest(text: &mut String, value: f64) {
-    if !may_tie(value) {
-        let mut buffer = zmij::Buffer::new();
-        let printed = buffer.format_finite(value);
-        if !printed.as_bytes().contains(&b'e') {
+    let mut buffer = zmij::Buffer::new();
+    let printed = buffer.format_finite(value);
+    if !printed.as_bytes().contains(&b'e') {
+        if !may_tie(value) {
             text.push_str(printed.strip_suffix(".0").unwrap_or(printed));
+            return;
+        }
+        if let Some(upper) = tie_upper(value, printed) {
+            text.push_str(&upper);
             return;
         }
     }
     use std::fmt::Write;
     let _ = write!(text, "{value}");
+}
+
+/// What `{}` prints for a `value` that [`may_tie`] whose zmij digits are `printed`, when
+/// that is sure without `{}` itself: `value` (normal, not whole) is `M / 2^f` exactly (M
+/// odd), whose decimal expansion has exactly `f` digits after the point, and a midpoint of
+/// two decimals of `p` digits after the point has exactly `p + 1`. So unless `f = p + 1`
+/// there is no tie and the digits are `{}`'s; in a tie `{}` takes the candidate of larger
+/// magnitude when it reads back as `value` (zmij the even one). `None`: not sure.
+fn tie_upper(value: f64, printed: &str) -> Option<String> {
+    let bits = value.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i32;
+    let mantissa = (bits & ((1_u64 << 52) - 1)) | (1_u64 << 52);
+    let fraction_bits = 52 - (exponent - 1023) - mantissa.trailing_zeros() as i32;
+    if exponent == 0 || exponent == 0x7ff || fraction_bits <= 0 || fraction_bits > 32 {
+        return None;
+    }
+    let (whole, fraction) = printed.trim_start_matches('-').split_once('.')?;
+    if fraction_bits as usize != fraction.len() + 1 {
+        return Some(printed.to_string());
+    }
+    // Both scaled by 10^f: the exact value M * 5^f and zmij's digits * 10.
+    let odd = u128::from(mantissa >> mantissa.trailing_zeros());
+    let exact = odd.checked_mul(5_u128.checked_pow(fraction_bits as u32)?)?;
+    let digits = whole
+        .bytes()
+        .chain(fraction.bytes())
+        .try_fold(0_u128, |n, b| n.checked_mul(10)?.checked_add(u128::from(b.wrapping_sub(b'0'))))?;
+    if digits.checked_mul(10)? > exact {
+        return Some(printed.to_string());
+    }
+    // zmij's is the lower candidate: the upper one is its last digit plus one (a 9 would
+    // carry: not sure), if it reads back.
+    let last = *printed.as_bytes().last()?;
+    if !(b'0'..b'9').contains(&last) {
+        return None;
+    }
+    let mut candidate = printed[..printed.len() - 1].to_string();
+    candidate.push(char::from(last + 1));
+    match candidate.parse::<f64>() {
+        Ok(back) if back.to_bits() == bits => Some(candidate),
+        Ok(_) => Some(printed.to_string()),
+        Err(_) => None,
+    }
 }
 
 /// Whether two shortest decimals of `value` can be equally close (zmij then takes the even
@@ -207,6 +254,9 @@ mod tests {
             let v = random.range(-100.0, 2000.0);
             values.extend([v, (v * 100.0).round() / 100.0, v.round(), f64::from_bits(v.to_bits() + 1)]);
             values.push(v / 3.0 * 7.0 + 0.1);
+            // Few significant bits (float32 values, GSI's cancellations): ties are common.
+            values.extend([f64::from(v as f32), -f64::from((v / 7.0) as f32), f64::from((v * 1e-3) as f32)]);
+            values.push((v * 2f64.powi(20)).round() / 2f64.powi(20 + random.index(12) as i32));
             let bits = ((random.range(0.0, 1.0) * 2f64.powi(32)) as u64) << 32
                 | (random.range(0.0, 1.0) * 2f64.powi(32)) as u64;
             values.push(f64::from_bits(bits));
