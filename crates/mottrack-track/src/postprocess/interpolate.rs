@@ -155,8 +155,7 @@ fn push_shortest(text: &mut String, value: f64) {
             text.push_str(printed.strip_suffix(".0").unwrap_or(printed));
             return;
         }
-        if let Some(upper) = tie_upper(value, printed) {
-            text.push_str(&upper);
+        if push_tie(text, value, printed) {
             return;
         }
     }
@@ -169,8 +168,32 @@ fn push_shortest(text: &mut String, value: f64) {
 /// odd), whose decimal expansion has exactly `f` digits after the point, and a midpoint of
 /// two decimals of `p` digits after the point has exactly `p + 1`. So unless `f = p + 1`
 /// there is no tie and the digits are `{}`'s; in a tie `{}` takes the candidate of larger
-/// magnitude when it reads back as `value` (zmij the even one). `None`: not sure.
-fn tie_upper(value: f64, printed: &str) -> Option<String> {
+/// magnitude when it reads back as `value` (zmij the even one). Appends it to `text` and
+/// says so when sure.
+fn push_tie(text: &mut String, value: f64, printed: &str) -> bool {
+    match tie_upper(value, printed) {
+        Some(Some(upper)) => text.push_str(upper.text()),
+        Some(None) => text.push_str(printed),
+        None => return false,
+    }
+    true
+}
+
+/// A short decimal kept on the stack.
+struct Short {
+    bytes: [u8; 40],
+    len: usize,
+}
+
+impl Short {
+    fn text(&self) -> &str {
+        std::str::from_utf8(&self.bytes[..self.len]).unwrap_or_default()
+    }
+}
+
+/// [`push_tie`]'s choice: `Some(None)` zmij's digits, `Some(Some(upper))` the upper
+/// candidate, `None` not sure.
+fn tie_upper(value: f64, printed: &str) -> Option<Option<Short>> {
     let bits = value.to_bits();
     let exponent = ((bits >> 52) & 0x7ff) as i32;
     let mantissa = (bits & ((1_u64 << 52) - 1)) | (1_u64 << 52);
@@ -180,7 +203,7 @@ fn tie_upper(value: f64, printed: &str) -> Option<String> {
     }
     let (whole, fraction) = printed.trim_start_matches('-').split_once('.')?;
     if fraction_bits as usize != fraction.len() + 1 {
-        return Some(printed.to_string());
+        return Some(None);
     }
     // Both scaled by 10^f: the exact value M * 5^f and zmij's digits * 10.
     let odd = u128::from(mantissa >> mantissa.trailing_zeros());
@@ -190,19 +213,20 @@ fn tie_upper(value: f64, printed: &str) -> Option<String> {
         .chain(fraction.bytes())
         .try_fold(0_u128, |n, b| n.checked_mul(10)?.checked_add(u128::from(b.wrapping_sub(b'0'))))?;
     if digits.checked_mul(10)? > exact {
-        return Some(printed.to_string());
+        return Some(None);
     }
     // zmij's is the lower candidate: the upper one is its last digit plus one (a 9 would
     // carry: not sure), if it reads back.
     let last = *printed.as_bytes().last()?;
-    if !(b'0'..b'9').contains(&last) {
+    if !last.is_ascii_digit() || last == b'9' {
         return None;
     }
-    let mut candidate = printed[..printed.len() - 1].to_string();
-    candidate.push(char::from(last + 1));
-    match candidate.parse::<f64>() {
-        Ok(back) if back.to_bits() == bits => Some(candidate),
-        Ok(_) => Some(printed.to_string()),
+    let mut candidate = Short { bytes: [0; 40], len: printed.len() };
+    candidate.bytes.get_mut(..printed.len())?.copy_from_slice(printed.as_bytes());
+    candidate.bytes[printed.len() - 1] = last + 1;
+    match candidate.text().parse::<f64>() {
+        Ok(back) if back.to_bits() == bits => Some(Some(candidate)),
+        Ok(_) => Some(None),
         Err(_) => None,
     }
 }
