@@ -20,7 +20,7 @@
 //! concatenation is sorted by frame with a *stable* sort: within a frame rows come by
 //! ascending id, and (only with duplicate input rows) original rows before new ones.
 
-use mottrack_data::mot::rows::{ResultRow, push_fixed2};
+use mottrack_data::mot::rows::{ResultRow, push_fixed2, push_integer};
 
 /// Parameters of [`interpolate`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,26 +49,31 @@ pub struct OutputRow {
 /// One sequence's `rows` with the interpolated rows added, in the order documented in the
 /// module comment. With `max_gap == 0` the rows come back unchanged, sorted by frame (stable).
 pub fn interpolate(rows: &[ResultRow], params: Interpolation) -> Vec<OutputRow> {
+    let mut out: Vec<OutputRow> = Vec::with_capacity(rows.len() + rows.len() / 8);
+    interpolate_by_id(rows, params, |row, interpolated| out.push(OutputRow { row, interpolated }));
+    out.sort_by_key(|r| r.row.frame);
+    out
+}
+
+/// [`interpolate`]'s rows before its sort by frame, each passed to `push` with whether it is
+/// new: per id ascending, the id's rows in input order, then its new rows in frame order.
+pub(crate) fn interpolate_by_id(rows: &[ResultRow], params: Interpolation, mut push: impl FnMut(ResultRow, bool)) {
     // Indices grouped by id ascending, each group in input order.
     let mut order: Vec<usize> = (0..rows.len()).collect();
     order.sort_by_key(|&i| rows[i].id);
-    let mut out: Vec<OutputRow> = Vec::with_capacity(rows.len() + rows.len() / 8);
     let mut new_rows: Vec<ResultRow> = Vec::new();
-    let mut start = 0;
-    while start < order.len() {
-        let id = rows[order[start]].id;
-        let end = start + order[start..].iter().take_while(|&&i| rows[i].id == id).count();
-        let track = &order[start..end];
-        out.extend(track.iter().map(|&i| OutputRow { row: rows[i], interpolated: false }));
+    for track in order.chunk_by(|&a, &b| rows[a].id == rows[b].id) {
+        for &i in track {
+            push(rows[i], false);
+        }
         if params.max_gap > 0 && track.len() >= params.min_track_len {
             new_rows.clear();
             fill_track(rows, track, params.max_gap, &mut new_rows);
-            out.extend(new_rows.iter().map(|&row| OutputRow { row, interpolated: true }));
+            for &row in &new_rows {
+                push(row, true);
+            }
         }
-        start = end;
     }
-    out.sort_by_key(|r| r.row.frame);
-    out
 }
 
 /// dti's inner loop for one track: appends its new rows to `new_rows` (dict semantics).
@@ -111,40 +116,119 @@ fn fill_track(rows: &[ResultRow], track: &[usize], max_gap: u32, new_rows: &mut 
 /// back to the same double, without exponent (e.g. `581.2425000000001`, `19.857499999999998`,
 /// `117`, `-0`), so no precision is lost.
 pub fn format_output_rows(rows: &[OutputRow]) -> String {
-    use std::fmt::Write;
     // About 48 bytes a `%.2f` row, 96 a row of shortest decimals.
     let full = rows.iter().filter(|r| r.interpolated).count();
     let mut text = String::with_capacity(rows.len() * 48 + full * 48);
     for OutputRow { row, interpolated } in rows {
-        let _ = write!(text, "{},{},", row.frame, row.id);
-        let b = row.tlwh;
-        for value in [b.x, b.y, b.w, b.h] {
-            if *interpolated {
-                push_shortest(&mut text, value);
-            } else {
-                push_fixed2(&mut text, value);
-            }
-            text.push(',');
-        }
-        text.push_str("1,-1,-1,-1\n");
+        push_output_row(&mut text, row, *interpolated);
     }
     text
+}
+
+/// Appends `row` as [`format_output_rows`] writes it: its box with two decimals (`full`
+/// false) or every digit (`full` true).
+pub(crate) fn push_output_row(text: &mut String, row: &ResultRow, full: bool) {
+    push_integer(text, u128::from(row.frame));
+    text.push(',');
+    push_integer(text, u128::from(row.id));
+    text.push(',');
+    let b = row.tlwh;
+    for value in [b.x, b.y, b.w, b.h] {
+        if full {
+            push_shortest(text, value);
+        } else {
+            push_fixed2(text, value);
+        }
+        text.push(',');
+    }
+    text.push_str("1,-1,-1,-1\n");
 }
 
 /// Appends `value` exactly as `{}` prints it (the shortest decimal that parses back to it,
 /// the closest of them, without exponent): zmij's digits, with its `.0` of whole numbers
 /// dropped, where they are sure to be the same (see [`may_tie`]); otherwise `{}` itself.
 fn push_shortest(text: &mut String, value: f64) {
-    if !may_tie(value) {
-        let mut buffer = zmij::Buffer::new();
-        let printed = buffer.format_finite(value);
-        if !printed.as_bytes().contains(&b'e') {
+    let mut buffer = zmij::Buffer::new();
+    let printed = buffer.format_finite(value);
+    if !printed.as_bytes().contains(&b'e') {
+        if !may_tie(value) {
             text.push_str(printed.strip_suffix(".0").unwrap_or(printed));
+            return;
+        }
+        if push_tie(text, value, printed) {
             return;
         }
     }
     use std::fmt::Write;
     let _ = write!(text, "{value}");
+}
+
+/// What `{}` prints for a `value` that [`may_tie`] whose zmij digits are `printed`, when
+/// that is sure without `{}` itself: `value` (normal, not whole) is `M / 2^f` exactly (M
+/// odd), whose decimal expansion has exactly `f` digits after the point, and a midpoint of
+/// two decimals of `p` digits after the point has exactly `p + 1`. So unless `f = p + 1`
+/// there is no tie and the digits are `{}`'s; in a tie `{}` takes the candidate of larger
+/// magnitude when it reads back as `value` (zmij the even one). Appends it to `text` and
+/// says so when sure.
+fn push_tie(text: &mut String, value: f64, printed: &str) -> bool {
+    match tie_upper(value, printed) {
+        Some(Some(upper)) => text.push_str(upper.text()),
+        Some(None) => text.push_str(printed),
+        None => return false,
+    }
+    true
+}
+
+/// A short decimal kept on the stack.
+struct Short {
+    bytes: [u8; 40],
+    len: usize,
+}
+
+impl Short {
+    fn text(&self) -> &str {
+        std::str::from_utf8(&self.bytes[..self.len]).unwrap_or_default()
+    }
+}
+
+/// [`push_tie`]'s choice: `Some(None)` zmij's digits, `Some(Some(upper))` the upper
+/// candidate, `None` not sure.
+fn tie_upper(value: f64, printed: &str) -> Option<Option<Short>> {
+    let bits = value.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i32;
+    let mantissa = (bits & ((1_u64 << 52) - 1)) | (1_u64 << 52);
+    let fraction_bits = 52 - (exponent - 1023) - mantissa.trailing_zeros() as i32;
+    if exponent == 0 || exponent == 0x7ff || fraction_bits <= 0 || fraction_bits > 32 {
+        return None;
+    }
+    let (whole, fraction) = printed.trim_start_matches('-').split_once('.')?;
+    if fraction_bits as usize != fraction.len() + 1 {
+        return Some(None);
+    }
+    // Both scaled by 10^f: the exact value M * 5^f and zmij's digits * 10.
+    let odd = u128::from(mantissa >> mantissa.trailing_zeros());
+    let exact = odd.checked_mul(5_u128.checked_pow(fraction_bits as u32)?)?;
+    let digits = whole
+        .bytes()
+        .chain(fraction.bytes())
+        .try_fold(0_u128, |n, b| n.checked_mul(10)?.checked_add(u128::from(b.wrapping_sub(b'0'))))?;
+    if digits.checked_mul(10)? > exact {
+        return Some(None);
+    }
+    // zmij's is the lower candidate: the upper one is its last digit plus one (a 9 would
+    // carry: not sure), if it reads back.
+    let last = *printed.as_bytes().last()?;
+    if !last.is_ascii_digit() || last == b'9' {
+        return None;
+    }
+    let mut candidate = Short { bytes: [0; 40], len: printed.len() };
+    candidate.bytes.get_mut(..printed.len())?.copy_from_slice(printed.as_bytes());
+    candidate.bytes[printed.len() - 1] = last + 1;
+    match candidate.text().parse::<f64>() {
+        Ok(back) if back.to_bits() == bits => Some(Some(candidate)),
+        Ok(_) => Some(None),
+        Err(_) => None,
+    }
 }
 
 /// Whether two shortest decimals of `value` can be equally close (zmij then takes the even
@@ -194,6 +278,9 @@ mod tests {
             let v = random.range(-100.0, 2000.0);
             values.extend([v, (v * 100.0).round() / 100.0, v.round(), f64::from_bits(v.to_bits() + 1)]);
             values.push(v / 3.0 * 7.0 + 0.1);
+            // Few significant bits (float32 values, GSI's cancellations): ties are common.
+            values.extend([f64::from(v as f32), -f64::from((v / 7.0) as f32), f64::from((v * 1e-3) as f32)]);
+            values.push((v * 2f64.powi(20)).round() / 2f64.powi(20 + random.index(12) as i32));
             let bits = ((random.range(0.0, 1.0) * 2f64.powi(32)) as u64) << 32
                 | (random.range(0.0, 1.0) * 2f64.powi(32)) as u64;
             values.push(f64::from_bits(bits));
