@@ -17,7 +17,7 @@ shift || true
 crowds=${*:-20 50 100 200}
 frames=${FRAMES:-300}
 cargo build --release --quiet
-gen=$(scripts/bin_path.sh)
+gen=target/release/mottrack
 bin=${BIN:-$gen}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -14,7 +14,7 @@ if [[ ! -d "$mot_dir" || ! -d "$results" ]]; then
     exit 0
 fi
 cargo build --release --quiet --bin mottrack
-binary=$(scripts/bin_path.sh)
+binary=target/release/mottrack
 command=("$binary" eval --mot-dir "$mot_dir" --results "$results" --metrics hota,clear,identity --threads 1 --quiet)
 "${command[@]}" > /dev/null  # warm the page cache
 times=()

@@ -10,7 +10,7 @@ set -euo pipefail
 py=$1; strongsort=$2; rounds=${3:-11}; shift $(($# < 3 ? $# : 3))
 root=$(cd "$(dirname "$0")/.." && pwd)
 shared=$root/../shared/data
-bin=$("$root/scripts/bin_path.sh")
+bin=$root/target/release/mottrack
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 seq=MOT17-05-FRCNN

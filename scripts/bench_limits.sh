@@ -22,7 +22,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [[ -n ${BIN:-} ]] || cargo build --release --quiet
-bin=${BIN:-$(scripts/bin_path.sh)}
+bin=${BIN:-${CARGO_TARGET_DIR:-$PWD/target}/release/mottrack}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 python3 - "$work" <<'PY'

@@ -18,7 +18,7 @@ cd "$(dirname "$0")/.."
 runs=${1:-31}
 shared=../shared/data
 [ -d "$shared" ] || { echo "needs $shared" >&2; exit 1; }
-new=${NEW:-$(scripts/bin_path.sh)}
+new=${NEW:-target/release/mottrack}
 [ -n "${NEW:-}" ] || cargo build --release --quiet
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -25,8 +25,7 @@ repo = Path(__file__).resolve().parents[1]
 shared = (repo / ".." / "shared").resolve()
 parser = argparse.ArgumentParser()
 parser.add_argument("--runs", type=int, default=7)
-release = subprocess.run([str(repo / "scripts/bin_path.sh")], capture_output=True, text=True, check=True).stdout.strip()
-parser.add_argument("--bin", default=os.environ.get("MOTTRACK_BIN") or release)
+parser.add_argument("--bin", default=os.environ.get("MOTTRACK_BIN", str(repo / "target/release/mottrack")))
 args = parser.parse_args()
 
 

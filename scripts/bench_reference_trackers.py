@@ -8,9 +8,9 @@ writes. Prints medians and ratios; with OLD, also another mottrack build's.
 
 usage: scripts/bench_reference_trackers.py PYTHON BOT_SORT DEEP_OC_SORT [RUNS] [OLD]
 (PYTHON: the venv of scripts/reference/botsort/README.md; BOT_SORT, DEEP_OC_SORT: the
-checkouts of the two READMEs; the mottrack timed is this checkout's release build, scripts/bin_path.sh)
+checkouts of the two READMEs; the mottrack timed is this checkout's target/release build)
 """
-import os, statistics, subprocess, sys, tempfile, time
+import os, statistics, sys, tempfile, time
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 shared = os.path.join(root, "..", "shared", "data")
@@ -28,8 +28,7 @@ commands = {
     ("python", "botsort-reid"): [py, driver["botsort"], "--repo", botsort] + feed + ["--with-reid"],
     ("python", "deepocsort"): [py, driver["deepocsort"], "--repo", deepocsort] + feed,
 }
-release = subprocess.run([f"{root}/scripts/bin_path.sh"], capture_output=True, text=True, check=True).stdout.strip()
-builds = [("mottrack", release)] + ([("old", old)] if old else [])
+builds = [("mottrack", f"{root}/target/release/mottrack")] + ([("old", old)] if old else [])
 for name, binary in builds:
     for variant in ["botsort", "botsort-reid", "deepocsort"]:
         commands[(name, variant)] = [binary, "--data", shared, "run", "--seq", seq, "--variant", variant,

@@ -8,7 +8,7 @@ runs=${1:-11}
 shared=../shared/data
 [ -d "$shared" ] || { echo "SKIPPED: $shared not found"; exit 0; }
 cargo build --release --quiet
-bin=$(scripts/bin_path.sh)
+bin=target/release/mottrack
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 

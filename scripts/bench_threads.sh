@@ -8,7 +8,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-7}
 cargo build --release --quiet
-bin=$(scripts/bin_path.sh)
+bin=$PWD/target/release/mottrack
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/crowd/train" "$work/crowd/det"

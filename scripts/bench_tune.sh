@@ -19,7 +19,7 @@ SEQS=(MOT17-05-FRCNN MOT17-09-FRCNN MOT17-09-SDP)
 RUNS=${RUNS:-3}
 cargo build --release --quiet
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) (other work on the machine slows wall times)"
-BIN=$(scripts/bin_path.sh)
+BIN=target/release/mottrack
 WORK=$(mktemp -d /tmp/bench-tune.XXXXXX)
 trap 'rm -rf "$WORK"' EXIT
 TIMEFORMAT='%R %U %S'

@@ -26,7 +26,7 @@ for count, name in [(100000, "c100k"), (10000, "c10k")]:
     with open(f"{work}/{name}.toml", "w") as f:
         f.write(f'base = "sort"\nstages.sort-iou.iou_threshold = {{ choice = [{values}] }}\n')
 PY
-binaries=("$(scripts/bin_path.sh)")
+binaries=("$ROOT/target/release/mottrack")
 [ -n "${1:-}" ] && binaries+=("$1")
 tune() { local bin=$1; shift; "$bin" --data "$ROOT/data" tune --quiet --threads 2 "$@" >/dev/null; }
 wall() { /usr/bin/time -f "%e s wall, %U s user" "$@" 2>&1 >/dev/null | tail -1; }

@@ -25,7 +25,7 @@ lifecycle.max_age = { int = [1, 10000], step = 1 }
 lifecycle.min_hits = { int = [1, 10000], step = 1 }
 postprocess.interpolate_max_gap = { int = [1, 1000], step = 1 }
 EOF
-binaries=("$(scripts/bin_path.sh)")
+binaries=("$ROOT/target/release/mottrack")
 [ -n "$OTHER" ] && binaries+=("$OTHER")
 supports_budget() { "$1" tune --help | grep -q -- --time-budget; }
 

@@ -13,7 +13,7 @@ pairs=${1:-11}
 old=${OLD:?set OLD to the mottrack binary of the other build}
 variants=${VARIANTS:-baseline,dice,dice-memory,sort,bytetrack,ocsort,strongsort}
 cargo build --release --quiet
-new=$(scripts/bin_path.sh)
+new=target/release/mottrack
 shared=../shared/data
 [ -d "$shared" ] || { echo "needs $shared" >&2; exit 1; }
 work=$(mktemp -d)

@@ -48,13 +48,10 @@ echo "building $rev ($commit) in $work/rev" >&2
 git worktree add --quiet --detach "$work/rev" "$commit"
 rev_target=${CHECK_SAME_AS_TARGET_DIR:-$work/rev-target}
 (cd "$work/rev" && CARGO_TARGET_DIR=$rev_target cargo build --release --quiet)
-# A revision with .cargo/config.toml builds for an explicit target: target/<host triple>/release.
-rev_bin=$rev_target/$(rustc -vV | sed -n 's/^host: //p')/release/mottrack
-[[ -x $rev_bin ]] || rev_bin=$rev_target/release/mottrack
-cp "$rev_bin" "$work/mottrack-rev"
+cp "$rev_target/release/mottrack" "$work/mottrack-rev"
 echo "building the current tree" >&2
 cargo build --release --quiet
-cp "$(scripts/bin_path.sh)" "$work/mottrack-now"
+cp "${CARGO_TARGET_DIR:-$root/target}/release/mottrack" "$work/mottrack-now"
 
 mot17=(--mot-dir "$shared/MOT17/train" --seq MOT17-05-FRCNN --seq MOT17-09-FRCNN --seq MOT17-09-SDP)
 # run_case BUILD CASE THREADS: the run and its eval, into $work/out-BUILD/CASE-tTHREADS*

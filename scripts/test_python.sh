@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds and tests the Python package (crates/mottrack-py) from a fresh clone:
-#   1. builds the release CLI (scripts/bin_path.sh) unless $MOTTRACK_BIN names one:
+#   1. builds the release CLI (target/release/mottrack) unless $MOTTRACK_BIN names one:
 #      the tests compare the package against `mottrack run`;
 #   2. for numpy 2.x and numpy 1.26, a venv (target/py-venv, target/py-venv-np1; python3 -m
 #      venv, $PYTHON picks the interpreter) where pip installs pytest, numpy, pandas, the
@@ -22,7 +22,8 @@ mkdir -p "$repo/target"
 if [ -z "${MOTTRACK_BIN:-}" ]; then
     echo "test_python.sh: cargo build --release --bin mottrack" >&2
     cargo build --release --quiet --bin mottrack
-    MOTTRACK_BIN="$("$repo/scripts/bin_path.sh")"
+    # CARGO_TARGET_DIR, when set, moves the binary.
+    MOTTRACK_BIN="${CARGO_TARGET_DIR:-$repo/target}/release/mottrack"
 fi
 export MOTTRACK_BIN MOTTRACK_REPO="$repo"
 

@@ -134,21 +134,3 @@ fn the_allocator_options_are_set_before_the_first_allocation() {
     assert!(log.contains("option 'arena_reserve': 262144 KiB"), "{log}");
     assert!(log.contains("option 'purge_delay': -1"), "{log}");
 }
-
-/// The binary is linked with a static C runtime on Linux with glibc (.cargo/config.toml): an
-/// ELF executable without a program interpreter (PT_INTERP), so no shared library is loaded
-/// and relocated at start.
-#[cfg(all(target_os = "linux", target_env = "gnu"))]
-#[test]
-fn the_binary_links_its_c_runtime_statically() {
-    let path = env!("CARGO_BIN_EXE_mottrack");
-    let elf = std::fs::read(path).expect("the mottrack binary");
-    assert_eq!(&elf[..4], b"\x7fELF", "{path}: not an ELF file");
-    let word = |at: usize, n: usize| elf[at..at + n].iter().rev().fold(0u64, |v, &b| v << 8 | u64::from(b));
-    let (offset, size, count) = (word(0x20, 8) as usize, word(0x36, 2) as usize, word(0x38, 2) as usize);
-    let types: Vec<u64> = (0..count).map(|k| word(offset + k * size, 4)).collect();
-    const PT_LOAD: u64 = 1;
-    const PT_INTERP: u64 = 3;
-    assert!(types.contains(&PT_LOAD), "{path}: no loadable segment in {types:?}");
-    assert!(!types.contains(&PT_INTERP), "{path} asks for a dynamic loader: it is not linked statically");
-}

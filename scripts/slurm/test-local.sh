@@ -9,11 +9,11 @@
 #      leaderboard equal the unsharded run's;
 #   5. stops the daemons it started (by pid) and removes the scratch folder (KEEP=1 keeps it).
 # Any failure to install or start prints the daemons' log lines and exits non-zero.
-# Usage: scripts/slurm/test-local.sh   (MOTTRACK=binary, default the release build, scripts/bin_path.sh;
+# Usage: scripts/slurm/test-local.sh   (MOTTRACK=binary, default target/release/mottrack;
 #        SHARED=the shared data folder, default ../shared)
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-mottrack=${MOTTRACK:-$("$repo/scripts/bin_path.sh")}
+mottrack=${MOTTRACK:-$repo/target/release/mottrack}
 shared=$(cd "${SHARED:-$repo/../shared}" && pwd)
 scratch=$(mktemp -d /tmp/mottrack-slurm.XXXXXX)
 started_munged=""

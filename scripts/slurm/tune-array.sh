@@ -27,7 +27,7 @@ SAMPLER=${SAMPLER:-random}                            # grid, random or tpe
 TRIALS=${TRIALS:-400}                                 # the whole search (all shards)
 SEED=${SEED:-0}
 OUT=${OUT:-tune-slurm}                                # results folder (on a shared file system)
-MOTTRACK=${MOTTRACK:-mottrack}                        # the binary (e.g. the path scripts/bin_path.sh prints)
+MOTTRACK=${MOTTRACK:-mottrack}                        # the binary (e.g. target/release/mottrack)
 CPUS=${CPUS:-4}                                       # cores per task
 TIME=${TIME:-01:00:00}                                # time limit per task
 SBATCH_EXTRA=${SBATCH_EXTRA:-}                        # e.g. "--partition=cpu --account=myproj"

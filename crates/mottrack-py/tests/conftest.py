@@ -2,7 +2,7 @@
 
 MOTTRACK_REPO names the repository root (scripts/test_python.sh sets it; default: two
 folders up); the benchmark data is ../shared beside it. MOTTRACK_BIN names the release CLI
-the Tracker tests compare against (default: the release build, scripts/bin_path.sh). Without ../shared the
+the Tracker tests compare against (default: target/release/mottrack). Without ../shared the
 tests that need it skip, unless MOTTRACK_REQUIRE_SHARED=1, which makes them fail.
 """
 
@@ -47,15 +47,10 @@ def shared() -> Path:
 
 @pytest.fixture(scope="session")
 def mottrack_bin() -> Path:
-    path = Path(os.environ.get("MOTTRACK_BIN") or release_bin())
+    path = Path(os.environ.get("MOTTRACK_BIN", REPO / "target" / "release" / "mottrack"))
     if not path.is_file():
         pytest.fail(f"the mottrack CLI {path} is not built (scripts/test_python.sh builds it; or set MOTTRACK_BIN)")
     return path
-
-
-def release_bin() -> str:
-    """The release CLI's path (scripts/bin_path.sh: target/<host triple>/release/mottrack)."""
-    return subprocess.run([str(REPO / "scripts" / "bin_path.sh")], capture_output=True, text=True, check=True).stdout.strip()
 
 
 def run_cli(mottrack_bin: Path, *args: str) -> None:

@@ -15,7 +15,7 @@ import pytest
 import mottrack
 import mottrack.compat.trackeval as compat
 from mottrack.compat.trackeval.eval import numpy_sums
-from conftest import release_bin, require, require_module, run_cli
+from conftest import require, require_module, run_cli
 
 CASES = ["mot_small-MOT15", "mot_small-MOT17", "mot17-train-tracker", "MOT16-trackers", "crowd-100"]
 
@@ -231,7 +231,7 @@ def test_report_pandas_and_trackeval_files(shared, tmp_path):
 
 
 def require_bin():
-    return os.environ.get("MOTTRACK_BIN") or release_bin()
+    return os.environ.get("MOTTRACK_BIN", os.path.join(os.environ["MOTTRACK_REPO"], "target/release/mottrack"))
 
 
 def test_unsupported_options_raise_naming_them(shared):

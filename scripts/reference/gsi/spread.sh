@@ -8,7 +8,7 @@
 set -euo pipefail
 py=$1; repo=$2; shift 2
 root=$(cd "$(dirname "$0")/../../.." && pwd)
-bin=$("$root/scripts/bin_path.sh")
+bin=$root/target/release/mottrack
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 for seq in "$@"; do
