@@ -164,7 +164,8 @@ pub fn postprocess_rows(written: &[ResultRow], config: &TrackerConfig) -> Option
 }
 
 /// [`postprocess_rows`] and its result file text with the number of rows.
-pub fn postprocess_text(rows: &[ResultRow], config: &TrackerConfig) -> Option<(String, usize)> {
+#[cfg(test)]
+fn postprocess_text(rows: &[ResultRow], config: &TrackerConfig) -> Option<(String, usize)> {
     postprocess_rows(rows, config).map(|out| (out.text(), out.len()))
 }
 

@@ -129,3 +129,42 @@ fn zero_means_fall_back_to_the_dense_solver() {
     let expected = dense(&t, &y);
     assert!(out.iter().zip(&expected[1]).all(|(r, e)| r.tlwh.y.to_bits() == e.to_bits()));
 }
+
+/// [`counting_sorted`] and [`sorted_order`] give a stable sort's order on tie-heavy keys,
+/// small (counting) and spread out (`None`, then the packed keys), including 0 and
+/// `u64::MAX` high keys.
+#[test]
+fn the_row_sorts_equal_a_stable_sort() {
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        state
+    };
+    let (mut counted, mut packed) = (0, 0);
+    for case in 0..400 {
+        let len = (next() % 300) as usize;
+        let spread = [3, 50, 5000, u64::MAX][case % 4];
+        let keys: Vec<(u64, u32)> = (0..len)
+            .map(|_| {
+                let high = if spread == u64::MAX && next() % 3 == 0 { u64::MAX } else { next() % spread.max(1) };
+                (high, (next() % 4) as u32)
+            })
+            .collect();
+        let mut stable: Vec<usize> = (0..len).collect();
+        stable.sort_by_key(|&i| keys[i].0);
+        match counting_sorted(0..len, |&i| keys[i].0) {
+            Some(order) => {
+                counted += 1;
+                assert_eq!(order, stable, "counting sort, case {case}");
+            }
+            None => assert!(keys.iter().any(|k| k.0 > 4 * len as u64 + 1024), "case {case}: None for small keys"),
+        }
+        let mut stable2: Vec<usize> = (0..len).collect();
+        stable2.sort_by_key(|&i| keys[i]);
+        packed += 1;
+        assert_eq!(sorted_order(len, |i| keys[i]), stable2, "packed sort, case {case}");
+    }
+    assert!(counted >= 200 && packed == 400, "{counted} counting sorts checked");
+}
