@@ -106,6 +106,11 @@ fn bad_rows_are_refused_naming_file_and_line_and_nothing_is_written() {
         (format!("{good}100000,1,12,22,30,40,1,-1,-1,-1\n"), vec!["SYNTH-01.txt:3"]),
         (format!("{good}3,1,12\n"), vec!["SYNTH-01.txt:3"]),
         (format!("{good}2,1,12,22,30,40,1,-1,-1,-1\n"), vec!["SYNTH-01.txt:3", "frame 2: the same id more than once"]),
+        // Out of frame order, two repeated pairs: the first repeat in file order is named.
+        (
+            ["3,1", "1,1", "1,2", "3,2", "3,1", "1,2"].map(|key| format!("{key},10,20,30,40,1,-1,-1,-1\n")).concat(),
+            vec!["SYNTH-01.txt:5", "frame 3: the same id more than once", "(id 1)"],
+        ),
     ] {
         let results = one_file(dir.path(), &text);
         let stderr = fails_with(&mut postprocess(&results, &out, &GSI), &needles);
