@@ -6,7 +6,7 @@ use crate::error::{InputProblem, Missing, NoJobs, RunError, Skip};
 use crate::gates::{Gate, GateCount};
 use crate::request::{Input, RunRequest};
 use crate::results::{
-    CONFIG_FILE, FoundConfig, clear_results, foreign_results, found_config, holds_results, result_names,
+    CONFIG_FILE, FoundConfig, clear_results, foreign_results, found_config, holds_other_results, result_names,
 };
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::remove_stale_temporaries_of;
@@ -332,7 +332,7 @@ pub fn plan(request: RunRequest) -> Result<Plan, RunError> {
         let dir = request.out_dir.join(loaded.name());
         let found = found_config(&dir, loaded.text());
         configs_found.insert(c, found);
-        if found.is_some_and(|found| !found.holds) && holds_results(&dir, names()) {
+        if holds_other_results(found, &dir, names()) {
             if !request.force {
                 return Err(RunError::MixedResults(dir));
             }

@@ -11,7 +11,9 @@
 use crate::error::{InputProblem, RunError};
 use crate::jobs::{Commit, sync_in_place};
 use crate::plan::{UnusedOnError, canonical_or_planned};
-use crate::results::{CONFIG_FILE, clear_results, foreign_results, holds_config, holds_other_results, result_names_of};
+use crate::results::{
+    CONFIG_FILE, clear_results, foreign_results, found_config, holds_config, holds_other_results, result_names_of,
+};
 use mottrack_core::error::InputError;
 use mottrack_data::io::atomic::{AtomicFile, WriteError, remove_stale_temporaries, write_atomic};
 use mottrack_data::io::lock::lock_folder;
@@ -116,7 +118,7 @@ pub fn postprocess(request: &PostprocessRequest) -> Result<PostprocessReport, Ru
         .collect();
     let sequences: Vec<Sequence> = request.files.iter().map(|(s, _)| s.clone()).collect();
     let names = result_names_of(&sequences);
-    if holds_other_results(&folder, config.text(), &names) {
+    if holds_other_results(found_config(&folder, config.text()), &folder, &names) {
         if !request.force {
             return Err(RunError::MixedResults(folder));
         }

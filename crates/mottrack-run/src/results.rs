@@ -39,11 +39,12 @@ pub(crate) fn result_names_of(sequences: &[Sequence]) -> BTreeSet<String> {
 const CONFIG_MAX_BYTES: u64 = 1 << 20;
 
 /// Whether `dir` holds result files (of `names`, or other files that look like results:
-/// [`foreign_results`]) and a `config.toml` that differs from `text`. A `config.toml` that
+/// [`foreign_results`]) and a `config.toml` that differs from the config's text (`found`,
+/// [`found_config`] of `dir`). A `config.toml` that
 /// cannot be a run's (not a regular file, over [`CONFIG_MAX_BYTES`], not text) differs; it is
 /// never opened as a FIFO nor read past that size.
-pub(crate) fn holds_other_results(dir: &Path, text: &str, names: &BTreeSet<String>) -> bool {
-    found_config(dir, text).is_some_and(|found| !found.holds) && holds_results(dir, names)
+pub(crate) fn holds_other_results(found: Option<FoundConfig>, dir: &Path, names: &BTreeSet<String>) -> bool {
+    found.is_some_and(|found| !found.holds) && holds_results(dir, names)
 }
 
 /// A `config.toml` found in a results folder.
@@ -63,7 +64,7 @@ pub(crate) fn found_config(dir: &Path, text: &str) -> Option<FoundConfig> {
 
 /// Whether `dir` holds result files: of `names`, or others that look like results
 /// ([`foreign_results`]).
-pub(crate) fn holds_results(dir: &Path, names: &BTreeSet<String>) -> bool {
+fn holds_results(dir: &Path, names: &BTreeSet<String>) -> bool {
     result_files(dir, names).next().is_some() || !foreign_results(dir, names).is_empty()
 }
 
@@ -147,7 +148,7 @@ mod tests {
     fn holds_other_results_within(dir: &Path, names: &BTreeSet<String>) -> Option<bool> {
         let (send, receive) = std::sync::mpsc::channel();
         let (dir, names) = (dir.to_path_buf(), names.clone());
-        std::thread::spawn(move || send.send(holds_other_results(&dir, "ours", &names)));
+        std::thread::spawn(move || send.send(holds_other_results(found_config(&dir, "ours"), &dir, &names)));
         receive.recv_timeout(std::time::Duration::from_secs(10)).ok()
     }
 

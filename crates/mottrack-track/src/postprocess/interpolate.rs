@@ -195,9 +195,7 @@ impl Short {
 /// candidate, `None` not sure.
 fn tie_upper(value: f64, printed: &str) -> Option<Option<Short>> {
     let bits = value.to_bits();
-    let exponent = ((bits >> 52) & 0x7ff) as i32;
-    let mantissa = (bits & ((1_u64 << 52) - 1)) | (1_u64 << 52);
-    let fraction_bits = 52 - (exponent - 1023) - mantissa.trailing_zeros() as i32;
+    let (exponent, mantissa, fraction_bits) = binary_parts(value);
     if exponent == 0 || exponent == 0x7ff || fraction_bits <= 0 || fraction_bits > 32 {
         return None;
     }
@@ -231,21 +229,28 @@ fn tie_upper(value: f64, printed: &str) -> Option<Option<Short>> {
     }
 }
 
+/// `value`'s biased exponent, its mantissa with the implicit bit, and (for a normal value)
+/// the number of binary digits after the point of its exact value `M / 2^fraction_bits`
+/// (M odd).
+fn binary_parts(value: f64) -> (i32, u64, i32) {
+    let bits = value.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as i32;
+    let mantissa = (bits & ((1_u64 << 52) - 1)) | (1_u64 << 52);
+    (exponent, mantissa, 52 - (exponent - 1023) - mantissa.trailing_zeros() as i32)
+}
+
 /// Whether two shortest decimals of `value` can be equally close (zmij then takes the even
 /// one, `{}` the upper one), or `value` is 0, subnormal, whole or not finite. A tie needs
 /// the exact value `M / 2^k` (M odd), whose decimal expansion has `k` digits after the
 /// point, to have at most 18 significant digits (17 printed plus a final 5): at least
 /// `k + floor(log10 |value|) + 1`, bounded below through the binary exponent.
 fn may_tie(value: f64) -> bool {
-    let bits = value.to_bits();
-    let exponent = ((bits >> 52) & 0x7ff) as i32;
+    let (exponent, _, fraction_bits) = binary_parts(value);
     if exponent == 0 || exponent == 0x7ff {
         return true;
     }
-    let mantissa = (bits & ((1_u64 << 52) - 1)) | (1_u64 << 52);
     // 2^binary <= |value| < 2^(binary + 1).
     let binary = exponent - 1023;
-    let fraction_bits = 52 - binary - mantissa.trailing_zeros() as i32;
     let decimal = (f64::from(binary) * std::f64::consts::LOG10_2).floor() as i32;
     let significant_digits_at_least = fraction_bits + decimal + 1;
     fraction_bits <= 0 || significant_digits_at_least <= 18

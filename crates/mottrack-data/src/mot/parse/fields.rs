@@ -357,11 +357,9 @@ mod tests {
                 .map(|t| t.to_string())
                 .collect();
         // Camera-motion values (BoT-SORT's GMC files), then a spread of values with 0 to 9 decimals, of every sign.
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut random = mottrack_core::random::Random::new(61);
         for _ in 0..20_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
+            let state = random.next_u64();
             let decimals = (state % 10) as usize;
             let integer = (state >> 8) % 10_u64.pow(1 + (state % 14) as u32);
             let text = format!("{integer}");

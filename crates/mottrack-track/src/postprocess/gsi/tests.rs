@@ -135,13 +135,8 @@ fn zero_means_fall_back_to_the_dense_solver() {
 /// `u64::MAX` high keys.
 #[test]
 fn the_row_sorts_equal_a_stable_sort() {
-    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        state
-    };
+    let mut random = mottrack_core::random::Random::new(64);
+    let mut next = move || random.next_u64();
     let (mut counted, mut packed) = (0, 0);
     for case in 0..400 {
         let len = (next() % 300) as usize;
