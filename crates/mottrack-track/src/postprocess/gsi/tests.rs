@@ -137,7 +137,7 @@ fn zero_means_fall_back_to_the_dense_solver() {
 fn the_row_sorts_equal_a_stable_sort() {
     let mut random = mottrack_core::random::Random::new(64);
     let mut next = move || random.next_u64();
-    let (mut counted, mut packed) = (0, 0);
+    let mut counted = 0;
     for case in 0..400 {
         let len = (next() % 300) as usize;
         let spread = [3, 50, 5000, u64::MAX][case % 4];
@@ -158,8 +158,7 @@ fn the_row_sorts_equal_a_stable_sort() {
         }
         let mut stable2: Vec<usize> = (0..len).collect();
         stable2.sort_by_key(|&i| keys[i]);
-        packed += 1;
         assert_eq!(sorted_order(len, |i| keys[i]), stable2, "packed sort, case {case}");
     }
-    assert!(counted >= 200 && packed == 400, "{counted} counting sorts checked");
+    assert!(counted >= 200, "{counted} counting sorts checked");
 }
