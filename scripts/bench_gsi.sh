@@ -3,7 +3,7 @@
 # on the strongsort result file of MOT17-05-FRCNN, interleaved, ROUNDS rounds; prints the
 # median wall (perf_counter_ns around posix_spawn + wait4) and CPU (user + sys of wait4's
 # rusage) milliseconds of each command and each one's ratio to Python. Extra mottrack
-# binaries (e.g. an older build) are timed in the same rounds.
+# binaries (e.g. an older build) are timed in the same rounds, each right after a Python run.
 # usage: scripts/bench_gsi.sh PYTHON STRONGSORT_CHECKOUT [ROUNDS] [OTHER_MOTTRACK...]
 # (PYTHON: the venv of scripts/reference/gsi/README.md)
 set -euo pipefail
@@ -18,11 +18,13 @@ seq=MOT17-05-FRCNN
 post="--data $shared postprocess --results $work/ss/strongsort --seq $seq --variant strongsort --set postprocess.smoothing=gsi --out $work/rs --quiet --force --threads 1"
 commands=("python=env OPENBLAS_NUM_THREADS=1 $py $root/scripts/reference/gsi/run_gsi.py --repo $strongsort --in $work/ss/strongsort/$seq.txt --out $work/gsi.txt"
   "mottrack=$bin $post")
-for other in "$@"; do commands+=("$(basename "$other")=$other $post"); done
+python=${commands[0]}
+# Every mottrack build runs right after a run of the Python reference, in the same state.
+for other in "$@"; do commands+=("$python" "$(basename "$other")=$other $post"); done
 python3 - "$rounds" "${commands[@]}" <<'PY'
 import os, shutil, statistics, sys, time
 rounds, commands = int(sys.argv[1]), [c.split("=", 1) for c in sys.argv[2:]]
-times = {name: ([], []) for name, _ in commands}
+times = {name: ([], []) for name, _ in commands}  # Python's: all its runs
 null = os.open(os.devnull, os.O_WRONLY)
 for round in range(rounds + 1):
     for name, command in commands:

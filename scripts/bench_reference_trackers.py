@@ -2,9 +2,10 @@
 """Whole-process time of botsort, botsort-reid and deepocsort against their Python references
 (scripts/reference/botsort, scripts/reference/deepocsort) on MOT17-05-FRCNN with its camera
 motion, RUNS rounds interleaved (each command once per round, in turn), after one warm-up
-each. Wall time is a nanosecond clock around spawn and wait, CPU time user + sys from
-wait4's rusage; every command starts after a sync, so none is timed flushing another's
-writes. Prints medians and ratios; with OLD, also another mottrack build's.
+each. Each mottrack build runs right after a run of the Python reference (so with OLD,
+Python runs twice a round). Wall time is a nanosecond clock around spawn and wait, CPU time
+user + sys from wait4's rusage; every command starts after a sync, so none is timed flushing
+another's writes. Prints medians and ratios; with OLD, also another mottrack build's.
 
 usage: scripts/bench_reference_trackers.py PYTHON BOT_SORT DEEP_OC_SORT [RUNS] [OLD]
 (PYTHON: the venv of scripts/reference/botsort/README.md; BOT_SORT, DEEP_OC_SORT: the
@@ -51,11 +52,15 @@ def once(command):
     return wall, usage.ru_utime + usage.ru_stime
 
 
+# Each round runs, per variant, the Python reference right before each build, so that every
+# build is timed in the same state: right after a large process has exited.
+order = [key for variant in ["botsort", "botsort-reid", "deepocsort"] for name, _ in builds
+         for key in [("python", variant), (name, variant)]]
 times = {key: [] for key in commands}
 for key in commands:
     once(commands[key])
 for _ in range(runs):
-    for key in commands:
+    for key in order:
         times[key].append(once(commands[key]))
 for variant in ["botsort", "botsort-reid", "deepocsort"]:
     for i, what in enumerate(["wall", "cpu"]):
