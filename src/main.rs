@@ -48,8 +48,9 @@ extern "C" fn set_allocator_options() {
     unsafe {
         mi_option_set(MI_OPTION_PURGE_DELAY, -1);
         mi_option_set(MI_OPTION_ARENA_RESERVE, ARENA_RESERVE_KIB);
-        // On failure mimalloc reserves its own first block, with huge pages.
-        mi_reserve_os_memory(FIRST_ARENA_BYTES, false, false);
+        // Committed at once (one mapping; committing as it goes costs an mprotect per page
+        // of the arena). On failure mimalloc reserves its own first block, with huge pages.
+        mi_reserve_os_memory(FIRST_ARENA_BYTES, true, false);
     }
 }
 
