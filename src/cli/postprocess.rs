@@ -184,7 +184,7 @@ pub fn execute(args: PostprocessArgs, common: &Common) -> anyhow::Result<ExitCod
         })
         .collect();
     let request = PostprocessRequest { files, config, out_dir: args.out.clone(), force: args.force };
-    let report = crate::cli::thread_pool(args.threads)?.install(|| postprocess(&request))?;
+    let report = crate::cli::main_thread_pool(args.threads)?.install(|| postprocess(&request))?;
     if !common.quiet {
         for (path, pid) in &report.removed_temporaries {
             eprintln!(

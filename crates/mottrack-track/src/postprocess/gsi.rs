@@ -128,14 +128,14 @@ struct Scratch {
 }
 
 /// `a . b` with four interleaved partial sums (the reference's BLAS sums in blocks too; the
-/// order is not its).
+/// order is not its), each product fused into its sum, as every multiply-add of the fit.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let mut lanes = [0.0; 4];
     let (chunks_a, chunks_b) = (a.chunks_exact(4), b.chunks_exact(4));
-    let tail: f64 = chunks_a.remainder().iter().zip(chunks_b.remainder()).map(|(x, y)| x * y).sum();
+    let tail = chunks_a.remainder().iter().zip(chunks_b.remainder()).fold(-0.0, |sum, (x, y)| x.mul_add(*y, sum));
     for (x, y) in chunks_a.zip(chunks_b) {
         for k in 0..4 {
-            lanes[k] += x[k] * y[k];
+            lanes[k] = x[k].mul_add(y[k], lanes[k]);
         }
     }
     (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + tail
@@ -239,18 +239,17 @@ fn dense(t: &[f64], y: &[[f64; 4]]) -> [Vec<f64>; 4] {
         for i in 0..n {
             let mut sum = z[i];
             for k in 0..i {
-                sum -= l[i * n + k] * z[k];
+                sum = (-l[i * n + k]).mul_add(z[k], sum);
             }
             z[i] = sum / l[i * n + i];
         }
         for i in (0..n).rev() {
-            let mut sum = z[i];
-            for k in i + 1..n {
-                sum -= l[k * n + i] * z[k];
+            z[i] /= l[i * n + i];
+            for k in 0..i {
+                z[k] = (-l[i * n + k]).mul_add(z[i], z[k]);
             }
-            z[i] = sum / l[i * n + i];
         }
-        kernel.chunks_exact(n).map(|row| row.iter().zip(&z).map(|(k, a)| k * a).sum::<f64>()).collect::<Vec<f64>>()
+        kernel.chunks_exact(n).map(|row| row.iter().zip(&z).fold(-0.0, |sum, (k, a)| k.mul_add(*a, sum))).collect::<Vec<f64>>()
     })
 }
 

@@ -36,8 +36,6 @@ pub(super) struct Band {
     triangles: Vec<f64>,
     /// Each row's first nonzero column, then the envelope's start.
     start: Vec<usize>,
-    /// The last row whose envelope reaches each column.
-    end: Vec<usize>,
     /// The last two exp arguments (bits) and values of each offset `i - j`.
     recent: Vec<[(u64, f64); 2]>,
     /// The right-hand sides, solved in place.
@@ -52,7 +50,6 @@ impl Band {
         Self {
             triangles: vec![0.0; 2 * packed(rows)],
             start: Vec::with_capacity(rows),
-            end: Vec::with_capacity(rows),
             recent: Vec::with_capacity(rows),
             z: Vec::with_capacity(rows),
             means: Vec::with_capacity(rows),
@@ -75,12 +72,11 @@ fn sized(buffer: &mut Vec<f64>, len: usize) -> &mut [f64] {
     &mut buffer[..len]
 }
 
-/// What [`fit`] works on: the kernel (packed), its envelope `start` / `end`, the factor's
+/// What [`fit`] works on: the kernel (packed), its envelope `start`, the factor's
 /// buffer, the right-hand sides `z` (solved in place) and the means it writes.
 pub(super) struct Fit<'a> {
     kernel: &'a [f64],
     start: &'a [usize],
-    end: &'a [usize],
     l: &'a mut [f64],
     z: &'a mut [[f64; 4]],
     means: &'a mut [[f64; 4]],
@@ -97,7 +93,7 @@ pub(super) fn banded_with<'b>(
     if !t.iter().chain(y.iter().flatten()).all(|x| x.is_finite()) || t.windows(2).any(|w| w[0] > w[1]) {
         return None;
     }
-    let Band { triangles, start, end, recent, z, means } = band;
+    let Band { triangles, start, recent, z, means } = band;
     let (kernel, l) = sized(triangles, 2 * packed(n)).split_at_mut(packed(n));
     // The kernel inside the band, and each row's first nonzero column.
     // Entry (i, j) of the kernel is written for j in far..=i (its lower triangle, packed):
@@ -133,26 +129,17 @@ pub(super) fn banded_with<'b>(
         }
         first[i] = row.iter().position(|&k| k != 0.0).map_or(i, |p| far + p);
     }
-    // The envelope: start[i] = min over rows k >= i of first[k] (nondecreasing), and
-    // end[i] = the last row whose envelope reaches column i.
+    // The envelope: start[i] = min over rows k >= i of first[k] (nondecreasing).
     let start = first;
     for i in (0..n.saturating_sub(1)).rev() {
         start[i] = start[i].min(start[i + 1]);
-    }
-    end.clear();
-    let mut last = 0;
-    for i in 0..n {
-        while last + 1 < n && start[last + 1] <= i {
-            last += 1;
-        }
-        end.push(last);
     }
     z.clear();
     z.extend_from_slice(y);
     // Every mean is written before it is read (see `fit`).
     means.clear();
     means.resize(n, [0.0; 4]);
-    fit_of(Fit { kernel, start, end, l, z, means })?;
+    fit_of(Fit { kernel, start, l, z, means })?;
     Some(means)
 }
 
@@ -164,35 +151,48 @@ pub(super) fn fit(
     f: Fit<'_>,
     lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
 ) -> Option<()> {
-    let Fit { kernel, start, end, l, z, means } = f;
+    let Fit { kernel, start, l, z, means } = f;
     let n = start.len();
     factor(kernel, start, l, lanes)?;
     let l = &*l;
-    // Row i of z holds row i of the four right-hand sides.
-    for i in 0..n {
-        let mut sum = z[i];
-        let row_i = packed(i);
-        for (value, row) in l[row_i + start[i]..row_i + i].iter().zip(&z[start[i]..i]) {
-            for c in 0..4 {
-                sum[c] -= value * row[c];
-            }
+    // Row i of z holds row i of the four right-hand sides. L's solve: z_i subtracts its
+    // terms in k order, then is divided by the pivot; rows go in pairs, whose sums overlap
+    // over their common columns (the second row's last term waits for the first row).
+    for i in (0..n).step_by(2) {
+        let (row_i, row_j) = (packed(i), packed(i + 1));
+        let j_start = start.get(i + 1).map_or(i, |&s| s.min(i));
+        let mut sum_i = z[i];
+        for (value, z_k) in l[row_i + start[i]..row_i + j_start].iter().zip(&z[start[i]..j_start]) {
+            sum_i = fused(sum_i, -value, z_k);
         }
-        let pivot = l[row_i + i];
-        z[i] = sum.map(|s| s / pivot);
+        if i + 1 == n {
+            z[i] = sum_i.map(|s| s / l[row_i + i]);
+            break;
+        }
+        let mut sum_j = z[i + 1];
+        let pairs = l[row_i + j_start..row_i + i].iter().zip(&l[row_j + j_start..row_j + i]);
+        for ((value_i, value_j), z_k) in pairs.zip(&z[j_start..i]) {
+            sum_i = fused(sum_i, -value_i, z_k);
+            sum_j = fused(sum_j, -value_j, z_k);
+        }
+        let z_i = sum_i.map(|s| s / l[row_i + i]);
+        z[i] = z_i;
+        if start[i + 1] <= i {
+            sum_j = fused(sum_j, -l[row_j + i], &z_i);
+        }
+        z[i + 1] = sum_j.map(|s| s / l[row_j + i + 1]);
     }
+    // L^T's solve row by row of L: z_i is final once rows i + 1.. have subtracted their
+    // terms (in descending order), and row i then subtracts its own from z_k, k < i.
     for i in (0..n).rev() {
-        let mut sum = z[i];
-        // Column i below the diagonal: entry (k, i) is at packed(k) + i.
-        let mut at = packed(i + 1) + i;
-        for (k, z_k) in z.iter().enumerate().take(end[i] + 1).skip(i + 1) {
-            let value = l[at];
-            at += k + 1;
-            for c in 0..4 {
-                sum[c] -= value * z_k[c];
-            }
+        let row_i = packed(i);
+        let pivot = l[row_i + i];
+        let (before, rest) = z.split_at_mut(i);
+        let z_i = rest[0].map(|s| s / pivot);
+        rest[0] = z_i;
+        for (value, z_k) in l[row_i + start[i]..row_i + i].iter().zip(&mut before[start[i]..]) {
+            *z_k = fused(*z_k, -value, &z_i);
         }
-        let pivot = l[packed(i) + i];
-        z[i] = sum.map(|s| s / pivot);
     }
     if !z.iter().flatten().all(|v| v.is_finite()) {
         return None;
@@ -201,20 +201,38 @@ pub(super) fn fit(
     // could only change a zero mean): row i of the triangle (k <= i), then column i below
     // it. Row k is read once: it gives mean_k's first part (written here, before any add
     // to it), then adds its term to every mean_i, i < k, whose first part is complete, in
-    // k order.
-    for k in 0..n {
-        let row = &kernel[packed(k) + start[k]..=packed(k) + k];
-        let mut sum = [-0.0; 4];
-        for (value, z_m) in row.iter().zip(&z[start[k]..=k]) {
-            for c in 0..4 {
-                sum[c] += value * z_m[c];
+    // k order. Rows go in pairs, whose first parts overlap over their common columns.
+    for k in (0..n).step_by(2) {
+        let row_k = &kernel[packed(k) + start[k]..=packed(k) + k];
+        let next = (k + 1 < n).then(|| &kernel[packed(k + 1) + start[k + 1]..=packed(k + 1) + k + 1]);
+        let common = start.get(k + 1).map_or(k + 1, |&s| s.min(k + 1));
+        let mut sum_k = [-0.0; 4];
+        for (value, z_m) in row_k.iter().zip(&z[start[k]..common]) {
+            sum_k = fused(sum_k, *value, z_m);
+        }
+        let mut sum_next = [-0.0; 4];
+        if let Some(next) = next {
+            let pairs = row_k[common - start[k]..].iter().zip(next);
+            for ((value_k, value_next), z_m) in pairs.zip(&z[common..=k]) {
+                sum_k = fused(sum_k, *value_k, z_m);
+                sum_next = fused(sum_next, *value_next, z_m);
+            }
+            sum_next = fused(sum_next, next[next.len() - 1], &z[k + 1]);
+        } else {
+            for (value, z_m) in row_k[common - start[k]..].iter().zip(&z[common..=k]) {
+                sum_k = fused(sum_k, *value, z_m);
             }
         }
-        means[k] = sum;
+        means[k] = sum_k;
         let z_k = z[k];
-        for (mean, value) in means[start[k]..k].iter_mut().zip(row) {
-            for c in 0..4 {
-                mean[c] += value * z_k[c];
+        for (mean, value) in means[start[k]..k].iter_mut().zip(row_k) {
+            *mean = fused(*mean, *value, &z_k);
+        }
+        if let Some(next) = next {
+            means[k + 1] = sum_next;
+            let z_next = z[k + 1];
+            for (mean, value) in means[start[k + 1]..=k].iter_mut().zip(next) {
+                *mean = fused(*mean, *value, &z_next);
             }
         }
     }
@@ -222,6 +240,12 @@ pub(super) fn fit(
         return None;
     }
     Some(())
+}
+
+/// `sum + value * x`, each column fused.
+#[inline(always)]
+fn fused(sum: [f64; 4], value: f64, x: &[f64; 4]) -> [f64; 4] {
+    std::array::from_fn(|c| value.mul_add(x[c], sum[c]))
 }
 
 /// The lower Cholesky factor of `kernel + alpha I` (both n x n lower triangles, packed, see
@@ -284,7 +308,7 @@ fn factor(
                     let lane = sums[q][k];
                     let (at_i, at_j) = (packed(i), packed(j));
                     let (row_i, row_j) = (&l[at_i + chunk..at_i + j], &l[at_j + chunk..at_j + j]);
-                    let tail: f64 = row_i.iter().zip(row_j).map(|(x, y)| x * y).sum();
+                    let tail = row_i.iter().zip(row_j).fold(-0.0, |sum, (x, y)| x.mul_add(*y, sum));
                     let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
                     let sum = kernel[at_i + j] + if i == j { JITTER } else { 0.0 } - dot;
                     let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[at_j + j] };
@@ -310,7 +334,7 @@ fn below_diagonal(kernel: &[f64], l: &mut [f64], first: usize, chunk: usize, sum
     let rows: [usize; ROWS] = std::array::from_fn(|q| packed(first + q));
     // values[k][q]: entry (first + q, chunk + k), kept here until the block is done (no
     // other entry of the block reads it from `l`); the four rows side by side.
-    let mut values = [[0.0; ROWS]; 4];
+    let mut values = [[0.0_f64; ROWS]; 4];
     for k in 0..4 {
         let j = chunk + k;
         let at_j = packed(j);
@@ -320,7 +344,7 @@ fn below_diagonal(kernel: &[f64], l: &mut [f64], first: usize, chunk: usize, sum
         let mut tail = [-0.0; ROWS];
         for m in 0..k {
             for q in 0..ROWS {
-                tail[q] += values[m][q] * column[m];
+                tail[q] = values[m][q].mul_add(column[m], tail[q]);
             }
         }
         for q in 0..ROWS {
@@ -353,7 +377,7 @@ pub(super) fn lanes_portable(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) ->
             let mut lanes = [0.0; 4];
             for (x, y) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
                 for k in 0..4 {
-                    lanes[k] += x[k] * y[k];
+                    lanes[k] = x[k].mul_add(y[k], lanes[k]);
                 }
             }
             lanes
@@ -361,12 +385,11 @@ pub(super) fn lanes_portable(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) ->
     })
 }
 
-/// [`lanes_portable`] with one AVX register per (row, column) (separate multiply and add,
-/// no FMA: the same bits), the eight sums interleaved.
+/// [`lanes_portable`] with one AVX register per (row, column), the eight sums interleaved.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
+#[target_feature(enable = "avx,fma")]
 fn lanes_avx(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS] {
-    use std::arch::x86_64::{_mm256_add_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    use std::arch::x86_64::{_mm256_fmadd_pd, _mm256_loadu_pd, _mm256_setzero_pd, _mm256_storeu_pd};
     let len = rows[0].len() / 4 * 4;
     assert!(rows.iter().chain(&columns).all(|s| s.len() >= len));
     let mut sums = [[_mm256_setzero_pd(); 4]; LANE_ROWS];
@@ -377,7 +400,7 @@ fn lanes_avx(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4];
             for (row_sums, row) in sums.iter_mut().zip(&rows) {
                 let x = _mm256_loadu_pd(row.as_ptr().add(at));
                 for (sum, y) in row_sums.iter_mut().zip(&y) {
-                    *sum = _mm256_add_pd(*sum, _mm256_mul_pd(x, *y));
+                    *sum = _mm256_fmadd_pd(x, *y, *sum);
                 }
             }
         }
@@ -392,18 +415,19 @@ fn lanes_avx(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4];
     })
 }
 
-/// [`fit`] compiled for AVX.
+/// [`fit`] compiled for AVX and FMA.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx")]
+#[target_feature(enable = "avx,fma")]
 fn fit_avx(f: Fit<'_>) -> Option<()> {
     fit(f, |a, b| lanes_avx(a, b))
 }
 
-/// [`fit`] on the widest vector unit the CPU has; every path gives identical bits.
+/// [`fit`] on the widest vector unit the CPU has; every path gives identical bits (each
+/// multiply-add is fused: in hardware here, else by `f64::mul_add`).
 fn fit_dispatch(f: Fit<'_>) -> Option<()> {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx") {
-        // SAFETY: the CPU supports AVX (checked just above).
+    if std::arch::is_x86_feature_detected!("avx") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU supports AVX and FMA (checked just above).
         return unsafe { fit_avx(f) };
     }
     fit(f, lanes_portable)
