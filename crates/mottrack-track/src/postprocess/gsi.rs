@@ -43,13 +43,15 @@ const JITTER: f64 = 1e-10;
 /// ids ascending, frames ascending within an id.
 pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
     let mut out = Vec::new();
-    smooth_into(rows, params, &mut out);
+    smooth_into(rows, params, false, &mut out);
     out
 }
 
-/// [`smooth`] into `out` (cleared first). Every buffer is sized once: `out` for every row,
-/// the fit's for the longest track.
-pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, out: &mut Vec<ResultRow>) {
+/// [`smooth`] into `out` (cleared first); with `by_frame`, each row goes straight to its
+/// place in frame order (a stable sort by frame of [`smooth`]'s rows) unless the frames are
+/// too spread out for a count per frame. Whether `out` is in frame order. Every buffer is
+/// sized once: `out` for every row, the fit's for the longest track.
+pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, by_frame: bool, out: &mut Vec<ResultRow>) -> bool {
     out.clear();
     // Each id's rows in frame order, file order within a frame.
     let order = counting_sorted(0..rows.len(), |&i| u64::from(rows[i].frame))
@@ -62,14 +64,38 @@ pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, out: &mut Vec<ResultR
         total += len;
         longest = longest.max(len);
     }
-    out.reserve_exact(total);
     let mut scratch = Scratch { band: Band::for_rows(longest), ..Scratch::default() };
     let mut filled = Vec::with_capacity(longest);
+    // Filled rows lie between rows of their id: no frame is past the last.
+    let last_frame = rows.iter().map(|r| r.frame).max().unwrap_or(0);
+    if !by_frame || u64::from(last_frame) > 4 * total as u64 + 1024 {
+        out.reserve_exact(total);
+        for track in tracks() {
+            filled.clear();
+            interpolate_into(track.iter().map(|&i| &rows[i]), params.interval, &mut filled);
+            gaussian_smooth(&filled, params.tau, &mut scratch, |row| out.push(row));
+        }
+        return false;
+    }
+    // starts[f]: where the next row of frame f goes.
+    let mut starts = vec![0_usize; last_frame as usize + 2];
+    for track in tracks() {
+        filled_frames(track.iter().map(|&i| &rows[i]), params.interval, |frame| starts[frame as usize + 1] += 1);
+    }
+    for f in 1..starts.len() {
+        starts[f] += starts[f - 1];
+    }
+    out.resize(total, ResultRow { frame: 0, id: 0, tlwh: Tlwh::new(0.0, 0.0, 0.0, 0.0) });
     for track in tracks() {
         filled.clear();
         interpolate_into(track.iter().map(|&i| &rows[i]), params.interval, &mut filled);
-        gaussian_smooth(&filled, params.tau, &mut scratch, out);
+        gaussian_smooth(&filled, params.tau, &mut scratch, |row| {
+            let start = &mut starts[row.frame as usize];
+            out[*start] = row;
+            *start += 1;
+        });
     }
+    true
 }
 
 /// `items` stably sorted by `key` (a counting sort), or `None` when a key is over
@@ -163,6 +189,20 @@ fn filled_len<'a>(track: impl Iterator<Item = &'a ResultRow>, interval: u32) -> 
     len
 }
 
+/// The frame of each row [`interpolate_into`] gives for `track`, in order.
+fn filled_frames<'a>(track: impl Iterator<Item = &'a ResultRow>, interval: u32, mut each: impl FnMut(u32)) {
+    let mut previous: Option<u32> = None;
+    for row in track {
+        if let Some(p) = previous
+            && fills(p, row.frame, interval)
+        {
+            (p + 1..row.frame).for_each(&mut each);
+        }
+        each(row.frame);
+        previous = Some(row.frame);
+    }
+}
+
 /// `LinearInterpolation` of one id's rows (frame order), appended to `out`.
 fn interpolate_into<'a>(track: impl Iterator<Item = &'a ResultRow>, interval: u32, out: &mut Vec<ResultRow>) {
     let mut previous: Option<&ResultRow> = None;
@@ -185,17 +225,18 @@ fn interpolate_into<'a>(track: impl Iterator<Item = &'a ResultRow>, interval: u3
     }
 }
 
-/// `GaussianSmooth` of one id's rows (frame order, gaps filled), appended to `out`.
-fn gaussian_smooth(track: &[ResultRow], tau: f64, scratch: &mut Scratch, out: &mut Vec<ResultRow>) {
+/// `GaussianSmooth` of one id's rows (frame order, gaps filled), each given to `out` in
+/// order.
+fn gaussian_smooth(track: &[ResultRow], tau: f64, scratch: &mut Scratch, mut out: impl FnMut(ResultRow)) {
     fit_inputs_into(track, tau, &mut scratch.t, &mut scratch.y);
     let Scratch { t, y, band } = scratch;
     let smoothed =
         |r: &ResultRow, m: [f64; 4]| ResultRow { frame: r.frame, id: r.id, tlwh: Tlwh::new(m[0], m[1], m[2], m[3]) };
     match banded(t, y, band) {
-        Some(means) => out.extend(track.iter().zip(means).map(|(r, m)| smoothed(r, *m))),
+        Some(means) => track.iter().zip(means).for_each(|(r, m)| out(smoothed(r, *m))),
         None => {
             let means = dense(t, y);
-            out.extend(track.iter().enumerate().map(|(i, r)| smoothed(r, std::array::from_fn(|c| means[c][i]))));
+            track.iter().enumerate().for_each(|(i, r)| out(smoothed(r, std::array::from_fn(|c| means[c][i]))));
         }
     }
 }

@@ -143,12 +143,15 @@ pub fn postprocess_rows(written: &[ResultRow], config: &TrackerConfig) -> Option
     // order of a frame's rows: dti's rows by id give it the same order as the file would.
     let gsi = Gsi { interval: post.gsi_interval, tau: post.gsi_tau };
     let mut smoothed = Vec::new();
-    if params.max_gap == 0 {
-        smooth_into(written, gsi, &mut smoothed);
+    let by_frame = if params.max_gap == 0 {
+        smooth_into(written, gsi, true, &mut smoothed)
     } else {
         let mut input = Vec::with_capacity(written.len() + written.len() / 8);
         interpolate_by_id(written, params, |row, _| input.push(row));
-        smooth_into(&input, gsi, &mut smoothed);
+        smooth_into(&input, gsi, true, &mut smoothed)
+    };
+    if by_frame {
+        return Some(PostprocessedRows(Rows::Smoothed(smoothed)));
     }
     // Its rows carry every digit, in frame order (ids ascending; ties in GSI's order):
     // sorted by frame, stably, as GSI's rows are by id already.

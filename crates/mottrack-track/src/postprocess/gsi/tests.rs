@@ -103,7 +103,7 @@ fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
                 }
                 assert_eq!(portable, got);
                 let mut smoothed = vec![row(1, 9, 9.0)];
-                gaussian_smooth(&track, tau, &mut scratch, &mut smoothed);
+                gaussian_smooth(&track, tau, &mut scratch, |r| smoothed.push(r));
                 assert_eq!(smoothed.len(), n + 1, "appended");
                 for (i, r) in smoothed[1..].iter().enumerate() {
                     assert_eq!((r.frame, r.id), (track[i].frame, track[i].id));
@@ -125,7 +125,7 @@ fn zero_means_fall_back_to_the_dense_solver() {
     let (t, y) = fit_inputs(&track, 10.0);
     assert!(banded(&t, &y, &mut Band::default()).is_none());
     let mut out = Vec::new();
-    gaussian_smooth(&track, 10.0, &mut Scratch::default(), &mut out);
+    gaussian_smooth(&track, 10.0, &mut Scratch::default(), |r| out.push(r));
     let expected = dense(&t, &y);
     assert!(out.iter().zip(&expected[1]).all(|(r, e)| r.tlwh.y.to_bits() == e.to_bits()));
 }
