@@ -150,7 +150,9 @@ pub(crate) fn push_output_row(text: &mut String, row: &ResultRow, full: bool) {
 fn push_shortest(text: &mut String, value: f64) {
     let mut buffer = zmij::Buffer::new();
     let printed = buffer.format_finite(value);
-    if !printed.as_bytes().contains(&b'e') {
+    // An exponent (`e`, a sign, at most three digits) ends the text.
+    let bytes = printed.as_bytes();
+    if !bytes[bytes.len().saturating_sub(5)..].iter().any(|&b| b == b'e') {
         if !may_tie(value) {
             text.push_str(printed.strip_suffix(".0").unwrap_or(printed));
             return;
