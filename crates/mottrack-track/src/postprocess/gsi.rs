@@ -252,7 +252,8 @@ fn fit_inputs_into(track: &[ResultRow], tau: f64, t: &mut Vec<f64>, y: &mut Vec<
 }
 
 /// The fitted means `K (K + alpha I)^-1 y` of each column against the scaled frames `t`,
-/// over the whole matrix (the definition the banded solver must reproduce bit for bit).
+/// over the whole matrix (the definition the banded solver must reproduce bit for bit):
+/// every product fused into its sum (`mul_add`), the solve with L^T row by row of L.
 fn dense(t: &[f64], y: &[[f64; 4]]) -> [Vec<f64>; 4] {
     let n = t.len();
     // K (symmetric, row-major) and the lower Cholesky factor of K + alpha I.
