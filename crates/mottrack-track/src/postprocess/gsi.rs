@@ -291,7 +291,10 @@ fn dense(t: &[f64], y: &[[f64; 4]]) -> [Vec<f64>; 4] {
                 z[k] = (-l[i * n + k]).mul_add(z[i], z[k]);
             }
         }
-        kernel.chunks_exact(n).map(|row| row.iter().zip(&z).fold(-0.0, |sum, (k, a)| k.mul_add(*a, sum))).collect::<Vec<f64>>()
+        kernel
+            .chunks_exact(n)
+            .map(|row| row.iter().zip(&z).fold(-0.0, |sum, (k, a)| k.mul_add(*a, sum)))
+            .collect::<Vec<f64>>()
     })
 }
 

@@ -152,7 +152,7 @@ fn push_shortest(text: &mut String, value: f64) {
     let printed = buffer.format_finite(value);
     // An exponent (`e`, a sign, at most three digits) ends the text.
     let bytes = printed.as_bytes();
-    if !bytes[bytes.len().saturating_sub(5)..].iter().any(|&b| b == b'e') {
+    if !bytes[bytes.len().saturating_sub(5)..].contains(&b'e') {
         if !may_tie(value) {
             text.push_str(printed.strip_suffix(".0").unwrap_or(printed));
             return;
