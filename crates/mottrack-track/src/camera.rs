@@ -92,7 +92,73 @@ pub fn warp_kron8(x: &mut [f64; 8], p: &mut [[f64; 8]; 8], warp: &Warp) {
 
 /// [`warp_kron8`] on a covariance stored by columns (`p[j][i]` is `P[i][j]`, nalgebra's
 /// storage), with the same sums (a product's two factors commute exactly).
+#[inline]
 pub fn warp_kron8_columns(x: &mut [f64; 8], p: &mut [[f64; 8]; 8], warp: &Warp) {
+    #[cfg(target_arch = "x86_64")]
+    if blocks_sse2(x, p, warp) {
+        return;
+    }
+    warp_kron8_columns_plain(x, p, warp);
+}
+
+/// [`warp_kron8_columns`] by 2x2 blocks in SSE2 registers (part of x86_64), block `B` of P
+/// (rows `2K..`, columns `2J..`) becoming `(R B) R^T` by the plain loops' two-term sums, lane
+/// for lane. Only when the warp and the mean are finite and R and P below `1e150` in
+/// magnitude, so that `R8 P` is finite (its sums are below `2e300`); else `false`, nothing
+/// changed, and the plain loops handle the rest.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn blocks_sse2(x: &mut [f64; 8], p: &mut [[f64; 8]; 8], warp: &Warp) -> bool {
+    use std::arch::x86_64::{
+        __m128d, _mm_add_pd, _mm_and_pd, _mm_castsi128_pd, _mm_cmplt_pd, _mm_loadu_pd, _mm_movemask_pd, _mm_mul_pd,
+        _mm_set_pd, _mm_set1_epi64x, _mm_set1_pd, _mm_storeu_pd, _mm_unpackhi_pd, _mm_unpacklo_pd,
+    };
+    const BOUND: f64 = 1e150;
+    let small = |v: f64| v.abs() < BOUND;
+    if !(x.iter().all(|v| v.is_finite())
+        && warp[2].is_finite()
+        && warp[5].is_finite()
+        && [warp[0], warp[1], warp[3], warp[4]].into_iter().all(small))
+    {
+        return false;
+    }
+    // SAFETY: every load and store is of two f64 at an even offset below 8 in a column of 8.
+    unsafe {
+        let (magnitude, bound) = (_mm_castsi128_pd(_mm_set1_epi64x(i64::MAX)), _mm_set1_pd(BOUND));
+        let mut below = _mm_castsi128_pd(_mm_set1_epi64x(-1));
+        for column in p.iter() {
+            for kk in 0..4 {
+                let v = _mm_loadu_pd(column.as_ptr().add(2 * kk));
+                // NaN compares false.
+                below = _mm_and_pd(below, _mm_cmplt_pd(_mm_and_pd(v, magnitude), bound));
+            }
+        }
+        if _mm_movemask_pd(below) != 0b11 {
+            return false;
+        }
+        // Columns of R (lane i is row i), and its entries.
+        let (c0, c1) = (_mm_set_pd(warp[3], warp[0]), _mm_set_pd(warp[4], warp[1]));
+        let (r00, r01, r10, r11) = (_mm_set1_pd(warp[0]), _mm_set1_pd(warp[1]), _mm_set1_pd(warp[3]), _mm_set1_pd(warp[4]));
+        // The block's columns of R B: R (u0, u1) = c0 u0 + c1 u1.
+        let by_r =
+            |v: __m128d| _mm_add_pd(_mm_mul_pd(c0, _mm_unpacklo_pd(v, v)), _mm_mul_pd(c1, _mm_unpackhi_pd(v, v)));
+        for jj in 0..4 {
+            let (left, right) = p.split_at_mut(2 * jj + 1);
+            let (u_column, w_column) = (&mut left[2 * jj], &mut right[0]);
+            for kk in 0..4 {
+                let (u, w) = (u_column.as_mut_ptr().add(2 * kk), w_column.as_mut_ptr().add(2 * kk));
+                let (m0, m1) = (by_r(_mm_loadu_pd(u)), by_r(_mm_loadu_pd(w)));
+                _mm_storeu_pd(u, _mm_add_pd(_mm_mul_pd(m0, r00), _mm_mul_pd(m1, r01)));
+                _mm_storeu_pd(w, _mm_add_pd(_mm_mul_pd(m0, r10), _mm_mul_pd(m1, r11)));
+            }
+        }
+    }
+    warp_mean(x, warp);
+    true
+}
+
+/// [`warp_kron8_columns`] in plain loops, for any values.
+fn warp_kron8_columns_plain(x: &mut [f64; 8], p: &mut [[f64; 8]; 8], warp: &Warp) {
     let r = [[warp[0], warp[1]], [warp[3], warp[4]]];
     // rpt[j][i] = (R8 P)[i][j] = R[i % 2][0] P[k][j] + R[i % 2][1] P[k + 1][j].
     let mut rpt = [[0.0; 8]; 8];
@@ -189,6 +255,54 @@ mod tests {
         // A zoom by 2 about the origin doubles the box.
         warp_xyah(&mut mean, &[2.0, 0.0, 0.0, 0.0, 2.0, 0.0]);
         assert!((mean[3] - 160.0).abs() < 1e-9 && (mean[0] - 220.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_sse2_blocks_give_the_plain_loops_bit_for_bit() {
+        let mut random = mottrack_core::random::Random::new(68);
+        let next = |random: &mut mottrack_core::random::Random| match random.index(12) {
+            0 => 0.0,
+            1 => -0.0,
+            2 => 1.0,
+            3 => -1.0,
+            4 => 1e300,
+            5 => [f64::INFINITY, f64::NAN, f64::MIN_POSITIVE / 4.0][random.index(3)],
+            _ => random.range(-100.0, 100.0),
+        };
+        let bits = |values: &[f64]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let (mut fast_paths, mut slow_paths) = (0, 0);
+        for round in 0..20_000 {
+            // Mostly moderate inputs (the fast path), some with huge values, infinities or NaN.
+            let value = |random: &mut mottrack_core::random::Random| {
+                let v = next(random);
+                if round % 4 != 0 && !(v.abs() < 1e100) { 0.5 } else { v }
+            };
+            let warp: Warp = std::array::from_fn(|_| value(&mut random));
+            let x: [f64; 8] = std::array::from_fn(|_| value(&mut random));
+            let p: [[f64; 8]; 8] = std::array::from_fn(|_| std::array::from_fn(|_| value(&mut random)));
+            let (mut x_plain, mut p_plain) = (x, p);
+            warp_kron8_columns_plain(&mut x_plain, &mut p_plain, &warp);
+            let (mut x_fast, mut p_fast) = (x, p);
+            warp_kron8_columns(&mut x_fast, &mut p_fast, &warp);
+            assert_eq!(bits(&x_fast), bits(&x_plain), "{warp:?}");
+            assert_eq!(bits(p_fast.as_flattened()), bits(p_plain.as_flattened()), "{warp:?}");
+            #[cfg(target_arch = "x86_64")]
+            {
+                let (mut x_sse2, mut p_sse2) = (x, p);
+                if blocks_sse2(&mut x_sse2, &mut p_sse2, &warp) {
+                    fast_paths += 1;
+                    assert_eq!(bits(&x_sse2), bits(&x_plain), "{warp:?}");
+                    assert_eq!(bits(p_sse2.as_flattened()), bits(p_plain.as_flattened()), "{warp:?}");
+                } else {
+                    slow_paths += 1;
+                    assert_eq!(bits(&x_sse2), bits(&x), "refused blocks change nothing");
+                    assert_eq!(bits(p_sse2.as_flattened()), bits(p.as_flattened()), "refused blocks change nothing");
+                }
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        assert!(fast_paths > 1000 && slow_paths > 1000, "{fast_paths} {slow_paths}");
+        let _ = (fast_paths, slow_paths);
     }
 
     #[test]

@@ -86,6 +86,14 @@ pub fn read(path: &Path) -> Result<CameraMotion, InputError> {
 /// Parses the text of a CMC file (see the module documentation). Blank lines are refused
 /// after the first data line only at the end (trailing blank lines are allowed).
 pub fn parse(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
+    if let Some(warps) = parse_plain(text.as_bytes()) {
+        return Ok(CameraMotion { path: path.to_path_buf(), warps });
+    }
+    parse_lines(path, text)
+}
+
+/// [`parse`] line by line, for any text.
+fn parse_lines(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
     if text.as_bytes().contains(&0) {
         text::check(path, text.as_bytes())?;
     }
@@ -129,6 +137,78 @@ pub fn parse(path: &Path, text: &str) -> Result<CameraMotion, InputError> {
         return Err(InputError::file(path, "camera-motion file has no lines"));
     }
     Ok(CameraMotion { path: path.to_path_buf(), warps })
+}
+
+/// The warps of a text whose every line is `index\tH00\t..\tH12` (a trailing tab allowed,
+/// the last newline optional) with the indices counting up from 0 and the H's plain decimals
+/// (`-?digits[.digits]`, at most 15 significant and 8 fraction digits), the form BoT-SORT
+/// writes, read in one pass; `None` for any other text, which [`parse`] then reads line by
+/// line (or refuses, naming the line). A plain decimal is `mantissa / 10^k`, one correctly
+/// rounded division of exact values, so it is the correctly rounded value `parse_number` gives.
+fn parse_plain(text: &[u8]) -> Option<Vec<Warp>> {
+    let mut warps = Vec::with_capacity(text.len() / 64 + 1);
+    let mut at = 0;
+    while at < text.len() {
+        let (index, next) = plain_decimal(text, at, false)?;
+        if index != warps.len() as f64 {
+            return None;
+        }
+        at = next;
+        let mut warp = [0.0; 6];
+        for slot in &mut warp {
+            if text.get(at) != Some(&b'\t') {
+                return None;
+            }
+            (*slot, at) = plain_decimal(text, at + 1, true)?;
+        }
+        if text.get(at) == Some(&b'\t') {
+            at += 1;
+        }
+        match text.get(at) {
+            Some(b'\n') => at += 1,
+            None => {}
+            Some(_) => return None,
+        }
+        warps.push(warp);
+    }
+    (!warps.is_empty()).then_some(warps)
+}
+
+/// The plain decimal at `text[start..]` (a whole number unless `signed_decimal`) and the
+/// position after it; `None` unless it has the form [`parse_plain`] reads. Its significant
+/// digits are those of the mantissa (leading zeros add nothing to it).
+#[inline]
+fn plain_decimal(text: &[u8], start: usize, signed_decimal: bool) -> Option<(f64, usize)> {
+    /// `10^k` for the fraction digits read here, all exact.
+    const SCALE: [f64; 9] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8];
+    /// At most 19 digits, so that the mantissa cannot overflow.
+    const MAX_DIGITS: usize = 19;
+    let negative = signed_decimal && text.get(start) == Some(&b'-');
+    let rest = text.get(start + usize::from(negative)..)?;
+    let mut mantissa = 0_u64;
+    let mut digits = |from: usize| {
+        let mut at = from;
+        while let Some(digit) = rest.get(at).map(|b| b.wrapping_sub(b'0')).filter(|&d| d <= 9) {
+            mantissa = mantissa * 10 + u64::from(digit);
+            at += 1;
+            if at > MAX_DIGITS {
+                return None;
+            }
+        }
+        Some(at)
+    };
+    let integer = digits(0)?;
+    let (end, fraction) = if signed_decimal && integer > 0 && rest.get(integer) == Some(&b'.') {
+        let end = digits(integer + 1)?;
+        (end, end - integer - 1)
+    } else {
+        (integer, 0)
+    };
+    if integer == 0 || (end > integer && fraction == 0) || mantissa >= 1_000_000_000_000_000 {
+        return None;
+    }
+    let value = mantissa as f64 / *SCALE.get(fraction)?;
+    Some((if negative { -value } else { value }, start + usize::from(negative) + end))
 }
 
 /// The first seven tab-separated fields of `line`, trimmed, and the number of fields, as
@@ -176,6 +256,53 @@ mod tests {
         assert!(cmc.check_covers(2).is_ok());
         let short = cmc.check_covers(3).unwrap_err().to_string();
         assert!(short.contains("GMC-X.txt") && short.contains("has 2 lines"), "{short}");
+    }
+
+    #[test]
+    fn the_one_pass_reader_reads_what_the_line_reader_reads() {
+        let mut random = mottrack_core::random::Random::new(23);
+        let number = |random: &mut mottrack_core::random::Random| -> String {
+            let digits = ["0", "00", "1", "12", "007", "123456", "9999999"][random.index(7)];
+            let fraction = ["", ".0", ".5", ".000000", ".003387", ".12345678", ".0000001"][random.index(7)];
+            let sign = if random.index(3) == 0 { "-" } else { "" };
+            format!("{sign}{digits}{fraction}")
+        };
+        for _ in 0..300 {
+            let lines = 1 + random.index(5);
+            let mut text = String::new();
+            for index in 0..lines {
+                let fields: Vec<String> = (0..6).map(|_| number(&mut random)).collect();
+                let tab = if random.index(2) == 0 { "\t" } else { "" };
+                let newline = if index + 1 < lines || random.index(2) == 0 { "\n" } else { "" };
+                text.push_str(&format!("{index}\t{}{tab}{newline}", fields.join("\t")));
+            }
+            let plain = parse_plain(text.as_bytes()).unwrap_or_else(|| panic!("{text:?}"));
+            let lines = parse_lines(Path::new("GMC-Z.txt"), &text).unwrap().warps;
+            let bits = |warps: &[Warp]| warps.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&plain), bits(&lines), "{text:?}");
+        }
+        // Any other form is left to the line reader.
+        for text in [
+            "",
+            "0\t1\t0\t0\t0\t1\t0\n\n",
+            "0\t1\t0\t0\t0\t1\t0\r\n",
+            "0\t+1\t0\t0\t0\t1\t0\n",
+            "0\t1e0\t0\t0\t0\t1\t0\n",
+            "0\t1.\t0\t0\t0\t1\t0\n",
+            "0\t.5\t0\t0\t0\t1\t0\n",
+            "0\t 1\t0\t0\t0\t1\t0\n",
+            "0\t1\t0\t0\t0\t1\n",
+            "0\t1\t0\t0\t0\t1\t0\t0\n",
+            "0\t1\t0\t0\t0\t1\t0\t\t\n",
+            "1\t1\t0\t0\t0\t1\t0\n",
+            "-0\t1\t0\t0\t0\t1\t0\n",
+            "0.0\t1\t0\t0\t0\t1\t0\n",
+            "0\t1.123456789\t0\t0\t0\t1\t0\n",
+            "0\t1234567890123456\t0\t0\t0\t1\t0\n",
+            "0\t0000000000000000000000001\t0\t0\t0\t1\t0\n",
+        ] {
+            assert_eq!(parse_plain(text.as_bytes()), None, "{text:?}");
+        }
     }
 
     #[test]

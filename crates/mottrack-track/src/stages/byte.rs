@@ -15,7 +15,6 @@ use crate::stages::box_costs::fuse_score;
 use crate::stages::lap::lapjv;
 use crate::stages::{Stage, StageContext};
 use crate::track::{ByteStatus, Track};
-use mottrack_core::assignment::lapjv::LapjvError;
 
 /// The `byte` stage: the chosen tracks (in track-list order) against the unmatched
 /// detections of one score band (in file order).
@@ -30,6 +29,8 @@ pub struct ByteStage {
     pub match_thresh: f64,
     /// BoT-SORT's appearance term.
     pub reid: Option<Reid>,
+    /// Reused per-frame vectors.
+    pub buffers: Buffers,
 }
 
 /// BoT-SORT's ReID gates.
@@ -61,31 +62,44 @@ impl ByteStage {
 
 impl Stage for ByteStage {
     fn associate(&mut self, context: &mut StageContext<'_, '_>, frame: &mut Association) -> Result<(), SolverError> {
-        let tracks: Vec<usize> =
-            frame.unmatched_tracks.iter().copied().filter(|&k| self.takes(&context.tracks[k])).collect();
-        let detections: Vec<usize> = frame
-            .unmatched_detections
-            .iter()
-            .copied()
-            .filter(|&d| self.in_band(context.detections[d].confidence))
-            .collect();
+        let mut buffers = std::mem::take(&mut self.buffers);
+        let result = self.associate_with(&mut buffers, context, frame);
+        self.buffers = buffers;
+        result
+    }
+}
+
+impl ByteStage {
+    /// [`Stage::associate`] with this stage's reused per-frame buffers.
+    fn associate_with(
+        &self,
+        buffers: &mut Buffers,
+        context: &StageContext<'_, '_>,
+        frame: &mut Association,
+    ) -> Result<(), SolverError> {
+        let Buffers { tracks, detections, track_boxes, detection_boxes, scores, cost, plain, matched } = buffers;
+        tracks.clear();
+        tracks.extend(frame.unmatched_tracks.iter().copied().filter(|&k| self.takes(&context.tracks[k])));
+        detections.clear();
+        detections.extend(
+            frame.unmatched_detections.iter().copied().filter(|&d| self.in_band(context.detections[d].confidence)),
+        );
         if tracks.is_empty() || detections.is_empty() {
             return Ok(());
         }
         check_matrix_size(tracks.len(), detections.len())?;
-        let track_boxes: Vec<Corners> = tracks.iter().map(|&k| context.tracks[k].motion.corners()).collect();
-        let detection_boxes: Vec<Corners> =
-            detections.iter().map(|&d| tlwh_corners(&corner_round_trip(&context.detections[d].tlwh))).collect();
-        let scores: Vec<f64> = detections.iter().map(|&d| context.detections[d].confidence).collect();
+        track_boxes.clear();
+        track_boxes.extend(tracks.iter().map(|&k| context.tracks[k].motion.corners()));
+        detection_boxes.clear();
+        detection_boxes
+            .extend(detections.iter().map(|&d| tlwh_corners(&corner_round_trip(&context.detections[d].tlwh))));
+        scores.clear();
+        scores.extend(detections.iter().map(|&d| context.detections[d].confidence));
         let fused = self.fuse_score.then_some(scores.as_slice());
-        let mut cost = if self.reid.is_some() {
-            distances(&track_boxes, &detection_boxes, None)
-        } else {
-            distances(&track_boxes, &detection_boxes, fused)
-        };
+        distances_into(track_boxes, detection_boxes, if self.reid.is_some() { None } else { fused }, cost);
         if let Some(reid) = self.reid {
             // The unfused distances, and from them the fused ones (the same `fuse_score`).
-            let plain = cost.clone();
+            plain.clone_from(cost);
             if let Some(scores) = fused {
                 for (cost, score) in cost.chunks_exact_mut(detections.len()).flat_map(|row| row.iter_mut().zip(scores))
                 {
@@ -112,27 +126,45 @@ impl Stage for ByteStage {
                 }
             }
         }
-        let result = linear_assignment(tracks.len(), detections.len(), &cost, self.match_thresh)?;
-        if result.matches.is_empty() {
+        let solution = lapjv(tracks.len(), detections.len(), cost, Some(self.match_thresh))?;
+        let first = frame.matches.len();
+        frame.matches.extend(solution.pairs().map(|(t, d)| (tracks[t], detections[d])));
+        if frame.matches.len() == first {
             return Ok(());
         }
-        let mut matched_tracks = vec![false; context.tracks.len()];
-        let mut matched_detections = vec![false; context.detections.len()];
-        for &(t, d) in &result.matches {
-            frame.matches.push((tracks[t], detections[d]));
-            matched_tracks[tracks[t]] = true;
-            matched_detections[detections[d]] = true;
+        // One flag per track then per detection: matched in this stage.
+        let (n_tracks, n_detections) = (context.tracks.len(), context.detections.len());
+        matched.clear();
+        matched.resize(n_tracks + n_detections, false);
+        for &(k, d) in &frame.matches[first..] {
+            matched[k] = true;
+            matched[n_tracks + d] = true;
         }
-        frame.unmatched_tracks.retain(|&k| !matched_tracks[k]);
-        frame.unmatched_detections.retain(|&d| !matched_detections[d]);
+        frame.unmatched_tracks.retain(|&k| !matched[k]);
+        frame.unmatched_detections.retain(|&d| !matched[n_tracks + d]);
         Ok(())
     }
 }
 
-/// The `1 - IoU` distance matrix of tracks (rows) and detections (columns), fused with the
-/// detection scores (`fuse_score`) when `scores` is given.
-pub fn distances(tracks: &[Corners], detections: &[Corners], scores: Option<&[f64]>) -> Vec<f64> {
-    let mut cost = Vec::with_capacity(tracks.len() * detections.len());
+/// The per-frame vectors of a [`ByteStage`], kept between frames so that a frame does not
+/// allocate them anew.
+#[derive(Debug, Clone, Default)]
+pub struct Buffers {
+    tracks: Vec<usize>,
+    detections: Vec<usize>,
+    track_boxes: Vec<Corners>,
+    detection_boxes: Vec<Corners>,
+    scores: Vec<f64>,
+    cost: Vec<f64>,
+    plain: Vec<f64>,
+    matched: Vec<bool>,
+}
+
+/// The `1 - IoU` distance matrix of tracks (rows) and detections (columns) into `cost`
+/// (cleared first), fused with the detection scores (`fuse_score`) when `scores` is given.
+fn distances_into(tracks: &[Corners], detections: &[Corners], scores: Option<&[f64]>, cost: &mut Vec<f64>) {
+    cost.clear();
+    cost.reserve(tracks.len() * detections.len());
     for track in tracks {
         for (d, detection) in detections.iter().enumerate() {
             let distance = 1.0 - iou_plus_one(track, detection);
@@ -142,27 +174,6 @@ pub fn distances(tracks: &[Corners], detections: &[Corners], scores: Option<&[f6
             });
         }
     }
-    cost
-}
-
-/// `linear_assignment(cost, thresh)` on a `tracks x detections` matrix: the matches
-/// ascending by track, the unmatched tracks (rows) and detections (columns) ascending.
-pub fn linear_assignment(
-    tracks: usize,
-    detections: usize,
-    cost: &[f64],
-    threshold: f64,
-) -> Result<Association, LapjvError> {
-    if tracks == 0 || detections == 0 {
-        let (tracks, detections): (Vec<usize>, Vec<usize>) = ((0..tracks).collect(), (0..detections).collect());
-        return Ok(Association::unmatched(&tracks, &detections));
-    }
-    let solution = lapjv(tracks, detections, cost, Some(threshold))?;
-    Ok(Association {
-        matches: solution.pairs().collect(),
-        unmatched_tracks: (0..tracks).filter(|&t| solution.x[t].is_none()).collect(),
-        unmatched_detections: (0..detections).filter(|&d| solution.y[d].is_none()).collect(),
-    })
 }
 
 #[cfg(test)]
@@ -173,23 +184,17 @@ mod tests {
     fn pairs_at_or_above_the_limit_are_left_unmatched() {
         // Costs 0.2 (kept) and 0.95 (above the 0.9 limit: left unmatched).
         let cost = [0.2, 1.0, 1.0, 0.95];
-        let m = linear_assignment(2, 2, &cost, 0.9).unwrap();
-        assert_eq!(m.matches, vec![(0, 0)]);
-        assert_eq!(m.unmatched_tracks, vec![1]);
-        assert_eq!(m.unmatched_detections, vec![1]);
-    }
-
-    #[test]
-    fn empty_sides_leave_everything_unmatched() {
-        let m = linear_assignment(0, 3, &[], 0.9).unwrap();
-        assert_eq!(m.unmatched_detections, vec![0, 1, 2]);
+        let solution = lapjv(2, 2, &cost, Some(0.9)).unwrap();
+        assert_eq!(solution.pairs().collect::<Vec<_>>(), vec![(0, 0)]);
+        assert_eq!((solution.x[1], solution.y[1]), (None, None));
     }
 
     #[test]
     fn fused_distance_uses_the_detection_score() {
         let tracks = [[0.0, 0.0, 9.0, 9.0]];
         let detections = [[0.0, 0.0, 9.0, 9.0], [0.0, 0.0, 9.0, 9.0]];
-        let cost = distances(&tracks, &detections, Some(&[0.8, 0.5]));
+        let mut cost = vec![7.0];
+        distances_into(&tracks, &detections, Some(&[0.8, 0.5]), &mut cost);
         assert_eq!(cost, vec![1.0 - 0.8, 1.0 - 0.5]);
     }
 }

@@ -141,7 +141,15 @@ pub fn build(config: &TrackerConfig) -> Vec<Box<dyn Stage>> {
                 }
                 StageConfig::Ocr { iou_threshold } => Box::new(ocr::Ocr { iou_threshold }),
                 StageConfig::Byte { tracks, scores, track_thresh, fuse_score, match_thresh } => {
-                    Box::new(byte::ByteStage { tracks, scores, track_thresh, fuse_score, match_thresh, reid: None })
+                    Box::new(byte::ByteStage {
+                        tracks,
+                        scores,
+                        track_thresh,
+                        fuse_score,
+                        match_thresh,
+                        reid: None,
+                        buffers: Default::default(),
+                    })
                 }
                 StageConfig::ByteReid {
                     tracks,
@@ -158,6 +166,7 @@ pub fn build(config: &TrackerConfig) -> Vec<Box<dyn Stage>> {
                     fuse_score,
                     match_thresh,
                     reid: Some(byte::Reid { proximity_thresh, appearance_thresh }),
+                    buffers: Default::default(),
                 }),
             }
         })
