@@ -138,7 +138,8 @@ fn blocks_sse2(x: &mut [f64; 8], p: &mut [[f64; 8]; 8], warp: &Warp) -> bool {
         }
         // Columns of R (lane i is row i), and its entries.
         let (c0, c1) = (_mm_set_pd(warp[3], warp[0]), _mm_set_pd(warp[4], warp[1]));
-        let (r00, r01, r10, r11) = (_mm_set1_pd(warp[0]), _mm_set1_pd(warp[1]), _mm_set1_pd(warp[3]), _mm_set1_pd(warp[4]));
+        let (r00, r01, r10, r11) =
+            (_mm_set1_pd(warp[0]), _mm_set1_pd(warp[1]), _mm_set1_pd(warp[3]), _mm_set1_pd(warp[4]));
         // The block's columns of R B: R (u0, u1) = c0 u0 + c1 u1.
         let by_r =
             |v: __m128d| _mm_add_pd(_mm_mul_pd(c0, _mm_unpacklo_pd(v, v)), _mm_mul_pd(c1, _mm_unpackhi_pd(v, v)));
