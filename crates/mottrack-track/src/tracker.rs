@@ -25,6 +25,8 @@ pub struct Tracker {
     tracks: Vec<Track>,
     next_id: u64,
     workspace: Workspace,
+    /// The frame's association, kept between frames so that its vectors are reused.
+    association: Association,
     stats: TrackerStats,
     /// Steps so far (frames given to [`Tracker::step`]).
     steps: u64,
@@ -60,6 +62,7 @@ impl Tracker {
             tracks: Vec::new(),
             next_id: 1,
             workspace: Workspace::new(),
+            association: Association::default(),
             stats: TrackerStats::default(),
             steps: 0,
         }
@@ -127,11 +130,12 @@ impl Tracker {
             self.move_camera(self.steps)?;
         }
 
-        let mut association = Association {
-            matches: Vec::with_capacity(detections.len()),
-            unmatched_tracks: (0..self.tracks.len()).collect(),
-            unmatched_detections: (0..detections.len()).collect(),
-        };
+        let mut association = std::mem::take(&mut self.association);
+        association.matches.clear();
+        association.unmatched_tracks.clear();
+        association.unmatched_tracks.extend(0..self.tracks.len());
+        association.unmatched_detections.clear();
+        association.unmatched_detections.extend(0..detections.len());
         let mut context = StageContext {
             tracks: &mut self.tracks,
             detections,
@@ -177,6 +181,7 @@ impl Tracker {
             self.stats.ids_created += 1;
         }
 
+        self.association = association;
         if self.tracks.iter().any(|t| t.state == TrackState::Deleted) {
             let deleted: Vec<Track> = self.tracks.extract_if(.., |t| t.state == TrackState::Deleted).collect();
             for track in deleted {
