@@ -276,7 +276,8 @@ mod tests {
             // Mostly moderate inputs (the fast path), some with huge values, infinities or NaN.
             let value = |random: &mut mottrack_core::random::Random| {
                 let v = next(random);
-                if round % 4 != 0 && !(v.abs() < 1e100) { 0.5 } else { v }
+                let moderate = v.abs() < 1e100;
+                if round % 4 != 0 && !moderate { 0.5 } else { v }
             };
             let warp: Warp = std::array::from_fn(|_| value(&mut random));
             let x: [f64; 8] = std::array::from_fn(|_| value(&mut random));

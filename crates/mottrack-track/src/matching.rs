@@ -31,6 +31,15 @@ pub struct Association {
 }
 
 impl Association {
+    /// A frame's start: no match, every track and detection unmatched in index order.
+    pub fn start(&mut self, tracks: usize, detections: usize) {
+        self.matches.clear();
+        self.unmatched_tracks.clear();
+        self.unmatched_tracks.extend(0..tracks);
+        self.unmatched_detections.clear();
+        self.unmatched_detections.extend(0..detections);
+    }
+
     /// Nothing matched: every track and detection listed unmatched, in the given orders.
     pub fn unmatched(tracks: &[usize], detections: &[usize]) -> Self {
         Self { matches: Vec::new(), unmatched_tracks: tracks.to_vec(), unmatched_detections: detections.to_vec() }

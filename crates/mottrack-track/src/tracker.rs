@@ -25,7 +25,7 @@ pub struct Tracker {
     tracks: Vec<Track>,
     next_id: u64,
     workspace: Workspace,
-    /// The frame's association, kept between frames so that its vectors are reused.
+    /// The frame's association (its vectors reused from frame to frame).
     association: Association,
     stats: TrackerStats,
     /// Steps so far (frames given to [`Tracker::step`]).
@@ -131,11 +131,7 @@ impl Tracker {
         }
 
         let mut association = std::mem::take(&mut self.association);
-        association.matches.clear();
-        association.unmatched_tracks.clear();
-        association.unmatched_tracks.extend(0..self.tracks.len());
-        association.unmatched_detections.clear();
-        association.unmatched_detections.extend(0..detections.len());
+        association.start(self.tracks.len(), detections.len());
         let mut context = StageContext {
             tracks: &mut self.tracks,
             detections,
