@@ -176,39 +176,45 @@ fn parse_plain(text: &[u8]) -> Option<Vec<Warp>> {
 
 /// The plain decimal at `text[start..]` (a whole number unless `signed_decimal`) and the
 /// position after it; `None` unless it has the form [`parse_plain`] reads. Its significant
-/// digits are those of the mantissa (leading zeros add nothing to it).
+/// digits are those of the mantissa (leading zeros add nothing to it). At most 19 bytes are
+/// read (so the mantissa cannot overflow): a longer number ends in a digit where the caller
+/// expects a tab or a newline, and the text goes to the line reader.
 #[inline]
 fn plain_decimal(text: &[u8], start: usize, signed_decimal: bool) -> Option<(f64, usize)> {
     /// `10^k` for the fraction digits read here, all exact.
     const SCALE: [f64; 9] = [1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8];
-    /// At most 19 digits, so that the mantissa cannot overflow.
-    const MAX_DIGITS: usize = 19;
+    const WINDOW: usize = 19;
     let negative = signed_decimal && text.get(start) == Some(&b'-');
-    let rest = text.get(start + usize::from(negative)..)?;
+    let begin = start + usize::from(negative);
+    let rest = text.get(begin..)?;
+    let rest = &rest[..rest.len().min(WINDOW)];
     let mut mantissa = 0_u64;
-    let mut digits = |from: usize| {
-        let mut at = from;
-        while let Some(digit) = rest.get(at).map(|b| b.wrapping_sub(b'0')).filter(|&d| d <= 9) {
+    let mut at = 0;
+    let mut digits = |at: &mut usize| {
+        while let Some(digit) = rest.get(*at).map(|b| b.wrapping_sub(b'0')).filter(|&d| d <= 9) {
             mantissa = mantissa * 10 + u64::from(digit);
-            at += 1;
-            if at > MAX_DIGITS {
-                return None;
-            }
+            *at += 1;
         }
-        Some(at)
     };
-    let integer = digits(0)?;
-    let (end, fraction) = if signed_decimal && integer > 0 && rest.get(integer) == Some(&b'.') {
-        let end = digits(integer + 1)?;
-        (end, end - integer - 1)
-    } else {
-        (integer, 0)
-    };
-    if integer == 0 || (end > integer && fraction == 0) || mantissa >= 1_000_000_000_000_000 {
+    digits(&mut at);
+    if at == 0 {
+        return None;
+    }
+    let mut fraction = 0;
+    if signed_decimal && rest.get(at) == Some(&b'.') {
+        at += 1;
+        let first = at;
+        digits(&mut at);
+        fraction = at - first;
+        if fraction == 0 {
+            return None;
+        }
+    }
+    if mantissa >= 1_000_000_000_000_000 {
         return None;
     }
     let value = mantissa as f64 / *SCALE.get(fraction)?;
-    Some((if negative { -value } else { value }, start + usize::from(negative) + end))
+    Some((if negative { -value } else { value }, begin + at))
 }
 
 /// The first seven tab-separated fields of `line`, trimmed, and the number of fields, as
