@@ -166,7 +166,7 @@ pub(super) fn fit(
             sum_i = fused(sum_i, -value, z_k);
         }
         if i + 1 == n {
-            z[i] = sum_i.map(|s| s / l[row_i + i]);
+            z[i] = divided(sum_i, l[row_i + i]);
             break;
         }
         let mut sum_j = z[i + 1];
@@ -175,12 +175,12 @@ pub(super) fn fit(
             sum_i = fused(sum_i, -value_i, z_k);
             sum_j = fused(sum_j, -value_j, z_k);
         }
-        let z_i = sum_i.map(|s| s / l[row_i + i]);
+        let z_i = divided(sum_i, l[row_i + i]);
         z[i] = z_i;
         if start[i + 1] <= i {
             sum_j = fused(sum_j, -l[row_j + i], &z_i);
         }
-        z[i + 1] = sum_j.map(|s| s / l[row_j + i + 1]);
+        z[i + 1] = divided(sum_j, l[row_j + i + 1]);
     }
     // L^T's solve row by row of L: z_i is final once rows i + 1.. have subtracted their
     // terms (in descending order), and row i then subtracts its own from z_k, k < i.
@@ -188,7 +188,7 @@ pub(super) fn fit(
         let row_i = packed(i);
         let pivot = l[row_i + i];
         let (before, rest) = z.split_at_mut(i);
-        let z_i = rest[0].map(|s| s / pivot);
+        let z_i = divided(rest[0], pivot);
         rest[0] = z_i;
         for (value, z_k) in l[row_i + start[i]..row_i + i].iter().zip(&mut before[start[i]..]) {
             *z_k = fused(*z_k, -value, &z_i);
@@ -245,7 +245,13 @@ pub(super) fn fit(
 /// `sum + value * x`, each column fused.
 #[inline(always)]
 fn fused(sum: [f64; 4], value: f64, x: &[f64; 4]) -> [f64; 4] {
-    std::array::from_fn(|c| value.mul_add(x[c], sum[c]))
+    [value.mul_add(x[0], sum[0]), value.mul_add(x[1], sum[1]), value.mul_add(x[2], sum[2]), value.mul_add(x[3], sum[3])]
+}
+
+/// `sum / pivot`, each column.
+#[inline(always)]
+fn divided(sum: [f64; 4], pivot: f64) -> [f64; 4] {
+    [sum[0] / pivot, sum[1] / pivot, sum[2] / pivot, sum[3] / pivot]
 }
 
 /// The lower Cholesky factor of `kernel + alpha I` (both n x n lower triangles, packed, see
@@ -405,14 +411,15 @@ fn lanes_avx(rows: [&[f64]; LANE_ROWS], columns: [&[f64]; 4]) -> [[[f64; 4]; 4];
             }
         }
     }
-    sums.map(|row_sums| {
-        row_sums.map(|sum| {
-            let mut lanes = [0.0; 4];
+    // Plain loops (not `array::map`, whose closures the compiler may leave uninlined).
+    let mut out = [[[0.0; 4]; 4]; LANE_ROWS];
+    for (out, row_sums) in out.iter_mut().zip(&sums) {
+        for (lanes, sum) in out.iter_mut().zip(row_sums) {
             // SAFETY: lanes holds 4 doubles.
-            unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), sum) };
-            lanes
-        })
-    })
+            unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), *sum) };
+        }
+    }
+    out
 }
 
 /// [`fit`] compiled for AVX and FMA.
