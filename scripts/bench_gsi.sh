@@ -20,7 +20,8 @@ commands=("python=env OPENBLAS_NUM_THREADS=1 $py $root/scripts/reference/gsi/run
   "mottrack=$bin $post")
 python=${commands[0]}
 # Every mottrack build runs right after a run of the Python reference, in the same state.
-for other in "$@"; do commands+=("$python" "$(basename "$other")=$other $post"); done
+n=0
+for other in "$@"; do n=$((n + 1)); commands+=("$python" "other$n-$(basename "$other")=$other $post"); done
 python3 - "$rounds" "${commands[@]}" <<'PY'
 import os, shutil, statistics, sys, time
 rounds, commands = int(sys.argv[1]), [c.split("=", 1) for c in sys.argv[2:]]
