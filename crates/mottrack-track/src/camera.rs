@@ -261,7 +261,9 @@ mod tests {
     #[test]
     fn the_sse2_blocks_give_the_plain_loops_bit_for_bit() {
         let mut random = mottrack_core::random::Random::new(68);
-        let next = |random: &mut mottrack_core::random::Random| match random.index(12) {
+        let next = |random: &mut mottrack_core::random::Random| match random.index(13) {
+            // Just inside the fast path's bound, where its products overflow to infinity.
+            12 => random.range(1e148, 1e149) * if random.index(2) == 0 { 1.0 } else { -1.0 },
             0 => 0.0,
             1 => -0.0,
             2 => 1.0,
@@ -276,7 +278,7 @@ mod tests {
             // Mostly moderate inputs (the fast path), some with huge values, infinities or NaN.
             let value = |random: &mut mottrack_core::random::Random| {
                 let v = next(random);
-                let moderate = v.abs() < 1e100;
+                let moderate = v.abs() < 1e150;
                 if round % 4 != 0 && !moderate { 0.5 } else { v }
             };
             let warp: Warp = std::array::from_fn(|_| value(&mut random));

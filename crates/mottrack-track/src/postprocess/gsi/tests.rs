@@ -162,3 +162,42 @@ fn the_row_sorts_equal_a_stable_sort() {
     }
     assert!(counted >= 200, "{counted} counting sorts checked");
 }
+
+#[test]
+fn rows_placed_by_frame_equal_a_stable_frame_sort_of_smooth() {
+    let mut random = mottrack_core::random::Random::new(67);
+    let params = Gsi { interval: 20, tau: 10.0 };
+    let key = |r: &ResultRow| (r.frame, r.id, r.tlwh.x.to_bits(), r.tlwh.y.to_bits(), r.tlwh.w.to_bits());
+    let (mut placed_runs, mut fallback_runs) = (0, 0);
+    for case in 0..40 {
+        // Odd cases shift some tracks far out, so the frames outgrow a count per frame.
+        let mut rows = Vec::new();
+        for id in 1..=1 + random.index(6) as u64 {
+            let shift = if case % 2 == 1 && id % 2 == 0 { 100_000 } else { random.index(50) as u32 };
+            let len = 1 + random.index(60);
+            for mut r in random_track(&mut random, len) {
+                r.id = id;
+                r.frame += shift;
+                rows.push(r);
+            }
+        }
+        let mut expected = smooth(&rows, params);
+        expected.sort_by_key(|r| r.frame);
+        let mut out = Vec::new();
+        let placed = smooth_into(&rows, params, true, &mut out);
+        if placed {
+            placed_runs += 1
+        } else {
+            fallback_runs += 1
+        }
+        if !placed {
+            out.sort_by_key(|r| r.frame);
+        }
+        assert_eq!(
+            out.iter().map(key).collect::<Vec<_>>(),
+            expected.iter().map(key).collect::<Vec<_>>(),
+            "case {case}"
+        );
+    }
+    assert!(placed_runs > 5 && fallback_runs > 5, "{placed_runs} {fallback_runs}");
+}
