@@ -68,7 +68,7 @@ pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, by_frame: bool, out: 
     let mut filled = Vec::with_capacity(longest);
     // Filled rows lie between rows of their id: no frame is past the last.
     let last_frame = rows.iter().map(|r| r.frame).max().unwrap_or(0);
-    if !by_frame || u64::from(last_frame) > 4 * total as u64 + 1024 {
+    if !by_frame || !countable(u64::from(last_frame), total) {
         out.reserve_exact(total);
         for track in tracks() {
             filled.clear();
@@ -98,15 +98,21 @@ pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, by_frame: bool, out: 
     true
 }
 
-/// `items` stably sorted by `key` (a counting sort), or `None` when a key is over
-/// `4 * len + 1024` (the counts would outgrow the items).
+/// Whether keys up to `max` are few enough for a count per key over `len` items: at most
+/// `4 * len + 1024` (more counts would outgrow the items).
+fn countable(max: u64, len: usize) -> bool {
+    max <= 4 * len as u64 + 1024
+}
+
+/// `items` stably sorted by `key` (a counting sort), or `None` when a key is not
+/// [`countable`].
 pub(crate) fn counting_sorted<T: Copy>(
     items: impl ExactSizeIterator<Item = T> + Clone,
     key: impl Fn(&T) -> u64,
 ) -> Option<Vec<T>> {
     let len = items.len();
     let max = items.clone().map(|item| key(&item)).max().unwrap_or(0);
-    if max > 4 * len as u64 + 1024 {
+    if !countable(max, len) {
         return None;
     }
     // starts[k]: where the next item of key k goes.
@@ -175,17 +181,8 @@ fn fills(f_pre: u32, f: u32, interval: u32) -> bool {
 
 /// The number of rows [`interpolate_into`] gives for `track`.
 fn filled_len<'a>(track: impl Iterator<Item = &'a ResultRow>, interval: u32) -> usize {
-    let mut previous: Option<u32> = None;
     let mut len = 0;
-    for row in track {
-        if let Some(p) = previous
-            && fills(p, row.frame, interval)
-        {
-            len += (row.frame - p - 1) as usize;
-        }
-        len += 1;
-        previous = Some(row.frame);
-    }
+    filled_frames(track, interval, |_| len += 1);
     len
 }
 
