@@ -10,6 +10,7 @@ fn main() {
     println!("cargo::rustc-check-cfg=cfg(no_shared)");
     println!("cargo::rerun-if-changed=build.rs");
     println!("cargo::rerun-if-env-changed=MOTTRACK_REQUIRE_SHARED");
+    println!("cargo::rustc-link-arg-bins=-no-pie");
     let required = std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1");
     let manifest = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
     let shared = Path::new(&manifest).join("../shared");

@@ -200,6 +200,23 @@ pub fn dot64(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0, |acc, (x, y)| acc + x * y)
 }
 
+/// [`dot64`] of `a` with each of `b` (each as long as `a`): every sum in [`dot64`]'s order,
+/// so the same bits, as four independent chains that the processor overlaps.
+#[inline]
+pub fn dot64_x4(a: &[f64], b: [&[f64]; 4]) -> [f64; 4] {
+    let n = a.len();
+    let (b0, b1, b2, b3) = (&b[0][..n], &b[1][..n], &b[2][..n], &b[3][..n]);
+    let mut acc = [0.0; 4];
+    for k in 0..n {
+        let x = a[k];
+        acc[0] += x * b0[k];
+        acc[1] += x * b1[k];
+        acc[2] += x * b2[k];
+        acc[3] += x * b3[k];
+    }
+    acc
+}
+
 /// The appearance state of one track.
 #[derive(Debug, Clone, PartialEq)]
 pub enum TrackAppearance {
@@ -324,6 +341,21 @@ impl TrackAppearance {
         }
     }
 
+    /// [`Self::distance`] of four detections' features: the same values, the EMA's four dot
+    /// products computed together ([`dot64_x4`]).
+    #[inline]
+    pub fn distances4(&self, features: [(&[f32], &[f64]); 4]) -> [Option<f64>; 4] {
+        if let Self::Ema { unit, .. } = self
+            && !unit.is_empty()
+            && features.iter().all(|(_, f)| f.len() == unit.len())
+        {
+            let d = dot64_x4(unit, [features[0].1, features[1].1, features[2].1, features[3].1]);
+            return [Some(1.0 - d[0]), Some(1.0 - d[1]), Some(1.0 - d[2]), Some(1.0 - d[3])];
+        }
+        let [a, b, c, d] = features;
+        [self.distance(a.0, a.1), self.distance(b.0, b.1), self.distance(c.0, c.1), self.distance(d.0, d.1)]
+    }
+
     /// Deep SORT's gallery, for the `nearest` kind.
     #[cfg(test)]
     pub fn gallery(&self) -> Option<&Gallery> {
@@ -351,6 +383,32 @@ mod tests {
         let d = appearance.distance(&[], &[0.0, 1.0]).unwrap();
         assert!((d - (1.0 - 0.1 / norm)).abs() < 1e-12);
         assert_eq!(appearance.distance(&[], &[]), None);
+    }
+
+    #[test]
+    fn four_dot_products_at_once_give_the_bits_of_one_at_a_time() {
+        // Values whose sums round differently in another order.
+        let v = |seed: usize| (0..128).map(|i| (((i * 7919 + seed * 104_729) % 1009) as f64 - 504.5) / 7.3).collect();
+        let (a, b): (Vec<f64>, Vec<Vec<f64>>) = (v(0), (1..=4).map(v).collect());
+        let quad = dot64_x4(&a, [&b[0], &b[1], &b[2], &b[3]]);
+        for (k, x) in b.iter().enumerate() {
+            assert_eq!(quad[k].to_bits(), dot64(&a, x).to_bits(), "lane {k}");
+        }
+        let reversed: f64 = a.iter().zip(&b[0]).rev().fold(0.0, |acc, (x, y)| acc + x * y);
+        assert_ne!(reversed.to_bits(), quad[0].to_bits(), "the test values are order sensitive");
+        // The EMA's distances, and a length mismatch falls back to one at a time (None).
+        let config = crate::config::AppearanceConfig::Ema { alpha: 0.9 };
+        let appearance = TrackAppearance::new(&config, &[], &a);
+        let short = [1.0, 2.0];
+        let four = appearance.distances4([(&[], &b[0]), (&[], &b[1]), (&[], &short), (&[], &b[3])]);
+        assert_eq!(four[2], None);
+        for (k, distance) in [(0, four[0]), (1, four[1]), (3, four[3])] {
+            assert_eq!(distance.map(f64::to_bits), appearance.distance(&[], &b[k]).map(f64::to_bits), "{k}");
+        }
+        let all = appearance.distances4([(&[], &b[0]), (&[], &b[1]), (&[], &b[2]), (&[], &b[3])]);
+        for (k, distance) in all.iter().enumerate() {
+            assert_eq!(distance.map(f64::to_bits), appearance.distance(&[], &b[k]).map(f64::to_bits), "{k}");
+        }
     }
 
     #[test]

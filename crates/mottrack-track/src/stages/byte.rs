@@ -106,23 +106,49 @@ impl ByteStage {
                     *cost = fuse_score(*cost, *score);
                 }
             }
+            // np.minimum of the cost and the gated embedding distance: a NaN on either side
+            // gives NaN.
+            let combine = |cost: &mut f64, distance: Option<f64>| {
+                let embedding = distance.map_or(1.0, |distance| distance.max(0.0) / 2.0);
+                let embedding = if embedding > reid.appearance_thresh { 1.0 } else { embedding };
+                *cost = if cost.is_nan() || embedding.is_nan() { f64::NAN } else { cost.min(embedding) };
+            };
+            let features = |col: usize| {
+                let detection = &context.detections[detections[col]];
+                (detection.feature, detection.feature64)
+            };
+            let width = detections.len();
             for (row, &k) in tracks.iter().enumerate() {
                 let appearance = &context.tracks[k].appearance;
-                for (col, &d) in detections.iter().enumerate() {
-                    let detection = &context.detections[d];
-                    let at = row * detections.len() + col;
-                    // A pair beyond the proximity gate takes 1 whatever its appearance
-                    // distance (even NaN: `max(0.0)` drops it), so that is not computed.
-                    let embedding = if plain[at] > reid.proximity_thresh {
-                        1.0
-                    } else {
-                        let embedding = appearance
-                            .distance(detection.feature, detection.feature64)
-                            .map_or(1.0, |distance| distance.max(0.0) / 2.0);
-                        if embedding > reid.appearance_thresh { 1.0 } else { embedding }
-                    };
-                    // np.minimum: a NaN on either side gives NaN.
-                    cost[at] = if cost[at].is_nan() || embedding.is_nan() { f64::NAN } else { cost[at].min(embedding) };
+                let (cost, plain) = (&mut cost[row * width..][..width], &plain[row * width..][..width]);
+                // A pair beyond the proximity gate takes 1 whatever its appearance distance
+                // (even NaN: `max(0.0)` drops it), so that is not computed; the others
+                // four at a time.
+                let mut near = [0; 4];
+                let mut count = 0;
+                for col in 0..width {
+                    if plain[col] > reid.proximity_thresh {
+                        combine(&mut cost[col], None);
+                        continue;
+                    }
+                    near[count] = col;
+                    count += 1;
+                    if count == 4 {
+                        let distances = appearance.distances4([
+                            features(near[0]),
+                            features(near[1]),
+                            features(near[2]),
+                            features(near[3]),
+                        ]);
+                        for (&col, distance) in near.iter().zip(distances) {
+                            combine(&mut cost[col], distance);
+                        }
+                        count = 0;
+                    }
+                }
+                for &col in &near[..count] {
+                    let (feature, feature64) = features(col);
+                    combine(&mut cost[col], appearance.distance(feature, feature64));
                 }
             }
         }

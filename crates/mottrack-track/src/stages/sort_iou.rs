@@ -94,10 +94,18 @@ impl Stage for SortIou {
 pub fn embedding_term(detections: &[&[f64]], tracks: &[&[f64]], weights: EmbeddingWeights) -> Vec<f64> {
     let (rows, cols) = (detections.len(), tracks.len());
     let mut emb = Vec::with_capacity(rows * cols);
+    let dot = |det: &[f64], trk: &[f64]| if det.len() == trk.len() { crate::appearance::dot64(det, trk) } else { 0.0 };
     for det in detections {
-        for trk in tracks {
-            emb.push(if det.len() == trk.len() { crate::appearance::dot64(det, trk) } else { 0.0 });
+        // Four tracks at a time where all have the detection's length (the same sums).
+        let mut quads = tracks.chunks_exact(4);
+        for quad in quads.by_ref() {
+            if quad.iter().all(|trk| trk.len() == det.len()) {
+                emb.extend(crate::appearance::dot64_x4(det, [quad[0], quad[1], quad[2], quad[3]]));
+            } else {
+                emb.extend(quad.iter().map(|trk| dot(det, trk)));
+            }
         }
+        emb.extend(quads.remainder().iter().map(|trk| dot(det, trk)));
     }
     let Some(max_bonus) = weights.max_bonus else {
         return emb.into_iter().map(|e| e * weights.weight).collect();
@@ -246,5 +254,23 @@ mod tests {
         let a = associate(1, 1, &iou, &[] as &[Vec<f64>], 0.3).unwrap();
         // Indicator all zero: max row count 0 != 1, so the solver runs and keeps the pair.
         assert_eq!(a.matches, vec![(0, 0)]);
+    }
+
+    #[test]
+    fn the_embedding_similarity_is_each_plain_dot_product_and_zero_for_a_missing_feature() {
+        let v =
+            |seed: usize| -> Vec<f64> { (0..16).map(|i| (((i * 31 + seed * 17) % 23) as f64 - 11.0) / 3.0).collect() };
+        let (dets, trks): (Vec<Vec<f64>>, Vec<Vec<f64>>) = ((0..2).map(v).collect(), (2..11).map(v).collect());
+        let mut trk_refs: Vec<&[f64]> = trks.iter().map(Vec::as_slice).collect();
+        let det_refs: Vec<&[f64]> = dets.iter().map(Vec::as_slice).collect();
+        // Nine tracks: two groups of four (the second holds one without a feature) and one.
+        trk_refs[5] = &[];
+        let emb = embedding_term(&det_refs, &trk_refs, EmbeddingWeights { weight: 1.0, max_bonus: None });
+        for (d, det) in det_refs.iter().enumerate() {
+            for (t, trk) in trk_refs.iter().enumerate() {
+                let want = if trk.is_empty() { 0.0 } else { crate::appearance::dot64(det, trk) };
+                assert_eq!(emb[d * trk_refs.len() + t].to_bits(), want.to_bits(), "detection {d}, track {t}");
+            }
+        }
     }
 }
