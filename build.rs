@@ -2,7 +2,8 @@
 //! absent, so the tests that need it are marked ignored in cargo's own summary
 //! (`#[cfg_attr(no_shared, ignore)]`). With `MOTTRACK_REQUIRE_SHARED=1` (CI) the cfg is never
 //! set: those tests then run and fail when the data is missing. The check runs when this file
-//! or that variable changes; after adding `../shared` later, `touch build.rs`.
+//! or that variable changes; after adding `../shared` later, `touch build.rs`. On Linux it also
+//! links the binary without PIE.
 
 use std::path::Path;
 
@@ -10,7 +11,11 @@ fn main() {
     println!("cargo::rustc-check-cfg=cfg(no_shared)");
     println!("cargo::rerun-if-changed=build.rs");
     println!("cargo::rerun-if-env-changed=MOTTRACK_REQUIRE_SHARED");
-    println!("cargo::rustc-link-arg-bins=-no-pie");
+    // Linux: the binary is a fixed-address executable, so the loader applies no relocations
+    // at start (see docs/performance.md, "The fixed cost of a run").
+    if std::env::var("CARGO_CFG_TARGET_OS").is_ok_and(|os| os == "linux") {
+        println!("cargo::rustc-link-arg-bins=-no-pie");
+    }
     let required = std::env::var("MOTTRACK_REQUIRE_SHARED").is_ok_and(|v| v == "1");
     let manifest = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
     let shared = Path::new(&manifest).join("../shared");

@@ -134,3 +134,15 @@ fn the_allocator_options_are_set_before_the_first_allocation() {
     assert!(log.contains("option 'arena_reserve': 262144 KiB"), "{log}");
     assert!(log.contains("option 'purge_delay': -1"), "{log}");
 }
+
+/// build.rs links the Linux binary without PIE: the loader has no relocations to apply at
+/// start (ELF type 2, `ET_EXEC`, not 3, `ET_DYN`).
+#[cfg(target_os = "linux")]
+#[test]
+fn the_linux_binary_is_a_fixed_address_executable() {
+    use std::io::Read;
+    let mut header = [0_u8; 18];
+    std::fs::File::open(env!("CARGO_BIN_EXE_mottrack")).unwrap().read_exact(&mut header).unwrap();
+    assert_eq!(&header[..4], b"\x7fELF");
+    assert_eq!(u16::from_le_bytes([header[16], header[17]]), 2, "not ET_EXEC");
+}
