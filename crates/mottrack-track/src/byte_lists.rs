@@ -81,11 +81,54 @@ pub fn end_step(tracks: &mut Vec<Track>, step: u64, max_time_lost: u64, duplicat
         }
         return;
     }
-    let mut slots: Vec<Option<Track>> = tracks.drain(..).map(Some).collect();
-    for (k, in_lost) in order {
-        if let Some(mut track) = slots[k].take() {
-            track.byte.in_lost_list = in_lost;
-            tracks.push(track);
+    reorder(tracks, order.iter().map(|&(k, _)| k));
+    for (track, &(_, in_lost)) in tracks.iter_mut().zip(&order) {
+        track.byte.in_lost_list = in_lost;
+    }
+}
+
+/// Puts `items[order[0]], items[order[1]], ...` (distinct indices) first, in that order, and
+/// drops the rest: each item is swapped to its place, so only the misplaced ones move.
+fn reorder<T>(items: &mut Vec<T>, order: impl ExactSizeIterator<Item = usize>) {
+    let (n, m) = (items.len(), order.len());
+    // position[k]: where item k is now; holder[p]: which item is at p.
+    let mut position: Vec<usize> = (0..n).collect();
+    let mut holder: Vec<usize> = (0..n).collect();
+    for (p, k) in order.enumerate() {
+        let q = position[k];
+        debug_assert!(q >= p, "index {k} given twice");
+        if q != p {
+            items.swap(p, q);
+            let displaced = holder[p];
+            (holder[q], position[displaced]) = (displaced, q);
+            (holder[p], position[k]) = (k, p);
+        }
+    }
+    items.truncate(m);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::reorder;
+
+    #[test]
+    fn reorder_takes_the_given_items_in_order_and_drops_the_rest() {
+        // Every order of 0..4 items out of 5 (and a longer shuffle).
+        let mut orders: Vec<Vec<usize>> = vec![vec![]];
+        for _ in 0..4 {
+            let longer: Vec<Vec<usize>> = orders
+                .iter()
+                .flat_map(|o| (0..5).filter(|k| !o.contains(k)).map(move |k| [o.clone(), vec![k]].concat()))
+                .collect();
+            orders.extend(longer);
+        }
+        orders.push(vec![7, 3, 9, 0, 8, 1, 6, 2, 5, 4]);
+        for order in orders {
+            let n = if order.len() == 10 { 10 } else { 5 };
+            let mut items: Vec<String> = (0..n).map(|k| format!("track {k}")).collect();
+            reorder(&mut items, order.iter().copied());
+            let want: Vec<String> = order.iter().map(|k| format!("track {k}")).collect();
+            assert_eq!(items, want, "{order:?}");
         }
     }
 }

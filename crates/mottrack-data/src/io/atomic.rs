@@ -76,7 +76,30 @@ pub struct AtomicFile {
     target: PathBuf,
     temporary: PathBuf,
     file: Option<std::io::BufWriter<std::fs::File>>,
+    /// Bytes handed to the file so far, and how many of them were handed to the disk
+    /// ([`start_writeback`]).
+    written: u64,
+    started: u64,
 }
+
+/// Asks the kernel to start writing `len` bytes of `file` from `offset` to the disk without
+/// waiting, so that the flush at [`AtomicFile::commit`] finds less to write (Linux only; a
+/// hint: failures are ignored, the flush decides).
+fn start_writeback(file: &std::fs::File, offset: u64, len: u64) {
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::fd::AsRawFd;
+        let (Ok(offset), Ok(len)) = (i64::try_from(offset), i64::try_from(len)) else { return };
+        // SAFETY: a plain system call on an open descriptor; it reads no memory of ours.
+        unsafe { libc::sync_file_range(file.as_raw_fd(), offset, len, libc::SYNC_FILE_RANGE_WRITE) };
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = (file, offset, len);
+}
+
+/// The bytes [`AtomicFile::write_all`] lets pile up in the file before it starts their
+/// writeback.
+const WRITEBACK_STEP: u64 = 1 << 16;
 
 impl AtomicFile {
     /// Starts writing `path`, creating its parent folder if needed.
@@ -90,15 +113,26 @@ impl AtomicFile {
             let _ = std::fs::remove_file(&temporary);
         }
         let file = create_new(&temporary).map_err(io_error("create", &temporary))?;
-        Ok(Self { target: path.to_path_buf(), temporary, file: Some(std::io::BufWriter::with_capacity(1 << 16, file)) })
+        Ok(Self {
+            target: path.to_path_buf(),
+            temporary,
+            file: Some(std::io::BufWriter::with_capacity(1 << 16, file)),
+            written: 0,
+            started: 0,
+        })
     }
 
-    /// Appends `bytes`.
+    /// Appends `bytes`; once a step's worth has reached the file, its writeback starts.
     pub fn write_all(&mut self, bytes: &[u8]) -> Result<(), WriteError> {
-        match &mut self.file {
-            Some(file) => file.write_all(bytes).map_err(io_error("write", &self.temporary)),
-            None => Ok(()),
+        let Some(file) = &mut self.file else { return Ok(()) };
+        file.write_all(bytes).map_err(io_error("write", &self.temporary))?;
+        self.written += bytes.len() as u64;
+        let in_file = self.written - file.buffer().len() as u64;
+        if in_file - self.started >= WRITEBACK_STEP {
+            start_writeback(file.get_ref(), self.started, in_file - self.started);
+            self.started = in_file;
         }
+        Ok(())
     }
 
     /// Flushes the file to disk and renames it to its target.
