@@ -54,7 +54,51 @@ extern "C" fn set_allocator_options() {
     }
 }
 
+/// The message of a bus error in a map of an input file: the file shrank while it was read.
+const BUS_ERROR_TAIL: &[u8] = b" changed while it was read (truncated?); run again\n";
+
+/// `SIGBUS` in a map of an input file (a page beyond the end of a file truncated meanwhile):
+/// one line naming the file, then the exit status of bad input. Async-signal-safe: atomic
+/// loads, write(2) and _exit only. A bus error elsewhere gets the default action.
+extern "C" fn on_bus_error(_: std::ffi::c_int, info: *mut libc::siginfo_t, _: *mut std::ffi::c_void) {
+    // SAFETY: the kernel passes a valid siginfo_t to an SA_SIGINFO handler.
+    let address = unsafe { (*info).si_addr() } as usize;
+    let Some(path) = mottrack_data::io::map::path_at(address) else {
+        // Returning re-runs the faulting access, which the default action then ends.
+        // SAFETY: sigaction is async-signal-safe; a zeroed action with SIG_DFL is valid.
+        unsafe {
+            let mut default: libc::sigaction = std::mem::zeroed();
+            default.sa_sigaction = libc::SIG_DFL;
+            libc::sigaction(libc::SIGBUS, &default, std::ptr::null_mut());
+        }
+        return;
+    };
+    for part in [&b"error: "[..], path, BUS_ERROR_TAIL] {
+        // SAFETY: writes bytes of live slices to stderr.
+        unsafe { libc::write(2, part.as_ptr().cast(), part.len()) };
+    }
+    // SAFETY: ends the process without running anything else.
+    unsafe { libc::_exit(cli::EXIT_FAILURE.into()) }
+}
+
+/// Installs [`on_bus_error`], then lets the input files be read through memory maps (only
+/// a process that handles their bus errors may map them).
+fn map_inputs() {
+    // SAFETY: a zeroed sigaction is valid; the handler has the SA_SIGINFO signature.
+    let installed = unsafe {
+        let mut action: libc::sigaction = std::mem::zeroed();
+        action.sa_sigaction = on_bus_error as *const () as libc::sighandler_t;
+        action.sa_flags = libc::SA_SIGINFO | libc::SA_ONSTACK;
+        libc::sigemptyset(&mut action.sa_mask);
+        libc::sigaction(libc::SIGBUS, &action, std::ptr::null_mut()) == 0
+    };
+    if installed {
+        mottrack_data::io::map::enable();
+    }
+}
+
 fn main() -> ExitCode {
+    map_inputs();
     let cli = cli::Cli::try_parse().unwrap_or_else(|error| cli::exit_refused(error));
     match cli::execute(cli) {
         Ok(code) => code,
@@ -80,5 +124,53 @@ mod tests {
         // SAFETY: reads integer options.
         assert_eq!(unsafe { mi_option_get(super::MI_OPTION_PURGE_DELAY) }, 1000);
         assert_eq!(unsafe { mi_option_get(super::MI_OPTION_ARENA_RESERVE) }, 1 << 20);
+    }
+
+    /// Set in the child process of [`a_bus_error_in_a_map_names_the_file_and_exits_1`]: the
+    /// detection file it truncates.
+    const CHILD: &str = "MOTTRACK_TEST_BUS_ERROR_FILE";
+
+    /// Frame, -1, box, confidence, then a 2-value feature, as a float64 `.npy` of `rows` rows.
+    fn npy(rows: usize) -> Vec<u8> {
+        let dict = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': ({rows}, 9), }}");
+        let mut header = format!("{dict:<117}\n").into_bytes();
+        header.splice(0..0, *b"\x93NUMPY\x01\x00\x76\x00");
+        for i in 0..rows {
+            let row = [(i / 4 + 1) as f64, -1.0, 10.0, 20.0, 30.0, 60.0, 0.9, 1.0, 0.5];
+            header.extend(row.iter().flat_map(|v| v.to_le_bytes()));
+        }
+        header
+    }
+
+    /// The child: maps a checked file with the handler installed, truncates the file once its
+    /// stream is open, and reads a frame, which touches a page past the file's new end.
+    #[test]
+    #[ignore = "run by a_bus_error_in_a_map_names_the_file_and_exits_1 in a child process"]
+    fn bus_error_child() {
+        use mottrack_data::io::detections::{DetectionIndex, Features, FrameSource};
+        let Some(path) = std::env::var_os(CHILD).map(std::path::PathBuf::from) else { return };
+        super::map_inputs();
+        let index = DetectionIndex::check(&path, 1000, 2, Features::Float32, |_| {}).unwrap();
+        let mut stream = index.held_stream(Features::Float32).expect("the file is mapped");
+        std::fs::File::options().write(true).open(&path).unwrap().set_len(0).unwrap();
+        let frame = stream.frame(900);
+        panic!("the truncated map was read without a bus error: {:?}", frame.map(|f| f.rows.len()));
+    }
+
+    #[test]
+    fn a_bus_error_in_a_map_names_the_file_and_exits_1() {
+        let temp = tempfile::tempdir().unwrap();
+        let path = temp.path().join("SEQ-01.npy");
+        std::fs::write(&path, npy(4000)).unwrap();
+        let child = std::process::Command::new(std::env::current_exe().unwrap())
+            .args(["--exact", "tests::bus_error_child", "--ignored", "--nocapture", "--test-threads", "1"])
+            .env(CHILD, &path)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&child.stderr);
+        assert_eq!(child.status.code(), Some(i32::from(crate::cli::EXIT_FAILURE)), "{stderr}");
+        let line = format!("error: {} changed while it was read (truncated?); run again\n", path.display());
+        assert!(stderr.ends_with(&line), "{stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
     }
 }

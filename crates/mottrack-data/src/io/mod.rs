@@ -6,4 +6,5 @@ pub mod detections;
 pub mod entry;
 pub mod import;
 pub mod lock;
+pub mod map;
 mod npy;

@@ -74,6 +74,9 @@ impl DetectionFile {
     /// Reads and validates `path`, decoding what `features` says.
     pub fn read_as(path: &Path, length: u32, dimension: usize, features: Features) -> Result<Self, InputError> {
         let index = DetectionIndex::check(path, length, dimension, features, |_| {})?;
+        if let Some(stream) = index.held_stream(features) {
+            return Self::collect(&index, stream);
+        }
         let file = index.open()?;
         Self::load(&index, &file)
     }
@@ -101,8 +104,15 @@ impl DetectionFile {
 
     /// Every frame of `index`, read from `source`.
     fn load<R: ReadAt + ?Sized>(index: &DetectionIndex, source: &R) -> Result<Self, InputError> {
+        Self::collect(index, DetectionStream::new(index, source, index.decoder.features()))
+    }
+
+    /// Every frame of `index`, from `stream`.
+    fn collect<R: ReadAt + ?Sized>(
+        index: &DetectionIndex,
+        mut stream: DetectionStream<'_, R>,
+    ) -> Result<Self, InputError> {
         let features = index.decoder.features();
-        let mut stream = DetectionStream::new(index, source, features);
         let dimension = index.decoder.kept_dimension(features);
         let mut frames = Vec::with_capacity(index.length as usize);
         let (mut features, mut features64) = (Vec::new(), Vec::new());

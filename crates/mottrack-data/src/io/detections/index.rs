@@ -3,6 +3,7 @@
 
 use super::decoder::RowDecoder;
 use super::{DetectionRow, Features, Layout};
+use crate::io::map::{self, Map};
 use crate::io::npy::{NpyHeader, read_full};
 use mottrack_core::error::InputError;
 use std::path::{Path, PathBuf};
@@ -64,12 +65,50 @@ pub struct DetectionIndex {
 }
 
 /// The rows of a checked file kept in memory: every row's bytes, or only those of its
-/// leading columns (frame, id, box, confidence) when no feature was checked.
+/// leading columns (frame, id, box, confidence) when no feature was checked; or a map of the
+/// file ([`crate::io::map`]).
 #[derive(Debug)]
 pub(crate) struct Held {
-    pub(crate) bytes: Vec<u8>,
+    kept: Kept,
     /// The bytes kept per row.
     pub(crate) row_bytes: usize,
+}
+
+#[derive(Debug)]
+enum Kept {
+    /// The rows' bytes, copied by the check.
+    Copied(Vec<u8>),
+    /// The mapped file, whose rows start at `data_offset`.
+    Mapped { map: Map, data_offset: usize },
+}
+
+impl Held {
+    /// The bytes of `count` rows from the 0-based matrix index `first` on.
+    pub(crate) fn rows(&self, first: usize, count: usize) -> &[u8] {
+        let (bytes, offset) = match &self.kept {
+            Kept::Copied(bytes) => (&bytes[..], 0),
+            Kept::Mapped { map, data_offset } => (map.bytes(), *data_offset),
+        };
+        let start = offset + first * self.row_bytes;
+        &bytes[start..start + count * self.row_bytes]
+    }
+
+    /// The mapped file, when the rows are a map of it: bytes that may have changed since
+    /// the check, to be decoded as read ones.
+    pub(crate) fn mapped(&self) -> Option<&std::fs::File> {
+        match &self.kept {
+            Kept::Copied(_) => None,
+            Kept::Mapped { map, .. } => Some(map.file()),
+        }
+    }
+}
+
+/// Where [`DetectionIndex::check_rows`] takes the matrix's rows from.
+enum Rows<'a, R> {
+    /// Read through a block.
+    Read(&'a mut R),
+    /// The bytes from the first row on (a map of the file), decoded in place.
+    Bytes(&'a [u8]),
 }
 
 impl DetectionIndex {
@@ -97,6 +136,20 @@ impl DetectionIndex {
         hold: impl FnOnce(u64) -> bool,
         visit: impl FnMut(&DetectionRow),
     ) -> Result<Self, InputError> {
+        Self::check_mapping(path, length, dimension, features, map::enabled(), hold, visit)
+    }
+
+    /// [`DetectionIndex::check_holding`], through a map of the file when `mapping` and
+    /// [`Map::of`] gives one: the index then holds the map, whatever `hold` says.
+    pub(crate) fn check_mapping(
+        path: &Path,
+        length: u32,
+        dimension: usize,
+        features: Features,
+        mapping: bool,
+        hold: impl FnOnce(u64) -> bool,
+        visit: impl FnMut(&DetectionRow),
+    ) -> Result<Self, InputError> {
         let mut file = crate::io::entry::open_input(path).map_err(|e| {
             if e.kind() == std::io::ErrorKind::NotFound {
                 InputError::file(path, "detection file not found (expected <detections>/<SEQ>.npy)")
@@ -106,7 +159,11 @@ impl DetectionIndex {
         })?;
         let stamp = stamp_of(&file);
         let file_length = stamp.map_or(u64::MAX, |(length, _)| length);
-        let header = NpyHeader::read(path, &mut file)?;
+        let mapped = stamp.filter(|_| mapping).and_then(|(length, _)| Map::of(&file, path, length));
+        let header = match &mapped {
+            Some(map) => NpyHeader::read(path, &mut map.bytes())?,
+            None => NpyHeader::read(path, &mut file)?,
+        };
         // A corrupt header must not make us reserve memory the file cannot fill.
         let needed = (header.rows as u64).saturating_mul(header.row_bytes() as u64);
         if needed > file_length {
@@ -118,6 +175,16 @@ impl DetectionIndex {
                 ),
             ));
         }
+        if let Some(map) = mapped {
+            let data_offset = usize::try_from(header.data_offset).unwrap_or(usize::MAX);
+            let data = map.bytes().get(data_offset..).unwrap_or(&[]);
+            let mut index =
+                Self::check_rows(path, &header, Rows::<&[u8]>::Bytes(data), length, dimension, features, None, visit)?;
+            let kept = Kept::Mapped { map, data_offset };
+            index.held = Some(std::sync::Arc::new(Held { kept, row_bytes: header.row_bytes() }));
+            index.stamp = stamp;
+            return Ok(index);
+        }
         let kept_row_bytes = if features == Features::None {
             header.element.size() * Self::layout(path, header.columns, dimension)?.leading_columns()
         } else {
@@ -125,8 +192,9 @@ impl DetectionIndex {
         };
         let mut held = (stamp.is_some() && hold((header.rows as u64).saturating_mul(kept_row_bytes as u64)))
             .then(|| (Vec::new(), kept_row_bytes));
-        let mut index = Self::check_rows(path, &header, &mut file, length, dimension, features, held.as_mut(), visit)?;
-        index.held = held.map(|(bytes, row_bytes)| std::sync::Arc::new(Held { bytes, row_bytes }));
+        let rows = Rows::Read(&mut file);
+        let mut index = Self::check_rows(path, &header, rows, length, dimension, features, held.as_mut(), visit)?;
+        index.held = held.map(|(bytes, row_bytes)| std::sync::Arc::new(Held { kept: Kept::Copied(bytes), row_bytes }));
         index.stamp = stamp;
         Ok(index)
     }
@@ -147,16 +215,16 @@ impl DetectionIndex {
         features: Features,
         visit: impl FnMut(&DetectionRow),
     ) -> Result<Self, InputError> {
-        Self::check_rows(path, header, reader, length, dimension, features, None, visit)
+        Self::check_rows(path, header, Rows::Read(reader), length, dimension, features, None, visit)
     }
 
-    /// [`DetectionIndex::check_stream`], appending to `keep.0` the first `keep.1` bytes of
-    /// every row checked.
+    /// [`DetectionIndex::check_stream`] on `rows`, appending to `keep.0` the first `keep.1`
+    /// bytes of every row checked.
     #[allow(clippy::too_many_arguments)]
-    fn check_rows(
+    fn check_rows<R: std::io::Read>(
         path: &Path,
         header: &NpyHeader,
-        reader: &mut impl std::io::Read,
+        mut source: Rows<'_, R>,
         length: u32,
         dimension: usize,
         features: Features,
@@ -180,11 +248,19 @@ impl DetectionIndex {
         let row_bytes = header.row_bytes();
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
-        let block_rows = (WINDOW / row_bytes.max(1)).clamp(1, rows);
-        // Without held rows, as large as a stream's window over small frames, for the stream
-        // to take.
-        let spare = if keep.is_some() { 0 } else { WINDOW.min(rows * row_bytes) };
-        let mut block = vec![0_u8; (block_rows * row_bytes).max(spare)];
+        // In place from bytes: one block of every row they hold.
+        let in_place = match source {
+            Rows::Bytes(bytes) => Some(&bytes[..bytes.len().min(rows * row_bytes)]),
+            Rows::Read(_) => None,
+        };
+        let block_rows = match in_place {
+            Some(_) => rows.max(1),
+            None => (WINDOW / row_bytes.max(1)).clamp(1, rows),
+        };
+        // Read without held rows: as large as a stream's window over small frames, for the
+        // stream to take.
+        let spare = if keep.is_some() || in_place.is_some() { 0 } else { WINDOW.min(rows * row_bytes) };
+        let mut block = if in_place.is_some() { Vec::new() } else { vec![0_u8; (block_rows * row_bytes).max(spare)] };
         if let Some((kept, width)) = keep.as_deref_mut() {
             // Reserved after the small buffers above: a large allocation placed before them
             // pushes them into memory no earlier allocation touched (one more page fault).
@@ -193,8 +269,15 @@ impl DetectionIndex {
         let mut start = 0;
         while start < rows {
             let wanted = block_rows.min(rows - start);
-            let got = read_full(reader, &mut block[..wanted * row_bytes])
-                .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+            let (got, block) = match (&mut source, in_place) {
+                (_, Some(bytes)) => (bytes.len(), bytes),
+                (Rows::Read(reader), None) => {
+                    let got = read_full(&mut **reader, &mut block[..wanted * row_bytes])
+                        .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
+                    (got, &block[..])
+                }
+                (Rows::Bytes(_), None) => unreachable!("bytes are decoded in place"),
+            };
             let complete = got / row_bytes;
             for (offset, bytes) in block[..complete * row_bytes].chunks_exact(row_bytes).enumerate() {
                 let index = start + offset;

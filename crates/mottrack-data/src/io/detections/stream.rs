@@ -61,6 +61,8 @@ pub struct DetectionStream<'a, R: ReadAt + ?Sized> {
     rows: Vec<DetectionRow>,
     rows_features: Vec<f32>,
     features64: Vec<f64>,
+    /// The mapped file held no longer has the checked stamp: every frame is refused.
+    stale: bool,
 }
 
 impl DetectionIndex {
@@ -80,8 +82,18 @@ impl DetectionIndex {
 impl DetectionIndex {
     /// A stream over the bytes held since the check ([`DetectionIndex::check_holding`]),
     /// `None` when they were not kept (then [`DetectionIndex::open`] the file).
+    /// A map of the file ([`crate::io::map`]) is refused by the stream's first frame, before
+    /// any page of it is touched, when the mapped file (truncated, rewritten) or the file now
+    /// at its path (replaced) no longer has the checked stamp, as [`DetectionIndex::open`]
+    /// refuses it.
     pub fn held_stream(&self, features: Features) -> Option<DetectionStream<'_, [u8]>> {
-        self.held.as_ref().map(|_| DetectionStream::new(self, &[][..], features))
+        let held = self.held.as_ref()?;
+        let mut stream = DetectionStream::new(self, &[][..], features);
+        stream.stale = held.mapped().is_some_and(|file| {
+            let at_path = std::fs::metadata(&self.path).ok().map(|m| (m.len(), m.modified().ok()));
+            stamp_of(file) != self.stamp || at_path != self.stamp
+        });
+        Some(stream)
     }
 }
 
@@ -120,6 +132,7 @@ impl<'a, R: ReadAt + ?Sized> DetectionStream<'a, R> {
             rows: Vec::with_capacity(most),
             rows_features: Vec::with_capacity(if features == Features::Float32 { most * dimension } else { 0 }),
             features64: Vec::with_capacity(if features == Features::Float64 { most * dimension } else { 0 }),
+            stale: false,
         }
     }
 }
@@ -141,23 +154,29 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
         self.rows_features.clear();
         self.features64.clear();
         let runs = frame.checked_sub(1).and_then(|f| index.runs.get(f as usize)).map_or(&[][..], Vec::as_slice);
+        if self.stale {
+            return Err(changed(&index.path));
+        }
         let data_end = index.data_offset + (index.len() * row_bytes) as u64;
         for run in runs {
             let length = run.count * row_bytes;
             if let Some(held) = &index.held {
-                let width = held.row_bytes;
-                let start = run.first * width;
-                for (k, bytes) in held.bytes[start..start + run.count * width].chunks_exact(width).enumerate() {
+                // A map's bytes are the file's now: checked again as read ones are.
+                let mapped = held.mapped().is_some();
+                for (k, bytes) in held.rows(run.first, run.count).chunks_exact(held.row_bytes).enumerate() {
                     let position = self.rows.len();
-                    let (_, row) = decoder.decode(
+                    let (found, row) = decoder.decode(
                         run.first + k,
                         bytes,
                         position,
                         self.features,
-                        true,
+                        !mapped,
                         &mut self.rows_features,
                         &mut self.features64,
                     )?;
+                    if mapped && found != frame {
+                        return Err(changed(&index.path));
+                    }
                     self.rows.push(row);
                 }
                 continue;
@@ -207,7 +226,8 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
     }
 
     fn finish(&mut self) -> Result<(), InputError> {
-        match self.source.stamp() {
+        let mapped = self.index.held.as_ref().and_then(|held| held.mapped());
+        match mapped.map(stamp_of).unwrap_or_else(|| self.source.stamp()) {
             Some(now) if Some(now) != self.index.stamp => Err(changed(&self.index.path)),
             _ => Ok(()),
         }
@@ -426,6 +446,104 @@ mod tests {
         // The file gone, the held rows still stream.
         std::fs::remove_file(&path).unwrap();
         assert_eq!(held.held_stream(Features::Float32).unwrap().frame(1).unwrap().rows.len(), 2);
+    }
+
+    #[test]
+    fn a_mapped_file_checks_and_streams_as_the_read_one() {
+        let temp = tempfile::tempdir().unwrap();
+        let path = temp.path().join("S.npy");
+        let rows = [row(2.0, 1.0), row(1.0, 2.0), row(1.0, 3.0), row(2.0, 4.0), row(3.0, 5.0)];
+        write_npy(&path, &rows);
+        for features in [Features::None, Features::Float32, Features::Float64] {
+            let check = |mapping| {
+                let mut seen = Vec::new();
+                let index = DetectionIndex::check_mapping(&path, 3, 2, features, mapping, |_| false, |r| seen.push(*r));
+                (index.unwrap(), seen)
+            };
+            let ((read, read_rows), (mapped, mapped_rows)) = (check(false), check(true));
+            assert!(mapped.is_held() && !read.is_held() && mapped.held.as_ref().unwrap().mapped().is_some());
+            assert_eq!(
+                (read_rows, &read.runs, read.max_confidence),
+                (mapped_rows, &mapped.runs, mapped.max_confidence)
+            );
+            let file = read.open().unwrap();
+            let mut from_file = DetectionStream::new(&read, &file, features);
+            let mut from_map = mapped.held_stream(features).unwrap();
+            for frame in [1, 2, 3, 2] {
+                let (a, b) = (from_file.frame(frame).unwrap(), from_map.frame(frame).unwrap());
+                assert_eq!(a.rows, b.rows, "{features:?} frame {frame}");
+                for r in a.rows {
+                    assert_eq!((a.feature(r), a.feature64(r)), (b.feature(r), b.feature64(r)));
+                }
+            }
+            from_map.finish().unwrap();
+        }
+        // Bad files fail the same way either way.
+        let mut bad = row(2.0, 1.0);
+        bad[3] = f64::INFINITY;
+        write_npy(&path, &[row(1.0, 1.0), bad]);
+        let mut bytes = std::fs::read(&path).unwrap();
+        let error = |mapping| {
+            DetectionIndex::check_mapping(&path, 3, 2, Features::Float32, mapping, |_| false, |_| {}).unwrap_err()
+        };
+        assert_eq!(error(true).to_string(), error(false).to_string());
+        assert!(error(true).to_string().contains("row 2: non-finite value inf in column 4"), "{}", error(true));
+        bytes.truncate(bytes.len() - 80);
+        std::fs::write(&path, &bytes).unwrap();
+        assert_eq!(error(true).to_string(), error(false).to_string());
+        assert!(error(true).to_string().contains("truncated data"), "{}", error(true));
+        std::fs::write(&path, &bytes[..40]).unwrap();
+        assert_eq!(error(true).to_string(), error(false).to_string());
+    }
+
+    #[test]
+    fn a_mapped_file_changed_after_its_check_is_refused_before_its_pages_are_read() {
+        let temp = tempfile::tempdir().unwrap();
+        let path = temp.path().join("S.npy");
+        let rows = [row(1.0, 1.0), row(2.0, 2.0), row(3.0, 3.0)];
+        let check = || DetectionIndex::check_mapping(&path, 3, 2, Features::Float32, true, |_| false, |_| {}).unwrap();
+        let refused = |index: &DetectionIndex| {
+            let error = index.held_stream(Features::Float32).unwrap().frame(1).unwrap_err();
+            assert!(error.to_string().contains("changed after it was checked; run again"), "{error}");
+        };
+        // Truncated: refused by the stamp, before a page past the new end is touched (which
+        // would raise SIGBUS).
+        write_npy(&path, &rows);
+        let index = check();
+        std::fs::File::options().write(true).open(&path).unwrap().set_len(64).unwrap();
+        refused(&index);
+        // Replaced by another file at the path.
+        write_npy(&path, &rows);
+        let index = check();
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        let other = temp.path().join("T.npy");
+        write_npy(&other, &rows);
+        std::fs::rename(&other, &path).unwrap();
+        refused(&index);
+        // Rewritten in place with other frames and the old stamp put back: the map shows the
+        // new bytes, whose frames no longer match the check's.
+        write_npy(&path, &rows);
+        let index = check();
+        let modified = std::fs::metadata(&path).unwrap().modified().unwrap();
+        let rewrite = |rows: &[Vec<f64>]| {
+            let mut bytes = Vec::new();
+            write_npy(&other, rows);
+            std::io::Read::read_to_end(&mut std::fs::File::open(&other).unwrap(), &mut bytes).unwrap();
+            let mut file = std::fs::File::options().write(true).open(&path).unwrap();
+            std::io::Write::write_all(&mut file, &bytes).unwrap();
+            file.set_modified(modified).unwrap();
+        };
+        rewrite(&[row(2.0, 1.0), row(1.0, 2.0), row(3.0, 3.0)]);
+        refused(&index);
+        // Rewritten in place while streamed: its end refuses it.
+        rewrite(&rows);
+        let index = check();
+        let mut stream = index.held_stream(Features::Float32).unwrap();
+        assert_eq!(stream.frame(1).unwrap().rows.len(), 1);
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        std::fs::write(&path, std::fs::read(&path).unwrap()).unwrap();
+        let error = stream.finish().unwrap_err();
+        assert!(error.to_string().contains("changed after it was checked"), "{error}");
     }
 
     fn index_stamp(path: &Path) -> Option<Stamp> {
