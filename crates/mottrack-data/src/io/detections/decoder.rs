@@ -40,8 +40,10 @@ impl RowDecoder {
     /// features, when `features` keeps them, are appended to `out` (float32) or `out64`; the row's
     /// [`DetectionRow::feature_index`] is `position`. Returns the row's frame and the row.
     /// `features` above what the rows were checked for is lowered to it.
-    /// `checked`: `bytes` are the very bytes the check validated (held in memory), so the
-    /// finiteness of features that are not kept need not be tested again.
+    /// `checked`: `bytes` are held in memory or mapped, validated by the check (a map's
+    /// bytes unless its file changed since, which the stream tells by the stamp and the frames),
+    /// so the finiteness of features that are not kept need not be tested again: they are
+    /// not used.
     #[allow(clippy::too_many_arguments)]
     pub fn decode(
         &self,

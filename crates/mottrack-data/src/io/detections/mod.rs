@@ -6,11 +6,13 @@
 //! - [`Layout::Mot17`], N x (7 + D): `frame, -1, x, y, w, h, conf, f_0..f_D` (the MOT17
 //!   FRCNN/SDP files).
 //!
-//! [`DetectionIndex::check`] validates every value of a file in one pass over 1 MiB blocks
+//! [`DetectionIndex::check`] validates every value of a file in one pass over 64 KiB blocks
 //! and keeps only where each frame's rows are (no box, no feature): a checked file costs
 //! memory for its frames, not its detections (or, by [`DetectionIndex::check_holding`], also
 //! keeps the checked rows of a small file, only their leading columns when no feature is
-//! wanted, so that the file is read once). A job then reads one frame at a time through a
+//! wanted, so that the file is read once). In a process that enabled maps
+//! ([`crate::io::map`]) a file is instead checked and streamed in place from a map of it,
+//! with no read. A job then reads one frame at a time through a
 //! [`DetectionStream`], which decodes the frame's rows with the same row decoder that
 //! checked them (file order kept, L2-normalised float32 features); a [`DetectionFile`] holds
 //! every frame in memory for callers that track the same file many times (`mottrack tune`),

@@ -8,7 +8,8 @@
 //! replaced or rewritten since it was checked is refused when the stream opens
 //! (size or modification time differ) or, failing that, when a row no longer decodes to the
 //! frame the check found it in. Rows the check kept in memory
-//! ([`DetectionIndex::check_holding`]) are decoded in place, with no read.
+//! ([`DetectionIndex::check_holding`]) or mapped ([`crate::io::map`]) are decoded in place,
+//! with no read; a map's rows are refused as read ones are when the file changed.
 
 use super::index::{DetectionIndex, Stamp, WINDOW, stamp_of};
 use super::{DetectionRow, Features, Frame, FrameSource};
@@ -161,7 +162,8 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
         for run in runs {
             let length = run.count * row_bytes;
             if let Some(held) = &index.held {
-                // A map's bytes are the file's now: checked again as read ones are.
+                // A map's bytes are the file's now: each row's frame is checked again, and
+                // its values as [`RowDecoder::decode`] checks held ones (the features it keeps).
                 let mapped = held.mapped().is_some();
                 for (k, bytes) in held.rows(run.first, run.count).chunks_exact(held.row_bytes).enumerate() {
                     let position = self.rows.len();
@@ -170,7 +172,7 @@ impl<R: ReadAt + ?Sized> FrameSource for DetectionStream<'_, R> {
                         bytes,
                         position,
                         self.features,
-                        !mapped,
+                        true,
                         &mut self.rows_features,
                         &mut self.features64,
                     )?;
