@@ -126,8 +126,8 @@ mod tests {
         assert_eq!(unsafe { mi_option_get(super::MI_OPTION_ARENA_RESERVE) }, 1 << 20);
     }
 
-    /// Set in the child process of [`a_bus_error_in_a_map_names_the_file_and_exits_1`]: the
-    /// detection file it truncates.
+    /// Set in the child process of [`a_bus_error_in_a_map_names_the_file_and_exits_1`] (the
+    /// same test, run again): the detection file it truncates.
     const CHILD: &str = "MOTTRACK_TEST_BUS_ERROR_FILE";
 
     /// Frame, -1, box, confidence, then a 2-value feature, as a float64 `.npy` of `rows` rows.
@@ -142,28 +142,35 @@ mod tests {
         header
     }
 
-    /// The child: maps a checked file with the handler installed, truncates the file once its
-    /// stream is open, and reads a frame, which touches a page past the file's new end.
-    #[test]
-    #[ignore = "run by a_bus_error_in_a_map_names_the_file_and_exits_1 in a child process"]
-    fn bus_error_child() {
+    /// The child of [`a_bus_error_in_a_map_names_the_file_and_exits_1`]: maps a checked file
+    /// with the handler installed, truncates the file once its stream is open, and reads a
+    /// frame, which touches a page past the file's new end.
+    fn bus_error_child(path: &std::path::Path) {
         use mottrack_data::io::detections::{DetectionIndex, Features, FrameSource};
-        let Some(path) = std::env::var_os(CHILD).map(std::path::PathBuf::from) else { return };
         super::map_inputs();
-        let index = DetectionIndex::check(&path, 1000, 2, Features::Float32, |_| {}).unwrap();
+        let index = DetectionIndex::check(path, 1000, 2, Features::Float32, |_| {}).unwrap();
         let mut stream = index.held_stream(Features::Float32).expect("the file is mapped");
-        std::fs::File::options().write(true).open(&path).unwrap().set_len(0).unwrap();
+        std::fs::File::options().write(true).open(path).unwrap().set_len(0).unwrap();
         let frame = stream.frame(900);
         panic!("the truncated map was read without a bus error: {:?}", frame.map(|f| f.rows.len()));
     }
 
     #[test]
     fn a_bus_error_in_a_map_names_the_file_and_exits_1() {
+        if let Some(path) = std::env::var_os(CHILD) {
+            return bus_error_child(std::path::Path::new(&path));
+        }
         let temp = tempfile::tempdir().unwrap();
         let path = temp.path().join("SEQ-01.npy");
         std::fs::write(&path, npy(4000)).unwrap();
         let child = std::process::Command::new(std::env::current_exe().unwrap())
-            .args(["--exact", "tests::bus_error_child", "--ignored", "--nocapture", "--test-threads", "1"])
+            .args([
+                "--exact",
+                "tests::a_bus_error_in_a_map_names_the_file_and_exits_1",
+                "--nocapture",
+                "--test-threads",
+                "1",
+            ])
             .env(CHILD, &path)
             .output()
             .unwrap();
