@@ -32,8 +32,10 @@ pub(super) fn banded<'b>(t: &[f64], y: &[[f64; 4]], band: &'b mut Band) -> Optio
 /// written (or zeroed) for the current track first, so they are never cleared.
 #[derive(Debug, Default)]
 pub(super) struct Band {
-    /// The kernel's and then the factor's packed lower triangles (see [`packed`]).
-    triangles: Vec<f64>,
+    /// The kernel's packed lower triangle (see [`packed`]), factored in place.
+    triangle: Vec<f64>,
+    /// Two kernel rows, made again for the mean (fresh pages cost more than the rows).
+    rows: Vec<f64>,
     /// Each row's first nonzero column, then the envelope's start.
     start: Vec<usize>,
     /// The last two exp arguments (bits) and values of each offset `i - j`.
@@ -48,7 +50,8 @@ impl Band {
     /// Buffers for tracks of up to `rows` rows, allocated once (untouched until used).
     pub(super) fn for_rows(rows: usize) -> Self {
         Self {
-            triangles: vec![0.0; 2 * packed(rows)],
+            triangle: vec![0.0; packed(rows)],
+            rows: vec![0.0; 2 * rows],
             start: Vec::with_capacity(rows),
             recent: Vec::with_capacity(rows),
             z: Vec::with_capacity(rows),
@@ -72,48 +75,45 @@ fn sized(buffer: &mut Vec<f64>, len: usize) -> &mut [f64] {
     &mut buffer[..len]
 }
 
-/// What [`fit`] works on: the kernel (packed), its envelope `start`, the factor's
-/// buffer, the right-hand sides `z` (solved in place) and the means it writes.
+/// What [`fit`] works on: the kernel's rows (made again for the mean), its envelope
+/// `start`, the kernel (packed) that it factors in place, two rows' buffer, the right-hand
+/// sides `z` (solved in place) and the means it writes.
 pub(super) struct Fit<'a> {
-    kernel: &'a [f64],
+    kernel: KernelRows<'a>,
     start: &'a [usize],
     l: &'a mut [f64],
+    rows: &'a mut [f64],
     z: &'a mut [[f64; 4]],
     means: &'a mut [[f64; 4]],
 }
 
-/// [`banded`] with the fit made by `fit_of` ([`fit`]).
-pub(super) fn banded_with<'b>(
-    t: &[f64],
-    y: &[[f64; 4]],
-    band: &'b mut Band,
-    fit_of: impl Fn(Fit<'_>) -> Option<()>,
-) -> Option<&'b [[f64; 4]]> {
-    let n = t.len();
-    if !t.iter().chain(y.iter().flatten()).all(|x| x.is_finite()) || t.windows(2).any(|w| w[0] > w[1]) {
-        return None;
+/// The kernel's rows in ascending order, inside the band: exp is a function of its
+/// argument's bits, and on consecutive frames an offset i - j gives the same argument again
+/// and again: the last two of each offset are kept.
+pub(super) struct KernelRows<'a> {
+    t: &'a [f64],
+    recent: &'a mut [[(u64, f64); 2]],
+    /// The first column of the current row that may be nonzero.
+    far: usize,
+}
+
+impl<'a> KernelRows<'a> {
+    fn new(t: &'a [f64], recent: &'a mut [[(u64, f64); 2]]) -> Self {
+        Self { t, recent, far: 0 }
     }
-    let Band { triangles, start, recent, z, means } = band;
-    let (kernel, l) = sized(triangles, 2 * packed(n)).split_at_mut(packed(n));
-    // The kernel inside the band, and each row's first nonzero column.
-    // Entry (i, j) of the kernel is written for j in far..=i (its lower triangle, packed):
-    // the fit reads no other.
-    let first = start;
-    first.clear();
-    first.extend(0..n);
-    let mut far = 0;
-    // exp is a function of its argument's bits, and on consecutive frames an offset i - j
-    // gives the same argument again and again: the last two of each offset are kept.
-    recent.clear();
-    recent.resize(n, [(NO_ARGUMENT, 0.0); 2]);
-    for i in 0..n {
-        while (t[i] - t[far]) * (t[i] - t[far]) > ZERO_KERNEL_SQUARED_DISTANCE {
-            far += 1;
+
+    /// Row `i` (each row after the previous one): entry (i, j) into `row[j]` for j in
+    /// far..=i, and `far` (the entries left of it are exactly 0).
+    #[inline(always)]
+    fn row(&mut self, i: usize, row: &mut [f64]) -> usize {
+        let t = self.t;
+        while (t[i] - t[self.far]) * (t[i] - t[self.far]) > ZERO_KERNEL_SQUARED_DISTANCE {
+            self.far += 1;
         }
-        let row = &mut kernel[packed(i) + far..=packed(i) + i];
+        let far = self.far;
         // Entry j of the row has the offset i - j: the offsets descend along it.
-        let offsets = recent[..=i - far].iter_mut().rev();
-        for ((entry, &t_j), slots) in row.iter_mut().zip(&t[far..=i]).zip(offsets) {
+        let offsets = self.recent[..=i - far].iter_mut().rev();
+        for ((entry, &t_j), slots) in row[far..=i].iter_mut().zip(&t[far..=i]).zip(offsets) {
             let d = t[i] - t_j;
             let argument = -0.5 * (d * d);
             let bits = argument.to_bits();
@@ -127,7 +127,36 @@ pub(super) fn banded_with<'b>(
                 k
             };
         }
-        first[i] = row.iter().position(|&k| k != 0.0).map_or(i, |p| far + p);
+        far
+    }
+}
+
+/// [`banded`] with the fit made by `fit_of` ([`fit`]).
+pub(super) fn banded_with<'b>(
+    t: &[f64],
+    y: &[[f64; 4]],
+    band: &'b mut Band,
+    fit_of: impl Fn(Fit<'_>) -> Option<()>,
+) -> Option<&'b [[f64; 4]]> {
+    let n = t.len();
+    if !t.iter().chain(y.iter().flatten()).all(|x| x.is_finite()) || t.windows(2).any(|w| w[0] > w[1]) {
+        return None;
+    }
+    let Band { triangle, rows, start, recent, z, means } = band;
+    let kernel = sized(triangle, packed(n));
+    // The kernel inside the band, and each row's first nonzero column.
+    // Entry (i, j) of the kernel is written for j in far..=i (its lower triangle, packed):
+    // the fit reads no other.
+    let first = start;
+    first.clear();
+    first.extend(0..n);
+    recent.clear();
+    recent.resize(n, [(NO_ARGUMENT, 0.0); 2]);
+    let mut kernel_rows = KernelRows::new(t, recent);
+    for i in 0..n {
+        let row = &mut kernel[packed(i)..=packed(i) + i];
+        let far = kernel_rows.row(i, row);
+        first[i] = row[far..].iter().position(|&k| k != 0.0).map_or(i, |p| far + p);
     }
     // The envelope: start[i] = min over rows k >= i of first[k] (nondecreasing).
     let start = first;
@@ -139,7 +168,8 @@ pub(super) fn banded_with<'b>(
     // Every mean is written before it is read (see `fit`).
     means.clear();
     means.resize(n, [0.0; 4]);
-    fit_of(Fit { kernel, start, l, z, means })?;
+    let rows = sized(rows, 2 * n);
+    fit_of(Fit { kernel: KernelRows::new(t, recent), start, l: kernel, rows, z, means })?;
     Some(means)
 }
 
@@ -151,9 +181,9 @@ pub(super) fn fit(
     f: Fit<'_>,
     lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
 ) -> Option<()> {
-    let Fit { kernel, start, l, z, means } = f;
+    let Fit { mut kernel, start, l, rows, z, means } = f;
     let n = start.len();
-    factor(kernel, start, l, lanes)?;
+    factor(start, l, lanes)?;
     let l = &*l;
     // Row i of z holds row i of the four right-hand sides. L's solve: z_i subtracts its
     // terms in k order, then is divided by the pivot; rows go in pairs, whose sums overlap
@@ -202,9 +232,15 @@ pub(super) fn fit(
     // it. Row k is read once: it gives mean_k's first part (written here, before any add
     // to it), then adds its term to every mean_i, i < k, whose first part is complete, in
     // k order. Rows go in pairs, whose first parts overlap over their common columns.
+    let (row_k, row_next) = rows.split_at_mut(n);
     for k in (0..n).step_by(2) {
-        let row_k = &kernel[packed(k) + start[k]..=packed(k) + k];
-        let next = (k + 1 < n).then(|| &kernel[packed(k + 1) + start[k + 1]..=packed(k + 1) + k + 1]);
+        // start[k] >= far: the envelope is inside the band.
+        kernel.row(k, row_k);
+        let row_k = &row_k[start[k]..=k];
+        let next = (k + 1 < n).then(|| {
+            kernel.row(k + 1, row_next);
+            &row_next[start[k + 1]..=k + 1]
+        });
         let common = start.get(k + 1).map_or(k + 1, |&s| s.min(k + 1));
         let mut sum_k = [-0.0; 4];
         for (value, z_m) in row_k.iter().zip(&z[start[k]..common]) {
@@ -254,8 +290,9 @@ fn divided(sum: [f64; 4], pivot: f64) -> [f64; 4] {
     [sum[0] / pivot, sum[1] / pivot, sum[2] / pivot, sum[3] / pivot]
 }
 
-/// The lower Cholesky factor of `kernel + alpha I` (both n x n lower triangles, packed, see
-/// [`packed`]) inside the envelope
+/// The lower Cholesky factor of `kernel + alpha I` (n x n lower triangles, packed, see
+/// [`packed`]), written over the kernel in `l` (entry (i, j) of the kernel is read only for
+/// entry (i, j) of the factor), inside the envelope
 /// `start` (row `i` is exactly 0 left of `start[i]`), `None` when a pivot is 0 or a value is
 /// not finite. Each dot product starts at its row's `start` aligned down to a multiple of
 /// 4, so that every product keeps its lane of [`dot`].
@@ -267,7 +304,6 @@ fn divided(sum: [f64; 4], pivot: f64) -> [f64; 4] {
 /// column, over zeros written there: `+0 + (±0)` is `+0`, so its sums are unchanged.
 #[inline(always)]
 fn factor(
-    kernel: &[f64],
     start: &[usize],
     l: &mut [f64],
     lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
@@ -300,7 +336,7 @@ fn factor(
             }
             if last == first + ROWS - 1 && chunk + 4 <= first && start[last] <= chunk {
                 // Below the diagonal and inside every row's envelope: all sixteen entries.
-                if !below_diagonal(kernel, l, first, chunk, &sums) {
+                if !below_diagonal(l, first, chunk, &sums) {
                     return None;
                 }
                 chunk += 4;
@@ -316,7 +352,7 @@ fn factor(
                     let (row_i, row_j) = (&l[at_i + chunk..at_i + j], &l[at_j + chunk..at_j + j]);
                     let tail = row_i.iter().zip(row_j).fold(-0.0, |sum, (x, y)| x.mul_add(*y, sum));
                     let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
-                    let sum = kernel[at_i + j] + if i == j { JITTER } else { 0.0 } - dot;
+                    let sum = l[at_i + j] + if i == j { JITTER } else { 0.0 } - dot;
                     let value = if i == j { sum.max(0.0).sqrt() } else { sum / l[at_j + j] };
                     if !value.is_finite() || (i == j && value == 0.0) {
                         return None;
@@ -336,7 +372,7 @@ fn factor(
 /// arithmetic; whether every value is finite (checked once at the end: a decline discards
 /// them all).
 #[inline(always)]
-fn below_diagonal(kernel: &[f64], l: &mut [f64], first: usize, chunk: usize, sums: &[[[f64; 4]; 4]; ROWS]) -> bool {
+fn below_diagonal(l: &mut [f64], first: usize, chunk: usize, sums: &[[[f64; 4]; 4]; ROWS]) -> bool {
     let rows: [usize; ROWS] = std::array::from_fn(|q| packed(first + q));
     // values[k][q]: entry (first + q, chunk + k), kept here until the block is done (no
     // other entry of the block reads it from `l`); the four rows side by side.
@@ -356,7 +392,7 @@ fn below_diagonal(kernel: &[f64], l: &mut [f64], first: usize, chunk: usize, sum
         for q in 0..ROWS {
             let lane = sums[q][k];
             let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail[q];
-            values[k][q] = (kernel[rows[q] + j] + 0.0 - dot) / pivot;
+            values[k][q] = (l[rows[q] + j] + 0.0 - dot) / pivot;
         }
     }
     let mut finite = true;
