@@ -32,9 +32,12 @@ pub(super) fn banded<'b>(t: &[f64], y: &[[f64; 4]], band: &'b mut Band) -> Optio
 /// written (or zeroed) for the current track first, so they are never cleared.
 #[derive(Debug, Default)]
 pub(super) struct Band {
-    /// The kernel's packed lower triangle (see [`packed`]), factored in place.
+    /// The kernel's packed lower triangle (see [`packed`]), factored in place, then a copy
+    /// of the kernel for the mean when both fit in the length the buffer has: a track
+    /// longer than about 0.7 of the longest remakes the kernel's rows for the mean instead
+    /// (a fresh page costs more than making its rows again).
     triangle: Vec<f64>,
-    /// Two kernel rows, made again for the mean (fresh pages cost more than the rows).
+    /// Two kernel rows, made again for the mean.
     rows: Vec<f64>,
     /// Each row's first nonzero column, then the envelope's start.
     start: Vec<usize>,
@@ -75,16 +78,24 @@ fn sized(buffer: &mut Vec<f64>, len: usize) -> &mut [f64] {
     &mut buffer[..len]
 }
 
-/// What [`fit`] works on: the kernel's rows (made again for the mean), its envelope
-/// `start`, the kernel (packed) that it factors in place, two rows' buffer, the right-hand
-/// sides `z` (solved in place) and the means it writes.
+/// What [`fit`] works on: the kernel for the mean, its envelope `start`, the kernel
+/// (packed) that it factors in place, two rows' buffer, the right-hand sides `z` (solved
+/// in place) and the means it writes.
 pub(super) struct Fit<'a> {
-    kernel: KernelRows<'a>,
+    kernel: Kernel<'a>,
     start: &'a [usize],
     l: &'a mut [f64],
     rows: &'a mut [f64],
     z: &'a mut [[f64; 4]],
     means: &'a mut [[f64; 4]],
+}
+
+/// The kernel the mean reads.
+enum Kernel<'a> {
+    /// A copy (packed).
+    Kept(&'a [f64]),
+    /// Its rows made again, each into a buffer.
+    Remade(KernelRows<'a>),
 }
 
 /// The kernel's rows in ascending order, inside the band: exp is a function of its
@@ -143,7 +154,8 @@ pub(super) fn banded_with<'b>(
         return None;
     }
     let Band { triangle, rows, start, recent, z, means } = band;
-    let kernel = sized(triangle, packed(n));
+    let keep = triangle.len() >= 2 * packed(n);
+    let (l, copy) = sized(triangle, if keep { 2 * packed(n) } else { packed(n) }).split_at_mut(packed(n));
     // The kernel inside the band, and each row's first nonzero column.
     // Entry (i, j) of the kernel is written for j in far..=i (its lower triangle, packed):
     // the fit reads no other.
@@ -154,9 +166,12 @@ pub(super) fn banded_with<'b>(
     recent.resize(n, [(NO_ARGUMENT, 0.0); 2]);
     let mut kernel_rows = KernelRows::new(t, recent);
     for i in 0..n {
-        let row = &mut kernel[packed(i)..=packed(i) + i];
+        let row = &mut l[packed(i)..=packed(i) + i];
         let far = kernel_rows.row(i, row);
         first[i] = row[far..].iter().position(|&k| k != 0.0).map_or(i, |p| far + p);
+        if keep {
+            copy[packed(i) + far..=packed(i) + i].copy_from_slice(&row[far..]);
+        }
     }
     // The envelope: start[i] = min over rows k >= i of first[k] (nondecreasing).
     let start = first;
@@ -168,8 +183,12 @@ pub(super) fn banded_with<'b>(
     // Every mean is written before it is read (see `fit`).
     means.clear();
     means.resize(n, [0.0; 4]);
-    let rows = sized(rows, 2 * n);
-    fit_of(Fit { kernel: KernelRows::new(t, recent), start, l: kernel, rows, z, means })?;
+    let (kernel, rows) = if keep {
+        (Kernel::Kept(copy), &mut rows[..0])
+    } else {
+        (Kernel::Remade(KernelRows::new(t, recent)), sized(rows, 2 * n))
+    };
+    fit_of(Fit { kernel, start, l, rows, z, means })?;
     Some(means)
 }
 
@@ -232,15 +251,23 @@ pub(super) fn fit(
     // it. Row k is read once: it gives mean_k's first part (written here, before any add
     // to it), then adds its term to every mean_i, i < k, whose first part is complete, in
     // k order. Rows go in pairs, whose first parts overlap over their common columns.
-    let (row_k, row_next) = rows.split_at_mut(n);
+    let (row_k, row_next) = rows.split_at_mut(rows.len() / 2);
     for k in (0..n).step_by(2) {
-        // start[k] >= far: the envelope is inside the band.
-        kernel.row(k, row_k);
-        let row_k = &row_k[start[k]..=k];
-        let next = (k + 1 < n).then(|| {
-            kernel.row(k + 1, row_next);
-            &row_next[start[k + 1]..=k + 1]
-        });
+        // Rows k and k + 1 (when there is one), from column 0 (start[k] >= far: the
+        // envelope is inside the band).
+        let j = (k + 2).min(n) - 1;
+        let (full_k, full_next): (&[f64], &[f64]) = match &mut kernel {
+            Kernel::Kept(kept) => (&kept[packed(k)..=packed(k) + k], &kept[packed(j)..=packed(j) + j]),
+            Kernel::Remade(rows) => {
+                rows.row(k, row_k);
+                if j > k {
+                    rows.row(j, row_next);
+                }
+                (&row_k[..=k], &row_next[..=j])
+            }
+        };
+        let row_k = &full_k[start[k]..];
+        let next = (k + 1 < n).then(|| &full_next[start[k + 1]..]);
         let common = start.get(k + 1).map_or(k + 1, |&s| s.min(k + 1));
         let mut sum_k = [-0.0; 4];
         for (value, z_m) in row_k.iter().zip(&z[start[k]..common]) {

@@ -116,6 +116,31 @@ fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
     assert!(banded_cases * 10 >= cases * 8, "the banded solver declined {} of {cases}", cases - banded_cases);
 }
 
+/// The mean gives the dense solver's bits both from the kernel's copy (a buffer with room
+/// for two triangles) and from its rows made again (room for one, factored in place).
+#[test]
+fn a_kept_and_a_remade_kernel_give_the_dense_values() {
+    let mut random = mottrack_core::random::Random::new(71);
+    let (mut cases, mut solved) = (0, 0);
+    for n in [1, 2, 5, 8, 31, 64, 150] {
+        for _ in 0..4 {
+            let (t, y) = fit_inputs(&random_track(&mut random, n), 10.0);
+            let expected = dense(&t, &y).map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+            let remade = banded_columns(&t, &y, &mut Band::for_rows(n), false);
+            for (rows, portable) in [(n, true), (2 * n, true), (2 * n, false)] {
+                let got = banded_columns(&t, &y, &mut Band::for_rows(rows), portable);
+                assert_eq!(got, remade, "{n} rows, room for {rows}, portable {portable}");
+            }
+            cases += 1;
+            if let Some(got) = remade {
+                solved += 1;
+                assert_eq!(got, expected, "{n} rows");
+            }
+        }
+    }
+    assert!(solved * 2 >= cases, "the banded solver declined {} of {cases}", cases - solved);
+}
+
 /// A track whose values are all 0 has zero means: the banded solver declines, and the
 /// dense one gives them with their signs.
 #[test]
