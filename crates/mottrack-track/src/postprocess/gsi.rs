@@ -53,15 +53,10 @@ pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
 /// sized once: `out` for every row, the fit's for the longest track.
 pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, by_frame: bool, out: &mut Vec<ResultRow>) -> bool {
     out.clear();
-    // Each id's rows in frame order, file order within a frame (rows in frame order, as
-    // files mostly are, need no sort by frame).
-    let by_id = |by_frame: Vec<usize>| counting_sorted(by_frame.into_iter(), |&i| rows[i].id);
-    let order = if rows.is_sorted_by_key(|r| r.frame) {
-        counting_sorted(0..rows.len(), |&i| rows[i].id)
-    } else {
-        counting_sorted(0..rows.len(), |&i| u64::from(rows[i].frame)).and_then(by_id)
-    }
-    .unwrap_or_else(|| sorted_order(rows.len(), |i| (rows[i].id, rows[i].frame)));
+    // Each id's rows in frame order, file order within a frame.
+    let order = counting_sorted(0..rows.len(), |&i| u64::from(rows[i].frame))
+        .and_then(|by_frame| counting_sorted(by_frame.into_iter(), |&i| rows[i].id))
+        .unwrap_or_else(|| sorted_order(rows.len(), |i| (rows[i].id, rows[i].frame)));
     let tracks = || order.chunk_by(|&a, &b| rows[a].id == rows[b].id);
     let (mut total, mut longest) = (0, 0);
     for track in tracks() {
