@@ -58,24 +58,32 @@ extern "C" fn set_allocator_options() {
 const BUS_ERROR_TAIL: &[u8] = b" changed while it was read (truncated?); run again\n";
 
 /// `SIGBUS` in a map of an input file (a page beyond the end of a file truncated meanwhile):
-/// one line naming the file, then the exit status of bad input. Async-signal-safe: atomic
-/// loads, write(2) and _exit only. A bus error elsewhere gets the default action.
+/// one line naming the file (once, whichever threads fault), then the exit status of bad
+/// input. Async-signal-safe: atomic operations, write(2), sigaction, raise and _exit only. A
+/// bus error elsewhere, or one sent by another process, gets the default action.
 extern "C" fn on_bus_error(_: std::ffi::c_int, info: *mut libc::siginfo_t, _: *mut std::ffi::c_void) {
-    // SAFETY: the kernel passes a valid siginfo_t to an SA_SIGINFO handler.
-    let address = unsafe { (*info).si_addr() } as usize;
-    let Some(path) = mottrack_data::io::map::path_at(address) else {
-        // Returning re-runs the faulting access, which the default action then ends.
-        // SAFETY: sigaction is async-signal-safe; a zeroed action with SIG_DFL is valid.
+    static REPORTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+    // SAFETY: the kernel passes a valid siginfo_t to an SA_SIGINFO handler; si_addr is
+    // meaningful only for a fault the kernel raised (si_code > 0).
+    let (code, address) = unsafe { ((*info).si_code, (*info).si_addr() as usize) };
+    let path = if code > 0 { mottrack_data::io::map::path_at(address) } else { None };
+    let Some(path) = path else {
+        // SAFETY: sigaction and raise are async-signal-safe; a zeroed action with SIG_DFL is
+        // valid. The raised signal is delivered once this handler returns (a fault raises
+        // it again anyway when the access is retried).
         unsafe {
             let mut default: libc::sigaction = std::mem::zeroed();
             default.sa_sigaction = libc::SIG_DFL;
             libc::sigaction(libc::SIGBUS, &default, std::ptr::null_mut());
+            libc::raise(libc::SIGBUS);
         }
         return;
     };
-    for part in [&b"error: "[..], path, BUS_ERROR_TAIL] {
-        // SAFETY: writes bytes of live slices to stderr.
-        unsafe { libc::write(2, part.as_ptr().cast(), part.len()) };
+    if !REPORTED.swap(true, std::sync::atomic::Ordering::AcqRel) {
+        for part in [&b"error: "[..], path, BUS_ERROR_TAIL] {
+            // SAFETY: writes bytes of live slices to stderr.
+            unsafe { libc::write(2, part.as_ptr().cast(), part.len()) };
+        }
     }
     // SAFETY: ends the process without running anything else.
     unsafe { libc::_exit(cli::EXIT_FAILURE.into()) }
@@ -93,7 +101,8 @@ fn map_inputs() {
         libc::sigaction(libc::SIGBUS, &action, std::ptr::null_mut()) == 0
     };
     if installed {
-        mottrack_data::io::map::enable();
+        // SAFETY: the handler just installed reports a bus error in a map and exits.
+        unsafe { mottrack_data::io::map::enable() };
     }
 }
 

@@ -135,14 +135,19 @@ fn the_allocator_options_are_set_before_the_first_allocation() {
     assert!(log.contains("option 'purge_delay': -1"), "{log}");
 }
 
-/// build.rs links the Linux binary without PIE: the loader has no relocations to apply at
-/// start (ELF type 2, `ET_EXEC`, not 3, `ET_DYN`).
-#[cfg(target_os = "linux")]
+/// build.rs links the glibc Linux binary without PIE (unless `MOTTRACK_PIE=1` or a static
+/// build): the loader has no relocations to apply at start (ELF type 2, `ET_EXEC`, not 3,
+/// `ET_DYN`).
+#[cfg(all(target_os = "linux", target_env = "gnu", not(target_feature = "crt-static")))]
 #[test]
 fn the_linux_binary_is_a_fixed_address_executable() {
     use std::io::Read;
     let mut header = [0_u8; 18];
     std::fs::File::open(env!("CARGO_BIN_EXE_mottrack")).unwrap().read_exact(&mut header).unwrap();
     assert_eq!(&header[..4], b"\x7fELF");
-    assert_eq!(u16::from_le_bytes([header[16], header[17]]), 2, "not ET_EXEC");
+    // EI_DATA: 1 little-endian, 2 big-endian.
+    let kind = [header[16], header[17]];
+    let kind = if header[5] == 2 { u16::from_be_bytes(kind) } else { u16::from_le_bytes(kind) };
+    let pie = option_env!("MOTTRACK_PIE") == Some("1");
+    assert_eq!(kind, if pie { 3 } else { 2 }, "ELF type");
 }

@@ -17,7 +17,9 @@ fn row(frame: f64) -> Vec<f64> {
 /// then run; the job's outcome.
 fn run_after_the_check(dir: &Path, change: impl FnOnce(&Path)) -> Result<PathBuf, String> {
     use mottrack_run::{FeatureSource, RunRequest, plan, run};
-    mottrack_data::io::map::enable();
+    // SAFETY: no test here touches a page of a truncated map (the jobs refuse a changed
+    // file before reading it), so no bus error needs handling.
+    unsafe { mottrack_data::io::map::enable() };
     let seq = dir.join("train/SEQ-01");
     std::fs::create_dir_all(&seq).unwrap();
     std::fs::write(
@@ -44,6 +46,12 @@ fn run_after_the_check(dir: &Path, change: impl FnOnce(&Path)) -> Result<PathBuf
         problems: Vec::new(),
     };
     let plan = plan(request).unwrap();
+    #[cfg(target_os = "linux")]
+    {
+        let maps = std::fs::read_to_string("/proc/self/maps").unwrap();
+        let shown = std::fs::canonicalize(&detections).unwrap();
+        assert!(maps.contains(&*shown.to_string_lossy()), "the checked file is not mapped:\n{maps}");
+    }
     change(&detections);
     let reports = run(&plan).unwrap();
     assert_eq!(reports.len(), 2);

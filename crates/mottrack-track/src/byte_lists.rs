@@ -96,7 +96,8 @@ fn reorder<T>(items: &mut Vec<T>, order: impl ExactSizeIterator<Item = usize>) {
     let mut holder: Vec<usize> = (0..n).collect();
     for (p, k) in order.enumerate() {
         let q = position[k];
-        debug_assert!(q >= p, "index {k} given twice");
+        // end_step's lists are disjoint; a repeated index would misplace the items.
+        assert!(q >= p, "index {k} given twice");
         if q != p {
             items.swap(p, q);
             let displaced = holder[p];

@@ -100,6 +100,8 @@ fn start_writeback(file: &std::fs::File, offset: u64, len: u64) {
 /// The bytes [`AtomicFile::write_all`] lets pile up in the file before it starts their
 /// writeback.
 const WRITEBACK_STEP: u64 = 1 << 16;
+/// A page of the page cache (the common size; a larger one only makes a range less aligned).
+const PAGE: u64 = 4096;
 
 impl AtomicFile {
     /// Starts writing `path`, creating its parent folder if needed.
@@ -127,8 +129,9 @@ impl AtomicFile {
         let Some(file) = &mut self.file else { return Ok(()) };
         file.write_all(bytes).map_err(io_error("write", &self.temporary))?;
         self.written += bytes.len() as u64;
-        let in_file = self.written - file.buffer().len() as u64;
-        if in_file - self.started >= WRITEBACK_STEP {
+        // Whole pages only: a partial last page would be written twice.
+        let in_file = (self.written - file.buffer().len() as u64) & !(PAGE - 1);
+        if in_file >= self.started + WRITEBACK_STEP {
             start_writeback(file.get_ref(), self.started, in_file - self.started);
             self.started = in_file;
         }

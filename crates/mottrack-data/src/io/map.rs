@@ -17,18 +17,23 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicPtr, AtomicU64, AtomicUsize, Ordering};
 
 /// The largest file mapped.
-pub const MAP_FILE_BYTES: u64 = 16 << 20;
+pub(crate) const MAP_FILE_BYTES: u64 = 16 << 20;
 /// The most bytes mapped at once in the process.
-pub const MAP_BYTES: u64 = 64 << 20;
+pub(crate) const MAP_BYTES: u64 = 64 << 20;
 /// The most files mapped at once.
-pub const SLOTS: usize = 64;
+pub(crate) const SLOTS: usize = 64;
 
 static ENABLED: AtomicBool = AtomicBool::new(false);
 static MAPPED_BYTES: AtomicU64 = AtomicU64::new(0);
 
-/// Lets this process read input files through memory maps. Call it only after installing a
-/// `SIGBUS` handler that reports [`path_at`] the faulting address and ends the process.
-pub fn enable() {
+/// Lets this process read input files through memory maps.
+///
+/// # Safety
+///
+/// A page of a map whose file was truncated meanwhile raises `SIGBUS` when touched: call
+/// this only once a `SIGBUS` handler is installed that reports [`path_at`] the faulting
+/// address and ends the process (or where no mapped file can shrink).
+pub unsafe fn enable() {
     ENABLED.store(true, Ordering::Release);
 }
 
