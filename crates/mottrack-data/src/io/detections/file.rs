@@ -124,6 +124,8 @@ impl DetectionFile {
                 features64.extend_from_slice(read.feature64(row));
             }
         }
+        // A file changed while it was read is refused, as a streamed run refuses it.
+        stream.finish()?;
         Ok(Self::assemble(&index.path, index.layout, dimension, frames, features, features64))
     }
 
