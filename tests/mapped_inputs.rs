@@ -13,10 +13,10 @@ fn row(frame: f64) -> Vec<f64> {
     vec![frame, -1.0, 10.0, 20.0, 30.0, 60.0, 0.9, -1.0, -1.0, -1.0, 1.0, 0.0, 0.0, 0.0]
 }
 
-/// `train/SEQ-01` (10 frames) and `dets/SEQ-01.npy`: planned with maps enabled, `change`d,
-/// then run; the job's outcome.
+/// `train/SEQ-01` (10 frames) and `dets/SEQ-01.npy`: planned with maps enabled (the file
+/// must then be mapped), `change`d, then run by baseline and dice; the jobs' outcome (the
+/// same for both).
 fn run_after_the_check(dir: &Path, change: impl FnOnce(&Path)) -> Result<PathBuf, String> {
-    use mottrack_run::{FeatureSource, RunRequest, plan, run};
     // SAFETY: no test here touches a page of a truncated map (the jobs refuse a changed
     // file before reading it), so no bus error needs handling.
     unsafe { mottrack_data::io::map::enable() };
@@ -28,36 +28,18 @@ fn run_after_the_check(dir: &Path, change: impl FnOnce(&Path)) -> Result<PathBuf
     )
     .unwrap();
     std::fs::create_dir_all(dir.join("dets")).unwrap();
-    let detections = dir.join("dets/SEQ-01.npy");
     let values: Vec<f64> = (1..=10).flat_map(|f| row(f64::from(f))).collect();
-    write_npy(&detections, "<f8", false, &[10, 10 + D], &values);
-    let (sequences, problems) = mottrack_data::mot::catalog::split_folder(&dir.join("train"), &["SEQ-01".to_string()]);
-    assert!(problems.is_empty(), "{problems:?}");
-    let request = RunRequest {
-        sequences,
-        configs: mottrack_track::variants::built_in(&["baseline".to_string(), "dice".to_string()]).unwrap(),
-        features: FeatureSource::Folder(dir.join("dets")),
-        camera_motion: mottrack_run::CameraMotionFiles::Folder(dir.join("cmc")),
-        out_dir: dir.join("out"),
-        feature_dim: D,
-        skip_missing: false,
-        force: false,
-        progress: Default::default(),
-        problems: Vec::new(),
-    };
-    let plan = plan(request).unwrap();
-    #[cfg(target_os = "linux")]
-    {
-        let maps = std::fs::read_to_string("/proc/self/maps").unwrap();
-        let shown = std::fs::canonicalize(&detections).unwrap();
-        assert!(maps.contains(&*shown.to_string_lossy()), "the checked file is not mapped:\n{maps}");
-    }
-    change(&detections);
-    let reports = run(&plan).unwrap();
-    assert_eq!(reports.len(), 2);
-    let mut outcomes: Vec<_> = reports.into_iter().map(|r| r.outcome.map_err(|e| e.to_string())).collect();
-    let second = outcomes.pop().unwrap();
-    let first = outcomes.pop().unwrap();
+    write_npy(&dir.join("dets/SEQ-01.npy"), "<f8", false, &[10, 10 + D], &values);
+    let mut outcomes = common::run_after_the_check(dir, &["baseline", "dice"], D, |path| {
+        #[cfg(target_os = "linux")]
+        {
+            let maps = std::fs::read_to_string("/proc/self/maps").unwrap();
+            let shown = std::fs::canonicalize(path).unwrap();
+            assert!(maps.contains(&*shown.to_string_lossy()), "the checked file is not mapped:\n{maps}");
+        }
+        change(path);
+    });
+    let (second, first) = (outcomes.pop().unwrap(), outcomes.pop().unwrap());
     assert_eq!(first.is_ok(), second.is_ok(), "{first:?} {second:?}");
     first
 }

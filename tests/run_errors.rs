@@ -295,30 +295,9 @@ fn run_refuses_to_mix_results_of_two_configs_in_one_folder() {
     fixture.run().success();
 }
 
-/// Plans a baseline run of the fixture (which checks its `.npy`), lets `change` rewrite the
-/// file, then runs the plan: the job's outcome.
+/// [`common::run_after_the_check`] of a baseline run on the fixture: the job's outcome.
 fn run_after_the_check(fixture: &Fixture, change: impl FnOnce(&Path)) -> Result<PathBuf, String> {
-    use mottrack_run::{FeatureSource, RunRequest, plan, run};
-    let (sequences, problems) =
-        mottrack_data::mot::catalog::split_folder(&fixture.path("train"), &["SEQ-01".to_string()]);
-    assert!(problems.is_empty(), "{problems:?}");
-    let request = RunRequest {
-        sequences,
-        configs: mottrack_track::variants::built_in(&["baseline".to_string()]).unwrap(),
-        features: FeatureSource::Folder(fixture.path("dets")),
-        camera_motion: mottrack_run::CameraMotionFiles::Folder(fixture.path("cmc")),
-        out_dir: fixture.path("out"),
-        feature_dim: D,
-        skip_missing: false,
-        force: false,
-        progress: Default::default(),
-        problems: Vec::new(),
-    };
-    let plan = plan(request).unwrap();
-    change(&fixture.path("dets/SEQ-01.npy"));
-    let mut reports = run(&plan).unwrap();
-    assert_eq!(reports.len(), 1);
-    reports.remove(0).outcome.map_err(|error| error.to_string())
+    common::run_after_the_check(fixture.dir.path(), &["baseline"], D, change).remove(0)
 }
 
 #[test]

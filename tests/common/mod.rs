@@ -429,3 +429,35 @@ pub fn hostile_names() -> Vec<String> {
     names.push(format!("long-{}-end", "名".repeat(70)));
     names
 }
+
+/// Plans a run of `variants` on `<dir>/train/SEQ-01` with the features of
+/// `<dir>/dets/SEQ-01.npy` (`feature_dim` values; the plan checks the file), lets `change`
+/// alter that file, then runs the plan: each job's outcome, in the plan's order.
+pub fn run_after_the_check(
+    dir: &Path,
+    variants: &[&str],
+    feature_dim: usize,
+    change: impl FnOnce(&Path),
+) -> Vec<Result<PathBuf, String>> {
+    use mottrack_run::{CameraMotionFiles, FeatureSource, RunRequest, plan, run};
+    let (sequences, problems) = mottrack_data::mot::catalog::split_folder(&dir.join("train"), &["SEQ-01".to_string()]);
+    assert!(problems.is_empty(), "{problems:?}");
+    let names: Vec<String> = variants.iter().map(|v| v.to_string()).collect();
+    let request = RunRequest {
+        sequences,
+        configs: mottrack_track::variants::built_in(&names).unwrap(),
+        features: FeatureSource::Folder(dir.join("dets")),
+        camera_motion: CameraMotionFiles::Folder(dir.join("cmc")),
+        out_dir: dir.join("out"),
+        feature_dim,
+        skip_missing: false,
+        force: false,
+        progress: Default::default(),
+        problems: Vec::new(),
+    };
+    let plan = plan(request).unwrap();
+    change(&dir.join("dets/SEQ-01.npy"));
+    let reports = run(&plan).unwrap();
+    assert_eq!(reports.len(), variants.len());
+    reports.into_iter().map(|r| r.outcome.map_err(|error| error.to_string())).collect()
+}

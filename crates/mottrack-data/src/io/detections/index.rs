@@ -21,8 +21,16 @@ pub type Stamp = (u64, Option<std::time::SystemTime>);
 
 /// The [`Stamp`] of an open file (`None` when it cannot be read).
 pub(super) fn stamp_of(file: &std::fs::File) -> Option<Stamp> {
-    let metadata = file.metadata().ok()?;
-    Some((metadata.len(), metadata.modified().ok()))
+    file.metadata().ok().map(|metadata| stamp(&metadata))
+}
+
+/// The [`Stamp`] of the file now at `path` (`None` when there is none).
+pub(super) fn stamp_at(path: &Path) -> Option<Stamp> {
+    std::fs::metadata(path).ok().map(|metadata| stamp(&metadata))
+}
+
+fn stamp(metadata: &std::fs::Metadata) -> Stamp {
+    (metadata.len(), metadata.modified().ok())
 }
 
 /// A run of consecutive matrix rows of one frame.
@@ -249,18 +257,12 @@ impl DetectionIndex {
         let mut runs: Vec<Vec<Run>> = vec![Vec::new(); length as usize];
         let mut max_confidence: Option<f64> = None;
         // In place from bytes: one block of every row they hold.
-        let in_place = match source {
-            Rows::Bytes(bytes) => Some(&bytes[..bytes.len().min(rows * row_bytes)]),
-            Rows::Read(_) => None,
-        };
-        let block_rows = match in_place {
-            Some(_) => rows.max(1),
-            None => (WINDOW / row_bytes.max(1)).clamp(1, rows),
-        };
+        let in_place = matches!(source, Rows::Bytes(_));
+        let block_rows = if in_place { rows.max(1) } else { (WINDOW / row_bytes.max(1)).clamp(1, rows) };
         // Read without held rows: as large as a stream's window over small frames, for the
         // stream to take.
-        let spare = if keep.is_some() || in_place.is_some() { 0 } else { WINDOW.min(rows * row_bytes) };
-        let mut block = if in_place.is_some() { Vec::new() } else { vec![0_u8; (block_rows * row_bytes).max(spare)] };
+        let spare = if keep.is_some() || in_place { 0 } else { WINDOW.min(rows * row_bytes) };
+        let mut block = if in_place { Vec::new() } else { vec![0_u8; (block_rows * row_bytes).max(spare)] };
         if let Some((kept, width)) = keep.as_deref_mut() {
             // Reserved after the small buffers above: a large allocation placed before them
             // pushes them into memory no earlier allocation touched (one more page fault).
@@ -269,14 +271,13 @@ impl DetectionIndex {
         let mut start = 0;
         while start < rows {
             let wanted = block_rows.min(rows - start);
-            let (got, block) = match (&mut source, in_place) {
-                (_, Some(bytes)) => (bytes.len(), bytes),
-                (Rows::Read(reader), None) => {
+            let (got, block): (usize, &[u8]) = match &mut source {
+                Rows::Bytes(bytes) => (bytes.len().min(rows * row_bytes), bytes),
+                Rows::Read(reader) => {
                     let got = read_full(&mut **reader, &mut block[..wanted * row_bytes])
                         .map_err(|e| InputError::file(path, format!("cannot read detection file: {e}")))?;
                     (got, &block[..])
                 }
-                (Rows::Bytes(_), None) => unreachable!("bytes are decoded in place"),
             };
             let complete = got / row_bytes;
             for (offset, bytes) in block[..complete * row_bytes].chunks_exact(row_bytes).enumerate() {

@@ -11,7 +11,7 @@
 //! ([`DetectionIndex::check_holding`]) or mapped ([`crate::io::map`]) are decoded in place,
 //! with no read; a map's rows are refused as read ones are when the file changed.
 
-use super::index::{DetectionIndex, Stamp, WINDOW, stamp_of};
+use super::index::{DetectionIndex, Stamp, WINDOW, stamp_at, stamp_of};
 use super::{DetectionRow, Features, Frame, FrameSource};
 use mottrack_core::error::InputError;
 use std::path::Path;
@@ -90,10 +90,8 @@ impl DetectionIndex {
     pub fn held_stream(&self, features: Features) -> Option<DetectionStream<'_, [u8]>> {
         let held = self.held.as_ref()?;
         let mut stream = DetectionStream::new(self, &[][..], features);
-        stream.stale = held.mapped().is_some_and(|file| {
-            let at_path = std::fs::metadata(&self.path).ok().map(|m| (m.len(), m.modified().ok()));
-            stamp_of(file) != self.stamp || at_path != self.stamp
-        });
+        stream.stale =
+            held.mapped().is_some_and(|file| stamp_of(file) != self.stamp || stamp_at(&self.path) != self.stamp);
         Some(stream)
     }
 }
