@@ -8,9 +8,9 @@
 //!    target normalisation) and predicted at the same frames, with
 //!    `len_scale = clip(tau * ln(tau^3 / n), 1 / tau, tau^2)` for a track of n rows. That is
 //!    `K (K + 1e-10 I)^-1 y` with `K_ij = exp(-0.5 (t_i / l - t_j / l)^2)`, solved by
-//!    Cholesky. The values are those of the dense solve ([`dense`]); [`banded`] gives them
-//!    bit for bit while skipping the kernel's exact zeros, and declines where it cannot
-//!    guarantee that.
+//!    Cholesky. The kernel is cut off at [`CUTOFF_SQUARED_DISTANCE`]. The values are those
+//!    of the dense solve ([`dense`]); [`banded`] gives them bit for bit while skipping the
+//!    kernel's zeros, and declines where it cannot guarantee that.
 //!
 //! The system is ill-conditioned for long tracks (the smoothing is the part of `y` below
 //! the 1e-10 jitter): `K alpha` cancels terms many orders of magnitude larger than the
@@ -38,6 +38,22 @@ pub struct Gsi {
 
 /// The jitter scikit-learn adds to the kernel's diagonal (`alpha`).
 const JITTER: f64 = 1e-10;
+
+/// Kernel entries whose squared scaled distance exceeds this are taken as 0: they are below
+/// `exp(-45)`, about 2.9e-20, or 2^-65, which changes no sum that holds a diagonal entry
+/// (1 + 1e-10) and moves the means by far less than the fit's own rounding noise (at most
+/// 1.2e-4 pixels on MOT17-05-FRCNN's `strongsort` result, where the reference's differs
+/// from run to run by up to about 1e-3). Without the cutoff the band is the kernel's
+/// underflow to 0, about 4 times as wide (squared distance 1490), and a long track's
+/// factor costs about 16 times as much.
+pub(crate) const CUTOFF_SQUARED_DISTANCE: f64 = 90.0;
+
+/// Entry `(i, j)` of the kernel, at the scaled distance `d = t_i - t_j`, cut off beyond
+/// the squared distance `cutoff`.
+#[inline(always)]
+fn kernel_entry(d: f64, cutoff: f64) -> f64 {
+    if d * d > cutoff { 0.0 } else { (-0.5 * (d * d)).exp() }
+}
 
 /// GSI of `rows`: every id's rows (in frame order, interpolated ones included), smoothed;
 /// ids ascending, frames ascending within an id.
@@ -252,13 +268,18 @@ fn fit_inputs_into(track: &[ResultRow], tau: f64, t: &mut Vec<f64>, y: &mut Vec<
 /// over the whole matrix (the definition the banded solver must reproduce bit for bit):
 /// every product fused into its sum (`mul_add`), the solve with L^T row by row of L.
 fn dense(t: &[f64], y: &[[f64; 4]]) -> [Vec<f64>; 4] {
+    dense_with_cutoff(t, y, CUTOFF_SQUARED_DISTANCE)
+}
+
+/// [`dense`] with the kernel cut off at `cutoff` (infinite: the whole kernel).
+fn dense_with_cutoff(t: &[f64], y: &[[f64; 4]], cutoff: f64) -> [Vec<f64>; 4] {
     let n = t.len();
     // K (symmetric, row-major) and the lower Cholesky factor of K + alpha I.
     let mut kernel = vec![0.0; n * n];
     for i in 0..n {
         for j in 0..=i {
             let d = t[i] - t[j];
-            let k = (-0.5 * (d * d)).exp();
+            let k = kernel_entry(d, cutoff);
             kernel[i * n + j] = k;
             kernel[j * n + i] = k;
         }

@@ -1,13 +1,10 @@
 //! The banded GSI solver: [`super::dense`]'s values, bit for bit, computed only inside the
-//! kernel's band, in buffers kept from track to track.
+//! kernel's band (its cutoff, [`CUTOFF_SQUARED_DISTANCE`]), in buffers kept from track to
+//! track.
 
-use super::JITTER;
 #[cfg(doc)]
 use super::dot;
-
-/// Beyond this squared scaled distance a kernel entry is exactly 0: `exp(-800)` is far below
-/// the smallest subnormal double (`exp(-744.4)`).
-const ZERO_KERNEL_SQUARED_DISTANCE: f64 = 1600.0;
+use super::{CUTOFF_SQUARED_DISTANCE, JITTER};
 
 /// Bits that no argument of exp has here (a NaN that arithmetic does not make).
 const NO_ARGUMENT: u64 = u64::MAX;
@@ -118,7 +115,7 @@ impl<'a> KernelRows<'a> {
     #[inline(always)]
     fn row(&mut self, i: usize, row: &mut [f64]) -> usize {
         let t = self.t;
-        while (t[i] - t[self.far]) * (t[i] - t[self.far]) > ZERO_KERNEL_SQUARED_DISTANCE {
+        while (t[i] - t[self.far]) * (t[i] - t[self.far]) > CUTOFF_SQUARED_DISTANCE {
             self.far += 1;
         }
         let far = self.far;

@@ -113,7 +113,9 @@ fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
             }
         }
     }
-    assert!(banded_cases * 10 >= cases * 8, "the banded solver declined {} of {cases}", cases - banded_cases);
+    // It declines where a mean is exactly 0: here, constant tracks of 0, and rows of 0
+    // farther from the others than the cutoff (a quarter of the cases).
+    assert!(banded_cases * 3 >= cases * 2, "the banded solver declined {} of {cases}", cases - banded_cases);
 }
 
 /// The mean gives the dense solver's bits both from the kernel's copy (a buffer with room
@@ -225,4 +227,29 @@ fn rows_placed_by_frame_equal_a_stable_frame_sort_of_smooth() {
         );
     }
     assert!(placed_runs > 5 && fallback_runs > 5, "{placed_runs} {fallback_runs}");
+}
+
+/// The kernel's cutoff moves the means of long, box-like tracks (a walk with pixel noise)
+/// by less than the fit's rounding noise (about 1e-3 pixels), on tracks where it cuts
+/// entries the float64 kernel still holds.
+#[test]
+fn the_cutoff_moves_the_means_by_less_than_the_rounding_noise() {
+    let mut random = mottrack_core::random::Random::new(90);
+    for (n, tau) in [(300, 10.0), (400, 10.0), (600, 10.0), (400, 5.0)] {
+        let (mut x, mut y) = (random.range(0.0, 1800.0), random.range(0.0, 1000.0));
+        let track: Vec<ResultRow> = (1..=n)
+            .map(|f| {
+                (x, y) = (x + random.range(-3.0, 3.0), y + random.range(-1.0, 1.0));
+                let tlwh = Tlwh::new(x, y, 40.0 + random.range(-2.0, 2.0), 100.0 + random.range(-4.0, 4.0));
+                ResultRow { frame: f, id: 1, tlwh }
+            })
+            .collect();
+        let (t, values) = fit_inputs(&track, tau);
+        let cut = (t[t.len() - 1] - t[0]).powi(2) > CUTOFF_SQUARED_DISTANCE;
+        assert!(cut && (-0.5 * CUTOFF_SQUARED_DISTANCE).exp() > 0.0, "{n} rows: nothing cut off");
+        let (with, without) = (dense(&t, &values), dense_with_cutoff(&t, &values, f64::INFINITY));
+        let moved = with.iter().flatten().zip(without.iter().flatten()).map(|(a, b)| (a - b).abs());
+        let most = moved.fold(0.0, f64::max);
+        assert!(most < 1e-3, "{n} rows, tau {tau}: the cutoff moved a mean by {most}");
+    }
 }
