@@ -1,7 +1,7 @@
 //! What is done to a finished sequence's result rows before they are written (the config's
 //! `[postprocess]` table) and the result file text: linear gap interpolation, equal to
-//! ByteTrack's `dti` (also used by OC-SORT), and a writer that keeps interpolated boxes at
-//! full precision.
+//! ByteTrack's `dti` (also used by OC-SORT), GSI smoothing, and a writer that keeps the
+//! boxes of the linear interpolation alone at full precision, as `dti` prints them.
 
 mod gsi;
 mod interpolate;
@@ -37,7 +37,8 @@ pub struct PostprocessedRows(Rows);
 enum Rows {
     /// Linear interpolation only: kept rows (`%.2f`) and new ones (every digit).
     Interpolated(Vec<OutputRow>),
-    /// GSI's: every row smoothed (every digit).
+    /// GSI's: every row smoothed, printed with two decimals as `GSI.py` prints them
+    /// (`np.savetxt` with `%.2f`).
     Smoothed(Vec<ResultRow>),
 }
 
@@ -60,20 +61,20 @@ impl PostprocessedRows {
     pub fn write_text<E>(&self, chunk: usize, write: impl FnMut(&str) -> Result<(), E>) -> Result<(), E> {
         match &self.0 {
             Rows::Interpolated(rows) => write_chunks(rows.iter().map(|r| (&r.row, r.interpolated)), chunk, write),
-            Rows::Smoothed(rows) => write_chunks(rows.iter().map(|r| (r, true)), chunk, write),
+            Rows::Smoothed(rows) => write_chunks(rows.iter().map(|r| (r, false)), chunk, write),
         }
     }
 
-    /// The result file's text: kept rows with two decimals, new and smoothed rows with
-    /// every digit (see [`format_output_rows`]).
+    /// The result file's text: kept and smoothed rows with two decimals, new rows of the
+    /// linear interpolation alone with every digit (see [`format_output_rows`]).
     pub fn text(&self) -> String {
         match &self.0 {
             Rows::Interpolated(rows) => format_output_rows(rows),
             Rows::Smoothed(rows) => {
-                // About 96 bytes a row of shortest decimals.
-                let mut text = String::with_capacity(rows.len() * 96);
+                // About 48 bytes a `%.2f` row.
+                let mut text = String::with_capacity(rows.len() * 48);
                 for row in rows {
-                    push_output_row(&mut text, row, true);
+                    push_output_row(&mut text, row, false);
                 }
                 text
             }
@@ -85,7 +86,7 @@ impl PostprocessedRows {
     fn into_rows(self) -> Vec<ResultRow> {
         match self.0 {
             Rows::Interpolated(rows) => rows.into_iter().map(|r| r.row).collect(),
-            Rows::Smoothed(rows) => rows,
+            Rows::Smoothed(rows) => rows.into_iter().map(|r| ResultRow { tlwh: as_written(r.tlwh), ..r }).collect(),
         }
     }
 }
@@ -127,7 +128,8 @@ fn interpolated(rows: &[ResultRow], config: &TrackerConfig) -> Option<Postproces
 /// double its text parses to), or `None` when both steps are off. On the rows of a file
 /// `mottrack run` wrote without post-processing, its text is, byte for byte, the text
 /// [`result_text`] gives for the same tracker with it: kept rows are written with two
-/// decimals, new and smoothed rows with every digit (see [`format_output_rows`]).
+/// decimals, and so are smoothed rows; new rows of the linear interpolation alone carry every
+/// digit (see [`format_output_rows`]).
 pub fn postprocess_rows(written: &[ResultRow], config: &TrackerConfig) -> Option<PostprocessedRows> {
     let post = config.postprocess;
     if !post.needs_all_rows() {
@@ -153,7 +155,7 @@ pub fn postprocess_rows(written: &[ResultRow], config: &TrackerConfig) -> Option
     if by_frame {
         return Some(PostprocessedRows(Rows::Smoothed(smoothed)));
     }
-    // Its rows carry every digit, in frame order (ids ascending; ties in GSI's order):
+    // Its rows in frame order (ids ascending; ties in GSI's order):
     // sorted by frame, stably, as GSI's rows are by id already.
     let rows = counting_sorted(smoothed.iter().copied(), |r| u64::from(r.frame)).unwrap_or_else(|| {
         // (frame, id) packed as (frame << 32 | id >> 32, id as u32): the same order.
@@ -173,8 +175,9 @@ fn postprocess_text(rows: &[ResultRow], config: &TrackerConfig) -> Option<(Strin
 }
 
 /// A sequence's result file text as `config` writes it: the `[postprocess]` stage applied
-/// to `rows`, then formatted. Original rows keep the `[output]` format; interpolated rows
-/// carry every digit of their float64 values (see [`format_output_rows`]). Returns the text
+/// to `rows`, then formatted. Original and smoothed rows keep the `[output]` format; rows
+/// the linear interpolation alone adds carry every digit of their float64 values (see
+/// [`format_output_rows`]). Returns the text
 /// and the number of rows. `mottrack run` writes through here; [`result_rows`] gives the
 /// same rows without the text.
 pub fn result_text(rows: &[ResultRow], config: &TrackerConfig) -> (String, usize) {
@@ -186,7 +189,8 @@ pub fn result_text(rows: &[ResultRow], config: &TrackerConfig) -> (String, usize
 
 /// The rows of [`result_text`]'s file as a reader gets them back, in file order, without
 /// formatting them: every number is the double its text parses to (`%.2f` boxes rounded
-/// as written; interpolated boxes keep every digit). `mottrack tune` scores these.
+/// as written, smoothed ones too; boxes the linear interpolation alone adds keep every
+/// digit). `mottrack tune` scores these.
 pub fn result_rows(rows: &[ResultRow], config: &TrackerConfig) -> Vec<ResultRow> {
     match interpolated(rows, config) {
         None => match config.output.format {
