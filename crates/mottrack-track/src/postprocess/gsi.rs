@@ -74,13 +74,19 @@ pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, by_frame: bool, out: 
         .and_then(|by_frame| counting_sorted(by_frame.into_iter(), |&i| rows[i].id))
         .unwrap_or_else(|| sorted_order(rows.len(), |i| (rows[i].id, rows[i].frame)));
     let tracks = || order.chunk_by(|&a, &b| rows[a].id == rows[b].id);
-    let (mut total, mut longest) = (0, 0);
+    // The rows and the band's entries of the track that needs most (the fit's input frames).
+    let (mut total, mut longest, mut room) = (0, 0, 0);
+    let (mut sizing, mut t) = (Band::default(), Vec::new());
     for track in tracks() {
-        let len = filled_len(track.iter().map(|&i| &rows[i]), params.interval);
-        total += len;
-        longest = longest.max(len);
+        t.clear();
+        filled_frames(track.iter().map(|&i| &rows[i]), params.interval, |frame| t.push(f64::from(frame)));
+        let scale = length_scale(t.len(), params.tau);
+        t.iter_mut().for_each(|frame| *frame /= scale);
+        room = room.max(sizing.room(&t));
+        total += t.len();
+        longest = longest.max(t.len());
     }
-    let mut scratch = Scratch { band: Band::for_rows(longest), ..Scratch::default() };
+    let mut scratch = Scratch { band: Band::for_rows(longest, room), t, ..Scratch::default() };
     let mut filled = Vec::with_capacity(longest);
     // Filled rows lie between rows of their id: no frame is past the last.
     let last_frame = rows.iter().map(|r| r.frame).max().unwrap_or(0);
@@ -195,13 +201,6 @@ fn fills(f_pre: u32, f: u32, interval: u32) -> bool {
     f_pre + 1 < f && f < f_pre + u64::from(interval)
 }
 
-/// The number of rows [`interpolate_into`] gives for `track`.
-fn filled_len<'a>(track: impl Iterator<Item = &'a ResultRow>, interval: u32) -> usize {
-    let mut len = 0;
-    filled_frames(track, interval, |_| len += 1);
-    len
-}
-
 /// The frame of each row [`interpolate_into`] gives for `track`, in order.
 fn filled_frames<'a>(track: impl Iterator<Item = &'a ResultRow>, interval: u32, mut each: impl FnMut(u32)) {
     let mut previous: Option<u32> = None;
@@ -256,12 +255,16 @@ fn gaussian_smooth(track: &[ResultRow], tau: f64, scratch: &mut Scratch, mut out
 
 /// The scaled frames `t_i / l` and the x, y, w, h of one id's rows, into `t` and `y`.
 fn fit_inputs_into(track: &[ResultRow], tau: f64, t: &mut Vec<f64>, y: &mut Vec<[f64; 4]>) {
-    let n = track.len();
-    let scale = (tau * (tau.powi(3) / n as f64).ln()).clamp(1.0 / tau, tau * tau);
+    let scale = length_scale(track.len(), tau);
     t.clear();
     t.extend(track.iter().map(|r| f64::from(r.frame) / scale));
     y.clear();
     y.extend(track.iter().map(|r| [r.tlwh.x, r.tlwh.y, r.tlwh.w, r.tlwh.h]));
+}
+
+/// GSI's length scale for a track of `n` rows.
+fn length_scale(n: usize, tau: f64) -> f64 {
+    (tau * (tau.powi(3) / n as f64).ln()).clamp(1.0 / tau, tau * tau)
 }
 
 /// The fitted means `K (K + alpha I)^-1 y` of each column against the scaled frames `t`,

@@ -13,11 +13,12 @@ const NO_ARGUMENT: u64 = u64::MAX;
 /// where that cannot be guaranteed (then the dense solve runs): the fitted means of the four
 /// columns of `y`, row by row.
 ///
-/// Row `i` of K is exactly 0 left of its first nonzero entry, and so is row `i` of the
-/// Cholesky factor (in floating point too: every skipped product is `+0 * finite`, and a
-/// four-lane partial sum that starts at +0 stays +0 when it adds ±0). So `dot` starts at
-/// the envelope's first column aligned down to a multiple of 4, which keeps every product
-/// in its lane and leaves each lane's sum unchanged; the factor is identical. In the solves
+/// Row `i` of K is 0 left of its first column within the cutoff (its band, which starts no
+/// earlier than the previous row's), and so is row `i` of the Cholesky factor (in floating
+/// point too: every skipped product is `+0 * finite`, and a four-lane partial sum that
+/// starts at +0 stays +0 when it adds ±0). So `dot` starts at the band's first column
+/// aligned down to a multiple of 4, which keeps every product in its lane and leaves each
+/// lane's sum unchanged; the factor is identical. In the solves
 /// and the mean, a skipped ±0 term leaves a running sum unchanged unless that sum is zero,
 /// where only its sign can differ; the result is therefore identical unless it is exactly
 /// zero. `None` when a value is not finite (0 * inf is NaN), a pivot is 0, or a mean is 0.
@@ -29,15 +30,17 @@ pub(super) fn banded<'b>(t: &[f64], y: &[[f64; 4]], band: &'b mut Band) -> Optio
 /// written (or zeroed) for the current track first, so they are never cleared.
 #[derive(Debug, Default)]
 pub(super) struct Band {
-    /// The kernel's packed lower triangle (see [`packed`]), factored in place, then a copy
-    /// of the kernel for the mean when both fit in the length the buffer has: a track
-    /// longer than about 0.7 of the longest remakes the kernel's rows for the mean instead
-    /// (a fresh page costs more than making its rows again).
+    /// The kernel's rows inside the band (see [`layout`]), factored in place, then a copy
+    /// of the kernel for the mean when both fit in the length the buffer has (sized for
+    /// the track that needs most): else the kernel's rows are made again for the mean (a
+    /// fresh page costs more than making its rows again).
     triangle: Vec<f64>,
     /// Two kernel rows, made again for the mean.
     rows: Vec<f64>,
-    /// Each row's first nonzero column, then the envelope's start.
+    /// Each row's first column within the cutoff (nondecreasing).
     start: Vec<usize>,
+    /// Where each row's entry of column 0 would be in `triangle` (see [`layout`]).
+    at: Vec<usize>,
     /// The last two exp arguments (bits) and values of each offset `i - j`.
     recent: Vec<[(u64, f64); 2]>,
     /// The right-hand sides, solved in place.
@@ -47,24 +50,55 @@ pub(super) struct Band {
 }
 
 impl Band {
-    /// Buffers for tracks of up to `rows` rows, allocated once (untouched until used).
-    pub(super) fn for_rows(rows: usize) -> Self {
+    /// Buffers for tracks of up to `rows` rows whose bands need at most `room` entries
+    /// ([`Band::room`]), allocated once (untouched until used).
+    pub(super) fn for_rows(rows: usize, room: usize) -> Self {
         Self {
-            triangle: vec![0.0; packed(rows)],
+            triangle: vec![0.0; room],
             rows: vec![0.0; 2 * rows],
             start: Vec::with_capacity(rows),
+            at: Vec::with_capacity(rows),
             recent: Vec::with_capacity(rows),
             z: Vec::with_capacity(rows),
             means: Vec::with_capacity(rows),
         }
     }
+
+    /// The entries the band of a track with the scaled frames `t` (ascending) takes.
+    pub(super) fn room(&mut self, t: &[f64]) -> usize {
+        layout(t, &mut self.start, &mut self.at)
+    }
 }
 
-/// The length of an n x n lower triangle stored packed, and where row `n` of one starts:
-/// entry (i, j), j <= i, is at `packed(i) + j`.
+/// The band of the kernel of the scaled frames `t` (ascending) and where its rows are
+/// stored; the number of entries stored. `start[i]` is row i's first column within the
+/// cutoff. Row i is stored from column `lo_i` (its group of [`ROWS`] rows' first `start`,
+/// aligned down to a multiple of 4, which [`factor`] reads from) to its diagonal, after
+/// row i - 1: entry (i, j), `lo_i <= j <= i`, is at `at[i] + j`.
+fn layout(t: &[f64], start: &mut Vec<usize>, at: &mut Vec<usize>) -> usize {
+    start.clear();
+    let mut far = 0;
+    for i in 0..t.len() {
+        while outside(t[i], t[far]) {
+            far += 1;
+        }
+        start.push(far);
+    }
+    at.clear();
+    let mut stored = 0;
+    for i in 0..t.len() {
+        let lo = start[i / ROWS * ROWS] / 4 * 4;
+        // stored >= i >= lo: every earlier row holds at least its diagonal.
+        at.push(stored - lo);
+        stored += i + 1 - lo;
+    }
+    stored
+}
+
+/// Whether the kernel entry of the scaled frames `t_i >= t_j` is beyond the cutoff.
 #[inline(always)]
-fn packed(n: usize) -> usize {
-    n * (n + 1) / 2
+fn outside(t_i: f64, t_j: f64) -> bool {
+    (t_i - t_j) * (t_i - t_j) > CUTOFF_SQUARED_DISTANCE
 }
 
 /// The first `len` entries of `buffer`, grown with zeros when shorter.
@@ -75,12 +109,13 @@ fn sized(buffer: &mut Vec<f64>, len: usize) -> &mut [f64] {
     &mut buffer[..len]
 }
 
-/// What [`fit`] works on: the kernel for the mean, its envelope `start`, the kernel
-/// (packed) that it factors in place, two rows' buffer, the right-hand sides `z` (solved
+/// What [`fit`] works on: the kernel for the mean, its band `start`, where its rows are
+/// stored (`at`, see [`layout`]), the kernel that it factors in place, two rows' buffer, the right-hand sides `z` (solved
 /// in place) and the means it writes.
 pub(super) struct Fit<'a> {
     kernel: Kernel<'a>,
     start: &'a [usize],
+    at: &'a [usize],
     l: &'a mut [f64],
     rows: &'a mut [f64],
     z: &'a mut [[f64; 4]],
@@ -89,7 +124,7 @@ pub(super) struct Fit<'a> {
 
 /// The kernel the mean reads.
 enum Kernel<'a> {
-    /// A copy (packed).
+    /// A copy (stored as the factor is).
     Kept(&'a [f64]),
     /// Its rows made again, each into a buffer.
     Remade(KernelRows<'a>),
@@ -111,11 +146,11 @@ impl<'a> KernelRows<'a> {
     }
 
     /// Row `i` (each row after the previous one): entry (i, j) into `row[j]` for j in
-    /// far..=i, and `far` (the entries left of it are exactly 0).
+    /// far..=i, and `far` (the entries left of it are 0: beyond the cutoff).
     #[inline(always)]
     fn row(&mut self, i: usize, row: &mut [f64]) -> usize {
         let t = self.t;
-        while (t[i] - t[self.far]) * (t[i] - t[self.far]) > CUTOFF_SQUARED_DISTANCE {
+        while outside(t[i], t[self.far]) {
             self.far += 1;
         }
         let far = self.far;
@@ -150,31 +185,26 @@ pub(super) fn banded_with<'b>(
     if !t.iter().chain(y.iter().flatten()).all(|x| x.is_finite()) || t.windows(2).any(|w| w[0] > w[1]) {
         return None;
     }
-    let Band { triangle, rows, start, recent, z, means } = band;
-    let keep = triangle.len() >= 2 * packed(n);
-    let (l, copy) = sized(triangle, if keep { 2 * packed(n) } else { packed(n) }).split_at_mut(packed(n));
-    // The kernel inside the band, and each row's first nonzero column.
-    // Entry (i, j) of the kernel is written for j in far..=i (its lower triangle, packed):
-    // the fit reads no other.
-    let first = start;
-    first.clear();
-    first.extend(0..n);
+    let Band { triangle, rows, start, at, recent, z, means } = band;
+    let stored = layout(t, start, at);
+    let keep = triangle.len() >= 2 * stored;
+    let (l, copy) = sized(triangle, if keep { 2 * stored } else { stored }).split_at_mut(stored);
+    // The kernel inside the band: entry (i, j) of its lower triangle is written for j in
+    // start[i]..=i, every entry within the cutoff (at least exp(-45): none is 0); the fit
+    // reads no other.
     recent.clear();
     recent.resize(n, [(NO_ARGUMENT, 0.0); 2]);
     let mut kernel_rows = KernelRows::new(t, recent);
     for i in 0..n {
-        let row = &mut l[packed(i)..=packed(i) + i];
+        // Columns at[i].. of row i: only those from start[i] (its own) are written.
+        let row = &mut l[at[i]..=at[i] + i];
         let far = kernel_rows.row(i, row);
-        first[i] = row[far..].iter().position(|&k| k != 0.0).map_or(i, |p| far + p);
+        debug_assert_eq!(far, start[i]);
         if keep {
-            copy[packed(i) + far..=packed(i) + i].copy_from_slice(&row[far..]);
+            copy[at[i] + far..=at[i] + i].copy_from_slice(&row[far..]);
         }
     }
-    // The envelope: start[i] = min over rows k >= i of first[k] (nondecreasing).
-    let start = first;
-    for i in (0..n.saturating_sub(1)).rev() {
-        start[i] = start[i].min(start[i + 1]);
-    }
+    let (start, at) = (&start[..], &at[..]);
     z.clear();
     z.extend_from_slice(y);
     // Every mean is written before it is read (see `fit`).
@@ -185,7 +215,7 @@ pub(super) fn banded_with<'b>(
     } else {
         (Kernel::Remade(KernelRows::new(t, recent)), sized(rows, 2 * n))
     };
-    fit_of(Fit { kernel, start, l, rows, z, means })?;
+    fit_of(Fit { kernel, start, at, l, rows, z, means })?;
     Some(means)
 }
 
@@ -197,15 +227,15 @@ pub(super) fn fit(
     f: Fit<'_>,
     lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
 ) -> Option<()> {
-    let Fit { mut kernel, start, l, rows, z, means } = f;
+    let Fit { mut kernel, start, at, l, rows, z, means } = f;
     let n = start.len();
-    factor(start, l, lanes)?;
+    factor(start, at, l, lanes)?;
     let l = &*l;
     // Row i of z holds row i of the four right-hand sides. L's solve: z_i subtracts its
     // terms in k order, then is divided by the pivot; rows go in pairs, whose sums overlap
     // over their common columns (the second row's last term waits for the first row).
     for i in (0..n).step_by(2) {
-        let (row_i, row_j) = (packed(i), packed(i + 1));
+        let row_i = at[i];
         let j_start = start.get(i + 1).map_or(i, |&s| s.min(i));
         let mut sum_i = z[i];
         for (value, z_k) in l[row_i + start[i]..row_i + j_start].iter().zip(&z[start[i]..j_start]) {
@@ -215,6 +245,7 @@ pub(super) fn fit(
             z[i] = divided(sum_i, l[row_i + i]);
             break;
         }
+        let row_j = at[i + 1];
         let mut sum_j = z[i + 1];
         let pairs = l[row_i + j_start..row_i + i].iter().zip(&l[row_j + j_start..row_j + i]);
         for ((value_i, value_j), z_k) in pairs.zip(&z[j_start..i]) {
@@ -231,7 +262,7 @@ pub(super) fn fit(
     // L^T's solve row by row of L: z_i is final once rows i + 1.. have subtracted their
     // terms (in descending order), and row i then subtracts its own from z_k, k < i.
     for i in (0..n).rev() {
-        let row_i = packed(i);
+        let row_i = at[i];
         let pivot = l[row_i + i];
         let (before, rest) = z.split_at_mut(i);
         let z_i = divided(rest[0], pivot);
@@ -250,11 +281,11 @@ pub(super) fn fit(
     // k order. Rows go in pairs, whose first parts overlap over their common columns.
     let (row_k, row_next) = rows.split_at_mut(rows.len() / 2);
     for k in (0..n).step_by(2) {
-        // Rows k and k + 1 (when there is one), from column 0 (start[k] >= far: the
-        // envelope is inside the band).
+        // Rows k and k + 1 (when there is one), indexed by column: only their columns from
+        // `start` on are read (a kept row's slice begins with other rows' entries).
         let j = (k + 2).min(n) - 1;
         let (full_k, full_next): (&[f64], &[f64]) = match &mut kernel {
-            Kernel::Kept(kept) => (&kept[packed(k)..=packed(k) + k], &kept[packed(j)..=packed(j) + j]),
+            Kernel::Kept(kept) => (&kept[at[k]..=at[k] + k], &kept[at[j]..=at[j] + j]),
             Kernel::Remade(rows) => {
                 rows.row(k, row_k);
                 if j > k {
@@ -314,11 +345,10 @@ fn divided(sum: [f64; 4], pivot: f64) -> [f64; 4] {
     [sum[0] / pivot, sum[1] / pivot, sum[2] / pivot, sum[3] / pivot]
 }
 
-/// The lower Cholesky factor of `kernel + alpha I` (n x n lower triangles, packed, see
-/// [`packed`]), written over the kernel in `l` (entry (i, j) of the kernel is read only for
-/// entry (i, j) of the factor), inside the envelope
-/// `start` (row `i` is exactly 0 left of `start[i]`), `None` when a pivot is 0 or a value is
-/// not finite. Each dot product starts at its row's `start` aligned down to a multiple of
+/// The lower Cholesky factor of `kernel + alpha I` (n x n lower triangles stored as
+/// [`layout`] says, rows from `at`), written over the kernel in `l` (entry (i, j) of the
+/// kernel is read only for entry (i, j) of the factor), inside the band `start` (row `i` is
+/// 0 left of `start[i]`), `None` when a pivot is 0 or a value is not finite. Each dot product starts at its row's `start` aligned down to a multiple of
 /// 4, so that every product keeps its lane of [`dot`].
 ///
 /// Every entry is computed as [`dot`] orders it; only the order of independent entries
@@ -329,6 +359,7 @@ fn divided(sum: [f64; 4], pivot: f64) -> [f64; 4] {
 #[inline(always)]
 fn factor(
     start: &[usize],
+    at: &[usize],
     l: &mut [f64],
     lanes: impl Fn([&[f64]; LANE_ROWS], [&[f64]; 4]) -> [[[f64; 4]; 4]; LANE_ROWS],
 ) -> Option<()> {
@@ -338,14 +369,14 @@ fn factor(
         let last = (first + ROWS - 1).min(n - 1);
         let from = start[first] / 4 * 4;
         for r in first..=last {
-            l[packed(r) + from..packed(r) + start[r]].fill(0.0);
+            l[at[r] + from..at[r] + start[r]].fill(0.0);
         }
         let mut chunk = from;
         while chunk <= last {
             // Rows past `last` and columns past the rows are stand-ins whose sums go unused.
             let columns: [&[f64]; 4] = std::array::from_fn(|k| {
                 let c = (chunk + k).min(last);
-                &l[packed(c) + from..packed(c) + chunk]
+                &l[at[c] + from..at[c] + chunk]
             });
             let mut sums = [[[0.0; 4]; 4]; ROWS];
             for (pair, sums) in sums.chunks_exact_mut(LANE_ROWS).enumerate() {
@@ -354,13 +385,13 @@ fn factor(
                 }
                 let rows: [&[f64]; LANE_ROWS] = std::array::from_fn(|k| {
                     let r = (first + pair * LANE_ROWS + k).min(last);
-                    &l[packed(r) + from..packed(r) + chunk]
+                    &l[at[r] + from..at[r] + chunk]
                 });
                 sums.copy_from_slice(&lanes(rows, columns));
             }
             if last == first + ROWS - 1 && chunk + 4 <= first && start[last] <= chunk {
-                // Below the diagonal and inside every row's envelope: all sixteen entries.
-                if !below_diagonal(l, first, chunk, &sums) {
+                // Below the diagonal and inside every row's band: all sixteen entries.
+                if !below_diagonal(l, at, first, chunk, &sums) {
                     return None;
                 }
                 chunk += 4;
@@ -372,7 +403,7 @@ fn factor(
                         continue;
                     }
                     let lane = sums[q][k];
-                    let (at_i, at_j) = (packed(i), packed(j));
+                    let (at_i, at_j) = (at[i], at[j]);
                     let (row_i, row_j) = (&l[at_i + chunk..at_i + j], &l[at_j + chunk..at_j + j]);
                     let tail = row_i.iter().zip(row_j).fold(-0.0, |sum, (x, y)| x.mul_add(*y, sum));
                     let dot = (lane[0] + lane[1]) + (lane[2] + lane[3]) + tail;
@@ -392,18 +423,18 @@ fn factor(
 }
 
 /// [`factor`]'s entries (first + q, chunk + k) for q < ROWS, k < 4, all below the diagonal
-/// and inside their rows' envelopes, from their lane sums `sums[q][k]`, in the same
+/// and inside their rows' bands, from their lane sums `sums[q][k]`, in the same
 /// arithmetic; whether every value is finite (checked once at the end: a decline discards
 /// them all).
 #[inline(always)]
-fn below_diagonal(l: &mut [f64], first: usize, chunk: usize, sums: &[[[f64; 4]; 4]; ROWS]) -> bool {
-    let rows: [usize; ROWS] = std::array::from_fn(|q| packed(first + q));
+fn below_diagonal(l: &mut [f64], at: &[usize], first: usize, chunk: usize, sums: &[[[f64; 4]; 4]; ROWS]) -> bool {
+    let rows: [usize; ROWS] = std::array::from_fn(|q| at[first + q]);
     // values[k][q]: entry (first + q, chunk + k), kept here until the block is done (no
     // other entry of the block reads it from `l`); the four rows side by side.
     let mut values = [[0.0_f64; ROWS]; 4];
     for k in 0..4 {
         let j = chunk + k;
-        let at_j = packed(j);
+        let at_j = at[j];
         let pivot = l[at_j + j];
         let column: [f64; 4] = std::array::from_fn(|m| if m < k { l[at_j + chunk + m] } else { 0.0 });
         // `Iterator::sum` of the products from chunk to j, from its -0.

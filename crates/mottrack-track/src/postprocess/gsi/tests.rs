@@ -119,19 +119,21 @@ fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
 }
 
 /// The mean gives the dense solver's bits both from the kernel's copy (a buffer with room
-/// for two triangles) and from its rows made again (room for one, factored in place).
+/// for the band twice) and from its rows made again (room for one, factored in place), on
+/// dense and banded tracks.
 #[test]
 fn a_kept_and_a_remade_kernel_give_the_dense_values() {
     let mut random = mottrack_core::random::Random::new(71);
     let (mut cases, mut solved) = (0, 0);
-    for n in [1, 2, 5, 8, 31, 64, 150] {
+    for n in [1, 2, 5, 8, 31, 64, 150, 400, 700] {
         for _ in 0..4 {
             let (t, y) = fit_inputs(&random_track(&mut random, n), 10.0);
             let expected = dense(&t, &y).map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
-            let remade = banded_columns(&t, &y, &mut Band::for_rows(n), false);
-            for (rows, portable) in [(n, true), (2 * n, true), (2 * n, false)] {
-                let got = banded_columns(&t, &y, &mut Band::for_rows(rows), portable);
-                assert_eq!(got, remade, "{n} rows, room for {rows}, portable {portable}");
+            let room = Band::default().room(&t);
+            let remade = banded_columns(&t, &y, &mut Band::for_rows(n, room), false);
+            for (room, portable) in [(room, true), (2 * room, true), (2 * room, false)] {
+                let got = banded_columns(&t, &y, &mut Band::for_rows(n, room), portable);
+                assert_eq!(got, remade, "{n} rows, room for {room}, portable {portable}");
             }
             cases += 1;
             if let Some(got) = remade {
