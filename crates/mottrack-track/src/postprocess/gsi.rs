@@ -66,58 +66,151 @@ pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
 /// [`smooth`] into `out` (cleared first); with `by_frame`, each row goes straight to its
 /// place in frame order (a stable sort by frame of [`smooth`]'s rows) unless the frames are
 /// too spread out for a count per frame. Whether `out` is in frame order. Every buffer is
-/// sized once: `out` for every row, the fit's for the longest track.
+/// sized once: `out` for every row, the fit's for the track that needs most. Inside a rayon
+/// pool of several threads, groups of tracks are smoothed in parallel (the same values:
+/// every track's fit is its own).
 pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, by_frame: bool, out: &mut Vec<ResultRow>) -> bool {
     out.clear();
     // Each id's rows in frame order, file order within a frame.
     let order = counting_sorted(0..rows.len(), |&i| u64::from(rows[i].frame))
         .and_then(|by_frame| counting_sorted(by_frame.into_iter(), |&i| rows[i].id))
         .unwrap_or_else(|| sorted_order(rows.len(), |i| (rows[i].id, rows[i].frame)));
-    let tracks = || order.chunk_by(|&a, &b| rows[a].id == rows[b].id);
-    // The rows and the band's entries of the track that needs most (the fit's input frames).
-    let (mut total, mut longest, mut room) = (0, 0, 0);
+    let tracks: Vec<&[usize]> = order.chunk_by(|&a, &b| rows[a].id == rows[b].id).collect();
+    // Each track's rows and band entries (from the fit's input frames).
     let (mut sizing, mut t) = (Band::default(), Vec::new());
-    for track in tracks() {
-        t.clear();
-        filled_frames(track.iter().map(|&i| &rows[i]), params.interval, |frame| t.push(f64::from(frame)));
-        let scale = length_scale(t.len(), params.tau);
-        t.iter_mut().for_each(|frame| *frame /= scale);
-        room = room.max(sizing.room(&t));
-        total += t.len();
-        longest = longest.max(t.len());
-    }
-    let mut scratch = Scratch { band: Band::for_rows(longest, room), t, ..Scratch::default() };
-    let mut filled = Vec::with_capacity(longest);
+    let sizes: Vec<Size> = tracks
+        .iter()
+        .map(|track| {
+            t.clear();
+            filled_frames(track.iter().map(|&i| &rows[i]), params.interval, |frame| t.push(f64::from(frame)));
+            let scale = length_scale(t.len(), params.tau);
+            t.iter_mut().for_each(|frame| *frame /= scale);
+            Size { rows: t.len(), room: sizing.room(&t) }
+        })
+        .collect();
+    let total: usize = sizes.iter().map(|s| s.rows).sum();
+    let work = Tracks { rows, tracks: &tracks, sizes: &sizes, params };
     // Filled rows lie between rows of their id: no frame is past the last.
     let last_frame = rows.iter().map(|r| r.frame).max().unwrap_or(0);
-    if !by_frame || !countable(u64::from(last_frame), total) {
-        out.reserve_exact(total);
-        for track in tracks() {
-            filled.clear();
-            interpolate_into(track.iter().map(|&i| &rows[i]), params.interval, &mut filled);
-            gaussian_smooth(&filled, params.tau, &mut scratch, |row| out.push(row));
-        }
-        return false;
-    }
+    let placed = by_frame && countable(u64::from(last_frame), total);
     // starts[f]: where the next row of frame f goes.
-    let mut starts = vec![0_usize; last_frame as usize + 2];
-    for track in tracks() {
-        filled_frames(track.iter().map(|&i| &rows[i]), params.interval, |frame| starts[frame as usize + 1] += 1);
+    let mut starts = Vec::new();
+    if placed {
+        starts.resize(last_frame as usize + 2, 0_usize);
+        for track in &tracks {
+            filled_frames(track.iter().map(|&i| &rows[i]), params.interval, |frame| starts[frame as usize + 1] += 1);
+        }
+        for f in 1..starts.len() {
+            starts[f] += starts[f - 1];
+        }
     }
-    for f in 1..starts.len() {
-        starts[f] += starts[f - 1];
+    let mut place = |out: &mut [ResultRow], row: ResultRow| {
+        let start = &mut starts[row.frame as usize];
+        out[*start] = row;
+        *start += 1;
+    };
+    let workers = if rayon::current_thread_index().is_some() { rayon::current_num_threads() } else { 1 };
+    if workers > 1 && work.cost() >= SPLIT_COST {
+        let mut smoothed = vec![NO_ROW; total];
+        work.smooth_parallel(workers, &mut smoothed);
+        if !placed {
+            *out = smoothed;
+            return false;
+        }
+        out.resize(total, NO_ROW);
+        smoothed.into_iter().for_each(|row| place(out, row));
+    } else if placed {
+        out.resize(total, NO_ROW);
+        work.smooth(|row| place(out, row));
+    } else {
+        out.reserve_exact(total);
+        work.smooth(|row| out.push(row));
     }
-    out.resize(total, ResultRow { frame: 0, id: 0, tlwh: Tlwh::new(0.0, 0.0, 0.0, 0.0) });
-    for track in tracks() {
-        filled.clear();
-        interpolate_into(track.iter().map(|&i| &rows[i]), params.interval, &mut filled);
-        gaussian_smooth(&filled, params.tau, &mut scratch, |row| {
-            let start = &mut starts[row.frame as usize];
-            out[*start] = row;
-            *start += 1;
-        });
+    placed
+}
+
+/// A placeholder row, overwritten before it is read.
+const NO_ROW: ResultRow = ResultRow { frame: 0, id: 0, tlwh: Tlwh::new(0.0, 0.0, 0.0, 0.0) };
+
+/// The cost (see [`Size::cost`]) below which tracks are smoothed on one thread: about a
+/// millisecond's work.
+const SPLIT_COST: f64 = 2e6;
+
+/// A track's rows after filling and the band's entries of its fit.
+#[derive(Debug, Clone, Copy)]
+struct Size {
+    rows: usize,
+    room: usize,
+}
+
+impl Size {
+    /// About the number of multiply-adds of the fit: the factor's (entries times the band's
+    /// mean width) and the solves'.
+    fn cost(self) -> f64 {
+        (self.room as f64).powi(2) / self.rows.max(1) as f64 + 12.0 * self.room as f64
     }
-    true
+}
+
+/// Tracks to smooth: each a slice of indices into `rows` (frame order), with its [`Size`].
+#[derive(Clone, Copy)]
+struct Tracks<'a> {
+    rows: &'a [ResultRow],
+    tracks: &'a [&'a [usize]],
+    sizes: &'a [Size],
+    params: Gsi,
+}
+
+impl Tracks<'_> {
+    fn cost(&self) -> f64 {
+        self.sizes.iter().map(|s| s.cost()).sum()
+    }
+
+    /// Every track's smoothed rows, in order, each given to `out`; the buffers sized once
+    /// for the track that needs most.
+    fn smooth(&self, mut out: impl FnMut(ResultRow)) {
+        let longest = self.sizes.iter().map(|s| s.rows).max().unwrap_or(0);
+        let room = self.sizes.iter().map(|s| s.room).max().unwrap_or(0);
+        let mut scratch = Scratch { band: Band::for_rows(longest, room), ..Scratch::default() };
+        let mut filled = Vec::with_capacity(longest);
+        for track in self.tracks {
+            filled.clear();
+            interpolate_into(track.iter().map(|&i| &self.rows[i]), self.params.interval, &mut filled);
+            gaussian_smooth(&filled, self.params.tau, &mut scratch, &mut out);
+        }
+    }
+
+    /// [`Tracks::smooth`] into `out` (every track's rows in order), in up to `pieces`
+    /// groups of consecutive tracks of about equal cost, smoothed in parallel.
+    fn smooth_parallel(self, pieces: usize, out: &mut [ResultRow]) {
+        if pieces < 2 || self.tracks.len() < 2 {
+            let mut next = 0;
+            self.smooth(|row| {
+                out[next] = row;
+                next += 1;
+            });
+            return;
+        }
+        // The split nearest half the cost, with a track on each side.
+        let half = self.cost() / 2.0;
+        let (mut before, mut split, mut split_rows, mut rows) = (0.0, 1, 0, 0);
+        let mut best = f64::INFINITY;
+        for (k, size) in self.sizes[..self.sizes.len() - 1].iter().enumerate() {
+            before += size.cost();
+            rows += size.rows;
+            if (before - half).abs() < best {
+                (best, split, split_rows) = ((before - half).abs(), k + 1, rows);
+            }
+        }
+        let (left, right) = (
+            Tracks { tracks: &self.tracks[..split], sizes: &self.sizes[..split], ..self },
+            Tracks { tracks: &self.tracks[split..], sizes: &self.sizes[split..], ..self },
+        );
+        let (out_left, out_right) = out.split_at_mut(split_rows);
+        rayon::join(
+            || left.smooth_parallel(pieces / 2, out_left),
+            || right.smooth_parallel(pieces - pieces / 2, out_right),
+        );
+    }
 }
 
 /// Whether keys up to `max` are few enough for a count per key over `len` items: at most

@@ -255,3 +255,45 @@ fn the_cutoff_moves_the_means_by_less_than_the_rounding_noise() {
         assert!(most < 1e-3, "{n} rows, tau {tau}: the cutoff moved a mean by {most}");
     }
 }
+
+/// Inside rayon pools of 2, 3 and 4 threads, groups of tracks are smoothed in parallel, and
+/// the rows are those of one thread bit for bit, in the same order, placed by frame or not.
+#[test]
+fn tracks_smoothed_in_parallel_equal_one_thread() {
+    let mut random = mottrack_core::random::Random::new(44);
+    let params = Gsi { interval: 20, tau: 10.0 };
+    let bits = |rows: &[ResultRow]| -> Vec<(u32, u64, [u64; 4])> {
+        rows.iter().map(|r| (r.frame, r.id, [r.tlwh.x, r.tlwh.y, r.tlwh.w, r.tlwh.h].map(f64::to_bits))).collect()
+    };
+    let mut split = 0;
+    for case in 0..6 {
+        // Tracks of up to 400 rows, some ids interleaved, so that the work is split.
+        let mut rows = Vec::new();
+        for id in 1..=4 + random.index(8) as u64 {
+            let len = 20 + random.index(380);
+            for mut r in random_track(&mut random, len) {
+                r.id = if case % 2 == 1 { id * 7 % 5 + id } else { id };
+                r.frame += random.index(100) as u32;
+                rows.push(r);
+            }
+        }
+        let (mut one, mut one_placed) = (Vec::new(), Vec::new());
+        let placed = smooth_into(&rows, params, true, &mut one_placed);
+        smooth_into(&rows, params, false, &mut one);
+        let order = counting_sorted(0..rows.len(), |&i| u64::from(rows[i].frame)).unwrap();
+        let order = counting_sorted(order.into_iter(), |&i| rows[i].id).unwrap();
+        let tracks: Vec<&[usize]> = order.chunk_by(|&a, &b| rows[a].id == rows[b].id).collect();
+        let cost: f64 = tracks.iter().map(|t| (t.len() as f64).powi(3) / 4.0).sum();
+        split += usize::from(cost > SPLIT_COST);
+        for threads in [2, 3, 4] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let (mut many, mut many_placed) = (Vec::new(), Vec::new());
+            let placed_many = pool.install(|| smooth_into(&rows, params, true, &mut many_placed));
+            pool.install(|| smooth_into(&rows, params, false, &mut many));
+            assert_eq!(placed_many, placed, "case {case}, {threads} threads");
+            assert_eq!(bits(&many), bits(&one), "case {case}, {threads} threads");
+            assert_eq!(bits(&many_placed), bits(&one_placed), "case {case}, {threads} threads, by frame");
+        }
+    }
+    assert!(split >= 3, "only {split} cases were split");
+}
