@@ -4,8 +4,9 @@
 # median wall (perf_counter_ns around posix_spawn + wait4) and CPU (user + sys of wait4's
 # rusage) milliseconds of each command and each one's ratio to Python. Extra mottrack
 # binaries (e.g. an older build) are timed in the same rounds, each right after a Python run.
-# usage: scripts/bench_gsi.sh PYTHON STRONGSORT_CHECKOUT [ROUNDS] [OTHER_MOTTRACK...]
-# (PYTHON: the venv of scripts/reference/gsi/README.md)
+# usage: [THREADS=N] scripts/bench_gsi.sh PYTHON STRONGSORT_CHECKOUT [ROUNDS] [OTHER_MOTTRACK...]
+# (PYTHON: the venv of scripts/reference/gsi/README.md; THREADS: postprocess's --threads,
+# default 1, 0 for one per core)
 set -euo pipefail
 py=$1; strongsort=$2; rounds=${3:-11}; shift $(($# < 3 ? $# : 3))
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -15,7 +16,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 seq=MOT17-05-FRCNN
 "$bin" --data "$shared" run --seq $seq --variant strongsort --out "$work/ss" --no-eval --quiet --threads 1
-post="--data $shared postprocess --results $work/ss/strongsort --seq $seq --variant strongsort --set postprocess.smoothing=gsi --out $work/rs --quiet --force --threads 1"
+post="--data $shared postprocess --results $work/ss/strongsort --seq $seq --variant strongsort --set postprocess.smoothing=gsi --out $work/rs --quiet --force --threads ${THREADS:-1}"
 commands=("python=env OPENBLAS_NUM_THREADS=1 $py $root/scripts/reference/gsi/run_gsi.py --repo $strongsort --in $work/ss/strongsort/$seq.txt --out $work/gsi.txt"
   "mottrack=$bin $post")
 python=${commands[0]}
