@@ -40,19 +40,29 @@ pub struct Gsi {
 const JITTER: f64 = 1e-10;
 
 /// Kernel entries whose squared scaled distance exceeds this are taken as 0: they are below
-/// `exp(-45)`, about 2.9e-20, or 2^-65, which changes no sum that holds a diagonal entry
-/// (1 + 1e-10) and moves the means by far less than the fit's own rounding noise (at most
-/// 1.2e-4 pixels on MOT17-05-FRCNN's `strongsort` result, where the reference's differs
-/// from run to run by up to about 1e-3). Without the cutoff the band is the kernel's
-/// underflow to 0, about 4 times as wide (squared distance 1490), and a long track's
-/// factor costs about 16 times as much.
-pub(crate) const CUTOFF_SQUARED_DISTANCE: f64 = 90.0;
+/// `exp(-45)`, about 2.9e-20. The mean `m = K (K + alpha I)^-1 y` is `y - alpha (K + alpha
+/// I)^-1 y`, so dropping entries `E` moves it by at most `|E| |y - m| / alpha`: with the
+/// dropped entries of a row summing to about 1e-19 times the length scale, that is below
+/// 1e-8 times the residual `y - m`, far below the fit's own rounding noise (about 1e-3
+/// pixels for long tracks, which the reference's values show across BLAS kernels). Measured
+/// against the whole kernel, the means of MOT17-05-FRCNN's `strongsort` result moved by at
+/// most 1.2e-4 pixels (that noise: the order of the sums changes). Without the cutoff the
+/// band is the kernel's underflow to 0, about 4 times as wide (squared distance 1490), and a
+/// long track's factor costs about 16 times as much.
+const CUTOFF_SQUARED_DISTANCE: f64 = 90.0;
+
+/// Whether the kernel entry at the scaled distance `d` is cut off (beyond the squared
+/// distance `cutoff`: [`CUTOFF_SQUARED_DISTANCE`], or infinity for the whole kernel).
+#[inline(always)]
+fn cut_off(d: f64, cutoff: f64) -> bool {
+    d * d > cutoff
+}
 
 /// Entry `(i, j)` of the kernel, at the scaled distance `d = t_i - t_j`, cut off beyond
 /// the squared distance `cutoff`.
 #[inline(always)]
 fn kernel_entry(d: f64, cutoff: f64) -> f64 {
-    if d * d > cutoff { 0.0 } else { (-0.5 * (d * d)).exp() }
+    if cut_off(d, cutoff) { 0.0 } else { (-0.5 * (d * d)).exp() }
 }
 
 /// GSI of `rows`: every id's rows (in frame order, interpolated ones included), smoothed;
@@ -71,23 +81,9 @@ pub fn smooth(rows: &[ResultRow], params: Gsi) -> Vec<ResultRow> {
 /// every track's fit is its own).
 pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, by_frame: bool, out: &mut Vec<ResultRow>) -> bool {
     out.clear();
-    // Each id's rows in frame order, file order within a frame.
-    let order = counting_sorted(0..rows.len(), |&i| u64::from(rows[i].frame))
-        .and_then(|by_frame| counting_sorted(by_frame.into_iter(), |&i| rows[i].id))
-        .unwrap_or_else(|| sorted_order(rows.len(), |i| (rows[i].id, rows[i].frame)));
+    let order = track_order(rows);
     let tracks: Vec<&[usize]> = order.chunk_by(|&a, &b| rows[a].id == rows[b].id).collect();
-    // Each track's rows and band entries (from the fit's input frames).
-    let (mut sizing, mut t) = (Band::default(), Vec::new());
-    let sizes: Vec<Size> = tracks
-        .iter()
-        .map(|track| {
-            t.clear();
-            filled_frames(track.iter().map(|&i| &rows[i]), params.interval, |frame| t.push(f64::from(frame)));
-            let scale = length_scale(t.len(), params.tau);
-            t.iter_mut().for_each(|frame| *frame /= scale);
-            Size { rows: t.len(), room: sizing.room(&t) }
-        })
-        .collect();
+    let sizes = sizes(rows, &tracks, params);
     let total: usize = sizes.iter().map(|s| s.rows).sum();
     let work = Tracks { rows, tracks: &tracks, sizes: &sizes, params };
     // Filled rows lie between rows of their id: no frame is past the last.
@@ -129,11 +125,33 @@ pub(crate) fn smooth_into(rows: &[ResultRow], params: Gsi, by_frame: bool, out: 
     placed
 }
 
+/// Each id's rows (indices into `rows`) in frame order, file order within a frame; ids
+/// ascending.
+fn track_order(rows: &[ResultRow]) -> Vec<usize> {
+    counting_sorted(0..rows.len(), |&i| u64::from(rows[i].frame))
+        .and_then(|by_frame| counting_sorted(by_frame.into_iter(), |&i| rows[i].id))
+        .unwrap_or_else(|| sorted_order(rows.len(), |i| (rows[i].id, rows[i].frame)))
+}
+
+/// Each track's rows after filling and its band's entries (from the fit's input frames).
+fn sizes(rows: &[ResultRow], tracks: &[&[usize]], params: Gsi) -> Vec<Size> {
+    let (mut sizing, mut t) = (Band::default(), Vec::new());
+    tracks
+        .iter()
+        .map(|track| {
+            t.clear();
+            filled_frames(track.iter().map(|&i| &rows[i]), params.interval, |frame| t.push(f64::from(frame)));
+            scale_frames(&mut t, params.tau);
+            Size { rows: t.len(), room: sizing.room(&t) }
+        })
+        .collect()
+}
+
 /// A placeholder row, overwritten before it is read.
 const NO_ROW: ResultRow = ResultRow { frame: 0, id: 0, tlwh: Tlwh::new(0.0, 0.0, 0.0, 0.0) };
 
-/// The cost (see [`Size::cost`]) below which tracks are smoothed on one thread: about a
-/// millisecond's work.
+/// The cost (see [`Size::cost`]) below which tracks are smoothed on one thread: about 2 M
+/// multiply-adds, of the order of a millisecond.
 const SPLIT_COST: f64 = 2e6;
 
 /// A track's rows after filling and the band's entries of its fit.
@@ -188,17 +206,19 @@ impl Tracks<'_> {
                 out[next] = row;
                 next += 1;
             });
+            debug_assert_eq!(next, out.len(), "every row written");
             return;
         }
-        // The split nearest half the cost, with a track on each side.
-        let half = self.cost() / 2.0;
-        let (mut before, mut split, mut split_rows, mut rows) = (0.0, 1, 0, 0);
-        let mut best = f64::INFINITY;
+        // The split nearest the left side's share of the cost (its pieces' share), with a
+        // track on each side.
+        let share = self.cost() * (pieces / 2) as f64 / pieces as f64;
+        let (mut before, mut rows) = (0.0, 0);
+        let (mut best, mut split, mut split_rows) = (f64::INFINITY, 1, self.sizes[0].rows);
         for (k, size) in self.sizes[..self.sizes.len() - 1].iter().enumerate() {
             before += size.cost();
             rows += size.rows;
-            if (before - half).abs() < best {
-                (best, split, split_rows) = ((before - half).abs(), k + 1, rows);
+            if (before - share).abs() < best {
+                (best, split, split_rows) = ((before - share).abs(), k + 1, rows);
             }
         }
         let (left, right) = (
@@ -348,16 +368,19 @@ fn gaussian_smooth(track: &[ResultRow], tau: f64, scratch: &mut Scratch, mut out
 
 /// The scaled frames `t_i / l` and the x, y, w, h of one id's rows, into `t` and `y`.
 fn fit_inputs_into(track: &[ResultRow], tau: f64, t: &mut Vec<f64>, y: &mut Vec<[f64; 4]>) {
-    let scale = length_scale(track.len(), tau);
     t.clear();
-    t.extend(track.iter().map(|r| f64::from(r.frame) / scale));
+    t.extend(track.iter().map(|r| f64::from(r.frame)));
+    scale_frames(t, tau);
     y.clear();
     y.extend(track.iter().map(|r| [r.tlwh.x, r.tlwh.y, r.tlwh.w, r.tlwh.h]));
 }
 
-/// GSI's length scale for a track of `n` rows.
-fn length_scale(n: usize, tau: f64) -> f64 {
-    (tau * (tau.powi(3) / n as f64).ln()).clamp(1.0 / tau, tau * tau)
+/// The frames of a track's rows (all of them) divided by GSI's length scale for that many
+/// rows, in place.
+fn scale_frames(frames: &mut [f64], tau: f64) {
+    let n = frames.len();
+    let scale = (tau * (tau.powi(3) / n as f64).ln()).clamp(1.0 / tau, tau * tau);
+    frames.iter_mut().for_each(|frame| *frame /= scale);
 }
 
 /// The fitted means `K (K + alpha I)^-1 y` of each column against the scaled frames `t`,
@@ -405,9 +428,11 @@ fn dense_with_cutoff(t: &[f64], y: &[[f64; 4]], cutoff: f64) -> [Vec<f64>; 4] {
                 z[k] = (-l[i * n + k]).mul_add(z[i], z[k]);
             }
         }
+        // A mean of exactly 0 is +0 (`+ 0.0`): the sign of a zero sum depends on which
+        // zero terms it adds (see `banded`).
         kernel
             .chunks_exact(n)
-            .map(|row| row.iter().zip(&z).fold(-0.0, |sum, (k, a)| k.mul_add(*a, sum)))
+            .map(|row| row.iter().zip(&z).fold(-0.0, |sum, (k, a)| k.mul_add(*a, sum)) + 0.0)
             .collect::<Vec<f64>>()
     })
 }

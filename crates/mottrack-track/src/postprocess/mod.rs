@@ -37,7 +37,7 @@ pub struct PostprocessedRows(Rows);
 enum Rows {
     /// Linear interpolation only: kept rows (`%.2f`) and new ones (every digit).
     Interpolated(Vec<OutputRow>),
-    /// GSI's: every row smoothed, printed with two decimals as `GSI.py` prints them
+    /// GSI's: every row smoothed, its box printed with two decimals as `GSI.py` prints it
     /// (`np.savetxt` with `%.2f`).
     Smoothed(Vec<ResultRow>),
 }
@@ -70,14 +70,7 @@ impl PostprocessedRows {
     pub fn text(&self) -> String {
         match &self.0 {
             Rows::Interpolated(rows) => format_output_rows(rows),
-            Rows::Smoothed(rows) => {
-                // About 48 bytes a `%.2f` row.
-                let mut text = String::with_capacity(rows.len() * 48);
-                for row in rows {
-                    push_output_row(&mut text, row, false);
-                }
-                text
-            }
+            Rows::Smoothed(rows) => format_rows(rows),
         }
     }
 
@@ -175,9 +168,9 @@ fn postprocess_text(rows: &[ResultRow], config: &TrackerConfig) -> Option<(Strin
 }
 
 /// A sequence's result file text as `config` writes it: the `[postprocess]` stage applied
-/// to `rows`, then formatted. Original and smoothed rows keep the `[output]` format; rows
-/// the linear interpolation alone adds carry every digit of their float64 values (see
-/// [`format_output_rows`]). Returns the text
+/// to `rows`, then formatted. Original rows keep the `[output]` format, smoothed rows are
+/// printed with two decimals, and rows the linear interpolation alone adds carry every
+/// digit of their float64 values (see [`format_output_rows`]). Returns the text
 /// and the number of rows. `mottrack run` writes through here; [`result_rows`] gives the
 /// same rows without the text.
 pub fn result_text(rows: &[ResultRow], config: &TrackerConfig) -> (String, usize) {
@@ -206,7 +199,8 @@ mod tests {
     use crate::config::VariantConfig;
 
     /// `result_rows` equals the text of `result_text` parsed back, bit for bit, with and
-    /// without interpolation, on boxes near two-decimal ties.
+    /// without interpolation and GSI, on boxes near two-decimal ties; GSI's boxes have two
+    /// decimals.
     #[test]
     fn result_rows_are_the_text_read_back() {
         let mut rows = Vec::new();
@@ -217,16 +211,20 @@ mod tests {
             }
         }
         rows.sort_by_key(|r| (r.frame, r.id));
-        for gap in [0, 5] {
+        for (gap, smoothing) in [(0, Smoothing::Off), (5, Smoothing::Off), (0, Smoothing::Gsi), (5, Smoothing::Gsi)] {
             let mut config = VariantConfig::built_in("bytetrack").unwrap().config;
             config.postprocess.interpolate_max_gap = gap;
             config.postprocess.interpolate_min_track_len = 2;
+            config.postprocess.smoothing = smoothing;
             let (text, count) = result_text(&rows, &config);
             let back = result_rows(&rows, &config);
-            assert_eq!(count, back.len());
+            assert_eq!((count, text.lines().count()), (back.len(), back.len()));
             assert!(gap == 0 || count > rows.len(), "interpolation added rows");
             for (line, row) in text.lines().zip(&back) {
                 let fields: Vec<&str> = line.split(',').collect();
+                if smoothing == Smoothing::Gsi {
+                    assert!(fields[2..6].iter().all(|f| f.split('.').nth(1).is_some_and(|d| d.len() == 2)), "{line}");
+                }
                 assert_eq!(fields[0].parse::<u32>().unwrap(), row.frame);
                 assert_eq!(fields[1].parse::<u64>().unwrap(), row.id);
                 let b = row.tlwh;

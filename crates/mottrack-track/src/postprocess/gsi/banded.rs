@@ -4,7 +4,7 @@
 
 #[cfg(doc)]
 use super::dot;
-use super::{CUTOFF_SQUARED_DISTANCE, JITTER};
+use super::{CUTOFF_SQUARED_DISTANCE, JITTER, cut_off};
 
 /// Bits that no argument of exp has here (a NaN that arithmetic does not make).
 const NO_ARGUMENT: u64 = u64::MAX;
@@ -20,8 +20,9 @@ const NO_ARGUMENT: u64 = u64::MAX;
 /// aligned down to a multiple of 4, which keeps every product in its lane and leaves each
 /// lane's sum unchanged; the factor is identical. In the solves
 /// and the mean, a skipped ±0 term leaves a running sum unchanged unless that sum is zero,
-/// where only its sign can differ; the result is therefore identical unless it is exactly
-/// zero. `None` when a value is not finite (0 * inf is NaN), a pivot is 0, or a mean is 0.
+/// where only its sign can differ: a value that is not exactly zero is identical, and a
+/// mean that is (a row with no other row within the cutoff and a 0 to fit, say) is +0 in
+/// both. `None` when a value is not finite (0 * inf is NaN) or a pivot is 0.
 pub(super) fn banded<'b>(t: &[f64], y: &[[f64; 4]], band: &'b mut Band) -> Option<&'b [[f64; 4]]> {
     banded_with(t, y, band, fit_dispatch)
 }
@@ -34,12 +35,12 @@ pub(super) struct Band {
     /// of the kernel for the mean when both fit in the length the buffer has (sized for
     /// the track that needs most): else the kernel's rows are made again for the mean (a
     /// fresh page costs more than making its rows again).
-    triangle: Vec<f64>,
+    entries: Vec<f64>,
     /// Two kernel rows, made again for the mean.
     rows: Vec<f64>,
     /// Each row's first column within the cutoff (nondecreasing).
     start: Vec<usize>,
-    /// Where each row's entry of column 0 would be in `triangle` (see [`layout`]).
+    /// Where each row's entry of column 0 would be in `entries` (see [`layout`]).
     at: Vec<usize>,
     /// The last two exp arguments (bits) and values of each offset `i - j`.
     recent: Vec<[(u64, f64); 2]>,
@@ -54,7 +55,7 @@ impl Band {
     /// ([`Band::room`]), allocated once (untouched until used).
     pub(super) fn for_rows(rows: usize, room: usize) -> Self {
         Self {
-            triangle: vec![0.0; room],
+            entries: vec![0.0; room],
             rows: vec![0.0; 2 * rows],
             start: Vec::with_capacity(rows),
             at: Vec::with_capacity(rows),
@@ -95,10 +96,11 @@ fn layout(t: &[f64], start: &mut Vec<usize>, at: &mut Vec<usize>) -> usize {
     stored
 }
 
-/// Whether the kernel entry of the scaled frames `t_i >= t_j` is beyond the cutoff.
+/// Whether the kernel entry of the scaled frames `t_i >= t_j` is cut off (as
+/// [`super::dense`] decides it).
 #[inline(always)]
 fn outside(t_i: f64, t_j: f64) -> bool {
-    (t_i - t_j) * (t_i - t_j) > CUTOFF_SQUARED_DISTANCE
+    cut_off(t_i - t_j, CUTOFF_SQUARED_DISTANCE)
 }
 
 /// The first `len` entries of `buffer`, grown with zeros when shorter.
@@ -185,10 +187,10 @@ pub(super) fn banded_with<'b>(
     if !t.iter().chain(y.iter().flatten()).all(|x| x.is_finite()) || t.windows(2).any(|w| w[0] > w[1]) {
         return None;
     }
-    let Band { triangle, rows, start, at, recent, z, means } = band;
+    let Band { entries, rows, start, at, recent, z, means } = band;
     let stored = layout(t, start, at);
-    let keep = triangle.len() >= 2 * stored;
-    let (l, copy) = sized(triangle, if keep { 2 * stored } else { stored }).split_at_mut(stored);
+    let keep = entries.len() >= 2 * stored;
+    let (l, copy) = sized(entries, if keep { 2 * stored } else { stored }).split_at_mut(stored);
     // The kernel inside the band: entry (i, j) of its lower triangle is written for j in
     // start[i]..=i, every entry within the cutoff (at least exp(-45): none is 0); the fit
     // reads no other.
@@ -196,7 +198,8 @@ pub(super) fn banded_with<'b>(
     recent.resize(n, [(NO_ARGUMENT, 0.0); 2]);
     let mut kernel_rows = KernelRows::new(t, recent);
     for i in 0..n {
-        // Columns at[i].. of row i: only those from start[i] (its own) are written.
+        // Row i indexed by column (the slice's first entries are earlier rows'): only its
+        // columns from start[i] are written.
         let row = &mut l[at[i]..=at[i] + i];
         let far = kernel_rows.row(i, row);
         debug_assert_eq!(far, start[i]);
@@ -327,8 +330,9 @@ pub(super) fn fit(
             }
         }
     }
-    if means.iter().any(|mean| mean.contains(&0.0)) {
-        return None;
+    // A zero mean's sign is that of the sum's order (see `banded`): +0, as `dense` gives it.
+    for mean in means.iter_mut() {
+        *mean = mean.map(|m| m + 0.0);
     }
     Some(())
 }

@@ -113,9 +113,7 @@ fn the_banded_solver_equals_the_dense_one_bit_for_bit() {
             }
         }
     }
-    // It declines where a mean is exactly 0: here, constant tracks of 0, and rows of 0
-    // farther from the others than the cutoff (a quarter of the cases).
-    assert!(banded_cases * 3 >= cases * 2, "the banded solver declined {} of {cases}", cases - banded_cases);
+    assert!(banded_cases * 10 >= cases * 9, "the banded solver declined {} of {cases}", cases - banded_cases);
 }
 
 /// The mean gives the dense solver's bits both from the kernel's copy (a buffer with room
@@ -145,18 +143,32 @@ fn a_kept_and_a_remade_kernel_give_the_dense_values() {
     assert!(solved * 2 >= cases, "the banded solver declined {} of {cases}", cases - solved);
 }
 
-/// A track whose values are all 0 has zero means: the banded solver declines, and the
-/// dense one gives them with their signs.
+/// Zero means are +0 in both solvers: a track whose values are all 0 (or -0), and a long
+/// track whose rows lie farther apart than the cutoff with one 0 to fit, stay on the banded
+/// path (a dense solve of a long track costs its length cubed).
 #[test]
-fn zero_means_fall_back_to_the_dense_solver() {
+fn zero_means_are_positive_zero_in_both_solvers() {
     let track: Vec<ResultRow> =
         (1..=50).map(|f| ResultRow { frame: f, id: 1, tlwh: Tlwh::new(0.0, -0.0, 1.0, 2.0) }).collect();
     let (t, y) = fit_inputs(&track, 10.0);
-    assert!(banded(&t, &y, &mut Band::default()).is_none());
+    let expected = dense(&t, &y).map(|c| c.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+    assert_eq!(banded_columns(&t, &y, &mut Band::default(), false).as_ref(), Some(&expected));
+    assert!(expected[0].iter().chain(&expected[1]).all(|&m| m == 0.0_f64.to_bits()), "+0 means");
+    // 1000 rows: the length scale is 1 / tau, neighbours are 10 apart (100 > 90).
+    let track: Vec<ResultRow> = (1..=1000)
+        .map(|f| ResultRow {
+            frame: f,
+            id: 1,
+            tlwh: Tlwh::new(if f == 500 { 0.0 } else { f64::from(f) }, -1.0, 1.0, 2.0),
+        })
+        .collect();
+    let (t, y) = fit_inputs(&track, 10.0);
+    let mut band = Band::default();
+    let means = banded(&t, &y, &mut band).expect("the banded path");
+    assert_eq!(means[499][0].to_bits(), 0.0_f64.to_bits());
     let mut out = Vec::new();
     gaussian_smooth(&track, 10.0, &mut Scratch::default(), |r| out.push(r));
-    let expected = dense(&t, &y);
-    assert!(out.iter().zip(&expected[1]).all(|(r, e)| r.tlwh.y.to_bits() == e.to_bits()));
+    assert_eq!(out[499].tlwh.x.to_bits(), 0.0_f64.to_bits());
 }
 
 /// [`counting_sorted`] and [`sorted_order`] give a stable sort's order on tie-heavy keys,
@@ -232,12 +244,12 @@ fn rows_placed_by_frame_equal_a_stable_frame_sort_of_smooth() {
 }
 
 /// The kernel's cutoff moves the means of long, box-like tracks (a walk with pixel noise)
-/// by less than the fit's rounding noise (about 1e-3 pixels), on tracks where it cuts
+/// by less than 1e-4 pixels (a tenth of the fit's rounding noise), on tracks where it cuts
 /// entries the float64 kernel still holds.
 #[test]
 fn the_cutoff_moves_the_means_by_less_than_the_rounding_noise() {
     let mut random = mottrack_core::random::Random::new(90);
-    for (n, tau) in [(300, 10.0), (400, 10.0), (600, 10.0), (400, 5.0)] {
+    for (n, tau) in [(300, 10.0), (400, 10.0), (600, 10.0), (60, 5.0)] {
         let (mut x, mut y) = (random.range(0.0, 1800.0), random.range(0.0, 1000.0));
         let track: Vec<ResultRow> = (1..=n)
             .map(|f| {
@@ -247,12 +259,15 @@ fn the_cutoff_moves_the_means_by_less_than_the_rounding_noise() {
             })
             .collect();
         let (t, values) = fit_inputs(&track, tau);
-        let cut = (t[t.len() - 1] - t[0]).powi(2) > CUTOFF_SQUARED_DISTANCE;
-        assert!(cut && (-0.5 * CUTOFF_SQUARED_DISTANCE).exp() > 0.0, "{n} rows: nothing cut off");
+        // The largest entry cut off (that of the nearest pair beyond the cutoff) is not 0.
+        let nearest_cut =
+            t.iter().flat_map(|a| t.iter().map(move |b| a - b)).filter(|d| cut_off(*d, CUTOFF_SQUARED_DISTANCE));
+        let largest = nearest_cut.map(|d| (-0.5 * (d * d)).exp()).fold(0.0, f64::max);
+        assert!(largest > 1e-25, "{n} rows, tau {tau}: the largest entry cut off is {largest}");
         let (with, without) = (dense(&t, &values), dense_with_cutoff(&t, &values, f64::INFINITY));
         let moved = with.iter().flatten().zip(without.iter().flatten()).map(|(a, b)| (a - b).abs());
         let most = moved.fold(0.0, f64::max);
-        assert!(most < 1e-3, "{n} rows, tau {tau}: the cutoff moved a mean by {most}");
+        assert!(most < 1e-4, "{n} rows, tau {tau}: the cutoff moved a mean by {most}");
     }
 }
 
@@ -280,11 +295,10 @@ fn tracks_smoothed_in_parallel_equal_one_thread() {
         let (mut one, mut one_placed) = (Vec::new(), Vec::new());
         let placed = smooth_into(&rows, params, true, &mut one_placed);
         smooth_into(&rows, params, false, &mut one);
-        let order = counting_sorted(0..rows.len(), |&i| u64::from(rows[i].frame)).unwrap();
-        let order = counting_sorted(order.into_iter(), |&i| rows[i].id).unwrap();
+        let order = track_order(&rows);
         let tracks: Vec<&[usize]> = order.chunk_by(|&a, &b| rows[a].id == rows[b].id).collect();
-        let cost: f64 = tracks.iter().map(|t| (t.len() as f64).powi(3) / 4.0).sum();
-        split += usize::from(cost > SPLIT_COST);
+        let sizes = sizes(&rows, &tracks, params);
+        split += usize::from(Tracks { rows: &rows, tracks: &tracks, sizes: &sizes, params }.cost() >= SPLIT_COST);
         for threads in [2, 3, 4] {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
             let (mut many, mut many_placed) = (Vec::new(), Vec::new());
