@@ -112,8 +112,8 @@ fn sized(buffer: &mut Vec<f64>, len: usize) -> &mut [f64] {
 }
 
 /// What [`fit`] works on: the kernel for the mean, its band `start`, where its rows are
-/// stored (`at`, see [`layout`]), the kernel that it factors in place, two rows' buffer, the right-hand sides `z` (solved
-/// in place) and the means it writes.
+/// stored (`at`, see [`layout`]), the kernel that it factors in place, two rows' buffer, the
+/// right-hand sides `z` (solved in place) and the means it writes.
 pub(super) struct Fit<'a> {
     kernel: Kernel<'a>,
     start: &'a [usize],
@@ -352,8 +352,9 @@ fn divided(sum: [f64; 4], pivot: f64) -> [f64; 4] {
 /// The lower Cholesky factor of `kernel + alpha I` (n x n lower triangles stored as
 /// [`layout`] says, rows from `at`), written over the kernel in `l` (entry (i, j) of the
 /// kernel is read only for entry (i, j) of the factor), inside the band `start` (row `i` is
-/// 0 left of `start[i]`), `None` when a pivot is 0 or a value is not finite. Each dot product starts at its row's `start` aligned down to a multiple of
-/// 4, so that every product keeps its lane of [`dot`].
+/// 0 left of `start[i]`), `None` when a pivot is 0 or a value is not finite. Each dot
+/// product starts at its row's `start` aligned down to a multiple of 4, so that every
+/// product keeps its lane of [`dot`].
 ///
 /// Every entry is computed as [`dot`] orders it; only the order of independent entries
 /// changes: rows go in pairs (an entry's chain of sums and its division then overlap with
